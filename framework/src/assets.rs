@@ -1,0 +1,33 @@
+//! Paths resolved from the workspace root, whatever the working directory.
+
+use std::path::{Path, PathBuf};
+
+/// The workspace root: `LABS_ROOT` if set, else the folder above this crate.
+pub fn root() -> PathBuf {
+    if let Some(dir) = std::env::var_os("LABS_ROOT") {
+        return PathBuf::from(dir);
+    }
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("framework/ has a parent folder")
+        .to_path_buf()
+}
+
+/// A file under `assets/`.
+pub fn asset(relative: &str) -> PathBuf {
+    root().join("assets").join(relative)
+}
+
+/// The framework's shader folder, `shaders/`.
+pub fn shader_dir() -> PathBuf {
+    root().join("shaders")
+}
+
+/// A path shown to a user: relative to the workspace root where it lies below it.
+pub fn display(path: &Path) -> String {
+    let root = root();
+    path.strip_prefix(&root)
+        .unwrap_or(path)
+        .display()
+        .to_string()
+}

@@ -1,0 +1,89 @@
+//! Image comparison: FLIP (NVIDIA's perceptual difference, through nv-flip), its
+//! mean and percentiles as gfx-rs/wgpu's image tests use them, PSNR, and a heat map.
+
+use image::{Rgb, RgbImage, RgbaImage};
+use serde::{Deserialize, Serialize};
+
+/// FLIP statistics of a test image against a reference; 0 means identical.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+pub struct FlipStats {
+    pub mean: f32,
+    pub p99: f32,
+    pub max: f32,
+    /// Pixels whose 8-bit RGB differs at all.
+    pub differing_pixels: usize,
+}
+
+fn rgb(img: &RgbaImage) -> Vec<u8> {
+    img.pixels().flat_map(|p| [p[0], p[1], p[2]]).collect()
+}
+
+/// FLIP at nv-flip's default viewing distance (67 pixels per degree), and the
+/// error map as a magma-coloured heat map for reports.
+pub fn flip(reference: &RgbaImage, test: &RgbaImage) -> (FlipStats, RgbImage) {
+    assert_eq!(reference.dimensions(), test.dimensions(), "FLIP needs images of one size");
+    let (w, h) = reference.dimensions();
+    let a = nv_flip::FlipImageRgb8::with_data(w, h, &rgb(reference));
+    let b = nv_flip::FlipImageRgb8::with_data(w, h, &rgb(test));
+    let map = nv_flip::flip(a, b, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
+    let heat = map.apply_color_lut(&nv_flip::magma_lut());
+    let heat = RgbImage::from_raw(w, h, heat.to_vec()).expect("FLIP keeps the size");
+    let mut values = map.to_vec();
+    let differing_pixels = reference.pixels().zip(test.pixels()).filter(|(p, q)| p.0[..3] != q.0[..3]).count();
+    (stats_of(&mut values, differing_pixels), heat)
+}
+
+fn stats_of(values: &mut [f32], differing_pixels: usize) -> FlipStats {
+    values.sort_by(f32::total_cmp);
+    let n = values.len().max(1);
+    let mean = values.iter().map(|&v| v as f64).sum::<f64>() / n as f64;
+    let p99 = values[((n - 1) as f64 * 0.99).round() as usize];
+    FlipStats { mean: mean as f32, p99, max: *values.last().unwrap_or(&0.0), differing_pixels }
+}
+
+/// Peak signal-to-noise ratio over RGB in dB; infinite for identical images.
+pub fn psnr(reference: &RgbaImage, test: &RgbaImage) -> f64 {
+    let (a, b) = (rgb(reference), rgb(test));
+    let mse = a.iter().zip(&b).map(|(&x, &y)| (x as f64 - y as f64).powi(2)).sum::<f64>() / a.len().max(1) as f64;
+    10.0 * (255.0f64 * 255.0 / mse).log10()
+}
+
+/// The largest per-channel difference over RGB, in 8-bit levels.
+pub fn max_abs_diff(reference: &RgbaImage, test: &RgbaImage) -> u8 {
+    reference.pixels().zip(test.pixels()).flat_map(|(p, q)| (0..3).map(move |c| p[c].abs_diff(q[c]))).max().unwrap_or(0)
+}
+
+/// Reference, test and heat map side by side, for a report or a slide.
+pub fn side_by_side(reference: &RgbaImage, test: &RgbaImage, heat: &RgbImage) -> RgbImage {
+    let (w, h) = reference.dimensions();
+    let mut out = RgbImage::from_pixel(w * 3, h, Rgb([0, 0, 0]));
+    for (x, y, p) in reference.enumerate_pixels() {
+        out.put_pixel(x, y, Rgb([p[0], p[1], p[2]]));
+        let q = test.get_pixel(x, y);
+        out.put_pixel(x + w, y, Rgb([q[0], q[1], q[2]]));
+        out.put_pixel(x + 2 * w, y, *heat.get_pixel(x, y));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn identical_images_have_zero_flip_and_a_changed_one_does_not() {
+        let a = RgbaImage::from_fn(32, 32, |x, y| image::Rgba([(x * 8) as u8, (y * 8) as u8, 128, 255]));
+        let (s, _) = flip(&a, &a);
+        assert_eq!((s.mean, s.max, s.differing_pixels), (0.0, 0.0, 0));
+        assert!(psnr(&a, &a).is_infinite());
+        let mut b = a.clone();
+        for x in 0..32 {
+            b.put_pixel(x, 5, image::Rgba([255, 0, 0, 255]));
+        }
+        let (s, heat) = flip(&a, &b);
+        assert_eq!(s.differing_pixels, 32);
+        assert!(s.mean > 0.0 && s.max > 0.3, "{s:?}");
+        assert_eq!(heat.dimensions(), (32, 32));
+        assert_eq!(max_abs_diff(&a, &b), 255, "red 0 at x = 0 became 255");
+    }
+}

@@ -1,0 +1,13 @@
+//! GL helpers that remove boilerplate (loading, VAOs, compilation), never the GL
+//! calls a slide teaches.
+
+pub mod framebuffer;
+pub mod mesh;
+pub mod preprocess;
+pub mod shader;
+pub mod texture;
+
+pub use framebuffer::Framebuffer;
+pub use mesh::GpuMesh;
+pub use shader::Program;
+pub use texture::{ColorSpace, Texture2d};

@@ -1,0 +1,155 @@
+//! GLSL `#include` and `#define` handling with a map back to the original files.
+//!
+//! Each included file gets a source-string number in `#line` directives, so the
+//! driver's error `3:12(5): error: ...` can be reported as `tasks.glsl:12:5: error: ...`.
+//! `#pragma labs_todo(name)` marks a task left undone in a skeleton; it is recorded
+//! and removed (GLSL ignores unknown pragmas anyway).
+
+use crate::{err, Result};
+use std::path::{Path, PathBuf};
+
+/// A preprocessed shader: the text sent to the driver and the file of each string number.
+#[derive(Debug, Clone)]
+pub struct Source {
+    pub text: String,
+    pub files: Vec<PathBuf>,
+    /// Tasks still marked `#pragma labs_todo(name)`, with where the marker is.
+    pub todos: Vec<Todo>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Todo {
+    pub task: String,
+    pub file: PathBuf,
+    pub line: usize,
+}
+
+/// Reads `path`, prepends `#version 450 core` and the `defines`, resolves includes:
+/// first against the including file's folder, then against each of `search`.
+pub fn preprocess(path: &Path, defines: &[String], search: &[PathBuf]) -> Result<Source> {
+    let mut src = Source {
+        text: String::from("#version 450 core\n"),
+        files: Vec::new(),
+        todos: Vec::new(),
+    };
+    for d in defines {
+        src.text.push_str(&format!("#define {d}\n"));
+    }
+    let mut stack = Vec::new();
+    include(path, search, &mut src, &mut stack)?;
+    Ok(src)
+}
+
+fn include(path: &Path, search: &[PathBuf], src: &mut Source, stack: &mut Vec<PathBuf>) -> Result<()> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| err!("{}: cannot read shader: {e}", crate::assets::display(path)))?;
+    if stack.iter().any(|p| p == path) {
+        return Err(err!("{}: includes itself (through {})", crate::assets::display(path), stack.len()));
+    }
+    stack.push(path.to_path_buf());
+    let id = src.files.len();
+    src.files.push(path.to_path_buf());
+    src.text.push_str(&format!("#line 1 {id}\n"));
+    for (n, line) in text.lines().enumerate() {
+        let lineno = n + 1;
+        let trimmed = line.trim_start();
+        if trimmed.starts_with("#version") {
+            src.text.push('\n');
+        } else if let Some(rest) = trimmed.strip_prefix("#include") {
+            let name = rest.trim().trim_matches('"');
+            let here = path.parent().map(|p| p.join(name));
+            let found = here
+                .into_iter()
+                .chain(search.iter().map(|d| d.join(name)))
+                .find(|p| p.is_file())
+                .ok_or_else(|| {
+                    err!("{}:{lineno}: #include \"{name}\" not found (looked beside it and in {})",
+                        crate::assets::display(path),
+                        search.iter().map(|p| crate::assets::display(p)).collect::<Vec<_>>().join(", "))
+                })?;
+            include(&found, search, src, stack)?;
+            src.text.push_str(&format!("#line {} {id}\n", lineno + 1));
+        } else if let Some(rest) = trimmed.strip_prefix("#pragma labs_todo") {
+            let task = rest.trim().trim_start_matches('(').trim_end_matches(')').trim();
+            src.todos.push(Todo { task: task.to_string(), file: path.to_path_buf(), line: lineno });
+            src.text.push('\n');
+        } else {
+            src.text.push_str(line);
+            src.text.push('\n');
+        }
+    }
+    stack.pop();
+    Ok(())
+}
+
+/// Rewrites a driver log so each `N:L(C)` (Mesa) or `N(L)` (NVIDIA) prefix names the file.
+pub fn map_log(log: &str, files: &[PathBuf]) -> String {
+    log.lines()
+        .map(|line| map_line(line, files).unwrap_or_else(|| line.to_string()))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+fn map_line(line: &str, files: &[PathBuf]) -> Option<String> {
+    let t = line.trim_start_matches("ERROR: ").trim_start_matches("WARNING: ");
+    let digits = |s: &str| s.bytes().take_while(u8::is_ascii_digit).count();
+    let n = digits(t);
+    let id: usize = t.get(..n)?.parse().ok()?;
+    let rest = &t[n..];
+    let (lineno, col, msg) = if let Some(r) = rest.strip_prefix(':') {
+        let k = digits(r);
+        let l = &r[..k];
+        let r = &r[k..];
+        let (col, r) = match r.strip_prefix('(') {
+            Some(c) => {
+                let j = c.find(')')?;
+                (Some(&c[..j]), &c[j + 1..])
+            }
+            None => (None, r),
+        };
+        (l, col, r)
+    } else if let Some(r) = rest.strip_prefix('(') {
+        let j = r.find(')')?;
+        (&r[..j], None, &r[j + 1..])
+    } else {
+        return None;
+    };
+    let file = crate::assets::display(files.get(id)?);
+    let msg = msg.trim_start_matches([':', ' ']);
+    Some(match col {
+        Some(c) => format!("{file}:{lineno}:{c}: {msg}"),
+        None => format!("{file}:{lineno}: {msg}"),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mesa_and_nvidia_logs_name_the_file() {
+        let files = vec![PathBuf::from("/x/a.frag"), PathBuf::from("/x/tasks.glsl")];
+        assert_eq!(
+            map_log("1:12(5): error: `foo' undeclared", &files),
+            "/x/tasks.glsl:12:5: error: `foo' undeclared"
+        );
+        assert_eq!(map_log("0(3) : error C0000: syntax", &files), "/x/a.frag:3: error C0000: syntax");
+        assert_eq!(map_log("no prefix here", &files), "no prefix here");
+    }
+
+    #[test]
+    fn includes_number_files_and_record_todos() {
+        let dir = std::env::temp_dir().join(format!("labs-pp-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("inc")).unwrap();
+        std::fs::write(dir.join("main.frag"), "#version 330\n#include \"t.glsl\"\nvoid main(){}\n").unwrap();
+        std::fs::write(dir.join("inc/t.glsl"), "float f(){\n#pragma labs_todo(f)\nreturn 0.0;}\n").unwrap();
+        let src = preprocess(&dir.join("main.frag"), &["A 1".into()], &[dir.join("inc")]).unwrap();
+        assert!(src.text.starts_with("#version 450 core\n#define A 1\n#line 1 0\n\n#line 1 1\n"));
+        assert!(src.text.contains("#line 3 0\nvoid main(){}"));
+        assert_eq!(src.todos, vec![Todo { task: "f".into(), file: dir.join("inc/t.glsl"), line: 2 }]);
+        let missing = std::fs::write(dir.join("bad.frag"), "#include \"nope.glsl\"\n");
+        assert!(missing.is_ok());
+        let e = preprocess(&dir.join("bad.frag"), &[], &[]).unwrap_err();
+        assert!(e.0.contains("bad.frag:1: #include \"nope.glsl\" not found"), "{e}");
+    }
+}

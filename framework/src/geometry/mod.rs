@@ -1,0 +1,58 @@
+//! CPU meshes: indexed triangles with positions, normals and texture coordinates.
+
+mod obj;
+mod procedural;
+
+pub use obj::load_obj;
+pub use procedural::{mirrored_sphere, plane, torus, uv_sphere};
+
+use glam::{Vec2, Vec3, Vec4};
+
+/// An indexed triangle mesh. `tangents`, when present, hold `T'` in `xyz` and the
+/// handedness `m = det(T' B' N)` in `w`, as the slide "Utilisation du repère tangent" stores them.
+#[derive(Debug, Clone, Default)]
+pub struct MeshData {
+    pub positions: Vec<Vec3>,
+    pub normals: Vec<Vec3>,
+    pub uvs: Vec<Vec2>,
+    pub indices: Vec<[u32; 3]>,
+    pub tangents: Option<Vec<Vec4>>,
+}
+
+impl MeshData {
+    pub fn vertex_count(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// The three corners of triangle `f`.
+    pub fn triangle(&self, f: usize) -> [usize; 3] {
+        self.indices[f].map(|i| i as usize)
+    }
+
+    /// Applies an affine map to positions and its inverse transpose to normals.
+    pub fn transformed(mut self, m: glam::Mat4) -> Self {
+        let n = glam::Mat3::from_mat4(m).inverse().transpose();
+        for p in &mut self.positions {
+            *p = m.transform_point3(*p);
+        }
+        for v in &mut self.normals {
+            *v = (n * *v).normalize_or_zero();
+        }
+        self
+    }
+
+    /// Checks the invariants every consumer relies on; names what is wrong.
+    pub fn validate(&self, what: &str) -> crate::Result<()> {
+        let n = self.positions.len();
+        if self.normals.len() != n {
+            return Err(crate::err!("{what}: {} normals for {n} positions", self.normals.len()));
+        }
+        if self.uvs.len() != n {
+            return Err(crate::err!("{what}: {} texture coordinates for {n} positions", self.uvs.len()));
+        }
+        if let Some(f) = self.indices.iter().position(|t| t.iter().any(|&i| i as usize >= n)) {
+            return Err(crate::err!("{what}: triangle {f} indexes past the {n} vertices"));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,120 @@
+//! Procedural meshes with texture coordinates (and the seams they imply).
+
+use super::MeshData;
+use glam::{vec2, vec3, Vec2, Vec3};
+use std::f32::consts::{PI, TAU};
+
+/// A grid over `(u, v) in [0,1]²`, `f` giving position and normal; the seam at
+/// `u = 0 / 1` is a vertex split (two vertices, two UVs), as real meshes have.
+fn grid(nu: u32, nv: u32, f: impl Fn(f32, f32) -> (Vec3, Vec3), uv: impl Fn(f32, f32) -> Vec2) -> MeshData {
+    let mut m = MeshData::default();
+    for j in 0..=nv {
+        for i in 0..=nu {
+            let (u, v) = (i as f32 / nu as f32, j as f32 / nv as f32);
+            let (p, n) = f(u, v);
+            m.positions.push(p);
+            m.normals.push(n);
+            m.uvs.push(uv(u, v));
+        }
+    }
+    let row = nu + 1;
+    for j in 0..nv {
+        for i in 0..nu {
+            let a = j * row + i;
+            let (b, c, d) = (a + 1, a + row, a + row + 1);
+            m.indices.push([a, b, d]);
+            m.indices.push([a, d, c]);
+        }
+    }
+    m
+}
+
+/// The unit UV sphere, `u` around +Y (seam at `-Z`... `+X` start), `v` from south to north pole.
+pub fn uv_sphere(slices: u32, stacks: u32) -> MeshData {
+    let mut m = grid(slices, stacks, sphere_point, |u, v| vec2(u * 2.0, v));
+    drop_pole_slivers(&mut m);
+    m
+}
+
+fn sphere_point(u: f32, v: f32) -> (Vec3, Vec3) {
+    let (phi, theta) = (u * TAU, (v - 0.5) * PI);
+    // Counter-clockwise seen from outside: u runs with -phi around +Y.
+    let n = vec3(theta.cos() * phi.cos(), theta.sin(), -theta.cos() * phi.sin());
+    (n, n)
+}
+
+/// Removes the zero-area triangles the grid makes at the poles.
+fn drop_pole_slivers(m: &mut MeshData) {
+    let p = m.positions.clone();
+    m.indices.retain(|t| {
+        let [a, b, c] = t.map(|i| p[i as usize]);
+        (b - a).cross(c - a).length_squared() > 1e-12
+    });
+}
+
+/// A sphere whose two halves (`x < 0`, `x > 0`) share one UV island, the second
+/// mirrored (`u -> 1 - u`), as in Khronos' NormalTangentMirrorTest: the mirrored
+/// half needs handedness `m = -1`.
+pub fn mirrored_sphere(slices: u32, stacks: u32) -> MeshData {
+    let half = |u0: f32, mirror: bool| {
+        grid(slices / 2, stacks, move |u, v| sphere_point(u0 + u * 0.5, v), move |u, v| {
+            vec2(if mirror { 1.0 - u } else { u }, v)
+        })
+    };
+    let mut m = half(0.0, false);
+    let second = half(0.5, true);
+    let base = m.positions.len() as u32;
+    m.positions.extend(second.positions);
+    m.normals.extend(second.normals);
+    m.uvs.extend(second.uvs);
+    m.indices.extend(second.indices.iter().map(|t| t.map(|i| i + base)));
+    drop_pole_slivers(&mut m);
+    m
+}
+
+/// A square in the XZ plane, side `size`, facing +Y, UVs tiled `repeat` times.
+pub fn plane(size: f32, repeat: f32) -> MeshData {
+    grid(1, 1, |u, v| (vec3((u - 0.5) * size, 0.0, (0.5 - v) * size), Vec3::Y), move |u, v| vec2(u, v) * repeat)
+}
+
+/// A torus around +Y: radii `major` and `minor`.
+pub fn torus(major: f32, minor: f32, nu: u32, nv: u32) -> MeshData {
+    grid(
+        nu,
+        nv,
+        move |u, v| {
+            let (a, b) = (u * TAU, v * TAU);
+            let c = vec3(a.cos(), 0.0, -a.sin());
+            let n = c * (-b.cos()) + Vec3::Y * (-b.sin());
+            (c * major + n * minor, n)
+        },
+        |u, v| vec2(u * 4.0, v),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Faces must wind counter-clockwise seen from outside: the face normal agrees
+    /// with the vertex normals, or back-face culling and `glFrontFace` lessons break.
+    #[test]
+    fn procedural_meshes_wind_outwards() {
+        for (name, m) in [
+            ("uv_sphere", uv_sphere(16, 8)),
+            ("mirrored_sphere", mirrored_sphere(16, 8)),
+            ("plane", plane(2.0, 1.0)),
+            ("torus", torus(1.0, 0.3, 16, 8)),
+        ] {
+            m.validate(name).unwrap();
+            let bad = (0..m.indices.len())
+                .filter(|&f| {
+                    let [a, b, c] = m.triangle(f);
+                    let face = (m.positions[b] - m.positions[a]).cross(m.positions[c] - m.positions[a]);
+                    face.dot(m.normals[a] + m.normals[b] + m.normals[c]) <= 0.0
+                })
+                .count();
+            assert_eq!(bad, 0, "{name}: {bad} of {} faces wind inwards", m.indices.len());
+        }
+    }
+}

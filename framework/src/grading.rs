@@ -1,0 +1,150 @@
+//! What grading passes around: probe records (what a side's code produced), the
+//! failures a probe can end in, and test results in Gradescope's shape.
+
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// What one probe of one side (exercise or solution) produced: named numbers and
+/// named images (PNG files beside `record.json`).
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct Record {
+    pub values: BTreeMap<String, Vec<f32>>,
+    pub images: BTreeMap<String, String>,
+    pub notes: BTreeMap<String, String>,
+    /// `GL_RENDERER` where the probe used GL.
+    pub renderer: Option<String>,
+}
+
+impl Record {
+    pub fn put(&mut self, key: &str, v: Vec<f32>) {
+        self.values.insert(key.to_string(), v);
+    }
+
+    pub fn get(&self, key: &str) -> &[f32] {
+        self.values.get(key).map(Vec::as_slice).unwrap_or(&[])
+    }
+
+    pub fn save(&self, dir: &Path) -> std::io::Result<()> {
+        std::fs::write(dir.join("record.json"), serde_json::to_string(self)?)
+    }
+
+    pub fn load(dir: &Path) -> std::io::Result<Self> {
+        let text = std::fs::read_to_string(dir.join("record.json"))?;
+        serde_json::from_str(&text).map_err(std::io::Error::other)
+    }
+}
+
+/// Why a probe produced no record.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Failure {
+    /// `todo!()` in Rust or `#pragma labs_todo` in GLSL: the task is not done yet.
+    NotImplemented(String),
+    /// A panic, with its message and where it happened.
+    Panic(String),
+    /// A shader that does not compile or link, with the file and line.
+    Shader(String),
+    /// The process died (abort, stack overflow, out of memory) or timed out.
+    Crashed(String),
+    /// Anything else the framework reports (a missing asset, an EGL error).
+    Error(String),
+}
+
+impl Failure {
+    pub fn message(&self) -> String {
+        match self {
+            Failure::NotImplemented(m) => format!("not implemented: {m}"),
+            Failure::Panic(m) => format!("your code panicked: {m}"),
+            Failure::Shader(m) => format!("shader error:\n{m}"),
+            Failure::Crashed(m) => format!("the grading process did not finish: {m}"),
+            Failure::Error(m) => format!("error: {m}"),
+        }
+    }
+}
+
+/// Where a test's pictures are, for the HTML report.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct Pictures {
+    pub reference: Option<PathBuf>,
+    pub student: Option<PathBuf>,
+    pub heat_map: Option<PathBuf>,
+}
+
+/// One graded test, named `lab.topic.case` (stable: scripts and rosters rely on it).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TestResult {
+    pub name: String,
+    pub score: f64,
+    pub max_score: f64,
+    pub output: String,
+    pub visibility: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pictures: Option<Pictures>,
+}
+
+impl TestResult {
+    pub fn new(name: &str, max_score: f64, passed: bool, output: String) -> Self {
+        Self {
+            name: name.to_string(),
+            score: if passed { max_score } else { 0.0 },
+            max_score,
+            output,
+            visibility: "visible".into(),
+            pictures: None,
+        }
+    }
+
+    pub fn failed(name: &str, max_score: f64, failure: &Failure) -> Self {
+        Self::new(name, max_score, false, failure.message())
+    }
+
+    pub fn passed(&self) -> bool {
+        self.score >= self.max_score
+    }
+}
+
+/// Gradescope's `results.json`, plus the GL renderer the run used.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Results {
+    pub score: f64,
+    pub tests: Vec<TestResult>,
+    pub output: String,
+}
+
+impl Results {
+    pub fn new(tests: Vec<TestResult>, renderer: &str) -> Self {
+        let score = tests.iter().map(|t| t.score).sum();
+        let max: f64 = tests.iter().map(|t| t.max_score).sum();
+        Self { score, tests, output: format!("{score} / {max} points; GL renderer: {renderer}") }
+    }
+
+    pub fn max_score(&self) -> f64 {
+        self.tests.iter().map(|t| t.max_score).sum()
+    }
+}
+
+/// Counts mismatches of `got` against `want` (as `n`-vectors) beyond `tol`
+/// (absolute, or relative to the vector's length when larger), and names the
+/// first, in the Scotty3D style: "3 of 200 cases differ; first, case 17: ...".
+pub fn compare_vectors(want: &[f32], got: &[f32], n: usize, tol: f32, what: &str) -> (bool, String) {
+    if got.len() != want.len() {
+        return (false, format!("{what}: expected {} values, got {}", want.len(), got.len()));
+    }
+    let cases = want.len() / n;
+    let mut bad = Vec::new();
+    for c in 0..cases {
+        let (w, g) = (&want[c * n..(c + 1) * n], &got[c * n..(c + 1) * n]);
+        let scale = w.iter().map(|x| x * x).sum::<f32>().sqrt().max(1.0);
+        let err = w.iter().zip(g).map(|(a, b)| (a - b).powi(2)).sum::<f32>().sqrt();
+        if !(err <= tol * scale) {
+            bad.push((c, w.to_vec(), g.to_vec()));
+        }
+    }
+    match bad.first() {
+        None => (true, format!("{what}: all {cases} cases match")),
+        Some((c, w, g)) => (
+            false,
+            format!("{what}: {} of {cases} cases differ; first, case {c}: expected {w:?}, got {g:?}", bad.len()),
+        ),
+    }
+}

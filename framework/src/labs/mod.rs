@@ -1,0 +1,69 @@
+//! The labs: one per slide topic. Each lab's scaffold (scenes, passes, UI,
+//! grading) lives here once; the student's part is the lab's `Tasks` trait,
+//! implemented by `exercises/<lab>` and `solutions/<lab>`.
+
+pub mod normal_mapping;
+
+/// A lab as the CLI lists it.
+#[derive(Debug, Clone, Copy)]
+pub struct LabInfo {
+    pub name: &'static str,
+    pub title: &'static str,
+    /// The slides it follows, by their titles in `course/slides.md`.
+    pub slides: &'static str,
+    pub implemented: bool,
+}
+
+/// Every lab of the course, in the order of the slides.
+pub const ALL: [LabInfo; 8] = [
+    LabInfo { name: "normal_mapping", title: "Normal mapping and tangent frames", slides: "Normal mapping … Utilisation du repère tangent", implemented: true },
+    LabInfo { name: "normal_map_generation", title: "Normal maps from a height image and from a mesh", slides: "Calcul d'une carte de normales", implemented: false },
+    LabInfo { name: "relief_mapping", title: "Bump, parallax and displacement mapping", slides: "Bump vs. Normal Map", implemented: false },
+    LabInfo { name: "planar_mirror", title: "Planar mirrors: stencil buffer and clip planes", slides: "Réflexions planaires … Plans de clipping", implemented: false },
+    LabInfo { name: "environment_mapping", title: "Sphere and cube environment maps", slides: "Environment Mapping … Cube mapping en pratique", implemented: false },
+    LabInfo { name: "dynamic_reflections", title: "Dynamic reflections through framebuffer objects", slides: "Réflexions dynamiques … FBO", implemented: false },
+    LabInfo { name: "refraction", title: "Refraction through one and two interfaces", slides: "Réfraction, Réfractions multiples", implemented: false },
+    LabInfo { name: "glossy_reflections", title: "Glossy reflections from prefiltered environment maps", slides: "Réflexions / réfractions glossy", implemented: false },
+];
+
+pub fn find(name: &str) -> Option<&'static LabInfo> {
+    ALL.iter().find(|l| l.name == name)
+}
+
+/// Runs `f`, turning a panic into a [`crate::grading::Failure`]: `todo!()` becomes
+/// "not implemented", any other panic keeps its message and location. Safe to
+/// call from many threads: the panic hook is installed once and records per thread.
+pub fn catch<T>(f: impl FnOnce() -> T) -> Result<T, crate::grading::Failure> {
+    use std::cell::{Cell, RefCell};
+    thread_local! {
+        static CATCHING: Cell<bool> = const { Cell::new(false) };
+        static LAST: RefCell<String> = const { RefCell::new(String::new()) };
+    }
+    static HOOK: std::sync::Once = std::sync::Once::new();
+    HOOK.call_once(|| {
+        let default = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !CATCHING.get() {
+                return default(info);
+            }
+            let msg = info
+                .payload()
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| info.payload().downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            let at = info.location().map(|l| format!(" (at {}:{})", l.file(), l.line())).unwrap_or_default();
+            LAST.set(format!("{msg}{at}"));
+        }));
+    });
+    let was = CATCHING.replace(true);
+    let out = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+    CATCHING.set(was);
+    out.map_err(|_| {
+        let msg = LAST.take();
+        match msg.strip_prefix("not yet implemented") {
+            Some(rest) => crate::grading::Failure::NotImplemented(rest.trim_start_matches(": ").to_string()),
+            None => crate::grading::Failure::Panic(msg),
+        }
+    })
+}

@@ -1,0 +1,161 @@
+//! The lab's tests: each compares the student's record with the solution's, and
+//! where an independent expectation exists (an invariant, an exact formula), with that too.
+
+use super::probes;
+use crate::compare;
+use crate::grading::{compare_vectors, Failure, Pictures, Record, TestResult};
+use glam::{Vec2, Vec3};
+use std::path::Path;
+
+/// FLIP bounds for a scene image against the solution on the same driver. A correct
+/// variant (another but equivalent order of normalisations) moves a few pixels by
+/// one 8-bit level, which FLIP scores about 0.01 each: a mean of 0.004 allows that
+/// over a third of the image; a wrong frame moves whole bricks' shading by tens of levels.
+pub const FLIP_MEAN_MAX: f32 = 0.004;
+pub const FLIP_P99_MAX: f32 = 0.05;
+
+/// The dotted test name and weight of each probe.
+pub fn tests_of(probe: &str) -> Vec<(String, f64)> {
+    let one = |n: &str, w: f64| vec![(format!("normal_mapping.{n}"), w)];
+    match probe {
+        "per_face" => one("tangent.per_face", 2.0),
+        "per_vertex" => one("tangent.per_vertex", 1.0),
+        "gram_schmidt" => one("tangent.gram_schmidt", 2.0),
+        "handedness" => one("tangent.handedness", 1.0),
+        "bitangent" => one("tangent.bitangent", 1.0),
+        "encode" => one("storage.encode", 1.0),
+        "decode" => one("storage.decode", 1.0),
+        p => match p.split_once('.') {
+            Some(("fragment", s)) => one(&format!("shading.fragment.{s}"), 1.0),
+            Some(("end_to_end", s)) => one(&format!("scene.end_to_end.{s}"), 1.0),
+            _ => vec![],
+        },
+    }
+}
+
+/// Grades one probe. `student`: the exercise's record and its folder, or why there is none.
+/// `out`: where the pictures of image tests go.
+pub fn grade(probe: &str, reference: Result<(&Record, &Path), &Failure>, student: Result<(&Record, &Path), &Failure>, out: &Path) -> Vec<TestResult> {
+    let tests = tests_of(probe);
+    let (name, weight) = tests[0].clone();
+    let (reference, ref_dir) = match reference {
+        Ok(r) => r,
+        Err(f) => return vec![TestResult::new(&name, weight, false, format!("the reference solution has no result for this test ({}); run `labs grade --reference`", f.message()))],
+    };
+    let (student, student_dir) = match student {
+        Ok(s) => s,
+        Err(f) => return vec![TestResult::failed(&name, weight, f)],
+    };
+    let (passed, output, pictures) = match probe {
+        "per_face" => per_face(reference, student),
+        "per_vertex" => no_pictures(compare_vectors(reference.get("sums"), student.get("sums"), 6, 1e-4, "summed (T, B) per vertex")),
+        "gram_schmidt" => gram_schmidt(reference, student),
+        "handedness" => no_pictures(compare_vectors(reference.get("m"), student.get("m"), 1, 0.0, "handedness m")),
+        "bitangent" => no_pictures(compare_vectors(reference.get("b"), student.get("b"), 3, 1e-5, "B' = m (N x T')")),
+        "encode" => encode(reference, student),
+        "decode" => decode(student),
+        _ => image_test(probe, reference, ref_dir, student, student_dir, out),
+    };
+    vec![TestResult { pictures, ..TestResult::new(&name, weight, passed, output) }]
+}
+
+fn no_pictures((p, m): (bool, String)) -> (bool, String, Option<Pictures>) {
+    (p, m, None)
+}
+
+fn per_face(reference: &Record, student: &Record) -> (bool, String, Option<Pictures>) {
+    let (want, got) = (reference.get("frames"), student.get("frames"));
+    let (ok, msg) = compare_vectors(want, got, 7, 1e-4, "(T, B, defined) per triangle");
+    if !ok {
+        return (false, msg, None);
+    }
+    // Independent of the solution: T and B must solve q_i = s_i T + t_i B.
+    let bad = probes::per_face_cases()
+        .iter()
+        .zip(got.chunks(7))
+        .filter(|((p, uv), f)| {
+            if f[6] == 0.0 {
+                return false;
+            }
+            let (t, b) = (Vec3::new(f[0], f[1], f[2]), Vec3::new(f[3], f[4], f[5]));
+            (1..3).any(|i| {
+                let (q, st): (Vec3, Vec2) = (p[i] - p[0], uv[i] - uv[0]);
+                (q - (st.x * t + st.y * b)).length() > 1e-3 * q.length().max(1e-30)
+            })
+        })
+        .count();
+    (bad == 0, if bad == 0 { msg } else { format!("{bad} triangles whose (T, B) do not solve q_i = s_i T + t_i B") }, None)
+}
+
+fn gram_schmidt(reference: &Record, student: &Record) -> (bool, String, Option<Pictures>) {
+    let got = student.get("frames");
+    let cases = probes::gram_schmidt_cases();
+    let bad = cases
+        .iter()
+        .zip(got.chunks(6))
+        .filter(|((n, _, _), f)| {
+            let (t, b) = (Vec3::new(f[0], f[1], f[2]), Vec3::new(f[3], f[4], f[5]));
+            !((t.length() - 1.0).abs() < 1e-4 && (b.length() - 1.0).abs() < 1e-4 && t.dot(*n).abs() < 1e-4 && b.dot(*n).abs() < 1e-4 && t.dot(b).abs() < 1e-4)
+        })
+        .count();
+    if got.len() != cases.len() * 6 || bad > 0 {
+        return (false, format!("{bad} of {} frames are not orthonormal (unit T', B', each orthogonal to N and to each other); did you divide by ‖T'‖ instead of ‖T'‖², or skip the renormalisation?", cases.len()), None);
+    }
+    no_pictures(compare_vectors(reference.get("frames"), got, 6, 1e-4, "(T', B')"))
+}
+
+fn encode(reference: &Record, student: &Record) -> (bool, String, Option<Pictures>) {
+    let (want, got) = (reference.get("codes"), student.get("codes"));
+    if want.len() != got.len() {
+        return (false, format!("expected {} channels, got {}", want.len(), got.len()), None);
+    }
+    // Rounding at an exact .5 may go either way in floating point: one level is allowed.
+    let off = want.iter().zip(got).filter(|(a, b)| (*a - *b).abs() > 1.0).count();
+    let first = want.iter().zip(got).position(|(a, b)| (a - b).abs() > 1.0);
+    match first {
+        None => (true, format!("all {} channels within one level of round((n + 1) / 2 * 255)", want.len()), None),
+        Some(i) => (false, format!("{off} of {} channels off by more than one level; first, normal {} channel {}: expected {}, got {}", want.len(), i / 3, i % 3, want[i], got[i]), None),
+    }
+}
+
+fn decode(student: &Record) -> (bool, String, Option<Pictures>) {
+    let got = student.get("normals");
+    let codes = probes::decode_codes();
+    if got.iter().any(|v| !v.is_finite()) {
+        return (false, "decode_normal returns NaN or infinite values".into(), None);
+    }
+    // The exact expectation, from the slide: normalize(c / 255 * 2 - 1).
+    let want: Vec<f32> = codes.iter().flat_map(|c| (Vec3::from_array(c.map(f32::from)) / 255.0 * 2.0 - 1.0).normalize().to_array()).collect();
+    let (ok, msg) = compare_vectors(&want, got, 3, 1e-5, "decode_normal(code) against normalize(code / 255 * 2 - 1)");
+    let unnormalised = got.chunks(3).filter(|v| (Vec3::new(v[0], v[1], v[2]).length() - 1.0).abs() > 1e-4).count();
+    let hint = if unnormalised > 0 { format!(" ({unnormalised} results are not unit length: renormalise after the remap)") } else { String::new() };
+    (ok, format!("{msg}{hint}"), None)
+}
+
+fn image_test(probe: &str, reference: &Record, ref_dir: &Path, student: &Record, student_dir: &Path, out: &Path) -> (bool, String, Option<Pictures>) {
+    let load = |r: &Record, dir: &Path| r.images.get("image").and_then(|f| image::open(dir.join(f)).ok()).map(|i| i.to_rgba8());
+    let (Some(want), Some(got)) = (load(reference, ref_dir), load(student, student_dir)) else {
+        return (false, "no image was rendered".into(), None);
+    };
+    if want.dimensions() != got.dimensions() {
+        return (false, format!("image is {:?}, expected {:?}", got.dimensions(), want.dimensions()), None);
+    }
+    let (stats, heat) = compare::flip(&want, &got);
+    let base = probe.replace('.', "_");
+    let _ = std::fs::create_dir_all(out);
+    let paths = [("reference", &want), ("student", &got)].map(|(k, img)| {
+        let p = out.join(format!("{base}.{k}.png"));
+        let _ = img.save(&p);
+        p
+    });
+    let heat_path = out.join(format!("{base}.flip.png"));
+    let _ = heat.save(&heat_path);
+    let pictures = Some(Pictures { reference: Some(paths[0].clone()), student: Some(paths[1].clone()), heat_map: Some(heat_path) });
+    let passed = stats.mean <= FLIP_MEAN_MAX && stats.p99 <= FLIP_P99_MAX;
+    let total = want.width() * want.height();
+    let msg = format!(
+        "FLIP mean {:.4} (max {FLIP_MEAN_MAX}), 99th percentile {:.3} (max {FLIP_P99_MAX}); {} of {total} pixels differ",
+        stats.mean, stats.p99, stats.differing_pixels
+    );
+    (passed, msg, pictures)
+}

@@ -1,0 +1,205 @@
+//! Probes: what a side's code produces on fixed inputs. They run in the grading
+//! worker process (student code never runs in the grader); [`super::grade`]
+//! compares the records.
+
+use super::{render, Tasks, WithGlsl};
+use crate::core::shader::ShaderSpec;
+use crate::core::{Framebuffer, Program, Texture2d};
+use crate::grading::{Failure, Record};
+use crate::rng::Rng;
+use crate::Context;
+use glam::{Vec2, Vec3};
+use glow::HasContext;
+use std::path::Path;
+
+/// Image size of the scene probes: small enough for llvmpipe, large enough for FLIP.
+pub const IMAGE_SIZE: (u32, u32) = (256, 256);
+
+/// Every probe of the lab, in grading order.
+pub fn names() -> Vec<String> {
+    let mut v: Vec<String> = ["per_face", "per_vertex", "gram_schmidt", "handedness", "bitangent", "encode", "decode"].map(String::from).to_vec();
+    for s in render::SCENES {
+        v.push(format!("fragment.{s}"));
+        v.push(format!("end_to_end.{s}"));
+    }
+    v
+}
+
+pub fn needs_gl(probe: &str) -> bool {
+    probe == "decode" || probe.contains('.')
+}
+
+/// Triangles for task 1: random ones, then the edge cases the handout lists.
+pub fn per_face_cases() -> Vec<([Vec3; 3], [Vec2; 3])> {
+    let mut rng = Rng::new(1);
+    let mut v: Vec<_> = (0..400).map(|_| ([rng.vec3(-1.0, 1.0), rng.vec3(-1.0, 1.0), rng.vec3(-1.0, 1.0)], [rng.vec2(0.0, 1.0), rng.vec2(0.0, 1.0), rng.vec2(0.0, 1.0)])).collect();
+    let p = [Vec3::ZERO, Vec3::X, Vec3::Y];
+    v.push((p, [Vec2::ZERO, Vec2::X, Vec2::Y])); // identity
+    v.push((p, [Vec2::X, Vec2::ZERO, Vec2::Y])); // mirrored u
+    v.push((p, [Vec2::ZERO, Vec2::new(0.5, 0.5), Vec2::new(1.0, 1.0)])); // zero UV area
+    v.push((p, [Vec2::splat(0.3); 3])); // one UV for all three
+    v.push((p.map(|q| q * 1e-6), [Vec2::ZERO, Vec2::X, Vec2::Y])); // tiny
+    v.push((p.map(|q| q * 1e6 + Vec3::splat(1e6)), [Vec2::ZERO, Vec2::X, Vec2::Y])); // huge, far away
+    v
+}
+
+pub fn per_vertex_case() -> (usize, Vec<[u32; 3]>, Vec<Option<(Vec3, Vec3)>>) {
+    let mut rng = Rng::new(2);
+    let n = 60;
+    let tris: Vec<[u32; 3]> = (0..150).map(|_| [rng.below(n) as u32, rng.below(n) as u32, rng.below(n) as u32]).collect();
+    let frames = tris.iter().map(|_| (rng.f32() > 0.1).then(|| (rng.vec3(-2.0, 2.0), rng.vec3(-2.0, 2.0)))).collect();
+    (n, tris, frames)
+}
+
+/// `(n, t, b)`: `n` unit, `t` and `b` of any length (so that the slide's
+/// `/‖T'‖` erratum shows), never parallel to `n`.
+pub fn gram_schmidt_cases() -> Vec<(Vec3, Vec3, Vec3)> {
+    let mut rng = Rng::new(3);
+    (0..300)
+        .map(|_| {
+            let n = rng.unit();
+            let scale = rng.range(0.2, 5.0);
+            let t = (rng.unit() + n.any_orthonormal_vector() * 1.5) * scale;
+            let b = (n.cross(t).normalize() * 1.2 + rng.unit() * 0.5) * rng.range(0.2, 5.0);
+            (n, t, b)
+        })
+        .collect()
+}
+
+/// Orthonormal `(t, b, n)` frames, half of them left-handed.
+pub fn frame_cases() -> Vec<(Vec3, Vec3, Vec3)> {
+    let mut rng = Rng::new(4);
+    (0..200)
+        .map(|i| {
+            let n = rng.unit();
+            let a = n.any_orthonormal_vector();
+            let (s, c) = rng.range(0.0, std::f32::consts::TAU).sin_cos();
+            let t = a * c + n.cross(a) * s;
+            let b = n.cross(t) * if i % 2 == 0 { 1.0 } else { -1.0 };
+            (t, b, n)
+        })
+        .collect()
+}
+
+pub fn encode_cases() -> Vec<Vec3> {
+    let mut rng = Rng::new(5);
+    let mut v: Vec<Vec3> = (0..300).map(|_| rng.unit()).collect();
+    v.extend([Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z, -Vec3::Z]);
+    v
+}
+
+/// The 8-bit codes the decode probe feeds `decode_normal`, one per texel of a 64×64 table.
+pub fn decode_codes() -> Vec<[u8; 3]> {
+    let mut rng = Rng::new(6);
+    let mut v: Vec<[u8; 3]> = vec![[0, 0, 0], [255, 255, 255], [128, 128, 255], [127, 127, 255], [128, 128, 128], [255, 0, 128]];
+    while v.len() < 64 * 64 {
+        let n = rng.unit();
+        let c = (n * 0.5 + 0.5) * 255.0 + rng.vec3(-3.0, 3.0);
+        v.push(c.to_array().map(|x| x.round().clamp(0.0, 255.0) as u8));
+    }
+    v
+}
+
+fn flat3(v: impl IntoIterator<Item = Vec3>) -> Vec<f32> {
+    v.into_iter().flat_map(|x| x.to_array()).collect()
+}
+
+/// Runs `probe` with `side`'s tasks (the GLSL-only probes use `solution`'s Rust
+/// tasks). Images are written into `dir`.
+pub fn run(probe: &str, side: &dyn Tasks, solution: &dyn Tasks, gl: Option<&Context>, dir: &Path) -> Result<Record, Failure> {
+    let mut r = Record { renderer: gl.map(|g| g.renderer.clone()), ..Default::default() };
+    match probe {
+        "per_face" => {
+            let out = crate::labs::catch(|| {
+                per_face_cases()
+                    .into_iter()
+                    .flat_map(|(p, uv)| match side.triangle_tangent(p, uv) {
+                        Some((t, b)) => [t.x, t.y, t.z, b.x, b.y, b.z, 1.0],
+                        None => [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+                    })
+                    .collect()
+            })?;
+            r.put("frames", out);
+        }
+        "per_vertex" => {
+            let (n, tris, frames) = per_vertex_case();
+            let out = crate::labs::catch(|| side.accumulate_vertex_frames(n, &tris, &frames))?;
+            r.put("sums", out.into_iter().flat_map(|(t, b)| [t.to_array(), b.to_array()].concat()).collect());
+        }
+        "gram_schmidt" => {
+            let out = crate::labs::catch(|| gram_schmidt_cases().into_iter().map(|(n, t, b)| side.gram_schmidt(n, t, b)).collect::<Vec<_>>())?;
+            r.put("frames", out.into_iter().flat_map(|(t, b)| [t.to_array(), b.to_array()].concat()).collect());
+        }
+        "handedness" => {
+            let out = crate::labs::catch(|| frame_cases().into_iter().map(|(t, b, n)| side.handedness(t, b, n)).collect())?;
+            r.put("m", out);
+        }
+        "bitangent" => {
+            let out = crate::labs::catch(|| flat3(frame_cases().into_iter().enumerate().map(|(i, (t, _, n))| side.bitangent(n, t, if i % 2 == 0 { 1.0 } else { -1.0 }))))?;
+            r.put("b", out);
+        }
+        "encode" => {
+            let out = crate::labs::catch(|| encode_cases().into_iter().flat_map(|n| side.encode_normal(n).map(f32::from)).collect())?;
+            r.put("codes", out);
+        }
+        "decode" => r.put("normals", decode_probe(gl.ok_or_else(|| Failure::Error("decode needs GL".into()))?, side)?),
+        _ => {
+            let (kind, scene_name) = probe.split_once('.').ok_or_else(|| Failure::Error(format!("no probe `{probe}`")))?;
+            let gl = gl.ok_or_else(|| Failure::Error(format!("{probe} needs GL")))?;
+            let scene = render::scene(scene_name, None).ok_or_else(|| Failure::Error(format!("no scene `{scene_name}`")))?;
+            let hybrid = WithGlsl { rust: solution, glsl: side.glsl_dir() };
+            let tasks: &dyn Tasks = match kind {
+                "fragment" => &hybrid,
+                "end_to_end" => side,
+                _ => return Err(Failure::Error(format!("no probe `{probe}`"))),
+            };
+            let (img, prepared) = render::render(gl, tasks, &scene, IMAGE_SIZE, true)?;
+            if let Some(t) = prepared.todos.first() {
+                return Err(Failure::NotImplemented(format!("`{}` is still marked `#pragma labs_todo` ({}:{})", t.task, crate::assets::display(&t.file), t.line)));
+            }
+            let file = format!("{}.png", probe.replace('.', "_"));
+            img.save(dir.join(&file)).map_err(|e| Failure::Error(format!("cannot save {file}: {e}")))?;
+            r.images.insert("image".into(), file);
+            r.put("fallback_vertices", vec![prepared.fallback_vertices as f32]);
+        }
+    }
+    Ok(r)
+}
+
+/// Draws `decode_normal` of every code into an RGBA32F framebuffer and reads it back.
+fn decode_probe(gl: &Context, side: &dyn Tasks) -> Result<Vec<f32>, Failure> {
+    let dir = crate::assets::shader_dir();
+    let spec = ShaderSpec {
+        stages: &[(glow::VERTEX_SHADER, dir.join("normal_mapping/fullscreen.vert")), (glow::FRAGMENT_SHADER, dir.join("normal_mapping/decode_probe.frag"))],
+        defines: &[],
+        search: &[side.glsl_dir(), dir.clone()],
+    };
+    let prog = Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))?;
+    if let Some(t) = prog.todos.iter().find(|t| t.task == "decode_normal") {
+        return Err(Failure::NotImplemented(format!("`decode_normal` is still marked `#pragma labs_todo` ({}:{})", crate::assets::display(&t.file), t.line)));
+    }
+    let codes = decode_codes();
+    let img = image::RgbaImage::from_fn(64, 64, |x, y| {
+        let [r, g, b] = codes[(y * 64 + x) as usize];
+        image::Rgba([r, g, b, 255])
+    });
+    let e = |e: crate::Error| Failure::Error(e.0);
+    let tex = Texture2d::from_rgba8(gl, &img, crate::core::ColorSpace::Linear).map_err(e)?;
+    tex.set_nearest();
+    let fb = Framebuffer::new(gl, 64, 64, true).map_err(e)?;
+    fb.bind();
+    prog.bind();
+    prog.set_i32("u_codes", 0);
+    tex.bind(0);
+    // SAFETY: a VAO must be bound in core profile, even with no attributes.
+    unsafe {
+        let vao = gl.create_vertex_array().map_err(|s| Failure::Error(s))?;
+        gl.bind_vertex_array(Some(vao));
+        gl.disable(glow::DEPTH_TEST);
+        gl.draw_arrays(glow::TRIANGLES, 0, 3);
+        gl.delete_vertex_array(vao);
+    }
+    // The read-back is bottom-up, as is the code table uploaded with texelFetch rows.
+    let px = fb.read_rgba32f();
+    Ok(px.chunks(4).flat_map(|c| [c[0], c[1], c[2]]).collect())
+}

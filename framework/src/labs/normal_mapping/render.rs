@@ -1,0 +1,218 @@
+//! The lab's scenes and their passes: one mesh program in three `#define`
+//! variants (no map, tangent-space map, object-space map).
+
+use super::{maps, tangents, Tasks};
+use crate::camera::OrbitCamera;
+use crate::core::preprocess::Todo;
+use crate::core::shader::ShaderSpec;
+use crate::core::{ColorSpace, Framebuffer, GpuMesh, Program, Texture2d};
+use crate::geometry::{self, MeshData};
+use crate::grading::Failure;
+use crate::Context;
+use glam::{Mat3, Mat4, Vec2, Vec3};
+use glow::HasContext;
+
+/// The scenes graded and rendered, by name.
+pub const SCENES: [&str; 3] = ["sphere_plane", "mirrored_uv", "uv_seam"];
+
+/// How an object's normal is found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Material {
+    /// Vertex normals only: no tangents, no map, no TBN code.
+    Plain,
+    /// The brick map in tangent space (the lab's subject).
+    Bricks,
+    /// A flat tangent-space map in exact floats: must look like `Plain`.
+    FlatFloat,
+    /// The sphere's own normals stored in object space: must look like `Plain`.
+    SphereObjectSpace,
+}
+
+pub struct Object {
+    pub mesh: MeshData,
+    pub model: Mat4,
+    pub uv_scale: Vec2,
+    pub material: Material,
+}
+
+pub struct Scene {
+    pub objects: Vec<Object>,
+    pub camera: OrbitCamera,
+    /// World-space direction towards the light.
+    pub light: Vec3,
+}
+
+/// One of [`SCENES`], with every object's material replaced by `material` when given.
+pub fn scene(name: &str, material: Option<Material>) -> Option<Scene> {
+    let light = Vec3::new(-0.45, 0.8, 0.4).normalize();
+    let bricks = material.unwrap_or(Material::Bricks);
+    let sphere = |mesh: MeshData| Object { mesh, model: Mat4::IDENTITY, uv_scale: Vec2::new(2.0, 1.0), material: bricks };
+    let side = |yaw: f32| OrbitCamera::new(Vec3::ZERO, 2.8, yaw, 0.25);
+    Some(match name {
+        "sphere_plane" => Scene {
+            objects: vec![
+                sphere(geometry::uv_sphere(64, 32)),
+                Object {
+                    mesh: geometry::plane(6.0, 3.0),
+                    model: Mat4::from_translation(Vec3::new(0.0, -1.0, 0.0)),
+                    uv_scale: Vec2::ONE,
+                    material: bricks,
+                },
+            ],
+            camera: OrbitCamera::new(Vec3::new(0.0, -0.3, 0.0), 4.2, 0.5, 0.4),
+            light,
+        },
+        // Both halves meet at +X: the camera looks straight at the mirror line.
+        "mirrored_uv" => Scene { objects: vec![sphere(geometry::mirrored_sphere(64, 32))], camera: side(std::f32::consts::FRAC_PI_2), light },
+        // The UV seam (u = 0 / 1) also lies at +X.
+        "uv_seam" => Scene { objects: vec![sphere(geometry::uv_sphere(64, 32))], camera: side(std::f32::consts::FRAC_PI_2), light },
+        _ => return None,
+    })
+}
+
+struct Draw {
+    mesh: GpuMesh,
+    model: Mat4,
+    uv_scale: Vec2,
+    program: usize,
+    map: Option<Texture2d>,
+}
+
+/// A scene uploaded and ready to draw, with what the side's tasks left undone.
+pub struct Prepared {
+    draws: Vec<Draw>,
+    programs: Vec<Program>,
+    /// Why a part of the scene is drawn without its normal map (lenient mode).
+    pub notes: Vec<String>,
+    /// GLSL tasks still marked `#pragma labs_todo`.
+    pub todos: Vec<Todo>,
+    pub degenerate_faces: usize,
+    pub fallback_vertices: usize,
+}
+
+const PROGRAM_DEFINES: [&[&str]; 3] = [&[], &["HAS_TANGENT", "TANGENT_SPACE_MAP"], &["OBJECT_SPACE_MAP"]];
+
+/// Compiles the mesh program in variant `i` of [`PROGRAM_DEFINES`].
+pub fn mesh_program(gl: &Context, tasks: &dyn Tasks, variant: usize) -> Result<Program, Failure> {
+    let dir = crate::assets::shader_dir();
+    let defines: Vec<String> = PROGRAM_DEFINES[variant].iter().map(|s| s.to_string()).collect();
+    let spec = ShaderSpec {
+        stages: &[(glow::VERTEX_SHADER, dir.join("normal_mapping/mesh.vert")), (glow::FRAGMENT_SHADER, dir.join("normal_mapping/mesh.frag"))],
+        defines: &defines,
+        search: &[tasks.glsl_dir(), dir],
+    };
+    Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))
+}
+
+impl Prepared {
+    /// `strict`: a task that panics or a shader that does not compile is an error
+    /// (grading); otherwise the object is drawn without its map and a note says why
+    /// (the window and `labs render`, so a skeleton runs without crashing).
+    pub fn new(gl: &Context, tasks: &dyn Tasks, scene: &Scene, strict: bool) -> Result<Self, Failure> {
+        let mut p = Prepared { draws: vec![], programs: vec![], notes: vec![], todos: vec![], degenerate_faces: 0, fallback_vertices: 0 };
+        let mut slots: [Option<usize>; 3] = [None; 3];
+        let mut failed: [bool; 3] = [false; 3];
+        for object in &scene.objects {
+            let mut mesh = object.mesh.clone();
+            let mut variant = match object.material {
+                Material::Plain => 0,
+                Material::Bricks | Material::FlatFloat => 1,
+                Material::SphereObjectSpace => 2,
+            };
+            let mut map = None;
+            if variant == 1 {
+                let built = crate::labs::catch(|| {
+                    let frames = tangents::build(tasks, &mesh);
+                    let img = (object.material == Material::Bricks).then(|| maps::brick_map(tasks, 256));
+                    (frames, img)
+                });
+                match built {
+                    Ok((frames, img)) => {
+                        p.degenerate_faces += frames.degenerate_faces;
+                        p.fallback_vertices += frames.fallback_vertices;
+                        mesh.tangents = Some(frames.tangents);
+                        map = Some(match img {
+                            Some(img) => Texture2d::from_rgba8(gl, &img, ColorSpace::Linear),
+                            None => Texture2d::from_rgba32f(gl, 4, 4, &maps::flat_map_f32(4)),
+                        }
+                        .map_err(|e| Failure::Error(e.0))?);
+                    }
+                    Err(f) if strict => return Err(f),
+                    Err(f) => {
+                        p.notes.push(format!("drawn without its normal map: {}", f.message()));
+                        variant = 0;
+                    }
+                }
+            } else if variant == 2 {
+                map = Some(Texture2d::from_rgba32f(gl, 512, 256, &maps::sphere_object_space_map_f32(512, 256)).map_err(|e| Failure::Error(e.0))?);
+            }
+            if variant != 0 && slots[variant].is_none() && !failed[variant] {
+                match mesh_program(gl, tasks, variant) {
+                    Ok(prog) => {
+                        p.todos.extend(prog.todos.iter().cloned());
+                        p.programs.push(prog);
+                        slots[variant] = Some(p.programs.len() - 1);
+                    }
+                    Err(f) if strict => return Err(f),
+                    Err(f) => {
+                        p.notes.push(f.message());
+                        failed[variant] = true;
+                    }
+                }
+            }
+            if failed[variant] {
+                variant = 0;
+                mesh.tangents = None;
+                map = None;
+            }
+            if slots[variant].is_none() {
+                p.programs.push(mesh_program(gl, tasks, variant)?);
+                slots[variant] = Some(p.programs.len() - 1);
+            }
+            let mesh = GpuMesh::new(gl, &mesh).map_err(|e| Failure::Error(e.0))?;
+            p.draws.push(Draw { mesh, model: object.model, uv_scale: object.uv_scale, program: slots[variant].expect("set above"), map });
+        }
+        Ok(p)
+    }
+
+    /// Draws into the bound framebuffer (its viewport already set).
+    pub fn draw(&self, gl: &Context, camera: &OrbitCamera, light: Vec3, aspect: f32) {
+        let view = camera.view();
+        let light_view = (Mat3::from_mat4(view) * light).normalize();
+        // SAFETY: plain state calls on the current context.
+        unsafe {
+            gl.enable(glow::DEPTH_TEST);
+            gl.enable(glow::CULL_FACE);
+            gl.clear_color(0.05, 0.06, 0.08, 1.0);
+            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+        }
+        for d in &self.draws {
+            let prog = &self.programs[d.program];
+            prog.bind();
+            prog.set_mat4("u_model", d.model);
+            prog.set_mat4("u_view", view);
+            prog.set_mat4("u_projection", camera.projection(aspect));
+            prog.set_mat3("u_normal_matrix", Mat3::from_mat4(view * d.model).inverse().transpose());
+            prog.set_vec3("u_light_view", light_view);
+            prog.set_vec3("u_albedo", Vec3::new(0.72, 0.45, 0.33));
+            prog.set_i32("u_normal_map", 0);
+            prog.set_vec2("u_uv_scale", d.uv_scale);
+            if let Some(map) = &d.map {
+                map.bind(0);
+            }
+            d.mesh.draw();
+        }
+    }
+}
+
+/// Renders `scene` headlessly at `size`; the image is top-down, sRGB-encoded.
+pub fn render(gl: &Context, tasks: &dyn Tasks, scene: &Scene, size: (u32, u32), strict: bool) -> Result<(image::RgbaImage, Prepared), Failure> {
+    let prepared = Prepared::new(gl, tasks, scene, strict)?;
+    let fb = Framebuffer::new(gl, size.0, size.1, false).map_err(|e| Failure::Error(e.0))?;
+    fb.bind();
+    prepared.draw(gl, &scene.camera, scene.light, size.0 as f32 / size.1 as f32);
+    let img = fb.read_rgba8();
+    // SAFETY: unbinding on the current context.
+    unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
+    Ok((img, prepared))
+}

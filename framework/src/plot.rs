@@ -1,0 +1,1 @@
+//! Small PNG plots for benchmarks (placeholder until the bench lands).
