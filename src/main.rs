@@ -1,1 +1,193 @@
-fn main() {}
+//! `labs`: the one command-line entry point of the course framework.
+
+mod grade;
+mod registry;
+mod worker;
+
+use clap::{Parser, Subcommand};
+use registry::Side;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Duration;
+
+#[derive(Parser)]
+#[command(name = "labs", version, about = "Real-time rendering labs: run, render, grade and benchmark.\n\nWith no command: a launcher window where there is a display; without one, renders every lab, grades the exercises and writes out/.")]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Cmd>,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Every lab of the course, and whether it is implemented yet.
+    List,
+    /// Opens a lab in a window (egui panel: variants, parameters, exercise / reference / difference).
+    Run {
+        lab: String,
+        /// Run the reference solution instead of your exercise.
+        #[arg(long)]
+        solution: bool,
+    },
+    /// Renders a lab's scenes headlessly to PNGs, with a render.json naming the GL renderer.
+    Render {
+        lab: String,
+        #[arg(long)]
+        solution: bool,
+        /// One scene only (default: all).
+        #[arg(long)]
+        scene: Option<String>,
+        /// Image size, WIDTHxHEIGHT.
+        #[arg(long, default_value = "512x512", value_parser = parse_size)]
+        size: (u32, u32),
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Grades the exercises (or, with --reference, the solutions) against the solutions.
+    Grade {
+        /// Labs to grade (default: every implemented lab).
+        labs: Vec<String>,
+        /// Grade the reference solutions themselves; they must score 100%.
+        #[arg(long)]
+        reference: bool,
+        /// Where to write Gradescope's results.json (default: OUT/results.json).
+        #[arg(long)]
+        json: Option<PathBuf>,
+        /// Folder for the report, pictures and worker logs.
+        #[arg(long, default_value = "out/grade")]
+        out: PathBuf,
+        /// Worker processes at once (default: the number of cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Seconds one probe of student code may run before it is stopped.
+        #[arg(long, default_value_t = 60)]
+        timeout: u64,
+    },
+    /// Measures run time against error of the lab's techniques; writes CSV and PNG.
+    Bench {
+        lab: String,
+        #[arg(long, default_value = "out/bench")]
+        out: PathBuf,
+    },
+    /// Internal: runs one probe of student or solution code in its own process.
+    #[command(hide = true)]
+    Worker {
+        lab: String,
+        probe: String,
+        #[arg(long)]
+        side: String,
+        #[arg(long)]
+        dir: PathBuf,
+    },
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("`{s}` is not WIDTHxHEIGHT, e.g. 512x512"))?;
+    let p = |v: &str| v.trim().parse::<u32>().ok().filter(|&n| (1..=8192).contains(&n)).ok_or_else(|| format!("`{v}` in `{s}` is not a size from 1 to 8192"));
+    Ok((p(w)?, p(h)?))
+}
+
+fn side(solution: bool) -> Side {
+    if solution {
+        Side::Solution
+    } else {
+        Side::Exercise
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        None => default_main(),
+        Some(Cmd::List) => {
+            list();
+            Ok(())
+        }
+        Some(Cmd::Run { lab, solution }) => registry::lab(&lab).and_then(|l| registry::run_window(l.name, side(solution))),
+        Some(Cmd::Render { lab, solution, scene, size, out }) => registry::lab(&lab).and_then(|l| render(l.name, side(solution), scene.as_deref(), size, &out)),
+        Some(Cmd::Grade { labs, reference, json, out, jobs, timeout }) => grade_cmd(labs, reference, json, out, jobs, timeout),
+        Some(Cmd::Bench { lab, out }) => registry::lab(&lab).and_then(|l| registry::bench(l.name, &out)),
+        Some(Cmd::Worker { lab, probe, side, dir }) => {
+            Side::parse(&side).ok_or_else(|| format!("--side must be exercise or solution, not `{side}`")).and_then(|s| worker::main(&lab, &probe, s, &dir))
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn list() {
+    for l in framework::labs::ALL {
+        let state = if l.implemented { "" } else { "  (not implemented yet)" };
+        println!("{:<24} {}{state}\n{:<24} slides: {}", l.name, l.title, "", l.slides);
+    }
+}
+
+fn render(lab: &str, side: Side, scene: Option<&str>, size: (u32, u32), out: &std::path::Path) -> Result<(), String> {
+    let ctx = framework::context::HeadlessContext::new().map_err(|e| e.0)?;
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let scenes: Vec<&str> = match scene {
+        Some(s) => vec![s],
+        None => registry::scenes(lab).to_vec(),
+    };
+    let mut entries = Vec::new();
+    for s in scenes {
+        let (img, notes) = registry::render(lab, side, s, &ctx, size)?;
+        let file = format!("{lab}.{s}.{}.png", side.name());
+        img.save(out.join(&file)).map_err(|e| format!("{}: {e}", out.join(&file).display()))?;
+        for n in &notes {
+            eprintln!("note: {s}: {n}");
+        }
+        println!("{}", out.join(&file).display());
+        entries.push(serde_json::json!({ "scene": s, "file": file, "notes": notes }));
+    }
+    let meta = serde_json::json!({
+        "lab": lab, "side": side.name(), "size": [size.0, size.1],
+        "gl_renderer": ctx.renderer, "gl_version": ctx.version, "scenes": entries,
+    });
+    let path = out.join("render.json");
+    std::fs::write(&path, serde_json::to_string_pretty(&meta).expect("json")).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn grade_cmd(labs: Vec<String>, reference: bool, json: Option<PathBuf>, out: PathBuf, jobs: Option<usize>, timeout: u64) -> Result<(), String> {
+    let labs = if labs.is_empty() {
+        registry::implemented().map(|l| l.name.to_string()).collect()
+    } else {
+        labs.iter().map(|l| registry::lab(l).map(|i| i.name.to_string())).collect::<Result<_, _>>()?
+    };
+    let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(2, |n| n.get()));
+    let opts = grade::Options { labs, reference, jobs, out: out.clone(), timeout: Duration::from_secs(timeout) };
+    let results = grade::grade(&opts)?;
+    grade::print_table(&results);
+    let json = json.unwrap_or_else(|| out.join("results.json"));
+    grade::write_json(&results, &json)?;
+    let report = grade::write_report(&results, &out)?;
+    println!("wrote {} and {}", json.display(), report.display());
+    if reference {
+        let failed = grade::failures(&results);
+        if !failed.is_empty() {
+            return Err(format!("the reference solutions fail {} tests: {}", failed.len(), failed.iter().map(|t| t.name.as_str()).collect::<Vec<_>>().join(", ")));
+        }
+    }
+    Ok(())
+}
+
+/// `cargo run --release`: a launcher with a display, else the headless tour.
+fn default_main() -> Result<(), String> {
+    let has_display = ["DISPLAY", "WAYLAND_DISPLAY"].iter().any(|v| std::env::var_os(v).is_some_and(|x| !x.is_empty()));
+    if has_display {
+        return framework::window::launcher(registry::implemented().map(|l| l.name).collect()).map_err(|e| e.0);
+    }
+    println!("No display (neither DISPLAY nor WAYLAND_DISPLAY is set): rendering every lab headlessly and grading the exercises into out/.");
+    for lab in registry::implemented() {
+        for s in [Side::Solution, Side::Exercise] {
+            render(lab.name, s, None, (512, 512), &PathBuf::from("out/render").join(lab.name))?;
+        }
+    }
+    grade_cmd(vec![], false, None, PathBuf::from("out/grade"), None, 60)?;
+    println!("Pictures are in out/render/, the grade report is out/grade/report.html.");
+    Ok(())
+}

@@ -4,6 +4,7 @@
 //! The student implements [`Tasks`]; everything else (meshes, maps, passes,
 //! grading) is the scaffold below.
 
+pub mod app;
 pub mod bench;
 pub mod grade;
 pub mod maps;

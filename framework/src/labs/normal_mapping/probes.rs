@@ -154,8 +154,9 @@ pub fn run(probe: &str, side: &dyn Tasks, solution: &dyn Tasks, gl: Option<&Cont
                 _ => return Err(Failure::Error(format!("no probe `{probe}`"))),
             };
             let (img, prepared) = render::render(gl, tasks, &scene, IMAGE_SIZE, true)?;
-            if let Some(t) = prepared.todos.first() {
-                return Err(Failure::NotImplemented(format!("`{}` is still marked `#pragma labs_todo` ({}:{})", t.task, crate::assets::display(&t.file), t.line)));
+            if !prepared.todos.is_empty() {
+                let list: Vec<String> = prepared.todos.iter().map(|t| format!("`{}` ({}:{})", t.task, crate::assets::display(&t.file), t.line)).collect();
+                return Err(Failure::NotImplemented(format!("still marked `#pragma labs_todo`: {}", list.join(", "))));
             }
             let file = format!("{}.png", probe.replace('.', "_"));
             img.save(dir.join(&file)).map_err(|e| Failure::Error(format!("cannot save {file}: {e}")))?;

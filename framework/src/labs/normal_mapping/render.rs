@@ -48,6 +48,8 @@ pub fn scene(name: &str, material: Option<Material>) -> Option<Scene> {
     let bricks = material.unwrap_or(Material::Bricks);
     let sphere = |mesh: MeshData| Object { mesh, model: Mat4::IDENTITY, uv_scale: Vec2::new(2.0, 1.0), material: bricks };
     let side = |yaw: f32| OrbitCamera::new(Vec3::ZERO, 2.8, yaw, 0.25);
+    // Light from above and slightly in front of the +X side, so the seam is lit.
+    let side_light = Vec3::new(0.7, 0.65, 0.3).normalize();
     Some(match name {
         "sphere_plane" => Scene {
             objects: vec![
@@ -63,9 +65,9 @@ pub fn scene(name: &str, material: Option<Material>) -> Option<Scene> {
             light,
         },
         // Both halves meet at +X: the camera looks straight at the mirror line.
-        "mirrored_uv" => Scene { objects: vec![sphere(geometry::mirrored_sphere(64, 32))], camera: side(std::f32::consts::FRAC_PI_2), light },
+        "mirrored_uv" => Scene { objects: vec![sphere(geometry::mirrored_sphere(64, 32))], camera: side(std::f32::consts::FRAC_PI_2), light: side_light },
         // The UV seam (u = 0 / 1) also lies at +X.
-        "uv_seam" => Scene { objects: vec![sphere(geometry::uv_sphere(64, 32))], camera: side(std::f32::consts::FRAC_PI_2), light },
+        "uv_seam" => Scene { objects: vec![sphere(geometry::uv_sphere(64, 32))], camera: side(std::f32::consts::FRAC_PI_2), light: side_light },
         _ => return None,
     })
 }

@@ -1,0 +1,254 @@
+//! `labs grade`: runs every probe of every lab for the solution and for the
+//! exercise in worker processes (time-limited), then compares their records.
+
+use crate::registry::{self, Side};
+use framework::grading::{Failure, Record, Results, TestResult};
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+pub struct Options {
+    pub labs: Vec<String>,
+    /// Grade the solutions themselves (they must score 100%).
+    pub reference: bool,
+    pub jobs: usize,
+    pub out: PathBuf,
+    pub timeout: Duration,
+}
+
+struct Job {
+    lab: String,
+    probe: String,
+    side: Side,
+    dir: PathBuf,
+}
+
+/// Grades and returns the results; pictures go under `out/pictures/`.
+pub fn grade(opts: &Options) -> Result<Results, String> {
+    let exe = std::env::current_exe().map_err(|e| format!("cannot find the labs binary: {e}"))?;
+    let work = opts.out.join("work");
+    let _ = std::fs::remove_dir_all(&work);
+    let student_side = if opts.reference { Side::Solution } else { Side::Exercise };
+    let mut jobs = Vec::new();
+    for lab in &opts.labs {
+        for probe in registry::probes(lab) {
+            for (role, side) in [("reference", Side::Solution), ("student", student_side)] {
+                let dir = work.join(lab).join(role).join(&probe);
+                jobs.push(Job { lab: lab.clone(), probe: probe.clone(), side, dir });
+            }
+        }
+    }
+    run_jobs(&exe, &jobs, opts.jobs.max(1), opts.timeout);
+    let mut tests = Vec::new();
+    let mut renderer = None;
+    for lab in &opts.labs {
+        let pictures = opts.out.join("pictures").join(lab);
+        for probe in registry::probes(lab) {
+            let load = |role: &str| outcome(&work.join(lab).join(role).join(&probe));
+            let (reference, student) = (load("reference"), load("student"));
+            if renderer.is_none() {
+                renderer = reference.as_ref().ok().and_then(|(r, _)| r.renderer.clone());
+            }
+            tests.extend(registry::grade_probe(
+                lab,
+                &probe,
+                reference.as_ref().map(|(rec, dir)| (rec, dir.as_path())),
+                student.as_ref().map(|(rec, dir)| (rec, dir.as_path())),
+                &pictures,
+            ));
+        }
+    }
+    Ok(Results::new(tests, renderer.as_deref().unwrap_or("(no GL test ran)")))
+}
+
+fn outcome(dir: &Path) -> Result<(Record, PathBuf), Failure> {
+    if let Ok(text) = std::fs::read_to_string(dir.join("failure.json")) {
+        return Err(serde_json::from_str(&text).unwrap_or_else(|e| Failure::Crashed(format!("unreadable failure report: {e}"))));
+    }
+    match Record::load(dir) {
+        Ok(r) => Ok((r, dir.to_path_buf())),
+        Err(_) => Err(Failure::Crashed(crash_reason(dir))),
+    }
+}
+
+/// What the worker's exit status and last lines of stderr say.
+fn crash_reason(dir: &Path) -> String {
+    let status = std::fs::read_to_string(dir.join("status")).unwrap_or_else(|_| "did not start".into());
+    let stderr = std::fs::read_to_string(dir.join("stderr.txt")).unwrap_or_default();
+    let tail: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
+    let tail = tail[tail.len().saturating_sub(4)..].join("\n");
+    if tail.is_empty() {
+        status
+    } else {
+        format!("{status}; it printed:\n{tail}")
+    }
+}
+
+fn run_jobs(exe: &Path, jobs: &[Job], threads: usize, timeout: Duration) {
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let progress = Mutex::new(());
+    std::thread::scope(|s| {
+        for _ in 0..threads.min(jobs.len()) {
+            s.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::SeqCst);
+                let Some(job) = jobs.get(i) else { break };
+                let status = run_one(exe, job, timeout);
+                let _ = std::fs::write(job.dir.join("status"), status);
+                let n = done.fetch_add(1, Ordering::SeqCst) + 1;
+                let _guard = progress.lock();
+                if !std::io::stderr().is_terminal() {
+                    continue;
+                }
+                eprint!("\r  grading [{n:>3}/{}] {} {} ({}){:10}", jobs.len(), job.lab, job.probe, job.side.name(), "");
+                let _ = std::io::stderr().flush();
+            });
+        }
+    });
+    if std::io::stderr().is_terminal() {
+        eprintln!();
+    }
+}
+
+/// Runs the worker; returns how it ended, in words.
+fn run_one(exe: &Path, job: &Job, timeout: Duration) -> String {
+    if let Err(e) = std::fs::create_dir_all(&job.dir) {
+        return format!("cannot create {}: {e}", job.dir.display());
+    }
+    let (Ok(out), Ok(err)) = (std::fs::File::create(job.dir.join("stdout.txt")), std::fs::File::create(job.dir.join("stderr.txt"))) else {
+        return "cannot create the worker's log files".into();
+    };
+    let child = Command::new(exe)
+        .args(["worker", &job.lab, &job.probe, "--side", job.side.name(), "--dir"])
+        .arg(&job.dir)
+        .env("RUST_BACKTRACE", "0")
+        .stdin(Stdio::null())
+        .stdout(out)
+        .stderr(err)
+        .spawn();
+    let mut child = match child {
+        Ok(c) => c,
+        Err(e) => return format!("cannot start the worker: {e}"),
+    };
+    let start = Instant::now();
+    loop {
+        match child.try_wait() {
+            Ok(Some(status)) if status.success() => return "finished".into(),
+            Ok(Some(status)) => return describe(status),
+            Ok(None) if start.elapsed() > timeout => {
+                let _ = child.kill();
+                let _ = child.wait();
+                return format!("stopped after the time limit of {} s (an endless loop, in Rust or in a shader?)", timeout.as_secs());
+            }
+            Ok(None) => std::thread::sleep(Duration::from_millis(10)),
+            Err(e) => return format!("lost the worker: {e}"),
+        }
+    }
+}
+
+fn describe(status: std::process::ExitStatus) -> String {
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::ExitStatusExt;
+        if let Some(sig) = status.signal() {
+            let what = match sig {
+                6 => "SIGABRT: an abort, or a stack overflow",
+                9 => "SIGKILL: killed, out of memory?",
+                11 => "SIGSEGV: a memory fault, or a stack overflow",
+                _ => "a signal",
+            };
+            return format!("the worker died of signal {sig} ({what})");
+        }
+    }
+    format!("the worker exited with {status}")
+}
+
+/// The table, readable at 80 columns: per lab, each test, its score and the
+/// first line of its message (the whole message is in results.json and the report).
+pub fn print_table(results: &Results) {
+    let rule = "-".repeat(80);
+    let mut lab = "";
+    for t in &results.tests {
+        let (l, name) = t.name.split_once('.').unwrap_or(("", &t.name));
+        if l != lab {
+            lab = l;
+            println!("{rule}\n{lab}");
+        }
+        let msg = t.output.lines().next().unwrap_or("");
+        let room = 80 - 2 - 32 - 1 - 7 - 2;
+        let msg: String = if msg.chars().count() > room { msg.chars().take(room - 1).chain(['…']).collect() } else { msg.into() };
+        let score = format!("{}/{}", fmt(t.score), fmt(t.max_score));
+        println!("  {name:<32} {score:>7}  {msg}");
+    }
+    println!("{rule}");
+    println!("{}", results.output);
+}
+
+fn fmt(x: f64) -> String {
+    if x.fract() == 0.0 {
+        format!("{x:.0}")
+    } else {
+        format!("{x:.1}")
+    }
+}
+
+/// Gradescope's `results.json` (the pictures stay out of it: they are in the report).
+pub fn write_json(results: &Results, path: &Path) -> Result<(), String> {
+    let mut plain = results.clone();
+    for t in &mut plain.tests {
+        t.pictures = None;
+    }
+    let text = serde_json::to_string_pretty(&plain).map_err(|e| e.to_string())?;
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// A self-contained HTML report: summary, then each test with its pictures
+/// (relative links to the PNGs beside it).
+pub fn write_report(results: &Results, out: &Path) -> Result<PathBuf, String> {
+    let esc = |s: &str| s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
+    let mut html = format!(
+        "<!doctype html><meta charset=utf-8><title>Grade report</title>\
+         <style>body{{font-family:sans-serif;margin:2em}}td,th{{padding:4px 8px;vertical-align:top;border-bottom:1px solid #ddd}}\
+         .fail{{color:#b00}}.pass{{color:#070}}img{{width:192px;image-rendering:pixelated}}pre{{white-space:pre-wrap;margin:0}}</style>\
+         <h1>Grade report</h1><p><b>{} / {}</b> points. {}</p><table><tr><th>test</th><th>score</th><th>message</th><th>reference · yours · FLIP</th></tr>",
+        fmt(results.score),
+        fmt(results.max_score()),
+        esc(&results.output)
+    );
+    for t in &results.tests {
+        let class = if t.passed() { "pass" } else { "fail" };
+        let pics = t
+            .pictures
+            .as_ref()
+            .map(|p| {
+                [&p.reference, &p.student, &p.heat_map]
+                    .iter()
+                    .filter_map(|x| x.as_ref())
+                    .map(|x| format!("<img src=\"{}\">", x.strip_prefix(out).unwrap_or(x).display()))
+                    .collect::<String>()
+            })
+            .unwrap_or_default();
+        html.push_str(&format!(
+            "<tr class={class}><td>{}</td><td>{}/{}</td><td><pre>{}</pre></td><td>{pics}</td></tr>",
+            esc(&t.name),
+            fmt(t.score),
+            fmt(t.max_score),
+            esc(&t.output)
+        ));
+    }
+    html.push_str("</table>");
+    let path = out.join("report.html");
+    std::fs::write(&path, html).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(path)
+}
+
+/// The failed tests of a grading, for `--reference`'s check.
+pub fn failures(results: &Results) -> Vec<&TestResult> {
+    results.tests.iter().filter(|t| !t.passed()).collect()
+}

@@ -1,0 +1,119 @@
+//! Which crates implement which lab: the one place the CLI names the exercise and
+//! solution crates. A lab added to the course adds its arms here.
+
+use framework::grading::{Failure, Record, TestResult};
+use framework::labs::normal_mapping as nm;
+use framework::Context;
+use std::path::Path;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    Exercise,
+    Solution,
+}
+
+impl Side {
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Exercise => "exercise",
+            Side::Solution => "solution",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "exercise" => Some(Side::Exercise),
+            "solution" => Some(Side::Solution),
+            _ => None,
+        }
+    }
+}
+
+fn normal_mapping(side: Side) -> &'static dyn nm::Tasks {
+    match side {
+        Side::Exercise => &normal_mapping_exercise::Exercise,
+        Side::Solution => &normal_mapping_solution::Solution,
+    }
+}
+
+/// The lab's info, or a message listing the labs.
+pub fn lab(name: &str) -> Result<&'static framework::labs::LabInfo, String> {
+    match framework::labs::find(name) {
+        Some(l) if l.implemented => Ok(l),
+        Some(l) => Err(format!("lab `{}` is not implemented yet (see `labs list`)", l.name)),
+        None => Err(format!(
+            "no lab `{name}`; the labs are: {}",
+            framework::labs::ALL.iter().map(|l| l.name).collect::<Vec<_>>().join(", ")
+        )),
+    }
+}
+
+pub fn implemented() -> impl Iterator<Item = &'static framework::labs::LabInfo> {
+    framework::labs::ALL.iter().filter(|l| l.implemented)
+}
+
+pub fn scenes(lab: &str) -> &'static [&'static str] {
+    match lab {
+        "normal_mapping" => &nm::render::SCENES,
+        _ => &[],
+    }
+}
+
+/// Renders one scene leniently (a skeleton's unfinished tasks become notes).
+pub fn render(lab: &str, side: Side, scene: &str, gl: &Context, size: (u32, u32)) -> Result<(image::RgbaImage, Vec<String>), String> {
+    match lab {
+        "normal_mapping" => {
+            let s = nm::render::scene(scene, None).ok_or_else(|| format!("lab {lab} has no scene `{scene}`; its scenes: {}", scenes(lab).join(", ")))?;
+            let (img, prepared) = nm::render::render(gl, normal_mapping(side), &s, size, false).map_err(|f| f.message())?;
+            let mut notes = prepared.notes;
+            notes.extend(prepared.todos.iter().map(|t| format!("`{}` not implemented yet ({}:{})", t.task, framework::assets::display(&t.file), t.line)));
+            Ok((img, notes))
+        }
+        _ => Err(format!("lab {lab} cannot render")),
+    }
+}
+
+pub fn probes(lab: &str) -> Vec<String> {
+    match lab {
+        "normal_mapping" => nm::probes::names(),
+        _ => vec![],
+    }
+}
+
+pub fn probe_needs_gl(lab: &str, probe: &str) -> bool {
+    match lab {
+        "normal_mapping" => nm::probes::needs_gl(probe),
+        _ => false,
+    }
+}
+
+/// Runs student (or solution) code: only ever called in a worker process.
+pub fn run_probe(lab: &str, side: Side, probe: &str, gl: Option<&Context>, dir: &Path) -> Result<Record, Failure> {
+    match lab {
+        "normal_mapping" => nm::probes::run(probe, normal_mapping(side), normal_mapping(Side::Solution), gl, dir),
+        _ => Err(Failure::Error(format!("no lab `{lab}`"))),
+    }
+}
+
+
+/// Compares records: runs no student code.
+pub fn grade_probe(lab: &str, probe: &str, reference: Result<(&Record, &Path), &Failure>, student: Result<(&Record, &Path), &Failure>, out: &Path) -> Vec<TestResult> {
+    match lab {
+        "normal_mapping" => nm::grade::grade(probe, reference, student, out),
+        _ => vec![],
+    }
+}
+
+pub fn bench(lab: &str, out: &Path) -> Result<(), String> {
+    match lab {
+        "normal_mapping" => nm::bench::run(out).map_err(|e| e.0),
+        _ => Err(format!("lab {lab} has no benchmark yet")),
+    }
+}
+
+pub fn run_window(lab: &str, side: Side) -> Result<(), String> {
+    match lab {
+        "normal_mapping" => nm::app::run(normal_mapping(side), normal_mapping(Side::Solution)).map_err(|e| e.0),
+        _ => Err(format!("lab {lab} has no window yet")),
+    }
+}

@@ -1,0 +1,29 @@
+//! The grading worker: runs one probe of one side in its own process, so that a
+//! panic, an abort, an endless loop or a runaway allocation in student code ends
+//! this process only. It writes `record.json` or `failure.json` into its folder.
+
+use crate::registry::{self, Side};
+use framework::grading::Failure;
+use std::path::Path;
+
+pub fn main(lab: &str, probe: &str, side: Side, dir: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let ctx = if registry::probe_needs_gl(lab, probe) {
+        match framework::context::HeadlessContext::new() {
+            Ok(c) => Some(c),
+            Err(e) => return write_failure(dir, &Failure::Error(e.0)),
+        }
+    } else {
+        None
+    };
+    let gl = ctx.as_deref();
+    match registry::run_probe(lab, side, probe, gl, dir) {
+        Ok(record) => record.save(dir).map_err(|e| format!("cannot write the record: {e}")),
+        Err(f) => write_failure(dir, &f),
+    }
+}
+
+fn write_failure(dir: &Path, f: &Failure) -> Result<(), String> {
+    let text = serde_json::to_string(f).map_err(|e| e.to_string())?;
+    std::fs::write(dir.join("failure.json"), text).map_err(|e| format!("cannot write the failure: {e}"))
+}
