@@ -168,23 +168,25 @@ fn describe(status: std::process::ExitStatus) -> String {
 
 /// The table, readable at 80 columns: per lab, each test, its score and the
 /// first line of its message (the whole message is in results.json and the report).
-pub fn print_table(results: &Results) {
+pub fn table(results: &Results) -> String {
+    use std::fmt::Write as _;
+    let mut out = String::new();
     let rule = "-".repeat(80);
     let mut lab = "";
     for t in &results.tests {
         let (l, name) = t.name.split_once('.').unwrap_or(("", &t.name));
         if l != lab {
             lab = l;
-            println!("{rule}\n{lab}");
+            let _ = writeln!(out, "{rule}\n{lab}");
         }
         let msg = t.output.lines().next().unwrap_or("");
         let room = 80 - 2 - 32 - 1 - 7 - 2;
         let msg: String = if msg.chars().count() > room { msg.chars().take(room - 1).chain(['…']).collect() } else { msg.into() };
         let score = format!("{}/{}", fmt(t.score), fmt(t.max_score));
-        println!("  {name:<32} {score:>7}  {msg}");
+        let _ = writeln!(out, "  {name:<32} {score:>7}  {msg}");
     }
-    println!("{rule}");
-    println!("{}", results.output);
+    let _ = writeln!(out, "{rule}\n{}", results.output);
+    out
 }
 
 fn fmt(x: f64) -> String {

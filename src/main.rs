@@ -161,11 +161,12 @@ fn grade_cmd(labs: Vec<String>, reference: bool, json: Option<PathBuf>, out: Pat
     let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(2, |n| n.get()));
     let opts = grade::Options { labs, reference, jobs, out: out.clone(), timeout: Duration::from_secs(timeout) };
     let results = grade::grade(&opts)?;
-    grade::print_table(&results);
     let json = json.unwrap_or_else(|| out.join("results.json"));
     grade::write_json(&results, &json)?;
     let report = grade::write_report(&results, &out)?;
-    println!("wrote {} and {}", json.display(), report.display());
+    // A closed pipe (`labs grade | head`) is not an error: the files are written.
+    let summary = format!("{}wrote {} and {}\n", grade::table(&results), json.display(), report.display());
+    let _ = std::io::Write::write_all(&mut std::io::stdout(), summary.as_bytes());
     if reference {
         let failed = grade::failures(&results);
         if !failed.is_empty() {
