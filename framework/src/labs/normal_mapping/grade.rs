@@ -159,3 +159,26 @@ fn image_test(probe: &str, reference: &Record, ref_dir: &Path, student: &Record,
     );
     (passed, msg, pictures)
 }
+
+/// Runs every probe of `side` and of `solution` in this process and grades them.
+/// For the project's own tests (mistake catalogue, determinism); the `labs grade`
+/// command never runs student code in-process.
+pub fn grade_in_process(gl: &crate::Context, side: &dyn super::Tasks, solution: &dyn super::Tasks, work: &Path) -> Vec<TestResult> {
+    let mut out = Vec::new();
+    for probe in probes::names() {
+        let dirs = ["reference", "student"].map(|r| work.join(r).join(&probe));
+        for d in &dirs {
+            let _ = std::fs::create_dir_all(d);
+        }
+        let gl = probes::needs_gl(&probe).then_some(gl);
+        let reference = probes::run(&probe, solution, solution, gl, &dirs[0]);
+        let student = probes::run(&probe, side, solution, gl, &dirs[1]);
+        out.extend(grade(
+            &probe,
+            reference.as_ref().map(|r| (r, dirs[0].as_path())),
+            student.as_ref().map(|r| (r, dirs[1].as_path())),
+            &work.join("pictures"),
+        ));
+    }
+    out
+}
