@@ -25,6 +25,7 @@ pub fn tests_of(probe: &str) -> Vec<(String, f64)> {
         "bitangent" => one("tangent.bitangent", 1.0),
         "encode" => one("storage.encode", 1.0),
         "decode" => one("storage.decode", 1.0),
+        "shading_normal" => one("shading.normal", 2.0),
         p => match p.split_once('.') {
             Some(("fragment", s)) => one(&format!("shading.fragment.{s}"), 1.0),
             Some(("end_to_end", s)) => one(&format!("scene.end_to_end.{s}"), 1.0),
@@ -54,6 +55,7 @@ pub fn grade(probe: &str, reference: Result<(&Record, &Path), &Failure>, student
         "bitangent" => no_pictures(compare_vectors(reference.get("b"), student.get("b"), 3, 1e-5, "B' = m (N x T')")),
         "encode" => encode(reference, student),
         "decode" => decode(student),
+        "shading_normal" => shading_normal(student),
         _ => image_test(probe, reference, ref_dir, student, student_dir, out),
     };
     vec![TestResult { pictures, ..TestResult::new(&name, weight, passed, output) }]
@@ -130,6 +132,39 @@ fn decode(student: &Record) -> (bool, String, Option<Pictures>) {
     let unnormalised = got.chunks(3).filter(|v| (Vec3::new(v[0], v[1], v[2]).length() - 1.0).abs() > 1e-4).count();
     let hint = if unnormalised > 0 { format!(" ({unnormalised} results are not unit length: renormalise after the remap)") } else { String::new() };
     (ok, format!("{msg}{hint}"), None)
+}
+
+/// Task 6 against the slide's steps 3-7 computed here, and against the typical
+/// mistakes, to say which one was made.
+fn shading_normal(student: &Record) -> (bool, String, Option<Pictures>) {
+    let got = student.get("normals");
+    if got.iter().any(|v| !v.is_finite()) {
+        return (false, "shading_normal returns NaN or infinite values".into(), None);
+    }
+    let m = probes::shading_normal_matrix();
+    let expect = |renormalise: bool, use_m: bool, to_view: bool| -> Vec<f32> {
+        probes::shading_cases()
+            .iter()
+            .flat_map(|(n, t, texel)| {
+                let (nn, tt) = if renormalise { (n.normalize(), t.truncate().normalize()) } else { (*n, t.truncate()) };
+                let b = if use_m { t.w } else { 1.0 } * nn.cross(tt);
+                let d = (*texel * 2.0 - 1.0).normalize();
+                let obj = tt * d.x + b * d.y + nn * d.z;
+                (if to_view { (m * obj).normalize() } else { d }).to_array()
+            })
+            .collect()
+    };
+    let (ok, msg) = compare_vectors(&expect(true, true, true), got, 3, 1e-4, "shading_normal against normalize(M (T' B' N) decode(texel)), N and T' renormalised");
+    if ok {
+        return (true, msg, None);
+    }
+    let hints = [
+        ((false, true, true), "N and T' are used as interpolated: renormalise them first (slide step 3)"),
+        ((true, false, true), "B' ignores the handedness m = t.w (slide step 4: B' = m (N x T'))"),
+        ((true, true, false), "the tangent-space normal is returned as it is: transform it to object, then view space (slide step 7)"),
+    ];
+    let hint = hints.iter().find(|((a, b, c), _)| compare_vectors(&expect(*a, *b, *c), got, 3, 1e-4, "").0).map(|(_, h)| format!("; it looks like {h}"));
+    (false, format!("{msg}{}", hint.unwrap_or_default()), None)
 }
 
 fn image_test(probe: &str, reference: &Record, ref_dir: &Path, student: &Record, student_dir: &Path, out: &Path) -> (bool, String, Option<Pictures>) {

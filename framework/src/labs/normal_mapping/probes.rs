@@ -17,7 +17,7 @@ pub const IMAGE_SIZE: (u32, u32) = (256, 256);
 
 /// Every probe of the lab, in grading order.
 pub fn names() -> Vec<String> {
-    let mut v: Vec<String> = ["per_face", "per_vertex", "gram_schmidt", "handedness", "bitangent", "encode", "decode"].map(String::from).to_vec();
+    let mut v: Vec<String> = ["per_face", "per_vertex", "gram_schmidt", "handedness", "bitangent", "encode", "decode", "shading_normal"].map(String::from).to_vec();
     for s in render::SCENES {
         v.push(format!("fragment.{s}"));
         v.push(format!("end_to_end.{s}"));
@@ -26,7 +26,7 @@ pub fn names() -> Vec<String> {
 }
 
 pub fn needs_gl(probe: &str) -> bool {
-    probe == "decode" || probe.contains('.')
+    probe == "decode" || probe == "shading_normal" || probe.contains('.')
 }
 
 /// Triangles for task 1: random ones, then the edge cases the handout lists.
@@ -143,6 +143,7 @@ pub fn run(probe: &str, side: &dyn Tasks, solution: &dyn Tasks, gl: Option<&Cont
             r.put("codes", out);
         }
         "decode" => r.put("normals", decode_probe(gl.ok_or_else(|| Failure::Error("decode needs GL".into()))?, side)?),
+        "shading_normal" => r.put("normals", shading_probe(gl.ok_or_else(|| Failure::Error("shading_normal needs GL".into()))?, side)?),
         _ => {
             let (kind, scene_name) = probe.split_once('.').ok_or_else(|| Failure::Error(format!("no probe `{probe}`")))?;
             let gl = gl.ok_or_else(|| Failure::Error(format!("{probe} needs GL")))?;
@@ -167,40 +168,81 @@ pub fn run(probe: &str, side: &dyn Tasks, solution: &dyn Tasks, gl: Option<&Cont
     Ok(r)
 }
 
-/// Draws `decode_normal` of every code into an RGBA32F framebuffer and reads it back.
-fn decode_probe(gl: &Context, side: &dyn Tasks) -> Result<Vec<f32>, Failure> {
+/// The fixed normal matrix of the shading probe: a rotation.
+pub fn shading_normal_matrix() -> glam::Mat3 {
+    glam::Mat3::from_euler(glam::EulerRot::YXZ, 0.7, -0.4, 0.2)
+}
+
+/// Inputs of task 6, one per texel: `n` and `t.xyz` of lengths 0.6 to 1.4, as
+/// interpolation leaves them; `m = ±1`; a texel of an 8-bit map.
+pub fn shading_cases() -> Vec<(Vec3, glam::Vec4, Vec3)> {
+    let mut rng = Rng::new(7);
+    (0..64 * 64)
+        .map(|_| {
+            let n = rng.unit();
+            let t = (rng.unit() - n * 0.9 * n.dot(rng.unit())).normalize_or(n.any_orthonormal_vector());
+            let m = if rng.f32() < 0.5 { -1.0 } else { 1.0 };
+            let tilt = Vec3::new(rng.range(-0.8, 0.8), rng.range(-0.8, 0.8), 1.0).normalize();
+            let texel = ((tilt * 0.5 + 0.5) * 255.0).round() / 255.0;
+            (n * rng.range(0.6, 1.4), (t * rng.range(0.6, 1.4)).extend(m), texel)
+        })
+        .collect()
+}
+
+/// A 64×64 table probe: `frag` (which includes the side's `tasks.glsl`) runs once
+/// per texel over RGBA32F input tables, into an RGBA32F framebuffer read back as xyz.
+fn table_probe(gl: &Context, side: &dyn Tasks, frag: &str, task: &str, inputs: &[(&str, Vec<f32>)], setup: impl Fn(&Program)) -> Result<Vec<f32>, Failure> {
     let dir = crate::assets::shader_dir();
     let spec = ShaderSpec {
-        stages: &[(glow::VERTEX_SHADER, dir.join("normal_mapping/fullscreen.vert")), (glow::FRAGMENT_SHADER, dir.join("normal_mapping/decode_probe.frag"))],
+        stages: &[(glow::VERTEX_SHADER, dir.join("normal_mapping/fullscreen.vert")), (glow::FRAGMENT_SHADER, dir.join(frag))],
         defines: &[],
         search: &[side.glsl_dir(), dir.clone()],
     };
     let prog = Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))?;
-    if let Some(t) = prog.todos.iter().find(|t| t.task == "decode_normal") {
-        return Err(Failure::NotImplemented(format!("`decode_normal` is still marked `#pragma labs_todo` ({}:{})", crate::assets::display(&t.file), t.line)));
+    if !prog.todos.is_empty() {
+        let list: Vec<String> = prog.todos.iter().map(|t| format!("`{}` ({}:{})", t.task, crate::assets::display(&t.file), t.line)).collect();
+        return Err(Failure::NotImplemented(format!("{task} uses code still marked `#pragma labs_todo`: {}", list.join(", "))));
     }
-    let codes = decode_codes();
-    let img = image::RgbaImage::from_fn(64, 64, |x, y| {
-        let [r, g, b] = codes[(y * 64 + x) as usize];
-        image::Rgba([r, g, b, 255])
-    });
     let e = |e: crate::Error| Failure::Error(e.0);
-    let tex = Texture2d::from_rgba8(gl, &img, crate::core::ColorSpace::Linear).map_err(e)?;
-    tex.set_nearest();
     let fb = Framebuffer::new(gl, 64, 64, true).map_err(e)?;
     fb.bind();
     prog.bind();
-    prog.set_i32("u_codes", 0);
-    tex.bind(0);
+    setup(&prog);
+    // All created before any is bound: creating or configuring a texture binds it
+    // to the active unit.
+    let textures = inputs.iter().map(|(_, data)| Texture2d::from_rgba32f(gl, 64, 64, data).map_err(e)).collect::<Result<Vec<_>, _>>()?;
+    for tex in &textures {
+        tex.set_nearest();
+    }
+    for (unit, ((name, _), tex)) in inputs.iter().zip(&textures).enumerate() {
+        tex.bind(unit as u32);
+        prog.set_i32(name, unit as i32);
+    }
     // SAFETY: a VAO must be bound in core profile, even with no attributes.
     unsafe {
-        let vao = gl.create_vertex_array().map_err(|s| Failure::Error(s))?;
+        let vao = gl.create_vertex_array().map_err(Failure::Error)?;
         gl.bind_vertex_array(Some(vao));
         gl.disable(glow::DEPTH_TEST);
+        gl.disable(glow::CULL_FACE);
         gl.draw_arrays(glow::TRIANGLES, 0, 3);
         gl.delete_vertex_array(vao);
     }
-    // The read-back is bottom-up, as is the code table uploaded with texelFetch rows.
+    // Texel (x, y) of the inputs is fragment (x, y): index y * 64 + x in both.
     let px = fb.read_rgba32f();
     Ok(px.chunks(4).flat_map(|c| [c[0], c[1], c[2]]).collect())
+}
+
+fn decode_probe(gl: &Context, side: &dyn Tasks) -> Result<Vec<f32>, Failure> {
+    let codes: Vec<f32> = decode_codes().iter().flat_map(|c| [c[0], c[1], c[2], 255].map(|v| f32::from(v) / 255.0)).collect();
+    table_probe(gl, side, "normal_mapping/decode_probe.frag", "decode_normal", &[("u_codes", codes)], |_| {})
+}
+
+fn shading_probe(gl: &Context, side: &dyn Tasks) -> Result<Vec<f32>, Failure> {
+    let cases = shading_cases();
+    let n = cases.iter().flat_map(|(n, _, _)| n.extend(0.0).to_array()).collect();
+    let t = cases.iter().flat_map(|(_, t, _)| t.to_array()).collect();
+    let texel = cases.iter().flat_map(|(_, _, c)| c.extend(1.0).to_array()).collect();
+    table_probe(gl, side, "normal_mapping/shading_probe.frag", "shading_normal", &[("u_n", n), ("u_t", t), ("u_texel", texel)], |p| {
+        p.set_mat3("u_normal_matrix", shading_normal_matrix())
+    })
 }

@@ -1,0 +1,119 @@
+//! The grader must catch typical mistakes: each mistake, applied to the solution,
+//! loses points in the tests it concerns and nowhere else.
+
+mod common;
+
+use framework::glam::{Vec2, Vec3};
+use framework::grading::TestResult;
+use framework::labs::normal_mapping::{grade::grade_in_process, Tasks, WithGlsl};
+use normal_mapping_solution::Solution;
+use std::path::PathBuf;
+
+/// The solution with one Rust task replaced by a typical wrong version.
+#[derive(Clone, Copy, Debug)]
+enum Rust {
+    HandednessAlwaysPlus,
+    GramSchmidtSkipped,
+    SlideErratumNorm,
+    DeterminantNotInverted,
+    EncodeTruncatesWithoutRemap,
+}
+
+struct Mutant(Rust);
+
+impl Tasks for Mutant {
+    fn triangle_tangent(&self, p: [Vec3; 3], uv: [Vec2; 3]) -> Option<(Vec3, Vec3)> {
+        let r = Solution.triangle_tangent(p, uv);
+        match self.0 {
+            // Forgot the 1 / det factor's sign and size: multiplies instead of divides.
+            Rust::DeterminantNotInverted => {
+                let (st1, st2) = (uv[1] - uv[0], uv[2] - uv[0]);
+                let det = st1.x * st2.y - st2.x * st1.y;
+                r.map(|(t, b)| (t * det * det, b * det * det))
+            }
+            _ => r,
+        }
+    }
+    fn accumulate_vertex_frames(&self, n: usize, tris: &[[u32; 3]], f: &[Option<(Vec3, Vec3)>]) -> Vec<(Vec3, Vec3)> {
+        Solution.accumulate_vertex_frames(n, tris, f)
+    }
+    fn gram_schmidt(&self, n: Vec3, t: Vec3, b: Vec3) -> (Vec3, Vec3) {
+        match self.0 {
+            Rust::GramSchmidtSkipped => (t.normalize(), b.normalize()),
+            Rust::SlideErratumNorm => {
+                let t1 = t - n.dot(t) * n;
+                let b1 = b - n.dot(b) * n - t1.dot(b) * t1 / t1.length();
+                (t1.normalize(), b1.normalize())
+            }
+            _ => Solution.gram_schmidt(n, t, b),
+        }
+    }
+    fn handedness(&self, t: Vec3, b: Vec3, n: Vec3) -> f32 {
+        match self.0 {
+            Rust::HandednessAlwaysPlus => 1.0,
+            _ => Solution.handedness(t, b, n),
+        }
+    }
+    fn bitangent(&self, n: Vec3, t: Vec3, m: f32) -> Vec3 {
+        Solution.bitangent(n, t, m)
+    }
+    fn encode_normal(&self, n: Vec3) -> [u8; 3] {
+        match self.0 {
+            Rust::EncodeTruncatesWithoutRemap => (n.clamp(Vec3::ZERO, Vec3::ONE) * 255.0).to_array().map(|c| c as u8),
+            _ => Solution.encode_normal(n),
+        }
+    }
+    fn glsl_dir(&self) -> PathBuf {
+        Solution.glsl_dir()
+    }
+}
+
+fn failed(results: &[TestResult]) -> Vec<String> {
+    results.iter().filter(|t| !t.passed()).map(|t| t.name.trim_start_matches("normal_mapping.").to_string()).collect()
+}
+
+/// `expected`: prefixes of the tests that must fail; every other test must pass.
+fn check(label: &str, results: &[TestResult], expected: &[&str], hint: &str) {
+    let failed = failed(results);
+    let unexpected: Vec<&String> = failed.iter().filter(|f| !expected.iter().any(|e| f.starts_with(e))).collect();
+    let missed: Vec<&&str> = expected.iter().filter(|e| !failed.iter().any(|f| f.starts_with(**e))).collect();
+    assert!(unexpected.is_empty() && missed.is_empty(), "{label}: failed {failed:?}; expected failures {expected:?}; unexpected {unexpected:?}; not caught {missed:?}");
+    let messages: String = results.iter().filter(|t| !t.passed()).map(|t| t.output.as_str()).collect::<Vec<_>>().join("\n");
+    assert!(messages.contains(hint), "{label}: no message mentions `{hint}`:\n{messages}");
+}
+
+#[test]
+fn normal_mapping_mistakes_rust() {
+    let (_lock, gl) = common::gl();
+    let cases: [(Rust, &[&str], &str); 5] = [
+        (Rust::HandednessAlwaysPlus, &["tangent.handedness", "scene.end_to_end.mirrored_uv"], "handedness m"),
+        (Rust::GramSchmidtSkipped, &["tangent.gram_schmidt"], "not orthonormal"),
+        (Rust::SlideErratumNorm, &["tangent.gram_schmidt"], "instead of ‖T'‖²"),
+        (Rust::DeterminantNotInverted, &["tangent.per_face"], "cases differ"),
+        (Rust::EncodeTruncatesWithoutRemap, &["storage.encode", "scene.end_to_end"], "channels off by more than one level"),
+    ];
+    for (mistake, expected, hint) in cases {
+        let dir = common::scratch(&format!("mistake_{mistake:?}"));
+        let results = grade_in_process(&gl, &Mutant(mistake), &Solution, &dir);
+        check(&format!("{mistake:?}"), &results, expected, hint);
+    }
+}
+
+#[test]
+fn normal_mapping_mistakes_glsl() {
+    let (_lock, gl) = common::gl();
+    let root = framework::assets::root().join("tests/fixtures/normal_mapping/mistakes");
+    let cases: [(&str, &[&str], &str); 5] = [
+        ("decode_without_remap", &["storage.decode", "shading.normal", "shading.fragment", "scene.end_to_end"], "NaN"),
+        ("decode_without_normalize", &["storage.decode"], "renormalise after the remap"),
+        ("tangent_space_as_view_space", &["shading.normal", "shading.fragment", "scene.end_to_end"], "transform it to object, then view space"),
+        ("bitangent_sign_ignored", &["shading.normal", "shading.fragment.mirrored_uv", "scene.end_to_end.mirrored_uv"], "ignores the handedness"),
+        ("no_renormalisation", &["shading.normal"], "renormalise them first"),
+    ];
+    for (name, expected, hint) in cases {
+        let dir = common::scratch(&format!("mistake_{name}"));
+        let side = WithGlsl { rust: &Solution, glsl: root.join(name) };
+        let results = grade_in_process(&gl, &side, &Solution, &dir);
+        check(name, &results, expected, hint);
+    }
+}
