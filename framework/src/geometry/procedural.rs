@@ -29,9 +29,9 @@ fn grid(nu: u32, nv: u32, f: impl Fn(f32, f32) -> (Vec3, Vec3), uv: impl Fn(f32,
     m
 }
 
-/// The unit UV sphere, `u` around +Y (seam at `-Z`... `+X` start), `v` from south to north pole.
+/// The unit UV sphere: `u` around +Y from +X (the seam), `v` from the south pole to the north.
 pub fn uv_sphere(slices: u32, stacks: u32) -> MeshData {
-    let mut m = grid(slices, stacks, sphere_point, |u, v| vec2(u * 2.0, v));
+    let mut m = grid(slices, stacks, sphere_point, vec2);
     drop_pole_slivers(&mut m);
     m
 }
@@ -43,13 +43,34 @@ fn sphere_point(u: f32, v: f32) -> (Vec3, Vec3) {
     (n, n)
 }
 
-/// Removes the zero-area triangles the grid makes at the poles.
+/// Removes the zero-area triangles the grid makes at the poles, and the vertices
+/// no triangle uses any more.
 fn drop_pole_slivers(m: &mut MeshData) {
     let p = m.positions.clone();
     m.indices.retain(|t| {
         let [a, b, c] = t.map(|i| p[i as usize]);
         (b - a).cross(c - a).length_squared() > 1e-12
     });
+    let mut remap = vec![u32::MAX; p.len()];
+    let mut kept = 0;
+    for t in &mut m.indices {
+        for i in t.iter_mut() {
+            if remap[*i as usize] == u32::MAX {
+                remap[*i as usize] = kept;
+                kept += 1;
+            }
+            *i = remap[*i as usize];
+        }
+    }
+    let mut out = MeshData { indices: std::mem::take(&mut m.indices), ..Default::default() };
+    let mut order: Vec<(u32, usize)> = remap.iter().enumerate().filter(|(_, &r)| r != u32::MAX).map(|(old, &r)| (r, old)).collect();
+    order.sort_unstable();
+    for (_, old) in order {
+        out.positions.push(m.positions[old]);
+        out.normals.push(m.normals[old]);
+        out.uvs.push(m.uvs[old]);
+    }
+    *m = out;
 }
 
 /// A sphere whose two halves (`x < 0`, `x > 0`) share one UV island, the second
@@ -99,7 +120,7 @@ mod tests {
     /// Faces must wind counter-clockwise seen from outside: the face normal agrees
     /// with the vertex normals, or back-face culling and `glFrontFace` lessons break.
     #[test]
-    fn procedural_meshes_wind_outwards() {
+    fn procedural_meshes_wind_outwards_and_use_every_vertex() {
         for (name, m) in [
             ("uv_sphere", uv_sphere(16, 8)),
             ("mirrored_sphere", mirrored_sphere(16, 8)),
@@ -115,6 +136,9 @@ mod tests {
                 })
                 .count();
             assert_eq!(bad, 0, "{name}: {bad} of {} faces wind inwards", m.indices.len());
+            let mut used = vec![false; m.vertex_count()];
+            m.indices.iter().flatten().for_each(|&i| used[i as usize] = true);
+            assert!(used.iter().all(|&u| u), "{name}: unused vertices");
         }
     }
 }

@@ -46,7 +46,9 @@ pub struct Scene {
 pub fn scene(name: &str, material: Option<Material>) -> Option<Scene> {
     let light = Vec3::new(-0.45, 0.8, 0.4).normalize();
     let bricks = material.unwrap_or(Material::Bricks);
-    let sphere = |mesh: MeshData| Object { mesh, model: Mat4::IDENTITY, uv_scale: Vec2::new(2.0, 1.0), material: bricks };
+    // Bricks repeat twice around the sphere; an object-space map covers it once.
+    let uv_scale = if bricks == Material::SphereObjectSpace { Vec2::ONE } else { Vec2::new(2.0, 1.0) };
+    let sphere = |mesh: MeshData| Object { mesh, model: Mat4::IDENTITY, uv_scale, material: bricks };
     let side = |yaw: f32| OrbitCamera::new(Vec3::ZERO, 2.8, yaw, 0.25);
     // Light from above and slightly in front of the +X side, so the seam is lit.
     let side_light = Vec3::new(0.7, 0.65, 0.3).normalize();
