@@ -31,13 +31,22 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
     let exe = std::env::current_exe().map_err(|e| format!("cannot find the labs binary: {e}"))?;
     let work = opts.out.join("work");
     let _ = std::fs::remove_dir_all(&work);
-    let student_side = if opts.reference { Side::Solution } else { Side::Exercise };
+    let student_side = if opts.reference {
+        Side::Solution
+    } else {
+        Side::Exercise
+    };
     let mut jobs = Vec::new();
     for lab in &opts.labs {
         for probe in registry::probes(lab) {
             for (role, side) in [("reference", Side::Solution), ("student", student_side)] {
                 let dir = work.join(lab).join(role).join(&probe);
-                jobs.push(Job { lab: lab.clone(), probe: probe.clone(), side, dir });
+                jobs.push(Job {
+                    lab: lab.clone(),
+                    probe: probe.clone(),
+                    side,
+                    dir,
+                });
             }
         }
     }
@@ -50,7 +59,10 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
             let load = |role: &str| outcome(&work.join(lab).join(role).join(&probe));
             let (reference, student) = (load("reference"), load("student"));
             if renderer.is_none() {
-                renderer = reference.as_ref().ok().and_then(|(r, _)| r.renderer.clone());
+                renderer = reference
+                    .as_ref()
+                    .ok()
+                    .and_then(|(r, _)| r.renderer.clone());
             }
             tests.extend(registry::grade_probe(
                 lab,
@@ -61,12 +73,16 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
             ));
         }
     }
-    Ok(Results::new(tests, renderer.as_deref().unwrap_or("(no GL test ran)")))
+    Ok(Results::new(
+        tests,
+        renderer.as_deref().unwrap_or("(no GL test ran)"),
+    ))
 }
 
 fn outcome(dir: &Path) -> Result<(Record, PathBuf), Failure> {
     if let Ok(text) = std::fs::read_to_string(dir.join("failure.json")) {
-        return Err(serde_json::from_str(&text).unwrap_or_else(|e| Failure::Crashed(format!("unreadable failure report: {e}"))));
+        return Err(serde_json::from_str(&text)
+            .unwrap_or_else(|e| Failure::Crashed(format!("unreadable failure report: {e}"))));
     }
     match Record::load(dir) {
         Ok(r) => Ok((r, dir.to_path_buf())),
@@ -76,7 +92,8 @@ fn outcome(dir: &Path) -> Result<(Record, PathBuf), Failure> {
 
 /// What the worker's exit status and last lines of stderr say.
 fn crash_reason(dir: &Path) -> String {
-    let status = std::fs::read_to_string(dir.join("status")).unwrap_or_else(|_| "did not start".into());
+    let status =
+        std::fs::read_to_string(dir.join("status")).unwrap_or_else(|_| "did not start".into());
     let stderr = std::fs::read_to_string(dir.join("stderr.txt")).unwrap_or_default();
     let tail: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
     let tail = tail[tail.len().saturating_sub(4)..].join("\n");
@@ -103,7 +120,14 @@ fn run_jobs(exe: &Path, jobs: &[Job], threads: usize, timeout: Duration) {
                 if !std::io::stderr().is_terminal() {
                     continue;
                 }
-                eprint!("\r  grading [{n:>3}/{}] {} {} ({}){:10}", jobs.len(), job.lab, job.probe, job.side.name(), "");
+                eprint!(
+                    "\r  grading [{n:>3}/{}] {} {} ({}){:10}",
+                    jobs.len(),
+                    job.lab,
+                    job.probe,
+                    job.side.name(),
+                    ""
+                );
                 let _ = std::io::stderr().flush();
             });
         }
@@ -118,11 +142,21 @@ fn run_one(exe: &Path, job: &Job, timeout: Duration) -> String {
     if let Err(e) = std::fs::create_dir_all(&job.dir) {
         return format!("cannot create {}: {e}", job.dir.display());
     }
-    let (Ok(out), Ok(err)) = (std::fs::File::create(job.dir.join("stdout.txt")), std::fs::File::create(job.dir.join("stderr.txt"))) else {
+    let (Ok(out), Ok(err)) = (
+        std::fs::File::create(job.dir.join("stdout.txt")),
+        std::fs::File::create(job.dir.join("stderr.txt")),
+    ) else {
         return "cannot create the worker's log files".into();
     };
     let child = Command::new(exe)
-        .args(["worker", &job.lab, &job.probe, "--side", job.side.name(), "--dir"])
+        .args([
+            "worker",
+            &job.lab,
+            &job.probe,
+            "--side",
+            job.side.name(),
+            "--dir",
+        ])
         .arg(&job.dir)
         .env("RUST_BACKTRACE", "0")
         .stdin(Stdio::null())
@@ -181,7 +215,11 @@ pub fn table(results: &Results) -> String {
         }
         let msg = t.output.lines().next().unwrap_or("");
         let room = 80 - 2 - 32 - 1 - 7 - 2;
-        let msg: String = if msg.chars().count() > room { msg.chars().take(room - 1).chain(['…']).collect() } else { msg.into() };
+        let msg: String = if msg.chars().count() > room {
+            msg.chars().take(room - 1).chain(['…']).collect()
+        } else {
+            msg.into()
+        };
         let score = format!("{}/{}", fmt(t.score), fmt(t.max_score));
         let _ = writeln!(out, "  {name:<32} {score:>7}  {msg}");
     }
@@ -213,7 +251,11 @@ pub fn write_json(results: &Results, path: &Path) -> Result<(), String> {
 /// A self-contained HTML report: summary, then each test with its pictures
 /// (relative links to the PNGs beside it).
 pub fn write_report(results: &Results, out: &Path) -> Result<PathBuf, String> {
-    let esc = |s: &str| s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
+    let esc = |s: &str| {
+        s.replace('&', "&amp;")
+            .replace('<', "&lt;")
+            .replace('>', "&gt;")
+    };
     let mut html = format!(
         "<!doctype html><meta charset=utf-8><title>Grade report</title>\
          <style>body{{font-family:sans-serif;margin:2em}}td,th{{padding:4px 8px;vertical-align:top;border-bottom:1px solid #ddd}}\
@@ -232,7 +274,12 @@ pub fn write_report(results: &Results, out: &Path) -> Result<PathBuf, String> {
                 [&p.reference, &p.student, &p.heat_map]
                     .iter()
                     .filter_map(|x| x.as_ref())
-                    .map(|x| format!("<img src=\"{}\">", x.strip_prefix(out).unwrap_or(x).display()))
+                    .map(|x| {
+                        format!(
+                            "<img src=\"{}\">",
+                            x.strip_prefix(out).unwrap_or(x).display()
+                        )
+                    })
                     .collect::<String>()
             })
             .unwrap_or_default();

@@ -11,7 +11,11 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 #[derive(Parser)]
-#[command(name = "labs", version, about = "Real-time rendering labs: run, render, grade and benchmark.\n\nWith no command: a launcher window where there is a display; without one, renders every lab, grades the exercises and writes out/.")]
+#[command(
+    name = "labs",
+    version,
+    about = "Real-time rendering labs: run, render, grade and benchmark.\n\nWith no command: a launcher window where there is a display; without one, renders every lab, grades the exercises and writes out/."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Cmd>,
@@ -81,8 +85,16 @@ enum Cmd {
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("`{s}` is not WIDTHxHEIGHT, e.g. 512x512"))?;
-    let p = |v: &str| v.trim().parse::<u32>().ok().filter(|&n| (1..=8192).contains(&n)).ok_or_else(|| format!("`{v}` in `{s}` is not a size from 1 to 8192"));
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("`{s}` is not WIDTHxHEIGHT, e.g. 512x512"))?;
+    let p = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .ok()
+            .filter(|&n| (1..=8192).contains(&n))
+            .ok_or_else(|| format!("`{v}` in `{s}` is not a size from 1 to 8192"))
+    };
     Ok((p(w)?, p(h)?))
 }
 
@@ -102,13 +114,36 @@ fn main() -> ExitCode {
             list();
             Ok(())
         }
-        Some(Cmd::Run { lab, solution }) => registry::lab(&lab).and_then(|l| registry::run_window(l.name, side(solution))),
-        Some(Cmd::Render { lab, solution, scene, size, out }) => registry::lab(&lab).and_then(|l| render(l.name, side(solution), scene.as_deref(), size, &out)),
-        Some(Cmd::Grade { labs, reference, json, out, jobs, timeout }) => grade_cmd(labs, reference, json, out, jobs, timeout),
-        Some(Cmd::Bench { lab, out }) => registry::lab(&lab).and_then(|l| registry::bench(l.name, &out)),
-        Some(Cmd::Worker { lab, probe, side, dir }) => {
-            Side::parse(&side).ok_or_else(|| format!("--side must be exercise or solution, not `{side}`")).and_then(|s| worker::main(&lab, &probe, s, &dir))
+        Some(Cmd::Run { lab, solution }) => {
+            registry::lab(&lab).and_then(|l| registry::run_window(l.name, side(solution)))
         }
+        Some(Cmd::Render {
+            lab,
+            solution,
+            scene,
+            size,
+            out,
+        }) => registry::lab(&lab)
+            .and_then(|l| render(l.name, side(solution), scene.as_deref(), size, &out)),
+        Some(Cmd::Grade {
+            labs,
+            reference,
+            json,
+            out,
+            jobs,
+            timeout,
+        }) => grade_cmd(labs, reference, json, out, jobs, timeout),
+        Some(Cmd::Bench { lab, out }) => {
+            registry::lab(&lab).and_then(|l| registry::bench(l.name, &out))
+        }
+        Some(Cmd::Worker {
+            lab,
+            probe,
+            side,
+            dir,
+        }) => Side::parse(&side)
+            .ok_or_else(|| format!("--side must be exercise or solution, not `{side}`"))
+            .and_then(|s| worker::main(&lab, &probe, s, &dir)),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -121,12 +156,25 @@ fn main() -> ExitCode {
 
 fn list() {
     for l in framework::labs::ALL {
-        let state = if l.implemented { "" } else { "  (not implemented yet)" };
-        println!("{:<24} {}{state}\n{:<24} slides: {}", l.name, l.title, "", l.slides);
+        let state = if l.implemented {
+            ""
+        } else {
+            "  (not implemented yet)"
+        };
+        println!(
+            "{:<24} {}{state}\n{:<24} slides: {}",
+            l.name, l.title, "", l.slides
+        );
     }
 }
 
-fn render(lab: &str, side: Side, scene: Option<&str>, size: (u32, u32), out: &std::path::Path) -> Result<(), String> {
+fn render(
+    lab: &str,
+    side: Side,
+    scene: Option<&str>,
+    size: (u32, u32),
+    out: &std::path::Path,
+) -> Result<(), String> {
     let ctx = framework::context::HeadlessContext::new().map_err(|e| e.0)?;
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let scenes: Vec<&str> = match scene {
@@ -137,7 +185,8 @@ fn render(lab: &str, side: Side, scene: Option<&str>, size: (u32, u32), out: &st
     for s in scenes {
         let (img, notes) = registry::render(lab, side, s, &ctx, size)?;
         let file = format!("{lab}.{s}.{}.png", side.name());
-        img.save(out.join(&file)).map_err(|e| format!("{}: {e}", out.join(&file).display()))?;
+        img.save(out.join(&file))
+            .map_err(|e| format!("{}: {e}", out.join(&file).display()))?;
         for n in &notes {
             eprintln!("note: {s}: {n}");
         }
@@ -149,28 +198,59 @@ fn render(lab: &str, side: Side, scene: Option<&str>, size: (u32, u32), out: &st
         "gl_renderer": ctx.renderer, "gl_version": ctx.version, "scenes": entries,
     });
     let path = out.join("render.json");
-    std::fs::write(&path, serde_json::to_string_pretty(&meta).expect("json")).map_err(|e| format!("{}: {e}", path.display()))
+    std::fs::write(&path, serde_json::to_string_pretty(&meta).expect("json"))
+        .map_err(|e| format!("{}: {e}", path.display()))
 }
 
-fn grade_cmd(labs: Vec<String>, reference: bool, json: Option<PathBuf>, out: PathBuf, jobs: Option<usize>, timeout: u64) -> Result<(), String> {
+fn grade_cmd(
+    labs: Vec<String>,
+    reference: bool,
+    json: Option<PathBuf>,
+    out: PathBuf,
+    jobs: Option<usize>,
+    timeout: u64,
+) -> Result<(), String> {
     let labs = if labs.is_empty() {
-        registry::implemented().map(|l| l.name.to_string()).collect()
+        registry::implemented()
+            .map(|l| l.name.to_string())
+            .collect()
     } else {
-        labs.iter().map(|l| registry::lab(l).map(|i| i.name.to_string())).collect::<Result<_, _>>()?
+        labs.iter()
+            .map(|l| registry::lab(l).map(|i| i.name.to_string()))
+            .collect::<Result<_, _>>()?
     };
     let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(2, |n| n.get()));
-    let opts = grade::Options { labs, reference, jobs, out: out.clone(), timeout: Duration::from_secs(timeout) };
+    let opts = grade::Options {
+        labs,
+        reference,
+        jobs,
+        out: out.clone(),
+        timeout: Duration::from_secs(timeout),
+    };
     let results = grade::grade(&opts)?;
     let json = json.unwrap_or_else(|| out.join("results.json"));
     grade::write_json(&results, &json)?;
     let report = grade::write_report(&results, &out)?;
     // A closed pipe (`labs grade | head`) is not an error: the files are written.
-    let summary = format!("{}wrote {} and {}\n", grade::table(&results), json.display(), report.display());
+    let summary = format!(
+        "{}wrote {} and {}\n",
+        grade::table(&results),
+        json.display(),
+        report.display()
+    );
     let _ = std::io::Write::write_all(&mut std::io::stdout(), summary.as_bytes());
     if reference {
         let failed = grade::failures(&results);
         if !failed.is_empty() {
-            return Err(format!("the reference solutions fail {} tests: {}", failed.len(), failed.iter().map(|t| t.name.as_str()).collect::<Vec<_>>().join(", ")));
+            return Err(format!(
+                "the reference solutions fail {} tests: {}",
+                failed.len(),
+                failed
+                    .iter()
+                    .map(|t| t.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ));
         }
     }
     Ok(())
@@ -178,14 +258,23 @@ fn grade_cmd(labs: Vec<String>, reference: bool, json: Option<PathBuf>, out: Pat
 
 /// `cargo run --release`: a launcher with a display, else the headless tour.
 fn default_main() -> Result<(), String> {
-    let has_display = ["DISPLAY", "WAYLAND_DISPLAY"].iter().any(|v| std::env::var_os(v).is_some_and(|x| !x.is_empty()));
+    let has_display = ["DISPLAY", "WAYLAND_DISPLAY"]
+        .iter()
+        .any(|v| std::env::var_os(v).is_some_and(|x| !x.is_empty()));
     if has_display {
-        return framework::window::launcher(registry::implemented().map(|l| l.name).collect()).map_err(|e| e.0);
+        return framework::window::launcher(registry::implemented().map(|l| l.name).collect())
+            .map_err(|e| e.0);
     }
     println!("No display (neither DISPLAY nor WAYLAND_DISPLAY is set): rendering every lab headlessly and grading the exercises into out/.");
     for lab in registry::implemented() {
         for s in [Side::Solution, Side::Exercise] {
-            render(lab.name, s, None, (512, 512), &PathBuf::from("out/render").join(lab.name))?;
+            render(
+                lab.name,
+                s,
+                None,
+                (512, 512),
+                &PathBuf::from("out/render").join(lab.name),
+            )?;
         }
     }
     grade_cmd(vec![], false, None, PathBuf::from("out/grade"), None, 60)?;

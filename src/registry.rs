@@ -40,10 +40,17 @@ fn normal_mapping(side: Side) -> &'static dyn nm::Tasks {
 pub fn lab(name: &str) -> Result<&'static framework::labs::LabInfo, String> {
     match framework::labs::find(name) {
         Some(l) if l.implemented => Ok(l),
-        Some(l) => Err(format!("lab `{}` is not implemented yet (see `labs list`)", l.name)),
+        Some(l) => Err(format!(
+            "lab `{}` is not implemented yet (see `labs list`)",
+            l.name
+        )),
         None => Err(format!(
             "no lab `{name}`; the labs are: {}",
-            framework::labs::ALL.iter().map(|l| l.name).collect::<Vec<_>>().join(", ")
+            framework::labs::ALL
+                .iter()
+                .map(|l| l.name)
+                .collect::<Vec<_>>()
+                .join(", ")
         )),
     }
 }
@@ -60,13 +67,32 @@ pub fn scenes(lab: &str) -> &'static [&'static str] {
 }
 
 /// Renders one scene leniently (a skeleton's unfinished tasks become notes).
-pub fn render(lab: &str, side: Side, scene: &str, gl: &Context, size: (u32, u32)) -> Result<(image::RgbaImage, Vec<String>), String> {
+pub fn render(
+    lab: &str,
+    side: Side,
+    scene: &str,
+    gl: &Context,
+    size: (u32, u32),
+) -> Result<(image::RgbaImage, Vec<String>), String> {
     match lab {
         "normal_mapping" => {
-            let s = nm::render::scene(scene, None).ok_or_else(|| format!("lab {lab} has no scene `{scene}`; its scenes: {}", scenes(lab).join(", ")))?;
-            let (img, prepared) = nm::render::render(gl, normal_mapping(side), &s, size, false).map_err(|f| f.message())?;
+            let s = nm::render::scene(scene, None).ok_or_else(|| {
+                format!(
+                    "lab {lab} has no scene `{scene}`; its scenes: {}",
+                    scenes(lab).join(", ")
+                )
+            })?;
+            let (img, prepared) = nm::render::render(gl, normal_mapping(side), &s, size, false)
+                .map_err(|f| f.message())?;
             let mut notes = prepared.notes;
-            notes.extend(prepared.todos.iter().map(|t| format!("`{}` not implemented yet ({}:{})", t.task, framework::assets::display(&t.file), t.line)));
+            notes.extend(prepared.todos.iter().map(|t| {
+                format!(
+                    "`{}` not implemented yet ({}:{})",
+                    t.task,
+                    framework::assets::display(&t.file),
+                    t.line
+                )
+            }));
             Ok((img, notes))
         }
         _ => Err(format!("lab {lab} cannot render")),
@@ -88,16 +114,33 @@ pub fn probe_needs_gl(lab: &str, probe: &str) -> bool {
 }
 
 /// Runs student (or solution) code: only ever called in a worker process.
-pub fn run_probe(lab: &str, side: Side, probe: &str, gl: Option<&Context>, dir: &Path) -> Result<Record, Failure> {
+pub fn run_probe(
+    lab: &str,
+    side: Side,
+    probe: &str,
+    gl: Option<&Context>,
+    dir: &Path,
+) -> Result<Record, Failure> {
     match lab {
-        "normal_mapping" => nm::probes::run(probe, normal_mapping(side), normal_mapping(Side::Solution), gl, dir),
+        "normal_mapping" => nm::probes::run(
+            probe,
+            normal_mapping(side),
+            normal_mapping(Side::Solution),
+            gl,
+            dir,
+        ),
         _ => Err(Failure::Error(format!("no lab `{lab}`"))),
     }
 }
 
-
 /// Compares records: runs no student code.
-pub fn grade_probe(lab: &str, probe: &str, reference: Result<(&Record, &Path), &Failure>, student: Result<(&Record, &Path), &Failure>, out: &Path) -> Vec<TestResult> {
+pub fn grade_probe(
+    lab: &str,
+    probe: &str,
+    reference: Result<(&Record, &Path), &Failure>,
+    student: Result<(&Record, &Path), &Failure>,
+    out: &Path,
+) -> Vec<TestResult> {
     match lab {
         "normal_mapping" => nm::grade::grade(probe, reference, student, out),
         _ => vec![],
@@ -113,7 +156,9 @@ pub fn bench(lab: &str, out: &Path) -> Result<(), String> {
 
 pub fn run_window(lab: &str, side: Side) -> Result<(), String> {
     match lab {
-        "normal_mapping" => nm::app::run(normal_mapping(side), normal_mapping(Side::Solution)).map_err(|e| e.0),
+        "normal_mapping" => {
+            nm::app::run(normal_mapping(side), normal_mapping(Side::Solution)).map_err(|e| e.0)
+        }
         _ => Err(format!("lab {lab} has no window yet")),
     }
 }

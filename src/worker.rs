@@ -18,12 +18,15 @@ pub fn main(lab: &str, probe: &str, side: Side, dir: &Path) -> Result<(), String
     };
     let gl = ctx.as_deref();
     match registry::run_probe(lab, side, probe, gl, dir) {
-        Ok(record) => record.save(dir).map_err(|e| format!("cannot write the record: {e}")),
+        Ok(record) => record
+            .save(dir)
+            .map_err(|e| format!("cannot write the record: {e}")),
         Err(f) => write_failure(dir, &f),
     }
 }
 
 fn write_failure(dir: &Path, f: &Failure) -> Result<(), String> {
     let text = serde_json::to_string(f).map_err(|e| e.to_string())?;
-    std::fs::write(dir.join("failure.json"), text).map_err(|e| format!("cannot write the failure: {e}"))
+    std::fs::write(dir.join("failure.json"), text)
+        .map_err(|e| format!("cannot write the failure: {e}"))
 }

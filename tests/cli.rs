@@ -8,8 +8,15 @@ use std::path::Path;
 use std::process::Command;
 
 fn labs(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_labs")).args(args).output().expect("run labs");
-    (out.status.success(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+    let out = Command::new(env!("CARGO_BIN_EXE_labs"))
+        .args(args)
+        .output()
+        .expect("run labs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
 }
 
 fn results(path: &Path) -> Value {
@@ -20,7 +27,16 @@ fn results(path: &Path) -> Value {
 fn cli_list_names_all_eight_labs() {
     let (ok, out, _) = labs(&["list"]);
     assert!(ok);
-    for lab in ["normal_mapping", "normal_map_generation", "relief_mapping", "planar_mirror", "environment_mapping", "dynamic_reflections", "refraction", "glossy_reflections"] {
+    for lab in [
+        "normal_mapping",
+        "normal_map_generation",
+        "relief_mapping",
+        "planar_mirror",
+        "environment_mapping",
+        "dynamic_reflections",
+        "refraction",
+        "glossy_reflections",
+    ] {
         assert!(out.contains(lab), "`labs list` lacks {lab}:\n{out}");
     }
     assert_eq!(out.matches("not implemented yet").count(), 7, "{out}");
@@ -29,7 +45,15 @@ fn cli_list_names_all_eight_labs() {
 #[test]
 fn cli_render_writes_pngs_and_names_the_renderer() {
     let dir = common::scratch("cli_render");
-    let (ok, _, err) = labs(&["render", "normal_mapping", "--solution", "--size", "128x96", "--out", dir.to_str().unwrap()]);
+    let (ok, _, err) = labs(&[
+        "render",
+        "normal_mapping",
+        "--solution",
+        "--size",
+        "128x96",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
     assert!(ok, "{err}");
     let meta = results(&dir.join("render.json"));
     assert!(!meta["gl_renderer"].as_str().unwrap().is_empty());
@@ -40,7 +64,14 @@ fn cli_render_writes_pngs_and_names_the_renderer() {
         assert_eq!((img.width(), img.height()), (128, 96));
     }
     // The skeleton renders too, without a crash, and says what is missing.
-    let (ok, _, err) = labs(&["render", "normal_mapping", "--scene", "uv_seam", "--out", dir.to_str().unwrap()]);
+    let (ok, _, err) = labs(&[
+        "render",
+        "normal_mapping",
+        "--scene",
+        "uv_seam",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
     assert!(ok && err.contains("triangle_tangent"), "{err}");
 }
 
@@ -49,8 +80,22 @@ fn cli_bad_input_is_an_error_not_a_panic() {
     for args in [
         vec!["render", "no_such_lab", "--out", "/tmp/x"],
         vec!["render", "planar_mirror", "--out", "/tmp/x"],
-        vec!["render", "normal_mapping", "--size", "12xq", "--out", "/tmp/x"],
-        vec!["render", "normal_mapping", "--scene", "nope", "--out", "/tmp/x"],
+        vec![
+            "render",
+            "normal_mapping",
+            "--size",
+            "12xq",
+            "--out",
+            "/tmp/x",
+        ],
+        vec![
+            "render",
+            "normal_mapping",
+            "--scene",
+            "nope",
+            "--out",
+            "/tmp/x",
+        ],
     ] {
         let (ok, _, err) = labs(&args);
         assert!(!ok, "{args:?} succeeded");
@@ -73,16 +118,31 @@ fn cli_grade_reference_scores_full_marks_and_is_deterministic() {
         assert!(tests.len() >= 14);
         assert_eq!(r["score"].as_f64().unwrap(), max, "{stdout}");
         assert!(out.join("report.html").is_file());
-        runs.push(tests.iter().map(|t| (t["name"].clone(), t["score"].clone(), t["output"].clone())).collect::<Vec<_>>());
+        runs.push(
+            tests
+                .iter()
+                .map(|t| (t["name"].clone(), t["score"].clone(), t["output"].clone()))
+                .collect::<Vec<_>>(),
+        );
     }
-    assert!(runs.windows(2).all(|w| w[0] == w[1]), "three gradings of the solutions differ");
+    assert!(
+        runs.windows(2).all(|w| w[0] == w[1]),
+        "three gradings of the solutions differ"
+    );
 }
 
 #[test]
 fn cli_grade_skeleton_scores_zero_and_names_each_task() {
     let dir = common::scratch("cli_grade_skeleton");
     let json = dir.join("r.json");
-    let (ok, stdout, err) = labs(&["grade", "normal_mapping", "--out", dir.to_str().unwrap(), "--json", json.to_str().unwrap()]);
+    let (ok, stdout, err) = labs(&[
+        "grade",
+        "normal_mapping",
+        "--out",
+        dir.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+    ]);
     assert!(ok, "{stdout}\n{err}");
     let r = results(&json);
     assert_eq!(r["score"].as_f64().unwrap(), 0.0);
@@ -93,9 +153,24 @@ fn cli_grade_skeleton_scores_zero_and_names_each_task() {
         assert_eq!(t["visibility"], "visible");
     }
     let text = serde_json::to_string(tests).unwrap();
-    for task in ["triangle_tangent", "accumulate_vertex_frames", "gram_schmidt", "handedness", "bitangent", "encode_normal", "decode_normal", "shading_normal"] {
+    for task in [
+        "triangle_tangent",
+        "accumulate_vertex_frames",
+        "gram_schmidt",
+        "handedness",
+        "bitangent",
+        "encode_normal",
+        "decode_normal",
+        "shading_normal",
+    ] {
         assert!(text.contains(task), "no message names {task}");
     }
-    let wide: Vec<&str> = stdout.lines().filter(|l| !l.starts_with("wrote ") && l.chars().count() > 80).collect();
-    assert!(wide.is_empty(), "table lines wider than 80 columns: {wide:?}");
+    let wide: Vec<&str> = stdout
+        .lines()
+        .filter(|l| !l.starts_with("wrote ") && l.chars().count() > 80)
+        .collect();
+    assert!(
+        wide.is_empty(),
+        "table lines wider than 80 columns: {wide:?}"
+    );
 }

@@ -13,7 +13,10 @@ use normal_mapping_solution::Solution;
 
 fn render_with(gl: &framework::Context, scene: &str, material: Material) -> image::RgbaImage {
     let s = render::scene(scene, Some(material)).unwrap();
-    render::render(gl, &Solution, &s, (256, 256), true).map_err(|f| f.message()).unwrap().0
+    render::render(gl, &Solution, &s, (256, 256), true)
+        .map_err(|f| f.message())
+        .unwrap()
+        .0
 }
 
 /// A flat map decodes to exactly (0, 0, 1), so (T' B' N)(0, 0, 1) = N: the picture
@@ -27,7 +30,11 @@ fn normal_mapping_flat_map_renders_like_no_map() {
         let flat = render_with(&gl, scene, Material::FlatFloat);
         let diff = compare::max_abs_diff(&plain, &flat);
         let (stats, _) = compare::flip(&plain, &flat);
-        assert!(diff <= 1, "{scene}: flat map differs from no map by {diff} levels ({} pixels differ)", stats.differing_pixels);
+        assert!(
+            diff <= 1,
+            "{scene}: flat map differs from no map by {diff} levels ({} pixels differ)",
+            stats.differing_pixels
+        );
     }
 }
 
@@ -41,7 +48,10 @@ fn normal_mapping_object_space_map_of_own_normals_matches_vertex_normals() {
     let plain = render_with(&gl, "uv_seam", Material::Plain);
     let object = render_with(&gl, "uv_seam", Material::SphereObjectSpace);
     let (stats, _) = compare::flip(&plain, &object);
-    assert!(stats.mean < 0.01 && stats.p99 < 0.1, "object-space map vs vertex normals: {stats:?}");
+    assert!(
+        stats.mean < 0.01 && stats.p99 < 0.1,
+        "object-space map vs vertex normals: {stats:?}"
+    );
     // And the brick map is not mistaken for either: the test can fail.
     let bricks = render_with(&gl, "uv_seam", Material::Bricks);
     assert!(compare::flip(&plain, &bricks).0.mean > 0.03);
@@ -56,14 +66,22 @@ fn normal_mapping_plain_material_has_no_tangent_attribute() {
     let plain = render::mesh_program(&gl, &Solution, 0).unwrap();
     let mapped = render::mesh_program(&gl, &Solution, 1).unwrap();
     unsafe {
-        assert_eq!(gl.get_attrib_location(plain.raw, "a_tangent"), None, "plain program declares a_tangent");
+        assert_eq!(
+            gl.get_attrib_location(plain.raw, "a_tangent"),
+            None,
+            "plain program declares a_tangent"
+        );
         assert_eq!(gl.get_attrib_location(mapped.raw, "a_tangent"), Some(3));
         assert!(gl.get_uniform_location(plain.raw, "u_normal_map").is_none());
     }
 }
 
 fn angle_deg(a: Vec3, b: Vec3) -> f32 {
-    a.normalize().dot(b.normalize()).clamp(-1.0, 1.0).acos().to_degrees()
+    a.normalize()
+        .dot(b.normalize())
+        .clamp(-1.0, 1.0)
+        .acos()
+        .to_degrees()
 }
 
 /// The lecture's frames against MikkTSpace on the shipped meshes: same handedness
@@ -88,8 +106,14 @@ fn normal_mapping_tangents_agree_with_mikktspace() {
         }
         angles.sort_by(f32::total_cmp);
         let p99 = angles[(angles.len() - 1) * 99 / 100];
-        assert_eq!(sign_mismatch, 0, "{name}: {sign_mismatch} vertices of other handedness than MikkTSpace");
-        assert!(p99 < 2.0, "{name}: 99th percentile angle to MikkTSpace {p99:.3}°");
+        assert_eq!(
+            sign_mismatch, 0,
+            "{name}: {sign_mismatch} vertices of other handedness than MikkTSpace"
+        );
+        assert!(
+            p99 < 2.0,
+            "{name}: 99th percentile angle to MikkTSpace {p99:.3}°"
+        );
         assert_eq!(ours.fallback_vertices, 0, "{name}");
     }
 }
@@ -101,7 +125,8 @@ fn nasty_mesh(rng: &mut Rng) -> MeshData {
     let n = 4 + rng.below(20);
     let mut m = MeshData::default();
     for _ in 0..n {
-        m.positions.push(rng.vec3(-1.0, 1.0) * scale + Vec3::splat(scale * 3.0));
+        m.positions
+            .push(rng.vec3(-1.0, 1.0) * scale + Vec3::splat(scale * 3.0));
         m.normals.push(rng.unit());
         m.uvs.push(match rng.below(4) {
             0 => Vec2::splat(0.5),
@@ -112,7 +137,15 @@ fn nasty_mesh(rng: &mut Rng) -> MeshData {
         let a = rng.below(n) as u32;
         let b = rng.below(n) as u32;
         // A sliver: the third corner almost on the first edge.
-        m.indices.push([a, b, if rng.below(5) == 0 { a } else { rng.below(n) as u32 }]);
+        m.indices.push([
+            a,
+            b,
+            if rng.below(5) == 0 {
+                a
+            } else {
+                rng.below(n) as u32
+            },
+        ]);
     }
     match rng.below(6) {
         0 => m.positions[0] = Vec3::NAN,
@@ -138,14 +171,25 @@ fn normal_mapping_stress_degenerate_meshes_give_unit_orthogonal_frames() {
         for (v, t) in frames.tangents.iter().enumerate() {
             let n = mesh.normals[v].normalize_or_zero();
             assert!(t.is_finite(), "mesh {meshes}, vertex {v}: {t:?}");
-            assert!((t.truncate().length() - 1.0).abs() < 1e-4, "mesh {meshes}, vertex {v}: |T'| = {}", t.truncate().length());
+            assert!(
+                (t.truncate().length() - 1.0).abs() < 1e-4,
+                "mesh {meshes}, vertex {v}: |T'| = {}",
+                t.truncate().length()
+            );
             assert!(t.w == 1.0 || t.w == -1.0, "w = {}", t.w);
             if n != Vec3::ZERO {
-                assert!(t.truncate().dot(n).abs() < 1e-3, "mesh {meshes}, vertex {v}: T'·N = {}", t.truncate().dot(n));
+                assert!(
+                    t.truncate().dot(n).abs() < 1e-3,
+                    "mesh {meshes}, vertex {v}: T'·N = {}",
+                    t.truncate().dot(n)
+                );
             }
         }
     }
     // The generator does make degenerate cases: the repairs above really happened.
-    assert!(fallbacks > 100 && degenerate > 1000, "{fallbacks} fallback vertices, {degenerate} degenerate faces");
+    assert!(
+        fallbacks > 100 && degenerate > 1000,
+        "{fallbacks} fallback vertices, {degenerate} degenerate faces"
+    );
     let _ = Vec4::ZERO;
 }

@@ -34,7 +34,12 @@ impl Tasks for Mutant {
             _ => r,
         }
     }
-    fn accumulate_vertex_frames(&self, n: usize, tris: &[[u32; 3]], f: &[Option<(Vec3, Vec3)>]) -> Vec<(Vec3, Vec3)> {
+    fn accumulate_vertex_frames(
+        &self,
+        n: usize,
+        tris: &[[u32; 3]],
+        f: &[Option<(Vec3, Vec3)>],
+    ) -> Vec<(Vec3, Vec3)> {
         Solution.accumulate_vertex_frames(n, tris, f)
     }
     fn gram_schmidt(&self, n: Vec3, t: Vec3, b: Vec3) -> (Vec3, Vec3) {
@@ -59,7 +64,9 @@ impl Tasks for Mutant {
     }
     fn encode_normal(&self, n: Vec3) -> [u8; 3] {
         match self.0 {
-            Rust::EncodeTruncatesWithoutRemap => (n.clamp(Vec3::ZERO, Vec3::ONE) * 255.0).to_array().map(|c| c as u8),
+            Rust::EncodeTruncatesWithoutRemap => (n.clamp(Vec3::ZERO, Vec3::ONE) * 255.0)
+                .to_array()
+                .map(|c| c as u8),
             _ => Solution.encode_normal(n),
         }
     }
@@ -69,28 +76,66 @@ impl Tasks for Mutant {
 }
 
 fn failed(results: &[TestResult]) -> Vec<String> {
-    results.iter().filter(|t| !t.passed()).map(|t| t.name.trim_start_matches("normal_mapping.").to_string()).collect()
+    results
+        .iter()
+        .filter(|t| !t.passed())
+        .map(|t| t.name.trim_start_matches("normal_mapping.").to_string())
+        .collect()
 }
 
 /// `expected`: prefixes of the tests that must fail; every other test must pass.
 fn check(label: &str, results: &[TestResult], expected: &[&str], hint: &str) {
     let failed = failed(results);
-    let unexpected: Vec<&String> = failed.iter().filter(|f| !expected.iter().any(|e| f.starts_with(e))).collect();
-    let missed: Vec<&&str> = expected.iter().filter(|e| !failed.iter().any(|f| f.starts_with(**e))).collect();
+    let unexpected: Vec<&String> = failed
+        .iter()
+        .filter(|f| !expected.iter().any(|e| f.starts_with(e)))
+        .collect();
+    let missed: Vec<&&str> = expected
+        .iter()
+        .filter(|e| !failed.iter().any(|f| f.starts_with(**e)))
+        .collect();
     assert!(unexpected.is_empty() && missed.is_empty(), "{label}: failed {failed:?}; expected failures {expected:?}; unexpected {unexpected:?}; not caught {missed:?}");
-    let messages: String = results.iter().filter(|t| !t.passed()).map(|t| t.output.as_str()).collect::<Vec<_>>().join("\n");
-    assert!(messages.contains(hint), "{label}: no message mentions `{hint}`:\n{messages}");
+    let messages: String = results
+        .iter()
+        .filter(|t| !t.passed())
+        .map(|t| t.output.as_str())
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert!(
+        messages.contains(hint),
+        "{label}: no message mentions `{hint}`:\n{messages}"
+    );
 }
 
 #[test]
 fn normal_mapping_mistakes_rust() {
     let (_lock, gl) = common::gl();
     let cases: [(Rust, &[&str], &str); 5] = [
-        (Rust::HandednessAlwaysPlus, &["tangent.handedness", "scene.end_to_end.mirrored_uv"], "handedness m"),
-        (Rust::GramSchmidtSkipped, &["tangent.gram_schmidt"], "not orthonormal"),
-        (Rust::SlideErratumNorm, &["tangent.gram_schmidt"], "instead of ‖T'‖²"),
-        (Rust::DeterminantNotInverted, &["tangent.per_face"], "cases differ"),
-        (Rust::EncodeTruncatesWithoutRemap, &["storage.encode", "scene.end_to_end"], "channels off by more than one level"),
+        (
+            Rust::HandednessAlwaysPlus,
+            &["tangent.handedness", "scene.end_to_end.mirrored_uv"],
+            "handedness m",
+        ),
+        (
+            Rust::GramSchmidtSkipped,
+            &["tangent.gram_schmidt"],
+            "not orthonormal",
+        ),
+        (
+            Rust::SlideErratumNorm,
+            &["tangent.gram_schmidt"],
+            "instead of ‖T'‖²",
+        ),
+        (
+            Rust::DeterminantNotInverted,
+            &["tangent.per_face"],
+            "cases differ",
+        ),
+        (
+            Rust::EncodeTruncatesWithoutRemap,
+            &["storage.encode", "scene.end_to_end"],
+            "channels off by more than one level",
+        ),
     ];
     for (mistake, expected, hint) in cases {
         let dir = common::scratch(&format!("mistake_{mistake:?}"));
@@ -104,15 +149,47 @@ fn normal_mapping_mistakes_glsl() {
     let (_lock, gl) = common::gl();
     let root = framework::assets::root().join("tests/fixtures/normal_mapping/mistakes");
     let cases: [(&str, &[&str], &str); 5] = [
-        ("decode_without_remap", &["storage.decode", "shading.normal", "shading.fragment", "scene.end_to_end"], "NaN"),
-        ("decode_without_normalize", &["storage.decode"], "renormalise after the remap"),
-        ("tangent_space_as_view_space", &["shading.normal", "shading.fragment", "scene.end_to_end"], "transform it to object, then view space"),
-        ("bitangent_sign_ignored", &["shading.normal", "shading.fragment.mirrored_uv", "scene.end_to_end.mirrored_uv"], "ignores the handedness"),
-        ("no_renormalisation", &["shading.normal"], "renormalise them first"),
+        (
+            "decode_without_remap",
+            &[
+                "storage.decode",
+                "shading.normal",
+                "shading.fragment",
+                "scene.end_to_end",
+            ],
+            "NaN",
+        ),
+        (
+            "decode_without_normalize",
+            &["storage.decode"],
+            "renormalise after the remap",
+        ),
+        (
+            "tangent_space_as_view_space",
+            &["shading.normal", "shading.fragment", "scene.end_to_end"],
+            "transform it to object, then view space",
+        ),
+        (
+            "bitangent_sign_ignored",
+            &[
+                "shading.normal",
+                "shading.fragment.mirrored_uv",
+                "scene.end_to_end.mirrored_uv",
+            ],
+            "ignores the handedness",
+        ),
+        (
+            "no_renormalisation",
+            &["shading.normal"],
+            "renormalise them first",
+        ),
     ];
     for (name, expected, hint) in cases {
         let dir = common::scratch(&format!("mistake_{name}"));
-        let side = WithGlsl { rust: &Solution, glsl: root.join(name) };
+        let side = WithGlsl {
+            rust: &Solution,
+            glsl: root.join(name),
+        };
         let results = grade_in_process(&gl, &side, &Solution, &dir);
         check(name, &results, expected, hint);
     }

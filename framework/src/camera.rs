@@ -15,7 +15,13 @@ pub struct OrbitCamera {
 
 impl OrbitCamera {
     pub fn new(target: Vec3, distance: f32, yaw: f32, pitch: f32) -> Self {
-        Self { target, distance, yaw, pitch, fov_y: 45f32.to_radians() }
+        Self {
+            target,
+            distance,
+            yaw,
+            pitch,
+            fov_y: 45f32.to_radians(),
+        }
     }
 
     pub fn eye(&self) -> Vec3 {

@@ -21,7 +21,11 @@ fn rgb(img: &RgbaImage) -> Vec<u8> {
 /// FLIP at nv-flip's default viewing distance (67 pixels per degree), and the
 /// error map as a magma-coloured heat map for reports.
 pub fn flip(reference: &RgbaImage, test: &RgbaImage) -> (FlipStats, RgbImage) {
-    assert_eq!(reference.dimensions(), test.dimensions(), "FLIP needs images of one size");
+    assert_eq!(
+        reference.dimensions(),
+        test.dimensions(),
+        "FLIP needs images of one size"
+    );
     let (w, h) = reference.dimensions();
     let a = nv_flip::FlipImageRgb8::with_data(w, h, &rgb(reference));
     let b = nv_flip::FlipImageRgb8::with_data(w, h, &rgb(test));
@@ -29,7 +33,11 @@ pub fn flip(reference: &RgbaImage, test: &RgbaImage) -> (FlipStats, RgbImage) {
     let heat = map.apply_color_lut(&nv_flip::magma_lut());
     let heat = RgbImage::from_raw(w, h, heat.to_vec()).expect("FLIP keeps the size");
     let mut values = map.to_vec();
-    let differing_pixels = reference.pixels().zip(test.pixels()).filter(|(p, q)| p.0[..3] != q.0[..3]).count();
+    let differing_pixels = reference
+        .pixels()
+        .zip(test.pixels())
+        .filter(|(p, q)| p.0[..3] != q.0[..3])
+        .count();
     (stats_of(&mut values, differing_pixels), heat)
 }
 
@@ -38,19 +46,34 @@ fn stats_of(values: &mut [f32], differing_pixels: usize) -> FlipStats {
     let n = values.len().max(1);
     let mean = values.iter().map(|&v| v as f64).sum::<f64>() / n as f64;
     let p99 = values[((n - 1) as f64 * 0.99).round() as usize];
-    FlipStats { mean: mean as f32, p99, max: *values.last().unwrap_or(&0.0), differing_pixels }
+    FlipStats {
+        mean: mean as f32,
+        p99,
+        max: *values.last().unwrap_or(&0.0),
+        differing_pixels,
+    }
 }
 
 /// Peak signal-to-noise ratio over RGB in dB; infinite for identical images.
 pub fn psnr(reference: &RgbaImage, test: &RgbaImage) -> f64 {
     let (a, b) = (rgb(reference), rgb(test));
-    let mse = a.iter().zip(&b).map(|(&x, &y)| (x as f64 - y as f64).powi(2)).sum::<f64>() / a.len().max(1) as f64;
+    let mse = a
+        .iter()
+        .zip(&b)
+        .map(|(&x, &y)| (x as f64 - y as f64).powi(2))
+        .sum::<f64>()
+        / a.len().max(1) as f64;
     10.0 * (255.0f64 * 255.0 / mse).log10()
 }
 
 /// The largest per-channel difference over RGB, in 8-bit levels.
 pub fn max_abs_diff(reference: &RgbaImage, test: &RgbaImage) -> u8 {
-    reference.pixels().zip(test.pixels()).flat_map(|(p, q)| (0..3).map(move |c| p[c].abs_diff(q[c]))).max().unwrap_or(0)
+    reference
+        .pixels()
+        .zip(test.pixels())
+        .flat_map(|(p, q)| (0..3).map(move |c| p[c].abs_diff(q[c])))
+        .max()
+        .unwrap_or(0)
 }
 
 /// Reference, test and heat map side by side, for a report or a slide.
@@ -72,7 +95,9 @@ mod tests {
 
     #[test]
     fn identical_images_have_zero_flip_and_a_changed_one_does_not() {
-        let a = RgbaImage::from_fn(32, 32, |x, y| image::Rgba([(x * 8) as u8, (y * 8) as u8, 128, 255]));
+        let a = RgbaImage::from_fn(32, 32, |x, y| {
+            image::Rgba([(x * 8) as u8, (y * 8) as u8, 128, 255])
+        });
         let (s, _) = flip(&a, &a);
         assert_eq!((s.mean, s.max, s.differing_pixels), (0.0, 0.0, 0));
         assert!(psnr(&a, &a).is_infinite());

@@ -115,7 +115,11 @@ impl Results {
     pub fn new(tests: Vec<TestResult>, renderer: &str) -> Self {
         let score = tests.iter().map(|t| t.score).sum();
         let max: f64 = tests.iter().map(|t| t.max_score).sum();
-        Self { score, tests, output: format!("{score} / {max} points; GL renderer: {renderer}") }
+        Self {
+            score,
+            tests,
+            output: format!("{score} / {max} points; GL renderer: {renderer}"),
+        }
     }
 
     pub fn max_score(&self) -> f64 {
@@ -126,17 +130,31 @@ impl Results {
 /// Counts mismatches of `got` against `want` (as `n`-vectors) beyond `tol`
 /// (absolute, or relative to the vector's length when larger), and names the
 /// first, in the Scotty3D style: "3 of 200 cases differ; first, case 17: ...".
-pub fn compare_vectors(want: &[f32], got: &[f32], n: usize, tol: f32, what: &str) -> (bool, String) {
+pub fn compare_vectors(
+    want: &[f32],
+    got: &[f32],
+    n: usize,
+    tol: f32,
+    what: &str,
+) -> (bool, String) {
     if got.len() != want.len() {
-        return (false, format!("{what}: expected {} values, got {}", want.len(), got.len()));
+        return (
+            false,
+            format!("{what}: expected {} values, got {}", want.len(), got.len()),
+        );
     }
     let cases = want.len() / n;
     let mut bad = Vec::new();
     for c in 0..cases {
         let (w, g) = (&want[c * n..(c + 1) * n], &got[c * n..(c + 1) * n]);
         let scale = w.iter().map(|x| x * x).sum::<f32>().sqrt().max(1.0);
-        let err = w.iter().zip(g).map(|(a, b)| (a - b).powi(2)).sum::<f32>().sqrt();
-        if !(err <= tol * scale) {
+        let err = w
+            .iter()
+            .zip(g)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f32>()
+            .sqrt();
+        if err.is_nan() || err > tol * scale {
             bad.push((c, w.to_vec(), g.to_vec()));
         }
     }
@@ -144,7 +162,10 @@ pub fn compare_vectors(want: &[f32], got: &[f32], n: usize, tol: f32, what: &str
         None => (true, format!("{what}: all {cases} cases match")),
         Some((c, w, g)) => (
             false,
-            format!("{what}: {} of {cases} cases differ; first, case {c}: expected {w:?}, got {g:?}", bad.len()),
+            format!(
+                "{what}: {} of {cases} cases differ; first, case {c}: expected {w:?}, got {g:?}",
+                bad.len()
+            ),
         ),
     }
 }

@@ -11,7 +11,8 @@ static GL: Mutex<()> = Mutex::new(());
 /// gives each its own headless context.
 pub fn gl() -> (MutexGuard<'static, ()>, framework::context::HeadlessContext) {
     let guard = GL.lock().unwrap_or_else(|e| e.into_inner());
-    let ctx = framework::context::HeadlessContext::new().expect("headless EGL context (Mesa llvmpipe)");
+    let ctx =
+        framework::context::HeadlessContext::new().expect("headless EGL context (Mesa llvmpipe)");
     (guard, ctx)
 }
 

@@ -19,7 +19,12 @@ impl Tasks for Exercise {
     }
 
     /// Task 2. For each vertex, the sum of the `(T, B)` of the faces around it.
-    fn accumulate_vertex_frames(&self, vertex_count: usize, triangles: &[[u32; 3]], face_frames: &[Option<(Vec3, Vec3)>]) -> Vec<(Vec3, Vec3)> {
+    fn accumulate_vertex_frames(
+        &self,
+        vertex_count: usize,
+        triangles: &[[u32; 3]],
+        face_frames: &[Option<(Vec3, Vec3)>],
+    ) -> Vec<(Vec3, Vec3)> {
         todo!("task 2, accumulate_vertex_frames")
     }
 

@@ -22,7 +22,9 @@ impl HeadlessContext {
     /// other device instead.
     pub fn new() -> Result<Self> {
         let devices: Vec<Device> = Device::query_devices()
-            .map_err(|e| err!("no EGL devices ({e}); install Mesa's EGL (libegl-mesa0, libgl1-mesa-dri)"))?
+            .map_err(|e| {
+                err!("no EGL devices ({e}); install Mesa's EGL (libegl-mesa0, libgl1-mesa-dri)")
+            })?
             .collect();
         let want_hw = std::env::var("LABS_EGL_DEVICE").is_ok_and(|v| v == "hardware");
         let is_sw = |d: &Device| d.extensions().contains("EGL_MESA_device_software");
@@ -30,7 +32,9 @@ impl HeadlessContext {
             .iter()
             .find(|d| is_sw(d) != want_hw)
             .or(devices.first())
-            .ok_or_else(|| err!("EGL found no device; install Mesa's EGL (libegl-mesa0, libgl1-mesa-dri)"))?;
+            .ok_or_else(|| {
+                err!("EGL found no device; install Mesa's EGL (libegl-mesa0, libgl1-mesa-dri)")
+            })?;
         // SAFETY: no DRM fd is passed; the device comes from the query above.
         let display = unsafe { Display::with_device(device, None) }
             .map_err(|e| err!("cannot open an EGL display on the device: {e}"))?;

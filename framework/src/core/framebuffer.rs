@@ -20,25 +20,79 @@ impl Framebuffer {
     pub fn new(gl: &Context, width: u32, height: u32, float: bool) -> Result<Self> {
         // SAFETY: all objects are created and bound on the current context.
         unsafe {
-            let fbo = gl.create_framebuffer().map_err(|e| err!("glGenFramebuffers: {e}"))?;
+            let fbo = gl
+                .create_framebuffer()
+                .map_err(|e| err!("glGenFramebuffers: {e}"))?;
             gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, Some(fbo));
-            let color = gl.create_texture().map_err(|e| err!("glGenTextures: {e}"))?;
+            let color = gl
+                .create_texture()
+                .map_err(|e| err!("glGenTextures: {e}"))?;
             gl.bind_texture(glow::TEXTURE_2D, Some(color));
-            let (internal, ty) = if float { (glow::RGBA32F, glow::FLOAT) } else { (glow::RGBA8, glow::UNSIGNED_BYTE) };
-            gl.tex_image_2d(glow::TEXTURE_2D, 0, internal as i32, width as i32, height as i32, 0, glow::RGBA, ty, glow::PixelUnpackData::Slice(None));
-            gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_MIN_FILTER, glow::NEAREST as i32);
-            gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_MAG_FILTER, glow::NEAREST as i32);
-            gl.framebuffer_texture_2d(glow::DRAW_FRAMEBUFFER, glow::COLOR_ATTACHMENT0, glow::TEXTURE_2D, Some(color), 0);
-            let depth_stencil = gl.create_renderbuffer().map_err(|e| err!("glGenRenderbuffers: {e}"))?;
+            let (internal, ty) = if float {
+                (glow::RGBA32F, glow::FLOAT)
+            } else {
+                (glow::RGBA8, glow::UNSIGNED_BYTE)
+            };
+            gl.tex_image_2d(
+                glow::TEXTURE_2D,
+                0,
+                internal as i32,
+                width as i32,
+                height as i32,
+                0,
+                glow::RGBA,
+                ty,
+                glow::PixelUnpackData::Slice(None),
+            );
+            gl.tex_parameter_i32(
+                glow::TEXTURE_2D,
+                glow::TEXTURE_MIN_FILTER,
+                glow::NEAREST as i32,
+            );
+            gl.tex_parameter_i32(
+                glow::TEXTURE_2D,
+                glow::TEXTURE_MAG_FILTER,
+                glow::NEAREST as i32,
+            );
+            gl.framebuffer_texture_2d(
+                glow::DRAW_FRAMEBUFFER,
+                glow::COLOR_ATTACHMENT0,
+                glow::TEXTURE_2D,
+                Some(color),
+                0,
+            );
+            let depth_stencil = gl
+                .create_renderbuffer()
+                .map_err(|e| err!("glGenRenderbuffers: {e}"))?;
             gl.bind_renderbuffer(glow::RENDERBUFFER, Some(depth_stencil));
-            gl.renderbuffer_storage(glow::RENDERBUFFER, glow::DEPTH24_STENCIL8, width as i32, height as i32);
-            gl.framebuffer_renderbuffer(glow::DRAW_FRAMEBUFFER, glow::DEPTH_STENCIL_ATTACHMENT, glow::RENDERBUFFER, Some(depth_stencil));
+            gl.renderbuffer_storage(
+                glow::RENDERBUFFER,
+                glow::DEPTH24_STENCIL8,
+                width as i32,
+                height as i32,
+            );
+            gl.framebuffer_renderbuffer(
+                glow::DRAW_FRAMEBUFFER,
+                glow::DEPTH_STENCIL_ATTACHMENT,
+                glow::RENDERBUFFER,
+                Some(depth_stencil),
+            );
             let status = gl.check_framebuffer_status(glow::DRAW_FRAMEBUFFER);
             gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, None);
             if status != glow::FRAMEBUFFER_COMPLETE {
-                return Err(err!("framebuffer {width}x{height} incomplete: status 0x{status:x}"));
+                return Err(err!(
+                    "framebuffer {width}x{height} incomplete: status 0x{status:x}"
+                ));
             }
-            Ok(Self { fbo, color, depth_stencil, width, height, float, gl: gl.clone() })
+            Ok(Self {
+                fbo,
+                color,
+                depth_stencil,
+                width,
+                height,
+                float,
+                gl: gl.clone(),
+            })
         }
     }
 
@@ -48,7 +102,8 @@ impl Framebuffer {
         // SAFETY: the FBO belongs to this context.
         unsafe {
             self.gl.bind_framebuffer(glow::FRAMEBUFFER, Some(self.fbo));
-            self.gl.viewport(0, 0, self.width as i32, self.height as i32);
+            self.gl
+                .viewport(0, 0, self.width as i32, self.height as i32);
         }
     }
 
@@ -66,7 +121,8 @@ impl Framebuffer {
         assert!(self.float, "read_rgba32f on an RGBA8 framebuffer");
         let mut px = vec![0f32; (self.width * self.height * 4) as usize];
         // SAFETY: f32 is plain data; the slice has exactly the bytes asked for.
-        let bytes = unsafe { std::slice::from_raw_parts_mut(px.as_mut_ptr().cast::<u8>(), px.len() * 4) };
+        let bytes =
+            unsafe { std::slice::from_raw_parts_mut(px.as_mut_ptr().cast::<u8>(), px.len() * 4) };
         self.read(glow::FLOAT, bytes);
         px
     }
@@ -74,9 +130,18 @@ impl Framebuffer {
     fn read(&self, ty: u32, out: &mut [u8]) {
         // SAFETY: `out` holds width*height*4 components of `ty`.
         unsafe {
-            self.gl.bind_framebuffer(glow::READ_FRAMEBUFFER, Some(self.fbo));
+            self.gl
+                .bind_framebuffer(glow::READ_FRAMEBUFFER, Some(self.fbo));
             self.gl.pixel_store_i32(glow::PACK_ALIGNMENT, 1);
-            self.gl.read_pixels(0, 0, self.width as i32, self.height as i32, glow::RGBA, ty, glow::PixelPackData::Slice(Some(out)));
+            self.gl.read_pixels(
+                0,
+                0,
+                self.width as i32,
+                self.height as i32,
+                glow::RGBA,
+                ty,
+                glow::PixelPackData::Slice(Some(out)),
+            );
             self.gl.bind_framebuffer(glow::READ_FRAMEBUFFER, None);
         }
     }

@@ -24,7 +24,9 @@ impl GpuMesh {
         mesh.validate("mesh")?;
         // SAFETY: all objects are created and bound on the current context `gl`.
         unsafe {
-            let vao = gl.create_vertex_array().map_err(|e| err!("glGenVertexArrays: {e}"))?;
+            let vao = gl
+                .create_vertex_array()
+                .map_err(|e| err!("glGenVertexArrays: {e}"))?;
             gl.bind_vertex_array(Some(vao));
             let mut buffers = Vec::new();
             let mut attr = |loc: u32, size: i32, data: &[f32]| -> Result<()> {
@@ -49,10 +51,19 @@ impl GpuMesh {
             let ib = gl.create_buffer().map_err(|e| err!("glGenBuffers: {e}"))?;
             gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(ib));
             let idx: Vec<u32> = mesh.indices.iter().flatten().copied().collect();
-            gl.buffer_data_u8_slice(glow::ELEMENT_ARRAY_BUFFER, as_bytes(&idx), glow::STATIC_DRAW);
+            gl.buffer_data_u8_slice(
+                glow::ELEMENT_ARRAY_BUFFER,
+                as_bytes(&idx),
+                glow::STATIC_DRAW,
+            );
             buffers.push(ib);
             gl.bind_vertex_array(None);
-            Ok(Self { vao, buffers, index_count: idx.len() as i32, gl: gl.clone() })
+            Ok(Self {
+                vao,
+                buffers,
+                index_count: idx.len() as i32,
+                gl: gl.clone(),
+            })
         }
     }
 
@@ -61,7 +72,8 @@ impl GpuMesh {
         // SAFETY: the VAO and its buffers belong to this context.
         unsafe {
             self.gl.bind_vertex_array(Some(self.vao));
-            self.gl.draw_elements(glow::TRIANGLES, self.index_count, glow::UNSIGNED_INT, 0);
+            self.gl
+                .draw_elements(glow::TRIANGLES, self.index_count, glow::UNSIGNED_INT, 0);
             self.gl.bind_vertex_array(None);
         }
     }

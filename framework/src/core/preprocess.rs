@@ -40,11 +40,20 @@ pub fn preprocess(path: &Path, defines: &[String], search: &[PathBuf]) -> Result
     Ok(src)
 }
 
-fn include(path: &Path, search: &[PathBuf], src: &mut Source, stack: &mut Vec<PathBuf>) -> Result<()> {
+fn include(
+    path: &Path,
+    search: &[PathBuf],
+    src: &mut Source,
+    stack: &mut Vec<PathBuf>,
+) -> Result<()> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| err!("{}: cannot read shader: {e}", crate::assets::display(path)))?;
     if stack.iter().any(|p| p == path) {
-        return Err(err!("{}: includes itself (through {})", crate::assets::display(path), stack.len()));
+        return Err(err!(
+            "{}: includes itself (through {})",
+            crate::assets::display(path),
+            stack.len()
+        ));
     }
     stack.push(path.to_path_buf());
     let id = src.files.len();
@@ -63,15 +72,29 @@ fn include(path: &Path, search: &[PathBuf], src: &mut Source, stack: &mut Vec<Pa
                 .chain(search.iter().map(|d| d.join(name)))
                 .find(|p| p.is_file())
                 .ok_or_else(|| {
-                    err!("{}:{lineno}: #include \"{name}\" not found (looked beside it and in {})",
+                    err!(
+                        "{}:{lineno}: #include \"{name}\" not found (looked beside it and in {})",
                         crate::assets::display(path),
-                        search.iter().map(|p| crate::assets::display(p)).collect::<Vec<_>>().join(", "))
+                        search
+                            .iter()
+                            .map(|p| crate::assets::display(p))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
                 })?;
             include(&found, search, src, stack)?;
             src.text.push_str(&format!("#line {} {id}\n", lineno + 1));
         } else if let Some(rest) = trimmed.strip_prefix("#pragma labs_todo") {
-            let task = rest.trim().trim_start_matches('(').trim_end_matches(')').trim();
-            src.todos.push(Todo { task: task.to_string(), file: path.to_path_buf(), line: lineno });
+            let task = rest
+                .trim()
+                .trim_start_matches('(')
+                .trim_end_matches(')')
+                .trim();
+            src.todos.push(Todo {
+                task: task.to_string(),
+                file: path.to_path_buf(),
+                line: lineno,
+            });
             src.text.push('\n');
         } else {
             src.text.push_str(line);
@@ -91,7 +114,9 @@ pub fn map_log(log: &str, files: &[PathBuf]) -> String {
 }
 
 fn map_line(line: &str, files: &[PathBuf]) -> Option<String> {
-    let t = line.trim_start_matches("ERROR: ").trim_start_matches("WARNING: ");
+    let t = line
+        .trim_start_matches("ERROR: ")
+        .trim_start_matches("WARNING: ");
     let digits = |s: &str| s.bytes().take_while(u8::is_ascii_digit).count();
     let n = digits(t);
     let id: usize = t.get(..n)?.parse().ok()?;
@@ -133,7 +158,10 @@ mod tests {
             map_log("1:12(5): error: `foo' undeclared", &files),
             "/x/tasks.glsl:12:5: error: `foo' undeclared"
         );
-        assert_eq!(map_log("0(3) : error C0000: syntax", &files), "/x/a.frag:3: error C0000: syntax");
+        assert_eq!(
+            map_log("0(3) : error C0000: syntax", &files),
+            "/x/a.frag:3: error C0000: syntax"
+        );
         assert_eq!(map_log("no prefix here", &files), "no prefix here");
     }
 
@@ -141,15 +169,35 @@ mod tests {
     fn includes_number_files_and_record_todos() {
         let dir = std::env::temp_dir().join(format!("labs-pp-{}", std::process::id()));
         std::fs::create_dir_all(dir.join("inc")).unwrap();
-        std::fs::write(dir.join("main.frag"), "#version 330\n#include \"t.glsl\"\nvoid main(){}\n").unwrap();
-        std::fs::write(dir.join("inc/t.glsl"), "float f(){\n#pragma labs_todo(f)\nreturn 0.0;}\n").unwrap();
+        std::fs::write(
+            dir.join("main.frag"),
+            "#version 330\n#include \"t.glsl\"\nvoid main(){}\n",
+        )
+        .unwrap();
+        std::fs::write(
+            dir.join("inc/t.glsl"),
+            "float f(){\n#pragma labs_todo(f)\nreturn 0.0;}\n",
+        )
+        .unwrap();
         let src = preprocess(&dir.join("main.frag"), &["A 1".into()], &[dir.join("inc")]).unwrap();
-        assert!(src.text.starts_with("#version 450 core\n#define A 1\n#line 1 0\n\n#line 1 1\n"));
+        assert!(src
+            .text
+            .starts_with("#version 450 core\n#define A 1\n#line 1 0\n\n#line 1 1\n"));
         assert!(src.text.contains("#line 3 0\nvoid main(){}"));
-        assert_eq!(src.todos, vec![Todo { task: "f".into(), file: dir.join("inc/t.glsl"), line: 2 }]);
+        assert_eq!(
+            src.todos,
+            vec![Todo {
+                task: "f".into(),
+                file: dir.join("inc/t.glsl"),
+                line: 2
+            }]
+        );
         let missing = std::fs::write(dir.join("bad.frag"), "#include \"nope.glsl\"\n");
         assert!(missing.is_ok());
         let e = preprocess(&dir.join("bad.frag"), &[], &[]).unwrap_err();
-        assert!(e.0.contains("bad.frag:1: #include \"nope.glsl\" not found"), "{e}");
+        assert!(
+            e.0.contains("bad.frag:1: #include \"nope.glsl\" not found"),
+            "{e}"
+        );
     }
 }

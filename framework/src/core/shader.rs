@@ -25,7 +25,9 @@ impl Program {
         let mut todos = Vec::new();
         // SAFETY: every GL call below runs on the current context `gl`.
         unsafe {
-            let program = gl.create_program().map_err(|e| err!("glCreateProgram: {e}"))?;
+            let program = gl
+                .create_program()
+                .map_err(|e| err!("glCreateProgram: {e}"))?;
             let cleanup = |shaders: &[glow::Shader]| {
                 for &s in shaders {
                     gl.delete_shader(s);
@@ -33,15 +35,21 @@ impl Program {
                 gl.delete_program(program);
             };
             for (stage, path) in spec.stages {
-                let src = preprocess::preprocess(path, spec.defines, spec.search).inspect_err(|_| cleanup(&shaders))?;
-                let shader = gl.create_shader(*stage).map_err(|e| err!("glCreateShader: {e}"))?;
+                let src = preprocess::preprocess(path, spec.defines, spec.search)
+                    .inspect_err(|_| cleanup(&shaders))?;
+                let shader = gl
+                    .create_shader(*stage)
+                    .map_err(|e| err!("glCreateShader: {e}"))?;
                 gl.shader_source(shader, &src.text);
                 gl.compile_shader(shader);
                 shaders.push(shader);
                 if !gl.get_shader_compile_status(shader) {
                     let log = preprocess::map_log(&gl.get_shader_info_log(shader), &src.files);
                     cleanup(&shaders);
-                    return Err(err!("GLSL compile error in {}:\n{log}", crate::assets::display(path)));
+                    return Err(err!(
+                        "GLSL compile error in {}:\n{log}",
+                        crate::assets::display(path)
+                    ));
                 }
                 gl.attach_shader(program, shader);
                 for t in src.todos {
@@ -60,7 +68,11 @@ impl Program {
                 gl.detach_shader(program, s);
                 gl.delete_shader(s);
             }
-            Ok(Self { raw: program, todos, gl: gl.clone() })
+            Ok(Self {
+                raw: program,
+                todos,
+                gl: gl.clone(),
+            })
         }
     }
 
@@ -76,22 +88,40 @@ impl Program {
 
     pub fn set_mat4(&self, name: &str, m: glam::Mat4) {
         // SAFETY: the program is bound by the caller; a missing uniform is a no-op.
-        unsafe { self.gl.uniform_matrix_4_f32_slice(self.location(name).as_ref(), false, &m.to_cols_array()) }
+        unsafe {
+            self.gl.uniform_matrix_4_f32_slice(
+                self.location(name).as_ref(),
+                false,
+                &m.to_cols_array(),
+            )
+        }
     }
 
     pub fn set_mat3(&self, name: &str, m: glam::Mat3) {
         // SAFETY: as above.
-        unsafe { self.gl.uniform_matrix_3_f32_slice(self.location(name).as_ref(), false, &m.to_cols_array()) }
+        unsafe {
+            self.gl.uniform_matrix_3_f32_slice(
+                self.location(name).as_ref(),
+                false,
+                &m.to_cols_array(),
+            )
+        }
     }
 
     pub fn set_vec3(&self, name: &str, v: glam::Vec3) {
         // SAFETY: as above.
-        unsafe { self.gl.uniform_3_f32(self.location(name).as_ref(), v.x, v.y, v.z) }
+        unsafe {
+            self.gl
+                .uniform_3_f32(self.location(name).as_ref(), v.x, v.y, v.z)
+        }
     }
 
     pub fn set_vec2(&self, name: &str, v: glam::Vec2) {
         // SAFETY: as above.
-        unsafe { self.gl.uniform_2_f32(self.location(name).as_ref(), v.x, v.y) }
+        unsafe {
+            self.gl
+                .uniform_2_f32(self.location(name).as_ref(), v.x, v.y)
+        }
     }
 
     pub fn set_f32(&self, name: &str, v: f32) {

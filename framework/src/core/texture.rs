@@ -26,27 +26,55 @@ impl Texture2d {
             ColorSpace::Linear => glow::RGBA8,
             ColorSpace::Srgb => glow::SRGB8_ALPHA8,
         };
-        Self::upload(gl, img.width(), img.height(), internal, glow::UNSIGNED_BYTE, img.as_raw())
+        Self::upload(
+            gl,
+            img.width(),
+            img.height(),
+            internal,
+            glow::UNSIGNED_BYTE,
+            img.as_raw(),
+        )
     }
 
     /// An RGBA32F texture: exact values, for tests that must not quantise.
     pub fn from_rgba32f(gl: &Context, width: u32, height: u32, data: &[f32]) -> Result<Self> {
         if data.len() != (width * height * 4) as usize {
-            return Err(err!("RGBA32F texture {width}x{height} needs {} floats, got {}", width * height * 4, data.len()));
+            return Err(err!(
+                "RGBA32F texture {width}x{height} needs {} floats, got {}",
+                width * height * 4,
+                data.len()
+            ));
         }
-        Self::upload(gl, width, height, glow::RGBA32F, glow::FLOAT, as_bytes(data))
+        Self::upload(
+            gl,
+            width,
+            height,
+            glow::RGBA32F,
+            glow::FLOAT,
+            as_bytes(data),
+        )
     }
 
     /// Loads a PNG or JPEG; the file name is in every error.
     pub fn load(gl: &Context, path: &Path, space: ColorSpace) -> Result<Self> {
-        let img = image::open(path).map_err(|e| err!("{}: cannot load image: {e}", crate::assets::display(path)))?;
+        let img = image::open(path)
+            .map_err(|e| err!("{}: cannot load image: {e}", crate::assets::display(path)))?;
         Self::from_rgba8(gl, &img.to_rgba8(), space)
     }
 
-    fn upload(gl: &Context, width: u32, height: u32, internal: u32, ty: u32, bytes: &[u8]) -> Result<Self> {
+    fn upload(
+        gl: &Context,
+        width: u32,
+        height: u32,
+        internal: u32,
+        ty: u32,
+        bytes: &[u8],
+    ) -> Result<Self> {
         // SAFETY: the texture is created and bound on the current context.
         unsafe {
-            let raw = gl.create_texture().map_err(|e| err!("glGenTextures: {e}"))?;
+            let raw = gl
+                .create_texture()
+                .map_err(|e| err!("glGenTextures: {e}"))?;
             gl.bind_texture(glow::TEXTURE_2D, Some(raw));
             gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 1);
             gl.tex_image_2d(
@@ -61,11 +89,24 @@ impl Texture2d {
                 glow::PixelUnpackData::Slice(Some(bytes)),
             );
             gl.generate_mipmap(glow::TEXTURE_2D);
-            gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_MIN_FILTER, glow::LINEAR_MIPMAP_LINEAR as i32);
-            gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_MAG_FILTER, glow::LINEAR as i32);
+            gl.tex_parameter_i32(
+                glow::TEXTURE_2D,
+                glow::TEXTURE_MIN_FILTER,
+                glow::LINEAR_MIPMAP_LINEAR as i32,
+            );
+            gl.tex_parameter_i32(
+                glow::TEXTURE_2D,
+                glow::TEXTURE_MAG_FILTER,
+                glow::LINEAR as i32,
+            );
             gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_WRAP_S, glow::REPEAT as i32);
             gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_WRAP_T, glow::REPEAT as i32);
-            Ok(Self { raw, width, height, gl: gl.clone() })
+            Ok(Self {
+                raw,
+                width,
+                height,
+                gl: gl.clone(),
+            })
         }
     }
 
@@ -74,8 +115,16 @@ impl Texture2d {
         // SAFETY: the texture belongs to this context.
         unsafe {
             self.gl.bind_texture(glow::TEXTURE_2D, Some(self.raw));
-            self.gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_MIN_FILTER, glow::NEAREST as i32);
-            self.gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_MAG_FILTER, glow::NEAREST as i32);
+            self.gl.tex_parameter_i32(
+                glow::TEXTURE_2D,
+                glow::TEXTURE_MIN_FILTER,
+                glow::NEAREST as i32,
+            );
+            self.gl.tex_parameter_i32(
+                glow::TEXTURE_2D,
+                glow::TEXTURE_MAG_FILTER,
+                glow::NEAREST as i32,
+            );
         }
     }
 

@@ -45,13 +45,25 @@ impl MeshData {
     pub fn validate(&self, what: &str) -> crate::Result<()> {
         let n = self.positions.len();
         if self.normals.len() != n {
-            return Err(crate::err!("{what}: {} normals for {n} positions", self.normals.len()));
+            return Err(crate::err!(
+                "{what}: {} normals for {n} positions",
+                self.normals.len()
+            ));
         }
         if self.uvs.len() != n {
-            return Err(crate::err!("{what}: {} texture coordinates for {n} positions", self.uvs.len()));
+            return Err(crate::err!(
+                "{what}: {} texture coordinates for {n} positions",
+                self.uvs.len()
+            ));
         }
-        if let Some(f) = self.indices.iter().position(|t| t.iter().any(|&i| i as usize >= n)) {
-            return Err(crate::err!("{what}: triangle {f} indexes past the {n} vertices"));
+        if let Some(f) = self
+            .indices
+            .iter()
+            .position(|t| t.iter().any(|&i| i as usize >= n))
+        {
+            return Err(crate::err!(
+                "{what}: triangle {f} indexes past the {n} vertices"
+            ));
         }
         Ok(())
     }

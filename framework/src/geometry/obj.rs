@@ -9,8 +9,13 @@ use std::path::Path;
 /// cannot work without texture coordinates, so say so instead of rendering garbage.
 pub fn load_obj(path: &Path, need_uvs: bool) -> Result<MeshData> {
     let shown = crate::assets::display(path);
-    let opts = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
-    let (models, _) = tobj::load_obj(path, &opts).map_err(|e| err!("{shown}: cannot load OBJ: {e}"))?;
+    let opts = tobj::LoadOptions {
+        triangulate: true,
+        single_index: true,
+        ..Default::default()
+    };
+    let (models, _) =
+        tobj::load_obj(path, &opts).map_err(|e| err!("{shown}: cannot load OBJ: {e}"))?;
     if models.is_empty() {
         return Err(err!("{shown}: no object in the file"));
     }
@@ -22,14 +27,25 @@ pub fn load_obj(path: &Path, need_uvs: bool) -> Result<MeshData> {
         if need_uvs && m.texcoords.len() / 2 != n {
             return Err(err!("{shown}: object `{}` has no texture coordinates (vt); this lab needs UVs for its normal map", model.name));
         }
-        out.positions.extend(m.positions.chunks(3).map(|p| Vec3::new(p[0], p[1], p[2])));
-        out.uvs.extend(m.texcoords.chunks(2).map(|t| Vec2::new(t[0], t[1])));
+        out.positions
+            .extend(m.positions.chunks(3).map(|p| Vec3::new(p[0], p[1], p[2])));
+        out.uvs
+            .extend(m.texcoords.chunks(2).map(|t| Vec2::new(t[0], t[1])));
         out.uvs.resize(out.positions.len(), Vec2::ZERO);
-        out.indices.extend(m.indices.chunks(3).map(|t| [t[0] + base, t[1] + base, t[2] + base]));
+        out.indices.extend(
+            m.indices
+                .chunks(3)
+                .map(|t| [t[0] + base, t[1] + base, t[2] + base]),
+        );
         if m.normals.len() / 3 == n {
-            out.normals.extend(m.normals.chunks(3).map(|v| Vec3::new(v[0], v[1], v[2]).normalize_or_zero()));
+            out.normals.extend(
+                m.normals
+                    .chunks(3)
+                    .map(|v| Vec3::new(v[0], v[1], v[2]).normalize_or_zero()),
+            );
         } else {
-            out.normals.extend(smooth_normals(&out.positions[base as usize..], &m.indices));
+            out.normals
+                .extend(smooth_normals(&out.positions[base as usize..], &m.indices));
         }
     }
     out.validate(&shown)?;

@@ -6,7 +6,12 @@ use std::f32::consts::{PI, TAU};
 
 /// A grid over `(u, v) in [0,1]²`, `f` giving position and normal; the seam at
 /// `u = 0 / 1` is a vertex split (two vertices, two UVs), as real meshes have.
-fn grid(nu: u32, nv: u32, f: impl Fn(f32, f32) -> (Vec3, Vec3), uv: impl Fn(f32, f32) -> Vec2) -> MeshData {
+fn grid(
+    nu: u32,
+    nv: u32,
+    f: impl Fn(f32, f32) -> (Vec3, Vec3),
+    uv: impl Fn(f32, f32) -> Vec2,
+) -> MeshData {
     let mut m = MeshData::default();
     for j in 0..=nv {
         for i in 0..=nu {
@@ -39,7 +44,11 @@ pub fn uv_sphere(slices: u32, stacks: u32) -> MeshData {
 fn sphere_point(u: f32, v: f32) -> (Vec3, Vec3) {
     let (phi, theta) = (u * TAU, (v - 0.5) * PI);
     // Counter-clockwise seen from outside: u runs with -phi around +Y.
-    let n = vec3(theta.cos() * phi.cos(), theta.sin(), -theta.cos() * phi.sin());
+    let n = vec3(
+        theta.cos() * phi.cos(),
+        theta.sin(),
+        -theta.cos() * phi.sin(),
+    );
     (n, n)
 }
 
@@ -62,8 +71,16 @@ fn drop_pole_slivers(m: &mut MeshData) {
             *i = remap[*i as usize];
         }
     }
-    let mut out = MeshData { indices: std::mem::take(&mut m.indices), ..Default::default() };
-    let mut order: Vec<(u32, usize)> = remap.iter().enumerate().filter(|(_, &r)| r != u32::MAX).map(|(old, &r)| (r, old)).collect();
+    let mut out = MeshData {
+        indices: std::mem::take(&mut m.indices),
+        ..Default::default()
+    };
+    let mut order: Vec<(u32, usize)> = remap
+        .iter()
+        .enumerate()
+        .filter(|(_, &r)| r != u32::MAX)
+        .map(|(old, &r)| (r, old))
+        .collect();
     order.sort_unstable();
     for (_, old) in order {
         out.positions.push(m.positions[old]);
@@ -78,9 +95,12 @@ fn drop_pole_slivers(m: &mut MeshData) {
 /// half needs handedness `m = -1`.
 pub fn mirrored_sphere(slices: u32, stacks: u32) -> MeshData {
     let half = |u0: f32, mirror: bool| {
-        grid(slices / 2, stacks, move |u, v| sphere_point(u0 + u * 0.5, v), move |u, v| {
-            vec2(if mirror { 1.0 - u } else { u }, v)
-        })
+        grid(
+            slices / 2,
+            stacks,
+            move |u, v| sphere_point(u0 + u * 0.5, v),
+            move |u, v| vec2(if mirror { 1.0 - u } else { u }, v),
+        )
     };
     let mut m = half(0.0, false);
     let second = half(0.5, true);
@@ -88,14 +108,20 @@ pub fn mirrored_sphere(slices: u32, stacks: u32) -> MeshData {
     m.positions.extend(second.positions);
     m.normals.extend(second.normals);
     m.uvs.extend(second.uvs);
-    m.indices.extend(second.indices.iter().map(|t| t.map(|i| i + base)));
+    m.indices
+        .extend(second.indices.iter().map(|t| t.map(|i| i + base)));
     drop_pole_slivers(&mut m);
     m
 }
 
 /// A square in the XZ plane, side `size`, facing +Y, UVs tiled `repeat` times.
 pub fn plane(size: f32, repeat: f32) -> MeshData {
-    grid(1, 1, |u, v| (vec3((u - 0.5) * size, 0.0, (0.5 - v) * size), Vec3::Y), move |u, v| vec2(u, v) * repeat)
+    grid(
+        1,
+        1,
+        |u, v| (vec3((u - 0.5) * size, 0.0, (0.5 - v) * size), Vec3::Y),
+        move |u, v| vec2(u, v) * repeat,
+    )
 }
 
 /// A torus around +Y: radii `major` and `minor`.
@@ -131,13 +157,22 @@ mod tests {
             let bad = (0..m.indices.len())
                 .filter(|&f| {
                     let [a, b, c] = m.triangle(f);
-                    let face = (m.positions[b] - m.positions[a]).cross(m.positions[c] - m.positions[a]);
+                    let face =
+                        (m.positions[b] - m.positions[a]).cross(m.positions[c] - m.positions[a]);
                     face.dot(m.normals[a] + m.normals[b] + m.normals[c]) <= 0.0
                 })
                 .count();
-            assert_eq!(bad, 0, "{name}: {bad} of {} faces wind inwards", m.indices.len());
+            assert_eq!(
+                bad,
+                0,
+                "{name}: {bad} of {} faces wind inwards",
+                m.indices.len()
+            );
             let mut used = vec![false; m.vertex_count()];
-            m.indices.iter().flatten().for_each(|&i| used[i as usize] = true);
+            m.indices
+                .iter()
+                .flatten()
+                .for_each(|&i| used[i as usize] = true);
             assert!(used.iter().all(|&u| u), "{name}: unused vertices");
         }
     }

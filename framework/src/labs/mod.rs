@@ -16,14 +16,54 @@ pub struct LabInfo {
 
 /// Every lab of the course, in the order of the slides.
 pub const ALL: [LabInfo; 8] = [
-    LabInfo { name: "normal_mapping", title: "Normal mapping and tangent frames", slides: "Normal mapping … Utilisation du repère tangent", implemented: true },
-    LabInfo { name: "normal_map_generation", title: "Normal maps from a height image and from a mesh", slides: "Calcul d'une carte de normales", implemented: false },
-    LabInfo { name: "relief_mapping", title: "Bump, parallax and displacement mapping", slides: "Bump vs. Normal Map", implemented: false },
-    LabInfo { name: "planar_mirror", title: "Planar mirrors: stencil buffer and clip planes", slides: "Réflexions planaires … Plans de clipping", implemented: false },
-    LabInfo { name: "environment_mapping", title: "Sphere and cube environment maps", slides: "Environment Mapping … Cube mapping en pratique", implemented: false },
-    LabInfo { name: "dynamic_reflections", title: "Dynamic reflections through framebuffer objects", slides: "Réflexions dynamiques … FBO", implemented: false },
-    LabInfo { name: "refraction", title: "Refraction through one and two interfaces", slides: "Réfraction, Réfractions multiples", implemented: false },
-    LabInfo { name: "glossy_reflections", title: "Glossy reflections from prefiltered environment maps", slides: "Réflexions / réfractions glossy", implemented: false },
+    LabInfo {
+        name: "normal_mapping",
+        title: "Normal mapping and tangent frames",
+        slides: "Normal mapping … Utilisation du repère tangent",
+        implemented: true,
+    },
+    LabInfo {
+        name: "normal_map_generation",
+        title: "Normal maps from a height image and from a mesh",
+        slides: "Calcul d'une carte de normales",
+        implemented: false,
+    },
+    LabInfo {
+        name: "relief_mapping",
+        title: "Bump, parallax and displacement mapping",
+        slides: "Bump vs. Normal Map",
+        implemented: false,
+    },
+    LabInfo {
+        name: "planar_mirror",
+        title: "Planar mirrors: stencil buffer and clip planes",
+        slides: "Réflexions planaires … Plans de clipping",
+        implemented: false,
+    },
+    LabInfo {
+        name: "environment_mapping",
+        title: "Sphere and cube environment maps",
+        slides: "Environment Mapping … Cube mapping en pratique",
+        implemented: false,
+    },
+    LabInfo {
+        name: "dynamic_reflections",
+        title: "Dynamic reflections through framebuffer objects",
+        slides: "Réflexions dynamiques … FBO",
+        implemented: false,
+    },
+    LabInfo {
+        name: "refraction",
+        title: "Refraction through one and two interfaces",
+        slides: "Réfraction, Réfractions multiples",
+        implemented: false,
+    },
+    LabInfo {
+        name: "glossy_reflections",
+        title: "Glossy reflections from prefiltered environment maps",
+        slides: "Réflexions / réfractions glossy",
+        implemented: false,
+    },
 ];
 
 pub fn find(name: &str) -> Option<&'static LabInfo> {
@@ -52,7 +92,10 @@ pub fn catch<T>(f: impl FnOnce() -> T) -> Result<T, crate::grading::Failure> {
                 .map(|s| s.to_string())
                 .or_else(|| info.payload().downcast_ref::<String>().cloned())
                 .unwrap_or_default();
-            let at = info.location().map(|l| format!(" (at {}:{})", l.file(), l.line())).unwrap_or_default();
+            let at = info
+                .location()
+                .map(|l| format!(" (at {}:{})", l.file(), l.line()))
+                .unwrap_or_default();
             LAST.set(format!("{msg}{at}"));
         }));
     });
@@ -62,7 +105,9 @@ pub fn catch<T>(f: impl FnOnce() -> T) -> Result<T, crate::grading::Failure> {
     out.map_err(|_| {
         let msg = LAST.take();
         match msg.strip_prefix("not yet implemented") {
-            Some(rest) => crate::grading::Failure::NotImplemented(rest.trim_start_matches(": ").to_string()),
+            Some(rest) => {
+                crate::grading::Failure::NotImplemented(rest.trim_start_matches(": ").to_string())
+            }
             None => crate::grading::Failure::Panic(msg),
         }
     })

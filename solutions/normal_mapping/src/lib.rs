@@ -21,7 +21,12 @@ impl Tasks for Solution {
         (t.is_finite() && b.is_finite()).then_some((t, b))
     }
 
-    fn accumulate_vertex_frames(&self, vertex_count: usize, triangles: &[[u32; 3]], face_frames: &[Option<(Vec3, Vec3)>]) -> Vec<(Vec3, Vec3)> {
+    fn accumulate_vertex_frames(
+        &self,
+        vertex_count: usize,
+        triangles: &[[u32; 3]],
+        face_frames: &[Option<(Vec3, Vec3)>],
+    ) -> Vec<(Vec3, Vec3)> {
         let mut sums = vec![(Vec3::ZERO, Vec3::ZERO); vertex_count];
         for (tri, frame) in triangles.iter().zip(face_frames) {
             if let Some((t, b)) = frame {
@@ -55,7 +60,11 @@ impl Tasks for Solution {
     }
 
     fn encode_normal(&self, n: Vec3) -> [u8; 3] {
-        ((n * 0.5 + 0.5) * 255.0).round().clamp(Vec3::ZERO, Vec3::splat(255.0)).to_array().map(|c| c as u8)
+        ((n * 0.5 + 0.5) * 255.0)
+            .round()
+            .clamp(Vec3::ZERO, Vec3::splat(255.0))
+            .to_array()
+            .map(|c| c as u8)
     }
 
     fn glsl_dir(&self) -> PathBuf {

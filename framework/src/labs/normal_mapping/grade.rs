@@ -36,7 +36,12 @@ pub fn tests_of(probe: &str) -> Vec<(String, f64)> {
 
 /// Grades one probe. `student`: the exercise's record and its folder, or why there is none.
 /// `out`: where the pictures of image tests go.
-pub fn grade(probe: &str, reference: Result<(&Record, &Path), &Failure>, student: Result<(&Record, &Path), &Failure>, out: &Path) -> Vec<TestResult> {
+pub fn grade(
+    probe: &str,
+    reference: Result<(&Record, &Path), &Failure>,
+    student: Result<(&Record, &Path), &Failure>,
+    out: &Path,
+) -> Vec<TestResult> {
     let tests = tests_of(probe);
     let (name, weight) = tests[0].clone();
     let (reference, ref_dir) = match reference {
@@ -49,16 +54,37 @@ pub fn grade(probe: &str, reference: Result<(&Record, &Path), &Failure>, student
     };
     let (passed, output, pictures) = match probe {
         "per_face" => per_face(reference, student),
-        "per_vertex" => no_pictures(compare_vectors(reference.get("sums"), student.get("sums"), 6, 1e-4, "summed (T, B) per vertex")),
+        "per_vertex" => no_pictures(compare_vectors(
+            reference.get("sums"),
+            student.get("sums"),
+            6,
+            1e-4,
+            "summed (T, B) per vertex",
+        )),
         "gram_schmidt" => gram_schmidt(reference, student),
-        "handedness" => no_pictures(compare_vectors(reference.get("m"), student.get("m"), 1, 0.0, "handedness m")),
-        "bitangent" => no_pictures(compare_vectors(reference.get("b"), student.get("b"), 3, 1e-5, "B' = m (N x T')")),
+        "handedness" => no_pictures(compare_vectors(
+            reference.get("m"),
+            student.get("m"),
+            1,
+            0.0,
+            "handedness m",
+        )),
+        "bitangent" => no_pictures(compare_vectors(
+            reference.get("b"),
+            student.get("b"),
+            3,
+            1e-5,
+            "B' = m (N x T')",
+        )),
         "encode" => encode(reference, student),
         "decode" => decode(student),
         "shading_normal" => shading_normal(student),
         _ => image_test(probe, reference, ref_dir, student, student_dir, out),
     };
-    vec![TestResult { pictures, ..TestResult::new(&name, weight, passed, output) }]
+    vec![TestResult {
+        pictures,
+        ..TestResult::new(&name, weight, passed, output)
+    }]
 }
 
 fn no_pictures((p, m): (bool, String)) -> (bool, String, Option<Pictures>) {
@@ -86,7 +112,15 @@ fn per_face(reference: &Record, student: &Record) -> (bool, String, Option<Pictu
             })
         })
         .count();
-    (bad == 0, if bad == 0 { msg } else { format!("{bad} triangles whose (T, B) do not solve q_i = s_i T + t_i B") }, None)
+    (
+        bad == 0,
+        if bad == 0 {
+            msg
+        } else {
+            format!("{bad} triangles whose (T, B) do not solve q_i = s_i T + t_i B")
+        },
+        None,
+    )
 }
 
 fn gram_schmidt(reference: &Record, student: &Record) -> (bool, String, Option<Pictures>) {
@@ -97,22 +131,40 @@ fn gram_schmidt(reference: &Record, student: &Record) -> (bool, String, Option<P
         .zip(got.chunks(6))
         .filter(|((n, _, _), f)| {
             let (t, b) = (Vec3::new(f[0], f[1], f[2]), Vec3::new(f[3], f[4], f[5]));
-            !((t.length() - 1.0).abs() < 1e-4 && (b.length() - 1.0).abs() < 1e-4 && t.dot(*n).abs() < 1e-4 && b.dot(*n).abs() < 1e-4 && t.dot(b).abs() < 1e-4)
+            !((t.length() - 1.0).abs() < 1e-4
+                && (b.length() - 1.0).abs() < 1e-4
+                && t.dot(*n).abs() < 1e-4
+                && b.dot(*n).abs() < 1e-4
+                && t.dot(b).abs() < 1e-4)
         })
         .count();
     if got.len() != cases.len() * 6 || bad > 0 {
         return (false, format!("{bad} of {} frames are not orthonormal (unit T', B', each orthogonal to N and to each other); did you divide by ‖T'‖ instead of ‖T'‖², or skip the renormalisation?", cases.len()), None);
     }
-    no_pictures(compare_vectors(reference.get("frames"), got, 6, 1e-4, "(T', B')"))
+    no_pictures(compare_vectors(
+        reference.get("frames"),
+        got,
+        6,
+        1e-4,
+        "(T', B')",
+    ))
 }
 
 fn encode(reference: &Record, student: &Record) -> (bool, String, Option<Pictures>) {
     let (want, got) = (reference.get("codes"), student.get("codes"));
     if want.len() != got.len() {
-        return (false, format!("expected {} channels, got {}", want.len(), got.len()), None);
+        return (
+            false,
+            format!("expected {} channels, got {}", want.len(), got.len()),
+            None,
+        );
     }
     // Rounding at an exact .5 may go either way in floating point: one level is allowed.
-    let off = want.iter().zip(got).filter(|(a, b)| (*a - *b).abs() > 1.0).count();
+    let off = want
+        .iter()
+        .zip(got)
+        .filter(|(a, b)| (*a - *b).abs() > 1.0)
+        .count();
     let first = want.iter().zip(got).position(|(a, b)| (a - b).abs() > 1.0);
     match first {
         None => (true, format!("all {} channels within one level of round((n + 1) / 2 * 255)", want.len()), None),
@@ -124,13 +176,37 @@ fn decode(student: &Record) -> (bool, String, Option<Pictures>) {
     let got = student.get("normals");
     let codes = probes::decode_codes();
     if got.iter().any(|v| !v.is_finite()) {
-        return (false, "decode_normal returns NaN or infinite values".into(), None);
+        return (
+            false,
+            "decode_normal returns NaN or infinite values".into(),
+            None,
+        );
     }
     // The exact expectation, from the slide: normalize(c / 255 * 2 - 1).
-    let want: Vec<f32> = codes.iter().flat_map(|c| (Vec3::from_array(c.map(f32::from)) / 255.0 * 2.0 - 1.0).normalize().to_array()).collect();
-    let (ok, msg) = compare_vectors(&want, got, 3, 1e-5, "decode_normal(code) against normalize(code / 255 * 2 - 1)");
-    let unnormalised = got.chunks(3).filter(|v| (Vec3::new(v[0], v[1], v[2]).length() - 1.0).abs() > 1e-4).count();
-    let hint = if unnormalised > 0 { format!(" ({unnormalised} results are not unit length: renormalise after the remap)") } else { String::new() };
+    let want: Vec<f32> = codes
+        .iter()
+        .flat_map(|c| {
+            (Vec3::from_array(c.map(f32::from)) / 255.0 * 2.0 - 1.0)
+                .normalize()
+                .to_array()
+        })
+        .collect();
+    let (ok, msg) = compare_vectors(
+        &want,
+        got,
+        3,
+        1e-5,
+        "decode_normal(code) against normalize(code / 255 * 2 - 1)",
+    );
+    let unnormalised = got
+        .chunks(3)
+        .filter(|v| (Vec3::new(v[0], v[1], v[2]).length() - 1.0).abs() > 1e-4)
+        .count();
+    let hint = if unnormalised > 0 {
+        format!(" ({unnormalised} results are not unit length: renormalise after the remap)")
+    } else {
+        String::new()
+    };
     (ok, format!("{msg}{hint}"), None)
 }
 
@@ -139,14 +215,22 @@ fn decode(student: &Record) -> (bool, String, Option<Pictures>) {
 fn shading_normal(student: &Record) -> (bool, String, Option<Pictures>) {
     let got = student.get("normals");
     if got.iter().any(|v| !v.is_finite()) {
-        return (false, "shading_normal returns NaN or infinite values".into(), None);
+        return (
+            false,
+            "shading_normal returns NaN or infinite values".into(),
+            None,
+        );
     }
     let m = probes::shading_normal_matrix();
     let expect = |renormalise: bool, use_m: bool, to_view: bool| -> Vec<f32> {
         probes::shading_cases()
             .iter()
             .flat_map(|(n, t, texel)| {
-                let (nn, tt) = if renormalise { (n.normalize(), t.truncate().normalize()) } else { (*n, t.truncate()) };
+                let (nn, tt) = if renormalise {
+                    (n.normalize(), t.truncate().normalize())
+                } else {
+                    (*n, t.truncate())
+                };
                 let b = if use_m { t.w } else { 1.0 } * nn.cross(tt);
                 let d = (*texel * 2.0 - 1.0).normalize();
                 let obj = tt * d.x + b * d.y + nn * d.z;
@@ -154,7 +238,13 @@ fn shading_normal(student: &Record) -> (bool, String, Option<Pictures>) {
             })
             .collect()
     };
-    let (ok, msg) = compare_vectors(&expect(true, true, true), got, 3, 1e-4, "shading_normal against normalize(M (T' B' N) decode(texel)), N and T' renormalised");
+    let (ok, msg) = compare_vectors(
+        &expect(true, true, true),
+        got,
+        3,
+        1e-4,
+        "shading_normal against normalize(M (T' B' N) decode(texel)), N and T' renormalised",
+    );
     if ok {
         return (true, msg, None);
     }
@@ -163,17 +253,40 @@ fn shading_normal(student: &Record) -> (bool, String, Option<Pictures>) {
         ((true, false, true), "B' ignores the handedness m = t.w (slide step 4: B' = m (N x T'))"),
         ((true, true, false), "the tangent-space normal is returned as it is: transform it to object, then view space (slide step 7)"),
     ];
-    let hint = hints.iter().find(|((a, b, c), _)| compare_vectors(&expect(*a, *b, *c), got, 3, 1e-4, "").0).map(|(_, h)| format!("; it looks like {h}"));
+    let hint = hints
+        .iter()
+        .find(|((a, b, c), _)| compare_vectors(&expect(*a, *b, *c), got, 3, 1e-4, "").0)
+        .map(|(_, h)| format!("; it looks like {h}"));
     (false, format!("{msg}{}", hint.unwrap_or_default()), None)
 }
 
-fn image_test(probe: &str, reference: &Record, ref_dir: &Path, student: &Record, student_dir: &Path, out: &Path) -> (bool, String, Option<Pictures>) {
-    let load = |r: &Record, dir: &Path| r.images.get("image").and_then(|f| image::open(dir.join(f)).ok()).map(|i| i.to_rgba8());
+fn image_test(
+    probe: &str,
+    reference: &Record,
+    ref_dir: &Path,
+    student: &Record,
+    student_dir: &Path,
+    out: &Path,
+) -> (bool, String, Option<Pictures>) {
+    let load = |r: &Record, dir: &Path| {
+        r.images
+            .get("image")
+            .and_then(|f| image::open(dir.join(f)).ok())
+            .map(|i| i.to_rgba8())
+    };
     let (Some(want), Some(got)) = (load(reference, ref_dir), load(student, student_dir)) else {
         return (false, "no image was rendered".into(), None);
     };
     if want.dimensions() != got.dimensions() {
-        return (false, format!("image is {:?}, expected {:?}", got.dimensions(), want.dimensions()), None);
+        return (
+            false,
+            format!(
+                "image is {:?}, expected {:?}",
+                got.dimensions(),
+                want.dimensions()
+            ),
+            None,
+        );
     }
     let (stats, heat) = compare::flip(&want, &got);
     let base = probe.replace('.', "_");
@@ -185,7 +298,11 @@ fn image_test(probe: &str, reference: &Record, ref_dir: &Path, student: &Record,
     });
     let heat_path = out.join(format!("{base}.flip.png"));
     let _ = heat.save(&heat_path);
-    let pictures = Some(Pictures { reference: Some(paths[0].clone()), student: Some(paths[1].clone()), heat_map: Some(heat_path) });
+    let pictures = Some(Pictures {
+        reference: Some(paths[0].clone()),
+        student: Some(paths[1].clone()),
+        heat_map: Some(heat_path),
+    });
     let passed = stats.mean <= FLIP_MEAN_MAX && stats.p99 <= FLIP_P99_MAX;
     let total = want.width() * want.height();
     let msg = format!(
@@ -198,7 +315,12 @@ fn image_test(probe: &str, reference: &Record, ref_dir: &Path, student: &Record,
 /// Runs every probe of `side` and of `solution` in this process and grades them.
 /// For the project's own tests (mistake catalogue, determinism); the `labs grade`
 /// command never runs student code in-process.
-pub fn grade_in_process(gl: &crate::Context, side: &dyn super::Tasks, solution: &dyn super::Tasks, work: &Path) -> Vec<TestResult> {
+pub fn grade_in_process(
+    gl: &crate::Context,
+    side: &dyn super::Tasks,
+    solution: &dyn super::Tasks,
+    work: &Path,
+) -> Vec<TestResult> {
     let mut out = Vec::new();
     for probe in probes::names() {
         let dirs = ["reference", "student"].map(|r| work.join(r).join(&probe));

@@ -28,7 +28,10 @@ pub fn brick_height(uv: Vec2) -> f32 {
 pub fn normals_from_height(size: u32, strength: f32, h: impl Fn(Vec2) -> f32) -> Vec<Vec3> {
     let at = |x: i64, y: i64| {
         let s = size as i64;
-        h(Vec2::new((x.rem_euclid(s) as f32 + 0.5) / size as f32, (y.rem_euclid(s) as f32 + 0.5) / size as f32))
+        h(Vec2::new(
+            (x.rem_euclid(s) as f32 + 0.5) / size as f32,
+            (y.rem_euclid(s) as f32 + 0.5) / size as f32,
+        ))
     };
     let mut out = Vec::with_capacity((size * size) as usize);
     for y in 0..size as i64 {
@@ -48,7 +51,11 @@ pub fn brick_map(tasks: &dyn Tasks, size: u32) -> image::RgbaImage {
     let mut img = image::RgbaImage::new(size, size);
     for (i, n) in normals.iter().enumerate() {
         let [r, g, b] = tasks.encode_normal(*n);
-        img.put_pixel(i as u32 % size, i as u32 / size, image::Rgba([r, g, b, 255]));
+        img.put_pixel(
+            i as u32 % size,
+            i as u32 / size,
+            image::Rgba([r, g, b, 255]),
+        );
     }
     img
 }
@@ -64,9 +71,16 @@ pub fn sphere_object_space_map_f32(width: u32, height: u32) -> Vec<f32> {
     let mut out = Vec::with_capacity((width * height * 4) as usize);
     for y in 0..height {
         for x in 0..width {
-            let (u, v) = ((x as f32 + 0.5) / width as f32, (y as f32 + 0.5) / height as f32);
+            let (u, v) = (
+                (x as f32 + 0.5) / width as f32,
+                (y as f32 + 0.5) / height as f32,
+            );
             let (phi, theta) = (u * std::f32::consts::TAU, (v - 0.5) * std::f32::consts::PI);
-            let n = Vec3::new(theta.cos() * phi.cos(), theta.sin(), -theta.cos() * phi.sin());
+            let n = Vec3::new(
+                theta.cos() * phi.cos(),
+                theta.sin(),
+                -theta.cos() * phi.sin(),
+            );
             out.extend([n.x * 0.5 + 0.5, n.y * 0.5 + 0.5, n.z * 0.5 + 0.5, 1.0]);
         }
     }
@@ -79,11 +93,22 @@ mod tests {
 
     #[test]
     fn bricks_have_grooves_and_flat_tops() {
-        assert_eq!(brick_height(Vec2::new(0.0, 0.0)), 0.0, "a joint corner is mortar");
-        assert_eq!(brick_height(Vec2::new(0.125, 0.0625)), 1.0, "a brick's centre is its top");
+        assert_eq!(
+            brick_height(Vec2::new(0.0, 0.0)),
+            0.0,
+            "a joint corner is mortar"
+        );
+        assert_eq!(
+            brick_height(Vec2::new(0.125, 0.0625)),
+            1.0,
+            "a brick's centre is its top"
+        );
         let n = normals_from_height(256, 3.0, brick_height);
         let tilted = n.iter().filter(|v| v.z < 0.99).count();
-        assert!(tilted > 256 && tilted < 256 * 256 / 2, "{tilted} tilted texels");
+        assert!(
+            tilted > 256 && tilted < 256 * 256 / 2,
+            "{tilted} tilted texels"
+        );
         assert!(n.iter().all(|v| (v.length() - 1.0).abs() < 1e-5));
     }
 }

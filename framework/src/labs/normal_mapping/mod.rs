@@ -15,6 +15,9 @@ pub mod tangents;
 use glam::{Vec2, Vec3};
 use std::path::PathBuf;
 
+/// A tangent and a bitangent `(T, B)`.
+pub type Frame = (Vec3, Vec3);
+
 /// The student's tasks, numbered as in `docs/labs/normal_mapping.md`.
 pub trait Tasks: Sync {
     /// Task 1. The tangent `T` and bitangent `B` of triangle `p` with texture
@@ -25,7 +28,12 @@ pub trait Tasks: Sync {
 
     /// Task 2. Per vertex, the sum of `(T, B)` over the faces around it (the
     /// faces whose frame is `None` add nothing).
-    fn accumulate_vertex_frames(&self, vertex_count: usize, triangles: &[[u32; 3]], face_frames: &[Option<(Vec3, Vec3)>]) -> Vec<(Vec3, Vec3)>;
+    fn accumulate_vertex_frames(
+        &self,
+        vertex_count: usize,
+        triangles: &[[u32; 3]],
+        face_frames: &[Option<(Vec3, Vec3)>],
+    ) -> Vec<(Vec3, Vec3)>;
 
     /// Task 3. Gram-Schmidt against the unit normal `n`: `T'` and `B'`, both
     /// normalised and orthogonal to each other and to `n` (the correct form: divide by ‖T'‖²).
@@ -55,7 +63,12 @@ impl Tasks for WithGlsl<'_> {
     fn triangle_tangent(&self, p: [Vec3; 3], uv: [Vec2; 3]) -> Option<(Vec3, Vec3)> {
         self.rust.triangle_tangent(p, uv)
     }
-    fn accumulate_vertex_frames(&self, n: usize, tris: &[[u32; 3]], f: &[Option<(Vec3, Vec3)>]) -> Vec<(Vec3, Vec3)> {
+    fn accumulate_vertex_frames(
+        &self,
+        n: usize,
+        tris: &[[u32; 3]],
+        f: &[Option<(Vec3, Vec3)>],
+    ) -> Vec<(Vec3, Vec3)> {
         self.rust.accumulate_vertex_frames(n, tris, f)
     }
     fn gram_schmidt(&self, n: Vec3, t: Vec3, b: Vec3) -> (Vec3, Vec3) {

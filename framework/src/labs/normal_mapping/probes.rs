@@ -17,7 +17,18 @@ pub const IMAGE_SIZE: (u32, u32) = (256, 256);
 
 /// Every probe of the lab, in grading order.
 pub fn names() -> Vec<String> {
-    let mut v: Vec<String> = ["per_face", "per_vertex", "gram_schmidt", "handedness", "bitangent", "encode", "decode", "shading_normal"].map(String::from).to_vec();
+    let mut v: Vec<String> = [
+        "per_face",
+        "per_vertex",
+        "gram_schmidt",
+        "handedness",
+        "bitangent",
+        "encode",
+        "decode",
+        "shading_normal",
+    ]
+    .map(String::from)
+    .to_vec();
     for s in render::SCENES {
         v.push(format!("fragment.{s}"));
         v.push(format!("end_to_end.{s}"));
@@ -32,22 +43,47 @@ pub fn needs_gl(probe: &str) -> bool {
 /// Triangles for task 1: random ones, then the edge cases the handout lists.
 pub fn per_face_cases() -> Vec<([Vec3; 3], [Vec2; 3])> {
     let mut rng = Rng::new(1);
-    let mut v: Vec<_> = (0..400).map(|_| ([rng.vec3(-1.0, 1.0), rng.vec3(-1.0, 1.0), rng.vec3(-1.0, 1.0)], [rng.vec2(0.0, 1.0), rng.vec2(0.0, 1.0), rng.vec2(0.0, 1.0)])).collect();
+    let mut v: Vec<_> = (0..400)
+        .map(|_| {
+            (
+                [
+                    rng.vec3(-1.0, 1.0),
+                    rng.vec3(-1.0, 1.0),
+                    rng.vec3(-1.0, 1.0),
+                ],
+                [rng.vec2(0.0, 1.0), rng.vec2(0.0, 1.0), rng.vec2(0.0, 1.0)],
+            )
+        })
+        .collect();
     let p = [Vec3::ZERO, Vec3::X, Vec3::Y];
     v.push((p, [Vec2::ZERO, Vec2::X, Vec2::Y])); // identity
     v.push((p, [Vec2::X, Vec2::ZERO, Vec2::Y])); // mirrored u
     v.push((p, [Vec2::ZERO, Vec2::new(0.5, 0.5), Vec2::new(1.0, 1.0)])); // zero UV area
     v.push((p, [Vec2::splat(0.3); 3])); // one UV for all three
     v.push((p.map(|q| q * 1e-6), [Vec2::ZERO, Vec2::X, Vec2::Y])); // tiny
-    v.push((p.map(|q| q * 1e6 + Vec3::splat(1e6)), [Vec2::ZERO, Vec2::X, Vec2::Y])); // huge, far away
+    v.push((
+        p.map(|q| q * 1e6 + Vec3::splat(1e6)),
+        [Vec2::ZERO, Vec2::X, Vec2::Y],
+    )); // huge, far away
     v
 }
 
-pub fn per_vertex_case() -> (usize, Vec<[u32; 3]>, Vec<Option<(Vec3, Vec3)>>) {
+pub fn per_vertex_case() -> (usize, Vec<[u32; 3]>, Vec<Option<super::Frame>>) {
     let mut rng = Rng::new(2);
     let n = 60;
-    let tris: Vec<[u32; 3]> = (0..150).map(|_| [rng.below(n) as u32, rng.below(n) as u32, rng.below(n) as u32]).collect();
-    let frames = tris.iter().map(|_| (rng.f32() > 0.1).then(|| (rng.vec3(-2.0, 2.0), rng.vec3(-2.0, 2.0)))).collect();
+    let tris: Vec<[u32; 3]> = (0..150)
+        .map(|_| {
+            [
+                rng.below(n) as u32,
+                rng.below(n) as u32,
+                rng.below(n) as u32,
+            ]
+        })
+        .collect();
+    let frames = tris
+        .iter()
+        .map(|_| (rng.f32() > 0.1).then(|| (rng.vec3(-2.0, 2.0), rng.vec3(-2.0, 2.0))))
+        .collect();
     (n, tris, frames)
 }
 
@@ -91,7 +127,14 @@ pub fn encode_cases() -> Vec<Vec3> {
 /// The 8-bit codes the decode probe feeds `decode_normal`, one per texel of a 64×64 table.
 pub fn decode_codes() -> Vec<[u8; 3]> {
     let mut rng = Rng::new(6);
-    let mut v: Vec<[u8; 3]> = vec![[0, 0, 0], [255, 255, 255], [128, 128, 255], [127, 127, 255], [128, 128, 128], [255, 0, 128]];
+    let mut v: Vec<[u8; 3]> = vec![
+        [0, 0, 0],
+        [255, 255, 255],
+        [128, 128, 255],
+        [127, 127, 255],
+        [128, 128, 128],
+        [255, 0, 128],
+    ];
     while v.len() < 64 * 64 {
         let n = rng.unit();
         let c = (n * 0.5 + 0.5) * 255.0 + rng.vec3(-3.0, 3.0);
@@ -106,8 +149,17 @@ fn flat3(v: impl IntoIterator<Item = Vec3>) -> Vec<f32> {
 
 /// Runs `probe` with `side`'s tasks (the GLSL-only probes use `solution`'s Rust
 /// tasks). Images are written into `dir`.
-pub fn run(probe: &str, side: &dyn Tasks, solution: &dyn Tasks, gl: Option<&Context>, dir: &Path) -> Result<Record, Failure> {
-    let mut r = Record { renderer: gl.map(|g| g.renderer.clone()), ..Default::default() };
+pub fn run(
+    probe: &str,
+    side: &dyn Tasks,
+    solution: &dyn Tasks,
+    gl: Option<&Context>,
+    dir: &Path,
+) -> Result<Record, Failure> {
+    let mut r = Record {
+        renderer: gl.map(|g| g.renderer.clone()),
+        ..Default::default()
+    };
     match probe {
         "per_face" => {
             let out = crate::labs::catch(|| {
@@ -124,31 +176,78 @@ pub fn run(probe: &str, side: &dyn Tasks, solution: &dyn Tasks, gl: Option<&Cont
         "per_vertex" => {
             let (n, tris, frames) = per_vertex_case();
             let out = crate::labs::catch(|| side.accumulate_vertex_frames(n, &tris, &frames))?;
-            r.put("sums", out.into_iter().flat_map(|(t, b)| [t.to_array(), b.to_array()].concat()).collect());
+            r.put(
+                "sums",
+                out.into_iter()
+                    .flat_map(|(t, b)| [t.to_array(), b.to_array()].concat())
+                    .collect(),
+            );
         }
         "gram_schmidt" => {
-            let out = crate::labs::catch(|| gram_schmidt_cases().into_iter().map(|(n, t, b)| side.gram_schmidt(n, t, b)).collect::<Vec<_>>())?;
-            r.put("frames", out.into_iter().flat_map(|(t, b)| [t.to_array(), b.to_array()].concat()).collect());
+            let out = crate::labs::catch(|| {
+                gram_schmidt_cases()
+                    .into_iter()
+                    .map(|(n, t, b)| side.gram_schmidt(n, t, b))
+                    .collect::<Vec<_>>()
+            })?;
+            r.put(
+                "frames",
+                out.into_iter()
+                    .flat_map(|(t, b)| [t.to_array(), b.to_array()].concat())
+                    .collect(),
+            );
         }
         "handedness" => {
-            let out = crate::labs::catch(|| frame_cases().into_iter().map(|(t, b, n)| side.handedness(t, b, n)).collect())?;
+            let out = crate::labs::catch(|| {
+                frame_cases()
+                    .into_iter()
+                    .map(|(t, b, n)| side.handedness(t, b, n))
+                    .collect()
+            })?;
             r.put("m", out);
         }
         "bitangent" => {
-            let out = crate::labs::catch(|| flat3(frame_cases().into_iter().enumerate().map(|(i, (t, _, n))| side.bitangent(n, t, if i % 2 == 0 { 1.0 } else { -1.0 }))))?;
+            let out = crate::labs::catch(|| {
+                flat3(frame_cases().into_iter().enumerate().map(|(i, (t, _, n))| {
+                    side.bitangent(n, t, if i % 2 == 0 { 1.0 } else { -1.0 })
+                }))
+            })?;
             r.put("b", out);
         }
         "encode" => {
-            let out = crate::labs::catch(|| encode_cases().into_iter().flat_map(|n| side.encode_normal(n).map(f32::from)).collect())?;
+            let out = crate::labs::catch(|| {
+                encode_cases()
+                    .into_iter()
+                    .flat_map(|n| side.encode_normal(n).map(f32::from))
+                    .collect()
+            })?;
             r.put("codes", out);
         }
-        "decode" => r.put("normals", decode_probe(gl.ok_or_else(|| Failure::Error("decode needs GL".into()))?, side)?),
-        "shading_normal" => r.put("normals", shading_probe(gl.ok_or_else(|| Failure::Error("shading_normal needs GL".into()))?, side)?),
+        "decode" => r.put(
+            "normals",
+            decode_probe(
+                gl.ok_or_else(|| Failure::Error("decode needs GL".into()))?,
+                side,
+            )?,
+        ),
+        "shading_normal" => r.put(
+            "normals",
+            shading_probe(
+                gl.ok_or_else(|| Failure::Error("shading_normal needs GL".into()))?,
+                side,
+            )?,
+        ),
         _ => {
-            let (kind, scene_name) = probe.split_once('.').ok_or_else(|| Failure::Error(format!("no probe `{probe}`")))?;
+            let (kind, scene_name) = probe
+                .split_once('.')
+                .ok_or_else(|| Failure::Error(format!("no probe `{probe}`")))?;
             let gl = gl.ok_or_else(|| Failure::Error(format!("{probe} needs GL")))?;
-            let scene = render::scene(scene_name, None).ok_or_else(|| Failure::Error(format!("no scene `{scene_name}`")))?;
-            let hybrid = WithGlsl { rust: solution, glsl: side.glsl_dir() };
+            let scene = render::scene(scene_name, None)
+                .ok_or_else(|| Failure::Error(format!("no scene `{scene_name}`")))?;
+            let hybrid = WithGlsl {
+                rust: solution,
+                glsl: side.glsl_dir(),
+            };
             let tasks: &dyn Tasks = match kind {
                 "fragment" => &hybrid,
                 "end_to_end" => side,
@@ -156,11 +255,26 @@ pub fn run(probe: &str, side: &dyn Tasks, solution: &dyn Tasks, gl: Option<&Cont
             };
             let (img, prepared) = render::render(gl, tasks, &scene, IMAGE_SIZE, true)?;
             if !prepared.todos.is_empty() {
-                let list: Vec<String> = prepared.todos.iter().map(|t| format!("`{}` ({}:{})", t.task, crate::assets::display(&t.file), t.line)).collect();
-                return Err(Failure::NotImplemented(format!("still marked `#pragma labs_todo`: {}", list.join(", "))));
+                let list: Vec<String> = prepared
+                    .todos
+                    .iter()
+                    .map(|t| {
+                        format!(
+                            "`{}` ({}:{})",
+                            t.task,
+                            crate::assets::display(&t.file),
+                            t.line
+                        )
+                    })
+                    .collect();
+                return Err(Failure::NotImplemented(format!(
+                    "still marked `#pragma labs_todo`: {}",
+                    list.join(", ")
+                )));
             }
             let file = format!("{}.png", probe.replace('.', "_"));
-            img.save(dir.join(&file)).map_err(|e| Failure::Error(format!("cannot save {file}: {e}")))?;
+            img.save(dir.join(&file))
+                .map_err(|e| Failure::Error(format!("cannot save {file}: {e}")))?;
             r.images.insert("image".into(), file);
             r.put("fallback_vertices", vec![prepared.fallback_vertices as f32]);
         }
@@ -180,28 +294,60 @@ pub fn shading_cases() -> Vec<(Vec3, glam::Vec4, Vec3)> {
     (0..64 * 64)
         .map(|_| {
             let n = rng.unit();
-            let t = (rng.unit() - n * 0.9 * n.dot(rng.unit())).normalize_or(n.any_orthonormal_vector());
+            let t =
+                (rng.unit() - n * 0.9 * n.dot(rng.unit())).normalize_or(n.any_orthonormal_vector());
             let m = if rng.f32() < 0.5 { -1.0 } else { 1.0 };
             let tilt = Vec3::new(rng.range(-0.8, 0.8), rng.range(-0.8, 0.8), 1.0).normalize();
             let texel = ((tilt * 0.5 + 0.5) * 255.0).round() / 255.0;
-            (n * rng.range(0.6, 1.4), (t * rng.range(0.6, 1.4)).extend(m), texel)
+            (
+                n * rng.range(0.6, 1.4),
+                (t * rng.range(0.6, 1.4)).extend(m),
+                texel,
+            )
         })
         .collect()
 }
 
 /// A 64×64 table probe: `frag` (which includes the side's `tasks.glsl`) runs once
 /// per texel over RGBA32F input tables, into an RGBA32F framebuffer read back as xyz.
-fn table_probe(gl: &Context, side: &dyn Tasks, frag: &str, task: &str, inputs: &[(&str, Vec<f32>)], setup: impl Fn(&Program)) -> Result<Vec<f32>, Failure> {
+fn table_probe(
+    gl: &Context,
+    side: &dyn Tasks,
+    frag: &str,
+    task: &str,
+    inputs: &[(&str, Vec<f32>)],
+    setup: impl Fn(&Program),
+) -> Result<Vec<f32>, Failure> {
     let dir = crate::assets::shader_dir();
     let spec = ShaderSpec {
-        stages: &[(glow::VERTEX_SHADER, dir.join("normal_mapping/fullscreen.vert")), (glow::FRAGMENT_SHADER, dir.join(frag))],
+        stages: &[
+            (
+                glow::VERTEX_SHADER,
+                dir.join("normal_mapping/fullscreen.vert"),
+            ),
+            (glow::FRAGMENT_SHADER, dir.join(frag)),
+        ],
         defines: &[],
         search: &[side.glsl_dir(), dir.clone()],
     };
     let prog = Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))?;
     if !prog.todos.is_empty() {
-        let list: Vec<String> = prog.todos.iter().map(|t| format!("`{}` ({}:{})", t.task, crate::assets::display(&t.file), t.line)).collect();
-        return Err(Failure::NotImplemented(format!("{task} uses code still marked `#pragma labs_todo`: {}", list.join(", "))));
+        let list: Vec<String> = prog
+            .todos
+            .iter()
+            .map(|t| {
+                format!(
+                    "`{}` ({}:{})",
+                    t.task,
+                    crate::assets::display(&t.file),
+                    t.line
+                )
+            })
+            .collect();
+        return Err(Failure::NotImplemented(format!(
+            "{task} uses code still marked `#pragma labs_todo`: {}",
+            list.join(", ")
+        )));
     }
     let e = |e: crate::Error| Failure::Error(e.0);
     let fb = Framebuffer::new(gl, 64, 64, true).map_err(e)?;
@@ -210,7 +356,10 @@ fn table_probe(gl: &Context, side: &dyn Tasks, frag: &str, task: &str, inputs: &
     setup(&prog);
     // All created before any is bound: creating or configuring a texture binds it
     // to the active unit.
-    let textures = inputs.iter().map(|(_, data)| Texture2d::from_rgba32f(gl, 64, 64, data).map_err(e)).collect::<Result<Vec<_>, _>>()?;
+    let textures = inputs
+        .iter()
+        .map(|(_, data)| Texture2d::from_rgba32f(gl, 64, 64, data).map_err(e))
+        .collect::<Result<Vec<_>, _>>()?;
     for tex in &textures {
         tex.set_nearest();
     }
@@ -233,16 +382,37 @@ fn table_probe(gl: &Context, side: &dyn Tasks, frag: &str, task: &str, inputs: &
 }
 
 fn decode_probe(gl: &Context, side: &dyn Tasks) -> Result<Vec<f32>, Failure> {
-    let codes: Vec<f32> = decode_codes().iter().flat_map(|c| [c[0], c[1], c[2], 255].map(|v| f32::from(v) / 255.0)).collect();
-    table_probe(gl, side, "normal_mapping/decode_probe.frag", "decode_normal", &[("u_codes", codes)], |_| {})
+    let codes: Vec<f32> = decode_codes()
+        .iter()
+        .flat_map(|c| [c[0], c[1], c[2], 255].map(|v| f32::from(v) / 255.0))
+        .collect();
+    table_probe(
+        gl,
+        side,
+        "normal_mapping/decode_probe.frag",
+        "decode_normal",
+        &[("u_codes", codes)],
+        |_| {},
+    )
 }
 
 fn shading_probe(gl: &Context, side: &dyn Tasks) -> Result<Vec<f32>, Failure> {
     let cases = shading_cases();
-    let n = cases.iter().flat_map(|(n, _, _)| n.extend(0.0).to_array()).collect();
+    let n = cases
+        .iter()
+        .flat_map(|(n, _, _)| n.extend(0.0).to_array())
+        .collect();
     let t = cases.iter().flat_map(|(_, t, _)| t.to_array()).collect();
-    let texel = cases.iter().flat_map(|(_, _, c)| c.extend(1.0).to_array()).collect();
-    table_probe(gl, side, "normal_mapping/shading_probe.frag", "shading_normal", &[("u_n", n), ("u_t", t), ("u_texel", texel)], |p| {
-        p.set_mat3("u_normal_matrix", shading_normal_matrix())
-    })
+    let texel = cases
+        .iter()
+        .flat_map(|(_, _, c)| c.extend(1.0).to_array())
+        .collect();
+    table_probe(
+        gl,
+        side,
+        "normal_mapping/shading_probe.frag",
+        "shading_normal",
+        &[("u_n", n), ("u_t", t), ("u_texel", texel)],
+        |p| p.set_mat3("u_normal_matrix", shading_normal_matrix()),
+    )
 }

@@ -47,8 +47,17 @@ pub fn scene(name: &str, material: Option<Material>) -> Option<Scene> {
     let light = Vec3::new(-0.45, 0.8, 0.4).normalize();
     let bricks = material.unwrap_or(Material::Bricks);
     // Bricks repeat twice around the sphere; an object-space map covers it once.
-    let uv_scale = if bricks == Material::SphereObjectSpace { Vec2::ONE } else { Vec2::new(2.0, 1.0) };
-    let sphere = |mesh: MeshData| Object { mesh, model: Mat4::IDENTITY, uv_scale, material: bricks };
+    let uv_scale = if bricks == Material::SphereObjectSpace {
+        Vec2::ONE
+    } else {
+        Vec2::new(2.0, 1.0)
+    };
+    let sphere = |mesh: MeshData| Object {
+        mesh,
+        model: Mat4::IDENTITY,
+        uv_scale,
+        material: bricks,
+    };
     let side = |yaw: f32| OrbitCamera::new(Vec3::ZERO, 2.8, yaw, 0.25);
     // Light from above and slightly in front of the +X side, so the seam is lit.
     let side_light = Vec3::new(0.7, 0.65, 0.3).normalize();
@@ -67,9 +76,17 @@ pub fn scene(name: &str, material: Option<Material>) -> Option<Scene> {
             light,
         },
         // Both halves meet at +X: the camera looks straight at the mirror line.
-        "mirrored_uv" => Scene { objects: vec![sphere(geometry::mirrored_sphere(64, 32))], camera: side(std::f32::consts::FRAC_PI_2), light: side_light },
+        "mirrored_uv" => Scene {
+            objects: vec![sphere(geometry::mirrored_sphere(64, 32))],
+            camera: side(std::f32::consts::FRAC_PI_2),
+            light: side_light,
+        },
         // The UV seam (u = 0 / 1) also lies at +X.
-        "uv_seam" => Scene { objects: vec![sphere(geometry::uv_sphere(64, 32))], camera: side(std::f32::consts::FRAC_PI_2), light: side_light },
+        "uv_seam" => Scene {
+            objects: vec![sphere(geometry::uv_sphere(64, 32))],
+            camera: side(std::f32::consts::FRAC_PI_2),
+            light: side_light,
+        },
         _ => return None,
     })
 }
@@ -94,14 +111,24 @@ pub struct Prepared {
     pub fallback_vertices: usize,
 }
 
-const PROGRAM_DEFINES: [&[&str]; 3] = [&[], &["HAS_TANGENT", "TANGENT_SPACE_MAP"], &["OBJECT_SPACE_MAP"]];
+const PROGRAM_DEFINES: [&[&str]; 3] = [
+    &[],
+    &["HAS_TANGENT", "TANGENT_SPACE_MAP"],
+    &["OBJECT_SPACE_MAP"],
+];
 
 /// Compiles the mesh program in variant `i` of [`PROGRAM_DEFINES`].
 pub fn mesh_program(gl: &Context, tasks: &dyn Tasks, variant: usize) -> Result<Program, Failure> {
     let dir = crate::assets::shader_dir();
-    let defines: Vec<String> = PROGRAM_DEFINES[variant].iter().map(|s| s.to_string()).collect();
+    let defines: Vec<String> = PROGRAM_DEFINES[variant]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
     let spec = ShaderSpec {
-        stages: &[(glow::VERTEX_SHADER, dir.join("normal_mapping/mesh.vert")), (glow::FRAGMENT_SHADER, dir.join("normal_mapping/mesh.frag"))],
+        stages: &[
+            (glow::VERTEX_SHADER, dir.join("normal_mapping/mesh.vert")),
+            (glow::FRAGMENT_SHADER, dir.join("normal_mapping/mesh.frag")),
+        ],
         defines: &defines,
         search: &[tasks.glsl_dir(), dir],
     };
@@ -112,8 +139,20 @@ impl Prepared {
     /// `strict`: a task that panics or a shader that does not compile is an error
     /// (grading); otherwise the object is drawn without its map and a note says why
     /// (the window and `labs render`, so a skeleton runs without crashing).
-    pub fn new(gl: &Context, tasks: &dyn Tasks, scene: &Scene, strict: bool) -> Result<Self, Failure> {
-        let mut p = Prepared { draws: vec![], programs: vec![], notes: vec![], todos: vec![], degenerate_faces: 0, fallback_vertices: 0 };
+    pub fn new(
+        gl: &Context,
+        tasks: &dyn Tasks,
+        scene: &Scene,
+        strict: bool,
+    ) -> Result<Self, Failure> {
+        let mut p = Prepared {
+            draws: vec![],
+            programs: vec![],
+            notes: vec![],
+            todos: vec![],
+            degenerate_faces: 0,
+            fallback_vertices: 0,
+        };
         let mut slots: [Option<usize>; 3] = [None; 3];
         let mut failed: [bool; 3] = [false; 3];
         for object in &scene.objects {
@@ -127,7 +166,8 @@ impl Prepared {
             if variant == 1 {
                 let built = crate::labs::catch(|| {
                     let frames = tangents::build(tasks, &mesh);
-                    let img = (object.material == Material::Bricks).then(|| maps::brick_map(tasks, 256));
+                    let img =
+                        (object.material == Material::Bricks).then(|| maps::brick_map(tasks, 256));
                     (frames, img)
                 });
                 match built {
@@ -135,20 +175,31 @@ impl Prepared {
                         p.degenerate_faces += frames.degenerate_faces;
                         p.fallback_vertices += frames.fallback_vertices;
                         mesh.tangents = Some(frames.tangents);
-                        map = Some(match img {
-                            Some(img) => Texture2d::from_rgba8(gl, &img, ColorSpace::Linear),
-                            None => Texture2d::from_rgba32f(gl, 4, 4, &maps::flat_map_f32(4)),
-                        }
-                        .map_err(|e| Failure::Error(e.0))?);
+                        map = Some(
+                            match img {
+                                Some(img) => Texture2d::from_rgba8(gl, &img, ColorSpace::Linear),
+                                None => Texture2d::from_rgba32f(gl, 4, 4, &maps::flat_map_f32(4)),
+                            }
+                            .map_err(|e| Failure::Error(e.0))?,
+                        );
                     }
                     Err(f) if strict => return Err(f),
                     Err(f) => {
-                        p.notes.push(format!("drawn without its normal map: {}", f.message()));
+                        p.notes
+                            .push(format!("drawn without its normal map: {}", f.message()));
                         variant = 0;
                     }
                 }
             } else if variant == 2 {
-                map = Some(Texture2d::from_rgba32f(gl, 512, 256, &maps::sphere_object_space_map_f32(512, 256)).map_err(|e| Failure::Error(e.0))?);
+                map = Some(
+                    Texture2d::from_rgba32f(
+                        gl,
+                        512,
+                        256,
+                        &maps::sphere_object_space_map_f32(512, 256),
+                    )
+                    .map_err(|e| Failure::Error(e.0))?,
+                );
             }
             if variant != 0 && slots[variant].is_none() && !failed[variant] {
                 match mesh_program(gl, tasks, variant) {
@@ -174,7 +225,13 @@ impl Prepared {
                 slots[variant] = Some(p.programs.len() - 1);
             }
             let mesh = GpuMesh::new(gl, &mesh).map_err(|e| Failure::Error(e.0))?;
-            p.draws.push(Draw { mesh, model: object.model, uv_scale: object.uv_scale, program: slots[variant].expect("set above"), map });
+            p.draws.push(Draw {
+                mesh,
+                model: object.model,
+                uv_scale: object.uv_scale,
+                program: slots[variant].expect("set above"),
+                map,
+            });
         }
         Ok(p)
     }
@@ -196,7 +253,10 @@ impl Prepared {
             prog.set_mat4("u_model", d.model);
             prog.set_mat4("u_view", view);
             prog.set_mat4("u_projection", camera.projection(aspect));
-            prog.set_mat3("u_normal_matrix", Mat3::from_mat4(view * d.model).inverse().transpose());
+            prog.set_mat3(
+                "u_normal_matrix",
+                Mat3::from_mat4(view * d.model).inverse().transpose(),
+            );
             prog.set_vec3("u_light_view", light_view);
             prog.set_vec3("u_albedo", Vec3::new(0.72, 0.45, 0.33));
             prog.set_i32("u_normal_map", 0);
@@ -210,11 +270,22 @@ impl Prepared {
 }
 
 /// Renders `scene` headlessly at `size`; the image is top-down, sRGB-encoded.
-pub fn render(gl: &Context, tasks: &dyn Tasks, scene: &Scene, size: (u32, u32), strict: bool) -> Result<(image::RgbaImage, Prepared), Failure> {
+pub fn render(
+    gl: &Context,
+    tasks: &dyn Tasks,
+    scene: &Scene,
+    size: (u32, u32),
+    strict: bool,
+) -> Result<(image::RgbaImage, Prepared), Failure> {
     let prepared = Prepared::new(gl, tasks, scene, strict)?;
     let fb = Framebuffer::new(gl, size.0, size.1, false).map_err(|e| Failure::Error(e.0))?;
     fb.bind();
-    prepared.draw(gl, &scene.camera, scene.light, size.0 as f32 / size.1 as f32);
+    prepared.draw(
+        gl,
+        &scene.camera,
+        scene.light,
+        size.0 as f32 / size.1 as f32,
+    );
     let img = fb.read_rgba8();
     // SAFETY: unbinding on the current context.
     unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };

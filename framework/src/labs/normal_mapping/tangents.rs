@@ -28,7 +28,10 @@ pub fn build(tasks: &dyn Tasks, mesh: &MeshData) -> TangentFrames {
         .map(|t| {
             let [a, b, c] = t.map(|i| i as usize);
             let frame = tasks
-                .triangle_tangent([mesh.positions[a], mesh.positions[b], mesh.positions[c]], [mesh.uvs[a], mesh.uvs[b], mesh.uvs[c]])
+                .triangle_tangent(
+                    [mesh.positions[a], mesh.positions[b], mesh.positions[c]],
+                    [mesh.uvs[a], mesh.uvs[b], mesh.uvs[c]],
+                )
                 .filter(|(t, b)| t.is_finite() && b.is_finite());
             out.degenerate_faces += frame.is_none() as usize;
             frame
@@ -40,7 +43,10 @@ pub fn build(tasks: &dyn Tasks, mesh: &MeshData) -> TangentFrames {
             let n = unit_or(mesh.normals[v], Vec3::Z);
             let (t, b) = sums.get(v).copied().unwrap_or((Vec3::ZERO, Vec3::ZERO));
             let (t1, b1) = tasks.gram_schmidt(n, t, b);
-            let usable = t1.is_finite() && b1.is_finite() && t1.length_squared() > 0.5 && b1.length_squared() > 0.5;
+            let usable = t1.is_finite()
+                && b1.is_finite()
+                && t1.length_squared() > 0.5
+                && b1.length_squared() > 0.5;
             if !usable {
                 out.fallback_vertices += 1;
                 return any_tangent(n).extend(1.0);
@@ -94,10 +100,14 @@ pub fn mikktspace(mesh: &MeshData) -> Vec<Option<Vec4>> {
             self.m.uvs[self.m.indices[f][v] as usize].to_array()
         }
         fn set_tangent(&mut self, t: Option<bevy_mikktspace::TangentSpace>, f: usize, v: usize) {
-            self.out[self.m.indices[f][v] as usize] = t.map(|t| Vec4::from_array(t.tangent_encoded()));
+            self.out[self.m.indices[f][v] as usize] =
+                t.map(|t| Vec4::from_array(t.tangent_encoded()));
         }
     }
-    let mut geo = Geo { m: mesh, out: vec![None; mesh.vertex_count()] };
+    let mut geo = Geo {
+        m: mesh,
+        out: vec![None; mesh.vertex_count()],
+    };
     // The error type has no variants: generation cannot fail.
     let _ = bevy_mikktspace::generate_tangents(&mut geo);
     geo.out
