@@ -149,7 +149,7 @@ pub fn grade_probe(
 
 pub fn bench(lab: &str, out: &Path) -> Result<(), String> {
     match lab {
-        "normal_mapping" => nm::bench::run(out).map_err(|e| e.0),
+        "normal_mapping" => nm::bench::run(normal_mapping(Side::Solution), out).map_err(|e| e.0),
         _ => Err(format!("lab {lab} has no benchmark yet")),
     }
 }

@@ -1,4 +1,153 @@
-//! Benchmark (in progress).
-pub fn run(_out: &std::path::Path) -> crate::Result<()> {
-    Err(crate::err!("not yet"))
+//! `labs bench normal_mapping`: the lecture's tangent frames against MikkTSpace
+//! (angular difference and triangles per second), and the frame time of the
+//! normal-mapped material against the plain one (what the `#define` skips).
+
+use super::{render, tangents, Tasks};
+use crate::geometry::{self, MeshData};
+use crate::plot::{Plot, Series, PALETTE};
+use crate::{err, Result};
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+/// The meshes measured: the lab's own, fine enough that timings are above noise,
+/// and one with jittered vertices where the two methods' weightings differ.
+fn meshes() -> Vec<(&'static str, MeshData)> {
+    let mut jittered = geometry::torus(1.0, 0.35, 256, 96);
+    let mut rng = crate::rng::Rng::new(11);
+    for p in &mut jittered.positions {
+        *p += rng.vec3(-0.004, 0.004);
+    }
+    vec![
+        ("uv_sphere", geometry::uv_sphere(256, 128)),
+        ("mirrored_sphere", geometry::mirrored_sphere(256, 128)),
+        ("torus", geometry::torus(1.0, 0.35, 256, 96)),
+        ("jittered_torus", jittered),
+    ]
+}
+
+/// Median wall time of `runs` calls, in seconds.
+fn median_time(runs: usize, mut f: impl FnMut()) -> f64 {
+    let mut t: Vec<f64> = (0..runs)
+        .map(|_| {
+            let s = Instant::now();
+            f();
+            s.elapsed().as_secs_f64()
+        })
+        .collect();
+    t.sort_by(f64::total_cmp);
+    t[t.len() / 2]
+}
+
+pub struct TangentRow {
+    pub mesh: &'static str,
+    pub triangles: usize,
+    pub lecture_s: f64,
+    pub mikktspace_s: f64,
+    pub median_deg: f32,
+    pub p99_deg: f32,
+    pub max_deg: f32,
+    pub handedness_mismatch: usize,
+}
+
+pub fn tangent_rows(tasks: &dyn Tasks, runs: usize) -> Vec<TangentRow> {
+    meshes()
+        .into_iter()
+        .map(|(name, mesh)| {
+            eprintln!("  tangents on {name} ({} triangles)", mesh.indices.len());
+            let ours = tangents::build(tasks, &mesh);
+            let mikk = tangents::mikktspace(&mesh);
+            let mut angles: Vec<f32> = Vec::new();
+            let mut mismatch = 0;
+            for (a, b) in ours.tangents.iter().zip(&mikk) {
+                if let Some(b) = b {
+                    let d = a.truncate().normalize().dot(b.truncate().normalize()).clamp(-1.0, 1.0);
+                    angles.push(d.acos().to_degrees());
+                    mismatch += (a.w != b.w) as usize;
+                }
+            }
+            angles.sort_by(f32::total_cmp);
+            let q = |f: f64| angles[((angles.len() - 1) as f64 * f) as usize];
+            TangentRow {
+                mesh: name,
+                triangles: mesh.indices.len(),
+                lecture_s: median_time(runs, || drop(std::hint::black_box(tangents::build(tasks, &mesh)))),
+                mikktspace_s: median_time(runs, || drop(std::hint::black_box(tangents::mikktspace(&mesh)))),
+                median_deg: q(0.5),
+                p99_deg: q(0.99),
+                max_deg: *angles.last().unwrap_or(&0.0),
+                handedness_mismatch: mismatch,
+            }
+        })
+        .collect()
+}
+
+/// Median frame time (glFinish to glFinish) of a scene drawn `frames` times.
+fn frame_time(gl: &crate::Context, tasks: &dyn Tasks, scene: &render::Scene, size: (u32, u32), frames: usize) -> Result<f64> {
+    use glow::HasContext;
+    let prepared = render::Prepared::new(gl, tasks, scene, true).map_err(|f| err!("{}", f.message()))?;
+    let fb = crate::core::Framebuffer::new(gl, size.0, size.1, false)?;
+    fb.bind();
+    let aspect = size.0 as f32 / size.1 as f32;
+    // SAFETY: glFinish on the current context.
+    unsafe { gl.finish() };
+    Ok(median_time(frames, || {
+        prepared.draw(gl, &scene.camera, scene.light, aspect);
+        unsafe { gl.finish() };
+    }))
+}
+
+pub fn run(tasks: &dyn Tasks, out: &Path) -> Result<()> {
+    std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
+    let rows = tangent_rows(tasks, 7);
+    let mut csv = String::from("mesh,triangles,method,seconds,triangles_per_second,angle_median_deg,angle_p99_deg,angle_max_deg,handedness_mismatch\n");
+    for r in &rows {
+        let _ = writeln!(csv, "{},{},lecture,{:.6},{:.0},{:.4},{:.4},{:.4},{}", r.mesh, r.triangles, r.lecture_s, r.triangles as f64 / r.lecture_s, r.median_deg, r.p99_deg, r.max_deg, r.handedness_mismatch);
+        let _ = writeln!(csv, "{},{},mikktspace,{:.6},{:.0},0,0,0,0", r.mesh, r.triangles, r.mikktspace_s, r.triangles as f64 / r.mikktspace_s);
+    }
+    std::fs::write(out.join("normal_mapping_tangents.csv"), &csv).map_err(|e| err!("{}: {e}", out.display()))?;
+    let plot = Plot {
+        title: "normal_mapping: tangent frames, time against angle to MikkTSpace (p99)".into(),
+        x_label: "milliseconds per mesh".into(),
+        y_label: "p99 angle, degrees".into(),
+        log_x: true,
+        series: vec![
+            Series { name: "lecture".into(), color: PALETTE[0], points: rows.iter().map(|r| (r.lecture_s * 1e3, r.p99_deg as f64)).collect(), line: false },
+            Series { name: "mikktspace".into(), color: PALETTE[1], points: rows.iter().map(|r| (r.mikktspace_s * 1e3, 0.0)).collect(), line: false },
+        ],
+    };
+    plot.render(720, 420).save(out.join("normal_mapping_tangents.png")).map_err(|e| err!("{e}"))?;
+
+    eprintln!("  frame times (headless)");
+    let ctx = crate::context::HeadlessContext::new()?;
+    let mut gpu = format!("renderer,{}\nscene,material,size,median_frame_ms\n", ctx.renderer.replace(',', ";"));
+    let mut frame_rows = Vec::new();
+    for material in [render::Material::Plain, render::Material::Bricks] {
+        let scene = render::scene("sphere_plane", Some(material)).expect("scene exists");
+        let t = frame_time(&ctx, tasks, &scene, (1024, 1024), 15)?;
+        let _ = writeln!(gpu, "sphere_plane,{material:?},1024x1024,{:.3}", t * 1e3);
+        frame_rows.push((material, t));
+    }
+    std::fs::write(out.join("normal_mapping_frames.csv"), &gpu).map_err(|e| err!("{e}"))?;
+
+    println!("normal_mapping benchmark (CPU: tangent frames; GL renderer: {})", ctx.renderer);
+    println!("{:<16} {:>8} {:>12} {:>12} {:>7} {:>8} {:>8} {:>8}", "mesh", "tris", "lecture M/s", "mikkt M/s", "speed", "med °", "p99 °", "max °");
+    for r in &rows {
+        println!(
+            "{:<16} {:>8} {:>12.2} {:>12.2} {:>6.1}× {:>8.4} {:>8.4} {:>8.4}",
+            r.mesh,
+            r.triangles,
+            r.triangles as f64 / r.lecture_s / 1e6,
+            r.triangles as f64 / r.mikktspace_s / 1e6,
+            r.mikktspace_s / r.lecture_s,
+            r.median_deg,
+            r.p99_deg,
+            r.max_deg
+        );
+    }
+    for (m, t) in &frame_rows {
+        println!("frame sphere_plane {m:?} at 1024x1024: {:.2} ms", t * 1e3);
+    }
+    println!("wrote {}", out.display());
+    Ok(())
 }
