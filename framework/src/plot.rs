@@ -20,7 +20,14 @@ pub struct Plot {
 }
 
 /// Distinct colours for series, in order.
-pub const PALETTE: [[u8; 3]; 6] = [[31, 119, 180], [214, 39, 40], [44, 160, 44], [255, 127, 14], [148, 103, 189], [23, 190, 207]];
+pub const PALETTE: [[u8; 3]; 6] = [
+    [31, 119, 180],
+    [214, 39, 40],
+    [44, 160, 44],
+    [255, 127, 14],
+    [148, 103, 189],
+    [23, 190, 207],
+];
 
 const SCALE: u32 = 2;
 const MARGIN_L: u32 = 90;
@@ -31,10 +38,19 @@ const MARGIN_R: u32 = 20;
 impl Plot {
     pub fn render(&self, width: u32, height: u32) -> RgbImage {
         let mut img = RgbImage::from_pixel(width, height, Rgb([255, 255, 255]));
-        let pts: Vec<(f64, f64)> = self.series.iter().flat_map(|s| s.points.iter().copied()).filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+        let pts: Vec<(f64, f64)> = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().copied())
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .collect();
         let tx = |x: f64| if self.log_x { x.max(1e-300).log10() } else { x };
-        let (mut x0, mut x1) = pts.iter().fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(tx(p.0)), b.max(tx(p.0))));
-        let (mut y0, mut y1) = pts.iter().fold((0f64, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
+        let (mut x0, mut x1) = pts.iter().fold((f64::MAX, f64::MIN), |(a, b), p| {
+            (a.min(tx(p.0)), b.max(tx(p.0)))
+        });
+        let (mut y0, mut y1) = pts
+            .iter()
+            .fold((0f64, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
         if pts.is_empty() {
             (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
         }
@@ -53,21 +69,66 @@ impl Plot {
         let black = Rgb([0, 0, 0]);
         for i in 0..=5 {
             let f = i as f64 / 5.0;
-            let (gx, gy) = (MARGIN_L as f64 + f * pw as f64, MARGIN_T as f64 + f * ph as f64);
-            line(&mut img, (gx, MARGIN_T as f64), (gx, (MARGIN_T + ph) as f64), grey);
-            line(&mut img, (MARGIN_L as f64, gy), ((MARGIN_L + pw) as f64, gy), grey);
+            let (gx, gy) = (
+                MARGIN_L as f64 + f * pw as f64,
+                MARGIN_T as f64 + f * ph as f64,
+            );
+            line(
+                &mut img,
+                (gx, MARGIN_T as f64),
+                (gx, (MARGIN_T + ph) as f64),
+                grey,
+            );
+            line(
+                &mut img,
+                (MARGIN_L as f64, gy),
+                ((MARGIN_L + pw) as f64, gy),
+                grey,
+            );
             let xv = x0 + f * (x1 - x0);
             let xv = if self.log_x { 10f64.powf(xv) } else { xv };
             let label = number(xv);
-            text(&mut img, gx as i64 - text_width(&label) as i64 / 2, (MARGIN_T + ph + 8) as i64, &label, black);
+            text(
+                &mut img,
+                gx as i64 - text_width(&label) as i64 / 2,
+                (MARGIN_T + ph + 8) as i64,
+                &label,
+                black,
+            );
             let label = number(y1 - f * (y1 - y0));
-            text(&mut img, MARGIN_L as i64 - 6 - text_width(&label) as i64, gy as i64 - 5, &label, black);
+            text(
+                &mut img,
+                MARGIN_L as i64 - 6 - text_width(&label) as i64,
+                gy as i64 - 5,
+                &label,
+                black,
+            );
         }
-        line(&mut img, (MARGIN_L as f64, MARGIN_T as f64), (MARGIN_L as f64, (MARGIN_T + ph) as f64), black);
-        line(&mut img, (MARGIN_L as f64, (MARGIN_T + ph) as f64), ((MARGIN_L + pw) as f64, (MARGIN_T + ph) as f64), black);
+        line(
+            &mut img,
+            (MARGIN_L as f64, MARGIN_T as f64),
+            (MARGIN_L as f64, (MARGIN_T + ph) as f64),
+            black,
+        );
+        line(
+            &mut img,
+            (MARGIN_L as f64, (MARGIN_T + ph) as f64),
+            ((MARGIN_L + pw) as f64, (MARGIN_T + ph) as f64),
+            black,
+        );
         text(&mut img, MARGIN_L as i64, 4, &self.title, black);
-        let xl = if self.log_x { format!("{} (log)", self.x_label) } else { self.x_label.clone() };
-        text(&mut img, (MARGIN_L + pw / 2) as i64 - text_width(&xl) as i64 / 2, (height - 18) as i64, &xl, black);
+        let xl = if self.log_x {
+            format!("{} (log)", self.x_label)
+        } else {
+            self.x_label.clone()
+        };
+        text(
+            &mut img,
+            (MARGIN_L + pw / 2) as i64 - text_width(&xl) as i64 / 2,
+            (height - 18) as i64,
+            &xl,
+            black,
+        );
         text(&mut img, 4, (MARGIN_T - 12) as i64, &self.y_label, black);
         for (k, s) in self.series.iter().enumerate() {
             let c = Rgb(s.color);
@@ -127,7 +188,12 @@ fn line(img: &mut RgbImage, a: (f64, f64), b: (f64, f64), c: Rgb<u8>) {
     let n = (b.0 - a.0).abs().max((b.1 - a.1).abs()).ceil().max(1.0) as i64;
     for i in 0..=n {
         let t = i as f64 / n as f64;
-        put(img, (a.0 + t * (b.0 - a.0)).round() as i64, (a.1 + t * (b.1 - a.1)).round() as i64, c);
+        put(
+            img,
+            (a.0 + t * (b.0 - a.0)).round() as i64,
+            (a.1 + t * (b.1 - a.1)).round() as i64,
+            c,
+        );
     }
 }
 
@@ -144,7 +210,12 @@ pub fn text(img: &mut RgbImage, x: i64, y: i64, s: &str, c: Rgb<u8>) {
                 if bits >> (2 - col) & 1 == 1 {
                     for dy in 0..SCALE {
                         for dx in 0..SCALE {
-                            put(img, x + (i as u32 * 4 * SCALE + col * SCALE + dx) as i64, y + (r as u32 * SCALE + dy) as i64, c);
+                            put(
+                                img,
+                                x + (i as u32 * 4 * SCALE + col * SCALE + dx) as i64,
+                                y + (r as u32 * SCALE + dy) as i64,
+                                c,
+                            );
                         }
                     }
                 }
@@ -220,7 +291,12 @@ mod tests {
             x_label: "ms".into(),
             y_label: "deg".into(),
             log_x: true,
-            series: vec![Series { name: "a".into(), color: PALETTE[1], points: vec![(1.0, 0.0), (10.0, 2.0), (100.0, 1.0)], line: true }],
+            series: vec![Series {
+                name: "a".into(),
+                color: PALETTE[1],
+                points: vec![(1.0, 0.0), (10.0, 2.0), (100.0, 1.0)],
+                line: true,
+            }],
         };
         let img = plot.render(400, 300);
         let red = img.pixels().filter(|p| p.0 == PALETTE[1]).count();

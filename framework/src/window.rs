@@ -1,4 +1,282 @@
-//! The windowed context (in progress).
-pub fn launcher(_labs: Vec<&'static str>) -> crate::Result<()> {
-    Err(crate::err!("not yet"))
+//! The windowed context: winit 0.30's `ApplicationHandler`, a GL 4.5 core context
+//! through glutin-winit, and an egui side panel (egui_glow), after egui's
+//! `pure_glow` example. A lab supplies a [`WindowApp`]; this file does the rest.
+
+use crate::camera::OrbitCamera;
+use crate::{err, Context, Result};
+use glutin::config::ConfigTemplateBuilder;
+use glutin::context::{
+    ContextApi, ContextAttributesBuilder, GlProfile, PossiblyCurrentContext, Version,
+};
+use glutin::display::GetGlDisplay;
+use glutin::prelude::*;
+use glutin::surface::{Surface, SurfaceAttributesBuilder, WindowSurface};
+use raw_window_handle::HasWindowHandle;
+use std::ffi::CString;
+use std::num::NonZeroU32;
+use std::sync::Arc;
+use winit::application::ApplicationHandler;
+use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, EventLoop};
+use winit::window::{Window, WindowId};
+
+/// What a lab puts in a window.
+pub trait WindowApp {
+    fn title(&self) -> String;
+    /// The side panel: variants, parameters, view modes, notes.
+    fn panel(&mut self, ui: &mut egui::Ui, gl: &Context);
+    /// Draws the scene into the viewport `(x, y, width, height)` of the default framebuffer.
+    fn draw(&mut self, gl: &Context, viewport: (i32, i32, i32, i32));
+    /// The camera that mouse drags and the wheel move, if any.
+    fn camera(&mut self) -> Option<&mut OrbitCamera>;
+}
+
+struct GlWindow {
+    window: Window,
+    surface: Surface<WindowSurface>,
+    context: PossiblyCurrentContext,
+    gl: Context,
+    egui: egui_glow::EguiGlow,
+}
+
+struct Runner {
+    app: Box<dyn WindowApp>,
+    state: Option<GlWindow>,
+    error: Option<crate::Error>,
+    dragging: bool,
+    last_cursor: Option<(f64, f64)>,
+    panel_width_px: f32,
+}
+
+/// Opens the window and runs until it is closed.
+pub fn run(app: Box<dyn WindowApp>) -> Result<()> {
+    let event_loop = EventLoop::new()
+        .map_err(|e| err!("cannot open a window ({e}); without a display use `labs render`"))?;
+    let mut runner = Runner {
+        app,
+        state: None,
+        error: None,
+        dragging: false,
+        last_cursor: None,
+        panel_width_px: 0.0,
+    };
+    event_loop
+        .run_app(&mut runner)
+        .map_err(|e| err!("window event loop: {e}"))?;
+    match runner.error {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
+fn create(event_loop: &ActiveEventLoop, title: &str) -> Result<GlWindow> {
+    let attributes = Window::default_attributes()
+        .with_title(title)
+        .with_inner_size(winit::dpi::LogicalSize::new(1200.0, 760.0));
+    let template = ConfigTemplateBuilder::new()
+        .with_depth_size(24)
+        .with_stencil_size(8);
+    let (window, config) = glutin_winit::DisplayBuilder::new()
+        .with_preference(glutin_winit::ApiPreference::FallbackEgl)
+        .with_window_attributes(Some(attributes.clone()))
+        .build(event_loop, template, |mut configs| {
+            configs.next().expect("at least one GL config")
+        })
+        .map_err(|e| err!("no GL configuration for a window: {e}"))?;
+    let display = config.display();
+    let window = match window {
+        Some(w) => w,
+        None => glutin_winit::finalize_window(event_loop, attributes, &config)
+            .map_err(|e| err!("cannot create the window: {e}"))?,
+    };
+    let raw = window
+        .window_handle()
+        .map_err(|e| err!("window handle: {e}"))?
+        .as_raw();
+    let ctx_attributes = ContextAttributesBuilder::new()
+        .with_profile(GlProfile::Core)
+        .with_context_api(ContextApi::OpenGl(Some(Version::new(4, 5))))
+        .build(Some(raw));
+    // SAFETY: the config and the window handle come from this display.
+    let not_current = unsafe { display.create_context(&config, &ctx_attributes) }
+        .map_err(|e| err!("cannot create a GL 4.5 core context: {e}"))?;
+    let (w, h): (u32, u32) = window.inner_size().into();
+    let surface_attributes = SurfaceAttributesBuilder::<WindowSurface>::new().build(
+        raw,
+        NonZeroU32::new(w).unwrap_or(NonZeroU32::MIN),
+        NonZeroU32::new(h).unwrap_or(NonZeroU32::MIN),
+    );
+    // SAFETY: as above.
+    let surface = unsafe { display.create_window_surface(&config, &surface_attributes) }
+        .map_err(|e| err!("cannot create the window surface: {e}"))?;
+    let context = not_current
+        .make_current(&surface)
+        .map_err(|e| err!("cannot make the GL context current: {e}"))?;
+    let _ = surface.set_swap_interval(
+        &context,
+        glutin::surface::SwapInterval::Wait(NonZeroU32::MIN),
+    );
+    // SAFETY: the context is current on this thread.
+    let glow_ctx = unsafe {
+        glow::Context::from_loader_function(|name| {
+            let name = CString::new(name).expect("GL names have no NUL");
+            display.get_proc_address(&name)
+        })
+    };
+    let gl = Context::from_glow(Arc::new(glow_ctx));
+    let egui = egui_glow::EguiGlow::new(event_loop, gl.glow().clone(), None, None, true);
+    Ok(GlWindow {
+        window,
+        surface,
+        context,
+        gl,
+        egui,
+    })
+}
+
+impl ApplicationHandler for Runner {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.state.is_some() {
+            return;
+        }
+        match create(event_loop, &self.app.title()) {
+            Ok(s) => self.state = Some(s),
+            Err(e) => {
+                self.error = Some(e);
+                event_loop.exit();
+            }
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        let Some(s) = self.state.as_mut() else { return };
+        let response = s.egui.on_window_event(&s.window, &event);
+        match &event {
+            WindowEvent::CloseRequested | WindowEvent::Destroyed => {
+                event_loop.exit();
+                return;
+            }
+            WindowEvent::Resized(size) => {
+                if let (Some(w), Some(h)) =
+                    (NonZeroU32::new(size.width), NonZeroU32::new(size.height))
+                {
+                    s.surface.resize(&s.context, w, h);
+                }
+            }
+            WindowEvent::MouseInput {
+                state,
+                button: MouseButton::Left,
+                ..
+            } => {
+                self.dragging = *state == ElementState::Pressed && !response.consumed;
+            }
+            WindowEvent::CursorMoved { position, .. } => {
+                let p = (position.x, position.y);
+                if let (true, Some(last), Some(cam)) =
+                    (self.dragging, self.last_cursor, self.app.camera())
+                {
+                    cam.drag((p.0 - last.0) as f32, (p.1 - last.1) as f32);
+                    s.window.request_redraw();
+                }
+                self.last_cursor = Some(p);
+            }
+            WindowEvent::MouseWheel { delta, .. } if !response.consumed => {
+                let steps = match delta {
+                    MouseScrollDelta::LineDelta(_, y) => *y,
+                    MouseScrollDelta::PixelDelta(p) => p.y as f32 / 40.0,
+                };
+                if let Some(cam) = self.app.camera() {
+                    cam.zoom(steps);
+                    s.window.request_redraw();
+                }
+            }
+            WindowEvent::RedrawRequested => {
+                let app = &mut self.app;
+                let gl = s.gl.clone();
+                let mut panel_width = 0.0;
+                s.egui.run(&s.window, |ui| {
+                    let r = egui::Panel::left("lab_panel")
+                        .min_size(260.0)
+                        .show(ui, |ui| app.panel(ui, &gl));
+                    panel_width = r.response.rect.width() * ui.ctx().pixels_per_point();
+                });
+                self.panel_width_px = panel_width;
+                let size = s.window.inner_size();
+                let x = self.panel_width_px.round() as i32;
+                let viewport = (
+                    x,
+                    0,
+                    (size.width as i32 - x).max(1),
+                    size.height.max(1) as i32,
+                );
+                self.app.draw(&s.gl, viewport);
+                s.egui.paint(&s.window);
+                let _ = s.surface.swap_buffers(&s.context);
+                return;
+            }
+            _ => {}
+        }
+        if response.repaint || matches!(event, WindowEvent::Resized(_)) {
+            s.window.request_redraw();
+        }
+    }
+}
+
+/// The launcher of `cargo run --release` with a display: one button per lab and
+/// side, each opening `labs run` in its own process.
+pub fn launcher(labs: Vec<&'static str>) -> Result<()> {
+    struct Launcher {
+        labs: Vec<&'static str>,
+        message: String,
+    }
+    impl WindowApp for Launcher {
+        fn title(&self) -> String {
+            "Rendering labs".into()
+        }
+        fn panel(&mut self, ui: &mut egui::Ui, gl: &Context) {
+            ui.heading("Rendering labs");
+            ui.label(format!("GL: {}", gl.renderer));
+            ui.separator();
+            for lab in crate::labs::ALL {
+                ui.horizontal(|ui| {
+                    ui.label(lab.name);
+                    if self.labs.contains(&lab.name) {
+                        for (label, extra) in [("exercise", None), ("solution", Some("--solution"))]
+                        {
+                            if ui.button(label).clicked() {
+                                let exe = std::env::current_exe();
+                                let mut cmd = std::process::Command::new(
+                                    exe.unwrap_or_else(|_| "labs".into()),
+                                );
+                                cmd.args(["run", lab.name]).args(extra);
+                                self.message = match cmd.spawn() {
+                                    Ok(_) => format!("opened {} ({label})", lab.name),
+                                    Err(e) => format!("cannot start labs run: {e}"),
+                                };
+                            }
+                        }
+                    } else {
+                        ui.weak("not implemented yet");
+                    }
+                });
+            }
+            ui.separator();
+            ui.label(&self.message);
+        }
+        fn draw(&mut self, gl: &Context, _viewport: (i32, i32, i32, i32)) {
+            use glow::HasContext;
+            // SAFETY: clearing the default framebuffer of the current context.
+            unsafe {
+                gl.clear_color(0.1, 0.1, 0.12, 1.0);
+                gl.clear(glow::COLOR_BUFFER_BIT);
+            }
+        }
+        fn camera(&mut self) -> Option<&mut OrbitCamera> {
+            None
+        }
+    }
+    run(Box::new(Launcher {
+        labs,
+        message: String::new(),
+    }))
 }

@@ -61,7 +61,11 @@ pub fn tangent_rows(tasks: &dyn Tasks, runs: usize) -> Vec<TangentRow> {
             let mut mismatch = 0;
             for (a, b) in ours.tangents.iter().zip(&mikk) {
                 if let Some(b) = b {
-                    let d = a.truncate().normalize().dot(b.truncate().normalize()).clamp(-1.0, 1.0);
+                    let d = a
+                        .truncate()
+                        .normalize()
+                        .dot(b.truncate().normalize())
+                        .clamp(-1.0, 1.0);
                     angles.push(d.acos().to_degrees());
                     mismatch += (a.w != b.w) as usize;
                 }
@@ -71,8 +75,12 @@ pub fn tangent_rows(tasks: &dyn Tasks, runs: usize) -> Vec<TangentRow> {
             TangentRow {
                 mesh: name,
                 triangles: mesh.indices.len(),
-                lecture_s: median_time(runs, || drop(std::hint::black_box(tangents::build(tasks, &mesh)))),
-                mikktspace_s: median_time(runs, || drop(std::hint::black_box(tangents::mikktspace(&mesh)))),
+                lecture_s: median_time(runs, || {
+                    drop(std::hint::black_box(tangents::build(tasks, &mesh)))
+                }),
+                mikktspace_s: median_time(runs, || {
+                    drop(std::hint::black_box(tangents::mikktspace(&mesh)))
+                }),
                 median_deg: q(0.5),
                 p99_deg: q(0.99),
                 max_deg: *angles.last().unwrap_or(&0.0),
@@ -83,9 +91,16 @@ pub fn tangent_rows(tasks: &dyn Tasks, runs: usize) -> Vec<TangentRow> {
 }
 
 /// Median frame time (glFinish to glFinish) of a scene drawn `frames` times.
-fn frame_time(gl: &crate::Context, tasks: &dyn Tasks, scene: &render::Scene, size: (u32, u32), frames: usize) -> Result<f64> {
+fn frame_time(
+    gl: &crate::Context,
+    tasks: &dyn Tasks,
+    scene: &render::Scene,
+    size: (u32, u32),
+    frames: usize,
+) -> Result<f64> {
     use glow::HasContext;
-    let prepared = render::Prepared::new(gl, tasks, scene, true).map_err(|f| err!("{}", f.message()))?;
+    let prepared =
+        render::Prepared::new(gl, tasks, scene, true).map_err(|f| err!("{}", f.message()))?;
     let fb = crate::core::Framebuffer::new(gl, size.0, size.1, false)?;
     fb.bind();
     let aspect = size.0 as f32 / size.1 as f32;
@@ -102,25 +117,62 @@ pub fn run(tasks: &dyn Tasks, out: &Path) -> Result<()> {
     let rows = tangent_rows(tasks, 7);
     let mut csv = String::from("mesh,triangles,method,seconds,triangles_per_second,angle_median_deg,angle_p99_deg,angle_max_deg,handedness_mismatch\n");
     for r in &rows {
-        let _ = writeln!(csv, "{},{},lecture,{:.6},{:.0},{:.4},{:.4},{:.4},{}", r.mesh, r.triangles, r.lecture_s, r.triangles as f64 / r.lecture_s, r.median_deg, r.p99_deg, r.max_deg, r.handedness_mismatch);
-        let _ = writeln!(csv, "{},{},mikktspace,{:.6},{:.0},0,0,0,0", r.mesh, r.triangles, r.mikktspace_s, r.triangles as f64 / r.mikktspace_s);
+        let _ = writeln!(
+            csv,
+            "{},{},lecture,{:.6},{:.0},{:.4},{:.4},{:.4},{}",
+            r.mesh,
+            r.triangles,
+            r.lecture_s,
+            r.triangles as f64 / r.lecture_s,
+            r.median_deg,
+            r.p99_deg,
+            r.max_deg,
+            r.handedness_mismatch
+        );
+        let _ = writeln!(
+            csv,
+            "{},{},mikktspace,{:.6},{:.0},0,0,0,0",
+            r.mesh,
+            r.triangles,
+            r.mikktspace_s,
+            r.triangles as f64 / r.mikktspace_s
+        );
     }
-    std::fs::write(out.join("normal_mapping_tangents.csv"), &csv).map_err(|e| err!("{}: {e}", out.display()))?;
+    std::fs::write(out.join("normal_mapping_tangents.csv"), &csv)
+        .map_err(|e| err!("{}: {e}", out.display()))?;
     let plot = Plot {
         title: "normal_mapping: tangent frames, time against angle to MikkTSpace (p99)".into(),
         x_label: "milliseconds per mesh".into(),
         y_label: "p99 angle, degrees".into(),
         log_x: true,
         series: vec![
-            Series { name: "lecture".into(), color: PALETTE[0], points: rows.iter().map(|r| (r.lecture_s * 1e3, r.p99_deg as f64)).collect(), line: false },
-            Series { name: "mikktspace".into(), color: PALETTE[1], points: rows.iter().map(|r| (r.mikktspace_s * 1e3, 0.0)).collect(), line: false },
+            Series {
+                name: "lecture".into(),
+                color: PALETTE[0],
+                points: rows
+                    .iter()
+                    .map(|r| (r.lecture_s * 1e3, r.p99_deg as f64))
+                    .collect(),
+                line: false,
+            },
+            Series {
+                name: "mikktspace".into(),
+                color: PALETTE[1],
+                points: rows.iter().map(|r| (r.mikktspace_s * 1e3, 0.0)).collect(),
+                line: false,
+            },
         ],
     };
-    plot.render(720, 420).save(out.join("normal_mapping_tangents.png")).map_err(|e| err!("{e}"))?;
+    plot.render(720, 420)
+        .save(out.join("normal_mapping_tangents.png"))
+        .map_err(|e| err!("{e}"))?;
 
     eprintln!("  frame times (headless)");
     let ctx = crate::context::HeadlessContext::new()?;
-    let mut gpu = format!("renderer,{}\nscene,material,size,median_frame_ms\n", ctx.renderer.replace(',', ";"));
+    let mut gpu = format!(
+        "renderer,{}\nscene,material,size,median_frame_ms\n",
+        ctx.renderer.replace(',', ";")
+    );
     let mut frame_rows = Vec::new();
     for material in [render::Material::Plain, render::Material::Bricks] {
         let scene = render::scene("sphere_plane", Some(material)).expect("scene exists");
@@ -130,8 +182,14 @@ pub fn run(tasks: &dyn Tasks, out: &Path) -> Result<()> {
     }
     std::fs::write(out.join("normal_mapping_frames.csv"), &gpu).map_err(|e| err!("{e}"))?;
 
-    println!("normal_mapping benchmark (CPU: tangent frames; GL renderer: {})", ctx.renderer);
-    println!("{:<16} {:>8} {:>12} {:>12} {:>7} {:>8} {:>8} {:>8}", "mesh", "tris", "lecture M/s", "mikkt M/s", "speed", "med °", "p99 °", "max °");
+    println!(
+        "normal_mapping benchmark (CPU: tangent frames; GL renderer: {})",
+        ctx.renderer
+    );
+    println!(
+        "{:<16} {:>8} {:>12} {:>12} {:>7} {:>8} {:>8} {:>8}",
+        "mesh", "tris", "lecture M/s", "mikkt M/s", "speed", "med °", "p99 °", "max °"
+    );
     for r in &rows {
         println!(
             "{:<16} {:>8} {:>12.2} {:>12.2} {:>6.1}× {:>8.4} {:>8.4} {:>8.4}",

@@ -321,10 +321,7 @@ fn table_probe(
     let dir = crate::assets::shader_dir();
     let spec = ShaderSpec {
         stages: &[
-            (
-                glow::VERTEX_SHADER,
-                dir.join("normal_mapping/fullscreen.vert"),
-            ),
+            (glow::VERTEX_SHADER, dir.join("common/fullscreen.vert")),
             (glow::FRAGMENT_SHADER, dir.join(frag)),
         ],
         defines: &[],
