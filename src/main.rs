@@ -273,7 +273,7 @@ fn default_main() -> Result<(), String> {
                 s,
                 None,
                 (512, 512),
-                &PathBuf::from("out/render").join(lab.name),
+                &PathBuf::from("out/render").join(lab.name).join(s.name()),
             )?;
         }
     }
