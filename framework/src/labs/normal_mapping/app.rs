@@ -97,6 +97,8 @@ impl App {
         let a = prepare(self.side, &mut self.notes, "exercise");
         let b = prepare(self.solution, &mut self.notes, "reference");
         self.prepared = a.zip(b);
+        let mut seen = std::collections::HashSet::new();
+        self.notes.retain(|n| seen.insert(n.clone()));
     }
 }
 
@@ -110,7 +112,8 @@ impl WindowApp for App {
         ui.weak(format!("GL: {}", gl.renderer));
         ui.separator();
         let before = (self.scene, self.material);
-        egui::ComboBox::from_label("scene")
+        ui.label("Scene");
+        egui::ComboBox::from_id_salt("scene")
             .selected_text(render::SCENES[self.scene])
             .show_ui(ui, |ui| {
                 for (i, s) in render::SCENES.iter().enumerate() {
@@ -125,18 +128,19 @@ impl WindowApp for App {
             .iter()
             .find(|m| m.0 == self.material)
             .map_or("", |m| m.1);
-        egui::ComboBox::from_label("material")
+        ui.label("Material");
+        egui::ComboBox::from_id_salt("material")
+            .width(240.0)
             .selected_text(label)
             .show_ui(ui, |ui| {
                 for (m, name) in MATERIALS {
                     ui.selectable_value(&mut self.material, m, name);
                 }
             });
-        ui.horizontal(|ui| {
-            ui.selectable_value(&mut self.view, View::Exercise, "exercise (E)");
-            ui.selectable_value(&mut self.view, View::Reference, "reference (R)");
-            ui.selectable_value(&mut self.view, View::Difference, "difference ×8 (D)");
-        });
+        ui.label("View");
+        ui.selectable_value(&mut self.view, View::Exercise, "your exercise (E)");
+        ui.selectable_value(&mut self.view, View::Reference, "the reference (R)");
+        ui.selectable_value(&mut self.view, View::Difference, "their difference ×8 (D)");
         ui.input(|i| {
             for (key, view) in [
                 (egui::Key::E, View::Exercise),
