@@ -17,6 +17,8 @@ pub struct Options {
     pub jobs: usize,
     pub out: PathBuf,
     pub timeout: Duration,
+    /// Address-space limit of a worker, in bytes.
+    pub memory_limit: u64,
 }
 
 struct Job {
@@ -50,7 +52,13 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
             }
         }
     }
-    run_jobs(&exe, &jobs, opts.jobs.max(1), opts.timeout);
+    run_jobs(
+        &exe,
+        &jobs,
+        opts.jobs.max(1),
+        opts.timeout,
+        opts.memory_limit,
+    );
     let mut tests = Vec::new();
     let mut renderer = None;
     for lab in &opts.labs {
@@ -104,7 +112,7 @@ fn crash_reason(dir: &Path) -> String {
     }
 }
 
-fn run_jobs(exe: &Path, jobs: &[Job], threads: usize, timeout: Duration) {
+fn run_jobs(exe: &Path, jobs: &[Job], threads: usize, timeout: Duration, memory_limit: u64) {
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
     let progress = Mutex::new(());
@@ -113,7 +121,7 @@ fn run_jobs(exe: &Path, jobs: &[Job], threads: usize, timeout: Duration) {
             s.spawn(|| loop {
                 let i = next.fetch_add(1, Ordering::SeqCst);
                 let Some(job) = jobs.get(i) else { break };
-                let status = run_one(exe, job, timeout);
+                let status = run_one(exe, job, timeout, memory_limit);
                 let _ = std::fs::write(job.dir.join("status"), status);
                 let n = done.fetch_add(1, Ordering::SeqCst) + 1;
                 let _guard = progress.lock();
@@ -138,7 +146,7 @@ fn run_jobs(exe: &Path, jobs: &[Job], threads: usize, timeout: Duration) {
 }
 
 /// Runs the worker; returns how it ended, in words.
-fn run_one(exe: &Path, job: &Job, timeout: Duration) -> String {
+fn run_one(exe: &Path, job: &Job, timeout: Duration, memory_limit: u64) -> String {
     if let Err(e) = std::fs::create_dir_all(&job.dir) {
         return format!("cannot create {}: {e}", job.dir.display());
     }
@@ -148,21 +156,22 @@ fn run_one(exe: &Path, job: &Job, timeout: Duration) -> String {
     ) else {
         return "cannot create the worker's log files".into();
     };
-    let child = Command::new(exe)
-        .args([
-            "worker",
-            &job.lab,
-            &job.probe,
-            "--side",
-            job.side.name(),
-            "--dir",
-        ])
-        .arg(&job.dir)
-        .env("RUST_BACKTRACE", "0")
-        .stdin(Stdio::null())
-        .stdout(out)
-        .stderr(err)
-        .spawn();
+    let mut cmd = Command::new(exe);
+    cmd.args([
+        "worker",
+        &job.lab,
+        &job.probe,
+        "--side",
+        job.side.name(),
+        "--dir",
+    ])
+    .arg(&job.dir)
+    .env("RUST_BACKTRACE", "0")
+    .stdin(Stdio::null())
+    .stdout(out)
+    .stderr(err);
+    limit_memory(&mut cmd, memory_limit);
+    let child = cmd.spawn();
     let mut child = match child {
         Ok(c) => c,
         Err(e) => return format!("cannot start the worker: {e}"),
@@ -182,6 +191,29 @@ fn run_one(exe: &Path, job: &Job, timeout: Duration) -> String {
         }
     }
 }
+
+/// An address-space limit on the worker, so that a runaway allocation fails there
+/// (as an abort the grader reports) instead of taking the machine's memory.
+#[cfg(unix)]
+fn limit_memory(cmd: &mut Command, bytes: u64) {
+    use std::os::unix::process::CommandExt;
+    // SAFETY: setrlimit is async-signal-safe and touches only the child.
+    unsafe {
+        cmd.pre_exec(move || {
+            let limit = libc::rlimit {
+                rlim_cur: bytes as libc::rlim_t,
+                rlim_max: bytes as libc::rlim_t,
+            };
+            if libc::setrlimit(libc::RLIMIT_AS, &limit) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        });
+    }
+}
+
+#[cfg(not(unix))]
+fn limit_memory(_cmd: &mut Command, _bytes: u64) {}
 
 fn describe(status: std::process::ExitStatus) -> String {
     #[cfg(unix)]

@@ -47,25 +47,7 @@ enum Cmd {
         out: PathBuf,
     },
     /// Grades the exercises (or, with --reference, the solutions) against the solutions.
-    Grade {
-        /// Labs to grade (default: every implemented lab).
-        labs: Vec<String>,
-        /// Grade the reference solutions themselves; they must score 100%.
-        #[arg(long)]
-        reference: bool,
-        /// Where to write Gradescope's results.json (default: OUT/results.json).
-        #[arg(long)]
-        json: Option<PathBuf>,
-        /// Folder for the report, pictures and worker logs.
-        #[arg(long, default_value = "out/grade")]
-        out: PathBuf,
-        /// Worker processes at once (default: the number of cores).
-        #[arg(long)]
-        jobs: Option<usize>,
-        /// Seconds one probe of student code may run before it is stopped.
-        #[arg(long, default_value_t = 60)]
-        timeout: u64,
-    },
+    Grade(GradeArgs),
     /// Measures run time against error of the lab's techniques; writes CSV and PNG.
     Bench {
         lab: String,
@@ -82,6 +64,30 @@ enum Cmd {
         #[arg(long)]
         dir: PathBuf,
     },
+}
+
+#[derive(clap::Args)]
+struct GradeArgs {
+    /// Labs to grade (default: every implemented lab).
+    labs: Vec<String>,
+    /// Grade the reference solutions themselves; they must score 100%.
+    #[arg(long)]
+    reference: bool,
+    /// Where to write Gradescope's results.json (default: OUT/results.json).
+    #[arg(long)]
+    json: Option<PathBuf>,
+    /// Folder for the report, pictures and worker logs.
+    #[arg(long, default_value = "out/grade")]
+    out: PathBuf,
+    /// Worker processes at once (default: the number of cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Seconds one probe of student code may run before it is stopped.
+    #[arg(long, default_value_t = 60)]
+    timeout: u64,
+    /// GiB of address space one probe of student code may use.
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u64).range(1..))]
+    memory_gib: u64,
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -125,14 +131,7 @@ fn main() -> ExitCode {
             out,
         }) => registry::lab(&lab)
             .and_then(|l| render(l.name, side(solution), scene.as_deref(), size, &out)),
-        Some(Cmd::Grade {
-            labs,
-            reference,
-            json,
-            out,
-            jobs,
-            timeout,
-        }) => grade_cmd(labs, reference, json, out, jobs, timeout),
+        Some(Cmd::Grade(args)) => grade_cmd(args),
         Some(Cmd::Bench { lab, out }) => {
             registry::lab(&lab).and_then(|l| registry::bench(l.name, &out))
         }
@@ -202,14 +201,16 @@ fn render(
         .map_err(|e| format!("{}: {e}", path.display()))
 }
 
-fn grade_cmd(
-    labs: Vec<String>,
-    reference: bool,
-    json: Option<PathBuf>,
-    out: PathBuf,
-    jobs: Option<usize>,
-    timeout: u64,
-) -> Result<(), String> {
+fn grade_cmd(args: GradeArgs) -> Result<(), String> {
+    let GradeArgs {
+        labs,
+        reference,
+        json,
+        out,
+        jobs,
+        timeout,
+        memory_gib,
+    } = args;
     let labs = if labs.is_empty() {
         registry::implemented()
             .map(|l| l.name.to_string())
@@ -226,6 +227,7 @@ fn grade_cmd(
         jobs,
         out: out.clone(),
         timeout: Duration::from_secs(timeout),
+        memory_limit: memory_gib << 30,
     };
     let results = grade::grade(&opts)?;
     let json = json.unwrap_or_else(|| out.join("results.json"));
@@ -277,7 +279,15 @@ fn default_main() -> Result<(), String> {
             )?;
         }
     }
-    grade_cmd(vec![], false, None, PathBuf::from("out/grade"), None, 60)?;
+    grade_cmd(GradeArgs {
+        labs: vec![],
+        reference: false,
+        json: None,
+        out: PathBuf::from("out/grade"),
+        jobs: None,
+        timeout: 60,
+        memory_gib: 8,
+    })?;
     println!("Pictures are in out/render/, the grade report is out/grade/report.html.");
     Ok(())
 }
