@@ -32,7 +32,7 @@ struct Job {
 pub fn grade(opts: &Options) -> Result<Results, String> {
     let exe = std::env::current_exe().map_err(|e| format!("cannot find the labs binary: {e}"))?;
     let work = opts.out.join("work");
-    let _ = std::fs::remove_dir_all(&work);
+    clear_work(&work)?;
     let student_side = if opts.reference {
         Side::Solution
     } else {
@@ -85,6 +85,19 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
         tests,
         renderer.as_deref().unwrap_or("(no GL test ran)"),
     ))
+}
+
+/// Empties the workers' folder of an earlier run; refuses to delete a folder it did not make.
+fn clear_work(work: &Path) -> Result<(), String> {
+    const MARK: &str = ".labs-grade-work";
+    if work.exists() {
+        if !work.join(MARK).is_file() {
+            return Err(format!("{} exists and was not made by `labs grade`; choose another --out", work.display()));
+        }
+        std::fs::remove_dir_all(work).map_err(|e| format!("cannot clear {}: {e}", work.display()))?;
+    }
+    std::fs::create_dir_all(work).map_err(|e| format!("cannot create {}: {e}", work.display()))?;
+    std::fs::write(work.join(MARK), "scratch folder of labs grade; deleted by the next run\n").map_err(|e| format!("{}: {e}", work.display()))
 }
 
 fn outcome(dir: &Path) -> Result<(Record, PathBuf), Failure> {
