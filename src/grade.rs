@@ -92,12 +92,20 @@ fn clear_work(work: &Path) -> Result<(), String> {
     const MARK: &str = ".labs-grade-work";
     if work.exists() {
         if !work.join(MARK).is_file() {
-            return Err(format!("{} exists and was not made by `labs grade`; choose another --out", work.display()));
+            return Err(format!(
+                "{} exists and was not made by `labs grade`; choose another --out",
+                work.display()
+            ));
         }
-        std::fs::remove_dir_all(work).map_err(|e| format!("cannot clear {}: {e}", work.display()))?;
+        std::fs::remove_dir_all(work)
+            .map_err(|e| format!("cannot clear {}: {e}", work.display()))?;
     }
     std::fs::create_dir_all(work).map_err(|e| format!("cannot create {}: {e}", work.display()))?;
-    std::fs::write(work.join(MARK), "scratch folder of labs grade; deleted by the next run\n").map_err(|e| format!("{}: {e}", work.display()))
+    std::fs::write(
+        work.join(MARK),
+        "scratch folder of labs grade; deleted by the next run\n",
+    )
+    .map_err(|e| format!("{}: {e}", work.display()))
 }
 
 fn outcome(dir: &Path) -> Result<(Record, PathBuf), Failure> {

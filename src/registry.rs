@@ -85,14 +85,12 @@ pub fn render(
             let (img, prepared) = nm::render::render(gl, normal_mapping(side), &s, size, false)
                 .map_err(|f| f.message())?;
             let mut notes = prepared.notes;
-            notes.extend(prepared.todos.iter().map(|t| {
-                format!(
-                    "`{}` not implemented yet ({}:{})",
-                    t.task,
-                    framework::assets::display(&t.file),
-                    t.line
-                )
-            }));
+            notes.extend(
+                prepared
+                    .todos
+                    .iter()
+                    .map(|t| format!("not implemented yet: {t}")),
+            );
             Ok((img, notes))
         }
         _ => Err(format!("lab {lab} cannot render")),

@@ -24,6 +24,28 @@ pub struct Todo {
     pub line: usize,
 }
 
+impl std::fmt::Display for Todo {
+    /// "`name` (file:line)", the file relative to the workspace root.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "`{}` ({}:{})",
+            self.task,
+            crate::assets::display(&self.file),
+            self.line
+        )
+    }
+}
+
+/// The markers as one list: "`a` (file:3), `b` (file:9)".
+pub fn list_todos(todos: &[Todo]) -> String {
+    todos
+        .iter()
+        .map(Todo::to_string)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// Reads `path`, prepends `#version 450 core` and the `defines`, resolves includes:
 /// first against the including file's folder, then against each of `search`.
 pub fn preprocess(path: &Path, defines: &[String], search: &[PathBuf]) -> Result<Source> {

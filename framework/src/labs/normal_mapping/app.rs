@@ -73,14 +73,7 @@ impl App {
         ) {
             Ok(p) => {
                 notes.extend(p.notes.iter().map(|n| format!("{who}: {n}")));
-                notes.extend(p.todos.iter().map(|t| {
-                    format!(
-                        "{who}: `{}` not done yet ({}:{})",
-                        t.task,
-                        crate::assets::display(&t.file),
-                        t.line
-                    )
-                }));
+                notes.extend(p.todos.iter().map(|t| format!("{who}: not done yet: {t}")));
                 if p.fallback_vertices > 0 {
                     notes.push(format!(
                         "{who}: {} vertices given a fallback frame",

@@ -255,21 +255,10 @@ pub fn run(
             };
             let (img, prepared) = render::render(gl, tasks, &scene, IMAGE_SIZE, true)?;
             if !prepared.todos.is_empty() {
-                let list: Vec<String> = prepared
-                    .todos
-                    .iter()
-                    .map(|t| {
-                        format!(
-                            "`{}` ({}:{})",
-                            t.task,
-                            crate::assets::display(&t.file),
-                            t.line
-                        )
-                    })
-                    .collect();
+                let list = crate::core::preprocess::list_todos(&prepared.todos);
                 return Err(Failure::NotImplemented(format!(
                     "still marked `#pragma labs_todo`: {}",
-                    list.join(", ")
+                    list
                 )));
             }
             let file = format!("{}.png", probe.replace('.', "_"));
@@ -329,21 +318,10 @@ fn table_probe(
     };
     let prog = Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))?;
     if !prog.todos.is_empty() {
-        let list: Vec<String> = prog
-            .todos
-            .iter()
-            .map(|t| {
-                format!(
-                    "`{}` ({}:{})",
-                    t.task,
-                    crate::assets::display(&t.file),
-                    t.line
-                )
-            })
-            .collect();
+        let list = crate::core::preprocess::list_todos(&prog.todos);
         return Err(Failure::NotImplemented(format!(
             "{task} uses code still marked `#pragma labs_todo`: {}",
-            list.join(", ")
+            list
         )));
     }
     let e = |e: crate::Error| Failure::Error(e.0);
