@@ -94,6 +94,7 @@ fn normal_mapping_tangents_agree_with_mikktspace() {
         ("mirrored_sphere", geometry::mirrored_sphere(64, 32)),
         ("torus", geometry::torus(1.0, 0.35, 64, 24)),
         ("plane", geometry::plane(2.0, 3.0)),
+        ("cube", geometry::cube()),
     ] {
         let ours = tangents::build(&Solution, &mesh);
         let mikk = tangents::mikktspace(&mesh);

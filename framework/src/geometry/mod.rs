@@ -4,7 +4,7 @@ mod obj;
 mod procedural;
 
 pub use obj::load_obj;
-pub use procedural::{mirrored_sphere, plane, torus, uv_sphere};
+pub use procedural::{cube, mirrored_sphere, plane, torus, uv_sphere};
 
 use glam::{Vec2, Vec3, Vec4};
 

@@ -124,6 +124,33 @@ pub fn plane(size: f32, repeat: f32) -> MeshData {
     )
 }
 
+/// The cube `[-1,1]³`, each face its own UV island `[0,1]²` (24 vertices): every
+/// edge is a UV seam, and no frame may be averaged across one.
+pub fn cube() -> MeshData {
+    let mut m = MeshData::default();
+    // (normal, u axis, v axis): u × v = normal, so faces wind outwards.
+    let faces = [
+        (Vec3::X, -Vec3::Z, Vec3::Y),
+        (-Vec3::X, Vec3::Z, Vec3::Y),
+        (Vec3::Y, Vec3::X, -Vec3::Z),
+        (-Vec3::Y, Vec3::X, Vec3::Z),
+        (Vec3::Z, Vec3::X, Vec3::Y),
+        (-Vec3::Z, -Vec3::X, Vec3::Y),
+    ];
+    for (n, u, v) in faces {
+        let base = m.positions.len() as u32;
+        for (a, b) in [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)] {
+            m.positions
+                .push(n + u * (2.0 * a - 1.0) + v * (2.0 * b - 1.0));
+            m.normals.push(n);
+            m.uvs.push(vec2(a, b));
+        }
+        m.indices.push([base, base + 1, base + 2]);
+        m.indices.push([base, base + 2, base + 3]);
+    }
+    m
+}
+
 /// A torus around +Y: radii `major` and `minor`.
 pub fn torus(major: f32, minor: f32, nu: u32, nv: u32) -> MeshData {
     grid(
@@ -151,6 +178,7 @@ mod tests {
             ("uv_sphere", uv_sphere(16, 8)),
             ("mirrored_sphere", mirrored_sphere(16, 8)),
             ("plane", plane(2.0, 1.0)),
+            ("cube", cube()),
             ("torus", torus(1.0, 0.3, 16, 8)),
         ] {
             m.validate(name).unwrap();
