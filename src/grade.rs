@@ -2,7 +2,7 @@
 //! exercise in worker processes (time-limited), then compares their records.
 
 use crate::registry::{self, Side};
-use framework::grading::{Failure, Record, Results, TestResult};
+use framework::grading::{Failure, Outcome, Results, TestResult};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -19,6 +19,9 @@ pub struct Options {
     pub timeout: Duration,
     /// Address-space limit of a worker, in bytes.
     pub memory_limit: u64,
+    /// The binary whose workers run the graded side (a submission's build);
+    /// `None`: this binary.
+    pub student_exe: Option<PathBuf>,
 }
 
 struct Job {
@@ -29,6 +32,11 @@ struct Job {
 }
 
 /// Grades and returns the results; pictures go under `out/pictures/`.
+///
+/// The reference runs first and is read into memory, then its folder is deleted:
+/// when student code runs, there is no reference output on disk to read or change.
+/// Each student worker gets a folder of its own with an unguessable name, read as
+/// soon as the worker ends.
 pub fn grade(opts: &Options) -> Result<Results, String> {
     let exe = std::env::current_exe().map_err(|e| format!("cannot find the labs binary: {e}"))?;
     let work = opts.out.join("work");
@@ -38,53 +46,80 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
     } else {
         Side::Exercise
     };
-    let mut jobs = Vec::new();
-    for lab in &opts.labs {
-        for probe in registry::probes(lab) {
-            for (role, side) in [("reference", Side::Solution), ("student", student_side)] {
-                let dir = work.join(lab).join(role).join(&probe);
+    let jobs_for = |side: Side, role: &str| -> Vec<Job> {
+        let base = work.join(format!("{role}-{:016x}", nonce()));
+        let mut jobs = Vec::new();
+        for lab in &opts.labs {
+            for probe in registry::probes(lab) {
                 jobs.push(Job {
                     lab: lab.clone(),
                     probe: probe.clone(),
                     side,
-                    dir,
+                    dir: base.join(lab).join(&probe),
                 });
             }
         }
-    }
-    run_jobs(
+        jobs
+    };
+    let threads = opts.jobs.max(1);
+    let reference_jobs = jobs_for(Side::Solution, "reference");
+    let reference = run_jobs(
         &exe,
-        &jobs,
-        opts.jobs.max(1),
+        &reference_jobs,
+        threads,
         opts.timeout,
         opts.memory_limit,
+        "reference",
+    );
+    if let Some(dir) = reference_jobs
+        .first()
+        .and_then(|j| j.dir.parent())
+        .and_then(Path::parent)
+    {
+        std::fs::remove_dir_all(dir)
+            .map_err(|e| format!("cannot remove {}: {e}", dir.display()))?;
+    }
+    let student_jobs = jobs_for(student_side, "student");
+    let student_exe = opts.student_exe.clone().unwrap_or(exe);
+    let student = run_jobs(
+        &student_exe,
+        &student_jobs,
+        threads,
+        opts.timeout,
+        opts.memory_limit,
+        "graded",
     );
     let mut tests = Vec::new();
     let mut renderer = None;
-    for lab in &opts.labs {
-        let pictures = opts.out.join("pictures").join(lab);
-        for probe in registry::probes(lab) {
-            let load = |role: &str| outcome(&work.join(lab).join(role).join(&probe));
-            let (reference, student) = (load("reference"), load("student"));
-            if renderer.is_none() {
-                renderer = reference
-                    .as_ref()
-                    .ok()
-                    .and_then(|(r, _)| r.renderer.clone());
-            }
-            tests.extend(registry::grade_probe(
-                lab,
-                &probe,
-                reference.as_ref().map(|(rec, dir)| (rec, dir.as_path())),
-                student.as_ref().map(|(rec, dir)| (rec, dir.as_path())),
-                &pictures,
-            ));
+    for ((job, r), s) in reference_jobs.iter().zip(&reference).zip(&student) {
+        if renderer.is_none() {
+            renderer = r.as_ref().ok().and_then(|o| o.record.renderer.clone());
         }
+        let pictures = opts.out.join("pictures").join(&job.lab);
+        tests.extend(registry::grade_probe(
+            &job.lab,
+            &job.probe,
+            r.as_ref(),
+            s.as_ref(),
+            &pictures,
+        ));
     }
     Ok(Results::new(
         tests,
         renderer.as_deref().unwrap_or("(no GL test ran)"),
     ))
+}
+
+/// 64 random bits from the standard library's per-process hash keys.
+fn nonce() -> u64 {
+    use std::hash::{BuildHasher, Hasher};
+    let mut h = std::collections::hash_map::RandomState::new().build_hasher();
+    h.write_u128(
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos()),
+    );
+    h.finish()
 }
 
 /// Empties the workers' folder of an earlier run; refuses to delete a folder it did not make.
@@ -108,62 +143,73 @@ fn clear_work(work: &Path) -> Result<(), String> {
     .map_err(|e| format!("{}: {e}", work.display()))
 }
 
-fn outcome(dir: &Path) -> Result<(Record, PathBuf), Failure> {
-    if let Ok(text) = std::fs::read_to_string(dir.join("failure.json")) {
-        return Err(serde_json::from_str(&text)
-            .unwrap_or_else(|e| Failure::Crashed(format!("unreadable failure report: {e}"))));
-    }
-    match Record::load(dir) {
-        Ok(r) => Ok((r, dir.to_path_buf())),
-        Err(_) => Err(Failure::Crashed(crash_reason(dir))),
+fn outcome(dir: &Path, status: &str) -> Result<Outcome, Failure> {
+    match Outcome::load(dir) {
+        Err(Failure::Crashed(_)) => Err(Failure::Crashed(crash_reason(dir, status))),
+        other => other,
     }
 }
 
 /// What the worker's exit status and last lines of stderr say.
-fn crash_reason(dir: &Path) -> String {
-    let status =
-        std::fs::read_to_string(dir.join("status")).unwrap_or_else(|_| "did not start".into());
+fn crash_reason(dir: &Path, status: &str) -> String {
     let stderr = std::fs::read_to_string(dir.join("stderr.txt")).unwrap_or_default();
     let tail: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
     let tail = tail[tail.len().saturating_sub(4)..].join("\n");
     if tail.is_empty() {
-        status
+        status.to_string()
     } else {
         format!("{status}; it printed:\n{tail}")
     }
 }
 
-fn run_jobs(exe: &Path, jobs: &[Job], threads: usize, timeout: Duration, memory_limit: u64) {
+/// Runs the jobs on `threads` threads; each job's outcome is read as soon as its
+/// worker ends. `what` names the side in the progress line.
+fn run_jobs(
+    exe: &Path,
+    jobs: &[Job],
+    threads: usize,
+    timeout: Duration,
+    memory_limit: u64,
+    what: &str,
+) -> Vec<Result<Outcome, Failure>> {
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
-    let progress = Mutex::new(());
+    let results: Vec<Mutex<Option<Result<Outcome, Failure>>>> =
+        jobs.iter().map(|_| Mutex::new(None)).collect();
+    let tty = std::io::stderr().is_terminal();
     std::thread::scope(|s| {
         for _ in 0..threads.min(jobs.len()) {
             s.spawn(|| loop {
                 let i = next.fetch_add(1, Ordering::SeqCst);
                 let Some(job) = jobs.get(i) else { break };
                 let status = run_one(exe, job, timeout, memory_limit);
-                let _ = std::fs::write(job.dir.join("status"), status);
+                *results[i].lock().unwrap_or_else(|e| e.into_inner()) =
+                    Some(outcome(&job.dir, &status));
                 let n = done.fetch_add(1, Ordering::SeqCst) + 1;
-                let _guard = progress.lock();
-                if !std::io::stderr().is_terminal() {
-                    continue;
+                if tty {
+                    let bar = "#".repeat(n * 20 / jobs.len());
+                    eprint!(
+                        "\r  {what:<9} [{bar:<20}] {n:>3}/{} {} {:<28}",
+                        jobs.len(),
+                        job.lab,
+                        job.probe
+                    );
+                    let _ = std::io::stderr().flush();
                 }
-                eprint!(
-                    "\r  grading [{n:>3}/{}] {} {} ({}){:10}",
-                    jobs.len(),
-                    job.lab,
-                    job.probe,
-                    job.side.name(),
-                    ""
-                );
-                let _ = std::io::stderr().flush();
             });
         }
     });
-    if std::io::stderr().is_terminal() {
+    if tty {
         eprintln!();
     }
+    results
+        .into_iter()
+        .map(|m| {
+            m.into_inner()
+                .unwrap_or_else(|e| e.into_inner())
+                .unwrap_or_else(|| Err(Failure::Crashed("never ran".into())))
+        })
+        .collect()
 }
 
 /// Runs the worker; returns how it ended, in words.

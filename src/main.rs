@@ -228,6 +228,7 @@ fn grade_cmd(args: GradeArgs) -> Result<(), String> {
         out: out.clone(),
         timeout: Duration::from_secs(timeout),
         memory_limit: memory_gib << 30,
+        student_exe: None,
     };
     let results = grade::grade(&opts)?;
     let json = json.unwrap_or_else(|| out.join("results.json"));

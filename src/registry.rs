@@ -1,7 +1,7 @@
 //! Which crates implement which lab: the one place the CLI names the exercise and
 //! solution crates. A lab added to the course adds its arms here.
 
-use framework::grading::{Failure, Record, TestResult};
+use framework::grading::{Failure, Outcome, Record, TestResult};
 use framework::labs::normal_mapping as nm;
 use framework::Context;
 use std::path::Path;
@@ -119,7 +119,20 @@ pub fn run_probe(
     gl: Option<&Context>,
     dir: &Path,
 ) -> Result<Record, Failure> {
+    let expected = framework::assets::root()
+        .join(format!("{}s", side.name()))
+        .join(lab)
+        .join("shaders");
     match lab {
+        // The GLSL folder is the scaffold's, not the student's to point elsewhere
+        // (at the solution's tasks.glsl, say).
+        "normal_mapping" if normal_mapping(side).glsl_dir() != expected => {
+            Err(Failure::Error(format!(
+                "glsl_dir() must return {} (the line given in the skeleton); it returns {}",
+                expected.display(),
+                normal_mapping(side).glsl_dir().display()
+            )))
+        }
         "normal_mapping" => nm::probes::run(
             probe,
             normal_mapping(side),
@@ -135,8 +148,8 @@ pub fn run_probe(
 pub fn grade_probe(
     lab: &str,
     probe: &str,
-    reference: Result<(&Record, &Path), &Failure>,
-    student: Result<(&Record, &Path), &Failure>,
+    reference: Result<&Outcome, &Failure>,
+    student: Result<&Outcome, &Failure>,
     out: &Path,
 ) -> Vec<TestResult> {
     match lab {

@@ -35,6 +35,46 @@ impl Record {
     }
 }
 
+/// A record with its images read into memory: what the grader keeps of a worker's
+/// output, so that nothing on disk is read again after other code has run.
+#[derive(Debug, Clone, Default)]
+pub struct Outcome {
+    pub record: Record,
+    pub images: BTreeMap<String, image::RgbaImage>,
+}
+
+impl Outcome {
+    /// Reads `record.json` (or `failure.json`) and the images a record names.
+    pub fn load(dir: &Path) -> Result<Self, Failure> {
+        if let Ok(text) = std::fs::read_to_string(dir.join("failure.json")) {
+            return Err(serde_json::from_str(&text)
+                .unwrap_or_else(|e| Failure::Crashed(format!("unreadable failure report: {e}"))));
+        }
+        let record = Record::load(dir).map_err(|e| Failure::Crashed(format!("no record ({e})")))?;
+        Self::from_record(record, dir)
+    }
+
+    pub fn from_record(record: Record, dir: &Path) -> Result<Self, Failure> {
+        let mut images = BTreeMap::new();
+        for (key, file) in &record.images {
+            // Only a plain file name beside the record: a record cannot point elsewhere.
+            if file.contains(['/', '\\']) || file.starts_with('.') {
+                return Err(Failure::Error(format!(
+                    "image `{file}` is not a plain file name"
+                )));
+            }
+            let img = image::open(dir.join(file))
+                .map_err(|e| Failure::Error(format!("cannot read image {file}: {e}")))?;
+            images.insert(key.clone(), img.to_rgba8());
+        }
+        Ok(Self { record, images })
+    }
+
+    pub fn get(&self, key: &str) -> &[f32] {
+        self.record.get(key)
+    }
+}
+
 /// Why a probe produced no record.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Failure {

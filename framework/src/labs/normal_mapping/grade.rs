@@ -3,7 +3,7 @@
 
 use super::probes;
 use crate::compare;
-use crate::grading::{compare_vectors, Failure, Pictures, Record, TestResult};
+use crate::grading::{compare_vectors, Failure, Outcome, Pictures, TestResult};
 use glam::{Vec2, Vec3};
 use std::path::Path;
 
@@ -38,17 +38,17 @@ pub fn tests_of(probe: &str) -> Vec<(String, f64)> {
 /// `out`: where the pictures of image tests go.
 pub fn grade(
     probe: &str,
-    reference: Result<(&Record, &Path), &Failure>,
-    student: Result<(&Record, &Path), &Failure>,
+    reference: Result<&Outcome, &Failure>,
+    student: Result<&Outcome, &Failure>,
     out: &Path,
 ) -> Vec<TestResult> {
     let tests = tests_of(probe);
     let (name, weight) = tests[0].clone();
-    let (reference, ref_dir) = match reference {
+    let reference = match reference {
         Ok(r) => r,
         Err(f) => return vec![TestResult::new(&name, weight, false, format!("the reference solution has no result for this test ({}); run `labs grade --reference`", f.message()))],
     };
-    let (student, student_dir) = match student {
+    let student = match student {
         Ok(s) => s,
         Err(f) => return vec![TestResult::failed(&name, weight, f)],
     };
@@ -79,7 +79,7 @@ pub fn grade(
         "encode" => encode(reference, student),
         "decode" => decode(student),
         "shading_normal" => shading_normal(student),
-        _ => image_test(probe, reference, ref_dir, student, student_dir, out),
+        _ => image_test(probe, reference, student, out),
     };
     vec![TestResult {
         pictures,
@@ -91,7 +91,7 @@ fn no_pictures((p, m): (bool, String)) -> (bool, String, Option<Pictures>) {
     (p, m, None)
 }
 
-fn per_face(reference: &Record, student: &Record) -> (bool, String, Option<Pictures>) {
+fn per_face(reference: &Outcome, student: &Outcome) -> (bool, String, Option<Pictures>) {
     let (want, got) = (reference.get("frames"), student.get("frames"));
     let (ok, msg) = compare_vectors(want, got, 7, 1e-4, "(T, B, defined) per triangle");
     if !ok {
@@ -123,7 +123,7 @@ fn per_face(reference: &Record, student: &Record) -> (bool, String, Option<Pictu
     )
 }
 
-fn gram_schmidt(reference: &Record, student: &Record) -> (bool, String, Option<Pictures>) {
+fn gram_schmidt(reference: &Outcome, student: &Outcome) -> (bool, String, Option<Pictures>) {
     let got = student.get("frames");
     let cases = probes::gram_schmidt_cases();
     let bad = cases
@@ -150,7 +150,7 @@ fn gram_schmidt(reference: &Record, student: &Record) -> (bool, String, Option<P
     ))
 }
 
-fn encode(reference: &Record, student: &Record) -> (bool, String, Option<Pictures>) {
+fn encode(reference: &Outcome, student: &Outcome) -> (bool, String, Option<Pictures>) {
     let (want, got) = (reference.get("codes"), student.get("codes"));
     if want.len() != got.len() {
         return (
@@ -172,7 +172,7 @@ fn encode(reference: &Record, student: &Record) -> (bool, String, Option<Picture
     }
 }
 
-fn decode(student: &Record) -> (bool, String, Option<Pictures>) {
+fn decode(student: &Outcome) -> (bool, String, Option<Pictures>) {
     let got = student.get("normals");
     let codes = probes::decode_codes();
     if got.iter().any(|v| !v.is_finite()) {
@@ -212,7 +212,7 @@ fn decode(student: &Record) -> (bool, String, Option<Pictures>) {
 
 /// Task 6 against the slide's steps 3-7 computed here, and against the typical
 /// mistakes, to say which one was made.
-fn shading_normal(student: &Record) -> (bool, String, Option<Pictures>) {
+fn shading_normal(student: &Outcome) -> (bool, String, Option<Pictures>) {
     let got = student.get("normals");
     if got.iter().any(|v| !v.is_finite()) {
         return (
@@ -262,19 +262,12 @@ fn shading_normal(student: &Record) -> (bool, String, Option<Pictures>) {
 
 fn image_test(
     probe: &str,
-    reference: &Record,
-    ref_dir: &Path,
-    student: &Record,
-    student_dir: &Path,
+    reference: &Outcome,
+    student: &Outcome,
     out: &Path,
 ) -> (bool, String, Option<Pictures>) {
-    let load = |r: &Record, dir: &Path| {
-        r.images
-            .get("image")
-            .and_then(|f| image::open(dir.join(f)).ok())
-            .map(|i| i.to_rgba8())
-    };
-    let (Some(want), Some(got)) = (load(reference, ref_dir), load(student, student_dir)) else {
+    let (Some(want), Some(got)) = (reference.images.get("image"), student.images.get("image"))
+    else {
         return (false, "no image was rendered".into(), None);
     };
     if want.dimensions() != got.dimensions() {
@@ -328,12 +321,18 @@ pub fn grade_in_process(
             let _ = std::fs::create_dir_all(d);
         }
         let gl = probes::needs_gl(&probe).then_some(gl);
-        let reference = probes::run(&probe, solution, solution, gl, &dirs[0]);
-        let student = probes::run(&probe, side, solution, gl, &dirs[1]);
+        let load = |r: Result<crate::grading::Record, Failure>, dir: &Path| {
+            r.and_then(|r| Outcome::from_record(r, dir))
+        };
+        let reference = load(
+            probes::run(&probe, solution, solution, gl, &dirs[0]),
+            &dirs[0],
+        );
+        let student = load(probes::run(&probe, side, solution, gl, &dirs[1]), &dirs[1]);
         out.extend(grade(
             &probe,
-            reference.as_ref().map(|r| (r, dirs[0].as_path())),
-            student.as_ref().map(|r| (r, dirs[1].as_path())),
+            reference.as_ref(),
+            student.as_ref(),
             &work.join("pictures"),
         ));
     }
