@@ -281,7 +281,7 @@ fn image_test(
             None,
         );
     }
-    let (stats, heat) = compare::flip(&want, &got);
+    let (stats, heat) = compare::flip(want, got);
     let base = probe.replace('.', "_");
     let _ = std::fs::create_dir_all(out);
     let paths = [("reference", &want), ("student", &got)].map(|(k, img)| {
