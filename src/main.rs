@@ -1,14 +1,16 @@
 //! `labs`: the one command-line entry point of the course framework.
 
 mod grade;
+mod grade_cli;
+mod gradescope;
 mod registry;
+mod submission;
 mod worker;
 
 use clap::{Parser, Subcommand};
 use registry::Side;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Duration;
 
 #[derive(Parser)]
 #[command(
@@ -47,7 +49,18 @@ enum Cmd {
         out: PathBuf,
     },
     /// Grades the exercises (or, with --reference, the solutions) against the solutions.
-    Grade(GradeArgs),
+    Grade(grade_cli::GradeArgs),
+    /// Writes the Gradescope autograder bundle (setup.sh, run_autograder, the project).
+    Gradescope {
+        #[arg(long)]
+        out: PathBuf,
+        /// Test-name prefixes whose results students never see.
+        #[arg(long)]
+        hidden: Vec<String>,
+        /// Test-name prefixes shown after the due date.
+        #[arg(long)]
+        after_due_date: Vec<String>,
+    },
     /// Measures run time against error of the lab's techniques; writes CSV and PNG.
     Bench {
         lab: String,
@@ -64,30 +77,6 @@ enum Cmd {
         #[arg(long)]
         dir: PathBuf,
     },
-}
-
-#[derive(clap::Args)]
-struct GradeArgs {
-    /// Labs to grade (default: every implemented lab).
-    labs: Vec<String>,
-    /// Grade the reference solutions themselves; they must score 100%.
-    #[arg(long)]
-    reference: bool,
-    /// Where to write Gradescope's results.json (default: OUT/results.json).
-    #[arg(long)]
-    json: Option<PathBuf>,
-    /// Folder for the report, pictures and worker logs.
-    #[arg(long, default_value = "out/grade")]
-    out: PathBuf,
-    /// Worker processes at once (default: the number of cores).
-    #[arg(long)]
-    jobs: Option<usize>,
-    /// Seconds one probe of student code may run before it is stopped.
-    #[arg(long, default_value_t = 60)]
-    timeout: u64,
-    /// GiB of address space one probe of student code may use.
-    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u64).range(1..))]
-    memory_gib: u64,
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -131,7 +120,12 @@ fn main() -> ExitCode {
             out,
         }) => registry::lab(&lab)
             .and_then(|l| render(l.name, side(solution), scene.as_deref(), size, &out)),
-        Some(Cmd::Grade(args)) => grade_cmd(args),
+        Some(Cmd::Grade(args)) => grade_cli::run(args),
+        Some(Cmd::Gradescope {
+            out,
+            hidden,
+            after_due_date,
+        }) => gradescope::write_bundle(&out, &hidden, &after_due_date),
         Some(Cmd::Bench { lab, out }) => {
             registry::lab(&lab).and_then(|l| registry::bench(l.name, &out))
         }
@@ -201,64 +195,6 @@ fn render(
         .map_err(|e| format!("{}: {e}", path.display()))
 }
 
-fn grade_cmd(args: GradeArgs) -> Result<(), String> {
-    let GradeArgs {
-        labs,
-        reference,
-        json,
-        out,
-        jobs,
-        timeout,
-        memory_gib,
-    } = args;
-    let labs = if labs.is_empty() {
-        registry::implemented()
-            .map(|l| l.name.to_string())
-            .collect()
-    } else {
-        labs.iter()
-            .map(|l| registry::lab(l).map(|i| i.name.to_string()))
-            .collect::<Result<_, _>>()?
-    };
-    let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(2, |n| n.get()));
-    let opts = grade::Options {
-        labs,
-        reference,
-        jobs,
-        out: out.clone(),
-        timeout: Duration::from_secs(timeout),
-        memory_limit: memory_gib << 30,
-        student_exe: None,
-    };
-    let results = grade::grade(&opts)?;
-    let json = json.unwrap_or_else(|| out.join("results.json"));
-    grade::write_json(&results, &json)?;
-    let report = grade::write_report(&results, &out)?;
-    // A closed pipe (`labs grade | head`) is not an error: the files are written.
-    let summary = format!(
-        "{}wrote {} and {}\n",
-        grade::table(&results),
-        json.display(),
-        report.display()
-    );
-    let _ = std::io::Write::write_all(&mut std::io::stdout(), summary.as_bytes());
-    if reference {
-        let failed = grade::failures(&results);
-        if !failed.is_empty() {
-            return Err(format!(
-                "the reference solutions fail {} tests: {}",
-                failed.len(),
-                failed
-                    .iter()
-                    .map(|t| t.name.as_str())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ));
-        }
-    }
-    Ok(())
-}
-
 /// `cargo run --release`: a launcher with a display, else the headless tour.
 fn default_main() -> Result<(), String> {
     let has_display = ["DISPLAY", "WAYLAND_DISPLAY"]
@@ -280,15 +216,7 @@ fn default_main() -> Result<(), String> {
             )?;
         }
     }
-    grade_cmd(GradeArgs {
-        labs: vec![],
-        reference: false,
-        json: None,
-        out: PathBuf::from("out/grade"),
-        jobs: None,
-        timeout: 60,
-        memory_gib: 8,
-    })?;
+    grade_cli::run(grade_cli::GradeArgs::default_tour())?;
     println!("Pictures are in out/render/, the grade report is out/grade/report.html.");
     Ok(())
 }

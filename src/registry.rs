@@ -144,6 +144,14 @@ pub fn run_probe(
     }
 }
 
+/// The dotted test names and weights a probe grades.
+pub fn tests_of(lab: &str, probe: &str) -> Vec<(String, f64)> {
+    match lab {
+        "normal_mapping" => nm::grade::tests_of(probe),
+        _ => vec![],
+    }
+}
+
 /// Compares records: runs no student code.
 pub fn grade_probe(
     lab: &str,

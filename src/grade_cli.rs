@@ -1,0 +1,278 @@
+//! `labs grade`: this project's exercises, one submission, or a whole class.
+
+use crate::{grade, registry, submission};
+use framework::grading::{Results, TestResult};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+#[derive(clap::Args)]
+pub struct GradeArgs {
+    /// Labs to grade (default: every implemented lab).
+    labs: Vec<String>,
+    /// Grade the reference solutions themselves; they must score 100%.
+    #[arg(long, conflicts_with_all = ["submission", "class"])]
+    reference: bool,
+    /// A student's copy of the project (or of its `exercises/`), built in a scratch copy.
+    #[arg(long, conflicts_with = "class")]
+    submission: Option<PathBuf>,
+    /// A folder of submissions, one folder (or git checkout) per student.
+    #[arg(long)]
+    class: Option<PathBuf>,
+    /// Where to write Gradescope's results.json (default: OUT/results.json).
+    #[arg(long, conflicts_with = "class")]
+    json: Option<PathBuf>,
+    /// Folder for the report, pictures and worker logs (with --class: one folder per student and summary.csv).
+    #[arg(long, default_value = "out/grade")]
+    out: PathBuf,
+    /// Worker processes at once (default: the number of cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Seconds one probe of student code may run before it is stopped.
+    #[arg(long, default_value_t = 60)]
+    timeout: u64,
+    /// A JSON object from test-name prefixes to Gradescope visibility
+    /// (`hidden`, `after_due_date`, `after_published`, `visible`); the longest prefix wins.
+    #[arg(long)]
+    visibility: Option<PathBuf>,
+    /// GiB of address space one probe of student code may use.
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u64).range(1..))]
+    memory_gib: u64,
+}
+
+impl GradeArgs {
+    /// What `cargo run --release` without a display grades.
+    pub fn default_tour() -> Self {
+        Self {
+            labs: vec![],
+            reference: false,
+            submission: None,
+            class: None,
+            json: None,
+            visibility: None,
+            out: "out/grade".into(),
+            jobs: None,
+            timeout: 60,
+            memory_gib: 8,
+        }
+    }
+
+    fn options(&self, out: &Path, student_exe: Option<PathBuf>) -> Result<grade::Options, String> {
+        let labs = if self.labs.is_empty() {
+            registry::implemented()
+                .map(|l| l.name.to_string())
+                .collect()
+        } else {
+            self.labs
+                .iter()
+                .map(|l| registry::lab(l).map(|i| i.name.to_string()))
+                .collect::<Result<_, _>>()?
+        };
+        Ok(grade::Options {
+            labs,
+            reference: self.reference,
+            jobs: self
+                .jobs
+                .unwrap_or_else(|| std::thread::available_parallelism().map_or(2, |n| n.get())),
+            out: out.to_path_buf(),
+            timeout: Duration::from_secs(self.timeout),
+            memory_limit: self.memory_gib << 30,
+            student_exe,
+        })
+    }
+}
+
+/// The build slot and target folder submissions are built in, shared by all of them.
+fn build_dirs() -> (PathBuf, PathBuf) {
+    let base = framework::assets::root().join("target").join("grading");
+    (base.join("slot"), base.join("target"))
+}
+
+pub fn run(args: GradeArgs) -> Result<(), String> {
+    if let Some(class) = &args.class {
+        return grade_class(&args, class);
+    }
+    let mut results = match &args.submission {
+        Some(dir) => grade_submission(&args, dir, &args.out)?,
+        None => grade::grade(&args.options(&args.out, None)?)?,
+    };
+    if let Some(path) = &args.visibility {
+        apply_visibility(&mut results, path)?;
+    }
+    let json = args
+        .json
+        .clone()
+        .unwrap_or_else(|| args.out.join("results.json"));
+    write_outputs(&results, &args.out, &json)?;
+    // A closed pipe (`labs grade | head`) is not an error: the files are written.
+    let summary = format!(
+        "{}wrote {} and {}\n",
+        grade::table(&results),
+        json.display(),
+        args.out.join("report.html").display()
+    );
+    let _ = std::io::Write::write_all(&mut std::io::stdout(), summary.as_bytes());
+    if args.reference {
+        let failed = grade::failures(&results);
+        if !failed.is_empty() {
+            let names: Vec<&str> = failed.iter().map(|t| t.name.as_str()).collect();
+            return Err(format!(
+                "the reference solutions fail {} tests: {}",
+                failed.len(),
+                names.join(", ")
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Sets each test's visibility from the longest matching prefix in the file.
+fn apply_visibility(results: &mut Results, path: &Path) -> Result<(), String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let map: std::collections::BTreeMap<String, String> = serde_json::from_str(&text)
+        .map_err(|e| format!("{}: line {}: {e}", path.display(), e.line()))?;
+    const KNOWN: [&str; 4] = ["visible", "hidden", "after_due_date", "after_published"];
+    if let Some((k, v)) = map.iter().find(|(_, v)| !KNOWN.contains(&v.as_str())) {
+        return Err(format!(
+            "{}: `{k}`: visibility `{v}` is not one of {}",
+            path.display(),
+            KNOWN.join(", ")
+        ));
+    }
+    for t in &mut results.tests {
+        if let Some((_, v)) = map
+            .iter()
+            .filter(|(k, _)| t.name.starts_with(k.as_str()))
+            .max_by_key(|(k, _)| k.len())
+        {
+            t.visibility = v.clone();
+        }
+    }
+    Ok(())
+}
+
+fn write_outputs(results: &Results, out: &Path, json: &Path) -> Result<(), String> {
+    grade::write_json(results, json)?;
+    grade::write_report(results, out)?;
+    Ok(())
+}
+
+/// Builds and grades one submission. A submission that does not build scores 0
+/// on every test, each saying why; that is a result, not an error.
+fn grade_submission(args: &GradeArgs, dir: &Path, out: &Path) -> Result<Results, String> {
+    submission::exercises_of(dir)?;
+    let (slot, target) = build_dirs();
+    let opts = args.options(out, None)?;
+    match submission::build(dir, &slot, &target) {
+        Ok(built) => grade::grade(&grade::Options {
+            student_exe: Some(built.exe),
+            ..opts
+        }),
+        Err(message) => {
+            let tests: Vec<TestResult> = opts
+                .labs
+                .iter()
+                .flat_map(|lab| {
+                    registry::probes(lab)
+                        .into_iter()
+                        .flat_map(move |p| registry::tests_of(lab, &p))
+                })
+                .map(|(name, max)| TestResult::new(&name, max, false, message.clone()))
+                .collect();
+            Ok(Results::new(
+                tests,
+                "(not run: the submission does not build)",
+            ))
+        }
+    }
+}
+
+/// Grades every submission of a class folder, one after the other (each uses all
+/// `--jobs`), writing `OUT/<student>/` and `OUT/summary.csv`; none stops the batch.
+fn grade_class(args: &GradeArgs, class: &Path) -> Result<(), String> {
+    let mut students: Vec<PathBuf> = std::fs::read_dir(class)
+        .map_err(|e| format!("{}: {e}", class.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.is_dir())
+        .collect();
+    students.sort();
+    if students.is_empty() {
+        return Err(format!("{}: no student folders in it", class.display()));
+    }
+    let mut rows: Vec<(String, Results)> = Vec::new();
+    let start = Instant::now();
+    for (i, dir) in students.iter().enumerate() {
+        let name = dir
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        eprintln!(
+            "[{:>3}/{}] {name} ({:.0} s so far)",
+            i + 1,
+            students.len(),
+            start.elapsed().as_secs_f64()
+        );
+        let out = args.out.join(&name);
+        let results = match grade_submission(args, dir, &out) {
+            Ok(r) => r,
+            Err(e) => Results {
+                score: 0.0,
+                tests: vec![],
+                output: format!("not graded: {e}"),
+            },
+        };
+        if let Err(e) = write_outputs(&results, &out, &out.join("results.json")) {
+            eprintln!("  {name}: {e}");
+        }
+        eprintln!("  {name}: {} / {}", results.score, results.max_score());
+        rows.push((name, results));
+    }
+    let csv = summary_csv(&rows);
+    let path = args.out.join("summary.csv");
+    std::fs::write(&path, csv).map_err(|e| format!("{}: {e}", path.display()))?;
+    println!(
+        "graded {} submissions in {:.0} s; wrote {}",
+        rows.len(),
+        start.elapsed().as_secs_f64(),
+        path.display()
+    );
+    Ok(())
+}
+
+/// One row per student, one column per test (the union of all tests, in order).
+fn summary_csv(rows: &[(String, Results)]) -> String {
+    let mut names: Vec<String> = Vec::new();
+    for (_, r) in rows {
+        for t in &r.tests {
+            if !names.contains(&t.name) {
+                names.push(t.name.clone());
+            }
+        }
+    }
+    let quote = |s: &str| {
+        if s.contains([',', '"', '\n']) {
+            format!("\"{}\"", s.replace('"', "\"\""))
+        } else {
+            s.to_string()
+        }
+    };
+    let mut out = format!("student,score,max_score,{}\n", names.join(","));
+    for (student, r) in rows {
+        let cells: Vec<String> = names
+            .iter()
+            .map(|n| {
+                r.tests
+                    .iter()
+                    .find(|t| &t.name == n)
+                    .map_or(String::new(), |t| t.score.to_string())
+            })
+            .collect();
+        out.push_str(&format!(
+            "{},{},{},{}\n",
+            quote(student),
+            r.score,
+            r.max_score(),
+            cells.join(",")
+        ));
+    }
+    out
+}

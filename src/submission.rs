@@ -1,0 +1,156 @@
+//! Building a student's submission: their `exercises/<lab>/{src,shaders}` on top of
+//! this project's own files, in a build slot that persists between submissions so
+//! that only their crates and the `labs` binary are rebuilt (the dependencies stay
+//! compiled in the slot's shared target folder).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The project's files a submission is built with: everything but `exercises/`.
+const TRUSTED: [&str; 6] = [
+    "Cargo.toml",
+    "Cargo.lock",
+    "src",
+    "framework",
+    "solutions",
+    "shaders",
+];
+
+/// Where a submission's `exercises/` is: `DIR/exercises`, or `DIR` itself when it
+/// holds the lab folders directly.
+pub fn exercises_of(dir: &Path) -> Result<PathBuf, String> {
+    if !dir.is_dir() {
+        return Err(format!("{}: no such folder", dir.display()));
+    }
+    let nested = dir.join("exercises");
+    if nested.is_dir() {
+        return Ok(nested);
+    }
+    if crate::registry::implemented().any(|l| dir.join(l.name).is_dir()) {
+        return Ok(dir.to_path_buf());
+    }
+    Err(format!(
+        "{}: neither an `exercises/` folder nor a lab folder (e.g. normal_mapping/) in it",
+        dir.display()
+    ))
+}
+
+/// Copies `from` to `to` only where the bytes differ, and removes what `from` lacks,
+/// so that unchanged files keep their times and cargo does not rebuild them.
+pub fn sync(from: &Path, to: &Path) -> std::io::Result<()> {
+    if from.is_file() {
+        let new = std::fs::read(from)?;
+        if std::fs::read(to).ok().as_deref() != Some(new.as_slice()) {
+            if let Some(p) = to.parent() {
+                std::fs::create_dir_all(p)?;
+            }
+            std::fs::write(to, new)?;
+        }
+        return Ok(());
+    }
+    std::fs::create_dir_all(to)?;
+    let mut names = std::collections::BTreeSet::new();
+    for entry in std::fs::read_dir(from)? {
+        let entry = entry?;
+        let name = entry.file_name();
+        // Build outputs and version control never travel.
+        if name == "target" || name == ".git" {
+            continue;
+        }
+        let kind = entry.file_type()?;
+        if kind.is_symlink() {
+            continue;
+        }
+        sync(&entry.path(), &to.join(&name))?;
+        names.insert(name);
+    }
+    for entry in std::fs::read_dir(to)? {
+        let entry = entry?;
+        if !names.contains(&entry.file_name()) {
+            let p = entry.path();
+            if p.is_dir() {
+                std::fs::remove_dir_all(p)?;
+            } else {
+                std::fs::remove_file(p)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A built submission: the binary whose `labs worker` runs the student's code.
+pub struct Built {
+    pub exe: PathBuf,
+}
+
+/// Builds the submission in `slot` (created on first use) with `target` as cargo's
+/// target folder. `Err` carries what a student should read: the compiler's first error.
+pub fn build(submission: &Path, slot: &Path, target: &Path) -> Result<Built, String> {
+    let root = framework::assets::root();
+    let exercises = exercises_of(submission)?;
+    let io = |e: std::io::Error| format!("preparing the build folder {}: {e}", slot.display());
+    for item in TRUSTED {
+        sync(&root.join(item), &slot.join(item)).map_err(io)?;
+    }
+    for lab in crate::registry::implemented() {
+        let theirs = exercises.join(lab.name);
+        let ours = root.join("exercises").join(lab.name);
+        let dest = slot.join("exercises").join(lab.name);
+        // Their code and shaders; our manifest, so no dependency can be added.
+        sync(&ours.join("Cargo.toml"), &dest.join("Cargo.toml")).map_err(io)?;
+        for part in ["src", "shaders"] {
+            let from = if theirs.join(part).is_dir() {
+                theirs.join(part)
+            } else {
+                ours.join(part)
+            };
+            sync(&from, &dest.join(part)).map_err(io)?;
+        }
+    }
+    let profile = if cfg!(debug_assertions) {
+        "dev"
+    } else {
+        "release"
+    };
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let out = Command::new(cargo)
+        .args([
+            "build",
+            "--quiet",
+            "--bin",
+            "labs",
+            "--profile",
+            profile,
+            "--message-format",
+            "short",
+        ])
+        .current_dir(slot)
+        .env("CARGO_TARGET_DIR", target)
+        .output()
+        .map_err(|e| format!("cannot run cargo: {e}"))?;
+    if !out.status.success() {
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        return Err(format!(
+            "the submission does not compile:\n{}",
+            first_error(&stderr, slot)
+        ));
+    }
+    let dir = if profile == "dev" { "debug" } else { "release" };
+    Ok(Built {
+        exe: target.join(dir).join("labs"),
+    })
+}
+
+/// The first `error` line of cargo's short messages and the one after it, with the
+/// build folder's path turned back into the submission's relative path.
+fn first_error(stderr: &str, slot: &Path) -> String {
+    let slot = format!("{}/", slot.display());
+    let lines: Vec<&str> = stderr.lines().collect();
+    let first = lines.iter().position(|l| l.contains("error")).unwrap_or(0);
+    lines[first..]
+        .iter()
+        .take(3)
+        .map(|l| l.replace(&slot, ""))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
