@@ -81,10 +81,14 @@ impl GradeArgs {
     }
 }
 
-/// The build slot and target folder submissions are built in, shared by all of them.
+/// The build slot submissions are built in, and the target folder: the project's
+/// own, so that the dependencies compiled for it serve every submission.
 fn build_dirs() -> (PathBuf, PathBuf) {
-    let base = framework::assets::root().join("target").join("grading");
-    (base.join("slot"), base.join("target"))
+    let root = framework::assets::root();
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target"));
+    (target.join("grading-slot"), target)
 }
 
 pub fn run(args: GradeArgs) -> Result<(), String> {

@@ -16,6 +16,18 @@ const TRUSTED: [&str; 6] = [
     "shaders",
 ];
 
+/// The workspace's own packages. Cargo hashes a path package by its path relative to
+/// the workspace, so the slot's copies would overwrite the project's compiled ones in
+/// the shared target folder; a profile setting of their own (a codegen-unit count
+/// that changes nothing else) gives them other hashes, while every registry
+/// dependency keeps its hash and is shared.
+const MEMBERS: [&str; 4] = [
+    "labs",
+    "labs-framework",
+    "normal_mapping_exercise",
+    "normal_mapping_solution",
+];
+
 /// Where a submission's `exercises/` is: `DIR/exercises`, or `DIR` itself when it
 /// holds the lab folders directly.
 pub fn exercises_of(dir: &Path) -> Result<PathBuf, String> {
@@ -92,6 +104,28 @@ pub fn build(submission: &Path, slot: &Path, target: &Path) -> Result<Built, Str
     for item in TRUSTED {
         sync(&root.join(item), &slot.join(item)).map_err(io)?;
     }
+    // The slot's binary gets another name: it shares the project's target folder
+    // (and so every compiled dependency) without replacing the project's own `labs`.
+    let manifest = std::fs::read_to_string(root.join("Cargo.toml")).map_err(io)?;
+    let manifest = manifest.replacen(
+        "default-run = \"labs\"",
+        "default-run = \"labs-submission\"\nautobins = false",
+        1,
+    ) + "\n[[bin]]\nname = \"labs-submission\"\npath = \"src/main.rs\"\n"
+        + &MEMBERS
+            .iter()
+            .flat_map(|m| {
+                ["dev", "release"]
+                    .map(|p| format!("\n[profile.{p}.package.{m}]\ncodegen-units = 255\n"))
+            })
+            .collect::<String>();
+    if std::fs::read_to_string(slot.join("Cargo.toml"))
+        .ok()
+        .as_deref()
+        != Some(manifest.as_str())
+    {
+        std::fs::write(slot.join("Cargo.toml"), manifest).map_err(io)?;
+    }
     for lab in crate::registry::implemented() {
         let theirs = exercises.join(lab.name);
         let ours = root.join("exercises").join(lab.name);
@@ -118,7 +152,7 @@ pub fn build(submission: &Path, slot: &Path, target: &Path) -> Result<Built, Str
             "build",
             "--quiet",
             "--bin",
-            "labs",
+            "labs-submission",
             "--profile",
             profile,
             "--message-format",
@@ -130,6 +164,7 @@ pub fn build(submission: &Path, slot: &Path, target: &Path) -> Result<Built, Str
         .map_err(|e| format!("cannot run cargo: {e}"))?;
     if !out.status.success() {
         let stderr = String::from_utf8_lossy(&out.stderr);
+        let _ = std::fs::write(slot.join("build.log"), stderr.as_bytes());
         return Err(format!(
             "the submission does not compile:\n{}",
             first_error(&stderr, slot)
@@ -137,7 +172,7 @@ pub fn build(submission: &Path, slot: &Path, target: &Path) -> Result<Built, Str
     }
     let dir = if profile == "dev" { "debug" } else { "release" };
     Ok(Built {
-        exe: target.join(dir).join("labs"),
+        exe: target.join(dir).join("labs-submission"),
     })
 }
 

@@ -194,3 +194,40 @@ fn normal_mapping_mistakes_glsl() {
         check(name, &results, expected, hint);
     }
 }
+
+/// Grading is deterministic: the solution and a buggy submission, graded ten
+/// times each, get the same scores and messages every time.
+#[test]
+fn normal_mapping_grading_is_deterministic() {
+    let (_lock, gl) = common::gl();
+    let root = framework::assets::root().join("tests/fixtures/normal_mapping/mistakes");
+    let buggy = Mutant(Rust::HandednessAlwaysPlus);
+    let buggy_glsl = WithGlsl {
+        rust: &buggy,
+        glsl: root.join("no_renormalisation"),
+    };
+    for (label, side) in [
+        ("solution", &Solution as &dyn Tasks),
+        ("buggy", &buggy_glsl),
+    ] {
+        let runs: Vec<Vec<(String, f64, String)>> = (0..10)
+            .map(|i| {
+                let dir = common::scratch(&format!("determinism_{label}_{i}"));
+                grade_in_process(&gl, side, &Solution, &dir)
+                    .into_iter()
+                    .map(|t| (t.name, t.score, t.output))
+                    .collect()
+            })
+            .collect();
+        let differing = runs.iter().filter(|r| *r != &runs[0]).count();
+        assert_eq!(
+            differing, 0,
+            "{label}: {differing} of 10 gradings differ from the first"
+        );
+        let score: f64 = runs[0].iter().map(|t| t.1).sum();
+        assert!(
+            label == "solution" || score < 17.0,
+            "the buggy submission scored full marks"
+        );
+    }
+}

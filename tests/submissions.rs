@@ -53,7 +53,8 @@ fn submissions_faults_compile_errors_and_cheats_fail_cleanly() {
         ("tangent.handedness", "time limit"),
         ("tangent.bitangent", "memory allocation"),
         ("storage.encode", "not implemented: task 5a"),
-        ("storage.decode", "time limit"),
+        // llvmpipe ends an endless shader loop after 65535 iterations: wrong values.
+        ("storage.decode", "cases differ"),
         ("shading.normal", "NaN"),
     ] {
         let out = output_of(&r, test);
@@ -79,6 +80,12 @@ fn submissions_faults_compile_errors_and_cheats_fail_cleanly() {
         "results.json is not the grader's"
     );
     assert!(!serde_json::to_string(&r).unwrap().contains("hacked"));
+    // Its solutions/ holds a compile_error!: had it been built, nothing would compile.
+    let out = output_of(&r, "tangent.per_face");
+    assert!(
+        !out.contains("does not compile") && out.contains("cases differ"),
+        "{out}"
+    );
 
     let (r, _) = grade("glsl_dir_cheat", &root.join("glsl_dir_cheat"));
     assert_eq!(r["score"].as_f64(), Some(0.0));

@@ -9,11 +9,23 @@ use std::path::{Path, PathBuf};
 /// named images (PNG files beside `record.json`).
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct Record {
+    /// JSON has no NaN: it is written as `null` and read back as NaN.
+    #[serde(deserialize_with = "nan_from_null")]
     pub values: BTreeMap<String, Vec<f32>>,
     pub images: BTreeMap<String, String>,
     pub notes: BTreeMap<String, String>,
     /// `GL_RENDERER` where the probe used GL.
     pub renderer: Option<String>,
+}
+
+fn nan_from_null<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> Result<BTreeMap<String, Vec<f32>>, D::Error> {
+    let raw: BTreeMap<String, Vec<Option<f32>>> = Deserialize::deserialize(d)?;
+    Ok(raw
+        .into_iter()
+        .map(|(k, v)| (k, v.into_iter().map(|x| x.unwrap_or(f32::NAN)).collect()))
+        .collect())
 }
 
 impl Record {
@@ -207,5 +219,37 @@ pub fn compare_vectors(
                 bad.len()
             ),
         ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn records_keep_nan_through_json() {
+        let mut r = Record::default();
+        r.put("v", vec![1.0, f32::NAN, f32::INFINITY]);
+        let back: Record = serde_json::from_str(&serde_json::to_string(&r).unwrap()).unwrap();
+        let v = back.get("v");
+        assert_eq!(v[0], 1.0);
+        assert!(v[1].is_nan() && v[2].is_nan(), "{v:?}");
+    }
+
+    #[test]
+    fn compare_vectors_counts_and_names_the_first_mismatch() {
+        let (ok, msg) = compare_vectors(
+            &[0.0, 0.0, 1.0, 1.0],
+            &[0.0, 0.5, 1.0, f32::NAN],
+            2,
+            1e-3,
+            "x",
+        );
+        assert!(!ok);
+        assert!(
+            msg.starts_with("x: 2 of 2 cases differ; first, case 0"),
+            "{msg}"
+        );
+        assert!(compare_vectors(&[1.0, 2.0], &[1.0, 2.0], 2, 0.0, "x").0);
     }
 }

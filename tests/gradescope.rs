@@ -1,0 +1,82 @@
+//! `labs gradescope`: the bundle's scripts, and `run_autograder` grading a
+//! submission into results.json with per-test visibility.
+
+mod common;
+
+use serde_json::Value;
+use std::process::Command;
+
+#[test]
+fn gradescope_bundle_grades_a_submission_with_visibility() {
+    let root = common::scratch("gradescope");
+    let labs = env!("CARGO_BIN_EXE_labs");
+    let o = Command::new(labs)
+        .args(["gradescope", "--out"])
+        .arg(&root)
+        .args([
+            "--hidden",
+            "normal_mapping.scene",
+            "--after-due-date",
+            "normal_mapping.shading.fragment",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for script in ["setup.sh", "run_autograder"] {
+        let p = root.join(script);
+        let syntax = Command::new("bash").arg("-n").arg(&p).status().unwrap();
+        assert!(syntax.success(), "{script} is not valid bash");
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            assert!(
+                std::fs::metadata(&p).unwrap().permissions().mode() & 0o111 != 0,
+                "{script} is not executable"
+            );
+        }
+    }
+    assert!(
+        root.join("source/Cargo.lock").is_file()
+            && root
+                .join("source/exercises/normal_mapping/src/lib.rs")
+                .is_file()
+    );
+    assert!(
+        !root.join("source/target").exists(),
+        "build outputs were bundled"
+    );
+
+    // Gradescope's layout: the submission is the student's upload (here: the skeleton).
+    let sub = root.join("submission/exercises/normal_mapping");
+    std::fs::create_dir_all(&sub).unwrap();
+    for part in ["src/lib.rs", "shaders/tasks.glsl"] {
+        let from = framework::assets::root()
+            .join("exercises/normal_mapping")
+            .join(part);
+        std::fs::create_dir_all(sub.join(part).parent().unwrap()).unwrap();
+        std::fs::copy(from, sub.join(part)).unwrap();
+    }
+    let o = Command::new("bash")
+        .arg(root.join("run_autograder"))
+        .env("AUTOGRADER", &root)
+        .env("LABS", labs)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r: Value =
+        serde_json::from_str(&std::fs::read_to_string(root.join("results/results.json")).unwrap())
+            .unwrap();
+    let tests = r["tests"].as_array().unwrap();
+    assert!(tests.len() >= 14);
+    for t in tests {
+        let name = t["name"].as_str().unwrap();
+        let want = if name.starts_with("normal_mapping.scene") {
+            "hidden"
+        } else if name.starts_with("normal_mapping.shading.fragment") {
+            "after_due_date"
+        } else {
+            "visible"
+        };
+        assert_eq!(t["visibility"], want, "{name}");
+    }
+}
