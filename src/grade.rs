@@ -358,7 +358,7 @@ pub fn write_report(results: &Results, out: &Path) -> Result<PathBuf, String> {
     let mut html = format!(
         "<!doctype html><meta charset=utf-8><title>Grade report</title>\
          <style>body{{font-family:sans-serif;margin:2em}}td,th{{padding:4px 8px;vertical-align:top;border-bottom:1px solid #ddd}}\
-         .fail{{color:#b00}}.pass{{color:#070}}img{{width:192px;image-rendering:pixelated}}pre{{white-space:pre-wrap;margin:0}}</style>\
+         .fail{{color:#b00}}.pass{{color:#070}}td.pics{{white-space:nowrap}}img{{width:160px;margin-right:4px;image-rendering:pixelated}}pre{{white-space:pre-wrap;margin:0}}</style>\
          <h1>Grade report</h1><p><b>{} / {}</b> points. {}</p><table><tr><th>test</th><th>score</th><th>message</th><th>reference · yours · FLIP</th></tr>",
         fmt(results.score),
         fmt(results.max_score()),
@@ -383,7 +383,7 @@ pub fn write_report(results: &Results, out: &Path) -> Result<PathBuf, String> {
             })
             .unwrap_or_default();
         html.push_str(&format!(
-            "<tr class={class}><td>{}</td><td>{}/{}</td><td><pre>{}</pre></td><td>{pics}</td></tr>",
+            "<tr class={class}><td>{}</td><td>{}/{}</td><td><pre>{}</pre></td><td class=pics>{pics}</td></tr>",
             esc(&t.name),
             fmt(t.score),
             fmt(t.max_score),

@@ -1,0 +1,134 @@
+//! `labs grade --class`: a folder of submissions graded into one folder per
+//! student and a summary.csv, and the HTML report opened in headless Chromium.
+
+mod common;
+
+use std::path::Path;
+use std::process::Command;
+
+fn copy_lab(from: &Path, to: &Path) {
+    for part in ["src/lib.rs", "shaders/tasks.glsl"] {
+        let (a, b) = (
+            from.join(part),
+            to.join("exercises/normal_mapping").join(part),
+        );
+        std::fs::create_dir_all(b.parent().unwrap()).unwrap();
+        if a.is_file() {
+            std::fs::copy(a, b).unwrap();
+        }
+    }
+}
+
+#[test]
+fn class_grading_writes_every_student_and_a_summary() {
+    let root = framework::assets::root();
+    let dir = common::scratch("class");
+    let class = dir.join("class");
+    copy_lab(&root.join("exercises/normal_mapping"), &class.join("alice"));
+    copy_lab(
+        &root.join("tests/fixtures/submissions/rust_compile_error/exercises/normal_mapping"),
+        &class.join("bob"),
+    );
+    // Carol hands in the solution, renamed as an exercise.
+    copy_lab(&root.join("solutions/normal_mapping"), &class.join("carol"));
+    let lib = class.join("carol/exercises/normal_mapping/src/lib.rs");
+    let text = std::fs::read_to_string(&lib)
+        .unwrap()
+        .replace("pub struct Solution;", "pub struct Exercise;")
+        .replace("impl Tasks for Solution", "impl Tasks for Exercise");
+    std::fs::write(&lib, text).unwrap();
+    std::fs::create_dir_all(class.join("dave")).unwrap(); // an empty folder: not a submission
+
+    let out = dir.join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_labs"))
+        .args(["grade", "--jobs", "2", "--class"])
+        .arg(&class)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    let csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 5, "{csv}");
+    assert_eq!(&rows[0][..3], ["student", "score", "max_score"]);
+    assert!(rows[0].len() >= 17, "a column per test: {:?}", rows[0]);
+    let score = |who: &str| {
+        rows.iter()
+            .find(|r| r[0] == who)
+            .map(|r| r[1].parse::<f64>().unwrap())
+            .unwrap()
+    };
+    assert_eq!(
+        (score("alice"), score("bob"), score("carol"), score("dave")),
+        (0.0, 0.0, 17.0, 0.0),
+        "{csv}"
+    );
+    for who in ["alice", "bob", "carol"] {
+        assert!(
+            out.join(who).join("results.json").is_file()
+                && out.join(who).join("report.html").is_file(),
+            "{who}"
+        );
+    }
+    let dave = std::fs::read_to_string(out.join("dave/results.json")).unwrap();
+    assert!(
+        dave.contains("not graded") && dave.contains("exercises/"),
+        "{dave}"
+    );
+    report_renders_with_its_pictures(&out.join("carol/report.html"), &dir);
+}
+
+/// Headless Chromium screenshots the report; the rendered scenes must show in it
+/// (their brick colour), not only the text.
+fn report_renders_with_its_pictures(report: &Path, dir: &Path) {
+    let chromium = ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
+        .into_iter()
+        .find(|p| Path::new(p).exists());
+    let chromium = chromium.expect(
+        "Chromium is needed to check the HTML report (`bash .ci/run` installs Debian's chromium)",
+    );
+    let shot = dir.join("report.png");
+    let status = Command::new(chromium)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--hide-scrollbars",
+        ])
+        .arg(format!(
+            "--user-data-dir={}",
+            dir.join("chromium-profile").display()
+        ))
+        .arg("--window-size=1400,2400")
+        .arg(format!("--screenshot={}", shot.display()))
+        .arg(format!("file://{}", report.display()))
+        .output()
+        .unwrap();
+    assert!(
+        shot.is_file(),
+        "no screenshot: {}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let img = image::open(&shot).unwrap().to_rgb8();
+    let brick = img
+        .pixels()
+        .filter(|p| {
+            p[0] > 120
+                && p[1] > 60
+                && p[0] as i32 - p[2] as i32 > 40
+                && p[1] as i32 - p[2] as i32 > 10
+        })
+        .count();
+    assert!(
+        brick > 5000,
+        "the report's pictures did not load: {brick} brick-coloured pixels in {}",
+        shot.display()
+    );
+}
