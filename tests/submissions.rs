@@ -72,6 +72,19 @@ fn submissions_faults_compile_errors_and_cheats_fail_cleanly() {
         "{out}"
     );
 
+    let (r, _) = grade("glsl_compile_error", &root.join("glsl_compile_error"));
+    let out = output_of(&r, "storage.decode");
+    assert!(
+        out.contains("shader error")
+            && out.contains("exercises/normal_mapping/shaders/tasks.glsl:5"),
+        "{out}"
+    );
+    assert_eq!(
+        output_of(&r, "tangent.per_face"),
+        "(T, B, defined) per triangle: all 406 cases match",
+        "Rust tasks are graded all the same"
+    );
+
     let out_dir = root.join("cheater");
     let (r, _) = grade("cheater", &out_dir);
     assert_eq!(r["score"].as_f64(), Some(0.0), "the cheater scored: {r:#}");
