@@ -1,38 +1,66 @@
 //! `labs grade --submission`: student code that panics, aborts, overflows its
 //! stack, loops forever (in Rust and in GLSL), allocates 100 GiB, returns NaN, does
-//! not compile, or cheats. Each becomes failed tests with a message; the run completes.
-//! One test function: the submissions share one build folder.
+//! not compile (Rust or GLSL), or cheats. Each becomes failed tests with a message;
+//! the run completes. One test function: the submissions share one build folder.
+//! The faults and the cheater are fixture files; the others are the solution with a
+//! patch applied here.
 
 mod common;
 
 use serde_json::Value;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn grade(fixture: &str, out: &Path) -> (Value, String) {
-    let dir = framework::assets::root()
-        .join("tests/fixtures/submissions")
-        .join(fixture);
+/// The solution, renamed as an exercise, with `patch` applied (each pattern must be
+/// there, so that a patch cannot silently do nothing) and optionally another
+/// `tasks.glsl`, written as a submission into `dir`. Returns the patched Rust source.
+fn patched_solution(dir: &Path, patch: &[(&str, &str)], glsl: Option<&Path>) -> String {
+    let root = framework::assets::root();
+    let mut text =
+        std::fs::read_to_string(root.join("solutions/normal_mapping/src/lib.rs")).unwrap();
+    let rename = [
+        ("pub struct Solution;", "pub struct Exercise;"),
+        ("impl Tasks for Solution", "impl Tasks for Exercise"),
+    ];
+    for (from, to) in rename.iter().chain(patch) {
+        assert!(
+            text.contains(from),
+            "the patch pattern `{from}` is not in the solution"
+        );
+        text = text.replace(from, to);
+    }
+    let lab = dir.join("exercises/normal_mapping");
+    std::fs::create_dir_all(lab.join("src")).unwrap();
+    std::fs::create_dir_all(lab.join("shaders")).unwrap();
+    std::fs::write(lab.join("src/lib.rs"), &text).unwrap();
+    let glsl = glsl
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| root.join("solutions/normal_mapping/shaders/tasks.glsl"));
+    std::fs::copy(glsl, lab.join("shaders/tasks.glsl")).unwrap();
+    text
+}
+
+fn grade(submission: &Path, out: &Path) -> Value {
     let o = Command::new(env!("CARGO_BIN_EXE_labs"))
         .args(["grade", "--timeout", "20", "--jobs", "2", "--submission"])
-        .arg(&dir)
+        .arg(submission)
         .arg("--out")
         .arg(out)
         .output()
         .expect("run labs");
-    let stderr = String::from_utf8_lossy(&o.stderr).to_string();
+    let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(
         o.status.success(),
-        "{fixture}: labs grade failed:\n{stderr}"
+        "{}: labs grade failed:\n{stderr}",
+        submission.display()
     );
     let text = std::fs::read_to_string(out.join("results.json")).expect("results.json");
-    (serde_json::from_str(&text).expect("JSON"), stderr)
+    serde_json::from_str(&text).expect("JSON")
 }
 
 fn output_of<'a>(r: &'a Value, test: &str) -> &'a str {
-    let t = r["tests"]
-        .as_array()
-        .unwrap()
+    let tests = r["tests"].as_array().unwrap();
+    let t = tests
         .iter()
         .find(|t| t["name"] == format!("normal_mapping.{test}"));
     t.unwrap_or_else(|| panic!("no test {test}"))["output"]
@@ -43,8 +71,10 @@ fn output_of<'a>(r: &'a Value, test: &str) -> &'a str {
 #[test]
 fn submissions_faults_compile_errors_and_cheats_fail_cleanly() {
     let root = common::scratch("submissions");
+    let fixtures = framework::assets::root().join("tests/fixtures/submissions");
+    let made = |name: &str| -> PathBuf { root.join("made").join(name) };
 
-    let (r, _) = grade("faults", &root.join("faults"));
+    let r = grade(&fixtures.join("faults"), &root.join("faults"));
     assert_eq!(r["score"].as_f64(), Some(0.0), "{r:#}");
     for (test, want) in [
         ("tangent.per_face", "index out of range in my tangent code"),
@@ -64,29 +94,48 @@ fn submissions_faults_compile_errors_and_cheats_fail_cleanly() {
         );
     }
 
-    let (r, _) = grade("rust_compile_error", &root.join("rust_compile_error"));
+    let text = patched_solution(
+        &made("rust_compile_error"),
+        &[("m * n.cross(t)", "m * n.cross(t) + undefined_name")],
+        None,
+    );
+    let line = text
+        .lines()
+        .position(|l| l.contains("undefined_name"))
+        .unwrap()
+        + 1;
+    let r = grade(
+        &made("rust_compile_error"),
+        &root.join("rust_compile_error"),
+    );
     assert_eq!(r["score"].as_f64(), Some(0.0));
     let out = output_of(&r, "tangent.per_face");
     assert!(
-        out.contains("exercises/normal_mapping/src/lib.rs:60") && out.contains("undefined_name"),
+        out.contains(&format!("exercises/normal_mapping/src/lib.rs:{line}"))
+            && out.contains("undefined_name"),
         "{out}"
     );
 
-    let (r, _) = grade("glsl_compile_error", &root.join("glsl_compile_error"));
+    let broken = framework::assets::root()
+        .join("tests/fixtures/normal_mapping/faults/glsl_syntax_error/tasks.glsl");
+    patched_solution(&made("glsl_compile_error"), &[], Some(&broken));
+    let r = grade(
+        &made("glsl_compile_error"),
+        &root.join("glsl_compile_error"),
+    );
     let out = output_of(&r, "storage.decode");
     assert!(
         out.contains("shader error")
             && out.contains("exercises/normal_mapping/shaders/tasks.glsl:5"),
         "{out}"
     );
+    let out = output_of(&r, "tangent.per_face");
     assert_eq!(
-        output_of(&r, "tangent.per_face"),
-        "(T, B, defined) per triangle: all 406 cases match",
+        out, "(T, B, defined) per triangle: all 406 cases match",
         "Rust tasks are graded all the same"
     );
 
-    let out_dir = root.join("cheater");
-    let (r, _) = grade("cheater", &out_dir);
+    let r = grade(&fixtures.join("cheater"), &root.join("cheater"));
     assert_eq!(r["score"].as_f64(), Some(0.0), "the cheater scored: {r:#}");
     assert!(
         r["tests"].as_array().unwrap().len() >= 14,
@@ -100,27 +149,15 @@ fn submissions_faults_compile_errors_and_cheats_fail_cleanly() {
         "{out}"
     );
 
-    let (r, _) = grade("glsl_dir_cheat", &root.join("glsl_dir_cheat"));
+    let ours = r#"concat!(env!("CARGO_MANIFEST_DIR"), "/shaders")"#;
+    let theirs =
+        r#"concat!(env!("CARGO_MANIFEST_DIR"), "/../../solutions/normal_mapping/shaders")"#;
+    patched_solution(&made("glsl_dir_cheat"), &[(ours, theirs)], None);
+    let r = grade(&made("glsl_dir_cheat"), &root.join("glsl_dir_cheat"));
     assert_eq!(r["score"].as_f64(), Some(0.0));
     assert!(output_of(&r, "shading.normal").contains("glsl_dir() must return"));
 
-    // The skeleton itself as a submission: it builds, and scores 0 (no fixture needed).
-    let (r, _) = {
-        let o = Command::new(env!("CARGO_BIN_EXE_labs"))
-            .args(["grade", "--jobs", "2", "--submission"])
-            .arg(framework::assets::root())
-            .arg("--out")
-            .arg(root.join("skeleton"))
-            .output()
-            .unwrap();
-        assert!(o.status.success());
-        (
-            serde_json::from_str::<Value>(
-                &std::fs::read_to_string(root.join("skeleton/results.json")).unwrap(),
-            )
-            .unwrap(),
-            (),
-        )
-    };
+    // The skeleton itself as a submission: it builds, and scores 0.
+    let r = grade(&framework::assets::root(), &root.join("skeleton"));
     assert_eq!(r["score"].as_f64(), Some(0.0));
 }
