@@ -144,10 +144,50 @@ fn normal_mapping_mistakes_rust() {
     }
 }
 
+/// The solution's `tasks.glsl` with `patch` applied (each pattern must be there, so
+/// that a patch cannot silently do nothing), in a folder of its own.
+fn patched_glsl(name: &str, patch: &[(&str, &str)]) -> PathBuf {
+    let mut text = std::fs::read_to_string(Solution.glsl_dir().join("tasks.glsl")).unwrap();
+    for (from, to) in patch {
+        assert!(
+            text.contains(from),
+            "{name}: the pattern `{from}` is not in the solution's tasks.glsl"
+        );
+        text = text.replace(from, to);
+    }
+    let dir = common::scratch(&format!("glsl_{name}"));
+    std::fs::write(dir.join("tasks.glsl"), text).unwrap();
+    dir
+}
+
+/// The GLSL mistakes, as patches to the solution's `tasks.glsl`.
+fn glsl_mistake(name: &str) -> PathBuf {
+    let decode = "return normalize(rgb * 2.0 - 1.0);";
+    let patch: &[(&str, &str)] = match name {
+        // The texel used without the [0,1] -> [-1,1] remap (slide step 6).
+        "decode_without_remap" => &[(decode, "return normalize(rgb);")],
+        // The remapped texel not renormalised after 8-bit quantisation.
+        "decode_without_normalize" => &[(decode, "return rgb * 2.0 - 1.0;")],
+        // The tangent-space normal used as if it were in view space (step 7 skipped).
+        "tangent_space_as_view_space" => &[(
+            "return normalize(normal_matrix * n_object);",
+            "return decode_normal(texel);",
+        )],
+        // B' = N x T' without the handedness m stored in tangent.w.
+        "bitangent_sign_ignored" => &[("vec3 B = t.w * cross(N, T);", "vec3 B = cross(N, T);")],
+        // N and T' used as interpolated, without renormalising (step 3).
+        "no_renormalisation" => &[
+            ("vec3 N = normalize(n);", "vec3 N = n;"),
+            ("vec3 T = normalize(t.xyz);", "vec3 T = t.xyz;"),
+        ],
+        _ => panic!("no mistake {name}"),
+    };
+    patched_glsl(name, patch)
+}
+
 #[test]
 fn normal_mapping_mistakes_glsl() {
     let (_lock, gl) = common::gl();
-    let root = framework::assets::root().join("tests/fixtures/normal_mapping/mistakes");
     let cases: [(&str, &[&str], &str); 5] = [
         (
             "decode_without_remap",
@@ -188,7 +228,7 @@ fn normal_mapping_mistakes_glsl() {
         let dir = common::scratch(&format!("mistake_{name}"));
         let side = WithGlsl {
             rust: &Solution,
-            glsl: root.join(name),
+            glsl: glsl_mistake(name),
         };
         let results = grade_in_process(&gl, &side, &Solution, &dir);
         check(name, &results, expected, hint);
@@ -200,11 +240,10 @@ fn normal_mapping_mistakes_glsl() {
 #[test]
 fn normal_mapping_grading_is_deterministic() {
     let (_lock, gl) = common::gl();
-    let root = framework::assets::root().join("tests/fixtures/normal_mapping/mistakes");
     let buggy = Mutant(Rust::HandednessAlwaysPlus);
     let buggy_glsl = WithGlsl {
         rust: &buggy,
-        glsl: root.join("no_renormalisation"),
+        glsl: glsl_mistake("no_renormalisation"),
     };
     for (label, side) in [
         ("solution", &Solution as &dyn Tasks),
