@@ -1,7 +1,7 @@
 //! Image comparison: FLIP (NVIDIA's perceptual difference, through nv-flip), its
 //! mean and percentiles as gfx-rs/wgpu's image tests use them, PSNR, and a heat map.
 
-use image::{Rgb, RgbImage, RgbaImage};
+use image::{RgbImage, RgbaImage};
 use serde::{Deserialize, Serialize};
 
 /// FLIP statistics of a test image against a reference; 0 means identical.
@@ -74,19 +74,6 @@ pub fn max_abs_diff(reference: &RgbaImage, test: &RgbaImage) -> u8 {
         .flat_map(|(p, q)| (0..3).map(move |c| p[c].abs_diff(q[c])))
         .max()
         .unwrap_or(0)
-}
-
-/// Reference, test and heat map side by side, for a report or a slide.
-pub fn side_by_side(reference: &RgbaImage, test: &RgbaImage, heat: &RgbImage) -> RgbImage {
-    let (w, h) = reference.dimensions();
-    let mut out = RgbImage::from_pixel(w * 3, h, Rgb([0, 0, 0]));
-    for (x, y, p) in reference.enumerate_pixels() {
-        out.put_pixel(x, y, Rgb([p[0], p[1], p[2]]));
-        let q = test.get_pixel(x, y);
-        out.put_pixel(x + w, y, Rgb([q[0], q[1], q[2]]));
-        out.put_pixel(x + 2 * w, y, *heat.get_pixel(x, y));
-    }
-    out
 }
 
 #[cfg(test)]
