@@ -3,7 +3,6 @@
 
 use crate::registry::{self, Side};
 use framework::grading::{Failure, Outcome, Results, TestResult};
-use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -173,10 +172,9 @@ fn run_jobs(
     what: &str,
 ) -> Vec<Result<Outcome, Failure>> {
     let next = AtomicUsize::new(0);
-    let done = AtomicUsize::new(0);
     let results: Vec<Mutex<Option<Result<Outcome, Failure>>>> =
         jobs.iter().map(|_| Mutex::new(None)).collect();
-    let tty = std::io::stderr().is_terminal();
+    let progress = framework::progress::Progress::new(what, jobs.len());
     std::thread::scope(|s| {
         for _ in 0..threads.min(jobs.len()) {
             s.spawn(|| loop {
@@ -185,23 +183,11 @@ fn run_jobs(
                 let status = run_one(exe, job, timeout, memory_limit);
                 *results[i].lock().unwrap_or_else(|e| e.into_inner()) =
                     Some(outcome(&job.dir, &status));
-                let n = done.fetch_add(1, Ordering::SeqCst) + 1;
-                if tty {
-                    let bar = "#".repeat(n * 20 / jobs.len());
-                    eprint!(
-                        "\r  {what:<9} [{bar:<20}] {n:>3}/{} {} {:<28}",
-                        jobs.len(),
-                        job.lab,
-                        job.probe
-                    );
-                    let _ = std::io::stderr().flush();
-                }
+                progress.advance(1, &format!("{} {}", job.lab, job.probe));
             });
         }
     });
-    if tty {
-        eprintln!();
-    }
+    progress.finish();
     results
         .into_iter()
         .map(|m| {

@@ -2,6 +2,7 @@
 //! solution crates. A lab added to the course adds its arms here.
 
 use framework::grading::{Failure, Outcome, Record, TestResult};
+use framework::labs::normal_map_generation as nmg;
 use framework::labs::normal_mapping as nm;
 use framework::Context;
 use std::path::Path;
@@ -36,6 +37,13 @@ fn normal_mapping(side: Side) -> &'static dyn nm::Tasks {
     }
 }
 
+fn normal_map_generation(side: Side) -> &'static dyn nmg::Tasks {
+    match side {
+        Side::Exercise => &normal_map_generation_exercise::Exercise,
+        Side::Solution => &normal_map_generation_solution::Solution,
+    }
+}
+
 /// The lab's info, or a message listing the labs.
 pub fn lab(name: &str) -> Result<&'static framework::labs::LabInfo, String> {
     match framework::labs::find(name) {
@@ -62,6 +70,7 @@ pub fn implemented() -> impl Iterator<Item = &'static framework::labs::LabInfo> 
 pub fn scenes(lab: &str) -> &'static [&'static str] {
     match lab {
         "normal_mapping" => &nm::render::SCENES,
+        "normal_map_generation" => &nmg::render::SCENES,
         _ => &[],
     }
 }
@@ -93,6 +102,18 @@ pub fn render(
             );
             Ok((img, notes))
         }
+        "normal_map_generation" if !scenes(lab).contains(&scene) => Err(format!(
+            "lab {lab} has no scene `{scene}`; its scenes: {}",
+            scenes(lab).join(", ")
+        )),
+        // Tangent frames are the normal_mapping lab's, from its solution.
+        "normal_map_generation" => nmg::render::scene(
+            gl,
+            normal_map_generation(side),
+            normal_mapping(Side::Solution),
+            scene,
+            size,
+        ),
         _ => Err(format!("lab {lab} cannot render")),
     }
 }
@@ -100,6 +121,7 @@ pub fn render(
 pub fn probes(lab: &str) -> Vec<String> {
     match lab {
         "normal_mapping" => nm::probes::names(),
+        "normal_map_generation" => nmg::probes::names(),
         _ => vec![],
     }
 }
@@ -107,6 +129,7 @@ pub fn probes(lab: &str) -> Vec<String> {
 pub fn probe_needs_gl(lab: &str, probe: &str) -> bool {
     match lab {
         "normal_mapping" => nm::probes::needs_gl(probe),
+        "normal_map_generation" => nmg::probes::needs_gl(probe),
         _ => false,
     }
 }
@@ -140,6 +163,13 @@ pub fn run_probe(
             gl,
             dir,
         ),
+        "normal_map_generation" => nmg::probes::run(
+            probe,
+            normal_map_generation(side),
+            normal_mapping(Side::Solution),
+            gl,
+            dir,
+        ),
         _ => Err(Failure::Error(format!("no lab `{lab}`"))),
     }
 }
@@ -148,6 +178,7 @@ pub fn run_probe(
 pub fn tests_of(lab: &str, probe: &str) -> Vec<(String, f64)> {
     match lab {
         "normal_mapping" => nm::grade::tests_of(probe),
+        "normal_map_generation" => nmg::grade::tests_of(probe),
         _ => vec![],
     }
 }
@@ -162,6 +193,7 @@ pub fn grade_probe(
 ) -> Vec<TestResult> {
     match lab {
         "normal_mapping" => nm::grade::grade(probe, reference, student, out),
+        "normal_map_generation" => nmg::grade::grade(probe, reference, student, out),
         _ => vec![],
     }
 }

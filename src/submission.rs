@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// The project's files a submission is built with: everything but `exercises/`.
-const TRUSTED: [&str; 6] = [
+const TRUSTED: [&str; 7] = [
+    "assets",
     "Cargo.toml",
     "Cargo.lock",
     "src",
@@ -21,11 +22,13 @@ const TRUSTED: [&str; 6] = [
 /// the shared target folder; a profile setting of their own (a codegen-unit count
 /// that changes nothing else) gives them other hashes, while every registry
 /// dependency keeps its hash and is shared.
-const MEMBERS: [&str; 4] = [
+const MEMBERS: [&str; 6] = [
     "labs",
     "labs-framework",
     "normal_mapping_exercise",
     "normal_mapping_solution",
+    "normal_map_generation_exercise",
+    "normal_map_generation_solution",
 ];
 
 /// Where a submission's `exercises/` is: `DIR/exercises`, or `DIR` itself when it

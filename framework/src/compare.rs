@@ -21,6 +21,18 @@ fn rgb(img: &RgbaImage) -> Vec<u8> {
 /// FLIP at nv-flip's default viewing distance (67 pixels per degree), and the
 /// error map as a magma-coloured heat map for reports.
 pub fn flip(reference: &RgbaImage, test: &RgbaImage) -> (FlipStats, RgbImage) {
+    let (mut values, heat) = flip_values(reference, test);
+    let differing_pixels = reference
+        .pixels()
+        .zip(test.pixels())
+        .filter(|(p, q)| p.0[..3] != q.0[..3])
+        .count();
+    (stats_of(&mut values, differing_pixels), heat)
+}
+
+/// FLIP per pixel (row-major, top-down) and its heat map; [`stats_of`] sums it up,
+/// over every pixel or over those a test cares about.
+pub fn flip_values(reference: &RgbaImage, test: &RgbaImage) -> (Vec<f32>, RgbImage) {
     assert_eq!(
         reference.dimensions(),
         test.dimensions(),
@@ -32,16 +44,11 @@ pub fn flip(reference: &RgbaImage, test: &RgbaImage) -> (FlipStats, RgbImage) {
     let map = nv_flip::flip(a, b, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
     let heat = map.apply_color_lut(&nv_flip::magma_lut());
     let heat = RgbImage::from_raw(w, h, heat.to_vec()).expect("FLIP keeps the size");
-    let mut values = map.to_vec();
-    let differing_pixels = reference
-        .pixels()
-        .zip(test.pixels())
-        .filter(|(p, q)| p.0[..3] != q.0[..3])
-        .count();
-    (stats_of(&mut values, differing_pixels), heat)
+    (map.to_vec(), heat)
 }
 
-fn stats_of(values: &mut [f32], differing_pixels: usize) -> FlipStats {
+/// Mean, 99th percentile and maximum of FLIP values (sorted in place).
+pub fn stats_of(values: &mut [f32], differing_pixels: usize) -> FlipStats {
     values.sort_by(f32::total_cmp);
     let n = values.len().max(1);
     let mean = values.iter().map(|&v| v as f64).sum::<f64>() / n as f64;

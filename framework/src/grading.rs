@@ -253,3 +253,102 @@ mod tests {
         assert!(compare_vectors(&[1.0, 2.0], &[1.0, 2.0], 2, 0.0, "x").0);
     }
 }
+
+/// The image test of two outcomes' `image`: FLIP mean and 99th percentile within
+/// `(mean_max, p99_max)`, with the reference, student and heat-map pictures saved
+/// in `out` as `base.{reference,student,flip}.png`.
+pub fn image_test(
+    base: &str,
+    reference: &Outcome,
+    student: &Outcome,
+    out: &Path,
+    (mean_max, p99_max): (f32, f32),
+) -> (bool, String, Option<Pictures>) {
+    let (Some(want), Some(got)) = (reference.images.get("image"), student.images.get("image"))
+    else {
+        return (false, "no image was rendered".into(), None);
+    };
+    if want.dimensions() != got.dimensions() {
+        return (
+            false,
+            format!(
+                "image is {:?}, expected {:?}",
+                got.dimensions(),
+                want.dimensions()
+            ),
+            None,
+        );
+    }
+    let (stats, heat) = crate::compare::flip(want, got);
+    let pictures = save_pictures(base, want, got, &heat, out);
+    let passed = stats.mean <= mean_max && stats.p99 <= p99_max;
+    let total = want.width() * want.height();
+    let msg = format!(
+        "FLIP mean {:.4} (max {mean_max}), 99th percentile {:.3} (max {p99_max}); {} of {total} pixels differ",
+        stats.mean, stats.p99, stats.differing_pixels
+    );
+    (passed, msg, Some(pictures))
+}
+
+/// Saves a test's reference, student and heat-map pictures for the report.
+pub fn save_pictures(
+    base: &str,
+    want: &image::RgbaImage,
+    got: &image::RgbaImage,
+    heat: &image::RgbImage,
+    out: &Path,
+) -> Pictures {
+    let _ = std::fs::create_dir_all(out);
+    let paths = [("reference", want), ("student", got)].map(|(k, img)| {
+        let p = out.join(format!("{base}.{k}.png"));
+        let _ = img.save(&p);
+        p
+    });
+    let heat_path = out.join(format!("{base}.flip.png"));
+    let _ = heat.save(&heat_path);
+    let [reference, student] = paths;
+    Pictures {
+        reference: Some(reference),
+        student: Some(student),
+        heat_map: Some(heat_path),
+    }
+}
+
+/// What a lab's check of one test returns: passed, the message, the pictures.
+pub type Verdict = (bool, String, Option<Pictures>);
+
+/// Grades the tests `tests` of one probe: a missing reference or a failed student
+/// probe fails them all with the reason; otherwise `check` gives one verdict per test.
+pub fn grade_with(
+    tests: &[(String, f64)],
+    reference: Result<&Outcome, &Failure>,
+    student: Result<&Outcome, &Failure>,
+    check: impl FnOnce(&Outcome, &Outcome) -> Vec<Verdict>,
+) -> Vec<TestResult> {
+    let reference = match reference {
+        Ok(r) => r,
+        Err(f) => {
+            return tests
+                .iter()
+                .map(|(name, w)| TestResult::new(name, *w, false, format!("the reference solution has no result for this test ({}); run `labs grade --reference`", f.message())))
+                .collect()
+        }
+    };
+    let student = match student {
+        Ok(s) => s,
+        Err(f) => {
+            return tests
+                .iter()
+                .map(|(name, w)| TestResult::failed(name, *w, f))
+                .collect()
+        }
+    };
+    tests
+        .iter()
+        .zip(check(reference, student))
+        .map(|((name, w), (passed, output, pictures))| TestResult {
+            pictures,
+            ..TestResult::new(name, *w, passed, output)
+        })
+        .collect()
+}

@@ -11,10 +11,12 @@ pub mod camera;
 pub mod compare;
 pub mod context;
 pub mod core;
+pub mod cpu;
 pub mod geometry;
 pub mod grading;
 pub mod labs;
 pub mod plot;
+pub mod progress;
 pub mod rng;
 pub mod window;
 

@@ -3,8 +3,8 @@
 mod obj;
 mod procedural;
 
-pub use obj::load_obj;
-pub use procedural::{cube, mirrored_sphere, plane, torus, uv_sphere};
+pub use obj::{load_obj, smooth_normals};
+pub use procedural::{cube, mirrored_sphere, plane, radial_sphere, torus, uv_sphere};
 
 use glam::{Vec2, Vec3, Vec4};
 

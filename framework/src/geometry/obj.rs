@@ -52,8 +52,8 @@ pub fn load_obj(path: &Path, need_uvs: bool) -> Result<MeshData> {
     Ok(out)
 }
 
-/// Area-weighted vertex normals, for files that carry none.
-fn smooth_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
+/// Area-weighted vertex normals (indices three by three), for files that carry none.
+pub fn smooth_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
     let mut n = vec![Vec3::ZERO; positions.len()];
     for t in indices.chunks(3) {
         let [a, b, c] = [t[0], t[1], t[2]].map(|i| i as usize);

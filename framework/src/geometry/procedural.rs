@@ -36,7 +36,13 @@ fn grid(
 
 /// The unit UV sphere: `u` around +Y from +X (the seam), `v` from the south pole to the north.
 pub fn uv_sphere(slices: u32, stacks: u32) -> MeshData {
-    let mut m = grid(slices, stacks, sphere_point, vec2);
+    radial_sphere(slices, stacks, |d| (d, d))
+}
+
+/// The UV sphere's grid with each unit direction `d` mapped to `surface(d)`:
+/// `(position, normal)`. A star-shaped surface, such as a bumpy sphere.
+pub fn radial_sphere(slices: u32, stacks: u32, surface: impl Fn(Vec3) -> (Vec3, Vec3)) -> MeshData {
+    let mut m = grid(slices, stacks, |u, v| surface(sphere_point(u, v).0), vec2);
     drop_pole_slivers(&mut m);
     m
 }

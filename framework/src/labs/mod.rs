@@ -2,6 +2,7 @@
 //! grading) lives here once; the student's part is the lab's `Tasks` trait,
 //! implemented by `exercises/<lab>` and `solutions/<lab>`.
 
+pub mod normal_map_generation;
 pub mod normal_mapping;
 
 /// A lab as the CLI lists it.
@@ -26,7 +27,7 @@ pub const ALL: [LabInfo; 8] = [
         name: "normal_map_generation",
         title: "Normal maps from a height image and from a mesh",
         slides: "Calcul d'une carte de normales",
-        implemented: false,
+        implemented: true,
     },
     LabInfo {
         name: "relief_mapping",
@@ -111,4 +112,36 @@ pub fn catch<T>(f: impl FnOnce() -> T) -> Result<T, crate::grading::Failure> {
             None => crate::grading::Failure::Panic(msg),
         }
     })
+}
+
+/// Runs `f` on each item on `threads` threads, items taken in turn from a shared
+/// queue; each call is [`catch`]ed, and the first failure is returned.
+pub fn parallel<I>(
+    items: I,
+    threads: usize,
+    f: impl Fn(I::Item) + Sync,
+) -> Result<(), crate::grading::Failure>
+where
+    I: Iterator + Send,
+    I::Item: Send,
+{
+    let queue = std::sync::Mutex::new(items);
+    let failures: Vec<_> = std::thread::scope(|s| {
+        let workers: Vec<_> = (0..threads.max(1))
+            .map(|_| {
+                s.spawn(|| loop {
+                    let next = queue.lock().unwrap_or_else(|e| e.into_inner()).next();
+                    let item = next?;
+                    if let Err(e) = catch(|| f(item)) {
+                        return Some(e);
+                    }
+                })
+            })
+            .collect();
+        workers
+            .into_iter()
+            .filter_map(|t| t.join().ok().flatten())
+            .collect()
+    });
+    failures.into_iter().next().map_or(Ok(()), Err)
 }

@@ -2,7 +2,6 @@
 //! where an independent expectation exists (an invariant, an exact formula), with that too.
 
 use super::probes;
-use crate::compare;
 use crate::grading::{compare_vectors, Failure, Outcome, Pictures, TestResult};
 use glam::{Vec2, Vec3};
 use std::path::Path;
@@ -42,49 +41,42 @@ pub fn grade(
     student: Result<&Outcome, &Failure>,
     out: &Path,
 ) -> Vec<TestResult> {
-    let tests = tests_of(probe);
-    let (name, weight) = tests[0].clone();
-    let reference = match reference {
-        Ok(r) => r,
-        Err(f) => return vec![TestResult::new(&name, weight, false, format!("the reference solution has no result for this test ({}); run `labs grade --reference`", f.message()))],
-    };
-    let student = match student {
-        Ok(s) => s,
-        Err(f) => return vec![TestResult::failed(&name, weight, f)],
-    };
-    let (passed, output, pictures) = match probe {
-        "per_face" => per_face(reference, student),
-        "per_vertex" => no_pictures(compare_vectors(
-            reference.get("sums"),
-            student.get("sums"),
-            6,
-            1e-4,
-            "summed (T, B) per vertex",
-        )),
-        "gram_schmidt" => gram_schmidt(reference, student),
-        "handedness" => no_pictures(compare_vectors(
-            reference.get("m"),
-            student.get("m"),
-            1,
-            0.0,
-            "handedness m",
-        )),
-        "bitangent" => no_pictures(compare_vectors(
-            reference.get("b"),
-            student.get("b"),
-            3,
-            1e-5,
-            "B' = m (N x T')",
-        )),
-        "encode" => encode(reference, student),
-        "decode" => decode(student),
-        "shading_normal" => shading_normal(student),
-        _ => image_test(probe, reference, student, out),
-    };
-    vec![TestResult {
-        pictures,
-        ..TestResult::new(&name, weight, passed, output)
-    }]
+    crate::grading::grade_with(
+        &tests_of(probe),
+        reference,
+        student,
+        |reference, student| {
+            vec![match probe {
+                "per_face" => per_face(reference, student),
+                "per_vertex" => no_pictures(compare_vectors(
+                    reference.get("sums"),
+                    student.get("sums"),
+                    6,
+                    1e-4,
+                    "summed (T, B) per vertex",
+                )),
+                "gram_schmidt" => gram_schmidt(reference, student),
+                "handedness" => no_pictures(compare_vectors(
+                    reference.get("m"),
+                    student.get("m"),
+                    1,
+                    0.0,
+                    "handedness m",
+                )),
+                "bitangent" => no_pictures(compare_vectors(
+                    reference.get("b"),
+                    student.get("b"),
+                    3,
+                    1e-5,
+                    "B' = m (N x T')",
+                )),
+                "encode" => encode(reference, student),
+                "decode" => decode(student),
+                "shading_normal" => shading_normal(student),
+                _ => image_test(probe, reference, student, out),
+            }]
+        },
+    )
 }
 
 fn no_pictures((p, m): (bool, String)) -> (bool, String, Option<Pictures>) {
@@ -266,43 +258,13 @@ fn image_test(
     student: &Outcome,
     out: &Path,
 ) -> (bool, String, Option<Pictures>) {
-    let (Some(want), Some(got)) = (reference.images.get("image"), student.images.get("image"))
-    else {
-        return (false, "no image was rendered".into(), None);
-    };
-    if want.dimensions() != got.dimensions() {
-        return (
-            false,
-            format!(
-                "image is {:?}, expected {:?}",
-                got.dimensions(),
-                want.dimensions()
-            ),
-            None,
-        );
-    }
-    let (stats, heat) = compare::flip(want, got);
-    let base = probe.replace('.', "_");
-    let _ = std::fs::create_dir_all(out);
-    let paths = [("reference", &want), ("student", &got)].map(|(k, img)| {
-        let p = out.join(format!("{base}.{k}.png"));
-        let _ = img.save(&p);
-        p
-    });
-    let heat_path = out.join(format!("{base}.flip.png"));
-    let _ = heat.save(&heat_path);
-    let pictures = Some(Pictures {
-        reference: Some(paths[0].clone()),
-        student: Some(paths[1].clone()),
-        heat_map: Some(heat_path),
-    });
-    let passed = stats.mean <= FLIP_MEAN_MAX && stats.p99 <= FLIP_P99_MAX;
-    let total = want.width() * want.height();
-    let msg = format!(
-        "FLIP mean {:.4} (max {FLIP_MEAN_MAX}), 99th percentile {:.3} (max {FLIP_P99_MAX}); {} of {total} pixels differ",
-        stats.mean, stats.p99, stats.differing_pixels
-    );
-    (passed, msg, pictures)
+    crate::grading::image_test(
+        &probe.replace('.', "_"),
+        reference,
+        student,
+        out,
+        (FLIP_MEAN_MAX, FLIP_P99_MAX),
+    )
 }
 
 /// Runs every probe of `side` and of `solution` in this process and grades them.

@@ -248,25 +248,50 @@ impl Prepared {
             gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
         }
         for d in &self.draws {
-            let prog = &self.programs[d.program];
-            prog.bind();
-            prog.set_mat4("u_model", d.model);
-            prog.set_mat4("u_view", view);
-            prog.set_mat4("u_projection", camera.projection(aspect));
-            prog.set_mat3(
-                "u_normal_matrix",
-                Mat3::from_mat4(view * d.model).inverse().transpose(),
+            draw_mesh(
+                &self.programs[d.program],
+                &d.mesh,
+                d.model,
+                d.map.as_ref(),
+                d.uv_scale,
+                camera,
+                light_view,
+                aspect,
             );
-            prog.set_vec3("u_light_view", light_view);
-            prog.set_vec3("u_albedo", Vec3::new(0.72, 0.45, 0.33));
-            prog.set_i32("u_normal_map", 0);
-            prog.set_vec2("u_uv_scale", d.uv_scale);
-            if let Some(map) = &d.map {
-                map.bind(0);
-            }
-            d.mesh.draw();
         }
     }
+}
+
+/// One mesh with the mesh program: its uniforms, its normal map on unit 0.
+/// `light_view`: the unit direction towards the light, in view space.
+#[allow(clippy::too_many_arguments)]
+pub fn draw_mesh(
+    prog: &Program,
+    mesh: &GpuMesh,
+    model: Mat4,
+    map: Option<&Texture2d>,
+    uv_scale: Vec2,
+    camera: &OrbitCamera,
+    light_view: Vec3,
+    aspect: f32,
+) {
+    let view = camera.view();
+    prog.bind();
+    prog.set_mat4("u_model", model);
+    prog.set_mat4("u_view", view);
+    prog.set_mat4("u_projection", camera.projection(aspect));
+    prog.set_mat3(
+        "u_normal_matrix",
+        Mat3::from_mat4(view * model).inverse().transpose(),
+    );
+    prog.set_vec3("u_light_view", light_view);
+    prog.set_vec3("u_albedo", Vec3::new(0.72, 0.45, 0.33));
+    prog.set_i32("u_normal_map", 0);
+    prog.set_vec2("u_uv_scale", uv_scale);
+    if let Some(map) = map {
+        map.bind(0);
+    }
+    mesh.draw();
 }
 
 /// Renders `scene` headlessly at `size`; the image is top-down, sRGB-encoded.

@@ -1,0 +1,217 @@
+//! The bake (slide "Calcul d'une carte de normales", from a mesh): the low-poly's
+//! triangles rasterised in UV space by task 2a, one ray cast per texel by task 2b
+//! through the high-poly's BVH, the hit's normal by 2c, stored in object space and
+//! in tangent space by 2d, then dilated by task 3. Texels run on every core.
+
+use super::Tasks;
+use crate::cpu::Bvh;
+use crate::geometry::MeshData;
+use crate::grading::Failure;
+use crate::progress::Progress;
+use glam::{Vec3, Vec4};
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BakeSettings {
+    pub width: u32,
+    pub height: u32,
+    /// How far from the low-poly surface the high-poly may be, both ways.
+    pub cage: f32,
+    /// Rounds of dilation (task 3) after the bake.
+    pub dilation: u32,
+    pub threads: usize,
+}
+
+/// A baked map pair and what went wrong on the way, counted.
+#[derive(Debug, Clone, Default)]
+pub struct Baked {
+    pub width: usize,
+    pub height: usize,
+    /// Object-space unit normals; `Vec3::ZERO` where no triangle covers the texel
+    /// (before dilation fills the margin).
+    pub object: Vec<Vec3>,
+    /// The same normals in the low-poly's tangent frames.
+    pub tangent: Vec<Vec3>,
+    /// The texels some low-poly triangle covers (before dilation).
+    pub covered: Vec<bool>,
+    /// Covered texels whose rays met no high-poly within the cage: they keep the
+    /// low-poly's own normal.
+    pub misses: usize,
+    /// Texels inside two or more UV triangles (overlapping UVs): the first wins.
+    pub overlaps: usize,
+    /// Covered texels: one cast (task 2b) each.
+    pub texels: usize,
+    /// Each texel's ray: the low-poly point and its unit normal (zero where uncovered).
+    pub rays: Vec<(Vec3, Vec3)>,
+}
+
+impl Baked {
+    /// The warnings a user should read, with counts; empty when all went well.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = vec![];
+        if self.misses > 0 {
+            w.push(format!(
+                "{} of {} texels found no high-poly surface within the cage: they keep the low-poly's normal; raise the cage distance or check that the meshes overlap",
+                self.misses, self.texels
+            ));
+        }
+        if self.overlaps > 0 {
+            w.push(format!(
+                "{} texels lie in two or more UV triangles (overlapping UVs): each keeps the first triangle's normal, so the map is wrong on the others; give every triangle its own UV area",
+                self.overlaps
+            ));
+        }
+        w
+    }
+}
+
+/// One covered texel: which triangle, and where in it.
+#[derive(Clone, Copy)]
+struct Sample {
+    texel: usize,
+    triangle: usize,
+    weights: Vec3,
+}
+
+/// Bakes `high` onto `low` (which must have UVs and tangents). `high_bvh` is
+/// `Bvh::new(high)`, built once by the caller.
+pub fn bake(
+    tasks: &dyn Tasks,
+    low: &MeshData,
+    high: &MeshData,
+    high_bvh: &Bvh,
+    s: &BakeSettings,
+    progress: Option<&Progress>,
+) -> Result<Baked, Failure> {
+    let tangents = low.tangents.as_ref().ok_or_else(|| {
+        Failure::Error("the low-poly mesh has no tangents: build them first".into())
+    })?;
+    if low.uvs.windows(2).all(|p| p[0] == p[1]) {
+        return Err(Failure::Error(
+            "the low-poly mesh has no texture coordinates (all its UVs are equal): a bake needs a UV layout".into(),
+        ));
+    }
+    let (w, h) = (s.width as usize, s.height as usize);
+    let mut out = Baked {
+        width: w,
+        height: h,
+        object: vec![Vec3::ZERO; w * h],
+        tangent: vec![Vec3::ZERO; w * h],
+        covered: vec![false; w * h],
+        rays: vec![(Vec3::ZERO, Vec3::ZERO); w * h],
+        ..Default::default()
+    };
+    let samples = rasterize(tasks, low, s, &mut out)?;
+    out.texels = samples.len();
+    let mut results = vec![Texel::default(); samples.len()];
+    let chunk = samples.len().div_ceil(s.threads.max(1) * 16).max(1);
+    let work = samples.chunks(chunk).zip(results.chunks_mut(chunk));
+    crate::labs::parallel(work, s.threads, |(from, to)| {
+        for (t, r) in from.iter().zip(to.iter_mut()) {
+            *r = texel(tasks, low, tangents, high, high_bvh, s, t);
+        }
+        if let Some(p) = progress {
+            p.advance(from.len(), "texels");
+        }
+    })?;
+    for (t, r) in samples.iter().zip(results) {
+        out.object[t.texel] = r.object;
+        out.tangent[t.texel] = r.tangent;
+        out.rays[t.texel] = r.ray;
+        out.misses += !r.hit as usize;
+    }
+    if s.dilation > 0 {
+        crate::labs::catch(|| {
+            let mut covered = out.covered.clone();
+            tasks.dilate(&mut out.object, &mut covered, w, s.dilation);
+            let mut covered = out.covered.clone();
+            tasks.dilate(&mut out.tangent, &mut covered, w, s.dilation);
+        })?;
+    }
+    Ok(out)
+}
+
+/// Task 2a over every low-poly triangle; the first triangle to claim a texel keeps it.
+fn rasterize(
+    tasks: &dyn Tasks,
+    low: &MeshData,
+    s: &BakeSettings,
+    out: &mut Baked,
+) -> Result<Vec<Sample>, Failure> {
+    let (w, h) = (out.width, out.height);
+    let mut samples = Vec::new();
+    // Where each texel's first claim was strictly inside its triangle: a second
+    // claim strictly inside another is an overlap, not a shared edge.
+    let mut inside = vec![false; w * h];
+    for f in 0..low.indices.len() {
+        let corners = low.triangle(f).map(|i| low.uvs[i]);
+        let texels = crate::labs::catch(|| tasks.rasterize_uv(corners, s.width, s.height))?;
+        for (x, y, weights) in texels {
+            if x as usize >= w || y as usize >= h || !weights.is_finite() {
+                return Err(Failure::Error(format!(
+                    "rasterize_uv gave texel ({x}, {y}) with weights {weights} for a {w}×{h} map"
+                )));
+            }
+            let texel = y as usize * w + x as usize;
+            let strict = weights.min_element() > 1e-4;
+            if out.covered[texel] {
+                out.overlaps += (strict && inside[texel]) as usize;
+                continue;
+            }
+            out.covered[texel] = true;
+            inside[texel] = strict;
+            samples.push(Sample {
+                texel,
+                triangle: f,
+                weights,
+            });
+        }
+    }
+    Ok(samples)
+}
+
+#[derive(Clone, Copy, Default)]
+struct Texel {
+    object: Vec3,
+    tangent: Vec3,
+    ray: (Vec3, Vec3),
+    hit: bool,
+}
+
+/// Tasks 2b-2d at one texel.
+fn texel(
+    tasks: &dyn Tasks,
+    low: &MeshData,
+    tangents: &[Vec4],
+    high: &MeshData,
+    bvh: &Bvh,
+    s: &BakeSettings,
+    t: &Sample,
+) -> Texel {
+    let [a, b, c] = low.triangle(t.triangle);
+    let wt = t.weights;
+    let p = low.positions[a] * wt.x + low.positions[b] * wt.y + low.positions[c] * wt.z;
+    let n = low.normals[a] * wt.x + low.normals[b] * wt.y + low.normals[c] * wt.z;
+    let tan = (tangents[a].truncate() * wt.x
+        + tangents[b].truncate() * wt.y
+        + tangents[c].truncate() * wt.z)
+        .extend(tangents[a].w);
+    let n_unit = n.normalize_or(Vec3::Z);
+    let ray = (p, n_unit);
+    match tasks.cast(bvh, p, n_unit, s.cage) {
+        Some(hit) => {
+            let object = tasks.hit_normal(high, &hit);
+            Texel {
+                object,
+                tangent: tasks.to_tangent_space(object, n, tan),
+                ray,
+                hit: true,
+            }
+        }
+        None => Texel {
+            object: n_unit,
+            tangent: Vec3::Z,
+            ray,
+            hit: false,
+        },
+    }
+}

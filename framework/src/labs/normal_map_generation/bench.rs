@@ -1,0 +1,1 @@
+//! `labs bench normal_map_generation`.

@@ -1,0 +1,616 @@
+//! The lab's tests: each compares the student's record with the solution's and,
+//! wherever one exists, with an independent expectation (a formula computed here,
+//! the analytic surface, the high-poly's own picture).
+
+use super::{meshes, probes, Border, Convention, Kernel};
+use crate::grading::{compare_vectors, grade_with, Failure, Outcome, TestResult, Verdict};
+use glam::{DVec3, Vec2, Vec3, Vec4};
+use std::path::Path;
+
+/// Angular error bounds of the bumpy-sphere bake against the analytic normals, in
+/// degrees. The high-poly's flat triangles (512×256 over the sphere, edges h ≈ 0.012)
+/// interpolate normals with an error of order h²/8 times the normals' second
+/// derivative (a k³ ≈ 8.6 for a = 0.04, k = 6): about 0.01°; the texel's ray
+/// meets a flat triangle instead of the curved surface, moving the hit by a
+/// comparable amount. The bounds leave a factor of ten over what the solution
+/// measures (`tests/normal_map_generation_expectations.rs` prints it) and stay far
+/// below what a wrong frame or a wrong triangle gives (degrees to tens of degrees).
+pub const BAKE_MEAN_MAX_DEG: f64 = 0.1;
+pub const BAKE_P99_MAX_DEG: f64 = 0.5;
+
+/// FLIP bounds of pictures against the solution's on the same driver (as in the
+/// normal_mapping lab: a few pixels one 8-bit level apart).
+pub const FLIP_MEAN_MAX: f32 = 0.004;
+pub const FLIP_P99_MAX: f32 = 0.05;
+
+/// FLIP bound of the low-poly under its baked map against the high-poly under its
+/// own normals, over the pixels both cover. What remains is the bake's real error:
+/// the 8-bit quantisation of the map (up to half a level a channel, about 0.2°),
+/// its bilinear magnification (a 256×128 map over a sphere about 170 pixels
+/// across), and parallax: the low-poly's surface is up to 0.04 off the high-poly's,
+/// so a bump's shading is drawn up to a few pixels from where the high-poly shows
+/// it. The bound is twice what the solution measures; a bake in the wrong frame
+/// (object normals stored as tangent ones, y flipped) scores several times more.
+pub const HIGH_POLY_FLIP_MEAN_MAX: f32 = 0.06;
+
+/// The dotted test name and weight of each probe.
+pub fn tests_of(probe: &str) -> Vec<(String, f64)> {
+    let one = |n: &str, w: f64| vec![(format!("normal_map_generation.{n}"), w)];
+    match probe {
+        "height_at" => one("height.border", 1.0),
+        "gradient.central" => one("height.gradient.central", 2.0),
+        "gradient.sobel" => one("height.gradient.sobel", 2.0),
+        "tangent_normal" => one("height.tangent_normal", 1.0),
+        "normal_map.waves" => one("height.normal_map.waves", 1.0),
+        "normal_map.brick" => one("height.normal_map.brick", 1.0),
+        "rasterize_uv" => one("bake.rasterize_uv", 2.0),
+        "cast" => one("bake.cast", 2.0),
+        "hit_normal" => one("bake.hit_normal", 1.0),
+        "to_tangent_space" => one("bake.to_tangent_space", 1.0),
+        "dilate" => one("bake.dilate", 2.0),
+        "render.bumpy_sphere" => [
+            ("bake.render.against_solution", 1.0),
+            ("bake.render.against_high_poly", 1.0),
+        ]
+        .map(|(n, w)| (format!("normal_map_generation.{n}"), w))
+        .to_vec(),
+        p => match p.split_once('.') {
+            Some(("bake", pair)) => one(&format!("bake.end_to_end.{pair}"), 2.0),
+            _ => vec![],
+        },
+    }
+}
+
+/// Grades one probe; `out`: where the pictures of image tests go.
+pub fn grade(
+    probe: &str,
+    reference: Result<&Outcome, &Failure>,
+    student: Result<&Outcome, &Failure>,
+    out: &Path,
+) -> Vec<TestResult> {
+    grade_with(&tests_of(probe), reference, student, |r, s| match probe {
+        "height_at" => vec![height_at(s)],
+        "gradient.central" => vec![gradient(r, s, Kernel::Central)],
+        "gradient.sobel" => vec![gradient(r, s, Kernel::Sobel)],
+        "tangent_normal" => vec![tangent_normal(s)],
+        "normal_map.waves" => vec![normal_map_waves(s)],
+        "normal_map.brick" => vec![with_values(
+            crate::grading::image_test(
+                "normal_map_brick",
+                r,
+                s,
+                out,
+                (FLIP_MEAN_MAX, FLIP_P99_MAX),
+            ),
+            compare_vectors(
+                r.get("normals"),
+                s.get("normals"),
+                3,
+                1e-4,
+                "normals of brick.png",
+            ),
+        )],
+        "rasterize_uv" => vec![rasterize_uv(r, s)],
+        "cast" => vec![cast(r, s)],
+        "hit_normal" => vec![hit_normal(s)],
+        "to_tangent_space" => vec![to_tangent_space(s)],
+        "dilate" => vec![dilate(r, s)],
+        "render.bumpy_sphere" => vec![
+            crate::grading::image_test(
+                "render_bumpy_sphere",
+                r,
+                s,
+                out,
+                (FLIP_MEAN_MAX, FLIP_P99_MAX),
+            ),
+            against_high_poly(r, s, out),
+        ],
+        p => vec![bake(p, r, s, out)],
+    })
+}
+
+/// An image test that also needs the values to agree: the values decide, the
+/// pictures show.
+fn with_values(image: Verdict, (ok, msg): (bool, String)) -> Verdict {
+    (image.0 && ok, format!("{msg}; {}", image.1), image.2)
+}
+
+fn v3(c: &[f32]) -> Vec3 {
+    Vec3::new(c[0], c[1], c[2])
+}
+
+fn length_check(got: &[f32], want: usize, what: &str) -> Option<Verdict> {
+    if got.len() != want {
+        return Some((
+            false,
+            format!("{what}: expected {want} values, got {}", got.len()),
+            None,
+        ));
+    }
+    if let Some(i) = got.iter().position(|v| !v.is_finite()) {
+        return Some((false, format!("{what}: value {i} is NaN or infinite"), None));
+    }
+    None
+}
+
+fn height_at(s: &Outcome) -> Verdict {
+    let f = probes::random_field(7, 5, 20);
+    let cases = probes::height_at_cases();
+    let got = s.get("heights");
+    if let Some(v) = length_check(got, cases.len() * 2, "height_at") {
+        return v;
+    }
+    let mut wrong = [0usize; 2];
+    for (b, border) in probes::BORDERS.iter().enumerate() {
+        for (i, &(x, y)) in cases.iter().enumerate() {
+            let (x, y) = match border {
+                Border::Wrap => (x.rem_euclid(7), y.rem_euclid(5)),
+                Border::Clamp => (x.clamp(0, 6), y.clamp(0, 4)),
+            };
+            wrong[b] += (got[b * cases.len() + i] != f.get(x as usize, y as usize)) as usize;
+        }
+    }
+    (
+        wrong == [0, 0],
+        format!(
+            "of {} texels on a 7×5 field, {} wrong with Border::Wrap (x mod width), {} wrong with Border::Clamp (the nearest texel inside)",
+            cases.len(),
+            wrong[0],
+            wrong[1]
+        ),
+        None,
+    )
+}
+
+/// Against the exact discrete formula on the wave field (wrapping), and against
+/// the solution everywhere (the noise field, the clamped borders).
+fn gradient(r: &Outcome, s: &Outcome, kernel: Kernel) -> Verdict {
+    let got = s.get("gradients");
+    let fields = probes::gradient_fields();
+    let total: usize = fields.iter().map(|f| f.width * f.height * 2 * 2).sum();
+    if let Some(v) = length_check(got, total, "gradient") {
+        return v;
+    }
+    let w = probes::waves();
+    let (mut wave_bad, mut scale) = (0, vec![]);
+    for y in 0..w.height {
+        for x in 0..w.width {
+            let want = w.discrete_gradient(x, y, kernel).as_vec2();
+            let g = Vec2::new(got[2 * (y * w.width + x)], got[2 * (y * w.width + x) + 1]);
+            if (g - want).length() > 1e-4 {
+                wave_bad += 1;
+                if want.length() > 0.05 {
+                    scale.push(g.length() / want.length());
+                }
+            }
+        }
+    }
+    let (ok, msg) = compare_vectors(
+        r.get("gradients"),
+        got,
+        2,
+        1e-5,
+        "gradients on the wave and noise fields, wrapped and clamped",
+    );
+    let name = match kernel {
+        Kernel::Central => "central differences (h(x+1) - h(x-1)) / 2",
+        Kernel::Sobel => "the Sobel kernel divided by 8",
+    };
+    if wave_bad == 0 && ok {
+        return (
+            true,
+            format!("{name}: exact on the wave field; {msg}"),
+            None,
+        );
+    }
+    let median = |mut v: Vec<f32>| {
+        v.sort_by(f32::total_cmp);
+        v.get(v.len() / 2).copied().unwrap_or(1.0)
+    };
+    let hint = match median(scale) {
+        m if (m - 8.0).abs() < 0.5 => " (8 times too large: divide the Sobel sum by 8)",
+        m if (m - 2.0).abs() < 0.2 => " (twice too large: divide the difference by 2)",
+        m if (m - 0.5).abs() < 0.05 => " (half as large as it should be)",
+        _ => "",
+    };
+    (
+        false,
+        format!("{name}: {wave_bad} of {} texels of the wave field ½ + ½ sin(ωx x) cos(ωy y) differ from the exact discrete gradient{hint}; {msg}", w.width * w.height),
+        None,
+    )
+}
+
+fn expected_normal(g: Vec2, strength: f32, c: Convention) -> Vec3 {
+    let n = Vec3::new(-strength * g.x, -strength * g.y, 1.0).normalize();
+    match c {
+        Convention::OpenGl => n,
+        Convention::DirectX => Vec3::new(n.x, -n.y, n.z),
+    }
+}
+
+fn tangent_normal(s: &Outcome) -> Verdict {
+    let cases = probes::tangent_normal_cases();
+    let got = s.get("normals");
+    if let Some(v) = length_check(got, cases.len() * 3, "tangent_normal") {
+        return v;
+    }
+    let want: Vec<f32> = cases
+        .iter()
+        .flat_map(|&(g, st, c)| expected_normal(g, st, c).to_array())
+        .collect();
+    let (ok, msg) = compare_vectors(
+        &want,
+        got,
+        3,
+        1e-5,
+        "normalize(-s hx, -s hy, 1), y negated for DirectX",
+    );
+    if ok {
+        return (true, msg, None);
+    }
+    let flipped: Vec<f32> = cases
+        .iter()
+        .flat_map(|&(g, st, c)| {
+            let other = match c {
+                Convention::OpenGl => Convention::DirectX,
+                Convention::DirectX => Convention::OpenGl,
+            };
+            expected_normal(g, st, other).to_array()
+        })
+        .collect();
+    let hint = if compare_vectors(&flipped, got, 3, 1e-5, "").0 {
+        "; the conventions are swapped: OpenGL's +Y is up the texture (+v), DirectX's is down"
+    } else {
+        ""
+    };
+    (false, format!("{msg}{hint}"), None)
+}
+
+fn normal_map_waves(s: &Outcome) -> Verdict {
+    let w = probes::waves();
+    let params = probes::map_params();
+    let got = s.get("normals");
+    let n = w.width * w.height;
+    if let Some(v) = length_check(got, params.len() * n * 3, "normal maps of the wave field") {
+        return v;
+    }
+    let mut bad = vec![];
+    for (k, p) in params.iter().enumerate() {
+        let mut count = 0;
+        for y in 0..w.height {
+            for x in 0..w.width {
+                // Away from the borders, wrap and clamp agree with the exact formula.
+                let interior = x > 0 && y > 0 && x + 1 < w.width && y + 1 < w.height;
+                if p.border == Border::Clamp && !interior {
+                    continue;
+                }
+                let g = w.discrete_gradient(x, y, p.kernel).as_vec2();
+                let want = expected_normal(g, p.strength, p.convention);
+                let i = (k * n + y * w.width + x) * 3;
+                count += ((v3(&got[i..]) - want).length() > 1e-4) as usize;
+            }
+        }
+        if count > 0 {
+            bad.push(format!(
+                "{count} texels with {:?}, {:?}, {:?}",
+                p.kernel, p.border, p.convention
+            ));
+        }
+    }
+    if bad.is_empty() {
+        (true, format!("the {} whole maps (task 1d, on 2 threads) match the exact normals of the wave field", params.len()), None)
+    } else {
+        (false, format!("whole maps of the wave field (task 1d, on 2 threads) differ from the exact normals: {}", bad.join("; ")), None)
+    }
+}
+
+/// `(count, x, y, w0, w1, w2…)` per triangle into per-triangle lists.
+fn raster_lists(v: &[f32]) -> Option<Vec<Vec<(u32, u32, Vec3)>>> {
+    let mut out = vec![];
+    let mut i = 0;
+    while i < v.len() {
+        let n = v[i] as usize;
+        let body = v.get(i + 1..i + 1 + n * 5)?;
+        out.push(
+            body.chunks(5)
+                .map(|c| (c[0] as u32, c[1] as u32, Vec3::new(c[2], c[3], c[4])))
+                .collect(),
+        );
+        i += 1 + n * 5;
+    }
+    Some(out)
+}
+
+fn rasterize_uv(r: &Outcome, s: &Outcome) -> Verdict {
+    let (Some(want), Some(got)) = (raster_lists(r.get("texels")), raster_lists(s.get("texels")))
+    else {
+        return (
+            false,
+            "rasterize_uv's output could not be read".into(),
+            None,
+        );
+    };
+    let cases = probes::raster_cases();
+    if got.len() != cases.len() {
+        return (
+            false,
+            format!(
+                "{} triangles rasterised, expected {}",
+                got.len(),
+                cases.len()
+            ),
+            None,
+        );
+    }
+    let (w, h) = probes::RASTER_SIZE;
+    let size = Vec2::new(w as f32, h as f32);
+    let (mut missing, mut extra, mut weights, mut dup) = (0, 0, 0, 0);
+    for ((uv, a), b) in cases.iter().zip(&want).zip(&got) {
+        let key = |t: &(u32, u32, Vec3)| (t.0, t.1);
+        let mine: std::collections::BTreeSet<_> = a.iter().map(key).collect();
+        let theirs: std::collections::BTreeSet<_> = b.iter().map(key).collect();
+        dup += b.len() - theirs.len();
+        missing += mine.difference(&theirs).count();
+        extra += theirs.difference(&mine).count();
+        // Independent of the solution: the weights sum to 1 and give the texel centre.
+        for &(x, y, wt) in b {
+            let centre = (Vec2::new(x as f32, y as f32) + 0.5) / size;
+            let at = uv[0] * wt.x + uv[1] * wt.y + uv[2] * wt.z;
+            let ok = wt.is_finite()
+                && (wt.element_sum() - 1.0).abs() < 1e-4
+                && ((at - centre) * size).length() < 1e-3;
+            weights += !ok as usize;
+        }
+    }
+    let ok = missing + extra + weights + dup == 0;
+    (
+        ok,
+        format!("over {} UV triangles on a {w}×{h} map: {missing} covered texels missing, {extra} texels outside their triangle, {dup} given twice, {weights} with weights that do not sum to 1 or do not reproduce the texel centre", cases.len()),
+        None,
+    )
+}
+
+fn cast(r: &Outcome, s: &Outcome) -> Verdict {
+    let (want, got) = (r.get("hits"), s.get("hits"));
+    if let Some(v) = length_check(got, want.len(), "cast") {
+        return v;
+    }
+    let cases = probes::cast_cases();
+    let m = probes::ray_mesh();
+    let (mut lost, mut invented, mut other, mut only_back) = (0, 0, 0, 0);
+    for ((w, g), (p, n, cage)) in want.chunks(4).zip(got.chunks(4)).zip(&cases) {
+        match (w[0] > 0.5, g[0] > 0.5) {
+            (true, false) => {
+                lost += 1;
+                only_back += m.bvh.intersect(*p, *n, *cage).is_none() as usize;
+            }
+            (false, true) => invented += 1,
+            (true, true)
+                if w[1] != g[1] || (w[2] - g[2]).abs() > 1e-4 || (w[3] - g[3]).abs() > 1e-4 =>
+            {
+                other += 1
+            }
+            _ => {}
+        }
+    }
+    let ok = lost + invented + other == 0;
+    let hint = if only_back > 0 {
+        format!(" ({only_back} of the missed ones hit only behind the point: cast along -n too)")
+    } else if other > 0 {
+        " (keep the nearer of the two hits)".to_string()
+    } else {
+        String::new()
+    };
+    (
+        ok,
+        format!("of {} rays: {lost} hits missed{hint}, {invented} hits where the cage reaches no surface, {other} on another triangle or point", cases.len()),
+        None,
+    )
+}
+
+fn hit_normal(s: &Outcome) -> Verdict {
+    let m = probes::ray_mesh();
+    let hits = probes::hit_normal_cases(&m);
+    let want: Vec<f32> = hits
+        .iter()
+        .flat_map(|h| {
+            let [a, b, c] = m.mesh.triangle(h.triangle as usize);
+            let w = h.weights();
+            (m.mesh.normals[a] * w.x + m.mesh.normals[b] * w.y + m.mesh.normals[c] * w.z)
+                .normalize()
+                .to_array()
+        })
+        .collect();
+    let (ok, msg) = compare_vectors(
+        &want,
+        s.get("normals"),
+        3,
+        1e-5,
+        "normalize(w0 n_a + w1 n_b + w2 n_c)",
+    );
+    (ok, msg, None)
+}
+
+fn to_tangent_space(s: &Outcome) -> Verdict {
+    let expect = |renormalise: bool, use_m: bool| -> Vec<f32> {
+        probes::tangent_space_cases()
+            .iter()
+            .flat_map(|&(o, n, t): &(Vec3, Vec3, Vec4)| {
+                let nn = if renormalise { n.normalize() } else { n };
+                let tt = (t.truncate() - nn * nn.dot(t.truncate())).normalize();
+                let b = if use_m { t.w } else { 1.0 } * nn.cross(tt);
+                Vec3::new(tt.dot(o), b.dot(o), nn.dot(o)).to_array()
+            })
+            .collect()
+    };
+    let got = s.get("normals");
+    let (ok, msg) = compare_vectors(
+        &expect(true, true),
+        got,
+        3,
+        1e-4,
+        "(T'·n, B'·n, N·n), N renormalised, T' by Gram-Schmidt, B' = m (N × T')",
+    );
+    if ok {
+        return (true, msg, None);
+    }
+    let hint = if compare_vectors(&expect(true, false), got, 3, 1e-4, "").0 {
+        "; it looks like B' ignores the handedness m = tangent.w"
+    } else if compare_vectors(&expect(false, true), got, 3, 1e-4, "").0 {
+        "; it looks like the interpolated normal is used without renormalising it"
+    } else {
+        ""
+    };
+    (false, format!("{msg}{hint}"), None)
+}
+
+fn dilate(r: &Outcome, s: &Outcome) -> Verdict {
+    let (map0, cov0, w) = probes::dilate_case();
+    let (map, cov) = (s.get("map"), s.get("covered"));
+    if let Some(v) = length_check(map, map0.len() * 3, "dilated map").or(length_check(
+        cov,
+        cov0.len(),
+        "coverage",
+    )) {
+        return v;
+    }
+    let h = cov0.len() / w;
+    let passes = probes::DILATE_PASSES as usize;
+    let (mut changed, mut coverage) = (0, 0);
+    for y in 0..h {
+        for x in 0..w {
+            let i = y * w + x;
+            if cov0[i] {
+                changed += (v3(&map[i * 3..]) != map0[i]) as usize;
+            }
+            // Chebyshev distance to the nearest covered texel decides what is covered.
+            let near = (y.saturating_sub(passes)..(y + passes + 1).min(h)).any(|ny| {
+                (x.saturating_sub(passes)..(x + passes + 1).min(w)).any(|nx| cov0[ny * w + nx])
+            });
+            coverage += ((cov[i] > 0.5) != near) as usize;
+        }
+    }
+    let (ok, msg) = compare_vectors(r.get("map"), map, 3, 1e-5, "dilated texels");
+    let all = ok && changed == 0 && coverage == 0;
+    (
+        all,
+        format!("{changed} baked texels changed (they must not), {coverage} texels whose coverage after {passes} rounds is not 'within {passes} texels of a baked one'; {msg}"),
+        None,
+    )
+}
+
+/// Angles in degrees between unit vectors `a[i]` and `b[i]`, where `keep[i]`.
+pub fn angles(a: &[f32], b: &[f32], keep: &[bool]) -> Vec<f64> {
+    a.chunks(3)
+        .zip(b.chunks(3))
+        .zip(keep)
+        .filter(|(_, &k)| k)
+        .map(|((x, y), _)| {
+            let (x, y) = (v3(x).as_dvec3(), v3(y).as_dvec3());
+            let c = x
+                .normalize_or_zero()
+                .dot(y.normalize_or_zero())
+                .clamp(-1.0, 1.0);
+            if x.length() == 0.0 || !c.is_finite() {
+                180.0
+            } else {
+                c.acos().to_degrees()
+            }
+        })
+        .collect()
+}
+
+/// Mean, 99th percentile and maximum.
+pub fn summary(mut v: Vec<f64>) -> (f64, f64, f64) {
+    if v.is_empty() {
+        return (0.0, 0.0, 0.0);
+    }
+    v.sort_by(f64::total_cmp);
+    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    (
+        mean,
+        v[((v.len() - 1) as f64 * 0.99).round() as usize],
+        v[v.len() - 1],
+    )
+}
+
+fn bake(probe: &str, r: &Outcome, s: &Outcome, out: &Path) -> Verdict {
+    let covered: Vec<bool> = r.get("covered").iter().map(|&c| c > 0.5).collect();
+    let n = covered.len();
+    for key in ["object", "tangent"] {
+        if let Some(v) = length_check(s.get(key), n * 3, key) {
+            return v;
+        }
+    }
+    let pictures = r
+        .images
+        .get("image")
+        .zip(s.images.get("image"))
+        .map(|(a, b)| {
+            let (_, heat) = crate::compare::flip(a, b);
+            crate::grading::save_pictures(&probe.replace('.', "_"), a, b, &heat, out)
+        });
+    let (om, op, _) = summary(angles(r.get("object"), s.get("object"), &covered));
+    let (tm, tp, _) = summary(angles(r.get("tangent"), s.get("tangent"), &covered));
+    let against_solution = om < 0.05 && op < 0.5 && tm < 0.05 && tp < 0.5;
+    let mut msg = format!(
+        "against the solution over {} baked texels: object space mean {om:.3}°, p99 {op:.3}°; tangent space mean {tm:.3}°, p99 {tp:.3}°",
+        covered.iter().filter(|&&c| c).count()
+    );
+    let mut ok = against_solution;
+    if !r.get("truth").is_empty() {
+        let (m, p, _) = summary(angles(r.get("truth"), s.get("object"), &covered));
+        ok &= m <= BAKE_MEAN_MAX_DEG && p <= BAKE_P99_MAX_DEG;
+        msg = format!(
+            "against the analytic normals: mean {m:.3}° (max {BAKE_MEAN_MAX_DEG}°), p99 {p:.3}° (max {BAKE_P99_MAX_DEG}°); {msg}"
+        );
+    }
+    let misses = (r.get("misses"), s.get("misses"));
+    msg += &format!("; cage misses: {:?} (solution {:?})", misses.1, misses.0);
+    (ok, msg, pictures)
+}
+
+/// The true normal of the bumpy sphere along each texel's ray, for the reference's
+/// record (`rays`: origin and unit direction per texel, `Vec3::ZERO` where uncovered).
+pub fn truth(rays: &[(Vec3, Vec3)], reach: f64) -> Vec<f32> {
+    let s = meshes::BumpySphere::default();
+    rays.iter()
+        .flat_map(|&(p, n)| {
+            if n == Vec3::ZERO {
+                return [0.0; 3];
+            }
+            s.hit(p, n, reach)
+                .map(|q: DVec3| s.normal(q).as_vec3().to_array())
+                .unwrap_or([0.0; 3])
+        })
+        .collect()
+}
+
+/// The baked low-poly against the high-poly itself: FLIP over the pixels both cover.
+fn against_high_poly(r: &Outcome, s: &Outcome, out: &Path) -> Verdict {
+    let (Some(high), Some(got)) = (r.images.get("high"), s.images.get("image")) else {
+        return (false, "no image was rendered".into(), None);
+    };
+    if high.dimensions() != got.dimensions() {
+        return (false, "the images differ in size".into(), None);
+    }
+    let (values, heat) = crate::compare::flip_values(high, got);
+    let inside = |p: &image::Rgba<u8>| p[0] > 0 || p[1] > 0 || p[2] > 0;
+    let mut masked: Vec<f32> = values
+        .iter()
+        .zip(high.pixels().zip(got.pixels()))
+        .filter(|(_, (a, b))| inside(a) && inside(b))
+        .map(|(v, _)| *v)
+        .collect();
+    let count = masked.len();
+    let stats = crate::compare::stats_of(&mut masked, 0);
+    let pictures = crate::grading::save_pictures("render_against_high_poly", high, got, &heat, out);
+    (
+        count > 1000 && stats.mean <= HIGH_POLY_FLIP_MEAN_MAX,
+        format!(
+            "the low-poly under your baked map against the high-poly under its own normals, over the {count} pixels both cover: FLIP mean {:.4} (max {HIGH_POLY_FLIP_MEAN_MAX}), p99 {:.3}",
+            stats.mean, stats.p99
+        ),
+        Some(pictures),
+    )
+}

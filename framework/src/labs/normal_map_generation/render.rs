@@ -1,0 +1,165 @@
+//! Baked maps put to use: the low-poly drawn with its baked tangent-space map by
+//! the normal_mapping lab's program (and the solution's shading), beside the
+//! high-poly drawn with its own normals, which the bake should reproduce.
+
+use super::bake::Baked;
+use super::height;
+use crate::camera::OrbitCamera;
+use crate::core::{ColorSpace, Framebuffer, GpuMesh, Texture2d};
+use crate::geometry::MeshData;
+use crate::grading::Failure;
+use crate::labs::normal_mapping as nm;
+use crate::Context;
+use glam::{Mat3, Mat4, Vec2, Vec3};
+use glow::HasContext;
+
+pub const IMAGE_SIZE: (u32, u32) = (256, 256);
+
+pub fn camera() -> OrbitCamera {
+    OrbitCamera::new(Vec3::ZERO, 2.9, 0.6, 0.35)
+}
+
+/// World-space direction towards the light: from the upper left, so that every
+/// bump has a lit and a shaded side.
+pub fn light() -> Vec3 {
+    Vec3::new(-0.6, 0.7, 0.4).normalize()
+}
+
+/// `mesh` (with tangents when `map` is given) at `(w, h)`, top-down sRGB.
+/// `map`: a tangent-space normal map, rows bottom-up; trilinear and mip-mapped,
+/// as a game would sample it, so that an undilated margin shows.
+pub fn render_mesh(
+    gl: &Context,
+    frames: &dyn nm::Tasks,
+    mesh: &MeshData,
+    map: Option<&image::RgbaImage>,
+    (w, h): (u32, u32),
+) -> Result<image::RgbaImage, Failure> {
+    let e = |e: crate::Error| Failure::Error(e.0);
+    let variant = if map.is_some() { 1 } else { 0 };
+    let prog = nm::render::mesh_program(gl, frames, variant)?;
+    let gpu = GpuMesh::new(gl, mesh).map_err(e)?;
+    let texture = map
+        .map(|m| Texture2d::from_rgba8(gl, m, ColorSpace::Linear))
+        .transpose()
+        .map_err(e)?;
+    let fb = Framebuffer::new(gl, w, h, false).map_err(e)?;
+    fb.bind();
+    let cam = camera();
+    // SAFETY: plain state calls on the current context.
+    unsafe {
+        gl.enable(glow::DEPTH_TEST);
+        gl.enable(glow::CULL_FACE);
+        gl.clear_color(0.0, 0.0, 0.0, 1.0);
+        gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+    }
+    let light_view = (Mat3::from_mat4(cam.view()) * light()).normalize();
+    nm::render::draw_mesh(
+        &prog,
+        &gpu,
+        Mat4::IDENTITY,
+        texture.as_ref(),
+        Vec2::ONE,
+        &cam,
+        light_view,
+        w as f32 / h as f32,
+    );
+    let img = fb.read_rgba8();
+    // SAFETY: unbinding on the current context.
+    unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
+    Ok(img)
+}
+
+/// The low-poly `low` (with tangents) under its baked tangent-space map, 8-bit encoded.
+pub fn baked(
+    gl: &Context,
+    frames: &dyn nm::Tasks,
+    low: &MeshData,
+    baked: &Baked,
+) -> Result<image::RgbaImage, Failure> {
+    let map = height::to_rgba8(&baked.tangent, baked.width, baked.height);
+    render_mesh(gl, frames, low, Some(&map), IMAGE_SIZE)
+}
+
+/// What `labs render normal_map_generation` draws, by name.
+pub const SCENES: [&str; 7] = [
+    "brick_normals",
+    "bumpy_sphere_map",
+    "bumpy_sphere",
+    "bumpy_sphere_high",
+    "bunny_map",
+    "bunny",
+    "bunny_high",
+];
+
+/// One of [`SCENES`] with `tasks`, leniently: a task not done yet (or failing)
+/// gives the picture without it and a note saying why, so that a skeleton renders.
+pub fn scene(
+    gl: &Context,
+    tasks: &dyn super::Tasks,
+    frames: &dyn nm::Tasks,
+    name: &str,
+    size: (u32, u32),
+) -> Result<(image::RgbaImage, Vec<String>), String> {
+    let mut notes = vec![];
+    if name == "brick_normals" {
+        let loaded = height::load(&crate::assets::asset("textures/brick.png")).map_err(|e| e.0)?;
+        notes.extend(loaded.warnings);
+        let f = &loaded.field;
+        let normals = height::normal_map(tasks, f, &super::HeightParams::default(), threads())
+            .unwrap_or_else(|e| {
+                notes.push(format!("flat map: {}", e.message()));
+                vec![Vec3::Z; f.width * f.height]
+            });
+        let img = height::to_rgba8(&normals, f.width, f.height);
+        return Ok((image::imageops::flip_vertical(&img), notes));
+    }
+    let (pair, what) = name
+        .rsplit_once('_')
+        .filter(|(_, w)| ["map", "high"].contains(w))
+        .unwrap_or((name, ""));
+    let p = super::meshes::pair(pair).map_err(|e| e.0)?;
+    if what == "high" {
+        return render_mesh(gl, frames, &p.high, None, size)
+            .map(|i| (i, notes))
+            .map_err(|f| f.message());
+    }
+    let low = super::probes::with_tangents(p.low.clone(), frames);
+    let settings = super::bake::BakeSettings {
+        width: 512,
+        height: 256,
+        cage: p.cage,
+        dilation: 4,
+        threads: threads(),
+    };
+    let bvh = crate::cpu::Bvh::new(&p.high);
+    let baked = match super::bake::bake(tasks, &low, &p.high, &bvh, &settings, None) {
+        Ok(b) => {
+            notes.extend(b.warnings());
+            Some(b)
+        }
+        Err(f) => {
+            notes.push(format!("not baked: {}", f.message()));
+            None
+        }
+    };
+    let map = baked
+        .as_ref()
+        .map(|b| height::to_rgba8(&b.tangent, b.width, b.height));
+    if what == "map" {
+        let img = map.unwrap_or_else(|| {
+            image::RgbaImage::from_pixel(512, 256, image::Rgba([128, 128, 255, 255]))
+        });
+        return Ok((image::imageops::flip_vertical(&img), notes));
+    }
+    let img = match &map {
+        Some(m) => render_mesh(gl, frames, &low, Some(m), size),
+        None => render_mesh(gl, frames, &p.low, None, size),
+    };
+    img.map(|i| (i, notes)).map_err(|f| f.message())
+}
+
+/// The cores to use.
+pub fn threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
