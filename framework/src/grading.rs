@@ -352,3 +352,35 @@ pub fn grade_with(
         })
         .collect()
 }
+
+/// Runs every probe twice in this process, as the reference (`false`) and as the
+/// student (`true`), and grades them: for the project's own tests of a lab's
+/// grader. `labs grade` never runs student code in-process.
+pub fn grade_in_process(
+    probes: &[String],
+    work: &Path,
+    run: impl Fn(&str, bool, &Path) -> Result<Record, Failure>,
+    grade: impl Fn(
+        &str,
+        Result<&Outcome, &Failure>,
+        Result<&Outcome, &Failure>,
+        &Path,
+    ) -> Vec<TestResult>,
+) -> Vec<TestResult> {
+    let mut out = Vec::new();
+    for probe in probes {
+        let dirs = ["reference", "student"].map(|r| work.join(r).join(probe));
+        for d in &dirs {
+            let _ = std::fs::create_dir_all(d);
+        }
+        let [reference, student] = [(false, &dirs[0]), (true, &dirs[1])]
+            .map(|(s, dir)| run(probe, s, dir).and_then(|r| Outcome::from_record(r, dir)));
+        out.extend(grade(
+            probe,
+            reference.as_ref(),
+            student.as_ref(),
+            &work.join("pictures"),
+        ));
+    }
+    out
+}

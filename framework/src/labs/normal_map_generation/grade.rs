@@ -8,15 +8,16 @@ use glam::{DVec3, Vec2, Vec3, Vec4};
 use std::path::Path;
 
 /// Angular error bounds of the bumpy-sphere bake against the analytic normals, in
-/// degrees. The high-poly's flat triangles (512×256 over the sphere, edges h ≈ 0.012)
-/// interpolate normals with an error of order h²/8 times the normals' second
-/// derivative (a k³ ≈ 8.6 for a = 0.04, k = 6): about 0.01°; the texel's ray
-/// meets a flat triangle instead of the curved surface, moving the hit by a
-/// comparable amount. The bounds leave a factor of ten over what the solution
-/// measures (`tests/normal_map_generation_expectations.rs` prints it) and stay far
-/// below what a wrong frame or a wrong triangle gives (degrees to tens of degrees).
-pub const BAKE_MEAN_MAX_DEG: f64 = 0.1;
-pub const BAKE_P99_MAX_DEG: f64 = 0.5;
+/// degrees. The high-poly's flat triangles (500×250 over the sphere, edges
+/// h ≈ 2π/500 ≈ 0.0126) interpolate normals with an error of order h²/8 times
+/// the normals' second derivative (a k³ = 30 for a = 0.03, k = 10): about 0.03°.
+/// The solution measures a mean of 0.021° and a 99th percentile of 0.060°, and
+/// the error falls by 3.9-4.0 each time h halves
+/// (`tests/normal_map_generation_expectations.rs`). The bounds are three times
+/// that; facet normals instead of interpolated ones, a frame or a triangle
+/// wrong, give tenths of a degree to tens of degrees.
+pub const BAKE_MEAN_MAX_DEG: f64 = 0.06;
+pub const BAKE_P99_MAX_DEG: f64 = 0.2;
 
 /// FLIP bounds of pictures against the solution's on the same driver (as in the
 /// normal_mapping lab: a few pixels one 8-bit level apart).
@@ -612,5 +613,31 @@ fn against_high_poly(r: &Outcome, s: &Outcome, out: &Path) -> Verdict {
             stats.mean, stats.p99
         ),
         Some(pictures),
+    )
+}
+
+/// Every probe of `side` and of `solution`, run and graded in this process: for
+/// the project's own tests. `frames`: the normal_mapping lab's tangents.
+pub fn grade_in_process(
+    gl: &crate::Context,
+    side: &dyn super::Tasks,
+    solution: &dyn super::Tasks,
+    frames: &dyn crate::labs::normal_mapping::Tasks,
+    work: &Path,
+) -> Vec<TestResult> {
+    crate::grading::grade_in_process(
+        &probes::names(),
+        work,
+        |probe, student, dir| {
+            let gl = probes::needs_gl(probe).then_some(gl);
+            probes::run(
+                probe,
+                if student { side } else { solution },
+                frames,
+                gl,
+                dir,
+            )
+        },
+        grade,
     )
 }

@@ -85,13 +85,14 @@ pub struct Pair {
 /// The names of [`pair`].
 pub const PAIRS: [&str; 2] = ["bumpy_sphere", "bunny"];
 
-/// `bumpy_sphere`: a 64×32 UV sphere under the bumpy sphere at 512×256
-/// (261,632 triangles); `bunny`: the Stanford bunny over a 48×24 blob fitted to it.
+/// `bumpy_sphere`: a 64×32 UV sphere under the bumpy sphere at 500×250
+/// (249,000 triangles; a resolution unrelated to the maps', so that texel centres
+/// do not fall on its vertices); `bunny`: the Stanford bunny over a 48×24 blob fitted to it.
 pub fn pair(name: &str) -> crate::Result<Pair> {
     match name {
         "bumpy_sphere" => Ok(Pair {
             low: geometry::uv_sphere(64, 32),
-            high: BumpySphere::default().mesh(512, 256),
+            high: BumpySphere::default().mesh(500, 250),
             cage: 0.1,
         }),
         "bunny" => {

@@ -276,27 +276,14 @@ pub fn grade_in_process(
     solution: &dyn super::Tasks,
     work: &Path,
 ) -> Vec<TestResult> {
-    let mut out = Vec::new();
-    for probe in probes::names() {
-        let dirs = ["reference", "student"].map(|r| work.join(r).join(&probe));
-        for d in &dirs {
-            let _ = std::fs::create_dir_all(d);
-        }
-        let gl = probes::needs_gl(&probe).then_some(gl);
-        let load = |r: Result<crate::grading::Record, Failure>, dir: &Path| {
-            r.and_then(|r| Outcome::from_record(r, dir))
-        };
-        let reference = load(
-            probes::run(&probe, solution, solution, gl, &dirs[0]),
-            &dirs[0],
-        );
-        let student = load(probes::run(&probe, side, solution, gl, &dirs[1]), &dirs[1]);
-        out.extend(grade(
-            &probe,
-            reference.as_ref(),
-            student.as_ref(),
-            &work.join("pictures"),
-        ));
-    }
-    out
+    crate::grading::grade_in_process(
+        &probes::names(),
+        work,
+        |probe, student, dir| {
+            let gl = probes::needs_gl(probe).then_some(gl);
+            let tasks = if student { side } else { solution };
+            probes::run(probe, tasks, solution, gl, dir)
+        },
+        grade,
+    )
 }

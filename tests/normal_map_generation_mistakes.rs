@@ -1,0 +1,267 @@
+//! The grader of `normal_map_generation` must catch typical mistakes: each one,
+//! applied to the solution, fails the tests it concerns and no other; and the
+//! given task 1d (the trait's default loop) equals the solution's fast one.
+
+mod common;
+
+use framework::cpu::{Bvh, Hit};
+use framework::geometry::MeshData;
+use framework::glam::{Vec2, Vec3, Vec4};
+use framework::labs::normal_map_generation::{
+    grade::grade_in_process, height, Border, Convention, HeightField, HeightParams, Kernel, Tasks,
+};
+use normal_map_generation_solution::Solution;
+use std::collections::BTreeSet;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Mistake {
+    /// None: the solution's tasks with the trait's given `normal_rows`.
+    None,
+    ClampWraps,
+    SobelNotDividedBy8,
+    DirectXNotFlipped,
+    CastForwardOnly,
+    FaceNormalNotInterpolated,
+    TangentIgnoresHandedness,
+    DilateReadsThisRound,
+    RasterStrictEdges,
+}
+
+struct Mutant(Mistake);
+
+impl Tasks for Mutant {
+    fn height_at(&self, h: &HeightField, x: i64, y: i64, border: Border) -> f32 {
+        match self.0 {
+            Mistake::ClampWraps => Solution.height_at(h, x, y, Border::Wrap),
+            _ => Solution.height_at(h, x, y, border),
+        }
+    }
+    fn gradient(&self, h: &HeightField, x: usize, y: usize, k: Kernel, b: Border) -> Vec2 {
+        let g = Solution.gradient(h, x, y, k, b);
+        match (self.0, k) {
+            (Mistake::SobelNotDividedBy8, Kernel::Sobel) => g * 8.0,
+            _ => g,
+        }
+    }
+    fn tangent_normal(&self, g: Vec2, s: f32, c: Convention) -> Vec3 {
+        match self.0 {
+            Mistake::DirectXNotFlipped => Solution.tangent_normal(g, s, Convention::OpenGl),
+            _ => Solution.tangent_normal(g, s, c),
+        }
+    }
+    fn rasterize_uv(&self, uv: [Vec2; 3], w: u32, h: u32) -> Vec<(u32, u32, Vec3)> {
+        let mut v = Solution.rasterize_uv(uv, w, h);
+        if self.0 == Mistake::RasterStrictEdges {
+            v.retain(|t| t.2.min_element() > 0.0);
+        }
+        v
+    }
+    fn cast(&self, high: &Bvh, p: Vec3, n: Vec3, cage: f32) -> Option<Hit> {
+        match self.0 {
+            Mistake::CastForwardOnly => high.intersect(p, n, cage),
+            _ => Solution.cast(high, p, n, cage),
+        }
+    }
+    fn hit_normal(&self, high: &MeshData, hit: &Hit) -> Vec3 {
+        match self.0 {
+            Mistake::FaceNormalNotInterpolated => {
+                let [a, b, c] = high
+                    .triangle(hit.triangle as usize)
+                    .map(|i| high.positions[i]);
+                (b - a).cross(c - a).normalize()
+            }
+            _ => Solution.hit_normal(high, hit),
+        }
+    }
+    fn to_tangent_space(&self, o: Vec3, n: Vec3, t: Vec4) -> Vec3 {
+        match self.0 {
+            Mistake::TangentIgnoresHandedness => {
+                Solution.to_tangent_space(o, n, t.truncate().extend(1.0))
+            }
+            _ => Solution.to_tangent_space(o, n, t),
+        }
+    }
+    fn dilate(&self, map: &mut [Vec3], covered: &mut [bool], width: usize, passes: u32) {
+        if self.0 != Mistake::DilateReadsThisRound {
+            return Solution.dilate(map, covered, width, passes);
+        }
+        // In place: a texel filled this round feeds its neighbours in the same round.
+        let height = map.len() / width;
+        for _ in 0..passes {
+            for y in 0..height {
+                for x in 0..width {
+                    if covered[y * width + x] {
+                        continue;
+                    }
+                    let mut sum = Vec3::ZERO;
+                    for ny in y.saturating_sub(1)..(y + 2).min(height) {
+                        for nx in x.saturating_sub(1)..(x + 2).min(width) {
+                            if covered[ny * width + nx] {
+                                sum += map[ny * width + nx];
+                            }
+                        }
+                    }
+                    if sum != Vec3::ZERO {
+                        map[y * width + x] = sum.normalize();
+                        covered[y * width + x] = true;
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn failed_tests(m: Mistake) -> BTreeSet<String> {
+    let (_guard, ctx) = common::gl();
+    let work = common::scratch(&format!("nmg_mistake_{m:?}"));
+    let results = grade_in_process(
+        &ctx,
+        &Mutant(m),
+        &Solution,
+        &normal_mapping_solution::Solution,
+        &work,
+    );
+    assert_eq!(results.len(), 15, "every test graded");
+    results
+        .iter()
+        .filter(|t| !t.passed())
+        .map(|t| {
+            let name = t
+                .name
+                .trim_start_matches("normal_map_generation.")
+                .to_string();
+            eprintln!("{m:?}: {name}: {}", t.output);
+            name
+        })
+        .collect()
+}
+
+fn set(names: &[&str]) -> BTreeSet<String> {
+    names.iter().map(|s| s.to_string()).collect()
+}
+
+#[test]
+fn nmg_mistakes_each_fail_exactly_their_tests() {
+    let cases: [(Mistake, &[&str]); 9] = [
+        (Mistake::None, &[]),
+        (Mistake::ClampWraps, &["height.border"]),
+        (
+            Mistake::SobelNotDividedBy8,
+            &[
+                "height.gradient.sobel",
+                "height.normal_map.waves",
+                "height.normal_map.brick",
+            ],
+        ),
+        (
+            Mistake::DirectXNotFlipped,
+            &["height.tangent_normal", "height.normal_map.waves"],
+        ),
+        (
+            Mistake::CastForwardOnly,
+            &[
+                "bake.cast",
+                "bake.end_to_end.bumpy_sphere",
+                "bake.end_to_end.bunny",
+                "bake.render.against_solution",
+                "bake.render.against_high_poly",
+            ],
+        ),
+        (
+            Mistake::FaceNormalNotInterpolated,
+            &[
+                "bake.hit_normal",
+                "bake.end_to_end.bumpy_sphere",
+                "bake.end_to_end.bunny",
+                "bake.render.against_solution",
+            ],
+        ),
+        // The UV sphere and the bunny's blob are right-handed everywhere: only the
+        // direct test sees the handedness ignored.
+        (
+            Mistake::TangentIgnoresHandedness,
+            &["bake.to_tangent_space"],
+        ),
+        // The bakes are compared on the texels a triangle covers: the margin is
+        // the dilation test's alone.
+        (Mistake::DilateReadsThisRound, &["bake.dilate"]),
+        // Texels on an edge left out are holes in the map: the bakes see them.
+        (
+            Mistake::RasterStrictEdges,
+            &[
+                "bake.rasterize_uv",
+                "bake.end_to_end.bumpy_sphere",
+                "bake.end_to_end.bunny",
+                "bake.render.against_solution",
+            ],
+        ),
+    ];
+    let mut wrong = vec![];
+    for (m, want) in cases {
+        let got = failed_tests(m);
+        if got != set(want) {
+            wrong.push(format!("{m:?}: failed {got:?}, expected {want:?}"));
+        }
+    }
+    assert!(
+        wrong.is_empty(),
+        "{} of 9 mistakes:\n{}",
+        wrong.len(),
+        wrong.join("\n")
+    );
+}
+
+#[test]
+fn nmg_sobel_hint_names_the_factor() {
+    let (_guard, ctx) = common::gl();
+    let work = common::scratch("nmg_sobel_hint");
+    let r = grade_in_process(
+        &ctx,
+        &Mutant(Mistake::SobelNotDividedBy8),
+        &Solution,
+        &normal_mapping_solution::Solution,
+        &work,
+    );
+    let t = r
+        .iter()
+        .find(|t| t.name.ends_with("gradient.sobel"))
+        .unwrap();
+    assert!(
+        t.output.contains("divide the Sobel sum by 8"),
+        "{}",
+        t.output
+    );
+    let t = r
+        .iter()
+        .find(|t| t.name.ends_with("tangent_normal"))
+        .unwrap();
+    assert!(t.passed());
+}
+
+/// The given loop (the trait's `normal_rows`) and the solution's row-optimised
+/// one compute the same formulas in the same order: equal to the bit.
+#[test]
+fn nmg_fast_normal_rows_equal_the_given_loop() {
+    let f = height::load(&framework::assets::asset("textures/brick.png"))
+        .unwrap()
+        .field;
+    let mut cases = 0;
+    for kernel in [Kernel::Central, Kernel::Sobel] {
+        for border in [Border::Wrap, Border::Clamp] {
+            for convention in [Convention::OpenGl, Convention::DirectX] {
+                let p = HeightParams {
+                    kernel,
+                    border,
+                    strength: 5.0,
+                    convention,
+                };
+                let fast = height::normal_map(&Solution, &f, &p, 2).unwrap();
+                let given = height::normal_map(&Mutant(Mistake::None), &f, &p, 2).unwrap();
+                let differ = fast.iter().zip(&given).filter(|(a, b)| a != b).count();
+                assert_eq!(differ, 0, "{p:?}: {differ} of {} texels differ", fast.len());
+                cases += 1;
+            }
+        }
+    }
+    assert_eq!(cases, 8);
+}
