@@ -398,3 +398,42 @@ fn nmg_bunny_bakes_with_counted_misses() {
         .zip(&b.covered)
         .all(|(n, &c)| !c || (n.length() - 1.0).abs() < 1e-4));
 }
+
+/// The bound of `bake.render.against_high_poly` separates a right bake from the
+/// wrong frames a student may store: object-space normals in the tangent-space
+/// map, or the green channel flipped.
+#[test]
+fn nmg_high_poly_image_bound_separates_wrong_frames() {
+    use framework::labs::normal_map_generation::render;
+    let (_guard, ctx) = common::gl();
+    let (baked, low) = probes::bake_pair("bumpy_sphere", &Solution, &Frames).unwrap();
+    let pair = meshes::pair("bumpy_sphere").unwrap();
+    let high = render::render_mesh(&ctx, &Frames, &pair.high, None, render::IMAGE_SIZE).unwrap();
+    let score = |tangent: Vec<Vec3>| {
+        let b = bake::Baked {
+            tangent,
+            ..baked.clone()
+        };
+        let img = render::baked(&ctx, &Frames, &low, &b).unwrap();
+        grade::covered_flip(&high, &img).1.mean
+    };
+    let right = score(baked.tangent.clone());
+    let object = score(baked.object.clone());
+    let flipped = score(
+        baked
+            .tangent
+            .iter()
+            .map(|n| Vec3::new(n.x, -n.y, n.z))
+            .collect(),
+    );
+    eprintln!("FLIP mean against the high-poly: right {right:.4}, object-space normals {object:.4}, green flipped {flipped:.4}");
+    let bound = grade::HIGH_POLY_FLIP_MEAN_MAX;
+    assert!(
+        right * 1.5 <= bound,
+        "right bake {right} too near the bound {bound}"
+    );
+    assert!(
+        object > 2.0 * bound && flipped > 1.5 * bound,
+        "object {object}, flipped {flipped}, bound {bound}"
+    );
+}

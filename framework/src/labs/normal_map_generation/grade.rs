@@ -30,8 +30,9 @@ pub const FLIP_P99_MAX: f32 = 0.05;
 /// its bilinear magnification (a 256×128 map over a sphere about 170 pixels
 /// across), and parallax: the low-poly's surface is up to 0.04 off the high-poly's,
 /// so a bump's shading is drawn up to a few pixels from where the high-poly shows
-/// it. The bound is twice what the solution measures; a bake in the wrong frame
-/// (object normals stored as tangent ones, y flipped) scores several times more.
+/// it. The solution measures 0.031: the bound is twice that. Object-space normals
+/// stored as tangent-space ones score 0.25, the green channel flipped 0.17
+/// (`nmg_high_poly_image_bound_separates_wrong_frames`).
 pub const HIGH_POLY_FLIP_MEAN_MAX: f32 = 0.06;
 
 /// The dotted test name and weight of each probe.
@@ -595,16 +596,7 @@ fn against_high_poly(r: &Outcome, s: &Outcome, out: &Path) -> Verdict {
     if high.dimensions() != got.dimensions() {
         return (false, "the images differ in size".into(), None);
     }
-    let (values, heat) = crate::compare::flip_values(high, got);
-    let inside = |p: &image::Rgba<u8>| p[0] > 0 || p[1] > 0 || p[2] > 0;
-    let mut masked: Vec<f32> = values
-        .iter()
-        .zip(high.pixels().zip(got.pixels()))
-        .filter(|(_, (a, b))| inside(a) && inside(b))
-        .map(|(v, _)| *v)
-        .collect();
-    let count = masked.len();
-    let stats = crate::compare::stats_of(&mut masked, 0);
+    let (count, stats, heat) = covered_flip(high, got);
     let pictures = crate::grading::save_pictures("render_against_high_poly", high, got, &heat, out);
     (
         count > 1000 && stats.mean <= HIGH_POLY_FLIP_MEAN_MAX,
@@ -640,4 +632,21 @@ pub fn grade_in_process(
         },
         grade,
     )
+}
+
+/// FLIP of `got` against `high` over the pixels both cover (not the black
+/// background): how many, their statistics, and the whole heat map.
+pub fn covered_flip(
+    high: &image::RgbaImage,
+    got: &image::RgbaImage,
+) -> (usize, crate::compare::FlipStats, image::RgbImage) {
+    let (values, heat) = crate::compare::flip_values(high, got);
+    let inside = |p: &image::Rgba<u8>| p[0] > 0 || p[1] > 0 || p[2] > 0;
+    let mut masked: Vec<f32> = values
+        .iter()
+        .zip(high.pixels().zip(got.pixels()))
+        .filter(|(_, (a, b))| inside(a) && inside(b))
+        .map(|(v, _)| *v)
+        .collect();
+    (masked.len(), crate::compare::stats_of(&mut masked, 0), heat)
 }
