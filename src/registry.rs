@@ -201,6 +201,12 @@ pub fn grade_probe(
 pub fn bench(lab: &str, out: &Path) -> Result<(), String> {
     match lab {
         "normal_mapping" => nm::bench::run(normal_mapping(Side::Solution), out).map_err(|e| e.0),
+        "normal_map_generation" => nmg::bench::run(
+            normal_map_generation(Side::Solution),
+            normal_mapping(Side::Solution),
+            out,
+        )
+        .map_err(|e| e.0),
         _ => Err(format!("lab {lab} has no benchmark yet")),
     }
 }

@@ -58,32 +58,47 @@ impl Tasks for Solution {
         }
     }
 
-    /// The same formulas as `gradient` and `tangent_normal`, with the row lookups
-    /// done once a row and the border rule only at the first and last column.
+    /// The same formulas as `gradient` and `tangent_normal`, in the same order
+    /// (so the same bits), with the rows looked up once a row, and the interior
+    /// free of the border rule and of branches, so that the compiler vectorises it.
     fn normal_rows(&self, h: &HeightField, p: &HeightParams, rows: Range<usize>, out: &mut [Vec3]) {
         let w = h.width;
         let row = |y: i64| &h.data[index(y, h.height, p.border) * w..][..w];
+        let flip = match p.convention {
+            Convention::OpenGl => 1.0,
+            Convention::DirectX => -1.0,
+        };
+        let s = p.strength;
+        let normal = |gx: f32, gy: f32| {
+            let (x, y) = (-s * gx, -s * gy);
+            let inv = 1.0 / (x * x + y * y + 1.0).sqrt();
+            Vec3::new(x * inv, y * inv * flip, inv)
+        };
         for (i, y) in rows.enumerate() {
             let (dn, mid, up) = (row(y as i64 - 1), row(y as i64), row(y as i64 + 1));
             let out = &mut out[i * w..(i + 1) * w];
-            for (x, o) in out.iter_mut().enumerate() {
-                let (l, r) = if x == 0 || x + 1 == w {
-                    (
-                        index(x as i64 - 1, w, p.border),
-                        index(x as i64 + 1, w, p.border),
-                    )
-                } else {
-                    (x - 1, x + 1)
-                };
-                let g = match p.kernel {
-                    Kernel::Central => Vec2::new(mid[r] - mid[l], up[x] - dn[x]) * 0.5,
-                    Kernel::Sobel => {
-                        let gx = (up[r] - up[l]) + 2.0 * (mid[r] - mid[l]) + (dn[r] - dn[l]);
-                        let gy = (up[l] - dn[l]) + 2.0 * (up[x] - dn[x]) + (up[r] - dn[r]);
-                        Vec2::new(gx, gy) / 8.0
+            if w > 2 {
+                let taps = dn.windows(3).zip(mid.windows(3)).zip(up.windows(3));
+                let inner = out[1..w - 1].iter_mut().zip(taps);
+                match p.kernel {
+                    Kernel::Central => {
+                        for (o, ((d, m), u)) in inner {
+                            *o = normal((m[2] - m[0]) * 0.5, (u[1] - d[1]) * 0.5);
+                        }
                     }
-                };
-                *o = self.tangent_normal(g, p.strength, p.convention);
+                    Kernel::Sobel => {
+                        for (o, ((d, m), u)) in inner {
+                            let gx = (u[2] - u[0]) + 2.0 * (m[2] - m[0]) + (d[2] - d[0]);
+                            let gy = (u[0] - d[0]) + 2.0 * (u[1] - d[1]) + (u[2] - d[2]);
+                            *o = normal(gx / 8.0, gy / 8.0);
+                        }
+                    }
+                }
+            }
+            // The first and last columns, through the border rule.
+            for x in [0, w - 1] {
+                let g = self.gradient(h, x, y, p.kernel, p.border);
+                out[x] = self.tangent_normal(g, p.strength, p.convention);
             }
         }
     }

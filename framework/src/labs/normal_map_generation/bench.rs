@@ -1,1 +1,375 @@
-//! `labs bench normal_map_generation`.
+//! `labs bench normal_map_generation`: height image to normal map in megapixels per
+//! second (1 and all threads, the given loop against the row-optimised one, and a
+//! plain read-and-write pass as the memory-bandwidth yardstick); the bake in rays
+//! per second, and its error against the analytic normals as the high-poly is
+//! refined: time against error.
+
+use super::{bake, grade, height, meshes, probes, HeightField, HeightParams, Tasks};
+use crate::cpu::Bvh;
+use crate::labs::normal_mapping as nm;
+use crate::plot::{Plot, Series, PALETTE};
+use crate::progress::Progress;
+use crate::{err, Result};
+use glam::Vec3;
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+/// The side's tasks with the trait's given `normal_rows` (task 1d) instead of theirs.
+struct GivenLoop<'a>(&'a dyn Tasks);
+
+impl Tasks for GivenLoop<'_> {
+    fn height_at(&self, h: &HeightField, x: i64, y: i64, b: super::Border) -> f32 {
+        self.0.height_at(h, x, y, b)
+    }
+    fn gradient(
+        &self,
+        h: &HeightField,
+        x: usize,
+        y: usize,
+        k: super::Kernel,
+        b: super::Border,
+    ) -> glam::Vec2 {
+        self.0.gradient(h, x, y, k, b)
+    }
+    fn tangent_normal(&self, g: glam::Vec2, s: f32, c: super::Convention) -> Vec3 {
+        self.0.tangent_normal(g, s, c)
+    }
+    fn rasterize_uv(&self, uv: [glam::Vec2; 3], w: u32, h: u32) -> Vec<(u32, u32, Vec3)> {
+        self.0.rasterize_uv(uv, w, h)
+    }
+    fn cast(&self, high: &Bvh, p: Vec3, n: Vec3, cage: f32) -> Option<crate::cpu::Hit> {
+        self.0.cast(high, p, n, cage)
+    }
+    fn hit_normal(&self, high: &crate::geometry::MeshData, hit: &crate::cpu::Hit) -> Vec3 {
+        self.0.hit_normal(high, hit)
+    }
+    fn to_tangent_space(&self, o: Vec3, n: Vec3, t: glam::Vec4) -> Vec3 {
+        self.0.to_tangent_space(o, n, t)
+    }
+    fn dilate(&self, map: &mut [Vec3], covered: &mut [bool], width: usize, passes: u32) {
+        self.0.dilate(map, covered, width, passes)
+    }
+}
+
+fn median_time(runs: usize, mut f: impl FnMut()) -> f64 {
+    let mut t: Vec<f64> = (0..runs)
+        .map(|_| {
+            let s = Instant::now();
+            f();
+            s.elapsed().as_secs_f64()
+        })
+        .collect();
+    t.sort_by(f64::total_cmp);
+    t[t.len() / 2]
+}
+
+/// brick.png tiled to `size`² (it wraps: the photo is not seamless, which the
+/// timing does not mind).
+fn tiled_brick(size: usize) -> Result<HeightField> {
+    let b = height::load(&crate::assets::asset("textures/brick.png"))?.field;
+    let data = (0..size * size)
+        .map(|i| b.get(i % size % b.width, i / size % b.height))
+        .collect();
+    Ok(HeightField {
+        width: size,
+        height: size,
+        data,
+    })
+}
+
+/// The yardstick: read each height, write a normal, on `threads` threads, with
+/// nothing computed: 16 bytes a texel, as the normal map moves.
+fn stream(h: &HeightField, threads: usize) -> Vec<Vec3> {
+    let mut out = vec![Vec3::ZERO; h.data.len()];
+    let band = h.height.div_ceil(threads * 4) * h.width;
+    let _ = crate::labs::parallel(
+        out.chunks_mut(band).zip(h.data.chunks(band)),
+        threads,
+        |(o, i)| {
+            for (o, &v) in o.iter_mut().zip(i) {
+                *o = Vec3::new(v, v, 1.0);
+            }
+        },
+    );
+    out
+}
+
+/// The yardstick of the RGBA8 map: read each height, write 4 bytes.
+fn stream_rgba8(h: &HeightField, threads: usize) -> Vec<u8> {
+    let mut out = vec![0u8; h.data.len() * 4];
+    let band = h.height.div_ceil(threads * 4) * h.width;
+    let _ = crate::labs::parallel(
+        out.chunks_mut(band * 4).zip(h.data.chunks(band)),
+        threads,
+        |(o, i)| {
+            for (o, &v) in o.chunks_exact_mut(4).zip(i) {
+                o.copy_from_slice(&[(v * 255.0) as u8, 0, 255, 255]);
+            }
+        },
+    );
+    out
+}
+
+/// What the height benchmark times, by name.
+const METHODS: [&str; 5] = [
+    "solution",
+    "read_write_only",
+    "solution_rgba8",
+    "read_write_only_rgba8",
+    "given_loop",
+];
+
+/// The memory traffic of a method: a 4-byte height in, a 12-byte normal or a
+/// 4-byte texel out.
+fn bytes_per_texel(method: &str) -> f64 {
+    if method.ends_with("rgba8") {
+        8.0
+    } else {
+        16.0
+    }
+}
+
+pub struct HeightRow {
+    pub size: usize,
+    pub threads: usize,
+    pub method: &'static str,
+    pub seconds: f64,
+}
+
+fn height_rows(tasks: &dyn Tasks, threads: &[usize]) -> Result<Vec<HeightRow>> {
+    let mut rows = vec![];
+    let p = HeightParams::default();
+    for size in [512, 1024, 2048, 4096] {
+        let f = tiled_brick(size)?;
+        let runs = if size >= 4096 { 5 } else { 9 };
+        for &t in threads {
+            eprintln!("  height to normals, {size}², {t} thread(s)");
+            let mut time = |method, f: &mut dyn FnMut()| {
+                rows.push(HeightRow {
+                    size,
+                    threads: t,
+                    method,
+                    seconds: median_time(runs, f),
+                })
+            };
+            time("solution", &mut || {
+                std::hint::black_box(height::normal_map(tasks, &f, &p, t).ok());
+            });
+            time("solution_rgba8", &mut || {
+                std::hint::black_box(height::normal_map_rgba8(tasks, &f, &p, t).ok());
+            });
+            time("read_write_only_rgba8", &mut || {
+                std::hint::black_box(stream_rgba8(&f, t));
+            });
+            time("given_loop", &mut || {
+                std::hint::black_box(height::normal_map(&GivenLoop(tasks), &f, &p, t).ok());
+            });
+            time("read_write_only", &mut || {
+                std::hint::black_box(stream(&f, t));
+            });
+        }
+    }
+    Ok(rows)
+}
+
+pub struct BakeRow {
+    pub high_triangles: usize,
+    pub map: (u32, u32),
+    pub threads: usize,
+    pub bvh_s: f64,
+    pub bake_s: f64,
+    pub texels: usize,
+    pub mean_deg: f64,
+    pub p99_deg: f64,
+}
+
+fn bake_row(
+    tasks: &dyn Tasks,
+    frames: &dyn nm::Tasks,
+    high_res: (u32, u32),
+    map: (u32, u32),
+    threads: usize,
+) -> Result<BakeRow> {
+    let sphere = meshes::BumpySphere::default();
+    let high = sphere.mesh(high_res.0, high_res.1);
+    let low = probes::with_tangents(crate::geometry::uv_sphere(64, 32), frames);
+    let t0 = Instant::now();
+    let bvh = Bvh::new(&high);
+    let bvh_s = t0.elapsed().as_secs_f64();
+    let settings = bake::BakeSettings {
+        width: map.0,
+        height: map.1,
+        cage: 0.1,
+        dilation: 4,
+        threads,
+    };
+    let progress = Progress::new("bake", (map.0 * map.1) as usize);
+    let t0 = Instant::now();
+    let b = bake::bake(tasks, &low, &high, &bvh, &settings, Some(&progress))
+        .map_err(|f| err!("{}", f.message()))?;
+    let bake_s = t0.elapsed().as_secs_f64();
+    progress.finish();
+    let obj: Vec<f32> = b.object.iter().flat_map(|v| v.to_array()).collect();
+    let (mean, p99, _) =
+        grade::summary(grade::angles(&grade::truth(&b.rays, 0.1), &obj, &b.covered));
+    Ok(BakeRow {
+        high_triangles: high.indices.len(),
+        map,
+        threads,
+        bvh_s,
+        bake_s,
+        texels: b.texels,
+        mean_deg: mean,
+        p99_deg: p99,
+    })
+}
+
+pub fn run(tasks: &dyn Tasks, frames: &dyn nm::Tasks, out: &Path) -> Result<()> {
+    std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
+    let all = super::render::threads();
+    let threads: Vec<usize> = if all > 1 { vec![1, all] } else { vec![1] };
+    let rows = height_rows(tasks, &threads)?;
+    let mut csv =
+        String::from("size,threads,method,seconds,megapixels_per_second,gigabytes_per_second\n");
+    for r in &rows {
+        let px = (r.size * r.size) as f64;
+        let _ = writeln!(
+            csv,
+            "{},{},{},{:.6},{:.1},{:.2}",
+            r.size,
+            r.threads,
+            r.method,
+            r.seconds,
+            px / r.seconds / 1e6,
+            px * bytes_per_texel(r.method) / r.seconds / 1e9
+        );
+    }
+    std::fs::write(out.join("normal_map_generation_height.csv"), &csv).map_err(|e| err!("{e}"))?;
+    let mut series = vec![];
+    for (i, (method, t)) in METHODS
+        .iter()
+        .flat_map(|m| threads.iter().map(move |t| (*m, *t)))
+        .enumerate()
+    {
+        series.push(Series {
+            name: format!("{method}, {t} thread(s)"),
+            color: PALETTE[i % PALETTE.len()],
+            points: rows
+                .iter()
+                .filter(|r| r.method == method && r.threads == t)
+                .map(|r| (r.size as f64, (r.size * r.size) as f64 / r.seconds / 1e6))
+                .collect(),
+            line: true,
+        });
+    }
+    Plot {
+        title: "normal_map_generation: height to normal map, Sobel".into(),
+        x_label: "map side, texels".into(),
+        y_label: "megapixels per second".into(),
+        log_x: true,
+        series,
+    }
+    .render(720, 420)
+    .save(out.join("normal_map_generation_height.png"))
+    .map_err(|e| err!("{e}"))?;
+
+    let mut bakes = vec![];
+    for res in [(90, 45), (180, 90), (360, 180), (500, 250), (1000, 500)] {
+        eprintln!(
+            "  bake 512×256 from the bumpy sphere at {}×{}",
+            res.0, res.1
+        );
+        bakes.push(bake_row(tasks, frames, res, (512, 256), all)?);
+    }
+    for &t in &threads {
+        eprintln!("  bake 1024² from the bumpy sphere at 500×250, {t} thread(s)");
+        bakes.push(bake_row(tasks, frames, (500, 250), (1024, 1024), t)?);
+    }
+    let mut csv = String::from("high_triangles,map,threads,bvh_seconds,bake_seconds,texels,rays_per_second,mean_error_deg,p99_error_deg\n");
+    for b in &bakes {
+        let _ = writeln!(
+            csv,
+            "{},{}x{},{},{:.4},{:.4},{},{:.0},{:.5},{:.5}",
+            b.high_triangles,
+            b.map.0,
+            b.map.1,
+            b.threads,
+            b.bvh_s,
+            b.bake_s,
+            b.texels,
+            2.0 * b.texels as f64 / b.bake_s,
+            b.mean_deg,
+            b.p99_deg
+        );
+    }
+    std::fs::write(out.join("normal_map_generation_bake.csv"), &csv).map_err(|e| err!("{e}"))?;
+    let refine: Vec<&BakeRow> = bakes.iter().filter(|b| b.map == (512, 256)).collect();
+    Plot {
+        title:
+            "normal_map_generation: bake 512x256, time against error as the high-poly is refined"
+                .into(),
+        x_label: "BVH build + bake, seconds".into(),
+        y_label: "mean angle to the analytic normals, degrees".into(),
+        log_x: true,
+        series: vec![Series {
+            name: "bumpy sphere, 3.2k to 1M triangles".into(),
+            color: PALETTE[0],
+            points: refine
+                .iter()
+                .map(|b| (b.bvh_s + b.bake_s, b.mean_deg))
+                .collect(),
+            line: true,
+        }],
+    }
+    .render(720, 420)
+    .save(out.join("normal_map_generation_bake.png"))
+    .map_err(|e| err!("{e}"))?;
+
+    println!("normal_map_generation benchmark (CPU only; {all} thread(s) available)");
+    println!("height to normals (Sobel, brick.png tiled), megapixels per second:");
+    println!("(f32: float normals, 16 bytes a texel moved; rgba8: the 8-bit map, 8 bytes; r+w: the same bytes read and written with nothing computed)");
+    println!(
+        "{:>6} {:>7} {:>8} {:>8} {:>8} {:>8} {:>10} {:>9}",
+        "size", "threads", "f32", "f32 r+w", "rgba8", "rgba8 r+w", "given f32", "rgba8 ms"
+    );
+    for size in [512, 1024, 2048, 4096] {
+        for &t in &threads {
+            let get = |m: &str| {
+                rows.iter()
+                    .find(|r| r.size == size && r.threads == t && r.method == m)
+                    .map_or(0.0, |r| r.seconds)
+            };
+            let mps = |s: f64| (size * size) as f64 / s / 1e6;
+            println!(
+                "{size:>6} {t:>7} {:>8.1} {:>8.1} {:>8.1} {:>9.1} {:>10.1} {:>9.1}",
+                mps(get("solution")),
+                mps(get("read_write_only")),
+                mps(get("solution_rgba8")),
+                mps(get("read_write_only_rgba8")),
+                mps(get("given_loop")),
+                get("solution_rgba8") * 1e3
+            );
+        }
+    }
+    println!("bake (bumpy sphere onto a 64×32 UV sphere; 2 rays a texel):");
+    println!(
+        "{:>10} {:>10} {:>7} {:>7} {:>8} {:>10} {:>9} {:>9}",
+        "high tris", "map", "threads", "bvh s", "bake s", "M rays/s", "mean °", "p99 °"
+    );
+    for b in &bakes {
+        println!(
+            "{:>10} {:>10} {:>7} {:>7.3} {:>8.3} {:>10.2} {:>9.4} {:>9.4}",
+            b.high_triangles,
+            format!("{}x{}", b.map.0, b.map.1),
+            b.threads,
+            b.bvh_s,
+            b.bake_s,
+            2.0 * b.texels as f64 / b.bake_s / 1e6,
+            b.mean_deg,
+            b.p99_deg
+        );
+    }
+    println!("wrote {}", out.display());
+    Ok(())
+}

@@ -102,14 +102,56 @@ pub fn normal_map(
     Ok(out)
 }
 
+/// The whole map by task 1d, encoded to RGBA8 as it goes (rows bottom-up): what a
+/// tool writes to a file. Each band of rows is computed into a scratch buffer that
+/// stays in cache and is encoded from there, so memory sees 4 bytes read and 4
+/// written a texel, not the 12 of a float normal.
+pub fn normal_map_rgba8(
+    tasks: &dyn Tasks,
+    h: &HeightField,
+    p: &HeightParams,
+    threads: usize,
+) -> Result<image::RgbaImage, Failure> {
+    let w = h.width;
+    // Rows a band: as many as keep its scratch normals within 64 KiB (L2-resident).
+    let band = (65536 / (12 * w.max(1))).clamp(1, 64);
+    let mut bytes = vec![0u8; w * h.height * 4];
+    thread_local! {
+        static SCRATCH: std::cell::RefCell<Vec<Vec3>> = const { std::cell::RefCell::new(Vec::new()) };
+    }
+    if !bytes.is_empty() {
+        crate::labs::parallel(
+            bytes.chunks_mut(band * w * 4).enumerate(),
+            threads.max(1),
+            |(i, chunk)| {
+                let rows = i * band..i * band + chunk.len() / (4 * w);
+                SCRATCH.with_borrow_mut(|scratch| {
+                    scratch.resize(rows.len() * w, Vec3::ZERO);
+                    tasks.normal_rows(h, p, rows, scratch);
+                    for (px, n) in chunk.chunks_exact_mut(4).zip(scratch.iter()) {
+                        px.copy_from_slice(&encode(*n));
+                    }
+                })
+            },
+        )?;
+    }
+    Ok(image::RgbaImage::from_raw(w as u32, h.height as u32, bytes).expect("sized above"))
+}
+
+/// A unit normal as RGBA8: `[-1,1] -> [0,1] -> 0..=255`, rounded (slide "Stockage").
+/// `floor(c + ½)` is `round(c)` for `c >= 0` and, unlike `f32::round` without
+/// SSE4.1, compiles to no call: the encoding is a third of the map's time otherwise.
+pub fn encode(n: Vec3) -> [u8; 4] {
+    let c = ((n * 0.5 + 0.5) * 255.0).clamp(Vec3::ZERO, Vec3::splat(255.0)) + 0.5;
+    [c.x as u8, c.y as u8, c.z as u8, 255]
+}
+
 /// Unit normals to RGBA8, `[-1,1] -> [0,1] -> 0..=255` rounded (slide "Stockage"),
 /// rows as the normals are (bottom-up for GL; flip to save a file).
 pub fn to_rgba8(normals: &[Vec3], width: usize, height: usize) -> image::RgbaImage {
     let mut img = image::RgbaImage::new(width as u32, height as u32);
     for (px, n) in img.pixels_mut().zip(normals) {
-        let c = (*n * 0.5 + 0.5) * 255.0;
-        let [r, g, b] = [c.x, c.y, c.z].map(|v| v.round().clamp(0.0, 255.0) as u8);
-        *px = image::Rgba([r, g, b, 255]);
+        *px = image::Rgba(encode(*n));
     }
     img
 }
