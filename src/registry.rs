@@ -216,6 +216,12 @@ pub fn run_window(lab: &str, side: Side) -> Result<(), String> {
         "normal_mapping" => {
             nm::app::run(normal_mapping(side), normal_mapping(Side::Solution)).map_err(|e| e.0)
         }
+        "normal_map_generation" => nmg::app::run(
+            normal_map_generation(side),
+            normal_map_generation(Side::Solution),
+            normal_mapping(Side::Solution),
+        )
+        .map_err(|e| e.0),
         _ => Err(format!("lab {lab} has no window yet")),
     }
 }

@@ -9,6 +9,7 @@
 pub mod assets;
 pub mod camera;
 pub mod compare;
+pub mod compare_view;
 pub mod context;
 pub mod core;
 pub mod cpu;

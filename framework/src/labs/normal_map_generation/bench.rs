@@ -247,24 +247,22 @@ pub fn run(tasks: &dyn Tasks, frames: &dyn nm::Tasks, out: &Path) -> Result<()> 
     }
     std::fs::write(out.join("normal_map_generation_height.csv"), &csv).map_err(|e| err!("{e}"))?;
     let mut series = vec![];
-    for (i, (method, t)) in METHODS
-        .iter()
-        .flat_map(|m| threads.iter().map(move |t| (*m, *t)))
-        .enumerate()
-    {
+    // One curve a method, on every thread (the CSV has the single-thread runs too).
+    let t = all;
+    for (i, method) in METHODS.iter().enumerate() {
         series.push(Series {
-            name: format!("{method}, {t} thread(s)"),
+            name: method.to_string(),
             color: PALETTE[i % PALETTE.len()],
             points: rows
                 .iter()
-                .filter(|r| r.method == method && r.threads == t)
+                .filter(|r| r.method == *method && r.threads == t)
                 .map(|r| (r.size as f64, (r.size * r.size) as f64 / r.seconds / 1e6))
                 .collect(),
             line: true,
         });
     }
     Plot {
-        title: "normal_map_generation: height to normal map, Sobel".into(),
+        title: format!("normal_map_generation: height to normal map, Sobel, {t} thread(s)"),
         x_label: "map side, texels".into(),
         y_label: "megapixels per second".into(),
         log_x: true,

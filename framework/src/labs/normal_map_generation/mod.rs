@@ -5,6 +5,7 @@
 //! the tasks over whole maps on every core, rasterises and ray-casts the bake
 //! (through the framework's [`crate::cpu::Bvh`]), and grades.
 
+pub mod app;
 pub mod bake;
 pub mod bench;
 pub mod grade;

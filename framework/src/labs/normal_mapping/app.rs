@@ -5,31 +5,20 @@
 use super::render::{self, Material, Prepared};
 use super::Tasks;
 use crate::camera::OrbitCamera;
-use crate::core::shader::ShaderSpec;
-use crate::core::{Framebuffer, Program};
+use crate::compare_view::CompareView;
 use crate::window::WindowApp;
 use crate::{Context, Result};
 use glow::HasContext;
-
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
-enum View {
-    Exercise,
-    Reference,
-    Difference,
-}
 
 struct App {
     side: &'static dyn Tasks,
     solution: &'static dyn Tasks,
     scene: usize,
     material: Material,
-    view: View,
+    view: CompareView,
     camera: OrbitCamera,
     light: glam::Vec3,
     prepared: Option<(Prepared, Prepared)>,
-    targets: Option<(Framebuffer, Framebuffer)>,
-    composite: Option<Program>,
-    vao: Option<glow::VertexArray>,
     notes: Vec<String>,
 }
 
@@ -50,13 +39,10 @@ pub fn run(side: &'static dyn Tasks, solution: &'static dyn Tasks) -> Result<()>
         solution,
         scene: 0,
         material: Material::Bricks,
-        view: View::Exercise,
+        view: CompareView::default(),
         camera: scene.camera,
         light: scene.light,
         prepared: None,
-        targets: None,
-        composite: None,
-        vao: None,
         notes: vec![],
     }))
 }
@@ -130,21 +116,7 @@ impl WindowApp for App {
                     ui.selectable_value(&mut self.material, m, name);
                 }
             });
-        ui.label("View");
-        ui.selectable_value(&mut self.view, View::Exercise, "your exercise (E)");
-        ui.selectable_value(&mut self.view, View::Reference, "the reference (R)");
-        ui.selectable_value(&mut self.view, View::Difference, "their difference ×8 (D)");
-        ui.input(|i| {
-            for (key, view) in [
-                (egui::Key::E, View::Exercise),
-                (egui::Key::R, View::Reference),
-                (egui::Key::D, View::Difference),
-            ] {
-                if i.key_pressed(key) {
-                    self.view = view;
-                }
-            }
-        });
+        self.view.panel(ui);
         ui.label("Drag to orbit, scroll to zoom.");
         if before != (self.scene, self.material) || self.prepared.is_none() && self.notes.is_empty()
         {
@@ -168,58 +140,14 @@ impl WindowApp for App {
             gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
         }
         let Some((a, b)) = &self.prepared else { return };
-        let stale = self
-            .targets
-            .as_ref()
-            .is_none_or(|(t, _)| (t.width, t.height) != (w as u32, h as u32));
-        if stale {
-            self.targets = Framebuffer::new(gl, w as u32, h as u32, false)
-                .ok()
-                .zip(Framebuffer::new(gl, w as u32, h as u32, false).ok());
-        }
-        if self.composite.is_none() {
-            let dir = crate::assets::shader_dir();
-            let spec = ShaderSpec {
-                stages: &[
-                    (glow::VERTEX_SHADER, dir.join("common/fullscreen.vert")),
-                    (glow::FRAGMENT_SHADER, dir.join("common/composite.frag")),
-                ],
-                defines: &[],
-                search: std::slice::from_ref(&dir),
-            };
-            self.composite = Program::new(gl, &spec)
-                .map_err(|e| self.notes.push(e.0))
-                .ok();
-            // SAFETY: a VAO for the attribute-less fullscreen triangle.
-            self.vao = unsafe { gl.create_vertex_array().ok() };
-        }
-        let (Some((ta, tb)), Some(prog)) = (&self.targets, &self.composite) else {
-            return;
-        };
         let aspect = w as f32 / h as f32;
-        for (target, prepared) in [(ta, a), (tb, b)] {
-            target.bind();
-            prepared.draw(gl, &self.camera, self.light, aspect);
-        }
-        // SAFETY: as above; the textures belong to the framebuffers just drawn.
-        unsafe {
-            gl.bind_framebuffer(glow::FRAMEBUFFER, None);
-            gl.viewport(x, y, w, h);
-            gl.disable(glow::DEPTH_TEST);
-            gl.disable(glow::CULL_FACE);
-            prog.bind();
-            gl.active_texture(glow::TEXTURE0);
-            gl.bind_texture(glow::TEXTURE_2D, Some(ta.color));
-            gl.active_texture(glow::TEXTURE1);
-            gl.bind_texture(glow::TEXTURE_2D, Some(tb.color));
-            prog.set_i32("u_a", 0);
-            prog.set_i32("u_b", 1);
-            prog.set_i32("u_mode", self.view as i32);
-            gl.uniform_2_i32(gl.get_uniform_location(prog.raw, "u_origin").as_ref(), x, y);
-            gl.bind_vertex_array(self.vao);
-            gl.draw_arrays(glow::TRIANGLES, 0, 3);
-            gl.bind_vertex_array(None);
-            gl.active_texture(glow::TEXTURE0);
+        let (camera, light) = (&self.camera, self.light);
+        if let Err(e) = self.view.draw(gl, (x, y, w, h), |side| {
+            [a, b][side].draw(gl, camera, light, aspect);
+        }) {
+            if !self.notes.contains(&e) {
+                self.notes.push(e);
+            }
         }
     }
 

@@ -1,0 +1,111 @@
+//! The windows' exercise / reference / difference views (keys E, R, D, as Stanford
+//! CS248's viewers have them): each side drawn into its own framebuffer, then
+//! composited into the window's viewport.
+
+use crate::core::shader::ShaderSpec;
+use crate::core::{Framebuffer, Program};
+use crate::Context;
+use glow::HasContext;
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum View {
+    Exercise,
+    Reference,
+    Difference,
+}
+
+#[derive(Default)]
+pub struct CompareView {
+    pub view: Option<View>,
+    targets: Option<(Framebuffer, Framebuffer)>,
+    composite: Option<Program>,
+    vao: Option<glow::VertexArray>,
+}
+
+impl CompareView {
+    pub fn view(&self) -> View {
+        self.view.unwrap_or(View::Exercise)
+    }
+
+    /// The three views as buttons, and their keys.
+    pub fn panel(&mut self, ui: &mut egui::Ui) {
+        let mut v = self.view();
+        ui.label("View");
+        ui.selectable_value(&mut v, View::Exercise, "your exercise (E)");
+        ui.selectable_value(&mut v, View::Reference, "the reference (R)");
+        ui.selectable_value(&mut v, View::Difference, "their difference ×8 (D)");
+        ui.input(|i| {
+            for (key, view) in [
+                (egui::Key::E, View::Exercise),
+                (egui::Key::R, View::Reference),
+                (egui::Key::D, View::Difference),
+            ] {
+                if i.key_pressed(key) {
+                    v = view;
+                }
+            }
+        });
+        self.view = Some(v);
+    }
+
+    /// Draws side 0 (the exercise) and side 1 (the reference) with `draw_side`
+    /// into framebuffers of the viewport's size (bound, viewport set), then the
+    /// chosen view into the viewport `(x, y, w, h)` of the default framebuffer.
+    pub fn draw(
+        &mut self,
+        gl: &Context,
+        (x, y, w, h): (i32, i32, i32, i32),
+        mut draw_side: impl FnMut(usize),
+    ) -> Result<(), String> {
+        let stale = self
+            .targets
+            .as_ref()
+            .is_none_or(|(t, _)| (t.width, t.height) != (w as u32, h as u32));
+        if stale {
+            let make = || Framebuffer::new(gl, w as u32, h as u32, false).map_err(|e| e.0);
+            self.targets = Some((make()?, make()?));
+        }
+        if self.composite.is_none() {
+            let dir = crate::assets::shader_dir();
+            let spec = ShaderSpec {
+                stages: &[
+                    (glow::VERTEX_SHADER, dir.join("common/fullscreen.vert")),
+                    (glow::FRAGMENT_SHADER, dir.join("common/composite.frag")),
+                ],
+                defines: &[],
+                search: std::slice::from_ref(&dir),
+            };
+            self.composite = Some(Program::new(gl, &spec).map_err(|e| e.0)?);
+            // SAFETY: a VAO for the attribute-less fullscreen triangle.
+            self.vao = unsafe { gl.create_vertex_array().ok() };
+        }
+        let (Some((ta, tb)), Some(prog)) = (&self.targets, &self.composite) else {
+            return Ok(());
+        };
+        for (i, target) in [ta, tb].into_iter().enumerate() {
+            target.bind();
+            draw_side(i);
+        }
+        // SAFETY: plain GL calls; the textures belong to the framebuffers just drawn.
+        unsafe {
+            gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+            gl.viewport(x, y, w, h);
+            gl.disable(glow::DEPTH_TEST);
+            gl.disable(glow::CULL_FACE);
+            prog.bind();
+            gl.active_texture(glow::TEXTURE0);
+            gl.bind_texture(glow::TEXTURE_2D, Some(ta.color));
+            gl.active_texture(glow::TEXTURE1);
+            gl.bind_texture(glow::TEXTURE_2D, Some(tb.color));
+            prog.set_i32("u_a", 0);
+            prog.set_i32("u_b", 1);
+            prog.set_i32("u_mode", self.view() as i32);
+            gl.uniform_2_i32(gl.get_uniform_location(prog.raw, "u_origin").as_ref(), x, y);
+            gl.bind_vertex_array(self.vao);
+            gl.draw_arrays(glow::TRIANGLES, 0, 3);
+            gl.bind_vertex_array(None);
+            gl.active_texture(glow::TEXTURE0);
+        }
+        Ok(())
+    }
+}

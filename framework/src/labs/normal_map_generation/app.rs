@@ -1,0 +1,389 @@
+//! `labs run normal_map_generation`: the maps made by your tasks and by the
+//! reference, side by side (keys E, R, D). The panel picks the source (a height
+//! image, or a mesh pair to bake), the task's settings, and what to show.
+
+use super::{bake, height, meshes, probes, Border, Convention, HeightParams, Kernel, Tasks};
+use crate::camera::OrbitCamera;
+use crate::compare_view::CompareView;
+use crate::core::shader::ShaderSpec;
+use crate::core::{ColorSpace, GpuMesh, Program, Texture2d};
+use crate::labs::normal_mapping as nm;
+use crate::window::WindowApp;
+use crate::{Context, Result};
+use glam::{Mat3, Mat4, Vec2};
+use glow::HasContext;
+
+const SOURCES: [&str; 4] = [
+    "brick.png",
+    "waves (analytic)",
+    "bake: bumpy_sphere",
+    "bake: bunny",
+];
+const SHOWS: [&str; 4] = [
+    "low-poly under the baked map",
+    "high-poly (what the bake reproduces)",
+    "baked tangent-space map",
+    "baked object-space map",
+];
+
+/// What one side made: a picture to show flat, or a map to draw the low-poly with.
+#[derive(Default)]
+struct Made {
+    tangent: Option<Texture2d>,
+    object: Option<Texture2d>,
+}
+
+struct Meshes {
+    low: GpuMesh,
+    high: GpuMesh,
+    plain: Program,
+    mapped: Program,
+}
+
+struct App {
+    side: &'static dyn Tasks,
+    solution: &'static dyn Tasks,
+    frames: &'static dyn nm::Tasks,
+    source: usize,
+    show: usize,
+    params: HeightParams,
+    map_size: u32,
+    cage: f32,
+    dilation: u32,
+    view: CompareView,
+    camera: OrbitCamera,
+    made: [Made; 2],
+    meshes: Option<Meshes>,
+    image: Option<(Program, glow::VertexArray)>,
+    notes: Vec<String>,
+    dirty: bool,
+}
+
+pub fn run(
+    side: &'static dyn Tasks,
+    solution: &'static dyn Tasks,
+    frames: &'static dyn nm::Tasks,
+) -> Result<()> {
+    crate::window::run(Box::new(App {
+        side,
+        solution,
+        frames,
+        source: 0,
+        show: 0,
+        params: HeightParams::default(),
+        map_size: 512,
+        cage: 0.1,
+        dilation: 4,
+        view: CompareView::default(),
+        camera: super::render::camera(),
+        made: Default::default(),
+        meshes: None,
+        image: None,
+        notes: vec![],
+        dirty: true,
+    }))
+}
+
+fn texture(gl: &Context, img: &image::RgbaImage) -> Option<Texture2d> {
+    Texture2d::from_rgba8(gl, img, ColorSpace::Linear).ok()
+}
+
+impl App {
+    fn pair(&self) -> Option<&'static str> {
+        [None, None, Some("bumpy_sphere"), Some("bunny")][self.source]
+    }
+
+    /// Recomputes both sides' maps (and uploads the pair's meshes) after a change.
+    fn remake(&mut self, gl: &Context) {
+        self.notes.clear();
+        self.meshes = None;
+        let threads = super::render::threads();
+        let sides = [(self.side, "exercise"), (self.solution, "reference")];
+        let Some(pair) = self.pair() else {
+            let field = if self.source == 0 {
+                match height::load(&crate::assets::asset("textures/brick.png")) {
+                    Ok(l) => l.field,
+                    Err(e) => return self.notes.push(e.0),
+                }
+            } else {
+                height::Waves {
+                    width: 256,
+                    height: 256,
+                    fx: 3.0,
+                    fy: 2.0,
+                }
+                .field()
+            };
+            for (i, (tasks, who)) in sides.into_iter().enumerate() {
+                self.made[i] = match height::normal_map_rgba8(tasks, &field, &self.params, threads)
+                {
+                    Ok(img) => Made {
+                        tangent: texture(gl, &img),
+                        object: None,
+                    },
+                    Err(f) => {
+                        self.notes.push(format!("{who}: {}", f.message()));
+                        Made::default()
+                    }
+                };
+            }
+            return;
+        };
+        let p = match meshes::pair(pair) {
+            Ok(p) => p,
+            Err(e) => return self.notes.push(e.0),
+        };
+        let low = probes::with_tangents(p.low.clone(), self.frames);
+        let bvh = crate::cpu::Bvh::new(&p.high);
+        let settings = bake::BakeSettings {
+            width: self.map_size,
+            height: self.map_size / 2,
+            cage: self.cage,
+            dilation: self.dilation,
+            threads,
+        };
+        for (i, (tasks, who)) in sides.into_iter().enumerate() {
+            self.made[i] = match bake::bake(tasks, &low, &p.high, &bvh, &settings, None) {
+                Ok(b) => {
+                    self.notes
+                        .extend(b.warnings().into_iter().map(|w| format!("{who}: {w}")));
+                    Made {
+                        tangent: texture(gl, &height::to_rgba8(&b.tangent, b.width, b.height)),
+                        object: texture(gl, &height::to_rgba8(&b.object, b.width, b.height)),
+                    }
+                }
+                Err(f) => {
+                    self.notes.push(format!("{who}: {}", f.message()));
+                    Made::default()
+                }
+            };
+        }
+        let programs = nm::render::mesh_program(gl, self.frames, 0)
+            .and_then(|a| Ok((a, nm::render::mesh_program(gl, self.frames, 1)?)));
+        self.meshes = match (GpuMesh::new(gl, &low), GpuMesh::new(gl, &p.high), programs) {
+            (Ok(low), Ok(high), Ok((plain, mapped))) => Some(Meshes {
+                low,
+                high,
+                plain,
+                mapped,
+            }),
+            _ => {
+                self.notes
+                    .push("cannot upload the meshes or compile the mesh program".into());
+                None
+            }
+        };
+    }
+}
+
+/// A map drawn flat, fitted into the bound framebuffer of size `(w, h)`; `image`
+/// holds its program, compiled on first use.
+fn draw_flat(
+    gl: &Context,
+    image: &mut Option<(Program, glow::VertexArray)>,
+    notes: &mut Vec<String>,
+    tex: Option<&Texture2d>,
+    (w, h): (i32, i32),
+) {
+    if image.is_none() {
+        let dir = crate::assets::shader_dir();
+        let spec = ShaderSpec {
+            stages: &[
+                (glow::VERTEX_SHADER, dir.join("common/fullscreen.vert")),
+                (glow::FRAGMENT_SHADER, dir.join("common/image.frag")),
+            ],
+            defines: &[],
+            search: std::slice::from_ref(&dir),
+        };
+        // SAFETY: a VAO for the attribute-less fullscreen triangle.
+        let vao = unsafe { gl.create_vertex_array() };
+        match (Program::new(gl, &spec), vao) {
+            (Ok(p), Ok(v)) => *image = Some((p, v)),
+            (Err(e), _) => notes.push(e.0),
+            (_, Err(e)) => notes.push(e),
+        }
+    }
+    // SAFETY: plain GL calls on the current context.
+    unsafe {
+        gl.viewport(0, 0, w, h);
+        gl.clear_color(0.1, 0.1, 0.12, 1.0);
+        gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+    }
+    let (Some((prog, vao)), Some(tex)) = (&*image, tex) else {
+        return;
+    };
+    prog.bind();
+    tex.bind(0);
+    prog.set_i32("u_image", 0);
+    prog.set_vec2("u_viewport", Vec2::new(w as f32, h as f32));
+    prog.set_vec2(
+        "u_image_size",
+        Vec2::new(tex.width as f32, tex.height as f32),
+    );
+    // SAFETY: as above.
+    unsafe {
+        gl.disable(glow::DEPTH_TEST);
+        gl.bind_vertex_array(Some(*vao));
+        gl.draw_arrays(glow::TRIANGLES, 0, 3);
+        gl.bind_vertex_array(None);
+    }
+}
+
+fn combo<T: PartialEq + Copy>(
+    ui: &mut egui::Ui,
+    id: &str,
+    value: &mut T,
+    options: &[(T, &str)],
+) -> bool {
+    let before = *value;
+    let shown = options.iter().find(|o| o.0 == *value).map_or("", |o| o.1);
+    egui::ComboBox::from_id_salt(id)
+        .width(220.0)
+        .selected_text(shown)
+        .show_ui(ui, |ui| {
+            for (v, name) in options {
+                ui.selectable_value(value, *v, *name);
+            }
+        });
+    before != *value
+}
+
+impl WindowApp for App {
+    fn title(&self) -> String {
+        "normal_map_generation".into()
+    }
+
+    fn panel(&mut self, ui: &mut egui::Ui, gl: &Context) {
+        ui.heading("Normal maps: from an image, from a mesh");
+        ui.weak(format!("GL: {}", gl.renderer));
+        ui.separator();
+        let sources: Vec<(usize, &str)> = SOURCES.iter().copied().enumerate().collect();
+        ui.label("Source");
+        self.dirty |= combo(ui, "source", &mut self.source, &sources);
+        if self.pair().is_none() {
+            ui.label("Gradient (task 1b)");
+            self.dirty |= combo(
+                ui,
+                "kernel",
+                &mut self.params.kernel,
+                &[
+                    (Kernel::Sobel, "Sobel / 8"),
+                    (Kernel::Central, "central differences"),
+                ],
+            );
+            ui.label("Border (task 1a)");
+            self.dirty |= combo(
+                ui,
+                "border",
+                &mut self.params.border,
+                &[
+                    (Border::Wrap, "wrap (tiling texture)"),
+                    (Border::Clamp, "clamp"),
+                ],
+            );
+            ui.label("Green channel (task 1c)");
+            self.dirty |= combo(
+                ui,
+                "convention",
+                &mut self.params.convention,
+                &[
+                    (Convention::OpenGl, "OpenGL: +Y up"),
+                    (Convention::DirectX, "DirectX: +Y down"),
+                ],
+            );
+            self.dirty |= ui
+                .add(
+                    egui::Slider::new(&mut self.params.strength, 0.0..=32.0)
+                        .text("strength (texels)"),
+                )
+                .drag_stopped();
+        } else {
+            let shows: Vec<(usize, &str)> = SHOWS.iter().copied().enumerate().collect();
+            ui.label("Show");
+            combo(ui, "show", &mut self.show, &shows);
+            ui.label("Map width");
+            self.dirty |= combo(
+                ui,
+                "size",
+                &mut self.map_size,
+                &[(256, "256 × 128"), (512, "512 × 256"), (1024, "1024 × 512")],
+            );
+            self.dirty |= ui
+                .add(egui::Slider::new(&mut self.cage, 0.0..=0.5).text("cage"))
+                .drag_stopped();
+            self.dirty |= ui
+                .add(egui::Slider::new(&mut self.dilation, 0..=16).text("dilation rounds"))
+                .drag_stopped();
+            ui.label("Drag to orbit, scroll to zoom.");
+        }
+        self.view.panel(ui);
+        if self.dirty {
+            self.dirty = false;
+            self.remake(gl);
+        }
+        ui.separator();
+        if self.notes.is_empty() {
+            ui.label("Every task is done.");
+        }
+        for n in &self.notes {
+            ui.colored_label(egui::Color32::from_rgb(230, 160, 60), n);
+        }
+    }
+
+    fn draw(&mut self, gl: &Context, (x, y, w, h): (i32, i32, i32, i32)) {
+        // SAFETY: plain GL state calls on the current context.
+        unsafe {
+            gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+            gl.viewport(0, 0, x + w, y + h);
+            gl.clear_color(0.1, 0.1, 0.12, 1.0);
+            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+        }
+        let three_d = self.pair().is_some() && self.show < 2;
+        let result = self.view.draw(gl, (x, y, w, h), |side| {
+            if !three_d {
+                let made = &self.made[side];
+                let tex = if self.show == 3 {
+                    made.object.as_ref()
+                } else {
+                    made.tangent.as_ref()
+                };
+                draw_flat(gl, &mut self.image, &mut self.notes, tex, (w, h));
+                return;
+            }
+            let Some(m) = &self.meshes else { return };
+            // SAFETY: plain GL state calls on the current context.
+            unsafe {
+                gl.viewport(0, 0, w, h);
+                gl.enable(glow::DEPTH_TEST);
+                gl.enable(glow::CULL_FACE);
+                gl.clear_color(0.0, 0.0, 0.0, 1.0);
+                gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+            }
+            let light = (Mat3::from_mat4(self.camera.view()) * super::render::light()).normalize();
+            let (prog, mesh, map) = match (self.show, &self.made[side].tangent) {
+                (0, Some(t)) => (&m.mapped, &m.low, Some(t)),
+                (0, None) => (&m.plain, &m.low, None),
+                _ => (&m.plain, &m.high, None),
+            };
+            nm::render::draw_mesh(
+                prog,
+                mesh,
+                Mat4::IDENTITY,
+                map,
+                Vec2::ONE,
+                &self.camera,
+                light,
+                w as f32 / h as f32,
+            );
+        });
+        if let Err(e) = result {
+            if !self.notes.contains(&e) {
+                self.notes.push(e);
+            }
+        }
+    }
+
+    fn camera(&mut self) -> Option<&mut OrbitCamera> {
+        Some(&mut self.camera)
+    }
+}
