@@ -141,6 +141,11 @@ pub fn build(submission: &Path, slot: &Path, target: &Path) -> Result<Built, Str
             } else {
                 ours.join(part)
             };
+            // A lab without GLSL tasks has no shaders/ folder.
+            if !from.is_dir() {
+                let _ = std::fs::remove_dir_all(dest.join(part));
+                continue;
+            }
             sync(&from, &dest.join(part)).map_err(io)?;
         }
     }

@@ -29,14 +29,22 @@ fn class_grading_writes_every_student_and_a_summary() {
         &root.join("tests/fixtures/submissions/rust_compile_error/exercises/normal_mapping"),
         &class.join("bob"),
     );
-    // Carol hands in the solution, renamed as an exercise.
+    // Carol hands in the solutions of both labs, renamed as exercises.
     copy_lab(&root.join("solutions/normal_mapping"), &class.join("carol"));
-    let lib = class.join("carol/exercises/normal_mapping/src/lib.rs");
-    let text = std::fs::read_to_string(&lib)
-        .unwrap()
-        .replace("pub struct Solution;", "pub struct Exercise;")
-        .replace("impl Tasks for Solution", "impl Tasks for Exercise");
-    std::fs::write(&lib, text).unwrap();
+    let nmg = class.join("carol/exercises/normal_map_generation/src/lib.rs");
+    std::fs::create_dir_all(nmg.parent().unwrap()).unwrap();
+    std::fs::copy(
+        root.join("solutions/normal_map_generation/src/lib.rs"),
+        &nmg,
+    )
+    .unwrap();
+    for lib in [class.join("carol/exercises/normal_mapping/src/lib.rs"), nmg] {
+        let text = std::fs::read_to_string(&lib)
+            .unwrap()
+            .replace("pub struct Solution;", "pub struct Exercise;")
+            .replace("impl Tasks for Solution", "impl Tasks for Exercise");
+        std::fs::write(&lib, text).unwrap();
+    }
     std::fs::create_dir_all(class.join("dave")).unwrap(); // an empty folder: not a submission
 
     let out = dir.join("out");
@@ -62,7 +70,7 @@ fn class_grading_writes_every_student_and_a_summary() {
     };
     assert_eq!(
         (score("alice"), score("bob"), score("carol"), score("dave")),
-        (0.0, 0.0, 17.0, 0.0),
+        (0.0, 0.0, 17.0 + 22.0, 0.0),
         "{csv}"
     );
     for who in ["alice", "bob", "carol"] {
@@ -72,6 +80,7 @@ fn class_grading_writes_every_student_and_a_summary() {
             "{who}"
         );
     }
+    assert!(!csv.contains(",-0"), "an empty sum printed as -0:\n{csv}");
     let dave = std::fs::read_to_string(out.join("dave/results.json")).unwrap();
     assert!(
         dave.contains("not graded") && dave.contains("exercises/"),

@@ -39,21 +39,34 @@ fn cli_list_names_all_eight_labs() {
     ] {
         assert!(out.contains(lab), "`labs list` lacks {lab}:\n{out}");
     }
-    assert_eq!(out.matches("not implemented yet").count(), 7, "{out}");
+    assert_eq!(out.matches("not implemented yet").count(), 6, "{out}");
+}
+
+/// `labs render LAB ARGS --out DIR`: the solution's scenes at 128×96 when
+/// `solution`, else the skeleton's `scene`. Returns success and standard error.
+fn render(lab: &str, dir: &Path, solution: bool, scene: &str) -> (bool, String) {
+    let dir = dir.to_str().unwrap();
+    let args: Vec<&str> = if solution {
+        vec![
+            "render",
+            lab,
+            "--solution",
+            "--size",
+            "128x96",
+            "--out",
+            dir,
+        ]
+    } else {
+        vec!["render", lab, "--scene", scene, "--out", dir]
+    };
+    let (ok, _, err) = labs(&args);
+    (ok, err)
 }
 
 #[test]
 fn cli_render_writes_pngs_and_names_the_renderer() {
     let dir = common::scratch("cli_render");
-    let (ok, _, err) = labs(&[
-        "render",
-        "normal_mapping",
-        "--solution",
-        "--size",
-        "128x96",
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
+    let (ok, err) = render("normal_mapping", &dir, true, "");
     assert!(ok, "{err}");
     let meta = results(&dir.join("render.json"));
     assert!(!meta["gl_renderer"].as_str().unwrap().is_empty());
@@ -64,15 +77,38 @@ fn cli_render_writes_pngs_and_names_the_renderer() {
         assert_eq!((img.width(), img.height()), (128, 96));
     }
     // The skeleton renders too, without a crash, and says what is missing.
-    let (ok, _, err) = labs(&[
-        "render",
-        "normal_mapping",
-        "--scene",
-        "uv_seam",
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
+    let (ok, err) = render("normal_mapping", &dir, false, "uv_seam");
     assert!(ok && err.contains("triangle_tangent"), "{err}");
+}
+
+#[test]
+fn cli_render_normal_map_generation_maps_and_bakes() {
+    let dir = common::scratch("cli_render_nmg");
+    let (ok, err) = render("normal_map_generation", &dir, true, "");
+    assert!(ok, "{err}");
+    let meta = results(&dir.join("render.json"));
+    let scenes = meta["scenes"].as_array().unwrap();
+    assert_eq!(scenes.len(), 7);
+    let size = |name: &str| {
+        let img =
+            image::open(dir.join(format!("normal_map_generation.{name}.solution.png"))).unwrap();
+        (img.width(), img.height())
+    };
+    assert_eq!(
+        size("brick_normals"),
+        (512, 512),
+        "the map at the image's size"
+    );
+    assert_eq!(size("bumpy_sphere_map"), (512, 256));
+    assert_eq!(size("bunny"), (128, 96));
+    // The bunny's misses are reported, with their count.
+    assert!(
+        err.contains("texels found no high-poly surface within the cage"),
+        "{err}"
+    );
+    // The skeleton renders without a crash and names the missing task.
+    let (ok, err) = render("normal_map_generation", &dir, false, "bumpy_sphere");
+    assert!(ok && err.contains("rasterize_uv"), "{err}");
 }
 
 #[test]
@@ -138,6 +174,7 @@ fn cli_grade_skeleton_scores_zero_and_names_each_task() {
     let (ok, stdout, err) = labs(&[
         "grade",
         "normal_mapping",
+        "normal_map_generation",
         "--out",
         dir.to_str().unwrap(),
         "--json",
@@ -147,6 +184,7 @@ fn cli_grade_skeleton_scores_zero_and_names_each_task() {
     let r = results(&json);
     assert_eq!(r["score"].as_f64().unwrap(), 0.0);
     let tests = r["tests"].as_array().unwrap();
+    assert_eq!(tests.len(), 14 + 15);
     for t in tests {
         let out = t["output"].as_str().unwrap();
         assert!(out.starts_with("not implemented"), "{}: {out}", t["name"]);
@@ -162,6 +200,14 @@ fn cli_grade_skeleton_scores_zero_and_names_each_task() {
         "encode_normal",
         "decode_normal",
         "shading_normal",
+        "height_at",
+        "gradient",
+        "tangent_normal",
+        "rasterize_uv",
+        "cast",
+        "hit_normal",
+        "to_tangent_space",
+        "dilate",
     ] {
         assert!(text.contains(task), "no message names {task}");
     }

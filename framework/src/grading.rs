@@ -165,8 +165,9 @@ pub struct Results {
 
 impl Results {
     pub fn new(tests: Vec<TestResult>, renderer: &str) -> Self {
-        let score = tests.iter().map(|t| t.score).sum();
-        let max: f64 = tests.iter().map(|t| t.max_score).sum();
+        // Folds from +0: an empty f64 sum is -0 ("-0 / -0 points").
+        let score = tests.iter().fold(0.0, |a, t| a + t.score);
+        let max = tests.iter().fold(0.0, |a, t| a + t.max_score);
         Self {
             score,
             tests,
@@ -175,7 +176,8 @@ impl Results {
     }
 
     pub fn max_score(&self) -> f64 {
-        self.tests.iter().map(|t| t.max_score).sum()
+        // A fold from +0: an empty f64 sum is -0, which a CSV would print as "-0".
+        self.tests.iter().fold(0.0, |a, t| a + t.max_score)
     }
 }
 
@@ -219,38 +221,6 @@ pub fn compare_vectors(
                 bad.len()
             ),
         ),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn records_keep_nan_through_json() {
-        let mut r = Record::default();
-        r.put("v", vec![1.0, f32::NAN, f32::INFINITY]);
-        let back: Record = serde_json::from_str(&serde_json::to_string(&r).unwrap()).unwrap();
-        let v = back.get("v");
-        assert_eq!(v[0], 1.0);
-        assert!(v[1].is_nan() && v[2].is_nan(), "{v:?}");
-    }
-
-    #[test]
-    fn compare_vectors_counts_and_names_the_first_mismatch() {
-        let (ok, msg) = compare_vectors(
-            &[0.0, 0.0, 1.0, 1.0],
-            &[0.0, 0.5, 1.0, f32::NAN],
-            2,
-            1e-3,
-            "x",
-        );
-        assert!(!ok);
-        assert!(
-            msg.starts_with("x: 2 of 2 cases differ; first, case 0"),
-            "{msg}"
-        );
-        assert!(compare_vectors(&[1.0, 2.0], &[1.0, 2.0], 2, 0.0, "x").0);
     }
 }
 
@@ -383,4 +353,36 @@ pub fn grade_in_process(
         ));
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn records_keep_nan_through_json() {
+        let mut r = Record::default();
+        r.put("v", vec![1.0, f32::NAN, f32::INFINITY]);
+        let back: Record = serde_json::from_str(&serde_json::to_string(&r).unwrap()).unwrap();
+        let v = back.get("v");
+        assert_eq!(v[0], 1.0);
+        assert!(v[1].is_nan() && v[2].is_nan(), "{v:?}");
+    }
+
+    #[test]
+    fn compare_vectors_counts_and_names_the_first_mismatch() {
+        let (ok, msg) = compare_vectors(
+            &[0.0, 0.0, 1.0, 1.0],
+            &[0.0, 0.5, 1.0, f32::NAN],
+            2,
+            1e-3,
+            "x",
+        );
+        assert!(!ok);
+        assert!(
+            msg.starts_with("x: 2 of 2 cases differ; first, case 0"),
+            "{msg}"
+        );
+        assert!(compare_vectors(&[1.0, 2.0], &[1.0, 2.0], 2, 0.0, "x").0);
+    }
 }

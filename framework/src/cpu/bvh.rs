@@ -158,8 +158,8 @@ impl Bvh {
     /// The SAH-cheapest of the bin boundaries on the three axes, if cheaper than a leaf.
     fn best_split(&self, tris: &[u32], centroids: &[Vec3], cb: &Aabb) -> Option<(usize, f32)> {
         let mut best: Option<(f32, usize, f32)> = None;
-        for axis in 0..3 {
-            let (lo, hi) = (cb.min[axis], cb.max[axis]);
+        let bounds = cb.min.to_array().into_iter().zip(cb.max.to_array());
+        for (axis, (lo, hi)) in bounds.enumerate() {
             if hi - lo <= f32::EPSILON * hi.abs().max(lo.abs()) {
                 continue;
             }
