@@ -177,6 +177,9 @@ fn nmg_threads_do_not_change_results() {
     let one = height::normal_map(&Solution, &f, &p, 1).unwrap();
     assert_eq!(one, height::normal_map(&Solution, &f, &p, 2).unwrap());
     assert_eq!(one, height::normal_map(&Solution, &f, &p, 7).unwrap());
+    // The banded 8-bit path encodes exactly what the float path computes.
+    let rgba8 = height::normal_map_rgba8(&Solution, &f, &p, 2).unwrap();
+    assert!(rgba8 == height::to_rgba8(&one, f.width, f.height));
     let pair = meshes::pair("bunny").unwrap();
     let low = probes::with_tangents(pair.low.clone(), &Frames);
     let bvh = Bvh::new(&pair.high);

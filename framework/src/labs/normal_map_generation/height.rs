@@ -140,10 +140,11 @@ pub fn normal_map_rgba8(
 
 /// A unit normal as RGBA8: `[-1,1] -> [0,1] -> 0..=255`, rounded (slide "Stockage").
 /// `floor(c + ½)` is `round(c)` for `c >= 0` and, unlike `f32::round` without
-/// SSE4.1, compiles to no call: the encoding is a third of the map's time otherwise.
+/// SSE4.1, compiles to no call: the encoding was a third of the map's time.
 pub fn encode(n: Vec3) -> [u8; 4] {
-    let c = ((n * 0.5 + 0.5) * 255.0).clamp(Vec3::ZERO, Vec3::splat(255.0)) + 0.5;
-    [c.x as u8, c.y as u8, c.z as u8, 255]
+    // (v + 1) / 2 · 255 + ½, clamped to the byte's range before the cast.
+    let q = |v: f32| (v * 127.5 + 128.0).clamp(0.0, 255.0) as u8;
+    [q(n.x), q(n.y), q(n.z), 255]
 }
 
 /// Unit normals to RGBA8, `[-1,1] -> [0,1] -> 0..=255` rounded (slide "Stockage"),
