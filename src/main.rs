@@ -5,6 +5,7 @@ mod grade_cli;
 mod gradescope;
 mod registry;
 mod submission;
+mod tools;
 mod worker;
 
 use clap::{Parser, Subcommand};
@@ -67,6 +68,10 @@ enum Cmd {
         #[arg(long, default_value = "out/bench")]
         out: PathBuf,
     },
+    /// normal_map_generation: a tangent-space normal map from a height image (your tasks 1a-1d, or the solution's).
+    NormalMap(tools::NormalMapArgs),
+    /// normal_map_generation: bakes a high-poly mesh's normals onto a low-poly mesh's UVs (tasks 2-3).
+    Bake(tools::BakeArgs),
     /// Internal: runs one probe of student or solution code in its own process.
     #[command(hide = true)]
     Worker {
@@ -79,7 +84,7 @@ enum Cmd {
     },
 }
 
-fn parse_size(s: &str) -> Result<(u32, u32), String> {
+pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) = s
         .split_once(['x', 'X'])
         .ok_or_else(|| format!("`{s}` is not WIDTHxHEIGHT, e.g. 512x512"))?;
@@ -93,7 +98,7 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     Ok((p(w)?, p(h)?))
 }
 
-fn side(solution: bool) -> Side {
+pub fn side(solution: bool) -> Side {
     if solution {
         Side::Solution
     } else {
@@ -129,6 +134,8 @@ fn main() -> ExitCode {
         Some(Cmd::Bench { lab, out }) => {
             registry::lab(&lab).and_then(|l| registry::bench(l.name, &out))
         }
+        Some(Cmd::NormalMap(args)) => tools::normal_map(&args),
+        Some(Cmd::Bake(args)) => tools::bake(&args),
         Some(Cmd::Worker {
             lab,
             probe,

@@ -30,14 +30,14 @@ impl Side {
     }
 }
 
-fn normal_mapping(side: Side) -> &'static dyn nm::Tasks {
+pub fn normal_mapping(side: Side) -> &'static dyn nm::Tasks {
     match side {
         Side::Exercise => &normal_mapping_exercise::Exercise,
         Side::Solution => &normal_mapping_solution::Solution,
     }
 }
 
-fn normal_map_generation(side: Side) -> &'static dyn nmg::Tasks {
+pub fn normal_map_generation(side: Side) -> &'static dyn nmg::Tasks {
     match side {
         Side::Exercise => &normal_map_generation_exercise::Exercise,
         Side::Solution => &normal_map_generation_solution::Solution,

@@ -220,3 +220,151 @@ fn cli_grade_skeleton_scores_zero_and_names_each_task() {
         "table lines wider than 80 columns: {wide:?}"
     );
 }
+
+/// Writes a mesh as OBJ with `vt` and `vn` (one index for all three, as loaded).
+fn write_obj(mesh: &framework::geometry::MeshData, path: &Path, uvs: bool) {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    for p in &mesh.positions {
+        let _ = writeln!(s, "v {} {} {}", p.x, p.y, p.z);
+    }
+    for n in &mesh.normals {
+        let _ = writeln!(s, "vn {} {} {}", n.x, n.y, n.z);
+    }
+    if uvs {
+        for t in &mesh.uvs {
+            let _ = writeln!(s, "vt {} {}", t.x, t.y);
+        }
+    }
+    for t in &mesh.indices {
+        let c = t.map(|i| i + 1);
+        if uvs {
+            let _ = writeln!(s, "f {0}/{0}/{0} {1}/{1}/{1} {2}/{2}/{2}", c[0], c[1], c[2]);
+        } else {
+            let _ = writeln!(s, "f {0}//{0} {1}//{1} {2}//{2}", c[0], c[1], c[2]);
+        }
+    }
+    std::fs::write(path, s).unwrap();
+}
+
+#[test]
+fn cli_normal_map_and_bake_work_on_user_files() {
+    use framework::labs::normal_map_generation::meshes::BumpySphere;
+    let dir = common::scratch("cli_tools");
+    let d = |f: &str| dir.join(f).to_str().unwrap().to_string();
+    // A colour height image: converted, with a warning that counts.
+    let rgb = image::RgbImage::from_fn(40, 30, |x, y| {
+        image::Rgb([(x * 6) as u8, (y * 8) as u8, 90])
+    });
+    rgb.save(dir.join("colour.png")).unwrap();
+    let (ok, out, err) = labs(&[
+        "normal-map",
+        &d("colour.png"),
+        "--out",
+        &d("n/colour_n.png"),
+        "--solution",
+        "--directx",
+    ]);
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("colour_n.png") && err.contains("of 1200 pixels are not grey"),
+        "{err}"
+    );
+    let img = image::open(dir.join("n/colour_n.png")).unwrap();
+    assert_eq!((img.width(), img.height()), (40, 30));
+    for args in [
+        vec!["normal-map", "/nonexistent.png", "--out", "/tmp/x.png"],
+        vec!["normal-map", "Cargo.toml", "--out", "/tmp/x.png"],
+        vec![
+            "normal-map",
+            &d("colour.png"),
+            "--out",
+            "/tmp/x.png",
+            "--kernel",
+            "prewitt",
+        ],
+        vec![
+            "normal-map",
+            &d("colour.png"),
+            "--out",
+            "/tmp/x.png",
+            "--strength",
+            "-1",
+        ],
+    ] {
+        let (ok, _, err) = labs(&args);
+        assert!(
+            !ok && err.contains("error") && !err.contains("panicked"),
+            "{args:?}: {err}"
+        );
+    }
+    // The bake, from files.
+    write_obj(
+        &framework::geometry::uv_sphere(32, 16),
+        &dir.join("low.obj"),
+        true,
+    );
+    write_obj(
+        &BumpySphere::default().mesh(128, 64),
+        &dir.join("high.obj"),
+        false,
+    );
+    let (ok, _, err) = labs(&[
+        "bake",
+        &d("low.obj"),
+        &d("high.obj"),
+        "--out",
+        &d("baked"),
+        "--size",
+        "64x32",
+        "--solution",
+    ]);
+    assert!(ok && !err.contains("warning"), "{err}");
+    for f in ["tangent.png", "object.png"] {
+        let img = image::open(dir.join("baked").join(f)).unwrap();
+        assert_eq!((img.width(), img.height()), (64, 32), "{f}");
+    }
+    // A cage too short: the misses are counted. The high-poly as low-poly: no UVs.
+    let (ok, _, err) = labs(&[
+        "bake",
+        &d("low.obj"),
+        &d("high.obj"),
+        "--out",
+        &d("baked2"),
+        "--size",
+        "64x32",
+        "--cage",
+        "0.001",
+        "--solution",
+    ]);
+    assert!(
+        ok && err.contains("texels found no high-poly surface within the cage"),
+        "{err}"
+    );
+    let (ok, _, err) = labs(&[
+        "bake",
+        &d("high.obj"),
+        &d("high.obj"),
+        "--out",
+        &d("baked3"),
+        "--solution",
+    ]);
+    assert!(
+        !ok && err.contains("high.obj") && err.contains("no texture coordinates"),
+        "{err}"
+    );
+    // The skeleton: not implemented, named, no panic trace.
+    let (ok, _, err) = labs(&[
+        "bake",
+        &d("low.obj"),
+        &d("high.obj"),
+        "--out",
+        &d("baked4"),
+        "--size",
+        "16x8",
+    ]);
+    assert!(
+        !ok && err.contains("not implemented: task 2a") && !err.contains("panicked"),
+        "{err}"
+    );
+}

@@ -8,7 +8,7 @@ use std::time::Instant;
 
 pub struct Progress {
     what: String,
-    total: usize,
+    total: AtomicUsize,
     done: AtomicUsize,
     /// The last percentage drawn, so that a million small steps draw a hundred times.
     drawn: Mutex<Option<usize>>,
@@ -20,7 +20,7 @@ impl Progress {
     pub fn new(what: &str, total: usize) -> Self {
         Self {
             what: what.to_string(),
-            total: total.max(1),
+            total: AtomicUsize::new(total.max(1)),
             done: AtomicUsize::new(0),
             drawn: Mutex::new(None),
             tty: std::io::stderr().is_terminal(),
@@ -34,9 +34,10 @@ impl Progress {
         if !self.tty {
             return;
         }
-        let percent = done * 100 / self.total;
+        let total = self.total.load(Ordering::Relaxed);
+        let percent = (done * 100 / total).min(100);
         let mut drawn = self.drawn.lock().unwrap_or_else(|e| e.into_inner());
-        if *drawn == Some(percent) && done < self.total {
+        if *drawn == Some(percent) && done < total {
             return;
         }
         *drawn = Some(percent);
@@ -47,6 +48,11 @@ impl Progress {
             self.start.elapsed().as_secs_f64()
         );
         let _ = std::io::stderr().flush();
+    }
+
+    /// The number of steps, once it is known (a bake knows it after rasterising).
+    pub fn set_total(&self, total: usize) {
+        self.total.store(total.max(1), Ordering::Relaxed);
     }
 
     pub fn finish(&self) {

@@ -102,6 +102,9 @@ pub fn bake(
     };
     let samples = rasterize(tasks, low, s, &mut out)?;
     out.texels = samples.len();
+    if let Some(p) = progress {
+        p.set_total(samples.len());
+    }
     let mut results = vec![Texel::default(); samples.len()];
     let chunk = samples.len().div_ceil(s.threads.max(1) * 16).max(1);
     let work = samples.chunks(chunk).zip(results.chunks_mut(chunk));
