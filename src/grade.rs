@@ -292,6 +292,20 @@ pub fn table(results: &Results) -> String {
     let mut out = String::new();
     let rule = "-".repeat(80);
     let mut lab = "";
+    // The name column fits the longest name, up to 44 columns.
+    let width = results
+        .tests
+        .iter()
+        .map(|t| {
+            t.name
+                .split_once('.')
+                .map_or(&t.name[..], |n| n.1)
+                .chars()
+                .count()
+        })
+        .max()
+        .unwrap_or(0)
+        .clamp(32, 44);
     for t in &results.tests {
         let (l, name) = t.name.split_once('.').unwrap_or(("", &t.name));
         if l != lab {
@@ -299,14 +313,14 @@ pub fn table(results: &Results) -> String {
             let _ = writeln!(out, "{rule}\n{lab}");
         }
         let msg = t.output.lines().next().unwrap_or("");
-        let room = 80 - 2 - 32 - 1 - 7 - 2;
+        let room = 80 - 2 - width - 1 - 7 - 2;
         let msg: String = if msg.chars().count() > room {
             msg.chars().take(room - 1).chain(['…']).collect()
         } else {
             msg.into()
         };
         let score = format!("{}/{}", fmt(t.score), fmt(t.max_score));
-        let _ = writeln!(out, "  {name:<32} {score:>7}  {msg}");
+        let _ = writeln!(out, "  {name:<width$} {score:>7}  {msg}");
     }
     let _ = writeln!(out, "{rule}\n{}", results.output);
     out

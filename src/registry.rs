@@ -4,6 +4,7 @@
 use framework::grading::{Failure, Outcome, Record, TestResult};
 use framework::labs::normal_map_generation as nmg;
 use framework::labs::normal_mapping as nm;
+use framework::labs::planar_mirror as pm;
 use framework::Context;
 use std::path::Path;
 
@@ -44,6 +45,13 @@ pub fn normal_map_generation(side: Side) -> &'static dyn nmg::Tasks {
     }
 }
 
+pub fn planar_mirror(side: Side) -> &'static dyn pm::Tasks {
+    match side {
+        Side::Exercise => &planar_mirror_exercise::Exercise,
+        Side::Solution => &planar_mirror_solution::Solution,
+    }
+}
+
 /// The lab's info, or a message listing the labs.
 pub fn lab(name: &str) -> Result<&'static framework::labs::LabInfo, String> {
     match framework::labs::find(name) {
@@ -71,6 +79,7 @@ pub fn scenes(lab: &str) -> &'static [&'static str] {
     match lab {
         "normal_mapping" => &nm::render::SCENES,
         "normal_map_generation" => &nmg::render::SCENES,
+        "planar_mirror" => &pm::scene::SCENES,
         _ => &[],
     }
 }
@@ -114,6 +123,7 @@ pub fn render(
             scene,
             size,
         ),
+        "planar_mirror" => pm::render(gl, planar_mirror(side), scene, size),
         _ => Err(format!("lab {lab} cannot render")),
     }
 }
@@ -122,6 +132,7 @@ pub fn probes(lab: &str) -> Vec<String> {
     match lab {
         "normal_mapping" => nm::probes::names(),
         "normal_map_generation" => nmg::probes::names(),
+        "planar_mirror" => pm::probes::names(),
         _ => vec![],
     }
 }
@@ -130,6 +141,7 @@ pub fn probe_needs_gl(lab: &str, probe: &str) -> bool {
     match lab {
         "normal_mapping" => nm::probes::needs_gl(probe),
         "normal_map_generation" => nmg::probes::needs_gl(probe),
+        "planar_mirror" => pm::probes::needs_gl(probe),
         _ => false,
     }
 }
@@ -163,6 +175,20 @@ pub fn run_probe(
             gl,
             dir,
         ),
+        "planar_mirror" if planar_mirror(side).glsl_dir() != expected => {
+            Err(Failure::Error(format!(
+                "glsl_dir() must return {} (the line given in the skeleton); it returns {}",
+                expected.display(),
+                planar_mirror(side).glsl_dir().display()
+            )))
+        }
+        "planar_mirror" => pm::probes::run(
+            probe,
+            planar_mirror(side),
+            planar_mirror(Side::Solution),
+            gl,
+            dir,
+        ),
         "normal_map_generation" => nmg::probes::run(
             probe,
             normal_map_generation(side),
@@ -179,6 +205,7 @@ pub fn tests_of(lab: &str, probe: &str) -> Vec<(String, f64)> {
     match lab {
         "normal_mapping" => nm::grade::tests_of(probe),
         "normal_map_generation" => nmg::grade::tests_of(probe),
+        "planar_mirror" => pm::grade::tests_of(probe),
         _ => vec![],
     }
 }
@@ -194,6 +221,7 @@ pub fn grade_probe(
     match lab {
         "normal_mapping" => nm::grade::grade(probe, reference, student, out),
         "normal_map_generation" => nmg::grade::grade(probe, reference, student, out),
+        "planar_mirror" => pm::grade::grade(probe, reference, student, out),
         _ => vec![],
     }
 }

@@ -127,8 +127,21 @@ impl Framebuffer {
         px
     }
 
+    /// The stencil buffer, one byte a pixel, rows flipped to top-down (as
+    /// [`Self::read_rgba8`]): `glReadPixels(GL_STENCIL_INDEX, GL_UNSIGNED_BYTE)`.
+    pub fn read_stencil(&self) -> image::GrayImage {
+        let mut px = vec![0u8; (self.width * self.height) as usize];
+        self.read_format(glow::STENCIL_INDEX, glow::UNSIGNED_BYTE, &mut px);
+        let img = image::GrayImage::from_raw(self.width, self.height, px).expect("size matches");
+        image::imageops::flip_vertical(&img)
+    }
+
     fn read(&self, ty: u32, out: &mut [u8]) {
-        // SAFETY: `out` holds width*height*4 components of `ty`.
+        self.read_format(glow::RGBA, ty, out)
+    }
+
+    fn read_format(&self, format: u32, ty: u32, out: &mut [u8]) {
+        // SAFETY: `out` holds width*height pixels of `format` in `ty`.
         unsafe {
             self.gl
                 .bind_framebuffer(glow::READ_FRAMEBUFFER, Some(self.fbo));
@@ -138,7 +151,7 @@ impl Framebuffer {
                 0,
                 self.width as i32,
                 self.height as i32,
-                glow::RGBA,
+                format,
                 ty,
                 glow::PixelPackData::Slice(Some(out)),
             );

@@ -124,6 +124,19 @@ impl Program {
         }
     }
 
+    pub fn set_vec4(&self, name: &str, v: glam::Vec4) {
+        // SAFETY: as above.
+        unsafe {
+            self.gl
+                .uniform_4_f32(self.location(name).as_ref(), v.x, v.y, v.z, v.w)
+        }
+    }
+
+    pub fn set_f32(&self, name: &str, v: f32) {
+        // SAFETY: as above.
+        unsafe { self.gl.uniform_1_f32(self.location(name).as_ref(), v) }
+    }
+
     pub fn set_i32(&self, name: &str, v: i32) {
         // SAFETY: as above.
         unsafe { self.gl.uniform_1_i32(self.location(name).as_ref(), v) }

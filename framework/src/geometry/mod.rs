@@ -1,8 +1,10 @@
 //! CPU meshes: indexed triangles with positions, normals and texture coordinates.
 
+mod clip;
 mod obj;
 mod procedural;
 
+pub use clip::clip_by_plane;
 pub use obj::{load_obj, smooth_normals};
 pub use procedural::{cube, mirrored_sphere, plane, radial_sphere, torus, uv_sphere};
 

@@ -4,6 +4,7 @@
 
 pub mod normal_map_generation;
 pub mod normal_mapping;
+pub mod planar_mirror;
 
 /// A lab as the CLI lists it.
 #[derive(Debug, Clone, Copy)]
@@ -39,7 +40,7 @@ pub const ALL: [LabInfo; 8] = [
         name: "planar_mirror",
         title: "Planar mirrors: stencil buffer and clip planes",
         slides: "Réflexions planaires … Plans de clipping",
-        implemented: false,
+        implemented: true,
     },
     LabInfo {
         name: "environment_mapping",

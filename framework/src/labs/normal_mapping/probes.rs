@@ -3,13 +3,10 @@
 //! compares the records.
 
 use super::{render, Tasks, WithGlsl};
-use crate::core::shader::ShaderSpec;
-use crate::core::{Framebuffer, Program, Texture2d};
 use crate::grading::{Failure, Record};
 use crate::rng::Rng;
 use crate::Context;
 use glam::{Vec2, Vec3};
-use glow::HasContext;
 use std::path::Path;
 
 /// Image size of the scene probes: small enough for llvmpipe, large enough for FLIP.
@@ -297,73 +294,14 @@ pub fn shading_cases() -> Vec<(Vec3, glam::Vec4, Vec3)> {
         .collect()
 }
 
-/// A 64×64 table probe: `frag` (which includes the side's `tasks.glsl`) runs once
-/// per texel over RGBA32F input tables, into an RGBA32F framebuffer read back as xyz.
-fn table_probe(
-    gl: &Context,
-    side: &dyn Tasks,
-    frag: &str,
-    task: &str,
-    inputs: &[(&str, Vec<f32>)],
-    setup: impl Fn(&Program),
-) -> Result<Vec<f32>, Failure> {
-    let dir = crate::assets::shader_dir();
-    let spec = ShaderSpec {
-        stages: &[
-            (glow::VERTEX_SHADER, dir.join("common/fullscreen.vert")),
-            (glow::FRAGMENT_SHADER, dir.join(frag)),
-        ],
-        defines: &[],
-        search: &[side.glsl_dir(), dir.clone()],
-    };
-    let prog = Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))?;
-    if !prog.todos.is_empty() {
-        let list = crate::core::preprocess::list_todos(&prog.todos);
-        return Err(Failure::NotImplemented(format!(
-            "{task} uses code still marked `#pragma labs_todo`: {}",
-            list
-        )));
-    }
-    let e = |e: crate::Error| Failure::Error(e.0);
-    let fb = Framebuffer::new(gl, 64, 64, true).map_err(e)?;
-    fb.bind();
-    prog.bind();
-    setup(&prog);
-    // All created before any is bound: creating or configuring a texture binds it
-    // to the active unit.
-    let textures = inputs
-        .iter()
-        .map(|(_, data)| Texture2d::from_rgba32f(gl, 64, 64, data).map_err(e))
-        .collect::<Result<Vec<_>, _>>()?;
-    for tex in &textures {
-        tex.set_nearest();
-    }
-    for (unit, ((name, _), tex)) in inputs.iter().zip(&textures).enumerate() {
-        tex.bind(unit as u32);
-        prog.set_i32(name, unit as i32);
-    }
-    // SAFETY: a VAO must be bound in core profile, even with no attributes.
-    unsafe {
-        let vao = gl.create_vertex_array().map_err(Failure::Error)?;
-        gl.bind_vertex_array(Some(vao));
-        gl.disable(glow::DEPTH_TEST);
-        gl.disable(glow::CULL_FACE);
-        gl.draw_arrays(glow::TRIANGLES, 0, 3);
-        gl.delete_vertex_array(vao);
-    }
-    // Texel (x, y) of the inputs is fragment (x, y): index y * 64 + x in both.
-    let px = fb.read_rgba32f();
-    Ok(px.chunks(4).flat_map(|c| [c[0], c[1], c[2]]).collect())
-}
-
 fn decode_probe(gl: &Context, side: &dyn Tasks) -> Result<Vec<f32>, Failure> {
     let codes: Vec<f32> = decode_codes()
         .iter()
         .flat_map(|c| [c[0], c[1], c[2], 255].map(|v| f32::from(v) / 255.0))
         .collect();
-    table_probe(
+    crate::core::table::table_probe(
         gl,
-        side,
+        side.glsl_dir(),
         "normal_mapping/decode_probe.frag",
         "decode_normal",
         &[("u_codes", codes)],
@@ -382,9 +320,9 @@ fn shading_probe(gl: &Context, side: &dyn Tasks) -> Result<Vec<f32>, Failure> {
         .iter()
         .flat_map(|(_, _, c)| c.extend(1.0).to_array())
         .collect();
-    table_probe(
+    crate::core::table::table_probe(
         gl,
-        side,
+        side.glsl_dir(),
         "normal_mapping/shading_probe.frag",
         "shading_normal",
         &[("u_n", n), ("u_t", t), ("u_texel", texel)],

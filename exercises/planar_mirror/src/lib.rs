@@ -1,0 +1,49 @@
+//! Lab `planar_mirror`: your tasks. Read `docs/labs/planar_mirror.md` first.
+//! Replace each `todo!()`; `labs grade planar_mirror` tells you how you are doing,
+//! `labs run planar_mirror` shows the result (and the reference, and their difference).
+
+#![allow(unused_variables, unused_imports)]
+
+use framework::glam::{Mat4, Vec3, Vec4};
+use framework::glow::{self, HasContext};
+use framework::labs::planar_mirror::{Passes, Tasks};
+use framework::Context;
+use std::path::PathBuf;
+
+pub struct Exercise;
+
+impl Tasks for Exercise {
+    /// Task 1a. Slide "Réflexions planaires – miroir": `M = F⁻¹ S(1, -1, 1) F`,
+    /// `F = R(n, (0, 1, 0)) T(-p)`. Return `None` where the rotation is not unique.
+    fn reflection_by_frame(&self, n: Vec3, p: Vec3) -> Option<Mat4> {
+        todo!("task 1a, reflection_by_frame")
+    }
+
+    /// Task 1b. The same reflection in one step: `I - 2 n nᵀ`, translation `2 (p·n) n`.
+    fn reflection_direct(&self, n: Vec3, p: Vec3) -> Mat4 {
+        todo!("task 1b, reflection_direct")
+    }
+
+    /// Task 3a. "Concaténer M avec la matrice de vue".
+    fn reflected_view(&self, view: Mat4, m: Mat4) -> Mat4 {
+        todo!("task 3a, reflected_view")
+    }
+
+    /// Task 3b. The mirror's plane as `(a, b, c, d)`, positive on the side it reflects.
+    fn clip_plane(&self, n: Vec3, p: Vec3) -> Vec4 {
+        todo!("task 3b, clip_plane")
+    }
+
+    /// Task 2. Slide "Exemple du miroir", call for call, around the scaffold's
+    /// passes: `passes.mirror_polygon()`, `passes.reflected_scene()`,
+    /// `passes.mirror_surface()`, `passes.scene()`. GL calls are `unsafe` in glow:
+    /// `unsafe { gl.stencil_func(glow::ALWAYS, 1, 255) }`.
+    fn draw_with_mirror(&self, gl: &Context, passes: &mut dyn Passes) {
+        todo!("task 2, draw_with_mirror")
+    }
+
+    /// Where your `tasks.glsl` is (task 3c). Leave as is.
+    fn glsl_dir(&self) -> PathBuf {
+        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders"))
+    }
+}

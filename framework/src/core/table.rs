@@ -1,0 +1,68 @@
+//! GLSL functions run as tables: one fragment per input, the inputs and the
+//! outputs in float textures, so that a GLSL task is graded like a Rust one.
+
+use crate::core::shader::ShaderSpec;
+use crate::core::{Framebuffer, Program, Texture2d};
+use crate::grading::Failure;
+use crate::Context;
+use glow::HasContext;
+
+/// A 64×64 table probe: `frag` (which includes the `tasks.glsl` of `glsl_dir`)
+/// runs once per texel over RGBA32F input tables, into an RGBA32F framebuffer read
+/// back as xyz. `task` names the GLSL task in messages.
+pub fn table_probe(
+    gl: &Context,
+    glsl_dir: std::path::PathBuf,
+    frag: &str,
+    task: &str,
+    inputs: &[(&str, Vec<f32>)],
+    setup: impl Fn(&Program),
+) -> Result<Vec<f32>, Failure> {
+    let dir = crate::assets::shader_dir();
+    let spec = ShaderSpec {
+        stages: &[
+            (glow::VERTEX_SHADER, dir.join("common/fullscreen.vert")),
+            (glow::FRAGMENT_SHADER, dir.join(frag)),
+        ],
+        defines: &[],
+        search: &[glsl_dir, dir.clone()],
+    };
+    let prog = Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))?;
+    if !prog.todos.is_empty() {
+        let list = crate::core::preprocess::list_todos(&prog.todos);
+        return Err(Failure::NotImplemented(format!(
+            "{task} uses code still marked `#pragma labs_todo`: {}",
+            list
+        )));
+    }
+    let e = |e: crate::Error| Failure::Error(e.0);
+    let fb = Framebuffer::new(gl, 64, 64, true).map_err(e)?;
+    fb.bind();
+    prog.bind();
+    setup(&prog);
+    // All created before any is bound: creating or configuring a texture binds it
+    // to the active unit.
+    let textures = inputs
+        .iter()
+        .map(|(_, data)| Texture2d::from_rgba32f(gl, 64, 64, data).map_err(e))
+        .collect::<Result<Vec<_>, _>>()?;
+    for tex in &textures {
+        tex.set_nearest();
+    }
+    for (unit, ((name, _), tex)) in inputs.iter().zip(&textures).enumerate() {
+        tex.bind(unit as u32);
+        prog.set_i32(name, unit as i32);
+    }
+    // SAFETY: a VAO must be bound in core profile, even with no attributes.
+    unsafe {
+        let vao = gl.create_vertex_array().map_err(Failure::Error)?;
+        gl.bind_vertex_array(Some(vao));
+        gl.disable(glow::DEPTH_TEST);
+        gl.disable(glow::CULL_FACE);
+        gl.draw_arrays(glow::TRIANGLES, 0, 3);
+        gl.delete_vertex_array(vao);
+    }
+    // Texel (x, y) of the inputs is fragment (x, y): index y * 64 + x in both.
+    let px = fb.read_rgba32f();
+    Ok(px.chunks(4).flat_map(|c| [c[0], c[1], c[2]]).collect())
+}

@@ -1,0 +1,1 @@
+//! `labs run planar_mirror`.

@@ -1,0 +1,1 @@
+//! `labs bench planar_mirror`.

@@ -1,0 +1,315 @@
+//! The planar_mirror lab's tests: the matrices against their invariants and the
+//! framework's own Householder form; the stencil buffer read back against the
+//! mirror's coverage; flat-coloured probes for what leaks where; the frames
+//! against the solution's and against the CPU-mirrored reference.
+
+use super::passes::{PROBE_BEHIND, PROBE_REFLECTED};
+use super::{probes, reference};
+use crate::grading::{
+    compare_vectors, grade_with, image_test, Failure, Outcome, TestResult, Verdict,
+};
+use glam::{Mat4, Vec3, Vec4};
+use std::path::Path;
+
+/// Matrix tolerances. Entries are below 4 (|p| <= √3, the translation is
+/// 2 (p·n) n): f32 rounding of the products leaves a few 1e-7; 2e-6 is ten ulps
+/// of the largest entry. The frame form is worse near `n = -Y`: its rotation must
+/// take `n` to +Y exactly, and is built from the axis `n × y`, whose length
+/// `sin θ` goes to 0 there; its error grows as `1 / sin θ`, and so does its
+/// tolerance (the direct form keeps [`MATRIX_TOL`] everywhere).
+pub const MATRIX_TOL: f32 = 2e-6;
+
+/// The frame form's tolerance for the unit normal `n`.
+pub fn frame_tolerance(n: Vec3) -> f32 {
+    MATRIX_TOL / n.cross(Vec3::Y).length().max(1e-3)
+}
+
+pub const FLIP_MEAN_MAX: f32 = 0.004;
+pub const FLIP_P99_MAX: f32 = 0.05;
+/// Against the CPU-mirrored reference: the same triangles, cut by the plane on the
+/// CPU instead of by the clip distance on the GPU, and the tint blended in f32
+/// instead of by the blend unit: a few pixels along the cut and one 8-bit level
+/// over the mirror. The solution measures FLIP means of 0.002-0.005 and a 99th
+/// percentile of 0.039 on the three scenes; the bounds are twice and more.
+pub const CPU_FLIP_MEAN_MAX: f32 = 0.01;
+pub const CPU_FLIP_P99_MAX: f32 = 0.1;
+
+pub fn tests_of(probe: &str) -> Vec<(String, f64)> {
+    let name = |n: &str, w: f64| (format!("planar_mirror.{n}"), w);
+    match probe {
+        "reflection" => vec![name("matrix.by_frame", 2.0), name("matrix.direct", 2.0)],
+        "reflected_view" => vec![name("matrix.reflected_view", 1.0)],
+        "clip_plane" => vec![name("clip.plane", 1.0)],
+        "clip_distance" => vec![name("clip.distance", 1.0)],
+        p => match p.split_once('.') {
+            Some(("stencil", s)) => vec![
+                name(&format!("stencil.mask_only_mirror.{s}"), 2.0),
+                name(&format!("stencil.no_leak.{s}"), 1.0),
+                name(&format!("clip.wall_not_reflected.{s}"), 1.0),
+            ],
+            Some(("image", s)) => {
+                let mut v = vec![name(&format!("image.{s}"), 1.0)];
+                if probes::MIRROR_SCENES.contains(&s) {
+                    v.push(name(&format!("image.cpu_reference.{s}"), 1.0));
+                }
+                if s == "front" {
+                    v.push(name("state.restored", 1.0));
+                }
+                v
+            }
+            _ => vec![],
+        },
+    }
+}
+
+pub fn grade(
+    probe: &str,
+    reference: Result<&Outcome, &Failure>,
+    student: Result<&Outcome, &Failure>,
+    out: &Path,
+) -> Vec<TestResult> {
+    grade_with(&tests_of(probe), reference, student, |r, s| match probe {
+        "reflection" => reflection(s),
+        "reflected_view" => vec![reflected_view(s)],
+        "clip_plane" => vec![clip_plane(s)],
+        "clip_distance" => vec![clip_distance(s)],
+        p => match p.split_once('.') {
+            Some(("stencil", scene)) => stencil(scene, s),
+            Some(("image", scene)) => images(scene, r, s, out),
+            _ => vec![],
+        },
+    })
+}
+
+fn mat(c: &[f32]) -> Mat4 {
+    Mat4::from_cols_slice(&c[..16])
+}
+
+/// How `m` fails to be the reflection about the plane `(n, p)`, if it does.
+fn reflection_problem(m: Mat4, n: Vec3, p: Vec3, tol: f32) -> Option<&'static str> {
+    let close = |a: Mat4, b: Mat4| a.abs_diff_eq(b, tol);
+    if !m.is_finite() {
+        return Some("not finite");
+    }
+    if !m.row(3).abs_diff_eq(Vec4::W, tol) {
+        return Some("its last row is not (0, 0, 0, 1)");
+    }
+    let l = glam::Mat3::from_mat4(m);
+    if !glam::Mat4::from_mat3(l.transpose() * l).abs_diff_eq(Mat4::IDENTITY, tol) {
+        return Some("its linear part is not orthogonal");
+    }
+    if (l.determinant() + 1.0).abs() > tol {
+        return Some("its determinant is not -1 (a reflection reverses orientation)");
+    }
+    if !close(m * m, Mat4::IDENTITY) {
+        return Some("M·M is not the identity");
+    }
+    if !m.transform_point3(p).abs_diff_eq(p, tol * 4.0) {
+        return Some("it moves the point p of the mirror");
+    }
+    if !close(m, reference::householder(n, p)) {
+        return Some("it differs from I - 2nnᵀ with translation 2(p·n)n");
+    }
+    None
+}
+
+fn reflection(s: &Outcome) -> Vec<Verdict> {
+    let cases = probes::plane_cases();
+    let got = s.get("matrices");
+    if got.len() != cases.len() * 33 {
+        let v = (
+            false,
+            format!("expected {} values, got {}", cases.len() * 33, got.len()),
+            None,
+        );
+        return vec![v.clone(), v];
+    }
+    let (mut frame_bad, mut direct_bad) = (vec![], vec![]);
+    let mut minus_y = String::new();
+    for (i, ((n, p), c)) in cases.iter().zip(got.chunks(33)).enumerate() {
+        if let Some(why) = reflection_problem(mat(&c[17..]), *n, *p, MATRIX_TOL) {
+            direct_bad.push(format!("case {i}, n = {n:.3}: {why}"));
+        }
+        let exact_minus_y = *n == -Vec3::Y;
+        match (c[0] > 0.5, exact_minus_y) {
+            (true, true) => {
+                minus_y =
+                    "for n = -Y it returns a matrix; there R(n, (0,1,0)) is not unique: return None"
+                        .into()
+            }
+            (false, true) => {}
+            (false, false) => frame_bad.push(format!(
+                "case {i}, n = {n:.3}: None, though the rotation exists"
+            )),
+            (true, false) => {
+                if let Some(why) = reflection_problem(mat(&c[1..]), *n, *p, frame_tolerance(*n)) {
+                    frame_bad.push(format!("case {i}, n = {n:.3}: {why}"));
+                }
+            }
+        }
+    }
+    let verdict = |bad: &Vec<String>, extra: &str, what: &str| {
+        let ok = bad.is_empty() && extra.is_empty();
+        let msg = if ok {
+            format!("{what}: all {} planes give an orthogonal M with det -1, M·M = I, M p = p, equal to the direct form (tolerance {MATRIX_TOL})", cases.len())
+        } else {
+            format!(
+                "{what}: {} of {} planes wrong{}{}",
+                bad.len(),
+                cases.len(),
+                bad.first()
+                    .map(|b| format!("; first, {b}"))
+                    .unwrap_or_default(),
+                if extra.is_empty() {
+                    String::new()
+                } else {
+                    format!("; {extra}")
+                }
+            )
+        };
+        (ok, msg, None)
+    };
+    vec![
+        verdict(&frame_bad, &minus_y, "F⁻¹ S(1,-1,1) F"),
+        verdict(&direct_bad, "", "I - 2nnᵀ, 2(p·n)n"),
+    ]
+}
+
+fn reflected_view(s: &Outcome) -> Verdict {
+    let want: Vec<f32> = probes::view_cases()
+        .iter()
+        .flat_map(|(v, m)| (*v * *m).to_cols_array())
+        .collect();
+    let (ok, msg) = compare_vectors(&want, s.get("views"), 16, 1e-5, "view · M");
+    let swapped: Vec<f32> = probes::view_cases()
+        .iter()
+        .flat_map(|(v, m)| (*m * *v).to_cols_array())
+        .collect();
+    let hint = if !ok && compare_vectors(&swapped, s.get("views"), 16, 1e-5, "").0 {
+        "; it is M · view: the point must be mirrored first, then seen (view · M)"
+    } else {
+        ""
+    };
+    (ok, format!("{msg}{hint}"), None)
+}
+
+fn clip_plane(s: &Outcome) -> Verdict {
+    let want: Vec<f32> = probes::plane_cases()
+        .iter()
+        .flat_map(|(n, p)| n.extend(-n.dot(*p)).to_array())
+        .collect();
+    let (ok, msg) = compare_vectors(&want, s.get("planes"), 4, 1e-5, "(n, -n·p)");
+    let flipped: Vec<f32> = want.iter().map(|v| -v).collect();
+    let hint = if !ok && compare_vectors(&flipped, s.get("planes"), 4, 1e-5, "").0 {
+        "; its sign is the other way: the reflected side (where the camera is) must be positive"
+    } else {
+        ""
+    };
+    (ok, format!("{msg}{hint}"), None)
+}
+
+fn clip_distance(s: &Outcome) -> Verdict {
+    let (points, planes) = probes::clip_cases();
+    let want: Vec<f32> = points
+        .chunks(4)
+        .zip(planes.chunks(4))
+        .map(|(p, q)| Vec4::from_slice(q).dot(Vec3::from_slice(p).extend(1.0)))
+        .collect();
+    let (ok, msg) = compare_vectors(
+        &want,
+        s.get("distances"),
+        1,
+        1e-5,
+        "mirror_clip_distance = dot(plane, vec4(p, 1))",
+    );
+    (ok, msg, None)
+}
+
+fn stencil(scene: &str, s: &Outcome) -> Vec<Verdict> {
+    let (Some(st), Some(cover), Some(probe)) = (
+        s.images.get("stencil"),
+        s.images.get("coverage"),
+        s.images.get("probe"),
+    ) else {
+        let v = (false, "the probe made no images".to_string(), None);
+        return vec![v.clone(), v.clone(), v];
+    };
+    let (mut missing, mut extra, mut other) = (0, 0, 0);
+    let (mut leaked, mut behind) = (0, 0);
+    for ((a, c), p) in st.pixels().zip(cover.pixels()).zip(probe.pixels()) {
+        let inside = c[0] > 127;
+        match (inside, a[0]) {
+            (true, 1) | (false, 0) => {}
+            (true, 0) => missing += 1,
+            (false, 1) => extra += 1,
+            _ => other += 1,
+        }
+        let rgb = [p[0], p[1], p[2]];
+        leaked += (!inside && (rgb == PROBE_REFLECTED || rgb == PROBE_BEHIND)) as usize;
+        behind += (rgb == PROBE_BEHIND) as usize;
+    }
+    let total = cover.pixels().filter(|c| c[0] > 127).count();
+    vec![
+        (
+            missing + extra + other == 0 && total > 0,
+            format!("{scene}: when the reflected pass starts, the stencil is 1 on {} of the mirror's {total} pixels; {extra} pixels outside it are 1, {other} hold another value", total - missing),
+            None,
+        ),
+        (
+            leaked == 0,
+            format!("{scene}: {leaked} pixels of the reflected scene (drawn flat in this probe) outside the mirror: the stencil test must pass only where the stencil is 1"),
+            None,
+        ),
+        (
+            behind == 0,
+            format!("{scene}: {behind} pixels of what lies behind the mirror's plane (the wall, the sphere behind it; drawn green here) show in the reflection: enable GL_CLIP_DISTANCE0 for the reflected pass, with the plane positive on the reflecting side"),
+            None,
+        ),
+    ]
+}
+
+fn images(scene: &str, r: &Outcome, s: &Outcome, out: &Path) -> Vec<Verdict> {
+    let base = format!("image_{scene}");
+    let mut v = vec![image_test(&base, r, s, out, (FLIP_MEAN_MAX, FLIP_P99_MAX))];
+    if probes::MIRROR_SCENES.contains(&scene) {
+        // The reference side's CPU image: made by framework code only.
+        let cpu = Outcome {
+            images: r
+                .images
+                .get("cpu")
+                .map(|i| [("image".to_string(), i.clone())].into())
+                .unwrap_or_default(),
+            ..Default::default()
+        };
+        let (ok, msg, pics) = image_test(
+            &format!("{base}_cpu"),
+            &cpu,
+            s,
+            out,
+            (CPU_FLIP_MEAN_MAX, CPU_FLIP_P99_MAX),
+        );
+        v.push((
+            ok,
+            format!("against the scene mirrored on the CPU: {msg}"),
+            pics,
+        ));
+    }
+    if scene == "front" {
+        let left = s
+            .record
+            .notes
+            .get("state_left")
+            .cloned()
+            .unwrap_or_default();
+        v.push((
+            left.is_empty(),
+            if left.is_empty() {
+                "the sequence leaves the GL state as it found it".into()
+            } else {
+                format!("after your sequence: {left}")
+            },
+            None,
+        ));
+    }
+    v
+}

@@ -1,0 +1,123 @@
+//! Lab `planar_mirror`: the reflection matrix, the stencil buffer and a user clip
+//! plane (slides "Réflexions planaires – miroir" to "Plans de clipping").
+//!
+//! The student implements [`Tasks`]: the matrices, and the call sequence of the
+//! slide "Exemple du miroir" between the scaffold's [`Passes`].
+
+pub mod app;
+pub mod bench;
+pub mod grade;
+pub mod passes;
+pub mod probes;
+pub mod reference;
+pub mod scene;
+
+use crate::grading;
+use crate::Context;
+use glam::{Mat4, Vec3, Vec4};
+use std::path::PathBuf;
+
+/// The draws the scaffold makes for the student's sequence (task 2). Each draws
+/// with whatever stencil, mask, blend, face and clip state is current.
+pub trait Passes {
+    /// The mirror's polygon (its depth and colour go wherever the masks let them).
+    fn mirror_polygon(&mut self);
+    /// The scene drawn through the reflection: view = `reflected_view(view, M)`,
+    /// and each vertex's `gl_ClipDistance[0]` against `clip_plane(n, p)`.
+    fn reflected_scene(&mut self);
+    /// The mirror's surface: a pale tint with alpha 0.15, for blending over the reflection.
+    fn mirror_surface(&mut self);
+    /// The scene itself, as the camera sees it.
+    fn scene(&mut self);
+}
+
+/// The student's tasks, numbered as in `docs/labs/planar_mirror.md`.
+pub trait Tasks: Sync {
+    /// Task 1a. The slide's form `M = F⁻¹ S(1, -1, 1) F` with
+    /// `F = R(n, (0, 1, 0)) T(-p)`: the rotation taking the unit normal `n` to +Y.
+    /// `None` where that rotation is not unique (`n = -Y`).
+    fn reflection_by_frame(&self, n: Vec3, p: Vec3) -> Option<Mat4>;
+
+    /// Task 1b. The direct form: linear part `I - 2 n nᵀ`, translation `2 (p·n) n`.
+    fn reflection_direct(&self, n: Vec3, p: Vec3) -> Mat4;
+
+    /// Task 3a. The reflected pass's view matrix: `M` concatenated with the view.
+    fn reflected_view(&self, view: Mat4, m: Mat4) -> Mat4;
+
+    /// Task 3b. The plane `(a, b, c, d)` with `a x + b y + c z + d >= 0` exactly on
+    /// the mirror's reflecting side (`n` unit, `p` on the mirror), in world space.
+    fn clip_plane(&self, n: Vec3, p: Vec3) -> Vec4;
+
+    /// Task 2. The slide's sequence: the mirror into the stencil only, the
+    /// reflected scene where the stencil is 1 (faces flipped, clip plane on), the
+    /// mirror's surface blended over it, then the scene. Leave the GL state as
+    /// you found it (stencil test, clip distance and blending off, counter-clockwise
+    /// front faces, masks on).
+    fn draw_with_mirror(&self, gl: &Context, passes: &mut dyn Passes);
+
+    /// The folder of this side's `tasks.glsl` (task 3c, `mirror_clip_distance`).
+    fn glsl_dir(&self) -> PathBuf;
+}
+
+/// The solution's matrices (tasks 1, 3a, 3b) with a side's sequence (task 2):
+/// the stencil probes grade the sequence alone.
+pub struct WithSequence<'a> {
+    pub matrices: &'a dyn Tasks,
+    pub sequence: &'a dyn Tasks,
+}
+
+impl Tasks for WithSequence<'_> {
+    fn reflection_by_frame(&self, n: Vec3, p: Vec3) -> Option<Mat4> {
+        self.matrices.reflection_by_frame(n, p)
+    }
+    fn reflection_direct(&self, n: Vec3, p: Vec3) -> Mat4 {
+        self.matrices.reflection_direct(n, p)
+    }
+    fn reflected_view(&self, view: Mat4, m: Mat4) -> Mat4 {
+        self.matrices.reflected_view(view, m)
+    }
+    fn clip_plane(&self, n: Vec3, p: Vec3) -> Vec4 {
+        self.matrices.clip_plane(n, p)
+    }
+    fn draw_with_mirror(&self, gl: &Context, passes: &mut dyn Passes) {
+        self.sequence.draw_with_mirror(gl, passes)
+    }
+    fn glsl_dir(&self) -> PathBuf {
+        self.sequence.glsl_dir()
+    }
+}
+
+/// `labs render planar_mirror`: one of [`scene::SCENES`] with `tasks`, leniently:
+/// a task not done yet gives the scene without its mirror and a note.
+pub fn render(
+    gl: &Context,
+    tasks: &dyn Tasks,
+    name: &str,
+    size: (u32, u32),
+) -> Result<(image::RgbaImage, Vec<String>), String> {
+    let s = scene::scene(name).ok_or_else(|| {
+        format!(
+            "lab planar_mirror has no scene `{name}`; its scenes: {}",
+            scene::SCENES.join(", ")
+        )
+    })?;
+    let mut notes = vec![];
+    let frame = |t: &dyn Tasks| -> Result<passes::Frame, grading::Failure> {
+        let gpu = passes::GpuScene::new(gl, t.glsl_dir(), &s)?;
+        if !gpu.todos.is_empty() {
+            return Err(grading::Failure::NotImplemented(
+                crate::core::preprocess::list_todos(&gpu.todos),
+            ));
+        }
+        passes::frame(gl, t, &gpu, &s, size, passes::Mode::Normal, false)
+    };
+    match frame(tasks) {
+        Ok(f) => Ok((f.image, notes)),
+        Err(f) => {
+            notes.push(format!("drawn without the mirror: {}", f.message()));
+            reference::without_mirror(gl, &s, size)
+                .map(|i| (i, notes))
+                .map_err(|f| f.message())
+        }
+    }
+}

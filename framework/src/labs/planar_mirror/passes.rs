@@ -1,0 +1,312 @@
+//! The scaffold's passes and one frame: the scene uploaded once, the draws the
+//! student's sequence calls (counted, and in probe mode drawn in flat colours
+//! that tell what leaked where), and the frame around it: the skip test, the
+//! scissor, and a check of the GL state the sequence leaves.
+
+use super::scene::{self, Scene};
+use super::{Passes, Tasks};
+use crate::core::preprocess::Todo;
+use crate::core::shader::ShaderSpec;
+use crate::core::{Framebuffer, GpuMesh, Program};
+use crate::grading::Failure;
+use crate::Context;
+use glam::{Mat4, Vec3, Vec4};
+use glow::HasContext;
+
+/// How the passes colour what they draw.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Lit, as the lab shows it.
+    Normal,
+    /// The reflected pass flat: magenta for what may be reflected, green for what
+    /// lies behind the mirror's plane; the mirror's surface and the scene not drawn.
+    Probe,
+}
+
+pub const PROBE_REFLECTED: [u8; 3] = [255, 0, 255];
+pub const PROBE_BEHIND: [u8; 3] = [0, 255, 0];
+
+/// A scene on the GPU, with the mesh program built on a side's `tasks.glsl`.
+pub struct GpuScene {
+    pub objects: Vec<(GpuMesh, Vec3, bool)>,
+    pub mirror: GpuMesh,
+    pub program: Program,
+    pub todos: Vec<Todo>,
+}
+
+pub fn program(gl: &Context, glsl_dir: std::path::PathBuf) -> Result<Program, Failure> {
+    let dir = crate::assets::shader_dir();
+    let spec = ShaderSpec {
+        stages: &[
+            (glow::VERTEX_SHADER, dir.join("planar_mirror/mesh.vert")),
+            (glow::FRAGMENT_SHADER, dir.join("planar_mirror/mesh.frag")),
+        ],
+        defines: &[],
+        search: &[glsl_dir, dir],
+    };
+    Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))
+}
+
+impl GpuScene {
+    pub fn new(gl: &Context, glsl_dir: std::path::PathBuf, s: &Scene) -> Result<Self, Failure> {
+        let e = |e: crate::Error| Failure::Error(e.0);
+        let program = program(gl, glsl_dir)?;
+        let objects = s
+            .objects
+            .iter()
+            .map(|o| Ok((GpuMesh::new(gl, &o.mesh).map_err(e)?, o.albedo, o.behind)))
+            .collect::<Result<_, Failure>>()?;
+        Ok(Self {
+            objects,
+            mirror: GpuMesh::new(gl, &s.mirror.mesh()).map_err(e)?,
+            todos: program.todos.clone(),
+            program,
+        })
+    }
+}
+
+/// Draw calls made by each pass.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct DrawCounts {
+    pub mirror_polygon: usize,
+    pub reflected: usize,
+    pub surface: usize,
+    pub scene: usize,
+}
+
+impl DrawCounts {
+    pub fn total(&self) -> usize {
+        self.mirror_polygon + self.reflected + self.surface + self.scene
+    }
+}
+
+pub struct ScenePasses<'a> {
+    gl: &'a Context,
+    gpu: &'a GpuScene,
+    light: Vec3,
+    view: Mat4,
+    projection: Mat4,
+    reflected_view: Mat4,
+    clip_plane: Vec4,
+    scissor: Option<(i32, i32, i32, i32)>,
+    mode: Mode,
+    pub counts: DrawCounts,
+    /// The framebuffer whose stencil is read when the reflected pass starts.
+    capture: Option<&'a Framebuffer>,
+    pub stencil_at_reflection: Option<image::GrayImage>,
+}
+
+impl ScenePasses<'_> {
+    fn set_common(&self, view: Mat4, plane: Vec4) {
+        let p = &self.gpu.program;
+        p.bind();
+        p.set_mat4("u_view", view);
+        p.set_mat4("u_projection", self.projection);
+        p.set_vec4("u_clip_plane", plane);
+        p.set_vec3("u_light", self.light);
+    }
+
+    fn object(&self, mesh: &GpuMesh, albedo: Vec3, flat: Option<(Vec3, f32)>) {
+        let p = &self.gpu.program;
+        match flat {
+            Some((c, a)) => {
+                p.set_i32("u_flat", 1);
+                p.set_vec3("u_albedo", c);
+                p.set_f32("u_alpha", a);
+            }
+            None => {
+                p.set_i32("u_flat", 0);
+                p.set_vec3("u_albedo", albedo);
+            }
+        }
+        mesh.draw();
+    }
+}
+
+/// Never clips: `0 x + 0 y + 0 z + 1`, for every pass but the reflected one.
+const NO_CLIP: Vec4 = Vec4::new(0.0, 0.0, 0.0, 1.0);
+
+fn flat(c: [u8; 3]) -> Vec3 {
+    Vec3::from_array(c.map(|v| v as f32 / 255.0))
+}
+
+impl Passes for ScenePasses<'_> {
+    fn mirror_polygon(&mut self) {
+        self.set_common(self.view, NO_CLIP);
+        self.object(&self.gpu.mirror, Vec3::ONE, Some((Vec3::ONE, 1.0)));
+        self.counts.mirror_polygon += 1;
+    }
+
+    fn reflected_scene(&mut self) {
+        if let Some(fb) = self.capture {
+            self.stencil_at_reflection = Some(fb.read_stencil());
+            fb.bind();
+        }
+        self.set_common(self.reflected_view, self.clip_plane);
+        if let Some((x, y, w, h)) = self.scissor {
+            // SAFETY: plain state calls on the current context.
+            unsafe {
+                self.gl.enable(glow::SCISSOR_TEST);
+                self.gl.scissor(x, y, w, h);
+            }
+        }
+        for (mesh, albedo, behind) in &self.gpu.objects {
+            let colour = match (self.mode, behind) {
+                (Mode::Normal, _) => None,
+                (Mode::Probe, true) => Some((flat(PROBE_BEHIND), 1.0)),
+                (Mode::Probe, false) => Some((flat(PROBE_REFLECTED), 1.0)),
+            };
+            self.object(mesh, *albedo, colour);
+            self.counts.reflected += 1;
+        }
+        // SAFETY: as above.
+        unsafe { self.gl.disable(glow::SCISSOR_TEST) };
+    }
+
+    fn mirror_surface(&mut self) {
+        if self.mode == Mode::Probe {
+            return;
+        }
+        self.set_common(self.view, NO_CLIP);
+        self.object(
+            &self.gpu.mirror,
+            Vec3::ONE,
+            Some((scene::TINT, scene::TINT_ALPHA)),
+        );
+        self.counts.surface += 1;
+    }
+
+    fn scene(&mut self) {
+        if self.mode == Mode::Probe {
+            return;
+        }
+        self.set_common(self.view, NO_CLIP);
+        for (mesh, albedo, _) in &self.gpu.objects {
+            self.object(mesh, *albedo, None);
+            self.counts.scene += 1;
+        }
+    }
+}
+
+/// One frame and what it showed about the sequence.
+pub struct Frame {
+    pub image: image::RgbaImage,
+    pub counts: DrawCounts,
+    pub stencil_at_reflection: Option<image::GrayImage>,
+    /// GL state the sequence left changed, in words.
+    pub state_left: Vec<String>,
+    /// The scissor rectangle of the reflected pass, or `None` when it was skipped.
+    pub rect: Option<(i32, i32, i32, i32)>,
+}
+
+/// Renders `s` at `size`: the student's sequence when the mirror can be seen
+/// (`M` from task 1b, the view from 3a, the plane from 3b), else the scene alone.
+pub fn frame(
+    gl: &Context,
+    tasks: &dyn Tasks,
+    gpu: &GpuScene,
+    s: &Scene,
+    size: (u32, u32),
+    mode: Mode,
+    capture_stencil: bool,
+) -> Result<Frame, Failure> {
+    let fb = Framebuffer::new(gl, size.0, size.1, false).map_err(|e| Failure::Error(e.0))?;
+    fb.bind();
+    // SAFETY: plain state calls on the current context.
+    unsafe {
+        gl.enable(glow::DEPTH_TEST);
+        gl.enable(glow::CULL_FACE);
+        gl.front_face(glow::CCW);
+        gl.stencil_mask(0xFF);
+        gl.clear_color(0.02, 0.02, 0.03, 1.0);
+        gl.clear_stencil(0);
+        gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT | glow::STENCIL_BUFFER_BIT);
+    }
+    let m = &s.mirror;
+    let (reflected_view, clip_plane) = crate::labs::catch(|| {
+        let r = tasks.reflection_direct(m.normal, m.center);
+        (
+            tasks.reflected_view(s.camera.view(), r),
+            tasks.clip_plane(m.normal, m.center),
+        )
+    })?;
+    let rect = scene::mirror_rect(s, size);
+    let mut passes = ScenePasses {
+        gl,
+        gpu,
+        light: s.light,
+        view: s.camera.view(),
+        projection: s.camera.projection(size.0 as f32 / size.1 as f32),
+        reflected_view,
+        clip_plane,
+        scissor: rect,
+        mode,
+        counts: DrawCounts::default(),
+        capture: capture_stencil.then_some(&fb),
+        stencil_at_reflection: None,
+    };
+    match rect {
+        Some(_) => crate::labs::catch(|| tasks.draw_with_mirror(gl, &mut passes))?,
+        // Nothing of the mirror can show: no stencil, no reflected pass.
+        None => passes.scene(),
+    }
+    let state_left = state_left(gl);
+    restore(gl);
+    let image = fb.read_rgba8();
+    // SAFETY: unbinding on the current context.
+    unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
+    Ok(Frame {
+        image,
+        counts: passes.counts,
+        stencil_at_reflection: passes.stencil_at_reflection,
+        state_left,
+        rect,
+    })
+}
+
+/// What the sequence should have turned back off or back on.
+fn state_left(gl: &Context) -> Vec<String> {
+    let mut v = vec![];
+    // SAFETY: queries on the current context.
+    unsafe {
+        for (cap, name, want) in [
+            (glow::STENCIL_TEST, "GL_STENCIL_TEST", false),
+            (glow::CLIP_DISTANCE0, "GL_CLIP_DISTANCE0", false),
+            (glow::BLEND, "GL_BLEND", false),
+            (glow::DEPTH_TEST, "GL_DEPTH_TEST", true),
+        ] {
+            if gl.is_enabled(cap) != want {
+                v.push(format!(
+                    "{name} is left {}",
+                    if want { "disabled" } else { "enabled" }
+                ));
+            }
+        }
+        if gl.get_parameter_i32(glow::FRONT_FACE) != glow::CCW as i32 {
+            v.push("glFrontFace is left GL_CW (the reflected pass only needs it)".into());
+        }
+        if gl.get_parameter_i32(glow::DEPTH_WRITEMASK) == 0 {
+            v.push("glDepthMask is left GL_FALSE".into());
+        }
+        let mut mask = [0i32; 4];
+        gl.get_parameter_i32_slice(glow::COLOR_WRITEMASK, &mut mask);
+        if mask.contains(&0) {
+            v.push("glColorMask is left with a channel off".into());
+        }
+    }
+    v
+}
+
+fn restore(gl: &Context) {
+    // SAFETY: plain state calls on the current context.
+    unsafe {
+        gl.disable(glow::STENCIL_TEST);
+        gl.disable(glow::CLIP_DISTANCE0);
+        gl.disable(glow::BLEND);
+        gl.disable(glow::SCISSOR_TEST);
+        gl.enable(glow::DEPTH_TEST);
+        gl.front_face(glow::CCW);
+        gl.depth_mask(true);
+        gl.color_mask(true, true, true, true);
+    }
+}
