@@ -8,6 +8,7 @@ pub mod app;
 pub mod bench;
 pub mod grade;
 pub mod passes;
+pub mod playground;
 pub mod probes;
 pub mod reference;
 pub mod scene;
