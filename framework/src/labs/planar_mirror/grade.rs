@@ -53,6 +53,7 @@ pub fn tests_of(probe: &str) -> Vec<(String, f64)> {
                     v.push(name(&format!("image.cpu_reference.{s}"), 1.0));
                 }
                 if s == "front" {
+                    v.push(name("state.reflected_pass", 2.0));
                     v.push(name("state.restored", 1.0));
                 }
                 v
@@ -295,6 +296,24 @@ fn images(scene: &str, r: &Outcome, s: &Outcome, out: &Path) -> Vec<Verdict> {
         ));
     }
     if scene == "front" {
+        let during = s
+            .record
+            .notes
+            .get("reflected_state")
+            .cloned()
+            .unwrap_or_default();
+        let drawn = s.get("draws").get(1).copied().unwrap_or(0.0) > 0.0;
+        v.push((
+            drawn && during.is_empty(),
+            if !drawn {
+                "passes.reflected_scene() was never called".into()
+            } else if during.is_empty() {
+                "the reflected pass runs with GL_CLIP_DISTANCE0 on, GL_CW front faces, and glStencilFunc(GL_EQUAL, 1, ...)".into()
+            } else {
+                format!("when passes.reflected_scene() is called, {during}")
+            },
+            None,
+        ));
         let left = s
             .record
             .notes
@@ -312,4 +331,29 @@ fn images(scene: &str, r: &Outcome, s: &Outcome, out: &Path) -> Vec<Verdict> {
         ));
     }
     v
+}
+
+/// Every probe of `side` and of `solution`, run and graded in this process: for
+/// the project's own tests.
+pub fn grade_in_process(
+    gl: &crate::Context,
+    side: &dyn super::Tasks,
+    solution: &dyn super::Tasks,
+    work: &Path,
+) -> Vec<TestResult> {
+    crate::grading::grade_in_process(
+        &probes::names(),
+        work,
+        |probe, student, dir| {
+            let gl = probes::needs_gl(probe).then_some(gl);
+            probes::run(
+                probe,
+                if student { side } else { solution },
+                solution,
+                gl,
+                dir,
+            )
+        },
+        grade,
+    )
 }

@@ -94,6 +94,32 @@ pub struct ScenePasses<'a> {
     /// The framebuffer whose stencil is read when the reflected pass starts.
     capture: Option<&'a Framebuffer>,
     pub stencil_at_reflection: Option<image::GrayImage>,
+    /// What was wrong with the GL state when the reflected pass began, in words.
+    pub reflected_state: Vec<String>,
+}
+
+/// The state the reflected pass needs, checked when it begins: the rendering alone
+/// cannot show all of it (llvmpipe applies a written `gl_ClipDistance` even with
+/// `GL_CLIP_DISTANCE0` disabled, against the specification).
+fn reflected_state(gl: &Context) -> Vec<String> {
+    let mut v = vec![];
+    // SAFETY: queries on the current context.
+    unsafe {
+        if !gl.is_enabled(glow::CLIP_DISTANCE0) {
+            v.push("GL_CLIP_DISTANCE0 is not enabled".to_string());
+        }
+        if gl.get_parameter_i32(glow::FRONT_FACE) != glow::CW as i32 {
+            v.push("the front faces are not GL_CW (M reverses the winding)".into());
+        }
+        if !gl.is_enabled(glow::STENCIL_TEST) {
+            v.push("GL_STENCIL_TEST is not enabled".into());
+        } else if gl.get_parameter_i32(glow::STENCIL_FUNC) != glow::EQUAL as i32
+            || gl.get_parameter_i32(glow::STENCIL_REF) != 1
+        {
+            v.push("the stencil test is not glStencilFunc(GL_EQUAL, 1, ...)".into());
+        }
+    }
+    v
 }
 
 impl ScenePasses<'_> {
@@ -138,6 +164,9 @@ impl Passes for ScenePasses<'_> {
     }
 
     fn reflected_scene(&mut self) {
+        if self.counts.reflected == 0 {
+            self.reflected_state = reflected_state(self.gl);
+        }
         if let Some(fb) = self.capture {
             self.stencil_at_reflection = Some(fb.read_stencil());
             fb.bind();
@@ -195,6 +224,8 @@ pub struct Frame {
     pub stencil_at_reflection: Option<image::GrayImage>,
     /// GL state the sequence left changed, in words.
     pub state_left: Vec<String>,
+    /// GL state missing when the reflected pass began, in words.
+    pub reflected_state: Vec<String>,
     /// The scissor rectangle of the reflected pass, or `None` when it was skipped.
     pub rect: Option<(i32, i32, i32, i32)>,
 }
@@ -244,6 +275,7 @@ pub fn frame(
         counts: DrawCounts::default(),
         capture: capture_stencil.then_some(&fb),
         stencil_at_reflection: None,
+        reflected_state: vec![],
     };
     match rect {
         Some(_) => crate::labs::catch(|| tasks.draw_with_mirror(gl, &mut passes))?,
@@ -259,6 +291,7 @@ pub fn frame(
         image,
         counts: passes.counts,
         stencil_at_reflection: passes.stencil_at_reflection,
+        reflected_state: passes.reflected_state,
         state_left,
         rect,
     })

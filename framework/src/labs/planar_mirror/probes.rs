@@ -219,6 +219,8 @@ pub fn run(
                     let (cpu, _) = reference::frame(gl, &s, IMAGE_SIZE)?;
                     save(&image::DynamicImage::ImageRgba8(cpu), dir, "cpu", &mut r)?;
                     r.notes.insert("state_left".into(), f.state_left.join("; "));
+                    r.notes
+                        .insert("reflected_state".into(), f.reflected_state.join("; "));
                     let c = f.counts;
                     r.put(
                         "draws",
