@@ -235,6 +235,7 @@ pub fn bench(lab: &str, out: &Path) -> Result<(), String> {
             out,
         )
         .map_err(|e| e.0),
+        "planar_mirror" => pm::bench::run(planar_mirror(Side::Solution), out).map_err(|e| e.0),
         _ => Err(format!("lab {lab} has no benchmark yet")),
     }
 }
@@ -250,6 +251,9 @@ pub fn run_window(lab: &str, side: Side) -> Result<(), String> {
             normal_mapping(Side::Solution),
         )
         .map_err(|e| e.0),
+        "planar_mirror" => {
+            pm::app::run(planar_mirror(side), planar_mirror(Side::Solution)).map_err(|e| e.0)
+        }
         _ => Err(format!("lab {lab} has no window yet")),
     }
 }

@@ -3,8 +3,9 @@
 //! composited into the window's viewport.
 
 use crate::core::shader::ShaderSpec;
-use crate::core::{Framebuffer, Program};
+use crate::core::{Framebuffer, Program, Texture2d};
 use crate::Context;
+use glam::Vec2;
 use glow::HasContext;
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -107,5 +108,58 @@ impl CompareView {
             gl.active_texture(glow::TEXTURE0);
         }
         Ok(())
+    }
+}
+
+/// A picture (a map, a stencil buffer) drawn flat, fitted into the bound
+/// framebuffer of size `(w, h)`; `image` holds its program, compiled on first use.
+pub fn draw_flat(
+    gl: &Context,
+    image: &mut Option<(Program, glow::VertexArray)>,
+    notes: &mut Vec<String>,
+    tex: Option<&Texture2d>,
+    (w, h): (i32, i32),
+) {
+    if image.is_none() {
+        let dir = crate::assets::shader_dir();
+        let spec = ShaderSpec {
+            stages: &[
+                (glow::VERTEX_SHADER, dir.join("common/fullscreen.vert")),
+                (glow::FRAGMENT_SHADER, dir.join("common/image.frag")),
+            ],
+            defines: &[],
+            search: std::slice::from_ref(&dir),
+        };
+        // SAFETY: a VAO for the attribute-less fullscreen triangle.
+        let vao = unsafe { gl.create_vertex_array() };
+        match (Program::new(gl, &spec), vao) {
+            (Ok(p), Ok(v)) => *image = Some((p, v)),
+            (Err(e), _) => notes.push(e.0),
+            (_, Err(e)) => notes.push(e),
+        }
+    }
+    // SAFETY: plain GL calls on the current context.
+    unsafe {
+        gl.viewport(0, 0, w, h);
+        gl.clear_color(0.1, 0.1, 0.12, 1.0);
+        gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+    }
+    let (Some((prog, vao)), Some(tex)) = (&*image, tex) else {
+        return;
+    };
+    prog.bind();
+    tex.bind(0);
+    prog.set_i32("u_image", 0);
+    prog.set_vec2("u_viewport", Vec2::new(w as f32, h as f32));
+    prog.set_vec2(
+        "u_image_size",
+        Vec2::new(tex.width as f32, tex.height as f32),
+    );
+    // SAFETY: as above.
+    unsafe {
+        gl.disable(glow::DEPTH_TEST);
+        gl.bind_vertex_array(Some(*vao));
+        gl.draw_arrays(glow::TRIANGLES, 0, 3);
+        gl.bind_vertex_array(None);
     }
 }

@@ -1,1 +1,280 @@
-//! `labs run planar_mirror`.
+//! `labs run planar_mirror`: the mirror scenes (exercise, reference, difference:
+//! keys E, R, D), the stencil buffer as the reflected pass finds it, and the
+//! stencil playground: three overlapping quads, each with its own
+//! `glStencilFunc` and `glStencilOp`, and the stencil buffer they leave.
+
+use super::passes::{self, GpuScene, Mode};
+use super::playground::{self, Draw, FUNCS, OPS};
+use super::{scene, Tasks};
+use crate::camera::OrbitCamera;
+use crate::compare_view::CompareView;
+use crate::core::{ColorSpace, Texture2d};
+use crate::window::WindowApp;
+use crate::{Context, Result};
+use glam::Vec2;
+use glow::HasContext;
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Show {
+    Scene,
+    Stencil,
+    Playground,
+}
+
+struct App {
+    sides: [&'static dyn Tasks; 2],
+    scene: usize,
+    show: Show,
+    view: CompareView,
+    camera: OrbitCamera,
+    gpu: Vec<Option<GpuScene>>,
+    quads: [Draw; 3],
+    picture: [Option<Texture2d>; 2],
+    image: Option<(crate::core::Program, glow::VertexArray)>,
+    notes: Vec<String>,
+    dirty: bool,
+}
+
+pub fn run(side: &'static dyn Tasks, solution: &'static dyn Tasks) -> Result<()> {
+    let quad = |lo: (f32, f32), hi: (f32, f32), depth, func, r, ops| Draw {
+        rect: (Vec2::new(lo.0, lo.1), Vec2::new(hi.0, hi.1)),
+        depth,
+        func,
+        reference: r,
+        mask: 0xFF,
+        ops,
+    };
+    crate::window::run(Box::new(App {
+        sides: [side, solution],
+        scene: 0,
+        show: Show::Scene,
+        view: CompareView::default(),
+        camera: scene::scene(scene::SCENES[0]).expect("scene").camera,
+        gpu: vec![],
+        quads: [
+            quad(
+                (-0.8, -0.6),
+                (0.3, 0.5),
+                0.0,
+                glow::ALWAYS,
+                1,
+                (glow::KEEP, glow::KEEP, glow::INCR),
+            ),
+            quad(
+                (-0.3, -0.3),
+                (0.8, 0.8),
+                0.5,
+                glow::ALWAYS,
+                1,
+                (glow::KEEP, glow::INCR, glow::INCR),
+            ),
+            quad(
+                (-0.5, -0.9),
+                (0.5, 0.1),
+                -0.2,
+                glow::EQUAL,
+                2,
+                (glow::ZERO, glow::KEEP, glow::REPLACE),
+            ),
+        ],
+        picture: [None, None],
+        image: None,
+        notes: vec![],
+        dirty: true,
+    }))
+}
+
+fn name_of(table: &[(u32, &'static str)], v: u32) -> &'static str {
+    table.iter().find(|t| t.0 == v).map_or("?", |t| t.1)
+}
+
+fn pick(ui: &mut egui::Ui, id: String, value: &mut u32, table: &[(u32, &'static str)]) -> bool {
+    let before = *value;
+    egui::ComboBox::from_id_salt(id)
+        .width(90.0)
+        .selected_text(name_of(table, *value))
+        .show_ui(ui, |ui| {
+            for (v, n) in table {
+                ui.selectable_value(value, *v, *n);
+            }
+        });
+    before != *value
+}
+
+impl App {
+    fn remake(&mut self, gl: &Context, size: (u32, u32)) {
+        self.notes.clear();
+        let s = scene::scene(scene::SCENES[self.scene]).expect("scene");
+        self.gpu = self
+            .sides
+            .iter()
+            .map(|t| match GpuScene::new(gl, t.glsl_dir(), &s) {
+                Ok(g) => Some(g),
+                Err(f) => {
+                    self.notes.push(f.message());
+                    None
+                }
+            })
+            .collect();
+        self.picture = [None, None];
+        for side in 0..2 {
+            let who = ["exercise", "reference"][side];
+            let stencil = match self.show {
+                Show::Playground => playground::render(gl, &self.quads, size).map(Some),
+                Show::Stencil => match &self.gpu[side] {
+                    Some(g) => passes::frame(gl, self.sides[side], g, &s, size, Mode::Normal, true)
+                        .map(|f| f.stencil_at_reflection),
+                    None => Ok(None),
+                },
+                Show::Scene => Ok(None),
+            };
+            match stencil {
+                Ok(Some(st)) => {
+                    let img = image::imageops::flip_vertical(&playground::visible(&st));
+                    self.picture[side] = Texture2d::from_rgba8(gl, &img, ColorSpace::Linear).ok();
+                }
+                Ok(None) if self.show == Show::Stencil => self
+                    .notes
+                    .push(format!("{who}: no reflected pass, no stencil to show")),
+                Ok(None) => {}
+                Err(f) => self.notes.push(format!("{who}: {}", f.message())),
+            }
+        }
+        if self.show == Show::Playground {
+            let cpu = playground::model(&self.quads, size);
+            if let Ok(g) = playground::render(gl, &self.quads, size) {
+                self.notes.push(if g == cpu {
+                    "the driver's stencil buffer equals the specification's model".into()
+                } else {
+                    "the driver's stencil buffer DIFFERS from the specification's model".into()
+                });
+            }
+        }
+    }
+}
+
+impl WindowApp for App {
+    fn title(&self) -> String {
+        "planar_mirror".into()
+    }
+
+    fn panel(&mut self, ui: &mut egui::Ui, gl: &Context) {
+        ui.heading("Planar mirror");
+        ui.weak(format!("GL: {}", gl.renderer));
+        ui.separator();
+        let before = (self.scene, self.show);
+        ui.label("Show");
+        ui.selectable_value(&mut self.show, Show::Scene, "the scene");
+        ui.selectable_value(
+            &mut self.show,
+            Show::Stencil,
+            "the stencil when the reflected pass begins",
+        );
+        ui.selectable_value(&mut self.show, Show::Playground, "the stencil playground");
+        if self.show != Show::Playground {
+            ui.label("Scene");
+            egui::ComboBox::from_id_salt("scene")
+                .selected_text(scene::SCENES[self.scene])
+                .show_ui(ui, |ui| {
+                    for (i, s) in scene::SCENES.iter().enumerate() {
+                        if ui.selectable_value(&mut self.scene, i, *s).clicked() {
+                            self.camera = scene::scene(s).expect("scene").camera;
+                        }
+                    }
+                });
+        } else {
+            for (i, q) in self.quads.iter_mut().enumerate() {
+                ui.label(format!("Quad {} (depth {:.1})", i + 1, q.depth));
+                ui.horizontal(|ui| {
+                    self.dirty |= pick(ui, format!("f{i}"), &mut q.func, &FUNCS);
+                    self.dirty |= ui
+                        .add(
+                            egui::DragValue::new(&mut q.reference)
+                                .range(0..=255)
+                                .prefix("ref "),
+                        )
+                        .changed();
+                    let mut mask = q.mask as i32;
+                    self.dirty |= ui
+                        .add(
+                            egui::DragValue::new(&mut mask)
+                                .range(0..=255)
+                                .prefix("mask "),
+                        )
+                        .changed();
+                    q.mask = mask as u32;
+                });
+                ui.horizontal(|ui| {
+                    self.dirty |= pick(ui, format!("s{i}"), &mut q.ops.0, &OPS);
+                    self.dirty |= pick(ui, format!("d{i}"), &mut q.ops.1, &OPS);
+                    self.dirty |= pick(ui, format!("p{i}"), &mut q.ops.2, &OPS);
+                });
+            }
+            ui.weak("ops: sfail, dpfail, dppass. Black 0, white 255; levels in between ×32.");
+        }
+        self.dirty |= before != (self.scene, self.show);
+        self.view.panel(ui);
+        ui.label("Drag to orbit, scroll to zoom.");
+        ui.separator();
+        for n in &self.notes {
+            ui.colored_label(egui::Color32::from_rgb(230, 160, 60), n);
+        }
+    }
+
+    fn draw(&mut self, gl: &Context, (x, y, w, h): (i32, i32, i32, i32)) {
+        // SAFETY: plain GL state calls on the current context.
+        unsafe {
+            gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+            gl.viewport(0, 0, x + w, y + h);
+            gl.clear_color(0.1, 0.1, 0.12, 1.0);
+            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+        }
+        if self.dirty {
+            self.dirty = false;
+            self.remake(gl, (w as u32, h as u32));
+        }
+        let mut s = scene::scene(scene::SCENES[self.scene]).expect("scene");
+        s.camera = self.camera;
+        let result = self.view.draw(gl, (x, y, w, h), |side| {
+            if self.show != Show::Scene {
+                crate::compare_view::draw_flat(
+                    gl,
+                    &mut self.image,
+                    &mut self.notes,
+                    self.picture[side].as_ref(),
+                    (w, h),
+                );
+                return;
+            }
+            if let Some(g) = self.gpu.get(side).and_then(|g| g.as_ref()) {
+                // SAFETY: the target is bound; its viewport is the window's.
+                unsafe { gl.viewport(0, 0, w, h) };
+                if let Err(f) = passes::draw(
+                    gl,
+                    self.sides[side],
+                    g,
+                    &s,
+                    (w as u32, h as u32),
+                    Mode::Normal,
+                    true,
+                    None,
+                ) {
+                    let m = f.message();
+                    if !self.notes.contains(&m) {
+                        self.notes.push(m);
+                    }
+                }
+                passes::restore(gl);
+            }
+        });
+        if let Err(e) = result {
+            if !self.notes.contains(&e) {
+                self.notes.push(e);
+            }
+        }
+    }
+
+    fn camera(&mut self) -> Option<&mut OrbitCamera> {
+        (self.show == Show::Scene).then_some(&mut self.camera)
+    }
+}

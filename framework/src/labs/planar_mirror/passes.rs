@@ -230,8 +230,7 @@ pub struct Frame {
     pub rect: Option<(i32, i32, i32, i32)>,
 }
 
-/// Renders `s` at `size`: the student's sequence when the mirror can be seen
-/// (`M` from task 1b, the view from 3a, the plane from 3b), else the scene alone.
+/// Renders `s` at `size` into a framebuffer of its own and reads it back.
 pub fn frame(
     gl: &Context,
     tasks: &dyn Tasks,
@@ -243,6 +242,56 @@ pub fn frame(
 ) -> Result<Frame, Failure> {
     let fb = Framebuffer::new(gl, size.0, size.1, false).map_err(|e| Failure::Error(e.0))?;
     fb.bind();
+    let d = draw(
+        gl,
+        tasks,
+        gpu,
+        s,
+        size,
+        mode,
+        true,
+        capture_stencil.then_some(&fb),
+    )?;
+    let state_left = state_left(gl);
+    restore(gl);
+    let image = fb.read_rgba8();
+    // SAFETY: unbinding on the current context.
+    unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
+    Ok(Frame {
+        image,
+        counts: d.counts,
+        stencil_at_reflection: d.stencil_at_reflection,
+        reflected_state: d.reflected_state,
+        state_left,
+        rect: d.rect,
+    })
+}
+
+/// What a drawn frame showed, without its picture.
+pub struct Drawn {
+    pub counts: DrawCounts,
+    pub stencil_at_reflection: Option<image::GrayImage>,
+    pub reflected_state: Vec<String>,
+    pub rect: Option<(i32, i32, i32, i32)>,
+}
+
+/// Draws `s` into the bound framebuffer of `size`: the student's sequence when the
+/// mirror can be seen (`M` from task 1b, the view from 3a, the plane from 3b),
+/// else the scene alone. `skip: false` runs the sequence whatever the mirror's
+/// visibility, unscissored: what the skip saves (`labs bench`). `capture`: the
+/// framebuffer whose stencil is read when the reflected pass begins. The state the
+/// sequence leaves is left as it is (see [`restore`]).
+#[allow(clippy::too_many_arguments)]
+pub fn draw(
+    gl: &Context,
+    tasks: &dyn Tasks,
+    gpu: &GpuScene,
+    s: &Scene,
+    size: (u32, u32),
+    mode: Mode,
+    skip: bool,
+    capture: Option<&Framebuffer>,
+) -> Result<Drawn, Failure> {
     // SAFETY: plain state calls on the current context.
     unsafe {
         gl.enable(glow::DEPTH_TEST);
@@ -261,7 +310,11 @@ pub fn frame(
             tasks.clip_plane(m.normal, m.center),
         )
     })?;
-    let rect = scene::mirror_rect(s, size);
+    let rect = if skip {
+        scene::mirror_rect(s, size)
+    } else {
+        Some((0, 0, size.0 as i32, size.1 as i32))
+    };
     let mut passes = ScenePasses {
         gl,
         gpu,
@@ -273,7 +326,7 @@ pub fn frame(
         scissor: rect,
         mode,
         counts: DrawCounts::default(),
-        capture: capture_stencil.then_some(&fb),
+        capture,
         stencil_at_reflection: None,
         reflected_state: vec![],
     };
@@ -282,17 +335,10 @@ pub fn frame(
         // Nothing of the mirror can show: no stencil, no reflected pass.
         None => passes.scene(),
     }
-    let state_left = state_left(gl);
-    restore(gl);
-    let image = fb.read_rgba8();
-    // SAFETY: unbinding on the current context.
-    unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
-    Ok(Frame {
-        image,
+    Ok(Drawn {
         counts: passes.counts,
         stencil_at_reflection: passes.stencil_at_reflection,
         reflected_state: passes.reflected_state,
-        state_left,
         rect,
     })
 }
@@ -330,7 +376,8 @@ fn state_left(gl: &Context) -> Vec<String> {
     v
 }
 
-fn restore(gl: &Context) {
+/// Puts back the state every frame starts from.
+pub fn restore(gl: &Context) {
     // SAFETY: plain state calls on the current context.
     unsafe {
         gl.disable(glow::STENCIL_TEST);
