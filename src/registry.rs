@@ -79,7 +79,7 @@ pub fn scenes(lab: &str) -> &'static [&'static str] {
     match lab {
         "normal_mapping" => &nm::render::SCENES,
         "normal_map_generation" => &nmg::render::SCENES,
-        "planar_mirror" => &pm::scene::SCENES,
+        "planar_mirror" => &pm::RENDER_SCENES,
         _ => &[],
     }
 }

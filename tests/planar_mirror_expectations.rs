@@ -253,3 +253,43 @@ fn pm_reflection_forms_agree_on_random_planes() {
     assert!(worst_direct < 1.0 && worst_frame < 1.0);
     assert!(Solution.reflection_by_frame(-Vec3::Y, Vec3::ZERO).is_none());
 }
+
+/// Two facing mirrors: with N bounces the stencil holds each pixel's depth of
+/// recursion, 0 to N, each level nested in the one before (fewer pixels, none
+/// empty); and bounce N changes no pixel outside level N.
+#[test]
+fn pm_recursive_mirrors_count_their_depth_in_the_stencil() {
+    use framework::labs::planar_mirror::recursive;
+    let (_guard, ctx) = common::gl();
+    let f = recursive::facing();
+    let size = (256, 192);
+    let mut previous: Option<image::RgbaImage> = None;
+    for n in 0..=4u32 {
+        let (img, stencil) = recursive::render(&ctx, &f, n, size).unwrap();
+        let at_least = |k: u8| stencil.pixels().filter(|p| p[0] >= k).count();
+        assert_eq!(
+            stencil.pixels().map(|p| p[0]).max(),
+            Some(n as u8),
+            "{n} bounces"
+        );
+        let counts: Vec<usize> = (0..=n as u8).map(at_least).collect();
+        eprintln!("{n} bounces: pixels at level >= k: {counts:?}");
+        assert!(
+            counts.windows(2).all(|w| w[1] > 0 && w[1] < w[0]),
+            "{n}: {counts:?}"
+        );
+        if let Some(prev) = previous {
+            let changed_outside = img
+                .pixels()
+                .zip(prev.pixels())
+                .zip(stencil.pixels())
+                .filter(|((a, b), s)| a != b && s[0] < n as u8)
+                .count();
+            assert_eq!(
+                changed_outside, 0,
+                "bounce {n} changed pixels outside level {n}"
+            );
+        }
+        previous = Some(img);
+    }
+}

@@ -19,6 +19,8 @@ enum Show {
     Scene,
     Stencil,
     Playground,
+    /// Two facing mirrors, `bounces` deep (the framework's, the same on both sides).
+    Recursive,
 }
 
 struct App {
@@ -29,6 +31,8 @@ struct App {
     camera: OrbitCamera,
     gpu: Vec<Option<GpuScene>>,
     quads: [Draw; 3],
+    bounces: u32,
+    recursive_stencil: bool,
     picture: [Option<Texture2d>; 2],
     image: Option<(crate::core::Program, glow::VertexArray)>,
     notes: Vec<String>,
@@ -77,6 +81,8 @@ pub fn run(side: &'static dyn Tasks, solution: &'static dyn Tasks) -> Result<()>
                 (glow::ZERO, glow::KEEP, glow::REPLACE),
             ),
         ],
+        bounces: 4,
+        recursive_stencil: false,
         picture: [None, None],
         image: None,
         notes: vec![],
@@ -126,6 +132,26 @@ impl App {
                         .map(|f| f.stencil_at_reflection),
                     None => Ok(None),
                 },
+                Show::Recursive => {
+                    match super::recursive::render(
+                        gl,
+                        &super::recursive::facing(),
+                        self.bounces,
+                        size,
+                    ) {
+                        Ok((img, _)) if !self.recursive_stencil => {
+                            self.picture[side] = Texture2d::from_rgba8(
+                                gl,
+                                &image::imageops::flip_vertical(&img),
+                                ColorSpace::Linear,
+                            )
+                            .ok();
+                            Ok(None)
+                        }
+                        Ok((_, st)) => Ok(Some(st)),
+                        Err(f) => Err(f),
+                    }
+                }
                 Show::Scene => Ok(None),
             };
             match stencil {
@@ -171,7 +197,19 @@ impl WindowApp for App {
             "the stencil when the reflected pass begins",
         );
         ui.selectable_value(&mut self.show, Show::Playground, "the stencil playground");
-        if self.show != Show::Playground {
+        ui.selectable_value(&mut self.show, Show::Recursive, "two facing mirrors");
+        if self.show == Show::Recursive {
+            self.dirty |= ui
+                .add(egui::Slider::new(&mut self.bounces, 0..=12).text("bounces"))
+                .changed();
+            self.dirty |= ui
+                .checkbox(
+                    &mut self.recursive_stencil,
+                    "show the stencil (the depth of recursion)",
+                )
+                .changed();
+        }
+        if matches!(self.show, Show::Scene | Show::Stencil) {
             ui.label("Scene");
             egui::ComboBox::from_id_salt("scene")
                 .selected_text(scene::SCENES[self.scene])
@@ -182,7 +220,7 @@ impl WindowApp for App {
                         }
                     }
                 });
-        } else {
+        } else if self.show == Show::Playground {
             for (i, q) in self.quads.iter_mut().enumerate() {
                 ui.label(format!("Quad {} (depth {:.1})", i + 1, q.depth));
                 ui.horizontal(|ui| {

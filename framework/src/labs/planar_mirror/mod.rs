@@ -10,6 +10,7 @@ pub mod grade;
 pub mod passes;
 pub mod playground;
 pub mod probes;
+pub mod recursive;
 pub mod reference;
 pub mod scene;
 
@@ -88,7 +89,19 @@ impl Tasks for WithSequence<'_> {
     }
 }
 
-/// `labs render planar_mirror`: one of [`scene::SCENES`] with `tasks`, leniently:
+/// What `labs render planar_mirror` draws: the graded scenes, and two facing
+/// mirrors with 4 bounces (the framework's, not a task), with their stencil.
+pub const RENDER_SCENES: [&str; 7] = [
+    "front",
+    "grazing",
+    "partly_off_screen",
+    "off_screen",
+    "behind",
+    "facing_mirrors",
+    "facing_mirrors_stencil",
+];
+
+/// `labs render planar_mirror`: one of [`RENDER_SCENES`] with `tasks`, leniently:
 /// a task not done yet gives the scene without its mirror and a note.
 pub fn render(
     gl: &Context,
@@ -96,10 +109,23 @@ pub fn render(
     name: &str,
     size: (u32, u32),
 ) -> Result<(image::RgbaImage, Vec<String>), String> {
+    if let Some(what) = name.strip_prefix("facing_mirrors") {
+        let (img, stencil) =
+            recursive::render(gl, &recursive::facing(), 4, size).map_err(|f| f.message())?;
+        let img = if what.is_empty() {
+            img
+        } else {
+            playground::visible(&stencil)
+        };
+        return Ok((
+            img,
+            vec!["4 bounces (the framework's recursion, not a task)".into()],
+        ));
+    }
     let s = scene::scene(name).ok_or_else(|| {
         format!(
             "lab planar_mirror has no scene `{name}`; its scenes: {}",
-            scene::SCENES.join(", ")
+            RENDER_SCENES.join(", ")
         )
     })?;
     let mut notes = vec![];
