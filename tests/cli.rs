@@ -39,7 +39,7 @@ fn cli_list_names_all_eight_labs() {
     ] {
         assert!(out.contains(lab), "`labs list` lacks {lab}:\n{out}");
     }
-    assert_eq!(out.matches("not implemented yet").count(), 6, "{out}");
+    assert_eq!(out.matches("not implemented yet").count(), 5, "{out}");
 }
 
 /// `labs render LAB ARGS --out DIR`: the solution's scenes at 128×96 when
@@ -112,10 +112,25 @@ fn cli_render_normal_map_generation_maps_and_bakes() {
 }
 
 #[test]
+fn cli_render_planar_mirror_scenes_and_the_skeleton() {
+    let dir = common::scratch("cli_render_pm");
+    let (ok, err) = render("planar_mirror", &dir, true, "");
+    assert!(ok, "{err}");
+    let meta = results(&dir.join("render.json"));
+    assert_eq!(meta["scenes"].as_array().unwrap().len(), 7);
+    // The skeleton draws the scene without its mirror, and says why.
+    let (ok, err) = render("planar_mirror", &dir, false, "front");
+    assert!(
+        ok && err.contains("drawn without the mirror: not implemented"),
+        "{err}"
+    );
+}
+
+#[test]
 fn cli_bad_input_is_an_error_not_a_panic() {
     for args in [
         vec!["render", "no_such_lab", "--out", "/tmp/x"],
-        vec!["render", "planar_mirror", "--out", "/tmp/x"],
+        vec!["render", "relief_mapping", "--out", "/tmp/x"],
         vec![
             "render",
             "normal_mapping",
@@ -175,6 +190,7 @@ fn cli_grade_skeleton_scores_zero_and_names_each_task() {
         "grade",
         "normal_mapping",
         "normal_map_generation",
+        "planar_mirror",
         "--out",
         dir.to_str().unwrap(),
         "--json",
@@ -184,7 +200,7 @@ fn cli_grade_skeleton_scores_zero_and_names_each_task() {
     let r = results(&json);
     assert_eq!(r["score"].as_f64().unwrap(), 0.0);
     let tests = r["tests"].as_array().unwrap();
-    assert_eq!(tests.len(), 14 + 15);
+    assert_eq!(tests.len(), 14 + 15 + 24);
     for t in tests {
         let out = t["output"].as_str().unwrap();
         assert!(out.starts_with("not implemented"), "{}: {out}", t["name"]);
@@ -208,6 +224,12 @@ fn cli_grade_skeleton_scores_zero_and_names_each_task() {
         "hit_normal",
         "to_tangent_space",
         "dilate",
+        "reflection_by_frame",
+        "reflection_direct",
+        "reflected_view",
+        "clip_plane",
+        "draw_with_mirror",
+        "mirror_clip_distance",
     ] {
         assert!(text.contains(task), "no message names {task}");
     }
