@@ -113,7 +113,13 @@ pub fn render(
         prog.set_f32("u_alpha", alpha);
         mesh.draw();
     };
-    let winding = |level: u32| if level % 2 == 0 { glow::CCW } else { glow::CW };
+    let winding = |level: u32| {
+        if level.is_multiple_of(2) {
+            glow::CCW
+        } else {
+            glow::CW
+        }
+    };
     // SAFETY: state calls on the current context; every draw below is ours.
     unsafe {
         gl.enable(glow::DEPTH_TEST);
