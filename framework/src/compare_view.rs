@@ -58,6 +58,13 @@ impl CompareView {
         (x, y, w, h): (i32, i32, i32, i32),
         mut draw_side: impl FnMut(usize),
     ) -> Result<(), String> {
+        // SAFETY: plain GL calls on the current context: the whole window cleared.
+        unsafe {
+            gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+            gl.viewport(0, 0, x + w, y + h);
+            gl.clear_color(0.1, 0.1, 0.12, 1.0);
+            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+        }
         let stale = self
             .targets
             .as_ref()
@@ -161,5 +168,13 @@ pub fn draw_flat(
         gl.bind_vertex_array(Some(*vao));
         gl.draw_arrays(glow::TRIANGLES, 0, 3);
         gl.bind_vertex_array(None);
+    }
+}
+
+/// Adds `message` to a window's notes unless it is there already (a failing draw
+/// reports once, not once a frame).
+pub fn note(notes: &mut Vec<String>, message: String) {
+    if !notes.contains(&message) {
+        notes.push(message);
     }
 }

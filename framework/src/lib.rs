@@ -19,6 +19,7 @@ pub mod labs;
 pub mod plot;
 pub mod progress;
 pub mod rng;
+pub mod timing;
 pub mod window;
 
 pub use context::Context;

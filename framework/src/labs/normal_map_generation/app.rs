@@ -277,13 +277,6 @@ impl WindowApp for App {
     }
 
     fn draw(&mut self, gl: &Context, (x, y, w, h): (i32, i32, i32, i32)) {
-        // SAFETY: plain GL state calls on the current context.
-        unsafe {
-            gl.bind_framebuffer(glow::FRAMEBUFFER, None);
-            gl.viewport(0, 0, x + w, y + h);
-            gl.clear_color(0.1, 0.1, 0.12, 1.0);
-            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
-        }
         let three_d = self.pair().is_some() && self.show < 2;
         let result = self.view.draw(gl, (x, y, w, h), |side| {
             if !three_d {
@@ -323,9 +316,7 @@ impl WindowApp for App {
             );
         });
         if let Err(e) = result {
-            if !self.notes.contains(&e) {
-                self.notes.push(e);
-            }
+            crate::compare_view::note(&mut self.notes, e);
         }
     }
 

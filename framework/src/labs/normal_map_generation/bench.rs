@@ -9,6 +9,7 @@ use crate::cpu::Bvh;
 use crate::labs::normal_mapping as nm;
 use crate::plot::{Plot, Series, PALETTE};
 use crate::progress::Progress;
+use crate::timing::median_time;
 use crate::{err, Result};
 use glam::Vec3;
 use std::fmt::Write as _;
@@ -50,18 +51,6 @@ impl Tasks for GivenLoop<'_> {
     fn dilate(&self, map: &mut [Vec3], covered: &mut [bool], width: usize, passes: u32) {
         self.0.dilate(map, covered, width, passes)
     }
-}
-
-fn median_time(runs: usize, mut f: impl FnMut()) -> f64 {
-    let mut t: Vec<f64> = (0..runs)
-        .map(|_| {
-            let s = Instant::now();
-            f();
-            s.elapsed().as_secs_f64()
-        })
-        .collect();
-    t.sort_by(f64::total_cmp);
-    t[t.len() / 2]
 }
 
 /// brick.png tiled to `size`² (it wraps: the photo is not seamless, which the

@@ -8,7 +8,6 @@ use crate::camera::OrbitCamera;
 use crate::compare_view::CompareView;
 use crate::window::WindowApp;
 use crate::{Context, Result};
-use glow::HasContext;
 
 struct App {
     side: &'static dyn Tasks,
@@ -132,22 +131,13 @@ impl WindowApp for App {
     }
 
     fn draw(&mut self, gl: &Context, (x, y, w, h): (i32, i32, i32, i32)) {
-        // SAFETY: plain GL state calls on the current context.
-        unsafe {
-            gl.bind_framebuffer(glow::FRAMEBUFFER, None);
-            gl.viewport(0, 0, x + w, y + h);
-            gl.clear_color(0.1, 0.1, 0.12, 1.0);
-            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
-        }
         let Some((a, b)) = &self.prepared else { return };
         let aspect = w as f32 / h as f32;
         let (camera, light) = (&self.camera, self.light);
         if let Err(e) = self.view.draw(gl, (x, y, w, h), |side| {
             [a, b][side].draw(gl, camera, light, aspect);
         }) {
-            if !self.notes.contains(&e) {
-                self.notes.push(e);
-            }
+            crate::compare_view::note(&mut self.notes, e);
         }
     }
 

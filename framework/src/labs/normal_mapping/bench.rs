@@ -5,10 +5,10 @@
 use super::{render, tangents, Tasks};
 use crate::geometry::{self, MeshData};
 use crate::plot::{Plot, Series, PALETTE};
+use crate::timing::median_time;
 use crate::{err, Result};
 use std::fmt::Write as _;
 use std::path::Path;
-use std::time::Instant;
 
 /// The meshes measured: the lab's own, fine enough that timings are above noise,
 /// and one with jittered vertices where the two methods' weightings differ.
@@ -24,19 +24,6 @@ fn meshes() -> Vec<(&'static str, MeshData)> {
         ("torus", geometry::torus(1.0, 0.35, 256, 96)),
         ("jittered_torus", jittered),
     ]
-}
-
-/// Median wall time of `runs` calls, in seconds.
-fn median_time(runs: usize, mut f: impl FnMut()) -> f64 {
-    let mut t: Vec<f64> = (0..runs)
-        .map(|_| {
-            let s = Instant::now();
-            f();
-            s.elapsed().as_secs_f64()
-        })
-        .collect();
-    t.sort_by(f64::total_cmp);
-    t[t.len() / 2]
 }
 
 pub struct TangentRow {

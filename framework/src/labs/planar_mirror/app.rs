@@ -260,13 +260,6 @@ impl WindowApp for App {
     }
 
     fn draw(&mut self, gl: &Context, (x, y, w, h): (i32, i32, i32, i32)) {
-        // SAFETY: plain GL state calls on the current context.
-        unsafe {
-            gl.bind_framebuffer(glow::FRAMEBUFFER, None);
-            gl.viewport(0, 0, x + w, y + h);
-            gl.clear_color(0.1, 0.1, 0.12, 1.0);
-            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
-        }
         if self.dirty {
             self.dirty = false;
             self.remake(gl, (w as u32, h as u32));
@@ -297,18 +290,13 @@ impl WindowApp for App {
                     true,
                     None,
                 ) {
-                    let m = f.message();
-                    if !self.notes.contains(&m) {
-                        self.notes.push(m);
-                    }
+                    crate::compare_view::note(&mut self.notes, f.message());
                 }
                 passes::restore(gl);
             }
         });
         if let Err(e) = result {
-            if !self.notes.contains(&e) {
-                self.notes.push(e);
-            }
+            crate::compare_view::note(&mut self.notes, e);
         }
     }
 

@@ -57,11 +57,11 @@ fn time(gl: &Context, tasks: &dyn Tasks, name: &str, skip: bool) -> Result<(f64,
         gl.delete_query(query);
         gl.bind_framebuffer(glow::FRAMEBUFFER, None);
     }
-    let median = |mut v: Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
-    };
-    Ok((median(ms), median(wall), reflected))
+    Ok((
+        crate::timing::median(ms),
+        crate::timing::median(wall),
+        reflected,
+    ))
 }
 
 pub fn run(tasks: &dyn Tasks, out: &Path) -> Result<()> {
