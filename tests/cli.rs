@@ -200,7 +200,7 @@ fn cli_grade_skeleton_scores_zero_and_names_each_task() {
     let r = results(&json);
     assert_eq!(r["score"].as_f64().unwrap(), 0.0);
     let tests = r["tests"].as_array().unwrap();
-    assert_eq!(tests.len(), 14 + 15 + 24);
+    assert_eq!(tests.len(), 14 + 15 + 25);
     for t in tests {
         let out = t["output"].as_str().unwrap();
         assert!(out.starts_with("not implemented"), "{}: {out}", t["name"]);
@@ -230,6 +230,7 @@ fn cli_grade_skeleton_scores_zero_and_names_each_task() {
         "clip_plane",
         "draw_with_mirror",
         "mirror_clip_distance",
+        "coverage_counter",
     ] {
         assert!(text.contains(task), "no message names {task}");
     }

@@ -5,6 +5,7 @@ mod common;
 
 use framework::glam::{Mat4, Vec3, Vec4};
 use framework::glow::{self, HasContext};
+use framework::labs::planar_mirror::playground::StencilState;
 use framework::labs::planar_mirror::{grade::grade_in_process, Passes, Tasks};
 use framework::Context;
 use planar_mirror_solution::Solution;
@@ -21,6 +22,8 @@ enum Mistake {
     ViewTimesMSwapped,
     ClipPlaneFlipped,
     GlslDistanceNegated,
+    CounterWraps,
+    CounterIgnoresDepthFail,
 }
 
 struct Mutant(Mistake, PathBuf);
@@ -89,6 +92,15 @@ impl Tasks for Mutant {
     fn draw_with_mirror(&self, gl: &Context, passes: &mut dyn Passes) {
         sequence(self.0, gl, passes)
     }
+    fn coverage_counter(&self) -> StencilState {
+        let mut s = Solution.coverage_counter();
+        match self.0 {
+            Mistake::CounterWraps => s.ops = (glow::KEEP, glow::INCR_WRAP, glow::INCR_WRAP),
+            Mistake::CounterIgnoresDepthFail => s.ops.1 = glow::KEEP,
+            _ => {}
+        }
+        s
+    }
     fn glsl_dir(&self) -> PathBuf {
         self.1.clone()
     }
@@ -118,7 +130,7 @@ fn failed(m: Mistake) -> BTreeSet<String> {
     let (_guard, ctx) = common::gl();
     let work = common::scratch(&format!("pm_mistake_{m:?}"));
     let results = grade_in_process(&ctx, &mutant(m), &Solution, &work);
-    assert_eq!(results.len(), 24);
+    assert_eq!(results.len(), 25);
     results
         .iter()
         .filter(|t| !t.passed())
@@ -187,6 +199,14 @@ fn pm_mistakes_each_fail_exactly_their_tests() {
             ]
             .concat(),
         ),
+        (
+            Mistake::CounterWraps,
+            vec!["stencil.playground.counter".to_string()],
+        ),
+        (
+            Mistake::CounterIgnoresDepthFail,
+            vec!["stencil.playground.counter".to_string()],
+        ),
     ];
     let mut wrong = vec![];
     for (m, want) in cases {
@@ -198,7 +218,7 @@ fn pm_mistakes_each_fail_exactly_their_tests() {
     }
     assert!(
         wrong.is_empty(),
-        "{} of 8 mistakes:\n{}",
+        "{} of 10 mistakes:\n{}",
         wrong.len(),
         wrong.join("\n")
     );

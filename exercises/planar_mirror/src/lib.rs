@@ -6,6 +6,7 @@
 
 use framework::glam::{Mat4, Vec3, Vec4};
 use framework::glow::{self, HasContext};
+use framework::labs::planar_mirror::playground::StencilState;
 use framework::labs::planar_mirror::{Passes, Tasks};
 use framework::Context;
 use std::path::PathBuf;
@@ -40,6 +41,12 @@ impl Tasks for Exercise {
     /// `unsafe { gl.stencil_func(glow::ALWAYS, 1, 255) }`.
     fn draw_with_mirror(&self, gl: &Context, passes: &mut dyn Passes) {
         todo!("task 2, draw_with_mirror")
+    }
+
+    /// Task 4. The stencil playground: the `glStencilFunc` and `glStencilOp` with
+    /// which the stencil counts the quads covering each pixel (see the handout).
+    fn coverage_counter(&self) -> StencilState {
+        todo!("task 4, coverage_counter")
     }
 
     /// Where your `tasks.glsl` is (task 3c). Leave as is.

@@ -3,6 +3,7 @@
 
 use framework::glam::{Mat3, Mat4, Quat, Vec3, Vec4};
 use framework::glow::{self, HasContext};
+use framework::labs::planar_mirror::playground::StencilState;
 use framework::labs::planar_mirror::{Passes, Tasks};
 use framework::Context;
 use std::path::PathBuf;
@@ -79,6 +80,18 @@ impl Tasks for Solution {
                                  // SAFETY: as above.
         unsafe { gl.disable(glow::BLEND) };
         passes.scene();
+    }
+
+    fn coverage_counter(&self) -> StencilState {
+        StencilState {
+            // Every fragment passes the stencil test...
+            func: glow::ALWAYS,
+            reference: 0,
+            mask: 255,
+            // ...and counts, whether its depth test passes or fails; INCR stops at
+            // 255 where INCR_WRAP would start again from 0.
+            ops: (glow::KEEP, glow::INCR, glow::INCR),
+        }
     }
 
     fn glsl_dir(&self) -> PathBuf {

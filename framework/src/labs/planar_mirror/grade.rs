@@ -41,6 +41,7 @@ pub fn tests_of(probe: &str) -> Vec<(String, f64)> {
         "reflected_view" => vec![name("matrix.reflected_view", 1.0)],
         "clip_plane" => vec![name("clip.plane", 1.0)],
         "clip_distance" => vec![name("clip.distance", 1.0)],
+        "playground.counter" => vec![name("stencil.playground.counter", 2.0)],
         p => match p.split_once('.') {
             Some(("stencil", s)) => vec![
                 name(&format!("stencil.mask_only_mirror.{s}"), 2.0),
@@ -74,6 +75,7 @@ pub fn grade(
         "reflected_view" => vec![reflected_view(s)],
         "clip_plane" => vec![clip_plane(s)],
         "clip_distance" => vec![clip_distance(s)],
+        "playground.counter" => vec![counter(s)],
         p => match p.split_once('.') {
             Some(("stencil", scene)) => stencil(scene, s),
             Some(("image", scene)) => images(scene, r, s, out),
@@ -223,6 +225,49 @@ fn clip_distance(s: &Outcome) -> Verdict {
         1e-5,
         "mirror_clip_distance = dot(plane, vec4(p, 1))",
     );
+    (ok, msg, None)
+}
+
+/// Task 4 against the counts computed here: each pixel's number of covering quads,
+/// and 255 after 300 copies drawn nearer and nearer (each passes its depth test;
+/// among the 12 quads some lie behind others and fail it: both must count).
+fn counter(s: &Outcome) -> Verdict {
+    use super::playground::{counter_quads, coverage_counts, COUNTER_SIZE};
+    let (quads, copies) = counter_quads();
+    let want = coverage_counts(&quads, COUNTER_SIZE);
+    let got = s.get("counts");
+    if got.len() != want.len() {
+        return (
+            false,
+            format!("expected {} pixels, got {}", want.len(), got.len()),
+            None,
+        );
+    }
+    let (mut under, mut over) = (0, 0);
+    for (w, g) in want.iter().zip(got) {
+        under += (*g < *w as f32) as usize;
+        over += (*g > *w as f32) as usize;
+    }
+    let many = s.get("many").first().copied().unwrap_or(-1.0);
+    let mut why = vec![];
+    if under > 0 {
+        why.push(format!("{under} pixels count fewer quads than cover them (a quad behind another fails the depth test: that is dpfail)"));
+    }
+    if over > 0 {
+        why.push(format!("{over} pixels count more"));
+    }
+    if many != 255.0 {
+        why.push(format!("after {copies} quads a pixel holds {many}, not 255 (INCR_WRAP goes back to 0 after 255; INCR stops there)"));
+    }
+    let ok = why.is_empty();
+    let msg = if ok {
+        format!(
+            "the stencil counts the quads on all {} pixels, and stops at 255 after {copies}",
+            want.len()
+        )
+    } else {
+        why.join("; ")
+    };
     (ok, msg, None)
 }
 

@@ -57,6 +57,11 @@ pub trait Tasks: Sync {
     /// front faces, masks on).
     fn draw_with_mirror(&self, gl: &Context, passes: &mut dyn Passes);
 
+    /// Task 4 (the stencil playground). The stencil state with which drawing
+    /// overlapping quads leaves, at each pixel, how many quads cover it, whatever
+    /// their depths, and 255 where more than 255 do.
+    fn coverage_counter(&self) -> playground::StencilState;
+
     /// The folder of this side's `tasks.glsl` (task 3c, `mirror_clip_distance`).
     fn glsl_dir(&self) -> PathBuf;
 }
@@ -83,6 +88,9 @@ impl Tasks for WithSequence<'_> {
     }
     fn draw_with_mirror(&self, gl: &Context, passes: &mut dyn Passes) {
         self.sequence.draw_with_mirror(gl, passes)
+    }
+    fn coverage_counter(&self) -> playground::StencilState {
+        self.sequence.coverage_counter()
     }
     fn glsl_dir(&self) -> PathBuf {
         self.sequence.glsl_dir()

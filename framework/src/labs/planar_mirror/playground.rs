@@ -48,6 +48,30 @@ pub struct Draw {
     pub ops: (u32, u32, u32),
 }
 
+/// `glStencilFunc(func, reference, mask)` and `glStencilOp(ops.0, ops.1, ops.2)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StencilState {
+    pub func: u32,
+    pub reference: i32,
+    pub mask: u32,
+    /// `(sfail, dpfail, dppass)`.
+    pub ops: (u32, u32, u32),
+}
+
+impl StencilState {
+    /// A quad drawn with this state.
+    pub fn draw(&self, rect: (Vec2, Vec2), depth: f32) -> Draw {
+        Draw {
+            rect,
+            depth,
+            func: self.func,
+            reference: self.reference,
+            mask: self.mask,
+            ops: self.ops,
+        }
+    }
+}
+
 /// The stencil test of the specification: `(ref & mask) func (stencil & mask)`.
 pub fn passes(func: u32, reference: i32, mask: u32, stencil: u8) -> bool {
     let r = (reference.clamp(0, 255) as u32) & mask;
@@ -184,4 +208,42 @@ pub fn visible(stencil: &image::GrayImage) -> image::RgbaImage {
         };
         image::Rgba([c, c, (c / 2).saturating_add(v.min(1) * 60), 255])
     })
+}
+
+/// The size of the counter probe's buffer.
+pub const COUNTER_SIZE: (u32, u32) = (64, 48);
+
+/// The quads of the counter probe (task 4): overlapping, at depths in every order
+/// (some behind what is already drawn), edges on pixel boundaries; then 300 copies
+/// of the whole screen, which a counter must survive.
+pub fn counter_quads() -> (Vec<(Vec2, Vec2, f32)>, usize) {
+    let mut rng = crate::rng::Rng::new(43);
+    let px = Vec2::new(2.0 / COUNTER_SIZE.0 as f32, 2.0 / COUNTER_SIZE.1 as f32);
+    let snap = |v: Vec2| (v / px).round() * px;
+    let quads = (0..12)
+        .map(|_| {
+            let a = rng.vec2(-1.0, 0.5);
+            (snap(a), snap(a + rng.vec2(0.3, 1.0)), rng.range(-0.9, 0.9))
+        })
+        .collect();
+    (quads, 300)
+}
+
+/// How many of `quads` cover each pixel (top-down rows), by pixel centres.
+pub fn coverage_counts(quads: &[(Vec2, Vec2, f32)], size: (u32, u32)) -> Vec<u32> {
+    let (w, h) = size;
+    let mut out = vec![0u32; (w * h) as usize];
+    for y in 0..h {
+        for x in 0..w {
+            let p = Vec2::new(
+                (x as f32 + 0.5) / w as f32 * 2.0 - 1.0,
+                (y as f32 + 0.5) / h as f32 * 2.0 - 1.0,
+            );
+            out[((h - 1 - y) * w + x) as usize] = quads
+                .iter()
+                .filter(|(lo, hi, _)| p.cmpge(*lo).all() && p.cmplt(*hi).all())
+                .count() as u32;
+        }
+    }
+    out
 }

@@ -21,6 +21,7 @@ pub fn names() -> Vec<String> {
         "reflected_view",
         "clip_plane",
         "clip_distance",
+        "playground.counter",
     ]
     .map(String::from)
     .to_vec();
@@ -141,6 +142,27 @@ pub fn run(
                     .collect()
             })?;
             r.put("planes", out);
+        }
+        "playground.counter" => {
+            let gl = gl.ok_or_else(|| Failure::Error("playground.counter needs GL".into()))?;
+            let state = catch(|| side.coverage_counter())?;
+            let (quads, copies) = super::playground::counter_quads();
+            let draws: Vec<_> = quads
+                .iter()
+                .map(|&(lo, hi, d)| state.draw((lo, hi), d))
+                .collect();
+            let size = super::playground::COUNTER_SIZE;
+            let counts = super::playground::render(gl, &draws, size)?;
+            let full = (glam::Vec2::splat(-1.0), glam::Vec2::splat(1.0));
+            let many: Vec<_> = (0..copies)
+                .map(|i| state.draw(full, 0.5 - 0.001 * i as f32))
+                .collect();
+            let saturated = super::playground::render(gl, &many, size)?;
+            r.put("counts", counts.pixels().map(|p| p[0] as f32).collect());
+            r.put(
+                "many",
+                vec![saturated.get_pixel(size.0 / 2, size.1 / 2)[0] as f32],
+            );
         }
         "clip_distance" => {
             let gl = gl.ok_or_else(|| Failure::Error("clip_distance needs GL".into()))?;
