@@ -2,5 +2,7 @@
 //! computed slowly and exactly on the CPU.
 
 pub mod bvh;
+pub mod heightfield;
 
 pub use bvh::{Bvh, Hit};
+pub use heightfield::{HeightSurface, SurfaceHit};
