@@ -77,7 +77,7 @@ pub fn grade(
         "clip_distance" => vec![clip_distance(s)],
         "playground.counter" => vec![counter(s)],
         p => match p.split_once('.') {
-            Some(("stencil", scene)) => stencil(scene, s),
+            Some(("stencil", scene)) => stencil(scene, r, s),
             Some(("image", scene)) => images(scene, r, s, out),
             _ => vec![],
         },
@@ -271,10 +271,12 @@ fn counter(s: &Outcome) -> Verdict {
     (ok, msg, None)
 }
 
-fn stencil(scene: &str, s: &Outcome) -> Vec<Verdict> {
+/// The student's stencil and probe pictures against the mirror's coverage from the
+/// reference's record (framework code only, like the CPU image of `images`).
+fn stencil(scene: &str, r: &Outcome, s: &Outcome) -> Vec<Verdict> {
     let (Some(st), Some(cover), Some(probe)) = (
         s.images.get("stencil"),
-        s.images.get("coverage"),
+        r.images.get("coverage"),
         s.images.get("probe"),
     ) else {
         let v = (false, "the probe made no images".to_string(), None);

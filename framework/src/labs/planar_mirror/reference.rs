@@ -124,7 +124,9 @@ pub fn frame(
         .iter()
         .map(|o| (o.mesh.clone(), o.albedo))
         .collect();
-    let real = draw(gl, s, &all, s.light, size, false)?;
+    // The scene with the mirror drawn last in a colour of its own: its pixels are
+    // the mask, and every other pixel is the scene's own (all the mask's are
+    // replaced below).
     let marked = draw(gl, s, &all, s.light, size, true)?;
     let mask: Vec<bool> = marked.pixels().map(|p| p.0 == [255, 0, 255, 255]).collect();
     let m = householder(s.mirror.normal, s.mirror.center);
@@ -142,7 +144,7 @@ pub fn frame(
     // The light mirrored too: n' · l' = n · l, the object lit as it is.
     let light = Mat3::from_mat4(m) * s.light;
     let reflection = draw(gl, s, &front, light, size, false)?;
-    let mut out = real;
+    let mut out = marked;
     let tint = scene::TINT.to_array().map(|c| c * 255.0);
     let a = scene::TINT_ALPHA;
     for ((px, r), &inside) in out.pixels_mut().zip(reflection.pixels()).zip(&mask) {
