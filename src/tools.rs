@@ -73,10 +73,6 @@ fn parse_border(s: &str) -> Result<Border, String> {
     }
 }
 
-fn threads() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get())
-}
-
 fn save(img: &image::RgbaImage, path: &Path) -> Result<(), String> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
@@ -108,7 +104,7 @@ pub fn normal_map(a: &NormalMapArgs) -> Result<(), String> {
         },
     };
     let tasks = registry::normal_map_generation(crate::side(a.solution));
-    let img = height::normal_map_rgba8(tasks, &loaded.field, &params, threads())
+    let img = height::normal_map_rgba8(tasks, &loaded.field, &params, framework::labs::threads())
         .map_err(|f| f.message())?;
     save(&img, &a.out)
 }
@@ -131,7 +127,7 @@ pub fn bake(a: &BakeArgs) -> Result<(), String> {
         height: a.size.1,
         cage: a.cage,
         dilation: a.dilation,
-        threads: threads(),
+        threads: framework::labs::threads(),
     };
     let progress = Progress::new("bake", (a.size.0 * a.size.1) as usize);
     let tasks = registry::normal_map_generation(crate::side(a.solution));

@@ -8,8 +8,9 @@ use crate::Context;
 use glam::Vec2;
 use glow::HasContext;
 
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+#[derive(Clone, Copy, PartialEq, Eq, Debug, Default)]
 pub enum View {
+    #[default]
     Exercise,
     Reference,
     Difference,
@@ -17,24 +18,20 @@ pub enum View {
 
 #[derive(Default)]
 pub struct CompareView {
-    pub view: Option<View>,
+    pub view: View,
     targets: Option<(Framebuffer, Framebuffer)>,
     composite: Option<Program>,
     vao: Option<glow::VertexArray>,
 }
 
 impl CompareView {
-    pub fn view(&self) -> View {
-        self.view.unwrap_or(View::Exercise)
-    }
-
     /// The three views as buttons, and their keys.
     pub fn panel(&mut self, ui: &mut egui::Ui) {
-        let mut v = self.view();
+        let v = &mut self.view;
         ui.label("View");
-        ui.selectable_value(&mut v, View::Exercise, "your exercise (E)");
-        ui.selectable_value(&mut v, View::Reference, "the reference (R)");
-        ui.selectable_value(&mut v, View::Difference, "their difference ×8 (D)");
+        ui.selectable_value(v, View::Exercise, "your exercise (E)");
+        ui.selectable_value(v, View::Reference, "the reference (R)");
+        ui.selectable_value(v, View::Difference, "their difference ×8 (D)");
         ui.input(|i| {
             for (key, view) in [
                 (egui::Key::E, View::Exercise),
@@ -42,11 +39,10 @@ impl CompareView {
                 (egui::Key::D, View::Difference),
             ] {
                 if i.key_pressed(key) {
-                    v = view;
+                    *v = view;
                 }
             }
         });
-        self.view = Some(v);
     }
 
     /// Draws side 0 (the exercise) and side 1 (the reference) with `draw_side`
@@ -107,7 +103,7 @@ impl CompareView {
             gl.bind_texture(glow::TEXTURE_2D, Some(tb.color));
             prog.set_i32("u_a", 0);
             prog.set_i32("u_b", 1);
-            prog.set_i32("u_mode", self.view() as i32);
+            prog.set_i32("u_mode", self.view as i32);
             gl.uniform_2_i32(gl.get_uniform_location(prog.raw, "u_origin").as_ref(), x, y);
             gl.bind_vertex_array(self.vao);
             gl.draw_arrays(glow::TRIANGLES, 0, 3);
@@ -168,6 +164,16 @@ pub fn draw_flat(
         gl.bind_vertex_array(Some(*vao));
         gl.draw_arrays(glow::TRIANGLES, 0, 3);
         gl.bind_vertex_array(None);
+    }
+}
+
+/// A window's notes, or that every task is done when there are none.
+pub fn notes_panel(ui: &mut egui::Ui, notes: &[String]) {
+    if notes.is_empty() {
+        ui.label("Every task is done.");
+    }
+    for n in notes {
+        ui.colored_label(egui::Color32::from_rgb(230, 160, 60), n);
     }
 }
 

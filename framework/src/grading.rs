@@ -37,6 +37,21 @@ impl Record {
         self.values.get(key).map(Vec::as_slice).unwrap_or(&[])
     }
 
+    /// Saves `img` as `dir/{key}.png` and names it in the record under `key`.
+    pub fn put_image(
+        &mut self,
+        dir: &Path,
+        key: &str,
+        img: impl Into<image::DynamicImage>,
+    ) -> Result<(), Failure> {
+        let file = format!("{key}.png");
+        img.into()
+            .save(dir.join(&file))
+            .map_err(|e| Failure::Error(format!("cannot save {file}: {e}")))?;
+        self.images.insert(key.into(), file);
+        Ok(())
+    }
+
     pub fn save(&self, dir: &Path) -> std::io::Result<()> {
         std::fs::write(dir.join("record.json"), serde_json::to_string(self)?)
     }

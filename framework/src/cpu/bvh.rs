@@ -104,10 +104,6 @@ impl Bvh {
         bvh
     }
 
-    pub fn triangle_count(&self) -> usize {
-        self.corners.len()
-    }
-
     fn split(&mut self, node: usize, centroids: &[Vec3]) {
         let Node { first, count, .. } = self.nodes[node];
         let range = first as usize..(first + count) as usize;

@@ -115,6 +115,11 @@ pub fn catch<T>(f: impl FnOnce() -> T) -> Result<T, crate::grading::Failure> {
     })
 }
 
+/// The cores to use for work over whole maps.
+pub fn threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
 /// Runs `f` on each item on `threads` threads, items taken in turn from a shared
 /// queue; each call is [`catch`]ed, and the first failure is returned.
 pub fn parallel<I>(

@@ -96,7 +96,7 @@ impl App {
     fn remake(&mut self, gl: &Context) {
         self.notes.clear();
         self.meshes = None;
-        let threads = super::render::threads();
+        let threads = crate::labs::threads();
         let sides = [(self.side, "exercise"), (self.solution, "reference")];
         let Some(pair) = self.pair() else {
             let field = if self.source == 0 {
@@ -268,12 +268,7 @@ impl WindowApp for App {
             self.remake(gl);
         }
         ui.separator();
-        if self.notes.is_empty() {
-            ui.label("Every task is done.");
-        }
-        for n in &self.notes {
-            ui.colored_label(egui::Color32::from_rgb(230, 160, 60), n);
-        }
+        crate::compare_view::notes_panel(ui, &self.notes);
     }
 
     fn draw(&mut self, gl: &Context, (x, y, w, h): (i32, i32, i32, i32)) {

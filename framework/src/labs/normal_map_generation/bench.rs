@@ -216,7 +216,7 @@ fn bake_row(
 
 pub fn run(tasks: &dyn Tasks, frames: &dyn nm::Tasks, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
-    let all = super::render::threads();
+    let all = crate::labs::threads();
     let threads: Vec<usize> = if all > 1 { vec![1, all] } else { vec![1] };
     let rows = height_rows(tasks, &threads)?;
     let mut csv =

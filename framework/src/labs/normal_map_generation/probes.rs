@@ -333,10 +333,7 @@ pub fn run(
             let f = &loaded.field;
             let n = height::normal_map(side, f, &HeightParams::default(), 2)?;
             let img = height::to_rgba8(&n, f.width, f.height);
-            let img = image::imageops::flip_vertical(&img);
-            img.save(dir.join("image.png"))
-                .map_err(|e| Failure::Error(format!("cannot save image.png: {e}")))?;
-            r.images.insert("image".into(), "image.png".into());
+            r.put_image(dir, "image", image::imageops::flip_vertical(&img))?;
             r.put("normals", flat3(n));
         }
         "rasterize_uv" => {
@@ -400,10 +397,7 @@ pub fn run(
                     super::render::render_mesh(gl, frames, &high, None, super::render::IMAGE_SIZE)?,
                 ),
             ] {
-                let file = format!("{key}.png");
-                img.save(dir.join(&file))
-                    .map_err(|e| Failure::Error(format!("cannot save {file}: {e}")))?;
-                r.images.insert(key.into(), file);
+                r.put_image(dir, key, img)?;
             }
         }
         _ => {
@@ -412,10 +406,7 @@ pub fn run(
             };
             let (baked, _) = bake_pair(pair, side, frames)?;
             let img = height::to_rgba8(&baked.tangent, baked.width, baked.height);
-            image::imageops::flip_vertical(&img)
-                .save(dir.join("image.png"))
-                .map_err(|e| Failure::Error(format!("cannot save image.png: {e}")))?;
-            r.images.insert("image".into(), "image.png".into());
+            r.put_image(dir, "image", image::imageops::flip_vertical(&img))?;
             r.put("object", flat3(baked.object));
             r.put("tangent", flat3(baked.tangent));
             r.put(

@@ -106,11 +106,16 @@ pub fn scene(
         let loaded = height::load(&crate::assets::asset("textures/brick.png")).map_err(|e| e.0)?;
         notes.extend(loaded.warnings);
         let f = &loaded.field;
-        let normals = height::normal_map(tasks, f, &super::HeightParams::default(), threads())
-            .unwrap_or_else(|e| {
-                notes.push(format!("flat map: {}", e.message()));
-                vec![Vec3::Z; f.width * f.height]
-            });
+        let normals = height::normal_map(
+            tasks,
+            f,
+            &super::HeightParams::default(),
+            crate::labs::threads(),
+        )
+        .unwrap_or_else(|e| {
+            notes.push(format!("flat map: {}", e.message()));
+            vec![Vec3::Z; f.width * f.height]
+        });
         let img = height::to_rgba8(&normals, f.width, f.height);
         return Ok((image::imageops::flip_vertical(&img), notes));
     }
@@ -130,7 +135,7 @@ pub fn scene(
         height: 256,
         cage: p.cage,
         dilation: 4,
-        threads: threads(),
+        threads: crate::labs::threads(),
     };
     let bvh = crate::cpu::Bvh::new(&p.high);
     let baked = match super::bake::bake(tasks, &low, &p.high, &bvh, &settings, None) {
@@ -157,9 +162,4 @@ pub fn scene(
         None => render_mesh(gl, frames, &p.low, None, size),
     };
     img.map(|i| (i, notes)).map_err(|f| f.message())
-}
-
-/// The cores to use.
-pub fn threads() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get())
 }

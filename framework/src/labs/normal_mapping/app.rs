@@ -122,12 +122,7 @@ impl WindowApp for App {
             self.prepare(gl);
         }
         ui.separator();
-        if self.notes.is_empty() {
-            ui.label("Every task is done.");
-        }
-        for n in &self.notes {
-            ui.colored_label(egui::Color32::from_rgb(230, 160, 60), n);
-        }
+        crate::compare_view::notes_panel(ui, &self.notes);
     }
 
     fn draw(&mut self, gl: &Context, (x, y, w, h): (i32, i32, i32, i32)) {

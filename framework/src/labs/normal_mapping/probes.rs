@@ -258,10 +258,7 @@ pub fn run(
                     list
                 )));
             }
-            let file = format!("{}.png", probe.replace('.', "_"));
-            img.save(dir.join(&file))
-                .map_err(|e| Failure::Error(format!("cannot save {file}: {e}")))?;
-            r.images.insert("image".into(), file);
+            r.put_image(dir, "image", img)?;
             r.put("fallback_vertices", vec![prepared.fallback_vertices as f32]);
         }
     }

@@ -74,12 +74,6 @@ pub struct DrawCounts {
     pub scene: usize,
 }
 
-impl DrawCounts {
-    pub fn total(&self) -> usize {
-        self.mirror_polygon + self.reflected + self.surface + self.scene
-    }
-}
-
 pub struct ScenePasses<'a> {
     gl: &'a Context,
     gpu: &'a GpuScene,

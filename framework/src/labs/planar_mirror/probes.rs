@@ -88,14 +88,6 @@ fn flat16(m: Mat4) -> [f32; 16] {
     m.to_cols_array()
 }
 
-fn save(img: &image::DynamicImage, dir: &Path, key: &str, r: &mut Record) -> Result<(), Failure> {
-    let file = format!("{key}.png");
-    img.save(dir.join(&file))
-        .map_err(|e| Failure::Error(format!("cannot save {file}: {e}")))?;
-    r.images.insert(key.into(), file);
-    Ok(())
-}
-
 /// Runs `probe` with `side`'s tasks. The scene probes use `solution`'s GLSL while
 /// `side`'s is still marked `#pragma labs_todo` (task 3c is graded on its own).
 pub fn run(
@@ -202,18 +194,8 @@ pub fn run(
                     let stencil = f.stencil_at_reflection.ok_or_else(|| {
                         Failure::Error("passes.reflected_scene() was never called".into())
                     })?;
-                    save(
-                        &image::DynamicImage::ImageLuma8(stencil),
-                        dir,
-                        "stencil",
-                        &mut r,
-                    )?;
-                    save(
-                        &image::DynamicImage::ImageRgba8(f.image),
-                        dir,
-                        "probe",
-                        &mut r,
-                    )?;
+                    r.put_image(dir, "stencil", stencil)?;
+                    r.put_image(dir, "probe", f.image)?;
                     // The mirror's coverage, drawn by the framework alone.
                     let mask = reference::coverage(gl, &s, IMAGE_SIZE)?;
                     let cover = image::GrayImage::from_raw(
@@ -222,24 +204,14 @@ pub fn run(
                         mask.iter().map(|&m| m as u8 * 255).collect(),
                     )
                     .expect("sized");
-                    save(
-                        &image::DynamicImage::ImageLuma8(cover),
-                        dir,
-                        "coverage",
-                        &mut r,
-                    )?;
+                    r.put_image(dir, "coverage", cover)?;
                     r.notes.insert("state_left".into(), f.state_left.join("; "));
                 }
                 "image" => {
                     let f = passes::frame(gl, side, &gpu, &s, IMAGE_SIZE, Mode::Normal, false)?;
-                    save(
-                        &image::DynamicImage::ImageRgba8(f.image),
-                        dir,
-                        "image",
-                        &mut r,
-                    )?;
+                    r.put_image(dir, "image", f.image)?;
                     let (cpu, _) = reference::frame(gl, &s, IMAGE_SIZE)?;
-                    save(&image::DynamicImage::ImageRgba8(cpu), dir, "cpu", &mut r)?;
+                    r.put_image(dir, "cpu", cpu)?;
                     r.notes.insert("state_left".into(), f.state_left.join("; "));
                     r.notes
                         .insert("reflected_state".into(), f.reflected_state.join("; "));
