@@ -5,6 +5,7 @@ use framework::grading::{Failure, Outcome, Record, TestResult};
 use framework::labs::normal_map_generation as nmg;
 use framework::labs::normal_mapping as nm;
 use framework::labs::planar_mirror as pm;
+use framework::labs::relief_mapping as rm;
 use framework::Context;
 use std::path::Path;
 
@@ -52,6 +53,13 @@ pub fn planar_mirror(side: Side) -> &'static dyn pm::Tasks {
     }
 }
 
+pub fn relief_mapping(side: Side) -> &'static dyn rm::Tasks {
+    match side {
+        Side::Exercise => &relief_mapping_exercise::Exercise,
+        Side::Solution => &relief_mapping_solution::Solution,
+    }
+}
+
 /// The lab's info, or a message listing the labs.
 pub fn lab(name: &str) -> Result<&'static framework::labs::LabInfo, String> {
     match framework::labs::find(name) {
@@ -80,6 +88,7 @@ pub fn scenes(lab: &str) -> &'static [&'static str] {
         "normal_mapping" => &nm::render::SCENES,
         "normal_map_generation" => &nmg::render::SCENES,
         "planar_mirror" => &pm::RENDER_SCENES,
+        "relief_mapping" => &rm::RENDER_SCENES,
         _ => &[],
     }
 }
@@ -124,6 +133,7 @@ pub fn render(
             size,
         ),
         "planar_mirror" => pm::render(gl, planar_mirror(side), scene, size),
+        "relief_mapping" => rm::render(gl, relief_mapping(side), scene, size),
         _ => Err(format!("lab {lab} cannot render")),
     }
 }
@@ -133,6 +143,7 @@ pub fn probes(lab: &str) -> Vec<String> {
         "normal_mapping" => nm::probes::names(),
         "normal_map_generation" => nmg::probes::names(),
         "planar_mirror" => pm::probes::names(),
+        "relief_mapping" => rm::probes::names(),
         _ => vec![],
     }
 }
@@ -142,6 +153,7 @@ pub fn probe_needs_gl(lab: &str, probe: &str) -> bool {
         "normal_mapping" => nm::probes::needs_gl(probe),
         "normal_map_generation" => nmg::probes::needs_gl(probe),
         "planar_mirror" => pm::probes::needs_gl(probe),
+        "relief_mapping" => rm::probes::needs_gl(probe),
         _ => false,
     }
 }
@@ -189,6 +201,14 @@ pub fn run_probe(
             gl,
             dir,
         ),
+        "relief_mapping" if relief_mapping(side).glsl_dir() != expected => {
+            Err(Failure::Error(format!(
+                "glsl_dir() must return {} (the line given in the skeleton); it returns {}",
+                expected.display(),
+                relief_mapping(side).glsl_dir().display()
+            )))
+        }
+        "relief_mapping" => rm::probes::run(probe, relief_mapping(side), gl, dir),
         "normal_map_generation" => nmg::probes::run(
             probe,
             normal_map_generation(side),
@@ -206,6 +226,7 @@ pub fn tests_of(lab: &str, probe: &str) -> Vec<(String, f64)> {
         "normal_mapping" => nm::grade::tests_of(probe),
         "normal_map_generation" => nmg::grade::tests_of(probe),
         "planar_mirror" => pm::grade::tests_of(probe),
+        "relief_mapping" => rm::grade::tests_of(probe),
         _ => vec![],
     }
 }
@@ -222,6 +243,7 @@ pub fn grade_probe(
         "normal_mapping" => nm::grade::grade(probe, reference, student, out),
         "normal_map_generation" => nmg::grade::grade(probe, reference, student, out),
         "planar_mirror" => pm::grade::grade(probe, reference, student, out),
+        "relief_mapping" => rm::grade::grade(probe, reference, student, out),
         _ => vec![],
     }
 }

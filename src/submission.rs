@@ -22,13 +22,15 @@ const TRUSTED: [&str; 7] = [
 /// the shared target folder; a profile setting of their own (a codegen-unit count
 /// that changes nothing else) gives them other hashes, while every registry
 /// dependency keeps its hash and is shared.
-const MEMBERS: [&str; 8] = [
+const MEMBERS: [&str; 10] = [
     "labs",
     "labs-framework",
     "normal_mapping_exercise",
     "normal_mapping_solution",
     "normal_map_generation_exercise",
     "normal_map_generation_solution",
+    "relief_mapping_exercise",
+    "relief_mapping_solution",
     "planar_mirror_exercise",
     "planar_mirror_solution",
 ];

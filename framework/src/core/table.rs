@@ -9,12 +9,28 @@ use glow::HasContext;
 
 /// A 64×64 table probe: `frag` (which includes the `tasks.glsl` of `glsl_dir`)
 /// runs once per texel over RGBA32F input tables, into an RGBA32F framebuffer read
-/// back as xyz. `task` names the GLSL task in messages.
+/// back as xyz. `task` names the GLSL task in messages; any `#pragma labs_todo`
+/// left in the sources fails the probe as not implemented. `setup` runs last,
+/// with the program bound: it may bind more textures, on units after the inputs'.
 pub fn table_probe(
     gl: &Context,
     glsl_dir: std::path::PathBuf,
     frag: &str,
     task: &str,
+    inputs: &[(&str, Vec<f32>)],
+    setup: impl Fn(&Program),
+) -> Result<Vec<f32>, Failure> {
+    table_probe_needing(gl, glsl_dir, frag, task, None, inputs, setup)
+}
+
+/// [`table_probe`], failing as not implemented only for the markers of the
+/// tasks in `needs` (where `Some`): one file may hold tasks done and not yet done.
+pub fn table_probe_needing(
+    gl: &Context,
+    glsl_dir: std::path::PathBuf,
+    frag: &str,
+    task: &str,
+    needs: Option<&[&str]>,
     inputs: &[(&str, Vec<f32>)],
     setup: impl Fn(&Program),
 ) -> Result<Vec<f32>, Failure> {
@@ -28,8 +44,14 @@ pub fn table_probe(
         search: &[glsl_dir, dir.clone()],
     };
     let prog = Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))?;
-    if !prog.todos.is_empty() {
-        let list = crate::core::preprocess::list_todos(&prog.todos);
+    let todos: Vec<_> = prog
+        .todos
+        .iter()
+        .filter(|t| needs.is_none_or(|n| n.contains(&t.task.as_str())))
+        .cloned()
+        .collect();
+    if !todos.is_empty() {
+        let list = crate::core::preprocess::list_todos(&todos);
         return Err(Failure::NotImplemented(format!(
             "{task} uses code still marked `#pragma labs_todo`: {}",
             list
@@ -39,7 +61,6 @@ pub fn table_probe(
     let fb = Framebuffer::new(gl, 64, 64, true).map_err(e)?;
     fb.bind();
     prog.bind();
-    setup(&prog);
     // All created before any is bound: creating or configuring a texture binds it
     // to the active unit.
     let textures = inputs
@@ -53,6 +74,7 @@ pub fn table_probe(
         tex.bind(unit as u32);
         prog.set_i32(name, unit as i32);
     }
+    setup(&prog);
     // SAFETY: a VAO must be bound in core profile, even with no attributes.
     unsafe {
         let vao = gl.create_vertex_array().map_err(Failure::Error)?;

@@ -112,19 +112,23 @@ impl Texture2d {
 
     /// Nearest filtering, no mipmaps: texel-exact reads for probes.
     pub fn set_nearest(&self) {
+        self.set_filter(glow::NEAREST);
+    }
+
+    /// Bilinear between texel centres, no mipmaps: the filter a CPU reference
+    /// reproduces exactly.
+    pub fn set_bilinear(&self) {
+        self.set_filter(glow::LINEAR);
+    }
+
+    fn set_filter(&self, filter: u32) {
         // SAFETY: the texture belongs to this context.
         unsafe {
             self.gl.bind_texture(glow::TEXTURE_2D, Some(self.raw));
-            self.gl.tex_parameter_i32(
-                glow::TEXTURE_2D,
-                glow::TEXTURE_MIN_FILTER,
-                glow::NEAREST as i32,
-            );
-            self.gl.tex_parameter_i32(
-                glow::TEXTURE_2D,
-                glow::TEXTURE_MAG_FILTER,
-                glow::NEAREST as i32,
-            );
+            for p in [glow::TEXTURE_MIN_FILTER, glow::TEXTURE_MAG_FILTER] {
+                self.gl
+                    .tex_parameter_i32(glow::TEXTURE_2D, p, filter as i32);
+            }
         }
     }
 

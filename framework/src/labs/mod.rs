@@ -5,6 +5,7 @@
 pub mod normal_map_generation;
 pub mod normal_mapping;
 pub mod planar_mirror;
+pub mod relief_mapping;
 
 /// A lab as the CLI lists it.
 #[derive(Debug, Clone, Copy)]
@@ -34,7 +35,7 @@ pub const ALL: [LabInfo; 8] = [
         name: "relief_mapping",
         title: "Bump, parallax and displacement mapping",
         slides: "Bump vs. Normal Map",
-        implemented: false,
+        implemented: true,
     },
     LabInfo {
         name: "planar_mirror",

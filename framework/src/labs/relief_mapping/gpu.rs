@@ -1,0 +1,286 @@
+//! The lab on the GPU: the maps as textures, the polygon, the displacement
+//! patches, and one program per variant, compiled when first drawn.
+
+use super::maps::{Maps, TILE};
+use super::scene::{self, Scene};
+use super::{Settings, Variant};
+use crate::core::preprocess::Todo;
+use crate::core::shader::ShaderSpec;
+use crate::core::texture::ColorSpace;
+use crate::core::{Framebuffer, GpuMesh, Program, Texture2d};
+use crate::grading::Failure;
+use crate::Context;
+use glam::Vec2;
+use glow::HasContext;
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+/// What a draw writes: the shaded colour, or the texture coordinates it used.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Output {
+    Color,
+    Uv,
+}
+
+pub struct GpuLab {
+    gl: Context,
+    glsl_dir: PathBuf,
+    programs: HashMap<(Variant, bool), Program>,
+    polygon: GpuMesh,
+    patches: (glow::VertexArray, glow::Buffer, i32),
+    heights: Texture2d,
+    albedo: Texture2d,
+    normals: Texture2d,
+}
+
+/// The `tasks.glsl` functions a variant runs: a marked one among them means the
+/// variant is not implemented yet.
+pub fn needs(variant: Variant) -> &'static [&'static str] {
+    match variant {
+        Variant::NormalMap => &[],
+        Variant::Bump => &["bump_normal"],
+        Variant::Parallax => &["parallax"],
+        Variant::ParallaxLimited => &["parallax_limited"],
+        Variant::Steep => &["layer_count", "linear_search"],
+        Variant::Occlusion => &["layer_count", "linear_search", "occlusion_interpolate"],
+        Variant::Relief => &["layer_count", "linear_search", "binary_refine"],
+        Variant::Displacement => &["displace"],
+    }
+}
+
+/// The todos of `todos` that `tasks` need.
+pub fn blocking<'a>(todos: &'a [Todo], tasks: &[&str]) -> Vec<&'a Todo> {
+    todos
+        .iter()
+        .filter(|t| tasks.contains(&t.task.as_str()))
+        .collect()
+}
+
+fn e(e: crate::Error) -> Failure {
+    Failure::Error(e.0)
+}
+
+fn upload(gl: &Context, maps: &Maps, scale: f32) -> Result<[Texture2d; 3], Failure> {
+    let n = TILE as u32;
+    let h: Vec<f32> = maps.heights.iter().flat_map(|&h| [h, h, h, 1.0]).collect();
+    let heights = Texture2d::from_rgba32f(gl, n, n, &h).map_err(e)?;
+    // The albedo's rows are top-down; GL's first row is v = 0.
+    let albedo = image::imageops::flip_vertical(&maps.albedo);
+    let albedo = Texture2d::from_rgba8(gl, &albedo, ColorSpace::Linear).map_err(e)?;
+    let normals = Texture2d::from_rgba32f(gl, n, n, &maps.normal_map(scale)).map_err(e)?;
+    for t in [&heights, &albedo, &normals] {
+        t.set_bilinear();
+    }
+    Ok([heights, albedo, normals])
+}
+
+impl GpuLab {
+    pub fn new(gl: &Context, glsl_dir: PathBuf, maps: &Maps, scale: f32) -> Result<Self, Failure> {
+        let [heights, albedo, normals] = upload(gl, maps, scale)?;
+        let polygon = GpuMesh::new(gl, &scene::polygon()).map_err(e)?;
+        let corners = scene::patch_corners();
+        // SAFETY: objects created and bound on the current context.
+        let patches = unsafe {
+            let vao = gl.create_vertex_array().map_err(Failure::Error)?;
+            gl.bind_vertex_array(Some(vao));
+            let vbo = gl.create_buffer().map_err(Failure::Error)?;
+            gl.bind_buffer(glow::ARRAY_BUFFER, Some(vbo));
+            gl.buffer_data_u8_slice(
+                glow::ARRAY_BUFFER,
+                crate::core::mesh::as_bytes(&corners),
+                glow::STATIC_DRAW,
+            );
+            gl.enable_vertex_attrib_array(0);
+            gl.vertex_attrib_pointer_f32(0, 3, glow::FLOAT, false, 0, 0);
+            gl.bind_vertex_array(None);
+            (vao, vbo, (corners.len() / 3) as i32)
+        };
+        Ok(Self {
+            gl: gl.clone(),
+            glsl_dir,
+            programs: HashMap::new(),
+            polygon,
+            patches,
+            heights,
+            albedo,
+            normals,
+        })
+    }
+
+    /// New maps, or the same at another height scale (the normal map depends on it).
+    pub fn set_maps(&mut self, maps: &Maps, scale: f32) -> Result<(), Failure> {
+        [self.heights, self.albedo, self.normals] = upload(&self.gl, maps, scale)?;
+        Ok(())
+    }
+
+    /// The variant's program, compiled on first use; its `#pragma labs_todo` markers.
+    pub fn program(&mut self, variant: Variant, all_layers: bool) -> Result<&Program, Failure> {
+        if !self.programs.contains_key(&(variant, all_layers)) {
+            let dir = crate::assets::shader_dir();
+            let mut stages = vec![];
+            if variant == Variant::Displacement {
+                stages.push((
+                    glow::VERTEX_SHADER,
+                    dir.join("relief_mapping/displace.vert"),
+                ));
+                stages.push((
+                    glow::TESS_CONTROL_SHADER,
+                    dir.join("relief_mapping/displace.tesc"),
+                ));
+                stages.push((
+                    glow::TESS_EVALUATION_SHADER,
+                    dir.join("relief_mapping/displace.tese"),
+                ));
+            } else {
+                stages.push((glow::VERTEX_SHADER, dir.join("relief_mapping/surface.vert")));
+            }
+            stages.push((
+                glow::FRAGMENT_SHADER,
+                dir.join("relief_mapping/surface.frag"),
+            ));
+            let mut defines = vec![variant.define().to_string()];
+            if all_layers {
+                defines.push("ALL_LAYERS".into());
+            }
+            let spec = ShaderSpec {
+                stages: &stages,
+                defines: &defines,
+                search: &[self.glsl_dir.clone(), dir.clone()],
+            };
+            let p = Program::new(&self.gl, &spec).map_err(|e| Failure::Shader(e.0))?;
+            self.programs.insert((variant, all_layers), p);
+        }
+        Ok(&self.programs[&(variant, all_layers)])
+    }
+
+    /// The tasks the variant needs that are still marked, listed; empty when ready.
+    pub fn missing(&mut self, variant: Variant) -> Result<String, Failure> {
+        let p = self.program(variant, false)?;
+        let b: Vec<Todo> = blocking(&p.todos, needs(variant))
+            .into_iter()
+            .cloned()
+            .collect();
+        Ok(if b.is_empty() {
+            String::new()
+        } else {
+            crate::core::preprocess::list_todos(&b)
+        })
+    }
+
+    /// Draws `variant` into the bound framebuffer of `size`, cleared first.
+    pub fn draw(
+        &mut self,
+        variant: Variant,
+        s: &Scene,
+        settings: &Settings,
+        size: (u32, u32),
+        output: Output,
+    ) -> Result<(), Failure> {
+        let gl = self.gl.clone();
+        let vp = s.view_projection(size);
+        let eye = s.camera.eye();
+        let prog = self.program(variant, settings.all_layers)?;
+        prog.bind();
+        prog.set_mat4("u_view_projection", vp);
+        prog.set_vec3("u_eye", eye);
+        prog.set_vec3("u_light", scene::light());
+        prog.set_f32("u_scale", settings.scale);
+        prog.set_f32("u_min_layers", settings.min_layers.max(1.0));
+        prog.set_f32("u_max_layers", settings.max_layers.max(1.0));
+        prog.set_i32("u_refinements", settings.refinements);
+        prog.set_f32("u_level", settings.tess_level);
+        prog.set_i32("u_output", (output == Output::Uv) as i32);
+        prog.set_i32("u_heights", 0);
+        prog.set_i32("u_albedo", 1);
+        prog.set_i32("u_normal_map", 2);
+        self.heights.bind(0);
+        self.albedo.bind(1);
+        self.normals.bind(2);
+        let bg = scene::BACKGROUND.map(|c| c as f32 / 255.0);
+        // SAFETY: plain state and draw calls on the current context.
+        unsafe {
+            if output == Output::Uv {
+                gl.clear_color(0.0, 0.0, 0.0, 0.0);
+            } else {
+                gl.clear_color(bg[0], bg[1], bg[2], 1.0);
+            }
+            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+            gl.enable(glow::DEPTH_TEST);
+            gl.disable(glow::CULL_FACE);
+            if variant == Variant::Displacement {
+                gl.patch_parameter_i32(glow::PATCH_VERTICES, 4);
+                gl.bind_vertex_array(Some(self.patches.0));
+                // llvmpipe drops whole groups of patches from a draw whose
+                // tessellated output grows past its buffers (seen above about
+                // 100,000 triangles): each draw stays under 32,768.
+                let triangles = 2.0 * settings.tess_level.max(1.0).powi(2);
+                let per_draw = ((32768.0 / triangles) as i32).clamp(1, self.patches.2 / 4);
+                for first in (0..self.patches.2).step_by(4 * per_draw as usize) {
+                    gl.draw_arrays(
+                        glow::PATCHES,
+                        first,
+                        (4 * per_draw).min(self.patches.2 - first),
+                    );
+                }
+                gl.bind_vertex_array(None);
+            } else {
+                self.polygon.draw();
+            }
+            gl.disable(glow::DEPTH_TEST);
+        }
+        Ok(())
+    }
+
+    /// The picture of `variant`, rows top-down.
+    pub fn render(
+        &mut self,
+        variant: Variant,
+        s: &Scene,
+        settings: &Settings,
+        size: (u32, u32),
+    ) -> Result<image::RgbaImage, Failure> {
+        let fb = Framebuffer::new(&self.gl, size.0, size.1, false).map_err(e)?;
+        fb.bind();
+        self.draw(variant, s, settings, size, Output::Color)?;
+        let img = fb.read_rgba8();
+        unbind(&self.gl);
+        Ok(img)
+    }
+
+    /// The texture coordinates `variant` shades each pixel with (`None` where it
+    /// draws nothing), rows top-down.
+    pub fn render_uv(
+        &mut self,
+        variant: Variant,
+        s: &Scene,
+        settings: &Settings,
+        size: (u32, u32),
+    ) -> Result<Vec<Option<Vec2>>, Failure> {
+        let fb = Framebuffer::new(&self.gl, size.0, size.1, true).map_err(e)?;
+        fb.bind();
+        self.draw(variant, s, settings, size, Output::Uv)?;
+        let px = fb.read_rgba32f();
+        unbind(&self.gl);
+        let (w, h) = (size.0 as usize, size.1 as usize);
+        Ok((0..h)
+            .rev()
+            .flat_map(|y| (0..w).map(move |x| (y * w + x) * 4))
+            .map(|i| (px[i + 2] > 0.5).then(|| Vec2::new(px[i], px[i + 1])))
+            .collect())
+    }
+}
+
+fn unbind(gl: &Context) {
+    // SAFETY: back to the default framebuffer.
+    unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) }
+}
+
+impl Drop for GpuLab {
+    fn drop(&mut self) {
+        // SAFETY: the objects belong to this context.
+        unsafe {
+            self.gl.delete_vertex_array(self.patches.0);
+            self.gl.delete_buffer(self.patches.1);
+        }
+    }
+}

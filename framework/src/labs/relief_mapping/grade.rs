@@ -1,0 +1,250 @@
+//! The lab's tests. GLSL tasks: against the solution on the same 4096 inputs, and
+//! against what holds whatever the implementation (scale 0 moves nothing; the
+//! layer count's formula). Variants: the picture against the solution's, the
+//! texture coordinates against the ray-traced truth (no worse than the
+//! solution's), and at scale 0 exactly normal mapping's picture.
+
+use super::probes::{self, GRADED, TASKS};
+use super::Variant;
+use crate::grading::{compare_vectors, Failure, Outcome, Pictures, TestResult, Verdict};
+use std::path::Path;
+
+/// FLIP against the solution's picture on the same driver: the same shader
+/// arithmetic in another order moves a few pixels by one 8-bit level (FLIP about
+/// 0.01 each); a wrong offset moves whole bricks.
+pub const FLIP_MEAN_MAX: f32 = 0.004;
+pub const FLIP_P99_MAX: f32 = 0.05;
+
+/// Tolerance on a task's outputs (texture coordinates up to 2.2, normals): float
+/// arithmetic in another order differs by a few ulps, a wrong formula by far more.
+pub const TABLE_TOL: f32 = 1e-4;
+/// Searches compare a layer's depth with the map's: an equivalent search in
+/// another order of operations may fall on the other side of a tie in a few
+/// cases. Up to 1 in 100 may differ.
+pub const SEARCH_MISMATCH_MAX: usize = 41;
+
+/// A variant's texture coordinates may be off the truth by the solution's error,
+/// 5 % and 0.02 texel more on average, 0.05 texel more at the 95th percentile.
+pub fn accuracy_bound(solution: f32, slack: f32) -> f32 {
+    solution * 1.05 + slack
+}
+
+pub fn tests_of(probe: &str) -> Vec<(String, f64)> {
+    match probe.split_once('.') {
+        Some(("task", t)) if TASKS.contains(&t) => vec![(format!("relief_mapping.task.{t}"), 2.0)],
+        Some(("variant", v)) => {
+            let Some(v) = Variant::parse(v).filter(|v| GRADED.contains(v)) else {
+                return vec![];
+            };
+            let mut tests = vec![];
+            for s in probes::probe_scenes() {
+                if super::scene::SCENES.contains(&s) {
+                    tests.push((format!("relief_mapping.{}.{s}.image", v.name()), 1.0));
+                }
+                tests.push((format!("relief_mapping.{}.{s}.accuracy", v.name()), 1.0));
+            }
+            tests.push((
+                format!("relief_mapping.{}.stress.scale_zero", v.name()),
+                1.0,
+            ));
+            tests
+        }
+        _ => vec![],
+    }
+}
+
+pub fn grade(
+    probe: &str,
+    reference: Result<&Outcome, &Failure>,
+    student: Result<&Outcome, &Failure>,
+    out: &Path,
+) -> Vec<TestResult> {
+    crate::grading::grade_with(
+        &tests_of(probe),
+        reference,
+        student,
+        |reference, student| match probe.split_once('.') {
+            Some(("task", t)) => vec![task(t, reference, student)],
+            Some(("variant", v)) => variant(v, reference, student, out),
+            _ => vec![],
+        },
+    )
+}
+
+fn task(t: &str, reference: &Outcome, student: &Outcome) -> Verdict {
+    let (want, got) = (reference.get("out"), student.get("out"));
+    let (a, b) = probes::table_inputs(t);
+    let search = matches!(
+        t,
+        "linear_search" | "occlusion_interpolate" | "binary_refine"
+    );
+    let (ok, msg) = compare_vectors(want, got, 3, TABLE_TOL, t);
+    let differing = if want.len() == got.len() {
+        want.chunks(3)
+            .zip(got.chunks(3))
+            .filter(|(w, g)| {
+                w.iter().zip(*g).any(|(x, y)| {
+                    (x - y).abs().partial_cmp(&(TABLE_TOL * x.abs().max(1.0)))
+                        != Some(std::cmp::Ordering::Less)
+                        && x != y
+                })
+            })
+            .count()
+    } else {
+        usize::MAX
+    };
+    let mut passed = ok || (search && differing <= SEARCH_MISMATCH_MAX);
+    let mut msg = if !ok && passed {
+        format!("{msg} (up to {SEARCH_MISMATCH_MAX} ties allowed)")
+    } else {
+        msg
+    };
+    if got.len() == 64 * 64 * 3 {
+        // Whatever the implementation: at scale 0 the texture coordinates stay.
+        let moved = (0..64 * 64)
+            .filter(|&i| {
+                let uses_uv = !matches!(t, "bump_normal" | "layer_count" | "displace");
+                uses_uv
+                    && a[i * 4 + 2] == 0.0
+                    && (got[i * 3] != a[i * 4] || got[i * 3 + 1] != a[i * 4 + 1])
+            })
+            .count();
+        if moved > 0 {
+            passed = false;
+            msg = format!("{moved} cases with scale 0 return other texture coordinates than the ones given (they must be returned exactly); {msg}");
+        }
+        if t == "layer_count" {
+            let bad = (0..64 * 64)
+                .filter(|&i| {
+                    let (lo, hi, nv) = (a[i * 4], a[i * 4 + 1], b[i * 4 + 3].clamp(0.0, 1.0));
+                    let want = (hi + (lo - hi) * nv + 0.5).floor();
+                    (got[i * 3] - want).abs() > 0.0 && (got[i * 3] - want).abs() != 1.0
+                        || got[i * 3].is_nan()
+                })
+                .count();
+            if bad > 0 {
+                passed = false;
+                msg = format!(
+                    "{bad} layer counts are not lerp(max, min, clamp(N.V, 0, 1)) rounded; {msg}"
+                );
+            }
+        }
+    }
+    (passed, msg, None)
+}
+
+fn variant(v: &str, reference: &Outcome, student: &Outcome, out: &Path) -> Vec<Verdict> {
+    let mut verdicts = vec![];
+    for s in probes::probe_scenes() {
+        if super::scene::SCENES.contains(&s) {
+            verdicts.push(image(
+                &format!("relief_mapping.{v}.{s}"),
+                s,
+                reference,
+                student,
+                out,
+            ));
+        }
+        verdicts.push(accuracy(
+            s,
+            reference.get(&format!("{s}.error")),
+            student.get(&format!("{s}.error")),
+        ));
+    }
+    verdicts.push(scale_zero(v, student.get("scale_zero")));
+    verdicts
+}
+
+/// The tessellated mesh at scale 0 is the polygon cut into other triangles: its
+/// interpolated texture coordinates differ in the last bits, which moves a few
+/// pixels by a level or two (20 pixels of 76,800, up to 2 levels, measured on
+/// llvmpipe). Every other variant draws the polygon itself: exactly.
+pub const DISPLACEMENT_SCALE_ZERO: (f32, f32) = (77.0, 2.0);
+
+fn scale_zero(v: &str, z: &[f32]) -> Verdict {
+    let (pixels, levels) = if v == "displacement" {
+        DISPLACEMENT_SCALE_ZERO
+    } else {
+        (0.0, 0.0)
+    };
+    match z {
+        [n, m] if n <= &pixels && m <= &levels => (
+            true,
+            format!("at scale 0 the picture is normal mapping's: {n} pixels differ (at most {pixels}), by up to {m} levels (at most {levels})"),
+            None,
+        ),
+        [n, m] => (
+            false,
+            format!("at scale 0, {n} pixels differ from normal mapping's picture (at most {pixels}), by up to {m} levels (at most {levels}): with no depth, the texture coordinates must not move at all (look for a 0/0, or an interpolation that is not exact when both ends agree)"),
+            None,
+        ),
+        _ => (false, "no scale-0 result was recorded".into(), None),
+    }
+}
+
+fn image(base: &str, scene: &str, reference: &Outcome, student: &Outcome, out: &Path) -> Verdict {
+    let (Some(want), Some(got)) = (reference.images.get(scene), student.images.get(scene)) else {
+        return (false, "no picture was rendered".into(), None);
+    };
+    if want.dimensions() != got.dimensions() {
+        return (
+            false,
+            format!(
+                "picture is {:?}, expected {:?}",
+                got.dimensions(),
+                want.dimensions()
+            ),
+            None,
+        );
+    }
+    let (stats, heat) = crate::compare::flip(want, got);
+    let pictures: Pictures = crate::grading::save_pictures(base, want, got, &heat, out);
+    let passed = stats.mean <= FLIP_MEAN_MAX && stats.p99 <= FLIP_P99_MAX;
+    (
+        passed,
+        format!(
+            "FLIP against the solution: mean {:.4} (max {FLIP_MEAN_MAX}), 99th percentile {:.3} (max {FLIP_P99_MAX}); {} of {} pixels differ",
+            stats.mean,
+            stats.p99,
+            stats.differing_pixels,
+            want.width() * want.height()
+        ),
+        Some(pictures),
+    )
+}
+
+/// `[mean, p95, max, compared, coverage mismatch, not finite]` in texels.
+fn accuracy(scene: &str, want: &[f32], got: &[f32]) -> Verdict {
+    let ([wm, wp, _, _, wc, _], [gm, gp, gx, n, gc, gn]) = (want, got) else {
+        return (
+            false,
+            format!("no error against the ground truth was recorded for {scene}"),
+            None,
+        );
+    };
+    let (mb, pb) = (accuracy_bound(*wm, 0.02), accuracy_bound(*wp, 0.05));
+    let cb = wc + n * 0.001;
+    let mut problems = vec![];
+    if *gn > 0.0 {
+        problems.push(format!(
+            "{gn} pixels have NaN or infinite texture coordinates"
+        ));
+    }
+    if gm.is_nan() || gm > &mb {
+        problems.push(format!("mean error {gm:.3} texels (at most {mb:.3})"));
+    }
+    if gp.is_nan() || gp > &pb {
+        problems.push(format!("95th percentile {gp:.3} texels (at most {pb:.3})"));
+    }
+    if gc > &cb {
+        problems.push(format!("{gc} pixels drawn where the surface is not, or not drawn where it is (at most {cb:.0})"));
+    }
+    let summary = format!(
+        "texture coordinates against the ray-traced surface on {n} pixels: mean {gm:.3}, 95th percentile {gp:.3}, max {gx:.2} texels (solution: {wm:.3}, {wp:.3})"
+    );
+    if problems.is_empty() {
+        (true, summary, None)
+    } else {
+        (false, format!("{}; {summary}", problems.join("; ")), None)
+    }
+}

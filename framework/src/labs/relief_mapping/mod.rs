@@ -1,0 +1,228 @@
+//! Lab `relief_mapping`: bump, parallax, steep parallax, parallax occlusion, relief
+//! and displacement mapping (slide "Bump vs. Normal Map" and its extensions), each
+//! measured against the exact ray-traced height field ([`crate::cpu::HeightSurface`]).
+//!
+//! The student's part is GLSL only (`tasks.glsl`); [`Tasks`] says where it is.
+
+pub mod gpu;
+pub mod grade;
+pub mod maps;
+pub mod probes;
+pub mod scene;
+pub mod truth;
+
+use std::path::PathBuf;
+
+/// The student's tasks: the GLSL functions of `tasks.glsl` in this folder.
+pub trait Tasks: Sync {
+    fn glsl_dir(&self) -> PathBuf;
+}
+
+/// One technique: one `#define` of the lab's one fragment shader.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Variant {
+    /// The stored normal map at the interpolated uv: what every other variant
+    /// must equal at height scale 0.
+    NormalMap,
+    Bump,
+    Parallax,
+    ParallaxLimited,
+    Steep,
+    Occlusion,
+    Relief,
+    Displacement,
+}
+
+impl Variant {
+    pub const ALL: [Variant; 8] = [
+        Variant::NormalMap,
+        Variant::Bump,
+        Variant::Parallax,
+        Variant::ParallaxLimited,
+        Variant::Steep,
+        Variant::Occlusion,
+        Variant::Relief,
+        Variant::Displacement,
+    ];
+
+    /// The name in test names, file names and the CSV.
+    pub fn name(self) -> &'static str {
+        match self {
+            Variant::NormalMap => "normal_map",
+            Variant::Bump => "bump",
+            Variant::Parallax => "parallax",
+            Variant::ParallaxLimited => "parallax_limited",
+            Variant::Steep => "steep",
+            Variant::Occlusion => "occlusion",
+            Variant::Relief => "relief",
+            Variant::Displacement => "displacement",
+        }
+    }
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Variant::NormalMap => "normal mapping (stored normals)",
+            Variant::Bump => "bump mapping (gradient on the fly)",
+            Variant::Parallax => "parallax mapping",
+            Variant::ParallaxLimited => "parallax, offset limiting",
+            Variant::Steep => "steep parallax (linear search)",
+            Variant::Occlusion => "parallax occlusion (interpolated)",
+            Variant::Relief => "relief (binary search)",
+            Variant::Displacement => "displacement (tessellation)",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|v| v.name() == s)
+    }
+
+    fn define(self) -> &'static str {
+        match self {
+            Variant::NormalMap | Variant::Displacement => "NORMAL_MAP",
+            Variant::Bump => "BUMP",
+            Variant::Parallax => "PARALLAX",
+            Variant::ParallaxLimited => "PARALLAX_LIMITED",
+            Variant::Steep => "STEEP",
+            Variant::Occlusion => "OCCLUSION",
+            Variant::Relief => "RELIEF",
+        }
+    }
+
+    /// Whether the variant searches in layers (its time depends on them).
+    pub fn searches(self) -> bool {
+        matches!(self, Variant::Steep | Variant::Occlusion | Variant::Relief)
+    }
+}
+
+/// What the variants' parameters are set to.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    /// The depth of height 0 under the polygon, in texture units.
+    pub scale: f32,
+    pub min_layers: f32,
+    pub max_layers: f32,
+    pub refinements: i32,
+    /// Tessellation level of each displacement patch, both ways.
+    pub tess_level: f32,
+    /// The benchmark's baseline: the linear search without its early exit.
+    pub all_layers: bool,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            scale: 0.06,
+            min_layers: 8.0,
+            max_layers: 32.0,
+            refinements: 6,
+            tess_level: 16.0,
+            all_layers: false,
+        }
+    }
+}
+
+/// What `labs render relief_mapping` draws: the slide's four-way comparison
+/// (diffuse texture only, normal, parallax, displacement mapping) in one picture,
+/// the ray-traced ground truth, and every variant of the graded scene alone.
+pub const RENDER_SCENES: [&str; 11] = [
+    "comparison",
+    "ground_truth",
+    "diffuse",
+    "normal_map",
+    "bump",
+    "parallax",
+    "parallax_limited",
+    "steep",
+    "occlusion",
+    "relief",
+    "displacement",
+];
+
+/// `labs render relief_mapping`: one of [`RENDER_SCENES`] on the bricks scene,
+/// leniently: a variant whose tasks are not done yet is drawn as normal mapping,
+/// with a note.
+pub fn render(
+    gl: &crate::Context,
+    tasks: &dyn Tasks,
+    name: &str,
+    size: (u32, u32),
+) -> Result<(image::RgbaImage, Vec<String>), String> {
+    let s = scene::scene("bricks").ok_or("no scene bricks")?;
+    let maps = maps::Maps::new(s.map);
+    let settings = probes::settings(&s);
+    let mut notes = vec![];
+    let mut lab =
+        gpu::GpuLab::new(gl, tasks.glsl_dir(), &maps, s.scale).map_err(|f| f.message())?;
+    let draw = |lab: &mut gpu::GpuLab,
+                v: Variant,
+                notes: &mut Vec<String>|
+     -> Result<image::RgbaImage, String> {
+        let missing = lab.missing(v).map_err(|f| f.message())?;
+        let v = if missing.is_empty() {
+            v
+        } else {
+            notes.push(format!(
+                "{} drawn as normal mapping: not implemented yet: {missing}",
+                v.name()
+            ));
+            Variant::NormalMap
+        };
+        lab.render(v, &s, &settings, size).map_err(|f| f.message())
+    };
+    // The texture alone: normal mapping with the flat normal map of scale 0.
+    let diffuse = |lab: &mut gpu::GpuLab| -> Result<image::RgbaImage, String> {
+        lab.set_maps(&maps, 0.0).map_err(|f| f.message())?;
+        let img = lab
+            .render(Variant::NormalMap, &s, &settings, size)
+            .map_err(|f| f.message())?;
+        lab.set_maps(&maps, s.scale).map_err(|f| f.message())?;
+        Ok(img)
+    };
+    let img = match name {
+        "ground_truth" => {
+            notes.push("the exact ray-traced height field (CPU)".into());
+            truth::trace(&maps, &s, size).image
+        }
+        "diffuse" => diffuse(&mut lab)?,
+        "comparison" => {
+            // The slide's four pictures, left to right and top to bottom.
+            let mut panels = vec![];
+            panels.push(("diffuse", diffuse(&mut lab)?));
+            for (label, v) in [
+                ("normal mapping", Variant::NormalMap),
+                ("parallax occlusion", Variant::Occlusion),
+                ("displacement", Variant::Displacement),
+            ] {
+                panels.push((label, draw(&mut lab, v, &mut notes)?));
+            }
+            let mut out = image::RgbImage::new(size.0 * 2, size.1 * 2);
+            for (i, (label, p)) in panels.iter().enumerate() {
+                let (x, y) = ((i as u32 % 2) * size.0, (i as u32 / 2) * size.1);
+                image::imageops::replace(
+                    &mut out,
+                    &image::DynamicImage::ImageRgba8(p.clone()).to_rgb8(),
+                    x as i64,
+                    y as i64,
+                );
+                crate::plot::text(
+                    &mut out,
+                    x as i64 + 8,
+                    y as i64 + 8,
+                    label,
+                    image::Rgb([255, 255, 255]),
+                );
+            }
+            image::DynamicImage::ImageRgb8(out).to_rgba8()
+        }
+        v => {
+            let v = Variant::parse(v).ok_or_else(|| {
+                format!(
+                    "lab relief_mapping has no scene `{name}`; its scenes: {}",
+                    RENDER_SCENES.join(", ")
+                )
+            })?;
+            draw(&mut lab, v, &mut notes)?
+        }
+    };
+    Ok((img, notes))
+}

@@ -1,0 +1,233 @@
+//! Probes: what a side's GLSL produces. The table probes run one task on 4096
+//! inputs; a variant's probe renders every graded scene with it, and the same at
+//! height scale 0. They run in the grading worker process; [`super::grade`]
+//! compares the records.
+
+use super::gpu::GpuLab;
+use super::maps::{MapKind, Maps};
+use super::scene::{self, Scene};
+use super::truth;
+use super::{Settings, Tasks, Variant};
+use crate::core::Texture2d;
+use crate::grading::{Failure, Record};
+use crate::rng::Rng;
+use crate::Context;
+use std::path::Path;
+
+/// Image size of the scene probes: small enough for llvmpipe, large enough for FLIP.
+pub const IMAGE_SIZE: (u32, u32) = (320, 240);
+
+/// The GLSL tasks, in handout order: each a table probe (`u_task` of table_probe.frag).
+pub const TASKS: [&str; 8] = [
+    "bump_normal",
+    "parallax",
+    "parallax_limited",
+    "layer_count",
+    "linear_search",
+    "occlusion_interpolate",
+    "binary_refine",
+    "displace",
+];
+
+/// The variants graded on scenes: all but normal mapping, which is the scaffold's.
+pub const GRADED: [Variant; 7] = [
+    Variant::Bump,
+    Variant::Parallax,
+    Variant::ParallaxLimited,
+    Variant::Steep,
+    Variant::Occlusion,
+    Variant::Relief,
+    Variant::Displacement,
+];
+
+/// The scenes of a variant's probe: the graded ones and the flat maps.
+pub fn probe_scenes() -> Vec<&'static str> {
+    scene::SCENES
+        .iter()
+        .chain(&scene::STRESS_SCENES)
+        .copied()
+        .collect()
+}
+
+pub fn names() -> Vec<String> {
+    let mut v: Vec<String> = TASKS.iter().map(|t| format!("task.{t}")).collect();
+    v.extend(GRADED.iter().map(|g| format!("variant.{}", g.name())));
+    v
+}
+
+pub fn needs_gl(_probe: &str) -> bool {
+    true
+}
+
+/// The settings every probe and picture uses, at the scene's scale.
+pub fn settings(s: &Scene) -> Settings {
+    Settings {
+        scale: s.scale,
+        ..Settings::default()
+    }
+}
+
+/// The table of inputs: `a` = (u, v, scale, layers), `b` = (view vector, w) with
+/// w = refinements for task 4 and N·V for task 3a (and a = (min, max, ...) there).
+/// Some scales are exactly 0 and some views graze at N·V = 0.02.
+pub fn table_inputs(task: &str) -> (Vec<f32>, Vec<f32>) {
+    let mut rng = Rng::new(51);
+    let (mut a, mut b) = (vec![], vec![]);
+    for i in 0..64 * 64 {
+        let uv = rng.vec2(-2.0, 2.0);
+        let scale = if i % 16 == 0 {
+            0.0
+        } else {
+            rng.range(0.0, 0.1)
+        };
+        let layers = (1 + rng.below(64)) as f32;
+        let z = if i % 32 == 1 {
+            0.02
+        } else {
+            rng.range(0.02, 1.0)
+        };
+        let xy = rng.vec2(-1.0, 1.0).normalize_or(glam::Vec2::X) * (1.0 - z * z).sqrt();
+        let w = match task {
+            "layer_count" => rng.range(-0.2, 1.2),
+            _ => rng.below(9) as f32,
+        };
+        if task == "layer_count" {
+            a.extend([
+                rng.range(1.0, 16.0).round(),
+                rng.range(16.0, 64.0).round(),
+                0.0,
+                0.0,
+            ]);
+        } else {
+            a.extend([uv.x, uv.y, scale, layers]);
+        }
+        b.extend([xy.x, xy.y, z, w]);
+    }
+    (a, b)
+}
+
+fn table(gl: &Context, side: &dyn Tasks, task: &str) -> Result<Vec<f32>, Failure> {
+    let id = TASKS
+        .iter()
+        .position(|t| *t == task)
+        .ok_or_else(|| Failure::Error(format!("no task {task}")))?;
+    let maps = Maps::new(MapKind::Bricks);
+    let n = super::maps::TILE as u32;
+    let h: Vec<f32> = maps.heights.iter().flat_map(|&h| [h, h, h, 1.0]).collect();
+    let heights = Texture2d::from_rgba32f(gl, n, n, &h).map_err(|e| Failure::Error(e.0))?;
+    heights.set_bilinear();
+    let (a, b) = table_inputs(task);
+    // What the task calls: the searching variants' compositions call the search.
+    let needs: Vec<&str> = match task {
+        "occlusion_interpolate" | "binary_refine" => vec!["linear_search", task],
+        _ => vec![task],
+    };
+    crate::core::table::table_probe_needing(
+        gl,
+        side.glsl_dir(),
+        "relief_mapping/table_probe.frag",
+        task,
+        Some(&needs),
+        &[("u_a", a), ("u_b", b)],
+        |p| {
+            p.set_i32("u_task", id as i32);
+            heights.bind(2);
+            p.set_i32("u_heights", 2);
+        },
+    )
+}
+
+/// Renders `variant` on every probe scene: the picture, its error against the
+/// ray-traced truth, and at scale 0 the pixels that differ from normal mapping.
+fn variant(
+    gl: &Context,
+    side: &dyn Tasks,
+    v: Variant,
+    dir: &Path,
+    r: &mut Record,
+) -> Result<(), Failure> {
+    let mut lab: Option<GpuLab> = None;
+    for name in probe_scenes() {
+        let s = scene::scene(name).ok_or_else(|| Failure::Error(format!("no scene {name}")))?;
+        let maps = Maps::new(s.map);
+        let lab = match &mut lab {
+            Some(l) => {
+                l.set_maps(&maps, s.scale)?;
+                l
+            }
+            None => lab.insert(GpuLab::new(gl, side.glsl_dir(), &maps, s.scale)?),
+        };
+        let missing = lab.missing(v)?;
+        if !missing.is_empty() {
+            return Err(Failure::NotImplemented(format!(
+                "{} uses code still marked `#pragma labs_todo`: {missing}",
+                v.name()
+            )));
+        }
+        let settings = settings(&s);
+        let img = lab.render(v, &s, &settings, IMAGE_SIZE)?;
+        r.put_image(dir, name, img)?;
+        let uv = lab.render_uv(v, &s, &settings, IMAGE_SIZE)?;
+        let e = truth::uv_error(&truth::trace(&maps, &s, IMAGE_SIZE), &uv);
+        r.put(
+            &format!("{name}.error"),
+            vec![
+                e.mean as f32,
+                e.p95 as f32,
+                e.max as f32,
+                e.compared as f32,
+                e.coverage_mismatch as f32,
+                e.not_finite as f32,
+            ],
+        );
+    }
+    // Scale 0 on the bricks: nothing may move, the picture is normal mapping's.
+    let s = scene::scene("bricks").ok_or_else(|| Failure::Error("no scene bricks".into()))?;
+    let flat = Settings {
+        scale: 0.0,
+        ..settings(&s)
+    };
+    let maps = Maps::new(s.map);
+    let lab = lab
+        .as_mut()
+        .ok_or_else(|| Failure::Error("no scene rendered".into()))?;
+    lab.set_maps(&maps, 0.0)?;
+    let want = lab.render(Variant::NormalMap, &s, &flat, IMAGE_SIZE)?;
+    let got = lab.render(v, &s, &flat, IMAGE_SIZE)?;
+    let differ = want
+        .pixels()
+        .zip(got.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    r.put(
+        "scale_zero",
+        vec![
+            differ as f32,
+            crate::compare::max_abs_diff(&want, &got) as f32,
+        ],
+    );
+    r.put_image(dir, "scale_zero", got)?;
+    Ok(())
+}
+
+pub fn run(
+    probe: &str,
+    side: &dyn Tasks,
+    gl: Option<&Context>,
+    dir: &Path,
+) -> Result<Record, Failure> {
+    let gl = gl.ok_or_else(|| Failure::Error(format!("{probe} needs GL")))?;
+    let mut r = Record {
+        renderer: Some(gl.renderer.clone()),
+        ..Default::default()
+    };
+    match probe.split_once('.') {
+        Some(("task", t)) => r.put("out", table(gl, side, t)?),
+        Some(("variant", v)) => {
+            let v = Variant::parse(v).ok_or_else(|| Failure::Error(format!("no variant {v}")))?;
+            variant(gl, side, v, dir, &mut r)?;
+        }
+        _ => return Err(Failure::Error(format!("no probe `{probe}`"))),
+    }
+    Ok(r)
+}

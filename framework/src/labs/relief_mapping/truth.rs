@@ -1,0 +1,141 @@
+//! The ground truth: each pixel's ray traced exactly against the bilinear height
+//! surface ([`crate::cpu::HeightSurface`]), shaded as the GPU shades, and the
+//! error of a variant's texture coordinates against it, in texels.
+
+use super::maps::{bilinear, Maps, TILE};
+use super::scene::{self, Scene};
+use glam::{DVec2, DVec3, Vec2};
+
+/// Per pixel (rows top-down): where the ray first meets the surface, `None` where
+/// it misses the polygon, and the picture shaded from those texture coordinates.
+pub struct Truth {
+    pub size: (u32, u32),
+    pub uv: Vec<Option<DVec2>>,
+    pub image: image::RgbaImage,
+}
+
+/// The ray through the centre of pixel `(x, y)` (row `y` from the top).
+pub fn pixel_ray(s: &Scene, size: (u32, u32), x: u32, y: u32) -> (DVec3, DVec3) {
+    let inv = s.view_projection(size).as_dmat4().inverse();
+    let ndc = DVec2::new(
+        (x as f64 + 0.5) / size.0 as f64 * 2.0 - 1.0,
+        1.0 - (y as f64 + 0.5) / size.1 as f64 * 2.0,
+    );
+    let near = inv.project_point3(ndc.extend(-1.0));
+    let far = inv.project_point3(ndc.extend(1.0));
+    (near, (far - near).normalize())
+}
+
+/// The 8-bit colour the lab's shader writes for texture coordinates `uv`
+/// (albedo × (0.25 + 0.75 N·L), sRGB-encoded), from the same maps.
+pub fn shade(maps: &Maps, normals: &[f32], uv: DVec2) -> [u8; 4] {
+    let albedo = bilinear(TILE, TILE, uv, |i, j| {
+        let p = maps.albedo.get_pixel(i as u32, (TILE - 1 - j) as u32);
+        DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64) / 255.0
+    });
+    let n = bilinear(TILE, TILE, uv, |i, j| {
+        let k = (j * TILE + i) * 4;
+        DVec3::new(
+            normals[k] as f64,
+            normals[k + 1] as f64,
+            normals[k + 2] as f64,
+        )
+    })
+    .normalize();
+    let c = albedo * (0.25 + 0.75 * n.dot(scene::light().as_dvec3()).max(0.0));
+    let srgb = |c: f64| {
+        let c = c.clamp(0.0, 1.0);
+        let e = if c < 0.0031308 {
+            12.92 * c
+        } else {
+            1.055 * c.powf(1.0 / 2.4) - 0.055
+        };
+        (e * 255.0).round() as u8
+    };
+    [srgb(c.x), srgb(c.y), srgb(c.z), 255]
+}
+
+/// Traces every pixel of `s` at `size`, on all cores.
+pub fn trace(maps: &Maps, s: &Scene, size: (u32, u32)) -> Truth {
+    let surface = maps.surface(s.scale);
+    let normals = maps.normal_map(s.scale);
+    let (w, h) = (size.0 as usize, size.1 as usize);
+    let rows: Vec<std::sync::Mutex<Vec<Option<DVec2>>>> =
+        (0..h).map(|_| std::sync::Mutex::new(vec![])).collect();
+    let traced = crate::labs::parallel(0..h, crate::labs::threads(), |y| {
+        let row = (0..w)
+            .map(|x| {
+                let (o, d) = pixel_ray(s, size, x as u32, y as u32);
+                // The polygon first: the variants only draw where it is.
+                if d.z >= 0.0 {
+                    return None;
+                }
+                let t = -o.z / d.z;
+                let p = o + t * d;
+                if p.x.abs() > scene::HALF as f64 || p.y.abs() > scene::HALF as f64 {
+                    return None;
+                }
+                surface
+                    .intersect(DVec3::new(p.x, p.y, 0.0), d)
+                    .map(|hit| hit.uv)
+            })
+            .collect();
+        *rows[y].lock().unwrap_or_else(|e| e.into_inner()) = row;
+    });
+    // Tracing has no student code: a failure here is a framework bug.
+    traced.expect("tracing the height field");
+    let uv: Vec<Option<DVec2>> = rows
+        .into_iter()
+        .flat_map(|r| r.into_inner().unwrap_or_else(|e| e.into_inner()))
+        .collect();
+    let mut image = image::RgbaImage::from_pixel(size.0, size.1, image::Rgba(scene::BACKGROUND));
+    for (i, p) in uv.iter().enumerate() {
+        if let Some(p) = p {
+            image.put_pixel(
+                (i % w) as u32,
+                (i / w) as u32,
+                image::Rgba(shade(maps, &normals, *p)),
+            );
+        }
+    }
+    Truth { size, uv, image }
+}
+
+/// The texture-coordinate error of a variant against the truth, in texels.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct UvError {
+    pub mean: f64,
+    pub p95: f64,
+    pub max: f64,
+    /// Pixels where both drew.
+    pub compared: usize,
+    /// Pixels where one drew and the other did not.
+    pub coverage_mismatch: usize,
+    /// Pixels whose coordinates are NaN or infinite.
+    pub not_finite: usize,
+}
+
+pub fn uv_error(truth: &Truth, got: &[Option<Vec2>]) -> UvError {
+    let mut errors = Vec::with_capacity(got.len());
+    let mut e = UvError::default();
+    for (t, g) in truth.uv.iter().zip(got) {
+        match (t, g) {
+            (Some(t), Some(g)) if !g.is_finite() => {
+                let _ = t;
+                e.not_finite += 1;
+            }
+            (Some(t), Some(g)) => errors.push((g.as_dvec2() - *t).length() * TILE as f64),
+            (None, None) => {}
+            _ => e.coverage_mismatch += 1,
+        }
+    }
+    e.compared = errors.len();
+    if errors.is_empty() {
+        return e;
+    }
+    errors.sort_by(f64::total_cmp);
+    e.mean = errors.iter().sum::<f64>() / errors.len() as f64;
+    e.p95 = errors[(errors.len() * 95 / 100).min(errors.len() - 1)];
+    e.max = errors[errors.len() - 1];
+    e
+}
