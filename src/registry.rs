@@ -258,6 +258,7 @@ pub fn bench(lab: &str, out: &Path) -> Result<(), String> {
         )
         .map_err(|e| e.0),
         "planar_mirror" => pm::bench::run(planar_mirror(Side::Solution), out).map_err(|e| e.0),
+        "relief_mapping" => rm::bench::run(relief_mapping(Side::Solution), out).map_err(|e| e.0),
         _ => Err(format!("lab {lab} has no benchmark yet")),
     }
 }
@@ -275,6 +276,9 @@ pub fn run_window(lab: &str, side: Side) -> Result<(), String> {
         .map_err(|e| e.0),
         "planar_mirror" => {
             pm::app::run(planar_mirror(side), planar_mirror(Side::Solution)).map_err(|e| e.0)
+        }
+        "relief_mapping" => {
+            rm::app::run(relief_mapping(side), relief_mapping(Side::Solution)).map_err(|e| e.0)
         }
         _ => Err(format!("lab {lab} has no window yet")),
     }

@@ -16,6 +16,8 @@ pub struct Plot {
     pub x_label: String,
     pub y_label: String,
     pub log_x: bool,
+    /// A log y axis (its lower bound the smallest value, not 0).
+    pub log_y: bool,
     pub series: Vec<Series>,
 }
 
@@ -48,9 +50,11 @@ impl Plot {
         let (mut x0, mut x1) = pts.iter().fold((f64::MAX, f64::MIN), |(a, b), p| {
             (a.min(tx(p.0)), b.max(tx(p.0)))
         });
-        let (mut y0, mut y1) = pts
-            .iter()
-            .fold((0f64, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
+        let ty = |y: f64| if self.log_y { y.max(1e-300).log10() } else { y };
+        let start = if self.log_y { f64::MAX } else { 0.0 };
+        let (mut y0, mut y1) = pts.iter().fold((start, f64::MIN), |(a, b), p| {
+            (a.min(ty(p.1)), b.max(ty(p.1)))
+        });
         if pts.is_empty() {
             (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
         }
@@ -61,10 +65,14 @@ impl Plot {
             y1 = y0 + 1.0;
         }
         let pad = (x1 - x0) * 0.05;
-        (x0, x1, y1) = (x0 - pad, x1 + pad, y1 + (y1 - y0) * 0.08);
+        let y_pad = (y1 - y0) * 0.08;
+        (x0, x1, y1) = (x0 - pad, x1 + pad, y1 + y_pad);
+        if self.log_y {
+            y0 -= y_pad;
+        }
         let (pw, ph) = (width - MARGIN_L - MARGIN_R, height - MARGIN_T - MARGIN_B);
         let px = |x: f64| MARGIN_L as f64 + (tx(x) - x0) / (x1 - x0) * pw as f64;
-        let py = |y: f64| (MARGIN_T + ph) as f64 - (y - y0) / (y1 - y0) * ph as f64;
+        let py = |y: f64| (MARGIN_T + ph) as f64 - (ty(y) - y0) / (y1 - y0) * ph as f64;
         let grey = Rgb([200, 200, 200]);
         let black = Rgb([0, 0, 0]);
         for i in 0..=5 {
@@ -95,7 +103,8 @@ impl Plot {
                 &label,
                 black,
             );
-            let label = number(y1 - f * (y1 - y0));
+            let yv = y1 - f * (y1 - y0);
+            let label = number(if self.log_y { 10f64.powf(yv) } else { yv });
             text(
                 &mut img,
                 MARGIN_L as i64 - 6 - text_width(&label) as i64,
@@ -129,7 +138,12 @@ impl Plot {
             &xl,
             black,
         );
-        text(&mut img, 4, (MARGIN_T - 12) as i64, &self.y_label, black);
+        let yl = if self.log_y {
+            format!("{} (log)", self.y_label)
+        } else {
+            self.y_label.clone()
+        };
+        text(&mut img, 4, (MARGIN_T - 12) as i64, &yl, black);
         for (k, s) in self.series.iter().enumerate() {
             let c = Rgb(s.color);
             let mut last = None;
@@ -291,6 +305,7 @@ mod tests {
             x_label: "ms".into(),
             y_label: "deg".into(),
             log_x: true,
+            log_y: false,
             series: vec![Series {
                 name: "a".into(),
                 color: PALETTE[1],
@@ -301,5 +316,27 @@ mod tests {
         let img = plot.render(400, 300);
         let red = img.pixels().filter(|p| p.0 == PALETTE[1]).count();
         assert!(red > 100, "{red} pixels of the series colour");
+        // On a log y axis, values four decades apart are all inside the plot:
+        // the lowest point's marker lies near the bottom of the frame, not under it.
+        let plot = Plot {
+            log_y: true,
+            series: vec![Series {
+                points: vec![(1.0, 0.01), (10.0, 100.0)],
+                line: false,
+                ..plot.series.into_iter().next().unwrap()
+            }],
+            ..plot
+        };
+        let img = plot.render(400, 300);
+        let rows: Vec<u32> = img
+            .enumerate_pixels()
+            .filter(|p| p.2 .0 == PALETTE[1])
+            .map(|p| p.1)
+            .collect();
+        let (top, bottom) = (rows.iter().min().unwrap(), rows.iter().max().unwrap());
+        assert!(
+            *top < 60 && *bottom > 200 && *bottom < 300 - 40,
+            "{top}..{bottom}"
+        );
     }
 }

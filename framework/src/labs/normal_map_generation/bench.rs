@@ -255,6 +255,7 @@ pub fn run(tasks: &dyn Tasks, frames: &dyn nm::Tasks, out: &Path) -> Result<()> 
         x_label: "map side, texels".into(),
         y_label: "megapixels per second".into(),
         log_x: true,
+        log_y: false,
         series,
     }
     .render(720, 420)
@@ -299,6 +300,7 @@ pub fn run(tasks: &dyn Tasks, frames: &dyn nm::Tasks, out: &Path) -> Result<()> 
         x_label: "BVH build + bake, seconds".into(),
         y_label: "mean angle to the analytic normals, degrees".into(),
         log_x: true,
+        log_y: false,
         series: vec![Series {
             name: "bumpy sphere, 3.2k to 1M triangles".into(),
             color: PALETTE[0],

@@ -132,6 +132,7 @@ pub fn run(tasks: &dyn Tasks, out: &Path) -> Result<()> {
         x_label: "milliseconds per mesh".into(),
         y_label: "p99 angle, degrees".into(),
         log_x: true,
+        log_y: false,
         series: vec![
             Series {
                 name: "lecture".into(),

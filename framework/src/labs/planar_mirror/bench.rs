@@ -116,6 +116,7 @@ pub fn run(tasks: &dyn Tasks, out: &Path) -> Result<()> {
         x_label: "scene".into(),
         y_label: "median wall ms (glFinish)".into(),
         log_x: false,
+        log_y: false,
         series,
     }
     .render(720, 420)

@@ -248,3 +248,23 @@ fn accuracy(scene: &str, want: &[f32], got: &[f32]) -> Verdict {
         (false, format!("{}; {summary}", problems.join("; ")), None)
     }
 }
+
+/// Runs `probes` of `side` and of `solution` in this process and grades them. For
+/// the project's own tests (mistake catalogue); the `labs grade` command never
+/// runs student code in-process.
+pub fn grade_in_process(
+    gl: &crate::Context,
+    probes: &[String],
+    side: &dyn super::Tasks,
+    solution: &dyn super::Tasks,
+    work: &Path,
+) -> Vec<TestResult> {
+    crate::grading::grade_in_process(
+        probes,
+        work,
+        |probe, student, dir| {
+            probes::run(probe, if student { side } else { solution }, Some(gl), dir)
+        },
+        grade,
+    )
+}

@@ -4,6 +4,8 @@
 //!
 //! The student's part is GLSL only (`tasks.glsl`); [`Tasks`] says where it is.
 
+pub mod app;
+pub mod bench;
 pub mod gpu;
 pub mod grade;
 pub mod maps;

@@ -1,0 +1,165 @@
+//! `labs run relief_mapping`: the lab in a window. One combo box picks the
+//! variant (one shader, one `#define` each), another the scene; sliders set the
+//! height scale, the layers, the refinements and the tessellation level. The view
+//! shows the exercise, the reference or their difference (keys E, R, D).
+
+use super::gpu::{GpuLab, Output};
+use super::maps::Maps;
+use super::scene::{self, Scene};
+use super::{Settings, Tasks, Variant};
+use crate::compare_view::CompareView;
+use crate::window::WindowApp;
+use crate::{Context, Result};
+
+struct App {
+    side: &'static dyn Tasks,
+    solution: &'static dyn Tasks,
+    scene: Scene,
+    variant: Variant,
+    settings: Settings,
+    view: CompareView,
+    labs: Option<[GpuLab; 2]>,
+    /// What `labs` was made for: the map and the scale of its normal map.
+    made_for: Option<(&'static str, f32)>,
+    notes: Vec<String>,
+}
+
+pub fn run(side: &'static dyn Tasks, solution: &'static dyn Tasks) -> Result<()> {
+    let scene = scene::scene(scene::SCENES[0]).expect("scene exists");
+    crate::window::run(Box::new(App {
+        side,
+        solution,
+        settings: super::probes::settings(&scene),
+        scene,
+        variant: Variant::Relief,
+        view: CompareView::default(),
+        labs: None,
+        made_for: None,
+        notes: vec![],
+    }))
+}
+
+impl App {
+    /// (Re)creates both sides' GPU state when the map or the scale changed.
+    fn prepare(&mut self, gl: &Context) {
+        let key = (self.scene.name, self.settings.scale);
+        if self.made_for == Some(key) && self.labs.is_some() {
+            return;
+        }
+        self.made_for = Some(key);
+        let maps = Maps::new(self.scene.map);
+        if let Some(labs) = &mut self.labs {
+            for lab in labs {
+                if let Err(f) = lab.set_maps(&maps, self.settings.scale) {
+                    crate::compare_view::note(&mut self.notes, f.message());
+                }
+            }
+            return;
+        }
+        let make = |t: &dyn Tasks| GpuLab::new(gl, t.glsl_dir(), &maps, self.settings.scale);
+        match (make(self.side), make(self.solution)) {
+            (Ok(a), Ok(b)) => self.labs = Some([a, b]),
+            (Err(f), _) | (_, Err(f)) => crate::compare_view::note(&mut self.notes, f.message()),
+        }
+    }
+
+    fn check(&mut self) {
+        self.notes.clear();
+        let Some([a, _]) = &mut self.labs else { return };
+        match a.missing(self.variant) {
+            Ok(m) if m.is_empty() => {}
+            Ok(m) => self.notes.push(format!(
+                "exercise: {} is not done yet: {m}",
+                self.variant.name()
+            )),
+            Err(f) => self.notes.push(format!("exercise: {}", f.message())),
+        }
+    }
+}
+
+impl WindowApp for App {
+    fn title(&self) -> String {
+        "relief_mapping".into()
+    }
+
+    fn panel(&mut self, ui: &mut egui::Ui, gl: &Context) {
+        ui.heading("Bump, parallax, displacement");
+        ui.weak(format!("GL: {}", gl.renderer));
+        ui.separator();
+        let before = (self.scene.name, self.variant, self.settings);
+        ui.label("Variant");
+        egui::ComboBox::from_id_salt("variant")
+            .width(260.0)
+            .selected_text(self.variant.label())
+            .show_ui(ui, |ui| {
+                for v in Variant::ALL {
+                    ui.selectable_value(&mut self.variant, v, v.label());
+                }
+            });
+        ui.label("Scene");
+        egui::ComboBox::from_id_salt("scene")
+            .selected_text(self.scene.name)
+            .show_ui(ui, |ui| {
+                for name in scene::SCENES.iter().chain(&scene::STRESS_SCENES) {
+                    if ui
+                        .selectable_label(self.scene.name == *name, *name)
+                        .clicked()
+                    {
+                        if let Some(s) = scene::scene(name) {
+                            self.scene = s;
+                            self.settings.scale = s.scale;
+                        }
+                    }
+                }
+            });
+        let s = &mut self.settings;
+        ui.add(egui::Slider::new(&mut s.scale, 0.0..=0.15).text("height scale (texture units)"));
+        if self.variant.searches() {
+            ui.add(egui::Slider::new(&mut s.min_layers, 1.0..=128.0).text("min layers (N·V = 1)"));
+            ui.add(egui::Slider::new(&mut s.max_layers, 1.0..=128.0).text("max layers (N·V = 0)"));
+        }
+        if self.variant == Variant::Relief {
+            ui.add(egui::Slider::new(&mut s.refinements, 0..=10).text("binary refinements"));
+        }
+        if self.variant == Variant::Displacement {
+            ui.add(egui::Slider::new(&mut s.tess_level, 1.0..=64.0).text("tessellation level"));
+        }
+        self.view.panel(ui);
+        ui.label("Drag to orbit, scroll to zoom.");
+        if before != (self.scene.name, self.variant, self.settings) || self.labs.is_none() {
+            self.prepare(gl);
+            self.check();
+        }
+        ui.separator();
+        crate::compare_view::notes_panel(ui, &self.notes);
+    }
+
+    fn draw(&mut self, gl: &Context, (x, y, w, h): (i32, i32, i32, i32)) {
+        let Some(labs) = &mut self.labs else { return };
+        let (scene, settings) = (self.scene, self.settings);
+        let mut variants = [self.variant; 2];
+        // A side whose tasks are not done yet is drawn with normal mapping.
+        for (v, lab) in variants.iter_mut().zip(labs.iter_mut()) {
+            if !lab.missing(*v).is_ok_and(|m| m.is_empty()) {
+                *v = Variant::NormalMap;
+            }
+        }
+        let mut failure = None;
+        let size = (w as u32, h as u32);
+        if let Err(e) = self.view.draw(gl, (x, y, w, h), |side| {
+            if let Err(f) = labs[side].draw(variants[side], &scene, &settings, size, Output::Color)
+            {
+                failure = Some(f.message());
+            }
+        }) {
+            crate::compare_view::note(&mut self.notes, e);
+        }
+        if let Some(f) = failure {
+            crate::compare_view::note(&mut self.notes, f);
+        }
+    }
+
+    fn camera(&mut self) -> Option<&mut crate::camera::OrbitCamera> {
+        Some(&mut self.scene.camera)
+    }
+}

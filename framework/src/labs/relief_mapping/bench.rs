@@ -1,0 +1,373 @@
+//! `labs bench relief_mapping`: every variant's frame time against its error.
+//! The searching variants at 4 to 128 layers, displacement at tessellation levels
+//! 1 to 64; for parallax occlusion also without the angle-adapted layers and
+//! without the early exit, to measure what each saves. Error: the texture
+//! coordinates against the ray-traced surface (texels) and FLIP of the picture
+//! against the ray-traced picture. Writes a CSV and the Pareto plot.
+
+use super::gpu::{GpuLab, Output};
+use super::maps::Maps;
+use super::scene::{self, Scene};
+use super::truth::{self, Truth};
+use super::{Settings, Tasks, Variant};
+use crate::core::Framebuffer;
+use crate::plot::{Plot, Series, PALETTE};
+use crate::{err, Context, Result};
+use glow::HasContext;
+use std::fmt::Write as _;
+use std::path::Path;
+
+pub const SIZE: (u32, u32) = (640, 480);
+const FRAMES: usize = 11;
+const WARM_UP: usize = 2;
+pub const LAYERS: [f32; 6] = [4.0, 8.0, 16.0, 32.0, 64.0, 128.0];
+pub const LEVELS: [f32; 7] = [1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0];
+
+/// One measured configuration.
+#[derive(Debug, Clone)]
+pub struct Point {
+    /// The curve it belongs to.
+    pub series: &'static str,
+    pub variant: Variant,
+    pub settings: Settings,
+    pub wall_ms: f64,
+    pub query_ms: f64,
+    pub uv: truth::UvError,
+    pub flip_mean: f32,
+}
+
+/// The curves: (name, variant, settings for a layer count or level `n`).
+type Curve = (&'static str, Variant, fn(f32, Settings) -> Settings);
+
+fn curves() -> Vec<Curve> {
+    // Tatarchuk's range: a quarter of the layers when looking straight on.
+    fn adapted(n: f32, s: Settings) -> Settings {
+        Settings {
+            min_layers: (n / 4.0).max(1.0),
+            max_layers: n,
+            ..s
+        }
+    }
+    fn fixed(n: f32, s: Settings) -> Settings {
+        Settings {
+            min_layers: n,
+            max_layers: n,
+            ..s
+        }
+    }
+    fn no_exit(n: f32, s: Settings) -> Settings {
+        Settings {
+            all_layers: true,
+            ..adapted(n, s)
+        }
+    }
+    fn level(n: f32, s: Settings) -> Settings {
+        Settings { tess_level: n, ..s }
+    }
+    fn once(_: f32, s: Settings) -> Settings {
+        s
+    }
+    vec![
+        ("normal_map", Variant::NormalMap, once),
+        ("bump", Variant::Bump, once),
+        ("parallax", Variant::Parallax, once),
+        ("parallax_limited", Variant::ParallaxLimited, once),
+        ("steep", Variant::Steep, adapted),
+        ("occlusion", Variant::Occlusion, adapted),
+        ("occlusion_fixed_layers", Variant::Occlusion, fixed),
+        ("occlusion_no_early_exit", Variant::Occlusion, no_exit),
+        ("relief", Variant::Relief, adapted),
+        ("displacement", Variant::Displacement, level),
+    ]
+}
+
+/// Median ms of a frame by the wall clock (glFinish to glFinish) and by the timer
+/// query. llvmpipe's timer query times only the recording of the commands (it
+/// rasterises when flushed): there the wall clock is the frame time.
+fn time(
+    gl: &Context,
+    lab: &mut GpuLab,
+    v: Variant,
+    s: &Scene,
+    settings: &Settings,
+) -> Result<(f64, f64)> {
+    let fb = Framebuffer::new(gl, SIZE.0, SIZE.1, false)?;
+    fb.bind();
+    let (mut wall, mut query) = (vec![], vec![]);
+    // SAFETY: a query object on the current context, used once at a time.
+    let q = unsafe { gl.create_query().map_err(|e| err!("glGenQueries: {e}"))? };
+    for i in 0..FRAMES + WARM_UP {
+        // SAFETY: as above.
+        unsafe {
+            gl.finish();
+            gl.begin_query(glow::TIME_ELAPSED, q);
+        }
+        let start = std::time::Instant::now();
+        lab.draw(v, s, settings, SIZE, Output::Color)
+            .map_err(|f| err!("{}", f.message()))?;
+        // SAFETY: as above; the result waits for the frame.
+        let ns = unsafe {
+            gl.end_query(glow::TIME_ELAPSED);
+            gl.finish();
+            gl.get_query_parameter_u64(q, glow::QUERY_RESULT)
+        };
+        if i >= WARM_UP {
+            wall.push(start.elapsed().as_secs_f64() * 1e3);
+            query.push(ns as f64 / 1e6);
+        }
+    }
+    // SAFETY: as above.
+    unsafe {
+        gl.delete_query(q);
+        gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+    }
+    Ok((crate::timing::median(wall), crate::timing::median(query)))
+}
+
+fn measure(
+    gl: &Context,
+    lab: &mut GpuLab,
+    truth: &Truth,
+    s: &Scene,
+    curve: &Curve,
+    n: f32,
+) -> Result<Point> {
+    let (series, v, f) = *curve;
+    let settings = f(n, super::probes::settings(s));
+    let (wall_ms, query_ms) = time(gl, lab, v, s, &settings)?;
+    let fail = |f: crate::grading::Failure| err!("{}", f.message());
+    let uv = truth::uv_error(truth, &lab.render_uv(v, s, &settings, SIZE).map_err(fail)?);
+    let img = lab.render(v, s, &settings, SIZE).map_err(fail)?;
+    let flip_mean = crate::compare::flip(&truth.image, &img).0.mean;
+    Ok(Point {
+        series,
+        variant: v,
+        settings,
+        wall_ms,
+        query_ms,
+        uv,
+        flip_mean,
+    })
+}
+
+/// Every configuration of the benchmark on scene `name`, with a progress bar.
+pub fn measure_all(gl: &Context, tasks: &dyn Tasks, name: &str) -> Result<(Vec<Point>, Truth)> {
+    let s = scene::scene(name).ok_or_else(|| err!("no scene {name}"))?;
+    let maps = Maps::new(s.map);
+    let truth = truth::trace(&maps, &s, SIZE);
+    let mut lab =
+        GpuLab::new(gl, tasks.glsl_dir(), &maps, s.scale).map_err(|f| err!("{}", f.message()))?;
+    let jobs: Vec<(Curve, f32)> = curves()
+        .into_iter()
+        .flat_map(|c| {
+            let ns: Vec<f32> = if c.1 == Variant::Displacement {
+                LEVELS.to_vec()
+            } else if c.1.searches() {
+                LAYERS.to_vec()
+            } else {
+                vec![0.0]
+            };
+            ns.into_iter().map(move |n| (c, n))
+        })
+        .collect();
+    let progress = crate::progress::Progress::new("relief_mapping bench", jobs.len());
+    let mut points = vec![];
+    for (c, n) in &jobs {
+        points.push(measure(gl, &mut lab, &truth, &s, c, *n)?);
+        progress.advance(1, c.0);
+    }
+    progress.finish();
+    Ok((points, truth))
+}
+
+/// The layer count or tessellation level a point was measured at.
+fn parameter(p: &Point) -> String {
+    match p.variant {
+        Variant::Displacement => format!("{}", p.settings.tess_level),
+        v if v.searches() => format!("{}", p.settings.max_layers),
+        _ => String::new(),
+    }
+}
+
+pub fn run(tasks: &dyn Tasks, out: &Path) -> Result<()> {
+    std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
+    let ctx = crate::context::HeadlessContext::new()?;
+    let name = "bricks";
+    let (points, _) = measure_all(&ctx, tasks, name)?;
+    let mut csv = format!(
+        "renderer,{}\nseries,variant,max_layers_or_level,min_layers,early_exit,size,median_wall_ms,median_query_ms,uv_error_mean_texels,uv_error_p95_texels,uv_error_max_texels,flip_mean\n",
+        ctx.renderer.replace(',', ";")
+    );
+    for p in &points {
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{}x{},{:.3},{:.3},{:.4},{:.4},{:.2},{:.4}",
+            p.series,
+            p.variant.name(),
+            parameter(p),
+            if p.variant.searches() {
+                p.settings.min_layers.to_string()
+            } else {
+                String::new()
+            },
+            !p.settings.all_layers,
+            SIZE.0,
+            SIZE.1,
+            p.wall_ms,
+            p.query_ms,
+            p.uv.mean,
+            p.uv.p95,
+            p.uv.max,
+            p.flip_mean
+        );
+    }
+    std::fs::write(out.join("relief_mapping_pareto.csv"), &csv).map_err(|e| err!("{e}"))?;
+    let names: Vec<&str> = curves().iter().map(|c| c.0).collect();
+    let series = names
+        .iter()
+        .enumerate()
+        .map(|(i, n)| Series {
+            name: n.to_string(),
+            color: if i < PALETTE.len() {
+                PALETTE[i]
+            } else {
+                [(40 * i) as u8, 40, (250 - 20 * i) as u8]
+            },
+            points: points
+                .iter()
+                .filter(|p| p.series == *n)
+                .map(|p| (p.wall_ms, p.uv.mean.max(1e-4)))
+                .collect(),
+            line: true,
+        })
+        .collect();
+    Plot {
+        title: format!(
+            "relief_mapping: error against time, {name}, {}x{}",
+            SIZE.0, SIZE.1
+        ),
+        x_label: "median ms a frame (wall clock)".into(),
+        y_label: "mean uv error, texels".into(),
+        log_x: true,
+        log_y: true,
+        series,
+    }
+    .render(820, 520)
+    .save(out.join("relief_mapping_pareto.png"))
+    .map_err(|e| err!("{e}"))?;
+    println!(
+        "relief_mapping benchmark, scene {name} at {}x{}, GL renderer: {}",
+        SIZE.0, SIZE.1, ctx.renderer
+    );
+    println!(
+        "{:<26} {:>6} {:>9} {:>9} {:>10} {:>9} {:>7}",
+        "series", "n", "wall ms", "query ms", "uv mean", "uv p95", "FLIP"
+    );
+    for p in &points {
+        println!(
+            "{:<26} {:>6} {:>9.2} {:>9.2} {:>10.4} {:>9.4} {:>7.4}",
+            p.series,
+            parameter(p),
+            p.wall_ms,
+            p.query_ms,
+            p.uv.mean,
+            p.uv.p95,
+            p.flip_mean
+        );
+    }
+    println!(
+        "(wall clock: glFinish to glFinish; the timer query on llvmpipe times only the recording)"
+    );
+    for line in summary(&points) {
+        println!("{line}");
+    }
+    println!("wrote {}", out.display());
+    Ok(())
+}
+
+/// The wall time `curve` needs for mean error `e`, interpolated log-log between
+/// its points (errors fall as layers grow); `None` outside its range.
+fn time_at_error(points: &[Point], curve: &str, e: f64) -> Option<f64> {
+    let c: Vec<&Point> = points.iter().filter(|p| p.series == curve).collect();
+    c.windows(2).find_map(|w| {
+        let (a, b) = (w[0], w[1]);
+        let (ea, eb) = (a.uv.mean.ln(), b.uv.mean.ln());
+        let t = (e.ln() - ea) / (eb - ea);
+        ((0.0..=1.0).contains(&t) && ea != eb)
+            .then(|| (a.wall_ms.ln() + t * (b.wall_ms.ln() - a.wall_ms.ln())).exp())
+    })
+}
+
+/// What the benchmark shows, in sentences: the Pareto front, what the early exit
+/// and the adapted layers save at equal error, relief's cost under half a texel.
+pub fn summary(points: &[Point]) -> Vec<String> {
+    let mut out = vec![];
+    let mut sorted: Vec<&Point> = points.iter().collect();
+    sorted.sort_by(|a, b| a.wall_ms.total_cmp(&b.wall_ms));
+    let mut best = f64::INFINITY;
+    let front: Vec<String> = sorted
+        .into_iter()
+        .filter(|p| {
+            let on = p.uv.mean < best;
+            best = best.min(p.uv.mean);
+            on
+        })
+        .map(|p| {
+            format!(
+                "{} {} ({:.2} ms, {:.3} texel)",
+                p.series,
+                parameter(p),
+                p.wall_ms,
+                p.uv.mean
+            )
+        })
+        .collect();
+    out.push(format!(
+        "Pareto front (faster and more accurate than every point before): {}",
+        front.join(", ")
+    ));
+    for n in LAYERS {
+        let find = |c: &str| {
+            points
+                .iter()
+                .find(|p| p.series == c && p.settings.max_layers == n)
+        };
+        if let (Some(a), Some(b)) = (find("occlusion"), find("occlusion_no_early_exit")) {
+            out.push(format!(
+                "early exit, {n} layers: {:.2} ms against {:.2} ms without ({:.0} % saved), mean error {:.4} and {:.4} texel",
+                a.wall_ms,
+                b.wall_ms,
+                100.0 * (1.0 - a.wall_ms / b.wall_ms),
+                a.uv.mean,
+                b.uv.mean
+            ));
+        }
+    }
+    for p in points.iter().filter(|p| p.series == "occlusion") {
+        match time_at_error(points, "occlusion_fixed_layers", p.uv.mean) {
+            Some(t) => out.push(format!(
+                "adapted layers {}..{}: {:.2} ms for {:.4} texel; fixed layers need {t:.2} ms for the same error ({:+.0} %)",
+                p.settings.min_layers,
+                p.settings.max_layers,
+                p.wall_ms,
+                p.uv.mean,
+                100.0 * (p.wall_ms / t - 1.0)
+            )),
+            None => out.push(format!(
+                "adapted layers {}..{}: {:.4} texel is outside the fixed layers' range of errors",
+                p.settings.min_layers, p.settings.max_layers, p.uv.mean
+            )),
+        }
+    }
+    if let Some(p) = points
+        .iter()
+        .filter(|p| p.series == "relief" && p.uv.mean < 0.5)
+        .min_by(|a, b| a.wall_ms.total_cmp(&b.wall_ms))
+    {
+        out.push(format!(
+            "relief mapping under half a texel (mean): {} layers, {} refinements, {:.2} ms ({:.3} texel)",
+            p.settings.max_layers, p.settings.refinements, p.wall_ms, p.uv.mean
+        ));
+    }
+    out
+}
