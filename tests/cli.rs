@@ -39,7 +39,7 @@ fn cli_list_names_all_eight_labs() {
     ] {
         assert!(out.contains(lab), "`labs list` lacks {lab}:\n{out}");
     }
-    assert_eq!(out.matches("not implemented yet").count(), 5, "{out}");
+    assert_eq!(out.matches("not implemented yet").count(), 4, "{out}");
 }
 
 /// `labs render LAB ARGS --out DIR`: the solution's scenes at 128×96 when
@@ -130,7 +130,7 @@ fn cli_render_planar_mirror_scenes_and_the_skeleton() {
 fn cli_bad_input_is_an_error_not_a_panic() {
     for args in [
         vec!["render", "no_such_lab", "--out", "/tmp/x"],
-        vec!["render", "relief_mapping", "--out", "/tmp/x"],
+        vec!["render", "refraction", "--out", "/tmp/x"],
         vec![
             "render",
             "normal_mapping",
@@ -191,6 +191,7 @@ fn cli_grade_skeleton_scores_zero_and_names_each_task() {
         "normal_mapping",
         "normal_map_generation",
         "planar_mirror",
+        "relief_mapping",
         "--out",
         dir.to_str().unwrap(),
         "--json",
@@ -200,7 +201,7 @@ fn cli_grade_skeleton_scores_zero_and_names_each_task() {
     let r = results(&json);
     assert_eq!(r["score"].as_f64().unwrap(), 0.0);
     let tests = r["tests"].as_array().unwrap();
-    assert_eq!(tests.len(), 14 + 15 + 25);
+    assert_eq!(tests.len(), 14 + 15 + 25 + 85);
     for t in tests {
         let out = t["output"].as_str().unwrap();
         assert!(out.starts_with("not implemented"), "{}: {out}", t["name"]);
@@ -231,6 +232,13 @@ fn cli_grade_skeleton_scores_zero_and_names_each_task() {
         "draw_with_mirror",
         "mirror_clip_distance",
         "coverage_counter",
+        "bump_normal",
+        "parallax_limited",
+        "layer_count",
+        "linear_search",
+        "occlusion_interpolate",
+        "binary_refine",
+        "displace",
     ] {
         assert!(text.contains(task), "no message names {task}");
     }

@@ -22,13 +22,17 @@ pub struct Plot {
 }
 
 /// Distinct colours for series, in order.
-pub const PALETTE: [[u8; 3]; 6] = [
+pub const PALETTE: [[u8; 3]; 10] = [
     [31, 119, 180],
     [214, 39, 40],
     [44, 160, 44],
     [255, 127, 14],
     [148, 103, 189],
     [23, 190, 207],
+    [140, 86, 75],
+    [227, 119, 194],
+    [127, 127, 127],
+    [188, 189, 34],
 ];
 
 const SCALE: u32 = 2;

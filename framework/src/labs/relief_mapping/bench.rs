@@ -228,11 +228,7 @@ pub fn run(tasks: &dyn Tasks, out: &Path) -> Result<()> {
         .enumerate()
         .map(|(i, n)| Series {
             name: n.to_string(),
-            color: if i < PALETTE.len() {
-                PALETTE[i]
-            } else {
-                [(40 * i) as u8, 40, (250 - 20 * i) as u8]
-            },
+            color: PALETTE[i % PALETTE.len()],
             points: points
                 .iter()
                 .filter(|p| p.series == *n)

@@ -111,7 +111,13 @@ fn table(gl: &Context, side: &dyn Tasks, task: &str) -> Result<Vec<f32>, Failure
         .iter()
         .position(|t| *t == task)
         .ok_or_else(|| Failure::Error(format!("no task {task}")))?;
-    let maps = Maps::new(MapKind::Bricks);
+    // The searches on the steps, half of whose texels are tops (depth 0), where a
+    // search must stop at once; the others on the bricks' smooth bevels.
+    let kind = match task {
+        "linear_search" | "occlusion_interpolate" | "binary_refine" => MapKind::Steps,
+        _ => MapKind::Bricks,
+    };
+    let maps = Maps::new(kind);
     let n = super::maps::TILE as u32;
     let h: Vec<f32> = maps.heights.iter().flat_map(|&h| [h, h, h, 1.0]).collect();
     let heights = Texture2d::from_rgba32f(gl, n, n, &h).map_err(|e| Failure::Error(e.0))?;

@@ -1,0 +1,178 @@
+//! The grader must catch typical mistakes: each mistake, written into a copy of
+//! the solution's tasks.glsl, fails the tests it concerns and no other test of the
+//! probes it touches (every task probe, and the variants that use the task).
+
+mod common;
+
+use framework::grading::TestResult;
+use framework::labs::relief_mapping::grade::grade_in_process;
+use framework::labs::relief_mapping::Tasks;
+use relief_mapping_solution::Solution;
+use std::path::PathBuf;
+
+struct Mutant(PathBuf);
+
+impl Tasks for Mutant {
+    fn glsl_dir(&self) -> PathBuf {
+        self.0.clone()
+    }
+}
+
+struct Mistake {
+    name: &'static str,
+    from: &'static str,
+    to: &'static str,
+    /// The variant probes the task is used by.
+    variants: &'static [&'static str],
+    /// Prefixes (after `relief_mapping.`) of the tests that must fail; all the
+    /// other tests run must pass.
+    fail: &'static [&'static str],
+    hint: &'static str,
+}
+
+const MISTAKES: [Mistake; 6] = [
+    Mistake {
+        name: "bump_forgets_scale",
+        from: "normalize(vec3(-scale * hu, -scale * hv, 1.0))",
+        to: "normalize(vec3(-hu, -hv, 1.0))",
+        variants: &["bump"],
+        fail: &[
+            "task.bump_normal",
+            "bump.bricks.image",
+            "bump.bricks_grazing.image",
+            "bump.bumps.image",
+            "bump.steps.image",
+            "bump.stress.scale_zero",
+        ],
+        hint: "pixels differ from normal mapping",
+    },
+    Mistake {
+        name: "parallax_wrong_sign",
+        from: "return uv - v.xy / v.z * (scale * depth_at(uv));",
+        to: "return uv + v.xy / v.z * (scale * depth_at(uv));",
+        variants: &["parallax"],
+        fail: &[
+            "task.parallax",
+            "parallax.bricks.",
+            "parallax.bricks_grazing.",
+            "parallax.bumps.",
+            "parallax.steps.",
+            "parallax.zeros.accuracy",
+        ],
+        hint: "mean error",
+    },
+    Mistake {
+        name: "layer_count_unclamped",
+        from: "mix(max_layers, min_layers, clamp(n_dot_v, 0.0, 1.0))",
+        to: "mix(max_layers, min_layers, n_dot_v)",
+        variants: &[],
+        fail: &["task.layer_count"],
+        hint: "layer counts are not",
+    },
+    Mistake {
+        name: "search_skips_the_top_layer",
+        from: "int i = 0;\n    for (; i < n; ++i) {",
+        to: "int i = 1;\n    for (; i < n; ++i) {",
+        variants: &["steep"],
+        fail: &[
+            "task.linear_search",
+            "task.occlusion_interpolate",
+            "task.binary_refine",
+            "steep.",
+        ],
+        hint: "cases differ",
+    },
+    Mistake {
+        name: "occlusion_weight_swapped",
+        from: "float w = after / (after - before);",
+        to: "float w = before / (before - after);",
+        variants: &["occlusion"],
+        fail: &[
+            "task.occlusion_interpolate",
+            "occlusion.bricks.",
+            "occlusion.bricks_grazing.",
+            "occlusion.bumps.",
+            "occlusion.steps.",
+            "occlusion.zeros.accuracy",
+            // On the plane itself the swapped weight picks the layer above it.
+            "occlusion.ones.accuracy",
+        ],
+        hint: "texture coordinates against the ray-traced surface",
+    },
+    Mistake {
+        name: "displace_from_the_top",
+        from: "return p + n * (scale * (height_at(uv) - 1.0));",
+        to: "return p + n * (scale * height_at(uv));",
+        variants: &["displacement"],
+        fail: &[
+            "task.displace",
+            "displacement.bricks.",
+            "displacement.bricks_grazing.",
+            "displacement.bumps.",
+            "displacement.steps.",
+            "displacement.zeros.accuracy",
+            "displacement.ones.accuracy",
+        ],
+        hint: "drawn where the surface is not",
+    },
+];
+
+#[test]
+fn relief_mapping_mistakes_glsl() {
+    let (_lock, gl) = common::gl();
+    let solution = std::fs::read_to_string(Solution.glsl_dir().join("tasks.glsl")).unwrap();
+    let tasks: Vec<String> = framework::labs::relief_mapping::probes::TASKS
+        .iter()
+        .map(|t| format!("task.{t}"))
+        .collect();
+    for m in MISTAKES {
+        assert!(
+            solution.contains(m.from),
+            "{}: the solution no longer contains {:?}",
+            m.name,
+            m.from
+        );
+        let dir = common::scratch(&format!("relief_mistake_{}", m.name));
+        std::fs::write(dir.join("tasks.glsl"), solution.replace(m.from, m.to)).unwrap();
+        let mut probes = tasks.clone();
+        probes.extend(m.variants.iter().map(|v| format!("variant.{v}")));
+        let results: Vec<TestResult> = grade_in_process(
+            &gl,
+            &probes,
+            &Mutant(dir.clone()),
+            &Solution,
+            &dir.join("work"),
+        );
+        let failed: Vec<String> = results
+            .iter()
+            .filter(|t| !t.passed())
+            .map(|t| t.name.trim_start_matches("relief_mapping.").to_string())
+            .collect();
+        let unexpected: Vec<&String> = failed
+            .iter()
+            .filter(|f| !m.fail.iter().any(|e| f.starts_with(e)))
+            .collect();
+        let missed: Vec<&&str> = m
+            .fail
+            .iter()
+            .filter(|e| !failed.iter().any(|f| f.starts_with(**e)))
+            .collect();
+        assert!(
+            unexpected.is_empty() && missed.is_empty(),
+            "{}: failed {failed:?}; unexpected {unexpected:?}; not caught {missed:?}",
+            m.name
+        );
+        let messages: String = results
+            .iter()
+            .filter(|t| !t.passed())
+            .map(|t| t.output.as_str())
+            .collect::<Vec<_>>()
+            .join("\n");
+        assert!(
+            messages.contains(m.hint),
+            "{}: no message mentions `{}`:\n{messages}",
+            m.name,
+            m.hint
+        );
+    }
+}
