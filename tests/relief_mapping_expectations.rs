@@ -22,8 +22,9 @@ fn relief_mapping_truth_flat_maps_have_closed_forms() {
         let t = truth::trace(&Maps::new(s.map), &s, SIZE);
         let mut worst = 0.0f64;
         let mut hits = 0;
+        let rays = truth::PixelRays::new(&s, SIZE);
         for (i, uv) in t.uv.iter().enumerate() {
-            let (o, d) = truth::pixel_ray(&s, SIZE, i as u32 % SIZE.0, i as u32 / SIZE.0);
+            let (o, d) = rays.ray(i as u32 % SIZE.0, i as u32 / SIZE.0);
             let p = o - o.z / d.z * d;
             let Some(uv) = uv else { continue };
             hits += 1;

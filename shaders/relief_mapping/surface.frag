@@ -16,7 +16,7 @@ uniform float u_scale;
 uniform float u_min_layers;
 uniform float u_max_layers;
 uniform int u_refinements;
-uniform int u_output; // 0: the shaded colour; 1: the texture coordinates used (RGBA32F)
+uniform int u_output; // 0: the shaded colour; 1: the texture coordinates used; 2: the normal (RGBA32F)
 
 in vec3 v_position;
 in vec3 v_normal;
@@ -58,5 +58,11 @@ void main() {
     vec3 normal = normalize(t * nt.x + b * nt.y + n * nt.z);
     vec3 albedo = texture(u_albedo, uv).rgb;
     vec3 c = albedo * (0.25 + 0.75 * max(dot(normal, u_light), 0.0));
-    out_color = u_output == 1 ? vec4(uv, 1.0, 1.0) : vec4(linear_to_srgb(c), 1.0);
+    if (u_output == 1) {
+        out_color = vec4(uv, 1.0, 1.0);
+    } else if (u_output == 2) {
+        out_color = vec4(normal, 1.0);
+    } else {
+        out_color = vec4(linear_to_srgb(c), 1.0);
+    }
 }

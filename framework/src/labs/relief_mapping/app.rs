@@ -113,16 +113,16 @@ impl WindowApp for App {
                 }
             });
         let s = &mut self.settings;
-        ui.add(egui::Slider::new(&mut s.scale, 0.0..=0.15).text("height scale (texture units)"));
+        ui.add(egui::Slider::new(&mut s.scale, 0.0..=0.15).text("scale"));
         if self.variant.searches() {
-            ui.add(egui::Slider::new(&mut s.min_layers, 1.0..=128.0).text("min layers (N·V = 1)"));
-            ui.add(egui::Slider::new(&mut s.max_layers, 1.0..=128.0).text("max layers (N·V = 0)"));
+            ui.add(egui::Slider::new(&mut s.min_layers, 1.0..=128.0).text("min layers"));
+            ui.add(egui::Slider::new(&mut s.max_layers, 1.0..=128.0).text("max layers"));
         }
         if self.variant == Variant::Relief {
-            ui.add(egui::Slider::new(&mut s.refinements, 0..=10).text("binary refinements"));
+            ui.add(egui::Slider::new(&mut s.refinements, 0..=10).text("refinements"));
         }
         if self.variant == Variant::Displacement {
-            ui.add(egui::Slider::new(&mut s.tess_level, 1.0..=64.0).text("tessellation level"));
+            ui.add(egui::Slider::new(&mut s.tess_level, 1.0..=64.0).text("tess. level"));
         }
         self.view.panel(ui);
         ui.label("Drag to orbit, scroll to zoom.");

@@ -18,7 +18,9 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 pub const SIZE: (u32, u32) = (640, 480);
-const FRAMES: usize = 11;
+/// Frames timed a round, and rounds.
+const FRAMES: usize = 7;
+const ROUNDS: usize = 3;
 const WARM_UP: usize = 2;
 pub const LAYERS: [f32; 6] = [4.0, 8.0, 16.0, 32.0, 64.0, 128.0];
 pub const LEVELS: [f32; 7] = [1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0];
@@ -33,6 +35,8 @@ pub struct Point {
     pub wall_ms: f64,
     pub query_ms: f64,
     pub uv: truth::UvError,
+    /// The shading normal against the true surface's: (mean, 95th percentile), degrees.
+    pub normal_deg: (f64, f64),
     pub flip_mean: f32,
 }
 
@@ -90,13 +94,14 @@ fn time(
     v: Variant,
     s: &Scene,
     settings: &Settings,
-) -> Result<(f64, f64)> {
+    frames: usize,
+) -> Result<(Vec<f64>, Vec<f64>)> {
     let fb = Framebuffer::new(gl, SIZE.0, SIZE.1, false)?;
     fb.bind();
     let (mut wall, mut query) = (vec![], vec![]);
     // SAFETY: a query object on the current context, used once at a time.
     let q = unsafe { gl.create_query().map_err(|e| err!("glGenQueries: {e}"))? };
-    for i in 0..FRAMES + WARM_UP {
+    for i in 0..frames + WARM_UP {
         // SAFETY: as above.
         unsafe {
             gl.finish();
@@ -121,36 +126,36 @@ fn time(
         gl.delete_query(q);
         gl.bind_framebuffer(glow::FRAMEBUFFER, None);
     }
-    Ok((crate::timing::median(wall), crate::timing::median(query)))
+    Ok((wall, query))
 }
 
-fn measure(
-    gl: &Context,
-    lab: &mut GpuLab,
-    truth: &Truth,
-    s: &Scene,
-    curve: &Curve,
-    n: f32,
-) -> Result<Point> {
+/// The errors of one configuration; its times are filled in by the rounds.
+fn errors(lab: &mut GpuLab, truth: &Truth, s: &Scene, curve: &Curve, n: f32) -> Result<Point> {
     let (series, v, f) = *curve;
     let settings = f(n, super::probes::settings(s));
-    let (wall_ms, query_ms) = time(gl, lab, v, s, &settings)?;
     let fail = |f: crate::grading::Failure| err!("{}", f.message());
     let uv = truth::uv_error(truth, &lab.render_uv(v, s, &settings, SIZE).map_err(fail)?);
+    let normal = truth::normal_error(
+        truth,
+        &lab.render_normals(v, s, &settings, SIZE).map_err(fail)?,
+    );
     let img = lab.render(v, s, &settings, SIZE).map_err(fail)?;
     let flip_mean = crate::compare::flip(&truth.image, &img).0.mean;
     Ok(Point {
         series,
         variant: v,
         settings,
-        wall_ms,
-        query_ms,
+        wall_ms: 0.0,
+        query_ms: 0.0,
         uv,
+        normal_deg: normal,
         flip_mean,
     })
 }
 
 /// Every configuration of the benchmark on scene `name`, with a progress bar.
+/// The frames are timed in [`ROUNDS`] rounds over all the configurations, so that
+/// a slow minute of the machine spreads over all of them instead of biasing one.
 pub fn measure_all(gl: &Context, tasks: &dyn Tasks, name: &str) -> Result<(Vec<Point>, Truth)> {
     let s = scene::scene(name).ok_or_else(|| err!("no scene {name}"))?;
     let maps = Maps::new(s.map);
@@ -170,13 +175,30 @@ pub fn measure_all(gl: &Context, tasks: &dyn Tasks, name: &str) -> Result<(Vec<P
             ns.into_iter().map(move |n| (c, n))
         })
         .collect();
-    let progress = crate::progress::Progress::new("relief_mapping bench", jobs.len());
+    let progress =
+        crate::progress::Progress::new("relief_mapping bench", jobs.len() * (ROUNDS + 1));
     let mut points = vec![];
     for (c, n) in &jobs {
-        points.push(measure(gl, &mut lab, &truth, &s, c, *n)?);
+        points.push(errors(&mut lab, &truth, &s, c, *n)?);
         progress.advance(1, c.0);
     }
+    let mut times = vec![(vec![], vec![]); jobs.len()];
+    for _ in 0..ROUNDS {
+        for (p, (wall, query)) in points.iter().zip(&mut times) {
+            // Configurations slower than 100 ms a frame get fewer frames a round.
+            let slow = wall.first().is_some_and(|&ms: &f64| ms > 100.0);
+            let frames = if slow { 2 } else { FRAMES };
+            let (w, q) = time(gl, &mut lab, p.variant, &s, &p.settings, frames)?;
+            wall.extend(w);
+            query.extend(q);
+            progress.advance(1, p.series);
+        }
+    }
     progress.finish();
+    for (p, (wall, query)) in points.iter_mut().zip(times) {
+        p.wall_ms = crate::timing::median(wall);
+        p.query_ms = crate::timing::median(query);
+    }
     Ok((points, truth))
 }
 
@@ -195,13 +217,13 @@ pub fn run(tasks: &dyn Tasks, out: &Path) -> Result<()> {
     let name = "bricks";
     let (points, _) = measure_all(&ctx, tasks, name)?;
     let mut csv = format!(
-        "renderer,{}\nseries,variant,max_layers_or_level,min_layers,early_exit,size,median_wall_ms,median_query_ms,uv_error_mean_texels,uv_error_p95_texels,uv_error_max_texels,flip_mean\n",
+        "renderer,{}\nseries,variant,max_layers_or_level,min_layers,early_exit,size,median_wall_ms,median_query_ms,uv_error_mean_texels,uv_error_p95_texels,uv_error_max_texels,normal_error_mean_deg,normal_error_p95_deg,flip_mean\n",
         ctx.renderer.replace(',', ";")
     );
     for p in &points {
         let _ = writeln!(
             csv,
-            "{},{},{},{},{},{}x{},{:.3},{:.3},{:.4},{:.4},{:.2},{:.4}",
+            "{},{},{},{},{},{}x{},{:.3},{:.3},{:.4},{:.4},{:.2},{:.3},{:.3},{:.4}",
             p.series,
             p.variant.name(),
             parameter(p),
@@ -218,6 +240,8 @@ pub fn run(tasks: &dyn Tasks, out: &Path) -> Result<()> {
             p.uv.mean,
             p.uv.p95,
             p.uv.max,
+            p.normal_deg.0,
+            p.normal_deg.1,
             p.flip_mean
         );
     }
@@ -259,16 +283,21 @@ pub fn run(tasks: &dyn Tasks, out: &Path) -> Result<()> {
         "{:<26} {:>6} {:>9} {:>9} {:>10} {:>9} {:>7}",
         "series", "n", "wall ms", "query ms", "uv mean", "uv p95", "FLIP"
     );
+    println!(
+        "{:<26} {:>6} {:>9} {:>9} {:>10} {:>9} {:>7} {:>9}",
+        "", "", "", "", "texels", "texels", "", "normal °"
+    );
     for p in &points {
         println!(
-            "{:<26} {:>6} {:>9.2} {:>9.2} {:>10.4} {:>9.4} {:>7.4}",
+            "{:<26} {:>6} {:>9.2} {:>9.2} {:>10.4} {:>9.4} {:>7.4} {:>9.3}",
             p.series,
             parameter(p),
             p.wall_ms,
             p.query_ms,
             p.uv.mean,
             p.uv.p95,
-            p.flip_mean
+            p.flip_mean,
+            p.normal_deg.0
         );
     }
     println!(

@@ -10,16 +10,18 @@ use crate::core::texture::ColorSpace;
 use crate::core::{Framebuffer, GpuMesh, Program, Texture2d};
 use crate::grading::Failure;
 use crate::Context;
-use glam::Vec2;
+use glam::{Vec2, Vec3};
 use glow::HasContext;
 use std::collections::HashMap;
 use std::path::PathBuf;
 
-/// What a draw writes: the shaded colour, or the texture coordinates it used.
+/// What a draw writes: the shaded colour, or (into a float target) the texture
+/// coordinates or the world-space shading normal it used.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Output {
-    Color,
-    Uv,
+    Color = 0,
+    Uv = 1,
+    Normal = 2,
 }
 
 pub struct GpuLab {
@@ -189,7 +191,7 @@ impl GpuLab {
         prog.set_f32("u_max_layers", settings.max_layers.max(1.0));
         prog.set_i32("u_refinements", settings.refinements);
         prog.set_f32("u_level", settings.tess_level);
-        prog.set_i32("u_output", (output == Output::Uv) as i32);
+        prog.set_i32("u_output", output as i32);
         prog.set_i32("u_heights", 0);
         prog.set_i32("u_albedo", 1);
         prog.set_i32("u_normal_map", 2);
@@ -199,7 +201,7 @@ impl GpuLab {
         let bg = scene::BACKGROUND.map(|c| c as f32 / 255.0);
         // SAFETY: plain state and draw calls on the current context.
         unsafe {
-            if output == Output::Uv {
+            if output != Output::Color {
                 gl.clear_color(0.0, 0.0, 0.0, 0.0);
             } else {
                 gl.clear_color(bg[0], bg[1], bg[2], 1.0);
@@ -256,16 +258,48 @@ impl GpuLab {
         settings: &Settings,
         size: (u32, u32),
     ) -> Result<Vec<Option<Vec2>>, Failure> {
+        let px = self.render_floats(variant, s, settings, size, Output::Uv)?;
+        Ok(px
+            .into_iter()
+            .map(|p| p.map(|p| Vec2::new(p[0], p[1])))
+            .collect())
+    }
+
+    /// The unit shading normal of each pixel, in world (= tangent) space.
+    pub fn render_normals(
+        &mut self,
+        variant: Variant,
+        s: &Scene,
+        settings: &Settings,
+        size: (u32, u32),
+    ) -> Result<Vec<Option<Vec3>>, Failure> {
+        let px = self.render_floats(variant, s, settings, size, Output::Normal)?;
+        Ok(px
+            .into_iter()
+            .map(|p| p.map(|p| Vec3::new(p[0], p[1], p[2])))
+            .collect())
+    }
+
+    /// A float target's pixels, rows top-down; `None` where nothing was drawn
+    /// (alpha stays 0 from the clear).
+    fn render_floats(
+        &mut self,
+        variant: Variant,
+        s: &Scene,
+        settings: &Settings,
+        size: (u32, u32),
+        output: Output,
+    ) -> Result<Vec<Option<[f32; 4]>>, Failure> {
         let fb = Framebuffer::new(&self.gl, size.0, size.1, true).map_err(e)?;
         fb.bind();
-        self.draw(variant, s, settings, size, Output::Uv)?;
+        self.draw(variant, s, settings, size, output)?;
         let px = fb.read_rgba32f();
         unbind(&self.gl);
         let (w, h) = (size.0 as usize, size.1 as usize);
         Ok((0..h)
             .rev()
             .flat_map(|y| (0..w).map(move |x| (y * w + x) * 4))
-            .map(|i| (px[i + 2] > 0.5).then(|| Vec2::new(px[i], px[i + 1])))
+            .map(|i| (px[i + 3] > 0.5).then(|| [px[i], px[i + 1], px[i + 2], px[i + 3]]))
             .collect())
     }
 }

@@ -11,19 +11,36 @@ use glam::{DVec2, DVec3, Vec2};
 pub struct Truth {
     pub size: (u32, u32),
     pub uv: Vec<Option<DVec2>>,
+    /// The bilinear patch's unit normal at the hit.
+    pub normal: Vec<Option<DVec3>>,
     pub image: image::RgbaImage,
 }
 
-/// The ray through the centre of pixel `(x, y)` (row `y` from the top).
-pub fn pixel_ray(s: &Scene, size: (u32, u32), x: u32, y: u32) -> (DVec3, DVec3) {
-    let inv = s.view_projection(size).as_dmat4().inverse();
-    let ndc = DVec2::new(
-        (x as f64 + 0.5) / size.0 as f64 * 2.0 - 1.0,
-        1.0 - (y as f64 + 0.5) / size.1 as f64 * 2.0,
-    );
-    let near = inv.project_point3(ndc.extend(-1.0));
-    let far = inv.project_point3(ndc.extend(1.0));
-    (near, (far - near).normalize())
+/// The rays through the pixel centres of a scene's camera.
+pub struct PixelRays {
+    inverse: glam::DMat4,
+    size: (u32, u32),
+}
+
+impl PixelRays {
+    pub fn new(s: &Scene, size: (u32, u32)) -> Self {
+        Self {
+            inverse: s.view_projection(size).as_dmat4().inverse(),
+            size,
+        }
+    }
+
+    /// The ray through the centre of pixel `(x, y)` (row `y` from the top):
+    /// its origin on the near plane, its unit direction.
+    pub fn ray(&self, x: u32, y: u32) -> (DVec3, DVec3) {
+        let ndc = DVec2::new(
+            (x as f64 + 0.5) / self.size.0 as f64 * 2.0 - 1.0,
+            1.0 - (y as f64 + 0.5) / self.size.1 as f64 * 2.0,
+        );
+        let near = self.inverse.project_point3(ndc.extend(-1.0));
+        let far = self.inverse.project_point3(ndc.extend(1.0));
+        (near, (far - near).normalize())
+    }
 }
 
 /// The 8-bit colour the lab's shader writes for texture coordinates `uv`
@@ -60,12 +77,14 @@ pub fn trace(maps: &Maps, s: &Scene, size: (u32, u32)) -> Truth {
     let surface = maps.surface(s.scale);
     let normals = maps.normal_map(s.scale);
     let (w, h) = (size.0 as usize, size.1 as usize);
-    let rows: Vec<std::sync::Mutex<Vec<Option<DVec2>>>> =
+    let rays = PixelRays::new(s, size);
+    type Hit = Option<(DVec2, DVec3)>;
+    let rows: Vec<std::sync::Mutex<Vec<Hit>>> =
         (0..h).map(|_| std::sync::Mutex::new(vec![])).collect();
     let traced = crate::labs::parallel(0..h, crate::labs::threads(), |y| {
         let row = (0..w)
             .map(|x| {
-                let (o, d) = pixel_ray(s, size, x as u32, y as u32);
+                let (o, d) = rays.ray(x as u32, y as u32);
                 // The polygon first: the variants only draw where it is.
                 if d.z >= 0.0 {
                     return None;
@@ -77,17 +96,19 @@ pub fn trace(maps: &Maps, s: &Scene, size: (u32, u32)) -> Truth {
                 }
                 surface
                     .intersect(DVec3::new(p.x, p.y, 0.0), d)
-                    .map(|hit| hit.uv)
+                    .map(|hit| (hit.uv, hit.normal))
             })
             .collect();
         *rows[y].lock().unwrap_or_else(|e| e.into_inner()) = row;
     });
     // Tracing has no student code: a failure here is a framework bug.
     traced.expect("tracing the height field");
-    let uv: Vec<Option<DVec2>> = rows
+    let hits: Vec<Hit> = rows
         .into_iter()
         .flat_map(|r| r.into_inner().unwrap_or_else(|e| e.into_inner()))
         .collect();
+    let uv: Vec<Option<DVec2>> = hits.iter().map(|h| h.map(|h| h.0)).collect();
+    let normal = hits.iter().map(|h| h.map(|h| h.1)).collect();
     let mut image = image::RgbaImage::from_pixel(size.0, size.1, image::Rgba(scene::BACKGROUND));
     for (i, p) in uv.iter().enumerate() {
         if let Some(p) = p {
@@ -98,7 +119,12 @@ pub fn trace(maps: &Maps, s: &Scene, size: (u32, u32)) -> Truth {
             );
         }
     }
-    Truth { size, uv, image }
+    Truth {
+        size,
+        uv,
+        normal,
+        image,
+    }
 }
 
 /// The texture-coordinate error of a variant against the truth, in texels.
@@ -138,4 +164,25 @@ pub fn uv_error(truth: &Truth, got: &[Option<Vec2>]) -> UvError {
     e.p95 = errors[(errors.len() * 95 / 100).min(errors.len() - 1)];
     e.max = errors[errors.len() - 1];
     e
+}
+
+/// The angle between a variant's shading normals and the true surface's, in
+/// degrees: (mean, 95th percentile) over the pixels where both drew.
+pub fn normal_error(truth: &Truth, got: &[Option<glam::Vec3>]) -> (f64, f64) {
+    let mut a: Vec<f64> = truth
+        .normal
+        .iter()
+        .zip(got)
+        .filter_map(|(t, g)| Some((t.as_ref()?, g.as_ref()?)))
+        .map(|(t, g)| {
+            let g = g.as_dvec3().normalize_or_zero();
+            t.dot(g).clamp(-1.0, 1.0).acos().to_degrees()
+        })
+        .collect();
+    if a.is_empty() {
+        return (0.0, 0.0);
+    }
+    a.sort_by(f64::total_cmp);
+    let mean = a.iter().sum::<f64>() / a.len() as f64;
+    (mean, a[(a.len() * 95 / 100).min(a.len() - 1)])
 }
