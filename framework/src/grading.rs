@@ -247,10 +247,21 @@ pub fn image_test(
     reference: &Outcome,
     student: &Outcome,
     out: &Path,
+    bounds: (f32, f32),
+) -> (bool, String, Option<Pictures>) {
+    image_test_of("image", base, reference, student, out, bounds)
+}
+
+/// [`image_test`] of the outcomes' images named `key`.
+pub fn image_test_of(
+    key: &str,
+    base: &str,
+    reference: &Outcome,
+    student: &Outcome,
+    out: &Path,
     (mean_max, p99_max): (f32, f32),
 ) -> (bool, String, Option<Pictures>) {
-    let (Some(want), Some(got)) = (reference.images.get("image"), student.images.get("image"))
-    else {
+    let (Some(want), Some(got)) = (reference.images.get(key), student.images.get(key)) else {
         return (false, "no image was rendered".into(), None);
     };
     if want.dimensions() != got.dimensions() {

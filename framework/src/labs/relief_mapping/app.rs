@@ -1,13 +1,16 @@
 //! `labs run relief_mapping`: the lab in a window. One combo box picks the
 //! variant (one shader, one `#define` each), another the scene; sliders set the
 //! height scale, the layers, the refinements and the tessellation level. The view
-//! shows the exercise, the reference or their difference (keys E, R, D).
+//! shows the exercise, the reference or their difference (keys E, R, D); with
+//! "ground truth" ticked, the reference is the CPU-traced height field of the same
+//! view, and D is the exercise's difference against the exact answer.
 
 use super::gpu::{GpuLab, Output};
 use super::maps::Maps;
 use super::scene::{self, Scene};
 use super::{Settings, Tasks, Variant};
 use crate::compare_view::CompareView;
+use crate::core::{ColorSpace, Texture2d};
 use crate::window::WindowApp;
 use crate::{Context, Result};
 
@@ -22,6 +25,10 @@ struct App {
     /// What `labs` was made for: the map and the scale of its normal map.
     made_for: Option<(&'static str, f32)>,
     notes: Vec<String>,
+    show_truth: bool,
+    /// The traced picture, and the scene, scale and size it was traced for.
+    truth: Option<(String, Texture2d)>,
+    image: Option<(crate::core::Program, glow::VertexArray)>,
 }
 
 pub fn run(side: &'static dyn Tasks, solution: &'static dyn Tasks) -> Result<()> {
@@ -36,6 +43,9 @@ pub fn run(side: &'static dyn Tasks, solution: &'static dyn Tasks) -> Result<()>
         labs: None,
         made_for: None,
         notes: vec![],
+        show_truth: false,
+        truth: None,
+        image: None,
     }))
 }
 
@@ -124,6 +134,10 @@ impl WindowApp for App {
         if self.variant == Variant::Displacement {
             ui.add(egui::Slider::new(&mut s.tess_level, 1.0..=64.0).text("tess. level"));
         }
+        ui.checkbox(
+            &mut self.show_truth,
+            "reference = ground truth (CPU ray tracing)",
+        );
         self.view.panel(ui);
         ui.label("Drag to orbit, scroll to zoom.");
         if before != (self.scene.name, self.variant, self.settings) || self.labs.is_none() {
@@ -144,18 +158,47 @@ impl WindowApp for App {
                 *v = Variant::NormalMap;
             }
         }
-        let mut failure = None;
         let size = (w as u32, h as u32);
-        if let Err(e) = self.view.draw(gl, (x, y, w, h), |side| {
+        if self.show_truth {
+            // Traced again only when what it shows changed: about 0.3 s a megapixel.
+            let key = format!(
+                "{} {:?} {} {size:?}",
+                scene.name,
+                scene.camera.eye(),
+                settings.scale
+            );
+            if self.truth.as_ref().is_none_or(|(k, _)| *k != key) {
+                let traced = Scene {
+                    scale: settings.scale,
+                    ..scene
+                };
+                let img = super::truth::trace(&Maps::new(scene.map), &traced, size).image;
+                let flipped = image::imageops::flip_vertical(&img);
+                match Texture2d::from_rgba8(gl, &flipped, ColorSpace::Linear) {
+                    Ok(t) => self.truth = Some((key, t)),
+                    Err(e) => crate::compare_view::note(&mut self.notes, e.0),
+                }
+            }
+        }
+        let truth = if self.show_truth {
+            self.truth.as_ref().map(|t| &t.1)
+        } else {
+            None
+        };
+        let image = &mut self.image;
+        let mut notes = vec![];
+        let result = self.view.draw(gl, (x, y, w, h), |side| {
+            if side == 1 && truth.is_some() {
+                crate::compare_view::draw_flat(gl, image, &mut notes, truth, (w, h));
+                return;
+            }
             if let Err(f) = labs[side].draw(variants[side], &scene, &settings, size, Output::Color)
             {
-                failure = Some(f.message());
+                notes.push(f.message());
             }
-        }) {
-            crate::compare_view::note(&mut self.notes, e);
-        }
-        if let Some(f) = failure {
-            crate::compare_view::note(&mut self.notes, f);
+        });
+        for n in notes.into_iter().chain(result.err()) {
+            crate::compare_view::note(&mut self.notes, n);
         }
     }
 

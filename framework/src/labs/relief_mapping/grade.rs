@@ -6,7 +6,7 @@
 
 use super::probes::{self, GRADED, TASKS};
 use super::Variant;
-use crate::grading::{compare_vectors, Failure, Outcome, Pictures, TestResult, Verdict};
+use crate::grading::{compare_vectors, Failure, Outcome, TestResult, Verdict};
 use std::path::Path;
 
 /// FLIP against the solution's picture on the same driver: the same shader
@@ -137,12 +137,13 @@ fn variant(v: &str, reference: &Outcome, student: &Outcome, out: &Path) -> Vec<V
     let mut verdicts = vec![];
     for s in probes::probe_scenes() {
         if super::scene::SCENES.contains(&s) {
-            verdicts.push(image(
-                &format!("relief_mapping.{v}.{s}"),
+            verdicts.push(crate::grading::image_test_of(
                 s,
+                &format!("relief_mapping.{v}.{s}"),
                 reference,
                 student,
                 out,
+                (FLIP_MEAN_MAX, FLIP_P99_MAX),
             ));
         }
         verdicts.push(accuracy(
@@ -180,37 +181,6 @@ fn scale_zero(v: &str, z: &[f32]) -> Verdict {
         ),
         _ => (false, "no scale-0 result was recorded".into(), None),
     }
-}
-
-fn image(base: &str, scene: &str, reference: &Outcome, student: &Outcome, out: &Path) -> Verdict {
-    let (Some(want), Some(got)) = (reference.images.get(scene), student.images.get(scene)) else {
-        return (false, "no picture was rendered".into(), None);
-    };
-    if want.dimensions() != got.dimensions() {
-        return (
-            false,
-            format!(
-                "picture is {:?}, expected {:?}",
-                got.dimensions(),
-                want.dimensions()
-            ),
-            None,
-        );
-    }
-    let (stats, heat) = crate::compare::flip(want, got);
-    let pictures: Pictures = crate::grading::save_pictures(base, want, got, &heat, out);
-    let passed = stats.mean <= FLIP_MEAN_MAX && stats.p99 <= FLIP_P99_MAX;
-    (
-        passed,
-        format!(
-            "FLIP against the solution: mean {:.4} (max {FLIP_MEAN_MAX}), 99th percentile {:.3} (max {FLIP_P99_MAX}); {} of {} pixels differ",
-            stats.mean,
-            stats.p99,
-            stats.differing_pixels,
-            want.width() * want.height()
-        ),
-        Some(pictures),
-    )
 }
 
 /// `[mean, p95, max, compared, coverage mismatch, not finite]` in texels.
