@@ -162,3 +162,31 @@ fn relief_mapping_normal_map_is_the_bump_formula() {
         "normal {got} against {want}"
     );
 }
+
+/// The ground truth's picture is shaded on the CPU as the GPU shades: where the
+/// texture coordinates agree (the map of ones, where nothing moves), the two
+/// pictures differ only by the filters' rounding (llvmpipe weighs texels with 8
+/// fractional bits): a level or two on a few pixels, FLIP mean under 0.01.
+#[test]
+fn relief_mapping_truth_is_shaded_as_the_gpu_shades() {
+    let (_lock, gl) = common::gl();
+    let s = scene::scene("ones").unwrap();
+    let maps = Maps::new(s.map);
+    let t = truth::trace(&maps, &s, SIZE);
+    let mut lab = GpuLab::new(&gl, Solution.glsl_dir(), &maps, s.scale).unwrap();
+    let img = lab
+        .render(Variant::NormalMap, &s, &probes::settings(&s), SIZE)
+        .unwrap();
+    let (stats, _) = framework::compare::flip(&t.image, &img);
+    let worst = framework::compare::max_abs_diff(&t.image, &img);
+    assert!(
+        stats.mean < 0.01 && worst <= 4,
+        "FLIP mean {}, worst channel {worst} levels",
+        stats.mean
+    );
+    let uv = lab
+        .render_uv(Variant::NormalMap, &s, &probes::settings(&s), SIZE)
+        .unwrap();
+    let e = truth::uv_error(&t, &uv);
+    assert!(e.max < 1e-3 && e.coverage_mismatch == 0, "{e:?}");
+}
