@@ -176,3 +176,46 @@ fn relief_mapping_mistakes_glsl() {
         );
     }
 }
+
+/// A GLSL syntax error fails the probes that compile the file, with the student's
+/// file and line in the message, and crashes nothing.
+#[test]
+fn relief_mapping_glsl_error_names_the_file_and_line() {
+    let (_lock, gl) = common::gl();
+    let solution = std::fs::read_to_string(Solution.glsl_dir().join("tasks.glsl")).unwrap();
+    let from = "return uv - v.xy * (scale * depth_at(uv));";
+    assert!(solution.contains(from));
+    let line = solution.lines().position(|l| l.contains(from)).unwrap() + 1;
+    let dir = common::scratch("relief_syntax_error");
+    std::fs::write(
+        dir.join("tasks.glsl"),
+        solution.replace(from, "return uv - v.xy * (scale * depth_at(uv))"),
+    )
+    .unwrap();
+    let probes = [
+        "task.parallax_limited".to_string(),
+        "variant.parallax_limited".to_string(),
+    ];
+    let results = grade_in_process(
+        &gl,
+        &probes,
+        &Mutant(dir.clone()),
+        &Solution,
+        &dir.join("work"),
+    );
+    assert!(
+        results.len() > 5 && results.iter().all(|t| !t.passed()),
+        "{results:?}"
+    );
+    let want = format!("tasks.glsl:{}", line + 1);
+    let near = format!("tasks.glsl:{line}");
+    for t in &results {
+        assert!(
+            t.output.contains("shader error")
+                && (t.output.contains(&want) || t.output.contains(&near)),
+            "{}: {}",
+            t.name,
+            t.output
+        );
+    }
+}
