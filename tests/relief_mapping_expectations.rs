@@ -101,35 +101,42 @@ fn relief_mapping_solution_variants_order_and_converge() {
     );
 }
 
-/// The benchmark's baseline without the early exit finds the same layer: the
-/// saving it measures is at equal error, to the bit.
+/// The benchmark's baselines draw the same pictures: the search without its early
+/// exit finds the same layer, and tessellating the patches out of view as well adds
+/// nothing to the picture (the culled patches were really out of view). The savings
+/// it measures are at equal error, to the bit.
 #[test]
-fn relief_mapping_solution_early_exit_changes_nothing() {
+fn relief_mapping_solution_skips_change_nothing() {
     let (_lock, gl) = common::gl();
-    let s = scene::scene("bricks_grazing").unwrap();
-    let maps = Maps::new(s.map);
-    let mut lab = GpuLab::new(&gl, Solution.glsl_dir(), &maps, s.scale).unwrap();
-    for v in [Variant::Steep, Variant::Occlusion] {
-        let settings = probes::settings(&s);
-        let exit = lab.render_uv(v, &s, &settings, SIZE).unwrap();
-        let all = lab
-            .render_uv(
-                v,
-                &s,
-                &Settings {
-                    all_layers: true,
-                    ..settings
-                },
-                SIZE,
-            )
-            .unwrap();
-        let differ = exit.iter().zip(&all).filter(|(a, b)| a != b).count();
-        let drawn = exit.iter().filter(|u| u.is_some()).count();
-        assert!(drawn > 30_000, "{v:?}: {drawn} pixels drawn");
-        assert_eq!(
-            differ, 0,
-            "{v:?}: {differ} pixels differ without the early exit"
-        );
+    for name in ["bricks_grazing", "bricks"] {
+        let s = scene::scene(name).unwrap();
+        let maps = Maps::new(s.map);
+        let mut lab = GpuLab::new(&gl, Solution.glsl_dir(), &maps, s.scale).unwrap();
+        for v in [Variant::Steep, Variant::Occlusion, Variant::Displacement] {
+            let settings = Settings {
+                tess_level: 8.0,
+                ..probes::settings(&s)
+            };
+            let skip = lab.render_uv(v, &s, &settings, SIZE).unwrap();
+            let all = lab
+                .render_uv(
+                    v,
+                    &s,
+                    &Settings {
+                        baseline: true,
+                        ..settings
+                    },
+                    SIZE,
+                )
+                .unwrap();
+            let differ = skip.iter().zip(&all).filter(|(a, b)| a != b).count();
+            let drawn = skip.iter().filter(|u| u.is_some()).count();
+            assert!(drawn > 30_000, "{name}, {v:?}: {drawn} pixels drawn");
+            assert_eq!(
+                differ, 0,
+                "{name}, {v:?}: {differ} pixels differ from the baseline"
+            );
+        }
     }
 }
 

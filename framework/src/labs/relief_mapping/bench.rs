@@ -61,12 +61,18 @@ fn curves() -> Vec<Curve> {
     }
     fn no_exit(n: f32, s: Settings) -> Settings {
         Settings {
-            all_layers: true,
+            baseline: true,
             ..adapted(n, s)
         }
     }
     fn level(n: f32, s: Settings) -> Settings {
         Settings { tess_level: n, ..s }
+    }
+    fn level_no_culling(n: f32, s: Settings) -> Settings {
+        Settings {
+            baseline: true,
+            ..level(n, s)
+        }
     }
     fn once(_: f32, s: Settings) -> Settings {
         s
@@ -82,6 +88,11 @@ fn curves() -> Vec<Curve> {
         ("occlusion_no_early_exit", Variant::Occlusion, no_exit),
         ("relief", Variant::Relief, adapted),
         ("displacement", Variant::Displacement, level),
+        (
+            "displacement_no_culling",
+            Variant::Displacement,
+            level_no_culling,
+        ),
     ]
 }
 
@@ -165,7 +176,10 @@ pub fn measure_all(gl: &Context, tasks: &dyn Tasks, name: &str) -> Result<(Vec<P
     let jobs: Vec<(Curve, f32)> = curves()
         .into_iter()
         .flat_map(|c| {
-            let ns: Vec<f32> = if c.1 == Variant::Displacement {
+            let ns: Vec<f32> = if c.0 == "displacement_no_culling" {
+                // The baseline's frames take seconds from level 32 on.
+                LEVELS[..5].to_vec()
+            } else if c.1 == Variant::Displacement {
                 LEVELS.to_vec()
             } else if c.1.searches() {
                 LAYERS.to_vec()
@@ -217,7 +231,7 @@ pub fn run(tasks: &dyn Tasks, out: &Path) -> Result<()> {
     let name = "bricks";
     let (points, _) = measure_all(&ctx, tasks, name)?;
     let mut csv = format!(
-        "renderer,{}\nseries,variant,max_layers_or_level,min_layers,early_exit,size,median_wall_ms,median_query_ms,uv_error_mean_texels,uv_error_p95_texels,uv_error_max_texels,normal_error_mean_deg,normal_error_p95_deg,flip_mean\n",
+        "renderer,{}\nseries,variant,max_layers_or_level,min_layers,skip,size,median_wall_ms,median_query_ms,uv_error_mean_texels,uv_error_p95_texels,uv_error_max_texels,normal_error_mean_deg,normal_error_p95_deg,flip_mean\n",
         ctx.renderer.replace(',', ";")
     );
     for p in &points {
@@ -232,7 +246,7 @@ pub fn run(tasks: &dyn Tasks, out: &Path) -> Result<()> {
             } else {
                 String::new()
             },
-            !p.settings.all_layers,
+            !p.settings.baseline,
             SIZE.0,
             SIZE.1,
             p.wall_ms,
@@ -323,6 +337,16 @@ fn time_at_error(points: &[Point], curve: &str, e: f64) -> Option<f64> {
     })
 }
 
+/// "30 % less time" or "7 % more time": `ms` against the baseline's.
+fn change(ms: f64, baseline: f64) -> String {
+    let pct = 100.0 * (1.0 - ms / baseline);
+    if pct >= 0.0 {
+        format!("{pct:.0} % less time")
+    } else {
+        format!("{:.0} % more time", -pct)
+    }
+}
+
 /// What the benchmark shows, in sentences: the Pareto front, what the early exit
 /// and the adapted layers save at equal error, relief's cost under half a texel.
 pub fn summary(points: &[Point]) -> Vec<String> {
@@ -359,10 +383,27 @@ pub fn summary(points: &[Point]) -> Vec<String> {
         };
         if let (Some(a), Some(b)) = (find("occlusion"), find("occlusion_no_early_exit")) {
             out.push(format!(
-                "early exit, {n} layers: {:.2} ms against {:.2} ms without ({:.0} % saved), mean error {:.4} and {:.4} texel",
+                "early exit, {n} layers: {:.2} ms against {:.2} ms without ({}), mean error {:.4} and {:.4} texel",
                 a.wall_ms,
                 b.wall_ms,
-                100.0 * (1.0 - a.wall_ms / b.wall_ms),
+                change(a.wall_ms, b.wall_ms),
+                a.uv.mean,
+                b.uv.mean
+            ));
+        }
+    }
+    for n in LEVELS {
+        let find = |c: &str| {
+            points
+                .iter()
+                .find(|p| p.series == c && p.settings.tess_level == n)
+        };
+        if let (Some(a), Some(b)) = (find("displacement"), find("displacement_no_culling")) {
+            out.push(format!(
+                "patches out of view culled, level {n}: {:.2} ms against {:.2} ms without ({}), mean error {:.4} and {:.4} texel",
+                a.wall_ms,
+                b.wall_ms,
+                change(a.wall_ms, b.wall_ms),
                 a.uv.mean,
                 b.uv.mean
             ));
@@ -446,7 +487,8 @@ mod tests {
             "relief is dominated: {lines}"
         );
         assert!(
-            lines.contains("early exit, 8 layers: 6.00 ms against 9.00 ms without (33 % saved)"),
+            lines
+                .contains("early exit, 8 layers: 6.00 ms against 9.00 ms without (33 % less time)"),
             "{lines}"
         );
         assert!(

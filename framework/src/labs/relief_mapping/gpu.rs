@@ -115,9 +115,10 @@ impl GpuLab {
         Ok(())
     }
 
-    /// The variant's program, compiled on first use; its `#pragma labs_todo` markers.
-    pub fn program(&mut self, variant: Variant, all_layers: bool) -> Result<&Program, Failure> {
-        if !self.programs.contains_key(&(variant, all_layers)) {
+    /// The variant's program (or its benchmark baseline, see [`Settings::baseline`]),
+    /// compiled on first use.
+    pub fn program(&mut self, variant: Variant, baseline: bool) -> Result<&Program, Failure> {
+        if !self.programs.contains_key(&(variant, baseline)) {
             let dir = crate::assets::shader_dir();
             let mut stages = vec![];
             if variant == Variant::Displacement {
@@ -141,8 +142,15 @@ impl GpuLab {
                 dir.join("relief_mapping/surface.frag"),
             ));
             let mut defines = vec![variant.define().to_string()];
-            if all_layers {
-                defines.push("ALL_LAYERS".into());
+            if baseline {
+                defines.push(
+                    if variant == Variant::Displacement {
+                        "NO_PATCH_CULLING"
+                    } else {
+                        "ALL_LAYERS"
+                    }
+                    .into(),
+                );
             }
             let spec = ShaderSpec {
                 stages: &stages,
@@ -150,9 +158,9 @@ impl GpuLab {
                 search: &[self.glsl_dir.clone(), dir.clone()],
             };
             let p = Program::new(&self.gl, &spec).map_err(|e| Failure::Shader(e.0))?;
-            self.programs.insert((variant, all_layers), p);
+            self.programs.insert((variant, baseline), p);
         }
-        Ok(&self.programs[&(variant, all_layers)])
+        Ok(&self.programs[&(variant, baseline)])
     }
 
     /// The tasks the variant needs that are still marked, listed; empty when ready.
@@ -181,7 +189,7 @@ impl GpuLab {
         let gl = self.gl.clone();
         let vp = s.view_projection(size);
         let eye = s.camera.eye();
-        let prog = self.program(variant, settings.all_layers)?;
+        let prog = self.program(variant, settings.baseline)?;
         prog.bind();
         prog.set_mat4("u_view_projection", vp);
         prog.set_vec3("u_eye", eye);

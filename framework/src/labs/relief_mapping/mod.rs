@@ -106,8 +106,10 @@ pub struct Settings {
     pub refinements: i32,
     /// Tessellation level of each displacement patch, both ways.
     pub tess_level: f32,
-    /// The benchmark's baseline: the linear search without its early exit.
-    pub all_layers: bool,
+    /// The benchmark's baseline: what the variant skips done anyway (the linear
+    /// search without its early exit; every displacement patch tessellated, also
+    /// those out of view).
+    pub baseline: bool,
 }
 
 impl Default for Settings {
@@ -118,7 +120,7 @@ impl Default for Settings {
             max_layers: 32.0,
             refinements: 6,
             tess_level: 16.0,
-            all_layers: false,
+            baseline: false,
         }
     }
 }
