@@ -62,17 +62,24 @@ fn e(e: crate::Error) -> Failure {
     Failure::Error(e.0)
 }
 
-fn upload(gl: &Context, maps: &Maps, scale: f32) -> Result<[Texture2d; 3], Failure> {
+/// The heights as an RGBA32F texture (height in every channel), bilinear.
+pub fn height_texture(gl: &Context, maps: &Maps) -> Result<Texture2d, Failure> {
     let n = TILE as u32;
     let h: Vec<f32> = maps.heights.iter().flat_map(|&h| [h, h, h, 1.0]).collect();
-    let heights = Texture2d::from_rgba32f(gl, n, n, &h).map_err(e)?;
+    let t = Texture2d::from_rgba32f(gl, n, n, &h).map_err(e)?;
+    t.set_bilinear();
+    Ok(t)
+}
+
+fn upload(gl: &Context, maps: &Maps, scale: f32) -> Result<[Texture2d; 3], Failure> {
+    let n = TILE as u32;
+    let heights = height_texture(gl, maps)?;
     // The albedo's rows are top-down; GL's first row is v = 0.
     let albedo = image::imageops::flip_vertical(&maps.albedo);
     let albedo = Texture2d::from_rgba8(gl, &albedo, ColorSpace::Linear).map_err(e)?;
     let normals = Texture2d::from_rgba32f(gl, n, n, &maps.normal_map(scale)).map_err(e)?;
-    for t in [&heights, &albedo, &normals] {
-        t.set_bilinear();
-    }
+    albedo.set_bilinear();
+    normals.set_bilinear();
     Ok([heights, albedo, normals])
 }
 

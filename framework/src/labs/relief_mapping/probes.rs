@@ -8,7 +8,6 @@ use super::maps::{MapKind, Maps};
 use super::scene::{self, Scene};
 use super::truth;
 use super::{Settings, Tasks, Variant};
-use crate::core::Texture2d;
 use crate::grading::{Failure, Record};
 use crate::rng::Rng;
 use crate::Context;
@@ -117,11 +116,7 @@ fn table(gl: &Context, side: &dyn Tasks, task: &str) -> Result<Vec<f32>, Failure
         "linear_search" | "occlusion_interpolate" | "binary_refine" => MapKind::Steps,
         _ => MapKind::Bricks,
     };
-    let maps = Maps::new(kind);
-    let n = super::maps::TILE as u32;
-    let h: Vec<f32> = maps.heights.iter().flat_map(|&h| [h, h, h, 1.0]).collect();
-    let heights = Texture2d::from_rgba32f(gl, n, n, &h).map_err(|e| Failure::Error(e.0))?;
-    heights.set_bilinear();
+    let heights = super::gpu::height_texture(gl, &Maps::new(kind))?;
     let (a, b) = table_inputs(task);
     // What the task calls: the searching variants' compositions call the search.
     let needs: Vec<&str> = match task {
