@@ -347,6 +347,33 @@ fn change(ms: f64, baseline: f64) -> String {
     }
 }
 
+/// Each point of `curve` against the same configuration of its baseline curve
+/// (see [`Settings::baseline`]): both times, and both errors, which must agree.
+fn against_baseline(points: &[Point], curve: &str, skip: &str) -> Vec<String> {
+    points
+        .iter()
+        .filter(|p| p.series == curve)
+        .filter_map(|a| {
+            let b = points.iter().find(|b| {
+                b.variant == a.variant && b.settings == Settings { baseline: true, ..a.settings }
+            })?;
+            Some(format!(
+                "{skip}, {}: {:.2} ms against {:.2} ms without ({}), mean error {:.4} and {:.4} texel",
+                if a.variant == Variant::Displacement {
+                    format!("level {}", parameter(a))
+                } else {
+                    format!("{} layers", parameter(a))
+                },
+                a.wall_ms,
+                b.wall_ms,
+                change(a.wall_ms, b.wall_ms),
+                a.uv.mean,
+                b.uv.mean
+            ))
+        })
+        .collect()
+}
+
 /// What the benchmark shows, in sentences: the Pareto front, what the early exit
 /// and the adapted layers save at equal error, relief's cost under half a texel.
 pub fn summary(points: &[Point]) -> Vec<String> {
@@ -375,40 +402,12 @@ pub fn summary(points: &[Point]) -> Vec<String> {
         "Pareto front (faster and more accurate than every point before): {}",
         front.join(", ")
     ));
-    for n in LAYERS {
-        let find = |c: &str| {
-            points
-                .iter()
-                .find(|p| p.series == c && p.settings.max_layers == n)
-        };
-        if let (Some(a), Some(b)) = (find("occlusion"), find("occlusion_no_early_exit")) {
-            out.push(format!(
-                "early exit, {n} layers: {:.2} ms against {:.2} ms without ({}), mean error {:.4} and {:.4} texel",
-                a.wall_ms,
-                b.wall_ms,
-                change(a.wall_ms, b.wall_ms),
-                a.uv.mean,
-                b.uv.mean
-            ));
-        }
-    }
-    for n in LEVELS {
-        let find = |c: &str| {
-            points
-                .iter()
-                .find(|p| p.series == c && p.settings.tess_level == n)
-        };
-        if let (Some(a), Some(b)) = (find("displacement"), find("displacement_no_culling")) {
-            out.push(format!(
-                "patches out of view culled, level {n}: {:.2} ms against {:.2} ms without ({}), mean error {:.4} and {:.4} texel",
-                a.wall_ms,
-                b.wall_ms,
-                change(a.wall_ms, b.wall_ms),
-                a.uv.mean,
-                b.uv.mean
-            ));
-        }
-    }
+    out.extend(against_baseline(points, "occlusion", "early exit"));
+    out.extend(against_baseline(
+        points,
+        "displacement",
+        "patches out of view culled",
+    ));
     for p in points.iter().filter(|p| p.series == "occlusion") {
         match time_at_error(points, "occlusion_fixed_layers", p.uv.mean) {
             Some(t) => out.push(format!(
@@ -449,6 +448,7 @@ mod tests {
             settings: Settings {
                 min_layers: n / 4.0,
                 max_layers: n,
+                baseline: series.ends_with("no_early_exit"),
                 ..Settings::default()
             },
             wall_ms: ms,
