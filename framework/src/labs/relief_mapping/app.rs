@@ -26,8 +26,10 @@ struct App {
     made_for: Option<(&'static str, f32)>,
     notes: Vec<String>,
     show_truth: bool,
-    /// The traced picture, and the scene, scale and size it was traced for.
-    truth: Option<(String, Texture2d)>,
+    /// What the truth was traced for (scene, view, scale, size), the trace and its picture.
+    truth: Option<(String, super::truth::Truth, Texture2d)>,
+    /// What the exercise's error was measured for, and the error.
+    error: Option<(String, String)>,
     image: Option<(crate::core::Program, glow::VertexArray)>,
 }
 
@@ -45,6 +47,7 @@ pub fn run(side: &'static dyn Tasks, solution: &'static dyn Tasks) -> Result<()>
         notes: vec![],
         show_truth: false,
         truth: None,
+        error: None,
         image: None,
     }))
 }
@@ -138,6 +141,9 @@ impl WindowApp for App {
             &mut self.show_truth,
             "reference = ground truth (CPU ray tracing)",
         );
+        if let (true, Some((_, text))) = (self.show_truth, &self.error) {
+            ui.label(text);
+        }
         self.view.panel(ui);
         ui.label("Drag to orbit, scroll to zoom.");
         if before != (self.scene.name, self.variant, self.settings) || self.labs.is_none() {
@@ -167,21 +173,42 @@ impl WindowApp for App {
                 scene.camera.eye(),
                 settings.scale
             );
-            if self.truth.as_ref().is_none_or(|(k, _)| *k != key) {
+            if self.truth.as_ref().is_none_or(|t| t.0 != key) {
                 let traced = Scene {
                     scale: settings.scale,
                     ..scene
                 };
-                let img = super::truth::trace(&Maps::new(scene.map), &traced, size).image;
-                let flipped = image::imageops::flip_vertical(&img);
+                let t = super::truth::trace(&Maps::new(scene.map), &traced, size);
+                let flipped = image::imageops::flip_vertical(&t.image);
                 match Texture2d::from_rgba8(gl, &flipped, ColorSpace::Linear) {
-                    Ok(t) => self.truth = Some((key, t)),
+                    Ok(tex) => self.truth = Some((key, t, tex)),
                     Err(e) => crate::compare_view::note(&mut self.notes, e.0),
+                }
+            }
+            // The exercise's texture coordinates against the trace: cheap (one
+            // float render), measured again whenever a parameter moves.
+            if let Some((key, t, _)) = &self.truth {
+                let key = format!("{key} {:?} {settings:?}", variants[0]);
+                if self.error.as_ref().is_none_or(|e| e.0 != key) {
+                    let text = match labs[0].render_uv(variants[0], &scene, &settings, size) {
+                        Ok(uv) => {
+                            let e = super::truth::uv_error(t, &uv);
+                            format!(
+                                "exercise ({}) against the exact surface: mean {:.3}, 95th percentile {:.3} texels, {} pixels NaN",
+                                variants[0].name(),
+                                e.mean,
+                                e.p95,
+                                e.not_finite
+                            )
+                        }
+                        Err(f) => f.message(),
+                    };
+                    self.error = Some((key, text));
                 }
             }
         }
         let truth = if self.show_truth {
-            self.truth.as_ref().map(|t| &t.1)
+            self.truth.as_ref().map(|t| &t.2)
         } else {
             None
         };
