@@ -29,6 +29,11 @@ pub trait WindowApp {
     fn draw(&mut self, gl: &Context, viewport: (i32, i32, i32, i32));
     /// The camera that mouse drags and the wheel move, if any.
     fn camera(&mut self) -> Option<&mut OrbitCamera>;
+    /// Whether `draw` found something the panel should show (a measurement it
+    /// made): the runner then draws one more frame, panel first.
+    fn redraw_again(&mut self) -> bool {
+        false
+    }
 }
 
 struct GlWindow {
@@ -212,6 +217,9 @@ impl ApplicationHandler for Runner {
                 self.app.draw(&s.gl, viewport);
                 s.egui.paint(&s.window);
                 let _ = s.surface.swap_buffers(&s.context);
+                if self.app.redraw_again() {
+                    s.window.request_redraw();
+                }
                 return;
             }
             _ => {}

@@ -30,6 +30,8 @@ struct App {
     truth: Option<(String, super::truth::Truth, Texture2d)>,
     /// What the exercise's error was measured for, and the error.
     error: Option<(String, String)>,
+    /// The error was measured in the last `draw`, after the panel showed the old one.
+    error_changed: bool,
     image: Option<(crate::core::Program, glow::VertexArray)>,
 }
 
@@ -48,6 +50,7 @@ pub fn run(side: &'static dyn Tasks, solution: &'static dyn Tasks) -> Result<()>
         show_truth: false,
         truth: None,
         error: None,
+        error_changed: false,
         image: None,
     }))
 }
@@ -204,6 +207,7 @@ impl WindowApp for App {
                         Err(f) => f.message(),
                     };
                     self.error = Some((key, text));
+                    self.error_changed = true;
                 }
             }
         }
@@ -231,5 +235,9 @@ impl WindowApp for App {
 
     fn camera(&mut self) -> Option<&mut crate::camera::OrbitCamera> {
         Some(&mut self.scene.camera)
+    }
+
+    fn redraw_again(&mut self) -> bool {
+        std::mem::take(&mut self.error_changed)
     }
 }
