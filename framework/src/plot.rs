@@ -22,7 +22,7 @@ pub struct Plot {
 }
 
 /// Distinct colours for series, in order.
-pub const PALETTE: [[u8; 3]; 10] = [
+pub const PALETTE: [[u8; 3]; 11] = [
     [31, 119, 180],
     [214, 39, 40],
     [44, 160, 44],
@@ -33,6 +33,7 @@ pub const PALETTE: [[u8; 3]; 10] = [
     [227, 119, 194],
     [127, 127, 127],
     [188, 189, 34],
+    [0, 0, 0],
 ];
 
 const SCALE: u32 = 2;

@@ -260,35 +260,49 @@ pub fn run(tasks: &dyn Tasks, out: &Path) -> Result<()> {
         );
     }
     std::fs::write(out.join("relief_mapping_pareto.csv"), &csv).map_err(|e| err!("{e}"))?;
-    let names: Vec<&str> = curves().iter().map(|c| c.0).collect();
-    let series = names
-        .iter()
-        .enumerate()
-        .map(|(i, n)| Series {
-            name: n.to_string(),
-            color: PALETTE[i % PALETTE.len()],
-            points: points
-                .iter()
-                .filter(|p| p.series == *n)
-                .map(|p| (p.wall_ms, p.uv.mean.max(1e-4)))
-                .collect(),
-            line: true,
-        })
-        .collect();
-    Plot {
-        title: format!(
-            "relief_mapping: error against time, {name}, {}x{}",
-            SIZE.0, SIZE.1
+    // Error against time, one curve a series: the texture coordinates' error
+    // (texels), then the picture's FLIP against the ray-traced picture.
+    type Metric = fn(&Point) -> f64;
+    let plots: [(&str, &str, Metric); 2] = [
+        ("relief_mapping_pareto.png", "mean uv error, texels", |p| {
+            p.uv.mean
+        }),
+        (
+            "relief_mapping_pareto_flip.png",
+            "FLIP mean, against the truth",
+            |p| p.flip_mean as f64,
         ),
-        x_label: "median ms a frame (wall clock)".into(),
-        y_label: "mean uv error, texels".into(),
-        log_x: true,
-        log_y: true,
-        series,
+    ];
+    for (file, y_label, metric) in plots {
+        let series = curves()
+            .iter()
+            .enumerate()
+            .map(|(i, c)| Series {
+                name: c.0.to_string(),
+                color: PALETTE[i % PALETTE.len()],
+                points: points
+                    .iter()
+                    .filter(|p| p.series == c.0)
+                    .map(|p| (p.wall_ms, metric(p).max(1e-4)))
+                    .collect(),
+                line: true,
+            })
+            .collect();
+        Plot {
+            title: format!(
+                "relief_mapping: error against time, {name}, {}x{}",
+                SIZE.0, SIZE.1
+            ),
+            x_label: "median ms a frame (wall clock)".into(),
+            y_label: y_label.into(),
+            log_x: true,
+            log_y: true,
+            series,
+        }
+        .render(820, 520)
+        .save(out.join(file))
+        .map_err(|e| err!("{file}: {e}"))?;
     }
-    .render(820, 520)
-    .save(out.join("relief_mapping_pareto.png"))
-    .map_err(|e| err!("{e}"))?;
     println!(
         "relief_mapping benchmark, scene {name} at {}x{}, GL renderer: {}",
         SIZE.0, SIZE.1, ctx.renderer
