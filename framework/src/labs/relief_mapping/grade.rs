@@ -6,7 +6,7 @@
 
 use super::probes::{self, GRADED, TASKS};
 use super::Variant;
-use crate::grading::{compare_vectors, Failure, Outcome, TestResult, Verdict};
+use crate::grading::{compare_vectors, Failure, Outcome, Pictures, TestResult, Verdict};
 use std::path::Path;
 
 /// FLIP against the solution's picture on the same driver: the same shader
@@ -146,11 +146,19 @@ fn variant(v: &str, reference: &Outcome, student: &Outcome, out: &Path) -> Vec<V
                 (FLIP_MEAN_MAX, FLIP_P99_MAX),
             ));
         }
-        verdicts.push(accuracy(
+        let pictures = error_pictures(
+            &format!("relief_mapping.{v}.{s}.accuracy"),
+            s,
+            reference,
+            student,
+            out,
+        );
+        let (passed, message, _) = accuracy(
             s,
             reference.get(&format!("{s}.error")),
             student.get(&format!("{s}.error")),
-        ));
+        );
+        verdicts.push((passed, message, pictures));
     }
     verdicts.push(scale_zero(v, student.get("scale_zero")));
     verdicts
@@ -181,6 +189,28 @@ fn scale_zero(v: &str, z: &[f32]) -> Verdict {
         ),
         _ => (false, "no scale-0 result was recorded".into(), None),
     }
+}
+
+/// The reference's and the student's maps of the texture-coordinate error (black
+/// exact, white 2 texels or more), saved for the report as `base.{reference,student}.png`.
+fn error_pictures(
+    base: &str,
+    scene: &str,
+    reference: &Outcome,
+    student: &Outcome,
+    out: &Path,
+) -> Option<Pictures> {
+    let key = format!("{scene}.uv_error");
+    let _ = std::fs::create_dir_all(out);
+    let [reference, student] = [("reference", reference), ("student", student)].map(|(side, o)| {
+        let p = out.join(format!("{base}.{side}.png"));
+        o.images.get(&key)?.save(&p).ok().map(|_| p)
+    });
+    Some(Pictures {
+        reference,
+        student,
+        heat_map: None,
+    })
 }
 
 /// `[mean, p95, max, compared, coverage mismatch, not finite]` in texels.

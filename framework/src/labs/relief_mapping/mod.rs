@@ -127,9 +127,11 @@ impl Default for Settings {
 
 /// What `labs render relief_mapping` draws: the slide's four-way comparison
 /// (diffuse texture only, normal, parallax, displacement mapping) in one picture,
-/// the ray-traced ground truth, and every variant of the graded scene alone.
-pub const RENDER_SCENES: [&str; 11] = [
+/// the searches' error maps against the truth, the ray-traced ground truth, and
+/// every variant of the graded scene alone.
+pub const RENDER_SCENES: [&str; 12] = [
     "comparison",
+    "uv_error",
     "ground_truth",
     "diffuse",
     "normal_map",
@@ -199,24 +201,33 @@ pub fn render(
             ] {
                 panels.push((label, draw(&mut lab, v, &mut notes)?));
             }
-            let mut out = image::RgbImage::new(size.0 * 2, size.1 * 2);
-            for (i, (label, p)) in panels.iter().enumerate() {
-                let (x, y) = ((i as u32 % 2) * size.0, (i as u32 / 2) * size.1);
-                image::imageops::replace(
-                    &mut out,
-                    &image::DynamicImage::ImageRgba8(p.clone()).to_rgb8(),
-                    x as i64,
-                    y as i64,
-                );
-                crate::plot::text(
-                    &mut out,
-                    x as i64 + 8,
-                    y as i64 + 8,
-                    label,
-                    image::Rgb([255, 255, 255]),
-                );
+            montage(&panels, size)
+        }
+        "uv_error" => {
+            // Where each search goes wrong, against the exact surface.
+            let t = truth::trace(&maps, &s, size);
+            let mut panels = vec![];
+            for v in [
+                Variant::Parallax,
+                Variant::Steep,
+                Variant::Occlusion,
+                Variant::Relief,
+            ] {
+                let missing = lab.missing(v).map_err(|f| f.message())?;
+                if !missing.is_empty() {
+                    notes.push(format!("{}: not implemented yet: {missing}", v.name()));
+                    continue;
+                }
+                let uv = lab
+                    .render_uv(v, &s, &settings, size)
+                    .map_err(|f| f.message())?;
+                panels.push((v.name(), truth::uv_error_image(&t, &uv)));
             }
-            image::DynamicImage::ImageRgb8(out).to_rgba8()
+            notes.push(format!(
+                "texture-coordinate error against the ray-traced surface: black 0, red, yellow, white {} texels or more",
+                truth::ERROR_IMAGE_MAX
+            ));
+            montage(&panels, size)
         }
         v => {
             let v = Variant::parse(v).ok_or_else(|| {
@@ -229,4 +240,23 @@ pub fn render(
         }
     };
     Ok((img, notes))
+}
+
+/// Pictures of `size` two a row, each labelled in its top left corner.
+fn montage(panels: &[(&str, image::RgbaImage)], size: (u32, u32)) -> image::RgbaImage {
+    let rows = panels.len().div_ceil(2).max(1) as u32;
+    let mut out = image::RgbImage::new(size.0 * 2, size.1 * rows);
+    for (i, (label, p)) in panels.iter().enumerate() {
+        let (x, y) = ((i as u32 % 2) * size.0, (i as u32 / 2) * size.1);
+        let rgb = image::DynamicImage::ImageRgba8(p.clone()).to_rgb8();
+        image::imageops::replace(&mut out, &rgb, x as i64, y as i64);
+        crate::plot::text(
+            &mut out,
+            x as i64 + 8,
+            y as i64 + 8,
+            label,
+            image::Rgb([255, 255, 255]),
+        );
+    }
+    image::DynamicImage::ImageRgb8(out).to_rgba8()
 }

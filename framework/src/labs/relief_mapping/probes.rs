@@ -169,7 +169,13 @@ fn variant(
         let img = lab.render(v, &s, &settings, IMAGE_SIZE)?;
         r.put_image(dir, name, img)?;
         let uv = lab.render_uv(v, &s, &settings, IMAGE_SIZE)?;
-        let e = truth::uv_error(&truth::trace(&maps, &s, IMAGE_SIZE), &uv);
+        let t = truth::trace(&maps, &s, IMAGE_SIZE);
+        let e = truth::uv_error(&t, &uv);
+        r.put_image(
+            dir,
+            &format!("{name}.uv_error"),
+            truth::uv_error_image(&t, &uv),
+        )?;
         r.put(
             &format!("{name}.error"),
             vec![

@@ -186,3 +186,69 @@ pub fn normal_error(truth: &Truth, got: &[Option<glam::Vec3>]) -> (f64, f64) {
     let mean = a.iter().sum::<f64>() / a.len() as f64;
     (mean, a[(a.len() * 95 / 100).min(a.len() - 1)])
 }
+
+/// Texels of error at which [`uv_error_image`] saturates (white).
+pub const ERROR_IMAGE_MAX: f64 = 2.0;
+
+/// A picture of the per-pixel error against the truth: black (exact) through red
+/// and yellow to white at [`ERROR_IMAGE_MAX`] texels or more; magenta where the
+/// coordinates are NaN, cyan where only one of the two drew, the background
+/// where neither did.
+pub fn uv_error_image(truth: &Truth, got: &[Option<glam::Vec2>]) -> image::RgbaImage {
+    let (w, h) = truth.size;
+    let mut img = image::RgbaImage::from_pixel(w, h, image::Rgba(scene::BACKGROUND));
+    for (i, (t, g)) in truth.uv.iter().zip(got).enumerate() {
+        let c = match (t, g) {
+            (None, None) => continue,
+            (Some(_), Some(g)) if !g.is_finite() => [255, 0, 255],
+            (Some(t), Some(g)) => {
+                let e =
+                    ((g.as_dvec2() - *t).length() * TILE as f64 / ERROR_IMAGE_MAX).clamp(0.0, 1.0);
+                // Three ramps: black to red, red to yellow, yellow to white.
+                let ramp = |a: f64| ((e * 3.0 - a).clamp(0.0, 1.0) * 255.0).round() as u8;
+                [ramp(0.0), ramp(1.0), ramp(2.0)]
+            }
+            _ => [0, 255, 255],
+        };
+        img.put_pixel(
+            i as u32 % w,
+            i as u32 / w,
+            image::Rgba([c[0], c[1], c[2], 255]),
+        );
+    }
+    img
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec2;
+
+    #[test]
+    fn the_error_map_colours_exact_far_nan_and_missing_pixels_apart() {
+        let at = DVec2::new(0.25, 0.5);
+        let truth = Truth {
+            size: (5, 1),
+            uv: vec![Some(at), Some(at), Some(at), Some(at), None],
+            normal: vec![None; 5],
+            image: image::RgbaImage::new(5, 1),
+        };
+        let texel = 1.0 / TILE as f32;
+        let a = at.as_vec2();
+        let got = [
+            Some(a),
+            Some(a + Vec2::new(texel, 0.0)),
+            Some(Vec2::NAN),
+            None,
+            None,
+        ];
+        let img = uv_error_image(&truth, &got);
+        let px = |x| img.get_pixel(x, 0).0;
+        assert_eq!(px(0), [0, 0, 0, 255], "exact: black");
+        // 1 texel of 2: half way, the end of the red ramp and half the yellow one.
+        assert_eq!(px(1), [255, 128, 0, 255], "one texel");
+        assert_eq!(px(2), [255, 0, 255, 255], "NaN: magenta");
+        assert_eq!(px(3), [0, 255, 255, 255], "drawn by one side only: cyan");
+        assert_eq!(px(4), scene::BACKGROUND, "drawn by neither");
+    }
+}
