@@ -15,51 +15,27 @@ use std::path::Path;
 pub const SIZE: (u32, u32) = (1024, 768);
 const FRAMES: usize = 60;
 
-/// Median milliseconds of a frame by the timer query and by the wall clock
-/// (glFinish to glFinish), and its reflected draws. llvmpipe's timer query covers
-/// only the recording of the commands (it rasterises when flushed): there the
-/// wall clock is the frame time; on a GPU both are.
+/// Median milliseconds of a frame by the timer query and by the wall clock (see
+/// [`crate::timing::gl_frames`]), and its reflected draws.
 fn time(gl: &Context, tasks: &dyn Tasks, name: &str, skip: bool) -> Result<(f64, f64, usize)> {
     let s = scene::scene(name).ok_or_else(|| err!("no scene {name}"))?;
     let gpu = GpuScene::new(gl, tasks.glsl_dir(), &s).map_err(|f| err!("{}", f.message()))?;
     let fb = Framebuffer::new(gl, SIZE.0, SIZE.1, false)?;
     fb.bind();
-    let (mut ms, mut wall) = (vec![], vec![]);
     let mut reflected = 0;
-    // SAFETY: a query object on the current context, used once at a time.
-    let query = unsafe { gl.create_query().map_err(|e| err!("glGenQueries: {e}"))? };
-    for i in 0..FRAMES + 3 {
-        // SAFETY: as above.
-        unsafe {
-            gl.finish();
-            gl.begin_query(glow::TIME_ELAPSED, query);
-        }
-        let start = std::time::Instant::now();
+    let times = crate::timing::gl_frames(gl, FRAMES, 3, || {
         let d = passes::draw(gl, tasks, &gpu, &s, SIZE, Mode::Normal, skip, None)
             .map_err(|f| err!("{}", f.message()))?;
-        // SAFETY: as above; the result waits for the frame.
-        let ns = unsafe {
-            gl.end_query(glow::TIME_ELAPSED);
-            gl.finish();
-            gl.get_query_parameter_u64(query, glow::QUERY_RESULT)
-        };
-        let elapsed = start.elapsed().as_secs_f64() * 1e3;
         passes::restore(gl);
         reflected = d.counts.reflected;
-        // The first frames warm the driver's shader and state caches.
-        if i >= 3 {
-            ms.push(ns as f64 / 1e6);
-            wall.push(elapsed);
-        }
-    }
-    // SAFETY: as above.
-    unsafe {
-        gl.delete_query(query);
-        gl.bind_framebuffer(glow::FRAMEBUFFER, None);
-    }
+        Ok(())
+    });
+    // SAFETY: back to the default framebuffer.
+    unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
+    let times = times?;
     Ok((
-        crate::timing::median(ms),
-        crate::timing::median(wall),
+        crate::timing::median(times.query_ms),
+        crate::timing::median(times.wall_ms),
         reflected,
     ))
 }

@@ -1,9 +1,10 @@
 //! `labs bench relief_mapping`: every variant's frame time against its error.
 //! The searching variants at 4 to 128 layers, displacement at tessellation levels
 //! 1 to 64; for parallax occlusion also without the angle-adapted layers and
-//! without the early exit, to measure what each saves. Error: the texture
-//! coordinates against the ray-traced surface (texels) and FLIP of the picture
-//! against the ray-traced picture. Writes a CSV and the Pareto plot.
+//! without the early exit, and displacement without its culling of the patches
+//! out of view, to measure what each saves. Error: the texture coordinates
+//! against the ray-traced surface (texels) and FLIP of the picture against the
+//! ray-traced picture. Writes a CSV and a plot of each error against time.
 
 use super::gpu::{GpuLab, Output};
 use super::maps::Maps;
@@ -96,9 +97,7 @@ fn curves() -> Vec<Curve> {
     ]
 }
 
-/// Median ms of a frame by the wall clock (glFinish to glFinish) and by the timer
-/// query. llvmpipe's timer query times only the recording of the commands (it
-/// rasterises when flushed): there the wall clock is the frame time.
+/// `frames` frame times of `v` (see [`crate::timing::gl_frames`]).
 fn time(
     gl: &Context,
     lab: &mut GpuLab,
@@ -106,38 +105,16 @@ fn time(
     s: &Scene,
     settings: &Settings,
     frames: usize,
-) -> Result<(Vec<f64>, Vec<f64>)> {
+) -> Result<crate::timing::FrameTimes> {
     let fb = Framebuffer::new(gl, SIZE.0, SIZE.1, false)?;
     fb.bind();
-    let (mut wall, mut query) = (vec![], vec![]);
-    // SAFETY: a query object on the current context, used once at a time.
-    let q = unsafe { gl.create_query().map_err(|e| err!("glGenQueries: {e}"))? };
-    for i in 0..frames + WARM_UP {
-        // SAFETY: as above.
-        unsafe {
-            gl.finish();
-            gl.begin_query(glow::TIME_ELAPSED, q);
-        }
-        let start = std::time::Instant::now();
+    let times = crate::timing::gl_frames(gl, frames, WARM_UP, || {
         lab.draw(v, s, settings, SIZE, Output::Color)
-            .map_err(|f| err!("{}", f.message()))?;
-        // SAFETY: as above; the result waits for the frame.
-        let ns = unsafe {
-            gl.end_query(glow::TIME_ELAPSED);
-            gl.finish();
-            gl.get_query_parameter_u64(q, glow::QUERY_RESULT)
-        };
-        if i >= WARM_UP {
-            wall.push(start.elapsed().as_secs_f64() * 1e3);
-            query.push(ns as f64 / 1e6);
-        }
-    }
-    // SAFETY: as above.
-    unsafe {
-        gl.delete_query(q);
-        gl.bind_framebuffer(glow::FRAMEBUFFER, None);
-    }
-    Ok((wall, query))
+            .map_err(|f| err!("{}", f.message()))
+    });
+    // SAFETY: back to the default framebuffer.
+    unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
+    times
 }
 
 /// The errors of one configuration; its times are filled in by the rounds.
@@ -167,7 +144,7 @@ fn errors(lab: &mut GpuLab, truth: &Truth, s: &Scene, curve: &Curve, n: f32) -> 
 /// Every configuration of the benchmark on scene `name`, with a progress bar.
 /// The frames are timed in [`ROUNDS`] rounds over all the configurations, so that
 /// a slow minute of the machine spreads over all of them instead of biasing one.
-pub fn measure_all(gl: &Context, tasks: &dyn Tasks, name: &str) -> Result<(Vec<Point>, Truth)> {
+pub fn measure_all(gl: &Context, tasks: &dyn Tasks, name: &str) -> Result<Vec<Point>> {
     let s = scene::scene(name).ok_or_else(|| err!("no scene {name}"))?;
     let maps = Maps::new(s.map);
     let truth = truth::trace(&maps, &s, SIZE);
@@ -202,9 +179,9 @@ pub fn measure_all(gl: &Context, tasks: &dyn Tasks, name: &str) -> Result<(Vec<P
             // Configurations slower than 100 ms a frame get fewer frames a round.
             let slow = wall.first().is_some_and(|&ms: &f64| ms > 100.0);
             let frames = if slow { 2 } else { FRAMES };
-            let (w, q) = time(gl, &mut lab, p.variant, &s, &p.settings, frames)?;
-            wall.extend(w);
-            query.extend(q);
+            let t = time(gl, &mut lab, p.variant, &s, &p.settings, frames)?;
+            wall.extend(t.wall_ms);
+            query.extend(t.query_ms);
             progress.advance(1, p.series);
         }
     }
@@ -213,7 +190,7 @@ pub fn measure_all(gl: &Context, tasks: &dyn Tasks, name: &str) -> Result<(Vec<P
         p.wall_ms = crate::timing::median(wall);
         p.query_ms = crate::timing::median(query);
     }
-    Ok((points, truth))
+    Ok(points)
 }
 
 /// The layer count or tessellation level a point was measured at.
@@ -229,7 +206,7 @@ pub fn run(tasks: &dyn Tasks, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
     let ctx = crate::context::HeadlessContext::new()?;
     let name = "bricks";
-    let (points, _) = measure_all(&ctx, tasks, name)?;
+    let points = measure_all(&ctx, tasks, name)?;
     let mut csv = format!(
         "renderer,{}\nseries,variant,max_layers_or_level,min_layers,skip,size,median_wall_ms,median_query_ms,uv_error_mean_texels,uv_error_p95_texels,uv_error_max_texels,normal_error_mean_deg,normal_error_p95_deg,flip_mean\n",
         ctx.renderer.replace(',', ";")
