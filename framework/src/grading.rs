@@ -29,6 +29,15 @@ fn nan_from_null<'de, D: serde::Deserializer<'de>>(
 }
 
 impl Record {
+    /// An empty record of a probe that runs on `gl` (named by its `GL_RENDERER`),
+    /// or on the CPU alone.
+    pub fn on(gl: Option<&crate::Context>) -> Self {
+        Self {
+            renderer: gl.map(|g| g.renderer.clone()),
+            ..Default::default()
+        }
+    }
+
     pub fn put(&mut self, key: &str, v: Vec<f32>) {
         self.values.insert(key.to_string(), v);
     }
@@ -309,6 +318,14 @@ pub fn save_pictures(
         heat_map: Some(heat_path),
     }
 }
+
+/// FLIP bounds (mean, 99th percentile) of a picture against the solution's, both
+/// drawn in the same run on the same driver: every lab's image tests. A correct
+/// variant (the same arithmetic in another but equivalent order) moves a few pixels
+/// by one 8-bit level, which FLIP scores about 0.01 each: a mean of 0.004 allows that
+/// over a third of the image; a wrong frame, offset or sequence moves whole regions
+/// (a brick's shading, a reflection) by tens of levels.
+pub const SOLUTION_FLIP_MAX: (f32, f32) = (0.004, 0.05);
 
 /// What a lab's check of one test returns: passed, the message, the pictures.
 pub type Verdict = (bool, String, Option<Pictures>);

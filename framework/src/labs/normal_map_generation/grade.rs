@@ -19,11 +19,6 @@ use std::path::Path;
 pub const BAKE_MEAN_MAX_DEG: f64 = 0.06;
 pub const BAKE_P99_MAX_DEG: f64 = 0.2;
 
-/// FLIP bounds of pictures against the solution's on the same driver (as in the
-/// normal_mapping lab: a few pixels one 8-bit level apart).
-pub const FLIP_MEAN_MAX: f32 = 0.004;
-pub const FLIP_P99_MAX: f32 = 0.05;
-
 /// FLIP bound of the low-poly under its baked map against the high-poly under its
 /// own normals, over the pixels both cover. What remains is the bake's real error:
 /// the 8-bit quantisation of the map (up to half a level a channel, about 0.2°),
@@ -82,7 +77,7 @@ pub fn grade(
                 r,
                 s,
                 out,
-                (FLIP_MEAN_MAX, FLIP_P99_MAX),
+                crate::grading::SOLUTION_FLIP_MAX,
             ),
             compare_vectors(
                 r.get("normals"),
@@ -103,7 +98,7 @@ pub fn grade(
                 r,
                 s,
                 out,
-                (FLIP_MEAN_MAX, FLIP_P99_MAX),
+                crate::grading::SOLUTION_FLIP_MAX,
             ),
             against_high_poly(r, s, out),
         ],

@@ -272,10 +272,7 @@ pub fn run(
     gl: Option<&Context>,
     dir: &Path,
 ) -> Result<Record, Failure> {
-    let mut r = Record {
-        renderer: gl.map(|g| g.renderer.clone()),
-        ..Default::default()
-    };
+    let mut r = Record::on(gl);
     match probe {
         "height_at" => {
             let f = random_field(7, 5, 20);

@@ -6,13 +6,6 @@ use crate::grading::{compare_vectors, Failure, Outcome, Pictures, TestResult};
 use glam::{Vec2, Vec3};
 use std::path::Path;
 
-/// FLIP bounds for a scene image against the solution on the same driver. A correct
-/// variant (another but equivalent order of normalisations) moves a few pixels by
-/// one 8-bit level, which FLIP scores about 0.01 each: a mean of 0.004 allows that
-/// over a third of the image; a wrong frame moves whole bricks' shading by tens of levels.
-pub const FLIP_MEAN_MAX: f32 = 0.004;
-pub const FLIP_P99_MAX: f32 = 0.05;
-
 /// The dotted test name and weight of each probe.
 pub fn tests_of(probe: &str) -> Vec<(String, f64)> {
     let one = |n: &str, w: f64| vec![(format!("normal_mapping.{n}"), w)];
@@ -263,7 +256,7 @@ fn image_test(
         reference,
         student,
         out,
-        (FLIP_MEAN_MAX, FLIP_P99_MAX),
+        crate::grading::SOLUTION_FLIP_MAX,
     )
 }
 

@@ -153,10 +153,7 @@ pub fn run(
     gl: Option<&Context>,
     dir: &Path,
 ) -> Result<Record, Failure> {
-    let mut r = Record {
-        renderer: gl.map(|g| g.renderer.clone()),
-        ..Default::default()
-    };
+    let mut r = Record::on(gl);
     match probe {
         "per_face" => {
             let out = crate::labs::catch(|| {

@@ -24,8 +24,6 @@ pub fn frame_tolerance(n: Vec3) -> f32 {
     MATRIX_TOL / n.cross(Vec3::Y).length().max(1e-3)
 }
 
-pub const FLIP_MEAN_MAX: f32 = 0.004;
-pub const FLIP_P99_MAX: f32 = 0.05;
 /// Against the CPU-mirrored reference: the same triangles, cut by the plane on the
 /// CPU instead of by the clip distance on the GPU, and the tint blended in f32
 /// instead of by the blend unit: a few pixels along the cut and one 8-bit level
@@ -318,7 +316,13 @@ fn stencil(scene: &str, r: &Outcome, s: &Outcome) -> Vec<Verdict> {
 
 fn images(scene: &str, r: &Outcome, s: &Outcome, out: &Path) -> Vec<Verdict> {
     let base = format!("image_{scene}");
-    let mut v = vec![image_test(&base, r, s, out, (FLIP_MEAN_MAX, FLIP_P99_MAX))];
+    let mut v = vec![image_test(
+        &base,
+        r,
+        s,
+        out,
+        crate::grading::SOLUTION_FLIP_MAX,
+    )];
     if probes::MIRROR_SCENES.contains(&scene) {
         // The reference side's CPU image: made by framework code only.
         let cpu = Outcome {

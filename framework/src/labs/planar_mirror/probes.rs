@@ -97,10 +97,7 @@ pub fn run(
     gl: Option<&Context>,
     dir: &Path,
 ) -> Result<Record, Failure> {
-    let mut r = Record {
-        renderer: gl.map(|g| g.renderer.clone()),
-        ..Default::default()
-    };
+    let mut r = Record::on(gl);
     match probe {
         "reflection" => {
             let out = catch(|| {

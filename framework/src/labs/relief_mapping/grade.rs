@@ -9,12 +9,6 @@ use super::Variant;
 use crate::grading::{compare_vectors, Failure, Outcome, Pictures, TestResult, Verdict};
 use std::path::Path;
 
-/// FLIP against the solution's picture on the same driver: the same shader
-/// arithmetic in another order moves a few pixels by one 8-bit level (FLIP about
-/// 0.01 each); a wrong offset moves whole bricks.
-pub const FLIP_MEAN_MAX: f32 = 0.004;
-pub const FLIP_P99_MAX: f32 = 0.05;
-
 /// Tolerance on a task's outputs (texture coordinates up to 2.2, normals): float
 /// arithmetic in another order differs by a few ulps, a wrong formula by far more.
 pub const TABLE_TOL: f32 = 1e-4;
@@ -143,7 +137,7 @@ fn variant(v: &str, reference: &Outcome, student: &Outcome, out: &Path) -> Vec<V
                 reference,
                 student,
                 out,
-                (FLIP_MEAN_MAX, FLIP_P99_MAX),
+                crate::grading::SOLUTION_FLIP_MAX,
             ));
         }
         let pictures = error_pictures(
