@@ -39,8 +39,15 @@ impl std::fmt::Display for Todo {
 
 /// The markers as one list: "`a` (file:3), `b` (file:9)".
 pub fn list_todos(todos: &[Todo]) -> String {
+    list_todos_of(todos, None)
+}
+
+/// The markers of the tasks in `tasks` (of every task for `None`) as one list;
+/// empty when none of them is marked.
+pub fn list_todos_of(todos: &[Todo], tasks: Option<&[&str]>) -> String {
     todos
         .iter()
+        .filter(|t| tasks.is_none_or(|n| n.contains(&t.task.as_str())))
         .map(Todo::to_string)
         .collect::<Vec<_>>()
         .join(", ")

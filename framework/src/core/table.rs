@@ -44,14 +44,8 @@ pub fn table_probe_needing(
         search: &[glsl_dir, dir.clone()],
     };
     let prog = Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))?;
-    let todos: Vec<_> = prog
-        .todos
-        .iter()
-        .filter(|t| needs.is_none_or(|n| n.contains(&t.task.as_str())))
-        .cloned()
-        .collect();
-    if !todos.is_empty() {
-        let list = crate::core::preprocess::list_todos(&todos);
+    let list = crate::core::preprocess::list_todos_of(&prog.todos, needs);
+    if !list.is_empty() {
         return Err(Failure::NotImplemented(format!(
             "{task} uses code still marked `#pragma labs_todo`: {}",
             list

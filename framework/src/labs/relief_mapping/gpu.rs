@@ -4,7 +4,6 @@
 use super::maps::{Maps, TILE};
 use super::scene::{self, Scene};
 use super::{Settings, Variant};
-use crate::core::preprocess::Todo;
 use crate::core::shader::ShaderSpec;
 use crate::core::texture::ColorSpace;
 use crate::core::{Framebuffer, GpuMesh, Program, Texture2d};
@@ -48,14 +47,6 @@ pub fn needs(variant: Variant) -> &'static [&'static str] {
         Variant::Relief => &["layer_count", "linear_search", "binary_refine"],
         Variant::Displacement => &["displace"],
     }
-}
-
-/// The todos of `todos` that `tasks` need.
-pub fn blocking<'a>(todos: &'a [Todo], tasks: &[&str]) -> Vec<&'a Todo> {
-    todos
-        .iter()
-        .filter(|t| tasks.contains(&t.task.as_str()))
-        .collect()
 }
 
 fn e(e: crate::Error) -> Failure {
@@ -173,15 +164,10 @@ impl GpuLab {
     /// The tasks the variant needs that are still marked, listed; empty when ready.
     pub fn missing(&mut self, variant: Variant) -> Result<String, Failure> {
         let p = self.program(variant, false)?;
-        let b: Vec<Todo> = blocking(&p.todos, needs(variant))
-            .into_iter()
-            .cloned()
-            .collect();
-        Ok(if b.is_empty() {
-            String::new()
-        } else {
-            crate::core::preprocess::list_todos(&b)
-        })
+        Ok(crate::core::preprocess::list_todos_of(
+            &p.todos,
+            Some(needs(variant)),
+        ))
     }
 
     /// Draws `variant` into the bound framebuffer of `size`, cleared first.
