@@ -19,6 +19,8 @@ struct App {
     solution: &'static dyn Tasks,
     scene: Scene,
     variant: Variant,
+    /// What each side draws (see [`App::check`]).
+    drawn: [Variant; 2],
     settings: Settings,
     view: CompareView,
     labs: Option<[GpuLab; 2]>,
@@ -43,6 +45,7 @@ pub fn run(side: &'static dyn Tasks, solution: &'static dyn Tasks) -> Result<()>
         settings: super::probes::settings(&scene),
         scene,
         variant: Variant::Relief,
+        drawn: [Variant::NormalMap; 2],
         view: CompareView::default(),
         labs: None,
         made_for: None,
@@ -79,16 +82,25 @@ impl App {
         }
     }
 
+    /// What each side draws: the chosen variant, or normal mapping where the
+    /// side's tasks for it are not done yet (a note says which, for the exercise).
     fn check(&mut self) {
         self.notes.clear();
-        let Some([a, _]) = &mut self.labs else { return };
-        match a.missing(self.variant) {
-            Ok(m) if m.is_empty() => {}
-            Ok(m) => self.notes.push(format!(
-                "exercise: {} is not done yet: {m}",
-                self.variant.name()
-            )),
-            Err(f) => self.notes.push(format!("exercise: {}", f.message())),
+        let Some(labs) = &mut self.labs else { return };
+        for (side, lab) in labs.iter_mut().enumerate() {
+            let missing = lab.missing(self.variant);
+            self.drawn[side] = match &missing {
+                Ok(m) if m.is_empty() => self.variant,
+                _ => Variant::NormalMap,
+            };
+            match missing {
+                Ok(m) if side == 0 && !m.is_empty() => self.notes.push(format!(
+                    "exercise: {} is not done yet: {m}",
+                    self.variant.name()
+                )),
+                Err(f) if side == 0 => self.notes.push(format!("exercise: {}", f.message())),
+                _ => {}
+            }
         }
     }
 }
@@ -159,14 +171,7 @@ impl WindowApp for App {
 
     fn draw(&mut self, gl: &Context, (x, y, w, h): (i32, i32, i32, i32)) {
         let Some(labs) = &mut self.labs else { return };
-        let (scene, settings) = (self.scene, self.settings);
-        let mut variants = [self.variant; 2];
-        // A side whose tasks are not done yet is drawn with normal mapping.
-        for (v, lab) in variants.iter_mut().zip(labs.iter_mut()) {
-            if !lab.missing(*v).is_ok_and(|m| m.is_empty()) {
-                *v = Variant::NormalMap;
-            }
-        }
+        let (scene, settings, variants) = (self.scene, self.settings, self.drawn);
         let size = (w as u32, h as u32);
         if self.show_truth {
             // Traced again only when what it shows changed: about 0.3 s a megapixel.

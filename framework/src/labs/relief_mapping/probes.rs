@@ -138,8 +138,9 @@ fn table(gl: &Context, side: &dyn Tasks, task: &str) -> Result<Vec<f32>, Failure
     )
 }
 
-/// Renders `variant` on every probe scene: the picture, its error against the
-/// ray-traced truth, and at scale 0 the pixels that differ from normal mapping.
+/// Renders `variant` at scale 0, counting the pixels that differ from normal
+/// mapping, then on every probe scene: the picture and its error against the
+/// ray-traced truth.
 fn variant(
     gl: &Context,
     side: &dyn Tasks,
@@ -147,24 +148,41 @@ fn variant(
     dir: &Path,
     r: &mut Record,
 ) -> Result<(), Failure> {
-    let mut lab: Option<GpuLab> = None;
+    let scene =
+        |name: &str| scene::scene(name).ok_or_else(|| Failure::Error(format!("no scene {name}")));
+    // Scale 0 on the bricks first: nothing may move, the picture is normal mapping's.
+    let s = scene("bricks")?;
+    let flat = Settings {
+        scale: 0.0,
+        ..settings(&s)
+    };
+    let mut lab = GpuLab::new(gl, side.glsl_dir(), &Maps::new(s.map), 0.0)?;
+    let missing = lab.missing(v)?;
+    if !missing.is_empty() {
+        return Err(Failure::NotImplemented(format!(
+            "{} uses code still marked `#pragma labs_todo`: {missing}",
+            v.name()
+        )));
+    }
+    let want = lab.render(Variant::NormalMap, &s, &flat, IMAGE_SIZE)?;
+    let got = lab.render(v, &s, &flat, IMAGE_SIZE)?;
+    let differ = want
+        .pixels()
+        .zip(got.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    r.put(
+        "scale_zero",
+        vec![
+            differ as f32,
+            crate::compare::max_abs_diff(&want, &got) as f32,
+        ],
+    );
+    r.put_image(dir, "scale_zero", got)?;
     for name in probe_scenes() {
-        let s = scene::scene(name).ok_or_else(|| Failure::Error(format!("no scene {name}")))?;
+        let s = scene(name)?;
         let maps = Maps::new(s.map);
-        let lab = match &mut lab {
-            Some(l) => {
-                l.set_maps(&maps, s.scale)?;
-                l
-            }
-            None => lab.insert(GpuLab::new(gl, side.glsl_dir(), &maps, s.scale)?),
-        };
-        let missing = lab.missing(v)?;
-        if !missing.is_empty() {
-            return Err(Failure::NotImplemented(format!(
-                "{} uses code still marked `#pragma labs_todo`: {missing}",
-                v.name()
-            )));
-        }
+        lab.set_maps(&maps, s.scale)?;
         let settings = settings(&s);
         let img = lab.render(v, &s, &settings, IMAGE_SIZE)?;
         r.put_image(dir, name, img)?;
@@ -188,32 +206,6 @@ fn variant(
             ],
         );
     }
-    // Scale 0 on the bricks: nothing may move, the picture is normal mapping's.
-    let s = scene::scene("bricks").ok_or_else(|| Failure::Error("no scene bricks".into()))?;
-    let flat = Settings {
-        scale: 0.0,
-        ..settings(&s)
-    };
-    let maps = Maps::new(s.map);
-    let lab = lab
-        .as_mut()
-        .ok_or_else(|| Failure::Error("no scene rendered".into()))?;
-    lab.set_maps(&maps, 0.0)?;
-    let want = lab.render(Variant::NormalMap, &s, &flat, IMAGE_SIZE)?;
-    let got = lab.render(v, &s, &flat, IMAGE_SIZE)?;
-    let differ = want
-        .pixels()
-        .zip(got.pixels())
-        .filter(|(a, b)| a != b)
-        .count();
-    r.put(
-        "scale_zero",
-        vec![
-            differ as f32,
-            crate::compare::max_abs_diff(&want, &got) as f32,
-        ],
-    );
-    r.put_image(dir, "scale_zero", got)?;
     Ok(())
 }
 
@@ -224,10 +216,7 @@ pub fn run(
     dir: &Path,
 ) -> Result<Record, Failure> {
     let gl = gl.ok_or_else(|| Failure::Error(format!("{probe} needs GL")))?;
-    let mut r = Record {
-        renderer: Some(gl.renderer.clone()),
-        ..Default::default()
-    };
+    let mut r = Record::on(Some(gl));
     match probe.split_once('.') {
         Some(("task", t)) => r.put("out", table(gl, side, t)?),
         Some(("variant", v)) => {

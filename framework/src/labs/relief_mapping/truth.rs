@@ -146,10 +146,7 @@ pub fn uv_error(truth: &Truth, got: &[Option<Vec2>]) -> UvError {
     let mut e = UvError::default();
     for (t, g) in truth.uv.iter().zip(got) {
         match (t, g) {
-            (Some(t), Some(g)) if !g.is_finite() => {
-                let _ = t;
-                e.not_finite += 1;
-            }
+            (Some(_), Some(g)) if !g.is_finite() => e.not_finite += 1,
             (Some(t), Some(g)) => errors.push((g.as_dvec2() - *t).length() * TILE as f64),
             (None, None) => {}
             _ => e.coverage_mismatch += 1,
