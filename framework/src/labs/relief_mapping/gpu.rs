@@ -213,9 +213,8 @@ impl GpuLab {
             if variant == Variant::Displacement {
                 gl.patch_parameter_i32(glow::PATCH_VERTICES, 4);
                 gl.bind_vertex_array(Some(self.patches.0));
-                // llvmpipe drops whole groups of patches from a draw whose
-                // tessellated output grows past its buffers (seen above about
-                // 100,000 triangles): each draw stays under 32,768.
+                // llvmpipe drops whole groups of patches from large tessellated
+                // draws (docs/ARCHITECTURE.md): each draw stays under 32,768 triangles.
                 let triangles = 2.0 * settings.tess_level.max(1.0).powi(2);
                 let per_draw = ((32768.0 / triangles) as i32).clamp(1, self.patches.2 / 4);
                 for first in (0..self.patches.2).step_by(4 * per_draw as usize) {
