@@ -1,8 +1,8 @@
 //! `labs grade`: runs every probe of every lab for the solution and for the
 //! exercise in worker processes (time-limited), then compares their records.
 
-use crate::registry::{self, Side};
 use framework::grading::{Failure, Outcome, Results, TestResult};
+use framework::lab::{Lab, Side};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -10,7 +10,7 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 pub struct Options {
-    pub labs: Vec<String>,
+    pub labs: Vec<&'static dyn Lab>,
     /// Grade the solutions themselves (they must score 100%).
     pub reference: bool,
     pub jobs: usize,
@@ -24,7 +24,7 @@ pub struct Options {
 }
 
 struct Job {
-    lab: String,
+    lab: &'static dyn Lab,
     probe: String,
     side: Side,
     dir: PathBuf,
@@ -48,13 +48,13 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
     let jobs_for = |side: Side, role: &str| -> Vec<Job> {
         let base = work.join(format!("{role}-{:016x}", nonce()));
         let mut jobs = Vec::new();
-        for lab in &opts.labs {
-            for probe in registry::probes(lab) {
+        for &lab in &opts.labs {
+            for probe in lab.probes() {
                 jobs.push(Job {
-                    lab: lab.clone(),
-                    probe: probe.clone(),
+                    lab,
+                    dir: base.join(lab.info().name).join(&probe.name),
+                    probe: probe.name,
                     side,
-                    dir: base.join(lab).join(&probe),
                 });
             }
         }
@@ -90,18 +90,15 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
     );
     let mut tests = Vec::new();
     let mut renderer = None;
-    for ((job, r), s) in reference_jobs.iter().zip(&reference).zip(&student) {
-        if renderer.is_none() {
-            renderer = r.as_ref().ok().and_then(|o| o.record.renderer.clone());
+    let mut results = reference.iter().zip(&student);
+    for &lab in &opts.labs {
+        let pictures = opts.out.join("pictures").join(lab.info().name);
+        for (probe, (r, s)) in lab.probes().iter().zip(&mut results) {
+            if renderer.is_none() {
+                renderer = r.as_ref().ok().and_then(|o| o.record.renderer.clone());
+            }
+            tests.extend(probe.grade(r.as_ref(), s.as_ref(), &pictures));
         }
-        let pictures = opts.out.join("pictures").join(&job.lab);
-        tests.extend(registry::grade_probe(
-            &job.lab,
-            &job.probe,
-            r.as_ref(),
-            s.as_ref(),
-            &pictures,
-        ));
     }
     Ok(Results::new(
         tests,
@@ -183,7 +180,7 @@ fn run_jobs(
                 let status = run_one(exe, job, timeout, memory_limit);
                 *results[i].lock().unwrap_or_else(|e| e.into_inner()) =
                     Some(outcome(&job.dir, &status));
-                progress.advance(1, &format!("{} {}", job.lab, job.probe));
+                progress.advance(1, &format!("{} {}", job.lab.info().name, job.probe));
             });
         }
     });
@@ -212,7 +209,7 @@ fn run_one(exe: &Path, job: &Job, timeout: Duration, memory_limit: u64) -> Strin
     let mut cmd = Command::new(exe);
     cmd.args([
         "worker",
-        &job.lab,
+        job.lab.info().name,
         &job.probe,
         "--side",
         job.side.name(),

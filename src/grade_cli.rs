@@ -1,6 +1,6 @@
 //! `labs grade`: this project's exercises, one submission, or a whole class.
 
-use crate::{grade, registry, submission};
+use crate::{grade, submission};
 use framework::grading::{Results, TestResult};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -58,13 +58,11 @@ impl GradeArgs {
 
     fn options(&self, out: &Path, student_exe: Option<PathBuf>) -> Result<grade::Options, String> {
         let labs = if self.labs.is_empty() {
-            registry::implemented()
-                .map(|l| l.name.to_string())
-                .collect()
+            labs::LABS.to_vec()
         } else {
             self.labs
                 .iter()
-                .map(|l| registry::lab(l).map(|i| i.name.to_string()))
+                .map(|l| labs::find(l))
                 .collect::<Result<_, _>>()?
         };
         Ok(grade::Options {
@@ -175,12 +173,8 @@ fn grade_submission(args: &GradeArgs, dir: &Path, out: &Path) -> Result<Results,
             let tests: Vec<TestResult> = opts
                 .labs
                 .iter()
-                .flat_map(|lab| {
-                    registry::probes(lab)
-                        .into_iter()
-                        .flat_map(move |p| registry::tests_of(lab, &p))
-                })
-                .map(|(name, max)| TestResult::new(&name, max, false, message.clone()))
+                .flat_map(|lab| lab.probes().into_iter().flat_map(|p| p.tests))
+                .map(|t| TestResult::new(&t.name, t.points, false, message.clone()))
                 .collect();
             Ok(Results::new(
                 tests,

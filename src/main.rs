@@ -3,13 +3,12 @@
 mod grade;
 mod grade_cli;
 mod gradescope;
-mod registry;
 mod submission;
 mod tools;
 mod worker;
 
 use clap::{Parser, Subcommand};
-use registry::Side;
+use framework::lab::{Lab, Side};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -114,26 +113,23 @@ fn main() -> ExitCode {
             list();
             Ok(())
         }
-        Some(Cmd::Run { lab, solution }) => {
-            registry::lab(&lab).and_then(|l| registry::run_window(l.name, side(solution)))
-        }
+        Some(Cmd::Run { lab, solution }) => labs::find(&lab).and_then(|l| l.window(side(solution))),
         Some(Cmd::Render {
             lab,
             solution,
             scene,
             size,
             out,
-        }) => registry::lab(&lab)
-            .and_then(|l| render(l.name, side(solution), scene.as_deref(), size, &out)),
+        }) => {
+            labs::find(&lab).and_then(|l| render(l, side(solution), scene.as_deref(), size, &out))
+        }
         Some(Cmd::Grade(args)) => grade_cli::run(args),
         Some(Cmd::Gradescope {
             out,
             hidden,
             after_due_date,
         }) => gradescope::write_bundle(&out, &hidden, &after_due_date),
-        Some(Cmd::Bench { lab, out }) => {
-            registry::lab(&lab).and_then(|l| registry::bench(l.name, &out))
-        }
+        Some(Cmd::Bench { lab, out }) => labs::find(&lab).and_then(|l| l.bench(&out)),
         Some(Cmd::NormalMap(args)) => tools::normal_map(&args),
         Some(Cmd::Bake(args)) => tools::bake(&args),
         Some(Cmd::Worker {
@@ -143,7 +139,7 @@ fn main() -> ExitCode {
             dir,
         }) => Side::parse(&side)
             .ok_or_else(|| format!("--side must be exercise or solution, not `{side}`"))
-            .and_then(|s| worker::main(&lab, &probe, s, &dir)),
+            .and_then(|s| labs::find(&lab).and_then(|l| worker::main(l, &probe, s, &dir))),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -155,8 +151,8 @@ fn main() -> ExitCode {
 }
 
 fn list() {
-    for l in framework::labs::ALL {
-        let state = if l.implemented {
+    for (l, implemented) in labs::all() {
+        let state = if implemented {
             ""
         } else {
             "  (not implemented yet)"
@@ -169,7 +165,7 @@ fn list() {
 }
 
 fn render(
-    lab: &str,
+    lab: &dyn Lab,
     side: Side,
     scene: Option<&str>,
     size: (u32, u32),
@@ -177,14 +173,22 @@ fn render(
 ) -> Result<(), String> {
     let ctx = framework::context::HeadlessContext::new().map_err(|e| e.0)?;
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let name = lab.info().name;
+    let all = lab.scenes();
     let scenes: Vec<&str> = match scene {
-        Some(s) => vec![s],
-        None => registry::scenes(lab).to_vec(),
+        Some(s) if all.contains(&s) => vec![s],
+        Some(s) => {
+            return Err(format!(
+                "lab {name} has no scene `{s}`; its scenes: {}",
+                all.join(", ")
+            ))
+        }
+        None => all.clone(),
     };
     let mut entries = Vec::new();
     for s in scenes {
-        let (img, notes) = registry::render(lab, side, s, &ctx, size)?;
-        let file = format!("{lab}.{s}.{}.png", side.name());
+        let (img, notes) = lab.render(&ctx, side, s, size)?;
+        let file = format!("{name}.{s}.{}.png", side.name());
         img.save(out.join(&file))
             .map_err(|e| format!("{}: {e}", out.join(&file).display()))?;
         for n in &notes {
@@ -194,7 +198,7 @@ fn render(
         entries.push(serde_json::json!({ "scene": s, "file": file, "notes": notes }));
     }
     let meta = serde_json::json!({
-        "lab": lab, "side": side.name(), "size": [size.0, size.1],
+        "lab": name, "side": side.name(), "size": [size.0, size.1],
         "gl_renderer": ctx.renderer, "gl_version": ctx.version, "scenes": entries,
     });
     let path = out.join("render.json");
@@ -208,18 +212,18 @@ fn default_main() -> Result<(), String> {
         .iter()
         .any(|v| std::env::var_os(v).is_some_and(|x| !x.is_empty()));
     if has_display {
-        return framework::window::launcher(registry::implemented().map(|l| l.name).collect())
-            .map_err(|e| e.0);
+        return framework::window::launcher(labs::all().collect()).map_err(|e| e.0);
     }
     println!("No display (neither DISPLAY nor WAYLAND_DISPLAY is set): rendering every lab headlessly and grading the exercises into out/.");
-    for lab in registry::implemented() {
-        for s in [Side::Solution, Side::Exercise] {
+    for lab in labs::LABS {
+        for s in Side::ALL {
+            let name = lab.info().name;
             render(
-                lab.name,
+                lab,
                 s,
                 None,
                 (512, 512),
-                &PathBuf::from("out/render").join(lab.name).join(s.name()),
+                &PathBuf::from("out/render").join(name).join(s.name()),
             )?;
         }
     }

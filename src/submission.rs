@@ -3,6 +3,7 @@
 //! that only their crates and the `labs` binary are rebuilt (the dependencies stay
 //! compiled in the slot's shared target folder).
 
+use framework::lab::Side;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -17,23 +18,21 @@ const TRUSTED: [&str; 7] = [
     "shaders",
 ];
 
-/// The workspace's own packages. Cargo hashes a path package by its path relative to
-/// the workspace, so the slot's copies would overwrite the project's compiled ones in
-/// the shared target folder; a profile setting of their own (a codegen-unit count
-/// that changes nothing else) gives them other hashes, while every registry
-/// dependency keeps its hash and is shared.
-const MEMBERS: [&str; 10] = [
-    "labs",
-    "labs-framework",
-    "normal_mapping_exercise",
-    "normal_mapping_solution",
-    "normal_map_generation_exercise",
-    "normal_map_generation_solution",
-    "relief_mapping_exercise",
-    "relief_mapping_solution",
-    "planar_mirror_exercise",
-    "planar_mirror_solution",
-];
+/// The workspace's own packages: the binary, the framework, and each lab's two
+/// crates (`<lab>_exercise`, `<lab>_solution`). Cargo hashes a path package by its
+/// path relative to the workspace, so the slot's copies would overwrite the
+/// project's compiled ones in the shared target folder; a profile setting of their
+/// own (a codegen-unit count that changes nothing else) gives them other hashes,
+/// while every registry dependency keeps its hash and is shared.
+fn members() -> Vec<String> {
+    let mut v = vec!["labs".to_string(), "labs-framework".to_string()];
+    for lab in labs::LABS {
+        for side in Side::ALL {
+            v.push(format!("{}_{}", lab.info().name, side.name()));
+        }
+    }
+    v
+}
 
 /// Where a submission's `exercises/` is: `DIR/exercises`, or `DIR` itself when it
 /// holds the lab folders directly.
@@ -45,7 +44,7 @@ pub fn exercises_of(dir: &Path) -> Result<PathBuf, String> {
     if nested.is_dir() {
         return Ok(nested);
     }
-    if crate::registry::implemented().any(|l| dir.join(l.name).is_dir()) {
+    if labs::LABS.iter().any(|l| dir.join(l.info().name).is_dir()) {
         return Ok(dir.to_path_buf());
     }
     Err(format!(
@@ -119,7 +118,7 @@ pub fn build(submission: &Path, slot: &Path, target: &Path) -> Result<Built, Str
         "default-run = \"labs-submission\"\nautobins = false",
         1,
     ) + "\n[[bin]]\nname = \"labs-submission\"\npath = \"src/main.rs\"\n"
-        + &MEMBERS
+        + &members()
             .iter()
             .flat_map(|m| {
                 ["dev", "release"]
@@ -133,10 +132,11 @@ pub fn build(submission: &Path, slot: &Path, target: &Path) -> Result<Built, Str
     {
         std::fs::write(slot.join("Cargo.toml"), manifest).map_err(io)?;
     }
-    for lab in crate::registry::implemented() {
-        let theirs = exercises.join(lab.name);
-        let ours = root.join("exercises").join(lab.name);
-        let dest = slot.join("exercises").join(lab.name);
+    for lab in labs::LABS {
+        let name = lab.info().name;
+        let theirs = exercises.join(name);
+        let ours = root.join("exercises").join(name);
+        let dest = slot.join("exercises").join(name);
         // Their code and shaders; our manifest, so no dependency can be added.
         sync(&ours.join("Cargo.toml"), &dest.join("Cargo.toml")).map_err(io)?;
         for part in ["src", "shaders"] {

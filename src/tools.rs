@@ -2,7 +2,6 @@
 //! `labs normal-map` (height image to normal map) and `labs bake` (high-poly to
 //! low-poly). Bad input is an error naming the file, or a warning with counts.
 
-use crate::registry;
 use framework::cpu::Bvh;
 use framework::labs::normal_map_generation::{
     bake, height, probes, Border, Convention, HeightParams, Kernel,
@@ -103,7 +102,9 @@ pub fn normal_map(a: &NormalMapArgs) -> Result<(), String> {
             Convention::OpenGl
         },
     };
-    let tasks = registry::normal_map_generation(crate::side(a.solution));
+    let tasks = labs::NORMAL_MAP_GENERATION
+        .tasks
+        .of(crate::side(a.solution));
     let img = height::normal_map_rgba8(tasks, &loaded.field, &params, framework::labs::threads())
         .map_err(|f| f.message())?;
     save(&img, &a.out)
@@ -115,7 +116,7 @@ pub fn bake(a: &BakeArgs) -> Result<(), String> {
     }
     let low = framework::geometry::load_obj(&a.low, true).map_err(|e| e.0)?;
     let high = framework::geometry::load_obj(&a.high, false).map_err(|e| e.0)?;
-    let low = probes::with_tangents(low, registry::normal_mapping(registry::Side::Solution));
+    let low = probes::with_tangents(low, labs::NORMAL_MAP_GENERATION.frames);
     eprintln!(
         "low-poly {} triangles, high-poly {} triangles",
         low.indices.len(),
@@ -130,7 +131,9 @@ pub fn bake(a: &BakeArgs) -> Result<(), String> {
         threads: framework::labs::threads(),
     };
     let progress = Progress::new("bake", (a.size.0 * a.size.1) as usize);
-    let tasks = registry::normal_map_generation(crate::side(a.solution));
+    let tasks = labs::NORMAL_MAP_GENERATION
+        .tasks
+        .of(crate::side(a.solution));
     let baked = bake::bake(tasks, &low, &high, &bvh, &settings, Some(&progress))
         .map_err(|f| f.message())?;
     progress.finish();

@@ -2,13 +2,14 @@
 //! panic, an abort, an endless loop or a runaway allocation in student code ends
 //! this process only. It writes `record.json` or `failure.json` into its folder.
 
-use crate::registry::{self, Side};
 use framework::grading::Failure;
+use framework::lab::{Lab, Side};
 use std::path::Path;
 
-pub fn main(lab: &str, probe: &str, side: Side, dir: &Path) -> Result<(), String> {
+pub fn main(lab: &dyn Lab, probe: &str, side: Side, dir: &Path) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let ctx = if registry::probe_needs_gl(lab, probe) {
+    let needs_gl = lab.probes().iter().any(|p| p.name == probe && p.gl);
+    let ctx = if needs_gl {
         match framework::context::HeadlessContext::new() {
             Ok(c) => Some(c),
             Err(e) => return write_failure(dir, &Failure::Error(e.0)),
@@ -17,7 +18,7 @@ pub fn main(lab: &str, probe: &str, side: Side, dir: &Path) -> Result<(), String
         None
     };
     let gl = ctx.as_deref();
-    match registry::run_probe(lab, side, probe, gl, dir) {
+    match framework::lab::run_probe(lab, probe, side, gl, dir) {
         Ok(record) => record
             .save(dir)
             .map_err(|e| format!("cannot write the record: {e}")),

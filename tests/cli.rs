@@ -24,22 +24,19 @@ fn results(path: &Path) -> Value {
 }
 
 #[test]
-fn cli_list_names_all_eight_labs() {
+fn cli_list_names_every_lab_of_the_table() {
     let (ok, out, _) = labs(&["list"]);
     assert!(ok);
-    for lab in [
-        "normal_mapping",
-        "normal_map_generation",
-        "relief_mapping",
-        "planar_mirror",
-        "environment_mapping",
-        "dynamic_reflections",
-        "refraction",
-        "glossy_reflections",
-    ] {
-        assert!(out.contains(lab), "`labs list` lacks {lab}:\n{out}");
+    assert_eq!(labs::all().count(), 8, "the course has eight labs");
+    for (lab, _) in labs::all() {
+        assert!(
+            out.contains(lab.name),
+            "`labs list` lacks {}:\n{out}",
+            lab.name
+        );
     }
-    assert_eq!(out.matches("not implemented yet").count(), 4, "{out}");
+    let planned = labs::all().filter(|(_, implemented)| !implemented).count();
+    assert_eq!(out.matches("not implemented yet").count(), planned, "{out}");
 }
 
 /// `labs render LAB ARGS --out DIR`: the solution's scenes at 128×96 when
@@ -164,6 +161,9 @@ fn cli_grade_reference_scores_full_marks_and_is_deterministic() {
         let (ok, stdout, err) = labs(&["grade", "--reference", "--out", out.to_str().unwrap()]);
         assert!(ok, "grade --reference failed:\n{stdout}\n{err}");
         let r = results(&out.join("results.json"));
+        if i == 0 {
+            common::assert_golden("reference", &common::rows_of_json(&r));
+        }
         let tests = r["tests"].as_array().unwrap();
         let max: f64 = tests.iter().map(|t| t["max_score"].as_f64().unwrap()).sum();
         assert!(tests.len() >= 14);
@@ -186,22 +186,26 @@ fn cli_grade_reference_scores_full_marks_and_is_deterministic() {
 fn cli_grade_skeleton_scores_zero_and_names_each_task() {
     let dir = common::scratch("cli_grade_skeleton");
     let json = dir.join("r.json");
-    let (ok, stdout, err) = labs(&[
-        "grade",
-        "normal_mapping",
-        "normal_map_generation",
-        "planar_mirror",
-        "relief_mapping",
+    let mut args = vec!["grade"];
+    args.extend(labs::LABS.iter().map(|l| l.info().name));
+    args.extend([
         "--out",
         dir.to_str().unwrap(),
         "--json",
         json.to_str().unwrap(),
     ]);
+    let (ok, stdout, err) = labs(&args);
     assert!(ok, "{stdout}\n{err}");
     let r = results(&json);
+    common::assert_golden("skeleton", &common::rows_of_json(&r));
     assert_eq!(r["score"].as_f64().unwrap(), 0.0);
     let tests = r["tests"].as_array().unwrap();
-    assert_eq!(tests.len(), 14 + 15 + 25 + 85);
+    let declared: usize = labs::LABS
+        .iter()
+        .flat_map(|l| l.probes())
+        .map(|p| p.tests.len())
+        .sum();
+    assert_eq!(tests.len(), declared);
     for t in tests {
         let out = t["output"].as_str().unwrap();
         assert!(out.starts_with("not implemented"), "{}: {out}", t["name"]);

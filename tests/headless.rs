@@ -5,7 +5,8 @@ mod common;
 
 use framework::core::Framebuffer;
 use framework::grading::Failure;
-use framework::labs::normal_mapping::{probes, WithGlsl};
+use framework::lab::{Run, Side, Sides};
+use framework::labs::normal_mapping::{probes, NormalMapping};
 use framework::{glow, HasContext};
 use normal_mapping_solution::Solution;
 
@@ -52,21 +53,31 @@ fn headless_glsl_error_names_the_students_file_and_line() {
     let (_lock, gl) = common::gl();
     let dir =
         framework::assets::root().join("tests/fixtures/normal_mapping/faults/glsl_syntax_error");
-    let side = WithGlsl {
-        rust: &Solution,
-        glsl: dir,
-    };
+    let lab = NormalMapping(Sides {
+        exercise: &Solution,
+        solution: &Solution,
+    });
+    let solution_glsl = framework::lab::glsl_dir("normal_mapping", Side::Solution);
     let out = common::scratch("glsl_error");
-    for probe in ["decode", "shading_normal", "fragment.uv_seam"] {
-        match probes::run(probe, &side, &Solution, Some(&gl), &out) {
+    let run = Run {
+        side: Side::Exercise,
+        glsl: &dir,
+        solution_glsl: &solution_glsl,
+        gl: Some(&gl),
+        dir: &out,
+    };
+    let all = probes::all(&lab);
+    for name in ["decode", "shading_normal", "fragment.uv_seam"] {
+        let probe = all.iter().find(|p| p.name == name).unwrap();
+        match probe.run(&run) {
             Err(Failure::Shader(msg)) => {
                 let want = "tests/fixtures/normal_mapping/faults/glsl_syntax_error/tasks.glsl:5";
                 assert!(
                     msg.contains(want),
-                    "{probe}: the error does not point at {want}:\n{msg}"
+                    "{name}: the error does not point at {want}:\n{msg}"
                 );
             }
-            other => panic!("{probe}: expected a shader error, got {other:?}"),
+            other => panic!("{name}: expected a shader error, got {other:?}"),
         }
     }
 }

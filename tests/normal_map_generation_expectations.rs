@@ -9,7 +9,8 @@ use framework::cpu::Bvh;
 use framework::geometry::{self, MeshData};
 use framework::glam::{DVec3, Vec2, Vec3};
 use framework::labs::normal_map_generation::{
-    bake, grade, height, meshes, probes, Border, Convention, HeightField, HeightParams, Kernel,
+    bake, grade, height, meshes, probes, truth, Border, Convention, HeightField, HeightParams,
+    Kernel,
 };
 use normal_map_generation_solution::Solution;
 use normal_mapping_solution::Solution as Frames;
@@ -111,9 +112,9 @@ fn nmg_bake_converges_to_the_analytic_normals() {
             "{slices}×{stacks}: every ray within the cage hits"
         );
         assert_eq!(b.overlaps, 0);
-        let truth = grade::truth(&b.rays, 0.1);
+        let truth = truth::truth(&b.rays, 0.1);
         let obj: Vec<f32> = b.object.iter().flat_map(|v| v.to_array()).collect();
-        let (mean, p99, max) = grade::summary(grade::angles(&truth, &obj, &b.covered));
+        let (mean, p99, max) = truth::summary(truth::angles(&truth, &obj, &b.covered));
         eprintln!("high-poly {slices}×{stacks}: mean {mean:.4}°, p99 {p99:.4}°, max {max:.4}° over {} texels", b.texels);
         means.push(mean);
         if slices == 500 {
@@ -411,13 +412,13 @@ fn nmg_high_poly_image_bound_separates_wrong_frames() {
     let (_guard, ctx) = common::gl();
     let (baked, low) = probes::bake_pair("bumpy_sphere", &Solution, &Frames).unwrap();
     let pair = meshes::pair("bumpy_sphere").unwrap();
-    let high = render::render_mesh(&ctx, &Frames, &pair.high, None, render::IMAGE_SIZE).unwrap();
+    let high = render::render_mesh(&ctx, &pair.high, None, render::IMAGE_SIZE).unwrap();
     let score = |tangent: Vec<Vec3>| {
         let b = bake::Baked {
             tangent,
             ..baked.clone()
         };
-        let img = render::baked(&ctx, &Frames, &low, &b).unwrap();
+        let img = render::baked(&ctx, &low, &b).unwrap();
         grade::covered_flip(&high, &img).1.mean
     };
     let right = score(baked.tangent.clone());

@@ -7,8 +7,9 @@ mod common;
 use framework::cpu::{Bvh, Hit};
 use framework::geometry::MeshData;
 use framework::glam::{Vec2, Vec3, Vec4};
+use framework::lab::{grade_in_process, Lab, Side, Sides};
 use framework::labs::normal_map_generation::{
-    grade::grade_in_process, height, Border, Convention, HeightField, HeightParams, Kernel, Tasks,
+    height, Border, Convention, HeightField, HeightParams, Kernel, NormalMapGeneration, Tasks,
 };
 use normal_map_generation_solution::Solution;
 use std::collections::BTreeSet;
@@ -111,16 +112,28 @@ impl Tasks for Mutant {
     }
 }
 
+/// Every test of the lab for `exercise` (the lab has no GLSL task).
+fn grade(
+    gl: &framework::Context,
+    exercise: &dyn Tasks,
+    work: &std::path::Path,
+) -> Vec<framework::grading::TestResult> {
+    let lab = NormalMapGeneration {
+        tasks: Sides {
+            exercise,
+            solution: &Solution,
+        },
+        frames: &normal_mapping_solution::Solution,
+    };
+    let glsl = lab.glsl(Side::Exercise);
+    grade_in_process(&lab, gl, |_| true, &glsl, work)
+}
+
 fn failed_tests(m: Mistake) -> BTreeSet<String> {
     let (_guard, ctx) = common::gl();
     let work = common::scratch(&format!("nmg_mistake_{m:?}"));
-    let results = grade_in_process(
-        &ctx,
-        &Mutant(m),
-        &Solution,
-        &normal_mapping_solution::Solution,
-        &work,
-    );
+    let results = grade(&ctx, &Mutant(m), &work);
+    common::keep(&format!("{}.{m:?}", env!("CARGO_CRATE_NAME")), &results);
     assert_eq!(results.len(), 15, "every test graded");
     results
         .iter()
@@ -215,13 +228,7 @@ fn nmg_mistakes_each_fail_exactly_their_tests() {
 fn nmg_sobel_hint_names_the_factor() {
     let (_guard, ctx) = common::gl();
     let work = common::scratch("nmg_sobel_hint");
-    let r = grade_in_process(
-        &ctx,
-        &Mutant(Mistake::SobelNotDividedBy8),
-        &Solution,
-        &normal_mapping_solution::Solution,
-        &work,
-    );
+    let r = grade(&ctx, &Mutant(Mistake::SobelNotDividedBy8), &work);
     let t = r
         .iter()
         .find(|t| t.name.ends_with("gradient.sobel"))

@@ -11,9 +11,14 @@ use framework::labs::normal_mapping::tangents;
 use framework::rng::Rng;
 use normal_mapping_solution::Solution;
 
+/// The solution's GLSL tasks.
+fn glsl() -> std::path::PathBuf {
+    framework::lab::glsl_dir("normal_mapping", framework::lab::Side::Solution)
+}
+
 fn render_with(gl: &framework::Context, scene: &str, material: Material) -> image::RgbaImage {
     let s = render::scene(scene, Some(material)).unwrap();
-    render::render(gl, &Solution, &s, (256, 256), true)
+    render::render(gl, &Solution, &glsl(), &s, (256, 256), true)
         .map_err(|f| f.message())
         .unwrap()
         .0
@@ -63,8 +68,8 @@ fn normal_mapping_object_space_map_of_own_normals_matches_vertex_normals() {
 fn normal_mapping_plain_material_has_no_tangent_attribute() {
     use framework::HasContext;
     let (_lock, gl) = common::gl();
-    let plain = render::mesh_program(&gl, &Solution, 0).unwrap();
-    let mapped = render::mesh_program(&gl, &Solution, 1).unwrap();
+    let plain = render::mesh_program(&gl, &glsl(), 0).unwrap();
+    let mapped = render::mesh_program(&gl, &glsl(), 1).unwrap();
     unsafe {
         assert_eq!(
             gl.get_attrib_location(plain.raw, "a_tangent"),

@@ -5,7 +5,8 @@ mod common;
 
 use framework::glam::{Vec2, Vec3};
 use framework::grading::TestResult;
-use framework::labs::normal_mapping::{grade::grade_in_process, Tasks, WithGlsl};
+use framework::lab::{grade_in_process, Side, Sides};
+use framework::labs::normal_mapping::{NormalMapping, Tasks};
 use normal_mapping_solution::Solution;
 use std::path::PathBuf;
 
@@ -70,9 +71,24 @@ impl Tasks for Mutant {
             _ => Solution.encode_normal(n),
         }
     }
-    fn glsl_dir(&self) -> PathBuf {
-        Solution.glsl_dir()
-    }
+}
+
+fn solution_glsl() -> PathBuf {
+    framework::lab::glsl_dir("normal_mapping", Side::Solution)
+}
+
+/// Every test of the lab for `exercise`'s Rust tasks with the GLSL of `glsl`.
+fn grade(
+    gl: &framework::Context,
+    exercise: &dyn Tasks,
+    glsl: &std::path::Path,
+    dir: &std::path::Path,
+) -> Vec<TestResult> {
+    let lab = NormalMapping(Sides {
+        exercise,
+        solution: &Solution,
+    });
+    grade_in_process(&lab, gl, |_| true, glsl, dir)
 }
 
 fn failed(results: &[TestResult]) -> Vec<String> {
@@ -139,7 +155,8 @@ fn normal_mapping_mistakes_rust() {
     ];
     for (mistake, expected, hint) in cases {
         let dir = common::scratch(&format!("mistake_{mistake:?}"));
-        let results = grade_in_process(&gl, &Mutant(mistake), &Solution, &dir);
+        let results = grade(&gl, &Mutant(mistake), &solution_glsl(), &dir);
+        common::keep(&format!("normal_mapping.{mistake:?}"), &results);
         check(&format!("{mistake:?}"), &results, expected, hint);
     }
 }
@@ -147,7 +164,7 @@ fn normal_mapping_mistakes_rust() {
 /// The solution's `tasks.glsl` with `patch` applied (each pattern must be there, so
 /// that a patch cannot silently do nothing), in a folder of its own.
 fn patched_glsl(name: &str, patch: &[(&str, &str)]) -> PathBuf {
-    let mut text = std::fs::read_to_string(Solution.glsl_dir().join("tasks.glsl")).unwrap();
+    let mut text = std::fs::read_to_string(solution_glsl().join("tasks.glsl")).unwrap();
     for (from, to) in patch {
         assert!(
             text.contains(from),
@@ -226,11 +243,8 @@ fn normal_mapping_mistakes_glsl() {
     ];
     for (name, expected, hint) in cases {
         let dir = common::scratch(&format!("mistake_{name}"));
-        let side = WithGlsl {
-            rust: &Solution,
-            glsl: glsl_mistake(name),
-        };
-        let results = grade_in_process(&gl, &side, &Solution, &dir);
+        let results = grade(&gl, &Solution, &glsl_mistake(name), &dir);
+        common::keep(&format!("normal_mapping.{name}"), &results);
         check(name, &results, expected, hint);
     }
 }
@@ -241,18 +255,14 @@ fn normal_mapping_mistakes_glsl() {
 fn normal_mapping_grading_is_deterministic() {
     let (_lock, gl) = common::gl();
     let buggy = Mutant(Rust::HandednessAlwaysPlus);
-    let buggy_glsl = WithGlsl {
-        rust: &buggy,
-        glsl: glsl_mistake("no_renormalisation"),
-    };
-    for (label, side) in [
-        ("solution", &Solution as &dyn Tasks),
-        ("buggy", &buggy_glsl),
+    for (label, side, glsl) in [
+        ("solution", &Solution as &dyn Tasks, solution_glsl()),
+        ("buggy", &buggy, glsl_mistake("no_renormalisation")),
     ] {
         let runs: Vec<Vec<(String, f64, String)>> = (0..10)
             .map(|i| {
                 let dir = common::scratch(&format!("determinism_{label}_{i}"));
-                grade_in_process(&gl, side, &Solution, &dir)
+                grade(&gl, side, &glsl, &dir)
                     .into_iter()
                     .map(|t| (t.name, t.score, t.output))
                     .collect()

@@ -11,6 +11,11 @@ use framework::labs::planar_mirror::{grade, passes, reference, scene, Tasks};
 use framework::rng::Rng;
 use planar_mirror_solution::Solution;
 
+/// The solution's GLSL tasks.
+fn glsl() -> std::path::PathBuf {
+    framework::lab::glsl_dir("planar_mirror", framework::lab::Side::Solution)
+}
+
 const SIZE: (u32, u32) = (64, 48);
 
 fn quad(
@@ -66,7 +71,7 @@ fn pm_stencil_playground_matches_the_specification() {
                 }
             })
             .collect();
-        let gl = playground::render(&ctx, &draws, SIZE).unwrap();
+        let gl = playground::render(&ctx, &glsl(), &draws, SIZE).unwrap();
         let cpu = playground::model(&draws, SIZE);
         assert_eq!(differing(&gl, &cpu), 0, "round {round}: {draws:?}");
     }
@@ -100,7 +105,7 @@ fn pm_incr_saturates_where_incr_wrap_wraps() {
                 (glow::KEEP, op, glow::KEEP),
             )
         }));
-        let s = playground::render(&ctx, &d, SIZE).unwrap();
+        let s = playground::render(&ctx, &glsl(), &d, SIZE).unwrap();
         assert_eq!(differing(&s, &playground::model(&d, SIZE)), 0);
         s.get_pixel(10, 10)[0]
     };
@@ -151,7 +156,7 @@ fn pm_stencil_test_comes_before_the_depth_test() {
             (glow::ZERO, glow::INCR, glow::ZERO),
         ),
     ];
-    let s = playground::render(&ctx, &d, SIZE).unwrap();
+    let s = playground::render(&ctx, &glsl(), &d, SIZE).unwrap();
     assert_eq!(differing(&s, &playground::model(&d, SIZE)), 0);
     assert_eq!(
         s.get_pixel(5, 5)[0],
@@ -168,7 +173,7 @@ fn pm_mirrors_that_cannot_be_seen_cost_nothing() {
     let size = (256, 192);
     for name in scene::SCENES {
         let s = scene::scene(name).unwrap();
-        let gpu = passes::GpuScene::new(&ctx, Solution.glsl_dir(), &s).unwrap();
+        let gpu = passes::GpuScene::new(&ctx, &glsl(), &s).unwrap();
         let f =
             passes::frame(&ctx, &Solution, &gpu, &s, size, passes::Mode::Normal, false).unwrap();
         let c = f.counts;
@@ -190,7 +195,7 @@ fn pm_mirrors_that_cannot_be_seen_cost_nothing() {
                     "{name}"
                 );
                 let (x, y, w, h) = f.rect.unwrap();
-                let cover = reference::coverage(&ctx, &s, size).unwrap();
+                let cover = reference::coverage(&ctx, &glsl(), &s, size).unwrap();
                 let mut outside = 0;
                 for (i, &m) in cover.iter().enumerate() {
                     let (px, py) = (
@@ -265,7 +270,7 @@ fn pm_recursive_mirrors_count_their_depth_in_the_stencil() {
     let size = (256, 192);
     let mut previous: Option<image::RgbaImage> = None;
     for n in 0..=4u32 {
-        let (img, stencil) = recursive::render(&ctx, &f, n, size).unwrap();
+        let (img, stencil) = recursive::render(&ctx, &glsl(), &f, n, size).unwrap();
         let at_least = |k: u8| stencil.pixels().filter(|p| p[0] >= k).count();
         assert_eq!(
             stencil.pixels().map(|p| p[0]).max(),

@@ -5,8 +5,9 @@ mod common;
 
 use framework::glam::{Mat4, Vec3, Vec4};
 use framework::glow::{self, HasContext};
+use framework::lab::{grade_in_process, Side, Sides};
 use framework::labs::planar_mirror::playground::StencilState;
-use framework::labs::planar_mirror::{grade::grade_in_process, Passes, Tasks};
+use framework::labs::planar_mirror::{Passes, PlanarMirror, Tasks};
 use framework::Context;
 use planar_mirror_solution::Solution;
 use std::collections::BTreeSet;
@@ -101,14 +102,14 @@ impl Tasks for Mutant {
         }
         s
     }
-    fn glsl_dir(&self) -> PathBuf {
-        self.1.clone()
-    }
 }
 
 fn mutant(m: Mistake) -> Mutant {
     let dir = common::scratch(&format!("pm_glsl_{m:?}"));
-    let text = std::fs::read_to_string(Solution.glsl_dir().join("tasks.glsl")).unwrap();
+    let text = std::fs::read_to_string(
+        framework::lab::glsl_dir("planar_mirror", Side::Solution).join("tasks.glsl"),
+    )
+    .unwrap();
     let text = if m == Mistake::GlslDistanceNegated {
         let patched = text.replace(
             "return dot(plane, vec4(p, 1.0));",
@@ -129,7 +130,13 @@ fn mutant(m: Mistake) -> Mutant {
 fn failed(m: Mistake) -> BTreeSet<String> {
     let (_guard, ctx) = common::gl();
     let work = common::scratch(&format!("pm_mistake_{m:?}"));
-    let results = grade_in_process(&ctx, &mutant(m), &Solution, &work);
+    let mutant = mutant(m);
+    let lab = PlanarMirror(Sides {
+        exercise: &mutant,
+        solution: &Solution,
+    });
+    let results = grade_in_process(&lab, &ctx, |_| true, &mutant.1, &work);
+    common::keep(&format!("{}.{m:?}", env!("CARGO_CRATE_NAME")), &results);
     assert_eq!(results.len(), 25);
     results
         .iter()

@@ -7,10 +7,14 @@ mod common;
 use framework::glam::DVec2;
 use framework::labs::relief_mapping::gpu::GpuLab;
 use framework::labs::relief_mapping::maps::{Maps, TILE};
-use framework::labs::relief_mapping::{probes, scene, truth, Settings, Tasks, Variant};
-use relief_mapping_solution::Solution;
+use framework::labs::relief_mapping::{probes, scene, truth, Settings, Variant};
 
 const SIZE: (u32, u32) = (320, 240);
+
+/// The solution's GLSL tasks.
+fn glsl() -> std::path::PathBuf {
+    framework::lab::glsl_dir("relief_mapping", framework::lab::Side::Solution)
+}
 
 /// On the map of zeros the surface is the plane z = -scale: the hit is the
 /// polygon's point followed down by `scale / -d.z`; on the map of ones, the
@@ -61,7 +65,7 @@ fn relief_mapping_solution_variants_order_and_converge() {
     let s = scene::scene("bricks").unwrap();
     let maps = Maps::new(s.map);
     let t = truth::trace(&maps, &s, SIZE);
-    let mut lab = GpuLab::new(&gl, Solution.glsl_dir(), &maps, s.scale).unwrap();
+    let mut lab = GpuLab::new(&gl, &glsl(), &maps, s.scale).unwrap();
     let at = |layers: f32| Settings {
         min_layers: layers,
         max_layers: layers,
@@ -111,7 +115,7 @@ fn relief_mapping_solution_skips_change_nothing() {
     for name in ["bricks_grazing", "bricks"] {
         let s = scene::scene(name).unwrap();
         let maps = Maps::new(s.map);
-        let mut lab = GpuLab::new(&gl, Solution.glsl_dir(), &maps, s.scale).unwrap();
+        let mut lab = GpuLab::new(&gl, &glsl(), &maps, s.scale).unwrap();
         for v in [Variant::Steep, Variant::Occlusion, Variant::Displacement] {
             let settings = Settings {
                 tess_level: 8.0,
@@ -180,7 +184,7 @@ fn relief_mapping_truth_is_shaded_as_the_gpu_shades() {
     let s = scene::scene("ones").unwrap();
     let maps = Maps::new(s.map);
     let t = truth::trace(&maps, &s, SIZE);
-    let mut lab = GpuLab::new(&gl, Solution.glsl_dir(), &maps, s.scale).unwrap();
+    let mut lab = GpuLab::new(&gl, &glsl(), &maps, s.scale).unwrap();
     let img = lab
         .render(Variant::NormalMap, &s, &probes::settings(&s), SIZE)
         .unwrap();

@@ -5,17 +5,24 @@
 mod common;
 
 use framework::grading::TestResult;
-use framework::labs::relief_mapping::grade::grade_in_process;
-use framework::labs::relief_mapping::Tasks;
+use framework::lab::{glsl_dir, grade_in_process, Side, Sides};
+use framework::labs::relief_mapping::ReliefMapping;
 use relief_mapping_solution::Solution;
-use std::path::PathBuf;
+use std::path::Path;
 
-struct Mutant(PathBuf);
-
-impl Tasks for Mutant {
-    fn glsl_dir(&self) -> PathBuf {
-        self.0.clone()
-    }
+/// The tests of `probes` for the GLSL of `dir`, scratch files in `dir/work`.
+fn grade(gl: &framework::Context, probes: &[String], dir: &Path) -> Vec<TestResult> {
+    let lab = ReliefMapping(Sides {
+        exercise: &Solution,
+        solution: &Solution,
+    });
+    grade_in_process(
+        &lab,
+        gl,
+        |p| probes.iter().any(|q| q == p),
+        dir,
+        &dir.join("work"),
+    )
 }
 
 struct Mistake {
@@ -120,7 +127,9 @@ const MISTAKES: [Mistake; 6] = [
 #[test]
 fn relief_mapping_mistakes_glsl() {
     let (_lock, gl) = common::gl();
-    let solution = std::fs::read_to_string(Solution.glsl_dir().join("tasks.glsl")).unwrap();
+    let solution =
+        std::fs::read_to_string(glsl_dir("relief_mapping", Side::Solution).join("tasks.glsl"))
+            .unwrap();
     let tasks: Vec<String> = framework::labs::relief_mapping::probes::TASKS
         .iter()
         .map(|t| format!("task.{t}"))
@@ -136,13 +145,8 @@ fn relief_mapping_mistakes_glsl() {
         std::fs::write(dir.join("tasks.glsl"), solution.replace(m.from, m.to)).unwrap();
         let mut probes = tasks.clone();
         probes.extend(m.variants.iter().map(|v| format!("variant.{v}")));
-        let results: Vec<TestResult> = grade_in_process(
-            &gl,
-            &probes,
-            &Mutant(dir.clone()),
-            &Solution,
-            &dir.join("work"),
-        );
+        let results: Vec<TestResult> = grade(&gl, &probes, &dir);
+        common::keep(&format!("relief_mapping.{}", m.name), &results);
         let failed: Vec<String> = results
             .iter()
             .filter(|t| !t.passed())
@@ -182,7 +186,9 @@ fn relief_mapping_mistakes_glsl() {
 #[test]
 fn relief_mapping_glsl_error_names_the_file_and_line() {
     let (_lock, gl) = common::gl();
-    let solution = std::fs::read_to_string(Solution.glsl_dir().join("tasks.glsl")).unwrap();
+    let solution =
+        std::fs::read_to_string(glsl_dir("relief_mapping", Side::Solution).join("tasks.glsl"))
+            .unwrap();
     let from = "return uv - v.xy * (scale * depth_at(uv));";
     assert!(solution.contains(from));
     let line = solution.lines().position(|l| l.contains(from)).unwrap() + 1;
@@ -196,13 +202,7 @@ fn relief_mapping_glsl_error_names_the_file_and_line() {
         "task.parallax_limited".to_string(),
         "variant.parallax_limited".to_string(),
     ];
-    let results = grade_in_process(
-        &gl,
-        &probes,
-        &Mutant(dir.clone()),
-        &Solution,
-        &dir.join("work"),
-    );
+    let results = grade(&gl, &probes, &dir);
     assert!(
         results.len() > 5 && results.iter().all(|t| !t.passed()),
         "{results:?}"

@@ -149,13 +149,21 @@ fn submissions_faults_compile_errors_and_cheats_fail_cleanly() {
         "{out}"
     );
 
-    let ours = r#"concat!(env!("CARGO_MANIFEST_DIR"), "/shaders")"#;
-    let theirs =
-        r#"concat!(env!("CARGO_MANIFEST_DIR"), "/../../solutions/normal_mapping/shaders")"#;
+    // The GLSL folder is the runner's to find: a submission that tries to name it
+    // (at the solution's tasks.glsl, say) does not build.
+    let ours = "impl Tasks for Exercise {";
+    let theirs = r#"impl Tasks for Exercise {
+    fn glsl_dir(&self) -> std::path::PathBuf {
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../../solutions/normal_mapping/shaders").into()
+    }"#;
     patched_solution(&made("glsl_dir_cheat"), &[(ours, theirs)], None);
     let r = grade(&made("glsl_dir_cheat"), &root.join("glsl_dir_cheat"));
     assert_eq!(r["score"].as_f64(), Some(0.0));
-    assert!(output_of(&r, "shading.normal").contains("glsl_dir() must return"));
+    let out = output_of(&r, "shading.normal");
+    assert!(
+        out.contains("does not compile") && out.contains("glsl_dir"),
+        "{out}"
+    );
 
     // The skeleton itself as a submission: it builds, and scores 0.
     let r = grade(&framework::assets::root(), &root.join("skeleton"));

@@ -327,76 +327,9 @@ pub fn save_pictures(
 /// (a brick's shading, a reflection) by tens of levels.
 pub const SOLUTION_FLIP_MAX: (f32, f32) = (0.004, 0.05);
 
-/// What a lab's check of one test returns: passed, the message, the pictures.
-pub type Verdict = (bool, String, Option<Pictures>);
-
-/// Grades the tests `tests` of one probe: a missing reference or a failed student
-/// probe fails them all with the reason; otherwise `check` gives one verdict per test.
-pub fn grade_with(
-    tests: &[(String, f64)],
-    reference: Result<&Outcome, &Failure>,
-    student: Result<&Outcome, &Failure>,
-    check: impl FnOnce(&Outcome, &Outcome) -> Vec<Verdict>,
-) -> Vec<TestResult> {
-    let reference = match reference {
-        Ok(r) => r,
-        Err(f) => {
-            return tests
-                .iter()
-                .map(|(name, w)| TestResult::new(name, *w, false, format!("the reference solution has no result for this test ({}); run `labs grade --reference`", f.message())))
-                .collect()
-        }
-    };
-    let student = match student {
-        Ok(s) => s,
-        Err(f) => {
-            return tests
-                .iter()
-                .map(|(name, w)| TestResult::failed(name, *w, f))
-                .collect()
-        }
-    };
-    tests
-        .iter()
-        .zip(check(reference, student))
-        .map(|((name, w), (passed, output, pictures))| TestResult {
-            pictures,
-            ..TestResult::new(name, *w, passed, output)
-        })
-        .collect()
-}
-
-/// Runs every probe twice in this process, as the reference (`false`) and as the
-/// student (`true`), and grades them: for the project's own tests of a lab's
-/// grader. `labs grade` never runs student code in-process.
-pub fn grade_in_process(
-    probes: &[String],
-    work: &Path,
-    run: impl Fn(&str, bool, &Path) -> Result<Record, Failure>,
-    grade: impl Fn(
-        &str,
-        Result<&Outcome, &Failure>,
-        Result<&Outcome, &Failure>,
-        &Path,
-    ) -> Vec<TestResult>,
-) -> Vec<TestResult> {
-    let mut out = Vec::new();
-    for probe in probes {
-        let dirs = ["reference", "student"].map(|r| work.join(r).join(probe));
-        for d in &dirs {
-            let _ = std::fs::create_dir_all(d);
-        }
-        let [reference, student] = [(false, &dirs[0]), (true, &dirs[1])]
-            .map(|(s, dir)| run(probe, s, dir).and_then(|r| Outcome::from_record(r, dir)));
-        out.extend(grade(
-            probe,
-            reference.as_ref(),
-            student.as_ref(),
-            &work.join("pictures"),
-        ));
-    }
-    out
-}
+/// What a check found for one test: passed, the message, the pictures (bound to
+/// its test by name in a [`crate::lab::Verdict`]).
+pub type Finding = (bool, String, Option<Pictures>);
 
 #[cfg(test)]
 mod tests {

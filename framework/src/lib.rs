@@ -3,8 +3,9 @@
 //! Layered like three-d: [`context`] (GL contexts, headless or windowed, whose
 //! [`Context`] derefs to `glow::Context`), [`core`] (shaders, meshes, textures,
 //! framebuffers: the boilerplate, never the calls a slide teaches), [`geometry`]
-//! (CPU meshes), [`compare`] (image metrics), and [`labs`] (the scaffold of each lab,
-//! written once, with the student's tasks as a trait).
+//! (CPU meshes), [`compare`] (image metrics), [`lab`] (the shape every lab has: the
+//! [`lab::Lab`] trait, its probes and the generic runners) and [`labs`] (the scaffold
+//! of each lab, written once, with the student's tasks as a trait).
 
 pub mod assets;
 pub mod camera;
@@ -15,6 +16,7 @@ pub mod core;
 pub mod cpu;
 pub mod geometry;
 pub mod grading;
+pub mod lab;
 pub mod labs;
 pub mod plot;
 pub mod progress;

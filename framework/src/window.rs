@@ -44,8 +44,8 @@ struct GlWindow {
     egui: egui_glow::EguiGlow,
 }
 
-struct Runner {
-    app: Box<dyn WindowApp>,
+struct Runner<'a> {
+    app: Box<dyn WindowApp + 'a>,
     state: Option<GlWindow>,
     error: Option<crate::Error>,
     dragging: bool,
@@ -54,7 +54,7 @@ struct Runner {
 }
 
 /// Opens the window and runs until it is closed.
-pub fn run(app: Box<dyn WindowApp>) -> Result<()> {
+pub fn run<'a>(app: Box<dyn WindowApp + 'a>) -> Result<()> {
     let event_loop = EventLoop::new()
         .map_err(|e| err!("cannot open a window ({e}); without a display use `labs render`"))?;
     let mut runner = Runner {
@@ -139,7 +139,7 @@ fn create(event_loop: &ActiveEventLoop, title: &str) -> Result<GlWindow> {
     })
 }
 
-impl ApplicationHandler for Runner {
+impl ApplicationHandler for Runner<'_> {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
         if self.state.is_some() {
             return;
@@ -232,9 +232,10 @@ impl ApplicationHandler for Runner {
 
 /// The launcher of `cargo run --release` with a display: one button per lab and
 /// side, each opening `labs run` in its own process.
-pub fn launcher(labs: Vec<&'static str>) -> Result<()> {
+/// `labs`: every lab of the course, and whether it is implemented.
+pub fn launcher(labs: Vec<(crate::lab::Info, bool)>) -> Result<()> {
     struct Launcher {
-        labs: Vec<&'static str>,
+        labs: Vec<(crate::lab::Info, bool)>,
         message: String,
     }
     impl WindowApp for Launcher {
@@ -245,10 +246,10 @@ pub fn launcher(labs: Vec<&'static str>) -> Result<()> {
             ui.heading("Rendering labs");
             ui.label(format!("GL: {}", gl.renderer));
             ui.separator();
-            for lab in crate::labs::ALL {
+            for (lab, implemented) in self.labs.clone() {
                 ui.horizontal(|ui| {
                     ui.label(lab.name);
-                    if self.labs.contains(&lab.name) {
+                    if implemented {
                         for (label, extra) in [("exercise", None), ("solution", Some("--solution"))]
                         {
                             if ui.button(label).clicked() {

@@ -23,3 +23,88 @@ pub fn scratch(name: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).expect("scratch folder");
     dir
 }
+
+/// One graded test as the golden files keep it: name, score, points, message.
+pub type Row = (String, f64, f64, String);
+
+pub fn rows(results: &[framework::grading::TestResult]) -> Vec<Row> {
+    results
+        .iter()
+        .map(|t| (t.name.clone(), t.score, t.max_score, t.output.clone()))
+        .collect()
+}
+
+/// The rows of a `results.json`.
+pub fn rows_of_json(results: &serde_json::Value) -> Vec<Row> {
+    results["tests"]
+        .as_array()
+        .expect("tests[]")
+        .iter()
+        .map(|t| {
+            (
+                t["name"].as_str().unwrap_or_default().to_string(),
+                t["score"].as_f64().unwrap_or(f64::NAN),
+                t["max_score"].as_f64().unwrap_or(f64::NAN),
+                t["output"].as_str().unwrap_or_default().to_string(),
+            )
+        })
+        .collect()
+}
+
+/// `text` with each number replaced by `#`: the measured values in messages (FLIP,
+/// errors in texels or degrees) may move in their last digits on another CPU's
+/// llvmpipe, while their wording may not.
+pub fn masked(text: &str) -> String {
+    let mut out = String::new();
+    let mut in_number = false;
+    for c in text.chars() {
+        let digit = c.is_ascii_digit() || (in_number && c == '.');
+        if digit && !in_number {
+            out.push('#');
+        } else if !digit {
+            out.push(c);
+        }
+        in_number = digit;
+    }
+    out
+}
+
+/// Checks a grading against `tests/golden/<name>.json`, written by the grader as it
+/// was before the lab shape became one type (every test name, every point, every
+/// score and, numbers aside, every message a student sees must stay). With
+/// `LABS_GOLDEN_EXACT=1` the numbers must match too (on the machine that wrote them).
+pub fn assert_golden(name: &str, got: &[Row]) {
+    let path = framework::assets::root().join(format!("tests/golden/{name}.json"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let want: Vec<Row> = serde_json::from_str(&text).expect("golden JSON");
+    let exact = std::env::var_os("LABS_GOLDEN_EXACT").is_some();
+    let key = |r: &Row| {
+        let msg = if exact { r.3.clone() } else { masked(&r.3) };
+        (r.0.clone(), r.1, r.2, msg)
+    };
+    let differ: Vec<String> = want
+        .iter()
+        .zip(got)
+        .filter(|(w, g)| key(w) != key(g))
+        .map(|(w, g)| format!("want {:?}\n got {:?}", key(w), key(g)))
+        .collect();
+    assert!(
+        want.len() == got.len() && differ.is_empty(),
+        "{name}: {} rows expected, {} got; {} of them differ:\n{}",
+        want.len(),
+        got.len(),
+        differ.len(),
+        differ.join("\n")
+    );
+}
+
+/// Writes a grading's results (name, score, points, message) to
+/// `target/grades-now/<label>.json`, and checks them against the golden copy of
+/// that mistake's outcome (see [`assert_golden`]).
+pub fn keep(label: &str, results: &[framework::grading::TestResult]) {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("../grades-now");
+    let _ = std::fs::create_dir_all(&dir);
+    let text = serde_json::to_string_pretty(&rows(results)).expect("json");
+    std::fs::write(dir.join(format!("{label}.json")), text).expect("write the grades");
+    assert_golden(&format!("mistakes/{label}"), &rows(results));
+}

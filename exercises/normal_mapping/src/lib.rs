@@ -1,12 +1,12 @@
 //! Lab `normal_mapping`: your tasks. Read `docs/labs/normal_mapping.md` first.
 //! Replace each `todo!()`; `labs grade normal_mapping` tells you how you are doing,
 //! `labs run normal_mapping` shows the result (and the reference, and their difference).
+//! Tasks 5b and 6 are GLSL, in `shaders/tasks.glsl` (the grader finds it there).
 
 #![allow(unused_variables)]
 
 use framework::glam::{Vec2, Vec3};
 use framework::labs::normal_mapping::Tasks;
-use std::path::PathBuf;
 
 pub struct Exercise;
 
@@ -47,10 +47,5 @@ impl Tasks for Exercise {
     /// Task 5a. Slide "Stockage": map `[-1,1] -> [0,1]`, then to 8 bits, rounded.
     fn encode_normal(&self, n: Vec3) -> [u8; 3] {
         todo!("task 5a, encode_normal")
-    }
-
-    /// Where your `tasks.glsl` is (tasks 5b and 6). Leave as is.
-    fn glsl_dir(&self) -> PathBuf {
-        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders"))
     }
 }

@@ -1,6 +1,7 @@
 //! Lab `planar_mirror`: your tasks. Read `docs/labs/planar_mirror.md` first.
 //! Replace each `todo!()`; `labs grade planar_mirror` tells you how you are doing,
 //! `labs run planar_mirror` shows the result (and the reference, and their difference).
+//! Task 3c is GLSL, in `shaders/tasks.glsl` (the grader finds it there).
 
 #![allow(unused_variables, unused_imports)]
 
@@ -9,7 +10,6 @@ use framework::glow::{self, HasContext};
 use framework::labs::planar_mirror::playground::StencilState;
 use framework::labs::planar_mirror::{Passes, Tasks};
 use framework::Context;
-use std::path::PathBuf;
 
 pub struct Exercise;
 
@@ -47,10 +47,5 @@ impl Tasks for Exercise {
     /// which the stencil counts the quads covering each pixel (see the handout).
     fn coverage_counter(&self) -> StencilState {
         todo!("task 4, coverage_counter")
-    }
-
-    /// Where your `tasks.glsl` is (task 3c). Leave as is.
-    fn glsl_dir(&self) -> PathBuf {
-        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders"))
     }
 }

@@ -4,13 +4,7 @@
 //! and their difference).
 
 use framework::labs::relief_mapping::Tasks;
-use std::path::PathBuf;
 
 pub struct Exercise;
 
-impl Tasks for Exercise {
-    /// Where your `tasks.glsl` is. Leave as is.
-    fn glsl_dir(&self) -> PathBuf {
-        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders"))
-    }
-}
+impl Tasks for Exercise {}

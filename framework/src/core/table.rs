@@ -14,7 +14,7 @@ use glow::HasContext;
 /// with the program bound: it may bind more textures, on units after the inputs'.
 pub fn table_probe(
     gl: &Context,
-    glsl_dir: std::path::PathBuf,
+    glsl_dir: &std::path::Path,
     frag: &str,
     task: &str,
     inputs: &[(&str, Vec<f32>)],
@@ -27,7 +27,7 @@ pub fn table_probe(
 /// tasks in `needs` (where `Some`): one file may hold tasks done and not yet done.
 pub fn table_probe_needing(
     gl: &Context,
-    glsl_dir: std::path::PathBuf,
+    glsl_dir: &std::path::Path,
     frag: &str,
     task: &str,
     needs: Option<&[&str]>,
@@ -41,7 +41,7 @@ pub fn table_probe_needing(
             (glow::FRAGMENT_SHADER, dir.join(frag)),
         ],
         defines: &[],
-        search: &[glsl_dir, dir.clone()],
+        search: &[glsl_dir.to_path_buf(), dir.clone()],
     };
     let prog = Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))?;
     let list = crate::core::preprocess::list_todos_of(&prog.todos, needs);

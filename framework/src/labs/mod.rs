@@ -1,77 +1,38 @@
 //! The labs: one per slide topic. Each lab's scaffold (scenes, passes, UI,
-//! grading) lives here once; the student's part is the lab's `Tasks` trait,
-//! implemented by `exercises/<lab>` and `solutions/<lab>`.
+//! grading) lives here once, as one implementation of [`crate::lab::Lab`]; the
+//! student's part is the lab's `Tasks` trait, implemented by `exercises/<lab>` and
+//! `solutions/<lab>`.
 
 pub mod normal_map_generation;
 pub mod normal_mapping;
 pub mod planar_mirror;
 pub mod relief_mapping;
 
-/// A lab as the CLI lists it.
-#[derive(Debug, Clone, Copy)]
-pub struct LabInfo {
-    pub name: &'static str,
-    pub title: &'static str,
-    /// The slides it follows, by their titles in `course/slides.md`.
-    pub slides: &'static str,
-    pub implemented: bool,
-}
+use crate::lab::Info;
 
-/// Every lab of the course, in the order of the slides.
-pub const ALL: [LabInfo; 8] = [
-    LabInfo {
-        name: "normal_mapping",
-        title: "Normal mapping and tangent frames",
-        slides: "Normal mapping … Utilisation du repère tangent",
-        implemented: true,
-    },
-    LabInfo {
-        name: "normal_map_generation",
-        title: "Normal maps from a height image and from a mesh",
-        slides: "Calcul d'une carte de normales",
-        implemented: true,
-    },
-    LabInfo {
-        name: "relief_mapping",
-        title: "Bump, parallax and displacement mapping",
-        slides: "Bump vs. Normal Map",
-        implemented: true,
-    },
-    LabInfo {
-        name: "planar_mirror",
-        title: "Planar mirrors: stencil buffer and clip planes",
-        slides: "Réflexions planaires … Plans de clipping",
-        implemented: true,
-    },
-    LabInfo {
+/// The labs of the course not implemented yet, in the order of the slides.
+pub const PLANNED: [Info; 4] = [
+    Info {
         name: "environment_mapping",
         title: "Sphere and cube environment maps",
         slides: "Environment Mapping … Cube mapping en pratique",
-        implemented: false,
     },
-    LabInfo {
+    Info {
         name: "dynamic_reflections",
         title: "Dynamic reflections through framebuffer objects",
         slides: "Réflexions dynamiques … FBO",
-        implemented: false,
     },
-    LabInfo {
+    Info {
         name: "refraction",
         title: "Refraction through one and two interfaces",
         slides: "Réfraction, Réfractions multiples",
-        implemented: false,
     },
-    LabInfo {
+    Info {
         name: "glossy_reflections",
         title: "Glossy reflections from prefiltered environment maps",
         slides: "Réflexions / réfractions glossy",
-        implemented: false,
     },
 ];
-
-pub fn find(name: &str) -> Option<&'static LabInfo> {
-    ALL.iter().find(|l| l.name == name)
-}
 
 /// Runs `f`, turning a panic into a [`crate::grading::Failure`]: `todo!()` becomes
 /// "not implemented", any other panic keeps its message and location. Safe to

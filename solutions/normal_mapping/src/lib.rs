@@ -3,7 +3,6 @@
 
 use framework::glam::{Vec2, Vec3};
 use framework::labs::normal_mapping::Tasks;
-use std::path::PathBuf;
 
 pub struct Solution;
 
@@ -65,9 +64,5 @@ impl Tasks for Solution {
             .clamp(Vec3::ZERO, Vec3::splat(255.0))
             .to_array()
             .map(|c| c as u8)
-    }
-
-    fn glsl_dir(&self) -> PathBuf {
-        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders"))
     }
 }

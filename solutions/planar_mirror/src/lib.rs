@@ -6,7 +6,6 @@ use framework::glow::{self, HasContext};
 use framework::labs::planar_mirror::playground::StencilState;
 use framework::labs::planar_mirror::{Passes, Tasks};
 use framework::Context;
-use std::path::PathBuf;
 
 pub struct Solution;
 
@@ -92,9 +91,5 @@ impl Tasks for Solution {
             // 255 where INCR_WRAP would start again from 0.
             ops: (glow::KEEP, glow::INCR, glow::INCR),
         }
-    }
-
-    fn glsl_dir(&self) -> PathBuf {
-        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders"))
     }
 }

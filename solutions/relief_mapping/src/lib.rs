@@ -2,12 +2,7 @@
 //! `shaders/tasks.glsl`.
 
 use framework::labs::relief_mapping::Tasks;
-use std::path::PathBuf;
 
 pub struct Solution;
 
-impl Tasks for Solution {
-    fn glsl_dir(&self) -> PathBuf {
-        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders"))
-    }
-}
+impl Tasks for Solution {}

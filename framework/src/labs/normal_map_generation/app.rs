@@ -2,10 +2,14 @@
 //! reference, side by side (keys E, R, D). The panel picks the source (a height
 //! image, or a mesh pair to bake), the task's settings, and what to show.
 
-use super::{bake, height, meshes, probes, Border, Convention, HeightParams, Kernel, Tasks};
+use super::{
+    bake, height, meshes, probes, Border, Convention, HeightParams, Kernel, NormalMapGeneration,
+    Tasks,
+};
 use crate::camera::OrbitCamera;
 use crate::compare_view::CompareView;
 use crate::core::{ColorSpace, GpuMesh, Program, Texture2d};
+use crate::lab::Side;
 use crate::labs::normal_mapping as nm;
 use crate::window::WindowApp;
 use crate::{Context, Result};
@@ -39,10 +43,10 @@ struct Meshes {
     mapped: Program,
 }
 
-struct App {
-    side: &'static dyn Tasks,
-    solution: &'static dyn Tasks,
-    frames: &'static dyn nm::Tasks,
+struct App<'a> {
+    /// The side shown and the reference.
+    sides: [&'a dyn Tasks; 2],
+    frames: &'a dyn nm::Tasks,
     source: usize,
     show: usize,
     params: HeightParams,
@@ -58,15 +62,10 @@ struct App {
     dirty: bool,
 }
 
-pub fn run(
-    side: &'static dyn Tasks,
-    solution: &'static dyn Tasks,
-    frames: &'static dyn nm::Tasks,
-) -> Result<()> {
+pub fn run(lab: &NormalMapGeneration, side: Side) -> Result<()> {
     crate::window::run(Box::new(App {
-        side,
-        solution,
-        frames,
+        sides: [side, Side::Solution].map(|s| lab.tasks.of(s)),
+        frames: lab.frames,
         source: 0,
         show: 0,
         params: HeightParams::default(),
@@ -87,7 +86,7 @@ fn texture(gl: &Context, img: &image::RgbaImage) -> Option<Texture2d> {
     Texture2d::from_rgba8(gl, img, ColorSpace::Linear).ok()
 }
 
-impl App {
+impl App<'_> {
     fn pair(&self) -> Option<&'static str> {
         [None, None, Some("bumpy_sphere"), Some("bunny")][self.source]
     }
@@ -97,7 +96,7 @@ impl App {
         self.notes.clear();
         self.meshes = None;
         let threads = crate::labs::threads();
-        let sides = [(self.side, "exercise"), (self.solution, "reference")];
+        let sides = [(self.sides[0], "exercise"), (self.sides[1], "reference")];
         let Some(pair) = self.pair() else {
             let field = if self.source == 0 {
                 match height::load(&crate::assets::asset("textures/brick.png")) {
@@ -157,8 +156,8 @@ impl App {
                 }
             };
         }
-        let programs = nm::render::mesh_program(gl, self.frames, 0)
-            .and_then(|a| Ok((a, nm::render::mesh_program(gl, self.frames, 1)?)));
+        let programs = nm::render::mesh_program(gl, &super::frames_glsl(), 0)
+            .and_then(|a| Ok((a, nm::render::mesh_program(gl, &super::frames_glsl(), 1)?)));
         self.meshes = match (GpuMesh::new(gl, &low), GpuMesh::new(gl, &p.high), programs) {
             (Ok(low), Ok(high), Ok((plain, mapped))) => Some(Meshes {
                 low,
@@ -194,7 +193,7 @@ fn combo<T: PartialEq + Copy>(
     before != *value
 }
 
-impl WindowApp for App {
+impl WindowApp for App<'_> {
     fn title(&self) -> String {
         "normal_map_generation".into()
     }

@@ -4,7 +4,7 @@
 //! per second, and its error against the analytic normals as the high-poly is
 //! refined: time against error.
 
-use super::{bake, grade, height, meshes, probes, HeightField, HeightParams, Tasks};
+use super::{bake, height, meshes, probes, truth, HeightField, HeightParams, Tasks};
 use crate::cpu::Bvh;
 use crate::labs::normal_mapping as nm;
 use crate::plot::{Plot, Series, PALETTE};
@@ -201,7 +201,7 @@ fn bake_row(
     progress.finish();
     let obj: Vec<f32> = b.object.iter().flat_map(|v| v.to_array()).collect();
     let (mean, p99, _) =
-        grade::summary(grade::angles(&grade::truth(&b.rays, 0.1), &obj, &b.covered));
+        truth::summary(truth::angles(&truth::truth(&b.rays, 0.1), &obj, &b.covered));
     Ok(BakeRow {
         high_triangles: high.indices.len(),
         map,

@@ -2,9 +2,10 @@
 //! wherever one exists, with an independent expectation (a formula computed here,
 //! the analytic surface, the high-poly's own picture).
 
-use super::{meshes, probes, Border, Convention, Kernel};
-use crate::grading::{compare_vectors, grade_with, Failure, Outcome, TestResult, Verdict};
-use glam::{DVec3, Vec2, Vec3, Vec4};
+use super::truth::{angles, summary};
+use super::{probes, Border, Convention, Kernel};
+use crate::grading::{compare_vectors, Finding, Outcome};
+use glam::{Vec2, Vec3, Vec4};
 use std::path::Path;
 
 /// Angular error bounds of the bumpy-sphere bake against the analytic normals, in
@@ -30,85 +31,29 @@ pub const BAKE_P99_MAX_DEG: f64 = 0.2;
 /// (`nmg_high_poly_image_bound_separates_wrong_frames`).
 pub const HIGH_POLY_FLIP_MEAN_MAX: f32 = 0.06;
 
-/// The dotted test name and weight of each probe.
-pub fn tests_of(probe: &str) -> Vec<(String, f64)> {
-    let one = |n: &str, w: f64| vec![(format!("normal_map_generation.{n}"), w)];
-    match probe {
-        "height_at" => one("height.border", 1.0),
-        "gradient.central" => one("height.gradient.central", 2.0),
-        "gradient.sobel" => one("height.gradient.sobel", 2.0),
-        "tangent_normal" => one("height.tangent_normal", 1.0),
-        "normal_map.waves" => one("height.normal_map.waves", 1.0),
-        "normal_map.brick" => one("height.normal_map.brick", 1.0),
-        "rasterize_uv" => one("bake.rasterize_uv", 2.0),
-        "cast" => one("bake.cast", 2.0),
-        "hit_normal" => one("bake.hit_normal", 1.0),
-        "to_tangent_space" => one("bake.to_tangent_space", 1.0),
-        "dilate" => one("bake.dilate", 2.0),
-        "render.bumpy_sphere" => [
-            ("bake.render.against_solution", 1.0),
-            ("bake.render.against_high_poly", 1.0),
-        ]
-        .map(|(n, w)| (format!("normal_map_generation.{n}"), w))
-        .to_vec(),
-        p => match p.split_once('.') {
-            Some(("bake", pair)) => one(&format!("bake.end_to_end.{pair}"), 2.0),
-            _ => vec![],
-        },
-    }
-}
-
-/// Grades one probe; `out`: where the pictures of image tests go.
-pub fn grade(
-    probe: &str,
-    reference: Result<&Outcome, &Failure>,
-    student: Result<&Outcome, &Failure>,
-    out: &Path,
-) -> Vec<TestResult> {
-    grade_with(&tests_of(probe), reference, student, |r, s| match probe {
-        "height_at" => vec![height_at(s)],
-        "gradient.central" => vec![gradient(r, s, Kernel::Central)],
-        "gradient.sobel" => vec![gradient(r, s, Kernel::Sobel)],
-        "tangent_normal" => vec![tangent_normal(s)],
-        "normal_map.waves" => vec![normal_map_waves(s)],
-        "normal_map.brick" => vec![with_values(
-            crate::grading::image_test(
-                "normal_map_brick",
-                r,
-                s,
-                out,
-                crate::grading::SOLUTION_FLIP_MAX,
-            ),
-            compare_vectors(
-                r.get("normals"),
-                s.get("normals"),
-                3,
-                1e-4,
-                "normals of brick.png",
-            ),
-        )],
-        "rasterize_uv" => vec![rasterize_uv(r, s)],
-        "cast" => vec![cast(r, s)],
-        "hit_normal" => vec![hit_normal(s)],
-        "to_tangent_space" => vec![to_tangent_space(s)],
-        "dilate" => vec![dilate(r, s)],
-        "render.bumpy_sphere" => vec![
-            crate::grading::image_test(
-                "render_bumpy_sphere",
-                r,
-                s,
-                out,
-                crate::grading::SOLUTION_FLIP_MAX,
-            ),
-            against_high_poly(r, s, out),
-        ],
-        p => vec![bake(p, r, s, out)],
-    })
+/// The brick map: the values against the solution's decide, the picture shows.
+pub fn normal_map_brick(r: &Outcome, s: &Outcome, out: &Path) -> Finding {
+    with_values(
+        crate::grading::image_test(
+            "normal_map_brick",
+            r,
+            s,
+            out,
+            crate::grading::SOLUTION_FLIP_MAX,
+        ),
+        compare_vectors(
+            r.get("normals"),
+            s.get("normals"),
+            3,
+            1e-4,
+            "normals of brick.png",
+        ),
+    )
 }
 
 /// An image test that also needs the values to agree: the values decide, the
 /// pictures show.
-fn with_values(image: Verdict, (ok, msg): (bool, String)) -> Verdict {
+fn with_values(image: Finding, (ok, msg): (bool, String)) -> Finding {
     (image.0 && ok, format!("{msg}; {}", image.1), image.2)
 }
 
@@ -116,7 +61,7 @@ fn v3(c: &[f32]) -> Vec3 {
     Vec3::new(c[0], c[1], c[2])
 }
 
-fn length_check(got: &[f32], want: usize, what: &str) -> Option<Verdict> {
+fn length_check(got: &[f32], want: usize, what: &str) -> Option<Finding> {
     if got.len() != want {
         return Some((
             false,
@@ -130,7 +75,7 @@ fn length_check(got: &[f32], want: usize, what: &str) -> Option<Verdict> {
     None
 }
 
-fn height_at(s: &Outcome) -> Verdict {
+pub fn height_at(s: &Outcome) -> Finding {
     let f = probes::random_field(7, 5, 20);
     let cases = probes::height_at_cases();
     let got = s.get("heights");
@@ -161,7 +106,7 @@ fn height_at(s: &Outcome) -> Verdict {
 
 /// Against the exact discrete formula on the wave field (wrapping), and against
 /// the solution everywhere (the noise field, the clamped borders).
-fn gradient(r: &Outcome, s: &Outcome, kernel: Kernel) -> Verdict {
+pub fn gradient(r: &Outcome, s: &Outcome, kernel: Kernel) -> Finding {
     let got = s.get("gradients");
     let fields = probes::gradient_fields();
     let total: usize = fields.iter().map(|f| f.width * f.height * 2 * 2).sum();
@@ -225,7 +170,7 @@ fn expected_normal(g: Vec2, strength: f32, c: Convention) -> Vec3 {
     }
 }
 
-fn tangent_normal(s: &Outcome) -> Verdict {
+pub fn tangent_normal(s: &Outcome) -> Finding {
     let cases = probes::tangent_normal_cases();
     let got = s.get("normals");
     if let Some(v) = length_check(got, cases.len() * 3, "tangent_normal") {
@@ -263,7 +208,7 @@ fn tangent_normal(s: &Outcome) -> Verdict {
     (false, format!("{msg}{hint}"), None)
 }
 
-fn normal_map_waves(s: &Outcome) -> Verdict {
+pub fn normal_map_waves(s: &Outcome) -> Finding {
     let w = probes::waves();
     let params = probes::map_params();
     let got = s.get("normals");
@@ -318,7 +263,7 @@ fn raster_lists(v: &[f32]) -> Option<Vec<Vec<(u32, u32, Vec3)>>> {
     Some(out)
 }
 
-fn rasterize_uv(r: &Outcome, s: &Outcome) -> Verdict {
+pub fn rasterize_uv(r: &Outcome, s: &Outcome) -> Finding {
     let (Some(want), Some(got)) = (raster_lists(r.get("texels")), raster_lists(s.get("texels")))
     else {
         return (
@@ -367,7 +312,7 @@ fn rasterize_uv(r: &Outcome, s: &Outcome) -> Verdict {
     )
 }
 
-fn cast(r: &Outcome, s: &Outcome) -> Verdict {
+pub fn cast(r: &Outcome, s: &Outcome) -> Finding {
     let (want, got) = (r.get("hits"), s.get("hits"));
     if let Some(v) = length_check(got, want.len(), "cast") {
         return v;
@@ -405,7 +350,7 @@ fn cast(r: &Outcome, s: &Outcome) -> Verdict {
     )
 }
 
-fn hit_normal(s: &Outcome) -> Verdict {
+pub fn hit_normal(s: &Outcome) -> Finding {
     let m = probes::ray_mesh();
     let hits = probes::hit_normal_cases(&m);
     let want: Vec<f32> = hits
@@ -428,7 +373,7 @@ fn hit_normal(s: &Outcome) -> Verdict {
     (ok, msg, None)
 }
 
-fn to_tangent_space(s: &Outcome) -> Verdict {
+pub fn to_tangent_space(s: &Outcome) -> Finding {
     let expect = |renormalise: bool, use_m: bool| -> Vec<f32> {
         probes::tangent_space_cases()
             .iter()
@@ -461,7 +406,7 @@ fn to_tangent_space(s: &Outcome) -> Verdict {
     (false, format!("{msg}{hint}"), None)
 }
 
-fn dilate(r: &Outcome, s: &Outcome) -> Verdict {
+pub fn dilate(r: &Outcome, s: &Outcome) -> Finding {
     let (map0, cov0, w) = probes::dilate_case();
     let (map, cov) = (s.get("map"), s.get("covered"));
     if let Some(v) = length_check(map, map0.len() * 3, "dilated map").or(length_check(
@@ -496,42 +441,7 @@ fn dilate(r: &Outcome, s: &Outcome) -> Verdict {
     )
 }
 
-/// Angles in degrees between unit vectors `a[i]` and `b[i]`, where `keep[i]`.
-pub fn angles(a: &[f32], b: &[f32], keep: &[bool]) -> Vec<f64> {
-    a.chunks(3)
-        .zip(b.chunks(3))
-        .zip(keep)
-        .filter(|(_, &k)| k)
-        .map(|((x, y), _)| {
-            let (x, y) = (v3(x).as_dvec3(), v3(y).as_dvec3());
-            let c = x
-                .normalize_or_zero()
-                .dot(y.normalize_or_zero())
-                .clamp(-1.0, 1.0);
-            if x.length() == 0.0 || !c.is_finite() {
-                180.0
-            } else {
-                c.acos().to_degrees()
-            }
-        })
-        .collect()
-}
-
-/// Mean, 99th percentile and maximum.
-pub fn summary(mut v: Vec<f64>) -> (f64, f64, f64) {
-    if v.is_empty() {
-        return (0.0, 0.0, 0.0);
-    }
-    v.sort_by(f64::total_cmp);
-    let mean = v.iter().sum::<f64>() / v.len() as f64;
-    (
-        mean,
-        v[((v.len() - 1) as f64 * 0.99).round() as usize],
-        v[v.len() - 1],
-    )
-}
-
-fn bake(probe: &str, r: &Outcome, s: &Outcome, out: &Path) -> Verdict {
+pub fn bake(pair: &str, r: &Outcome, s: &Outcome, out: &Path) -> Finding {
     let covered: Vec<bool> = r.get("covered").iter().map(|&c| c > 0.5).collect();
     let n = covered.len();
     for key in ["object", "tangent"] {
@@ -545,7 +455,7 @@ fn bake(probe: &str, r: &Outcome, s: &Outcome, out: &Path) -> Verdict {
         .zip(s.images.get("image"))
         .map(|(a, b)| {
             let (_, heat) = crate::compare::flip(a, b);
-            crate::grading::save_pictures(&probe.replace('.', "_"), a, b, &heat, out)
+            crate::grading::save_pictures(&format!("bake_{pair}"), a, b, &heat, out)
         });
     let (om, op, _) = summary(angles(r.get("object"), s.get("object"), &covered));
     let (tm, tp, _) = summary(angles(r.get("tangent"), s.get("tangent"), &covered));
@@ -567,24 +477,8 @@ fn bake(probe: &str, r: &Outcome, s: &Outcome, out: &Path) -> Verdict {
     (ok, msg, pictures)
 }
 
-/// The true normal of the bumpy sphere along each texel's ray, for the reference's
-/// record (`rays`: origin and unit direction per texel, `Vec3::ZERO` where uncovered).
-pub fn truth(rays: &[(Vec3, Vec3)], reach: f64) -> Vec<f32> {
-    let s = meshes::BumpySphere::default();
-    rays.iter()
-        .flat_map(|&(p, n)| {
-            if n == Vec3::ZERO {
-                return [0.0; 3];
-            }
-            s.hit(p, n, reach)
-                .map(|q: DVec3| s.normal(q).as_vec3().to_array())
-                .unwrap_or([0.0; 3])
-        })
-        .collect()
-}
-
 /// The baked low-poly against the high-poly itself: FLIP over the pixels both cover.
-fn against_high_poly(r: &Outcome, s: &Outcome, out: &Path) -> Verdict {
+pub fn against_high_poly(r: &Outcome, s: &Outcome, out: &Path) -> Finding {
     let (Some(high), Some(got)) = (r.images.get("high"), s.images.get("image")) else {
         return (false, "no image was rendered".into(), None);
     };
@@ -600,32 +494,6 @@ fn against_high_poly(r: &Outcome, s: &Outcome, out: &Path) -> Verdict {
             stats.mean, stats.p99
         ),
         Some(pictures),
-    )
-}
-
-/// Every probe of `side` and of `solution`, run and graded in this process: for
-/// the project's own tests. `frames`: the normal_mapping lab's tangents.
-pub fn grade_in_process(
-    gl: &crate::Context,
-    side: &dyn super::Tasks,
-    solution: &dyn super::Tasks,
-    frames: &dyn crate::labs::normal_mapping::Tasks,
-    work: &Path,
-) -> Vec<TestResult> {
-    crate::grading::grade_in_process(
-        &probes::names(),
-        work,
-        |probe, student, dir| {
-            let gl = probes::needs_gl(probe).then_some(gl);
-            probes::run(
-                probe,
-                if student { side } else { solution },
-                frames,
-                gl,
-                dir,
-            )
-        },
-        grade,
     )
 }
 

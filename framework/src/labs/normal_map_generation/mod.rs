@@ -13,9 +13,12 @@ pub mod height;
 pub mod meshes;
 pub mod probes;
 pub mod render;
+pub mod truth;
 
 use crate::cpu::{Bvh, Hit};
 use crate::geometry::MeshData;
+use crate::lab::{Info, Lab, Probe, Side, Sides};
+use crate::labs::normal_mapping as nm;
 use glam::{Vec2, Vec3, Vec4};
 use std::ops::Range;
 
@@ -136,4 +139,55 @@ pub trait Tasks: Sync {
     /// map) takes their mean, normalised, and becomes covered. A round reads only
     /// what the previous rounds left.
     fn dilate(&self, map: &mut [Vec3], covered: &mut [bool], width: usize, passes: u32);
+}
+
+pub const INFO: Info = Info {
+    name: "normal_map_generation",
+    title: "Normal maps from a height image and from a mesh",
+    slides: "Calcul d'une carte de normales",
+};
+
+/// The lab, on both sides' tasks, with the normal_mapping lab's tangent frames
+/// (its solution's, handed in) for the low-poly meshes.
+pub struct NormalMapGeneration<'a> {
+    pub tasks: Sides<'a, dyn Tasks + 'a>,
+    pub frames: &'a dyn nm::Tasks,
+}
+
+/// The GLSL of the frames' side: the normal_mapping solution's `tasks.glsl`
+/// (`decode_normal`, `shading_normal`), which draws the baked maps.
+pub fn frames_glsl() -> std::path::PathBuf {
+    crate::lab::glsl_dir(nm::INFO.name, Side::Solution)
+}
+
+impl Lab for NormalMapGeneration<'_> {
+    fn info(&self) -> Info {
+        INFO
+    }
+
+    fn scenes(&self) -> Vec<&'static str> {
+        render::SCENES.to_vec()
+    }
+
+    fn render(
+        &self,
+        gl: &crate::Context,
+        side: Side,
+        scene: &str,
+        size: (u32, u32),
+    ) -> Result<(image::RgbaImage, Vec<String>), String> {
+        render::scene(gl, self.tasks.of(side), self.frames, scene, size)
+    }
+
+    fn probes(&self) -> Vec<Probe<'_>> {
+        probes::all(self)
+    }
+
+    fn bench(&self, out: &std::path::Path) -> Result<(), String> {
+        bench::run(self.tasks.solution, self.frames, out).map_err(|e| e.0)
+    }
+
+    fn window(&self, side: Side) -> Result<(), String> {
+        app::run(self, side).map_err(|e| e.0)
+    }
 }

@@ -2,46 +2,18 @@
 //! process; [`super::grade`] compares the records.
 
 use super::height::{self, Waves};
-use super::{bake, meshes, Border, Convention, HeightField, HeightParams, Kernel, Tasks};
+use super::{bake, grade, meshes, Border, Convention, HeightField, HeightParams, Kernel};
+use super::{NormalMapGeneration, Tasks};
 use crate::cpu::{Bvh, Hit};
 use crate::grading::{Failure, Record};
+use crate::lab::{Probe, Run, Verdict};
 use crate::labs::catch;
 use crate::labs::normal_mapping as nm;
 use crate::rng::Rng;
-use crate::Context;
 use glam::{Vec2, Vec3, Vec4};
-use std::path::Path;
 
 pub const BORDERS: [Border; 2] = [Border::Wrap, Border::Clamp];
 pub const KERNELS: [Kernel; 2] = [Kernel::Central, Kernel::Sobel];
-
-/// Every probe of the lab, in grading order.
-pub fn names() -> Vec<String> {
-    let mut v: Vec<String> = [
-        "height_at",
-        "gradient.central",
-        "gradient.sobel",
-        "tangent_normal",
-        "normal_map.waves",
-        "normal_map.brick",
-        "rasterize_uv",
-        "cast",
-        "hit_normal",
-        "to_tangent_space",
-        "dilate",
-    ]
-    .map(String::from)
-    .to_vec();
-    for p in meshes::PAIRS {
-        v.push(format!("bake.{p}"));
-    }
-    v.push("render.bumpy_sphere".into());
-    v
-}
-
-pub fn needs_gl(probe: &str) -> bool {
-    probe.starts_with("render.")
-}
 
 /// A small field of random heights, odd sizes so that wrap and clamp differ everywhere.
 pub fn random_field(w: usize, h: usize, seed: u64) -> HeightField {
@@ -263,19 +235,16 @@ fn hit_record(h: Option<Hit>) -> [f32; 4] {
     }
 }
 
-/// Runs `probe` with `side`'s tasks; `frames` builds the low-poly tangents.
-/// Images are written into `dir`.
-pub fn run(
-    probe: &str,
-    side: &dyn Tasks,
-    frames: &dyn nm::Tasks,
-    gl: Option<&Context>,
-    dir: &Path,
-) -> Result<Record, Failure> {
-    let mut r = Record::on(gl);
-    match probe {
-        "height_at" => {
-            let f = random_field(7, 5, 20);
+/// Every probe of the lab, in grading order.
+pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
+    let (tasks, frames) = (&lab.tasks, lab.frames);
+    let test = |n: &str, points: f64| (format!("normal_map_generation.{n}"), points);
+    let mut v = vec![Probe::single(
+        "height_at",
+        false,
+        test("height.border", 1.0),
+        |r| {
+            let (side, f) = (tasks.of(r.side), random_field(7, 5, 20));
             let out = catch(|| {
                 BORDERS
                     .iter()
@@ -283,142 +252,257 @@ pub fn run(
                     .map(|(x, y, b)| side.height_at(&f, x, y, b))
                     .collect()
             })?;
-            r.put("heights", out);
-        }
-        "gradient.central" | "gradient.sobel" => {
-            let kernel = if probe.ends_with("central") {
-                Kernel::Central
-            } else {
-                Kernel::Sobel
-            };
-            let out = catch(|| {
-                let mut v = vec![];
-                for f in gradient_fields() {
-                    for border in BORDERS {
-                        for y in 0..f.height {
-                            for x in 0..f.width {
-                                v.extend(side.gradient(&f, x, y, kernel, border).to_array());
+            record(r, "heights", out)
+        },
+        |c| grade::height_at(c.student),
+    )];
+    for (kernel, name) in KERNELS.into_iter().zip(["central", "sobel"]) {
+        v.push(Probe::single(
+            format!("gradient.{name}"),
+            false,
+            test(&format!("height.gradient.{name}"), 2.0),
+            move |r| {
+                let side = tasks.of(r.side);
+                let out = catch(|| {
+                    let mut v = vec![];
+                    for f in gradient_fields() {
+                        for border in BORDERS {
+                            for y in 0..f.height {
+                                for x in 0..f.width {
+                                    v.extend(side.gradient(&f, x, y, kernel, border).to_array());
+                                }
                             }
                         }
                     }
-                }
-                v
-            })?;
-            r.put("gradients", out);
-        }
-        "tangent_normal" => {
-            let out = catch(|| {
-                flat3(
-                    tangent_normal_cases()
-                        .into_iter()
-                        .map(|(g, s, c)| side.tangent_normal(g, s, c)),
-                )
-            })?;
-            r.put("normals", out);
-        }
-        "normal_map.waves" => {
-            let f = waves().field();
-            let mut v = vec![];
-            for p in map_params() {
-                v.extend(flat3(height::normal_map(side, &f, &p, 2)?));
-            }
-            r.put("normals", v);
-        }
-        "normal_map.brick" => {
-            let loaded = height::load(&crate::assets::asset("textures/brick.png"))
-                .map_err(|e| Failure::Error(e.0))?;
-            let f = &loaded.field;
-            let n = height::normal_map(side, f, &HeightParams::default(), 2)?;
-            let img = height::to_rgba8(&n, f.width, f.height);
-            r.put_image(dir, "image", image::imageops::flip_vertical(&img))?;
-            r.put("normals", flat3(n));
-        }
-        "rasterize_uv" => {
-            let (w, h) = RASTER_SIZE;
-            let out = catch(|| {
+                    v
+                })?;
+                record(r, "gradients", out)
+            },
+            move |c| grade::gradient(c.reference, c.student, kernel),
+        ));
+    }
+    v.extend([
+        Probe::single(
+            "tangent_normal",
+            false,
+            test("height.tangent_normal", 1.0),
+            |r| {
+                let side = tasks.of(r.side);
+                let out = catch(|| {
+                    flat3(
+                        tangent_normal_cases()
+                            .into_iter()
+                            .map(|(g, s, c)| side.tangent_normal(g, s, c)),
+                    )
+                })?;
+                record(r, "normals", out)
+            },
+            |c| grade::tangent_normal(c.student),
+        ),
+        Probe::single(
+            "normal_map.waves",
+            false,
+            test("height.normal_map.waves", 1.0),
+            |r| {
+                let f = waves().field();
                 let mut v = vec![];
-                for uv in raster_cases() {
-                    let mut texels = side.rasterize_uv(uv, w, h);
-                    texels.sort_by_key(|t| (t.1, t.0));
-                    v.push(texels.len() as f32);
-                    for (x, y, wt) in texels {
-                        v.extend([x as f32, y as f32, wt.x, wt.y, wt.z]);
-                    }
+                for p in map_params() {
+                    v.extend(flat3(height::normal_map(tasks.of(r.side), &f, &p, 2)?));
                 }
-                v
-            })?;
-            r.put("texels", out);
-        }
-        "cast" => {
-            let m = ray_mesh();
-            let out = catch(|| {
-                cast_cases()
-                    .into_iter()
-                    .flat_map(|(p, n, cage)| hit_record(side.cast(&m.bvh, p, n, cage)))
-                    .collect()
-            })?;
-            r.put("hits", out);
-        }
-        "hit_normal" => {
-            let m = ray_mesh();
-            let hits = hit_normal_cases(&m);
-            let out = catch(|| flat3(hits.iter().map(|h| side.hit_normal(&m.mesh, h))))?;
-            r.put("normals", out);
-        }
-        "to_tangent_space" => {
-            let out = catch(|| {
-                flat3(
-                    tangent_space_cases()
+                record(r, "normals", v)
+            },
+            |c| grade::normal_map_waves(c.student),
+        ),
+        Probe::single(
+            "normal_map.brick",
+            false,
+            test("height.normal_map.brick", 1.0),
+            |r| {
+                let loaded = height::load(&crate::assets::asset("textures/brick.png"))
+                    .map_err(|e| Failure::Error(e.0))?;
+                let f = &loaded.field;
+                let n = height::normal_map(tasks.of(r.side), f, &HeightParams::default(), 2)?;
+                let img = height::to_rgba8(&n, f.width, f.height);
+                let mut rec = r.record();
+                rec.put_image(r.dir, "image", image::imageops::flip_vertical(&img))?;
+                rec.put("normals", flat3(n));
+                Ok(rec)
+            },
+            |c| grade::normal_map_brick(c.reference, c.student, c.out),
+        ),
+        Probe::single(
+            "rasterize_uv",
+            false,
+            test("bake.rasterize_uv", 2.0),
+            |r| {
+                let (side, (w, h)) = (tasks.of(r.side), RASTER_SIZE);
+                let out = catch(|| {
+                    let mut v = vec![];
+                    for uv in raster_cases() {
+                        let mut texels = side.rasterize_uv(uv, w, h);
+                        texels.sort_by_key(|t| (t.1, t.0));
+                        v.push(texels.len() as f32);
+                        for (x, y, wt) in texels {
+                            v.extend([x as f32, y as f32, wt.x, wt.y, wt.z]);
+                        }
+                    }
+                    v
+                })?;
+                record(r, "texels", out)
+            },
+            |c| grade::rasterize_uv(c.reference, c.student),
+        ),
+        Probe::single(
+            "cast",
+            false,
+            test("bake.cast", 2.0),
+            |r| {
+                let (side, m) = (tasks.of(r.side), ray_mesh());
+                let out = catch(|| {
+                    cast_cases()
                         .into_iter()
-                        .map(|(o, n, t)| side.to_tangent_space(o, n, t)),
-                )
-            })?;
-            r.put("normals", out);
-        }
-        "dilate" => {
-            let (mut map, mut covered, w) = dilate_case();
-            catch(|| side.dilate(&mut map, &mut covered, w, DILATE_PASSES))?;
-            r.put("map", flat3(map));
-            r.put("covered", covered.iter().map(|&c| c as u8 as f32).collect());
-        }
-        "render.bumpy_sphere" => {
-            let gl = gl.ok_or_else(|| Failure::Error(format!("{probe} needs GL")))?;
-            let (baked, low) = bake_pair("bumpy_sphere", side, frames)?;
+                        .flat_map(|(p, n, cage)| hit_record(side.cast(&m.bvh, p, n, cage)))
+                        .collect()
+                })?;
+                record(r, "hits", out)
+            },
+            |c| grade::cast(c.reference, c.student),
+        ),
+        Probe::single(
+            "hit_normal",
+            false,
+            test("bake.hit_normal", 1.0),
+            |r| {
+                let (side, m) = (tasks.of(r.side), ray_mesh());
+                let hits = hit_normal_cases(&m);
+                let out = catch(|| flat3(hits.iter().map(|h| side.hit_normal(&m.mesh, h))))?;
+                record(r, "normals", out)
+            },
+            |c| grade::hit_normal(c.student),
+        ),
+        Probe::single(
+            "to_tangent_space",
+            false,
+            test("bake.to_tangent_space", 1.0),
+            |r| {
+                let side = tasks.of(r.side);
+                let out = catch(|| {
+                    flat3(
+                        tangent_space_cases()
+                            .into_iter()
+                            .map(|(o, n, t)| side.to_tangent_space(o, n, t)),
+                    )
+                })?;
+                record(r, "normals", out)
+            },
+            |c| grade::to_tangent_space(c.student),
+        ),
+        Probe::single(
+            "dilate",
+            false,
+            test("bake.dilate", 2.0),
+            |r| {
+                let (mut map, mut covered, w) = dilate_case();
+                catch(|| {
+                    tasks
+                        .of(r.side)
+                        .dilate(&mut map, &mut covered, w, DILATE_PASSES)
+                })?;
+                let mut rec = r.record();
+                rec.put("map", flat3(map));
+                rec.put("covered", covered.iter().map(|&c| c as u8 as f32).collect());
+                Ok(rec)
+            },
+            |c| grade::dilate(c.reference, c.student),
+        ),
+    ]);
+    for pair in meshes::PAIRS {
+        v.push(Probe::single(
+            format!("bake.{pair}"),
+            false,
+            test(&format!("bake.end_to_end.{pair}"), 2.0),
+            move |r| bake_probe(r, tasks.of(r.side), frames, pair),
+            move |c| grade::bake(pair, c.reference, c.student, c.out),
+        ));
+    }
+    let render_tests =
+        ["against_solution", "against_high_poly"].map(|t| test(&format!("bake.render.{t}"), 1.0));
+    let [solution_test, high_poly_test] = render_tests.clone().map(|t| t.0);
+    v.push(Probe::new(
+        "render.bumpy_sphere",
+        true,
+        render_tests.to_vec(),
+        move |r| {
+            let gl = r.gl()?;
+            let (baked, low) = bake_pair("bumpy_sphere", tasks.of(r.side), frames)?;
             let high = meshes::pair("bumpy_sphere")
                 .map_err(|e| Failure::Error(e.0))?
                 .high;
+            let mut rec = r.record();
             for (key, img) in [
-                ("image", super::render::baked(gl, frames, &low, &baked)?),
+                ("image", super::render::baked(gl, &low, &baked)?),
                 (
                     "high",
-                    super::render::render_mesh(gl, frames, &high, None, super::render::IMAGE_SIZE)?,
+                    super::render::render_mesh(gl, &high, None, super::render::IMAGE_SIZE)?,
                 ),
             ] {
-                r.put_image(dir, key, img)?;
+                rec.put_image(r.dir, key, img)?;
             }
-        }
-        _ => {
-            let Some(("bake", pair)) = probe.split_once('.') else {
-                return Err(Failure::Error(format!("no probe `{probe}`")));
-            };
-            let (baked, _) = bake_pair(pair, side, frames)?;
-            let img = height::to_rgba8(&baked.tangent, baked.width, baked.height);
-            r.put_image(dir, "image", image::imageops::flip_vertical(&img))?;
-            r.put("object", flat3(baked.object));
-            r.put("tangent", flat3(baked.tangent));
-            r.put(
-                "covered",
-                baked.covered.iter().map(|&c| c as u8 as f32).collect(),
-            );
-            if pair == "bumpy_sphere" {
-                let cage = meshes::pair(pair).map_err(|e| Failure::Error(e.0))?.cage;
-                r.put("truth", super::grade::truth(&baked.rays, cage as f64));
-            }
-            r.put("misses", vec![baked.misses as f32]);
-            r.put("overlaps", vec![baked.overlaps as f32]);
-        }
+            Ok(rec)
+        },
+        move |c| {
+            vec![
+                Verdict::of(
+                    solution_test.clone(),
+                    crate::grading::image_test(
+                        "render_bumpy_sphere",
+                        c.reference,
+                        c.student,
+                        c.out,
+                        crate::grading::SOLUTION_FLIP_MAX,
+                    ),
+                ),
+                Verdict::of(
+                    high_poly_test.clone(),
+                    grade::against_high_poly(c.reference, c.student, c.out),
+                ),
+            ]
+        },
+    ));
+    v
+}
+
+fn record(r: &Run, key: &str, values: Vec<f32>) -> Result<Record, Failure> {
+    let mut rec = r.record();
+    rec.put(key, values);
+    Ok(rec)
+}
+
+/// One pair baked end to end: the maps, their coverage, and on the bumpy sphere
+/// the analytic normals along the texels' rays.
+fn bake_probe(
+    r: &Run,
+    side: &dyn Tasks,
+    frames: &dyn nm::Tasks,
+    pair: &str,
+) -> Result<Record, Failure> {
+    let (baked, _) = bake_pair(pair, side, frames)?;
+    let mut rec = r.record();
+    let img = height::to_rgba8(&baked.tangent, baked.width, baked.height);
+    rec.put_image(r.dir, "image", image::imageops::flip_vertical(&img))?;
+    rec.put("object", flat3(baked.object));
+    rec.put("tangent", flat3(baked.tangent));
+    rec.put(
+        "covered",
+        baked.covered.iter().map(|&c| c as u8 as f32).collect(),
+    );
+    if pair == "bumpy_sphere" {
+        let cage = meshes::pair(pair).map_err(|e| Failure::Error(e.0))?.cage;
+        rec.put("truth", super::truth::truth(&baked.rays, cage as f64));
     }
-    Ok(r)
+    rec.put("misses", vec![baked.misses as f32]);
+    rec.put("overlaps", vec![baked.overlaps as f32]);
+    Ok(rec)
 }
 
 /// Bakes one of [`meshes::PAIRS`] at the probes' settings; also returns the low-poly.

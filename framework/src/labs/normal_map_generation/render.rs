@@ -30,14 +30,13 @@ pub fn light() -> Vec3 {
 /// as a game would sample it, so that an undilated margin shows.
 pub fn render_mesh(
     gl: &Context,
-    frames: &dyn nm::Tasks,
     mesh: &MeshData,
     map: Option<&image::RgbaImage>,
     (w, h): (u32, u32),
 ) -> Result<image::RgbaImage, Failure> {
     let e = |e: crate::Error| Failure::Error(e.0);
     let variant = if map.is_some() { 1 } else { 0 };
-    let prog = nm::render::mesh_program(gl, frames, variant)?;
+    let prog = nm::render::mesh_program(gl, &super::frames_glsl(), variant)?;
     let gpu = GpuMesh::new(gl, mesh).map_err(e)?;
     let texture = map
         .map(|m| Texture2d::from_rgba8(gl, m, ColorSpace::Linear))
@@ -71,14 +70,9 @@ pub fn render_mesh(
 }
 
 /// The low-poly `low` (with tangents) under its baked tangent-space map, 8-bit encoded.
-pub fn baked(
-    gl: &Context,
-    frames: &dyn nm::Tasks,
-    low: &MeshData,
-    baked: &Baked,
-) -> Result<image::RgbaImage, Failure> {
+pub fn baked(gl: &Context, low: &MeshData, baked: &Baked) -> Result<image::RgbaImage, Failure> {
     let map = height::to_rgba8(&baked.tangent, baked.width, baked.height);
-    render_mesh(gl, frames, low, Some(&map), IMAGE_SIZE)
+    render_mesh(gl, low, Some(&map), IMAGE_SIZE)
 }
 
 /// What `labs render normal_map_generation` draws, by name.
@@ -125,7 +119,7 @@ pub fn scene(
         .unwrap_or((name, ""));
     let p = super::meshes::pair(pair).map_err(|e| e.0)?;
     if what == "high" {
-        return render_mesh(gl, frames, &p.high, None, size)
+        return render_mesh(gl, &p.high, None, size)
             .map(|i| (i, notes))
             .map_err(|f| f.message());
     }
@@ -158,8 +152,8 @@ pub fn scene(
         return Ok((image::imageops::flip_vertical(&img), notes));
     }
     let img = match &map {
-        Some(m) => render_mesh(gl, frames, &low, Some(m), size),
-        None => render_mesh(gl, frames, &p.low, None, size),
+        Some(m) => render_mesh(gl, &low, Some(m), size),
+        None => render_mesh(gl, &p.low, None, size),
     };
     img.map(|i| (i, notes)).map_err(|f| f.message())
 }

@@ -3,15 +3,17 @@
 //! (keys E, R, D); it lists the tasks not done yet.
 
 use super::render::{self, Material, Prepared};
-use super::Tasks;
+use super::{NormalMapping, Tasks};
 use crate::camera::OrbitCamera;
 use crate::compare_view::CompareView;
+use crate::lab::{Lab, Side};
 use crate::window::WindowApp;
 use crate::{Context, Result};
+use std::path::PathBuf;
 
-struct App {
-    side: &'static dyn Tasks,
-    solution: &'static dyn Tasks,
+struct App<'a> {
+    /// The exercise's (or, with `--solution`, the solution's) side, then the reference.
+    sides: [(&'a dyn Tasks, PathBuf); 2],
     scene: usize,
     material: Material,
     view: CompareView,
@@ -31,11 +33,10 @@ const MATERIALS: [(Material, &str); 4] = [
     ),
 ];
 
-pub fn run(side: &'static dyn Tasks, solution: &'static dyn Tasks) -> Result<()> {
+pub fn run(lab: &NormalMapping, side: Side) -> Result<()> {
     let scene = render::scene(render::SCENES[0], None).expect("scene exists");
     crate::window::run(Box::new(App {
-        side,
-        solution,
+        sides: [side, Side::Solution].map(|s| (lab.0.of(s), lab.glsl(s))),
         scene: 0,
         material: Material::Bricks,
         view: CompareView::default(),
@@ -46,41 +47,42 @@ pub fn run(side: &'static dyn Tasks, solution: &'static dyn Tasks) -> Result<()>
     }))
 }
 
-impl App {
+impl App<'_> {
     fn prepare(&mut self, gl: &Context) {
         let Some(scene) = render::scene(render::SCENES[self.scene], Some(self.material)) else {
             return;
         };
         self.light = scene.light;
         self.notes.clear();
-        let prepare = |tasks: &dyn Tasks, notes: &mut Vec<String>, who: &str| match Prepared::new(
-            gl, tasks, &scene, false,
-        ) {
-            Ok(p) => {
-                notes.extend(p.notes.iter().map(|n| format!("{who}: {n}")));
-                notes.extend(p.todos.iter().map(|t| format!("{who}: not done yet: {t}")));
-                if p.fallback_vertices > 0 {
-                    notes.push(format!(
-                        "{who}: {} vertices given a fallback frame",
-                        p.fallback_vertices
-                    ));
+        let prepare =
+            |(tasks, glsl): &(&dyn Tasks, PathBuf), notes: &mut Vec<String>, who: &str| {
+                match Prepared::new(gl, *tasks, glsl, &scene, false) {
+                    Ok(p) => {
+                        notes.extend(p.notes.iter().map(|n| format!("{who}: {n}")));
+                        notes.extend(p.todos.iter().map(|t| format!("{who}: not done yet: {t}")));
+                        if p.fallback_vertices > 0 {
+                            notes.push(format!(
+                                "{who}: {} vertices given a fallback frame",
+                                p.fallback_vertices
+                            ));
+                        }
+                        Some(p)
+                    }
+                    Err(f) => {
+                        notes.push(format!("{who}: {}", f.message()));
+                        None
+                    }
                 }
-                Some(p)
-            }
-            Err(f) => {
-                notes.push(format!("{who}: {}", f.message()));
-                None
-            }
-        };
-        let a = prepare(self.side, &mut self.notes, "exercise");
-        let b = prepare(self.solution, &mut self.notes, "reference");
+            };
+        let a = prepare(&self.sides[0], &mut self.notes, "exercise");
+        let b = prepare(&self.sides[1], &mut self.notes, "reference");
         self.prepared = a.zip(b);
         let mut seen = std::collections::HashSet::new();
         self.notes.retain(|n| seen.insert(n.clone()));
     }
 }
 
-impl WindowApp for App {
+impl WindowApp for App<'_> {
     fn title(&self) -> String {
         "normal_mapping".into()
     }

@@ -81,13 +81,14 @@ pub fn tangent_rows(tasks: &dyn Tasks, runs: usize) -> Vec<TangentRow> {
 fn frame_time(
     gl: &crate::Context,
     tasks: &dyn Tasks,
+    glsl: &Path,
     scene: &render::Scene,
     size: (u32, u32),
     frames: usize,
 ) -> Result<f64> {
     use glow::HasContext;
     let prepared =
-        render::Prepared::new(gl, tasks, scene, true).map_err(|f| err!("{}", f.message()))?;
+        render::Prepared::new(gl, tasks, glsl, scene, true).map_err(|f| err!("{}", f.message()))?;
     let fb = crate::core::Framebuffer::new(gl, size.0, size.1, false)?;
     fb.bind();
     let aspect = size.0 as f32 / size.1 as f32;
@@ -99,7 +100,8 @@ fn frame_time(
     }))
 }
 
-pub fn run(tasks: &dyn Tasks, out: &Path) -> Result<()> {
+/// `labs bench normal_mapping` with `tasks` and the GLSL of `glsl`.
+pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
     let rows = tangent_rows(tasks, 7);
     let mut csv = String::from("mesh,triangles,method,seconds,triangles_per_second,angle_median_deg,angle_p99_deg,angle_max_deg,handedness_mismatch\n");
@@ -164,7 +166,7 @@ pub fn run(tasks: &dyn Tasks, out: &Path) -> Result<()> {
     let mut frame_rows = Vec::new();
     for material in [render::Material::Plain, render::Material::Bricks] {
         let scene = render::scene("sphere_plane", Some(material)).expect("scene exists");
-        let t = frame_time(&ctx, tasks, &scene, (1024, 1024), 15)?;
+        let t = frame_time(&ctx, tasks, glsl, &scene, (1024, 1024), 15)?;
         let _ = writeln!(gpu, "sphere_plane,{material:?},1024x1024,{:.3}", t * 1e3);
         frame_rows.push((material, t));
     }

@@ -2,81 +2,44 @@
 //! where an independent expectation exists (an invariant, an exact formula), with that too.
 
 use super::probes;
-use crate::grading::{compare_vectors, Failure, Outcome, Pictures, TestResult};
+use crate::grading::{compare_vectors, Finding, Outcome};
 use glam::{Vec2, Vec3};
-use std::path::Path;
 
-/// The dotted test name and weight of each probe.
-pub fn tests_of(probe: &str) -> Vec<(String, f64)> {
-    let one = |n: &str, w: f64| vec![(format!("normal_mapping.{n}"), w)];
-    match probe {
-        "per_face" => one("tangent.per_face", 2.0),
-        "per_vertex" => one("tangent.per_vertex", 1.0),
-        "gram_schmidt" => one("tangent.gram_schmidt", 2.0),
-        "handedness" => one("tangent.handedness", 1.0),
-        "bitangent" => one("tangent.bitangent", 1.0),
-        "encode" => one("storage.encode", 1.0),
-        "decode" => one("storage.decode", 1.0),
-        "shading_normal" => one("shading.normal", 2.0),
-        p => match p.split_once('.') {
-            Some(("fragment", s)) => one(&format!("shading.fragment.{s}"), 1.0),
-            Some(("end_to_end", s)) => one(&format!("scene.end_to_end.{s}"), 1.0),
-            _ => vec![],
-        },
-    }
+pub fn per_vertex(reference: &Outcome, student: &Outcome) -> Finding {
+    no_pictures(compare_vectors(
+        reference.get("sums"),
+        student.get("sums"),
+        6,
+        1e-4,
+        "summed (T, B) per vertex",
+    ))
 }
 
-/// Grades one probe. `student`: the exercise's record and its folder, or why there is none.
-/// `out`: where the pictures of image tests go.
-pub fn grade(
-    probe: &str,
-    reference: Result<&Outcome, &Failure>,
-    student: Result<&Outcome, &Failure>,
-    out: &Path,
-) -> Vec<TestResult> {
-    crate::grading::grade_with(
-        &tests_of(probe),
-        reference,
-        student,
-        |reference, student| {
-            vec![match probe {
-                "per_face" => per_face(reference, student),
-                "per_vertex" => no_pictures(compare_vectors(
-                    reference.get("sums"),
-                    student.get("sums"),
-                    6,
-                    1e-4,
-                    "summed (T, B) per vertex",
-                )),
-                "gram_schmidt" => gram_schmidt(reference, student),
-                "handedness" => no_pictures(compare_vectors(
-                    reference.get("m"),
-                    student.get("m"),
-                    1,
-                    0.0,
-                    "handedness m",
-                )),
-                "bitangent" => no_pictures(compare_vectors(
-                    reference.get("b"),
-                    student.get("b"),
-                    3,
-                    1e-5,
-                    "B' = m (N x T')",
-                )),
-                "encode" => encode(reference, student),
-                "decode" => decode(student),
-                "shading_normal" => shading_normal(student),
-                _ => image_test(probe, reference, student, out),
-            }]
-        },
-    )
+pub fn handedness(reference: &Outcome, student: &Outcome) -> Finding {
+    no_pictures(compare_vectors(
+        reference.get("m"),
+        student.get("m"),
+        1,
+        0.0,
+        "handedness m",
+    ))
 }
 
-fn no_pictures((p, m): (bool, String)) -> (bool, String, Option<Pictures>) {
+pub fn bitangent(reference: &Outcome, student: &Outcome) -> Finding {
+    no_pictures(compare_vectors(
+        reference.get("b"),
+        student.get("b"),
+        3,
+        1e-5,
+        "B' = m (N x T')",
+    ))
+}
+
+fn no_pictures((p, m): (bool, String)) -> Finding {
     (p, m, None)
 }
 
-fn per_face(reference: &Outcome, student: &Outcome) -> (bool, String, Option<Pictures>) {
+pub fn per_face(reference: &Outcome, student: &Outcome) -> Finding {
     let (want, got) = (reference.get("frames"), student.get("frames"));
     let (ok, msg) = compare_vectors(want, got, 7, 1e-4, "(T, B, defined) per triangle");
     if !ok {
@@ -108,7 +71,7 @@ fn per_face(reference: &Outcome, student: &Outcome) -> (bool, String, Option<Pic
     )
 }
 
-fn gram_schmidt(reference: &Outcome, student: &Outcome) -> (bool, String, Option<Pictures>) {
+pub fn gram_schmidt(reference: &Outcome, student: &Outcome) -> Finding {
     let got = student.get("frames");
     let cases = probes::gram_schmidt_cases();
     let bad = cases
@@ -135,7 +98,7 @@ fn gram_schmidt(reference: &Outcome, student: &Outcome) -> (bool, String, Option
     ))
 }
 
-fn encode(reference: &Outcome, student: &Outcome) -> (bool, String, Option<Pictures>) {
+pub fn encode(reference: &Outcome, student: &Outcome) -> Finding {
     let (want, got) = (reference.get("codes"), student.get("codes"));
     if want.len() != got.len() {
         return (
@@ -157,7 +120,7 @@ fn encode(reference: &Outcome, student: &Outcome) -> (bool, String, Option<Pictu
     }
 }
 
-fn decode(student: &Outcome) -> (bool, String, Option<Pictures>) {
+pub fn decode(student: &Outcome) -> Finding {
     let got = student.get("normals");
     let codes = probes::decode_codes();
     if got.iter().any(|v| !v.is_finite()) {
@@ -197,7 +160,7 @@ fn decode(student: &Outcome) -> (bool, String, Option<Pictures>) {
 
 /// Task 6 against the slide's steps 3-7 computed here, and against the typical
 /// mistakes, to say which one was made.
-fn shading_normal(student: &Outcome) -> (bool, String, Option<Pictures>) {
+pub fn shading_normal(student: &Outcome) -> Finding {
     let got = student.get("normals");
     if got.iter().any(|v| !v.is_finite()) {
         return (
@@ -243,40 +206,4 @@ fn shading_normal(student: &Outcome) -> (bool, String, Option<Pictures>) {
         .find(|((a, b, c), _)| compare_vectors(&expect(*a, *b, *c), got, 3, 1e-4, "").0)
         .map(|(_, h)| format!("; it looks like {h}"));
     (false, format!("{msg}{}", hint.unwrap_or_default()), None)
-}
-
-fn image_test(
-    probe: &str,
-    reference: &Outcome,
-    student: &Outcome,
-    out: &Path,
-) -> (bool, String, Option<Pictures>) {
-    crate::grading::image_test(
-        &probe.replace('.', "_"),
-        reference,
-        student,
-        out,
-        crate::grading::SOLUTION_FLIP_MAX,
-    )
-}
-
-/// Runs every probe of `side` and of `solution` in this process and grades them.
-/// For the project's own tests (mistake catalogue, determinism); the `labs grade`
-/// command never runs student code in-process.
-pub fn grade_in_process(
-    gl: &crate::Context,
-    side: &dyn super::Tasks,
-    solution: &dyn super::Tasks,
-    work: &Path,
-) -> Vec<TestResult> {
-    crate::grading::grade_in_process(
-        &probes::names(),
-        work,
-        |probe, student, dir| {
-            let gl = probes::needs_gl(probe).then_some(gl);
-            let tasks = if student { side } else { solution };
-            probes::run(probe, tasks, solution, gl, dir)
-        },
-        grade,
-    )
 }

@@ -12,8 +12,8 @@ pub mod probes;
 pub mod render;
 pub mod tangents;
 
+use crate::lab::{Info, Lab, Probe, Side, Sides};
 use glam::{Vec2, Vec3};
-use std::path::PathBuf;
 
 /// A tangent and a bitangent `(T, B)`.
 pub type Frame = (Vec3, Vec3);
@@ -47,43 +47,57 @@ pub trait Tasks: Sync {
 
     /// Task 5a. A unit normal stored in 8 bits per channel: `[-1,1] -> [0,1] -> 0..=255`, rounded.
     fn encode_normal(&self, n: Vec3) -> [u8; 3];
-
-    /// The folder of this side's `tasks.glsl` (tasks 5b `decode_normal` and 6 `shading_normal`).
-    fn glsl_dir(&self) -> PathBuf;
 }
 
-/// This side's Rust tasks with another side's GLSL: grades the GLSL tasks alone,
-/// on the solution's tangents.
-pub struct WithGlsl<'a> {
-    pub rust: &'a dyn Tasks,
-    pub glsl: PathBuf,
-}
+pub const INFO: Info = Info {
+    name: "normal_mapping",
+    title: "Normal mapping and tangent frames",
+    slides: "Normal mapping … Utilisation du repère tangent",
+};
 
-impl Tasks for WithGlsl<'_> {
-    fn triangle_tangent(&self, p: [Vec3; 3], uv: [Vec2; 3]) -> Option<(Vec3, Vec3)> {
-        self.rust.triangle_tangent(p, uv)
+/// The lab, on both sides' tasks. Its GLSL tasks (5b `decode_normal`, 6
+/// `shading_normal`) are each side's `shaders/tasks.glsl`.
+pub struct NormalMapping<'a>(pub Sides<'a, dyn Tasks + 'a>);
+
+impl Lab for NormalMapping<'_> {
+    fn info(&self) -> Info {
+        INFO
     }
-    fn accumulate_vertex_frames(
+
+    fn scenes(&self) -> Vec<&'static str> {
+        render::SCENES.to_vec()
+    }
+
+    fn render(
         &self,
-        n: usize,
-        tris: &[[u32; 3]],
-        f: &[Option<(Vec3, Vec3)>],
-    ) -> Vec<(Vec3, Vec3)> {
-        self.rust.accumulate_vertex_frames(n, tris, f)
+        gl: &crate::Context,
+        side: Side,
+        scene: &str,
+        size: (u32, u32),
+    ) -> Result<(image::RgbaImage, Vec<String>), String> {
+        let s = render::scene(scene, None).ok_or_else(|| format!("no scene `{scene}`"))?;
+        let (img, prepared) =
+            render::render(gl, self.0.of(side), &self.glsl(side), &s, size, false)
+                .map_err(|f| f.message())?;
+        let mut notes = prepared.notes;
+        notes.extend(
+            prepared
+                .todos
+                .iter()
+                .map(|t| format!("not implemented yet: {t}")),
+        );
+        Ok((img, notes))
     }
-    fn gram_schmidt(&self, n: Vec3, t: Vec3, b: Vec3) -> (Vec3, Vec3) {
-        self.rust.gram_schmidt(n, t, b)
+
+    fn probes(&self) -> Vec<Probe<'_>> {
+        probes::all(self)
     }
-    fn handedness(&self, t: Vec3, b: Vec3, n: Vec3) -> f32 {
-        self.rust.handedness(t, b, n)
+
+    fn bench(&self, out: &std::path::Path) -> Result<(), String> {
+        bench::run(self.0.solution, &self.glsl(Side::Solution), out).map_err(|e| e.0)
     }
-    fn bitangent(&self, n: Vec3, t: Vec3, m: f32) -> Vec3 {
-        self.rust.bitangent(n, t, m)
-    }
-    fn encode_normal(&self, n: Vec3) -> [u8; 3] {
-        self.rust.encode_normal(n)
-    }
-    fn glsl_dir(&self) -> PathBuf {
-        self.glsl.clone()
+
+    fn window(&self, side: Side) -> Result<(), String> {
+        app::run(self, side).map_err(|e| e.0)
     }
 }

@@ -2,8 +2,10 @@
 //! worker process (student code never runs in the grader); [`super::grade`]
 //! compares the records.
 
-use super::{render, Tasks, WithGlsl};
+use super::{grade, render, NormalMapping, Tasks};
 use crate::grading::{Failure, Record};
+use crate::lab::{Probe, Run, Side};
+use crate::labs::catch;
 use crate::rng::Rng;
 use crate::Context;
 use glam::{Vec2, Vec3};
@@ -11,31 +13,6 @@ use std::path::Path;
 
 /// Image size of the scene probes: small enough for llvmpipe, large enough for FLIP.
 pub const IMAGE_SIZE: (u32, u32) = (256, 256);
-
-/// Every probe of the lab, in grading order.
-pub fn names() -> Vec<String> {
-    let mut v: Vec<String> = [
-        "per_face",
-        "per_vertex",
-        "gram_schmidt",
-        "handedness",
-        "bitangent",
-        "encode",
-        "decode",
-        "shading_normal",
-    ]
-    .map(String::from)
-    .to_vec();
-    for s in render::SCENES {
-        v.push(format!("fragment.{s}"));
-        v.push(format!("end_to_end.{s}"));
-    }
-    v
-}
-
-pub fn needs_gl(probe: &str) -> bool {
-    probe == "decode" || probe == "shading_normal" || probe.contains('.')
-}
 
 /// Triangles for task 1: random ones, then the edge cases the handout lists.
 pub fn per_face_cases() -> Vec<([Vec3; 3], [Vec2; 3])> {
@@ -144,122 +121,178 @@ fn flat3(v: impl IntoIterator<Item = Vec3>) -> Vec<f32> {
     v.into_iter().flat_map(|x| x.to_array()).collect()
 }
 
-/// Runs `probe` with `side`'s tasks (the GLSL-only probes use `solution`'s Rust
-/// tasks). Images are written into `dir`.
-pub fn run(
-    probe: &str,
-    side: &dyn Tasks,
-    solution: &dyn Tasks,
-    gl: Option<&Context>,
-    dir: &Path,
-) -> Result<Record, Failure> {
-    let mut r = Record::on(gl);
-    match probe {
-        "per_face" => {
-            let out = crate::labs::catch(|| {
-                per_face_cases()
-                    .into_iter()
-                    .flat_map(|(p, uv)| match side.triangle_tangent(p, uv) {
-                        Some((t, b)) => [t.x, t.y, t.z, b.x, b.y, b.z, 1.0],
-                        None => [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-                    })
-                    .collect()
-            })?;
-            r.put("frames", out);
-        }
-        "per_vertex" => {
-            let (n, tris, frames) = per_vertex_case();
-            let out = crate::labs::catch(|| side.accumulate_vertex_frames(n, &tris, &frames))?;
-            r.put(
-                "sums",
-                out.into_iter()
-                    .flat_map(|(t, b)| [t.to_array(), b.to_array()].concat())
-                    .collect(),
-            );
-        }
-        "gram_schmidt" => {
-            let out = crate::labs::catch(|| {
-                gram_schmidt_cases()
-                    .into_iter()
-                    .map(|(n, t, b)| side.gram_schmidt(n, t, b))
-                    .collect::<Vec<_>>()
-            })?;
-            r.put(
-                "frames",
-                out.into_iter()
-                    .flat_map(|(t, b)| [t.to_array(), b.to_array()].concat())
-                    .collect(),
-            );
-        }
-        "handedness" => {
-            let out = crate::labs::catch(|| {
-                frame_cases()
-                    .into_iter()
-                    .map(|(t, b, n)| side.handedness(t, b, n))
-                    .collect()
-            })?;
-            r.put("m", out);
-        }
-        "bitangent" => {
-            let out = crate::labs::catch(|| {
-                flat3(frame_cases().into_iter().enumerate().map(|(i, (t, _, n))| {
-                    side.bitangent(n, t, if i % 2 == 0 { 1.0 } else { -1.0 })
-                }))
-            })?;
-            r.put("b", out);
-        }
-        "encode" => {
-            let out = crate::labs::catch(|| {
-                encode_cases()
-                    .into_iter()
-                    .flat_map(|n| side.encode_normal(n).map(f32::from))
-                    .collect()
-            })?;
-            r.put("codes", out);
-        }
-        "decode" => r.put(
-            "normals",
-            decode_probe(
-                gl.ok_or_else(|| Failure::Error("decode needs GL".into()))?,
-                side,
-            )?,
+/// Every probe of the lab, in grading order, each with its one test.
+pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
+    let tasks = &lab.0;
+    let test = |name: &str, points: f64| (format!("normal_mapping.{name}"), points);
+    let mut v = vec![
+        Probe::single(
+            "per_face",
+            false,
+            test("tangent.per_face", 2.0),
+            |r| {
+                let side = tasks.of(r.side);
+                let out = catch(|| {
+                    per_face_cases()
+                        .into_iter()
+                        .flat_map(|(p, uv)| match side.triangle_tangent(p, uv) {
+                            Some((t, b)) => [t.x, t.y, t.z, b.x, b.y, b.z, 1.0],
+                            None => [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+                        })
+                        .collect()
+                })?;
+                record(r, "frames", out)
+            },
+            |c| grade::per_face(c.reference, c.student),
         ),
-        "shading_normal" => r.put(
-            "normals",
-            shading_probe(
-                gl.ok_or_else(|| Failure::Error("shading_normal needs GL".into()))?,
-                side,
-            )?,
+        Probe::single(
+            "per_vertex",
+            false,
+            test("tangent.per_vertex", 1.0),
+            |r| {
+                let (n, tris, frames) = per_vertex_case();
+                let out = catch(|| tasks.of(r.side).accumulate_vertex_frames(n, &tris, &frames))?;
+                record(r, "sums", flat_frames(out))
+            },
+            |c| grade::per_vertex(c.reference, c.student),
         ),
-        _ => {
-            let (kind, scene_name) = probe
-                .split_once('.')
-                .ok_or_else(|| Failure::Error(format!("no probe `{probe}`")))?;
-            let gl = gl.ok_or_else(|| Failure::Error(format!("{probe} needs GL")))?;
-            let scene = render::scene(scene_name, None)
-                .ok_or_else(|| Failure::Error(format!("no scene `{scene_name}`")))?;
-            let hybrid = WithGlsl {
-                rust: solution,
-                glsl: side.glsl_dir(),
-            };
-            let tasks: &dyn Tasks = match kind {
-                "fragment" => &hybrid,
-                "end_to_end" => side,
-                _ => return Err(Failure::Error(format!("no probe `{probe}`"))),
-            };
-            let (img, prepared) = render::render(gl, tasks, &scene, IMAGE_SIZE, true)?;
-            if !prepared.todos.is_empty() {
-                let list = crate::core::preprocess::list_todos(&prepared.todos);
-                return Err(Failure::NotImplemented(format!(
-                    "still marked `#pragma labs_todo`: {}",
-                    list
-                )));
-            }
-            r.put_image(dir, "image", img)?;
-            r.put("fallback_vertices", vec![prepared.fallback_vertices as f32]);
+        Probe::single(
+            "gram_schmidt",
+            false,
+            test("tangent.gram_schmidt", 2.0),
+            |r| {
+                let side = tasks.of(r.side);
+                let out = catch(|| {
+                    gram_schmidt_cases()
+                        .into_iter()
+                        .map(|(n, t, b)| side.gram_schmidt(n, t, b))
+                        .collect::<Vec<_>>()
+                })?;
+                record(r, "frames", flat_frames(out))
+            },
+            |c| grade::gram_schmidt(c.reference, c.student),
+        ),
+        Probe::single(
+            "handedness",
+            false,
+            test("tangent.handedness", 1.0),
+            |r| {
+                let side = tasks.of(r.side);
+                let out = catch(|| {
+                    frame_cases()
+                        .into_iter()
+                        .map(|(t, b, n)| side.handedness(t, b, n))
+                        .collect()
+                })?;
+                record(r, "m", out)
+            },
+            |c| grade::handedness(c.reference, c.student),
+        ),
+        Probe::single(
+            "bitangent",
+            false,
+            test("tangent.bitangent", 1.0),
+            |r| {
+                let side = tasks.of(r.side);
+                let out = catch(|| {
+                    flat3(frame_cases().into_iter().enumerate().map(|(i, (t, _, n))| {
+                        side.bitangent(n, t, if i % 2 == 0 { 1.0 } else { -1.0 })
+                    }))
+                })?;
+                record(r, "b", out)
+            },
+            |c| grade::bitangent(c.reference, c.student),
+        ),
+        Probe::single(
+            "encode",
+            false,
+            test("storage.encode", 1.0),
+            |r| {
+                let side = tasks.of(r.side);
+                let out = catch(|| {
+                    encode_cases()
+                        .into_iter()
+                        .flat_map(|n| side.encode_normal(n).map(f32::from))
+                        .collect()
+                })?;
+                record(r, "codes", out)
+            },
+            |c| grade::encode(c.reference, c.student),
+        ),
+        Probe::single(
+            "decode",
+            true,
+            test("storage.decode", 1.0),
+            |r| record(r, "normals", decode_probe(r.gl()?, r.glsl)?),
+            |c| grade::decode(c.student),
+        ),
+        Probe::single(
+            "shading_normal",
+            true,
+            test("shading.normal", 2.0),
+            |r| record(r, "normals", shading_probe(r.gl()?, r.glsl)?),
+            |c| grade::shading_normal(c.student),
+        ),
+    ];
+    for s in render::SCENES {
+        // The GLSL tasks alone, on the solution's tangents; then the whole lab.
+        for (kind, name, rust_of_side) in [
+            ("fragment", format!("shading.fragment.{s}"), false),
+            ("end_to_end", format!("scene.end_to_end.{s}"), true),
+        ] {
+            let probe = format!("{kind}.{s}");
+            let base = probe.replace('.', "_");
+            v.push(Probe::single(
+                probe,
+                true,
+                test(&name, 1.0),
+                move |r| {
+                    let rust = tasks.of(if rust_of_side { r.side } else { Side::Solution });
+                    scene_probe(r, rust, s)
+                },
+                move |c| {
+                    crate::grading::image_test(
+                        &base,
+                        c.reference,
+                        c.student,
+                        c.out,
+                        crate::grading::SOLUTION_FLIP_MAX,
+                    )
+                },
+            ));
         }
     }
-    Ok(r)
+    v
+}
+
+fn record(r: &Run, key: &str, values: Vec<f32>) -> Result<Record, Failure> {
+    let mut rec = r.record();
+    rec.put(key, values);
+    Ok(rec)
+}
+
+fn flat_frames(v: Vec<(Vec3, Vec3)>) -> Vec<f32> {
+    v.into_iter()
+        .flat_map(|(t, b)| [t.to_array(), b.to_array()].concat())
+        .collect()
+}
+
+/// Renders scene `name` strictly with `rust`'s tasks and the running side's GLSL.
+fn scene_probe(r: &Run, rust: &dyn Tasks, name: &str) -> Result<Record, Failure> {
+    let scene =
+        render::scene(name, None).ok_or_else(|| Failure::Error(format!("no scene `{name}`")))?;
+    let (img, prepared) = render::render(r.gl()?, rust, r.glsl, &scene, IMAGE_SIZE, true)?;
+    if !prepared.todos.is_empty() {
+        let list = crate::core::preprocess::list_todos(&prepared.todos);
+        return Err(Failure::NotImplemented(format!(
+            "still marked `#pragma labs_todo`: {}",
+            list
+        )));
+    }
+    let mut rec = r.record();
+    rec.put_image(r.dir, "image", img)?;
+    rec.put("fallback_vertices", vec![prepared.fallback_vertices as f32]);
+    Ok(rec)
 }
 
 /// The fixed normal matrix of the shading probe: a rotation.
@@ -288,14 +321,14 @@ pub fn shading_cases() -> Vec<(Vec3, glam::Vec4, Vec3)> {
         .collect()
 }
 
-fn decode_probe(gl: &Context, side: &dyn Tasks) -> Result<Vec<f32>, Failure> {
+fn decode_probe(gl: &Context, glsl: &Path) -> Result<Vec<f32>, Failure> {
     let codes: Vec<f32> = decode_codes()
         .iter()
         .flat_map(|c| [c[0], c[1], c[2], 255].map(|v| f32::from(v) / 255.0))
         .collect();
     crate::core::table::table_probe(
         gl,
-        side.glsl_dir(),
+        glsl,
         "normal_mapping/decode_probe.frag",
         "decode_normal",
         &[("u_codes", codes)],
@@ -303,7 +336,7 @@ fn decode_probe(gl: &Context, side: &dyn Tasks) -> Result<Vec<f32>, Failure> {
     )
 }
 
-fn shading_probe(gl: &Context, side: &dyn Tasks) -> Result<Vec<f32>, Failure> {
+fn shading_probe(gl: &Context, glsl: &Path) -> Result<Vec<f32>, Failure> {
     let cases = shading_cases();
     let n = cases
         .iter()
@@ -316,7 +349,7 @@ fn shading_probe(gl: &Context, side: &dyn Tasks) -> Result<Vec<f32>, Failure> {
         .collect();
     crate::core::table::table_probe(
         gl,
-        side.glsl_dir(),
+        glsl,
         "normal_mapping/shading_probe.frag",
         "shading_normal",
         &[("u_n", n), ("u_t", t), ("u_texel", texel)],

@@ -11,6 +11,7 @@ use crate::grading::Failure;
 use crate::Context;
 use glam::{Mat3, Mat4, Vec2, Vec3};
 use glow::HasContext;
+use std::path::Path;
 
 /// The scenes graded and rendered, by name.
 pub const SCENES: [&str; 3] = ["sphere_plane", "mirrored_uv", "uv_seam"];
@@ -118,7 +119,8 @@ const PROGRAM_DEFINES: [&[&str]; 3] = [
 ];
 
 /// Compiles the mesh program in variant `i` of [`PROGRAM_DEFINES`].
-pub fn mesh_program(gl: &Context, tasks: &dyn Tasks, variant: usize) -> Result<Program, Failure> {
+/// `glsl`: the folder of the `tasks.glsl` it includes.
+pub fn mesh_program(gl: &Context, glsl: &Path, variant: usize) -> Result<Program, Failure> {
     let dir = crate::assets::shader_dir();
     let defines: Vec<String> = PROGRAM_DEFINES[variant]
         .iter()
@@ -130,7 +132,7 @@ pub fn mesh_program(gl: &Context, tasks: &dyn Tasks, variant: usize) -> Result<P
             (glow::FRAGMENT_SHADER, dir.join("normal_mapping/mesh.frag")),
         ],
         defines: &defines,
-        search: &[tasks.glsl_dir(), dir],
+        search: &[glsl.to_path_buf(), dir],
     };
     Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))
 }
@@ -142,6 +144,7 @@ impl Prepared {
     pub fn new(
         gl: &Context,
         tasks: &dyn Tasks,
+        glsl: &Path,
         scene: &Scene,
         strict: bool,
     ) -> Result<Self, Failure> {
@@ -202,7 +205,7 @@ impl Prepared {
                 );
             }
             if variant != 0 && slots[variant].is_none() && !failed[variant] {
-                match mesh_program(gl, tasks, variant) {
+                match mesh_program(gl, glsl, variant) {
                     Ok(prog) => {
                         p.todos.extend(prog.todos.iter().cloned());
                         p.programs.push(prog);
@@ -221,7 +224,7 @@ impl Prepared {
                 map = None;
             }
             if slots[variant].is_none() {
-                p.programs.push(mesh_program(gl, tasks, variant)?);
+                p.programs.push(mesh_program(gl, glsl, variant)?);
                 slots[variant] = Some(p.programs.len() - 1);
             }
             let mesh = GpuMesh::new(gl, &mesh).map_err(|e| Failure::Error(e.0))?;
@@ -298,11 +301,12 @@ pub fn draw_mesh(
 pub fn render(
     gl: &Context,
     tasks: &dyn Tasks,
+    glsl: &Path,
     scene: &Scene,
     size: (u32, u32),
     strict: bool,
 ) -> Result<(image::RgbaImage, Prepared), Failure> {
-    let prepared = Prepared::new(gl, tasks, scene, strict)?;
+    let prepared = Prepared::new(gl, tasks, glsl, scene, strict)?;
     let fb = Framebuffer::new(gl, size.0, size.1, false).map_err(|e| Failure::Error(e.0))?;
     fb.bind();
     prepared.draw(

@@ -5,14 +5,16 @@
 
 use super::passes::{self, GpuScene, Mode};
 use super::playground::{self, Draw, FUNCS, OPS};
-use super::{scene, Tasks};
+use super::{scene, PlanarMirror, Tasks};
 use crate::camera::OrbitCamera;
 use crate::compare_view::CompareView;
 use crate::core::{ColorSpace, Texture2d};
+use crate::lab::{Lab, Side};
 use crate::window::WindowApp;
 use crate::{Context, Result};
 use glam::Vec2;
 use glow::HasContext;
+use std::path::PathBuf;
 
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Show {
@@ -23,8 +25,9 @@ enum Show {
     Recursive,
 }
 
-struct App {
-    sides: [&'static dyn Tasks; 2],
+struct App<'a> {
+    /// The side shown and the reference: tasks and GLSL folder.
+    sides: [(&'a dyn Tasks, PathBuf); 2],
     scene: usize,
     show: Show,
     view: CompareView,
@@ -39,7 +42,7 @@ struct App {
     dirty: bool,
 }
 
-pub fn run(side: &'static dyn Tasks, solution: &'static dyn Tasks) -> Result<()> {
+pub fn run(lab: &PlanarMirror, side: Side) -> Result<()> {
     let quad = |lo: (f32, f32), hi: (f32, f32), depth, func, r, ops| Draw {
         rect: (Vec2::new(lo.0, lo.1), Vec2::new(hi.0, hi.1)),
         depth,
@@ -49,7 +52,7 @@ pub fn run(side: &'static dyn Tasks, solution: &'static dyn Tasks) -> Result<()>
         ops,
     };
     crate::window::run(Box::new(App {
-        sides: [side, solution],
+        sides: [side, Side::Solution].map(|s| (lab.0.of(s), lab.glsl(s))),
         scene: 0,
         show: Show::Scene,
         view: CompareView::default(),
@@ -107,14 +110,14 @@ fn pick(ui: &mut egui::Ui, id: String, value: &mut u32, table: &[(u32, &'static 
     before != *value
 }
 
-impl App {
+impl App<'_> {
     fn remake(&mut self, gl: &Context, size: (u32, u32)) {
         self.notes.clear();
         let s = scene::scene(scene::SCENES[self.scene]).expect("scene");
         self.gpu = self
             .sides
             .iter()
-            .map(|t| match GpuScene::new(gl, t.glsl_dir(), &s) {
+            .map(|(_, glsl)| match GpuScene::new(gl, glsl, &s) {
                 Ok(g) => Some(g),
                 Err(f) => {
                     self.notes.push(f.message());
@@ -123,18 +126,24 @@ impl App {
             })
             .collect();
         self.picture = [None, None];
+        let solution_glsl = self.sides[1].1.clone();
         for side in 0..2 {
             let who = ["exercise", "reference"][side];
             let stencil = match self.show {
-                Show::Playground => playground::render(gl, &self.quads, size).map(Some),
+                Show::Playground => {
+                    playground::render(gl, &solution_glsl, &self.quads, size).map(Some)
+                }
                 Show::Stencil => match &self.gpu[side] {
-                    Some(g) => passes::frame(gl, self.sides[side], g, &s, size, Mode::Normal, true)
-                        .map(|f| f.stencil_at_reflection),
+                    Some(g) => {
+                        passes::frame(gl, self.sides[side].0, g, &s, size, Mode::Normal, true)
+                            .map(|f| f.stencil_at_reflection)
+                    }
                     None => Ok(None),
                 },
                 Show::Recursive => {
                     match super::recursive::render(
                         gl,
+                        &solution_glsl,
                         &super::recursive::facing(),
                         self.bounces,
                         size,
@@ -168,7 +177,7 @@ impl App {
         }
         if self.show == Show::Playground {
             let cpu = playground::model(&self.quads, size);
-            if let Ok(g) = playground::render(gl, &self.quads, size) {
+            if let Ok(g) = playground::render(gl, &solution_glsl, &self.quads, size) {
                 self.notes.push(if g == cpu {
                     "the driver's stencil buffer equals the specification's model".into()
                 } else {
@@ -179,7 +188,7 @@ impl App {
     }
 }
 
-impl WindowApp for App {
+impl WindowApp for App<'_> {
     fn title(&self) -> String {
         "planar_mirror".into()
     }
@@ -282,7 +291,7 @@ impl WindowApp for App {
                 unsafe { gl.viewport(0, 0, w, h) };
                 if let Err(f) = passes::draw(
                     gl,
-                    self.sides[side],
+                    self.sides[side].0,
                     g,
                     &s,
                     (w as u32, h as u32),

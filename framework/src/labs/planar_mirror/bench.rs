@@ -17,9 +17,14 @@ const FRAMES: usize = 60;
 
 /// Median milliseconds of a frame by the timer query and by the wall clock (see
 /// [`crate::timing::gl_frames`]), and its reflected draws.
-fn time(gl: &Context, tasks: &dyn Tasks, name: &str, skip: bool) -> Result<(f64, f64, usize)> {
+fn time(
+    gl: &Context,
+    (tasks, glsl): (&dyn Tasks, &Path),
+    name: &str,
+    skip: bool,
+) -> Result<(f64, f64, usize)> {
     let s = scene::scene(name).ok_or_else(|| err!("no scene {name}"))?;
-    let gpu = GpuScene::new(gl, tasks.glsl_dir(), &s).map_err(|f| err!("{}", f.message()))?;
+    let gpu = GpuScene::new(gl, glsl, &s).map_err(|f| err!("{}", f.message()))?;
     let fb = Framebuffer::new(gl, SIZE.0, SIZE.1, false)?;
     fb.bind();
     let mut reflected = 0;
@@ -40,7 +45,7 @@ fn time(gl: &Context, tasks: &dyn Tasks, name: &str, skip: bool) -> Result<(f64,
     ))
 }
 
-pub fn run(tasks: &dyn Tasks, out: &Path) -> Result<()> {
+pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
     let ctx = crate::context::HeadlessContext::new()?;
     let mut csv = format!(
@@ -52,7 +57,7 @@ pub fn run(tasks: &dyn Tasks, out: &Path) -> Result<()> {
     for name in scene::SCENES {
         for skip in [true, false] {
             eprintln!("  {name}, skip {}", if skip { "on" } else { "off" });
-            let (ms, wall, reflected) = time(&ctx, tasks, name, skip)?;
+            let (ms, wall, reflected) = time(&ctx, (tasks, glsl), name, skip)?;
             let _ = writeln!(
                 csv,
                 "{name},{skip},{}x{},{ms:.3},{wall:.3},{reflected}",

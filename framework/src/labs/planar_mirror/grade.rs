@@ -5,9 +5,8 @@
 
 use super::passes::{PROBE_BEHIND, PROBE_REFLECTED};
 use super::{probes, reference};
-use crate::grading::{
-    compare_vectors, grade_with, image_test, Failure, Outcome, TestResult, Verdict,
-};
+use crate::grading::{compare_vectors, image_test, Finding, Outcome};
+use crate::lab::Verdict;
 use glam::{Mat4, Vec3, Vec4};
 use std::path::Path;
 
@@ -32,54 +31,36 @@ pub fn frame_tolerance(n: Vec3) -> f32 {
 pub const CPU_FLIP_MEAN_MAX: f32 = 0.01;
 pub const CPU_FLIP_P99_MAX: f32 = 0.1;
 
-pub fn tests_of(probe: &str) -> Vec<(String, f64)> {
-    let name = |n: &str, w: f64| (format!("planar_mirror.{n}"), w);
-    match probe {
-        "reflection" => vec![name("matrix.by_frame", 2.0), name("matrix.direct", 2.0)],
-        "reflected_view" => vec![name("matrix.reflected_view", 1.0)],
-        "clip_plane" => vec![name("clip.plane", 1.0)],
-        "clip_distance" => vec![name("clip.distance", 1.0)],
-        "playground.counter" => vec![name("stencil.playground.counter", 2.0)],
-        p => match p.split_once('.') {
-            Some(("stencil", s)) => vec![
-                name(&format!("stencil.mask_only_mirror.{s}"), 2.0),
-                name(&format!("stencil.no_leak.{s}"), 1.0),
-                name(&format!("clip.wall_not_reflected.{s}"), 1.0),
-            ],
-            Some(("image", s)) => {
-                let mut v = vec![name(&format!("image.{s}"), 1.0)];
-                if probes::MIRROR_SCENES.contains(&s) {
-                    v.push(name(&format!("image.cpu_reference.{s}"), 1.0));
-                }
-                if s == "front" {
-                    v.push(name("state.reflected_pass", 2.0));
-                    v.push(name("state.restored", 1.0));
-                }
-                v
-            }
-            _ => vec![],
-        },
-    }
+fn stencil_test_names(s: &str) -> [String; 3] {
+    [
+        "stencil.mask_only_mirror",
+        "stencil.no_leak",
+        "clip.wall_not_reflected",
+    ]
+    .map(|t| probes::name(&format!("{t}.{s}")))
 }
 
-pub fn grade(
-    probe: &str,
-    reference: Result<&Outcome, &Failure>,
-    student: Result<&Outcome, &Failure>,
-    out: &Path,
-) -> Vec<TestResult> {
-    grade_with(&tests_of(probe), reference, student, |r, s| match probe {
-        "reflection" => reflection(s),
-        "reflected_view" => vec![reflected_view(s)],
-        "clip_plane" => vec![clip_plane(s)],
-        "clip_distance" => vec![clip_distance(s)],
-        "playground.counter" => vec![counter(s)],
-        p => match p.split_once('.') {
-            Some(("stencil", scene)) => stencil(scene, r, s),
-            Some(("image", scene)) => images(scene, r, s, out),
-            _ => vec![],
-        },
-    })
+/// The stencil probe's tests on scene `s`: the stencil is the mirror's coverage,
+/// nothing leaks out of it, nothing behind the plane is reflected.
+pub fn stencil_tests(s: &str) -> Vec<(String, f64)> {
+    stencil_test_names(s)
+        .into_iter()
+        .zip([2.0, 1.0, 1.0])
+        .collect()
+}
+
+/// The image probe's tests on scene `s`: the frame against the solution's, where
+/// the mirror shows against the CPU reference, and on `front` the GL state.
+pub fn image_tests(s: &str) -> Vec<(String, f64)> {
+    let mut v = vec![probes::test(&format!("image.{s}"), 1.0)];
+    if probes::MIRROR_SCENES.contains(&s) {
+        v.push(probes::test(&format!("image.cpu_reference.{s}"), 1.0));
+    }
+    if s == "front" {
+        v.push(probes::test("state.reflected_pass", 2.0));
+        v.push(probes::test("state.restored", 1.0));
+    }
+    v
 }
 
 fn mat(c: &[f32]) -> Mat4 {
@@ -114,7 +95,8 @@ fn reflection_problem(m: Mat4, n: Vec3, p: Vec3, tol: f32) -> Option<&'static st
     None
 }
 
-fn reflection(s: &Outcome) -> Vec<Verdict> {
+pub fn reflection(s: &Outcome) -> Vec<Verdict> {
+    let [by_frame, direct] = ["matrix.by_frame", "matrix.direct"].map(probes::name);
     let cases = probes::plane_cases();
     let got = s.get("matrices");
     if got.len() != cases.len() * 33 {
@@ -123,7 +105,7 @@ fn reflection(s: &Outcome) -> Vec<Verdict> {
             format!("expected {} values, got {}", cases.len() * 33, got.len()),
             None,
         );
-        return vec![v.clone(), v];
+        return vec![Verdict::of(by_frame, v.clone()), Verdict::of(direct, v)];
     }
     let (mut frame_bad, mut direct_bad) = (vec![], vec![]);
     let mut minus_y = String::new();
@@ -171,12 +153,12 @@ fn reflection(s: &Outcome) -> Vec<Verdict> {
         (ok, msg, None)
     };
     vec![
-        verdict(&frame_bad, &minus_y, "F⁻¹ S(1,-1,1) F"),
-        verdict(&direct_bad, "", "I - 2nnᵀ, 2(p·n)n"),
+        Verdict::of(by_frame, verdict(&frame_bad, &minus_y, "F⁻¹ S(1,-1,1) F")),
+        Verdict::of(direct, verdict(&direct_bad, "", "I - 2nnᵀ, 2(p·n)n")),
     ]
 }
 
-fn reflected_view(s: &Outcome) -> Verdict {
+pub fn reflected_view(s: &Outcome) -> Finding {
     let want: Vec<f32> = probes::view_cases()
         .iter()
         .flat_map(|(v, m)| (*v * *m).to_cols_array())
@@ -194,7 +176,7 @@ fn reflected_view(s: &Outcome) -> Verdict {
     (ok, format!("{msg}{hint}"), None)
 }
 
-fn clip_plane(s: &Outcome) -> Verdict {
+pub fn clip_plane(s: &Outcome) -> Finding {
     let want: Vec<f32> = probes::plane_cases()
         .iter()
         .flat_map(|(n, p)| n.extend(-n.dot(*p)).to_array())
@@ -209,7 +191,7 @@ fn clip_plane(s: &Outcome) -> Verdict {
     (ok, format!("{msg}{hint}"), None)
 }
 
-fn clip_distance(s: &Outcome) -> Verdict {
+pub fn clip_distance(s: &Outcome) -> Finding {
     let (points, planes) = probes::clip_cases();
     let want: Vec<f32> = points
         .chunks(4)
@@ -229,7 +211,7 @@ fn clip_distance(s: &Outcome) -> Verdict {
 /// Task 4 against the counts computed here: each pixel's number of covering quads,
 /// and 255 after 300 copies drawn nearer and nearer (each passes its depth test;
 /// among the 12 quads some lie behind others and fail it: both must count).
-fn counter(s: &Outcome) -> Verdict {
+pub fn counter(s: &Outcome) -> Finding {
     use super::playground::{counter_quads, coverage_counts, COUNTER_SIZE};
     let (quads, copies) = counter_quads();
     let want = coverage_counts(&quads, COUNTER_SIZE);
@@ -271,14 +253,18 @@ fn counter(s: &Outcome) -> Verdict {
 
 /// The student's stencil and probe pictures against the mirror's coverage from the
 /// reference's record (framework code only, like the CPU image of `images`).
-fn stencil(scene: &str, r: &Outcome, s: &Outcome) -> Vec<Verdict> {
+pub fn stencil(scene: &str, r: &Outcome, s: &Outcome) -> Vec<Verdict> {
+    let names = stencil_test_names(scene);
     let (Some(st), Some(cover), Some(probe)) = (
         s.images.get("stencil"),
         r.images.get("coverage"),
         s.images.get("probe"),
     ) else {
         let v = (false, "the probe made no images".to_string(), None);
-        return vec![v.clone(), v.clone(), v];
+        return names
+            .into_iter()
+            .map(|n| Verdict::of(n, v.clone()))
+            .collect();
     };
     let (mut missing, mut extra, mut other) = (0, 0, 0);
     let (mut leaked, mut behind) = (0, 0);
@@ -295,7 +281,7 @@ fn stencil(scene: &str, r: &Outcome, s: &Outcome) -> Vec<Verdict> {
         behind += (rgb == PROBE_BEHIND) as usize;
     }
     let total = cover.pixels().filter(|c| c[0] > 127).count();
-    vec![
+    let findings = [
         (
             missing + extra + other == 0 && total > 0,
             format!("{scene}: when the reflected pass starts, the stencil is 1 on {} of the mirror's {total} pixels; {extra} pixels outside it are 1, {other} hold another value", total - missing),
@@ -311,17 +297,19 @@ fn stencil(scene: &str, r: &Outcome, s: &Outcome) -> Vec<Verdict> {
             format!("{scene}: {behind} pixels of what lies behind the mirror's plane (the wall, the sphere behind it; drawn green here) show in the reflection: enable GL_CLIP_DISTANCE0 for the reflected pass, with the plane positive on the reflecting side"),
             None,
         ),
-    ]
+    ];
+    names
+        .into_iter()
+        .zip(findings)
+        .map(|(n, f)| Verdict::of(n, f))
+        .collect()
 }
 
-fn images(scene: &str, r: &Outcome, s: &Outcome, out: &Path) -> Vec<Verdict> {
+pub fn images(scene: &str, r: &Outcome, s: &Outcome, out: &Path) -> Vec<Verdict> {
     let base = format!("image_{scene}");
-    let mut v = vec![image_test(
-        &base,
-        r,
-        s,
-        out,
-        crate::grading::SOLUTION_FLIP_MAX,
+    let mut v = vec![Verdict::of(
+        probes::name(&format!("image.{scene}")),
+        image_test(&base, r, s, out, crate::grading::SOLUTION_FLIP_MAX),
     )];
     if probes::MIRROR_SCENES.contains(&scene) {
         // The reference side's CPU image: made by framework code only.
@@ -340,10 +328,13 @@ fn images(scene: &str, r: &Outcome, s: &Outcome, out: &Path) -> Vec<Verdict> {
             out,
             (CPU_FLIP_MEAN_MAX, CPU_FLIP_P99_MAX),
         );
-        v.push((
-            ok,
-            format!("against the scene mirrored on the CPU: {msg}"),
-            pics,
+        v.push(Verdict::of(
+            probes::name(&format!("image.cpu_reference.{scene}")),
+            (
+                ok,
+                format!("against the scene mirrored on the CPU: {msg}"),
+                pics,
+            ),
         ));
     }
     if scene == "front" {
@@ -354,7 +345,7 @@ fn images(scene: &str, r: &Outcome, s: &Outcome, out: &Path) -> Vec<Verdict> {
             .cloned()
             .unwrap_or_default();
         let drawn = s.get("draws").get(1).copied().unwrap_or(0.0) > 0.0;
-        v.push((
+        v.push(Verdict::of(probes::name("state.reflected_pass"), (
             drawn && during.is_empty(),
             if !drawn {
                 "passes.reflected_scene() was never called".into()
@@ -364,47 +355,25 @@ fn images(scene: &str, r: &Outcome, s: &Outcome, out: &Path) -> Vec<Verdict> {
                 format!("when passes.reflected_scene() is called, {during}")
             },
             None,
-        ));
+        )));
         let left = s
             .record
             .notes
             .get("state_left")
             .cloned()
             .unwrap_or_default();
-        v.push((
-            left.is_empty(),
-            if left.is_empty() {
-                "the sequence leaves the GL state as it found it".into()
-            } else {
-                format!("after your sequence: {left}")
-            },
-            None,
+        v.push(Verdict::of(
+            probes::name("state.restored"),
+            (
+                left.is_empty(),
+                if left.is_empty() {
+                    "the sequence leaves the GL state as it found it".into()
+                } else {
+                    format!("after your sequence: {left}")
+                },
+                None,
+            ),
         ));
     }
     v
-}
-
-/// Every probe of `side` and of `solution`, run and graded in this process: for
-/// the project's own tests.
-pub fn grade_in_process(
-    gl: &crate::Context,
-    side: &dyn super::Tasks,
-    solution: &dyn super::Tasks,
-    work: &Path,
-) -> Vec<TestResult> {
-    crate::grading::grade_in_process(
-        &probes::names(),
-        work,
-        |probe, student, dir| {
-            let gl = probes::needs_gl(probe).then_some(gl);
-            probes::run(
-                probe,
-                if student { side } else { solution },
-                solution,
-                gl,
-                dir,
-            )
-        },
-        grade,
-    )
 }

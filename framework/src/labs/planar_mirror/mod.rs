@@ -15,9 +15,10 @@ pub mod reference;
 pub mod scene;
 
 use crate::grading;
+use crate::lab::{Info, Lab, Probe, Side, Sides};
 use crate::Context;
 use glam::{Mat4, Vec3, Vec4};
-use std::path::PathBuf;
+use std::path::Path;
 
 /// The draws the scaffold makes for the student's sequence (task 2). Each draws
 /// with whatever stencil, mask, blend, face and clip state is current.
@@ -61,9 +62,54 @@ pub trait Tasks: Sync {
     /// overlapping quads leaves, at each pixel, how many quads cover it, whatever
     /// their depths, and 255 where more than 255 do.
     fn coverage_counter(&self) -> playground::StencilState;
+}
 
-    /// The folder of this side's `tasks.glsl` (task 3c, `mirror_clip_distance`).
-    fn glsl_dir(&self) -> PathBuf;
+pub const INFO: Info = Info {
+    name: "planar_mirror",
+    title: "Planar mirrors: stencil buffer and clip planes",
+    slides: "Réflexions planaires … Plans de clipping",
+};
+
+/// The lab, on both sides' tasks (task 3c is each side's `tasks.glsl`).
+pub struct PlanarMirror<'a>(pub Sides<'a, dyn Tasks + 'a>);
+
+impl Lab for PlanarMirror<'_> {
+    fn info(&self) -> Info {
+        INFO
+    }
+
+    fn scenes(&self) -> Vec<&'static str> {
+        RENDER_SCENES.to_vec()
+    }
+
+    fn render(
+        &self,
+        gl: &Context,
+        side: Side,
+        scene: &str,
+        size: (u32, u32),
+    ) -> Result<(image::RgbaImage, Vec<String>), String> {
+        let glsl = self.glsl(side);
+        render(
+            gl,
+            (self.0.of(side), &glsl),
+            &self.glsl(Side::Solution),
+            scene,
+            size,
+        )
+    }
+
+    fn probes(&self) -> Vec<Probe<'_>> {
+        probes::all(self)
+    }
+
+    fn bench(&self, out: &Path) -> Result<(), String> {
+        bench::run(self.0.solution, &self.glsl(Side::Solution), out).map_err(|e| e.0)
+    }
+
+    fn window(&self, side: Side) -> Result<(), String> {
+        app::run(self, side).map_err(|e| e.0)
+    }
 }
 
 /// The solution's matrices (tasks 1, 3a, 3b) with a side's sequence (task 2):
@@ -92,9 +138,6 @@ impl Tasks for WithSequence<'_> {
     fn coverage_counter(&self) -> playground::StencilState {
         self.sequence.coverage_counter()
     }
-    fn glsl_dir(&self) -> PathBuf {
-        self.sequence.glsl_dir()
-    }
 }
 
 /// What `labs render planar_mirror` draws: the graded scenes, and two facing
@@ -109,17 +152,19 @@ pub const RENDER_SCENES: [&str; 7] = [
     "facing_mirrors_stencil",
 ];
 
-/// `labs render planar_mirror`: one of [`RENDER_SCENES`] with `tasks`, leniently:
-/// a task not done yet gives the scene without its mirror and a note.
+/// `labs render planar_mirror`: one of [`RENDER_SCENES`] with `tasks` and the GLSL
+/// of `glsl`, leniently: a task not done yet gives the scene without its mirror
+/// and a note. `solution_glsl` draws what is the framework's.
 pub fn render(
     gl: &Context,
-    tasks: &dyn Tasks,
+    (tasks, glsl): (&dyn Tasks, &Path),
+    solution_glsl: &Path,
     name: &str,
     size: (u32, u32),
 ) -> Result<(image::RgbaImage, Vec<String>), String> {
     if let Some(what) = name.strip_prefix("facing_mirrors") {
-        let (img, stencil) =
-            recursive::render(gl, &recursive::facing(), 4, size).map_err(|f| f.message())?;
+        let (img, stencil) = recursive::render(gl, solution_glsl, &recursive::facing(), 4, size)
+            .map_err(|f| f.message())?;
         let img = if what.is_empty() {
             img
         } else {
@@ -138,7 +183,7 @@ pub fn render(
     })?;
     let mut notes = vec![];
     let frame = |t: &dyn Tasks| -> Result<passes::Frame, grading::Failure> {
-        let gpu = passes::GpuScene::new(gl, t.glsl_dir(), &s)?;
+        let gpu = passes::GpuScene::new(gl, glsl, &s)?;
         if !gpu.todos.is_empty() {
             return Err(grading::Failure::NotImplemented(
                 crate::core::preprocess::list_todos(&gpu.todos),
@@ -150,7 +195,7 @@ pub fn render(
         Ok(f) => Ok((f.image, notes)),
         Err(f) => {
             notes.push(format!("drawn without the mirror: {}", f.message()));
-            reference::without_mirror(gl, &s, size)
+            reference::without_mirror(gl, solution_glsl, &s, size)
                 .map(|i| (i, notes))
                 .map_err(|f| f.message())
         }

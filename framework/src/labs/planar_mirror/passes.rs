@@ -34,7 +34,7 @@ pub struct GpuScene {
     pub todos: Vec<Todo>,
 }
 
-pub fn program(gl: &Context, glsl_dir: std::path::PathBuf) -> Result<Program, Failure> {
+pub fn program(gl: &Context, glsl_dir: &std::path::Path) -> Result<Program, Failure> {
     let dir = crate::assets::shader_dir();
     let spec = ShaderSpec {
         stages: &[
@@ -42,13 +42,13 @@ pub fn program(gl: &Context, glsl_dir: std::path::PathBuf) -> Result<Program, Fa
             (glow::FRAGMENT_SHADER, dir.join("planar_mirror/mesh.frag")),
         ],
         defines: &[],
-        search: &[glsl_dir, dir],
+        search: &[glsl_dir.to_path_buf(), dir],
     };
     Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))
 }
 
 impl GpuScene {
-    pub fn new(gl: &Context, glsl_dir: std::path::PathBuf, s: &Scene) -> Result<Self, Failure> {
+    pub fn new(gl: &Context, glsl_dir: &std::path::Path, s: &Scene) -> Result<Self, Failure> {
         let e = |e: crate::Error| Failure::Error(e.0);
         let program = program(gl, glsl_dir)?;
         let objects = s

@@ -135,10 +135,14 @@ pub fn model(draws: &[Draw], size: (u32, u32)) -> image::GrayImage {
     image::GrayImage::from_raw(w, h, stencil).expect("sized")
 }
 
-/// The same draws on the GL, read back.
-pub fn render(gl: &Context, draws: &[Draw], size: (u32, u32)) -> Result<image::GrayImage, Failure> {
+/// The same draws on the GL, read back; `glsl`: the solution's GLSL folder.
+pub fn render(
+    gl: &Context,
+    glsl: &std::path::Path,
+    draws: &[Draw],
+    size: (u32, u32),
+) -> Result<image::GrayImage, Failure> {
     let e = |e: crate::Error| Failure::Error(e.0);
-    let glsl = crate::assets::root().join("solutions/planar_mirror/shaders");
     let prog = super::passes::program(gl, glsl)?;
     let quad = MeshData {
         positions: vec![

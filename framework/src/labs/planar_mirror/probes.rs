@@ -2,41 +2,17 @@
 //! compares the records.
 
 use super::passes::{self, GpuScene, Mode};
-use super::{reference, scene, Tasks};
+use super::{grade, reference, scene, PlanarMirror, Tasks};
 use crate::grading::{Failure, Record};
+use crate::lab::{Probe, Run};
 use crate::labs::catch;
 use crate::rng::Rng;
-use crate::Context;
 use glam::{Mat4, Vec3};
-use std::path::Path;
 
 pub const IMAGE_SIZE: (u32, u32) = (256, 192);
 
 /// The scenes where the mirror is seen (the others skip the reflected pass).
 pub const MIRROR_SCENES: [&str; 3] = ["front", "grazing", "partly_off_screen"];
-
-pub fn names() -> Vec<String> {
-    let mut v: Vec<String> = [
-        "reflection",
-        "reflected_view",
-        "clip_plane",
-        "clip_distance",
-        "playground.counter",
-    ]
-    .map(String::from)
-    .to_vec();
-    for s in MIRROR_SCENES {
-        v.push(format!("stencil.{s}"));
-    }
-    for s in scene::SCENES {
-        v.push(format!("image.{s}"));
-    }
-    v
-}
-
-pub fn needs_gl(probe: &str) -> bool {
-    probe == "clip_distance" || probe.contains('.')
-}
 
 /// `(n, p)`: random planes, the axes both ways, `n = -Y` exactly (where the
 /// frame form has no unique rotation) and normals within a degree of it.
@@ -88,144 +64,227 @@ fn flat16(m: Mat4) -> [f32; 16] {
     m.to_cols_array()
 }
 
-/// Runs `probe` with `side`'s tasks. The scene probes use `solution`'s GLSL while
-/// `side`'s is still marked `#pragma labs_todo` (task 3c is graded on its own).
-pub fn run(
-    probe: &str,
-    side: &dyn Tasks,
-    solution: &dyn Tasks,
-    gl: Option<&Context>,
-    dir: &Path,
-) -> Result<Record, Failure> {
-    let mut r = Record::on(gl);
-    match probe {
-        "reflection" => {
-            let out = catch(|| {
-                plane_cases()
-                    .into_iter()
-                    .flat_map(|(n, p)| {
-                        let f = side.reflection_by_frame(n, p);
-                        let mut v = vec![f.is_some() as u8 as f32];
-                        v.extend(flat16(f.unwrap_or(Mat4::ZERO)));
-                        v.extend(flat16(side.reflection_direct(n, p)));
-                        v
-                    })
-                    .collect()
-            })?;
-            r.put("matrices", out);
-        }
-        "reflected_view" => {
-            let out = catch(|| {
-                view_cases()
-                    .into_iter()
-                    .flat_map(|(v, m)| flat16(side.reflected_view(v, m)))
-                    .collect()
-            })?;
-            r.put("views", out);
-        }
-        "clip_plane" => {
-            let out = catch(|| {
-                plane_cases()
-                    .into_iter()
-                    .flat_map(|(n, p)| side.clip_plane(n, p).to_array())
-                    .collect()
-            })?;
-            r.put("planes", out);
-        }
-        "playground.counter" => {
-            let gl = gl.ok_or_else(|| Failure::Error("playground.counter needs GL".into()))?;
-            let state = catch(|| side.coverage_counter())?;
-            let (quads, copies) = super::playground::counter_quads();
-            let draws: Vec<_> = quads
-                .iter()
-                .map(|&(lo, hi, d)| state.draw((lo, hi), d))
-                .collect();
-            let size = super::playground::COUNTER_SIZE;
-            let counts = super::playground::render(gl, &draws, size)?;
-            let full = (glam::Vec2::splat(-1.0), glam::Vec2::splat(1.0));
-            let many: Vec<_> = (0..copies)
-                .map(|i| state.draw(full, 0.5 - 0.001 * i as f32))
-                .collect();
-            let saturated = super::playground::render(gl, &many, size)?;
-            r.put("counts", counts.pixels().map(|p| p[0] as f32).collect());
-            r.put(
-                "many",
-                vec![saturated.get_pixel(size.0 / 2, size.1 / 2)[0] as f32],
-            );
-        }
-        "clip_distance" => {
-            let gl = gl.ok_or_else(|| Failure::Error("clip_distance needs GL".into()))?;
-            let (points, planes) = clip_cases();
-            let out = crate::core::table::table_probe(
-                gl,
-                side.glsl_dir(),
-                "planar_mirror/clip_probe.frag",
-                "mirror_clip_distance",
-                &[("u_points", points), ("u_planes", planes)],
-                |_| {},
-            )?;
-            r.put("distances", out.chunks(3).map(|c| c[0]).collect());
-        }
-        _ => {
-            let (kind, name) = probe
-                .split_once('.')
-                .ok_or_else(|| Failure::Error(format!("no probe `{probe}`")))?;
-            let gl = gl.ok_or_else(|| Failure::Error(format!("{probe} needs GL")))?;
-            let s =
-                scene::scene(name).ok_or_else(|| Failure::Error(format!("no scene `{name}`")))?;
-            let mut gpu = GpuScene::new(gl, side.glsl_dir(), &s)?;
-            if !gpu.todos.is_empty() {
-                r.notes.insert(
-                    "glsl".into(),
-                    format!("drawn with the solution's mirror_clip_distance: yours is still marked `#pragma labs_todo` ({})", crate::core::preprocess::list_todos(&gpu.todos)),
-                );
-                gpu = GpuScene::new(gl, solution.glsl_dir(), &s)?;
-            }
-            match kind {
-                "stencil" => {
-                    let hybrid = super::WithSequence {
-                        matrices: solution,
-                        sequence: side,
-                    };
-                    let f = passes::frame(gl, &hybrid, &gpu, &s, IMAGE_SIZE, Mode::Probe, true)?;
-                    let stencil = f.stencil_at_reflection.ok_or_else(|| {
-                        Failure::Error("passes.reflected_scene() was never called".into())
-                    })?;
-                    r.put_image(dir, "stencil", stencil)?;
-                    r.put_image(dir, "probe", f.image)?;
-                    // The mirror's coverage, drawn by the framework alone.
-                    let mask = reference::coverage(gl, &s, IMAGE_SIZE)?;
-                    let cover = image::GrayImage::from_raw(
-                        IMAGE_SIZE.0,
-                        IMAGE_SIZE.1,
-                        mask.iter().map(|&m| m as u8 * 255).collect(),
-                    )
-                    .expect("sized");
-                    r.put_image(dir, "coverage", cover)?;
-                    r.notes.insert("state_left".into(), f.state_left.join("; "));
-                }
-                "image" => {
-                    let f = passes::frame(gl, side, &gpu, &s, IMAGE_SIZE, Mode::Normal, false)?;
-                    r.put_image(dir, "image", f.image)?;
-                    let (cpu, _) = reference::frame(gl, &s, IMAGE_SIZE)?;
-                    r.put_image(dir, "cpu", cpu)?;
-                    r.notes.insert("state_left".into(), f.state_left.join("; "));
-                    r.notes
-                        .insert("reflected_state".into(), f.reflected_state.join("; "));
-                    let c = f.counts;
-                    r.put(
-                        "draws",
-                        vec![
-                            c.mirror_polygon as f32,
-                            c.reflected as f32,
-                            c.surface as f32,
-                            c.scene as f32,
-                        ],
-                    );
-                }
-                _ => return Err(Failure::Error(format!("no probe `{probe}`"))),
-            }
-        }
+/// Every probe of the lab, in grading order.
+pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
+    let tasks = &lab.0;
+    let mut v = vec![
+        Probe::new(
+            "reflection",
+            false,
+            vec![test("matrix.by_frame", 2.0), test("matrix.direct", 2.0)],
+            |r| {
+                let side = tasks.of(r.side);
+                let out = catch(|| {
+                    plane_cases()
+                        .into_iter()
+                        .flat_map(|(n, p)| {
+                            let f = side.reflection_by_frame(n, p);
+                            let mut v = vec![f.is_some() as u8 as f32];
+                            v.extend(flat16(f.unwrap_or(Mat4::ZERO)));
+                            v.extend(flat16(side.reflection_direct(n, p)));
+                            v
+                        })
+                        .collect()
+                })?;
+                record(r, "matrices", out)
+            },
+            |c| grade::reflection(c.student),
+        ),
+        Probe::single(
+            "reflected_view",
+            false,
+            test("matrix.reflected_view", 1.0),
+            |r| {
+                let side = tasks.of(r.side);
+                let out = catch(|| {
+                    view_cases()
+                        .into_iter()
+                        .flat_map(|(v, m)| flat16(side.reflected_view(v, m)))
+                        .collect()
+                })?;
+                record(r, "views", out)
+            },
+            |c| grade::reflected_view(c.student),
+        ),
+        Probe::single(
+            "clip_plane",
+            false,
+            test("clip.plane", 1.0),
+            |r| {
+                let side = tasks.of(r.side);
+                let out = catch(|| {
+                    plane_cases()
+                        .into_iter()
+                        .flat_map(|(n, p)| side.clip_plane(n, p).to_array())
+                        .collect()
+                })?;
+                record(r, "planes", out)
+            },
+            |c| grade::clip_plane(c.student),
+        ),
+        Probe::single(
+            "clip_distance",
+            true,
+            test("clip.distance", 1.0),
+            |r| {
+                let (points, planes) = clip_cases();
+                let out = crate::core::table::table_probe(
+                    r.gl()?,
+                    r.glsl,
+                    "planar_mirror/clip_probe.frag",
+                    "mirror_clip_distance",
+                    &[("u_points", points), ("u_planes", planes)],
+                    |_| {},
+                )?;
+                record(r, "distances", out.chunks(3).map(|c| c[0]).collect())
+            },
+            |c| grade::clip_distance(c.student),
+        ),
+        Probe::single(
+            "playground.counter",
+            true,
+            test("stencil.playground.counter", 2.0),
+            |r| counter(r, tasks.of(r.side)),
+            |c| grade::counter(c.student),
+        ),
+    ];
+    for s in MIRROR_SCENES {
+        v.push(Probe::new(
+            format!("stencil.{s}"),
+            true,
+            grade::stencil_tests(s),
+            move |r| {
+                // The solution's matrices with the side's sequence: the sequence alone.
+                let hybrid = super::WithSequence {
+                    matrices: tasks.solution,
+                    sequence: tasks.of(r.side),
+                };
+                stencil(r, &hybrid, s)
+            },
+            move |c| grade::stencil(s, c.reference, c.student),
+        ));
     }
-    Ok(r)
+    for s in scene::SCENES {
+        v.push(Probe::new(
+            format!("image.{s}"),
+            true,
+            grade::image_tests(s),
+            move |r| image(r, tasks.of(r.side), s),
+            move |c| grade::images(s, c.reference, c.student, c.out),
+        ));
+    }
+    v
+}
+
+/// The dotted name of the lab's test `n`.
+pub fn name(n: &str) -> String {
+    format!("planar_mirror.{n}")
+}
+
+pub fn test(n: &str, points: f64) -> (String, f64) {
+    (name(n), points)
+}
+
+fn record(r: &Run, key: &str, values: Vec<f32>) -> Result<Record, Failure> {
+    let mut rec = r.record();
+    rec.put(key, values);
+    Ok(rec)
+}
+
+/// Task 4: the side's stencil state on overlapping quads, and on many copies.
+fn counter(r: &Run, side: &dyn Tasks) -> Result<Record, Failure> {
+    let gl = r.gl()?;
+    let state = catch(|| side.coverage_counter())?;
+    let (quads, copies) = super::playground::counter_quads();
+    let draws: Vec<_> = quads
+        .iter()
+        .map(|&(lo, hi, d)| state.draw((lo, hi), d))
+        .collect();
+    let size = super::playground::COUNTER_SIZE;
+    let counts = super::playground::render(gl, r.solution_glsl, &draws, size)?;
+    let full = (glam::Vec2::splat(-1.0), glam::Vec2::splat(1.0));
+    let many: Vec<_> = (0..copies)
+        .map(|i| state.draw(full, 0.5 - 0.001 * i as f32))
+        .collect();
+    let saturated = super::playground::render(gl, r.solution_glsl, &many, size)?;
+    let mut rec = r.record();
+    rec.put("counts", counts.pixels().map(|p| p[0] as f32).collect());
+    rec.put(
+        "many",
+        vec![saturated.get_pixel(size.0 / 2, size.1 / 2)[0] as f32],
+    );
+    Ok(rec)
+}
+
+/// The scene's GPU state with the side's GLSL, or the solution's while the side's
+/// `mirror_clip_distance` is still marked (task 3c is graded on its own), noted.
+fn gpu_scene(r: &Run, s: &scene::Scene, rec: &mut Record) -> Result<GpuScene, Failure> {
+    let gl = r.gl()?;
+    let gpu = GpuScene::new(gl, r.glsl, s)?;
+    if gpu.todos.is_empty() {
+        return Ok(gpu);
+    }
+    rec.notes.insert(
+        "glsl".into(),
+        format!("drawn with the solution's mirror_clip_distance: yours is still marked `#pragma labs_todo` ({})", crate::core::preprocess::list_todos(&gpu.todos)),
+    );
+    GpuScene::new(gl, r.solution_glsl, s)
+}
+
+fn scene_named(name: &str) -> Result<scene::Scene, Failure> {
+    scene::scene(name).ok_or_else(|| Failure::Error(format!("no scene `{name}`")))
+}
+
+/// The stencil as the reflected pass finds it, a flat-coloured probe frame, and
+/// the mirror's coverage drawn by the framework alone.
+fn stencil(r: &Run, tasks: &dyn Tasks, name: &str) -> Result<Record, Failure> {
+    let gl = r.gl()?;
+    let s = scene_named(name)?;
+    let mut rec = r.record();
+    let gpu = gpu_scene(r, &s, &mut rec)?;
+    let f = passes::frame(gl, tasks, &gpu, &s, IMAGE_SIZE, Mode::Probe, true)?;
+    let stencil = f
+        .stencil_at_reflection
+        .ok_or_else(|| Failure::Error("passes.reflected_scene() was never called".into()))?;
+    rec.put_image(r.dir, "stencil", stencil)?;
+    rec.put_image(r.dir, "probe", f.image)?;
+    let mask = reference::coverage(gl, r.solution_glsl, &s, IMAGE_SIZE)?;
+    let cover = image::GrayImage::from_raw(
+        IMAGE_SIZE.0,
+        IMAGE_SIZE.1,
+        mask.iter().map(|&m| m as u8 * 255).collect(),
+    )
+    .expect("sized");
+    rec.put_image(r.dir, "coverage", cover)?;
+    rec.notes
+        .insert("state_left".into(), f.state_left.join("; "));
+    Ok(rec)
+}
+
+/// The frame, the CPU reference's, the GL state during the reflected pass and
+/// after the sequence, and the draws made.
+fn image(r: &Run, tasks: &dyn Tasks, name: &str) -> Result<Record, Failure> {
+    let gl = r.gl()?;
+    let s = scene_named(name)?;
+    let mut rec = r.record();
+    let gpu = gpu_scene(r, &s, &mut rec)?;
+    let f = passes::frame(gl, tasks, &gpu, &s, IMAGE_SIZE, Mode::Normal, false)?;
+    rec.put_image(r.dir, "image", f.image)?;
+    let (cpu, _) = reference::frame(gl, r.solution_glsl, &s, IMAGE_SIZE)?;
+    rec.put_image(r.dir, "cpu", cpu)?;
+    rec.notes
+        .insert("state_left".into(), f.state_left.join("; "));
+    rec.notes
+        .insert("reflected_state".into(), f.reflected_state.join("; "));
+    let c = f.counts;
+    rec.put(
+        "draws",
+        vec![
+            c.mirror_polygon as f32,
+            c.reflected as f32,
+            c.surface as f32,
+            c.scene as f32,
+        ],
+    );
+    Ok(rec)
 }

@@ -69,14 +69,16 @@ pub fn facing() -> Facing {
 
 /// Renders `bounces` reflections; returns the frame and the stencil buffer (each
 /// pixel's level of recursion), both top-down.
+/// `glsl`: the solution's GLSL folder (its clip distance; the recursion is the
+/// framework's, not a task).
 pub fn render(
     gl: &Context,
+    glsl: &std::path::Path,
     f: &Facing,
     bounces: u32,
     size: (u32, u32),
 ) -> Result<(image::RgbaImage, image::GrayImage), Failure> {
     let e = |e: crate::Error| Failure::Error(e.0);
-    let glsl = crate::assets::root().join("solutions/planar_mirror/shaders");
     let prog = super::passes::program(gl, glsl)?;
     let objects: Vec<(GpuMesh, Vec3)> = f
         .objects

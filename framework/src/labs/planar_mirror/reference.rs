@@ -11,6 +11,7 @@ use crate::grading::Failure;
 use crate::Context;
 use glam::{Mat3, Mat4, Vec3, Vec4};
 use glow::HasContext;
+use std::path::Path;
 
 /// The reflection about the plane through `p` with unit normal `n`, by the
 /// direct form (Householder): the framework's own, for this reference.
@@ -45,9 +46,11 @@ fn mirrored(mesh: &MeshData, m: Mat4) -> MeshData {
     }
 }
 
-/// Draws meshes with the lab's program (the solution's GLSL: nothing here clips).
+/// Draws meshes with the lab's program on the solution's GLSL in `glsl` (nothing
+/// here clips).
 fn draw(
     gl: &Context,
+    glsl: &Path,
     s: &Scene,
     meshes: &[(MeshData, Vec3)],
     light: Vec3,
@@ -55,7 +58,6 @@ fn draw(
     mirror_flat: bool,
 ) -> Result<image::RgbaImage, Failure> {
     let e = |e: crate::Error| Failure::Error(e.0);
-    let glsl = crate::assets::root().join("solutions/planar_mirror/shaders");
     let prog = super::passes::program(gl, glsl)?;
     let fb = Framebuffer::new(gl, size.0, size.1, false).map_err(e)?;
     fb.bind();
@@ -96,6 +98,7 @@ fn draw(
 /// The scene as if the mirror were a plain part of the wall.
 pub fn without_mirror(
     gl: &Context,
+    glsl: &Path,
     s: &Scene,
     size: (u32, u32),
 ) -> Result<image::RgbaImage, Failure> {
@@ -104,18 +107,24 @@ pub fn without_mirror(
         .iter()
         .map(|o| (o.mesh.clone(), o.albedo))
         .collect();
-    draw(gl, s, &all, s.light, size, false)
+    draw(gl, glsl, s, &all, s.light, size, false)
 }
 
 /// The pixels the mirror's polygon covers, drawn alone (row-major, top-down).
-pub fn coverage(gl: &Context, s: &Scene, size: (u32, u32)) -> Result<Vec<bool>, Failure> {
-    let img = draw(gl, s, &[], s.light, size, true)?;
+pub fn coverage(
+    gl: &Context,
+    glsl: &Path,
+    s: &Scene,
+    size: (u32, u32),
+) -> Result<Vec<bool>, Failure> {
+    let img = draw(gl, glsl, s, &[], s.light, size, true)?;
     Ok(img.pixels().map(|p| p.0 == [255, 0, 255, 255]).collect())
 }
 
 /// The reference frame of `s`, and the mask of the pixels where the mirror shows.
 pub fn frame(
     gl: &Context,
+    glsl: &Path,
     s: &Scene,
     size: (u32, u32),
 ) -> Result<(image::RgbaImage, Vec<bool>), Failure> {
@@ -127,7 +136,7 @@ pub fn frame(
     // The scene with the mirror drawn last in a colour of its own: its pixels are
     // the mask, and every other pixel is the scene's own (all the mask's are
     // replaced below).
-    let marked = draw(gl, s, &all, s.light, size, true)?;
+    let marked = draw(gl, glsl, s, &all, s.light, size, true)?;
     let mask: Vec<bool> = marked.pixels().map(|p| p.0 == [255, 0, 255, 255]).collect();
     let m = householder(s.mirror.normal, s.mirror.center);
     let front: Vec<(MeshData, Vec3)> = s
@@ -143,7 +152,7 @@ pub fn frame(
         .collect();
     // The light mirrored too: n' · l' = n · l, the object lit as it is.
     let light = Mat3::from_mat4(m) * s.light;
-    let reflection = draw(gl, s, &front, light, size, false)?;
+    let reflection = draw(gl, glsl, s, &front, light, size, false)?;
     let mut out = marked;
     let tint = scene::TINT.to_array().map(|c| c * 255.0);
     let a = scene::TINT_ALPHA;

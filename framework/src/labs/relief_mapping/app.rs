@@ -8,15 +8,16 @@
 use super::gpu::{GpuLab, Output};
 use super::maps::Maps;
 use super::scene::{self, Scene};
-use super::{Settings, Tasks, Variant};
+use super::{Settings, Variant};
 use crate::compare_view::CompareView;
 use crate::core::{ColorSpace, Texture2d};
 use crate::window::WindowApp;
 use crate::{Context, Result};
+use std::path::PathBuf;
 
 struct App {
-    side: &'static dyn Tasks,
-    solution: &'static dyn Tasks,
+    /// The GLSL folders of the side shown and of the reference.
+    glsl: [PathBuf; 2],
     scene: Scene,
     variant: Variant,
     /// What each side draws (see [`App::check`]).
@@ -37,11 +38,10 @@ struct App {
     image: Option<(crate::core::Program, glow::VertexArray)>,
 }
 
-pub fn run(side: &'static dyn Tasks, solution: &'static dyn Tasks) -> Result<()> {
+pub fn run(glsl: [PathBuf; 2]) -> Result<()> {
     let scene = scene::scene(scene::SCENES[0]).expect("scene exists");
     crate::window::run(Box::new(App {
-        side,
-        solution,
+        glsl,
         settings: super::probes::settings(&scene),
         scene,
         variant: Variant::Relief,
@@ -75,8 +75,8 @@ impl App {
             }
             return;
         }
-        let make = |t: &dyn Tasks| GpuLab::new(gl, t.glsl_dir(), &maps, self.settings.scale);
-        match (make(self.side), make(self.solution)) {
+        let make = |glsl: &PathBuf| GpuLab::new(gl, glsl, &maps, self.settings.scale);
+        match (make(&self.glsl[0]), make(&self.glsl[1])) {
             (Ok(a), Ok(b)) => self.labs = Some([a, b]),
             (Err(f), _) | (_, Err(f)) => crate::compare_view::note(&mut self.notes, f.message()),
         }

@@ -10,7 +10,7 @@ use super::gpu::{GpuLab, Output};
 use super::maps::Maps;
 use super::scene::{self, Scene};
 use super::truth::{self, Truth};
-use super::{Settings, Tasks, Variant};
+use super::{Settings, Variant};
 use crate::core::Framebuffer;
 use crate::plot::{Plot, Series, PALETTE};
 use crate::{err, Context, Result};
@@ -144,12 +144,11 @@ fn errors(lab: &mut GpuLab, truth: &Truth, s: &Scene, curve: &Curve, n: f32) -> 
 /// Every configuration of the benchmark on scene `name`, with a progress bar.
 /// The frames are timed in [`ROUNDS`] rounds over all the configurations, so that
 /// a slow minute of the machine spreads over all of them instead of biasing one.
-pub fn measure_all(gl: &Context, tasks: &dyn Tasks, name: &str) -> Result<Vec<Point>> {
+pub fn measure_all(gl: &Context, glsl: &Path, name: &str) -> Result<Vec<Point>> {
     let s = scene::scene(name).ok_or_else(|| err!("no scene {name}"))?;
     let maps = Maps::new(s.map);
     let truth = truth::trace(&maps, &s, SIZE);
-    let mut lab =
-        GpuLab::new(gl, tasks.glsl_dir(), &maps, s.scale).map_err(|f| err!("{}", f.message()))?;
+    let mut lab = GpuLab::new(gl, glsl, &maps, s.scale).map_err(|f| err!("{}", f.message()))?;
     let jobs: Vec<(Curve, f32)> = curves()
         .into_iter()
         .flat_map(|c| {
@@ -202,11 +201,12 @@ fn parameter(p: &Point) -> String {
     }
 }
 
-pub fn run(tasks: &dyn Tasks, out: &Path) -> Result<()> {
+/// `labs bench relief_mapping` on the GLSL of `glsl`.
+pub fn run(glsl: &Path, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
     let ctx = crate::context::HeadlessContext::new()?;
     let name = "bricks";
-    let points = measure_all(&ctx, tasks, name)?;
+    let points = measure_all(&ctx, glsl, name)?;
     let mut csv = format!(
         "renderer,{}\nseries,variant,max_layers_or_level,min_layers,skip,size,median_wall_ms,median_query_ms,uv_error_mean_texels,uv_error_p95_texels,uv_error_max_texels,normal_error_mean_deg,normal_error_p95_deg,flip_mean\n",
         ctx.renderer.replace(',', ";")

@@ -12,7 +12,7 @@ use crate::Context;
 use glam::{Vec2, Vec3};
 use glow::HasContext;
 use std::collections::HashMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// What a draw writes: the shaded colour, or (into a float target) the texture
 /// coordinates or the world-space shading normal it used.
@@ -75,7 +75,7 @@ fn upload(gl: &Context, maps: &Maps, scale: f32) -> Result<[Texture2d; 3], Failu
 }
 
 impl GpuLab {
-    pub fn new(gl: &Context, glsl_dir: PathBuf, maps: &Maps, scale: f32) -> Result<Self, Failure> {
+    pub fn new(gl: &Context, glsl_dir: &Path, maps: &Maps, scale: f32) -> Result<Self, Failure> {
         let [heights, albedo, normals] = upload(gl, maps, scale)?;
         let polygon = GpuMesh::new(gl, &scene::polygon()).map_err(e)?;
         let corners = scene::patch_corners();
@@ -97,7 +97,7 @@ impl GpuLab {
         };
         Ok(Self {
             gl: gl.clone(),
-            glsl_dir,
+            glsl_dir: glsl_dir.to_path_buf(),
             programs: HashMap::new(),
             polygon,
             patches,

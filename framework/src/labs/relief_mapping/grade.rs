@@ -4,9 +4,10 @@
 //! texture coordinates against the ray-traced truth (no worse than the
 //! solution's), and at scale 0 exactly normal mapping's picture.
 
-use super::probes::{self, GRADED, TASKS};
+use super::probes;
 use super::Variant;
-use crate::grading::{compare_vectors, Failure, Outcome, Pictures, TestResult, Verdict};
+use crate::grading::{compare_vectors, Finding, Outcome, Pictures};
+use crate::lab::Verdict;
 use std::path::Path;
 
 /// Tolerance on a task's outputs (texture coordinates up to 2.2, normals): float
@@ -23,49 +24,30 @@ pub fn accuracy_bound(solution: f32, slack: f32) -> f32 {
     solution * 1.05 + slack
 }
 
-pub fn tests_of(probe: &str) -> Vec<(String, f64)> {
-    match probe.split_once('.') {
-        Some(("task", t)) if TASKS.contains(&t) => vec![(format!("relief_mapping.task.{t}"), 2.0)],
-        Some(("variant", v)) => {
-            let Some(v) = Variant::parse(v).filter(|v| GRADED.contains(v)) else {
-                return vec![];
-            };
-            let mut tests = vec![];
-            for s in probes::probe_scenes() {
-                if super::scene::SCENES.contains(&s) {
-                    tests.push((format!("relief_mapping.{}.{s}.image", v.name()), 1.0));
-                }
-                tests.push((format!("relief_mapping.{}.{s}.accuracy", v.name()), 1.0));
-            }
-            tests.push((
-                format!("relief_mapping.{}.stress.scale_zero", v.name()),
-                1.0,
-            ));
-            tests
+/// A variant's test on scene `s`: `image` or `accuracy`.
+fn variant_test(v: Variant, s: &str, kind: &str) -> String {
+    format!("relief_mapping.{}.{s}.{kind}", v.name())
+}
+
+fn scale_zero_test(v: Variant) -> String {
+    format!("relief_mapping.{}.stress.scale_zero", v.name())
+}
+
+/// The tests of variant `v`'s probe: per probe scene the picture (graded scenes
+/// only) and the accuracy, then scale 0.
+pub fn variant_tests(v: Variant) -> Vec<(String, f64)> {
+    let mut tests = vec![];
+    for s in probes::probe_scenes() {
+        if super::scene::SCENES.contains(&s) {
+            tests.push((variant_test(v, s, "image"), 1.0));
         }
-        _ => vec![],
+        tests.push((variant_test(v, s, "accuracy"), 1.0));
     }
+    tests.push((scale_zero_test(v), 1.0));
+    tests
 }
 
-pub fn grade(
-    probe: &str,
-    reference: Result<&Outcome, &Failure>,
-    student: Result<&Outcome, &Failure>,
-    out: &Path,
-) -> Vec<TestResult> {
-    crate::grading::grade_with(
-        &tests_of(probe),
-        reference,
-        student,
-        |reference, student| match probe.split_once('.') {
-            Some(("task", t)) => vec![task(t, reference, student)],
-            Some(("variant", v)) => variant(v, reference, student, out),
-            _ => vec![],
-        },
-    )
-}
-
-fn task(t: &str, reference: &Outcome, student: &Outcome) -> Verdict {
+pub fn task(t: &str, reference: &Outcome, student: &Outcome) -> Finding {
     let (want, got) = (reference.get("out"), student.get("out"));
     let (a, b) = probes::table_inputs(t);
     let search = matches!(
@@ -127,34 +109,35 @@ fn task(t: &str, reference: &Outcome, student: &Outcome) -> Verdict {
     (passed, msg, None)
 }
 
-fn variant(v: &str, reference: &Outcome, student: &Outcome, out: &Path) -> Vec<Verdict> {
+pub fn variant(v: Variant, reference: &Outcome, student: &Outcome, out: &Path) -> Vec<Verdict> {
     let mut verdicts = vec![];
     for s in probes::probe_scenes() {
         if super::scene::SCENES.contains(&s) {
-            verdicts.push(crate::grading::image_test_of(
-                s,
-                &format!("relief_mapping.{v}.{s}"),
-                reference,
-                student,
-                out,
-                crate::grading::SOLUTION_FLIP_MAX,
+            verdicts.push(Verdict::of(
+                variant_test(v, s, "image"),
+                crate::grading::image_test_of(
+                    s,
+                    &format!("relief_mapping.{}.{s}", v.name()),
+                    reference,
+                    student,
+                    out,
+                    crate::grading::SOLUTION_FLIP_MAX,
+                ),
             ));
         }
-        let pictures = error_pictures(
-            &format!("relief_mapping.{v}.{s}.accuracy"),
-            s,
-            reference,
-            student,
-            out,
-        );
+        let test = variant_test(v, s, "accuracy");
+        let pictures = error_pictures(&test, s, reference, student, out);
         let (passed, message, _) = accuracy(
             s,
             reference.get(&format!("{s}.error")),
             student.get(&format!("{s}.error")),
         );
-        verdicts.push((passed, message, pictures));
+        verdicts.push(Verdict::of(test, (passed, message, pictures)));
     }
-    verdicts.push(scale_zero(v, student.get("scale_zero")));
+    verdicts.push(Verdict::of(
+        scale_zero_test(v),
+        scale_zero(v.name(), student.get("scale_zero")),
+    ));
     verdicts
 }
 
@@ -164,7 +147,7 @@ fn variant(v: &str, reference: &Outcome, student: &Outcome, out: &Path) -> Vec<V
 /// llvmpipe). Every other variant draws the polygon itself: exactly.
 pub const DISPLACEMENT_SCALE_ZERO: (f32, f32) = (77.0, 2.0);
 
-fn scale_zero(v: &str, z: &[f32]) -> Verdict {
+fn scale_zero(v: &str, z: &[f32]) -> Finding {
     let (pixels, levels) = if v == "displacement" {
         DISPLACEMENT_SCALE_ZERO
     } else {
@@ -208,7 +191,7 @@ fn error_pictures(
 }
 
 /// `[mean, p95, max, compared, coverage mismatch, not finite]` in texels.
-fn accuracy(scene: &str, want: &[f32], got: &[f32]) -> Verdict {
+fn accuracy(scene: &str, want: &[f32], got: &[f32]) -> Finding {
     let ([wm, wp, _, _, wc, _], [gm, gp, gx, n, gc, gn]) = (want, got) else {
         return (
             false,
@@ -241,24 +224,4 @@ fn accuracy(scene: &str, want: &[f32], got: &[f32]) -> Verdict {
     } else {
         (false, format!("{}; {summary}", problems.join("; ")), None)
     }
-}
-
-/// Runs `probes` of `side` and of `solution` in this process and grades them. For
-/// the project's own tests (mistake catalogue); the `labs grade` command never
-/// runs student code in-process.
-pub fn grade_in_process(
-    gl: &crate::Context,
-    probes: &[String],
-    side: &dyn super::Tasks,
-    solution: &dyn super::Tasks,
-    work: &Path,
-) -> Vec<TestResult> {
-    crate::grading::grade_in_process(
-        probes,
-        work,
-        |probe, student, dir| {
-            probes::run(probe, if student { side } else { solution }, Some(gl), dir)
-        },
-        grade,
-    )
 }

@@ -13,11 +13,52 @@ pub mod probes;
 pub mod scene;
 pub mod truth;
 
-use std::path::PathBuf;
+use crate::lab::{Info, Lab, Probe, Side, Sides};
+use std::path::Path;
 
-/// The student's tasks: the GLSL functions of `tasks.glsl` in this folder.
-pub trait Tasks: Sync {
-    fn glsl_dir(&self) -> PathBuf;
+/// The student's tasks: all GLSL, the functions of each side's
+/// `shaders/tasks.glsl`; the crates have no Rust task.
+pub trait Tasks: Sync {}
+
+pub const INFO: Info = Info {
+    name: "relief_mapping",
+    title: "Bump, parallax and displacement mapping",
+    slides: "Bump vs. Normal Map",
+};
+
+/// The lab. Its tasks are each side's GLSL, which the runner finds.
+pub struct ReliefMapping<'a>(pub Sides<'a, dyn Tasks + 'a>);
+
+impl Lab for ReliefMapping<'_> {
+    fn info(&self) -> Info {
+        INFO
+    }
+
+    fn scenes(&self) -> Vec<&'static str> {
+        RENDER_SCENES.to_vec()
+    }
+
+    fn render(
+        &self,
+        gl: &crate::Context,
+        side: Side,
+        scene: &str,
+        size: (u32, u32),
+    ) -> Result<(image::RgbaImage, Vec<String>), String> {
+        render(gl, &self.glsl(side), scene, size)
+    }
+
+    fn probes(&self) -> Vec<Probe<'_>> {
+        probes::all()
+    }
+
+    fn bench(&self, out: &Path) -> Result<(), String> {
+        bench::run(&self.glsl(Side::Solution), out).map_err(|e| e.0)
+    }
+
+    fn window(&self, side: Side) -> Result<(), String> {
+        app::run([self.glsl(side), self.glsl(Side::Solution)]).map_err(|e| e.0)
+    }
 }
 
 /// One technique: one `#define` of the lab's one fragment shader.
@@ -144,12 +185,12 @@ pub const RENDER_SCENES: [&str; 12] = [
     "displacement",
 ];
 
-/// `labs render relief_mapping`: one of [`RENDER_SCENES`] on the bricks scene,
-/// leniently: a variant whose tasks are not done yet is drawn as normal mapping,
-/// with a note.
+/// `labs render relief_mapping`: one of [`RENDER_SCENES`] on the bricks scene with
+/// the GLSL of `glsl`, leniently: a variant whose tasks are not done yet is drawn
+/// as normal mapping, with a note.
 pub fn render(
     gl: &crate::Context,
-    tasks: &dyn Tasks,
+    glsl: &Path,
     name: &str,
     size: (u32, u32),
 ) -> Result<(image::RgbaImage, Vec<String>), String> {
@@ -157,8 +198,7 @@ pub fn render(
     let maps = maps::Maps::new(s.map);
     let settings = probes::settings(&s);
     let mut notes = vec![];
-    let mut lab =
-        gpu::GpuLab::new(gl, tasks.glsl_dir(), &maps, s.scale).map_err(|f| f.message())?;
+    let mut lab = gpu::GpuLab::new(gl, glsl, &maps, s.scale).map_err(|f| f.message())?;
     let draw = |lab: &mut gpu::GpuLab,
                 v: Variant,
                 notes: &mut Vec<String>|

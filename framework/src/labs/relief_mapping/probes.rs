@@ -7,8 +7,9 @@ use super::gpu::GpuLab;
 use super::maps::{MapKind, Maps};
 use super::scene::{self, Scene};
 use super::truth;
-use super::{Settings, Tasks, Variant};
+use super::{grade, Settings, Variant};
 use crate::grading::{Failure, Record};
+use crate::lab::Probe;
 use crate::rng::Rng;
 use crate::Context;
 use std::path::Path;
@@ -48,14 +49,39 @@ pub fn probe_scenes() -> Vec<&'static str> {
         .collect()
 }
 
-pub fn names() -> Vec<String> {
-    let mut v: Vec<String> = TASKS.iter().map(|t| format!("task.{t}")).collect();
-    v.extend(GRADED.iter().map(|g| format!("variant.{}", g.name())));
+/// Every probe, in grading order: each GLSL task on its table, then each graded
+/// variant on every probe scene.
+pub fn all() -> Vec<Probe<'static>> {
+    let mut v: Vec<Probe> = TASKS
+        .iter()
+        .map(|&t| {
+            Probe::single(
+                format!("task.{t}"),
+                true,
+                (format!("relief_mapping.task.{t}"), 2.0),
+                move |r| {
+                    let mut rec = r.record();
+                    rec.put("out", table(r.gl()?, r.glsl, t)?);
+                    Ok(rec)
+                },
+                move |c| grade::task(t, c.reference, c.student),
+            )
+        })
+        .collect();
+    for g in GRADED {
+        v.push(Probe::new(
+            format!("variant.{}", g.name()),
+            true,
+            grade::variant_tests(g),
+            move |r| {
+                let mut rec = r.record();
+                variant(r.gl()?, r.glsl, g, r.dir, &mut rec)?;
+                Ok(rec)
+            },
+            move |c| grade::variant(g, c.reference, c.student, c.out),
+        ));
+    }
     v
-}
-
-pub fn needs_gl(_probe: &str) -> bool {
-    true
 }
 
 /// The settings every probe and picture uses, at the scene's scale.
@@ -105,7 +131,7 @@ pub fn table_inputs(task: &str) -> (Vec<f32>, Vec<f32>) {
     (a, b)
 }
 
-fn table(gl: &Context, side: &dyn Tasks, task: &str) -> Result<Vec<f32>, Failure> {
+fn table(gl: &Context, glsl: &Path, task: &str) -> Result<Vec<f32>, Failure> {
     let id = TASKS
         .iter()
         .position(|t| *t == task)
@@ -125,7 +151,7 @@ fn table(gl: &Context, side: &dyn Tasks, task: &str) -> Result<Vec<f32>, Failure
     };
     crate::core::table::table_probe_needing(
         gl,
-        side.glsl_dir(),
+        glsl,
         "relief_mapping/table_probe.frag",
         task,
         Some(&needs),
@@ -143,7 +169,7 @@ fn table(gl: &Context, side: &dyn Tasks, task: &str) -> Result<Vec<f32>, Failure
 /// ray-traced truth.
 fn variant(
     gl: &Context,
-    side: &dyn Tasks,
+    glsl: &Path,
     v: Variant,
     dir: &Path,
     r: &mut Record,
@@ -156,7 +182,7 @@ fn variant(
         scale: 0.0,
         ..settings(&s)
     };
-    let mut lab = GpuLab::new(gl, side.glsl_dir(), &Maps::new(s.map), 0.0)?;
+    let mut lab = GpuLab::new(gl, glsl, &Maps::new(s.map), 0.0)?;
     let missing = lab.missing(v)?;
     if !missing.is_empty() {
         return Err(Failure::NotImplemented(format!(
@@ -207,23 +233,4 @@ fn variant(
         );
     }
     Ok(())
-}
-
-pub fn run(
-    probe: &str,
-    side: &dyn Tasks,
-    gl: Option<&Context>,
-    dir: &Path,
-) -> Result<Record, Failure> {
-    let gl = gl.ok_or_else(|| Failure::Error(format!("{probe} needs GL")))?;
-    let mut r = Record::on(Some(gl));
-    match probe.split_once('.') {
-        Some(("task", t)) => r.put("out", table(gl, side, t)?),
-        Some(("variant", v)) => {
-            let v = Variant::parse(v).ok_or_else(|| Failure::Error(format!("no variant {v}")))?;
-            variant(gl, side, v, dir, &mut r)?;
-        }
-        _ => return Err(Failure::Error(format!("no probe `{probe}`"))),
-    }
-    Ok(r)
 }

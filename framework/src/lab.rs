@@ -1,0 +1,344 @@
+//! The shape of a lab, written once (after wgpu's `Example` trait and its
+//! `EXAMPLES` table): a lab is one implementation of [`Lab`] and one row in the
+//! `labs` binary's table. The CLI, the worker, the grader, the submission builder,
+//! the launcher and the tests take everything from that row.
+
+use crate::grading::{Failure, Finding, Outcome, Pictures, Record, TestResult};
+use crate::Context;
+use std::path::{Path, PathBuf};
+
+/// Which side's code runs: the student's exercise or the reference solution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Side {
+    Exercise,
+    Solution,
+}
+
+impl Side {
+    pub const ALL: [Side; 2] = [Side::Solution, Side::Exercise];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Exercise => "exercise",
+            Side::Solution => "solution",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|side| side.name() == s)
+    }
+
+    /// The side's folder of crates at the workspace root.
+    pub fn folder(self) -> &'static str {
+        match self {
+            Side::Exercise => "exercises",
+            Side::Solution => "solutions",
+        }
+    }
+}
+
+/// The folder of a side's `tasks.glsl`: derived by the runner, never asked of
+/// student code (which could point it at the solution's).
+pub fn glsl_dir(lab: &str, side: Side) -> PathBuf {
+    crate::assets::root()
+        .join(side.folder())
+        .join(lab)
+        .join("shaders")
+}
+
+/// A lab as `labs list` shows it.
+#[derive(Debug, Clone, Copy)]
+pub struct Info {
+    pub name: &'static str,
+    pub title: &'static str,
+    /// The slides it follows, by their titles in `course/slides.md`.
+    pub slides: &'static str,
+}
+
+impl Info {
+    /// `docs/labs/<lab>.md`.
+    pub fn handout(&self) -> PathBuf {
+        crate::assets::root()
+            .join("docs/labs")
+            .join(format!("{}.md", self.name))
+    }
+}
+
+/// One graded test: its dotted, stable name and its points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Test {
+    pub name: String,
+    pub points: f64,
+}
+
+/// A check's verdict on one test, bound to the test by its name.
+#[derive(Debug, Clone)]
+pub struct Verdict {
+    pub test: String,
+    pub passed: bool,
+    pub message: String,
+    pub pictures: Option<Pictures>,
+}
+
+impl Verdict {
+    pub fn new(test: impl Into<String>, passed: bool, message: impl Into<String>) -> Self {
+        Self {
+            test: test.into(),
+            passed,
+            message: message.into(),
+            pictures: None,
+        }
+    }
+
+    /// The verdict on `test` of what a check found.
+    pub fn of(test: impl Into<String>, (passed, message, pictures): Finding) -> Self {
+        Self {
+            test: test.into(),
+            passed,
+            message,
+            pictures,
+        }
+    }
+}
+
+/// What a probe's run is handed: the side whose code runs, where each side's
+/// GLSL is, a GL context where the probe asked for one, and its output folder.
+pub struct Run<'a> {
+    pub side: Side,
+    /// The running side's GLSL folder.
+    pub glsl: &'a Path,
+    /// The solution's, for the tasks a probe does not grade.
+    pub solution_glsl: &'a Path,
+    pub gl: Option<&'a Context>,
+    pub dir: &'a Path,
+}
+
+impl Run<'_> {
+    pub fn gl(&self) -> Result<&Context, Failure> {
+        self.gl
+            .ok_or_else(|| Failure::Error("this probe needs GL and was given none".into()))
+    }
+
+    /// An empty record, named by the renderer where the probe has GL.
+    pub fn record(&self) -> Record {
+        Record::on(self.gl)
+    }
+}
+
+/// What a probe's check is handed: both records, and where pictures go.
+pub struct Check<'a> {
+    pub reference: &'a Outcome,
+    pub student: &'a Outcome,
+    pub out: &'a Path,
+}
+
+type RunFn<'a> = Box<dyn Fn(&Run) -> Result<Record, Failure> + Sync + 'a>;
+type CheckFn<'a> = Box<dyn Fn(&Check) -> Vec<Verdict> + Sync + 'a>;
+
+/// One probe, declared once: its name, whether it needs GL, the tests it grades
+/// with their points, how it runs (in a worker, on one side's code) and how its
+/// two records are checked (in the grader, running no student code).
+pub struct Probe<'a> {
+    pub name: String,
+    pub gl: bool,
+    pub tests: Vec<Test>,
+    run: RunFn<'a>,
+    check: CheckFn<'a>,
+}
+
+impl<'a> Probe<'a> {
+    pub fn new(
+        name: impl Into<String>,
+        gl: bool,
+        tests: Vec<(String, f64)>,
+        run: impl Fn(&Run) -> Result<Record, Failure> + Sync + 'a,
+        check: impl Fn(&Check) -> Vec<Verdict> + Sync + 'a,
+    ) -> Self {
+        Self {
+            name: name.into(),
+            gl,
+            tests: tests
+                .into_iter()
+                .map(|(name, points)| Test { name, points })
+                .collect(),
+            run: Box::new(run),
+            check: Box::new(check),
+        }
+    }
+
+    /// A probe of one test, whose check's verdict is bound to that test.
+    pub fn single(
+        name: impl Into<String>,
+        gl: bool,
+        test: (String, f64),
+        run: impl Fn(&Run) -> Result<Record, Failure> + Sync + 'a,
+        check: impl Fn(&Check) -> Finding + Sync + 'a,
+    ) -> Self {
+        let bound = test.0.clone();
+        Self::new(name, gl, vec![test], run, move |c| {
+            vec![Verdict::of(bound.clone(), check(c))]
+        })
+    }
+
+    pub fn run(&self, r: &Run) -> Result<Record, Failure> {
+        (self.run)(r)
+    }
+
+    /// Grades this probe's tests: a missing reference or a failed student run
+    /// fails them all with the reason; otherwise each test takes the verdict that
+    /// names it. A test without a verdict fails (a grader bug, reported as such).
+    pub fn grade(
+        &self,
+        reference: Result<&Outcome, &Failure>,
+        student: Result<&Outcome, &Failure>,
+        out: &Path,
+    ) -> Vec<TestResult> {
+        let each = |f: &dyn Fn(&Test) -> TestResult| self.tests.iter().map(f).collect();
+        let reference = match reference {
+            Ok(r) => r,
+            Err(f) => {
+                return each(&|t| {
+                    TestResult::new(&t.name, t.points, false, format!("the reference solution has no result for this test ({}); run `labs grade --reference`", f.message()))
+                })
+            }
+        };
+        let student = match student {
+            Ok(s) => s,
+            Err(f) => return each(&|t| TestResult::failed(&t.name, t.points, f)),
+        };
+        let verdicts = (self.check)(&Check {
+            reference,
+            student,
+            out,
+        });
+        debug_assert!(
+            verdicts
+                .iter()
+                .all(|v| self.tests.iter().any(|t| t.name == v.test)),
+            "probe {}: a verdict names a test it does not declare",
+            self.name
+        );
+        each(&|t| match verdicts.iter().find(|v| v.test == t.name) {
+            Some(v) => TestResult {
+                pictures: v.pictures.clone(),
+                ..TestResult::new(&t.name, t.points, v.passed, v.message.clone())
+            },
+            None => TestResult::new(
+                &t.name,
+                t.points,
+                false,
+                "error: the grader gave this test no verdict (a bug of the lab's grader)".into(),
+            ),
+        })
+    }
+}
+
+/// Everything the CLI, the worker, the grader, the submission builder, the
+/// launcher and the tests need of a lab. A lab implements what is its own; the
+/// runners in this module and in the `labs` binary do the rest.
+pub trait Lab: Sync {
+    fn info(&self) -> Info;
+
+    /// The scenes `labs render` draws, in order.
+    fn scenes(&self) -> Vec<&'static str>;
+
+    /// Renders `scene` (one of [`Lab::scenes`]) with `side`'s code, leniently: a
+    /// task not done yet becomes a note, not an error.
+    fn render(
+        &self,
+        gl: &Context,
+        side: Side,
+        scene: &str,
+        size: (u32, u32),
+    ) -> Result<(image::RgbaImage, Vec<String>), String>;
+
+    /// Every probe, in grading order.
+    fn probes(&self) -> Vec<Probe<'_>>;
+
+    /// `labs bench`: writes its CSV and plots into `out`.
+    fn bench(&self, out: &Path) -> Result<(), String>;
+
+    /// `labs run`: the lab in a window, `side` against the solution.
+    fn window(&self, side: Side) -> Result<(), String>;
+
+    /// The folder of `side`'s GLSL tasks.
+    fn glsl(&self, side: Side) -> PathBuf {
+        glsl_dir(self.info().name, side)
+    }
+}
+
+/// Runs one probe of `side` (in the worker process: student code runs only there).
+pub fn run_probe(
+    lab: &dyn Lab,
+    probe: &str,
+    side: Side,
+    gl: Option<&Context>,
+    dir: &Path,
+) -> Result<Record, Failure> {
+    let probes = lab.probes();
+    let p = probes
+        .iter()
+        .find(|p| p.name == probe)
+        .ok_or_else(|| Failure::Error(format!("lab {} has no probe `{probe}`", lab.info().name)))?;
+    let (glsl, solution_glsl) = (lab.glsl(side), lab.glsl(Side::Solution));
+    p.run(&Run {
+        side,
+        glsl: &glsl,
+        solution_glsl: &solution_glsl,
+        gl: if p.gl { gl } else { None },
+        dir,
+    })
+}
+
+/// Runs the probes of `lab` that `keep` selects twice in this process, the
+/// solution's as the reference and the exercise's (with its GLSL from
+/// `exercise_glsl`) as the student's, and grades them: for the project's own
+/// tests of a lab's grader. `labs grade` never runs student code in-process.
+pub fn grade_in_process(
+    lab: &dyn Lab,
+    gl: &Context,
+    keep: impl Fn(&str) -> bool,
+    exercise_glsl: &Path,
+    work: &Path,
+) -> Vec<TestResult> {
+    let solution_glsl = lab.glsl(Side::Solution);
+    let mut out = Vec::new();
+    for probe in lab.probes().iter().filter(|p| keep(&p.name)) {
+        let [reference, student] = [
+            (Side::Solution, "reference", solution_glsl.as_path()),
+            (Side::Exercise, "student", exercise_glsl),
+        ]
+        .map(|(side, role, glsl)| {
+            let dir = work.join(role).join(&probe.name);
+            let _ = std::fs::create_dir_all(&dir);
+            probe
+                .run(&Run {
+                    side,
+                    glsl,
+                    solution_glsl: &solution_glsl,
+                    gl: probe.gl.then_some(gl),
+                    dir: &dir,
+                })
+                .and_then(|r| Outcome::from_record(r, &dir))
+        });
+        out.extend(probe.grade(reference.as_ref(), student.as_ref(), &work.join("pictures")));
+    }
+    out
+}
+
+/// Both sides' implementations of a lab's tasks: the exercise crate's and the
+/// solution crate's, handed in by the `labs` binary's table (the scaffold never
+/// names either crate).
+pub struct Sides<'a, T: ?Sized> {
+    pub exercise: &'a T,
+    pub solution: &'a T,
+}
+
+impl<'a, T: ?Sized> Sides<'a, T> {
+    pub fn of(&self, side: Side) -> &'a T {
+        match side {
+            Side::Exercise => self.exercise,
+            Side::Solution => self.solution,
+        }
+    }
+}

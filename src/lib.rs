@@ -1,0 +1,58 @@
+//! The labs of the course, one row each: the one table the `labs` command, the
+//! grader, the submission builder, the launcher and the tests take them from
+//! (after wgpu's `EXAMPLES`). A lab added to the course adds its row here.
+
+use framework::lab::{Info, Lab, Sides};
+use framework::labs::{normal_map_generation as nmg, normal_mapping as nm};
+use framework::labs::{planar_mirror as pm, relief_mapping as rm};
+
+/// Every implemented lab, in the order of the slides.
+pub static LABS: [&dyn Lab; 4] = [
+    &nm::NormalMapping(Sides {
+        exercise: &normal_mapping_exercise::Exercise,
+        solution: &normal_mapping_solution::Solution,
+    }),
+    &NORMAL_MAP_GENERATION,
+    &rm::ReliefMapping(Sides {
+        exercise: &relief_mapping_exercise::Exercise,
+        solution: &relief_mapping_solution::Solution,
+    }),
+    &pm::PlanarMirror(Sides {
+        exercise: &planar_mirror_exercise::Exercise,
+        solution: &planar_mirror_solution::Solution,
+    }),
+];
+
+/// Named apart for `labs normal-map` and `labs bake`, which run its tasks on a
+/// user's own files.
+pub static NORMAL_MAP_GENERATION: nmg::NormalMapGeneration = nmg::NormalMapGeneration {
+    tasks: Sides {
+        exercise: &normal_map_generation_exercise::Exercise,
+        solution: &normal_map_generation_solution::Solution,
+    },
+    // Its low-poly meshes' tangent frames are the normal_mapping lab's solution's.
+    frames: &normal_mapping_solution::Solution,
+};
+
+/// The lab named `name`, or a message that says why there is none.
+pub fn find(name: &str) -> Result<&'static dyn Lab, String> {
+    if let Some(lab) = LABS.iter().find(|l| l.info().name == name) {
+        return Ok(*lab);
+    }
+    if framework::labs::PLANNED.iter().any(|l| l.name == name) {
+        return Err(format!(
+            "lab `{name}` is not implemented yet (see `labs list`)"
+        ));
+    }
+    Err(format!(
+        "no lab `{name}`; the labs are: {}",
+        all().map(|(l, _)| l.name).collect::<Vec<_>>().join(", ")
+    ))
+}
+
+/// Every lab of the course in the order of the slides, and whether it is implemented.
+pub fn all() -> impl Iterator<Item = (Info, bool)> {
+    LABS.iter()
+        .map(|l| (l.info(), true))
+        .chain(framework::labs::PLANNED.iter().map(|i| (*i, false)))
+}
