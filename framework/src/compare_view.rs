@@ -1,9 +1,14 @@
-//! The windows' exercise / reference / difference views (keys E, R, D, as Stanford
-//! CS248's viewers have them): each side drawn into its own framebuffer, then
-//! composited into the window's viewport.
+//! The comparison window every lab opens in: the exercise / reference /
+//! difference views (keys E, R, D, as Stanford CS248's viewers have them), each
+//! side drawn into its own framebuffer, then composited into the window's
+//! viewport. A lab gives its [`Comparison`]: controls, what to prepare when they
+//! change, what to draw for a side.
 
+use crate::camera::OrbitCamera;
 use crate::core::shader::ShaderSpec;
 use crate::core::{Framebuffer, Program, Texture2d};
+use crate::lab::Side;
+use crate::window::WindowApp;
 use crate::Context;
 use glam::Vec2;
 use glow::HasContext;
@@ -182,5 +187,144 @@ pub fn notes_panel(ui: &mut egui::Ui, notes: &[String]) {
 pub fn note(notes: &mut Vec<String>, message: String) {
     if !notes.contains(&message) {
         notes.push(message);
+    }
+}
+
+/// What a lab puts in the comparison window: its controls, what to prepare when
+/// they change, and what to draw for a side. The window owns the rest: the
+/// heading and the renderer's name, the exercise / reference / difference views,
+/// the orbit camera's mouse, the notes (tasks not done yet, errors), and when to
+/// prepare again.
+pub trait Comparison {
+    /// The window's title: the lab's name.
+    fn title(&self) -> &str;
+    /// The panel's heading.
+    fn heading(&self) -> &str;
+    /// The lab's controls (scene, variant, parameters); returns whether a setting
+    /// changed that needs [`Comparison::prepare`].
+    fn controls(&mut self, ui: &mut egui::Ui) -> bool;
+    /// Rebuilds both sides' state for the current settings and a view of `size`,
+    /// noting what is not done yet or failed (the window shows the notes).
+    fn prepare(&mut self, gl: &Context, size: (u32, u32), notes: &mut Vec<String>);
+    /// Called every frame before the sides are drawn, for what follows the camera
+    /// (the window's own framebuffer is bound; a lab may render off screen here).
+    fn update(&mut self, _gl: &Context, _size: (u32, u32), _notes: &mut Vec<String>) {}
+    /// Draws `side` into the bound target of `size` (its viewport set):
+    /// [`Side::Exercise`] is the side the window was opened on (the exercise, or
+    /// the solution with `--solution`), [`Side::Solution`] the reference.
+    fn draw(&mut self, gl: &Context, side: Side, size: (i32, i32), notes: &mut Vec<String>);
+    /// The camera the mouse moves, if the view has one.
+    fn camera(&mut self) -> Option<&mut OrbitCamera> {
+        None
+    }
+    /// A measurement the panel shows, made by the last draw (shown one frame later).
+    fn measured(&mut self) -> Option<String> {
+        None
+    }
+}
+
+/// Opens `comparison` in a window; returns when it is closed.
+pub fn run(comparison: impl Comparison) -> crate::Result<()> {
+    crate::window::run(Box::new(Window {
+        lab: comparison,
+        view: CompareView::default(),
+        notes: vec![],
+        measured: None,
+        stale: true,
+        again: false,
+    }))
+}
+
+struct Window<C> {
+    lab: C,
+    view: CompareView,
+    notes: Vec<String>,
+    measured: Option<String>,
+    /// The settings changed since the last prepare.
+    stale: bool,
+    /// The panel has something new to show: one more frame.
+    again: bool,
+}
+
+impl<C: Comparison> WindowApp for Window<C> {
+    fn title(&self) -> String {
+        self.lab.title().into()
+    }
+
+    fn panel(&mut self, ui: &mut egui::Ui, gl: &Context) {
+        ui.heading(self.lab.heading());
+        ui.weak(format!("GL: {}", gl.renderer));
+        ui.separator();
+        self.stale |= self.lab.controls(ui);
+        if let Some(m) = &self.measured {
+            ui.label(m);
+        }
+        self.view.panel(ui);
+        if self.lab.camera().is_some() {
+            ui.label("Drag to orbit, scroll to zoom.");
+        }
+        ui.separator();
+        notes_panel(ui, &self.notes);
+    }
+
+    fn draw(&mut self, gl: &Context, (x, y, w, h): (i32, i32, i32, i32)) {
+        if std::mem::take(&mut self.stale) {
+            self.notes.clear();
+            self.lab.prepare(gl, (w as u32, h as u32), &mut self.notes);
+            let mut seen = std::collections::HashSet::new();
+            self.notes.retain(|n| seen.insert(n.clone()));
+            self.again = true;
+        }
+        let mut notes = vec![];
+        self.lab.update(gl, (w as u32, h as u32), &mut notes);
+        let lab = &mut self.lab;
+        let result = self.view.draw(gl, (x, y, w, h), |i| {
+            let side = [Side::Exercise, Side::Solution][i];
+            lab.draw(gl, side, (w, h), &mut notes)
+        });
+        for n in notes.into_iter().chain(result.err()) {
+            note(&mut self.notes, n);
+        }
+        if let Some(m) = self.lab.measured() {
+            self.again |= self.measured.as_ref() != Some(&m);
+            self.measured = Some(m);
+        }
+    }
+
+    fn camera(&mut self) -> Option<&mut OrbitCamera> {
+        self.lab.camera()
+    }
+
+    fn redraw_again(&mut self) -> bool {
+        std::mem::take(&mut self.again)
+    }
+}
+
+/// A combo box of `options` labelled `label`; returns whether the choice changed.
+pub fn combo<T: PartialEq + Copy>(
+    ui: &mut egui::Ui,
+    label: &str,
+    value: &mut T,
+    options: &[(T, &str)],
+) -> bool {
+    let before = *value;
+    let shown = options.iter().find(|o| o.0 == *value).map_or("", |o| o.1);
+    ui.label(label);
+    egui::ComboBox::from_id_salt(label)
+        .width(240.0)
+        .selected_text(shown)
+        .show_ui(ui, |ui| {
+            for (v, name) in options {
+                ui.selectable_value(value, *v, *name);
+            }
+        });
+    before != *value
+}
+
+/// The index of `side` in a lab's `[shown, reference]` pair.
+pub fn slot(side: Side) -> usize {
+    match side {
+        Side::Exercise => 0,
+        Side::Solution => 1,
     }
 }

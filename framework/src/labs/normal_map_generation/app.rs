@@ -1,5 +1,5 @@
 //! `labs run normal_map_generation`: the maps made by your tasks and by the
-//! reference, side by side (keys E, R, D). The panel picks the source (a height
+//! reference, in the comparison window. The panel picks the source (a height
 //! image, or a mesh pair to bake), the task's settings, and what to show.
 
 use super::{
@@ -7,11 +7,10 @@ use super::{
     Tasks,
 };
 use crate::camera::OrbitCamera;
-use crate::compare_view::CompareView;
+use crate::compare_view::{combo, slot, Comparison};
 use crate::core::{ColorSpace, GpuMesh, Program, Texture2d};
 use crate::lab::Side;
 use crate::labs::normal_mapping as nm;
-use crate::window::WindowApp;
 use crate::{Context, Result};
 use glam::{Mat3, Mat4, Vec2};
 use glow::HasContext;
@@ -53,17 +52,14 @@ struct App<'a> {
     map_size: u32,
     cage: f32,
     dilation: u32,
-    view: CompareView,
     camera: OrbitCamera,
     made: [Made; 2],
     meshes: Option<Meshes>,
     image: Option<(Program, glow::VertexArray)>,
-    notes: Vec<String>,
-    dirty: bool,
 }
 
 pub fn run(lab: &NormalMapGeneration, side: Side) -> Result<()> {
-    crate::window::run(Box::new(App {
+    crate::compare_view::run(App {
         sides: [side, Side::Solution].map(|s| lab.tasks.of(s)),
         frames: lab.frames,
         source: 0,
@@ -72,14 +68,11 @@ pub fn run(lab: &NormalMapGeneration, side: Side) -> Result<()> {
         map_size: 512,
         cage: 0.1,
         dilation: 4,
-        view: CompareView::default(),
         camera: super::render::camera(),
         made: Default::default(),
         meshes: None,
         image: None,
-        notes: vec![],
-        dirty: true,
-    }))
+    })
 }
 
 fn texture(gl: &Context, img: &image::RgbaImage) -> Option<Texture2d> {
@@ -92,8 +85,7 @@ impl App<'_> {
     }
 
     /// Recomputes both sides' maps (and uploads the pair's meshes) after a change.
-    fn remake(&mut self, gl: &Context) {
-        self.notes.clear();
+    fn remake(&mut self, gl: &Context, notes: &mut Vec<String>) {
         self.meshes = None;
         let threads = crate::labs::threads();
         let sides = [(self.sides[0], "exercise"), (self.sides[1], "reference")];
@@ -101,7 +93,7 @@ impl App<'_> {
             let field = if self.source == 0 {
                 match height::load(&crate::assets::asset("textures/brick.png")) {
                     Ok(l) => l.field,
-                    Err(e) => return self.notes.push(e.0),
+                    Err(e) => return notes.push(e.0),
                 }
             } else {
                 height::Waves {
@@ -120,7 +112,7 @@ impl App<'_> {
                         object: None,
                     },
                     Err(f) => {
-                        self.notes.push(format!("{who}: {}", f.message()));
+                        notes.push(format!("{who}: {}", f.message()));
                         Made::default()
                     }
                 };
@@ -129,7 +121,7 @@ impl App<'_> {
         };
         let p = match meshes::pair(pair) {
             Ok(p) => p,
-            Err(e) => return self.notes.push(e.0),
+            Err(e) => return notes.push(e.0),
         };
         let low = probes::with_tangents(p.low.clone(), self.frames);
         let bvh = crate::cpu::Bvh::new(&p.high);
@@ -143,15 +135,14 @@ impl App<'_> {
         for (i, (tasks, who)) in sides.into_iter().enumerate() {
             self.made[i] = match bake::bake(tasks, &low, &p.high, &bvh, &settings, None) {
                 Ok(b) => {
-                    self.notes
-                        .extend(b.warnings().into_iter().map(|w| format!("{who}: {w}")));
+                    notes.extend(b.warnings().into_iter().map(|w| format!("{who}: {w}")));
                     Made {
                         tangent: texture(gl, &height::to_rgba8(&b.tangent, b.width, b.height)),
                         object: texture(gl, &height::to_rgba8(&b.object, b.width, b.height)),
                     }
                 }
                 Err(f) => {
-                    self.notes.push(format!("{who}: {}", f.message()));
+                    notes.push(format!("{who}: {}", f.message()));
                     Made::default()
                 }
             };
@@ -166,77 +157,54 @@ impl App<'_> {
                 mapped,
             }),
             _ => {
-                self.notes
-                    .push("cannot upload the meshes or compile the mesh program".into());
+                notes.push("cannot upload the meshes or compile the mesh program".into());
                 None
             }
         };
     }
 }
 
-fn combo<T: PartialEq + Copy>(
-    ui: &mut egui::Ui,
-    id: &str,
-    value: &mut T,
-    options: &[(T, &str)],
-) -> bool {
-    let before = *value;
-    let shown = options.iter().find(|o| o.0 == *value).map_or("", |o| o.1);
-    egui::ComboBox::from_id_salt(id)
-        .width(220.0)
-        .selected_text(shown)
-        .show_ui(ui, |ui| {
-            for (v, name) in options {
-                ui.selectable_value(value, *v, *name);
-            }
-        });
-    before != *value
-}
-
-impl WindowApp for App<'_> {
-    fn title(&self) -> String {
-        "normal_map_generation".into()
+impl Comparison for App<'_> {
+    fn title(&self) -> &str {
+        "normal_map_generation"
     }
 
-    fn panel(&mut self, ui: &mut egui::Ui, gl: &Context) {
-        ui.heading("Normal maps: from an image, from a mesh");
-        ui.weak(format!("GL: {}", gl.renderer));
-        ui.separator();
+    fn heading(&self) -> &str {
+        "Normal maps: from an image, from a mesh"
+    }
+
+    fn controls(&mut self, ui: &mut egui::Ui) -> bool {
         let sources: Vec<(usize, &str)> = SOURCES.iter().copied().enumerate().collect();
-        ui.label("Source");
-        self.dirty |= combo(ui, "source", &mut self.source, &sources);
+        let mut dirty = combo(ui, "Source", &mut self.source, &sources);
         if self.pair().is_none() {
-            ui.label("Gradient (task 1b)");
-            self.dirty |= combo(
+            dirty |= combo(
                 ui,
-                "kernel",
+                "Gradient (task 1b)",
                 &mut self.params.kernel,
                 &[
                     (Kernel::Sobel, "Sobel / 8"),
                     (Kernel::Central, "central differences"),
                 ],
             );
-            ui.label("Border (task 1a)");
-            self.dirty |= combo(
+            dirty |= combo(
                 ui,
-                "border",
+                "Border (task 1a)",
                 &mut self.params.border,
                 &[
                     (Border::Wrap, "wrap (tiling texture)"),
                     (Border::Clamp, "clamp"),
                 ],
             );
-            ui.label("Green channel (task 1c)");
-            self.dirty |= combo(
+            dirty |= combo(
                 ui,
-                "convention",
+                "Green channel (task 1c)",
                 &mut self.params.convention,
                 &[
                     (Convention::OpenGl, "OpenGL: +Y up"),
                     (Convention::DirectX, "DirectX: +Y down"),
                 ],
             );
-            self.dirty |= ui
+            dirty |= ui
                 .add(
                     egui::Slider::new(&mut self.params.strength, 0.0..=32.0)
                         .text("strength (texels)"),
@@ -244,74 +212,64 @@ impl WindowApp for App<'_> {
                 .drag_stopped();
         } else {
             let shows: Vec<(usize, &str)> = SHOWS.iter().copied().enumerate().collect();
-            ui.label("Show");
-            combo(ui, "show", &mut self.show, &shows);
-            ui.label("Map width");
-            self.dirty |= combo(
+            combo(ui, "Show", &mut self.show, &shows);
+            dirty |= combo(
                 ui,
-                "size",
+                "Map width",
                 &mut self.map_size,
                 &[(256, "256 × 128"), (512, "512 × 256"), (1024, "1024 × 512")],
             );
-            self.dirty |= ui
+            dirty |= ui
                 .add(egui::Slider::new(&mut self.cage, 0.0..=0.5).text("cage"))
                 .drag_stopped();
-            self.dirty |= ui
+            dirty |= ui
                 .add(egui::Slider::new(&mut self.dilation, 0..=16).text("dilation rounds"))
                 .drag_stopped();
-            ui.label("Drag to orbit, scroll to zoom.");
         }
-        self.view.panel(ui);
-        if self.dirty {
-            self.dirty = false;
-            self.remake(gl);
-        }
-        ui.separator();
-        crate::compare_view::notes_panel(ui, &self.notes);
+        dirty
     }
 
-    fn draw(&mut self, gl: &Context, (x, y, w, h): (i32, i32, i32, i32)) {
+    fn prepare(&mut self, gl: &Context, _size: (u32, u32), notes: &mut Vec<String>) {
+        self.remake(gl, notes);
+    }
+
+    fn draw(&mut self, gl: &Context, side: Side, (w, h): (i32, i32), notes: &mut Vec<String>) {
         let three_d = self.pair().is_some() && self.show < 2;
-        let result = self.view.draw(gl, (x, y, w, h), |side| {
-            if !three_d {
-                let made = &self.made[side];
-                let tex = if self.show == 3 {
-                    made.object.as_ref()
-                } else {
-                    made.tangent.as_ref()
-                };
-                crate::compare_view::draw_flat(gl, &mut self.image, &mut self.notes, tex, (w, h));
-                return;
-            }
-            let Some(m) = &self.meshes else { return };
-            // SAFETY: plain GL state calls on the current context.
-            unsafe {
-                gl.viewport(0, 0, w, h);
-                gl.enable(glow::DEPTH_TEST);
-                gl.enable(glow::CULL_FACE);
-                gl.clear_color(0.0, 0.0, 0.0, 1.0);
-                gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
-            }
-            let light = (Mat3::from_mat4(self.camera.view()) * super::render::light()).normalize();
-            let (prog, mesh, map) = match (self.show, &self.made[side].tangent) {
-                (0, Some(t)) => (&m.mapped, &m.low, Some(t)),
-                (0, None) => (&m.plain, &m.low, None),
-                _ => (&m.plain, &m.high, None),
+        let made = &self.made[slot(side)];
+        if !three_d {
+            let tex = if self.show == 3 {
+                made.object.as_ref()
+            } else {
+                made.tangent.as_ref()
             };
-            nm::render::draw_mesh(
-                prog,
-                mesh,
-                Mat4::IDENTITY,
-                map,
-                Vec2::ONE,
-                &self.camera,
-                light,
-                w as f32 / h as f32,
-            );
-        });
-        if let Err(e) = result {
-            crate::compare_view::note(&mut self.notes, e);
+            crate::compare_view::draw_flat(gl, &mut self.image, notes, tex, (w, h));
+            return;
         }
+        let Some(m) = &self.meshes else { return };
+        // SAFETY: plain GL state calls on the current context.
+        unsafe {
+            gl.viewport(0, 0, w, h);
+            gl.enable(glow::DEPTH_TEST);
+            gl.enable(glow::CULL_FACE);
+            gl.clear_color(0.0, 0.0, 0.0, 1.0);
+            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+        }
+        let light = (Mat3::from_mat4(self.camera.view()) * super::render::light()).normalize();
+        let (prog, mesh, map) = match (self.show, &made.tangent) {
+            (0, Some(t)) => (&m.mapped, &m.low, Some(t)),
+            (0, None) => (&m.plain, &m.low, None),
+            _ => (&m.plain, &m.high, None),
+        };
+        nm::render::draw_mesh(
+            prog,
+            mesh,
+            Mat4::IDENTITY,
+            map,
+            Vec2::ONE,
+            &self.camera,
+            light,
+            w as f32 / h as f32,
+        );
     }
 
     fn camera(&mut self) -> Option<&mut OrbitCamera> {

@@ -1,5 +1,5 @@
-//! `labs run planar_mirror`: the mirror scenes (exercise, reference, difference:
-//! keys E, R, D), the stencil buffer as the reflected pass finds it, and the
+//! `labs run planar_mirror`: the mirror scenes in the comparison window, the
+//! stencil buffer as the reflected pass finds it, and the
 //! stencil playground: three overlapping quads, each with its own
 //! `glStencilFunc` and `glStencilOp`, and the stencil buffer they leave.
 
@@ -7,10 +7,9 @@ use super::passes::{self, GpuScene, Mode};
 use super::playground::{self, Draw, FUNCS, OPS};
 use super::{scene, PlanarMirror, Tasks};
 use crate::camera::OrbitCamera;
-use crate::compare_view::CompareView;
+use crate::compare_view::{slot, Comparison};
 use crate::core::{ColorSpace, Texture2d};
 use crate::lab::{Lab, Side};
-use crate::window::WindowApp;
 use crate::{Context, Result};
 use glam::Vec2;
 use glow::HasContext;
@@ -30,7 +29,6 @@ struct App<'a> {
     sides: [(&'a dyn Tasks, PathBuf); 2],
     scene: usize,
     show: Show,
-    view: CompareView,
     camera: OrbitCamera,
     gpu: Vec<Option<GpuScene>>,
     quads: [Draw; 3],
@@ -38,8 +36,6 @@ struct App<'a> {
     recursive_stencil: bool,
     picture: [Option<Texture2d>; 2],
     image: Option<(crate::core::Program, glow::VertexArray)>,
-    notes: Vec<String>,
-    dirty: bool,
 }
 
 pub fn run(lab: &PlanarMirror, side: Side) -> Result<()> {
@@ -51,11 +47,10 @@ pub fn run(lab: &PlanarMirror, side: Side) -> Result<()> {
         mask: 0xFF,
         ops,
     };
-    crate::window::run(Box::new(App {
+    crate::compare_view::run(App {
         sides: [side, Side::Solution].map(|s| (lab.0.of(s), lab.glsl(s))),
         scene: 0,
         show: Show::Scene,
-        view: CompareView::default(),
         camera: scene::scene(scene::SCENES[0]).expect("scene").camera,
         gpu: vec![],
         quads: [
@@ -88,9 +83,7 @@ pub fn run(lab: &PlanarMirror, side: Side) -> Result<()> {
         recursive_stencil: false,
         picture: [None, None],
         image: None,
-        notes: vec![],
-        dirty: true,
-    }))
+    })
 }
 
 fn name_of(table: &[(u32, &'static str)], v: u32) -> &'static str {
@@ -111,8 +104,7 @@ fn pick(ui: &mut egui::Ui, id: String, value: &mut u32, table: &[(u32, &'static 
 }
 
 impl App<'_> {
-    fn remake(&mut self, gl: &Context, size: (u32, u32)) {
-        self.notes.clear();
+    fn remake(&mut self, gl: &Context, size: (u32, u32), notes: &mut Vec<String>) {
         let s = scene::scene(scene::SCENES[self.scene]).expect("scene");
         self.gpu = self
             .sides
@@ -120,7 +112,7 @@ impl App<'_> {
             .map(|(_, glsl)| match GpuScene::new(gl, glsl, &s) {
                 Ok(g) => Some(g),
                 Err(f) => {
-                    self.notes.push(f.message());
+                    notes.push(f.message());
                     None
                 }
             })
@@ -168,17 +160,17 @@ impl App<'_> {
                     let img = image::imageops::flip_vertical(&playground::visible(&st));
                     self.picture[side] = Texture2d::from_rgba8(gl, &img, ColorSpace::Linear).ok();
                 }
-                Ok(None) if self.show == Show::Stencil => self
-                    .notes
-                    .push(format!("{who}: no reflected pass, no stencil to show")),
+                Ok(None) if self.show == Show::Stencil => {
+                    notes.push(format!("{who}: no reflected pass, no stencil to show"))
+                }
                 Ok(None) => {}
-                Err(f) => self.notes.push(format!("{who}: {}", f.message())),
+                Err(f) => notes.push(format!("{who}: {}", f.message())),
             }
         }
         if self.show == Show::Playground {
             let cpu = playground::model(&self.quads, size);
             if let Ok(g) = playground::render(gl, &solution_glsl, &self.quads, size) {
-                self.notes.push(if g == cpu {
+                notes.push(if g == cpu {
                     "the driver's stencil buffer equals the specification's model".into()
                 } else {
                     "the driver's stencil buffer DIFFERS from the specification's model".into()
@@ -188,16 +180,18 @@ impl App<'_> {
     }
 }
 
-impl WindowApp for App<'_> {
-    fn title(&self) -> String {
-        "planar_mirror".into()
+impl Comparison for App<'_> {
+    fn title(&self) -> &str {
+        "planar_mirror"
     }
 
-    fn panel(&mut self, ui: &mut egui::Ui, gl: &Context) {
-        ui.heading("Planar mirror");
-        ui.weak(format!("GL: {}", gl.renderer));
-        ui.separator();
+    fn heading(&self) -> &str {
+        "Planar mirror"
+    }
+
+    fn controls(&mut self, ui: &mut egui::Ui) -> bool {
         let before = (self.scene, self.show);
+        let mut dirty = false;
         ui.label("Show");
         ui.selectable_value(&mut self.show, Show::Scene, "the scene");
         ui.selectable_value(
@@ -208,10 +202,10 @@ impl WindowApp for App<'_> {
         ui.selectable_value(&mut self.show, Show::Playground, "the stencil playground");
         ui.selectable_value(&mut self.show, Show::Recursive, "two facing mirrors");
         if self.show == Show::Recursive {
-            self.dirty |= ui
+            dirty |= ui
                 .add(egui::Slider::new(&mut self.bounces, 0..=12).text("bounces"))
                 .changed();
-            self.dirty |= ui
+            dirty |= ui
                 .checkbox(
                     &mut self.recursive_stencil,
                     "show the stencil (the depth of recursion)",
@@ -233,8 +227,8 @@ impl WindowApp for App<'_> {
             for (i, q) in self.quads.iter_mut().enumerate() {
                 ui.label(format!("Quad {} (depth {:.1})", i + 1, q.depth));
                 ui.horizontal(|ui| {
-                    self.dirty |= pick(ui, format!("f{i}"), &mut q.func, &FUNCS);
-                    self.dirty |= ui
+                    dirty |= pick(ui, format!("f{i}"), &mut q.func, &FUNCS);
+                    dirty |= ui
                         .add(
                             egui::DragValue::new(&mut q.reference)
                                 .range(0..=255)
@@ -242,7 +236,7 @@ impl WindowApp for App<'_> {
                         )
                         .changed();
                     let mut mask = q.mask as i32;
-                    self.dirty |= ui
+                    dirty |= ui
                         .add(
                             egui::DragValue::new(&mut mask)
                                 .range(0..=255)
@@ -252,60 +246,38 @@ impl WindowApp for App<'_> {
                     q.mask = mask as u32;
                 });
                 ui.horizontal(|ui| {
-                    self.dirty |= pick(ui, format!("s{i}"), &mut q.ops.0, &OPS);
-                    self.dirty |= pick(ui, format!("d{i}"), &mut q.ops.1, &OPS);
-                    self.dirty |= pick(ui, format!("p{i}"), &mut q.ops.2, &OPS);
+                    dirty |= pick(ui, format!("s{i}"), &mut q.ops.0, &OPS);
+                    dirty |= pick(ui, format!("d{i}"), &mut q.ops.1, &OPS);
+                    dirty |= pick(ui, format!("p{i}"), &mut q.ops.2, &OPS);
                 });
             }
             ui.weak("ops: sfail, dpfail, dppass. Black 0, white 255; levels in between ×32.");
         }
-        self.dirty |= before != (self.scene, self.show);
-        self.view.panel(ui);
-        ui.label("Drag to orbit, scroll to zoom.");
-        ui.separator();
-        for n in &self.notes {
-            ui.colored_label(egui::Color32::from_rgb(230, 160, 60), n);
-        }
+        dirty | (before != (self.scene, self.show))
     }
 
-    fn draw(&mut self, gl: &Context, (x, y, w, h): (i32, i32, i32, i32)) {
-        if self.dirty {
-            self.dirty = false;
-            self.remake(gl, (w as u32, h as u32));
+    fn prepare(&mut self, gl: &Context, size: (u32, u32), notes: &mut Vec<String>) {
+        self.remake(gl, size, notes);
+    }
+
+    fn draw(&mut self, gl: &Context, side: Side, (w, h): (i32, i32), notes: &mut Vec<String>) {
+        let i = slot(side);
+        if self.show != Show::Scene {
+            let picture = self.picture[i].as_ref();
+            crate::compare_view::draw_flat(gl, &mut self.image, notes, picture, (w, h));
+            return;
         }
         let mut s = scene::scene(scene::SCENES[self.scene]).expect("scene");
         s.camera = self.camera;
-        let result = self.view.draw(gl, (x, y, w, h), |side| {
-            if self.show != Show::Scene {
-                crate::compare_view::draw_flat(
-                    gl,
-                    &mut self.image,
-                    &mut self.notes,
-                    self.picture[side].as_ref(),
-                    (w, h),
-                );
-                return;
+        if let Some(g) = self.gpu.get(i).and_then(|g| g.as_ref()) {
+            // SAFETY: the target is bound; its viewport is the window's.
+            unsafe { gl.viewport(0, 0, w, h) };
+            let size = (w as u32, h as u32);
+            let drawn = passes::draw(gl, self.sides[i].0, g, &s, size, Mode::Normal, true, None);
+            if let Err(f) = drawn {
+                notes.push(f.message());
             }
-            if let Some(g) = self.gpu.get(side).and_then(|g| g.as_ref()) {
-                // SAFETY: the target is bound; its viewport is the window's.
-                unsafe { gl.viewport(0, 0, w, h) };
-                if let Err(f) = passes::draw(
-                    gl,
-                    self.sides[side].0,
-                    g,
-                    &s,
-                    (w as u32, h as u32),
-                    Mode::Normal,
-                    true,
-                    None,
-                ) {
-                    crate::compare_view::note(&mut self.notes, f.message());
-                }
-                passes::restore(gl);
-            }
-        });
-        if let Err(e) = result {
-            crate::compare_view::note(&mut self.notes, e);
+            passes::restore(gl);
         }
     }
 
