@@ -3,6 +3,7 @@
 mod grade;
 mod grade_cli;
 mod gradescope;
+mod launcher;
 mod submission;
 mod tools;
 mod worker;
@@ -113,7 +114,9 @@ fn main() -> ExitCode {
             list();
             Ok(())
         }
-        Some(Cmd::Run { lab, solution }) => labs::find(&lab).and_then(|l| l.window(side(solution))),
+        Some(Cmd::Run { lab, solution }) => {
+            labs::find(&lab).and_then(|l| Ok(l.window(side(solution))?))
+        }
         Some(Cmd::Render {
             lab,
             solution,
@@ -129,7 +132,7 @@ fn main() -> ExitCode {
             hidden,
             after_due_date,
         }) => gradescope::write_bundle(&out, &hidden, &after_due_date),
-        Some(Cmd::Bench { lab, out }) => labs::find(&lab).and_then(|l| l.bench(&out)),
+        Some(Cmd::Bench { lab, out }) => labs::find(&lab).and_then(|l| Ok(l.bench(&out)?)),
         Some(Cmd::NormalMap(args)) => tools::normal_map(&args),
         Some(Cmd::Bake(args)) => tools::bake(&args),
         Some(Cmd::Worker {
@@ -171,7 +174,7 @@ fn render(
     size: (u32, u32),
     out: &std::path::Path,
 ) -> Result<(), String> {
-    let ctx = framework::context::HeadlessContext::new().map_err(|e| e.0)?;
+    let ctx = framework::context::HeadlessContext::new()?;
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let name = lab.info().name;
     let all = lab.scenes();
@@ -212,7 +215,7 @@ fn default_main() -> Result<(), String> {
         .iter()
         .any(|v| std::env::var_os(v).is_some_and(|x| !x.is_empty()));
     if has_display {
-        return framework::window::launcher(labs::all().collect()).map_err(|e| e.0);
+        return Ok(launcher::launcher(labs::all().collect())?);
     }
     println!("No display (neither DISPLAY nor WAYLAND_DISPLAY is set): rendering every lab headlessly and grading the exercises into out/.");
     for lab in labs::LABS {

@@ -76,7 +76,7 @@ fn save(img: &image::RgbaImage, path: &Path) -> Result<(), String> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
-    height::save_rows_up(img, path).map_err(|e| e.0)?;
+    height::save_rows_up(img, path)?;
     println!("{}", path.display());
     Ok(())
 }
@@ -88,7 +88,7 @@ pub fn normal_map(a: &NormalMapArgs) -> Result<(), String> {
             a.strength
         ));
     }
-    let loaded = height::load(&a.image).map_err(|e| e.0)?;
+    let loaded = height::load(&a.image)?;
     for w in &loaded.warnings {
         eprintln!("warning: {w}");
     }
@@ -105,8 +105,7 @@ pub fn normal_map(a: &NormalMapArgs) -> Result<(), String> {
     let tasks = labs::NORMAL_MAP_GENERATION
         .tasks
         .of(crate::side(a.solution));
-    let img = height::normal_map_rgba8(tasks, &loaded.field, &params, framework::labs::threads())
-        .map_err(|f| f.message())?;
+    let img = height::normal_map_rgba8(tasks, &loaded.field, &params, framework::work::threads())?;
     save(&img, &a.out)
 }
 
@@ -114,8 +113,8 @@ pub fn bake(a: &BakeArgs) -> Result<(), String> {
     if !a.cage.is_finite() || a.cage <= 0.0 {
         return Err(format!("--cage {} must be a distance above 0", a.cage));
     }
-    let low = framework::geometry::load_obj(&a.low, true).map_err(|e| e.0)?;
-    let high = framework::geometry::load_obj(&a.high, false).map_err(|e| e.0)?;
+    let low = framework::geometry::load_obj(&a.low, true)?;
+    let high = framework::geometry::load_obj(&a.high, false)?;
     let low = probes::with_tangents(low, labs::NORMAL_MAP_GENERATION.frames);
     eprintln!(
         "low-poly {} triangles, high-poly {} triangles",
@@ -128,14 +127,13 @@ pub fn bake(a: &BakeArgs) -> Result<(), String> {
         height: a.size.1,
         cage: a.cage,
         dilation: a.dilation,
-        threads: framework::labs::threads(),
+        threads: framework::work::threads(),
     };
     let progress = Progress::new("bake", (a.size.0 * a.size.1) as usize);
     let tasks = labs::NORMAL_MAP_GENERATION
         .tasks
         .of(crate::side(a.solution));
-    let baked = bake::bake(tasks, &low, &high, &bvh, &settings, Some(&progress))
-        .map_err(|f| f.message())?;
+    let baked = bake::bake(tasks, &low, &high, &bvh, &settings, Some(&progress))?;
     progress.finish();
     for w in baked.warnings() {
         eprintln!("warning: {w}");

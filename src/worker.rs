@@ -12,7 +12,7 @@ pub fn main(lab: &dyn Lab, probe: &str, side: Side, dir: &Path) -> Result<(), St
     let ctx = if needs_gl {
         match framework::context::HeadlessContext::new() {
             Ok(c) => Some(c),
-            Err(e) => return write_failure(dir, &Failure::Error(e.0)),
+            Err(e) => return write_failure(dir, &e.into()),
         }
     } else {
         None

@@ -250,16 +250,16 @@ pub trait Lab: Sync {
         side: Side,
         scene: &str,
         size: (u32, u32),
-    ) -> Result<(image::RgbaImage, Vec<String>), String>;
+    ) -> crate::Result<(image::RgbaImage, Vec<String>)>;
 
     /// Every probe, in grading order.
     fn probes(&self) -> Vec<Probe<'_>>;
 
     /// `labs bench`: writes its CSV and plots into `out`.
-    fn bench(&self, out: &Path) -> Result<(), String>;
+    fn bench(&self, out: &Path) -> crate::Result<()>;
 
     /// `labs run`: the lab in a window, `side` against the solution.
-    fn window(&self, side: Side) -> Result<(), String>;
+    fn window(&self, side: Side) -> crate::Result<()>;
 
     /// The folder of `side`'s GLSL tasks.
     fn glsl(&self, side: Side) -> PathBuf {

@@ -23,8 +23,10 @@ pub mod progress;
 pub mod rng;
 pub mod timing;
 pub mod window;
+pub mod work;
 
 pub use context::Context;
+pub use egui;
 pub use glam;
 pub use glow;
 pub use glow::HasContext;
@@ -42,6 +44,34 @@ impl std::fmt::Display for Error {
 impl std::error::Error for Error {}
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// The command line prints errors as text.
+impl From<Error> for String {
+    fn from(e: Error) -> Self {
+        e.0
+    }
+}
+
+/// A framework error met while a probe runs: the probe fails with it.
+impl From<Error> for grading::Failure {
+    fn from(e: Error) -> Self {
+        grading::Failure::Error(e.0)
+    }
+}
+
+/// A task's failure met on the command line (`labs normal-map`, `labs bake`): its message.
+impl From<grading::Failure> for String {
+    fn from(f: grading::Failure) -> Self {
+        f.message()
+    }
+}
+
+/// A probe's failure met outside grading (a benchmark, a picture): its message.
+impl From<grading::Failure> for Error {
+    fn from(f: grading::Failure) -> Self {
+        Error(f.message())
+    }
+}
 
 /// Builds an [`Error`] with `format!` syntax.
 #[macro_export]

@@ -5,7 +5,6 @@ pub mod framebuffer;
 pub mod mesh;
 pub mod preprocess;
 pub mod shader;
-pub mod table;
 pub mod texture;
 
 pub use framebuffer::Framebuffer;

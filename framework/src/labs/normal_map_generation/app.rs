@@ -87,7 +87,7 @@ impl App<'_> {
     /// Recomputes both sides' maps (and uploads the pair's meshes) after a change.
     fn remake(&mut self, gl: &Context, notes: &mut Vec<String>) {
         self.meshes = None;
-        let threads = crate::labs::threads();
+        let threads = crate::work::threads();
         let sides = [(self.sides[0], "exercise"), (self.sides[1], "reference")];
         let Some(pair) = self.pair() else {
             let field = if self.source == 0 {

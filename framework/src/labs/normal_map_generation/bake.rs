@@ -108,7 +108,7 @@ pub fn bake(
     let mut results = vec![Texel::default(); samples.len()];
     let chunk = samples.len().div_ceil(s.threads.max(1) * 16).max(1);
     let work = samples.chunks(chunk).zip(results.chunks_mut(chunk));
-    crate::labs::parallel(work, s.threads, |(from, to)| {
+    crate::work::parallel(work, s.threads, |(from, to)| {
         for (t, r) in from.iter().zip(to.iter_mut()) {
             *r = texel(tasks, low, tangents, high, high_bvh, s, t);
         }
@@ -123,7 +123,7 @@ pub fn bake(
         out.misses += !r.hit as usize;
     }
     if s.dilation > 0 {
-        crate::labs::catch(|| {
+        crate::grading::catch(|| {
             let mut covered = out.covered.clone();
             tasks.dilate(&mut out.object, &mut covered, w, s.dilation);
             let mut covered = out.covered.clone();
@@ -147,7 +147,7 @@ fn rasterize(
     let mut inside = vec![false; w * h];
     for f in 0..low.indices.len() {
         let corners = low.triangle(f).map(|i| low.uvs[i]);
-        let texels = crate::labs::catch(|| tasks.rasterize_uv(corners, s.width, s.height))?;
+        let texels = crate::grading::catch(|| tasks.rasterize_uv(corners, s.width, s.height))?;
         for (x, y, weights) in texels {
             if x as usize >= w || y as usize >= h || !weights.is_finite() {
                 return Err(Failure::Error(format!(

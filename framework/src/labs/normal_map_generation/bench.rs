@@ -72,7 +72,7 @@ fn tiled_brick(size: usize) -> Result<HeightField> {
 fn stream(h: &HeightField, threads: usize) -> Vec<Vec3> {
     let mut out = vec![Vec3::ZERO; h.data.len()];
     let band = h.height.div_ceil(threads * 4) * h.width;
-    let _ = crate::labs::parallel(
+    let _ = crate::work::parallel(
         out.chunks_mut(band).zip(h.data.chunks(band)),
         threads,
         |(o, i)| {
@@ -88,7 +88,7 @@ fn stream(h: &HeightField, threads: usize) -> Vec<Vec3> {
 fn stream_rgba8(h: &HeightField, threads: usize) -> Vec<u8> {
     let mut out = vec![0u8; h.data.len() * 4];
     let band = h.height.div_ceil(threads * 4) * h.width;
-    let _ = crate::labs::parallel(
+    let _ = crate::work::parallel(
         out.chunks_mut(band * 4).zip(h.data.chunks(band)),
         threads,
         |(o, i)| {
@@ -195,8 +195,7 @@ fn bake_row(
     };
     let progress = Progress::new("bake", (map.0 * map.1) as usize);
     let t0 = Instant::now();
-    let b = bake::bake(tasks, &low, &high, &bvh, &settings, Some(&progress))
-        .map_err(|f| err!("{}", f.message()))?;
+    let b = bake::bake(tasks, &low, &high, &bvh, &settings, Some(&progress))?;
     let bake_s = t0.elapsed().as_secs_f64();
     progress.finish();
     let obj: Vec<f32> = b.object.iter().flat_map(|v| v.to_array()).collect();
@@ -216,7 +215,7 @@ fn bake_row(
 
 pub fn run(tasks: &dyn Tasks, frames: &dyn nm::Tasks, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
-    let all = crate::labs::threads();
+    let all = crate::work::threads();
     let threads: Vec<usize> = if all > 1 { vec![1, all] } else { vec![1] };
     let rows = height_rows(tasks, &threads)?;
     let mut csv =

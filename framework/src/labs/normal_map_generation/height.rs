@@ -94,7 +94,7 @@ pub fn normal_map(
     let threads = threads.clamp(1, h.height);
     // Several bands a thread, so that a slow band does not leave a core idle.
     let band = h.height.div_ceil(threads * 4);
-    crate::labs::parallel(
+    crate::work::parallel(
         out.chunks_mut(band * w).enumerate(),
         threads,
         |(i, chunk)| tasks.normal_rows(h, p, i * band..i * band + chunk.len() / w, chunk),
@@ -120,7 +120,7 @@ pub fn normal_map_rgba8(
         static SCRATCH: std::cell::RefCell<Vec<Vec3>> = const { std::cell::RefCell::new(Vec::new()) };
     }
     if !bytes.is_empty() {
-        crate::labs::parallel(
+        crate::work::parallel(
             bytes.chunks_mut(band * w * 4).enumerate(),
             threads.max(1),
             |(i, chunk)| {

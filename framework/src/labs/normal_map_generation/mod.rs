@@ -175,7 +175,7 @@ impl Lab for NormalMapGeneration<'_> {
         side: Side,
         scene: &str,
         size: (u32, u32),
-    ) -> Result<(image::RgbaImage, Vec<String>), String> {
+    ) -> crate::Result<(image::RgbaImage, Vec<String>)> {
         render::scene(gl, self.tasks.of(side), self.frames, scene, size)
     }
 
@@ -183,11 +183,11 @@ impl Lab for NormalMapGeneration<'_> {
         probes::all(self)
     }
 
-    fn bench(&self, out: &std::path::Path) -> Result<(), String> {
-        bench::run(self.tasks.solution, self.frames, out).map_err(|e| e.0)
+    fn bench(&self, out: &std::path::Path) -> crate::Result<()> {
+        bench::run(self.tasks.solution, self.frames, out)
     }
 
-    fn window(&self, side: Side) -> Result<(), String> {
-        app::run(self, side).map_err(|e| e.0)
+    fn window(&self, side: Side) -> crate::Result<()> {
+        app::run(self, side)
     }
 }

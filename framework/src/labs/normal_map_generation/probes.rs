@@ -5,9 +5,9 @@ use super::height::{self, Waves};
 use super::{bake, grade, meshes, Border, Convention, HeightField, HeightParams, Kernel};
 use super::{NormalMapGeneration, Tasks};
 use crate::cpu::{Bvh, Hit};
+use crate::grading::catch;
 use crate::grading::{Failure, Record};
 use crate::lab::{Probe, Run, Verdict};
-use crate::labs::catch;
 use crate::labs::normal_mapping as nm;
 use crate::rng::Rng;
 use glam::{Vec2, Vec3, Vec4};
@@ -318,8 +318,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
             false,
             test("height.normal_map.brick", 1.0),
             |r| {
-                let loaded = height::load(&crate::assets::asset("textures/brick.png"))
-                    .map_err(|e| Failure::Error(e.0))?;
+                let loaded = height::load(&crate::assets::asset("textures/brick.png"))?;
                 let f = &loaded.field;
                 let n = height::normal_map(tasks.of(r.side), f, &HeightParams::default(), 2)?;
                 let img = height::to_rgba8(&n, f.width, f.height);
@@ -435,9 +434,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
         move |r| {
             let gl = r.gl()?;
             let (baked, low) = bake_pair("bumpy_sphere", tasks.of(r.side), frames)?;
-            let high = meshes::pair("bumpy_sphere")
-                .map_err(|e| Failure::Error(e.0))?
-                .high;
+            let high = meshes::pair("bumpy_sphere")?.high;
             let mut rec = r.record();
             for (key, img) in [
                 ("image", super::render::baked(gl, &low, &baked)?),
@@ -497,7 +494,7 @@ fn bake_probe(
         baked.covered.iter().map(|&c| c as u8 as f32).collect(),
     );
     if pair == "bumpy_sphere" {
-        let cage = meshes::pair(pair).map_err(|e| Failure::Error(e.0))?.cage;
+        let cage = meshes::pair(pair)?.cage;
         rec.put("truth", super::truth::truth(&baked.rays, cage as f64));
     }
     rec.put("misses", vec![baked.misses as f32]);
@@ -511,7 +508,7 @@ pub fn bake_pair(
     side: &dyn Tasks,
     frames: &dyn nm::Tasks,
 ) -> Result<(bake::Baked, crate::geometry::MeshData), Failure> {
-    let p = meshes::pair(pair).map_err(|e| Failure::Error(e.0))?;
+    let p = meshes::pair(pair)?;
     let low = with_tangents(p.low.clone(), frames);
     let bvh = Bvh::new(&p.high);
     let baked = bake::bake(side, &low, &p.high, &bvh, &bake_settings(&p), None)?;

@@ -34,15 +34,13 @@ pub fn render_mesh(
     map: Option<&image::RgbaImage>,
     (w, h): (u32, u32),
 ) -> Result<image::RgbaImage, Failure> {
-    let e = |e: crate::Error| Failure::Error(e.0);
     let variant = if map.is_some() { 1 } else { 0 };
     let prog = nm::render::mesh_program(gl, &super::frames_glsl(), variant)?;
-    let gpu = GpuMesh::new(gl, mesh).map_err(e)?;
+    let gpu = GpuMesh::new(gl, mesh)?;
     let texture = map
         .map(|m| Texture2d::from_rgba8(gl, m, ColorSpace::Linear))
-        .transpose()
-        .map_err(e)?;
-    let fb = Framebuffer::new(gl, w, h, false).map_err(e)?;
+        .transpose()?;
+    let fb = Framebuffer::new(gl, w, h, false)?;
     fb.bind();
     let cam = camera();
     // SAFETY: plain state calls on the current context.
@@ -94,17 +92,17 @@ pub fn scene(
     frames: &dyn nm::Tasks,
     name: &str,
     size: (u32, u32),
-) -> Result<(image::RgbaImage, Vec<String>), String> {
+) -> crate::Result<(image::RgbaImage, Vec<String>)> {
     let mut notes = vec![];
     if name == "brick_normals" {
-        let loaded = height::load(&crate::assets::asset("textures/brick.png")).map_err(|e| e.0)?;
+        let loaded = height::load(&crate::assets::asset("textures/brick.png"))?;
         notes.extend(loaded.warnings);
         let f = &loaded.field;
         let normals = height::normal_map(
             tasks,
             f,
             &super::HeightParams::default(),
-            crate::labs::threads(),
+            crate::work::threads(),
         )
         .unwrap_or_else(|e| {
             notes.push(format!("flat map: {}", e.message()));
@@ -117,11 +115,11 @@ pub fn scene(
         .rsplit_once('_')
         .filter(|(_, w)| ["map", "high"].contains(w))
         .unwrap_or((name, ""));
-    let p = super::meshes::pair(pair).map_err(|e| e.0)?;
+    let p = super::meshes::pair(pair)?;
     if what == "high" {
         return render_mesh(gl, &p.high, None, size)
             .map(|i| (i, notes))
-            .map_err(|f| f.message());
+            .map_err(crate::Error::from);
     }
     let low = super::probes::with_tangents(p.low.clone(), frames);
     let settings = super::bake::BakeSettings {
@@ -129,7 +127,7 @@ pub fn scene(
         height: 256,
         cage: p.cage,
         dilation: 4,
-        threads: crate::labs::threads(),
+        threads: crate::work::threads(),
     };
     let bvh = crate::cpu::Bvh::new(&p.high);
     let baked = match super::bake::bake(tasks, &low, &p.high, &bvh, &settings, None) {
@@ -155,5 +153,5 @@ pub fn scene(
         Some(m) => render_mesh(gl, &low, Some(m), size),
         None => render_mesh(gl, &p.low, None, size),
     };
-    img.map(|i| (i, notes)).map_err(|f| f.message())
+    Ok((img?, notes))
 }

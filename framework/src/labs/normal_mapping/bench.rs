@@ -87,8 +87,7 @@ fn frame_time(
     frames: usize,
 ) -> Result<f64> {
     use glow::HasContext;
-    let prepared =
-        render::Prepared::new(gl, tasks, glsl, scene, true).map_err(|f| err!("{}", f.message()))?;
+    let prepared = render::Prepared::new(gl, tasks, glsl, scene, true)?;
     let fb = crate::core::Framebuffer::new(gl, size.0, size.1, false)?;
     fb.bind();
     let aspect = size.0 as f32 / size.1 as f32;

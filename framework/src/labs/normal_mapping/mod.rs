@@ -74,11 +74,10 @@ impl Lab for NormalMapping<'_> {
         side: Side,
         scene: &str,
         size: (u32, u32),
-    ) -> Result<(image::RgbaImage, Vec<String>), String> {
-        let s = render::scene(scene, None).ok_or_else(|| format!("no scene `{scene}`"))?;
+    ) -> crate::Result<(image::RgbaImage, Vec<String>)> {
+        let s = render::scene(scene, None).ok_or_else(|| crate::err!("no scene `{scene}`"))?;
         let (img, prepared) =
-            render::render(gl, self.0.of(side), &self.glsl(side), &s, size, false)
-                .map_err(|f| f.message())?;
+            render::render(gl, self.0.of(side), &self.glsl(side), &s, size, false)?;
         let mut notes = prepared.notes;
         notes.extend(
             prepared
@@ -93,11 +92,11 @@ impl Lab for NormalMapping<'_> {
         probes::all(self)
     }
 
-    fn bench(&self, out: &std::path::Path) -> Result<(), String> {
-        bench::run(self.0.solution, &self.glsl(Side::Solution), out).map_err(|e| e.0)
+    fn bench(&self, out: &std::path::Path) -> crate::Result<()> {
+        bench::run(self.0.solution, &self.glsl(Side::Solution), out)
     }
 
-    fn window(&self, side: Side) -> Result<(), String> {
-        app::run(self, side).map_err(|e| e.0)
+    fn window(&self, side: Side) -> crate::Result<()> {
+        app::run(self, side)
     }
 }

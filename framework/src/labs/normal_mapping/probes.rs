@@ -3,9 +3,9 @@
 //! compares the records.
 
 use super::{grade, render, NormalMapping, Tasks};
+use crate::grading::catch;
 use crate::grading::{Failure, Record};
 use crate::lab::{Probe, Run, Side};
-use crate::labs::catch;
 use crate::rng::Rng;
 use crate::Context;
 use glam::{Vec2, Vec3};
@@ -326,7 +326,7 @@ fn decode_probe(gl: &Context, glsl: &Path) -> Result<Vec<f32>, Failure> {
         .iter()
         .flat_map(|c| [c[0], c[1], c[2], 255].map(|v| f32::from(v) / 255.0))
         .collect();
-    crate::core::table::table_probe(
+    crate::grading::table::table_probe(
         gl,
         glsl,
         "normal_mapping/decode_probe.frag",
@@ -347,7 +347,7 @@ fn shading_probe(gl: &Context, glsl: &Path) -> Result<Vec<f32>, Failure> {
         .iter()
         .flat_map(|(_, _, c)| c.extend(1.0).to_array())
         .collect();
-    crate::core::table::table_probe(
+    crate::grading::table::table_probe(
         gl,
         glsl,
         "normal_mapping/shading_probe.frag",

@@ -167,7 +167,7 @@ impl Prepared {
             };
             let mut map = None;
             if variant == 1 {
-                let built = crate::labs::catch(|| {
+                let built = crate::grading::catch(|| {
                     let frames = tangents::build(tasks, &mesh);
                     let img =
                         (object.material == Material::Bricks).then(|| maps::brick_map(tasks, 256));
@@ -178,13 +178,10 @@ impl Prepared {
                         p.degenerate_faces += frames.degenerate_faces;
                         p.fallback_vertices += frames.fallback_vertices;
                         mesh.tangents = Some(frames.tangents);
-                        map = Some(
-                            match img {
-                                Some(img) => Texture2d::from_rgba8(gl, &img, ColorSpace::Linear),
-                                None => Texture2d::from_rgba32f(gl, 4, 4, &maps::flat_map_f32(4)),
-                            }
-                            .map_err(|e| Failure::Error(e.0))?,
-                        );
+                        map = Some(match img {
+                            Some(img) => Texture2d::from_rgba8(gl, &img, ColorSpace::Linear),
+                            None => Texture2d::from_rgba32f(gl, 4, 4, &maps::flat_map_f32(4)),
+                        }?);
                     }
                     Err(f) if strict => return Err(f),
                     Err(f) => {
@@ -194,15 +191,12 @@ impl Prepared {
                     }
                 }
             } else if variant == 2 {
-                map = Some(
-                    Texture2d::from_rgba32f(
-                        gl,
-                        512,
-                        256,
-                        &maps::sphere_object_space_map_f32(512, 256),
-                    )
-                    .map_err(|e| Failure::Error(e.0))?,
-                );
+                map = Some(Texture2d::from_rgba32f(
+                    gl,
+                    512,
+                    256,
+                    &maps::sphere_object_space_map_f32(512, 256),
+                )?);
             }
             if variant != 0 && slots[variant].is_none() && !failed[variant] {
                 match mesh_program(gl, glsl, variant) {
@@ -227,7 +221,7 @@ impl Prepared {
                 p.programs.push(mesh_program(gl, glsl, variant)?);
                 slots[variant] = Some(p.programs.len() - 1);
             }
-            let mesh = GpuMesh::new(gl, &mesh).map_err(|e| Failure::Error(e.0))?;
+            let mesh = GpuMesh::new(gl, &mesh)?;
             p.draws.push(Draw {
                 mesh,
                 model: object.model,
@@ -307,7 +301,7 @@ pub fn render(
     strict: bool,
 ) -> Result<(image::RgbaImage, Prepared), Failure> {
     let prepared = Prepared::new(gl, tasks, glsl, scene, strict)?;
-    let fb = Framebuffer::new(gl, size.0, size.1, false).map_err(|e| Failure::Error(e.0))?;
+    let fb = Framebuffer::new(gl, size.0, size.1, false)?;
     fb.bind();
     prepared.draw(
         gl,

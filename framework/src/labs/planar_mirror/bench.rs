@@ -24,13 +24,12 @@ fn time(
     skip: bool,
 ) -> Result<(f64, f64, usize)> {
     let s = scene::scene(name).ok_or_else(|| err!("no scene {name}"))?;
-    let gpu = GpuScene::new(gl, glsl, &s).map_err(|f| err!("{}", f.message()))?;
+    let gpu = GpuScene::new(gl, glsl, &s)?;
     let fb = Framebuffer::new(gl, SIZE.0, SIZE.1, false)?;
     fb.bind();
     let mut reflected = 0;
     let times = crate::timing::gl_frames(gl, FRAMES, 3, || {
-        let d = passes::draw(gl, tasks, &gpu, &s, SIZE, Mode::Normal, skip, None)
-            .map_err(|f| err!("{}", f.message()))?;
+        let d = passes::draw(gl, tasks, &gpu, &s, SIZE, Mode::Normal, skip, None)?;
         passes::restore(gl);
         reflected = d.counts.reflected;
         Ok(())

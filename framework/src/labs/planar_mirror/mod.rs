@@ -88,7 +88,7 @@ impl Lab for PlanarMirror<'_> {
         side: Side,
         scene: &str,
         size: (u32, u32),
-    ) -> Result<(image::RgbaImage, Vec<String>), String> {
+    ) -> crate::Result<(image::RgbaImage, Vec<String>)> {
         let glsl = self.glsl(side);
         render(
             gl,
@@ -103,12 +103,12 @@ impl Lab for PlanarMirror<'_> {
         probes::all(self)
     }
 
-    fn bench(&self, out: &Path) -> Result<(), String> {
-        bench::run(self.0.solution, &self.glsl(Side::Solution), out).map_err(|e| e.0)
+    fn bench(&self, out: &Path) -> crate::Result<()> {
+        bench::run(self.0.solution, &self.glsl(Side::Solution), out)
     }
 
-    fn window(&self, side: Side) -> Result<(), String> {
-        app::run(self, side).map_err(|e| e.0)
+    fn window(&self, side: Side) -> crate::Result<()> {
+        app::run(self, side)
     }
 }
 
@@ -161,10 +161,9 @@ pub fn render(
     solution_glsl: &Path,
     name: &str,
     size: (u32, u32),
-) -> Result<(image::RgbaImage, Vec<String>), String> {
+) -> crate::Result<(image::RgbaImage, Vec<String>)> {
     if let Some(what) = name.strip_prefix("facing_mirrors") {
-        let (img, stencil) = recursive::render(gl, solution_glsl, &recursive::facing(), 4, size)
-            .map_err(|f| f.message())?;
+        let (img, stencil) = recursive::render(gl, solution_glsl, &recursive::facing(), 4, size)?;
         let img = if what.is_empty() {
             img
         } else {
@@ -175,12 +174,7 @@ pub fn render(
             vec!["4 bounces (the framework's recursion, not a task)".into()],
         ));
     }
-    let s = scene::scene(name).ok_or_else(|| {
-        format!(
-            "lab planar_mirror has no scene `{name}`; its scenes: {}",
-            RENDER_SCENES.join(", ")
-        )
-    })?;
+    let s = scene::scene(name).ok_or_else(|| crate::err!("no scene `{name}`"))?;
     let mut notes = vec![];
     let frame = |t: &dyn Tasks| -> Result<passes::Frame, grading::Failure> {
         let gpu = passes::GpuScene::new(gl, glsl, &s)?;
@@ -195,9 +189,10 @@ pub fn render(
         Ok(f) => Ok((f.image, notes)),
         Err(f) => {
             notes.push(format!("drawn without the mirror: {}", f.message()));
-            reference::without_mirror(gl, solution_glsl, &s, size)
-                .map(|i| (i, notes))
-                .map_err(|f| f.message())
+            Ok((
+                reference::without_mirror(gl, solution_glsl, &s, size)?,
+                notes,
+            ))
         }
     }
 }

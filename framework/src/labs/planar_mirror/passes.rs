@@ -49,16 +49,15 @@ pub fn program(gl: &Context, glsl_dir: &std::path::Path) -> Result<Program, Fail
 
 impl GpuScene {
     pub fn new(gl: &Context, glsl_dir: &std::path::Path, s: &Scene) -> Result<Self, Failure> {
-        let e = |e: crate::Error| Failure::Error(e.0);
         let program = program(gl, glsl_dir)?;
         let objects = s
             .objects
             .iter()
-            .map(|o| Ok((GpuMesh::new(gl, &o.mesh).map_err(e)?, o.albedo, o.behind)))
+            .map(|o| Ok((GpuMesh::new(gl, &o.mesh)?, o.albedo, o.behind)))
             .collect::<Result<_, Failure>>()?;
         Ok(Self {
             objects,
-            mirror: GpuMesh::new(gl, &s.mirror.mesh()).map_err(e)?,
+            mirror: GpuMesh::new(gl, &s.mirror.mesh())?,
             todos: program.todos.clone(),
             program,
         })
@@ -234,7 +233,7 @@ pub fn frame(
     mode: Mode,
     capture_stencil: bool,
 ) -> Result<Frame, Failure> {
-    let fb = Framebuffer::new(gl, size.0, size.1, false).map_err(|e| Failure::Error(e.0))?;
+    let fb = Framebuffer::new(gl, size.0, size.1, false)?;
     fb.bind();
     let d = draw(
         gl,
@@ -297,7 +296,7 @@ pub fn draw(
         gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT | glow::STENCIL_BUFFER_BIT);
     }
     let m = &s.mirror;
-    let (reflected_view, clip_plane) = crate::labs::catch(|| {
+    let (reflected_view, clip_plane) = crate::grading::catch(|| {
         let r = tasks.reflection_direct(m.normal, m.center);
         (
             tasks.reflected_view(s.camera.view(), r),
@@ -325,7 +324,7 @@ pub fn draw(
         reflected_state: vec![],
     };
     match rect {
-        Some(_) => crate::labs::catch(|| tasks.draw_with_mirror(gl, &mut passes))?,
+        Some(_) => crate::grading::catch(|| tasks.draw_with_mirror(gl, &mut passes))?,
         // Nothing of the mirror can show: no stencil, no reflected pass.
         None => passes.scene(),
     }

@@ -142,7 +142,6 @@ pub fn render(
     draws: &[Draw],
     size: (u32, u32),
 ) -> Result<image::GrayImage, Failure> {
-    let e = |e: crate::Error| Failure::Error(e.0);
     let prog = super::passes::program(gl, glsl)?;
     let quad = MeshData {
         positions: vec![
@@ -156,8 +155,8 @@ pub fn render(
         indices: vec![[0, 1, 2], [0, 2, 3]],
         tangents: None,
     };
-    let mesh = GpuMesh::new(gl, &quad).map_err(e)?;
-    let fb = Framebuffer::new(gl, size.0, size.1, false).map_err(e)?;
+    let mesh = GpuMesh::new(gl, &quad)?;
+    let fb = Framebuffer::new(gl, size.0, size.1, false)?;
     fb.bind();
     prog.bind();
     prog.set_mat4("u_projection", Mat4::IDENTITY);

@@ -3,9 +3,9 @@
 
 use super::passes::{self, GpuScene, Mode};
 use super::{grade, reference, scene, PlanarMirror, Tasks};
+use crate::grading::catch;
 use crate::grading::{Failure, Record};
 use crate::lab::{Probe, Run};
-use crate::labs::catch;
 use crate::rng::Rng;
 use glam::{Mat4, Vec3};
 
@@ -128,7 +128,7 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
             test("clip.distance", 1.0),
             |r| {
                 let (points, planes) = clip_cases();
-                let out = crate::core::table::table_probe(
+                let out = crate::grading::table::table_probe(
                     r.gl()?,
                     r.glsl,
                     "planar_mirror/clip_probe.frag",

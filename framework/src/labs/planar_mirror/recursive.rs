@@ -78,18 +78,17 @@ pub fn render(
     bounces: u32,
     size: (u32, u32),
 ) -> Result<(image::RgbaImage, image::GrayImage), Failure> {
-    let e = |e: crate::Error| Failure::Error(e.0);
     let prog = super::passes::program(gl, glsl)?;
     let objects: Vec<(GpuMesh, Vec3)> = f
         .objects
         .iter()
-        .map(|o| Ok((GpuMesh::new(gl, &o.mesh).map_err(e)?, o.albedo)))
+        .map(|o| Ok((GpuMesh::new(gl, &o.mesh)?, o.albedo)))
         .collect::<Result<_, Failure>>()?;
     let mirrors = [
-        GpuMesh::new(gl, &f.mirrors[0].mesh()).map_err(e)?,
-        GpuMesh::new(gl, &f.mirrors[1].mesh()).map_err(e)?,
+        GpuMesh::new(gl, &f.mirrors[0].mesh())?,
+        GpuMesh::new(gl, &f.mirrors[1].mesh())?,
     ];
-    let fb = Framebuffer::new(gl, size.0, size.1, false).map_err(e)?;
+    let fb = Framebuffer::new(gl, size.0, size.1, false)?;
     fb.bind();
     let view = f.camera.view();
     prog.bind();

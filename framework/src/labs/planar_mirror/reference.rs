@@ -57,9 +57,8 @@ fn draw(
     size: (u32, u32),
     mirror_flat: bool,
 ) -> Result<image::RgbaImage, Failure> {
-    let e = |e: crate::Error| Failure::Error(e.0);
     let prog = super::passes::program(gl, glsl)?;
-    let fb = Framebuffer::new(gl, size.0, size.1, false).map_err(e)?;
+    let fb = Framebuffer::new(gl, size.0, size.1, false)?;
     fb.bind();
     // SAFETY: plain state calls on the current context.
     unsafe {
@@ -77,13 +76,13 @@ fn draw(
     prog.set_vec4("u_clip_plane", Vec4::W);
     prog.set_vec3("u_light", light);
     for (mesh, albedo) in meshes {
-        let gpu = GpuMesh::new(gl, mesh).map_err(e)?;
+        let gpu = GpuMesh::new(gl, mesh)?;
         prog.set_i32("u_flat", 0);
         prog.set_vec3("u_albedo", *albedo);
         gpu.draw();
     }
     if mirror_flat {
-        let gpu = GpuMesh::new(gl, &s.mirror.mesh()).map_err(e)?;
+        let gpu = GpuMesh::new(gl, &s.mirror.mesh())?;
         prog.set_i32("u_flat", 1);
         prog.set_vec3("u_albedo", Vec3::new(1.0, 0.0, 1.0));
         prog.set_f32("u_alpha", 1.0);

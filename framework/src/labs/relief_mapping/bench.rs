@@ -109,8 +109,7 @@ fn time(
     let fb = Framebuffer::new(gl, SIZE.0, SIZE.1, false)?;
     fb.bind();
     let times = crate::timing::gl_frames(gl, frames, WARM_UP, || {
-        lab.draw(v, s, settings, SIZE, Output::Color)
-            .map_err(|f| err!("{}", f.message()))
+        Ok(lab.draw(v, s, settings, SIZE, Output::Color)?)
     });
     // SAFETY: back to the default framebuffer.
     unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
@@ -121,13 +120,9 @@ fn time(
 fn errors(lab: &mut GpuLab, truth: &Truth, s: &Scene, curve: &Curve, n: f32) -> Result<Point> {
     let (series, v, f) = *curve;
     let settings = f(n, super::probes::settings(s));
-    let fail = |f: crate::grading::Failure| err!("{}", f.message());
-    let uv = truth::uv_error(truth, &lab.render_uv(v, s, &settings, SIZE).map_err(fail)?);
-    let normal = truth::normal_error(
-        truth,
-        &lab.render_normals(v, s, &settings, SIZE).map_err(fail)?,
-    );
-    let img = lab.render(v, s, &settings, SIZE).map_err(fail)?;
+    let uv = truth::uv_error(truth, &lab.render_uv(v, s, &settings, SIZE)?);
+    let normal = truth::normal_error(truth, &lab.render_normals(v, s, &settings, SIZE)?);
+    let img = lab.render(v, s, &settings, SIZE)?;
     let flip_mean = crate::compare::flip(&truth.image, &img).0.mean;
     Ok(Point {
         series,
@@ -148,7 +143,7 @@ pub fn measure_all(gl: &Context, glsl: &Path, name: &str) -> Result<Vec<Point>> 
     let s = scene::scene(name).ok_or_else(|| err!("no scene {name}"))?;
     let maps = Maps::new(s.map);
     let truth = truth::trace(&maps, &s, SIZE);
-    let mut lab = GpuLab::new(gl, glsl, &maps, s.scale).map_err(|f| err!("{}", f.message()))?;
+    let mut lab = GpuLab::new(gl, glsl, &maps, s.scale)?;
     let jobs: Vec<(Curve, f32)> = curves()
         .into_iter()
         .flat_map(|c| {

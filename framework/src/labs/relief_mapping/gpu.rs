@@ -49,15 +49,11 @@ pub fn needs(variant: Variant) -> &'static [&'static str] {
     }
 }
 
-fn e(e: crate::Error) -> Failure {
-    Failure::Error(e.0)
-}
-
 /// The heights as an RGBA32F texture (height in every channel), bilinear.
 pub fn height_texture(gl: &Context, maps: &Maps) -> Result<Texture2d, Failure> {
     let n = TILE as u32;
     let h: Vec<f32> = maps.heights.iter().flat_map(|&h| [h, h, h, 1.0]).collect();
-    let t = Texture2d::from_rgba32f(gl, n, n, &h).map_err(e)?;
+    let t = Texture2d::from_rgba32f(gl, n, n, &h)?;
     t.set_bilinear();
     Ok(t)
 }
@@ -67,8 +63,8 @@ fn upload(gl: &Context, maps: &Maps, scale: f32) -> Result<[Texture2d; 3], Failu
     let heights = height_texture(gl, maps)?;
     // The albedo's rows are top-down; GL's first row is v = 0.
     let albedo = image::imageops::flip_vertical(&maps.albedo);
-    let albedo = Texture2d::from_rgba8(gl, &albedo, ColorSpace::Linear).map_err(e)?;
-    let normals = Texture2d::from_rgba32f(gl, n, n, &maps.normal_map(scale)).map_err(e)?;
+    let albedo = Texture2d::from_rgba8(gl, &albedo, ColorSpace::Linear)?;
+    let normals = Texture2d::from_rgba32f(gl, n, n, &maps.normal_map(scale))?;
     albedo.set_bilinear();
     normals.set_bilinear();
     Ok([heights, albedo, normals])
@@ -77,7 +73,7 @@ fn upload(gl: &Context, maps: &Maps, scale: f32) -> Result<[Texture2d; 3], Failu
 impl GpuLab {
     pub fn new(gl: &Context, glsl_dir: &Path, maps: &Maps, scale: f32) -> Result<Self, Failure> {
         let [heights, albedo, normals] = upload(gl, maps, scale)?;
-        let polygon = GpuMesh::new(gl, &scene::polygon()).map_err(e)?;
+        let polygon = GpuMesh::new(gl, &scene::polygon())?;
         let corners = scene::patch_corners();
         // SAFETY: objects created and bound on the current context.
         let patches = unsafe {
@@ -241,7 +237,7 @@ impl GpuLab {
         settings: &Settings,
         size: (u32, u32),
     ) -> Result<image::RgbaImage, Failure> {
-        let fb = Framebuffer::new(&self.gl, size.0, size.1, false).map_err(e)?;
+        let fb = Framebuffer::new(&self.gl, size.0, size.1, false)?;
         fb.bind();
         self.draw(variant, s, settings, size, Output::Color)?;
         let img = fb.read_rgba8();
@@ -290,7 +286,7 @@ impl GpuLab {
         size: (u32, u32),
         output: Output,
     ) -> Result<Vec<Option<[f32; 4]>>, Failure> {
-        let fb = Framebuffer::new(&self.gl, size.0, size.1, true).map_err(e)?;
+        let fb = Framebuffer::new(&self.gl, size.0, size.1, true)?;
         fb.bind();
         self.draw(variant, s, settings, size, output)?;
         let px = fb.read_rgba32f();

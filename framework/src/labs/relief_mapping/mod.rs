@@ -44,7 +44,7 @@ impl Lab for ReliefMapping<'_> {
         side: Side,
         scene: &str,
         size: (u32, u32),
-    ) -> Result<(image::RgbaImage, Vec<String>), String> {
+    ) -> crate::Result<(image::RgbaImage, Vec<String>)> {
         render(gl, &self.glsl(side), scene, size)
     }
 
@@ -52,12 +52,12 @@ impl Lab for ReliefMapping<'_> {
         probes::all()
     }
 
-    fn bench(&self, out: &Path) -> Result<(), String> {
-        bench::run(&self.glsl(Side::Solution), out).map_err(|e| e.0)
+    fn bench(&self, out: &Path) -> crate::Result<()> {
+        bench::run(&self.glsl(Side::Solution), out)
     }
 
-    fn window(&self, side: Side) -> Result<(), String> {
-        app::run([self.glsl(side), self.glsl(Side::Solution)]).map_err(|e| e.0)
+    fn window(&self, side: Side) -> crate::Result<()> {
+        app::run([self.glsl(side), self.glsl(Side::Solution)])
     }
 }
 
@@ -193,17 +193,17 @@ pub fn render(
     glsl: &Path,
     name: &str,
     size: (u32, u32),
-) -> Result<(image::RgbaImage, Vec<String>), String> {
-    let s = scene::scene("bricks").ok_or("no scene bricks")?;
+) -> crate::Result<(image::RgbaImage, Vec<String>)> {
+    let s = scene::scene("bricks").ok_or_else(|| crate::err!("no scene bricks"))?;
     let maps = maps::Maps::new(s.map);
     let settings = probes::settings(&s);
     let mut notes = vec![];
-    let mut lab = gpu::GpuLab::new(gl, glsl, &maps, s.scale).map_err(|f| f.message())?;
+    let mut lab = gpu::GpuLab::new(gl, glsl, &maps, s.scale)?;
     let draw = |lab: &mut gpu::GpuLab,
                 v: Variant,
                 notes: &mut Vec<String>|
-     -> Result<image::RgbaImage, String> {
-        let missing = lab.missing(v).map_err(|f| f.message())?;
+     -> crate::Result<image::RgbaImage> {
+        let missing = lab.missing(v)?;
         let v = if missing.is_empty() {
             v
         } else {
@@ -213,15 +213,13 @@ pub fn render(
             ));
             Variant::NormalMap
         };
-        lab.render(v, &s, &settings, size).map_err(|f| f.message())
+        Ok(lab.render(v, &s, &settings, size)?)
     };
     // The texture alone: normal mapping with the flat normal map of scale 0.
-    let diffuse = |lab: &mut gpu::GpuLab| -> Result<image::RgbaImage, String> {
-        lab.set_maps(&maps, 0.0).map_err(|f| f.message())?;
-        let img = lab
-            .render(Variant::NormalMap, &s, &settings, size)
-            .map_err(|f| f.message())?;
-        lab.set_maps(&maps, s.scale).map_err(|f| f.message())?;
+    let diffuse = |lab: &mut gpu::GpuLab| -> crate::Result<image::RgbaImage> {
+        lab.set_maps(&maps, 0.0)?;
+        let img = lab.render(Variant::NormalMap, &s, &settings, size)?;
+        lab.set_maps(&maps, s.scale)?;
         Ok(img)
     };
     let img = match name {
@@ -253,14 +251,12 @@ pub fn render(
                 Variant::Occlusion,
                 Variant::Relief,
             ] {
-                let missing = lab.missing(v).map_err(|f| f.message())?;
+                let missing = lab.missing(v)?;
                 if !missing.is_empty() {
                     notes.push(format!("{}: not implemented yet: {missing}", v.name()));
                     continue;
                 }
-                let uv = lab
-                    .render_uv(v, &s, &settings, size)
-                    .map_err(|f| f.message())?;
+                let uv = lab.render_uv(v, &s, &settings, size)?;
                 panels.push((v.name(), truth::uv_error_image(&t, &uv)));
             }
             notes.push(format!(
@@ -270,12 +266,7 @@ pub fn render(
             montage(&panels, size)
         }
         v => {
-            let v = Variant::parse(v).ok_or_else(|| {
-                format!(
-                    "lab relief_mapping has no scene `{name}`; its scenes: {}",
-                    RENDER_SCENES.join(", ")
-                )
-            })?;
+            let v = Variant::parse(v).ok_or_else(|| crate::err!("no scene `{name}`"))?;
             draw(&mut lab, v, &mut notes)?
         }
     };

@@ -149,7 +149,7 @@ fn table(gl: &Context, glsl: &Path, task: &str) -> Result<Vec<f32>, Failure> {
         "occlusion_interpolate" | "binary_refine" => vec!["linear_search", task],
         _ => vec![task],
     };
-    crate::core::table::table_probe_needing(
+    crate::grading::table::table_probe_needing(
         gl,
         glsl,
         "relief_mapping/table_probe.frag",

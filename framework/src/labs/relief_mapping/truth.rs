@@ -81,7 +81,7 @@ pub fn trace(maps: &Maps, s: &Scene, size: (u32, u32)) -> Truth {
     type Hit = Option<(DVec2, DVec3)>;
     let rows: Vec<std::sync::Mutex<Vec<Hit>>> =
         (0..h).map(|_| std::sync::Mutex::new(vec![])).collect();
-    let traced = crate::labs::parallel(0..h, crate::labs::threads(), |y| {
+    let traced = crate::work::parallel(0..h, crate::work::threads(), |y| {
         let row = (0..w)
             .map(|x| {
                 let (o, d) = rays.ray(x as u32, y as u32);

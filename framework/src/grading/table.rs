@@ -51,15 +51,14 @@ pub fn table_probe_needing(
             list
         )));
     }
-    let e = |e: crate::Error| Failure::Error(e.0);
-    let fb = Framebuffer::new(gl, 64, 64, true).map_err(e)?;
+    let fb = Framebuffer::new(gl, 64, 64, true)?;
     fb.bind();
     prog.bind();
     // All created before any is bound: creating or configuring a texture binds it
     // to the active unit.
     let textures = inputs
         .iter()
-        .map(|(_, data)| Texture2d::from_rgba32f(gl, 64, 64, data).map_err(e))
+        .map(|(_, data)| Texture2d::from_rgba32f(gl, 64, 64, data).map_err(Failure::from))
         .collect::<Result<Vec<_>, _>>()?;
     for tex in &textures {
         tex.set_nearest();

@@ -1,6 +1,8 @@
 //! What grading passes around: probe records (what a side's code produced), the
 //! failures a probe can end in, and test results in Gradescope's shape.
 
+pub mod table;
+
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -330,6 +332,47 @@ pub const SOLUTION_FLIP_MAX: (f32, f32) = (0.004, 0.05);
 /// What a check found for one test: passed, the message, the pictures (bound to
 /// its test by name in a [`crate::lab::Verdict`]).
 pub type Finding = (bool, String, Option<Pictures>);
+
+/// Runs `f`, turning a panic into a [`Failure`]: `todo!()` becomes
+/// "not implemented", any other panic keeps its message and location. Safe to
+/// call from many threads: the panic hook is installed once and records per thread.
+pub fn catch<T>(f: impl FnOnce() -> T) -> Result<T, Failure> {
+    use std::cell::{Cell, RefCell};
+    thread_local! {
+        static CATCHING: Cell<bool> = const { Cell::new(false) };
+        static LAST: RefCell<String> = const { RefCell::new(String::new()) };
+    }
+    static HOOK: std::sync::Once = std::sync::Once::new();
+    HOOK.call_once(|| {
+        let default = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !CATCHING.get() {
+                return default(info);
+            }
+            let msg = info
+                .payload()
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| info.payload().downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            let at = info
+                .location()
+                .map(|l| format!(" (at {}:{})", l.file(), l.line()))
+                .unwrap_or_default();
+            LAST.set(format!("{msg}{at}"));
+        }));
+    });
+    let was = CATCHING.replace(true);
+    let out = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+    CATCHING.set(was);
+    out.map_err(|_| {
+        let msg = LAST.take();
+        match msg.strip_prefix("not yet implemented") {
+            Some(rest) => Failure::NotImplemented(rest.trim_start_matches(": ").to_string()),
+            None => Failure::Panic(msg),
+        }
+    })
+}
 
 #[cfg(test)]
 mod tests {
