@@ -180,6 +180,26 @@ impl<'a> Probe<'a> {
         })
     }
 
+    /// A probe of one test whose run records one list of numbers under `key`:
+    /// `values` computes them with the running side's code, its panics caught as
+    /// that code's failure (`todo!()`: not implemented).
+    pub fn values(
+        name: impl Into<String>,
+        gl: bool,
+        test: (String, f64),
+        key: &'static str,
+        values: impl Fn(&Run) -> Result<Vec<f32>, Failure> + Sync + 'a,
+        check: impl Fn(&Check) -> Finding + Sync + 'a,
+    ) -> Self {
+        let run = move |r: &Run| {
+            let v = crate::grading::catch(|| values(r))??;
+            let mut rec = r.record();
+            rec.put(key, v);
+            Ok(rec)
+        };
+        Self::single(name, gl, test, run, check)
+    }
+
     pub fn run(&self, r: &Run) -> Result<Record, Failure> {
         (self.run)(r)
     }

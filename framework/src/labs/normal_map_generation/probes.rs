@@ -239,31 +239,30 @@ fn hit_record(h: Option<Hit>) -> [f32; 4] {
 pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
     let (tasks, frames) = (&lab.tasks, lab.frames);
     let test = |n: &str, points: f64| (format!("normal_map_generation.{n}"), points);
-    let mut v = vec![Probe::single(
+    let mut v = vec![Probe::values(
         "height_at",
         false,
         test("height.border", 1.0),
+        "heights",
         |r| {
             let (side, f) = (tasks.of(r.side), random_field(7, 5, 20));
-            let out = catch(|| {
-                BORDERS
-                    .iter()
-                    .flat_map(|&b| height_at_cases().into_iter().map(move |(x, y)| (x, y, b)))
-                    .map(|(x, y, b)| side.height_at(&f, x, y, b))
-                    .collect()
-            })?;
-            record(r, "heights", out)
+            Ok(BORDERS
+                .iter()
+                .flat_map(|&b| height_at_cases().into_iter().map(move |(x, y)| (x, y, b)))
+                .map(|(x, y, b)| side.height_at(&f, x, y, b))
+                .collect())
         },
         |c| grade::height_at(c.student),
     )];
     for (kernel, name) in KERNELS.into_iter().zip(["central", "sobel"]) {
-        v.push(Probe::single(
+        v.push(Probe::values(
             format!("gradient.{name}"),
             false,
             test(&format!("height.gradient.{name}"), 2.0),
+            "gradients",
             move |r| {
                 let side = tasks.of(r.side);
-                let out = catch(|| {
+                Ok({
                     let mut v = vec![];
                     for f in gradient_fields() {
                         for border in BORDERS {
@@ -275,41 +274,39 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                         }
                     }
                     v
-                })?;
-                record(r, "gradients", out)
+                })
             },
             move |c| grade::gradient(c.reference, c.student, kernel),
         ));
     }
     v.extend([
-        Probe::single(
+        Probe::values(
             "tangent_normal",
             false,
             test("height.tangent_normal", 1.0),
+            "normals",
             |r| {
                 let side = tasks.of(r.side);
-                let out = catch(|| {
-                    flat3(
-                        tangent_normal_cases()
-                            .into_iter()
-                            .map(|(g, s, c)| side.tangent_normal(g, s, c)),
-                    )
-                })?;
-                record(r, "normals", out)
+                Ok(flat3(
+                    tangent_normal_cases()
+                        .into_iter()
+                        .map(|(g, s, c)| side.tangent_normal(g, s, c)),
+                ))
             },
             |c| grade::tangent_normal(c.student),
         ),
-        Probe::single(
+        Probe::values(
             "normal_map.waves",
             false,
             test("height.normal_map.waves", 1.0),
+            "normals",
             |r| {
                 let f = waves().field();
                 let mut v = vec![];
                 for p in map_params() {
                     v.extend(flat3(height::normal_map(tasks.of(r.side), &f, &p, 2)?));
                 }
-                record(r, "normals", v)
+                Ok(v)
             },
             |c| grade::normal_map_waves(c.student),
         ),
@@ -329,13 +326,14 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
             },
             |c| grade::normal_map_brick(c.reference, c.student, c.out),
         ),
-        Probe::single(
+        Probe::values(
             "rasterize_uv",
             false,
             test("bake.rasterize_uv", 2.0),
+            "texels",
             |r| {
                 let (side, (w, h)) = (tasks.of(r.side), RASTER_SIZE);
-                let out = catch(|| {
+                Ok({
                     let mut v = vec![];
                     for uv in raster_cases() {
                         let mut texels = side.rasterize_uv(uv, w, h);
@@ -346,53 +344,48 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                         }
                     }
                     v
-                })?;
-                record(r, "texels", out)
+                })
             },
             |c| grade::rasterize_uv(c.reference, c.student),
         ),
-        Probe::single(
+        Probe::values(
             "cast",
             false,
             test("bake.cast", 2.0),
+            "hits",
             |r| {
                 let (side, m) = (tasks.of(r.side), ray_mesh());
-                let out = catch(|| {
-                    cast_cases()
-                        .into_iter()
-                        .flat_map(|(p, n, cage)| hit_record(side.cast(&m.bvh, p, n, cage)))
-                        .collect()
-                })?;
-                record(r, "hits", out)
+                Ok(cast_cases()
+                    .into_iter()
+                    .flat_map(|(p, n, cage)| hit_record(side.cast(&m.bvh, p, n, cage)))
+                    .collect())
             },
             |c| grade::cast(c.reference, c.student),
         ),
-        Probe::single(
+        Probe::values(
             "hit_normal",
             false,
             test("bake.hit_normal", 1.0),
+            "normals",
             |r| {
                 let (side, m) = (tasks.of(r.side), ray_mesh());
                 let hits = hit_normal_cases(&m);
-                let out = catch(|| flat3(hits.iter().map(|h| side.hit_normal(&m.mesh, h))))?;
-                record(r, "normals", out)
+                Ok(flat3(hits.iter().map(|h| side.hit_normal(&m.mesh, h))))
             },
             |c| grade::hit_normal(c.student),
         ),
-        Probe::single(
+        Probe::values(
             "to_tangent_space",
             false,
             test("bake.to_tangent_space", 1.0),
+            "normals",
             |r| {
                 let side = tasks.of(r.side);
-                let out = catch(|| {
-                    flat3(
-                        tangent_space_cases()
-                            .into_iter()
-                            .map(|(o, n, t)| side.to_tangent_space(o, n, t)),
-                    )
-                })?;
-                record(r, "normals", out)
+                Ok(flat3(
+                    tangent_space_cases()
+                        .into_iter()
+                        .map(|(o, n, t)| side.to_tangent_space(o, n, t)),
+                ))
             },
             |c| grade::to_tangent_space(c.student),
         ),
@@ -467,12 +460,6 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
         },
     ));
     v
-}
-
-fn record(r: &Run, key: &str, values: Vec<f32>) -> Result<Record, Failure> {
-    let mut rec = r.record();
-    rec.put(key, values);
-    Ok(rec)
 }
 
 /// One pair baked end to end: the maps, their coverage, and on the bumpy sphere

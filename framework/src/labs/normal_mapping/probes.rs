@@ -3,7 +3,6 @@
 //! compares the records.
 
 use super::{grade, render, NormalMapping, Tasks};
-use crate::grading::catch;
 use crate::grading::{Failure, Record};
 use crate::lab::{Probe, Run, Side};
 use crate::rng::Rng;
@@ -126,111 +125,107 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
     let tasks = &lab.0;
     let test = |name: &str, points: f64| (format!("normal_mapping.{name}"), points);
     let mut v = vec![
-        Probe::single(
+        Probe::values(
             "per_face",
             false,
             test("tangent.per_face", 2.0),
+            "frames",
             |r| {
                 let side = tasks.of(r.side);
-                let out = catch(|| {
-                    per_face_cases()
-                        .into_iter()
-                        .flat_map(|(p, uv)| match side.triangle_tangent(p, uv) {
-                            Some((t, b)) => [t.x, t.y, t.z, b.x, b.y, b.z, 1.0],
-                            None => [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-                        })
-                        .collect()
-                })?;
-                record(r, "frames", out)
+                Ok(per_face_cases()
+                    .into_iter()
+                    .flat_map(|(p, uv)| match side.triangle_tangent(p, uv) {
+                        Some((t, b)) => [t.x, t.y, t.z, b.x, b.y, b.z, 1.0],
+                        None => [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+                    })
+                    .collect())
             },
             |c| grade::per_face(c.reference, c.student),
         ),
-        Probe::single(
+        Probe::values(
             "per_vertex",
             false,
             test("tangent.per_vertex", 1.0),
+            "sums",
             |r| {
                 let (n, tris, frames) = per_vertex_case();
-                let out = catch(|| tasks.of(r.side).accumulate_vertex_frames(n, &tris, &frames))?;
-                record(r, "sums", flat_frames(out))
+                let out = tasks.of(r.side).accumulate_vertex_frames(n, &tris, &frames);
+                Ok(flat_frames(out))
             },
             |c| grade::per_vertex(c.reference, c.student),
         ),
-        Probe::single(
+        Probe::values(
             "gram_schmidt",
             false,
             test("tangent.gram_schmidt", 2.0),
+            "frames",
             |r| {
                 let side = tasks.of(r.side);
-                let out = catch(|| {
+                let out = {
                     gram_schmidt_cases()
                         .into_iter()
                         .map(|(n, t, b)| side.gram_schmidt(n, t, b))
                         .collect::<Vec<_>>()
-                })?;
-                record(r, "frames", flat_frames(out))
+                };
+                Ok(flat_frames(out))
             },
             |c| grade::gram_schmidt(c.reference, c.student),
         ),
-        Probe::single(
+        Probe::values(
             "handedness",
             false,
             test("tangent.handedness", 1.0),
+            "m",
             |r| {
                 let side = tasks.of(r.side);
-                let out = catch(|| {
-                    frame_cases()
-                        .into_iter()
-                        .map(|(t, b, n)| side.handedness(t, b, n))
-                        .collect()
-                })?;
-                record(r, "m", out)
+                Ok(frame_cases()
+                    .into_iter()
+                    .map(|(t, b, n)| side.handedness(t, b, n))
+                    .collect())
             },
             |c| grade::handedness(c.reference, c.student),
         ),
-        Probe::single(
+        Probe::values(
             "bitangent",
             false,
             test("tangent.bitangent", 1.0),
+            "b",
             |r| {
                 let side = tasks.of(r.side);
-                let out = catch(|| {
-                    flat3(frame_cases().into_iter().enumerate().map(|(i, (t, _, n))| {
-                        side.bitangent(n, t, if i % 2 == 0 { 1.0 } else { -1.0 })
-                    }))
-                })?;
-                record(r, "b", out)
+                Ok(flat3(frame_cases().into_iter().enumerate().map(
+                    |(i, (t, _, n))| side.bitangent(n, t, if i % 2 == 0 { 1.0 } else { -1.0 }),
+                )))
             },
             |c| grade::bitangent(c.reference, c.student),
         ),
-        Probe::single(
+        Probe::values(
             "encode",
             false,
             test("storage.encode", 1.0),
+            "codes",
             |r| {
                 let side = tasks.of(r.side);
-                let out = catch(|| {
-                    encode_cases()
-                        .into_iter()
-                        .flat_map(|n| side.encode_normal(n).map(f32::from))
-                        .collect()
-                })?;
-                record(r, "codes", out)
+                Ok(encode_cases()
+                    .into_iter()
+                    .flat_map(|n| side.encode_normal(n).map(f32::from))
+                    .collect())
             },
             |c| grade::encode(c.reference, c.student),
         ),
-        Probe::single(
+        Probe::values(
             "decode",
             true,
             test("storage.decode", 1.0),
-            |r| record(r, "normals", decode_probe(r.gl()?, r.glsl)?),
+            "normals",
+            |r| decode_probe(r.gl()?, r.glsl),
             |c| grade::decode(c.student),
         ),
-        Probe::single(
+        Probe::values(
             "shading_normal",
             true,
             test("shading.normal", 2.0),
-            |r| record(r, "normals", shading_probe(r.gl()?, r.glsl)?),
+            "normals",
+            |r| shading_probe(r.gl()?, r.glsl),
             |c| grade::shading_normal(c.student),
         ),
     ];
@@ -263,12 +258,6 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
         }
     }
     v
-}
-
-fn record(r: &Run, key: &str, values: Vec<f32>) -> Result<Record, Failure> {
-    let mut rec = r.record();
-    rec.put(key, values);
-    Ok(rec)
 }
 
 fn flat_frames(v: Vec<(Vec3, Vec3)>) -> Vec<f32> {

@@ -90,42 +90,39 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
             },
             |c| grade::reflection(c.student),
         ),
-        Probe::single(
+        Probe::values(
             "reflected_view",
             false,
             test("matrix.reflected_view", 1.0),
+            "views",
             |r| {
                 let side = tasks.of(r.side);
-                let out = catch(|| {
-                    view_cases()
-                        .into_iter()
-                        .flat_map(|(v, m)| flat16(side.reflected_view(v, m)))
-                        .collect()
-                })?;
-                record(r, "views", out)
+                Ok(view_cases()
+                    .into_iter()
+                    .flat_map(|(v, m)| flat16(side.reflected_view(v, m)))
+                    .collect())
             },
             |c| grade::reflected_view(c.student),
         ),
-        Probe::single(
+        Probe::values(
             "clip_plane",
             false,
             test("clip.plane", 1.0),
+            "planes",
             |r| {
                 let side = tasks.of(r.side);
-                let out = catch(|| {
-                    plane_cases()
-                        .into_iter()
-                        .flat_map(|(n, p)| side.clip_plane(n, p).to_array())
-                        .collect()
-                })?;
-                record(r, "planes", out)
+                Ok(plane_cases()
+                    .into_iter()
+                    .flat_map(|(n, p)| side.clip_plane(n, p).to_array())
+                    .collect())
             },
             |c| grade::clip_plane(c.student),
         ),
-        Probe::single(
+        Probe::values(
             "clip_distance",
             true,
             test("clip.distance", 1.0),
+            "distances",
             |r| {
                 let (points, planes) = clip_cases();
                 let out = crate::grading::table::table_probe(
@@ -136,7 +133,7 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
                     &[("u_points", points), ("u_planes", planes)],
                     |_| {},
                 )?;
-                record(r, "distances", out.chunks(3).map(|c| c[0]).collect())
+                Ok(out.chunks(3).map(|c| c[0]).collect())
             },
             |c| grade::clip_distance(c.student),
         ),
