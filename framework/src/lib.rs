@@ -21,6 +21,7 @@ pub mod labs;
 pub mod plot;
 pub mod progress;
 pub mod rng;
+pub mod table;
 pub mod timing;
 pub mod window;
 pub mod work;

@@ -273,7 +273,7 @@ impl Comparison for App<'_> {
             // SAFETY: the target is bound; its viewport is the window's.
             unsafe { gl.viewport(0, 0, w, h) };
             let size = (w as u32, h as u32);
-            let drawn = passes::draw(gl, self.sides[i].0, g, &s, size, Mode::Normal, true, None);
+            let drawn = passes::draw(gl, self.sides[i].0, g, &s, size, Default::default());
             if let Err(f) = drawn {
                 notes.push(f.message());
             }

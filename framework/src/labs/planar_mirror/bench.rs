@@ -1,15 +1,17 @@
 //! `labs bench planar_mirror`: frame time with the mirror on screen, partly off
 //! screen, off screen and seen from behind, with the skip (no reflected pass for a
 //! mirror that cannot be seen, the pass scissored to the mirror's rectangle) and
-//! without it. GPU time by `GL_TIME_ELAPSED` queries, median over the frames.
+//! without it, each against its baseline measured in the same run: the same scene
+//! and view with no mirror at all. Wall clock glFinish to glFinish and
+//! `GL_TIME_ELAPSED`, medians over the frames.
 
-use super::passes::{self, GpuScene, Mode};
+use super::passes::{self, GpuScene};
 use super::{scene, Tasks};
 use crate::core::Framebuffer;
 use crate::plot::{Plot, Series, PALETTE};
+use crate::table::Table;
 use crate::{err, Context, Result};
 use glow::HasContext;
-use std::fmt::Write as _;
 use std::path::Path;
 
 pub const SIZE: (u32, u32) = (1024, 768);
@@ -21,7 +23,7 @@ fn time(
     gl: &Context,
     (tasks, glsl): (&dyn Tasks, &Path),
     name: &str,
-    skip: bool,
+    options: passes::Options,
 ) -> Result<(f64, f64, usize)> {
     let s = scene::scene(name).ok_or_else(|| err!("no scene {name}"))?;
     let gpu = GpuScene::new(gl, glsl, &s)?;
@@ -29,7 +31,7 @@ fn time(
     fb.bind();
     let mut reflected = 0;
     let times = crate::timing::gl_frames(gl, FRAMES, 3, || {
-        let d = passes::draw(gl, tasks, &gpu, &s, SIZE, Mode::Normal, skip, None)?;
+        let d = passes::draw(gl, tasks, &gpu, &s, SIZE, options)?;
         passes::restore(gl);
         reflected = d.counts.reflected;
         Ok(())
@@ -44,44 +46,74 @@ fn time(
     ))
 }
 
+/// The cases timed per scene: the baseline first.
+const CASES: [(&str, bool, bool); 3] = [
+    ("no mirror", true, false),
+    ("skip on", true, true),
+    ("skip off", false, true),
+];
+
 pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
     let ctx = crate::context::HeadlessContext::new()?;
-    let mut csv = format!(
-        "renderer,{}\nscene,skip,size,median_query_ms,median_wall_ms,reflected_draws\n",
-        ctx.renderer.replace(',', ";")
+    let mut table = Table::new(
+        &ctx.renderer,
+        &[
+            "scene",
+            "skip",
+            "size",
+            "median_query_ms",
+            "median_wall_ms",
+            "reflected_draws",
+            "mirror",
+            "wall_to_baseline",
+        ],
     );
-    // (scene, skip, wall ms, reflected draws, query ms)
-    let mut rows = vec![];
+    // Per scene and case: (wall ms, reflected draws).
+    let mut walls = vec![];
     for name in scene::SCENES {
-        for skip in [true, false] {
-            eprintln!("  {name}, skip {}", if skip { "on" } else { "off" });
-            let (ms, wall, reflected) = time(&ctx, (tasks, glsl), name, skip)?;
-            let _ = writeln!(
-                csv,
-                "{name},{skip},{}x{},{ms:.3},{wall:.3},{reflected}",
-                SIZE.0, SIZE.1
-            );
-            rows.push((name, skip, wall, reflected, ms));
+        let mut baseline = f64::NAN;
+        for (case, skip, mirror) in CASES {
+            eprintln!("  {name}, {case}");
+            let options = passes::Options {
+                skip,
+                mirror,
+                ..Default::default()
+            };
+            let (ms, wall, reflected) = time(&ctx, (tasks, glsl), name, options)?;
+            if !mirror {
+                baseline = wall;
+            }
+            table.row(vec![
+                name.into(),
+                skip.to_string(),
+                format!("{}x{}", SIZE.0, SIZE.1),
+                format!("{ms:.3}"),
+                format!("{wall:.3}"),
+                reflected.to_string(),
+                mirror.to_string(),
+                format!("{:.3}", wall / baseline),
+            ]);
+            walls.push((name, case, wall));
         }
     }
-    std::fs::write(out.join("planar_mirror_frames.csv"), &csv).map_err(|e| err!("{e}"))?;
-    let series = [true, false]
+    table.write_csv(&out.join("planar_mirror_frames.csv"))?;
+    let series = CASES
         .iter()
         .enumerate()
-        .map(|(i, &skip)| Series {
-            name: if skip {
-                "with the skip and the scissor"
-            } else {
-                "always the whole sequence"
+        .map(|(i, (case, _, _))| Series {
+            name: match *case {
+                "no mirror" => "baseline: no mirror at all",
+                "skip on" => "with the skip and the scissor",
+                _ => "always the whole sequence",
             }
             .into(),
             color: PALETTE[i],
-            points: rows
+            points: walls
                 .iter()
-                .filter(|r| r.1 == skip)
+                .filter(|w| w.1 == *case)
                 .enumerate()
-                .map(|(k, r)| (k as f64, r.2))
+                .map(|(k, w)| (k as f64, w.2))
                 .collect(),
             line: false,
         })
@@ -106,24 +138,9 @@ pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
         "planar_mirror benchmark at {}x{}, GL renderer: {}",
         SIZE.0, SIZE.1, ctx.renderer
     );
+    print!("{}", table.aligned());
     println!(
-        "{:<18} {:>11} {:>12} {:>10} {:>17}",
-        "scene", "skip on ms", "skip off ms", "reflected", "timer query ms"
-    );
-    for name in scene::SCENES {
-        let get = |skip| {
-            rows.iter()
-                .find(|r| r.0 == name && r.1 == skip)
-                .expect("timed")
-        };
-        let (on, off) = (get(true), get(false));
-        println!(
-            "{name:<18} {:>11.2} {:>12.2} {:>4} / {:<4} {:>7.2} / {:<7.2}",
-            on.2, off.2, on.3, off.3, on.4, off.4
-        );
-    }
-    println!(
-        "(wall clock: glFinish to glFinish; the timer query on llvmpipe times only the recording)"
+        "(wall_to_baseline: the frame's wall time over the same scene's with no mirror at all; wall clock: glFinish to glFinish; the timer query on llvmpipe times only the recording)"
     );
     println!("wrote {}", out.display());
     Ok(())

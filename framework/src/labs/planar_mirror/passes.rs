@@ -23,6 +23,30 @@ pub enum Mode {
     Probe,
 }
 
+/// How [`draw`] draws a frame.
+#[derive(Clone, Copy)]
+pub struct Options<'a> {
+    pub mode: Mode,
+    /// No stencil or reflected pass for a mirror that cannot be seen, and the
+    /// sequence scissored to the mirror's rectangle.
+    pub skip: bool,
+    /// `false`: no mirror at all, the scene alone (the benchmark's baseline).
+    pub mirror: bool,
+    /// The framebuffer whose stencil is read when the reflected pass starts.
+    pub capture: Option<&'a Framebuffer>,
+}
+
+impl Default for Options<'_> {
+    fn default() -> Self {
+        Self {
+            mode: Mode::Normal,
+            skip: true,
+            mirror: true,
+            capture: None,
+        }
+    }
+}
+
 pub const PROBE_REFLECTED: [u8; 3] = [255, 0, 255];
 pub const PROBE_BEHIND: [u8; 3] = [0, 255, 0];
 
@@ -241,9 +265,11 @@ pub fn frame(
         gpu,
         s,
         size,
-        mode,
-        true,
-        capture_stencil.then_some(&fb),
+        Options {
+            mode,
+            capture: capture_stencil.then_some(&fb),
+            ..Options::default()
+        },
     )?;
     let state_left = state_left(gl);
     restore(gl);
@@ -281,10 +307,14 @@ pub fn draw(
     gpu: &GpuScene,
     s: &Scene,
     size: (u32, u32),
-    mode: Mode,
-    skip: bool,
-    capture: Option<&Framebuffer>,
+    o: Options,
 ) -> Result<Drawn, Failure> {
+    let Options {
+        mode,
+        skip,
+        mirror,
+        capture,
+    } = o;
     // SAFETY: plain state calls on the current context.
     unsafe {
         gl.enable(glow::DEPTH_TEST);
@@ -324,9 +354,9 @@ pub fn draw(
         reflected_state: vec![],
     };
     match rect {
-        Some(_) => crate::grading::catch(|| tasks.draw_with_mirror(gl, &mut passes))?,
-        // Nothing of the mirror can show: no stencil, no reflected pass.
-        None => passes.scene(),
+        Some(_) if mirror => crate::grading::catch(|| tasks.draw_with_mirror(gl, &mut passes))?,
+        // Nothing of the mirror can show (or there is none): no stencil, no reflected pass.
+        _ => passes.scene(),
     }
     Ok(Drawn {
         counts: passes.counts,

@@ -1,0 +1,118 @@
+//! A benchmark's results as one table: the console shows it aligned, the CSV
+//! keeps it whole, both from the same column list (so that neither can lose or
+//! reorder a column the other has).
+
+use crate::{err, Result};
+use std::path::Path;
+
+pub struct Table {
+    /// The first CSV line, `renderer,<GL_RENDERER>`: every report names its renderer.
+    renderer: String,
+    columns: Vec<String>,
+    rows: Vec<Vec<String>>,
+}
+
+impl Table {
+    pub fn new(renderer: &str, columns: &[&str]) -> Self {
+        Self {
+            renderer: renderer.to_string(),
+            columns: columns.iter().map(|c| c.to_string()).collect(),
+            rows: vec![],
+        }
+    }
+
+    /// Adds a row: one cell per column, in order.
+    pub fn row(&mut self, cells: Vec<String>) {
+        assert_eq!(
+            cells.len(),
+            self.columns.len(),
+            "a row of {} cells for the columns {:?}",
+            cells.len(),
+            self.columns
+        );
+        self.rows.push(cells);
+    }
+
+    /// The CSV text: the renderer's line, the header, the rows (commas in a cell
+    /// become semicolons).
+    pub fn csv(&self) -> String {
+        let line = |cells: &[String]| {
+            cells
+                .iter()
+                .map(|c| c.replace(',', ";"))
+                .collect::<Vec<_>>()
+                .join(",")
+        };
+        let mut out = format!("renderer,{}\n", self.renderer.replace(',', ";"));
+        for r in std::iter::once(&self.columns).chain(&self.rows) {
+            out.push_str(&line(r));
+            out.push('\n');
+        }
+        out
+    }
+
+    pub fn write_csv(&self, path: &Path) -> Result<()> {
+        std::fs::write(path, self.csv()).map_err(|e| err!("{}: {e}", path.display()))
+    }
+
+    /// The aligned text: each column as wide as its widest cell, numbers to the right.
+    pub fn aligned(&self) -> String {
+        let widths: Vec<usize> = (0..self.columns.len())
+            .map(|i| {
+                std::iter::once(&self.columns)
+                    .chain(&self.rows)
+                    .map(|r| r[i].chars().count())
+                    .max()
+                    .unwrap_or(0)
+            })
+            .collect();
+        let numeric = |c: &str| c.parse::<f64>().is_ok();
+        let mut out = String::new();
+        for r in std::iter::once(&self.columns).chain(&self.rows) {
+            let cells: Vec<String> = r
+                .iter()
+                .zip(&widths)
+                .map(|(c, &w)| {
+                    if numeric(c) {
+                        format!("{c:>w$}")
+                    } else {
+                        format!("{c:<w$}")
+                    }
+                })
+                .collect();
+            out.push_str(cells.join("  ").trim_end());
+            out.push('\n');
+        }
+        out
+    }
+
+    pub fn rows(&self) -> &[Vec<String>] {
+        &self.rows
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn table_csv_and_console_share_their_columns() {
+        let mut t = Table::new("llvmpipe (LLVM 15, 256 bits)", &["scene", "ms"]);
+        t.row(vec!["front".into(), "6.80".into()]);
+        t.row(vec!["grazing, far".into(), "12.10".into()]);
+        assert_eq!(
+            t.csv(),
+            "renderer,llvmpipe (LLVM 15; 256 bits)\nscene,ms\nfront,6.80\ngrazing; far,12.10\n"
+        );
+        assert_eq!(
+            t.aligned(),
+            "scene            ms\nfront          6.80\ngrazing, far  12.10\n"
+        );
+    }
+
+    #[test]
+    #[should_panic(expected = "a row of 1 cells")]
+    fn table_refuses_a_row_of_the_wrong_length() {
+        Table::new("r", &["a", "b"]).row(vec!["x".into()]);
+    }
+}
