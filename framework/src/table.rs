@@ -66,14 +66,17 @@ impl Table {
                     .unwrap_or(0)
             })
             .collect();
-        let numeric = |c: &str| c.parse::<f64>().is_ok();
+        // A column of numbers is right-aligned, its header too.
+        let numeric: Vec<bool> = (0..self.columns.len())
+            .map(|i| !self.rows.is_empty() && self.rows.iter().all(|r| r[i].parse::<f64>().is_ok()))
+            .collect();
         let mut out = String::new();
         for r in std::iter::once(&self.columns).chain(&self.rows) {
             let cells: Vec<String> = r
                 .iter()
-                .zip(&widths)
-                .map(|(c, &w)| {
-                    if numeric(c) {
+                .zip(widths.iter().zip(&numeric))
+                .map(|(c, (&w, &right))| {
+                    if right {
                         format!("{c:>w$}")
                     } else {
                         format!("{c:<w$}")
