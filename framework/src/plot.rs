@@ -1,7 +1,12 @@
-//! Small PNG plots for `labs bench`: points and lines on linear or log axes, with
-//! a built-in 3×5 pixel font so that no font file is needed.
+//! Plots for `labs bench`, drawn by the `plotters` crate: points and curves on
+//! linear or log axes, with readable tick labels, a legend and markers, written as
+//! PNG and SVG. The text is egui's bundled Ubuntu Light (no system font needed).
 
+use crate::{err, Result};
 use image::{Rgb, RgbImage};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
 
 pub struct Series {
     pub name: String,
@@ -36,267 +41,147 @@ pub const PALETTE: [[u8; 3]; 11] = [
     [0, 0, 0],
 ];
 
-const SCALE: u32 = 2;
-const MARGIN_L: u32 = 90;
-const MARGIN_B: u32 = 50;
-const MARGIN_T: u32 = 34;
-const MARGIN_R: u32 = 20;
+/// The family every text of a plot is set in, registered once.
+const FONT: &str = "sans-serif";
+
+fn register_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        // egui's default text face, which the workspace already ships.
+        let _ = plotters::style::register_font(
+            FONT,
+            FontStyle::Normal,
+            epaint_default_fonts::UBUNTU_LIGHT,
+        );
+    });
+}
+
+fn rgb([r, g, b]: [u8; 3]) -> RGBColor {
+    RGBColor(r, g, b)
+}
+
+/// The range of the finite values of `v` (of the positive ones on a log axis),
+/// widened by 5 % (a factor on a log axis) so that no marker sits on the frame.
+fn range(v: impl Iterator<Item = f64>, log: bool, from_zero: bool) -> (f64, f64) {
+    let (lo, hi) = v
+        .filter(|x| x.is_finite() && (!log || *x > 0.0))
+        .fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(x), b.max(x)));
+    let (lo, hi) = if lo > hi { (1.0, 10.0) } else { (lo, hi) };
+    if log {
+        let (lo, hi) = if lo == hi {
+            (lo / 2.0, hi * 2.0)
+        } else {
+            (lo, hi)
+        };
+        (lo / 1.2, hi * 1.2)
+    } else {
+        let lo = if from_zero { lo.min(0.0) } else { lo };
+        let pad = ((hi - lo) * 0.05).max(1e-12);
+        (
+            if from_zero && lo == 0.0 {
+                0.0
+            } else {
+                lo - pad
+            },
+            hi + pad,
+        )
+    }
+}
 
 impl Plot {
-    pub fn render(&self, width: u32, height: u32) -> RgbImage {
-        let mut img = RgbImage::from_pixel(width, height, Rgb([255, 255, 255]));
-        let pts: Vec<(f64, f64)> = self
-            .series
-            .iter()
-            .flat_map(|s| s.points.iter().copied())
-            .filter(|p| p.0.is_finite() && p.1.is_finite())
-            .collect();
-        let tx = |x: f64| if self.log_x { x.max(1e-300).log10() } else { x };
-        let (mut x0, mut x1) = pts.iter().fold((f64::MAX, f64::MIN), |(a, b), p| {
-            (a.min(tx(p.0)), b.max(tx(p.0)))
-        });
-        let ty = |y: f64| if self.log_y { y.max(1e-300).log10() } else { y };
-        let start = if self.log_y { f64::MAX } else { 0.0 };
-        let (mut y0, mut y1) = pts.iter().fold((start, f64::MIN), |(a, b), p| {
-            (a.min(ty(p.1)), b.max(ty(p.1)))
-        });
-        if pts.is_empty() {
-            (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
+    /// The plot as a `width × height` picture.
+    pub fn render(&self, width: u32, height: u32) -> Result<RgbImage> {
+        let mut buf = vec![255u8; (width * height * 3) as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut buf, (width, height)).into_drawing_area();
+            self.draw(&root)?;
+            root.present().map_err(|e| err!("plot: {e}"))?;
         }
-        if x1 - x0 < 1e-12 {
-            (x0, x1) = (x0 - 0.5, x1 + 0.5);
-        }
-        if y1 - y0 < 1e-12 {
-            y1 = y0 + 1.0;
-        }
-        let pad = (x1 - x0) * 0.05;
-        let y_pad = (y1 - y0) * 0.08;
-        (x0, x1, y1) = (x0 - pad, x1 + pad, y1 + y_pad);
-        if self.log_y {
-            y0 -= y_pad;
-        }
-        let (pw, ph) = (width - MARGIN_L - MARGIN_R, height - MARGIN_T - MARGIN_B);
-        let px = |x: f64| MARGIN_L as f64 + (tx(x) - x0) / (x1 - x0) * pw as f64;
-        let py = |y: f64| (MARGIN_T + ph) as f64 - (ty(y) - y0) / (y1 - y0) * ph as f64;
-        let grey = Rgb([200, 200, 200]);
-        let black = Rgb([0, 0, 0]);
-        for i in 0..=5 {
-            let f = i as f64 / 5.0;
-            let (gx, gy) = (
-                MARGIN_L as f64 + f * pw as f64,
-                MARGIN_T as f64 + f * ph as f64,
-            );
-            line(
-                &mut img,
-                (gx, MARGIN_T as f64),
-                (gx, (MARGIN_T + ph) as f64),
-                grey,
-            );
-            line(
-                &mut img,
-                (MARGIN_L as f64, gy),
-                ((MARGIN_L + pw) as f64, gy),
-                grey,
-            );
-            let xv = x0 + f * (x1 - x0);
-            let xv = if self.log_x { 10f64.powf(xv) } else { xv };
-            let label = number(xv);
-            text(
-                &mut img,
-                gx as i64 - text_width(&label) as i64 / 2,
-                (MARGIN_T + ph + 8) as i64,
-                &label,
-                black,
-            );
-            let yv = y1 - f * (y1 - y0);
-            let label = number(if self.log_y { 10f64.powf(yv) } else { yv });
-            text(
-                &mut img,
-                MARGIN_L as i64 - 6 - text_width(&label) as i64,
-                gy as i64 - 5,
-                &label,
-                black,
-            );
-        }
-        line(
-            &mut img,
-            (MARGIN_L as f64, MARGIN_T as f64),
-            (MARGIN_L as f64, (MARGIN_T + ph) as f64),
-            black,
-        );
-        line(
-            &mut img,
-            (MARGIN_L as f64, (MARGIN_T + ph) as f64),
-            ((MARGIN_L + pw) as f64, (MARGIN_T + ph) as f64),
-            black,
-        );
-        text(&mut img, MARGIN_L as i64, 4, &self.title, black);
-        let xl = if self.log_x {
-            format!("{} (log)", self.x_label)
-        } else {
-            self.x_label.clone()
-        };
-        text(
-            &mut img,
-            (MARGIN_L + pw / 2) as i64 - text_width(&xl) as i64 / 2,
-            (height - 18) as i64,
-            &xl,
-            black,
-        );
-        let yl = if self.log_y {
-            format!("{} (log)", self.y_label)
-        } else {
-            self.y_label.clone()
-        };
-        text(&mut img, 4, (MARGIN_T - 12) as i64, &yl, black);
-        for (k, s) in self.series.iter().enumerate() {
-            let c = Rgb(s.color);
-            let mut last = None;
-            for &(x, y) in &s.points {
-                let p = (px(x), py(y));
-                if s.line {
-                    if let Some(q) = last {
-                        line(&mut img, q, p, c);
+        RgbImage::from_raw(width, height, buf).ok_or_else(|| err!("plot: buffer size"))
+    }
+
+    /// Writes the plot as `path` (PNG) and beside it as SVG.
+    pub fn write(&self, path: &Path, (width, height): (u32, u32)) -> Result<()> {
+        self.render(width, height)?
+            .save(path)
+            .map_err(|e| err!("{}: {e}", path.display()))?;
+        let svg = path.with_extension("svg");
+        let root = SVGBackend::new(&svg, (width, height)).into_drawing_area();
+        self.draw(&root)?;
+        root.present().map_err(|e| err!("{}: {e}", svg.display()))
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
+        register_font();
+        let e = |e: DrawingAreaErrorKind<DB::ErrorType>| err!("plot: {e}");
+        root.fill(&WHITE).map_err(e)?;
+        let all = || self.series.iter().flat_map(|s| s.points.iter().copied());
+        let (x0, x1) = range(all().map(|p| p.0), self.log_x, false);
+        let (y0, y1) = range(all().map(|p| p.1), self.log_y, !self.log_y);
+        let mut chart = ChartBuilder::on(root);
+        chart
+            .caption(&self.title, (FONT, 17))
+            .margin(12)
+            .x_label_area_size(44)
+            .y_label_area_size(64);
+        // The four axis kinds are four coordinate types: one generic body.
+        macro_rules! body {
+            ($x:expr, $y:expr) => {{
+                let mut c = chart.build_cartesian_2d($x, $y).map_err(e)?;
+                c.configure_mesh()
+                    .x_desc(&self.x_label)
+                    .y_desc(&self.y_label)
+                    .label_style((FONT, 13))
+                    .axis_desc_style((FONT, 14))
+                    .light_line_style(RGBColor(235, 235, 235))
+                    .draw()
+                    .map_err(e)?;
+                for s in &self.series {
+                    let color = rgb(s.color);
+                    let pts: Vec<(f64, f64)> = s
+                        .points
+                        .iter()
+                        .copied()
+                        .filter(|p| p.0.is_finite() && p.1.is_finite())
+                        .collect();
+                    if s.line {
+                        c.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
+                            .map_err(e)?;
                     }
+                    c.draw_series(pts.iter().map(|p| Circle::new(*p, 3, color.filled())))
+                        .map_err(e)?
+                        .label(&s.name)
+                        .legend(move |(x, y)| Circle::new((x + 6, y), 4, color.filled()));
                 }
-                last = Some(p);
-                for dy in -3..=3 {
-                    for dx in -3..=3 {
-                        if dx * dx + dy * dy <= 9 {
-                            put(&mut img, p.0 as i64 + dx, p.1 as i64 + dy, c);
-                        }
-                    }
-                }
-            }
-            let ly = (MARGIN_T + 8 + k as u32 * 14) as i64;
-            let lx = (MARGIN_L + pw) as i64 - 12 - text_width(&s.name) as i64;
-            for d in 0..8 {
-                for e in 0..8 {
-                    put(&mut img, lx - 14 + d, ly + e, c);
-                }
-            }
-            text(&mut img, lx, ly - 1, &s.name, c);
+                c.configure_series_labels()
+                    .label_font((FONT, 13))
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(RGBColor(190, 190, 190))
+                    .position(SeriesLabelPosition::UpperRight)
+                    .draw()
+                    .map_err(e)?;
+            }};
         }
-        img
-    }
-}
-
-/// A tick label: 3 significant digits, no exponent noise.
-fn number(v: f64) -> String {
-    let a = v.abs();
-    if a == 0.0 {
-        "0".into()
-    } else if a >= 1000.0 {
-        format!("{v:.0}")
-    } else if a >= 10.0 {
-        format!("{v:.1}")
-    } else if a >= 0.1 {
-        format!("{v:.2}")
-    } else {
-        format!("{v:.1e}").to_uppercase()
-    }
-}
-
-fn put(img: &mut RgbImage, x: i64, y: i64, c: Rgb<u8>) {
-    if x >= 0 && y >= 0 && (x as u32) < img.width() && (y as u32) < img.height() {
-        img.put_pixel(x as u32, y as u32, c);
-    }
-}
-
-fn line(img: &mut RgbImage, a: (f64, f64), b: (f64, f64), c: Rgb<u8>) {
-    let n = (b.0 - a.0).abs().max((b.1 - a.1).abs()).ceil().max(1.0) as i64;
-    for i in 0..=n {
-        let t = i as f64 / n as f64;
-        put(
-            img,
-            (a.0 + t * (b.0 - a.0)).round() as i64,
-            (a.1 + t * (b.1 - a.1)).round() as i64,
-            c,
-        );
-    }
-}
-
-fn text_width(s: &str) -> u32 {
-    s.chars().count() as u32 * 4 * SCALE
-}
-
-/// Draws `s` (upper-cased) with the 3×5 font at twice its size.
-pub fn text(img: &mut RgbImage, x: i64, y: i64, s: &str, c: Rgb<u8>) {
-    for (i, ch) in s.to_uppercase().chars().enumerate() {
-        let rows = glyph(ch);
-        for (r, bits) in rows.iter().enumerate() {
-            for col in 0..3 {
-                if bits >> (2 - col) & 1 == 1 {
-                    for dy in 0..SCALE {
-                        for dx in 0..SCALE {
-                            put(
-                                img,
-                                x + (i as u32 * 4 * SCALE + col * SCALE + dx) as i64,
-                                y + (r as u32 * SCALE + dy) as i64,
-                                c,
-                            );
-                        }
-                    }
-                }
-            }
+        match (self.log_x, self.log_y) {
+            (false, false) => body!(x0..x1, y0..y1),
+            (true, false) => body!((x0..x1).log_scale(), y0..y1),
+            (false, true) => body!(x0..x1, (y0..y1).log_scale()),
+            (true, true) => body!((x0..x1).log_scale(), (y0..y1).log_scale()),
         }
+        Ok(())
     }
 }
 
-/// Five rows of three bits, most significant bit on the left.
-fn glyph(c: char) -> [u8; 5] {
-    match c {
-        'A' => [2, 5, 7, 5, 5],
-        'B' => [6, 5, 6, 5, 6],
-        'C' => [3, 4, 4, 4, 3],
-        'D' => [6, 5, 5, 5, 6],
-        'E' => [7, 4, 6, 4, 7],
-        'F' => [7, 4, 6, 4, 4],
-        'G' => [3, 4, 5, 5, 3],
-        'H' => [5, 5, 7, 5, 5],
-        'I' => [7, 2, 2, 2, 7],
-        'J' => [1, 1, 1, 5, 2],
-        'K' => [5, 5, 6, 5, 5],
-        'L' => [4, 4, 4, 4, 7],
-        'M' => [5, 7, 7, 5, 5],
-        'N' => [6, 5, 5, 5, 5],
-        'O' => [2, 5, 5, 5, 2],
-        'P' => [6, 5, 6, 4, 4],
-        'Q' => [2, 5, 5, 6, 3],
-        'R' => [6, 5, 6, 5, 5],
-        'S' => [3, 4, 2, 1, 6],
-        'T' => [7, 2, 2, 2, 2],
-        'U' => [5, 5, 5, 5, 7],
-        'V' => [5, 5, 5, 5, 2],
-        'W' => [5, 5, 7, 7, 5],
-        'X' => [5, 5, 2, 5, 5],
-        'Y' => [5, 5, 2, 2, 2],
-        'Z' => [7, 1, 2, 4, 7],
-        '0' => [7, 5, 5, 5, 7],
-        '1' => [2, 6, 2, 2, 7],
-        '2' => [6, 1, 2, 4, 7],
-        '3' => [6, 1, 2, 1, 6],
-        '4' => [5, 5, 7, 1, 1],
-        '5' => [7, 4, 6, 1, 6],
-        '6' => [3, 4, 7, 5, 7],
-        '7' => [7, 1, 2, 2, 2],
-        '8' => [7, 5, 7, 5, 7],
-        '9' => [7, 5, 7, 1, 6],
-        '.' => [0, 0, 0, 0, 2],
-        ',' => [0, 0, 0, 2, 4],
-        '-' => [0, 0, 7, 0, 0],
-        '+' => [0, 2, 7, 2, 0],
-        '=' => [0, 7, 0, 7, 0],
-        '%' => [5, 1, 2, 4, 5],
-        '(' => [1, 2, 2, 2, 1],
-        ')' => [4, 2, 2, 2, 4],
-        '/' => [1, 1, 2, 4, 4],
-        ':' => [0, 2, 0, 2, 0],
-        '_' => [0, 0, 0, 0, 7],
-        '°' => [2, 5, 2, 0, 0],
-        '×' => [0, 5, 2, 5, 0],
-        _ => [0; 5],
-    }
+/// Writes `s` onto `img` with its top left corner at `(x, y)`, in the plots' face
+/// (labels on pictures: the panels of a montage).
+pub fn text(img: &mut RgbImage, x: i32, y: i32, s: &str, color: Rgb<u8>) -> Result<()> {
+    register_font();
+    let (w, h) = img.dimensions();
+    let root = BitMapBackend::with_buffer(img.as_mut(), (w, h)).into_drawing_area();
+    let style = (FONT, 18).into_font().color(&rgb(color.0));
+    root.draw_text(s, &style, (x, y))
+        .map_err(|e| err!("text: {e}"))?;
+    root.present().map_err(|e| err!("text: {e}"))
 }
 
 #[cfg(test)]
@@ -318,7 +203,7 @@ mod tests {
                 line: true,
             }],
         };
-        let img = plot.render(400, 300);
+        let img = plot.render(400, 300).unwrap();
         let red = img.pixels().filter(|p| p.0 == PALETTE[1]).count();
         assert!(red > 100, "{red} pixels of the series colour");
         // On a log y axis, values four decades apart are all inside the plot:
@@ -332,7 +217,7 @@ mod tests {
             }],
             ..plot
         };
-        let img = plot.render(400, 300);
+        let img = plot.render(400, 300).unwrap();
         let rows: Vec<u32> = img
             .enumerate_pixels()
             .filter(|p| p.2 .0 == PALETTE[1])
@@ -343,5 +228,35 @@ mod tests {
             *top < 60 && *bottom > 200 && *bottom < 300 - 40,
             "{top}..{bottom}"
         );
+    }
+
+    #[test]
+    fn a_plot_is_written_as_png_and_svg_with_its_text() {
+        let dir = std::env::temp_dir().join(format!("labs_plot_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let plot = Plot {
+            title: "frame time".into(),
+            x_label: "ms".into(),
+            y_label: "texels".into(),
+            log_x: true,
+            log_y: true,
+            series: vec![Series {
+                name: "occlusion".into(),
+                color: PALETTE[2],
+                points: vec![(3.5e-4, 2.0), (0.02, 0.05)],
+                line: true,
+            }],
+        };
+        plot.write(&dir.join("p.png"), (500, 300)).unwrap();
+        let png = image::open(dir.join("p.png")).unwrap().to_rgb8();
+        assert_eq!(png.dimensions(), (500, 300));
+        let svg = std::fs::read_to_string(dir.join("p.svg")).unwrap();
+        for text in ["frame time", "texels", "occlusion", "#2CA02C"] {
+            assert!(
+                svg.to_uppercase().contains(&text.to_uppercase()),
+                "the SVG lacks {text}"
+            );
+        }
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -257,9 +257,7 @@ pub fn run(tasks: &dyn Tasks, frames: &dyn nm::Tasks, out: &Path) -> Result<()> 
         log_y: false,
         series,
     }
-    .render(720, 420)
-    .save(out.join("normal_map_generation_height.png"))
-    .map_err(|e| err!("{e}"))?;
+    .write(&out.join("normal_map_generation_height.png"), (720, 420))?;
 
     let mut bakes = vec![];
     for res in [(90, 45), (180, 90), (360, 180), (500, 250), (1000, 500)] {
@@ -310,9 +308,7 @@ pub fn run(tasks: &dyn Tasks, frames: &dyn nm::Tasks, out: &Path) -> Result<()> 
             line: true,
         }],
     }
-    .render(720, 420)
-    .save(out.join("normal_map_generation_bake.png"))
-    .map_err(|e| err!("{e}"))?;
+    .write(&out.join("normal_map_generation_bake.png"), (720, 420))?;
 
     println!("normal_map_generation benchmark (CPU only; {all} thread(s) available)");
     println!("height to normals (Sobel, brick.png tiled), megapixels per second:");

@@ -152,9 +152,7 @@ pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
             },
         ],
     };
-    plot.render(720, 420)
-        .save(out.join("normal_mapping_tangents.png"))
-        .map_err(|e| err!("{e}"))?;
+    plot.write(&out.join("normal_mapping_tangents.png"), (720, 420))?;
 
     eprintln!("  frame times (headless)");
     let ctx = crate::context::HeadlessContext::new()?;

@@ -131,9 +131,7 @@ pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
         log_y: false,
         series,
     }
-    .render(720, 420)
-    .save(out.join("planar_mirror_frames.png"))
-    .map_err(|e| err!("{e}"))?;
+    .write(&out.join("planar_mirror_frames.png"), (720, 420))?;
     println!(
         "planar_mirror benchmark at {}x{}, GL renderer: {}",
         SIZE.0, SIZE.1, ctx.renderer

@@ -271,9 +271,7 @@ pub fn run(glsl: &Path, out: &Path) -> Result<()> {
             log_y: true,
             series,
         }
-        .render(820, 520)
-        .save(out.join(file))
-        .map_err(|e| err!("{file}: {e}"))?;
+        .write(&out.join(file), (820, 520))?;
     }
     println!(
         "relief_mapping benchmark, scene {name} at {}x{}, GL renderer: {}",

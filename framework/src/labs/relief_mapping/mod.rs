@@ -239,7 +239,7 @@ pub fn render(
             ] {
                 panels.push((label, draw(&mut lab, v, &mut notes)?));
             }
-            montage(&panels, size)
+            montage(&panels, size)?
         }
         "uv_error" => {
             // Where each search goes wrong, against the exact surface.
@@ -263,7 +263,7 @@ pub fn render(
                 "texture-coordinate error against the ray-traced surface: black 0, red, yellow, white {} texels or more",
                 truth::ERROR_IMAGE_MAX
             ));
-            montage(&panels, size)
+            montage(&panels, size)?
         }
         v => {
             let v = Variant::parse(v).ok_or_else(|| crate::err!("no scene `{name}`"))?;
@@ -274,7 +274,10 @@ pub fn render(
 }
 
 /// Pictures of `size` two a row, each labelled in its top left corner.
-fn montage(panels: &[(&str, image::RgbaImage)], size: (u32, u32)) -> image::RgbaImage {
+fn montage(
+    panels: &[(&str, image::RgbaImage)],
+    size: (u32, u32),
+) -> crate::Result<image::RgbaImage> {
     let rows = panels.len().div_ceil(2).max(1) as u32;
     let mut out = image::RgbImage::new(size.0 * 2, size.1 * rows);
     for (i, (label, p)) in panels.iter().enumerate() {
@@ -283,11 +286,11 @@ fn montage(panels: &[(&str, image::RgbaImage)], size: (u32, u32)) -> image::Rgba
         image::imageops::replace(&mut out, &rgb, x as i64, y as i64);
         crate::plot::text(
             &mut out,
-            x as i64 + 8,
-            y as i64 + 8,
+            x as i32 + 8,
+            y as i32 + 8,
             label,
             image::Rgb([255, 255, 255]),
-        );
+        )?;
     }
-    image::DynamicImage::ImageRgb8(out).to_rgba8()
+    Ok(image::DynamicImage::ImageRgb8(out).to_rgba8())
 }
