@@ -160,6 +160,23 @@ impl Framebuffer {
     }
 }
 
+/// Draws with `draw` into a new 8-bit framebuffer of `(width, height)` (bound, its
+/// viewport set), reads it back top-down, and binds the default framebuffer again,
+/// also when `draw` fails.
+pub fn render_rgba8<E: From<crate::Error>>(
+    gl: &Context,
+    (width, height): (u32, u32),
+    draw: impl FnOnce() -> std::result::Result<(), E>,
+) -> std::result::Result<image::RgbaImage, E> {
+    let fb = Framebuffer::new(gl, width, height, false)?;
+    fb.bind();
+    let drawn = draw();
+    let img = fb.read_rgba8();
+    // SAFETY: unbinding on the current context.
+    unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
+    drawn.map(|()| img)
+}
+
 impl Drop for Framebuffer {
     fn drop(&mut self) {
         // SAFETY: the objects belong to this context.

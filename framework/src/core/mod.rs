@@ -7,7 +7,7 @@ pub mod preprocess;
 pub mod shader;
 pub mod texture;
 
-pub use framebuffer::Framebuffer;
+pub use framebuffer::{render_rgba8, Framebuffer};
 pub use mesh::GpuMesh;
 pub use shader::Program;
 pub use texture::{ColorSpace, Texture2d};

@@ -5,7 +5,7 @@
 use super::bake::Baked;
 use super::height;
 use crate::camera::OrbitCamera;
-use crate::core::{ColorSpace, Framebuffer, GpuMesh, Texture2d};
+use crate::core::{render_rgba8, ColorSpace, GpuMesh, Texture2d};
 use crate::geometry::MeshData;
 use crate::grading::Failure;
 use crate::labs::normal_mapping as nm;
@@ -40,31 +40,28 @@ pub fn render_mesh(
     let texture = map
         .map(|m| Texture2d::from_rgba8(gl, m, ColorSpace::Linear))
         .transpose()?;
-    let fb = Framebuffer::new(gl, w, h, false)?;
-    fb.bind();
     let cam = camera();
-    // SAFETY: plain state calls on the current context.
-    unsafe {
-        gl.enable(glow::DEPTH_TEST);
-        gl.enable(glow::CULL_FACE);
-        gl.clear_color(0.0, 0.0, 0.0, 1.0);
-        gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
-    }
-    let light_view = (Mat3::from_mat4(cam.view()) * light()).normalize();
-    nm::render::draw_mesh(
-        &prog,
-        &gpu,
-        Mat4::IDENTITY,
-        texture.as_ref(),
-        Vec2::ONE,
-        &cam,
-        light_view,
-        w as f32 / h as f32,
-    );
-    let img = fb.read_rgba8();
-    // SAFETY: unbinding on the current context.
-    unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
-    Ok(img)
+    render_rgba8(gl, (w, h), || {
+        // SAFETY: plain state calls on the current context.
+        unsafe {
+            gl.enable(glow::DEPTH_TEST);
+            gl.enable(glow::CULL_FACE);
+            gl.clear_color(0.0, 0.0, 0.0, 1.0);
+            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+        }
+        let light_view = (Mat3::from_mat4(cam.view()) * light()).normalize();
+        nm::render::draw_mesh(
+            &prog,
+            &gpu,
+            Mat4::IDENTITY,
+            texture.as_ref(),
+            Vec2::ONE,
+            &cam,
+            light_view,
+            w as f32 / h as f32,
+        );
+        Ok(())
+    })
 }
 
 /// The low-poly `low` (with tangents) under its baked tangent-space map, 8-bit encoded.

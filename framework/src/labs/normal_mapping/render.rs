@@ -5,7 +5,7 @@ use super::{maps, tangents, Tasks};
 use crate::camera::OrbitCamera;
 use crate::core::preprocess::Todo;
 use crate::core::shader::ShaderSpec;
-use crate::core::{ColorSpace, Framebuffer, GpuMesh, Program, Texture2d};
+use crate::core::{render_rgba8, ColorSpace, GpuMesh, Program, Texture2d};
 use crate::geometry::{self, MeshData};
 use crate::grading::Failure;
 use crate::Context;
@@ -301,16 +301,10 @@ pub fn render(
     strict: bool,
 ) -> Result<(image::RgbaImage, Prepared), Failure> {
     let prepared = Prepared::new(gl, tasks, glsl, scene, strict)?;
-    let fb = Framebuffer::new(gl, size.0, size.1, false)?;
-    fb.bind();
-    prepared.draw(
-        gl,
-        &scene.camera,
-        scene.light,
-        size.0 as f32 / size.1 as f32,
-    );
-    let img = fb.read_rgba8();
-    // SAFETY: unbinding on the current context.
-    unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
+    let aspect = size.0 as f32 / size.1 as f32;
+    let img = render_rgba8(gl, size, || {
+        prepared.draw(gl, &scene.camera, scene.light, aspect);
+        Ok::<_, Failure>(())
+    })?;
     Ok((img, prepared))
 }

@@ -5,7 +5,7 @@
 //! blended as the GL blend unit does.
 
 use super::scene::{self, Scene};
-use crate::core::{Framebuffer, GpuMesh};
+use crate::core::{render_rgba8, GpuMesh};
 use crate::geometry::{self, MeshData};
 use crate::grading::Failure;
 use crate::Context;
@@ -58,40 +58,37 @@ fn draw(
     mirror_flat: bool,
 ) -> Result<image::RgbaImage, Failure> {
     let prog = super::passes::program(gl, glsl)?;
-    let fb = Framebuffer::new(gl, size.0, size.1, false)?;
-    fb.bind();
-    // SAFETY: plain state calls on the current context.
-    unsafe {
-        gl.enable(glow::DEPTH_TEST);
-        gl.enable(glow::CULL_FACE);
-        gl.clear_color(0.02, 0.02, 0.03, 1.0);
-        gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
-    }
-    prog.bind();
-    prog.set_mat4("u_view", s.camera.view());
-    prog.set_mat4(
-        "u_projection",
-        s.camera.projection(size.0 as f32 / size.1 as f32),
-    );
-    prog.set_vec4("u_clip_plane", Vec4::W);
-    prog.set_vec3("u_light", light);
-    for (mesh, albedo) in meshes {
-        let gpu = GpuMesh::new(gl, mesh)?;
-        prog.set_i32("u_flat", 0);
-        prog.set_vec3("u_albedo", *albedo);
-        gpu.draw();
-    }
-    if mirror_flat {
-        let gpu = GpuMesh::new(gl, &s.mirror.mesh())?;
-        prog.set_i32("u_flat", 1);
-        prog.set_vec3("u_albedo", Vec3::new(1.0, 0.0, 1.0));
-        prog.set_f32("u_alpha", 1.0);
-        gpu.draw();
-    }
-    let img = fb.read_rgba8();
-    // SAFETY: unbinding on the current context.
-    unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
-    Ok(img)
+    render_rgba8(gl, size, || {
+        // SAFETY: plain state calls on the current context.
+        unsafe {
+            gl.enable(glow::DEPTH_TEST);
+            gl.enable(glow::CULL_FACE);
+            gl.clear_color(0.02, 0.02, 0.03, 1.0);
+            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+        }
+        prog.bind();
+        prog.set_mat4("u_view", s.camera.view());
+        prog.set_mat4(
+            "u_projection",
+            s.camera.projection(size.0 as f32 / size.1 as f32),
+        );
+        prog.set_vec4("u_clip_plane", Vec4::W);
+        prog.set_vec3("u_light", light);
+        for (mesh, albedo) in meshes {
+            let gpu = GpuMesh::new(gl, mesh)?;
+            prog.set_i32("u_flat", 0);
+            prog.set_vec3("u_albedo", *albedo);
+            gpu.draw();
+        }
+        if mirror_flat {
+            let gpu = GpuMesh::new(gl, &s.mirror.mesh())?;
+            prog.set_i32("u_flat", 1);
+            prog.set_vec3("u_albedo", Vec3::new(1.0, 0.0, 1.0));
+            prog.set_f32("u_alpha", 1.0);
+            gpu.draw();
+        }
+        Ok(())
+    })
 }
 
 /// The scene as if the mirror were a plain part of the wall.

@@ -6,7 +6,7 @@ use super::scene::{self, Scene};
 use super::{Settings, Variant};
 use crate::core::shader::ShaderSpec;
 use crate::core::texture::ColorSpace;
-use crate::core::{Framebuffer, GpuMesh, Program, Texture2d};
+use crate::core::{render_rgba8, Framebuffer, GpuMesh, Program, Texture2d};
 use crate::grading::Failure;
 use crate::Context;
 use glam::{Vec2, Vec3};
@@ -237,12 +237,10 @@ impl GpuLab {
         settings: &Settings,
         size: (u32, u32),
     ) -> Result<image::RgbaImage, Failure> {
-        let fb = Framebuffer::new(&self.gl, size.0, size.1, false)?;
-        fb.bind();
-        self.draw(variant, s, settings, size, Output::Color)?;
-        let img = fb.read_rgba8();
-        unbind(&self.gl);
-        Ok(img)
+        let gl = self.gl.clone();
+        render_rgba8(&gl, size, || {
+            self.draw(variant, s, settings, size, Output::Color)
+        })
     }
 
     /// The texture coordinates `variant` shades each pixel with (`None` where it
