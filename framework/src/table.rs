@@ -6,16 +6,26 @@ use crate::{err, Result};
 use std::path::Path;
 
 pub struct Table {
-    /// The first CSV line, `renderer,<GL_RENDERER>`: every report names its renderer.
-    renderer: String,
+    /// The first CSV line, `renderer,<GL_RENDERER>`, where the measure ran on GL:
+    /// every report names its renderer.
+    renderer: Option<String>,
     columns: Vec<String>,
     rows: Vec<Vec<String>>,
 }
 
 impl Table {
+    /// A table of measures made on the GL renderer `renderer`.
     pub fn new(renderer: &str, columns: &[&str]) -> Self {
         Self {
-            renderer: renderer.to_string(),
+            renderer: Some(renderer.to_string()),
+            ..Self::cpu(columns)
+        }
+    }
+
+    /// A table of measures made on the CPU alone (no renderer line).
+    pub fn cpu(columns: &[&str]) -> Self {
+        Self {
+            renderer: None,
             columns: columns.iter().map(|c| c.to_string()).collect(),
             rows: vec![],
         }
@@ -43,7 +53,10 @@ impl Table {
                 .collect::<Vec<_>>()
                 .join(",")
         };
-        let mut out = format!("renderer,{}\n", self.renderer.replace(',', ";"));
+        let mut out = match &self.renderer {
+            Some(r) => format!("renderer,{}\n", r.replace(',', ";")),
+            None => String::new(),
+        };
         for r in std::iter::once(&self.columns).chain(&self.rows) {
             out.push_str(&line(r));
             out.push('\n');
@@ -117,5 +130,12 @@ mod tests {
     #[should_panic(expected = "a row of 1 cells")]
     fn table_refuses_a_row_of_the_wrong_length() {
         Table::new("r", &["a", "b"]).row(vec!["x".into()]);
+    }
+
+    #[test]
+    fn a_cpu_table_has_no_renderer_line() {
+        let mut t = Table::cpu(&["mesh", "seconds"]);
+        t.row(vec!["torus".into(), "0.5".into()]);
+        assert_eq!(t.csv(), "mesh,seconds\ntorus,0.5\n");
     }
 }

@@ -5,9 +5,9 @@
 use super::{render, tangents, Tasks};
 use crate::geometry::{self, MeshData};
 use crate::plot::{Plot, Series, PALETTE};
+use crate::table::Table;
 use crate::timing::median_time;
 use crate::{err, Result};
-use std::fmt::Write as _;
 use std::path::Path;
 
 /// The meshes measured: the lab's own, fine enough that timings are above noise,
@@ -103,31 +103,43 @@ fn frame_time(
 pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
     let rows = tangent_rows(tasks, 7);
-    let mut csv = String::from("mesh,triangles,method,seconds,triangles_per_second,angle_median_deg,angle_p99_deg,angle_max_deg,handedness_mismatch\n");
+    let mut tangents = Table::cpu(&[
+        "mesh",
+        "triangles",
+        "method",
+        "seconds",
+        "triangles_per_second",
+        "angle_median_deg",
+        "angle_p99_deg",
+        "angle_max_deg",
+        "handedness_mismatch",
+    ]);
     for r in &rows {
-        let _ = writeln!(
-            csv,
-            "{},{},lecture,{:.6},{:.0},{:.4},{:.4},{:.4},{}",
-            r.mesh,
-            r.triangles,
-            r.lecture_s,
-            r.triangles as f64 / r.lecture_s,
-            r.median_deg,
-            r.p99_deg,
-            r.max_deg,
-            r.handedness_mismatch
-        );
-        let _ = writeln!(
-            csv,
-            "{},{},mikktspace,{:.6},{:.0},0,0,0,0",
-            r.mesh,
-            r.triangles,
-            r.mikktspace_s,
-            r.triangles as f64 / r.mikktspace_s
-        );
+        let per_second = |s: f64| format!("{:.0}", r.triangles as f64 / s);
+        tangents.row(vec![
+            r.mesh.to_string(),
+            r.triangles.to_string(),
+            "lecture".into(),
+            format!("{:.6}", r.lecture_s),
+            per_second(r.lecture_s),
+            format!("{:.4}", r.median_deg),
+            format!("{:.4}", r.p99_deg),
+            format!("{:.4}", r.max_deg),
+            r.handedness_mismatch.to_string(),
+        ]);
+        tangents.row(vec![
+            r.mesh.to_string(),
+            r.triangles.to_string(),
+            "mikktspace".into(),
+            format!("{:.6}", r.mikktspace_s),
+            per_second(r.mikktspace_s),
+            "0".into(),
+            "0".into(),
+            "0".into(),
+            "0".into(),
+        ]);
     }
-    std::fs::write(out.join("normal_mapping_tangents.csv"), &csv)
-        .map_err(|e| err!("{}: {e}", out.display()))?;
+    tangents.write_csv(&out.join("normal_mapping_tangents.csv"))?;
     let plot = Plot {
         title: "normal_mapping: tangent frames, time against angle to MikkTSpace (p99)".into(),
         x_label: "milliseconds per mesh".into(),
@@ -156,43 +168,35 @@ pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
 
     eprintln!("  frame times (headless)");
     let ctx = crate::context::HeadlessContext::new()?;
-    let mut gpu = format!(
-        "renderer,{}\nscene,material,size,median_frame_ms\n",
-        ctx.renderer.replace(',', ";")
+    let mut frames = Table::new(
+        &ctx.renderer,
+        &["scene", "material", "size", "median_frame_ms"],
     );
-    let mut frame_rows = Vec::new();
     for material in [render::Material::Plain, render::Material::Bricks] {
         let scene = render::scene("sphere_plane", Some(material)).expect("scene exists");
         let t = frame_time(&ctx, tasks, glsl, &scene, (1024, 1024), 15)?;
-        let _ = writeln!(gpu, "sphere_plane,{material:?},1024x1024,{:.3}", t * 1e3);
-        frame_rows.push((material, t));
+        frames.row(vec![
+            "sphere_plane".into(),
+            format!("{material:?}"),
+            "1024x1024".into(),
+            format!("{:.3}", t * 1e3),
+        ]);
     }
-    std::fs::write(out.join("normal_mapping_frames.csv"), &gpu).map_err(|e| err!("{e}"))?;
+    frames.write_csv(&out.join("normal_mapping_frames.csv"))?;
 
     println!(
         "normal_mapping benchmark (CPU: tangent frames; GL renderer: {})",
         ctx.renderer
     );
-    println!(
-        "{:<16} {:>8} {:>12} {:>12} {:>7} {:>8} {:>8} {:>8}",
-        "mesh", "tris", "lecture M/s", "mikkt M/s", "speed", "med °", "p99 °", "max °"
-    );
+    print!("{}", tangents.aligned());
     for r in &rows {
         println!(
-            "{:<16} {:>8} {:>12.2} {:>12.2} {:>6.1}× {:>8.4} {:>8.4} {:>8.4}",
+            "{}: the lecture's frames {:.1}× as fast as MikkTSpace",
             r.mesh,
-            r.triangles,
-            r.triangles as f64 / r.lecture_s / 1e6,
-            r.triangles as f64 / r.mikktspace_s / 1e6,
-            r.mikktspace_s / r.lecture_s,
-            r.median_deg,
-            r.p99_deg,
-            r.max_deg
+            r.mikktspace_s / r.lecture_s
         );
     }
-    for (m, t) in &frame_rows {
-        println!("frame sphere_plane {m:?} at 1024x1024: {:.2} ms", t * 1e3);
-    }
+    print!("{}", frames.aligned());
     println!("wrote {}", out.display());
     Ok(())
 }
