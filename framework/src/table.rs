@@ -70,6 +70,32 @@ impl Table {
 
     /// The aligned text: each column as wide as its widest cell, numbers to the right.
     pub fn aligned(&self) -> String {
+        let all: Vec<&str> = self.columns.iter().map(String::as_str).collect();
+        self.aligned_only(&all)
+    }
+
+    /// [`Table::aligned`] of the columns named `shown` only, in that order (a
+    /// console narrower than the CSV); an unknown name is a bug of the caller.
+    pub fn aligned_only(&self, shown: &[&str]) -> String {
+        let index: Vec<usize> = shown
+            .iter()
+            .map(|c| {
+                self.columns
+                    .iter()
+                    .position(|k| k == c)
+                    .unwrap_or_else(|| panic!("no column {c} in {:?}", self.columns))
+            })
+            .collect();
+        let pick = |r: &Vec<String>| index.iter().map(|&i| r[i].clone()).collect::<Vec<_>>();
+        Self {
+            renderer: None,
+            columns: pick(&self.columns),
+            rows: self.rows.iter().map(pick).collect(),
+        }
+        .aligned_all()
+    }
+
+    fn aligned_all(&self) -> String {
         let widths: Vec<usize> = (0..self.columns.len())
             .map(|i| {
                 std::iter::once(&self.columns)
@@ -130,6 +156,13 @@ mod tests {
     #[should_panic(expected = "a row of 1 cells")]
     fn table_refuses_a_row_of_the_wrong_length() {
         Table::new("r", &["a", "b"]).row(vec!["x".into()]);
+    }
+
+    #[test]
+    fn the_console_may_show_some_columns_of_the_csv() {
+        let mut t = Table::cpu(&["a", "b", "c"]);
+        t.row(vec!["x".into(), "1".into(), "22".into()]);
+        assert_eq!(t.aligned_only(&["c", "a"]), " c  a\n22  x\n");
     }
 
     #[test]

@@ -9,10 +9,10 @@ use crate::cpu::Bvh;
 use crate::labs::normal_mapping as nm;
 use crate::plot::{Plot, Series, PALETTE};
 use crate::progress::Progress;
+use crate::table::Table;
 use crate::timing::median_time;
 use crate::{err, Result};
 use glam::Vec3;
-use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
 
@@ -218,22 +218,26 @@ pub fn run(tasks: &dyn Tasks, frames: &dyn nm::Tasks, out: &Path) -> Result<()> 
     let all = crate::work::threads();
     let threads: Vec<usize> = if all > 1 { vec![1, all] } else { vec![1] };
     let rows = height_rows(tasks, &threads)?;
-    let mut csv =
-        String::from("size,threads,method,seconds,megapixels_per_second,gigabytes_per_second\n");
+    let mut height = Table::cpu(&[
+        "size",
+        "threads",
+        "method",
+        "seconds",
+        "megapixels_per_second",
+        "gigabytes_per_second",
+    ]);
     for r in &rows {
         let px = (r.size * r.size) as f64;
-        let _ = writeln!(
-            csv,
-            "{},{},{},{:.6},{:.1},{:.2}",
-            r.size,
-            r.threads,
-            r.method,
-            r.seconds,
-            px / r.seconds / 1e6,
-            px * bytes_per_texel(r.method) / r.seconds / 1e9
-        );
+        height.row(vec![
+            r.size.to_string(),
+            r.threads.to_string(),
+            r.method.to_string(),
+            format!("{:.6}", r.seconds),
+            format!("{:.1}", px / r.seconds / 1e6),
+            format!("{:.2}", px * bytes_per_texel(r.method) / r.seconds / 1e9),
+        ]);
     }
-    std::fs::write(out.join("normal_map_generation_height.csv"), &csv).map_err(|e| err!("{e}"))?;
+    height.write_csv(&out.join("normal_map_generation_height.csv"))?;
     let mut series = vec![];
     // One curve a method, on every thread (the CSV has the single-thread runs too).
     let t = all;
@@ -271,24 +275,31 @@ pub fn run(tasks: &dyn Tasks, frames: &dyn nm::Tasks, out: &Path) -> Result<()> 
         eprintln!("  bake 1024² from the bumpy sphere at 500×250, {t} thread(s)");
         bakes.push(bake_row(tasks, frames, (500, 250), (1024, 1024), t)?);
     }
-    let mut csv = String::from("high_triangles,map,threads,bvh_seconds,bake_seconds,texels,rays_per_second,mean_error_deg,p99_error_deg\n");
+    let mut bake = Table::cpu(&[
+        "high_triangles",
+        "map",
+        "threads",
+        "bvh_seconds",
+        "bake_seconds",
+        "texels",
+        "rays_per_second",
+        "mean_error_deg",
+        "p99_error_deg",
+    ]);
     for b in &bakes {
-        let _ = writeln!(
-            csv,
-            "{},{}x{},{},{:.4},{:.4},{},{:.0},{:.5},{:.5}",
-            b.high_triangles,
-            b.map.0,
-            b.map.1,
-            b.threads,
-            b.bvh_s,
-            b.bake_s,
-            b.texels,
-            2.0 * b.texels as f64 / b.bake_s,
-            b.mean_deg,
-            b.p99_deg
-        );
+        bake.row(vec![
+            b.high_triangles.to_string(),
+            format!("{}x{}", b.map.0, b.map.1),
+            b.threads.to_string(),
+            format!("{:.4}", b.bvh_s),
+            format!("{:.4}", b.bake_s),
+            b.texels.to_string(),
+            format!("{:.0}", 2.0 * b.texels as f64 / b.bake_s),
+            format!("{:.5}", b.mean_deg),
+            format!("{:.5}", b.p99_deg),
+        ]);
     }
-    std::fs::write(out.join("normal_map_generation_bake.csv"), &csv).map_err(|e| err!("{e}"))?;
+    bake.write_csv(&out.join("normal_map_generation_bake.csv"))?;
     let refine: Vec<&BakeRow> = bakes.iter().filter(|b| b.map == (512, 256)).collect();
     Plot {
         title:
@@ -337,23 +348,7 @@ pub fn run(tasks: &dyn Tasks, frames: &dyn nm::Tasks, out: &Path) -> Result<()> 
         }
     }
     println!("bake (bumpy sphere onto a 64×32 UV sphere; 2 rays a texel):");
-    println!(
-        "{:>10} {:>10} {:>7} {:>7} {:>8} {:>10} {:>9} {:>9}",
-        "high tris", "map", "threads", "bvh s", "bake s", "M rays/s", "mean °", "p99 °"
-    );
-    for b in &bakes {
-        println!(
-            "{:>10} {:>10} {:>7} {:>7.3} {:>8.3} {:>10.2} {:>9.4} {:>9.4}",
-            b.high_triangles,
-            format!("{}x{}", b.map.0, b.map.1),
-            b.threads,
-            b.bvh_s,
-            b.bake_s,
-            2.0 * b.texels as f64 / b.bake_s / 1e6,
-            b.mean_deg,
-            b.p99_deg
-        );
-    }
+    print!("{}", bake.aligned());
     println!("wrote {}", out.display());
     Ok(())
 }

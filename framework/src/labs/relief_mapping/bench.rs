@@ -13,9 +13,9 @@ use super::truth::{self, Truth};
 use super::{Settings, Variant};
 use crate::core::Framebuffer;
 use crate::plot::{Plot, Series, PALETTE};
+use crate::table::Table;
 use crate::{err, Context, Result};
 use glow::HasContext;
-use std::fmt::Write as _;
 use std::path::Path;
 
 pub const SIZE: (u32, u32) = (640, 480);
@@ -202,36 +202,48 @@ pub fn run(glsl: &Path, out: &Path) -> Result<()> {
     let ctx = crate::context::HeadlessContext::new()?;
     let name = "bricks";
     let points = measure_all(&ctx, glsl, name)?;
-    let mut csv = format!(
-        "renderer,{}\nseries,variant,max_layers_or_level,min_layers,skip,size,median_wall_ms,median_query_ms,uv_error_mean_texels,uv_error_p95_texels,uv_error_max_texels,normal_error_mean_deg,normal_error_p95_deg,flip_mean\n",
-        ctx.renderer.replace(',', ";")
+    let mut table = Table::new(
+        &ctx.renderer,
+        &[
+            "series",
+            "variant",
+            "max_layers_or_level",
+            "min_layers",
+            "skip",
+            "size",
+            "median_wall_ms",
+            "median_query_ms",
+            "uv_error_mean_texels",
+            "uv_error_p95_texels",
+            "uv_error_max_texels",
+            "normal_error_mean_deg",
+            "normal_error_p95_deg",
+            "flip_mean",
+        ],
     );
     for p in &points {
-        let _ = writeln!(
-            csv,
-            "{},{},{},{},{},{}x{},{:.3},{:.3},{:.4},{:.4},{:.2},{:.3},{:.3},{:.4}",
-            p.series,
-            p.variant.name(),
+        table.row(vec![
+            p.series.to_string(),
+            p.variant.name().into(),
             parameter(p),
             if p.variant.searches() {
                 p.settings.min_layers.to_string()
             } else {
                 String::new()
             },
-            !p.settings.baseline,
-            SIZE.0,
-            SIZE.1,
-            p.wall_ms,
-            p.query_ms,
-            p.uv.mean,
-            p.uv.p95,
-            p.uv.max,
-            p.normal_deg.0,
-            p.normal_deg.1,
-            p.flip_mean
-        );
+            (!p.settings.baseline).to_string(),
+            format!("{}x{}", SIZE.0, SIZE.1),
+            format!("{:.3}", p.wall_ms),
+            format!("{:.3}", p.query_ms),
+            format!("{:.4}", p.uv.mean),
+            format!("{:.4}", p.uv.p95),
+            format!("{:.2}", p.uv.max),
+            format!("{:.3}", p.normal_deg.0),
+            format!("{:.3}", p.normal_deg.1),
+            format!("{:.4}", p.flip_mean),
+        ]);
     }
-    std::fs::write(out.join("relief_mapping_pareto.csv"), &csv).map_err(|e| err!("{e}"))?;
+    table.write_csv(&out.join("relief_mapping_pareto.csv"))?;
     // Error against time, one curve a series: the texture coordinates' error
     // (texels), then the picture's FLIP against the ray-traced picture.
     type Metric = fn(&Point) -> f64;
@@ -277,27 +289,19 @@ pub fn run(glsl: &Path, out: &Path) -> Result<()> {
         "relief_mapping benchmark, scene {name} at {}x{}, GL renderer: {}",
         SIZE.0, SIZE.1, ctx.renderer
     );
-    println!(
-        "{:<26} {:>6} {:>9} {:>9} {:>10} {:>9} {:>7}",
-        "series", "n", "wall ms", "query ms", "uv mean", "uv p95", "FLIP"
+    print!(
+        "{}",
+        table.aligned_only(&[
+            "series",
+            "max_layers_or_level",
+            "median_wall_ms",
+            "median_query_ms",
+            "uv_error_mean_texels",
+            "uv_error_p95_texels",
+            "flip_mean",
+            "normal_error_mean_deg",
+        ])
     );
-    println!(
-        "{:<26} {:>6} {:>9} {:>9} {:>10} {:>9} {:>7} {:>9}",
-        "", "", "", "", "texels", "texels", "", "normal °"
-    );
-    for p in &points {
-        println!(
-            "{:<26} {:>6} {:>9.2} {:>9.2} {:>10.4} {:>9.4} {:>7.4} {:>9.3}",
-            p.series,
-            parameter(p),
-            p.wall_ms,
-            p.query_ms,
-            p.uv.mean,
-            p.uv.p95,
-            p.flip_mean,
-            p.normal_deg.0
-        );
-    }
     println!(
         "(wall clock: glFinish to glFinish; the timer query on llvmpipe times only the recording)"
     );
