@@ -177,7 +177,7 @@ fn render(
     let ctx = framework::context::HeadlessContext::new()?;
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let name = lab.info().name;
-    let all = lab.scenes();
+    let all = lab.info().scenes.to_vec();
     let scenes: Vec<&str> = match scene {
         Some(s) if all.contains(&s) => vec![s],
         Some(s) => {

@@ -196,10 +196,6 @@ pub fn note(notes: &mut Vec<String>, message: String) {
 /// the orbit camera's mouse, the notes (tasks not done yet, errors), and when to
 /// prepare again.
 pub trait Comparison {
-    /// The window's title: the lab's name.
-    fn title(&self) -> &str;
-    /// The panel's heading.
-    fn heading(&self) -> &str;
     /// The lab's controls (scene, variant, parameters); returns whether a setting
     /// changed that needs [`Comparison::prepare`].
     fn controls(&mut self, ui: &mut egui::Ui) -> bool;
@@ -223,9 +219,11 @@ pub trait Comparison {
     }
 }
 
-/// Opens `comparison` in a window; returns when it is closed.
-pub fn run(comparison: impl Comparison) -> crate::Result<()> {
+/// Opens `comparison` of lab `info` in a window (titled by the lab's name, the
+/// panel headed by its title); returns when it is closed.
+pub fn run(info: crate::lab::Info, comparison: impl Comparison) -> crate::Result<()> {
     crate::window::run(Box::new(Window {
+        info,
         lab: comparison,
         view: CompareView::default(),
         notes: vec![],
@@ -236,6 +234,7 @@ pub fn run(comparison: impl Comparison) -> crate::Result<()> {
 }
 
 struct Window<C> {
+    info: crate::lab::Info,
     lab: C,
     view: CompareView,
     notes: Vec<String>,
@@ -248,11 +247,11 @@ struct Window<C> {
 
 impl<C: Comparison> WindowApp for Window<C> {
     fn title(&self) -> String {
-        self.lab.title().into()
+        self.info.name.into()
     }
 
     fn panel(&mut self, ui: &mut egui::Ui, gl: &Context) {
-        ui.heading(self.lab.heading());
+        ui.heading(self.info.title);
         ui.weak(format!("GL: {}", gl.renderer));
         ui.separator();
         self.stale |= self.lab.controls(ui);

@@ -53,6 +53,8 @@ pub struct Info {
     pub title: &'static str,
     /// The slides it follows, by their titles in `course/slides.md`.
     pub slides: &'static str,
+    /// The scenes `labs render` draws, in order (none for a lab not implemented yet).
+    pub scenes: &'static [&'static str],
 }
 
 impl Info {
@@ -259,10 +261,7 @@ impl<'a> Probe<'a> {
 pub trait Lab: Sync {
     fn info(&self) -> Info;
 
-    /// The scenes `labs render` draws, in order.
-    fn scenes(&self) -> Vec<&'static str>;
-
-    /// Renders `scene` (one of [`Lab::scenes`]) with `side`'s code, leniently: a
+    /// Renders `scene` (one of [`Info::scenes`]) with `side`'s code, leniently: a
     /// task not done yet becomes a note, not an error.
     fn render(
         &self,

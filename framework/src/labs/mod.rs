@@ -16,20 +16,24 @@ pub const PLANNED: [Info; 4] = [
         name: "environment_mapping",
         title: "Sphere and cube environment maps",
         slides: "Environment Mapping … Cube mapping en pratique",
+        scenes: &[],
     },
     Info {
         name: "dynamic_reflections",
         title: "Dynamic reflections through framebuffer objects",
         slides: "Réflexions dynamiques … FBO",
+        scenes: &[],
     },
     Info {
         name: "refraction",
         title: "Refraction through one and two interfaces",
         slides: "Réfraction, Réfractions multiples",
+        scenes: &[],
     },
     Info {
         name: "glossy_reflections",
         title: "Glossy reflections from prefiltered environment maps",
         slides: "Réflexions / réfractions glossy",
+        scenes: &[],
     },
 ];

@@ -59,20 +59,23 @@ struct App<'a> {
 }
 
 pub fn run(lab: &NormalMapGeneration, side: Side) -> Result<()> {
-    crate::compare_view::run(App {
-        sides: [side, Side::Solution].map(|s| lab.tasks.of(s)),
-        frames: lab.frames,
-        source: 0,
-        show: 0,
-        params: HeightParams::default(),
-        map_size: 512,
-        cage: 0.1,
-        dilation: 4,
-        camera: super::render::camera(),
-        made: Default::default(),
-        meshes: None,
-        image: None,
-    })
+    crate::compare_view::run(
+        super::INFO,
+        App {
+            sides: [side, Side::Solution].map(|s| lab.tasks.of(s)),
+            frames: lab.frames,
+            source: 0,
+            show: 0,
+            params: HeightParams::default(),
+            map_size: 512,
+            cage: 0.1,
+            dilation: 4,
+            camera: super::render::camera(),
+            made: Default::default(),
+            meshes: None,
+            image: None,
+        },
+    )
 }
 
 fn texture(gl: &Context, img: &image::RgbaImage) -> Option<Texture2d> {
@@ -165,14 +168,6 @@ impl App<'_> {
 }
 
 impl Comparison for App<'_> {
-    fn title(&self) -> &str {
-        "normal_map_generation"
-    }
-
-    fn heading(&self) -> &str {
-        "Normal maps: from an image, from a mesh"
-    }
-
     fn controls(&mut self, ui: &mut egui::Ui) -> bool {
         let sources: Vec<(usize, &str)> = SOURCES.iter().copied().enumerate().collect();
         let mut dirty = combo(ui, "Source", &mut self.source, &sources);

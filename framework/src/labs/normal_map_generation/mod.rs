@@ -145,6 +145,7 @@ pub const INFO: Info = Info {
     name: "normal_map_generation",
     title: "Normal maps from a height image and from a mesh",
     slides: "Calcul d'une carte de normales",
+    scenes: &render::SCENES,
 };
 
 /// The lab, on both sides' tasks, with the normal_mapping lab's tangent frames
@@ -163,10 +164,6 @@ pub fn frames_glsl() -> std::path::PathBuf {
 impl Lab for NormalMapGeneration<'_> {
     fn info(&self) -> Info {
         INFO
-    }
-
-    fn scenes(&self) -> Vec<&'static str> {
-        render::SCENES.to_vec()
     }
 
     fn render(

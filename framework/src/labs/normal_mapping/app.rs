@@ -31,25 +31,20 @@ const MATERIALS: [(Material, &str); 4] = [
 
 pub fn run(lab: &NormalMapping, side: Side) -> Result<()> {
     let scene = render::scene(render::SCENES[0], None).expect("scene exists");
-    crate::compare_view::run(App {
-        sides: [side, Side::Solution].map(|s| (lab.0.of(s), lab.glsl(s))),
-        scene: render::SCENES[0],
-        material: Material::Bricks,
-        camera: scene.camera,
-        light: scene.light,
-        prepared: [None, None],
-    })
+    crate::compare_view::run(
+        super::INFO,
+        App {
+            sides: [side, Side::Solution].map(|s| (lab.0.of(s), lab.glsl(s))),
+            scene: render::SCENES[0],
+            material: Material::Bricks,
+            camera: scene.camera,
+            light: scene.light,
+            prepared: [None, None],
+        },
+    )
 }
 
 impl Comparison for App<'_> {
-    fn title(&self) -> &str {
-        "normal_mapping"
-    }
-
-    fn heading(&self) -> &str {
-        "Normal mapping"
-    }
-
     fn controls(&mut self, ui: &mut egui::Ui) -> bool {
         let scenes = render::SCENES.map(|s| (s, s));
         let scene_changed = combo(ui, "Scene", &mut self.scene, &scenes);

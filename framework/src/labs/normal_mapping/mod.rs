@@ -53,6 +53,7 @@ pub const INFO: Info = Info {
     name: "normal_mapping",
     title: "Normal mapping and tangent frames",
     slides: "Normal mapping … Utilisation du repère tangent",
+    scenes: &render::SCENES,
 };
 
 /// The lab, on both sides' tasks. Its GLSL tasks (5b `decode_normal`, 6
@@ -62,10 +63,6 @@ pub struct NormalMapping<'a>(pub Sides<'a, dyn Tasks + 'a>);
 impl Lab for NormalMapping<'_> {
     fn info(&self) -> Info {
         INFO
-    }
-
-    fn scenes(&self) -> Vec<&'static str> {
-        render::SCENES.to_vec()
     }
 
     fn render(

@@ -47,43 +47,46 @@ pub fn run(lab: &PlanarMirror, side: Side) -> Result<()> {
         mask: 0xFF,
         ops,
     };
-    crate::compare_view::run(App {
-        sides: [side, Side::Solution].map(|s| (lab.0.of(s), lab.glsl(s))),
-        scene: 0,
-        show: Show::Scene,
-        camera: scene::scene(scene::SCENES[0]).expect("scene").camera,
-        gpu: vec![],
-        quads: [
-            quad(
-                (-0.8, -0.6),
-                (0.3, 0.5),
-                0.0,
-                glow::ALWAYS,
-                1,
-                (glow::KEEP, glow::KEEP, glow::INCR),
-            ),
-            quad(
-                (-0.3, -0.3),
-                (0.8, 0.8),
-                0.5,
-                glow::ALWAYS,
-                1,
-                (glow::KEEP, glow::INCR, glow::INCR),
-            ),
-            quad(
-                (-0.5, -0.9),
-                (0.5, 0.1),
-                -0.2,
-                glow::EQUAL,
-                2,
-                (glow::ZERO, glow::KEEP, glow::REPLACE),
-            ),
-        ],
-        bounces: 4,
-        recursive_stencil: false,
-        picture: [None, None],
-        image: None,
-    })
+    crate::compare_view::run(
+        super::INFO,
+        App {
+            sides: [side, Side::Solution].map(|s| (lab.0.of(s), lab.glsl(s))),
+            scene: 0,
+            show: Show::Scene,
+            camera: scene::scene(scene::SCENES[0]).expect("scene").camera,
+            gpu: vec![],
+            quads: [
+                quad(
+                    (-0.8, -0.6),
+                    (0.3, 0.5),
+                    0.0,
+                    glow::ALWAYS,
+                    1,
+                    (glow::KEEP, glow::KEEP, glow::INCR),
+                ),
+                quad(
+                    (-0.3, -0.3),
+                    (0.8, 0.8),
+                    0.5,
+                    glow::ALWAYS,
+                    1,
+                    (glow::KEEP, glow::INCR, glow::INCR),
+                ),
+                quad(
+                    (-0.5, -0.9),
+                    (0.5, 0.1),
+                    -0.2,
+                    glow::EQUAL,
+                    2,
+                    (glow::ZERO, glow::KEEP, glow::REPLACE),
+                ),
+            ],
+            bounces: 4,
+            recursive_stencil: false,
+            picture: [None, None],
+            image: None,
+        },
+    )
 }
 
 fn name_of(table: &[(u32, &'static str)], v: u32) -> &'static str {
@@ -181,14 +184,6 @@ impl App<'_> {
 }
 
 impl Comparison for App<'_> {
-    fn title(&self) -> &str {
-        "planar_mirror"
-    }
-
-    fn heading(&self) -> &str {
-        "Planar mirror"
-    }
-
     fn controls(&mut self, ui: &mut egui::Ui) -> bool {
         let before = (self.scene, self.show);
         let mut dirty = false;

@@ -68,6 +68,7 @@ pub const INFO: Info = Info {
     name: "planar_mirror",
     title: "Planar mirrors: stencil buffer and clip planes",
     slides: "Réflexions planaires … Plans de clipping",
+    scenes: &RENDER_SCENES,
 };
 
 /// The lab, on both sides' tasks (task 3c is each side's `tasks.glsl`).
@@ -76,10 +77,6 @@ pub struct PlanarMirror<'a>(pub Sides<'a, dyn Tasks + 'a>);
 impl Lab for PlanarMirror<'_> {
     fn info(&self) -> Info {
         INFO
-    }
-
-    fn scenes(&self) -> Vec<&'static str> {
-        RENDER_SCENES.to_vec()
     }
 
     fn render(

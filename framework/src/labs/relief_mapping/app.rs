@@ -36,19 +36,22 @@ struct App {
 
 pub fn run(glsl: [PathBuf; 2]) -> Result<()> {
     let scene = scene::scene(scene::SCENES[0]).expect("scene exists");
-    crate::compare_view::run(App {
-        glsl,
-        settings: super::probes::settings(&scene),
-        scene,
-        variant: Variant::Relief,
-        drawn: [Variant::NormalMap; 2],
-        labs: None,
-        made_for: None,
-        show_truth: false,
-        truth: None,
-        error: None,
-        image: None,
-    })
+    crate::compare_view::run(
+        super::INFO,
+        App {
+            glsl,
+            settings: super::probes::settings(&scene),
+            scene,
+            variant: Variant::Relief,
+            drawn: [Variant::NormalMap; 2],
+            labs: None,
+            made_for: None,
+            show_truth: false,
+            truth: None,
+            error: None,
+            image: None,
+        },
+    )
 }
 
 impl App {
@@ -122,14 +125,6 @@ impl App {
 }
 
 impl Comparison for App {
-    fn title(&self) -> &str {
-        "relief_mapping"
-    }
-
-    fn heading(&self) -> &str {
-        "Bump, parallax, displacement"
-    }
-
     fn controls(&mut self, ui: &mut egui::Ui) -> bool {
         let before = (self.scene.name, self.variant, self.settings);
         let variants = Variant::ALL.map(|v| (v, v.label()));

@@ -24,6 +24,7 @@ pub const INFO: Info = Info {
     name: "relief_mapping",
     title: "Bump, parallax and displacement mapping",
     slides: "Bump vs. Normal Map",
+    scenes: &RENDER_SCENES,
 };
 
 /// The lab. Its tasks are each side's GLSL, which the runner finds.
@@ -32,10 +33,6 @@ pub struct ReliefMapping<'a>(pub Sides<'a, dyn Tasks + 'a>);
 impl Lab for ReliefMapping<'_> {
     fn info(&self) -> Info {
         INFO
-    }
-
-    fn scenes(&self) -> Vec<&'static str> {
-        RENDER_SCENES.to_vec()
     }
 
     fn render(
