@@ -5,9 +5,11 @@ pub mod framebuffer;
 pub mod mesh;
 pub mod preprocess;
 pub mod shader;
+pub mod state;
 pub mod texture;
 
 pub use framebuffer::{render_rgba8, Framebuffer};
 pub use mesh::GpuMesh;
 pub use shader::Program;
+pub use state::GlState;
 pub use texture::{ColorSpace, Texture2d};

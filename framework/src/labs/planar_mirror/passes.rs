@@ -7,6 +7,7 @@ use super::scene::{self, Scene};
 use super::{Passes, Tasks};
 use crate::core::preprocess::Todo;
 use crate::core::shader::ShaderSpec;
+use crate::core::GlState;
 use crate::core::{Framebuffer, GpuMesh, Program};
 use crate::grading::Failure;
 use crate::Context;
@@ -119,22 +120,18 @@ pub struct ScenePasses<'a> {
 /// cannot show all of it (llvmpipe applies a written `gl_ClipDistance` even with
 /// `GL_CLIP_DISTANCE0` disabled, against the specification).
 fn reflected_state(gl: &Context) -> Vec<String> {
+    let s = GlState::read(gl);
     let mut v = vec![];
-    // SAFETY: queries on the current context.
-    unsafe {
-        if !gl.is_enabled(glow::CLIP_DISTANCE0) {
-            v.push("GL_CLIP_DISTANCE0 is not enabled".to_string());
-        }
-        if gl.get_parameter_i32(glow::FRONT_FACE) != glow::CW as i32 {
-            v.push("the front faces are not GL_CW (M reverses the winding)".into());
-        }
-        if !gl.is_enabled(glow::STENCIL_TEST) {
-            v.push("GL_STENCIL_TEST is not enabled".into());
-        } else if gl.get_parameter_i32(glow::STENCIL_FUNC) != glow::EQUAL as i32
-            || gl.get_parameter_i32(glow::STENCIL_REF) != 1
-        {
-            v.push("the stencil test is not glStencilFunc(GL_EQUAL, 1, ...)".into());
-        }
+    if !s.clip_distance0 {
+        v.push("GL_CLIP_DISTANCE0 is not enabled".to_string());
+    }
+    if s.front_face != glow::CW {
+        v.push("the front faces are not GL_CW (M reverses the winding)".into());
+    }
+    if !s.stencil_test {
+        v.push("GL_STENCIL_TEST is not enabled".into());
+    } else if s.stencil_func != glow::EQUAL || s.stencil_ref != 1 {
+        v.push("the stencil test is not glStencilFunc(GL_EQUAL, 1, ...)".into());
     }
     v
 }
@@ -366,50 +363,35 @@ pub fn draw(
     })
 }
 
-/// What the sequence should have turned back off or back on.
+/// What the sequence should have turned back off or back on: the state every
+/// frame starts from ([`GlState::FRAME`]), as the slide's sequence leaves it.
 fn state_left(gl: &Context) -> Vec<String> {
+    let (now, want) = (GlState::read(gl), GlState::FRAME);
     let mut v = vec![];
-    // SAFETY: queries on the current context.
-    unsafe {
-        for (cap, name, want) in [
-            (glow::STENCIL_TEST, "GL_STENCIL_TEST", false),
-            (glow::CLIP_DISTANCE0, "GL_CLIP_DISTANCE0", false),
-            (glow::BLEND, "GL_BLEND", false),
-            (glow::DEPTH_TEST, "GL_DEPTH_TEST", true),
-        ] {
-            if gl.is_enabled(cap) != want {
-                v.push(format!(
-                    "{name} is left {}",
-                    if want { "disabled" } else { "enabled" }
-                ));
-            }
+    for (on, should, name) in [
+        (now.stencil_test, want.stencil_test, "GL_STENCIL_TEST"),
+        (now.clip_distance0, want.clip_distance0, "GL_CLIP_DISTANCE0"),
+        (now.blend, want.blend, "GL_BLEND"),
+        (now.depth_test, want.depth_test, "GL_DEPTH_TEST"),
+    ] {
+        if on != should {
+            let left = if should { "disabled" } else { "enabled" };
+            v.push(format!("{name} is left {left}"));
         }
-        if gl.get_parameter_i32(glow::FRONT_FACE) != glow::CCW as i32 {
-            v.push("glFrontFace is left GL_CW (the reflected pass only needs it)".into());
-        }
-        if gl.get_parameter_i32(glow::DEPTH_WRITEMASK) == 0 {
-            v.push("glDepthMask is left GL_FALSE".into());
-        }
-        let mut mask = [0i32; 4];
-        gl.get_parameter_i32_slice(glow::COLOR_WRITEMASK, &mut mask);
-        if mask.contains(&0) {
-            v.push("glColorMask is left with a channel off".into());
-        }
+    }
+    if now.front_face != want.front_face {
+        v.push("glFrontFace is left GL_CW (the reflected pass only needs it)".into());
+    }
+    if !now.depth_mask {
+        v.push("glDepthMask is left GL_FALSE".into());
+    }
+    if now.color_mask.contains(&false) {
+        v.push("glColorMask is left with a channel off".into());
     }
     v
 }
 
 /// Puts back the state every frame starts from.
 pub fn restore(gl: &Context) {
-    // SAFETY: plain state calls on the current context.
-    unsafe {
-        gl.disable(glow::STENCIL_TEST);
-        gl.disable(glow::CLIP_DISTANCE0);
-        gl.disable(glow::BLEND);
-        gl.disable(glow::SCISSOR_TEST);
-        gl.enable(glow::DEPTH_TEST);
-        gl.front_face(glow::CCW);
-        gl.depth_mask(true);
-        gl.color_mask(true, true, true, true);
-    }
+    GlState::FRAME.apply(gl);
 }

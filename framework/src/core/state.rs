@@ -1,0 +1,86 @@
+//! A snapshot of the fixed-function state the labs' passes change: read in one
+//! call, compared field by field, applied back. One list of that state, where
+//! each check and each restore used to list it by hand.
+
+use crate::Context;
+use glow::HasContext;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct GlState {
+    pub stencil_test: bool,
+    pub clip_distance0: bool,
+    pub blend: bool,
+    pub scissor_test: bool,
+    pub depth_test: bool,
+    /// `GL_CCW` or `GL_CW`.
+    pub front_face: u32,
+    pub depth_mask: bool,
+    pub color_mask: [bool; 4],
+    pub stencil_func: u32,
+    pub stencil_ref: i32,
+}
+
+impl GlState {
+    /// What every frame of the labs starts from and what a pass sequence must
+    /// leave: no stencil test, clip distance, blending or scissor; depth test and
+    /// writes on; counter-clockwise front faces; every colour channel written.
+    pub const FRAME: Self = Self {
+        stencil_test: false,
+        clip_distance0: false,
+        blend: false,
+        scissor_test: false,
+        depth_test: true,
+        front_face: glow::CCW,
+        depth_mask: true,
+        color_mask: [true; 4],
+        stencil_func: glow::ALWAYS,
+        stencil_ref: 0,
+    };
+
+    pub fn read(gl: &Context) -> Self {
+        // SAFETY: queries on the current context.
+        unsafe {
+            let mut mask = [0i32; 4];
+            gl.get_parameter_i32_slice(glow::COLOR_WRITEMASK, &mut mask);
+            Self {
+                stencil_test: gl.is_enabled(glow::STENCIL_TEST),
+                clip_distance0: gl.is_enabled(glow::CLIP_DISTANCE0),
+                blend: gl.is_enabled(glow::BLEND),
+                scissor_test: gl.is_enabled(glow::SCISSOR_TEST),
+                depth_test: gl.is_enabled(glow::DEPTH_TEST),
+                front_face: gl.get_parameter_i32(glow::FRONT_FACE) as u32,
+                depth_mask: gl.get_parameter_i32(glow::DEPTH_WRITEMASK) != 0,
+                color_mask: mask.map(|m| m != 0),
+                stencil_func: gl.get_parameter_i32(glow::STENCIL_FUNC) as u32,
+                stencil_ref: gl.get_parameter_i32(glow::STENCIL_REF),
+            }
+        }
+    }
+
+    /// Sets every field on `gl` (the stencil function with a full mask).
+    pub fn apply(&self, gl: &Context) {
+        let set = |cap, on: bool| {
+            // SAFETY: plain state calls on the current context.
+            unsafe {
+                if on {
+                    gl.enable(cap)
+                } else {
+                    gl.disable(cap)
+                }
+            }
+        };
+        set(glow::STENCIL_TEST, self.stencil_test);
+        set(glow::CLIP_DISTANCE0, self.clip_distance0);
+        set(glow::BLEND, self.blend);
+        set(glow::SCISSOR_TEST, self.scissor_test);
+        set(glow::DEPTH_TEST, self.depth_test);
+        let [r, g, b, a] = self.color_mask;
+        // SAFETY: as above.
+        unsafe {
+            gl.front_face(self.front_face);
+            gl.depth_mask(self.depth_mask);
+            gl.color_mask(r, g, b, a);
+            gl.stencil_func(self.stencil_func, self.stencil_ref, 0xFF);
+        }
+    }
+}
