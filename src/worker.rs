@@ -8,8 +8,15 @@ use std::path::Path;
 
 pub fn main(lab: &dyn Lab, probe: &str, side: Side, dir: &Path) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let needs_gl = lab.probes().iter().any(|p| p.name == probe && p.gl);
-    let ctx = if needs_gl {
+    let probes = lab.probes();
+    let Some(p) = probes.iter().find(|p| p.name == probe) else {
+        let name = lab.info().name;
+        return write_failure(
+            dir,
+            &Failure::Error(format!("lab {name} has no probe `{probe}`")),
+        );
+    };
+    let ctx = if p.gl {
         match framework::context::HeadlessContext::new() {
             Ok(c) => Some(c),
             Err(e) => return write_failure(dir, &e.into()),
@@ -18,7 +25,7 @@ pub fn main(lab: &dyn Lab, probe: &str, side: Side, dir: &Path) -> Result<(), St
         None
     };
     let gl = ctx.as_deref();
-    match framework::lab::run_probe(lab, probe, side, gl, dir) {
+    match framework::lab::run_probe(lab, p, side, &lab.glsl(side), gl, dir) {
         Ok(record) => record
             .save(dir)
             .map_err(|e| format!("cannot write the record: {e}")),

@@ -57,15 +57,6 @@ pub struct Info {
     pub scenes: &'static [&'static str],
 }
 
-impl Info {
-    /// `docs/labs/<lab>.md`.
-    pub fn handout(&self) -> PathBuf {
-        crate::assets::root()
-            .join("docs/labs")
-            .join(format!("{}.md", self.name))
-    }
-}
-
 /// One graded test: its dotted, stable name and its points.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Test {
@@ -83,15 +74,6 @@ pub struct Verdict {
 }
 
 impl Verdict {
-    pub fn new(test: impl Into<String>, passed: bool, message: impl Into<String>) -> Self {
-        Self {
-            test: test.into(),
-            passed,
-            message: message.into(),
-            pictures: None,
-        }
-    }
-
     /// The verdict on `test` of what a check found.
     pub fn of(test: impl Into<String>, (passed, message, pictures): Finding) -> Self {
         Self {
@@ -286,25 +268,23 @@ pub trait Lab: Sync {
     }
 }
 
-/// Runs one probe of `side` (in the worker process: student code runs only there).
+/// Runs `probe` of `lab` on `side`'s code with its GLSL from `glsl`, the
+/// solution's GLSL where the lab has it, `gl` only where the probe asked for GL:
+/// the worker's one dispatch (student code runs only there) and the in-process
+/// grader's.
 pub fn run_probe(
     lab: &dyn Lab,
-    probe: &str,
+    probe: &Probe,
     side: Side,
+    glsl: &Path,
     gl: Option<&Context>,
     dir: &Path,
 ) -> Result<Record, Failure> {
-    let probes = lab.probes();
-    let p = probes
-        .iter()
-        .find(|p| p.name == probe)
-        .ok_or_else(|| Failure::Error(format!("lab {} has no probe `{probe}`", lab.info().name)))?;
-    let (glsl, solution_glsl) = (lab.glsl(side), lab.glsl(Side::Solution));
-    p.run(&Run {
+    probe.run(&Run {
         side,
-        glsl: &glsl,
-        solution_glsl: &solution_glsl,
-        gl: if p.gl { gl } else { None },
+        glsl,
+        solution_glsl: &lab.glsl(Side::Solution),
+        gl: gl.filter(|_| probe.gl),
         dir,
     })
 }
@@ -330,14 +310,7 @@ pub fn grade_in_process(
         .map(|(side, role, glsl)| {
             let dir = work.join(role).join(&probe.name);
             let _ = std::fs::create_dir_all(&dir);
-            probe
-                .run(&Run {
-                    side,
-                    glsl,
-                    solution_glsl: &solution_glsl,
-                    gl: probe.gl.then_some(gl),
-                    dir: &dir,
-                })
+            run_probe(lab, probe, side, glsl, Some(gl), &dir)
                 .and_then(|r| Outcome::from_record(r, &dir))
         });
         out.extend(probe.grade(reference.as_ref(), student.as_ref(), &work.join("pictures")));

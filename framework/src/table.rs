@@ -127,10 +127,6 @@ impl Table {
         }
         out
     }
-
-    pub fn rows(&self) -> &[Vec<String>] {
-        &self.rows
-    }
 }
 
 #[cfg(test)]

@@ -228,18 +228,29 @@ fn gpu_scene(r: &Run, s: &scene::Scene, rec: &mut Record) -> Result<GpuScene, Fa
     GpuScene::new(gl, r.solution_glsl, s)
 }
 
-fn scene_named(name: &str) -> Result<scene::Scene, Failure> {
-    scene::scene(name).ok_or_else(|| Failure::Error(format!("no scene `{name}`")))
+/// Scene `name` drawn once by `tasks` in `mode` (`stencil`: read back when the
+/// reflected pass begins), and the record begun with the state the sequence left.
+fn scene_frame(
+    r: &Run,
+    tasks: &dyn Tasks,
+    name: &str,
+    mode: Mode,
+    stencil: bool,
+) -> Result<(scene::Scene, passes::Frame, Record), Failure> {
+    let s = scene::scene(name).ok_or_else(|| Failure::Error(format!("no scene `{name}`")))?;
+    let mut rec = r.record();
+    let gpu = gpu_scene(r, &s, &mut rec)?;
+    let f = passes::frame(r.gl()?, tasks, &gpu, &s, IMAGE_SIZE, mode, stencil)?;
+    rec.notes
+        .insert("state_left".into(), f.state_left.join("; "));
+    Ok((s, f, rec))
 }
 
 /// The stencil as the reflected pass finds it, a flat-coloured probe frame, and
 /// the mirror's coverage drawn by the framework alone.
 fn stencil(r: &Run, tasks: &dyn Tasks, name: &str) -> Result<Record, Failure> {
     let gl = r.gl()?;
-    let s = scene_named(name)?;
-    let mut rec = r.record();
-    let gpu = gpu_scene(r, &s, &mut rec)?;
-    let f = passes::frame(gl, tasks, &gpu, &s, IMAGE_SIZE, Mode::Probe, true)?;
+    let (s, f, mut rec) = scene_frame(r, tasks, name, Mode::Probe, true)?;
     let stencil = f
         .stencil_at_reflection
         .ok_or_else(|| Failure::Error("passes.reflected_scene() was never called".into()))?;
@@ -253,8 +264,6 @@ fn stencil(r: &Run, tasks: &dyn Tasks, name: &str) -> Result<Record, Failure> {
     )
     .expect("sized");
     rec.put_image(r.dir, "coverage", cover)?;
-    rec.notes
-        .insert("state_left".into(), f.state_left.join("; "));
     Ok(rec)
 }
 
@@ -262,15 +271,10 @@ fn stencil(r: &Run, tasks: &dyn Tasks, name: &str) -> Result<Record, Failure> {
 /// after the sequence, and the draws made.
 fn image(r: &Run, tasks: &dyn Tasks, name: &str) -> Result<Record, Failure> {
     let gl = r.gl()?;
-    let s = scene_named(name)?;
-    let mut rec = r.record();
-    let gpu = gpu_scene(r, &s, &mut rec)?;
-    let f = passes::frame(gl, tasks, &gpu, &s, IMAGE_SIZE, Mode::Normal, false)?;
+    let (s, f, mut rec) = scene_frame(r, tasks, name, Mode::Normal, false)?;
     rec.put_image(r.dir, "image", f.image)?;
     let (cpu, _) = reference::frame(gl, r.solution_glsl, &s, IMAGE_SIZE)?;
     rec.put_image(r.dir, "cpu", cpu)?;
-    rec.notes
-        .insert("state_left".into(), f.state_left.join("; "));
     rec.notes
         .insert("reflected_state".into(), f.reflected_state.join("; "));
     let c = f.counts;
