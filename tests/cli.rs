@@ -208,43 +208,35 @@ fn cli_grade_skeleton_scores_zero_and_names_each_task() {
     assert_eq!(tests.len(), declared);
     for t in tests {
         let out = t["output"].as_str().unwrap();
-        assert!(out.starts_with("not implemented"), "{}: {out}", t["name"]);
+        // A task's own test says it is not implemented; an end-to-end test first
+        // says which tasks it needs.
+        let own = out.starts_with("not implemented: ");
+        let e2e = out.starts_with("this test needs ") && out.contains("; not implemented: ");
+        assert!(own || e2e, "{}: {out}", t["name"]);
         assert_eq!(t["visibility"], "visible");
     }
-    let text = serde_json::to_string(tests).unwrap();
-    for task in [
-        "triangle_tangent",
-        "accumulate_vertex_frames",
-        "gram_schmidt",
-        "handedness",
-        "bitangent",
-        "encode_normal",
-        "decode_normal",
-        "shading_normal",
-        "height_at",
-        "gradient",
-        "tangent_normal",
-        "rasterize_uv",
-        "cast",
-        "hit_normal",
-        "to_tangent_space",
-        "dilate",
-        "reflection_by_frame",
-        "reflection_direct",
-        "reflected_view",
-        "clip_plane",
-        "draw_with_mirror",
-        "mirror_clip_distance",
-        "coverage_counter",
-        "bump_normal",
-        "parallax_limited",
-        "layer_count",
-        "linear_search",
-        "occlusion_interpolate",
-        "binary_refine",
-        "displace",
-    ] {
-        assert!(text.contains(task), "no message names {task}");
+    // Each task's own tests name it.
+    for lab in labs::LABS {
+        let own: Vec<_> = lab
+            .probes()
+            .into_iter()
+            .filter(|p| p.tasks.len() == 1)
+            .collect();
+        for p in own {
+            for test in &p.tests {
+                let t = tests
+                    .iter()
+                    .find(|t| t["name"] == test.name.as_str())
+                    .unwrap();
+                let out = t["output"].as_str().unwrap();
+                assert!(
+                    out.contains(p.tasks[0]),
+                    "{}: does not name {}: {out}",
+                    test.name,
+                    p.tasks[0]
+                );
+            }
+        }
     }
     let wide: Vec<&str> = stdout
         .lines()

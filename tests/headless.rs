@@ -5,7 +5,7 @@ mod common;
 
 use framework::core::Framebuffer;
 use framework::grading::Failure;
-use framework::lab::{Run, Side, Sides};
+use framework::lab::{run_probe, Side, Sides};
 use framework::labs::normal_mapping::{probes, NormalMapping};
 use framework::{glow, HasContext};
 use normal_mapping_solution::Solution;
@@ -57,23 +57,23 @@ fn headless_glsl_error_names_the_students_file_and_line() {
         exercise: &Solution,
         solution: &Solution,
     });
-    let solution_glsl = framework::lab::glsl_dir("normal_mapping", Side::Solution);
     let out = common::scratch("glsl_error");
-    let run = Run {
-        side: Side::Exercise,
-        glsl: &dir,
-        solution_glsl: &solution_glsl,
-        gl: Some(&gl),
-        dir: &out,
-    };
     let all = probes::all(&lab);
-    for name in ["decode", "shading_normal", "fragment.uv_seam"] {
+    // Each probe compiles the functions of its own tasks from the fixture and
+    // the others from the solution: the first error is in the function it grades.
+    for (name, line) in [
+        ("decode", 5),
+        ("shading_normal", 9),
+        ("fragment.uv_seam", 5),
+    ] {
         let probe = all.iter().find(|p| p.name == name).unwrap();
-        match probe.run(&run) {
+        match run_probe(&lab, probe, Side::Exercise, &dir, Some(&gl), &out) {
             Err(Failure::Shader(msg)) => {
-                let want = "tests/fixtures/normal_mapping/faults/glsl_syntax_error/tasks.glsl:5";
+                let want = format!(
+                    "tests/fixtures/normal_mapping/faults/glsl_syntax_error/tasks.glsl:{line}:"
+                );
                 assert!(
-                    msg.contains(want),
+                    msg.contains(&want),
                     "{name}: the error does not point at {want}:\n{msg}"
                 );
             }

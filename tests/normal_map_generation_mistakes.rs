@@ -37,8 +37,8 @@ impl Tasks for Mutant {
             _ => Solution.height_at(h, x, y, border),
         }
     }
-    fn gradient(&self, h: &HeightField, x: usize, y: usize, k: Kernel, b: Border) -> Vec2 {
-        let g = Solution.gradient(h, x, y, k, b);
+    fn gradient(&self, at: &dyn Fn(i64, i64) -> f32, k: Kernel) -> Vec2 {
+        let g = Solution.gradient(at, k);
         match (self.0, k) {
             (Mistake::SobelNotDividedBy8, Kernel::Sobel) => g * 8.0,
             _ => g,

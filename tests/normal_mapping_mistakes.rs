@@ -208,12 +208,8 @@ fn normal_mapping_mistakes_glsl() {
     let cases: [(&str, &[&str], &str); 5] = [
         (
             "decode_without_remap",
-            &[
-                "storage.decode",
-                "shading.normal",
-                "shading.fragment",
-                "scene.end_to_end",
-            ],
+            // Not shading.normal: task 6's own test runs the solution's decode.
+            &["storage.decode", "shading.fragment", "scene.end_to_end"],
             "NaN",
         ),
         (

@@ -202,7 +202,8 @@ fn pm_mistakes_each_fail_exactly_their_tests() {
             Mistake::GlslDistanceNegated,
             [
                 vec!["clip.distance".to_string(), "image.behind".to_string()],
-                per_scene(&["stencil.mask_only_mirror", "image", "image.cpu_reference"]),
+                // Not the stencil tests: they grade task 2 on the solution's GLSL.
+                per_scene(&["image", "image.cpu_reference"]),
             ]
             .concat(),
         ),

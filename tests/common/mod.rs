@@ -75,6 +75,13 @@ pub fn masked(text: &str) -> String {
 /// `LABS_GOLDEN_EXACT=1` the numbers must match too (on the machine that wrote them).
 pub fn assert_golden(name: &str, got: &[Row]) {
     let path = framework::assets::root().join(format!("tests/golden/{name}.json"));
+    // After a change of the grader's outcomes that was meant: write them as the
+    // new golden copy (and review its diff before committing it).
+    if std::env::var_os("LABS_GOLDEN_WRITE").is_some() {
+        let text = serde_json::to_string_pretty(got).expect("json");
+        std::fs::write(&path, text).expect("write the golden copy");
+        return;
+    }
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let want: Vec<Row> = serde_json::from_str(&text).expect("golden JSON");
     let exact = std::env::var_os("LABS_GOLDEN_EXACT").is_some();

@@ -20,16 +20,11 @@ impl Tasks for Exercise {
     }
 
     /// Task 1b. Slide "Calcul d'une carte de normales", from an image, step 2: the
-    /// gradient of the height field, in height per texel, by central differences
-    /// or by the Sobel kernel (divided by 8). Read texels with `self.height_at`.
-    fn gradient(
-        &self,
-        h: &HeightField,
-        x: usize,
-        y: usize,
-        kernel: Kernel,
-        border: Border,
-    ) -> Vec2 {
+    /// gradient of the height field at a texel, in height per texel, by central
+    /// differences or by the Sobel kernel (divided by 8). `at(dx, dy)` is the
+    /// height of the texel `dx` columns right and `dy` rows up (the scaffold
+    /// reads it through your `height_at`, so the border is taken care of).
+    fn gradient(&self, at: &dyn Fn(i64, i64) -> f32, kernel: Kernel) -> Vec2 {
         todo!("task 1b, gradient")
     }
 

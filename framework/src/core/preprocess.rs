@@ -88,10 +88,22 @@ fn include(
     let id = src.files.len();
     src.files.push(path.to_path_buf());
     src.text.push_str(&format!("#line 1 {id}\n"));
+    // Where the lines come from: this file, until an origin pragma (a spliced
+    // file's) says they are another file's from some line on.
+    let (mut id, mut file, mut shift) = (id, path.to_path_buf(), 0isize);
     for (n, line) in text.lines().enumerate() {
-        let lineno = n + 1;
+        let lineno = (n as isize + 1 + shift) as usize;
         let trimmed = line.trim_start();
-        if trimmed.starts_with("#version") {
+        if let Some((from, at)) = trimmed
+            .strip_prefix(crate::lab::splice::ORIGIN)
+            .and_then(crate::lab::splice::parse_origin)
+        {
+            id = src.files.len();
+            src.files.push(from.clone());
+            file = from;
+            shift = at as isize - (n as isize + 2);
+            src.text.push_str(&format!("#line {at} {id}\n"));
+        } else if trimmed.starts_with("#version") {
             src.text.push('\n');
         } else if let Some(rest) = trimmed.strip_prefix("#include") {
             let name = rest.trim().trim_matches('"');
@@ -121,7 +133,7 @@ fn include(
                 .trim();
             src.todos.push(Todo {
                 task: task.to_string(),
-                file: path.to_path_buf(),
+                file: file.clone(),
                 line: lineno,
             });
             src.text.push('\n');

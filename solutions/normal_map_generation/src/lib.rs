@@ -5,7 +5,7 @@ use framework::cpu::{Bvh, Hit};
 use framework::geometry::MeshData;
 use framework::glam::{Vec2, Vec3, Vec4};
 use framework::labs::normal_map_generation::{
-    Border, Convention, HeightField, HeightParams, Kernel, Tasks,
+    normal_at, Border, Convention, HeightField, HeightParams, Kernel, Tasks,
 };
 use std::ops::Range;
 
@@ -24,16 +24,7 @@ impl Tasks for Solution {
         h.get(index(x, h.width, border), index(y, h.height, border))
     }
 
-    fn gradient(
-        &self,
-        h: &HeightField,
-        x: usize,
-        y: usize,
-        kernel: Kernel,
-        border: Border,
-    ) -> Vec2 {
-        let (x, y) = (x as i64, y as i64);
-        let at = |dx: i64, dy: i64| self.height_at(h, x + dx, y + dy, border);
+    fn gradient(&self, at: &dyn Fn(i64, i64) -> f32, kernel: Kernel) -> Vec2 {
         match kernel {
             Kernel::Central => Vec2::new(at(1, 0) - at(-1, 0), at(0, 1) - at(0, -1)) * 0.5,
             Kernel::Sobel => {
@@ -97,8 +88,7 @@ impl Tasks for Solution {
             }
             // The first and last columns, through the border rule.
             for x in [0, w - 1] {
-                let g = self.gradient(h, x, y, p.kernel, p.border);
-                out[x] = self.tangent_normal(g, p.strength, p.convention);
+                out[x] = normal_at(self, h, p, x, y);
             }
         }
     }

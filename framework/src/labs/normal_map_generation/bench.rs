@@ -16,41 +16,15 @@ use glam::Vec3;
 use std::path::Path;
 use std::time::Instant;
 
-/// The side's tasks with the trait's given `normal_rows` (task 1d) instead of theirs.
-struct GivenLoop<'a>(&'a dyn Tasks);
-
-impl Tasks for GivenLoop<'_> {
-    fn height_at(&self, h: &HeightField, x: i64, y: i64, b: super::Border) -> f32 {
-        self.0.height_at(h, x, y, b)
-    }
-    fn gradient(
-        &self,
-        h: &HeightField,
-        x: usize,
-        y: usize,
-        k: super::Kernel,
-        b: super::Border,
-    ) -> glam::Vec2 {
-        self.0.gradient(h, x, y, k, b)
-    }
-    fn tangent_normal(&self, g: glam::Vec2, s: f32, c: super::Convention) -> Vec3 {
-        self.0.tangent_normal(g, s, c)
-    }
-    fn rasterize_uv(&self, uv: [glam::Vec2; 3], w: u32, h: u32) -> Vec<(u32, u32, Vec3)> {
-        self.0.rasterize_uv(uv, w, h)
-    }
-    fn cast(&self, high: &Bvh, p: Vec3, n: Vec3, cage: f32) -> Option<crate::cpu::Hit> {
-        self.0.cast(high, p, n, cage)
-    }
-    fn hit_normal(&self, high: &crate::geometry::MeshData, hit: &crate::cpu::Hit) -> Vec3 {
-        self.0.hit_normal(high, hit)
-    }
-    fn to_tangent_space(&self, o: Vec3, n: Vec3, t: glam::Vec4) -> Vec3 {
-        self.0.to_tangent_space(o, n, t)
-    }
-    fn dilate(&self, map: &mut [Vec3], covered: &mut [bool], width: usize, passes: u32) {
-        self.0.dilate(map, covered, width, passes)
-    }
+/// The side's tasks with the trait's given `normal_rows` (task 1d) instead of
+/// theirs: a mixture that owns every task but that one.
+fn given_loop(tasks: &dyn Tasks, run: impl FnOnce(&dyn Tasks)) {
+    let own = crate::lab::names(super::RUST_TASKS);
+    run(&crate::lab::Mixed {
+        side: tasks,
+        solution: tasks,
+        own: &own,
+    })
 }
 
 /// brick.png tiled to `size`² (it wraps: the photo is not seamless, which the
@@ -151,8 +125,10 @@ fn height_rows(tasks: &dyn Tasks, threads: &[usize]) -> Result<Vec<HeightRow>> {
             time("read_write_only_rgba8", &mut || {
                 std::hint::black_box(stream_rgba8(&f, t));
             });
-            time("given_loop", &mut || {
-                std::hint::black_box(height::normal_map(&GivenLoop(tasks), &f, &p, t).ok());
+            given_loop(tasks, |given| {
+                time("given_loop", &mut || {
+                    std::hint::black_box(height::normal_map(given, &f, &p, t).ok());
+                })
             });
             time("read_write_only", &mut || {
                 std::hint::black_box(stream(&f, t));

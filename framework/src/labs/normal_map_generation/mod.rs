@@ -86,16 +86,17 @@ impl Default for HeightParams {
     }
 }
 
+crate::tasks! {
 /// The student's tasks, numbered as in `docs/labs/normal_map_generation.md`.
 pub trait Tasks: Sync {
     /// Task 1a. The height at texel `(x, y)`, which may lie outside the field:
     /// wrapped or clamped by `border`.
     fn height_at(&self, h: &HeightField, x: i64, y: i64, border: Border) -> f32;
 
-    /// Task 1b. The gradient `(∂h/∂x, ∂h/∂y)` at texel `(x, y)` in height per
-    /// texel, by `kernel`, reading through [`Tasks::height_at`].
-    fn gradient(&self, h: &HeightField, x: usize, y: usize, kernel: Kernel, border: Border)
-        -> Vec2;
+    /// Task 1b. The gradient `(∂h/∂x, ∂h/∂y)` at a texel, in height per texel,
+    /// by `kernel`, from `at(dx, dy)`: the height of the texel `dx` columns and
+    /// `dy` rows away (the scaffold reads it through `height_at`, border and all).
+    fn gradient(&self, at: &dyn Fn(i64, i64) -> f32, kernel: Kernel) -> Vec2;
 
     /// Task 1c. The unit tangent-space normal of `z = strength · h` with gradient
     /// `g` of `h`, its `y` following `convention`.
@@ -104,15 +105,7 @@ pub trait Tasks: Sync {
     /// Task 1d (given; override it to go faster). The normals of rows `rows` into
     /// `out` (`rows.len() × width`, row after row). The scaffold calls it on bands
     /// of rows from several threads.
-    fn normal_rows(&self, h: &HeightField, p: &HeightParams, rows: Range<usize>, out: &mut [Vec3]) {
-        let w = h.width;
-        for (i, y) in rows.enumerate() {
-            for x in 0..w {
-                let g = self.gradient(h, x, y, p.kernel, p.border);
-                out[i * w + x] = self.tangent_normal(g, p.strength, p.convention);
-            }
-        }
-    }
+    fn normal_rows(&self, h: &HeightField, p: &HeightParams, rows: Range<usize>, out: &mut [Vec3]) = normal_rows;
 
     /// Task 2a. The texels of a `width × height` map whose centres
     /// `((x + ½) / width, (y + ½) / height)` lie inside the UV triangle `uv`
@@ -139,6 +132,37 @@ pub trait Tasks: Sync {
     /// map) takes their mean, normalised, and becomes covered. A round reads only
     /// what the previous rounds left.
     fn dilate(&self, map: &mut [Vec3], covered: &mut [bool], width: usize, passes: u32);
+}
+}
+
+/// Task 1d as given: [`Tasks::gradient`] and [`Tasks::tangent_normal`] at every
+/// texel of `rows`, the heights read through [`Tasks::height_at`].
+pub fn normal_rows<T: Tasks + ?Sized>(
+    t: &T,
+    h: &HeightField,
+    p: &HeightParams,
+    rows: Range<usize>,
+    out: &mut [Vec3],
+) {
+    let w = h.width;
+    for (i, y) in rows.enumerate() {
+        for x in 0..w {
+            out[i * w + x] = normal_at(t, h, p, x, y);
+        }
+    }
+}
+
+/// The normal of texel `(x, y)` by `t`'s tasks 1a to 1c.
+pub fn normal_at<T: Tasks + ?Sized>(
+    t: &T,
+    h: &HeightField,
+    p: &HeightParams,
+    x: usize,
+    y: usize,
+) -> Vec3 {
+    let (x, y) = (x as i64, y as i64);
+    let g = t.gradient(&|dx, dy| t.height_at(h, x + dx, y + dy, p.border), p.kernel);
+    t.tangent_normal(g, p.strength, p.convention)
 }
 
 pub const INFO: Info = Info {
@@ -186,5 +210,24 @@ impl Lab for NormalMapGeneration<'_> {
 
     fn window(&self, side: Side) -> crate::Result<()> {
         app::run(self, side)
+    }
+
+    fn rust_tasks(&self) -> &'static [(&'static str, bool)] {
+        RUST_TASKS
+    }
+
+    fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn Lab)) {
+        let m = crate::lab::Mixed {
+            side: self.tasks.exercise,
+            solution: self.tasks.solution,
+            own: exercise,
+        };
+        then(&NormalMapGeneration {
+            tasks: Sides {
+                exercise: &m,
+                solution: self.tasks.solution,
+            },
+            frames: self.frames,
+        })
     }
 }

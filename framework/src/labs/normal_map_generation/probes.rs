@@ -235,6 +235,18 @@ fn hit_record(h: Option<Hit>) -> [f32; 4] {
     }
 }
 
+/// What a normal map from heights runs: tasks 1a to 1c (and 1d, given).
+pub const HEIGHT_TASKS: [&str; 4] = ["height_at", "gradient", "tangent_normal", "normal_rows"];
+
+/// What a bake runs: tasks 2a to 3.
+pub const BAKE_TASKS: [&str; 5] = [
+    "rasterize_uv",
+    "cast",
+    "hit_normal",
+    "to_tangent_space",
+    "dilate",
+];
+
 /// Every probe of the lab, in grading order.
 pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
     let (tasks, frames) = (&lab.tasks, lab.frames);
@@ -242,10 +254,11 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
     let mut v = vec![Probe::values(
         "height_at",
         false,
+        &["height_at"],
         test("height.border", 1.0),
         "heights",
         |r| {
-            let (side, f) = (tasks.of(r.side), random_field(7, 5, 20));
+            let (side, f) = (&r.code(tasks), random_field(7, 5, 20));
             Ok(BORDERS
                 .iter()
                 .flat_map(|&b| height_at_cases().into_iter().map(move |(x, y)| (x, y, b)))
@@ -258,23 +271,23 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
         v.push(Probe::values(
             format!("gradient.{name}"),
             false,
+            &["gradient"],
             test(&format!("height.gradient.{name}"), 2.0),
             "gradients",
             move |r| {
-                let side = tasks.of(r.side);
-                Ok({
-                    let mut v = vec![];
-                    for f in gradient_fields() {
-                        for border in BORDERS {
-                            for y in 0..f.height {
-                                for x in 0..f.width {
-                                    v.extend(side.gradient(&f, x, y, kernel, border).to_array());
-                                }
+                let code = r.code(tasks);
+                let mut v = vec![];
+                for f in gradient_fields() {
+                    for border in BORDERS {
+                        for y in 0..f.height as i64 {
+                            for x in 0..f.width as i64 {
+                                let at = |dx, dy| code.height_at(&f, x + dx, y + dy, border);
+                                v.extend(code.gradient(&at, kernel).to_array());
                             }
                         }
                     }
-                    v
-                })
+                }
+                Ok(v)
             },
             move |c| grade::gradient(c.reference, c.student, kernel),
         ));
@@ -283,10 +296,11 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
         Probe::values(
             "tangent_normal",
             false,
+            &["tangent_normal"],
             test("height.tangent_normal", 1.0),
             "normals",
             |r| {
-                let side = tasks.of(r.side);
+                let side = &r.code(tasks);
                 Ok(flat3(
                     tangent_normal_cases()
                         .into_iter()
@@ -298,13 +312,14 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
         Probe::values(
             "normal_map.waves",
             false,
+            &HEIGHT_TASKS,
             test("height.normal_map.waves", 1.0),
             "normals",
             |r| {
                 let f = waves().field();
                 let mut v = vec![];
                 for p in map_params() {
-                    v.extend(flat3(height::normal_map(tasks.of(r.side), &f, &p, 2)?));
+                    v.extend(flat3(height::normal_map(&r.code(tasks), &f, &p, 2)?));
                 }
                 Ok(v)
             },
@@ -313,11 +328,12 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
         Probe::single(
             "normal_map.brick",
             false,
+            &HEIGHT_TASKS,
             test("height.normal_map.brick", 1.0),
             |r| {
                 let loaded = height::load(&crate::assets::asset("textures/brick.png"))?;
                 let f = &loaded.field;
-                let n = height::normal_map(tasks.of(r.side), f, &HeightParams::default(), 2)?;
+                let n = height::normal_map(&r.code(tasks), f, &HeightParams::default(), 2)?;
                 let img = height::to_rgba8(&n, f.width, f.height);
                 let mut rec = r.record();
                 rec.put_image(r.dir, "image", image::imageops::flip_vertical(&img))?;
@@ -329,10 +345,11 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
         Probe::values(
             "rasterize_uv",
             false,
+            &["rasterize_uv"],
             test("bake.rasterize_uv", 2.0),
             "texels",
             |r| {
-                let (side, (w, h)) = (tasks.of(r.side), RASTER_SIZE);
+                let (side, (w, h)) = (&r.code(tasks), RASTER_SIZE);
                 Ok({
                     let mut v = vec![];
                     for uv in raster_cases() {
@@ -351,10 +368,11 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
         Probe::values(
             "cast",
             false,
+            &["cast"],
             test("bake.cast", 2.0),
             "hits",
             |r| {
-                let (side, m) = (tasks.of(r.side), ray_mesh());
+                let (side, m) = (&r.code(tasks), ray_mesh());
                 Ok(cast_cases()
                     .into_iter()
                     .flat_map(|(p, n, cage)| hit_record(side.cast(&m.bvh, p, n, cage)))
@@ -365,10 +383,11 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
         Probe::values(
             "hit_normal",
             false,
+            &["hit_normal"],
             test("bake.hit_normal", 1.0),
             "normals",
             |r| {
-                let (side, m) = (tasks.of(r.side), ray_mesh());
+                let (side, m) = (&r.code(tasks), ray_mesh());
                 let hits = hit_normal_cases(&m);
                 Ok(flat3(hits.iter().map(|h| side.hit_normal(&m.mesh, h))))
             },
@@ -377,10 +396,11 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
         Probe::values(
             "to_tangent_space",
             false,
+            &["to_tangent_space"],
             test("bake.to_tangent_space", 1.0),
             "normals",
             |r| {
-                let side = tasks.of(r.side);
+                let side = &r.code(tasks);
                 Ok(flat3(
                     tangent_space_cases()
                         .into_iter()
@@ -392,14 +412,12 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
         Probe::single(
             "dilate",
             false,
+            &["dilate"],
             test("bake.dilate", 2.0),
             |r| {
                 let (mut map, mut covered, w) = dilate_case();
-                catch(|| {
-                    tasks
-                        .of(r.side)
-                        .dilate(&mut map, &mut covered, w, DILATE_PASSES)
-                })?;
+                let code = r.code(tasks);
+                catch(|| code.dilate(&mut map, &mut covered, w, DILATE_PASSES))?;
                 let mut rec = r.record();
                 rec.put("map", flat3(map));
                 rec.put("covered", covered.iter().map(|&c| c as u8 as f32).collect());
@@ -412,8 +430,9 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
         v.push(Probe::single(
             format!("bake.{pair}"),
             false,
+            &BAKE_TASKS,
             test(&format!("bake.end_to_end.{pair}"), 2.0),
-            move |r| bake_probe(r, tasks.of(r.side), frames, pair),
+            move |r| bake_probe(r, &r.code(tasks), frames, pair),
             move |c| grade::bake(pair, c.reference, c.student, c.out),
         ));
     }
@@ -423,10 +442,11 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
     v.push(Probe::new(
         "render.bumpy_sphere",
         true,
+        &BAKE_TASKS,
         render_tests.to_vec(),
         move |r| {
             let gl = r.gl()?;
-            let (baked, low) = bake_pair("bumpy_sphere", tasks.of(r.side), frames)?;
+            let (baked, low) = bake_pair("bumpy_sphere", &r.code(tasks), frames)?;
             let high = meshes::pair("bumpy_sphere")?.high;
             let mut rec = r.record();
             for (key, img) in [

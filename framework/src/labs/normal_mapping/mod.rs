@@ -18,6 +18,7 @@ use glam::{Vec2, Vec3};
 /// A tangent and a bitangent `(T, B)`.
 pub type Frame = (Vec3, Vec3);
 
+crate::tasks! {
 /// The student's tasks, numbered as in `docs/labs/normal_mapping.md`.
 pub trait Tasks: Sync {
     /// Task 1. The tangent `T` and bitangent `B` of triangle `p` with texture
@@ -47,6 +48,7 @@ pub trait Tasks: Sync {
 
     /// Task 5a. A unit normal stored in 8 bits per channel: `[-1,1] -> [0,1] -> 0..=255`, rounded.
     fn encode_normal(&self, n: Vec3) -> [u8; 3];
+}
 }
 
 pub const INFO: Info = Info {
@@ -95,5 +97,21 @@ impl Lab for NormalMapping<'_> {
 
     fn window(&self, side: Side) -> crate::Result<()> {
         app::run(self, side)
+    }
+
+    fn rust_tasks(&self) -> &'static [(&'static str, bool)] {
+        RUST_TASKS
+    }
+
+    fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn Lab)) {
+        let m = crate::lab::Mixed {
+            side: self.0.exercise,
+            solution: self.0.solution,
+            own: exercise,
+        };
+        then(&NormalMapping(Sides {
+            exercise: &m,
+            solution: self.0.solution,
+        }))
     }
 }

@@ -4,7 +4,7 @@
 
 use super::{grade, render, NormalMapping, Tasks};
 use crate::grading::{Failure, Record};
-use crate::lab::{Probe, Run, Side};
+use crate::lab::{Probe, Run};
 use crate::rng::Rng;
 use crate::Context;
 use glam::{Vec2, Vec3};
@@ -120,6 +120,20 @@ fn flat3(v: impl IntoIterator<Item = Vec3>) -> Vec<f32> {
     v.into_iter().flat_map(|x| x.to_array()).collect()
 }
 
+/// The GLSL tasks, which a fragment test runs on the solution's tangents.
+pub const GLSL_TASKS: [&str; 2] = ["decode_normal", "shading_normal"];
+
+/// What a scene runs: the tangent frames, the brick map's encoding, the shading.
+pub const SCENE_TASKS: [&str; 7] = [
+    "triangle_tangent",
+    "accumulate_vertex_frames",
+    "gram_schmidt",
+    "handedness",
+    "encode_normal",
+    "decode_normal",
+    "shading_normal",
+];
+
 /// Every probe of the lab, in grading order, each with its one test.
 pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
     let tasks = &lab.0;
@@ -128,10 +142,11 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
         Probe::values(
             "per_face",
             false,
+            &["triangle_tangent"],
             test("tangent.per_face", 2.0),
             "frames",
             |r| {
-                let side = tasks.of(r.side);
+                let side = r.code(tasks);
                 Ok(per_face_cases()
                     .into_iter()
                     .flat_map(|(p, uv)| match side.triangle_tangent(p, uv) {
@@ -145,11 +160,12 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
         Probe::values(
             "per_vertex",
             false,
+            &["accumulate_vertex_frames"],
             test("tangent.per_vertex", 1.0),
             "sums",
             |r| {
                 let (n, tris, frames) = per_vertex_case();
-                let out = tasks.of(r.side).accumulate_vertex_frames(n, &tris, &frames);
+                let out = r.code(tasks).accumulate_vertex_frames(n, &tris, &frames);
                 Ok(flat_frames(out))
             },
             |c| grade::per_vertex(c.reference, c.student),
@@ -157,10 +173,11 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
         Probe::values(
             "gram_schmidt",
             false,
+            &["gram_schmidt"],
             test("tangent.gram_schmidt", 2.0),
             "frames",
             |r| {
-                let side = tasks.of(r.side);
+                let side = r.code(tasks);
                 let out = {
                     gram_schmidt_cases()
                         .into_iter()
@@ -174,10 +191,11 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
         Probe::values(
             "handedness",
             false,
+            &["handedness"],
             test("tangent.handedness", 1.0),
             "m",
             |r| {
-                let side = tasks.of(r.side);
+                let side = r.code(tasks);
                 Ok(frame_cases()
                     .into_iter()
                     .map(|(t, b, n)| side.handedness(t, b, n))
@@ -188,10 +206,11 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
         Probe::values(
             "bitangent",
             false,
+            &["bitangent"],
             test("tangent.bitangent", 1.0),
             "b",
             |r| {
-                let side = tasks.of(r.side);
+                let side = r.code(tasks);
                 Ok(flat3(frame_cases().into_iter().enumerate().map(
                     |(i, (t, _, n))| side.bitangent(n, t, if i % 2 == 0 { 1.0 } else { -1.0 }),
                 )))
@@ -201,10 +220,11 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
         Probe::values(
             "encode",
             false,
+            &["encode_normal"],
             test("storage.encode", 1.0),
             "codes",
             |r| {
-                let side = tasks.of(r.side);
+                let side = r.code(tasks);
                 Ok(encode_cases()
                     .into_iter()
                     .flat_map(|n| side.encode_normal(n).map(f32::from))
@@ -215,6 +235,7 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
         Probe::values(
             "decode",
             true,
+            &["decode_normal"],
             test("storage.decode", 1.0),
             "normals",
             |r| decode_probe(r.gl()?, r.glsl),
@@ -223,6 +244,7 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
         Probe::values(
             "shading_normal",
             true,
+            &["shading_normal"],
             test("shading.normal", 2.0),
             "normals",
             |r| shading_probe(r.gl()?, r.glsl),
@@ -231,20 +253,22 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
     ];
     for s in render::SCENES {
         // The GLSL tasks alone, on the solution's tangents; then the whole lab.
-        for (kind, name, rust_of_side) in [
-            ("fragment", format!("shading.fragment.{s}"), false),
-            ("end_to_end", format!("scene.end_to_end.{s}"), true),
+        for (kind, name, needs) in [
+            ("fragment", format!("shading.fragment.{s}"), &GLSL_TASKS[..]),
+            (
+                "end_to_end",
+                format!("scene.end_to_end.{s}"),
+                &SCENE_TASKS[..],
+            ),
         ] {
             let probe = format!("{kind}.{s}");
             let base = probe.replace('.', "_");
             v.push(Probe::single(
                 probe,
                 true,
+                needs,
                 test(&name, 1.0),
-                move |r| {
-                    let rust = tasks.of(if rust_of_side { r.side } else { Side::Solution });
-                    scene_probe(r, rust, s)
-                },
+                move |r| scene_probe(r, &r.code(tasks), s),
                 move |c| {
                     crate::grading::image_test(
                         &base,

@@ -49,18 +49,22 @@ pub fn stencil_tests(s: &str) -> Vec<(String, f64)> {
         .collect()
 }
 
-/// The image probe's tests on scene `s`: the frame against the solution's, where
-/// the mirror shows against the CPU reference, and on `front` the GL state.
+/// The image probe's tests on scene `s`: the frame against the solution's, and
+/// where the mirror shows against the CPU reference.
 pub fn image_tests(s: &str) -> Vec<(String, f64)> {
     let mut v = vec![probes::test(&format!("image.{s}"), 1.0)];
     if probes::MIRROR_SCENES.contains(&s) {
         v.push(probes::test(&format!("image.cpu_reference.{s}"), 1.0));
     }
-    if s == "front" {
-        v.push(probes::test("state.reflected_pass", 2.0));
-        v.push(probes::test("state.restored", 1.0));
-    }
     v
+}
+
+/// The state probe's tests: the GL state of the reflected pass and after it.
+pub fn state_tests() -> Vec<(String, f64)> {
+    vec![
+        probes::test("state.reflected_pass", 2.0),
+        probes::test("state.restored", 1.0),
+    ]
 }
 
 fn mat(c: &[f32]) -> Mat4 {
@@ -95,67 +99,77 @@ fn reflection_problem(m: Mat4, n: Vec3, p: Vec3, tol: f32) -> Option<&'static st
     None
 }
 
-pub fn reflection(s: &Outcome) -> Vec<Verdict> {
-    let [by_frame, direct] = ["matrix.by_frame", "matrix.direct"].map(probes::name);
+/// Task 1a: `F⁻¹ S(1,-1,1) F` on every plane, `None` exactly at `n = -Y`.
+pub fn by_frame(s: &Outcome) -> Finding {
     let cases = probes::plane_cases();
-    let got = s.get("matrices");
-    if got.len() != cases.len() * 33 {
-        let v = (
-            false,
-            format!("expected {} values, got {}", cases.len() * 33, got.len()),
-            None,
-        );
-        return vec![Verdict::of(by_frame, v.clone()), Verdict::of(direct, v)];
+    let got = s.get("by_frame");
+    if got.len() != cases.len() * 17 {
+        return counted(cases.len() * 17, got.len());
     }
-    let (mut frame_bad, mut direct_bad) = (vec![], vec![]);
-    let mut minus_y = String::new();
-    for (i, ((n, p), c)) in cases.iter().zip(got.chunks(33)).enumerate() {
-        if let Some(why) = reflection_problem(mat(&c[17..]), *n, *p, MATRIX_TOL) {
-            direct_bad.push(format!("case {i}, n = {n:.3}: {why}"));
-        }
-        let exact_minus_y = *n == -Vec3::Y;
-        match (c[0] > 0.5, exact_minus_y) {
+    let (mut bad, mut minus_y) = (vec![], String::new());
+    for (i, ((n, p), c)) in cases.iter().zip(got.chunks(17)).enumerate() {
+        match (c[0] > 0.5, *n == -Vec3::Y) {
             (true, true) => {
                 minus_y =
                     "for n = -Y it returns a matrix; there R(n, (0,1,0)) is not unique: return None"
                         .into()
             }
             (false, true) => {}
-            (false, false) => frame_bad.push(format!(
+            (false, false) => bad.push(format!(
                 "case {i}, n = {n:.3}: None, though the rotation exists"
             )),
             (true, false) => {
                 if let Some(why) = reflection_problem(mat(&c[1..]), *n, *p, frame_tolerance(*n)) {
-                    frame_bad.push(format!("case {i}, n = {n:.3}: {why}"));
+                    bad.push(format!("case {i}, n = {n:.3}: {why}"));
                 }
             }
         }
     }
-    let verdict = |bad: &Vec<String>, extra: &str, what: &str| {
-        let ok = bad.is_empty() && extra.is_empty();
-        let msg = if ok {
-            format!("{what}: all {} planes give an orthogonal M with det -1, M·M = I, M p = p, equal to the direct form (tolerance {MATRIX_TOL})", cases.len())
-        } else {
-            format!(
-                "{what}: {} of {} planes wrong{}{}",
-                bad.len(),
-                cases.len(),
-                bad.first()
-                    .map(|b| format!("; first, {b}"))
-                    .unwrap_or_default(),
-                if extra.is_empty() {
-                    String::new()
-                } else {
-                    format!("; {extra}")
-                }
-            )
-        };
-        (ok, msg, None)
+    reflection_verdict(&bad, &minus_y, "F⁻¹ S(1,-1,1) F", cases.len())
+}
+
+/// Task 1b: `I - 2nnᵀ` with translation `2(p·n)n` on every plane.
+pub fn direct(s: &Outcome) -> Finding {
+    let cases = probes::plane_cases();
+    let got = s.get("direct");
+    if got.len() != cases.len() * 16 {
+        return counted(cases.len() * 16, got.len());
+    }
+    let bad: Vec<String> = cases
+        .iter()
+        .zip(got.chunks(16))
+        .enumerate()
+        .filter_map(|(i, ((n, p), c))| {
+            reflection_problem(mat(c), *n, *p, MATRIX_TOL)
+                .map(|why| format!("case {i}, n = {n:.3}: {why}"))
+        })
+        .collect();
+    reflection_verdict(&bad, "", "I - 2nnᵀ, 2(p·n)n", cases.len())
+}
+
+fn counted(want: usize, got: usize) -> Finding {
+    (false, format!("expected {want} values, got {got}"), None)
+}
+
+fn reflection_verdict(bad: &[String], extra: &str, what: &str, cases: usize) -> Finding {
+    let ok = bad.is_empty() && extra.is_empty();
+    let msg = if ok {
+        format!("{what}: all {cases} planes give an orthogonal M with det -1, M·M = I, M p = p, equal to the direct form (tolerance {MATRIX_TOL})")
+    } else {
+        format!(
+            "{what}: {} of {cases} planes wrong{}{}",
+            bad.len(),
+            bad.first()
+                .map(|b| format!("; first, {b}"))
+                .unwrap_or_default(),
+            if extra.is_empty() {
+                String::new()
+            } else {
+                format!("; {extra}")
+            }
+        )
     };
-    vec![
-        Verdict::of(by_frame, verdict(&frame_bad, &minus_y, "F⁻¹ S(1,-1,1) F")),
-        Verdict::of(direct, verdict(&direct_bad, "", "I - 2nnᵀ, 2(p·n)n")),
-    ]
+    (ok, msg, None)
 }
 
 pub fn reflected_view(s: &Outcome) -> Finding {
@@ -337,43 +351,47 @@ pub fn images(scene: &str, r: &Outcome, s: &Outcome, out: &Path) -> Vec<Verdict>
             ),
         ));
     }
-    if scene == "front" {
-        let during = s
-            .record
-            .notes
-            .get("reflected_state")
-            .cloned()
-            .unwrap_or_default();
-        let drawn = s.get("draws").get(1).copied().unwrap_or(0.0) > 0.0;
-        v.push(Verdict::of(probes::name("state.reflected_pass"), (
-            drawn && during.is_empty(),
-            if !drawn {
-                "passes.reflected_scene() was never called".into()
-            } else if during.is_empty() {
-                "the reflected pass runs with GL_CLIP_DISTANCE0 on, GL_CW front faces, and glStencilFunc(GL_EQUAL, 1, ...)".into()
+    v
+}
+
+/// The sequence's GL state, during the reflected pass and after it.
+pub fn state(s: &Outcome) -> Vec<Verdict> {
+    let mut v = vec![];
+    let during = s
+        .record
+        .notes
+        .get("reflected_state")
+        .cloned()
+        .unwrap_or_default();
+    let drawn = s.get("draws").get(1).copied().unwrap_or(0.0) > 0.0;
+    v.push(Verdict::of(probes::name("state.reflected_pass"), (
+        drawn && during.is_empty(),
+        if !drawn {
+            "passes.reflected_scene() was never called".into()
+        } else if during.is_empty() {
+            "the reflected pass runs with GL_CLIP_DISTANCE0 on, GL_CW front faces, and glStencilFunc(GL_EQUAL, 1, ...)".into()
+        } else {
+            format!("when passes.reflected_scene() is called, {during}")
+        },
+        None,
+    )));
+    let left = s
+        .record
+        .notes
+        .get("state_left")
+        .cloned()
+        .unwrap_or_default();
+    v.push(Verdict::of(
+        probes::name("state.restored"),
+        (
+            left.is_empty(),
+            if left.is_empty() {
+                "the sequence leaves the GL state as it found it".into()
             } else {
-                format!("when passes.reflected_scene() is called, {during}")
+                format!("after your sequence: {left}")
             },
             None,
-        )));
-        let left = s
-            .record
-            .notes
-            .get("state_left")
-            .cloned()
-            .unwrap_or_default();
-        v.push(Verdict::of(
-            probes::name("state.restored"),
-            (
-                left.is_empty(),
-                if left.is_empty() {
-                    "the sequence leaves the GL state as it found it".into()
-                } else {
-                    format!("after your sequence: {left}")
-                },
-                None,
-            ),
-        ));
-    }
+        ),
+    ));
     v
 }

@@ -34,6 +34,7 @@ pub trait Passes {
     fn scene(&mut self);
 }
 
+crate::tasks! {
 /// The student's tasks, numbered as in `docs/labs/planar_mirror.md`.
 pub trait Tasks: Sync {
     /// Task 1a. The slide's form `M = F⁻¹ S(1, -1, 1) F` with
@@ -62,6 +63,7 @@ pub trait Tasks: Sync {
     /// overlapping quads leaves, at each pixel, how many quads cover it, whatever
     /// their depths, and 255 where more than 255 do.
     fn coverage_counter(&self) -> playground::StencilState;
+}
 }
 
 pub const INFO: Info = Info {
@@ -107,33 +109,21 @@ impl Lab for PlanarMirror<'_> {
     fn window(&self, side: Side) -> crate::Result<()> {
         app::run(self, side)
     }
-}
 
-/// The solution's matrices (tasks 1, 3a, 3b) with a side's sequence (task 2):
-/// the stencil probes grade the sequence alone.
-pub struct WithSequence<'a> {
-    pub matrices: &'a dyn Tasks,
-    pub sequence: &'a dyn Tasks,
-}
+    fn rust_tasks(&self) -> &'static [(&'static str, bool)] {
+        RUST_TASKS
+    }
 
-impl Tasks for WithSequence<'_> {
-    fn reflection_by_frame(&self, n: Vec3, p: Vec3) -> Option<Mat4> {
-        self.matrices.reflection_by_frame(n, p)
-    }
-    fn reflection_direct(&self, n: Vec3, p: Vec3) -> Mat4 {
-        self.matrices.reflection_direct(n, p)
-    }
-    fn reflected_view(&self, view: Mat4, m: Mat4) -> Mat4 {
-        self.matrices.reflected_view(view, m)
-    }
-    fn clip_plane(&self, n: Vec3, p: Vec3) -> Vec4 {
-        self.matrices.clip_plane(n, p)
-    }
-    fn draw_with_mirror(&self, gl: &Context, passes: &mut dyn Passes) {
-        self.sequence.draw_with_mirror(gl, passes)
-    }
-    fn coverage_counter(&self) -> playground::StencilState {
-        self.sequence.coverage_counter()
+    fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn Lab)) {
+        let m = crate::lab::Mixed {
+            side: self.0.exercise,
+            solution: self.0.solution,
+            own: exercise,
+        };
+        then(&PlanarMirror(Sides {
+            exercise: &m,
+            solution: self.0.solution,
+        }))
     }
 }
 

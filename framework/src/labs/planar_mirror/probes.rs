@@ -60,6 +60,16 @@ pub fn clip_cases() -> (Vec<f32>, Vec<f32>) {
     (points, planes)
 }
 
+/// What a frame with the mirror runs: every task but 1a and the playground's
+/// (without the mirror in view, all but the sequence).
+pub const FRAME_TASKS: [&str; 5] = [
+    "reflection_direct",
+    "reflected_view",
+    "clip_plane",
+    "mirror_clip_distance",
+    "draw_with_mirror",
+];
+
 fn flat16(m: Mat4) -> [f32; 16] {
     m.to_cols_array()
 }
@@ -68,38 +78,52 @@ fn flat16(m: Mat4) -> [f32; 16] {
 pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
     let tasks = &lab.0;
     let mut v = vec![
-        Probe::new(
-            "reflection",
+        Probe::values(
+            "reflection.by_frame",
             false,
-            vec![test("matrix.by_frame", 2.0), test("matrix.direct", 2.0)],
+            &["reflection_by_frame"],
+            test("matrix.by_frame", 2.0),
+            "by_frame",
             |r| {
-                let side = tasks.of(r.side);
-                let out = catch(|| {
-                    plane_cases()
-                        .into_iter()
-                        .flat_map(|(n, p)| {
-                            let f = side.reflection_by_frame(n, p);
-                            let mut v = vec![f.is_some() as u8 as f32];
-                            v.extend(flat16(f.unwrap_or(Mat4::ZERO)));
-                            v.extend(flat16(side.reflection_direct(n, p)));
-                            v
-                        })
-                        .collect()
-                })?;
-                record(r, "matrices", out)
+                let code = r.code(tasks);
+                Ok(plane_cases()
+                    .into_iter()
+                    .flat_map(|(n, p)| {
+                        let f = code.reflection_by_frame(n, p);
+                        let mut v = vec![f.is_some() as u8 as f32];
+                        v.extend(flat16(f.unwrap_or(Mat4::ZERO)));
+                        v
+                    })
+                    .collect())
             },
-            |c| grade::reflection(c.student),
+            |c| grade::by_frame(c.student),
+        ),
+        Probe::values(
+            "reflection.direct",
+            false,
+            &["reflection_direct"],
+            test("matrix.direct", 2.0),
+            "direct",
+            |r| {
+                let code = r.code(tasks);
+                Ok(plane_cases()
+                    .into_iter()
+                    .flat_map(|(n, p)| flat16(code.reflection_direct(n, p)))
+                    .collect())
+            },
+            |c| grade::direct(c.student),
         ),
         Probe::values(
             "reflected_view",
             false,
+            &["reflected_view"],
             test("matrix.reflected_view", 1.0),
             "views",
             |r| {
-                let side = tasks.of(r.side);
+                let code = r.code(tasks);
                 Ok(view_cases()
                     .into_iter()
-                    .flat_map(|(v, m)| flat16(side.reflected_view(v, m)))
+                    .flat_map(|(v, m)| flat16(code.reflected_view(v, m)))
                     .collect())
             },
             |c| grade::reflected_view(c.student),
@@ -107,13 +131,14 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
         Probe::values(
             "clip_plane",
             false,
+            &["clip_plane"],
             test("clip.plane", 1.0),
             "planes",
             |r| {
-                let side = tasks.of(r.side);
+                let code = r.code(tasks);
                 Ok(plane_cases()
                     .into_iter()
-                    .flat_map(|(n, p)| side.clip_plane(n, p).to_array())
+                    .flat_map(|(n, p)| code.clip_plane(n, p).to_array())
                     .collect())
             },
             |c| grade::clip_plane(c.student),
@@ -121,6 +146,7 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
         Probe::values(
             "clip_distance",
             true,
+            &["mirror_clip_distance"],
             test("clip.distance", 1.0),
             "distances",
             |r| {
@@ -140,8 +166,9 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
         Probe::single(
             "playground.counter",
             true,
+            &["coverage_counter"],
             test("stencil.playground.counter", 2.0),
-            |r| counter(r, tasks.of(r.side)),
+            |r| counter(r, &r.code(tasks)),
             |c| grade::counter(c.student),
         ),
     ];
@@ -149,15 +176,9 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
         v.push(Probe::new(
             format!("stencil.{s}"),
             true,
+            &["draw_with_mirror"],
             grade::stencil_tests(s),
-            move |r| {
-                // The solution's matrices with the side's sequence: the sequence alone.
-                let hybrid = super::WithSequence {
-                    matrices: tasks.solution,
-                    sequence: tasks.of(r.side),
-                };
-                stencil(r, &hybrid, s)
-            },
+            move |r| stencil(r, &r.code(tasks), s),
             move |c| grade::stencil(s, c.reference, c.student),
         ));
     }
@@ -165,10 +186,26 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
         v.push(Probe::new(
             format!("image.{s}"),
             true,
+            // Where the mirror is not seen, the scaffold skips the sequence.
+            if MIRROR_SCENES.contains(&s) {
+                &FRAME_TASKS
+            } else {
+                &FRAME_TASKS[..4]
+            },
             grade::image_tests(s),
-            move |r| image(r, tasks.of(r.side), s),
+            move |r| image(r, &r.code(tasks), s),
             move |c| grade::images(s, c.reference, c.student, c.out),
         ));
+        if s == "front" {
+            v.push(Probe::new(
+                "state",
+                true,
+                &["draw_with_mirror"],
+                grade::state_tests(),
+                move |r| state(r, &r.code(tasks), s),
+                |c| grade::state(c.student),
+            ));
+        }
     }
     v
 }
@@ -180,12 +217,6 @@ pub fn name(n: &str) -> String {
 
 pub fn test(n: &str, points: f64) -> (String, f64) {
     (name(n), points)
-}
-
-fn record(r: &Run, key: &str, values: Vec<f32>) -> Result<Record, Failure> {
-    let mut rec = r.record();
-    rec.put(key, values);
-    Ok(rec)
 }
 
 /// Task 4: the side's stencil state on overlapping quads, and on many copies.
@@ -213,19 +244,17 @@ fn counter(r: &Run, side: &dyn Tasks) -> Result<Record, Failure> {
     Ok(rec)
 }
 
-/// The scene's GPU state with the side's GLSL, or the solution's while the side's
-/// `mirror_clip_distance` is still marked (task 3c is graded on its own), noted.
-fn gpu_scene(r: &Run, s: &scene::Scene, rec: &mut Record) -> Result<GpuScene, Failure> {
-    let gl = r.gl()?;
-    let gpu = GpuScene::new(gl, r.glsl, s)?;
+/// The scene's GPU state with the probe's GLSL (where the probe does not grade
+/// task 3c, its function is the solution's).
+fn gpu_scene(r: &Run, s: &scene::Scene) -> Result<GpuScene, Failure> {
+    let gpu = GpuScene::new(r.gl()?, r.glsl, s)?;
     if gpu.todos.is_empty() {
         return Ok(gpu);
     }
-    rec.notes.insert(
-        "glsl".into(),
-        format!("drawn with the solution's mirror_clip_distance: yours is still marked `#pragma labs_todo` ({})", crate::core::preprocess::list_todos(&gpu.todos)),
-    );
-    GpuScene::new(gl, r.solution_glsl, s)
+    Err(Failure::NotImplemented(format!(
+        "still marked `#pragma labs_todo`: {}",
+        crate::core::preprocess::list_todos(&gpu.todos)
+    )))
 }
 
 /// Scene `name` drawn once by `tasks` in `mode` (`stencil`: read back when the
@@ -239,7 +268,7 @@ fn scene_frame(
 ) -> Result<(scene::Scene, passes::Frame, Record), Failure> {
     let s = scene::scene(name).ok_or_else(|| Failure::Error(format!("no scene `{name}`")))?;
     let mut rec = r.record();
-    let gpu = gpu_scene(r, &s, &mut rec)?;
+    let gpu = gpu_scene(r, &s)?;
     let f = passes::frame(r.gl()?, tasks, &gpu, &s, IMAGE_SIZE, mode, stencil)?;
     rec.notes
         .insert("state_left".into(), f.state_left.join("; "));
@@ -267,14 +296,20 @@ fn stencil(r: &Run, tasks: &dyn Tasks, name: &str) -> Result<Record, Failure> {
     Ok(rec)
 }
 
-/// The frame, the CPU reference's, the GL state during the reflected pass and
-/// after the sequence, and the draws made.
+/// The frame, the CPU reference's, and the draws made.
 fn image(r: &Run, tasks: &dyn Tasks, name: &str) -> Result<Record, Failure> {
     let gl = r.gl()?;
     let (s, f, mut rec) = scene_frame(r, tasks, name, Mode::Normal, false)?;
     rec.put_image(r.dir, "image", f.image)?;
     let (cpu, _) = reference::frame(gl, r.solution_glsl, &s, IMAGE_SIZE)?;
     rec.put_image(r.dir, "cpu", cpu)?;
+    Ok(rec)
+}
+
+/// The GL state during the reflected pass and after the sequence, and the
+/// draws made, on the solution's matrices.
+fn state(r: &Run, tasks: &dyn Tasks, name: &str) -> Result<Record, Failure> {
+    let (_, f, mut rec) = scene_frame(r, tasks, name, Mode::Normal, false)?;
     rec.notes
         .insert("reflected_state".into(), f.reflected_state.join("; "));
     let c = f.counts;

@@ -16,9 +16,11 @@ pub mod truth;
 use crate::lab::{Info, Lab, Probe, Side, Sides};
 use std::path::Path;
 
-/// The student's tasks: all GLSL, the functions of each side's
-/// `shaders/tasks.glsl`; the crates have no Rust task.
-pub trait Tasks: Sync {}
+crate::tasks! {
+    /// The student's tasks: all GLSL, the functions of each side's
+    /// `shaders/tasks.glsl`; the crates have no Rust task.
+    pub trait Tasks: Sync {}
+}
 
 pub const INFO: Info = Info {
     name: "relief_mapping",
@@ -55,6 +57,22 @@ impl Lab for ReliefMapping<'_> {
 
     fn window(&self, side: Side) -> crate::Result<()> {
         app::run([self.glsl(side), self.glsl(Side::Solution)])
+    }
+
+    fn rust_tasks(&self) -> &'static [(&'static str, bool)] {
+        RUST_TASKS
+    }
+
+    fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn Lab)) {
+        let m = crate::lab::Mixed {
+            side: self.0.exercise,
+            solution: self.0.solution,
+            own: exercise,
+        };
+        then(&ReliefMapping(Sides {
+            exercise: &m,
+            solution: self.0.solution,
+        }))
     }
 }
 

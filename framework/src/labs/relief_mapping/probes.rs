@@ -54,10 +54,12 @@ pub fn probe_scenes() -> Vec<&'static str> {
 pub fn all() -> Vec<Probe<'static>> {
     let mut v: Vec<Probe> = TASKS
         .iter()
-        .map(|&t| {
+        .enumerate()
+        .map(|(i, &t)| {
             Probe::single(
                 format!("task.{t}"),
                 true,
+                std::slice::from_ref(&TASKS[i]),
                 (format!("relief_mapping.task.{t}"), 2.0),
                 move |r| {
                     let mut rec = r.record();
@@ -72,6 +74,7 @@ pub fn all() -> Vec<Probe<'static>> {
         v.push(Probe::new(
             format!("variant.{}", g.name()),
             true,
+            super::gpu::needs(g),
             grade::variant_tests(g),
             move |r| {
                 let mut rec = r.record();
@@ -144,17 +147,14 @@ fn table(gl: &Context, glsl: &Path, task: &str) -> Result<Vec<f32>, Failure> {
     };
     let heights = super::gpu::height_texture(gl, &Maps::new(kind))?;
     let (a, b) = table_inputs(task);
-    // What the task calls: the searching variants' compositions call the search.
-    let needs: Vec<&str> = match task {
-        "occlusion_interpolate" | "binary_refine" => vec!["linear_search", task],
-        _ => vec![task],
-    };
+    // The other tasks' functions in `glsl` are the solution's (the search that
+    // occlusion_interpolate and binary_refine are composed with, here).
     crate::grading::table::table_probe_needing(
         gl,
         glsl,
         "relief_mapping/table_probe.frag",
         task,
-        Some(&needs),
+        Some(&[task]),
         &[("u_a", a), ("u_b", b)],
         |p| {
             p.set_i32("u_task", id as i32);

@@ -3,6 +3,11 @@
 //! `labs` binary's table. The CLI, the worker, the grader, the submission builder,
 //! the launcher and the tests take everything from that row.
 
+pub mod mixed;
+pub mod splice;
+
+pub use mixed::{names, Mixed};
+
 use crate::grading::{Failure, Finding, Outcome, Pictures, Record, TestResult};
 use crate::Context;
 use std::path::{Path, PathBuf};
@@ -85,11 +90,16 @@ impl Verdict {
     }
 }
 
-/// What a probe's run is handed: the side whose code runs, where each side's
-/// GLSL is, a GL context where the probe asked for one, and its output folder.
+/// What a probe's run is handed: the side whose code runs, the tasks whose code
+/// it grades, where each side's GLSL is, a GL context where the probe asked for
+/// one, and its output folder.
 pub struct Run<'a> {
     pub side: Side,
-    /// The running side's GLSL folder.
+    /// The probe's tasks: the running side's code runs for these, the
+    /// solution's for every other (see [`Run::code`]).
+    pub own: &'a [&'static str],
+    /// The running side's GLSL folder, its functions of tasks not in `own`
+    /// already the solution's.
     pub glsl: &'a Path,
     /// The solution's, for the tasks a probe does not grade.
     pub solution_glsl: &'a Path,
@@ -107,6 +117,16 @@ impl Run<'_> {
     pub fn record(&self) -> Record {
         Record::on(self.gl)
     }
+
+    /// The code this probe runs: the running side's for its own tasks, the
+    /// solution's for the others.
+    pub fn code<'s, T: ?Sized>(&'s self, sides: &Sides<'s, T>) -> Mixed<'s, T> {
+        Mixed {
+            side: sides.of(self.side),
+            solution: sides.solution,
+            own: self.own,
+        }
+    }
 }
 
 /// What a probe's check is handed: both records, and where pictures go.
@@ -119,12 +139,15 @@ pub struct Check<'a> {
 type RunFn<'a> = Box<dyn Fn(&Run) -> Result<Record, Failure> + Sync + 'a>;
 type CheckFn<'a> = Box<dyn Fn(&Check) -> Vec<Verdict> + Sync + 'a>;
 
-/// One probe, declared once: its name, whether it needs GL, the tests it grades
-/// with their points, how it runs (in a worker, on one side's code) and how its
-/// two records are checked (in the grader, running no student code).
+/// One probe, declared once: its name, whether it needs GL, the tasks whose code
+/// it runs (one for a task's own tests, several for an end-to-end test), the
+/// tests it grades with their points, how it runs (in a worker, on one side's
+/// code) and how its two records are checked (in the grader, running no
+/// student code).
 pub struct Probe<'a> {
     pub name: String,
     pub gl: bool,
+    pub tasks: Vec<&'static str>,
     pub tests: Vec<Test>,
     run: RunFn<'a>,
     check: CheckFn<'a>,
@@ -134,6 +157,7 @@ impl<'a> Probe<'a> {
     pub fn new(
         name: impl Into<String>,
         gl: bool,
+        tasks: &[&'static str],
         tests: Vec<(String, f64)>,
         run: impl Fn(&Run) -> Result<Record, Failure> + Sync + 'a,
         check: impl Fn(&Check) -> Vec<Verdict> + Sync + 'a,
@@ -141,6 +165,7 @@ impl<'a> Probe<'a> {
         Self {
             name: name.into(),
             gl,
+            tasks: tasks.to_vec(),
             tests: tests
                 .into_iter()
                 .map(|(name, points)| Test { name, points })
@@ -154,12 +179,13 @@ impl<'a> Probe<'a> {
     pub fn single(
         name: impl Into<String>,
         gl: bool,
+        tasks: &[&'static str],
         test: (String, f64),
         run: impl Fn(&Run) -> Result<Record, Failure> + Sync + 'a,
         check: impl Fn(&Check) -> Finding + Sync + 'a,
     ) -> Self {
         let bound = test.0.clone();
-        Self::new(name, gl, vec![test], run, move |c| {
+        Self::new(name, gl, tasks, vec![test], run, move |c| {
             vec![Verdict::of(bound.clone(), check(c))]
         })
     }
@@ -170,6 +196,7 @@ impl<'a> Probe<'a> {
     pub fn values(
         name: impl Into<String>,
         gl: bool,
+        tasks: &[&'static str],
         test: (String, f64),
         key: &'static str,
         values: impl Fn(&Run) -> Result<Vec<f32>, Failure> + Sync + 'a,
@@ -181,7 +208,7 @@ impl<'a> Probe<'a> {
             rec.put(key, v);
             Ok(rec)
         };
-        Self::single(name, gl, test, run, check)
+        Self::single(name, gl, tasks, test, run, check)
     }
 
     pub fn run(&self, r: &Run) -> Result<Record, Failure> {
@@ -208,7 +235,16 @@ impl<'a> Probe<'a> {
         };
         let student = match student {
             Ok(s) => s,
-            Err(f) => return each(&|t| TestResult::failed(&t.name, t.points, f)),
+            Err(f) => {
+                let message = match f {
+                    // An end-to-end test says what it needs, then what is missing.
+                    Failure::NotImplemented(_) if self.tasks.len() > 1 => {
+                        format!("this test needs {}; {}", quoted(&self.tasks), f.message())
+                    }
+                    _ => f.message(),
+                };
+                return each(&|t| TestResult::new(&t.name, t.points, false, message.clone()));
+            }
         };
         let verdicts = (self.check)(&Check {
             reference,
@@ -237,6 +273,15 @@ impl<'a> Probe<'a> {
     }
 }
 
+/// "`a`, `b` and `c`".
+pub fn quoted(names: &[&str]) -> String {
+    let q: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
+    match q.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} and {last}", rest.join(", ")),
+        _ => q.concat(),
+    }
+}
+
 /// Everything the CLI, the worker, the grader, the submission builder, the
 /// launcher and the tests need of a lab. A lab implements what is its own; the
 /// runners in this module and in the `labs` binary do the rest.
@@ -262,14 +307,37 @@ pub trait Lab: Sync {
     /// `labs run`: the lab in a window, `side` against the solution.
     fn window(&self, side: Side) -> crate::Result<()>;
 
+    /// Its Rust trait's methods and whether each is given (the trait's
+    /// `RUST_TASKS`, see [`crate::tasks!`]).
+    fn rust_tasks(&self) -> &'static [(&'static str, bool)];
+
+    /// Calls `then` with this lab whose exercise side runs the exercise crate's
+    /// code for the Rust tasks in `exercise` and the solution crate's for the
+    /// others (a [`Mixed`] exercise side): for the test of partial credit.
+    fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn Lab));
+
+    /// Every task, Rust then GLSL: the trait's tasks and the functions the
+    /// skeleton's `tasks.glsl` marks `#pragma labs_todo`.
+    fn tasks(&self) -> Vec<String> {
+        let skeleton = glsl_dir(self.info().name, Side::Exercise).join("tasks.glsl");
+        let glsl = std::fs::read_to_string(skeleton).unwrap_or_default();
+        names(self.rust_tasks())
+            .into_iter()
+            .map(String::from)
+            .chain(splice::todo_names(&glsl))
+            .collect()
+    }
+
     /// The folder of `side`'s GLSL tasks.
     fn glsl(&self, side: Side) -> PathBuf {
         glsl_dir(self.info().name, side)
     }
 }
 
-/// Runs `probe` of `lab` on `side`'s code with its GLSL from `glsl`, the
-/// solution's GLSL where the lab has it, `gl` only where the probe asked for GL:
+/// Runs `probe` of `lab` on `side`'s code with its GLSL from `glsl` (the
+/// exercise's with the functions of the tasks the probe does not grade taken
+/// from the solution's), the solution's GLSL where the lab has it, `gl` only
+/// where the probe asked for GL:
 /// the worker's one dispatch (student code runs only there) and the in-process
 /// grader's.
 pub fn run_probe(
@@ -280,10 +348,17 @@ pub fn run_probe(
     gl: Option<&Context>,
     dir: &Path,
 ) -> Result<Record, Failure> {
+    let solution_glsl = lab.glsl(Side::Solution);
+    let glsl = match side {
+        Side::Solution => glsl.to_path_buf(),
+        Side::Exercise => splice::splice_dir(glsl, &solution_glsl, &probe.tasks, &dir.join("glsl"))
+            .map_err(Failure::from)?,
+    };
     probe.run(&Run {
         side,
-        glsl,
-        solution_glsl: &lab.glsl(Side::Solution),
+        own: &probe.tasks,
+        glsl: &glsl,
+        solution_glsl: &solution_glsl,
         gl: gl.filter(|_| probe.gl),
         dir,
     })

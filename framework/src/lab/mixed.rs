@@ -1,0 +1,162 @@
+//! Partial credit: a probe runs the running side's code for its own tasks only,
+//! and the solution's for every other task it calls, so that a task's points
+//! depend on that task's code alone. [`Mixed`] does it for a lab's Rust trait
+//! (declared with [`crate::tasks!`], which writes the forwarding once);
+//! [`super::splice`] does it for its GLSL.
+
+/// A lab's trait implemented by two sides: each task by `side` where `own`
+/// names it, by `solution` otherwise. A given method (a trait default) that
+/// `own` does not name runs its default body on the mixture itself, so the
+/// tasks it calls are mixed too.
+pub struct Mixed<'a, T: ?Sized> {
+    pub side: &'a T,
+    pub solution: &'a T,
+    pub own: &'a [&'a str],
+}
+
+impl<T: ?Sized> Mixed<'_, T> {
+    pub fn owns(&self, task: &str) -> bool {
+        self.own.contains(&task)
+    }
+}
+
+/// Declares a lab's student trait, `pub trait Tasks: Sync { … }`, and implements
+/// it for [`Mixed`]. Each method is a task, except those written
+/// `fn name(&self, …) -> R = path;`: given, with `path(self, …)` as their
+/// default body (a student may override them). Also declares
+/// `pub const RUST_TASKS: &[(&str, bool)]`, every method by name with whether
+/// it is given; [`names`] lists the tasks.
+#[macro_export]
+macro_rules! tasks {
+    (
+        $(#[$trait_meta:meta])*
+        pub trait $name:ident: Sync {
+            $(
+                $(#[$meta:meta])*
+                fn $f:ident(&self $(, $a:ident: $t:ty)* $(,)?) $(-> $r:ty)? $(= $given:path)?;
+            )*
+        }
+    ) => {
+        $(#[$trait_meta])*
+        pub trait $name: Sync {
+            $(
+                $crate::__task_decl! { $(#[$meta])* $f ($($a: $t),*) ($($r)?) ($($given)?) }
+            )*
+        }
+
+        impl $name for $crate::lab::Mixed<'_, dyn $name + '_> {
+            $(
+                fn $f(&self $(, $a: $t)*) $(-> $r)? {
+                    if self.owns(stringify!($f)) {
+                        self.side.$f($($a),*)
+                    } else {
+                        $crate::__task_else!(self, $f, ($($a),*) $(, $given)?)
+                    }
+                }
+            )*
+        }
+
+        /// The trait's methods by name, in declaration order, and whether each is
+        /// given (not a task).
+        pub const RUST_TASKS: &[(&str, bool)] = &[$($crate::__task_name!($f $(, $given)?)),*];
+    };
+}
+
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __task_decl {
+    ($(#[$meta:meta])* $f:ident ($($a:ident: $t:ty),*) ($($r:ty)?) ()) => {
+        $(#[$meta])* fn $f(&self $(, $a: $t)*) $(-> $r)?;
+    };
+    ($(#[$meta:meta])* $f:ident ($($a:ident: $t:ty),*) ($($r:ty)?) ($given:path)) => {
+        $(#[$meta])* fn $f(&self $(, $a: $t)*) $(-> $r)? { $given(self $(, $a)*) }
+    };
+}
+
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __task_else {
+    ($s:ident, $f:ident, ($($a:ident),*)) => {
+        $s.solution.$f($($a),*)
+    };
+    ($s:ident, $f:ident, ($($a:ident),*), $given:path) => {
+        $given($s $(, $a)*)
+    };
+}
+
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __task_name {
+    ($f:ident) => {
+        (stringify!($f), false)
+    };
+    ($f:ident, $given:path) => {
+        (stringify!($f), true)
+    };
+}
+
+/// The task names of a `RUST_TASKS` list (its methods but the given ones).
+pub fn names(rust_tasks: &[(&'static str, bool)]) -> Vec<&'static str> {
+    rust_tasks
+        .iter()
+        .filter(|(_, given)| !given)
+        .map(|(name, _)| *name)
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Mixed;
+
+    crate::tasks! {
+        /// Two tasks and a given method that calls both.
+        pub trait Toy: Sync {
+            fn a(&self, x: i32) -> i32;
+            fn b(&self) -> i32;
+            fn both(&self, x: i32) -> i32 = both;
+        }
+    }
+
+    fn both<T: Toy + ?Sized>(t: &T, x: i32) -> i32 {
+        t.a(x) * 10 + t.b()
+    }
+
+    struct Student;
+    impl Toy for Student {
+        fn a(&self, x: i32) -> i32 {
+            x + 1
+        }
+        fn b(&self) -> i32 {
+            2
+        }
+        fn both(&self, _: i32) -> i32 {
+            -1
+        }
+    }
+    struct Solution;
+    impl Toy for Solution {
+        fn a(&self, x: i32) -> i32 {
+            x + 5
+        }
+        fn b(&self) -> i32 {
+            7
+        }
+    }
+
+    #[test]
+    fn each_task_comes_from_the_side_that_owns_it() {
+        let m = |own: &'static [&'static str]| Mixed::<dyn Toy> {
+            side: &Student,
+            solution: &Solution,
+            own,
+        };
+        assert_eq!((m(&["a"]).a(1), m(&["a"]).b()), (2, 7));
+        assert_eq!((m(&["b"]).a(1), m(&["b"]).b()), (6, 2));
+        // Not owned, the given method runs its default on the mixture.
+        assert_eq!(m(&["a"]).both(1), 27);
+        assert_eq!(m(&[]).both(1), 67);
+        // Owned, it is the side's own (here an override).
+        assert_eq!(m(&["both"]).both(1), -1);
+        assert_eq!(super::names(RUST_TASKS), ["a", "b"]);
+    }
+}

@@ -1,0 +1,239 @@
+//! The partial-credit rule, for every lab of the table: a task done alone earns
+//! its own tests' points, and a task left undone costs its own tests and the
+//! end-to-end tests that need it, nothing else. The submissions are made from
+//! the exercise and solution of each lab, task by task: each Rust method from
+//! one crate or the other (through the lab's mixed exercise side), each GLSL
+//! function from one file or the other (spliced as a student would paste it).
+//! A new lab is covered by its row in the table.
+
+mod common;
+
+use framework::grading::{Outcome, TestResult};
+use framework::lab::{glsl_dir, run_probe, splice, Lab, Probe, Side};
+use std::collections::BTreeSet;
+use std::path::Path;
+
+/// Grades `lab`'s probes that `keep` selects, its exercise side's GLSL in
+/// `glsl`, against the `reference` outcomes.
+fn grade(
+    lab: &dyn Lab,
+    gl: &framework::Context,
+    glsl: &Path,
+    reference: &[Result<Outcome, String>],
+    keep: &dyn Fn(&Probe) -> bool,
+    work: &Path,
+) -> Vec<(Vec<&'static str>, TestResult)> {
+    let mut out = vec![];
+    for (probe, reference) in lab.probes().iter().zip(reference).filter(|(p, _)| keep(p)) {
+        let dir = work.join(&probe.name);
+        let _ = std::fs::create_dir_all(&dir);
+        let student = run_probe(lab, probe, Side::Exercise, glsl, Some(gl), &dir)
+            .and_then(|r| Outcome::from_record(r, &dir));
+        let reference = reference
+            .as_ref()
+            .map_err(|m| framework::grading::Failure::Error(m.clone()));
+        for t in probe.grade(
+            reference.as_ref().copied(),
+            student.as_ref(),
+            &work.join("pictures"),
+        ) {
+            out.push((probe.tasks.clone(), t));
+        }
+    }
+    out
+}
+
+/// The reference outcome of every probe, run once.
+fn reference(lab: &dyn Lab, gl: &framework::Context, work: &Path) -> Vec<Result<Outcome, String>> {
+    let glsl = glsl_dir(lab.info().name, Side::Solution);
+    lab.probes()
+        .iter()
+        .map(|p| {
+            let dir = work.join("reference").join(&p.name);
+            let _ = std::fs::create_dir_all(&dir);
+            run_probe(lab, p, Side::Solution, &glsl, Some(gl), &dir)
+                .and_then(|r| Outcome::from_record(r, &dir))
+                .map_err(|f| f.message())
+        })
+        .collect()
+}
+
+/// The exercise's `tasks.glsl` with the functions of the tasks not in
+/// `exercise` pasted from the solution, in `into`; the exercise's folder where
+/// the lab has no GLSL.
+fn glsl_of(lab: &str, exercise: &[&str], into: &Path) -> std::path::PathBuf {
+    splice::splice_dir(
+        &glsl_dir(lab, Side::Exercise),
+        &glsl_dir(lab, Side::Solution),
+        exercise,
+        into,
+    )
+    .expect("splicing the skeleton")
+}
+
+/// The probe's tasks that are tasks (not given methods).
+fn needs<'a>(probe_tasks: &[&'a str], tasks: &[String]) -> Vec<&'a str> {
+    probe_tasks
+        .iter()
+        .filter(|t| tasks.iter().any(|u| u == *t))
+        .copied()
+        .collect()
+}
+
+#[test]
+fn every_probe_declares_tasks_and_every_task_has_tests_of_its_own() {
+    for lab in labs::LABS {
+        let (name, tasks) = (lab.info().name, lab.tasks());
+        let given: Vec<&str> = lab
+            .rust_tasks()
+            .iter()
+            .filter(|(_, g)| *g)
+            .map(|(n, _)| *n)
+            .collect();
+        let probes = lab.probes();
+        let mut problems = vec![];
+        for p in &probes {
+            if needs(&p.tasks, &tasks).is_empty() {
+                problems.push(format!("probe {} runs no task", p.name));
+            }
+            for t in &p.tasks {
+                if !tasks.iter().any(|u| u == t) && !given.contains(t) {
+                    problems.push(format!("probe {} names `{t}`, which is no task", p.name));
+                }
+            }
+        }
+        for t in &tasks {
+            if !probes.iter().any(|p| p.tasks == [t.as_str()]) {
+                problems.push(format!("task `{t}` has no test of its own"));
+            }
+        }
+        assert!(
+            problems.is_empty(),
+            "{name}: {} problems:\n{}",
+            problems.len(),
+            problems.join("\n")
+        );
+    }
+}
+
+#[test]
+fn a_task_earns_its_own_points_whatever_the_others() {
+    let (_lock, gl) = common::gl();
+    let mut broken = vec![];
+    let mut checked = 0;
+    for lab in labs::LABS {
+        let name = lab.info().name;
+        let tasks = lab.tasks();
+        let work = common::scratch(&format!("partial_credit_{name}"));
+        let reference = reference(lab, &gl, &work);
+        let rust: BTreeSet<&str> = framework::lab::names(lab.rust_tasks())
+            .into_iter()
+            .collect();
+        for (i, t) in tasks.iter().enumerate() {
+            // The skeleton with `t` alone done, then the solution with `t` alone undone.
+            for alone in [true, false] {
+                let exercise: Vec<&str> = tasks
+                    .iter()
+                    .map(String::as_str)
+                    .filter(|u| (u == t) != alone)
+                    .collect();
+                let dir = work.join(format!("{i}_{alone}"));
+                let glsl = glsl_of(name, &exercise, &dir.join("glsl"));
+                let rust_exercise: Vec<&str> = exercise
+                    .iter()
+                    .copied()
+                    .filter(|u| rust.contains(u))
+                    .collect();
+                let keep = |p: &Probe| !alone || p.tasks.contains(&t.as_str());
+                let mut results = vec![];
+                lab.mixing(&rust_exercise, &mut |mixed| {
+                    results = grade(mixed, &gl, &glsl, &reference, &keep, &dir);
+                });
+                for (probe_tasks, r) in results {
+                    checked += 1;
+                    let done = |u: &&str| !exercise.contains(u);
+                    let expected = needs(&probe_tasks, &tasks).iter().all(done);
+                    if r.passed() != expected {
+                        broken.push(format!(
+                            "{name}: with `{t}` {}: {} {} ({}/{} points; it needs {}): {}",
+                            if alone { "alone done" } else { "alone undone" },
+                            r.name,
+                            if expected { "fails" } else { "passes" },
+                            r.score,
+                            r.max_score,
+                            needs(&probe_tasks, &tasks).join(", "),
+                            r.output.lines().next().unwrap_or_default()
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    assert!(
+        broken.is_empty(),
+        "{} of {checked} graded tests break the rule:\n{}",
+        broken.len(),
+        broken.join("\n")
+    );
+}
+
+/// A Rust task that calls another through `self` runs the student's other task
+/// even where the probe took it from the solution: its points would depend on
+/// that other task. The scaffold hands in what a task needs instead.
+#[test]
+fn no_rust_task_calls_another_through_self() {
+    let mut calls = vec![];
+    for lab in labs::LABS {
+        let name = lab.info().name;
+        let tasks = framework::lab::names(lab.rust_tasks());
+        for side in Side::ALL {
+            let path = framework::assets::root()
+                .join(side.folder())
+                .join(name)
+                .join("src/lib.rs");
+            let text = std::fs::read_to_string(&path).unwrap();
+            for t in &tasks {
+                let Some(body) = method_body(&text, t) else {
+                    calls.push(format!("{}: no method `{t}`", path.display()));
+                    continue;
+                };
+                let uses_self = body
+                    .match_indices("self")
+                    .filter(|(i, _)| {
+                        let before = body[..*i].chars().last();
+                        let after = body[i + 4..].chars().next();
+                        !before.is_some_and(|c| c.is_alphanumeric() || c == '_')
+                            && !after.is_some_and(|c| c.is_alphanumeric() || c == '_')
+                    })
+                    .count();
+                if uses_self > 0 {
+                    calls.push(format!(
+                        "{}: `{t}` uses `self` {uses_self} times",
+                        framework::assets::display(&path)
+                    ));
+                }
+            }
+        }
+    }
+    assert!(calls.is_empty(), "{}", calls.join("\n"));
+}
+
+/// The body of `fn name(` in `text`, between its braces.
+fn method_body<'a>(text: &'a str, name: &str) -> Option<&'a str> {
+    let start = text.find(&format!("fn {name}("))?;
+    let open = start + text[start..].find('{')?;
+    let mut depth = 0;
+    for (i, c) in text[open..].char_indices() {
+        match c {
+            '{' => depth += 1,
+            '}' => {
+                depth -= 1;
+                if depth == 0 {
+                    return Some(&text[open + 1..open + i]);
+                }
+            }
+            _ => {}
+        }
+    }
+    None
+}
