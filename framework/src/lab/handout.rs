@@ -1,0 +1,141 @@
+//! The handout's table of tests, made from the probes' declarations so that it
+//! cannot drift from the grader: each task with the tests of its own, then the
+//! end-to-end tests with the tasks each needs. `tests/handouts.rs` checks that
+//! every handout carries it between [`BEGIN`] and [`END`].
+
+use super::{glsl_dir, Lab, Side};
+
+pub const BEGIN: &str = "<!-- tests table: made by the grader's declarations; LABS_GOLDEN_WRITE=1 cargo test --test handouts rewrites it -->";
+pub const END: &str = "<!-- end of the tests table -->";
+
+/// The task's number in the handout ("1a"), read from the comment above its
+/// definition in the skeleton (or in the lab's trait for a given method).
+pub fn number(lab: &str, task: &str) -> Option<String> {
+    let root = crate::assets::root();
+    let sources = [
+        root.join("exercises").join(lab).join("src/lib.rs"),
+        glsl_dir(lab, Side::Exercise).join("tasks.glsl"),
+        root.join("framework/src/labs").join(lab).join("mod.rs"),
+    ];
+    sources.iter().find_map(|path| {
+        let text = std::fs::read_to_string(path).ok()?;
+        let lines: Vec<&str> = text.lines().collect();
+        let def = lines.iter().position(|l| {
+            let l = l.trim_start();
+            l.starts_with(&format!("fn {task}("))
+                || (l.contains(&format!(" {task}(")) && l.ends_with('{') && !l.starts_with("//"))
+        })?;
+        lines[..def]
+            .iter()
+            .rev()
+            .take_while(|l| l.trim_start().starts_with("//"))
+            .find_map(|l| {
+                let rest = &l[l.find("Task ")? + 5..];
+                let n: String = rest
+                    .chars()
+                    .take_while(|c| c.is_ascii_alphanumeric())
+                    .collect();
+                (!n.is_empty()).then_some(n)
+            })
+    })
+}
+
+/// The handout's table of `lab`'s tests, in Markdown.
+pub fn tests_table(lab: &dyn Lab) -> String {
+    let name = lab.info().name;
+    let tasks = lab.tasks();
+    let glsl = super::splice::todo_names(
+        &std::fs::read_to_string(glsl_dir(name, Side::Exercise).join("tasks.glsl"))
+            .unwrap_or_default(),
+    );
+    let probes = lab.probes();
+    let short = |t: &str| t.strip_prefix(&format!("{name}.")).unwrap_or(t).to_string();
+    let all: Vec<String> = probes
+        .iter()
+        .flat_map(|p| p.tests.iter().map(|t| short(&t.name)))
+        .collect();
+    let label = |task: &str| {
+        let n = number(name, task).unwrap_or_else(|| "?".into());
+        match tasks.iter().any(|t| t == task) {
+            true => n,
+            false => format!("{n} (given)"),
+        }
+    };
+    // Tests grouped by the tasks they run, in grading order.
+    let mut groups: Vec<(Vec<&str>, Vec<String>, f64)> = vec![];
+    for p in &probes {
+        let (names, points) = (
+            p.tests.iter().map(|t| short(&t.name)),
+            p.tests.iter().map(|t| t.points).sum::<f64>(),
+        );
+        match groups.iter_mut().find(|g| g.0 == p.tasks) {
+            Some(g) => {
+                g.1.extend(names);
+                g.2 += points;
+            }
+            None => groups.push((p.tasks.clone(), names.collect(), points)),
+        }
+    }
+    let mut out = format!("{BEGIN}\n\n| # | task | its own tests | points |\n|---|---|---|---|\n");
+    let mut tasks = tasks.clone();
+    tasks.sort_by_key(|t| label(t));
+    for t in &tasks {
+        let kind = if glsl.contains(t) { " (GLSL)" } else { "" };
+        let own = groups.iter().find(|g| g.0 == [t.as_str()]);
+        let (tests, points) = own.map_or((String::new(), 0.0), |g| (compress(&g.1, &all), g.2));
+        out += &format!("| {} | `{t}`{kind} | {tests} | {points} |\n", label(t));
+    }
+    let e2e: Vec<_> = groups.iter().filter(|g| g.0.len() > 1).collect();
+    if !e2e.is_empty() {
+        out += "\nEnd-to-end tests need several tasks; they fail, saying which, until all are done.\n\n| end-to-end tests | they need tasks | points |\n|---|---|---|\n";
+        for g in e2e {
+            let mut needs: Vec<String> = g.0.iter().map(|t| label(t)).collect();
+            needs.sort();
+            out += &format!(
+                "| {} | {} | {} |\n",
+                compress(&g.1, &all),
+                needs.join(", "),
+                g.2
+            );
+        }
+    }
+    out + "\n" + END
+}
+
+/// `names` as Markdown code, the tests under a prefix of components written
+/// once as `prefix.*` where every test of the lab under it is in `names`.
+fn compress(names: &[String], all: &[String]) -> String {
+    let under = |p: &str, n: &str| n.starts_with(p) && n[p.len()..].starts_with('.');
+    let whole = |p: &str| {
+        let of: Vec<&String> = all.iter().filter(|a| under(p, a)).collect();
+        of.len() > 1 && of.iter().all(|a| names.contains(a))
+    };
+    let mut out: Vec<String> = vec![];
+    for n in names {
+        let parts: Vec<&str> = n.split('.').collect();
+        let item = (1..parts.len())
+            .map(|k| parts[..k].join("."))
+            .find(|p| whole(p))
+            .map_or(format!("`{n}`"), |p| format!("`{p}.*`"));
+        if !out.contains(&item) {
+            out.push(item);
+        }
+    }
+    out.join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn components_whose_tests_are_all_there_are_written_once() {
+        let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+        let all = s(&["image.a", "image.b", "state.x", "state.y", "clip.z"]);
+        assert_eq!(
+            super::compress(&s(&["state.x", "state.y", "image.a"]), &all),
+            "`state.*`, `image.a`"
+        );
+        assert_eq!(super::compress(&s(&["clip.z"]), &all), "`clip.z`");
+        let deep = s(&["a.b.x", "a.b.y", "a.c"]);
+        assert_eq!(super::compress(&s(&["a.b.y", "a.b.x"]), &deep), "`a.b.*`");
+    }
+}
