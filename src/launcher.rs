@@ -21,7 +21,7 @@ pub fn launcher(labs: Vec<(Info, bool)>) -> Result<()> {
         }
         fn panel(&mut self, ui: &mut egui::Ui, gl: &Context) {
             ui.heading("Rendering labs");
-            ui.label(format!("GL: {}", gl.renderer));
+            ui.label(format!("GL: {}", gl.describe()));
             ui.separator();
             for (lab, implemented) in self.labs.clone() {
                 ui.horizontal(|ui| {

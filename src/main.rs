@@ -202,7 +202,7 @@ fn render(
     }
     let meta = serde_json::json!({
         "lab": name, "side": side.name(), "size": [size.0, size.1],
-        "gl_renderer": ctx.renderer, "gl_version": ctx.version, "scenes": entries,
+        "gl_renderer": ctx.renderer, "gl_version": ctx.version, "glsl": ctx.glsl, "scenes": entries,
     });
     let path = out.join("render.json");
     std::fs::write(&path, serde_json::to_string_pretty(&meta).expect("json"))

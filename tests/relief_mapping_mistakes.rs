@@ -81,12 +81,9 @@ const MISTAKES: [Mistake; 6] = [
         from: "int i = 0;\n    for (; i < n; ++i) {",
         to: "int i = 1;\n    for (; i < n; ++i) {",
         variants: &["steep"],
-        fail: &[
-            "task.linear_search",
-            "task.occlusion_interpolate",
-            "task.binary_refine",
-            "steep.",
-        ],
+        // Not task.occlusion_interpolate nor task.binary_refine: each is graded
+        // on the solution's search.
+        fail: &["task.linear_search", "steep."],
         hint: "cases differ",
     },
     Mistake {

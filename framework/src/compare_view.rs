@@ -252,7 +252,7 @@ impl<C: Comparison> WindowApp for Window<C> {
 
     fn panel(&mut self, ui: &mut egui::Ui, gl: &Context) {
         ui.heading(self.info.title);
-        ui.weak(format!("GL: {}", gl.renderer));
+        ui.weak(format!("GL: {}", gl.describe()));
         ui.separator();
         self.stale |= self.lab.controls(ui);
         if let Some(m) = &self.measured {

@@ -1,20 +1,13 @@
-//! The windowed context: winit 0.30's `ApplicationHandler`, a GL 4.5 core context
+//! The windowed context: winit 0.30's `ApplicationHandler`, a GL core context (4.1 or later)
 //! through glutin-winit, and an egui side panel (egui_glow), after egui's
 //! `pure_glow` example. A lab supplies a [`WindowApp`]; this file does the rest.
 
 use crate::camera::OrbitCamera;
 use crate::{err, Context, Result};
-use glutin::config::ConfigTemplateBuilder;
-use glutin::context::{
-    ContextApi, ContextAttributesBuilder, GlProfile, PossiblyCurrentContext, Version,
-};
-use glutin::display::GetGlDisplay;
+use glutin::context::PossiblyCurrentContext;
 use glutin::prelude::*;
-use glutin::surface::{Surface, SurfaceAttributesBuilder, WindowSurface};
-use raw_window_handle::HasWindowHandle;
-use std::ffi::CString;
+use glutin::surface::{Surface, WindowSurface};
 use std::num::NonZeroU32;
-use std::sync::Arc;
 use winit::application::ApplicationHandler;
 use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, EventLoop};
@@ -78,63 +71,20 @@ fn create(event_loop: &ActiveEventLoop, title: &str) -> Result<GlWindow> {
     let attributes = Window::default_attributes()
         .with_title(title)
         .with_inner_size(winit::dpi::LogicalSize::new(1200.0, 760.0));
-    let template = ConfigTemplateBuilder::new()
-        .with_depth_size(24)
-        .with_stencil_size(8);
-    let (window, config) = glutin_winit::DisplayBuilder::new()
-        .with_preference(glutin_winit::ApiPreference::FallbackEgl)
-        .with_window_attributes(Some(attributes.clone()))
-        .build(event_loop, template, |mut configs| {
-            configs.next().expect("at least one GL config")
-        })
-        .map_err(|e| err!("no GL configuration for a window: {e}"))?;
-    let display = config.display();
-    let window = match window {
-        Some(w) => w,
-        None => glutin_winit::finalize_window(event_loop, attributes, &config)
-            .map_err(|e| err!("cannot create the window: {e}"))?,
-    };
-    let raw = window
-        .window_handle()
-        .map_err(|e| err!("window handle: {e}"))?
-        .as_raw();
-    let ctx_attributes = ContextAttributesBuilder::new()
-        .with_profile(GlProfile::Core)
-        .with_context_api(ContextApi::OpenGl(Some(Version::new(4, 5))))
-        .build(Some(raw));
-    // SAFETY: the config and the window handle come from this display.
-    let not_current = unsafe { display.create_context(&config, &ctx_attributes) }
-        .map_err(|e| err!("cannot create a GL 4.5 core context: {e}"))?;
-    let (w, h): (u32, u32) = window.inner_size().into();
-    let surface_attributes = SurfaceAttributesBuilder::<WindowSurface>::new().build(
-        raw,
-        NonZeroU32::new(w).unwrap_or(NonZeroU32::MIN),
-        NonZeroU32::new(h).unwrap_or(NonZeroU32::MIN),
-    );
-    // SAFETY: as above.
-    let surface = unsafe { display.create_window_surface(&config, &surface_attributes) }
-        .map_err(|e| err!("cannot create the window surface: {e}"))?;
-    let context = not_current
-        .make_current(&surface)
-        .map_err(|e| err!("cannot make the GL context current: {e}"))?;
-    let _ = surface.set_swap_interval(
-        &context,
+    let s = crate::context::platform::window_context(
+        crate::context::platform::Loop::Active(event_loop),
+        attributes,
+    )?;
+    let _ = s.surface.set_swap_interval(
+        &s.context,
         glutin::surface::SwapInterval::Wait(NonZeroU32::MIN),
     );
-    // SAFETY: the context is current on this thread.
-    let glow_ctx = unsafe {
-        glow::Context::from_loader_function(|name| {
-            let name = CString::new(name).expect("GL names have no NUL");
-            display.get_proc_address(&name)
-        })
-    };
-    let gl = Context::from_glow(Arc::new(glow_ctx));
-    let egui = egui_glow::EguiGlow::new(event_loop, gl.glow().clone(), None, None, true);
+    let egui = egui_glow::EguiGlow::new(event_loop, s.gl.glow().clone(), None, None, true);
     Ok(GlWindow {
-        window,
-        surface,
-        context,
-        gl,
+        window: s.window,
+        surface: s.surface,
+        context: s.context,
+        gl: s.gl,
         egui,
     })
 }

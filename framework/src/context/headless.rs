@@ -1,26 +1,71 @@
-//! A headless GL 4.5 core context: EGL device, no surface, rendering into FBOs.
+//! A headless GL core context (4.1 or later), rendering into FBOs: on an EGL
+//! device without a surface where there is one (Mesa; llvmpipe, the official
+//! grader), else on a hidden window of the desktop's own GL (macOS, Windows, a
+//! Linux without Mesa's EGL). `LABS_CONTEXT=egl` or `=window` forces one.
 
 use super::Context;
 use crate::{err, Result};
-use glutin::api::egl::{context::PossiblyCurrentContext, device::Device, display::Display};
+use glutin::api::egl::{device::Device, display::Display};
 use glutin::config::{ConfigSurfaceTypes, ConfigTemplateBuilder};
 use glutin::context::{ContextApi, ContextAttributesBuilder, GlProfile, Version};
 use glutin::prelude::*;
 use std::ffi::CString;
 use std::sync::Arc;
 
-/// Owns the EGL display and context; derefs to [`Context`].
+/// Owns what keeps the context alive (the EGL display and context, or the
+/// hidden window); derefs to [`Context`].
 pub struct HeadlessContext {
     ctx: Context,
-    _egl: PossiblyCurrentContext,
-    _display: Display,
+    _keep: Box<dyn std::any::Any>,
+}
+
+thread_local! {
+    /// winit makes one event loop a process: the hidden windows of a thread share it.
+    static EVENT_LOOP: std::cell::RefCell<Option<winit::event_loop::EventLoop<()>>> =
+        const { std::cell::RefCell::new(None) };
 }
 
 impl HeadlessContext {
+    pub fn new() -> Result<Self> {
+        match std::env::var("LABS_CONTEXT").as_deref() {
+            Ok("egl") => Self::egl(),
+            Ok("window") => Self::hidden_window(),
+            Ok(other) => Err(err!("LABS_CONTEXT={other}: expected `egl` or `window`")),
+            Err(_) => Self::egl().or_else(|egl| {
+                Self::hidden_window().map_err(|w| {
+                    err!("no GL context: on an EGL device, {egl}; on a hidden window, {w}")
+                })
+            }),
+        }
+    }
+
+    /// A hidden window's context: the desktop's own driver (the report names it).
+    pub fn hidden_window() -> Result<Self> {
+        EVENT_LOOP.with(|cell| {
+            let mut slot = cell.borrow_mut();
+            if slot.is_none() {
+                *slot = Some(super::platform::any_thread_event_loop()?);
+            }
+            let event_loop = slot.as_ref().expect("just made");
+            let attributes = winit::window::Window::default_attributes()
+                .with_title("labs (grading)")
+                .with_visible(false)
+                .with_inner_size(winit::dpi::PhysicalSize::new(64, 64));
+            let s = super::platform::window_context(
+                super::platform::Loop::Idle(event_loop),
+                attributes,
+            )?;
+            Ok(Self {
+                ctx: s.gl.clone(),
+                _keep: Box::new(s),
+            })
+        })
+    }
+
     /// Opens the software rasteriser (Mesa llvmpipe) when present, so that grading
     /// is the same on every machine; `LABS_EGL_DEVICE=hardware` picks the first
     /// other device instead.
-    pub fn new() -> Result<Self> {
+    pub fn egl() -> Result<Self> {
         let devices: Vec<Device> = Device::query_devices()
             .map_err(|e| {
                 err!("no EGL devices ({e}); install Mesa's EGL (libegl-mesa0, libgl1-mesa-dri)")
@@ -47,13 +92,14 @@ impl HeadlessContext {
             .map_err(|e| err!("no EGL config: {e}"))?
             .next()
             .ok_or_else(|| err!("no surfaceless EGL config on this device"))?;
+        let (major, minor) = super::requested_version()?;
         let attributes = ContextAttributesBuilder::new()
             .with_profile(GlProfile::Core)
-            .with_context_api(ContextApi::OpenGl(Some(Version::new(4, 5))))
+            .with_context_api(ContextApi::OpenGl(Some(Version::new(major, minor))))
             .build(None);
         // SAFETY: config and attributes come from this display.
         let egl = unsafe { display.create_context(&config, &attributes) }
-            .map_err(|e| err!("cannot create a GL 4.5 core context: {e}"))?
+            .map_err(|e| err!("cannot create a GL {major}.{minor} core context: {e}"))?
             .make_current_surfaceless()
             .map_err(|e| err!("cannot make the GL context current without a surface: {e}"))?;
         // SAFETY: the context is current on this thread.
@@ -65,8 +111,7 @@ impl HeadlessContext {
         };
         Ok(Self {
             ctx: Context::from_glow(Arc::new(gl)),
-            _egl: egl,
-            _display: display,
+            _keep: Box::new((egl, display)),
         })
     }
 }

@@ -2,6 +2,7 @@
 //! `ctx.stencil_func(glow::EQUAL, 1, 255)` is the slide's `glStencilFunc`.
 
 mod headless;
+pub mod platform;
 
 pub use headless::HeadlessContext;
 
@@ -17,6 +18,37 @@ pub struct Context {
     pub renderer: String,
     /// `GL_VERSION`, e.g. `4.5 (Core Profile) Mesa 22.3.6`.
     pub version: String,
+    /// The GLSL version every shader is compiled with: the context's (410 on
+    /// macOS), capped by `LABS_GL_VERSION` (see [`requested_version`]).
+    pub glsl: u32,
+}
+
+/// The floor every lab works on: GL 4.1 core (macOS's ceiling).
+pub const FLOOR: (u8, u8) = (4, 1);
+
+/// The GL version the contexts ask for: `LABS_GL_VERSION` (`4.1` … `4.6`), else
+/// the floor (drivers give their highest compatible version for it, except
+/// where `LABS_GL_VERSION` caps what the labs use).
+pub fn requested_version() -> crate::Result<(u8, u8)> {
+    match std::env::var("LABS_GL_VERSION") {
+        Err(_) => Ok(FLOOR),
+        Ok(v) => v
+            .split_once('.')
+            .and_then(|(a, b)| Some((a.parse().ok()?, b.parse().ok()?)))
+            .filter(|&(a, b): &(u8, u8)| (a, b) >= FLOOR && a == 4 && b <= 6)
+            .ok_or_else(|| {
+                crate::err!("LABS_GL_VERSION={v}: expected a version from 4.1 to 4.6, e.g. 4.1")
+            }),
+    }
+}
+
+/// The GLSL version for a context of version `(major, minor)`: `4.x` compiles
+/// `#version 4x0 core`, capped at what `LABS_GL_VERSION` asks for.
+fn glsl_for(major: u32, minor: u32) -> u32 {
+    let cap = std::env::var_os("LABS_GL_VERSION")
+        .and(requested_version().ok())
+        .map_or(u32::MAX, |(a, b)| a as u32 * 100 + b as u32 * 10);
+    (major * 100 + minor * 10).min(cap)
 }
 
 impl Context {
@@ -29,11 +61,19 @@ impl Context {
                 gl.get_parameter_string(glow::VERSION),
             )
         };
+        let v = gl.version();
         Self {
+            glsl: glsl_for(v.major, v.minor),
             gl,
             renderer,
             version,
         }
+    }
+
+    /// The renderer, the GL version and the GLSL the shaders are compiled with:
+    /// what every report names.
+    pub fn describe(&self) -> String {
+        format!("{}; GL {}; GLSL {}", self.renderer, self.version, self.glsl)
     }
 
     /// The shared glow context (egui_glow wants an `Arc`).

@@ -53,11 +53,17 @@ pub fn list_todos_of(todos: &[Todo], tasks: Option<&[&str]>) -> String {
         .join(", ")
 }
 
-/// Reads `path`, prepends `#version 450 core` and the `defines`, resolves includes:
-/// first against the including file's folder, then against each of `search`.
-pub fn preprocess(path: &Path, defines: &[String], search: &[PathBuf]) -> Result<Source> {
+/// Reads `path`, prepends `#version {glsl} core` (the context's, e.g. 410 or
+/// 450) and the `defines`, resolves includes: first against the including file's
+/// folder, then against each of `search`.
+pub fn preprocess(
+    path: &Path,
+    glsl: u32,
+    defines: &[String],
+    search: &[PathBuf],
+) -> Result<Source> {
     let mut src = Source {
-        text: String::from("#version 450 core\n"),
+        text: format!("#version {glsl} core\n"),
         files: Vec::new(),
         todos: Vec::new(),
     };
@@ -220,10 +226,16 @@ mod tests {
             "float f(){\n#pragma labs_todo(f)\nreturn 0.0;}\n",
         )
         .unwrap();
-        let src = preprocess(&dir.join("main.frag"), &["A 1".into()], &[dir.join("inc")]).unwrap();
+        let src = preprocess(
+            &dir.join("main.frag"),
+            410,
+            &["A 1".into()],
+            &[dir.join("inc")],
+        )
+        .unwrap();
         assert!(src
             .text
-            .starts_with("#version 450 core\n#define A 1\n#line 1 0\n\n#line 1 1\n"));
+            .starts_with("#version 410 core\n#define A 1\n#line 1 0\n\n#line 1 1\n"));
         assert!(src.text.contains("#line 3 0\nvoid main(){}"));
         assert_eq!(
             src.todos,
@@ -235,7 +247,7 @@ mod tests {
         );
         let missing = std::fs::write(dir.join("bad.frag"), "#include \"nope.glsl\"\n");
         assert!(missing.is_ok());
-        let e = preprocess(&dir.join("bad.frag"), &[], &[]).unwrap_err();
+        let e = preprocess(&dir.join("bad.frag"), 450, &[], &[]).unwrap_err();
         assert!(
             e.0.contains("bad.frag:1: #include \"nope.glsl\" not found"),
             "{e}"

@@ -35,7 +35,7 @@ impl Program {
                 gl.delete_program(program);
             };
             for (stage, path) in spec.stages {
-                let src = preprocess::preprocess(path, spec.defines, spec.search)
+                let src = preprocess::preprocess(path, gl.glsl, spec.defines, spec.search)
                     .inspect_err(|_| cleanup(&shaders))?;
                 let shader = gl
                     .create_shader(*stage)

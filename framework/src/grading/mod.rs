@@ -35,7 +35,7 @@ impl Record {
     /// or on the CPU alone.
     pub fn on(gl: Option<&crate::Context>) -> Self {
         Self {
-            renderer: gl.map(|g| g.renderer.clone()),
+            renderer: gl.map(|g| g.describe()),
             ..Default::default()
         }
     }

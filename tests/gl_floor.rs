@@ -1,0 +1,150 @@
+//! The GL 4.1 core floor (macOS's ceiling). Mesa can be held to 4.1 and GLSL
+//! 4.10 (`MESA_GL_VERSION_OVERRIDE`, `MESA_GLSL_VERSION_OVERRIDE`): a shader that
+//! asks for more, or a 4.2+ call, then fails. Every lab is graded there,
+//! solutions and skeletons, and its pictures are compared with the 4.5 ones.
+
+mod common;
+
+use std::path::Path;
+use std::process::Command;
+
+/// The environment of a 4.1 core run on Mesa.
+const GL41: [(&str, &str); 3] = [
+    ("LABS_GL_VERSION", "4.1"),
+    ("MESA_GL_VERSION_OVERRIDE", "4.1"),
+    ("MESA_GLSL_VERSION_OVERRIDE", "410"),
+];
+
+fn labs(args: &[&str], env: &[(&str, &str)]) -> (bool, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_labs"))
+        .args(args)
+        .envs(env.iter().copied())
+        .output()
+        .expect("run labs");
+    let text =
+        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
+    (out.status.success(), text)
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).expect("json file")).expect("valid JSON")
+}
+
+#[test]
+fn gl41_grades_the_solutions_in_full_and_the_skeletons_as_on_45() {
+    let dir = common::scratch("gl41_grade");
+    let reference = dir.join("reference");
+    let (ok, text) = labs(
+        &["grade", "--reference", "--out", reference.to_str().unwrap()],
+        &GL41,
+    );
+    assert!(ok, "grade --reference on GL 4.1:\n{text}");
+    assert!(
+        text.contains("GL 4.1"),
+        "the grade does not name the GL 4.1 context:\n{text}"
+    );
+    let r = json(&reference.join("results.json"));
+    common::assert_golden("reference", &common::rows_of_json(&r));
+    let skeleton = dir.join("skeleton.json");
+    let mut args = vec!["grade"];
+    args.extend(labs::LABS.iter().map(|l| l.info().name));
+    args.extend([
+        "--out",
+        dir.to_str().unwrap(),
+        "--json",
+        skeleton.to_str().unwrap(),
+    ]);
+    let (ok, text) = labs(&args, &GL41);
+    assert!(ok, "grading the skeletons on GL 4.1:\n{text}");
+    common::assert_golden("skeleton", &common::rows_of_json(&json(&skeleton)));
+}
+
+#[test]
+fn gl41_pictures_match_gl45() {
+    let dir = common::scratch("gl41_pictures");
+    let mut rows = vec![];
+    for lab in labs::LABS {
+        let name = lab.info().name;
+        let [a, b] = ["4.5", "4.1"].map(|v| dir.join(v).join(name));
+        for (out, env) in [(&a, &[][..]), (&b, &GL41[..])] {
+            let (ok, text) = labs(
+                &[
+                    "render",
+                    name,
+                    "--solution",
+                    "--size",
+                    "256x192",
+                    "--out",
+                    out.to_str().unwrap(),
+                ],
+                env,
+            );
+            assert!(ok, "render {name}:\n{text}");
+        }
+        assert!(
+            json(&b.join("render.json"))["gl_version"]
+                .as_str()
+                .unwrap()
+                .starts_with("4.1"),
+            "{name}: not rendered on a 4.1 context"
+        );
+        for s in lab.info().scenes {
+            let file = format!("{name}.{s}.solution.png");
+            let [x, y] = [&a, &b].map(|d| image::open(d.join(&file)).expect("png").to_rgba8());
+            let (stats, _) = framework::compare::flip(&x, &y);
+            rows.push((file, stats));
+        }
+    }
+    for (file, s) in &rows {
+        println!(
+            "{file}: FLIP mean {:.5}, max {:.4}, {} pixels differ",
+            s.mean, s.max, s.differing_pixels
+        );
+    }
+    // The same driver and the same shaders but for their #version: the same
+    // arithmetic, so the same pixels.
+    let differ: Vec<_> = rows
+        .iter()
+        .filter(|(_, s)| s.differing_pixels > 0)
+        .collect();
+    assert!(
+        differ.is_empty(),
+        "{} of {} pictures differ between GL 4.5 and 4.1: {differ:?}",
+        differ.len(),
+        rows.len()
+    );
+}
+
+/// The cap bites: on the capped context, GLSL 4.50 does not compile while 4.10
+/// does, so the grade above ran on what a 4.1 driver accepts.
+#[test]
+fn gl41_context_rejects_glsl_450() {
+    use framework::glow::{self, HasContext};
+    // SAFETY: set before this binary's only in-process context is made; the
+    // other tests pass their environment to child processes explicitly.
+    for (k, v) in GL41 {
+        unsafe { std::env::set_var(k, v) };
+    }
+    let gl = framework::context::HeadlessContext::new().expect("a 4.1 context");
+    assert!(gl.version.starts_with("4.1"), "{}", gl.version);
+    assert_eq!(gl.glsl, 410);
+    let compiles = |version: &str| unsafe {
+        let s = gl.create_shader(glow::FRAGMENT_SHADER).unwrap();
+        gl.shader_source(
+            s,
+            &format!("#version {version} core\nout vec4 c;\nvoid main() {{ c = vec4(1.0); }}\n"),
+        );
+        gl.compile_shader(s);
+        let ok = gl.get_shader_compile_status(s);
+        gl.delete_shader(s);
+        ok
+    };
+    assert!(
+        compiles("410"),
+        "GLSL 4.10 does not compile on the 4.1 context"
+    );
+    assert!(
+        !compiles("450"),
+        "GLSL 4.50 compiles on the 4.1 context: Mesa's cap does not hold"
+    );
+}
