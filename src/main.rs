@@ -34,6 +34,9 @@ enum Cmd {
         /// Run the reference solution instead of your exercise.
         #[arg(long)]
         solution: bool,
+        /// Save the window to this PNG after a few frames, and close it.
+        #[arg(long)]
+        screenshot: Option<PathBuf>,
     },
     /// Renders a lab's scenes headlessly to PNGs, with a render.json naming the GL renderer.
     Render {
@@ -114,7 +117,14 @@ fn main() -> ExitCode {
             list();
             Ok(())
         }
-        Some(Cmd::Run { lab, solution }) => {
+        Some(Cmd::Run {
+            lab,
+            solution,
+            screenshot,
+        }) => {
+            if let Some(path) = screenshot {
+                framework::window::screenshot_to(path);
+            }
             labs::find(&lab).and_then(|l| Ok(l.window(side(solution))?))
         }
         Some(Cmd::Render {
@@ -202,7 +212,7 @@ fn render(
     }
     let meta = serde_json::json!({
         "lab": name, "side": side.name(), "size": [size.0, size.1],
-        "gl_renderer": ctx.renderer, "gl_version": ctx.version, "glsl": ctx.glsl, "scenes": entries,
+        "gl_renderer": ctx.renderer, "gl_version": ctx.version, "glsl": ctx.glsl, "gl_context": ctx.via, "scenes": entries,
     });
     let path = out.join("render.json");
     std::fs::write(&path, serde_json::to_string_pretty(&meta).expect("json"))

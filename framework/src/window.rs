@@ -37,8 +37,20 @@ struct GlWindow {
     egui: egui_glow::EguiGlow,
 }
 
+/// Where `labs run --screenshot` saves the window, once it has drawn
+/// [`SCREENSHOT_FRAME`] frames (then the window closes).
+static SCREENSHOT: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
+const SCREENSHOT_FRAME: u32 = 5;
+
+/// Makes the next window save itself to `path` after a few frames and close:
+/// for tests and for pictures of the window itself.
+pub fn screenshot_to(path: std::path::PathBuf) {
+    let _ = SCREENSHOT.set(path);
+}
+
 struct Runner<'a> {
     app: Box<dyn WindowApp + 'a>,
+    frames: u32,
     state: Option<GlWindow>,
     error: Option<crate::Error>,
     dragging: bool,
@@ -52,6 +64,7 @@ pub fn run<'a>(app: Box<dyn WindowApp + 'a>) -> Result<()> {
         .map_err(|e| err!("cannot open a window ({e}); without a display use `labs render`"))?;
     let mut runner = Runner {
         app,
+        frames: 0,
         state: None,
         error: None,
         dragging: false,
@@ -166,6 +179,19 @@ impl ApplicationHandler for Runner<'_> {
                 );
                 self.app.draw(&s.gl, viewport);
                 s.egui.paint(&s.window);
+                self.frames += 1;
+                if let Some(path) = SCREENSHOT.get() {
+                    if self.frames >= SCREENSHOT_FRAME {
+                        if let Err(e) = save_back_buffer(&s.gl, size.width, size.height, path) {
+                            self.error = Some(e);
+                        } else {
+                            println!("{}: the window on {}", path.display(), s.gl.describe());
+                        }
+                        event_loop.exit();
+                        return;
+                    }
+                    s.window.request_redraw();
+                }
                 let _ = s.surface.swap_buffers(&s.context);
                 if self.app.redraw_again() {
                     s.window.request_redraw();
@@ -178,4 +204,29 @@ impl ApplicationHandler for Runner<'_> {
             s.window.request_redraw();
         }
     }
+}
+
+/// The frame just drawn (the back buffer), as a PNG at `path`.
+fn save_back_buffer(gl: &Context, w: u32, h: u32, path: &std::path::Path) -> Result<()> {
+    use glow::HasContext;
+    let mut rgba = vec![0u8; (w * h * 4) as usize];
+    // SAFETY: reads the current context's default framebuffer into a buffer of its size.
+    unsafe {
+        gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+        gl.read_buffer(glow::BACK);
+        gl.read_pixels(
+            0,
+            0,
+            w as i32,
+            h as i32,
+            glow::RGBA,
+            glow::UNSIGNED_BYTE,
+            glow::PixelPackData::Slice(Some(&mut rgba)),
+        );
+    }
+    let img =
+        image::RgbaImage::from_raw(w, h, rgba).ok_or_else(|| err!("screenshot: buffer size"))?;
+    image::imageops::flip_vertical(&img)
+        .save(path)
+        .map_err(|e| err!("{}: {e}", path.display()))
 }

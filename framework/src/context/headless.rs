@@ -109,8 +109,10 @@ impl HeadlessContext {
                 display.get_proc_address(&name)
             })
         };
+        let mut ctx = Context::from_glow(Arc::new(gl));
+        ctx.via = format!("{}, device", display.version_string());
         Ok(Self {
-            ctx: Context::from_glow(Arc::new(gl)),
+            ctx,
             _keep: Box::new((egl, display)),
         })
     }

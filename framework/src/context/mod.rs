@@ -21,6 +21,8 @@ pub struct Context {
     /// The GLSL version every shader is compiled with: the context's (410 on
     /// macOS), capped by `LABS_GL_VERSION` (see [`requested_version`]).
     pub glsl: u32,
+    /// How the context was made, e.g. `EGL 1.5, device` or `GLX 1.4, window`.
+    pub via: String,
 }
 
 /// The floor every lab works on: GL 4.1 core (macOS's ceiling).
@@ -64,6 +66,7 @@ impl Context {
         let v = gl.version();
         Self {
             glsl: glsl_for(v.major, v.minor),
+            via: String::new(),
             gl,
             renderer,
             version,
@@ -73,7 +76,15 @@ impl Context {
     /// The renderer, the GL version and the GLSL the shaders are compiled with:
     /// what every report names.
     pub fn describe(&self) -> String {
-        format!("{}; GL {}; GLSL {}", self.renderer, self.version, self.glsl)
+        let via = if self.via.is_empty() {
+            String::new()
+        } else {
+            format!("; {}", self.via)
+        };
+        format!(
+            "{}; GL {}; GLSL {}{via}",
+            self.renderer, self.version, self.glsl
+        )
     }
 
     /// The shared glow context (egui_glow wants an `Arc`).

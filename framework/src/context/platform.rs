@@ -96,11 +96,13 @@ pub fn window_context(event_loop: Loop, attributes: WindowAttributes) -> Result<
             display.get_proc_address(&name)
         })
     };
+    let mut gl = Context::from_glow(Arc::new(glow_ctx));
+    gl.via = format!("{}, window", display.version_string());
     Ok(GlSurface {
         window,
         surface,
         context,
-        gl: Context::from_glow(Arc::new(glow_ctx)),
+        gl,
     })
 }
 

@@ -197,7 +197,14 @@ impl Results {
         Self {
             score,
             tests,
-            output: format!("{score} / {max} points; GL renderer: {renderer}"),
+            output: format!(
+                "{score} / {max} points; GL renderer: {renderer}{}",
+                if renderer.contains("llvmpipe") {
+                    ""
+                } else {
+                    " (grades on another driver are indicative: official grades come from Mesa's llvmpipe, e.g. in the project's Dockerfile)"
+                }
+            ),
         }
     }
 
