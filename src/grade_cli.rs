@@ -37,6 +37,13 @@ pub struct GradeArgs {
     /// GiB of address space one probe of student code may use.
     #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u64).range(1..))]
     memory_gib: u64,
+    /// Official grades: refuse any GL driver but Mesa's llvmpipe, whose behaviour
+    /// the expected results rely on (implied by --class; the Gradescope bundle passes it).
+    #[arg(long)]
+    official: bool,
+    /// Grade on whatever driver there is, even with --official or --class.
+    #[arg(long)]
+    any_driver: bool,
 }
 
 impl GradeArgs {
@@ -53,6 +60,8 @@ impl GradeArgs {
             jobs: None,
             timeout: 60,
             memory_gib: 8,
+            official: false,
+            any_driver: false,
         }
     }
 
@@ -89,7 +98,23 @@ fn build_dirs() -> (PathBuf, PathBuf) {
     (target.join("grading-slot"), target)
 }
 
+/// Official grades come from llvmpipe: the grading context must be Mesa's
+/// software rasteriser (the workers open theirs the same way).
+fn official_driver() -> Result<(), String> {
+    let ctx = framework::context::HeadlessContext::new()?;
+    if ctx.renderer.contains("llvmpipe") {
+        return Ok(());
+    }
+    Err(format!(
+        "official grading runs on Mesa's llvmpipe, whose behaviour the expected results rely on; this machine's grading context is {}. Grade on llvmpipe (the project's Dockerfile), or pass --any-driver for indicative grades",
+        ctx.describe()
+    ))
+}
+
 pub fn run(args: GradeArgs) -> Result<(), String> {
+    if (args.official || args.class.is_some()) && !args.any_driver {
+        official_driver()?;
+    }
     if let Some(class) = &args.class {
         return grade_class(&args, class);
     }

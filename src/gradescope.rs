@@ -28,7 +28,7 @@ AUTOGRADER="${AUTOGRADER:-/autograder}"
 [ -f "$HOME/.cargo/env" ] && source "$HOME/.cargo/env"
 LABS="${LABS:-$AUTOGRADER/source/target/release/labs}"
 mkdir -p "$AUTOGRADER/results"
-"$LABS" grade --submission "$AUTOGRADER/submission" \
+"$LABS" grade --official --submission "$AUTOGRADER/submission" \
   --visibility "$AUTOGRADER/source/visibility.json" \
   --json "$AUTOGRADER/results/results.json" --out /tmp/labs-grade
 status=$?

@@ -60,6 +60,29 @@ fn render(lab: &str, dir: &Path, solution: bool, scene: &str) -> (bool, String) 
     (ok, err)
 }
 
+/// Every picture `render.json` in `dir` lists shows something drawn: a black or
+/// single-colour PNG of the right size would pass a size check alone. A cleared
+/// framebuffer is one colour; the stencil pictures have a level a colour (5 or
+/// more), the shaded scenes hundreds; none is 95 % one colour.
+fn assert_drawn(dir: &Path) {
+    let meta = results(&dir.join("render.json"));
+    for s in meta["scenes"].as_array().unwrap() {
+        let file = s["file"].as_str().unwrap();
+        let img = image::open(dir.join(file)).unwrap().to_rgb8();
+        let mut count = std::collections::HashMap::new();
+        for p in img.pixels() {
+            *count.entry(p.0).or_insert(0usize) += 1;
+        }
+        let most = count.values().max().copied().unwrap_or(0);
+        let n = img.pixels().len();
+        assert!(
+            count.len() >= 3 && most * 100 < n * 95,
+            "{file}: {} colours, the commonest on {most} of {n} pixels: nothing drawn",
+            count.len()
+        );
+    }
+}
+
 #[test]
 fn cli_render_writes_pngs_and_names_the_renderer() {
     let dir = common::scratch("cli_render");
@@ -67,6 +90,7 @@ fn cli_render_writes_pngs_and_names_the_renderer() {
     assert!(ok, "{err}");
     let meta = results(&dir.join("render.json"));
     assert!(!meta["gl_renderer"].as_str().unwrap().is_empty());
+    assert_drawn(&dir);
     let scenes = meta["scenes"].as_array().unwrap();
     assert_eq!(scenes.len(), 3);
     for s in scenes {
@@ -83,6 +107,7 @@ fn cli_render_normal_map_generation_maps_and_bakes() {
     let dir = common::scratch("cli_render_nmg");
     let (ok, err) = render("normal_map_generation", &dir, true, "");
     assert!(ok, "{err}");
+    assert_drawn(&dir);
     let meta = results(&dir.join("render.json"));
     let scenes = meta["scenes"].as_array().unwrap();
     assert_eq!(scenes.len(), 7);
@@ -113,6 +138,7 @@ fn cli_render_planar_mirror_scenes_and_the_skeleton() {
     let dir = common::scratch("cli_render_pm");
     let (ok, err) = render("planar_mirror", &dir, true, "");
     assert!(ok, "{err}");
+    assert_drawn(&dir);
     let meta = results(&dir.join("render.json"));
     assert_eq!(meta["scenes"].as_array().unwrap().len(), 7);
     // The skeleton draws the scene without its mirror, and says why.
@@ -393,5 +419,34 @@ fn cli_normal_map_and_bake_work_on_user_files() {
     assert!(
         !ok && err.contains("not implemented: task 2a") && !err.contains("panicked"),
         "{err}"
+    );
+}
+
+/// Official grades refuse another driver than llvmpipe (here softpipe, Mesa's
+/// other software rasteriser, held to 4.5 so that a context opens), and say why.
+#[test]
+fn cli_official_grades_refuse_a_driver_other_than_llvmpipe() {
+    let dir = common::scratch("cli_official");
+    let out = Command::new(env!("CARGO_BIN_EXE_labs"))
+        .args([
+            "grade",
+            "planar_mirror",
+            "--official",
+            "--out",
+            dir.to_str().unwrap(),
+        ])
+        .env("GALLIUM_DRIVER", "softpipe")
+        .env("MESA_GL_VERSION_OVERRIDE", "4.5")
+        .output()
+        .expect("run labs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "graded on softpipe:\n{err}");
+    assert!(
+        err.contains("softpipe") && err.contains("--any-driver"),
+        "{err}"
+    );
+    assert!(
+        !dir.join("results.json").exists(),
+        "wrote results on another driver"
     );
 }

@@ -26,6 +26,7 @@ enum Mistake {
     TangentIgnoresHandedness,
     DilateReadsThisRound,
     RasterStrictEdges,
+    CentralNotHalved,
 }
 
 struct Mutant(Mistake);
@@ -41,6 +42,8 @@ impl Tasks for Mutant {
         let g = Solution.gradient(at, k);
         match (self.0, k) {
             (Mistake::SobelNotDividedBy8, Kernel::Sobel) => g * 8.0,
+            // h(x+1) - h(x-1) taken for the derivative: twice the slope.
+            (Mistake::CentralNotHalved, Kernel::Central) => g * 2.0,
             _ => g,
         }
     }
@@ -155,7 +158,7 @@ fn set(names: &[&str]) -> BTreeSet<String> {
 
 #[test]
 fn nmg_mistakes_each_fail_exactly_their_tests() {
-    let cases: [(Mistake, &[&str]); 9] = [
+    let cases: [(Mistake, &[&str]); 10] = [
         (Mistake::None, &[]),
         (Mistake::ClampWraps, &["height.border"]),
         (
@@ -198,6 +201,10 @@ fn nmg_mistakes_each_fail_exactly_their_tests() {
         // The bakes are compared on the texels a triangle covers: the margin is
         // the dilation test's alone.
         (Mistake::DilateReadsThisRound, &["bake.dilate"]),
+        (
+            Mistake::CentralNotHalved,
+            &["height.gradient.central", "height.normal_map.waves"],
+        ),
         // Texels on an edge left out are holes in the map: the bakes see them.
         (
             Mistake::RasterStrictEdges,
@@ -218,7 +225,7 @@ fn nmg_mistakes_each_fail_exactly_their_tests() {
     }
     assert!(
         wrong.is_empty(),
-        "{} of 9 mistakes:\n{}",
+        "{} of 10 mistakes:\n{}",
         wrong.len(),
         wrong.join("\n")
     );

@@ -18,6 +18,9 @@ enum Rust {
     SlideErratumNorm,
     DeterminantNotInverted,
     EncodeTruncatesWithoutRemap,
+    EncodeTruncates,
+    AccumulateNormalisesFaces,
+    BitangentSignIgnored,
 }
 
 struct Mutant(Rust);
@@ -41,7 +44,18 @@ impl Tasks for Mutant {
         tris: &[[u32; 3]],
         f: &[Option<(Vec3, Vec3)>],
     ) -> Vec<(Vec3, Vec3)> {
-        Solution.accumulate_vertex_frames(n, tris, f)
+        match self.0 {
+            // Each face's frame normalised before the sum: the faces' areas no
+            // longer weigh their frames.
+            Rust::AccumulateNormalisesFaces => {
+                let unit: Vec<_> = f
+                    .iter()
+                    .map(|x| x.map(|(t, b)| (t.normalize_or_zero(), b.normalize_or_zero())))
+                    .collect();
+                Solution.accumulate_vertex_frames(n, tris, &unit)
+            }
+            _ => Solution.accumulate_vertex_frames(n, tris, f),
+        }
     }
     fn gram_schmidt(&self, n: Vec3, t: Vec3, b: Vec3) -> (Vec3, Vec3) {
         match self.0 {
@@ -61,13 +75,18 @@ impl Tasks for Mutant {
         }
     }
     fn bitangent(&self, n: Vec3, t: Vec3, m: f32) -> Vec3 {
-        Solution.bitangent(n, t, m)
+        match self.0 {
+            Rust::BitangentSignIgnored => n.cross(t),
+            _ => Solution.bitangent(n, t, m),
+        }
     }
     fn encode_normal(&self, n: Vec3) -> [u8; 3] {
         match self.0 {
             Rust::EncodeTruncatesWithoutRemap => (n.clamp(Vec3::ZERO, Vec3::ONE) * 255.0)
                 .to_array()
                 .map(|c| c as u8),
+            // The remap done, then `as u8`, which truncates: half the channels a level low.
+            Rust::EncodeTruncates => ((n * 0.5 + 0.5) * 255.0).to_array().map(|c| c as u8),
             _ => Solution.encode_normal(n),
         }
     }
@@ -126,7 +145,7 @@ fn check(label: &str, results: &[TestResult], expected: &[&str], hint: &str) {
 #[test]
 fn normal_mapping_mistakes_rust() {
     let (_lock, gl) = common::gl();
-    let cases: [(Rust, &[&str], &str); 5] = [
+    let cases: [(Rust, &[&str], &str); 8] = [
         (
             Rust::HandednessAlwaysPlus,
             &["tangent.handedness", "scene.end_to_end.mirrored_uv"],
@@ -150,7 +169,22 @@ fn normal_mapping_mistakes_rust() {
         (
             Rust::EncodeTruncatesWithoutRemap,
             &["storage.encode", "scene.end_to_end"],
-            "channels off by more than one level",
+            "channels differ from round",
+        ),
+        (
+            Rust::EncodeTruncates,
+            &["storage.encode", "scene.end_to_end"],
+            "round to the nearest level instead",
+        ),
+        (
+            Rust::AccumulateNormalisesFaces,
+            &["tangent.per_vertex"],
+            "summed (T, B) per vertex",
+        ),
+        (
+            Rust::BitangentSignIgnored,
+            &["tangent.bitangent"],
+            "B' = m (N x T')",
         ),
     ];
     for (mistake, expected, hint) in cases {

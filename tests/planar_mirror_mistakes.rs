@@ -25,6 +25,11 @@ enum Mistake {
     GlslDistanceNegated,
     CounterWraps,
     CounterIgnoresDepthFail,
+    ColorMaskOffInReflection,
+    DepthWrittenForMirror,
+    StencilOpNotKept,
+    FrameOrderSwapped,
+    DirectTranslationOnce,
 }
 
 struct Mutant(Mistake, PathBuf);
@@ -39,14 +44,23 @@ fn sequence(m: Mistake, gl: &Context, passes: &mut dyn Passes) {
             gl.enable(glow::STENCIL_TEST);
         }
         gl.color_mask(false, false, false, false);
-        gl.depth_mask(false);
+        if m != Mistake::DepthWrittenForMirror {
+            gl.depth_mask(false);
+        }
     }
     passes.mirror_polygon();
-    unsafe {
+    let masks_on = || unsafe {
         gl.color_mask(true, true, true, true);
         gl.depth_mask(true);
+    };
+    if m != Mistake::ColorMaskOffInReflection {
+        masks_on();
+    }
+    unsafe {
         gl.stencil_func(glow::EQUAL, 1, 255);
-        gl.stencil_op(glow::KEEP, glow::KEEP, glow::KEEP);
+        if m != Mistake::StencilOpNotKept {
+            gl.stencil_op(glow::KEEP, glow::KEEP, glow::KEEP);
+        }
         if m != Mistake::FrontFaceNotFlipped {
             gl.front_face(glow::CW);
         }
@@ -55,6 +69,9 @@ fn sequence(m: Mistake, gl: &Context, passes: &mut dyn Passes) {
         }
     }
     passes.reflected_scene();
+    if m == Mistake::ColorMaskOffInReflection {
+        masks_on();
+    }
     unsafe {
         gl.disable(glow::CLIP_DISTANCE0);
         gl.front_face(glow::CCW);
@@ -69,12 +86,38 @@ fn sequence(m: Mistake, gl: &Context, passes: &mut dyn Passes) {
     passes.scene();
 }
 
+fn outer(n: Vec3) -> framework::glam::Mat3 {
+    framework::glam::Mat3::from_cols(n * n.x, n * n.y, n * n.z)
+}
+
+/// `F = R(n, Y) T(-p)`, the frame the slide's form builds.
+fn frame_of(n: Vec3, p: Vec3) -> Mat4 {
+    Mat4::from_quat(framework::glam::Quat::from_rotation_arc(n, Vec3::Y))
+        * Mat4::from_translation(-p)
+}
+
 impl Tasks for Mutant {
     fn reflection_by_frame(&self, n: Vec3, p: Vec3) -> Option<Mat4> {
-        Solution.reflection_by_frame(n, p)
+        let m = Solution.reflection_by_frame(n, p);
+        match self.0 {
+            // F S F⁻¹ instead of F⁻¹ S F: the flip about the frame's image of
+            // the plane, not about the plane (the same only where F = I).
+            Mistake::FrameOrderSwapped => m.map(|_| {
+                let f = frame_of(n, p);
+                f * Mat4::from_scale(Vec3::new(1.0, -1.0, 1.0)) * f.inverse()
+            }),
+            _ => m,
+        }
     }
     fn reflection_direct(&self, n: Vec3, p: Vec3) -> Mat4 {
-        Solution.reflection_direct(n, p)
+        match self.0 {
+            // The translation p·n n instead of 2 (p·n) n: the plane through p/2.
+            Mistake::DirectTranslationOnce => {
+                let l = Mat4::from_mat3(framework::glam::Mat3::IDENTITY - 2.0 * outer(n));
+                Mat4::from_translation(p.dot(n) * n) * l
+            }
+            _ => Solution.reflection_direct(n, p),
+        }
     }
     fn reflected_view(&self, view: Mat4, m: Mat4) -> Mat4 {
         match self.0 {
@@ -137,7 +180,7 @@ fn failed(m: Mistake) -> BTreeSet<String> {
     });
     let results = grade_in_process(&lab, &ctx, |_| true, &mutant.1, &work);
     common::keep(&format!("{}.{m:?}", env!("CARGO_CRATE_NAME")), &results);
-    assert_eq!(results.len(), 25);
+    assert_eq!(results.len(), 26);
     results
         .iter()
         .filter(|t| !t.passed())
@@ -167,7 +210,10 @@ fn pm_mistakes_each_fail_exactly_their_tests() {
         (
             Mistake::NoStencil,
             [
-                vec!["state.reflected_pass".to_string()],
+                vec![
+                    "state.mirror_pass".to_string(),
+                    "state.reflected_pass".to_string(),
+                ],
                 per_scene(&["stencil.mask_only_mirror", "stencil.no_leak"]),
             ]
             .concat(),
@@ -178,9 +224,19 @@ fn pm_mistakes_each_fail_exactly_their_tests() {
             Mistake::ClipNotEnabled,
             vec!["state.reflected_pass".to_string()],
         ),
+        // Culled the wrong way, the grazing view's reflection all but vanishes
+        // (2 of 453 pixels): the stencil probes see it there, not in the others.
         (
             Mistake::FrontFaceNotFlipped,
-            [vec!["state.reflected_pass".to_string()], per_scene(&images)].concat(),
+            [
+                vec![
+                    "state.reflected_pass".to_string(),
+                    "stencil.no_leak.grazing".to_string(),
+                    "clip.wall_not_reflected.grazing".to_string(),
+                ],
+                per_scene(&images),
+            ]
+            .concat(),
         ),
         // Alpha 1 everywhere after the mirror: the pictures cannot tell.
         (Mistake::BlendLeftOn, vec!["state.restored".into()]),
@@ -197,11 +253,16 @@ fn pm_mistakes_each_fail_exactly_their_tests() {
             [vec!["clip.plane".to_string()], per_scene(&images)].concat(),
         ),
         // Negated, it clips the mirror's own polygon on llvmpipe (which clips in
-        // every pass): no stencil, no reflection, and the "behind" scene's objects.
+        // every pass): no stencil, no reflection, and the objects of the scenes
+        // without the mirror in view.
         (
             Mistake::GlslDistanceNegated,
             [
-                vec!["clip.distance".to_string(), "image.behind".to_string()],
+                vec![
+                    "clip.distance".to_string(),
+                    "image.behind".to_string(),
+                    "image.off_screen".to_string(),
+                ],
                 // Not the stencil tests: they grade task 2 on the solution's GLSL.
                 per_scene(&["image", "image.cpu_reference"]),
             ]
@@ -215,6 +276,45 @@ fn pm_mistakes_each_fail_exactly_their_tests() {
             Mistake::CounterIgnoresDepthFail,
             vec!["stencil.playground.counter".to_string()],
         ),
+        // The reflected pass draws nothing: the stencil probes see that nothing
+        // shows in the mirror, not only that nothing leaks out of it.
+        (
+            Mistake::ColorMaskOffInReflection,
+            [
+                vec!["state.reflected_pass".to_string()],
+                per_scene(&["stencil.no_leak", "clip.wall_not_reflected"]),
+                per_scene(&images),
+            ]
+            .concat(),
+        ),
+        (
+            Mistake::DepthWrittenForMirror,
+            [
+                vec!["state.mirror_pass".to_string()],
+                per_scene(&["stencil.no_leak", "clip.wall_not_reflected"]),
+                per_scene(&images),
+            ]
+            .concat(),
+        ),
+        // GL_REPLACE with GL_EQUAL, 1 rewrites the 1s it passes on: the same
+        // pixels, not the slide's call; only the state check sees it.
+        (
+            Mistake::StencilOpNotKept,
+            vec!["state.reflected_pass".to_string()],
+        ),
+        (
+            Mistake::FrameOrderSwapped,
+            vec!["matrix.by_frame".to_string()],
+        ),
+        // The mirror's plane passes 0.01 from the origin: the translation halved
+        // moves the reflection by 0.01, which only the side view's picture sees.
+        (
+            Mistake::DirectTranslationOnce,
+            vec![
+                "matrix.direct".to_string(),
+                "image.partly_off_screen".to_string(),
+            ],
+        ),
     ];
     let mut wrong = vec![];
     for (m, want) in cases {
@@ -226,7 +326,7 @@ fn pm_mistakes_each_fail_exactly_their_tests() {
     }
     assert!(
         wrong.is_empty(),
-        "{} of 10 mistakes:\n{}",
+        "{} of 15 mistakes:\n{}",
         wrong.len(),
         wrong.join("\n")
     );

@@ -37,7 +37,24 @@ struct Mistake {
     hint: &'static str,
 }
 
-const MISTAKES: [Mistake; 6] = [
+const MISTAKES: [Mistake; 16] = [
+    // The control: the solution itself passes every test of every variant.
+    Mistake {
+        name: "none",
+        from: "return b.xy;",
+        to: "return b.xy;",
+        variants: &[
+            "bump",
+            "parallax",
+            "parallax_limited",
+            "steep",
+            "occlusion",
+            "relief",
+            "displacement",
+        ],
+        fail: &[],
+        hint: "",
+    },
     Mistake {
         name: "bump_forgets_scale",
         from: "normalize(vec3(-scale * hu, -scale * hv, 1.0))",
@@ -119,6 +136,158 @@ const MISTAKES: [Mistake; 6] = [
         ],
         hint: "drawn where the surface is not",
     },
+    Mistake {
+        name: "parallax_ignores_scale",
+        from: "return uv - v.xy / v.z * (scale * depth_at(uv));",
+        to: "return uv - v.xy / v.z * depth_at(uv);",
+        variants: &["parallax"],
+        fail: &[
+            "task.parallax",
+            "parallax.bricks.",
+            "parallax.bricks_grazing.",
+            "parallax.bumps.",
+            "parallax.steps.",
+            "parallax.zeros.accuracy",
+            "parallax.stress.scale_zero",
+        ],
+        hint: "pixels differ from normal mapping",
+    },
+    Mistake {
+        name: "parallax_reads_height",
+        from: "return uv - v.xy / v.z * (scale * depth_at(uv));",
+        to: "return uv - v.xy / v.z * (scale * height_at(uv));",
+        variants: &["parallax"],
+        fail: &[
+            "task.parallax",
+            "parallax.bricks.",
+            "parallax.bricks_grazing.",
+            "parallax.bumps.",
+            "parallax.steps.",
+            "parallax.zeros.accuracy",
+            "parallax.ones.accuracy",
+        ],
+        hint: "mean error",
+    },
+    Mistake {
+        name: "limited_divides_by_z",
+        from: "return uv - v.xy * (scale * depth_at(uv));",
+        to: "return uv - v.xy / v.z * (scale * depth_at(uv));",
+        variants: &["parallax_limited"],
+        fail: &[
+            "task.parallax_limited",
+            "parallax_limited.bricks.",
+            "parallax_limited.bricks_grazing.",
+            "parallax_limited.bumps.image",
+            "parallax_limited.steps.",
+        ],
+        hint: "mean error",
+    },
+    Mistake {
+        name: "search_steps_without_scale",
+        from: "vec2 delta = v.xy / v.z * (scale * step);\n    int n = int(layers);",
+        to: "vec2 delta = v.xy / v.z * step;\n    int n = int(layers);",
+        variants: &["steep", "occlusion", "relief"],
+        fail: &[
+            "task.linear_search",
+            "steep.bricks.",
+            "steep.bricks_grazing.",
+            "steep.bumps.",
+            "steep.steps.",
+            "steep.zeros.accuracy",
+            "steep.stress.scale_zero",
+            "occlusion.bricks.",
+            "occlusion.bricks_grazing.",
+            "occlusion.bumps.",
+            "occlusion.steps.",
+            "occlusion.zeros.accuracy",
+            "occlusion.stress.scale_zero",
+            "relief.bricks.",
+            "relief.bricks_grazing.",
+            "relief.bumps.",
+            "relief.steps.",
+            "relief.zeros.accuracy",
+            "relief.stress.scale_zero",
+        ],
+        hint: "pixels differ from normal mapping",
+    },
+    Mistake {
+        name: "refine_returns_the_upper_end",
+        from: "    return b.xy;\n}",
+        to: "    return a.xy;\n}",
+        variants: &["relief"],
+        fail: &[
+            "task.binary_refine",
+            "relief.bricks.image",
+            "relief.bricks_grazing.image",
+            "relief.bumps.image",
+            "relief.steps.image",
+        ],
+        hint: "cases differ",
+    },
+    Mistake {
+        name: "displace_ignores_scale",
+        from: "return p + n * (scale * (height_at(uv) - 1.0));",
+        to: "return p + n * (height_at(uv) - 1.0);",
+        variants: &["displacement"],
+        fail: &[
+            "task.displace",
+            "displacement.bricks.",
+            "displacement.bricks_grazing.",
+            "displacement.bumps.",
+            "displacement.steps.",
+            "displacement.zeros.accuracy",
+            "displacement.stress.scale_zero",
+        ],
+        hint: "pixels differ from normal mapping",
+    },
+    Mistake {
+        name: "limited_ignores_scale",
+        from: "return uv - v.xy * (scale * depth_at(uv));",
+        to: "return uv - v.xy * depth_at(uv);",
+        variants: &["parallax_limited"],
+        fail: &[
+            "task.parallax_limited",
+            "parallax_limited.bricks.",
+            "parallax_limited.bricks_grazing.",
+            "parallax_limited.bumps.",
+            "parallax_limited.steps.",
+            "parallax_limited.zeros.accuracy",
+            "parallax_limited.stress.scale_zero",
+        ],
+        hint: "pixels differ from normal mapping",
+    },
+    Mistake {
+        name: "limited_reads_height",
+        from: "return uv - v.xy * (scale * depth_at(uv));",
+        to: "return uv - v.xy * (scale * height_at(uv));",
+        variants: &["parallax_limited"],
+        fail: &[
+            "task.parallax_limited",
+            "parallax_limited.bricks.",
+            "parallax_limited.bricks_grazing.",
+            "parallax_limited.bumps.",
+            "parallax_limited.steps.",
+            "parallax_limited.zeros.accuracy",
+            "parallax_limited.ones.accuracy",
+        ],
+        hint: "mean error",
+    },
+    Mistake {
+        name: "refine_searches_the_layer_after",
+        from: "vec3 a = vec3(below.xy + delta, below.z - step);",
+        to: "vec3 a = vec3(below.xy - delta, below.z + step);",
+        variants: &["relief"],
+        fail: &[
+            "task.binary_refine",
+            "relief.bricks.",
+            "relief.bricks_grazing.",
+            "relief.bumps.",
+            "relief.steps.",
+            "relief.zeros.accuracy",
+            "relief.ones.accuracy",
+        ],
+        hint: "mean error",
+    },
 ];
 
 #[test]
@@ -131,6 +300,7 @@ fn relief_mapping_mistakes_glsl() {
         .iter()
         .map(|t| format!("task.{t}"))
         .collect();
+    let mut wrong = vec![];
     for m in MISTAKES {
         assert!(
             solution.contains(m.from),
@@ -158,24 +328,33 @@ fn relief_mapping_mistakes_glsl() {
             .iter()
             .filter(|e| !failed.iter().any(|f| f.starts_with(**e)))
             .collect();
-        assert!(
-            unexpected.is_empty() && missed.is_empty(),
-            "{}: failed {failed:?}; unexpected {unexpected:?}; not caught {missed:?}",
-            m.name
-        );
+        if !(unexpected.is_empty() && missed.is_empty()) {
+            wrong.push(format!(
+                "{}: failed {failed:?}; unexpected {unexpected:?}; not caught {missed:?}",
+                m.name
+            ));
+            continue;
+        }
         let messages: String = results
             .iter()
             .filter(|t| !t.passed())
             .map(|t| t.output.as_str())
             .collect::<Vec<_>>()
             .join("\n");
-        assert!(
-            messages.contains(m.hint),
-            "{}: no message mentions `{}`:\n{messages}",
-            m.name,
-            m.hint
-        );
+        if !messages.contains(m.hint) {
+            wrong.push(format!(
+                "{}: no message mentions `{}`:\n{messages}",
+                m.name, m.hint
+            ));
+        }
     }
+    assert!(
+        wrong.is_empty(),
+        "{} of {} mistakes:\n{}",
+        wrong.len(),
+        MISTAKES.len(),
+        wrong.join("\n")
+    );
 }
 
 /// A GLSL syntax error fails the probes that compile the file, with the student's

@@ -52,7 +52,11 @@ pub fn stats_of(values: &mut [f32], differing_pixels: usize) -> FlipStats {
     values.sort_by(f32::total_cmp);
     let n = values.len().max(1);
     let mean = values.iter().map(|&v| v as f64).sum::<f64>() / n as f64;
-    let p99 = values[((n - 1) as f64 * 0.99).round() as usize];
+    // No value at all (no pixel the test looks at): nothing differs.
+    let p99 = values
+        .get(((n - 1) as f64 * 0.99).round() as usize)
+        .copied()
+        .unwrap_or(0.0);
     FlipStats {
         mean: mean as f32,
         p99,

@@ -13,6 +13,13 @@ pub fn gl() -> (MutexGuard<'static, ()>, framework::context::HeadlessContext) {
     let guard = GL.lock().unwrap_or_else(|e| e.into_inner());
     let ctx =
         framework::context::HeadlessContext::new().expect("headless EGL context (Mesa llvmpipe)");
+    // The catalogues' expected failures rely on llvmpipe's behaviour (its clip
+    // distances, its loop limits): on another driver they would not mean much.
+    assert!(
+        ctx.renderer.contains("llvmpipe"),
+        "the tests expect Mesa's llvmpipe, not {}",
+        ctx.describe()
+    );
     (guard, ctx)
 }
 

@@ -18,6 +18,10 @@ pub struct GlState {
     pub color_mask: [bool; 4],
     pub stencil_func: u32,
     pub stencil_ref: i32,
+    /// The stencil function's mask, as GL keeps it (all ones by default).
+    pub stencil_value_mask: u32,
+    /// `glStencilOp`'s `(sfail, dpfail, dppass)`.
+    pub stencil_ops: [u32; 3],
 }
 
 impl GlState {
@@ -35,6 +39,8 @@ impl GlState {
         color_mask: [true; 4],
         stencil_func: glow::ALWAYS,
         stencil_ref: 0,
+        stencil_value_mask: 0xFF,
+        stencil_ops: [glow::KEEP; 3],
     };
 
     pub fn read(gl: &Context) -> Self {
@@ -53,11 +59,18 @@ impl GlState {
                 color_mask: mask.map(|m| m != 0),
                 stencil_func: gl.get_parameter_i32(glow::STENCIL_FUNC) as u32,
                 stencil_ref: gl.get_parameter_i32(glow::STENCIL_REF),
+                stencil_value_mask: gl.get_parameter_i32(glow::STENCIL_VALUE_MASK) as u32,
+                stencil_ops: [
+                    glow::STENCIL_FAIL,
+                    glow::STENCIL_PASS_DEPTH_FAIL,
+                    glow::STENCIL_PASS_DEPTH_PASS,
+                ]
+                .map(|q| gl.get_parameter_i32(q) as u32),
             }
         }
     }
 
-    /// Sets every field on `gl` (the stencil function with a full mask).
+    /// Sets every field on `gl`.
     pub fn apply(&self, gl: &Context) {
         let set = |cap, on: bool| {
             // SAFETY: plain state calls on the current context.
@@ -80,7 +93,9 @@ impl GlState {
             gl.front_face(self.front_face);
             gl.depth_mask(self.depth_mask);
             gl.color_mask(r, g, b, a);
-            gl.stencil_func(self.stencil_func, self.stencil_ref, 0xFF);
+            gl.stencil_func(self.stencil_func, self.stencil_ref, self.stencil_value_mask);
+            let [fail, zfail, zpass] = self.stencil_ops;
+            gl.stencil_op(fail, zfail, zpass);
         }
     }
 }

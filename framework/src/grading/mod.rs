@@ -181,6 +181,22 @@ impl TestResult {
     }
 }
 
+/// `text` in lines of at most `width` characters, broken after its `; `s
+/// (a part longer than `width` keeps a line of its own).
+fn wrap(text: &str, width: usize) -> String {
+    let mut lines: Vec<String> = vec![];
+    for part in text.split("; ") {
+        match lines.last_mut() {
+            Some(l) if l.chars().count() + 2 + part.chars().count() <= width => {
+                l.push_str("; ");
+                l.push_str(part);
+            }
+            _ => lines.push(part.to_string()),
+        }
+    }
+    lines.join("\n")
+}
+
 /// Gradescope's `results.json`, plus the GL renderer the run used.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Results {
@@ -198,11 +214,12 @@ impl Results {
             score,
             tests,
             output: format!(
-                "{score} / {max} points; GL renderer: {renderer}{}",
+                "{score} / {max} points\n{}{}",
+                wrap(&format!("GL renderer: {renderer}"), 80),
                 if renderer.contains("llvmpipe") {
                     ""
                 } else {
-                    " (grades on another driver are indicative: official grades come from Mesa's llvmpipe, e.g. in the project's Dockerfile)"
+                    "\ngrades on another driver than llvmpipe are indicative: official\ngrades come from Mesa's llvmpipe, e.g. in the project's Dockerfile"
                 }
             ),
         }

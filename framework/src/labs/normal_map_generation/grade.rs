@@ -2,7 +2,7 @@
 //! wherever one exists, with an independent expectation (a formula computed here,
 //! the analytic surface, the high-poly's own picture).
 
-use super::truth::{angles, summary};
+use super::truth::{self, angles, summary};
 use super::{probes, Border, Convention, Kernel};
 use crate::grading::{compare_vectors, Finding, Outcome};
 use glam::{Vec2, Vec3, Vec4};
@@ -312,23 +312,28 @@ pub fn rasterize_uv(r: &Outcome, s: &Outcome) -> Finding {
     )
 }
 
-pub fn cast(r: &Outcome, s: &Outcome) -> Finding {
-    let (want, got) = (r.get("hits"), s.get("hits"));
-    if let Some(v) = length_check(got, want.len(), "cast") {
-        return v;
-    }
+/// Task 2b against the rule itself ([`truth::cast`]): the same triangle, and the
+/// barycentric point within 1e-4 (the BVH's own f32 rounding is far below).
+pub fn cast(s: &Outcome) -> Finding {
     let cases = probes::cast_cases();
     let m = probes::ray_mesh();
+    let got = s.get("hits");
+    if let Some(v) = length_check(got, cases.len() * 4, "cast") {
+        return v;
+    }
     let (mut lost, mut invented, mut other, mut only_back) = (0, 0, 0, 0);
-    for ((w, g), (p, n, cage)) in want.chunks(4).zip(got.chunks(4)).zip(&cases) {
-        match (w[0] > 0.5, g[0] > 0.5) {
-            (true, false) => {
+    for (g, (p, n, cage)) in got.chunks(4).zip(&cases) {
+        let want = truth::cast(&m.bvh, *p, *n, *cage);
+        match (want, g[0] > 0.5) {
+            (Some(_), false) => {
                 lost += 1;
                 only_back += m.bvh.intersect(*p, *n, *cage).is_none() as usize;
             }
-            (false, true) => invented += 1,
-            (true, true)
-                if w[1] != g[1] || (w[2] - g[2]).abs() > 1e-4 || (w[3] - g[3]).abs() > 1e-4 =>
+            (None, true) => invented += 1,
+            (Some(w), true)
+                if w.triangle as f32 != g[1]
+                    || (w.u - g[2]).abs() > 1e-4
+                    || (w.v - g[3]).abs() > 1e-4 =>
             {
                 other += 1
             }
@@ -406,7 +411,9 @@ pub fn to_tangent_space(s: &Outcome) -> Finding {
     (false, format!("{msg}{hint}"), None)
 }
 
-pub fn dilate(r: &Outcome, s: &Outcome) -> Finding {
+/// Task 3 against the rule itself ([`truth::dilated`], in f64: the student's
+/// f32 means of up to 8 unit vectors are within 1e-5 of it).
+pub fn dilate(s: &Outcome) -> Finding {
     let (map0, cov0, w) = probes::dilate_case();
     let (map, cov) = (s.get("map"), s.get("covered"));
     if let Some(v) = length_check(map, map0.len() * 3, "dilated map").or(length_check(
@@ -432,7 +439,9 @@ pub fn dilate(r: &Outcome, s: &Outcome) -> Finding {
             coverage += ((cov[i] > 0.5) != near) as usize;
         }
     }
-    let (ok, msg) = compare_vectors(r.get("map"), map, 3, 1e-5, "dilated texels");
+    let (want, _) = truth::dilated(&map0, &cov0, w, probes::DILATE_PASSES);
+    let want: Vec<f32> = want.iter().flat_map(|v| v.to_array()).collect();
+    let (ok, msg) = compare_vectors(&want, map, 3, 1e-5, "dilated texels");
     let all = ok && changed == 0 && coverage == 0;
     (
         all,

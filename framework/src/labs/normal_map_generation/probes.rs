@@ -378,7 +378,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                     .flat_map(|(p, n, cage)| hit_record(side.cast(&m.bvh, p, n, cage)))
                     .collect())
             },
-            |c| grade::cast(c.reference, c.student),
+            |c| grade::cast(c.student),
         ),
         Probe::values(
             "hit_normal",
@@ -423,7 +423,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                 rec.put("covered", covered.iter().map(|&c| c as u8 as f32).collect());
                 Ok(rec)
             },
-            |c| grade::dilate(c.reference, c.student),
+            |c| grade::dilate(c.student),
         ),
     ]);
     for pair in meshes::PAIRS {

@@ -1,5 +1,7 @@
 //! The ground truth of the bake: the bumpy sphere's analytic normals, and the
-//! angular error against them (for the checks, the benchmark and the tests).
+//! angular error against them (for the checks, the benchmark and the tests);
+//! the handout's rules for the cast and the dilation, written here from the
+//! handout, not taken from the solution crate.
 
 use super::meshes;
 use glam::{DVec3, Vec3};
@@ -57,4 +59,61 @@ pub fn summary(mut v: Vec<f64>) -> (f64, f64, f64) {
         v[((v.len() - 1) as f64 * 0.99).round() as usize],
         v[v.len() - 1],
     )
+}
+
+/// Task 2b's rule: the nearer of the hits along `+n` and `-n` within `cage`,
+/// the one along `+n` on a tie (the framework's BVH finds each).
+pub fn cast(bvh: &crate::cpu::Bvh, p: Vec3, n: Vec3, cage: f32) -> Option<crate::cpu::Hit> {
+    match (bvh.intersect(p, n, cage), bvh.intersect(p, -n, cage)) {
+        (Some(f), Some(b)) if b.t < f.t => Some(b),
+        (Some(f), _) => Some(f),
+        (None, b) => b,
+    }
+}
+
+/// Task 3's rule, in f64: `passes` rounds; each, every texel not covered with
+/// covered texels among its 8 neighbours inside the map takes their normalised
+/// mean and becomes covered, reading only what the previous rounds left.
+pub fn dilated(
+    map: &[Vec3],
+    covered: &[bool],
+    width: usize,
+    passes: u32,
+) -> (Vec<Vec3>, Vec<bool>) {
+    let h = covered.len() / width.max(1);
+    let (mut m, mut c) = (map.to_vec(), covered.to_vec());
+    for _ in 0..passes {
+        let (pm, pc) = (m.clone(), c.clone());
+        for y in 0..h {
+            for x in 0..width {
+                let i = y * width + x;
+                if pc[i] {
+                    continue;
+                }
+                let mut sum = DVec3::ZERO;
+                let mut any = false;
+                for (dx, dy) in (-1i64..=1).flat_map(|dy| (-1i64..=1).map(move |dx| (dx, dy))) {
+                    let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                    if (dx, dy) == (0, 0)
+                        || nx < 0
+                        || ny < 0
+                        || nx >= width as i64
+                        || ny >= h as i64
+                    {
+                        continue;
+                    }
+                    let j = ny as usize * width + nx as usize;
+                    if pc[j] {
+                        sum += pm[j].as_dvec3();
+                        any = true;
+                    }
+                }
+                if any {
+                    m[i] = sum.normalize_or_zero().as_vec3();
+                    c[i] = true;
+                }
+            }
+        }
+    }
+    (m, c)
 }

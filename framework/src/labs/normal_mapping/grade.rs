@@ -5,9 +5,24 @@ use super::probes;
 use crate::grading::{compare_vectors, Finding, Outcome};
 use glam::{Vec2, Vec3};
 
-pub fn per_vertex(reference: &Outcome, student: &Outcome) -> Finding {
+/// Task 2 against the sums themselves: each face's `(T, B)` added at each of
+/// its corners, in f64 (the f32 sums of up to 150 faces of entries below 2 are
+/// within 1e-4 of it).
+pub fn per_vertex(student: &Outcome) -> Finding {
+    let (n, tris, frames) = probes::per_vertex_case();
+    let mut want = vec![[0f64; 6]; n];
+    for (tri, f) in tris.iter().zip(&frames) {
+        let Some((t, b)) = f else { continue };
+        for &v in tri {
+            let add = [t.x, t.y, t.z, b.x, b.y, b.z];
+            for (w, a) in want[v as usize].iter_mut().zip(add) {
+                *w += a as f64;
+            }
+        }
+    }
+    let want: Vec<f32> = want.iter().flatten().map(|&x| x as f32).collect();
     no_pictures(compare_vectors(
-        reference.get("sums"),
+        &want,
         student.get("sums"),
         6,
         1e-4,
@@ -15,9 +30,14 @@ pub fn per_vertex(reference: &Outcome, student: &Outcome) -> Finding {
     ))
 }
 
-pub fn handedness(reference: &Outcome, student: &Outcome) -> Finding {
+/// Task 4a: the cases are built with `B = ±(N × T)`, the sign alternating, so
+/// `m` is exactly `+1` for the even cases and `-1` for the odd ones.
+pub fn handedness(student: &Outcome) -> Finding {
+    let want: Vec<f32> = (0..probes::frame_cases().len())
+        .map(|i| if i % 2 == 0 { 1.0 } else { -1.0 })
+        .collect();
     no_pictures(compare_vectors(
-        reference.get("m"),
+        &want,
         student.get("m"),
         1,
         0.0,
@@ -25,9 +45,20 @@ pub fn handedness(reference: &Outcome, student: &Outcome) -> Finding {
     ))
 }
 
-pub fn bitangent(reference: &Outcome, student: &Outcome) -> Finding {
+/// Task 4b: `m (N × T')` in f64, with the alternating `m` the probe passes
+/// (unit inputs: f32 rounding leaves a few 1e-7).
+pub fn bitangent(student: &Outcome) -> Finding {
+    let want: Vec<f32> = probes::frame_cases()
+        .iter()
+        .enumerate()
+        .flat_map(|(i, (t, _, n))| {
+            let m = if i % 2 == 0 { 1.0 } else { -1.0 };
+            let b = n.as_dvec3().cross(t.as_dvec3()) * m;
+            [b.x as f32, b.y as f32, b.z as f32]
+        })
+        .collect();
     no_pictures(compare_vectors(
-        reference.get("b"),
+        &want,
         student.get("b"),
         3,
         1e-5,
@@ -98,25 +129,62 @@ pub fn gram_schmidt(reference: &Outcome, student: &Outcome) -> Finding {
     ))
 }
 
-pub fn encode(reference: &Outcome, student: &Outcome) -> Finding {
-    let (want, got) = (reference.get("codes"), student.get("codes"));
-    if want.len() != got.len() {
+/// Task 5a against the handout's rule itself, `round((n + 1) / 2 · 255)`
+/// computed in f64 from each input. Only where that value is within 1e-4 of a
+/// half level may the f32 arithmetic of another correct formulation (say
+/// `n · 127.5 + 127.5`) round the other way: there both neighbours are
+/// accepted. The inputs are unit vectors and the six axes; no other tolerance.
+pub fn encode(student: &Outcome) -> Finding {
+    let cases = probes::encode_cases();
+    let got = student.get("codes");
+    if got.len() != cases.len() * 3 {
         return (
             false,
-            format!("expected {} channels, got {}", want.len(), got.len()),
+            format!("expected {} channels, got {}", cases.len() * 3, got.len()),
             None,
         );
     }
-    // Rounding at an exact .5 may go either way in floating point: one level is allowed.
-    let off = want
+    let exact: Vec<f64> = cases
         .iter()
-        .zip(got)
-        .filter(|(a, b)| (*a - *b).abs() > 1.0)
+        .flat_map(|n| n.to_array())
+        .map(|c| (c as f64 + 1.0) / 2.0 * 255.0)
+        .collect();
+    let ok = |x: f64, g: f32| {
+        let g = g as f64;
+        let tie = (x.fract() - 0.5).abs() < 1e-4;
+        g == x.round().clamp(0.0, 255.0) || (tie && (g == x.floor() || g == x.ceil()))
+    };
+    let bad: Vec<usize> = (0..got.len()).filter(|&i| !ok(exact[i], got[i])).collect();
+    let truncated = bad
+        .iter()
+        .filter(|&&i| got[i] as f64 == exact[i].floor())
         .count();
-    let first = want.iter().zip(got).position(|(a, b)| (a - b).abs() > 1.0);
-    match first {
-        None => (true, format!("all {} channels within one level of round((n + 1) / 2 * 255)", want.len()), None),
-        Some(i) => (false, format!("{off} of {} channels off by more than one level; first, normal {} channel {}: expected {}, got {}", want.len(), i / 3, i % 3, want[i], got[i]), None),
+    match bad.first() {
+        None => (
+            true,
+            format!("all {} channels equal round((n + 1) / 2 · 255)", got.len()),
+            None,
+        ),
+        Some(&i) => (
+            false,
+            format!(
+                "{} of {} channels differ from round((n + 1) / 2 · 255); first, normal {} channel {} ({:.6} · 255 = {:.3}): expected {}, got {}{}",
+                bad.len(),
+                got.len(),
+                i / 3,
+                i % 3,
+                exact[i] / 255.0,
+                exact[i],
+                exact[i].round(),
+                got[i],
+                if truncated == bad.len() {
+                    "; each is the value truncated: round to the nearest level instead"
+                } else {
+                    ""
+                }
+            ),
+            None,
+        ),
     }
 }
 

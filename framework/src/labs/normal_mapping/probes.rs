@@ -168,7 +168,7 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
                 let out = r.code(tasks).accumulate_vertex_frames(n, &tris, &frames);
                 Ok(flat_frames(out))
             },
-            |c| grade::per_vertex(c.reference, c.student),
+            |c| grade::per_vertex(c.student),
         ),
         Probe::values(
             "gram_schmidt",
@@ -201,7 +201,7 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
                     .map(|(t, b, n)| side.handedness(t, b, n))
                     .collect())
             },
-            |c| grade::handedness(c.reference, c.student),
+            |c| grade::handedness(c.student),
         ),
         Probe::values(
             "bitangent",
@@ -215,7 +215,7 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
                     |(i, (t, _, n))| side.bitangent(n, t, if i % 2 == 0 { 1.0 } else { -1.0 }),
                 )))
             },
-            |c| grade::bitangent(c.reference, c.student),
+            |c| grade::bitangent(c.student),
         ),
         Probe::values(
             "encode",
@@ -230,7 +230,7 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
                     .flat_map(|n| side.encode_normal(n).map(f32::from))
                     .collect())
             },
-            |c| grade::encode(c.reference, c.student),
+            |c| grade::encode(c.student),
         ),
         Probe::values(
             "decode",

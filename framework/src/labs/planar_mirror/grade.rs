@@ -59,9 +59,11 @@ pub fn image_tests(s: &str) -> Vec<(String, f64)> {
     v
 }
 
-/// The state probe's tests: the GL state of the reflected pass and after it.
+/// The state probe's tests: the GL state of the mirror's and the reflected
+/// passes, and after them.
 pub fn state_tests() -> Vec<(String, f64)> {
     vec![
+        probes::test("state.mirror_pass", 1.0),
         probes::test("state.reflected_pass", 2.0),
         probes::test("state.restored", 1.0),
     ]
@@ -295,6 +297,25 @@ pub fn stencil(scene: &str, r: &Outcome, s: &Outcome) -> Vec<Verdict> {
         behind += (rgb == PROBE_BEHIND) as usize;
     }
     let total = cover.pixels().filter(|c| c[0] > 127).count();
+    // Nothing leaks out of a reflection that is not drawn at all: both tests
+    // below also need the reflected scene in the mirror, on at least half the
+    // pixels where the solution's shows. Measured on the catalogue: masks off or
+    // the mirror's depth written leave 0 to 2 of 453-1723; the front faces left
+    // GL_CCW (the state test's and the pictures' business) still show 76-82 %.
+    let shown_in = |img: &image::RgbaImage| {
+        img.pixels()
+            .zip(cover.pixels())
+            .filter(|(p, c)| c[0] > 127 && [p[0], p[1], p[2]] == PROBE_REFLECTED)
+            .count()
+    };
+    let want = r.images.get("probe").map_or(0, shown_in);
+    let shown = shown_in(probe);
+    let shows = shown * 2 >= want;
+    let not_shown = if shows {
+        String::new()
+    } else {
+        format!("; but the reflected scene shows on {shown} of the mirror's pixels only, the solution's on {want} (at least half must): draw it where the stencil is 1, colour and depth written")
+    };
     let findings = [
         (
             missing + extra + other == 0 && total > 0,
@@ -302,13 +323,13 @@ pub fn stencil(scene: &str, r: &Outcome, s: &Outcome) -> Vec<Verdict> {
             None,
         ),
         (
-            leaked == 0,
-            format!("{scene}: {leaked} pixels of the reflected scene (drawn flat in this probe) outside the mirror: the stencil test must pass only where the stencil is 1"),
+            leaked == 0 && shows,
+            format!("{scene}: {leaked} pixels of the reflected scene (drawn flat in this probe) outside the mirror: the stencil test must pass only where the stencil is 1{not_shown}"),
             None,
         ),
         (
-            behind == 0,
-            format!("{scene}: {behind} pixels of what lies behind the mirror's plane (the wall, the sphere behind it; drawn green here) show in the reflection: enable GL_CLIP_DISTANCE0 for the reflected pass, with the plane positive on the reflecting side"),
+            behind == 0 && shows,
+            format!("{scene}: {behind} pixels of what lies behind the mirror's plane (the wall, the sphere behind it; drawn green here) show in the reflection: enable GL_CLIP_DISTANCE0 for the reflected pass, with the plane positive on the reflecting side{not_shown}"),
             None,
         ),
     ];
@@ -354,9 +375,26 @@ pub fn images(scene: &str, r: &Outcome, s: &Outcome, out: &Path) -> Vec<Verdict>
     v
 }
 
-/// The sequence's GL state, during the reflected pass and after it.
+/// The sequence's GL state: when the mirror's polygon is drawn, during the
+/// reflected pass, and after it.
 pub fn state(s: &Outcome) -> Vec<Verdict> {
-    let mut v = vec![];
+    let note = |k: &str| s.record.notes.get(k).cloned().unwrap_or_default();
+    let mirror = note("mirror_state");
+    let drawn_mirror = s.get("draws").first().copied().unwrap_or(0.0) > 0.0;
+    let mut v = vec![Verdict::of(
+        probes::name("state.mirror_pass"),
+        (
+            drawn_mirror && mirror.is_empty(),
+            if !drawn_mirror {
+                "passes.mirror_polygon() was never called".into()
+            } else if mirror.is_empty() {
+                "the mirror's polygon is drawn into the stencil only: glStencilFunc(GL_ALWAYS, 1, 255), glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE), colour and depth masks off".into()
+            } else {
+                format!("when passes.mirror_polygon() is called, {mirror}")
+            },
+            None,
+        ),
+    )];
     let during = s
         .record
         .notes
@@ -369,7 +407,7 @@ pub fn state(s: &Outcome) -> Vec<Verdict> {
         if !drawn {
             "passes.reflected_scene() was never called".into()
         } else if during.is_empty() {
-            "the reflected pass runs with GL_CLIP_DISTANCE0 on, GL_CW front faces, and glStencilFunc(GL_EQUAL, 1, ...)".into()
+            "the reflected pass runs with GL_CLIP_DISTANCE0 on, GL_CW front faces, glStencilFunc(GL_EQUAL, 1, 255), glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP), colour and depth masks on".into()
         } else {
             format!("when passes.reflected_scene() is called, {during}")
         },

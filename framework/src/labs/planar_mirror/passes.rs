@@ -112,8 +112,54 @@ pub struct ScenePasses<'a> {
     /// The framebuffer whose stencil is read when the reflected pass starts.
     capture: Option<&'a Framebuffer>,
     pub stencil_at_reflection: Option<image::GrayImage>,
+    /// What was wrong with the GL state when the mirror's polygon was drawn.
+    pub mirror_state: Vec<String>,
     /// What was wrong with the GL state when the reflected pass began, in words.
     pub reflected_state: Vec<String>,
+}
+
+/// How the stencil state `s` differs from the slide's `glStencilFunc(func, 1,
+/// 255)` and `glStencilOp(ops)` with the test enabled, in words.
+fn stencil_differs(s: &GlState, func: (u32, &str), ops: ([u32; 3], &str)) -> Vec<String> {
+    let mut v = vec![];
+    if !s.stencil_test {
+        v.push("GL_STENCIL_TEST is not enabled".into());
+    }
+    // GL keeps the mask to the stencil's 8 bits: 0xFF and ~0 are the same mask.
+    if s.stencil_func != func.0 || s.stencil_ref != 1 || s.stencil_value_mask & 0xFF != 0xFF {
+        v.push(format!(
+            "the stencil test is not glStencilFunc({}, 1, 255)",
+            func.1
+        ));
+    }
+    if s.stencil_ops != ops.0 {
+        v.push(format!(
+            "the stencil operations are not glStencilOp({})",
+            ops.1
+        ));
+    }
+    v
+}
+
+/// The state the mirror's polygon needs, checked when it is drawn: the slide's
+/// stencil function and operations, and neither colour nor depth written.
+fn mirror_state(gl: &Context) -> Vec<String> {
+    let s = GlState::read(gl);
+    let mut v = stencil_differs(
+        &s,
+        (glow::ALWAYS, "GL_ALWAYS"),
+        (
+            [glow::KEEP, glow::KEEP, glow::REPLACE],
+            "GL_KEEP, GL_KEEP, GL_REPLACE",
+        ),
+    );
+    if s.color_mask.contains(&true) {
+        v.push("colour is written (glColorMask is not all GL_FALSE)".into());
+    }
+    if s.depth_mask {
+        v.push("depth is written (glDepthMask is not GL_FALSE)".into());
+    }
+    v
 }
 
 /// The state the reflected pass needs, checked when it begins: the rendering alone
@@ -128,10 +174,16 @@ fn reflected_state(gl: &Context) -> Vec<String> {
     if s.front_face != glow::CW {
         v.push("the front faces are not GL_CW (M reverses the winding)".into());
     }
-    if !s.stencil_test {
-        v.push("GL_STENCIL_TEST is not enabled".into());
-    } else if s.stencil_func != glow::EQUAL || s.stencil_ref != 1 {
-        v.push("the stencil test is not glStencilFunc(GL_EQUAL, 1, ...)".into());
+    v.extend(stencil_differs(
+        &s,
+        (glow::EQUAL, "GL_EQUAL"),
+        ([glow::KEEP; 3], "GL_KEEP, GL_KEEP, GL_KEEP"),
+    ));
+    if s.color_mask.contains(&false) {
+        v.push("a colour channel is not written (glColorMask is not all GL_TRUE)".into());
+    }
+    if !s.depth_mask {
+        v.push("depth is not written (glDepthMask is not GL_TRUE)".into());
     }
     v
 }
@@ -172,6 +224,9 @@ fn flat(c: [u8; 3]) -> Vec3 {
 
 impl Passes for ScenePasses<'_> {
     fn mirror_polygon(&mut self) {
+        if self.counts.mirror_polygon == 0 {
+            self.mirror_state = mirror_state(self.gl);
+        }
         self.set_common(self.view, NO_CLIP);
         self.object(&self.gpu.mirror, Vec3::ONE, Some((Vec3::ONE, 1.0)));
         self.counts.mirror_polygon += 1;
@@ -238,6 +293,8 @@ pub struct Frame {
     pub stencil_at_reflection: Option<image::GrayImage>,
     /// GL state the sequence left changed, in words.
     pub state_left: Vec<String>,
+    /// GL state wrong when the mirror's polygon was drawn, in words.
+    pub mirror_state: Vec<String>,
     /// GL state missing when the reflected pass began, in words.
     pub reflected_state: Vec<String>,
     /// The scissor rectangle of the reflected pass, or `None` when it was skipped.
@@ -277,6 +334,7 @@ pub fn frame(
         image,
         counts: d.counts,
         stencil_at_reflection: d.stencil_at_reflection,
+        mirror_state: d.mirror_state,
         reflected_state: d.reflected_state,
         state_left,
         rect: d.rect,
@@ -287,6 +345,7 @@ pub fn frame(
 pub struct Drawn {
     pub counts: DrawCounts,
     pub stencil_at_reflection: Option<image::GrayImage>,
+    pub mirror_state: Vec<String>,
     pub reflected_state: Vec<String>,
     pub rect: Option<(i32, i32, i32, i32)>,
 }
@@ -348,6 +407,7 @@ pub fn draw(
         counts: DrawCounts::default(),
         capture,
         stencil_at_reflection: None,
+        mirror_state: vec![],
         reflected_state: vec![],
     };
     match rect {
@@ -358,6 +418,7 @@ pub fn draw(
     Ok(Drawn {
         counts: passes.counts,
         stencil_at_reflection: passes.stencil_at_reflection,
+        mirror_state: passes.mirror_state,
         reflected_state: passes.reflected_state,
         rect,
     })

@@ -306,10 +306,12 @@ fn image(r: &Run, tasks: &dyn Tasks, name: &str) -> Result<Record, Failure> {
     Ok(rec)
 }
 
-/// The GL state during the reflected pass and after the sequence, and the
-/// draws made, on the solution's matrices.
+/// The GL state when the mirror's polygon is drawn, during the reflected pass
+/// and after the sequence, and the draws made, on the solution's matrices.
 fn state(r: &Run, tasks: &dyn Tasks, name: &str) -> Result<Record, Failure> {
     let (_, f, mut rec) = scene_frame(r, tasks, name, Mode::Normal, false)?;
+    rec.notes
+        .insert("mirror_state".into(), f.mirror_state.join("; "));
     rec.notes
         .insert("reflected_state".into(), f.reflected_state.join("; "));
     let c = f.counts;

@@ -151,8 +151,9 @@ pub fn scene(name: &str) -> Option<Scene> {
         "front" => OrbitCamera::new(Vec3::new(0.0, 1.1, 0.6), 4.4, 0.35, 0.12),
         "grazing" => OrbitCamera::new(Vec3::new(0.0, 1.3, 0.0), 3.6, 1.33, 0.05),
         "partly_off_screen" => OrbitCamera::new(Vec3::new(1.45, 1.2, 0.6), 3.2, 0.15, 0.08),
-        // In front of the mirror, looking away from it.
-        "off_screen" => OrbitCamera::new(Vec3::new(0.0, 1.2, 4.5), 3.0, PI, 0.05),
+        // Looking down at the objects from in front of the mirror, which stays
+        // above the view (24° off its axis at its nearest, the half field 22.5°).
+        "off_screen" => OrbitCamera::new(Vec3::new(0.0, 0.5, 1.2), 2.4, 0.0, 1.3),
         "behind" => OrbitCamera::new(Vec3::new(0.0, 1.3, 0.0), 3.2, PI + 0.3, 0.1),
         _ => return None,
     };

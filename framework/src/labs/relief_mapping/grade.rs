@@ -41,7 +41,9 @@ pub fn variant_tests(v: Variant) -> Vec<(String, f64)> {
         if super::scene::SCENES.contains(&s) {
             tests.push((variant_test(v, s, "image"), 1.0));
         }
-        tests.push((variant_test(v, s, "accuracy"), 1.0));
+        if moves_uv(v) {
+            tests.push((variant_test(v, s, "accuracy"), 1.0));
+        }
     }
     tests.push((scale_zero_test(v), 1.0));
     tests
@@ -109,6 +111,13 @@ pub fn task(t: &str, reference: &Outcome, student: &Outcome) -> Finding {
     (passed, msg, None)
 }
 
+/// Whether the variant moves the texture coordinates. Bump mapping does not:
+/// its coordinates' error is normal mapping's whatever a student writes, so an
+/// accuracy test of it could not fail.
+fn moves_uv(v: Variant) -> bool {
+    v != Variant::Bump
+}
+
 pub fn variant(v: Variant, reference: &Outcome, student: &Outcome, out: &Path) -> Vec<Verdict> {
     let mut verdicts = vec![];
     for s in probes::probe_scenes() {
@@ -124,6 +133,9 @@ pub fn variant(v: Variant, reference: &Outcome, student: &Outcome, out: &Path) -
                     crate::grading::SOLUTION_FLIP_MAX,
                 ),
             ));
+        }
+        if !moves_uv(v) {
+            continue;
         }
         let test = variant_test(v, s, "accuracy");
         let pictures = error_pictures(&test, s, reference, student, out);
