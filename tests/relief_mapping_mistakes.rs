@@ -37,7 +37,7 @@ struct Mistake {
     hint: &'static str,
 }
 
-const MISTAKES: [Mistake; 16] = [
+const MISTAKES: [Mistake; 17] = [
     // The control: the solution itself passes every test of every variant.
     Mistake {
         name: "none",
@@ -287,6 +287,17 @@ const MISTAKES: [Mistake; 16] = [
             "relief.ones.accuracy",
         ],
         hint: "mean error",
+    },
+    // Not a mistake: the same search with the ray's point and depth summed step
+    // by step. Rounding moves a few ties to the other layer; the search tests
+    // allow them (each within a layer), and the variants' pictures do not mind.
+    Mistake {
+        name: "search_sums_the_steps",
+        from: "    int i = 0;\n    for (; i < n; ++i) {\n        if (float(i) * step >= depth_at(uv - float(i) * delta)) {\n            break; // early exit: the layers under the surface are never read\n        }\n    }\n    return vec3(uv - float(i) * delta, float(i) * step);",
+        to: "    vec2 p = uv;\n    float d = 0.0;\n    for (int i = 0; i < n; ++i) {\n        if (d >= depth_at(p)) {\n            break;\n        }\n        p -= delta;\n        d += step;\n    }\n    return vec3(p, d);",
+        variants: &["steep", "occlusion", "relief"],
+        fail: &[],
+        hint: "",
     },
 ];
 

@@ -15,7 +15,12 @@ use std::path::Path;
 pub const TABLE_TOL: f32 = 1e-4;
 /// Searches compare a layer's depth with the map's: an equivalent search in
 /// another order of operations may fall on the other side of a tie in a few
-/// cases. Up to 1 in 100 may differ.
+/// cases. Up to 1 in 100 may differ, and each by one layer at most: its texture
+/// coordinates by one step `delta` of the ray, its depth by `1 / layers`.
+/// Measured on llvmpipe: the search with its steps summed (the catalogue's
+/// `search_sums_the_steps`) differs in 0 of the 4096 cases; the allowance is for
+/// drivers that round otherwise, and the one-layer bound keeps it from hiding
+/// a wrong search (skipping the top layer breaks it).
 pub const SEARCH_MISMATCH_MAX: usize = 41;
 
 /// A variant's texture coordinates may be off the truth by the solution's error,
@@ -57,23 +62,30 @@ pub fn task(t: &str, reference: &Outcome, student: &Outcome) -> Finding {
         "linear_search" | "occlusion_interpolate" | "binary_refine"
     );
     let (ok, msg) = compare_vectors(want, got, 3, TABLE_TOL, t);
-    let differing = if want.len() == got.len() {
-        want.chunks(3)
-            .zip(got.chunks(3))
-            .filter(|(w, g)| {
-                w.iter().zip(*g).any(|(x, y)| {
-                    (x - y).abs().partial_cmp(&(TABLE_TOL * x.abs().max(1.0)))
-                        != Some(std::cmp::Ordering::Less)
-                        && x != y
-                })
-            })
-            .count()
+    let (mut differing, mut beyond_a_layer) = (0, 0);
+    if want.len() == got.len() && want.len() == 64 * 64 * 3 {
+        for (i, (w, g)) in want.chunks(3).zip(got.chunks(3)).enumerate() {
+            let off = |x: f32, y: f32| (x - y).abs() >= TABLE_TOL * x.abs().max(1.0) && x != y;
+            if !w.iter().zip(g).any(|(x, y)| off(*x, *y)) {
+                continue;
+            }
+            differing += 1;
+            // One layer of the case: the ray's step in texture space, and in depth.
+            let (scale, layers) = (a[i * 4 + 2], a[i * 4 + 3].max(1.0));
+            let v = glam::Vec3::new(b[i * 4], b[i * 4 + 1], b[i * 4 + 2]);
+            let step_uv = (v.truncate() / v.z * scale / layers).length();
+            let uv = glam::Vec2::new(w[0] - g[0], w[1] - g[1]).length();
+            let depth_ok = t != "linear_search" || (w[2] - g[2]).abs() <= 1.0 / layers + TABLE_TOL;
+            beyond_a_layer += (uv > step_uv + TABLE_TOL || !depth_ok) as usize;
+        }
     } else {
-        usize::MAX
-    };
-    let mut passed = ok || (search && differing <= SEARCH_MISMATCH_MAX);
+        differing = usize::MAX;
+    }
+    let mut passed = ok || (search && differing <= SEARCH_MISMATCH_MAX && beyond_a_layer == 0);
     let mut msg = if !ok && passed {
-        format!("{msg} (up to {SEARCH_MISMATCH_MAX} ties allowed)")
+        format!("{msg} (up to {SEARCH_MISMATCH_MAX} ties allowed, each within a layer)")
+    } else if search && beyond_a_layer > 0 {
+        format!("{msg}; {beyond_a_layer} of them by more than one layer (a tie moves the result one layer at most)")
     } else {
         msg
     };
