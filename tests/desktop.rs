@@ -16,9 +16,12 @@ struct Xvfb {
 impl Xvfb {
     fn start() -> Self {
         let mut child = Command::new("Xvfb")
+            // -noreset: the server would reset whenever its last client (a
+            // grading worker) leaves, and refuse the next one while it does.
             .args([
                 "-displayfd",
                 "1",
+                "-noreset",
                 "-screen",
                 "0",
                 "1280x800x24",
@@ -66,31 +69,30 @@ fn each_lab_window_draws_through_glx() {
     let dir = common::scratch("desktop_windows");
     for lab in labs::LABS {
         let name = lab.info().name;
-        let shot = dir.join(format!("{name}.png"));
-        let (ok, text) = x.labs(
-            &[
-                "run",
-                name,
-                "--solution",
-                "--screenshot",
-                shot.to_str().unwrap(),
-            ],
-            &[],
-        );
-        assert!(ok, "labs run {name} under Xvfb:\n{text}");
-        assert!(
-            text.contains("GLX"),
-            "{name}: the window's context is not GLX's:\n{text}"
-        );
-        let img = image::open(&shot).expect("the screenshot").to_rgb8();
-        let colours: std::collections::HashSet<_> = img.pixels().map(|p| p.0).collect();
-        // The panel's text and a shaded scene: thousands of colours; a blank
-        // or single-colour window has a handful.
-        assert!(
-            colours.len() > 500,
-            "{name}: the window shows {} colours only",
-            colours.len()
-        );
+        // The solution, and the skeleton: with no task done, a lab's window
+        // still shows its scene (what the scaffold can draw without them).
+        for (side, flag) in [("solution", Some("--solution")), ("exercise", None)] {
+            let shot = dir.join(format!("{name}.{side}.png"));
+            let mut args = vec!["run", name, "--screenshot", shot.to_str().unwrap()];
+            args.extend(flag);
+            let (ok, text) = x.labs(&args, &[]);
+            assert!(ok, "labs run {name} ({side}) under Xvfb:\n{text}");
+            assert!(
+                text.contains("GLX"),
+                "{name}: the window's context is not GLX's:\n{text}"
+            );
+            let img = image::open(&shot).expect("the screenshot").to_rgb8();
+            // The view, right of the panel: a shaded scene has hundreds of
+            // colours, a black view one (the panel's text has many: left out).
+            let (w, h) = img.dimensions();
+            let view = image::imageops::crop_imm(&img, w / 2, 0, w / 2, h).to_image();
+            let colours: std::collections::HashSet<_> = view.pixels().map(|p| p.0).collect();
+            assert!(
+                colours.len() > 100,
+                "{name} ({side}): the view shows {} colours only",
+                colours.len()
+            );
+        }
     }
 }
 

@@ -7,10 +7,7 @@ use super::Context;
 use crate::{err, Result};
 use glutin::api::egl::{device::Device, display::Display};
 use glutin::config::{ConfigSurfaceTypes, ConfigTemplateBuilder};
-use glutin::context::{ContextApi, ContextAttributesBuilder, GlProfile, Version};
 use glutin::prelude::*;
-use std::ffi::CString;
-use std::sync::Arc;
 
 /// Owns what keeps the context alive (the EGL display and context, or the
 /// hidden window); derefs to [`Context`].
@@ -92,27 +89,14 @@ impl HeadlessContext {
             .map_err(|e| err!("no EGL config: {e}"))?
             .next()
             .ok_or_else(|| err!("no surfaceless EGL config on this device"))?;
-        let (major, minor) = super::requested_version()?;
-        let attributes = ContextAttributesBuilder::new()
-            .with_profile(GlProfile::Core)
-            .with_context_api(ContextApi::OpenGl(Some(Version::new(major, minor))))
-            .build(None);
+        let (attributes, (major, minor)) = super::core_attributes(None)?;
         // SAFETY: config and attributes come from this display.
         let egl = unsafe { display.create_context(&config, &attributes) }
             .map_err(|e| err!("cannot create a GL {major}.{minor} core context: {e}"))?
             .make_current_surfaceless()
             .map_err(|e| err!("cannot make the GL context current without a surface: {e}"))?;
-        // SAFETY: the context is current on this thread.
-        let gl = unsafe {
-            glow::Context::from_loader_function(|name| {
-                let name = CString::new(name).expect("GL names have no NUL");
-                display.get_proc_address(&name)
-            })
-        };
-        let mut ctx = Context::from_glow(Arc::new(gl));
-        ctx.via = format!("{}, device", display.version_string());
         Ok(Self {
-            ctx,
+            ctx: super::load(&display, "device"),
             _keep: Box::new((egl, display)),
         })
     }

@@ -25,6 +25,35 @@ pub struct Context {
     pub via: String,
 }
 
+/// The core-profile context attributes of the requested version, for a window
+/// (`raw`) or for none, and that version.
+pub(crate) fn core_attributes(
+    raw: Option<raw_window_handle::RawWindowHandle>,
+) -> crate::Result<(glutin::context::ContextAttributes, (u8, u8))> {
+    use glutin::context::{ContextApi, ContextAttributesBuilder, GlProfile, Version};
+    let (major, minor) = requested_version()?;
+    let attributes = ContextAttributesBuilder::new()
+        .with_profile(GlProfile::Core)
+        .with_context_api(ContextApi::OpenGl(Some(Version::new(major, minor))))
+        .build(raw);
+    Ok((attributes, (major, minor)))
+}
+
+/// GL loaded through `display`, whose context is current on this thread; `via`
+/// says on what (`device`, `window`).
+pub(crate) fn load(display: &impl glutin::display::GlDisplay, via: &str) -> Context {
+    // SAFETY: the caller's context is current on this thread.
+    let gl = unsafe {
+        glow::Context::from_loader_function(|name| {
+            let name = std::ffi::CString::new(name).expect("GL names have no NUL");
+            display.get_proc_address(&name)
+        })
+    };
+    let mut ctx = Context::from_glow(Arc::new(gl));
+    ctx.via = format!("{}, {via}", display.version_string());
+    ctx
+}
+
 /// The floor every lab works on: GL 4.1 core (macOS's ceiling).
 pub const FLOOR: (u8, u8) = (4, 1);
 

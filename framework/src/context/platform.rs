@@ -7,16 +7,12 @@
 use super::Context;
 use crate::{err, Result};
 use glutin::config::ConfigTemplateBuilder;
-use glutin::context::{
-    ContextApi, ContextAttributesBuilder, GlProfile, PossiblyCurrentContext, Version,
-};
+use glutin::context::PossiblyCurrentContext;
 use glutin::display::GetGlDisplay;
 use glutin::prelude::*;
 use glutin::surface::{Surface, SurfaceAttributesBuilder, WindowSurface};
 use raw_window_handle::HasWindowHandle;
-use std::ffi::CString;
 use std::num::NonZeroU32;
-use std::sync::Arc;
 use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::window::{Window, WindowAttributes};
 
@@ -69,11 +65,7 @@ pub fn window_context(event_loop: Loop, attributes: WindowAttributes) -> Result<
         .window_handle()
         .map_err(|e| err!("window handle: {e}"))?
         .as_raw();
-    let (major, minor) = super::requested_version()?;
-    let ctx_attributes = ContextAttributesBuilder::new()
-        .with_profile(GlProfile::Core)
-        .with_context_api(ContextApi::OpenGl(Some(Version::new(major, minor))))
-        .build(Some(raw));
+    let (ctx_attributes, (major, minor)) = super::core_attributes(Some(raw))?;
     // SAFETY: the config and the window handle come from this display.
     let not_current = unsafe { display.create_context(&config, &ctx_attributes) }
         .map_err(|e| err!("cannot create a GL {major}.{minor} core context: {e}"))?;
@@ -89,15 +81,7 @@ pub fn window_context(event_loop: Loop, attributes: WindowAttributes) -> Result<
     let context = not_current
         .make_current(&surface)
         .map_err(|e| err!("cannot make the GL context current: {e}"))?;
-    // SAFETY: the context is current on this thread.
-    let glow_ctx = unsafe {
-        glow::Context::from_loader_function(|name| {
-            let name = CString::new(name).expect("GL names have no NUL");
-            display.get_proc_address(&name)
-        })
-    };
-    let mut gl = Context::from_glow(Arc::new(glow_ctx));
-    gl.via = format!("{}, window", display.version_string());
+    let gl = super::load(&display, "window");
     Ok(GlSurface {
         window,
         surface,

@@ -95,6 +95,30 @@ macro_rules! __task_name {
     };
 }
 
+/// `Lab::rust_tasks` and `Lab::mixing` for a lab type `$lab(pub Sides<dyn Tasks>)`
+/// whose module declared its trait with [`crate::tasks!`]: written once, inside
+/// the lab's `impl Lab`.
+#[macro_export]
+macro_rules! lab_tasks {
+    ($lab:ident) => {
+        fn rust_tasks(&self) -> &'static [(&'static str, bool)] {
+            RUST_TASKS
+        }
+
+        fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn $crate::lab::Lab)) {
+            let m = $crate::lab::Mixed {
+                side: self.0.exercise,
+                solution: self.0.solution,
+                own: exercise,
+            };
+            then(&$lab($crate::lab::Sides {
+                exercise: &m,
+                solution: self.0.solution,
+            }))
+        }
+    };
+}
+
 /// The task names of a `RUST_TASKS` list (its methods but the given ones).
 pub fn names(rust_tasks: &[(&'static str, bool)]) -> Vec<&'static str> {
     rust_tasks

@@ -115,8 +115,24 @@ impl App<'_> {
                         object: None,
                     },
                     Err(f) => {
-                        notes.push(format!("{who}: {}", f.message()));
-                        Made::default()
+                        // No map yet: the heights it is made from, in grey
+                        // (rows bottom-up as the maps are).
+                        notes.push(format!(
+                            "{who}: {}; shown instead: the height image",
+                            f.message()
+                        ));
+                        let grey: Vec<glam::Vec3> = field
+                            .data
+                            .iter()
+                            .map(|&h| glam::Vec3::splat(2.0 * h - 1.0))
+                            .collect();
+                        Made {
+                            tangent: texture(
+                                gl,
+                                &height::to_rgba8(&grey, field.width, field.height),
+                            ),
+                            object: None,
+                        }
                     }
                 };
             }

@@ -99,19 +99,5 @@ impl Lab for NormalMapping<'_> {
         app::run(self, side)
     }
 
-    fn rust_tasks(&self) -> &'static [(&'static str, bool)] {
-        RUST_TASKS
-    }
-
-    fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn Lab)) {
-        let m = crate::lab::Mixed {
-            side: self.0.exercise,
-            solution: self.0.solution,
-            own: exercise,
-        };
-        then(&NormalMapping(Sides {
-            exercise: &m,
-            solution: self.0.solution,
-        }))
-    }
+    crate::lab_tasks!(NormalMapping);
 }

@@ -270,7 +270,17 @@ impl Comparison for App<'_> {
             let size = (w as u32, h as u32);
             let drawn = passes::draw(gl, self.sides[i].0, g, &s, size, Default::default());
             if let Err(f) = drawn {
-                notes.push(f.message());
+                // A task not done yet: the scene without its mirror, as `labs render`
+                // draws it (no task runs without the mirror; the solution's are handed in).
+                notes.push(format!("drawn without the mirror: {}", f.message()));
+                passes::restore(gl);
+                let alone = passes::Options {
+                    mirror: false,
+                    ..Default::default()
+                };
+                if let Err(f) = passes::draw(gl, self.sides[1].0, g, &s, size, alone) {
+                    notes.push(f.message());
+                }
             }
             passes::restore(gl);
         }

@@ -110,21 +110,7 @@ impl Lab for PlanarMirror<'_> {
         app::run(self, side)
     }
 
-    fn rust_tasks(&self) -> &'static [(&'static str, bool)] {
-        RUST_TASKS
-    }
-
-    fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn Lab)) {
-        let m = crate::lab::Mixed {
-            side: self.0.exercise,
-            solution: self.0.solution,
-            own: exercise,
-        };
-        then(&PlanarMirror(Sides {
-            exercise: &m,
-            solution: self.0.solution,
-        }))
-    }
+    crate::lab_tasks!(PlanarMirror);
 }
 
 /// What `labs render planar_mirror` draws: the graded scenes, and two facing

@@ -59,21 +59,7 @@ impl Lab for ReliefMapping<'_> {
         app::run([self.glsl(side), self.glsl(Side::Solution)])
     }
 
-    fn rust_tasks(&self) -> &'static [(&'static str, bool)] {
-        RUST_TASKS
-    }
-
-    fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn Lab)) {
-        let m = crate::lab::Mixed {
-            side: self.0.exercise,
-            solution: self.0.solution,
-            own: exercise,
-        };
-        then(&ReliefMapping(Sides {
-            exercise: &m,
-            solution: self.0.solution,
-        }))
-    }
+    crate::lab_tasks!(ReliefMapping);
 }
 
 /// One technique: one `#define` of the lab's one fragment shader.
