@@ -263,9 +263,14 @@ fn raster_lists(v: &[f32]) -> Option<Vec<Vec<(u32, u32, Vec3)>>> {
     Some(out)
 }
 
-pub fn rasterize_uv(r: &Outcome, s: &Outcome) -> Finding {
-    let (Some(want), Some(got)) = (raster_lists(r.get("texels")), raster_lists(s.get("texels")))
-    else {
+/// Within this distance of an edge, in texels, a centre may fall either way:
+/// f32 arithmetic on coordinates below 36 texels errs by a few 1e-6 texels. A
+/// centre exactly on an edge is covered (the handout's rule).
+pub const RASTER_EDGE_EPS: f64 = 1e-4;
+
+/// Task 2a against the rule itself ([`truth::raster`], exact), then the weights.
+pub fn rasterize_uv(s: &Outcome) -> Finding {
+    let Some(got) = raster_lists(s.get("texels")) else {
         return (
             false,
             "rasterize_uv's output could not be read".into(),
@@ -287,13 +292,20 @@ pub fn rasterize_uv(r: &Outcome, s: &Outcome) -> Finding {
     let (w, h) = probes::RASTER_SIZE;
     let size = Vec2::new(w as f32, h as f32);
     let (mut missing, mut extra, mut weights, mut dup) = (0, 0, 0, 0);
-    for ((uv, a), b) in cases.iter().zip(&want).zip(&got) {
-        let key = |t: &(u32, u32, Vec3)| (t.0, t.1);
-        let mine: std::collections::BTreeSet<_> = a.iter().map(key).collect();
-        let theirs: std::collections::BTreeSet<_> = b.iter().map(key).collect();
+    for (uv, b) in cases.iter().zip(&got) {
+        let truth: std::collections::BTreeMap<(u32, u32), f64> =
+            truth::raster(*uv, w, h).into_iter().collect();
+        let theirs: std::collections::BTreeSet<_> = b.iter().map(|t| (t.0, t.1)).collect();
         dup += b.len() - theirs.len();
-        missing += mine.difference(&theirs).count();
-        extra += theirs.difference(&mine).count();
+        let covered = |d: f64| d == 0.0 || d > RASTER_EDGE_EPS;
+        missing += truth
+            .iter()
+            .filter(|(t, &d)| covered(d) && !theirs.contains(t))
+            .count();
+        extra += theirs
+            .iter()
+            .filter(|t| truth.get(t).is_none_or(|&d| d < -RASTER_EDGE_EPS))
+            .count();
         // Independent of the solution: the weights sum to 1 and give the texel centre.
         for &(x, y, wt) in b {
             let centre = (Vec2::new(x as f32, y as f32) + 0.5) / size;

@@ -363,7 +363,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                     v
                 })
             },
-            |c| grade::rasterize_uv(c.reference, c.student),
+            |c| grade::rasterize_uv(c.student),
         ),
         Probe::values(
             "cast",

@@ -117,3 +117,82 @@ pub fn dilated(
     }
     (m, c)
 }
+
+/// Task 2a's rule, exactly: the texels of a `width × height` map whose centres
+/// lie inside the UV triangle, edges included, either winding; none without area.
+/// The inputs are f32, so each coordinate times the map size is a dyadic
+/// rational: scaled by 2^40 it is an integer, and the edge tests are exact in
+/// i128. Each texel comes with its distance inside the triangle in texels
+/// (0 exactly on an edge), so that a check can let an f32 implementation round
+/// either way where a centre lies within a hair of an edge, and nowhere else.
+pub fn raster(uv: [glam::Vec2; 3], width: u32, height: u32) -> Vec<((u32, u32), f64)> {
+    const ONE: f64 = (1u64 << 40) as f64;
+    let fixed = |v: f32, n: u32| (v as f64 * n as f64 * ONE).round() as i128;
+    let p: Vec<(i128, i128)> = uv
+        .iter()
+        .map(|q| (fixed(q.x, width), fixed(q.y, height)))
+        .collect();
+    let cross = |o: (i128, i128), a: (i128, i128), b: (i128, i128)| {
+        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+    };
+    let area = cross(p[0], p[1], p[2]);
+    if area == 0 {
+        return vec![];
+    }
+    let sign = area.signum();
+    let (lo_x, hi_x) = (
+        p.iter().map(|q| q.0).min().unwrap(),
+        p.iter().map(|q| q.0).max().unwrap(),
+    );
+    let (lo_y, hi_y) = (
+        p.iter().map(|q| q.1).min().unwrap(),
+        p.iter().map(|q| q.1).max().unwrap(),
+    );
+    let texel = |v: i128, n: u32| ((v as f64 / ONE).floor() as i64).clamp(0, n as i64 - 1);
+    let mut out = vec![];
+    for y in texel(lo_y, height)..=texel(hi_y, height) {
+        for x in texel(lo_x, width)..=texel(hi_x, width) {
+            let c = ((2 * x as i128 + 1) << 39, (2 * y as i128 + 1) << 39);
+            let inside = (0..3)
+                .map(|i| {
+                    let (a, b) = (p[i], p[(i + 1) % 3]);
+                    let e = cross(a, b, c) * sign;
+                    let len = (((b.0 - a.0) as f64).powi(2) + ((b.1 - a.1) as f64).powi(2)).sqrt();
+                    e as f64 / len / ONE
+                })
+                .fold(f64::INFINITY, f64::min);
+            out.push(((x as u32, y as u32), inside));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec2;
+
+    #[test]
+    fn raster_covers_centres_on_edges_in_either_winding_and_nothing_without_area() {
+        // Legs through texel centres of an 8×8 map: x = 1.5 and y = 1.5 texels.
+        let (a, b, c) = (
+            Vec2::new(1.5 / 8.0, 1.5 / 8.0),
+            Vec2::new(5.5 / 8.0, 1.5 / 8.0),
+            Vec2::new(1.5 / 8.0, 5.5 / 8.0),
+        );
+        let covered = |uv| {
+            let mut v: Vec<(u32, u32)> = super::raster(uv, 8, 8)
+                .into_iter()
+                .filter(|(_, d)| *d >= 0.0)
+                .map(|(t, _)| t)
+                .collect();
+            v.sort();
+            v
+        };
+        let one = covered([a, b, c]);
+        // The centres (x + ½, y + ½) with x, y >= 1 and x + y <= 6: 15 texels.
+        assert_eq!(one.len(), 15, "{one:?}");
+        assert!(one.contains(&(1, 1)) && one.contains(&(5, 1)) && one.contains(&(1, 5)));
+        assert_eq!(covered([a, c, b]), one);
+        assert!(super::raster([a, b, (a + b) * 0.5], 8, 8).is_empty());
+    }
+}
