@@ -44,23 +44,26 @@ pub fn number(lab: &str, task: &str) -> Option<String> {
 pub fn tests_table(lab: &dyn Lab) -> String {
     let name = lab.info().name;
     let tasks = lab.tasks();
-    let glsl = super::splice::todo_names(
-        &std::fs::read_to_string(glsl_dir(name, Side::Exercise).join("tasks.glsl"))
-            .unwrap_or_default(),
-    );
+    // Every task that is not a Rust method of the trait is a GLSL function.
+    let rust = super::names(lab.rust_tasks());
     let probes = lab.probes();
     let short = |t: &str| t.strip_prefix(&format!("{name}.")).unwrap_or(t).to_string();
     let all: Vec<String> = probes
         .iter()
         .flat_map(|p| p.tests.iter().map(|t| short(&t.name)))
         .collect();
-    let label = |task: &str| {
-        let n = number(name, task).unwrap_or_else(|| "?".into());
-        match tasks.iter().any(|t| t == task) {
-            true => n,
-            false => format!("{n} (given)"),
-        }
-    };
+    // Each task's number read once (from up to three files), given methods too.
+    let labels: std::collections::BTreeMap<&str, String> = tasks
+        .iter()
+        .map(String::as_str)
+        .chain(probes.iter().flat_map(|p| p.tasks.iter().copied()))
+        .map(|task| {
+            let n = number(name, task).unwrap_or_else(|| "?".into());
+            let given = !tasks.iter().any(|t| t == task);
+            (task, if given { format!("{n} (given)") } else { n })
+        })
+        .collect();
+    let label = |task: &str| labels[task].clone();
     // Tests grouped by the tasks they run, in grading order.
     let mut groups: Vec<(Vec<&str>, Vec<String>, f64)> = vec![];
     for p in &probes {
@@ -80,7 +83,11 @@ pub fn tests_table(lab: &dyn Lab) -> String {
     let mut tasks = tasks.clone();
     tasks.sort_by_key(|t| label(t));
     for t in &tasks {
-        let kind = if glsl.contains(t) { " (GLSL)" } else { "" };
+        let kind = if rust.contains(&t.as_str()) {
+            ""
+        } else {
+            " (GLSL)"
+        };
         let own = groups.iter().find(|g| g.0 == [t.as_str()]);
         let (tests, points) = own.map_or((String::new(), 0.0), |g| (compress(&g.1, &all), g.2));
         out += &format!("| {} | `{t}`{kind} | {tests} | {points} |\n", label(t));

@@ -379,57 +379,48 @@ pub fn images(scene: &str, r: &Outcome, s: &Outcome, out: &Path) -> Vec<Verdict>
 /// reflected pass, and after it.
 pub fn state(s: &Outcome) -> Vec<Verdict> {
     let note = |k: &str| s.record.notes.get(k).cloned().unwrap_or_default();
-    let mirror = note("mirror_state");
-    let drawn_mirror = s.get("draws").first().copied().unwrap_or(0.0) > 0.0;
-    let mut v = vec![Verdict::of(
-        probes::name("state.mirror_pass"),
-        (
-            drawn_mirror && mirror.is_empty(),
-            if !drawn_mirror {
-                "passes.mirror_polygon() was never called".into()
-            } else if mirror.is_empty() {
-                "the mirror's polygon is drawn into the stencil only: glStencilFunc(GL_ALWAYS, 1, 255), glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE), colour and depth masks off".into()
-            } else {
-                format!("when passes.mirror_polygon() is called, {mirror}")
-            },
-            None,
-        ),
-    )];
-    let during = s
-        .record
-        .notes
-        .get("reflected_state")
-        .cloned()
-        .unwrap_or_default();
-    let drawn = s.get("draws").get(1).copied().unwrap_or(0.0) > 0.0;
-    v.push(Verdict::of(probes::name("state.reflected_pass"), (
-        drawn && during.is_empty(),
-        if !drawn {
-            "passes.reflected_scene() was never called".into()
-        } else if during.is_empty() {
-            "the reflected pass runs with GL_CLIP_DISTANCE0 on, GL_CW front faces, glStencilFunc(GL_EQUAL, 1, 255), glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP), colour and depth masks on".into()
+    let drawn = |i: usize| s.get("draws").get(i).copied().unwrap_or(0.0) > 0.0;
+    // One pass's state: its call made, and nothing wrong when it was.
+    let pass = |test: &str, called: bool, call: &str, wrong: String, right: &str| {
+        let message = if !called {
+            format!("{call} was never called")
+        } else if wrong.is_empty() {
+            right.to_string()
         } else {
-            format!("when passes.reflected_scene() is called, {during}")
-        },
-        None,
-    )));
-    let left = s
-        .record
-        .notes
-        .get("state_left")
-        .cloned()
-        .unwrap_or_default();
-    v.push(Verdict::of(
-        probes::name("state.restored"),
-        (
-            left.is_empty(),
-            if left.is_empty() {
-                "the sequence leaves the GL state as it found it".into()
-            } else {
-                format!("after your sequence: {left}")
-            },
-            None,
+            format!("when {call} is called, {wrong}")
+        };
+        Verdict::of(
+            probes::name(test),
+            (called && wrong.is_empty(), message, None),
+        )
+    };
+    let left = note("state_left");
+    vec![
+        pass(
+            "state.mirror_pass",
+            drawn(0),
+            "passes.mirror_polygon()",
+            note("mirror_state"),
+            "the mirror's polygon is drawn into the stencil only: glStencilFunc(GL_ALWAYS, 1, 255), glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE), colour and depth masks off",
         ),
-    ));
-    v
+        pass(
+            "state.reflected_pass",
+            drawn(1),
+            "passes.reflected_scene()",
+            note("reflected_state"),
+            "the reflected pass runs with GL_CLIP_DISTANCE0 on, GL_CW front faces, glStencilFunc(GL_EQUAL, 1, 255), glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP), colour and depth masks on",
+        ),
+        Verdict::of(
+            probes::name("state.restored"),
+            (
+                left.is_empty(),
+                if left.is_empty() {
+                    "the sequence leaves the GL state as it found it".into()
+                } else {
+                    format!("after your sequence: {left}")
+                },
+                None,
+            ),
+        ),
+    ]
 }
