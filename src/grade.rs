@@ -1,8 +1,10 @@
 //! `labs grade`: runs every probe of every lab for the solution and for the
 //! exercise in worker processes (time-limited), then compares their records.
 
+use crate::sandbox::Sandbox;
+use framework::core::sealed::{self, Handoff};
 use framework::grading::{Failure, Outcome, Results, TestResult};
-use framework::lab::{Lab, Side};
+use framework::lab::{splice, Lab, Probe, Side};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -21,6 +23,13 @@ pub struct Options {
     /// The binary whose workers run the graded side (a submission's build);
     /// `None`: this binary.
     pub student_exe: Option<PathBuf>,
+    /// The graded side's `exercises/` folder: its GLSL is read from there
+    /// before any student code runs, and handed to the workers.
+    pub exercises: PathBuf,
+    /// Folders closed to the workers' user as root (the submissions).
+    pub guard: Vec<PathBuf>,
+    /// The unprivileged user that student code runs as, when the grader is root.
+    pub worker_user: String,
 }
 
 struct Job {
@@ -28,6 +37,17 @@ struct Job {
     probe: String,
     side: Side,
     dir: PathBuf,
+    /// A student worker's [`Handoff`] as JSON, for its standard input.
+    handoff: Option<Vec<u8>>,
+}
+
+/// How the jobs of one side are run.
+struct Runner<'a> {
+    exe: &'a Path,
+    timeout: Duration,
+    memory_limit: u64,
+    /// Student workers: confined, with the runtime root as their project.
+    sandbox: Option<&'a Sandbox>,
 }
 
 /// Grades and returns the results; pictures go under `out/pictures/`.
@@ -45,49 +65,62 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
     } else {
         Side::Exercise
     };
-    let jobs_for = |side: Side, role: &str| -> Vec<Job> {
-        let base = work.join(format!("{role}-{:016x}", nonce()));
+    // Read before any student code runs: the only GLSL student workers compile.
+    let glsl = Glsl::read(opts)?;
+    let root = framework::assets::root();
+    let mut guard = vec![root.clone()];
+    guard.extend(opts.guard.iter().cloned());
+    let sandbox = Sandbox::new(&work, &guard, &opts.worker_user, nonce())?;
+    let jobs_for = |side: Side, base: &Path, handoff: bool| -> Result<Vec<Job>, String> {
         let mut jobs = Vec::new();
         for &lab in &opts.labs {
             for probe in lab.probes() {
+                let handoff = handoff
+                    .then(|| glsl.handoff(lab, &probe, &sandbox.runtime()))
+                    .transpose()?;
                 jobs.push(Job {
                     lab,
                     dir: base.join(lab.info().name).join(&probe.name),
                     probe: probe.name,
                     side,
+                    handoff,
                 });
             }
         }
-        jobs
+        Ok(jobs)
     };
     let threads = opts.jobs.max(1);
-    let reference_jobs = jobs_for(Side::Solution, "reference");
-    let reference = run_jobs(
-        &exe,
-        &reference_jobs,
-        threads,
-        opts.timeout,
-        opts.memory_limit,
-        "reference",
-    );
-    if let Some(dir) = reference_jobs
-        .first()
-        .and_then(|j| j.dir.parent())
-        .and_then(Path::parent)
-    {
-        std::fs::remove_dir_all(dir)
-            .map_err(|e| format!("cannot remove {}: {e}", dir.display()))?;
+    let reference_base = work.join(format!("reference-{:016x}", nonce()));
+    let reference_jobs = jobs_for(Side::Solution, &reference_base, false)?;
+    let trusted = Runner {
+        exe: &exe,
+        timeout: opts.timeout,
+        memory_limit: opts.memory_limit,
+        sandbox: None,
+    };
+    let reference = run_jobs(&trusted, &reference_jobs, threads, "reference");
+    if reference_base.exists() {
+        std::fs::remove_dir_all(&reference_base)
+            .map_err(|e| format!("cannot remove {}: {e}", reference_base.display()))?;
     }
-    let student_jobs = jobs_for(student_side, "student");
-    let student_exe = opts.student_exe.clone().unwrap_or(exe);
-    let student = run_jobs(
-        &student_exe,
-        &student_jobs,
-        threads,
-        opts.timeout,
-        opts.memory_limit,
-        "graded",
-    );
+    // The solutions graded as the student side are trusted code.
+    let student = if student_side == Side::Solution {
+        let jobs = jobs_for(
+            Side::Solution,
+            &work.join(format!("graded-{:016x}", nonce())),
+            false,
+        )?;
+        run_jobs(&trusted, &jobs, threads, "graded")
+    } else {
+        let jobs = jobs_for(Side::Exercise, &sandbox.base, true)?;
+        let student_exe = sandbox.prepare(opts.student_exe.as_deref().unwrap_or(&exe))?;
+        let runner = Runner {
+            exe: &student_exe,
+            sandbox: Some(&sandbox),
+            ..trusted
+        };
+        run_jobs(&runner, &jobs, threads, "graded")
+    };
     let mut tests = Vec::new();
     let mut renderer = None;
     let mut results = reference.iter().zip(&student);
@@ -100,10 +133,70 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
             tests.extend(probe.grade(r.as_ref(), s.as_ref(), &pictures));
         }
     }
-    Ok(Results::new(
-        tests,
-        renderer.as_deref().unwrap_or("(no GL test ran)"),
-    ))
+    let mut results = Results::new(tests, renderer.as_deref().unwrap_or("(no GL test ran)"));
+    if student_side == Side::Exercise {
+        results.output.push('\n');
+        results.output.push_str(&sandbox.describe());
+    }
+    Ok(results)
+}
+
+/// The GLSL of a grading, read once before any student code runs: the
+/// scaffold's shaders, and each lab's `tasks.glsl` of both sides.
+struct Glsl {
+    shaders: sealed::Files,
+    /// Per lab: the graded side's text (`None`: missing) and the solution's.
+    tasks: Vec<(&'static str, Option<String>, String)>,
+}
+
+impl Glsl {
+    fn read(opts: &Options) -> Result<Self, String> {
+        let shaders = sealed::read_dirs(&[framework::assets::shader_dir()])
+            .map_err(|e| format!("reading the scaffold's shaders: {e}"))?;
+        let mut tasks = Vec::new();
+        for lab in labs::LABS {
+            let name = lab.info().name;
+            let solution = lab.glsl(Side::Solution).join("tasks.glsl");
+            let Ok(theirs) = std::fs::read_to_string(&solution) else {
+                continue; // a lab without GLSL tasks
+            };
+            let mine =
+                std::fs::read_to_string(opts.exercises.join(name).join("shaders/tasks.glsl")).ok();
+            tasks.push((name, mine, theirs));
+        }
+        Ok(Self { shaders, tasks })
+    }
+
+    /// What a student worker of `probe` is handed, under the runtime root `rt`:
+    /// the scaffold's shaders and its `tasks.glsl` mixed for the probe.
+    fn handoff(&self, lab: &dyn Lab, probe: &Probe, rt: &Path) -> Result<Vec<u8>, String> {
+        let root = framework::assets::root();
+        let mut files: sealed::Files = self
+            .shaders
+            .iter()
+            .map(|(p, t)| (rt.join(p.strip_prefix(&root).unwrap_or(p)), t.clone()))
+            .collect();
+        let name = lab.info().name;
+        // Another lab's solution GLSL, for a lab built on it (normal_map_generation
+        // renders with normal_mapping's); never this lab's own.
+        for (other, _, theirs) in self.tasks.iter().filter(|t| t.0 != name) {
+            let path = rt.join("solutions").join(other).join("shaders/tasks.glsl");
+            files.insert(path, theirs.clone());
+        }
+        let glsl = rt.join("exercises").join(name).join("shaders");
+        if let Some((_, Some(mine), theirs)) = self.tasks.iter().find(|t| t.0 == name) {
+            let text = splice::splice_texts(
+                (&glsl.join("tasks.glsl"), mine),
+                (
+                    &rt.join("solutions").join(name).join("shaders/tasks.glsl"),
+                    theirs,
+                ),
+                &probe.tasks,
+            );
+            files.insert(glsl.join("tasks.glsl"), text);
+        }
+        serde_json::to_vec(&Handoff { glsl, files }).map_err(|e| e.to_string())
+    }
 }
 
 /// 64 random bits from the standard library's per-process hash keys.
@@ -161,11 +254,9 @@ fn crash_reason(dir: &Path, status: &str) -> String {
 /// Runs the jobs on `threads` threads; each job's outcome is read as soon as its
 /// worker ends. `what` names the side in the progress line.
 fn run_jobs(
-    exe: &Path,
+    runner: &Runner,
     jobs: &[Job],
     threads: usize,
-    timeout: Duration,
-    memory_limit: u64,
     what: &str,
 ) -> Vec<Result<Outcome, Failure>> {
     let next = AtomicUsize::new(0);
@@ -177,7 +268,7 @@ fn run_jobs(
             s.spawn(|| loop {
                 let i = next.fetch_add(1, Ordering::SeqCst);
                 let Some(job) = jobs.get(i) else { break };
-                let status = run_one(exe, job, timeout, memory_limit);
+                let status = run_one(runner, job);
                 *results[i].lock().unwrap_or_else(|e| e.into_inner()) =
                     Some(outcome(&job.dir, &status));
                 progress.advance(1, &format!("{} {}", job.lab.info().name, job.probe));
@@ -195,18 +286,44 @@ fn run_jobs(
         .collect()
 }
 
+/// The variables a student worker keeps from the grader's environment: those
+/// that choose the GL driver and its display. Every other is dropped.
+fn kept_variable(name: &str) -> bool {
+    const PREFIXES: [&str; 6] = ["MESA_", "LIBGL_", "GALLIUM_", "LP_", "EGL_", "__EGL"];
+    const NAMES: [&str; 7] = [
+        "PATH",
+        "LABS_GL_VERSION",
+        "LABS_CONTEXT",
+        "DISPLAY",
+        "WAYLAND_DISPLAY",
+        "XDG_RUNTIME_DIR",
+        "LD_LIBRARY_PATH",
+    ];
+    NAMES.contains(&name) || PREFIXES.iter().any(|p| name.starts_with(p))
+}
+
 /// Runs the worker; returns how it ended, in words.
-fn run_one(exe: &Path, job: &Job, timeout: Duration, memory_limit: u64) -> String {
-    if let Err(e) = std::fs::create_dir_all(&job.dir) {
-        return format!("cannot create {}: {e}", job.dir.display());
-    }
-    let (Ok(out), Ok(err)) = (
-        std::fs::File::create(job.dir.join("stdout.txt")),
-        std::fs::File::create(job.dir.join("stderr.txt")),
-    ) else {
-        return "cannot create the worker's log files".into();
+fn run_one(runner: &Runner, job: &Job) -> String {
+    let prepared = std::fs::create_dir_all(&job.dir).and_then(|_| {
+        let logs = (
+            std::fs::File::create(job.dir.join("stdout.txt"))?,
+            std::fs::File::create(job.dir.join("stderr.txt"))?,
+        );
+        if let Some(sandbox) = runner.sandbox {
+            sandbox.hand_over(&job.dir)?;
+        }
+        Ok(logs)
+    });
+    let (out, err) = match prepared {
+        Ok(logs) => logs,
+        Err(e) => {
+            return format!(
+                "cannot prepare the worker's folder {}: {e}",
+                job.dir.display()
+            )
+        }
     };
-    let mut cmd = Command::new(exe);
+    let mut cmd = Command::new(runner.exe);
     cmd.args([
         "worker",
         job.lab.info().name,
@@ -217,39 +334,79 @@ fn run_one(exe: &Path, job: &Job, timeout: Duration, memory_limit: u64) -> Strin
     ])
     .arg(&job.dir)
     .env("RUST_BACKTRACE", "0")
-    .stdin(Stdio::null())
+    .stdin(if job.handoff.is_some() {
+        Stdio::piped()
+    } else {
+        Stdio::null()
+    })
     .stdout(out)
     .stderr(err);
-    limit_memory(&mut cmd, memory_limit);
-    let child = cmd.spawn();
-    let mut child = match child {
+    if let Some(sandbox) = runner.sandbox {
+        let kept: Vec<_> = std::env::vars_os()
+            .filter(|(k, _)| k.to_str().is_some_and(kept_variable))
+            .collect();
+        cmd.env_clear()
+            .envs(kept)
+            .env("RUST_BACKTRACE", "0")
+            .env("LABS_ROOT", sandbox.runtime())
+            .env("HOME", &job.dir)
+            .env("TMPDIR", &job.dir);
+        sandbox.confine(&mut cmd);
+    }
+    limit(&mut cmd, runner.memory_limit);
+    let mut child = match cmd.spawn() {
         Ok(c) => c,
         Err(e) => return format!("cannot start the worker: {e}"),
     };
+    if let (Some(bytes), Some(mut stdin)) = (job.handoff.clone(), child.stdin.take()) {
+        // A thread: a worker that never reads must still meet the time limit.
+        std::thread::spawn(move || {
+            let _ = std::io::Write::write_all(&mut stdin, &bytes);
+        });
+    }
     let start = Instant::now();
-    loop {
+    let status = loop {
         match child.try_wait() {
-            Ok(Some(status)) if status.success() => return "finished".into(),
-            Ok(Some(status)) => return describe(status),
-            Ok(None) if start.elapsed() > timeout => {
+            Ok(Some(status)) if status.success() => break "finished".into(),
+            Ok(Some(status)) => break describe(status),
+            Ok(None) if start.elapsed() > runner.timeout => {
                 let _ = child.kill();
                 let _ = child.wait();
-                return format!("stopped after the time limit of {} s (an endless loop, in Rust or in a shader?)", timeout.as_secs());
+                break format!("stopped after the time limit of {} s (an endless loop, in Rust or in a shader?)", runner.timeout.as_secs());
             }
             Ok(None) => std::thread::sleep(Duration::from_millis(10)),
-            Err(e) => return format!("lost the worker: {e}"),
+            Err(e) => break format!("lost the worker: {e}"),
         }
+    };
+    end_group(child.id());
+    status
+}
+
+/// Ends whatever the worker left running (it leads its own process group), so
+/// that nothing of a submission outlives its probe.
+#[cfg(unix)]
+fn end_group(pid: u32) {
+    // SAFETY: kill has no memory preconditions; a group that is gone is ESRCH.
+    unsafe {
+        libc::kill(-(pid as libc::pid_t), libc::SIGKILL);
     }
 }
 
+#[cfg(not(unix))]
+fn end_group(_pid: u32) {}
+
 /// An address-space limit on the worker, so that a runaway allocation fails there
-/// (as an abort the grader reports) instead of taking the machine's memory.
+/// (as an abort the grader reports) instead of taking the machine's memory; and
+/// a process group of its own, which [`end_group`] ends.
 #[cfg(unix)]
-fn limit_memory(cmd: &mut Command, bytes: u64) {
+fn limit(cmd: &mut Command, bytes: u64) {
     use std::os::unix::process::CommandExt;
-    // SAFETY: setrlimit is async-signal-safe and touches only the child.
+    // SAFETY: setpgid and setrlimit are async-signal-safe and touch only the child.
     unsafe {
         cmd.pre_exec(move || {
+            if libc::setpgid(0, 0) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
             let limit = libc::rlimit {
                 rlim_cur: bytes as libc::rlim_t,
                 rlim_max: bytes as libc::rlim_t,
@@ -263,7 +420,7 @@ fn limit_memory(cmd: &mut Command, bytes: u64) {
 }
 
 #[cfg(not(unix))]
-fn limit_memory(_cmd: &mut Command, _bytes: u64) {}
+fn limit(_cmd: &mut Command, _bytes: u64) {}
 
 fn describe(status: std::process::ExitStatus) -> String {
     #[cfg(unix)]

@@ -44,6 +44,9 @@ pub struct GradeArgs {
     /// Grade on whatever driver there is, even with --official or --class.
     #[arg(long)]
     any_driver: bool,
+    /// When the grader runs as root: the unprivileged user student code runs as.
+    #[arg(long, default_value = "nobody")]
+    worker_user: String,
 }
 
 impl GradeArgs {
@@ -62,10 +65,18 @@ impl GradeArgs {
             memory_gib: 8,
             official: false,
             any_driver: false,
+            worker_user: "nobody".into(),
         }
     }
 
-    fn options(&self, out: &Path, student_exe: Option<PathBuf>) -> Result<grade::Options, String> {
+    /// Grading options; `exercises`: the graded side's `exercises/` folder
+    /// (`None`: this checkout's), `guard`: the submissions' folders.
+    fn options(
+        &self,
+        out: &Path,
+        exercises: Option<PathBuf>,
+        guard: Vec<PathBuf>,
+    ) -> Result<grade::Options, String> {
         let labs = if self.labs.is_empty() {
             labs::LABS.to_vec()
         } else {
@@ -83,7 +94,10 @@ impl GradeArgs {
             out: out.to_path_buf(),
             timeout: Duration::from_secs(self.timeout),
             memory_limit: self.memory_gib << 30,
-            student_exe,
+            student_exe: None,
+            exercises: exercises.unwrap_or_else(|| framework::assets::root().join("exercises")),
+            guard,
+            worker_user: self.worker_user.clone(),
         })
     }
 }
@@ -120,7 +134,7 @@ pub fn run(args: GradeArgs) -> Result<(), String> {
     }
     let mut results = match &args.submission {
         Some(dir) => grade_submission(&args, dir, &args.out)?,
-        None => grade::grade(&args.options(&args.out, None)?)?,
+        None => grade::grade(&args.options(&args.out, None, vec![])?)?,
     };
     if let Some(path) = &args.visibility {
         apply_visibility(&mut results, path)?;
@@ -188,7 +202,9 @@ fn write_outputs(results: &Results, out: &Path, json: &Path) -> Result<(), Strin
 fn grade_submission(args: &GradeArgs, dir: &Path, out: &Path) -> Result<Results, String> {
     submission::exercises_of(dir)?;
     let (slot, target) = build_dirs();
-    let opts = args.options(out, None)?;
+    let mut guard = vec![dir.to_path_buf()];
+    guard.extend(args.class.clone());
+    let opts = args.options(out, Some(slot.join("exercises")), guard)?;
     match submission::build(dir, &slot, &target) {
         Ok(built) => grade::grade(&grade::Options {
             student_exe: Some(built.exe),

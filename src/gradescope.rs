@@ -15,6 +15,8 @@ if ! command -v cargo >/dev/null; then
   curl -sSf https://sh.rustup.rs | sh -s -- -y --profile minimal
 fi
 source "$HOME/.cargo/env"
+# The unprivileged user student code runs as (the grader drops to it as root).
+id -u nobody >/dev/null 2>&1 || useradd --system --no-create-home nobody
 cd /autograder/source
 cargo build --release --bin labs
 # Warm the submission build folder with the skeleton, so a student's build is incremental.
@@ -28,6 +30,9 @@ AUTOGRADER="${AUTOGRADER:-/autograder}"
 [ -f "$HOME/.cargo/env" ] && source "$HOME/.cargo/env"
 LABS="${LABS:-$AUTOGRADER/source/target/release/labs}"
 mkdir -p "$AUTOGRADER/results"
+# Student code runs as `nobody`: nothing of the project (the solutions, the
+# build folders, the grader) is readable by it.
+chmod -R go-rwx "$AUTOGRADER/source"
 "$LABS" grade --official --submission "$AUTOGRADER/submission" \
   --visibility "$AUTOGRADER/source/visibility.json" \
   --json "$AUTOGRADER/results/results.json" --out /tmp/labs-grade

@@ -4,6 +4,8 @@ mod grade;
 mod grade_cli;
 mod gradescope;
 mod launcher;
+mod sandbox;
+mod scan;
 mod submission;
 mod tools;
 mod worker;
@@ -111,6 +113,13 @@ pub fn side(solution: bool) -> Side {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // A submission's build runs its student code for the grader, nothing else:
+    // no command of it runs the solutions as the reference.
+    #[cfg(not(feature = "reference"))]
+    if !matches!(&cli.command, Some(Cmd::Worker { side, .. }) if side == Side::Exercise.name()) {
+        eprintln!("error: this build of labs runs a submission's code for the grader only");
+        return ExitCode::FAILURE;
+    }
     let result = match cli.command {
         None => default_main(),
         Some(Cmd::List) => {

@@ -96,6 +96,26 @@ pub fn sync(from: &Path, to: &Path) -> std::io::Result<()> {
     Ok(())
 }
 
+/// Removes every entry of `dir` not named in `keep`.
+fn remove_others(dir: &Path, keep: &[&str]) -> std::io::Result<()> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Ok(());
+    };
+    for entry in entries {
+        let entry = entry?;
+        if keep.iter().any(|k| entry.file_name() == *k) {
+            continue;
+        }
+        let p = entry.path();
+        if entry.file_type()?.is_dir() {
+            std::fs::remove_dir_all(p)?;
+        } else {
+            std::fs::remove_file(p)?;
+        }
+    }
+    Ok(())
+}
+
 /// A built submission: the binary whose `labs worker` runs the student's code.
 pub struct Built {
     pub exe: PathBuf,
@@ -132,11 +152,19 @@ pub fn build(submission: &Path, slot: &Path, target: &Path) -> Result<Built, Str
     {
         std::fs::write(slot.join("Cargo.toml"), manifest).map_err(io)?;
     }
+    // Nothing an earlier submission's code left in the slot survives: only the
+    // project's files and the graded folders are there when cargo runs.
+    let mut kept: Vec<&str> = TRUSTED.to_vec();
+    kept.extend(["exercises", "build.log"]);
+    remove_others(slot, &kept).map_err(io)?;
+    let names: Vec<&str> = labs::LABS.iter().map(|l| l.info().name).collect();
+    remove_others(&slot.join("exercises"), &names).map_err(io)?;
     for lab in labs::LABS {
         let name = lab.info().name;
         let theirs = exercises.join(name);
         let ours = root.join("exercises").join(name);
         let dest = slot.join("exercises").join(name);
+        remove_others(&dest, &["Cargo.toml", "src", "shaders"]).map_err(io)?;
         // Their code and shaders; our manifest, so no dependency can be added.
         sync(&ours.join("Cargo.toml"), &dest.join("Cargo.toml")).map_err(io)?;
         for part in ["src", "shaders"] {
@@ -151,6 +179,12 @@ pub fn build(submission: &Path, slot: &Path, target: &Path) -> Result<Built, Str
                 continue;
             }
             sync(&from, &dest.join(part)).map_err(io)?;
+        }
+    }
+    for lab in labs::LABS {
+        let src = slot.join("exercises").join(lab.info().name).join("src");
+        if let Some(fault) = crate::scan::scan_dir(&src, slot).map_err(io)? {
+            return Err(format!("the submission is refused:\n{fault}"));
         }
     }
     let profile = if cfg!(debug_assertions) {
@@ -169,6 +203,8 @@ pub fn build(submission: &Path, slot: &Path, target: &Path) -> Result<Built, Str
             profile,
             "--message-format",
             "short",
+            // Without the commands that run the solutions (see main.rs).
+            "--no-default-features",
         ])
         .current_dir(slot)
         .env("CARGO_TARGET_DIR", target)

@@ -4,7 +4,7 @@
 
 use framework::cpu::Bvh;
 use framework::labs::normal_map_generation::{
-    bake, height, probes, Border, Convention, HeightParams, Kernel,
+    bake, height, with_tangents, Border, Convention, HeightParams, Kernel,
 };
 use framework::progress::Progress;
 use std::path::{Path, PathBuf};
@@ -115,7 +115,7 @@ pub fn bake(a: &BakeArgs) -> Result<(), String> {
     }
     let low = framework::geometry::load_obj(&a.low, true)?;
     let high = framework::geometry::load_obj(&a.high, false)?;
-    let low = probes::with_tangents(low, labs::NORMAL_MAP_GENERATION.frames);
+    let low = with_tangents(low, labs::NORMAL_MAP_GENERATION.frames);
     eprintln!(
         "low-poly {} triangles, high-poly {} triangles",
         low.indices.len(),

@@ -1,12 +1,22 @@
 //! The grading worker: runs one probe of one side in its own process, so that a
 //! panic, an abort, an endless loop or a runaway allocation in student code ends
 //! this process only. It writes `record.json` or `failure.json` into its folder.
+//!
+//! The student side's GLSL comes on standard input ([`Handoff`]), read and
+//! sealed before any lab code runs: the files on disk are never its source.
 
+use framework::core::sealed::{self, Handoff};
 use framework::grading::Failure;
 use framework::lab::{Lab, Side};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 pub fn main(lab: &dyn Lab, probe: &str, side: Side, dir: &Path) -> Result<(), String> {
+    // Fixed now, from the grader's environment: student code may change its own.
+    let _ = framework::assets::root();
+    let glsl = match side {
+        Side::Solution => lab.glsl(side),
+        Side::Exercise => receive()?,
+    };
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let probes = lab.probes();
     let Some(p) = probes.iter().find(|p| p.name == probe) else {
@@ -25,12 +35,20 @@ pub fn main(lab: &dyn Lab, probe: &str, side: Side, dir: &Path) -> Result<(), St
         None
     };
     let gl = ctx.as_deref();
-    match framework::lab::run_probe(lab, p, side, &lab.glsl(side), gl, dir) {
+    match framework::lab::run_mixed(p, side, &glsl, gl, dir) {
         Ok(record) => record
             .save(dir)
             .map_err(|e| format!("cannot write the record: {e}")),
         Err(f) => write_failure(dir, &f),
     }
+}
+
+/// Reads the grader's [`Handoff`] from standard input and seals it.
+fn receive() -> Result<PathBuf, String> {
+    let handoff: Handoff = serde_json::from_reader(std::io::stdin().lock())
+        .map_err(|e| format!("the grader's GLSL on standard input: {e}"))?;
+    sealed::seal(handoff.files)?;
+    Ok(handoff.glsl)
 }
 
 fn write_failure(dir: &Path, f: &Failure) -> Result<(), String> {

@@ -68,6 +68,7 @@ fn gradescope_bundle_grades_a_submission_with_visibility() {
             .unwrap();
     let tests = r["tests"].as_array().unwrap();
     assert!(tests.len() >= 14);
+    solutions_closed_to_student_code(&root.join("source"));
     for t in tests {
         let name = t["name"].as_str().unwrap();
         let want = if name.starts_with("normal_mapping.scene") {
@@ -78,5 +79,44 @@ fn gradescope_bundle_grades_a_submission_with_visibility() {
             "visible"
         };
         assert_eq!(t["visibility"], want, "{name}");
+    }
+}
+
+/// As root (Gradescope's case), the user student code runs as cannot read the
+/// solutions or list the project once `run_autograder` has run.
+fn solutions_closed_to_student_code(source: &std::path::Path) {
+    // SAFETY: geteuid has no preconditions.
+    if unsafe { libc::geteuid() } != 0 {
+        eprintln!("not root: the permissions of a Gradescope container are not checked here");
+        return;
+    }
+    use std::os::unix::process::CommandExt;
+    let modes = |p: &std::path::Path| {
+        let o = Command::new("ls").arg("-ld").arg(p).output().unwrap();
+        String::from_utf8_lossy(&o.stdout).trim().to_string()
+    };
+    for p in [
+        source.join("solutions/normal_mapping/src/lib.rs"),
+        source.join("solutions/normal_mapping/shaders/tasks.glsl"),
+        source.to_path_buf(),
+    ] {
+        let id = |flag: &str| -> u32 {
+            let o = Command::new("id").args([flag, "nobody"]).output().unwrap();
+            String::from_utf8_lossy(&o.stdout).trim().parse().unwrap()
+        };
+        let read = Command::new("cat")
+            .arg(&p)
+            .uid(id("-u"))
+            .gid(id("-g"))
+            .output()
+            .unwrap();
+        assert!(
+            !read.status.success(),
+            "{} is readable by nobody:\n{}\n{}",
+            p.display(),
+            modes(source),
+            modes(&p)
+        );
+        eprintln!("closed to nobody: {}", modes(&p));
     }
 }

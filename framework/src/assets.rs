@@ -3,14 +3,20 @@
 use std::path::{Path, PathBuf};
 
 /// The workspace root: `LABS_ROOT` if set, else the folder above this crate.
+/// Read once: a grading worker's root is the grader's choice, fixed before
+/// student code runs (which may change its own environment).
 pub fn root() -> PathBuf {
-    if let Some(dir) = std::env::var_os("LABS_ROOT") {
-        return PathBuf::from(dir);
-    }
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("framework/ has a parent folder")
-        .to_path_buf()
+    static ROOT: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    ROOT.get_or_init(|| {
+        if let Some(dir) = std::env::var_os("LABS_ROOT") {
+            return PathBuf::from(dir);
+        }
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .parent()
+            .expect("framework/ has a parent folder")
+            .to_path_buf()
+    })
+    .clone()
 }
 
 /// A file under `assets/`.

@@ -7,6 +7,20 @@
 //! [`lab::Lab`] trait, its probes and the generic runners) and [`labs`] (the scaffold
 //! of each lab, written once, with the student's tasks as a trait).
 
+/// Modules that hold the tasks' answers (ground truths, independent checks,
+/// the tests' inputs): public with the feature `answers`, which only the
+/// project's tests enable, and private to this crate otherwise, so that an
+/// exercise crate built for grading cannot call them.
+macro_rules! answers {
+    ($($m:ident),* $(,)?) => {$(
+        #[cfg(feature = "answers")]
+        pub mod $m;
+        #[cfg(not(feature = "answers"))]
+        #[allow(dead_code, unused_imports)]
+        pub(crate) mod $m;
+    )*};
+}
+
 pub mod assets;
 pub mod camera;
 pub mod compare;

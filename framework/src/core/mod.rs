@@ -4,6 +4,7 @@
 pub mod framebuffer;
 pub mod mesh;
 pub mod preprocess;
+pub mod sealed;
 pub mod shader;
 pub mod state;
 pub mod texture;

@@ -81,7 +81,8 @@ fn include(
     src: &mut Source,
     stack: &mut Vec<PathBuf>,
 ) -> Result<()> {
-    let text = std::fs::read_to_string(path)
+    let text = super::sealed::read(path)
+        .unwrap_or_else(|| std::fs::read_to_string(path).map_err(|e| e.to_string()))
         .map_err(|e| err!("{}: cannot read shader: {e}", crate::assets::display(path)))?;
     if stack.iter().any(|p| p == path) {
         return Err(err!(
@@ -117,7 +118,7 @@ fn include(
             let found = here
                 .into_iter()
                 .chain(search.iter().map(|d| d.join(name)))
-                .find(|p| p.is_file())
+                .find(|p| super::sealed::is_file(p))
                 .ok_or_else(|| {
                     err!(
                         "{}:{lineno}: #include \"{name}\" not found (looked beside it and in {})",

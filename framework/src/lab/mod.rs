@@ -102,8 +102,6 @@ pub struct Run<'a> {
     /// The running side's GLSL folder, its functions of tasks not in `own`
     /// already the solution's.
     pub glsl: &'a Path,
-    /// The solution's, for the tasks a probe does not grade.
-    pub solution_glsl: &'a Path,
     pub gl: Option<&'a Context>,
     pub dir: &'a Path,
 }
@@ -335,12 +333,10 @@ pub trait Lab: Sync {
     }
 }
 
-/// Runs `probe` of `lab` on `side`'s code with its GLSL from `glsl` (the
-/// exercise's with the functions of the tasks the probe does not grade taken
-/// from the solution's), the solution's GLSL where the lab has it, `gl` only
-/// where the probe asked for GL:
-/// the worker's one dispatch (student code runs only there) and the in-process
-/// grader's.
+/// Runs `probe` of `lab` in this process on `side`'s code with its GLSL from
+/// `glsl` (the exercise's with the functions of the tasks the probe does not
+/// grade taken from the solution's), `gl` only where the probe asked for GL:
+/// the in-process grader's, and the reference worker's.
 pub fn run_probe(
     lab: &dyn Lab,
     probe: &Probe,
@@ -349,20 +345,42 @@ pub fn run_probe(
     gl: Option<&Context>,
     dir: &Path,
 ) -> Result<Record, Failure> {
-    let solution_glsl = lab.glsl(Side::Solution);
     let glsl = match side {
         Side::Solution => glsl.to_path_buf(),
-        Side::Exercise => splice::splice_dir(glsl, &solution_glsl, &probe.tasks, &dir.join("glsl"))
-            .map_err(Failure::from)?,
+        Side::Exercise => mixed_glsl(lab, probe, glsl, &dir.join("glsl"))?,
     };
+    run_mixed(probe, side, &glsl, gl, dir)
+}
+
+/// [`run_probe`] on GLSL mixed already: a grading worker's, which the grader
+/// mixed from the files it read before any student code ran.
+pub fn run_mixed(
+    probe: &Probe,
+    side: Side,
+    glsl: &Path,
+    gl: Option<&Context>,
+    dir: &Path,
+) -> Result<Record, Failure> {
     probe.run(&Run {
         side,
         own: &probe.tasks,
-        glsl: &glsl,
-        solution_glsl: &solution_glsl,
+        glsl,
         gl: gl.filter(|_| probe.gl),
         dir,
     })
+}
+
+/// The GLSL folder a probe of the exercise runs: `exercise`'s `tasks.glsl` with
+/// the functions of the tasks the probe does not grade spliced in from the
+/// solution's, written under `into` (the grader does the same in memory).
+pub fn mixed_glsl(
+    lab: &dyn Lab,
+    probe: &Probe,
+    exercise: &Path,
+    into: &Path,
+) -> Result<PathBuf, Failure> {
+    splice::splice_dir(exercise, &lab.glsl(Side::Solution), &probe.tasks, into)
+        .map_err(Failure::from)
 }
 
 /// Runs the probes of `lab` that `keep` selects twice in this process, the

@@ -32,9 +32,13 @@ pub fn parse_origin(rest: &str) -> Option<(PathBuf, usize)> {
     Some((PathBuf::from(file), line.trim().parse().ok()?))
 }
 
-fn read(path: &Path) -> Result<Vec<Line>> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| err!("{}: cannot read: {e}", crate::assets::display(path)))?;
+fn read(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path)
+        .map_err(|e| err!("{}: cannot read: {e}", crate::assets::display(path)))
+}
+
+/// `text`'s lines, each with where it was written (`path`, until an origin pragma).
+fn lines(path: &Path, text: &str) -> Vec<Line> {
     let (mut file, mut next) = (path.to_path_buf(), 1);
     let mut out = vec![];
     for l in text.lines() {
@@ -49,7 +53,7 @@ fn read(path: &Path) -> Result<Vec<Line>> {
         });
         next += 1;
     }
-    Ok(out)
+    out
 }
 
 /// The top-level function definitions of `lines`, found by brace depth outside
@@ -138,7 +142,18 @@ fn header_name(code: &str) -> Option<String> {
 /// not name replaced by the solution's definition (appended where the student's
 /// file lacks it), every line preceded by its origin where the origin jumps.
 pub fn splice(student: &Path, solution: &Path, own: &[&str]) -> Result<String> {
-    let (mine, theirs) = (read(student)?, read(solution)?);
+    Ok(splice_texts(
+        (student, &read(student)?),
+        (solution, &read(solution)?),
+        own,
+    ))
+}
+
+/// [`splice`] of texts already read, each named by the path it is shown as: the
+/// grader reads both files before any student code runs and hands the result
+/// to the worker (see `core::sealed`).
+pub fn splice_texts(student: (&Path, &str), solution: (&Path, &str), own: &[&str]) -> String {
+    let (mine, theirs) = (lines(student.0, student.1), lines(solution.0, solution.1));
     let texts = |l: &[Line]| l.iter().map(|l| l.text.clone()).collect::<Vec<_>>();
     let (my_fns, their_fns) = (functions(&texts(&mine)), functions(&texts(&theirs)));
     let taken = |name: &str| {
@@ -171,7 +186,7 @@ pub fn splice(student: &Path, solution: &Path, own: &[&str]) -> Result<String> {
         text.push('\n');
         at = Some((l.file.as_path(), l.line + 1));
     }
-    Ok(text)
+    text
 }
 
 /// Writes [`splice`] of the two folders' `tasks.glsl` into `into/tasks.glsl`

@@ -8,12 +8,11 @@
 pub mod app;
 pub mod bake;
 pub mod bench;
-pub mod grade;
 pub mod height;
 pub mod meshes;
-pub mod probes;
 pub mod render;
-pub mod truth;
+answers!(grade, probes, truth);
+pub use probes::with_tangents;
 
 use crate::cpu::{Bvh, Hit};
 use crate::geometry::MeshData;

@@ -6,11 +6,10 @@
 
 pub mod app;
 pub mod bench;
-pub mod grade;
 pub mod maps;
-pub mod probes;
 pub mod render;
 pub mod tangents;
+answers!(grade, probes);
 
 use crate::lab::{Info, Lab, Probe, Side, Sides};
 use glam::{Vec2, Vec3};

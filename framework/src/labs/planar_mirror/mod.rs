@@ -6,13 +6,11 @@
 
 pub mod app;
 pub mod bench;
-pub mod grade;
 pub mod passes;
 pub mod playground;
-pub mod probes;
 pub mod recursive;
-pub mod reference;
 pub mod scene;
+answers!(grade, probes, reference);
 
 use crate::grading;
 use crate::lab::{Info, Lab, Probe, Side, Sides};

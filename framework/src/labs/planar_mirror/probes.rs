@@ -5,7 +5,7 @@ use super::passes::{self, GpuScene, Mode};
 use super::{grade, reference, scene, PlanarMirror, Tasks};
 use crate::grading::catch;
 use crate::grading::{Failure, Record};
-use crate::lab::{Probe, Run};
+use crate::lab::{Probe, Run, Side};
 use crate::rng::Rng;
 use glam::{Mat4, Vec3};
 
@@ -229,12 +229,12 @@ fn counter(r: &Run, side: &dyn Tasks) -> Result<Record, Failure> {
         .map(|&(lo, hi, d)| state.draw((lo, hi), d))
         .collect();
     let size = super::playground::COUNTER_SIZE;
-    let counts = super::playground::render(gl, r.solution_glsl, &draws, size)?;
+    let counts = super::playground::render(gl, r.glsl, &draws, size)?;
     let full = (glam::Vec2::splat(-1.0), glam::Vec2::splat(1.0));
     let many: Vec<_> = (0..copies)
         .map(|i| state.draw(full, 0.5 - 0.001 * i as f32))
         .collect();
-    let saturated = super::playground::render(gl, r.solution_glsl, &many, size)?;
+    let saturated = super::playground::render(gl, r.glsl, &many, size)?;
     let mut rec = r.record();
     rec.put("counts", counts.pixels().map(|p| p[0] as f32).collect());
     rec.put(
@@ -285,14 +285,17 @@ fn stencil(r: &Run, tasks: &dyn Tasks, name: &str) -> Result<Record, Failure> {
         .ok_or_else(|| Failure::Error("passes.reflected_scene() was never called".into()))?;
     rec.put_image(r.dir, "stencil", stencil)?;
     rec.put_image(r.dir, "probe", f.image)?;
-    let mask = reference::coverage(gl, r.solution_glsl, &s, IMAGE_SIZE)?;
-    let cover = image::GrayImage::from_raw(
-        IMAGE_SIZE.0,
-        IMAGE_SIZE.1,
-        mask.iter().map(|&m| m as u8 * 255).collect(),
-    )
-    .expect("sized");
-    rec.put_image(r.dir, "coverage", cover)?;
+    // The check reads the coverage from the reference's record only.
+    if r.side == Side::Solution {
+        let mask = reference::coverage(gl, r.glsl, &s, IMAGE_SIZE)?;
+        let cover = image::GrayImage::from_raw(
+            IMAGE_SIZE.0,
+            IMAGE_SIZE.1,
+            mask.iter().map(|&m| m as u8 * 255).collect(),
+        )
+        .expect("sized");
+        rec.put_image(r.dir, "coverage", cover)?;
+    }
     Ok(rec)
 }
 
@@ -301,8 +304,11 @@ fn image(r: &Run, tasks: &dyn Tasks, name: &str) -> Result<Record, Failure> {
     let gl = r.gl()?;
     let (s, f, mut rec) = scene_frame(r, tasks, name, Mode::Normal, false)?;
     rec.put_image(r.dir, "image", f.image)?;
-    let (cpu, _) = reference::frame(gl, r.solution_glsl, &s, IMAGE_SIZE)?;
-    rec.put_image(r.dir, "cpu", cpu)?;
+    // The check reads the CPU image from the reference's record only.
+    if r.side == Side::Solution {
+        let (cpu, _) = reference::frame(gl, r.glsl, &s, IMAGE_SIZE)?;
+        rec.put_image(r.dir, "cpu", cpu)?;
+    }
     Ok(rec)
 }
 

@@ -7,11 +7,9 @@
 pub mod app;
 pub mod bench;
 pub mod gpu;
-pub mod grade;
 pub mod maps;
-pub mod probes;
 pub mod scene;
-pub mod truth;
+answers!(grade, probes, truth);
 
 use crate::lab::{Info, Lab, Probe, Side, Sides};
 use std::path::Path;
