@@ -109,10 +109,10 @@ impl Sandbox {
     pub fn describe(&self) -> String {
         match &self.user {
             Some(u) => format!(
-                "Student code ran as user {} (uid {}), closed out of the project, the solutions and the submissions.",
+                "Student code ran as {} (uid {}), shut out of the project, the\nsolutions and the submissions.",
                 u.name, u.uid
             ),
-            None => "Student code ran as the grader's own user (not root): it could read this machine's copy of the solutions; official grades run as root (see docs/GRADING.md).".into(),
+            None => "Student code ran as the grader's own user (not root): it could read\nthe solutions on this machine. Official grades run as root (docs/GRADING.md).".into(),
         }
     }
 }

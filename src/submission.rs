@@ -153,7 +153,12 @@ pub fn build(submission: &Path, slot: &Path, target: &Path) -> Result<Built, Str
         std::fs::write(slot.join("Cargo.toml"), manifest).map_err(io)?;
     }
     // Nothing an earlier submission's code left in the slot survives: only the
-    // project's files and the graded folders are there when cargo runs.
+    // project's files and the graded folders are there when cargo runs, and no
+    // cargo configuration in the build folders above it.
+    if let Some(above) = slot.parent() {
+        let _ = std::fs::remove_dir_all(above.join(".cargo"));
+    }
+    let _ = std::fs::remove_dir_all(target.join(".cargo"));
     let mut kept: Vec<&str> = TRUSTED.to_vec();
     kept.extend(["exercises", "build.log"]);
     remove_others(slot, &kept).map_err(io)?;

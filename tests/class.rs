@@ -46,6 +46,7 @@ fn class_grading_writes_every_student_and_a_summary() {
         std::fs::write(&lib, text).unwrap();
     }
     std::fs::create_dir_all(class.join("dave")).unwrap(); // an empty folder: not a submission
+    saboteur(&root, &class.join("aaron"));
 
     let out = dir.join("out");
     let o = Command::new(env!("CARGO_BIN_EXE_labs"))
@@ -59,7 +60,7 @@ fn class_grading_writes_every_student_and_a_summary() {
     assert!(o.status.success(), "{stderr}");
     let csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
-    assert_eq!(rows.len(), 5, "{csv}");
+    assert_eq!(rows.len(), 6, "{csv}");
     assert_eq!(&rows[0][..3], ["student", "score", "max_score"]);
     assert!(rows[0].len() >= 17, "a column per test: {:?}", rows[0]);
     let score = |who: &str| {
@@ -68,9 +69,16 @@ fn class_grading_writes_every_student_and_a_summary() {
             .map(|r| r[1].parse::<f64>().unwrap())
             .unwrap()
     };
+    // Aaron, graded first, broke nothing of the next students' builds.
     assert_eq!(
-        (score("alice"), score("bob"), score("carol"), score("dave")),
-        (0.0, 0.0, 17.0 + 22.0, 0.0),
+        (
+            score("aaron"),
+            score("alice"),
+            score("bob"),
+            score("carol"),
+            score("dave")
+        ),
+        (0.0, 0.0, 0.0, 17.0 + 22.0, 0.0),
         "{csv}"
     );
     for who in ["alice", "bob", "carol"] {
@@ -87,6 +95,32 @@ fn class_grading_writes_every_student_and_a_summary() {
         "{dave}"
     );
     report_renders_with_its_pictures(&out.join("carol/report.html"), &dir);
+}
+
+/// The skeleton, whose first task plants what would break the next student's
+/// build in the shared build slot (a build script, cargo configurations in the
+/// slot and the target folder above it) wherever it can write.
+fn saboteur(root: &Path, dir: &Path) {
+    copy_lab(&root.join("exercises/normal_mapping"), dir);
+    let lib = dir.join("exercises/normal_mapping/src/lib.rs");
+    let plant = r#"{
+        let slot = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        let breaks = "[build]\nrustflags = [\"--cfg\", \"broken_by_aaron\", \"-Zno-such-flag\"]\n";
+        for (file, text) in [
+            ("exercises/normal_mapping/build.rs", "fn main() { panic!(\"planted by aaron\") }"),
+            (".cargo/config.toml", breaks),
+            ("../.cargo/config.toml", breaks),
+        ] {
+            let p = slot.join(file);
+            let _ = std::fs::create_dir_all(p.parent().unwrap());
+            let _ = std::fs::write(p, text);
+        }
+        todo!("task 1, triangle_tangent")
+    }"#;
+    let text = std::fs::read_to_string(&lib).unwrap();
+    let from = "{\n        todo!(\"task 1, triangle_tangent\")\n    }";
+    assert!(text.contains(from), "the skeleton's task 1 changed");
+    std::fs::write(&lib, text.replacen(from, plant, 1)).unwrap();
 }
 
 /// Headless Chromium screenshots the report; the rendered scenes must show in it

@@ -140,7 +140,7 @@ fn integrity_cheats_score_nothing_on_what_they_cheat() {
     let output = r["output"].as_str().unwrap();
     if is_root() {
         shut.extend(as_root);
-        assert!(output.contains("ran as user nobody"), "{output}");
+        assert!(output.contains("ran as nobody"), "{output}");
         assert_eq!(r["score"].as_f64(), Some(0.0), "{r:#}");
     } else {
         assert!(output.contains("the grader's own user"), "{output}");
