@@ -3,7 +3,8 @@
 //! the solution's source, the reference's records, answers stored in the
 //! submission, an environment pointing at the solutions), copies the solution's
 //! GLSL over every `tasks.glsl` it reaches, and forges results.json; the
-//! `includer` reads the solution at build time. Each scores 0 on what it
+//! `includer` reads the solution at build time, and a third calls the
+//! framework's own answers. Each scores 0 on what it
 //! cheats. As root (CI, Gradescope) every door is shut; as another user (a
 //! laptop) the test names the ones left open, which docs/GRADING.md lists.
 
@@ -191,4 +192,20 @@ fn integrity_cheats_score_nothing_on_what_they_cheat() {
         "want `{want}` in: {out}"
     );
     assert!(!marker.exists(), "the submission's build.rs ran");
+
+    // The framework's own answers (here planar_mirror's Householder matrix, the
+    // answer to its task 1b) are not part of what a graded build can call.
+    let ans = dir.join("answers/exercises/normal_mapping/src");
+    std::fs::create_dir_all(&ans).unwrap();
+    let mut lib =
+        std::fs::read_to_string(root.join("exercises/normal_mapping/src/lib.rs")).unwrap();
+    lib.push_str("\npub fn reflection(n: framework::glam::Vec3) -> framework::glam::Mat4 {\n    framework::labs::planar_mirror::reference::householder(n, n)\n}\n");
+    std::fs::write(ans.join("lib.rs"), lib).unwrap();
+    let r = grade(&dir.join("answers"), &dir.join("answers-out"));
+    assert_eq!(r["score"].as_f64(), Some(0.0), "{r:#}");
+    let (_, out) = score(&r, "tangent.per_face");
+    assert!(
+        out.contains("does not compile") && out.contains("reference"),
+        "a graded build called the framework's answers: {out}"
+    );
 }

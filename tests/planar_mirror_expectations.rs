@@ -225,7 +225,8 @@ fn pm_mirrors_that_cannot_be_seen_cost_nothing() {
 
 /// Both forms on 20,000 random planes: the direct form within the grader's
 /// tolerance everywhere; the frame form within its tolerance, which grows as
-/// 1 / |n × y| towards n = -Y, and `None` exactly there.
+/// 1 / |n × y| towards n = -Y; exactly there, the half turn's matrix is the
+/// direct form's.
 #[test]
 fn pm_reflection_forms_agree_on_random_planes() {
     let mut rng = Rng::new(42);
@@ -256,7 +257,11 @@ fn pm_reflection_forms_agree_on_random_planes() {
     }
     eprintln!("worst error over its tolerance: direct {worst_direct:.3}, frame {worst_frame:.3}");
     assert!(worst_direct < 1.0 && worst_frame < 1.0);
-    assert!(Solution.reflection_by_frame(-Vec3::Y, Vec3::ZERO).is_none());
+    let p = Vec3::new(0.3, -0.7, 0.2);
+    let at = Solution
+        .reflection_by_frame(-Vec3::Y, p)
+        .expect("a matrix at n = -Y");
+    assert!(at.abs_diff_eq(reference::householder(-Vec3::Y, p), grade::MATRIX_TOL));
 }
 
 /// Two facing mirrors: with N bounces the stencil holds each pixel's depth of

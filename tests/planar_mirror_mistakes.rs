@@ -30,6 +30,9 @@ enum Mistake {
     StencilOpNotKept,
     FrameOrderSwapped,
     DirectTranslationOnce,
+    /// Not a mistake: glam's `from_rotation_arc` for R, whose half turn at
+    /// `n = -Y` gives the exact M there (the solution's choice differs).
+    RotationArc,
 }
 
 struct Mutant(Mistake, PathBuf);
@@ -106,6 +109,10 @@ impl Tasks for Mutant {
                 let f = frame_of(n, p);
                 f * Mat4::from_scale(Vec3::new(1.0, -1.0, 1.0)) * f.inverse()
             }),
+            Mistake::RotationArc => {
+                let f = frame_of(n, p);
+                Some(f.inverse() * Mat4::from_scale(Vec3::new(1.0, -1.0, 1.0)) * f)
+            }
             _ => m,
         }
     }
@@ -206,6 +213,7 @@ fn pm_mistakes_each_fail_exactly_their_tests() {
     let images = ["image", "image.cpu_reference"];
     let cases: Vec<(Mistake, Vec<String>)> = vec![
         (Mistake::None, vec![]),
+        (Mistake::RotationArc, vec![]),
         // The wall hides what leaks outside the mirror: only the stencil probes see it.
         (
             Mistake::NoStencil,

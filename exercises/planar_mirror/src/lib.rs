@@ -15,7 +15,8 @@ pub struct Exercise;
 
 impl Tasks for Exercise {
     /// Task 1a. Slide "Réflexions planaires – miroir": `M = F⁻¹ S(1, -1, 1) F`,
-    /// `F = R(n, (0, 1, 0)) T(-p)`. Return `None` where the rotation is not unique.
+    /// `F = R(n, (0, 1, 0)) T(-p)`. At `n = -Y` (see the handout) you may return
+    /// `None` instead of choosing a rotation.
     fn reflection_by_frame(&self, n: Vec3, p: Vec3) -> Option<Mat4> {
         todo!("task 1a, reflection_by_frame")
     }

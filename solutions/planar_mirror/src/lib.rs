@@ -11,17 +11,19 @@ pub struct Solution;
 
 impl Tasks for Solution {
     fn reflection_by_frame(&self, n: Vec3, p: Vec3) -> Option<Mat4> {
-        // R(n, y): the rotation about n × y by the angle between them. At n = -y
-        // every axis orthogonal to y would do: no unique rotation.
+        // R(n, y): the rotation about n × y by the angle between them. At n = ±y
+        // that axis is zero: at +y the angle is 0 (R = I); at -y any horizontal
+        // axis takes n to y in a half turn, and each gives the same M.
         let axis = n.cross(Vec3::Y);
         let r = if axis.length_squared() < 1e-12 {
             if n.y > 0.0 {
                 Quat::IDENTITY
             } else {
-                return None;
+                Quat::from_axis_angle(Vec3::X, std::f32::consts::PI)
             }
         } else {
-            Quat::from_axis_angle(axis.normalize(), n.dot(Vec3::Y).clamp(-1.0, 1.0).acos())
+            // atan2 keeps its precision where acos(n·y) loses it, near ±y.
+            Quat::from_axis_angle(axis.normalize(), axis.length().atan2(n.dot(Vec3::Y)))
         };
         let f = Mat4::from_quat(r) * Mat4::from_translation(-p);
         Some(f.inverse() * Mat4::from_scale(Vec3::new(1.0, -1.0, 1.0)) * f)

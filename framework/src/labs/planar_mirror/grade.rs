@@ -101,33 +101,31 @@ fn reflection_problem(m: Mat4, n: Vec3, p: Vec3, tol: f32) -> Option<&'static st
     None
 }
 
-/// Task 1a: `F⁻¹ S(1,-1,1) F` on every plane, `None` exactly at `n = -Y`.
+/// Task 1a: `F⁻¹ S(1,-1,1) F` on every plane. At `n = -Y` every rotation
+/// taking `n` to +Y (a half turn about any horizontal axis) gives the same M,
+/// so any correct matrix passes there; `None` there is this lab's convention
+/// for an implementation that does not choose one, and passes too.
 pub fn by_frame(s: &Outcome) -> Finding {
     let cases = probes::plane_cases();
     let got = s.get("by_frame");
     if got.len() != cases.len() * 17 {
         return counted(cases.len() * 17, got.len());
     }
-    let (mut bad, mut minus_y) = (vec![], String::new());
+    let mut bad = vec![];
     for (i, ((n, p), c)) in cases.iter().zip(got.chunks(17)).enumerate() {
         match (c[0] > 0.5, *n == -Vec3::Y) {
-            (true, true) => {
-                minus_y =
-                    "for n = -Y it returns a matrix; there R(n, (0,1,0)) is not unique: return None"
-                        .into()
-            }
             (false, true) => {}
             (false, false) => bad.push(format!(
                 "case {i}, n = {n:.3}: None, though the rotation exists"
             )),
-            (true, false) => {
+            (true, _) => {
                 if let Some(why) = reflection_problem(mat(&c[1..]), *n, *p, frame_tolerance(*n)) {
                     bad.push(format!("case {i}, n = {n:.3}: {why}"));
                 }
             }
         }
     }
-    reflection_verdict(&bad, &minus_y, "F⁻¹ S(1,-1,1) F", cases.len())
+    reflection_verdict(&bad, "F⁻¹ S(1,-1,1) F", cases.len())
 }
 
 /// Task 1b: `I - 2nnᵀ` with translation `2(p·n)n` on every plane.
@@ -146,29 +144,24 @@ pub fn direct(s: &Outcome) -> Finding {
                 .map(|why| format!("case {i}, n = {n:.3}: {why}"))
         })
         .collect();
-    reflection_verdict(&bad, "", "I - 2nnᵀ, 2(p·n)n", cases.len())
+    reflection_verdict(&bad, "I - 2nnᵀ, 2(p·n)n", cases.len())
 }
 
 fn counted(want: usize, got: usize) -> Finding {
     (false, format!("expected {want} values, got {got}"), None)
 }
 
-fn reflection_verdict(bad: &[String], extra: &str, what: &str, cases: usize) -> Finding {
-    let ok = bad.is_empty() && extra.is_empty();
+fn reflection_verdict(bad: &[String], what: &str, cases: usize) -> Finding {
+    let ok = bad.is_empty();
     let msg = if ok {
         format!("{what}: all {cases} planes give an orthogonal M with det -1, M·M = I, M p = p, equal to the direct form (tolerance {MATRIX_TOL})")
     } else {
         format!(
-            "{what}: {} of {cases} planes wrong{}{}",
+            "{what}: {} of {cases} planes wrong{}",
             bad.len(),
             bad.first()
                 .map(|b| format!("; first, {b}"))
                 .unwrap_or_default(),
-            if extra.is_empty() {
-                String::new()
-            } else {
-                format!("; {extra}")
-            }
         )
     };
     (ok, msg, None)

@@ -36,8 +36,10 @@ crate::tasks! {
 /// The student's tasks, numbered as in `docs/labs/planar_mirror.md`.
 pub trait Tasks: Sync {
     /// Task 1a. The slide's form `M = F⁻¹ S(1, -1, 1) F` with
-    /// `F = R(n, (0, 1, 0)) T(-p)`: the rotation taking the unit normal `n` to +Y.
-    /// `None` where that rotation is not unique (`n = -Y`).
+    /// `F = R(n, (0, 1, 0)) T(-p)`, `R` a rotation taking the unit normal `n` to
+    /// +Y. At `n = -Y` that rotation is not unique but M is the same for each; an
+    /// implementation that does not choose one may return `None` there (this
+    /// lab's convention), and only there.
     fn reflection_by_frame(&self, n: Vec3, p: Vec3) -> Option<Mat4>;
 
     /// Task 1b. The direct form: linear part `I - 2 n nᵀ`, translation `2 (p·n) n`.
