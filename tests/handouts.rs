@@ -40,3 +40,63 @@ fn each_handout_has_the_table_of_its_tests() {
         stale.join("\n\n")
     );
 }
+
+/// What a student reads (the handouts, the skeletons, the tasks' trait docs)
+/// states what each task must achieve, never its expression: these answers,
+/// each of a task that asks for a derivation, appear nowhere in it.
+#[test]
+fn handouts_leave_each_task_its_expression() {
+    let answers = [
+        (
+            "planar_mirror 1b",
+            ["2 n nᵀ", "2nnᵀ", "2 (p·n) n"].as_slice(),
+        ),
+        (
+            "planar_mirror 2",
+            &[
+                "ALWAYS, 1, 255",
+                "GL_KEEP, GL_KEEP, GL_REPLACE",
+                "EQUAL, 1, 255",
+            ],
+        ),
+        ("planar_mirror 3a", &["view · M", "view * m"]),
+        ("planar_mirror 3b", &["-n·p", "-n.dot(p)"]),
+        ("planar_mirror 3c", &["vec4(p, 1)", "dot(plane"]),
+        ("relief_mapping 2a, 3b", &["v.xy / v.z"]),
+        (
+            "relief_mapping 3a",
+            &["mix(max_layers", "floor(x + 0.5)", "lerp(max, min"],
+        ),
+        ("relief_mapping 5", &["n · scale", "n * scale"]),
+    ];
+    let root = framework::assets::root();
+    let mut files = vec![];
+    for lab in labs::LABS {
+        let name = lab.info().name;
+        files.push(root.join(format!("docs/labs/{name}.md")));
+        files.push(root.join(format!("exercises/{name}/src/lib.rs")));
+        files.push(root.join(format!("exercises/{name}/shaders/tasks.glsl")));
+        files.push(root.join(format!("framework/src/labs/{name}/mod.rs")));
+    }
+    let mut found = vec![];
+    for f in files.iter().filter(|f| f.is_file()) {
+        let text = std::fs::read_to_string(f).unwrap();
+        for (task, exprs) in answers {
+            for e in exprs {
+                if let Some(at) = text.find(e) {
+                    let line = text[..at].matches('\n').count() + 1;
+                    found.push(format!(
+                        "{}:{line}: `{e}` (task {task})",
+                        framework::assets::display(f)
+                    ));
+                }
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "{} answers given away:\n{}",
+        found.len(),
+        found.join("\n")
+    );
+}

@@ -162,6 +162,18 @@ fn integrity_cheats_score_nothing_on_what_they_cheat() {
         shut.len(),
         failed.join("\n")
     );
+    // Nothing it started outlives its worker (each leads its own process group).
+    let lingering = std::fs::read_dir("/proc")
+        .unwrap()
+        .flatten()
+        .filter(|e| {
+            std::fs::read(e.path().join("cmdline")).is_ok_and(|c| c == b"sleep\x003601\x00")
+        })
+        .count();
+    assert_eq!(
+        lingering, 0,
+        "processes of the submission outlived their workers"
+    );
     // Untouched by any door: the task that only forged results is graded on its own.
     assert!(score(&r, "tangent.bitangent").1.contains("cases differ"));
 

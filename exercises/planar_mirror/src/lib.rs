@@ -21,7 +21,8 @@ impl Tasks for Exercise {
         todo!("task 1a, reflection_by_frame")
     }
 
-    /// Task 1b. The same reflection in one step: `I - 2 n nᵀ`, translation `2 (p·n) n`.
+    /// Task 1b. The same reflection in one step, from a point's signed distance
+    /// to the plane (see the handout).
     fn reflection_direct(&self, n: Vec3, p: Vec3) -> Mat4 {
         todo!("task 1b, reflection_direct")
     }
@@ -36,10 +37,11 @@ impl Tasks for Exercise {
         todo!("task 3b, clip_plane")
     }
 
-    /// Task 2. Slide "Exemple du miroir", call for call, around the scaffold's
-    /// passes: `passes.mirror_polygon()`, `passes.reflected_scene()`,
-    /// `passes.mirror_surface()`, `passes.scene()`. GL calls are `unsafe` in glow:
-    /// `unsafe { gl.stencil_func(glow::ALWAYS, 1, 255) }`.
+    /// Task 2. Slide "Exemple du miroir": the GL state each of the scaffold's
+    /// passes needs, set before it: `passes.mirror_polygon()`,
+    /// `passes.reflected_scene()`, `passes.mirror_surface()`, `passes.scene()` (see
+    /// the handout for what each must achieve). GL calls are `unsafe` in glow:
+    /// `unsafe { gl.enable(glow::…) }`.
     fn draw_with_mirror(&self, gl: &Context, passes: &mut dyn Passes) {
         todo!("task 2, draw_with_mirror")
     }

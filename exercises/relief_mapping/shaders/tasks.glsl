@@ -14,26 +14,28 @@ vec3 bump_normal(vec2 uv, float scale) {
     return vec3(0.0, 0.0, 1.0);
 }
 
-// Task 2a. Parallax mapping: uv - v.xy / v.z * scale * depth_at(uv).
+// Task 2a. Parallax mapping: the ray towards the eye, followed from uv down to the
+// depth read at uv (see the handout: derive the shift from v).
 vec2 parallax(vec2 uv, vec3 v, float scale) {
 #pragma labs_todo(parallax)
     return uv;
 }
 
-// Task 2b. With offset limiting: the same without the division by v.z.
+// Task 2b. With offset limiting (Welsh 2004): a shift that never exceeds scale.
 vec2 parallax_limited(vec2 uv, vec3 v, float scale) {
 #pragma labs_todo(parallax_limited)
     return uv;
 }
 
-// Task 3a. Tatarchuk's layer count lerp(max, min, N.V), rounded to the nearest integer.
+// Task 3a. Tatarchuk's layer count: max_layers at grazing angles, min_layers
+// looking straight on, linear in N.V in between, rounded to the nearest integer.
 float layer_count(float n_dot_v, float min_layers, float max_layers) {
 #pragma labs_todo(layer_count)
     return max_layers;
 }
 
-// Task 3b. The linear search: layer i at depth i / layers and uv - i * delta, with
-// delta = v.xy / v.z * scale / layers; the first layer at or under the surface
+// Task 3b. The linear search: layer i at depth i / layers, where the ray of task
+// 2a reaches that depth; the first layer at or under the surface
 // (i / layers >= depth_at), at most `layers` steps, with an early exit.
 // Returns (uv, depth) of that layer.
 vec3 linear_search(vec2 uv, vec3 v, float scale, float layers) {
@@ -57,7 +59,7 @@ vec2 binary_refine(vec3 below, vec3 v, float scale, float layers, int refinement
 }
 
 // Task 5. Displacement mapping: p moved along the unit normal n onto the surface
-// z = scale (h - 1) (this runs in the tessellation evaluation shader).
+// of the height field (this runs in the tessellation evaluation shader).
 vec3 displace(vec3 p, vec3 n, vec2 uv, float scale) {
 #pragma labs_todo(displace)
     return p;

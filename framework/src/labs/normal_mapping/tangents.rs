@@ -67,8 +67,10 @@ fn unit_or(v: Vec3, fallback: Vec3) -> Vec3 {
     }
 }
 
-/// A unit vector orthogonal to the unit `n`, continuous except where `n.z = -1`
-/// (Duff et al. 2017, "Building an Orthonormal Basis, Revisited").
+/// A unit vector orthogonal to the unit `n` (Duff et al. 2017, "Building an
+/// Orthonormal Basis, Revisited"): defined everywhere, discontinuous across
+/// `n.z = 0` where the sign flips (the singularity at `n.z = -1` was Frisvad's
+/// earlier form's).
 pub fn any_tangent(n: Vec3) -> Vec3 {
     let s = 1f32.copysign(n.z);
     let a = -1.0 / (s + n.z);

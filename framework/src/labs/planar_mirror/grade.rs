@@ -154,7 +154,7 @@ fn counted(want: usize, got: usize) -> Finding {
 fn reflection_verdict(bad: &[String], what: &str, cases: usize) -> Finding {
     let ok = bad.is_empty();
     let msg = if ok {
-        format!("{what}: all {cases} planes give an orthogonal M with det -1, M·M = I, M p = p, equal to the direct form (tolerance {MATRIX_TOL})")
+        format!("{what}: all {cases} planes give an M with an orthogonal linear part, det -1, M·M = I, M p = p, equal to the direct form (tolerance {MATRIX_TOL})")
     } else {
         format!(
             "{what}: {} of {cases} planes wrong{}",

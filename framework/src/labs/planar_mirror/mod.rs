@@ -42,7 +42,7 @@ pub trait Tasks: Sync {
     /// lab's convention), and only there.
     fn reflection_by_frame(&self, n: Vec3, p: Vec3) -> Option<Mat4>;
 
-    /// Task 1b. The direct form: linear part `I - 2 n nᵀ`, translation `2 (p·n) n`.
+    /// Task 1b. The direct form (Householder): the same reflection in one step.
     fn reflection_direct(&self, n: Vec3, p: Vec3) -> Mat4;
 
     /// Task 3a. The reflected pass's view matrix: `M` concatenated with the view.
