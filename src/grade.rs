@@ -68,7 +68,8 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
     // Read before any student code runs: the only GLSL student workers compile.
     let glsl = Glsl::read(opts)?;
     let root = framework::assets::root();
-    let mut guard = vec![root.clone()];
+    let mut guard = vec![root.clone(), opts.out.clone()];
+    guard.extend(exe.parent().map(Path::to_path_buf));
     guard.extend(opts.guard.iter().cloned());
     let sandbox = Sandbox::new(&work, &guard, &opts.worker_user, nonce())?;
     let jobs_for = |side: Side, base: &Path, handoff: bool| -> Result<Vec<Job>, String> {

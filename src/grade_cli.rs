@@ -202,7 +202,9 @@ fn write_outputs(results: &Results, out: &Path, json: &Path) -> Result<(), Strin
 fn grade_submission(args: &GradeArgs, dir: &Path, out: &Path) -> Result<Results, String> {
     submission::exercises_of(dir)?;
     let (slot, target) = build_dirs();
-    let mut guard = vec![dir.to_path_buf()];
+    // The build folders (the trusted binary, the solutions compiled), the
+    // reports of earlier students, and the submissions themselves.
+    let mut guard = vec![dir.to_path_buf(), target.clone(), args.out.clone()];
     guard.extend(args.class.clone());
     let opts = args.options(out, Some(slot.join("exercises")), guard)?;
     match submission::build(dir, &slot, &target) {
