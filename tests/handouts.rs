@@ -68,6 +68,16 @@ fn handouts_leave_each_task_its_expression() {
             &["mix(max_layers", "floor(x + 0.5)", "lerp(max, min"],
         ),
         ("relief_mapping 5", &["n · scale", "n * scale"]),
+        (
+            "normal_mapping 5a, 5b",
+            &["round((n + 1)", "c · 2 - 1", "* 0.5 + 0.5", "* 2.0 - 1.0"],
+        ),
+        ("normal_map_generation 1b", &["at(1, 0) - at(-1, 0)"]),
+        (
+            "normal_map_generation 1c",
+            &["normalize(-s hx", "(-s hx, -s hy, 1)"],
+        ),
+        ("normal_map_generation 2d", &["(T'·n, B'·n, N·n)"]),
     ];
     let root = framework::assets::root();
     let mut files = vec![];
