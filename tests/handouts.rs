@@ -2,43 +2,79 @@
 //! them: each task with its own tests, each end-to-end test with the tasks it
 //! needs. `LABS_GOLDEN_WRITE=1` writes the tables in (review the diff).
 
-use framework::lab::handout::{tests_table, BEGIN, END};
+use framework::lab::handout::{tests_table, Lang, BEGIN, END};
 
 #[test]
 fn each_handout_has_the_table_of_its_tests() {
     let mut stale = vec![];
     for lab in labs::LABS {
-        let name = lab.info().name;
-        let path = framework::assets::root().join(format!("docs/labs/{name}.md"));
-        let text = std::fs::read_to_string(&path).unwrap();
-        let (Some(a), Some(b)) = (text.find(BEGIN), text.find(END)) else {
-            stale.push(format!(
-                "{}: no tests table (between `{BEGIN}` and `{END}`)",
-                path.display()
-            ));
-            continue;
-        };
-        let (now, want) = (&text[a..b + END.len()], tests_table(lab));
-        if now == want {
-            continue;
-        }
-        if std::env::var_os("LABS_GOLDEN_WRITE").is_some() {
-            let new = format!("{}{want}{}", &text[..a], &text[b + END.len()..]);
-            std::fs::write(&path, new).unwrap();
-        } else {
-            stale.push(format!(
-                "{}: the tests table differs from the grader's; it should read:\n{want}",
-                path.display()
-            ));
+        for lang in Lang::ALL {
+            let path = framework::assets::root().join(lang.path(lab.info().name));
+            let Ok(text) = std::fs::read_to_string(&path) else {
+                stale.push(format!("{}: missing", path.display()));
+                continue;
+            };
+            let (Some(a), Some(b)) = (text.find(BEGIN), text.find(END)) else {
+                stale.push(format!(
+                    "{}: no tests table (between `{BEGIN}` and `{END}`)",
+                    path.display()
+                ));
+                continue;
+            };
+            let (now, want) = (&text[a..b + END.len()], tests_table(lab, lang));
+            if now == want {
+                continue;
+            }
+            if std::env::var_os("LABS_GOLDEN_WRITE").is_some() {
+                let new = format!("{}{want}{}", &text[..a], &text[b + END.len()..]);
+                std::fs::write(&path, new).unwrap();
+            } else {
+                stale.push(format!(
+                    "{}: the tests table differs from the grader's; it should read:\n{want}",
+                    path.display()
+                ));
+            }
         }
     }
     assert!(
         stale.is_empty(),
         "{} of {} handouts:\n{}",
         stale.len(),
-        labs::LABS.len(),
+        labs::LABS.len() * Lang::ALL.len(),
         stale.join("\n\n")
     );
+}
+
+/// The French handout and the English one beside it say the same things where
+/// they can be counted: the same numbered tasks, in order, and as many errata.
+#[test]
+fn french_and_english_handouts_match() {
+    let root = framework::assets::root();
+    let outline = |text: &str| -> (Vec<String>, usize) {
+        let tasks = text
+            .lines()
+            .filter_map(|l| {
+                let head = l.split_whitespace().next()?;
+                let n = head.strip_suffix('.')?;
+                (n.chars().next()?.is_ascii_digit()
+                    && n.chars()
+                        .all(|c| c.is_ascii_digit() || c.is_ascii_lowercase()))
+                .then(|| n.to_string())
+            })
+            .collect();
+        (tasks, text.matches("**Erratum").count())
+    };
+    let mut differ = vec![];
+    for lab in labs::LABS {
+        let name = lab.info().name;
+        let [fr, en] = Lang::ALL.map(|l| {
+            outline(&std::fs::read_to_string(root.join(l.path(name))).unwrap_or_default())
+        });
+        if fr != en || fr.0.len() < 4 {
+            differ.push(format!("{name}: French {fr:?}, English {en:?}"));
+        }
+    }
+    assert!(differ.is_empty(), "{}", differ.join("\n"));
 }
 
 /// What a student reads (the handouts, the skeletons, the tasks' trait docs)
@@ -83,7 +119,7 @@ fn handouts_leave_each_task_its_expression() {
     let mut files = vec![];
     for lab in labs::LABS {
         let name = lab.info().name;
-        files.push(root.join(format!("docs/labs/{name}.md")));
+        files.extend(Lang::ALL.map(|l| root.join(l.path(name))));
         files.push(root.join(format!("exercises/{name}/src/lib.rs")));
         files.push(root.join(format!("exercises/{name}/shaders/tasks.glsl")));
         files.push(root.join(format!("framework/src/labs/{name}/mod.rs")));

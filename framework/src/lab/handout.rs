@@ -40,8 +40,47 @@ pub fn number(lab: &str, task: &str) -> Option<String> {
     })
 }
 
-/// The handout's table of `lab`'s tests, in Markdown.
-pub fn tests_table(lab: &dyn Lab) -> String {
+/// A handout's language: French at `docs/labs/<lab>.md` (the course's), English
+/// beside it at `docs/labs/en/<lab>.md`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Lang {
+    Fr,
+    En,
+}
+
+impl Lang {
+    pub const ALL: [Lang; 2] = [Lang::Fr, Lang::En];
+
+    /// The handout's path below the workspace root.
+    pub fn path(self, lab: &str) -> String {
+        match self {
+            Lang::Fr => format!("docs/labs/{lab}.md"),
+            Lang::En => format!("docs/labs/en/{lab}.md"),
+        }
+    }
+
+    /// The table's words: its header, "given", the end-to-end note and header.
+    fn words(self) -> [&'static str; 4] {
+        match self {
+            Lang::Fr => [
+                "| # | tâche | ses propres tests | points |",
+                "fournie",
+                "Les tests de bout en bout demandent plusieurs tâches ; tant qu'elles ne sont pas toutes faites, ils échouent en disant lesquelles.",
+                "| tests de bout en bout | tâches requises | points |",
+            ],
+            Lang::En => [
+                "| # | task | its own tests | points |",
+                "given",
+                "End-to-end tests need several tasks; they fail, saying which, until all are done.",
+                "| end-to-end tests | they need tasks | points |",
+            ],
+        }
+    }
+}
+
+/// The handout's table of `lab`'s tests, in Markdown, in `lang`.
+pub fn tests_table(lab: &dyn Lab, lang: Lang) -> String {
+    let [header, given_word, e2e_note, e2e_header] = lang.words();
     let name = lab.info().name;
     let tasks = lab.tasks();
     // Every task that is not a Rust method of the trait is a GLSL function.
@@ -60,7 +99,14 @@ pub fn tests_table(lab: &dyn Lab) -> String {
         .map(|task| {
             let n = number(name, task).unwrap_or_else(|| "?".into());
             let given = !tasks.iter().any(|t| t == task);
-            (task, if given { format!("{n} (given)") } else { n })
+            (
+                task,
+                if given {
+                    format!("{n} ({given_word})")
+                } else {
+                    n
+                },
+            )
         })
         .collect();
     let label = |task: &str| labels[task].clone();
@@ -79,7 +125,7 @@ pub fn tests_table(lab: &dyn Lab) -> String {
             None => groups.push((p.tasks.clone(), names.collect(), points)),
         }
     }
-    let mut out = format!("{BEGIN}\n\n| # | task | its own tests | points |\n|---|---|---|---|\n");
+    let mut out = format!("{BEGIN}\n\n{header}\n|---|---|---|---|\n");
     let mut tasks = tasks.clone();
     tasks.sort_by_key(|t| label(t));
     for t in &tasks {
@@ -94,7 +140,7 @@ pub fn tests_table(lab: &dyn Lab) -> String {
     }
     let e2e: Vec<_> = groups.iter().filter(|g| g.0.len() > 1).collect();
     if !e2e.is_empty() {
-        out += "\nEnd-to-end tests need several tasks; they fail, saying which, until all are done.\n\n| end-to-end tests | they need tasks | points |\n|---|---|---|\n";
+        out += &format!("\n{e2e_note}\n\n{e2e_header}\n|---|---|---|\n");
         for g in e2e {
             let mut needs: Vec<String> = g.0.iter().map(|t| label(t)).collect();
             needs.sort();
