@@ -440,13 +440,13 @@ fn describe(status: std::process::ExitStatus) -> String {
     format!("the worker exited with {status}")
 }
 
-/// The table, readable at 80 columns: per lab, each test, its score and the
-/// first line of its message (the whole message is in results.json and the report).
+/// The table, readable at 80 columns: per lab, each test and its score, with
+/// its message on the same line where it fits, else in full below it, wrapped
+/// (never cut); each lab's points, then the totals.
 pub fn table(results: &Results) -> String {
     use std::fmt::Write as _;
     let mut out = String::new();
     let rule = "-".repeat(80);
-    let mut lab = "";
     // The name column fits the longest name, up to 44 columns.
     let width = results
         .tests
@@ -461,24 +461,85 @@ pub fn table(results: &Results) -> String {
         .max()
         .unwrap_or(0)
         .clamp(32, 44);
-    for t in &results.tests {
-        let (l, name) = t.name.split_once('.').unwrap_or(("", &t.name));
-        if l != lab {
-            lab = l;
-            let _ = writeln!(out, "{rule}\n{lab}");
+    let room = 80 - 2 - width - 1 - 7 - 2;
+    let labs = per_lab(results);
+    for (lab, score, max) in &labs {
+        let _ = writeln!(out, "{rule}\n{lab}");
+        for t in results.tests.iter().filter(|t| lab_of(&t.name) == lab) {
+            let name = t.name.split_once('.').map_or(&t.name[..], |n| n.1);
+            let score = format!("{}/{}", fmt(t.score), fmt(t.max_score));
+            let msg = t.output.trim();
+            if !msg.contains('\n') && msg.chars().count() <= room {
+                let _ = writeln!(out, "  {name:<width$} {score:>7}  {msg}");
+                continue;
+            }
+            let _ = writeln!(out, "  {name:<width$} {score:>7}");
+            for line in msg.lines() {
+                for piece in wrap(line, 80 - 6) {
+                    let _ = writeln!(out, "      {piece}");
+                }
+            }
         }
-        let msg = t.output.lines().next().unwrap_or("");
-        let room = 80 - 2 - width - 1 - 7 - 2;
-        let msg: String = if msg.chars().count() > room {
-            msg.chars().take(room - 1).chain(['…']).collect()
-        } else {
-            msg.into()
-        };
-        let score = format!("{}/{}", fmt(t.score), fmt(t.max_score));
-        let _ = writeln!(out, "  {name:<width$} {score:>7}  {msg}");
+        let _ = writeln!(out, "  {lab}: {} / {} points", fmt(*score), fmt(*max));
     }
-    let _ = writeln!(out, "{rule}\n{}", results.output);
+    let each: Vec<String> = labs
+        .iter()
+        .map(|(l, s, m)| format!("{l} {}/{}", fmt(*s), fmt(*m)))
+        .collect();
+    let _ = writeln!(out, "{rule}");
+    for line in wrap(&each.join(", "), 80) {
+        let _ = writeln!(out, "{line}");
+    }
+    let _ = writeln!(out, "{}", results.output);
     out
+}
+
+fn lab_of(test: &str) -> &str {
+    test.split_once('.').map_or("", |n| n.0)
+}
+
+/// Each lab's score and points, in the order of the results.
+fn per_lab(results: &Results) -> Vec<(String, f64, f64)> {
+    let mut v: Vec<(String, f64, f64)> = vec![];
+    for t in &results.tests {
+        let lab = lab_of(&t.name);
+        match v.iter_mut().find(|e| e.0 == lab) {
+            Some(e) => {
+                e.1 += t.score;
+                e.2 += t.max_score;
+            }
+            None => v.push((lab.to_string(), t.score, t.max_score)),
+        }
+    }
+    v
+}
+
+/// `text` in lines of at most `width` characters, broken at spaces (a word
+/// longer than a line is broken where it must be).
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = vec![];
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        let mut word: Vec<char> = word.chars().collect();
+        while word.len() > width {
+            if !line.is_empty() {
+                lines.push(std::mem::take(&mut line));
+            }
+            lines.push(word.drain(..width).collect());
+        }
+        let word: String = word.into_iter().collect();
+        if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > width {
+            lines.push(std::mem::take(&mut line));
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(&word);
+    }
+    if !line.is_empty() || lines.is_empty() {
+        lines.push(line);
+    }
+    lines
 }
 
 fn fmt(x: f64) -> String {

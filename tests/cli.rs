@@ -272,6 +272,34 @@ fn cli_grade_skeleton_scores_zero_and_names_each_task() {
         wide.is_empty(),
         "table lines wider than 80 columns: {wide:?}"
     );
+    // No message is cut: each is in the table in full, wrapped at spaces.
+    let words = |s: &str| s.split_whitespace().collect::<Vec<_>>().join(" ");
+    let table = words(&stdout);
+    let cut: Vec<&str> = tests
+        .iter()
+        .map(|t| t["output"].as_str().unwrap())
+        .filter(|o| !table.contains(&words(o)))
+        .collect();
+    assert!(
+        cut.is_empty(),
+        "{} messages cut in the table, first: {:?}",
+        cut.len(),
+        cut.first()
+    );
+    // Each lab's points, in its block and on the totals line.
+    for lab in labs::LABS {
+        let name = lab.info().name;
+        let points: f64 = lab
+            .probes()
+            .iter()
+            .flat_map(|p| &p.tests)
+            .map(|t| t.points)
+            .sum();
+        assert!(
+            stdout.contains(&format!("  {name}: 0 / {points} points")),
+            "no points line for {name}"
+        );
+    }
 }
 
 /// Writes a mesh as OBJ with `vt` and `vn` (one index for all three, as loaded).
