@@ -3,11 +3,11 @@
 //! (after wgpu's `EXAMPLES`). A lab added to the course adds its row here.
 
 use framework::lab::{Info, Lab, Sides};
+use framework::labs::{environment_mapping as em, planar_mirror as pm, relief_mapping as rm};
 use framework::labs::{normal_map_generation as nmg, normal_mapping as nm};
-use framework::labs::{planar_mirror as pm, relief_mapping as rm};
 
 /// Every implemented lab, in the order of the slides.
-pub static LABS: [&dyn Lab; 4] = [
+pub static LABS: [&dyn Lab; 5] = [
     &nm::NormalMapping(Sides {
         exercise: &normal_mapping_exercise::Exercise,
         solution: &normal_mapping_solution::Solution,
@@ -20,6 +20,10 @@ pub static LABS: [&dyn Lab; 4] = [
     &pm::PlanarMirror(Sides {
         exercise: &planar_mirror_exercise::Exercise,
         solution: &planar_mirror_solution::Solution,
+    }),
+    &em::EnvironmentMapping(Sides {
+        exercise: &environment_mapping_exercise::Exercise,
+        solution: &environment_mapping_solution::Solution,
     }),
 ];
 

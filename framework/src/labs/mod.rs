@@ -3,6 +3,7 @@
 //! student's part is the lab's `Tasks` trait, implemented by `exercises/<lab>` and
 //! `solutions/<lab>`.
 
+pub mod environment_mapping;
 pub mod normal_map_generation;
 pub mod normal_mapping;
 pub mod planar_mirror;
@@ -11,13 +12,7 @@ pub mod relief_mapping;
 use crate::lab::Info;
 
 /// The labs of the course not implemented yet, in the order of the slides.
-pub const PLANNED: [Info; 4] = [
-    Info {
-        name: "environment_mapping",
-        title: "Sphere and cube environment maps",
-        slides: "Environment Mapping … Cube mapping en pratique",
-        scenes: &[],
-    },
+pub const PLANNED: [Info; 3] = [
     Info {
         name: "dynamic_reflections",
         title: "Dynamic reflections through framebuffer objects",

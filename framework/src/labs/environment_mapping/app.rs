@@ -1,0 +1,114 @@
+//! `labs run environment_mapping`: the lab in the comparison window. The panel
+//! picks the object, the environment, how it is stored, at which size, and
+//! whether the reflected vector is found per vertex or per fragment.
+
+use super::render::{self, Mapping, Mode, Prepared, Scene, Shape};
+use super::{EnvironmentMapping, Tasks};
+use crate::camera::OrbitCamera;
+use crate::compare_view::{combo, slot, Comparison};
+use crate::lab::{Lab, Side};
+use crate::{Context, Result};
+use std::path::PathBuf;
+
+struct App<'a> {
+    /// The side shown and the reference: tasks and GLSL folder.
+    sides: [(&'a dyn Tasks, PathBuf); 2],
+    scene: Scene,
+    prepared: [Option<Prepared>; 2],
+}
+
+const MAPPINGS: [(Mapping, &str); 4] = [
+    (Mapping::Cube, "cube map"),
+    (Mapping::SphereMap, "sphere map (one hemisphere's image)"),
+    (Mapping::DualParaboloid, "dual paraboloid (two hemispheres)"),
+    (Mapping::LatLong, "latitude-longitude"),
+];
+const SHAPES: [(Shape, &str); 2] = [(Shape::Sphere, "sphere"), (Shape::Torus, "torus")];
+const ENVIRONMENTS: [(&str, &str); 2] = [
+    ("analytic", "analytic (closed form)"),
+    ("city", "city (Poly Haven, CC0)"),
+];
+const SIZES: [(u32, &str); 7] = [
+    (16, "16"),
+    (32, "32"),
+    (64, "64"),
+    (128, "128"),
+    (256, "256"),
+    (512, "512"),
+    (1024, "1024"),
+];
+
+pub fn run(lab: &EnvironmentMapping, side: Side) -> Result<()> {
+    let scene = render::scene(render::SCENES[0]).expect("scene exists");
+    crate::compare_view::run(
+        super::INFO,
+        App {
+            sides: [side, Side::Solution].map(|s| (lab.0.of(s), lab.glsl(s))),
+            scene,
+            prepared: [None, None],
+        },
+    )
+}
+
+impl Comparison for App<'_> {
+    fn controls(&mut self, ui: &mut egui::Ui) -> bool {
+        let s = &mut self.scene;
+        let mut changed = combo(ui, "Object", &mut s.shape, &SHAPES);
+        changed |= combo(ui, "Environment", &mut s.environment, &ENVIRONMENTS);
+        changed |= combo(ui, "Stored as", &mut s.mapping, &MAPPINGS);
+        changed |= combo(
+            ui,
+            "Size (a face's side, a map's height)",
+            &mut s.size,
+            &SIZES,
+        );
+        changed |= ui
+            .checkbox(&mut s.per_vertex, "reflected vector per vertex")
+            .changed();
+        changed |= ui
+            .add(
+                egui::Slider::new(&mut s.exposure, 0.1..=4.0)
+                    .logarithmic(true)
+                    .text("exposure"),
+            )
+            .changed();
+        if s.mapping == Mapping::SphereMap {
+            // The sphere map holds view-space directions: made for one view.
+            changed |= ui.button("Make the sphere map for this view").clicked();
+        }
+        changed
+    }
+
+    fn prepare(&mut self, gl: &Context, _size: (u32, u32), notes: &mut Vec<String>) {
+        if self.scene.mapping == Mapping::SphereMap {
+            notes.push(
+                "the sphere map is made for the view it was made in: orbit, and it goes wrong"
+                    .into(),
+            );
+        }
+        for (i, who) in ["exercise", "reference"].into_iter().enumerate() {
+            let (tasks, glsl) = &self.sides[i];
+            self.prepared[i] = match Prepared::new(gl, *tasks, glsl, &self.scene, Mode::Window) {
+                Ok(p) => {
+                    notes.extend(p.notes.iter().map(|n| format!("{who}: {n}")));
+                    notes.extend(p.todos.iter().map(|t| format!("{who}: not done yet: {t}")));
+                    Some(p)
+                }
+                Err(f) => {
+                    notes.push(format!("{who}: {}", f.message()));
+                    None
+                }
+            };
+        }
+    }
+
+    fn draw(&mut self, _gl: &Context, side: Side, (w, h): (i32, i32), _notes: &mut Vec<String>) {
+        if let Some(p) = &self.prepared[slot(side)] {
+            p.draw(&self.scene.camera, w as f32 / h as f32, false);
+        }
+    }
+
+    fn camera(&mut self) -> Option<&mut OrbitCamera> {
+        Some(&mut self.scene.camera)
+    }
+}

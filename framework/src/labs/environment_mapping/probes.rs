@@ -1,0 +1,538 @@
+//! Probes: what a side's code produces on fixed inputs. They run in the grading
+//! worker process (student code never runs in the grader); [`super::grade`]
+//! compares the records.
+
+use super::render::{self, Mode, Prepared};
+use super::{grade, truth, EnvironmentMapping, Tasks};
+use crate::grading::table::table_probe;
+use crate::grading::{catch, Failure, Record};
+use crate::lab::{Probe, Run, Verdict};
+use crate::rng::Rng;
+use crate::Context;
+use glam::{DVec2, Mat3, Vec2, Vec3};
+use glow::HasContext;
+
+/// Image size of the scene probes: small enough for llvmpipe, large enough for FLIP.
+pub const IMAGE_SIZE: (u32, u32) = (256, 256);
+/// A table probe's entries (64×64).
+const TABLE: usize = 64 * 64;
+
+/// Task 1a: `u` of lengths 0.5 to 2 and unit `n`, then the edge cases: grazing
+/// (`n·u` of 1e-4 of `|u|`), `u = ±n`, `u` along `n` scaled.
+pub fn reflect_cases() -> Vec<(Vec3, Vec3)> {
+    let mut rng = Rng::new(21);
+    let mut v: Vec<_> = (0..300)
+        .map(|_| (rng.unit() * rng.range(0.5, 2.0), rng.unit()))
+        .collect();
+    for _ in 0..30 {
+        let n = rng.unit();
+        let t = n.any_orthonormal_vector();
+        v.push(((t + n * 1e-4) * rng.range(0.5, 2.0), n));
+    }
+    v.extend([(Vec3::Z, Vec3::Z), (-Vec3::Y, Vec3::Y), (Vec3::X * 1.5, -Vec3::X)]);
+    v
+}
+
+/// The fixed view-to-world rotation of task 1b's probe (no axis left in place,
+/// so that a lookup left in view space shows).
+pub fn view_to_world() -> Mat3 {
+    Mat3::from_euler(glam::EulerRot::YXZ, 2.1, -0.5, 0.3)
+}
+
+/// Task 1b, one per texel: view-space points in front of the eye and normals of
+/// lengths 0.6 to 1.4 (interpolated normals are not unit), the last 64 at grazing.
+pub fn view_cases() -> Vec<(Vec3, Vec3)> {
+    let mut rng = Rng::new(22);
+    (0..TABLE)
+        .map(|i| {
+            let p = Vec3::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0), rng.range(-12.0, -0.5));
+            let n = if i >= TABLE - 64 {
+                let u = p.normalize();
+                (u.any_orthonormal_vector() - u * 1e-3).normalize()
+            } else {
+                rng.unit()
+            };
+            (p, n * rng.range(0.6, 1.4))
+        })
+        .collect()
+}
+
+/// Unit directions for the 2D parameterisations: random, the six axes, and
+/// near (not at) the sphere map's singular `(0, 0, -1)`.
+pub fn directions() -> Vec<Vec3> {
+    let mut rng = Rng::new(23);
+    let mut v: Vec<Vec3> = (0..500).map(|_| rng.unit()).collect();
+    v.extend([Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z]);
+    v.extend([Vec3::new(0.01, 0.0, -1.0), Vec3::new(-0.003, 0.02, -1.0)].map(Vec3::normalize));
+    v
+}
+
+/// Where the sphere map's `m` is 0 or underflows in f32: every point of the rim
+/// is right there.
+pub fn antipode_cases() -> Vec<Vec3> {
+    vec![
+        Vec3::NEG_Z,
+        Vec3::new(1e-30, 1e-30, -1.0),
+        Vec3::new(-1e-25, 0.0, -1.0),
+        Vec3::new(1e-8, 0.0, -1.0),
+        Vec3::new(0.0, -1e-8, -1.0),
+    ]
+}
+
+/// Task 3: directions of lengths 0.01 to 100, none on an edge.
+pub fn cube_cases() -> Vec<Vec3> {
+    let mut rng = Rng::new(24);
+    (0..600)
+        .map(|_| rng.unit() * 10f32.powf(rng.range(-2.0, 2.0)))
+        .collect()
+}
+
+/// The face side of the GPU probe's cube.
+pub const GPU_SIZE: u32 = 8;
+
+/// Texel centres of every face of a `GPU_SIZE` cube, scaled by powers of two
+/// (exact), then the ties: the twelve edges and eight corners, scaled too.
+pub fn texel_cases() -> (Vec<Vec3>, Vec<Vec3>) {
+    let mut centres = vec![];
+    for face in 0..6 {
+        for j in 0..GPU_SIZE {
+            for i in 0..GPU_SIZE {
+                let st = super::env::texel_centre(i, j, (GPU_SIZE, GPU_SIZE));
+                let scale = 2f32.powi((i + j) as i32 % 5 - 2);
+                centres.push(truth::cube_direction(face, st).as_vec3() * scale);
+            }
+        }
+    }
+    let mut ties = vec![];
+    for a in [1.0f32, -1.0] {
+        for b in [1.0f32, -1.0] {
+            for c in [0.0f32, 0.5, -0.75] {
+                ties.extend([Vec3::new(a, b, c), Vec3::new(a, c, b), Vec3::new(c, a, b)]);
+            }
+            ties.extend([Vec3::new(a, b, 1.0), Vec3::new(a, b, -1.0)]);
+        }
+    }
+    let ties = ties
+        .into_iter()
+        .enumerate()
+        .map(|(k, r)| r * 2f32.powi(k as i32 % 4 - 1))
+        .collect();
+    (centres, ties)
+}
+
+/// The face side of the upload probe's cube (levels 0 to 4).
+pub const UPLOAD_SIZE: u32 = 16;
+
+/// Six RGB float faces, each its own pattern of HDR values (0 to 20).
+pub fn upload_faces() -> [Vec<f32>; 6] {
+    let mut rng = Rng::new(25);
+    std::array::from_fn(|face| {
+        (0..UPLOAD_SIZE * UPLOAD_SIZE * 3)
+            .map(|k| face as f32 * 3.0 + rng.range(0.0, 2.0) + (k % 3) as f32)
+            .collect()
+    })
+}
+
+/// The GL state the upload probe reads after task 4, in this order.
+pub const UPLOAD_STATE: [&str; 9] = [
+    "min_filter",
+    "mag_filter",
+    "wrap_s",
+    "wrap_t",
+    "wrap_r",
+    "seamless",
+    "internal_format",
+    "top_level_width",
+    "bound",
+];
+
+fn flat3(v: impl IntoIterator<Item = Vec3>) -> Vec<f32> {
+    v.into_iter().flat_map(|x| x.to_array()).collect()
+}
+
+fn flat2(v: impl IntoIterator<Item = Vec2>) -> Vec<f32> {
+    v.into_iter().flat_map(|x| x.to_array()).collect()
+}
+
+/// Every probe of the lab, in grading order.
+pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
+    let tasks = &lab.0;
+    let test = |name: &str, points: f64| (format!("environment_mapping.{name}"), points);
+    let mut v = vec![
+        Probe::values(
+            "reflect",
+            false,
+            &["reflect"],
+            test("reflect.formula", 1.0),
+            "r",
+            |r| {
+                let side = r.code(tasks);
+                Ok(flat3(reflect_cases().into_iter().map(|(u, n)| side.reflect(u, n))))
+            },
+            |c| grade::reflect(c.student),
+        ),
+        Probe::values(
+            "world_reflection",
+            true,
+            &["world_reflection"],
+            test("reflect.world_space", 2.0),
+            "r",
+            |r| world_reflection_probe(r.gl()?, r.glsl),
+            |c| grade::world_reflection(c.student),
+        ),
+        Probe::values(
+            "sphere_map",
+            false,
+            &["sphere_map"],
+            test("sphere_map.formula", 1.0),
+            "st",
+            |r| {
+                let side = r.code(tasks);
+                Ok(flat2(directions().into_iter().map(|d| side.sphere_map(d))))
+            },
+            |c| grade::sphere_map(c.student, "st", directions().len()),
+        ),
+        Probe::values(
+            "sphere_map_antipode",
+            false,
+            &["sphere_map"],
+            test("sphere_map.antipode", 1.0),
+            "st",
+            |r| {
+                let side = r.code(tasks);
+                Ok(flat2(antipode_cases().into_iter().map(|d| side.sphere_map(d))))
+            },
+            |c| grade::antipode(c.student.get("st")),
+        ),
+        Probe::values(
+            "sphere_map_glsl",
+            true,
+            &["sphere_map_st"],
+            test("sphere_map.glsl", 1.0),
+            "st",
+            |r| sphere_map_probe(r.gl()?, r.glsl),
+            |c| grade::sphere_map_glsl(c.student),
+        ),
+        Probe::values(
+            "sphere_map_direction",
+            false,
+            &["sphere_map_direction"],
+            test("sphere_map.inverse", 2.0),
+            "r",
+            |r| {
+                let side = r.code(tasks);
+                Ok(inverse_grid()
+                    .into_iter()
+                    .flat_map(|st| match side.sphere_map_direction(st) {
+                        Some(d) => [d.x, d.y, d.z, 1.0],
+                        None => [0.0; 4],
+                    })
+                    .collect())
+            },
+            |c| grade::sphere_map_inverse(c.student),
+        ),
+        Probe::values(
+            "dual_paraboloid",
+            false,
+            &["dual_paraboloid"],
+            test("dual_paraboloid.formula", 1.0),
+            "st",
+            |r| {
+                let side = r.code(tasks);
+                Ok(directions()
+                    .into_iter()
+                    .chain([Vec3::X, Vec3::new(0.6, -0.8, 0.0)])
+                    .flat_map(|d| {
+                        let (face, st) = side.dual_paraboloid(d);
+                        [face as f32, st.x, st.y]
+                    })
+                    .collect())
+            },
+            |c| grade::dual_paraboloid(c.student),
+        ),
+        Probe::values(
+            "lat_long",
+            false,
+            &["lat_long"],
+            test("lat_long.formula", 1.0),
+            "st",
+            |r| {
+                let side = r.code(tasks);
+                Ok(flat2(lat_long_cases().into_iter().map(|d| side.lat_long(d))))
+            },
+            |c| grade::lat_long(c.student),
+        ),
+        Probe::values(
+            "cube_face",
+            false,
+            &["cube_face"],
+            test("cube.face_table", 2.0),
+            "face_st",
+            |r| {
+                let side = r.code(tasks);
+                Ok(cube_cases()
+                    .into_iter()
+                    .flat_map(|d| {
+                        let (face, st) = side.cube_face(d);
+                        [face as f32, st.x, st.y]
+                    })
+                    .collect())
+            },
+            |c| grade::cube_face(c.student),
+        ),
+        Probe::new(
+            "cube_gpu",
+            true,
+            &["cube_face"],
+            vec![test("cube.gpu_texel", 2.0), test("cube.gpu_ties", 1.0)],
+            |r| {
+                let (centres, ties) = texel_cases();
+                let all: Vec<Vec3> = centres.iter().chain(&ties).copied().collect();
+                let mut rec = r.record();
+                rec.put("gpu", gpu_cube_lookup(r.gl()?, &all)?);
+                let side = r.code(tasks);
+                let student = catch(|| {
+                    all.iter()
+                        .flat_map(|d| {
+                            let (face, st) = side.cube_face(*d);
+                            [face as f32, st.x, st.y]
+                        })
+                        .collect::<Vec<f32>>()
+                })?;
+                rec.put("student", student);
+                Ok(rec)
+            },
+            |c| {
+                let (texel, ties) = grade::cube_gpu(c.reference, c.student);
+                vec![
+                    Verdict::of("environment_mapping.cube.gpu_texel", texel),
+                    Verdict::of("environment_mapping.cube.gpu_ties", ties),
+                ]
+            },
+        ),
+        Probe::new(
+            "upload",
+            true,
+            &["upload_cube_map"],
+            grade::UPLOAD_TESTS
+                .iter()
+                .map(|(name, points)| test(name, *points))
+                .collect(),
+            move |r| upload_probe(r, &r.code(tasks)),
+            |c| grade::upload(c.student),
+        ),
+    ];
+    for s in render::GRADED {
+        let scene = render::scene(s).expect("graded scenes exist");
+        let truth_test = scene.shape == render::Shape::Sphere;
+        let mut tests = vec![test(&format!("scene.end_to_end.{s}"), 1.0)];
+        if truth_test {
+            tests.push(test(&format!("scene.truth.{s}"), 1.0));
+        }
+        v.push(Probe::new(
+            format!("scene.{s}"),
+            true,
+            scene.mapping.tasks(),
+            tests,
+            move |r| scene_probe(r, &r.code(tasks), s),
+            move |c| grade::scene(c, s, truth_test),
+        ));
+    }
+    v
+}
+
+/// Texel centres of a 64² sphere map (none lies on the rim: odd² + odd² is
+/// never a multiple of 8).
+pub fn inverse_grid() -> Vec<Vec2> {
+    (0..64)
+        .flat_map(|j| (0..64).map(move |i| super::env::texel_centre(i, j, (64, 64)).as_vec2()))
+        .collect()
+}
+
+/// [`directions`], then the poles and the seam (`s` 0 or 1 there).
+pub fn lat_long_cases() -> Vec<Vec3> {
+    let mut v = directions();
+    v.extend([Vec3::Y, -Vec3::Y, Vec3::Z, Vec3::new(0.6, 0.0, 0.8)]);
+    v
+}
+
+fn table_of(v: impl IntoIterator<Item = Vec3>) -> Vec<f32> {
+    let mut t: Vec<f32> = v.into_iter().flat_map(|x| x.extend(0.0).to_array()).collect();
+    t.resize(TABLE * 4, 0.0);
+    t
+}
+
+fn world_reflection_probe(gl: &Context, glsl: &std::path::Path) -> Result<Vec<f32>, Failure> {
+    let cases = view_cases();
+    table_probe(
+        gl,
+        glsl,
+        "environment_mapping/reflection_probe.frag",
+        "world_reflection",
+        &[
+            ("u_p", table_of(cases.iter().map(|c| c.0))),
+            ("u_n", table_of(cases.iter().map(|c| c.1))),
+        ],
+        |p| p.set_mat3("u_view_to_world", view_to_world()),
+    )
+}
+
+/// [`directions`] then [`antipode_cases`], one per texel.
+pub fn sphere_map_glsl_cases() -> Vec<Vec3> {
+    directions().into_iter().chain(antipode_cases()).collect()
+}
+
+fn sphere_map_probe(gl: &Context, glsl: &std::path::Path) -> Result<Vec<f32>, Failure> {
+    let cases = sphere_map_glsl_cases();
+    let out = table_probe(
+        gl,
+        glsl,
+        "environment_mapping/sphere_map_probe.frag",
+        "sphere_map_st",
+        &[("u_r", table_of(cases.iter().copied()))],
+        |_| {},
+    )?;
+    Ok(out.chunks(3).take(cases.len()).flat_map(|c| [c[0], c[1]]).collect())
+}
+
+/// The GPU's `texture(samplerCube, r)` along each of `dirs`, from a cube of
+/// `GPU_SIZE` whose texel `(i, j)` of face `f` holds `(f, i, j)`, nearest filtering.
+fn gpu_cube_lookup(gl: &Context, dirs: &[Vec3]) -> Result<Vec<f32>, Failure> {
+    let n = GPU_SIZE;
+    // SAFETY: a texture made, filled and bound on the current context, deleted below.
+    let tex = unsafe {
+        let tex = gl.create_texture().map_err(Failure::Error)?;
+        gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(tex));
+        for face in 0..6u32 {
+            let data: Vec<f32> = (0..n * n)
+                .flat_map(|k| [face as f32, (k % n) as f32, (k / n) as f32, 1.0])
+                .collect();
+            gl.tex_image_2d(
+                glow::TEXTURE_CUBE_MAP_POSITIVE_X + face,
+                0,
+                glow::RGBA32F as i32,
+                n as i32,
+                n as i32,
+                0,
+                glow::RGBA,
+                glow::FLOAT,
+                glow::PixelUnpackData::Slice(Some(crate::core::mesh::as_bytes(&data))),
+            );
+        }
+        for (p, v) in [
+            (glow::TEXTURE_MIN_FILTER, glow::NEAREST),
+            (glow::TEXTURE_MAG_FILTER, glow::NEAREST),
+            (glow::TEXTURE_WRAP_S, glow::CLAMP_TO_EDGE),
+            (glow::TEXTURE_WRAP_T, glow::CLAMP_TO_EDGE),
+            (glow::TEXTURE_WRAP_R, glow::CLAMP_TO_EDGE),
+        ] {
+            gl.tex_parameter_i32(glow::TEXTURE_CUBE_MAP, p, v as i32);
+        }
+        tex
+    };
+    let out = table_probe(
+        gl,
+        &crate::assets::shader_dir(),
+        "environment_mapping/cube_probe.frag",
+        "the GPU's cube lookup",
+        &[("u_r", table_of(dirs.iter().copied()))],
+        |p| {
+            // SAFETY: the cube made above, on the unit after the input table's.
+            unsafe {
+                gl.active_texture(glow::TEXTURE1);
+                gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(tex));
+                gl.active_texture(glow::TEXTURE0);
+            }
+            p.set_i32("u_cube", 1);
+        },
+    );
+    // SAFETY: the texture belongs to this context.
+    unsafe { gl.delete_texture(tex) };
+    Ok(out?.into_iter().take(dirs.len() * 3).collect())
+}
+
+/// Task 4 on fixed faces, from a state where seamless filtering is off; then
+/// the texture's state and its levels 0 and 1 read back.
+fn upload_probe(r: &Run, tasks: &dyn super::Tasks) -> Result<Record, Failure> {
+    let gl = r.gl()?;
+    let faces = upload_faces();
+    // SAFETY: plain state on the current context.
+    unsafe {
+        gl.disable(glow::TEXTURE_CUBE_MAP_SEAMLESS);
+        gl.bind_texture(glow::TEXTURE_CUBE_MAP, None);
+        while gl.get_error() != glow::NO_ERROR {}
+    }
+    let tex = catch(|| tasks.upload_cube_map(gl, UPLOAD_SIZE, &faces))?;
+    let mut rec = r.record();
+    let cube = glow::TEXTURE_CUBE_MAP;
+    // SAFETY: reads on the current context; a texture that is not a cube map
+    // fails to bind with GL_INVALID_OPERATION, which is recorded, not used.
+    unsafe {
+        let seamless = gl.is_enabled(glow::TEXTURE_CUBE_MAP_SEAMLESS);
+        while gl.get_error() != glow::NO_ERROR {}
+        gl.bind_texture(cube, Some(tex));
+        let bound = gl.is_texture(tex) && gl.get_error() == glow::NO_ERROR;
+        if !bound {
+            rec.put("state", vec![0.0; UPLOAD_STATE.len()]);
+            return Ok(rec);
+        }
+        let param = |p| gl.get_tex_parameter_i32(cube, p) as f32;
+        let face0 = glow::TEXTURE_CUBE_MAP_POSITIVE_X;
+        let top = UPLOAD_SIZE.trailing_zeros() as i32;
+        rec.put(
+            "state",
+            vec![
+                param(glow::TEXTURE_MIN_FILTER),
+                param(glow::TEXTURE_MAG_FILTER),
+                param(glow::TEXTURE_WRAP_S),
+                param(glow::TEXTURE_WRAP_T),
+                param(glow::TEXTURE_WRAP_R),
+                f32::from(u8::from(seamless)),
+                gl.get_tex_level_parameter_i32(face0, 0, glow::TEXTURE_INTERNAL_FORMAT) as f32,
+                gl.get_tex_level_parameter_i32(face0, top, glow::TEXTURE_WIDTH) as f32,
+                1.0,
+            ],
+        );
+        gl.pixel_store_i32(glow::PACK_ALIGNMENT, 4);
+        for (key, level) in [("level0", 0), ("level1", 1)] {
+            let side = (UPLOAD_SIZE >> level) as usize;
+            let mut all = vec![];
+            for face in 0..6 {
+                // NaN where a level was never made: nothing is written there.
+                let mut px = vec![f32::NAN; side * side * 3];
+                let bytes = std::slice::from_raw_parts_mut(px.as_mut_ptr().cast::<u8>(), px.len() * 4);
+                gl.get_tex_image(
+                    face0 + face,
+                    level,
+                    glow::RGB,
+                    glow::FLOAT,
+                    glow::PixelPackData::Slice(Some(bytes)),
+                );
+                all.extend(px);
+            }
+            rec.put(key, all);
+        }
+        gl.bind_texture(cube, None);
+        gl.delete_texture(tex);
+        while gl.get_error() != glow::NO_ERROR {}
+    }
+    Ok(rec)
+}
+
+/// Scene `name` rendered strictly with `tasks`' code and the running side's GLSL.
+fn scene_probe(r: &Run, tasks: &dyn super::Tasks, name: &str) -> Result<Record, Failure> {
+    let scene =
+        render::scene(name).ok_or_else(|| Failure::Error(format!("no scene `{name}`")))?;
+    let gl = r.gl()?;
+    let prepared = Prepared::new(gl, tasks, r.glsl, &scene, Mode::Probe)?;
+    let frame = prepared.render(gl, &scene.camera, IMAGE_SIZE)?;
+    let mut rec = r.record();
+    rec.put_image(r.dir, "image", frame.image)?;
+    rec.put("nan_pixels", vec![frame.nan_pixels as f32]);
+    Ok(rec)
+}
+
+/// `st` of a texel centre of a 64² grid, as f64 (the checks' precision).
+pub fn grid_point(k: usize) -> DVec2 {
+    inverse_grid()[k].as_dvec2()
+}

@@ -1,0 +1,476 @@
+//! The lab's scenes: a mirror object in an environment stored by one of four
+//! parameterisations, looked up per fragment or per vertex, and the background
+//! drawn last, on the far plane, where no object covers it.
+
+use super::env::Environment;
+use super::{truth, Tasks};
+use crate::camera::OrbitCamera;
+use crate::core::preprocess::Todo;
+use crate::core::shader::ShaderSpec;
+use crate::core::{Framebuffer, GpuMesh, Program, Texture2d};
+use crate::geometry::{self, MeshData};
+use crate::grading::{catch, Failure};
+use crate::Context;
+use glam::{DVec2, Mat3, Mat4, Vec3};
+use glow::HasContext;
+use std::path::Path;
+
+/// The scenes `labs render` draws; the first four are graded.
+pub const SCENES: [&str; 6] = [
+    "sphere_cube",
+    "torus_cube",
+    "torus_cube_vertex",
+    "sphere_sphere_map",
+    "sphere_dual_paraboloid",
+    "sphere_lat_long",
+];
+pub const GRADED: [&str; 4] = [SCENES[0], SCENES[1], SCENES[2], SCENES[3]];
+
+/// How the environment is stored.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mapping {
+    Cube,
+    SphereMap,
+    DualParaboloid,
+    LatLong,
+}
+
+impl Mapping {
+    pub const ALL: [Mapping; 4] = [
+        Mapping::Cube,
+        Mapping::SphereMap,
+        Mapping::DualParaboloid,
+        Mapping::LatLong,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Mapping::Cube => "cube",
+            Mapping::SphereMap => "sphere_map",
+            Mapping::DualParaboloid => "dual_paraboloid",
+            Mapping::LatLong => "lat_long",
+        }
+    }
+
+    fn define(self) -> &'static str {
+        match self {
+            Mapping::Cube => "CUBE_MAP",
+            Mapping::SphereMap => "SPHERE_MAP",
+            Mapping::DualParaboloid => "DUAL_PARABOLOID",
+            Mapping::LatLong => "LAT_LONG",
+        }
+    }
+
+    /// The tasks whose code a picture with this mapping runs: the map's own and
+    /// the reflected vector's.
+    pub fn tasks(self) -> &'static [&'static str] {
+        match self {
+            Mapping::Cube => &["upload_cube_map", "world_reflection"],
+            Mapping::SphereMap => &["sphere_map_direction", "world_reflection", "sphere_map_st"],
+            Mapping::DualParaboloid | Mapping::LatLong => &["world_reflection"],
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shape {
+    Sphere,
+    Torus,
+}
+
+#[derive(Clone)]
+pub struct Scene {
+    pub shape: Shape,
+    pub mapping: Mapping,
+    /// The reflected vector computed per vertex and interpolated, not per fragment.
+    pub per_vertex: bool,
+    pub environment: &'static str,
+    /// A cube face's side, or the 2D map's height.
+    pub size: u32,
+    pub camera: OrbitCamera,
+    pub exposure: f32,
+}
+
+/// One of [`SCENES`].
+pub fn scene(name: &str) -> Option<Scene> {
+    let sphere = |mapping| Scene {
+        shape: Shape::Sphere,
+        mapping,
+        per_vertex: false,
+        environment: "analytic",
+        size: if mapping == Mapping::Cube { 128 } else { 256 },
+        camera: OrbitCamera::new(Vec3::ZERO, 3.2, 0.5, 0.3),
+        exposure: 1.0,
+    };
+    let torus = |per_vertex| Scene {
+        shape: Shape::Torus,
+        per_vertex,
+        environment: "city",
+        camera: OrbitCamera::new(Vec3::ZERO, 3.6, -0.4, 0.45),
+        exposure: 0.4,
+        ..sphere(Mapping::Cube)
+    };
+    Some(match name {
+        "sphere_cube" => sphere(Mapping::Cube),
+        "torus_cube" => torus(false),
+        "torus_cube_vertex" => torus(true),
+        "sphere_sphere_map" => sphere(Mapping::SphereMap),
+        "sphere_dual_paraboloid" => sphere(Mapping::DualParaboloid),
+        "sphere_lat_long" => sphere(Mapping::LatLong),
+        _ => return None,
+    })
+}
+
+impl Scene {
+    pub fn mesh(&self) -> (MeshData, Mat4) {
+        match self.shape {
+            Shape::Sphere => (geometry::uv_sphere(64, 32), Mat4::IDENTITY),
+            // Coarse enough that per-vertex interpolation shows.
+            Shape::Torus => (
+                geometry::torus(0.9, 0.38, 40, 20),
+                Mat4::from_rotation_x(1.0),
+            ),
+        }
+    }
+}
+
+/// Where the picture goes: a probe's (every task must be done, linear output),
+/// `labs render`'s (lenient, linear) or the window's (lenient, sRGB output).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    Probe,
+    Render,
+    Window,
+}
+
+/// The view's rotation part, world to view; its transpose takes view to world.
+fn rotation(view: Mat4) -> Mat3 {
+    Mat3::from_mat4(view)
+}
+
+/// The 2D map of `mapping` (`2 size`×`size`, or `size`² for the sphere map),
+/// RGBA rows, row `j` at `t = (j + ½) / size`; the sphere map is made for the
+/// view `view` (it stores view-space directions) with `tasks`' inverse.
+pub fn map_2d(
+    tasks: &dyn Tasks,
+    env: &Environment,
+    mapping: Mapping,
+    size: u32,
+    view: Mat4,
+) -> Result<((u32, u32), Vec<f32>), Failure> {
+    let (w, h) = match mapping {
+        Mapping::SphereMap => (size, size),
+        _ => (2 * size, size),
+    };
+    let to_world = rotation(view).transpose();
+    let mut data = Vec::with_capacity((w * h * 4) as usize);
+    for j in 0..h {
+        for i in 0..w {
+            let st = super::env::texel_centre(i, j, (w, h));
+            let d = match mapping {
+                Mapping::SphereMap => tasks
+                    .sphere_map_direction(st.as_vec2())
+                    .map(|r| to_world * r),
+                Mapping::DualParaboloid => {
+                    let face = (i >= size) as usize;
+                    let local = DVec2::new(st.x * 2.0 - face as f64, st.y);
+                    truth::dual_paraboloid_direction(face, local).map(|d| d.as_vec3())
+                }
+                Mapping::LatLong => Some(truth::lat_long_direction(st).as_vec3()),
+                Mapping::Cube => None,
+            };
+            let c = d
+                .filter(|d| d.is_finite() && *d != Vec3::ZERO)
+                .map_or(Vec3::ZERO, |d| env.radiance(d));
+            data.extend(c.extend(1.0).to_array());
+        }
+    }
+    Ok(((w, h), data))
+}
+
+/// A picture rendered in linear radiance, and what it held.
+pub struct Frame {
+    /// sRGB, top-down, for pictures and FLIP.
+    pub image: image::RgbaImage,
+    /// Linear radiance times the exposure, GL's order (bottom row first).
+    pub linear: Vec<Vec3>,
+    /// Whether the object covers each pixel (GL's order).
+    pub covered: Vec<bool>,
+    pub nan_pixels: usize,
+}
+
+/// A scene uploaded and ready to draw.
+pub struct Prepared {
+    object: Program,
+    sky: Program,
+    mesh: GpuMesh,
+    model: Mat4,
+    cube: Option<glow::Texture>,
+    map: Option<Texture2d>,
+    vao: glow::VertexArray,
+    exposure: f32,
+    gl: Context,
+    /// Why a part of the scene is missing (lenient modes).
+    pub notes: Vec<String>,
+    /// GLSL tasks still marked `#pragma labs_todo` among those the scene runs.
+    pub todos: Vec<Todo>,
+}
+
+impl Prepared {
+    pub fn new(
+        gl: &Context,
+        tasks: &dyn Tasks,
+        glsl: &Path,
+        scene: &Scene,
+        mode: Mode,
+    ) -> Result<Self, Failure> {
+        let env = Environment::named(scene.environment)?;
+        let mut notes = vec![];
+        // A task not done yet: the probe fails with it, a picture notes it.
+        let mut lenient = |f: Failure, what: &str| -> Result<(), Failure> {
+            if mode == Mode::Probe {
+                return Err(f);
+            }
+            notes.push(format!("{what}: {}", f.message()));
+            Ok(())
+        };
+        let (mut cube, mut map) = (None, None);
+        if scene.mapping == Mapping::Cube {
+            let faces = truth::cube_faces(&env, scene.size);
+            match catch(|| tasks.upload_cube_map(gl, scene.size, &faces)) {
+                Ok(t) => cube = Some(t),
+                Err(f) => lenient(f, "the cube map (task 4)")?,
+            }
+        } else {
+            let built =
+                catch(|| map_2d(tasks, &env, scene.mapping, scene.size, scene.camera.view()))
+                    .and_then(|r| r);
+            match built {
+                Ok(((w, h), data)) => {
+                    let tex = Texture2d::from_rgba32f(gl, w, h, &data)?;
+                    let wrap = if scene.mapping == Mapping::LatLong {
+                        glow::REPEAT
+                    } else {
+                        glow::CLAMP_TO_EDGE
+                    };
+                    // SAFETY: the texture was just made on this context.
+                    unsafe {
+                        gl.bind_texture(glow::TEXTURE_2D, Some(tex.raw));
+                        gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_WRAP_S, wrap as i32);
+                        gl.tex_parameter_i32(
+                            glow::TEXTURE_2D,
+                            glow::TEXTURE_WRAP_T,
+                            glow::CLAMP_TO_EDGE as i32,
+                        );
+                    }
+                    map = Some(tex);
+                }
+                Err(f) => lenient(f, "the sphere map (task 2c)")?,
+            }
+        }
+        let mut defines = vec![scene.mapping.define().to_string()];
+        if scene.per_vertex {
+            defines.push("PER_VERTEX".into());
+        }
+        if mode == Mode::Window {
+            defines.push("DISPLAY_OUTPUT".into());
+        }
+        let program = |vert: &str, frag: &str| -> Result<Program, Failure> {
+            let dir = crate::assets::shader_dir();
+            let spec = ShaderSpec {
+                stages: &[
+                    (glow::VERTEX_SHADER, dir.join(vert)),
+                    (glow::FRAGMENT_SHADER, dir.join(frag)),
+                ],
+                defines: &defines,
+                search: &[glsl.to_path_buf(), dir.clone()],
+            };
+            Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))
+        };
+        let object = program(
+            "environment_mapping/object.vert",
+            "environment_mapping/object.frag",
+        )?;
+        let sky = program(
+            "environment_mapping/sky.vert",
+            "environment_mapping/sky.frag",
+        )?;
+        let needs: Vec<&str> = scene.mapping.tasks().to_vec();
+        let mut todos: Vec<Todo> = vec![];
+        for t in object.todos.iter().chain(&sky.todos) {
+            if needs.contains(&t.task.as_str()) && !todos.contains(t) {
+                todos.push(t.clone());
+            }
+        }
+        if mode == Mode::Probe && !todos.is_empty() {
+            return Err(Failure::NotImplemented(format!(
+                "still marked `#pragma labs_todo`: {}",
+                crate::core::preprocess::list_todos(&todos)
+            )));
+        }
+        let (mesh, model) = scene.mesh();
+        mesh.validate("environment_mapping scene")?;
+        // SAFETY: a VAO for the attribute-less sky triangle.
+        let vao = unsafe { gl.create_vertex_array().map_err(Failure::Error)? };
+        Ok(Self {
+            object,
+            sky,
+            mesh: GpuMesh::new(gl, &mesh)?,
+            model,
+            cube,
+            map,
+            vao,
+            exposure: scene.exposure,
+            gl: gl.clone(),
+            notes,
+            todos,
+        })
+    }
+
+    fn bind_environment(&self, p: &Program, view: Mat4) {
+        p.bind();
+        p.set_f32("u_exposure", self.exposure);
+        p.set_mat3("u_world_to_view", rotation(view));
+        p.set_mat3("u_view_to_world", rotation(view).transpose());
+        // SAFETY: the textures belong to this context.
+        unsafe {
+            self.gl.active_texture(glow::TEXTURE0);
+            match (&self.cube, &self.map) {
+                (Some(c), _) => self.gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(*c)),
+                (_, Some(m)) => self.gl.bind_texture(glow::TEXTURE_2D, Some(m.raw)),
+                _ => {}
+            }
+        }
+        p.set_i32(
+            if self.cube.is_some() {
+                "u_cube"
+            } else {
+                "u_map"
+            },
+            0,
+        );
+    }
+
+    /// The object, then the background where nothing covers the far plane
+    /// (`sky_first`: the background first, everywhere, as a scene that does not
+    /// skip covered pixels would; for the benchmark).
+    pub fn draw(&self, camera: &OrbitCamera, aspect: f32, sky_first: bool) {
+        self.draw_parts(camera, aspect, Some(sky_first));
+    }
+
+    fn draw_parts(&self, camera: &OrbitCamera, aspect: f32, sky: Option<bool>) {
+        let gl = &self.gl;
+        let (view, projection) = (camera.view(), camera.projection(aspect));
+        let draw_object = || {
+            self.bind_environment(&self.object, view);
+            self.object.set_mat4("u_model_view", view * self.model);
+            self.object.set_mat4("u_projection", projection);
+            // SAFETY: plain state on the current context.
+            unsafe {
+                gl.enable(glow::DEPTH_TEST);
+                gl.depth_func(glow::LESS);
+                gl.depth_mask(true);
+            }
+            self.mesh.draw();
+        };
+        let draw_sky = |func: u32| {
+            self.bind_environment(&self.sky, view);
+            let sky_inverse = (projection * Mat4::from_mat3(rotation(view))).inverse();
+            self.sky.set_mat4("u_sky_inverse", sky_inverse);
+            // SAFETY: plain state; the VAO belongs to this context.
+            unsafe {
+                gl.enable(glow::DEPTH_TEST);
+                gl.depth_func(func);
+                gl.depth_mask(false);
+                gl.bind_vertex_array(Some(self.vao));
+                gl.draw_arrays(glow::TRIANGLES, 0, 3);
+                gl.bind_vertex_array(None);
+                gl.depth_mask(true);
+                gl.depth_func(glow::LESS);
+            }
+        };
+        match sky {
+            Some(true) => {
+                draw_sky(glow::ALWAYS);
+                draw_object();
+            }
+            Some(false) => {
+                draw_object();
+                draw_sky(glow::LEQUAL);
+            }
+            None => draw_object(),
+        }
+    }
+
+    /// The object alone, no background: the benchmark's baseline.
+    pub fn draw_object_only(&self, camera: &OrbitCamera, aspect: f32) {
+        self.draw_parts(camera, aspect, None);
+    }
+
+    /// The scene from `camera` into a float target of `size`, read back.
+    pub fn render(
+        &self,
+        gl: &Context,
+        camera: &OrbitCamera,
+        size: (u32, u32),
+    ) -> crate::Result<Frame> {
+        let fb = Framebuffer::new(gl, size.0, size.1, true)?;
+        fb.bind();
+        // SAFETY: plain GL calls on the current context.
+        unsafe {
+            gl.clear_color(0.0, 0.0, 0.0, 0.0);
+            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+        }
+        self.draw(camera, size.0 as f32 / size.1 as f32, false);
+        let px = fb.read_rgba32f();
+        // SAFETY: unbinding on the current context.
+        unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
+        Ok(frame(&px, size))
+    }
+}
+
+fn frame(px: &[f32], (w, h): (u32, u32)) -> Frame {
+    let linear: Vec<Vec3> = px.chunks(4).map(|c| Vec3::new(c[0], c[1], c[2])).collect();
+    let covered = px.chunks(4).map(|c| c[3] > 0.5).collect();
+    let nan_pixels = linear.iter().filter(|c| !c.is_finite()).count();
+    let image = image::RgbaImage::from_fn(w, h, |x, y| {
+        let c = linear[((h - 1 - y) * w + x) as usize];
+        let [r, g, b] = display(c);
+        image::Rgba([r, g, b, 255])
+    });
+    Frame {
+        image,
+        linear,
+        covered,
+        nan_pixels,
+    }
+}
+
+/// Linear radiance (exposure applied) to an 8-bit sRGB pixel: clamped, the
+/// sRGB transfer function (IEC 61966-2-1), rounded. NaN shows as magenta.
+pub fn display(c: Vec3) -> [u8; 3] {
+    if !c.is_finite() {
+        return [255, 0, 255];
+    }
+    c.to_array().map(|v| {
+        let v = v.clamp(0.0, 1.0);
+        let e = if v <= 0.003_130_8 {
+            v * 12.92
+        } else {
+            1.055 * v.powf(1.0 / 2.4) - 0.055
+        };
+        (e * 255.0).round() as u8
+    })
+}
+
+impl Drop for Prepared {
+    fn drop(&mut self) {
+        // SAFETY: the objects belong to this context.
+        unsafe {
+            if let Some(c) = self.cube {
+                self.gl.delete_texture(c);
+            }
+            self.gl.delete_vertex_array(self.vao);
+        }
+    }
+}

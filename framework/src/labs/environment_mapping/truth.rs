@@ -1,0 +1,183 @@
+//! The exact answers, in f64, written from the slides and the GL specification
+//! (not from either side's code): the four parameterisations both ways, the cube
+//! map's face table with the tie rule of the GPU the grader runs on, and the
+//! ground-truth picture of a mirror sphere (ray and sphere intersected exactly,
+//! the environment read at the exact reflected direction).
+
+use super::env::Environment;
+use crate::camera::OrbitCamera;
+use glam::{DVec2, DVec3, Mat4, Vec2, Vec3, Vec4Swizzles};
+
+/// The slide's `r = u - 2 n (n·u)`.
+pub fn reflect(u: DVec3, n: DVec3) -> DVec3 {
+    u - 2.0 * n * n.dot(u)
+}
+
+/// GL_SPHERE_MAP: `m = 2 sqrt(rx² + ry² + (rz + 1)²)`, `(rx / m + ½, ry / m + ½)`.
+/// `None` at `r = (0, 0, -1)`, where every point of the rim is the answer.
+pub fn sphere_map(r: DVec3) -> Option<DVec2> {
+    let m = 2.0 * (r.x * r.x + r.y * r.y + (r.z + 1.0) * (r.z + 1.0)).sqrt();
+    (m > 0.0).then(|| DVec2::new(r.x / m + 0.5, r.y / m + 0.5))
+}
+
+/// The view-space direction the sphere map stores at `(s, t)`: the eye's ray
+/// `(0, 0, -1)` reflected on the mirror ball's normal there; `None` off the disc.
+pub fn sphere_map_direction(st: DVec2) -> Option<DVec3> {
+    let p = st * 2.0 - 1.0;
+    let z2 = 1.0 - p.length_squared();
+    (z2 >= 0.0).then(|| {
+        let n = p.extend(z2.sqrt());
+        reflect(DVec3::NEG_Z, n)
+    })
+}
+
+/// The dual paraboloid (Heidrich & Seidel 1998): `(0, st)` for `rz >= 0` (the
+/// front map), `(1, st)` for `rz < 0`, `st = (r.xy / (1 + |rz|) + 1) / 2`.
+pub fn dual_paraboloid(r: DVec3) -> (usize, DVec2) {
+    let face = usize::from(r.z < 0.0);
+    (face, (r.truncate() / (1.0 + r.z.abs()) + 1.0) * 0.5)
+}
+
+pub fn dual_paraboloid_direction(face: usize, st: DVec2) -> Option<DVec3> {
+    let p = st * 2.0 - 1.0;
+    let q = p.length_squared();
+    (q <= 1.0).then(|| {
+        let z = (1.0 - q) / (1.0 + q) * if face == 0 { 1.0 } else { -1.0 };
+        (p * 2.0 / (1.0 + q)).extend(z)
+    })
+}
+
+/// Latitude-longitude: `s = ½ + atan2(rx, -rz) / 2π` (½ looks down -Z, +X to
+/// the right), `t = acos(ry) / π` (0 at +Y, the image's top row).
+pub fn lat_long(r: DVec3) -> DVec2 {
+    let r = r.normalize();
+    DVec2::new(
+        0.5 + r.x.atan2(-r.z) / std::f64::consts::TAU,
+        r.y.clamp(-1.0, 1.0).acos() / std::f64::consts::PI,
+    )
+}
+
+pub fn lat_long_direction(st: DVec2) -> DVec3 {
+    let (phi, theta) = ((st.x - 0.5) * std::f64::consts::TAU, st.y * std::f64::consts::PI);
+    DVec3::new(theta.sin() * phi.sin(), theta.cos(), -theta.sin() * phi.cos())
+}
+
+/// The faces in GL's order, `GL_TEXTURE_CUBE_MAP_POSITIVE_X + i`.
+pub const FACES: [&str; 6] = ["+X", "-X", "+Y", "-Y", "+Z", "-Z"];
+
+/// GL 4.5 core, table 8.19: per face, `(sc, tc, ma)` as indices into `r` with signs.
+const TABLE: [[(usize, f64); 3]; 6] = [
+    [(2, -1.0), (1, -1.0), (0, 1.0)],
+    [(2, 1.0), (1, -1.0), (0, 1.0)],
+    [(0, 1.0), (2, 1.0), (1, 1.0)],
+    [(0, 1.0), (2, -1.0), (1, 1.0)],
+    [(0, 1.0), (1, -1.0), (2, 1.0)],
+    [(0, -1.0), (1, -1.0), (2, 1.0)],
+];
+
+/// The major axis: the largest `|r_i|`; where two or three tie (the cube's
+/// edges and corners, which the specification leaves to the implementation)
+/// Mesa's rule, which `tests/environment_mapping_expectations.rs` checks on the
+/// GPU: Z before Y before X... as measured and stated in the handout.
+pub fn major_axis(r: DVec3) -> usize {
+    let a = r.abs();
+    if a.z >= a.x && a.z >= a.y {
+        2
+    } else if a.y >= a.x {
+        1
+    } else {
+        0
+    }
+}
+
+/// The face and `(s, t)` of the slide: `s = (sc / |ma| + 1) / 2`, `t = (tc / |ma| + 1) / 2`.
+pub fn cube_face(r: DVec3) -> (usize, DVec2) {
+    let axis = major_axis(r);
+    let face = 2 * axis + usize::from(r[axis] < 0.0);
+    let [(sc, ss), (tc, ts), _] = TABLE[face];
+    let ma = r[axis].abs();
+    (
+        face,
+        DVec2::new((ss * r[sc] / ma + 1.0) * 0.5, (ts * r[tc] / ma + 1.0) * 0.5),
+    )
+}
+
+/// The direction through `(s, t)` of `face`: the table read backwards.
+pub fn cube_direction(face: usize, st: DVec2) -> DVec3 {
+    let [(sc, ss), (tc, ts), (ma, _)] = TABLE[face];
+    let mut r = DVec3::ZERO;
+    r[sc] = ss * (2.0 * st.x - 1.0);
+    r[tc] = ts * (2.0 * st.y - 1.0);
+    r[ma] = if face % 2 == 0 { 1.0 } else { -1.0 };
+    r
+}
+
+/// One level of `size`² texels a face (RGB, row `j` at `t = (j + ½) / size`)
+/// of `env`, each texel the environment at its centre's direction.
+pub fn cube_faces(env: &Environment, size: u32) -> [Vec<f32>; 6] {
+    std::array::from_fn(|face| {
+        let mut out = Vec::with_capacity((size * size * 3) as usize);
+        for j in 0..size {
+            for i in 0..size {
+                let st = DVec2::new(i as f64 + 0.5, j as f64 + 0.5) / size as f64;
+                let c = env.radiance(cube_direction(face, st).normalize().as_vec3());
+                out.extend(c.to_array());
+            }
+        }
+        out
+    })
+}
+
+/// The mirror sphere's picture: for each pixel centre (GL's order, bottom row
+/// first) of `size`, the eye's ray through it intersected with the unit sphere
+/// at the origin, the environment at the exact reflected direction (or along the
+/// ray where it misses), times `exposure`; and the reflected direction where
+/// the ray hit the sphere.
+pub fn mirror_sphere(
+    env: &Environment,
+    camera: &OrbitCamera,
+    (w, h): (u32, u32),
+    exposure: f32,
+) -> (Vec<Vec3>, Vec<Option<DVec3>>) {
+    let inverse = (camera.projection(w as f32 / h as f32) * camera.view()).inverse();
+    let eye = camera.eye().as_dvec3();
+    let (mut colour, mut hit) = (vec![], vec![]);
+    for y in 0..h {
+        for x in 0..w {
+            let ndc = Vec2::new(
+                (x as f32 + 0.5) / w as f32 * 2.0 - 1.0,
+                (y as f32 + 0.5) / h as f32 * 2.0 - 1.0,
+            );
+            let far = unproject(inverse, ndc);
+            let d = (far - eye).normalize();
+            // |eye + s d|² = 1: s² + 2 (eye·d) s + |eye|² - 1 = 0, nearer root.
+            let (b, c) = (eye.dot(d), eye.length_squared() - 1.0);
+            let disc = b * b - c;
+            let r = (disc >= 0.0 && -b - disc.sqrt() > 0.0).then(|| {
+                let p = eye + d * (-b - disc.sqrt());
+                reflect(d, p.normalize())
+            });
+            hit.push(r);
+            colour.push(env.radiance(r.unwrap_or(d).as_vec3()) * exposure);
+        }
+    }
+    (colour, hit)
+}
+
+fn unproject(inverse: Mat4, ndc: Vec2) -> DVec3 {
+    let p = inverse * ndc.extend(1.0).extend(1.0);
+    (p.xyz() / p.w).as_dvec3()
+}
+
+/// The anisotropy of a sphere map's texel at `(s, t)`: the ratio of its angular
+/// extents along and across the disc's radius, by finite differences of
+/// [`sphere_map_direction`] (the closed form is `1 / cos² θn`, `θn` the mirror
+/// ball normal's angle from the view axis).
+pub fn sphere_map_anisotropy(st: DVec2) -> Option<f64> {
+    let p = st * 2.0 - 1.0;
+    let (radial, tangential) = (p.normalize_or(DVec2::X), p.normalize_or(DVec2::X).perp());
+    let h = 1e-6;
+    let at = |q: DVec2| sphere_map_direction((q + 1.0) * 0.5);
+    let (c, a, b) = (at(p)?, at(p - radial * h)?, at(p + tangential * h)?);
+    Some(c.angle_between(a) / c.angle_between(b))
+}
