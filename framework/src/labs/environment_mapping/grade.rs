@@ -428,10 +428,10 @@ pub fn upload(student: &Outcome) -> Vec<Verdict> {
     };
     let level1 = student.get("level1");
     let h = n / 2;
-    let box_ok = (0..6).all(|f| {
+    let box_ok = level0.len() == 6 * n * n * 3 && (0..6).all(|f| {
         (0..h * h * 3).all(|k| {
             let (c, x, y) = (k % 3, (k / 3) % h, k / 3 / h);
-            let src = &faces[f];
+            let src = &level0[f * n * n * 3..];
             let avg: f32 = [(0, 0), (1, 0), (0, 1), (1, 1)]
                 .iter()
                 .map(|(dx, dy)| src[((2 * y + dy) * n + 2 * x + dx) * 3 + c])
