@@ -45,14 +45,35 @@ fn upload(gl: &Context, size: u32, faces: &[Vec<f32>; 6], mistake: Rust) -> glow
             let tex = gl.create_texture().unwrap();
             gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(tex));
             for (i, f) in faces.iter().enumerate() {
-                let bytes: Vec<u8> = f.iter().map(|v| (v.clamp(0.0, 1.0).powf(1.0 / 2.2) * 255.0).round() as u8).collect();
+                let bytes: Vec<u8> = f
+                    .iter()
+                    .map(|v| (v.clamp(0.0, 1.0).powf(1.0 / 2.2) * 255.0).round() as u8)
+                    .collect();
                 gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 1);
-                gl.tex_image_2d(glow::TEXTURE_CUBE_MAP_POSITIVE_X + i as u32, 0, glow::SRGB8 as i32, size as i32, size as i32, 0, glow::RGB, glow::UNSIGNED_BYTE, glow::PixelUnpackData::Slice(Some(&bytes)));
+                gl.tex_image_2d(
+                    glow::TEXTURE_CUBE_MAP_POSITIVE_X + i as u32,
+                    0,
+                    glow::SRGB8 as i32,
+                    size as i32,
+                    size as i32,
+                    0,
+                    glow::RGB,
+                    glow::UNSIGNED_BYTE,
+                    glow::PixelUnpackData::Slice(Some(&bytes)),
+                );
             }
             let c = glow::TEXTURE_CUBE_MAP;
-            gl.tex_parameter_i32(c, glow::TEXTURE_MIN_FILTER, glow::LINEAR_MIPMAP_LINEAR as i32);
+            gl.tex_parameter_i32(
+                c,
+                glow::TEXTURE_MIN_FILTER,
+                glow::LINEAR_MIPMAP_LINEAR as i32,
+            );
             gl.tex_parameter_i32(c, glow::TEXTURE_MAG_FILTER, glow::LINEAR as i32);
-            for w in [glow::TEXTURE_WRAP_S, glow::TEXTURE_WRAP_T, glow::TEXTURE_WRAP_R] {
+            for w in [
+                glow::TEXTURE_WRAP_S,
+                glow::TEXTURE_WRAP_T,
+                glow::TEXTURE_WRAP_R,
+            ] {
                 gl.tex_parameter_i32(c, w, glow::CLAMP_TO_EDGE as i32);
             }
             gl.generate_mipmap(c);
@@ -72,18 +93,36 @@ fn upload(gl: &Context, size: u32, faces: &[Vec<f32>; 6], mistake: Rust) -> glow
                 gl.bind_texture(c, Some(tex));
                 for (i, f) in faces.iter().enumerate() {
                     let bytes = std::slice::from_raw_parts(f.as_ptr().cast::<u8>(), f.len() * 4);
-                    gl.tex_image_2d(glow::TEXTURE_CUBE_MAP_POSITIVE_X + i as u32, 0, glow::RGB16F as i32, size as i32, size as i32, 0, glow::RGB, glow::FLOAT, glow::PixelUnpackData::Slice(Some(bytes)));
+                    gl.tex_image_2d(
+                        glow::TEXTURE_CUBE_MAP_POSITIVE_X + i as u32,
+                        0,
+                        glow::RGB16F as i32,
+                        size as i32,
+                        size as i32,
+                        0,
+                        glow::RGB,
+                        glow::FLOAT,
+                        glow::PixelUnpackData::Slice(Some(bytes)),
+                    );
                 }
                 gl.tex_parameter_i32(c, glow::TEXTURE_MIN_FILTER, glow::LINEAR as i32);
                 gl.tex_parameter_i32(c, glow::TEXTURE_MAG_FILTER, glow::LINEAR as i32);
-                for w in [glow::TEXTURE_WRAP_S, glow::TEXTURE_WRAP_T, glow::TEXTURE_WRAP_R] {
+                for w in [
+                    glow::TEXTURE_WRAP_S,
+                    glow::TEXTURE_WRAP_T,
+                    glow::TEXTURE_WRAP_R,
+                ] {
                     gl.tex_parameter_i32(c, w, glow::CLAMP_TO_EDGE as i32);
                 }
                 gl.enable(glow::TEXTURE_CUBE_MAP_SEAMLESS);
                 return tex;
             }
             Rust::CubeWrapRepeat => {
-                for w in [glow::TEXTURE_WRAP_S, glow::TEXTURE_WRAP_T, glow::TEXTURE_WRAP_R] {
+                for w in [
+                    glow::TEXTURE_WRAP_S,
+                    glow::TEXTURE_WRAP_T,
+                    glow::TEXTURE_WRAP_R,
+                ] {
                     gl.tex_parameter_i32(c, w, glow::REPEAT as i32);
                 }
             }
@@ -155,7 +194,10 @@ impl Tasks for Mutant {
                 if a.x >= a.y && a.x >= a.z {
                     let neg = r.x < 0.0;
                     let (sc, tc) = if neg { (r.z, -r.y) } else { (-r.z, -r.y) };
-                    (usize::from(neg), Vec2::new((sc / a.x + 1.0) / 2.0, (tc / a.x + 1.0) / 2.0))
+                    (
+                        usize::from(neg),
+                        Vec2::new((sc / a.x + 1.0) / 2.0, (tc / a.x + 1.0) / 2.0),
+                    )
                 } else {
                     (face, st)
                 }
@@ -172,7 +214,12 @@ fn solution_glsl() -> PathBuf {
     framework::lab::glsl_dir("environment_mapping", Side::Solution)
 }
 
-fn grade(gl: &Context, exercise: &dyn Tasks, glsl: &std::path::Path, dir: &std::path::Path) -> Vec<TestResult> {
+fn grade(
+    gl: &Context,
+    exercise: &dyn Tasks,
+    glsl: &std::path::Path,
+    dir: &std::path::Path,
+) -> Vec<TestResult> {
     let lab = EnvironmentMapping(Sides {
         exercise,
         solution: &Solution,
@@ -184,44 +231,144 @@ fn failed(results: &[TestResult]) -> Vec<String> {
     results
         .iter()
         .filter(|t| !t.passed())
-        .map(|t| t.name.trim_start_matches("environment_mapping.").to_string())
+        .map(|t| {
+            t.name
+                .trim_start_matches("environment_mapping.")
+                .to_string()
+        })
         .collect()
 }
 
 /// `expected`: the tests that must fail (whole names, or a prefix ending in
 /// `.`); every other test must pass; some message must mention `hint`.
 fn check(label: &str, results: &[TestResult], expected: &[&str], hint: &str) {
-    let matches = |f: &str, e: &str| if e.ends_with('.') { f.starts_with(e) } else { f == e };
+    let matches = |f: &str, e: &str| {
+        if e.ends_with('.') {
+            f.starts_with(e)
+        } else {
+            f == e
+        }
+    };
     let failed = failed(results);
-    let unexpected: Vec<&String> = failed.iter().filter(|f| !expected.iter().any(|e| matches(f, e))).collect();
-    let missed: Vec<&&str> = expected.iter().filter(|e| !failed.iter().any(|f| matches(f, e))).collect();
+    let unexpected: Vec<&String> = failed
+        .iter()
+        .filter(|f| !expected.iter().any(|e| matches(f, e)))
+        .collect();
+    let missed: Vec<&&str> = expected
+        .iter()
+        .filter(|e| !failed.iter().any(|f| matches(f, e)))
+        .collect();
     assert!(
         unexpected.is_empty() && missed.is_empty(),
         "{label}: failed {failed:?}; expected failures {expected:?}; unexpected {unexpected:?}; not caught {missed:?}"
     );
-    let messages: String = results.iter().filter(|t| !t.passed()).map(|t| t.output.as_str()).collect::<Vec<_>>().join("\n");
-    assert!(messages.contains(hint), "{label}: no message mentions `{hint}`:\n{messages}");
+    let messages: String = results
+        .iter()
+        .filter(|t| !t.passed())
+        .map(|t| t.output.as_str())
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert!(
+        messages.contains(hint),
+        "{label}: no message mentions `{hint}`:\n{messages}"
+    );
 }
 
 #[test]
 fn environment_mapping_mistakes_rust() {
     let (_lock, gl) = common::gl();
-    let cube_scenes: &[&str] = &["scene.end_to_end.sphere_cube", "scene.truth.sphere_cube", "scene.end_to_end.torus_cube", "scene.end_to_end.torus_cube_vertex"];
-    let with = |first: &[&'static str], more: &[&'static str]| -> Vec<&'static str> { first.iter().chain(more).copied().collect() };
+    let cube_scenes: &[&str] = &[
+        "scene.end_to_end.sphere_cube",
+        "scene.truth.sphere_cube",
+        "scene.end_to_end.torus_cube",
+        "scene.end_to_end.torus_cube_vertex",
+    ];
+    let with = |first: &[&'static str], more: &[&'static str]| -> Vec<&'static str> {
+        first.iter().chain(more).copied().collect()
+    };
     let cases: Vec<(Rust, Vec<&str>, &str)> = vec![
-        (Rust::ReflectSignFlipped, vec!["reflect.formula"], "the sign of the correction"),
-        (Rust::SphereMapWithoutPlusOne, vec!["sphere_map.formula", "sphere_map.antipode"], "m = 2 sqrt(rx² + ry² + (rz + 1)²)"),
-        (Rust::SphereMapNanAtAntipode, vec!["sphere_map.antipode"], "point of the rim"),
-        (Rust::InverseStoresTheNormal, vec!["sphere_map.inverse", "scene.end_to_end.sphere_sphere_map", "scene.truth.sphere_sphere_map"], "not the unit r"),
-        (Rust::ParaboloidBackNotMirrored, vec!["dual_paraboloid.formula"], "(r.xy / (1 + |rz|) + 1) / 2"),
-        (Rust::LatLongHalfTurn, vec!["lat_long.formula"], "atan2(rx, -rz)"),
-        (Rust::CubeNegZSignOfSc, vec!["cube.face_table", "cube.gpu_texel"], "their signs), by face: -Z"),
-        (Rust::CubeTiesPreferX, vec!["cube.gpu_ties"], "edges and corners"),
-        (Rust::CubeFacesXSwapped, with(&["upload.face_order"], cube_scenes), "+X holds face -X"),
-        (Rust::CubeUploadedAsSrgb8, vec!["upload.face_order", "upload.float_format", "upload.mipmaps", "scene.end_to_end.sphere_cube", "scene.end_to_end.torus_cube", "scene.end_to_end.torus_cube_vertex"], "not a float format"),
-        (Rust::CubeWithoutMipmaps, vec!["upload.filtering", "upload.mipmaps", "scene.end_to_end.sphere_cube", "scene.end_to_end.torus_cube", "scene.end_to_end.torus_cube_vertex"], "glGenerateMipmap"),
-        (Rust::CubeWrapRepeat, vec!["upload.wrap"], "GL_CLAMP_TO_EDGE"),
-        (Rust::CubeNotSeamless, vec!["upload.seamless"], "GL_TEXTURE_CUBE_MAP_SEAMLESS"),
+        (
+            Rust::ReflectSignFlipped,
+            vec!["reflect.formula"],
+            "the sign of the correction",
+        ),
+        (
+            Rust::SphereMapWithoutPlusOne,
+            vec!["sphere_map.formula", "sphere_map.antipode"],
+            "m = 2 sqrt(rx² + ry² + (rz + 1)²)",
+        ),
+        (
+            Rust::SphereMapNanAtAntipode,
+            vec!["sphere_map.antipode"],
+            "point of the rim",
+        ),
+        (
+            Rust::InverseStoresTheNormal,
+            vec![
+                "sphere_map.inverse",
+                "scene.end_to_end.sphere_sphere_map",
+                "scene.truth.sphere_sphere_map",
+            ],
+            "not the unit r",
+        ),
+        (
+            Rust::ParaboloidBackNotMirrored,
+            vec!["dual_paraboloid.formula"],
+            "(r.xy / (1 + |rz|) + 1) / 2",
+        ),
+        (
+            Rust::LatLongHalfTurn,
+            vec!["lat_long.formula"],
+            "atan2(rx, -rz)",
+        ),
+        (
+            Rust::CubeNegZSignOfSc,
+            vec!["cube.face_table", "cube.gpu_texel"],
+            "their signs), by face: -Z",
+        ),
+        (
+            Rust::CubeTiesPreferX,
+            vec!["cube.gpu_ties"],
+            "edges and corners",
+        ),
+        (
+            Rust::CubeFacesXSwapped,
+            with(&["upload.face_order"], cube_scenes),
+            "+X holds face -X",
+        ),
+        (
+            Rust::CubeUploadedAsSrgb8,
+            vec![
+                "upload.face_order",
+                "upload.float_format",
+                "upload.mipmaps",
+                "scene.end_to_end.sphere_cube",
+                "scene.end_to_end.torus_cube",
+                "scene.end_to_end.torus_cube_vertex",
+            ],
+            "not a float format",
+        ),
+        (
+            Rust::CubeWithoutMipmaps,
+            vec![
+                "upload.filtering",
+                "upload.mipmaps",
+                "scene.end_to_end.sphere_cube",
+                "scene.end_to_end.torus_cube",
+                "scene.end_to_end.torus_cube_vertex",
+            ],
+            "glGenerateMipmap",
+        ),
+        (
+            Rust::CubeWrapRepeat,
+            vec!["upload.wrap"],
+            "GL_CLAMP_TO_EDGE",
+        ),
+        (
+            Rust::CubeNotSeamless,
+            vec!["upload.seamless"],
+            "GL_TEXTURE_CUBE_MAP_SEAMLESS",
+        ),
     ];
     for (mistake, expected, hint) in cases {
         let dir = common::scratch(&format!("mistake_{mistake:?}"));
@@ -237,18 +384,30 @@ fn glsl_mistake(name: &str) -> PathBuf {
         // The reflected vector looked up as it is, in view space.
         "view_space_lookup" => &[("return view_to_world * r;", "return r;")],
         // u from the point to the eye.
-        "u_towards_the_eye" => &[("reflect(normalize(p), normalize(n))", "reflect(normalize(-p), normalize(n))")],
+        "u_towards_the_eye" => &[(
+            "reflect(normalize(p), normalize(n))",
+            "reflect(normalize(-p), normalize(n))",
+        )],
         // The interpolated normal used as it is.
-        "normal_not_renormalised" => &[("reflect(normalize(p), normalize(n))", "reflect(normalize(p), n)")],
+        "normal_not_renormalised" => &[(
+            "reflect(normalize(p), normalize(n))",
+            "reflect(normalize(p), n)",
+        )],
         // No guard for m = 0.
-        "sphere_map_nan_at_antipode" => &[("if (m == 0.0) {\n        return vec2(1.0, 0.5);\n    }\n", "")],
+        "sphere_map_nan_at_antipode" => &[(
+            "if (m == 0.0) {\n        return vec2(1.0, 0.5);\n    }\n",
+            "",
+        )],
         // m without the + 1 on rz.
         "sphere_map_without_plus_one" => &[("(r.z + 1.0) * (r.z + 1.0)", "r.z * r.z")],
         _ => panic!("no mistake {name}"),
     };
     let mut text = std::fs::read_to_string(solution_glsl().join("tasks.glsl")).unwrap();
     for (from, to) in patch {
-        assert!(text.contains(from), "{name}: the pattern `{from}` is not in the solution's tasks.glsl");
+        assert!(
+            text.contains(from),
+            "{name}: the pattern `{from}` is not in the solution's tasks.glsl"
+        );
         text = text.replace(from, to);
     }
     let dir = common::scratch(&format!("glsl_{name}"));
@@ -260,11 +419,36 @@ fn glsl_mistake(name: &str) -> PathBuf {
 fn environment_mapping_mistakes_glsl() {
     let (_lock, gl) = common::gl();
     let cases: [(&str, &[&str], &str); 5] = [
-        ("view_space_lookup", &["reflect.world_space", "scene."], "left in view space"),
-        ("u_towards_the_eye", &["reflect.world_space", "scene."], "from the eye to the point"),
-        ("normal_not_renormalised", &["reflect.world_space", "scene.end_to_end.sphere_cube", "scene.end_to_end.torus_cube", "scene.end_to_end.sphere_sphere_map"], "normalise it first"),
+        (
+            "view_space_lookup",
+            &["reflect.world_space", "scene."],
+            "left in view space",
+        ),
+        (
+            "u_towards_the_eye",
+            &["reflect.world_space", "scene."],
+            "from the eye to the point",
+        ),
+        (
+            "normal_not_renormalised",
+            &[
+                "reflect.world_space",
+                "scene.end_to_end.sphere_cube",
+                "scene.end_to_end.torus_cube",
+                "scene.end_to_end.sphere_sphere_map",
+            ],
+            "normalise it first",
+        ),
         ("sphere_map_nan_at_antipode", &["sphere_map.glsl"], "rim"),
-        ("sphere_map_without_plus_one", &["sphere_map.glsl", "scene.end_to_end.sphere_sphere_map", "scene.truth.sphere_sphere_map"], "(rz + 1)²"),
+        (
+            "sphere_map_without_plus_one",
+            &[
+                "sphere_map.glsl",
+                "scene.end_to_end.sphere_sphere_map",
+                "scene.truth.sphere_sphere_map",
+            ],
+            "(rz + 1)²",
+        ),
     ];
     for (name, expected, hint) in cases {
         let dir = common::scratch(&format!("mistake_{name}"));
@@ -287,12 +471,21 @@ fn environment_mapping_grading_is_deterministic() {
         let runs: Vec<Vec<(String, f64, String)>> = (0..5)
             .map(|i| {
                 let dir = common::scratch(&format!("determinism_{label}_{i}"));
-                grade(&gl, side, &glsl, &dir).into_iter().map(|t| (t.name, t.score, t.output)).collect()
+                grade(&gl, side, &glsl, &dir)
+                    .into_iter()
+                    .map(|t| (t.name, t.score, t.output))
+                    .collect()
             })
             .collect();
         let differing = runs.iter().filter(|r| *r != &runs[0]).count();
-        assert_eq!(differing, 0, "{label}: {differing} of 5 gradings differ from the first");
+        assert_eq!(
+            differing, 0,
+            "{label}: {differing} of 5 gradings differ from the first"
+        );
         let (score, max): (f64, f64) = (runs[0].iter().map(|t| t.1).sum(), 28.0);
-        assert!((label == "solution") == (score == max), "{label} scored {score} of {max}");
+        assert!(
+            (label == "solution") == (score == max),
+            "{label} scored {score} of {max}"
+        );
     }
 }

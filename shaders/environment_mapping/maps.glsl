@@ -47,6 +47,8 @@ vec4 shade_output(vec3 c, float coverage) {
 #ifdef DISPLAY_OUTPUT
     c = clamp(c, 0.0, 1.0);
     c = mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, c));
-#endif
+    return vec4(c, 1.0);
+#else
     return vec4(c, coverage);
+#endif
 }

@@ -31,7 +31,8 @@ impl Tasks for Solution {
             return None;
         }
         let n = p.extend(z2.sqrt());
-        Some(self.reflect(Vec3::NEG_Z, n).normalize())
+        let u = Vec3::NEG_Z;
+        Some((u - 2.0 * n * n.dot(u)).normalize())
     }
 
     fn dual_paraboloid(&self, r: Vec3) -> (usize, Vec2) {

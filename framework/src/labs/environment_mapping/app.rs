@@ -8,6 +8,7 @@ use crate::camera::OrbitCamera;
 use crate::compare_view::{combo, slot, Comparison};
 use crate::lab::{Lab, Side};
 use crate::{Context, Result};
+use glow::HasContext;
 use std::path::PathBuf;
 
 struct App<'a> {
@@ -102,7 +103,12 @@ impl Comparison for App<'_> {
         }
     }
 
-    fn draw(&mut self, _gl: &Context, side: Side, (w, h): (i32, i32), _notes: &mut Vec<String>) {
+    fn draw(&mut self, gl: &Context, side: Side, (w, h): (i32, i32), _notes: &mut Vec<String>) {
+        // SAFETY: clearing the side's framebuffer, bound by the window.
+        unsafe {
+            gl.clear_color(0.0, 0.0, 0.0, 1.0);
+            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+        }
         if let Some(p) = &self.prepared[slot(side)] {
             p.draw(&self.scene.camera, w as f32 / h as f32, false);
         }

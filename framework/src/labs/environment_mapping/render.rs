@@ -234,41 +234,58 @@ impl Prepared {
             notes.push(format!("{what}: {}", f.message()));
             Ok(())
         };
+        // What is drawn while a map's task is not done: the latitude-longitude
+        // map, which the scaffold builds alone.
+        let mut mapping = scene.mapping;
         let (mut cube, mut map) = (None, None);
-        if scene.mapping == Mapping::Cube {
+        if mapping == Mapping::Cube {
             let faces = truth::cube_faces(&env, scene.size);
             match catch(|| tasks.upload_cube_map(gl, scene.size, &faces)) {
                 Ok(t) => cube = Some(t),
-                Err(f) => lenient(f, "the cube map (task 4)")?,
-            }
-        } else {
-            let built =
-                catch(|| map_2d(tasks, &env, scene.mapping, scene.size, scene.camera.view()))
-                    .and_then(|r| r);
-            match built {
-                Ok(((w, h), data)) => {
-                    let tex = Texture2d::from_rgba32f(gl, w, h, &data)?;
-                    let wrap = if scene.mapping == Mapping::LatLong {
-                        glow::REPEAT
-                    } else {
-                        glow::CLAMP_TO_EDGE
-                    };
-                    // SAFETY: the texture was just made on this context.
-                    unsafe {
-                        gl.bind_texture(glow::TEXTURE_2D, Some(tex.raw));
-                        gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_WRAP_S, wrap as i32);
-                        gl.tex_parameter_i32(
-                            glow::TEXTURE_2D,
-                            glow::TEXTURE_WRAP_T,
-                            glow::CLAMP_TO_EDGE as i32,
-                        );
-                    }
-                    map = Some(tex);
+                Err(f) => {
+                    lenient(
+                        f,
+                        "the cube map (task 4), drawn with the latitude-longitude map meanwhile",
+                    )?;
+                    mapping = Mapping::LatLong;
                 }
-                Err(f) => lenient(f, "the sphere map (task 2c)")?,
             }
         }
-        let mut defines = vec![scene.mapping.define().to_string()];
+        if mapping != Mapping::Cube {
+            let view = scene.camera.view();
+            let built = match catch(|| map_2d(tasks, &env, mapping, scene.size, view))
+                .and_then(|r| r)
+            {
+                Ok(m) => m,
+                Err(f) => {
+                    lenient(
+                        f,
+                        "the sphere map (task 2c), drawn with the latitude-longitude map meanwhile",
+                    )?;
+                    mapping = Mapping::LatLong;
+                    map_2d(tasks, &env, mapping, scene.size, view)?
+                }
+            };
+            let ((w, h), data) = built;
+            let tex = Texture2d::from_rgba32f(gl, w, h, &data)?;
+            let wrap = if mapping == Mapping::LatLong {
+                glow::REPEAT
+            } else {
+                glow::CLAMP_TO_EDGE
+            };
+            // SAFETY: the texture was just made on this context.
+            unsafe {
+                gl.bind_texture(glow::TEXTURE_2D, Some(tex.raw));
+                gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_WRAP_S, wrap as i32);
+                gl.tex_parameter_i32(
+                    glow::TEXTURE_2D,
+                    glow::TEXTURE_WRAP_T,
+                    glow::CLAMP_TO_EDGE as i32,
+                );
+            }
+            map = Some(tex);
+        }
+        let mut defines = vec![mapping.define().to_string()];
         if scene.per_vertex {
             defines.push("PER_VERTEX".into());
         }
@@ -295,7 +312,7 @@ impl Prepared {
             "environment_mapping/sky.vert",
             "environment_mapping/sky.frag",
         )?;
-        let needs: Vec<&str> = scene.mapping.tasks().to_vec();
+        let needs: Vec<&str> = mapping.tasks().to_vec();
         let mut todos: Vec<Todo> = vec![];
         for t in object.todos.iter().chain(&sky.todos) {
             if needs.contains(&t.task.as_str()) && !todos.contains(t) {
@@ -335,11 +352,10 @@ impl Prepared {
         // SAFETY: the textures belong to this context.
         unsafe {
             self.gl.active_texture(glow::TEXTURE0);
-            match (&self.cube, &self.map) {
-                (Some(c), _) => self.gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(*c)),
-                (_, Some(m)) => self.gl.bind_texture(glow::TEXTURE_2D, Some(m.raw)),
-                _ => {}
-            }
+            // Both targets, so that no other scene's map is left to be read.
+            self.gl.bind_texture(glow::TEXTURE_CUBE_MAP, self.cube);
+            self.gl
+                .bind_texture(glow::TEXTURE_2D, self.map.as_ref().map(|m| m.raw));
         }
         p.set_i32(
             if self.cube.is_some() {

@@ -108,7 +108,7 @@ pub fn cube_direction(face: usize, st: DVec2) -> DVec3 {
     let mut r = DVec3::ZERO;
     r[sc] = ss * (2.0 * st.x - 1.0);
     r[tc] = ts * (2.0 * st.y - 1.0);
-    r[ma] = if face % 2 == 0 { 1.0 } else { -1.0 };
+    r[ma] = if face.is_multiple_of(2) { 1.0 } else { -1.0 };
     r
 }
 
