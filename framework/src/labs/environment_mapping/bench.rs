@@ -16,20 +16,32 @@ use std::path::Path;
 
 const SIZES: [u32; 7] = [16, 32, 64, 128, 256, 512, 1024];
 const PICTURE: (u32, u32) = (512, 512);
+/// Frames are timed larger, where llvmpipe's time is above its noise.
+const TIMED: (u32, u32) = (1024, 1024);
 
-/// The variants measured: every mapping per fragment, and two per vertex.
-fn variants() -> Vec<(Mapping, bool)> {
-    let mut v: Vec<_> = Mapping::ALL.iter().map(|m| (*m, false)).collect();
-    v.extend([(Mapping::Cube, true), (Mapping::SphereMap, true)]);
+/// The sphere's slices: fine enough that its facets' error stays well under the
+/// maps' (the graded scenes' 64 add about half a level), and the graded one.
+const FINE: u32 = 512;
+const COARSE: u32 = 64;
+
+/// The variants measured: every mapping per fragment on the fine sphere; the
+/// cube and the sphere map per fragment and per vertex on the coarse one.
+fn variants() -> Vec<(Mapping, bool, u32)> {
+    let mut v: Vec<_> = Mapping::ALL.iter().map(|m| (*m, false, FINE)).collect();
+    for m in [Mapping::Cube, Mapping::SphereMap] {
+        v.extend([(m, false, COARSE), (m, true, COARSE)]);
+    }
     v
 }
 
-fn variant_name((m, per_vertex): (Mapping, bool)) -> String {
-    format!(
-        "{}{}",
-        m.name(),
-        if per_vertex { " per vertex" } else { "" }
-    )
+fn variant_name((m, per_vertex, detail): (Mapping, bool, u32)) -> String {
+    let coarse = if detail == COARSE {
+        ", 64×32 sphere"
+    } else {
+        ""
+    };
+    let vertex = if per_vertex { " per vertex" } else { "" };
+    format!("{}{vertex}{coarse}", m.name())
 }
 
 struct Measured {
@@ -89,6 +101,7 @@ pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
             "environment",
             "mapping",
             "per_vertex",
+            "sphere_slices",
             "size",
             "texels",
             "build_ms",
@@ -126,6 +139,7 @@ pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
                 let scene = Scene {
                     mapping: variant.0,
                     per_vertex: variant.1,
+                    detail: variant.2,
                     environment: name,
                     size,
                     ..base.clone()
@@ -135,9 +149,9 @@ pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
                 let build_ms = start.elapsed().as_secs_f64() * 1e3;
                 let frame = prepared.render(gl, &scene.camera, PICTURE)?;
                 let m = measure(&frame, &exact, &hit, scene.camera.view());
-                let fb = crate::core::Framebuffer::new(gl, PICTURE.0, PICTURE.1, true)?;
+                let fb = crate::core::Framebuffer::new(gl, TIMED.0, TIMED.1, true)?;
                 fb.bind();
-                let times = gl_frames(gl, 5, 2, || {
+                let times = gl_frames(gl, 9, 2, || {
                     prepared.draw(&scene.camera, 1.0, false);
                     Ok(())
                 })?;
@@ -147,13 +161,14 @@ pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
                     name.into(),
                     variant.0.name().into(),
                     variant.1.to_string(),
+                    variant.2.to_string(),
                     size.to_string(),
                     texels.to_string(),
                     format!("{build_ms:.1}"),
                     format!("{frame_ms:.3}"),
                     format!("{:.3}", m.mean),
                 ]);
-                if size == 128 && !variant.1 {
+                if size == 128 && variant.2 == FINE {
                     for (b, (s, n)) in m.by_angle.iter().enumerate() {
                         angles.row(vec![
                             name.into(),
@@ -165,7 +180,10 @@ pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
                         ]);
                     }
                 }
-                if variant == (Mapping::Cube, false) && m.mean < 1.0 && cube_under_one.is_none() {
+                if variant == (Mapping::Cube, false, FINE)
+                    && m.mean < 1.0
+                    && cube_under_one.is_none()
+                {
                     cube_under_one = Some(size);
                 }
                 points.push((texels as f64, m.mean));
@@ -205,7 +223,7 @@ pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
             format!("environment_mapping_{name}_time.png"),
             Plot {
                 title: format!("environment_mapping ({name}): error against frame time"),
-                x_label: "frame ms (512², glFinish to glFinish)".into(),
+                x_label: "frame ms (1024², glFinish to glFinish)".into(),
                 y_label: "mean error, 8-bit levels".into(),
                 log_x: false,
                 log_y: true,
@@ -243,7 +261,7 @@ fn equal_budget(env: &str, series: &[Series]) -> Vec<String> {
         .filter_map(|budget| {
             let best = series
                 .iter()
-                .filter(|s| !s.name.contains("per vertex"))
+                .filter(|s| !s.name.contains("per vertex") && !s.name.contains("64×32"))
                 .filter_map(|s| {
                     s.points
                         .iter()

@@ -85,6 +85,8 @@ pub struct Scene {
     /// The reflected vector computed per vertex and interpolated, not per fragment.
     pub per_vertex: bool,
     pub environment: &'static str,
+    /// The sphere's slices (its stacks are half as many); the torus is fixed.
+    pub detail: u32,
     /// A cube face's side, or the 2D map's height.
     pub size: u32,
     pub camera: OrbitCamera,
@@ -98,6 +100,7 @@ pub fn scene(name: &str) -> Option<Scene> {
         mapping,
         per_vertex: false,
         environment: "analytic",
+        detail: 64,
         size: if mapping == Mapping::Cube { 128 } else { 256 },
         camera: OrbitCamera::new(Vec3::ZERO, 3.2, 0.5, 0.3),
         exposure: 1.0,
@@ -124,7 +127,10 @@ pub fn scene(name: &str) -> Option<Scene> {
 impl Scene {
     pub fn mesh(&self) -> (MeshData, Mat4) {
         match self.shape {
-            Shape::Sphere => (geometry::uv_sphere(64, 32), Mat4::IDENTITY),
+            Shape::Sphere => (
+                geometry::uv_sphere(self.detail, self.detail / 2),
+                Mat4::IDENTITY,
+            ),
             // Coarse enough that per-vertex interpolation shows.
             Shape::Torus => (
                 geometry::torus(0.9, 0.38, 40, 20),
@@ -253,19 +259,18 @@ impl Prepared {
         }
         if mapping != Mapping::Cube {
             let view = scene.camera.view();
-            let built = match catch(|| map_2d(tasks, &env, mapping, scene.size, view))
-                .and_then(|r| r)
-            {
-                Ok(m) => m,
-                Err(f) => {
-                    lenient(
+            let built =
+                match catch(|| map_2d(tasks, &env, mapping, scene.size, view)).and_then(|r| r) {
+                    Ok(m) => m,
+                    Err(f) => {
+                        lenient(
                         f,
                         "the sphere map (task 2c), drawn with the latitude-longitude map meanwhile",
                     )?;
-                    mapping = Mapping::LatLong;
-                    map_2d(tasks, &env, mapping, scene.size, view)?
-                }
-            };
+                        mapping = Mapping::LatLong;
+                        map_2d(tasks, &env, mapping, scene.size, view)?
+                    }
+                };
             let ((w, h), data) = built;
             let tex = Texture2d::from_rgba32f(gl, w, h, &data)?;
             let wrap = if mapping == Mapping::LatLong {

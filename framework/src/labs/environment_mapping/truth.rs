@@ -128,11 +128,17 @@ pub fn cube_faces(env: &Environment, size: u32) -> [Vec<f32>; 6] {
     })
 }
 
-/// The mirror sphere's picture: for each pixel centre (GL's order, bottom row
-/// first) of `size`, the eye's ray through it intersected with the unit sphere
-/// at the origin, the environment at the exact reflected direction (or along the
-/// ray where it misses), times `exposure`; and the reflected direction where
-/// the ray hit the sphere.
+/// Samples a side of each pixel gets in [`mirror_sphere`]: the picture of a
+/// pixel is the average over its area (what trilinear filtering approximates),
+/// not one point of it, which high frequencies of the environment would alias.
+pub const SUBSAMPLES: u32 = 4;
+
+/// The mirror sphere's picture: for each pixel (GL's order, bottom row first)
+/// of `size`, the eye's rays through a 4×4 grid of points of it intersected with
+/// the unit sphere at the origin, the environment at each exact reflected
+/// direction (or along the ray where it misses), averaged, times `exposure`;
+/// and, where all of the pixel's rays hit the sphere, its centre's reflected
+/// direction.
 pub fn mirror_sphere(
     env: &Environment,
     camera: &OrbitCamera,
@@ -141,24 +147,31 @@ pub fn mirror_sphere(
 ) -> (Vec<Vec3>, Vec<Option<DVec3>>) {
     let inverse = (camera.projection(w as f32 / h as f32) * camera.view()).inverse();
     let eye = camera.eye().as_dvec3();
+    let ray = |x: f64, y: f64| -> (DVec3, Option<DVec3>) {
+        let ndc = Vec2::new((x / w as f64 * 2.0 - 1.0) as f32, (y / h as f64 * 2.0 - 1.0) as f32);
+        let d = (unproject(inverse, ndc) - eye).normalize();
+        // |eye + s d|² = 1: s² + 2 (eye·d) s + |eye|² - 1 = 0, nearer root.
+        let (b, c) = (eye.dot(d), eye.length_squared() - 1.0);
+        let disc = b * b - c;
+        let r = (disc >= 0.0 && -b - disc.sqrt() > 0.0).then(|| {
+            let p = eye + d * (-b - disc.sqrt());
+            reflect(d, p.normalize())
+        });
+        (d, r)
+    };
+    let n = SUBSAMPLES;
     let (mut colour, mut hit) = (vec![], vec![]);
     for y in 0..h {
         for x in 0..w {
-            let ndc = Vec2::new(
-                (x as f32 + 0.5) / w as f32 * 2.0 - 1.0,
-                (y as f32 + 0.5) / h as f32 * 2.0 - 1.0,
-            );
-            let far = unproject(inverse, ndc);
-            let d = (far - eye).normalize();
-            // |eye + s d|² = 1: s² + 2 (eye·d) s + |eye|² - 1 = 0, nearer root.
-            let (b, c) = (eye.dot(d), eye.length_squared() - 1.0);
-            let disc = b * b - c;
-            let r = (disc >= 0.0 && -b - disc.sqrt() > 0.0).then(|| {
-                let p = eye + d * (-b - disc.sqrt());
-                reflect(d, p.normalize())
-            });
-            hit.push(r);
-            colour.push(env.radiance(r.unwrap_or(d).as_vec3()) * exposure);
+            let (mut sum, mut all_hit) = (Vec3::ZERO, true);
+            for k in 0..n * n {
+                let (fx, fy) = ((k % n) as f64 + 0.5, (k / n) as f64 + 0.5);
+                let (d, r) = ray(x as f64 + fx / n as f64, y as f64 + fy / n as f64);
+                all_hit &= r.is_some();
+                sum += env.radiance(r.unwrap_or(d).as_vec3());
+            }
+            colour.push(sum / (n * n) as f32 * exposure);
+            hit.push(ray(x as f64 + 0.5, y as f64 + 0.5).1.filter(|_| all_hit));
         }
     }
     (colour, hit)
