@@ -281,6 +281,7 @@ fn environment_mapping_mistakes_rust() {
         "scene.end_to_end.sphere_cube",
         "scene.truth.sphere_cube",
         "scene.end_to_end.torus_cube",
+        "scene.truth.torus_cube",
         "scene.end_to_end.torus_cube_vertex",
     ];
     let with = |first: &[&'static str], more: &[&'static str]| -> Vec<&'static str> {
@@ -344,6 +345,7 @@ fn environment_mapping_mistakes_rust() {
                 "upload.mipmaps",
                 "scene.end_to_end.sphere_cube",
                 "scene.end_to_end.torus_cube",
+                "scene.truth.torus_cube",
                 "scene.end_to_end.torus_cube_vertex",
             ],
             "not a float format",
@@ -482,7 +484,7 @@ fn environment_mapping_grading_is_deterministic() {
             differing, 0,
             "{label}: {differing} of 5 gradings differ from the first"
         );
-        let (score, max): (f64, f64) = (runs[0].iter().map(|t| t.1).sum(), 28.0);
+        let (score, max): (f64, f64) = (runs[0].iter().map(|t| t.1).sum(), 29.0);
         assert!(
             (label == "solution") == (score == max),
             "{label} scored {score} of {max}"

@@ -7,7 +7,7 @@ const TOTALS: [(&str, usize, f64); 5] = [
     ("normal_map_generation", 15, 22.0),
     ("relief_mapping", 79, 87.0),
     ("planar_mirror", 26, 33.0),
-    ("environment_mapping", 23, 28.0),
+    ("environment_mapping", 24, 29.0),
 ];
 
 #[test]

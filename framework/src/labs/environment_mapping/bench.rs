@@ -131,6 +131,7 @@ pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
         let mut by_variant: Vec<Series> = vec![];
         let mut by_time: Vec<Series> = vec![];
         let mut cube_under_one = None;
+        let mut by_angle: Vec<Series> = vec![];
         for (vi, variant) in variants().into_iter().enumerate() {
             let mut points = vec![];
             let mut timed = vec![];
@@ -169,6 +170,18 @@ pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
                     format!("{:.3}", m.mean),
                 ]);
                 if size == 128 && variant.2 == FINE {
+                    by_angle.push(Series {
+                        name: variant_name(variant),
+                        color: PALETTE[vi % PALETTE.len()],
+                        points: m
+                            .by_angle
+                            .iter()
+                            .enumerate()
+                            .filter(|(_, (_, n))| *n > 0)
+                            .map(|(b, (s, n))| ((b * 10 + 5) as f64, s / *n as f64))
+                            .collect(),
+                        line: true,
+                    });
                     for (b, (s, n)) in m.by_angle.iter().enumerate() {
                         angles.row(vec![
                             name.into(),
@@ -208,6 +221,18 @@ pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
             cube_under_one.map_or("no size measured".into(), |s| format!("{s}² texels a face"))
         ));
         summary.extend(equal_budget(name, &by_variant));
+        summary.push(pareto(name, &by_variant));
+        plots.push((
+            format!("environment_mapping_{name}_angles.png"),
+            Plot {
+                title: format!("environment_mapping ({name}): error by direction, maps of 128"),
+                x_label: "angle of r from the view axis, degrees (180: behind the sphere, the sphere map's rim)".into(),
+                y_label: "mean error, 8-bit levels".into(),
+                log_x: false,
+                log_y: false,
+                series: by_angle.drain(..).collect(),
+            },
+        ));
         plots.push((
             format!("environment_mapping_{name}_memory.png"),
             Plot {
@@ -277,6 +302,29 @@ fn equal_budget(env: &str, series: &[Series]) -> Vec<String> {
             ))
         })
         .collect()
+}
+
+/// The Pareto front of error against texels, per fragment on the fine sphere, in
+/// words: the points no other point beats on both.
+fn pareto(env: &str, series: &[Series]) -> String {
+    let mut points: Vec<(f64, f64, &str)> = series
+        .iter()
+        .filter(|s| !s.name.contains("per vertex") && !s.name.contains("64×32"))
+        .flat_map(|s| s.points.iter().map(move |p| (p.0, p.1, s.name.as_str())))
+        .collect();
+    points.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let mut front: Vec<String> = vec![];
+    let mut best = f64::INFINITY;
+    for (texels, error, name) in points {
+        if error < best {
+            best = error;
+            front.push(format!("{name} at {texels} texels ({error:.3})"));
+        }
+    }
+    format!(
+        "{env}: Pareto front of error against texels: {}",
+        front.join(", ")
+    )
 }
 
 /// The background drawn last on the far plane (LEQUAL: covered pixels are not

@@ -7,6 +7,7 @@ use super::{probes, render, truth};
 use crate::grading::{compare_vectors, image_test, Finding, Outcome, SOLUTION_FLIP_MAX};
 use crate::lab::{Check, Verdict};
 use glam::{DVec2, DVec3, Vec3};
+use std::sync::{Arc, Mutex};
 
 fn plain((p, m): (bool, String)) -> Finding {
     (p, m, None)
@@ -460,8 +461,8 @@ pub fn upload(student: &Outcome) -> Vec<Verdict> {
 }
 
 /// A scene: the picture against the reference's (FLIP, as every lab's), no
-/// NaN pixel; for the mirror sphere, also against the exact picture of
-/// [`truth::mirror_sphere`] inside the silhouette, in 8-bit levels: within 1.5
+/// NaN pixel; per fragment, also against the exact picture of
+/// [`truth::mirror_picture`] inside the silhouette, in 8-bit levels: within 1.5
 /// times the reference's error plus a quarter level (the same mesh and map
 /// give the same error up to rounding; a wrong lookup adds tens of levels).
 pub fn scene(c: &Check, name: &str, with_truth: bool) -> Vec<Verdict> {
@@ -490,15 +491,31 @@ pub fn scene(c: &Check, name: &str, with_truth: bool) -> Vec<Verdict> {
     v
 }
 
-/// The mean absolute difference, in 8-bit levels, between an outcome's picture
-/// and the exact one, over pixels whose 3×3 neighbourhood is all inside the
-/// exact sphere (the tessellated silhouette differs from the exact one).
-pub fn truth_error(o: &Outcome, name: &str) -> Option<f64> {
-    let img = o.images.get("image")?;
+/// The exact picture of scene `name` at the probes' size, made once a process
+/// (the reference's and the student's checks share it).
+fn exact(name: &str) -> Option<Arc<Exact>> {
+    static CACHE: Mutex<Vec<(String, Arc<Exact>)>> = Mutex::new(vec![]);
+    let mut cache = CACHE.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, e)) = cache.iter().find(|(n, _)| n == name) {
+        return Some(e.clone());
+    }
     let scene = render::scene(name)?;
     let env = super::env::Environment::named(scene.environment).ok()?;
+    let made = Arc::new(truth::mirror_picture(&scene.surface(), &env, &scene.camera, probes::IMAGE_SIZE, scene.exposure));
+    cache.push((name.to_string(), made.clone()));
+    Some(made)
+}
+
+type Exact = (Vec<Vec3>, Vec<Option<DVec3>>);
+
+/// The mean absolute difference, in 8-bit levels, between an outcome's picture
+/// and the exact one, over pixels whose 3×3 neighbourhood the exact object
+/// covers (the tessellated silhouette differs from the exact one).
+pub fn truth_error(o: &Outcome, name: &str) -> Option<f64> {
+    let img = o.images.get("image")?;
+    let exact = exact(name)?;
+    let (colour, hit) = (&exact.0, &exact.1);
     let (w, h) = probes::IMAGE_SIZE;
-    let (colour, hit) = truth::mirror_sphere(&env, &scene.camera, (w, h), scene.exposure);
     let inside = |x: i64, y: i64| x >= 0 && y >= 0 && x < w as i64 && y < h as i64 && hit[(y * w as i64 + x) as usize].is_some();
     let (mut sum, mut count) = (0.0, 0usize);
     for y in 0..h as i64 {

@@ -324,7 +324,8 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
     ];
     for s in render::GRADED {
         let scene = render::scene(s).expect("graded scenes exist");
-        let truth_test = scene.shape == render::Shape::Sphere;
+        // Per fragment, against the exact surface (per vertex is the reference's).
+        let truth_test = !scene.per_vertex;
         let mut tests = vec![test(&format!("scene.end_to_end.{s}"), 1.0)];
         if truth_test {
             tests.push(test(&format!("scene.truth.{s}"), 1.0));

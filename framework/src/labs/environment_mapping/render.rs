@@ -124,7 +124,22 @@ pub fn scene(name: &str) -> Option<Scene> {
     })
 }
 
+/// The torus of the scenes: radii, and its turn about X.
+const TORUS: (f32, f32, f32) = (0.9, 0.38, 1.0);
+
 impl Scene {
+    /// The exact surface the mesh approximates, for the truth.
+    pub fn surface(&self) -> truth::Surface {
+        match self.shape {
+            Shape::Sphere => truth::Surface::Sphere,
+            Shape::Torus => truth::Surface::Torus {
+                major: TORUS.0 as f64,
+                minor: TORUS.1 as f64,
+                rotation: glam::DMat3::from_rotation_x(TORUS.2 as f64),
+            },
+        }
+    }
+
     pub fn mesh(&self) -> (MeshData, Mat4) {
         match self.shape {
             Shape::Sphere => (
@@ -133,8 +148,8 @@ impl Scene {
             ),
             // Coarse enough that per-vertex interpolation shows.
             Shape::Torus => (
-                geometry::torus(0.9, 0.38, 40, 20),
-                Mat4::from_rotation_x(1.0),
+                geometry::torus(TORUS.0, TORUS.1, 40, 20),
+                Mat4::from_rotation_x(TORUS.2),
             ),
         }
     }

@@ -6,7 +6,7 @@
 
 use super::env::Environment;
 use crate::camera::OrbitCamera;
-use glam::{DVec2, DVec3, Mat4, Vec2, Vec3, Vec4Swizzles};
+use glam::{DMat3, DVec2, DVec3, Mat4, Vec2, Vec3, Vec4Swizzles};
 
 /// The slide's `r = u - 2 n (n·u)`.
 pub fn reflect(u: DVec3, n: DVec3) -> DVec3 {
@@ -128,18 +128,68 @@ pub fn cube_faces(env: &Environment, size: u32) -> [Vec<f32>; 6] {
     })
 }
 
-/// Samples a side of each pixel gets in [`mirror_sphere`]: the picture of a
+/// Samples a side of each pixel gets in [`mirror_picture`]: the picture of a
 /// pixel is the average over its area (what trilinear filtering approximates),
 /// not one point of it, which high frequencies of the environment would alias.
 pub const SUBSAMPLES: u32 = 4;
 
-/// The mirror sphere's picture: for each pixel (GL's order, bottom row first)
-/// of `size`, the eye's rays through a 4×4 grid of points of it intersected with
-/// the unit sphere at the origin, the environment at each exact reflected
-/// direction (or along the ray where it misses), averaged, times `exposure`;
-/// and, where all of the pixel's rays hit the sphere, its centre's reflected
-/// direction.
-pub fn mirror_sphere(
+/// A mirror object's exact surface.
+#[derive(Debug, Clone, Copy)]
+pub enum Surface {
+    /// The unit sphere at the origin.
+    Sphere,
+    /// A torus around the object's +Y, of radii `major` and `minor`, turned by `rotation`.
+    Torus {
+        major: f64,
+        minor: f64,
+        rotation: DMat3,
+    },
+}
+
+impl Surface {
+    /// The nearest point where the ray `o + s d` (`d` unit, `s > 0`) meets the
+    /// surface, and the unit normal there.
+    pub fn hit(&self, o: DVec3, d: DVec3) -> Option<(DVec3, DVec3)> {
+        match *self {
+            Surface::Sphere => {
+                // |o + s d|² = 1: s² + 2 (o·d) s + |o|² - 1 = 0, nearer root.
+                let (b, c) = (o.dot(d), o.length_squared() - 1.0);
+                let disc = b * b - c;
+                let s = -b - disc.max(0.0).sqrt();
+                (disc >= 0.0 && s > 0.0).then(|| (o + d * s, (o + d * s).normalize()))
+            }
+            Surface::Torus { major, minor, rotation } => {
+                let back = rotation.transpose();
+                let (o, d) = (back * o, back * d);
+                let sdf = |p: DVec3| DVec2::new(DVec2::new(p.x, p.z).length() - major, p.y).length() - minor;
+                // Sphere tracing: the exact distance never oversteps the surface.
+                let mut s = 0.0;
+                for _ in 0..400 {
+                    let f = sdf(o + d * s);
+                    if f < 1e-10 {
+                        let p = o + d * s;
+                        let ring = DVec2::new(p.x, p.z).normalize() * major;
+                        let n = (p - DVec3::new(ring.x, 0.0, ring.y)).normalize();
+                        return Some((rotation * p, rotation * n));
+                    }
+                    s += f;
+                    if s > 100.0 {
+                        break;
+                    }
+                }
+                None
+            }
+        }
+    }
+}
+
+/// The mirror object's picture: for each pixel (GL's order, bottom row first)
+/// of `size`, the eye's rays through a 4×4 grid of points of it met with the
+/// exact surface, the environment at each exact reflected direction (or along
+/// the ray where it misses), averaged, times `exposure`; and, where all of the
+/// pixel's rays hit the object, its centre's reflected direction.
+pub fn mirror_picture(
+    surface: &Surface,
     env: &Environment,
     camera: &OrbitCamera,
     (w, h): (u32, u32),
@@ -150,14 +200,7 @@ pub fn mirror_sphere(
     let ray = |x: f64, y: f64| -> (DVec3, Option<DVec3>) {
         let ndc = Vec2::new((x / w as f64 * 2.0 - 1.0) as f32, (y / h as f64 * 2.0 - 1.0) as f32);
         let d = (unproject(inverse, ndc) - eye).normalize();
-        // |eye + s d|² = 1: s² + 2 (eye·d) s + |eye|² - 1 = 0, nearer root.
-        let (b, c) = (eye.dot(d), eye.length_squared() - 1.0);
-        let disc = b * b - c;
-        let r = (disc >= 0.0 && -b - disc.sqrt() > 0.0).then(|| {
-            let p = eye + d * (-b - disc.sqrt());
-            reflect(d, p.normalize())
-        });
-        (d, r)
+        (d, surface.hit(eye, d).map(|(_, n)| reflect(d, n)))
     };
     let n = SUBSAMPLES;
     let (mut colour, mut hit) = (vec![], vec![]);
@@ -175,6 +218,16 @@ pub fn mirror_sphere(
         }
     }
     (colour, hit)
+}
+
+/// [`mirror_picture`] of the unit sphere.
+pub fn mirror_sphere(
+    env: &Environment,
+    camera: &OrbitCamera,
+    size: (u32, u32),
+    exposure: f32,
+) -> (Vec<Vec3>, Vec<Option<DVec3>>) {
+    mirror_picture(&Surface::Sphere, env, camera, size, exposure)
 }
 
 fn unproject(inverse: Mat4, ndc: Vec2) -> DVec3 {
