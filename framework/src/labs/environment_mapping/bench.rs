@@ -230,7 +230,7 @@ pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
                 y_label: "mean error, 8-bit levels".into(),
                 log_x: false,
                 log_y: false,
-                series: by_angle.drain(..).collect(),
+                series: std::mem::take(&mut by_angle),
             },
         ));
         plots.push((
