@@ -3,11 +3,12 @@
 //! (after wgpu's `EXAMPLES`). A lab added to the course adds its row here.
 
 use framework::lab::{Info, Lab, Sides};
-use framework::labs::{environment_mapping as em, planar_mirror as pm, relief_mapping as rm};
+use framework::labs::{dynamic_reflections as dr, environment_mapping as em};
 use framework::labs::{normal_map_generation as nmg, normal_mapping as nm};
+use framework::labs::{planar_mirror as pm, relief_mapping as rm};
 
 /// Every implemented lab, in the order of the slides.
-pub static LABS: [&dyn Lab; 5] = [
+pub static LABS: [&dyn Lab; 6] = [
     &nm::NormalMapping(Sides {
         exercise: &normal_mapping_exercise::Exercise,
         solution: &normal_mapping_solution::Solution,
@@ -25,6 +26,14 @@ pub static LABS: [&dyn Lab; 5] = [
         exercise: &environment_mapping_exercise::Exercise,
         solution: &environment_mapping_solution::Solution,
     }),
+    &dr::DynamicReflections {
+        tasks: Sides {
+            exercise: &dynamic_reflections_exercise::Exercise,
+            solution: &dynamic_reflections_solution::Solution,
+        },
+        // The distant environment's cube map is the environment_mapping lab's solution's.
+        environment: &environment_mapping_solution::Solution,
+    },
 ];
 
 /// Named apart for `labs normal-map` and `labs bake`, which run its tasks on a

@@ -3,6 +3,7 @@
 //! student's part is the lab's `Tasks` trait, implemented by `exercises/<lab>` and
 //! `solutions/<lab>`.
 
+pub mod dynamic_reflections;
 pub mod environment_mapping;
 pub mod normal_map_generation;
 pub mod normal_mapping;
@@ -12,13 +13,7 @@ pub mod relief_mapping;
 use crate::lab::Info;
 
 /// The labs of the course not implemented yet, in the order of the slides.
-pub const PLANNED: [Info; 3] = [
-    Info {
-        name: "dynamic_reflections",
-        title: "Dynamic reflections through framebuffer objects",
-        slides: "Réflexions dynamiques … FBO",
-        scenes: &[],
-    },
+pub const PLANNED: [Info; 2] = [
     Info {
         name: "refraction",
         title: "Refraction through one and two interfaces",

@@ -1,0 +1,154 @@
+//! `labs run dynamic_reflections`: the lab in the comparison window. The panel
+//! picks the scene, animates the orbiter, turns the skip of unchanged faces on
+//! and off, and shows how many faces each side rendered in the last frame.
+
+use super::scene::{self, Dynamic, Frames};
+use super::{DynamicReflections, Tasks};
+use crate::camera::OrbitCamera;
+use crate::compare_view::{combo, slot, Comparison};
+use crate::lab::Side;
+use crate::labs::environment_mapping as em;
+use crate::{Context, Result};
+use glow::HasContext;
+
+struct App<'a> {
+    sides: [&'a dyn Tasks; 2],
+    environment: &'a dyn em::Tasks,
+    scene: &'static str,
+    frames: Frames,
+    animate: bool,
+    time: f32,
+    dynamic: [Option<Dynamic<'a>>; 2],
+    /// What a side draws while its cube map cannot be made: the mirror with the
+    /// distant environment only.
+    fallback: [Option<scene::Stage>; 2],
+    faces: [usize; 2],
+}
+
+const SIZES: [(u32, &str); 5] = [
+    (64, "64"),
+    (128, "128"),
+    (256, "256"),
+    (512, "512"),
+    (1024, "1024"),
+];
+
+pub fn run(lab: &DynamicReflections, side: Side) -> Result<()> {
+    crate::compare_view::run(
+        super::INFO,
+        App {
+            sides: [lab.tasks.of(side), lab.tasks.solution],
+            environment: lab.environment,
+            scene: scene::SCENES[1],
+            frames: scene::frames(scene::SCENES[1]).expect("scene exists"),
+            animate: true,
+            time: 0.4,
+            dynamic: [None, None],
+            fallback: [None, None],
+            faces: [0; 2],
+        },
+    )
+}
+
+impl<'a> Comparison for App<'a> {
+    fn controls(&mut self, ui: &mut egui::Ui) -> bool {
+        let scenes = scene::SCENES.map(|s| (s, s));
+        let mut changed = combo(ui, "Scene", &mut self.scene, &scenes);
+        if changed {
+            let camera = self.frames.camera;
+            self.frames = scene::frames(self.scene).expect("scene exists");
+            self.frames.camera = camera;
+        }
+        changed |= combo(ui, "Cube map face", &mut self.frames.size, &SIZES);
+        changed |= ui
+            .add(egui::Slider::new(&mut self.frames.distance, 1.3..=12.0).text("markers' distance"))
+            .changed();
+        ui.checkbox(&mut self.animate, "move the orbiter (moving scene)");
+        changed |= ui
+            .checkbox(&mut self.frames.skip, "render only the faces that changed")
+            .changed();
+        changed
+    }
+
+    fn prepare(&mut self, gl: &Context, _size: (u32, u32), notes: &mut Vec<String>) {
+        notes.push("the cube map assumes what it reflects is far away: bring the markers close to see it fail".into());
+        for (i, who) in ["exercise", "reference"].into_iter().enumerate() {
+            self.dynamic[i] =
+                match Dynamic::new(gl, self.sides[i], self.environment, self.frames.size) {
+                    Ok(mut d) => {
+                        d.skip = self.frames.skip;
+                        Some(d)
+                    }
+                    Err(f) => {
+                        notes.push(format!(
+                            "{who}: {}; the mirror shows the distant environment only",
+                            f.message()
+                        ));
+                        None
+                    }
+                };
+            self.fallback[i] = match &self.dynamic[i] {
+                Some(_) => None,
+                None => scene::Stage::new(gl, self.environment)
+                    .map_err(|f| notes.push(f.message()))
+                    .ok(),
+            };
+        }
+    }
+
+    fn update(&mut self, _gl: &Context, _size: (u32, u32), _notes: &mut Vec<String>) {
+        if self.animate && self.scene == "moving" {
+            // A fixed step a frame: the same motion on every machine.
+            self.time += 1.0 / 60.0;
+        }
+    }
+
+    fn draw(&mut self, gl: &Context, side: Side, (w, h): (i32, i32), notes: &mut Vec<String>) {
+        let t = (self.scene == "moving").then_some(self.time);
+        let markers = scene::markers(self.frames.distance, t);
+        let Some(d) = self.dynamic[slot(side)].as_mut() else {
+            if let Some(stage) = &self.fallback[slot(side)] {
+                // SAFETY: clearing the side's framebuffer, bound by the window.
+                unsafe {
+                    gl.clear_color(0.0, 0.0, 0.0, 1.0);
+                    gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+                }
+                let (view, projection) = (
+                    self.frames.camera.view(),
+                    self.frames.camera.projection(w as f32 / h as f32),
+                );
+                stage.draw_surroundings(&markers, view, projection);
+                stage.draw_mirror(stage.environment(), view, projection);
+            }
+            return;
+        };
+        // The window's own framebuffer for this side: task 3 ends on framebuffer
+        // 0, the right end for an application, not for this view.
+        // SAFETY: queries and binds on the current context.
+        let bound = unsafe { gl.get_parameter_i32(glow::DRAW_FRAMEBUFFER_BINDING) as u32 };
+        match d.update(&markers, [0, 0, w, h]) {
+            Ok(u) => self.faces[slot(side)] = u.faces.iter().filter(|f| **f).count(),
+            Err(f) => notes.push(f.message()),
+        }
+        // SAFETY: as above; `bound` is a framebuffer of this context or 0.
+        unsafe {
+            let fb = std::num::NonZeroU32::new(bound).map(glow::NativeFramebuffer);
+            gl.bind_framebuffer(glow::FRAMEBUFFER, fb);
+            gl.viewport(0, 0, w, h);
+            gl.clear_color(0.0, 0.0, 0.0, 1.0);
+            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+        }
+        d.draw(&markers, &self.frames.camera, w as f32 / h as f32);
+    }
+
+    fn camera(&mut self) -> Option<&mut OrbitCamera> {
+        Some(&mut self.frames.camera)
+    }
+
+    fn measured(&mut self) -> Option<String> {
+        Some(format!(
+            "faces rendered last frame: yours {}, the reference's {}",
+            self.faces[0], self.faces[1]
+        ))
+    }
+}

@@ -1,0 +1,196 @@
+//! `labs bench dynamic_reflections`: the frame time of the dynamic cube map
+//! against the same scene with a cube map rendered once (the baseline, in the
+//! same run), static, one object moving and everything moving, the skip of
+//! unchanged faces on and off, at face sizes 64 to 1024; and the error of the
+//! mirror's picture against the ray-traced truth (reflected rays from the real
+//! surface point) as the markers come closer: the cube map's hypothesis that
+//! what it reflects is far away.
+
+use super::scene::{self, Dynamic, Frames};
+use super::{truth, Tasks};
+use crate::labs::environment_mapping as em;
+use crate::plot::{Plot, Series, PALETTE};
+use crate::table::Table;
+use crate::timing::median;
+use crate::{err, Result};
+use glow::HasContext;
+use std::path::Path;
+
+const SIZES: [u32; 5] = [64, 128, 256, 512, 1024];
+const DISTANCES: [f32; 6] = [1.5, 2.0, 3.0, 5.0, 8.0, 12.0];
+const PICTURE: (u32, u32) = (512, 512);
+
+/// Milliseconds a frame (glFinish to glFinish, median of `frames`): each
+/// frame's markers from `at(k)`, the cube map updated (or not), the main view.
+fn frame_ms(
+    gl: &crate::Context,
+    d: &mut Dynamic,
+    frames: &Frames,
+    update: bool,
+    at: impl Fn(usize) -> Vec<scene::Marker>,
+) -> Result<f64> {
+    let fb = crate::core::Framebuffer::new(gl, PICTURE.0, PICTURE.1, true)?;
+    let viewport = [0, 0, PICTURE.0 as i32, PICTURE.1 as i32];
+    let mut times = vec![];
+    d.update(&at(0), viewport)?;
+    for k in 1..12 {
+        let markers = at(k);
+        // SAFETY: glFinish on the current context.
+        unsafe { gl.finish() };
+        let start = std::time::Instant::now();
+        if update {
+            d.update(&markers, viewport)?;
+        }
+        fb.bind();
+        // SAFETY: plain GL calls on the current context.
+        unsafe { gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT) };
+        d.draw(&markers, &frames.camera, 1.0);
+        // SAFETY: as above.
+        unsafe { gl.finish() };
+        if k > 2 {
+            times.push(start.elapsed().as_secs_f64() * 1e3);
+        }
+    }
+    Ok(median(times))
+}
+
+/// `labs bench dynamic_reflections` with `tasks`.
+pub fn run(tasks: &dyn Tasks, env: &dyn em::Tasks, out: &Path) -> Result<()> {
+    std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
+    let ctx = crate::context::HeadlessContext::new()?;
+    let gl: &crate::Context = &ctx;
+    let mut times = Table::new(
+        &ctx.renderer,
+        &[
+            "size",
+            "scene",
+            "skip",
+            "frame_ms",
+            "ratio_to_static_map",
+            "faces_per_frame",
+        ],
+    );
+    let progress = crate::progress::Progress::new(
+        "dynamic_reflections bench",
+        SIZES.len() * 6 + DISTANCES.len() * SIZES.len(),
+    );
+    let mut summary = vec![];
+    for size in SIZES {
+        let mut frames = scene::frames("static").expect("scene exists");
+        frames.size = size;
+        let mut d = Dynamic::new(gl, tasks, env, size)?;
+        let still = |_k: usize| scene::markers(3.0, Some(0.4));
+        let one = |k: usize| scene::markers(3.0, Some(0.4 + 0.05 * k as f32));
+        let all = |k: usize| scene::markers(3.0 + 0.05 * k as f32, Some(0.4 + 0.05 * k as f32));
+        progress.advance(1, &format!("{size}: static map"));
+        let baseline = frame_ms(gl, &mut d, &frames, false, still)?;
+        times.row(vec![
+            size.to_string(),
+            "static map (baseline)".into(),
+            "-".into(),
+            format!("{baseline:.3}"),
+            "1.000".into(),
+            "0".into(),
+        ]);
+        let mut extra = [0.0; 2];
+        for (name, at) in [
+            ("static", &still as &dyn Fn(usize) -> Vec<scene::Marker>),
+            ("one moving", &one),
+            ("all moving", &all),
+        ] {
+            for skip in [true, false] {
+                progress.advance(1, &format!("{size}: {name}, skip {skip}"));
+                d.skip = skip;
+                let mut rendered = 0;
+                let ms = frame_ms(gl, &mut d, &frames, true, at)?;
+                for k in 1..4 {
+                    rendered += d
+                        .faces_to_update(&at(k))
+                        .map(|f| f.iter().filter(|b| **b).count())
+                        .unwrap_or(6);
+                }
+                if name == "one moving" {
+                    extra[usize::from(!skip)] = ms - baseline;
+                }
+                times.row(vec![
+                    size.to_string(),
+                    name.into(),
+                    skip.to_string(),
+                    format!("{ms:.3}"),
+                    format!("{:.3}", ms / baseline),
+                    format!("{:.1}", rendered as f64 / 3.0),
+                ]);
+            }
+        }
+        summary.push(format!(
+            "{size}²: one object moving costs {:.1}% of the full update's extra time with the skip",
+            100.0 * extra[0] / extra[1].max(1e-9)
+        ));
+    }
+    // The error against the ray-traced truth, as the markers come closer.
+    let mut errors = Table::new(&ctx.renderer, &["size", "distance", "mean_error_levels"]);
+    let camera = scene::frames("static").expect("scene exists").camera;
+    let mut series = vec![];
+    for (si, size) in SIZES.iter().enumerate() {
+        let mut points = vec![];
+        for distance in DISTANCES {
+            progress.advance(1, &format!("error: {size}, distance {distance}"));
+            let frames = Frames {
+                distance,
+                times: vec![None],
+                size: *size,
+                ..scene::frames("static").expect("scene exists")
+            };
+            let run = scene::run_frames(gl, tasks, env, &frames, PICTURE, false)?;
+            let exact = truth::mirror_picture(&scene::markers(distance, None), &camera, PICTURE);
+            let (mut sum, mut n) = (0.0, 0usize);
+            for (k, e) in exact.iter().enumerate() {
+                let Some(e) = e else { continue };
+                let (x, y) = ((k as u32 % PICTURE.0), PICTURE.1 - 1 - k as u32 / PICTURE.0);
+                let want = em::render::display(*e);
+                let got = run.image.get_pixel(x, y).0;
+                sum += (0..3)
+                    .map(|c| (want[c] as f64 - got[c] as f64).abs())
+                    .sum::<f64>()
+                    / 3.0;
+                n += 1;
+            }
+            let mean = sum / n.max(1) as f64;
+            errors.row(vec![
+                size.to_string(),
+                format!("{distance}"),
+                format!("{mean:.3}"),
+            ]);
+            points.push((distance as f64, mean));
+        }
+        series.push(Series {
+            name: format!("{size}² faces"),
+            color: PALETTE[si % PALETTE.len()],
+            points,
+            line: true,
+        });
+    }
+    progress.finish();
+    times.write_csv(&out.join("dynamic_reflections_frames.csv"))?;
+    errors.write_csv(&out.join("dynamic_reflections_error.csv"))?;
+    Plot {
+        title: "dynamic_reflections: error against the ray-traced truth".into(),
+        x_label: "markers' distance from the mirror's centre (mirror radius 1)".into(),
+        y_label: "mean error, 8-bit levels".into(),
+        log_x: true,
+        log_y: true,
+        series,
+    }
+    .write(&out.join("dynamic_reflections_error.png"), (760, 460))?;
+    println!(
+        "dynamic_reflections benchmark (GL renderer: {})",
+        ctx.renderer
+    );
+    print!("{}", times.aligned());
+    print!("{}", errors.aligned());
+    for s in summary {
+        println!("{s}");
+    }
+    println!("wrote {}", out.display());
+    Ok(())
+}

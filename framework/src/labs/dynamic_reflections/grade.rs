@@ -1,0 +1,353 @@
+//! The lab's checks: against the exact answers of [`super::truth`] (GL's face
+//! table, the frustum test in f64), against the GL state the scaffold read, and
+//! against the reference's record only for pictures.
+
+use super::{probes, scene, truth};
+use crate::grading::{image_test, image_test_of, Finding, Outcome, SOLUTION_FLIP_MAX};
+use crate::lab::{Check, Verdict};
+use crate::labs::environment_mapping as em;
+use glam::{DVec2, Mat4, Vec4};
+
+fn finding(bad: Vec<String>, ok: impl Into<String>, what: &str) -> Finding {
+    if bad.is_empty() {
+        (true, ok.into(), None)
+    } else {
+        (false, format!("{what}: {}", bad.join("; ")), None)
+    }
+}
+
+/// Task 1a: no message for `GL_FRAMEBUFFER_COMPLETE`; for each other status a
+/// message with its GL name; for 0 and an undefined value, some message.
+pub fn status_messages(student: &Outcome) -> Finding {
+    let got = probes::decode(student.get("messages"));
+    let mut bad = vec![];
+    for (i, (status, name)) in probes::STATUSES.iter().enumerate() {
+        match (i, got.get(i).cloned().flatten(), name) {
+            (0, Some(m), _) => bad.push(format!("GL_FRAMEBUFFER_COMPLETE is no error, yet gives \"{m}\"")),
+            (0, None, _) => {}
+            (_, None, _) => bad.push(format!("0x{status:04X} gives no message")),
+            (_, Some(m), Some(n)) if !m.contains(n) => bad.push(format!("the message of 0x{status:04X} does not name {n}: \"{m}\"")),
+            (_, Some(m), _) if m.trim().is_empty() => bad.push(format!("0x{status:04X} gives an empty message")),
+            _ => {}
+        }
+    }
+    let n = probes::STATUSES.len();
+    finding(bad, format!("all {n} statuses: none for complete, each other named"), &format!("of {n} statuses"))
+}
+
+fn at(state: &[f32], name: &str) -> i64 {
+    probes::CREATE_STATE.iter().position(|s| *s == name).and_then(|i| state.get(i)).copied().unwrap_or(-1.0) as i64
+}
+
+/// Task 1b, from the state GL reports of the target.
+pub fn create(student: &Outcome) -> Vec<(&'static str, Finding)> {
+    let s = student.get("state");
+    let a = |n| at(s, n);
+    let gl = |v: u32| v as i64;
+    let complete = if a("complete") == 1 {
+        (true, "glCheckFramebufferStatus: GL_FRAMEBUFFER_COMPLETE".into(), None)
+    } else {
+        (false, "the framebuffer is not complete (glCheckFramebufferStatus)".into(), None)
+    };
+    let mut bad = vec![];
+    if a("colour_type") != gl(glow::TEXTURE) || a("colour_is_cube") != 1 {
+        bad.push("GL_COLOR_ATTACHMENT0 is not the returned cube texture (glFramebufferTexture2D)".to_string());
+    } else {
+        if a("colour_face") != gl(glow::TEXTURE_CUBE_MAP_POSITIVE_X) {
+            bad.push(format!("the face attached is 0x{:04X}, not GL_TEXTURE_CUBE_MAP_POSITIVE_X", a("colour_face")));
+        }
+        if a("colour_level") != 0 {
+            bad.push(format!("level {} is attached, not 0", a("colour_level")));
+        }
+    }
+    if a("faces_of_size") != 1 {
+        bad.push(format!("the texture is not a cube map of six {0}×{0} faces", probes::PROBE_SIZE));
+    }
+    let floats = [glow::RGBA16F, glow::RGB16F, glow::RGBA32F, glow::RGB32F].map(gl);
+    if !floats.contains(&a("internal_format")) {
+        bad.push(format!("internal format 0x{:04X} is not a float format (GL_RGBA16F)", a("internal_format")));
+    }
+    if a("min_filter") != gl(glow::LINEAR) || a("mag_filter") != gl(glow::LINEAR) {
+        bad.push("filters are not GL_LINEAR (a mipmapped filter without mipmaps leaves the cube incomplete: black)".into());
+    }
+    if ["wrap_s", "wrap_t", "wrap_r"].iter().any(|w| a(w) != gl(glow::CLAMP_TO_EDGE)) {
+        bad.push("S, T and R are not all GL_CLAMP_TO_EDGE".into());
+    }
+    let colour = finding(bad, "the cube's face +X, level 0, RGBA16F, linear, clamped, on GL_COLOR_ATTACHMENT0", "the colour attachment");
+    let mut bad = vec![];
+    if a("depth_type") != gl(glow::RENDERBUFFER) || a("depth_is_renderbuffer") != 1 {
+        bad.push("no depth render buffer on GL_DEPTH_ATTACHMENT (glFramebufferRenderbuffer): without it nothing is depth-tested in the faces".to_string());
+    } else {
+        if a("depth_size_ok") != 1 {
+            bad.push(format!("the render buffer is not {0}×{0}", probes::PROBE_SIZE));
+        }
+        if a("depth_bits") <= 0 {
+            bad.push("the render buffer has no depth bits (GL_DEPTH_COMPONENT24)".into());
+        }
+    }
+    let depth = finding(bad, "a depth render buffer of the faces' size on GL_DEPTH_ATTACHMENT", "the depth attachment");
+    vec![("fbo.complete", complete), ("fbo.colour_attachment", colour), ("fbo.depth_attachment", depth)]
+}
+
+/// Task 2b against `perspective(90°, 1, near, far)`, each entry to 1e-5 of its size.
+pub fn projection(student: &Outcome) -> Finding {
+    let got = student.get("projection");
+    let want = truth::face_projection(probes::CAMERA_PLANES.0, probes::CAMERA_PLANES.1).to_cols_array();
+    let bad = want.iter().zip(got).filter(|(w, g)| (*w - *g).abs() > 1e-5 * w.abs().max(1.0)).count();
+    if got.len() == 16 && bad == 0 {
+        (true, "the projection of a 90° field of view, aspect 1".into(), None)
+    } else {
+        (false, format!("{bad} of 16 entries differ from the perspective projection of a 90° field of view, aspect 1, near and far as given"), None)
+    }
+}
+
+/// Task 2a: each face's rotation takes the directions of that face's texels to
+/// their place in NDC, `2 (s, t) - 1` (checked through the exact projection, on
+/// directions, so that the centre does not enter); and the view puts the centre
+/// at the eye.
+pub fn views(student: &Outcome) -> (Finding, Finding) {
+    let got = student.get("views");
+    if got.len() != 96 {
+        let m = format!("expected 6 matrices, got {} values", got.len());
+        return ((false, m.clone(), None), (false, m, None));
+    }
+    let p = truth::face_projection(1.0, 10.0);
+    let mut wrong = vec![];
+    let mut off_centre = vec![];
+    for f in 0..6 {
+        let v = Mat4::from_cols_slice(&got[f * 16..(f + 1) * 16]);
+        // Each direction's NDC, and where each way of getting the face wrong
+        // would put it: the one that fits all 25 names the mistake.
+        let mut landed = vec![];
+        for j in 0..5 {
+            for i in 0..5 {
+                let st = DVec2::new(0.1 + 0.2 * i as f64, 0.1 + 0.2 * j as f64);
+                let d = em::truth::cube_direction(f, st).normalize().as_vec3();
+                let clip = p * (v * d.extend(0.0));
+                let ndc = (clip.w > 0.0).then(|| glam::Vec2::new(clip.x, clip.y) / clip.w);
+                landed.push((ndc, (st * 2.0 - 1.0).as_vec2()));
+            }
+        }
+        let fits = |h: &dyn Fn(glam::Vec2) -> glam::Vec2| {
+            landed.iter().all(|(ndc, want)| ndc.is_some_and(|n| (n - h(*want)).length() < 1e-3))
+        };
+        let name = em::truth::FACES[f];
+        let off = landed.iter().filter(|(ndc, want)| !ndc.is_some_and(|n| (n - *want).length() < 1e-3)).count();
+        if off > 0 {
+            let how = if fits(&|w| -w) {
+                "is turned half a turn: its up vector is the opposite of the face's".to_string()
+            } else if fits(&|w| glam::Vec2::new(w.x, -w.y)) {
+                "is upside down (mirrored top to bottom)".to_string()
+            } else if fits(&|w| glam::Vec2::new(-w.x, w.y)) {
+                "is mirrored left to right".to_string()
+            } else {
+                format!("looks another way than the face's texels ({off} of 25 directions off)")
+            };
+            wrong.push(format!("{name} {how}"));
+        }
+        let c = v * probes::CAMERA_CENTRE.extend(1.0);
+        if (c - Vec4::W).length() > 1e-4 {
+            off_centre.push(format!("{name} puts the centre at {:?}, not at the eye", c.truncate()));
+        }
+    }
+    (
+        finding(wrong, "every face looks along its axis, the right way up, unmirrored", "faces not oriented as the cube map's (a direction must land at 2 (s, t) - 1 of GL's face table)"),
+        finding(off_centre, "every face's camera is at the cube map's centre", "cameras not at the centre"),
+    )
+}
+
+/// Task 3's tests and points.
+pub const PASS_TESTS: [(&str, f64); 7] = [
+    ("pass.viewport", 1.0),
+    ("pass.attachment", 2.0),
+    ("pass.clear", 1.0),
+    ("pass.faces", 2.0),
+    ("pass.no_self_reflection", 1.0),
+    ("pass.state_restored", 1.0),
+    ("pass.face_mask", 1.0),
+];
+
+struct Call {
+    viewport: [i64; 4],
+    bound: bool,
+    face: i64,
+    camera_matches: bool,
+}
+
+fn calls(v: &[f32]) -> Vec<Call> {
+    v.chunks(7)
+        .filter(|c| c.len() == 7)
+        .map(|c| Call {
+            viewport: [c[0], c[1], c[2], c[3]].map(|x| x as i64),
+            bound: c[4] == 1.0,
+            face: c[5] as i64,
+            camera_matches: c[6] == 1.0,
+        })
+        .collect()
+}
+
+pub fn pass(c: &Check) -> Vec<(&'static str, Finding)> {
+    let s = c.student;
+    let n = probes::PROBE_SIZE as i64;
+    let full = calls(s.get("calls_full"));
+    let partial = calls(s.get("calls_partial"));
+    let both = || full.iter().chain(&partial);
+    let viewports: Vec<String> = both()
+        .filter(|k| k.viewport != [0, 0, n, n])
+        .map(|k| format!("{:?}", k.viewport))
+        .collect();
+    let viewport = if both().count() == 0 {
+        (false, "the scene was never drawn (passes.surroundings was not called)".into(), None)
+    } else {
+        finding(viewports, format!("every face drawn with the viewport (0, 0, {n}, {n})"), &format!("a face drawn with another viewport than the FBO's (0, 0, {n}, {n}) (the slide's \"Important\": glViewport before drawing into the FBO)"))
+    };
+    let mut bad = vec![];
+    for (label, list) in [("all faces", &full), ("the faces of a partial update", &partial)] {
+        if let Some(k) = list.iter().find(|k| !k.bound || k.face < 0) {
+            bad.push(format!("{label}: a face drawn with {} bound", if k.bound { "none of the cube's faces attached" } else { "another framebuffer than the target's" }));
+            continue;
+        }
+        let faces: Vec<i64> = list.iter().map(|k| k.face).collect();
+        let mut unique = faces.clone();
+        unique.sort();
+        unique.dedup();
+        if unique.len() != faces.len() {
+            bad.push(format!("{label}: faces attached {faces:?}, one of them twice"));
+        }
+        let mismatched: Vec<&str> = list.iter().filter(|k| !k.camera_matches).map(|k| em::truth::FACES[k.face as usize]).collect();
+        if !mismatched.is_empty() {
+            bad.push(format!("{label}: faces {} drawn with another face's camera (GL_TEXTURE_CUBE_MAP_POSITIVE_X + i takes views[i])", mismatched.join(", ")));
+        }
+    }
+    let attachment = finding(bad, "each face drawn once, into its own attachment, with its own camera", "attachments");
+    let magenta = s.get("magenta_full");
+    let stale: usize = magenta.iter().map(|m| *m as usize).sum();
+    let clear = if magenta.len() == 6 && stale == 0 {
+        (true, "every texel of every face drawn anew".into(), None)
+    } else {
+        (false, format!("{stale} texels of the faces keep what they held before (glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT) after attaching each face)"), None)
+    };
+    let faces = image_test_of("faces", "pass_faces", c.reference, s, c.out, SOLUTION_FLIP_MAX);
+    let mirror_calls = s.get("mirror_calls_full").iter().chain(s.get("mirror_calls_partial")).sum::<f32>();
+    let self_reflection = if mirror_calls == 0.0 {
+        (true, "the reflecting object is not drawn into its own cube map".into(), None)
+    } else {
+        (false, format!("the reflecting object was drawn into its own cube map ({mirror_calls} times): from its centre, its inside hides everything else"), None)
+    };
+    let want_after = [0.0, MV[0], MV[1], MV[2], MV[3]];
+    let state = [("all faces", s.get("after_full")), ("a partial update", s.get("after_partial"))]
+        .iter()
+        .filter(|(_, a)| *a != want_after)
+        .map(|(l, a)| format!("after {l}: draw framebuffer {}, viewport {:?}", a.first().copied().unwrap_or(-1.0), a.get(1..).unwrap_or_default()))
+        .collect::<Vec<_>>();
+    let restored = finding(state, format!("framebuffer 0 and the main viewport {:?} back after the pass", probes::MAIN_VIEWPORT), &format!("not restored (glBindFramebuffer(GL_FRAMEBUFFER, 0), glViewport{:?})", probes::MAIN_VIEWPORT));
+    let untouched = s.get("magenta_partial");
+    let mut bad = vec![];
+    let missing: Vec<&str> = (0..6).filter(|f| !full.iter().any(|k| k.face == *f as i64)).map(|f| em::truth::FACES[f]).collect();
+    if !missing.is_empty() {
+        bad.push(format!("asked for all six faces, {} not drawn", missing.join(", ")));
+    }
+    for f in 0..6 {
+        let drawn = partial.iter().any(|k| k.face == f as i64);
+        let kept = untouched.get(f).copied().unwrap_or(0.0) as i64 == n * n;
+        if probes::PARTIAL[f] && !drawn {
+            bad.push(format!("{} was not drawn", em::truth::FACES[f]));
+        } else if !probes::PARTIAL[f] && (drawn || !kept) {
+            bad.push(format!("{} was drawn, not asked for", em::truth::FACES[f]));
+        }
+    }
+    let mask = finding(bad, "only the faces asked for drawn", "a partial update");
+    vec![
+        ("pass.viewport", viewport),
+        ("pass.attachment", attachment),
+        ("pass.clear", clear),
+        ("pass.faces", faces),
+        ("pass.no_self_reflection", self_reflection),
+        ("pass.state_restored", restored),
+        ("pass.face_mask", mask),
+    ]
+}
+
+const MV: [f32; 4] = [
+    probes::MAIN_VIEWPORT[0] as f32,
+    probes::MAIN_VIEWPORT[1] as f32,
+    probes::MAIN_VIEWPORT[2] as f32,
+    probes::MAIN_VIEWPORT[3] as f32,
+];
+
+/// Task 4 against the four planes' test in f64; within 1e-5 of a plane either answer.
+pub fn face_sees(student: &Outcome) -> Finding {
+    let got = student.get("sees");
+    let cases = probes::face_sees_cases();
+    if got.len() != cases.len() {
+        return (false, format!("expected {} answers, got {}", cases.len(), got.len()), None);
+    }
+    let (mut missed, mut extra) = (0, 0);
+    for ((f, c, o, r), g) in cases.iter().zip(got) {
+        let m = truth::margins(*f, c.as_dvec3(), o.as_dvec3(), *r as f64);
+        if m.iter().any(|x| x.abs() < 1e-5) {
+            continue;
+        }
+        match (truth::face_sees(*f, c.as_dvec3(), o.as_dvec3(), *r as f64), *g == 1.0) {
+            (true, false) => missed += 1,
+            (false, true) => extra += 1,
+            _ => {}
+        }
+    }
+    if missed + extra == 0 {
+        return (true, format!("all {} spheres: seen exactly where no plane of the face's frustum leaves them outside", cases.len()), None);
+    }
+    (
+        false,
+        format!(
+            "{missed} spheres a face may see are said unseen (that face would keep a stale picture), {extra} wholly outside a plane of its frustum said seen (a face updated for nothing), of {}",
+            cases.len()
+        ),
+        None,
+    )
+}
+
+/// A scene: the last picture against the reference's; the static scene's cube
+/// map, all faces rendered each frame, the same after every frame; the moving scene's faces
+/// those whose frustum holds the orbiter before or after its move.
+pub fn scene(c: &Check, name: &str) -> Vec<Verdict> {
+    let nan = c.student.get("nan_pixels").first().copied().unwrap_or(f32::NAN);
+    let mut image = image_test(&format!("scene_{name}"), c.reference, c.student, c.out, SOLUTION_FLIP_MAX);
+    if nan != 0.0 {
+        image = (false, format!("{nan} pixels are NaN or infinite; {}", image.1), image.2);
+    }
+    let faces: Vec<[bool; 6]> = c.student.get("faces").chunks(6).map(|f| std::array::from_fn(|i| f[i] == 1.0)).collect();
+    let frames = scene::frames(name).expect("graded scenes exist");
+    let want: Vec<[bool; 6]> = (0..frames.times.len())
+        .map(|k| {
+            if k == 0 || !frames.skip {
+                return [true; 6];
+            }
+            std::array::from_fn(|f| match (frames.times[k - 1], frames.times[k]) {
+                (Some(a), Some(b)) if a != b => [a, b].iter().any(|t| truth::face_sees(f, glam::DVec3::ZERO, scene::orbiter(*t).as_dvec3(), 0.3)),
+                _ => false,
+            })
+        })
+        .collect();
+    let counts = |v: &[[bool; 6]]| v.iter().map(|f| f.iter().filter(|b| **b).count()).collect::<Vec<_>>();
+    let second = if name == "static" {
+        let same = match (c.student.images.get("faces_first"), c.student.images.get("faces_last")) {
+            (Some(a), Some(b)) => a == b,
+            _ => false,
+        };
+        match (faces == want, same) {
+            (true, true) => (true, "all six faces rendered each frame, the same texel for texel every time".to_string(), None),
+            (false, _) => (false, format!("faces rendered per frame {:?}, expected {:?}", counts(&faces), counts(&want)), None),
+            (true, false) => (false, "the static scene's cube map is not the same after the third frame as after the first: a frame's rendering depends on the last one's (a face not cleared, or the map read while it is drawn)".to_string(), None),
+        }
+    } else if faces == want {
+        (true, format!("faces rendered per frame {:?}: those that see the orbiter before or after its move", counts(&want)), None)
+    } else {
+        (false, format!("faces rendered per frame {:?}, expected {:?}: those whose frustum holds the orbiter before or after it moved", counts(&faces), counts(&want)), None)
+    };
+    let second_name = if name == "static" { "scene.static_stable" } else { "scene.skip_moving" };
+    vec![
+        Verdict::of(format!("dynamic_reflections.scene.end_to_end.{name}"), image),
+        Verdict::of(format!("dynamic_reflections.{second_name}"), second),
+    ]
+}

@@ -1,0 +1,380 @@
+//! Probes: what a side's code produces on fixed inputs. They run in the grading
+//! worker process (student code never runs in the grader); [`super::grade`]
+//! compares the records.
+
+use super::scene::{self, Passes, Stage};
+use super::{grade, DynamicReflections, Tasks};
+use crate::grading::{catch, Failure, Record};
+use crate::lab::{Probe, Run, Verdict};
+use crate::rng::Rng;
+use crate::Context;
+use glam::{Mat4, Vec3};
+use glow::HasContext;
+
+/// The statuses task 1a is asked about, with the name its message must hold
+/// (`None`: any message; the first is the one that is no error).
+pub const STATUSES: [(u32, Option<&str>); 11] = [
+    (glow::FRAMEBUFFER_COMPLETE, None),
+    (glow::FRAMEBUFFER_UNDEFINED, Some("GL_FRAMEBUFFER_UNDEFINED")),
+    (glow::FRAMEBUFFER_INCOMPLETE_ATTACHMENT, Some("GL_FRAMEBUFFER_INCOMPLETE_ATTACHMENT")),
+    (glow::FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT, Some("GL_FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT")),
+    (glow::FRAMEBUFFER_INCOMPLETE_DRAW_BUFFER, Some("GL_FRAMEBUFFER_INCOMPLETE_DRAW_BUFFER")),
+    (glow::FRAMEBUFFER_INCOMPLETE_READ_BUFFER, Some("GL_FRAMEBUFFER_INCOMPLETE_READ_BUFFER")),
+    (glow::FRAMEBUFFER_UNSUPPORTED, Some("GL_FRAMEBUFFER_UNSUPPORTED")),
+    (glow::FRAMEBUFFER_INCOMPLETE_MULTISAMPLE, Some("GL_FRAMEBUFFER_INCOMPLETE_MULTISAMPLE")),
+    (glow::FRAMEBUFFER_INCOMPLETE_LAYER_TARGETS, Some("GL_FRAMEBUFFER_INCOMPLETE_LAYER_TARGETS")),
+    // glCheckFramebufferStatus's 0 (it failed) and a value GL does not define.
+    (0, None),
+    (0x1234, None),
+];
+
+/// The face side of the create and pass probes.
+pub const PROBE_SIZE: u32 = 32;
+/// The main viewport the pass probe sets before task 3, smaller than a face.
+pub const MAIN_VIEWPORT: [i32; 4] = [0, 0, 20, 12];
+/// The faces of the pass probe's second call.
+pub const PARTIAL: [bool; 6] = [true, false, true, false, false, true];
+/// The centre and planes of the cameras probe.
+pub const CAMERA_CENTRE: Vec3 = Vec3::new(0.3, -0.2, 0.5);
+pub const CAMERA_PLANES: (f32, f32) = (0.1, 50.0);
+
+/// Task 4: random spheres around random centres, many near a plane.
+pub fn face_sees_cases() -> Vec<(usize, Vec3, Vec3, f32)> {
+    let mut rng = Rng::new(41);
+    (0..1200)
+        .map(|i| {
+            let centre = rng.vec3(-1.0, 1.0);
+            let radius = rng.range(0.05, 1.0);
+            let d = rng.unit() * rng.range(0.1, 6.0);
+            (i % 6, centre, centre + d, radius)
+        })
+        .collect()
+}
+
+/// The GL state the create probe reads, in this order.
+pub const CREATE_STATE: [&str; 16] = [
+    "complete",
+    "colour_type",
+    "colour_is_cube",
+    "colour_face",
+    "colour_level",
+    "faces_of_size",
+    "internal_format",
+    "min_filter",
+    "mag_filter",
+    "wrap_s",
+    "wrap_t",
+    "wrap_r",
+    "depth_type",
+    "depth_is_renderbuffer",
+    "depth_size_ok",
+    "depth_bits",
+];
+
+/// The state read after the pass: draw framebuffer binding, viewport.
+pub const AFTER_STATE: [&str; 5] = ["draw_framebuffer", "x", "y", "w", "h"];
+
+fn encode(messages: &[Option<String>]) -> Vec<f32> {
+    messages
+        .iter()
+        .flat_map(|m| match m {
+            None => vec![-1.0],
+            Some(s) => std::iter::once(s.chars().count() as f32)
+                .chain(s.chars().map(|c| c as u32 as f32))
+                .collect(),
+        })
+        .collect()
+}
+
+/// The messages of [`encode`]d statuses.
+pub fn decode(v: &[f32]) -> Vec<Option<String>> {
+    let mut out = vec![];
+    let mut i = 0;
+    while i < v.len() {
+        if v[i] < 0.0 {
+            out.push(None);
+            i += 1;
+        } else {
+            let n = v[i] as usize;
+            let s = v.get(i + 1..i + 1 + n).unwrap_or_default().iter().filter_map(|c| char::from_u32(*c as u32)).collect();
+            out.push(Some(s));
+            i += 1 + n;
+        }
+    }
+    out
+}
+
+fn mat(m: Mat4) -> [f32; 16] {
+    m.to_cols_array()
+}
+
+/// Every probe of the lab, in grading order.
+pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
+    let tasks = &lab.tasks;
+    let env = lab.environment;
+    let test = |name: &str, points: f64| (format!("dynamic_reflections.{name}"), points);
+    let named = |name: &'static str| format!("dynamic_reflections.{name}");
+    let mut v = vec![
+        Probe::values(
+            "status",
+            false,
+            &["framebuffer_error"],
+            test("fbo.status_messages", 1.0),
+            "messages",
+            |r| {
+                let side = r.code(tasks);
+                Ok(encode(&STATUSES.map(|(s, _)| side.framebuffer_error(s))))
+            },
+            |c| grade::status_messages(c.student),
+        ),
+        Probe::new(
+            "create",
+            true,
+            &["create_cube_target"],
+            ["fbo.complete", "fbo.colour_attachment", "fbo.depth_attachment"].iter().map(|n| test(n, 1.0)).collect(),
+            move |r| create_probe(r, &r.code(tasks)),
+            move |c| grade::create(c.student).into_iter().map(|(n, f)| Verdict::of(named(n), f)).collect(),
+        ),
+        Probe::values(
+            "face_projection",
+            false,
+            &["face_projection"],
+            test("cameras.projection", 1.0),
+            "projection",
+            |r| Ok(mat(r.code(tasks).face_projection(CAMERA_PLANES.0, CAMERA_PLANES.1)).to_vec()),
+            |c| grade::projection(c.student),
+        ),
+        Probe::new(
+            "face_view",
+            false,
+            &["face_view"],
+            vec![test("cameras.orientation", 2.0), test("cameras.centre", 1.0)],
+            |r| {
+                let side = r.code(tasks);
+                let views = catch(|| (0..6).flat_map(|f| mat(side.face_view(CAMERA_CENTRE, f))).collect::<Vec<f32>>())?;
+                let mut rec = r.record();
+                rec.put("views", views);
+                Ok(rec)
+            },
+            move |c| {
+                let (orientation, centre) = grade::views(c.student);
+                vec![Verdict::of(named("cameras.orientation"), orientation), Verdict::of(named("cameras.centre"), centre)]
+            },
+        ),
+        Probe::new(
+            "render_faces",
+            true,
+            &["render_faces"],
+            grade::PASS_TESTS.iter().map(|(n, p)| test(n, *p)).collect(),
+            move |r| pass_probe(r, &r.code(tasks), env),
+            move |c| grade::pass(c).into_iter().map(|(n, f)| Verdict::of(named(n), f)).collect(),
+        ),
+        Probe::values(
+            "face_sees",
+            false,
+            &["face_sees"],
+            test("skip.face_sees", 2.0),
+            "sees",
+            |r| {
+                let side = r.code(tasks);
+                Ok(face_sees_cases().into_iter().map(|(f, c, o, rad)| f32::from(u8::from(side.face_sees(f, c, o, rad)))).collect())
+            },
+            |c| grade::face_sees(c.student),
+        ),
+    ];
+    let frame_tasks: &[&'static str] = &["create_cube_target", "face_view", "face_projection", "render_faces"];
+    let moving_tasks: &[&'static str] = &["create_cube_target", "face_view", "face_projection", "render_faces", "face_sees"];
+    for (name, needs, second) in [("static", frame_tasks, "scene.static_stable"), ("moving", moving_tasks, "scene.skip_moving")] {
+        v.push(Probe::new(
+            format!("scene.{name}"),
+            true,
+            needs,
+            vec![test(&format!("scene.end_to_end.{name}"), 1.0), test(second, 1.0)],
+            move |r| scene_probe(r, &r.code(tasks), env, name),
+            move |c| grade::scene(c, name),
+        ));
+    }
+    v
+}
+
+/// Task 1b's target, and the state GL reports of it.
+fn create_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
+    let gl = r.gl()?;
+    // SAFETY: plain state on the current context.
+    unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
+    let t = catch(|| tasks.create_cube_target(gl, PROBE_SIZE))?;
+    let mut rec = r.record();
+    let n = PROBE_SIZE as i32;
+    // SAFETY: queries on the student's objects, on the current context; a name
+    // of another kind makes GL errors, which are cleared, and wrong values, which fail.
+    unsafe {
+        while gl.get_error() != glow::NO_ERROR {}
+        gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, Some(t.fbo));
+        let complete = gl.check_framebuffer_status(glow::DRAW_FRAMEBUFFER) == glow::FRAMEBUFFER_COMPLETE;
+        let colour = |p| gl.get_framebuffer_attachment_parameter_i32(glow::DRAW_FRAMEBUFFER, glow::COLOR_ATTACHMENT0, p);
+        let depth = |p| gl.get_framebuffer_attachment_parameter_i32(glow::DRAW_FRAMEBUFFER, glow::DEPTH_ATTACHMENT, p);
+        let colour_type = colour(glow::FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE);
+        let textured = colour_type == glow::TEXTURE as i32;
+        let colour_is_cube = textured && colour(glow::FRAMEBUFFER_ATTACHMENT_OBJECT_NAME) as u32 == t.cube.0.get();
+        let colour_face = if textured { colour(glow::FRAMEBUFFER_ATTACHMENT_TEXTURE_CUBE_MAP_FACE) } else { 0 };
+        let colour_level = if textured { colour(glow::FRAMEBUFFER_ATTACHMENT_TEXTURE_LEVEL) } else { -1 };
+        let depth_type = depth(glow::FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE);
+        let depth_rb = depth_type == glow::RENDERBUFFER as i32 && depth(glow::FRAMEBUFFER_ATTACHMENT_OBJECT_NAME) as u32 == t.depth.0.get();
+        gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+        while gl.get_error() != glow::NO_ERROR {}
+        gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(t.cube));
+        let is_cube = gl.get_error() == glow::NO_ERROR;
+        let level = |face: u32, p| gl.get_tex_level_parameter_i32(glow::TEXTURE_CUBE_MAP_POSITIVE_X + face, 0, p);
+        let faces_of_size = is_cube && (0..6).all(|f| level(f, glow::TEXTURE_WIDTH) == n && level(f, glow::TEXTURE_HEIGHT) == n);
+        let internal = if is_cube { level(0, glow::TEXTURE_INTERNAL_FORMAT) } else { 0 };
+        let param = |p| if is_cube { gl.get_tex_parameter_i32(glow::TEXTURE_CUBE_MAP, p) } else { 0 };
+        let (min, mag) = (param(glow::TEXTURE_MIN_FILTER), param(glow::TEXTURE_MAG_FILTER));
+        let wraps = [glow::TEXTURE_WRAP_S, glow::TEXTURE_WRAP_T, glow::TEXTURE_WRAP_R].map(param);
+        gl.bind_texture(glow::TEXTURE_CUBE_MAP, None);
+        let (mut depth_size_ok, mut depth_bits) = (false, 0);
+        if depth_rb {
+            gl.bind_renderbuffer(glow::RENDERBUFFER, Some(t.depth));
+            let rb = |p| gl.get_renderbuffer_parameter_i32(glow::RENDERBUFFER, p);
+            depth_size_ok = rb(glow::RENDERBUFFER_WIDTH) == n && rb(glow::RENDERBUFFER_HEIGHT) == n;
+            depth_bits = rb(glow::RENDERBUFFER_DEPTH_SIZE);
+            gl.bind_renderbuffer(glow::RENDERBUFFER, None);
+        }
+        let b = |x: bool| f32::from(u8::from(x));
+        rec.put(
+            "state",
+            vec![
+                b(complete),
+                colour_type as f32,
+                b(colour_is_cube),
+                colour_face as f32,
+                colour_level as f32,
+                b(faces_of_size),
+                internal as f32,
+                min as f32,
+                mag as f32,
+                wraps[0] as f32,
+                wraps[1] as f32,
+                wraps[2] as f32,
+                depth_type as f32,
+                b(depth_rb),
+                b(depth_size_ok),
+                depth_bits as f32,
+            ],
+        );
+        gl.delete_framebuffer(t.fbo);
+        gl.delete_texture(t.cube);
+        gl.delete_renderbuffer(t.depth);
+        while gl.get_error() != glow::NO_ERROR {}
+    }
+    Ok(rec)
+}
+
+/// Every face of `dynamic`'s target to magenta and its depth to 0 (so that a
+/// face not cleared keeps it); then framebuffer 0, the main viewport.
+fn prefill(gl: &Context, target: &super::CubeTarget) {
+    // SAFETY: the target's objects, on the current context.
+    unsafe {
+        gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, Some(target.fbo));
+        gl.viewport(0, 0, target.size as i32, target.size as i32);
+        gl.clear_color(1.0, 0.0, 1.0, 1.0);
+        gl.clear_depth_f32(0.0);
+        for f in 0..6 {
+            gl.framebuffer_texture_2d(glow::DRAW_FRAMEBUFFER, glow::COLOR_ATTACHMENT0, glow::TEXTURE_CUBE_MAP_POSITIVE_X + f, Some(target.cube), 0);
+            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+        }
+        gl.clear_color(0.0, 0.0, 0.0, 1.0);
+        gl.clear_depth_f32(1.0);
+        gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+        let [x, y, w, h] = MAIN_VIEWPORT;
+        gl.viewport(x, y, w, h);
+    }
+}
+
+/// Which faces still hold the magenta of [`prefill`], by count of texels.
+fn magenta(px: &[f32], size: u32) -> [usize; 6] {
+    let n = (size * size * 4) as usize;
+    std::array::from_fn(|f| {
+        px[f * n..(f + 1) * n].chunks(4).filter(|c| c[0] == 1.0 && c[1] == 0.0 && c[2] == 1.0).count()
+    })
+}
+
+fn calls_record(calls: &[scene::Call], views: &[Mat4; 6]) -> Vec<f32> {
+    calls
+        .iter()
+        .flat_map(|c| {
+            let matches = usize::try_from(c.face).ok().and_then(|f| views.get(f)).is_some_and(|v| v.abs_diff_eq(c.view, 1e-6));
+            let [x, y, w, h] = c.viewport.map(|v| v as f32);
+            [x, y, w, h, f32::from(u8::from(c.target_bound)), c.face as f32, f32::from(u8::from(matches))]
+        })
+        .collect()
+}
+
+/// Task 3 twice on the solution's target and cameras: all six faces, then the
+/// faces of [`PARTIAL`], each from magenta faces, a zero depth and a small main
+/// viewport; what the scaffold's passes saw, the faces, the state after.
+fn pass_probe(r: &Run, tasks: &dyn Tasks, env: &dyn crate::labs::environment_mapping::Tasks) -> Result<Record, Failure> {
+    let gl = r.gl()?;
+    let stage = Stage::new(gl, env)?;
+    let target = catch(|| tasks.create_cube_target(gl, PROBE_SIZE))?;
+    let views: [Mat4; 6] = catch(|| std::array::from_fn(|f| tasks.face_view(Vec3::ZERO, f)))?;
+    let projection = catch(|| tasks.face_projection(scene::FACE_PLANES.0, scene::FACE_PLANES.1))?;
+    let markers = scene::markers(2.0, Some(0.5));
+    let mut rec = r.record();
+    for (key, faces) in [("full", [true; 6]), ("partial", PARTIAL)] {
+        prefill(gl, &target);
+        let mut passes = Passes { stage: &stage, markers: &markers, target, calls: vec![], mirror_calls: 0 };
+        let cameras = super::Cameras { views, projection };
+        catch(|| tasks.render_faces(gl, &target, faces, &cameras, MAIN_VIEWPORT, &mut passes))?;
+        // SAFETY: queries on the current context.
+        let after = unsafe {
+            let mut vp = [0; 4];
+            gl.get_parameter_i32_slice(glow::VIEWPORT, &mut vp);
+            let fb = gl.get_parameter_i32(glow::DRAW_FRAMEBUFFER_BINDING);
+            [fb, vp[0], vp[1], vp[2], vp[3]].map(|v| v as f32)
+        };
+        let px = scene::read_faces(gl, target.cube, PROBE_SIZE);
+        rec.put(&format!("calls_{key}"), calls_record(&passes.calls, &views));
+        rec.put(&format!("mirror_calls_{key}"), vec![passes.mirror_calls as f32]);
+        rec.put(&format!("after_{key}"), after.to_vec());
+        rec.put(&format!("magenta_{key}"), magenta(&px, PROBE_SIZE).map(|m| m as f32).to_vec());
+        if key == "full" {
+            // SAFETY: as above.
+            unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
+            let img = image::RgbaImage::from_fn(6 * PROBE_SIZE, PROBE_SIZE, |x, y| {
+                let (f, i, j) = ((x / PROBE_SIZE) as usize, (x % PROBE_SIZE) as usize, y as usize);
+                let k = ((f * PROBE_SIZE as usize + j) * PROBE_SIZE as usize + i) * 4;
+                let [r, g, b] = crate::labs::environment_mapping::render::display(Vec3::new(px[k], px[k + 1], px[k + 2]));
+                image::Rgba([r, g, b, 255])
+            });
+            rec.put_image(r.dir, "faces", img)?;
+        }
+    }
+    // SAFETY: the target's objects, on the current context.
+    unsafe {
+        gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+        gl.delete_framebuffer(target.fbo);
+        gl.delete_texture(target.cube);
+        gl.delete_renderbuffer(target.depth);
+    }
+    Ok(rec)
+}
+
+/// A scene's frames with the running side's code: the last picture, the faces
+/// rendered at each frame, the cube's faces after the first and the last.
+fn scene_probe(r: &Run, tasks: &dyn Tasks, env: &dyn crate::labs::environment_mapping::Tasks, name: &str) -> Result<Record, Failure> {
+    let frames = scene::frames(name).ok_or_else(|| Failure::Error(format!("no scene `{name}`")))?;
+    let run = scene::run_frames(r.gl()?, tasks, env, &frames, IMAGE_SIZE, false)?;
+    let mut rec = r.record();
+    rec.put_image(r.dir, "image", run.image)?;
+    rec.put("nan_pixels", vec![run.nan_pixels as f32]);
+    rec.put("faces", run.faces.iter().flat_map(|f| f.map(|b| f32::from(u8::from(b)))).collect());
+    if let (Some(a), Some(b)) = (run.faces_first, run.faces_last) {
+        rec.put_image(r.dir, "faces_first", a)?;
+        rec.put_image(r.dir, "faces_last", b)?;
+    }
+    Ok(rec)
+}
+
+/// Image size of the scene probes.
+pub const IMAGE_SIZE: (u32, u32) = (256, 256);
+

@@ -1,0 +1,131 @@
+//! The lab's truths against closed forms, the solution against them, and the
+//! scenes' stress cases.
+
+mod common;
+
+use dynamic_reflections_solution::Solution;
+use framework::glam::{DVec2, DVec3, Vec3};
+use framework::labs::dynamic_reflections::{scene, truth, Tasks};
+use framework::labs::environment_mapping as em;
+
+/// The solution's cameras put every direction of a face where GL's face table
+/// says, through the exact projection (points, so the centre enters too).
+#[test]
+fn dynamic_reflections_cameras_follow_the_face_table() {
+    let centre = Vec3::new(0.3, -0.2, 0.5);
+    let p = truth::face_projection(0.1, 50.0);
+    for face in 0..6 {
+        let v = Solution.face_view(centre, face);
+        for k in 0..49 {
+            let st = DVec2::new(0.05 + 0.15 * (k % 7) as f64, 0.05 + 0.15 * (k / 7) as f64);
+            let d = em::truth::cube_direction(face, st);
+            let point = centre.as_dvec3() + d * 3.0;
+            let clip = p * v * point.as_vec3().extend(1.0);
+            let ndc = DVec2::new((clip.x / clip.w) as f64, (clip.y / clip.w) as f64);
+            let want = truth::face_ndc(face, centre.as_dvec3(), point).unwrap();
+            assert!(
+                (ndc - want).length() < 1e-4,
+                "face {face} at {st:?}: {ndc:?}, table {want:?}"
+            );
+        }
+    }
+}
+
+/// The frustum test: a sphere wholly inside a face's frustum is seen by that
+/// face only (away from the edges); one at the centre by all six.
+#[test]
+fn dynamic_reflections_face_sees_agrees_with_the_planes() {
+    for face in 0..6 {
+        let axis = em::truth::cube_direction(face, DVec2::splat(0.5)).normalize();
+        let seen: Vec<bool> = (0..6)
+            .map(|f| truth::face_sees(f, DVec3::ZERO, axis * 5.0, 0.5))
+            .collect();
+        assert_eq!(
+            seen.iter().filter(|s| **s).count(),
+            1,
+            "face {face}: {seen:?}"
+        );
+        assert!(seen[face]);
+        for (f, want) in seen.iter().enumerate() {
+            let got = Solution.face_sees(f, Vec3::ZERO, (axis * 5.0).as_vec3(), 0.5);
+            assert_eq!(got, *want, "face {f} of the sphere on face {face}'s axis");
+        }
+    }
+    assert!((0..6).all(|f| truth::face_sees(f, DVec3::ZERO, DVec3::ZERO, 0.1)));
+}
+
+/// The ray-traced truth converges on the cube map's picture as the markers go
+/// far (the slide's hypothesis holds), and not when they are close; no NaN.
+#[test]
+fn dynamic_reflections_cube_map_error_falls_with_distance() {
+    let (_lock, gl) = common::gl();
+    let mut errors = vec![];
+    for distance in [1.5f32, 12.0] {
+        let frames = scene::Frames {
+            distance,
+            times: vec![None],
+            size: 256,
+            ..scene::frames("static").unwrap()
+        };
+        let size = (192, 192);
+        let run = scene::run_frames(
+            &gl,
+            &Solution,
+            &environment_mapping_solution::Solution,
+            &frames,
+            size,
+            false,
+        )
+        .unwrap();
+        assert_eq!(run.nan_pixels, 0);
+        let exact = truth::mirror_picture(&scene::markers(distance, None), &frames.camera, size);
+        let (mut sum, mut n) = (0.0, 0);
+        for (k, e) in exact.iter().enumerate() {
+            if let Some(e) = e {
+                let (x, y) = (k as u32 % size.0, size.1 - 1 - k as u32 / size.0);
+                let (a, b) = (em::render::display(*e), run.image.get_pixel(x, y).0);
+                sum += (0..3)
+                    .map(|c| (a[c] as f64 - b[c] as f64).abs())
+                    .sum::<f64>()
+                    / 3.0;
+                n += 1;
+            }
+        }
+        errors.push(sum / n as f64);
+    }
+    assert!(
+        errors[1] < 2.0 && errors[0] > 2.0 * errors[1],
+        "mean errors near and far: {errors:?}"
+    );
+}
+
+/// The scaffold's skip: with it on, a scene where nothing moves renders its six
+/// faces once and then none; a camera that turns changes no face.
+#[test]
+fn dynamic_reflections_nothing_moved_nothing_rendered() {
+    let (_lock, gl) = common::gl();
+    let mut d =
+        scene::Dynamic::new(&gl, &Solution, &environment_mapping_solution::Solution, 32).unwrap();
+    d.skip = true;
+    let markers = scene::markers(3.0, Some(1.0));
+    let counts: Vec<usize> = (0..3)
+        .map(|_| {
+            d.update(&markers, [0, 0, 64, 64])
+                .unwrap()
+                .faces
+                .iter()
+                .filter(|f| **f)
+                .count()
+        })
+        .collect();
+    assert_eq!(counts, [6, 0, 0]);
+    let moved = scene::markers(3.0, Some(1.2));
+    let n = d
+        .update(&moved, [0, 0, 64, 64])
+        .unwrap()
+        .faces
+        .iter()
+        .filter(|f| **f)
+        .count();
+    assert!((1..6).contains(&n), "one object moved: {n} faces");
+}

@@ -1,0 +1,342 @@
+//! The grader must catch typical mistakes: each mistake, applied to the solution,
+//! loses points in the tests it concerns and nowhere else.
+
+mod common;
+
+use dynamic_reflections_solution::Solution;
+use framework::glam::{Mat4, Vec3};
+use framework::glow::{self, HasContext};
+use framework::grading::TestResult;
+use framework::lab::{grade_in_process, Side, Sides};
+use framework::labs::dynamic_reflections::{
+    Cameras, CubeTarget, DynamicReflections, FacePasses, Tasks,
+};
+use framework::Context;
+
+/// The solution with one task replaced by a typical wrong version.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Mistake {
+    StatusWithoutNames,
+    FacesNotAllocated,
+    CamerasAtTheOrigin,
+    FaceSeesNegativeFacesFlipped,
+    NoDepthAttachment,
+    MipmappedFilterWithoutMipmaps,
+    WrongUpOnNegativeY,
+    FieldOfView60,
+    ViewportNotSet,
+    FacesAttachedInWrongOrder,
+    NotCleared,
+    MirrorDrawnIntoItsOwnMap,
+    FramebufferLeftBound,
+    EveryFaceEveryTime,
+    FaceSeesIgnoresRadius,
+}
+
+struct Mutant(Mistake);
+
+impl Tasks for Mutant {
+    fn framebuffer_error(&self, status: u32) -> Option<String> {
+        match self.0 {
+            Mistake::StatusWithoutNames => {
+                (status != glow::FRAMEBUFFER_COMPLETE).then(|| "framebuffer incomplete".into())
+            }
+            _ => Solution.framebuffer_error(status),
+        }
+    }
+    fn create_cube_target(&self, gl: &Context, size: u32) -> CubeTarget {
+        if self.0 == Mistake::FacesNotAllocated {
+            // The cube made and attached, its faces never given a glTexImage2D.
+            // SAFETY: objects made on the current context.
+            return unsafe {
+                let fbo = gl.create_framebuffer().unwrap();
+                gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, Some(fbo));
+                let cube = gl.create_texture().unwrap();
+                gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(cube));
+                gl.framebuffer_texture_2d(
+                    glow::DRAW_FRAMEBUFFER,
+                    glow::COLOR_ATTACHMENT0,
+                    glow::TEXTURE_CUBE_MAP_POSITIVE_X,
+                    Some(cube),
+                    0,
+                );
+                let depth = gl.create_renderbuffer().unwrap();
+                gl.bind_renderbuffer(glow::RENDERBUFFER, Some(depth));
+                gl.renderbuffer_storage(
+                    glow::RENDERBUFFER,
+                    glow::DEPTH_COMPONENT24,
+                    size as i32,
+                    size as i32,
+                );
+                gl.framebuffer_renderbuffer(
+                    glow::DRAW_FRAMEBUFFER,
+                    glow::DEPTH_ATTACHMENT,
+                    glow::RENDERBUFFER,
+                    Some(depth),
+                );
+                gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+                CubeTarget {
+                    fbo,
+                    cube,
+                    depth,
+                    size,
+                }
+            };
+        }
+        let t = Solution.create_cube_target(gl, size);
+        // SAFETY: the solution's objects, on the current context.
+        unsafe {
+            match self.0 {
+                Mistake::NoDepthAttachment => {
+                    gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, Some(t.fbo));
+                    gl.framebuffer_renderbuffer(
+                        glow::DRAW_FRAMEBUFFER,
+                        glow::DEPTH_ATTACHMENT,
+                        glow::RENDERBUFFER,
+                        None,
+                    );
+                    gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+                }
+                Mistake::MipmappedFilterWithoutMipmaps => {
+                    gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(t.cube));
+                    gl.tex_parameter_i32(
+                        glow::TEXTURE_CUBE_MAP,
+                        glow::TEXTURE_MIN_FILTER,
+                        glow::LINEAR_MIPMAP_LINEAR as i32,
+                    );
+                }
+                _ => {}
+            }
+        }
+        t
+    }
+    fn face_view(&self, centre: Vec3, face: usize) -> Mat4 {
+        match (self.0, face) {
+            (Mistake::WrongUpOnNegativeY, 3) => Mat4::look_at_rh(centre, centre - Vec3::Y, Vec3::Z),
+            (Mistake::CamerasAtTheOrigin, _) => Solution.face_view(Vec3::ZERO, face),
+            _ => Solution.face_view(centre, face),
+        }
+    }
+    fn face_projection(&self, near: f32, far: f32) -> Mat4 {
+        match self.0 {
+            Mistake::FieldOfView60 => Mat4::perspective_rh_gl(60f32.to_radians(), 1.0, near, far),
+            _ => Solution.face_projection(near, far),
+        }
+    }
+    fn render_faces(
+        &self,
+        gl: &Context,
+        target: &CubeTarget,
+        faces: [bool; 6],
+        cameras: &Cameras,
+        main_viewport: [i32; 4],
+        passes: &mut dyn FacePasses,
+    ) {
+        let n = target.size as i32;
+        let faces = if self.0 == Mistake::EveryFaceEveryTime {
+            [true; 6]
+        } else {
+            faces
+        };
+        // SAFETY: the target's objects, on the current context.
+        unsafe {
+            gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, Some(target.fbo));
+            for i in (0..6).filter(|i| faces[*i]) {
+                let attached = if self.0 == Mistake::FacesAttachedInWrongOrder {
+                    i ^ 1
+                } else {
+                    i
+                };
+                gl.framebuffer_texture_2d(
+                    glow::DRAW_FRAMEBUFFER,
+                    glow::COLOR_ATTACHMENT0,
+                    glow::TEXTURE_CUBE_MAP_POSITIVE_X + attached as u32,
+                    Some(target.cube),
+                    0,
+                );
+                if self.0 != Mistake::ViewportNotSet {
+                    gl.viewport(0, 0, n, n);
+                }
+                if self.0 != Mistake::NotCleared {
+                    gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+                }
+                passes.surroundings(cameras.views[i], cameras.projection);
+                if self.0 == Mistake::MirrorDrawnIntoItsOwnMap {
+                    passes.mirror(cameras.views[i], cameras.projection);
+                }
+            }
+            if self.0 != Mistake::FramebufferLeftBound {
+                gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+            }
+            let [x, y, w, h] = main_viewport;
+            gl.viewport(x, y, w, h);
+        }
+    }
+    fn face_sees(&self, face: usize, centre: Vec3, object: Vec3, radius: f32) -> bool {
+        match self.0 {
+            Mistake::FaceSeesIgnoresRadius => Solution.face_sees(face, centre, object, 0.0),
+            // The negative faces' axes taken positive: -X's frustum is +X's.
+            Mistake::FaceSeesNegativeFacesFlipped => {
+                Solution.face_sees(face & !1, centre, object, radius)
+            }
+            _ => Solution.face_sees(face, centre, object, radius),
+        }
+    }
+}
+
+fn grade(gl: &Context, exercise: &dyn Tasks, dir: &std::path::Path) -> Vec<TestResult> {
+    let lab = DynamicReflections {
+        tasks: Sides {
+            exercise,
+            solution: &Solution,
+        },
+        environment: &environment_mapping_solution::Solution,
+    };
+    let glsl = framework::lab::glsl_dir("dynamic_reflections", Side::Solution);
+    grade_in_process(&lab, gl, |_| true, &glsl, dir)
+}
+
+/// `expected`: the tests that must fail (whole names, or a prefix ending in
+/// `.`); every other test must pass; some message must mention `hint`.
+fn check(label: &str, results: &[TestResult], expected: &[&str], hint: &str) {
+    let matches = |f: &str, e: &str| {
+        if e.ends_with('.') {
+            f.starts_with(e)
+        } else {
+            f == e
+        }
+    };
+    let failed: Vec<String> = results
+        .iter()
+        .filter(|t| !t.passed())
+        .map(|t| {
+            t.name
+                .trim_start_matches("dynamic_reflections.")
+                .to_string()
+        })
+        .collect();
+    let unexpected: Vec<&String> = failed
+        .iter()
+        .filter(|f| !expected.iter().any(|e| matches(f, e)))
+        .collect();
+    let missed: Vec<&&str> = expected
+        .iter()
+        .filter(|e| !failed.iter().any(|f| matches(f, e)))
+        .collect();
+    assert!(
+        unexpected.is_empty() && missed.is_empty(),
+        "{label}: failed {failed:?}; expected failures {expected:?}; unexpected {unexpected:?}; not caught {missed:?}"
+    );
+    let messages: String = results
+        .iter()
+        .filter(|t| !t.passed())
+        .map(|t| t.output.as_str())
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert!(
+        messages.contains(hint),
+        "{label}: no message mentions `{hint}`:\n{messages}"
+    );
+}
+
+#[test]
+fn dynamic_reflections_mistakes() {
+    let (_lock, gl) = common::gl();
+    let cases: Vec<(Mistake, &[&str], &str)> = vec![
+        (
+            Mistake::FacesNotAllocated,
+            &["fbo.complete", "fbo.colour_attachment", "scene."],
+            "not complete",
+        ),
+        (
+            Mistake::CamerasAtTheOrigin,
+            &["cameras.centre"],
+            "not at the eye",
+        ),
+        (
+            Mistake::FaceSeesNegativeFacesFlipped,
+            &[
+                "skip.face_sees",
+                "scene.skip_moving",
+                "scene.end_to_end.moving",
+            ],
+            "said unseen",
+        ),
+        (
+            Mistake::StatusWithoutNames,
+            &["fbo.status_messages"],
+            "does not name GL_FRAMEBUFFER_INCOMPLETE_ATTACHMENT",
+        ),
+        (
+            Mistake::NoDepthAttachment,
+            &["fbo.depth_attachment", "scene.end_to_end."],
+            "no depth render buffer",
+        ),
+        (
+            Mistake::MipmappedFilterWithoutMipmaps,
+            &["fbo.colour_attachment", "scene.end_to_end."],
+            "filters are not GL_LINEAR",
+        ),
+        (
+            Mistake::WrongUpOnNegativeY,
+            &["cameras.orientation", "scene.end_to_end."],
+            "-Y is turned half a turn",
+        ),
+        (
+            Mistake::FieldOfView60,
+            &["cameras.projection", "scene.end_to_end."],
+            "90° field of view",
+        ),
+        (
+            Mistake::ViewportNotSet,
+            &["pass.viewport", "pass.faces", "scene.end_to_end."],
+            "Important",
+        ),
+        (
+            Mistake::FacesAttachedInWrongOrder,
+            &[
+                "pass.attachment",
+                "pass.faces",
+                "pass.face_mask",
+                "scene.end_to_end.",
+            ],
+            "another face's camera",
+        ),
+        (
+            Mistake::NotCleared,
+            &["pass.clear", "pass.faces", "scene.end_to_end."],
+            "keep what they held",
+        ),
+        (
+            Mistake::MirrorDrawnIntoItsOwnMap,
+            &[
+                "pass.no_self_reflection",
+                "pass.clear",
+                "pass.faces",
+                "scene.end_to_end.",
+            ],
+            "its own cube map",
+        ),
+        (
+            Mistake::FramebufferLeftBound,
+            &["pass.state_restored"],
+            "draw framebuffer",
+        ),
+        (
+            Mistake::EveryFaceEveryTime,
+            &["pass.face_mask"],
+            "was drawn, not asked for",
+        ),
+        (
+            Mistake::FaceSeesIgnoresRadius,
+            &["skip.face_sees"],
+            "said unseen",
+        ),
+    ];
+    for (mistake, expected, hint) in cases {
+        let dir = common::scratch(&format!("mistake_{mistake:?}"));
+        let results = grade(&gl, &Mutant(mistake), &dir);
+        common::keep(&format!("dynamic_reflections.{mistake:?}"), &results);
+        check(&format!("{mistake:?}"), &results, expected, hint);
+    }
+}
