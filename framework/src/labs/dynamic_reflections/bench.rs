@@ -33,7 +33,7 @@ fn frame_ms(
     let viewport = [0, 0, PICTURE.0 as i32, PICTURE.1 as i32];
     let mut times = vec![];
     d.update(&at(0), viewport)?;
-    for k in 1..12 {
+    for k in 1..24 {
         let markers = at(k);
         // SAFETY: glFinish on the current context.
         unsafe { gl.finish() };
@@ -122,10 +122,17 @@ pub fn run(tasks: &dyn Tasks, env: &dyn em::Tasks, out: &Path) -> Result<()> {
                 ]);
             }
         }
-        summary.push(format!(
-            "{size}²: one object moving costs {:.1}% of the full update's extra time with the skip",
-            100.0 * extra[0] / extra[1].max(1e-9)
-        ));
+        // Below a millisecond the difference is llvmpipe's noise, not a cost.
+        summary.push(if extra[1] > 1.0 {
+            format!(
+                "{size}²: one object moving costs {:.0}% of the full update's extra time with the skip ({:.2} of {:.2} ms)",
+                100.0 * extra[0] / extra[1],
+                extra[0],
+                extra[1]
+            )
+        } else {
+            format!("{size}²: the full update costs {:.2} ms more than the static map: too little to compare", extra[1])
+        });
     }
     // The error against the ray-traced truth, as the markers come closer.
     let mut errors = Table::new(&ctx.renderer, &["size", "distance", "mean_error_levels"]);
