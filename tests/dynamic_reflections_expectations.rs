@@ -129,3 +129,49 @@ fn dynamic_reflections_nothing_moved_nothing_rendered() {
         .count();
     assert!((1..6).contains(&n), "one object moved: {n} faces");
 }
+
+/// The mirror off screen: nothing rendered while the orbiter moves; back in
+/// view, the faces that changed meanwhile.
+#[test]
+fn dynamic_reflections_no_update_off_screen() {
+    let (_lock, gl) = common::gl();
+    let mut d =
+        scene::Dynamic::new(&gl, &Solution, &environment_mapping_solution::Solution, 32).unwrap();
+    let camera = scene::frames("moving").unwrap().camera;
+    // From the same eye, turned half a turn: the mirror behind.
+    let mut away = camera;
+    away.yaw += std::f32::consts::PI;
+    let offset = away.eye() - away.target;
+    away.target = camera.eye() - offset;
+    assert!(!scene::sphere_in_view(
+        away.projection(1.0) * away.view(),
+        Vec3::ZERO,
+        1.0
+    ));
+    assert!(scene::sphere_in_view(
+        camera.projection(1.0) * camera.view(),
+        Vec3::ZERO,
+        1.0
+    ));
+    let vp = [0, 0, 64, 64];
+    let count = |u: scene::Update| u.faces.iter().filter(|f| **f).count();
+    assert_eq!(
+        count(
+            d.update_seen(&scene::markers(3.0, Some(1.0)), vp, &camera, 1.0)
+                .unwrap()
+        ),
+        6
+    );
+    assert_eq!(
+        count(
+            d.update_seen(&scene::markers(3.0, Some(1.3)), vp, &away, 1.0)
+                .unwrap()
+        ),
+        0
+    );
+    let back = count(
+        d.update_seen(&scene::markers(3.0, Some(1.3)), vp, &camera, 1.0)
+            .unwrap(),
+    );
+    assert!((1..6).contains(&back), "back in view: {back} faces");
+}

@@ -279,22 +279,36 @@ fn dynamic_reflections_mistakes() {
         ),
         (
             Mistake::WrongUpOnNegativeY,
-            &["cameras.orientation", "scene.end_to_end."],
+            &[
+                "scene.orientation",
+                "cameras.orientation",
+                "scene.end_to_end.",
+            ],
             "-Y is turned half a turn",
         ),
         (
             Mistake::FieldOfView60,
-            &["cameras.projection", "scene.end_to_end."],
+            &[
+                "scene.orientation",
+                "cameras.projection",
+                "scene.end_to_end.",
+            ],
             "90° field of view",
         ),
         (
             Mistake::ViewportNotSet,
-            &["pass.viewport", "pass.faces", "scene.end_to_end."],
+            &[
+                "scene.orientation",
+                "pass.viewport",
+                "pass.faces",
+                "scene.end_to_end.",
+            ],
             "Important",
         ),
         (
             Mistake::FacesAttachedInWrongOrder,
             &[
+                "scene.orientation",
                 "pass.attachment",
                 "pass.faces",
                 "pass.face_mask",
@@ -304,12 +318,18 @@ fn dynamic_reflections_mistakes() {
         ),
         (
             Mistake::NotCleared,
-            &["pass.clear", "pass.faces", "scene.end_to_end."],
+            &[
+                "scene.orientation",
+                "pass.clear",
+                "pass.faces",
+                "scene.end_to_end.",
+            ],
             "keep what they held",
         ),
         (
             Mistake::MirrorDrawnIntoItsOwnMap,
             &[
+                "scene.orientation",
                 "pass.no_self_reflection",
                 "pass.clear",
                 "pass.faces",
@@ -333,10 +353,17 @@ fn dynamic_reflections_mistakes() {
             "said unseen",
         ),
     ];
+    let mut wrong = vec![];
     for (mistake, expected, hint) in cases {
         let dir = common::scratch(&format!("mistake_{mistake:?}"));
         let results = grade(&gl, &Mutant(mistake), &dir);
         common::keep(&format!("dynamic_reflections.{mistake:?}"), &results);
-        check(&format!("{mistake:?}"), &results, expected, hint);
+        // Every mistake checked before the test fails: one report for all.
+        if let Err(e) =
+            std::panic::catch_unwind(|| check(&format!("{mistake:?}"), &results, expected, hint))
+        {
+            wrong.push(e.downcast_ref::<String>().cloned().unwrap_or_default());
+        }
     }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }

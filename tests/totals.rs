@@ -8,7 +8,7 @@ const TOTALS: [(&str, usize, f64); 6] = [
     ("relief_mapping", 79, 87.0),
     ("planar_mirror", 26, 33.0),
     ("environment_mapping", 24, 29.0),
-    ("dynamic_reflections", 19, 23.0),
+    ("dynamic_reflections", 20, 25.0),
 ];
 
 #[test]

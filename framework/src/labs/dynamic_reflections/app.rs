@@ -126,7 +126,8 @@ impl<'a> Comparison for App<'a> {
         // 0, the right end for an application, not for this view.
         // SAFETY: queries and binds on the current context.
         let bound = unsafe { gl.get_parameter_i32(glow::DRAW_FRAMEBUFFER_BINDING) as u32 };
-        match d.update(&markers, [0, 0, w, h]) {
+        let aspect = w as f32 / h as f32;
+        match d.update_seen(&markers, [0, 0, w, h], &self.frames.camera, aspect) {
             Ok(u) => self.faces[slot(side)] = u.faces.iter().filter(|f| **f).count(),
             Err(f) => notes.push(f.message()),
         }

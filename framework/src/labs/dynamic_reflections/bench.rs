@@ -123,6 +123,43 @@ pub fn run(tasks: &dyn Tasks, env: &dyn em::Tasks, out: &Path) -> Result<()> {
             }
         }
         // Below a millisecond the difference is llvmpipe's noise, not a cost.
+        // The mirror turned away from: one object moving, nothing rendered.
+        // From the same eye, turned half a turn: the mirror behind.
+        let mut away = frames.clone();
+        away.camera.yaw += std::f32::consts::PI;
+        let offset = away.camera.eye() - away.camera.target;
+        away.camera.target = frames.camera.eye() - offset;
+        d.skip = true;
+        let viewport = [0, 0, PICTURE.0 as i32, PICTURE.1 as i32];
+        d.update(&one(0), viewport)?;
+        let fb = crate::core::Framebuffer::new(gl, PICTURE.0, PICTURE.1, true)?;
+        let mut ms = vec![];
+        let mut rendered = 0;
+        for k in 1..24 {
+            // SAFETY: glFinish on the current context.
+            unsafe { gl.finish() };
+            let start = std::time::Instant::now();
+            let u = d.update_seen(&one(k), viewport, &away.camera, 1.0)?;
+            rendered += u.faces.iter().filter(|f| **f).count();
+            fb.bind();
+            // SAFETY: plain GL calls on the current context.
+            unsafe { gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT) };
+            d.draw(&one(k), &away.camera, 1.0);
+            // SAFETY: as above.
+            unsafe { gl.finish() };
+            if k > 2 {
+                ms.push(start.elapsed().as_secs_f64() * 1e3);
+            }
+        }
+        let ms = median(ms);
+        times.row(vec![
+            size.to_string(),
+            "one moving, mirror off screen".into(),
+            "true".into(),
+            format!("{ms:.3}"),
+            format!("{:.3}", ms / baseline),
+            format!("{:.1}", rendered as f64 / 23.0),
+        ]);
         summary.push(if extra[1] > 1.0 {
             format!(
                 "{size}²: one object moving costs {:.0}% of the full update's extra time with the skip ({:.2} of {:.2} ms)",

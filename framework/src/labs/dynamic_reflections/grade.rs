@@ -156,6 +156,76 @@ pub fn views(student: &Outcome) -> (Finding, Finding) {
     )
 }
 
+/// The orientation probe's faces, read back: on each face, the centroid of the
+/// texels of its axis's marker (by hue) must be at the face's centre, and the
+/// centroid of the white satellite where GL's face table puts its direction,
+/// each within 1.5 texels; no other axis's marker may show there.
+pub fn orientation(student: &Outcome) -> Finding {
+    let Some(img) = student.images.get("faces") else {
+        return (false, "no faces were rendered".into(), None);
+    };
+    let n = probes::ORIENTATION_SIZE;
+    if img.dimensions() != (6 * n, n) {
+        return (false, format!("faces of {:?}, expected 6 × {n}²", img.dimensions()), None);
+    }
+    let markers = scene::markers(3.0, None);
+    // Back to linear, where a lit marker's colour is its colour times a number.
+    let linear = |v: u8| {
+        let e = v as f32 / 255.0;
+        if e <= 0.04045 {
+            e / 12.92
+        } else {
+            ((e + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    let hue = |c: [u8; 4]| glam::Vec3::new(linear(c[0]), linear(c[1]), linear(c[2]));
+    let mut bad = vec![];
+    for f in 0..6 {
+        let main = markers[2 * f];
+        let satellite = markers[2 * f + 1];
+        let mut sums = [(glam::Vec2::ZERO, 0usize); 2];
+        let mut strangers = 0;
+        for j in 0..n {
+            for i in 0..n {
+                let c = hue(img.get_pixel(f as u32 * n + i, j).0);
+                if c.max_element() < 0.02 {
+                    continue;
+                }
+                let at = glam::Vec2::new(i as f32 + 0.5, j as f32 + 0.5);
+                let (lo, hi) = (c.min_element(), c.max_element());
+                if lo > 0.8 * hi {
+                    sums[1].0 += at;
+                    sums[1].1 += 1;
+                } else if c.normalize().dot(main.colour.normalize()) > 0.97 {
+                    sums[0].0 += at;
+                    sums[0].1 += 1;
+                } else {
+                    strangers += 1;
+                }
+            }
+        }
+        let want_main = glam::Vec2::splat(n as f32 / 2.0);
+        let (sf, st) = em::truth::cube_face(satellite.centre.as_dvec3());
+        let want_sat = st.as_vec2() * n as f32;
+        let name = em::truth::FACES[f];
+        let centroid = |(sum, k): (glam::Vec2, usize)| (k > 0).then(|| sum / k as f32);
+        match (centroid(sums[0]), centroid(sums[1])) {
+            (Some(m), Some(s)) if sf == f && (m - want_main).length() <= 1.5 && (s - want_sat).length() <= 1.5 && strangers < 24 => {}
+            (Some(m), Some(s)) => bad.push(format!(
+                "{name}: its marker at texel ({:.1}, {:.1}) (expected ({:.1}, {:.1})), the satellite at ({:.1}, {:.1}) (expected ({:.1}, {:.1})){}",
+                m.x, m.y, want_main.x, want_main.y, s.x, s.y, want_sat.x, want_sat.y,
+                if strangers >= 24 { format!(", and {strangers} texels of another marker") } else { String::new() }
+            )),
+            _ => bad.push(format!("{name}: its marker or its satellite does not show ({} and {} texels)", sums[0].1, sums[1].1)),
+        }
+    }
+    finding(
+        bad,
+        "each face shows its axis's marker at its centre and the satellite where GL's face table puts it",
+        "markers read back from the faces not where they belong (the right face, the right way up)",
+    )
+}
+
 /// Task 3's tests and points.
 pub const PASS_TESTS: [(&str, f64); 7] = [
     ("pass.viewport", 1.0),

@@ -182,6 +182,16 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
             |c| grade::face_sees(c.student),
         ),
     ];
+    let frame_tasks: &[&'static str] =
+        &["create_cube_target", "face_view", "face_projection", "render_faces"];
+    v.push(Probe::single(
+        "orientation",
+        true,
+        frame_tasks,
+        test("scene.orientation", 2.0),
+        move |r| orientation_probe(r, &r.code(tasks), env),
+        |c| grade::orientation(c.student),
+    ));
     let frame_tasks: &[&'static str] = &["create_cube_target", "face_view", "face_projection", "render_faces"];
     let moving_tasks: &[&'static str] = &["create_cube_target", "face_view", "face_projection", "render_faces", "face_sees"];
     for (name, needs, second) in [("static", frame_tasks, "scene.static_stable"), ("moving", moving_tasks, "scene.skip_moving")] {
@@ -372,6 +382,25 @@ fn scene_probe(r: &Run, tasks: &dyn Tasks, env: &dyn crate::labs::environment_ma
         rec.put_image(r.dir, "faces_first", a)?;
         rec.put_image(r.dir, "faces_last", b)?;
     }
+    Ok(rec)
+}
+
+/// The face side of the orientation probe.
+pub const ORIENTATION_SIZE: u32 = 64;
+
+/// The cube map of the static markers, all faces, no distant environment (markers
+/// on black), with the running side's target, cameras and pass: its six faces.
+fn orientation_probe(
+    r: &Run,
+    tasks: &dyn Tasks,
+    env: &dyn crate::labs::environment_mapping::Tasks,
+) -> Result<Record, Failure> {
+    let gl = r.gl()?;
+    let mut d = scene::Dynamic::new(gl, tasks, env, ORIENTATION_SIZE)?;
+    d.stage.sky = false;
+    d.update(&scene::markers(3.0, None), [0, 0, 64, 48])?;
+    let mut rec = r.record();
+    rec.put_image(r.dir, "faces", d.faces_image())?;
     Ok(rec)
 }
 

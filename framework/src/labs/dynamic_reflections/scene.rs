@@ -108,13 +108,16 @@ pub const FACE_PLANES: (f32, f32) = (0.05, 100.0);
 /// The programs and meshes the scene draws with.
 pub struct Stage {
     markers: Program,
-    sky: Program,
+    program_sky: Program,
     mirror: Program,
     sphere: GpuMesh,
     /// The distant environment, uploaded by the environment_mapping lab's solution.
     environment: glow::Texture,
     vao: glow::VertexArray,
     gl: Context,
+    /// Whether the surroundings include the distant environment (the
+    /// orientation probe leaves it out: markers on black).
+    pub sky: bool,
 }
 
 impl Stage {
@@ -146,7 +149,7 @@ impl Stage {
                 "dynamic_reflections/marker.frag",
                 &[],
             )?,
-            sky: program(
+            program_sky: program(
                 "environment_mapping/sky.vert",
                 "environment_mapping/sky.frag",
                 &cube,
@@ -160,6 +163,7 @@ impl Stage {
             environment,
             vao,
             gl: gl.clone(),
+            sky: true,
         })
     }
 
@@ -182,7 +186,12 @@ impl Stage {
             self.markers.set_vec3("u_colour", m.colour);
             self.sphere.draw();
         }
-        let p = &self.sky;
+        if !self.sky {
+            // SAFETY: plain state on the current context.
+            unsafe { gl.disable(glow::CULL_FACE) };
+            return;
+        }
+        let p = &self.program_sky;
         p.bind();
         p.set_f32("u_exposure", 1.0);
         p.set_mat3("u_world_to_view", Mat3::from_mat4(view));
@@ -378,6 +387,27 @@ impl<'a> Dynamic<'a> {
         Ok(faces)
     }
 
+    /// [`Self::update`], unless the mirror (the unit sphere at the origin) is
+    /// wholly outside the main camera's frustum: then nothing is rendered, and
+    /// what moved meanwhile is rendered when it is back in view.
+    pub fn update_seen(
+        &mut self,
+        markers: &[Marker],
+        main_viewport: [i32; 4],
+        camera: &OrbitCamera,
+        aspect: f32,
+    ) -> Result<Update, Failure> {
+        let view_projection = camera.projection(aspect) * camera.view();
+        if self.skip && self.last.is_some() && !sphere_in_view(view_projection, Vec3::ZERO, 1.0) {
+            return Ok(Update {
+                faces: [false; 6],
+                calls: vec![],
+                mirror_calls: 0,
+            });
+        }
+        self.update(markers, main_viewport)
+    }
+
     /// Renders the faces that may have changed (task 3, with task 2's cameras).
     pub fn update(
         &mut self,
@@ -440,6 +470,19 @@ impl Drop for Dynamic<'_> {
             self.gl.delete_renderbuffer(self.target.depth);
         }
     }
+}
+
+/// Whether a sphere may be inside the frustum of `view_projection`: not wholly
+/// outside one of its six planes (Gribb & Hartmann's extraction from the matrix).
+pub fn sphere_in_view(view_projection: Mat4, centre: Vec3, radius: f32) -> bool {
+    let m = view_projection.transpose();
+    let (r0, r1, r2, r3) = (m.x_axis, m.y_axis, m.z_axis, m.w_axis);
+    [r3 + r0, r3 - r0, r3 + r1, r3 - r1, r3 + r2, r3 - r2]
+        .iter()
+        .all(|p| {
+            let n = p.truncate();
+            (n.dot(centre) + p.w) / n.length() >= -radius
+        })
 }
 
 /// Level 0 of a cube map's six faces read back (RGBA floats, face after face,
