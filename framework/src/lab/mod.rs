@@ -336,7 +336,7 @@ pub trait Lab: Sync {
 /// Runs `probe` of `lab` in this process on `side`'s code with its GLSL from
 /// `glsl` (the exercise's with the functions of the tasks the probe does not
 /// grade taken from the solution's), `gl` only where the probe asked for GL:
-/// the in-process grader's, and the reference worker's.
+/// the in-process grader's (the project's tests); grading workers run [`run_mixed`].
 pub fn run_probe(
     lab: &dyn Lab,
     probe: &Probe,
