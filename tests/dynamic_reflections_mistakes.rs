@@ -196,47 +196,8 @@ fn grade(gl: &Context, exercise: &dyn Tasks, dir: &std::path::Path) -> Vec<TestR
     grade_in_process(&lab, gl, |_| true, &glsl, dir)
 }
 
-/// `expected`: the tests that must fail (whole names, or a prefix ending in
-/// `.`); every other test must pass; some message must mention `hint`.
 fn check(label: &str, results: &[TestResult], expected: &[&str], hint: &str) {
-    let matches = |f: &str, e: &str| {
-        if e.ends_with('.') {
-            f.starts_with(e)
-        } else {
-            f == e
-        }
-    };
-    let failed: Vec<String> = results
-        .iter()
-        .filter(|t| !t.passed())
-        .map(|t| {
-            t.name
-                .trim_start_matches("dynamic_reflections.")
-                .to_string()
-        })
-        .collect();
-    let unexpected: Vec<&String> = failed
-        .iter()
-        .filter(|f| !expected.iter().any(|e| matches(f, e)))
-        .collect();
-    let missed: Vec<&&str> = expected
-        .iter()
-        .filter(|e| !failed.iter().any(|f| matches(f, e)))
-        .collect();
-    assert!(
-        unexpected.is_empty() && missed.is_empty(),
-        "{label}: failed {failed:?}; expected failures {expected:?}; unexpected {unexpected:?}; not caught {missed:?}"
-    );
-    let messages: String = results
-        .iter()
-        .filter(|t| !t.passed())
-        .map(|t| t.output.as_str())
-        .collect::<Vec<_>>()
-        .join("\n");
-    assert!(
-        messages.contains(hint),
-        "{label}: no message mentions `{hint}`:\n{messages}"
-    );
+    common::check_mistake("dynamic_reflections", label, results, expected, hint);
 }
 
 #[test]

@@ -122,3 +122,50 @@ pub fn keep(label: &str, results: &[framework::grading::TestResult]) {
     std::fs::write(dir.join(format!("{label}.json")), text).expect("write the grades");
     assert_golden(&format!("mistakes/{label}"), &rows(results));
 }
+
+/// A catalogued mistake's grading against its declaration: `expected` are the
+/// tests that must fail, each a whole name after `lab.` or a prefix ending in
+/// `.`; every other test must pass; some failing test's message must mention `hint`.
+pub fn check_mistake(
+    lab: &str,
+    label: &str,
+    results: &[framework::grading::TestResult],
+    expected: &[&str],
+    hint: &str,
+) {
+    let matches = |f: &str, e: &str| {
+        if e.ends_with('.') {
+            f.starts_with(e)
+        } else {
+            f == e
+        }
+    };
+    let prefix = format!("{lab}.");
+    let failed: Vec<String> = results
+        .iter()
+        .filter(|t| !t.passed())
+        .map(|t| t.name.trim_start_matches(prefix.as_str()).to_string())
+        .collect();
+    let unexpected: Vec<&String> = failed
+        .iter()
+        .filter(|f| !expected.iter().any(|e| matches(f, e)))
+        .collect();
+    let missed: Vec<&&str> = expected
+        .iter()
+        .filter(|e| !failed.iter().any(|f| matches(f, e)))
+        .collect();
+    assert!(
+        unexpected.is_empty() && missed.is_empty(),
+        "{label}: failed {failed:?}; expected failures {expected:?}; unexpected {unexpected:?}; not caught {missed:?}"
+    );
+    let messages: String = results
+        .iter()
+        .filter(|t| !t.passed())
+        .map(|t| t.output.as_str())
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert!(
+        messages.contains(hint),
+        "{label}: no message mentions `{hint}`:\n{messages}"
+    );
+}
