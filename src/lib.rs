@@ -5,10 +5,10 @@
 use framework::lab::{Info, Lab, Sides};
 use framework::labs::{dynamic_reflections as dr, environment_mapping as em};
 use framework::labs::{normal_map_generation as nmg, normal_mapping as nm};
-use framework::labs::{planar_mirror as pm, relief_mapping as rm};
+use framework::labs::{planar_mirror as pm, refraction as rf, relief_mapping as rm};
 
 /// Every implemented lab, in the order of the slides.
-pub static LABS: [&dyn Lab; 6] = [
+pub static LABS: [&dyn Lab; 7] = [
     &nm::NormalMapping(Sides {
         exercise: &normal_mapping_exercise::Exercise,
         solution: &normal_mapping_solution::Solution,
@@ -32,6 +32,14 @@ pub static LABS: [&dyn Lab; 6] = [
             solution: &dynamic_reflections_solution::Solution,
         },
         // The distant environment's cube map is the environment_mapping lab's solution's.
+        environment: &environment_mapping_solution::Solution,
+    },
+    &rf::Refraction {
+        tasks: Sides {
+            exercise: &refraction_exercise::Exercise,
+            solution: &refraction_solution::Solution,
+        },
+        // The environment's cube map is the environment_mapping lab's solution's.
         environment: &environment_mapping_solution::Solution,
     },
 ];

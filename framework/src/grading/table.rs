@@ -34,6 +34,20 @@ pub fn table_probe_needing(
     inputs: &[(&str, Vec<f32>)],
     setup: impl Fn(&Program),
 ) -> Result<Vec<f32>, Failure> {
+    let px = table_probe_rgba(gl, glsl_dir, frag, task, needs, inputs, setup)?;
+    Ok(px.chunks(4).flat_map(|c| [c[0], c[1], c[2]]).collect())
+}
+
+/// [`table_probe_needing`], all four channels of each output (RGBA).
+pub fn table_probe_rgba(
+    gl: &Context,
+    glsl_dir: &std::path::Path,
+    frag: &str,
+    task: &str,
+    needs: Option<&[&str]>,
+    inputs: &[(&str, Vec<f32>)],
+    setup: impl Fn(&Program),
+) -> Result<Vec<f32>, Failure> {
     let dir = crate::assets::shader_dir();
     let spec = ShaderSpec {
         stages: &[
@@ -78,6 +92,5 @@ pub fn table_probe_needing(
         gl.delete_vertex_array(vao);
     }
     // Texel (x, y) of the inputs is fragment (x, y): index y * 64 + x in both.
-    let px = fb.read_rgba32f();
-    Ok(px.chunks(4).flat_map(|c| [c[0], c[1], c[2]]).collect())
+    Ok(fb.read_rgba32f())
 }

@@ -8,18 +8,13 @@ pub mod environment_mapping;
 pub mod normal_map_generation;
 pub mod normal_mapping;
 pub mod planar_mirror;
+pub mod refraction;
 pub mod relief_mapping;
 
 use crate::lab::Info;
 
 /// The labs of the course not implemented yet, in the order of the slides.
-pub const PLANNED: [Info; 2] = [
-    Info {
-        name: "refraction",
-        title: "Refraction through one and two interfaces",
-        slides: "Réfraction, Réfractions multiples",
-        scenes: &[],
-    },
+pub const PLANNED: [Info; 1] = [
     Info {
         name: "glossy_reflections",
         title: "Glossy reflections from prefiltered environment maps",

@@ -191,26 +191,14 @@ impl Stage {
             unsafe { gl.disable(glow::CULL_FACE) };
             return;
         }
-        let p = &self.program_sky;
-        p.bind();
-        p.set_f32("u_exposure", 1.0);
-        p.set_mat3("u_world_to_view", Mat3::from_mat4(view));
-        p.set_mat4(
-            "u_sky_inverse",
-            (projection * Mat4::from_mat3(Mat3::from_mat4(view))).inverse(),
-        );
-        p.set_i32("u_cube", 0);
-        // SAFETY: the environment and the VAO belong to this context.
+        // SAFETY: the environment belongs to this context.
         unsafe {
             gl.active_texture(glow::TEXTURE0);
             gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(self.environment));
-            gl.depth_func(glow::LEQUAL);
-            gl.depth_mask(false);
-            gl.bind_vertex_array(Some(self.vao));
-            gl.draw_arrays(glow::TRIANGLES, 0, 3);
-            gl.bind_vertex_array(None);
-            gl.depth_mask(true);
-            gl.depth_func(glow::LESS);
+        }
+        em::render::draw_sky(gl, &self.program_sky, self.vao, view, projection, 1.0);
+        // SAFETY: plain state on the current context.
+        unsafe {
             gl.disable(glow::CULL_FACE);
         }
     }

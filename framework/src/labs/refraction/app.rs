@@ -1,0 +1,116 @@
+//! `labs run refraction`: the lab in the comparison window. The panel picks
+//! the object, the environment, the method (one interface, two, Wyman's
+//! guess), the index, and the march's steps and bisections.
+
+use super::render::{self, Mode, Prepared, Scene, Shape, Variant};
+use super::{Refraction, Tasks};
+use crate::camera::OrbitCamera;
+use crate::compare_view::{combo, slot, Comparison};
+use crate::lab::{Lab, Side};
+use crate::labs::environment_mapping as em;
+use crate::{Context, Result};
+use glow::HasContext;
+use std::path::PathBuf;
+
+struct App<'a> {
+    /// The side shown and the reference: tasks and GLSL folder.
+    sides: [(&'a dyn Tasks, PathBuf); 2],
+    environment: &'a dyn em::Tasks,
+    scene: Scene,
+    prepared: [Option<Prepared<'a>>; 2],
+}
+
+const SHAPES: [(Shape, &str); 3] = [
+    (Shape::Sphere, "sphere"),
+    (Shape::Torus, "torus"),
+    (Shape::Bunny, "bunny (Stanford scan)"),
+];
+const VARIANTS: [(Variant, &str); 3] = [
+    (Variant::One, "one interface (front faces only)"),
+    (Variant::Two, "two interfaces (Oliveira & Brauwers)"),
+    (Variant::Wyman, "two, exit guessed (Wyman's d_V)"),
+];
+const ENVIRONMENTS: [(&str, &str); 2] = [
+    ("analytic", "analytic (closed form)"),
+    ("city", "city (Poly Haven, CC0)"),
+];
+const IORS: [(f32, &str); 5] = [
+    (1.0, "1.0 (no bend)"),
+    (1.33, "1.33 water"),
+    (1.5, "1.5 glass"),
+    (1.8, "1.8 dense flint"),
+    (2.42, "2.42 diamond"),
+];
+const STEPS: [(u32, &str); 7] = [
+    (0, "from its size on screen"),
+    (4, "4"),
+    (8, "8"),
+    (16, "16"),
+    (32, "32"),
+    (64, "64"),
+    (128, "128"),
+];
+
+pub fn run(lab: &Refraction, side: Side) -> Result<()> {
+    let scene = render::scene("sphere_two").expect("scene exists");
+    crate::compare_view::run(
+        super::INFO,
+        App {
+            sides: [side, Side::Solution].map(|s| (lab.tasks.of(s), lab.glsl(s))),
+            environment: lab.environment,
+            scene,
+            prepared: [None, None],
+        },
+    )
+}
+
+impl Comparison for App<'_> {
+    fn controls(&mut self, ui: &mut egui::Ui) -> bool {
+        let s = &mut self.scene;
+        let mut changed = combo(ui, "Object", &mut s.shape, &SHAPES);
+        changed |= combo(ui, "Environment", &mut s.environment, &ENVIRONMENTS);
+        changed |= combo(ui, "Method", &mut s.variant, &VARIANTS);
+        changed |= combo(ui, "Index of refraction", &mut s.ior, &IORS);
+        if s.variant == Variant::Two {
+            changed |= combo(ui, "March steps", &mut s.steps, &STEPS);
+            changed |= ui
+                .add(egui::Slider::new(&mut s.refinements, 0..=10).text("bisections"))
+                .changed();
+        }
+        changed |= ui
+            .add(egui::Slider::new(&mut s.exposure, 0.1..=4.0).logarithmic(true).text("exposure"))
+            .changed();
+        changed
+    }
+
+    fn prepare(&mut self, gl: &Context, _size: (u32, u32), notes: &mut Vec<String>) {
+        for (i, who) in ["exercise", "reference"].into_iter().enumerate() {
+            let (tasks, glsl) = &self.sides[i];
+            self.prepared[i] = match Prepared::new(gl, *tasks, self.environment, glsl, &self.scene, Mode::Window) {
+                Ok(p) => {
+                    notes.extend(p.notes.iter().map(|n| format!("{who}: {n}")));
+                    Some(p)
+                }
+                Err(f) => {
+                    notes.push(format!("{who}: {}", f.message()));
+                    None
+                }
+            };
+        }
+    }
+
+    fn draw(&mut self, gl: &Context, side: Side, (w, h): (i32, i32), _notes: &mut Vec<String>) {
+        // SAFETY: clearing the side's framebuffer, bound by the window.
+        unsafe {
+            gl.clear_color(0.0, 0.0, 0.0, 1.0);
+            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+        }
+        if let Some(p) = &self.prepared[slot(side)] {
+            p.draw(&self.scene.camera, [0, 0, w, h], false);
+        }
+    }
+
+    fn camera(&mut self) -> Option<&mut OrbitCamera> {
+        Some(&mut self.scene.camera)
+    }
+}

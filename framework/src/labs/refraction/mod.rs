@@ -1,0 +1,142 @@
+//! Lab `refraction`: Bec's refracted vector, total internal reflection, Fresnel,
+//! and refraction through one and two interfaces, the second after Oliveira &
+//! Brauwers 2007 (slides "Réfraction" to "Réfractions multiples"). It looks the
+//! environment up in the environment_mapping lab's solution's cube map.
+//!
+//! The student implements [`Tasks`] and the GLSL tasks of `shaders/tasks.glsl`;
+//! everything else is the scaffold below.
+
+pub mod app;
+pub mod bench;
+pub mod render;
+answers!(grade, probes, truth);
+
+use crate::lab::{Info, Lab, Probe, Side, Sides};
+use crate::labs::environment_mapping as em;
+use crate::Context;
+use glam::Vec3;
+
+/// The back faces' render target of task 5a: a framebuffer object whose colour
+/// attachment 0 is an RGBA32F texture (the back face's view-space normal in
+/// RGB, its distance `-z` in A; all zero where there is none) and whose depth
+/// attachment is a render buffer, both `width`×`height`.
+#[derive(Debug, Clone, Copy)]
+pub struct BackTarget {
+    pub fbo: glow::Framebuffer,
+    pub texture: glow::Texture,
+    pub width: u32,
+    pub height: u32,
+}
+
+crate::tasks! {
+/// The student's tasks, numbered as in `docs/labs/refraction.md`.
+pub trait Tasks: Sync {
+    /// Task 1a. Bec's refracted vector `t = (w - k) n - i v`, `w = i (v·n)`,
+    /// `k = sqrt(1 + (w - i)(w + i))`: `v` unit, from the point towards the eye;
+    /// `n` unit, on `v`'s side; `i = n₁/n₂`, `n₁` on `v`'s side. `None` where
+    /// the radicand is negative (total internal reflection).
+    fn refract(&self, v: Vec3, n: Vec3, i: f32) -> Option<Vec3>;
+
+    /// Task 3a. Schlick's reflectance from medium `n1` into `n2`, `cos_theta`
+    /// the cosine of the incidence angle in `n1`: `F₀ + (1 - F₀)(1 - c)⁵`,
+    /// `F₀ = ((n₁ - n₂)/(n₁ + n₂))²`, `c = cos θ₁` where `n₁ <= n₂`, `cos θ₂`
+    /// where `n₁ > n₂`; 1 past the critical angle.
+    fn schlick(&self, cos_theta: f32, n1: f32, n2: f32) -> f32;
+
+    /// Task 3b. The exact reflectance of a dielectric for unpolarised light
+    /// (Fresnel's equations: the mean of `R_s` and `R_p`); 1 past the critical angle.
+    fn fresnel(&self, cos_theta: f32, n1: f32, n2: f32) -> f32;
+
+    /// Task 5a. Slide "2 interfaces": the back faces into `target` (its
+    /// viewport, cleared to zero colour and depth 1, front faces culled, depth
+    /// test `GL_LESS`), drawn by `draw`; then framebuffer 0, the viewport
+    /// `main_viewport` (x, y, w, h) and back-face culling back, culling disabled.
+    fn draw_back_faces(
+        &self,
+        gl: &Context,
+        target: &BackTarget,
+        main_viewport: [i32; 4],
+        draw: &mut dyn FnMut(),
+    );
+}
+}
+
+pub const INFO: Info = Info {
+    name: "refraction",
+    title: "Refraction through one and two interfaces",
+    slides: "Réfraction, Réfractions multiples",
+    scenes: &render::SCENES,
+};
+
+/// The lab, on both sides' tasks, with the environment_mapping lab's solution
+/// for the environment's cube map.
+pub struct Refraction<'a> {
+    pub tasks: Sides<'a, dyn Tasks + 'a>,
+    pub environment: &'a dyn em::Tasks,
+}
+
+impl Lab for Refraction<'_> {
+    fn info(&self) -> Info {
+        INFO
+    }
+
+    fn render(
+        &self,
+        gl: &Context,
+        side: Side,
+        name: &str,
+        size: (u32, u32),
+    ) -> crate::Result<(image::RgbaImage, Vec<String>)> {
+        let scene = render::scene(name).ok_or_else(|| crate::err!("no scene `{name}`"))?;
+        let prepared = render::Prepared::new(
+            gl,
+            self.tasks.of(side),
+            self.environment,
+            &self.glsl(side),
+            &scene,
+            render::Mode::Render,
+        )?;
+        let frame = prepared.render(gl, &scene.camera, size, false)?;
+        let mut notes = prepared.notes.clone();
+        if frame.nan_pixels > 0 {
+            notes.push(format!("{} pixels are NaN or infinite", frame.nan_pixels));
+        }
+        Ok((frame.image, notes))
+    }
+
+    fn probes(&self) -> Vec<Probe<'_>> {
+        probes::all(self)
+    }
+
+    fn bench(&self, out: &std::path::Path) -> crate::Result<()> {
+        bench::run(
+            self.tasks.solution,
+            self.environment,
+            &self.glsl(Side::Solution),
+            out,
+        )
+    }
+
+    fn window(&self, side: Side) -> crate::Result<()> {
+        app::run(self, side)
+    }
+
+    fn rust_tasks(&self) -> &'static [(&'static str, bool)] {
+        RUST_TASKS
+    }
+
+    fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn Lab)) {
+        let m = crate::lab::Mixed {
+            side: self.tasks.exercise,
+            solution: self.tasks.solution,
+            own: exercise,
+        };
+        then(&Refraction {
+            tasks: Sides {
+                exercise: &m,
+                solution: self.tasks.solution,
+            },
+            environment: self.environment,
+        })
+    }
+}

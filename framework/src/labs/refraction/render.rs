@@ -1,0 +1,507 @@
+//! The lab's scenes: a glass object in an environment cube map, refracted
+//! through one interface (the front face alone) or two (the back faces first,
+//! into a buffer the front faces march through), the background last.
+
+use super::{truth, BackTarget, Tasks};
+use crate::camera::OrbitCamera;
+use crate::core::shader::ShaderSpec;
+use crate::core::{Framebuffer, GpuMesh, Program};
+use crate::geometry::{self, MeshData};
+use crate::grading::{catch, Failure};
+use crate::labs::environment_mapping as em;
+use crate::Context;
+use glam::{Mat3, Mat4, Vec3, Vec4};
+use glow::HasContext;
+use std::cell::RefCell;
+use std::path::Path;
+
+/// The scenes `labs render` draws; the first four are graded.
+pub const SCENES: [&str; 6] = [
+    "sphere_one",
+    "sphere_two",
+    "torus_two",
+    "bunny_two",
+    "sphere_wyman",
+    "bunny_one",
+];
+pub const GRADED: [&str; 4] = [SCENES[0], SCENES[1], SCENES[2], SCENES[3]];
+
+/// How the exit direction is found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variant {
+    /// Task 4: refracted at the front face, looked up as it is.
+    One,
+    /// Tasks 5: marched through the back faces' buffer, refracted again.
+    Two,
+    /// Wyman 2005's distance approximation (its `d_V` only, the distance
+    /// through the object along the eye's ray): the exit point guessed, not marched.
+    Wyman,
+}
+
+impl Variant {
+    pub const ALL: [Variant; 3] = [Variant::One, Variant::Two, Variant::Wyman];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Variant::One => "one interface",
+            Variant::Two => "two interfaces",
+            Variant::Wyman => "two, Wyman's distance",
+        }
+    }
+
+    fn define(self) -> &'static str {
+        match self {
+            Variant::One => "ONE_INTERFACE",
+            Variant::Two => "TWO_INTERFACES",
+            Variant::Wyman => "WYMAN",
+        }
+    }
+
+    /// The tasks whose code a picture of this variant runs.
+    pub fn tasks(self) -> &'static [&'static str] {
+        match self {
+            Variant::One => &["bec_refract", "transmitted", "fresnel_mix", "one_interface"],
+            Variant::Two => &[
+                "bec_refract",
+                "transmitted",
+                "fresnel_mix",
+                "one_interface",
+                "draw_back_faces",
+                "march",
+                "exit_direction",
+            ],
+            Variant::Wyman => &[
+                "bec_refract",
+                "transmitted",
+                "fresnel_mix",
+                "one_interface",
+                "draw_back_faces",
+                "exit_direction",
+            ],
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shape {
+    Sphere,
+    Torus,
+    Bunny,
+}
+
+impl Shape {
+    pub const ALL: [Shape; 3] = [Shape::Sphere, Shape::Torus, Shape::Bunny];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Shape::Sphere => "sphere",
+            Shape::Torus => "torus",
+            Shape::Bunny => "bunny",
+        }
+    }
+
+    /// The mesh, in world space, inside the unit ball.
+    pub fn mesh(self) -> crate::Result<MeshData> {
+        Ok(match self {
+            Shape::Sphere => geometry::uv_sphere(64, 32),
+            Shape::Torus => geometry::torus(0.68, 0.3, 48, 24)
+                .transformed(Mat4::from_rotation_x(1.1)),
+            Shape::Bunny => {
+                let m = geometry::load_obj(&crate::assets::asset("meshes/bunny.obj"), false)?;
+                let (lo, hi) = m.positions.iter().fold(
+                    (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+                    |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+                );
+                let centre = (lo + hi) * 0.5;
+                let radius = m.positions.iter().map(|p| (*p - centre).length()).fold(0.0, f32::max);
+                m.transformed(
+                    Mat4::from_rotation_y(0.6)
+                        * Mat4::from_scale(Vec3::splat(1.0 / radius))
+                        * Mat4::from_translation(-centre),
+                )
+            }
+        })
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct Scene {
+    pub shape: Shape,
+    pub variant: Variant,
+    pub environment: &'static str,
+    /// The object's index over air's.
+    pub ior: f32,
+    /// The march's linear steps (0: from the object's size on screen, see
+    /// [`auto_steps`]) and its bisections.
+    pub steps: u32,
+    pub refinements: u32,
+    /// The back pass scissored to the object's rectangle on screen.
+    pub scissor: bool,
+    /// No back pass where the object is off screen.
+    pub skip: bool,
+    pub camera: OrbitCamera,
+    pub exposure: f32,
+    /// The environment cube map's face side.
+    pub cube_size: u32,
+}
+
+/// One of [`SCENES`].
+pub fn scene(name: &str) -> Option<Scene> {
+    let base = |shape, variant| Scene {
+        shape,
+        variant,
+        environment: "analytic",
+        ior: 1.5,
+        steps: 0,
+        refinements: 6,
+        scissor: true,
+        skip: true,
+        camera: OrbitCamera::new(Vec3::ZERO, 3.4, 0.5, 0.3),
+        exposure: 1.0,
+        cube_size: 128,
+    };
+    let city = |shape, variant| Scene {
+        environment: "city",
+        exposure: 0.4,
+        camera: OrbitCamera::new(Vec3::ZERO, 3.0, -0.4, 0.35),
+        ..base(shape, variant)
+    };
+    Some(match name {
+        "sphere_one" => base(Shape::Sphere, Variant::One),
+        "sphere_two" => base(Shape::Sphere, Variant::Two),
+        "torus_two" => city(Shape::Torus, Variant::Two),
+        "bunny_two" => city(Shape::Bunny, Variant::Two),
+        "sphere_wyman" => base(Shape::Sphere, Variant::Wyman),
+        "bunny_one" => city(Shape::Bunny, Variant::One),
+        _ => return None,
+    })
+}
+
+/// The march's length: the object's diameter, the longest path inside it.
+pub const MARCH_LENGTH: f32 = 2.0;
+
+/// Linear steps from the object's size on screen: one per 16 pixels of the
+/// march's projected length at the object's distance, 4 to 128 (the bisections
+/// then find the crossing within the step).
+pub fn auto_steps(camera: &OrbitCamera, height: u32) -> u32 {
+    let pixels = MARCH_LENGTH / (camera.distance * (camera.fov_y / 2.0).tan()) * height as f32 / 2.0;
+    ((pixels / 16.0).ceil() as u32).clamp(4, 128)
+}
+
+/// Where the picture goes: a probe's (every task must be done), `labs
+/// render`'s (lenient, linear) or the window's (lenient, sRGB output).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    Probe,
+    Render,
+    Window,
+}
+
+/// A picture and, where asked, the exit directions.
+pub struct Frame {
+    /// sRGB, top-down.
+    pub image: image::RgbaImage,
+    /// Per pixel (GL's order), the world-space exit direction and the method's
+    /// code (1 refracted out, 2 reflected inside, 3 no exit found; 0 no object).
+    pub exits: Vec<Vec4>,
+    pub nan_pixels: usize,
+}
+
+/// The back pass's target, made for one size.
+struct Back {
+    target: Framebuffer,
+}
+
+/// A scene uploaded and ready to draw.
+pub struct Prepared<'a> {
+    tasks: &'a dyn Tasks,
+    object: Program,
+    directions: Program,
+    back: Program,
+    sky: Program,
+    mesh: GpuMesh,
+    cube: glow::Texture,
+    vao: glow::VertexArray,
+    target: RefCell<Option<Back>>,
+    pub scene: Scene,
+    gl: Context,
+    /// Why a part of the scene is missing (lenient modes).
+    pub notes: Vec<String>,
+}
+
+impl<'a> Prepared<'a> {
+    pub fn new(
+        gl: &Context,
+        tasks: &'a dyn Tasks,
+        environment: &dyn em::Tasks,
+        glsl: &Path,
+        scene: &Scene,
+        mode: Mode,
+    ) -> Result<Self, Failure> {
+        let env = em::env::Environment::named(scene.environment)?;
+        let faces = em::truth::cube_faces(&env, scene.cube_size);
+        let cube = catch(|| environment.upload_cube_map(gl, scene.cube_size, &faces))?;
+        let mut scene = scene.clone();
+        let mut notes = vec![];
+        let dir = crate::assets::shader_dir();
+        // The background's `tasks.glsl` is the environment_mapping solution's.
+        let em_glsl = crate::lab::glsl_dir(em::INFO.name, crate::lab::Side::Solution);
+        let compile = |vert: &str, frag: &str, defines: &[String], tasks: &Path| -> Result<Program, Failure> {
+            let spec = ShaderSpec {
+                stages: &[
+                    (glow::VERTEX_SHADER, dir.join(vert)),
+                    (glow::FRAGMENT_SHADER, dir.join(frag)),
+                ],
+                defines,
+                search: &[tasks.to_path_buf(), dir.clone()],
+            };
+            Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))
+        };
+        let program = |vert: &str, frag: &str, defines: &[String]| compile(vert, frag, defines, glsl);
+        let mut defines = vec!["CUBE_MAP".to_string()];
+        if mode == Mode::Window {
+            defines.push("DISPLAY_OUTPUT".into());
+        }
+        let sky = compile("environment_mapping/sky.vert", "environment_mapping/sky.frag", &defines, &em_glsl)?;
+        let back = program("refraction/object.vert", "refraction/back.frag", &[])?;
+        let mesh_data = scene.shape.mesh()?;
+        mesh_data.validate("refraction scene")?;
+        let mesh = GpuMesh::new(gl, &mesh_data)?;
+        // SAFETY: a VAO for the attribute-less sky triangle.
+        let vao = unsafe { gl.create_vertex_array().map_err(Failure::Error)? };
+        let made = |variant: Variant| -> Result<(Program, Program), Failure> {
+            let mut d = defines.clone();
+            d.push(variant.define().into());
+            let object = program("refraction/object.vert", "refraction/object.frag", &d)?;
+            d.push("DIRECTION_OUTPUT".into());
+            let directions = program("refraction/object.vert", "refraction/object.frag", &d)?;
+            Ok((object, directions))
+        };
+        let (mut object, mut directions) = made(scene.variant)?;
+        let mut todos = object.todos.clone();
+        todos.retain(|t| scene.variant.tasks().contains(&t.task.as_str()));
+        if mode == Mode::Probe && !todos.is_empty() {
+            return Err(Failure::NotImplemented(format!(
+                "still marked `#pragma labs_todo`: {}",
+                crate::core::preprocess::list_todos(&todos)
+            )));
+        }
+        notes.extend(todos.iter().map(|t| format!("not implemented yet: {t}")));
+        let prepared_target = Framebuffer::new(gl, 4, 4, true)?;
+        if scene.variant != Variant::One {
+            // The back pass's task tried once: not done yet, a picture falls back to one interface.
+            let probe_target = as_target(&prepared_target);
+            let tried = catch(|| tasks.draw_back_faces(gl, &probe_target, [0, 0, 4, 4], &mut || {}));
+            if let Err(f) = tried {
+                if mode == Mode::Probe {
+                    return Err(f);
+                }
+                notes.push(format!(
+                    "the back faces' pass (task 5a): {}; drawn with one interface meanwhile",
+                    f.message()
+                ));
+                scene.variant = Variant::One;
+                (object, directions) = made(Variant::One)?;
+            }
+        }
+        drop(prepared_target);
+        Ok(Self {
+            tasks,
+            object,
+            directions,
+            back,
+            sky,
+            mesh,
+            cube,
+            vao,
+            target: RefCell::new(None),
+            scene,
+            gl: gl.clone(),
+            notes,
+        })
+    }
+
+    /// The object's rectangle on screen, `(x0, y0, x1, y1)` in `[0, 1]`, from
+    /// the unit ball's bounding box; the whole screen where a corner is behind the eye.
+    pub fn screen_rect(view_projection: Mat4) -> Vec4 {
+        let mut lo = glam::Vec2::splat(f32::MAX);
+        let mut hi = glam::Vec2::splat(f32::MIN);
+        for k in 0..8 {
+            let c = Vec3::new(
+                if k & 1 == 0 { -1.0 } else { 1.0 },
+                if k & 2 == 0 { -1.0 } else { 1.0 },
+                if k & 4 == 0 { -1.0 } else { 1.0 },
+            );
+            let p = view_projection * c.extend(1.0);
+            if p.w <= 0.0 {
+                return Vec4::new(0.0, 0.0, 1.0, 1.0);
+            }
+            let s = (p.truncate().truncate() / p.w) * 0.5 + 0.5;
+            lo = lo.min(s);
+            hi = hi.max(s);
+        }
+        Vec4::new(lo.x.max(0.0), lo.y.max(0.0), hi.x.min(1.0), hi.y.min(1.0))
+    }
+
+    /// Whether the back pass runs at all: not for one interface, not where the
+    /// object's rectangle is empty (off screen).
+    pub fn needs_back_pass(&self, rect: Vec4) -> bool {
+        self.scene.variant != Variant::One && (!self.scene.skip || (rect.z > rect.x && rect.w > rect.y))
+    }
+
+    /// The scene into the bound framebuffer, whose viewport is `viewport`:
+    /// the back pass where needed, the object, the background where nothing
+    /// covers it (`exits`: the exit directions instead of colours, no background).
+    pub fn draw(&self, camera: &OrbitCamera, viewport: [i32; 4], exits: bool) {
+        let gl = &self.gl;
+        let (w, h) = (viewport[2] as u32, viewport[3] as u32);
+        let aspect = w as f32 / h as f32;
+        let (view, projection) = (camera.view(), camera.projection(aspect));
+        let rect = if self.scene.scissor {
+            Self::screen_rect(projection * view)
+        } else {
+            Vec4::new(0.0, 0.0, 1.0, 1.0)
+        };
+        let back_pass = self.needs_back_pass(rect);
+        // The task gives framebuffer 0 back, as the slide's pass does; the
+        // window and the probes draw into a framebuffer of their own.
+        // SAFETY: a query on the current context.
+        let previous = unsafe { gl.get_parameter_i32(glow::DRAW_FRAMEBUFFER_BINDING) };
+        let mut target = self.target.borrow_mut();
+        if back_pass {
+            if target.as_ref().is_none_or(|t| (t.target.width, t.target.height) != (w, h)) {
+                *target = Framebuffer::new(gl, w, h, true).ok().map(|target| Back { target });
+            }
+            if let Some(t) = target.as_ref() {
+                let scissor = self.scene.scissor;
+                // SAFETY: plain state on the current context.
+                unsafe {
+                    if scissor {
+                        gl.enable(glow::SCISSOR_TEST);
+                        let px = |v: f32, n: u32| (v * n as f32) as i32;
+                        let (x0, y0) = (px(rect.x, w), px(rect.y, h));
+                        gl.scissor(x0, y0, px(rect.z, w) + 1 - x0, px(rect.w, h) + 1 - y0);
+                    }
+                }
+                let back = &self.back;
+                let mesh = &self.mesh;
+                let mut draw = || {
+                    back.bind();
+                    back.set_mat4("u_model_view", view);
+                    back.set_mat4("u_projection", projection);
+                    mesh.draw();
+                };
+                let _ = catch(|| {
+                    self.tasks
+                        .draw_back_faces(gl, &as_target(&t.target), viewport, &mut draw)
+                });
+                // SAFETY: plain state on the current context; `previous` was bound on it.
+                unsafe {
+                    gl.disable(glow::SCISSOR_TEST);
+                    let fbo = std::num::NonZeroU32::new(previous as u32).map(glow::NativeFramebuffer);
+                    gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, fbo);
+                }
+            }
+        }
+        let p = if exits { &self.directions } else { &self.object };
+        p.bind();
+        p.set_mat4("u_model_view", view);
+        p.set_mat4("u_projection", projection);
+        p.set_mat3("u_view_to_world", Mat3::from_mat4(view).transpose());
+        p.set_f32("u_ior", self.scene.ior);
+        p.set_f32("u_length", MARCH_LENGTH);
+        let steps = match self.scene.steps {
+            0 => auto_steps(camera, h),
+            s => s,
+        };
+        p.set_i32("u_steps", steps as i32);
+        p.set_i32("u_refinements", self.scene.refinements as i32);
+        p.set_vec4("u_rect", if back_pass { rect } else { Vec4::ZERO });
+        p.set_f32("u_exposure", self.scene.exposure);
+        p.set_i32("u_cube", 0);
+        p.set_i32("u_back", 1);
+        // SAFETY: the textures belong to this context.
+        unsafe {
+            gl.active_texture(glow::TEXTURE1);
+            gl.bind_texture(glow::TEXTURE_2D, target.as_ref().filter(|_| back_pass).map(|t| t.target.color));
+            gl.active_texture(glow::TEXTURE0);
+            gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(self.cube));
+            gl.enable(glow::DEPTH_TEST);
+            gl.depth_func(glow::LESS);
+            gl.depth_mask(true);
+            gl.enable(glow::CULL_FACE);
+            gl.cull_face(glow::BACK);
+        }
+        self.mesh.draw();
+        // SAFETY: plain state on the current context.
+        unsafe { gl.disable(glow::CULL_FACE) };
+        if !exits {
+            em::render::draw_sky(gl, &self.sky, self.vao, view, projection, self.scene.exposure);
+        }
+    }
+
+    /// The scene from `camera` into a float target of `size`, read back (`exits`:
+    /// the exit directions too, in a second pass).
+    pub fn render(&self, gl: &Context, camera: &OrbitCamera, size: (u32, u32), exits: bool) -> crate::Result<Frame> {
+        let fb = Framebuffer::new(gl, size.0, size.1, true)?;
+        let viewport = [0, 0, size.0 as i32, size.1 as i32];
+        let pass = |directions: bool| {
+            fb.bind();
+            // SAFETY: plain GL calls on the current context.
+            unsafe {
+                gl.clear_color(0.0, 0.0, 0.0, 0.0);
+                gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+            }
+            self.draw(camera, viewport, directions);
+            fb.bind();
+            fb.read_rgba32f()
+        };
+        let colour = pass(false);
+        let exits = if exits {
+            pass(true).chunks(4).map(Vec4::from_slice).collect()
+        } else {
+            vec![]
+        };
+        // SAFETY: unbinding on the current context.
+        unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
+        let linear: Vec<Vec3> = colour.chunks(4).map(|c| Vec3::new(c[0], c[1], c[2])).collect();
+        let nan_pixels = linear.iter().filter(|c| !c.is_finite()).count();
+        let (w, h) = size;
+        let image = image::RgbaImage::from_fn(w, h, |x, y| {
+            let [r, g, b] = em::render::display(linear[((h - 1 - y) * w + x) as usize]);
+            image::Rgba([r, g, b, 255])
+        });
+        Ok(Frame { image, exits, nan_pixels })
+    }
+
+    /// The truth's surface for this scene: the exact sphere, or the same mesh.
+    pub fn body(shape: Shape, mesh: MeshData) -> truth::Body {
+        match shape {
+            Shape::Sphere => truth::Body::Sphere {
+                centre: glam::DVec3::ZERO,
+                radius: 1.0,
+            },
+            _ => truth::Body::mesh(mesh),
+        }
+    }
+}
+
+/// The task's view of a scaffold framebuffer.
+pub fn as_target(fb: &Framebuffer) -> BackTarget {
+    BackTarget {
+        fbo: fb.fbo,
+        texture: fb.color,
+        width: fb.width,
+        height: fb.height,
+    }
+}
+
+impl Drop for Prepared<'_> {
+    fn drop(&mut self) {
+        // SAFETY: the objects belong to this context.
+        unsafe {
+            self.gl.delete_texture(self.cube);
+            self.gl.delete_vertex_array(self.vao);
+        }
+    }
+}
