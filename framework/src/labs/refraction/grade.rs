@@ -625,8 +625,8 @@ fn traces(name: &str) -> Option<Arc<Vec<Option<truth::Trace>>>> {
 /// The exit directions' error against the truth, in degrees: the mean over
 /// the recorded pixels inside the object (their four neighbours too) whose
 /// path the method can follow ([`truth::Class::Clean`]; for one interface,
-/// against the first refraction), the count of such pixels, and the
-/// pixels with no usable direction (zero, NaN or not covered).
+/// against the first refraction), the count of such pixels, and the interior
+/// pixels of any class with no usable direction (zero, NaN or not covered).
 pub fn exit_error(o: &Outcome, name: &str) -> Option<(f64, usize, usize)> {
     let scene = render::scene(name)?;
     let traces = traces(name)?;
@@ -644,14 +644,15 @@ pub fn exit_error(o: &Outcome, name: &str) -> Option<(f64, usize, usize)> {
             if [(1, 0), (-1, 0), (0, 1), (0, -1)].iter().any(|(dx, dy)| at(x + dx, y + dy).is_none()) {
                 continue;
             }
-            let one = scene.variant == render::Variant::One;
-            if !one && t.class != truth::Class::Clean {
-                continue;
-            }
             let g = &exits[((y * cols as i64 + x) * 4) as usize..][..4];
             let d = d3(g);
+            // A zero or NaN direction is wrong whatever the path: it is looked up.
             if !d.is_finite() || d.length() == 0.0 || g[3] == 0.0 {
                 unusable += 1;
+                continue;
+            }
+            let one = scene.variant == render::Variant::One;
+            if !one && t.class != truth::Class::Clean {
                 continue;
             }
             let want = if one { t.first } else { t.exit };

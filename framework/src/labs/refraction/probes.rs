@@ -542,9 +542,13 @@ fn back_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
     // SAFETY: reads of the probe's own target.
     unsafe { gl.bind_framebuffer(glow::READ_FRAMEBUFFER, Some(fb.fbo)) };
     let px = fb.read_rgba32f();
+    // The hostile clear values and state given back, whatever the task left.
     // SAFETY: plain state on the current context.
     unsafe {
         gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+        gl.clear_color(0.0, 0.0, 0.0, 0.0);
+        gl.clear_depth_f32(1.0);
+        gl.depth_mask(true);
         gl.disable(glow::CULL_FACE);
         gl.cull_face(glow::BACK);
         gl.depth_func(glow::LESS);

@@ -450,6 +450,8 @@ impl<'a> Prepared<'a> {
             // SAFETY: plain GL calls on the current context.
             unsafe {
                 gl.clear_color(0.0, 0.0, 0.0, 0.0);
+                gl.clear_depth_f32(1.0);
+                gl.depth_mask(true);
                 gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
             }
             self.draw(camera, viewport, directions);

@@ -1,0 +1,271 @@
+//! The grader must catch typical mistakes: each mistake, applied to the solution,
+//! loses points in the tests it concerns and nowhere else.
+
+mod common;
+
+use framework::glam::Vec3;
+use framework::glow::{self, HasContext};
+use framework::grading::TestResult;
+use framework::lab::{grade_in_process, Side, Sides};
+use framework::labs::refraction::{BackTarget, Refraction, Tasks};
+use framework::Context;
+use refraction_solution::Solution;
+use std::path::PathBuf;
+
+/// The solution with one Rust task replaced by a typical wrong version.
+#[derive(Clone, Copy, Debug)]
+enum Rust {
+    RefractRatioInverted,
+    RefractVTowardsTheSurface,
+    RefractNoUnitRatioCase,
+    SchlickF0AgainstAir,
+    SchlickInsideIncidentCosine,
+    FresnelNoTotalReflection,
+    BackFacesCullBack,
+    BackFacesViewportNotSet,
+    BackFacesFramebufferLeftBound,
+    BackFacesDepthNotCleared,
+}
+
+struct Mutant(Rust);
+
+impl Tasks for Mutant {
+    fn refract(&self, v: Vec3, n: Vec3, i: f32) -> Option<Vec3> {
+        match self.0 {
+            Rust::RefractRatioInverted => Solution.refract(v, n, 1.0 / i),
+            // The incident vector of GLSL's refract, towards the surface, taken for Bec's v.
+            Rust::RefractVTowardsTheSurface => Solution.refract(-v, n, i),
+            Rust::RefractNoUnitRatioCase => {
+                let w = i * v.dot(n);
+                let radicand = 1.0 + (w - i) * (w + i);
+                (radicand >= 0.0).then(|| (w - radicand.sqrt()) * n - i * v)
+            }
+            _ => Solution.refract(v, n, i),
+        }
+    }
+    fn schlick(&self, cos_theta: f32, n1: f32, n2: f32) -> f32 {
+        match self.0 {
+            // The object's index against air's, whatever the first medium.
+            Rust::SchlickF0AgainstAir => {
+                let f0 = ((1.0 - n2) / (1.0 + n2)).powi(2);
+                let s2 = (n1 / n2).powi(2) * (1.0 - cos_theta * cos_theta);
+                if s2 > 1.0 {
+                    return 1.0;
+                }
+                let c = if n1 <= n2 { cos_theta } else { (1.0 - s2).sqrt() };
+                f0 + (1.0 - f0) * (1.0 - c).powi(5)
+            }
+            Rust::SchlickInsideIncidentCosine => {
+                let f0 = ((n1 - n2) / (n1 + n2)).powi(2);
+                f0 + (1.0 - f0) * (1.0 - cos_theta).powi(5)
+            }
+            _ => Solution.schlick(cos_theta, n1, n2),
+        }
+    }
+    fn fresnel(&self, cos_theta: f32, n1: f32, n2: f32) -> f32 {
+        match self.0 {
+            // cos θ₂ from a negative square root past the critical angle.
+            Rust::FresnelNoTotalReflection => {
+                let ct = (1.0 - (n1 / n2).powi(2) * (1.0 - cos_theta * cos_theta)).sqrt();
+                let ci = cos_theta;
+                let rs = ((n1 * ci - n2 * ct) / (n1 * ci + n2 * ct)).powi(2);
+                let rp = ((n1 * ct - n2 * ci) / (n1 * ct + n2 * ci)).powi(2);
+                (rs + rp) / 2.0
+            }
+            _ => Solution.fresnel(cos_theta, n1, n2),
+        }
+    }
+    fn draw_back_faces(&self, gl: &Context, target: &BackTarget, main_viewport: [i32; 4], draw: &mut dyn FnMut()) {
+        let mistake = self.0;
+        let mut wrapped = || {
+            // SAFETY: plain state on the current context, inside the solution's pass.
+            unsafe {
+                match mistake {
+                    Rust::BackFacesCullBack => gl.cull_face(glow::BACK),
+                    Rust::BackFacesViewportNotSet => {
+                        let [x, y, w, h] = main_viewport;
+                        gl.viewport(x, y, w, h);
+                    }
+                    _ => {}
+                }
+            }
+            draw();
+        };
+        if let Rust::BackFacesDepthNotCleared = mistake {
+            // SAFETY: the target belongs to this context.
+            unsafe {
+                gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, Some(target.fbo));
+                gl.viewport(0, 0, target.width as i32, target.height as i32);
+                gl.clear_color(0.0, 0.0, 0.0, 0.0);
+                gl.clear(glow::COLOR_BUFFER_BIT);
+                gl.enable(glow::DEPTH_TEST);
+                gl.depth_func(glow::LESS);
+                gl.enable(glow::CULL_FACE);
+                gl.cull_face(glow::FRONT);
+            }
+            draw();
+            // SAFETY: as above.
+            unsafe {
+                gl.cull_face(glow::BACK);
+                gl.disable(glow::CULL_FACE);
+                gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, None);
+                let [x, y, w, h] = main_viewport;
+                gl.viewport(x, y, w, h);
+            }
+            return;
+        }
+        Solution.draw_back_faces(gl, target, main_viewport, &mut wrapped);
+        if let Rust::BackFacesFramebufferLeftBound = mistake {
+            // SAFETY: the target belongs to this context.
+            unsafe { gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, Some(target.fbo)) };
+        }
+    }
+}
+
+fn solution_glsl() -> PathBuf {
+    framework::lab::glsl_dir("refraction", Side::Solution)
+}
+
+fn grade(gl: &Context, exercise: &dyn Tasks, glsl: &std::path::Path, dir: &std::path::Path) -> Vec<TestResult> {
+    let lab = Refraction {
+        tasks: Sides { exercise, solution: &Solution },
+        environment: &environment_mapping_solution::Solution,
+    };
+    grade_in_process(&lab, gl, |_| true, glsl, dir)
+}
+
+fn check(label: &str, results: &[TestResult], expected: &[&str], hint: &str) {
+    common::check_mistake("refraction", label, results, expected, hint);
+}
+
+/// The two-interface scenes' tests.
+const TWO: [&str; 6] = [
+    "scene.end_to_end.sphere_two",
+    "scene.truth.sphere_two",
+    "scene.end_to_end.torus_two",
+    "scene.truth.torus_two",
+    "scene.end_to_end.bunny_two",
+    "scene.truth.bunny_two",
+];
+
+fn with(first: &[&'static str], more: &[&'static str]) -> Vec<&'static str> {
+    first.iter().chain(more).copied().collect()
+}
+
+#[test]
+fn refraction_mistakes_rust() {
+    let (_lock, gl) = common::gl();
+    let cases: Vec<(Rust, Vec<&str>, &str)> = vec![
+        (
+            Rust::RefractRatioInverted,
+            vec!["refract.formula", "refract.snell", "refract.total_internal"],
+            "the ratio is inverted",
+        ),
+        (
+            Rust::RefractVTowardsTheSurface,
+            // w = i (v·n) changes sign, k² = 1 + w² - i² does not: the critical angle stays.
+            vec!["refract.formula", "refract.snell", "refract.unit_ratio"],
+            "t = (w - k) n - i v",
+        ),
+        (Rust::RefractNoUnitRatioCase, vec!["refract.unit_ratio"], "cancels at grazing"),
+        (Rust::SchlickF0AgainstAir, vec!["fresnel.schlick", "fresnel.schlick_inside"], "F₀ = ((n₁ - n₂)/(n₁ + n₂))²"),
+        (Rust::SchlickInsideIncidentCosine, vec!["fresnel.schlick_inside"], "c is then cos θ₂"),
+        (Rust::FresnelNoTotalReflection, vec!["fresnel.exact_inside"], "past the critical angle are not 1"),
+        (Rust::BackFacesCullBack, with(&["back_faces.state", "back_faces.contents"], &TWO), "glCullFace(GL_FRONT)"),
+        (Rust::BackFacesViewportNotSet, vec!["back_faces.target", "back_faces.contents"], "glViewport(0, 0, target.width, target.height)"),
+        (Rust::BackFacesFramebufferLeftBound, vec!["back_faces.restored"], "left bound"),
+        (Rust::BackFacesDepthNotCleared, with(&["back_faces.contents"], &TWO), "the depth cleared to 1"),
+    ];
+    for (mistake, expected, hint) in cases {
+        let dir = common::scratch(&format!("mistake_{mistake:?}"));
+        let results = grade(&gl, &Mutant(mistake), &solution_glsl(), &dir);
+        common::keep(&format!("refraction.{mistake:?}"), &results);
+        check(&format!("{mistake:?}"), &results, &expected, hint);
+    }
+}
+
+/// The solution's `tasks.glsl` with `patch` applied (each pattern must be there).
+fn glsl_mistake(name: &str) -> PathBuf {
+    let patch: &[(&str, &str)] = match name {
+        // Entering the object from air with i = ior, not 1 / ior.
+        "eta_inverted" => &[("transmitted(v, n, 1.0 / ior)", "transmitted(v, n, ior)")],
+        // v from the eye to the point.
+        "v_sign_flipped" => &[("vec3 v = -normalize(p);", "vec3 v = normalize(p);")],
+        // GLSL's refract's zero vector passed on, past the critical angle.
+        "transmitted_zero_at_tir" => &[("    if (t == vec3(0.0)) {\n        return reflect(-v, n);\n    }\n", "")],
+        "exit_zero_at_tir" => &[("    if (t2 == vec3(0.0)) {\n        return vec4(reflect(t, n), 2.0);\n    }\n", "")],
+        // The back face's outward normal used as it is, inside.
+        "normal_not_flipped_inside" => &[("vec3 n = -normalize(nb);\n    if (dot(n, -t) < 0.0) {\n        n = -n;\n    }", "vec3 n = normalize(nb);")],
+        // The first refraction looked up as the exit.
+        "second_refraction_skipped" => &[("    vec3 t2 = bec_refract(-t, n, ior);", "    vec3 t2 = t;")],
+        // F₀ of the first medium against air.
+        "schlick_f0_wrong_indices" => &[("float f0 = (n1 - n2) / (n1 + n2);", "float f0 = (n1 - 1.0) / (n1 + 1.0);")],
+        // The last linear step never taken.
+        "march_last_step_missed" => &[("for (int k = 1; k <= steps; ++k)", "for (int k = 1; k < steps; ++k)")],
+        // The bisection keeps the wrong half.
+        "march_bisection_swapped" => &[("                    b = m;\n                } else {\n                    a = m;", "                    a = m;\n                } else {\n                    b = m;")],
+        _ => panic!("no mistake {name}"),
+    };
+    let mut text = std::fs::read_to_string(solution_glsl().join("tasks.glsl")).unwrap();
+    for (from, to) in patch {
+        assert!(text.contains(from), "{name}: the pattern `{from}` is not in the solution's tasks.glsl");
+        text = text.replace(from, to);
+    }
+    let dir = common::scratch(&format!("glsl_{name}"));
+    std::fs::write(dir.join("tasks.glsl"), text).unwrap();
+    dir
+}
+
+#[test]
+fn refraction_mistakes_glsl() {
+    let (_lock, gl) = common::gl();
+    let one_scenes = ["scene.end_to_end.sphere_one", "scene.truth.sphere_one"];
+    let all_scenes: Vec<&str> = one_scenes.iter().chain(&TWO).copied().collect();
+    let cases: Vec<(&str, Vec<&str>, &str)> = vec![
+        ("eta_inverted", with(&["one_interface.direction", "one_interface.facing"], &all_scenes), "i = 1 / ior"),
+        ("v_sign_flipped", with(&["one_interface.direction", "one_interface.facing"], &all_scenes), "-normalize(p)"),
+        ("transmitted_zero_at_tir", vec!["transmitted.total_internal"], "texture(cube, vec3(0))"),
+        // The march's exit point is approximate: near the sphere's rim its back
+        // normal turns the ray past the critical angle too.
+        (
+            "exit_zero_at_tir",
+            vec!["exit.total_internal", "scene.end_to_end.sphere_two", "scene.end_to_end.torus_two", "scene.end_to_end.bunny_two", "scene.truth.bunny_two"],
+            "total internal reflection",
+        ),
+        // k² and the mirror direction do not depend on the normal's sign: only the refracted ray does.
+        ("normal_not_flipped_inside", with(&["exit.refraction"], &TWO), "the normal flipped inside"),
+        ("second_refraction_skipped", with(&["exit.refraction", "exit.total_internal"], &TWO), "n = -normalize(nb)"),
+        // F₀ = 0 from air: 4% less reflection at normal incidence shows in every picture.
+        (
+            "schlick_f0_wrong_indices",
+            vec!["fresnel.mix", "scene.end_to_end.sphere_one", "scene.end_to_end.sphere_two", "scene.end_to_end.torus_two", "scene.end_to_end.bunny_two"],
+            "F₀ = ((n₁ - n₂)/(n₁ + n₂))²",
+        ),
+        // The sphere's chords near its centre are as long as the march: they leave in the last step.
+        ("march_last_step_missed", vec!["march.linear", "march.refined", "scene.end_to_end.sphere_two", "scene.truth.sphere_two"], "last step"),
+        ("march_bisection_swapped", with(&["march.refined"], &TWO), "the first outside"),
+    ];
+    for (name, expected, hint) in cases {
+        let dir = common::scratch(&format!("mistake_{name}"));
+        let results = grade(&gl, &Solution, &glsl_mistake(name), &dir);
+        common::keep(&format!("refraction.{name}"), &results);
+        check(name, &results, &expected, hint);
+    }
+}
+
+/// Grading is deterministic: a buggy submission graded twice gets the same
+/// scores and messages.
+#[test]
+fn refraction_grading_is_deterministic() {
+    let (_lock, gl) = common::gl();
+    let runs: Vec<Vec<(String, f64, String)>> = (0..2)
+        .map(|i| {
+            let dir = common::scratch(&format!("determinism_{i}"));
+            grade(&gl, &Mutant(Rust::BackFacesCullBack), &glsl_mistake("march_bisection_swapped"), &dir)
+                .into_iter()
+                .map(|t| (t.name, t.score, t.output))
+                .collect()
+        })
+        .collect();
+    assert_eq!(runs[0], runs[1], "two gradings of the same submission differ");
+}
