@@ -6,7 +6,7 @@
 
 // Task 1b. Bec's refracted vector (slide "Réfraction"): v unit, from the point
 // towards the eye; n unit, on v's side; i = n1 / n2. The zero vector where
-// there is no refracted ray, as GLSL's refract returns.
+// there is no refracted ray, as GLSL's refract returns; exactly -v where i = 1.
 vec3 bec_refract(vec3 v, vec3 n, float i) {
 #pragma labs_todo(bec_refract)
     return -v;

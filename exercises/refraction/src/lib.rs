@@ -14,7 +14,8 @@ pub struct Exercise;
 impl Tasks for Exercise {
     /// Task 1a. Slide "Réfraction": Bec's refracted vector, `v` unit towards the
     /// eye, `n` unit on `v`'s side, `i = n₁/n₂`. `None` where there is no
-    /// refracted ray (the square root's argument is negative).
+    /// refracted ray (the square root's argument is negative); exactly `-v`
+    /// where `i = 1`.
     fn refract(&self, v: Vec3, n: Vec3, i: f32) -> Option<Vec3> {
         todo!("task 1a, refract")
     }

@@ -4,6 +4,10 @@
 // Task 1b. Bec 1997, the slide's formula; the zero vector past the critical
 // angle, as GLSL's refract returns.
 vec3 bec_refract(vec3 v, vec3 n, float i) {
+    // No bend; in f32, 1 + (w - 1)(w + 1) cancels at grazing incidence.
+    if (i == 1.0) {
+        return -v;
+    }
     float w = i * dot(v, n);
     float radicand = 1.0 + (w - i) * (w + i);
     if (radicand < 0.0) {

@@ -217,9 +217,7 @@ fn pareto(mesh: &str, series: &[Series]) -> String {
 fn skips(gl: &crate::Context, tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path) -> Result<Table> {
     let mut table = Table::new(&gl.describe(), &["case", "skip_ms", "no_skip_ms", "ratio"]);
     let base = render::scene("bunny_two").expect("scene exists");
-    let mut away = base.clone();
-    away.camera.yaw += std::f32::consts::PI;
-    away.camera.target = away.camera.eye() + (away.camera.eye() - base.camera.target) * 2.0;
+    let away = Scene { camera: render::looking_away(&base.camera), ..base.clone() };
     let mut far = base.clone();
     far.camera.distance = 9.0;
     let time = |scene: &Scene| -> Result<f64> {

@@ -160,12 +160,16 @@ pub fn bec_glsl(student: &Outcome) -> Vec<Verdict> {
     let (got, builtin) = (student.get("t"), student.get("builtin"));
     let bad_len = got.len() != cases.len() * 4 || builtin.len() != cases.len() * 4;
     let (mut formula, mut zero_wrong, mut against, mut nan, mut graded) = (0, 0, 0, 0, 0);
+    let mut unit_bad = 0;
     if !bad_len {
         for ((case, g), b) in cases.iter().zip(got.chunks(4)).zip(builtin.chunks(4)) {
             let k2 = probes::radicand(*case);
             if g.iter().any(|x| !x.is_finite()) {
                 nan += 1;
                 continue;
+            }
+            if case.2 == 1.0 && (d3(g) + case.0.as_dvec3()).length() > 1e-6 {
+                unit_bad += 1;
             }
             if k2.abs() < UNDECIDED {
                 continue;
@@ -181,14 +185,15 @@ pub fn bec_glsl(student: &Outcome) -> Vec<Verdict> {
         }
     }
     let nan_note = if nan > 0 { format!("; {nan} results are NaN or infinite") } else { String::new() };
-    let (ok_formula, ok_builtin) = (!bad_len && formula + zero_wrong + nan == 0, !bad_len && against + nan == 0);
+    let (ok_formula, ok_builtin) = (!bad_len && formula + zero_wrong + unit_bad + nan == 0, !bad_len && against + nan == 0);
+    let unit_note = if unit_bad > 0 { format!("; {unit_bad} cases with i = 1 are not -v to 1e-6 (return -v: the formula cancels at grazing)") } else { String::new() };
     vec![
         verdict(
             "refract.glsl_formula",
             finding(
                 ok_formula,
-                format!("all {graded} cases equal Bec's t, the zero vector past the critical angle"),
-                format!("{formula} refracted cases differ from t = (w - k) n - i v; {zero_wrong} cases past the critical angle are not the zero vector (as GLSL's refract returns){nan_note}"),
+                format!("all {graded} cases equal Bec's t, the zero vector past the critical angle, -v where i = 1"),
+                format!("{formula} refracted cases differ from t = (w - k) n - i v; {zero_wrong} cases past the critical angle are not the zero vector (as GLSL's refract returns){unit_note}{nan_note}"),
             ),
         ),
         verdict(

@@ -34,7 +34,7 @@ pub trait Tasks: Sync {
     /// Task 1a. Bec's refracted vector `t = (w - k) n - i v`, `w = i (v·n)`,
     /// `k = sqrt(1 + (w - i)(w + i))`: `v` unit, from the point towards the eye;
     /// `n` unit, on `v`'s side; `i = n₁/n₂`, `n₁` on `v`'s side. `None` where
-    /// the radicand is negative (total internal reflection).
+    /// the radicand is negative (total internal reflection); exactly `-v` where `i = 1`.
     fn refract(&self, v: Vec3, n: Vec3, i: f32) -> Option<Vec3>;
 
     /// Task 3a. Schlick's reflectance from medium `n1` into `n2`, `cos_theta`

@@ -9,7 +9,6 @@ use crate::grading::table::table_probe_rgba;
 use crate::grading::{catch, Failure, Record};
 use crate::lab::{Probe, Run, Verdict};
 use crate::rng::Rng;
-use crate::Context;
 use glam::{DVec3, Mat4, Vec3, Vec4};
 use glow::HasContext;
 

@@ -177,6 +177,15 @@ pub fn scene(name: &str) -> Option<Scene> {
     })
 }
 
+/// `camera` from the same eye, turned to look straight away from its target.
+pub fn looking_away(camera: &OrbitCamera) -> OrbitCamera {
+    let mut away = *camera;
+    away.target = camera.eye() * 2.0 - camera.target;
+    away.yaw += std::f32::consts::PI;
+    away.pitch = -camera.pitch;
+    away
+}
+
 /// The march's length: the object's diameter, the longest path inside it.
 pub const MARCH_LENGTH: f32 = 2.0;
 
@@ -322,17 +331,20 @@ impl<'a> Prepared<'a> {
     }
 
     /// The object's rectangle on screen, `(x0, y0, x1, y1)` in `[0, 1]`, from
-    /// the unit ball's bounding box; the whole screen where a corner is behind the eye.
+    /// the unit ball's bounding box: empty where the box is behind the eye or
+    /// off screen, the whole screen where only some corners are behind the eye.
     pub fn screen_rect(view_projection: Mat4) -> Vec4 {
         let mut lo = glam::Vec2::splat(f32::MAX);
         let mut hi = glam::Vec2::splat(f32::MIN);
+        let corner = |k: i32| {
+            let s = |bit: i32| if k & bit == 0 { -1.0 } else { 1.0 };
+            view_projection * Vec4::new(s(1), s(2), s(4), 1.0)
+        };
+        if (0..8).all(|k| corner(k).w <= 0.0) {
+            return Vec4::ZERO;
+        }
         for k in 0..8 {
-            let c = Vec3::new(
-                if k & 1 == 0 { -1.0 } else { 1.0 },
-                if k & 2 == 0 { -1.0 } else { 1.0 },
-                if k & 4 == 0 { -1.0 } else { 1.0 },
-            );
-            let p = view_projection * c.extend(1.0);
+            let p = corner(k);
             if p.w <= 0.0 {
                 return Vec4::new(0.0, 0.0, 1.0, 1.0);
             }
