@@ -43,8 +43,8 @@ fn refraction_bec_is_snell() {
 /// Fresnel's reflectance: `F₀ = ((n₁ - n₂)/(n₁ + n₂))²` at normal incidence
 /// for Schlick's and the exact one alike, 1 at grazing incidence, and
 /// reciprocal (the same from either side of the interface, at angles related
-/// by Snell's law: Born & Wolf's Stokes relations); Schlick's worst error
-/// entering glass stays under its known few percent.
+/// by Snell's law: Stokes' relations); Schlick's worst error from air stays
+/// at a few percent, and is far larger between close indices.
 #[test]
 fn refraction_fresnel_closed_forms() {
     for (n1, n2) in [(1.0f64, 1.5f64), (1.0, 2.42), (1.33, 1.5)] {
@@ -63,9 +63,15 @@ fn refraction_fresnel_closed_forms() {
             assert!((truth::schlick(c, n1, n2) - truth::schlick(ct, n2, n1)).abs() < 1e-9);
             worst = worst.max((truth::schlick(c, n1, n2) - truth::fresnel(c, n1, n2)).abs());
         }
-        // Measured here (f64, 1001 angles): 0.036 for glass, 0.076 for diamond.
-        let bound = if n2 > 2.0 { 0.08 } else { 0.04 };
-        assert!(worst < bound, "Schlick's error {worst} for {n1} → {n2}");
+        // Measured here (f64, 1000 angles): 0.036 for glass, 0.076 for diamond
+        // from air; between close indices (water to glass) 0.174: Schlick's
+        // (1 - c)⁵ rises long before the exact reflectance does.
+        if n1 == 1.0 {
+            let bound = if n2 > 2.0 { 0.08 } else { 0.04 };
+            assert!(worst < bound, "Schlick's error {worst} for {n1} → {n2}");
+        } else {
+            assert!(worst > 0.1, "Schlick's error between close indices is only {worst}");
+        }
     }
 }
 
