@@ -151,9 +151,13 @@ fn cli_render_planar_mirror_scenes_and_the_skeleton() {
 
 #[test]
 fn cli_bad_input_is_an_error_not_a_panic() {
+    // A lab of the course not implemented yet, while there is one.
+    let planned = framework::labs::PLANNED
+        .first()
+        .map_or("no_such_lab_either", |i| i.name);
     for args in [
         vec!["render", "no_such_lab", "--out", "/tmp/x"],
-        vec!["render", "refraction", "--out", "/tmp/x"],
+        vec!["render", planned, "--out", "/tmp/x"],
         vec![
             "render",
             "normal_mapping",

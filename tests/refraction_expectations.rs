@@ -25,17 +25,31 @@ fn refraction_bec_is_snell() {
         let n = rng.unit().as_dvec3().normalize();
         let v = {
             let u = rng.unit().as_dvec3().normalize();
-            if u.dot(n) < 0.0 { -u } else { u }
+            if u.dot(n) < 0.0 {
+                -u
+            } else {
+                u
+            }
         };
         let i = [1.0 / 1.5, 1.5, 2.42, 1.0 / 2.42, 1.0][k % 5];
         let sin1 = v.cross(n).length();
         match truth::bec(v, n, i) {
             Some(t) => {
-                assert!((t.cross(n).length() - i * sin1).abs() < 1e-12, "sin θ₂ ≠ i sin θ₁");
+                assert!(
+                    (t.cross(n).length() - i * sin1).abs() < 1e-12,
+                    "sin θ₂ ≠ i sin θ₁"
+                );
                 assert!((t.length() - 1.0).abs() < 1e-12 && t.dot(n) <= 1e-12);
-                assert!(t.dot(v.cross(n)).abs() < 1e-12, "t leaves the plane of v and n");
+                assert!(
+                    t.dot(v.cross(n)).abs() < 1e-12,
+                    "t leaves the plane of v and n"
+                );
             }
-            None => assert!(i * sin1 > 1.0 - 1e-12, "no ray below the critical angle (i sin θ₁ = {})", i * sin1),
+            None => assert!(
+                i * sin1 > 1.0 - 1e-12,
+                "no ray below the critical angle (i sin θ₁ = {})",
+                i * sin1
+            ),
         }
     }
 }
@@ -59,7 +73,10 @@ fn refraction_fresnel_closed_forms() {
             let ct = truth::cos_transmitted(c, n1, n2).expect("entering a denser medium");
             let back = truth::fresnel(ct, n2, n1);
             // 1e-9: near grazing, cos θ₂ back is the root of 1 - sin² cancelling.
-            assert!((truth::fresnel(c, n1, n2) - back).abs() < 1e-9, "not reciprocal at cos θ = {c}");
+            assert!(
+                (truth::fresnel(c, n1, n2) - back).abs() < 1e-9,
+                "not reciprocal at cos θ = {c}"
+            );
             assert!((truth::schlick(c, n1, n2) - truth::schlick(ct, n2, n1)).abs() < 1e-9);
             worst = worst.max((truth::schlick(c, n1, n2) - truth::fresnel(c, n1, n2)).abs());
         }
@@ -70,7 +87,10 @@ fn refraction_fresnel_closed_forms() {
             let bound = if n2 > 2.0 { 0.08 } else { 0.04 };
             assert!(worst < bound, "Schlick's error {worst} for {n1} → {n2}");
         } else {
-            assert!(worst > 0.1, "Schlick's error between close indices is only {worst}");
+            assert!(
+                worst > 0.1,
+                "Schlick's error between close indices is only {worst}"
+            );
         }
     }
 }
@@ -81,13 +101,20 @@ fn refraction_fresnel_closed_forms() {
 /// the exact sphere's (its facets' normals are interpolated).
 #[test]
 fn refraction_truth_sphere_closed_form() {
-    let exact = truth::Body::Sphere { centre: DVec3::ZERO, radius: 1.0 };
+    let exact = truth::Body::Sphere {
+        centre: DVec3::ZERO,
+        radius: 1.0,
+    };
     let mesh = truth::Body::mesh(Shape::Sphere.mesh().unwrap());
     let mut rng = Rng::new(52);
     let (mut worst_mesh, mut sum_mesh, mut count) = (0f64, 0.0, 0);
     for _ in 0..2000 {
         let eye = DVec3::new(0.0, 0.0, 4.0);
-        let target = DVec3::new(rng.range(-0.95, 0.95) as f64, rng.range(-0.95, 0.95) as f64, 0.0);
+        let target = DVec3::new(
+            rng.range(-0.95, 0.95) as f64,
+            rng.range(-0.95, 0.95) as f64,
+            0.0,
+        );
         if target.length() > 0.95 {
             continue;
         }
@@ -100,15 +127,24 @@ fn refraction_truth_sphere_closed_form() {
         let turn = 2.0 * (theta1 - theta2);
         // Turned towards the centre: about the axis d × (centre - eye), by the right-hand rule.
         let axis = d.cross(-eye).normalize_or_zero();
-        let want = if axis == DVec3::ZERO { d } else { framework::glam::DQuat::from_axis_angle(axis, turn) * d };
+        let want = if axis == DVec3::ZERO {
+            d
+        } else {
+            framework::glam::DQuat::from_axis_angle(axis, turn) * d
+        };
         let cam = |body: &truth::Body| {
             let at = eye + d * body.hit(eye, d).unwrap().t;
-            let t1 = truth::bec(-d, body.hit(eye, d).unwrap().normal, 1.0 / ior).unwrap().normalize();
+            let t1 = truth::bec(-d, body.hit(eye, d).unwrap().normal, 1.0 / ior)
+                .unwrap()
+                .normalize();
             let out = body.hit(at, t1).unwrap();
             truth::bec(-t1, -out.normal, ior).unwrap().normalize()
         };
         let got = cam(&exact);
-        assert!((got - want).length() < 1e-9, "exact sphere: {got:?} against the closed form {want:?}");
+        assert!(
+            (got - want).length() < 1e-9,
+            "exact sphere: {got:?} against the closed form {want:?}"
+        );
         let e = cam(&mesh).angle_between(want).to_degrees();
         worst_mesh = worst_mesh.max(e);
         sum_mesh += e;
@@ -128,16 +164,36 @@ fn refraction_truth_classes() {
     let count = |name: &str, class: truth::Class| {
         let scene = render::scene(name).unwrap();
         let body = match scene.shape {
-            Shape::Sphere => truth::Body::Sphere { centre: DVec3::ZERO, radius: 1.0 },
+            Shape::Sphere => truth::Body::Sphere {
+                centre: DVec3::ZERO,
+                radius: 1.0,
+            },
             s => truth::Body::mesh(s.mesh().unwrap()),
         };
-        let t = truth::traces(&body, &scene.camera, probes::IMAGE_SIZE, scene.ior as f64, pixels());
-        (t.iter().flatten().filter(|t| t.class == class).count(), t.iter().flatten().count())
+        let t = truth::traces(
+            &body,
+            &scene.camera,
+            probes::IMAGE_SIZE,
+            scene.ior as f64,
+            pixels(),
+        );
+        (
+            t.iter().flatten().filter(|t| t.class == class).count(),
+            t.iter().flatten().count(),
+        )
     };
     let (clean, all) = count("sphere_two", truth::Class::Clean);
-    assert_eq!(clean, all, "the exact sphere: {} of {all} pixels not clean", all - clean);
+    assert_eq!(
+        clean,
+        all,
+        "the exact sphere: {} of {all} pixels not clean",
+        all - clean
+    );
     let (hidden, all) = count("bunny_two", truth::Class::Hidden);
-    assert!(hidden > 0, "the bunny: none of {all} pixels has a hidden exit");
+    assert!(
+        hidden > 0,
+        "the bunny: none of {all} pixels has a hidden exit"
+    );
     for name in ["torus_two", "bunny_two"] {
         let (internal, all) = count(name, truth::Class::Internal);
         assert!(internal > 0, "{name}: none of {all} pixels reflects inside");
@@ -156,13 +212,29 @@ fn render(scene: &Scene) -> render::Frame {
 /// covered pixel with a zero or NaN exit direction.
 #[test]
 fn refraction_stress_indices() {
-    for name in ["sphere_two", "torus_two", "bunny_two", "sphere_wyman", "bunny_one"] {
+    for name in [
+        "sphere_two",
+        "torus_two",
+        "bunny_two",
+        "sphere_wyman",
+        "bunny_one",
+    ] {
         for ior in [1.0 / 2.42, 0.75, 1.0, 1.0 + 1e-6, 1.33, 2.42] {
-            let scene = Scene { ior, ..render::scene(name).unwrap() };
+            let scene = Scene {
+                ior,
+                ..render::scene(name).unwrap()
+            };
             let frame = render(&scene);
             assert_eq!(frame.nan_pixels, 0, "{name}, ior {ior}: NaN pixels");
-            let bad = frame.exits.iter().filter(|e| e.w > 0.0 && (!e.is_finite() || e.truncate() == Vec3::ZERO)).count();
-            assert_eq!(bad, 0, "{name}, ior {ior}: {bad} covered pixels with a zero or NaN exit direction");
+            let bad = frame
+                .exits
+                .iter()
+                .filter(|e| e.w > 0.0 && (!e.is_finite() || e.truncate() == Vec3::ZERO))
+                .count();
+            assert_eq!(
+                bad, 0,
+                "{name}, ior {ior}: {bad} covered pixels with a zero or NaN exit direction"
+            );
         }
     }
 }
@@ -177,7 +249,10 @@ fn refraction_stress_indices() {
 #[test]
 fn refraction_index_one_is_a_straight_lookup() {
     for name in ["sphere_one", "sphere_two", "torus_two"] {
-        let scene = Scene { ior: 1.0, ..render::scene(name).unwrap() };
+        let scene = Scene {
+            ior: 1.0,
+            ..render::scene(name).unwrap()
+        };
         let frame = render(&scene);
         let (w, h) = (128u32, 128u32);
         let inverse = (scene.camera.projection(1.0) * scene.camera.view()).inverse();
@@ -189,7 +264,10 @@ fn refraction_index_one_is_a_straight_lookup() {
                 if e.w == 0.0 {
                     continue;
                 }
-                let ndc = framework::glam::Vec2::new((x as f32 + 0.5) / w as f32 * 2.0 - 1.0, (y as f32 + 0.5) / h as f32 * 2.0 - 1.0);
+                let ndc = framework::glam::Vec2::new(
+                    (x as f32 + 0.5) / w as f32 * 2.0 - 1.0,
+                    (y as f32 + 0.5) / h as f32 * 2.0 - 1.0,
+                );
                 let far = inverse * ndc.extend(1.0).extend(1.0);
                 let ray = (far.truncate() / far.w - eye).normalize();
                 let a = e.truncate().normalize().angle_between(ray).to_degrees();
@@ -210,9 +288,23 @@ fn refraction_index_one_is_a_straight_lookup() {
 fn refraction_skips_change_nothing_but_the_time() {
     let base = render::scene("sphere_two").unwrap();
     let reference = render(&base);
-    for scene in [Scene { scissor: false, ..base.clone() }, Scene { skip: false, ..base.clone() }] {
+    for scene in [
+        Scene {
+            scissor: false,
+            ..base.clone()
+        },
+        Scene {
+            skip: false,
+            ..base.clone()
+        },
+    ] {
         let frame = render(&scene);
-        assert!(frame.image == reference.image, "scissor {} skip {}: the picture changed", scene.scissor, scene.skip);
+        assert!(
+            frame.image == reference.image,
+            "scissor {} skip {}: the picture changed",
+            scene.scissor,
+            scene.skip
+        );
     }
     let (_lock, gl) = common::gl();
     let p = Prepared::new(&gl, &Solution, &Environment, &glsl(), &base, Mode::Probe).unwrap();
@@ -220,8 +312,22 @@ fn refraction_skips_change_nothing_but_the_time() {
     assert!(p.needs_back_pass(on));
     let away = render::looking_away(&base.camera);
     let off = Prepared::screen_rect(away.projection(1.0) * away.view());
-    assert!(!p.needs_back_pass(off), "the back pass runs for an object off screen: {off:?}");
-    let one = Prepared::new(&gl, &Solution, &Environment, &glsl(), &Scene { variant: Variant::One, ..base }, Mode::Probe).unwrap();
+    assert!(
+        !p.needs_back_pass(off),
+        "the back pass runs for an object off screen: {off:?}"
+    );
+    let one = Prepared::new(
+        &gl,
+        &Solution,
+        &Environment,
+        &glsl(),
+        &Scene {
+            variant: Variant::One,
+            ..base
+        },
+        Mode::Probe,
+    )
+    .unwrap();
     assert!(!one.needs_back_pass(on), "one interface needs no back pass");
 }
 
@@ -240,15 +346,34 @@ fn refraction_march_converges() {
         for (e, t) in frame.exits.iter().zip(&traces) {
             if let (Some(t), true) = (t, e.w > 0.0) {
                 if t.class == truth::Class::Clean {
-                    sum += e.truncate().as_dvec3().normalize().angle_between(t.exit).to_degrees();
+                    sum += e
+                        .truncate()
+                        .as_dvec3()
+                        .normalize()
+                        .angle_between(t.exit)
+                        .to_degrees();
                     n += 1;
                 }
             }
         }
         sum / n as f64
     };
-    let fine = error(Scene { steps: 128, refinements: 6, ..base.clone() });
-    let coarse = error(Scene { steps: 4, refinements: 0, ..base.clone() });
-    let one = error(Scene { variant: Variant::One, ..base });
-    assert!(fine < coarse && coarse < one, "mean exit errors: 128 steps {fine:.3}°, 4 steps {coarse:.3}°, one interface {one:.3}°");
+    let fine = error(Scene {
+        steps: 128,
+        refinements: 6,
+        ..base.clone()
+    });
+    let coarse = error(Scene {
+        steps: 4,
+        refinements: 0,
+        ..base.clone()
+    });
+    let one = error(Scene {
+        variant: Variant::One,
+        ..base
+    });
+    assert!(
+        fine < coarse && coarse < one,
+        "mean exit errors: 128 steps {fine:.3}°, 4 steps {coarse:.3}°, one interface {one:.3}°"
+    );
 }

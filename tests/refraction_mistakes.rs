@@ -21,6 +21,7 @@ enum Rust {
     SchlickF0AgainstAir,
     SchlickInsideIncidentCosine,
     FresnelNoTotalReflection,
+    FresnelOnlySPolarised,
     BackFacesCullBack,
     BackFacesViewportNotSet,
     BackFacesFramebufferLeftBound,
@@ -52,7 +53,11 @@ impl Tasks for Mutant {
                 if s2 > 1.0 {
                     return 1.0;
                 }
-                let c = if n1 <= n2 { cos_theta } else { (1.0 - s2).sqrt() };
+                let c = if n1 <= n2 {
+                    cos_theta
+                } else {
+                    (1.0 - s2).sqrt()
+                };
                 f0 + (1.0 - f0) * (1.0 - c).powi(5)
             }
             Rust::SchlickInsideIncidentCosine => {
@@ -72,10 +77,24 @@ impl Tasks for Mutant {
                 let rp = ((n1 * ct - n2 * ci) / (n1 * ct + n2 * ci)).powi(2);
                 (rs + rp) / 2.0
             }
+            // R_s alone: the reflectance of light polarised perpendicular to the plane of incidence.
+            Rust::FresnelOnlySPolarised => match Solution.fresnel(cos_theta, n1, n2) {
+                1.0 => 1.0,
+                _ => {
+                    let ct = (1.0 - (n1 / n2).powi(2) * (1.0 - cos_theta * cos_theta)).sqrt();
+                    ((n1 * cos_theta - n2 * ct) / (n1 * cos_theta + n2 * ct)).powi(2)
+                }
+            },
             _ => Solution.fresnel(cos_theta, n1, n2),
         }
     }
-    fn draw_back_faces(&self, gl: &Context, target: &BackTarget, main_viewport: [i32; 4], draw: &mut dyn FnMut()) {
+    fn draw_back_faces(
+        &self,
+        gl: &Context,
+        target: &BackTarget,
+        main_viewport: [i32; 4],
+        draw: &mut dyn FnMut(),
+    ) {
         let mistake = self.0;
         let mut wrapped = || {
             // SAFETY: plain state on the current context, inside the solution's pass.
@@ -126,9 +145,17 @@ fn solution_glsl() -> PathBuf {
     framework::lab::glsl_dir("refraction", Side::Solution)
 }
 
-fn grade(gl: &Context, exercise: &dyn Tasks, glsl: &std::path::Path, dir: &std::path::Path) -> Vec<TestResult> {
+fn grade(
+    gl: &Context,
+    exercise: &dyn Tasks,
+    glsl: &std::path::Path,
+    dir: &std::path::Path,
+) -> Vec<TestResult> {
     let lab = Refraction {
-        tasks: Sides { exercise, solution: &Solution },
+        tasks: Sides {
+            exercise,
+            solution: &Solution,
+        },
         environment: &environment_mapping_solution::Solution,
     };
     grade_in_process(&lab, gl, |_| true, glsl, dir)
@@ -167,14 +194,51 @@ fn refraction_mistakes_rust() {
             vec!["refract.formula", "refract.snell", "refract.unit_ratio"],
             "t = (w - k) n - i v",
         ),
-        (Rust::RefractNoUnitRatioCase, vec!["refract.unit_ratio"], "cancels at grazing"),
-        (Rust::SchlickF0AgainstAir, vec!["fresnel.schlick", "fresnel.schlick_inside"], "F₀ = ((n₁ - n₂)/(n₁ + n₂))²"),
-        (Rust::SchlickInsideIncidentCosine, vec!["fresnel.schlick_inside"], "c is then cos θ₂"),
-        (Rust::FresnelNoTotalReflection, vec!["fresnel.exact_inside"], "past the critical angle are not 1"),
-        (Rust::BackFacesCullBack, with(&["back_faces.state", "back_faces.contents"], &TWO), "glCullFace(GL_FRONT)"),
-        (Rust::BackFacesViewportNotSet, vec!["back_faces.target", "back_faces.contents"], "glViewport(0, 0, target.width, target.height)"),
-        (Rust::BackFacesFramebufferLeftBound, vec!["back_faces.restored"], "left bound"),
-        (Rust::BackFacesDepthNotCleared, with(&["back_faces.contents"], &TWO), "the depth cleared to 1"),
+        (
+            Rust::RefractNoUnitRatioCase,
+            vec!["refract.unit_ratio"],
+            "cancels at grazing",
+        ),
+        (
+            Rust::SchlickF0AgainstAir,
+            vec!["fresnel.schlick", "fresnel.schlick_inside"],
+            "F₀ = ((n₁ - n₂)/(n₁ + n₂))²",
+        ),
+        (
+            Rust::SchlickInsideIncidentCosine,
+            vec!["fresnel.schlick_inside"],
+            "c is then cos θ₂",
+        ),
+        (
+            Rust::FresnelNoTotalReflection,
+            vec!["fresnel.exact_inside"],
+            "past the critical angle are not 1",
+        ),
+        (
+            Rust::FresnelOnlySPolarised,
+            vec!["fresnel.exact", "fresnel.exact_inside"],
+            "(R_s + R_p) / 2",
+        ),
+        (
+            Rust::BackFacesCullBack,
+            with(&["back_faces.state", "back_faces.contents"], &TWO),
+            "glCullFace(GL_FRONT)",
+        ),
+        (
+            Rust::BackFacesViewportNotSet,
+            vec!["back_faces.target", "back_faces.contents"],
+            "glViewport(0, 0, target.width, target.height)",
+        ),
+        (
+            Rust::BackFacesFramebufferLeftBound,
+            vec!["back_faces.restored"],
+            "left bound",
+        ),
+        (
+            Rust::BackFacesDepthNotCleared,
+            with(&["back_faces.contents"], &TWO),
+            "the depth cleared to 1",
+        ),
     ];
     for (mistake, expected, hint) in cases {
         let dir = common::scratch(&format!("mistake_{mistake:?}"));
@@ -187,28 +251,65 @@ fn refraction_mistakes_rust() {
 /// The solution's `tasks.glsl` with `patch` applied (each pattern must be there).
 fn glsl_mistake(name: &str) -> PathBuf {
     let patch: &[(&str, &str)] = match name {
+        // k added: the other root of the quadratic.
+        "bec_plus_k" => &[(
+            "return (w - sqrt(radicand)) * n - i * v;",
+            "return (w + sqrt(radicand)) * n - i * v;",
+        )],
+        // The refraction of task 2 with the ratio inverted.
+        "transmitted_ratio_inverted" => &[(
+            "    vec3 t = bec_refract(v, n, i);
+    if (t == vec3(0.0)) {
+        return reflect(-v, n);",
+            "    vec3 t = bec_refract(v, n, 1.0 / i);
+    if (t == vec3(0.0)) {
+        return reflect(-v, n);",
+        )],
         // Entering the object from air with i = ior, not 1 / ior.
         "eta_inverted" => &[("transmitted(v, n, 1.0 / ior)", "transmitted(v, n, ior)")],
         // v from the eye to the point.
         "v_sign_flipped" => &[("vec3 v = -normalize(p);", "vec3 v = normalize(p);")],
         // GLSL's refract's zero vector passed on, past the critical angle.
-        "transmitted_zero_at_tir" => &[("    if (t == vec3(0.0)) {\n        return reflect(-v, n);\n    }\n", "")],
-        "exit_zero_at_tir" => &[("    if (t2 == vec3(0.0)) {\n        return vec4(reflect(t, n), 2.0);\n    }\n", "")],
+        "transmitted_zero_at_tir" => &[(
+            "    if (t == vec3(0.0)) {\n        return reflect(-v, n);\n    }\n",
+            "",
+        )],
+        "exit_zero_at_tir" => &[(
+            "    if (t2 == vec3(0.0)) {\n        return vec4(reflect(t, n), 2.0);\n    }\n",
+            "",
+        )],
         // The back face's outward normal used as it is, inside.
-        "normal_not_flipped_inside" => &[("vec3 n = -normalize(nb);\n    if (dot(n, -t) < 0.0) {\n        n = -n;\n    }", "vec3 n = normalize(nb);")],
+        "normal_not_flipped_inside" => &[(
+            "vec3 n = -normalize(nb);\n    if (dot(n, -t) < 0.0) {\n        n = -n;\n    }",
+            "vec3 n = normalize(nb);",
+        )],
         // The first refraction looked up as the exit.
-        "second_refraction_skipped" => &[("    vec3 t2 = bec_refract(-t, n, ior);", "    vec3 t2 = t;")],
+        "second_refraction_skipped" => {
+            &[("    vec3 t2 = bec_refract(-t, n, ior);", "    vec3 t2 = t;")]
+        }
         // F₀ of the first medium against air.
-        "schlick_f0_wrong_indices" => &[("float f0 = (n1 - n2) / (n1 + n2);", "float f0 = (n1 - 1.0) / (n1 + 1.0);")],
+        "schlick_f0_wrong_indices" => &[(
+            "float f0 = (n1 - n2) / (n1 + n2);",
+            "float f0 = (n1 - 1.0) / (n1 + 1.0);",
+        )],
         // The last linear step never taken.
-        "march_last_step_missed" => &[("for (int k = 1; k <= steps; ++k)", "for (int k = 1; k < steps; ++k)")],
+        "march_last_step_missed" => &[(
+            "for (int k = 1; k <= steps; ++k)",
+            "for (int k = 1; k < steps; ++k)",
+        )],
         // The bisection keeps the wrong half.
-        "march_bisection_swapped" => &[("                    b = m;\n                } else {\n                    a = m;", "                    a = m;\n                } else {\n                    b = m;")],
+        "march_bisection_swapped" => &[(
+            "                    b = m;\n                } else {\n                    a = m;",
+            "                    a = m;\n                } else {\n                    b = m;",
+        )],
         _ => panic!("no mistake {name}"),
     };
     let mut text = std::fs::read_to_string(solution_glsl().join("tasks.glsl")).unwrap();
     for (from, to) in patch {
-        assert!(text.contains(from), "{name}: the pattern `{from}` is not in the solution's tasks.glsl");
+        assert!(
+            text.contains(from),
+            "{name}: the pattern `{from}` is not in the solution's tasks.glsl"
+        );
         text = text.replace(from, to);
     }
     let dir = common::scratch(&format!("glsl_{name}"));
@@ -222,28 +323,95 @@ fn refraction_mistakes_glsl() {
     let one_scenes = ["scene.end_to_end.sphere_one", "scene.truth.sphere_one"];
     let all_scenes: Vec<&str> = one_scenes.iter().chain(&TWO).copied().collect();
     let cases: Vec<(&str, Vec<&str>, &str)> = vec![
-        ("eta_inverted", with(&["one_interface.direction", "one_interface.facing"], &all_scenes), "i = 1 / ior"),
-        ("v_sign_flipped", with(&["one_interface.direction", "one_interface.facing"], &all_scenes), "-normalize(p)"),
-        ("transmitted_zero_at_tir", vec!["transmitted.total_internal"], "texture(cube, vec3(0))"),
+        (
+            "bec_plus_k",
+            with(
+                &["refract.glsl_formula", "refract.glsl_builtin"],
+                &all_scenes,
+            ),
+            "t = (w - k) n - i v",
+        ),
+        (
+            "transmitted_ratio_inverted",
+            with(
+                &["transmitted.refraction", "transmitted.total_internal"],
+                &all_scenes,
+            ),
+            "Bec's t",
+        ),
+        (
+            "eta_inverted",
+            with(
+                &["one_interface.direction", "one_interface.facing"],
+                &all_scenes,
+            ),
+            "i = 1 / ior",
+        ),
+        (
+            "v_sign_flipped",
+            with(
+                &["one_interface.direction", "one_interface.facing"],
+                &all_scenes,
+            ),
+            "-normalize(p)",
+        ),
+        (
+            "transmitted_zero_at_tir",
+            vec!["transmitted.total_internal"],
+            "texture(cube, vec3(0))",
+        ),
         // The march's exit point is approximate: near the sphere's rim its back
         // normal turns the ray past the critical angle too.
         (
             "exit_zero_at_tir",
-            vec!["exit.total_internal", "scene.end_to_end.sphere_two", "scene.end_to_end.torus_two", "scene.end_to_end.bunny_two", "scene.truth.bunny_two"],
+            vec![
+                "exit.total_internal",
+                "scene.end_to_end.sphere_two",
+                "scene.end_to_end.torus_two",
+                "scene.end_to_end.bunny_two",
+                "scene.truth.bunny_two",
+            ],
             "total internal reflection",
         ),
         // k² and the mirror direction do not depend on the normal's sign: only the refracted ray does.
-        ("normal_not_flipped_inside", with(&["exit.refraction"], &TWO), "the normal flipped inside"),
-        ("second_refraction_skipped", with(&["exit.refraction", "exit.total_internal"], &TWO), "n = -normalize(nb)"),
+        (
+            "normal_not_flipped_inside",
+            with(&["exit.refraction"], &TWO),
+            "the normal flipped inside",
+        ),
+        (
+            "second_refraction_skipped",
+            with(&["exit.refraction", "exit.total_internal"], &TWO),
+            "n = -normalize(nb)",
+        ),
         // F₀ = 0 from air: 4% less reflection at normal incidence shows in every picture.
         (
             "schlick_f0_wrong_indices",
-            vec!["fresnel.mix", "scene.end_to_end.sphere_one", "scene.end_to_end.sphere_two", "scene.end_to_end.torus_two", "scene.end_to_end.bunny_two"],
+            vec![
+                "fresnel.mix",
+                "scene.end_to_end.sphere_one",
+                "scene.end_to_end.sphere_two",
+                "scene.end_to_end.torus_two",
+                "scene.end_to_end.bunny_two",
+            ],
             "F₀ = ((n₁ - n₂)/(n₁ + n₂))²",
         ),
         // The sphere's chords near its centre are as long as the march: they leave in the last step.
-        ("march_last_step_missed", vec!["march.linear", "march.refined", "scene.end_to_end.sphere_two", "scene.truth.sphere_two"], "last step"),
-        ("march_bisection_swapped", with(&["march.refined"], &TWO), "the first outside"),
+        (
+            "march_last_step_missed",
+            vec![
+                "march.linear",
+                "march.refined",
+                "scene.end_to_end.sphere_two",
+                "scene.truth.sphere_two",
+            ],
+            "last step",
+        ),
+        (
+            "march_bisection_swapped",
+            with(&["march.refined"], &TWO),
+            "the first outside",
+        ),
     ];
     for (name, expected, hint) in cases {
         let dir = common::scratch(&format!("mistake_{name}"));
@@ -261,11 +429,19 @@ fn refraction_grading_is_deterministic() {
     let runs: Vec<Vec<(String, f64, String)>> = (0..2)
         .map(|i| {
             let dir = common::scratch(&format!("determinism_{i}"));
-            grade(&gl, &Mutant(Rust::BackFacesCullBack), &glsl_mistake("march_bisection_swapped"), &dir)
-                .into_iter()
-                .map(|t| (t.name, t.score, t.output))
-                .collect()
+            grade(
+                &gl,
+                &Mutant(Rust::BackFacesCullBack),
+                &glsl_mistake("march_bisection_swapped"),
+                &dir,
+            )
+            .into_iter()
+            .map(|t| (t.name, t.score, t.output))
+            .collect()
         })
         .collect();
-    assert_eq!(runs[0], runs[1], "two gradings of the same submission differ");
+    assert_eq!(
+        runs[0], runs[1],
+        "two gradings of the same submission differ"
+    );
 }

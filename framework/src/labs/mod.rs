@@ -14,11 +14,9 @@ pub mod relief_mapping;
 use crate::lab::Info;
 
 /// The labs of the course not implemented yet, in the order of the slides.
-pub const PLANNED: [Info; 1] = [
-    Info {
-        name: "glossy_reflections",
-        title: "Glossy reflections from prefiltered environment maps",
-        slides: "Réflexions / réfractions glossy",
-        scenes: &[],
-    },
-];
+pub const PLANNED: [Info; 1] = [Info {
+    name: "glossy_reflections",
+    title: "Glossy reflections from prefiltered environment maps",
+    slides: "Réflexions / réfractions glossy",
+    scenes: &[],
+}];

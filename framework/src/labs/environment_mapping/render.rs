@@ -502,11 +502,21 @@ pub fn display(c: Vec3) -> [u8; 3] {
 /// The background of a cube map bound on unit 0, on the far plane where
 /// nothing covers it (`GL_LEQUAL`, depth writes off), drawn by `sky` (the
 /// scaffold's `sky.vert`/`sky.frag` with `CUBE_MAP`) with an attribute-less `vao`.
-pub fn draw_sky(gl: &Context, sky: &Program, vao: glow::VertexArray, view: Mat4, projection: Mat4, exposure: f32) {
+pub fn draw_sky(
+    gl: &Context,
+    sky: &Program,
+    vao: glow::VertexArray,
+    view: Mat4,
+    projection: Mat4,
+    exposure: f32,
+) {
     sky.bind();
     sky.set_f32("u_exposure", exposure);
     sky.set_mat3("u_world_to_view", rotation(view));
-    sky.set_mat4("u_sky_inverse", (projection * Mat4::from_mat3(rotation(view))).inverse());
+    sky.set_mat4(
+        "u_sky_inverse",
+        (projection * Mat4::from_mat3(rotation(view))).inverse(),
+    );
     sky.set_i32("u_cube", 0);
     // SAFETY: plain state; the VAO belongs to this context.
     unsafe {

@@ -78,7 +78,11 @@ impl Comparison for App<'_> {
                 .changed();
         }
         changed |= ui
-            .add(egui::Slider::new(&mut s.exposure, 0.1..=4.0).logarithmic(true).text("exposure"))
+            .add(
+                egui::Slider::new(&mut s.exposure, 0.1..=4.0)
+                    .logarithmic(true)
+                    .text("exposure"),
+            )
             .changed();
         changed
     }
@@ -86,7 +90,14 @@ impl Comparison for App<'_> {
     fn prepare(&mut self, gl: &Context, _size: (u32, u32), notes: &mut Vec<String>) {
         for (i, who) in ["exercise", "reference"].into_iter().enumerate() {
             let (tasks, glsl) = &self.sides[i];
-            self.prepared[i] = match Prepared::new(gl, *tasks, self.environment, glsl, &self.scene, Mode::Window) {
+            self.prepared[i] = match Prepared::new(
+                gl,
+                *tasks,
+                self.environment,
+                glsl,
+                &self.scene,
+                Mode::Window,
+            ) {
                 Ok(p) => {
                     notes.extend(p.notes.iter().map(|n| format!("{who}: {n}")));
                     Some(p)

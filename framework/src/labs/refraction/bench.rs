@@ -43,7 +43,11 @@ fn method_name((variant, steps, refinements): (Variant, u32, u32)) -> String {
 /// The exit directions' mean error in degrees over the pixels the method can
 /// follow (every covered pixel for one interface, against the true exit), and
 /// the codes the method gave: refracted out, reflected inside, no exit found.
-fn exit_error(frame: &render::Frame, traces: &[Option<truth::Trace>], clean_only: bool) -> (f64, [usize; 3]) {
+fn exit_error(
+    frame: &render::Frame,
+    traces: &[Option<truth::Trace>],
+    clean_only: bool,
+) -> (f64, [usize; 3]) {
     let (mut sum, mut count, mut codes) = (0.0, 0usize, [0usize; 3]);
     for (e, t) in frame.exits.iter().zip(traces) {
         let Some(t) = t else { continue };
@@ -57,7 +61,12 @@ fn exit_error(frame: &render::Frame, traces: &[Option<truth::Trace>], clean_only
         if d.length() == 0.0 || !d.is_finite() {
             continue;
         }
-        sum += d.normalize().dot(t.exit).clamp(-1.0, 1.0).acos().to_degrees();
+        sum += d
+            .normalize()
+            .dot(t.exit)
+            .clamp(-1.0, 1.0)
+            .acos()
+            .to_degrees();
         count += 1;
     }
     (sum / count.max(1) as f64, codes)
@@ -65,7 +74,11 @@ fn exit_error(frame: &render::Frame, traces: &[Option<truth::Trace>], clean_only
 
 /// The truth's picture: the environment along the true exit and reflected
 /// directions, mixed by the exact Fresnel term; the background where the ray misses.
-fn truth_picture(scene: &Scene, traces: &[Option<truth::Trace>], env: &em::env::Environment) -> image::RgbaImage {
+fn truth_picture(
+    scene: &Scene,
+    traces: &[Option<truth::Trace>],
+    env: &em::env::Environment,
+) -> image::RgbaImage {
     let (w, h) = PICTURE;
     let inverse = (scene.camera.projection(1.0) * scene.camera.view()).inverse();
     let eye = scene.camera.eye();
@@ -74,7 +87,10 @@ fn truth_picture(scene: &Scene, traces: &[Option<truth::Trace>], env: &em::env::
         let c = match &traces[(gy * w + x) as usize] {
             Some(t) => truth::colour(t, scene.ior as f64, |d: DVec3| env.radiance(d.as_vec3())),
             None => {
-                let ndc = glam::Vec2::new((x as f32 + 0.5) / w as f32 * 2.0 - 1.0, (gy as f32 + 0.5) / h as f32 * 2.0 - 1.0);
+                let ndc = glam::Vec2::new(
+                    (x as f32 + 0.5) / w as f32 * 2.0 - 1.0,
+                    (gy as f32 + 0.5) / h as f32 * 2.0 - 1.0,
+                );
                 let far = inverse * ndc.extend(1.0).extend(1.0);
                 env.radiance(far.truncate() / far.w - eye)
             }
@@ -92,11 +108,27 @@ pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Pa
     let gl: &crate::Context = &ctx;
     let mut table = Table::new(
         &ctx.renderer,
-        &["mesh", "method", "steps", "bisections", "frame_ms", "exit_error_deg", "flip_mean", "refracted_out", "reflected_inside", "no_exit_found"],
+        &[
+            "mesh",
+            "method",
+            "steps",
+            "bisections",
+            "frame_ms",
+            "exit_error_deg",
+            "flip_mean",
+            "refracted_out",
+            "reflected_inside",
+            "no_exit_found",
+        ],
     );
     let mut classes = Table::cpu(&["mesh", "class", "pixels", "share"]);
-    let shapes = [(Shape::Sphere, "sphere_two"), (Shape::Torus, "torus_two"), (Shape::Bunny, "bunny_two")];
-    let progress = crate::progress::Progress::new("refraction bench", shapes.len() * methods().len());
+    let shapes = [
+        (Shape::Sphere, "sphere_two"),
+        (Shape::Torus, "torus_two"),
+        (Shape::Bunny, "bunny_two"),
+    ];
+    let progress =
+        crate::progress::Progress::new("refraction bench", shapes.len() * methods().len());
     let mut plots = vec![];
     let mut summary = vec![];
     for (shape, base_name) in shapes {
@@ -107,7 +139,12 @@ pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Pa
         let covered = traces.iter().flatten().count();
         for class in truth::Class::ALL {
             let n = traces.iter().flatten().filter(|t| t.class == class).count();
-            classes.row(vec![shape.name().into(), class.name().into(), n.to_string(), format!("{:.3}", n as f64 / covered.max(1) as f64)]);
+            classes.row(vec![
+                shape.name().into(),
+                class.name().into(),
+                n.to_string(),
+                format!("{:.3}", n as f64 / covered.max(1) as f64),
+            ]);
         }
         let env = em::env::Environment::named(base.environment)?;
         let truth_image = truth_picture(&base, &traces, &env);
@@ -115,7 +152,12 @@ pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Pa
         let mut under_one: Option<(f64, String)> = None;
         for (k, method) in methods().into_iter().enumerate() {
             progress.advance(1, &format!("{} {}", shape.name(), method_name(method)));
-            let scene = Scene { variant: method.0, steps: method.1, refinements: method.2, ..base.clone() };
+            let scene = Scene {
+                variant: method.0,
+                steps: method.1,
+                refinements: method.2,
+                ..base.clone()
+            };
             let prepared = Prepared::new(gl, tasks, environment, glsl, &scene, Mode::Probe)?;
             let frame = prepared.render(gl, &scene.camera, PICTURE, true)?;
             // One interface is measured against the true exit too: its error is the approximation's.
@@ -147,7 +189,10 @@ pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Pa
                 codes[1].to_string(),
                 codes[2].to_string(),
             ]);
-            if method.0 == Variant::Two && error < 1.0 && under_one.as_ref().is_none_or(|(t, _)| frame_ms < *t) {
+            if method.0 == Variant::Two
+                && error < 1.0
+                && under_one.as_ref().is_none_or(|(t, _)| frame_ms < *t)
+            {
                 under_one = Some((frame_ms, method_name(method)));
             }
             by_method.push(Series {
@@ -165,7 +210,10 @@ pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Pa
         plots.push((
             format!("refraction_{}.png", shape.name()),
             Plot {
-                title: format!("refraction ({}): exit direction error against frame time", shape.name()),
+                title: format!(
+                    "refraction ({}): exit direction error against frame time",
+                    shape.name()
+                ),
                 x_label: format!("frame ms ({}², glFinish to glFinish)", TIMED.0),
                 y_label: "mean exit direction error, degrees".into(),
                 log_x: true,
@@ -198,7 +246,10 @@ pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Pa
 
 /// The Pareto front of error against frame time, in words.
 fn pareto(mesh: &str, series: &[Series]) -> String {
-    let mut points: Vec<(f64, f64, &str)> = series.iter().flat_map(|s| s.points.iter().map(move |p| (p.0, p.1, s.name.as_str()))).collect();
+    let mut points: Vec<(f64, f64, &str)> = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(move |p| (p.0, p.1, s.name.as_str())))
+        .collect();
     points.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
     let mut front = vec![];
     let mut best = f64::INFINITY;
@@ -208,16 +259,27 @@ fn pareto(mesh: &str, series: &[Series]) -> String {
             front.push(format!("{name} at {ms:.2} ms ({error:.3}°)"));
         }
     }
-    format!("{mesh}: Pareto front of exit error against frame time: {}", front.join(", "))
+    format!(
+        "{mesh}: Pareto front of exit error against frame time: {}",
+        front.join(", ")
+    )
 }
 
 /// What each skip saves, in frame time: the back pass left out where the object
 /// is off screen, scissored to its rectangle where it is small, one interface
 /// without any back pass, and the steps from the object's size against 64.
-fn skips(gl: &crate::Context, tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path) -> Result<Table> {
+fn skips(
+    gl: &crate::Context,
+    tasks: &dyn Tasks,
+    environment: &dyn em::Tasks,
+    glsl: &Path,
+) -> Result<Table> {
     let mut table = Table::new(&gl.describe(), &["case", "skip_ms", "no_skip_ms", "ratio"]);
     let base = render::scene("bunny_two").expect("scene exists");
-    let away = Scene { camera: render::looking_away(&base.camera), ..base.clone() };
+    let away = Scene {
+        camera: render::looking_away(&base.camera),
+        ..base.clone()
+    };
     let mut far = base.clone();
     far.camera.distance = 9.0;
     let time = |scene: &Scene| -> Result<f64> {
@@ -237,14 +299,45 @@ fn skips(gl: &crate::Context, tasks: &dyn Tasks, environment: &dyn em::Tasks, gl
         Ok(median(times.wall_ms))
     };
     let cases: [(&str, Scene, Scene); 4] = [
-        ("object off screen: no back pass", away.clone(), Scene { skip: false, scissor: false, ..away }),
-        ("object small on screen: back pass scissored", far.clone(), Scene { scissor: false, ..far }),
-        ("one interface: no back pass at all", Scene { variant: Variant::One, ..base.clone() }, base.clone()),
-        ("steps from the size on screen against 64", base.clone(), Scene { steps: 64, ..base }),
+        (
+            "object off screen: no back pass",
+            away.clone(),
+            Scene {
+                skip: false,
+                scissor: false,
+                ..away
+            },
+        ),
+        (
+            "object small on screen: back pass scissored",
+            far.clone(),
+            Scene {
+                scissor: false,
+                ..far
+            },
+        ),
+        (
+            "one interface: no back pass at all",
+            Scene {
+                variant: Variant::One,
+                ..base.clone()
+            },
+            base.clone(),
+        ),
+        (
+            "steps from the size on screen against 64",
+            base.clone(),
+            Scene { steps: 64, ..base },
+        ),
     ];
     for (name, with, without) in cases {
         let (a, b) = (time(&with)?, time(&without)?);
-        table.row(vec![name.into(), format!("{a:.2}"), format!("{b:.2}"), format!("{:.2}", a / b)]);
+        table.row(vec![
+            name.into(),
+            format!("{a:.2}"),
+            format!("{b:.2}"),
+            format!("{:.2}", a / b),
+        ]);
     }
     Ok(table)
 }
@@ -254,15 +347,30 @@ fn skips(gl: &crate::Context, tasks: &dyn Tasks, environment: &dyn em::Tasks, gl
 fn schlick_error() -> (Table, Plot) {
     let mut table = Table::cpu(&["n1", "n2", "angle_deg", "schlick", "exact", "error"]);
     let mut series = vec![];
-    for (k, (n1, n2)) in [(1.0, 1.5), (1.5, 1.0), (1.0, 2.42)].into_iter().enumerate() {
+    for (k, (n1, n2)) in [(1.0, 1.5), (1.5, 1.0), (1.0, 2.42)]
+        .into_iter()
+        .enumerate()
+    {
         let mut points = vec![];
         for a in 0..=89 {
             let c = (a as f64).to_radians().cos();
             let (s, e) = (truth::schlick(c, n1, n2), truth::fresnel(c, n1, n2));
-            table.row(vec![n1.to_string(), n2.to_string(), a.to_string(), format!("{s:.5}"), format!("{e:.5}"), format!("{:.5}", s - e)]);
+            table.row(vec![
+                n1.to_string(),
+                n2.to_string(),
+                a.to_string(),
+                format!("{s:.5}"),
+                format!("{e:.5}"),
+                format!("{:.5}", s - e),
+            ]);
             points.push((a as f64, s - e));
         }
-        series.push(Series { name: format!("n₁ = {n1}, n₂ = {n2}"), color: PALETTE[k], points, line: true });
+        series.push(Series {
+            name: format!("n₁ = {n1}, n₂ = {n2}"),
+            color: PALETTE[k],
+            points,
+            line: true,
+        });
     }
     let plot = Plot {
         title: "refraction: Schlick's reflectance minus the exact (Fresnel) one".into(),

@@ -104,8 +104,9 @@ impl Shape {
     pub fn mesh(self) -> crate::Result<MeshData> {
         Ok(match self {
             Shape::Sphere => geometry::uv_sphere(64, 32),
-            Shape::Torus => geometry::torus(0.68, 0.3, 48, 24)
-                .transformed(Mat4::from_rotation_x(1.1)),
+            Shape::Torus => {
+                geometry::torus(0.68, 0.3, 48, 24).transformed(Mat4::from_rotation_x(1.1))
+            }
             Shape::Bunny => {
                 let m = geometry::load_obj(&crate::assets::asset("meshes/bunny.obj"), false)?;
                 let (lo, hi) = m.positions.iter().fold(
@@ -113,7 +114,11 @@ impl Shape {
                     |(lo, hi), p| (lo.min(*p), hi.max(*p)),
                 );
                 let centre = (lo + hi) * 0.5;
-                let radius = m.positions.iter().map(|p| (*p - centre).length()).fold(0.0, f32::max);
+                let radius = m
+                    .positions
+                    .iter()
+                    .map(|p| (*p - centre).length())
+                    .fold(0.0, f32::max);
                 m.transformed(
                     Mat4::from_rotation_y(0.6)
                         * Mat4::from_scale(Vec3::splat(1.0 / radius))
@@ -193,7 +198,8 @@ pub const MARCH_LENGTH: f32 = 2.0;
 /// march's projected length at the object's distance, 4 to 128 (the bisections
 /// then find the crossing within the step).
 pub fn auto_steps(camera: &OrbitCamera, height: u32) -> u32 {
-    let pixels = MARCH_LENGTH / (camera.distance * (camera.fov_y / 2.0).tan()) * height as f32 / 2.0;
+    let pixels =
+        MARCH_LENGTH / (camera.distance * (camera.fov_y / 2.0).tan()) * height as f32 / 2.0;
     ((pixels / 16.0).ceil() as u32).clamp(4, 128)
 }
 
@@ -255,7 +261,11 @@ impl<'a> Prepared<'a> {
         let dir = crate::assets::shader_dir();
         // The background's `tasks.glsl` is the environment_mapping solution's.
         let em_glsl = crate::lab::glsl_dir(em::INFO.name, crate::lab::Side::Solution);
-        let compile = |vert: &str, frag: &str, defines: &[String], tasks: &Path| -> Result<Program, Failure> {
+        let compile = |vert: &str,
+                       frag: &str,
+                       defines: &[String],
+                       tasks: &Path|
+         -> Result<Program, Failure> {
             let spec = ShaderSpec {
                 stages: &[
                     (glow::VERTEX_SHADER, dir.join(vert)),
@@ -266,12 +276,18 @@ impl<'a> Prepared<'a> {
             };
             Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))
         };
-        let program = |vert: &str, frag: &str, defines: &[String]| compile(vert, frag, defines, glsl);
+        let program =
+            |vert: &str, frag: &str, defines: &[String]| compile(vert, frag, defines, glsl);
         let mut defines = vec!["CUBE_MAP".to_string()];
         if mode == Mode::Window {
             defines.push("DISPLAY_OUTPUT".into());
         }
-        let sky = compile("environment_mapping/sky.vert", "environment_mapping/sky.frag", &defines, &em_glsl)?;
+        let sky = compile(
+            "environment_mapping/sky.vert",
+            "environment_mapping/sky.frag",
+            &defines,
+            &em_glsl,
+        )?;
         let back = program("refraction/object.vert", "refraction/back.frag", &[])?;
         let mesh_data = scene.shape.mesh()?;
         mesh_data.validate("refraction scene")?;
@@ -300,7 +316,8 @@ impl<'a> Prepared<'a> {
         if scene.variant != Variant::One {
             // The back pass's task tried once: not done yet, a picture falls back to one interface.
             let probe_target = as_target(&prepared_target);
-            let tried = catch(|| tasks.draw_back_faces(gl, &probe_target, [0, 0, 4, 4], &mut || {}));
+            let tried =
+                catch(|| tasks.draw_back_faces(gl, &probe_target, [0, 0, 4, 4], &mut || {}));
             if let Err(f) = tried {
                 if mode == Mode::Probe {
                     return Err(f);
@@ -358,7 +375,8 @@ impl<'a> Prepared<'a> {
     /// Whether the back pass runs at all: not for one interface, not where the
     /// object's rectangle is empty (off screen).
     pub fn needs_back_pass(&self, rect: Vec4) -> bool {
-        self.scene.variant != Variant::One && (!self.scene.skip || (rect.z > rect.x && rect.w > rect.y))
+        self.scene.variant != Variant::One
+            && (!self.scene.skip || (rect.z > rect.x && rect.w > rect.y))
     }
 
     /// The scene into the bound framebuffer, whose viewport is `viewport`:
@@ -381,8 +399,13 @@ impl<'a> Prepared<'a> {
         let previous = unsafe { gl.get_parameter_i32(glow::DRAW_FRAMEBUFFER_BINDING) };
         let mut target = self.target.borrow_mut();
         if back_pass {
-            if target.as_ref().is_none_or(|t| (t.target.width, t.target.height) != (w, h)) {
-                *target = Framebuffer::new(gl, w, h, true).ok().map(|target| Back { target });
+            if target
+                .as_ref()
+                .is_none_or(|t| (t.target.width, t.target.height) != (w, h))
+            {
+                *target = Framebuffer::new(gl, w, h, true)
+                    .ok()
+                    .map(|target| Back { target });
             }
             if let Some(t) = target.as_ref() {
                 let scissor = self.scene.scissor;
@@ -410,12 +433,17 @@ impl<'a> Prepared<'a> {
                 // SAFETY: plain state on the current context; `previous` was bound on it.
                 unsafe {
                     gl.disable(glow::SCISSOR_TEST);
-                    let fbo = std::num::NonZeroU32::new(previous as u32).map(glow::NativeFramebuffer);
+                    let fbo =
+                        std::num::NonZeroU32::new(previous as u32).map(glow::NativeFramebuffer);
                     gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, fbo);
                 }
             }
         }
-        let p = if exits { &self.directions } else { &self.object };
+        let p = if exits {
+            &self.directions
+        } else {
+            &self.object
+        };
         p.bind();
         p.set_mat4("u_model_view", view);
         p.set_mat4("u_projection", projection);
@@ -435,7 +463,13 @@ impl<'a> Prepared<'a> {
         // SAFETY: the textures belong to this context.
         unsafe {
             gl.active_texture(glow::TEXTURE1);
-            gl.bind_texture(glow::TEXTURE_2D, target.as_ref().filter(|_| back_pass).map(|t| t.target.color));
+            gl.bind_texture(
+                glow::TEXTURE_2D,
+                target
+                    .as_ref()
+                    .filter(|_| back_pass)
+                    .map(|t| t.target.color),
+            );
             gl.active_texture(glow::TEXTURE0);
             gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(self.cube));
             gl.enable(glow::DEPTH_TEST);
@@ -448,13 +482,26 @@ impl<'a> Prepared<'a> {
         // SAFETY: plain state on the current context.
         unsafe { gl.disable(glow::CULL_FACE) };
         if !exits {
-            em::render::draw_sky(gl, &self.sky, self.vao, view, projection, self.scene.exposure);
+            em::render::draw_sky(
+                gl,
+                &self.sky,
+                self.vao,
+                view,
+                projection,
+                self.scene.exposure,
+            );
         }
     }
 
     /// The scene from `camera` into a float target of `size`, read back (`exits`:
     /// the exit directions too, in a second pass).
-    pub fn render(&self, gl: &Context, camera: &OrbitCamera, size: (u32, u32), exits: bool) -> crate::Result<Frame> {
+    pub fn render(
+        &self,
+        gl: &Context,
+        camera: &OrbitCamera,
+        size: (u32, u32),
+        exits: bool,
+    ) -> crate::Result<Frame> {
         let fb = Framebuffer::new(gl, size.0, size.1, true)?;
         let viewport = [0, 0, size.0 as i32, size.1 as i32];
         let pass = |directions: bool| {
@@ -478,14 +525,21 @@ impl<'a> Prepared<'a> {
         };
         // SAFETY: unbinding on the current context.
         unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
-        let linear: Vec<Vec3> = colour.chunks(4).map(|c| Vec3::new(c[0], c[1], c[2])).collect();
+        let linear: Vec<Vec3> = colour
+            .chunks(4)
+            .map(|c| Vec3::new(c[0], c[1], c[2]))
+            .collect();
         let nan_pixels = linear.iter().filter(|c| !c.is_finite()).count();
         let (w, h) = size;
         let image = image::RgbaImage::from_fn(w, h, |x, y| {
             let [r, g, b] = em::render::display(linear[((h - 1 - y) * w + x) as usize]);
             image::Rgba([r, g, b, 255])
         });
-        Ok(Frame { image, exits, nan_pixels })
+        Ok(Frame {
+            image,
+            exits,
+            nan_pixels,
+        })
     }
 
     /// The truth's surface for this scene: the exact sphere, or the same mesh.
