@@ -613,9 +613,11 @@ pub fn exit_direction(student: &Outcome) -> Vec<Verdict> {
     ]
 }
 
+type Traces = Arc<Vec<Option<truth::Trace>>>;
+
 /// The truth's paths at the scene probes' recorded pixels, once a process.
-fn traces(name: &str) -> Option<Arc<Vec<Option<truth::Trace>>>> {
-    static CACHE: Mutex<Vec<(String, Arc<Vec<Option<truth::Trace>>>)>> = Mutex::new(vec![]);
+fn traces(name: &str) -> Option<Traces> {
+    static CACHE: Mutex<Vec<(String, Traces)>> = Mutex::new(vec![]);
     let mut cache = CACHE.lock().unwrap_or_else(|e| e.into_inner());
     if let Some((_, t)) = cache.iter().find(|(n, _)| n == name) {
         return Some(t.clone());

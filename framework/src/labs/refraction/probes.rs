@@ -229,7 +229,7 @@ fn table_of(v: impl IntoIterator<Item = Vec3>) -> Vec<f32> {
 }
 
 /// The GLSL probe of `task` (its number in `probe.frag`) over three input tables.
-fn glsl_probe(r: &Run, task: &str, which: i32, a: Vec<f32>, b: Vec<f32>, c: Vec<f32>, count: usize, back: bool) -> Result<Vec<f32>, Failure> {
+fn glsl_probe(r: &Run, task: &str, which: i32, tables: [Vec<f32>; 3], count: usize, back: bool) -> Result<Vec<f32>, Failure> {
     let gl = r.gl()?;
     let buffer = if back {
         let tex = Texture2d::from_rgba32f(gl, MARCH_BUFFER, MARCH_BUFFER, &march_buffer())?;
@@ -239,6 +239,7 @@ fn glsl_probe(r: &Run, task: &str, which: i32, a: Vec<f32>, b: Vec<f32>, c: Vec<
         None
     };
     let needs: &[&str] = &[task];
+    let [a, b, c] = tables;
     let out = table_probe_rgba(
         gl,
         r.glsl,
@@ -259,12 +260,21 @@ fn glsl_probe(r: &Run, task: &str, which: i32, a: Vec<f32>, b: Vec<f32>, c: Vec<
     Ok(out.into_iter().take(count * 4).collect())
 }
 
-fn triples(cases: &[(Vec3, Vec3, f32)]) -> (Vec<f32>, Vec<f32>, Vec<f32>) {
-    (
+fn triples(cases: &[(Vec3, Vec3, f32)]) -> [Vec<f32>; 3] {
+    [
         table_of(cases.iter().map(|c| c.0)),
         table_of(cases.iter().map(|c| c.1)),
         table_of(cases.iter().map(|c| Vec3::new(c.2, 0.0, 0.0))),
-    )
+    ]
+}
+
+/// [`triples`] of three vectors a case.
+fn vectors(cases: &[(Vec3, Vec3, Vec3)]) -> [Vec<f32>; 3] {
+    [
+        table_of(cases.iter().map(|c| c.0)),
+        table_of(cases.iter().map(|c| c.1)),
+        table_of(cases.iter().map(|c| c.2)),
+    ]
 }
 
 /// Every probe of the lab, in grading order.
@@ -303,10 +313,10 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
             vec![test("refract.glsl_formula", 1.0), test("refract.glsl_builtin", 1.0)],
             |r| {
                 let cases = refract_cases();
-                let (a, b, c) = triples(&cases);
+                let tables = triples(&cases);
                 let mut rec = r.record();
-                rec.put("t", glsl_probe(r, "bec_refract", 0, a.clone(), b.clone(), c.clone(), cases.len(), false)?);
-                rec.put("builtin", glsl_probe(r, "bec_refract", 1, a, b, c, cases.len(), false)?);
+                rec.put("t", glsl_probe(r, "bec_refract", 0, tables.clone(), cases.len(), false)?);
+                rec.put("builtin", glsl_probe(r, "bec_refract", 1, tables, cases.len(), false)?);
                 Ok(rec)
             },
             |c| grade::bec_glsl(c.student),
@@ -318,9 +328,9 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
             vec![test("transmitted.refraction", 1.0), test("transmitted.total_internal", 2.0)],
             |r| {
                 let cases = refract_cases();
-                let (a, b, c) = triples(&cases);
+                let tables = triples(&cases);
                 let mut rec = r.record();
-                rec.put("t", glsl_probe(r, "transmitted", 2, a, b, c, cases.len(), false)?);
+                rec.put("t", glsl_probe(r, "transmitted", 2, tables, cases.len(), false)?);
                 Ok(rec)
             },
             |c| grade::transmitted(c.student),
@@ -339,9 +349,7 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
                     r,
                     "fresnel_mix",
                     3,
-                    table_of(cases.iter().map(|c| c.0)),
-                    table_of(cases.iter().map(|c| c.1)),
-                    table_of(cases.iter().map(|c| c.2)),
+                    vectors(&cases),
                     cases.len(),
                     false,
                 )
@@ -355,9 +363,9 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
             vec![test("one_interface.direction", 2.0), test("one_interface.facing", 1.0)],
             |r| {
                 let cases = one_cases();
-                let (a, b, c) = triples(&cases);
+                let tables = triples(&cases);
                 let mut rec = r.record();
-                rec.put("t", glsl_probe(r, "one_interface", 4, a, b, c, cases.len(), false)?);
+                rec.put("t", glsl_probe(r, "one_interface", 4, tables, cases.len(), false)?);
                 Ok(rec)
             },
             |c| grade::one_interface(c.student),
@@ -384,10 +392,8 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
                         r,
                         "march",
                         5,
-                        table_of(cases.iter().map(|c| c.0)),
-                        table_of(cases.iter().map(|c| c.1)),
-                        table_of(cases.iter().map(|c| c.2)),
-                        cases.len(),
+                        vectors(&cases),
+                    cases.len(),
                         true,
                     )?,
                 );
@@ -402,9 +408,9 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
             vec![test("exit.refraction", 2.0), test("exit.total_internal", 1.0)],
             |r| {
                 let cases = exit_cases();
-                let (a, b, c) = triples(&cases);
+                let tables = triples(&cases);
                 let mut rec = r.record();
-                rec.put("t", glsl_probe(r, "exit_direction", 6, a, b, c, cases.len(), false)?);
+                rec.put("t", glsl_probe(r, "exit_direction", 6, tables, cases.len(), false)?);
                 Ok(rec)
             },
             |c| grade::exit_direction(c.student),
@@ -477,7 +483,7 @@ fn back_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
                 (glow::FRAGMENT_SHADER, dir.join("refraction/back.frag")),
             ],
             defines: &[],
-            search: &[dir.clone()],
+            search: std::slice::from_ref(&dir),
         },
     )
     .map_err(|e| Failure::Shader(e.0))?;
@@ -530,7 +536,6 @@ fn back_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
     };
     catch(|| tasks.draw_back_faces(gl, &target, MAIN_VIEWPORT, &mut draw))?;
     let mut after = state();
-    drop(draw);
     let fbo = target.fbo.0.get() as f32;
     let mut rec = r.record();
     during.push(draws as f32);
