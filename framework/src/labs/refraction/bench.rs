@@ -149,8 +149,9 @@ pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Pa
         let env = em::env::Environment::named(base.environment)?;
         let truth_image = truth_picture(&base, &traces, &env);
         let mut by_method: Vec<Series> = vec![];
+        let mut measured: Vec<(f64, f64, String)> = vec![];
         let mut under_one: Option<(f64, String)> = None;
-        for (k, method) in methods().into_iter().enumerate() {
+        for method in methods() {
             progress.advance(1, &format!("{} {}", shape.name(), method_name(method)));
             let scene = Scene {
                 variant: method.0,
@@ -195,18 +196,27 @@ pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Pa
             {
                 under_one = Some((frame_ms, method_name(method)));
             }
-            by_method.push(Series {
-                name: method_name(method),
-                color: PALETTE[k % PALETTE.len()],
-                points: vec![(frame_ms, error.max(1e-3))],
-                line: false,
-            });
+            measured.push((frame_ms, error, method_name(method)));
+            // One curve per family: the march's steps along it.
+            let family = match method {
+                (Variant::Two, s, r) if s > 0 => format!("two, 4 to 128 steps, {r} bisections"),
+                m => method_name(m),
+            };
+            match by_method.iter_mut().find(|s| s.name == family) {
+                Some(s) => s.points.push((frame_ms, error.max(1e-3))),
+                None => by_method.push(Series {
+                    color: PALETTE[by_method.len() % PALETTE.len()],
+                    line: family.contains(" to "),
+                    name: family,
+                    points: vec![(frame_ms, error.max(1e-3))],
+                }),
+            }
         }
         summary.push(match under_one {
             Some((ms, name)) => format!("{}: two interfaces get under 1° mean exit error at {ms:.2} ms a {}² frame ({name})", shape.name(), TIMED.0),
             None => format!("{}: no two-interface method measured gets under 1° mean exit error", shape.name()),
         });
-        summary.push(pareto(shape.name(), &by_method));
+        summary.push(pareto(shape.name(), &measured));
         plots.push((
             format!("refraction_{}.png", shape.name()),
             Plot {
@@ -245,15 +255,12 @@ pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Pa
 }
 
 /// The Pareto front of error against frame time, in words.
-fn pareto(mesh: &str, series: &[Series]) -> String {
-    let mut points: Vec<(f64, f64, &str)> = series
-        .iter()
-        .flat_map(|s| s.points.iter().map(move |p| (p.0, p.1, s.name.as_str())))
-        .collect();
+fn pareto(mesh: &str, measured: &[(f64, f64, String)]) -> String {
+    let mut points: Vec<&(f64, f64, String)> = measured.iter().collect();
     points.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
     let mut front = vec![];
     let mut best = f64::INFINITY;
-    for (ms, error, name) in points {
+    for (ms, error, name) in points.into_iter().cloned() {
         if error < best {
             best = error;
             front.push(format!("{name} at {ms:.2} ms ({error:.3}°)"));
