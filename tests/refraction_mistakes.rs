@@ -292,6 +292,11 @@ fn glsl_mistake(name: &str) -> PathBuf {
             "float f0 = (n1 - n2) / (n1 + n2);",
             "float f0 = (n1 - 1.0) / (n1 + 1.0);",
         )],
+        // The interpolated cosine taken as it is, outside [0, 1] too.
+        "schlick_unclamped" => &[(
+            "pow(1.0 - clamp(cos_theta, 0.0, 1.0), 5.0)",
+            "pow(1.0 - cos_theta, 5.0)",
+        )],
         // The last linear step never taken.
         "march_last_step_missed" => &[(
             "for (int k = 1; k <= steps; ++k)",
@@ -396,6 +401,8 @@ fn refraction_mistakes_glsl() {
             ],
             "F₀ = ((n₁ - n₂)/(n₁ + n₂))²",
         ),
+        // The scenes' cosines are v·n with n turned to v: in [0, 1] already.
+        ("schlick_unclamped", vec!["fresnel.mix"], "clamped"),
         // The sphere's chords near its centre are as long as the march: they leave in the last step.
         (
             "march_last_step_missed",

@@ -294,7 +294,8 @@ pub fn fresnel(student: &Outcome, schlick: bool) -> [Finding; 2] {
 }
 
 /// Task 3c: `mix(refracted, reflected, F)`, `F` Schlick's with the cosine
-/// clamped to [0, 1], to 1e-5 of the colour's size (f32's `pow` and `mix`).
+/// clamped to [0, 1] (the cases hold cosines a little outside it, as
+/// interpolation gives), to 1e-5 of the colour's size (f32's `pow` and `mix`).
 pub fn fresnel_mix(student: &Outcome) -> Finding {
     let cases = probes::mix_cases();
     let got = student.get("c");
@@ -314,7 +315,7 @@ pub fn fresnel_mix(student: &Outcome) -> Finding {
     finding(
         bad == 0,
         format!("all {} cases mix the lookups by Schlick's F", cases.len()),
-        format!("{bad} of {} cases differ from mix(refracted, reflected, F), F = F₀ + (1 - F₀)(1 - cos θ)⁵, F₀ = ((n₁ - n₂)/(n₁ + n₂))²", cases.len()),
+        format!("{bad} of {} cases differ from mix(refracted, reflected, F), F = F₀ + (1 - F₀)(1 - cos θ)⁵, F₀ = ((n₁ - n₂)/(n₁ + n₂))², cos θ clamped to [0, 1]", cases.len()),
     )
 }
 
@@ -417,6 +418,9 @@ pub fn back_faces(student: &Outcome) -> Vec<Verdict> {
         }
         if vp != [0.0, 0.0, w as f32, h as f32] {
             wrong.push(format!("the viewport is {vp:?} where the target is {w}×{h}: glViewport(0, 0, target.width, target.height)"));
+        }
+        if draws != 1.0 {
+            wrong.push(format!("draw() is called {draws} times: the pass draws the object once"));
         }
         finding(wrong.is_empty(), format!("drawn into the target's framebuffer, viewport 0, 0, {w}, {h}"), wrong.join("; "))
     });

@@ -89,14 +89,20 @@ pub fn fresnel_cases() -> Vec<(f32, f32, f32)> {
     v
 }
 
-/// Task 3c: `(reflected, refracted, (cos θ, n₁, n₂))`, HDR colours to 10, `n₁ <= n₂`.
+/// Task 3c: `(reflected, refracted, (cos θ, n₁, n₂))`, HDR colours to 10, `n₁ <= n₂`,
+/// cosines over [0, 1] and a few just outside it.
 pub fn mix_cases() -> Vec<(Vec3, Vec3, Vec3)> {
     let mut rng = Rng::new(43);
     let pairs = [(1.0f32, 1.5f32), (1.0, 1.33), (1.33, 1.5), (1.0, 2.42), (1.0, 1.0)];
     (0..TABLE)
         .map(|k| {
             let (n1, n2) = pairs[k % pairs.len()];
-            let c = if k % 97 == 0 { 0.0 } else { rng.f32() };
+            let c = match k % 97 {
+                0 => 0.0,
+                1 => -0.2,
+                2 => 1.1,
+                _ => rng.f32(),
+            };
             (rng.vec3(0.0, 10.0), rng.vec3(0.0, 10.0), Vec3::new(c, n1, n2))
         })
         .collect()
