@@ -361,17 +361,7 @@ fn glsl_mistake(name: &str) -> PathBuf {
         "sphere_map_without_plus_one" => &[("(r.z + 1.0) * (r.z + 1.0)", "r.z * r.z")],
         _ => panic!("no mistake {name}"),
     };
-    let mut text = std::fs::read_to_string(solution_glsl().join("tasks.glsl")).unwrap();
-    for (from, to) in patch {
-        assert!(
-            text.contains(from),
-            "{name}: the pattern `{from}` is not in the solution's tasks.glsl"
-        );
-        text = text.replace(from, to);
-    }
-    let dir = common::scratch(&format!("glsl_{name}"));
-    std::fs::write(dir.join("tasks.glsl"), text).unwrap();
-    dir
+    common::patched_glsl("environment_mapping", name, patch)
 }
 
 #[test]

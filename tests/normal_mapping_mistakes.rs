@@ -195,22 +195,6 @@ fn normal_mapping_mistakes_rust() {
     }
 }
 
-/// The solution's `tasks.glsl` with `patch` applied (each pattern must be there, so
-/// that a patch cannot silently do nothing), in a folder of its own.
-fn patched_glsl(name: &str, patch: &[(&str, &str)]) -> PathBuf {
-    let mut text = std::fs::read_to_string(solution_glsl().join("tasks.glsl")).unwrap();
-    for (from, to) in patch {
-        assert!(
-            text.contains(from),
-            "{name}: the pattern `{from}` is not in the solution's tasks.glsl"
-        );
-        text = text.replace(from, to);
-    }
-    let dir = common::scratch(&format!("glsl_{name}"));
-    std::fs::write(dir.join("tasks.glsl"), text).unwrap();
-    dir
-}
-
 /// The GLSL mistakes, as patches to the solution's `tasks.glsl`.
 fn glsl_mistake(name: &str) -> PathBuf {
     let decode = "return normalize(rgb * 2.0 - 1.0);";
@@ -233,7 +217,7 @@ fn glsl_mistake(name: &str) -> PathBuf {
         ],
         _ => panic!("no mistake {name}"),
     };
-    patched_glsl(name, patch)
+    common::patched_glsl("normal_mapping", name, patch)
 }
 
 #[test]

@@ -309,17 +309,7 @@ fn glsl_mistake(name: &str) -> PathBuf {
         )],
         _ => panic!("no mistake {name}"),
     };
-    let mut text = std::fs::read_to_string(solution_glsl().join("tasks.glsl")).unwrap();
-    for (from, to) in patch {
-        assert!(
-            text.contains(from),
-            "{name}: the pattern `{from}` is not in the solution's tasks.glsl"
-        );
-        text = text.replace(from, to);
-    }
-    let dir = common::scratch(&format!("glsl_{name}"));
-    std::fs::write(dir.join("tasks.glsl"), text).unwrap();
-    dir
+    common::patched_glsl("refraction", name, patch)
 }
 
 #[test]

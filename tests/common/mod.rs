@@ -169,3 +169,21 @@ pub fn check_mistake(
         "{label}: no message mentions `{hint}`:\n{messages}"
     );
 }
+
+/// `lab`'s solution `tasks.glsl` with `patch` applied (each pattern must be
+/// there), written to a scratch folder named after the mistake: its GLSL folder.
+#[allow(dead_code)]
+pub fn patched_glsl(lab: &str, name: &str, patch: &[(&str, &str)]) -> PathBuf {
+    let solution = framework::lab::glsl_dir(lab, framework::lab::Side::Solution);
+    let mut text = std::fs::read_to_string(solution.join("tasks.glsl")).unwrap();
+    for (from, to) in patch {
+        assert!(
+            text.contains(from),
+            "{name}: the pattern `{from}` is not in the solution's tasks.glsl"
+        );
+        text = text.replace(from, to);
+    }
+    let dir = scratch(&format!("glsl_{name}"));
+    std::fs::write(dir.join("tasks.glsl"), text).unwrap();
+    dir
+}

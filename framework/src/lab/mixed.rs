@@ -117,6 +117,28 @@ macro_rules! lab_tasks {
             }))
         }
     };
+    // A lab type with its sides in `tasks` and other labs' solutions in `$field`s,
+    // which the mixed lab keeps as they are.
+    ($lab:ident { tasks, $($field:ident),+ }) => {
+        fn rust_tasks(&self) -> &'static [(&'static str, bool)] {
+            RUST_TASKS
+        }
+
+        fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn $crate::lab::Lab)) {
+            let m = $crate::lab::Mixed {
+                side: self.tasks.exercise,
+                solution: self.tasks.solution,
+                own: exercise,
+            };
+            then(&$lab {
+                tasks: $crate::lab::Sides {
+                    exercise: &m,
+                    solution: self.tasks.solution,
+                },
+                $($field: self.$field),+
+            })
+        }
+    };
 }
 
 /// The task names of a `RUST_TASKS` list (its methods but the given ones).

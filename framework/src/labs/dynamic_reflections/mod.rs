@@ -132,22 +132,5 @@ impl Lab for DynamicReflections<'_> {
         app::run(self, side)
     }
 
-    fn rust_tasks(&self) -> &'static [(&'static str, bool)] {
-        RUST_TASKS
-    }
-
-    fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn Lab)) {
-        let m = crate::lab::Mixed {
-            side: self.tasks.exercise,
-            solution: self.tasks.solution,
-            own: exercise,
-        };
-        then(&DynamicReflections {
-            tasks: Sides {
-                exercise: &m,
-                solution: self.tasks.solution,
-            },
-            environment: self.environment,
-        })
-    }
+    crate::lab_tasks!(DynamicReflections { tasks, environment });
 }

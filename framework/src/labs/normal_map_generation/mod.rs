@@ -211,22 +211,5 @@ impl Lab for NormalMapGeneration<'_> {
         app::run(self, side)
     }
 
-    fn rust_tasks(&self) -> &'static [(&'static str, bool)] {
-        RUST_TASKS
-    }
-
-    fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn Lab)) {
-        let m = crate::lab::Mixed {
-            side: self.tasks.exercise,
-            solution: self.tasks.solution,
-            own: exercise,
-        };
-        then(&NormalMapGeneration {
-            tasks: Sides {
-                exercise: &m,
-                solution: self.tasks.solution,
-            },
-            frames: self.frames,
-        })
-    }
+    crate::lab_tasks!(NormalMapGeneration { tasks, frames });
 }

@@ -121,22 +121,5 @@ impl Lab for Refraction<'_> {
         app::run(self, side)
     }
 
-    fn rust_tasks(&self) -> &'static [(&'static str, bool)] {
-        RUST_TASKS
-    }
-
-    fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn Lab)) {
-        let m = crate::lab::Mixed {
-            side: self.tasks.exercise,
-            solution: self.tasks.solution,
-            own: exercise,
-        };
-        then(&Refraction {
-            tasks: Sides {
-                exercise: &m,
-                solution: self.tasks.solution,
-            },
-            environment: self.environment,
-        })
-    }
+    crate::lab_tasks!(Refraction { tasks, environment });
 }

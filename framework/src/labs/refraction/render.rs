@@ -2,7 +2,7 @@
 //! through one interface (the front face alone) or two (the back faces first,
 //! into a buffer the front faces march through), the background last.
 
-use super::{truth, BackTarget, Tasks};
+use super::{BackTarget, Tasks};
 use crate::camera::OrbitCamera;
 use crate::core::shader::ShaderSpec;
 use crate::core::{Framebuffer, GpuMesh, Program};
@@ -222,11 +222,6 @@ pub struct Frame {
     pub nan_pixels: usize,
 }
 
-/// The back pass's target, made for one size.
-struct Back {
-    target: Framebuffer,
-}
-
 /// A scene uploaded and ready to draw.
 pub struct Prepared<'a> {
     tasks: &'a dyn Tasks,
@@ -237,7 +232,8 @@ pub struct Prepared<'a> {
     mesh: GpuMesh,
     cube: glow::Texture,
     vao: glow::VertexArray,
-    target: RefCell<Option<Back>>,
+    /// The back pass's target, made for one size.
+    target: RefCell<Option<Framebuffer>>,
     pub scene: Scene,
     gl: Context,
     /// Why a part of the scene is missing (lenient modes).
@@ -401,11 +397,9 @@ impl<'a> Prepared<'a> {
         if back_pass {
             if target
                 .as_ref()
-                .is_none_or(|t| (t.target.width, t.target.height) != (w, h))
+                .is_none_or(|t| (t.width, t.height) != (w, h))
             {
-                *target = Framebuffer::new(gl, w, h, true)
-                    .ok()
-                    .map(|target| Back { target });
+                *target = Framebuffer::new(gl, w, h, true).ok();
             }
             if let Some(t) = target.as_ref() {
                 let scissor = self.scene.scissor;
@@ -428,7 +422,7 @@ impl<'a> Prepared<'a> {
                 };
                 let _ = catch(|| {
                     self.tasks
-                        .draw_back_faces(gl, &as_target(&t.target), viewport, &mut draw)
+                        .draw_back_faces(gl, &as_target(t), viewport, &mut draw)
                 });
                 // SAFETY: plain state on the current context; `previous` was bound on it.
                 unsafe {
@@ -465,10 +459,7 @@ impl<'a> Prepared<'a> {
             gl.active_texture(glow::TEXTURE1);
             gl.bind_texture(
                 glow::TEXTURE_2D,
-                target
-                    .as_ref()
-                    .filter(|_| back_pass)
-                    .map(|t| t.target.color),
+                target.as_ref().filter(|_| back_pass).map(|t| t.color),
             );
             gl.active_texture(glow::TEXTURE0);
             gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(self.cube));
@@ -540,17 +531,6 @@ impl<'a> Prepared<'a> {
             exits,
             nan_pixels,
         })
-    }
-
-    /// The truth's surface for this scene: the exact sphere, or the same mesh.
-    pub fn body(shape: Shape, mesh: MeshData) -> truth::Body {
-        match shape {
-            Shape::Sphere => truth::Body::Sphere {
-                centre: glam::DVec3::ZERO,
-                radius: 1.0,
-            },
-            _ => truth::Body::mesh(mesh),
-        }
     }
 }
 
