@@ -3,12 +3,14 @@
 //! (after wgpu's `EXAMPLES`). A lab added to the course adds its row here.
 
 use framework::lab::{Info, Lab, Sides};
-use framework::labs::{dynamic_reflections as dr, environment_mapping as em};
+use framework::labs::{
+    dynamic_reflections as dr, environment_mapping as em, glossy_reflections as gr,
+};
 use framework::labs::{normal_map_generation as nmg, normal_mapping as nm};
 use framework::labs::{planar_mirror as pm, refraction as rf, relief_mapping as rm};
 
 /// Every implemented lab, in the order of the slides.
-pub static LABS: [&dyn Lab; 7] = [
+pub static LABS: [&dyn Lab; 8] = [
     &nm::NormalMapping(Sides {
         exercise: &normal_mapping_exercise::Exercise,
         solution: &normal_mapping_solution::Solution,
@@ -40,6 +42,14 @@ pub static LABS: [&dyn Lab; 7] = [
             solution: &refraction_solution::Solution,
         },
         // The environment's cube map is the environment_mapping lab's solution's.
+        environment: &environment_mapping_solution::Solution,
+    },
+    &gr::GlossyReflections {
+        tasks: Sides {
+            exercise: &glossy_reflections_exercise::Exercise,
+            solution: &glossy_reflections_solution::Solution,
+        },
+        // The source cube map's upload is the environment_mapping lab's solution's.
         environment: &environment_mapping_solution::Solution,
     },
 ];

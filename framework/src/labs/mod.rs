@@ -5,6 +5,7 @@
 
 pub mod dynamic_reflections;
 pub mod environment_mapping;
+pub mod glossy_reflections;
 pub mod normal_map_generation;
 pub mod normal_mapping;
 pub mod planar_mirror;
@@ -14,9 +15,4 @@ pub mod relief_mapping;
 use crate::lab::Info;
 
 /// The labs of the course not implemented yet, in the order of the slides.
-pub const PLANNED: [Info; 1] = [Info {
-    name: "glossy_reflections",
-    title: "Glossy reflections from prefiltered environment maps",
-    slides: "Réflexions / réfractions glossy",
-    scenes: &[],
-}];
+pub const PLANNED: [Info; 0] = [];

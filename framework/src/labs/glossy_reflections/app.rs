@@ -1,0 +1,141 @@
+//! `labs run glossy_reflections`: the lab in the comparison window. The panel
+//! picks the object, the environment, the method, the lobe and the samples;
+//! the roughness and the exposure change the picture without prefiltering again
+//! (the map holds every roughness).
+
+use super::render::{self, Method, Mode, Prepared, Scene, Shape};
+use super::truth::Lobe;
+use super::{GlossyReflections, Tasks};
+use crate::camera::OrbitCamera;
+use crate::compare_view::{combo, slot, Comparison};
+use crate::lab::{Lab, Side};
+use crate::labs::environment_mapping as em;
+use crate::{Context, Result};
+use glow::HasContext;
+use std::path::PathBuf;
+
+struct App<'a> {
+    /// The side shown and the reference: tasks and GLSL folder.
+    sides: [(&'a dyn Tasks, PathBuf); 2],
+    environment: &'a dyn em::Tasks,
+    scene: Scene,
+    prepared: [Option<Prepared>; 2],
+}
+
+const SHAPES: [(Shape, &str); 2] = [(Shape::Sphere, "sphere"), (Shape::Torus, "torus")];
+const METHODS: [(Method, &str); 3] = [
+    (Method::Prefiltered, "prefiltered map (task 3)"),
+    (Method::Sampled, "sampled per pixel (task 2)"),
+    (Method::Refracted, "glossy refraction (task 5)"),
+];
+const LOBES: [(Lobe, &str); 2] = [
+    (Lobe::Ggx, "GGX"),
+    (Lobe::Phong, "Phong (Ashikhmin & Ghosh)"),
+];
+const ENVIRONMENTS: [(&str, &str); 2] = [
+    ("city", "city (Poly Haven, CC0)"),
+    ("sun", "small bright sun (fireflies)"),
+];
+const SAMPLES: [(u32, &str); 7] = [
+    (4, "4"),
+    (16, "16"),
+    (32, "32"),
+    (64, "64"),
+    (128, "128"),
+    (256, "256"),
+    (1024, "1024"),
+];
+
+pub fn run(lab: &GlossyReflections, side: Side) -> Result<()> {
+    let scene = render::scene("sphere_city").expect("scene exists");
+    crate::compare_view::run(
+        super::INFO,
+        App {
+            sides: [side, Side::Solution].map(|s| (lab.tasks.of(s), lab.glsl(s))),
+            environment: lab.environment,
+            scene,
+            prepared: [None, None],
+        },
+    )
+}
+
+impl Comparison for App<'_> {
+    fn controls(&mut self, ui: &mut egui::Ui) -> bool {
+        let s = &mut self.scene;
+        let mut changed = combo(ui, "Object", &mut s.shape, &SHAPES);
+        changed |= combo(ui, "Environment", &mut s.environment, &ENVIRONMENTS);
+        changed |= combo(ui, "Method", &mut s.method, &METHODS);
+        changed |= combo(ui, "Lobe", &mut s.lobe, &LOBES);
+        changed |= combo(ui, "Samples", &mut s.samples, &SAMPLES);
+        changed |= ui
+            .checkbox(&mut s.filtered, "filtered importance sampling (task 4)")
+            .changed();
+        let mut look = ui
+            .add(egui::Slider::new(&mut s.roughness, 0.0..=1.0).text("roughness"))
+            .changed();
+        look |= ui
+            .add(
+                egui::Slider::new(&mut s.exposure, 0.05..=4.0)
+                    .logarithmic(true)
+                    .text("exposure"),
+            )
+            .changed();
+        if s.method == Method::Refracted {
+            look |= ui
+                .add(egui::Slider::new(&mut s.ior, 1.0..=2.42).text("index of refraction"))
+                .changed();
+        }
+        if look && !changed {
+            // A look-up's parameters: the prefiltered map stays.
+            for p in self.prepared.iter_mut().flatten() {
+                (p.scene.roughness, p.scene.exposure, p.scene.ior) =
+                    (s.roughness, s.exposure, s.ior);
+            }
+        }
+        changed
+    }
+
+    fn prepare(&mut self, gl: &Context, _size: (u32, u32), notes: &mut Vec<String>) {
+        for (i, who) in ["exercise", "reference"].into_iter().enumerate() {
+            let (tasks, glsl) = &self.sides[i];
+            self.prepared[i] = match Prepared::new(
+                gl,
+                *tasks,
+                self.environment,
+                glsl,
+                &self.scene,
+                Mode::Window,
+            ) {
+                Ok(p) => {
+                    notes.extend(p.notes.iter().map(|n| format!("{who}: {n}")));
+                    if p.scene.prefilters() {
+                        notes.push(format!(
+                            "{who}: prefiltered in {:.0} ms",
+                            p.prefilter_seconds * 1e3
+                        ));
+                    }
+                    Some(p)
+                }
+                Err(f) => {
+                    notes.push(format!("{who}: {}", f.message()));
+                    None
+                }
+            };
+        }
+    }
+
+    fn draw(&mut self, gl: &Context, side: Side, (w, h): (i32, i32), _notes: &mut Vec<String>) {
+        // SAFETY: clearing the side's framebuffer, bound by the window.
+        unsafe {
+            gl.clear_color(0.0, 0.0, 0.0, 1.0);
+            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+        }
+        if let Some(p) = &self.prepared[slot(side)] {
+            p.draw(&self.scene.camera, [0, 0, w, h]);
+        }
+    }
+
+    fn camera(&mut self) -> Option<&mut OrbitCamera> {
+        Some(&mut self.scene.camera)
+    }
+}

@@ -1,0 +1,671 @@
+//! The lab's checks: each compares the student's record with the exact answer
+//! of [`super::truth`] (f64: the lobes, the estimator on the same samples, the
+//! quadrature over every source texel), and with the reference's record only
+//! for pictures and for the reference's own error against the quadrature.
+
+use super::truth::{self, Lobe, Source};
+use super::{env, probes, render};
+use crate::grading::{image_test, Finding, Outcome, SOLUTION_FLIP_MAX};
+use crate::lab::{Check, Verdict};
+use glam::{DVec2, DVec3, DVec4, Vec3};
+use std::sync::{Arc, Mutex};
+
+pub const RADICAL_TESTS: [(&str, f64); 1] = [("lobes.radical_inverse", 2.0)];
+pub const PHONG_TESTS: [(&str, f64); 2] = [("lobes.phong_direction", 1.0), ("lobes.phong_pdf", 1.0)];
+pub const GGX_TESTS: [(&str, f64); 2] = [("lobes.ggx_direction", 1.0), ("lobes.ggx_pdf", 2.0)];
+pub const LEVEL_TESTS: [(&str, f64); 1] = [("prefilter.roughness_of_level", 1.0)];
+pub const PASS_TESTS: [(&str, f64); 3] = [("prefilter.passes.attachments", 2.0), ("prefilter.passes.viewport", 1.0), ("prefilter.passes.restore", 1.0)];
+pub const HAMMERSLEY_TESTS: [(&str, f64); 1] = [("sampling.hammersley", 1.0)];
+pub const LOBE_TESTS: [(&str, f64); 2] = [("sampling.lobe_phong", 1.0), ("sampling.lobe_ggx", 1.0)];
+pub const ESTIMATOR_TESTS: [(&str, f64); 3] = [("sampling.estimator", 2.0), ("sampling.mirror", 1.0), ("sampling.converges", 1.0)];
+pub const LOOKUP_TESTS: [(&str, f64); 1] = [("lookup.level", 2.0)];
+pub const FIS_TESTS: [(&str, f64); 1] = [("fis.lod", 1.0)];
+pub const FIS_ESTIMATOR_TESTS: [(&str, f64); 1] = [("fis.estimator", 1.0)];
+pub const REFRACTION_TESTS: [(&str, f64); 2] = [("refraction.direction", 1.0), ("refraction.roughness", 1.0)];
+
+fn verdict(name: &str, f: Finding) -> Verdict {
+    Verdict::of(format!("glossy_reflections.{name}"), f)
+}
+
+/// A count of the cases that break a rule: the test passes where none does.
+struct Tally {
+    total: usize,
+    bad: usize,
+    nan: usize,
+    first: Option<String>,
+}
+
+impl Tally {
+    fn new() -> Self {
+        Self { total: 0, bad: 0, nan: 0, first: None }
+    }
+
+    /// One case: `ok`, or a failure described by `why` (the first one kept).
+    fn case(&mut self, ok: bool, why: impl FnOnce() -> String) {
+        self.total += 1;
+        if !ok {
+            self.bad += 1;
+            if self.first.is_none() {
+                self.first = Some(why());
+            }
+        }
+    }
+
+    fn not_finite(&mut self) {
+        self.total += 1;
+        self.nan += 1;
+    }
+
+    fn finding(&self, pass: &str, fail: &str) -> Finding {
+        let ok = self.bad == 0 && self.nan == 0 && self.total > 0;
+        let nan = if self.nan > 0 { format!(" ({} results are NaN or infinite)", self.nan) } else { String::new() };
+        let first = self.first.as_ref().map(|f| format!("; first: {f}")).unwrap_or_default();
+        if ok {
+            (true, format!("all {} cases: {pass}", self.total), None)
+        } else {
+            (false, format!("{} of {} cases: {fail}{nan}{first}", self.bad + self.nan, self.total), None)
+        }
+    }
+}
+
+fn wrong_count(tests: &[(&str, f64)], want: usize, got: usize) -> Vec<Verdict> {
+    let m = format!("expected {want} values, got {got}");
+    tests.iter().map(|(n, _)| verdict(n, (false, m.clone(), None))).collect()
+}
+
+fn d3(c: &[f32]) -> DVec3 {
+    DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64)
+}
+
+fn finite(c: &[f32]) -> bool {
+    c.iter().all(|x| x.is_finite())
+}
+
+/// Relative difference of densities, against `1e-6` where the density is ~0.
+fn pdf_off(got: f64, want: f64, tol: f64) -> bool {
+    (got - want).abs() > tol * want.abs() + 1e-6
+}
+
+/// Task 1a: the f32 nearest the exact 32-bit fraction, within half an ulp below 1 (6e-8).
+pub fn radical_inverse(student: &Outcome) -> Vec<Verdict> {
+    let got = student.get("x");
+    let cases = probes::radical_cases();
+    if got.len() != cases.len() {
+        return wrong_count(&RADICAL_TESTS, cases.len(), got.len());
+    }
+    let mut t = Tally::new();
+    let mut forward = 0;
+    for (i, g) in cases.iter().zip(got) {
+        if !g.is_finite() {
+            t.not_finite();
+            continue;
+        }
+        let want = truth::radical_inverse(*i);
+        if (*g as f64 - *i as f64 / 4_294_967_296.0).abs() < 6e-8 && *i != i.reverse_bits() {
+            forward += 1;
+        }
+        t.case((*g as f64 - want).abs() <= 6e-8, || format!("i = {i}: expected {want:.9}, got {g:.9}"));
+    }
+    let mut f = t.finding("the bits mirrored about the binary point, to 6e-8", "differ from i's bits mirrored about the binary point (Σ b_k 2^-(k+1))");
+    if forward > t.total / 2 {
+        f.1.push_str("; they look like i / 2³², the bits in their own order: the radical inverse reverses them");
+    }
+    vec![verdict(RADICAL_TESTS[0].0, f)]
+}
+
+/// Tolerances of the lobes' f32 answers: directions to 1e-4 (cos θ from
+/// `u.x^(1/(s+1))` in f32, then `sqrt(1 - c²)`), densities relatively to 3e-3
+/// (`c^s` turns c's rounding of 6e-8 into `s · 6e-8`, 6e-4 at s = 10⁴).
+const DIRECTION_TOL: f64 = 1e-4;
+const PDF_TOL: f64 = 3e-3;
+
+/// Task 1b against [`truth::phong`].
+pub fn phong(student: &Outcome) -> Vec<Verdict> {
+    let got = student.get("l");
+    let cases = probes::phong_cases();
+    if got.len() != cases.len() * 4 {
+        return wrong_count(&PHONG_TESTS, cases.len() * 4, got.len());
+    }
+    let (mut dir, mut pdf) = (Tally::new(), Tally::new());
+    for ((u, s), g) in cases.iter().zip(got.chunks(4)) {
+        if !finite(g) {
+            dir.not_finite();
+            pdf.not_finite();
+            continue;
+        }
+        let (l, p) = truth::phong(u.as_dvec2(), *s as f64);
+        dir.case((d3(g) - l).length() <= DIRECTION_TOL, || format!("u = {u:?}, s = {s}: expected {:?}, got {:?}", l.as_vec3(), &g[..3]));
+        pdf.case(!pdf_off(g[3] as f64, p, PDF_TOL), || format!("u = {u:?}, s = {s}: expected {p:.6}, got {}", g[3]));
+    }
+    vec![
+        verdict(PHONG_TESTS[0].0, dir.finding("cos θ = (1 - u.x)^(1/(s+1)), φ = 2π u.y, to 1e-4", "directions differ from cos θ = (1 - u.x)^(1/(s+1)), φ = 2π u.y (x = sin θ cos φ, y = sin θ sin φ)")),
+        verdict(PHONG_TESTS[1].0, pdf.finding("density (s+1)/(2π) cos^s θ, to 0.3 %", "densities differ from (s+1)/(2π) cos^s θ, the lobe normalised over the hemisphere")),
+    ]
+}
+
+/// Task 1c against [`truth::ggx`]; densities only where `|v·h| > 1e-3` (below,
+/// f32's `v·h` decides the quotient).
+pub fn ggx(student: &Outcome) -> Vec<Verdict> {
+    let got = student.get("l");
+    let cases = probes::ggx_cases();
+    if got.len() != cases.len() * 4 {
+        return wrong_count(&GGX_TESTS, cases.len() * 4, got.len());
+    }
+    let (mut dir, mut pdf) = (Tally::new(), Tally::new());
+    let mut no_jacobian = 0;
+    for ((u, a, v), g) in cases.iter().zip(got.chunks(4)) {
+        if !finite(g) {
+            dir.not_finite();
+            pdf.not_finite();
+            continue;
+        }
+        let (l, p) = truth::ggx(u.as_dvec2(), *a as f64, v.as_dvec3());
+        dir.case((d3(g) - l).length() <= DIRECTION_TOL, || format!("u = {u:?}, α = {a}, v = {v:?}: expected {:?}, got {:?}", l.as_vec3(), &g[..3]));
+        let h = (v.as_dvec3() + l).normalize_or_zero();
+        let vh = v.as_dvec3().dot(h);
+        if vh.abs() > 1e-3 {
+            let d = truth::ggx_d(h.z, *a as f64) * h.z;
+            if !pdf_off(g[3] as f64, d, PDF_TOL) {
+                no_jacobian += 1;
+            }
+            pdf.case(!pdf_off(g[3] as f64, p, PDF_TOL), || format!("u = {u:?}, α = {a}, v = {v:?}: expected {p:.6}, got {}", g[3]));
+        }
+    }
+    let mut density = pdf.finding("l's density D(h) cos θ_h / (4 |v·h|), to 0.3 %", "densities differ from l's density D(h) cos θ_h / (4 |v·h|)");
+    if no_jacobian > pdf.total / 2 {
+        density.1.push_str("; they are h's density D(h) cos θ_h: the Jacobian 1 / (4 |v·h|) from h to l = reflect(-v, h) is missing");
+    }
+    vec![
+        verdict(GGX_TESTS[0].0, dir.finding("h from cos² θ_h = (1 - u.x)/(1 + (α² - 1) u.x), l = 2 (v·h) h - v, to 1e-4", "directions differ from l = 2 (v·h) h - v, h from cos² θ_h = (1 - u.x)/(1 + (α² - 1) u.x), φ = 2π u.y")),
+        verdict(GGX_TESTS[1].0, density),
+    ]
+}
+
+/// Task 3a: `k / (n - 1)`, 0 for a single level, to 1e-6.
+pub fn roughness_of_level(student: &Outcome) -> Vec<Verdict> {
+    let got = student.get("roughness");
+    let cases = probes::level_cases();
+    if got.len() != cases.len() {
+        return wrong_count(&LEVEL_TESTS, cases.len(), got.len());
+    }
+    let mut t = Tally::new();
+    for ((k, n), g) in cases.iter().zip(got) {
+        if !g.is_finite() {
+            t.not_finite();
+            continue;
+        }
+        let want = if *n > 1 { *k as f64 / (*n - 1) as f64 } else { 0.0 };
+        t.case((*g as f64 - want).abs() <= 1e-6, || format!("level {k} of {n}: expected {want:.6}, got {g}"));
+    }
+    vec![verdict(LEVEL_TESTS[0].0, t.finding("roughness level / (levels - 1), 0 at the first level and 1 at the last", "differ from level / (levels - 1) (0 at the first level, 1 at the last)"))]
+}
+
+fn state_at(draw: &[f32], name: &str) -> i64 {
+    probes::DRAW_STATE.iter().position(|s| *s == name).and_then(|i| draw.get(i)).copied().unwrap_or(-1.0) as i64
+}
+
+/// Task 3b: one draw per level of each face, with that face and level attached
+/// to the target (and its texels written there); the level's viewport; then
+/// framebuffer 0 and the main viewport.
+pub fn passes(student: &Outcome) -> Vec<Verdict> {
+    let draws: Vec<&[f32]> = student.get("draws").chunks(probes::DRAW_STATE.len()).collect();
+    let (size, levels) = (probes::PASS_SIZE, probes::PASS_LEVELS);
+    let mut attached = vec![];
+    let mut seen = vec![0usize; 6 * levels as usize];
+    let mut viewport = vec![];
+    for d in &draws {
+        let a = |n| state_at(d, n);
+        let (face, level) = (a("face_arg"), a("level_arg"));
+        let what = format!("draw({face}, {level})");
+        if (0..6).contains(&face) && (0..levels as i64).contains(&level) {
+            seen[(level * 6 + face) as usize] += 1;
+        } else {
+            attached.push(format!("{what}: no such face or level"));
+            continue;
+        }
+        if a("framebuffer") == 0 || a("framebuffer") == student.get("decoy").first().copied().unwrap_or(-1.0) as i64 {
+            attached.push(format!("{what}: the target's framebuffer is not bound"));
+        } else if a("attached_type") != glow::TEXTURE as i64 || a("attached_cube") != 1 {
+            attached.push(format!("{what}: GL_COLOR_ATTACHMENT0 is not the target's cube map"));
+        } else if a("attached_face") != glow::TEXTURE_CUBE_MAP_POSITIVE_X as i64 + face || a("attached_level") != level {
+            attached.push(format!(
+                "{what}: attached face 0x{:04X} level {}, not GL_TEXTURE_CUBE_MAP_POSITIVE_X + {face} level {level} (glFramebufferTexture2D's last argument)",
+                a("attached_face"),
+                a("attached_level")
+            ));
+        }
+        let m = (size >> level).max(1) as i64;
+        let vp = [a("viewport_x"), a("viewport_y"), a("viewport_w"), a("viewport_h")];
+        if vp != [0, 0, m, m] {
+            viewport.push(format!("{what}: viewport {vp:?}, not [0, 0, {m}, {m}]"));
+        }
+    }
+    for (i, n) in seen.iter().enumerate() {
+        if *n != 1 {
+            attached.push(format!("face {} level {} drawn {n} times, not once", i % 6, i / 6));
+        }
+    }
+    // Each draw cleared its attachment to (face + 1, level + 1, 7): every texel of it.
+    let texels = student.get("texels");
+    let mut at = 0;
+    let mut unwritten = 0;
+    for level in 0..levels {
+        let m = (size >> level).max(1) as usize;
+        for face in 0..6 {
+            let want = [face as f32 + 1.0, level as f32 + 1.0, 7.0];
+            let n = m * m;
+            let part = texels.get(at * 3..(at + n) * 3).unwrap_or(&[]);
+            unwritten += part.chunks(3).filter(|c| *c != want).count() + (n - part.len() / 3);
+            at += n;
+        }
+    }
+    if unwritten > 0 {
+        attached.push(format!("{unwritten} of {at} texels of the map's levels are not their own face's and level's draw"));
+    }
+    let after = student.get("after");
+    let want_after = [0.0, 3.0, 5.0, 40.0, 30.0];
+    let restore = if after == want_after {
+        (true, "framebuffer 0 and the main viewport [3, 5, 40, 30] back".to_string(), None)
+    } else {
+        (false, format!("after the passes: framebuffer {} and viewport {:?}; expected framebuffer 0 and the main viewport [3, 5, 40, 30]", after.first().copied().unwrap_or(-1.0), after.get(1..).unwrap_or(&[])), None)
+    };
+    let total = 6 * levels as usize;
+    let list = |bad: Vec<String>, ok: String| -> Finding {
+        if bad.is_empty() {
+            (true, ok, None)
+        } else {
+            let n = bad.len();
+            (false, format!("{n} problems: {}", bad.into_iter().take(4).collect::<Vec<_>>().join("; ")), None)
+        }
+    };
+    vec![
+        verdict(PASS_TESTS[0].0, list(attached, format!("{total} draws, each with its face and level attached to the target, every texel written"))),
+        verdict(PASS_TESTS[1].0, list(viewport, format!("{} draws, each with the viewport of its level's size", draws.len()))),
+        verdict(PASS_TESTS[2].0, restore),
+    ]
+}
+
+/// Task 1d: `i/n` to 1e-6 relatively, the radical inverse to 6e-8.
+pub fn hammersley(student: &Outcome) -> Vec<Verdict> {
+    let got = student.get("u");
+    let cases = probes::hammersley_cases();
+    if got.len() != cases.len() * 4 {
+        return wrong_count(&HAMMERSLEY_TESTS, cases.len() * 4, got.len());
+    }
+    let mut t = Tally::new();
+    for ((i, n), g) in cases.iter().zip(got.chunks(4)) {
+        if !finite(g) {
+            t.not_finite();
+            continue;
+        }
+        let want = truth::hammersley(*i, *n);
+        let ok = (g[0] as f64 - want.x).abs() <= 1e-6 * want.x + 1e-7 && (g[1] as f64 - want.y).abs() <= 6e-8;
+        t.case(ok, || format!("i = {i}, n = {n}: expected ({:.8}, {:.8}), got ({}, {})", want.x, want.y, g[0], g[1]));
+    }
+    vec![verdict(HAMMERSLEY_TESTS[0].0, t.finding("(i/n, radical inverse of i)", "differ from (i/n, the radical inverse of i: its 32 bits reversed, over 2³²)"))]
+}
+
+/// Task 1e against [`truth::lobe_sample`], each lobe apart.
+pub fn lobe_sample(student: &Outcome) -> Vec<Verdict> {
+    let got = student.get("l");
+    let cases = probes::lobe_cases();
+    if got.len() != cases.len() * 4 {
+        return wrong_count(&LOBE_TESTS, cases.len() * 4, got.len());
+    }
+    let mut tallies = [Tally::new(), Tally::new()];
+    for ((s, n, v), g) in cases.iter().zip(got.chunks(4)) {
+        let lobe = if s.z == 0.0 { Lobe::Phong } else { Lobe::Ggx };
+        let t = &mut tallies[lobe.code() as usize];
+        if !finite(g) {
+            t.not_finite();
+            continue;
+        }
+        let (l, p) = truth::lobe_sample(DVec2::new(s.x as f64, s.y as f64), lobe, s.w as f64, n.as_dvec3(), v.as_dvec3());
+        let h = (v.as_dvec3() + l).normalize_or_zero();
+        let pdf_ok = lobe == Lobe::Ggx && v.as_dvec3().dot(h).abs() <= 1e-3 || !pdf_off(g[3] as f64, p, PDF_TOL);
+        t.case((d3(g) - l).length() <= 2.0 * DIRECTION_TOL && pdf_ok, || format!("u = ({}, {}), roughness {}, n = {n:?}, v = {v:?}: expected {:?} of density {p:.5}, got {g:?}", s.x, s.y, s.w, l.as_vec3()));
+    }
+    let [phong, ggx] = tallies;
+    vec![
+        verdict(LOBE_TESTS[0].0, phong.finding("Phong about r = 2 (n·v) n - v in lobe_frame(r), exponent phong_exponent(roughness)", "differ from Phong's sample about r = 2 (n·v) n - v in lobe_frame(r) with phong_exponent(roughness), or its density")),
+        verdict(LOBE_TESTS[1].0, ggx.finding("GGX's h in lobe_frame(n), α = ggx_alpha(roughness), l = 2 (v·h) h - v", "differ from GGX's sample (h in lobe_frame(n), α = ggx_alpha(roughness), l = 2 (v·h) h - v) or its density D(h) (n·h) / (4 |v·h|)")),
+    ]
+}
+
+/// The estimator's tolerance: f32 sums of up to 64 terms of radiance ~1-5
+/// with f32 directions, against f64: 2e-3 relative covers both.
+const ESTIMATE_TOL: f64 = 2e-3;
+
+fn lobe_of(code: f32) -> Lobe {
+    if code == 0.0 {
+        Lobe::Phong
+    } else {
+        Lobe::Ggx
+    }
+}
+
+/// Cases of `(n, v, settings)` against [`truth::estimate`] with the probe's radiance.
+fn estimates(cases: &[(Vec3, Vec3, glam::Vec4)], got: &[f32], mirror: bool) -> Tally {
+    let mut t = Tally::new();
+    for ((n, v, s), g) in cases.iter().zip(got.chunks(4)) {
+        if (s.x == 0.0) != mirror {
+            continue;
+        }
+        if !finite(g) {
+            t.not_finite();
+            continue;
+        }
+        let want = truth::estimate(n.as_dvec3(), v.as_dvec3(), s.x as f64, lobe_of(s.y), s.z as u32, s.w as f64, probes::probe_radiance);
+        t.case(truth::relative_error(d3(g), want, 0.0) <= ESTIMATE_TOL, || format!("n = {n:?}, v = {v:?}, roughness {}, {} lobe, {} samples{}: expected {:?}, got {:?}", s.x, lobe_of(s.y).name(), s.z, if s.w > 0.0 { format!(", filtered for {}²", s.w) } else { String::new() }, want.as_vec3(), &g[..3]));
+    }
+    t
+}
+
+/// The probe's radiance over the whole sphere, for the convergence test:
+/// [`Source`] of 128² faces.
+fn probe_source() -> Arc<Source> {
+    static SOURCE: Mutex<Option<Arc<Source>>> = Mutex::new(None);
+    let mut s = SOURCE.lock().unwrap_or_else(|e| e.into_inner());
+    s.get_or_insert_with(|| Arc::new(Source::new(128, &env::faces_of(128, |d| probes::probe_radiance(d.as_dvec3(), 0.0).as_vec3())))).clone()
+}
+
+/// Task 2: the estimator on the same samples as the CPU's (2e-3), the mirror
+/// exactly one look-up (1e-5), and 1024 samples within 2 % of the quadrature.
+pub fn estimator(student: &Outcome) -> Vec<Verdict> {
+    let (got, converged) = (student.get("c"), student.get("converged"));
+    let (cases, far) = (probes::estimator_cases(false), probes::converge_cases());
+    if got.len() != cases.len() * 4 || converged.len() != far.len() * 4 {
+        return wrong_count(&ESTIMATOR_TESTS, cases.len() * 4, got.len());
+    }
+    let lobe = estimates(&cases, got, false);
+    let mirror = {
+        let mut t = Tally::new();
+        for ((n, v, s), g) in cases.iter().zip(got.chunks(4)).filter(|(c, _)| c.2.x == 0.0) {
+            let r = 2.0 * n.as_dvec3().dot(v.as_dvec3()) * n.as_dvec3() - v.as_dvec3();
+            let want = probes::probe_radiance(r, 0.0);
+            let _ = s;
+            t.case(finite(g) && truth::relative_error(d3(g), want, 0.0) <= 1e-5, || format!("n = {n:?}, v = {v:?}: expected radiance(2 (n·v) n - v, 0) = {:?}, got {:?}", want.as_vec3(), &g[..3]));
+        }
+        t
+    };
+    let source = probe_source();
+    let mut conv = Tally::new();
+    for ((n, v, s), g) in far.iter().zip(converged.chunks(4)) {
+        if !finite(g) {
+            conv.not_finite();
+            continue;
+        }
+        let want = source.integrate(n.as_dvec3(), v.as_dvec3(), s.x as f64, lobe_of(s.y));
+        conv.case(truth::relative_error(d3(g), want, 0.0) <= 0.02, || format!("n = {n:?}, v = {v:?}, roughness {}, {} lobe: the integral is {:?}, 1024 samples give {:?}", s.x, lobe_of(s.y).name(), want.as_vec3(), &g[..3]));
+    }
+    vec![
+        verdict(ESTIMATOR_TESTS[0].0, lobe.finding("Σ radiance(l) (n·l) / Σ (n·l) over the Hammersley samples with n·l > 0, to 0.2 %", "differ from Σ radiance(l, 0) (n·l) / Σ (n·l) over the count Hammersley samples of the lobe, those with n·l <= 0 left out")),
+        verdict(ESTIMATOR_TESTS[1].0, mirror.finding("roughness 0: radiance(2 (n·v) n - v, 0), one look-up", "roughness 0 is not radiance(2 (n·v) n - v, 0) (a mirror samples no lobe)")),
+        verdict(ESTIMATOR_TESTS[2].0, conv.finding("1024 samples within 2 % of the lobe's integral over every direction", "1024 samples are more than 2 % from the lobe's integral over every direction (weight D(h)(n·h)/(4 v·h) · (n·l) for GGX, cos^s(r·l) · (n·l) for Phong)")),
+    ]
+}
+
+/// Task 4 within task 2: the same estimator with every sample at its FIS level.
+pub fn fis_estimator(student: &Outcome) -> Vec<Verdict> {
+    let got = student.get("c");
+    let cases = probes::estimator_cases(true);
+    if got.len() != cases.len() * 4 {
+        return wrong_count(&FIS_ESTIMATOR_TESTS, cases.len() * 4, got.len());
+    }
+    let t = estimates(&cases, got, false);
+    vec![verdict(FIS_ESTIMATOR_TESTS[0].0, t.finding("each sample at radiance(l, fis_lod(pdf, count, filter_size)), to 0.2 %", "differ from the estimator with each sample read at lod = fis_lod(its pdf, count, filter_size)"))]
+}
+
+/// Task 3c: `10 · roughness · (levels - 1) + 5` of the constant-level map, to
+/// 0.06 (llvmpipe's trilinear weights are 8-bit: 10/256 = 0.04 at worst).
+pub fn lookup(student: &Outcome) -> Vec<Verdict> {
+    let got = student.get("c");
+    let cases = probes::lookup_cases();
+    if got.len() != cases.len() * 4 {
+        return wrong_count(&LOOKUP_TESTS, cases.len() * 4, got.len());
+    }
+    let mut t = Tally::new();
+    let mut off_by_one = 0;
+    for ((r, s), g) in cases.iter().zip(got.chunks(4)) {
+        if !finite(g) {
+            t.not_finite();
+            continue;
+        }
+        let lod = s.x as f64 * (s.y as f64 - 1.0);
+        let want = 10.0 * lod + 5.0;
+        let mapped = 10.0 * (s.x as f64 * s.y as f64).min(probes::LOOKUP_LEVELS as f64 - 1.0) + 5.0;
+        if (g[0] as f64 - mapped).abs() <= 0.06 && (mapped - want).abs() > 0.5 {
+            off_by_one += 1;
+        }
+        t.case((0..3).all(|k| (g[k] as f64 - want).abs() <= 0.06), || format!("r = {r:?}, roughness {}, {} levels: expected level {lod:.3} (value {want:.2}), got {:?}", s.x, s.y, &g[..3]));
+    }
+    let mut f = t.finding("textureLod at roughness · (levels - 1), linear values kept", "differ from textureLod(prefiltered, r, roughness · (levels - 1)) (linear HDR, trilinear between levels)");
+    if off_by_one > 0 && !f.0 {
+        f.1.push_str(&format!("; {off_by_one} of them read level roughness · levels: the last level is levels - 1"));
+    }
+    vec![verdict(LOOKUP_TESTS[0].0, f)]
+}
+
+/// Task 4 against [`truth::fis_lod`], to 1e-4 levels.
+pub fn fis_lod(student: &Outcome) -> Vec<Verdict> {
+    let got = student.get("lod");
+    let cases = probes::fis_cases();
+    if got.len() != cases.len() * 4 {
+        return wrong_count(&FIS_TESTS, cases.len() * 4, got.len());
+    }
+    let mut t = Tally::new();
+    for (c, g) in cases.iter().zip(got.chunks(4)) {
+        if !g[0].is_finite() {
+            t.not_finite();
+            continue;
+        }
+        let want = truth::fis_lod(c.x as f64, c.y as u32, c.z as f64);
+        t.case((g[0] as f64 - want).abs() <= 1e-4 * want.max(1.0), || format!("pdf {}, {} samples, {}² faces: expected {want:.5}, got {}", c.x, c.y, c.z, g[0]));
+    }
+    vec![verdict(FIS_TESTS[0].0, t.finding("max(½ log₂(Ω_s/Ω_p) + 1, 0), Ω_s = 1/(count·pdf), Ω_p = 4π/(6 size²)", "differ from max(½ log₂(Ω_s/Ω_p) + 1, 0) with Ω_s = 1/(count · pdf) and Ω_p = 4π/(6 size²), a texel's mean solid angle"))]
+}
+
+/// Task 5: GLSL's `refract(-v, n, 1/ior)` (or the reflection past the critical
+/// angle) to 1e-5, and the roughness `ρ sqrt(|1 - 1/ior| / 2)` (ρ where reflected).
+pub fn refraction(student: &Outcome) -> Vec<Verdict> {
+    let got = student.get("t");
+    let cases = probes::refraction_cases();
+    if got.len() != cases.len() * 4 {
+        return wrong_count(&REFRACTION_TESTS, cases.len() * 4, got.len());
+    }
+    let (mut dir, mut rough) = (Tally::new(), Tally::new());
+    for ((v, n, s), g) in cases.iter().zip(got.chunks(4)) {
+        if !finite(g) {
+            dir.not_finite();
+            rough.not_finite();
+            continue;
+        }
+        let (vd, nd, eta) = (v.as_dvec3(), n.as_dvec3(), 1.0 / s.x as f64);
+        let c = vd.dot(nd);
+        let k = 1.0 - eta * eta * (1.0 - c * c);
+        if k.abs() < 1e-5 {
+            continue;
+        }
+        let roughness = s.y as f64;
+        let (t, r) = if k < 0.0 {
+            (2.0 * c * nd - vd, roughness)
+        } else {
+            (-eta * vd + (eta * c - k.sqrt()) * nd, roughness * ((1.0 - eta).abs() / 2.0).sqrt())
+        };
+        dir.case((d3(g) - t).length() <= 1e-5, || format!("v = {v:?}, n = {n:?}, ior {}: expected {:?}, got {:?}", s.x, t.as_vec3(), &g[..3]));
+        rough.case((g[3] as f64 - r).abs() <= 1e-5, || format!("ior {}, roughness {}: expected {r:.6}, got {}", s.x, s.y, g[3]));
+    }
+    vec![
+        verdict(REFRACTION_TESTS[0].0, dir.finding("refract(-v, n, 1/ior), reflect(-v, n) past the critical angle", "differ from refract(-v, n, 1/ior) (into the object), or reflect(-v, n) past the critical angle")),
+        verdict(REFRACTION_TESTS[1].0, rough.finding("roughness ρ sqrt(|1 - 1/ior| / 2), ρ where reflected", "differ from the refracted lobe's roughness ρ sqrt(|1 - 1/ior| / 2) (ρ itself where the light is reflected)")),
+    ]
+}
+
+/// The source of a scene, as the truth reads it.
+pub fn scene_source(scene: &render::Scene) -> Option<Arc<Source>> {
+    type Sources = Vec<((&'static str, u32), Arc<Source>)>;
+    static SOURCES: Mutex<Sources> = Mutex::new(vec![]);
+    let key = (scene.environment, scene.source_size);
+    let mut all = SOURCES.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, s)) = all.iter().find(|(k, _)| *k == key) {
+        return Some(s.clone());
+    }
+    let (faces, _) = env::faces(scene.environment, scene.source_size).ok()?;
+    let s = Arc::new(Source::new(scene.source_size, &faces));
+    all.push((key, s.clone()));
+    Some(s)
+}
+
+/// The prefiltered truth of a scene, once per process (and once on disk).
+pub fn scene_truth(scene: &render::Scene) -> Option<Arc<Vec<Vec<f32>>>> {
+    type Truths = Vec<((&'static str, u32, u32, Lobe), Arc<Vec<Vec<f32>>>)>;
+    static TRUTHS: Mutex<Truths> = Mutex::new(vec![]);
+    let key = (scene.environment, scene.source_size, scene.levels, scene.lobe);
+    let source = scene_source(scene)?;
+    let mut all = TRUTHS.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, t)) = all.iter().find(|(k, _)| *k == key) {
+        return Some(t.clone());
+    }
+    let t = Arc::new(truth::prefiltered(&source, scene.levels, scene.lobe));
+    all.push((key, t.clone()));
+    Some(t)
+}
+
+/// Per level, the mean relative error of a record's prefiltered map against
+/// the quadrature (the floor: a thousandth of the source's mean), and its
+/// count of values that are not finite.
+pub fn level_errors(o: &Outcome, scene: &render::Scene) -> Option<(Vec<f64>, usize)> {
+    let truth = scene_truth(scene)?;
+    let source = scene_source(scene)?;
+    let floor = source.texels.iter().map(|t| t.2.dot(DVec3::ONE) / 3.0).sum::<f64>() / source.texels.len() as f64 * 1e-3;
+    let got = o.get("levels");
+    if got.len() != truth.iter().map(Vec::len).sum::<usize>() {
+        return None;
+    }
+    let mut at = 0;
+    let mut nan = 0;
+    let errors = truth
+        .iter()
+        .map(|level| {
+            let part = &got[at..at + level.len()];
+            at += level.len();
+            let mut sum = 0.0;
+            for (g, w) in part.chunks(3).zip(level.chunks(3)) {
+                if !finite(g) {
+                    nan += 1;
+                    continue;
+                }
+                sum += truth::relative_error(d3(g), d3(w), floor);
+            }
+            sum / (level.len() / 3) as f64
+        })
+        .collect();
+    Some((errors, nan))
+}
+
+/// The unit sphere's normal and view at pixel `(x, y)` (GL's order) of a scene's
+/// probe picture: `None` off it or within 0.2 of its silhouette (`n·v`).
+pub fn sphere_at(scene: &render::Scene, x: u32, y: u32) -> Option<(DVec3, DVec3)> {
+    let (w, h) = probes::IMAGE_SIZE;
+    let inverse = (scene.camera.projection(w as f32 / h as f32) * scene.camera.view()).as_dmat4().inverse();
+    let ndc = DVec2::new((x as f64 + 0.5) / w as f64 * 2.0 - 1.0, (y as f64 + 0.5) / h as f64 * 2.0 - 1.0);
+    let unproject = |z: f64| {
+        let p = inverse * DVec4::new(ndc.x, ndc.y, z, 1.0);
+        p.truncate() / p.w
+    };
+    let (near, far) = (unproject(-1.0), unproject(1.0));
+    let d = (far - near).normalize();
+    let b = near.dot(d);
+    let disc = b * b - (near.length_squared() - 1.0);
+    if disc < 0.0 {
+        return None;
+    }
+    let n = (near + d * (-b - disc.sqrt())).normalize();
+    let v = -d;
+    (n.dot(v) > 0.2).then_some((n, v))
+}
+
+/// The sampled scene's pixels against the quadrature of the true, view-dependent
+/// lobe (times the exposure): the mean relative error and the pixels counted.
+pub fn pixel_error(o: &Outcome, name: &str) -> Option<(f64, usize, usize)> {
+    let scene = &render::scene(name)?;
+    let source = scene_source(scene)?;
+    let got = o.get("pixels");
+    let pixels: Vec<(u32, u32)> = probes::truth_pixels().collect();
+    if got.len() != pixels.len() * 3 {
+        return None;
+    }
+    type Wanted = Vec<(String, Arc<Vec<Option<DVec3>>>)>;
+    static WANTED: Mutex<Wanted> = Mutex::new(vec![]);
+    let wanted = {
+        let mut all = WANTED.lock().unwrap_or_else(|e| e.into_inner());
+        match all.iter().find(|(n, _)| *n == name) {
+            Some((_, w)) => w.clone(),
+            None => {
+                let w = Arc::new(truth::parallel_map(pixels.len(), |i| {
+                    let (x, y) = pixels[i];
+                    sphere_at(scene, x, y).map(|(n, v)| source.integrate(n, v, scene.roughness as f64, scene.lobe) * scene.exposure as f64)
+                }));
+                all.push((name.to_string(), w.clone()));
+                w
+            }
+        }
+    };
+    let (mut sum, mut count, mut nan) = (0.0, 0, 0);
+    for (g, w) in got.chunks(3).zip(wanted.iter()) {
+        let Some(w) = w else { continue };
+        if !finite(g) {
+            nan += 1;
+            continue;
+        }
+        sum += truth::relative_error(d3(g), *w, 1e-3);
+        count += 1;
+    }
+    Some((if count > 0 { sum / count as f64 } else { f64::NAN }, count, nan))
+}
+
+/// A scene: the picture against the reference's (FLIP, no NaN pixel); and
+/// against the quadrature: the prefiltered map level by level, or the sampled
+/// pixels, within 1.5 times the reference's own error plus 0.01 (the same
+/// samples give the same error up to rounding; a wrong weight, level or lobe
+/// adds to it), no value NaN or infinite.
+pub fn scene(c: &Check, name: &str) -> (Finding, Finding) {
+    let base = format!("scene_{name}");
+    let nan = c.student.get("nan_pixels").first().copied().unwrap_or(f32::NAN);
+    let mut image = image_test(&base, c.reference, c.student, c.out, SOLUTION_FLIP_MAX);
+    if nan != 0.0 {
+        image = (false, format!("{nan} pixels are NaN or infinite (shown magenta); {}", image.1), image.2);
+    }
+    let Some(scene) = render::scene(name) else {
+        return (image, (false, format!("no scene `{name}`"), None));
+    };
+    let truth = if scene.prefilters() {
+        match [c.reference, c.student].map(|o| level_errors(o, &scene)) {
+            [Some((r, _)), Some((s, nan))] => {
+                let over: Vec<String> = r
+                    .iter()
+                    .zip(&s)
+                    .enumerate()
+                    .filter(|(_, (r, s))| s.is_nan() || **s > 1.5 * **r + 0.01)
+                    .map(|(k, (r, s))| format!("level {k}: {:.2} % (the reference's {:.2} %, at most {:.2} %)", s * 100.0, r * 100.0, (1.5 * r + 0.01) * 100.0))
+                    .collect();
+                let levels = s.iter().map(|e| format!("{:.2}", e * 100.0)).collect::<Vec<_>>().join(", ");
+                if over.is_empty() && nan == 0 {
+                    (true, format!("the prefiltered map's mean relative error against the quadrature, level by level: {levels} % (each within 1.5 times the reference's plus 1 %)"), None)
+                } else {
+                    (false, format!("the prefiltered map against the quadrature: {} of {} levels too far: {}; {nan} values NaN or infinite", over.len(), s.len(), over.join("; ")), None)
+                }
+            }
+            _ => (false, "no prefiltered map of the expected size was recorded".into(), None),
+        }
+    } else {
+        match [c.reference, c.student].map(|o| pixel_error(o, name)) {
+            [Some((r, _, _)), Some((s, count, nan))] => {
+                let bound = 1.5 * r + 0.01;
+                (s <= bound && nan == 0, format!("mean relative error against the quadrature of the view-dependent lobe {:.2} % over {count} pixels (the reference's {:.2} %, at most {:.2} %); {nan} pixels NaN or infinite", s * 100.0, r * 100.0, bound * 100.0), None)
+            }
+            _ => (false, "no pixels of the expected size were recorded".into(), None),
+        }
+    };
+    (image, truth)
+}

@@ -1,0 +1,530 @@
+//! Probes: what a side's code produces on fixed inputs. They run in the grading
+//! worker process (student code never runs in the grader); [`super::grade`]
+//! compares the records.
+
+use super::render::{self, Mode, Prepared};
+use super::{grade, GlossyReflections, PrefilterTarget, Tasks};
+use crate::grading::table::table_probe_rgba;
+use crate::grading::{catch, Failure, Record};
+use crate::lab::{Probe, Run, Verdict};
+use crate::rng::Rng;
+use glam::{Vec2, Vec3, Vec4};
+use glow::HasContext;
+
+/// Image size of the scene probes.
+pub const IMAGE_SIZE: (u32, u32) = (256, 256);
+/// The sampled scene's truth is checked at every `PIXEL_STRIDE`-th pixel, both ways.
+pub const PIXEL_STRIDE: u32 = 8;
+/// A table probe's entries (64×64).
+pub const TABLE: usize = 64 * 64;
+
+/// Task 1a: 0 to 4095, powers of two, all ones, and random words.
+pub fn radical_cases() -> Vec<u32> {
+    let mut rng = Rng::new(51);
+    let mut v: Vec<u32> = (0..4096).collect();
+    v.extend((0..32).map(|k| 1u32 << k));
+    v.extend([u32::MAX, u32::MAX - 1, 0x8000_0001, 0x5555_5555, 0xAAAA_AAAA]);
+    v.extend((0..2000).map(|_| rng.next_u64() as u32));
+    v
+}
+
+/// Task 1b: `(u, s)`, exponents 0 to 10⁴, `u` at its ends too.
+pub fn phong_cases() -> Vec<(Vec2, f32)> {
+    let mut rng = Rng::new(52);
+    let exponents = [0.0f32, 1.0, 4.0, 19.0, 100.0, 1000.0, 1.0e4];
+    let mut v = vec![];
+    for k in 0..2800 {
+        v.push((rng.vec2(0.0, 1.0), exponents[k % exponents.len()]));
+    }
+    for s in exponents {
+        for u in [Vec2::new(0.0, 0.3), Vec2::new(1.0, 0.7), Vec2::new(0.5, 0.0)] {
+            v.push((u, s));
+        }
+    }
+    v
+}
+
+/// GGX's `α` of the cases: roughness 0.2 to 1 (below, f32's `1 - cos²` loses
+/// the peak's density: see the handout).
+pub const ALPHAS: [f32; 5] = [0.04, 0.09, 0.25, 0.5, 1.0];
+
+/// A unit view above the z plane, grazing down to `v.z = 0.02`.
+fn view_above(rng: &mut Rng) -> Vec3 {
+    let z = rng.range(0.02, 1.0);
+    let phi = rng.range(0.0, std::f32::consts::TAU);
+    let r = (1.0 - z * z).sqrt();
+    Vec3::new(r * phi.cos(), r * phi.sin(), z)
+}
+
+/// Task 1c: `(u, α, v)`, `v` unit above the z plane, normal incidence too.
+pub fn ggx_cases() -> Vec<(Vec2, f32, Vec3)> {
+    let mut rng = Rng::new(53);
+    let mut v = vec![];
+    for k in 0..3000 {
+        let view = if k % 50 == 0 { Vec3::Z } else { view_above(&mut rng) };
+        v.push((rng.vec2(0.0, 1.0), ALPHAS[k % ALPHAS.len()], view));
+    }
+    v
+}
+
+/// Task 3a: every level of maps of 1 to 12 levels.
+pub fn level_cases() -> Vec<(u32, u32)> {
+    (1..=12u32).flat_map(|n| (0..n).map(move |k| (k, n))).collect()
+}
+
+/// A unit normal and a unit view on its side (`n·v` from 0.02 to 1).
+fn normal_and_view(rng: &mut Rng) -> (Vec3, Vec3) {
+    let n = rng.unit();
+    let (x, y) = super::truth::frame(n.as_dvec3());
+    let local = view_above(rng);
+    let v = (x * local.x as f64 + y * local.y as f64 + n.as_dvec3() * local.z as f64).normalize().as_vec3();
+    (n, v)
+}
+
+/// Task 1e: `(u, lobe, roughness, n, v)`: Phong from roughness 0.4, GGX from 0.2.
+pub fn lobe_cases() -> Vec<(Vec4, Vec3, Vec3)> {
+    let mut rng = Rng::new(54);
+    (0..TABLE)
+        .map(|k| {
+            let lobe = (k % 2) as f32;
+            let low = if lobe == 0.0 { 0.4 } else { 0.2 };
+            let roughness = if k % 37 == 0 { 1.0 } else { rng.range(low, 1.0) };
+            let (n, v) = normal_and_view(&mut rng);
+            (Vec4::new(rng.f32(), rng.f32(), lobe, roughness), n, v)
+        })
+        .collect()
+}
+
+/// Task 2 (and 4 where `filtered`): `(n, v, (roughness, lobe, count, filter size))`,
+/// counts 1 to 64, a tenth of them of roughness 0 (the mirror).
+pub fn estimator_cases(filtered: bool) -> Vec<(Vec3, Vec3, Vec4)> {
+    let mut rng = Rng::new(if filtered { 56 } else { 55 });
+    let counts = [1.0f32, 2.0, 7.0, 16.0, 33.0, 64.0];
+    (0..TABLE)
+        .map(|k| {
+            let (n, v) = normal_and_view(&mut rng);
+            let lobe = (k % 2) as f32;
+            let roughness = if k % 10 == 3 && !filtered { 0.0 } else { rng.range(if lobe == 0.0 { 0.4 } else { 0.2 }, 1.0) };
+            let size = if filtered { [16.0, 64.0, 256.0][k % 3] } else { 0.0 };
+            (n, v, Vec4::new(roughness, lobe, counts[k % counts.len()], size))
+        })
+        .collect()
+}
+
+/// Task 2's convergence: 256 cases of 1024 samples, roughness 0.3 to 1.
+pub fn converge_cases() -> Vec<(Vec3, Vec3, Vec4)> {
+    let mut rng = Rng::new(57);
+    (0..256)
+        .map(|k| {
+            let (n, v) = normal_and_view(&mut rng);
+            let lobe = (k % 2) as f32;
+            let roughness = rng.range(if lobe == 0.0 { 0.4 } else { 0.3 }, 1.0);
+            (n, v, Vec4::new(roughness, lobe, 1024.0, 0.0))
+        })
+        .collect()
+}
+
+/// The probe's closed-form radiance (`probe.frag`'s `radiance`).
+pub fn probe_radiance(l: glam::DVec3, lod: f64) -> glam::DVec3 {
+    use glam::DVec3;
+    let base = DVec3::new(1.0 + 0.5 * l.x + 0.5 * l.z * l.z, 0.6 + 0.4 * l.y + 0.3 * l.x * l.y, 1.0 + 0.8 * l.z * l.z * l.z);
+    let bump = 4.0 * (12.0 * (l.dot(DVec3::new(0.3, 0.8, 0.5).normalize()) - 1.0)).exp();
+    (base + DVec3::splat(bump)) * (1.0 + 0.25 * lod)
+}
+
+/// Task 3c's cube map: [`LOOKUP_LEVELS`] levels of 16² faces, every texel of
+/// level `k` `(10k + 5)` in all three channels: a look-up returns `10·lod + 5`.
+pub const LOOKUP_LEVELS: u32 = 5;
+
+/// Task 3c: `(r, (roughness, levels))`, `levels` the map's own or fewer.
+pub fn lookup_cases() -> Vec<(Vec3, Vec2)> {
+    let mut rng = Rng::new(58);
+    (0..TABLE)
+        .map(|k| {
+            let levels = [LOOKUP_LEVELS, LOOKUP_LEVELS, 3][k % 3] as f32;
+            let roughness = if k % 11 == 0 { (k / 11 % 5) as f32 / 4.0 } else { rng.f32() };
+            (rng.unit() * rng.range(0.5, 2.0), Vec2::new(roughness, levels))
+        })
+        .collect()
+}
+
+/// Task 4: `(pdf, count, size)`: densities 10⁻³ to 10⁴, counts 1 to 1024, faces 16² to 512².
+pub fn fis_cases() -> Vec<Vec3> {
+    let mut rng = Rng::new(59);
+    (0..TABLE)
+        .map(|k| {
+            let pdf = 10f32.powf(rng.range(-3.0, 4.0));
+            let count = [1.0f32, 4.0, 16.0, 64.0, 256.0, 1024.0][k % 6];
+            let size = [16.0f32, 64.0, 128.0, 512.0][k % 4];
+            Vec3::new(pdf, count, size)
+        })
+        .collect()
+}
+
+/// Task 5: `(v, n, (ior, roughness))`: into glass, water and diamond, and out
+/// of glass (where total internal reflection happens), `v` on `n`'s side.
+pub fn refraction_cases() -> Vec<(Vec3, Vec3, Vec2)> {
+    let mut rng = Rng::new(60);
+    let iors = [1.5f32, 1.33, 2.42, 1.0 / 1.5, 1.0];
+    (0..TABLE)
+        .map(|k| {
+            let (n, v) = normal_and_view(&mut rng);
+            (v, n, Vec2::new(iors[k % iors.len()], rng.f32()))
+        })
+        .collect()
+}
+
+fn table_of(v: impl IntoIterator<Item = Vec4>) -> Vec<f32> {
+    let mut t: Vec<f32> = v.into_iter().flat_map(|x| x.to_array()).collect();
+    t.resize(TABLE * 4, 0.0);
+    t
+}
+
+/// The GLSL probe of `task` (its number in `probe.frag`) over three input tables.
+fn glsl_probe(r: &Run, task: &str, which: i32, tables: [Vec<f32>; 3], count: usize) -> Result<Vec<f32>, Failure> {
+    let gl = r.gl()?;
+    let cube = if which == 3 { Some(levels_cube(gl)?) } else { None };
+    let needs: &[&str] = &[task];
+    let [a, b, c] = tables;
+    let out = table_probe_rgba(gl, r.glsl, "glossy_reflections/probe.frag", task, Some(needs), &[("u_a", a), ("u_b", b), ("u_c", c)], |p| {
+        p.set_i32("u_task", which);
+        p.set_i32("u_levels", 3);
+        // SAFETY: the probe's own texture, on unit 3 after the inputs'.
+        unsafe {
+            gl.active_texture(glow::TEXTURE3);
+            gl.bind_texture(glow::TEXTURE_CUBE_MAP, cube);
+            gl.active_texture(glow::TEXTURE0);
+        }
+    });
+    if let Some(c) = cube {
+        // SAFETY: the probe's own texture.
+        unsafe { gl.delete_texture(c) };
+    }
+    Ok(out?.into_iter().take(count * 4).collect())
+}
+
+/// [`LOOKUP_LEVELS`] constant levels, trilinear, seamless.
+fn levels_cube(gl: &crate::Context) -> Result<glow::Texture, Failure> {
+    // SAFETY: a new texture on the current context, each upload one face's floats.
+    unsafe {
+        let cube = gl.create_texture().map_err(Failure::Error)?;
+        gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(cube));
+        for level in 0..LOOKUP_LEVELS {
+            let m = 16 >> level;
+            let value = 10.0 * level as f32 + 5.0;
+            let data: Vec<f32> = (0..m * m).flat_map(|_| [value, value, value, 1.0]).collect();
+            let bytes = std::slice::from_raw_parts(data.as_ptr().cast::<u8>(), data.len() * 4);
+            for face in 0..6 {
+                gl.tex_image_2d(glow::TEXTURE_CUBE_MAP_POSITIVE_X + face, level as i32, glow::RGBA32F as i32, m, m, 0, glow::RGBA, glow::FLOAT, glow::PixelUnpackData::Slice(Some(bytes)));
+            }
+        }
+        let c = glow::TEXTURE_CUBE_MAP;
+        gl.tex_parameter_i32(c, glow::TEXTURE_MIN_FILTER, glow::LINEAR_MIPMAP_LINEAR as i32);
+        gl.tex_parameter_i32(c, glow::TEXTURE_MAG_FILTER, glow::LINEAR as i32);
+        gl.tex_parameter_i32(c, glow::TEXTURE_MAX_LEVEL, LOOKUP_LEVELS as i32 - 1);
+        gl.enable(glow::TEXTURE_CUBE_MAP_SEAMLESS);
+        gl.bind_texture(c, None);
+        Ok(cube)
+    }
+}
+
+fn v4(v: Vec3) -> Vec4 {
+    v.extend(0.0)
+}
+
+/// The tables of `(n, v, settings)` cases.
+fn estimator_tables(cases: &[(Vec3, Vec3, Vec4)]) -> [Vec<f32>; 3] {
+    [table_of(cases.iter().map(|c| v4(c.0))), table_of(cases.iter().map(|c| v4(c.1))), table_of(cases.iter().map(|c| c.2))]
+}
+
+/// A Rust probe of one record `key`, from each case's `f32`s.
+fn rust_probe<'a>(name: &'static str, tests: Vec<(String, f64)>, tasks: &'a crate::lab::Sides<'a, dyn Tasks + 'a>, key: &'static str, values: fn(&dyn Tasks) -> Vec<f32>, check: fn(&crate::grading::Outcome) -> Vec<Verdict>) -> Probe<'a> {
+    Probe::new(
+        name,
+        false,
+        &[name],
+        tests,
+        move |r| {
+            let side = r.code(tasks);
+            let got = catch(|| values(&side))?;
+            let mut rec = r.record();
+            rec.put(key, got);
+            Ok(rec)
+        },
+        move |c| check(c.student),
+    )
+}
+
+/// Every probe of the lab, in grading order.
+pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
+    let tasks = &lab.tasks;
+    let environment = lab.environment;
+    let named = |names: &[(&str, f64)]| names.iter().map(|(n, p)| (format!("glossy_reflections.{n}"), *p)).collect::<Vec<_>>();
+    let mut v = vec![
+        rust_probe("radical_inverse", named(&grade::RADICAL_TESTS), tasks, "x", |t| radical_cases().into_iter().map(|i| t.radical_inverse(i)).collect(), grade::radical_inverse),
+        rust_probe(
+            "phong_lobe",
+            named(&grade::PHONG_TESTS),
+            tasks,
+            "l",
+            |t| {
+                phong_cases()
+                    .into_iter()
+                    .flat_map(|(u, s)| {
+                        let (l, pdf) = t.phong_lobe(u, s);
+                        [l.x, l.y, l.z, pdf]
+                    })
+                    .collect()
+            },
+            grade::phong,
+        ),
+        rust_probe(
+            "ggx_lobe",
+            named(&grade::GGX_TESTS),
+            tasks,
+            "l",
+            |t| {
+                ggx_cases()
+                    .into_iter()
+                    .flat_map(|(u, a, view)| {
+                        let (l, pdf) = t.ggx_lobe(u, a, view);
+                        [l.x, l.y, l.z, pdf]
+                    })
+                    .collect()
+            },
+            grade::ggx,
+        ),
+        rust_probe("roughness_of_level", named(&grade::LEVEL_TESTS), tasks, "roughness", |t| level_cases().into_iter().map(|(k, n)| t.roughness_of_level(k, n)).collect(), grade::roughness_of_level),
+        Probe::new("prefilter_passes", true, &["prefilter_passes"], named(&grade::PASS_TESTS), move |r| passes_probe(r, &r.code(tasks)), |c| grade::passes(c.student)),
+        Probe::new(
+            "hammersley",
+            true,
+            &["hammersley"],
+            named(&grade::HAMMERSLEY_TESTS),
+            |r| {
+                let cases = hammersley_cases();
+                let a = table_of(cases.iter().map(|(i, n)| Vec4::new(*i as f32, *n as f32, 0.0, 0.0)));
+                let mut rec = r.record();
+                rec.put("u", glsl_probe(r, "hammersley", 0, [a, vec![0.0; TABLE * 4], vec![0.0; TABLE * 4]], cases.len())?);
+                Ok(rec)
+            },
+            |c| grade::hammersley(c.student),
+        ),
+        Probe::new(
+            "lobe_sample",
+            true,
+            &["lobe_sample"],
+            named(&grade::LOBE_TESTS),
+            |r| {
+                let cases = lobe_cases();
+                let tables = [table_of(cases.iter().map(|c| c.0)), table_of(cases.iter().map(|c| v4(c.1))), table_of(cases.iter().map(|c| v4(c.2)))];
+                let mut rec = r.record();
+                rec.put("l", glsl_probe(r, "lobe_sample", 1, tables, cases.len())?);
+                Ok(rec)
+            },
+            |c| grade::lobe_sample(c.student),
+        ),
+        Probe::new(
+            "sample_lobe",
+            true,
+            &["sample_lobe"],
+            named(&grade::ESTIMATOR_TESTS),
+            |r| {
+                let mut rec = r.record();
+                let cases = estimator_cases(false);
+                rec.put("c", glsl_probe(r, "sample_lobe", 2, estimator_tables(&cases), cases.len())?);
+                let cases = converge_cases();
+                rec.put("converged", glsl_probe(r, "sample_lobe", 2, estimator_tables(&cases), cases.len())?);
+                Ok(rec)
+            },
+            |c| grade::estimator(c.student),
+        ),
+        Probe::new(
+            "glossy_lookup",
+            true,
+            &["glossy_lookup"],
+            named(&grade::LOOKUP_TESTS),
+            |r| {
+                let cases = lookup_cases();
+                let tables = [table_of(cases.iter().map(|c| v4(c.0))), table_of(cases.iter().map(|c| c.1.extend(0.0).extend(0.0))), vec![0.0; TABLE * 4]];
+                let mut rec = r.record();
+                rec.put("c", glsl_probe(r, "glossy_lookup", 3, tables, cases.len())?);
+                Ok(rec)
+            },
+            |c| grade::lookup(c.student),
+        ),
+        Probe::new(
+            "fis_lod",
+            true,
+            &["fis_lod"],
+            named(&grade::FIS_TESTS),
+            |r| {
+                let cases = fis_cases();
+                let tables = [table_of(cases.iter().map(|c| v4(*c))), vec![0.0; TABLE * 4], vec![0.0; TABLE * 4]];
+                let mut rec = r.record();
+                rec.put("lod", glsl_probe(r, "fis_lod", 4, tables, cases.len())?);
+                Ok(rec)
+            },
+            |c| grade::fis_lod(c.student),
+        ),
+        Probe::new(
+            "fis_estimator",
+            true,
+            &["sample_lobe", "fis_lod"],
+            named(&grade::FIS_ESTIMATOR_TESTS),
+            |r| {
+                let cases = estimator_cases(true);
+                let mut rec = r.record();
+                rec.put("c", glsl_probe(r, "sample_lobe", 2, estimator_tables(&cases), cases.len())?);
+                Ok(rec)
+            },
+            |c| grade::fis_estimator(c.student),
+        ),
+        Probe::new(
+            "glossy_refraction",
+            true,
+            &["glossy_refraction"],
+            named(&grade::REFRACTION_TESTS),
+            |r| {
+                let cases = refraction_cases();
+                let tables = [table_of(cases.iter().map(|c| v4(c.0))), table_of(cases.iter().map(|c| v4(c.1))), table_of(cases.iter().map(|c| c.2.extend(0.0).extend(0.0)))];
+                let mut rec = r.record();
+                rec.put("t", glsl_probe(r, "glossy_refraction", 5, tables, cases.len())?);
+                Ok(rec)
+            },
+            |c| grade::refraction(c.student),
+        ),
+    ];
+    for s in render::GRADED {
+        let scene = render::scene(s).expect("graded scenes exist");
+        v.push(Probe::new(
+            format!("scene.{s}"),
+            true,
+            scene.tasks(),
+            vec![(format!("glossy_reflections.scene.end_to_end.{s}"), 1.0), (format!("glossy_reflections.scene.truth.{s}"), 2.0)],
+            move |r| scene_probe(r, &r.code(tasks), environment, s),
+            move |c| {
+                let (image, truth) = grade::scene(c, s);
+                vec![Verdict::of(format!("glossy_reflections.scene.end_to_end.{s}"), image), Verdict::of(format!("glossy_reflections.scene.truth.{s}"), truth)]
+            },
+        ));
+    }
+    v
+}
+
+/// Task 1d: `(i, n)`: every `i` below `n` for small `n`, and `i` up to 2²⁴.
+pub fn hammersley_cases() -> Vec<(u32, u32)> {
+    let mut rng = Rng::new(61);
+    let mut v = vec![];
+    for n in [1u32, 2, 3, 16, 64, 1000] {
+        v.extend((0..n.min(600)).map(|i| (i, n)));
+    }
+    while v.len() < TABLE {
+        let n = 1 + rng.below(1 << 24) as u32;
+        v.push((rng.below(n as usize) as u32, n));
+    }
+    v
+}
+
+/// The prefilter probe's target: not the scenes' size nor their levels.
+pub const PASS_SIZE: u32 = 32;
+pub const PASS_LEVELS: u32 = 5;
+pub const MAIN_VIEWPORT: [i32; 4] = [3, 5, 40, 30];
+
+/// What the probe reads at each draw, in this order.
+pub const DRAW_STATE: [&str; 11] = ["face_arg", "level_arg", "framebuffer", "attached_type", "attached_cube", "attached_face", "attached_level", "viewport_x", "viewport_y", "viewport_w", "viewport_h"];
+
+/// Task 3b from a hostile state (another framebuffer bound, a viewport of
+/// another size): the state at each draw, each draw's texels (the draw clears
+/// its attachment to `(face + 1, level + 1, 7)`), the state after.
+fn passes_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
+    let gl = r.gl()?;
+    // SAFETY: new objects and plain state on the current context.
+    let (cube, fbo, decoy) = unsafe {
+        let cube = gl.create_texture().map_err(Failure::Error)?;
+        gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(cube));
+        for level in 0..PASS_LEVELS {
+            let m = (PASS_SIZE >> level) as i32;
+            let zeros = vec![0f32; (m * m * 4) as usize];
+            let bytes = std::slice::from_raw_parts(zeros.as_ptr().cast::<u8>(), zeros.len() * 4);
+            for face in 0..6 {
+                gl.tex_image_2d(glow::TEXTURE_CUBE_MAP_POSITIVE_X + face, level as i32, glow::RGBA32F as i32, m, m, 0, glow::RGBA, glow::FLOAT, glow::PixelUnpackData::Slice(Some(bytes)));
+            }
+        }
+        gl.tex_parameter_i32(glow::TEXTURE_CUBE_MAP, glow::TEXTURE_MAX_LEVEL, PASS_LEVELS as i32 - 1);
+        gl.bind_texture(glow::TEXTURE_CUBE_MAP, None);
+        let fbo = gl.create_framebuffer().map_err(Failure::Error)?;
+        let decoy = gl.create_framebuffer().map_err(Failure::Error)?;
+        gl.bind_framebuffer(glow::FRAMEBUFFER, Some(decoy));
+        gl.viewport(1, 2, 7, 9);
+        (cube, fbo, decoy)
+    };
+    let target = PrefilterTarget { fbo, cube, size: PASS_SIZE, levels: PASS_LEVELS };
+    let mut states: Vec<f32> = vec![];
+    let mut draw = |face: usize, level: u32| {
+        // SAFETY: queries and a clear on the current context.
+        unsafe {
+            let mut vp = [0; 4];
+            gl.get_parameter_i32_slice(glow::VIEWPORT, &mut vp);
+            let bound = gl.get_parameter_i32(glow::DRAW_FRAMEBUFFER_BINDING);
+            let attached = |p| gl.get_framebuffer_attachment_parameter_i32(glow::DRAW_FRAMEBUFFER, glow::COLOR_ATTACHMENT0, p);
+            let ty = if bound != 0 { attached(glow::FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE) } else { 0 };
+            let textured = ty == glow::TEXTURE as i32;
+            let name = if textured { attached(glow::FRAMEBUFFER_ATTACHMENT_OBJECT_NAME) } else { 0 };
+            let att_face = if textured { attached(glow::FRAMEBUFFER_ATTACHMENT_TEXTURE_CUBE_MAP_FACE) } else { 0 };
+            let att_level = if textured { attached(glow::FRAMEBUFFER_ATTACHMENT_TEXTURE_LEVEL) } else { -1 };
+            states.extend([face as f32, level as f32, bound as f32, ty as f32, f32::from(u8::from(name as u32 == cube.0.get())), att_face as f32, att_level as f32, vp[0] as f32, vp[1] as f32, vp[2] as f32, vp[3] as f32]);
+            while gl.get_error() != glow::NO_ERROR {}
+            gl.clear_color(face as f32 + 1.0, level as f32 + 1.0, 7.0, 1.0);
+            gl.clear(glow::COLOR_BUFFER_BIT);
+            gl.clear_color(0.0, 0.0, 0.0, 0.0);
+        }
+    };
+    let done = catch(|| tasks.prefilter_passes(gl, &target, MAIN_VIEWPORT, &mut draw));
+    // SAFETY: queries on the current context.
+    let after = unsafe {
+        let mut vp = [0; 4];
+        gl.get_parameter_i32_slice(glow::VIEWPORT, &mut vp);
+        vec![gl.get_parameter_i32(glow::DRAW_FRAMEBUFFER_BINDING) as f32, vp[0] as f32, vp[1] as f32, vp[2] as f32, vp[3] as f32]
+    };
+    let texels = render::read_levels(gl, cube, PASS_SIZE, PASS_LEVELS);
+    // SAFETY: the probe's own objects.
+    unsafe {
+        gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+        gl.delete_framebuffer(fbo);
+        gl.delete_framebuffer(decoy);
+        gl.delete_texture(cube);
+    }
+    done?;
+    let mut rec = r.record();
+    rec.put("draws", states);
+    rec.put("after", after);
+    rec.put("decoy", vec![decoy.0.get() as f32]);
+    rec.put("texels", texels.concat());
+    Ok(rec)
+}
+
+/// The pixels the sampled scene's truth is checked at, GL's order.
+pub fn truth_pixels() -> impl Iterator<Item = (u32, u32)> {
+    let (w, h) = IMAGE_SIZE;
+    (0..h).step_by(PIXEL_STRIDE as usize).flat_map(move |y| (0..w).step_by(PIXEL_STRIDE as usize).map(move |x| (x, y)))
+}
+
+/// Scene `name` rendered strictly with `tasks`' code and the running side's
+/// GLSL: the picture, the prefiltered map's levels where it has one, and the
+/// linear values of [`truth_pixels`].
+fn scene_probe(r: &Run, tasks: &dyn Tasks, environment: &dyn crate::labs::environment_mapping::Tasks, name: &str) -> Result<Record, Failure> {
+    let scene = render::scene(name).ok_or_else(|| Failure::Error(format!("no scene `{name}`")))?;
+    let gl = r.gl()?;
+    let prepared = Prepared::new(gl, tasks, environment, r.glsl, &scene, Mode::Probe)?;
+    let frame = prepared.render(gl, &scene.camera, IMAGE_SIZE)?;
+    let mut rec = r.record();
+    rec.put_image(r.dir, "image", frame.image)?;
+    rec.put("nan_pixels", vec![frame.nan_pixels as f32]);
+    if let Some(cube) = prepared.prefiltered {
+        rec.put("levels", render::read_levels(gl, cube, scene.source_size, scene.levels).concat());
+    }
+    let w = IMAGE_SIZE.0;
+    rec.put("pixels", truth_pixels().flat_map(|(x, y)| frame.linear[(y * w + x) as usize].to_array()).collect());
+    Ok(rec)
+}

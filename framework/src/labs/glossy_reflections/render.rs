@@ -1,0 +1,624 @@
+//! The lab's scenes: a glossy object in an environment cube map, shaded from
+//! the prefiltered map (built once, when the scene is prepared, never per
+//! frame), by sampling its lobe per pixel, or through a glossy refraction; the
+//! background last.
+
+use super::truth::Lobe;
+use super::{env, PrefilterTarget, Tasks};
+use crate::camera::OrbitCamera;
+use crate::core::shader::ShaderSpec;
+use crate::core::{Framebuffer, GpuMesh, Program};
+use crate::geometry::{self, MeshData};
+use crate::grading::{catch, Failure};
+use crate::labs::environment_mapping as em;
+use crate::Context;
+use glam::{Mat3, Mat4, Vec3};
+use glow::HasContext;
+use std::path::Path;
+
+/// The scenes `labs render` draws; the first four are graded.
+pub const SCENES: [&str; 6] = [
+    "sphere_city",
+    "torus_sun",
+    "sphere_sampled_sun",
+    "sphere_refraction_city",
+    "sphere_phong_city",
+    "sphere_sampled_city",
+];
+pub const GRADED: [&str; 4] = [SCENES[0], SCENES[1], SCENES[2], SCENES[3]];
+
+/// How the object's colour is found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// Task 3: the prefiltered map at the roughness.
+    Prefiltered,
+    /// Task 2: the lobe sampled per pixel.
+    Sampled,
+    /// Task 5: the refracted direction in the prefiltered map.
+    Refracted,
+}
+
+impl Method {
+    pub const ALL: [Method; 3] = [Method::Prefiltered, Method::Sampled, Method::Refracted];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Prefiltered => "prefiltered",
+            Method::Sampled => "sampled per pixel",
+            Method::Refracted => "refracted, prefiltered",
+        }
+    }
+
+    fn define(self) -> &'static str {
+        match self {
+            Method::Prefiltered => "PREFILTERED",
+            Method::Sampled => "SAMPLED",
+            Method::Refracted => "REFRACTED",
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shape {
+    Sphere,
+    Torus,
+}
+
+#[derive(Debug, Clone)]
+pub struct Scene {
+    pub shape: Shape,
+    pub method: Method,
+    pub environment: &'static str,
+    pub lobe: Lobe,
+    pub roughness: f32,
+    /// Samples per texel of the prefilter, or per pixel where sampled.
+    pub samples: u32,
+    /// Filtered importance sampling (task 4): each sample from the source's
+    /// level of its solid angle.
+    pub filtered: bool,
+    /// The source cube map's face side; the prefiltered map's level 0 is as large.
+    pub source_size: u32,
+    pub levels: u32,
+    pub ior: f32,
+    pub camera: OrbitCamera,
+    pub exposure: f32,
+}
+
+/// One of [`SCENES`].
+pub fn scene(name: &str) -> Option<Scene> {
+    let city = |method| Scene {
+        shape: Shape::Sphere,
+        method,
+        environment: "city",
+        lobe: Lobe::Ggx,
+        roughness: 0.5,
+        samples: 32,
+        filtered: true,
+        source_size: 64,
+        levels: 6,
+        ior: 1.5,
+        camera: OrbitCamera::new(Vec3::ZERO, 3.2, -0.4, 0.3),
+        exposure: 0.4,
+    };
+    let sun = |method| Scene {
+        environment: "sun",
+        roughness: 0.3,
+        samples: 64,
+        filtered: false,
+        camera: OrbitCamera::new(Vec3::ZERO, 3.2, 0.5, 0.25),
+        exposure: 1.0,
+        ..city(method)
+    };
+    Some(match name {
+        "sphere_city" => city(Method::Prefiltered),
+        "torus_sun" => Scene {
+            shape: Shape::Torus,
+            samples: 128,
+            ..sun(Method::Prefiltered)
+        },
+        "sphere_sampled_sun" => sun(Method::Sampled),
+        "sphere_refraction_city" => Scene {
+            roughness: 0.6,
+            ..city(Method::Refracted)
+        },
+        "sphere_phong_city" => Scene {
+            lobe: Lobe::Phong,
+            ..city(Method::Prefiltered)
+        },
+        "sphere_sampled_city" => Scene {
+            samples: 16,
+            ..city(Method::Sampled)
+        },
+        _ => return None,
+    })
+}
+
+impl Scene {
+    /// Whether the scene builds the prefiltered map.
+    pub fn prefilters(&self) -> bool {
+        self.method != Method::Sampled
+    }
+
+    /// The tasks whose code a picture of this scene runs.
+    pub fn tasks(&self) -> &'static [&'static str] {
+        const SAMPLED: [&str; 3] = ["hammersley", "lobe_sample", "sample_lobe"];
+        const FILTERED: [&str; 4] = ["hammersley", "lobe_sample", "sample_lobe", "fis_lod"];
+        const PLAIN: [&str; 6] = [
+            "hammersley",
+            "lobe_sample",
+            "sample_lobe",
+            "roughness_of_level",
+            "prefilter_passes",
+            "glossy_lookup",
+        ];
+        const FIS: [&str; 7] = [
+            "hammersley",
+            "lobe_sample",
+            "sample_lobe",
+            "fis_lod",
+            "roughness_of_level",
+            "prefilter_passes",
+            "glossy_lookup",
+        ];
+        const REFRACTED: [&str; 7] = [
+            "hammersley",
+            "lobe_sample",
+            "sample_lobe",
+            "roughness_of_level",
+            "prefilter_passes",
+            "glossy_lookup",
+            "glossy_refraction",
+        ];
+        const REFRACTED_FIS: [&str; 8] = [
+            "hammersley",
+            "lobe_sample",
+            "sample_lobe",
+            "fis_lod",
+            "roughness_of_level",
+            "prefilter_passes",
+            "glossy_lookup",
+            "glossy_refraction",
+        ];
+        match (self.method, self.filtered) {
+            (Method::Sampled, false) => &SAMPLED,
+            (Method::Sampled, true) => &FILTERED,
+            (Method::Prefiltered, false) => &PLAIN,
+            (Method::Prefiltered, true) => &FIS,
+            (Method::Refracted, false) => &REFRACTED,
+            (Method::Refracted, true) => &REFRACTED_FIS,
+        }
+    }
+
+    pub fn mesh(&self) -> MeshData {
+        match self.shape {
+            Shape::Sphere => geometry::uv_sphere(64, 32),
+            Shape::Torus => {
+                geometry::torus(0.8, 0.35, 64, 32).transformed(Mat4::from_rotation_x(1.0))
+            }
+        }
+    }
+}
+
+/// Where the picture goes: a probe's (every task must be done), `labs
+/// render`'s (lenient, linear) or the window's (lenient, sRGB output).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    Probe,
+    Render,
+    Window,
+}
+
+/// A picture: sRGB top-down, and its linear HDR values (times the scene's
+/// exposure) in GL's order.
+pub struct Frame {
+    pub image: image::RgbaImage,
+    pub linear: Vec<Vec3>,
+    pub nan_pixels: usize,
+}
+
+/// A scene uploaded, its map prefiltered, ready to draw.
+pub struct Prepared {
+    object: Program,
+    sky: Program,
+    mesh: GpuMesh,
+    source: glow::Texture,
+    /// The prefiltered map, where the method reads it.
+    pub prefiltered: Option<glow::Texture>,
+    vao: glow::VertexArray,
+    pub scene: Scene,
+    /// The prefilter's wall time on this context, in seconds (glFinish'ed).
+    pub prefilter_seconds: f64,
+    gl: Context,
+    /// Why a part of the scene is missing (lenient modes), and what the input held.
+    pub notes: Vec<String>,
+}
+
+/// A program of the scaffold's `vert` and `frag`, with `tasks` the `tasks.glsl` folder.
+pub fn program(
+    gl: &Context,
+    vert: &str,
+    frag: &str,
+    defines: &[String],
+    tasks: &Path,
+) -> Result<Program, Failure> {
+    let dir = crate::assets::shader_dir();
+    let spec = ShaderSpec {
+        stages: &[
+            (glow::VERTEX_SHADER, dir.join(vert)),
+            (glow::FRAGMENT_SHADER, dir.join(frag)),
+        ],
+        defines,
+        search: &[tasks.to_path_buf(), dir.clone()],
+    };
+    Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))
+}
+
+/// The prefilter's settings.
+#[derive(Debug, Clone, Copy)]
+pub struct Filter {
+    pub lobe: Lobe,
+    pub samples: u32,
+    pub filtered: bool,
+    pub size: u32,
+    pub levels: u32,
+}
+
+/// The prefiltered map of `source` (a cube map of `filter.size`² faces with its
+/// MIP levels) by `tasks`' passes and the GLSL of `glsl`: a new RGBA16F cube
+/// map of `filter.levels` levels.
+pub fn prefilter(
+    gl: &Context,
+    tasks: &dyn Tasks,
+    glsl: &Path,
+    source: glow::Texture,
+    filter: Filter,
+) -> Result<glow::Texture, Failure> {
+    let Filter {
+        lobe,
+        samples,
+        filtered,
+        size,
+        levels,
+    } = filter;
+    let roughness = catch(|| {
+        (0..levels)
+            .map(|k| tasks.roughness_of_level(k, levels))
+            .collect::<Vec<f32>>()
+    })?;
+    let program = program(
+        gl,
+        "common/fullscreen.vert",
+        "glossy_reflections/prefilter.frag",
+        &[],
+        glsl,
+    )?;
+    // SAFETY: new objects on the current context; the uploads are of null data.
+    let (cube, fbo, vao) = unsafe {
+        let cube = gl.create_texture().map_err(Failure::Error)?;
+        gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(cube));
+        for level in 0..levels {
+            let m = (size >> level).max(1) as i32;
+            for face in 0..6 {
+                gl.tex_image_2d(
+                    glow::TEXTURE_CUBE_MAP_POSITIVE_X + face,
+                    level as i32,
+                    glow::RGBA16F as i32,
+                    m,
+                    m,
+                    0,
+                    glow::RGBA,
+                    glow::FLOAT,
+                    glow::PixelUnpackData::Slice(None),
+                );
+            }
+        }
+        let c = glow::TEXTURE_CUBE_MAP;
+        gl.tex_parameter_i32(
+            c,
+            glow::TEXTURE_MIN_FILTER,
+            glow::LINEAR_MIPMAP_LINEAR as i32,
+        );
+        gl.tex_parameter_i32(c, glow::TEXTURE_MAG_FILTER, glow::LINEAR as i32);
+        gl.tex_parameter_i32(c, glow::TEXTURE_BASE_LEVEL, 0);
+        gl.tex_parameter_i32(c, glow::TEXTURE_MAX_LEVEL, levels as i32 - 1);
+        for wrap in [
+            glow::TEXTURE_WRAP_S,
+            glow::TEXTURE_WRAP_T,
+            glow::TEXTURE_WRAP_R,
+        ] {
+            gl.tex_parameter_i32(c, wrap, glow::CLAMP_TO_EDGE as i32);
+        }
+        gl.bind_texture(c, None);
+        (
+            cube,
+            gl.create_framebuffer().map_err(Failure::Error)?,
+            gl.create_vertex_array().map_err(Failure::Error)?,
+        )
+    };
+    let target = PrefilterTarget {
+        fbo,
+        cube,
+        size,
+        levels,
+    };
+    // SAFETY: plain state on the current context.
+    let viewport = unsafe {
+        let mut vp = [0; 4];
+        gl.get_parameter_i32_slice(glow::VIEWPORT, &mut vp);
+        gl.disable(glow::DEPTH_TEST);
+        gl.disable(glow::CULL_FACE);
+        gl.active_texture(glow::TEXTURE0);
+        gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(source));
+        gl.enable(glow::TEXTURE_CUBE_MAP_SEAMLESS);
+        gl.bind_vertex_array(Some(vao));
+        vp
+    };
+    program.bind();
+    program.set_i32("u_source", 0);
+    program.set_i32("u_lobe", lobe.code());
+    program.set_i32("u_count", samples as i32);
+    program.set_f32("u_filter_size", if filtered { size as f32 } else { 0.0 });
+    let mut draw = |face: usize, level: u32| {
+        if face >= 6 || level >= levels {
+            return;
+        }
+        program.bind();
+        program.set_i32("u_face", face as i32);
+        program.set_f32("u_size", (size >> level).max(1) as f32);
+        program.set_f32("u_roughness", roughness[level as usize]);
+        // SAFETY: the bound VAO and program, on the current context.
+        unsafe { gl.draw_arrays(glow::TRIANGLES, 0, 3) };
+    };
+    let done = catch(|| tasks.prefilter_passes(gl, &target, viewport, &mut draw));
+    // SAFETY: the pass's own objects, on the current context.
+    unsafe {
+        gl.bind_vertex_array(None);
+        gl.delete_vertex_array(vao);
+        gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+        gl.delete_framebuffer(fbo);
+        gl.viewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+    }
+    if let Err(f) = done {
+        // SAFETY: the texture is this function's.
+        unsafe { gl.delete_texture(cube) };
+        return Err(f);
+    }
+    Ok(cube)
+}
+
+/// Every level of a cube map, RGB, GL's face order: level `k` holds six
+/// `(size >> k)`² faces, row `j` at `t = (j + ½)/(size >> k)`.
+pub fn read_levels(gl: &Context, cube: glow::Texture, size: u32, levels: u32) -> Vec<Vec<f32>> {
+    (0..levels)
+        .map(|level| {
+            let m = (size >> level).max(1) as usize;
+            let mut all = vec![];
+            for face in 0..6 {
+                let mut px = vec![0f32; m * m * 4];
+                // SAFETY: the texture belongs to this context; the buffer holds one face.
+                unsafe {
+                    gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(cube));
+                    gl.pixel_store_i32(glow::PACK_ALIGNMENT, 4);
+                    let bytes =
+                        std::slice::from_raw_parts_mut(px.as_mut_ptr().cast::<u8>(), px.len() * 4);
+                    gl.get_tex_image(
+                        glow::TEXTURE_CUBE_MAP_POSITIVE_X + face,
+                        level as i32,
+                        glow::RGBA,
+                        glow::FLOAT,
+                        glow::PixelPackData::Slice(Some(bytes)),
+                    );
+                    gl.bind_texture(glow::TEXTURE_CUBE_MAP, None);
+                }
+                all.extend(px.chunks(4).flat_map(|c| [c[0], c[1], c[2]]));
+            }
+            all
+        })
+        .collect()
+}
+
+impl Prepared {
+    pub fn new(
+        gl: &Context,
+        tasks: &dyn Tasks,
+        environment: &dyn em::Tasks,
+        glsl: &Path,
+        scene: &Scene,
+        mode: Mode,
+    ) -> Result<Self, Failure> {
+        let (faces, bad) = env::faces(scene.environment, scene.source_size)?;
+        let mut notes: Vec<String> = bad.note().into_iter().collect();
+        let source = catch(|| environment.upload_cube_map(gl, scene.source_size, &faces))?;
+        let mut scene = scene.clone();
+        let mut defines = vec!["CUBE_MAP".to_string()];
+        if mode == Mode::Window {
+            defines.push("DISPLAY_OUTPUT".into());
+        }
+        let em_glsl = crate::lab::glsl_dir(em::INFO.name, crate::lab::Side::Solution);
+        let sky = program(
+            gl,
+            "environment_mapping/sky.vert",
+            "environment_mapping/sky.frag",
+            &defines,
+            &em_glsl,
+        )?;
+        let made = |method: Method| {
+            let mut d = defines.clone();
+            d.push(method.define().into());
+            program(
+                gl,
+                "glossy_reflections/object.vert",
+                "glossy_reflections/object.frag",
+                &d,
+                glsl,
+            )
+        };
+        let object = made(scene.method)?;
+        let todos: Vec<_> = object
+            .todos
+            .iter()
+            .filter(|t| scene.tasks().contains(&t.task.as_str()))
+            .cloned()
+            .collect();
+        if mode == Mode::Probe && !todos.is_empty() {
+            return Err(Failure::NotImplemented(format!(
+                "still marked `#pragma labs_todo`: {}",
+                crate::core::preprocess::list_todos(&todos)
+            )));
+        }
+        notes.extend(todos.iter().map(|t| format!("not implemented yet: {t}")));
+        let mut prefilter_seconds = 0.0;
+        let prefiltered = if scene.prefilters() {
+            let started = std::time::Instant::now();
+            let filter = Filter {
+                lobe: scene.lobe,
+                samples: scene.samples,
+                filtered: scene.filtered,
+                size: scene.source_size,
+                levels: scene.levels,
+            };
+            match prefilter(gl, tasks, glsl, source, filter) {
+                Ok(cube) => {
+                    // SAFETY: a wait on the current context, for the timing.
+                    unsafe { gl.finish() };
+                    prefilter_seconds = started.elapsed().as_secs_f64();
+                    Some(cube)
+                }
+                Err(f) if mode == Mode::Probe => return Err(f),
+                Err(f) => {
+                    notes.push(format!(
+                        "the prefiltered map (tasks 3a, 3b): {}; the source map meanwhile",
+                        f.message()
+                    ));
+                    None
+                }
+            }
+        } else {
+            None
+        };
+        let mesh_data = scene.mesh();
+        mesh_data.validate("glossy_reflections scene")?;
+        let mesh = GpuMesh::new(gl, &mesh_data)?;
+        // SAFETY: a VAO for the attribute-less sky triangle.
+        let vao = unsafe { gl.create_vertex_array().map_err(Failure::Error)? };
+        scene.levels = if prefiltered.is_some() {
+            scene.levels
+        } else {
+            1
+        };
+        Ok(Self {
+            object,
+            sky,
+            mesh,
+            source,
+            prefiltered,
+            vao,
+            scene,
+            prefilter_seconds,
+            gl: gl.clone(),
+            notes,
+        })
+    }
+
+    /// The scene into the bound framebuffer, whose viewport is `viewport`.
+    pub fn draw(&self, camera: &OrbitCamera, viewport: [i32; 4]) {
+        let gl = &self.gl;
+        let aspect = viewport[2] as f32 / viewport[3] as f32;
+        let (view, projection) = (camera.view(), camera.projection(aspect));
+        let s = &self.scene;
+        let p = &self.object;
+        p.bind();
+        p.set_mat4("u_model_view", view);
+        p.set_mat4("u_projection", projection);
+        p.set_mat3("u_view_to_world", Mat3::from_mat4(view).transpose());
+        p.set_f32("u_exposure", s.exposure);
+        p.set_i32("u_source", 0);
+        p.set_i32("u_cube", 0);
+        p.set_i32("u_prefiltered", 1);
+        p.set_i32("u_levels", s.levels as i32);
+        p.set_f32("u_roughness", s.roughness);
+        p.set_i32("u_lobe", s.lobe.code());
+        p.set_i32("u_count", s.samples as i32);
+        p.set_f32(
+            "u_filter_size",
+            if s.filtered {
+                s.source_size as f32
+            } else {
+                0.0
+            },
+        );
+        p.set_f32("u_ior", s.ior);
+        // SAFETY: the textures belong to this context.
+        unsafe {
+            gl.active_texture(glow::TEXTURE1);
+            gl.bind_texture(
+                glow::TEXTURE_CUBE_MAP,
+                Some(self.prefiltered.unwrap_or(self.source)),
+            );
+            gl.active_texture(glow::TEXTURE0);
+            gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(self.source));
+            gl.enable(glow::TEXTURE_CUBE_MAP_SEAMLESS);
+            gl.enable(glow::DEPTH_TEST);
+            gl.depth_func(glow::LESS);
+            gl.depth_mask(true);
+            gl.enable(glow::CULL_FACE);
+            gl.cull_face(glow::BACK);
+        }
+        self.mesh.draw();
+        // SAFETY: plain state on the current context.
+        unsafe { gl.disable(glow::CULL_FACE) };
+        em::render::draw_sky(gl, &self.sky, self.vao, view, projection, s.exposure);
+    }
+
+    /// The scene from `camera` into a float target of `size`, read back.
+    pub fn render(
+        &self,
+        gl: &Context,
+        camera: &OrbitCamera,
+        size: (u32, u32),
+    ) -> crate::Result<Frame> {
+        let fb = Framebuffer::new(gl, size.0, size.1, true)?;
+        fb.bind();
+        // SAFETY: plain GL calls on the current context.
+        unsafe {
+            gl.viewport(0, 0, size.0 as i32, size.1 as i32);
+            gl.clear_color(0.0, 0.0, 0.0, 0.0);
+            gl.clear_depth_f32(1.0);
+            gl.depth_mask(true);
+            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+        }
+        self.draw(camera, [0, 0, size.0 as i32, size.1 as i32]);
+        fb.bind();
+        let colour = fb.read_rgba32f();
+        // SAFETY: unbinding on the current context.
+        unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
+        let linear: Vec<Vec3> = colour
+            .chunks(4)
+            .map(|c| Vec3::new(c[0], c[1], c[2]))
+            .collect();
+        let nan_pixels = linear.iter().filter(|c| !c.is_finite()).count();
+        let (w, h) = size;
+        let image = image::RgbaImage::from_fn(w, h, |x, y| {
+            let [r, g, b] = em::render::display(linear[((h - 1 - y) * w + x) as usize]);
+            image::Rgba([r, g, b, 255])
+        });
+        Ok(Frame {
+            image,
+            linear,
+            nan_pixels,
+        })
+    }
+}
+
+impl Drop for Prepared {
+    fn drop(&mut self) {
+        // SAFETY: the objects belong to this context.
+        unsafe {
+            self.gl.delete_texture(self.source);
+            if let Some(t) = self.prefiltered {
+                self.gl.delete_texture(t);
+            }
+            self.gl.delete_vertex_array(self.vao);
+        }
+    }
+}
