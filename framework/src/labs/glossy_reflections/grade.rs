@@ -626,9 +626,9 @@ pub fn pixel_error(o: &Outcome, name: &str) -> Option<(f64, usize, usize)> {
 
 /// A scene: the picture against the reference's (FLIP, no NaN pixel); and
 /// against the quadrature: the prefiltered map level by level, or the sampled
-/// pixels, within 1.5 times the reference's own error plus 0.01 (the same
-/// samples give the same error up to rounding; a wrong weight, level or lobe
-/// adds to it), no value NaN or infinite.
+/// pixels, within 1.1 times the reference's own error plus 0.5 % (the task
+/// fixes the samples, so the same code has the same error up to f32 rounding,
+/// about 1e-4; a wrong weight, level or lobe adds to it), no value NaN or infinite.
 pub fn scene(c: &Check, name: &str) -> (Finding, Finding) {
     let base = format!("scene_{name}");
     let nan = c.student.get("nan_pixels").first().copied().unwrap_or(f32::NAN);
@@ -646,12 +646,12 @@ pub fn scene(c: &Check, name: &str) -> (Finding, Finding) {
                     .iter()
                     .zip(&s)
                     .enumerate()
-                    .filter(|(_, (r, s))| s.is_nan() || **s > 1.5 * **r + 0.01)
-                    .map(|(k, (r, s))| format!("level {k}: {:.2} % (the reference's {:.2} %, at most {:.2} %)", s * 100.0, r * 100.0, (1.5 * r + 0.01) * 100.0))
+                    .filter(|(_, (r, s))| s.is_nan() || **s > 1.1 * **r + 0.005)
+                    .map(|(k, (r, s))| format!("level {k}: {:.2} % (the reference's {:.2} %, at most {:.2} %)", s * 100.0, r * 100.0, (1.1 * r + 0.005) * 100.0))
                     .collect();
                 let levels = s.iter().map(|e| format!("{:.2}", e * 100.0)).collect::<Vec<_>>().join(", ");
                 if over.is_empty() && nan == 0 {
-                    (true, format!("the prefiltered map's mean relative error against the quadrature, level by level: {levels} % (each within 1.5 times the reference's plus 1 %)"), None)
+                    (true, format!("the prefiltered map's mean relative error against the quadrature, level by level: {levels} % (each within 1.1 times the reference's plus 0.5 %)"), None)
                 } else {
                     (false, format!("the prefiltered map against the quadrature: {} of {} levels too far: {}; {nan} values NaN or infinite", over.len(), s.len(), over.join("; ")), None)
                 }
@@ -661,7 +661,7 @@ pub fn scene(c: &Check, name: &str) -> (Finding, Finding) {
     } else {
         match [c.reference, c.student].map(|o| pixel_error(o, name)) {
             [Some((r, _, _)), Some((s, count, nan))] => {
-                let bound = 1.5 * r + 0.01;
+                let bound = 1.1 * r + 0.005;
                 (s <= bound && nan == 0, format!("mean relative error against the quadrature of the view-dependent lobe {:.2} % over {count} pixels (the reference's {:.2} %, at most {:.2} %); {nan} pixels NaN or infinite", s * 100.0, r * 100.0, bound * 100.0), None)
             }
             _ => (false, "no pixels of the expected size were recorded".into(), None),

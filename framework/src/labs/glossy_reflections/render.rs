@@ -92,8 +92,8 @@ pub fn scene(name: &str) -> Option<Scene> {
         environment: "city",
         lobe: Lobe::Ggx,
         roughness: 0.5,
-        samples: 32,
-        filtered: true,
+        samples: 512,
+        filtered: false,
         source_size: 64,
         levels: 6,
         ior: 1.5,
@@ -113,7 +113,7 @@ pub fn scene(name: &str) -> Option<Scene> {
         "sphere_city" => city(Method::Prefiltered),
         "torus_sun" => Scene {
             shape: Shape::Torus,
-            samples: 128,
+            filtered: true,
             ..sun(Method::Prefiltered)
         },
         "sphere_sampled_sun" => sun(Method::Sampled),
@@ -123,10 +123,13 @@ pub fn scene(name: &str) -> Option<Scene> {
         },
         "sphere_phong_city" => Scene {
             lobe: Lobe::Phong,
+            samples: 64,
+            filtered: true,
             ..city(Method::Prefiltered)
         },
         "sphere_sampled_city" => Scene {
             samples: 16,
+            filtered: true,
             ..city(Method::Sampled)
         },
         _ => return None,

@@ -1,0 +1,315 @@
+//! The grader must catch typical mistakes: each mistake, applied to the solution,
+//! loses points in the tests it concerns and nowhere else.
+
+mod common;
+
+use framework::glam::{Vec2, Vec3};
+use framework::glow::{self, HasContext};
+use framework::grading::TestResult;
+use framework::lab::{grade_in_process, Side, Sides};
+use framework::labs::glossy_reflections::{GlossyReflections, PrefilterTarget, Tasks};
+use framework::Context;
+use glossy_reflections_solution::Solution;
+use std::path::PathBuf;
+
+/// The solution with one Rust task replaced by a typical wrong version.
+#[derive(Clone, Copy, Debug)]
+enum Rust {
+    RadicalInverseBitsInOrder,
+    PhongNormalisedAsBlinn,
+    GgxPdfWithoutJacobian,
+    GgxAlphaNotSquared,
+    LevelRoughnessOffByOne,
+    PassesViewportNotSet,
+    PassesLevelZeroOnly,
+    PassesFramebufferLeftBound,
+}
+
+struct Mutant(Rust);
+
+impl Tasks for Mutant {
+    fn radical_inverse(&self, i: u32) -> f32 {
+        match self.0 {
+            Rust::RadicalInverseBitsInOrder => (i as f64 / 4_294_967_296.0) as f32,
+            _ => Solution.radical_inverse(i),
+        }
+    }
+    fn phong_lobe(&self, u: Vec2, exponent: f32) -> (Vec3, f32) {
+        let (l, pdf) = Solution.phong_lobe(u, exponent);
+        match self.0 {
+            // Blinn-Phong's normalisation (s + 2)/(2π), for the lobe of cos^s.
+            Rust::PhongNormalisedAsBlinn => (l, pdf * (exponent + 2.0) / (exponent + 1.0)),
+            _ => (l, pdf),
+        }
+    }
+    fn ggx_lobe(&self, u: Vec2, alpha: f32, v: Vec3) -> (Vec3, f32) {
+        match self.0 {
+            // h's density D(h) cos θ_h taken for l's.
+            Rust::GgxPdfWithoutJacobian => {
+                let (l, pdf) = Solution.ggx_lobe(u, alpha, v);
+                let h = (v + l).normalize();
+                (l, pdf * 4.0 * v.dot(h).abs())
+            }
+            Rust::GgxAlphaNotSquared => Solution.ggx_lobe(u, alpha.sqrt(), v),
+            _ => Solution.ggx_lobe(u, alpha, v),
+        }
+    }
+    fn roughness_of_level(&self, level: u32, levels: u32) -> f32 {
+        match self.0 {
+            Rust::LevelRoughnessOffByOne => level as f32 / levels as f32,
+            _ => Solution.roughness_of_level(level, levels),
+        }
+    }
+    fn prefilter_passes(
+        &self,
+        gl: &Context,
+        target: &PrefilterTarget,
+        main_viewport: [i32; 4],
+        draw: &mut dyn FnMut(usize, u32),
+    ) {
+        let level_of = |level: u32| {
+            if matches!(self.0, Rust::PassesLevelZeroOnly) {
+                0
+            } else {
+                level as i32
+            }
+        };
+        match self.0 {
+            Rust::PassesViewportNotSet
+            | Rust::PassesLevelZeroOnly
+            | Rust::PassesFramebufferLeftBound => {
+                // SAFETY: the target's objects, on the current context.
+                unsafe {
+                    gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, Some(target.fbo));
+                    for level in 0..target.levels {
+                        for face in 0..6 {
+                            gl.framebuffer_texture_2d(
+                                glow::DRAW_FRAMEBUFFER,
+                                glow::COLOR_ATTACHMENT0,
+                                glow::TEXTURE_CUBE_MAP_POSITIVE_X + face as u32,
+                                Some(target.cube),
+                                level_of(level),
+                            );
+                            if !matches!(self.0, Rust::PassesViewportNotSet) {
+                                let m = (target.size >> level).max(1) as i32;
+                                gl.viewport(0, 0, m, m);
+                            }
+                            draw(face, level);
+                        }
+                    }
+                    if !matches!(self.0, Rust::PassesFramebufferLeftBound) {
+                        gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+                        let [x, y, w, h] = main_viewport;
+                        gl.viewport(x, y, w, h);
+                    }
+                }
+            }
+            _ => Solution.prefilter_passes(gl, target, main_viewport, draw),
+        }
+    }
+}
+
+fn grade(
+    gl: &Context,
+    exercise: &dyn Tasks,
+    glsl: &std::path::Path,
+    dir: &std::path::Path,
+) -> Vec<TestResult> {
+    let lab = GlossyReflections {
+        tasks: Sides {
+            exercise,
+            solution: &Solution,
+        },
+        environment: &environment_mapping_solution::Solution,
+    };
+    grade_in_process(&lab, gl, |_| true, glsl, dir)
+}
+
+fn check(label: &str, results: &[TestResult], expected: &[&str], hint: &str) {
+    common::check_mistake("glossy_reflections", label, results, expected, hint);
+}
+
+fn with(first: &[&'static str], more: &[&'static str]) -> Vec<&'static str> {
+    first.iter().chain(more).copied().collect()
+}
+
+/// The scenes that build the prefiltered map (the second with FIS).
+const PREFILTERED: [&str; 6] = [
+    "scene.end_to_end.sphere_city",
+    "scene.truth.sphere_city",
+    "scene.end_to_end.torus_sun",
+    "scene.truth.torus_sun",
+    "scene.end_to_end.sphere_refraction_city",
+    "scene.truth.sphere_refraction_city",
+];
+const PICTURES: [&str; 3] = [
+    "scene.end_to_end.sphere_city",
+    "scene.end_to_end.torus_sun",
+    "scene.end_to_end.sphere_refraction_city",
+];
+const CITY_AND_PICTURES: [&str; 5] = [
+    "scene.end_to_end.sphere_city",
+    "scene.truth.sphere_city",
+    "scene.end_to_end.torus_sun",
+    "scene.end_to_end.sphere_refraction_city",
+    "scene.truth.sphere_refraction_city",
+];
+const SAMPLED: [&str; 2] = [
+    "scene.end_to_end.sphere_sampled_sun",
+    "scene.truth.sphere_sampled_sun",
+];
+
+#[test]
+fn glossy_reflections_mistakes_rust() {
+    let (_lock, gl) = common::gl();
+    let solution_glsl = framework::lab::glsl_dir("glossy_reflections", Side::Solution);
+    let cases: Vec<(Rust, Vec<&str>, &str)> = vec![
+        (
+            Rust::RadicalInverseBitsInOrder,
+            vec!["lobes.radical_inverse"],
+            "the bits in their own order",
+        ),
+        (
+            Rust::PhongNormalisedAsBlinn,
+            vec!["lobes.phong_pdf"],
+            "(s+1)/(2π) cos^s θ",
+        ),
+        (
+            Rust::GgxPdfWithoutJacobian,
+            vec!["lobes.ggx_pdf"],
+            "the Jacobian 1 / (4 |v·h|)",
+        ),
+        (
+            Rust::GgxAlphaNotSquared,
+            vec!["lobes.ggx_direction", "lobes.ggx_pdf"],
+            "cos² θ_h = (1 - u.x)/(1 + (α² - 1) u.x)",
+        ),
+        // The sun's fireflies at 64 samples hide a level's roughness from the torus's truth (its picture shows it).
+        (
+            Rust::LevelRoughnessOffByOne,
+            with(&["prefilter.roughness_of_level"], &CITY_AND_PICTURES),
+            "level / (levels - 1)",
+        ),
+        // A viewport left larger than the level only clips: the pictures stay right, the state is wrong.
+        (
+            Rust::PassesViewportNotSet,
+            vec!["prefilter.passes.viewport"],
+            "not [0, 0, 32, 32]",
+        ),
+        (
+            Rust::PassesLevelZeroOnly,
+            with(&["prefilter.passes.attachments"], &PREFILTERED),
+            "glFramebufferTexture2D's last argument",
+        ),
+        (
+            Rust::PassesFramebufferLeftBound,
+            vec!["prefilter.passes.restore"],
+            "expected framebuffer 0",
+        ),
+    ];
+    for (mistake, expected, hint) in cases {
+        let dir = common::scratch(&format!("mistake_{mistake:?}"));
+        let results = grade(&gl, &Mutant(mistake), &solution_glsl, &dir);
+        common::keep(&format!("glossy_reflections.{mistake:?}"), &results);
+        check(&format!("{mistake:?}"), &results, &expected, hint);
+    }
+}
+
+fn glsl_mistake(name: &str) -> PathBuf {
+    let patch: &[(&str, &str)] = match name {
+        "hammersley_bits_in_order" => &[("float(bitfieldReverse(i))", "float(i)")],
+        "samples_not_weighted" => &[(
+            "sum += radiance(s.xyz, lod) * c;\n        total += c;",
+            "sum += radiance(s.xyz, lod);\n        total += 1.0;",
+        )],
+        "lookup_level_off_by_one" => {
+            &[("roughness * float(levels - 1)", "roughness * float(levels)")]
+        }
+        "srgb_decoded_on_hdr" => &[(
+            "return textureLod(prefiltered, r, roughness * float(levels - 1)).rgb;",
+            "return pow(textureLod(prefiltered, r, roughness * float(levels - 1)).rgb, vec3(2.2));",
+        )],
+        "fis_texel_of_one_face" => &[(
+            "float omega_p = 4.0 * 3.14159265 / (6.0 * size * size);",
+            "float omega_p = 4.0 * 3.14159265 / (size * size);",
+        )],
+        "ggx_pdf_without_jacobian" => &[("d * c / (4.0 * abs(vh))", "d * c")],
+        "refraction_ratio_inverted" => &[("refract(-v, n, 1.0 / ior)", "refract(-v, n, ior)")],
+        "refraction_same_roughness" => {
+            &[("roughness * sqrt(abs(1.0 - 1.0 / ior) / 2.0)", "roughness")]
+        }
+        _ => panic!("no mistake {name}"),
+    };
+    common::patched_glsl("glossy_reflections", name, patch)
+}
+
+#[test]
+fn glossy_reflections_mistakes_glsl() {
+    let (_lock, gl) = common::gl();
+    let all_scenes: Vec<&str> = PREFILTERED.iter().chain(&SAMPLED).copied().collect();
+    let cases: Vec<(&str, Vec<&str>, &str)> = vec![
+        // The sun's fireflies per pixel hide the samples' order from the sampled sphere's truth (its picture shows it).
+        (
+            "hammersley_bits_in_order",
+            with(
+                &["sampling.hammersley", "scene.end_to_end.sphere_sampled_sun"],
+                &PREFILTERED,
+            ),
+            "its 32 bits reversed",
+        ),
+        (
+            "samples_not_weighted",
+            with(
+                &["sampling.estimator", "sampling.converges", "fis.estimator"],
+                &all_scenes,
+            ),
+            "Σ radiance(l, 0) (n·l) / Σ (n·l)",
+        ),
+        (
+            "lookup_level_off_by_one",
+            with(&["lookup.level"], &PICTURES),
+            "the last level is levels - 1",
+        ),
+        (
+            "srgb_decoded_on_hdr",
+            with(&["lookup.level"], &PICTURES),
+            "linear HDR",
+        ),
+        // FIS's own bias under the sun exceeds a level's shift in the torus's truth (its picture shows it).
+        (
+            "fis_texel_of_one_face",
+            vec!["fis.lod", "fis.estimator", "scene.end_to_end.torus_sun"],
+            "Ω_p = 4π/(6 size²)",
+        ),
+        // The density only sets FIS's levels: the torus's picture shows it.
+        (
+            "ggx_pdf_without_jacobian",
+            vec!["sampling.lobe_ggx", "scene.end_to_end.torus_sun"],
+            "D(h) (n·h) / (4 |v·h|)",
+        ),
+        // Inverted, the critical angle moves: which cases are reflected, and at which roughness, too.
+        (
+            "refraction_ratio_inverted",
+            vec![
+                "refraction.direction",
+                "refraction.roughness",
+                "scene.end_to_end.sphere_refraction_city",
+            ],
+            "refract(-v, n, 1/ior)",
+        ),
+        (
+            "refraction_same_roughness",
+            vec![
+                "refraction.roughness",
+                "scene.end_to_end.sphere_refraction_city",
+            ],
+            "sqrt(|1 - 1/ior| / 2)",
+        ),
+    ];
+    for (name, expected, hint) in cases {
+        let dir = common::scratch(&format!("mistake_glsl_{name}"));
+        let results = grade(&gl, &Solution, &glsl_mistake(name), &dir);
+        common::keep(&format!("glossy_reflections.{name}"), &results);
+        check(name, &results, &expected, hint);
+    }
+}
