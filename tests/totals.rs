@@ -2,7 +2,7 @@
 //! drops or reweighs a test changes this table on purpose, never by accident
 //! (a check that returned fewer verdicts would otherwise shrink the maximum).
 
-const TOTALS: [(&str, usize, f64); 7] = [
+const TOTALS: [(&str, usize, f64); 8] = [
     ("normal_mapping", 14, 17.0),
     ("normal_map_generation", 15, 22.0),
     ("relief_mapping", 79, 87.0),
@@ -10,6 +10,7 @@ const TOTALS: [(&str, usize, f64); 7] = [
     ("environment_mapping", 24, 29.0),
     ("dynamic_reflections", 20, 25.0),
     ("refraction", 31, 39.0),
+    ("glossy_reflections", 28, 37.0),
 ];
 
 #[test]

@@ -1,0 +1,187 @@
+//! The lab's truth against closed forms, and its stress cases: every density
+//! integrates to 1, the quadrature reproduces what a constant and a linear
+//! environment must give, the prefiltered truth is cached and rebuilt when its
+//! input changes, and bad input (NaN, infinite, negative texels, a sun 10⁵
+//! times the mean, roughness 0 and 1, exponents 1 to 10⁴) gives no NaN.
+
+mod common;
+
+use framework::glam::{DVec2, DVec3, Vec3};
+use framework::lab::{glsl_dir, Side};
+use framework::labs::environment_mapping::Tasks as _;
+use framework::labs::glossy_reflections::{env, render, truth};
+use truth::{Lobe, Source};
+
+/// Every direction of a fine cube (128² faces) with its exact solid angle.
+fn sphere() -> Source {
+    Source::new(128, &env::faces_of(128, |_| Vec3::ONE))
+}
+
+#[test]
+fn texel_solid_angles_cover_the_sphere() {
+    let s = sphere();
+    let total: f64 = s.texels.iter().map(|t| t.1).sum();
+    // The closed form of each texel's area: the sum is 4π to rounding.
+    assert!((total - 4.0 * std::f64::consts::PI).abs() < 1e-9, "{total}");
+}
+
+#[test]
+fn every_density_integrates_to_one() {
+    let s = sphere();
+    let n = DVec3::new(0.3, 0.5, 0.81).normalize();
+    for (lobe, roughness) in [(Lobe::Ggx, 0.3), (Lobe::Ggx, 0.6), (Lobe::Ggx, 1.0), (Lobe::Phong, 0.5), (Lobe::Phong, 1.0)] {
+        for v in [n, DVec3::new(0.9, 0.1, 0.3).normalize()] {
+            if v.dot(n) <= 0.0 {
+                continue;
+            }
+            let integral: f64 = s
+                .texels
+                .iter()
+                .map(|(d, area, _)| {
+                    let pdf = match lobe {
+                        Lobe::Phong => truth::phong_pdf((2.0 * n.dot(v) * n - v).dot(*d), truth::exponent(roughness)),
+                        Lobe::Ggx => {
+                            let h = (v + *d).normalize();
+                            truth::ggx_pdf(n.dot(h).max(0.0), v.dot(h), truth::alpha(roughness))
+                        }
+                    };
+                    pdf * area
+                })
+                .sum();
+            // GGX's l density loses the half vectors with v·h < 0 (none at v = n; a fifth at α = 1, v·n = 0.59);
+            // a quadrature of 128² faces resolves lobes of α ≥ 0.09 to 1 %.
+            let lost_ok = if v == n { 0.01 } else { 0.25 };
+            assert!(integral <= 1.01 && integral >= 1.0 - lost_ok, "{lobe:?} ρ = {roughness}, v·n = {}: ∫ pdf = {integral}", v.dot(n));
+        }
+    }
+}
+
+#[test]
+fn quadrature_keeps_constants_and_is_linear_for_a_linear_environment() {
+    let constant = Source::new(32, &env::faces_of(32, |_| Vec3::new(2.0, 3.0, 4.0)));
+    let r = DVec3::new(0.2, 0.9, -0.4).normalize();
+    for lobe in Lobe::ALL {
+        let c = constant.integrate(r, r, 0.7, lobe);
+        assert!((c - DVec3::new(2.0, 3.0, 4.0)).abs().max_element() < 1e-9, "{lobe:?}: {c:?}");
+    }
+    // A lobe symmetric about r (Phong with n = v = r) keeps the direction of a
+    // linear environment L(d) = a·d: ∫ (a·d) w / ∫ w = (a·r) × (mean cos to r).
+    let linear = Source::new(64, &env::faces_of(64, |d| Vec3::splat(d.dot(Vec3::new(0.3, -0.2, 0.9)) + 2.0)));
+    let got = linear.integrate(r, r, 0.8, Lobe::Phong).x - 2.0;
+    let mean_cos = {
+        let s = sphere();
+        let (mut a, mut b) = (0.0, 0.0);
+        for (d, area, _) in &s.texels {
+            let w = truth::weight(*d, Lobe::Phong, 0.8, r, r) * area;
+            a += w * d.dot(r);
+            b += w;
+        }
+        a / b
+    };
+    let want = DVec3::new(0.3, -0.2, 0.9).dot(r) * mean_cos;
+    assert!((got - want).abs() < 2e-3, "got {got}, want {want}");
+}
+
+#[test]
+fn estimator_converges_to_the_quadrature() {
+    // The truth's own estimator on the source, its nearest texels: 4096 samples within 1 %.
+    let (faces, bad) = env::faces("city", 32).unwrap();
+    assert_eq!(bad, env::Bad::default());
+    let s = Source::new(32, &faces);
+    for lobe in Lobe::ALL {
+        for r in [DVec3::Y, DVec3::new(0.6, 0.2, -0.77).normalize()] {
+            let want = s.integrate(r, r, 0.8, lobe);
+            let got = truth::estimate(r, r, 0.8, lobe, 4096, 0.0, |l, _| s.nearest(l));
+            assert!(truth::relative_error(got, want, 0.0) < 0.01, "{lobe:?} at {r:?}: {got:?} against {want:?}");
+        }
+    }
+}
+
+#[test]
+fn radical_inverse_and_fis_closed_forms() {
+    assert_eq!(truth::radical_inverse(1), 0.5);
+    assert_eq!(truth::radical_inverse(2), 0.25);
+    assert_eq!(truth::radical_inverse(3), 0.75);
+    assert_eq!(truth::hammersley(3, 4), DVec2::new(0.75, 0.75));
+    // A sample owning exactly one mean texel: ½ log₂ 1 + 1 = level 1.
+    let size = 64.0;
+    let pdf = 1.0 / (16.0 * truth::texel_solid_angle(size));
+    assert!((truth::fis_lod(pdf, 16, size) - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn bad_texels_are_counted_and_zeroed() {
+    let mut faces = env::faces_of(4, |_| Vec3::ONE);
+    faces[0][0] = f32::NAN;
+    faces[1][5] = f32::INFINITY;
+    faces[2][7] = -3.0;
+    let bad = env::sanitize(&mut faces);
+    assert_eq!(bad, env::Bad { not_finite: 2, negative: 1 });
+    assert!(faces.iter().flatten().all(|x| x.is_finite() && *x >= 0.0));
+    assert!(bad.note().unwrap().contains("2 NaN or infinite and 1 negative"));
+}
+
+#[test]
+fn prefiltered_truth_is_cached_and_rebuilt_when_its_input_changes() {
+    let mut faces = env::faces_of(8, env::sun_sky);
+    let s = Source::new(8, &faces);
+    let first = truth::prefiltered(&s, 4, Lobe::Ggx);
+    let again = truth::prefiltered(&s, 4, Lobe::Ggx);
+    assert_eq!(first, again);
+    faces[3][10] += 1.0;
+    let changed = truth::prefiltered(&Source::new(8, &faces), 4, Lobe::Ggx);
+    assert_ne!(first, changed, "one texel changed, the truth must be recomputed");
+    assert_eq!(first[0].len(), 6 * 64 * 3);
+    assert_eq!(first[3].len(), 6 * 3);
+}
+
+/// Stress: the solution's prefilter and sampler on a sun 10⁵ times the sky's
+/// mean, a source with NaN, infinite and negative texels (sanitized), at
+/// roughness 0 and 1, with both lobes and with FIS: no value NaN or infinite.
+#[test]
+fn stress_no_nan_anywhere() {
+    let (_lock, gl) = common::gl();
+    let glsl = glsl_dir("glossy_reflections", Side::Solution);
+    let size = 32;
+    let mut faces = env::faces_of(size, |d| {
+        let sky = Vec3::splat(0.5);
+        if d.normalize().dot(Vec3::Y) > 0.9999 {
+            sky * 1e5
+        } else {
+            sky
+        }
+    });
+    faces[0][3] = f32::NAN;
+    faces[4][9] = f32::NEG_INFINITY;
+    faces[5][1] = -7.0;
+    let bad = env::sanitize(&mut faces);
+    assert_eq!(bad.not_finite + bad.negative, 3);
+    let source = environment_mapping_solution::Solution.upload_cube_map(&gl, size, &faces);
+    let mut nan = 0;
+    for lobe in Lobe::ALL {
+        for (filtered, samples) in [(false, 16), (true, 16), (true, 1)] {
+            let filter = render::Filter { lobe, samples, filtered, size, levels: 6 };
+            let cube = render::prefilter(&gl, &glossy_reflections_solution::Solution, &glsl, source, filter).unwrap();
+            nan += render::read_levels(&gl, cube, size, 6).iter().flatten().filter(|x| !x.is_finite()).count();
+        }
+    }
+    assert_eq!(nan, 0, "values NaN or infinite in the prefiltered maps");
+}
+
+#[test]
+fn stress_lobes_at_their_extremes() {
+    // Exponents 1 to 10⁴ and α from 10⁻³ to 1: finite, unit directions, densities ≥ 0.
+    for s in [1.0, 10.0, 100.0, 1e3, 1e4] {
+        for k in 0..64 {
+            let (l, pdf) = truth::phong(truth::hammersley(k, 64), s);
+            assert!(l.is_finite() && (l.length() - 1.0).abs() < 1e-9 && pdf.is_finite() && pdf >= 0.0, "s = {s}");
+        }
+    }
+    for a in [1e-3, 0.01, 0.1, 1.0] {
+        for k in 0..64 {
+            let (l, pdf) = truth::ggx(truth::hammersley(k, 64), a, DVec3::new(0.6, 0.0, 0.8));
+            assert!(l.is_finite() && (l.length() - 1.0).abs() < 1e-9 && pdf.is_finite() && pdf >= 0.0, "α = {a}");
+        }
+    }
+    assert_eq!(truth::exponent(1.0), 0.0);
+}
