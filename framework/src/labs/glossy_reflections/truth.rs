@@ -82,8 +82,12 @@ pub fn phong(u: DVec2, s: f64) -> (DVec3, f64) {
     (spherical(c, 2.0 * PI * u.y), phong_pdf(c, s))
 }
 
+/// Zero past 90° from the axis, `s = 0` included (where `0⁰` would be 1).
 pub fn phong_pdf(cos_theta: f64, s: f64) -> f64 {
-    (s + 1.0) / (2.0 * PI) * cos_theta.max(0.0).powf(s)
+    if cos_theta <= 0.0 {
+        return 0.0;
+    }
+    (s + 1.0) / (2.0 * PI) * cos_theta.powf(s)
 }
 
 /// GGX's distribution of normals at `cos θ_h`.
@@ -304,7 +308,7 @@ pub fn prefiltered(source: &Source, levels: u32, lobe: Lobe) -> Vec<Vec<f32>> {
 }
 
 /// Bumped when the truth's definition changes, so that no cache outlives it.
-const CACHE_VERSION: u64 = 1;
+const CACHE_VERSION: u64 = 2;
 
 /// `target/labs-cache/glossy_reflections` under the workspace root.
 pub fn cache_dir() -> PathBuf {
