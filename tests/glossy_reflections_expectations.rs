@@ -29,7 +29,13 @@ fn texel_solid_angles_cover_the_sphere() {
 fn every_density_integrates_to_one() {
     let s = sphere();
     let n = DVec3::new(0.3, 0.5, 0.81).normalize();
-    for (lobe, roughness) in [(Lobe::Ggx, 0.3), (Lobe::Ggx, 0.6), (Lobe::Ggx, 1.0), (Lobe::Phong, 0.5), (Lobe::Phong, 1.0)] {
+    for (lobe, roughness) in [
+        (Lobe::Ggx, 0.3),
+        (Lobe::Ggx, 0.6),
+        (Lobe::Ggx, 1.0),
+        (Lobe::Phong, 0.5),
+        (Lobe::Phong, 1.0),
+    ] {
         for v in [n, DVec3::new(0.9, 0.1, 0.3).normalize()] {
             if v.dot(n) <= 0.0 {
                 continue;
@@ -39,7 +45,10 @@ fn every_density_integrates_to_one() {
                 .iter()
                 .map(|(d, area, _)| {
                     let pdf = match lobe {
-                        Lobe::Phong => truth::phong_pdf((2.0 * n.dot(v) * n - v).dot(*d), truth::exponent(roughness)),
+                        Lobe::Phong => truth::phong_pdf(
+                            (2.0 * n.dot(v) * n - v).dot(*d),
+                            truth::exponent(roughness),
+                        ),
                         Lobe::Ggx => {
                             let h = (v + *d).normalize();
                             truth::ggx_pdf(n.dot(h).max(0.0), v.dot(h), truth::alpha(roughness))
@@ -51,7 +60,11 @@ fn every_density_integrates_to_one() {
             // GGX's l density loses the half vectors with v·h < 0 (none at v = n; a fifth at α = 1, v·n = 0.59);
             // a quadrature of 128² faces resolves lobes of α ≥ 0.09 to 1 %.
             let lost_ok = if v == n { 0.01 } else { 0.25 };
-            assert!(integral <= 1.01 && integral >= 1.0 - lost_ok, "{lobe:?} ρ = {roughness}, v·n = {}: ∫ pdf = {integral}", v.dot(n));
+            assert!(
+                integral <= 1.01 && integral >= 1.0 - lost_ok,
+                "{lobe:?} ρ = {roughness}, v·n = {}: ∫ pdf = {integral}",
+                v.dot(n)
+            );
         }
     }
 }
@@ -62,11 +75,17 @@ fn quadrature_keeps_constants_and_is_linear_for_a_linear_environment() {
     let r = DVec3::new(0.2, 0.9, -0.4).normalize();
     for lobe in Lobe::ALL {
         let c = constant.integrate(r, r, 0.7, lobe);
-        assert!((c - DVec3::new(2.0, 3.0, 4.0)).abs().max_element() < 1e-9, "{lobe:?}: {c:?}");
+        assert!(
+            (c - DVec3::new(2.0, 3.0, 4.0)).abs().max_element() < 1e-9,
+            "{lobe:?}: {c:?}"
+        );
     }
     // A lobe symmetric about r (Phong with n = v = r) keeps the direction of a
     // linear environment L(d) = a·d: ∫ (a·d) w / ∫ w = (a·r) × (mean cos to r).
-    let linear = Source::new(64, &env::faces_of(64, |d| Vec3::splat(d.dot(Vec3::new(0.3, -0.2, 0.9)) + 2.0)));
+    let linear = Source::new(
+        64,
+        &env::faces_of(64, |d| Vec3::splat(d.dot(Vec3::new(0.3, -0.2, 0.9)) + 2.0)),
+    );
     let got = linear.integrate(r, r, 0.8, Lobe::Phong).x - 2.0;
     let mean_cos = {
         let s = sphere();
@@ -92,7 +111,10 @@ fn estimator_converges_to_the_quadrature() {
         for r in [DVec3::Y, DVec3::new(0.6, 0.2, -0.77).normalize()] {
             let want = s.integrate(r, r, 0.8, lobe);
             let got = truth::estimate(r, r, 0.8, lobe, 4096, 0.0, |l, _| s.nearest(l));
-            assert!(truth::relative_error(got, want, 0.0) < 0.01, "{lobe:?} at {r:?}: {got:?} against {want:?}");
+            assert!(
+                truth::relative_error(got, want, 0.0) < 0.01,
+                "{lobe:?} at {r:?}: {got:?} against {want:?}"
+            );
         }
     }
 }
@@ -116,9 +138,18 @@ fn bad_texels_are_counted_and_zeroed() {
     faces[1][5] = f32::INFINITY;
     faces[2][7] = -3.0;
     let bad = env::sanitize(&mut faces);
-    assert_eq!(bad, env::Bad { not_finite: 2, negative: 1 });
+    assert_eq!(
+        bad,
+        env::Bad {
+            not_finite: 2,
+            negative: 1
+        }
+    );
     assert!(faces.iter().flatten().all(|x| x.is_finite() && *x >= 0.0));
-    assert!(bad.note().unwrap().contains("2 NaN or infinite and 1 negative"));
+    assert!(bad
+        .note()
+        .unwrap()
+        .contains("2 NaN or infinite and 1 negative"));
 }
 
 #[test]
@@ -130,7 +161,10 @@ fn prefiltered_truth_is_cached_and_rebuilt_when_its_input_changes() {
     assert_eq!(first, again);
     faces[3][10] += 1.0;
     let changed = truth::prefiltered(&Source::new(8, &faces), 4, Lobe::Ggx);
-    assert_ne!(first, changed, "one texel changed, the truth must be recomputed");
+    assert_ne!(
+        first, changed,
+        "one texel changed, the truth must be recomputed"
+    );
     assert_eq!(first[0].len(), 6 * 64 * 3);
     assert_eq!(first[3].len(), 6 * 3);
 }
@@ -160,9 +194,26 @@ fn stress_no_nan_anywhere() {
     let mut nan = 0;
     for lobe in Lobe::ALL {
         for (filtered, samples) in [(false, 16), (true, 16), (true, 1)] {
-            let filter = render::Filter { lobe, samples, filtered, size, levels: 6 };
-            let cube = render::prefilter(&gl, &glossy_reflections_solution::Solution, &glsl, source, filter).unwrap();
-            nan += render::read_levels(&gl, cube, size, 6).iter().flatten().filter(|x| !x.is_finite()).count();
+            let filter = render::Filter {
+                lobe,
+                samples,
+                filtered,
+                size,
+                levels: 6,
+            };
+            let cube = render::prefilter(
+                &gl,
+                &glossy_reflections_solution::Solution,
+                &glsl,
+                source,
+                filter,
+            )
+            .unwrap();
+            nan += render::read_levels(&gl, cube, size, 6)
+                .iter()
+                .flatten()
+                .filter(|x| !x.is_finite())
+                .count();
         }
     }
     assert_eq!(nan, 0, "values NaN or infinite in the prefiltered maps");
@@ -174,13 +225,19 @@ fn stress_lobes_at_their_extremes() {
     for s in [1.0, 10.0, 100.0, 1e3, 1e4] {
         for k in 0..64 {
             let (l, pdf) = truth::phong(truth::hammersley(k, 64), s);
-            assert!(l.is_finite() && (l.length() - 1.0).abs() < 1e-9 && pdf.is_finite() && pdf >= 0.0, "s = {s}");
+            assert!(
+                l.is_finite() && (l.length() - 1.0).abs() < 1e-9 && pdf.is_finite() && pdf >= 0.0,
+                "s = {s}"
+            );
         }
     }
     for a in [1e-3, 0.01, 0.1, 1.0] {
         for k in 0..64 {
             let (l, pdf) = truth::ggx(truth::hammersley(k, 64), a, DVec3::new(0.6, 0.0, 0.8));
-            assert!(l.is_finite() && (l.length() - 1.0).abs() < 1e-9 && pdf.is_finite() && pdf >= 0.0, "α = {a}");
+            assert!(
+                l.is_finite() && (l.length() - 1.0).abs() < 1e-9 && pdf.is_finite() && pdf >= 0.0,
+                "α = {a}"
+            );
         }
     }
     assert_eq!(truth::exponent(1.0), 0.0);

@@ -1,13 +1,349 @@
-//! `labs bench glossy_reflections`.
-use super::Tasks;
+//! `labs bench glossy_reflections`: for each environment, the prefiltered map's
+//! error against the quadrature (mean and 99th percentile, relative, linear
+//! HDR) by level against its samples and its time, plain importance sampling
+//! against filtered; the samples with which FIS matches 1024-sample plain
+//! sampling; sampling per pixel against its frame time; the prefilter's time
+//! for a 128² map of 6 levels; and the error the viewpoint-independence
+//! assumption adds, by `n·v`.
+
+use super::render::{self, Filter, Mode, Prepared};
+use super::truth::{self, Lobe, Source};
+use super::{env, Tasks};
 use crate::labs::environment_mapping as em;
+use crate::plot::{Plot, Series, PALETTE};
+use crate::table::Table;
+use crate::timing::{gl_frames, median};
+use crate::{err, Result};
+use glam::DVec3;
+use glow::HasContext;
 use std::path::Path;
 
-pub fn run(
-    _tasks: &dyn Tasks,
-    _environment: &dyn em::Tasks,
-    _glsl: &Path,
-    _out: &Path,
-) -> crate::Result<()> {
+const SIZE: u32 = 64;
+const LEVELS: u32 = 6;
+const PLAIN: [u32; 5] = [16, 64, 256, 1024, 4096];
+const FILTERED: [u32; 6] = [1, 4, 16, 64, 256, 1024];
+
+/// Mean and 99th percentile of per-texel relative errors of `got` against `want` (RGB).
+fn errors(got: &[f32], want: &[f32], floor: f64) -> (f64, f64) {
+    let mut e: Vec<f64> = got
+        .chunks(3)
+        .zip(want.chunks(3))
+        .map(|(g, w)| {
+            let d = |c: &[f32]| DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64);
+            truth::relative_error(d(g), d(w), floor)
+        })
+        .collect();
+    let mean = e.iter().sum::<f64>() / e.len().max(1) as f64;
+    e.sort_by(f64::total_cmp);
+    (mean, e.get(e.len() * 99 / 100).copied().unwrap_or(0.0))
+}
+
+/// `labs bench glossy_reflections` with `tasks`, the environment_mapping
+/// solution's cube map upload and the GLSL of `glsl`.
+pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Path) -> Result<()> {
+    std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
+    let ctx = crate::context::HeadlessContext::new()?;
+    let gl: &crate::Context = &ctx;
+    println!(
+        "glossy_reflections benchmark (GL renderer: {})",
+        ctx.renderer
+    );
+    let mut table = Table::new(
+        &ctx.renderer,
+        &[
+            "environment",
+            "method",
+            "samples",
+            "level",
+            "roughness",
+            "mean_error",
+            "p99_error",
+            "prefilter_ms",
+        ],
+    );
+    let runs = env::NAMES.len() * (PLAIN.len() + FILTERED.len());
+    let progress = crate::progress::Progress::new("glossy_reflections bench", runs);
+    let mut summary = vec![];
+    let mut series = vec![];
+    for (e, name) in env::NAMES.iter().enumerate() {
+        let (faces, _) = env::faces(name, SIZE)?;
+        let source = Source::new(SIZE, &faces);
+        let started = std::time::Instant::now();
+        let want = truth::prefiltered(&source, LEVELS, Lobe::Ggx);
+        let truth_s = started.elapsed().as_secs_f64();
+        let started = std::time::Instant::now();
+        let _ = truth::prefiltered(&source, LEVELS, Lobe::Ggx);
+        summary.push(format!("{name}: the quadrature truth took {truth_s:.2} s (or read from the cache), read again from the disk cache in {:.3} s", started.elapsed().as_secs_f64()));
+        let floor = source
+            .texels
+            .iter()
+            .map(|t| t.2.dot(DVec3::ONE) / 3.0)
+            .sum::<f64>()
+            / source.texels.len() as f64
+            * 1e-3;
+        let cube = environment.upload_cube_map(gl, SIZE, &faces);
+        let mut by_method: Vec<(bool, Vec<(f64, f64)>)> = vec![];
+        for (filtered, counts) in [(false, &PLAIN[..]), (true, &FILTERED[..])] {
+            let mut points = vec![];
+            for &samples in counts {
+                let filter = Filter {
+                    lobe: Lobe::Ggx,
+                    samples,
+                    filtered,
+                    size: SIZE,
+                    levels: LEVELS,
+                };
+                let mut times = vec![];
+                let mut map = None;
+                for _ in 0..3 {
+                    let t = std::time::Instant::now();
+                    let m = render::prefilter(gl, tasks, glsl, cube, filter)
+                        .map_err(|f| err!("{}", f.message()))?;
+                    // SAFETY: a wait on the current context, for the timing.
+                    unsafe { gl.finish() };
+                    times.push(t.elapsed().as_secs_f64() * 1e3);
+                    if let Some(old) = map.replace(m) {
+                        // SAFETY: the benchmark's own texture.
+                        unsafe { gl.delete_texture(old) };
+                    }
+                }
+                let ms = median(times);
+                let levels = render::read_levels(gl, map.expect("three runs"), SIZE, LEVELS);
+                let mut mean_over_levels = 0.0;
+                for k in 0..LEVELS as usize {
+                    let (mean, p99) = errors(&levels[k], &want[k], floor);
+                    if k > 0 {
+                        mean_over_levels += mean / (LEVELS - 1) as f64;
+                    }
+                    let method = if filtered {
+                        "prefiltered, FIS"
+                    } else {
+                        "prefiltered, plain IS"
+                    };
+                    table.row(vec![
+                        name.to_string(),
+                        method.into(),
+                        samples.to_string(),
+                        k.to_string(),
+                        format!("{:.2}", k as f64 / (LEVELS - 1) as f64),
+                        format!("{mean:.5}"),
+                        format!("{p99:.5}"),
+                        format!("{ms:.1}"),
+                    ]);
+                }
+                points.push((samples as f64, mean_over_levels));
+                progress.advance(
+                    1,
+                    &format!("{name} {} {samples}", if filtered { "FIS" } else { "IS" }),
+                );
+            }
+            by_method.push((filtered, points));
+        }
+        // The compass figure: FIS's fewest samples at or under plain IS's error at 1024.
+        let plain_1024 = by_method[0]
+            .1
+            .iter()
+            .find(|p| p.0 == 1024.0)
+            .map_or(f64::NAN, |p| p.1);
+        let matched = by_method[1]
+            .1
+            .iter()
+            .find(|p| p.1 <= plain_1024)
+            .map(|p| p.0);
+        summary.push(match matched {
+            Some(n) => format!("{name}: FIS matches plain IS at 1024 samples ({:.2} % mean error over levels 1-5) with {n} samples: {:.0}x fewer", plain_1024 * 100.0, 1024.0 / n),
+            None => format!("{name}: FIS never reaches plain IS's error at 1024 samples ({:.2} %) up to 1024 samples (its best {:.2} %)", plain_1024 * 100.0, by_method[1].1.iter().map(|p| p.1).fold(f64::MAX, f64::min) * 100.0),
+        });
+        for (filtered, points) in by_method {
+            series.push(Series {
+                name: format!("{name}, {}", if filtered { "FIS" } else { "plain IS" }),
+                color: PALETTE[(2 * e + usize::from(filtered)) % PALETTE.len()],
+                points,
+                line: true,
+            });
+        }
+        // SAFETY: the benchmark's own texture.
+        unsafe { gl.delete_texture(cube) };
+    }
+    progress.finish();
+    table.write_csv(&out.join("prefilter.csv"))?;
+    println!(
+        "{}",
+        table.aligned_only(&[
+            "environment",
+            "method",
+            "samples",
+            "level",
+            "mean_error",
+            "p99_error",
+            "prefilter_ms"
+        ])
+    );
+    Plot {
+        title: "glossy_reflections: prefiltered map's error against samples (GGX, levels 1-5)"
+            .into(),
+        x_label: "samples per texel".into(),
+        y_label: "mean relative error against the quadrature".into(),
+        log_x: true,
+        log_y: true,
+        series,
+    }
+    .write(&out.join("prefilter.png"), (900, 600))?;
+    summary.extend(sampled(gl, tasks, environment, glsl, out)?);
+    summary.push(prefilter_time(gl, tasks, environment, glsl)?);
+    summary.extend(view_dependence());
+    println!("\nIn words:");
+    for s in &summary {
+        println!("- {s}");
+    }
+    std::fs::write(out.join("summary.txt"), summary.join("\n") + "\n")
+        .map_err(|e| err!("{}: {e}", out.display()))?;
+    println!("wrote {}", crate::assets::display(out));
     Ok(())
+}
+
+/// Sampling per pixel on the sun: the sphere's error against the quadrature of
+/// its true lobe, against the frame time.
+fn sampled(
+    gl: &crate::Context,
+    tasks: &dyn Tasks,
+    environment: &dyn em::Tasks,
+    glsl: &Path,
+    out: &Path,
+) -> Result<Vec<String>> {
+    let base = render::scene("sphere_sampled_sun").ok_or_else(|| err!("no scene"))?;
+    let (faces, _) = env::faces(base.environment, base.source_size)?;
+    let source = Source::new(base.source_size, &faces);
+    let size = (256, 256);
+    let pixels: Vec<(u32, u32, DVec3)> = (0..size.1)
+        .step_by(8)
+        .flat_map(|y| (0..size.0).step_by(8).map(move |x| (x, y)))
+        .filter_map(|(x, y)| {
+            truth::sphere_at(&base.camera, size, x, y).map(|(n, v)| {
+                (
+                    x,
+                    y,
+                    source.integrate(n, v, base.roughness as f64, base.lobe) * base.exposure as f64,
+                )
+            })
+        })
+        .collect();
+    let mut table = Table::cpu(&["filtered", "samples", "frame_ms", "mean_error"]);
+    let mut lines = vec![];
+    for filtered in [false, true] {
+        for samples in [1u32, 4, 16, 64, 256] {
+            let scene = render::Scene {
+                samples,
+                filtered,
+                ..base.clone()
+            };
+            let p = Prepared::new(gl, tasks, environment, glsl, &scene, Mode::Render)
+                .map_err(|f| err!("{}", f.message()))?;
+            let frame = p.render(gl, &scene.camera, size)?;
+            let mean = pixels
+                .iter()
+                .map(|(x, y, w)| {
+                    truth::relative_error(
+                        frame.linear[(y * size.0 + x) as usize].as_dvec3(),
+                        *w,
+                        1e-3,
+                    )
+                })
+                .sum::<f64>()
+                / pixels.len() as f64;
+            let fb = crate::core::Framebuffer::new(gl, size.0, size.1, true)?;
+            let times = gl_frames(gl, 5, 1, || {
+                fb.bind();
+                p.draw(&scene.camera, [0, 0, size.0 as i32, size.1 as i32]);
+                Ok(())
+            })?;
+            let ms = median(times.wall_ms);
+            table.row(vec![
+                filtered.to_string(),
+                samples.to_string(),
+                format!("{ms:.2}"),
+                format!("{mean:.4}"),
+            ]);
+            if samples == 64 {
+                lines.push(format!("sampling per pixel on the sun, 64 samples{}: {:.1} % mean error, {ms:.1} ms a 256² frame", if filtered { " with FIS" } else { "" }, mean * 100.0));
+            }
+        }
+    }
+    table.write_csv(&out.join("sampled.csv"))?;
+    println!("{}", table.aligned());
+    Ok(lines)
+}
+
+/// The prefilter's time for a 128² map of 6 levels on the city, GGX.
+fn prefilter_time(
+    gl: &crate::Context,
+    tasks: &dyn Tasks,
+    environment: &dyn em::Tasks,
+    glsl: &Path,
+) -> Result<String> {
+    let (faces, _) = env::faces("city", 128)?;
+    let cube = environment.upload_cube_map(gl, 128, &faces);
+    let mut parts = vec![];
+    for (filtered, samples) in [(false, 1024), (true, 64)] {
+        let filter = Filter {
+            lobe: Lobe::Ggx,
+            samples,
+            filtered,
+            size: 128,
+            levels: 6,
+        };
+        let mut times = vec![];
+        for _ in 0..3 {
+            let t = std::time::Instant::now();
+            let m = render::prefilter(gl, tasks, glsl, cube, filter)
+                .map_err(|f| err!("{}", f.message()))?;
+            // SAFETY: the benchmark's own texture, after a wait for the timing.
+            unsafe {
+                gl.finish();
+                times.push(t.elapsed().as_secs_f64() * 1e3);
+                gl.delete_texture(m);
+            }
+        }
+        parts.push(format!(
+            "{:.0} ms with {samples} samples{}",
+            median(times),
+            if filtered { " and FIS" } else { "" }
+        ));
+    }
+    // SAFETY: the benchmark's own texture.
+    unsafe { gl.delete_texture(cube) };
+    Ok(format!(
+        "prefiltering a 128² × 6-face, 6-level map: {}",
+        parts.join(", ")
+    ))
+}
+
+/// The viewpoint-independence assumption: the prefiltered value at `r` against
+/// the true lobe for `(n, v)`, by `n·v`, on the city at 32² (quadrature only).
+fn view_dependence() -> Vec<String> {
+    let Ok((faces, _)) = env::faces("city", 32) else {
+        return vec![];
+    };
+    let source = Source::new(32, &faces);
+    let mut lines = vec![];
+    for roughness in [0.3, 0.6] {
+        let mut parts = vec![];
+        for nv in [1.0f64, 0.7, 0.4, 0.2, 0.1] {
+            let mut sum = 0.0;
+            let count = 24;
+            for k in 0..count {
+                let phi = k as f64 / count as f64 * std::f64::consts::TAU;
+                let n = DVec3::new(phi.cos() * 0.6, 0.8, phi.sin() * 0.6).normalize();
+                let (x, _) = truth::frame(n);
+                let v = (n * nv + x * (1.0 - nv * nv).sqrt()).normalize();
+                let r = 2.0 * n.dot(v) * n - v;
+                let assumed = source.integrate(r, r, roughness, Lobe::Ggx);
+                let true_lobe = source.integrate(n, v, roughness, Lobe::Ggx);
+                sum += truth::relative_error(assumed, true_lobe, 1e-3);
+            }
+            parts.push(format!("n·v = {nv}: {:.1} %", sum / count as f64 * 100.0));
+        }
+        lines.push(format!("the same lobe whatever the viewpoint (GGX, roughness {roughness}), prefiltered at r against the true lobe: {}", parts.join(", ")));
+    }
+    lines
 }

@@ -7,7 +7,7 @@ use super::truth::{self, Lobe, Source};
 use super::{env, probes, render};
 use crate::grading::{image_test, Finding, Outcome, SOLUTION_FLIP_MAX};
 use crate::lab::{Check, Verdict};
-use glam::{DVec2, DVec3, DVec4, Vec3};
+use glam::{DVec2, DVec3, Vec3};
 use std::sync::{Arc, Mutex};
 
 pub const RADICAL_TESTS: [(&str, f64); 1] = [("lobes.radical_inverse", 2.0)];
@@ -563,28 +563,6 @@ pub fn level_errors(o: &Outcome, scene: &render::Scene) -> Option<(Vec<f64>, usi
     Some((errors, nan))
 }
 
-/// The unit sphere's normal and view at pixel `(x, y)` (GL's order) of a scene's
-/// probe picture: `None` off it or within 0.2 of its silhouette (`n·v`).
-pub fn sphere_at(scene: &render::Scene, x: u32, y: u32) -> Option<(DVec3, DVec3)> {
-    let (w, h) = probes::IMAGE_SIZE;
-    let inverse = (scene.camera.projection(w as f32 / h as f32) * scene.camera.view()).as_dmat4().inverse();
-    let ndc = DVec2::new((x as f64 + 0.5) / w as f64 * 2.0 - 1.0, (y as f64 + 0.5) / h as f64 * 2.0 - 1.0);
-    let unproject = |z: f64| {
-        let p = inverse * DVec4::new(ndc.x, ndc.y, z, 1.0);
-        p.truncate() / p.w
-    };
-    let (near, far) = (unproject(-1.0), unproject(1.0));
-    let d = (far - near).normalize();
-    let b = near.dot(d);
-    let disc = b * b - (near.length_squared() - 1.0);
-    if disc < 0.0 {
-        return None;
-    }
-    let n = (near + d * (-b - disc.sqrt())).normalize();
-    let v = -d;
-    (n.dot(v) > 0.2).then_some((n, v))
-}
-
 /// The sampled scene's pixels against the quadrature of the true, view-dependent
 /// lobe (times the exposure): the mean relative error and the pixels counted.
 pub fn pixel_error(o: &Outcome, name: &str) -> Option<(f64, usize, usize)> {
@@ -604,7 +582,7 @@ pub fn pixel_error(o: &Outcome, name: &str) -> Option<(f64, usize, usize)> {
             None => {
                 let w = Arc::new(truth::parallel_map(pixels.len(), |i| {
                     let (x, y) = pixels[i];
-                    sphere_at(scene, x, y).map(|(n, v)| source.integrate(n, v, scene.roughness as f64, scene.lobe) * scene.exposure as f64)
+                    truth::sphere_at(&scene.camera, probes::IMAGE_SIZE, x, y).map(|(n, v)| source.integrate(n, v, scene.roughness as f64, scene.lobe) * scene.exposure as f64)
                 }));
                 all.push((name.to_string(), w.clone()));
                 w

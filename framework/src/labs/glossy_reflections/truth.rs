@@ -357,3 +357,25 @@ pub fn relative_error(got: DVec3, want: DVec3, floor: f64) -> f64 {
     }
     diff / (want.abs().dot(DVec3::ONE) + 3.0 * floor).max(1e-30)
 }
+
+/// The unit sphere's normal and view at pixel `(x, y)` (GL's order) of a
+/// `w`×`h` picture from `camera`: `None` off it or within 0.2 of its silhouette (`n·v`).
+pub fn sphere_at(camera: &crate::camera::OrbitCamera, (w, h): (u32, u32), x: u32, y: u32) -> Option<(DVec3, DVec3)> {
+    let inverse = (camera.projection(w as f32 / h as f32) * camera.view()).as_dmat4().inverse();
+    let ndc = DVec2::new((x as f64 + 0.5) / w as f64 * 2.0 - 1.0, (y as f64 + 0.5) / h as f64 * 2.0 - 1.0);
+    let unproject = |z: f64| {
+        let p = inverse * glam::DVec4::new(ndc.x, ndc.y, z, 1.0);
+        p.truncate() / p.w
+    };
+    let (near, far) = (unproject(-1.0), unproject(1.0));
+    let d = (far - near).normalize();
+    let b = near.dot(d);
+    let disc = b * b - (near.length_squared() - 1.0);
+    if disc < 0.0 {
+        return None;
+    }
+    let n = (near + d * (-b - disc.sqrt())).normalize();
+    let v = -d;
+    (n.dot(v) > 0.2).then_some((n, v))
+}
+
