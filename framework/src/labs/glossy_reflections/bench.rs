@@ -69,11 +69,18 @@ pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Pa
         let (faces, _) = env::faces(name, SIZE)?;
         let source = Source::new(SIZE, &faces);
         let started = std::time::Instant::now();
-        let want = truth::prefiltered(&source, LEVELS, Lobe::Ggx);
+        let fresh = truth::compute_prefiltered(&source, LEVELS, Lobe::Ggx);
         let truth_s = started.elapsed().as_secs_f64();
         let started = std::time::Instant::now();
-        let _ = truth::prefiltered(&source, LEVELS, Lobe::Ggx);
-        summary.push(format!("{name}: the quadrature truth took {truth_s:.2} s (or read from the cache), read again from the disk cache in {:.3} s", started.elapsed().as_secs_f64()));
+        let want = truth::prefiltered(&source, LEVELS, Lobe::Ggx);
+        let cached_s = started.elapsed().as_secs_f64();
+        if want != fresh {
+            return Err(err!(
+                "the cached truth of `{name}` differs from the one just computed: delete {}",
+                crate::assets::display(&truth::cache_dir())
+            ));
+        }
+        summary.push(format!("{name}: the quadrature truth ({SIZE}² source, {LEVELS} levels) takes {truth_s:.2} s on {} threads; from the disk cache {:.3} s", crate::work::threads(), cached_s));
         let floor = source
             .texels
             .iter()
@@ -254,6 +261,12 @@ fn sampled(
             let fb = crate::core::Framebuffer::new(gl, size.0, size.1, true)?;
             let times = gl_frames(gl, 5, 1, || {
                 fb.bind();
+                // SAFETY: plain GL calls on the current context.
+                unsafe {
+                    gl.clear_depth_f32(1.0);
+                    gl.depth_mask(true);
+                    gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+                }
                 p.draw(&scene.camera, [0, 0, size.0 as i32, size.1 as i32]);
                 Ok(())
             })?;

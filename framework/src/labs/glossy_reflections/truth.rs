@@ -82,9 +82,9 @@ pub fn phong(u: DVec2, s: f64) -> (DVec3, f64) {
     (spherical(c, 2.0 * PI * u.y), phong_pdf(c, s))
 }
 
-/// Zero past 90° from the axis, `s = 0` included (where `0⁰` would be 1).
+/// Zero past 90° from the axis, `s = 0` included (where `(cos θ)⁰` would be 1).
 pub fn phong_pdf(cos_theta: f64, s: f64) -> f64 {
-    if cos_theta <= 0.0 {
+    if cos_theta < 0.0 {
         return 0.0;
     }
     (s + 1.0) / (2.0 * PI) * cos_theta.powf(s)
@@ -285,6 +285,21 @@ pub fn prefiltered(source: &Source, levels: u32, lobe: Lobe) -> Vec<Vec<f32>> {
                 .collect();
         }
     }
+    let out = compute_prefiltered(source, levels, lobe);
+    let bytes: Vec<u8> = out.iter().flatten().flat_map(|x| x.to_le_bytes()).collect();
+    // Written aside, then renamed: parallel test processes never read half a file.
+    let _ = std::fs::create_dir_all(cache_dir());
+    let aside = path.with_extension(format!("{}.part", std::process::id()));
+    if std::fs::write(&aside, bytes).is_ok() {
+        let _ = std::fs::rename(&aside, &path);
+    }
+    out
+}
+
+
+/// [`prefiltered`] without the cache: every level computed now.
+pub fn compute_prefiltered(source: &Source, levels: u32, lobe: Lobe) -> Vec<Vec<f32>> {
+    let sizes: Vec<usize> = (0..levels).map(|k| ((source.size >> k).max(1)) as usize).collect();
     let mut out: Vec<Vec<f32>> = vec![];
     for (k, m) in sizes.iter().enumerate() {
         let roughness = if levels > 1 { k as f64 / (levels - 1) as f64 } else { 0.0 };
@@ -296,13 +311,6 @@ pub fn prefiltered(source: &Source, levels: u32, lobe: Lobe) -> Vec<Vec<f32>> {
         };
         let values = parallel_map(6 * m * m, texel);
         out.push(values.iter().flat_map(|c| c.as_vec3().to_array()).collect());
-    }
-    let bytes: Vec<u8> = out.iter().flatten().flat_map(|x| x.to_le_bytes()).collect();
-    // Written aside, then renamed: parallel test processes never read half a file.
-    let _ = std::fs::create_dir_all(cache_dir());
-    let aside = path.with_extension(format!("{}.part", std::process::id()));
-    if std::fs::write(&aside, bytes).is_ok() {
-        let _ = std::fs::rename(&aside, &path);
     }
     out
 }
