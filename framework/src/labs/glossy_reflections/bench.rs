@@ -64,7 +64,7 @@ pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Pa
     let runs = env::NAMES.len() * (PLAIN.len() + FILTERED.len());
     let progress = crate::progress::Progress::new("glossy_reflections bench", runs);
     let mut summary = vec![];
-    let mut series = vec![];
+    let (mut series, mut time_series) = (vec![], vec![]);
     for (e, name) in env::NAMES.iter().enumerate() {
         let (faces, _) = env::faces(name, SIZE)?;
         let source = Source::new(SIZE, &faces);
@@ -89,9 +89,11 @@ pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Pa
             / source.texels.len() as f64
             * 1e-3;
         let cube = environment.upload_cube_map(gl, SIZE, &faces);
-        let mut by_method: Vec<(bool, Vec<(f64, f64)>)> = vec![];
+        // Per method: FIS or not, error against samples, error against time.
+        type Curves = Vec<(bool, Vec<(f64, f64)>, Vec<(f64, f64)>)>;
+        let mut by_method: Curves = vec![];
         for (filtered, counts) in [(false, &PLAIN[..]), (true, &FILTERED[..])] {
-            let mut points = vec![];
+            let (mut points, mut timed) = (vec![], vec![]);
             for &samples in counts {
                 let filter = Filter {
                     lobe: Lobe::Ggx,
@@ -139,12 +141,13 @@ pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Pa
                     ]);
                 }
                 points.push((samples as f64, mean_over_levels));
+                timed.push((ms, mean_over_levels));
                 progress.advance(
                     1,
                     &format!("{name} {} {samples}", if filtered { "FIS" } else { "IS" }),
                 );
             }
-            by_method.push((filtered, points));
+            by_method.push((filtered, points, timed));
         }
         // The compass figure: FIS's fewest samples at or under plain IS's error at 1024.
         let plain_1024 = by_method[0]
@@ -161,11 +164,19 @@ pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Pa
             Some(n) => format!("{name}: FIS matches plain IS at 1024 samples ({:.2} % mean error over levels 1-5) with {n} samples: {:.0}x fewer", plain_1024 * 100.0, 1024.0 / n),
             None => format!("{name}: FIS never reaches plain IS's error at 1024 samples ({:.2} %) up to 1024 samples (its best {:.2} %)", plain_1024 * 100.0, by_method[1].1.iter().map(|p| p.1).fold(f64::MAX, f64::min) * 100.0),
         });
-        for (filtered, points) in by_method {
+        for (filtered, points, timed) in by_method {
+            let label = format!("{name}, {}", if filtered { "FIS" } else { "plain IS" });
+            let color = PALETTE[(2 * e + usize::from(filtered)) % PALETTE.len()];
             series.push(Series {
-                name: format!("{name}, {}", if filtered { "FIS" } else { "plain IS" }),
-                color: PALETTE[(2 * e + usize::from(filtered)) % PALETTE.len()],
+                name: label.clone(),
+                color,
                 points,
+                line: true,
+            });
+            time_series.push(Series {
+                name: label,
+                color,
+                points: timed,
                 line: true,
             });
         }
@@ -196,6 +207,7 @@ pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Pa
         series,
     }
     .write(&out.join("prefilter.png"), (900, 600))?;
+    Plot { title: "glossy_reflections: prefiltered map's error against the prefilter's time (64², 6 levels)".into(), x_label: "prefilter ms (glFinish'ed)".into(), y_label: "mean relative error against the quadrature".into(), log_x: true, log_y: true, series: time_series }.write(&out.join("prefilter_time.png"), (900, 600))?;
     summary.extend(sampled(gl, tasks, environment, glsl, out)?);
     summary.push(prefilter_time(gl, tasks, environment, glsl)?);
     summary.extend(view_dependence());
@@ -237,7 +249,9 @@ fn sampled(
         .collect();
     let mut table = Table::cpu(&["filtered", "samples", "frame_ms", "mean_error"]);
     let mut lines = vec![];
+    let mut series = vec![];
     for filtered in [false, true] {
+        let mut points = vec![];
         for samples in [1u32, 4, 16, 64, 256] {
             let scene = render::Scene {
                 samples,
@@ -277,11 +291,30 @@ fn sampled(
                 format!("{ms:.2}"),
                 format!("{mean:.4}"),
             ]);
+            points.push((ms, mean));
             if samples == 64 {
                 lines.push(format!("sampling per pixel on the sun, 64 samples{}: {:.1} % mean error, {ms:.1} ms a 256² frame", if filtered { " with FIS" } else { "" }, mean * 100.0));
             }
         }
+        series.push(Series {
+            name: format!(
+                "per pixel{}, 1-256 samples",
+                if filtered { ", FIS" } else { "" }
+            ),
+            color: PALETTE[usize::from(filtered)],
+            points,
+            line: true,
+        });
     }
+    Plot {
+        title: "glossy_reflections: sampling per pixel on the sun, error against frame time".into(),
+        x_label: "frame ms (256², glFinish to glFinish)".into(),
+        y_label: "mean relative error against the quadrature".into(),
+        log_x: true,
+        log_y: true,
+        series,
+    }
+    .write(&out.join("sampled.png"), (900, 600))?;
     table.write_csv(&out.join("sampled.csv"))?;
     println!("{}", table.aligned());
     Ok(lines)
