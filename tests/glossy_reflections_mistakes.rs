@@ -17,6 +17,7 @@ use std::path::PathBuf;
 enum Rust {
     RadicalInverseBitsInOrder,
     PhongNormalisedAsBlinn,
+    PhongAngleFromUx,
     GgxPdfWithoutJacobian,
     GgxAlphaNotSquared,
     LevelRoughnessOffByOne,
@@ -39,6 +40,8 @@ impl Tasks for Mutant {
         match self.0 {
             // Blinn-Phong's normalisation (s + 2)/(2π), for the lobe of cos^s.
             Rust::PhongNormalisedAsBlinn => (l, pdf * (exponent + 2.0) / (exponent + 1.0)),
+            // The other half of [0, 1): cos θ = u.x^(1/(s+1)), a valid sampler, not the handout's.
+            Rust::PhongAngleFromUx => Solution.phong_lobe(Vec2::new(1.0 - u.x, u.y), exponent),
             _ => (l, pdf),
         }
     }
@@ -235,6 +238,14 @@ fn glsl_mistake(name: &str) -> PathBuf {
         )],
         "ggx_pdf_without_jacobian" => &[("d * c / (4.0 * abs(vh))", "d * c")],
         "refraction_ratio_inverted" => &[("refract(-v, n, 1.0 / ior)", "refract(-v, n, ior)")],
+        "phong_about_the_normal" => &[(
+            "return vec4(lobe_frame(r) * vec3(sn * cos(phi), sn * sin(phi), c), pdf);",
+            "return vec4(lobe_frame(n) * vec3(sn * cos(phi), sn * sin(phi), c), pdf);",
+        )],
+        "mirror_reflected_the_wrong_way" => &[(
+            "        return radiance(2.0 * dot(n, v) * n - v, 0.0);",
+            "        return radiance(reflect(v, n), 0.0);",
+        )],
         "refraction_same_roughness" => {
             &[("roughness * sqrt(abs(1.0 - 1.0 / ior) / 2.0)", "roughness")]
         }
