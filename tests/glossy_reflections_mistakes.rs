@@ -209,6 +209,11 @@ fn glossy_reflections_mistakes_rust() {
             vec!["prefilter.passes.restore"],
             "expected framebuffer 0",
         ),
+        (
+            Rust::PhongAngleFromUx,
+            vec!["lobes.phong_direction", "lobes.phong_pdf"],
+            "cos θ = (1 - u.x)^(1/(s+1))",
+        ),
     ];
     for (mistake, expected, hint) in cases {
         let dir = common::scratch(&format!("mistake_{mistake:?}"));
@@ -307,6 +312,22 @@ fn glossy_reflections_mistakes_glsl() {
                 "scene.end_to_end.sphere_refraction_city",
             ],
             "refract(-v, n, 1/ior)",
+        ),
+        (
+            "phong_about_the_normal",
+            vec!["sampling.lobe_phong"],
+            "about r = 2 (n·v) n - v",
+        ),
+        // Level 0 is the copy at roughness 0; the pictures read levels 1 to 3 only.
+        (
+            "mirror_reflected_the_wrong_way",
+            vec![
+                "sampling.mirror",
+                "scene.truth.sphere_city",
+                "scene.truth.torus_sun",
+                "scene.truth.sphere_refraction_city",
+            ],
+            "radiance(2 (n·v) n - v, 0)",
         ),
         (
             "refraction_same_roughness",
