@@ -36,13 +36,14 @@ const ENVIRONMENTS: [(&str, &str); 2] = [
     ("city", "city (Poly Haven, CC0)"),
     ("sun", "small bright sun (fireflies)"),
 ];
-const SAMPLES: [(u32, &str); 7] = [
+const SAMPLES: [(u32, &str); 8] = [
     (4, "4"),
     (16, "16"),
     (32, "32"),
     (64, "64"),
     (128, "128"),
     (256, "256"),
+    (512, "512"),
     (1024, "1024"),
 ];
 
