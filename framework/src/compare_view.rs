@@ -327,3 +327,24 @@ pub fn slot(side: Side) -> usize {
         Side::Solution => 1,
     }
 }
+
+/// Both sides' scenes for a window's `prepare`: `make(slot)` prepares one side
+/// (slot 0 the side shown, 1 the reference) and says what the panel should note
+/// of it; its notes, or its failure, go to `notes` under the side's name.
+pub fn prepare_sides<P>(
+    notes: &mut Vec<String>,
+    mut make: impl FnMut(usize) -> Result<(P, Vec<String>), crate::grading::Failure>,
+) -> [Option<P>; 2] {
+    let mut each = |i: usize, who: &str| match make(i) {
+        Ok((p, said)) => {
+            notes.extend(said.into_iter().map(|n| format!("{who}: {n}")));
+            Some(p)
+        }
+        Err(f) => {
+            notes.push(format!("{who}: {}", f.message()));
+            None
+        }
+    };
+    let shown = each(0, "exercise");
+    [shown, each(1, "reference")]
+}

@@ -5,7 +5,7 @@
 use super::render::{self, Mapping, Mode, Prepared, Scene, Shape};
 use super::{EnvironmentMapping, Tasks};
 use crate::camera::OrbitCamera;
-use crate::compare_view::{combo, slot, Comparison};
+use crate::compare_view::{combo, prepare_sides, slot, Comparison};
 use crate::lab::{Lab, Side};
 use crate::{Context, Result};
 use glow::HasContext;
@@ -87,20 +87,13 @@ impl Comparison for App<'_> {
                     .into(),
             );
         }
-        for (i, who) in ["exercise", "reference"].into_iter().enumerate() {
+        self.prepared = prepare_sides(notes, |i| {
             let (tasks, glsl) = &self.sides[i];
-            self.prepared[i] = match Prepared::new(gl, *tasks, glsl, &self.scene, Mode::Window) {
-                Ok(p) => {
-                    notes.extend(p.notes.iter().map(|n| format!("{who}: {n}")));
-                    notes.extend(p.todos.iter().map(|t| format!("{who}: not done yet: {t}")));
-                    Some(p)
-                }
-                Err(f) => {
-                    notes.push(format!("{who}: {}", f.message()));
-                    None
-                }
-            };
-        }
+            let p = Prepared::new(gl, *tasks, glsl, &self.scene, Mode::Window)?;
+            let mut said = p.notes.clone();
+            said.extend(p.todos.iter().map(|t| format!("not done yet: {t}")));
+            Ok((p, said))
+        });
     }
 
     fn draw(&mut self, gl: &Context, side: Side, (w, h): (i32, i32), _notes: &mut Vec<String>) {

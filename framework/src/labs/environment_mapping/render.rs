@@ -482,6 +482,22 @@ fn frame(px: &[f32], (w, h): (u32, u32)) -> Frame {
     }
 }
 
+/// A float target's RGBA texels read back (GL's order, bottom row first): the
+/// sRGB picture top-down (magenta where not finite), the linear values, and
+/// how many are NaN or infinite.
+pub fn picture(colour: &[f32], (w, h): (u32, u32)) -> (image::RgbaImage, Vec<Vec3>, usize) {
+    let linear: Vec<Vec3> = colour
+        .chunks(4)
+        .map(|c| Vec3::new(c[0], c[1], c[2]))
+        .collect();
+    let nan_pixels = linear.iter().filter(|c| !c.is_finite()).count();
+    let image = image::RgbaImage::from_fn(w, h, |x, y| {
+        let [r, g, b] = display(linear[((h - 1 - y) * w + x) as usize]);
+        image::Rgba([r, g, b, 255])
+    });
+    (image, linear, nan_pixels)
+}
+
 /// Linear radiance (exposure applied) to an 8-bit sRGB pixel: clamped, the
 /// sRGB transfer function (IEC 61966-2-1), rounded. NaN shows as magenta.
 pub fn display(c: Vec3) -> [u8; 3] {

@@ -7,7 +7,7 @@ use super::render::{self, Method, Mode, Prepared, Scene, Shape};
 use super::truth::Lobe;
 use super::{GlossyReflections, Tasks};
 use crate::camera::OrbitCamera;
-use crate::compare_view::{combo, slot, Comparison};
+use crate::compare_view::{combo, prepare_sides, slot, Comparison};
 use crate::lab::{Lab, Side};
 use crate::labs::environment_mapping as em;
 use crate::{Context, Result};
@@ -97,32 +97,25 @@ impl Comparison for App<'_> {
     }
 
     fn prepare(&mut self, gl: &Context, _size: (u32, u32), notes: &mut Vec<String>) {
-        for (i, who) in ["exercise", "reference"].into_iter().enumerate() {
+        self.prepared = prepare_sides(notes, |i| {
             let (tasks, glsl) = &self.sides[i];
-            self.prepared[i] = match Prepared::new(
+            let p = Prepared::new(
                 gl,
                 *tasks,
                 self.environment,
                 glsl,
                 &self.scene,
                 Mode::Window,
-            ) {
-                Ok(p) => {
-                    notes.extend(p.notes.iter().map(|n| format!("{who}: {n}")));
-                    if p.scene.prefilters() {
-                        notes.push(format!(
-                            "{who}: prefiltered in {:.0} ms",
-                            p.prefilter_seconds * 1e3
-                        ));
-                    }
-                    Some(p)
-                }
-                Err(f) => {
-                    notes.push(format!("{who}: {}", f.message()));
-                    None
-                }
-            };
-        }
+            )?;
+            let mut said = p.notes.clone();
+            if p.scene.prefilters() {
+                said.push(format!(
+                    "prefiltered in {:.0} ms",
+                    p.prefilter_seconds * 1e3
+                ));
+            }
+            Ok((p, said))
+        });
     }
 
     fn draw(&mut self, gl: &Context, side: Side, (w, h): (i32, i32), _notes: &mut Vec<String>) {

@@ -595,16 +595,7 @@ impl Prepared {
         let colour = fb.read_rgba32f();
         // SAFETY: unbinding on the current context.
         unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
-        let linear: Vec<Vec3> = colour
-            .chunks(4)
-            .map(|c| Vec3::new(c[0], c[1], c[2]))
-            .collect();
-        let nan_pixels = linear.iter().filter(|c| !c.is_finite()).count();
-        let (w, h) = size;
-        let image = image::RgbaImage::from_fn(w, h, |x, y| {
-            let [r, g, b] = em::render::display(linear[((h - 1 - y) * w + x) as usize]);
-            image::Rgba([r, g, b, 255])
-        });
+        let (image, linear, nan_pixels) = em::render::picture(&colour, size);
         Ok(Frame {
             image,
             linear,

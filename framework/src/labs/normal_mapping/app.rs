@@ -4,7 +4,7 @@
 use super::render::{self, Material, Prepared};
 use super::{NormalMapping, Tasks};
 use crate::camera::OrbitCamera;
-use crate::compare_view::{combo, slot, Comparison};
+use crate::compare_view::{combo, prepare_sides, slot, Comparison};
 use crate::lab::{Lab, Side};
 use crate::{Context, Result};
 use std::path::PathBuf;
@@ -61,26 +61,19 @@ impl Comparison for App<'_> {
             return;
         };
         self.light = scene.light;
-        for (i, who) in ["exercise", "reference"].into_iter().enumerate() {
+        self.prepared = prepare_sides(notes, |i| {
             let (tasks, glsl) = &self.sides[i];
-            self.prepared[i] = match Prepared::new(gl, *tasks, glsl, &scene, false) {
-                Ok(p) => {
-                    notes.extend(p.notes.iter().map(|n| format!("{who}: {n}")));
-                    notes.extend(p.todos.iter().map(|t| format!("{who}: not done yet: {t}")));
-                    if p.fallback_vertices > 0 {
-                        notes.push(format!(
-                            "{who}: {} vertices given a fallback frame",
-                            p.fallback_vertices
-                        ));
-                    }
-                    Some(p)
-                }
-                Err(f) => {
-                    notes.push(format!("{who}: {}", f.message()));
-                    None
-                }
-            };
-        }
+            let p = Prepared::new(gl, *tasks, glsl, &scene, false)?;
+            let mut said = p.notes.clone();
+            said.extend(p.todos.iter().map(|t| format!("not done yet: {t}")));
+            if p.fallback_vertices > 0 {
+                said.push(format!(
+                    "{} vertices given a fallback frame",
+                    p.fallback_vertices
+                ));
+            }
+            Ok((p, said))
+        });
     }
 
     fn draw(&mut self, gl: &Context, side: Side, (w, h): (i32, i32), _notes: &mut Vec<String>) {

@@ -5,7 +5,7 @@
 use super::render::{self, Mode, Prepared, Scene, Shape, Variant};
 use super::{Refraction, Tasks};
 use crate::camera::OrbitCamera;
-use crate::compare_view::{combo, slot, Comparison};
+use crate::compare_view::{combo, prepare_sides, slot, Comparison};
 use crate::lab::{Lab, Side};
 use crate::labs::environment_mapping as em;
 use crate::{Context, Result};
@@ -88,26 +88,19 @@ impl Comparison for App<'_> {
     }
 
     fn prepare(&mut self, gl: &Context, _size: (u32, u32), notes: &mut Vec<String>) {
-        for (i, who) in ["exercise", "reference"].into_iter().enumerate() {
+        self.prepared = prepare_sides(notes, |i| {
             let (tasks, glsl) = &self.sides[i];
-            self.prepared[i] = match Prepared::new(
+            let p = Prepared::new(
                 gl,
                 *tasks,
                 self.environment,
                 glsl,
                 &self.scene,
                 Mode::Window,
-            ) {
-                Ok(p) => {
-                    notes.extend(p.notes.iter().map(|n| format!("{who}: {n}")));
-                    Some(p)
-                }
-                Err(f) => {
-                    notes.push(format!("{who}: {}", f.message()));
-                    None
-                }
-            };
-        }
+            )?;
+            let said = p.notes.clone();
+            Ok((p, said))
+        });
     }
 
     fn draw(&mut self, gl: &Context, side: Side, (w, h): (i32, i32), _notes: &mut Vec<String>) {
