@@ -3,8 +3,8 @@
 //! HDR) by level against its samples and its time, plain importance sampling
 //! against filtered; the samples with which FIS matches 1024-sample plain
 //! sampling; sampling per pixel against its frame time; the prefilter's time
-//! for a 128² map of 6 levels; and the error the viewpoint-independence
-//! assumption adds, by `n·v`.
+//! for a 128² map of 6 levels; FLIP of the tone-mapped pictures against the
+//! quadrature's; and the error the viewpoint-independence assumption adds, by `n·v`.
 
 use super::render::{self, Filter, Mode, Prepared};
 use super::truth::{self, Lobe, Source};
@@ -209,6 +209,7 @@ pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Pa
     .write(&out.join("prefilter.png"), (900, 600))?;
     Plot { title: "glossy_reflections: prefiltered map's error against the prefilter's time (64², 6 levels)".into(), x_label: "prefilter ms (glFinish'ed)".into(), y_label: "mean relative error against the quadrature".into(), log_x: true, log_y: true, series: time_series }.write(&out.join("prefilter_time.png"), (900, 600))?;
     summary.extend(sampled(gl, tasks, environment, glsl, out)?);
+    summary.extend(pictures(gl, tasks, environment, glsl, out)?);
     summary.push(prefilter_time(gl, tasks, environment, glsl)?);
     summary.extend(view_dependence());
     println!("\nIn words:");
@@ -238,7 +239,7 @@ fn sampled(
         .step_by(8)
         .flat_map(|y| (0..size.0).step_by(8).map(move |x| (x, y)))
         .filter_map(|(x, y)| {
-            truth::sphere_at(&base.camera, size, x, y).map(|(n, v)| {
+            truth::sphere_at(&base.camera, size, x, y, 0.2).map(|(n, v)| {
                 (
                     x,
                     y,
@@ -392,4 +393,75 @@ fn view_dependence() -> Vec<String> {
         lines.push(format!("the same lobe whatever the viewpoint (GGX, roughness {roughness}), prefiltered at r against the true lobe: {}", parts.join(", ")));
     }
     lines
+}
+
+/// FLIP of the tone-mapped pictures (128²) against the truth's: the
+/// quadrature at every pixel of the sphere (the true lobe where sampled; the
+/// prefilter's own target, `n = v = r`, where prefiltered), the background the same.
+fn pictures(
+    gl: &crate::Context,
+    tasks: &dyn Tasks,
+    environment: &dyn em::Tasks,
+    glsl: &Path,
+    out: &Path,
+) -> Result<Vec<String>> {
+    let size = (128u32, 128u32);
+    let mut table = Table::cpu(&["scene", "filtered", "samples", "flip_mean", "flip_p99"]);
+    let mut lines = vec![];
+    let runs: [(&str, &[u32]); 2] = [
+        ("sphere_sampled_sun", &[1, 4, 16, 64, 256]),
+        ("sphere_city", &[4, 16, 64, 256, 1024]),
+    ];
+    for (name, counts) in runs {
+        let base = render::scene(name).ok_or_else(|| err!("no scene `{name}`"))?;
+        let (faces, _) = env::faces(base.environment, base.source_size)?;
+        let source = Source::new(base.source_size, &faces);
+        let (w, h) = size;
+        let wanted: Vec<Option<glam::Vec3>> = truth::parallel_map((w * h) as usize, |i| {
+            let (x, y) = (i as u32 % w, i as u32 / w);
+            truth::sphere_at(&base.camera, size, x, y, 0.0).map(|(n, v)| {
+                let (n, v) = if base.prefilters() {
+                    let r = 2.0 * n.dot(v) * n - v;
+                    (r, r)
+                } else {
+                    (n, v)
+                };
+                (source.integrate(n, v, base.roughness as f64, base.lobe) * base.exposure as f64)
+                    .as_vec3()
+            })
+        });
+        for filtered in [false, true] {
+            let mut parts = vec![];
+            for &samples in counts {
+                let scene = render::Scene {
+                    samples,
+                    filtered,
+                    ..base.clone()
+                };
+                let p = Prepared::new(gl, tasks, environment, glsl, &scene, Mode::Render)
+                    .map_err(|f| err!("{}", f.message()))?;
+                let frame = p.render(gl, &scene.camera, size)?;
+                let truth_rgba: Vec<f32> = frame
+                    .linear
+                    .iter()
+                    .zip(&wanted)
+                    .flat_map(|(g, t)| t.unwrap_or(*g).extend(1.0).to_array())
+                    .collect();
+                let (truth_image, _, _) = em::render::picture(&truth_rgba, size);
+                let stats = crate::compare::flip(&truth_image, &frame.image).0;
+                table.row(vec![
+                    name.into(),
+                    filtered.to_string(),
+                    samples.to_string(),
+                    format!("{:.4}", stats.mean),
+                    format!("{:.4}", stats.p99),
+                ]);
+                parts.push(format!("{samples}: {:.3}", stats.mean));
+            }
+            lines.push(format!("FLIP of the tone-mapped {name} (128²) against the quadrature's picture, {}, by samples: {}", if filtered { "FIS" } else { "plain" }, parts.join(", ")));
+        }
+    }
+    table.write_csv(&out.join("pictures.csv"))?;
+    println!("{}", table.aligned());
+    Ok(lines)
 }

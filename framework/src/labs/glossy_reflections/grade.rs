@@ -582,7 +582,7 @@ pub fn pixel_error(o: &Outcome, name: &str) -> Option<(f64, usize, usize)> {
             None => {
                 let w = Arc::new(truth::parallel_map(pixels.len(), |i| {
                     let (x, y) = pixels[i];
-                    truth::sphere_at(&scene.camera, probes::IMAGE_SIZE, x, y).map(|(n, v)| source.integrate(n, v, scene.roughness as f64, scene.lobe) * scene.exposure as f64)
+                    truth::sphere_at(&scene.camera, probes::IMAGE_SIZE, x, y, 0.2).map(|(n, v)| source.integrate(n, v, scene.roughness as f64, scene.lobe) * scene.exposure as f64)
                 }));
                 all.push((name.to_string(), w.clone()));
                 w

@@ -367,8 +367,8 @@ pub fn relative_error(got: DVec3, want: DVec3, floor: f64) -> f64 {
 }
 
 /// The unit sphere's normal and view at pixel `(x, y)` (GL's order) of a
-/// `w`×`h` picture from `camera`: `None` off it or within 0.2 of its silhouette (`n·v`).
-pub fn sphere_at(camera: &crate::camera::OrbitCamera, (w, h): (u32, u32), x: u32, y: u32) -> Option<(DVec3, DVec3)> {
+/// `w`×`h` picture from `camera`: `None` off it or where `n·v <= min_cos` (near its silhouette).
+pub fn sphere_at(camera: &crate::camera::OrbitCamera, (w, h): (u32, u32), x: u32, y: u32, min_cos: f64) -> Option<(DVec3, DVec3)> {
     let inverse = (camera.projection(w as f32 / h as f32) * camera.view()).as_dmat4().inverse();
     let ndc = DVec2::new((x as f64 + 0.5) / w as f64 * 2.0 - 1.0, (y as f64 + 0.5) / h as f64 * 2.0 - 1.0);
     let unproject = |z: f64| {
@@ -384,6 +384,6 @@ pub fn sphere_at(camera: &crate::camera::OrbitCamera, (w, h): (u32, u32), x: u32
     }
     let n = (near + d * (-b - disc.sqrt())).normalize();
     let v = -d;
-    (n.dot(v) > 0.2).then_some((n, v))
+    (n.dot(v) > min_cos).then_some((n, v))
 }
 
