@@ -175,3 +175,84 @@ fn dynamic_reflections_no_update_off_screen() {
     );
     assert!((1..6).contains(&back), "back in view: {back} faces");
 }
+
+/// The mirror hidden behind a marker: nothing rendered while the orbiter
+/// moves; seen again (another camera), the faces that changed meanwhile.
+#[test]
+fn dynamic_reflections_no_update_when_covered() {
+    let (_lock, gl) = common::gl();
+    let mut d =
+        scene::Dynamic::new(&gl, &Solution, &environment_mapping_solution::Solution, 32).unwrap();
+    let camera = scene::frames("moving").unwrap().camera;
+    let eye = camera.eye();
+    // Radius 0.5 at a fifth of the way: its cone (asin(0.5/0.92), 33°) holds
+    // the mirror's (asin(1/4.6), 12.6°).
+    let cover = scene::Marker {
+        centre: eye * 0.8,
+        radius: 0.5,
+        colour: Vec3::ONE,
+    };
+    assert!(scene::sphere_hides(eye, &cover, Vec3::ZERO, 1.0));
+    for (what, m) in [
+        (
+            "too small",
+            scene::Marker {
+                radius: 0.1,
+                ..cover
+            },
+        ),
+        (
+            "off the line of sight",
+            scene::Marker {
+                centre: eye * 0.8 + eye.any_orthonormal_vector() * 0.8,
+                ..cover
+            },
+        ),
+        (
+            "behind the mirror",
+            scene::Marker {
+                centre: -eye,
+                radius: 3.0,
+                ..cover
+            },
+        ),
+        (
+            "around the eye",
+            scene::Marker {
+                centre: eye,
+                radius: 0.6,
+                ..cover
+            },
+        ),
+    ] {
+        assert!(!scene::sphere_hides(eye, &m, Vec3::ZERO, 1.0), "{what}");
+    }
+    let with_cover = |t: f32| {
+        let mut m = scene::markers(3.0, Some(t));
+        m.push(cover);
+        m
+    };
+    let vp = [0, 0, 64, 64];
+    let count = |u: scene::Update| u.faces.iter().filter(|f| **f).count();
+    assert_eq!(
+        count(d.update_seen(&with_cover(1.0), vp, &camera, 1.0).unwrap()),
+        6
+    );
+    assert_eq!(
+        count(d.update_seen(&with_cover(1.3), vp, &camera, 1.0).unwrap()),
+        0,
+        "covered: no face rendered"
+    );
+    let mut aside = camera;
+    aside.yaw += 1.0;
+    assert!(!cover_hides(&aside, &cover));
+    let back = count(d.update_seen(&with_cover(1.3), vp, &aside, 1.0).unwrap());
+    assert!(
+        (1..6).contains(&back),
+        "seen again: the orbiter's faces, {back}"
+    );
+}
+
+fn cover_hides(camera: &framework::camera::OrbitCamera, cover: &scene::Marker) -> bool {
+    scene::sphere_hides(camera.eye(), cover, Vec3::ZERO, 1.0)
+}

@@ -131,35 +131,35 @@ pub fn run(tasks: &dyn Tasks, env: &dyn em::Tasks, out: &Path) -> Result<()> {
         away.camera.target = frames.camera.eye() - offset;
         d.skip = true;
         let viewport = [0, 0, PICTURE.0 as i32, PICTURE.1 as i32];
-        d.update(&one(0), viewport)?;
-        let fb = crate::core::Framebuffer::new(gl, PICTURE.0, PICTURE.1, true)?;
-        let mut ms = vec![];
-        let mut rendered = 0;
-        for k in 1..24 {
-            // SAFETY: glFinish on the current context.
-            unsafe { gl.finish() };
-            let start = std::time::Instant::now();
-            let u = d.update_seen(&one(k), viewport, &away.camera, 1.0)?;
-            rendered += u.faces.iter().filter(|f| **f).count();
-            fb.bind();
-            // SAFETY: plain GL calls on the current context.
-            unsafe { gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT) };
-            d.draw(&one(k), &away.camera, 1.0);
-            // SAFETY: as above.
-            unsafe { gl.finish() };
-            if k > 2 {
-                ms.push(start.elapsed().as_secs_f64() * 1e3);
-            }
+        // Covered: a marker of radius 0.5 a fifth of the way from the eye hides the mirror.
+        let eye = frames.camera.eye();
+        let covered = |k: usize| {
+            let mut m = one(k);
+            m.push(scene::Marker {
+                centre: eye * 0.8,
+                radius: 0.5,
+                colour: glam::Vec3::splat(0.5),
+            });
+            m
+        };
+        for (what, camera, at) in [
+            (
+                "one moving, mirror off screen",
+                &away.camera,
+                &one as &dyn Fn(usize) -> Vec<scene::Marker>,
+            ),
+            ("one moving, mirror covered", &frames.camera, &covered),
+        ] {
+            let (ms, rendered) = unseen_frames(gl, &mut d, at, camera, viewport)?;
+            times.row(vec![
+                size.to_string(),
+                what.into(),
+                "true".into(),
+                format!("{ms:.3}"),
+                format!("{:.3}", ms / baseline),
+                format!("{rendered:.1}"),
+            ]);
         }
-        let ms = median(ms);
-        times.row(vec![
-            size.to_string(),
-            "one moving, mirror off screen".into(),
-            "true".into(),
-            format!("{ms:.3}"),
-            format!("{:.3}", ms / baseline),
-            format!("{:.1}", rendered as f64 / 23.0),
-        ]);
         summary.push(if extra[1] > 1.0 {
             format!(
                 "{size}²: one object moving costs {:.0}% of the full update's extra time with the skip ({:.2} of {:.2} ms)",
@@ -237,4 +237,40 @@ pub fn run(tasks: &dyn Tasks, env: &dyn em::Tasks, out: &Path) -> Result<()> {
     }
     println!("wrote {}", out.display());
     Ok(())
+}
+
+/// The median time of frames 3 to 23 of `at`'s markers from `camera`, the
+/// mirror unseen (off screen or covered), after one full update; and the faces
+/// rendered a frame.
+fn unseen_frames(
+    gl: &crate::Context,
+    d: &mut scene::Dynamic,
+    at: &dyn Fn(usize) -> Vec<scene::Marker>,
+    camera: &crate::camera::OrbitCamera,
+    viewport: [i32; 4],
+) -> Result<(f64, f64)> {
+    d.update(&at(0), viewport)
+        .map_err(|f| err!("{}", f.message()))?;
+    let fb = crate::core::Framebuffer::new(gl, PICTURE.0, PICTURE.1, true)?;
+    let mut ms = vec![];
+    let mut rendered = 0;
+    for k in 1..24 {
+        // SAFETY: glFinish on the current context.
+        unsafe { gl.finish() };
+        let start = std::time::Instant::now();
+        let u = d
+            .update_seen(&at(k), viewport, camera, 1.0)
+            .map_err(|f| err!("{}", f.message()))?;
+        rendered += u.faces.iter().filter(|f| **f).count();
+        fb.bind();
+        // SAFETY: plain GL calls on the current context.
+        unsafe { gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT) };
+        d.draw(&at(k), camera, 1.0);
+        // SAFETY: as above.
+        unsafe { gl.finish() };
+        if k > 2 {
+            ms.push(start.elapsed().as_secs_f64() * 1e3);
+        }
+    }
+    Ok((median(ms), rendered as f64 / 23.0))
 }

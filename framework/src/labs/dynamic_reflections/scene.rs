@@ -376,8 +376,9 @@ impl<'a> Dynamic<'a> {
     }
 
     /// [`Self::update`], unless the mirror (the unit sphere at the origin) is
-    /// wholly outside the main camera's frustum: then nothing is rendered, and
-    /// what moved meanwhile is rendered when it is back in view.
+    /// wholly outside the main camera's frustum, or wholly hidden behind a
+    /// marker: then nothing is rendered, and what moved meanwhile is rendered
+    /// when it is back in view.
     pub fn update_seen(
         &mut self,
         markers: &[Marker],
@@ -386,7 +387,11 @@ impl<'a> Dynamic<'a> {
         aspect: f32,
     ) -> Result<Update, Failure> {
         let view_projection = camera.projection(aspect) * camera.view();
-        if self.skip && self.last.is_some() && !sphere_in_view(view_projection, Vec3::ZERO, 1.0) {
+        let unseen = !sphere_in_view(view_projection, Vec3::ZERO, 1.0)
+            || markers
+                .iter()
+                .any(|m| sphere_hides(camera.eye(), m, Vec3::ZERO, 1.0));
+        if self.skip && self.last.is_some() && unseen {
             return Ok(Update {
                 faces: [false; 6],
                 calls: vec![],
@@ -458,6 +463,19 @@ impl Drop for Dynamic<'_> {
             self.gl.delete_renderbuffer(self.target.depth);
         }
     }
+}
+
+/// Whether the opaque sphere `front` hides the whole sphere `(centre, radius)`
+/// from `eye`: the hidden sphere's cone of sight lies within `front`'s (every
+/// ray towards it meets `front`), and `front` lies wholly nearer.
+pub fn sphere_hides(eye: Vec3, front: &Marker, centre: Vec3, radius: f32) -> bool {
+    let (to_front, to_back) = (front.centre - eye, centre - eye);
+    let (df, db) = (to_front.length(), to_back.length());
+    if df <= front.radius || db <= radius || df + front.radius > db - radius {
+        return false;
+    }
+    let between = to_front.angle_between(to_back);
+    between + (radius / db).asin() <= (front.radius / df).asin()
 }
 
 /// Whether a sphere may be inside the frustum of `view_projection`: not wholly
@@ -590,13 +608,7 @@ pub fn run_frames(
     let px = fb.read_rgba32f();
     // SAFETY: unbinding on the current context.
     unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
-    let linear: Vec<Vec3> = px.chunks(4).map(|c| Vec3::new(c[0], c[1], c[2])).collect();
-    let nan_pixels = linear.iter().filter(|c| !c.is_finite()).count();
-    let (w, h) = size;
-    let image = image::RgbaImage::from_fn(w, h, |x, y| {
-        let [r, g, b] = em::render::display(linear[((h - 1 - y) * w + x) as usize]);
-        image::Rgba([r, g, b, 255])
-    });
+    let (image, _, nan_pixels) = em::render::picture(&px, size);
     Ok(Run {
         image,
         notes,
