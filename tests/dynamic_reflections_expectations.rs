@@ -256,3 +256,29 @@ fn dynamic_reflections_no_update_when_covered() {
 fn cover_hides(camera: &framework::camera::OrbitCamera, cover: &scene::Marker) -> bool {
     scene::sphere_hides(camera.eye(), cover, Vec3::ZERO, 1.0)
 }
+
+/// The face side from the mirror's size on screen: a power of two near
+/// `πD/8` for a disc of `D` pixels, halved when the camera backs away twice
+/// as far, within 16 to 1024.
+#[test]
+fn dynamic_reflections_face_size_follows_the_mirror_on_screen() {
+    let mut camera = scene::frames("static").unwrap().camera;
+    let mut sizes = vec![];
+    for distance in [2.5f32, 5.0, 10.0, 20.0, 400.0] {
+        camera.distance = distance;
+        let n = scene::face_size_for(&camera, 512, Vec3::ZERO, 1.0);
+        let disc = 512.0 / (distance * (camera.fov_y / 2.0).tan());
+        let ideal = std::f32::consts::PI * disc / 8.0;
+        assert!(n.is_power_of_two() && (16..=1024).contains(&n), "{n}");
+        assert!(
+            n == 16 || (n as f32 >= ideal && (n as f32) < 2.0 * ideal),
+            "distance {distance}: {n} for πD/8 = {ideal}"
+        );
+        sizes.push(n);
+    }
+    assert_eq!(sizes[0], 2 * sizes[1]);
+    assert_eq!(sizes[1], 2 * sizes[2]);
+    assert_eq!(*sizes.last().unwrap(), 16);
+    camera.distance = 1.0;
+    assert_eq!(scene::face_size_for(&camera, 4096, Vec3::ZERO, 1.0), 1024);
+}

@@ -9,6 +9,7 @@ use crate::compare_view::{combo, slot, Comparison};
 use crate::lab::Side;
 use crate::labs::environment_mapping as em;
 use crate::{Context, Result};
+use glam::Vec3;
 use glow::HasContext;
 
 struct App<'a> {
@@ -23,9 +24,13 @@ struct App<'a> {
     /// distant environment only.
     fallback: [Option<scene::Stage>; 2],
     faces: [usize; 2],
+    /// The face side chosen where [`SIZES`]' first entry is picked.
+    size: u32,
 }
 
-const SIZES: [(u32, &str); 5] = [
+/// Face sides; 0: from the mirror's size on screen ([`scene::face_size_for`]).
+const SIZES: [(u32, &str); 6] = [
+    (0, "from the mirror's size on screen"),
     (64, "64"),
     (128, "128"),
     (256, "256"),
@@ -40,12 +45,17 @@ pub fn run(lab: &DynamicReflections, side: Side) -> Result<()> {
             sides: [lab.tasks.of(side), lab.tasks.solution],
             environment: lab.environment,
             scene: scene::SCENES[1],
-            frames: scene::frames(scene::SCENES[1]).expect("scene exists"),
+            // The face side from the mirror's size on screen, to begin with.
+            frames: scene::Frames {
+                size: 0,
+                ..scene::frames(scene::SCENES[1]).expect("scene exists")
+            },
             animate: true,
             time: 0.4,
             dynamic: [None, None],
             fallback: [None, None],
             faces: [0; 2],
+            size: 128,
         },
     )
 }
@@ -72,21 +82,23 @@ impl<'a> Comparison for App<'a> {
 
     fn prepare(&mut self, gl: &Context, _size: (u32, u32), notes: &mut Vec<String>) {
         notes.push("the cube map assumes what it reflects is far away: bring the markers close to see it fail".into());
+        if self.frames.size != 0 {
+            self.size = self.frames.size;
+        }
         for (i, who) in ["exercise", "reference"].into_iter().enumerate() {
-            self.dynamic[i] =
-                match Dynamic::new(gl, self.sides[i], self.environment, self.frames.size) {
-                    Ok(mut d) => {
-                        d.skip = self.frames.skip;
-                        Some(d)
-                    }
-                    Err(f) => {
-                        notes.push(format!(
-                            "{who}: {}; the mirror shows the distant environment only",
-                            f.message()
-                        ));
-                        None
-                    }
-                };
+            self.dynamic[i] = match Dynamic::new(gl, self.sides[i], self.environment, self.size) {
+                Ok(mut d) => {
+                    d.skip = self.frames.skip;
+                    Some(d)
+                }
+                Err(f) => {
+                    notes.push(format!(
+                        "{who}: {}; the mirror shows the distant environment only",
+                        f.message()
+                    ));
+                    None
+                }
+            };
             self.fallback[i] = match &self.dynamic[i] {
                 Some(_) => None,
                 None => scene::Stage::new(gl, self.environment)
@@ -106,6 +118,24 @@ impl<'a> Comparison for App<'a> {
     fn draw(&mut self, gl: &Context, side: Side, (w, h): (i32, i32), notes: &mut Vec<String>) {
         let t = (self.scene == "moving").then_some(self.time);
         let markers = scene::markers(self.frames.distance, t);
+        if self.frames.size == 0 {
+            let wanted =
+                scene::face_size_for(&self.frames.camera, h.max(1) as u32, Vec3::ZERO, 1.0);
+            let i = slot(side);
+            if self.dynamic[i]
+                .as_ref()
+                .is_some_and(|d| d.target.size != wanted)
+            {
+                self.size = wanted;
+                match Dynamic::new(gl, self.sides[i], self.environment, wanted) {
+                    Ok(mut d) => {
+                        d.skip = self.frames.skip;
+                        self.dynamic[i] = Some(d);
+                    }
+                    Err(f) => notes.push(f.message()),
+                }
+            }
+        }
         let Some(d) = self.dynamic[slot(side)].as_mut() else {
             if let Some(stage) = &self.fallback[slot(side)] {
                 // SAFETY: clearing the side's framebuffer, bound by the window.
@@ -148,8 +178,8 @@ impl<'a> Comparison for App<'a> {
 
     fn measured(&mut self) -> Option<String> {
         Some(format!(
-            "faces rendered last frame: yours {}, the reference's {}",
-            self.faces[0], self.faces[1]
+            "faces rendered last frame: yours {}, the reference's {}; faces of {}²",
+            self.faces[0], self.faces[1], self.size
         ))
     }
 }

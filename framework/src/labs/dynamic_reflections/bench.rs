@@ -215,6 +215,9 @@ pub fn run(tasks: &dyn Tasks, env: &dyn em::Tasks, out: &Path) -> Result<()> {
         });
     }
     progress.finish();
+    let chosen = chosen_sizes(gl, tasks, env)?;
+    chosen.write_csv(&out.join("dynamic_reflections_face_size.csv"))?;
+    print!("{}", chosen.aligned());
     times.write_csv(&out.join("dynamic_reflections_frames.csv"))?;
     errors.write_csv(&out.join("dynamic_reflections_error.csv"))?;
     Plot {
@@ -273,4 +276,72 @@ fn unseen_frames(
         }
     }
     Ok((median(ms), rendered as f64 / 23.0))
+}
+
+/// The face side chosen from the mirror's size on screen ([`scene::face_size_for`])
+/// as the camera backs away, and the mirror's picture at a quarter, half, the
+/// chosen and twice the chosen side against the same picture at 1024 (mean
+/// difference on the mirror's pixels, 8-bit levels).
+fn chosen_sizes(gl: &crate::Context, tasks: &dyn Tasks, env: &dyn em::Tasks) -> Result<Table> {
+    let mut table = Table::cpu(&[
+        "camera_distance",
+        "mirror_px",
+        "chosen",
+        "error_quarter",
+        "error_half",
+        "error_chosen",
+        "error_double",
+    ]);
+    let base = scene::frames("static").expect("scene exists");
+    for distance in [2.5f32, 4.6, 9.0, 18.0] {
+        let mut frames = Frames {
+            times: vec![None],
+            ..base.clone()
+        };
+        frames.camera.distance = distance;
+        let n = scene::face_size_for(&frames.camera, PICTURE.1, glam::Vec3::ZERO, 1.0);
+        let mask = truth::mirror_picture(
+            &scene::markers(frames.distance, None),
+            &frames.camera,
+            PICTURE,
+        );
+        let picture = |size: u32| -> Result<image::RgbaImage> {
+            let f = Frames {
+                size: size.clamp(16, 1024),
+                ..frames.clone()
+            };
+            Ok(scene::run_frames(gl, tasks, env, &f, PICTURE, false)
+                .map_err(|e| err!("{}", e.message()))?
+                .image)
+        };
+        let reference = picture(1024)?;
+        let error = |size: u32| -> Result<f64> {
+            let img = picture(size)?;
+            let (mut sum, mut count) = (0.0, 0usize);
+            for (k, m) in mask.iter().enumerate() {
+                if m.is_none() {
+                    continue;
+                }
+                let (x, y) = (k as u32 % PICTURE.0, PICTURE.1 - 1 - k as u32 / PICTURE.0);
+                let (a, b) = (img.get_pixel(x, y).0, reference.get_pixel(x, y).0);
+                sum += (0..3)
+                    .map(|c| (a[c] as f64 - b[c] as f64).abs())
+                    .sum::<f64>()
+                    / 3.0;
+                count += 1;
+            }
+            Ok(sum / count.max(1) as f64)
+        };
+        let disc = PICTURE.1 as f32 / (distance * (frames.camera.fov_y / 2.0).tan());
+        table.row(vec![
+            format!("{distance}"),
+            format!("{disc:.0}"),
+            n.to_string(),
+            format!("{:.3}", error(n / 4)?),
+            format!("{:.3}", error(n / 2)?),
+            format!("{:.3}", error(n)?),
+            format!("{:.3}", error(n * 2)?),
+        ]);
+    }
+    Ok(table)
 }

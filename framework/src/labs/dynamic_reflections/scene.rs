@@ -465,6 +465,21 @@ impl Drop for Dynamic<'_> {
     }
 }
 
+/// The face side at which a mirror sphere of `radius` at `centre`, seen by
+/// `camera` in a picture `height` pixels high, shows about one texel a pixel:
+/// its disc is `D ≈ height · radius / (distance · tan(fov/2))` pixels across;
+/// at its centre the reflected direction turns `4/D` radians a pixel (twice the
+/// normal's `2/D`), and a face's centre texel spans `π/(2N)`: `N = πD/8`,
+/// rounded up to a power of two, 16 to 1024.
+pub fn face_size_for(camera: &OrbitCamera, height: u32, centre: Vec3, radius: f32) -> u32 {
+    let distance = (camera.eye() - centre).length().max(radius * 1.001);
+    let disc = height as f32 * radius / (distance * (camera.fov_y / 2.0).tan());
+    let n = std::f32::consts::PI * disc / 8.0;
+    (n.max(1.0).ceil() as u32)
+        .next_power_of_two()
+        .clamp(16, 1024)
+}
+
 /// Whether the opaque sphere `front` hides the whole sphere `(centre, radius)`
 /// from `eye`: the hidden sphere's cone of sight lies within `front`'s (every
 /// ray towards it meets `front`), and `front` lies wholly nearer.
