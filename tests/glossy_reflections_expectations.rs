@@ -8,13 +8,14 @@ mod common;
 
 use framework::glam::{DVec2, DVec3, Vec3};
 use framework::lab::{glsl_dir, Side};
+use framework::labs::environment_mapping::truth::cube_faces_of;
 use framework::labs::environment_mapping::Tasks as _;
 use framework::labs::glossy_reflections::{env, render, truth};
 use truth::{Lobe, Source};
 
 /// Every direction of a fine cube (128² faces) with its exact solid angle.
 fn sphere() -> Source {
-    Source::new(128, &env::faces_of(128, |_| Vec3::ONE))
+    Source::new(128, &cube_faces_of(128, |_| Vec3::ONE))
 }
 
 #[test]
@@ -71,7 +72,7 @@ fn every_density_integrates_to_one() {
 
 #[test]
 fn quadrature_keeps_constants_and_is_linear_for_a_linear_environment() {
-    let constant = Source::new(32, &env::faces_of(32, |_| Vec3::new(2.0, 3.0, 4.0)));
+    let constant = Source::new(32, &cube_faces_of(32, |_| Vec3::new(2.0, 3.0, 4.0)));
     let r = DVec3::new(0.2, 0.9, -0.4).normalize();
     for lobe in Lobe::ALL {
         let c = constant.integrate(r, r, 0.7, lobe);
@@ -84,7 +85,7 @@ fn quadrature_keeps_constants_and_is_linear_for_a_linear_environment() {
     // linear environment L(d) = a·d: ∫ (a·d) w / ∫ w = (a·r) × (mean cos to r).
     let linear = Source::new(
         64,
-        &env::faces_of(64, |d| Vec3::splat(d.dot(Vec3::new(0.3, -0.2, 0.9)) + 2.0)),
+        &cube_faces_of(64, |d| Vec3::splat(d.dot(Vec3::new(0.3, -0.2, 0.9)) + 2.0)),
     );
     let got = linear.integrate(r, r, 0.8, Lobe::Phong).x - 2.0;
     let mean_cos = {
@@ -133,7 +134,7 @@ fn radical_inverse_and_fis_closed_forms() {
 
 #[test]
 fn bad_texels_are_counted_and_zeroed() {
-    let mut faces = env::faces_of(4, |_| Vec3::ONE);
+    let mut faces = cube_faces_of(4, |_| Vec3::ONE);
     faces[0][0] = f32::NAN;
     faces[1][5] = f32::INFINITY;
     faces[2][7] = -3.0;
@@ -154,7 +155,7 @@ fn bad_texels_are_counted_and_zeroed() {
 
 #[test]
 fn prefiltered_truth_is_cached_and_rebuilt_when_its_input_changes() {
-    let mut faces = env::faces_of(8, env::sun_sky);
+    let mut faces = cube_faces_of(8, env::sun_sky);
     let s = Source::new(8, &faces);
     let first = truth::prefiltered(&s, 4, Lobe::Ggx);
     let again = truth::prefiltered(&s, 4, Lobe::Ggx);
@@ -177,7 +178,7 @@ fn stress_no_nan_anywhere() {
     let (_lock, gl) = common::gl();
     let glsl = glsl_dir("glossy_reflections", Side::Solution);
     let size = 32;
-    let mut faces = env::faces_of(size, |d| {
+    let mut faces = cube_faces_of(size, |d| {
         let sky = Vec3::splat(0.5);
         if d.normalize().dot(Vec3::Y) > 0.9999 {
             sky * 1e5

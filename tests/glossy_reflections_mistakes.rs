@@ -132,10 +132,6 @@ fn check(label: &str, results: &[TestResult], expected: &[&str], hint: &str) {
     common::check_mistake("glossy_reflections", label, results, expected, hint);
 }
 
-fn with(first: &[&'static str], more: &[&'static str]) -> Vec<&'static str> {
-    first.iter().chain(more).copied().collect()
-}
-
 /// The scenes that build the prefiltered map (the second with FIS).
 const PREFILTERED: [&str; 6] = [
     "scene.end_to_end.sphere_city",
@@ -190,7 +186,7 @@ fn glossy_reflections_mistakes_rust() {
         // The sun's fireflies at 64 samples hide a level's roughness from the torus's truth (its picture shows it).
         (
             Rust::LevelRoughnessOffByOne,
-            with(&["prefilter.roughness_of_level"], &CITY_AND_PICTURES),
+            common::with(&["prefilter.roughness_of_level"], &CITY_AND_PICTURES),
             "level / (levels - 1)",
         ),
         // A viewport left larger than the level only clips: the pictures stay right, the state is wrong.
@@ -201,7 +197,7 @@ fn glossy_reflections_mistakes_rust() {
         ),
         (
             Rust::PassesLevelZeroOnly,
-            with(&["prefilter.passes.attachments"], &PREFILTERED),
+            common::with(&["prefilter.passes.attachments"], &PREFILTERED),
             "glFramebufferTexture2D's last argument",
         ),
         (
@@ -267,7 +263,7 @@ fn glossy_reflections_mistakes_glsl() {
         // The sun's fireflies per pixel hide the samples' order from the sampled sphere's truth (its picture shows it).
         (
             "hammersley_bits_in_order",
-            with(
+            common::with(
                 &["sampling.hammersley", "scene.end_to_end.sphere_sampled_sun"],
                 &PREFILTERED,
             ),
@@ -275,7 +271,7 @@ fn glossy_reflections_mistakes_glsl() {
         ),
         (
             "samples_not_weighted",
-            with(
+            common::with(
                 &["sampling.estimator", "sampling.converges", "fis.estimator"],
                 &all_scenes,
             ),
@@ -283,12 +279,12 @@ fn glossy_reflections_mistakes_glsl() {
         ),
         (
             "lookup_level_off_by_one",
-            with(&["lookup.level"], &PICTURES),
+            common::with(&["lookup.level"], &PICTURES),
             "the last level is levels - 1",
         ),
         (
             "srgb_decoded_on_hdr",
-            with(&["lookup.level"], &PICTURES),
+            common::with(&["lookup.level"], &PICTURES),
             "linear HDR",
         ),
         // FIS's own bias under the sun exceeds a level's shift in the torus's truth (its picture shows it).

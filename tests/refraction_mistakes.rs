@@ -175,10 +175,6 @@ const TWO: [&str; 6] = [
     "scene.truth.bunny_two",
 ];
 
-fn with(first: &[&'static str], more: &[&'static str]) -> Vec<&'static str> {
-    first.iter().chain(more).copied().collect()
-}
-
 #[test]
 fn refraction_mistakes_rust() {
     let (_lock, gl) = common::gl();
@@ -221,7 +217,7 @@ fn refraction_mistakes_rust() {
         ),
         (
             Rust::BackFacesCullBack,
-            with(&["back_faces.state", "back_faces.contents"], &TWO),
+            common::with(&["back_faces.state", "back_faces.contents"], &TWO),
             "glCullFace(GL_FRONT)",
         ),
         (
@@ -236,7 +232,7 @@ fn refraction_mistakes_rust() {
         ),
         (
             Rust::BackFacesDepthNotCleared,
-            with(&["back_faces.contents"], &TWO),
+            common::with(&["back_faces.contents"], &TWO),
             "the depth cleared to 1",
         ),
     ];
@@ -320,7 +316,7 @@ fn refraction_mistakes_glsl() {
     let cases: Vec<(&str, Vec<&str>, &str)> = vec![
         (
             "bec_plus_k",
-            with(
+            common::with(
                 &["refract.glsl_formula", "refract.glsl_builtin"],
                 &all_scenes,
             ),
@@ -328,7 +324,7 @@ fn refraction_mistakes_glsl() {
         ),
         (
             "transmitted_ratio_inverted",
-            with(
+            common::with(
                 &["transmitted.refraction", "transmitted.total_internal"],
                 &all_scenes,
             ),
@@ -336,7 +332,7 @@ fn refraction_mistakes_glsl() {
         ),
         (
             "eta_inverted",
-            with(
+            common::with(
                 &["one_interface.direction", "one_interface.facing"],
                 &all_scenes,
             ),
@@ -344,7 +340,7 @@ fn refraction_mistakes_glsl() {
         ),
         (
             "v_sign_flipped",
-            with(
+            common::with(
                 &["one_interface.direction", "one_interface.facing"],
                 &all_scenes,
             ),
@@ -371,12 +367,12 @@ fn refraction_mistakes_glsl() {
         // k² and the mirror direction do not depend on the normal's sign: only the refracted ray does.
         (
             "normal_not_flipped_inside",
-            with(&["exit.refraction"], &TWO),
+            common::with(&["exit.refraction"], &TWO),
             "the normal flipped inside",
         ),
         (
             "second_refraction_skipped",
-            with(&["exit.refraction", "exit.total_internal"], &TWO),
+            common::with(&["exit.refraction", "exit.total_internal"], &TWO),
             "n = -normalize(nb)",
         ),
         // F₀ = 0 from air: 4% less reflection at normal incidence shows in every picture.
@@ -406,7 +402,7 @@ fn refraction_mistakes_glsl() {
         ),
         (
             "march_bisection_swapped",
-            with(&["march.refined"], &TWO),
+            common::with(&["march.refined"], &TWO),
             "the first outside",
         ),
     ];

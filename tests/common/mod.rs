@@ -187,3 +187,9 @@ pub fn patched_glsl(lab: &str, name: &str, patch: &[(&str, &str)]) -> PathBuf {
     std::fs::write(dir.join("tasks.glsl"), text).unwrap();
     dir
 }
+
+/// A catalogue entry's expected failures: `first`, then `more`.
+#[allow(dead_code)]
+pub fn with(first: &[&'static str], more: &[&'static str]) -> Vec<&'static str> {
+    first.iter().chain(more).copied().collect()
+}

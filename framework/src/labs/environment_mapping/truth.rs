@@ -115,13 +115,17 @@ pub fn cube_direction(face: usize, st: DVec2) -> DVec3 {
 /// One level of `size`² texels a face (RGB, row `j` at `t = (j + ½) / size`)
 /// of `env`, each texel the environment at its centre's direction.
 pub fn cube_faces(env: &Environment, size: u32) -> [Vec<f32>; 6] {
+    cube_faces_of(size, |d| env.radiance(d))
+}
+
+/// [`cube_faces`] of any radiance function of a unit direction.
+pub fn cube_faces_of(size: u32, radiance: impl Fn(Vec3) -> Vec3) -> [Vec<f32>; 6] {
     std::array::from_fn(|face| {
         let mut out = Vec::with_capacity((size * size * 3) as usize);
         for j in 0..size {
             for i in 0..size {
                 let st = DVec2::new(i as f64 + 0.5, j as f64 + 0.5) / size as f64;
-                let c = env.radiance(cube_direction(face, st).normalize().as_vec3());
-                out.extend(c.to_array());
+                out.extend(radiance(cube_direction(face, st).normalize().as_vec3()).to_array());
             }
         }
         out

@@ -81,13 +81,7 @@ pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Pa
             ));
         }
         summary.push(format!("{name}: the quadrature truth ({SIZE}² source, {LEVELS} levels) takes {truth_s:.2} s on {} threads; from the disk cache {:.3} s", crate::work::threads(), cached_s));
-        let floor = source
-            .texels
-            .iter()
-            .map(|t| t.2.dot(DVec3::ONE) / 3.0)
-            .sum::<f64>()
-            / source.texels.len() as f64
-            * 1e-3;
+        let floor = source.mean_radiance() * 1e-3;
         let cube = environment.upload_cube_map(gl, SIZE, &faces);
         // Per method: FIS or not, error against samples, error against time.
         type Curves = Vec<(bool, Vec<(f64, f64)>, Vec<(f64, f64)>)>;
@@ -102,22 +96,10 @@ pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Pa
                     size: SIZE,
                     levels: LEVELS,
                 };
-                let mut times = vec![];
-                let mut map = None;
-                for _ in 0..3 {
-                    let t = std::time::Instant::now();
-                    let m = render::prefilter(gl, tasks, glsl, cube, filter)
-                        .map_err(|f| err!("{}", f.message()))?;
-                    // SAFETY: a wait on the current context, for the timing.
-                    unsafe { gl.finish() };
-                    times.push(t.elapsed().as_secs_f64() * 1e3);
-                    if let Some(old) = map.replace(m) {
-                        // SAFETY: the benchmark's own texture.
-                        unsafe { gl.delete_texture(old) };
-                    }
-                }
-                let ms = median(times);
-                let levels = render::read_levels(gl, map.expect("three runs"), SIZE, LEVELS);
+                let (ms, map) = timed_prefilter(gl, tasks, glsl, cube, filter)?;
+                let levels = render::read_levels(gl, map, SIZE, LEVELS);
+                // SAFETY: the benchmark's own texture.
+                unsafe { gl.delete_texture(map) };
                 let mut mean_over_levels = 0.0;
                 for k in 0..LEVELS as usize {
                     let (mean, p99) = errors(&levels[k], &want[k], floor);
@@ -339,21 +321,11 @@ fn prefilter_time(
             size: 128,
             levels: 6,
         };
-        let mut times = vec![];
-        for _ in 0..3 {
-            let t = std::time::Instant::now();
-            let m = render::prefilter(gl, tasks, glsl, cube, filter)
-                .map_err(|f| err!("{}", f.message()))?;
-            // SAFETY: the benchmark's own texture, after a wait for the timing.
-            unsafe {
-                gl.finish();
-                times.push(t.elapsed().as_secs_f64() * 1e3);
-                gl.delete_texture(m);
-            }
-        }
+        let (ms, map) = timed_prefilter(gl, tasks, glsl, cube, filter)?;
+        // SAFETY: the benchmark's own texture.
+        unsafe { gl.delete_texture(map) };
         parts.push(format!(
-            "{:.0} ms with {samples} samples{}",
-            median(times),
+            "{ms:.0} ms with {samples} samples{}",
             if filtered { " and FIS" } else { "" }
         ));
     }
@@ -464,4 +436,31 @@ fn pictures(
     table.write_csv(&out.join("pictures.csv"))?;
     println!("{}", table.aligned());
     Ok(lines)
+}
+
+/// The median wall time of three prefilters of `source` (glFinish'ed), and the last map.
+fn timed_prefilter(
+    gl: &crate::Context,
+    tasks: &dyn Tasks,
+    glsl: &Path,
+    source: glow::Texture,
+    filter: Filter,
+) -> Result<(f64, glow::Texture)> {
+    let mut times = vec![];
+    let mut map = None;
+    for _ in 0..3 {
+        let t = std::time::Instant::now();
+        let m = render::prefilter(gl, tasks, glsl, source, filter)
+            .map_err(|f| err!("{}", f.message()))?;
+        // SAFETY: a wait on the current context, for the timing; the replaced
+        // map is the benchmark's own.
+        unsafe {
+            gl.finish();
+            times.push(t.elapsed().as_secs_f64() * 1e3);
+            if let Some(old) = map.replace(m) {
+                gl.delete_texture(old);
+            }
+        }
+    }
+    Ok((median(times), map.expect("three runs")))
 }

@@ -3,9 +3,10 @@
 //! where plain sampling gives fireflies). Input texels that are NaN, infinite
 //! or negative are set to zero and counted, never passed on.
 
-use crate::labs::environment_mapping::{env::Environment, truth};
+use crate::labs::environment_mapping::env::Environment;
+use crate::labs::environment_mapping::truth::{cube_faces, cube_faces_of};
 use crate::{err, Result};
-use glam::{DVec2, Vec3};
+use glam::Vec3;
 
 /// The environments by name.
 pub const NAMES: [&str; 2] = ["city", "sun"];
@@ -65,30 +66,14 @@ pub fn sanitize(faces: &mut [Vec<f32>; 6]) -> Bad {
     bad
 }
 
-/// Six `size`² RGB faces of `radiance`, each texel at its centre's direction.
-pub fn faces_of(size: u32, radiance: impl Fn(Vec3) -> Vec3) -> [Vec<f32>; 6] {
-    std::array::from_fn(|face| {
-        let mut out = Vec::with_capacity((size * size * 3) as usize);
-        for j in 0..size {
-            for i in 0..size {
-                let st = DVec2::new(i as f64 + 0.5, j as f64 + 0.5) / size as f64;
-                out.extend(
-                    radiance(truth::cube_direction(face, st).normalize().as_vec3()).to_array(),
-                );
-            }
-        }
-        out
-    })
-}
-
 /// The source faces of environment `name` at `size`, sanitized.
 pub fn faces(name: &str, size: u32) -> Result<([Vec<f32>; 6], Bad)> {
     let mut faces = match name {
         "city" => {
             let env = Environment::named("city")?;
-            faces_of(size, |d| env.radiance(d))
+            cube_faces(&env, size)
         }
-        "sun" => faces_of(size, sun_sky),
+        "sun" => cube_faces_of(size, sun_sky),
         _ => {
             return Err(err!(
                 "no environment `{name}`; the environments are: {}",

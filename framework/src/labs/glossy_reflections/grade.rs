@@ -366,7 +366,7 @@ fn estimates(cases: &[(Vec3, Vec3, glam::Vec4)], got: &[f32], mirror: bool) -> T
 fn probe_source() -> Arc<Source> {
     static SOURCE: Mutex<Option<Arc<Source>>> = Mutex::new(None);
     let mut s = SOURCE.lock().unwrap_or_else(|e| e.into_inner());
-    s.get_or_insert_with(|| Arc::new(Source::new(128, &env::faces_of(128, |d| probes::probe_radiance(d.as_dvec3(), 0.0).as_vec3())))).clone()
+    s.get_or_insert_with(|| Arc::new(Source::new(128, &crate::labs::environment_mapping::truth::cube_faces_of(128, |d| probes::probe_radiance(d.as_dvec3(), 0.0).as_vec3())))).clone()
 }
 
 /// Task 2: the estimator on the same samples as the CPU's (2e-3), the mirror
@@ -537,7 +537,7 @@ pub fn scene_truth(scene: &render::Scene) -> Option<Arc<Vec<Vec<f32>>>> {
 pub fn level_errors(o: &Outcome, scene: &render::Scene) -> Option<(Vec<f64>, usize)> {
     let truth = scene_truth(scene)?;
     let source = scene_source(scene)?;
-    let floor = source.texels.iter().map(|t| t.2.dot(DVec3::ONE) / 3.0).sum::<f64>() / source.texels.len() as f64 * 1e-3;
+    let floor = source.mean_radiance() * 1e-3;
     let got = o.get("levels");
     if got.len() != truth.iter().map(Vec::len).sum::<usize>() {
         return None;

@@ -400,7 +400,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
         v.push(Probe::new(
             format!("scene.{s}"),
             true,
-            scene.tasks(),
+            &scene.tasks(),
             vec![(format!("glossy_reflections.scene.end_to_end.{s}"), 1.0), (format!("glossy_reflections.scene.truth.{s}"), 2.0)],
             move |r| scene_probe(r, &r.code(tasks), environment, s),
             move |c| {

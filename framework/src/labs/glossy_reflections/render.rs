@@ -143,53 +143,18 @@ impl Scene {
     }
 
     /// The tasks whose code a picture of this scene runs.
-    pub fn tasks(&self) -> &'static [&'static str] {
-        const SAMPLED: [&str; 3] = ["hammersley", "lobe_sample", "sample_lobe"];
-        const FILTERED: [&str; 4] = ["hammersley", "lobe_sample", "sample_lobe", "fis_lod"];
-        const PLAIN: [&str; 6] = [
-            "hammersley",
-            "lobe_sample",
-            "sample_lobe",
-            "roughness_of_level",
-            "prefilter_passes",
-            "glossy_lookup",
-        ];
-        const FIS: [&str; 7] = [
-            "hammersley",
-            "lobe_sample",
-            "sample_lobe",
-            "fis_lod",
-            "roughness_of_level",
-            "prefilter_passes",
-            "glossy_lookup",
-        ];
-        const REFRACTED: [&str; 7] = [
-            "hammersley",
-            "lobe_sample",
-            "sample_lobe",
-            "roughness_of_level",
-            "prefilter_passes",
-            "glossy_lookup",
-            "glossy_refraction",
-        ];
-        const REFRACTED_FIS: [&str; 8] = [
-            "hammersley",
-            "lobe_sample",
-            "sample_lobe",
-            "fis_lod",
-            "roughness_of_level",
-            "prefilter_passes",
-            "glossy_lookup",
-            "glossy_refraction",
-        ];
-        match (self.method, self.filtered) {
-            (Method::Sampled, false) => &SAMPLED,
-            (Method::Sampled, true) => &FILTERED,
-            (Method::Prefiltered, false) => &PLAIN,
-            (Method::Prefiltered, true) => &FIS,
-            (Method::Refracted, false) => &REFRACTED,
-            (Method::Refracted, true) => &REFRACTED_FIS,
+    pub fn tasks(&self) -> Vec<&'static str> {
+        let mut t = vec!["hammersley", "lobe_sample", "sample_lobe"];
+        if self.filtered {
+            t.push("fis_lod");
         }
+        if self.prefilters() {
+            t.extend(["roughness_of_level", "prefilter_passes", "glossy_lookup"]);
+        }
+        if self.method == Method::Refracted {
+            t.push("glossy_refraction");
+        }
+        t
     }
 
     pub fn mesh(&self) -> MeshData {

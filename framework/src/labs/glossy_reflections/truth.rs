@@ -250,6 +250,12 @@ impl Source {
         }
     }
 
+    /// The mean of the texels' channels (not weighted by solid angle): the
+    /// scale of the relative errors' floors.
+    pub fn mean_radiance(&self) -> f64 {
+        self.texels.iter().map(|t| t.2.dot(DVec3::ONE) / 3.0).sum::<f64>() / self.texels.len() as f64
+    }
+
     /// The radiance of the texel `d` falls in.
     pub fn nearest(&self, d: DVec3) -> DVec3 {
         let (face, st) = crate::labs::environment_mapping::truth::cube_face(d);
