@@ -282,3 +282,116 @@ fn dynamic_reflections_face_size_follows_the_mirror_on_screen() {
     camera.distance = 1.0;
     assert_eq!(scene::face_size_for(&camera, 4096, Vec3::ZERO, 1.0), 1024);
 }
+
+/// The time-sliced update: a full update first, then at most one face a frame,
+/// in turn when every face changes; a lag while the orbiter moves (the picture
+/// differs from the full update's), and the same cube map, texel for texel,
+/// at most six frames after it stops.
+#[test]
+fn dynamic_reflections_time_slice_lags_then_catches_up() {
+    let (_lock, gl) = common::gl();
+    let env = environment_mapping_solution::Solution;
+    let new = |slice: bool| {
+        let mut d = scene::Dynamic::new(&gl, &Solution, &env, 32).unwrap();
+        d.slice = slice;
+        d
+    };
+    let (mut full, mut sliced) = (new(false), new(true));
+    let viewport = [0, 0, 64, 64];
+    let count = |u: scene::Update| u.faces.iter().filter(|f| **f).count();
+    let (mut lagged, mut last) = (0, None);
+    for k in 0..14 {
+        // Moving for six frames (0 to 5), then still.
+        let markers = scene::markers(3.0, Some(0.4 + 0.3 * k.min(5) as f32));
+        full.update(&markers, viewport).unwrap();
+        let n = count(sliced.update(&markers, viewport).unwrap());
+        assert!(
+            if k == 0 { n == 6 } else { n <= 1 },
+            "frame {k}: {n} faces rendered"
+        );
+        let (a, b) = (
+            scene::read_faces(&gl, full.target.cube, 32),
+            scene::read_faces(&gl, sliced.target.cube, 32),
+        );
+        let differ = a.iter().zip(&b).filter(|(x, y)| x != y).count();
+        if differ > 0 {
+            lagged += 1;
+            last = Some(k);
+        }
+    }
+    assert!(
+        lagged > 0,
+        "the time slice never lagged behind the full update"
+    );
+    let last = last.unwrap();
+    // The faces that changed at frame 5, six at most, are rendered at frames 5 to 10.
+    assert!(
+        last <= 10,
+        "still behind the full update at frame {last}, the orbiter still from frame 5"
+    );
+    // Every face changing: the six in turn, each once in six frames.
+    sliced.skip = false;
+    let markers = scene::markers(3.0, Some(2.0));
+    let mut seen = [0; 6];
+    for _ in 0..6 {
+        let u = sliced.update(&markers, viewport).unwrap();
+        for (s, f) in seen.iter_mut().zip(u.faces) {
+            *s += usize::from(f);
+        }
+    }
+    assert_eq!(seen, [1; 6], "each face once in six frames");
+}
+
+/// The mirror's picture is the environment_mapping lab's: its sphere scene
+/// drawn with the dynamic cube map in place of its own, from the same camera,
+/// equals the dynamic_reflections mirror pixel for pixel (the same program,
+/// mesh and texture rasterise the same fragments).
+#[test]
+fn dynamic_reflections_mirror_is_environment_mapping_with_that_map() {
+    use framework::labs::environment_mapping::render as em_render;
+    let (_lock, gl) = common::gl();
+    let env = environment_mapping_solution::Solution;
+    let mut d = scene::Dynamic::new(&gl, &Solution, &env, 64).unwrap();
+    let frames = scene::frames("static").unwrap();
+    let size = (96, 96);
+    d.update(&scene::markers(3.0, Some(0.4)), [0, 0, 96, 96])
+        .unwrap();
+    // The mirror alone, as dynamic_reflections draws it.
+    let fb = framework::core::Framebuffer::new(&gl, size.0, size.1, true).unwrap();
+    fb.bind();
+    // SAFETY: plain GL calls on the current context.
+    unsafe {
+        use framework::glow::HasContext;
+        gl.clear_color(0.0, 0.0, 0.0, 0.0);
+        gl.clear(framework::glow::COLOR_BUFFER_BIT | framework::glow::DEPTH_BUFFER_BIT);
+    }
+    let camera = frames.camera;
+    d.stage
+        .draw_mirror(d.target.cube, camera.view(), camera.projection(1.0));
+    let ours = fb.read_rgba32f();
+    let mut prepared = em_render::Prepared::new(
+        &gl,
+        &env,
+        &framework::lab::glsl_dir(em::INFO.name, framework::lab::Side::Solution),
+        &em_render::scene("sphere_cube").unwrap(),
+        em_render::Mode::Probe,
+    )
+    .unwrap();
+    let own = prepared.swap_cube(Some(d.target.cube));
+    let theirs = prepared.render(&gl, &camera, size);
+    let given_back = prepared.swap_cube(own);
+    assert_eq!(given_back, Some(d.target.cube));
+    let theirs = theirs.unwrap();
+    let (mut covered, mut differ) = (0, 0);
+    for (k, c) in theirs.covered.iter().enumerate() {
+        let mine = &ours[4 * k..4 * k + 4];
+        assert_eq!(*c, mine[3] > 0.5, "pixel {k}: covered by one picture only");
+        if *c {
+            covered += 1;
+            let want = theirs.linear[k];
+            differ += usize::from(mine[..3] != want.to_array());
+        }
+    }
+    assert!(covered > 96 * 96 / 8, "the mirror covers {covered} pixels");
+    assert_eq!(differ, 0, "{differ} of {covered} mirror pixels differ");
+}

@@ -1,6 +1,6 @@
 //! `labs run dynamic_reflections`: the lab in the comparison window. The panel
-//! picks the scene, animates the orbiter, turns the skip of unchanged faces on
-//! and off, and shows how many faces each side rendered in the last frame.
+//! picks the scene, animates the orbiter, turns the skip of unchanged faces
+//! and the time-sliced update (one face a frame) on and off, and shows how many faces each side rendered in the last frame.
 
 use super::scene::{self, Dynamic, Frames};
 use super::{DynamicReflections, Tasks};
@@ -77,6 +77,9 @@ impl<'a> Comparison for App<'a> {
         changed |= ui
             .checkbox(&mut self.frames.skip, "render only the faces that changed")
             .changed();
+        changed |= ui
+            .checkbox(&mut self.frames.slice, "one face a frame (time-sliced)")
+            .changed();
         changed
     }
 
@@ -89,6 +92,7 @@ impl<'a> Comparison for App<'a> {
             self.dynamic[i] = match Dynamic::new(gl, self.sides[i], self.environment, self.size) {
                 Ok(mut d) => {
                     d.skip = self.frames.skip;
+                    d.slice = self.frames.slice;
                     Some(d)
                 }
                 Err(f) => {
@@ -130,6 +134,7 @@ impl<'a> Comparison for App<'a> {
                 match Dynamic::new(gl, self.sides[i], self.environment, wanted) {
                     Ok(mut d) => {
                         d.skip = self.frames.skip;
+                        d.slice = self.frames.slice;
                         self.dynamic[i] = Some(d);
                     }
                     Err(f) => notes.push(f.message()),

@@ -215,6 +215,9 @@ pub fn run(tasks: &dyn Tasks, env: &dyn em::Tasks, out: &Path) -> Result<()> {
         });
     }
     progress.finish();
+    let sliced = time_sliced(gl, &ctx.renderer, tasks, env)?;
+    sliced.write_csv(&out.join("dynamic_reflections_time_sliced.csv"))?;
+    print!("{}", sliced.aligned());
     let chosen = chosen_sizes(gl, tasks, env)?;
     chosen.write_csv(&out.join("dynamic_reflections_face_size.csv"))?;
     print!("{}", chosen.aligned());
@@ -342,6 +345,116 @@ fn chosen_sizes(gl: &crate::Context, tasks: &dyn Tasks, env: &dyn em::Tasks) -> 
             format!("{:.3}", error(n)?),
             format!("{:.3}", error(n * 2)?),
         ]);
+    }
+    Ok(table)
+}
+
+/// The time-sliced update (one face a frame) against the full one, with the
+/// skip on, one object and then everything moving: frame times (as
+/// [`frame_ms`]), faces rendered a frame, and the lag as error: each frame's
+/// picture against the full update's at the same frame (mean difference on
+/// the mirror's pixels, 8-bit levels), its mean and its worst over the frames.
+fn time_sliced(
+    gl: &crate::Context,
+    renderer: &str,
+    tasks: &dyn Tasks,
+    env: &dyn em::Tasks,
+) -> Result<Table> {
+    const SIZE: u32 = 256;
+    const FRAMES: usize = 24;
+    let mut table = Table::new(
+        renderer,
+        &[
+            "size",
+            "scene",
+            "update",
+            "frame_ms",
+            "ratio_to_static_map",
+            "faces_per_frame",
+            "lag_error_mean",
+            "lag_error_max",
+        ],
+    );
+    let frames = Frames {
+        size: SIZE,
+        ..scene::frames("static").expect("scene exists")
+    };
+    let camera = frames.camera;
+    let mask: Vec<bool> = truth::mirror_picture(&[], &camera, PICTURE)
+        .iter()
+        .map(Option::is_some)
+        .collect();
+    let one = |k: usize| scene::markers(3.0, Some(0.4 + 0.05 * k as f32));
+    let all = |k: usize| scene::markers(3.0 + 0.05 * k as f32, Some(0.4 + 0.05 * k as f32));
+    let dynamic = |slice: bool| -> Result<Dynamic> {
+        let mut d = Dynamic::new(gl, tasks, env, SIZE).map_err(|f| err!("{}", f.message()))?;
+        d.slice = slice;
+        Ok(d)
+    };
+    let baseline = frame_ms(gl, &mut dynamic(false)?, &frames, false, |_| one(0))?;
+    let fb = crate::core::Framebuffer::new(gl, PICTURE.0, PICTURE.1, true)?;
+    let viewport = [0, 0, PICTURE.0 as i32, PICTURE.1 as i32];
+    let picture = |d: &Dynamic, markers: &[scene::Marker]| {
+        fb.bind();
+        // SAFETY: plain GL calls on the current context.
+        unsafe { gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT) };
+        d.draw(markers, &camera, 1.0);
+        em::render::picture(&fb.read_rgba32f(), PICTURE).1
+    };
+    for (name, at) in [
+        ("one moving", &one as &dyn Fn(usize) -> Vec<scene::Marker>),
+        ("all moving", &all),
+    ] {
+        let (mut full, mut sliced) = (dynamic(false)?, dynamic(true)?);
+        let mut errors = vec![];
+        let mut rendered = [0; 2];
+        for k in 0..FRAMES {
+            let markers = at(k);
+            let updates = [
+                full.update(&markers, viewport)?,
+                sliced.update(&markers, viewport)?,
+            ];
+            if k == 0 {
+                continue;
+            }
+            for (r, u) in rendered.iter_mut().zip(&updates) {
+                *r += u.faces.iter().filter(|f| **f).count();
+            }
+            let (a, b) = (picture(&full, &markers), picture(&sliced, &markers));
+            let (mut sum, mut n) = (0.0, 0usize);
+            for ((a, b), m) in a.iter().zip(&b).zip(&mask) {
+                if *m {
+                    let (a, b) = (em::render::display(*a), em::render::display(*b));
+                    sum += (0..3)
+                        .map(|c| (a[c] as f64 - b[c] as f64).abs())
+                        .sum::<f64>()
+                        / 3.0;
+                    n += 1;
+                }
+            }
+            errors.push(sum / n.max(1) as f64);
+        }
+        let lag_mean = errors.iter().sum::<f64>() / errors.len() as f64;
+        let lag_max = errors.iter().cloned().fold(0.0, f64::max);
+        for (update, slice) in [("all changed faces", false), ("one face a frame", true)] {
+            let ms = frame_ms(gl, &mut dynamic(slice)?, &frames, true, at)?;
+            let faces = rendered[usize::from(slice)] as f64 / (FRAMES - 1) as f64;
+            let (mean, max) = if slice {
+                (lag_mean, lag_max)
+            } else {
+                (0.0, 0.0)
+            };
+            table.row(vec![
+                SIZE.to_string(),
+                name.into(),
+                update.into(),
+                format!("{ms:.3}"),
+                format!("{:.3}", ms / baseline),
+                format!("{faces:.2}"),
+                format!("{mean:.3}"),
+                format!("{max:.3}"),
+            ]);
+        }
     }
     Ok(table)
 }

@@ -77,6 +77,8 @@ pub struct Frames {
     pub size: u32,
     /// Render only the faces that may have changed.
     pub skip: bool,
+    /// Time-sliced: at most one face a frame ([`Dynamic::slice`]).
+    pub slice: bool,
 }
 
 /// One of [`SCENES`].
@@ -87,6 +89,7 @@ pub fn frames(name: &str) -> Option<Frames> {
         camera: OrbitCamera::new(Vec3::ZERO, 4.6, 0.6, 0.35),
         size: 128,
         skip: true,
+        slice: false,
     };
     Some(match name {
         // Every face every frame: the cube map must come out the same each time.
@@ -307,6 +310,14 @@ pub struct Dynamic<'a> {
     pub stage: Stage,
     last: Option<Vec<Marker>>,
     pub skip: bool,
+    /// Time-sliced: after the first full update, at most one face a frame, the
+    /// faces that changed waiting their turn (the one after the last rendered
+    /// first): a sixth of the cost, a lag of up to six frames.
+    pub slice: bool,
+    /// Faces that changed and were not rendered yet (time-sliced).
+    pending: [bool; 6],
+    /// The face the time slice looks at first.
+    next: usize,
     gl: Context,
 }
 
@@ -347,6 +358,9 @@ impl<'a> Dynamic<'a> {
             stage,
             last: None,
             skip: true,
+            slice: false,
+            pending: [false; 6],
+            next: 0,
             gl: gl.clone(),
         })
     }
@@ -401,13 +415,34 @@ impl<'a> Dynamic<'a> {
         self.update(markers, main_viewport)
     }
 
-    /// Renders the faces that may have changed (task 3, with task 2's cameras).
+    /// Renders the faces that may have changed (task 3, with task 2's cameras),
+    /// or one of them when time-sliced.
     pub fn update(
         &mut self,
         markers: &[Marker],
         main_viewport: [i32; 4],
     ) -> Result<Update, Failure> {
-        let faces = self.faces_to_update(markers)?;
+        let changed = self.faces_to_update(markers)?;
+        let faces = if self.slice && self.last.is_some() {
+            for (p, c) in self.pending.iter_mut().zip(changed) {
+                *p |= c;
+            }
+            let mut one = [false; 6];
+            if let Some(f) = (0..6)
+                .map(|k| (self.next + k) % 6)
+                .find(|f| self.pending[*f])
+            {
+                one[f] = true;
+                self.pending[f] = false;
+                self.next = (f + 1) % 6;
+            }
+            one
+        } else {
+            // What a time slice left waiting, too: switched off, it is not lost.
+            let all = std::array::from_fn(|f| changed[f] || self.pending[f]);
+            self.pending = [false; 6];
+            all
+        };
         let mut passes = Passes {
             stage: &self.stage,
             markers,
@@ -584,6 +619,7 @@ pub fn run_frames(
     };
     if let Some(d) = dynamic.as_mut() {
         d.skip = frames.skip;
+        d.slice = frames.slice;
     }
     let fb = Framebuffer::new(gl, size.0, size.1, true)?;
     let viewport = [0, 0, size.0 as i32, size.1 as i32];

@@ -364,6 +364,13 @@ impl Prepared {
         })
     }
 
+    /// Puts `cube` in place of the scene's cube map and gives the one it held
+    /// back, so that another lab's map (a dynamic one) is drawn as this lab
+    /// draws its own; whoever holds a cube after the swap deletes it.
+    pub fn swap_cube(&mut self, cube: Option<glow::Texture>) -> Option<glow::Texture> {
+        std::mem::replace(&mut self.cube, cube)
+    }
+
     fn bind_environment(&self, p: &Program, view: Mat4) {
         p.bind();
         p.set_f32("u_exposure", self.exposure);
