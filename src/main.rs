@@ -39,6 +39,10 @@ enum Cmd {
         /// Save the window to this PNG after a few frames, and close it.
         #[arg(long)]
         screenshot: Option<PathBuf>,
+        /// Write the window's state (frame, a hash of the view, reloads, shader
+        /// errors, notes) to this JSON file after each frame: for tests.
+        #[arg(long)]
+        report: Option<PathBuf>,
     },
     /// Renders a lab's scenes headlessly to PNGs, with a render.json naming the GL renderer.
     Render {
@@ -130,9 +134,13 @@ fn main() -> ExitCode {
             lab,
             solution,
             screenshot,
+            report,
         }) => {
             if let Some(path) = screenshot {
                 framework::window::screenshot_to(path);
+            }
+            if let Some(path) = report {
+                framework::window::report_to(path);
             }
             labs::find(&lab).and_then(|l| Ok(l.window(side(solution))?))
         }

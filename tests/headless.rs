@@ -81,3 +81,44 @@ fn headless_glsl_error_names_the_students_file_and_line() {
         }
     }
 }
+
+/// The windows' live mode: a program that compiled and fails to compile
+/// after a save is made again from its last sources that compiled, the error
+/// kept for the window; one that never compiled fails; outside live mode (the
+/// grader's) a failure is always an error.
+#[test]
+fn headless_live_mode_keeps_the_last_program_that_compiled() {
+    use framework::core::shader::{live, Program, ShaderSpec};
+    let (_lock, gl) = common::gl();
+    let dir = common::scratch("live_mode");
+    let (vert, frag) = (dir.join("a.vert"), dir.join("a.frag"));
+    std::fs::write(&vert, "void main() { gl_Position = vec4(0.0); }\n").unwrap();
+    let good = "out vec4 c;\nvoid main() { c = vec4(1.0); }\n";
+    let bad = "out vec4 c;\nvoid main() { c = vec4(1.0) }\n";
+    let stages = [
+        (glow::VERTEX_SHADER, vert.clone()),
+        (glow::FRAGMENT_SHADER, frag.clone()),
+    ];
+    let spec = ShaderSpec {
+        stages: &stages,
+        defines: &[],
+        search: &[],
+    };
+    let build = |text: &str| {
+        std::fs::write(&frag, text).unwrap();
+        Program::new(&gl, &spec)
+    };
+    assert!(build(bad).is_err(), "a syntax error outside live mode");
+    live::start();
+    assert!(build(bad).is_err(), "no version of it compiled yet");
+    assert_eq!(live::take_errors().len(), 1);
+    assert!(build(good).is_ok());
+    assert!(live::take_errors().is_empty());
+    assert!(build(bad).is_ok(), "the last version that compiled");
+    let errors = live::take_errors();
+    assert!(
+        errors.len() == 1 && errors[0].contains("a.frag:2:"),
+        "{errors:?}"
+    );
+    assert!(live::take_errors().is_empty(), "taken once");
+}

@@ -182,6 +182,27 @@ pub fn notes_panel(ui: &mut egui::Ui, notes: &[String]) {
     }
 }
 
+/// Shader errors, red, in a monospace font (paths and lines, as a compiler's).
+fn errors_panel(ui: &mut egui::Ui, errors: &[String]) {
+    if errors.is_empty() {
+        return;
+    }
+    ui.colored_label(
+        egui::Color32::from_rgb(240, 90, 80),
+        "Shader error: the view keeps the last version that compiled, if one did.",
+    );
+    for e in errors {
+        ui.add(
+            egui::Label::new(
+                egui::RichText::new(e)
+                    .monospace()
+                    .color(egui::Color32::from_rgb(240, 120, 110)),
+            )
+            .wrap(),
+        );
+    }
+}
+
 /// Adds `message` to a window's notes unless it is there already (a failing draw
 /// reports once, not once a frame).
 pub fn note(notes: &mut Vec<String>, message: String) {
@@ -222,6 +243,7 @@ pub trait Comparison {
 /// Opens `comparison` of lab `info` in a window (titled by the lab's name, the
 /// panel headed by its title); returns when it is closed.
 pub fn run(info: crate::lab::Info, comparison: impl Comparison) -> crate::Result<()> {
+    crate::core::shader::live::start();
     crate::window::run(Box::new(Window {
         info,
         lab: comparison,
@@ -230,7 +252,23 @@ pub fn run(info: crate::lab::Info, comparison: impl Comparison) -> crate::Result
         measured: None,
         stale: true,
         again: false,
+        watch: crate::watch::Watch::shaders(&crate::assets::root()),
+        reload: Reload::default(),
     }))
+}
+
+/// The live reload's state: shader files saved, programs remade.
+#[derive(Default)]
+struct Reload {
+    /// The last save's time, until the frame that shows it is drawn.
+    saved: Option<std::time::SystemTime>,
+    /// Saves shown so far.
+    count: u32,
+    /// From the last save to the end of the frame that shows it, seconds.
+    seconds: Option<f64>,
+    /// Shader errors since the last prepare: the view shows the last programs
+    /// that compiled meanwhile (or none, if they never did).
+    errors: Vec<String>,
 }
 
 struct Window<C> {
@@ -243,6 +281,8 @@ struct Window<C> {
     stale: bool,
     /// The panel has something new to show: one more frame.
     again: bool,
+    watch: crate::watch::Watch,
+    reload: Reload,
 }
 
 impl<C: Comparison> WindowApp for Window<C> {
@@ -263,13 +303,58 @@ impl<C: Comparison> WindowApp for Window<C> {
             ui.label("Drag to orbit, scroll to zoom.");
         }
         ui.separator();
-        notes_panel(ui, &self.notes);
+        if let Some(t) = self.reload.seconds {
+            ui.weak(format!(
+                "shaders reloaded {} times, the last {:.2} s after the save",
+                self.reload.count, t
+            ));
+        }
+        errors_panel(ui, &self.reload.errors);
+        // Nothing noted but an error is no task done.
+        if self.reload.errors.is_empty() || !self.notes.is_empty() {
+            notes_panel(ui, &self.notes);
+        }
+    }
+
+    fn poll(&mut self) -> bool {
+        let Some(saved) = self.watch.changed() else {
+            return false;
+        };
+        self.reload.saved = Some(saved);
+        self.stale = true;
+        true
+    }
+
+    fn overlay(&mut self, ctx: &egui::Context, view: egui::Rect) {
+        if self.reload.errors.is_empty() {
+            return;
+        }
+        egui::Area::new(egui::Id::unique("shader_errors"))
+            .fixed_pos(view.min + egui::vec2(8.0, 8.0))
+            .interactable(false)
+            .show(ctx, |ui| {
+                egui::Frame::popup(ui.style()).show(ui, |ui| {
+                    ui.set_max_width(view.width() - 32.0);
+                    errors_panel(ui, &self.reload.errors);
+                });
+            });
+    }
+
+    fn report(&self) -> serde_json::Value {
+        serde_json::json!({
+            "reloads": self.reload.count,
+            "reload_seconds": self.reload.seconds,
+            "shader_errors": self.reload.errors,
+            "notes": self.notes,
+        })
     }
 
     fn draw(&mut self, gl: &Context, (x, y, w, h): (i32, i32, i32, i32)) {
         if std::mem::take(&mut self.stale) {
             self.notes.clear();
+            crate::core::shader::live::take_errors();
             self.lab.prepare(gl, (w as u32, h as u32), &mut self.notes);
+            self.reload.errors = crate::core::shader::live::take_errors();
             let mut seen = std::collections::HashSet::new();
             self.notes.retain(|n| seen.insert(n.clone()));
             self.again = true;
@@ -283,6 +368,18 @@ impl<C: Comparison> WindowApp for Window<C> {
         });
         for n in notes.into_iter().chain(result.err()) {
             note(&mut self.notes, n);
+        }
+        for e in crate::core::shader::live::take_errors() {
+            note(&mut self.reload.errors, e);
+        }
+        // An error is shown once, in red, not again among the notes.
+        let errors = &self.reload.errors;
+        self.notes
+            .retain(|n| !errors.iter().any(|e| n.contains(e.as_str())));
+        if let Some(saved) = self.reload.saved.take() {
+            self.reload.count += 1;
+            self.reload.seconds = saved.elapsed().ok().map(|d| d.as_secs_f64());
+            self.again = true;
         }
         if let Some(m) = self.lab.measured() {
             self.again |= self.measured.as_ref() != Some(&m);

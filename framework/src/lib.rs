@@ -37,6 +37,7 @@ pub mod progress;
 pub mod rng;
 pub mod table;
 pub mod timing;
+pub mod watch;
 pub mod window;
 pub mod work;
 

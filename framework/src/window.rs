@@ -27,6 +27,17 @@ pub trait WindowApp {
     fn redraw_again(&mut self) -> bool {
         false
     }
+    /// Called every [`crate::watch::INTERVAL`] or so, drawing or not: whether
+    /// the app needs a frame (a file it watches was saved).
+    fn poll(&mut self) -> bool {
+        false
+    }
+    /// What the app shows over the 3D view `view` (in egui points), after the panel.
+    fn overlay(&mut self, _ctx: &egui::Context, _view: egui::Rect) {}
+    /// The app's state for `labs run --report` (tests read it), as JSON.
+    fn report(&self) -> serde_json::Value {
+        serde_json::Value::Null
+    }
 }
 
 struct GlWindow {
@@ -46,6 +57,17 @@ const SCREENSHOT_FRAME: u32 = 5;
 /// for tests and for pictures of the window itself.
 pub fn screenshot_to(path: std::path::PathBuf) {
     let _ = SCREENSHOT.set(path);
+}
+
+/// Where `labs run --report` writes the window's state after each frame.
+static REPORT: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
+
+/// Makes the next window write, after each frame it draws, a JSON object to
+/// `path` (replaced whole, never half written): the frame's number, a hash of
+/// the 3D view's pixels, and the app's [`WindowApp::report`]. For tests that
+/// drive a running window.
+pub fn report_to(path: std::path::PathBuf) {
+    let _ = REPORT.set(path);
 }
 
 struct Runner<'a> {
@@ -103,6 +125,17 @@ fn create(event_loop: &ActiveEventLoop, title: &str) -> Result<GlWindow> {
 }
 
 impl ApplicationHandler for Runner<'_> {
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        if let Some(s) = &self.state {
+            if self.app.poll() {
+                s.window.request_redraw();
+            }
+        }
+        event_loop.set_control_flow(winit::event_loop::ControlFlow::WaitUntil(
+            std::time::Instant::now() + crate::watch::INTERVAL,
+        ));
+    }
+
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
         if self.state.is_some() {
             return;
@@ -167,6 +200,9 @@ impl ApplicationHandler for Runner<'_> {
                         .min_size(260.0)
                         .show(ui, |ui| app.panel(ui, &gl));
                     panel_width = r.response.rect.width() * ui.ctx().pixels_per_point();
+                    let mut view = ui.ctx().content_rect();
+                    view.min.x = r.response.rect.right();
+                    app.overlay(ui.ctx(), view);
                 });
                 self.panel_width_px = panel_width;
                 let size = s.window.inner_size();
@@ -178,6 +214,13 @@ impl ApplicationHandler for Runner<'_> {
                     size.height.max(1) as i32,
                 );
                 self.app.draw(&s.gl, viewport);
+                if let Some(path) = REPORT.get() {
+                    if let Err(e) = write_report(&s.gl, viewport, self.frames, &*self.app, path) {
+                        self.error = Some(e);
+                        event_loop.exit();
+                        return;
+                    }
+                }
                 s.egui.paint(&s.window);
                 self.frames += 1;
                 if let Some(path) = SCREENSHOT.get() {
@@ -228,5 +271,44 @@ fn save_back_buffer(gl: &Context, w: u32, h: u32, path: &std::path::Path) -> Res
         image::RgbaImage::from_raw(w, h, rgba).ok_or_else(|| err!("screenshot: buffer size"))?;
     image::imageops::flip_vertical(&img)
         .save(path)
+        .map_err(|e| err!("{}: {e}", path.display()))
+}
+
+/// The window's state after frame `frame` (see [`report_to`]): the view's
+/// pixels as drawn, before the panel covers any of them, hashed.
+fn write_report(
+    gl: &Context,
+    (x, y, w, h): (i32, i32, i32, i32),
+    frame: u32,
+    app: &dyn WindowApp,
+    path: &std::path::Path,
+) -> Result<()> {
+    use glow::HasContext;
+    use std::hash::{Hash, Hasher};
+    let mut rgba = vec![0u8; (w * h * 4) as usize];
+    // SAFETY: reads the current context's default framebuffer into a buffer of the view's size.
+    unsafe {
+        gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+        gl.read_buffer(glow::BACK);
+        gl.read_pixels(
+            x,
+            y,
+            w,
+            h,
+            glow::RGBA,
+            glow::UNSIGNED_BYTE,
+            glow::PixelPackData::Slice(Some(&mut rgba)),
+        );
+    }
+    let mut hasher = std::collections::hash_map::DefaultHasher::new();
+    rgba.hash(&mut hasher);
+    let report = serde_json::json!({
+        "frame": frame,
+        "view_hash": format!("{:016x}", hasher.finish()),
+        "app": app.report(),
+    });
+    let aside = path.with_extension("part");
+    std::fs::write(&aside, report.to_string())
+        .and_then(|_| std::fs::rename(&aside, path))
         .map_err(|e| err!("{}: {e}", path.display()))
 }

@@ -19,8 +19,37 @@ pub struct ShaderSpec<'a> {
     pub search: &'a [PathBuf],
 }
 
+/// Each stage of a program, preprocessed: what the driver compiles.
+type Stages = Vec<(u32, PathBuf, preprocess::Source)>;
+
 impl Program {
+    /// Preprocesses, compiles and links `spec`. In a window's live mode
+    /// ([`live::start`]), a program that compiled before and fails now is built
+    /// again from its last sources that compiled, and the error is kept for
+    /// the window to show ([`live::take_errors`]).
     pub fn new(gl: &Context, spec: &ShaderSpec) -> Result<Self> {
+        let built = spec
+            .stages
+            .iter()
+            .map(|(stage, path)| {
+                let src = preprocess::preprocess(path, gl.glsl, spec.defines, spec.search)?;
+                Ok((*stage, path.clone(), src))
+            })
+            .collect::<Result<Stages>>()
+            .and_then(|stages| Self::link(gl, &stages).map(|p| (p, stages)));
+        match built {
+            Ok((program, stages)) => {
+                live::compiled(spec, stages);
+                Ok(program)
+            }
+            Err(e) => match live::failed(spec, &e) {
+                Some(stages) => Self::link(gl, &stages),
+                None => Err(e),
+            },
+        }
+    }
+
+    fn link(gl: &Context, stages: &Stages) -> Result<Self> {
         let mut shaders = Vec::new();
         let mut todos = Vec::new();
         // SAFETY: every GL call below runs on the current context `gl`.
@@ -34,9 +63,7 @@ impl Program {
                 }
                 gl.delete_program(program);
             };
-            for (stage, path) in spec.stages {
-                let src = preprocess::preprocess(path, gl.glsl, spec.defines, spec.search)
-                    .inspect_err(|_| cleanup(&shaders))?;
+            for (stage, path, src) in stages {
                 let shader = gl
                     .create_shader(*stage)
                     .map_err(|e| err!("glCreateShader: {e}"))?;
@@ -52,9 +79,9 @@ impl Program {
                     ));
                 }
                 gl.attach_shader(program, shader);
-                for t in src.todos {
-                    if !todos.contains(&t) {
-                        todos.push(t);
+                for t in &src.todos {
+                    if !todos.contains(t) {
+                        todos.push(t.clone());
                     }
                 }
             }
@@ -147,5 +174,65 @@ impl Drop for Program {
     fn drop(&mut self) {
         // SAFETY: the program belongs to this context.
         unsafe { self.gl.delete_program(self.raw) }
+    }
+}
+
+/// The windows' live reload: programs are remade whenever a shader file is
+/// saved, and a save that does not compile must not blank the view. On the
+/// window's thread only; graders and `labs render` never turn it on.
+pub mod live {
+    use super::{ShaderSpec, Stages};
+    use std::cell::RefCell;
+    use std::collections::HashMap;
+
+    #[derive(Default)]
+    struct Live {
+        /// The last sources of each program that compiled, by its spec.
+        good: HashMap<String, Stages>,
+        /// The errors since the last [`take_errors`].
+        errors: Vec<String>,
+    }
+
+    thread_local! {
+        static LIVE: RefCell<Option<Live>> = const { RefCell::new(None) };
+    }
+
+    /// Turns live mode on for this thread.
+    pub fn start() {
+        LIVE.with(|l| *l.borrow_mut() = Some(Live::default()));
+    }
+
+    /// The compile and link errors since the last call, each once.
+    pub fn take_errors() -> Vec<String> {
+        LIVE.with(|l| {
+            l.borrow_mut()
+                .as_mut()
+                .map(|l| std::mem::take(&mut l.errors))
+                .unwrap_or_default()
+        })
+    }
+
+    fn key(spec: &ShaderSpec) -> String {
+        format!("{:?}|{:?}|{:?}", spec.stages, spec.defines, spec.search)
+    }
+
+    pub(super) fn compiled(spec: &ShaderSpec, stages: Stages) {
+        LIVE.with(|l| {
+            if let Some(l) = l.borrow_mut().as_mut() {
+                l.good.insert(key(spec), stages);
+            }
+        });
+    }
+
+    /// Keeps `error`, and gives the program's last sources that compiled.
+    pub(super) fn failed(spec: &ShaderSpec, error: &crate::Error) -> Option<Stages> {
+        LIVE.with(|l| {
+            let mut l = l.borrow_mut();
+            let l = l.as_mut()?;
+            if !l.errors.contains(&error.0) {
+                l.errors.push(error.0.clone());
+            }
+            l.good.get(&key(spec)).cloned()
+        })
     }
 }
