@@ -56,15 +56,19 @@ fn dynamic_reflections_face_sees_agrees_with_the_planes() {
 
 /// The ray-traced truth converges on the cube map's picture as the markers go
 /// far (the slide's hypothesis holds), and not when they are close; no NaN.
+/// The mirror's radius reaches the picture and the truth alike: far away, a
+/// mirror of radius 0.5 or 2 agrees as well as the unit one.
 #[test]
 fn dynamic_reflections_cube_map_error_falls_with_distance() {
     let (_lock, gl) = common::gl();
     let mut errors = vec![];
-    for distance in [1.5f32, 12.0] {
+    let cases = [(1.5f32, 1.0f32), (12.0, 1.0), (12.0, 0.5), (12.0, 2.0)];
+    for (distance, radius) in cases {
         let frames = scene::Frames {
             distance,
             times: vec![None],
             size: 256,
+            mirror_radius: radius,
             ..scene::frames("static").unwrap()
         };
         let size = (192, 192);
@@ -78,7 +82,12 @@ fn dynamic_reflections_cube_map_error_falls_with_distance() {
         )
         .unwrap();
         assert_eq!(run.nan_pixels, 0);
-        let exact = truth::mirror_picture(&scene::markers(distance, None), &frames.camera, size);
+        let exact = truth::mirror_picture(
+            &scene::markers(distance, None),
+            radius as f64,
+            &frames.camera,
+            size,
+        );
         let (mut sum, mut n) = (0.0, 0);
         for (k, e) in exact.iter().enumerate() {
             if let Some(e) = e {
@@ -95,7 +104,11 @@ fn dynamic_reflections_cube_map_error_falls_with_distance() {
     }
     assert!(
         errors[1] < 2.0 && errors[0] > 2.0 * errors[1],
-        "mean errors near and far: {errors:?}"
+        "mean errors near and far: {errors:?} ({cases:?})"
+    );
+    assert!(
+        errors[2] < 2.0 && errors[3] < 2.0,
+        "mean errors far away, mirrors of radius 0.5 and 2: {errors:?} ({cases:?})"
     );
 }
 

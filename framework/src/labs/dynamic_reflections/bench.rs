@@ -19,6 +19,8 @@ use std::path::Path;
 const SIZES: [u32; 5] = [64, 128, 256, 512, 1024];
 const DISTANCES: [f32; 6] = [1.5, 2.0, 3.0, 5.0, 8.0, 12.0];
 const PICTURE: (u32, u32) = (512, 512);
+/// The other mirror radii the error is measured at (the scene's is 1).
+const RADII: [f32; 2] = [0.5, 2.0];
 
 /// Milliseconds a frame (glFinish to glFinish, median of `frames`): each
 /// frame's markers from `at(k)`, the cube map updated (or not), the main view.
@@ -72,7 +74,11 @@ pub fn run(tasks: &dyn Tasks, env: &dyn em::Tasks, out: &Path) -> Result<()> {
     );
     let progress = crate::progress::Progress::new(
         "dynamic_reflections bench",
-        SIZES.len() * 6 + DISTANCES.len() * SIZES.len(),
+        SIZES.len() * 6
+            + error_cases()
+                .iter()
+                .map(|(_, r)| distances_outside(*r).count())
+                .sum::<usize>(),
     );
     let mut summary = vec![];
     for size in SIZES {
@@ -171,22 +177,32 @@ pub fn run(tasks: &dyn Tasks, env: &dyn em::Tasks, out: &Path) -> Result<()> {
             format!("{size}²: the full update costs {:.2} ms more than the static map: too little to compare", extra[1])
         });
     }
-    // The error against the ray-traced truth, as the markers come closer.
-    let mut errors = Table::new(&ctx.renderer, &["size", "distance", "mean_error_levels"]);
+    // The error against the ray-traced truth, as the markers come closer: at
+    // every face size with the unit mirror, and at 256² with a smaller and a
+    // larger mirror.
+    let mut errors = Table::new(
+        &ctx.renderer,
+        &["size", "mirror_radius", "distance", "mean_error_levels"],
+    );
     let camera = scene::frames("static").expect("scene exists").camera;
     let mut series = vec![];
-    for (si, size) in SIZES.iter().enumerate() {
+    for (si, (size, radius)) in error_cases().into_iter().enumerate() {
         let mut points = vec![];
-        for distance in DISTANCES {
-            progress.advance(1, &format!("error: {size}, distance {distance}"));
+        for distance in distances_outside(radius) {
+            progress.advance(
+                1,
+                &format!("error: {size}, radius {radius}, distance {distance}"),
+            );
             let frames = Frames {
                 distance,
                 times: vec![None],
-                size: *size,
+                size,
+                mirror_radius: radius,
                 ..scene::frames("static").expect("scene exists")
             };
             let run = scene::run_frames(gl, tasks, env, &frames, PICTURE, false)?;
-            let exact = truth::mirror_picture(&scene::markers(distance, None), &camera, PICTURE);
+            let markers = scene::markers(distance, None);
+            let exact = truth::mirror_picture(&markers, radius as f64, &camera, PICTURE);
             let (mut sum, mut n) = (0.0, 0usize);
             for (k, e) in exact.iter().enumerate() {
                 let Some(e) = e else { continue };
@@ -202,13 +218,18 @@ pub fn run(tasks: &dyn Tasks, env: &dyn em::Tasks, out: &Path) -> Result<()> {
             let mean = sum / n.max(1) as f64;
             errors.row(vec![
                 size.to_string(),
+                format!("{radius}"),
                 format!("{distance}"),
                 format!("{mean:.3}"),
             ]);
             points.push((distance as f64, mean));
         }
         series.push(Series {
-            name: format!("{size}² faces"),
+            name: if radius == 1.0 {
+                format!("{size}² faces")
+            } else {
+                format!("{size}² faces, mirror radius {radius}")
+            },
             color: PALETTE[si % PALETTE.len()],
             points,
             line: true,
@@ -225,7 +246,7 @@ pub fn run(tasks: &dyn Tasks, env: &dyn em::Tasks, out: &Path) -> Result<()> {
     errors.write_csv(&out.join("dynamic_reflections_error.csv"))?;
     Plot {
         title: "dynamic_reflections: error against the ray-traced truth".into(),
-        x_label: "markers' distance from the mirror's centre (mirror radius 1)".into(),
+        x_label: "markers' distance from the mirror's centre (the scene's mirror: radius 1)".into(),
         y_label: "mean error, 8-bit levels".into(),
         log_x: true,
         log_y: true,
@@ -243,6 +264,22 @@ pub fn run(tasks: &dyn Tasks, env: &dyn em::Tasks, out: &Path) -> Result<()> {
     }
     println!("wrote {}", out.display());
     Ok(())
+}
+
+/// The error's face sizes and mirror radii: every size with the unit mirror,
+/// 256² with [`RADII`].
+fn error_cases() -> Vec<(u32, f32)> {
+    let mut cases: Vec<(u32, f32)> = SIZES.iter().map(|s| (*s, 1.0)).collect();
+    cases.extend(RADII.iter().map(|r| (256, *r)));
+    cases
+}
+
+/// The [`DISTANCES`] at which the markers (radius 0.35) lie wholly outside a
+/// mirror of `radius`.
+fn distances_outside(radius: f32) -> impl Iterator<Item = f32> {
+    DISTANCES
+        .into_iter()
+        .filter(move |d| d - 0.35 > radius + 0.1)
 }
 
 /// The median time of frames 3 to 23 of `at`'s markers from `camera`, the
@@ -305,6 +342,7 @@ fn chosen_sizes(gl: &crate::Context, tasks: &dyn Tasks, env: &dyn em::Tasks) -> 
         let n = scene::face_size_for(&frames.camera, PICTURE.1, glam::Vec3::ZERO, 1.0);
         let mask = truth::mirror_picture(
             &scene::markers(frames.distance, None),
+            1.0,
             &frames.camera,
             PICTURE,
         );
@@ -380,7 +418,7 @@ fn time_sliced(
         ..scene::frames("static").expect("scene exists")
     };
     let camera = frames.camera;
-    let mask: Vec<bool> = truth::mirror_picture(&[], &camera, PICTURE)
+    let mask: Vec<bool> = truth::mirror_picture(&[], 1.0, &camera, PICTURE)
         .iter()
         .map(Option::is_some)
         .collect();

@@ -79,6 +79,8 @@ pub struct Frames {
     pub skip: bool,
     /// Time-sliced: at most one face a frame ([`Dynamic::slice`]).
     pub slice: bool,
+    /// The mirror sphere's radius (the markers' sizes stay).
+    pub mirror_radius: f32,
 }
 
 /// One of [`SCENES`].
@@ -90,6 +92,7 @@ pub fn frames(name: &str) -> Option<Frames> {
         size: 128,
         skip: true,
         slice: false,
+        mirror_radius: 1.0,
     };
     Some(match name {
         // Every face every frame: the cube map must come out the same each time.
@@ -114,6 +117,9 @@ pub struct Stage {
     program_sky: Program,
     mirror: Program,
     sphere: GpuMesh,
+    /// The mirror: a sphere of [`Stage::mirror_radius`] at the origin.
+    mirror_sphere: GpuMesh,
+    mirror_radius: f32,
     /// The distant environment, uploaded by the environment_mapping lab's solution.
     environment: glow::Texture,
     vao: glow::VertexArray,
@@ -163,6 +169,8 @@ impl Stage {
                 &cube,
             )?,
             sphere: GpuMesh::new(gl, &crate::geometry::uv_sphere(64, 32))?,
+            mirror_sphere: GpuMesh::new(gl, &crate::geometry::uv_sphere(64, 32))?,
+            mirror_radius: 1.0,
             environment,
             vao,
             gl: gl.clone(),
@@ -223,7 +231,23 @@ impl Stage {
             self.gl.enable(glow::DEPTH_TEST);
             self.gl.disable(glow::CULL_FACE);
         }
-        self.sphere.draw();
+        self.mirror_sphere.draw();
+    }
+
+    /// The mirror's radius, its mesh scaled (not its model matrix: the
+    /// environment_mapping shader takes mat3(model view) for the normals').
+    pub fn set_mirror_radius(&mut self, radius: f32) -> Result<(), Failure> {
+        let mut mesh = crate::geometry::uv_sphere(64, 32);
+        for p in &mut mesh.positions {
+            *p *= radius;
+        }
+        self.mirror_sphere = GpuMesh::new(&self.gl, &mesh)?;
+        self.mirror_radius = radius;
+        Ok(())
+    }
+
+    pub fn mirror_radius(&self) -> f32 {
+        self.mirror_radius
     }
 
     pub fn environment(&self) -> glow::Texture {
@@ -389,7 +413,7 @@ impl<'a> Dynamic<'a> {
         Ok(faces)
     }
 
-    /// [`Self::update`], unless the mirror (the unit sphere at the origin) is
+    /// [`Self::update`], unless the mirror (the sphere at the origin) is
     /// wholly outside the main camera's frustum, or wholly hidden behind a
     /// marker: then nothing is rendered, and what moved meanwhile is rendered
     /// when it is back in view.
@@ -401,10 +425,11 @@ impl<'a> Dynamic<'a> {
         aspect: f32,
     ) -> Result<Update, Failure> {
         let view_projection = camera.projection(aspect) * camera.view();
-        let unseen = !sphere_in_view(view_projection, Vec3::ZERO, 1.0)
+        let radius = self.stage.mirror_radius();
+        let unseen = !sphere_in_view(view_projection, Vec3::ZERO, radius)
             || markers
                 .iter()
-                .any(|m| sphere_hides(camera.eye(), m, Vec3::ZERO, 1.0));
+                .any(|m| sphere_hides(camera.eye(), m, Vec3::ZERO, radius));
         if self.skip && self.last.is_some() && unseen {
             return Ok(Update {
                 faces: [false; 6],
@@ -615,11 +640,16 @@ pub fn run_frames(
     };
     let stage = match &dynamic {
         Some(_) => None,
-        None => Some(Stage::new(gl, env)?),
+        None => {
+            let mut s = Stage::new(gl, env)?;
+            s.set_mirror_radius(frames.mirror_radius)?;
+            Some(s)
+        }
     };
     if let Some(d) = dynamic.as_mut() {
         d.skip = frames.skip;
         d.slice = frames.slice;
+        d.stage.set_mirror_radius(frames.mirror_radius)?;
     }
     let fb = Framebuffer::new(gl, size.0, size.1, true)?;
     let viewport = [0, 0, size.0 as i32, size.1 as i32];

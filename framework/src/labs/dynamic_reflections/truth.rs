@@ -39,12 +39,17 @@ pub fn face_ndc(face: usize, centre: DVec3, p: DVec3) -> Option<DVec2> {
     (f == face).then(|| st * 2.0 - 1.0)
 }
 
-/// The mirror sphere (unit, at the origin) ray-traced: for each pixel (GL's
+/// The mirror sphere (of `radius`, at the origin) ray-traced: for each pixel (GL's
 /// order) 4×4 rays met with the sphere, each reflected ray from the real
 /// surface point met with the markers (lit as the scaffold lights them) or else
 /// the analytic environment; averaged. Pixels the sphere does not wholly cover
 /// are `None`.
-pub fn mirror_picture(markers: &[Marker], camera: &OrbitCamera, (w, h): (u32, u32)) -> Vec<Option<Vec3>> {
+pub fn mirror_picture(
+    markers: &[Marker],
+    radius: f64,
+    camera: &OrbitCamera,
+    (w, h): (u32, u32),
+) -> Vec<Option<Vec3>> {
     let inverse = (camera.projection(w as f32 / h as f32) * camera.view()).inverse();
     let eye = camera.eye().as_dvec3();
     let light = DVec3::new(0.3, 1.0, 0.5).normalize();
@@ -78,7 +83,7 @@ pub fn mirror_picture(markers: &[Marker], camera: &OrbitCamera, (w, h): (u32, u3
                 );
                 let p = inverse * ndc.extend(1.0).extend(1.0);
                 let d = ((p.xyz() / p.w).as_dvec3() - eye).normalize();
-                sum = match (sum, sphere_hit(eye, d, DVec3::ZERO, 1.0)) {
+                sum = match (sum, sphere_hit(eye, d, DVec3::ZERO, radius)) {
                     (Some(acc), Some(s)) => {
                         let q = eye + d * s;
                         Some(acc + shade(q, em::truth::reflect(d, q.normalize())))
