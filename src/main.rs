@@ -8,6 +8,7 @@ mod sandbox;
 mod scan;
 mod submission;
 mod tools;
+mod watch_cli;
 mod worker;
 
 use clap::{Parser, Subcommand};
@@ -43,6 +44,19 @@ enum Cmd {
         /// errors, notes) to this JSON file after each frame: for tests.
         #[arg(long)]
         report: Option<PathBuf>,
+        /// Start from the scene, camera and view saved in this JSON file, if it
+        /// exists, and keep them there as they change (what `labs watch` uses).
+        #[arg(long)]
+        resume: Option<PathBuf>,
+    },
+    /// Opens a lab's window and, each time one of the side's Rust sources is
+    /// saved, rebuilds and reopens it at the same scene, camera and view; a build
+    /// error prints the compiler's first error. Closing the window ends it.
+    Watch {
+        lab: String,
+        /// Watch and run the reference solution instead of your exercise.
+        #[arg(long)]
+        solution: bool,
     },
     /// Renders a lab's scenes headlessly to PNGs, with a render.json naming the GL renderer.
     Render {
@@ -135,7 +149,11 @@ fn main() -> ExitCode {
             solution,
             screenshot,
             report,
+            resume,
         }) => {
+            if let Some(path) = resume {
+                framework::window::resume_from(path);
+            }
             if let Some(path) = screenshot {
                 framework::window::screenshot_to(path);
             }
@@ -143,6 +161,9 @@ fn main() -> ExitCode {
                 framework::window::report_to(path);
             }
             labs::find(&lab).and_then(|l| Ok(l.window(side(solution))?))
+        }
+        Some(Cmd::Watch { lab, solution }) => {
+            labs::find(&lab).and_then(|_| Ok(watch_cli::watch(&lab, solution)?))
         }
         Some(Cmd::Render {
             lab,

@@ -231,7 +231,7 @@ pub fn build(submission: &Path, slot: &Path, target: &Path) -> Result<Built, Str
 
 /// The first `error` line of cargo's short messages and the one after it, with the
 /// build folder's path turned back into the submission's relative path.
-fn first_error(stderr: &str, slot: &Path) -> String {
+pub fn first_error(stderr: &str, slot: &Path) -> String {
     let slot = format!("{}/", slot.display());
     let lines: Vec<&str> = stderr.lines().collect();
     let first = lines.iter().position(|l| l.contains("error")).unwrap_or(0);

@@ -122,12 +122,8 @@ fn grading_on_a_hidden_window_scores_the_solutions_in_full() {
 #[test]
 fn a_saved_shader_reloads_under_a_running_window() {
     let x = Xvfb::start();
-    let root = common::scratch("desktop_reload");
-    let real = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let (root, real) = workspace("desktop_reload");
     let lab = "environment_mapping";
-    for shared in ["shaders", "assets", "solutions"] {
-        std::os::unix::fs::symlink(real.join(shared), root.join(shared)).unwrap();
-    }
     let shaders = root.join("exercises").join(lab).join("shaders");
     std::fs::create_dir_all(&shaders).unwrap();
     let tasks = shaders.join("tasks.glsl");
@@ -156,20 +152,8 @@ fn a_saved_shader_reloads_under_a_running_window() {
         }
     }
     let _window = Kill(child);
-    // The report once `done` holds (or the window's last, in the failure).
-    let wait_for = |what: &str, done: &dyn Fn(&serde_json::Value) -> bool| -> serde_json::Value {
-        let start = std::time::Instant::now();
-        let mut last = serde_json::Value::Null;
-        while start.elapsed() < std::time::Duration::from_secs(60) {
-            if let Ok(text) = std::fs::read_to_string(&report) {
-                last = serde_json::from_str(&text).expect("the report is JSON");
-                if done(&last) {
-                    return last;
-                }
-            }
-            std::thread::sleep(std::time::Duration::from_millis(50));
-        }
-        panic!("{what}: not seen within 60 s; the window's last report: {last:#}");
+    let wait_for = |what: &str, done: &dyn Fn(&serde_json::Value) -> bool| {
+        wait_for_report(&report, what, &String::new, &|r, _| done(r))
     };
     let reloads = |r: &serde_json::Value| r["app"]["reloads"].as_u64().unwrap_or(0);
     let first = wait_for("the first frame", &|r| r["frame"].as_u64().is_some());
@@ -214,4 +198,147 @@ fn a_saved_shader_reloads_under_a_running_window() {
         reloads(r) >= 3 && r["app"]["shader_errors"] == serde_json::json!([])
     });
     assert_eq!(fixed["view_hash"], solved_view);
+}
+
+/// `labs watch`, with a stand-in for cargo (`LABS_WATCH_BUILD`: a real build
+/// of the workspace would take minutes here): the window opens at the scene,
+/// camera and view saved; a saved source rebuilds it and reopens the window
+/// from the settings as they are then; a build that fails prints the first
+/// error, with the file and line, and leaves the window open; closing the
+/// window ends the watch.
+#[test]
+fn a_saved_rust_source_reopens_the_window_where_it_was() {
+    use std::sync::{Arc, Mutex};
+    let x = Xvfb::start();
+    let (root, real) = workspace("desktop_watch");
+    let lab = "dynamic_reflections";
+    let exercise = root.join("exercises").join(lab);
+    std::fs::create_dir_all(exercise.join("src")).unwrap();
+    std::os::unix::fs::symlink(
+        real.join("exercises").join(lab).join("shaders"),
+        exercise.join("shaders"),
+    )
+    .unwrap();
+    let lib = exercise.join("src/lib.rs");
+    std::fs::write(&lib, "// the student's tasks\n").unwrap();
+    let cache = root.join("target/labs-cache/watch");
+    std::fs::create_dir_all(&cache).unwrap();
+    let settings = cache.join(format!("{lab}.json"));
+    let report = cache.join(format!("{lab}.report.json"));
+    let saved = |distance: f32| {
+        serde_json::json!({
+            "scene": "static",
+            "camera": {"target": [0.0, 0.0, 0.0], "distance": distance, "yaw": 1.0, "pitch": 0.25, "fov_y": 0.75},
+            "view": "reference",
+        })
+    };
+    std::fs::write(&settings, saved(7.5).to_string()).unwrap();
+    let error = format!("exercises/{lab}/src/lib.rs:3:5: error[E0308]: mismatched types");
+    let mut watch = Command::new(env!("CARGO_BIN_EXE_labs"))
+        .args(["watch", lab])
+        .env("DISPLAY", &x.display)
+        .env("LABS_ROOT", &root)
+        .env(
+            "LABS_WATCH_BUILD",
+            format!("test ! -e broken || {{ echo '{error}' >&2; exit 101; }}"),
+        )
+        .env_remove("WAYLAND_DISPLAY")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("labs watch");
+    let said = Arc::new(Mutex::new(String::new()));
+    for pipe in [
+        Box::new(watch.stdout.take().unwrap()) as Box<dyn std::io::Read + Send>,
+        Box::new(watch.stderr.take().unwrap()),
+    ] {
+        let said = said.clone();
+        std::thread::spawn(move || {
+            for line in BufReader::new(pipe).lines().map_while(Result::ok) {
+                said.lock().unwrap().push_str(&(line + "\n"));
+            }
+        });
+    }
+    let log = || said.lock().unwrap().clone();
+    let wait_for = |what: &str, done: &dyn Fn(&serde_json::Value, &str) -> bool| {
+        wait_for_report(&report, what, &log, done)
+    };
+    let where_ = |r: &serde_json::Value| r["app"]["settings"].clone();
+    let first = wait_for("the first window", &|r, _| r["frame"].is_u64());
+    assert_eq!(where_(&first), saved(7.5), "the first window's settings");
+    // As if the student had turned the camera in the first window.
+    std::fs::write(&settings, saved(9.25).to_string()).unwrap();
+    std::fs::write(&lib, "// the student's tasks, saved\n").unwrap();
+    let second = wait_for("the reopened window", &|r, out| {
+        r["pid"] != first["pid"] && r["frame"].is_u64() && out.contains("reopened")
+    });
+    assert_eq!(
+        where_(&second),
+        saved(9.25),
+        "the reopened window's settings"
+    );
+
+    std::fs::write(root.join("broken"), "").unwrap();
+    std::fs::write(&lib, "// the student's tasks, broken\n").unwrap();
+    wait_for("the build error", &|_, out| {
+        out.contains("does not compile")
+    });
+    let out = said.lock().unwrap().clone();
+    assert!(
+        out.contains(&error),
+        "the first error is not shown whole:\n{out}"
+    );
+    let still: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    assert_eq!(still["pid"], second["pid"], "the window did not stay open");
+
+    let pid = second["pid"].to_string();
+    assert!(Command::new("kill").arg(&pid).status().unwrap().success());
+    let start = std::time::Instant::now();
+    while watch.try_wait().unwrap().is_none() {
+        assert!(
+            start.elapsed() < std::time::Duration::from_secs(20),
+            "labs watch did not end with its window"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    assert!(watch.wait().unwrap().success());
+}
+
+/// A window's `--report` once `done` holds of it and of `log()` (what the
+/// command said so far), within a minute; else a failure with the last of both.
+fn wait_for_report(
+    report: &std::path::Path,
+    what: &str,
+    log: &dyn Fn() -> String,
+    done: &dyn Fn(&serde_json::Value, &str) -> bool,
+) -> serde_json::Value {
+    let start = std::time::Instant::now();
+    let mut last = serde_json::Value::Null;
+    while start.elapsed() < std::time::Duration::from_secs(60) {
+        // Written aside and renamed: a report read is whole.
+        if let Ok(text) = std::fs::read_to_string(report) {
+            last = serde_json::from_str(&text).expect("the report is JSON");
+        }
+        if done(&last, &log()) {
+            return last;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    panic!(
+        "{what}: not seen within 60 s; the window's last report: {last:#}\nthe command said:\n{}",
+        log()
+    );
+}
+
+/// A workspace of its own for a window (`LABS_ROOT`): the scaffold's shaders,
+/// the assets and the solutions linked from this one, `exercises/` left to the
+/// test; and this workspace's root.
+fn workspace(name: &str) -> (std::path::PathBuf, &'static std::path::Path) {
+    let root = common::scratch(name);
+    let real = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    for shared in ["shaders", "assets", "solutions"] {
+        std::os::unix::fs::symlink(real.join(shared), root.join(shared)).unwrap();
+    }
+    (root, real)
 }

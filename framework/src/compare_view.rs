@@ -234,6 +234,14 @@ pub trait Comparison {
     fn camera(&mut self) -> Option<&mut OrbitCamera> {
         None
     }
+    /// The scene's name, for a window reopened where it was (`labs watch`);
+    /// `None` where the lab's scenes have no names.
+    fn scene(&self) -> Option<&'static str> {
+        None
+    }
+    /// Picks the scene named `name` (one [`Comparison::scene`] gave), as the
+    /// panel's combo box would.
+    fn select_scene(&mut self, _name: &str) {}
     /// A measurement the panel shows, made by the last draw (shown one frame later).
     fn measured(&mut self) -> Option<String> {
         None
@@ -254,7 +262,73 @@ pub fn run(info: crate::lab::Info, comparison: impl Comparison) -> crate::Result
         again: false,
         watch: crate::watch::Watch::shaders(&crate::assets::root()),
         reload: Reload::default(),
+        resumed: None,
     }))
+}
+
+impl<C: Comparison> Window<C> {
+    /// The settings `labs run --resume` keeps: the scene, the camera, the view.
+    fn settings(&mut self) -> serde_json::Value {
+        let view = match self.view.view {
+            View::Exercise => "exercise",
+            View::Reference => "reference",
+            View::Difference => "difference",
+        };
+        let camera = self.lab.camera().map(|c| {
+            serde_json::json!({
+                "target": c.target.to_array(),
+                "distance": c.distance,
+                "yaw": c.yaw,
+                "pitch": c.pitch,
+                "fov_y": c.fov_y,
+            })
+        });
+        serde_json::json!({ "scene": self.lab.scene(), "camera": camera, "view": view })
+    }
+
+    /// At the first frame, the settings saved in `file`, if any; then, each
+    /// frame they changed, saved there (a lost or unreadable file starts afresh).
+    fn resume(&mut self, file: &std::path::Path) {
+        if self.resumed.is_none() {
+            let saved: serde_json::Value = std::fs::read_to_string(file)
+                .ok()
+                .and_then(|t| serde_json::from_str(&t).ok())
+                .unwrap_or_default();
+            if let Some(name) = saved["scene"].as_str() {
+                self.lab.select_scene(name);
+                self.stale = true;
+            }
+            let f = |v: &serde_json::Value| v.as_f64().map(|x| x as f32);
+            let c = &saved["camera"];
+            if let (Some(cam), Some(distance), Some(yaw), Some(pitch), Some(fov_y)) = (
+                self.lab.camera(),
+                f(&c["distance"]),
+                f(&c["yaw"]),
+                f(&c["pitch"]),
+                f(&c["fov_y"]),
+            ) {
+                let t = |i: usize| f(&c["target"][i]).unwrap_or(0.0);
+                *cam = OrbitCamera {
+                    target: glam::Vec3::new(t(0), t(1), t(2)),
+                    distance,
+                    yaw,
+                    pitch,
+                    fov_y,
+                };
+            }
+            self.view.view = match saved["view"].as_str() {
+                Some("reference") => View::Reference,
+                Some("difference") => View::Difference,
+                _ => View::Exercise,
+            };
+        }
+        let now = self.settings().to_string();
+        if self.resumed.as_ref() != Some(&now) {
+            let aside = file.with_extension("part");
+            let _ = std::fs::write(&aside, &now).and_then(|_| std::fs::rename(&aside, file));
+            self.resumed = Some(now);
+        }
+    }
 }
 
 /// The live reload's state: shader files saved, programs remade.
@@ -283,6 +357,9 @@ struct Window<C> {
     again: bool,
     watch: crate::watch::Watch,
     reload: Reload,
+    /// The settings last saved for `labs run --resume` (read from the file at
+    /// the first frame).
+    resumed: Option<String>,
 }
 
 impl<C: Comparison> WindowApp for Window<C> {
@@ -340,8 +417,9 @@ impl<C: Comparison> WindowApp for Window<C> {
             });
     }
 
-    fn report(&self) -> serde_json::Value {
+    fn report(&mut self) -> serde_json::Value {
         serde_json::json!({
+            "settings": self.settings(),
             "reloads": self.reload.count,
             "reload_seconds": self.reload.seconds,
             "shader_errors": self.reload.errors,
@@ -350,6 +428,9 @@ impl<C: Comparison> WindowApp for Window<C> {
     }
 
     fn draw(&mut self, gl: &Context, (x, y, w, h): (i32, i32, i32, i32)) {
+        if let Some(file) = crate::window::resume_file() {
+            self.resume(file);
+        }
         if std::mem::take(&mut self.stale) {
             self.notes.clear();
             crate::core::shader::live::take_errors();

@@ -1,8 +1,9 @@
-//! The shader files a window watches for its live reload, polled: every
+//! Files watched for a change, polled: the shaders a window reloads (every
 //! `.glsl`, `.vert` and `.frag` under the scaffold's `shaders/` and the
-//! exercises' and solutions' `shaders/` folders (a lab may build on another
-//! lab's solution). A poll stats some hundred files, well under a millisecond;
-//! a file watcher would spare that and add a dependency and its platform back-ends.
+//! exercises' and solutions' `shaders/` folders: a lab may build on another
+//! lab's solution), and the Rust sources `labs watch` rebuilds. A poll stats
+//! some hundred files, well under a millisecond; a file watcher would spare
+//! that and add a dependency and its platform back-ends.
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant, SystemTime};
@@ -12,6 +13,7 @@ pub const INTERVAL: Duration = Duration::from_millis(100);
 
 pub struct Watch {
     dirs: Vec<PathBuf>,
+    extensions: &'static [&'static str],
     seen: Stamp,
     polled: Instant,
 }
@@ -40,13 +42,15 @@ impl Watch {
             labs.sort();
             dirs.extend(labs);
         }
-        Self::new(dirs)
+        Self::new(dirs, &["glsl", "vert", "frag"])
     }
 
-    pub fn new(dirs: Vec<PathBuf>) -> Self {
-        let seen = stamp(&dirs);
+    /// The files under `dirs` whose names end in one of `extensions`.
+    pub fn new(dirs: Vec<PathBuf>, extensions: &'static [&'static str]) -> Self {
+        let seen = stamp(&dirs, extensions);
         Self {
             dirs,
+            extensions,
             seen,
             polled: Instant::now(),
         }
@@ -60,7 +64,7 @@ impl Watch {
             return None;
         }
         self.polled = Instant::now();
-        let now = stamp(&self.dirs);
+        let now = stamp(&self.dirs, self.extensions);
         if now == self.seen {
             return None;
         }
@@ -69,7 +73,7 @@ impl Watch {
     }
 }
 
-fn stamp(dirs: &[PathBuf]) -> Stamp {
+fn stamp(dirs: &[PathBuf], extensions: &[&str]) -> Stamp {
     use std::hash::{Hash, Hasher};
     let mut hasher = std::collections::hash_map::DefaultHasher::new();
     let mut newest = None;
@@ -86,7 +90,7 @@ fn stamp(dirs: &[PathBuf]) -> Stamp {
                 stack.push(path);
             } else if path
                 .extension()
-                .is_some_and(|x| ["glsl", "vert", "frag"].iter().any(|s| x == *s))
+                .is_some_and(|x| extensions.iter().any(|s| x == *s))
             {
                 let modified = meta.modified().ok();
                 newest = newest.max(modified);
@@ -111,7 +115,7 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("labs-watch-{}", std::process::id()));
         std::fs::create_dir_all(dir.join("inc")).unwrap();
         std::fs::write(dir.join("inc/tasks.glsl"), "float f();\n").unwrap();
-        let mut w = Watch::new(vec![dir.clone()]);
+        let mut w = Watch::new(vec![dir.clone()], &["glsl", "frag"]);
         let wait = |w: &mut Watch| {
             std::thread::sleep(INTERVAL + Duration::from_millis(20));
             w.changed()

@@ -35,7 +35,7 @@ pub trait WindowApp {
     /// What the app shows over the 3D view `view` (in egui points), after the panel.
     fn overlay(&mut self, _ctx: &egui::Context, _view: egui::Rect) {}
     /// The app's state for `labs run --report` (tests read it), as JSON.
-    fn report(&self) -> serde_json::Value {
+    fn report(&mut self) -> serde_json::Value {
         serde_json::Value::Null
     }
 }
@@ -63,11 +63,26 @@ pub fn screenshot_to(path: std::path::PathBuf) {
 static REPORT: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
 
 /// Makes the next window write, after each frame it draws, a JSON object to
-/// `path` (replaced whole, never half written): the frame's number, a hash of
-/// the 3D view's pixels, and the app's [`WindowApp::report`]. For tests that
+/// `path` (replaced whole, never half written): the frame's number, the
+/// process's id, a hash of the 3D view's pixels, and the app's [`WindowApp::report`]. For tests that
 /// drive a running window.
 pub fn report_to(path: std::path::PathBuf) {
     let _ = REPORT.set(path);
+}
+
+/// Where `labs run --resume` keeps the window's settings (see [`resume_file`]).
+static RESUME: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
+
+/// Makes the next window start from the settings saved in `path` (its scene,
+/// camera and view), if the file exists, and save them there whenever they
+/// change: `labs watch` reopens a rebuilt lab where it was.
+pub fn resume_from(path: std::path::PathBuf) {
+    let _ = RESUME.set(path);
+}
+
+/// The file [`resume_from`] named, if any.
+pub fn resume_file() -> Option<&'static std::path::Path> {
+    RESUME.get().map(|p| p.as_path())
 }
 
 struct Runner<'a> {
@@ -215,7 +230,8 @@ impl ApplicationHandler for Runner<'_> {
                 );
                 self.app.draw(&s.gl, viewport);
                 if let Some(path) = REPORT.get() {
-                    if let Err(e) = write_report(&s.gl, viewport, self.frames, &*self.app, path) {
+                    if let Err(e) = write_report(&s.gl, viewport, self.frames, &mut *self.app, path)
+                    {
                         self.error = Some(e);
                         event_loop.exit();
                         return;
@@ -280,7 +296,7 @@ fn write_report(
     gl: &Context,
     (x, y, w, h): (i32, i32, i32, i32),
     frame: u32,
-    app: &dyn WindowApp,
+    app: &mut dyn WindowApp,
     path: &std::path::Path,
 ) -> Result<()> {
     use glow::HasContext;
@@ -304,6 +320,7 @@ fn write_report(
     rgba.hash(&mut hasher);
     let report = serde_json::json!({
         "frame": frame,
+        "pid": std::process::id(),
         "view_hash": format!("{:016x}", hasher.finish()),
         "app": app.report(),
     });

@@ -181,6 +181,23 @@ impl<'a> Comparison for App<'a> {
         Some(&mut self.frames.camera)
     }
 
+    fn scene(&self) -> Option<&'static str> {
+        Some(self.scene)
+    }
+
+    fn select_scene(&mut self, name: &str) {
+        if let (Some(s), Some(frames)) = (
+            scene::SCENES.iter().find(|s| **s == name),
+            scene::frames(name),
+        ) {
+            self.scene = s;
+            self.frames = Frames {
+                size: self.frames.size,
+                ..frames
+            };
+        }
+    }
+
     fn measured(&mut self) -> Option<String> {
         Some(format!(
             "faces rendered last frame: yours {}, the reference's {}; faces of {}²",

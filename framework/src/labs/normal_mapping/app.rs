@@ -85,4 +85,14 @@ impl Comparison for App<'_> {
     fn camera(&mut self) -> Option<&mut OrbitCamera> {
         Some(&mut self.camera)
     }
+
+    fn scene(&self) -> Option<&'static str> {
+        Some(self.scene)
+    }
+
+    fn select_scene(&mut self, name: &str) {
+        if let Some(s) = render::SCENES.iter().find(|s| **s == name) {
+            self.scene = s;
+        }
+    }
 }

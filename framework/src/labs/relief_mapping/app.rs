@@ -213,6 +213,17 @@ impl Comparison for App {
         Some(&mut self.scene.camera)
     }
 
+    fn scene(&self) -> Option<&'static str> {
+        Some(self.scene.name)
+    }
+
+    fn select_scene(&mut self, name: &str) {
+        if let Some(s) = scene::scene(name) {
+            self.scene = s;
+            self.settings.scale = s.scale;
+        }
+    }
+
     fn measured(&mut self) -> Option<String> {
         self.show_truth
             .then(|| self.error.as_ref().map(|e| e.1.clone()))
