@@ -49,6 +49,16 @@ enum Cmd {
         #[arg(long)]
         resume: Option<PathBuf>,
     },
+    /// The launcher window (what `labs` with no command opens where there is a
+    /// display): each lab's handout, state and windows.
+    Launcher {
+        /// Save the window to this PNG after a few frames, and close it.
+        #[arg(long)]
+        screenshot: Option<PathBuf>,
+        /// Write the window's state (each lab's) to this JSON file after each frame: for tests.
+        #[arg(long)]
+        report: Option<PathBuf>,
+    },
     /// Opens a lab's window and, each time one of the side's Rust sources is
     /// saved, rebuilds and reopens it at the same scene, camera and view; a build
     /// error prints the compiler's first error. Closing the window ends it.
@@ -161,6 +171,15 @@ fn main() -> ExitCode {
                 framework::window::report_to(path);
             }
             labs::find(&lab).and_then(|l| Ok(l.window(side(solution))?))
+        }
+        Some(Cmd::Launcher { screenshot, report }) => {
+            if let Some(path) = screenshot {
+                framework::window::screenshot_to(path);
+            }
+            if let Some(path) = report {
+                framework::window::report_to(path);
+            }
+            launcher::launcher(labs::all().collect()).map_err(|e| e.to_string())
         }
         Some(Cmd::Watch { lab, solution }) => {
             labs::find(&lab).and_then(|_| Ok(watch_cli::watch(&lab, solution)?))

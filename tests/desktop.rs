@@ -96,6 +96,50 @@ fn each_lab_window_draws_through_glx() {
     }
 }
 
+/// A window opened at another scene (`--resume` names it, as `labs watch`
+/// does) shows another picture, for each lab whose window scenes have names:
+/// the scene reaches the view, the view is not one picture whatever is asked.
+#[test]
+fn each_named_scene_shows_its_own_picture() {
+    let x = Xvfb::start();
+    let dir = common::scratch("desktop_scenes");
+    for (lab, scenes) in [
+        ("normal_mapping", ["sphere_plane", "uv_seam"]),
+        ("relief_mapping", ["bricks", "steps"]),
+        ("dynamic_reflections", ["static", "moving"]),
+    ] {
+        let mut views = vec![];
+        for scene in scenes {
+            let settings = dir.join(format!("{lab}.{scene}.json"));
+            let report = dir.join(format!("{lab}.{scene}.report.json"));
+            let shot = dir.join(format!("{lab}.{scene}.png"));
+            std::fs::write(&settings, serde_json::json!({ "scene": scene }).to_string()).unwrap();
+            let path = |p: &std::path::Path| p.to_str().unwrap().to_string();
+            let args = [
+                "run".to_string(),
+                lab.into(),
+                "--solution".into(),
+                "--resume".into(),
+                path(&settings),
+                "--report".into(),
+                path(&report),
+                "--screenshot".into(),
+                path(&shot),
+            ];
+            let (ok, text) = x.labs(&args.iter().map(String::as_str).collect::<Vec<_>>(), &[]);
+            assert!(ok, "labs run {lab} at {scene}:\n{text}");
+            let r: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+            assert_eq!(r["app"]["settings"]["scene"], scene, "{lab}: {r:#}");
+            views.push(r["view_hash"].clone());
+        }
+        assert_ne!(
+            views[0], views[1],
+            "{lab}: {scenes:?} show the same picture"
+        );
+    }
+}
+
 #[test]
 fn grading_on_a_hidden_window_scores_the_solutions_in_full() {
     let x = Xvfb::start();
@@ -341,4 +385,88 @@ fn workspace(name: &str) -> (std::path::PathBuf, &'static std::path::Path) {
         std::os::unix::fs::symlink(real.join(shared), root.join(shared)).unwrap();
     }
     (root, real)
+}
+
+/// The launcher's state of a lab, from its files: one Rust task's `todo!()`
+/// gone, one GLSL task's marker gone, and the last grade's points in
+/// `out/grade/results.json`; a lab never graded says so.
+#[test]
+fn the_launcher_shows_each_labs_state() {
+    let x = Xvfb::start();
+    let (root, real) = workspace("desktop_launcher");
+    let lab = "normal_mapping";
+    let (from, to) = (
+        real.join("exercises").join(lab),
+        root.join("exercises").join(lab),
+    );
+    for dir in ["src", "shaders"] {
+        std::fs::create_dir_all(to.join(dir)).unwrap();
+    }
+    let lib = std::fs::read_to_string(from.join("src/lib.rs")).unwrap();
+    let glsl = std::fs::read_to_string(from.join("shaders/tasks.glsl")).unwrap();
+    // The module's doc names `todo!()` once: not a task.
+    let (rust_tasks, marked) = (
+        lib.matches("todo!(\"").count(),
+        glsl.matches("#pragma labs_todo").count(),
+    );
+    assert!(rust_tasks > 1 && marked > 1, "the skeleton has its tasks");
+    std::fs::write(
+        to.join("src/lib.rs"),
+        lib.replacen("todo!(\"", "unimplemented!(\"", 1),
+    )
+    .unwrap();
+    let pragma = glsl.find("#pragma labs_todo").unwrap();
+    let end = pragma + glsl[pragma..].find('\n').unwrap();
+    std::fs::write(
+        to.join("shaders/tasks.glsl"),
+        format!("{}{}", &glsl[..pragma], &glsl[end..]),
+    )
+    .unwrap();
+    let cwd = root.join("cwd");
+    std::fs::create_dir_all(cwd.join("out/grade")).unwrap();
+    let results = serde_json::json!({"score": 3.0, "output": "", "tests": [
+        {"name": format!("{lab}.decode"), "score": 1.0, "max_score": 2.0},
+        {"name": format!("{lab}.shading"), "score": 2.0, "max_score": 8.0},
+        {"name": "planar_mirror.other", "score": 5.0, "max_score": 5.0},
+    ]});
+    std::fs::write(cwd.join("out/grade/results.json"), results.to_string()).unwrap();
+    let report = root.join("launcher.json");
+    let out = Command::new(env!("CARGO_BIN_EXE_labs"))
+        .args(["launcher", "--screenshot"])
+        .arg(root.join("launcher.png"))
+        .arg("--report")
+        .arg(&report)
+        .current_dir(&cwd)
+        .env("DISPLAY", &x.display)
+        .env("LABS_ROOT", &root)
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let state = |name: &str| {
+        r["app"]["labs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|l| l["name"] == name)
+            .map(|l| l["state"].as_str().unwrap().to_string())
+            .unwrap()
+    };
+    assert_eq!(
+        state(lab),
+        format!(
+            "Rust tasks done: 1 of {rust_tasks}; GLSL tasks still marked: {}; last grade 3 / 10 points",
+            marked - 1
+        )
+    );
+    assert!(
+        state("refraction").ends_with("not graded yet (labs grade)"),
+        "{r:#}"
+    );
 }

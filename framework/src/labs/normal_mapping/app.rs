@@ -91,8 +91,12 @@ impl Comparison for App<'_> {
     }
 
     fn select_scene(&mut self, name: &str) {
-        if let Some(s) = render::SCENES.iter().find(|s| **s == name) {
+        if let (Some(s), Some(scene)) = (
+            render::SCENES.iter().find(|s| **s == name),
+            render::scene(name, None),
+        ) {
             self.scene = s;
+            self.camera = scene.camera;
         }
     }
 }
