@@ -194,6 +194,10 @@ fn apply_visibility(results: &mut Results, path: &Path) -> Result<(), String> {
 fn write_outputs(results: &Results, out: &Path, json: &Path) -> Result<(), String> {
     grade::write_json(results, json)?;
     grade::write_report(results, out)?;
+    // With each test's pictures: what the window shows when a test is clicked.
+    let tests = out.join("tests.json");
+    let text = serde_json::to_string(results).map_err(|e| e.to_string())?;
+    std::fs::write(&tests, text).map_err(|e| format!("{}: {e}", tests.display()))?;
     Ok(())
 }
 

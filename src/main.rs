@@ -48,6 +48,9 @@ enum Cmd {
         /// exists, and keep them there as they change (what `labs watch` uses).
         #[arg(long)]
         resume: Option<PathBuf>,
+        /// Grade the lab as soon as the window opens (what its key G does).
+        #[arg(long)]
+        grade: bool,
     },
     /// The launcher window (what `labs` with no command opens where there is a
     /// display): each lab's handout, state and windows.
@@ -160,7 +163,11 @@ fn main() -> ExitCode {
             screenshot,
             report,
             resume,
+            grade,
         }) => {
+            if grade {
+                framework::grade_view::grade_at_start();
+            }
             if let Some(path) = resume {
                 framework::window::resume_from(path);
             }

@@ -42,6 +42,15 @@ impl Xvfb {
         }
     }
 
+    /// `labs` on this display, in the workspace at `root` (`LABS_ROOT`).
+    fn command(&self, root: &std::path::Path) -> Command {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_labs"));
+        c.env("DISPLAY", &self.display)
+            .env("LABS_ROOT", root)
+            .env_remove("WAYLAND_DISPLAY");
+        c
+    }
+
     fn labs(&self, args: &[&str], env: &[(&str, &str)]) -> (bool, String) {
         let out = Command::new(env!("CARGO_BIN_EXE_labs"))
             .args(args)
@@ -179,11 +188,9 @@ fn a_saved_shader_reloads_under_a_running_window() {
             .unwrap();
     std::fs::write(&tasks, &skeleton).unwrap();
     let report = root.join("report.json");
-    let child = Command::new(env!("CARGO_BIN_EXE_labs"))
+    let child = x
+        .command(&root)
         .args(["run", lab, "--report", report.to_str().unwrap()])
-        .env("DISPLAY", &x.display)
-        .env("LABS_ROOT", &root)
-        .env_remove("WAYLAND_DISPLAY")
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
@@ -278,15 +285,13 @@ fn a_saved_rust_source_reopens_the_window_where_it_was() {
     };
     std::fs::write(&settings, saved(7.5).to_string()).unwrap();
     let error = format!("exercises/{lab}/src/lib.rs:3:5: error[E0308]: mismatched types");
-    let mut watch = Command::new(env!("CARGO_BIN_EXE_labs"))
+    let mut watch = x
+        .command(&root)
         .args(["watch", lab])
-        .env("DISPLAY", &x.display)
-        .env("LABS_ROOT", &root)
         .env(
             "LABS_WATCH_BUILD",
             format!("test ! -e broken || {{ echo '{error}' >&2; exit 101; }}"),
         )
-        .env_remove("WAYLAND_DISPLAY")
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -431,15 +436,13 @@ fn the_launcher_shows_each_labs_state() {
     ]});
     std::fs::write(cwd.join("out/grade/results.json"), results.to_string()).unwrap();
     let report = root.join("launcher.json");
-    let out = Command::new(env!("CARGO_BIN_EXE_labs"))
+    let out = x
+        .command(&root)
         .args(["launcher", "--screenshot"])
         .arg(root.join("launcher.png"))
         .arg("--report")
         .arg(&report)
         .current_dir(&cwd)
-        .env("DISPLAY", &x.display)
-        .env("LABS_ROOT", &root)
-        .env_remove("WAYLAND_DISPLAY")
         .output()
         .unwrap();
     assert!(
@@ -469,4 +472,64 @@ fn the_launcher_shows_each_labs_state() {
         state("refraction").ends_with("not graded yet (labs grade)"),
         "{r:#}"
     );
+}
+
+/// Grading from the window (`--grade` does what its key G does): the grade runs
+/// in its own processes while the window stays open, and the window holds the
+/// same results as `labs grade --reference` (the golden copy) for the side it
+/// shows, the solution's, each image test with its pictures.
+#[test]
+fn the_window_grades_its_lab_in_the_background() {
+    let x = Xvfb::start();
+    let (root, real) = workspace("desktop_window_grade");
+    let lab = "normal_mapping";
+    std::os::unix::fs::symlink(real.join("exercises"), root.join("exercises")).unwrap();
+    let report = root.join("report.json");
+    let mut window = x
+        .command(&root)
+        .args(["run", lab, "--solution", "--grade", "--report"])
+        .arg(&report)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let running = wait_for_report(&report, "the grade running", &String::new, &|r, _| {
+        r["app"]["grade"]["running"] == true
+    });
+    let done = wait_for_report(&report, "the grade's end", &String::new, &|r, _| {
+        r["app"]["grade"]["last"].is_object()
+    });
+    assert!(window.try_wait().unwrap().is_none(), "the window closed");
+    let _ = window.kill();
+    let _ = window.wait();
+    assert!(running["frame"].as_u64() <= done["frame"].as_u64());
+    let tests = root
+        .join("target/labs-cache/window-grade")
+        .join(lab)
+        .join("tests.json");
+    let results: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&tests).unwrap()).unwrap();
+    let golden: Vec<common::Row> = serde_json::from_str(
+        &std::fs::read_to_string(real.join("tests/golden/reference.json")).unwrap(),
+    )
+    .unwrap();
+    let key = |r: &common::Row| (r.0.clone(), r.1, r.2, common::masked(&r.3));
+    let want: Vec<_> = golden
+        .iter()
+        .filter(|r| r.0.starts_with(&format!("{lab}.")))
+        .map(key)
+        .collect();
+    let got: Vec<_> = common::rows_of_json(&results).iter().map(key).collect();
+    assert_eq!(
+        got, want,
+        "the window's grade against labs grade's golden copy"
+    );
+    assert_eq!(done["app"]["grade"]["last"]["tests"], want.len());
+    let pictured = results["tests"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|t| t["pictures"].is_object())
+        .count();
+    assert!(pictured > 0, "no test has pictures to show");
 }

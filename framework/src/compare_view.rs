@@ -128,6 +128,17 @@ pub fn draw_flat(
     tex: Option<&Texture2d>,
     (w, h): (i32, i32),
 ) {
+    draw_flat_at(gl, image, notes, tex, (0, 0, w, h));
+}
+
+/// [`draw_flat`] into the viewport `(x, y, w, h)` of the bound framebuffer.
+pub fn draw_flat_at(
+    gl: &Context,
+    image: &mut Option<(Program, glow::VertexArray)>,
+    notes: &mut Vec<String>,
+    tex: Option<&Texture2d>,
+    (x, y, w, h): (i32, i32, i32, i32),
+) {
     if image.is_none() {
         let dir = crate::assets::shader_dir();
         let spec = ShaderSpec {
@@ -148,7 +159,7 @@ pub fn draw_flat(
     }
     // SAFETY: plain GL calls on the current context.
     unsafe {
-        gl.viewport(0, 0, w, h);
+        gl.viewport(x, y, w, h);
         gl.clear_color(0.1, 0.1, 0.12, 1.0);
         gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
     }
@@ -249,8 +260,8 @@ pub trait Comparison {
 }
 
 /// Opens `comparison` of lab `info` in a window (titled by the lab's name, the
-/// panel headed by its title); returns when it is closed.
-pub fn run(info: crate::lab::Info, comparison: impl Comparison) -> crate::Result<()> {
+/// panel headed by its title), shown on `side`; returns when it is closed.
+pub fn run(info: crate::lab::Info, side: Side, comparison: impl Comparison) -> crate::Result<()> {
     crate::core::shader::live::start();
     crate::window::run(Box::new(Window {
         info,
@@ -263,6 +274,7 @@ pub fn run(info: crate::lab::Info, comparison: impl Comparison) -> crate::Result
         watch: crate::watch::Watch::shaders(&crate::assets::root()),
         reload: Reload::default(),
         resumed: None,
+        grade: crate::grade_view::GradeView::new(info.name, side),
     }))
 }
 
@@ -360,6 +372,7 @@ struct Window<C> {
     /// The settings last saved for `labs run --resume` (read from the file at
     /// the first frame).
     resumed: Option<String>,
+    grade: crate::grade_view::GradeView,
 }
 
 impl<C: Comparison> WindowApp for Window<C> {
@@ -376,6 +389,9 @@ impl<C: Comparison> WindowApp for Window<C> {
             ui.label(m);
         }
         self.view.panel(ui);
+        ui.separator();
+        self.grade.panel(ui, gl);
+        ui.separator();
         if self.lab.camera().is_some() {
             ui.label("Drag to orbit, scroll to zoom.");
         }
@@ -394,6 +410,12 @@ impl<C: Comparison> WindowApp for Window<C> {
     }
 
     fn poll(&mut self) -> bool {
+        if crate::grade_view::take_grade_at_start() {
+            self.grade.start();
+        }
+        if self.grade.poll() {
+            return true;
+        }
         let Some(saved) = self.watch.changed() else {
             return false;
         };
@@ -417,9 +439,14 @@ impl<C: Comparison> WindowApp for Window<C> {
             });
     }
 
+    fn busy(&self) -> bool {
+        self.grade.running()
+    }
+
     fn report(&mut self) -> serde_json::Value {
         serde_json::json!({
             "settings": self.settings(),
+            "grade": self.grade.report(),
             "reloads": self.reload.count,
             "reload_seconds": self.reload.seconds,
             "shader_errors": self.reload.errors,
@@ -441,6 +468,15 @@ impl<C: Comparison> WindowApp for Window<C> {
             self.again = true;
         }
         let mut notes = vec![];
+        if self
+            .grade
+            .draw(gl, self.view.view, (x, y, w, h), &mut notes)
+        {
+            for n in notes {
+                note(&mut self.notes, n);
+            }
+            return;
+        }
         self.lab.update(gl, (w as u32, h as u32), &mut notes);
         let lab = &mut self.lab;
         let result = self.view.draw(gl, (x, y, w, h), |i| {

@@ -29,6 +29,7 @@ pub mod context;
 pub mod core;
 pub mod cpu;
 pub mod geometry;
+pub mod grade_view;
 pub mod grading;
 pub mod lab;
 pub mod labs;

@@ -34,6 +34,11 @@ pub trait WindowApp {
     }
     /// What the app shows over the 3D view `view` (in egui points), after the panel.
     fn overlay(&mut self, _ctx: &egui::Context, _view: egui::Rect) {}
+    /// Whether the app waits for work of its own (a grade): `--screenshot`
+    /// waits for it to end.
+    fn busy(&self) -> bool {
+        false
+    }
     /// The app's state for `labs run --report` (tests read it), as JSON.
     fn report(&mut self) -> serde_json::Value {
         serde_json::Value::Null
@@ -240,7 +245,7 @@ impl ApplicationHandler for Runner<'_> {
                 s.egui.paint(&s.window);
                 self.frames += 1;
                 if let Some(path) = SCREENSHOT.get() {
-                    if self.frames >= SCREENSHOT_FRAME {
+                    if self.frames >= SCREENSHOT_FRAME && !self.app.busy() {
                         if let Err(e) = save_back_buffer(&s.gl, size.width, size.height, path) {
                             self.error = Some(e);
                         } else {

@@ -41,6 +41,7 @@ const SIZES: [(u32, &str); 6] = [
 pub fn run(lab: &DynamicReflections, side: Side) -> Result<()> {
     crate::compare_view::run(
         super::INFO,
+        side,
         App {
             sides: [lab.tasks.of(side), lab.tasks.solution],
             environment: lab.environment,

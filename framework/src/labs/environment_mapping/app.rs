@@ -43,6 +43,7 @@ pub fn run(lab: &EnvironmentMapping, side: Side) -> Result<()> {
     let scene = render::scene(render::SCENES[0]).expect("scene exists");
     crate::compare_view::run(
         super::INFO,
+        side,
         App {
             sides: [side, Side::Solution].map(|s| (lab.0.of(s), lab.glsl(s))),
             scene,

@@ -51,6 +51,7 @@ pub fn run(lab: &GlossyReflections, side: Side) -> Result<()> {
     let scene = render::scene("sphere_city").expect("scene exists");
     crate::compare_view::run(
         super::INFO,
+        side,
         App {
             sides: [side, Side::Solution].map(|s| (lab.tasks.of(s), lab.glsl(s))),
             environment: lab.environment,

@@ -61,6 +61,7 @@ struct App<'a> {
 pub fn run(lab: &NormalMapGeneration, side: Side) -> Result<()> {
     crate::compare_view::run(
         super::INFO,
+        side,
         App {
             sides: [side, Side::Solution].map(|s| lab.tasks.of(s)),
             frames: lab.frames,

@@ -33,6 +33,7 @@ pub fn run(lab: &NormalMapping, side: Side) -> Result<()> {
     let scene = render::scene(render::SCENES[0], None).expect("scene exists");
     crate::compare_view::run(
         super::INFO,
+        side,
         App {
             sides: [side, Side::Solution].map(|s| (lab.0.of(s), lab.glsl(s))),
             scene: render::SCENES[0],

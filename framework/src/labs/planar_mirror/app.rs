@@ -49,6 +49,7 @@ pub fn run(lab: &PlanarMirror, side: Side) -> Result<()> {
     };
     crate::compare_view::run(
         super::INFO,
+        side,
         App {
             sides: [side, Side::Solution].map(|s| (lab.0.of(s), lab.glsl(s))),
             scene: 0,

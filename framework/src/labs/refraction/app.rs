@@ -55,6 +55,7 @@ pub fn run(lab: &Refraction, side: Side) -> Result<()> {
     let scene = render::scene("sphere_two").expect("scene exists");
     crate::compare_view::run(
         super::INFO,
+        side,
         App {
             sides: [side, Side::Solution].map(|s| (lab.tasks.of(s), lab.glsl(s))),
             environment: lab.environment,

@@ -34,10 +34,11 @@ struct App {
     image: Option<(crate::core::Program, glow::VertexArray)>,
 }
 
-pub fn run(glsl: [PathBuf; 2]) -> Result<()> {
+pub fn run(glsl: [PathBuf; 2], side: crate::lab::Side) -> Result<()> {
     let scene = scene::scene(scene::SCENES[0]).expect("scene exists");
     crate::compare_view::run(
         super::INFO,
+        side,
         App {
             glsl,
             settings: super::probes::settings(&scene),

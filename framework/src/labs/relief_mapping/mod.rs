@@ -54,7 +54,7 @@ impl Lab for ReliefMapping<'_> {
     }
 
     fn window(&self, side: Side) -> crate::Result<()> {
-        app::run([self.glsl(side), self.glsl(Side::Solution)])
+        app::run([self.glsl(side), self.glsl(Side::Solution)], side)
     }
 
     crate::lab_tasks!(ReliefMapping);
