@@ -106,17 +106,25 @@ fn each_lab_window_draws_through_glx() {
 }
 
 /// A window opened at another scene (`--resume` names it, as `labs watch`
-/// does) shows another picture, for each lab whose window scenes have names:
-/// the scene reaches the view, the view is not one picture whatever is asked.
+/// does) shows another picture, in every lab: the scene reaches the view, the
+/// view is not one picture whatever is asked.
 #[test]
 fn each_named_scene_shows_its_own_picture() {
     let x = Xvfb::start();
     let dir = common::scratch("desktop_scenes");
-    for (lab, scenes) in [
+    let cases = [
         ("normal_mapping", ["sphere_plane", "uv_seam"]),
+        ("normal_map_generation", ["brick.png", "waves (analytic)"]),
         ("relief_mapping", ["bricks", "steps"]),
+        ("planar_mirror", ["front", "grazing"]),
+        ("environment_mapping", ["sphere_cube", "torus_cube"]),
         ("dynamic_reflections", ["static", "moving"]),
-    ] {
+        ("refraction", ["sphere_one", "torus_two"]),
+        ("glossy_reflections", ["sphere_city", "torus_sun"]),
+    ];
+    let names: Vec<&str> = labs::LABS.iter().map(|l| l.info().name).collect();
+    assert_eq!(names, cases.map(|c| c.0), "every lab, in the table's order");
+    for (lab, scenes) in cases {
         let mut views = vec![];
         for scene in scenes {
             let settings = dir.join(format!("{lab}.{scene}.json"));

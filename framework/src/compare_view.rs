@@ -534,6 +534,43 @@ pub fn combo<T: PartialEq + Copy>(
     before != *value
 }
 
+/// For [`Comparison::scene`] where a window's settings are a scene struct:
+/// the name among `names` whose scene (`make(name)`) is `current`, its camera
+/// aside (the window keeps the camera apart).
+pub fn named_scene<S: PartialEq + Clone>(
+    current: &S,
+    names: &[&'static str],
+    make: impl Fn(&str) -> Option<S>,
+    camera: impl Fn(&mut S) -> &mut OrbitCamera,
+) -> Option<&'static str> {
+    names.iter().copied().find(|n| {
+        make(n).is_some_and(|mut s| {
+            *camera(&mut s) = *camera(&mut current.clone());
+            s == *current
+        })
+    })
+}
+
+/// [`Comparison::scene`] and [`Comparison::select_scene`] for a window whose
+/// settings are `self.scene`, a struct that `$module::scene(name)` makes for
+/// each of `$module::SCENES`.
+#[macro_export]
+macro_rules! scene_struct_hooks {
+    ($module:ident) => {
+        fn scene(&self) -> Option<&'static str> {
+            $crate::compare_view::named_scene(&self.scene, &$module::SCENES, $module::scene, |s| {
+                &mut s.camera
+            })
+        }
+
+        fn select_scene(&mut self, name: &str) {
+            if let Some(s) = $module::scene(name) {
+                self.scene = s;
+            }
+        }
+    };
+}
+
 /// The index of `side` in a lab's `[shown, reference]` pair.
 pub fn slot(side: Side) -> usize {
     match side {

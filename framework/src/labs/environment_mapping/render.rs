@@ -78,7 +78,7 @@ pub enum Shape {
     Torus,
 }
 
-#[derive(Clone)]
+#[derive(Clone, PartialEq)]
 pub struct Scene {
     pub shape: Shape,
     pub mapping: Mapping,

@@ -133,4 +133,6 @@ impl Comparison for App<'_> {
     fn camera(&mut self) -> Option<&mut OrbitCamera> {
         Some(&mut self.scene.camera)
     }
+
+    crate::scene_struct_hooks!(render);
 }

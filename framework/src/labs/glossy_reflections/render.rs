@@ -64,7 +64,7 @@ pub enum Shape {
     Torus,
 }
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
     pub shape: Shape,
     pub method: Method,

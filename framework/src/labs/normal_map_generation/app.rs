@@ -287,4 +287,15 @@ impl Comparison for App<'_> {
     fn camera(&mut self) -> Option<&mut OrbitCamera> {
         Some(&mut self.camera)
     }
+
+    /// The source, by its name in the panel.
+    fn scene(&self) -> Option<&'static str> {
+        Some(SOURCES[self.source])
+    }
+
+    fn select_scene(&mut self, name: &str) {
+        if let Some(i) = SOURCES.iter().position(|s| *s == name) {
+            self.source = i;
+        }
+    }
 }

@@ -290,4 +290,15 @@ impl Comparison for App<'_> {
     fn camera(&mut self) -> Option<&mut OrbitCamera> {
         (self.show == Show::Scene).then_some(&mut self.camera)
     }
+
+    fn scene(&self) -> Option<&'static str> {
+        Some(scene::SCENES[self.scene])
+    }
+
+    fn select_scene(&mut self, name: &str) {
+        if let Some(i) = scene::SCENES.iter().position(|s| *s == name) {
+            self.scene = i;
+            self.camera = scene::scene(name).expect("scene").camera;
+        }
+    }
 }
