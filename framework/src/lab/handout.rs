@@ -152,7 +152,39 @@ pub fn tests_table(lab: &dyn Lab, lang: Lang) -> String {
             );
         }
     }
+    let has_glsl = tasks.iter().any(|t| !rust.contains(&t.as_str()));
+    let has_rust = tasks.iter().any(|t| rust.contains(&t.as_str()));
+    out += &format!("\n{}\n", workflow(name, lang, has_glsl, has_rust));
     out + "\n" + END
+}
+
+/// How a student works on `lab` with its window, in `lang`: the live shader
+/// reload where it has GLSL tasks, `labs watch` where it has Rust tasks, and
+/// grading from the window.
+fn workflow(lab: &str, lang: Lang, glsl: bool, rust: bool) -> String {
+    let mut said = match lang {
+        Lang::Fr => format!("**Dans la fenêtre** (`cargo run --release -- run {lab}`) :"),
+        Lang::En => format!("**In the window** (`cargo run --release -- run {lab}`):"),
+    };
+    let mut parts = vec![];
+    if glsl {
+        parts.push(match lang {
+            Lang::Fr => format!("chaque sauvegarde de `exercises/{lab}/shaders/tasks.glsl` est recompilée et dessinée ; une erreur de compilation s'affiche sur la vue avec votre fichier et votre ligne, et la vue garde la dernière version qui compilait"),
+            Lang::En => format!("each save of `exercises/{lab}/shaders/tasks.glsl` is compiled and drawn; a compile error shows over the view with your file and line, and the view keeps the last version that compiled"),
+        });
+    }
+    if rust {
+        parts.push(match lang {
+            Lang::Fr => format!("`cargo run --release -- watch {lab}` reconstruit et rouvre la fenêtre (même scène, caméra et vue) à chaque sauvegarde dans `exercises/{lab}/src/`, ou affiche la première erreur du compilateur"),
+            Lang::En => format!("`cargo run --release -- watch {lab}` rebuilds and reopens the window (same scene, camera and view) at each save in `exercises/{lab}/src/`, or prints the compiler's first error"),
+        });
+    }
+    parts.push(match lang {
+        Lang::Fr => "**G** note le TP depuis la fenêtre ; un test marqué « (pictures) », cliqué, montre sous **E** / **R** / **D** votre image, la référence et la carte FLIP".to_string(),
+        Lang::En => "**G** grades the lab from the window; a test marked \"(pictures)\", clicked, shows under **E** / **R** / **D** yours, the reference and the FLIP heat map".to_string(),
+    });
+    said += &format!(" {}.", parts.join(if lang == Lang::Fr { " ; " } else { "; " }));
+    said
 }
 
 /// `names` as Markdown code, the tests under a prefix of components written
