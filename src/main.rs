@@ -51,6 +51,9 @@ enum Cmd {
         /// Grade the lab as soon as the window opens (what its key G does).
         #[arg(long)]
         grade: bool,
+        /// With --grade: show this test's pictures once graded, as if clicked.
+        #[arg(long, requires = "grade")]
+        show_test: Option<String>,
     },
     /// The launcher window (what `labs` with no command opens where there is a
     /// display): each lab's handout, state and windows.
@@ -164,9 +167,13 @@ fn main() -> ExitCode {
             report,
             resume,
             grade,
+            show_test,
         }) => {
             if grade {
                 framework::grade_view::grade_at_start();
+            }
+            if let Some(name) = show_test {
+                framework::grade_view::show_test(name);
             }
             if let Some(path) = resume {
                 framework::window::resume_from(path);

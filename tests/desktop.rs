@@ -533,11 +533,45 @@ fn the_window_grades_its_lab_in_the_background() {
         "the window's grade against labs grade's golden copy"
     );
     assert_eq!(done["app"]["grade"]["last"]["tests"], want.len());
-    let pictured = results["tests"]
-        .as_array()
-        .unwrap()
+    let tests = results["tests"].as_array().unwrap();
+    let (shown, test) = tests
         .iter()
-        .filter(|t| t["pictures"].is_object())
-        .count();
-    assert!(pictured > 0, "no test has pictures to show");
+        .enumerate()
+        .find(|(_, t)| t["pictures"].is_object())
+        .expect("a test with pictures to show");
+    // Its pictures, as if clicked (`--show-test`), under E and D: each reaches
+    // the view in place of the scene, and they are not the same picture.
+    let views: Vec<serde_json::Value> = ["exercise", "difference"]
+        .iter()
+        .map(|view| {
+            let settings = root.join(format!("{view}.json"));
+            std::fs::write(&settings, serde_json::json!({ "view": view }).to_string()).unwrap();
+            let _ = std::fs::remove_file(&report);
+            let mut window = x
+                .command(&root)
+                .args(["run", lab, "--solution", "--grade", "--show-test"])
+                .arg(test["name"].as_str().unwrap())
+                .arg("--resume")
+                .arg(&settings)
+                .arg("--report")
+                .arg(&report)
+                .stdout(Stdio::null())
+                .stderr(Stdio::null())
+                .spawn()
+                .unwrap();
+            let r = wait_for_report(&report, "the test's pictures", &String::new, &|r, _| {
+                r["app"]["grade"]["shown"] == shown
+            });
+            let _ = window.kill();
+            let _ = window.wait();
+            r["view_hash"].clone()
+        })
+        .collect();
+    let scene = &running["view_hash"];
+    assert!(
+        views[0] != *scene && views[1] != *scene && views[0] != views[1],
+        "the scene {scene}, the test's picture {} and its FLIP map {}",
+        views[0],
+        views[1]
+    );
 }

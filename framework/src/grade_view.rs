@@ -23,6 +23,15 @@ pub fn grade_at_start() {
     GRADE_AT_START.store(true, std::sync::atomic::Ordering::Relaxed);
 }
 
+/// Set by `labs run --show-test`: the test whose pictures the view shows once
+/// the grade has ended, as if clicked.
+static SHOW_TEST: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+
+/// Makes the next window show test `name`'s pictures once its grade has ended.
+pub fn show_test(name: String) {
+    let _ = SHOW_TEST.set(name);
+}
+
 /// Whether [`grade_at_start`] was asked, once.
 pub fn take_grade_at_start() -> bool {
     GRADE_AT_START.swap(false, std::sync::atomic::Ordering::Relaxed)
@@ -37,6 +46,8 @@ pub struct GradeView {
     /// the reference's, the heat map).
     shown: Option<(usize, [Option<Texture2d>; 3])>,
     image: Option<(Program, glow::VertexArray)>,
+    /// Whether [`show_test`]'s test was looked for.
+    asked_shown: bool,
 }
 
 impl GradeView {
@@ -48,6 +59,7 @@ impl GradeView {
             results: None,
             shown: None,
             image: None,
+            asked_shown: false,
         }
     }
 
@@ -168,6 +180,10 @@ impl GradeView {
                     ui.add(egui::Label::new(egui::RichText::new(&t.output).weak()).wrap());
                 }
             });
+        if let Some(name) = SHOW_TEST.get().filter(|_| !self.asked_shown) {
+            self.asked_shown = true;
+            clicked = clicked.or(results.tests.iter().position(|t| t.name == *name));
+        }
         if let Some(i) = clicked {
             let p = results.tests[i].pictures.clone().unwrap_or_default();
             let load = |path: &Option<PathBuf>| {

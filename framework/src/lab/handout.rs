@@ -183,7 +183,10 @@ fn workflow(lab: &str, lang: Lang, glsl: bool, rust: bool) -> String {
         Lang::Fr => "**G** note le TP depuis la fenêtre ; un test marqué « (pictures) », cliqué, montre sous **E** / **R** / **D** votre image, la référence et la carte FLIP".to_string(),
         Lang::En => "**G** grades the lab from the window; a test marked \"(pictures)\", clicked, shows under **E** / **R** / **D** yours, the reference and the FLIP heat map".to_string(),
     });
-    said += &format!(" {}.", parts.join(if lang == Lang::Fr { " ; " } else { "; " }));
+    said += &format!(
+        " {}.",
+        parts.join(if lang == Lang::Fr { " ; " } else { "; " })
+    );
     said
 }
 
