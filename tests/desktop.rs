@@ -493,14 +493,19 @@ fn the_window_grades_its_lab_in_the_background() {
     let lab = "normal_mapping";
     std::os::unix::fs::symlink(real.join("exercises"), root.join("exercises")).unwrap();
     let report = root.join("report.json");
-    let mut window = x
-        .command(&root)
-        .args(["run", lab, "--solution", "--grade", "--report"])
-        .arg(&report)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+    // The solution's window, graded as it opens, with `more` arguments.
+    let open = |more: &[&str]| {
+        let _ = std::fs::remove_file(&report);
+        x.command(&root)
+            .args(["run", lab, "--solution", "--grade", "--report"])
+            .arg(&report)
+            .args(more)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap()
+    };
+    let mut window = open(&[]);
     let running = wait_for_report(&report, "the grade running", &String::new, &|r, _| {
         r["app"]["grade"]["running"] == true
     });
@@ -546,19 +551,12 @@ fn the_window_grades_its_lab_in_the_background() {
         .map(|view| {
             let settings = root.join(format!("{view}.json"));
             std::fs::write(&settings, serde_json::json!({ "view": view }).to_string()).unwrap();
-            let _ = std::fs::remove_file(&report);
-            let mut window = x
-                .command(&root)
-                .args(["run", lab, "--solution", "--grade", "--show-test"])
-                .arg(test["name"].as_str().unwrap())
-                .arg("--resume")
-                .arg(&settings)
-                .arg("--report")
-                .arg(&report)
-                .stdout(Stdio::null())
-                .stderr(Stdio::null())
-                .spawn()
-                .unwrap();
+            let mut window = open(&[
+                "--show-test",
+                test["name"].as_str().unwrap(),
+                "--resume",
+                settings.to_str().unwrap(),
+            ]);
             let r = wait_for_report(&report, "the test's pictures", &String::new, &|r, _| {
                 r["app"]["grade"]["shown"] == shown
             });
