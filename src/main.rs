@@ -48,6 +48,9 @@ enum Cmd {
         /// exists, and keep them there as they change (what `labs watch` uses).
         #[arg(long)]
         resume: Option<PathBuf>,
+        /// Write `{"pid": …}` to this file once the first frame is drawn.
+        #[arg(long)]
+        ready: Option<PathBuf>,
         /// Grade the lab as soon as the window opens (what its key G does).
         #[arg(long)]
         grade: bool,
@@ -168,7 +171,11 @@ fn main() -> ExitCode {
             resume,
             grade,
             show_test,
+            ready,
         }) => {
+            if let Some(path) = ready {
+                framework::window::ready_to(path);
+            }
             if grade {
                 framework::grade_view::grade_at_start();
             }

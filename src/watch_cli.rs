@@ -19,7 +19,7 @@ pub fn watch(lab: &str, solution: bool) -> Result<()> {
     let cache = root.join("target/labs-cache/watch");
     std::fs::create_dir_all(&cache).map_err(|e| err!("{}: {e}", cache.display()))?;
     let settings = cache.join(format!("{lab}.json"));
-    let report = cache.join(format!("{lab}.report.json"));
+    let ready = cache.join(format!("{lab}.ready.json"));
     // Read before any rebuild replaces the file (Linux then names the running
     // one "… (deleted)").
     let exe = std::env::current_exe().map_err(|e| err!("this program's path: {e}"))?;
@@ -38,12 +38,12 @@ pub fn watch(lab: &str, solution: bool) -> Result<()> {
                     let _ = old.kill();
                     let _ = old.wait();
                 }
-                let _ = std::fs::remove_file(&report);
+                let _ = std::fs::remove_file(&ready);
                 let mut cmd = Command::new(&exe);
                 cmd.args(["run", lab, "--resume"])
                     .arg(&settings)
-                    .arg("--report")
-                    .arg(&report)
+                    .arg("--ready")
+                    .arg(&ready)
                     .args(solution.then_some("--solution"));
                 window = Some(
                     cmd.spawn()
@@ -51,7 +51,7 @@ pub fn watch(lab: &str, solution: bool) -> Result<()> {
                 );
                 if let Some(t) = saved.take() {
                     let build_s = build_start.elapsed().as_secs_f64();
-                    match first_frame(&report, window.as_mut().expect("just spawned")) {
+                    match first_frame(&ready, window.as_mut().expect("just spawned")) {
                         Some(()) => println!(
                             "rebuilt in {build_s:.1} s; the window reopened {:.1} s after the save",
                             t.elapsed().map_or(0.0, |d| d.as_secs_f64())
@@ -118,11 +118,11 @@ fn build(root: &Path, exe: &Path) -> std::result::Result<(), String> {
     Err(lines.join("\n"))
 }
 
-/// Waits for the window's first report (its first frame drawn), up to a minute.
-fn first_frame(report: &Path, window: &mut Child) -> Option<()> {
+/// Waits for the window's first frame (`--ready`), up to a minute.
+fn first_frame(ready: &Path, window: &mut Child) -> Option<()> {
     let start = Instant::now();
     while start.elapsed() < Duration::from_secs(60) {
-        if report.exists() {
+        if ready.exists() {
             return Some(());
         }
         if window.try_wait().ok().flatten().is_some() {

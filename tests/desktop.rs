@@ -283,7 +283,8 @@ fn a_saved_rust_source_reopens_the_window_where_it_was() {
     let cache = root.join("target/labs-cache/watch");
     std::fs::create_dir_all(&cache).unwrap();
     let settings = cache.join(format!("{lab}.json"));
-    let report = cache.join(format!("{lab}.report.json"));
+    // The window's `--ready` file: its pid once its first frame is drawn.
+    let report = cache.join(format!("{lab}.ready.json"));
     let saved = |distance: f32| {
         serde_json::json!({
             "scene": "static",
@@ -320,14 +321,17 @@ fn a_saved_rust_source_reopens_the_window_where_it_was() {
     let wait_for = |what: &str, done: &dyn Fn(&serde_json::Value, &str) -> bool| {
         wait_for_report(&report, what, &log, done)
     };
-    let where_ = |r: &serde_json::Value| r["app"]["settings"].clone();
-    let first = wait_for("the first window", &|r, _| r["frame"].is_u64());
+    // What the window keeps for `--resume`, written by its first frame.
+    let where_ = |_: &serde_json::Value| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(&settings).unwrap()).unwrap()
+    };
+    let first = wait_for("the first window", &|r, _| r["pid"].is_u64());
     assert_eq!(where_(&first), saved(7.5), "the first window's settings");
     // As if the student had turned the camera in the first window.
     std::fs::write(&settings, saved(9.25).to_string()).unwrap();
     std::fs::write(&lib, "// the student's tasks, saved\n").unwrap();
     let second = wait_for("the reopened window", &|r, out| {
-        r["pid"] != first["pid"] && r["frame"].is_u64() && out.contains("reopened")
+        r["pid"].is_u64() && r["pid"] != first["pid"] && out.contains("reopened")
     });
     assert_eq!(
         where_(&second),
@@ -362,7 +366,7 @@ fn a_saved_rust_source_reopens_the_window_where_it_was() {
     assert!(watch.wait().unwrap().success());
 }
 
-/// A window's `--report` once `done` holds of it and of `log()` (what the
+/// A window's `--report` (or `--ready`) once `done` holds of it and of `log()` (what the
 /// command said so far), within a minute; else a failure with the last of both.
 fn wait_for_report(
     report: &std::path::Path,

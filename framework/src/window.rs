@@ -75,6 +75,16 @@ pub fn report_to(path: std::path::PathBuf) {
     let _ = REPORT.set(path);
 }
 
+/// Where `labs run --ready` says the first frame is drawn.
+static READY: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
+
+/// Makes the next window write `{"pid": …}` to `path` once its first frame is
+/// drawn: how `labs watch` knows the reopened window is up, without
+/// `--report`'s read-back of every frame.
+pub fn ready_to(path: std::path::PathBuf) {
+    let _ = READY.set(path);
+}
+
 /// Where `labs run --resume` keeps the window's settings (see [`resume_file`]).
 static RESUME: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
 
@@ -244,6 +254,15 @@ impl ApplicationHandler for Runner<'_> {
                 }
                 s.egui.paint(&s.window);
                 self.frames += 1;
+                if let (1, Some(path)) = (self.frames, READY.get()) {
+                    let aside = path.with_extension("part");
+                    let pid = serde_json::json!({ "pid": std::process::id() }).to_string();
+                    if let Err(e) =
+                        std::fs::write(&aside, pid).and_then(|_| std::fs::rename(&aside, path))
+                    {
+                        self.error = Some(err!("{}: {e}", path.display()));
+                    }
+                }
                 if let Some(path) = SCREENSHOT.get() {
                     if self.frames >= SCREENSHOT_FRAME && !self.app.busy() {
                         if let Err(e) = save_back_buffer(&s.gl, size.width, size.height, path) {
