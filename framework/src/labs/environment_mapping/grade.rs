@@ -3,11 +3,12 @@
 //! the reference's record only where the answer is the GPU's own (its cube
 //! lookup, its rule at ties) or a picture.
 
+use crate::grading::memo::Memo;
 use super::{probes, render, truth};
 use crate::grading::{compare_vectors, image_test, Finding, Outcome, SOLUTION_FLIP_MAX};
 use crate::lab::{Check, Verdict};
 use glam::{DVec2, DVec3, Vec3};
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 fn plain((p, m): (bool, String)) -> Finding {
     (p, m, None)
@@ -494,16 +495,12 @@ pub fn scene(c: &Check, name: &str, with_truth: bool) -> Vec<Verdict> {
 /// The exact picture of scene `name` at the probes' size, made once a process
 /// (the reference's and the student's checks share it).
 fn exact(name: &str) -> Option<Arc<Exact>> {
-    static CACHE: Mutex<Vec<(String, Arc<Exact>)>> = Mutex::new(vec![]);
-    let mut cache = CACHE.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some((_, e)) = cache.iter().find(|(n, _)| n == name) {
-        return Some(e.clone());
-    }
-    let scene = render::scene(name)?;
-    let env = super::env::Environment::named(scene.environment).ok()?;
-    let made = Arc::new(truth::mirror_picture(&scene.surface(), &env, &scene.camera, probes::IMAGE_SIZE, scene.exposure));
-    cache.push((name.to_string(), made.clone()));
-    Some(made)
+    static CACHE: Memo<String, Exact> = Memo::new();
+    CACHE.get(name.to_string(), || {
+        let scene = render::scene(name)?;
+        let env = super::env::Environment::named(scene.environment).ok()?;
+        Some(truth::mirror_picture(&scene.surface(), &env, &scene.camera, probes::IMAGE_SIZE, scene.exposure))
+    })
 }
 
 type Exact = (Vec<Vec3>, Vec<Option<DVec3>>);

@@ -3,12 +3,13 @@
 //! quadrature over every source texel), and with the reference's record only
 //! for pictures and for the reference's own error against the quadrature.
 
+use crate::grading::memo::Memo;
 use super::truth::{self, Lobe, Source};
 use super::{env, probes, render};
 use crate::grading::{image_test, Finding, Outcome, SOLUTION_FLIP_MAX};
 use crate::lab::{Check, Verdict};
 use glam::{DVec2, DVec3, Vec3};
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 pub const RADICAL_TESTS: [(&str, f64); 1] = [("lobes.radical_inverse", 2.0)];
 pub const PHONG_TESTS: [(&str, f64); 2] = [("lobes.phong_direction", 1.0), ("lobes.phong_pdf", 1.0)];
@@ -364,9 +365,9 @@ fn estimates(cases: &[(Vec3, Vec3, glam::Vec4)], got: &[f32], mirror: bool) -> T
 /// The probe's radiance over the whole sphere, for the convergence test:
 /// [`Source`] of 128² faces.
 fn probe_source() -> Arc<Source> {
-    static SOURCE: Mutex<Option<Arc<Source>>> = Mutex::new(None);
-    let mut s = SOURCE.lock().unwrap_or_else(|e| e.into_inner());
-    s.get_or_insert_with(|| Arc::new(Source::new(128, &crate::labs::environment_mapping::truth::cube_faces_of(128, |d| probes::probe_radiance(d.as_dvec3(), 0.0).as_vec3())))).clone()
+    static SOURCE: Memo<(), Source> = Memo::new();
+    let faces = || crate::labs::environment_mapping::truth::cube_faces_of(128, |d| probes::probe_radiance(d.as_dvec3(), 0.0).as_vec3());
+    SOURCE.get((), || Some(Source::new(128, &faces()))).expect("made")
 }
 
 /// Task 2: the estimator on the same samples as the CPU's (2e-3), the mirror
@@ -503,32 +504,19 @@ pub fn refraction(student: &Outcome) -> Vec<Verdict> {
 
 /// The source of a scene, as the truth reads it.
 pub fn scene_source(scene: &render::Scene) -> Option<Arc<Source>> {
-    type Sources = Vec<((&'static str, u32), Arc<Source>)>;
-    static SOURCES: Mutex<Sources> = Mutex::new(vec![]);
-    let key = (scene.environment, scene.source_size);
-    let mut all = SOURCES.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some((_, s)) = all.iter().find(|(k, _)| *k == key) {
-        return Some(s.clone());
-    }
-    let (faces, _) = env::faces(scene.environment, scene.source_size).ok()?;
-    let s = Arc::new(Source::new(scene.source_size, &faces));
-    all.push((key, s.clone()));
-    Some(s)
+    static SOURCES: Memo<(&'static str, u32), Source> = Memo::new();
+    SOURCES.get((scene.environment, scene.source_size), || {
+        let (faces, _) = env::faces(scene.environment, scene.source_size).ok()?;
+        Some(Source::new(scene.source_size, &faces))
+    })
 }
 
 /// The prefiltered truth of a scene, once per process (and once on disk).
 pub fn scene_truth(scene: &render::Scene) -> Option<Arc<Vec<Vec<f32>>>> {
-    type Truths = Vec<((&'static str, u32, u32, Lobe), Arc<Vec<Vec<f32>>>)>;
-    static TRUTHS: Mutex<Truths> = Mutex::new(vec![]);
+    static TRUTHS: Memo<(&'static str, u32, u32, Lobe), Vec<Vec<f32>>> = Memo::new();
     let key = (scene.environment, scene.source_size, scene.levels, scene.lobe);
     let source = scene_source(scene)?;
-    let mut all = TRUTHS.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some((_, t)) = all.iter().find(|(k, _)| *k == key) {
-        return Some(t.clone());
-    }
-    let t = Arc::new(truth::prefiltered(&source, scene.levels, scene.lobe));
-    all.push((key, t.clone()));
-    Some(t)
+    TRUTHS.get(key, || Some(truth::prefiltered(&source, scene.levels, scene.lobe)))
 }
 
 /// Per level, the mean relative error of a record's prefiltered map against
@@ -573,22 +561,13 @@ pub fn pixel_error(o: &Outcome, name: &str) -> Option<(f64, usize, usize)> {
     if got.len() != pixels.len() * 3 {
         return None;
     }
-    type Wanted = Vec<(String, Arc<Vec<Option<DVec3>>>)>;
-    static WANTED: Mutex<Wanted> = Mutex::new(vec![]);
-    let wanted = {
-        let mut all = WANTED.lock().unwrap_or_else(|e| e.into_inner());
-        match all.iter().find(|(n, _)| *n == name) {
-            Some((_, w)) => w.clone(),
-            None => {
-                let w = Arc::new(truth::parallel_map(pixels.len(), |i| {
-                    let (x, y) = pixels[i];
-                    truth::sphere_at(&scene.camera, probes::IMAGE_SIZE, x, y, 0.2).map(|(n, v)| source.integrate(n, v, scene.roughness as f64, scene.lobe) * scene.exposure as f64)
-                }));
-                all.push((name.to_string(), w.clone()));
-                w
-            }
-        }
-    };
+    static WANTED: Memo<String, Vec<Option<DVec3>>> = Memo::new();
+    let wanted = WANTED.get(name.to_string(), || {
+        Some(truth::parallel_map(pixels.len(), |i| {
+            let (x, y) = pixels[i];
+            truth::sphere_at(&scene.camera, probes::IMAGE_SIZE, x, y, 0.2).map(|(n, v)| source.integrate(n, v, scene.roughness as f64, scene.lobe) * scene.exposure as f64)
+        }))
+    })?;
     let (mut sum, mut count, mut nan) = (0.0, 0, 0);
     for (g, w) in got.chunks(3).zip(wanted.iter()) {
         let Some(w) = w else { continue };

@@ -3,11 +3,12 @@
 //! and with the reference's record only for pictures and for the reference's
 //! own error against the ray-traced truth.
 
+use crate::grading::memo::Memo;
 use super::{probes, render, truth};
 use crate::grading::{image_test, Finding, Outcome, SOLUTION_FLIP_MAX};
 use crate::lab::{Check, Verdict};
 use glam::{DVec3, Vec3};
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 fn verdict(name: &str, f: Finding) -> Verdict {
     Verdict::of(format!("refraction.{name}"), f)
@@ -621,16 +622,12 @@ type Traces = Arc<Vec<Option<truth::Trace>>>;
 
 /// The truth's paths at the scene probes' recorded pixels, once a process.
 fn traces(name: &str) -> Option<Traces> {
-    static CACHE: Mutex<Vec<(String, Traces)>> = Mutex::new(vec![]);
-    let mut cache = CACHE.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some((_, t)) = cache.iter().find(|(n, _)| n == name) {
-        return Some(t.clone());
-    }
-    let scene = render::scene(name)?;
-    let body = truth::Body::mesh(scene.shape.mesh().ok()?);
-    let made = Arc::new(truth::traces(&body, &scene.camera, probes::IMAGE_SIZE, scene.ior as f64, probes::exit_pixels()));
-    cache.push((name.to_string(), made.clone()));
-    Some(made)
+    static CACHE: Memo<String, Vec<Option<truth::Trace>>> = Memo::new();
+    CACHE.get(name.to_string(), || {
+        let scene = render::scene(name)?;
+        let body = truth::Body::mesh(scene.shape.mesh().ok()?);
+        Some(truth::traces(&body, &scene.camera, probes::IMAGE_SIZE, scene.ior as f64, probes::exit_pixels()))
+    })
 }
 
 /// The exit directions' error against the truth, in degrees: the mean over
