@@ -205,23 +205,15 @@ fn glsl_probe(r: &Run, task: &str, which: i32, tables: [Vec<f32>; 3], count: usi
 
 /// [`LOOKUP_LEVELS`] constant levels, trilinear, seamless.
 fn levels_cube(gl: &crate::Context) -> Result<glow::Texture, Failure> {
-    // SAFETY: a new texture on the current context, each upload one face's floats.
+    let cube = super::render::cube_levels(gl, 16, LOOKUP_LEVELS, glow::RGBA32F, |level, side| {
+        let value = 10.0 * level as f32 + 5.0;
+        Some((0..side * side).flat_map(|_| [value, value, value, 1.0]).collect())
+    })?;
+    // SAFETY: the cube's parameters, on the current context.
     unsafe {
-        let cube = gl.create_texture().map_err(Failure::Error)?;
-        gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(cube));
-        for level in 0..LOOKUP_LEVELS {
-            let m = 16 >> level;
-            let value = 10.0 * level as f32 + 5.0;
-            let data: Vec<f32> = (0..m * m).flat_map(|_| [value, value, value, 1.0]).collect();
-            let bytes = std::slice::from_raw_parts(data.as_ptr().cast::<u8>(), data.len() * 4);
-            for face in 0..6 {
-                gl.tex_image_2d(glow::TEXTURE_CUBE_MAP_POSITIVE_X + face, level as i32, glow::RGBA32F as i32, m, m, 0, glow::RGBA, glow::FLOAT, glow::PixelUnpackData::Slice(Some(bytes)));
-            }
-        }
         let c = glow::TEXTURE_CUBE_MAP;
         gl.tex_parameter_i32(c, glow::TEXTURE_MIN_FILTER, glow::LINEAR_MIPMAP_LINEAR as i32);
         gl.tex_parameter_i32(c, glow::TEXTURE_MAG_FILTER, glow::LINEAR as i32);
-        gl.tex_parameter_i32(c, glow::TEXTURE_MAX_LEVEL, LOOKUP_LEVELS as i32 - 1);
         gl.enable(glow::TEXTURE_CUBE_MAP_SEAMLESS);
         gl.bind_texture(c, None);
         Ok(cube)
@@ -439,19 +431,9 @@ pub const DRAW_STATE: [&str; 11] = ["face_arg", "level_arg", "framebuffer", "att
 /// its attachment to `(face + 1, level + 1, 7)`), the state after.
 fn passes_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
     let gl = r.gl()?;
+    let cube = super::render::cube_levels(gl, PASS_SIZE, PASS_LEVELS, glow::RGBA32F, |_, side| Some(vec![0.0; (side * side * 4) as usize]))?;
     // SAFETY: new objects and plain state on the current context.
     let (cube, fbo, decoy) = unsafe {
-        let cube = gl.create_texture().map_err(Failure::Error)?;
-        gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(cube));
-        for level in 0..PASS_LEVELS {
-            let m = (PASS_SIZE >> level) as i32;
-            let zeros = vec![0f32; (m * m * 4) as usize];
-            let bytes = std::slice::from_raw_parts(zeros.as_ptr().cast::<u8>(), zeros.len() * 4);
-            for face in 0..6 {
-                gl.tex_image_2d(glow::TEXTURE_CUBE_MAP_POSITIVE_X + face, level as i32, glow::RGBA32F as i32, m, m, 0, glow::RGBA, glow::FLOAT, glow::PixelUnpackData::Slice(Some(bytes)));
-            }
-        }
-        gl.tex_parameter_i32(glow::TEXTURE_CUBE_MAP, glow::TEXTURE_MAX_LEVEL, PASS_LEVELS as i32 - 1);
         gl.bind_texture(glow::TEXTURE_CUBE_MAP, None);
         let fbo = gl.create_framebuffer().map_err(Failure::Error)?;
         let decoy = gl.create_framebuffer().map_err(Failure::Error)?;

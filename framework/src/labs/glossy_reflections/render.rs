@@ -234,6 +234,54 @@ pub struct Filter {
 /// The prefiltered map of `source` (a cube map of `filter.size`² faces with its
 /// MIP levels) by `tasks`' passes and the GLSL of `glsl`: a new RGBA16F cube
 /// map of `filter.levels` levels.
+/// A cube map of `levels` levels, level `k` of side `size >> k` (at least 1),
+/// each face of it uploaded from `texels(k, side)` (RGBA floats; `None`: left
+/// undefined, for a render target) in `format`, `GL_TEXTURE_MAX_LEVEL` set; left
+/// bound to `GL_TEXTURE_CUBE_MAP` for the caller's parameters.
+pub fn cube_levels(
+    gl: &Context,
+    size: u32,
+    levels: u32,
+    format: u32,
+    texels: impl Fn(u32, i32) -> Option<Vec<f32>>,
+) -> Result<glow::Texture, Failure> {
+    // SAFETY: a new texture on the current context; each upload is one face of
+    // `side`² RGBA floats or null.
+    unsafe {
+        let cube = gl.create_texture().map_err(Failure::Error)?;
+        gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(cube));
+        for level in 0..levels {
+            let side = (size >> level).max(1) as i32;
+            let data = texels(level, side);
+            assert!(data
+                .as_ref()
+                .is_none_or(|d| d.len() == (side * side * 4) as usize));
+            let bytes = data
+                .as_ref()
+                .map(|d| std::slice::from_raw_parts(d.as_ptr().cast::<u8>(), d.len() * 4));
+            for face in 0..6 {
+                gl.tex_image_2d(
+                    glow::TEXTURE_CUBE_MAP_POSITIVE_X + face,
+                    level as i32,
+                    format as i32,
+                    side,
+                    side,
+                    0,
+                    glow::RGBA,
+                    glow::FLOAT,
+                    glow::PixelUnpackData::Slice(bytes),
+                );
+            }
+        }
+        gl.tex_parameter_i32(
+            glow::TEXTURE_CUBE_MAP,
+            glow::TEXTURE_MAX_LEVEL,
+            levels as i32 - 1,
+        );
+        Ok(cube)
+    }
+}
+
 pub fn prefilter(
     gl: &Context,
     tasks: &dyn Tasks,
@@ -260,26 +308,9 @@ pub fn prefilter(
         &[],
         glsl,
     )?;
-    // SAFETY: new objects on the current context; the uploads are of null data.
+    let cube = cube_levels(gl, size, levels, glow::RGBA16F, |_, _| None)?;
+    // SAFETY: new objects and the cube's parameters on the current context.
     let (cube, fbo, vao) = unsafe {
-        let cube = gl.create_texture().map_err(Failure::Error)?;
-        gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(cube));
-        for level in 0..levels {
-            let m = (size >> level).max(1) as i32;
-            for face in 0..6 {
-                gl.tex_image_2d(
-                    glow::TEXTURE_CUBE_MAP_POSITIVE_X + face,
-                    level as i32,
-                    glow::RGBA16F as i32,
-                    m,
-                    m,
-                    0,
-                    glow::RGBA,
-                    glow::FLOAT,
-                    glow::PixelUnpackData::Slice(None),
-                );
-            }
-        }
         let c = glow::TEXTURE_CUBE_MAP;
         gl.tex_parameter_i32(
             c,
@@ -288,7 +319,6 @@ pub fn prefilter(
         );
         gl.tex_parameter_i32(c, glow::TEXTURE_MAG_FILTER, glow::LINEAR as i32);
         gl.tex_parameter_i32(c, glow::TEXTURE_BASE_LEVEL, 0);
-        gl.tex_parameter_i32(c, glow::TEXTURE_MAX_LEVEL, levels as i32 - 1);
         for wrap in [
             glow::TEXTURE_WRAP_S,
             glow::TEXTURE_WRAP_T,
