@@ -76,13 +76,25 @@ impl GradeView {
             return;
         }
         let exe = std::env::current_exe().unwrap_or_else(|_| "labs".into());
+        // Its progress and errors to a file: a pipe nobody reads while it runs
+        // would fill and stop it.
+        let out = self.out();
+        let log = std::fs::create_dir_all(&out)
+            .and_then(|_| std::fs::File::create(out.join("grade.log")));
+        let log = match log {
+            Ok(f) => f,
+            Err(e) => {
+                self.results = Some(Err(format!("{}: {e}", out.display())));
+                return;
+            }
+        };
         let mut cmd = Command::new(exe);
         cmd.args(["grade", self.lab, "--out"])
-            .arg(self.out())
+            .arg(&out)
             .args((self.side == Side::Solution).then_some("--reference"))
             .stdin(Stdio::null())
             .stdout(Stdio::null())
-            .stderr(Stdio::piped());
+            .stderr(log);
         self.shown = None;
         match cmd.spawn() {
             Ok(child) => {
@@ -105,10 +117,7 @@ impl GradeView {
         let Ok(Some(status)) = child.try_wait() else {
             return false;
         };
-        let mut stderr = String::new();
-        if let Some(mut pipe) = child.stderr.take() {
-            let _ = std::io::Read::read_to_string(&mut pipe, &mut stderr);
-        }
+        let stderr = std::fs::read_to_string(self.out().join("grade.log")).unwrap_or_default();
         self.running = None;
         let file = self.out().join("tests.json");
         let read = std::fs::read_to_string(&file)
@@ -118,7 +127,12 @@ impl GradeView {
             // A grade that fails tests exits with an error: its results stand.
             Ok(r) => Ok(r),
             Err(e) if status.success() => Err(format!("{}: {e}", file.display())),
-            Err(_) => Err(format!("labs grade failed:\n{}", stderr.trim())),
+            Err(_) => {
+                // The end of the log: its last lines say why.
+                let tail: Vec<&str> = stderr.lines().rev().take(8).collect();
+                let tail: Vec<&str> = tail.into_iter().rev().collect();
+                Err(format!("labs grade failed:\n{}", tail.join("\n")))
+            }
         });
         true
     }
@@ -237,5 +251,15 @@ impl GradeView {
             "last": last,
             "shown": self.shown.as_ref().map(|(i, _)| *i),
         })
+    }
+}
+
+impl Drop for GradeView {
+    /// A grade still running when the window closes is stopped with it.
+    fn drop(&mut self) {
+        if let Some((child, _)) = self.running.as_mut() {
+            let _ = child.kill();
+            let _ = child.wait();
+        }
     }
 }
