@@ -417,21 +417,8 @@ fn environment_mapping_grading_is_deterministic() {
         ("solution", &Solution as &dyn Tasks, solution_glsl()),
         ("buggy", &buggy, glsl_mistake("normal_not_renormalised")),
     ] {
-        let runs: Vec<Vec<(String, f64, String)>> = (0..5)
-            .map(|i| {
-                let dir = common::scratch(&format!("determinism_{label}_{i}"));
-                grade(&gl, side, &glsl, &dir)
-                    .into_iter()
-                    .map(|t| (t.name, t.score, t.output))
-                    .collect()
-            })
-            .collect();
-        let differing = runs.iter().filter(|r| *r != &runs[0]).count();
-        assert_eq!(
-            differing, 0,
-            "{label}: {differing} of 5 gradings differ from the first"
-        );
-        let (score, max): (f64, f64) = (runs[0].iter().map(|t| t.1).sum(), 29.0);
+        let first = common::assert_deterministic(label, 5, |dir| grade(&gl, side, &glsl, dir));
+        let (score, max): (f64, f64) = (first.iter().map(|t| t.1).sum(), 29.0);
         assert!(
             (label == "solution") == (score == max),
             "{label} scored {score} of {max}"

@@ -273,21 +273,8 @@ fn normal_mapping_grading_is_deterministic() {
         ("solution", &Solution as &dyn Tasks, solution_glsl()),
         ("buggy", &buggy, glsl_mistake("no_renormalisation")),
     ] {
-        let runs: Vec<Vec<(String, f64, String)>> = (0..10)
-            .map(|i| {
-                let dir = common::scratch(&format!("determinism_{label}_{i}"));
-                grade(&gl, side, &glsl, &dir)
-                    .into_iter()
-                    .map(|t| (t.name, t.score, t.output))
-                    .collect()
-            })
-            .collect();
-        let differing = runs.iter().filter(|r| *r != &runs[0]).count();
-        assert_eq!(
-            differing, 0,
-            "{label}: {differing} of 10 gradings differ from the first"
-        );
-        let score: f64 = runs[0].iter().map(|t| t.1).sum();
+        let first = common::assert_deterministic(label, 10, |dir| grade(&gl, side, &glsl, dir));
+        let score: f64 = first.iter().map(|t| t.1).sum();
         assert!(
             label == "solution" || score < 17.0,
             "the buggy submission scored full marks"

@@ -419,22 +419,8 @@ fn refraction_mistakes_glsl() {
 #[test]
 fn refraction_grading_is_deterministic() {
     let (_lock, gl) = common::gl();
-    let runs: Vec<Vec<(String, f64, String)>> = (0..2)
-        .map(|i| {
-            let dir = common::scratch(&format!("determinism_{i}"));
-            grade(
-                &gl,
-                &Mutant(Rust::BackFacesCullBack),
-                &glsl_mistake("march_bisection_swapped"),
-                &dir,
-            )
-            .into_iter()
-            .map(|t| (t.name, t.score, t.output))
-            .collect()
-        })
-        .collect();
-    assert_eq!(
-        runs[0], runs[1],
-        "two gradings of the same submission differ"
-    );
+    let glsl = glsl_mistake("march_bisection_swapped");
+    common::assert_deterministic("buggy", 2, |dir| {
+        grade(&gl, &Mutant(Rust::BackFacesCullBack), &glsl, dir)
+    });
 }

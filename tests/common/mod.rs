@@ -193,3 +193,28 @@ pub fn patched_glsl(lab: &str, name: &str, patch: &[(&str, &str)]) -> PathBuf {
 pub fn with(first: &[&'static str], more: &[&'static str]) -> Vec<&'static str> {
     first.iter().chain(more).copied().collect()
 }
+
+/// Grades `times` times, each into a scratch folder of its own (`grade(dir)`),
+/// and checks that every grading gives the first's scores and messages;
+/// the first's (name, score, message) rows.
+pub fn assert_deterministic(
+    label: &str,
+    times: usize,
+    grade: impl Fn(&std::path::Path) -> Vec<framework::grading::TestResult>,
+) -> Vec<(String, f64, String)> {
+    let runs: Vec<Vec<(String, f64, String)>> = (0..times)
+        .map(|i| {
+            let dir = scratch(&format!("determinism_{label}_{i}"));
+            grade(&dir)
+                .into_iter()
+                .map(|t| (t.name, t.score, t.output))
+                .collect()
+        })
+        .collect();
+    let differing = runs.iter().filter(|r| *r != &runs[0]).count();
+    assert_eq!(
+        differing, 0,
+        "{label}: {differing} of {times} gradings differ from the first"
+    );
+    runs.into_iter().next().unwrap_or_default()
+}
