@@ -37,3 +37,12 @@ pub fn display(path: &Path) -> String {
         .display()
         .to_string()
 }
+
+/// Writes `contents` to `path` whole: into a file beside it (named for this
+/// process), then renamed over it, so that a reader in another process (a test
+/// polling a window's report, parallel graders sharing a cache) never reads
+/// half a file.
+pub fn write_whole(path: &Path, contents: impl AsRef<[u8]>) -> std::io::Result<()> {
+    let aside = path.with_extension(format!("{}.part", std::process::id()));
+    std::fs::write(&aside, contents).and_then(|_| std::fs::rename(&aside, path))
+}

@@ -336,8 +336,7 @@ impl<C: Comparison> Window<C> {
         }
         let now = self.settings().to_string();
         if self.resumed.as_ref() != Some(&now) {
-            let aside = file.with_extension("part");
-            let _ = std::fs::write(&aside, &now).and_then(|_| std::fs::rename(&aside, file));
+            let _ = crate::assets::write_whole(file, &now);
             self.resumed = Some(now);
         }
     }

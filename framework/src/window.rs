@@ -255,11 +255,8 @@ impl ApplicationHandler for Runner<'_> {
                 s.egui.paint(&s.window);
                 self.frames += 1;
                 if let (1, Some(path)) = (self.frames, READY.get()) {
-                    let aside = path.with_extension("part");
                     let pid = serde_json::json!({ "pid": std::process::id() }).to_string();
-                    if let Err(e) =
-                        std::fs::write(&aside, pid).and_then(|_| std::fs::rename(&aside, path))
-                    {
+                    if let Err(e) = crate::assets::write_whole(path, pid) {
                         self.error = Some(err!("{}: {e}", path.display()));
                     }
                 }
@@ -291,22 +288,7 @@ impl ApplicationHandler for Runner<'_> {
 
 /// The frame just drawn (the back buffer), as a PNG at `path`.
 fn save_back_buffer(gl: &Context, w: u32, h: u32, path: &std::path::Path) -> Result<()> {
-    use glow::HasContext;
-    let mut rgba = vec![0u8; (w * h * 4) as usize];
-    // SAFETY: reads the current context's default framebuffer into a buffer of its size.
-    unsafe {
-        gl.bind_framebuffer(glow::FRAMEBUFFER, None);
-        gl.read_buffer(glow::BACK);
-        gl.read_pixels(
-            0,
-            0,
-            w as i32,
-            h as i32,
-            glow::RGBA,
-            glow::UNSIGNED_BYTE,
-            glow::PixelPackData::Slice(Some(&mut rgba)),
-        );
-    }
+    let rgba = read_back_buffer(gl, (0, 0, w as i32, h as i32));
     let img =
         image::RgbaImage::from_raw(w, h, rgba).ok_or_else(|| err!("screenshot: buffer size"))?;
     image::imageops::flip_vertical(&img)
@@ -323,10 +305,26 @@ fn write_report(
     app: &mut dyn WindowApp,
     path: &std::path::Path,
 ) -> Result<()> {
-    use glow::HasContext;
     use std::hash::{Hash, Hasher};
+    let rgba = read_back_buffer(gl, (x, y, w, h));
+    let mut hasher = std::collections::hash_map::DefaultHasher::new();
+    rgba.hash(&mut hasher);
+    let report = serde_json::json!({
+        "frame": frame,
+        "pid": std::process::id(),
+        "view_hash": format!("{:016x}", hasher.finish()),
+        "app": app.report(),
+    });
+    crate::assets::write_whole(path, report.to_string())
+        .map_err(|e| err!("{}: {e}", path.display()))
+}
+
+/// The rectangle `(x, y, w, h)` of the default framebuffer's back buffer, RGBA
+/// bytes, bottom row first.
+fn read_back_buffer(gl: &Context, (x, y, w, h): (i32, i32, i32, i32)) -> Vec<u8> {
+    use glow::HasContext;
     let mut rgba = vec![0u8; (w * h * 4) as usize];
-    // SAFETY: reads the current context's default framebuffer into a buffer of the view's size.
+    // SAFETY: reads the current context's default framebuffer into a buffer of the rectangle's size.
     unsafe {
         gl.bind_framebuffer(glow::FRAMEBUFFER, None);
         gl.read_buffer(glow::BACK);
@@ -340,16 +338,5 @@ fn write_report(
             glow::PixelPackData::Slice(Some(&mut rgba)),
         );
     }
-    let mut hasher = std::collections::hash_map::DefaultHasher::new();
-    rgba.hash(&mut hasher);
-    let report = serde_json::json!({
-        "frame": frame,
-        "pid": std::process::id(),
-        "view_hash": format!("{:016x}", hasher.finish()),
-        "app": app.report(),
-    });
-    let aside = path.with_extension("part");
-    std::fs::write(&aside, report.to_string())
-        .and_then(|_| std::fs::rename(&aside, path))
-        .map_err(|e| err!("{}: {e}", path.display()))
+    rgba
 }

@@ -203,19 +203,10 @@ pub fn run(tasks: &dyn Tasks, env: &dyn em::Tasks, out: &Path) -> Result<()> {
             let run = scene::run_frames(gl, tasks, env, &frames, PICTURE, false)?;
             let markers = scene::markers(distance, None);
             let exact = truth::mirror_picture(&markers, radius as f64, &camera, PICTURE);
-            let (mut sum, mut n) = (0.0, 0usize);
-            for (k, e) in exact.iter().enumerate() {
-                let Some(e) = e else { continue };
-                let (x, y) = ((k as u32 % PICTURE.0), PICTURE.1 - 1 - k as u32 / PICTURE.0);
-                let want = em::render::display(*e);
-                let got = run.image.get_pixel(x, y).0;
-                sum += (0..3)
-                    .map(|c| (want[c] as f64 - got[c] as f64).abs())
-                    .sum::<f64>()
-                    / 3.0;
-                n += 1;
-            }
-            let mean = sum / n.max(1) as f64;
+            let mean =
+                mean_levels(exact.iter().enumerate().filter_map(|(k, e)| {
+                    e.map(|e| (em::render::display(e), pixel(&run.image, k)))
+                }));
             errors.row(vec![
                 size.to_string(),
                 format!("{radius}"),
@@ -264,6 +255,27 @@ pub fn run(tasks: &dyn Tasks, env: &dyn em::Tasks, out: &Path) -> Result<()> {
     }
     println!("wrote {}", out.display());
     Ok(())
+}
+
+/// The mean over pixel pairs of their mean difference over R, G and B, in
+/// 8-bit levels (0 without pairs).
+fn mean_levels(pairs: impl Iterator<Item = ([u8; 3], [u8; 3])>) -> f64 {
+    let (mut sum, mut n) = (0.0, 0usize);
+    for (a, b) in pairs {
+        sum += (0..3)
+            .map(|c| (a[c] as f64 - b[c] as f64).abs())
+            .sum::<f64>()
+            / 3.0;
+        n += 1;
+    }
+    sum / n.max(1) as f64
+}
+
+/// Pixel `k` in GL's order (bottom row first) of a top-down [`PICTURE`]-sized picture.
+fn pixel(img: &image::RgbaImage, k: usize) -> [u8; 3] {
+    let (x, y) = (k as u32 % PICTURE.0, PICTURE.1 - 1 - k as u32 / PICTURE.0);
+    let [r, g, b, _] = img.get_pixel(x, y).0;
+    [r, g, b]
 }
 
 /// The error's face sizes and mirror radii: every size with the unit mirror,
@@ -358,20 +370,12 @@ fn chosen_sizes(gl: &crate::Context, tasks: &dyn Tasks, env: &dyn em::Tasks) -> 
         let reference = picture(1024)?;
         let error = |size: u32| -> Result<f64> {
             let img = picture(size)?;
-            let (mut sum, mut count) = (0.0, 0usize);
-            for (k, m) in mask.iter().enumerate() {
-                if m.is_none() {
-                    continue;
-                }
-                let (x, y) = (k as u32 % PICTURE.0, PICTURE.1 - 1 - k as u32 / PICTURE.0);
-                let (a, b) = (img.get_pixel(x, y).0, reference.get_pixel(x, y).0);
-                sum += (0..3)
-                    .map(|c| (a[c] as f64 - b[c] as f64).abs())
-                    .sum::<f64>()
-                    / 3.0;
-                count += 1;
-            }
-            Ok(sum / count.max(1) as f64)
+            Ok(mean_levels(
+                mask.iter()
+                    .enumerate()
+                    .filter(|(_, m)| m.is_some())
+                    .map(|(k, _)| (pixel(&img, k), pixel(&reference, k))),
+            ))
         };
         let disc = PICTURE.1 as f32 / (distance * (frames.camera.fov_y / 2.0).tan());
         table.row(vec![
@@ -459,18 +463,13 @@ fn time_sliced(
                 *r += u.faces.iter().filter(|f| **f).count();
             }
             let (a, b) = (picture(&full, &markers), picture(&sliced, &markers));
-            let (mut sum, mut n) = (0.0, 0usize);
-            for ((a, b), m) in a.iter().zip(&b).zip(&mask) {
-                if *m {
-                    let (a, b) = (em::render::display(*a), em::render::display(*b));
-                    sum += (0..3)
-                        .map(|c| (a[c] as f64 - b[c] as f64).abs())
-                        .sum::<f64>()
-                        / 3.0;
-                    n += 1;
-                }
-            }
-            errors.push(sum / n.max(1) as f64);
+            errors.push(mean_levels(
+                a.iter()
+                    .zip(&b)
+                    .zip(&mask)
+                    .filter(|(_, m)| **m)
+                    .map(|((a, b), _)| (em::render::display(*a), em::render::display(*b))),
+            ));
         }
         let lag_mean = errors.iter().sum::<f64>() / errors.len() as f64;
         let lag_max = errors.iter().cloned().fold(0.0, f64::max);

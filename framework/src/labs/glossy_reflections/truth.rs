@@ -295,10 +295,7 @@ pub fn prefiltered(source: &Source, levels: u32, lobe: Lobe) -> Vec<Vec<f32>> {
     let bytes: Vec<u8> = out.iter().flatten().flat_map(|x| x.to_le_bytes()).collect();
     // Written aside, then renamed: parallel test processes never read half a file.
     let _ = std::fs::create_dir_all(cache_dir());
-    let aside = path.with_extension(format!("{}.part", std::process::id()));
-    if std::fs::write(&aside, bytes).is_ok() {
-        let _ = std::fs::rename(&aside, &path);
-    }
+    let _ = crate::assets::write_whole(&path, bytes);
     out
 }
 
