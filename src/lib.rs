@@ -16,10 +16,14 @@ pub static LABS: [&dyn Lab; 8] = [
         solution: &normal_mapping_solution::Solution,
     }),
     &NORMAL_MAP_GENERATION,
-    &rm::ReliefMapping(Sides {
-        exercise: &relief_mapping_exercise::Exercise,
-        solution: &relief_mapping_solution::Solution,
-    }),
+    &rm::ReliefMapping {
+        tasks: Sides {
+            exercise: &relief_mapping_exercise::Exercise,
+            solution: &relief_mapping_solution::Solution,
+        },
+        // The curved scenes' tangent frames are the normal_mapping lab's solution's.
+        frames: &normal_mapping_solution::Solution,
+    },
     &pm::PlanarMirror(Sides {
         exercise: &planar_mirror_exercise::Exercise,
         solution: &planar_mirror_solution::Solution,

@@ -10,6 +10,8 @@ use framework::labs::relief_mapping::maps::{Maps, TILE};
 use framework::labs::relief_mapping::{probes, scene, truth, Settings, Variant};
 
 const SIZE: (u32, u32) = (320, 240);
+/// The curved meshes' tangent frames: the normal_mapping lab's solution's.
+const FRAMES: normal_mapping_solution::Solution = normal_mapping_solution::Solution;
 
 /// The solution's GLSL tasks.
 fn glsl() -> std::path::PathBuf {
@@ -23,7 +25,7 @@ fn glsl() -> std::path::PathBuf {
 fn relief_mapping_truth_flat_maps_have_closed_forms() {
     for (name, depth) in [("zeros", 1.0), ("ones", 0.0)] {
         let s = scene::scene(name).unwrap();
-        let t = truth::trace(&Maps::new(s.map), &s, SIZE);
+        let t = truth::trace(&Maps::new(s.map), &s, SIZE, &FRAMES);
         let mut worst = 0.0f64;
         let mut hits = 0;
         let rays = truth::PixelRays::new(&s, SIZE);
@@ -64,8 +66,8 @@ fn relief_mapping_solution_variants_order_and_converge() {
     let (_lock, gl) = common::gl();
     let s = scene::scene("bricks").unwrap();
     let maps = Maps::new(s.map);
-    let t = truth::trace(&maps, &s, SIZE);
-    let mut lab = GpuLab::new(&gl, &glsl(), &maps, s.scale).unwrap();
+    let t = truth::trace(&maps, &s, SIZE, &FRAMES);
+    let mut lab = GpuLab::new(&gl, &glsl(), &maps, s.scale, &FRAMES).unwrap();
     let at = |layers: f32| Settings {
         min_layers: layers,
         max_layers: layers,
@@ -115,7 +117,7 @@ fn relief_mapping_solution_skips_change_nothing() {
     for name in ["bricks_grazing", "bricks"] {
         let s = scene::scene(name).unwrap();
         let maps = Maps::new(s.map);
-        let mut lab = GpuLab::new(&gl, &glsl(), &maps, s.scale).unwrap();
+        let mut lab = GpuLab::new(&gl, &glsl(), &maps, s.scale, &FRAMES).unwrap();
         for v in [Variant::Steep, Variant::Occlusion, Variant::Displacement] {
             let settings = Settings {
                 tess_level: 8.0,
@@ -183,8 +185,8 @@ fn relief_mapping_truth_is_shaded_as_the_gpu_shades() {
     let (_lock, gl) = common::gl();
     let s = scene::scene("ones").unwrap();
     let maps = Maps::new(s.map);
-    let t = truth::trace(&maps, &s, SIZE);
-    let mut lab = GpuLab::new(&gl, &glsl(), &maps, s.scale).unwrap();
+    let t = truth::trace(&maps, &s, SIZE, &FRAMES);
+    let mut lab = GpuLab::new(&gl, &glsl(), &maps, s.scale, &FRAMES).unwrap();
     let img = lab
         .render(Variant::NormalMap, &s, &probes::settings(&s), SIZE)
         .unwrap();

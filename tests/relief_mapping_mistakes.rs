@@ -12,10 +12,13 @@ use std::path::Path;
 
 /// The tests of `probes` for the GLSL of `dir`, scratch files in `dir/work`.
 fn grade(gl: &framework::Context, probes: &[String], dir: &Path) -> Vec<TestResult> {
-    let lab = ReliefMapping(Sides {
-        exercise: &Solution,
-        solution: &Solution,
-    });
+    let lab = ReliefMapping {
+        tasks: Sides {
+            exercise: &Solution,
+            solution: &Solution,
+        },
+        frames: &normal_mapping_solution::Solution,
+    };
     grade_in_process(
         &lab,
         gl,
@@ -37,7 +40,7 @@ struct Mistake {
     hint: &'static str,
 }
 
-const MISTAKES: [Mistake; 17] = [
+const MISTAKES: [Mistake; 20] = [
     // The control: the solution itself passes every test of every variant.
     Mistake {
         name: "none",
@@ -66,6 +69,8 @@ const MISTAKES: [Mistake; 17] = [
             "bump.bricks_grazing.image",
             "bump.bumps.image",
             "bump.steps.image",
+            "bump.sphere.image",
+            "bump.cylinder.image",
             "bump.stress.scale_zero",
         ],
         hint: "pixels differ from normal mapping",
@@ -81,6 +86,8 @@ const MISTAKES: [Mistake; 17] = [
             "parallax.bricks_grazing.",
             "parallax.bumps.",
             "parallax.steps.",
+            "parallax.sphere.",
+            "parallax.cylinder.",
             "parallax.zeros.accuracy",
         ],
         hint: "mean error",
@@ -114,6 +121,8 @@ const MISTAKES: [Mistake; 17] = [
             "occlusion.bricks_grazing.",
             "occlusion.bumps.",
             "occlusion.steps.",
+            "occlusion.sphere.",
+            "occlusion.cylinder.",
             "occlusion.zeros.accuracy",
             // On the plane itself the swapped weight picks the layer above it.
             "occlusion.ones.accuracy",
@@ -131,6 +140,8 @@ const MISTAKES: [Mistake; 17] = [
             "displacement.bricks_grazing.",
             "displacement.bumps.",
             "displacement.steps.",
+            "displacement.sphere.",
+            "displacement.cylinder.",
             "displacement.zeros.accuracy",
             "displacement.ones.accuracy",
         ],
@@ -147,6 +158,8 @@ const MISTAKES: [Mistake; 17] = [
             "parallax.bricks_grazing.",
             "parallax.bumps.",
             "parallax.steps.",
+            "parallax.sphere.",
+            "parallax.cylinder.",
             "parallax.zeros.accuracy",
             "parallax.stress.scale_zero",
         ],
@@ -163,6 +176,8 @@ const MISTAKES: [Mistake; 17] = [
             "parallax.bricks_grazing.",
             "parallax.bumps.",
             "parallax.steps.",
+            "parallax.sphere.",
+            "parallax.cylinder.",
             "parallax.zeros.accuracy",
             "parallax.ones.accuracy",
         ],
@@ -179,6 +194,8 @@ const MISTAKES: [Mistake; 17] = [
             "parallax_limited.bricks_grazing.",
             "parallax_limited.bumps.image",
             "parallax_limited.steps.",
+            "parallax_limited.sphere.image",
+            "parallax_limited.cylinder.image",
         ],
         hint: "mean error",
     },
@@ -193,18 +210,24 @@ const MISTAKES: [Mistake; 17] = [
             "steep.bricks_grazing.",
             "steep.bumps.",
             "steep.steps.",
+            "steep.sphere.",
+            "steep.cylinder.",
             "steep.zeros.accuracy",
             "steep.stress.scale_zero",
             "occlusion.bricks.",
             "occlusion.bricks_grazing.",
             "occlusion.bumps.",
             "occlusion.steps.",
+            "occlusion.sphere.",
+            "occlusion.cylinder.",
             "occlusion.zeros.accuracy",
             "occlusion.stress.scale_zero",
             "relief.bricks.",
             "relief.bricks_grazing.",
             "relief.bumps.",
             "relief.steps.",
+            "relief.sphere.",
+            "relief.cylinder.",
             "relief.zeros.accuracy",
             "relief.stress.scale_zero",
         ],
@@ -235,6 +258,8 @@ const MISTAKES: [Mistake; 17] = [
             "displacement.bricks_grazing.",
             "displacement.bumps.",
             "displacement.steps.",
+            "displacement.sphere.",
+            "displacement.cylinder.",
             "displacement.zeros.accuracy",
             "displacement.stress.scale_zero",
         ],
@@ -251,6 +276,8 @@ const MISTAKES: [Mistake; 17] = [
             "parallax_limited.bricks_grazing.",
             "parallax_limited.bumps.",
             "parallax_limited.steps.",
+            "parallax_limited.sphere.",
+            "parallax_limited.cylinder.",
             "parallax_limited.zeros.accuracy",
             "parallax_limited.stress.scale_zero",
         ],
@@ -267,6 +294,8 @@ const MISTAKES: [Mistake; 17] = [
             "parallax_limited.bricks_grazing.",
             "parallax_limited.bumps.",
             "parallax_limited.steps.",
+            "parallax_limited.sphere.",
+            "parallax_limited.cylinder.",
             "parallax_limited.zeros.accuracy",
             "parallax_limited.ones.accuracy",
         ],
@@ -283,10 +312,50 @@ const MISTAKES: [Mistake; 17] = [
             "relief.bricks_grazing.",
             "relief.bumps.",
             "relief.steps.",
+            "relief.sphere.",
+            "relief.cylinder.",
             "relief.zeros.accuracy",
             "relief.ones.accuracy",
         ],
         hint: "mean error",
+    },
+    // Three mistakes only a curved surface shows: on the polygon the normal is +z,
+    // the point is (u, v, 0), and each of these draws the solution's pixels.
+    Mistake {
+        name: "displace_along_z",
+        from: "return p + n * (scale * (height_at(uv) - 1.0));",
+        to: "return p + vec3(0.0, 0.0, 1.0) * (scale * (height_at(uv) - 1.0));",
+        variants: &["displacement"],
+        fail: &[
+            "task.displace",
+            "displacement.sphere.",
+            "displacement.cylinder.",
+        ],
+        hint: "cases differ",
+    },
+    Mistake {
+        name: "displace_from_the_uv",
+        from: "return p + n * (scale * (height_at(uv) - 1.0));",
+        to: "return vec3(uv, 0.0) + n * (scale * (height_at(uv) - 1.0));",
+        variants: &["displacement"],
+        fail: &[
+            "task.displace",
+            "displacement.sphere.",
+            "displacement.cylinder.",
+        ],
+        hint: "drawn where the surface is not",
+    },
+    Mistake {
+        name: "displace_sets_the_depth",
+        from: "return p + n * (scale * (height_at(uv) - 1.0));",
+        to: "return vec3(p.xy, scale * (height_at(uv) - 1.0));",
+        variants: &["displacement"],
+        fail: &[
+            "task.displace",
+            "displacement.sphere.",
+            "displacement.cylinder.",
+        ],
+        hint: "cases differ",
     },
     // Not a mistake: the same search with the ray's point and depth summed step
     // by step. Rounding moves a few ties to the other layer; the search tests

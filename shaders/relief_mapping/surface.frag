@@ -26,11 +26,16 @@ out vec4 out_color;
 
 void main() {
     vec3 n = normalize(v_normal);
-    vec3 t = normalize(v_tangent.xyz);
+    // Interpolated on a curved mesh, T is no longer orthogonal to N: Gram-Schmidt
+    // again, so that the frame is orthonormal and v a unit vector (a no-op on the plane).
+    vec3 t = normalize(v_tangent.xyz - n * dot(n, v_tangent.xyz));
     vec3 b = v_tangent.w * cross(n, t);
     vec3 to_eye = normalize(u_eye - v_position);
     // The view vector in tangent space, towards the eye: v.z = N.V > 0 on the front.
-    vec3 v = vec3(dot(to_eye, t), dot(to_eye, b), dot(to_eye, n));
+    // Near a curved mesh's silhouette the interpolated normal may turn away from the
+    // eye on a triangle that faces it: the tasks' v.z > 0 is kept by a floor that the
+    // flat scenes never reach (their N.V is 0.05 or more).
+    vec3 v = vec3(dot(to_eye, t), dot(to_eye, b), max(dot(to_eye, n), 0.02));
     vec2 uv = v_uv;
 #if defined(STEEP) || defined(OCCLUSION) || defined(RELIEF)
     float layers = layer_count(v.z, u_min_layers, u_max_layers);

@@ -1,10 +1,12 @@
 // Grading probe of the GLSL tasks: one task (u_task) on every texel of the input
-// tables. u_a: (u, v, scale, layers); u_b: (v.xyz, refinements or N.V).
+// tables. u_a: (u, v, scale, layers); u_b: (v.xyz, refinements or N.V), or the
+// normal for displace; u_c: the point displace moves.
 #include "relief_mapping/height.glsl"
 #include "tasks.glsl"
 #include "relief_mapping/variants.glsl"
 uniform sampler2D u_a;
 uniform sampler2D u_b;
+uniform sampler2D u_c;
 uniform int u_task;
 out vec4 out_value;
 void main() {
@@ -23,6 +25,6 @@ void main() {
     else if (u_task == 4) r = linear_search(uv, v, scale, layers);
     else if (u_task == 5) r = vec3(parallax_occlusion(uv, v, scale, layers), 0.0);
     else if (u_task == 6) r = vec3(relief(uv, v, scale, layers, int(b.w)), 0.0);
-    else if (u_task == 7) r = displace(vec3(uv, 0.0), vec3(0.0, 0.0, 1.0), uv, scale);
+    else if (u_task == 7) r = displace(texelFetch(u_c, at, 0).xyz, v, uv, scale);
     out_value = vec4(r, 1.0);
 }

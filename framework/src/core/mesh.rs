@@ -69,11 +69,22 @@ impl GpuMesh {
 
     /// `glDrawElements(GL_TRIANGLES, ...)` with this mesh's VAO.
     pub fn draw(&self) {
-        // SAFETY: the VAO and its buffers belong to this context.
+        self.draw_indices(glow::TRIANGLES, 0..self.index_count);
+    }
+
+    /// `glDrawElements(mode, ...)` of the indices in `range` (e.g. `GL_PATCHES`,
+    /// three indices a patch, for tessellation).
+    pub fn draw_indices(&self, mode: u32, range: std::ops::Range<i32>) {
+        // SAFETY: the VAO and its buffers belong to this context; the offset is
+        // within the index buffer when `range` is within `0..index_count`.
         unsafe {
             self.gl.bind_vertex_array(Some(self.vao));
-            self.gl
-                .draw_elements(glow::TRIANGLES, self.index_count, glow::UNSIGNED_INT, 0);
+            self.gl.draw_elements(
+                mode,
+                range.len() as i32,
+                glow::UNSIGNED_INT,
+                range.start * 4,
+            );
             self.gl.bind_vertex_array(None);
         }
     }

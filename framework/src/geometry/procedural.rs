@@ -172,6 +172,21 @@ pub fn torus(major: f32, minor: f32, nu: u32, nv: u32) -> MeshData {
     )
 }
 
+/// An open tube around +Y: `radius`, from `y = -length / 2` to `length / 2`,
+/// `u` around from +X (the seam, a vertex split), `v` up.
+pub fn cylinder(radius: f32, length: f32, nu: u32, nv: u32) -> MeshData {
+    grid(
+        nu,
+        nv,
+        move |u, v| {
+            let a = u * TAU;
+            let n = vec3(a.cos(), 0.0, -a.sin());
+            (n * radius + Vec3::Y * ((v - 0.5) * length), n)
+        },
+        vec2,
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -186,6 +201,7 @@ mod tests {
             ("plane", plane(2.0, 1.0)),
             ("cube", cube()),
             ("torus", torus(1.0, 0.3, 16, 8)),
+            ("cylinder", cylinder(0.5, 2.0, 16, 4)),
         ] {
             m.validate(name).unwrap();
             let bad = (0..m.indices.len())

@@ -11,10 +11,12 @@ use super::{Settings, Variant};
 use crate::compare_view::{combo, slot, Comparison};
 use crate::core::{ColorSpace, Texture2d};
 use crate::lab::Side;
+use crate::labs::normal_mapping as nm;
 use crate::{Context, Result};
 use std::path::PathBuf;
 
-struct App {
+struct App<'a> {
+    frames: &'a dyn nm::Tasks,
     /// The GLSL folders of the side shown and of the reference.
     glsl: [PathBuf; 2],
     scene: Scene,
@@ -34,12 +36,13 @@ struct App {
     image: Option<(crate::core::Program, glow::VertexArray)>,
 }
 
-pub fn run(glsl: [PathBuf; 2], side: crate::lab::Side) -> Result<()> {
+pub fn run(glsl: [PathBuf; 2], frames: &dyn nm::Tasks, side: crate::lab::Side) -> Result<()> {
     let scene = scene::scene(scene::SCENES[0]).expect("scene exists");
     crate::compare_view::run(
         super::INFO,
         side,
         App {
+            frames,
             glsl,
             settings: super::probes::settings(&scene),
             scene,
@@ -55,7 +58,7 @@ pub fn run(glsl: [PathBuf; 2], side: crate::lab::Side) -> Result<()> {
     )
 }
 
-impl App {
+impl App<'_> {
     /// (Re)creates both sides' GPU state when the map or the scale changed.
     fn remake(&mut self, gl: &Context, notes: &mut Vec<String>) {
         let key = (self.scene.name, self.settings.scale);
@@ -72,7 +75,7 @@ impl App {
             }
             return;
         }
-        let make = |glsl: &PathBuf| GpuLab::new(gl, glsl, &maps, self.settings.scale);
+        let make = |glsl: &PathBuf| GpuLab::new(gl, glsl, &maps, self.settings.scale, self.frames);
         match (make(&self.glsl[0]), make(&self.glsl[1])) {
             (Ok(a), Ok(b)) => self.labs = Some([a, b]),
             (Err(f), _) | (_, Err(f)) => notes.push(f.message()),
@@ -95,7 +98,7 @@ impl App {
                 scale: settings.scale,
                 ..scene
             };
-            let t = super::truth::trace(&Maps::new(scene.map), &traced, size);
+            let t = super::truth::trace_once(&Maps::new(scene.map), &traced, size, self.frames);
             let flipped = image::imageops::flip_vertical(&t.image);
             match Texture2d::from_rgba8(gl, &flipped, ColorSpace::Linear) {
                 Ok(tex) => self.truth = Some((key, t, tex)),
@@ -125,7 +128,7 @@ impl App {
     }
 }
 
-impl Comparison for App {
+impl Comparison for App<'_> {
     fn controls(&mut self, ui: &mut egui::Ui) -> bool {
         let before = (self.scene.name, self.variant, self.settings);
         let variants = Variant::ALL.map(|v| (v, v.label()));

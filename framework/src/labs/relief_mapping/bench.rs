@@ -12,6 +12,7 @@ use super::scene::{self, Scene};
 use super::truth::{self, Truth};
 use super::{Settings, Variant};
 use crate::core::Framebuffer;
+use crate::labs::normal_mapping as nm;
 use crate::plot::{Plot, Series, PALETTE};
 use crate::table::Table;
 use crate::{err, Context, Result};
@@ -25,6 +26,22 @@ const ROUNDS: usize = 3;
 const WARM_UP: usize = 2;
 pub const LAYERS: [f32; 6] = [4.0, 8.0, 16.0, 32.0, 64.0, 128.0];
 pub const LEVELS: [f32; 7] = [1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0];
+/// The scenes measured: the flat bricks, then the curved ones.
+pub const SCENES: [&str; 3] = ["bricks", "sphere", "cylinder"];
+/// Pixels from the true silhouette counted as near it.
+pub const SILHOUETTE_BAND: i32 = 3;
+/// The curves also measured on the curved scenes (the baselines and the fixed
+/// layers, which show what a saving costs, are the flat scene's only).
+const CURVED_CURVES: [&str; 8] = [
+    "normal_map",
+    "bump",
+    "parallax",
+    "parallax_limited",
+    "steep",
+    "occlusion",
+    "relief",
+    "displacement",
+];
 
 /// One measured configuration.
 #[derive(Debug, Clone)]
@@ -36,6 +53,9 @@ pub struct Point {
     pub wall_ms: f64,
     pub query_ms: f64,
     pub uv: truth::UvError,
+    /// The same within [`SILHOUETTE_BAND`] pixels of the true silhouette, with
+    /// the pixels drawn where the surface is not (or not drawn where it is).
+    pub silhouette: truth::UvError,
     /// The shading normal against the true surface's: (mean, 95th percentile), degrees.
     pub normal_deg: (f64, f64),
     pub flip_mean: f32,
@@ -117,10 +137,19 @@ fn time(
 }
 
 /// The errors of one configuration; its times are filled in by the rounds.
-fn errors(lab: &mut GpuLab, truth: &Truth, s: &Scene, curve: &Curve, n: f32) -> Result<Point> {
+fn errors(
+    lab: &mut GpuLab,
+    truth: &Truth,
+    band: &[bool],
+    s: &Scene,
+    curve: &Curve,
+    n: f32,
+) -> Result<Point> {
     let (series, v, f) = *curve;
     let settings = f(n, super::probes::settings(s));
-    let uv = truth::uv_error(truth, &lab.render_uv(v, s, &settings, SIZE)?);
+    let got = lab.render_uv(v, s, &settings, SIZE)?;
+    let uv = truth::uv_error(truth, &got);
+    let silhouette = truth::uv_error_where(truth, &got, |i| band[i]);
     let normal = truth::normal_error(truth, &lab.render_normals(v, s, &settings, SIZE)?);
     let img = lab.render(v, s, &settings, SIZE)?;
     let flip_mean = crate::compare::flip(&truth.image, &img).0.mean;
@@ -131,6 +160,7 @@ fn errors(lab: &mut GpuLab, truth: &Truth, s: &Scene, curve: &Curve, n: f32) -> 
         wall_ms: 0.0,
         query_ms: 0.0,
         uv,
+        silhouette,
         normal_deg: normal,
         flip_mean,
     })
@@ -139,13 +169,20 @@ fn errors(lab: &mut GpuLab, truth: &Truth, s: &Scene, curve: &Curve, n: f32) -> 
 /// Every configuration of the benchmark on scene `name`, with a progress bar.
 /// The frames are timed in [`ROUNDS`] rounds over all the configurations, so that
 /// a slow minute of the machine spreads over all of them instead of biasing one.
-pub fn measure_all(gl: &Context, glsl: &Path, name: &str) -> Result<Vec<Point>> {
+pub fn measure_all(
+    gl: &Context,
+    glsl: &Path,
+    frames: &dyn nm::Tasks,
+    name: &str,
+) -> Result<Vec<Point>> {
     let s = scene::scene(name).ok_or_else(|| err!("no scene {name}"))?;
     let maps = Maps::new(s.map);
-    let truth = truth::trace(&maps, &s, SIZE);
-    let mut lab = GpuLab::new(gl, glsl, &maps, s.scale)?;
+    let truth = truth::trace(&maps, &s, SIZE, frames);
+    let band = truth::silhouette_band(&truth, SILHOUETTE_BAND);
+    let mut lab = GpuLab::new(gl, glsl, &maps, s.scale, frames)?;
     let jobs: Vec<(Curve, f32)> = curves()
         .into_iter()
+        .filter(|c| !s.shape.curved() || CURVED_CURVES.contains(&c.0))
         .flat_map(|c| {
             let ns: Vec<f32> = if c.0 == "displacement_no_culling" {
                 // The baseline's frames take seconds from level 32 on.
@@ -160,11 +197,13 @@ pub fn measure_all(gl: &Context, glsl: &Path, name: &str) -> Result<Vec<Point>> 
             ns.into_iter().map(move |n| (c, n))
         })
         .collect();
-    let progress =
-        crate::progress::Progress::new("relief_mapping bench", jobs.len() * (ROUNDS + 1));
+    let progress = crate::progress::Progress::new(
+        &format!("relief_mapping bench, {name}"),
+        jobs.len() * (ROUNDS + 1),
+    );
     let mut points = vec![];
     for (c, n) in &jobs {
-        points.push(errors(&mut lab, &truth, &s, c, *n)?);
+        points.push(errors(&mut lab, &truth, &band, &s, c, *n)?);
         progress.advance(1, c.0);
     }
     let mut times = vec![(vec![], vec![]); jobs.len()];
@@ -196,14 +235,37 @@ fn parameter(p: &Point) -> String {
     }
 }
 
-/// `labs bench relief_mapping` on the GLSL of `glsl`.
-pub fn run(glsl: &Path, out: &Path) -> Result<()> {
+/// `labs bench relief_mapping` on the GLSL of `glsl`: every scene of [`SCENES`],
+/// a CSV and two plots each, and what the curved scenes cost each variant.
+pub fn run(glsl: &Path, frames: &dyn nm::Tasks, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
     let ctx = crate::context::HeadlessContext::new()?;
-    let name = "bricks";
-    let points = measure_all(&ctx, glsl, name)?;
+    let mut all = vec![];
+    for name in SCENES {
+        let points = measure_all(&ctx, glsl, frames, name)?;
+        report(&ctx.renderer, name, &points, out)?;
+        all.push((name, points));
+    }
+    for line in curvature_cost(&all) {
+        println!("{line}");
+    }
+    println!("wrote {}", out.display());
+    Ok(())
+}
+
+/// The file of scene `name`'s results: the flat bricks' keeps its old name.
+fn file(name: &str, suffix: &str) -> String {
+    if name == "bricks" {
+        format!("relief_mapping_pareto{suffix}")
+    } else {
+        format!("relief_mapping_pareto_{name}{suffix}")
+    }
+}
+
+/// One scene's CSV, plots, console table and summary.
+fn report(renderer: &str, name: &str, points: &[Point], out: &Path) -> Result<()> {
     let mut table = Table::new(
-        &ctx.renderer,
+        renderer,
         &[
             "series",
             "variant",
@@ -219,9 +281,13 @@ pub fn run(glsl: &Path, out: &Path) -> Result<()> {
             "normal_error_mean_deg",
             "normal_error_p95_deg",
             "flip_mean",
+            "scene",
+            "silhouette_uv_error_mean_texels",
+            "silhouette_coverage_mismatch",
+            "coverage_mismatch",
         ],
     );
-    for p in &points {
+    for p in points {
         table.row(vec![
             p.series.to_string(),
             p.variant.name().into(),
@@ -241,23 +307,23 @@ pub fn run(glsl: &Path, out: &Path) -> Result<()> {
             format!("{:.3}", p.normal_deg.0),
             format!("{:.3}", p.normal_deg.1),
             format!("{:.4}", p.flip_mean),
+            name.to_string(),
+            format!("{:.4}", p.silhouette.mean),
+            p.silhouette.coverage_mismatch.to_string(),
+            p.uv.coverage_mismatch.to_string(),
         ]);
     }
-    table.write_csv(&out.join("relief_mapping_pareto.csv"))?;
+    table.write_csv(&out.join(file(name, ".csv")))?;
     // Error against time, one curve a series: the texture coordinates' error
     // (texels), then the picture's FLIP against the ray-traced picture.
     type Metric = fn(&Point) -> f64;
     let plots: [(&str, &str, Metric); 2] = [
-        ("relief_mapping_pareto.png", "mean uv error, texels", |p| {
-            p.uv.mean
+        ("", "mean uv error, texels", |p| p.uv.mean),
+        ("_flip", "FLIP mean, against the truth", |p| {
+            p.flip_mean as f64
         }),
-        (
-            "relief_mapping_pareto_flip.png",
-            "FLIP mean, against the truth",
-            |p| p.flip_mean as f64,
-        ),
     ];
-    for (file, y_label, metric) in plots {
+    for (suffix, y_label, metric) in plots {
         let series = curves()
             .iter()
             .enumerate()
@@ -271,6 +337,7 @@ pub fn run(glsl: &Path, out: &Path) -> Result<()> {
                     .collect(),
                 line: true,
             })
+            .filter(|s| !s.points.is_empty())
             .collect();
         Plot {
             title: format!(
@@ -283,11 +350,11 @@ pub fn run(glsl: &Path, out: &Path) -> Result<()> {
             log_y: true,
             series,
         }
-        .write(&out.join(file), (820, 520))?;
+        .write(&out.join(file(name, &format!("{suffix}.png"))), (820, 520))?;
     }
     println!(
-        "relief_mapping benchmark, scene {name} at {}x{}, GL renderer: {}",
-        SIZE.0, SIZE.1, ctx.renderer
+        "relief_mapping benchmark, scene {name} at {}x{}, GL renderer: {renderer}",
+        SIZE.0, SIZE.1
     );
     print!(
         "{}",
@@ -295,21 +362,60 @@ pub fn run(glsl: &Path, out: &Path) -> Result<()> {
             "series",
             "max_layers_or_level",
             "median_wall_ms",
-            "median_query_ms",
             "uv_error_mean_texels",
             "uv_error_p95_texels",
+            "silhouette_uv_error_mean_texels",
+            "silhouette_coverage_mismatch",
             "flip_mean",
-            "normal_error_mean_deg",
         ])
     );
     println!(
         "(wall clock: glFinish to glFinish; the timer query on llvmpipe times only the recording)"
     );
-    for line in summary(&points) {
-        println!("{line}");
+    for line in summary(points) {
+        println!("{name}: {line}");
     }
-    println!("wrote {}", out.display());
     Ok(())
+}
+
+/// The most accurate point of `series`.
+fn best<'a>(points: &'a [Point], series: &str) -> Option<&'a Point> {
+    points
+        .iter()
+        .filter(|p| p.series == series)
+        .min_by(|a, b| a.uv.mean.total_cmp(&b.uv.mean))
+}
+
+/// What the locally-flat assumption costs each variant: its best error on each
+/// curved scene against its best on the flat bricks, and against displacement's,
+/// which moves the surface itself, near the silhouette and everywhere.
+pub fn curvature_cost(all: &[(&str, Vec<Point>)]) -> Vec<String> {
+    let mut out = vec![];
+    let Some((_, flat)) = all.iter().find(|(n, _)| *n == "bricks") else {
+        return out;
+    };
+    for (name, points) in all.iter().filter(|(n, _)| *n != "bricks") {
+        let Some(d) = best(points, "displacement") else {
+            continue;
+        };
+        for series in CURVED_CURVES {
+            let (Some(p), Some(f)) = (best(points, series), best(flat, series)) else {
+                continue;
+            };
+            out.push(format!(
+                "{name}: {series} at best {:.3} texel (flat bricks {:.3}: {:.1}x), near the silhouette {:.3} texel and {} pixels drawn wrongly; displacement {:.3} texel, {:.3} near the silhouette, {} pixels",
+                p.uv.mean,
+                f.uv.mean,
+                p.uv.mean / f.uv.mean.max(1e-9),
+                p.silhouette.mean,
+                p.silhouette.coverage_mismatch,
+                d.uv.mean,
+                d.silhouette.mean,
+                d.silhouette.coverage_mismatch,
+            ));
+        }
+    }
+    out
 }
 
 /// The wall time `curve` needs for mean error `e`, interpolated log-log between
@@ -445,6 +551,7 @@ mod tests {
                 mean: error,
                 ..Default::default()
             },
+            silhouette: truth::UvError::default(),
             normal_deg: (0.0, 0.0),
             flip_mean: 0.0,
         }

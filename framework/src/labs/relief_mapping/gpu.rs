@@ -1,13 +1,14 @@
-//! The lab on the GPU: the maps as textures, the polygon, the displacement
-//! patches, and one program per variant, compiled when first drawn.
+//! The lab on the GPU: the maps as textures, the polygon and the curved meshes,
+//! the displacement patches, and one program per variant, compiled when first drawn.
 
 use super::maps::{Maps, TILE};
-use super::scene::{self, Scene};
+use super::scene::{self, Scene, Shape};
 use super::{Settings, Variant};
 use crate::core::shader::ShaderSpec;
 use crate::core::texture::ColorSpace;
 use crate::core::{render_rgba8, Framebuffer, GpuMesh, Program, Texture2d};
 use crate::grading::Failure;
+use crate::labs::normal_mapping as nm;
 use crate::Context;
 use glam::{Vec2, Vec3};
 use glow::HasContext;
@@ -26,8 +27,12 @@ pub enum Output {
 pub struct GpuLab {
     gl: Context,
     glsl_dir: PathBuf,
-    programs: HashMap<(Variant, bool), Program>,
+    /// By variant, baseline, and (displacement only) whether the patches are a
+    /// curved mesh's triangles rather than the polygon's squares.
+    programs: HashMap<(Variant, bool, bool), Program>,
     polygon: GpuMesh,
+    sphere: GpuMesh,
+    cylinder: GpuMesh,
     patches: (glow::VertexArray, glow::Buffer, i32),
     heights: Texture2d,
     albedo: Texture2d,
@@ -71,9 +76,18 @@ fn upload(gl: &Context, maps: &Maps, scale: f32) -> Result<[Texture2d; 3], Failu
 }
 
 impl GpuLab {
-    pub fn new(gl: &Context, glsl_dir: &Path, maps: &Maps, scale: f32) -> Result<Self, Failure> {
+    /// `frames`: the tangent frames' tasks of the curved meshes (see [`Shape::mesh`]).
+    pub fn new(
+        gl: &Context,
+        glsl_dir: &Path,
+        maps: &Maps,
+        scale: f32,
+        frames: &dyn nm::Tasks,
+    ) -> Result<Self, Failure> {
         let [heights, albedo, normals] = upload(gl, maps, scale)?;
         let polygon = GpuMesh::new(gl, &scene::polygon())?;
+        let sphere = GpuMesh::new(gl, &Shape::Sphere.mesh(frames))?;
+        let cylinder = GpuMesh::new(gl, &Shape::Cylinder.mesh(frames))?;
         let corners = scene::patch_corners();
         // SAFETY: objects created and bound on the current context.
         let patches = unsafe {
@@ -96,6 +110,8 @@ impl GpuLab {
             glsl_dir: glsl_dir.to_path_buf(),
             programs: HashMap::new(),
             polygon,
+            sphere,
+            cylinder,
             patches,
             heights,
             albedo,
@@ -110,24 +126,31 @@ impl GpuLab {
     }
 
     /// The variant's program (or its benchmark baseline, see [`Settings::baseline`]),
-    /// compiled on first use.
-    pub fn program(&mut self, variant: Variant, baseline: bool) -> Result<&Program, Failure> {
-        if !self.programs.contains_key(&(variant, baseline)) {
+    /// compiled on first use; displacement's for the curved meshes' triangle
+    /// patches when `curved`.
+    pub fn program(
+        &mut self,
+        variant: Variant,
+        baseline: bool,
+        curved: bool,
+    ) -> Result<&Program, Failure> {
+        let key = (
+            variant,
+            baseline,
+            curved && variant == Variant::Displacement,
+        );
+        if !self.programs.contains_key(&key) {
             let dir = crate::assets::shader_dir();
             let mut stages = vec![];
             if variant == Variant::Displacement {
-                stages.push((
-                    glow::VERTEX_SHADER,
-                    dir.join("relief_mapping/displace.vert"),
-                ));
-                stages.push((
-                    glow::TESS_CONTROL_SHADER,
-                    dir.join("relief_mapping/displace.tesc"),
-                ));
-                stages.push((
-                    glow::TESS_EVALUATION_SHADER,
-                    dir.join("relief_mapping/displace.tese"),
-                ));
+                let stem = if key.2 { "displace_mesh" } else { "displace" };
+                for (stage, ext) in [
+                    (glow::VERTEX_SHADER, "vert"),
+                    (glow::TESS_CONTROL_SHADER, "tesc"),
+                    (glow::TESS_EVALUATION_SHADER, "tese"),
+                ] {
+                    stages.push((stage, dir.join(format!("relief_mapping/{stem}.{ext}"))));
+                }
             } else {
                 stages.push((glow::VERTEX_SHADER, dir.join("relief_mapping/surface.vert")));
             }
@@ -152,14 +175,14 @@ impl GpuLab {
                 search: &[self.glsl_dir.clone(), dir.clone()],
             };
             let p = Program::new(&self.gl, &spec).map_err(|e| Failure::Shader(e.0))?;
-            self.programs.insert((variant, baseline), p);
+            self.programs.insert(key, p);
         }
-        Ok(&self.programs[&(variant, baseline)])
+        Ok(&self.programs[&key])
     }
 
     /// The tasks the variant needs that are still marked, listed; empty when ready.
     pub fn missing(&mut self, variant: Variant) -> Result<String, Failure> {
-        let p = self.program(variant, false)?;
+        let p = self.program(variant, false, false)?;
         Ok(crate::core::preprocess::list_todos_of(
             &p.todos,
             Some(needs(variant)),
@@ -178,7 +201,7 @@ impl GpuLab {
         let gl = self.gl.clone();
         let vp = s.view_projection(size);
         let eye = s.camera.eye();
-        let prog = self.program(variant, settings.baseline)?;
+        let prog = self.program(variant, settings.baseline, s.shape.curved())?;
         prog.bind();
         prog.set_mat4("u_view_projection", vp);
         prog.set_vec3("u_eye", eye);
@@ -206,7 +229,21 @@ impl GpuLab {
             gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
             gl.enable(glow::DEPTH_TEST);
             gl.disable(glow::CULL_FACE);
-            if variant == Variant::Displacement {
+            let mesh = match s.shape {
+                Shape::Plane => &self.polygon,
+                Shape::Sphere => &self.sphere,
+                Shape::Cylinder => &self.cylinder,
+            };
+            if variant == Variant::Displacement && s.shape.curved() {
+                gl.patch_parameter_i32(glow::PATCH_VERTICES, 3);
+                // As below, each draw under 32,768 triangles (level² a patch).
+                let triangles = settings.tess_level.max(1.0).powi(2);
+                let per_draw = ((32768.0 / triangles) as i32).clamp(1, mesh.index_count / 3);
+                for first in (0..mesh.index_count).step_by(3 * per_draw as usize) {
+                    let end = (first + 3 * per_draw).min(mesh.index_count);
+                    mesh.draw_indices(glow::PATCHES, first..end);
+                }
+            } else if variant == Variant::Displacement {
                 gl.patch_parameter_i32(glow::PATCH_VERTICES, 4);
                 gl.bind_vertex_array(Some(self.patches.0));
                 // llvmpipe drops whole groups of patches from large tessellated
@@ -222,7 +259,7 @@ impl GpuLab {
                 }
                 gl.bind_vertex_array(None);
             } else {
-                self.polygon.draw();
+                mesh.draw();
             }
             gl.disable(glow::DEPTH_TEST);
         }

@@ -9,9 +9,10 @@ pub mod bench;
 pub mod gpu;
 pub mod maps;
 pub mod scene;
-answers!(grade, probes, truth);
+answers!(displaced, grade, probes, truth);
 
 use crate::lab::{Info, Lab, Probe, Side, Sides};
+use crate::labs::normal_mapping as nm;
 use std::path::Path;
 
 crate::tasks! {
@@ -27,8 +28,12 @@ pub const INFO: Info = Info {
     scenes: &RENDER_SCENES,
 };
 
-/// The lab. Its tasks are each side's GLSL, which the runner finds.
-pub struct ReliefMapping<'a>(pub Sides<'a, dyn Tasks + 'a>);
+/// The lab. Its tasks are each side's GLSL, which the runner finds; the curved
+/// scenes' tangent frames are the normal_mapping lab's solution's.
+pub struct ReliefMapping<'a> {
+    pub tasks: Sides<'a, dyn Tasks + 'a>,
+    pub frames: &'a dyn nm::Tasks,
+}
 
 impl Lab for ReliefMapping<'_> {
     fn info(&self) -> Info {
@@ -42,22 +47,26 @@ impl Lab for ReliefMapping<'_> {
         scene: &str,
         size: (u32, u32),
     ) -> crate::Result<(image::RgbaImage, Vec<String>)> {
-        render(gl, &self.glsl(side), scene, size)
+        render(gl, &self.glsl(side), self.frames, scene, size)
     }
 
     fn probes(&self) -> Vec<Probe<'_>> {
-        probes::all()
+        probes::all(self.frames)
     }
 
     fn bench(&self, out: &Path) -> crate::Result<()> {
-        bench::run(&self.glsl(Side::Solution), out)
+        bench::run(&self.glsl(Side::Solution), self.frames, out)
     }
 
     fn window(&self, side: Side) -> crate::Result<()> {
-        app::run([self.glsl(side), self.glsl(Side::Solution)], side)
+        app::run(
+            [self.glsl(side), self.glsl(Side::Solution)],
+            self.frames,
+            side,
+        )
     }
 
-    crate::lab_tasks!(ReliefMapping);
+    crate::lab_tasks!(ReliefMapping { tasks, frames });
 }
 
 /// One technique: one `#define` of the lab's one fragment shader.
@@ -167,9 +176,10 @@ impl Default for Settings {
 
 /// What `labs render relief_mapping` draws: the slide's four-way comparison
 /// (diffuse texture only, normal, parallax, displacement mapping) in one picture,
-/// the searches' error maps against the truth, the ray-traced ground truth, and
-/// every variant of the graded scene alone.
-pub const RENDER_SCENES: [&str; 12] = [
+/// the searches' error maps against the truth, the ray-traced ground truth, every
+/// variant of the bricks scene alone, and the curved scenes (the truth beside the
+/// techniques, and their error maps).
+pub const RENDER_SCENES: [&str; 16] = [
     "comparison",
     "uv_error",
     "ground_truth",
@@ -182,22 +192,39 @@ pub const RENDER_SCENES: [&str; 12] = [
     "occlusion",
     "relief",
     "displacement",
+    "sphere",
+    "sphere_uv_error",
+    "cylinder",
+    "cylinder_uv_error",
 ];
 
-/// `labs render relief_mapping`: one of [`RENDER_SCENES`] on the bricks scene with
-/// the GLSL of `glsl`, leniently: a variant whose tasks are not done yet is drawn
-/// as normal mapping, with a note.
+/// The variants the curved scenes' pictures compare with the truth.
+const CURVED_PANELS: [Variant; 5] = [
+    Variant::NormalMap,
+    Variant::Parallax,
+    Variant::Occlusion,
+    Variant::Relief,
+    Variant::Displacement,
+];
+
+/// `labs render relief_mapping`: one of [`RENDER_SCENES`] with the GLSL of
+/// `glsl`, leniently: a variant whose tasks are not done yet is drawn as normal
+/// mapping, with a note.
 pub fn render(
     gl: &crate::Context,
     glsl: &Path,
+    frames: &dyn nm::Tasks,
     name: &str,
     size: (u32, u32),
 ) -> crate::Result<(image::RgbaImage, Vec<String>)> {
-    let s = scene::scene("bricks").ok_or_else(|| crate::err!("no scene bricks"))?;
+    let on = name.strip_suffix("_uv_error").unwrap_or(name);
+    let curved = matches!(on, "sphere" | "cylinder");
+    let s = scene::scene(if curved { on } else { "bricks" })
+        .ok_or_else(|| crate::err!("no scene bricks"))?;
     let maps = maps::Maps::new(s.map);
     let settings = probes::settings(&s);
     let mut notes = vec![];
-    let mut lab = gpu::GpuLab::new(gl, glsl, &maps, s.scale)?;
+    let mut lab = gpu::GpuLab::new(gl, glsl, &maps, s.scale, frames)?;
     let draw = |lab: &mut gpu::GpuLab,
                 v: Variant,
                 notes: &mut Vec<String>|
@@ -221,10 +248,32 @@ pub fn render(
         lab.set_maps(&maps, s.scale)?;
         Ok(img)
     };
+    // Where each search goes wrong, against the exact surface.
+    let uv_errors = |lab: &mut gpu::GpuLab,
+                     variants: &[Variant],
+                     notes: &mut Vec<String>|
+     -> crate::Result<image::RgbaImage> {
+        let t = truth::trace(&maps, &s, size, frames);
+        let mut panels = vec![];
+        for &v in variants {
+            let missing = lab.missing(v)?;
+            if !missing.is_empty() {
+                notes.push(format!("{}: not implemented yet: {missing}", v.name()));
+                continue;
+            }
+            let uv = lab.render_uv(v, &s, &settings, size)?;
+            panels.push((v.name(), truth::uv_error_image(&t, &uv)));
+        }
+        notes.push(format!(
+            "texture-coordinate error against the ray-traced surface: black 0, red, yellow, white {} texels or more; cyan where only one of the two is drawn",
+            truth::ERROR_IMAGE_MAX
+        ));
+        montage(&panels, size)
+    };
     let img = match name {
         "ground_truth" => {
             notes.push("the exact ray-traced height field (CPU)".into());
-            truth::trace(&maps, &s, size).image
+            truth::trace(&maps, &s, size, frames).image.clone()
         }
         "diffuse" => diffuse(&mut lab)?,
         "comparison" => {
@@ -240,30 +289,30 @@ pub fn render(
             }
             montage(&panels, size)?
         }
-        "uv_error" => {
-            // Where each search goes wrong, against the exact surface.
-            let t = truth::trace(&maps, &s, size);
-            let mut panels = vec![];
-            for v in [
+        "uv_error" => uv_errors(
+            &mut lab,
+            &[
                 Variant::Parallax,
                 Variant::Steep,
                 Variant::Occlusion,
                 Variant::Relief,
-            ] {
-                let missing = lab.missing(v)?;
-                if !missing.is_empty() {
-                    notes.push(format!("{}: not implemented yet: {missing}", v.name()));
-                    continue;
-                }
-                let uv = lab.render_uv(v, &s, &settings, size)?;
-                panels.push((v.name(), truth::uv_error_image(&t, &uv)));
-            }
+            ],
+            &mut notes,
+        )?,
+        "sphere" | "cylinder" => {
             notes.push(format!(
-                "texture-coordinate error against the ray-traced surface: black 0, red, yellow, white {} texels or more",
-                truth::ERROR_IMAGE_MAX
+                "the displaced {on} ray-traced (CPU), then each technique on its mesh"
             ));
+            let mut panels = vec![(
+                "ground truth",
+                truth::trace(&maps, &s, size, frames).image.clone(),
+            )];
+            for v in CURVED_PANELS {
+                panels.push((v.name(), draw(&mut lab, v, &mut notes)?));
+            }
             montage(&panels, size)?
         }
+        _ if curved => uv_errors(&mut lab, &CURVED_PANELS, &mut notes)?,
         v => {
             let v = Variant::parse(v).ok_or_else(|| crate::err!("no scene `{name}`"))?;
             draw(&mut lab, v, &mut notes)?

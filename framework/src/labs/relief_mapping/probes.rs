@@ -10,6 +10,7 @@ use super::truth;
 use super::{grade, Settings, Variant};
 use crate::grading::{Failure, Record};
 use crate::lab::Probe;
+use crate::labs::normal_mapping as nm;
 use crate::rng::Rng;
 use crate::Context;
 use std::path::Path;
@@ -50,8 +51,8 @@ pub fn probe_scenes() -> Vec<&'static str> {
 }
 
 /// Every probe, in grading order: each GLSL task on its table, then each graded
-/// variant on every probe scene.
-pub fn all() -> Vec<Probe<'static>> {
+/// variant on every probe scene (the curved ones' frames built by `frames`).
+pub fn all(frames: &dyn nm::Tasks) -> Vec<Probe<'_>> {
     let mut v: Vec<Probe> = TASKS
         .iter()
         .enumerate()
@@ -78,7 +79,7 @@ pub fn all() -> Vec<Probe<'static>> {
             grade::variant_tests(g),
             move |r| {
                 let mut rec = r.record();
-                variant(r.gl()?, r.glsl, g, r.dir, &mut rec)?;
+                variant(r.gl()?, r.glsl, frames, g, r.dir, &mut rec)?;
                 Ok(rec)
             },
             move |c| grade::variant(g, c.reference, c.student, c.out),
@@ -97,7 +98,9 @@ pub fn settings(s: &Scene) -> Settings {
 
 /// The table of inputs: `a` = (u, v, scale, layers), `b` = (view vector, w) with
 /// w = refinements for task 4 and N·V for task 3a (and a = (min, max, ...) there).
-/// Some scales are exactly 0 and some views graze at N·V = 0.02.
+/// Some scales are exactly 0 and some views graze at N·V = 0.02. For `displace`,
+/// `b` is the normal: a unit vector of any direction, as on a curved mesh (the
+/// polygon's is always +z), and the point is [`displace_points`]'s, not (u, v, 0).
 pub fn table_inputs(task: &str) -> (Vec<f32>, Vec<f32>) {
     let mut rng = Rng::new(51);
     let (mut a, mut b) = (vec![], vec![]);
@@ -131,7 +134,23 @@ pub fn table_inputs(task: &str) -> (Vec<f32>, Vec<f32>) {
         }
         b.extend([xy.x, xy.y, z, w]);
     }
+    if task == "displace" {
+        let mut rng = Rng::new(53);
+        for n in b.chunks_mut(4) {
+            let d = rng.vec3(-1.0, 1.0).normalize_or(glam::Vec3::Y);
+            n[..3].copy_from_slice(&d.to_array());
+        }
+    }
     (a, b)
+}
+
+/// The points `displace` moves, one a case: anywhere in [-2, 2]³, unrelated to
+/// the texture coordinates (on a curved mesh they are not the point's x and y).
+pub fn displace_points() -> Vec<f32> {
+    let mut rng = Rng::new(52);
+    (0..64 * 64)
+        .flat_map(|_| rng.vec3(-2.0, 2.0).extend(0.0).to_array())
+        .collect()
 }
 
 fn table(gl: &Context, glsl: &Path, task: &str) -> Result<Vec<f32>, Failure> {
@@ -155,11 +174,12 @@ fn table(gl: &Context, glsl: &Path, task: &str) -> Result<Vec<f32>, Failure> {
         "relief_mapping/table_probe.frag",
         task,
         Some(&[task]),
-        &[("u_a", a), ("u_b", b)],
+        &[("u_a", a), ("u_b", b), ("u_c", displace_points())],
         |p| {
             p.set_i32("u_task", id as i32);
-            heights.bind(2);
-            p.set_i32("u_heights", 2);
+            // Units 0 to 2 hold the input tables.
+            heights.bind(3);
+            p.set_i32("u_heights", 3);
         },
     )
 }
@@ -170,6 +190,7 @@ fn table(gl: &Context, glsl: &Path, task: &str) -> Result<Vec<f32>, Failure> {
 fn variant(
     gl: &Context,
     glsl: &Path,
+    frames: &dyn nm::Tasks,
     v: Variant,
     dir: &Path,
     r: &mut Record,
@@ -182,7 +203,7 @@ fn variant(
         scale: 0.0,
         ..settings(&s)
     };
-    let mut lab = GpuLab::new(gl, glsl, &Maps::new(s.map), 0.0)?;
+    let mut lab = GpuLab::new(gl, glsl, &Maps::new(s.map), 0.0, frames)?;
     let missing = lab.missing(v)?;
     if !missing.is_empty() {
         return Err(Failure::NotImplemented(format!(
@@ -213,7 +234,7 @@ fn variant(
         let img = lab.render(v, &s, &settings, IMAGE_SIZE)?;
         r.put_image(dir, name, img)?;
         let uv = lab.render_uv(v, &s, &settings, IMAGE_SIZE)?;
-        let t = truth::trace(&maps, &s, IMAGE_SIZE);
+        let t = truth::trace(&maps, &s, IMAGE_SIZE, frames);
         let e = truth::uv_error(&t, &uv);
         r.put_image(
             dir,

@@ -1,10 +1,15 @@
 //! The ground truth: each pixel's ray traced exactly against the bilinear height
-//! surface ([`crate::cpu::HeightSurface`]), shaded as the GPU shades, and the
-//! error of a variant's texture coordinates against it, in texels.
+//! surface ([`crate::cpu::HeightSurface`]) on the polygon, or against the
+//! displaced curved mesh ([`super::displaced`]), shaded as the GPU shades, and
+//! the error of a variant's texture coordinates against it, in texels.
 
+use super::displaced::Displaced;
 use super::maps::{bilinear, Maps, TILE};
-use super::scene::{self, Scene};
-use glam::{DVec2, DVec3, Vec2};
+use super::scene::{self, Scene, Shape};
+use crate::geometry::MeshData;
+use crate::labs::normal_mapping as nm;
+use glam::{DVec2, DVec3, Mat4, Vec2, Vec3, Vec4};
+use std::sync::Arc;
 
 /// Per pixel (rows top-down): where the ray first meets the surface, `None` where
 /// it misses the polygon, and the picture shaded from those texture coordinates.
@@ -43,14 +48,9 @@ impl PixelRays {
     }
 }
 
-/// The 8-bit colour the lab's shader writes for texture coordinates `uv`
-/// (albedo × (0.25 + 0.75 N·L), sRGB-encoded), from the same maps.
-pub fn shade(maps: &Maps, normals: &[f32], uv: DVec2) -> [u8; 4] {
-    let albedo = bilinear(TILE, TILE, uv, |i, j| {
-        let p = maps.albedo.get_pixel(i as u32, (TILE - 1 - j) as u32);
-        DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64) / 255.0
-    });
-    let n = bilinear(TILE, TILE, uv, |i, j| {
+/// The unit tangent-space normal of the lab's normal map at `uv`, bilinear.
+pub fn normal_map_at(normals: &[f32], uv: DVec2) -> DVec3 {
+    bilinear(TILE, TILE, uv, |i, j| {
         let k = (j * TILE + i) * 4;
         DVec3::new(
             normals[k] as f64,
@@ -58,7 +58,16 @@ pub fn shade(maps: &Maps, normals: &[f32], uv: DVec2) -> [u8; 4] {
             normals[k + 2] as f64,
         )
     })
-    .normalize();
+    .normalize()
+}
+
+/// The 8-bit colour the lab's shader writes for texture coordinates `uv` and the
+/// world-space shading normal `n` (albedo × (0.25 + 0.75 N·L), sRGB-encoded).
+pub fn shade(maps: &Maps, uv: DVec2, n: DVec3) -> [u8; 4] {
+    let albedo = bilinear(TILE, TILE, uv, |i, j| {
+        let p = maps.albedo.get_pixel(i as u32, (TILE - 1 - j) as u32);
+        DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64) / 255.0
+    });
     let c = albedo * (0.25 + 0.75 * n.dot(scene::light().as_dvec3()).max(0.0));
     let srgb = |c: f64| {
         let c = c.clamp(0.0, 1.0);
@@ -72,59 +81,162 @@ pub fn shade(maps: &Maps, normals: &[f32], uv: DVec2) -> [u8; 4] {
     [srgb(c.x), srgb(c.y), srgb(c.z), 255]
 }
 
-/// Traces every pixel of `s` at `size`, on all cores.
-pub fn trace(maps: &Maps, s: &Scene, size: (u32, u32)) -> Truth {
-    let surface = maps.surface(s.scale);
-    let normals = maps.normal_map(s.scale);
+/// Small triangles a base triangle is cut into along each edge, for the curved
+/// scenes' truth: the sphere's edges are about 12 texels long, the cylinder's 8.
+pub fn subdivisions(shape: Shape) -> u32 {
+    match shape {
+        Shape::Cylinder => 12,
+        _ => 16,
+    }
+}
+
+/// What a truth depends on: the scene, its scale and view, the image size.
+type Key = (&'static str, u32, [u32; 6], (u32, u32));
+
+/// The last few truths traced in this process: every variant's probe compares
+/// against the same ones. Bounded, for the window, whose view changes.
+static TRACED: std::sync::Mutex<Vec<(Key, Arc<Truth>)>> = std::sync::Mutex::new(Vec::new());
+const TRACED_KEPT: usize = 8;
+
+/// The truth of every pixel of `s` at `size` (on all cores, once a process for
+/// the same scene, scale, view and size): on the polygon, the exact bilinear
+/// height field; on a curved shape, its displaced mesh (see [`super::displaced`]),
+/// whose tangent frames are built by `frames`.
+pub fn trace(maps: &Maps, s: &Scene, size: (u32, u32), frames: &dyn nm::Tasks) -> Arc<Truth> {
+    let (eye, target) = (s.camera.eye(), s.camera.target);
+    let key: Key = (
+        s.name,
+        s.scale.to_bits(),
+        [eye.x, eye.y, eye.z, target.x, target.y, target.z].map(f32::to_bits),
+        size,
+    );
+    let mut kept = TRACED.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, t)) = kept.iter().find(|(k, _)| *k == key) {
+        return t.clone();
+    }
+    let t = Arc::new(trace_once(maps, s, size, frames));
+    if kept.len() == TRACED_KEPT {
+        kept.remove(0);
+    }
+    kept.push((key, t.clone()));
+    t
+}
+
+/// [`trace`], made anew and not kept (the window's views, each its own).
+pub fn trace_once(maps: &Maps, s: &Scene, size: (u32, u32), frames: &dyn nm::Tasks) -> Truth {
+    if s.shape.curved() {
+        trace_curved(maps, s, size, frames)
+    } else {
+        trace_plane(maps, s, size)
+    }
+}
+
+/// Per pixel (rows top-down), on all cores: `hit(ray)`.
+fn per_pixel<T: Send + Clone>(
+    s: &Scene,
+    size: (u32, u32),
+    hit: impl Fn(DVec3, DVec3) -> Option<T> + Sync,
+) -> Vec<Option<T>> {
     let (w, h) = (size.0 as usize, size.1 as usize);
     let rays = PixelRays::new(s, size);
-    type Hit = Option<(DVec2, DVec3)>;
-    let rows: Vec<std::sync::Mutex<Vec<Hit>>> =
+    let rows: Vec<std::sync::Mutex<Vec<Option<T>>>> =
         (0..h).map(|_| std::sync::Mutex::new(vec![])).collect();
     let traced = crate::work::parallel(0..h, crate::work::threads(), |y| {
         let row = (0..w)
             .map(|x| {
                 let (o, d) = rays.ray(x as u32, y as u32);
-                // The polygon first: the variants only draw where it is.
-                if d.z >= 0.0 {
-                    return None;
-                }
-                let t = -o.z / d.z;
-                let p = o + t * d;
-                if p.x.abs() > scene::HALF as f64 || p.y.abs() > scene::HALF as f64 {
-                    return None;
-                }
-                surface
-                    .intersect(DVec3::new(p.x, p.y, 0.0), d)
-                    .map(|hit| (hit.uv, hit.normal))
+                hit(o, d)
             })
             .collect();
         *rows[y].lock().unwrap_or_else(|e| e.into_inner()) = row;
     });
     // Tracing has no student code: a failure here is a framework bug.
-    traced.expect("tracing the height field");
-    let hits: Vec<Hit> = rows
-        .into_iter()
+    traced.expect("tracing the ground truth");
+    rows.into_iter()
         .flat_map(|r| r.into_inner().unwrap_or_else(|e| e.into_inner()))
-        .collect();
-    let uv: Vec<Option<DVec2>> = hits.iter().map(|h| h.map(|h| h.0)).collect();
-    let normal = hits.iter().map(|h| h.map(|h| h.1)).collect();
+        .collect()
+}
+
+/// The picture of the hits' texture coordinates and world-space shading normals.
+fn truth_of(maps: &Maps, size: (u32, u32), hits: Vec<Option<(DVec2, DVec3)>>) -> Truth {
     let mut image = image::RgbaImage::from_pixel(size.0, size.1, image::Rgba(scene::BACKGROUND));
-    for (i, p) in uv.iter().enumerate() {
-        if let Some(p) = p {
-            image.put_pixel(
-                (i % w) as u32,
-                (i / w) as u32,
-                image::Rgba(shade(maps, &normals, *p)),
-            );
+    for (i, h) in hits.iter().enumerate() {
+        if let Some((uv, n)) = h {
+            let (x, y) = (i as u32 % size.0, i as u32 / size.0);
+            image.put_pixel(x, y, image::Rgba(shade(maps, *uv, *n)));
         }
     }
     Truth {
         size,
-        uv,
-        normal,
+        uv: hits.iter().map(|h| h.map(|h| h.0)).collect(),
+        normal: hits.iter().map(|h| h.map(|h| h.1)).collect(),
         image,
     }
+}
+
+/// The curved scene's truth. Its shading normal is the normal map's, in the base
+/// frame at the true point: what every variant computes at the coordinates it finds.
+fn trace_curved(maps: &Maps, s: &Scene, size: (u32, u32), frames: &dyn nm::Tasks) -> Truth {
+    let mesh = s.shape.mesh(frames);
+    let (vp, eye) = (s.view_projection(size), s.camera.eye());
+    let surface = Displaced::new(&mesh, maps, s.scale, subdivisions(s.shape), |tri| {
+        visible(&mesh, tri, vp, eye, s.scale)
+    });
+    let normals = maps.normal_map(s.scale);
+    let hits = per_pixel(s, size, |o, d| {
+        let h = surface.intersect(o, d)?;
+        let nt = normal_map_at(&normals, h.uv);
+        Some((h.uv, (h.t * nt.x + h.b * nt.y + h.n * nt.z).normalize()))
+    });
+    truth_of(maps, size, hits)
+}
+
+/// Whether a base triangle's shell (its corners, and the same `scale` inwards)
+/// may be seen: not wholly beyond one plane of the view frustum, and not turned
+/// away from the eye at every corner (by more than 107°: the displaced surface's
+/// walls turn, the base surface is closed where it is seen).
+fn visible(mesh: &MeshData, tri: [usize; 3], vp: Mat4, eye: Vec3, scale: f32) -> bool {
+    let away = tri.iter().all(|&i| {
+        let (p, n) = (mesh.positions[i], mesh.normals[i]);
+        n.dot((eye - p).normalize()) < -0.3
+    });
+    let clip: Vec<Vec4> = tri
+        .iter()
+        .flat_map(|&i| {
+            let (p, n) = (mesh.positions[i], mesh.normals[i]);
+            [p, p - n * scale]
+        })
+        .map(|p| vp * p.extend(1.0))
+        .collect();
+    let beyond = (0..3).any(|axis| {
+        clip.iter().all(|c| c[axis] < -c.w) || clip.iter().all(|c| c[axis] > c.w)
+    });
+    !away && !beyond
+}
+
+/// The polygon's truth: the exact bilinear height field, shaded with its normal map.
+fn trace_plane(maps: &Maps, s: &Scene, size: (u32, u32)) -> Truth {
+    let surface = maps.surface(s.scale);
+    let normals = maps.normal_map(s.scale);
+    let hits = per_pixel(s, size, |o, d| {
+        // The polygon first: the variants only draw where it is.
+        if d.z >= 0.0 {
+            return None;
+        }
+        let t = -o.z / d.z;
+        let p = o + t * d;
+        if p.x.abs() > scene::HALF as f64 || p.y.abs() > scene::HALF as f64 {
+            return None;
+        }
+        surface
+            .intersect(DVec3::new(p.x, p.y, 0.0), d)
+            .map(|hit| (hit.uv, hit.normal))
+    });
+    // Shaded from the normal map at the hit, as the GPU shades; `normal` is the
+    // bilinear patch's own.
+    let mut t = truth_of(maps, size, hits.iter().map(|h| h.map(|h| (h.0, normal_map_at(&normals, h.0)))).collect());
+    t.normal = hits.iter().map(|h| h.map(|h| h.1)).collect();
+    t
 }
 
 /// The texture-coordinate error of a variant against the truth, in texels.
@@ -141,13 +253,29 @@ pub struct UvError {
     pub not_finite: usize,
 }
 
+/// The distance between two texture coordinates in texels, on the repeating
+/// tile: at a curved mesh's seam u = 0 and u = 6 are the same texel. (On the
+/// polygon every error is under half a tile, where this is the plain distance.)
+pub fn texels_apart(a: DVec2, b: DVec2) -> f64 {
+    let d = a - b;
+    (d - d.round()).length() * TILE as f64
+}
+
 pub fn uv_error(truth: &Truth, got: &[Option<Vec2>]) -> UvError {
+    uv_error_where(truth, got, |_| true)
+}
+
+/// [`uv_error`] over the pixels `i` (row-major, top-down) where `keep(i)`.
+pub fn uv_error_where(truth: &Truth, got: &[Option<Vec2>], keep: impl Fn(usize) -> bool) -> UvError {
     let mut errors = Vec::with_capacity(got.len());
     let mut e = UvError::default();
-    for (t, g) in truth.uv.iter().zip(got) {
+    for (i, (t, g)) in truth.uv.iter().zip(got).enumerate() {
+        if !keep(i) {
+            continue;
+        }
         match (t, g) {
             (Some(_), Some(g)) if !g.is_finite() => e.not_finite += 1,
-            (Some(t), Some(g)) => errors.push((g.as_dvec2() - *t).length() * TILE as f64),
+            (Some(t), Some(g)) => errors.push(texels_apart(g.as_dvec2(), *t)),
             (None, None) => {}
             _ => e.coverage_mismatch += 1,
         }
@@ -161,6 +289,29 @@ pub fn uv_error(truth: &Truth, got: &[Option<Vec2>]) -> UvError {
     e.p95 = errors[(errors.len() * 95 / 100).min(errors.len() - 1)];
     e.max = errors[errors.len() - 1];
     e
+}
+
+/// The pixels within `radius` pixels (a square) of the true silhouette: those
+/// whose neighbourhood holds both pixels where the surface is and where it is not.
+pub fn silhouette_band(truth: &Truth, radius: i32) -> Vec<bool> {
+    let (w, h) = (truth.size.0 as i32, truth.size.1 as i32);
+    let covered = |x: i32, y: i32| truth.uv[(y * w + x) as usize].is_some();
+    (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let (mut some, mut none) = (false, false);
+            for j in (y - radius).max(0)..=(y + radius).min(h - 1) {
+                for i in (x - radius).max(0)..=(x + radius).min(w - 1) {
+                    if covered(i, j) {
+                        some = true;
+                    } else {
+                        none = true;
+                    }
+                }
+            }
+            some && none
+        })
+        .collect()
 }
 
 /// The angle between a variant's shading normals and the true surface's, in
@@ -199,8 +350,7 @@ pub fn uv_error_image(truth: &Truth, got: &[Option<glam::Vec2>]) -> image::RgbaI
             (None, None) => continue,
             (Some(_), Some(g)) if !g.is_finite() => [255, 0, 255],
             (Some(t), Some(g)) => {
-                let e =
-                    ((g.as_dvec2() - *t).length() * TILE as f64 / ERROR_IMAGE_MAX).clamp(0.0, 1.0);
+                let e = (texels_apart(g.as_dvec2(), *t) / ERROR_IMAGE_MAX).clamp(0.0, 1.0);
                 // Three ramps: black to red, red to yellow, yellow to white.
                 let ramp = |a: f64| ((e * 3.0 - a).clamp(0.0, 1.0) * 255.0).round() as u8;
                 [ramp(0.0), ramp(1.0), ramp(2.0)]
