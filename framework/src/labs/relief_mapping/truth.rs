@@ -82,11 +82,13 @@ pub fn shade(maps: &Maps, uv: DVec2, n: DVec3) -> [u8; 4] {
 }
 
 /// Small triangles a base triangle is cut into along each edge, for the curved
-/// scenes' truth: the sphere's edges are about 12 texels long, the cylinder's 8.
+/// scenes' truth: the sphere's edges are about 12 texels long, the cylinder's 8,
+/// cut into 0.4 and 0.3 texel; how far the truth still is from the surface is
+/// measured by `tests/relief_mapping_curved.rs` (about 0.02 texel).
 pub fn subdivisions(shape: Shape) -> u32 {
     match shape {
-        Shape::Cylinder => 12,
-        _ => 16,
+        Shape::Cylinder => 24,
+        _ => 32,
     }
 }
 
@@ -125,7 +127,7 @@ pub fn trace(maps: &Maps, s: &Scene, size: (u32, u32), frames: &dyn nm::Tasks) -
 /// [`trace`], made anew and not kept (the window's views, each its own).
 pub fn trace_once(maps: &Maps, s: &Scene, size: (u32, u32), frames: &dyn nm::Tasks) -> Truth {
     if s.shape.curved() {
-        trace_curved(maps, s, size, frames)
+        trace_curved(maps, s, size, frames, subdivisions(s.shape))
     } else {
         trace_plane(maps, s, size)
     }
@@ -174,12 +176,19 @@ fn truth_of(maps: &Maps, size: (u32, u32), hits: Vec<Option<(DVec2, DVec3)>>) ->
     }
 }
 
-/// The curved scene's truth. Its shading normal is the normal map's, in the base
-/// frame at the true point: what every variant computes at the coordinates it finds.
-fn trace_curved(maps: &Maps, s: &Scene, size: (u32, u32), frames: &dyn nm::Tasks) -> Truth {
+/// The curved scene's truth, each base triangle cut into `k²`. Its shading normal
+/// is the normal map's, in the base frame at the true point: what every variant
+/// computes at the coordinates it finds.
+pub fn trace_curved(
+    maps: &Maps,
+    s: &Scene,
+    size: (u32, u32),
+    frames: &dyn nm::Tasks,
+    k: u32,
+) -> Truth {
     let mesh = s.shape.mesh(frames);
     let (vp, eye) = (s.view_projection(size), s.camera.eye());
-    let surface = Displaced::new(&mesh, maps, s.scale, subdivisions(s.shape), |tri| {
+    let surface = Displaced::new(&mesh, maps, s.scale, k, |tri| {
         visible(&mesh, tri, vp, eye, s.scale)
     });
     let normals = maps.normal_map(s.scale);
