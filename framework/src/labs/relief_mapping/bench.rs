@@ -398,7 +398,7 @@ pub fn curvature_cost(all: &[(&str, Vec<Point>)]) -> Vec<String> {
         let Some(d) = best(points, "displacement") else {
             continue;
         };
-        for series in CURVED_CURVES {
+        for series in CURVED_CURVES.into_iter().filter(|c| *c != "displacement") {
             let (Some(p), Some(f)) = (best(points, series), best(flat, series)) else {
                 continue;
             };
@@ -502,7 +502,8 @@ pub fn summary(points: &[Point]) -> Vec<String> {
         "displacement",
         "patches out of view culled",
     ));
-    for p in points.iter().filter(|p| p.series == "occlusion") {
+    let fixed = points.iter().any(|p| p.series == "occlusion_fixed_layers");
+    for p in points.iter().filter(|p| fixed && p.series == "occlusion") {
         match time_at_error(points, "occlusion_fixed_layers", p.uv.mean) {
             Some(t) => out.push(format!(
                 "adapted layers {}..{}: {:.2} ms for {:.4} texel; fixed layers need {t:.2} ms for the same error ({:+.0} %)",
