@@ -475,3 +475,51 @@ fn relief_mapping_glsl_error_names_the_file_and_line() {
         );
     }
 }
+
+/// Strict on every argument: each task with one of its parameters replaced by a
+/// constant (assigned at the top of the function, so that the rest never sees
+/// the value given) fails that task's test. A task that ignores an argument the
+/// scenes happen to hold constant (the normal and the point of `displace` on the
+/// polygon) is caught by the table's inputs, not only by a picture.
+#[test]
+fn relief_mapping_every_argument_of_every_task_matters() {
+    let (_lock, gl) = common::gl();
+    let solution =
+        std::fs::read_to_string(glsl_dir("relief_mapping", Side::Solution).join("tasks.glsl"))
+            .unwrap();
+    let constant = |ty: &str| match ty {
+        "float" => "0.05",
+        "int" => "3",
+        "vec2" => "vec2(0.25, 0.75)",
+        "vec3" => "vec3(0.0, 0.0, 1.0)",
+        other => panic!("no constant for a parameter of type {other}"),
+    };
+    let mut survived = vec![];
+    let mut tried = 0;
+    for task in framework::labs::relief_mapping::probes::TASKS {
+        let head = solution
+            .lines()
+            .find(|l| l.contains(&format!(" {task}(")) && l.trim_end().ends_with('{'))
+            .unwrap_or_else(|| panic!("no definition of {task}"));
+        let params = &head[head.find('(').unwrap() + 1..head.rfind(')').unwrap()];
+        for param in params.split(',') {
+            let (ty, name) = param.trim().split_once(' ').unwrap();
+            let mutant =
+                solution.replacen(head, &format!("{head}\n    {name} = {};", constant(ty)), 1);
+            let dir = common::scratch(&format!("relief_argument_{task}_{name}"));
+            std::fs::write(dir.join("tasks.glsl"), mutant).unwrap();
+            let results = grade(&gl, &[format!("task.{task}")], &dir);
+            tried += 1;
+            if results.iter().all(|t| t.passed()) {
+                survived.push(format!("{task} with `{name}` fixed at {}", constant(ty)));
+            }
+        }
+    }
+    assert!(tried >= 25, "only {tried} arguments found");
+    assert!(
+        survived.is_empty(),
+        "{} of {tried} tasks pass with an argument ignored: {}",
+        survived.len(),
+        survived.join("; ")
+    );
+}

@@ -5,7 +5,7 @@
 const TOTALS: [(&str, usize, f64); 8] = [
     ("normal_mapping", 14, 17.0),
     ("normal_map_generation", 15, 22.0),
-    ("relief_mapping", 79, 87.0),
+    ("relief_mapping", 105, 113.0),
     ("planar_mirror", 26, 33.0),
     ("environment_mapping", 24, 29.0),
     ("dynamic_reflections", 20, 25.0),

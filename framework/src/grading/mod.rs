@@ -1,6 +1,7 @@
 //! What grading passes around: probe records (what a side's code produced), the
 //! failures a probe can end in, and test results in Gradescope's shape.
 
+pub mod cache;
 pub mod memo;
 pub mod table;
 

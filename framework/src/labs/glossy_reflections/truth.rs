@@ -3,6 +3,7 @@
 //! the lobe's integral over the whole environment by quadrature over every
 //! source texel (no sampling noise), cached on disk under a hash of its inputs.
 
+use crate::grading::cache::{self, Fnv};
 use crate::labs::environment_mapping::truth::cube_direction;
 use glam::{DVec2, DVec3};
 use std::f64::consts::PI;
@@ -278,24 +279,18 @@ pub fn prefiltered(source: &Source, levels: u32, lobe: Lobe) -> Vec<Vec<f32>> {
     let path = cache_dir().join(format!("prefiltered-{:016x}.f32", key.0));
     let sizes: Vec<usize> = (0..levels).map(|k| ((source.size >> k).max(1)) as usize).collect();
     let lengths: Vec<usize> = sizes.iter().map(|m| 6 * m * m * 3).collect();
-    if let Ok(bytes) = std::fs::read(&path) {
-        if bytes.len() == lengths.iter().sum::<usize>() * 4 {
-            let all: Vec<f32> = bytes.chunks(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
-            let mut at = 0;
-            return lengths
-                .iter()
-                .map(|n| {
-                    at += n;
-                    all[at - n..at].to_vec()
-                })
-                .collect();
-        }
+    if let Some(all) = cache::read_f32s(&path, lengths.iter().sum::<usize>()) {
+        let mut at = 0;
+        return lengths
+            .iter()
+            .map(|n| {
+                at += n;
+                all[at - n..at].to_vec()
+            })
+            .collect();
     }
     let out = compute_prefiltered(source, levels, lobe);
-    let bytes: Vec<u8> = out.iter().flatten().flat_map(|x| x.to_le_bytes()).collect();
-    // Written aside, then renamed: parallel test processes never read half a file.
-    let _ = std::fs::create_dir_all(cache_dir());
-    let _ = crate::assets::write_whole(&path, bytes);
+    cache::write_f32s(&path, &out.concat());
     out
 }
 
@@ -323,7 +318,7 @@ const CACHE_VERSION: u64 = 2;
 
 /// `target/labs-cache/glossy_reflections` under the workspace root.
 pub fn cache_dir() -> PathBuf {
-    crate::assets::root().join("target").join("labs-cache").join("glossy_reflections")
+    cache::dir("glossy_reflections")
 }
 
 /// `f(0..count)` on every core, in order.
@@ -342,21 +337,6 @@ pub fn parallel_map<T: Send + Default + Clone>(count: usize, f: impl Fn(usize) -
         }
     });
     out
-}
-
-/// FNV-1a, 64 bits: a hash that is the same in every build.
-struct Fnv(u64);
-
-impl Fnv {
-    fn new() -> Self {
-        Self(0xcbf2_9ce4_8422_2325)
-    }
-
-    fn u64(&mut self, x: u64) {
-        for b in x.to_le_bytes() {
-            self.0 = (self.0 ^ b as u64).wrapping_mul(0x0100_0000_01b3);
-        }
-    }
 }
 
 /// Relative error of `got` against `want` (RGB), in luminance-weighted

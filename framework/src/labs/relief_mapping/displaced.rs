@@ -21,7 +21,6 @@ pub struct Displaced {
     normal: Vec<Vec3>,
     tangent: Vec<Vec4>,
     indices: Vec<[u32; 3]>,
-    pub triangles: usize,
 }
 
 /// Where a ray meets the displaced surface: its texture coordinates, and the
@@ -67,7 +66,6 @@ impl Displaced {
         let weld = welded(mesh);
         let mut fine = MeshData::default();
         let (mut uv, mut normal, mut tangent) = (vec![], vec![], vec![]);
-        let corner = |i: usize| (mesh.positions[i], mesh.normals[i], mesh.uvs[i], tangents[i]);
         for f in 0..mesh.indices.len() {
             let tri = mesh.triangle(f);
             if !keep(tri) {
@@ -90,19 +88,17 @@ impl Displaced {
                     let (mut p, mut n, mut t, mut q) =
                         (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO, Vec2::ZERO);
                     for &(id, c, wc) in &parts {
-                        // The welded vertex's position and normal; this side's uv.
-                        let (cp, cn, _, ct) = corner(id as usize);
-                        let cuv = mesh.uvs[c];
+                        // The welded vertex's position and normal (the surface's);
+                        // this triangle's own texture coordinates and tangent.
                         let wc = wc as f32 / k as f32;
-                        p += cp * wc;
-                        n += cn * wc;
-                        t += ct.truncate() * wc;
-                        q += cuv * wc;
+                        p += mesh.positions[id as usize] * wc;
+                        n += mesh.normals[id as usize] * wc;
+                        t += tangents[c].truncate() * wc;
+                        q += mesh.uvs[c] * wc;
                     }
                     let n = n.normalize();
                     let h = height(maps, q.as_dvec2()) as f32;
                     fine.positions.push(p + n * (scale * (h - 1.0)));
-                    fine.normals.push(n);
                     uv.push(q);
                     normal.push(n);
                     tangent.push(t.extend(tangents[tri[0]].w));
@@ -119,13 +115,12 @@ impl Displaced {
                 }
             }
         }
-        fine.uvs = uv.clone();
+        // The BVH reads the positions and triangles only.
         Self {
             bvh: Bvh::new(&fine),
             uv,
             normal,
             tangent,
-            triangles: fine.indices.len(),
             indices: fine.indices,
         }
     }

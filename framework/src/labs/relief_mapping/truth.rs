@@ -7,6 +7,7 @@ use super::displaced::Displaced;
 use super::maps::{bilinear, Maps, TILE};
 use super::scene::{self, Scene, Shape};
 use crate::geometry::MeshData;
+use crate::grading::cache::{self, Fnv};
 use crate::labs::normal_mapping as nm;
 use glam::{DVec2, DVec3, Mat4, Vec2, Vec3, Vec4};
 use std::sync::Arc;
@@ -103,7 +104,7 @@ const TRACED_KEPT: usize = 8;
 /// The truth of every pixel of `s` at `size` (on all cores, once a process for
 /// the same scene, scale, view and size): on the polygon, the exact bilinear
 /// height field; on a curved shape, its displaced mesh (see [`super::displaced`]),
-/// whose tangent frames are built by `frames`.
+/// whose tangent frames are built by `frames`, kept on disk for the next process.
 pub fn trace(maps: &Maps, s: &Scene, size: (u32, u32), frames: &dyn nm::Tasks) -> Arc<Truth> {
     let (eye, target) = (s.camera.eye(), s.camera.target);
     let key: Key = (
@@ -116,7 +117,11 @@ pub fn trace(maps: &Maps, s: &Scene, size: (u32, u32), frames: &dyn nm::Tasks) -
     if let Some((_, t)) = kept.iter().find(|(k, _)| *k == key) {
         return t.clone();
     }
-    let t = Arc::new(trace_once(maps, s, size, frames));
+    let t = Arc::new(if s.shape.curved() {
+        trace_curved_cached(maps, s, size, frames)
+    } else {
+        trace_plane(maps, s, size)
+    });
     if kept.len() == TRACED_KEPT {
         kept.remove(0);
     }
@@ -124,7 +129,8 @@ pub fn trace(maps: &Maps, s: &Scene, size: (u32, u32), frames: &dyn nm::Tasks) -
     t
 }
 
-/// [`trace`], made anew and not kept (the window's views, each its own).
+/// [`trace`], made anew and kept neither in memory nor on disk (the window's
+/// views, each its own).
 pub fn trace_once(maps: &Maps, s: &Scene, size: (u32, u32), frames: &dyn nm::Tasks) -> Truth {
     if s.shape.curved() {
         trace_curved(maps, s, size, frames, subdivisions(s.shape))
@@ -178,7 +184,7 @@ fn truth_of(maps: &Maps, size: (u32, u32), hits: Vec<Option<(DVec2, DVec3)>>) ->
 
 /// The curved scene's truth, each base triangle cut into `k²`. Its shading normal
 /// is the normal map's, in the base frame at the true point: what every variant
-/// computes at the coordinates it finds.
+/// computes at the coordinates it finds. Kept as [`PIXEL_FLOATS`] floats a pixel.
 pub fn trace_curved(
     maps: &Maps,
     s: &Scene,
@@ -186,10 +192,48 @@ pub fn trace_curved(
     frames: &dyn nm::Tasks,
     k: u32,
 ) -> Truth {
-    let mesh = s.shape.mesh(frames);
+    let floats = curved_floats(maps, s, size, &s.shape.mesh(frames), k);
+    truth_of(maps, size, hits_of(&floats))
+}
+
+/// Floats a pixel of a curved truth: hit (1 or 0), u, v, and the normal.
+pub const PIXEL_FLOATS: usize = 6;
+/// Bumped when the curved truth's definition changes, so that no cache outlives it.
+const CACHE_VERSION: u64 = 1;
+
+/// [`trace_curved`] at [`subdivisions`], from the disk cache when it was traced
+/// before (each probe runs in its own process; the sphere's takes 2.5 s), under
+/// a hash of the scene, the size, the mesh with its frames and the heights.
+fn trace_curved_cached(maps: &Maps, s: &Scene, size: (u32, u32), frames: &dyn nm::Tasks) -> Truth {
+    let (mesh, k) = (s.shape.mesh(frames), subdivisions(s.shape));
+    let mut key = Fnv::new();
+    key.u64(CACHE_VERSION);
+    key.str(s.name);
+    key.u64(((size.0 as u64) << 32) | size.1 as u64);
+    key.u64(k as u64);
+    let (eye, c) = (s.camera.eye(), &s.camera);
+    key.f32s([s.scale, eye.x, eye.y, eye.z, c.fov_y]);
+    key.f32s(c.target.to_array());
+    key.f32s(maps.heights.iter().copied());
+    key.f32s(mesh.positions.iter().chain(&mesh.normals).flat_map(|v| v.to_array()));
+    key.f32s(mesh.uvs.iter().flat_map(|v| v.to_array()));
+    key.f32s(mesh.tangents.iter().flatten().flat_map(|v| v.to_array()));
+    let path = cache::dir("relief_mapping").join(format!("curved-{:016x}.f32", key.0));
+    let len = (size.0 * size.1) as usize * PIXEL_FLOATS;
+    let floats = cache::read_f32s(&path, len).unwrap_or_else(|| {
+        let floats = curved_floats(maps, s, size, &mesh, k);
+        cache::write_f32s(&path, &floats);
+        floats
+    });
+    truth_of(maps, size, hits_of(&floats))
+}
+
+/// Every pixel's ray cast through the displaced `mesh`, as [`PIXEL_FLOATS`]
+/// floats: computed or read back from the cache, the same numbers.
+fn curved_floats(maps: &Maps, s: &Scene, size: (u32, u32), mesh: &MeshData, k: u32) -> Vec<f32> {
     let (vp, eye) = (s.view_projection(size), s.camera.eye());
-    let surface = Displaced::new(&mesh, maps, s.scale, k, |tri| {
-        visible(&mesh, tri, vp, eye, s.scale)
+    let surface = Displaced::new(mesh, maps, s.scale, k, |tri| {
+        visible(mesh, tri, vp, eye, s.scale)
     });
     let normals = maps.normal_map(s.scale);
     let hits = per_pixel(s, size, |o, d| {
@@ -197,7 +241,22 @@ pub fn trace_curved(
         let nt = normal_map_at(&normals, h.uv);
         Some((h.uv, (h.t * nt.x + h.b * nt.y + h.n * nt.z).normalize()))
     });
-    truth_of(maps, size, hits)
+    hits.iter()
+        .flat_map(|h| match h {
+            Some((uv, n)) => [1.0, uv.x, uv.y, n.x, n.y, n.z].map(|x| x as f32),
+            None => [0.0; PIXEL_FLOATS],
+        })
+        .collect()
+}
+
+fn hits_of(floats: &[f32]) -> Vec<Option<(DVec2, DVec3)>> {
+    floats
+        .chunks(PIXEL_FLOATS)
+        .map(|p| {
+            let f = |i: usize| p[i] as f64;
+            (p[0] == 1.0).then(|| (DVec2::new(f(1), f(2)), DVec3::new(f(3), f(4), f(5))))
+        })
+        .collect()
 }
 
 /// Whether a base triangle's shell (its corners, and the same `scale` inwards)

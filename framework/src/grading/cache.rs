@@ -1,0 +1,91 @@
+//! Ground truths kept on disk between processes (each probe runs in its own) and
+//! between runs, under a hash of everything they are computed from: a changed
+//! input is another file, never a stale answer.
+
+use std::path::{Path, PathBuf};
+
+/// FNV-1a, 64 bits: a hash that is the same in every build.
+pub struct Fnv(pub u64);
+
+impl Fnv {
+    pub fn new() -> Self {
+        Self(0xcbf2_9ce4_8422_2325)
+    }
+
+    pub fn u64(&mut self, x: u64) {
+        for b in x.to_le_bytes() {
+            self.0 = (self.0 ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+
+    pub fn f32s(&mut self, xs: impl IntoIterator<Item = f32>) {
+        for x in xs {
+            self.u64(x.to_bits() as u64);
+        }
+    }
+
+    pub fn str(&mut self, s: &str) {
+        self.u64(s.len() as u64);
+        for b in s.bytes() {
+            self.u64(b as u64);
+        }
+    }
+}
+
+impl Default for Fnv {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// `target/labs-cache/<lab>` under the workspace root.
+pub fn dir(lab: &str) -> PathBuf {
+    crate::assets::root()
+        .join("target")
+        .join("labs-cache")
+        .join(lab)
+}
+
+/// The floats kept at `path`, if it holds exactly `len` of them.
+pub fn read_f32s(path: &Path, len: usize) -> Option<Vec<f32>> {
+    let bytes = std::fs::read(path).ok()?;
+    (bytes.len() == len * 4).then(|| {
+        bytes
+            .chunks(4)
+            .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+            .collect()
+    })
+}
+
+/// Keeps `values` at `path`, written aside and renamed (parallel processes
+/// never read half a file); a cache that cannot be written is only slower.
+pub fn write_f32s(path: &Path, values: &[f32]) {
+    if let Some(parent) = path.parent() {
+        let _ = std::fs::create_dir_all(parent);
+    }
+    let bytes: Vec<u8> = values.iter().flat_map(|x| x.to_le_bytes()).collect();
+    let _ = crate::assets::write_whole(path, bytes);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn floats_come_back_as_written_and_a_short_file_is_no_answer() {
+        let dir = std::env::temp_dir().join(format!("labs-cache-test-{}", std::process::id()));
+        let path = dir.join("a.f32");
+        write_f32s(&path, &[1.5, -0.0, f32::MAX]);
+        assert_eq!(read_f32s(&path, 3), Some(vec![1.5, -0.0, f32::MAX]));
+        assert_eq!(read_f32s(&path, 4), None);
+        let (mut a, mut b) = (Fnv::new(), Fnv::new());
+        a.str("ab");
+        b.str("a");
+        b.str("b");
+        assert_ne!(
+            a.0, b.0,
+            "the length is hashed: \"ab\" is not \"a\" + \"b\""
+        );
+        let _ = std::fs::remove_dir_all(dir);
+    }
+}
