@@ -327,7 +327,9 @@ fn montage(
     size: (u32, u32),
 ) -> crate::Result<image::RgbaImage> {
     let rows = panels.len().div_ceil(2).max(1) as u32;
-    let mut out = image::RgbImage::new(size.0 * 2, size.1 * rows);
+    // An odd count leaves the last cell empty: the scenes' background there.
+    let [r, g, b, _] = scene::BACKGROUND;
+    let mut out = image::RgbImage::from_pixel(size.0 * 2, size.1 * rows, image::Rgb([r, g, b]));
     for (i, (label, p)) in panels.iter().enumerate() {
         let (x, y) = ((i as u32 % 2) * size.0, (i as u32 / 2) * size.1);
         let rgb = image::DynamicImage::ImageRgba8(p.clone()).to_rgb8();
