@@ -40,6 +40,13 @@ struct Mistake {
     hint: &'static str,
 }
 
+/// What a `displace` that is right only on the polygon fails.
+const CURVED_DISPLACEMENT: &[&str] = &[
+    "task.displace",
+    "displacement.sphere.",
+    "displacement.cylinder.",
+];
+
 const MISTAKES: [Mistake; 20] = [
     // The control: the solution itself passes every test of every variant.
     Mistake {
@@ -326,11 +333,7 @@ const MISTAKES: [Mistake; 20] = [
         from: "return p + n * (scale * (height_at(uv) - 1.0));",
         to: "return p + vec3(0.0, 0.0, 1.0) * (scale * (height_at(uv) - 1.0));",
         variants: &["displacement"],
-        fail: &[
-            "task.displace",
-            "displacement.sphere.",
-            "displacement.cylinder.",
-        ],
+        fail: CURVED_DISPLACEMENT,
         hint: "cases differ",
     },
     Mistake {
@@ -338,11 +341,7 @@ const MISTAKES: [Mistake; 20] = [
         from: "return p + n * (scale * (height_at(uv) - 1.0));",
         to: "return vec3(uv, 0.0) + n * (scale * (height_at(uv) - 1.0));",
         variants: &["displacement"],
-        fail: &[
-            "task.displace",
-            "displacement.sphere.",
-            "displacement.cylinder.",
-        ],
+        fail: CURVED_DISPLACEMENT,
         hint: "drawn where the surface is not",
     },
     Mistake {
@@ -350,11 +349,7 @@ const MISTAKES: [Mistake; 20] = [
         from: "return p + n * (scale * (height_at(uv) - 1.0));",
         to: "return vec3(p.xy, scale * (height_at(uv) - 1.0));",
         variants: &["displacement"],
-        fail: &[
-            "task.displace",
-            "displacement.sphere.",
-            "displacement.cylinder.",
-        ],
+        fail: CURVED_DISPLACEMENT,
         hint: "cases differ",
     },
     // Not a mistake: the same search with the ray's point and depth summed step

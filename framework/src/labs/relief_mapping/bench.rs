@@ -30,19 +30,6 @@ pub const LEVELS: [f32; 7] = [1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0];
 pub const SCENES: [&str; 3] = ["bricks", "sphere", "cylinder"];
 /// Pixels from the true silhouette counted as near it.
 pub const SILHOUETTE_BAND: i32 = 3;
-/// The curves also measured on the curved scenes (the baselines and the fixed
-/// layers, which show what a saving costs, are the flat scene's only).
-const CURVED_CURVES: [&str; 8] = [
-    "normal_map",
-    "bump",
-    "parallax",
-    "parallax_limited",
-    "steep",
-    "occlusion",
-    "relief",
-    "displacement",
-];
-
 /// One measured configuration.
 #[derive(Debug, Clone)]
 pub struct Point {
@@ -182,7 +169,7 @@ pub fn measure_all(
     let mut lab = GpuLab::new(gl, glsl, &maps, s.scale, frames)?;
     let jobs: Vec<(Curve, f32)> = curves()
         .into_iter()
-        .filter(|c| !s.shape.curved() || CURVED_CURVES.contains(&c.0))
+        .filter(|c| !s.shape.curved() || main_curve(c))
         .flat_map(|c| {
             let ns: Vec<f32> = if c.0 == "displacement_no_culling" {
                 // The baseline's frames take seconds from level 32 on.
@@ -378,6 +365,13 @@ fn report(renderer: &str, name: &str, points: &[Point], out: &Path) -> Result<()
     Ok(())
 }
 
+/// Whether `c` is a variant's own curve, named after it: those are also measured
+/// on the curved scenes (the baselines and the fixed layers, which show what a
+/// saving costs, are the flat scene's only).
+fn main_curve(c: &Curve) -> bool {
+    c.0 == c.1.name()
+}
+
 /// The most accurate point of `series`.
 fn best<'a>(points: &'a [Point], series: &str) -> Option<&'a Point> {
     points
@@ -398,7 +392,10 @@ pub fn curvature_cost(all: &[(&str, Vec<Point>)]) -> Vec<String> {
         let Some(d) = best(points, "displacement") else {
             continue;
         };
-        for series in CURVED_CURVES.into_iter().filter(|c| *c != "displacement") {
+        let fragment = curves()
+            .into_iter()
+            .filter(|c| main_curve(c) && c.1 != Variant::Displacement);
+        for (series, _, _) in fragment {
             let (Some(p), Some(f)) = (best(points, series), best(flat, series)) else {
                 continue;
             };

@@ -8,6 +8,7 @@ use super::maps::{bilinear, Maps, TILE};
 use super::scene::{self, Scene, Shape};
 use crate::geometry::MeshData;
 use crate::grading::cache::{self, Fnv};
+use crate::grading::memo::Memo;
 use crate::labs::normal_mapping as nm;
 use glam::{DVec2, DVec3, Mat4, Vec2, Vec3, Vec4};
 use std::sync::Arc;
@@ -94,39 +95,29 @@ pub fn subdivisions(shape: Shape) -> u32 {
 }
 
 /// What a truth depends on: the scene, its scale and view, the image size.
-type Key = (&'static str, u32, [u32; 6], (u32, u32));
+type Key = (&'static str, u32, [u32; 7], (u32, u32));
 
-/// The last few truths traced in this process: every variant's probe compares
-/// against the same ones. Bounded, for the window, whose view changes.
-static TRACED: std::sync::Mutex<Vec<(Key, Arc<Truth>)>> = std::sync::Mutex::new(Vec::new());
-const TRACED_KEPT: usize = 8;
+/// The truths traced in this process: every variant's probe compares against the
+/// same ones. The scenes are fixed, so few are made (the window's views, each its
+/// own, use [`trace_once`]).
+static TRACED: Memo<Key, Truth> = Memo::new();
 
 /// The truth of every pixel of `s` at `size` (on all cores, once a process for
 /// the same scene, scale, view and size): on the polygon, the exact bilinear
 /// height field; on a curved shape, its displaced mesh (see [`super::displaced`]),
 /// whose tangent frames are built by `frames`, kept on disk for the next process.
 pub fn trace(maps: &Maps, s: &Scene, size: (u32, u32), frames: &dyn nm::Tasks) -> Arc<Truth> {
-    let (eye, target) = (s.camera.eye(), s.camera.target);
-    let key: Key = (
-        s.name,
-        s.scale.to_bits(),
-        [eye.x, eye.y, eye.z, target.x, target.y, target.z].map(f32::to_bits),
-        size,
-    );
-    let mut kept = TRACED.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some((_, t)) = kept.iter().find(|(k, _)| *k == key) {
-        return t.clone();
-    }
-    let t = Arc::new(if s.shape.curved() {
-        trace_curved_cached(maps, s, size, frames)
-    } else {
-        trace_plane(maps, s, size)
+    let (eye, c) = (s.camera.eye(), &s.camera);
+    let view = [eye.x, eye.y, eye.z, c.target.x, c.target.y, c.target.z, c.fov_y];
+    let key: Key = (s.name, s.scale.to_bits(), view.map(f32::to_bits), size);
+    let made = TRACED.get(key, || {
+        Some(if s.shape.curved() {
+            trace_curved_cached(maps, s, size, frames)
+        } else {
+            trace_plane(maps, s, size)
+        })
     });
-    if kept.len() == TRACED_KEPT {
-        kept.remove(0);
-    }
-    kept.push((key, t.clone()));
-    t
+    made.expect("a truth is always made")
 }
 
 /// [`trace`], made anew and kept neither in memory nor on disk (the window's
