@@ -2,11 +2,8 @@
 //! `labs normal-map` (height image to normal map) and `labs bake` (high-poly to
 //! low-poly). Bad input is an error naming the file, or a warning with counts.
 
-use framework::cpu::Bvh;
-use framework::labs::normal_map_generation::{
-    bake, height, with_tangents, Border, Convention, HeightParams, Kernel,
-};
-use framework::progress::Progress;
+use framework::labs::normal_map_generation::chain::{self, CageSize};
+use framework::labs::normal_map_generation::{height, Border, Convention, HeightParams, Kernel};
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
@@ -35,25 +32,87 @@ pub struct NormalMapArgs {
 
 #[derive(clap::Args)]
 pub struct BakeArgs {
-    /// The low-poly mesh (OBJ with texture coordinates): the map is laid out on its UVs.
-    low: PathBuf,
     /// The high-poly mesh (OBJ): the normals baked.
     high: PathBuf,
-    /// Folder for tangent.png and object.png.
+    /// Folder for tangent.png, object.png, misses.png and, when the low-poly is
+    /// made here, low.obj (the map's mesh, with its UVs).
     #[arg(long)]
     out: PathBuf,
-    /// Map size, WIDTHxHEIGHT.
+    /// Your own low-poly (OBJ with texture coordinates), kept with its UVs;
+    /// without it the high-poly is simplified and unwrapped here.
+    #[arg(long)]
+    low: Option<PathBuf>,
+    /// The low-poly's triangle count, as a fraction of the high-poly's (`1%`,
+    /// `0.3%`, `0.01`) or a number (`600`).
+    #[arg(long, default_value = "1%", value_parser = parse_triangles)]
+    triangles: Amount,
+    /// Map size, WIDTHxHEIGHT (square when the atlas is made here).
     #[arg(long, default_value = "1024x1024", value_parser = crate::parse_size)]
     size: (u32, u32),
-    /// How far the high-poly may lie from the low-poly, both ways, in the meshes' units.
-    #[arg(long, default_value_t = 0.1)]
-    cage: f32,
-    /// Rounds of dilation past the UV islands' edges.
+    /// How far the cage stands off the low-poly, both ways, along its averaged
+    /// normals: in the meshes' units (`0.05`), of the high-poly's bounding-box
+    /// diagonal (`1%`), or `auto`: three times the simplifier's error, 1% for your own low-poly.
+    #[arg(long, default_value = "auto", value_parser = parse_cage)]
+    cage: CageSize,
+    /// Empty texels round each chart of the atlas made here (charts twice as far apart).
     #[arg(long, default_value_t = 4)]
+    padding: u32,
+    /// Rounds of dilation past the UV islands' edges: 2^(k+1) keep mip levels 0 to k clean.
+    #[arg(long, default_value_t = 32)]
     dilation: u32,
     /// Use the reference solution's tasks instead of your exercise's.
     #[arg(long)]
     solution: bool,
+}
+
+/// A count or a fraction of another.
+#[derive(Clone, Copy, Debug)]
+pub enum Amount {
+    Count(usize),
+    Fraction(f64),
+}
+
+/// `12%` or `0.12` (a fraction) and `600` (a count).
+fn parse_triangles(s: &str) -> Result<Amount, String> {
+    let bad = || {
+        format!("`{s}` is not a triangle count (600) or a fraction of the high-poly's (1%, 0.01)")
+    };
+    if let Some(p) = s.strip_suffix('%') {
+        let f: f64 = p.trim().parse().map_err(|_| bad())?;
+        return (f > 0.0 && f <= 100.0)
+            .then_some(Amount::Fraction(f / 100.0))
+            .ok_or_else(bad);
+    }
+    if let Ok(n) = s.parse::<usize>() {
+        return (n > 0).then_some(Amount::Count(n)).ok_or_else(bad);
+    }
+    let f: f64 = s.parse().map_err(|_| bad())?;
+    (f > 0.0 && f <= 1.0)
+        .then_some(Amount::Fraction(f))
+        .ok_or_else(bad)
+}
+
+/// `auto`, `1%` (of the bounding box's diagonal) or `0.05` (units).
+fn parse_cage(s: &str) -> Result<CageSize, String> {
+    if s == "auto" {
+        return Ok(CageSize::Auto);
+    }
+    let bad = || {
+        format!("`{s}` is not a cage distance above 0: `auto`, in units (0.05) or of the bounding box's diagonal (1%)")
+    };
+    let (number, fraction) = match s.strip_suffix('%') {
+        Some(p) => (p.trim(), true),
+        None => (s, false),
+    };
+    let v: f32 = number.parse().map_err(|_| bad())?;
+    if !(v.is_finite() && v > 0.0) {
+        return Err(bad());
+    }
+    Ok(if fraction {
+        CageSize::Fraction(v / 100.0)
+    } else {
+        CageSize::Units(v)
+    })
 }
 
 fn parse_kernel(s: &str) -> Result<Kernel, String> {
@@ -110,40 +169,95 @@ pub fn normal_map(a: &NormalMapArgs) -> Result<(), String> {
 }
 
 pub fn bake(a: &BakeArgs) -> Result<(), String> {
-    if !a.cage.is_finite() || a.cage <= 0.0 {
-        return Err(format!("--cage {} must be a distance above 0", a.cage));
-    }
-    let low = framework::geometry::load_obj(&a.low, true)?;
     let high = framework::geometry::load_obj(&a.high, false)?;
-    let low = with_tangents(low, labs::NORMAL_MAP_GENERATION.frames);
-    eprintln!(
-        "low-poly {} triangles, high-poly {} triangles",
-        low.indices.len(),
-        high.indices.len()
-    );
-    let bvh = Bvh::new(&high);
-    let settings = bake::BakeSettings {
-        width: a.size.0,
-        height: a.size.1,
+    let low = a
+        .low
+        .as_ref()
+        .map(|p| framework::geometry::load_obj(p, true))
+        .transpose()?;
+    let triangles = match a.triangles {
+        Amount::Count(n) => n,
+        Amount::Fraction(f) => ((high.indices.len() as f64 * f).round() as usize).max(1),
+    };
+    let settings = chain::ChainSettings {
+        triangles,
+        size: a.size,
+        padding: a.padding,
         cage: a.cage,
         dilation: a.dilation,
         threads: framework::work::threads(),
     };
-    let progress = Progress::new("bake", (a.size.0 * a.size.1) as usize);
     let tasks = labs::NORMAL_MAP_GENERATION
         .tasks
         .of(crate::side(a.solution));
-    let baked = bake::bake(tasks, &low, &high, &bvh, &settings, Some(&progress))?;
-    progress.finish();
-    for w in baked.warnings() {
+    let frames = labs::NORMAL_MAP_GENERATION.frames;
+    let made = low.is_none();
+    let c = chain::run(tasks, frames, &high, low, &settings, true)?;
+    let mut report = vec![format!(
+        "high-poly {} triangles; low-poly {} triangles ({}); map {}x{}",
+        high.indices.len(),
+        c.low.indices.len(),
+        if made {
+            "simplified and unwrapped here"
+        } else {
+            "yours"
+        },
+        c.baked.width,
+        c.baked.height
+    )];
+    if let Some(e) = c.error {
+        report.push(format!(
+            "simplifier's error {e:.5} units ({:.3} % of the bounding box's diagonal)",
+            100.0 * e / chain::diagonal(&high)
+        ));
+    }
+    report.push(format!("cage {:.5} units out and in", c.cage));
+    report.push(format!(
+        "{} texels baked, {} rays missed the high-poly within the cage, {} overlapping",
+        c.baked.texels, c.baked.misses, c.baked.overlaps
+    ));
+    let levels = c.baked.width.min(c.baked.height).ilog2().min(8) + 1;
+    if c.baked.width.is_power_of_two() && c.baked.height.is_power_of_two() {
+        let empty = chain::empty_reads(
+            &chain::filled(&c.baked),
+            &c.baked.covered,
+            c.baked.width,
+            c.baked.height,
+            levels,
+        );
+        report.push(format!(
+            "texels a mip-mapped lookup reads that are empty, levels 0 to {}: {empty:?} (raise --dilation where they are not 0)",
+            levels - 1
+        ));
+    }
+    report.push(
+        c.seconds
+            .iter()
+            .map(|(s, t)| format!("{s} {t:.3} s"))
+            .collect::<Vec<_>>()
+            .join(", "),
+    );
+    for w in c.baked.warnings() {
         eprintln!("warning: {w}");
     }
     for (name, normals) in [
-        ("tangent.png", &baked.tangent),
-        ("object.png", &baked.object),
+        ("tangent.png", &c.baked.tangent),
+        ("object.png", &c.baked.object),
     ] {
-        let img = height::to_rgba8(normals, baked.width, baked.height);
+        let img = height::to_rgba8(normals, c.baked.width, c.baked.height);
         save(&img, &a.out.join(name))?;
     }
-    Ok(())
+    chain::misses_image(&c.baked)
+        .save(a.out.join("misses.png"))
+        .map_err(|e| format!("{}: {e}", a.out.join("misses.png").display()))?;
+    println!("{}", a.out.join("misses.png").display());
+    if made {
+        let path = a.out.join("low.obj");
+        framework::geometry::save_obj(&c.low, &path, true)?;
+        println!("{}", path.display());
+    }
+    let text = report.join("\n") + "\n";
+    print!("{text}");
+    std::fs::write(a.out.join("report.txt"), text)
+        .map_err(|e| format!("{}: {e}", a.out.join("report.txt").display()))
 }

@@ -110,7 +110,7 @@ fn cli_render_normal_map_generation_maps_and_bakes() {
     assert_drawn(&dir);
     let meta = results(&dir.join("render.json"));
     let scenes = meta["scenes"].as_array().unwrap();
-    assert_eq!(scenes.len(), 7);
+    assert_eq!(scenes.len(), 11);
     let size = |name: &str| {
         let img =
             image::open(dir.join(format!("normal_map_generation.{name}.solution.png"))).unwrap();
@@ -123,6 +123,14 @@ fn cli_render_normal_map_generation_maps_and_bakes() {
     );
     assert_eq!(size("bumpy_sphere_map"), (512, 256));
     assert_eq!(size("bunny"), (128, 96));
+    // The scan's atlas is square; its misses mask has no red (no ray missed).
+    assert_eq!(size("scan_map"), (512, 512));
+    let mask = image::open(dir.join("normal_map_generation.scan_misses.solution.png"))
+        .unwrap()
+        .to_rgb8();
+    assert_eq!(mask.dimensions(), (512, 512));
+    let red = mask.pixels().filter(|p| p.0 == [255, 0, 0]).count();
+    assert_eq!(red, 0, "{red} texels missed on the scan");
     // The bunny's misses are reported, with their count.
     assert!(
         err.contains("texels found no high-poly surface within the cage"),
@@ -306,30 +314,8 @@ fn cli_grade_skeleton_scores_zero_and_names_each_task() {
     }
 }
 
-/// Writes a mesh as OBJ with `vt` and `vn` (one index for all three, as loaded).
 fn write_obj(mesh: &framework::geometry::MeshData, path: &Path, uvs: bool) {
-    use std::fmt::Write as _;
-    let mut s = String::new();
-    for p in &mesh.positions {
-        let _ = writeln!(s, "v {} {} {}", p.x, p.y, p.z);
-    }
-    for n in &mesh.normals {
-        let _ = writeln!(s, "vn {} {} {}", n.x, n.y, n.z);
-    }
-    if uvs {
-        for t in &mesh.uvs {
-            let _ = writeln!(s, "vt {} {}", t.x, t.y);
-        }
-    }
-    for t in &mesh.indices {
-        let c = t.map(|i| i + 1);
-        if uvs {
-            let _ = writeln!(s, "f {0}/{0}/{0} {1}/{1}/{1} {2}/{2}/{2}", c[0], c[1], c[2]);
-        } else {
-            let _ = writeln!(s, "f {0}//{0} {1}//{1} {2}//{2}", c[0], c[1], c[2]);
-        }
-    }
-    std::fs::write(path, s).unwrap();
+    framework::geometry::save_obj(mesh, path, uvs).unwrap();
 }
 
 #[test]
@@ -394,34 +380,36 @@ fn cli_normal_map_and_bake_work_on_user_files() {
         &dir.join("high.obj"),
         false,
     );
-    let (ok, _, err) = labs(&[
-        "bake",
-        &d("low.obj"),
-        &d("high.obj"),
-        "--out",
-        &d("baked"),
-        "--size",
-        "64x32",
-        "--solution",
-    ]);
+    let own_low = |out: &str| {
+        vec![
+            "bake".to_string(),
+            d("high.obj"),
+            "--low".into(),
+            d("low.obj"),
+            "--out".into(),
+            d(out),
+        ]
+    };
+    let run = |args: Vec<String>, more: &[&str]| {
+        let mut a: Vec<&str> = args.iter().map(String::as_str).collect();
+        a.extend_from_slice(more);
+        labs(&a)
+    };
+    let (ok, _, err) = run(own_low("baked"), &["--size", "64x32", "--solution"]);
     assert!(ok && !err.contains("warning"), "{err}");
-    for f in ["tangent.png", "object.png"] {
+    for f in ["tangent.png", "object.png", "misses.png"] {
         let img = image::open(dir.join("baked").join(f)).unwrap();
         assert_eq!((img.width(), img.height()), (64, 32), "{f}");
     }
+    assert!(
+        !dir.join("baked").join("low.obj").exists(),
+        "your own low-poly is not rewritten"
+    );
     // A cage too short: the misses are counted. The high-poly as low-poly: no UVs.
-    let (ok, _, err) = labs(&[
-        "bake",
-        &d("low.obj"),
-        &d("high.obj"),
-        "--out",
-        &d("baked2"),
-        "--size",
-        "64x32",
-        "--cage",
-        "0.001",
-        "--solution",
-    ]);
+    let (ok, _, err) = run(
+        own_low("baked2"),
+        &["--size", "64x32", "--cage", "0.001", "--solution"],
+    );
     assert!(
         ok && err.contains("texels found no high-poly surface within the cage"),
         "{err}"
@@ -429,6 +417,7 @@ fn cli_normal_map_and_bake_work_on_user_files() {
     let (ok, _, err) = labs(&[
         "bake",
         &d("high.obj"),
+        "--low",
         &d("high.obj"),
         "--out",
         &d("baked3"),
@@ -439,19 +428,64 @@ fn cli_normal_map_and_bake_work_on_user_files() {
         "{err}"
     );
     // The skeleton: not implemented, named, no panic trace.
-    let (ok, _, err) = labs(&[
-        "bake",
-        &d("low.obj"),
-        &d("high.obj"),
-        "--out",
-        &d("baked4"),
-        "--size",
-        "16x8",
-    ]);
+    let (ok, _, err) = run(own_low("baked4"), &["--size", "16x8"]);
     assert!(
         !ok && err.contains("not implemented: task 2a") && !err.contains("panicked"),
         "{err}"
     );
+    // The whole chain from the high-poly alone (16,128 triangles to 2 %): the
+    // low-poly it made, with UVs, beside the maps; no miss with the auto cage.
+    let (ok, out, err) = labs(&[
+        "bake",
+        &d("high.obj"),
+        "--out",
+        &d("chain"),
+        "--size",
+        "128x128",
+        "--triangles",
+        "2%",
+        "--solution",
+    ]);
+    assert!(ok && !err.contains("warning"), "{err}");
+    let low = framework::geometry::load_obj(&dir.join("chain").join("low.obj"), true).unwrap();
+    assert_eq!(low.indices.len(), 323, "2 % of 16,128 triangles, rounded");
+    let report = std::fs::read_to_string(dir.join("chain").join("report.txt")).unwrap();
+    for want in [
+        "simplifier's error",
+        " 0 rays missed",
+        "levels 0 to 7: [0, 0, 0, 0, 0",
+        "simplify ",
+        "unwrap ",
+        "bake ",
+        "dilate ",
+    ] {
+        assert!(
+            report.contains(want) && out.contains(want),
+            "no `{want}` in:\n{report}"
+        );
+    }
+    // Wrong settings: named, no panic trace, nothing half written.
+    for (more, says) in [
+        (&["--triangles", "0"][..], "is not a triangle count"),
+        (&["--triangles", "150%"], "is not a triangle count"),
+        (&["--cage=-1"], "is not a cage distance"),
+        (&["--cage", "wide"], "is not a cage distance"),
+        (&["--size", "64x32"], "the atlas made here is square"),
+    ] {
+        let args = vec![
+            "bake".to_string(),
+            d("high.obj"),
+            "--out".into(),
+            d("bad"),
+            "--solution".into(),
+        ];
+        let (ok, _, err) = run(args, more);
+        assert!(
+            !ok && err.contains(says) && !err.contains("panicked"),
+            "{more:?}: {err}"
+        );
+    }
+    assert!(!dir.join("bad").exists(), "a refused bake wrote files");
 }
 
 /// Official grades refuse another driver than llvmpipe (here softpipe, Mesa's

@@ -50,6 +50,11 @@ impl Progress {
         let _ = std::io::stderr().flush();
     }
 
+    /// The steps counted so far.
+    pub fn done(&self) -> usize {
+        self.done.load(Ordering::Relaxed)
+    }
+
     /// The number of steps, once it is known (a bake knows it after rasterising).
     pub fn set_total(&self, total: usize) {
         self.total.store(total.max(1), Ordering::Relaxed);

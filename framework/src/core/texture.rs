@@ -121,6 +121,18 @@ impl Texture2d {
         self.set_filter(glow::LINEAR);
     }
 
+    /// `GL_CLAMP_TO_EDGE` both ways: an atlas, whose far edge is no neighbour.
+    pub fn set_clamp_to_edge(&self) {
+        // SAFETY: the texture belongs to this context.
+        unsafe {
+            self.gl.bind_texture(glow::TEXTURE_2D, Some(self.raw));
+            for p in [glow::TEXTURE_WRAP_S, glow::TEXTURE_WRAP_T] {
+                self.gl
+                    .tex_parameter_i32(glow::TEXTURE_2D, p, glow::CLAMP_TO_EDGE as i32);
+            }
+        }
+    }
+
     fn set_filter(&self, filter: u32) {
         // SAFETY: the texture belongs to this context.
         unsafe {

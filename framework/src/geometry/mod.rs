@@ -5,7 +5,7 @@ mod obj;
 mod procedural;
 
 pub use clip::clip_by_plane;
-pub use obj::{load_obj, smooth_normals};
+pub use obj::{load_obj, save_obj, smooth_normals};
 pub use procedural::{cube, cylinder, mirrored_sphere, plane, radial_sphere, torus, uv_sphere};
 
 use glam::{Vec2, Vec3, Vec4};

@@ -52,6 +52,33 @@ pub fn load_obj(path: &Path, need_uvs: bool) -> Result<MeshData> {
     Ok(out)
 }
 
+/// Writes `mesh` as OBJ, one index for its positions, normals and (with `uvs`)
+/// texture coordinates, as [`load_obj`] reads it back.
+pub fn save_obj(mesh: &MeshData, path: &Path, uvs: bool) -> Result<()> {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    for p in &mesh.positions {
+        let _ = writeln!(s, "v {} {} {}", p.x, p.y, p.z);
+    }
+    for n in &mesh.normals {
+        let _ = writeln!(s, "vn {} {} {}", n.x, n.y, n.z);
+    }
+    if uvs {
+        for t in &mesh.uvs {
+            let _ = writeln!(s, "vt {} {}", t.x, t.y);
+        }
+    }
+    for t in &mesh.indices {
+        let c = t.map(|i| i + 1);
+        if uvs {
+            let _ = writeln!(s, "f {0}/{0}/{0} {1}/{1}/{1} {2}/{2}/{2}", c[0], c[1], c[2]);
+        } else {
+            let _ = writeln!(s, "f {0}//{0} {1}//{1} {2}//{2}", c[0], c[1], c[2]);
+        }
+    }
+    std::fs::write(path, s).map_err(|e| err!("{}: {e}", path.display()))
+}
+
 /// Area-weighted vertex normals (indices three by three), for files that carry none.
 pub fn smooth_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
     let mut n = vec![Vec3::ZERO; positions.len()];

@@ -15,11 +15,12 @@ use crate::{Context, Result};
 use glam::{Mat3, Mat4, Vec2};
 use glow::HasContext;
 
-const SOURCES: [&str; 4] = [
+const SOURCES: [&str; 5] = [
     "brick.png",
     "waves (analytic)",
     "bake: bumpy_sphere",
     "bake: bunny",
+    "bake: scan (simplified, unwrapped)",
 ];
 const SHOWS: [&str; 4] = [
     "low-poly under the baked map",
@@ -85,7 +86,13 @@ fn texture(gl: &Context, img: &image::RgbaImage) -> Option<Texture2d> {
 
 impl App<'_> {
     fn pair(&self) -> Option<&'static str> {
-        [None, None, Some("bumpy_sphere"), Some("bunny")][self.source]
+        [
+            None,
+            None,
+            Some("bumpy_sphere"),
+            Some("bunny"),
+            Some(meshes::SCAN),
+        ][self.source]
     }
 
     /// Recomputes both sides' maps (and uploads the pair's meshes) after a change.
@@ -147,7 +154,11 @@ impl App<'_> {
         let bvh = crate::cpu::Bvh::new(&p.high);
         let settings = bake::BakeSettings {
             width: self.map_size,
-            height: self.map_size / 2,
+            height: if p.atlas {
+                self.map_size
+            } else {
+                self.map_size / 2
+            },
             cage: self.cage,
             dilation: self.dilation,
             threads,
@@ -156,9 +167,16 @@ impl App<'_> {
             self.made[i] = match bake::bake(tasks, &low, &p.high, &bvh, &settings, None) {
                 Ok(b) => {
                     notes.extend(b.warnings().into_iter().map(|w| format!("{who}: {w}")));
+                    let map = |n| {
+                        let t = texture(gl, &height::to_rgba8(n, b.width, b.height));
+                        if p.atlas {
+                            t.iter().for_each(Texture2d::set_clamp_to_edge);
+                        }
+                        t
+                    };
                     Made {
-                        tangent: texture(gl, &height::to_rgba8(&b.tangent, b.width, b.height)),
-                        object: texture(gl, &height::to_rgba8(&b.object, b.width, b.height)),
+                        tangent: map(&b.tangent),
+                        object: map(&b.object),
                     }
                 }
                 Err(f) => {
@@ -229,13 +247,17 @@ impl Comparison for App<'_> {
                 ui,
                 "Map width",
                 &mut self.map_size,
-                &[(256, "256 × 128"), (512, "512 × 256"), (1024, "1024 × 512")],
+                &[
+                    (256, "256 (× 128)"),
+                    (512, "512 (× 256)"),
+                    (1024, "1024 (× 512)"),
+                ],
             );
             dirty |= ui
                 .add(egui::Slider::new(&mut self.cage, 0.0..=0.5).text("cage"))
                 .drag_stopped();
             dirty |= ui
-                .add(egui::Slider::new(&mut self.dilation, 0..=16).text("dilation rounds"))
+                .add(egui::Slider::new(&mut self.dilation, 0..=64).text("dilation rounds"))
                 .drag_stopped();
         }
         dirty

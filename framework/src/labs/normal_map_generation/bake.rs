@@ -40,8 +40,10 @@ pub struct Baked {
     pub overlaps: usize,
     /// Covered texels: one cast (task 2b) each.
     pub texels: usize,
-    /// Each texel's ray: the low-poly point and its unit normal (zero where uncovered).
+    /// Each texel's ray: the low-poly point and its unit direction (zero where uncovered).
     pub rays: Vec<(Vec3, Vec3)>,
+    /// The covered texels whose ray met the high-poly.
+    pub hit: Vec<bool>,
 }
 
 impl Baked {
@@ -72,11 +74,27 @@ struct Sample {
     weights: Vec3,
 }
 
-/// Bakes `high` onto `low` (which must have UVs and tangents). `high_bvh` is
-/// `Bvh::new(high)`, built once by the caller.
+/// Bakes `high` onto `low` (which must have UVs and tangents), each ray along the
+/// low-poly's interpolated normal. `high_bvh` is `Bvh::new(high)`, built once by
+/// the caller.
 pub fn bake(
     tasks: &dyn Tasks,
     low: &MeshData,
+    high: &MeshData,
+    high_bvh: &Bvh,
+    s: &BakeSettings,
+    progress: Option<&Progress>,
+) -> Result<Baked, Failure> {
+    bake_in_cage(tasks, low, &low.normals, high, high_bvh, s, progress)
+}
+
+/// [`bake`] with each ray along `directions` (one a vertex of `low`) interpolated:
+/// a cage `s.cage` out along them and as far in, while the tangent frames stay the
+/// low-poly's own.
+pub fn bake_in_cage(
+    tasks: &dyn Tasks,
+    low: &MeshData,
+    directions: &[Vec3],
     high: &MeshData,
     high_bvh: &Bvh,
     s: &BakeSettings,
@@ -98,6 +116,7 @@ pub fn bake(
         tangent: vec![Vec3::ZERO; w * h],
         covered: vec![false; w * h],
         rays: vec![(Vec3::ZERO, Vec3::ZERO); w * h],
+        hit: vec![false; w * h],
         ..Default::default()
     };
     let samples = rasterize(tasks, low, s, &mut out)?;
@@ -110,7 +129,7 @@ pub fn bake(
     let work = samples.chunks(chunk).zip(results.chunks_mut(chunk));
     crate::work::parallel(work, s.threads, |(from, to)| {
         for (t, r) in from.iter().zip(to.iter_mut()) {
-            *r = texel(tasks, low, tangents, high, high_bvh, s, t);
+            *r = texel(tasks, low, directions, tangents, high, high_bvh, s, t);
         }
         if let Some(p) = progress {
             p.advance(from.len(), "texels");
@@ -120,17 +139,24 @@ pub fn bake(
         out.object[t.texel] = r.object;
         out.tangent[t.texel] = r.tangent;
         out.rays[t.texel] = r.ray;
+        out.hit[t.texel] = r.hit;
         out.misses += !r.hit as usize;
     }
-    if s.dilation > 0 {
-        crate::grading::catch(|| {
-            let mut covered = out.covered.clone();
-            tasks.dilate(&mut out.object, &mut covered, w, s.dilation);
-            let mut covered = out.covered.clone();
-            tasks.dilate(&mut out.tangent, &mut covered, w, s.dilation);
-        })?;
-    }
+    dilate(tasks, &mut out, s.dilation)?;
     Ok(out)
+}
+
+/// Task 3, `rounds` times past the baked texels, on both maps.
+pub fn dilate(tasks: &dyn Tasks, out: &mut Baked, rounds: u32) -> Result<(), Failure> {
+    if rounds == 0 {
+        return Ok(());
+    }
+    crate::grading::catch(|| {
+        for map in [&mut out.object, &mut out.tangent] {
+            let mut covered = out.covered.clone();
+            tasks.dilate(map, &mut covered, out.width, rounds);
+        }
+    })
 }
 
 /// Task 2a over every low-poly triangle; the first triangle to claim a texel keeps it.
@@ -181,9 +207,11 @@ struct Texel {
 }
 
 /// Tasks 2b-2d at one texel.
+#[allow(clippy::too_many_arguments)]
 fn texel(
     tasks: &dyn Tasks,
     low: &MeshData,
+    directions: &[Vec3],
     tangents: &[Vec4],
     high: &MeshData,
     bvh: &Bvh,
@@ -199,8 +227,10 @@ fn texel(
         + tangents[c].truncate() * wt.z)
         .extend(tangents[a].w);
     let n_unit = n.normalize_or(Vec3::Z);
-    let ray = (p, n_unit);
-    match tasks.cast(bvh, p, n_unit, s.cage) {
+    let d = directions[a] * wt.x + directions[b] * wt.y + directions[c] * wt.z;
+    let d = d.normalize_or(n_unit);
+    let ray = (p, d);
+    match tasks.cast(bvh, p, d, s.cage) {
         Some(hit) => {
             let object = tasks.hit_normal(high, &hit);
             Texel {

@@ -2,7 +2,8 @@
 //! second (1 and all threads, the given loop against the row-optimised one, and a
 //! plain read-and-write pass as the memory-bandwidth yardstick); the bake in rays
 //! per second, and its error against the analytic normals as the high-poly is
-//! refined: time against error.
+//! refined: time against error; the whole chain of `labs bake` on the scan
+//! (`bench_chain`).
 
 use super::{bake, height, meshes, probes, truth, HeightField, HeightParams, Tasks};
 use crate::cpu::Bvh;
@@ -325,6 +326,7 @@ pub fn run(tasks: &dyn Tasks, frames: &dyn nm::Tasks, out: &Path) -> Result<()> 
     }
     println!("bake (bumpy sphere onto a 64×32 UV sphere; 2 rays a texel):");
     print!("{}", bake.aligned());
+    super::bench_chain::run(tasks, frames, out)?;
     println!("wrote {}", out.display());
     Ok(())
 }

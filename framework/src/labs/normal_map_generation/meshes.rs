@@ -80,10 +80,38 @@ pub struct Pair {
     pub low: MeshData,
     pub high: MeshData,
     pub cage: f32,
+    /// The UVs are an atlas of charts: a square map, clamped to its edge, and
+    /// dilated far enough for the mip levels a render reads; otherwise a 2:1
+    /// latitude-longitude layout that wraps round.
+    pub atlas: bool,
 }
 
-/// The names of [`pair`].
+/// The names of [`pair`] that are graded.
 pub const PAIRS: [&str; 2] = ["bumpy_sphere", "bunny"];
+
+/// The pair made by `labs bake`'s whole chain, shown but not graded: the
+/// [`super::scan`] high-poly onto its own simplified, unwrapped low-poly.
+pub const SCAN: &str = "scan";
+
+/// How the scan's low-poly is made and baked: 1 % of its triangles, a 512² atlas,
+/// and 64 rounds of dilation: mip levels 0 to 5 clean, since a 256² render reads up
+/// to level 4.3 (trilinear: levels 4 and 5) on its steepest triangles.
+pub const SCAN_CHAIN: super::chain::ChainSettings = super::chain::ChainSettings {
+    triangles: 588,
+    size: (512, 512),
+    padding: 4,
+    cage: super::chain::CageSize::Auto,
+    dilation: 64,
+    threads: 0,
+};
+
+/// The scan high-poly, unit-sized.
+pub fn scan_high() -> crate::Result<MeshData> {
+    let path = crate::assets::asset("meshes/bunny.obj");
+    Ok(super::scan::scan(&fit_unit(geometry::load_obj(
+        &path, false,
+    )?)))
+}
 
 /// `bumpy_sphere`: a 64×32 UV sphere under the bumpy sphere at 500×250
 /// (249,000 triangles; a resolution unrelated to the maps', so that texel centres
@@ -94,6 +122,7 @@ pub fn pair(name: &str) -> crate::Result<Pair> {
             low: geometry::uv_sphere(64, 32),
             high: BumpySphere::default().mesh(500, 250),
             cage: 0.1,
+            atlas: false,
         }),
         "bunny" => {
             let path = crate::assets::asset("meshes/bunny.obj");
@@ -102,10 +131,22 @@ pub fn pair(name: &str) -> crate::Result<Pair> {
                 low: blob(&high, 48, 24),
                 high,
                 cage: 0.25,
+                atlas: false,
+            })
+        }
+        SCAN => {
+            let high = scan_high()?;
+            let s = SCAN_CHAIN;
+            let simplified = super::chain::simplify(&high, s.triangles)?;
+            Ok(Pair {
+                low: super::chain::unwrap(&simplified.mesh, s.size.0, s.padding, None)?,
+                cage: s.cage.distance(&high, Some(simplified.error)),
+                high,
+                atlas: true,
             })
         }
         _ => Err(crate::err!(
-            "no mesh pair `{name}`; the pairs are: {}",
+            "no mesh pair `{name}`; the pairs are: {}, {SCAN}",
             PAIRS.join(", ")
         )),
     }

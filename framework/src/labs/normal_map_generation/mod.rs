@@ -8,9 +8,12 @@
 pub mod app;
 pub mod bake;
 pub mod bench;
+mod bench_chain;
+pub mod chain;
 pub mod height;
 pub mod meshes;
 pub mod render;
+pub mod scan;
 answers!(grade, probes, truth);
 pub use probes::with_tangents;
 

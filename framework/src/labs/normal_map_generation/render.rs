@@ -27,12 +27,24 @@ pub fn light() -> Vec3 {
 
 /// `mesh` (with tangents when `map` is given) at `(w, h)`, top-down sRGB.
 /// `map`: a tangent-space normal map, rows bottom-up; trilinear and mip-mapped,
-/// as a game would sample it, so that an undilated margin shows.
+/// as a game would sample it, so that an undilated margin shows; repeating (a UV
+/// sphere's seam wraps).
 pub fn render_mesh(
     gl: &Context,
     mesh: &MeshData,
     map: Option<&image::RgbaImage>,
+    size: (u32, u32),
+) -> Result<image::RgbaImage, Failure> {
+    render_mesh_wrapped(gl, mesh, map, size, true)
+}
+
+/// [`render_mesh`] with the map clamped to its edge unless `repeat`: an atlas.
+pub fn render_mesh_wrapped(
+    gl: &Context,
+    mesh: &MeshData,
+    map: Option<&image::RgbaImage>,
     (w, h): (u32, u32),
+    repeat: bool,
 ) -> Result<image::RgbaImage, Failure> {
     let variant = if map.is_some() { 1 } else { 0 };
     let prog = nm::render::mesh_program(gl, &super::frames_glsl(), variant)?;
@@ -40,6 +52,9 @@ pub fn render_mesh(
     let texture = map
         .map(|m| Texture2d::from_rgba8(gl, m, ColorSpace::Linear))
         .transpose()?;
+    if let Some(t) = texture.as_ref().filter(|_| !repeat) {
+        t.set_clamp_to_edge();
+    }
     let cam = camera();
     render_rgba8(gl, (w, h), || {
         // SAFETY: plain state calls on the current context.
@@ -70,8 +85,10 @@ pub fn baked(gl: &Context, low: &MeshData, baked: &Baked) -> Result<image::RgbaI
     render_mesh(gl, low, Some(&map), IMAGE_SIZE)
 }
 
-/// What `labs render normal_map_generation` draws, by name.
-pub const SCENES: [&str; 7] = [
+/// What `labs render normal_map_generation` draws, by name: `PAIR_map` the baked
+/// tangent-space map, `PAIR` the low-poly under it, `PAIR_high` what it
+/// reproduces, `PAIR_misses` where the rays met nothing within the cage (red).
+pub const SCENES: [&str; 11] = [
     "brick_normals",
     "bumpy_sphere_map",
     "bumpy_sphere",
@@ -79,6 +96,10 @@ pub const SCENES: [&str; 7] = [
     "bunny_map",
     "bunny",
     "bunny_high",
+    "scan_map",
+    "scan",
+    "scan_high",
+    "scan_misses",
 ];
 
 /// One of [`SCENES`] with `tasks`, leniently: a task not done yet (or failing)
@@ -110,7 +131,7 @@ pub fn scene(
     }
     let (pair, what) = name
         .rsplit_once('_')
-        .filter(|(_, w)| ["map", "high"].contains(w))
+        .filter(|(_, w)| ["map", "high", "misses"].contains(w))
         .unwrap_or((name, ""));
     let p = super::meshes::pair(pair)?;
     if what == "high" {
@@ -119,11 +140,12 @@ pub fn scene(
             .map_err(crate::Error::from);
     }
     let low = super::probes::with_tangents(p.low.clone(), frames);
+    let s = super::meshes::SCAN_CHAIN;
     let settings = super::bake::BakeSettings {
         width: 512,
-        height: 256,
+        height: if p.atlas { 512 } else { 256 },
         cage: p.cage,
-        dilation: 4,
+        dilation: if p.atlas { s.dilation } else { 4 },
         threads: crate::work::threads(),
     };
     let bvh = crate::cpu::Bvh::new(&p.high);
@@ -140,14 +162,19 @@ pub fn scene(
     let map = baked
         .as_ref()
         .map(|b| height::to_rgba8(&b.tangent, b.width, b.height));
+    let blank = |colour| image::RgbaImage::from_pixel(512, settings.height, image::Rgba(colour));
     if what == "map" {
-        let img = map.unwrap_or_else(|| {
-            image::RgbaImage::from_pixel(512, 256, image::Rgba([128, 128, 255, 255]))
-        });
+        let img = map.unwrap_or_else(|| blank([128, 128, 255, 255]));
         return Ok((image::imageops::flip_vertical(&img), notes));
     }
+    if what == "misses" {
+        let img = baked
+            .as_ref()
+            .map_or_else(|| blank([0, 0, 0, 255]), super::chain::misses_image);
+        return Ok((img, notes));
+    }
     let img = match &map {
-        Some(m) => render_mesh(gl, &low, Some(m), size),
+        Some(m) => render_mesh_wrapped(gl, &low, Some(m), size, !p.atlas),
         None => render_mesh(gl, &p.low, None, size),
     };
     Ok((img?, notes))

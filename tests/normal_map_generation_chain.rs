@@ -1,0 +1,239 @@
+//! `labs bake`'s chain from a high-poly alone: the simplifier, the atlas, the cage,
+//! the mip-level coverage measure and the whole bake of the scan, each against
+//! what it must be independently of the code under test.
+
+use framework::geometry::MeshData;
+use framework::glam::{Mat4, Vec2, Vec3};
+use framework::labs::normal_map_generation::{bake, chain, grade, meshes, render};
+
+fn scan_high() -> MeshData {
+    meshes::scan_high().unwrap()
+}
+
+/// The scan is the bunny, refined twice by Loop's rule (×16 faces), closed (every
+/// edge in two triangles), and its relief moves no vertex more than its amplitude
+/// (0.0105) from the smooth limit: 58,784 triangles of one watertight surface.
+#[test]
+fn scan_is_a_closed_refinement_of_the_bunny() {
+    let high = scan_high();
+    assert_eq!(high.indices.len(), 3674 * 16);
+    let mut edges = std::collections::HashMap::new();
+    for t in &high.indices {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            *edges.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+        }
+    }
+    let open = edges.values().filter(|&&n| n != 2).count();
+    assert_eq!(open, 0, "{open} edges not shared by exactly two triangles");
+    let d = chain::diagonal(&high);
+    assert!(
+        (2.0..2.8).contains(&d),
+        "a unit-sized bunny's diagonal: {d}"
+    );
+}
+
+/// meshoptimizer collapses edges onto existing vertices: every low-poly vertex is a
+/// high-poly vertex; it reaches the asked count (the scan is closed and manifold,
+/// nothing blocks a collapse), and its reported error grows as it keeps fewer.
+#[test]
+fn simplify_keeps_high_poly_vertices_reaches_the_count_and_reports_a_growing_error() {
+    let high = scan_high();
+    let at: std::collections::HashSet<[u32; 3]> = high
+        .positions
+        .iter()
+        .map(|p| p.to_array().map(f32::to_bits))
+        .collect();
+    let mut last = 0.0;
+    for target in [1764, 588, 176] {
+        let s = chain::simplify(&high, target).unwrap();
+        let n = s.mesh.indices.len();
+        assert!(
+            n <= target && n * 10 >= target * 9,
+            "{n} triangles for {target}"
+        );
+        let strays = s
+            .mesh
+            .positions
+            .iter()
+            .filter(|p| !at.contains(&p.to_array().map(f32::to_bits)))
+            .count();
+        assert_eq!(
+            strays, 0,
+            "{strays} low-poly vertices are not high-poly ones"
+        );
+        assert!(
+            s.error > last && s.error < 0.05 * chain::diagonal(&high),
+            "{target}: error {} after {last}",
+            s.error
+        );
+        last = s.error;
+        assert!(s
+            .mesh
+            .normals
+            .iter()
+            .all(|n| (n.length() - 1.0).abs() < 1e-4));
+    }
+}
+
+/// The atlas keeps the surface (the same triangles in order, corners at the same
+/// positions with the same normals), lies inside the unit square, gives every
+/// triangle UV area, lets no two triangles share a texel (the bake's overlap
+/// count), and is the same atlas every run.
+#[test]
+fn unwrap_keeps_the_surface_and_lays_out_charts_without_overlap() {
+    let high = scan_high();
+    let low = chain::simplify(&high, 588).unwrap().mesh;
+    let a = chain::unwrap(&low, 512, 4, None).unwrap();
+    assert_eq!(a.indices.len(), low.indices.len());
+    for (t, u) in low.indices.iter().zip(&a.indices) {
+        for k in 0..3 {
+            let (i, j) = (t[k] as usize, u[k] as usize);
+            assert_eq!(low.positions[i], a.positions[j]);
+            assert_eq!(low.normals[i], a.normals[j]);
+        }
+    }
+    assert!(a.positions.len() > low.positions.len(), "no seam was cut");
+    assert!(a
+        .uvs
+        .iter()
+        .all(|uv| (0.0..=1.0).contains(&uv.x) && (0.0..=1.0).contains(&uv.y)));
+    let flat = a.indices.iter().filter(|t| {
+        let [p, q, r] = t.map(|i| a.uvs[i as usize] * 512.0);
+        (q - p).perp_dot(r - p).abs() < 1e-3
+    });
+    assert_eq!(flat.count(), 0, "triangles without UV area");
+    assert_eq!(chain::unwrap(&low, 512, 4, None).unwrap().uvs, a.uvs);
+    let lab = &labs::NORMAL_MAP_GENERATION;
+    let low = framework::labs::normal_map_generation::with_tangents(a, lab.frames);
+    let bvh = framework::cpu::Bvh::new(&high);
+    let s = bake::BakeSettings {
+        width: 512,
+        height: 512,
+        cage: 0.05,
+        dilation: 0,
+        threads: 2,
+    };
+    let b = bake::bake(lab.tasks.solution, &low, &high, &bvh, &s, None).unwrap();
+    assert_eq!(b.overlaps, 0, "texels inside two charts");
+}
+
+/// The cage's directions on a flat-shaded cube (each corner three vertices with
+/// three face normals): each corner's three copies get one direction, the
+/// diagonal (±1, ±1, ±1)/√3, so that rays from either side of a hard edge meet.
+#[test]
+fn cage_directions_average_split_normals_into_one() {
+    let cube = framework::geometry::cube();
+    let d = chain::cage_directions(&cube);
+    for (p, n) in cube.positions.iter().zip(&d) {
+        let want = p.signum() / 3f32.sqrt();
+        assert!((*n - want).length() < 1e-5, "at {p}: {n}, want {want}");
+    }
+    // The cube's own normals are the faces': the split that the cage smooths.
+    assert!(cube.normals.iter().all(|n| n.abs().max_element() == 1.0));
+}
+
+/// `empty_reads` by hand on an 8×8 map with one baked texel, (2, 2), and its
+/// filled neighbourhood (rows and columns 1..=3, as one round of dilation leaves
+/// it). Level 0: u = 2.5 - 0.5 = 2 exactly, one texel read, filled: 0. Level 1
+/// (4×4): u = 2.5/2 - 0.5 = 0.75, texels 0 and 1 each way; their footprints
+/// (0..2 and 2..4) are empty but for (1, 1), whose 2..4 × 2..4 is filled: 3.
+/// Level 2 (2×2): u = 0.125, texels 0 and 1 each way, all holding row or column 0
+/// or 4..8: 4. Level 3 (1×1): u < 0 clamps to the one texel: 1.
+#[test]
+fn empty_reads_counts_by_hand() {
+    let (w, h) = (8, 8);
+    let mut filled = vec![false; w * h];
+    let mut baked = vec![false; w * h];
+    for y in 1..=3 {
+        for x in 1..=3 {
+            filled[y * w + x] = true;
+        }
+    }
+    baked[2 * w + 2] = true;
+    assert_eq!(chain::empty_reads(&filled, &baked, w, h, 4), [0, 3, 4, 1]);
+    // All filled: nothing empty at any level.
+    assert_eq!(
+        chain::empty_reads(&vec![true; w * h], &baked, w, h, 4),
+        [0, 0, 0, 0]
+    );
+}
+
+/// The level of a screen-filling quad with a `map`² texture over its `size`²
+/// pixels is log2(map / size): 1024 over 256 is level 2, 256 over 256 level 0.
+#[test]
+fn render_level_of_a_screen_filling_quad() {
+    let quad = MeshData {
+        positions: [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+            .map(|(x, y)| Vec3::new(x, y, 0.0))
+            .to_vec(),
+        normals: vec![Vec3::Z; 4],
+        uvs: [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
+            .map(|(u, v)| Vec2::new(u, v))
+            .to_vec(),
+        indices: vec![[0, 1, 2], [0, 2, 3]],
+        tangents: None,
+    };
+    for (map, want) in [(1024, 2.0), (256, 0.0), (512, 1.0)] {
+        let l = chain::render_level(&quad, Mat4::IDENTITY, (256, 256), (map, map));
+        assert!((l - want).abs() < 1e-5, "{map}: {l}");
+    }
+}
+
+/// The whole chain on the scan at 1 % (588 triangles) with the auto cage and the
+/// lab's settings: no ray misses, no overlap, and no empty texel read at the mip
+/// levels a 256² render takes (trilinear at λ reads levels ⌊λ⌋ and ⌊λ⌋ + 1; λ the
+/// largest over the triangles); and the picture of the low-poly under its map
+/// against the high-poly's is within the graded bound (`HIGH_POLY_FLIP_MEAN_MAX`)
+/// and at most half the error of the low-poly without its map (the map must carry
+/// the detail the simplifier removed).
+#[test]
+fn chain_bakes_the_scan_with_no_miss_and_no_empty_read() {
+    let high = scan_high();
+    let lab = &labs::NORMAL_MAP_GENERATION;
+    let s = chain::ChainSettings {
+        threads: 2,
+        ..meshes::SCAN_CHAIN
+    };
+    let c = chain::run(lab.tasks.solution, lab.frames, &high, None, &s, false).unwrap();
+    let b = &c.baked;
+    assert_eq!((b.misses, b.overlaps), (0, 0), "misses, overlaps");
+    assert!(b.texels > 512 * 512 / 2, "{} texels baked", b.texels);
+    assert_eq!(
+        (c.low.indices.len(), c.cage),
+        (588, chain::AUTO_CAGE * c.error.unwrap())
+    );
+    let ctx = framework::context::HeadlessContext::new().unwrap();
+    let cam = render::camera();
+    let level = chain::render_level(
+        &c.low,
+        cam.projection(1.0) * cam.view(),
+        render::IMAGE_SIZE,
+        (512, 512),
+    );
+    let used = level.floor() as u32 + 2;
+    assert!((2..=8).contains(&used), "a 256² render reads level {level}");
+    let empty = chain::empty_reads(&chain::filled(b), &b.covered, 512, 512, used);
+    assert!(
+        empty.iter().all(|&n| n == 0),
+        "empty reads by level at the levels 0..{used} a render at λ {level} reads: {empty:?}"
+    );
+    let map = framework::labs::normal_map_generation::height::to_rgba8(&b.tangent, 512, 512);
+    let want = render::render_mesh(&ctx, &high, None, render::IMAGE_SIZE).unwrap();
+    let got =
+        render::render_mesh_wrapped(&ctx, &c.low, Some(&map), render::IMAGE_SIZE, false).unwrap();
+    let plain = render::render_mesh(&ctx, &c.low, None, render::IMAGE_SIZE).unwrap();
+    let (n, with_map, _) = grade::covered_flip(&want, &got);
+    let (_, without, _) = grade::covered_flip(&want, &plain);
+    println!(
+        "scan at 588 triangles: FLIP {:.4} with its map, {:.4} without, over {n} pixels; level {level:.2}",
+        with_map.mean, without.mean
+    );
+    assert!(n > 10_000, "{n} pixels covered");
+    assert!(
+        with_map.mean <= grade::HIGH_POLY_FLIP_MEAN_MAX && with_map.mean * 2.0 <= without.mean,
+        "FLIP {} with the map, {} without",
+        with_map.mean,
+        without.mean
+    );
+}
