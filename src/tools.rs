@@ -211,7 +211,11 @@ pub fn bake(a: &BakeArgs) -> Result<(), String> {
             100.0 * e / chain::diagonal(&high)
         ));
     }
-    report.push(format!("cage {:.5} units out and in", c.cage));
+    report.push(format!(
+        "cage {:.5} units out and in; the farthest hit {:.5} units from the low-poly",
+        c.cage,
+        chain::farthest_hit(&c.baked)
+    ));
     report.push(format!(
         "{} texels baked, {} rays missed the high-poly within the cage, {} overlapping",
         c.baked.texels, c.baked.misses, c.baked.overlaps
@@ -247,7 +251,7 @@ pub fn bake(a: &BakeArgs) -> Result<(), String> {
         let img = height::to_rgba8(normals, c.baked.width, c.baked.height);
         save(&img, &a.out.join(name))?;
     }
-    chain::misses_image(&c.baked)
+    chain::misses_image(&c.baked, c.cage)
         .save(a.out.join("misses.png"))
         .map_err(|e| format!("{}: {e}", a.out.join("misses.png").display()))?;
     println!("{}", a.out.join("misses.png").display());

@@ -123,7 +123,7 @@ fn cli_render_normal_map_generation_maps_and_bakes() {
     );
     assert_eq!(size("bumpy_sphere_map"), (512, 256));
     assert_eq!(size("bunny"), (128, 96));
-    // The scan's atlas is square; its misses mask has no red (no ray missed).
+    // The scan's atlas is square; its misses picture has no red (no ray missed).
     assert_eq!(size("scan_map"), (512, 512));
     let mask = image::open(dir.join("normal_map_generation.scan_misses.solution.png"))
         .unwrap()
@@ -452,6 +452,7 @@ fn cli_normal_map_and_bake_work_on_user_files() {
     let report = std::fs::read_to_string(dir.join("chain").join("report.txt")).unwrap();
     for want in [
         "simplifier's error",
+        "the farthest hit",
         " 0 rays missed",
         "levels 0 to 7: [0, 0, 0, 0, 0",
         "simplify ",

@@ -4,7 +4,7 @@
 
 use framework::geometry::MeshData;
 use framework::glam::{Mat4, Vec2, Vec3};
-use framework::labs::normal_map_generation::{bake, chain, grade, meshes, render};
+use framework::labs::normal_map_generation::{bake, chain, grade, meshes, render, truth};
 
 fn scan_high() -> MeshData {
     meshes::scan_high().unwrap()
@@ -199,6 +199,21 @@ fn chain_bakes_the_scan_with_no_miss_and_no_empty_read() {
     let b = &c.baked;
     assert_eq!((b.misses, b.overlaps), (0, 0), "misses, overlaps");
     assert!(b.texels > 512 * 512 / 2, "{} texels baked", b.texels);
+    // Each hit's offset is where the handout's cast rule (the grader's own copy)
+    // finds the high-poly along that texel's ray; none beyond the cage.
+    let bvh = framework::cpu::Bvh::new(&high);
+    let wrong = (0..b.covered.len())
+        .filter(|&i| b.hit[i])
+        .filter(|&i| {
+            let (p, d) = b.rays[i];
+            let h = truth::cast(&bvh, p, d, c.cage).unwrap();
+            let forward = bvh.intersect(p, d, c.cage).is_some_and(|f| f.t == h.t);
+            let signed = if forward { h.t } else { -h.t };
+            (b.offsets[i] - signed).abs() > 1e-4
+        })
+        .count();
+    assert_eq!(wrong, 0, "{wrong} hits whose offset is not the cast's");
+    assert!(chain::farthest_hit(b) <= c.cage && chain::farthest_hit(b) > 0.0);
     assert_eq!(
         (c.low.indices.len(), c.cage),
         (588, chain::AUTO_CAGE * c.error.unwrap())

@@ -44,6 +44,9 @@ pub struct Baked {
     pub rays: Vec<(Vec3, Vec3)>,
     /// The covered texels whose ray met the high-poly.
     pub hit: Vec<bool>,
+    /// Where each hit lies along its ray from the low-poly point, signed (out
+    /// positive): how much of the cage the bake used. 0 where nothing was hit.
+    pub offsets: Vec<f32>,
 }
 
 impl Baked {
@@ -117,6 +120,7 @@ pub fn bake_in_cage(
         covered: vec![false; w * h],
         rays: vec![(Vec3::ZERO, Vec3::ZERO); w * h],
         hit: vec![false; w * h],
+        offsets: vec![0.0; w * h],
         ..Default::default()
     };
     let samples = rasterize(tasks, low, s, &mut out)?;
@@ -140,6 +144,7 @@ pub fn bake_in_cage(
         out.tangent[t.texel] = r.tangent;
         out.rays[t.texel] = r.ray;
         out.hit[t.texel] = r.hit;
+        out.offsets[t.texel] = r.offset;
         out.misses += !r.hit as usize;
     }
     dilate(tasks, &mut out, s.dilation)?;
@@ -204,6 +209,7 @@ struct Texel {
     tangent: Vec3,
     ray: (Vec3, Vec3),
     hit: bool,
+    offset: f32,
 }
 
 /// Tasks 2b-2d at one texel.
@@ -233,11 +239,23 @@ fn texel(
     match tasks.cast(bvh, p, d, s.cage) {
         Some(hit) => {
             let object = tasks.hit_normal(high, &hit);
+            // A task's hit may name no triangle: then it is reported elsewhere.
+            let offset = (hit.triangle as usize)
+                .lt(&high.indices.len())
+                .then(|| {
+                    let [a, b, c] = high.triangle(hit.triangle as usize);
+                    let w = hit.weights();
+                    let q =
+                        high.positions[a] * w.x + high.positions[b] * w.y + high.positions[c] * w.z;
+                    (q - p).dot(d)
+                })
+                .unwrap_or(0.0);
             Texel {
                 object,
                 tangent: tasks.to_tangent_space(object, n, tan),
                 ray,
                 hit: true,
+                offset,
             }
         }
         None => Texel {
@@ -245,6 +263,7 @@ fn texel(
             tangent: Vec3::Z,
             ray,
             hit: false,
+            offset: 0.0,
         },
     }
 }

@@ -383,19 +383,29 @@ pub fn run(
 }
 
 /// The misses as a picture, rows top-down: red where a ray met nothing within the
-/// cage, light grey where it met the high-poly, dark grey where dilation filled the
-/// margin, black where nothing did.
-pub fn misses_image(b: &Baked) -> image::RgbaImage {
+/// cage; where it met the high-poly, grey from white (on the low-poly) to black
+/// (at the cage's end, either way); dark blue where dilation filled the margin,
+/// black where nothing did.
+pub fn misses_image(b: &Baked, cage: f32) -> image::RgbaImage {
     let filled = filled(b);
     image::RgbaImage::from_fn(b.width as u32, b.height as u32, |x, y| {
         let i = (b.height - 1 - y as usize) * b.width + x as usize;
         image::Rgba(match (b.covered[i], b.hit[i], filled[i]) {
-            (true, true, _) => [170, 170, 170, 255],
+            (true, true, _) => {
+                let near = 1.0 - (b.offsets[i].abs() / cage).min(1.0);
+                let g = (40.0 + 215.0 * near) as u8;
+                [g, g, g, 255]
+            }
             (true, false, _) => [255, 0, 0, 255],
-            (false, _, true) => [70, 70, 70, 255],
+            (false, _, true) => [20, 30, 90, 255],
             (false, _, false) => [0, 0, 0, 255],
         })
     })
+}
+
+/// The farthest hit from the low-poly, either way: the cage the bake needed.
+pub fn farthest_hit(b: &Baked) -> f32 {
+    b.offsets.iter().fold(0.0, |m, o| m.max(o.abs()))
 }
 
 /// Whether each texel holds a normal after the bake and dilation.

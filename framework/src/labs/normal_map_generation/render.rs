@@ -168,9 +168,10 @@ pub fn scene(
         return Ok((image::imageops::flip_vertical(&img), notes));
     }
     if what == "misses" {
-        let img = baked
-            .as_ref()
-            .map_or_else(|| blank([0, 0, 0, 255]), super::chain::misses_image);
+        let img = baked.as_ref().map_or_else(
+            || blank([0, 0, 0, 255]),
+            |b| super::chain::misses_image(b, p.cage),
+        );
         return Ok((img, notes));
     }
     let img = match &map {
