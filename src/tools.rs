@@ -2,6 +2,7 @@
 //! `labs normal-map` (height image to normal map) and `labs bake` (high-poly to
 //! low-poly). Bad input is an error naming the file, or a warning with counts.
 
+use framework::geometry::remesh;
 use framework::labs::normal_map_generation::chain::{self, CageSize};
 use framework::labs::normal_map_generation::{height, Border, Convention, HeightParams, Kernel};
 use std::path::{Path, PathBuf};
@@ -208,7 +209,7 @@ pub fn bake(a: &BakeArgs) -> Result<(), String> {
     if let Some(e) = c.error {
         report.push(format!(
             "simplifier's error {e:.5} units ({:.3} % of the bounding box's diagonal)",
-            100.0 * e / chain::diagonal(&high)
+            100.0 * e / remesh::diagonal(&high)
         ));
     }
     report.push(format!(

@@ -2,7 +2,7 @@
 //! the mip-level coverage measure and the whole bake of the scan, each against
 //! what it must be independently of the code under test.
 
-use framework::geometry::MeshData;
+use framework::geometry::{remesh, MeshData};
 use framework::glam::{Mat4, Vec2, Vec3};
 use framework::labs::normal_map_generation::{bake, chain, grade, meshes, render, truth};
 
@@ -26,7 +26,7 @@ fn scan_is_a_closed_refinement_of_the_bunny() {
     }
     let open = edges.values().filter(|&&n| n != 2).count();
     assert_eq!(open, 0, "{open} edges not shared by exactly two triangles");
-    let d = chain::diagonal(&high);
+    let d = remesh::diagonal(&high);
     assert!(
         (2.0..2.8).contains(&d),
         "a unit-sized bunny's diagonal: {d}"
@@ -46,7 +46,7 @@ fn simplify_keeps_high_poly_vertices_reaches_the_count_and_reports_a_growing_err
         .collect();
     let mut last = 0.0;
     for target in [1764, 588, 176] {
-        let s = chain::simplify(&high, target).unwrap();
+        let s = remesh::simplify(&high, target).unwrap();
         let n = s.mesh.indices.len();
         assert!(
             n <= target && n * 10 >= target * 9,
@@ -63,7 +63,7 @@ fn simplify_keeps_high_poly_vertices_reaches_the_count_and_reports_a_growing_err
             "{strays} low-poly vertices are not high-poly ones"
         );
         assert!(
-            s.error > last && s.error < 0.05 * chain::diagonal(&high),
+            s.error > last && s.error < 0.05 * remesh::diagonal(&high),
             "{target}: error {} after {last}",
             s.error
         );
@@ -83,8 +83,8 @@ fn simplify_keeps_high_poly_vertices_reaches_the_count_and_reports_a_growing_err
 #[test]
 fn unwrap_keeps_the_surface_and_lays_out_charts_without_overlap() {
     let high = scan_high();
-    let low = chain::simplify(&high, 588).unwrap().mesh;
-    let a = chain::unwrap(&low, 512, 4, None).unwrap();
+    let low = remesh::simplify(&high, 588).unwrap().mesh;
+    let a = remesh::unwrap(&low, 512, 4, None).unwrap();
     assert_eq!(a.indices.len(), low.indices.len());
     for (t, u) in low.indices.iter().zip(&a.indices) {
         for k in 0..3 {
@@ -103,7 +103,7 @@ fn unwrap_keeps_the_surface_and_lays_out_charts_without_overlap() {
         (q - p).perp_dot(r - p).abs() < 1e-3
     });
     assert_eq!(flat.count(), 0, "triangles without UV area");
-    assert_eq!(chain::unwrap(&low, 512, 4, None).unwrap().uvs, a.uvs);
+    assert_eq!(remesh::unwrap(&low, 512, 4, None).unwrap().uvs, a.uvs);
     let lab = &labs::NORMAL_MAP_GENERATION;
     let low = framework::labs::normal_map_generation::with_tangents(a, lab.frames);
     let bvh = framework::cpu::Bvh::new(&high);

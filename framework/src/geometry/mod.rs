@@ -3,6 +3,7 @@
 mod clip;
 mod obj;
 mod procedural;
+pub mod remesh;
 
 pub use clip::clip_by_plane;
 pub use obj::{load_obj, save_obj, smooth_normals};

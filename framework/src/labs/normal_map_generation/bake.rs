@@ -240,16 +240,14 @@ fn texel(
         Some(hit) => {
             let object = tasks.hit_normal(high, &hit);
             // A task's hit may name no triangle: then it is reported elsewhere.
-            let offset = (hit.triangle as usize)
-                .lt(&high.indices.len())
-                .then(|| {
-                    let [a, b, c] = high.triangle(hit.triangle as usize);
-                    let w = hit.weights();
-                    let q =
-                        high.positions[a] * w.x + high.positions[b] * w.y + high.positions[c] * w.z;
-                    (q - p).dot(d)
-                })
-                .unwrap_or(0.0);
+            let offset = if (hit.triangle as usize) < high.indices.len() {
+                let [a, b, c] = high.triangle(hit.triangle as usize);
+                let w = hit.weights();
+                let q = high.positions[a] * w.x + high.positions[b] * w.y + high.positions[c] * w.z;
+                (q - p).dot(d)
+            } else {
+                0.0
+            };
             Texel {
                 object,
                 tangent: tasks.to_tangent_space(object, n, tan),

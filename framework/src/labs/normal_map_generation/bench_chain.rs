@@ -9,6 +9,7 @@ use super::chain::{self, CageSize, ChainSettings};
 use super::{bake, grade, meshes, render, Tasks};
 use crate::camera::OrbitCamera;
 use crate::context::HeadlessContext;
+use crate::geometry::remesh;
 use crate::labs::normal_mapping as nm;
 use crate::table::Table;
 use crate::Result;
@@ -137,7 +138,7 @@ pub fn run(tasks: &dyn Tasks, frames: &dyn nm::Tasks, out: &Path) -> Result<()> 
     let high_picture = render::render_mesh(&ctx, &high, None, render::IMAGE_SIZE)?;
     // 3 %, 1 % and 0.3 % of the scan's 58,784 triangles.
     for triangles in [1764, 588, 176] {
-        let error = chain::simplify(&high, triangles)?.error;
+        let error = remesh::simplify(&high, triangles)?.error;
         for k in [1.0, 2.0, chain::AUTO_CAGE, 5.0] {
             eprintln!(
                 "  chain: scan onto {triangles} triangles, cage {k} × the simplifier's error"

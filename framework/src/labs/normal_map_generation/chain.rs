@@ -7,169 +7,21 @@
 use super::bake::{self, BakeSettings, Baked};
 use super::Tasks;
 use crate::cpu::Bvh;
-use crate::geometry::{smooth_normals, MeshData};
+use crate::geometry::{remesh, MeshData};
 use crate::grading::Failure;
 use crate::progress::Progress;
-use crate::{err, Result};
 use glam::{Mat4, Vec2, Vec3};
-use std::collections::HashMap;
 use std::time::Instant;
-
-/// `m`'s vertices merged where their positions are equal (split normals and UV
-/// seams aside): one surface for the simplifier and for the cage's normals.
-/// Returns the positions, the triangles on them, and each vertex's new index.
-pub fn weld(m: &MeshData) -> (Vec<Vec3>, Vec<u32>, Vec<u32>) {
-    let mut at: HashMap<[u32; 3], u32> = HashMap::new();
-    let mut positions = vec![];
-    let remap: Vec<u32> = m
-        .positions
-        .iter()
-        .map(|p| {
-            *at.entry(p.to_array().map(f32::to_bits)).or_insert_with(|| {
-                positions.push(*p);
-                positions.len() as u32 - 1
-            })
-        })
-        .collect();
-    let indices = m
-        .indices
-        .iter()
-        .flatten()
-        .map(|&i| remap[i as usize])
-        .collect();
-    (positions, indices, remap)
-}
-
-/// A low-poly made by simplification, without UVs yet.
-pub struct Simplified {
-    pub mesh: MeshData,
-    /// The simplifier's own estimate of how far the low-poly strays from the
-    /// high-poly, in the meshes' units (meshoptimizer's `result_error`, absolute).
-    pub error: f32,
-}
-
-/// `high` reduced towards `triangles` triangles by meshoptimizer's edge-collapse
-/// simplifier (quadric error metrics, Garland and Heckbert 1997), with smooth
-/// normals. It may stop above the target where a collapse would tear the mesh.
-pub fn simplify(high: &MeshData, triangles: usize) -> Result<Simplified> {
-    let (positions, indices, _) = weld(high);
-    let points: Vec<[f32; 3]> = positions.iter().map(|p| p.to_array()).collect();
-    let mut error = 0.0;
-    let kept = meshopt::simplify_decoder(
-        &indices,
-        &points,
-        triangles.max(1) * 3,
-        f32::MAX,
-        meshopt::SimplifyOptions::ErrorAbsolute,
-        Some(&mut error),
-    );
-    if kept.is_empty() {
-        return Err(err!(
-            "the simplifier left no triangle of the {} it was given",
-            indices.len() / 3
-        ));
-    }
-    // Only the vertices the kept triangles use, in their order.
-    let mut new_index = vec![u32::MAX; positions.len()];
-    let mut used = vec![];
-    let flat: Vec<u32> = kept
-        .iter()
-        .map(|&i| {
-            if new_index[i as usize] == u32::MAX {
-                new_index[i as usize] = used.len() as u32;
-                used.push(positions[i as usize]);
-            }
-            new_index[i as usize]
-        })
-        .collect();
-    Ok(Simplified {
-        mesh: MeshData {
-            normals: smooth_normals(&used, &flat),
-            uvs: vec![Vec2::ZERO; used.len()],
-            positions: used,
-            indices: flat.chunks(3).map(|t| [t[0], t[1], t[2]]).collect(),
-            tangents: None,
-        },
-        error,
-    })
-}
-
-/// `low` cut into charts and packed into one `size`² atlas, charts at least
-/// `2 padding` texels apart (uvunwrap: segmentation by normal cones, least-squares
-/// conformal maps, packing by shape, as xatlas does). Vertices are split along the
-/// seams; each keeps its position and normal, so the surface and its shading are
-/// unchanged.
-pub fn unwrap(
-    low: &MeshData,
-    size: u32,
-    padding: u32,
-    progress: Option<&Progress>,
-) -> Result<MeshData> {
-    let indices: Vec<u32> = low.indices.iter().flatten().copied().collect();
-    let points: Vec<[f32; 3]> = low.positions.iter().map(|p| p.to_array()).collect();
-    let options = uvunwrap::Options {
-        density: uvunwrap::Density::Auto { page_size: size },
-        padding,
-        ..Default::default()
-    };
-    let faces = low.indices.len();
-    let atlas = uvunwrap::generate_with_progress(
-        &[uvunwrap::MeshInput::new(&points, &indices)],
-        &options,
-        |p| {
-            if let (Some(bar), uvunwrap::Stage::Parameterizing) = (progress, p.stage) {
-                bar.set_total(faces);
-                bar.advance(p.done.saturating_sub(bar.done()), "faces flattened");
-            }
-            true
-        },
-    )
-    .map_err(|e| err!("cannot unwrap the low-poly: {e}"))?;
-    if atlas.page_count != 1 {
-        return Err(err!(
-            "the charts need {} pages of {size}²: use a larger map or less padding",
-            atlas.page_count
-        ));
-    }
-    let m = &atlas.meshes[0];
-    // The page is cropped to the rows it uses: its UVs span `height`, the map `size`.
-    let scale = Vec2::new(atlas.width as f32, atlas.height as f32) / size as f32;
-    let at = |v: &uvunwrap::OutputVertex| v.xref as usize;
-    let out = MeshData {
-        positions: m.vertices.iter().map(|v| low.positions[at(v)]).collect(),
-        normals: m.vertices.iter().map(|v| low.normals[at(v)]).collect(),
-        uvs: m
-            .vertices
-            .iter()
-            .map(|v| Vec2::from(v.uv) * scale)
-            .collect(),
-        indices: m.indices.chunks(3).map(|t| [t[0], t[1], t[2]]).collect(),
-        tangents: None,
-    };
-    out.validate("the unwrapped low-poly")?;
-    Ok(out)
-}
 
 /// The cage's directions: at each vertex the mean of the face normals round its
 /// position, whatever its own (split) normal, so that the cage is one closed
-/// surface and rays cast along it leave no crack at a hard edge. Each face weighs
-/// by its angle at the vertex (Thürmer and Wüthrich 1998), so that how a face is cut
-/// into triangles does not tilt the direction: a cube's corner gets its diagonal.
+/// surface and rays cast along it leave no crack at a hard edge; angle-weighted, so
+/// that how a face is cut into triangles does not tilt it: a cube's corner gets its
+/// diagonal.
 pub fn cage_directions(low: &MeshData) -> Vec<Vec3> {
-    let (positions, indices, remap) = weld(low);
-    let mut n = vec![Vec3::ZERO; positions.len()];
-    for t in indices.chunks(3) {
-        let p = [0, 1, 2].map(|k| positions[t[k] as usize]);
-        let face = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
-        for k in 0..3 {
-            let (a, b) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
-            n[t[k] as usize] += face * a.angle_between(b);
-        }
-    }
-    remap
-        .iter()
-        .map(|&i| n[i as usize].normalize_or_zero())
-        .collect()
+    let (positions, indices, remap) = remesh::weld(low);
+    let n = remesh::angle_weighted_normals(&positions, &indices);
+    remap.iter().map(|&i| n[i as usize]).collect()
 }
 
 /// How far the cage stands off the low-poly.
@@ -197,20 +49,11 @@ impl CageSize {
     /// In units, for `high` and the simplifier's `error` if there was one.
     pub fn distance(self, high: &MeshData, error: Option<f32>) -> f32 {
         match self {
-            CageSize::Auto => error.map_or(0.01 * diagonal(high), |e| AUTO_CAGE * e),
+            CageSize::Auto => error.map_or(0.01 * remesh::diagonal(high), |e| AUTO_CAGE * e),
             CageSize::Units(d) => d,
-            CageSize::Fraction(f) => f * diagonal(high),
+            CageSize::Fraction(f) => f * remesh::diagonal(high),
         }
     }
-}
-
-/// The length of `m`'s bounding box's diagonal.
-pub fn diagonal(m: &MeshData) -> f32 {
-    let (lo, hi) = m.positions.iter().fold(
-        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
-    );
-    (hi - lo).length()
 }
 
 /// For mip levels `0..levels`, how many of each level's texels that a bilinear
@@ -341,11 +184,11 @@ pub fn run(
                 )));
             }
             let p = bar("simplify", 1);
-            let simplified = simplify(high, s.triangles)?;
+            let simplified = remesh::simplify(high, s.triangles)?;
             p.inspect(|p| p.advance(1, "collapses"));
             lap("simplify", &mut seconds);
             let p = bar("unwrap", 400);
-            let low = unwrap(&simplified.mesh, s.size.0, s.padding, p.as_ref())?;
+            let low = remesh::unwrap(&simplified.mesh, s.size.0, s.padding, p.as_ref())?;
             lap("unwrap", &mut seconds);
             (low, Some(simplified.error))
         }

@@ -137,9 +137,9 @@ pub fn pair(name: &str) -> crate::Result<Pair> {
         SCAN => {
             let high = scan_high()?;
             let s = SCAN_CHAIN;
-            let simplified = super::chain::simplify(&high, s.triangles)?;
+            let simplified = crate::geometry::remesh::simplify(&high, s.triangles)?;
             Ok(Pair {
-                low: super::chain::unwrap(&simplified.mesh, s.size.0, s.padding, None)?,
+                low: crate::geometry::remesh::unwrap(&simplified.mesh, s.size.0, s.padding, None)?,
                 cage: s.cage.distance(&high, Some(simplified.error)),
                 high,
                 atlas: true,
