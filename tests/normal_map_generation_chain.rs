@@ -252,3 +252,40 @@ fn chain_bakes_the_scan_with_no_miss_and_no_empty_read() {
         without.mean
     );
 }
+
+/// The auto cage: three times the simplifier's error, but never 0 (a low-poly
+/// that kept every triangle has none: its rays would meet nothing), and 1 % of the
+/// diagonal for a low-poly of the user's; the other sizes as given.
+#[test]
+fn auto_cage_follows_the_error_with_a_floor() {
+    let high = framework::geometry::cube();
+    let d = remesh::diagonal(&high);
+    assert!((d - 12f32.sqrt()).abs() < 1e-5);
+    let auto = chain::CageSize::Auto;
+    for (got, want) in [
+        (auto.distance(&high, Some(0.1)), 0.3),
+        (auto.distance(&high, Some(0.0)), 0.001 * d),
+        (auto.distance(&high, None), 0.01 * d),
+        (chain::CageSize::Units(0.2).distance(&high, Some(0.1)), 0.2),
+        (
+            chain::CageSize::Fraction(0.5).distance(&high, None),
+            0.5 * d,
+        ),
+    ] {
+        assert!((got - want).abs() < 1e-6, "{got}, want {want}");
+    }
+    // The whole high-poly kept: nothing to simplify, and still every ray hits.
+    let lab = &labs::NORMAL_MAP_GENERATION;
+    let sphere = framework::geometry::uv_sphere(24, 12);
+    let s = chain::ChainSettings {
+        triangles: sphere.indices.len(),
+        size: (64, 64),
+        padding: 2,
+        cage: auto,
+        dilation: 2,
+        threads: 2,
+    };
+    let c = chain::run(lab.tasks.solution, lab.frames, &sphere, None, &s, false).unwrap();
+    assert_eq!(c.low.indices.len(), sphere.indices.len());
+    assert_eq!(c.baked.misses, 0, "rays lost with a cage of {}", c.cage);
+}

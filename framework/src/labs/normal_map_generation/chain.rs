@@ -28,7 +28,8 @@ pub fn cage_directions(low: &MeshData) -> Vec<Vec3> {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum CageSize {
     /// [`AUTO_CAGE`] times the simplifier's error when the chain made the
-    /// low-poly, 1 % of the bounding-box diagonal otherwise.
+    /// low-poly (at least 0.1 % of the bounding-box diagonal), 1 % of the
+    /// diagonal otherwise.
     Auto,
     /// In the meshes' units.
     Units(f32),
@@ -49,7 +50,11 @@ impl CageSize {
     /// In units, for `high` and the simplifier's `error` if there was one.
     pub fn distance(self, high: &MeshData, error: Option<f32>) -> f32 {
         match self {
-            CageSize::Auto => error.map_or(0.01 * remesh::diagonal(high), |e| AUTO_CAGE * e),
+            // A floor of 0.1 % of the diagonal: a low-poly that kept every
+            // triangle has no error, and a cage of 0 would meet nothing.
+            CageSize::Auto => error.map_or(0.01 * remesh::diagonal(high), |e| {
+                (AUTO_CAGE * e).max(0.001 * remesh::diagonal(high))
+            }),
             CageSize::Units(d) => d,
             CageSize::Fraction(f) => f * remesh::diagonal(high),
         }
