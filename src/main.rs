@@ -112,7 +112,7 @@ enum Cmd {
     },
     /// normal_map_generation: a tangent-space normal map from a height image (your tasks 1a-1d, or the solution's).
     NormalMap(tools::NormalMapArgs),
-    /// normal_map_generation: bakes a high-poly mesh's normals onto a low-poly mesh's UVs (tasks 2-3).
+    /// normal_map_generation: bakes a high-poly mesh's normals into normal maps, on a low-poly simplified and unwrapped from it or on your own (tasks 2-3).
     Bake(tools::BakeArgs),
     /// Internal: runs one probe of student or solution code in its own process.
     #[command(hide = true)]

@@ -35,8 +35,8 @@ pub struct NormalMapArgs {
 pub struct BakeArgs {
     /// The high-poly mesh (OBJ): the normals baked.
     high: PathBuf,
-    /// Folder for tangent.png, object.png, misses.png and, when the low-poly is
-    /// made here, low.obj (the map's mesh, with its UVs).
+    /// Folder for tangent.png, object.png, misses.png, report.txt and, when the
+    /// low-poly is made here, low.obj (the map's mesh, with its UVs).
     #[arg(long)]
     out: PathBuf,
     /// Your own low-poly (OBJ with texture coordinates), kept with its UVs;

@@ -289,3 +289,75 @@ fn auto_cage_follows_the_error_with_a_floor() {
     assert_eq!(c.low.indices.len(), sphere.indices.len());
     assert_eq!(c.baked.misses, 0, "rays lost with a cage of {}", c.cage);
 }
+
+/// The crack a hard edge opens without a cage, and that the cage closes: a
+/// flat-shaded cube (each face its own normal) baked from a sphere of radius 1.5
+/// round it. Rays leaving either side of an edge along the faces' own normals meet
+/// the sphere at two points, √2 |a - 1| apart with a = √(1.5² - 1 - z²): 0.17 at
+/// the edge's middle, 0.71 at its ends (where the sphere dips inside the cube): the
+/// arc between them is baked by no texel. Along the cage's averaged directions they
+/// leave the edge together and meet the sphere at one point, give or take the
+/// spacing of the texels' origins.
+#[test]
+fn cage_closes_the_crack_at_a_hard_edge() {
+    let lab = &labs::NORMAL_MAP_GENERATION;
+    let cube = remesh::unwrap(&framework::geometry::cube(), 256, 2, None).unwrap();
+    let cube = framework::labs::normal_map_generation::with_tangents(cube, lab.frames);
+    let mut high = framework::geometry::uv_sphere(96, 48);
+    high.positions.iter_mut().for_each(|p| *p *= 1.5);
+    let bvh = framework::cpu::Bvh::new(&high);
+    let s = bake::BakeSettings {
+        width: 256,
+        height: 256,
+        cage: 0.8,
+        dilation: 0,
+        threads: 2,
+    };
+    let crack = |b: &bake::Baked| {
+        // The hits of rays leaving within 0.02 of an edge; a ray's face is the
+        // axis its origin lies at ±1 on (its corners' coordinate, interpolated).
+        let face = |p: Vec3| (0..3).find(|&k| (p[k].abs() - 1.0).abs() < 1e-5);
+        let edge: Vec<(Vec3, Option<usize>, Vec3)> = (0..b.covered.len())
+            .filter(|&i| b.hit[i])
+            .map(|i| {
+                let (p, d) = b.rays[i];
+                (p, face(p), p + d * b.offsets[i])
+            })
+            .filter(|(p, _, _)| p.abs().cmpgt(Vec3::splat(0.98)).bitmask().count_ones() >= 2)
+            .collect();
+        assert!(edge.iter().all(|e| e.1.is_some()), "a ray off the cube");
+        let mut widest = 0.0f32;
+        for (i, a) in edge.iter().enumerate() {
+            for b in &edge[i + 1..] {
+                if (a.0 - b.0).length() < 0.03 && a.1 != b.1 {
+                    widest = widest.max((a.2 - b.2).length());
+                }
+            }
+        }
+        (edge.len(), widest)
+    };
+    let own = bake::bake(lab.tasks.solution, &cube, &high, &bvh, &s, None).unwrap();
+    let directions = chain::cage_directions(&cube);
+    let caged = bake::bake_in_cage(
+        lab.tasks.solution,
+        &cube,
+        &directions,
+        &high,
+        &bvh,
+        &s,
+        None,
+    )
+    .unwrap();
+    let ((n_own, gap_own), (n_caged, gap_caged)) = (crack(&own), crack(&caged));
+    println!("edge rays {n_own} / {n_caged}: widest gap {gap_own:.4} along the faces' normals, {gap_caged:.4} in the cage");
+    assert_eq!((own.misses, caged.misses), (0, 0));
+    assert!(
+        n_own > 100 && n_caged > 100,
+        "{n_own}, {n_caged} rays at the edges"
+    );
+    assert!(
+        gap_own > 0.12,
+        "no crack along the faces' own normals: {gap_own}"
+    );
+    assert!(gap_caged < 0.05, "the cage leaves a crack of {gap_caged}");
+}
