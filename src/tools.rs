@@ -33,7 +33,8 @@ pub struct NormalMapArgs {
 
 #[derive(clap::Args)]
 pub struct BakeArgs {
-    /// The high-poly mesh (OBJ): the normals baked.
+    /// The high-poly mesh (OBJ): the normals baked; `scan` (when no such file is
+    /// here) for the lab's own scan, 58,784 triangles.
     high: PathBuf,
     /// Folder for tangent.png, object.png, misses.png, report.txt and, when the
     /// low-poly is made here, low.obj (the map's mesh, with its UVs).
@@ -170,7 +171,11 @@ pub fn normal_map(a: &NormalMapArgs) -> Result<(), String> {
 }
 
 pub fn bake(a: &BakeArgs) -> Result<(), String> {
-    let high = framework::geometry::load_obj(&a.high, false)?;
+    let high = if a.high.as_os_str() == "scan" && !a.high.exists() {
+        framework::labs::normal_map_generation::meshes::scan_high()?
+    } else {
+        framework::geometry::load_obj(&a.high, false)?
+    };
     let low = a
         .low
         .as_ref()

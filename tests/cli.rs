@@ -465,6 +465,21 @@ fn cli_normal_map_and_bake_work_on_user_files() {
             "no `{want}` in:\n{report}"
         );
     }
+    // The lab's own scan by name: the whole chain at its defaults, no miss.
+    let (ok, out, err) = labs(&[
+        "bake",
+        "scan",
+        "--out",
+        &d("scan"),
+        "--size",
+        "256x256",
+        "--solution",
+    ]);
+    assert!(
+        ok && out.contains("high-poly 58784 triangles; low-poly 588 triangles")
+            && out.contains(" 0 rays missed"),
+        "{out}\n{err}"
+    );
     // Wrong settings: named, no panic trace, nothing half written.
     for (more, says) in [
         (&["--triangles", "0"][..], "is not a triangle count"),
