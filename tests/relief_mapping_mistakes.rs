@@ -28,6 +28,18 @@ fn grade(gl: &framework::Context, probes: &[String], dir: &Path) -> Vec<TestResu
     )
 }
 
+/// `grade` of `tasks.glsl` written into the scratch folder `name`.
+fn grade_glsl(
+    gl: &framework::Context,
+    name: &str,
+    tasks: &str,
+    probes: &[String],
+) -> Vec<TestResult> {
+    let dir = common::scratch(name);
+    std::fs::write(dir.join("tasks.glsl"), tasks).unwrap();
+    grade(gl, probes, &dir)
+}
+
 struct Mistake {
     name: &'static str,
     from: &'static str,
@@ -383,11 +395,10 @@ fn relief_mapping_mistakes_glsl() {
             m.name,
             m.from
         );
-        let dir = common::scratch(&format!("relief_mistake_{}", m.name));
-        std::fs::write(dir.join("tasks.glsl"), solution.replace(m.from, m.to)).unwrap();
         let mut probes = tasks.clone();
         probes.extend(m.variants.iter().map(|v| format!("variant.{v}")));
-        let results: Vec<TestResult> = grade(&gl, &probes, &dir);
+        let name = format!("relief_mistake_{}", m.name);
+        let results = grade_glsl(&gl, &name, &solution.replace(m.from, m.to), &probes);
         common::keep(&format!("relief_mapping.{}", m.name), &results);
         let failed: Vec<String> = results
             .iter()
@@ -443,17 +454,12 @@ fn relief_mapping_glsl_error_names_the_file_and_line() {
     let from = "return uv - v.xy * (scale * depth_at(uv));";
     assert!(solution.contains(from));
     let line = solution.lines().position(|l| l.contains(from)).unwrap() + 1;
-    let dir = common::scratch("relief_syntax_error");
-    std::fs::write(
-        dir.join("tasks.glsl"),
-        solution.replace(from, "return uv - v.xy * (scale * depth_at(uv))"),
-    )
-    .unwrap();
     let probes = [
         "task.parallax_limited".to_string(),
         "variant.parallax_limited".to_string(),
     ];
-    let results = grade(&gl, &probes, &dir);
+    let broken = solution.replace(from, "return uv - v.xy * (scale * depth_at(uv))");
+    let results = grade_glsl(&gl, "relief_syntax_error", &broken, &probes);
     assert!(
         results.len() > 5 && results.iter().all(|t| !t.passed()),
         "{results:?}"
@@ -501,9 +507,8 @@ fn relief_mapping_every_argument_of_every_task_matters() {
             let (ty, name) = param.trim().split_once(' ').unwrap();
             let mutant =
                 solution.replacen(head, &format!("{head}\n    {name} = {};", constant(ty)), 1);
-            let dir = common::scratch(&format!("relief_argument_{task}_{name}"));
-            std::fs::write(dir.join("tasks.glsl"), mutant).unwrap();
-            let results = grade(&gl, &[format!("task.{task}")], &dir);
+            let scratch = format!("relief_argument_{task}_{name}");
+            let results = grade_glsl(&gl, &scratch, &mutant, &[format!("task.{task}")]);
             tried += 1;
             if results.iter().all(|t| t.passed()) {
                 survived.push(format!("{task} with `{name}` fixed at {}", constant(ty)));

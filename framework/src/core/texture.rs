@@ -123,23 +123,23 @@ impl Texture2d {
 
     /// `GL_CLAMP_TO_EDGE` both ways: an atlas, whose far edge is no neighbour.
     pub fn set_clamp_to_edge(&self) {
-        // SAFETY: the texture belongs to this context.
-        unsafe {
-            self.gl.bind_texture(glow::TEXTURE_2D, Some(self.raw));
-            for p in [glow::TEXTURE_WRAP_S, glow::TEXTURE_WRAP_T] {
-                self.gl
-                    .tex_parameter_i32(glow::TEXTURE_2D, p, glow::CLAMP_TO_EDGE as i32);
-            }
-        }
+        self.set_both(
+            [glow::TEXTURE_WRAP_S, glow::TEXTURE_WRAP_T],
+            glow::CLAMP_TO_EDGE,
+        );
     }
 
     fn set_filter(&self, filter: u32) {
+        self.set_both([glow::TEXTURE_MIN_FILTER, glow::TEXTURE_MAG_FILTER], filter);
+    }
+
+    /// Two parameters (the two filters, the two wraps) set to one value.
+    fn set_both(&self, names: [u32; 2], value: u32) {
         // SAFETY: the texture belongs to this context.
         unsafe {
             self.gl.bind_texture(glow::TEXTURE_2D, Some(self.raw));
-            for p in [glow::TEXTURE_MIN_FILTER, glow::TEXTURE_MAG_FILTER] {
-                self.gl
-                    .tex_parameter_i32(glow::TEXTURE_2D, p, filter as i32);
+            for p in names {
+                self.gl.tex_parameter_i32(glow::TEXTURE_2D, p, value as i32);
             }
         }
     }

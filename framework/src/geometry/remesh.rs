@@ -48,7 +48,7 @@ pub fn simplify(high: &MeshData, triangles: usize) -> Result<Simplified> {
     let (positions, indices, _) = weld(high);
     let points: Vec<[f32; 3]> = positions.iter().map(|p| p.to_array()).collect();
     let mut error = 0.0;
-    let kept = meshopt::simplify_decoder(
+    let mut kept = meshopt::simplify_decoder(
         &indices,
         &points,
         triangles.max(1) * 3,
@@ -62,25 +62,17 @@ pub fn simplify(high: &MeshData, triangles: usize) -> Result<Simplified> {
             indices.len() / 3
         ));
     }
-    // Only the vertices the kept triangles use, in their order.
-    let mut new_index = vec![u32::MAX; positions.len()];
-    let mut used = vec![];
-    let flat: Vec<u32> = kept
-        .iter()
-        .map(|&i| {
-            if new_index[i as usize] == u32::MAX {
-                new_index[i as usize] = used.len() as u32;
-                used.push(positions[i as usize]);
-            }
-            new_index[i as usize]
-        })
+    // Only the vertices the kept triangles use, in the order they first appear.
+    let used: Vec<Vec3> = meshopt::optimize_vertex_fetch(&mut kept, &points)
+        .into_iter()
+        .map(Vec3::from)
         .collect();
     Ok(Simplified {
         mesh: MeshData {
-            normals: smooth_normals(&used, &flat),
+            normals: smooth_normals(&used, &kept),
             uvs: vec![Vec2::ZERO; used.len()],
             positions: used,
-            indices: flat.chunks(3).map(|t| [t[0], t[1], t[2]]).collect(),
+            indices: kept.chunks(3).map(|t| [t[0], t[1], t[2]]).collect(),
             tangents: None,
         },
         error,
@@ -105,13 +97,15 @@ pub fn unwrap(
         padding,
         ..Default::default()
     };
-    let faces = low.indices.len();
+    // The bar counts the faces flattened, the stage that takes the time.
+    if let Some(bar) = progress {
+        bar.set_total(low.indices.len());
+    }
     let atlas = uvunwrap::generate_with_progress(
         &[uvunwrap::MeshInput::new(&points, &indices)],
         &options,
         |p| {
             if let (Some(bar), uvunwrap::Stage::Parameterizing) = (progress, p.stage) {
-                bar.set_total(faces);
                 bar.advance(p.done.saturating_sub(bar.done()), "faces flattened");
             }
             true

@@ -152,13 +152,10 @@ impl App<'_> {
         };
         let low = probes::with_tangents(p.low.clone(), self.frames);
         let bvh = crate::cpu::Bvh::new(&p.high);
+        let (width, height) = p.map(self.map_size);
         let settings = bake::BakeSettings {
-            width: self.map_size,
-            height: if p.atlas {
-                self.map_size
-            } else {
-                self.map_size / 2
-            },
+            width,
+            height,
             cage: self.cage,
             dilation: self.dilation,
             threads,

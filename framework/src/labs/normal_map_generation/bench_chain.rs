@@ -99,13 +99,7 @@ fn graded_pair(
 ) -> Result<(chain::Chained, meshes::Pair)> {
     let p = meshes::pair(name)?;
     let low = super::with_tangents(p.low.clone(), frames);
-    let s = bake::BakeSettings {
-        width: 512,
-        height: 256,
-        cage: p.cage,
-        dilation: 4,
-        threads: crate::work::threads(),
-    };
+    let s = render::bake_settings(&p);
     let t0 = std::time::Instant::now();
     let bvh = crate::cpu::Bvh::new(&p.high);
     let bvh_s = t0.elapsed().as_secs_f64();

@@ -192,7 +192,7 @@ pub fn run(
             let simplified = remesh::simplify(high, s.triangles)?;
             p.inspect(|p| p.advance(1, "collapses"));
             lap("simplify", &mut seconds);
-            let p = bar("unwrap", 400);
+            let p = bar("unwrap", simplified.mesh.indices.len());
             let low = remesh::unwrap(&simplified.mesh, s.size.0, s.padding, p.as_ref())?;
             lap("unwrap", &mut seconds);
             (low, Some(simplified.error))

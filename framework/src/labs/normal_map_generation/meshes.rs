@@ -86,6 +86,13 @@ pub struct Pair {
     pub atlas: bool,
 }
 
+impl Pair {
+    /// The size of a map `width` texels wide: square for an atlas, 2:1 otherwise.
+    pub fn map(&self, width: u32) -> (u32, u32) {
+        (width, if self.atlas { width } else { width / 2 })
+    }
+}
+
 /// The names of [`pair`] that are graded.
 pub const PAIRS: [&str; 2] = ["bumpy_sphere", "bunny"];
 

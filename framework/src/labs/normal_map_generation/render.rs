@@ -85,6 +85,23 @@ pub fn baked(gl: &Context, low: &MeshData, baked: &Baked) -> Result<image::RgbaI
     render_mesh(gl, low, Some(&map), IMAGE_SIZE)
 }
 
+/// How the pictures bake `p`: 512 texels wide, dilated 4 rounds (64 for the atlas,
+/// whose 256² picture reads down to mip level 5: see [`super::meshes::SCAN_CHAIN`]).
+pub fn bake_settings(p: &super::meshes::Pair) -> super::bake::BakeSettings {
+    let (width, height) = p.map(512);
+    super::bake::BakeSettings {
+        width,
+        height,
+        cage: p.cage,
+        dilation: if p.atlas {
+            super::meshes::SCAN_CHAIN.dilation
+        } else {
+            4
+        },
+        threads: crate::work::threads(),
+    }
+}
+
 /// What `labs render normal_map_generation` draws, by name: `PAIR_map` the baked
 /// tangent-space map, `PAIR` the low-poly under it, `PAIR_high` what it
 /// reproduces, `PAIR_misses` where the rays met nothing within the cage (red).
@@ -140,14 +157,7 @@ pub fn scene(
             .map_err(crate::Error::from);
     }
     let low = super::probes::with_tangents(p.low.clone(), frames);
-    let s = super::meshes::SCAN_CHAIN;
-    let settings = super::bake::BakeSettings {
-        width: 512,
-        height: if p.atlas { 512 } else { 256 },
-        cage: p.cage,
-        dilation: if p.atlas { s.dilation } else { 4 },
-        threads: crate::work::threads(),
-    };
+    let settings = bake_settings(&p);
     let bvh = crate::cpu::Bvh::new(&p.high);
     let baked = match super::bake::bake(tasks, &low, &p.high, &bvh, &settings, None) {
         Ok(b) => {
