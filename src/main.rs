@@ -220,7 +220,7 @@ fn main() -> ExitCode {
             hidden,
             after_due_date,
         }) => gradescope::write_bundle(&out, &hidden, &after_due_date),
-        Some(Cmd::Bench { lab, out }) => labs::find(&lab).and_then(|l| Ok(l.bench(&out)?)),
+        Some(Cmd::Bench { lab, out }) => labs::find(&lab).and_then(|l| bench(l, &out)),
         Some(Cmd::NormalMap(args)) => tools::normal_map(&args),
         Some(Cmd::Bake(args)) => tools::bake(&args),
         Some(Cmd::Worker {
@@ -253,6 +253,12 @@ fn list() {
             l.name, l.title, "", l.slides
         );
     }
+}
+
+fn bench(lab: &dyn Lab, out: &std::path::Path) -> Result<(), String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let ctx = framework::context::HeadlessContext::new()?;
+    Ok(lab.bench(&ctx, out)?)
 }
 
 fn render(

@@ -110,3 +110,12 @@ mod tests {
         assert_eq!(max_abs_diff(&a, &b), 255, "red 0 at x = 0 became 255");
     }
 }
+
+/// Every `stride`-th pixel of a `(w, h)` picture both ways, row by row from
+/// the first (GL's order where row 0 is the bottom).
+pub fn grid((w, h): (u32, u32), stride: u32) -> impl Iterator<Item = (u32, u32)> {
+    let s = stride as usize;
+    (0..h)
+        .step_by(s)
+        .flat_map(move |y| (0..w).step_by(s).map(move |x| (x, y)))
+}

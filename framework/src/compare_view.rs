@@ -51,7 +51,8 @@ impl CompareView {
     }
 
     /// Draws side 0 (the exercise) and side 1 (the reference) with `draw_side`
-    /// into framebuffers of the viewport's size (bound, viewport set), then the
+    /// into framebuffers of the viewport's size (bound, viewport set, cleared to
+    /// black), then the
     /// chosen view into the viewport `(x, y, w, h)` of the default framebuffer.
     pub fn draw(
         &mut self,
@@ -93,6 +94,11 @@ impl CompareView {
         };
         for (i, target) in [ta, tb].into_iter().enumerate() {
             target.bind();
+            // SAFETY: clearing the framebuffer just bound.
+            unsafe {
+                gl.clear_color(0.0, 0.0, 0.0, 1.0);
+                gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+            }
             draw_side(i);
         }
         // SAFETY: plain GL calls; the textures belong to the framebuffers just drawn.
@@ -237,7 +243,8 @@ pub trait Comparison {
     /// Called every frame before the sides are drawn, for what follows the camera
     /// (the window's own framebuffer is bound; a lab may render off screen here).
     fn update(&mut self, _gl: &Context, _size: (u32, u32), _notes: &mut Vec<String>) {}
-    /// Draws `side` into the bound target of `size` (its viewport set):
+    /// Draws `side` into the bound target of `size` (its viewport set, its
+    /// colour cleared to black and its depth to 1):
     /// [`Side::Exercise`] is the side the window was opened on (the exercise, or
     /// the solution with `--solution`), [`Side::Solution`] the reference.
     fn draw(&mut self, gl: &Context, side: Side, size: (i32, i32), notes: &mut Vec<String>);
@@ -517,20 +524,35 @@ pub fn combo<T: PartialEq + Copy>(
     ui: &mut egui::Ui,
     label: &str,
     value: &mut T,
-    options: &[(T, &str)],
+    options: &[(T, impl AsRef<str>)],
 ) -> bool {
     let before = *value;
-    let shown = options.iter().find(|o| o.0 == *value).map_or("", |o| o.1);
+    let shown = options
+        .iter()
+        .find(|o| o.0 == *value)
+        .map_or("", |o| o.1.as_ref());
     ui.label(label);
     egui::ComboBox::from_id_salt(label)
         .width(240.0)
         .selected_text(shown)
         .show_ui(ui, |ui| {
             for (v, name) in options {
-                ui.selectable_value(value, *v, *name);
+                ui.selectable_value(value, *v, name.as_ref());
             }
         });
     before != *value
+}
+
+/// A combo box of numbers, each shown as itself.
+pub fn number_combo(ui: &mut egui::Ui, label: &str, value: &mut u32, options: &[u32]) -> bool {
+    let named: Vec<(u32, String)> = options.iter().map(|&n| (n, n.to_string())).collect();
+    combo(ui, label, value, &named)
+}
+
+/// The exposure's slider, logarithmic from `min` to 4; returns whether it moved.
+pub fn exposure(ui: &mut egui::Ui, value: &mut f32, min: f32) -> bool {
+    let slider = egui::Slider::new(value, min..=4.0).logarithmic(true);
+    ui.add(slider.text("exposure")).changed()
 }
 
 /// For [`Comparison::scene`] where a window's settings are a scene struct:

@@ -168,3 +168,29 @@ mod tests {
         assert_eq!(t.csv(), "mesh,seconds\ntorus,0.5\n");
     }
 }
+
+/// The Pareto front of `(cost, error, what)` points: by increasing cost (then
+/// error), each point more accurate than every cheaper one.
+pub fn pareto_front<T>(mut points: Vec<(f64, f64, T)>) -> Vec<(f64, f64, T)> {
+    points.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let mut best = f64::INFINITY;
+    points.retain(|p| {
+        let on = p.1 < best;
+        best = best.min(p.1);
+        on
+    });
+    points
+}
+
+/// Prints a benchmark's report: its heading with the GL renderer, its tables
+/// aligned, its summary lines, and where the files went.
+pub fn print_report(lab: &str, renderer: &str, tables: &[&Table], summary: &[String], out: &Path) {
+    println!("{lab} benchmark (GL renderer: {renderer})");
+    for t in tables {
+        print!("{}", t.aligned());
+    }
+    for s in summary {
+        println!("{s}");
+    }
+    println!("wrote {}", out.display());
+}

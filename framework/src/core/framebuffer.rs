@@ -177,6 +177,31 @@ pub fn render_rgba8<E: From<crate::Error>>(
     drawn.map(|()| img)
 }
 
+/// Draws with `draw` into a new float framebuffer of `(width, height)` (bound,
+/// its viewport set, cleared to transparent black and depth 1), reads its
+/// RGBA back (bottom row first, as GL stores it) and binds the default
+/// framebuffer again.
+pub fn render_rgba32f(
+    gl: &Context,
+    (width, height): (u32, u32),
+    draw: impl FnOnce(),
+) -> Result<Vec<f32>> {
+    let fb = Framebuffer::new(gl, width, height, true)?;
+    fb.bind();
+    // SAFETY: plain GL calls on the current context.
+    unsafe {
+        gl.clear_color(0.0, 0.0, 0.0, 0.0);
+        gl.clear_depth_f32(1.0);
+        gl.depth_mask(true);
+        gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+    }
+    draw();
+    let px = fb.read_rgba32f();
+    // SAFETY: unbinding on the current context.
+    unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
+    Ok(px)
+}
+
 impl Drop for Framebuffer {
     fn drop(&mut self) {
         // SAFETY: the objects belong to this context.

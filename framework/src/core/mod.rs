@@ -9,7 +9,7 @@ pub mod shader;
 pub mod state;
 pub mod texture;
 
-pub use framebuffer::{render_rgba8, Framebuffer};
+pub use framebuffer::{render_rgba32f, render_rgba8, Framebuffer};
 pub use mesh::GpuMesh;
 pub use shader::Program;
 pub use state::GlState;

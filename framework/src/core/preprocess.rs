@@ -24,6 +24,13 @@ pub struct Todo {
     pub line: usize,
 }
 
+impl Todo {
+    /// What a picture's notes say of it.
+    pub fn note(&self) -> String {
+        format!("not implemented yet: {self}")
+    }
+}
+
 impl std::fmt::Display for Todo {
     /// "`name` (file:line)", the file relative to the workspace root.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {

@@ -44,6 +44,28 @@ impl MeshData {
         self
     }
 
+    /// Centred on its bounding box, scaled so that its farthest vertex is at
+    /// distance 1 (normals unchanged: the scale is uniform).
+    pub fn fitted_unit(mut self) -> Self {
+        let (lo, hi) = self.positions.iter().fold(
+            (
+                glam::Vec3::splat(f32::INFINITY),
+                glam::Vec3::splat(f32::NEG_INFINITY),
+            ),
+            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+        );
+        let c = (lo + hi) * 0.5;
+        let r = self
+            .positions
+            .iter()
+            .map(|p| (*p - c).length())
+            .fold(0.0, f32::max);
+        for p in &mut self.positions {
+            *p = (*p - c) / r;
+        }
+        self
+    }
+
     /// Checks the invariants every consumer relies on; names what is wrong.
     pub fn validate(&self, what: &str) -> crate::Result<()> {
         let n = self.positions.len();

@@ -289,6 +289,27 @@ pub fn image_test(
     image_test_of("image", base, reference, student, out, bounds)
 }
 
+/// A picture's test (`found`, e.g. [`image_test`]'s) failed where the student's
+/// record counts pixels that are NaN or infinite under `nan_pixels` (shown magenta).
+pub fn finite_picture(
+    student: &Outcome,
+    found: (bool, String, Option<Pictures>),
+) -> (bool, String, Option<Pictures>) {
+    let nan = student
+        .get("nan_pixels")
+        .first()
+        .copied()
+        .unwrap_or(f32::NAN);
+    match found {
+        (_, message, pictures) if nan != 0.0 => (
+            false,
+            format!("{nan} pixels are NaN or infinite (shown magenta); {message}"),
+            pictures,
+        ),
+        found => found,
+    }
+}
+
 /// [`image_test`] of the outcomes' images named `key`.
 pub fn image_test_of(
     key: &str,

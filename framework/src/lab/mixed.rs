@@ -95,48 +95,103 @@ macro_rules! __task_name {
     };
 }
 
-/// `Lab::rust_tasks` and `Lab::mixing` for a lab type `$lab(pub Sides<dyn Tasks>)`
-/// whose module declared its trait with [`crate::tasks!`]: written once, inside
-/// the lab's `impl Lab`.
+/// A lab type, its `INFO` (from the `info:` line: name, title, slides, scenes)
+/// and its `impl Lab`, which follows from the lab module's layout: `info` is
+/// that `INFO`, `probes` its `probes::all`, `bench` its `bench::run`,
+/// `window` its `app::run`, `render` the lab type's own `picture`, `rust_tasks` the
+/// `RUST_TASKS` of [`crate::tasks!`], and `mixing` the lab on a
+/// [`Mixed`](crate::lab::Mixed) exercise side. `pub struct Lab;` declares
+/// `Lab<'a>(pub Sides<'a, dyn Tasks>)`; `pub struct Lab { field: other::Tasks }`
+/// declares `Lab<'a> { tasks: Sides<'a, dyn Tasks>, field: &'a dyn other::Tasks }`,
+/// whose fields are other labs' solutions, which the mixed lab keeps as they are.
 #[macro_export]
-macro_rules! lab_tasks {
-    ($lab:ident) => {
-        fn rust_tasks(&self) -> &'static [(&'static str, bool)] {
-            RUST_TASKS
-        }
+macro_rules! lab {
+    ($(#[$m:meta])* pub struct $lab:ident; $($info:tt)*) => {
+        $crate::lab!(@info $($info)*);
+        $(#[$m])*
+        pub struct $lab<'a>(pub $crate::lab::Sides<'a, dyn Tasks + 'a>);
 
-        fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn $crate::lab::Lab)) {
-            let m = $crate::lab::Mixed {
-                side: self.0.exercise,
-                solution: self.0.solution,
-                own: exercise,
-            };
-            then(&$lab($crate::lab::Sides {
-                exercise: &m,
-                solution: self.0.solution,
-            }))
+        impl $crate::lab::Lab for $lab<'_> {
+            $crate::lab!(@common);
+
+            fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn $crate::lab::Lab)) {
+                let m = $crate::lab::Mixed {
+                    side: self.0.exercise,
+                    solution: self.0.solution,
+                    own: exercise,
+                };
+                then(&$lab($crate::lab::Sides {
+                    exercise: &m,
+                    solution: self.0.solution,
+                }))
+            }
         }
     };
-    // A lab type with its sides in `tasks` and other labs' solutions in `$field`s,
-    // which the mixed lab keeps as they are.
-    ($lab:ident { tasks, $($field:ident),+ }) => {
-        fn rust_tasks(&self) -> &'static [(&'static str, bool)] {
-            RUST_TASKS
+    ($(#[$m:meta])* pub struct $lab:ident { $($(#[$fm:meta])* $field:ident: $tr:path),+ $(,)? } $($info:tt)*) => {
+        $crate::lab!(@info $($info)*);
+        $(#[$m])*
+        pub struct $lab<'a> {
+            pub tasks: $crate::lab::Sides<'a, dyn Tasks + 'a>,
+            $($(#[$fm])* pub $field: &'a dyn $tr,)+
         }
 
-        fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn $crate::lab::Lab)) {
-            let m = $crate::lab::Mixed {
-                side: self.tasks.exercise,
-                solution: self.tasks.solution,
-                own: exercise,
-            };
-            then(&$lab {
-                tasks: $crate::lab::Sides {
-                    exercise: &m,
+        impl $crate::lab::Lab for $lab<'_> {
+            $crate::lab!(@common);
+
+            fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn $crate::lab::Lab)) {
+                let m = $crate::lab::Mixed {
+                    side: self.tasks.exercise,
                     solution: self.tasks.solution,
-                },
-                $($field: self.$field),+
-            })
+                    own: exercise,
+                };
+                then(&$lab {
+                    tasks: $crate::lab::Sides {
+                        exercise: &m,
+                        solution: self.tasks.solution,
+                    },
+                    $($field: self.$field),+
+                })
+            }
+        }
+    };
+    (@info info: $name:literal, $title:literal, $slides:literal, $scenes:expr;) => {
+        /// The lab as `labs list` shows it: its name, title, slides and scenes.
+        pub const INFO: $crate::lab::Info = $crate::lab::Info {
+            name: $name,
+            title: $title,
+            slides: $slides,
+            scenes: &$scenes,
+        };
+    };
+    (@common) => {
+        fn info(&self) -> $crate::lab::Info {
+            INFO
+        }
+
+        fn render(
+            &self,
+            gl: &$crate::Context,
+            side: $crate::lab::Side,
+            scene: &str,
+            size: (u32, u32),
+        ) -> $crate::lab::Rendered {
+            self.picture(gl, side, scene, size)
+        }
+
+        fn probes(&self) -> Vec<$crate::lab::Probe<'_>> {
+            probes::all(self)
+        }
+
+        fn bench(&self, gl: &$crate::Context, out: &std::path::Path) -> $crate::Result<()> {
+            bench::run(self, gl, out)
+        }
+
+        fn window(&self, side: $crate::lab::Side) -> $crate::Result<()> {
+            app::run(self, side)
+        }
+
+        fn rust_tasks(&self) -> &'static [(&'static str, bool)] {
+            RUST_TASKS
         }
     };
 }

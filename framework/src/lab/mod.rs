@@ -281,6 +281,18 @@ pub fn quoted(names: &[&str]) -> String {
     }
 }
 
+/// A picture of a scene and its notes (the tasks not done yet, NaN pixels).
+pub type Rendered = crate::Result<(image::RgbaImage, Vec<String>)>;
+
+/// [`Lab::render`]'s answer: `image` and `notes`, and a note where pixels are
+/// NaN or infinite.
+pub fn rendered(image: image::RgbaImage, mut notes: Vec<String>, nan_pixels: usize) -> Rendered {
+    if nan_pixels > 0 {
+        notes.push(format!("{nan_pixels} pixels are NaN or infinite"));
+    }
+    Ok((image, notes))
+}
+
 /// Everything the CLI, the worker, the grader, the submission builder, the
 /// launcher and the tests need of a lab. A lab implements what is its own; the
 /// runners in this module and in the `labs` binary do the rest.
@@ -289,19 +301,13 @@ pub trait Lab: Sync {
 
     /// Renders `scene` (one of [`Info::scenes`]) with `side`'s code, leniently: a
     /// task not done yet becomes a note, not an error.
-    fn render(
-        &self,
-        gl: &Context,
-        side: Side,
-        scene: &str,
-        size: (u32, u32),
-    ) -> crate::Result<(image::RgbaImage, Vec<String>)>;
+    fn render(&self, gl: &Context, side: Side, scene: &str, size: (u32, u32)) -> Rendered;
 
     /// Every probe, in grading order.
     fn probes(&self) -> Vec<Probe<'_>>;
 
-    /// `labs bench`: writes its CSV and plots into `out`.
-    fn bench(&self, out: &Path) -> crate::Result<()>;
+    /// `labs bench` on `gl`: writes its CSV and plots into `out`, which exists.
+    fn bench(&self, gl: &Context, out: &Path) -> crate::Result<()>;
 
     /// `labs run`: the lab in a window, `side` against the solution.
     fn window(&self, side: Side) -> crate::Result<()>;
@@ -426,5 +432,11 @@ impl<'a, T: ?Sized> Sides<'a, T> {
             Side::Exercise => self.exercise,
             Side::Solution => self.solution,
         }
+    }
+
+    /// A window's two sides, each with its GLSL folder: `side` (the one shown)
+    /// and the solution (the reference), of lab `lab`.
+    pub fn shown(&self, side: Side, lab: &str) -> [(&'a T, PathBuf); 2] {
+        [side, Side::Solution].map(|s| (self.of(s), glsl_dir(lab, s)))
     }
 }

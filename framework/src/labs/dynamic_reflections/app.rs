@@ -144,11 +144,6 @@ impl<'a> Comparison for App<'a> {
         }
         let Some(d) = self.dynamic[slot(side)].as_mut() else {
             if let Some(stage) = &self.fallback[slot(side)] {
-                // SAFETY: clearing the side's framebuffer, bound by the window.
-                unsafe {
-                    gl.clear_color(0.0, 0.0, 0.0, 1.0);
-                    gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
-                }
                 let (view, projection) = (
                     self.frames.camera.view(),
                     self.frames.camera.projection(w as f32 / h as f32),

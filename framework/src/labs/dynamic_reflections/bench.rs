@@ -7,12 +7,12 @@
 //! what it reflects is far away.
 
 use super::scene::{self, Dynamic, Frames};
-use super::{truth, Tasks};
+use super::{truth, DynamicReflections, Tasks};
 use crate::labs::environment_mapping as em;
 use crate::plot::{Plot, Series, PALETTE};
 use crate::table::Table;
 use crate::timing::median;
-use crate::{err, Result};
+use crate::{err, Context, Result};
 use glow::HasContext;
 use std::path::Path;
 
@@ -56,13 +56,11 @@ fn frame_ms(
     Ok(median(times))
 }
 
-/// `labs bench dynamic_reflections` with `tasks`.
-pub fn run(tasks: &dyn Tasks, env: &dyn em::Tasks, out: &Path) -> Result<()> {
-    std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
-    let ctx = crate::context::HeadlessContext::new()?;
-    let gl: &crate::Context = &ctx;
+/// `labs bench dynamic_reflections`, on the solution's tasks.
+pub fn run(lab: &DynamicReflections, gl: &Context, out: &Path) -> Result<()> {
+    let (tasks, env) = (lab.tasks.solution, lab.environment);
     let mut times = Table::new(
-        &ctx.renderer,
+        &gl.renderer,
         &[
             "size",
             "scene",
@@ -181,7 +179,7 @@ pub fn run(tasks: &dyn Tasks, env: &dyn em::Tasks, out: &Path) -> Result<()> {
     // every face size with the unit mirror, and at 256² with a smaller and a
     // larger mirror.
     let mut errors = Table::new(
-        &ctx.renderer,
+        &gl.renderer,
         &["size", "mirror_radius", "distance", "mean_error_levels"],
     );
     let camera = scene::frames("static").expect("scene exists").camera;
@@ -227,7 +225,7 @@ pub fn run(tasks: &dyn Tasks, env: &dyn em::Tasks, out: &Path) -> Result<()> {
         });
     }
     progress.finish();
-    let sliced = time_sliced(gl, &ctx.renderer, tasks, env)?;
+    let sliced = time_sliced(gl, &gl.renderer, tasks, env)?;
     sliced.write_csv(&out.join("dynamic_reflections_time_sliced.csv"))?;
     print!("{}", sliced.aligned());
     let chosen = chosen_sizes(gl, tasks, env)?;
@@ -244,16 +242,8 @@ pub fn run(tasks: &dyn Tasks, env: &dyn em::Tasks, out: &Path) -> Result<()> {
         series,
     }
     .write(&out.join("dynamic_reflections_error.png"), (760, 460))?;
-    println!(
-        "dynamic_reflections benchmark (GL renderer: {})",
-        ctx.renderer
-    );
-    print!("{}", times.aligned());
-    print!("{}", errors.aligned());
-    for s in summary {
-        println!("{s}");
-    }
-    println!("wrote {}", out.display());
+    let tables = [&times, &errors];
+    crate::table::print_report("dynamic_reflections", &gl.renderer, &tables, &summary, out);
     Ok(())
 }
 

@@ -3,7 +3,7 @@
 //! against the reference's record only for pictures.
 
 use super::{probes, scene, truth};
-use crate::grading::{image_test, image_test_of, Finding, Outcome, SOLUTION_FLIP_MAX};
+use crate::grading::{finite_picture, image_test, image_test_of, Finding, Outcome, SOLUTION_FLIP_MAX};
 use crate::lab::{Check, Verdict};
 use crate::labs::environment_mapping as em;
 use glam::{DVec2, Mat4, Vec4};
@@ -381,11 +381,7 @@ pub fn face_sees(student: &Outcome) -> Finding {
 /// map, all faces rendered each frame, the same after every frame; the moving scene's faces
 /// those whose frustum holds the orbiter before or after its move.
 pub fn scene(c: &Check, name: &str) -> Vec<Verdict> {
-    let nan = c.student.get("nan_pixels").first().copied().unwrap_or(f32::NAN);
-    let mut image = image_test(&format!("scene_{name}"), c.reference, c.student, c.out, SOLUTION_FLIP_MAX);
-    if nan != 0.0 {
-        image = (false, format!("{nan} pixels are NaN or infinite; {}", image.1), image.2);
-    }
+    let image = finite_picture(c.student, image_test(&format!("scene_{name}"), c.reference, c.student, c.out, SOLUTION_FLIP_MAX));
     let faces: Vec<[bool; 6]> = c.student.get("faces").chunks(6).map(|f| std::array::from_fn(|i| f[i] == 1.0)).collect();
     let frames = scene::frames(name).expect("graded scenes exist");
     let want: Vec<[bool; 6]> = (0..frames.times.len())

@@ -11,7 +11,6 @@ pub mod bench;
 pub mod scene;
 answers!(grade, probes, truth);
 
-use crate::lab::{Info, Lab, Probe, Side, Sides};
 use crate::labs::environment_mapping as em;
 use crate::Context;
 use glam::{Mat4, Vec3};
@@ -82,55 +81,9 @@ pub trait Tasks: Sync {
 }
 }
 
-pub const INFO: Info = Info {
-    name: "dynamic_reflections",
-    title: "Dynamic reflections through framebuffer objects",
-    slides: "Réflexions dynamiques … FBO",
-    scenes: &scene::SCENES,
-};
-
-/// The lab, on both sides' tasks, with the environment_mapping lab's solution
-/// for the distant environment's cube map.
-pub struct DynamicReflections<'a> {
-    pub tasks: Sides<'a, dyn Tasks + 'a>,
-    pub environment: &'a dyn em::Tasks,
-}
-
-impl Lab for DynamicReflections<'_> {
-    fn info(&self) -> Info {
-        INFO
-    }
-
-    fn render(
-        &self,
-        gl: &Context,
-        side: Side,
-        name: &str,
-        size: (u32, u32),
-    ) -> crate::Result<(image::RgbaImage, Vec<String>)> {
-        let frames = scene::frames(name).ok_or_else(|| crate::err!("no scene `{name}`"))?;
-        let run = scene::run_frames(
-            gl,
-            self.tasks.of(side),
-            self.environment,
-            &frames,
-            size,
-            true,
-        )?;
-        Ok((run.image, run.notes))
-    }
-
-    fn probes(&self) -> Vec<Probe<'_>> {
-        probes::all(self)
-    }
-
-    fn bench(&self, out: &std::path::Path) -> crate::Result<()> {
-        bench::run(self.tasks.solution, self.environment, out)
-    }
-
-    fn window(&self, side: Side) -> crate::Result<()> {
-        app::run(self, side)
-    }
-
-    crate::lab_tasks!(DynamicReflections { tasks, environment });
+crate::lab! {
+    /// The lab, on both sides' tasks, with the environment_mapping lab's solution
+    /// for the distant environment's cube map.
+    pub struct DynamicReflections { environment: em::Tasks }
+    info: "dynamic_reflections", "Dynamic reflections through framebuffer objects", "Réflexions dynamiques … FBO", scene::SCENES;
 }

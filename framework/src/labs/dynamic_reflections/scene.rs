@@ -9,6 +9,7 @@ use crate::camera::OrbitCamera;
 use crate::core::shader::ShaderSpec;
 use crate::core::{Framebuffer, GpuMesh, Program};
 use crate::grading::{catch, Failure};
+use crate::lab::{Rendered, Side};
 use crate::labs::environment_mapping as em;
 use crate::Context;
 use glam::{Mat3, Mat4, Vec3};
@@ -698,4 +699,20 @@ pub fn run_frames(
         faces_last: dynamic.as_ref().map(|d| d.faces_image()),
         nan_pixels,
     })
+}
+
+impl super::DynamicReflections<'_> {
+    /// `labs render`'s picture of `name` with `side`'s code.
+    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
+        let frames = frames(name).ok_or_else(|| crate::err!("no scene `{name}`"))?;
+        let run = run_frames(
+            gl,
+            self.tasks.of(side),
+            self.environment,
+            &frames,
+            size,
+            true,
+        )?;
+        Ok((run.image, run.notes))
+    }
 }

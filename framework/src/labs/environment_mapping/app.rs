@@ -5,10 +5,9 @@
 use super::render::{self, Mapping, Mode, Prepared, Scene, Shape};
 use super::{EnvironmentMapping, Tasks};
 use crate::camera::OrbitCamera;
-use crate::compare_view::{combo, prepare_sides, slot, Comparison};
-use crate::lab::{Lab, Side};
+use crate::compare_view::{combo, exposure, number_combo, prepare_sides, slot, Comparison};
+use crate::lab::Side;
 use crate::{Context, Result};
-use glow::HasContext;
 use std::path::PathBuf;
 
 struct App<'a> {
@@ -25,18 +24,10 @@ const MAPPINGS: [(Mapping, &str); 4] = [
     (Mapping::LatLong, "latitude-longitude"),
 ];
 const SHAPES: [(Shape, &str); 2] = [(Shape::Sphere, "sphere"), (Shape::Torus, "torus")];
-const ENVIRONMENTS: [(&str, &str); 2] = [
+/// The environments a window picks from (the refraction lab's too).
+pub const ENVIRONMENTS: [(&str, &str); 2] = [
     ("analytic", "analytic (closed form)"),
     ("city", "city (Poly Haven, CC0)"),
-];
-const SIZES: [(u32, &str); 7] = [
-    (16, "16"),
-    (32, "32"),
-    (64, "64"),
-    (128, "128"),
-    (256, "256"),
-    (512, "512"),
-    (1024, "1024"),
 ];
 
 pub fn run(lab: &EnvironmentMapping, side: Side) -> Result<()> {
@@ -45,7 +36,7 @@ pub fn run(lab: &EnvironmentMapping, side: Side) -> Result<()> {
         super::INFO,
         side,
         App {
-            sides: [side, Side::Solution].map(|s| (lab.0.of(s), lab.glsl(s))),
+            sides: lab.0.shown(side, super::INFO.name),
             scene,
             prepared: [None, None],
         },
@@ -58,22 +49,17 @@ impl Comparison for App<'_> {
         let mut changed = combo(ui, "Object", &mut s.shape, &SHAPES);
         changed |= combo(ui, "Environment", &mut s.environment, &ENVIRONMENTS);
         changed |= combo(ui, "Stored as", &mut s.mapping, &MAPPINGS);
-        changed |= combo(
+        let sizes = [16, 32, 64, 128, 256, 512, 1024];
+        changed |= number_combo(
             ui,
             "Size (a face's side, a map's height)",
             &mut s.size,
-            &SIZES,
+            &sizes,
         );
         changed |= ui
             .checkbox(&mut s.per_vertex, "reflected vector per vertex")
             .changed();
-        changed |= ui
-            .add(
-                egui::Slider::new(&mut s.exposure, 0.1..=4.0)
-                    .logarithmic(true)
-                    .text("exposure"),
-            )
-            .changed();
+        changed |= exposure(ui, &mut s.exposure, 0.1);
         if s.mapping == Mapping::SphereMap {
             // The sphere map holds view-space directions: made for one view.
             changed |= ui.button("Make the sphere map for this view").clicked();
@@ -97,12 +83,7 @@ impl Comparison for App<'_> {
         });
     }
 
-    fn draw(&mut self, gl: &Context, side: Side, (w, h): (i32, i32), _notes: &mut Vec<String>) {
-        // SAFETY: clearing the side's framebuffer, bound by the window.
-        unsafe {
-            gl.clear_color(0.0, 0.0, 0.0, 1.0);
-            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
-        }
+    fn draw(&mut self, _: &Context, side: Side, (w, h): (i32, i32), _: &mut Vec<String>) {
         if let Some(p) = &self.prepared[slot(side)] {
             p.draw(&self.scene.camera, w as f32 / h as f32, false);
         }

@@ -6,11 +6,12 @@
 
 use super::env::{self, Environment};
 use super::render::{self, Mapping, Mode, Prepared, Scene};
-use super::{truth, Tasks};
+use super::{truth, EnvironmentMapping, Tasks};
+use crate::lab::{Lab, Side};
 use crate::plot::{Plot, Series, PALETTE};
 use crate::table::Table;
 use crate::timing::{gl_frames, median};
-use crate::{err, Result};
+use crate::{Context, Result};
 use glam::{DVec3, Vec3};
 use std::path::Path;
 
@@ -90,13 +91,11 @@ fn measure(
     }
 }
 
-/// `labs bench environment_mapping` with `tasks` and the GLSL of `glsl`.
-pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
-    std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
-    let ctx = crate::context::HeadlessContext::new()?;
-    let gl: &crate::Context = &ctx;
+/// `labs bench environment_mapping`, on the solution's tasks and GLSL.
+pub fn run(lab: &EnvironmentMapping, gl: &Context, out: &Path) -> Result<()> {
+    let (tasks, glsl) = (lab.0.solution, &lab.glsl(Side::Solution));
     let mut table = Table::new(
-        &ctx.renderer,
+        &gl.renderer,
         &[
             "environment",
             "mapping",
@@ -110,7 +109,7 @@ pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
         ],
     );
     let mut angles = Table::new(
-        &ctx.renderer,
+        &gl.renderer,
         &[
             "environment",
             "mapping",
@@ -264,16 +263,8 @@ pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
     for (file, plot) in &plots {
         plot.write(&out.join(file), (760, 460))?;
     }
-    println!(
-        "environment_mapping benchmark (GL renderer: {})",
-        ctx.renderer
-    );
-    print!("{}", table.aligned());
-    print!("{}", background.aligned());
-    for s in summary {
-        println!("{s}");
-    }
-    println!("wrote {}", out.display());
+    let tables = [&table, &background];
+    crate::table::print_report("environment_mapping", &gl.renderer, &tables, &summary, out);
     Ok(())
 }
 
@@ -307,20 +298,15 @@ fn equal_budget(env: &str, series: &[Series]) -> Vec<String> {
 /// The Pareto front of error against texels, per fragment on the fine sphere, in
 /// words: the points no other point beats on both.
 fn pareto(env: &str, series: &[Series]) -> String {
-    let mut points: Vec<(f64, f64, &str)> = series
+    let points: Vec<(f64, f64, &str)> = series
         .iter()
         .filter(|s| !s.name.contains("per vertex") && !s.name.contains("64×32"))
         .flat_map(|s| s.points.iter().map(move |p| (p.0, p.1, s.name.as_str())))
         .collect();
-    points.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    let mut front: Vec<String> = vec![];
-    let mut best = f64::INFINITY;
-    for (texels, error, name) in points {
-        if error < best {
-            best = error;
-            front.push(format!("{name} at {texels} texels ({error:.3})"));
-        }
-    }
+    let front: Vec<String> = crate::table::pareto_front(points)
+        .into_iter()
+        .map(|(texels, error, name)| format!("{name} at {texels} texels ({error:.3})"))
+        .collect();
     format!(
         "{env}: Pareto front of error against texels: {}",
         front.join(", ")

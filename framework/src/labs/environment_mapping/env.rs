@@ -65,17 +65,23 @@ const SUN: Vec3 = Vec3::new(0.48, 0.6, -0.64);
 /// radiance up to 40 (which only HDR storage keeps).
 pub fn analytic(d: Vec3) -> Vec3 {
     let d = d.normalize();
-    let sky =
-        Vec3::new(0.25, 0.45, 0.9).lerp(Vec3::new(0.8, 0.85, 0.95), (1.0 - d.y.max(0.0)).powi(4));
-    let ground = Vec3::new(0.35, 0.28, 0.2);
-    let k = ((d.y + 0.05) / 0.1).clamp(0.0, 1.0);
-    let base = ground.lerp(sky, k * k * (3.0 - 2.0 * k));
+    let (zenith, horizon) = (Vec3::new(0.25, 0.45, 0.9), Vec3::new(0.8, 0.85, 0.95));
+    let base = sky_over_ground(d, (zenith, horizon, 4), Vec3::new(0.35, 0.28, 0.2));
     let phi = d.x.atan2(-d.z);
     let theta = d.y.clamp(-1.0, 1.0).acos();
     let pattern = 0.65 + 0.35 * (8.0 * phi).sin() * (8.0 * theta).sin();
     let tint = Vec3::new(1.0 + 0.4 * d.x, 1.0 + 0.3 * d.z, 1.0 - 0.2 * d.x);
     let sun = 40.0 * ((d.dot(SUN.normalize()) - 1.0) / 0.0015).exp();
     base * pattern * tint + Vec3::splat(sun)
+}
+
+/// For the unit direction `d`: the sky, from `horizon` to `zenith` as
+/// `(1 - y)^power`, over the ground, blended across the horizon's 0.1-wide band
+/// (a smoothstep).
+pub fn sky_over_ground(d: Vec3, (zenith, horizon, power): (Vec3, Vec3, i32), ground: Vec3) -> Vec3 {
+    let sky = zenith.lerp(horizon, (1.0 - d.y.max(0.0)).powi(power));
+    let k = ((d.y + 0.05) / 0.1).clamp(0.0, 1.0);
+    ground.lerp(sky, k * k * (3.0 - 2.0 * k))
 }
 
 impl Panorama {

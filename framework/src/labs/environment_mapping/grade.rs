@@ -5,7 +5,7 @@
 
 use crate::grading::memo::Memo;
 use super::{probes, render, truth};
-use crate::grading::{compare_vectors, image_test, Finding, Outcome, SOLUTION_FLIP_MAX};
+use crate::grading::{finite_picture, image_test, compare_vectors, Finding, Outcome, SOLUTION_FLIP_MAX};
 use crate::lab::{Check, Verdict};
 use glam::{DVec2, DVec3, Vec3};
 use std::sync::Arc;
@@ -468,11 +468,7 @@ pub fn upload(student: &Outcome) -> Vec<Verdict> {
 /// give the same error up to rounding; a wrong lookup adds tens of levels).
 pub fn scene(c: &Check, name: &str, with_truth: bool) -> Vec<Verdict> {
     let base = format!("scene_{name}");
-    let nan = c.student.get("nan_pixels").first().copied().unwrap_or(f32::NAN);
-    let mut image = image_test(&base, c.reference, c.student, c.out, SOLUTION_FLIP_MAX);
-    if nan != 0.0 {
-        image = (false, format!("{nan} pixels are NaN or infinite (shown magenta); {}", image.1), image.2);
-    }
+    let image = finite_picture(c.student, image_test(&base, c.reference, c.student, c.out, SOLUTION_FLIP_MAX));
     let mut v = vec![Verdict::of(format!("environment_mapping.scene.end_to_end.{name}"), image)];
     if with_truth {
         let errors = [c.reference, c.student].map(|o| truth_error(o, name));

@@ -11,7 +11,6 @@ pub mod env;
 pub mod render;
 answers!(grade, probes, truth);
 
-use crate::lab::{Info, Lab, Probe, Side, Sides};
 use crate::Context;
 use glam::{Vec2, Vec3};
 
@@ -49,62 +48,9 @@ pub trait Tasks: Sync {
 }
 }
 
-pub const INFO: Info = Info {
-    name: "environment_mapping",
-    title: "Sphere and cube environment maps",
-    slides: "Environment Mapping … Cube mapping en pratique",
-    scenes: &render::SCENES,
-};
-
-/// The lab, on both sides' tasks. Its GLSL tasks (1b `world_reflection`, 2b
-/// `sphere_map_st`) are each side's `shaders/tasks.glsl`.
-pub struct EnvironmentMapping<'a>(pub Sides<'a, dyn Tasks + 'a>);
-
-impl Lab for EnvironmentMapping<'_> {
-    fn info(&self) -> Info {
-        INFO
-    }
-
-    fn render(
-        &self,
-        gl: &Context,
-        side: Side,
-        scene: &str,
-        size: (u32, u32),
-    ) -> crate::Result<(image::RgbaImage, Vec<String>)> {
-        let s = render::scene(scene).ok_or_else(|| crate::err!("no scene `{scene}`"))?;
-        let prepared = render::Prepared::new(
-            gl,
-            self.0.of(side),
-            &self.glsl(side),
-            &s,
-            render::Mode::Render,
-        )?;
-        let frame = prepared.render(gl, &s.camera, size)?;
-        let mut notes = prepared.notes.clone();
-        notes.extend(
-            prepared
-                .todos
-                .iter()
-                .map(|t| format!("not implemented yet: {t}")),
-        );
-        if frame.nan_pixels > 0 {
-            notes.push(format!("{} pixels are NaN or infinite", frame.nan_pixels));
-        }
-        Ok((frame.image, notes))
-    }
-
-    fn probes(&self) -> Vec<Probe<'_>> {
-        probes::all(self)
-    }
-
-    fn bench(&self, out: &std::path::Path) -> crate::Result<()> {
-        bench::run(self.0.solution, &self.glsl(Side::Solution), out)
-    }
-
-    fn window(&self, side: Side) -> crate::Result<()> {
-        app::run(self, side)
-    }
-
-    crate::lab_tasks!(EnvironmentMapping);
+crate::lab! {
+    /// The lab, on both sides' tasks. Its GLSL tasks (1b `world_reflection`, 2b
+    /// `sphere_map_st`) are each side's `shaders/tasks.glsl`.
+    pub struct EnvironmentMapping;
+    info: "environment_mapping", "Sphere and cube environment maps", "Environment Mapping … Cube mapping en pratique", render::SCENES;
 }

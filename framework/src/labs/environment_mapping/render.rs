@@ -7,9 +7,10 @@ use super::{truth, Tasks};
 use crate::camera::OrbitCamera;
 use crate::core::preprocess::Todo;
 use crate::core::shader::ShaderSpec;
-use crate::core::{Framebuffer, GpuMesh, Program, Texture2d};
+use crate::core::{render_rgba32f, GpuMesh, Program, Texture2d};
 use crate::geometry::{self, MeshData};
 use crate::grading::{catch, Failure};
+use crate::lab::{Lab, Rendered, Side};
 use crate::Context;
 use glam::{DVec2, Mat3, Mat4, Vec3};
 use glow::HasContext;
@@ -457,35 +458,16 @@ impl Prepared {
         camera: &OrbitCamera,
         size: (u32, u32),
     ) -> crate::Result<Frame> {
-        let fb = Framebuffer::new(gl, size.0, size.1, true)?;
-        fb.bind();
-        // SAFETY: plain GL calls on the current context.
-        unsafe {
-            gl.clear_color(0.0, 0.0, 0.0, 0.0);
-            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
-        }
-        self.draw(camera, size.0 as f32 / size.1 as f32, false);
-        let px = fb.read_rgba32f();
-        // SAFETY: unbinding on the current context.
-        unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
-        Ok(frame(&px, size))
-    }
-}
-
-fn frame(px: &[f32], (w, h): (u32, u32)) -> Frame {
-    let linear: Vec<Vec3> = px.chunks(4).map(|c| Vec3::new(c[0], c[1], c[2])).collect();
-    let covered = px.chunks(4).map(|c| c[3] > 0.5).collect();
-    let nan_pixels = linear.iter().filter(|c| !c.is_finite()).count();
-    let image = image::RgbaImage::from_fn(w, h, |x, y| {
-        let c = linear[((h - 1 - y) * w + x) as usize];
-        let [r, g, b] = display(c);
-        image::Rgba([r, g, b, 255])
-    });
-    Frame {
-        image,
-        linear,
-        covered,
-        nan_pixels,
+        let px = render_rgba32f(gl, size, || {
+            self.draw(camera, size.0 as f32 / size.1 as f32, false)
+        })?;
+        let (image, linear, nan_pixels) = picture(&px, size);
+        Ok(Frame {
+            image,
+            linear,
+            covered: px.chunks(4).map(|c| c[3] > 0.5).collect(),
+            nan_pixels,
+        })
     }
 }
 
@@ -563,5 +545,20 @@ impl Drop for Prepared {
             }
             self.gl.delete_vertex_array(self.vao);
         }
+    }
+}
+
+impl super::EnvironmentMapping<'_> {
+    /// `labs render`'s picture of `name` with `side`'s code.
+    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
+        let s = scene(name).ok_or_else(|| crate::err!("no scene `{name}`"))?;
+        let p = Prepared::new(gl, self.0.of(side), &self.glsl(side), &s, Mode::Render)?;
+        let frame = p.render(gl, &s.camera, size)?;
+        let notes = p
+            .notes
+            .iter()
+            .cloned()
+            .chain(p.todos.iter().map(Todo::note));
+        crate::lab::rendered(frame.image, notes.collect(), frame.nan_pixels)
     }
 }

@@ -7,11 +7,10 @@ use super::render::{self, Method, Mode, Prepared, Scene, Shape};
 use super::truth::Lobe;
 use super::{GlossyReflections, Tasks};
 use crate::camera::OrbitCamera;
-use crate::compare_view::{combo, prepare_sides, slot, Comparison};
-use crate::lab::{Lab, Side};
+use crate::compare_view::{combo, exposure, number_combo, prepare_sides, slot, Comparison};
+use crate::lab::Side;
 use crate::labs::environment_mapping as em;
 use crate::{Context, Result};
-use glow::HasContext;
 use std::path::PathBuf;
 
 struct App<'a> {
@@ -36,16 +35,6 @@ const ENVIRONMENTS: [(&str, &str); 2] = [
     ("city", "city (Poly Haven, CC0)"),
     ("sun", "small bright sun (fireflies)"),
 ];
-const SAMPLES: [(u32, &str); 8] = [
-    (4, "4"),
-    (16, "16"),
-    (32, "32"),
-    (64, "64"),
-    (128, "128"),
-    (256, "256"),
-    (512, "512"),
-    (1024, "1024"),
-];
 
 pub fn run(lab: &GlossyReflections, side: Side) -> Result<()> {
     let scene = render::scene("sphere_city").expect("scene exists");
@@ -53,7 +42,7 @@ pub fn run(lab: &GlossyReflections, side: Side) -> Result<()> {
         super::INFO,
         side,
         App {
-            sides: [side, Side::Solution].map(|s| (lab.tasks.of(s), lab.glsl(s))),
+            sides: lab.tasks.shown(side, super::INFO.name),
             environment: lab.environment,
             scene,
             prepared: [None, None],
@@ -68,20 +57,15 @@ impl Comparison for App<'_> {
         changed |= combo(ui, "Environment", &mut s.environment, &ENVIRONMENTS);
         changed |= combo(ui, "Method", &mut s.method, &METHODS);
         changed |= combo(ui, "Lobe", &mut s.lobe, &LOBES);
-        changed |= combo(ui, "Samples", &mut s.samples, &SAMPLES);
+        let samples = [4, 16, 32, 64, 128, 256, 512, 1024];
+        changed |= number_combo(ui, "Samples", &mut s.samples, &samples);
         changed |= ui
             .checkbox(&mut s.filtered, "filtered importance sampling (task 4)")
             .changed();
         let mut look = ui
             .add(egui::Slider::new(&mut s.roughness, 0.0..=1.0).text("roughness"))
             .changed();
-        look |= ui
-            .add(
-                egui::Slider::new(&mut s.exposure, 0.05..=4.0)
-                    .logarithmic(true)
-                    .text("exposure"),
-            )
-            .changed();
+        look |= exposure(ui, &mut s.exposure, 0.05);
         if s.method == Method::Refracted {
             look |= ui
                 .add(egui::Slider::new(&mut s.ior, 1.0..=2.42).text("index of refraction"))
@@ -119,12 +103,7 @@ impl Comparison for App<'_> {
         });
     }
 
-    fn draw(&mut self, gl: &Context, side: Side, (w, h): (i32, i32), _notes: &mut Vec<String>) {
-        // SAFETY: clearing the side's framebuffer, bound by the window.
-        unsafe {
-            gl.clear_color(0.0, 0.0, 0.0, 1.0);
-            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
-        }
+    fn draw(&mut self, _: &Context, side: Side, (w, h): (i32, i32), _: &mut Vec<String>) {
         if let Some(p) = &self.prepared[slot(side)] {
             p.draw(&self.scene.camera, [0, 0, w, h]);
         }

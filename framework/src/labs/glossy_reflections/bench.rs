@@ -8,12 +8,13 @@
 
 use super::render::{self, Filter, Mode, Prepared};
 use super::truth::{self, Lobe, Source};
-use super::{env, Tasks};
+use super::{env, GlossyReflections, Tasks};
+use crate::lab::{Lab, Side};
 use crate::labs::environment_mapping as em;
 use crate::plot::{Plot, Series, PALETTE};
 use crate::table::Table;
 use crate::timing::{gl_frames, median};
-use crate::{err, Result};
+use crate::{err, Context, Result};
 use glam::DVec3;
 use glow::HasContext;
 use std::path::Path;
@@ -38,18 +39,17 @@ fn errors(got: &[f32], want: &[f32], floor: f64) -> (f64, f64) {
     (mean, e.get(e.len() * 99 / 100).copied().unwrap_or(0.0))
 }
 
-/// `labs bench glossy_reflections` with `tasks`, the environment_mapping
-/// solution's cube map upload and the GLSL of `glsl`.
-pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Path) -> Result<()> {
-    std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
-    let ctx = crate::context::HeadlessContext::new()?;
-    let gl: &crate::Context = &ctx;
+/// `labs bench glossy_reflections`, on the solution's tasks and GLSL (and the
+/// environment_mapping solution's cube map upload).
+pub fn run(lab: &GlossyReflections, gl: &Context, out: &Path) -> Result<()> {
+    let (tasks, environment) = (lab.tasks.solution, lab.environment);
+    let glsl = &lab.glsl(Side::Solution);
     println!(
         "glossy_reflections benchmark (GL renderer: {})",
-        ctx.renderer
+        gl.renderer
     );
     let mut table = Table::new(
-        &ctx.renderer,
+        &gl.renderer,
         &[
             "environment",
             "method",
@@ -217,9 +217,7 @@ fn sampled(
     let (faces, _) = env::faces(base.environment, base.source_size)?;
     let source = Source::new(base.source_size, &faces);
     let size = (256, 256);
-    let pixels: Vec<(u32, u32, DVec3)> = (0..size.1)
-        .step_by(8)
-        .flat_map(|y| (0..size.0).step_by(8).map(move |x| (x, y)))
+    let pixels: Vec<(u32, u32, DVec3)> = crate::compare::grid(size, 8)
         .filter_map(|(x, y)| {
             truth::sphere_at(&base.camera, size, x, y, 0.2).map(|(n, v)| {
                 (

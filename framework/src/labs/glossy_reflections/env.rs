@@ -3,7 +3,7 @@
 //! where plain sampling gives fireflies). Input texels that are NaN, infinite
 //! or negative are set to zero and counted, never passed on.
 
-use crate::labs::environment_mapping::env::Environment;
+use crate::labs::environment_mapping::env::{sky_over_ground, Environment};
 use crate::labs::environment_mapping::truth::{cube_faces, cube_faces_of};
 use crate::{err, Result};
 use glam::Vec3;
@@ -20,13 +20,9 @@ pub const SUN_RADIANCE: f32 = 2.0e4;
 /// The dim sky: blue above, brown below, an 8-cycle pattern around, and the sun.
 pub fn sun_sky(d: Vec3) -> Vec3 {
     let d = d.normalize();
-    let sky =
-        Vec3::new(0.2, 0.35, 0.7).lerp(Vec3::new(0.6, 0.65, 0.75), (1.0 - d.y.max(0.0)).powi(3));
-    let ground = Vec3::new(0.3, 0.24, 0.18);
-    let k = ((d.y + 0.05) / 0.1).clamp(0.0, 1.0);
-    let phi = d.x.atan2(-d.z);
-    let pattern = 0.8 + 0.2 * (8.0 * phi).sin();
-    let base = ground.lerp(sky, k * k * (3.0 - 2.0 * k)) * pattern;
+    let (zenith, horizon) = (Vec3::new(0.2, 0.35, 0.7), Vec3::new(0.6, 0.65, 0.75));
+    let pattern = 0.8 + 0.2 * (8.0 * d.x.atan2(-d.z)).sin();
+    let base = sky_over_ground(d, (zenith, horizon, 3), Vec3::new(0.3, 0.24, 0.18)) * pattern;
     let angle = d.dot(SUN.normalize()).clamp(-1.0, 1.0).acos().to_degrees();
     let disc = ((SUN_RADIUS_DEG - angle) / 0.1 + 0.5).clamp(0.0, 1.0);
     base + Vec3::new(1.0, 0.95, 0.85) * SUN_RADIANCE * disc

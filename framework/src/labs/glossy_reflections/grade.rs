@@ -6,7 +6,7 @@
 use crate::grading::memo::Memo;
 use super::truth::{self, Lobe, Source};
 use super::{env, probes, render};
-use crate::grading::{image_test, Finding, Outcome, SOLUTION_FLIP_MAX};
+use crate::grading::{finite_picture, image_test, Finding, Outcome, SOLUTION_FLIP_MAX};
 use crate::lab::{Check, Verdict};
 use glam::{DVec2, DVec3, Vec3};
 use std::sync::Arc;
@@ -588,11 +588,7 @@ pub fn pixel_error(o: &Outcome, name: &str) -> Option<(f64, usize, usize)> {
 /// about 1e-4; a wrong weight, level or lobe adds to it), no value NaN or infinite.
 pub fn scene(c: &Check, name: &str) -> (Finding, Finding) {
     let base = format!("scene_{name}");
-    let nan = c.student.get("nan_pixels").first().copied().unwrap_or(f32::NAN);
-    let mut image = image_test(&base, c.reference, c.student, c.out, SOLUTION_FLIP_MAX);
-    if nan != 0.0 {
-        image = (false, format!("{nan} pixels are NaN or infinite (shown magenta); {}", image.1), image.2);
-    }
+    let image = finite_picture(c.student, image_test(&base, c.reference, c.student, c.out, SOLUTION_FLIP_MAX));
     let Some(scene) = render::scene(name) else {
         return (image, (false, format!("no scene `{name}`"), None));
     };

@@ -15,7 +15,6 @@ pub mod env;
 pub mod render;
 answers!(grade, probes, truth);
 
-use crate::lab::{Info, Lab, Probe, Side, Sides};
 use crate::labs::environment_mapping as em;
 use crate::Context;
 use glam::{Vec2, Vec3};
@@ -67,65 +66,9 @@ pub trait Tasks: Sync {
 }
 }
 
-pub const INFO: Info = Info {
-    name: "glossy_reflections",
-    title: "Glossy reflections from prefiltered environment maps",
-    slides: "Réflexions / réfractions glossy",
-    scenes: &render::SCENES,
-};
-
-/// The lab, on both sides' tasks, with the environment_mapping lab's solution
-/// for the source cube map's upload.
-pub struct GlossyReflections<'a> {
-    pub tasks: Sides<'a, dyn Tasks + 'a>,
-    pub environment: &'a dyn em::Tasks,
-}
-
-impl Lab for GlossyReflections<'_> {
-    fn info(&self) -> Info {
-        INFO
-    }
-
-    fn render(
-        &self,
-        gl: &Context,
-        side: Side,
-        name: &str,
-        size: (u32, u32),
-    ) -> crate::Result<(image::RgbaImage, Vec<String>)> {
-        let scene = render::scene(name).ok_or_else(|| crate::err!("no scene `{name}`"))?;
-        let prepared = render::Prepared::new(
-            gl,
-            self.tasks.of(side),
-            self.environment,
-            &self.glsl(side),
-            &scene,
-            render::Mode::Render,
-        )?;
-        let frame = prepared.render(gl, &scene.camera, size)?;
-        let mut notes = prepared.notes.clone();
-        if frame.nan_pixels > 0 {
-            notes.push(format!("{} pixels are NaN or infinite", frame.nan_pixels));
-        }
-        Ok((frame.image, notes))
-    }
-
-    fn probes(&self) -> Vec<Probe<'_>> {
-        probes::all(self)
-    }
-
-    fn bench(&self, out: &std::path::Path) -> crate::Result<()> {
-        bench::run(
-            self.tasks.solution,
-            self.environment,
-            &self.glsl(Side::Solution),
-            out,
-        )
-    }
-
-    fn window(&self, side: Side) -> crate::Result<()> {
-        app::run(self, side)
-    }
-
-    crate::lab_tasks!(GlossyReflections { tasks, environment });
+crate::lab! {
+    /// The lab, on both sides' tasks, with the environment_mapping lab's solution
+    /// for the source cube map's upload.
+    pub struct GlossyReflections { environment: em::Tasks }
+    info: "glossy_reflections", "Glossy reflections from prefiltered environment maps", "Réflexions / réfractions glossy", render::SCENES;
 }

@@ -488,8 +488,7 @@ fn passes_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
 
 /// The pixels the sampled scene's truth is checked at, GL's order.
 pub fn truth_pixels() -> impl Iterator<Item = (u32, u32)> {
-    let (w, h) = IMAGE_SIZE;
-    (0..h).step_by(PIXEL_STRIDE as usize).flat_map(move |y| (0..w).step_by(PIXEL_STRIDE as usize).map(move |x| (x, y)))
+    crate::compare::grid(IMAGE_SIZE, PIXEL_STRIDE)
 }
 
 /// Scene `name` rendered strictly with `tasks`' code and the running side's

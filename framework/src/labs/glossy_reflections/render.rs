@@ -7,11 +7,13 @@ use super::truth::Lobe;
 use super::{env, PrefilterTarget, Tasks};
 use crate::camera::OrbitCamera;
 use crate::core::shader::ShaderSpec;
-use crate::core::{Framebuffer, GpuMesh, Program};
+use crate::core::{render_rgba32f, GpuMesh, Program};
 use crate::geometry::{self, MeshData};
 use crate::grading::{catch, Failure};
+use crate::lab::{Lab, Rendered, Side};
 use crate::labs::environment_mapping as em;
 use crate::Context;
+pub use em::render::Mode;
 use glam::{Mat3, Mat4, Vec3};
 use glow::HasContext;
 use std::path::Path;
@@ -165,15 +167,6 @@ impl Scene {
             }
         }
     }
-}
-
-/// Where the picture goes: a probe's (every task must be done), `labs
-/// render`'s (lenient, linear) or the window's (lenient, sRGB output).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Mode {
-    Probe,
-    Render,
-    Window,
 }
 
 /// A picture: sRGB top-down, and its linear HDR values (times the scene's
@@ -464,7 +457,7 @@ impl Prepared {
                 crate::core::preprocess::list_todos(&todos)
             )));
         }
-        notes.extend(todos.iter().map(|t| format!("not implemented yet: {t}")));
+        notes.extend(todos.iter().map(crate::core::preprocess::Todo::note));
         let mut prefilter_seconds = 0.0;
         let prefiltered = if scene.prefilters() {
             let started = std::time::Instant::now();
@@ -575,21 +568,9 @@ impl Prepared {
         camera: &OrbitCamera,
         size: (u32, u32),
     ) -> crate::Result<Frame> {
-        let fb = Framebuffer::new(gl, size.0, size.1, true)?;
-        fb.bind();
-        // SAFETY: plain GL calls on the current context.
-        unsafe {
-            gl.viewport(0, 0, size.0 as i32, size.1 as i32);
-            gl.clear_color(0.0, 0.0, 0.0, 0.0);
-            gl.clear_depth_f32(1.0);
-            gl.depth_mask(true);
-            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
-        }
-        self.draw(camera, [0, 0, size.0 as i32, size.1 as i32]);
-        fb.bind();
-        let colour = fb.read_rgba32f();
-        // SAFETY: unbinding on the current context.
-        unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
+        let colour = render_rgba32f(gl, size, || {
+            self.draw(camera, [0, 0, size.0 as i32, size.1 as i32])
+        })?;
         let (image, linear, nan_pixels) = em::render::picture(&colour, size);
         Ok(Frame {
             image,
@@ -609,5 +590,16 @@ impl Drop for Prepared {
             }
             self.gl.delete_vertex_array(self.vao);
         }
+    }
+}
+
+impl super::GlossyReflections<'_> {
+    /// `labs render`'s picture of `name` with `side`'s code.
+    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
+        let scene = scene(name).ok_or_else(|| crate::err!("no scene `{name}`"))?;
+        let (tasks, glsl) = (self.tasks.of(side), self.glsl(side));
+        let p = Prepared::new(gl, tasks, self.environment, &glsl, &scene, Mode::Render)?;
+        let frame = p.render(gl, &scene.camera, size)?;
+        crate::lab::rendered(frame.image, p.notes.clone(), frame.nan_pixels)
     }
 }

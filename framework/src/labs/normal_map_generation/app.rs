@@ -282,8 +282,6 @@ impl Comparison for App<'_> {
             gl.viewport(0, 0, w, h);
             gl.enable(glow::DEPTH_TEST);
             gl.enable(glow::CULL_FACE);
-            gl.clear_color(0.0, 0.0, 0.0, 1.0);
-            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
         }
         let light = (Mat3::from_mat4(self.camera.view()) * super::render::light()).normalize();
         let (prog, mesh, map) = match (self.show, &made.tangent) {

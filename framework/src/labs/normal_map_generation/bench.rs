@@ -5,14 +5,16 @@
 //! refined: time against error; the whole chain of `labs bake` on the scan
 //! (`bench_chain`).
 
-use super::{bake, height, meshes, probes, truth, HeightField, HeightParams, Tasks};
+use super::{
+    bake, height, meshes, probes, truth, HeightField, HeightParams, NormalMapGeneration, Tasks,
+};
 use crate::cpu::Bvh;
 use crate::labs::normal_mapping as nm;
 use crate::plot::{Plot, Series, PALETTE};
 use crate::progress::Progress;
 use crate::table::Table;
 use crate::timing::median_time;
-use crate::{err, Result};
+use crate::{Context, Result};
 use glam::Vec3;
 use std::path::Path;
 use std::time::Instant;
@@ -190,8 +192,9 @@ fn bake_row(
     })
 }
 
-pub fn run(tasks: &dyn Tasks, frames: &dyn nm::Tasks, out: &Path) -> Result<()> {
-    std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
+/// `labs bench normal_map_generation`, on the solution's tasks.
+pub fn run(lab: &NormalMapGeneration, gl: &Context, out: &Path) -> Result<()> {
+    let (tasks, frames) = (lab.tasks.solution, lab.frames);
     let all = crate::work::threads();
     let threads: Vec<usize> = if all > 1 { vec![1, all] } else { vec![1] };
     let rows = height_rows(tasks, &threads)?;
@@ -326,7 +329,7 @@ pub fn run(tasks: &dyn Tasks, frames: &dyn nm::Tasks, out: &Path) -> Result<()> 
     }
     println!("bake (bumpy sphere onto a 64×32 UV sphere; 2 rays a texel):");
     print!("{}", bake.aligned());
-    super::bench_chain::run(tasks, frames, out)?;
+    super::bench_chain::run(gl, tasks, frames, out)?;
     println!("wrote {}", out.display());
     Ok(())
 }

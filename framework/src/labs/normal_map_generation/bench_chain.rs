@@ -8,11 +8,10 @@
 use super::chain::{self, CageSize, ChainSettings};
 use super::{bake, grade, meshes, render, Tasks};
 use crate::camera::OrbitCamera;
-use crate::context::HeadlessContext;
 use crate::geometry::remesh;
 use crate::labs::normal_mapping as nm;
 use crate::table::Table;
-use crate::Result;
+use crate::{Context, Result};
 use std::path::Path;
 
 /// The mip levels whose empty reads are counted.
@@ -44,7 +43,7 @@ fn columns() -> Vec<String> {
 
 /// One row: `c`'s bake rendered against `high`'s picture.
 fn row(
-    ctx: &HeadlessContext,
+    gl: &Context,
     mesh: &str,
     c: &chain::Chained,
     high: &image::RgbaImage,
@@ -53,8 +52,8 @@ fn row(
     let b = &c.baked;
     let map = super::height::to_rgba8(&b.tangent, b.width, b.height);
     let size = render::IMAGE_SIZE;
-    let baked = render::render_mesh_wrapped(ctx, &c.low, Some(&map), size, !atlas)?;
-    let plain = render::render_mesh(ctx, &c.low, None, size)?;
+    let baked = render::render_mesh_wrapped(gl, &c.low, Some(&map), size, !atlas)?;
+    let plain = render::render_mesh(gl, &c.low, None, size)?;
     let cam: OrbitCamera = render::camera();
     let view_proj = cam.projection(size.0 as f32 / size.1 as f32) * cam.view();
     let level = chain::render_level(&c.low, view_proj, size, (b.width as u32, b.height as u32));
@@ -115,21 +114,20 @@ fn graded_pair(
     Ok((c, p))
 }
 
-pub fn run(tasks: &dyn Tasks, frames: &dyn nm::Tasks, out: &Path) -> Result<()> {
-    let ctx = HeadlessContext::new()?;
+pub fn run(gl: &Context, tasks: &dyn Tasks, frames: &dyn nm::Tasks, out: &Path) -> Result<()> {
     let names = columns();
     let mut table = Table::new(
-        &ctx.renderer,
+        &gl.renderer,
         &names.iter().map(String::as_str).collect::<Vec<_>>(),
     );
     for name in meshes::PAIRS {
         eprintln!("  chain: the graded pair {name}");
         let (c, p) = graded_pair(tasks, frames, name)?;
-        let high = render::render_mesh(&ctx, &p.high, None, render::IMAGE_SIZE)?;
-        table.row(row(&ctx, name, &c, &high, false)?);
+        let high = render::render_mesh(gl, &p.high, None, render::IMAGE_SIZE)?;
+        table.row(row(gl, name, &c, &high, false)?);
     }
     let high = meshes::scan_high()?;
-    let high_picture = render::render_mesh(&ctx, &high, None, render::IMAGE_SIZE)?;
+    let high_picture = render::render_mesh(gl, &high, None, render::IMAGE_SIZE)?;
     // 3 %, 1 % and 0.3 % of the scan's 58,784 triangles.
     for triangles in [1764, 588, 176] {
         let error = remesh::simplify(&high, triangles)?.error;
@@ -144,7 +142,7 @@ pub fn run(tasks: &dyn Tasks, frames: &dyn nm::Tasks, out: &Path) -> Result<()> 
                 ..meshes::SCAN_CHAIN
             };
             let c = chain::run(tasks, frames, &high, None, &s, false)?;
-            table.row(row(&ctx, meshes::SCAN, &c, &high_picture, true)?);
+            table.row(row(gl, meshes::SCAN, &c, &high_picture, true)?);
         }
     }
     table.write_csv(&out.join("normal_map_generation_chain.csv"))?;
@@ -152,7 +150,7 @@ pub fn run(tasks: &dyn Tasks, frames: &dyn nm::Tasks, out: &Path) -> Result<()> 
         "the whole chain (the scan simplified, unwrapped, baked into a 512² atlas through a cage; FLIP at {}x{} over the pixels both cover; GL renderer: {}):",
         render::IMAGE_SIZE.0,
         render::IMAGE_SIZE.1,
-        ctx.renderer
+        gl.renderer
     );
     print!("{}", table.aligned());
     Ok(())

@@ -115,9 +115,9 @@ pub const SCAN_CHAIN: super::chain::ChainSettings = super::chain::ChainSettings 
 /// The scan high-poly, unit-sized.
 pub fn scan_high() -> crate::Result<MeshData> {
     let path = crate::assets::asset("meshes/bunny.obj");
-    Ok(super::scan::scan(&fit_unit(geometry::load_obj(
-        &path, false,
-    )?)))
+    Ok(super::scan::scan(
+        &geometry::load_obj(&path, false)?.fitted_unit(),
+    ))
 }
 
 /// `bumpy_sphere`: a 64×32 UV sphere under the bumpy sphere at 500×250
@@ -133,7 +133,7 @@ pub fn pair(name: &str) -> crate::Result<Pair> {
         }),
         "bunny" => {
             let path = crate::assets::asset("meshes/bunny.obj");
-            let high = fit_unit(geometry::load_obj(&path, false)?);
+            let high = geometry::load_obj(&path, false)?.fitted_unit();
             Ok(Pair {
                 low: blob(&high, 48, 24),
                 high,
@@ -157,24 +157,6 @@ pub fn pair(name: &str) -> crate::Result<Pair> {
             PAIRS.join(", ")
         )),
     }
-}
-
-/// Centred on its bounding box, scaled so that its farthest vertex is at distance 1.
-fn fit_unit(mut m: MeshData) -> MeshData {
-    let (lo, hi) = m.positions.iter().fold(
-        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
-    );
-    let c = (lo + hi) * 0.5;
-    let r = m
-        .positions
-        .iter()
-        .map(|p| (*p - c).length())
-        .fold(0.0, f32::max);
-    for p in &mut m.positions {
-        *p = (*p - c) / r;
-    }
-    m
 }
 
 /// A UV sphere whose vertices are moved out to the outermost surface of `high`

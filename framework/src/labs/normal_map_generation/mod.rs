@@ -19,7 +19,7 @@ pub use probes::with_tangents;
 
 use crate::cpu::{Bvh, Hit};
 use crate::geometry::MeshData;
-use crate::lab::{Info, Lab, Probe, Side, Sides};
+use crate::lab::Side;
 use crate::labs::normal_mapping as nm;
 use glam::{Vec2, Vec3, Vec4};
 use std::ops::Range;
@@ -167,52 +167,15 @@ pub fn normal_at<T: Tasks + ?Sized>(
     t.tangent_normal(g, p.strength, p.convention)
 }
 
-pub const INFO: Info = Info {
-    name: "normal_map_generation",
-    title: "Normal maps from a height image and from a mesh",
-    slides: "Calcul d'une carte de normales",
-    scenes: &render::SCENES,
-};
-
-/// The lab, on both sides' tasks, with the normal_mapping lab's tangent frames
-/// (its solution's, handed in) for the low-poly meshes.
-pub struct NormalMapGeneration<'a> {
-    pub tasks: Sides<'a, dyn Tasks + 'a>,
-    pub frames: &'a dyn nm::Tasks,
+crate::lab! {
+    /// The lab, on both sides' tasks, with the normal_mapping lab's tangent frames
+    /// (its solution's, handed in) for the low-poly meshes.
+    pub struct NormalMapGeneration { frames: nm::Tasks }
+    info: "normal_map_generation", "Normal maps from a height image and from a mesh", "Calcul d'une carte de normales", render::SCENES;
 }
 
 /// The GLSL of the frames' side: the normal_mapping solution's `tasks.glsl`
 /// (`decode_normal`, `shading_normal`), which draws the baked maps.
 pub fn frames_glsl() -> std::path::PathBuf {
     crate::lab::glsl_dir(nm::INFO.name, Side::Solution)
-}
-
-impl Lab for NormalMapGeneration<'_> {
-    fn info(&self) -> Info {
-        INFO
-    }
-
-    fn render(
-        &self,
-        gl: &crate::Context,
-        side: Side,
-        scene: &str,
-        size: (u32, u32),
-    ) -> crate::Result<(image::RgbaImage, Vec<String>)> {
-        render::scene(gl, self.tasks.of(side), self.frames, scene, size)
-    }
-
-    fn probes(&self) -> Vec<Probe<'_>> {
-        probes::all(self)
-    }
-
-    fn bench(&self, out: &std::path::Path) -> crate::Result<()> {
-        bench::run(self.tasks.solution, self.frames, out)
-    }
-
-    fn window(&self, side: Side) -> crate::Result<()> {
-        app::run(self, side)
-    }
-
-    crate::lab_tasks!(NormalMapGeneration { tasks, frames });
 }

@@ -8,6 +8,7 @@ use crate::camera::OrbitCamera;
 use crate::core::{render_rgba8, ColorSpace, GpuMesh, Texture2d};
 use crate::geometry::MeshData;
 use crate::grading::Failure;
+use crate::lab::{Rendered, Side};
 use crate::labs::normal_mapping as nm;
 use crate::Context;
 use glam::{Mat3, Mat4, Vec2, Vec3};
@@ -189,4 +190,11 @@ pub fn scene(
         None => render_mesh(gl, &p.low, None, size),
     };
     Ok((img?, notes))
+}
+
+impl super::NormalMapGeneration<'_> {
+    /// `labs render`'s picture of `name` with `side`'s code.
+    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
+        scene(gl, self.tasks.of(side), self.frames, name, size)
+    }
 }

@@ -5,7 +5,7 @@ use super::render::{self, Material, Prepared};
 use super::{NormalMapping, Tasks};
 use crate::camera::OrbitCamera;
 use crate::compare_view::{combo, prepare_sides, slot, Comparison};
-use crate::lab::{Lab, Side};
+use crate::lab::Side;
 use crate::{Context, Result};
 use std::path::PathBuf;
 
@@ -35,7 +35,7 @@ pub fn run(lab: &NormalMapping, side: Side) -> Result<()> {
         super::INFO,
         side,
         App {
-            sides: [side, Side::Solution].map(|s| (lab.0.of(s), lab.glsl(s))),
+            sides: lab.0.shown(side, super::INFO.name),
             scene: render::SCENES[0],
             material: Material::Bricks,
             camera: scene.camera,

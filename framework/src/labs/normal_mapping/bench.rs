@@ -2,12 +2,13 @@
 //! (angular difference and triangles per second), and the frame time of the
 //! normal-mapped material against the plain one (what the `#define` skips).
 
-use super::{render, tangents, Tasks};
+use super::{render, tangents, NormalMapping, Tasks};
 use crate::geometry::{self, MeshData};
+use crate::lab::{Lab, Side};
 use crate::plot::{Plot, Series, PALETTE};
 use crate::table::Table;
 use crate::timing::median_time;
-use crate::{err, Result};
+use crate::{Context, Result};
 use std::path::Path;
 
 /// The meshes measured: the lab's own, fine enough that timings are above noise,
@@ -99,9 +100,9 @@ fn frame_time(
     }))
 }
 
-/// `labs bench normal_mapping` with `tasks` and the GLSL of `glsl`.
-pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
-    std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
+/// `labs bench normal_mapping`, on the solution's tasks and GLSL.
+pub fn run(lab: &NormalMapping, gl: &Context, out: &Path) -> Result<()> {
+    let (tasks, glsl) = (lab.0.solution, &lab.glsl(Side::Solution));
     let rows = tangent_rows(tasks, 7);
     let mut tangents = Table::cpu(&[
         "mesh",
@@ -167,14 +168,13 @@ pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
     plot.write(&out.join("normal_mapping_tangents.png"), (720, 420))?;
 
     eprintln!("  frame times (headless)");
-    let ctx = crate::context::HeadlessContext::new()?;
     let mut frames = Table::new(
-        &ctx.renderer,
+        &gl.renderer,
         &["scene", "material", "size", "median_frame_ms"],
     );
     for material in [render::Material::Plain, render::Material::Bricks] {
         let scene = render::scene("sphere_plane", Some(material)).expect("scene exists");
-        let t = frame_time(&ctx, tasks, glsl, &scene, (1024, 1024), 15)?;
+        let t = frame_time(gl, tasks, glsl, &scene, (1024, 1024), 15)?;
         frames.row(vec![
             "sphere_plane".into(),
             format!("{material:?}"),
@@ -186,7 +186,7 @@ pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
 
     println!(
         "normal_mapping benchmark (CPU: tangent frames; GL renderer: {})",
-        ctx.renderer
+        gl.renderer
     );
     print!("{}", tangents.aligned());
     for r in &rows {

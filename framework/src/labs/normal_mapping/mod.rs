@@ -11,7 +11,6 @@ pub mod render;
 pub mod tangents;
 answers!(grade, probes);
 
-use crate::lab::{Info, Lab, Probe, Side, Sides};
 use glam::{Vec2, Vec3};
 
 /// A tangent and a bitangent `(T, B)`.
@@ -50,53 +49,9 @@ pub trait Tasks: Sync {
 }
 }
 
-pub const INFO: Info = Info {
-    name: "normal_mapping",
-    title: "Normal mapping and tangent frames",
-    slides: "Normal mapping … Utilisation du repère tangent",
-    scenes: &render::SCENES,
-};
-
-/// The lab, on both sides' tasks. Its GLSL tasks (5b `decode_normal`, 6
-/// `shading_normal`) are each side's `shaders/tasks.glsl`.
-pub struct NormalMapping<'a>(pub Sides<'a, dyn Tasks + 'a>);
-
-impl Lab for NormalMapping<'_> {
-    fn info(&self) -> Info {
-        INFO
-    }
-
-    fn render(
-        &self,
-        gl: &crate::Context,
-        side: Side,
-        scene: &str,
-        size: (u32, u32),
-    ) -> crate::Result<(image::RgbaImage, Vec<String>)> {
-        let s = render::scene(scene, None).ok_or_else(|| crate::err!("no scene `{scene}`"))?;
-        let (img, prepared) =
-            render::render(gl, self.0.of(side), &self.glsl(side), &s, size, false)?;
-        let mut notes = prepared.notes;
-        notes.extend(
-            prepared
-                .todos
-                .iter()
-                .map(|t| format!("not implemented yet: {t}")),
-        );
-        Ok((img, notes))
-    }
-
-    fn probes(&self) -> Vec<Probe<'_>> {
-        probes::all(self)
-    }
-
-    fn bench(&self, out: &std::path::Path) -> crate::Result<()> {
-        bench::run(self.0.solution, &self.glsl(Side::Solution), out)
-    }
-
-    fn window(&self, side: Side) -> crate::Result<()> {
-        app::run(self, side)
-    }
-
-    crate::lab_tasks!(NormalMapping);
+crate::lab! {
+    /// The lab, on both sides' tasks. Its GLSL tasks (5b `decode_normal`, 6
+    /// `shading_normal`) are each side's `shaders/tasks.glsl`.
+    pub struct NormalMapping;
+    info: "normal_mapping", "Normal mapping and tangent frames", "Normal mapping … Utilisation du repère tangent", render::SCENES;
 }

@@ -8,6 +8,7 @@ use crate::core::shader::ShaderSpec;
 use crate::core::{render_rgba8, ColorSpace, GpuMesh, Program, Texture2d};
 use crate::geometry::{self, MeshData};
 use crate::grading::Failure;
+use crate::lab::{Lab, Rendered, Side};
 use crate::Context;
 use glam::{Mat3, Mat4, Vec2, Vec3};
 use glow::HasContext;
@@ -307,4 +308,17 @@ pub fn render(
         Ok::<_, Failure>(())
     })?;
     Ok((img, prepared))
+}
+
+impl super::NormalMapping<'_> {
+    /// `labs render`'s picture of `name` with `side`'s code.
+    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
+        let s = scene(name, None).ok_or_else(|| crate::err!("no scene `{name}`"))?;
+        let (img, prepared) = render(gl, self.0.of(side), &self.glsl(side), &s, size, false)?;
+        let todos = prepared
+            .todos
+            .iter()
+            .map(crate::core::preprocess::Todo::note);
+        Ok((img, prepared.notes.into_iter().chain(todos).collect()))
+    }
 }

@@ -9,7 +9,7 @@ use super::{scene, PlanarMirror, Tasks};
 use crate::camera::OrbitCamera;
 use crate::compare_view::{slot, Comparison};
 use crate::core::{ColorSpace, Texture2d};
-use crate::lab::{Lab, Side};
+use crate::lab::Side;
 use crate::{Context, Result};
 use glam::Vec2;
 use glow::HasContext;
@@ -51,7 +51,7 @@ pub fn run(lab: &PlanarMirror, side: Side) -> Result<()> {
         super::INFO,
         side,
         App {
-            sides: [side, Side::Solution].map(|s| (lab.0.of(s), lab.glsl(s))),
+            sides: lab.0.shown(side, super::INFO.name),
             scene: 0,
             show: Show::Scene,
             camera: scene::scene(scene::SCENES[0]).expect("scene").camera,

@@ -6,8 +6,9 @@
 //! `GL_TIME_ELAPSED`, medians over the frames.
 
 use super::passes::{self, GpuScene};
-use super::{scene, Tasks};
+use super::{scene, PlanarMirror, Tasks};
 use crate::core::Framebuffer;
+use crate::lab::{Lab, Side};
 use crate::plot::{Plot, Series, PALETTE};
 use crate::table::Table;
 use crate::{err, Context, Result};
@@ -53,11 +54,11 @@ const CASES: [(&str, bool, bool); 3] = [
     ("skip off", false, true),
 ];
 
-pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
-    std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
-    let ctx = crate::context::HeadlessContext::new()?;
+/// `labs bench planar_mirror`, on the solution's tasks and GLSL.
+pub fn run(lab: &PlanarMirror, gl: &Context, out: &Path) -> Result<()> {
+    let (tasks, glsl) = (lab.0.solution, &lab.glsl(Side::Solution));
     let mut table = Table::new(
-        &ctx.renderer,
+        &gl.renderer,
         &[
             "scene",
             "skip",
@@ -80,7 +81,7 @@ pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
                 mirror,
                 ..Default::default()
             };
-            let (ms, wall, reflected) = time(&ctx, (tasks, glsl), name, options)?;
+            let (ms, wall, reflected) = time(gl, (tasks, glsl), name, options)?;
             if !mirror {
                 baseline = wall;
             }
@@ -134,7 +135,7 @@ pub fn run(tasks: &dyn Tasks, glsl: &Path, out: &Path) -> Result<()> {
     .write(&out.join("planar_mirror_frames.png"), (720, 420))?;
     println!(
         "planar_mirror benchmark at {}x{}, GL renderer: {}",
-        SIZE.0, SIZE.1, ctx.renderer
+        SIZE.0, SIZE.1, gl.renderer
     );
     print!("{}", table.aligned());
     println!(

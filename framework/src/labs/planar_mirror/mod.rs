@@ -13,7 +13,7 @@ pub mod scene;
 answers!(grade, probes, reference);
 
 use crate::grading;
-use crate::lab::{Info, Lab, Probe, Side, Sides};
+use crate::lab::{Lab, Rendered, Side};
 use crate::Context;
 use glam::{Mat4, Vec3, Vec4};
 use std::path::Path;
@@ -66,28 +66,15 @@ pub trait Tasks: Sync {
 }
 }
 
-pub const INFO: Info = Info {
-    name: "planar_mirror",
-    title: "Planar mirrors: stencil buffer and clip planes",
-    slides: "Réflexions planaires … Plans de clipping",
-    scenes: &RENDER_SCENES,
-};
+crate::lab! {
+    /// The lab, on both sides' tasks (task 3c is each side's `tasks.glsl`).
+    pub struct PlanarMirror;
+    info: "planar_mirror", "Planar mirrors: stencil buffer and clip planes", "Réflexions planaires … Plans de clipping", RENDER_SCENES;
+}
 
-/// The lab, on both sides' tasks (task 3c is each side's `tasks.glsl`).
-pub struct PlanarMirror<'a>(pub Sides<'a, dyn Tasks + 'a>);
-
-impl Lab for PlanarMirror<'_> {
-    fn info(&self) -> Info {
-        INFO
-    }
-
-    fn render(
-        &self,
-        gl: &Context,
-        side: Side,
-        scene: &str,
-        size: (u32, u32),
-    ) -> crate::Result<(image::RgbaImage, Vec<String>)> {
+impl PlanarMirror<'_> {
+    /// `labs render`'s picture of `scene` with `side`'s code.
+    fn picture(&self, gl: &Context, side: Side, scene: &str, size: (u32, u32)) -> Rendered {
         let glsl = self.glsl(side);
         render(
             gl,
@@ -97,20 +84,6 @@ impl Lab for PlanarMirror<'_> {
             size,
         )
     }
-
-    fn probes(&self) -> Vec<Probe<'_>> {
-        probes::all(self)
-    }
-
-    fn bench(&self, out: &Path) -> crate::Result<()> {
-        bench::run(self.0.solution, &self.glsl(Side::Solution), out)
-    }
-
-    fn window(&self, side: Side) -> crate::Result<()> {
-        app::run(self, side)
-    }
-
-    crate::lab_tasks!(PlanarMirror);
 }
 
 /// What `labs render planar_mirror` draws: the graded scenes, and two facing

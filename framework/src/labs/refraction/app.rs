@@ -5,11 +5,10 @@
 use super::render::{self, Mode, Prepared, Scene, Shape, Variant};
 use super::{Refraction, Tasks};
 use crate::camera::OrbitCamera;
-use crate::compare_view::{combo, prepare_sides, slot, Comparison};
-use crate::lab::{Lab, Side};
+use crate::compare_view::{combo, exposure, prepare_sides, slot, Comparison};
+use crate::lab::Side;
 use crate::labs::environment_mapping as em;
 use crate::{Context, Result};
-use glow::HasContext;
 use std::path::PathBuf;
 
 struct App<'a> {
@@ -29,10 +28,6 @@ const VARIANTS: [(Variant, &str); 3] = [
     (Variant::One, "one interface (front faces only)"),
     (Variant::Two, "two interfaces (Oliveira & Brauwers)"),
     (Variant::Wyman, "two, exit guessed (Wyman's d_V)"),
-];
-const ENVIRONMENTS: [(&str, &str); 2] = [
-    ("analytic", "analytic (closed form)"),
-    ("city", "city (Poly Haven, CC0)"),
 ];
 const IORS: [(f32, &str); 5] = [
     (1.0, "1.0 (no bend)"),
@@ -57,7 +52,7 @@ pub fn run(lab: &Refraction, side: Side) -> Result<()> {
         super::INFO,
         side,
         App {
-            sides: [side, Side::Solution].map(|s| (lab.tasks.of(s), lab.glsl(s))),
+            sides: lab.tasks.shown(side, super::INFO.name),
             environment: lab.environment,
             scene,
             prepared: [None, None],
@@ -69,7 +64,12 @@ impl Comparison for App<'_> {
     fn controls(&mut self, ui: &mut egui::Ui) -> bool {
         let s = &mut self.scene;
         let mut changed = combo(ui, "Object", &mut s.shape, &SHAPES);
-        changed |= combo(ui, "Environment", &mut s.environment, &ENVIRONMENTS);
+        changed |= combo(
+            ui,
+            "Environment",
+            &mut s.environment,
+            &em::app::ENVIRONMENTS,
+        );
         changed |= combo(ui, "Method", &mut s.variant, &VARIANTS);
         changed |= combo(ui, "Index of refraction", &mut s.ior, &IORS);
         if s.variant == Variant::Two {
@@ -78,13 +78,7 @@ impl Comparison for App<'_> {
                 .add(egui::Slider::new(&mut s.refinements, 0..=10).text("bisections"))
                 .changed();
         }
-        changed |= ui
-            .add(
-                egui::Slider::new(&mut s.exposure, 0.1..=4.0)
-                    .logarithmic(true)
-                    .text("exposure"),
-            )
-            .changed();
+        changed |= exposure(ui, &mut s.exposure, 0.1);
         changed
     }
 
@@ -104,12 +98,7 @@ impl Comparison for App<'_> {
         });
     }
 
-    fn draw(&mut self, gl: &Context, side: Side, (w, h): (i32, i32), _notes: &mut Vec<String>) {
-        // SAFETY: clearing the side's framebuffer, bound by the window.
-        unsafe {
-            gl.clear_color(0.0, 0.0, 0.0, 1.0);
-            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
-        }
+    fn draw(&mut self, _: &Context, side: Side, (w, h): (i32, i32), _: &mut Vec<String>) {
         if let Some(p) = &self.prepared[slot(side)] {
             p.draw(&self.scene.camera, [0, 0, w, h], false);
         }

@@ -6,12 +6,13 @@
 //! and Schlick's error against the exact Fresnel reflectance by angle.
 
 use super::render::{self, Mode, Prepared, Scene, Shape, Variant};
-use super::{truth, Tasks};
+use super::{truth, Refraction, Tasks};
+use crate::lab::{Lab, Side};
 use crate::labs::environment_mapping as em;
 use crate::plot::{Plot, Series, PALETTE};
 use crate::table::Table;
 use crate::timing::{gl_frames, median};
-use crate::{err, Result};
+use crate::{Context, Result};
 use glam::DVec3;
 use std::path::Path;
 
@@ -100,14 +101,13 @@ fn truth_picture(
     })
 }
 
-/// `labs bench refraction` with `tasks`, the environment_mapping solution's
-/// cube map and the GLSL of `glsl`.
-pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Path) -> Result<()> {
-    std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
-    let ctx = crate::context::HeadlessContext::new()?;
-    let gl: &crate::Context = &ctx;
+/// `labs bench refraction`, on the solution's tasks and GLSL (and the
+/// environment_mapping solution's cube map).
+pub fn run(lab: &Refraction, gl: &Context, out: &Path) -> Result<()> {
+    let (tasks, environment) = (lab.tasks.solution, lab.environment);
+    let glsl = &lab.glsl(Side::Solution);
     let mut table = Table::new(
-        &ctx.renderer,
+        &gl.renderer,
         &[
             "mesh",
             "method",
@@ -243,29 +243,17 @@ pub fn run(tasks: &dyn Tasks, environment: &dyn em::Tasks, glsl: &Path, out: &Pa
     for (file, plot) in &plots {
         plot.write(&out.join(file), (760, 460))?;
     }
-    println!("refraction benchmark (GL renderer: {})", ctx.renderer);
-    print!("{}", table.aligned());
-    print!("{}", classes.aligned());
-    print!("{}", skips.aligned());
-    for s in summary {
-        println!("{s}");
-    }
-    println!("wrote {}", out.display());
+    let tables = [&table, &classes, &skips];
+    crate::table::print_report("refraction", &gl.renderer, &tables, &summary, out);
     Ok(())
 }
 
 /// The Pareto front of error against frame time, in words.
 fn pareto(mesh: &str, measured: &[(f64, f64, String)]) -> String {
-    let mut points: Vec<&(f64, f64, String)> = measured.iter().collect();
-    points.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    let mut front = vec![];
-    let mut best = f64::INFINITY;
-    for (ms, error, name) in points.into_iter().cloned() {
-        if error < best {
-            best = error;
-            front.push(format!("{name} at {ms:.2} ms ({error:.3}°)"));
-        }
-    }
+    let front: Vec<String> = crate::table::pareto_front(measured.to_vec())
+        .into_iter()
+        .map(|(ms, error, name)| format!("{name} at {ms:.2} ms ({error:.3}°)"))
+        .collect();
     format!(
         "{mesh}: Pareto front of exit error against frame time: {}",
         front.join(", ")

@@ -5,7 +5,7 @@
 
 use crate::grading::memo::Memo;
 use super::{probes, render, truth};
-use crate::grading::{image_test, Finding, Outcome, SOLUTION_FLIP_MAX};
+use crate::grading::{finite_picture, image_test, Finding, Outcome, SOLUTION_FLIP_MAX};
 use crate::lab::{Check, Verdict};
 use glam::{DVec3, Vec3};
 use std::sync::Arc;
@@ -678,11 +678,7 @@ pub fn exit_error(o: &Outcome, name: &str) -> Option<(f64, usize, usize)> {
 /// no pixel without a usable direction.
 pub fn scene(c: &Check, name: &str) -> (Finding, Finding) {
     let base = format!("scene_{name}");
-    let nan = c.student.get("nan_pixels").first().copied().unwrap_or(f32::NAN);
-    let mut image = image_test(&base, c.reference, c.student, c.out, SOLUTION_FLIP_MAX);
-    if nan != 0.0 {
-        image = (false, format!("{nan} pixels are NaN or infinite (shown magenta); {}", image.1), image.2);
-    }
+    let image = finite_picture(c.student, image_test(&base, c.reference, c.student, c.out, SOLUTION_FLIP_MAX));
     let directions = match [c.reference, c.student].map(|o| exit_error(o, name)) {
         [Some((r, _, _)), Some((s, count, unusable))] => {
             let bound = 1.5 * r + 0.1;

@@ -11,7 +11,6 @@ pub mod bench;
 pub mod render;
 answers!(grade, probes, truth);
 
-use crate::lab::{Info, Lab, Probe, Side, Sides};
 use crate::labs::environment_mapping as em;
 use crate::Context;
 use glam::Vec3;
@@ -61,65 +60,9 @@ pub trait Tasks: Sync {
 }
 }
 
-pub const INFO: Info = Info {
-    name: "refraction",
-    title: "Refraction through one and two interfaces",
-    slides: "Réfraction, Réfractions multiples",
-    scenes: &render::SCENES,
-};
-
-/// The lab, on both sides' tasks, with the environment_mapping lab's solution
-/// for the environment's cube map.
-pub struct Refraction<'a> {
-    pub tasks: Sides<'a, dyn Tasks + 'a>,
-    pub environment: &'a dyn em::Tasks,
-}
-
-impl Lab for Refraction<'_> {
-    fn info(&self) -> Info {
-        INFO
-    }
-
-    fn render(
-        &self,
-        gl: &Context,
-        side: Side,
-        name: &str,
-        size: (u32, u32),
-    ) -> crate::Result<(image::RgbaImage, Vec<String>)> {
-        let scene = render::scene(name).ok_or_else(|| crate::err!("no scene `{name}`"))?;
-        let prepared = render::Prepared::new(
-            gl,
-            self.tasks.of(side),
-            self.environment,
-            &self.glsl(side),
-            &scene,
-            render::Mode::Render,
-        )?;
-        let frame = prepared.render(gl, &scene.camera, size, false)?;
-        let mut notes = prepared.notes.clone();
-        if frame.nan_pixels > 0 {
-            notes.push(format!("{} pixels are NaN or infinite", frame.nan_pixels));
-        }
-        Ok((frame.image, notes))
-    }
-
-    fn probes(&self) -> Vec<Probe<'_>> {
-        probes::all(self)
-    }
-
-    fn bench(&self, out: &std::path::Path) -> crate::Result<()> {
-        bench::run(
-            self.tasks.solution,
-            self.environment,
-            &self.glsl(Side::Solution),
-            out,
-        )
-    }
-
-    fn window(&self, side: Side) -> crate::Result<()> {
-        app::run(self, side)
-    }
-
-    crate::lab_tasks!(Refraction { tasks, environment });
+crate::lab! {
+    /// The lab, on both sides' tasks, with the environment_mapping lab's solution
+    /// for the environment's cube map.
+    pub struct Refraction { environment: em::Tasks }
+    info: "refraction", "Refraction through one and two interfaces", "Réfraction, Réfractions multiples", render::SCENES;
 }

@@ -569,8 +569,7 @@ fn back_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
 
 /// The pixels of the exit record: every [`EXIT_STRIDE`]-th, both ways, GL's order.
 pub fn exit_pixels() -> impl Iterator<Item = (u32, u32)> {
-    let (w, h) = IMAGE_SIZE;
-    (0..h).step_by(EXIT_STRIDE as usize).flat_map(move |y| (0..w).step_by(EXIT_STRIDE as usize).map(move |x| (x, y)))
+    crate::compare::grid(IMAGE_SIZE, EXIT_STRIDE)
 }
 
 /// Scene `name` rendered strictly with `tasks`' code and the running side's

@@ -5,11 +5,13 @@
 use super::{BackTarget, Tasks};
 use crate::camera::OrbitCamera;
 use crate::core::shader::ShaderSpec;
-use crate::core::{Framebuffer, GpuMesh, Program};
+use crate::core::{render_rgba32f, Framebuffer, GpuMesh, Program};
 use crate::geometry::{self, MeshData};
 use crate::grading::{catch, Failure};
+use crate::lab::{Lab, Rendered, Side};
 use crate::labs::environment_mapping as em;
 use crate::Context;
+pub use em::render::Mode;
 use glam::{Mat3, Mat4, Vec3, Vec4};
 use glow::HasContext;
 use std::cell::RefCell;
@@ -109,21 +111,7 @@ impl Shape {
             }
             Shape::Bunny => {
                 let m = geometry::load_obj(&crate::assets::asset("meshes/bunny.obj"), false)?;
-                let (lo, hi) = m.positions.iter().fold(
-                    (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
-                    |(lo, hi), p| (lo.min(*p), hi.max(*p)),
-                );
-                let centre = (lo + hi) * 0.5;
-                let radius = m
-                    .positions
-                    .iter()
-                    .map(|p| (*p - centre).length())
-                    .fold(0.0, f32::max);
-                m.transformed(
-                    Mat4::from_rotation_y(0.6)
-                        * Mat4::from_scale(Vec3::splat(1.0 / radius))
-                        * Mat4::from_translation(-centre),
-                )
+                m.fitted_unit().transformed(Mat4::from_rotation_y(0.6))
             }
         })
     }
@@ -201,15 +189,6 @@ pub fn auto_steps(camera: &OrbitCamera, height: u32) -> u32 {
     let pixels =
         MARCH_LENGTH / (camera.distance * (camera.fov_y / 2.0).tan()) * height as f32 / 2.0;
     ((pixels / 16.0).ceil() as u32).clamp(4, 128)
-}
-
-/// Where the picture goes: a probe's (every task must be done), `labs
-/// render`'s (lenient, linear) or the window's (lenient, sRGB output).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Mode {
-    Probe,
-    Render,
-    Window,
 }
 
 /// A picture and, where asked, the exit directions.
@@ -307,7 +286,7 @@ impl<'a> Prepared<'a> {
                 crate::core::preprocess::list_todos(&todos)
             )));
         }
-        notes.extend(todos.iter().map(|t| format!("not implemented yet: {t}")));
+        notes.extend(todos.iter().map(crate::core::preprocess::Todo::note));
         let prepared_target = Framebuffer::new(gl, 4, 4, true)?;
         if scene.variant != Variant::One {
             // The back pass's task tried once: not done yet, a picture falls back to one interface.
@@ -493,29 +472,15 @@ impl<'a> Prepared<'a> {
         size: (u32, u32),
         exits: bool,
     ) -> crate::Result<Frame> {
-        let fb = Framebuffer::new(gl, size.0, size.1, true)?;
         let viewport = [0, 0, size.0 as i32, size.1 as i32];
-        let pass = |directions: bool| {
-            fb.bind();
-            // SAFETY: plain GL calls on the current context.
-            unsafe {
-                gl.clear_color(0.0, 0.0, 0.0, 0.0);
-                gl.clear_depth_f32(1.0);
-                gl.depth_mask(true);
-                gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
-            }
-            self.draw(camera, viewport, directions);
-            fb.bind();
-            fb.read_rgba32f()
-        };
-        let colour = pass(false);
+        let pass =
+            |directions| render_rgba32f(gl, size, || self.draw(camera, viewport, directions));
+        let colour = pass(false)?;
         let exits = if exits {
-            pass(true).chunks(4).map(Vec4::from_slice).collect()
+            pass(true)?.chunks(4).map(Vec4::from_slice).collect()
         } else {
             vec![]
         };
-        // SAFETY: unbinding on the current context.
-        unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
         let (image, _, nan_pixels) = em::render::picture(&colour, size);
         Ok(Frame {
             image,
@@ -542,5 +507,16 @@ impl Drop for Prepared<'_> {
             self.gl.delete_texture(self.cube);
             self.gl.delete_vertex_array(self.vao);
         }
+    }
+}
+
+impl super::Refraction<'_> {
+    /// `labs render`'s picture of `name` with `side`'s code.
+    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
+        let scene = scene(name).ok_or_else(|| crate::err!("no scene `{name}`"))?;
+        let (tasks, glsl) = (self.tasks.of(side), self.glsl(side));
+        let p = Prepared::new(gl, tasks, self.environment, &glsl, &scene, Mode::Render)?;
+        let frame = p.render(gl, &scene.camera, size, false)?;
+        crate::lab::rendered(frame.image, p.notes.clone(), frame.nan_pixels)
     }
 }

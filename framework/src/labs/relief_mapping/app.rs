@@ -10,7 +10,7 @@ use super::scene::{self, Scene};
 use super::{Settings, Variant};
 use crate::compare_view::{combo, slot, Comparison};
 use crate::core::{ColorSpace, Texture2d};
-use crate::lab::Side;
+use crate::lab::{Lab, Side};
 use crate::labs::normal_mapping as nm;
 use crate::{Context, Result};
 use std::path::PathBuf;
@@ -36,7 +36,8 @@ struct App<'a> {
     image: Option<(crate::core::Program, glow::VertexArray)>,
 }
 
-pub fn run(glsl: [PathBuf; 2], frames: &dyn nm::Tasks, side: crate::lab::Side) -> Result<()> {
+pub fn run(lab: &super::ReliefMapping, side: Side) -> Result<()> {
+    let (glsl, frames) = ([lab.glsl(side), lab.glsl(Side::Solution)], lab.frames);
     let scene = scene::scene(scene::SCENES[0]).expect("scene exists");
     crate::compare_view::run(
         super::INFO,

@@ -10,8 +10,9 @@ use super::gpu::{GpuLab, Output};
 use super::maps::Maps;
 use super::scene::{self, Scene};
 use super::truth::{self, Truth};
-use super::{Settings, Variant};
+use super::{ReliefMapping, Settings, Variant};
 use crate::core::Framebuffer;
+use crate::lab::{Lab, Side};
 use crate::labs::normal_mapping as nm;
 use crate::plot::{Plot, Series, PALETTE};
 use crate::table::Table;
@@ -222,15 +223,14 @@ fn parameter(p: &Point) -> String {
     }
 }
 
-/// `labs bench relief_mapping` on the GLSL of `glsl`: every scene of [`SCENES`],
+/// `labs bench relief_mapping` on the solution's GLSL: every scene of [`SCENES`],
 /// a CSV and two plots each, and what the curved scenes cost each variant.
-pub fn run(glsl: &Path, frames: &dyn nm::Tasks, out: &Path) -> Result<()> {
-    std::fs::create_dir_all(out).map_err(|e| err!("{}: {e}", out.display()))?;
-    let ctx = crate::context::HeadlessContext::new()?;
+pub fn run(lab: &ReliefMapping, gl: &Context, out: &Path) -> Result<()> {
+    let (glsl, frames) = (&lab.glsl(Side::Solution), lab.frames);
     let mut all = vec![];
     for name in SCENES {
-        let points = measure_all(&ctx, glsl, frames, name)?;
-        report(&ctx.renderer, name, &points, out)?;
+        let points = measure_all(gl, glsl, frames, name)?;
+        report(&gl.renderer, name, &points, out)?;
         all.push((name, points));
     }
     for line in curvature_cost(&all) {
@@ -469,17 +469,10 @@ fn against_baseline(points: &[Point], curve: &str, skip: &str) -> Vec<String> {
 /// and the adapted layers save at equal error, relief's cost under half a texel.
 pub fn summary(points: &[Point]) -> Vec<String> {
     let mut out = vec![];
-    let mut sorted: Vec<&Point> = points.iter().collect();
-    sorted.sort_by(|a, b| a.wall_ms.total_cmp(&b.wall_ms));
-    let mut best = f64::INFINITY;
-    let front: Vec<String> = sorted
+    let all = points.iter().map(|p| (p.wall_ms, p.uv.mean, p)).collect();
+    let front: Vec<String> = crate::table::pareto_front(all)
         .into_iter()
-        .filter(|p| {
-            let on = p.uv.mean < best;
-            best = best.min(p.uv.mean);
-            on
-        })
-        .map(|p| {
+        .map(|(_, _, p)| {
             format!(
                 "{} {} ({:.2} ms, {:.3} texel)",
                 p.series,

@@ -11,8 +11,9 @@ pub mod maps;
 pub mod scene;
 answers!(displaced, grade, probes, truth);
 
-use crate::lab::{Info, Lab, Probe, Side, Sides};
+use crate::lab::{Lab, Rendered, Side};
 use crate::labs::normal_mapping as nm;
+use crate::Context;
 use std::path::Path;
 
 crate::tasks! {
@@ -21,52 +22,18 @@ crate::tasks! {
     pub trait Tasks: Sync {}
 }
 
-pub const INFO: Info = Info {
-    name: "relief_mapping",
-    title: "Bump, parallax and displacement mapping",
-    slides: "Bump vs. Normal Map",
-    scenes: &RENDER_SCENES,
-};
-
-/// The lab. Its tasks are each side's GLSL, which the runner finds; the curved
-/// scenes' tangent frames are the normal_mapping lab's solution's.
-pub struct ReliefMapping<'a> {
-    pub tasks: Sides<'a, dyn Tasks + 'a>,
-    pub frames: &'a dyn nm::Tasks,
+crate::lab! {
+    /// The lab. Its tasks are each side's GLSL, which the runner finds; the curved
+    /// scenes' tangent frames are the normal_mapping lab's solution's.
+    pub struct ReliefMapping { frames: nm::Tasks }
+    info: "relief_mapping", "Bump, parallax and displacement mapping", "Bump vs. Normal Map", RENDER_SCENES;
 }
 
-impl Lab for ReliefMapping<'_> {
-    fn info(&self) -> Info {
-        INFO
-    }
-
-    fn render(
-        &self,
-        gl: &crate::Context,
-        side: Side,
-        scene: &str,
-        size: (u32, u32),
-    ) -> crate::Result<(image::RgbaImage, Vec<String>)> {
+impl ReliefMapping<'_> {
+    /// `labs render`'s picture of `scene` with `side`'s code.
+    fn picture(&self, gl: &Context, side: Side, scene: &str, size: (u32, u32)) -> Rendered {
         render(gl, &self.glsl(side), self.frames, scene, size)
     }
-
-    fn probes(&self) -> Vec<Probe<'_>> {
-        probes::all(self.frames)
-    }
-
-    fn bench(&self, out: &Path) -> crate::Result<()> {
-        bench::run(&self.glsl(Side::Solution), self.frames, out)
-    }
-
-    fn window(&self, side: Side) -> crate::Result<()> {
-        app::run(
-            [self.glsl(side), self.glsl(Side::Solution)],
-            self.frames,
-            side,
-        )
-    }
-
-    crate::lab_tasks!(ReliefMapping { tasks, frames });
 }
 
 /// One technique: one `#define` of the lab's one fragment shader.

@@ -51,8 +51,9 @@ pub fn probe_scenes() -> Vec<&'static str> {
 }
 
 /// Every probe, in grading order: each GLSL task on its table, then each graded
-/// variant on every probe scene (the curved ones' frames built by `frames`).
-pub fn all(frames: &dyn nm::Tasks) -> Vec<Probe<'_>> {
+/// variant on every probe scene (the curved ones' frames built by `lab.frames`).
+pub fn all<'a>(lab: &'a super::ReliefMapping<'a>) -> Vec<Probe<'a>> {
+    let frames = lab.frames;
     let mut v: Vec<Probe> = TASKS
         .iter()
         .enumerate()
