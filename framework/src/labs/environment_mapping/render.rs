@@ -125,6 +125,21 @@ pub fn scene(name: &str) -> Option<Scene> {
     })
 }
 
+impl super::EnvironmentMapping<'_> {
+    /// `labs render`'s picture of `name` with `side`'s code.
+    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
+        let s = scene(name).ok_or_else(|| crate::err!("no scene `{name}`"))?;
+        let p = Prepared::new(gl, self.0.of(side), &self.glsl(side), &s, Mode::Render)?;
+        let frame = p.render(gl, &s.camera, size)?;
+        let notes = p
+            .notes
+            .iter()
+            .cloned()
+            .chain(p.todos.iter().map(Todo::note));
+        crate::lab::rendered(frame.image, notes.collect(), frame.nan_pixels)
+    }
+}
+
 /// The torus of the scenes: radii, and its turn about X.
 const TORUS: (f32, f32, f32) = (0.9, 0.38, 1.0);
 
@@ -545,20 +560,5 @@ impl Drop for Prepared {
             }
             self.gl.delete_vertex_array(self.vao);
         }
-    }
-}
-
-impl super::EnvironmentMapping<'_> {
-    /// `labs render`'s picture of `name` with `side`'s code.
-    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
-        let s = scene(name).ok_or_else(|| crate::err!("no scene `{name}`"))?;
-        let p = Prepared::new(gl, self.0.of(side), &self.glsl(side), &s, Mode::Render)?;
-        let frame = p.render(gl, &s.camera, size)?;
-        let notes = p
-            .notes
-            .iter()
-            .cloned()
-            .chain(p.todos.iter().map(Todo::note));
-        crate::lab::rendered(frame.image, notes.collect(), frame.nan_pixels)
     }
 }

@@ -192,7 +192,7 @@ pub fn run(lab: &GlossyReflections, gl: &Context, out: &Path) -> Result<()> {
     Plot { title: "glossy_reflections: prefiltered map's error against the prefilter's time (64², 6 levels)".into(), x_label: "prefilter ms (glFinish'ed)".into(), y_label: "mean relative error against the quadrature".into(), log_x: true, log_y: true, series: time_series }.write(&out.join("prefilter_time.png"), (900, 600))?;
     summary.extend(sampled(gl, tasks, environment, glsl, out)?);
     summary.extend(pictures(gl, tasks, environment, glsl, out)?);
-    summary.push(prefilter_time(gl, tasks, environment, glsl)?);
+    summary.push(prefilter_time(gl, lab)?);
     summary.extend(view_dependence());
     println!("\nIn words:");
     for s in &summary {
@@ -302,12 +302,12 @@ fn sampled(
 }
 
 /// The prefilter's time for a 128² map of 6 levels on the city, GGX.
-fn prefilter_time(
-    gl: &crate::Context,
-    tasks: &dyn Tasks,
-    environment: &dyn em::Tasks,
-    glsl: &Path,
-) -> Result<String> {
+fn prefilter_time(gl: &Context, lab: &GlossyReflections) -> Result<String> {
+    let (tasks, environment, glsl) = (
+        lab.tasks.solution,
+        lab.environment,
+        &lab.glsl(Side::Solution),
+    );
     let (faces, _) = env::faces("city", 128)?;
     let cube = environment.upload_cube_map(gl, 128, &faces);
     let mut parts = vec![];

@@ -138,6 +138,17 @@ pub fn scene(name: &str) -> Option<Scene> {
     })
 }
 
+impl super::GlossyReflections<'_> {
+    /// `labs render`'s picture of `name` with `side`'s code.
+    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
+        let scene = scene(name).ok_or_else(|| crate::err!("no scene `{name}`"))?;
+        let (tasks, glsl) = (self.tasks.of(side), self.glsl(side));
+        let p = Prepared::new(gl, tasks, self.environment, &glsl, &scene, Mode::Render)?;
+        let frame = p.render(gl, &scene.camera, size)?;
+        crate::lab::rendered(frame.image, p.notes.clone(), frame.nan_pixels)
+    }
+}
+
 impl Scene {
     /// Whether the scene builds the prefiltered map.
     pub fn prefilters(&self) -> bool {
@@ -590,16 +601,5 @@ impl Drop for Prepared {
             }
             self.gl.delete_vertex_array(self.vao);
         }
-    }
-}
-
-impl super::GlossyReflections<'_> {
-    /// `labs render`'s picture of `name` with `side`'s code.
-    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
-        let scene = scene(name).ok_or_else(|| crate::err!("no scene `{name}`"))?;
-        let (tasks, glsl) = (self.tasks.of(side), self.glsl(side));
-        let p = Prepared::new(gl, tasks, self.environment, &glsl, &scene, Mode::Render)?;
-        let frame = p.render(gl, &scene.camera, size)?;
-        crate::lab::rendered(frame.image, p.notes.clone(), frame.nan_pixels)
     }
 }

@@ -93,6 +93,19 @@ pub fn scene(name: &str, material: Option<Material>) -> Option<Scene> {
     })
 }
 
+impl super::NormalMapping<'_> {
+    /// `labs render`'s picture of `name` with `side`'s code.
+    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
+        let s = scene(name, None).ok_or_else(|| crate::err!("no scene `{name}`"))?;
+        let (img, prepared) = render(gl, self.0.of(side), &self.glsl(side), &s, size, false)?;
+        let todos = prepared
+            .todos
+            .iter()
+            .map(crate::core::preprocess::Todo::note);
+        Ok((img, prepared.notes.into_iter().chain(todos).collect()))
+    }
+}
+
 struct Draw {
     mesh: GpuMesh,
     model: Mat4,
@@ -308,17 +321,4 @@ pub fn render(
         Ok::<_, Failure>(())
     })?;
     Ok((img, prepared))
-}
-
-impl super::NormalMapping<'_> {
-    /// `labs render`'s picture of `name` with `side`'s code.
-    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
-        let s = scene(name, None).ok_or_else(|| crate::err!("no scene `{name}`"))?;
-        let (img, prepared) = render(gl, self.0.of(side), &self.glsl(side), &s, size, false)?;
-        let todos = prepared
-            .todos
-            .iter()
-            .map(crate::core::preprocess::Todo::note);
-        Ok((img, prepared.notes.into_iter().chain(todos).collect()))
-    }
 }

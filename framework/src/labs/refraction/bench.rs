@@ -6,7 +6,7 @@
 //! and Schlick's error against the exact Fresnel reflectance by angle.
 
 use super::render::{self, Mode, Prepared, Scene, Shape, Variant};
-use super::{truth, Refraction, Tasks};
+use super::{truth, Refraction};
 use crate::lab::{Lab, Side};
 use crate::labs::environment_mapping as em;
 use crate::plot::{Plot, Series, PALETTE};
@@ -233,7 +233,7 @@ pub fn run(lab: &Refraction, gl: &Context, out: &Path) -> Result<()> {
         ));
     }
     progress.finish();
-    let skips = skips(gl, tasks, environment, glsl)?;
+    let skips = skips(gl, lab)?;
     let (fresnel, fresnel_plot) = schlick_error();
     table.write_csv(&out.join("refraction.csv"))?;
     classes.write_csv(&out.join("refraction_failure_cases.csv"))?;
@@ -263,12 +263,12 @@ fn pareto(mesh: &str, measured: &[(f64, f64, String)]) -> String {
 /// What each skip saves, in frame time: the back pass left out where the object
 /// is off screen, scissored to its rectangle where it is small, one interface
 /// without any back pass, and the steps from the object's size against 64.
-fn skips(
-    gl: &crate::Context,
-    tasks: &dyn Tasks,
-    environment: &dyn em::Tasks,
-    glsl: &Path,
-) -> Result<Table> {
+fn skips(gl: &Context, lab: &Refraction) -> Result<Table> {
+    let (tasks, environment, glsl) = (
+        lab.tasks.solution,
+        lab.environment,
+        &lab.glsl(Side::Solution),
+    );
     let mut table = Table::new(&gl.describe(), &["case", "skip_ms", "no_skip_ms", "ratio"]);
     let base = render::scene("bunny_two").expect("scene exists");
     let away = Scene {

@@ -170,6 +170,17 @@ pub fn scene(name: &str) -> Option<Scene> {
     })
 }
 
+impl super::Refraction<'_> {
+    /// `labs render`'s picture of `name` with `side`'s code.
+    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
+        let scene = scene(name).ok_or_else(|| crate::err!("no scene `{name}`"))?;
+        let (tasks, glsl) = (self.tasks.of(side), self.glsl(side));
+        let p = Prepared::new(gl, tasks, self.environment, &glsl, &scene, Mode::Render)?;
+        let frame = p.render(gl, &scene.camera, size, false)?;
+        crate::lab::rendered(frame.image, p.notes.clone(), frame.nan_pixels)
+    }
+}
+
 /// `camera` from the same eye, turned to look straight away from its target.
 pub fn looking_away(camera: &OrbitCamera) -> OrbitCamera {
     let mut away = *camera;
@@ -507,16 +518,5 @@ impl Drop for Prepared<'_> {
             self.gl.delete_texture(self.cube);
             self.gl.delete_vertex_array(self.vao);
         }
-    }
-}
-
-impl super::Refraction<'_> {
-    /// `labs render`'s picture of `name` with `side`'s code.
-    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
-        let scene = scene(name).ok_or_else(|| crate::err!("no scene `{name}`"))?;
-        let (tasks, glsl) = (self.tasks.of(side), self.glsl(side));
-        let p = Prepared::new(gl, tasks, self.environment, &glsl, &scene, Mode::Render)?;
-        let frame = p.render(gl, &scene.camera, size, false)?;
-        crate::lab::rendered(frame.image, p.notes.clone(), frame.nan_pixels)
     }
 }
