@@ -87,6 +87,15 @@ pub fn max_abs_diff(reference: &RgbaImage, test: &RgbaImage) -> u8 {
         .unwrap_or(0)
 }
 
+/// Every `stride`-th pixel of a `(w, h)` picture both ways, row by row from
+/// the first (GL's order where row 0 is the bottom).
+pub fn grid((w, h): (u32, u32), stride: u32) -> impl Iterator<Item = (u32, u32)> {
+    let s = stride as usize;
+    (0..h)
+        .step_by(s)
+        .flat_map(move |y| (0..w).step_by(s).map(move |x| (x, y)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -109,13 +118,10 @@ mod tests {
         assert_eq!(heat.dimensions(), (32, 32));
         assert_eq!(max_abs_diff(&a, &b), 255, "red 0 at x = 0 became 255");
     }
-}
 
-/// Every `stride`-th pixel of a `(w, h)` picture both ways, row by row from
-/// the first (GL's order where row 0 is the bottom).
-pub fn grid((w, h): (u32, u32), stride: u32) -> impl Iterator<Item = (u32, u32)> {
-    let s = stride as usize;
-    (0..h)
-        .step_by(s)
-        .flat_map(move |y| (0..w).step_by(s).map(move |x| (x, y)))
+    #[test]
+    fn the_grid_takes_every_stride_th_pixel_row_by_row() {
+        let g: Vec<(u32, u32)> = grid((5, 3), 2).collect();
+        assert_eq!(g, [(0, 0), (2, 0), (4, 0), (0, 2), (2, 2), (4, 2)]);
+    }
 }

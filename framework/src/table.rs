@@ -129,6 +129,32 @@ impl Table {
     }
 }
 
+/// The Pareto front of `(cost, error, what)` points: by increasing cost (then
+/// error), each point more accurate than every cheaper one.
+pub fn pareto_front<T>(mut points: Vec<(f64, f64, T)>) -> Vec<(f64, f64, T)> {
+    points.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let mut best = f64::INFINITY;
+    points.retain(|p| {
+        let on = p.1 < best;
+        best = best.min(p.1);
+        on
+    });
+    points
+}
+
+/// Prints a benchmark's report: its heading with the GL renderer, its tables
+/// aligned, its summary lines, and where the files went.
+pub fn print_report(lab: &str, renderer: &str, tables: &[&Table], summary: &[String], out: &Path) {
+    println!("{lab} benchmark (GL renderer: {renderer})");
+    for t in tables {
+        print!("{}", t.aligned());
+    }
+    for s in summary {
+        println!("{s}");
+    }
+    println!("wrote {}", out.display());
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -167,30 +193,18 @@ mod tests {
         t.row(vec!["torus".into(), "0.5".into()]);
         assert_eq!(t.csv(), "mesh,seconds\ntorus,0.5\n");
     }
-}
 
-/// The Pareto front of `(cost, error, what)` points: by increasing cost (then
-/// error), each point more accurate than every cheaper one.
-pub fn pareto_front<T>(mut points: Vec<(f64, f64, T)>) -> Vec<(f64, f64, T)> {
-    points.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    let mut best = f64::INFINITY;
-    points.retain(|p| {
-        let on = p.1 < best;
-        best = best.min(p.1);
-        on
-    });
-    points
-}
-
-/// Prints a benchmark's report: its heading with the GL renderer, its tables
-/// aligned, its summary lines, and where the files went.
-pub fn print_report(lab: &str, renderer: &str, tables: &[&Table], summary: &[String], out: &Path) {
-    println!("{lab} benchmark (GL renderer: {renderer})");
-    for t in tables {
-        print!("{}", t.aligned());
+    #[test]
+    fn the_pareto_front_keeps_each_point_better_than_every_cheaper_one() {
+        let points = vec![
+            (3.0, 0.5, "c"),
+            (1.0, 0.9, "a"),
+            (2.0, 0.95, "b"),
+            (4.0, 0.1, "d"),
+            (1.0, 0.7, "a2"),
+        ];
+        let front: Vec<&str> = pareto_front(points).into_iter().map(|p| p.2).collect();
+        // "a" costs as little as "a2" but is worse; "b" is dearer and worse than "a2".
+        assert_eq!(front, ["a2", "c", "d"]);
     }
-    for s in summary {
-        println!("{s}");
-    }
-    println!("wrote {}", out.display());
 }

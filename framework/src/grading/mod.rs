@@ -451,4 +451,28 @@ mod tests {
         );
         assert!(compare_vectors(&[1.0, 2.0], &[1.0, 2.0], 2, 0.0, "x").0);
     }
+
+    #[test]
+    fn a_picture_with_a_nan_pixel_fails_whatever_its_flip() {
+        let with = |nan: Option<f32>| {
+            let mut record = Record::default();
+            if let Some(n) = nan {
+                record.put("nan_pixels", vec![n]);
+            }
+            Outcome {
+                record,
+                images: BTreeMap::new(),
+            }
+        };
+        let passed = || (true, "FLIP mean 0.01".to_string(), None);
+        assert_eq!(finite_picture(&with(Some(0.0)), passed()).0, true);
+        let (ok, message, _) = finite_picture(&with(Some(3.0)), passed());
+        assert!(
+            !ok && message.starts_with("3 pixels are NaN or infinite"),
+            "{message}"
+        );
+        assert!(message.ends_with("FLIP mean 0.01"), "{message}");
+        // A record without the count is not taken for a clean picture.
+        assert!(!finite_picture(&with(None), passed()).0);
+    }
 }
