@@ -465,7 +465,7 @@ mod tests {
             }
         };
         let passed = || (true, "FLIP mean 0.01".to_string(), None);
-        assert_eq!(finite_picture(&with(Some(0.0)), passed()).0, true);
+        assert!(finite_picture(&with(Some(0.0)), passed()).0);
         let (ok, message, _) = finite_picture(&with(Some(3.0)), passed());
         assert!(
             !ok && message.starts_with("3 pixels are NaN or infinite"),
