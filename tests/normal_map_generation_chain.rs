@@ -107,13 +107,7 @@ fn unwrap_keeps_the_surface_and_lays_out_charts_without_overlap() {
     let lab = &labs::NORMAL_MAP_GENERATION;
     let low = framework::labs::normal_map_generation::with_tangents(a, lab.frames);
     let bvh = framework::cpu::Bvh::new(&high);
-    let s = bake::BakeSettings {
-        width: 512,
-        height: 512,
-        cage: 0.05,
-        dilation: 0,
-        threads: 2,
-    };
+    let s = square(512, 0.05);
     let b = bake::bake(lab.tasks.solution, &low, &high, &bvh, &s, None).unwrap();
     assert_eq!(b.overlaps, 0, "texels inside two charts");
 }
@@ -306,13 +300,7 @@ fn cage_closes_the_crack_at_a_hard_edge() {
     let mut high = framework::geometry::uv_sphere(96, 48);
     high.positions.iter_mut().for_each(|p| *p *= 1.5);
     let bvh = framework::cpu::Bvh::new(&high);
-    let s = bake::BakeSettings {
-        width: 256,
-        height: 256,
-        cage: 0.8,
-        dilation: 0,
-        threads: 2,
-    };
+    let s = square(256, 0.8);
     let crack = |b: &bake::Baked| {
         // The hits of rays leaving within 0.02 of an edge; a ray's face is the
         // axis its origin lies at ±1 on (its corners' coordinate, interpolated).
@@ -360,4 +348,16 @@ fn cage_closes_the_crack_at_a_hard_edge() {
         "no crack along the faces' own normals: {gap_own}"
     );
     assert!(gap_caged < 0.05, "the cage leaves a crack of {gap_caged}");
+}
+
+/// A square map of `size`² texels baked through a cage of `cage`, undilated,
+/// on two threads.
+fn square(size: u32, cage: f32) -> bake::BakeSettings {
+    bake::BakeSettings {
+        width: size,
+        height: size,
+        cage,
+        dilation: 0,
+        threads: 2,
+    }
 }

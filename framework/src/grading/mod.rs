@@ -291,10 +291,7 @@ pub fn image_test(
 
 /// A picture's test (`found`, e.g. [`image_test`]'s) failed where the student's
 /// record counts pixels that are NaN or infinite under `nan_pixels` (shown magenta).
-pub fn finite_picture(
-    student: &Outcome,
-    found: (bool, String, Option<Pictures>),
-) -> (bool, String, Option<Pictures>) {
+pub fn finite_picture(student: &Outcome, found: Finding) -> Finding {
     let nan = student
         .get("nan_pixels")
         .first()

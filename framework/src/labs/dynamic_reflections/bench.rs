@@ -225,7 +225,7 @@ pub fn run(lab: &DynamicReflections, gl: &Context, out: &Path) -> Result<()> {
         });
     }
     progress.finish();
-    let sliced = time_sliced(gl, &gl.renderer, tasks, env)?;
+    let sliced = time_sliced(gl, tasks, env)?;
     sliced.write_csv(&out.join("dynamic_reflections_time_sliced.csv"))?;
     print!("{}", sliced.aligned());
     let chosen = chosen_sizes(gl, tasks, env)?;
@@ -386,16 +386,11 @@ fn chosen_sizes(gl: &crate::Context, tasks: &dyn Tasks, env: &dyn em::Tasks) -> 
 /// [`frame_ms`]), faces rendered a frame, and the lag as error: each frame's
 /// picture against the full update's at the same frame (mean difference on
 /// the mirror's pixels, 8-bit levels), its mean and its worst over the frames.
-fn time_sliced(
-    gl: &crate::Context,
-    renderer: &str,
-    tasks: &dyn Tasks,
-    env: &dyn em::Tasks,
-) -> Result<Table> {
+fn time_sliced(gl: &Context, tasks: &dyn Tasks, env: &dyn em::Tasks) -> Result<Table> {
     const SIZE: u32 = 256;
     const FRAMES: usize = 24;
     let mut table = Table::new(
-        renderer,
+        &gl.renderer,
         &[
             "size",
             "scene",
