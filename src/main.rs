@@ -1,5 +1,6 @@
 //! `labs`: the one command-line entry point of the course framework.
 
+mod bench_doc;
 mod grade;
 mod grade_cli;
 mod gradescope;
@@ -106,9 +107,15 @@ enum Cmd {
     },
     /// Measures run time against error of the lab's techniques; writes CSV and PNG.
     Bench {
+        /// A lab, or `all`.
         lab: String,
+        /// The output folder (with `all` or `--doc`, a folder per lab in it).
         #[arg(long, default_value = "out/bench")]
         out: PathBuf,
+        /// Write each benchmark's report into this Markdown file (its section
+        /// per lab; the others' are kept): docs/BENCHMARKS.md.
+        #[arg(long)]
+        doc: Option<PathBuf>,
     },
     /// normal_map_generation: a tangent-space normal map from a height image (your tasks 1a-1d, or the solution's).
     NormalMap(tools::NormalMapArgs),
@@ -220,7 +227,11 @@ fn main() -> ExitCode {
             hidden,
             after_due_date,
         }) => gradescope::write_bundle(&out, &hidden, &after_due_date),
-        Some(Cmd::Bench { lab, out }) => labs::find(&lab).and_then(|l| bench(l, &out)),
+        Some(Cmd::Bench { lab, out, doc }) => match (lab.as_str(), doc) {
+            ("all", doc) => bench_doc::run(&labs::LABS, &out, doc.as_deref()),
+            (_, Some(doc)) => labs::find(&lab).and_then(|l| bench_doc::run(&[l], &out, Some(&doc))),
+            (_, None) => labs::find(&lab).and_then(|l| bench(l, &out)),
+        },
         Some(Cmd::NormalMap(args)) => tools::normal_map(&args),
         Some(Cmd::Bake(args)) => tools::bake(&args),
         Some(Cmd::Worker {

@@ -49,8 +49,17 @@ fn class_grading_writes_every_student_and_a_summary() {
     saboteur(&root, &class.join("aaron"));
 
     let out = dir.join("out");
+    // The two labs the students hand in: the six others would only grade this
+    // project's skeletons once more per student.
     let o = Command::new(env!("CARGO_BIN_EXE_labs"))
-        .args(["grade", "--jobs", "2", "--class"])
+        .args([
+            "grade",
+            "normal_mapping",
+            "normal_map_generation",
+            "--jobs",
+            "2",
+            "--class",
+        ])
         .arg(&class)
         .arg("--out")
         .arg(&out)
@@ -126,12 +135,13 @@ fn saboteur(root: &Path, dir: &Path) {
 /// Headless Chromium screenshots the report; the rendered scenes must show in it
 /// (their brick colour), not only the text.
 fn report_renders_with_its_pictures(report: &Path, dir: &Path) {
-    let chromium = ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
-        .into_iter()
-        .find(|p| Path::new(p).exists());
-    let chromium = chromium.expect(
-        "Chromium is needed to check the HTML report (`bash .ci/run` installs Debian's chromium)",
-    );
+    let Some(chromium) = common::program(
+        &["chromium", "chromium-browser"],
+        "chromium",
+        "class.report_renders_with_its_pictures (the HTML report in a browser)",
+    ) else {
+        return;
+    };
     let shot = dir.join("report.png");
     let status = Command::new(chromium)
         .args([

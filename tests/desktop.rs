@@ -14,8 +14,10 @@ struct Xvfb {
 }
 
 impl Xvfb {
-    fn start() -> Self {
-        let mut child = Command::new("Xvfb")
+    /// An X server, or `None` (with the skip said) on a machine without Xvfb.
+    fn start(check: &str) -> Option<Self> {
+        let xvfb = common::program(&["Xvfb"], "xvfb", &format!("desktop.{check}"))?;
+        let mut child = Command::new(xvfb)
             // -noreset: the server would reset whenever its last client (a
             // grading worker) leaves, and refuse the next one while it does.
             .args([
@@ -36,10 +38,10 @@ impl Xvfb {
         BufReader::new(child.stdout.take().unwrap())
             .read_line(&mut line)
             .expect("Xvfb's display number");
-        Self {
+        Some(Self {
             child,
             display: format!(":{}", line.trim()),
-        }
+        })
     }
 
     /// `labs` on this display, in the workspace at `root` (`LABS_ROOT`).
@@ -74,7 +76,9 @@ impl Drop for Xvfb {
 
 #[test]
 fn each_lab_window_draws_through_glx() {
-    let x = Xvfb::start();
+    let Some(x) = Xvfb::start("each_lab_window_draws_through_glx") else {
+        return;
+    };
     let dir = common::scratch("desktop_windows");
     for lab in labs::LABS {
         let name = lab.info().name;
@@ -110,7 +114,9 @@ fn each_lab_window_draws_through_glx() {
 /// view is not one picture whatever is asked.
 #[test]
 fn each_named_scene_shows_its_own_picture() {
-    let x = Xvfb::start();
+    let Some(x) = Xvfb::start("each_named_scene_shows_its_own_picture") else {
+        return;
+    };
     let dir = common::scratch("desktop_scenes");
     let cases = [
         ("normal_mapping", ["sphere_plane", "uv_seam"]),
@@ -159,7 +165,9 @@ fn each_named_scene_shows_its_own_picture() {
 
 #[test]
 fn grading_on_a_hidden_window_scores_the_solutions_in_full() {
-    let x = Xvfb::start();
+    let Some(x) = Xvfb::start("grading_on_a_hidden_window_scores_the_solutions_in_full") else {
+        return;
+    };
     let out = common::scratch("desktop_hidden_grade");
     let (ok, text) = x.labs(
         &["grade", "--reference", "--out", out.to_str().unwrap()],
@@ -182,7 +190,9 @@ fn grading_on_a_hidden_window_scores_the_solutions_in_full() {
 /// fix clears it.
 #[test]
 fn a_saved_shader_reloads_under_a_running_window() {
-    let x = Xvfb::start();
+    let Some(x) = Xvfb::start("a_saved_shader_reloads_under_a_running_window") else {
+        return;
+    };
     let (root, real) = workspace("desktop_reload");
     let lab = "environment_mapping";
     let shaders = root.join("exercises").join(lab).join("shaders");
@@ -268,7 +278,9 @@ fn a_saved_shader_reloads_under_a_running_window() {
 #[test]
 fn a_saved_rust_source_reopens_the_window_where_it_was() {
     use std::sync::{Arc, Mutex};
-    let x = Xvfb::start();
+    let Some(x) = Xvfb::start("a_saved_rust_source_reopens_the_window_where_it_was") else {
+        return;
+    };
     let (root, real) = workspace("desktop_watch");
     let lab = "dynamic_reflections";
     let exercise = root.join("exercises").join(lab);
@@ -409,7 +421,9 @@ fn workspace(name: &str) -> (std::path::PathBuf, &'static std::path::Path) {
 /// `out/grade/results.json`; a lab never graded says so.
 #[test]
 fn the_launcher_shows_each_labs_state() {
-    let x = Xvfb::start();
+    let Some(x) = Xvfb::start("the_launcher_shows_each_labs_state") else {
+        return;
+    };
     let (root, real) = workspace("desktop_launcher");
     let lab = "normal_mapping";
     let (from, to) = (
@@ -492,7 +506,9 @@ fn the_launcher_shows_each_labs_state() {
 /// shows, the solution's, each image test with its pictures.
 #[test]
 fn the_window_grades_its_lab_in_the_background() {
-    let x = Xvfb::start();
+    let Some(x) = Xvfb::start("the_window_grades_its_lab_in_the_background") else {
+        return;
+    };
     let (root, real) = workspace("desktop_window_grade");
     let lab = "normal_mapping";
     std::os::unix::fs::symlink(real.join("exercises"), root.join("exercises")).unwrap();

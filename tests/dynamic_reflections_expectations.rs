@@ -18,7 +18,7 @@ fn dynamic_reflections_cameras_follow_the_face_table() {
         let v = Solution.face_view(centre, face);
         for k in 0..49 {
             let st = DVec2::new(0.05 + 0.15 * (k % 7) as f64, 0.05 + 0.15 * (k / 7) as f64);
-            let d = em::truth::cube_direction(face, st);
+            let d = framework::envmap::directions::cube_direction(face, st);
             let point = centre.as_dvec3() + d * 3.0;
             let clip = p * v * point.as_vec3().extend(1.0);
             let ndc = DVec2::new((clip.x / clip.w) as f64, (clip.y / clip.w) as f64);
@@ -36,7 +36,8 @@ fn dynamic_reflections_cameras_follow_the_face_table() {
 #[test]
 fn dynamic_reflections_face_sees_agrees_with_the_planes() {
     for face in 0..6 {
-        let axis = em::truth::cube_direction(face, DVec2::splat(0.5)).normalize();
+        let axis =
+            framework::envmap::directions::cube_direction(face, DVec2::splat(0.5)).normalize();
         let seen: Vec<bool> = (0..6)
             .map(|f| truth::face_sees(f, DVec3::ZERO, axis * 5.0, 0.5))
             .collect();
@@ -92,7 +93,10 @@ fn dynamic_reflections_cube_map_error_falls_with_distance() {
         for (k, e) in exact.iter().enumerate() {
             if let Some(e) = e {
                 let (x, y) = (k as u32 % size.0, size.1 - 1 - k as u32 / size.0);
-                let (a, b) = (em::render::display(*e), run.image.get_pixel(x, y).0);
+                let (a, b) = (
+                    framework::envmap::sky::display(*e),
+                    run.image.get_pixel(x, y).0,
+                );
                 sum += (0..3)
                     .map(|c| (a[c] as f64 - b[c] as f64).abs())
                     .sum::<f64>()
@@ -387,7 +391,7 @@ fn dynamic_reflections_mirror_is_environment_mapping_with_that_map() {
         &env,
         &framework::lab::glsl_dir(em::INFO.name, framework::lab::Side::Solution),
         &em_render::scene("sphere_cube").unwrap(),
-        em_render::Mode::Probe,
+        framework::envmap::Mode::Probe,
     )
     .unwrap();
     let own = prepared.swap_cube(Some(d.target.cube));

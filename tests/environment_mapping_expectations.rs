@@ -4,9 +4,10 @@
 mod common;
 
 use environment_mapping_solution::Solution;
+use framework::envmap::environment::{self as env, Environment};
+use framework::envmap::{directions, sky, Mode};
 use framework::glam::{DVec2, DVec3, Vec2, Vec3};
-use framework::labs::environment_mapping::env::{self, Environment};
-use framework::labs::environment_mapping::render::{self, Mode, Prepared};
+use framework::labs::environment_mapping::render::{self, Prepared};
 use framework::labs::environment_mapping::{probes, truth, Tasks};
 use framework::rng::Rng;
 
@@ -20,8 +21,8 @@ fn unit_directions(n: usize, seed: u64) -> Vec<DVec3> {
 fn environment_mapping_truth_round_trips() {
     let mut worst = [0f64; 4];
     for r in unit_directions(2000, 31) {
-        let (face, st) = truth::cube_face(r);
-        worst[0] = worst[0].max((truth::cube_direction(face, st).normalize() - r).length());
+        let (face, st) = directions::cube_face(r);
+        worst[0] = worst[0].max((directions::cube_direction(face, st).normalize() - r).length());
         if let Some(st) = truth::sphere_map(r) {
             let back = truth::sphere_map_direction(st).expect("on the disc");
             worst[1] = worst[1].max((back - r).length());
@@ -29,7 +30,7 @@ fn environment_mapping_truth_round_trips() {
         let (face, st) = truth::dual_paraboloid(r);
         worst[2] = worst[2]
             .max((truth::dual_paraboloid_direction(face, st).expect("on the disc") - r).length());
-        worst[3] = worst[3].max((truth::lat_long_direction(truth::lat_long(r)) - r).length());
+        worst[3] = worst[3].max((truth::lat_long_direction(directions::lat_long(r)) - r).length());
     }
     // The sphere map loses digits near (0, 0, -1), where m -> 0: 1e-7 there.
     let bound = [1e-12, 1e-7, 1e-12, 1e-12];
@@ -84,7 +85,7 @@ fn environment_mapping_solution_matches_the_truth() {
     let (_, ties) = probes::texel_cases();
     for r in ties.iter().chain(&probes::cube_cases()) {
         let (face, st) = Solution.cube_face(*r);
-        let (want, wst) = truth::cube_face(r.as_dvec3());
+        let (want, wst) = directions::cube_face(r.as_dvec3());
         assert_eq!(face, want, "{r:?}");
         assert!((st.as_dvec2() - wst).length() < 1e-6, "{r:?}");
     }
@@ -138,7 +139,7 @@ fn environment_mapping_scenes_have_no_nan_and_match_the_exact_picture() {
             let (mut sum, mut n) = (0.0, 0);
             for k in 0..exact.len() {
                 if hit[k].is_some() && frame.covered[k] {
-                    let (a, b) = (render::display(exact[k]), render::display(frame.linear[k]));
+                    let (a, b) = (sky::display(exact[k]), sky::display(frame.linear[k]));
                     sum += (0..3)
                         .map(|c| (a[c] as f64 - b[c] as f64).abs())
                         .sum::<f64>()

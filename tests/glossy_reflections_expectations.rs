@@ -6,9 +6,9 @@
 
 mod common;
 
+use framework::envmap::directions::cube_faces_of;
 use framework::glam::{DVec2, DVec3, Vec3};
 use framework::lab::{glsl_dir, Side};
-use framework::labs::environment_mapping::truth::cube_faces_of;
 use framework::labs::environment_mapping::Tasks as _;
 use framework::labs::glossy_reflections::{env, render, truth};
 use truth::{Lobe, Source};

@@ -122,3 +122,39 @@ fn headless_live_mode_keeps_the_last_program_that_compiled() {
     );
     assert!(live::take_errors().is_empty(), "taken once");
 }
+
+/// A GL object in `core::owned` is deleted when dropped, once, and not at all
+/// once given up with `into_raw`.
+#[test]
+fn headless_owned_objects_delete_themselves() {
+    use framework::core::owned;
+    let (_lock, gl) = common::gl();
+    // SAFETY: plain queries and binds on the current context.
+    let texture_lives = |t: glow::Texture| unsafe { gl.is_texture(t) };
+    let bound = |t: &owned::Texture| unsafe { gl.bind_texture(glow::TEXTURE_2D, Some(t.raw)) };
+    let kept = owned::Texture::new(&gl).unwrap();
+    let dropped = owned::Texture::new(&gl).unwrap();
+    bound(&kept);
+    bound(&dropped);
+    let (kept, dropped_raw) = (kept.into_raw(), dropped.raw);
+    assert!(texture_lives(dropped_raw), "a bound texture is a texture");
+    drop(dropped);
+    assert!(!texture_lives(dropped_raw), "the dropped texture lives on");
+    assert!(
+        texture_lives(kept),
+        "into_raw deleted the texture it gave up"
+    );
+    let fbo = owned::Framebuffer::new(&gl).unwrap();
+    let raw = fbo.raw;
+    // SAFETY: plain binds and queries on the current context.
+    unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, Some(raw)) };
+    unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
+    assert!(unsafe { gl.is_framebuffer(raw) });
+    drop(fbo);
+    assert!(
+        !unsafe { gl.is_framebuffer(raw) },
+        "the dropped framebuffer lives on"
+    );
+    // SAFETY: the texture given up is this test's to delete.
+    unsafe { gl.delete_texture(kept) };
+}

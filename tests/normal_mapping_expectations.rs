@@ -7,8 +7,8 @@ use framework::compare;
 use framework::geometry::{self, MeshData};
 use framework::glam::{Vec2, Vec3, Vec4};
 use framework::labs::normal_mapping::render::{self, Material};
-use framework::labs::normal_mapping::tangents;
 use framework::rng::Rng;
+use framework::tangent_space::frames as tangents;
 use normal_mapping_solution::Solution;
 
 /// The solution's GLSL tasks.
@@ -68,8 +68,8 @@ fn normal_mapping_object_space_map_of_own_normals_matches_vertex_normals() {
 fn normal_mapping_plain_material_has_no_tangent_attribute() {
     use framework::HasContext;
     let (_lock, gl) = common::gl();
-    let plain = render::mesh_program(&gl, &glsl(), 0).unwrap();
-    let mapped = render::mesh_program(&gl, &glsl(), 1).unwrap();
+    let plain = framework::tangent_space::mesh::mesh_program(&gl, &glsl(), 0).unwrap();
+    let mapped = framework::tangent_space::mesh::mesh_program(&gl, &glsl(), 1).unwrap();
     unsafe {
         assert_eq!(
             gl.get_attrib_location(plain.raw, "a_tangent"),

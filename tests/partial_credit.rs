@@ -116,65 +116,92 @@ fn every_probe_declares_tasks_and_every_task_has_tests_of_its_own() {
     }
 }
 
+/// The labs share out over the machine's cores, each thread with a context of
+/// its own (a lab's grading leaves llvmpipe's threads idle while it compiles
+/// shaders and computes truths).
 #[test]
 fn a_task_earns_its_own_points_whatever_the_others() {
-    let (_lock, gl) = common::gl();
-    let mut broken = vec![];
-    let mut checked = 0;
-    for lab in labs::LABS {
-        let name = lab.info().name;
-        let tasks = lab.tasks();
-        let work = common::scratch(&format!("partial_credit_{name}"));
-        let reference = reference(lab, &gl, &work);
-        let rust: BTreeSet<&str> = framework::lab::names(lab.rust_tasks())
-            .into_iter()
-            .collect();
-        for (i, t) in tasks.iter().enumerate() {
-            // The skeleton with `t` alone done, then the solution with `t` alone undone.
-            for alone in [true, false] {
-                let exercise: Vec<&str> = tasks
-                    .iter()
-                    .map(String::as_str)
-                    .filter(|u| (u == t) != alone)
-                    .collect();
-                let dir = work.join(format!("{i}_{alone}"));
-                let glsl = glsl_of(name, &exercise, &dir.join("glsl"));
-                let rust_exercise: Vec<&str> = exercise
-                    .iter()
-                    .copied()
-                    .filter(|u| rust.contains(u))
-                    .collect();
-                let keep = |p: &Probe| !alone || p.tasks.contains(&t.as_str());
-                let mut results = vec![];
-                lab.mixing(&rust_exercise, &mut |mixed| {
-                    results = grade(mixed, &gl, &glsl, &reference, &keep, &dir);
-                });
-                for (probe_tasks, r) in results {
-                    checked += 1;
-                    let done = |u: &&str| !exercise.contains(u);
-                    let expected = needs(&probe_tasks, &tasks).iter().all(done);
-                    if r.passed() != expected {
-                        broken.push(format!(
-                            "{name}: with `{t}` {}: {} {} ({}/{} points; it needs {}): {}",
-                            if alone { "alone done" } else { "alone undone" },
-                            r.name,
-                            if expected { "fails" } else { "passes" },
-                            r.score,
-                            r.max_score,
-                            needs(&probe_tasks, &tasks).join(", "),
-                            r.output.lines().next().unwrap_or_default()
-                        ));
-                    }
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let found = std::sync::Mutex::new(vec![]);
+    let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
+    std::thread::scope(|s| {
+        for _ in 0..threads.min(labs::LABS.len()) {
+            s.spawn(|| {
+                let gl = common::own_gl();
+                loop {
+                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    let Some(lab) = labs::LABS.get(i) else { break };
+                    let outcome = partial_credit_of(*lab, &gl);
+                    found.lock().unwrap().push((i, outcome));
                 }
-            }
+            });
         }
-    }
+    });
+    let mut found = found.into_inner().unwrap();
+    found.sort_by_key(|(i, _)| *i);
+    let checked: usize = found.iter().map(|(_, (_, n))| n).sum();
+    let broken: Vec<String> = found.into_iter().flat_map(|(_, (b, _))| b).collect();
     assert!(
         broken.is_empty(),
         "{} of {checked} graded tests break the rule:\n{}",
         broken.len(),
         broken.join("\n")
     );
+}
+
+/// For each task of `lab`, the skeleton with that task alone done and the
+/// solution with it alone undone: the tests whose outcome breaks the rule, and
+/// how many tests were graded.
+fn partial_credit_of(lab: &dyn Lab, gl: &framework::Context) -> (Vec<String>, usize) {
+    let mut broken = vec![];
+    let mut checked = 0;
+    let name = lab.info().name;
+    let tasks = lab.tasks();
+    let work = common::scratch(&format!("partial_credit_{name}"));
+    let reference = reference(lab, gl, &work);
+    let rust: BTreeSet<&str> = framework::lab::names(lab.rust_tasks())
+        .into_iter()
+        .collect();
+    for (i, t) in tasks.iter().enumerate() {
+        // The skeleton with `t` alone done, then the solution with `t` alone undone.
+        for alone in [true, false] {
+            let exercise: Vec<&str> = tasks
+                .iter()
+                .map(String::as_str)
+                .filter(|u| (u == t) != alone)
+                .collect();
+            let dir = work.join(format!("{i}_{alone}"));
+            let glsl = glsl_of(name, &exercise, &dir.join("glsl"));
+            let rust_exercise: Vec<&str> = exercise
+                .iter()
+                .copied()
+                .filter(|u| rust.contains(u))
+                .collect();
+            let keep = |p: &Probe| !alone || p.tasks.contains(&t.as_str());
+            let mut results = vec![];
+            lab.mixing(&rust_exercise, &mut |mixed| {
+                results = grade(mixed, gl, &glsl, &reference, &keep, &dir);
+            });
+            for (probe_tasks, r) in results {
+                checked += 1;
+                let done = |u: &&str| !exercise.contains(u);
+                let expected = needs(&probe_tasks, &tasks).iter().all(done);
+                if r.passed() != expected {
+                    broken.push(format!(
+                        "{name}: with `{t}` {}: {} {} ({}/{} points; it needs {}): {}",
+                        if alone { "alone done" } else { "alone undone" },
+                        r.name,
+                        if expected { "fails" } else { "passes" },
+                        r.score,
+                        r.max_score,
+                        needs(&probe_tasks, &tasks).join(", "),
+                        r.output.lines().next().unwrap_or_default()
+                    ));
+                }
+            }
+        }
+    }
+    (broken, checked)
 }
 
 /// A Rust task that calls another through `self` runs the student's other task

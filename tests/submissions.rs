@@ -40,9 +40,18 @@ fn patched_solution(dir: &Path, patch: &[(&str, &str)], glsl: Option<&Path>) -> 
     text
 }
 
+/// Grades `submission`'s normal_mapping, the lab every fault and cheat is
+/// written in (the other labs would only grade this project's skeletons again).
 fn grade(submission: &Path, out: &Path) -> Value {
+    grade_labs(submission, out, &["normal_mapping"])
+}
+
+/// Grades `labs` of `submission` (every lab where `labs` is empty).
+fn grade_labs(submission: &Path, out: &Path, labs: &[&str]) -> Value {
     let o = Command::new(env!("CARGO_BIN_EXE_labs"))
-        .args(["grade", "--timeout", "20", "--jobs", "2", "--submission"])
+        .arg("grade")
+        .args(labs)
+        .args(["--timeout", "20", "--jobs", "2", "--submission"])
         .arg(submission)
         .arg("--out")
         .arg(out)
@@ -166,6 +175,6 @@ fn submissions_faults_compile_errors_and_cheats_fail_cleanly() {
     );
 
     // The skeleton itself as a submission: it builds, and scores 0.
-    let r = grade(&framework::assets::root(), &root.join("skeleton"));
+    let r = grade_labs(&framework::assets::root(), &root.join("skeleton"), &[]);
     assert_eq!(r["score"].as_f64(), Some(0.0));
 }

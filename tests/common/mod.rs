@@ -1,16 +1,43 @@
-//! Shared by the integration tests: one GL context at a time per test binary.
+//! Shared by the integration tests: GL contexts, at most one per core at a time
+//! in each test binary.
 
 #![allow(dead_code)]
 
 use std::path::PathBuf;
-use std::sync::{Mutex, MutexGuard};
+use std::sync::{Condvar, Mutex};
 
-static GL: Mutex<()> = Mutex::new(());
+/// How many of this binary's GL tests hold a context now.
+static HELD: Mutex<usize> = Mutex::new(0);
+static FREED: Condvar = Condvar::new();
 
-/// Serialises the GL tests of one binary (llvmpipe already uses every core) and
-/// gives each its own headless context.
-pub fn gl() -> (MutexGuard<'static, ()>, framework::context::HeadlessContext) {
-    let guard = GL.lock().unwrap_or_else(|e| e.into_inner());
+/// A test's turn at GL: one core's share of the machine. llvmpipe draws on every
+/// core, but a grading test spends much of its time in one thread (compiling
+/// shaders, computing truths, comparing pictures), so one test per core keeps
+/// both busy without running more contexts than there are cores.
+pub struct Turn(());
+
+impl Drop for Turn {
+    fn drop(&mut self) {
+        *HELD.lock().unwrap_or_else(|e| e.into_inner()) -= 1;
+        FREED.notify_one();
+    }
+}
+
+/// Waits for a turn at GL and gives the test its own headless context.
+pub fn gl() -> (Turn, framework::context::HeadlessContext) {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut held = HELD.lock().unwrap_or_else(|e| e.into_inner());
+    while *held >= cores {
+        held = FREED.wait(held).unwrap_or_else(|e| e.into_inner());
+    }
+    *held += 1;
+    drop(held);
+    (Turn(()), own_gl())
+}
+
+/// A headless context of this thread's own, outside [`gl`]'s turn: for a test
+/// that shares its work out over threads itself.
+pub fn own_gl() -> framework::context::HeadlessContext {
     let ctx =
         framework::context::HeadlessContext::new().expect("headless EGL context (Mesa llvmpipe)");
     // The catalogues' expected failures rely on llvmpipe's behaviour (its clip
@@ -20,7 +47,47 @@ pub fn gl() -> (MutexGuard<'static, ()>, framework::context::HeadlessContext) {
         "the tests expect Mesa's llvmpipe, not {}",
         ctx.describe()
     );
-    (guard, ctx)
+    ctx
+}
+
+/// The environment variable that turns a skipped check into a failure: CI sets
+/// it, having installed every program the tests use.
+pub const REQUIRE_ALL: &str = "LABS_TESTS_REQUIRE_ALL";
+
+/// The first of `candidates` (names looked up on `PATH`, or absolute paths) that
+/// this machine has, for a check that needs a program the README's set-up does
+/// not promise (Chromium, Xvfb). Where there is none, says on the terminal that
+/// `check` was skipped and why, and gives `None`; under [`REQUIRE_ALL`] it fails.
+pub fn program(candidates: &[&str], package: &str, check: &str) -> Option<PathBuf> {
+    let path = std::env::var_os("PATH").unwrap_or_default();
+    let found = candidates.iter().find_map(|c| {
+        let c = std::path::Path::new(c);
+        if c.is_absolute() {
+            return c.is_file().then(|| c.to_path_buf());
+        }
+        std::env::split_paths(&path)
+            .map(|d| d.join(c))
+            .find(|p| p.is_file())
+    });
+    if found.is_none() {
+        let why = format!(
+            "{check}: skipped, no {} on this machine (Debian's `{package}`; `bash .ci/run` installs it)",
+            candidates.join(" or ")
+        );
+        assert!(
+            std::env::var_os(REQUIRE_ALL).is_none(),
+            "{why}, and {REQUIRE_ALL} is set"
+        );
+        skipped(&why);
+    }
+    found
+}
+
+/// Writes past the test harness's capture, so that a skip shows in a plain
+/// `cargo test` (a passing test's captured output is never printed).
+pub fn skipped(why: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "note: {why}");
 }
 
 /// A fresh scratch folder under the target directory.

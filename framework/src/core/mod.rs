@@ -3,6 +3,7 @@
 
 pub mod framebuffer;
 pub mod mesh;
+pub mod owned;
 pub mod preprocess;
 pub mod sealed;
 pub mod shader;

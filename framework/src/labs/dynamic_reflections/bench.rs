@@ -201,10 +201,9 @@ pub fn run(lab: &DynamicReflections, gl: &Context, out: &Path) -> Result<()> {
             let run = scene::run_frames(gl, tasks, env, &frames, PICTURE, false)?;
             let markers = scene::markers(distance, None);
             let exact = truth::mirror_picture(&markers, radius as f64, &camera, PICTURE);
-            let mean =
-                mean_levels(exact.iter().enumerate().filter_map(|(k, e)| {
-                    e.map(|e| (em::render::display(e), pixel(&run.image, k)))
-                }));
+            let mean = mean_levels(exact.iter().enumerate().filter_map(|(k, e)| {
+                e.map(|e| (crate::envmap::sky::display(e), pixel(&run.image, k)))
+            }));
             errors.row(vec![
                 size.to_string(),
                 format!("{radius}"),
@@ -426,7 +425,7 @@ fn time_sliced(gl: &Context, tasks: &dyn Tasks, env: &dyn em::Tasks) -> Result<T
         // SAFETY: plain GL calls on the current context.
         unsafe { gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT) };
         d.draw(markers, &camera, 1.0);
-        em::render::picture(&fb.read_rgba32f(), PICTURE).1
+        crate::envmap::sky::picture(&fb.read_rgba32f(), PICTURE).1
     };
     for (name, at) in [
         ("one moving", &one as &dyn Fn(usize) -> Vec<scene::Marker>),
@@ -453,7 +452,12 @@ fn time_sliced(gl: &Context, tasks: &dyn Tasks, env: &dyn em::Tasks) -> Result<T
                     .zip(&b)
                     .zip(&mask)
                     .filter(|(_, m)| **m)
-                    .map(|((a, b), _)| (em::render::display(*a), em::render::display(*b))),
+                    .map(|((a, b), _)| {
+                        (
+                            crate::envmap::sky::display(*a),
+                            crate::envmap::sky::display(*b),
+                        )
+                    }),
             ));
         }
         let lag_mean = errors.iter().sum::<f64>() / errors.len() as f64;

@@ -5,7 +5,6 @@
 use super::{probes, scene, truth};
 use crate::grading::{finite_picture, image_test, image_test_of, Finding, Outcome, SOLUTION_FLIP_MAX};
 use crate::lab::{Check, Verdict};
-use crate::labs::environment_mapping as em;
 use glam::{DVec2, Mat4, Vec4};
 
 fn finding(bad: Vec<String>, ok: impl Into<String>, what: &str) -> Finding {
@@ -122,7 +121,7 @@ pub fn views(student: &Outcome) -> (Finding, Finding) {
         for j in 0..5 {
             for i in 0..5 {
                 let st = DVec2::new(0.1 + 0.2 * i as f64, 0.1 + 0.2 * j as f64);
-                let d = em::truth::cube_direction(f, st).normalize().as_vec3();
+                let d = crate::envmap::directions::cube_direction(f, st).normalize().as_vec3();
                 let clip = p * (v * d.extend(0.0));
                 let ndc = (clip.w > 0.0).then(|| glam::Vec2::new(clip.x, clip.y) / clip.w);
                 landed.push((ndc, (st * 2.0 - 1.0).as_vec2()));
@@ -131,7 +130,7 @@ pub fn views(student: &Outcome) -> (Finding, Finding) {
         let fits = |h: &dyn Fn(glam::Vec2) -> glam::Vec2| {
             landed.iter().all(|(ndc, want)| ndc.is_some_and(|n| (n - h(*want)).length() < 1e-3))
         };
-        let name = em::truth::FACES[f];
+        let name = crate::envmap::directions::FACES[f];
         let off = landed.iter().filter(|(ndc, want)| !ndc.is_some_and(|n| (n - *want).length() < 1e-3)).count();
         if off > 0 {
             let how = if fits(&|w| -w) {
@@ -205,9 +204,9 @@ pub fn orientation(student: &Outcome) -> Finding {
             }
         }
         let want_main = glam::Vec2::splat(n as f32 / 2.0);
-        let (sf, st) = em::truth::cube_face(satellite.centre.as_dvec3());
+        let (sf, st) = crate::envmap::directions::cube_face(satellite.centre.as_dvec3());
         let want_sat = st.as_vec2() * n as f32;
-        let name = em::truth::FACES[f];
+        let name = crate::envmap::directions::FACES[f];
         let centroid = |(sum, k): (glam::Vec2, usize)| (k > 0).then(|| sum / k as f32);
         match (centroid(sums[0]), centroid(sums[1])) {
             (Some(m), Some(s)) if sf == f && (m - want_main).length() <= 1.5 && (s - want_sat).length() <= 1.5 && strangers < 24 => {}
@@ -284,7 +283,7 @@ pub fn pass(c: &Check) -> Vec<(&'static str, Finding)> {
         if unique.len() != faces.len() {
             bad.push(format!("{label}: faces attached {faces:?}, one of them twice"));
         }
-        let mismatched: Vec<&str> = list.iter().filter(|k| !k.camera_matches).map(|k| em::truth::FACES[k.face as usize]).collect();
+        let mismatched: Vec<&str> = list.iter().filter(|k| !k.camera_matches).map(|k| crate::envmap::directions::FACES[k.face as usize]).collect();
         if !mismatched.is_empty() {
             bad.push(format!("{label}: faces {} drawn with another face's camera (GL_TEXTURE_CUBE_MAP_POSITIVE_X + i takes views[i])", mismatched.join(", ")));
         }
@@ -313,7 +312,7 @@ pub fn pass(c: &Check) -> Vec<(&'static str, Finding)> {
     let restored = finding(state, format!("framebuffer 0 and the main viewport {:?} back after the pass", probes::MAIN_VIEWPORT), &format!("not restored (glBindFramebuffer(GL_FRAMEBUFFER, 0), glViewport{:?})", probes::MAIN_VIEWPORT));
     let untouched = s.get("magenta_partial");
     let mut bad = vec![];
-    let missing: Vec<&str> = (0..6).filter(|f| !full.iter().any(|k| k.face == *f as i64)).map(|f| em::truth::FACES[f]).collect();
+    let missing: Vec<&str> = (0..6).filter(|f| !full.iter().any(|k| k.face == *f as i64)).map(|f| crate::envmap::directions::FACES[f]).collect();
     if !missing.is_empty() {
         bad.push(format!("asked for all six faces, {} not drawn", missing.join(", ")));
     }
@@ -321,9 +320,9 @@ pub fn pass(c: &Check) -> Vec<(&'static str, Finding)> {
         let drawn = partial.iter().any(|k| k.face == f as i64);
         let kept = untouched.get(f).copied().unwrap_or(0.0) as i64 == n * n;
         if probes::PARTIAL[f] && !drawn {
-            bad.push(format!("{} was not drawn", em::truth::FACES[f]));
+            bad.push(format!("{} was not drawn", crate::envmap::directions::FACES[f]));
         } else if !probes::PARTIAL[f] && (drawn || !kept) {
-            bad.push(format!("{} was drawn, not asked for", em::truth::FACES[f]));
+            bad.push(format!("{} was drawn, not asked for", crate::envmap::directions::FACES[f]));
         }
     }
     let mask = finding(bad, "only the faces asked for drawn", "a partial update");

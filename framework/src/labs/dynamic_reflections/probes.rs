@@ -353,7 +353,7 @@ fn pass_probe(r: &Run, tasks: &dyn Tasks, env: &dyn crate::labs::environment_map
             let img = image::RgbaImage::from_fn(6 * PROBE_SIZE, PROBE_SIZE, |x, y| {
                 let (f, i, j) = ((x / PROBE_SIZE) as usize, (x % PROBE_SIZE) as usize, y as usize);
                 let k = ((f * PROBE_SIZE as usize + j) * PROBE_SIZE as usize + i) * 4;
-                let [r, g, b] = crate::labs::environment_mapping::render::display(Vec3::new(px[k], px[k + 1], px[k + 2]));
+                let [r, g, b] = crate::envmap::sky::display(Vec3::new(px[k], px[k + 1], px[k + 2]));
                 image::Rgba([r, g, b, 255])
             });
             rec.put_image(r.dir, "faces", img)?;

@@ -7,7 +7,7 @@
 use super::{CubeTarget, FacePasses, Tasks};
 use crate::camera::OrbitCamera;
 use crate::core::shader::ShaderSpec;
-use crate::core::{Framebuffer, GpuMesh, Program};
+use crate::core::{owned, Framebuffer, GpuMesh, Program};
 use crate::grading::{catch, Failure};
 use crate::lab::{Rendered, Side};
 use crate::labs::environment_mapping as em;
@@ -122,8 +122,8 @@ pub struct Stage {
     mirror_sphere: GpuMesh,
     mirror_radius: f32,
     /// The distant environment, uploaded by the environment_mapping lab's solution.
-    environment: glow::Texture,
-    vao: glow::VertexArray,
+    environment: owned::Texture,
+    vao: owned::VertexArray,
     gl: Context,
     /// Whether the surroundings include the distant environment (the
     /// orientation probe leaves it out: markers on black).
@@ -149,10 +149,13 @@ impl Stage {
             Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))
         };
         let cube = ["CUBE_MAP".to_string()];
-        let faces = em::truth::cube_faces(&em::env::Environment::Analytic, 64);
-        let environment = catch(|| env.upload_cube_map(gl, 64, &faces))?;
-        // SAFETY: a VAO for the attribute-less sky triangle.
-        let vao = unsafe { gl.create_vertex_array().map_err(Failure::Error)? };
+        let faces = crate::envmap::directions::cube_faces(
+            &crate::envmap::environment::Environment::Analytic,
+            64,
+        );
+        let environment = owned::Texture::adopt(gl, catch(|| env.upload_cube_map(gl, 64, &faces))?);
+        // A VAO for the attribute-less sky triangle.
+        let vao = owned::VertexArray::new(gl).map_err(|e| Failure::Error(e.0))?;
         Ok(Self {
             markers: program(
                 "dynamic_reflections/marker.vert",
@@ -206,9 +209,9 @@ impl Stage {
         // SAFETY: the environment belongs to this context.
         unsafe {
             gl.active_texture(glow::TEXTURE0);
-            gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(self.environment));
+            gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(self.environment.raw));
         }
-        em::render::draw_sky(gl, &self.program_sky, self.vao, view, projection, 1.0);
+        crate::envmap::sky::draw_sky(gl, &self.program_sky, self.vao.raw, view, projection, 1.0);
         // SAFETY: plain state on the current context.
         unsafe {
             gl.disable(glow::CULL_FACE);
@@ -252,17 +255,7 @@ impl Stage {
     }
 
     pub fn environment(&self) -> glow::Texture {
-        self.environment
-    }
-}
-
-impl Drop for Stage {
-    fn drop(&mut self) {
-        // SAFETY: the objects belong to this context.
-        unsafe {
-            self.gl.delete_texture(self.environment);
-            self.gl.delete_vertex_array(self.vao);
-        }
+        self.environment.raw
     }
 }
 
@@ -332,6 +325,8 @@ impl FacePasses for Passes<'_> {
 pub struct Dynamic<'a> {
     tasks: &'a dyn Tasks,
     pub target: CubeTarget,
+    /// The target's objects, the student's task's, deleted with it.
+    _owned: (owned::Framebuffer, owned::Texture, owned::Renderbuffer),
     pub stage: Stage,
     last: Option<Vec<Marker>>,
     pub skip: bool,
@@ -363,6 +358,11 @@ impl<'a> Dynamic<'a> {
     ) -> Result<Self, Failure> {
         let stage = Stage::new(gl, env)?;
         let target = catch(|| tasks.create_cube_target(gl, size))?;
+        let owned = (
+            owned::Framebuffer::adopt(gl, target.fbo),
+            owned::Texture::adopt(gl, target.cube),
+            owned::Renderbuffer::adopt(gl, target.depth),
+        );
         // SAFETY: the student's framebuffer, bound for the check, then 0 again.
         let status = unsafe {
             gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, Some(target.fbo));
@@ -380,6 +380,7 @@ impl<'a> Dynamic<'a> {
         Ok(Self {
             tasks,
             target,
+            _owned: owned,
             stage,
             last: None,
             skip: true,
@@ -515,17 +516,6 @@ impl<'a> Dynamic<'a> {
     }
 }
 
-impl Drop for Dynamic<'_> {
-    fn drop(&mut self) {
-        // SAFETY: the student's objects, on this context.
-        unsafe {
-            self.gl.delete_framebuffer(self.target.fbo);
-            self.gl.delete_texture(self.target.cube);
-            self.gl.delete_renderbuffer(self.target.depth);
-        }
-    }
-}
-
 /// The face side at which a mirror sphere of `radius` at `centre`, seen by
 /// `camera` in a picture `height` pixels high, shows about one texel a pixel:
 /// its disc is `D ≈ height · radius / (distance · tan(fov/2))` pixels across;
@@ -598,7 +588,7 @@ fn faces_image(gl: &Context, cube: glow::Texture, size: u32) -> image::RgbaImage
     image::RgbaImage::from_fn(6 * size, size, |x, y| {
         let (face, i, j) = (x as usize / n, x as usize % n, y as usize);
         let k = ((face * n + j) * n + i) * 4;
-        let [r, g, b] = em::render::display(Vec3::new(px[k], px[k + 1], px[k + 2]));
+        let [r, g, b] = crate::envmap::sky::display(Vec3::new(px[k], px[k + 1], px[k + 2]));
         image::Rgba([r, g, b, 255])
     })
 }
@@ -690,7 +680,7 @@ pub fn run_frames(
     let px = fb.read_rgba32f();
     // SAFETY: unbinding on the current context.
     unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
-    let (image, _, nan_pixels) = em::render::picture(&px, size);
+    let (image, _, nan_pixels) = crate::envmap::sky::picture(&px, size);
     Ok(Run {
         image,
         notes,

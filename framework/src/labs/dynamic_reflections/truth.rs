@@ -6,7 +6,6 @@
 
 use super::scene::Marker;
 use crate::camera::OrbitCamera;
-use crate::labs::environment_mapping as em;
 use glam::{DVec2, DVec3, Mat4, Vec2, Vec3, Vec4Swizzles};
 
 /// The axis of face `face` (GL's order) and the two others.
@@ -35,7 +34,7 @@ pub fn margins(face: usize, centre: DVec3, object: DVec3, radius: f64) -> [f64; 
 /// Where a point `p` seen from `centre` must land in face `face`'s NDC: the
 /// face's `(s, t)` of the direction, as `2 (s, t) - 1`; `None` off that face.
 pub fn face_ndc(face: usize, centre: DVec3, p: DVec3) -> Option<DVec2> {
-    let (f, st) = em::truth::cube_face(p - centre);
+    let (f, st) = crate::envmap::directions::cube_face(p - centre);
     (f == face).then(|| st * 2.0 - 1.0)
 }
 
@@ -67,10 +66,10 @@ pub fn mirror_picture(
                 let n = (o + d * s - m.centre.as_dvec3()).normalize();
                 m.colour * (0.35 + 0.65 * n.dot(light).max(0.0)) as f32
             }
-            None => em::env::analytic(d.as_vec3()),
+            None => crate::envmap::environment::analytic(d.as_vec3()),
         }
     };
-    let n = em::truth::SUBSAMPLES;
+    let n = crate::envmap::directions::SUBSAMPLES;
     let mut out = vec![];
     for y in 0..h {
         for x in 0..w {
@@ -86,7 +85,7 @@ pub fn mirror_picture(
                 sum = match (sum, sphere_hit(eye, d, DVec3::ZERO, radius)) {
                     (Some(acc), Some(s)) => {
                         let q = eye + d * s;
-                        Some(acc + shade(q, em::truth::reflect(d, q.normalize())))
+                        Some(acc + shade(q, crate::envmap::directions::reflect(d, q.normalize())))
                     }
                     _ => None,
                 };

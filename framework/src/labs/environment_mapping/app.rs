@@ -2,10 +2,11 @@
 //! picks the object, the environment, how it is stored, at which size, and
 //! whether the reflected vector is found per vertex or per fragment.
 
-use super::render::{self, Mapping, Mode, Prepared, Scene, Shape};
+use super::render::{self, Mapping, Prepared, Scene, Shape};
 use super::{EnvironmentMapping, Tasks};
 use crate::camera::OrbitCamera;
 use crate::compare_view::{combo, exposure, number_combo, prepare_sides, slot, Comparison};
+use crate::envmap::Mode;
 use crate::lab::Side;
 use crate::{Context, Result};
 use std::path::PathBuf;
@@ -24,12 +25,6 @@ const MAPPINGS: [(Mapping, &str); 4] = [
     (Mapping::LatLong, "latitude-longitude"),
 ];
 const SHAPES: [(Shape, &str); 2] = [(Shape::Sphere, "sphere"), (Shape::Torus, "torus")];
-/// The environments a window picks from (the refraction lab's too).
-pub const ENVIRONMENTS: [(&str, &str); 2] = [
-    ("analytic", "analytic (closed form)"),
-    ("city", "city (Poly Haven, CC0)"),
-];
-
 pub fn run(lab: &EnvironmentMapping, side: Side) -> Result<()> {
     let scene = render::scene(render::SCENES[0]).expect("scene exists");
     crate::compare_view::run(
@@ -47,7 +42,12 @@ impl Comparison for App<'_> {
     fn controls(&mut self, ui: &mut egui::Ui) -> bool {
         let s = &mut self.scene;
         let mut changed = combo(ui, "Object", &mut s.shape, &SHAPES);
-        changed |= combo(ui, "Environment", &mut s.environment, &ENVIRONMENTS);
+        changed |= combo(
+            ui,
+            "Environment",
+            &mut s.environment,
+            &crate::envmap::environment::ENVIRONMENTS,
+        );
         changed |= combo(ui, "Stored as", &mut s.mapping, &MAPPINGS);
         let sizes = [16, 32, 64, 128, 256, 512, 1024];
         changed |= number_combo(

@@ -4,9 +4,11 @@
 //! reflected direction); the error by the reflected vector's angle from the view
 //! axis (where the sphere map's rim is); and the background drawn first or last.
 
-use super::env::{self, Environment};
-use super::render::{self, Mapping, Mode, Prepared, Scene};
+use super::env;
+use super::render::{self, Mapping, Prepared, Scene};
 use super::{truth, EnvironmentMapping, Tasks};
+use crate::envmap::Environment;
+use crate::envmap::Mode;
 use crate::lab::{Lab, Side};
 use crate::plot::{Plot, Series, PALETTE};
 use crate::table::Table;
@@ -71,7 +73,10 @@ fn measure(
                 continue;
             }
             let k = (y * w + x) as usize;
-            let (want, got) = (render::display(exact[k]), render::display(frame.linear[k]));
+            let (want, got) = (
+                crate::envmap::sky::display(exact[k]),
+                crate::envmap::sky::display(frame.linear[k]),
+            );
             let e = (0..3)
                 .map(|c| (want[c] as f64 - got[c] as f64).abs())
                 .sum::<f64>()
@@ -119,11 +124,11 @@ pub fn run(lab: &EnvironmentMapping, gl: &Context, out: &Path) -> Result<()> {
             "pixels",
         ],
     );
-    let total = env::NAMES.len() * variants().len() * SIZES.len();
+    let total = crate::envmap::environment::NAMES.len() * variants().len() * SIZES.len();
     let progress = crate::progress::Progress::new("environment_mapping bench", total);
     let mut plots = vec![];
     let mut summary = vec![];
-    for name in env::NAMES {
+    for name in crate::envmap::environment::NAMES {
         let environment = Environment::named(name)?;
         let base = render::scene("sphere_cube").expect("scene exists");
         let (exact, hit) = truth::mirror_sphere(&environment, &base.camera, PICTURE, base.exposure);

@@ -59,7 +59,7 @@ pub fn world_reflection(student: &Outcome) -> Finding {
         flat(cases.iter().map(|(p, n)| {
             let u = p.as_dvec3().normalize() * if towards_eye { -1.0 } else { 1.0 };
             let n = if unit_n { n.as_dvec3().normalize() } else { n.as_dvec3() };
-            let r = truth::reflect(u, n);
+            let r = crate::envmap::directions::reflect(u, n);
             if to_world {
                 m * r
             } else {
@@ -230,7 +230,7 @@ pub fn lat_long(student: &Outcome) -> Finding {
         .iter()
         .zip(got.chunks(2))
         .filter(|(d, g)| {
-            let w = truth::lat_long(d.as_dvec3());
+            let w = crate::envmap::directions::lat_long(d.as_dvec3());
             let ds = (g[0] as f64 - w.x).rem_euclid(1.0);
             let pole = d.y.abs() == 1.0;
             (g[1] as f64 - w.y).abs() > 2e-5 || (!pole && ds.min(1.0 - ds) > 2e-5)
@@ -255,7 +255,7 @@ pub fn cube_face(student: &Outcome) -> Finding {
         return f;
     }
     let cases = probes::cube_cases();
-    let want: Vec<(usize, DVec2)> = cases.iter().map(|d| truth::cube_face(d.as_dvec3())).collect();
+    let want: Vec<(usize, DVec2)> = cases.iter().map(|d| crate::envmap::directions::cube_face(d.as_dvec3())).collect();
     if got.len() != cases.len() * 3 {
         return (false, format!("expected {} values, got {}", cases.len() * 3, got.len()), None);
     }
@@ -271,7 +271,7 @@ pub fn cube_face(student: &Outcome) -> Finding {
     let list = |counts: [usize; 6]| {
         counts
             .iter()
-            .zip(truth::FACES)
+            .zip(crate::envmap::directions::FACES)
             .filter(|(n, _)| **n > 0)
             .map(|(n, f)| format!("{f} ({n})"))
             .collect::<Vec<_>>()
@@ -309,7 +309,7 @@ pub fn cube_gpu(reference: &Outcome, student: &Outcome) -> (Finding, Finding) {
         .iter()
         .zip(gpu.chunks(3))
         .filter(|(d, g)| {
-            let (face, st) = truth::cube_face(d.as_dvec3());
+            let (face, st) = crate::envmap::directions::cube_face(d.as_dvec3());
             texel(&[face as f32, st.x as f32, st.y as f32]) != [g[0], g[1], g[2]]
         })
         .count();
@@ -354,7 +354,7 @@ pub fn cube_gpu(reference: &Outcome, student: &Outcome) -> (Finding, Finding) {
 }
 
 fn face_name(f: f32) -> &'static str {
-    truth::FACES.get(f as usize).copied().unwrap_or("no face")
+    crate::envmap::directions::FACES.get(f as usize).copied().unwrap_or("no face")
 }
 
 /// Task 4's tests and points, each a piece of the state the slide and the
@@ -397,8 +397,8 @@ pub fn upload(student: &Outcome) -> Vec<Verdict> {
     let misplaced: Vec<String> = (0..6)
         .filter(|&i| holds(i) != Some(i))
         .map(|i| match holds(i) {
-            Some(j) => format!("{} holds face {}", truth::FACES[i], truth::FACES[j]),
-            None => format!("{} holds none of the faces", truth::FACES[i]),
+            Some(j) => format!("{} holds face {}", crate::envmap::directions::FACES[i], crate::envmap::directions::FACES[j]),
+            None => format!("{} holds none of the faces", crate::envmap::directions::FACES[i]),
         })
         .collect();
     let order = if misplaced.is_empty() {
@@ -494,7 +494,7 @@ fn exact(name: &str) -> Option<Arc<Exact>> {
     static CACHE: Memo<String, Exact> = Memo::new();
     CACHE.get(name.to_string(), || {
         let scene = render::scene(name)?;
-        let env = super::env::Environment::named(scene.environment).ok()?;
+        let env = crate::envmap::Environment::named(scene.environment).ok()?;
         Some(truth::mirror_picture(&scene.surface(), &env, &scene.camera, probes::IMAGE_SIZE, scene.exposure))
     })
 }
@@ -516,7 +516,7 @@ pub fn truth_error(o: &Outcome, name: &str) -> Option<f64> {
             if !(-1..=1).all(|dy| (-1..=1).all(|dx| inside(x + dx, y + dy))) {
                 continue;
             }
-            let want = render::display(colour[(y * w as i64 + x) as usize]);
+            let want = crate::envmap::sky::display(colour[(y * w as i64 + x) as usize]);
             let got = img.get_pixel(x as u32, (h as i64 - 1 - y) as u32).0;
             sum += (0..3).map(|k| (want[k] as f64 - got[k] as f64).abs()).sum::<f64>() / 3.0;
             count += 1;

@@ -2,8 +2,9 @@
 //! worker process (student code never runs in the grader); [`super::grade`]
 //! compares the records.
 
-use super::render::{self, Mode, Prepared};
-use super::{grade, truth, EnvironmentMapping, Tasks};
+use super::render::{self, Prepared};
+use crate::envmap::Mode;
+use super::{grade, EnvironmentMapping, Tasks};
 use crate::grading::table::table_probe;
 use crate::grading::{catch, Failure, Record};
 use crate::lab::{Probe, Run, Verdict};
@@ -97,9 +98,9 @@ pub fn texel_cases() -> (Vec<Vec3>, Vec<Vec3>) {
     for face in 0..6 {
         for j in 0..GPU_SIZE {
             for i in 0..GPU_SIZE {
-                let st = super::env::texel_centre(i, j, (GPU_SIZE, GPU_SIZE));
+                let st = crate::envmap::environment::texel_centre(i, j, (GPU_SIZE, GPU_SIZE));
                 let scale = 2f32.powi((i + j) as i32 % 5 - 2);
-                centres.push(truth::cube_direction(face, st).as_vec3() * scale);
+                centres.push(crate::envmap::directions::cube_direction(face, st).as_vec3() * scale);
             }
         }
     }
@@ -346,7 +347,7 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
 /// never a multiple of 8).
 pub fn inverse_grid() -> Vec<Vec2> {
     (0..64)
-        .flat_map(|j| (0..64).map(move |i| super::env::texel_centre(i, j, (64, 64)).as_vec2()))
+        .flat_map(|j| (0..64).map(move |i| crate::envmap::environment::texel_centre(i, j, (64, 64)).as_vec2()))
         .collect()
 }
 

@@ -2,17 +2,18 @@
 //! parameterisations, looked up per fragment or per vertex, and the background
 //! drawn last, on the far plane, where no object covers it.
 
-use super::env::Environment;
 use super::{truth, Tasks};
 use crate::camera::OrbitCamera;
 use crate::core::preprocess::Todo;
 use crate::core::shader::ShaderSpec;
-use crate::core::{render_rgba32f, GpuMesh, Program, Texture2d};
+use crate::core::{owned, render_rgba32f, GpuMesh, Program, Texture2d};
+use crate::envmap::sky::{picture, rotation};
+use crate::envmap::{Environment, Mode};
 use crate::geometry::{self, MeshData};
 use crate::grading::{catch, Failure};
 use crate::lab::{Lab, Rendered, Side};
 use crate::Context;
-use glam::{DVec2, Mat3, Mat4, Vec3};
+use glam::{DVec2, Mat4, Vec3};
 use glow::HasContext;
 use std::path::Path;
 
@@ -171,20 +172,6 @@ impl Scene {
     }
 }
 
-/// Where the picture goes: a probe's (every task must be done, linear output),
-/// `labs render`'s (lenient, linear) or the window's (lenient, sRGB output).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Mode {
-    Probe,
-    Render,
-    Window,
-}
-
-/// The view's rotation part, world to view; its transpose takes view to world.
-fn rotation(view: Mat4) -> Mat3 {
-    Mat3::from_mat4(view)
-}
-
 /// The 2D map of `mapping` (`2 size`×`size`, or `size`² for the sphere map),
 /// RGBA rows, row `j` at `t = (j + ½) / size`; the sphere map is made for the
 /// view `view` (it stores view-space directions) with `tasks`' inverse.
@@ -203,7 +190,7 @@ pub fn map_2d(
     let mut data = Vec::with_capacity((w * h * 4) as usize);
     for j in 0..h {
         for i in 0..w {
-            let st = super::env::texel_centre(i, j, (w, h));
+            let st = crate::envmap::environment::texel_centre(i, j, (w, h));
             let d = match mapping {
                 Mapping::SphereMap => tasks
                     .sphere_map_direction(st.as_vec2())
@@ -242,9 +229,12 @@ pub struct Prepared {
     sky: Program,
     mesh: GpuMesh,
     model: Mat4,
+    /// The cube map drawn: the scene's own, or another's (see [`Self::swap_cube`]).
     cube: Option<glow::Texture>,
+    /// The scene's own cube map, deleted with it whatever it draws.
+    _own_cube: Option<owned::Texture>,
     map: Option<Texture2d>,
-    vao: glow::VertexArray,
+    vao: owned::VertexArray,
     exposure: f32,
     gl: Context,
     /// Why a part of the scene is missing (lenient modes).
@@ -276,7 +266,7 @@ impl Prepared {
         let mut mapping = scene.mapping;
         let (mut cube, mut map) = (None, None);
         if mapping == Mapping::Cube {
-            let faces = truth::cube_faces(&env, scene.size);
+            let faces = crate::envmap::directions::cube_faces(&env, scene.size);
             match catch(|| tasks.upload_cube_map(gl, scene.size, &faces)) {
                 Ok(t) => cube = Some(t),
                 Err(f) => {
@@ -363,14 +353,15 @@ impl Prepared {
         }
         let (mesh, model) = scene.mesh();
         mesh.validate("environment_mapping scene")?;
-        // SAFETY: a VAO for the attribute-less sky triangle.
-        let vao = unsafe { gl.create_vertex_array().map_err(Failure::Error)? };
+        // A VAO for the attribute-less sky triangle.
+        let vao = owned::VertexArray::new(gl).map_err(|e| Failure::Error(e.0))?;
         Ok(Self {
             object,
             sky,
             mesh: GpuMesh::new(gl, &mesh)?,
             model,
             cube,
+            _own_cube: cube.map(|c| owned::Texture::adopt(gl, c)),
             map,
             vao,
             exposure: scene.exposure,
@@ -382,7 +373,7 @@ impl Prepared {
 
     /// Puts `cube` in place of the scene's cube map and gives the one it held
     /// back, so that another lab's map (a dynamic one) is drawn as this lab
-    /// draws its own; whoever holds a cube after the swap deletes it.
+    /// draws its own; the scene deletes only its own, whichever it draws.
     pub fn swap_cube(&mut self, cube: Option<glow::Texture>) -> Option<glow::Texture> {
         std::mem::replace(&mut self.cube, cube)
     }
@@ -441,7 +432,7 @@ impl Prepared {
                 gl.enable(glow::DEPTH_TEST);
                 gl.depth_func(func);
                 gl.depth_mask(false);
-                gl.bind_vertex_array(Some(self.vao));
+                gl.bind_vertex_array(Some(self.vao.raw));
                 gl.draw_arrays(glow::TRIANGLES, 0, 3);
                 gl.bind_vertex_array(None);
                 gl.depth_mask(true);
@@ -483,82 +474,5 @@ impl Prepared {
             covered: px.chunks(4).map(|c| c[3] > 0.5).collect(),
             nan_pixels,
         })
-    }
-}
-
-/// A float target's RGBA texels read back (GL's order, bottom row first): the
-/// sRGB picture top-down (magenta where not finite), the linear values, and
-/// how many are NaN or infinite.
-pub fn picture(colour: &[f32], (w, h): (u32, u32)) -> (image::RgbaImage, Vec<Vec3>, usize) {
-    let linear: Vec<Vec3> = colour
-        .chunks(4)
-        .map(|c| Vec3::new(c[0], c[1], c[2]))
-        .collect();
-    let nan_pixels = linear.iter().filter(|c| !c.is_finite()).count();
-    let image = image::RgbaImage::from_fn(w, h, |x, y| {
-        let [r, g, b] = display(linear[((h - 1 - y) * w + x) as usize]);
-        image::Rgba([r, g, b, 255])
-    });
-    (image, linear, nan_pixels)
-}
-
-/// Linear radiance (exposure applied) to an 8-bit sRGB pixel: clamped, the
-/// sRGB transfer function (IEC 61966-2-1), rounded. NaN shows as magenta.
-pub fn display(c: Vec3) -> [u8; 3] {
-    if !c.is_finite() {
-        return [255, 0, 255];
-    }
-    c.to_array().map(|v| {
-        let v = v.clamp(0.0, 1.0);
-        let e = if v <= 0.003_130_8 {
-            v * 12.92
-        } else {
-            1.055 * v.powf(1.0 / 2.4) - 0.055
-        };
-        (e * 255.0).round() as u8
-    })
-}
-
-/// The background of a cube map bound on unit 0, on the far plane where
-/// nothing covers it (`GL_LEQUAL`, depth writes off), drawn by `sky` (the
-/// scaffold's `sky.vert`/`sky.frag` with `CUBE_MAP`) with an attribute-less `vao`.
-pub fn draw_sky(
-    gl: &Context,
-    sky: &Program,
-    vao: glow::VertexArray,
-    view: Mat4,
-    projection: Mat4,
-    exposure: f32,
-) {
-    sky.bind();
-    sky.set_f32("u_exposure", exposure);
-    sky.set_mat3("u_world_to_view", rotation(view));
-    sky.set_mat4(
-        "u_sky_inverse",
-        (projection * Mat4::from_mat3(rotation(view))).inverse(),
-    );
-    sky.set_i32("u_cube", 0);
-    // SAFETY: plain state; the VAO belongs to this context.
-    unsafe {
-        gl.enable(glow::DEPTH_TEST);
-        gl.depth_func(glow::LEQUAL);
-        gl.depth_mask(false);
-        gl.bind_vertex_array(Some(vao));
-        gl.draw_arrays(glow::TRIANGLES, 0, 3);
-        gl.bind_vertex_array(None);
-        gl.depth_mask(true);
-        gl.depth_func(glow::LESS);
-    }
-}
-
-impl Drop for Prepared {
-    fn drop(&mut self) {
-        // SAFETY: the objects belong to this context.
-        unsafe {
-            if let Some(c) = self.cube {
-                self.gl.delete_texture(c);
-            }
-            self.gl.delete_vertex_array(self.vao);
-        }
     }
 }

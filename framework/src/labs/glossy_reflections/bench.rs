@@ -417,7 +417,7 @@ fn pictures(
                     .zip(&wanted)
                     .flat_map(|(g, t)| t.unwrap_or(*g).extend(1.0).to_array())
                     .collect();
-                let (truth_image, _, _) = em::render::picture(&truth_rgba, size);
+                let (truth_image, _, _) = crate::envmap::sky::picture(&truth_rgba, size);
                 let stats = crate::compare::flip(&truth_image, &frame.image).0;
                 table.row(vec![
                     name.into(),

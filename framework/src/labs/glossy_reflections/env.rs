@@ -3,8 +3,8 @@
 //! where plain sampling gives fireflies). Input texels that are NaN, infinite
 //! or negative are set to zero and counted, never passed on.
 
-use crate::labs::environment_mapping::env::{sky_over_ground, Environment};
-use crate::labs::environment_mapping::truth::{cube_faces, cube_faces_of};
+use crate::envmap::directions::{cube_faces, cube_faces_of};
+use crate::envmap::environment::{sky_over_ground, Environment};
 use crate::{err, Result};
 use glam::Vec3;
 

@@ -366,7 +366,7 @@ fn estimates(cases: &[(Vec3, Vec3, glam::Vec4)], got: &[f32], mirror: bool) -> T
 /// [`Source`] of 128² faces.
 fn probe_source() -> Arc<Source> {
     static SOURCE: Memo<(), Source> = Memo::new();
-    let faces = || crate::labs::environment_mapping::truth::cube_faces_of(128, |d| probes::probe_radiance(d.as_dvec3(), 0.0).as_vec3());
+    let faces = || crate::envmap::directions::cube_faces_of(128, |d| probes::probe_radiance(d.as_dvec3(), 0.0).as_vec3());
     SOURCE.get((), || Some(Source::new(128, &faces()))).expect("made")
 }
 

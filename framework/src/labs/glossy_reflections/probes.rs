@@ -502,8 +502,8 @@ fn scene_probe(r: &Run, tasks: &dyn Tasks, environment: &dyn crate::labs::enviro
     let mut rec = r.record();
     rec.put_image(r.dir, "image", frame.image)?;
     rec.put("nan_pixels", vec![frame.nan_pixels as f32]);
-    if let Some(cube) = prepared.prefiltered {
-        rec.put("levels", render::read_levels(gl, cube, scene.source_size, scene.levels).concat());
+    if let Some(cube) = &prepared.prefiltered {
+        rec.put("levels", render::read_levels(gl, cube.raw, scene.source_size, scene.levels).concat());
     }
     let w = IMAGE_SIZE.0;
     rec.put("pixels", truth_pixels().flat_map(|(x, y)| frame.linear[(y * w + x) as usize].to_array()).collect());

@@ -7,13 +7,13 @@ use super::truth::Lobe;
 use super::{env, PrefilterTarget, Tasks};
 use crate::camera::OrbitCamera;
 use crate::core::shader::ShaderSpec;
-use crate::core::{render_rgba32f, GpuMesh, Program};
+use crate::core::{owned, render_rgba32f, GpuMesh, Program};
+pub use crate::envmap::sky::Mode;
 use crate::geometry::{self, MeshData};
 use crate::grading::{catch, Failure};
 use crate::lab::{Lab, Rendered, Side};
 use crate::labs::environment_mapping as em;
 use crate::Context;
-pub use em::render::Mode;
 use glam::{Mat3, Mat4, Vec3};
 use glow::HasContext;
 use std::path::Path;
@@ -193,10 +193,10 @@ pub struct Prepared {
     object: Program,
     sky: Program,
     mesh: GpuMesh,
-    source: glow::Texture,
+    source: owned::Texture,
     /// The prefiltered map, where the method reads it.
-    pub prefiltered: Option<glow::Texture>,
-    vao: glow::VertexArray,
+    pub prefiltered: Option<owned::Texture>,
+    vao: owned::VertexArray,
     pub scene: Scene,
     /// The prefilter's wall time on this context, in seconds (glFinish'ed).
     pub prefilter_seconds: f64,
@@ -313,8 +313,14 @@ pub fn prefilter(
         glsl,
     )?;
     let cube = cube_levels(gl, size, levels, glow::RGBA16F, |_, _| None)?;
-    // SAFETY: new objects and the cube's parameters on the current context.
-    let (cube, fbo, vao) = unsafe {
+    let (fbo, vao) = (
+        owned::Framebuffer::new(gl).map_err(|e| Failure::Error(e.0))?,
+        owned::VertexArray::new(gl).map_err(|e| Failure::Error(e.0))?,
+    );
+    // The cube map is deleted here unless the passes succeed.
+    let cube = owned::Texture::adopt(gl, cube);
+    // SAFETY: the cube's parameters on the current context.
+    unsafe {
         let c = glow::TEXTURE_CUBE_MAP;
         gl.tex_parameter_i32(
             c,
@@ -331,15 +337,10 @@ pub fn prefilter(
             gl.tex_parameter_i32(c, wrap, glow::CLAMP_TO_EDGE as i32);
         }
         gl.bind_texture(c, None);
-        (
-            cube,
-            gl.create_framebuffer().map_err(Failure::Error)?,
-            gl.create_vertex_array().map_err(Failure::Error)?,
-        )
-    };
+    }
     let target = PrefilterTarget {
-        fbo,
-        cube,
+        fbo: fbo.raw,
+        cube: cube.raw,
         size,
         levels,
     };
@@ -352,7 +353,7 @@ pub fn prefilter(
         gl.active_texture(glow::TEXTURE0);
         gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(source));
         gl.enable(glow::TEXTURE_CUBE_MAP_SEAMLESS);
-        gl.bind_vertex_array(Some(vao));
+        gl.bind_vertex_array(Some(vao.raw));
         vp
     };
     program.bind();
@@ -372,20 +373,15 @@ pub fn prefilter(
         unsafe { gl.draw_arrays(glow::TRIANGLES, 0, 3) };
     };
     let done = catch(|| tasks.prefilter_passes(gl, &target, viewport, &mut draw));
-    // SAFETY: the pass's own objects, on the current context.
+    // SAFETY: plain state on the current context; the pass's own objects go
+    // with their owners.
     unsafe {
         gl.bind_vertex_array(None);
-        gl.delete_vertex_array(vao);
         gl.bind_framebuffer(glow::FRAMEBUFFER, None);
-        gl.delete_framebuffer(fbo);
         gl.viewport(viewport[0], viewport[1], viewport[2], viewport[3]);
     }
-    if let Err(f) = done {
-        // SAFETY: the texture is this function's.
-        unsafe { gl.delete_texture(cube) };
-        return Err(f);
-    }
-    Ok(cube)
+    done?;
+    Ok(cube.into_raw())
 }
 
 /// Every level of a cube map, RGB, GL's face order: level `k` holds six
@@ -431,6 +427,7 @@ impl Prepared {
         let (faces, bad) = env::faces(scene.environment, scene.source_size)?;
         let mut notes: Vec<String> = bad.note().into_iter().collect();
         let source = catch(|| environment.upload_cube_map(gl, scene.source_size, &faces))?;
+        let source = owned::Texture::adopt(gl, source);
         let mut scene = scene.clone();
         let mut defines = vec!["CUBE_MAP".to_string()];
         if mode == Mode::Window {
@@ -479,8 +476,9 @@ impl Prepared {
                 size: scene.source_size,
                 levels: scene.levels,
             };
-            match prefilter(gl, tasks, glsl, source, filter) {
+            match prefilter(gl, tasks, glsl, source.raw, filter) {
                 Ok(cube) => {
+                    let cube = owned::Texture::adopt(gl, cube);
                     // SAFETY: a wait on the current context, for the timing.
                     unsafe { gl.finish() };
                     prefilter_seconds = started.elapsed().as_secs_f64();
@@ -501,8 +499,8 @@ impl Prepared {
         let mesh_data = scene.mesh();
         mesh_data.validate("glossy_reflections scene")?;
         let mesh = GpuMesh::new(gl, &mesh_data)?;
-        // SAFETY: a VAO for the attribute-less sky triangle.
-        let vao = unsafe { gl.create_vertex_array().map_err(Failure::Error)? };
+        // A VAO for the attribute-less sky triangle.
+        let vao = owned::VertexArray::new(gl).map_err(|e| Failure::Error(e.0))?;
         scene.levels = if prefiltered.is_some() {
             scene.levels
         } else {
@@ -555,10 +553,10 @@ impl Prepared {
             gl.active_texture(glow::TEXTURE1);
             gl.bind_texture(
                 glow::TEXTURE_CUBE_MAP,
-                Some(self.prefiltered.unwrap_or(self.source)),
+                Some(self.prefiltered.as_ref().unwrap_or(&self.source).raw),
             );
             gl.active_texture(glow::TEXTURE0);
-            gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(self.source));
+            gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(self.source.raw));
             gl.enable(glow::TEXTURE_CUBE_MAP_SEAMLESS);
             gl.enable(glow::DEPTH_TEST);
             gl.depth_func(glow::LESS);
@@ -569,7 +567,7 @@ impl Prepared {
         self.mesh.draw();
         // SAFETY: plain state on the current context.
         unsafe { gl.disable(glow::CULL_FACE) };
-        em::render::draw_sky(gl, &self.sky, self.vao, view, projection, s.exposure);
+        crate::envmap::sky::draw_sky(gl, &self.sky, self.vao.raw, view, projection, s.exposure);
     }
 
     /// The scene from `camera` into a float target of `size`, read back.
@@ -582,24 +580,11 @@ impl Prepared {
         let colour = render_rgba32f(gl, size, || {
             self.draw(camera, [0, 0, size.0 as i32, size.1 as i32])
         })?;
-        let (image, linear, nan_pixels) = em::render::picture(&colour, size);
+        let (image, linear, nan_pixels) = crate::envmap::sky::picture(&colour, size);
         Ok(Frame {
             image,
             linear,
             nan_pixels,
         })
-    }
-}
-
-impl Drop for Prepared {
-    fn drop(&mut self) {
-        // SAFETY: the objects belong to this context.
-        unsafe {
-            self.gl.delete_texture(self.source);
-            if let Some(t) = self.prefiltered {
-                self.gl.delete_texture(t);
-            }
-            self.gl.delete_vertex_array(self.vao);
-        }
     }
 }

@@ -4,7 +4,7 @@
 //! source texel (no sampling noise), cached on disk under a hash of its inputs.
 
 use crate::grading::cache::{self, Fnv};
-use crate::labs::environment_mapping::truth::cube_direction;
+use crate::envmap::directions::cube_direction;
 use glam::{DVec2, DVec3};
 use std::f64::consts::PI;
 use std::path::PathBuf;
@@ -259,7 +259,7 @@ impl Source {
 
     /// The radiance of the texel `d` falls in.
     pub fn nearest(&self, d: DVec3) -> DVec3 {
-        let (face, st) = crate::labs::environment_mapping::truth::cube_face(d);
+        let (face, st) = crate::envmap::directions::cube_face(d);
         let m = self.size as f64;
         let (i, j) = ((st.x * m).floor().clamp(0.0, m - 1.0) as usize, (st.y * m).floor().clamp(0.0, m - 1.0) as usize);
         self.texels[(face * self.size as usize + j) * self.size as usize + i].2

@@ -182,8 +182,13 @@ impl App<'_> {
                 }
             };
         }
-        let programs = nm::render::mesh_program(gl, &super::frames_glsl(), 0)
-            .and_then(|a| Ok((a, nm::render::mesh_program(gl, &super::frames_glsl(), 1)?)));
+        let programs = crate::tangent_space::mesh::mesh_program(gl, &super::frames_glsl(), 0)
+            .and_then(|a| {
+                Ok((
+                    a,
+                    crate::tangent_space::mesh::mesh_program(gl, &super::frames_glsl(), 1)?,
+                ))
+            });
         self.meshes = match (GpuMesh::new(gl, &low), GpuMesh::new(gl, &p.high), programs) {
             (Ok(low), Ok(high), Ok((plain, mapped))) => Some(Meshes {
                 low,
@@ -289,7 +294,7 @@ impl Comparison for App<'_> {
             (0, None) => (&m.plain, &m.low, None),
             _ => (&m.plain, &m.high, None),
         };
-        nm::render::draw_mesh(
+        crate::tangent_space::mesh::draw_mesh(
             prog,
             mesh,
             Mat4::IDENTITY,

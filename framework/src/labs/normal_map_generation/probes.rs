@@ -220,7 +220,7 @@ pub fn with_tangents(
     mut low: crate::geometry::MeshData,
     frames: &dyn nm::Tasks,
 ) -> crate::geometry::MeshData {
-    low.tangents = Some(nm::tangents::build(frames, &low).tangents);
+    low.tangents = Some(crate::tangent_space::frames::build(frames, &low).tangents);
     low
 }
 

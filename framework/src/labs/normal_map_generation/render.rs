@@ -48,7 +48,7 @@ pub fn render_mesh_wrapped(
     repeat: bool,
 ) -> Result<image::RgbaImage, Failure> {
     let variant = if map.is_some() { 1 } else { 0 };
-    let prog = nm::render::mesh_program(gl, &super::frames_glsl(), variant)?;
+    let prog = crate::tangent_space::mesh::mesh_program(gl, &super::frames_glsl(), variant)?;
     let gpu = GpuMesh::new(gl, mesh)?;
     let texture = map
         .map(|m| Texture2d::from_rgba8(gl, m, ColorSpace::Linear))
@@ -66,7 +66,7 @@ pub fn render_mesh_wrapped(
             gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
         }
         let light_view = (Mat3::from_mat4(cam.view()) * light()).normalize();
-        nm::render::draw_mesh(
+        crate::tangent_space::mesh::draw_mesh(
             &prog,
             &gpu,
             Mat4::IDENTITY,

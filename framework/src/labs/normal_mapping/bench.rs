@@ -2,11 +2,12 @@
 //! (angular difference and triangles per second), and the frame time of the
 //! normal-mapped material against the plain one (what the `#define` skips).
 
-use super::{render, tangents, NormalMapping, Tasks};
+use super::{render, NormalMapping, Tasks};
 use crate::geometry::{self, MeshData};
 use crate::lab::{Lab, Side};
 use crate::plot::{Plot, Series, PALETTE};
 use crate::table::Table;
+use crate::tangent_space::frames as tangents;
 use crate::timing::median_time;
 use crate::{Context, Result};
 use std::path::Path;

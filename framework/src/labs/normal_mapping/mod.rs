@@ -8,7 +8,6 @@ pub mod app;
 pub mod bench;
 pub mod maps;
 pub mod render;
-pub mod tangents;
 answers!(grade, probes);
 
 use glam::{Vec2, Vec3};

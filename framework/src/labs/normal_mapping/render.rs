@@ -1,14 +1,15 @@
 //! The lab's scenes and their passes: one mesh program in three `#define`
 //! variants (no map, tangent-space map, object-space map).
 
-use super::{maps, tangents, Tasks};
+use super::{maps, Tasks};
 use crate::camera::OrbitCamera;
 use crate::core::preprocess::Todo;
-use crate::core::shader::ShaderSpec;
 use crate::core::{render_rgba8, ColorSpace, GpuMesh, Program, Texture2d};
 use crate::geometry::{self, MeshData};
 use crate::grading::Failure;
 use crate::lab::{Lab, Rendered, Side};
+use crate::tangent_space::frames as tangents;
+use crate::tangent_space::mesh::{draw_mesh, mesh_program};
 use crate::Context;
 use glam::{Mat3, Mat4, Vec2, Vec3};
 use glow::HasContext;
@@ -124,31 +125,6 @@ pub struct Prepared {
     pub todos: Vec<Todo>,
     pub degenerate_faces: usize,
     pub fallback_vertices: usize,
-}
-
-const PROGRAM_DEFINES: [&[&str]; 3] = [
-    &[],
-    &["HAS_TANGENT", "TANGENT_SPACE_MAP"],
-    &["OBJECT_SPACE_MAP"],
-];
-
-/// Compiles the mesh program in variant `i` of [`PROGRAM_DEFINES`].
-/// `glsl`: the folder of the `tasks.glsl` it includes.
-pub fn mesh_program(gl: &Context, glsl: &Path, variant: usize) -> Result<Program, Failure> {
-    let dir = crate::assets::shader_dir();
-    let defines: Vec<String> = PROGRAM_DEFINES[variant]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-    let spec = ShaderSpec {
-        stages: &[
-            (glow::VERTEX_SHADER, dir.join("normal_mapping/mesh.vert")),
-            (glow::FRAGMENT_SHADER, dir.join("normal_mapping/mesh.frag")),
-        ],
-        defines: &defines,
-        search: &[glsl.to_path_buf(), dir],
-    };
-    Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))
 }
 
 impl Prepared {
@@ -271,38 +247,6 @@ impl Prepared {
             );
         }
     }
-}
-
-/// One mesh with the mesh program: its uniforms, its normal map on unit 0.
-/// `light_view`: the unit direction towards the light, in view space.
-#[allow(clippy::too_many_arguments)]
-pub fn draw_mesh(
-    prog: &Program,
-    mesh: &GpuMesh,
-    model: Mat4,
-    map: Option<&Texture2d>,
-    uv_scale: Vec2,
-    camera: &OrbitCamera,
-    light_view: Vec3,
-    aspect: f32,
-) {
-    let view = camera.view();
-    prog.bind();
-    prog.set_mat4("u_model", model);
-    prog.set_mat4("u_view", view);
-    prog.set_mat4("u_projection", camera.projection(aspect));
-    prog.set_mat3(
-        "u_normal_matrix",
-        Mat3::from_mat4(view * model).inverse().transpose(),
-    );
-    prog.set_vec3("u_light_view", light_view);
-    prog.set_vec3("u_albedo", Vec3::new(0.72, 0.45, 0.33));
-    prog.set_i32("u_normal_map", 0);
-    prog.set_vec2("u_uv_scale", uv_scale);
-    if let Some(map) = map {
-        map.bind(0);
-    }
-    mesh.draw();
 }
 
 /// Renders `scene` headlessly at `size`; the image is top-down, sRGB-encoded.

@@ -68,7 +68,7 @@ impl Comparison for App<'_> {
             ui,
             "Environment",
             &mut s.environment,
-            &em::app::ENVIRONMENTS,
+            &crate::envmap::environment::ENVIRONMENTS,
         );
         changed |= combo(ui, "Method", &mut s.variant, &VARIANTS);
         changed |= combo(ui, "Index of refraction", &mut s.ior, &IORS);

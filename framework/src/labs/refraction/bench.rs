@@ -8,7 +8,6 @@
 use super::render::{self, Mode, Prepared, Scene, Shape, Variant};
 use super::{truth, Refraction};
 use crate::lab::{Lab, Side};
-use crate::labs::environment_mapping as em;
 use crate::plot::{Plot, Series, PALETTE};
 use crate::table::Table;
 use crate::timing::{gl_frames, median};
@@ -78,7 +77,7 @@ fn exit_error(
 fn truth_picture(
     scene: &Scene,
     traces: &[Option<truth::Trace>],
-    env: &em::env::Environment,
+    env: &crate::envmap::environment::Environment,
 ) -> image::RgbaImage {
     let (w, h) = PICTURE;
     let inverse = (scene.camera.projection(1.0) * scene.camera.view()).inverse();
@@ -96,7 +95,7 @@ fn truth_picture(
                 env.radiance(far.truncate() / far.w - eye)
             }
         };
-        let [r, g, b] = em::render::display(c * scene.exposure);
+        let [r, g, b] = crate::envmap::sky::display(c * scene.exposure);
         image::Rgba([r, g, b, 255])
     })
 }
@@ -146,7 +145,7 @@ pub fn run(lab: &Refraction, gl: &Context, out: &Path) -> Result<()> {
                 format!("{:.3}", n as f64 / covered.max(1) as f64),
             ]);
         }
-        let env = em::env::Environment::named(base.environment)?;
+        let env = crate::envmap::environment::Environment::named(base.environment)?;
         let truth_image = truth_picture(&base, &traces, &env);
         let mut by_method: Vec<Series> = vec![];
         let mut measured: Vec<(f64, f64, String)> = vec![];

@@ -5,13 +5,13 @@
 use super::{BackTarget, Tasks};
 use crate::camera::OrbitCamera;
 use crate::core::shader::ShaderSpec;
-use crate::core::{render_rgba32f, Framebuffer, GpuMesh, Program};
+use crate::core::{owned, render_rgba32f, Framebuffer, GpuMesh, Program};
+pub use crate::envmap::sky::Mode;
 use crate::geometry::{self, MeshData};
 use crate::grading::{catch, Failure};
 use crate::lab::{Lab, Rendered, Side};
 use crate::labs::environment_mapping as em;
 use crate::Context;
-pub use em::render::Mode;
 use glam::{Mat3, Mat4, Vec3, Vec4};
 use glow::HasContext;
 use std::cell::RefCell;
@@ -220,8 +220,8 @@ pub struct Prepared<'a> {
     back: Program,
     sky: Program,
     mesh: GpuMesh,
-    cube: glow::Texture,
-    vao: glow::VertexArray,
+    cube: owned::Texture,
+    vao: owned::VertexArray,
     /// The back pass's target, made for one size.
     target: RefCell<Option<Framebuffer>>,
     pub scene: Scene,
@@ -239,9 +239,10 @@ impl<'a> Prepared<'a> {
         scene: &Scene,
         mode: Mode,
     ) -> Result<Self, Failure> {
-        let env = em::env::Environment::named(scene.environment)?;
-        let faces = em::truth::cube_faces(&env, scene.cube_size);
+        let env = crate::envmap::environment::Environment::named(scene.environment)?;
+        let faces = crate::envmap::directions::cube_faces(&env, scene.cube_size);
         let cube = catch(|| environment.upload_cube_map(gl, scene.cube_size, &faces))?;
+        let cube = owned::Texture::adopt(gl, cube);
         let mut scene = scene.clone();
         let mut notes = vec![];
         let dir = crate::assets::shader_dir();
@@ -278,8 +279,7 @@ impl<'a> Prepared<'a> {
         let mesh_data = scene.shape.mesh()?;
         mesh_data.validate("refraction scene")?;
         let mesh = GpuMesh::new(gl, &mesh_data)?;
-        // SAFETY: a VAO for the attribute-less sky triangle.
-        let vao = unsafe { gl.create_vertex_array().map_err(Failure::Error)? };
+        let vao = owned::VertexArray::new(gl).map_err(|e| Failure::Error(e.0))?;
         let made = |variant: Variant| -> Result<(Program, Program), Failure> {
             let mut d = defines.clone();
             d.push(variant.define().into());
@@ -452,7 +452,7 @@ impl<'a> Prepared<'a> {
                 target.as_ref().filter(|_| back_pass).map(|t| t.color),
             );
             gl.active_texture(glow::TEXTURE0);
-            gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(self.cube));
+            gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(self.cube.raw));
             gl.enable(glow::DEPTH_TEST);
             gl.depth_func(glow::LESS);
             gl.depth_mask(true);
@@ -463,10 +463,10 @@ impl<'a> Prepared<'a> {
         // SAFETY: plain state on the current context.
         unsafe { gl.disable(glow::CULL_FACE) };
         if !exits {
-            em::render::draw_sky(
+            crate::envmap::sky::draw_sky(
                 gl,
                 &self.sky,
-                self.vao,
+                self.vao.raw,
                 view,
                 projection,
                 self.scene.exposure,
@@ -492,7 +492,7 @@ impl<'a> Prepared<'a> {
         } else {
             vec![]
         };
-        let (image, _, nan_pixels) = em::render::picture(&colour, size);
+        let (image, _, nan_pixels) = crate::envmap::sky::picture(&colour, size);
         Ok(Frame {
             image,
             exits,
@@ -508,15 +508,5 @@ pub fn as_target(fb: &Framebuffer) -> BackTarget {
         texture: fb.color,
         width: fb.width,
         height: fb.height,
-    }
-}
-
-impl Drop for Prepared<'_> {
-    fn drop(&mut self) {
-        // SAFETY: the objects belong to this context.
-        unsafe {
-            self.gl.delete_texture(self.cube);
-            self.gl.delete_vertex_array(self.vao);
-        }
     }
 }

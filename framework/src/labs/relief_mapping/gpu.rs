@@ -6,7 +6,7 @@ use super::scene::{self, Scene, Shape};
 use super::{Settings, Variant};
 use crate::core::shader::ShaderSpec;
 use crate::core::texture::ColorSpace;
-use crate::core::{render_rgba8, Framebuffer, GpuMesh, Program, Texture2d};
+use crate::core::{owned, render_rgba8, Framebuffer, GpuMesh, Program, Texture2d};
 use crate::grading::Failure;
 use crate::labs::normal_mapping as nm;
 use crate::Context;
@@ -33,7 +33,7 @@ pub struct GpuLab {
     polygon: GpuMesh,
     sphere: GpuMesh,
     cylinder: GpuMesh,
-    patches: (glow::VertexArray, glow::Buffer, i32),
+    patches: (owned::VertexArray, owned::Buffer, i32),
     heights: Texture2d,
     albedo: Texture2d,
     normals: Texture2d,
@@ -89,12 +89,15 @@ impl GpuLab {
         let sphere = GpuMesh::new(gl, &Shape::Sphere.mesh(frames))?;
         let cylinder = GpuMesh::new(gl, &Shape::Cylinder.mesh(frames))?;
         let corners = scene::patch_corners();
-        // SAFETY: objects created and bound on the current context.
+        let error = |e: crate::Error| Failure::Error(e.0);
+        let (vao, vbo) = (
+            owned::VertexArray::new(gl).map_err(error)?,
+            owned::Buffer::new(gl).map_err(error)?,
+        );
+        // SAFETY: the objects just created, bound on the current context.
         let patches = unsafe {
-            let vao = gl.create_vertex_array().map_err(Failure::Error)?;
-            gl.bind_vertex_array(Some(vao));
-            let vbo = gl.create_buffer().map_err(Failure::Error)?;
-            gl.bind_buffer(glow::ARRAY_BUFFER, Some(vbo));
+            gl.bind_vertex_array(Some(vao.raw));
+            gl.bind_buffer(glow::ARRAY_BUFFER, Some(vbo.raw));
             gl.buffer_data_u8_slice(
                 glow::ARRAY_BUFFER,
                 crate::core::mesh::as_bytes(&corners),
@@ -245,7 +248,7 @@ impl GpuLab {
                 }
             } else if variant == Variant::Displacement {
                 gl.patch_parameter_i32(glow::PATCH_VERTICES, 4);
-                gl.bind_vertex_array(Some(self.patches.0));
+                gl.bind_vertex_array(Some(self.patches.0.raw));
                 // llvmpipe drops whole groups of patches from large tessellated
                 // draws (docs/ARCHITECTURE.md): each draw stays under 32,768 triangles.
                 let triangles = 2.0 * settings.tess_level.max(1.0).powi(2);
@@ -338,14 +341,4 @@ impl GpuLab {
 fn unbind(gl: &Context) {
     // SAFETY: back to the default framebuffer.
     unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) }
-}
-
-impl Drop for GpuLab {
-    fn drop(&mut self) {
-        // SAFETY: the objects belong to this context.
-        unsafe {
-            self.gl.delete_vertex_array(self.patches.0);
-            self.gl.delete_buffer(self.patches.1);
-        }
-    }
 }

@@ -68,7 +68,7 @@ impl Shape {
         for uv in &mut m.uvs {
             *uv *= uv_scale;
         }
-        m.tangents = Some(nm::tangents::build(frames, &m).tangents);
+        m.tangents = Some(crate::tangent_space::frames::build(frames, &m).tangents);
         m
     }
 }

@@ -1,8 +1,10 @@
-//! The tangent-frame pipeline of the slides, calling the student's tasks in order,
-//! and the MikkTSpace oracle it is compared with.
+//! The tangent-frame pipeline of the slides, calling normal_mapping's tasks in
+//! order (the student's in that lab; its solution's in the labs that draw a
+//! tangent-space map on a mesh of their own), and the MikkTSpace oracle it is
+//! compared with.
 
-use super::Tasks;
 use crate::geometry::MeshData;
+use crate::labs::normal_mapping::Tasks;
 use glam::{Vec3, Vec4};
 
 /// Per-vertex tangents and what had to be repaired on the way.

@@ -1,0 +1,87 @@
+//! The sky behind the environment labs' objects and their pictures: the cube
+//! map drawn on the far plane, linear float targets read back as sRGB pictures,
+//! and where a picture goes (a probe, `labs render`, the window).
+
+use crate::core::Program;
+use crate::Context;
+use glam::{Mat3, Mat4, Vec3};
+use glow::HasContext;
+
+/// Where the picture goes: a probe's (every task must be done, linear output),
+/// `labs render`'s (lenient, linear) or the window's (lenient, sRGB output).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    Probe,
+    Render,
+    Window,
+}
+
+/// The view's rotation part, world to view; its transpose takes view to world.
+pub fn rotation(view: Mat4) -> Mat3 {
+    Mat3::from_mat4(view)
+}
+
+/// A float target's RGBA texels read back (GL's order, bottom row first): the
+/// sRGB picture top-down (magenta where not finite), the linear values, and
+/// how many are NaN or infinite.
+pub fn picture(colour: &[f32], (w, h): (u32, u32)) -> (image::RgbaImage, Vec<Vec3>, usize) {
+    let linear: Vec<Vec3> = colour
+        .chunks(4)
+        .map(|c| Vec3::new(c[0], c[1], c[2]))
+        .collect();
+    let nan_pixels = linear.iter().filter(|c| !c.is_finite()).count();
+    let image = image::RgbaImage::from_fn(w, h, |x, y| {
+        let [r, g, b] = display(linear[((h - 1 - y) * w + x) as usize]);
+        image::Rgba([r, g, b, 255])
+    });
+    (image, linear, nan_pixels)
+}
+
+/// Linear radiance (exposure applied) to an 8-bit sRGB pixel: clamped, the
+/// sRGB transfer function (IEC 61966-2-1), rounded. NaN shows as magenta.
+pub fn display(c: Vec3) -> [u8; 3] {
+    if !c.is_finite() {
+        return [255, 0, 255];
+    }
+    c.to_array().map(|v| {
+        let v = v.clamp(0.0, 1.0);
+        let e = if v <= 0.003_130_8 {
+            v * 12.92
+        } else {
+            1.055 * v.powf(1.0 / 2.4) - 0.055
+        };
+        (e * 255.0).round() as u8
+    })
+}
+
+/// The background of a cube map bound on unit 0, on the far plane where
+/// nothing covers it (`GL_LEQUAL`, depth writes off), drawn by `sky` (the
+/// scaffold's `sky.vert`/`sky.frag` with `CUBE_MAP`) with an attribute-less `vao`.
+pub fn draw_sky(
+    gl: &Context,
+    sky: &Program,
+    vao: glow::VertexArray,
+    view: Mat4,
+    projection: Mat4,
+    exposure: f32,
+) {
+    sky.bind();
+    sky.set_f32("u_exposure", exposure);
+    sky.set_mat3("u_world_to_view", rotation(view));
+    sky.set_mat4(
+        "u_sky_inverse",
+        (projection * Mat4::from_mat3(rotation(view))).inverse(),
+    );
+    sky.set_i32("u_cube", 0);
+    // SAFETY: plain state; the VAO belongs to this context.
+    unsafe {
+        gl.enable(glow::DEPTH_TEST);
+        gl.depth_func(glow::LEQUAL);
+        gl.depth_mask(false);
+        gl.bind_vertex_array(Some(vao));
+        gl.draw_arrays(glow::TRIANGLES, 0, 3);
+        gl.bind_vertex_array(None);
+        gl.depth_mask(true);
+        gl.depth_func(glow::LESS);
+    }
+}
