@@ -10,7 +10,7 @@ use framework::labs::{normal_map_generation as nmg, normal_mapping as nm};
 use framework::labs::{planar_mirror as pm, refraction as rf, relief_mapping as rm};
 
 /// Every implemented lab, in the order of the slides.
-pub static LABS: [&dyn Lab; 8] = [
+pub static LABS: &[&dyn Lab] = &[
     &nm::NormalMapping(Sides {
         exercise: &normal_mapping_exercise::Exercise,
         solution: &normal_mapping_solution::Solution,

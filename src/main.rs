@@ -228,7 +228,7 @@ fn main() -> ExitCode {
             after_due_date,
         }) => gradescope::write_bundle(&out, &hidden, &after_due_date),
         Some(Cmd::Bench { lab, out, doc }) => match (lab.as_str(), doc) {
-            ("all", doc) => bench_doc::run(&labs::LABS, &out, doc.as_deref()),
+            ("all", doc) => bench_doc::run(labs::LABS, &out, doc.as_deref()),
             (_, Some(doc)) => labs::find(&lab).and_then(|l| bench_doc::run(&[l], &out, Some(&doc))),
             (_, None) => labs::find(&lab).and_then(|l| bench(l, &out)),
         },
@@ -323,7 +323,7 @@ fn default_main() -> Result<(), String> {
         return Ok(launcher::launcher(labs::all().collect())?);
     }
     println!("No display (neither DISPLAY nor WAYLAND_DISPLAY is set): rendering every lab headlessly and grading the exercises into out/.");
-    for lab in labs::LABS {
+    for &lab in labs::LABS {
         for s in Side::ALL {
             let name = lab.info().name;
             render(

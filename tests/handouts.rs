@@ -21,7 +21,7 @@ fn each_handout_has_the_table_of_its_tests() {
                 ));
                 continue;
             };
-            let (now, want) = (&text[a..b + END.len()], tests_table(lab, lang));
+            let (now, want) = (&text[a..b + END.len()], tests_table(*lab, lang));
             if now == want {
                 continue;
             }

@@ -2,7 +2,7 @@
 //! drops or reweighs a test changes this table on purpose, never by accident
 //! (a check that returned fewer verdicts would otherwise shrink the maximum).
 
-const TOTALS: [(&str, usize, f64); 8] = [
+const TOTALS: &[(&str, usize, f64)] = &[
     ("normal_mapping", 14, 17.0),
     ("normal_map_generation", 15, 22.0),
     ("relief_mapping", 105, 113.0),

@@ -285,7 +285,7 @@ pub fn image_test(
     student: &Outcome,
     out: &Path,
     bounds: (f32, f32),
-) -> (bool, String, Option<Pictures>) {
+) -> Finding {
     image_test_of("image", base, reference, student, out, bounds)
 }
 
@@ -297,13 +297,16 @@ pub fn finite_picture(student: &Outcome, found: Finding) -> Finding {
         .first()
         .copied()
         .unwrap_or(f32::NAN);
-    match found {
-        (_, message, pictures) if nan != 0.0 => (
-            false,
-            format!("{nan} pixels are NaN or infinite (shown magenta); {message}"),
-            pictures,
+    if nan == 0.0 {
+        return found;
+    }
+    Finding {
+        passed: false,
+        message: format!(
+            "{nan} pixels are NaN or infinite (shown magenta); {}",
+            found.message
         ),
-        found => found,
+        ..found
     }
 }
 
@@ -315,19 +318,18 @@ pub fn image_test_of(
     student: &Outcome,
     out: &Path,
     (mean_max, p99_max): (f32, f32),
-) -> (bool, String, Option<Pictures>) {
+) -> Finding {
     let (Some(want), Some(got)) = (reference.images.get(key), student.images.get(key)) else {
-        return (false, "no image was rendered".into(), None);
+        return Finding::new(false, "no image was rendered".into());
     };
     if want.dimensions() != got.dimensions() {
-        return (
+        return Finding::new(
             false,
             format!(
                 "image is {:?}, expected {:?}",
                 got.dimensions(),
                 want.dimensions()
             ),
-            None,
         );
     }
     let (stats, heat) = crate::compare::flip(want, got);
@@ -338,7 +340,7 @@ pub fn image_test_of(
         "FLIP mean {:.4} (max {mean_max}), 99th percentile {:.3} (max {p99_max}); {} of {total} pixels differ",
         stats.mean, stats.p99, stats.differing_pixels
     );
-    (passed, msg, Some(pictures))
+    Finding::new(passed, msg).with(Some(pictures))
 }
 
 /// Saves a test's reference, student and heat-map pictures for the report.
@@ -373,9 +375,44 @@ pub fn save_pictures(
 /// (a brick's shading, a reflection) by tens of levels.
 pub const SOLUTION_FLIP_MAX: (f32, f32) = (0.004, 0.05);
 
-/// What a check found for one test: passed, the message, the pictures (bound to
-/// its test by name in a [`crate::lab::Verdict`]).
-pub type Finding = (bool, String, Option<Pictures>);
+/// What a check found for one test (bound to its test by name in a
+/// [`crate::lab::Verdict`]).
+#[derive(Debug, Clone)]
+pub struct Finding {
+    pub passed: bool,
+    /// What the student reads: what was checked, and what is wrong.
+    pub message: String,
+    /// The reference, student and difference pictures of an image test.
+    pub pictures: Option<Pictures>,
+}
+
+impl Finding {
+    /// A finding without pictures.
+    pub fn new(passed: bool, message: String) -> Self {
+        Self {
+            passed,
+            message,
+            pictures: None,
+        }
+    }
+
+    /// `pass` where `passed`, else `fail`: the two messages of one check.
+    pub fn either(passed: bool, pass: String, fail: String) -> Self {
+        Self::new(passed, if passed { pass } else { fail })
+    }
+
+    /// This finding with `pictures`.
+    pub fn with(self, pictures: Option<Pictures>) -> Self {
+        Self { pictures, ..self }
+    }
+}
+
+impl From<(bool, String)> for Finding {
+    /// A comparison's verdict and message (e.g. [`compare_vectors`]'s).
+    fn from((passed, message): (bool, String)) -> Self {
+        Self::new(passed, message)
+    }
+}
 
 /// Runs `f`, turning a panic into a [`Failure`]: `todo!()` becomes
 /// "not implemented", any other panic keeps its message and location. Safe to
@@ -461,15 +498,19 @@ mod tests {
                 images: BTreeMap::new(),
             }
         };
-        let passed = || (true, "FLIP mean 0.01".to_string(), None);
-        assert!(finite_picture(&with(Some(0.0)), passed()).0);
-        let (ok, message, _) = finite_picture(&with(Some(3.0)), passed());
+        let passed = || Finding::new(true, "FLIP mean 0.01".to_string());
+        assert!(finite_picture(&with(Some(0.0)), passed()).passed);
+        let Finding {
+            passed: ok,
+            message,
+            ..
+        } = finite_picture(&with(Some(3.0)), passed());
         assert!(
             !ok && message.starts_with("3 pixels are NaN or infinite"),
             "{message}"
         );
         assert!(message.ends_with("FLIP mean 0.01"), "{message}");
         // A record without the count is not taken for a clean picture.
-        assert!(!finite_picture(&with(None), passed()).0);
+        assert!(!finite_picture(&with(None), passed()).passed);
     }
 }

@@ -81,12 +81,12 @@ pub struct Verdict {
 
 impl Verdict {
     /// The verdict on `test` of what a check found.
-    pub fn of(test: impl Into<String>, (passed, message, pictures): Finding) -> Self {
+    pub fn of(test: impl Into<String>, found: Finding) -> Self {
         Self {
             test: test.into(),
-            passed,
-            message,
-            pictures,
+            passed: found.passed,
+            message: found.message,
+            pictures: found.pictures,
         }
     }
 }
@@ -148,6 +148,9 @@ pub struct Probe<'a> {
     pub gl: bool,
     pub tasks: Vec<&'static str>,
     pub tests: Vec<Test>,
+    /// Record keys whose student values must be as many as the reference's
+    /// before the check runs (see [`Probe::same_length`]).
+    lengths: Vec<&'static str>,
     run: RunFn<'a>,
     check: CheckFn<'a>,
 }
@@ -169,6 +172,7 @@ impl<'a> Probe<'a> {
                 .into_iter()
                 .map(|(name, points)| Test { name, points })
                 .collect(),
+            lengths: vec![],
             run: Box::new(run),
             check: Box::new(check),
         }
@@ -210,6 +214,16 @@ impl<'a> Probe<'a> {
         Self::single(name, gl, tasks, test, run, check)
     }
 
+    /// This probe with `keys` checked by the grader before its check runs: the
+    /// student's record holds as many values under each as the reference's, or
+    /// every test of the probe fails with "expected N values, got M" (a task
+    /// that returned too few or too many answers per case), and the check is
+    /// written for records of the right length.
+    pub fn same_length(mut self, keys: &[&'static str]) -> Self {
+        self.lengths.extend_from_slice(keys);
+        self
+    }
+
     pub fn run(&self, r: &Run) -> Result<Record, Failure> {
         (self.run)(r)
     }
@@ -245,6 +259,13 @@ impl<'a> Probe<'a> {
                 return each(&|t| TestResult::new(&t.name, t.points, false, message.clone()));
             }
         };
+        for key in &self.lengths {
+            let (want, got) = (reference.get(key).len(), student.get(key).len());
+            if want != got {
+                let message = format!("expected {want} values, got {got}");
+                return each(&|t| TestResult::new(&t.name, t.points, false, message.clone()));
+            }
+        }
         let verdicts = (self.check)(&Check {
             reference,
             student,
@@ -438,5 +459,57 @@ impl<'a, T: ?Sized> Sides<'a, T> {
     /// and the solution (the reference), of lab `lab`.
     pub fn shown(&self, side: Side, lab: &str) -> [(&'a T, PathBuf); 2] {
         [side, Side::Solution].map(|s| (self.of(s), glsl_dir(lab, s)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    fn outcome(values: Vec<f32>) -> Outcome {
+        let mut record = Record::default();
+        record.put("v", values);
+        Outcome {
+            record,
+            images: Default::default(),
+        }
+    }
+
+    #[test]
+    fn a_record_of_another_length_fails_every_test_before_the_check_runs() {
+        let checked = AtomicUsize::new(0);
+        let probe = Probe::new(
+            "p",
+            false,
+            &["t"],
+            vec![("lab.a".into(), 1.0), ("lab.b".into(), 2.0)],
+            |_| Ok(Record::default()),
+            |c| {
+                checked.fetch_add(1, Ordering::Relaxed);
+                let ok = c.student.get("v") == c.reference.get("v");
+                ["lab.a", "lab.b"]
+                    .map(|t| Verdict::of(t, Finding::new(ok, "checked".into())))
+                    .to_vec()
+            },
+        )
+        .same_length(&["v"]);
+        let out = std::env::temp_dir();
+        let reference = outcome(vec![1.0, 2.0, 3.0]);
+        let short = probe.grade(Ok(&reference), Ok(&outcome(vec![1.0, 2.0])), &out);
+        assert_eq!(checked.load(Ordering::Relaxed), 0, "the check ran");
+        assert_eq!(short.len(), 2);
+        for t in &short {
+            assert!(
+                !t.passed() && t.output == "expected 3 values, got 2",
+                "{t:?}"
+            );
+        }
+        let same = probe.grade(Ok(&reference), Ok(&outcome(vec![1.0, 2.0, 3.0])), &out);
+        assert_eq!(checked.load(Ordering::Relaxed), 1);
+        assert!(
+            same.iter().all(|t| t.passed() && t.output == "checked"),
+            "{same:?}"
+        );
     }
 }

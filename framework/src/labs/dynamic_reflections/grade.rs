@@ -9,9 +9,9 @@ use glam::{DVec2, Mat4, Vec4};
 
 fn finding(bad: Vec<String>, ok: impl Into<String>, what: &str) -> Finding {
     if bad.is_empty() {
-        (true, ok.into(), None)
+        Finding::new(true, ok.into())
     } else {
-        (false, format!("{what}: {}", bad.join("; ")), None)
+        Finding::new(false, format!("{what}: {}", bad.join("; ")))
     }
 }
 
@@ -44,9 +44,9 @@ pub fn create(student: &Outcome) -> Vec<(&'static str, Finding)> {
     let a = |n| at(s, n);
     let gl = |v: u32| v as i64;
     let complete = if a("complete") == 1 {
-        (true, "glCheckFramebufferStatus: GL_FRAMEBUFFER_COMPLETE".into(), None)
+        Finding::new(true, "glCheckFramebufferStatus: GL_FRAMEBUFFER_COMPLETE".into())
     } else {
-        (false, "the framebuffer is not complete (glCheckFramebufferStatus)".into(), None)
+        Finding::new(false, "the framebuffer is not complete (glCheckFramebufferStatus)".into())
     };
     let mut bad = vec![];
     if a("colour_type") != gl(glow::TEXTURE) || a("colour_is_cube") != 1 {
@@ -94,9 +94,9 @@ pub fn projection(student: &Outcome) -> Finding {
     let want = truth::face_projection(probes::CAMERA_PLANES.0, probes::CAMERA_PLANES.1).to_cols_array();
     let bad = want.iter().zip(got).filter(|(w, g)| (*w - *g).abs() > 1e-5 * w.abs().max(1.0)).count();
     if got.len() == 16 && bad == 0 {
-        (true, "the projection of a 90° field of view, aspect 1".into(), None)
+        Finding::new(true, "the projection of a 90° field of view, aspect 1".into())
     } else {
-        (false, format!("{bad} of 16 entries differ from the perspective projection of a 90° field of view, aspect 1, near and far as given"), None)
+        Finding::new(false, format!("{bad} of 16 entries differ from the perspective projection of a 90° field of view, aspect 1, near and far as given"))
     }
 }
 
@@ -108,7 +108,7 @@ pub fn views(student: &Outcome) -> (Finding, Finding) {
     let got = student.get("views");
     if got.len() != 96 {
         let m = format!("expected 6 matrices, got {} values", got.len());
-        return ((false, m.clone(), None), (false, m, None));
+        return (Finding::new(false, m.clone()), Finding::new(false, m));
     }
     let p = truth::face_projection(1.0, 10.0);
     let mut wrong = vec![];
@@ -161,11 +161,11 @@ pub fn views(student: &Outcome) -> (Finding, Finding) {
 /// each within 1.5 texels; no other axis's marker may show there.
 pub fn orientation(student: &Outcome) -> Finding {
     let Some(img) = student.images.get("faces") else {
-        return (false, "no faces were rendered".into(), None);
+        return Finding::new(false, "no faces were rendered".into());
     };
     let n = probes::ORIENTATION_SIZE;
     if img.dimensions() != (6 * n, n) {
-        return (false, format!("faces of {:?}, expected 6 × {n}²", img.dimensions()), None);
+        return Finding::new(false, format!("faces of {:?}, expected 6 × {n}²", img.dimensions()));
     }
     let markers = scene::markers(3.0, None);
     // Back to linear, where a lit marker's colour is its colour times a number.
@@ -266,7 +266,7 @@ pub fn pass(c: &Check) -> Vec<(&'static str, Finding)> {
         .map(|k| format!("{:?}", k.viewport))
         .collect();
     let viewport = if both().count() == 0 {
-        (false, "the scene was never drawn (passes.surroundings was not called)".into(), None)
+        Finding::new(false, "the scene was never drawn (passes.surroundings was not called)".into())
     } else {
         finding(viewports, format!("every face drawn with the viewport (0, 0, {n}, {n})"), &format!("a face drawn with another viewport than the FBO's (0, 0, {n}, {n}) (the slide's \"Important\": glViewport before drawing into the FBO)"))
     };
@@ -292,16 +292,16 @@ pub fn pass(c: &Check) -> Vec<(&'static str, Finding)> {
     let magenta = s.get("magenta_full");
     let stale: usize = magenta.iter().map(|m| *m as usize).sum();
     let clear = if magenta.len() == 6 && stale == 0 {
-        (true, "every texel of every face drawn anew".into(), None)
+        Finding::new(true, "every texel of every face drawn anew".into())
     } else {
-        (false, format!("{stale} texels of the faces keep what they held before (glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT) after attaching each face)"), None)
+        Finding::new(false, format!("{stale} texels of the faces keep what they held before (glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT) after attaching each face)"))
     };
     let faces = image_test_of("faces", "pass_faces", c.reference, s, c.out, SOLUTION_FLIP_MAX);
     let mirror_calls = s.get("mirror_calls_full").iter().chain(s.get("mirror_calls_partial")).sum::<f32>();
     let self_reflection = if mirror_calls == 0.0 {
-        (true, "the reflecting object is not drawn into its own cube map".into(), None)
+        Finding::new(true, "the reflecting object is not drawn into its own cube map".into())
     } else {
-        (false, format!("the reflecting object was drawn into its own cube map ({mirror_calls} times): from its centre, its inside hides everything else"), None)
+        Finding::new(false, format!("the reflecting object was drawn into its own cube map ({mirror_calls} times): from its centre, its inside hides everything else"))
     };
     let want_after = [0.0, MV[0], MV[1], MV[2], MV[3]];
     let state = [("all faces", s.get("after_full")), ("a partial update", s.get("after_partial"))]
@@ -349,7 +349,7 @@ pub fn face_sees(student: &Outcome) -> Finding {
     let got = student.get("sees");
     let cases = probes::face_sees_cases();
     if got.len() != cases.len() {
-        return (false, format!("expected {} answers, got {}", cases.len(), got.len()), None);
+        return Finding::new(false, format!("expected {} answers, got {}", cases.len(), got.len()));
     }
     let (mut missed, mut extra) = (0, 0);
     for ((f, c, o, r), g) in cases.iter().zip(got) {
@@ -364,16 +364,12 @@ pub fn face_sees(student: &Outcome) -> Finding {
         }
     }
     if missed + extra == 0 {
-        return (true, format!("all {} spheres: seen exactly where no plane of the face's frustum leaves them outside", cases.len()), None);
+        return Finding::new(true, format!("all {} spheres: seen exactly where no plane of the face's frustum leaves them outside", cases.len()));
     }
-    (
-        false,
-        format!(
+    Finding::new(false, format!(
             "{missed} spheres a face may see are said unseen (that face would keep a stale picture), {extra} wholly outside a plane of its frustum said seen (a face updated for nothing), of {}",
             cases.len()
-        ),
-        None,
-    )
+        ))
 }
 
 /// A scene: the last picture against the reference's; the static scene's cube
@@ -401,14 +397,14 @@ pub fn scene(c: &Check, name: &str) -> Vec<Verdict> {
             _ => false,
         };
         match (faces == want, same) {
-            (true, true) => (true, "all six faces rendered each frame, the same texel for texel every time".to_string(), None),
-            (false, _) => (false, format!("faces rendered per frame {:?}, expected {:?}", counts(&faces), counts(&want)), None),
-            (true, false) => (false, "the static scene's cube map is not the same after the third frame as after the first: a frame's rendering depends on the last one's (a face not cleared, or the map read while it is drawn)".to_string(), None),
+            (true, true) => Finding::new(true, "all six faces rendered each frame, the same texel for texel every time".to_string()),
+            (false, _) => Finding::new(false, format!("faces rendered per frame {:?}, expected {:?}", counts(&faces), counts(&want))),
+            (true, false) => Finding::new(false, "the static scene's cube map is not the same after the third frame as after the first: a frame's rendering depends on the last one's (a face not cleared, or the map read while it is drawn)".to_string()),
         }
     } else if faces == want {
-        (true, format!("faces rendered per frame {:?}: those that see the orbiter before or after its move", counts(&want)), None)
+        Finding::new(true, format!("faces rendered per frame {:?}: those that see the orbiter before or after its move", counts(&want)))
     } else {
-        (false, format!("faces rendered per frame {:?}, expected {:?}: those whose frustum holds the orbiter before or after it moved", counts(&faces), counts(&want)), None)
+        Finding::new(false, format!("faces rendered per frame {:?}, expected {:?}: those whose frustum holds the orbiter before or after it moved", counts(&faces), counts(&want)))
     };
     let second_name = if name == "static" { "scene.static_stable" } else { "scene.skip_moving" };
     vec![

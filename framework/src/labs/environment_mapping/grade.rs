@@ -10,13 +10,9 @@ use crate::lab::{Check, Verdict};
 use glam::{DVec2, DVec3, Vec3};
 use std::sync::Arc;
 
-fn plain((p, m): (bool, String)) -> Finding {
-    (p, m, None)
-}
-
 fn finite(got: &[f32], what: &str) -> Option<Finding> {
     let bad = got.iter().filter(|v| !v.is_finite()).count();
-    (bad > 0).then(|| (false, format!("{what}: {bad} values are NaN or infinite"), None))
+    (bad > 0).then(|| Finding::new(false, format!("{what}: {bad} values are NaN or infinite")))
 }
 
 fn flat(v: impl IntoIterator<Item = DVec3>) -> Vec<f32> {
@@ -39,9 +35,9 @@ pub fn reflect(student: &Outcome) -> Finding {
     };
     let (ok, msg) = compare_vectors(&exact(1.0), got, 3, 1e-5, "r = u - 2n(n·u)");
     if ok || !compare_vectors(&exact(-1.0), got, 3, 1e-5, "").0 {
-        return (ok, msg, None);
+        return Finding::new(ok, msg);
     }
-    (false, format!("{msg}; it is u + 2n(n·u): the sign of the correction is the slide's minus"), None)
+    Finding::new(false, format!("{msg}; it is u + 2n(n·u): the sign of the correction is the slide's minus"))
 }
 
 /// Task 1b against `V⁻¹ reflect(normalize(p), normalize(n))` in f64, to 1e-4
@@ -70,7 +66,7 @@ pub fn world_reflection(student: &Outcome) -> Finding {
     let want = expect(true, false, true);
     let (ok, msg) = compare_vectors(&want, got, 3, 1e-4, "the world-space reflected vector");
     if ok {
-        return (true, msg, None);
+        return Finding::new(true, msg);
     }
     let unit = got
         .chunks(3)
@@ -98,7 +94,7 @@ pub fn world_reflection(student: &Outcome) -> Finding {
                 String::new()
             }
         });
-    (false, format!("{msg}{hint}"), None)
+    Finding::new(false, format!("{msg}{hint}"))
 }
 
 /// Task 2a on unit directions away from `(0, 0, -1)`, where `m >= 0.02`: f32's
@@ -113,7 +109,7 @@ pub fn sphere_map(student: &Outcome, key: &str, count: usize) -> Finding {
         .take(count)
         .flat_map(|d| truth::sphere_map(d.as_dvec3()).unwrap_or(DVec2::NAN).as_vec2().to_array())
         .collect();
-    plain(compare_vectors(
+    Finding::from(compare_vectors(
         &want,
         got,
         2,
@@ -135,30 +131,26 @@ pub fn antipode(got: &[f32]) -> Finding {
         .map(|(r, st)| format!("r = {r:?} gives (s, t) = ({}, {})", st[0], st[1]))
         .collect();
     if got.len() != cases.len() * 2 || !bad.is_empty() {
-        return (
-            false,
-            format!(
+        return Finding::new(false, format!(
                 "{} of {} directions at (0, 0, -1), where m = 0, are not mapped to a point of the rim |(s, t) - (1/2, 1/2)| = 1/2 (every rim point is that direction): {}",
                 bad.len().max(1),
                 cases.len(),
                 bad.join("; ")
-            ),
-            None,
-        );
+            ));
     }
-    (true, format!("all {} directions at (0, 0, -1) map to the rim", cases.len()), None)
+    Finding::new(true, format!("all {} directions at (0, 0, -1) map to the rim", cases.len()))
 }
 
 /// Task 2b: the same checks as 2a's, on the GPU.
 pub fn sphere_map_glsl(student: &Outcome) -> Finding {
     let n = probes::directions().len();
     let got = student.get("st");
-    let (ok, msg, _) = sphere_map(student, "st", n);
-    if !ok {
-        return (false, msg, None);
+    let found = sphere_map(student, "st", n);
+    if !found.passed {
+        return found;
     }
-    let (ok_rim, rim, _) = antipode(got.get(2 * n..).unwrap_or_default());
-    (ok_rim, if ok_rim { msg } else { rim }, None)
+    let rim = antipode(got.get(2 * n..).unwrap_or_default());
+    Finding::either(rim.passed, found.message, rim.message)
 }
 
 /// Task 2c on the texel centres of a 64² map: off the disc `None`; on it a unit
@@ -166,9 +158,6 @@ pub fn sphere_map_glsl(student: &Outcome) -> Finding {
 pub fn sphere_map_inverse(student: &Outcome) -> Finding {
     let got = student.get("r");
     let grid = probes::inverse_grid();
-    if got.len() != grid.len() * 4 {
-        return (false, format!("expected {} values, got {}", grid.len() * 4, got.len()), None);
-    }
     let (mut off_disc, mut wrong) = (0, 0);
     for (st, g) in grid.iter().zip(got.chunks(4)) {
         match truth::sphere_map_direction(st.as_dvec2()) {
@@ -183,15 +172,11 @@ pub fn sphere_map_inverse(student: &Outcome) -> Finding {
         }
     }
     if off_disc + wrong == 0 {
-        return (true, format!("all {} texel centres give the right direction, or none off the disc", grid.len()), None);
+        return Finding::new(true, format!("all {} texel centres give the right direction, or none off the disc", grid.len()));
     }
-    (
-        false,
-        format!(
+    Finding::new(false, format!(
             "{wrong} texel centres on the disc give no direction or not the unit r with sphere_map(r) = (s, t); {off_disc} off the disc give one (return None there)"
-        ),
-        None,
-    )
+        ))
 }
 
 /// Task 2d against Heidrich & Seidel's map in f64: the map exactly, `(s, t)` to 2e-5.
@@ -210,9 +195,9 @@ pub fn dual_paraboloid(student: &Outcome) -> Finding {
         .collect();
     let faces = want.chunks(3).zip(got.chunks(3)).filter(|(w, g)| w[0] != g[0]).count();
     if faces > 0 {
-        return (false, format!("{faces} directions are given the wrong map (0 for rz >= 0, 1 for rz < 0)"), None);
+        return Finding::new(false, format!("{faces} directions are given the wrong map (0 for rz >= 0, 1 for rz < 0)"));
     }
-    plain(compare_vectors(&want, got, 3, 2e-5, "(map, s, t) = (rz < 0, (r.xy / (1 + |rz|) + 1) / 2)"))
+    Finding::from(compare_vectors(&want, got, 3, 2e-5, "(map, s, t) = (rz < 0, (r.xy / (1 + |rz|) + 1) / 2)"))
 }
 
 /// Task 2e in f64: `t` to 2e-5; `s` to 2e-5 modulo 1 (the seam, where 0 and 1
@@ -222,9 +207,6 @@ pub fn lat_long(student: &Outcome) -> Finding {
     let cases = probes::lat_long_cases();
     if let Some(f) = finite(got, "lat_long") {
         return f;
-    }
-    if got.len() != cases.len() * 2 {
-        return (false, format!("expected {} values, got {}", cases.len() * 2, got.len()), None);
     }
     let bad = cases
         .iter()
@@ -236,15 +218,11 @@ pub fn lat_long(student: &Outcome) -> Finding {
             (g[1] as f64 - w.y).abs() > 2e-5 || (!pole && ds.min(1.0 - ds) > 2e-5)
         })
         .count();
-    (
-        bad == 0,
-        if bad == 0 {
+    Finding::new(bad == 0, if bad == 0 {
             format!("all {} directions equal (1/2 + atan2(rx, -rz) / 2π, acos(ry) / π)", cases.len())
         } else {
             format!("{bad} of {} directions differ from (1/2 + atan2(rx, -rz) / 2π, acos(ry) / π) by more than 2e-5", cases.len())
-        },
-        None,
-    )
+        })
 }
 
 /// Task 3 against GL's table in f64: the face exactly, `(s, t)` to 1e-6 (one
@@ -256,9 +234,6 @@ pub fn cube_face(student: &Outcome) -> Finding {
     }
     let cases = probes::cube_cases();
     let want: Vec<(usize, DVec2)> = cases.iter().map(|d| crate::envmap::directions::cube_face(d.as_dvec3())).collect();
-    if got.len() != cases.len() * 3 {
-        return (false, format!("expected {} values, got {}", cases.len() * 3, got.len()), None);
-    }
     let mut wrong_face = [0usize; 6];
     let mut wrong_st = [0usize; 6];
     for ((face, st), g) in want.iter().zip(got.chunks(3)) {
@@ -279,7 +254,7 @@ pub fn cube_face(student: &Outcome) -> Finding {
     };
     let (nf, ns) = (wrong_face.iter().sum::<usize>(), wrong_st.iter().sum::<usize>());
     if nf + ns == 0 {
-        return (true, format!("all {} directions: face and (s, t) as GL's table", cases.len()), None);
+        return Finding::new(true, format!("all {} directions: face and (s, t) as GL's table", cases.len()));
     }
     let mut parts = vec![];
     if nf > 0 {
@@ -288,7 +263,7 @@ pub fn cube_face(student: &Outcome) -> Finding {
     if ns > 0 {
         parts.push(format!("{ns} on the right face with the wrong (s, t) (check sc, tc and their signs), by face: {}", list(wrong_st)));
     }
-    (false, format!("{} of {} wrong: {}", nf + ns, cases.len(), parts.join("; ")), None)
+    Finding::new(false, format!("{} of {} wrong: {}", nf + ns, cases.len(), parts.join("; ")))
 }
 
 /// Task 3 against the GPU's own lookup (the reference's record): at texel
@@ -300,7 +275,7 @@ pub fn cube_gpu(reference: &Outcome, student: &Outcome) -> (Finding, Finding) {
     let total = centres.len() + ties.len();
     if gpu.len() != total * 3 || got.len() != total * 3 {
         let m = format!("expected {} values, got {}", total * 3, got.len());
-        return ((false, m.clone(), None), (false, m, None));
+        return (Finding::new(false, m.clone()), Finding::new(false, m));
     }
     // The GPU is checked too: at texel centres it must agree with GL's table.
     let n = probes::GPU_SIZE as f32;
@@ -315,7 +290,7 @@ pub fn cube_gpu(reference: &Outcome, student: &Outcome) -> (Finding, Finding) {
         .count();
     if disagree > 0 {
         let m = format!("the grader's GPU disagrees with GL's table at {disagree} texel centres (a grader problem: tell your instructor)");
-        return ((false, m.clone(), None), (false, m, None));
+        return (Finding::new(false, m.clone()), Finding::new(false, m));
     }
     let wrong = gpu
         .chunks(3)
@@ -324,9 +299,9 @@ pub fn cube_gpu(reference: &Outcome, student: &Outcome) -> (Finding, Finding) {
         .filter(|(g, s)| texel(s) != [g[0], g[1], g[2]])
         .count();
     let texels = if wrong == 0 {
-        (true, format!("all {} texel centres, on all six faces, read the texel the GPU reads", centres.len()), None)
+        Finding::new(true, format!("all {} texel centres, on all six faces, read the texel the GPU reads", centres.len()))
     } else {
-        (false, format!("{wrong} of {} texel centres read another face or texel than the GPU's texture(samplerCube, r)", centres.len()), None)
+        Finding::new(false, format!("{wrong} of {} texel centres read another face or texel than the GPU's texture(samplerCube, r)", centres.len()))
     };
     let tie_wrong: Vec<String> = ties
         .iter()
@@ -337,18 +312,14 @@ pub fn cube_gpu(reference: &Outcome, student: &Outcome) -> (Finding, Finding) {
         })
         .collect();
     let tie = if tie_wrong.is_empty() {
-        (true, format!("all {} directions on edges and corners pick the GPU's face", ties.len()), None)
+        Finding::new(true, format!("all {} directions on edges and corners pick the GPU's face", ties.len()))
     } else {
-        (
-            false,
-            format!(
+        Finding::new(false, format!(
                 "{} of {} directions on the cube's edges and corners pick another face than the GPU (see the handout's rule for ties); first: {}",
                 tie_wrong.len(),
                 ties.len(),
                 tie_wrong[0]
-            ),
-            None,
-        )
+            ))
     };
     (texels, tie)
 }
@@ -385,7 +356,7 @@ pub fn upload(student: &Outcome) -> Vec<Verdict> {
     let verdict = |i: usize, f: Finding| Verdict::of(format!("environment_mapping.{}", UPLOAD_TESTS[i].0), f);
     if at("bound") != 1 {
         let m = "the texture returned cannot be bound to GL_TEXTURE_CUBE_MAP: it is not a cube map texture (glBindTexture(GL_TEXTURE_CUBE_MAP, tex) first, then one glTexImage2D per face)";
-        return (0..UPLOAD_TESTS.len()).map(|i| verdict(i, (false, m.into(), None))).collect();
+        return (0..UPLOAD_TESTS.len()).map(|i| verdict(i, Finding::new(false, m.into()))).collect();
     }
     let n = probes::UPLOAD_SIZE as usize;
     let faces = probes::upload_faces();
@@ -402,31 +373,31 @@ pub fn upload(student: &Outcome) -> Vec<Verdict> {
         })
         .collect();
     let order = if misplaced.is_empty() {
-        (true, "each GL_TEXTURE_CUBE_MAP_POSITIVE_X + i holds face i, every texel kept".into(), None)
+        Finding::new(true, "each GL_TEXTURE_CUBE_MAP_POSITIVE_X + i holds face i, every texel kept".into())
     } else {
-        (false, format!("{} of 6 faces are not where they belong (GL_TEXTURE_CUBE_MAP_POSITIVE_X + i takes face i, in the order +X, -X, +Y, -Y, +Z, -Z, with its float values): {}", misplaced.len(), misplaced.join(", ")), None)
+        Finding::new(false, format!("{} of 6 faces are not where they belong (GL_TEXTURE_CUBE_MAP_POSITIVE_X + i takes face i, in the order +X, -X, +Y, -Y, +Z, -Z, with its float values): {}", misplaced.len(), misplaced.join(", ")))
     };
     let format = at("internal_format");
     let floats = [glow::RGB16F, glow::RGBA16F, glow::RGB32F, glow::RGBA32F];
     let float_format = if floats.contains(&format) {
-        (true, format!("internal format 0x{format:04X}, a float format: the HDR values are kept"), None)
+        Finding::new(true, format!("internal format 0x{format:04X}, a float format: the HDR values are kept"))
     } else {
-        (false, format!("internal format 0x{format:04X} is not a float format (GL_RGB16F): an 8-bit or sRGB format clamps the environment's radiance to [0, 1]"), None)
+        Finding::new(false, format!("internal format 0x{format:04X} is not a float format (GL_RGB16F): an 8-bit or sRGB format clamps the environment's radiance to [0, 1]"))
     };
     let (min, mag) = (at("min_filter"), at("mag_filter"));
     let filtering = if min == glow::LINEAR_MIPMAP_LINEAR && mag == glow::LINEAR {
-        (true, "GL_LINEAR_MIPMAP_LINEAR and GL_LINEAR".into(), None)
+        Finding::new(true, "GL_LINEAR_MIPMAP_LINEAR and GL_LINEAR".into())
     } else {
-        (false, format!("filters 0x{min:04X} (min) and 0x{mag:04X} (mag): trilinear filtering is GL_TEXTURE_MIN_FILTER = GL_LINEAR_MIPMAP_LINEAR, GL_TEXTURE_MAG_FILTER = GL_LINEAR"), None)
+        Finding::new(false, format!("filters 0x{min:04X} (min) and 0x{mag:04X} (mag): trilinear filtering is GL_TEXTURE_MIN_FILTER = GL_LINEAR_MIPMAP_LINEAR, GL_TEXTURE_MAG_FILTER = GL_LINEAR"))
     };
     let wraps: Vec<&str> = ["wrap_s", "wrap_t", "wrap_r"]
         .into_iter()
         .filter(|w| at(w) != glow::CLAMP_TO_EDGE)
         .collect();
     let wrap = if wraps.is_empty() {
-        (true, "GL_CLAMP_TO_EDGE on S, T and R".into(), None)
+        Finding::new(true, "GL_CLAMP_TO_EDGE on S, T and R".into())
     } else {
-        (false, format!("{} not GL_CLAMP_TO_EDGE: a face's filter must not wrap to its opposite edge", wraps.join(", ")), None)
+        Finding::new(false, format!("{} not GL_CLAMP_TO_EDGE: a face's filter must not wrap to its opposite edge", wraps.join(", ")))
     };
     let level1 = student.get("level1");
     let h = n / 2;
@@ -445,14 +416,14 @@ pub fn upload(student: &Outcome) -> Vec<Verdict> {
         })
     });
     let mipmaps = if at("top_level_width") == 1 && box_ok {
-        (true, "levels 1 to 4 made (glGenerateMipmap), level 1 the average of level 0".into(), None)
+        Finding::new(true, "levels 1 to 4 made (glGenerateMipmap), level 1 the average of level 0".into())
     } else {
-        (false, "the mipmap levels are missing or not the average of level 0: glGenerateMipmap(GL_TEXTURE_CUBE_MAP) after the six faces".into(), None)
+        Finding::new(false, "the mipmap levels are missing or not the average of level 0: glGenerateMipmap(GL_TEXTURE_CUBE_MAP) after the six faces".into())
     };
     let seamless = if at("seamless") == 1 {
-        (true, "GL_TEXTURE_CUBE_MAP_SEAMLESS enabled".into(), None)
+        Finding::new(true, "GL_TEXTURE_CUBE_MAP_SEAMLESS enabled".into())
     } else {
-        (false, "GL_TEXTURE_CUBE_MAP_SEAMLESS is not enabled: glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS), or each face's edge shows as a seam".into(), None)
+        Finding::new(false, "GL_TEXTURE_CUBE_MAP_SEAMLESS is not enabled: glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS), or each face's edge shows as a seam".into())
     };
     [order, float_format, filtering, wrap, mipmaps, seamless]
         .into_iter()
@@ -475,13 +446,9 @@ pub fn scene(c: &Check, name: &str, with_truth: bool) -> Vec<Verdict> {
         let f = match errors {
             [Some(r), Some(s)] => {
                 let bound = 1.5 * r + 0.25;
-                (
-                    s <= bound,
-                    format!("mean error against the exact reflection {s:.2} levels of 255 inside the silhouette (the reference's {r:.2}; at most {bound:.2})"),
-                    None,
-                )
+                Finding::new(s <= bound, format!("mean error against the exact reflection {s:.2} levels of 255 inside the silhouette (the reference's {r:.2}; at most {bound:.2})"))
             }
-            _ => (false, "no image was rendered".into(), None),
+            _ => Finding::new(false, "no image was rendered".into()),
         };
         v.push(Verdict::of(format!("environment_mapping.scene.truth.{name}"), f));
     }

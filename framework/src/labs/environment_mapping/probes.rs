@@ -231,7 +231,8 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
                     .collect())
             },
             |c| grade::sphere_map_inverse(c.student),
-        ),
+        )
+        .same_length(&["r"]),
         Probe::values(
             "dual_paraboloid",
             false,
@@ -262,7 +263,8 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
                 Ok(flat2(lat_long_cases().into_iter().map(|d| side.lat_long(d))))
             },
             |c| grade::lat_long(c.student),
-        ),
+        )
+        .same_length(&["st"]),
         Probe::values(
             "cube_face",
             false,
@@ -280,7 +282,8 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
                     .collect())
             },
             |c| grade::cube_face(c.student),
-        ),
+        )
+        .same_length(&["face_st"]),
         Probe::new(
             "cube_gpu",
             true,

@@ -62,16 +62,16 @@ impl Tally {
         let nan = if self.nan > 0 { format!(" ({} results are NaN or infinite)", self.nan) } else { String::new() };
         let first = self.first.as_ref().map(|f| format!("; first: {f}")).unwrap_or_default();
         if ok {
-            (true, format!("all {} cases: {pass}", self.total), None)
+            Finding::new(true, format!("all {} cases: {pass}", self.total))
         } else {
-            (false, format!("{} of {} cases: {fail}{nan}{first}", self.bad + self.nan, self.total), None)
+            Finding::new(false, format!("{} of {} cases: {fail}{nan}{first}", self.bad + self.nan, self.total))
         }
     }
 }
 
 fn wrong_count(tests: &[(&str, f64)], want: usize, got: usize) -> Vec<Verdict> {
     let m = format!("expected {want} values, got {got}");
-    tests.iter().map(|(n, _)| verdict(n, (false, m.clone(), None))).collect()
+    tests.iter().map(|(n, _)| verdict(n, Finding::new(false, m.clone()))).collect()
 }
 
 fn d3(c: &[f32]) -> DVec3 {
@@ -109,7 +109,7 @@ pub fn radical_inverse(student: &Outcome) -> Vec<Verdict> {
     }
     let mut f = t.finding("the bits mirrored about the binary point, to 6e-8", "differ from i's bits mirrored about the binary point (Σ b_k 2^-(k+1))");
     if forward > t.total / 2 {
-        f.1.push_str("; they look like i / 2³², the bits in their own order: the radical inverse reverses them");
+        f.message.push_str("; they look like i / 2³², the bits in their own order: the radical inverse reverses them");
     }
     vec![verdict(RADICAL_TESTS[0].0, f)]
 }
@@ -174,7 +174,7 @@ pub fn ggx(student: &Outcome) -> Vec<Verdict> {
     }
     let mut density = pdf.finding("l's density D(h) cos θ_h / (4 |v·h|), to 0.3 %", "densities differ from l's density D(h) cos θ_h / (4 |v·h|)");
     if no_jacobian > pdf.total / 2 {
-        density.1.push_str("; they are h's density D(h) cos θ_h: the Jacobian 1 / (4 |v·h|) from h to l = reflect(-v, h) is missing");
+        density.message.push_str("; they are h's density D(h) cos θ_h: the Jacobian 1 / (4 |v·h|) from h to l = reflect(-v, h) is missing");
     }
     vec![
         verdict(GGX_TESTS[0].0, dir.finding("h from cos² θ_h = (1 - u.x)/(1 + (α² - 1) u.x), l = 2 (v·h) h - v, to 1e-4", "directions differ from l = 2 (v·h) h - v, h from cos² θ_h = (1 - u.x)/(1 + (α² - 1) u.x), φ = 2π u.y")),
@@ -266,17 +266,17 @@ pub fn passes(student: &Outcome) -> Vec<Verdict> {
     let after = student.get("after");
     let want_after = [0.0, 3.0, 5.0, 40.0, 30.0];
     let restore = if after == want_after {
-        (true, "framebuffer 0 and the main viewport [3, 5, 40, 30] back".to_string(), None)
+        Finding::new(true, "framebuffer 0 and the main viewport [3, 5, 40, 30] back".to_string())
     } else {
-        (false, format!("after the passes: framebuffer {} and viewport {:?}; expected framebuffer 0 and the main viewport [3, 5, 40, 30]", after.first().copied().unwrap_or(-1.0), after.get(1..).unwrap_or(&[])), None)
+        Finding::new(false, format!("after the passes: framebuffer {} and viewport {:?}; expected framebuffer 0 and the main viewport [3, 5, 40, 30]", after.first().copied().unwrap_or(-1.0), after.get(1..).unwrap_or(&[])))
     };
     let total = 6 * levels as usize;
     let list = |bad: Vec<String>, ok: String| -> Finding {
         if bad.is_empty() {
-            (true, ok, None)
+            Finding::new(true, ok)
         } else {
             let n = bad.len();
-            (false, format!("{n} problems: {}", bad.into_iter().take(4).collect::<Vec<_>>().join("; ")), None)
+            Finding::new(false, format!("{n} problems: {}", bad.into_iter().take(4).collect::<Vec<_>>().join("; ")))
         }
     };
     vec![
@@ -441,8 +441,8 @@ pub fn lookup(student: &Outcome) -> Vec<Verdict> {
         t.case((0..3).all(|k| (g[k] as f64 - want).abs() <= 0.06), || format!("r = {r:?}, roughness {}, {} levels: expected level {lod:.3} (value {want:.2}), got {:?}", s.x, s.y, &g[..3]));
     }
     let mut f = t.finding("textureLod at roughness · (levels - 1), linear values kept", "differ from textureLod(prefiltered, r, roughness · (levels - 1)) (linear HDR, trilinear between levels)");
-    if off_by_one > 0 && !f.0 {
-        f.1.push_str(&format!("; {off_by_one} of them read level roughness · levels: the last level is levels - 1"));
+    if off_by_one > 0 && !f.passed {
+        f.message.push_str(&format!("; {off_by_one} of them read level roughness · levels: the last level is levels - 1"));
     }
     vec![verdict(LOOKUP_TESTS[0].0, f)]
 }
@@ -590,7 +590,7 @@ pub fn scene(c: &Check, name: &str) -> (Finding, Finding) {
     let base = format!("scene_{name}");
     let image = finite_picture(c.student, image_test(&base, c.reference, c.student, c.out, SOLUTION_FLIP_MAX));
     let Some(scene) = render::scene(name) else {
-        return (image, (false, format!("no scene `{name}`"), None));
+        return (image, Finding::new(false, format!("no scene `{name}`")));
     };
     let truth = if scene.prefilters() {
         match [c.reference, c.student].map(|o| level_errors(o, &scene)) {
@@ -604,20 +604,20 @@ pub fn scene(c: &Check, name: &str) -> (Finding, Finding) {
                     .collect();
                 let levels = s.iter().map(|e| format!("{:.2}", e * 100.0)).collect::<Vec<_>>().join(", ");
                 if over.is_empty() && nan == 0 {
-                    (true, format!("the prefiltered map's mean relative error against the quadrature, level by level: {levels} % (each within 1.1 times the reference's plus 0.5 %)"), None)
+                    Finding::new(true, format!("the prefiltered map's mean relative error against the quadrature, level by level: {levels} % (each within 1.1 times the reference's plus 0.5 %)"))
                 } else {
-                    (false, format!("the prefiltered map against the quadrature: {} of {} levels too far: {}; {nan} values NaN or infinite", over.len(), s.len(), over.join("; ")), None)
+                    Finding::new(false, format!("the prefiltered map against the quadrature: {} of {} levels too far: {}; {nan} values NaN or infinite", over.len(), s.len(), over.join("; ")))
                 }
             }
-            _ => (false, "no prefiltered map of the expected size was recorded".into(), None),
+            _ => Finding::new(false, "no prefiltered map of the expected size was recorded".into()),
         }
     } else {
         match [c.reference, c.student].map(|o| pixel_error(o, name)) {
             [Some((r, _, _)), Some((s, count, nan))] => {
                 let bound = 1.1 * r + 0.005;
-                (s <= bound && nan == 0, format!("mean relative error against the quadrature of the view-dependent lobe {:.2} % over {count} pixels (the reference's {:.2} %, at most {:.2} %); {nan} pixels NaN or infinite", s * 100.0, r * 100.0, bound * 100.0), None)
+                Finding::new(s <= bound && nan == 0, format!("mean relative error against the quadrature of the view-dependent lobe {:.2} % over {count} pixels (the reference's {:.2} %, at most {:.2} %); {nan} pixels NaN or infinite", s * 100.0, r * 100.0, bound * 100.0))
             }
-            _ => (false, "no pixels of the expected size were recorded".into(), None),
+            _ => Finding::new(false, "no pixels of the expected size were recorded".into()),
         }
     };
     (image, truth)

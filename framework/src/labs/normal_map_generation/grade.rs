@@ -54,7 +54,11 @@ pub fn normal_map_brick(r: &Outcome, s: &Outcome, out: &Path) -> Finding {
 /// An image test that also needs the values to agree: the values decide, the
 /// pictures show.
 fn with_values(image: Finding, (ok, msg): (bool, String)) -> Finding {
-    (image.0 && ok, format!("{msg}; {}", image.1), image.2)
+    Finding {
+        passed: image.passed && ok,
+        message: format!("{msg}; {}", image.message),
+        ..image
+    }
 }
 
 fn v3(c: &[f32]) -> Vec3 {
@@ -63,14 +67,10 @@ fn v3(c: &[f32]) -> Vec3 {
 
 fn length_check(got: &[f32], want: usize, what: &str) -> Option<Finding> {
     if got.len() != want {
-        return Some((
-            false,
-            format!("{what}: expected {want} values, got {}", got.len()),
-            None,
-        ));
+        return Some(Finding::new(false, format!("{what}: expected {want} values, got {}", got.len())));
     }
     if let Some(i) = got.iter().position(|v| !v.is_finite()) {
-        return Some((false, format!("{what}: value {i} is NaN or infinite"), None));
+        return Some(Finding::new(false, format!("{what}: value {i} is NaN or infinite")));
     }
     None
 }
@@ -92,16 +92,12 @@ pub fn height_at(s: &Outcome) -> Finding {
             wrong[b] += (got[b * cases.len() + i] != f.get(x as usize, y as usize)) as usize;
         }
     }
-    (
-        wrong == [0, 0],
-        format!(
+    Finding::new(wrong == [0, 0], format!(
             "of {} texels on a 7×5 field, {} wrong with Border::Wrap (x mod width), {} wrong with Border::Clamp (the nearest texel inside)",
             cases.len(),
             wrong[0],
             wrong[1]
-        ),
-        None,
-    )
+        ))
 }
 
 /// Against the exact discrete formula on the wave field (wrapping), and against
@@ -139,11 +135,7 @@ pub fn gradient(r: &Outcome, s: &Outcome, kernel: Kernel) -> Finding {
         Kernel::Sobel => "the Sobel kernel divided by 8",
     };
     if wave_bad == 0 && ok {
-        return (
-            true,
-            format!("{name}: exact on the wave field; {msg}"),
-            None,
-        );
+        return Finding::new(true, format!("{name}: exact on the wave field; {msg}"));
     }
     let median = |mut v: Vec<f32>| {
         v.sort_by(f32::total_cmp);
@@ -155,11 +147,7 @@ pub fn gradient(r: &Outcome, s: &Outcome, kernel: Kernel) -> Finding {
         m if (m - 0.5).abs() < 0.05 => " (half as large as it should be)",
         _ => "",
     };
-    (
-        false,
-        format!("{name}: {wave_bad} of {} texels of the wave field ½ + ½ sin(ωx x) cos(ωy y) differ from the exact discrete gradient{hint}; {msg}", w.width * w.height),
-        None,
-    )
+    Finding::new(false, format!("{name}: {wave_bad} of {} texels of the wave field ½ + ½ sin(ωx x) cos(ωy y) differ from the exact discrete gradient{hint}; {msg}", w.width * w.height))
 }
 
 fn expected_normal(g: Vec2, strength: f32, c: Convention) -> Vec3 {
@@ -188,7 +176,7 @@ pub fn tangent_normal(s: &Outcome) -> Finding {
         "normalize(-s hx, -s hy, 1), y negated for DirectX",
     );
     if ok {
-        return (true, msg, None);
+        return Finding::new(true, msg);
     }
     let flipped: Vec<f32> = cases
         .iter()
@@ -205,7 +193,7 @@ pub fn tangent_normal(s: &Outcome) -> Finding {
     } else {
         ""
     };
-    (false, format!("{msg}{hint}"), None)
+    Finding::new(false, format!("{msg}{hint}"))
 }
 
 pub fn normal_map_waves(s: &Outcome) -> Finding {
@@ -240,9 +228,9 @@ pub fn normal_map_waves(s: &Outcome) -> Finding {
         }
     }
     if bad.is_empty() {
-        (true, format!("the {} whole maps (task 1d, on 2 threads) match the exact normals of the wave field", params.len()), None)
+        Finding::new(true, format!("the {} whole maps (task 1d, on 2 threads) match the exact normals of the wave field", params.len()))
     } else {
-        (false, format!("whole maps of the wave field (task 1d, on 2 threads) differ from the exact normals: {}", bad.join("; ")), None)
+        Finding::new(false, format!("whole maps of the wave field (task 1d, on 2 threads) differ from the exact normals: {}", bad.join("; ")))
     }
 }
 
@@ -271,23 +259,15 @@ pub const RASTER_EDGE_EPS: f64 = 1e-4;
 /// Task 2a against the rule itself ([`truth::raster`], exact), then the weights.
 pub fn rasterize_uv(s: &Outcome) -> Finding {
     let Some(got) = raster_lists(s.get("texels")) else {
-        return (
-            false,
-            "rasterize_uv's output could not be read".into(),
-            None,
-        );
+        return Finding::new(false, "rasterize_uv's output could not be read".into());
     };
     let cases = probes::raster_cases();
     if got.len() != cases.len() {
-        return (
-            false,
-            format!(
+        return Finding::new(false, format!(
                 "{} triangles rasterised, expected {}",
                 got.len(),
                 cases.len()
-            ),
-            None,
-        );
+            ));
     }
     let (w, h) = probes::RASTER_SIZE;
     let size = Vec2::new(w as f32, h as f32);
@@ -317,11 +297,7 @@ pub fn rasterize_uv(s: &Outcome) -> Finding {
         }
     }
     let ok = missing + extra + weights + dup == 0;
-    (
-        ok,
-        format!("over {} UV triangles on a {w}×{h} map: {missing} covered texels missing, {extra} texels outside their triangle, {dup} given twice, {weights} with weights that do not sum to 1 or do not reproduce the texel centre", cases.len()),
-        None,
-    )
+    Finding::new(ok, format!("over {} UV triangles on a {w}×{h} map: {missing} covered texels missing, {extra} texels outside their triangle, {dup} given twice, {weights} with weights that do not sum to 1 or do not reproduce the texel centre", cases.len()))
 }
 
 /// Task 2b against the rule itself ([`truth::cast`]): the same triangle, and the
@@ -360,11 +336,7 @@ pub fn cast(s: &Outcome) -> Finding {
     } else {
         String::new()
     };
-    (
-        ok,
-        format!("of {} rays: {lost} hits missed{hint}, {invented} hits where the cage reaches no surface, {other} on another triangle or point", cases.len()),
-        None,
-    )
+    Finding::new(ok, format!("of {} rays: {lost} hits missed{hint}, {invented} hits where the cage reaches no surface, {other} on another triangle or point", cases.len()))
 }
 
 pub fn hit_normal(s: &Outcome) -> Finding {
@@ -387,7 +359,7 @@ pub fn hit_normal(s: &Outcome) -> Finding {
         1e-5,
         "normalize(w0 n_a + w1 n_b + w2 n_c)",
     );
-    (ok, msg, None)
+    Finding::new(ok, msg)
 }
 
 pub fn to_tangent_space(s: &Outcome) -> Finding {
@@ -411,7 +383,7 @@ pub fn to_tangent_space(s: &Outcome) -> Finding {
         "(T'·n, B'·n, N·n), N renormalised, T' by Gram-Schmidt, B' = m (N × T')",
     );
     if ok {
-        return (true, msg, None);
+        return Finding::new(true, msg);
     }
     let hint = if compare_vectors(&expect(true, false), got, 3, 1e-4, "").0 {
         "; it looks like B' ignores the handedness m = tangent.w"
@@ -420,7 +392,7 @@ pub fn to_tangent_space(s: &Outcome) -> Finding {
     } else {
         ""
     };
-    (false, format!("{msg}{hint}"), None)
+    Finding::new(false, format!("{msg}{hint}"))
 }
 
 /// Task 3 against the rule itself ([`truth::dilated`], in f64: the student's
@@ -455,11 +427,7 @@ pub fn dilate(s: &Outcome) -> Finding {
     let want: Vec<f32> = want.iter().flat_map(|v| v.to_array()).collect();
     let (ok, msg) = compare_vectors(&want, map, 3, 1e-5, "dilated texels");
     let all = ok && changed == 0 && coverage == 0;
-    (
-        all,
-        format!("{changed} baked texels changed (they must not), {coverage} texels whose coverage after {passes} rounds is not 'within {passes} texels of a baked one'; {msg}"),
-        None,
-    )
+    Finding::new(all, format!("{changed} baked texels changed (they must not), {coverage} texels whose coverage after {passes} rounds is not 'within {passes} texels of a baked one'; {msg}"))
 }
 
 pub fn bake(pair: &str, r: &Outcome, s: &Outcome, out: &Path) -> Finding {
@@ -495,27 +463,27 @@ pub fn bake(pair: &str, r: &Outcome, s: &Outcome, out: &Path) -> Finding {
     }
     let misses = (r.get("misses"), s.get("misses"));
     msg += &format!("; cage misses: {:?} (solution {:?})", misses.1, misses.0);
-    (ok, msg, pictures)
+    Finding::new(ok, msg).with(pictures)
 }
 
 /// The baked low-poly against the high-poly itself: FLIP over the pixels both cover.
 pub fn against_high_poly(r: &Outcome, s: &Outcome, out: &Path) -> Finding {
     let (Some(high), Some(got)) = (r.images.get("high"), s.images.get("image")) else {
-        return (false, "no image was rendered".into(), None);
+        return Finding::new(false, "no image was rendered".into());
     };
     if high.dimensions() != got.dimensions() {
-        return (false, "the images differ in size".into(), None);
+        return Finding::new(false, "the images differ in size".into());
     }
     let (count, stats, heat) = covered_flip(high, got);
     let pictures = crate::grading::save_pictures("render_against_high_poly", high, got, &heat, out);
-    (
+    Finding::new(
         count > 1000 && stats.mean <= HIGH_POLY_FLIP_MEAN_MAX,
         format!(
             "the low-poly under your baked map against the high-poly under its own normals, over the {count} pixels both cover: FLIP mean {:.4} (max {HIGH_POLY_FLIP_MEAN_MAX}), p99 {:.3}",
             stats.mean, stats.p99
         ),
-        Some(pictures),
     )
+    .with(Some(pictures))
 }
 
 /// FLIP of `got` against `high` over the pixels both cover (not the black

@@ -21,7 +21,7 @@ pub fn per_vertex(student: &Outcome) -> Finding {
         }
     }
     let want: Vec<f32> = want.iter().flatten().map(|&x| x as f32).collect();
-    no_pictures(compare_vectors(
+    Finding::from(compare_vectors(
         &want,
         student.get("sums"),
         6,
@@ -36,7 +36,7 @@ pub fn handedness(student: &Outcome) -> Finding {
     let want: Vec<f32> = (0..probes::frame_cases().len())
         .map(|i| if i % 2 == 0 { 1.0 } else { -1.0 })
         .collect();
-    no_pictures(compare_vectors(
+    Finding::from(compare_vectors(
         &want,
         student.get("m"),
         1,
@@ -57,7 +57,7 @@ pub fn bitangent(student: &Outcome) -> Finding {
             [b.x as f32, b.y as f32, b.z as f32]
         })
         .collect();
-    no_pictures(compare_vectors(
+    Finding::from(compare_vectors(
         &want,
         student.get("b"),
         3,
@@ -66,15 +66,11 @@ pub fn bitangent(student: &Outcome) -> Finding {
     ))
 }
 
-fn no_pictures((p, m): (bool, String)) -> Finding {
-    (p, m, None)
-}
-
 pub fn per_face(reference: &Outcome, student: &Outcome) -> Finding {
     let (want, got) = (reference.get("frames"), student.get("frames"));
     let (ok, msg) = compare_vectors(want, got, 7, 1e-4, "(T, B, defined) per triangle");
     if !ok {
-        return (false, msg, None);
+        return Finding::new(false, msg);
     }
     // Independent of the solution: T and B must solve q_i = s_i T + t_i B.
     let bad = probes::per_face_cases()
@@ -91,15 +87,11 @@ pub fn per_face(reference: &Outcome, student: &Outcome) -> Finding {
             })
         })
         .count();
-    (
-        bad == 0,
-        if bad == 0 {
+    Finding::new(bad == 0, if bad == 0 {
             msg
         } else {
             format!("{bad} triangles whose (T, B) do not solve q_i = s_i T + t_i B")
-        },
-        None,
-    )
+        })
 }
 
 pub fn gram_schmidt(reference: &Outcome, student: &Outcome) -> Finding {
@@ -118,9 +110,9 @@ pub fn gram_schmidt(reference: &Outcome, student: &Outcome) -> Finding {
         })
         .count();
     if got.len() != cases.len() * 6 || bad > 0 {
-        return (false, format!("{bad} of {} frames are not orthonormal (unit T', B', each orthogonal to N and to each other); did you divide by ‖T'‖ instead of ‖T'‖², or skip the renormalisation?", cases.len()), None);
+        return Finding::new(false, format!("{bad} of {} frames are not orthonormal (unit T', B', each orthogonal to N and to each other); did you divide by ‖T'‖ instead of ‖T'‖², or skip the renormalisation?", cases.len()));
     }
-    no_pictures(compare_vectors(
+    Finding::from(compare_vectors(
         reference.get("frames"),
         got,
         6,
@@ -138,11 +130,7 @@ pub fn encode(student: &Outcome) -> Finding {
     let cases = probes::encode_cases();
     let got = student.get("codes");
     if got.len() != cases.len() * 3 {
-        return (
-            false,
-            format!("expected {} channels, got {}", cases.len() * 3, got.len()),
-            None,
-        );
+        return Finding::new(false, format!("expected {} channels, got {}", cases.len() * 3, got.len()));
     }
     let exact: Vec<f64> = cases
         .iter()
@@ -160,14 +148,8 @@ pub fn encode(student: &Outcome) -> Finding {
         .filter(|&&i| got[i] as f64 == exact[i].floor())
         .count();
     match bad.first() {
-        None => (
-            true,
-            format!("all {} channels equal round((n + 1) / 2 · 255)", got.len()),
-            None,
-        ),
-        Some(&i) => (
-            false,
-            format!(
+        None => Finding::new(true, format!("all {} channels equal round((n + 1) / 2 · 255)", got.len())),
+        Some(&i) => Finding::new(false, format!(
                 "{} of {} channels differ from round((n + 1) / 2 · 255); first, normal {} channel {} ({:.6} · 255 = {:.3}): expected {}, got {}{}",
                 bad.len(),
                 got.len(),
@@ -182,9 +164,7 @@ pub fn encode(student: &Outcome) -> Finding {
                 } else {
                     ""
                 }
-            ),
-            None,
-        ),
+            )),
     }
 }
 
@@ -192,11 +172,7 @@ pub fn decode(student: &Outcome) -> Finding {
     let got = student.get("normals");
     let codes = probes::decode_codes();
     if got.iter().any(|v| !v.is_finite()) {
-        return (
-            false,
-            "decode_normal returns NaN or infinite values".into(),
-            None,
-        );
+        return Finding::new(false, "decode_normal returns NaN or infinite values".into());
     }
     // The exact expectation, from the slide: normalize(c / 255 * 2 - 1).
     let want: Vec<f32> = codes
@@ -223,7 +199,7 @@ pub fn decode(student: &Outcome) -> Finding {
     } else {
         String::new()
     };
-    (ok, format!("{msg}{hint}"), None)
+    Finding::new(ok, format!("{msg}{hint}"))
 }
 
 /// Task 6 against the slide's steps 3-7 computed here, and against the typical
@@ -231,11 +207,7 @@ pub fn decode(student: &Outcome) -> Finding {
 pub fn shading_normal(student: &Outcome) -> Finding {
     let got = student.get("normals");
     if got.iter().any(|v| !v.is_finite()) {
-        return (
-            false,
-            "shading_normal returns NaN or infinite values".into(),
-            None,
-        );
+        return Finding::new(false, "shading_normal returns NaN or infinite values".into());
     }
     let m = probes::shading_normal_matrix();
     let expect = |renormalise: bool, use_m: bool, to_view: bool| -> Vec<f32> {
@@ -262,7 +234,7 @@ pub fn shading_normal(student: &Outcome) -> Finding {
         "shading_normal against normalize(M (T' B' N) decode(texel)), N and T' renormalised",
     );
     if ok {
-        return (true, msg, None);
+        return Finding::new(true, msg);
     }
     let hints = [
         ((false, true, true), "N and T' are used as interpolated: renormalise them first (slide step 3)"),
@@ -273,5 +245,5 @@ pub fn shading_normal(student: &Outcome) -> Finding {
         .iter()
         .find(|((a, b, c), _)| compare_vectors(&expect(*a, *b, *c), got, 3, 1e-4, "").0)
         .map(|(_, h)| format!("; it looks like {h}"));
-    (false, format!("{msg}{}", hint.unwrap_or_default()), None)
+    Finding::new(false, format!("{msg}{}", hint.unwrap_or_default()))
 }

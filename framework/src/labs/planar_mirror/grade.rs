@@ -148,7 +148,7 @@ pub fn direct(s: &Outcome) -> Finding {
 }
 
 fn counted(want: usize, got: usize) -> Finding {
-    (false, format!("expected {want} values, got {got}"), None)
+    Finding::new(false, format!("expected {want} values, got {got}"))
 }
 
 fn reflection_verdict(bad: &[String], what: &str, cases: usize) -> Finding {
@@ -164,7 +164,7 @@ fn reflection_verdict(bad: &[String], what: &str, cases: usize) -> Finding {
                 .unwrap_or_default(),
         )
     };
-    (ok, msg, None)
+    Finding::new(ok, msg)
 }
 
 pub fn reflected_view(s: &Outcome) -> Finding {
@@ -182,7 +182,7 @@ pub fn reflected_view(s: &Outcome) -> Finding {
     } else {
         ""
     };
-    (ok, format!("{msg}{hint}"), None)
+    Finding::new(ok, format!("{msg}{hint}"))
 }
 
 pub fn clip_plane(s: &Outcome) -> Finding {
@@ -197,7 +197,7 @@ pub fn clip_plane(s: &Outcome) -> Finding {
     } else {
         ""
     };
-    (ok, format!("{msg}{hint}"), None)
+    Finding::new(ok, format!("{msg}{hint}"))
 }
 
 pub fn clip_distance(s: &Outcome) -> Finding {
@@ -214,7 +214,7 @@ pub fn clip_distance(s: &Outcome) -> Finding {
         1e-5,
         "mirror_clip_distance = dot(plane, vec4(p, 1))",
     );
-    (ok, msg, None)
+    Finding::new(ok, msg)
 }
 
 /// Task 4 against the counts computed here: each pixel's number of covering quads,
@@ -226,11 +226,7 @@ pub fn counter(s: &Outcome) -> Finding {
     let want = coverage_counts(&quads, COUNTER_SIZE);
     let got = s.get("counts");
     if got.len() != want.len() {
-        return (
-            false,
-            format!("expected {} pixels, got {}", want.len(), got.len()),
-            None,
-        );
+        return Finding::new(false, format!("expected {} pixels, got {}", want.len(), got.len()));
     }
     let (mut under, mut over) = (0, 0);
     for (w, g) in want.iter().zip(got) {
@@ -257,7 +253,7 @@ pub fn counter(s: &Outcome) -> Finding {
     } else {
         why.join("; ")
     };
-    (ok, msg, None)
+    Finding::new(ok, msg)
 }
 
 /// The student's stencil and probe pictures against the mirror's coverage from the
@@ -269,7 +265,7 @@ pub fn stencil(scene: &str, r: &Outcome, s: &Outcome) -> Vec<Verdict> {
         r.images.get("coverage"),
         s.images.get("probe"),
     ) else {
-        let v = (false, "the probe made no images".to_string(), None);
+        let v = Finding::new(false, "the probe made no images".to_string());
         return names
             .into_iter()
             .map(|n| Verdict::of(n, v.clone()))
@@ -310,21 +306,9 @@ pub fn stencil(scene: &str, r: &Outcome, s: &Outcome) -> Vec<Verdict> {
         format!("; but the reflected scene shows on {shown} of the mirror's pixels only, the solution's on {want} (at least half must): draw it where the stencil is 1, colour and depth written")
     };
     let findings = [
-        (
-            missing + extra + other == 0 && total > 0,
-            format!("{scene}: when the reflected pass starts, the stencil is 1 on {} of the mirror's {total} pixels; {extra} pixels outside it are 1, {other} hold another value", total - missing),
-            None,
-        ),
-        (
-            leaked == 0 && shows,
-            format!("{scene}: {leaked} pixels of the reflected scene (drawn flat in this probe) outside the mirror: the stencil test must pass only where the stencil is 1{not_shown}"),
-            None,
-        ),
-        (
-            behind == 0 && shows,
-            format!("{scene}: {behind} pixels of what lies behind the mirror's plane (the wall, the sphere behind it; drawn green here) show in the reflection: enable GL_CLIP_DISTANCE0 for the reflected pass, with the plane positive on the reflecting side{not_shown}"),
-            None,
-        ),
+        Finding::new(missing + extra + other == 0 && total > 0, format!("{scene}: when the reflected pass starts, the stencil is 1 on {} of the mirror's {total} pixels; {extra} pixels outside it are 1, {other} hold another value", total - missing)),
+        Finding::new(leaked == 0 && shows, format!("{scene}: {leaked} pixels of the reflected scene (drawn flat in this probe) outside the mirror: the stencil test must pass only where the stencil is 1{not_shown}")),
+        Finding::new(behind == 0 && shows, format!("{scene}: {behind} pixels of what lies behind the mirror's plane (the wall, the sphere behind it; drawn green here) show in the reflection: enable GL_CLIP_DISTANCE0 for the reflected pass, with the plane positive on the reflecting side{not_shown}")),
     ];
     names
         .into_iter()
@@ -349,7 +333,7 @@ pub fn images(scene: &str, r: &Outcome, s: &Outcome, out: &Path) -> Vec<Verdict>
                 .unwrap_or_default(),
             ..Default::default()
         };
-        let (ok, msg, pics) = image_test(
+        let found = image_test(
             &format!("{base}_cpu"),
             &cpu,
             s,
@@ -358,11 +342,10 @@ pub fn images(scene: &str, r: &Outcome, s: &Outcome, out: &Path) -> Vec<Verdict>
         );
         v.push(Verdict::of(
             probes::name(&format!("image.cpu_reference.{scene}")),
-            (
-                ok,
-                format!("against the scene mirrored on the CPU: {msg}"),
-                pics,
-            ),
+            Finding {
+                message: format!("against the scene mirrored on the CPU: {}", found.message),
+                ..found
+            },
         ));
     }
     v
@@ -384,7 +367,7 @@ pub fn state(s: &Outcome) -> Vec<Verdict> {
         };
         Verdict::of(
             probes::name(test),
-            (called && wrong.is_empty(), message, None),
+            Finding::new(called && wrong.is_empty(), message),
         )
     };
     let left = note("state_left");
@@ -405,15 +388,11 @@ pub fn state(s: &Outcome) -> Vec<Verdict> {
         ),
         Verdict::of(
             probes::name("state.restored"),
-            (
-                left.is_empty(),
-                if left.is_empty() {
+            Finding::new(left.is_empty(), if left.is_empty() {
                     "the sequence leaves the GL state as it found it".into()
                 } else {
                     format!("after your sequence: {left}")
-                },
-                None,
-            ),
+                }),
         ),
     ]
 }

@@ -14,10 +14,6 @@ fn verdict(name: &str, f: Finding) -> Verdict {
     Verdict::of(format!("refraction.{name}"), f)
 }
 
-fn finding(ok: bool, pass: String, fail: String) -> Finding {
-    (ok, if ok { pass } else { fail }, None)
-}
-
 fn d3(c: &[f32]) -> DVec3 {
     DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64)
 }
@@ -48,10 +44,6 @@ pub const REFRACT_TESTS: [(&str, f64); 4] = [
 pub fn refract(student: &Outcome) -> Vec<Verdict> {
     let got = student.get("t");
     let cases = probes::refract_cases();
-    if got.len() != cases.len() * 4 {
-        let m = format!("expected {} values, got {}", cases.len() * 4, got.len());
-        return REFRACT_TESTS.iter().map(|(n, _)| verdict(n, (false, m.clone(), None))).collect();
-    }
     let (mut formula, mut snell, mut none_wrong, mut some_wrong, mut nan) = (0, 0, 0, 0, 0);
     let (mut unit_bad, mut unit_count) = (0, 0);
     let mut first_formula = None;
@@ -101,7 +93,7 @@ pub fn refract(student: &Outcome) -> Vec<Verdict> {
     vec![
         verdict(
             REFRACT_TESTS[0].0,
-            finding(
+            Finding::either(
                 formula == 0 && nan == 0,
                 format!("all {decided} refracted cases equal t = (w - k) n - i v in f64, each within its tolerance"),
                 format!("{formula} of {decided} refracted cases differ from t = (w - k) n - i v, w = i (v·n), k = sqrt(1 + (w - i)(w + i)){nan_note}{hint}; first: {}", first_formula.unwrap_or_default()),
@@ -109,7 +101,7 @@ pub fn refract(student: &Outcome) -> Vec<Verdict> {
         ),
         verdict(
             REFRACT_TESTS[1].0,
-            finding(
+            Finding::either(
                 snell == 0 && nan == 0,
                 format!("all {decided} refracted cases: sin θ₂ = i sin θ₁, t unit, in the plane of v and n, past the surface"),
                 format!("{snell} of {decided} refracted cases break Snell's law as the vector formula needs it (sin θ₂ = (n₁/n₂) sin θ₁, t unit, in the plane of v and n, on the other side of the surface){nan_note}"),
@@ -117,7 +109,7 @@ pub fn refract(student: &Outcome) -> Vec<Verdict> {
         ),
         verdict(
             REFRACT_TESTS[2].0,
-            finding(
+            Finding::either(
                 none_wrong + some_wrong == 0 && nan == 0,
                 format!("None exactly where 1 + (w - i)(w + i) < 0, over {graded} cases (those within {UNDECIDED:e} of 0 excepted)"),
                 format!("{none_wrong} cases past the critical angle return a vector (there is no refracted ray where 1 + (w - i)(w + i) < 0: return None); {some_wrong} refracted cases return None{nan_note}"),
@@ -125,7 +117,7 @@ pub fn refract(student: &Outcome) -> Vec<Verdict> {
         ),
         verdict(
             REFRACT_TESTS[3].0,
-            finding(
+            Finding::either(
                 unit_bad == 0,
                 format!("i = 1: t = -v to 1e-7 in all {unit_count} cases"),
                 format!("{unit_bad} of {unit_count} cases with i = 1 do not give t = -v to 1e-7 (the same medium on both sides does not bend the ray; in f32, 1 + (w - 1)(w + 1) cancels at grazing incidence: return -v there)"),
@@ -191,7 +183,7 @@ pub fn bec_glsl(student: &Outcome) -> Vec<Verdict> {
     vec![
         verdict(
             "refract.glsl_formula",
-            finding(
+            Finding::either(
                 ok_formula,
                 format!("all {graded} cases equal Bec's t, the zero vector past the critical angle, -v where i = 1"),
                 format!("{formula} refracted cases differ from t = (w - k) n - i v; {zero_wrong} cases past the critical angle are not the zero vector (as GLSL's refract returns){unit_note}{nan_note}"),
@@ -199,7 +191,7 @@ pub fn bec_glsl(student: &Outcome) -> Vec<Verdict> {
         ),
         verdict(
             "refract.glsl_builtin",
-            finding(
+            Finding::either(
                 ok_builtin,
                 format!("all {graded} cases equal GLSL's refract(-v, n, i) on this GPU"),
                 format!("{against} of {graded} cases differ from GLSL's refract(-v, n, i) (its incident vector goes towards the surface: -v){nan_note}"),
@@ -234,7 +226,7 @@ pub fn transmitted(student: &Outcome) -> Vec<Verdict> {
     vec![
         verdict(
             "transmitted.refraction",
-            finding(
+            Finding::either(
                 !bad_len && refracted == 0,
                 format!("all {n_refracted} cases with a refracted ray give Bec's t"),
                 format!("{refracted} of {n_refracted} cases with a refracted ray do not give Bec's t"),
@@ -242,7 +234,7 @@ pub fn transmitted(student: &Outcome) -> Vec<Verdict> {
         ),
         verdict(
             "transmitted.total_internal",
-            finding(
+            Finding::either(
                 !bad_len && reflected == 0,
                 format!("all {n_tir} cases past the critical angle give reflect(-v, n)"),
                 format!("{reflected} of {n_tir} cases past the critical angle do not give the reflected direction reflect(-v, n){}", if zero > 0 { format!("; {zero} give the zero vector, which texture(cube, vec3(0)) would look up") } else { String::new() }),
@@ -263,10 +255,6 @@ pub fn fresnel(student: &Outcome, schlick: bool) -> [Finding; 2] {
     } else {
         "Fresnel's (R_s + R_p) / 2"
     };
-    if got.len() != cases.len() {
-        let m = format!("expected {} values, got {}", cases.len(), got.len());
-        return [(false, m.clone(), None), (false, m, None)];
-    }
     let mut bad = [0usize; 2];
     let mut count = [0usize; 2];
     let mut tir_bad = 0;
@@ -286,7 +274,7 @@ pub fn fresnel(student: &Outcome, schlick: bool) -> [Finding; 2] {
     let side = ["entering a denser medium (n₁ <= n₂)", "leaving it (n₁ > n₂; c is then cos θ₂)"];
     std::array::from_fn(|k| {
         let tir = if k == 1 && tir_bad > 0 { format!("; {tir_bad} past the critical angle are not 1 (all the light is reflected)") } else { String::new() };
-        finding(
+        Finding::either(
             bad[k] == 0,
             format!("{what}: all {} cases {}", count[k], side[k]),
             format!("{} of {} cases {} differ from {what}{tir}; first: {}", bad[k], count[k], side[k], first[k].clone().unwrap_or_default()),
@@ -300,9 +288,6 @@ pub fn fresnel(student: &Outcome, schlick: bool) -> [Finding; 2] {
 pub fn fresnel_mix(student: &Outcome) -> Finding {
     let cases = probes::mix_cases();
     let got = student.get("c");
-    if got.len() != cases.len() * 4 {
-        return (false, format!("expected {} values, got {}", cases.len() * 4, got.len()), None);
-    }
     let bad = cases
         .iter()
         .zip(got.chunks(4))
@@ -313,7 +298,7 @@ pub fn fresnel_mix(student: &Outcome) -> Finding {
             !g.is_finite() || (g - want).length() > 1e-5 * want.length().max(1.0)
         })
         .count();
-    finding(
+    Finding::either(
         bad == 0,
         format!("all {} cases mix the lookups by Schlick's F", cases.len()),
         format!("{bad} of {} cases differ from mix(refracted, reflected, F), F = F₀ + (1 - F₀)(1 - cos θ)⁵, F₀ = ((n₁ - n₂)/(n₁ + n₂))², cos θ clamped to [0, 1]", cases.len()),
@@ -358,7 +343,7 @@ pub fn one_interface(student: &Outcome) -> Vec<Verdict> {
     vec![
         verdict(
             "one_interface.direction",
-            finding(
+            Finding::either(
                 !bad_len && bad[0] == 0,
                 format!("all {} points give Bec's t with v = -p/|p|, n unit, i = 1/ior", count[0]),
                 format!("{} of {} points with the normal on the eye's side do not give Bec's t with v = -normalize(p), n normalised, i = 1 / ior{hint}", bad[0], count[0]),
@@ -366,7 +351,7 @@ pub fn one_interface(student: &Outcome) -> Vec<Verdict> {
         ),
         verdict(
             "one_interface.facing",
-            finding(
+            Finding::either(
                 !bad_len && bad[1] == 0,
                 format!("all {} normals facing away are turned to the eye's side first", count[1]),
                 format!("{} of {} points whose interpolated normal faces away from the eye do not refract on the normal turned to v's side (n = -n where v·n < 0){hint}", bad[1], count[1]),
@@ -410,7 +395,7 @@ pub fn back_faces(student: &Outcome) -> Vec<Verdict> {
     let fbo = student.get("target_fbo").first().copied().unwrap_or(-1.0);
     let (w, h) = probes::BACK_SIZE;
     let draws = at(after, "draws");
-    let never = (draws < 1.0).then(|| (false, "draw was never called: the scaffold's draw() draws the object's faces".to_string(), None));
+    let never = (draws < 1.0).then(|| Finding::new(false, "draw was never called: the scaffold's draw() draws the object's faces".to_string()));
     let target = never.clone().unwrap_or_else(|| {
         let vp = [at(during, "viewport_x"), at(during, "viewport_y"), at(during, "viewport_w"), at(during, "viewport_h")];
         let mut wrong = vec![];
@@ -423,7 +408,7 @@ pub fn back_faces(student: &Outcome) -> Vec<Verdict> {
         if draws != 1.0 {
             wrong.push(format!("draw() is called {draws} times: the pass draws the object once"));
         }
-        finding(wrong.is_empty(), format!("drawn into the target's framebuffer, viewport 0, 0, {w}, {h}"), wrong.join("; "))
+        Finding::either(wrong.is_empty(), format!("drawn into the target's framebuffer, viewport 0, 0, {w}, {h}"), wrong.join("; "))
     });
     let state = never.clone().unwrap_or_else(|| {
         let mut wrong = vec![];
@@ -433,12 +418,12 @@ pub fn back_faces(student: &Outcome) -> Vec<Verdict> {
         if at(during, "depth_test") != 1.0 || at(during, "depth_func") != glow::LESS as f32 {
             wrong.push(format!("the depth test is {} with function 0x{:04X}: glEnable(GL_DEPTH_TEST), glDepthFunc(GL_LESS) keeps the nearest back face", if at(during, "depth_test") == 1.0 { "on" } else { "off" }, at(during, "depth_func") as u32));
         }
-        finding(wrong.is_empty(), "front faces culled, depth test GL_LESS".into(), wrong.join("; "))
+        Finding::either(wrong.is_empty(), "front faces culled, depth test GL_LESS".into(), wrong.join("; "))
     });
     let texels = student.get("texels");
     let contents = never.clone().unwrap_or_else(|| {
         if texels.len() != (w * h * 4) as usize {
-            return (false, format!("expected {} texels, got {}", w * h * 4, texels.len() / 4), None);
+            return Finding::new(false, format!("expected {} texels, got {}", w * h * 4, texels.len() / 4));
         }
         let (mut stale, mut wrong, mut count) = (0, 0, 0);
         for y in 0..h {
@@ -454,7 +439,7 @@ pub fn back_faces(student: &Outcome) -> Vec<Verdict> {
                 }
             }
         }
-        finding(
+        Finding::either(
             stale + wrong == 0,
             format!("all {count} texels of the sphere hold its far side's distance; the rest cleared to 0"),
             format!("{wrong} of {count} texels the sphere covers do not hold its far side's distance -z to 0.02 (front faces culled, the depth cleared to 1, GL_LESS); {stale} texels it does not cover are not cleared to 0 (glClearColor(0, 0, 0, 0), glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT))"),
@@ -473,7 +458,7 @@ pub fn back_faces(student: &Outcome) -> Vec<Verdict> {
         if at(after, "cull_face") != 0.0 || at(after, "cull_mode") != glow::BACK as f32 {
             wrong.push("culling is not given back (glCullFace(GL_BACK), glDisable(GL_CULL_FACE))".to_string());
         }
-        finding(wrong.is_empty(), "framebuffer 0, the main viewport, glCullFace(GL_BACK) and culling disabled after the pass".into(), wrong.join("; "))
+        Finding::either(wrong.is_empty(), "framebuffer 0, the main viewport, glCullFace(GL_BACK) and culling disabled after the pass".into(), wrong.join("; "))
     };
     [target, state, contents, restored]
         .into_iter()
@@ -556,7 +541,7 @@ pub fn march(student: &Outcome) -> Vec<Verdict> {
             let name = if k == 0 { "march.linear" } else { "march.refined" };
             verdict(
                 name,
-                finding(
+                Finding::either(
                     !bad_len && bad[k] <= allowed(count[k]),
                     format!("{} of {} marches, {}, give the handout's (a, b) or (-1, -1)", count[k] - bad[k], count[k], what[k]),
                     format!("{} of {} marches, {}, do not give the handout's (a, b): a the last s inside, b the first outside, to 1e-4, or (-1, -1) where no step leaves (at most {} may differ by rounding){last}", bad[k], count[k], what[k], allowed(count[k])),
@@ -601,7 +586,7 @@ pub fn exit_direction(student: &Outcome) -> Vec<Verdict> {
     vec![
         verdict(
             "exit.refraction",
-            finding(
+            Finding::either(
                 !bad_len && bad[0] == 0,
                 format!("all {} exits refract with v = -t, n = -normalize(nb), i = ior, code 1", count[0]),
                 format!("{} of {} exits do not refract out with v = -t, n = -normalize(nb) on v's side (the normal flipped inside), i = ior, w = 1{flipped}", bad[0], count[0]),
@@ -609,7 +594,7 @@ pub fn exit_direction(student: &Outcome) -> Vec<Verdict> {
         ),
         verdict(
             "exit.total_internal",
-            finding(
+            Finding::either(
                 !bad_len && bad[1] == 0,
                 format!("all {} rays past the critical angle are reflected inside, code 2", count[1]),
                 format!("{} of {} rays past the critical angle inside are not reflect(t, n) with w = 2 (total internal reflection)", bad[1], count[1]),
@@ -682,13 +667,9 @@ pub fn scene(c: &Check, name: &str) -> (Finding, Finding) {
     let directions = match [c.reference, c.student].map(|o| exit_error(o, name)) {
         [Some((r, _, _)), Some((s, count, unusable))] => {
             let bound = 1.5 * r + 0.1;
-            (
-                s <= bound && unusable == 0,
-                format!("mean exit direction error against the ray-traced truth {s:.3}° over {count} pixels (the reference's {r:.3}°; at most {bound:.3}°); {unusable} pixels without a usable direction (zero or NaN)"),
-                None,
-            )
+            Finding::new(s <= bound && unusable == 0, format!("mean exit direction error against the ray-traced truth {s:.3}° over {count} pixels (the reference's {r:.3}°; at most {bound:.3}°); {unusable} pixels without a usable direction (zero or NaN)"))
         }
-        _ => (false, "no exit directions were recorded".into(), None),
+        _ => Finding::new(false, "no exit directions were recorded".into()),
     };
     (image, directions)
 }

@@ -311,7 +311,8 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
                 Ok(rec)
             },
             |c| grade::refract(c.student),
-        ),
+        )
+        .same_length(&["t"]),
         Probe::new(
             "bec_refract",
             true,
@@ -361,7 +362,8 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
                 )
             },
             |c| grade::fresnel_mix(c.student),
-        ),
+        )
+        .same_length(&["c"]),
         Probe::new(
             "one_interface",
             true,
@@ -470,6 +472,7 @@ fn fresnel_probe<'a>(tasks: &'a crate::lab::Sides<'a, dyn Tasks + 'a>, task: &'s
             vec![Verdict::of(&names[0], entering), Verdict::of(&names[1], leaving)]
         },
     )
+    .same_length(&["f"])
 }
 
 /// Task 5a from a hostile state (garbage clear values, `GL_GREATER`, culling

@@ -120,7 +120,7 @@ pub fn task(t: &str, reference: &Outcome, student: &Outcome) -> Finding {
             }
         }
     }
-    (passed, msg, None)
+    Finding::new(passed, msg)
 }
 
 /// Whether the variant moves the texture coordinates. Bump mapping does not:
@@ -151,12 +151,12 @@ pub fn variant(v: Variant, reference: &Outcome, student: &Outcome, out: &Path) -
         }
         let test = variant_test(v, s, "accuracy");
         let pictures = error_pictures(&test, s, reference, student, out);
-        let (passed, message, _) = accuracy(
+        let found = accuracy(
             s,
             reference.get(&format!("{s}.error")),
             student.get(&format!("{s}.error")),
         );
-        verdicts.push(Verdict::of(test, (passed, message, pictures)));
+        verdicts.push(Verdict::of(test, found.with(pictures)));
     }
     verdicts.push(Verdict::of(
         scale_zero_test(v),
@@ -178,17 +178,9 @@ fn scale_zero(v: &str, z: &[f32]) -> Finding {
         (0.0, 0.0)
     };
     match z {
-        [n, m] if n <= &pixels && m <= &levels => (
-            true,
-            format!("at scale 0 the picture is normal mapping's: {n} pixels differ (at most {pixels}), by up to {m} levels (at most {levels})"),
-            None,
-        ),
-        [n, m] => (
-            false,
-            format!("at scale 0, {n} pixels differ from normal mapping's picture (at most {pixels}), by up to {m} levels (at most {levels}): with no depth, the texture coordinates must not move at all (look for a 0/0, or an interpolation that is not exact when both ends agree)"),
-            None,
-        ),
-        _ => (false, "no scale-0 result was recorded".into(), None),
+        [n, m] if n <= &pixels && m <= &levels => Finding::new(true, format!("at scale 0 the picture is normal mapping's: {n} pixels differ (at most {pixels}), by up to {m} levels (at most {levels})")),
+        [n, m] => Finding::new(false, format!("at scale 0, {n} pixels differ from normal mapping's picture (at most {pixels}), by up to {m} levels (at most {levels}): with no depth, the texture coordinates must not move at all (look for a 0/0, or an interpolation that is not exact when both ends agree)")),
+        _ => Finding::new(false, "no scale-0 result was recorded".into()),
     }
 }
 
@@ -217,11 +209,7 @@ fn error_pictures(
 /// `[mean, p95, max, compared, coverage mismatch, not finite]` in texels.
 fn accuracy(scene: &str, want: &[f32], got: &[f32]) -> Finding {
     let ([wm, wp, _, _, wc, _], [gm, gp, gx, n, gc, gn]) = (want, got) else {
-        return (
-            false,
-            format!("no error against the ground truth was recorded for {scene}"),
-            None,
-        );
+        return Finding::new(false, format!("no error against the ground truth was recorded for {scene}"));
     };
     let (mb, pb) = (accuracy_bound(*wm, 0.02), accuracy_bound(*wp, 0.05));
     let cb = wc + n * 0.001;
@@ -244,8 +232,8 @@ fn accuracy(scene: &str, want: &[f32], got: &[f32]) -> Finding {
         "texture coordinates against the ray-traced surface on {n} pixels: mean {gm:.3}, 95th percentile {gp:.3}, max {gx:.2} texels (solution: {wm:.3}, {wp:.3})"
     );
     if problems.is_empty() {
-        (true, summary, None)
+        Finding::new(true, summary)
     } else {
-        (false, format!("{}; {summary}", problems.join("; ")), None)
+        Finding::new(false, format!("{}; {summary}", problems.join("; ")))
     }
 }
