@@ -4,7 +4,7 @@
 #![allow(dead_code)]
 
 use std::path::PathBuf;
-use std::sync::{Condvar, Mutex};
+use std::sync::{Condvar, Mutex, MutexGuard};
 
 /// How many of this binary's GL tests hold a context now.
 static HELD: Mutex<usize> = Mutex::new(0);
@@ -35,9 +35,8 @@ pub fn gl() -> (Turn, framework::context::HeadlessContext) {
     (Turn(()), own_gl())
 }
 
-/// A headless context of this thread's own, outside [`gl`]'s turn: for a test
-/// that shares its work out over threads itself.
-pub fn own_gl() -> framework::context::HeadlessContext {
+/// A headless context on llvmpipe, for [`gl`].
+fn own_gl() -> framework::context::HeadlessContext {
     let ctx =
         framework::context::HeadlessContext::new().expect("headless EGL context (Mesa llvmpipe)");
     // The catalogues' expected failures rely on llvmpipe's behaviour (its clip
@@ -88,6 +87,14 @@ pub fn program(candidates: &[&str], package: &str, check: &str) -> Option<PathBu
 pub fn skipped(why: &str) {
     use std::io::Write;
     let _ = writeln!(std::io::stderr(), "note: {why}");
+}
+
+/// The one build slot (`target/grading-slot`) that `labs grade --submission`,
+/// `--class` and the Gradescope bundle build submissions in: the tests that
+/// build there take turns, as the grader's own runs do.
+pub fn slot() -> MutexGuard<'static, ()> {
+    static SLOT: Mutex<()> = Mutex::new(());
+    SLOT.lock().unwrap_or_else(|e| e.into_inner())
 }
 
 /// A fresh scratch folder under the target directory.

@@ -38,7 +38,7 @@ const TABLE: [[(usize, f64); 3]; 6] = [
 
 /// The major axis: the largest `|r_i|`; where two or three tie (the cube's
 /// edges and corners, which the specification leaves to the implementation)
-/// Mesa's rule, which `tests/environment_mapping_expectations.rs` checks on the
+/// Mesa's rule, which `tests/suite/environment_mapping_expectations.rs` checks on the
 /// GPU: Z before Y before X... as measured and stated in the handout.
 pub fn major_axis(r: DVec3) -> usize {
     let a = r.abs();

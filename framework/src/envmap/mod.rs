@@ -9,3 +9,12 @@ answers!(directions);
 
 pub use environment::Environment;
 pub use sky::Mode;
+
+/// The environment_mapping solution's GLSL folder: its `tasks.glsl` draws the
+/// background and the reflections of the labs built on that lab's solution.
+pub fn solution_glsl() -> std::path::PathBuf {
+    crate::lab::glsl_dir(
+        crate::labs::environment_mapping::INFO.name,
+        crate::lab::Side::Solution,
+    )
+}

@@ -4,3 +4,12 @@
 
 pub mod frames;
 pub mod mesh;
+
+/// The normal_mapping solution's GLSL folder (`decode_normal`,
+/// `shading_normal`): what the mesh pass includes in the labs built on it.
+pub fn solution_glsl() -> std::path::PathBuf {
+    crate::lab::glsl_dir(
+        crate::labs::normal_mapping::INFO.name,
+        crate::lab::Side::Solution,
+    )
+}

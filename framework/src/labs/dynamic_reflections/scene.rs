@@ -133,10 +133,7 @@ pub struct Stage {
 impl Stage {
     pub fn new(gl: &Context, env: &dyn em::Tasks) -> Result<Self, Failure> {
         let dir = crate::assets::shader_dir();
-        let search = [
-            crate::lab::glsl_dir(em::INFO.name, crate::lab::Side::Solution),
-            dir.clone(),
-        ];
+        let search = [crate::envmap::solution_glsl(), dir.clone()];
         let program = |vert: &str, frag: &str, defines: &[String]| -> Result<Program, Failure> {
             let spec = ShaderSpec {
                 stages: &[

@@ -433,7 +433,7 @@ impl Prepared {
         if mode == Mode::Window {
             defines.push("DISPLAY_OUTPUT".into());
         }
-        let em_glsl = crate::lab::glsl_dir(em::INFO.name, crate::lab::Side::Solution);
+        let em_glsl = crate::envmap::solution_glsl();
         let sky = program(
             gl,
             "environment_mapping/sky.vert",

@@ -182,13 +182,18 @@ impl App<'_> {
                 }
             };
         }
-        let programs = crate::tangent_space::mesh::mesh_program(gl, &super::frames_glsl(), 0)
-            .and_then(|a| {
-                Ok((
-                    a,
-                    crate::tangent_space::mesh::mesh_program(gl, &super::frames_glsl(), 1)?,
-                ))
-            });
+        let programs =
+            crate::tangent_space::mesh::mesh_program(gl, &crate::tangent_space::solution_glsl(), 0)
+                .and_then(|a| {
+                    Ok((
+                        a,
+                        crate::tangent_space::mesh::mesh_program(
+                            gl,
+                            &crate::tangent_space::solution_glsl(),
+                            1,
+                        )?,
+                    ))
+                });
         self.meshes = match (GpuMesh::new(gl, &low), GpuMesh::new(gl, &p.high), programs) {
             (Ok(low), Ok(high), Ok((plain, mapped))) => Some(Meshes {
                 low,

@@ -14,7 +14,7 @@ use std::path::Path;
 /// the normals' second derivative (a k³ = 30 for a = 0.03, k = 10): about 0.03°.
 /// The solution measures a mean of 0.021° and a 99th percentile of 0.060°, and
 /// the error falls by 3.9-4.0 each time h halves
-/// (`tests/normal_map_generation_expectations.rs`). The bounds are three times
+/// (`tests/suite/normal_map_generation_expectations.rs`). The bounds are three times
 /// that; facet normals instead of interpolated ones, a frame or a triangle
 /// wrong, give tenths of a degree to tens of degrees.
 pub const BAKE_MEAN_MAX_DEG: f64 = 0.06;

@@ -19,7 +19,6 @@ pub use probes::with_tangents;
 
 use crate::cpu::{Bvh, Hit};
 use crate::geometry::MeshData;
-use crate::lab::Side;
 use crate::labs::normal_mapping as nm;
 use glam::{Vec2, Vec3, Vec4};
 use std::ops::Range;
@@ -172,10 +171,4 @@ crate::lab! {
     /// (its solution's, handed in) for the low-poly meshes.
     pub struct NormalMapGeneration { frames: nm::Tasks }
     info: "normal_map_generation", "Normal maps from a height image and from a mesh", "Calcul d'une carte de normales", render::SCENES;
-}
-
-/// The GLSL of the frames' side: the normal_mapping solution's `tasks.glsl`
-/// (`decode_normal`, `shading_normal`), which draws the baked maps.
-pub fn frames_glsl() -> std::path::PathBuf {
-    crate::lab::glsl_dir(nm::INFO.name, Side::Solution)
 }

@@ -48,7 +48,11 @@ pub fn render_mesh_wrapped(
     repeat: bool,
 ) -> Result<image::RgbaImage, Failure> {
     let variant = if map.is_some() { 1 } else { 0 };
-    let prog = crate::tangent_space::mesh::mesh_program(gl, &super::frames_glsl(), variant)?;
+    let prog = crate::tangent_space::mesh::mesh_program(
+        gl,
+        &crate::tangent_space::solution_glsl(),
+        variant,
+    )?;
     let gpu = GpuMesh::new(gl, mesh)?;
     let texture = map
         .map(|m| Texture2d::from_rgba8(gl, m, ColorSpace::Linear))

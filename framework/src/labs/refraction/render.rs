@@ -247,7 +247,7 @@ impl<'a> Prepared<'a> {
         let mut notes = vec![];
         let dir = crate::assets::shader_dir();
         // The background's `tasks.glsl` is the environment_mapping solution's.
-        let em_glsl = crate::lab::glsl_dir(em::INFO.name, crate::lab::Side::Solution);
+        let em_glsl = crate::envmap::solution_glsl();
         let compile = |vert: &str,
                        frag: &str,
                        defines: &[String],

@@ -3,7 +3,7 @@
 //! moved along the base mesh's interpolated unit normal by `scale (h - 1)` (the
 //! definition displacement mapping approximates with fewer vertices), and the
 //! whole cast through [`crate::cpu::Bvh`]. `k` is chosen so that a small edge is
-//! under a texel; `tests/relief_mapping_expectations.rs` checks that halving it
+//! under a texel; `tests/suite/relief_mapping_expectations.rs` checks that halving it
 //! changes the answer by far less than the techniques' errors.
 
 use super::maps::{bilinear, Maps, TILE};

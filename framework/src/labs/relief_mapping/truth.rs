@@ -86,7 +86,7 @@ pub fn shade(maps: &Maps, uv: DVec2, n: DVec3) -> [u8; 4] {
 /// Small triangles a base triangle is cut into along each edge, for the curved
 /// scenes' truth: the sphere's edges are about 12 texels long, the cylinder's 8,
 /// cut into 0.4 and 0.3 texel; how far the truth still is from the surface is
-/// measured by `tests/relief_mapping_curved.rs` (about 0.02 texel).
+/// measured by `tests/suite/relief_mapping_curved.rs` (about 0.02 texel).
 pub fn subdivisions(shape: Shape) -> u32 {
     match shape {
         Shape::Cylinder => 24,

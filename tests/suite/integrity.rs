@@ -8,7 +8,7 @@
 //! cheats. As root (CI, Gradescope) every door is shut; as another user (a
 //! laptop) the test names the ones left open, which docs/GRADING.md lists.
 
-mod common;
+use crate::common;
 
 use serde_json::Value;
 use std::path::Path;
@@ -107,6 +107,7 @@ fn score<'a>(r: &'a Value, test: &str) -> (f64, &'a str) {
 
 #[test]
 fn integrity_cheats_score_nothing_on_what_they_cheat() {
+    let _slot = common::slot();
     let dir = common::scratch("integrity");
     doors_submission(&dir.join("doors"));
     let r = grade(&dir.join("doors"), &dir.join("doors-out"));

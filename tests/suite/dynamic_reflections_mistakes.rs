@@ -1,7 +1,7 @@
 //! The grader must catch typical mistakes: each mistake, applied to the solution,
 //! loses points in the tests it concerns and nowhere else.
 
-mod common;
+use crate::common;
 
 use dynamic_reflections_solution::Solution;
 use framework::glam::{Mat4, Vec3};

@@ -3,7 +3,7 @@
 //! bumpy sphere, the mip levels a dilated map must keep clean; and every bad input
 //! a user can give, answered by an error or a counted warning, never a panic.
 
-mod common;
+use crate::common;
 
 use framework::cpu::Bvh;
 use framework::geometry::{self, MeshData};

@@ -5,7 +5,7 @@
 //! The faults and the cheater are fixture files; the others are the solution with a
 //! patch applied here.
 
-mod common;
+use crate::common;
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -79,6 +79,7 @@ fn output_of<'a>(r: &'a Value, test: &str) -> &'a str {
 
 #[test]
 fn submissions_faults_compile_errors_and_cheats_fail_cleanly() {
+    let _slot = common::slot();
     let root = common::scratch("submissions");
     let fixtures = framework::assets::root().join("tests/fixtures/submissions");
     let made = |name: &str| -> PathBuf { root.join("made").join(name) };

@@ -1,7 +1,7 @@
 //! The grader must catch typical mistakes: each mistake, applied to the solution,
 //! loses points in the tests it concerns and nowhere else.
 
-mod common;
+use crate::common;
 
 use framework::glam::{Vec2, Vec3};
 use framework::grading::TestResult;

@@ -1,7 +1,7 @@
 //! The lab's truths against closed forms, the solution against them, and the
 //! scenes' stress cases.
 
-mod common;
+use crate::common;
 
 use dynamic_reflections_solution::Solution;
 use framework::glam::{DVec2, DVec3, Vec3};

@@ -1,7 +1,7 @@
 //! The grader of `planar_mirror` must catch typical mistakes: each one, applied to
 //! the solution, fails the tests it concerns and no other.
 
-mod common;
+use crate::common;
 
 use framework::glam::{Mat4, Vec3, Vec4};
 use framework::glow::{self, HasContext};

@@ -2,7 +2,7 @@
 //! the solution's tasks.glsl, fails the tests it concerns and no other test of the
 //! probes it touches (every task probe, and the variants that use the task).
 
-mod common;
+use crate::common;
 
 use framework::grading::TestResult;
 use framework::lab::{glsl_dir, grade_in_process, Side, Sides};

@@ -1,7 +1,7 @@
 //! The solution's pictures and frames against expectations that do not come from
 //! the solution: identities of the shading, MikkTSpace, and invariants under stress.
 
-mod common;
+use crate::common;
 
 use framework::compare;
 use framework::geometry::{self, MeshData};

@@ -6,7 +6,7 @@
 //! function from one file or the other (spliced as a student would paste it).
 //! A new lab is covered by its row in the table.
 
-mod common;
+use crate::common;
 
 use framework::grading::{Outcome, TestResult};
 use framework::lab::{glsl_dir, run_probe, splice, Lab, Probe, Side};
@@ -116,9 +116,9 @@ fn every_probe_declares_tasks_and_every_task_has_tests_of_its_own() {
     }
 }
 
-/// The labs share out over the machine's cores, each thread with a context of
-/// its own (a lab's grading leaves llvmpipe's threads idle while it compiles
-/// shaders and computes truths).
+/// The labs share out over the machine's cores, each thread with a context and
+/// a GL turn of its own (a lab's grading leaves llvmpipe's threads idle while
+/// it compiles shaders and computes truths).
 #[test]
 fn a_task_earns_its_own_points_whatever_the_others() {
     let next = std::sync::atomic::AtomicUsize::new(0);
@@ -127,7 +127,7 @@ fn a_task_earns_its_own_points_whatever_the_others() {
     std::thread::scope(|s| {
         for _ in 0..threads.min(labs::LABS.len()) {
             s.spawn(|| {
-                let gl = common::own_gl();
+                let (_turn, gl) = common::gl();
                 loop {
                     let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                     let Some(lab) = labs::LABS.get(i) else { break };

@@ -2,7 +2,7 @@
 //! applied to the solution, fails the tests it concerns and no other; and the
 //! given task 1d (the trait's default loop) equals the solution's fast one.
 
-mod common;
+use crate::common;
 
 use framework::cpu::{Bvh, Hit};
 use framework::geometry::MeshData;

@@ -2,7 +2,7 @@
 //! the GL specification (a CPU model), the skip of mirrors that cannot be seen
 //! (draw calls counted), and the reflection's invariants on many planes.
 
-mod common;
+use crate::common;
 
 use framework::glam::{Vec2, Vec3};
 use framework::glow;

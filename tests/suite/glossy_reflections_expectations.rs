@@ -4,7 +4,7 @@
 //! input changes, and bad input (NaN, infinite, negative texels, a sun 10⁵
 //! times the mean, roughness 0 and 1, exponents 1 to 10⁴) gives no NaN.
 
-mod common;
+use crate::common;
 
 use framework::envmap::directions::cube_faces_of;
 use framework::glam::{DVec2, DVec3, Vec3};

@@ -1,7 +1,7 @@
 //! Headless rendering: the EGL context, the read-back orientation, and shader
 //! errors that point to the student's file and line.
 
-mod common;
+use crate::common;
 
 use framework::core::Framebuffer;
 use framework::grading::Failure;

@@ -1,7 +1,7 @@
 //! The lab's ground truths against closed forms, the solution against them, and
 //! the stress cases: no NaN anywhere, clear errors for bad input.
 
-mod common;
+use crate::common;
 
 use environment_mapping_solution::Solution;
 use framework::envmap::environment::{self as env, Environment};

@@ -3,7 +3,7 @@
 //! the rasterized mesh itself at scale 0, and agrees with the GPU's tessellated
 //! displacement; the fragment techniques pay for assuming the surface flat.
 
-mod common;
+use crate::common;
 
 use framework::labs::relief_mapping::gpu::GpuLab;
 use framework::labs::relief_mapping::maps::Maps;

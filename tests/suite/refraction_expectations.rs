@@ -2,7 +2,7 @@
 //! the stress cases: every index from 1/2.42 to 2.42, no NaN, no zero vector
 //! looked up, and the skips changing nothing but the time.
 
-mod common;
+use crate::common;
 
 use environment_mapping_solution::Solution as Environment;
 use framework::glam::{DVec3, Vec3};

@@ -1,13 +1,14 @@
 //! `labs gradescope`: the bundle's scripts, and `run_autograder` grading a
 //! submission into results.json with per-test visibility.
 
-mod common;
+use crate::common;
 
 use serde_json::Value;
 use std::process::Command;
 
 #[test]
 fn gradescope_bundle_grades_a_submission_with_visibility() {
+    let _slot = common::slot();
     let root = common::scratch("gradescope");
     let labs = env!("CARGO_BIN_EXE_labs");
     let o = Command::new(labs)

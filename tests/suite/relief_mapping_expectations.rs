@@ -2,7 +2,7 @@
 //! the ground truth has the closed forms of the flat maps, the solution's variants
 //! order and converge as the theory says, and the early exit changes nothing.
 
-mod common;
+use crate::common;
 
 use framework::glam::DVec2;
 use framework::labs::relief_mapping::gpu::GpuLab;

@@ -1,7 +1,7 @@
 //! `labs grade --class`: a folder of submissions graded into one folder per
 //! student and a summary.csv, and the HTML report opened in headless Chromium.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::Command;
@@ -21,6 +21,7 @@ fn copy_lab(from: &Path, to: &Path) {
 
 #[test]
 fn class_grading_writes_every_student_and_a_summary() {
+    let _slot = common::slot();
     let root = framework::assets::root();
     let dir = common::scratch("class");
     let class = dir.join("class");

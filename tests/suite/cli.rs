@@ -1,7 +1,7 @@
 //! The `labs` command as users run it: render, grade the solutions (100%), grade
 //! the untouched skeleton (0 on every task, each named), determinism, bad input.
 
-mod common;
+use crate::common;
 
 use serde_json::Value;
 use std::path::Path;

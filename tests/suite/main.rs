@@ -1,0 +1,37 @@
+//! The integration tests that grade, render and build, in one binary: one
+//! build and link instead of one per file, and libtest shares their tests out
+//! over the cores (GL ones at one turn per core, see `common::gl`; those that
+//! build a submission in the one build slot, one at a time, see
+//! `common::slot`). The tests that set the process's environment
+//! (`gl_floor`), drive windows under Xvfb (`desktop`) or read only files
+//! (`handouts`, `totals`, `mutation_coverage`) keep binaries of their own.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod class;
+mod cli;
+mod dynamic_reflections_expectations;
+mod dynamic_reflections_mistakes;
+mod environment_mapping_expectations;
+mod environment_mapping_mistakes;
+mod glossy_reflections_expectations;
+mod glossy_reflections_mistakes;
+mod gradescope;
+mod headless;
+mod integrity;
+mod normal_map_generation_chain;
+mod normal_map_generation_expectations;
+mod normal_map_generation_mistakes;
+mod normal_mapping_expectations;
+mod normal_mapping_mistakes;
+mod partial_credit;
+mod planar_mirror_expectations;
+mod planar_mirror_mistakes;
+mod refraction_expectations;
+mod refraction_mistakes;
+mod relief_mapping_curved;
+mod relief_mapping_expectations;
+mod relief_mapping_mistakes;
+mod sealed;
+mod submissions;
