@@ -3,8 +3,9 @@
 //! over the cores (GL ones at one turn per core, see `common::gl`; those that
 //! build a submission in the one build slot, one at a time, see
 //! `common::slot`). The tests that set the process's environment
-//! (`gl_floor`), drive windows under Xvfb (`desktop`) or read only files
-//! (`handouts`, `totals`, `mutation_coverage`) keep binaries of their own.
+//! (`gl_floor`) or seal its shaders for good (`sealed`), drive windows under
+//! Xvfb (`desktop`) or read only files (`handouts`, `totals`,
+//! `mutation_coverage`) keep binaries of their own.
 
 #[path = "../common/mod.rs"]
 mod common;
@@ -33,5 +34,4 @@ mod refraction_mistakes;
 mod relief_mapping_curved;
 mod relief_mapping_expectations;
 mod relief_mapping_mistakes;
-mod sealed;
 mod submissions;

@@ -136,7 +136,7 @@ fn failed_tests(m: Mistake) -> BTreeSet<String> {
     let (_guard, ctx) = common::gl();
     let work = common::scratch(&format!("nmg_mistake_{m:?}"));
     let results = grade(&ctx, &Mutant(m), &work);
-    common::keep(&format!("{}.{m:?}", env!("CARGO_CRATE_NAME")), &results);
+    common::keep(&format!("normal_map_generation_mistakes.{m:?}"), &results);
     assert_eq!(results.len(), 15, "every test graded");
     results
         .iter()

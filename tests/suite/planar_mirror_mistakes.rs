@@ -186,7 +186,7 @@ fn failed(m: Mistake) -> BTreeSet<String> {
         solution: &Solution,
     });
     let results = grade_in_process(&lab, &ctx, |_| true, &mutant.1, &work);
-    common::keep(&format!("{}.{m:?}", env!("CARGO_CRATE_NAME")), &results);
+    common::keep(&format!("planar_mirror_mistakes.{m:?}"), &results);
     assert_eq!(results.len(), 26);
     results
         .iter()

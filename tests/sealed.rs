@@ -4,7 +4,7 @@
 //! file it was not handed cannot be included, and it cannot seal again. One test
 //! function: sealing is once per process.
 
-use crate::common;
+mod common;
 
 use framework::core::preprocess::preprocess;
 use framework::core::sealed::{self, Files};
