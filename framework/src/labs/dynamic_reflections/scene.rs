@@ -152,7 +152,7 @@ impl Stage {
         );
         let environment = owned::Texture::adopt(gl, catch(|| env.upload_cube_map(gl, 64, &faces))?);
         // A VAO for the attribute-less sky triangle.
-        let vao = owned::VertexArray::new(gl).map_err(|e| Failure::Error(e.0))?;
+        let vao = owned::VertexArray::new(gl)?;
         Ok(Self {
             markers: program(
                 "dynamic_reflections/marker.vert",

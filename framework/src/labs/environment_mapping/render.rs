@@ -354,7 +354,7 @@ impl Prepared {
         let (mesh, model) = scene.mesh();
         mesh.validate("environment_mapping scene")?;
         // A VAO for the attribute-less sky triangle.
-        let vao = owned::VertexArray::new(gl).map_err(|e| Failure::Error(e.0))?;
+        let vao = owned::VertexArray::new(gl)?;
         Ok(Self {
             object,
             sky,

@@ -313,10 +313,7 @@ pub fn prefilter(
         glsl,
     )?;
     let cube = cube_levels(gl, size, levels, glow::RGBA16F, |_, _| None)?;
-    let (fbo, vao) = (
-        owned::Framebuffer::new(gl).map_err(|e| Failure::Error(e.0))?,
-        owned::VertexArray::new(gl).map_err(|e| Failure::Error(e.0))?,
-    );
+    let (fbo, vao) = (owned::Framebuffer::new(gl)?, owned::VertexArray::new(gl)?);
     // The cube map is deleted here unless the passes succeed.
     let cube = owned::Texture::adopt(gl, cube);
     // SAFETY: the cube's parameters on the current context.
@@ -500,7 +497,7 @@ impl Prepared {
         mesh_data.validate("glossy_reflections scene")?;
         let mesh = GpuMesh::new(gl, &mesh_data)?;
         // A VAO for the attribute-less sky triangle.
-        let vao = owned::VertexArray::new(gl).map_err(|e| Failure::Error(e.0))?;
+        let vao = owned::VertexArray::new(gl)?;
         scene.levels = if prefiltered.is_some() {
             scene.levels
         } else {

@@ -279,7 +279,7 @@ impl<'a> Prepared<'a> {
         let mesh_data = scene.shape.mesh()?;
         mesh_data.validate("refraction scene")?;
         let mesh = GpuMesh::new(gl, &mesh_data)?;
-        let vao = owned::VertexArray::new(gl).map_err(|e| Failure::Error(e.0))?;
+        let vao = owned::VertexArray::new(gl)?;
         let made = |variant: Variant| -> Result<(Program, Program), Failure> {
             let mut d = defines.clone();
             d.push(variant.define().into());

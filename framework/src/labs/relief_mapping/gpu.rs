@@ -89,11 +89,7 @@ impl GpuLab {
         let sphere = GpuMesh::new(gl, &Shape::Sphere.mesh(frames))?;
         let cylinder = GpuMesh::new(gl, &Shape::Cylinder.mesh(frames))?;
         let corners = scene::patch_corners();
-        let error = |e: crate::Error| Failure::Error(e.0);
-        let (vao, vbo) = (
-            owned::VertexArray::new(gl).map_err(error)?,
-            owned::Buffer::new(gl).map_err(error)?,
-        );
+        let (vao, vbo) = (owned::VertexArray::new(gl)?, owned::Buffer::new(gl)?);
         // SAFETY: the objects just created, bound on the current context.
         let patches = unsafe {
             gl.bind_vertex_array(Some(vao.raw));
