@@ -75,7 +75,7 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
     let jobs_for = |side: Side, base: &Path, handoff: bool| -> Result<Vec<Job>, String> {
         let mut jobs = Vec::new();
         for &lab in &opts.labs {
-            for probe in lab.probes() {
+            for probe in framework::lab::probes(lab) {
                 let handoff = handoff
                     .then(|| glsl.handoff(lab, &probe, &sandbox.runtime()))
                     .transpose()?;
@@ -127,7 +127,7 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
     let mut results = reference.iter().zip(&student);
     for &lab in &opts.labs {
         let pictures = opts.out.join("pictures").join(lab.info().name);
-        for (probe, (r, s)) in lab.probes().iter().zip(&mut results) {
+        for (probe, (r, s)) in framework::lab::probes(lab).iter().zip(&mut results) {
             if renderer.is_none() {
                 renderer = r.as_ref().ok().and_then(|o| o.record.renderer.clone());
             }

@@ -220,7 +220,11 @@ fn grade_submission(args: &GradeArgs, dir: &Path, out: &Path) -> Result<Results,
             let tests: Vec<TestResult> = opts
                 .labs
                 .iter()
-                .flat_map(|lab| lab.probes().into_iter().flat_map(|p| p.tests))
+                .flat_map(|lab| {
+                    framework::lab::probes(*lab)
+                        .into_iter()
+                        .flat_map(|p| p.tests)
+                })
                 .map(|t| TestResult::new(&t.name, t.points, false, message.clone()))
                 .collect();
             Ok(Results::new(

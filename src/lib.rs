@@ -11,10 +11,12 @@ use framework::labs::{planar_mirror as pm, refraction as rf, relief_mapping as r
 
 /// Every implemented lab, in the order of the slides.
 pub static LABS: &[&dyn Lab] = &[
-    &nm::NormalMapping(Sides {
-        exercise: &normal_mapping_exercise::Exercise,
-        solution: &normal_mapping_solution::Solution,
-    }),
+    &nm::NormalMapping {
+        tasks: Sides {
+            exercise: &normal_mapping_exercise::Exercise,
+            solution: &normal_mapping_solution::Solution,
+        },
+    },
     &NORMAL_MAP_GENERATION,
     &rm::ReliefMapping {
         tasks: Sides {
@@ -24,14 +26,18 @@ pub static LABS: &[&dyn Lab] = &[
         // The curved scenes' tangent frames are the normal_mapping lab's solution's.
         frames: &normal_mapping_solution::Solution,
     },
-    &pm::PlanarMirror(Sides {
-        exercise: &planar_mirror_exercise::Exercise,
-        solution: &planar_mirror_solution::Solution,
-    }),
-    &em::EnvironmentMapping(Sides {
-        exercise: &environment_mapping_exercise::Exercise,
-        solution: &environment_mapping_solution::Solution,
-    }),
+    &pm::PlanarMirror {
+        tasks: Sides {
+            exercise: &planar_mirror_exercise::Exercise,
+            solution: &planar_mirror_solution::Solution,
+        },
+    },
+    &em::EnvironmentMapping {
+        tasks: Sides {
+            exercise: &environment_mapping_exercise::Exercise,
+            solution: &environment_mapping_solution::Solution,
+        },
+    },
     &dr::DynamicReflections {
         tasks: Sides {
             exercise: &dynamic_reflections_exercise::Exercise,

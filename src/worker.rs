@@ -18,7 +18,7 @@ pub fn main(lab: &dyn Lab, probe: &str, side: Side, dir: &Path) -> Result<(), St
         Side::Exercise => receive()?,
     };
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let probes = lab.probes();
+    let probes = framework::lab::probes(lab);
     let Some(p) = probes.iter().find(|p| p.name == probe) else {
         let name = lab.info().name;
         return write_failure(

@@ -23,7 +23,7 @@ fn every_graded_test_fails_on_some_mistake_and_passes_on_the_solution() {
     let reference = rows(&golden.join("reference.json"));
     let declared: Vec<String> = labs::LABS
         .iter()
-        .flat_map(|l| l.probes())
+        .flat_map(|l| framework::lab::probes(*l))
         .flat_map(|p| p.tests.into_iter().map(|t| t.name))
         .collect();
     let names: Vec<&String> = reference.iter().map(|r| &r.0).collect();

@@ -18,7 +18,10 @@ fn each_lab_has_its_pinned_tests_and_points() {
     let got: Vec<(&str, usize, f64)> = labs::LABS
         .iter()
         .map(|l| {
-            let tests: Vec<_> = l.probes().into_iter().flat_map(|p| p.tests).collect();
+            let tests: Vec<_> = framework::lab::probes(*l)
+                .into_iter()
+                .flat_map(|p| p.tests)
+                .collect();
             (
                 l.info().name,
                 tests.len(),

@@ -242,7 +242,7 @@ fn cli_grade_skeleton_scores_zero_and_names_each_task() {
     let tests = r["tests"].as_array().unwrap();
     let declared: usize = labs::LABS
         .iter()
-        .flat_map(|l| l.probes())
+        .flat_map(|l| framework::lab::probes(*l))
         .map(|p| p.tests.len())
         .sum();
     assert_eq!(tests.len(), declared);
@@ -257,8 +257,7 @@ fn cli_grade_skeleton_scores_zero_and_names_each_task() {
     }
     // Each task's own tests name it.
     for lab in labs::LABS {
-        let own: Vec<_> = lab
-            .probes()
+        let own: Vec<_> = framework::lab::probes(*lab)
             .into_iter()
             .filter(|p| p.tasks.len() == 1)
             .collect();
@@ -303,8 +302,7 @@ fn cli_grade_skeleton_scores_zero_and_names_each_task() {
     // Each lab's points, in its block and on the totals line.
     for lab in labs::LABS {
         let name = lab.info().name;
-        let points: f64 = lab
-            .probes()
+        let points: f64 = framework::lab::probes(*lab)
             .iter()
             .flat_map(|p| &p.tests)
             .map(|t| t.points)

@@ -5,7 +5,7 @@ use crate::common;
 
 use dynamic_reflections_solution::Solution;
 use framework::glam::{DVec2, DVec3, Vec3};
-use framework::labs::dynamic_reflections::{scene, truth, Tasks};
+use framework::labs::dynamic_reflections::{dynamic, run, scene, truth, Tasks};
 use framework::labs::environment_mapping as em;
 
 /// The solution's cameras put every direction of a face where GL's face table
@@ -73,7 +73,7 @@ fn dynamic_reflections_cube_map_error_falls_with_distance() {
             ..scene::frames("static").unwrap()
         };
         let size = (192, 192);
-        let run = scene::run_frames(
+        let run = run::run_frames(
             &gl,
             &Solution,
             &environment_mapping_solution::Solution,
@@ -122,7 +122,7 @@ fn dynamic_reflections_cube_map_error_falls_with_distance() {
 fn dynamic_reflections_nothing_moved_nothing_rendered() {
     let (_lock, gl) = common::gl();
     let mut d =
-        scene::Dynamic::new(&gl, &Solution, &environment_mapping_solution::Solution, 32).unwrap();
+        dynamic::Dynamic::new(&gl, &Solution, &environment_mapping_solution::Solution, 32).unwrap();
     d.skip = true;
     let markers = scene::markers(3.0, Some(1.0));
     let counts: Vec<usize> = (0..3)
@@ -153,25 +153,25 @@ fn dynamic_reflections_nothing_moved_nothing_rendered() {
 fn dynamic_reflections_no_update_off_screen() {
     let (_lock, gl) = common::gl();
     let mut d =
-        scene::Dynamic::new(&gl, &Solution, &environment_mapping_solution::Solution, 32).unwrap();
+        dynamic::Dynamic::new(&gl, &Solution, &environment_mapping_solution::Solution, 32).unwrap();
     let camera = scene::frames("moving").unwrap().camera;
     // From the same eye, turned half a turn: the mirror behind.
     let mut away = camera;
     away.yaw += std::f32::consts::PI;
     let offset = away.eye() - away.target;
     away.target = camera.eye() - offset;
-    assert!(!scene::sphere_in_view(
+    assert!(!dynamic::sphere_in_view(
         away.projection(1.0) * away.view(),
         Vec3::ZERO,
         1.0
     ));
-    assert!(scene::sphere_in_view(
+    assert!(dynamic::sphere_in_view(
         camera.projection(1.0) * camera.view(),
         Vec3::ZERO,
         1.0
     ));
     let vp = [0, 0, 64, 64];
-    let count = |u: scene::Update| u.faces.iter().filter(|f| **f).count();
+    let count = |u: dynamic::Update| u.faces.iter().filter(|f| **f).count();
     assert_eq!(
         count(
             d.update_seen(&scene::markers(3.0, Some(1.0)), vp, &camera, 1.0)
@@ -199,7 +199,7 @@ fn dynamic_reflections_no_update_off_screen() {
 fn dynamic_reflections_no_update_when_covered() {
     let (_lock, gl) = common::gl();
     let mut d =
-        scene::Dynamic::new(&gl, &Solution, &environment_mapping_solution::Solution, 32).unwrap();
+        dynamic::Dynamic::new(&gl, &Solution, &environment_mapping_solution::Solution, 32).unwrap();
     let camera = scene::frames("moving").unwrap().camera;
     let eye = camera.eye();
     // Radius 0.5 at a fifth of the way: its cone (asin(0.5/0.92), 33°) holds
@@ -209,7 +209,7 @@ fn dynamic_reflections_no_update_when_covered() {
         radius: 0.5,
         colour: Vec3::ONE,
     };
-    assert!(scene::sphere_hides(eye, &cover, Vec3::ZERO, 1.0));
+    assert!(dynamic::sphere_hides(eye, &cover, Vec3::ZERO, 1.0));
     for (what, m) in [
         (
             "too small",
@@ -242,7 +242,7 @@ fn dynamic_reflections_no_update_when_covered() {
             },
         ),
     ] {
-        assert!(!scene::sphere_hides(eye, &m, Vec3::ZERO, 1.0), "{what}");
+        assert!(!dynamic::sphere_hides(eye, &m, Vec3::ZERO, 1.0), "{what}");
     }
     let with_cover = |t: f32| {
         let mut m = scene::markers(3.0, Some(t));
@@ -250,7 +250,7 @@ fn dynamic_reflections_no_update_when_covered() {
         m
     };
     let vp = [0, 0, 64, 64];
-    let count = |u: scene::Update| u.faces.iter().filter(|f| **f).count();
+    let count = |u: dynamic::Update| u.faces.iter().filter(|f| **f).count();
     assert_eq!(
         count(d.update_seen(&with_cover(1.0), vp, &camera, 1.0).unwrap()),
         6
@@ -271,7 +271,7 @@ fn dynamic_reflections_no_update_when_covered() {
 }
 
 fn cover_hides(camera: &framework::camera::OrbitCamera, cover: &scene::Marker) -> bool {
-    scene::sphere_hides(camera.eye(), cover, Vec3::ZERO, 1.0)
+    dynamic::sphere_hides(camera.eye(), cover, Vec3::ZERO, 1.0)
 }
 
 /// The face side from the mirror's size on screen: a power of two near
@@ -283,7 +283,7 @@ fn dynamic_reflections_face_size_follows_the_mirror_on_screen() {
     let mut sizes = vec![];
     for distance in [2.5f32, 5.0, 10.0, 20.0, 400.0] {
         camera.distance = distance;
-        let n = scene::face_size_for(&camera, 512, Vec3::ZERO, 1.0);
+        let n = dynamic::face_size_for(&camera, 512, Vec3::ZERO, 1.0);
         let disc = 512.0 / (distance * (camera.fov_y / 2.0).tan());
         let ideal = std::f32::consts::PI * disc / 8.0;
         assert!(n.is_power_of_two() && (16..=1024).contains(&n), "{n}");
@@ -297,7 +297,7 @@ fn dynamic_reflections_face_size_follows_the_mirror_on_screen() {
     assert_eq!(sizes[1], 2 * sizes[2]);
     assert_eq!(*sizes.last().unwrap(), 16);
     camera.distance = 1.0;
-    assert_eq!(scene::face_size_for(&camera, 4096, Vec3::ZERO, 1.0), 1024);
+    assert_eq!(dynamic::face_size_for(&camera, 4096, Vec3::ZERO, 1.0), 1024);
 }
 
 /// The time-sliced update: a full update first, then at most one face a frame,
@@ -309,13 +309,13 @@ fn dynamic_reflections_time_slice_lags_then_catches_up() {
     let (_lock, gl) = common::gl();
     let env = environment_mapping_solution::Solution;
     let new = |slice: bool| {
-        let mut d = scene::Dynamic::new(&gl, &Solution, &env, 32).unwrap();
+        let mut d = dynamic::Dynamic::new(&gl, &Solution, &env, 32).unwrap();
         d.slice = slice;
         d
     };
     let (mut full, mut sliced) = (new(false), new(true));
     let viewport = [0, 0, 64, 64];
-    let count = |u: scene::Update| u.faces.iter().filter(|f| **f).count();
+    let count = |u: dynamic::Update| u.faces.iter().filter(|f| **f).count();
     let (mut lagged, mut last) = (0, None);
     for k in 0..14 {
         // Moving for six frames (0 to 5), then still.
@@ -327,8 +327,8 @@ fn dynamic_reflections_time_slice_lags_then_catches_up() {
             "frame {k}: {n} faces rendered"
         );
         let (a, b) = (
-            scene::read_faces(&gl, full.target.cube, 32),
-            scene::read_faces(&gl, sliced.target.cube, 32),
+            run::read_faces(&gl, full.target.cube, 32),
+            run::read_faces(&gl, sliced.target.cube, 32),
         );
         let differ = a.iter().zip(&b).filter(|(x, y)| x != y).count();
         if differ > 0 {
@@ -368,7 +368,7 @@ fn dynamic_reflections_mirror_is_environment_mapping_with_that_map() {
     use framework::labs::environment_mapping::render as em_render;
     let (_lock, gl) = common::gl();
     let env = environment_mapping_solution::Solution;
-    let mut d = scene::Dynamic::new(&gl, &Solution, &env, 64).unwrap();
+    let mut d = dynamic::Dynamic::new(&gl, &Solution, &env, 64).unwrap();
     let frames = scene::frames("static").unwrap();
     let size = (96, 96);
     d.update(&scene::markers(3.0, Some(0.4)), [0, 0, 96, 96])

@@ -220,10 +220,12 @@ fn grade(
     glsl: &std::path::Path,
     dir: &std::path::Path,
 ) -> Vec<TestResult> {
-    let lab = EnvironmentMapping(Sides {
-        exercise,
-        solution: &Solution,
-    });
+    let lab = EnvironmentMapping {
+        tasks: Sides {
+            exercise,
+            solution: &Solution,
+        },
+    };
     grade_in_process(&lab, gl, |_| true, glsl, dir)
 }
 

@@ -53,10 +53,12 @@ fn headless_glsl_error_names_the_students_file_and_line() {
     let (_lock, gl) = common::gl();
     let dir =
         framework::assets::root().join("tests/fixtures/normal_mapping/faults/glsl_syntax_error");
-    let lab = NormalMapping(Sides {
-        exercise: &Solution,
-        solution: &Solution,
-    });
+    let lab = NormalMapping {
+        tasks: Sides {
+            exercise: &Solution,
+            solution: &Solution,
+        },
+    };
     let out = common::scratch("glsl_error");
     let all = probes::all(&lab);
     // Each probe compiles the functions of its own tasks from the fixture and

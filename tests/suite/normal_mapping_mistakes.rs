@@ -103,10 +103,12 @@ fn grade(
     glsl: &std::path::Path,
     dir: &std::path::Path,
 ) -> Vec<TestResult> {
-    let lab = NormalMapping(Sides {
-        exercise,
-        solution: &Solution,
-    });
+    let lab = NormalMapping {
+        tasks: Sides {
+            exercise,
+            solution: &Solution,
+        },
+    };
     grade_in_process(&lab, gl, |_| true, glsl, dir)
 }
 

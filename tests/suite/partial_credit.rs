@@ -24,7 +24,11 @@ fn grade(
     work: &Path,
 ) -> Vec<(Vec<&'static str>, TestResult)> {
     let mut out = vec![];
-    for (probe, reference) in lab.probes().iter().zip(reference).filter(|(p, _)| keep(p)) {
+    for (probe, reference) in framework::lab::probes(lab)
+        .iter()
+        .zip(reference)
+        .filter(|(p, _)| keep(p))
+    {
         let dir = work.join(&probe.name);
         let _ = std::fs::create_dir_all(&dir);
         let student = run_probe(lab, probe, Side::Exercise, glsl, Some(gl), &dir)
@@ -46,7 +50,7 @@ fn grade(
 /// The reference outcome of every probe, run once.
 fn reference(lab: &dyn Lab, gl: &framework::Context, work: &Path) -> Vec<Result<Outcome, String>> {
     let glsl = glsl_dir(lab.info().name, Side::Solution);
-    lab.probes()
+    framework::lab::probes(lab)
         .iter()
         .map(|p| {
             let dir = work.join("reference").join(&p.name);
@@ -90,7 +94,7 @@ fn every_probe_declares_tasks_and_every_task_has_tests_of_its_own() {
             .filter(|(_, g)| *g)
             .map(|(n, _)| *n)
             .collect();
-        let probes = lab.probes();
+        let probes = framework::lab::probes(*lab);
         let mut problems = vec![];
         for p in &probes {
             if needs(&p.tasks, &tasks).is_empty() {

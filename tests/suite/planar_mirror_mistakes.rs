@@ -181,10 +181,12 @@ fn failed(m: Mistake) -> BTreeSet<String> {
     let (_guard, ctx) = common::gl();
     let work = common::scratch(&format!("pm_mistake_{m:?}"));
     let mutant = mutant(m);
-    let lab = PlanarMirror(Sides {
-        exercise: &mutant,
-        solution: &Solution,
-    });
+    let lab = PlanarMirror {
+        tasks: Sides {
+            exercise: &mutant,
+            solution: &Solution,
+        },
+    };
     let results = grade_in_process(&lab, &ctx, |_| true, &mutant.1, &work);
     common::keep(&format!("planar_mirror_mistakes.{m:?}"), &results);
     assert_eq!(results.len(), 26);

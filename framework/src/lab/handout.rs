@@ -85,7 +85,7 @@ pub fn tests_table(lab: &dyn Lab, lang: Lang) -> String {
     let tasks = lab.tasks();
     // Every task that is not a Rust method of the trait is a GLSL function.
     let rust = super::names(lab.rust_tasks());
-    let probes = lab.probes();
+    let probes = super::probes(lab);
     let short = |t: &str| t.strip_prefix(&format!("{name}.")).unwrap_or(t).to_string();
     let all: Vec<String> = probes
         .iter()

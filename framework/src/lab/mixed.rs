@@ -95,48 +95,65 @@ macro_rules! __task_name {
     };
 }
 
-/// A lab type, its `INFO` (from the `info:` line: name, title, slides, scenes)
-/// and its `impl Lab`, which follows from the lab module's layout: `info` is
-/// that `INFO`, `probes` its `probes::all`, `bench` its `bench::run`,
-/// `window` its `app::run`, `render` the lab type's own `picture`, `rust_tasks` the
-/// `RUST_TASKS` of [`crate::tasks!`], and `mixing` the lab on a
-/// [`Mixed`](crate::lab::Mixed) exercise side. `pub struct Lab;` declares
-/// `Lab<'a>(pub Sides<'a, dyn Tasks>)`; `pub struct Lab { field: other::Tasks }`
-/// declares `Lab<'a> { tasks: Sides<'a, dyn Tasks>, field: &'a dyn other::Tasks }`,
-/// whose fields are other labs' solutions, which the mixed lab keeps as they are.
+/// A lab: its type, its `INFO`, and its `impl Lab`, from the declaration.
+///
+/// ```text
+/// crate::lab! {
+///     pub struct Refraction { environment: em::Tasks }
+///     info: "refraction", "Refraction …", "Réfraction …", render::SCENES;
+///     probes: probes::all;        // fn(&Refraction) -> Vec<Probe>
+///     render: Self::picture;      // Lab::render's arguments after &self
+///     bench: bench::run;
+///     window: app::run;
+/// }
+/// ```
+///
+/// The `info:` line is the `INFO` constant (name, title, slides, scenes).
+/// Each hook line names the function that provides that method of
+/// [`Lab`](crate::lab::Lab), called with the lab and the method's arguments; a
+/// hook left out keeps the trait's default, written there. What follows from
+/// the declaration alone is its [`Declared`](crate::lab::Declared) half: `info`,
+/// `rust_tasks` (the `RUST_TASKS` of [`crate::tasks!`]) and `mixing` (the lab on
+/// a [`Mixed`](crate::lab::Mixed) exercise side).
+///
+/// `pub struct Lab { field: other::Tasks }` declares
+/// `Lab<'a> { tasks: Sides<'a, dyn Tasks>, field: &'a dyn other::Tasks }`, whose
+/// fields are other labs' solutions, which the mixed lab keeps as they are;
+/// `pub struct Lab;` is a lab with no such field.
 #[macro_export]
 macro_rules! lab {
     ($(#[$m:meta])* pub struct $lab:ident; $($info:tt)*) => {
-        $crate::lab!(@info $($info)*);
-        $(#[$m])*
-        pub struct $lab<'a>(pub $crate::lab::Sides<'a, dyn Tasks + 'a>);
-
-        impl $crate::lab::Lab for $lab<'_> {
-            $crate::lab!(@common);
-
-            fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn $crate::lab::Lab)) {
-                let m = $crate::lab::Mixed {
-                    side: self.0.exercise,
-                    solution: self.0.solution,
-                    own: exercise,
-                };
-                then(&$lab($crate::lab::Sides {
-                    exercise: &m,
-                    solution: self.0.solution,
-                }))
-            }
-        }
+        $crate::lab! { $(#[$m])* pub struct $lab {} $($info)* }
     };
-    ($(#[$m:meta])* pub struct $lab:ident { $($(#[$fm:meta])* $field:ident: $tr:path),+ $(,)? } $($info:tt)*) => {
-        $crate::lab!(@info $($info)*);
+    ($(#[$m:meta])* pub struct $lab:ident { $($(#[$fm:meta])* $field:ident: $tr:path),* $(,)? }
+     info: $name:literal, $title:literal, $slides:literal, $scenes:expr;
+     probes: $probes:path;
+     $(render: $render:path;)?
+     $(bench: $bench:path;)?
+     $(window: $window:path;)?) => {
+        /// The lab as `labs list` shows it: its name, title, slides and scenes.
+        pub const INFO: $crate::lab::Info = $crate::lab::Info {
+            name: $name,
+            title: $title,
+            slides: $slides,
+            scenes: &$scenes,
+        };
+
         $(#[$m])*
         pub struct $lab<'a> {
+            /// The student's tasks and the solution's.
             pub tasks: $crate::lab::Sides<'a, dyn Tasks + 'a>,
-            $($(#[$fm])* pub $field: &'a dyn $tr,)+
+            $($(#[$fm])* pub $field: &'a dyn $tr,)*
         }
 
-        impl $crate::lab::Lab for $lab<'_> {
-            $crate::lab!(@common);
+        impl $crate::lab::Declared for $lab<'_> {
+            fn info(&self) -> $crate::lab::Info {
+                INFO
+            }
+
+            fn rust_tasks(&self) -> &'static [(&'static str, bool)] {
+                RUST_TASKS
+            }
 
             fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn $crate::lab::Lab)) {
                 let m = $crate::lab::Mixed {
@@ -149,49 +166,36 @@ macro_rules! lab {
                         exercise: &m,
                         solution: self.tasks.solution,
                     },
-                    $($field: self.$field),+
+                    $($field: self.$field),*
                 })
             }
         }
-    };
-    (@info info: $name:literal, $title:literal, $slides:literal, $scenes:expr;) => {
-        /// The lab as `labs list` shows it: its name, title, slides and scenes.
-        pub const INFO: $crate::lab::Info = $crate::lab::Info {
-            name: $name,
-            title: $title,
-            slides: $slides,
-            scenes: &$scenes,
-        };
-    };
-    (@common) => {
-        fn info(&self) -> $crate::lab::Info {
-            INFO
-        }
 
-        fn render(
-            &self,
-            gl: &$crate::Context,
-            side: $crate::lab::Side,
-            scene: &str,
-            size: (u32, u32),
-        ) -> $crate::lab::Rendered {
-            self.picture(gl, side, scene, size)
-        }
-
-        fn probes(&self) -> Vec<$crate::lab::Probe<'_>> {
-            probes::all(self)
-        }
-
-        fn bench(&self, gl: &$crate::Context, out: &std::path::Path) -> $crate::Result<()> {
-            bench::run(self, gl, out)
-        }
-
-        fn window(&self, side: $crate::lab::Side) -> $crate::Result<()> {
-            app::run(self, side)
-        }
-
-        fn rust_tasks(&self) -> &'static [(&'static str, bool)] {
-            RUST_TASKS
+        impl $crate::lab::Lab for $lab<'_> {
+            fn probes(&self) -> Vec<$crate::lab::Probe<'_>> {
+                $probes(self)
+            }
+            $(
+            fn render(
+                &self,
+                gl: &$crate::Context,
+                side: $crate::lab::Side,
+                scene: &str,
+                size: (u32, u32),
+            ) -> $crate::lab::Rendered {
+                $render(self, gl, side, scene, size)
+            }
+            )?
+            $(
+            fn bench(&self, gl: &$crate::Context, out: &std::path::Path) -> $crate::Result<()> {
+                $bench(self, gl, out)
+            }
+            )?
+            $(
+            fn window(&self, side: $crate::lab::Side) -> $crate::Result<()> {
+                $window(self, side)
+            }
+            )?
         }
     };
 }
@@ -259,5 +263,74 @@ mod tests {
         // Owned, it is the side's own (here an override).
         assert_eq!(m(&["both"]).both(1), -1);
         assert_eq!(super::names(RUST_TASKS), ["a", "b"]);
+    }
+
+    /// A lab declared with its probes alone: the other hooks keep their
+    /// defaults, and the framework names its tests after it.
+    mod tenth {
+        use crate::grading::{Finding, Record};
+        use crate::lab::{Declared, Lab, Probe, Side, Sides};
+
+        crate::tasks! {
+            pub trait Tasks: Sync {
+                fn answer(&self) -> i32;
+            }
+        }
+
+        crate::lab! {
+            pub struct Tenth;
+            info: "tenth", "A lab with nothing but probes", "Aucune", [];
+            probes: probes;
+        }
+
+        fn probes<'a>(_: &'a Tenth<'a>) -> Vec<Probe<'a>> {
+            vec![Probe::single(
+                "answer",
+                false,
+                &["answer"],
+                ("answer.value".into(), 1.0),
+                |r| Ok(r.record()),
+                |_| Finding::new(true, "right".into()),
+            )]
+        }
+
+        struct Solution;
+        impl Tasks for Solution {
+            fn answer(&self) -> i32 {
+                42
+            }
+        }
+
+        #[test]
+        fn a_lab_gets_the_hooks_it_leaves_out_and_its_tests_are_named_after_it() {
+            let lab = Tenth {
+                tasks: Sides {
+                    exercise: &Solution,
+                    solution: &Solution,
+                },
+            };
+            assert_eq!(lab.info().name, "tenth");
+            assert_eq!(lab.rust_tasks(), [("answer", false)]);
+            let names: Vec<String> = crate::lab::probes(&lab)
+                .iter()
+                .flat_map(|p| p.tests.iter().map(|t| t.name.clone()))
+                .collect();
+            assert_eq!(names, ["tenth.answer.value"]);
+            let probes = crate::lab::probes(&lab);
+            let out = std::env::temp_dir();
+            let record = crate::grading::Outcome::from_record(Record::default(), &out).unwrap();
+            let graded = probes[0].grade(Ok(&record), Ok(&record), &out);
+            assert!(graded[0].passed() && graded[0].output == "right", "{graded:?}");
+            // The defaults of the hooks it left out say what the lab lacks.
+            let gl = crate::context::HeadlessContext::new().expect("headless GL");
+            let said = |r: crate::Result<()>| r.map_err(|e| e.0).unwrap_err();
+            let bench = said(lab.bench(&gl, &out));
+            assert!(bench.contains("`tenth` has no benchmark"), "{bench}");
+            let render = said(lab.render(&gl, Side::Solution, "front", (8, 8)).map(drop));
+            assert!(render.contains("`tenth` draws no scenes"), "{render}");
+            // No scenes, no window of its own: said before any window opens.
+            let window = said(lab.window(Side::Exercise));
+            assert!(window.contains("`tenth` has no window"), "{window}");
+        }
     }
 }

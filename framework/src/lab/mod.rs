@@ -151,6 +151,9 @@ pub struct Probe<'a> {
     /// Record keys whose student values must be as many as the reference's
     /// before the check runs (see [`Probe::same_length`]).
     lengths: Vec<&'static str>,
+    /// `lab.`, once [`probes`] has named the tests within their lab: the
+    /// check's verdicts keep the names within the lab.
+    prefix: String,
     run: RunFn<'a>,
     check: CheckFn<'a>,
 }
@@ -173,6 +176,7 @@ impl<'a> Probe<'a> {
                 .map(|(name, points)| Test { name, points })
                 .collect(),
             lengths: vec![],
+            prefix: String::new(),
             run: Box::new(run),
             check: Box::new(check),
         }
@@ -228,6 +232,22 @@ impl<'a> Probe<'a> {
         (self.run)(r)
     }
 
+    /// This probe's tests named `lab.test`, as the grader and the reports name them.
+    fn in_lab(mut self, lab: &str) -> Self {
+        self.prefix = format!("{lab}.");
+        for t in &mut self.tests {
+            t.name = format!("{}{}", self.prefix, t.name);
+        }
+        self
+    }
+
+    /// Whether `verdict` is on `test` (named within the lab, as checks name it).
+    fn judges(&self, verdict: &Verdict, test: &Test) -> bool {
+        test.name
+            .strip_prefix(self.prefix.as_str())
+            .is_some_and(|name| name == verdict.test)
+    }
+
     /// Grades this probe's tests: a missing reference or a failed student run
     /// fails them all with the reason; otherwise each test takes the verdict that
     /// names it. A test without a verdict fails (a grader bug, reported as such).
@@ -274,11 +294,11 @@ impl<'a> Probe<'a> {
         debug_assert!(
             verdicts
                 .iter()
-                .all(|v| self.tests.iter().any(|t| t.name == v.test)),
+                .all(|v| self.tests.iter().any(|t| self.judges(v, t))),
             "probe {}: a verdict names a test it does not declare",
             self.name
         );
-        each(&|t| match verdicts.iter().find(|v| v.test == t.name) {
+        each(&|t| match verdicts.iter().find(|v| self.judges(v, t)) {
             Some(v) => TestResult {
                 pictures: v.pictures.clone(),
                 ..TestResult::new(&t.name, t.points, v.passed, v.message.clone())
@@ -291,6 +311,13 @@ impl<'a> Probe<'a> {
             ),
         })
     }
+}
+
+/// A lab's probes as the grader, the reports and the tests know them: its
+/// [`Lab::probes`], each test named `lab.test` (`refraction.refract.cases`).
+pub fn probes<'a>(lab: &'a dyn Lab) -> Vec<Probe<'a>> {
+    let name = lab.info().name;
+    lab.probes().into_iter().map(|p| p.in_lab(name)).collect()
 }
 
 /// "`a`, `b` and `c`".
@@ -314,24 +341,10 @@ pub fn rendered(image: image::RgbaImage, mut notes: Vec<String>, nan_pixels: usi
     Ok((image, notes))
 }
 
-/// Everything the CLI, the worker, the grader, the submission builder, the
-/// launcher and the tests need of a lab. A lab implements what is its own; the
-/// runners in this module and in the `labs` binary do the rest.
-pub trait Lab: Sync {
+/// What [`crate::lab!`] writes for a lab from its declaration: its `INFO`, its
+/// Rust trait's tasks, and the lab on a mixed exercise side.
+pub trait Declared {
     fn info(&self) -> Info;
-
-    /// Renders `scene` (one of [`Info::scenes`]) with `side`'s code, leniently: a
-    /// task not done yet becomes a note, not an error.
-    fn render(&self, gl: &Context, side: Side, scene: &str, size: (u32, u32)) -> Rendered;
-
-    /// Every probe, in grading order.
-    fn probes(&self) -> Vec<Probe<'_>>;
-
-    /// `labs bench` on `gl`: writes its CSV and plots into `out`, which exists.
-    fn bench(&self, gl: &Context, out: &Path) -> crate::Result<()>;
-
-    /// `labs run`: the lab in a window, `side` against the solution.
-    fn window(&self, side: Side) -> crate::Result<()>;
 
     /// Its Rust trait's methods and whether each is given (the trait's
     /// `RUST_TASKS`, see [`crate::tasks!`]).
@@ -341,6 +354,39 @@ pub trait Lab: Sync {
     /// code for the Rust tasks in `exercise` and the solution crate's for the
     /// others (a [`Mixed`] exercise side): for the test of partial credit.
     fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn Lab));
+}
+
+/// Everything the CLI, the worker, the grader, the submission builder, the
+/// launcher and the tests need of a lab (after wgpu's `Example` and bevy's
+/// `Material`): a lab's `impl Lab` names the hooks it provides; the others keep
+/// their defaults, written here. The runners in this module and in the `labs`
+/// binary do the rest.
+pub trait Lab: Declared + Sync {
+    /// Every probe, in grading order, its tests named within the lab
+    /// (`scene.end_to_end.front`): [`probes`] prefixes them with the lab's name.
+    fn probes(&self) -> Vec<Probe<'_>>;
+
+    /// Renders `scene` (one of [`Info::scenes`]) with `side`'s code, leniently: a
+    /// task not done yet becomes a note, not an error. By default, a lab draws
+    /// no scenes.
+    fn render(&self, _gl: &Context, _side: Side, scene: &str, _size: (u32, u32)) -> Rendered {
+        Err(crate::err!(
+            "lab `{}` draws no scenes (asked for `{scene}`)",
+            self.info().name
+        ))
+    }
+
+    /// `labs bench` on `gl`: writes its CSV and plots into `out`, which exists.
+    /// By default, a lab has no benchmark.
+    fn bench(&self, _gl: &Context, _out: &Path) -> crate::Result<()> {
+        Err(crate::err!("lab `{}` has no benchmark", self.info().name))
+    }
+
+    /// `labs run`: the lab in a window, `side` against the solution. By
+    /// default, its named scenes side by side, drawn by [`Lab::render`].
+    fn window(&self, side: Side) -> crate::Result<()> {
+        crate::compare_view::scenes(self, side)
+    }
 
     /// Every task, Rust then GLSL: the trait's tasks and the functions the
     /// skeleton's `tasks.glsl` marks `#pragma labs_todo`.
@@ -423,7 +469,7 @@ pub fn grade_in_process(
 ) -> Vec<TestResult> {
     let solution_glsl = lab.glsl(Side::Solution);
     let mut out = Vec::new();
-    for probe in lab.probes().iter().filter(|p| keep(&p.name)) {
+    for probe in probes(lab).iter().filter(|p| keep(&p.name)) {
         let [reference, student] = [
             (Side::Solution, "reference", solution_glsl.as_path()),
             (Side::Exercise, "student", exercise_glsl),

@@ -2,7 +2,9 @@
 //! picks the scene, animates the orbiter, turns the skip of unchanged faces
 //! and the time-sliced update (one face a frame) on and off, and shows how many faces each side rendered in the last frame.
 
-use super::scene::{self, Dynamic, Frames};
+use super::dynamic::{self, Dynamic};
+use super::scene::{self, Frames};
+use super::stage;
 use super::{DynamicReflections, Tasks};
 use crate::camera::OrbitCamera;
 use crate::compare_view::{combo, slot, Comparison};
@@ -22,13 +24,13 @@ struct App<'a> {
     dynamic: [Option<Dynamic<'a>>; 2],
     /// What a side draws while its cube map cannot be made: the mirror with the
     /// distant environment only.
-    fallback: [Option<scene::Stage>; 2],
+    fallback: [Option<stage::Stage>; 2],
     faces: [usize; 2],
     /// The face side chosen where [`SIZES`]' first entry is picked.
     size: u32,
 }
 
-/// Face sides; 0: from the mirror's size on screen ([`scene::face_size_for`]).
+/// Face sides; 0: from the mirror's size on screen ([`dynamic::face_size_for`]).
 const SIZES: [(u32, &str); 6] = [
     (0, "from the mirror's size on screen"),
     (64, "64"),
@@ -106,7 +108,7 @@ impl<'a> Comparison for App<'a> {
             };
             self.fallback[i] = match &self.dynamic[i] {
                 Some(_) => None,
-                None => scene::Stage::new(gl, self.environment)
+                None => stage::Stage::new(gl, self.environment)
                     .map_err(|f| notes.push(f.message()))
                     .ok(),
             };
@@ -125,7 +127,7 @@ impl<'a> Comparison for App<'a> {
         let markers = scene::markers(self.frames.distance, t);
         if self.frames.size == 0 {
             let wanted =
-                scene::face_size_for(&self.frames.camera, h.max(1) as u32, Vec3::ZERO, 1.0);
+                dynamic::face_size_for(&self.frames.camera, h.max(1) as u32, Vec3::ZERO, 1.0);
             let i = slot(side);
             if self.dynamic[i]
                 .as_ref()

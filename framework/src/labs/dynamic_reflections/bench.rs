@@ -6,7 +6,9 @@
 //! surface point) as the markers come closer: the cube map's hypothesis that
 //! what it reflects is far away.
 
-use super::scene::{self, Dynamic, Frames};
+use super::dynamic::{self, Dynamic};
+use super::run;
+use super::scene::{self, Frames};
 use super::{truth, DynamicReflections, Tasks};
 use crate::labs::environment_mapping as em;
 use crate::plot::{Plot, Series, PALETTE};
@@ -198,7 +200,7 @@ pub fn run(lab: &DynamicReflections, gl: &Context, out: &Path) -> Result<()> {
                 mirror_radius: radius,
                 ..scene::frames("static").expect("scene exists")
             };
-            let run = scene::run_frames(gl, tasks, env, &frames, PICTURE, false)?;
+            let run = run::run_frames(gl, tasks, env, &frames, PICTURE, false)?;
             let markers = scene::markers(distance, None);
             let exact = truth::mirror_picture(&markers, radius as f64, &camera, PICTURE);
             let mean = mean_levels(exact.iter().enumerate().filter_map(|(k, e)| {
@@ -288,7 +290,7 @@ fn distances_outside(radius: f32) -> impl Iterator<Item = f32> {
 /// rendered a frame.
 fn unseen_frames(
     gl: &crate::Context,
-    d: &mut scene::Dynamic,
+    d: &mut dynamic::Dynamic,
     at: &dyn Fn(usize) -> Vec<scene::Marker>,
     camera: &crate::camera::OrbitCamera,
     viewport: [i32; 4],
@@ -319,7 +321,7 @@ fn unseen_frames(
     Ok((median(ms), rendered as f64 / 23.0))
 }
 
-/// The face side chosen from the mirror's size on screen ([`scene::face_size_for`])
+/// The face side chosen from the mirror's size on screen ([`dynamic::face_size_for`])
 /// as the camera backs away, and the mirror's picture at a quarter, half, the
 /// chosen and twice the chosen side against the same picture at 1024 (mean
 /// difference on the mirror's pixels, 8-bit levels).
@@ -340,7 +342,7 @@ fn chosen_sizes(gl: &crate::Context, tasks: &dyn Tasks, env: &dyn em::Tasks) -> 
             ..base.clone()
         };
         frames.camera.distance = distance;
-        let n = scene::face_size_for(&frames.camera, PICTURE.1, glam::Vec3::ZERO, 1.0);
+        let n = dynamic::face_size_for(&frames.camera, PICTURE.1, glam::Vec3::ZERO, 1.0);
         let mask = truth::mirror_picture(
             &scene::markers(frames.distance, None),
             1.0,
@@ -352,7 +354,7 @@ fn chosen_sizes(gl: &crate::Context, tasks: &dyn Tasks, env: &dyn em::Tasks) -> 
                 size: size.clamp(16, 1024),
                 ..frames.clone()
             };
-            Ok(scene::run_frames(gl, tasks, env, &f, PICTURE, false)
+            Ok(run::run_frames(gl, tasks, env, &f, PICTURE, false)
                 .map_err(|e| err!("{}", e.message()))?
                 .image)
         };

@@ -408,7 +408,7 @@ pub fn scene(c: &Check, name: &str) -> Vec<Verdict> {
     };
     let second_name = if name == "static" { "scene.static_stable" } else { "scene.skip_moving" };
     vec![
-        Verdict::of(format!("dynamic_reflections.scene.end_to_end.{name}"), image),
-        Verdict::of(format!("dynamic_reflections.{second_name}"), second),
+        Verdict::of(format!("scene.end_to_end.{name}"), image),
+        Verdict::of(second_name, second),
     ]
 }

@@ -8,7 +8,10 @@
 
 pub mod app;
 pub mod bench;
+pub mod dynamic;
+pub mod run;
 pub mod scene;
+pub mod stage;
 answers!(grade, probes, truth);
 
 use crate::labs::environment_mapping as em;
@@ -86,4 +89,8 @@ crate::lab! {
     /// for the distant environment's cube map.
     pub struct DynamicReflections { environment: em::Tasks }
     info: "dynamic_reflections", "Dynamic reflections through framebuffer objects", "Réflexions dynamiques … FBO", scene::SCENES;
+    probes: probes::all;
+    render: Self::picture;
+    bench: bench::run;
+    window: app::run;
 }

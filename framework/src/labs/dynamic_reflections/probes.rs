@@ -2,7 +2,8 @@
 //! worker process (student code never runs in the grader); [`super::grade`]
 //! compares the records.
 
-use super::scene::{self, Passes, Stage};
+use super::stage::{self, Passes, Stage};
+use super::{dynamic, run, scene};
 use super::{grade, DynamicReflections, Tasks};
 use crate::grading::{catch, Failure, Record};
 use crate::lab::{Probe, Run, Verdict};
@@ -112,8 +113,8 @@ fn mat(m: Mat4) -> [f32; 16] {
 pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
     let tasks = &lab.tasks;
     let env = lab.environment;
-    let test = |name: &str, points: f64| (format!("dynamic_reflections.{name}"), points);
-    let named = |name: &'static str| format!("dynamic_reflections.{name}");
+    let test = |name: &str, points: f64| (name.to_string(), points);
+    let named = |name: &'static str| name.to_string();
     let mut v = vec![
         Probe::values(
             "status",
@@ -308,7 +309,7 @@ fn magenta(px: &[f32], size: u32) -> [usize; 6] {
     })
 }
 
-fn calls_record(calls: &[scene::Call], views: &[Mat4; 6]) -> Vec<f32> {
+fn calls_record(calls: &[stage::Call], views: &[Mat4; 6]) -> Vec<f32> {
     calls
         .iter()
         .flat_map(|c| {
@@ -327,7 +328,7 @@ fn pass_probe(r: &Run, tasks: &dyn Tasks, env: &dyn crate::labs::environment_map
     let stage = Stage::new(gl, env)?;
     let target = catch(|| tasks.create_cube_target(gl, PROBE_SIZE))?;
     let views: [Mat4; 6] = catch(|| std::array::from_fn(|f| tasks.face_view(Vec3::ZERO, f)))?;
-    let projection = catch(|| tasks.face_projection(scene::FACE_PLANES.0, scene::FACE_PLANES.1))?;
+    let projection = catch(|| tasks.face_projection(stage::FACE_PLANES.0, stage::FACE_PLANES.1))?;
     let markers = scene::markers(2.0, Some(0.5));
     let mut rec = r.record();
     for (key, faces) in [("full", [true; 6]), ("partial", PARTIAL)] {
@@ -342,7 +343,7 @@ fn pass_probe(r: &Run, tasks: &dyn Tasks, env: &dyn crate::labs::environment_map
             let fb = gl.get_parameter_i32(glow::DRAW_FRAMEBUFFER_BINDING);
             [fb, vp[0], vp[1], vp[2], vp[3]].map(|v| v as f32)
         };
-        let px = scene::read_faces(gl, target.cube, PROBE_SIZE);
+        let px = run::read_faces(gl, target.cube, PROBE_SIZE);
         rec.put(&format!("calls_{key}"), calls_record(&passes.calls, &views));
         rec.put(&format!("mirror_calls_{key}"), vec![passes.mirror_calls as f32]);
         rec.put(&format!("after_{key}"), after.to_vec());
@@ -373,7 +374,7 @@ fn pass_probe(r: &Run, tasks: &dyn Tasks, env: &dyn crate::labs::environment_map
 /// rendered at each frame, the cube's faces after the first and the last.
 fn scene_probe(r: &Run, tasks: &dyn Tasks, env: &dyn crate::labs::environment_mapping::Tasks, name: &str) -> Result<Record, Failure> {
     let frames = scene::frames(name).ok_or_else(|| Failure::Error(format!("no scene `{name}`")))?;
-    let run = scene::run_frames(r.gl()?, tasks, env, &frames, IMAGE_SIZE, false)?;
+    let run = run::run_frames(r.gl()?, tasks, env, &frames, IMAGE_SIZE, false)?;
     let mut rec = r.record();
     rec.put_image(r.dir, "image", run.image)?;
     rec.put("nan_pixels", vec![run.nan_pixels as f32]);
@@ -396,7 +397,7 @@ fn orientation_probe(
     env: &dyn crate::labs::environment_mapping::Tasks,
 ) -> Result<Record, Failure> {
     let gl = r.gl()?;
-    let mut d = scene::Dynamic::new(gl, tasks, env, ORIENTATION_SIZE)?;
+    let mut d = dynamic::Dynamic::new(gl, tasks, env, ORIENTATION_SIZE)?;
     d.stage.sky = false;
     d.update(&scene::markers(3.0, None), [0, 0, 64, 48])?;
     let mut rec = r.record();

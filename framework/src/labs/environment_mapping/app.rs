@@ -31,7 +31,7 @@ pub fn run(lab: &EnvironmentMapping, side: Side) -> Result<()> {
         super::INFO,
         side,
         App {
-            sides: lab.0.shown(side, super::INFO.name),
+            sides: lab.tasks.shown(side, super::INFO.name),
             scene,
             prepared: [None, None],
         },

@@ -98,7 +98,7 @@ fn measure(
 
 /// `labs bench environment_mapping`, on the solution's tasks and GLSL.
 pub fn run(lab: &EnvironmentMapping, gl: &Context, out: &Path) -> Result<()> {
-    let (tasks, glsl) = (lab.0.solution, &lab.glsl(Side::Solution));
+    let (tasks, glsl) = (lab.tasks.solution, &lab.glsl(Side::Solution));
     let mut table = Table::new(
         &gl.renderer,
         &[

@@ -353,7 +353,7 @@ pub fn upload(student: &Outcome) -> Vec<Verdict> {
             .and_then(|i| state.get(i).copied())
             .unwrap_or(0.0) as u32
     };
-    let verdict = |i: usize, f: Finding| Verdict::of(format!("environment_mapping.{}", UPLOAD_TESTS[i].0), f);
+    let verdict = |i: usize, f: Finding| Verdict::of(UPLOAD_TESTS[i].0, f);
     if at("bound") != 1 {
         let m = "the texture returned cannot be bound to GL_TEXTURE_CUBE_MAP: it is not a cube map texture (glBindTexture(GL_TEXTURE_CUBE_MAP, tex) first, then one glTexImage2D per face)";
         return (0..UPLOAD_TESTS.len()).map(|i| verdict(i, Finding::new(false, m.into()))).collect();
@@ -440,7 +440,7 @@ pub fn upload(student: &Outcome) -> Vec<Verdict> {
 pub fn scene(c: &Check, name: &str, with_truth: bool) -> Vec<Verdict> {
     let base = format!("scene_{name}");
     let image = finite_picture(c.student, image_test(&base, c.reference, c.student, c.out, SOLUTION_FLIP_MAX));
-    let mut v = vec![Verdict::of(format!("environment_mapping.scene.end_to_end.{name}"), image)];
+    let mut v = vec![Verdict::of(format!("scene.end_to_end.{name}"), image)];
     if with_truth {
         let errors = [c.reference, c.student].map(|o| truth_error(o, name));
         let f = match errors {
@@ -450,7 +450,7 @@ pub fn scene(c: &Check, name: &str, with_truth: bool) -> Vec<Verdict> {
             }
             _ => Finding::new(false, "no image was rendered".into()),
         };
-        v.push(Verdict::of(format!("environment_mapping.scene.truth.{name}"), f));
+        v.push(Verdict::of(format!("scene.truth.{name}"), f));
     }
     v
 }

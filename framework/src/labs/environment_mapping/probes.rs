@@ -157,8 +157,8 @@ fn flat2(v: impl IntoIterator<Item = Vec2>) -> Vec<f32> {
 
 /// Every probe of the lab, in grading order.
 pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
-    let tasks = &lab.0;
-    let test = |name: &str, points: f64| (format!("environment_mapping.{name}"), points);
+    let tasks = &lab.tasks;
+    let test = |name: &str, points: f64| (name.to_string(), points);
     let mut v = vec![
         Probe::values(
             "reflect",
@@ -309,8 +309,8 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
             |c| {
                 let (texel, ties) = grade::cube_gpu(c.reference, c.student);
                 vec![
-                    Verdict::of("environment_mapping.cube.gpu_texel", texel),
-                    Verdict::of("environment_mapping.cube.gpu_ties", ties),
+                    Verdict::of("cube.gpu_texel", texel),
+                    Verdict::of("cube.gpu_ties", ties),
                 ]
             },
         ),

@@ -130,7 +130,7 @@ impl super::EnvironmentMapping<'_> {
     /// `labs render`'s picture of `name` with `side`'s code.
     pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
         let s = scene(name).ok_or_else(|| crate::err!("no scene `{name}`"))?;
-        let p = Prepared::new(gl, self.0.of(side), &self.glsl(side), &s, Mode::Render)?;
+        let p = Prepared::new(gl, self.tasks.of(side), &self.glsl(side), &s, Mode::Render)?;
         let frame = p.render(gl, &s.camera, size)?;
         let notes = p
             .notes

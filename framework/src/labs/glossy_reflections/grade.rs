@@ -25,7 +25,7 @@ pub const FIS_ESTIMATOR_TESTS: [(&str, f64); 1] = [("fis.estimator", 1.0)];
 pub const REFRACTION_TESTS: [(&str, f64); 2] = [("refraction.direction", 1.0), ("refraction.roughness", 1.0)];
 
 fn verdict(name: &str, f: Finding) -> Verdict {
-    Verdict::of(format!("glossy_reflections.{name}"), f)
+    Verdict::of(name, f)
 }
 
 /// A count of the cases that break a rule: the test passes where none does.

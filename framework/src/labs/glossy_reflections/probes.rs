@@ -251,7 +251,7 @@ fn rust_probe<'a>(name: &'static str, tests: Vec<(String, f64)>, tasks: &'a crat
 pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
     let tasks = &lab.tasks;
     let environment = lab.environment;
-    let named = |names: &[(&str, f64)]| names.iter().map(|(n, p)| (format!("glossy_reflections.{n}"), *p)).collect::<Vec<_>>();
+    let named = |names: &[(&str, f64)]| names.iter().map(|(n, p)| (n.to_string(), *p)).collect::<Vec<_>>();
     let mut v = vec![
         rust_probe("radical_inverse", named(&grade::RADICAL_TESTS), tasks, "x", |t| radical_cases().into_iter().map(|i| t.radical_inverse(i)).collect(), grade::radical_inverse),
         rust_probe(
@@ -393,11 +393,11 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
             format!("scene.{s}"),
             true,
             &scene.tasks(),
-            vec![(format!("glossy_reflections.scene.end_to_end.{s}"), 1.0), (format!("glossy_reflections.scene.truth.{s}"), 2.0)],
+            vec![(format!("scene.end_to_end.{s}"), 1.0), (format!("scene.truth.{s}"), 2.0)],
             move |r| scene_probe(r, &r.code(tasks), environment, s),
             move |c| {
                 let (image, truth) = grade::scene(c, s);
-                vec![Verdict::of(format!("glossy_reflections.scene.end_to_end.{s}"), image), Verdict::of(format!("glossy_reflections.scene.truth.{s}"), truth)]
+                vec![Verdict::of(format!("scene.end_to_end.{s}"), image), Verdict::of(format!("scene.truth.{s}"), truth)]
             },
         ));
     }

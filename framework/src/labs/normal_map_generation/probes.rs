@@ -250,7 +250,7 @@ pub const BAKE_TASKS: [&str; 5] = [
 /// Every probe of the lab, in grading order.
 pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
     let (tasks, frames) = (&lab.tasks, lab.frames);
-    let test = |n: &str, points: f64| (format!("normal_map_generation.{n}"), points);
+    let test = |n: &str, points: f64| (n.to_string(), points);
     let mut v = vec![Probe::values(
         "height_at",
         false,

@@ -35,7 +35,7 @@ pub fn run(lab: &NormalMapping, side: Side) -> Result<()> {
         super::INFO,
         side,
         App {
-            sides: lab.0.shown(side, super::INFO.name),
+            sides: lab.tasks.shown(side, super::INFO.name),
             scene: render::SCENES[0],
             material: Material::Bricks,
             camera: scene.camera,

@@ -103,7 +103,7 @@ fn frame_time(
 
 /// `labs bench normal_mapping`, on the solution's tasks and GLSL.
 pub fn run(lab: &NormalMapping, gl: &Context, out: &Path) -> Result<()> {
-    let (tasks, glsl) = (lab.0.solution, &lab.glsl(Side::Solution));
+    let (tasks, glsl) = (lab.tasks.solution, &lab.glsl(Side::Solution));
     let rows = tangent_rows(tasks, 7);
     let mut tangents = Table::cpu(&[
         "mesh",

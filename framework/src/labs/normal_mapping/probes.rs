@@ -136,8 +136,8 @@ pub const SCENE_TASKS: [&str; 7] = [
 
 /// Every probe of the lab, in grading order, each with its one test.
 pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
-    let tasks = &lab.0;
-    let test = |name: &str, points: f64| (format!("normal_mapping.{name}"), points);
+    let tasks = &lab.tasks;
+    let test = |name: &str, points: f64| (name.to_string(), points);
     let mut v = vec![
         Probe::values(
             "per_face",

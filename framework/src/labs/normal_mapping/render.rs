@@ -98,7 +98,7 @@ impl super::NormalMapping<'_> {
     /// `labs render`'s picture of `name` with `side`'s code.
     pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
         let s = scene(name, None).ok_or_else(|| crate::err!("no scene `{name}`"))?;
-        let (img, prepared) = render(gl, self.0.of(side), &self.glsl(side), &s, size, false)?;
+        let (img, prepared) = render(gl, self.tasks.of(side), &self.glsl(side), &s, size, false)?;
         let todos = prepared
             .todos
             .iter()

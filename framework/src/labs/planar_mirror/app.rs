@@ -51,7 +51,7 @@ pub fn run(lab: &PlanarMirror, side: Side) -> Result<()> {
         super::INFO,
         side,
         App {
-            sides: lab.0.shown(side, super::INFO.name),
+            sides: lab.tasks.shown(side, super::INFO.name),
             scene: 0,
             show: Show::Scene,
             camera: scene::scene(scene::SCENES[0]).expect("scene").camera,

@@ -56,7 +56,7 @@ const CASES: [(&str, bool, bool); 3] = [
 
 /// `labs bench planar_mirror`, on the solution's tasks and GLSL.
 pub fn run(lab: &PlanarMirror, gl: &Context, out: &Path) -> Result<()> {
-    let (tasks, glsl) = (lab.0.solution, &lab.glsl(Side::Solution));
+    let (tasks, glsl) = (lab.tasks.solution, &lab.glsl(Side::Solution));
     let mut table = Table::new(
         &gl.renderer,
         &[

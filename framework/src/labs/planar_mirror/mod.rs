@@ -70,6 +70,10 @@ crate::lab! {
     /// The lab, on both sides' tasks (task 3c is each side's `tasks.glsl`).
     pub struct PlanarMirror;
     info: "planar_mirror", "Planar mirrors: stencil buffer and clip planes", "Réflexions planaires … Plans de clipping", RENDER_SCENES;
+    probes: probes::all;
+    render: Self::picture;
+    bench: bench::run;
+    window: app::run;
 }
 
 impl PlanarMirror<'_> {
@@ -78,7 +82,7 @@ impl PlanarMirror<'_> {
         let glsl = self.glsl(side);
         render(
             gl,
-            (self.0.of(side), &glsl),
+            (self.tasks.of(side), &glsl),
             &self.glsl(Side::Solution),
             scene,
             size,

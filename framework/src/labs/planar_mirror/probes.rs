@@ -76,7 +76,7 @@ fn flat16(m: Mat4) -> [f32; 16] {
 
 /// Every probe of the lab, in grading order.
 pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
-    let tasks = &lab.0;
+    let tasks = &lab.tasks;
     let mut v = vec![
         Probe::values(
             "reflection.by_frame",
@@ -212,7 +212,7 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
 
 /// The dotted name of the lab's test `n`.
 pub fn name(n: &str) -> String {
-    format!("planar_mirror.{n}")
+    n.to_string()
 }
 
 pub fn test(n: &str, points: f64) -> (String, f64) {

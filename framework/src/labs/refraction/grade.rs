@@ -11,7 +11,7 @@ use glam::{DVec3, Vec3};
 use std::sync::Arc;
 
 fn verdict(name: &str, f: Finding) -> Verdict {
-    Verdict::of(format!("refraction.{name}"), f)
+    Verdict::of(name, f)
 }
 
 fn d3(c: &[f32]) -> DVec3 {

@@ -287,7 +287,7 @@ fn vectors(cases: &[(Vec3, Vec3, Vec3)]) -> [Vec<f32>; 3] {
 pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
     let tasks = &lab.tasks;
     let environment = lab.environment;
-    let test = |name: &str, points: f64| (format!("refraction.{name}"), points);
+    let test = |name: &str, points: f64| (name.to_string(), points);
     let named = |names: &[(&str, f64)]| names.iter().map(|(n, p)| test(n, *p)).collect::<Vec<_>>();
     let mut v = vec![
         Probe::new(
@@ -435,8 +435,8 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
             move |c| {
                 let (image, directions) = grade::scene(c, s);
                 vec![
-                    Verdict::of(format!("refraction.scene.end_to_end.{s}"), image),
-                    Verdict::of(format!("refraction.scene.truth.{s}"), directions),
+                    Verdict::of(format!("scene.end_to_end.{s}"), image),
+                    Verdict::of(format!("scene.truth.{s}"), directions),
                 ]
             },
         ));

@@ -31,11 +31,11 @@ pub fn accuracy_bound(solution: f32, slack: f32) -> f32 {
 
 /// A variant's test on scene `s`: `image` or `accuracy`.
 fn variant_test(v: Variant, s: &str, kind: &str) -> String {
-    format!("relief_mapping.{}.{s}.{kind}", v.name())
+    format!("{}.{s}.{kind}", v.name())
 }
 
 fn scale_zero_test(v: Variant) -> String {
-    format!("relief_mapping.{}.stress.scale_zero", v.name())
+    format!("{}.stress.scale_zero", v.name())
 }
 
 /// The tests of variant `v`'s probe: per probe scene the picture (graded scenes

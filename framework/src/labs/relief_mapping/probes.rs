@@ -62,7 +62,7 @@ pub fn all<'a>(lab: &'a super::ReliefMapping<'a>) -> Vec<Probe<'a>> {
                 format!("task.{t}"),
                 true,
                 std::slice::from_ref(&TASKS[i]),
-                (format!("relief_mapping.task.{t}"), 2.0),
+                (format!("task.{t}"), 2.0),
                 move |r| {
                     let mut rec = r.record();
                     rec.put("out", table(r.gl()?, r.glsl, t)?);
