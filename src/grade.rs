@@ -1,6 +1,7 @@
 //! `labs grade`: runs every probe of every lab for the solution and for the
 //! exercise in worker processes (time-limited), then compares their records.
 
+use crate::reference_cache::ReferenceCache;
 use crate::sandbox::Sandbox;
 use framework::core::sealed::{self, Handoff};
 use framework::grading::{Failure, Outcome, Results, TestResult};
@@ -30,6 +31,8 @@ pub struct Options {
     pub guard: Vec<PathBuf>,
     /// The unprivileged user that student code runs as, when the grader is root.
     pub worker_user: String,
+    /// Run the reference's workers even where the reference cache has their outcomes.
+    pub fresh_reference: bool,
 }
 
 struct Job {
@@ -99,7 +102,7 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
         memory_limit: opts.memory_limit,
         sandbox: None,
     };
-    let reference = run_jobs(&trusted, &reference_jobs, threads, "reference");
+    let (reference, cached) = reference_outcomes(opts, &trusted, reference_jobs, threads);
     if reference_base.exists() {
         std::fs::remove_dir_all(&reference_base)
             .map_err(|e| format!("cannot remove {}: {e}", reference_base.display()))?;
@@ -135,6 +138,11 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
         }
     }
     let mut results = Results::new(tests, renderer.as_deref().unwrap_or("(no GL test ran)"));
+    if cached > 0 {
+        results.output.push_str(&format!(
+            "\nthe reference's outcomes of {cached} probes came from earlier gradings\n(target/labs-cache/reference); --fresh-reference runs them again"
+        ));
+    }
     if student_side == Side::Exercise {
         results.output.push('\n');
         results.output.push_str(&sandbox.describe());
@@ -198,6 +206,47 @@ impl Glsl {
         }
         serde_json::to_vec(&Handoff { glsl, files }).map_err(|e| e.to_string())
     }
+}
+
+/// The reference's outcomes: those the cache keeps, the others run (and kept).
+fn reference_outcomes(
+    opts: &Options,
+    trusted: &Runner,
+    jobs: Vec<Job>,
+    threads: usize,
+) -> (Vec<Result<Outcome, Failure>>, usize) {
+    let cache = (!opts.fresh_reference)
+        .then(|| {
+            let renderer = framework::context::HeadlessContext::new().ok()?.describe();
+            let mut kept: Vec<(String, String)> =
+                std::env::vars().filter(|(k, _)| kept_variable(k)).collect();
+            kept.sort();
+            ReferenceCache::open(trusted.exe, &renderer, &kept).ok()
+        })
+        .flatten();
+    let kept: Vec<Option<Outcome>> = jobs
+        .iter()
+        .map(|j| cache.as_ref()?.get(j.lab.info().name, &j.probe))
+        .collect();
+    let (missing, order): (Vec<Job>, Vec<usize>) = jobs
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| kept[*i].is_none())
+        .map(|(i, j)| (j, i))
+        .unzip();
+    let ran = run_jobs(trusted, &missing, threads, "reference");
+    let mut out: Vec<Result<Outcome, Failure>> = kept
+        .into_iter()
+        .map(|k| k.ok_or_else(|| Failure::Crashed("never ran".into())))
+        .collect();
+    for ((job, i), result) in missing.iter().zip(order).zip(ran) {
+        if let (Some(cache), Ok(outcome)) = (&cache, &result) {
+            cache.put(job.lab.info().name, &job.probe, &job.dir, outcome);
+        }
+        out[i] = result;
+    }
+    let cached = out.len() - missing.len();
+    (out, cached)
 }
 
 /// 64 random bits from the standard library's per-process hash keys.

@@ -47,6 +47,10 @@ pub struct GradeArgs {
     /// When the grader runs as root: the unprivileged user student code runs as.
     #[arg(long, default_value = "nobody")]
     worker_user: String,
+    /// Run the reference solutions again rather than take their outcomes from
+    /// the cache of earlier gradings (target/labs-cache/reference).
+    #[arg(long)]
+    fresh_reference: bool,
 }
 
 impl GradeArgs {
@@ -66,6 +70,7 @@ impl GradeArgs {
             official: false,
             any_driver: false,
             worker_user: "nobody".into(),
+            fresh_reference: false,
         }
     }
 
@@ -98,6 +103,7 @@ impl GradeArgs {
             exercises: exercises.unwrap_or_else(|| framework::assets::root().join("exercises")),
             guard,
             worker_user: self.worker_user.clone(),
+            fresh_reference: self.fresh_reference,
         })
     }
 }

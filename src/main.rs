@@ -5,6 +5,7 @@ mod grade;
 mod grade_cli;
 mod gradescope;
 mod launcher;
+mod reference_cache;
 mod sandbox;
 mod scan;
 mod submission;

@@ -195,11 +195,22 @@ fn cli_grade_reference_scores_full_marks_and_is_deterministic() {
     let dir = common::scratch("cli_grade_reference");
     let mut runs = Vec::new();
     // Two runs: any difference between runs of the same build shows between
-    // two of them as well as between three.
+    // two of them as well as between three. The first runs the reference
+    // afresh and keeps its outcomes; the second takes them from the cache,
+    // and grades the same.
     for i in 0..2 {
         let out = dir.join(format!("run{i}"));
-        let (ok, stdout, err) = labs(&["grade", "--reference", "--out", out.to_str().unwrap()]);
+        let mut args = vec!["grade", "--reference", "--out", out.to_str().unwrap()];
+        if i == 0 {
+            args.push("--fresh-reference");
+        }
+        let (ok, stdout, err) = labs(&args);
         assert!(ok, "grade --reference failed:\n{stdout}\n{err}");
+        assert_eq!(
+            stdout.contains("came from earlier gradings"),
+            i == 1,
+            "run {i}: {stdout}"
+        );
         let r = results(&out.join("results.json"));
         if i == 0 {
             common::assert_golden("reference", &common::rows_of_json(&r));

@@ -7,11 +7,14 @@ use dynamic_reflections_solution::Solution;
 use framework::glam::{Mat4, Vec3};
 use framework::glow::{self, HasContext};
 use framework::grading::TestResult;
-use framework::lab::{grade_in_process, Side, Sides};
+use framework::lab::{grade_against, Reference, Side, Sides};
 use framework::labs::dynamic_reflections::{
     Cameras, CubeTarget, DynamicReflections, FacePasses, Tasks,
 };
 use framework::Context;
+
+/// The solution's outcomes, run once for every mistake of the catalogue.
+static REFERENCE: Reference = Reference::new();
 
 /// The solution with one task replaced by a typical wrong version.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -193,7 +196,7 @@ fn grade(gl: &Context, exercise: &dyn Tasks, dir: &std::path::Path) -> Vec<TestR
         environment: &environment_mapping_solution::Solution,
     };
     let glsl = framework::lab::glsl_dir("dynamic_reflections", Side::Solution);
-    grade_in_process(&lab, gl, |_| true, &glsl, dir)
+    grade_against(&REFERENCE, &lab, gl, |_| true, &glsl, dir)
 }
 
 fn check(label: &str, results: &[TestResult], expected: &[&str], hint: &str) {

@@ -7,10 +7,13 @@ use environment_mapping_solution::Solution;
 use framework::glam::{Vec2, Vec3};
 use framework::glow::{self, HasContext};
 use framework::grading::TestResult;
-use framework::lab::{grade_in_process, Side, Sides};
+use framework::lab::{grade_against, Reference, Side, Sides};
 use framework::labs::environment_mapping::{EnvironmentMapping, Tasks};
 use framework::Context;
 use std::path::PathBuf;
+
+/// The solution's outcomes, run once for every mistake of the catalogue.
+static REFERENCE: Reference = Reference::new();
 
 /// The solution with one Rust task replaced by a typical wrong version.
 #[derive(Clone, Copy, Debug)]
@@ -226,7 +229,7 @@ fn grade(
             solution: &Solution,
         },
     };
-    grade_in_process(&lab, gl, |_| true, glsl, dir)
+    grade_against(&REFERENCE, &lab, gl, |_| true, glsl, dir)
 }
 
 fn check(label: &str, results: &[TestResult], expected: &[&str], hint: &str) {

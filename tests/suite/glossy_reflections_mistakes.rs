@@ -6,11 +6,14 @@ use crate::common;
 use framework::glam::{Vec2, Vec3};
 use framework::glow::{self, HasContext};
 use framework::grading::TestResult;
-use framework::lab::{grade_in_process, Side, Sides};
+use framework::lab::{grade_against, Reference, Side, Sides};
 use framework::labs::glossy_reflections::{GlossyReflections, PrefilterTarget, Tasks};
 use framework::Context;
 use glossy_reflections_solution::Solution;
 use std::path::PathBuf;
+
+/// The solution's outcomes, run once for every mistake of the catalogue.
+static REFERENCE: Reference = Reference::new();
 
 /// The solution with one Rust task replaced by a typical wrong version.
 #[derive(Clone, Copy, Debug)]
@@ -125,7 +128,7 @@ fn grade(
         },
         environment: &environment_mapping_solution::Solution,
     };
-    grade_in_process(&lab, gl, |_| true, glsl, dir)
+    grade_against(&REFERENCE, &lab, gl, |_| true, glsl, dir)
 }
 
 fn check(label: &str, results: &[TestResult], expected: &[&str], hint: &str) {

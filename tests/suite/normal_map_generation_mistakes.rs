@@ -7,12 +7,15 @@ use crate::common;
 use framework::cpu::{Bvh, Hit};
 use framework::geometry::MeshData;
 use framework::glam::{Vec2, Vec3, Vec4};
-use framework::lab::{grade_in_process, Lab, Side, Sides};
+use framework::lab::{grade_against, Lab, Reference, Side, Sides};
 use framework::labs::normal_map_generation::{
     height, Border, Convention, HeightField, HeightParams, Kernel, NormalMapGeneration, Tasks,
 };
 use normal_map_generation_solution::Solution;
 use std::collections::BTreeSet;
+
+/// The solution's outcomes, run once for every mistake of the catalogue.
+static REFERENCE: Reference = Reference::new();
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Mistake {
@@ -129,7 +132,7 @@ fn grade(
         frames: &normal_mapping_solution::Solution,
     };
     let glsl = lab.glsl(Side::Exercise);
-    grade_in_process(&lab, gl, |_| true, &glsl, work)
+    grade_against(&REFERENCE, &lab, gl, |_| true, &glsl, work)
 }
 
 fn failed_tests(m: Mistake) -> BTreeSet<String> {

@@ -5,10 +5,13 @@ use crate::common;
 
 use framework::glam::{Vec2, Vec3};
 use framework::grading::TestResult;
-use framework::lab::{grade_in_process, Side, Sides};
+use framework::lab::{grade_against, Reference, Side, Sides};
 use framework::labs::normal_mapping::{NormalMapping, Tasks};
 use normal_mapping_solution::Solution;
 use std::path::PathBuf;
+
+/// The solution's outcomes, run once for every mistake of the catalogue.
+static REFERENCE: Reference = Reference::new();
 
 /// The solution with one Rust task replaced by a typical wrong version.
 #[derive(Clone, Copy, Debug)]
@@ -109,7 +112,7 @@ fn grade(
             solution: &Solution,
         },
     };
-    grade_in_process(&lab, gl, |_| true, glsl, dir)
+    grade_against(&REFERENCE, &lab, gl, |_| true, glsl, dir)
 }
 
 fn failed(results: &[TestResult]) -> Vec<String> {

@@ -5,13 +5,16 @@ use crate::common;
 
 use framework::glam::{Mat4, Vec3, Vec4};
 use framework::glow::{self, HasContext};
-use framework::lab::{grade_in_process, Side, Sides};
+use framework::lab::{grade_against, Reference, Side, Sides};
 use framework::labs::planar_mirror::playground::StencilState;
 use framework::labs::planar_mirror::{Passes, PlanarMirror, Tasks};
 use framework::Context;
 use planar_mirror_solution::Solution;
 use std::collections::BTreeSet;
 use std::path::PathBuf;
+
+/// The solution's outcomes, run once for every mistake of the catalogue.
+static REFERENCE: Reference = Reference::new();
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Mistake {
@@ -187,7 +190,7 @@ fn failed(m: Mistake) -> BTreeSet<String> {
             solution: &Solution,
         },
     };
-    let results = grade_in_process(&lab, &ctx, |_| true, &mutant.1, &work);
+    let results = grade_against(&REFERENCE, &lab, &ctx, |_| true, &mutant.1, &work);
     common::keep(&format!("planar_mirror_mistakes.{m:?}"), &results);
     assert_eq!(results.len(), 26);
     results

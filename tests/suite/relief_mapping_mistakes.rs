@@ -5,10 +5,13 @@
 use crate::common;
 
 use framework::grading::TestResult;
-use framework::lab::{glsl_dir, grade_in_process, Side, Sides};
+use framework::lab::{glsl_dir, grade_against, Reference, Side, Sides};
 use framework::labs::relief_mapping::ReliefMapping;
 use relief_mapping_solution::Solution;
 use std::path::Path;
+
+/// The solution's outcomes, run once for every mistake of the catalogue.
+static REFERENCE: Reference = Reference::new();
 
 /// The tests of `probes` for the GLSL of `dir`, scratch files in `dir/work`.
 fn grade(gl: &framework::Context, probes: &[String], dir: &Path) -> Vec<TestResult> {
@@ -19,7 +22,8 @@ fn grade(gl: &framework::Context, probes: &[String], dir: &Path) -> Vec<TestResu
         },
         frames: &normal_mapping_solution::Solution,
     };
-    grade_in_process(
+    grade_against(
+        &REFERENCE,
         &lab,
         gl,
         |p| probes.iter().any(|q| q == p),

@@ -320,7 +320,10 @@ mod tests {
             let out = std::env::temp_dir();
             let record = crate::grading::Outcome::from_record(Record::default(), &out).unwrap();
             let graded = probes[0].grade(Ok(&record), Ok(&record), &out);
-            assert!(graded[0].passed() && graded[0].output == "right", "{graded:?}");
+            assert!(
+                graded[0].passed() && graded[0].output == "right",
+                "{graded:?}"
+            );
             // The defaults of the hooks it left out say what the lab lacks.
             let gl = crate::context::HeadlessContext::new().expect("headless GL");
             let said = |r: crate::Result<()>| r.map_err(|e| e.0).unwrap_err();

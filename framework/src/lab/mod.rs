@@ -12,6 +12,7 @@ pub use mixed::{names, Mixed};
 use crate::grading::{Failure, Finding, Outcome, Pictures, Record, TestResult};
 use crate::Context;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// Which side's code runs: the student's exercise or the reference solution.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -467,20 +468,76 @@ pub fn grade_in_process(
     exercise_glsl: &Path,
     work: &Path,
 ) -> Vec<TestResult> {
+    grade_against(&Reference::new(), lab, gl, keep, exercise_glsl, work)
+}
+
+/// The reference's outcomes of one lab's probes, each run once in this process
+/// and kept: for a mistake catalogue, which grades many exercises of a lab
+/// against the same solution. Hold one per lab, for labs whose solution side
+/// is that lab's solution.
+pub struct Reference {
+    outcomes: std::sync::Mutex<std::collections::BTreeMap<String, Arc<Result<Outcome, Failure>>>>,
+}
+
+impl Reference {
+    pub const fn new() -> Self {
+        Self {
+            outcomes: std::sync::Mutex::new(std::collections::BTreeMap::new()),
+        }
+    }
+
+    /// The outcome of `probe`, run by `run` the first time it is asked for.
+    fn of(
+        &self,
+        probe: &str,
+        run: impl FnOnce() -> Result<Outcome, Failure>,
+    ) -> Arc<Result<Outcome, Failure>> {
+        let kept = self.lock().get(probe).cloned();
+        kept.unwrap_or_else(|| {
+            let outcome = Arc::new(run());
+            self.lock().insert(probe.to_string(), outcome.clone());
+            outcome
+        })
+    }
+
+    fn lock(
+        &self,
+    ) -> std::sync::MutexGuard<'_, std::collections::BTreeMap<String, Arc<Result<Outcome, Failure>>>>
+    {
+        self.outcomes.lock().unwrap_or_else(|e| e.into_inner())
+    }
+}
+
+impl Default for Reference {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// [`grade_in_process`] with the reference's outcomes taken from `reference`
+/// (and kept there): one lab's mistakes graded against one run of its solution.
+pub fn grade_against(
+    reference: &Reference,
+    lab: &dyn Lab,
+    gl: &Context,
+    keep: impl Fn(&str) -> bool,
+    exercise_glsl: &Path,
+    work: &Path,
+) -> Vec<TestResult> {
     let solution_glsl = lab.glsl(Side::Solution);
     let mut out = Vec::new();
     for probe in probes(lab).iter().filter(|p| keep(&p.name)) {
-        let [reference, student] = [
-            (Side::Solution, "reference", solution_glsl.as_path()),
-            (Side::Exercise, "student", exercise_glsl),
-        ]
-        .map(|(side, role, glsl)| {
+        let run = |side: Side, role: &str, glsl: &Path| {
             let dir = work.join(role).join(&probe.name);
             let _ = std::fs::create_dir_all(&dir);
             run_probe(lab, probe, side, glsl, Some(gl), &dir)
                 .and_then(|r| Outcome::from_record(r, &dir))
+        };
+        let want = reference.of(&probe.name, || {
+            run(Side::Solution, "reference", &solution_glsl)
         });
-        out.extend(probe.grade(reference.as_ref(), student.as_ref(), &work.join("pictures")));
+        let got = run(Side::Exercise, "student", exercise_glsl);
+        out.extend(probe.grade(want.as_ref().as_ref(), got.as_ref(), &work.join("pictures")));
     }
     out
 }

@@ -399,7 +399,11 @@ fn orientation_probe(
     let gl = r.gl()?;
     let mut d = dynamic::Dynamic::new(gl, tasks, env, ORIENTATION_SIZE)?;
     d.stage.sky = false;
-    d.update(&scene::markers(3.0, None), [0, 0, 64, 48])?;
+    let main = [0, 0, 64, 48];
+    // The main view's viewport current, as after a frame, whatever ran before.
+    // SAFETY: a plain GL call on the current context.
+    unsafe { gl.viewport(main[0], main[1], main[2], main[3]) };
+    d.update(&scene::markers(3.0, None), main)?;
     let mut rec = r.record();
     rec.put_image(r.dir, "faces", d.faces_image())?;
     Ok(rec)

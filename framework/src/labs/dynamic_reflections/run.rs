@@ -100,6 +100,10 @@ pub fn run_frames(
     }
     let fb = Framebuffer::new(gl, size.0, size.1, true)?;
     let viewport = [0, 0, size.0 as i32, size.1 as i32];
+    // The state task 3 starts from, whatever ran before on this context: the
+    // main view's viewport, as the window's frame before leaves it.
+    // SAFETY: a plain GL call on the current context.
+    unsafe { gl.viewport(viewport[0], viewport[1], viewport[2], viewport[3]) };
     let (mut faces, mut first, mut markers) = (vec![], None, vec![]);
     for (k, t) in frames.times.iter().enumerate() {
         markers = scene::markers(frames.distance, *t);
