@@ -268,7 +268,7 @@ mod tests {
     /// A lab declared with its probes alone: the other hooks keep their
     /// defaults, and the framework names its tests after it.
     mod tenth {
-        use crate::grading::{Finding, Record};
+        use crate::grading::Finding;
         use crate::lab::{Declared, Lab, Probe, Side, Sides};
 
         crate::tasks! {
@@ -283,14 +283,15 @@ mod tests {
             probes: probes;
         }
 
-        fn probes<'a>(_: &'a Tenth<'a>) -> Vec<Probe<'a>> {
-            vec![Probe::single(
+        fn probes<'a>(lab: &'a Tenth<'a>) -> Vec<Probe<'a>> {
+            vec![Probe::values(
                 "answer",
                 false,
                 &["answer"],
                 ("answer.value".into(), 1.0),
-                |r| Ok(r.record()),
-                |_| Finding::new(true, "right".into()),
+                "answer",
+                |r| Ok(vec![r.code(&lab.tasks).answer() as f32]),
+                |c| Finding::new(c.student.get("answer") == [42.0], "right".into()),
             )]
         }
 
@@ -318,7 +319,15 @@ mod tests {
             assert_eq!(names, ["tenth.answer.value"]);
             let probes = crate::lab::probes(&lab);
             let out = std::env::temp_dir();
-            let record = crate::grading::Outcome::from_record(Record::default(), &out).unwrap();
+            let run = crate::lab::Run {
+                side: Side::Exercise,
+                own: &probes[0].tasks,
+                glsl: &out,
+                gl: None,
+                dir: &out,
+            };
+            let record = probes[0].run(&run).unwrap();
+            let record = crate::grading::Outcome::from_record(record, &out).unwrap();
             let graded = probes[0].grade(Ok(&record), Ok(&record), &out);
             assert!(
                 graded[0].passed() && graded[0].output == "right",
