@@ -31,7 +31,8 @@ pub struct Options {
     pub guard: Vec<PathBuf>,
     /// The unprivileged user that student code runs as, when the grader is root.
     pub worker_user: String,
-    /// Run the reference's workers even where the reference cache has their outcomes.
+    /// Run every reference worker, even where the reference cache has its
+    /// outcome (what they give is kept anew).
     pub fresh_reference: bool,
 }
 
@@ -215,18 +216,20 @@ fn reference_outcomes(
     jobs: Vec<Job>,
     threads: usize,
 ) -> (Vec<Result<Outcome, Failure>>, usize) {
-    let cache = (!opts.fresh_reference)
-        .then(|| {
-            let renderer = framework::context::HeadlessContext::new().ok()?.describe();
-            let mut kept: Vec<(String, String)> =
-                std::env::vars().filter(|(k, _)| kept_variable(k)).collect();
-            kept.sort();
-            ReferenceCache::open(trusted.exe, &renderer, &kept).ok()
-        })
-        .flatten();
+    let cache = (|| {
+        let renderer = framework::context::HeadlessContext::new().ok()?.describe();
+        let mut kept: Vec<(String, String)> =
+            std::env::vars().filter(|(k, _)| kept_variable(k)).collect();
+        kept.sort();
+        ReferenceCache::open(trusted.exe, &renderer, &kept).ok()
+    })();
+    // Fresh: every reference worker runs, and what it gives is kept anew.
     let kept: Vec<Option<Outcome>> = jobs
         .iter()
-        .map(|j| cache.as_ref()?.get(j.lab.info().name, &j.probe))
+        .map(|j| {
+            let cache = cache.as_ref().filter(|_| !opts.fresh_reference)?;
+            cache.get(j.lab.info().name, &j.probe)
+        })
         .collect();
     let (missing, order): (Vec<Job>, Vec<usize>) = jobs
         .into_iter()

@@ -48,7 +48,8 @@ pub struct GradeArgs {
     #[arg(long, default_value = "nobody")]
     worker_user: String,
     /// Run the reference solutions again rather than take their outcomes from
-    /// the cache of earlier gradings (target/labs-cache/reference).
+    /// the cache of earlier gradings (target/labs-cache/reference), and keep
+    /// what they give there anew.
     #[arg(long)]
     fresh_reference: bool,
 }

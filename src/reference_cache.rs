@@ -23,6 +23,16 @@ impl ReferenceCache {
     /// The cache of the reference run by `exe` on the driver `renderer`, with the
     /// workers' environment `kept` (the variables they inherit).
     pub fn open(exe: &Path, renderer: &str, kept: &[(String, String)]) -> std::io::Result<Self> {
+        let base = framework::grading::cache::dir("reference");
+        Self::open_in(&base, exe, renderer, kept)
+    }
+
+    fn open_in(
+        base: &Path,
+        exe: &Path,
+        renderer: &str,
+        kept: &[(String, String)],
+    ) -> std::io::Result<Self> {
         let mut h = Fnv::new();
         bytes(&mut h, &std::fs::read(exe)?);
         h.str(renderer);
@@ -40,12 +50,11 @@ impl ReferenceCache {
         for dir in inputs {
             tree(&mut h, &root, &dir)?;
         }
-        let base = framework::grading::cache::dir("reference");
         let dir = base.join(format!("{:016x}", h.0));
         // The key's last use, by which `prune` keeps the newest.
         std::fs::create_dir_all(&dir)?;
         std::fs::write(dir.join(USED), "")?;
-        prune(&base, &dir);
+        prune(base, &dir);
         Ok(Self { dir })
     }
 
@@ -137,5 +146,69 @@ fn prune(base: &Path, keep: &Path) {
     let over = (keys.len() + 1).saturating_sub(KEPT);
     for (_, old) in keys.into_iter().take(over) {
         let _ = std::fs::remove_dir_all(old);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use framework::grading::Record;
+
+    fn scratch(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("labs-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    #[test]
+    fn an_outcome_is_kept_under_every_input_and_read_back_whole() {
+        let base = scratch("reference-cache");
+        let exe = base.join("exe");
+        std::fs::write(&exe, b"one build").unwrap();
+        let gl = "llvmpipe; GL 4.5";
+        let env = vec![("LABS_GL_VERSION".to_string(), "4.1".to_string())];
+        let open = |renderer: &str, env: &[(String, String)]| {
+            // Apart in time, so that each use is later than the one before.
+            std::thread::sleep(std::time::Duration::from_millis(20));
+            ReferenceCache::open_in(&base.join("cache"), &exe, renderer, env).unwrap()
+        };
+        let cache = open(gl, &[]);
+        assert_eq!(
+            open(gl, &[]).dir,
+            cache.dir,
+            "the same inputs, the same key"
+        );
+        let oldest = open("another driver", &[]);
+        assert_ne!(oldest.dir, cache.dir);
+        assert_ne!(open(gl, &env).dir, cache.dir);
+        std::fs::write(&exe, b"another build").unwrap();
+        assert_ne!(open(gl, &[]).dir, cache.dir);
+        std::fs::write(&exe, b"one build").unwrap();
+
+        // A worker's folder: its record and the image it names.
+        let from = base.join("worker");
+        std::fs::create_dir_all(&from).unwrap();
+        let mut record = Record::default();
+        record.put("v", vec![1.0, 2.5]);
+        let picture = image::RgbaImage::from_pixel(3, 2, image::Rgba([9, 8, 7, 255]));
+        record.put_image(&from, "image", picture.clone()).unwrap();
+        record.save(&from).unwrap();
+        let outcome = Outcome::load(&from).unwrap();
+        assert!(cache.get("lab", "probe").is_none());
+        cache.put("lab", "probe", &from, &outcome);
+        let back = cache.get("lab", "probe").expect("kept");
+        assert_eq!(back.get("v"), [1.0, 2.5]);
+        assert_eq!(back.images["image"], picture);
+        // Without its last file, a kept outcome is none.
+        std::fs::remove_file(cache.at("lab", "probe").join(DONE)).unwrap();
+        assert!(cache.get("lab", "probe").is_none());
+        // A fifth key: the least recently used goes.
+        let cache = open(gl, &[]);
+        let fifth = open("a fifth driver", &[]);
+        let keys = std::fs::read_dir(base.join("cache")).unwrap().count();
+        assert_eq!(keys, KEPT);
+        assert!(fifth.dir.is_dir() && cache.dir.is_dir() && !oldest.dir.exists());
+        let _ = std::fs::remove_dir_all(&base);
     }
 }
