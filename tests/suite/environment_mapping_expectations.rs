@@ -8,7 +8,7 @@ use framework::envmap::environment::{self as env, Environment};
 use framework::envmap::{directions, sky, Mode};
 use framework::glam::{DVec2, DVec3, Vec2, Vec3};
 use framework::labs::environment_mapping::render::{self, Prepared};
-use framework::labs::environment_mapping::{probes, truth, Tasks};
+use framework::labs::environment_mapping::{cases, truth, Tasks};
 use framework::rng::Rng;
 
 fn unit_directions(n: usize, seed: u64) -> Vec<DVec3> {
@@ -82,8 +82,8 @@ fn environment_mapping_sphere_map_stretches_at_the_rim() {
 /// GPU's, which `cube.gpu_ties` checks on the grading machine).
 #[test]
 fn environment_mapping_solution_matches_the_truth() {
-    let (_, ties) = probes::texel_cases();
-    for r in ties.iter().chain(&probes::cube_cases()) {
+    let (_, ties) = cases::texel_cases();
+    for r in ties.iter().chain(&cases::cube_cases()) {
         let (face, st) = Solution.cube_face(*r);
         let (want, wst) = directions::cube_face(r.as_dvec3());
         assert_eq!(face, want, "{r:?}");
@@ -96,14 +96,14 @@ fn environment_mapping_solution_matches_the_truth() {
             "{r:?}"
         );
     }
-    for st in probes::inverse_grid() {
+    for st in cases::inverse_grid() {
         let got = Solution.sphere_map_direction(st);
         match truth::sphere_map_direction(st.as_dvec2()) {
             Some(w) => assert!((got.unwrap().as_dvec3() - w).length() < 1e-5, "{st:?}"),
             None => assert!(got.is_none(), "{st:?}"),
         }
     }
-    for r in probes::antipode_cases() {
+    for r in cases::antipode_cases() {
         let st = Solution.sphere_map(r);
         assert!(
             st.is_finite() && ((st - 0.5).length() - 0.5).abs() < 1e-3,
@@ -124,7 +124,7 @@ fn environment_mapping_scenes_have_no_nan_and_match_the_exact_picture() {
         let scene = render::scene(name).unwrap();
         let prepared = Prepared::new(&gl, &Solution, &glsl, &scene, Mode::Probe).unwrap();
         let frame = prepared
-            .render(&gl, &scene.camera, probes::IMAGE_SIZE)
+            .render(&gl, &scene.camera, cases::IMAGE_SIZE)
             .unwrap();
         assert_eq!(frame.nan_pixels, 0, "{name}: NaN pixels");
         let covered = frame.covered.iter().filter(|c| **c).count();
@@ -135,7 +135,7 @@ fn environment_mapping_scenes_have_no_nan_and_match_the_exact_picture() {
         if scene.shape == render::Shape::Sphere && scene.mapping == render::Mapping::Cube {
             let env = Environment::named(scene.environment).unwrap();
             let (exact, hit) =
-                truth::mirror_sphere(&env, &scene.camera, probes::IMAGE_SIZE, scene.exposure);
+                truth::mirror_sphere(&env, &scene.camera, cases::IMAGE_SIZE, scene.exposure);
             let (mut sum, mut n) = (0.0, 0);
             for k in 0..exact.len() {
                 if hit[k].is_some() && frame.covered[k] {
@@ -165,7 +165,7 @@ fn environment_mapping_grazing_and_singular_directions() {
     let u = Vec3::new(1.0, 0.0, 0.0);
     let r = Solution.reflect(u, Vec3::Y);
     assert_eq!(r, u, "grazing: r = u");
-    for (u, n) in probes::reflect_cases() {
+    for (u, n) in cases::reflect_cases() {
         assert!(Solution.reflect(u, n).is_finite());
     }
 }

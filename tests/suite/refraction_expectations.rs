@@ -7,7 +7,7 @@ use crate::common;
 use environment_mapping_solution::Solution as Environment;
 use framework::glam::{DVec3, Vec3};
 use framework::labs::refraction::render::{self, Mode, Prepared, Scene, Shape, Variant};
-use framework::labs::refraction::{probes, truth};
+use framework::labs::refraction::{cases, truth};
 use framework::rng::Rng;
 use refraction_solution::Solution;
 
@@ -160,7 +160,7 @@ fn refraction_truth_sphere_closed_form() {
 /// and it and the torus reflect inside.
 #[test]
 fn refraction_truth_classes() {
-    let pixels = || probes::exit_pixels();
+    let pixels = || cases::exit_pixels();
     let count = |name: &str, class: truth::Class| {
         let scene = render::scene(name).unwrap();
         let body = match scene.shape {
@@ -173,7 +173,7 @@ fn refraction_truth_classes() {
         let t = truth::traces(
             &body,
             &scene.camera,
-            probes::IMAGE_SIZE,
+            cases::IMAGE_SIZE,
             scene.ior as f64,
             pixels(),
         );

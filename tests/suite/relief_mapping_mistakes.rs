@@ -387,7 +387,7 @@ fn relief_mapping_mistakes_glsl() {
     let solution =
         std::fs::read_to_string(glsl_dir("relief_mapping", Side::Solution).join("tasks.glsl"))
             .unwrap();
-    let tasks: Vec<String> = framework::labs::relief_mapping::probes::TASKS
+    let tasks: Vec<String> = framework::labs::relief_mapping::cases::TASKS
         .iter()
         .map(|t| format!("task.{t}"))
         .collect();
@@ -501,7 +501,7 @@ fn relief_mapping_every_argument_of_every_task_matters() {
     };
     let mut survived = vec![];
     let mut tried = 0;
-    for task in framework::labs::relief_mapping::probes::TASKS {
+    for task in framework::labs::relief_mapping::cases::TASKS {
         let head = solution
             .lines()
             .find(|l| l.contains(&format!(" {task}(")) && l.trim_end().ends_with('{'))

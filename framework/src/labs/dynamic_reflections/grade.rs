@@ -2,7 +2,7 @@
 //! table, the frustum test in f64), against the GL state the scaffold read, and
 //! against the reference's record only for pictures.
 
-use super::{probes, scene, truth};
+use super::{cases, scene, truth};
 use crate::grading::{finite_picture, image_test, image_test_of, Finding, Outcome, SOLUTION_FLIP_MAX};
 use crate::lab::{Check, Verdict};
 use glam::{DVec2, Mat4, Vec4};
@@ -18,9 +18,9 @@ fn finding(bad: Vec<String>, ok: impl Into<String>, what: &str) -> Finding {
 /// Task 1a: no message for `GL_FRAMEBUFFER_COMPLETE`; for each other status a
 /// message with its GL name; for 0 and an undefined value, some message.
 pub fn status_messages(student: &Outcome) -> Finding {
-    let got = probes::decode(student.get("messages"));
+    let got = cases::decode(student.get("messages"));
     let mut bad = vec![];
-    for (i, (status, name)) in probes::STATUSES.iter().enumerate() {
+    for (i, (status, name)) in cases::STATUSES.iter().enumerate() {
         match (i, got.get(i).cloned().flatten(), name) {
             (0, Some(m), _) => bad.push(format!("GL_FRAMEBUFFER_COMPLETE is no error, yet gives \"{m}\"")),
             (0, None, _) => {}
@@ -30,12 +30,12 @@ pub fn status_messages(student: &Outcome) -> Finding {
             _ => {}
         }
     }
-    let n = probes::STATUSES.len();
+    let n = cases::STATUSES.len();
     finding(bad, format!("all {n} statuses: none for complete, each other named"), &format!("of {n} statuses"))
 }
 
 fn at(state: &[f32], name: &str) -> i64 {
-    probes::CREATE_STATE.iter().position(|s| *s == name).and_then(|i| state.get(i)).copied().unwrap_or(-1.0) as i64
+    cases::CREATE_STATE.iter().position(|s| *s == name).and_then(|i| state.get(i)).copied().unwrap_or(-1.0) as i64
 }
 
 /// Task 1b, from the state GL reports of the target.
@@ -60,7 +60,7 @@ pub fn create(student: &Outcome) -> Vec<(&'static str, Finding)> {
         }
     }
     if a("faces_of_size") != 1 {
-        bad.push(format!("the texture is not a cube map of six {0}×{0} faces", probes::PROBE_SIZE));
+        bad.push(format!("the texture is not a cube map of six {0}×{0} faces", cases::PROBE_SIZE));
     }
     let floats = [glow::RGBA16F, glow::RGB16F, glow::RGBA32F, glow::RGB32F].map(gl);
     if !floats.contains(&a("internal_format")) {
@@ -78,7 +78,7 @@ pub fn create(student: &Outcome) -> Vec<(&'static str, Finding)> {
         bad.push("no depth render buffer on GL_DEPTH_ATTACHMENT (glFramebufferRenderbuffer): without it nothing is depth-tested in the faces".to_string());
     } else {
         if a("depth_size_ok") != 1 {
-            bad.push(format!("the render buffer is not {0}×{0}", probes::PROBE_SIZE));
+            bad.push(format!("the render buffer is not {0}×{0}", cases::PROBE_SIZE));
         }
         if a("depth_bits") <= 0 {
             bad.push("the render buffer has no depth bits (GL_DEPTH_COMPONENT24)".into());
@@ -91,7 +91,7 @@ pub fn create(student: &Outcome) -> Vec<(&'static str, Finding)> {
 /// Task 2b against `perspective(90°, 1, near, far)`, each entry to 1e-5 of its size.
 pub fn projection(student: &Outcome) -> Finding {
     let got = student.get("projection");
-    let want = truth::face_projection(probes::CAMERA_PLANES.0, probes::CAMERA_PLANES.1).to_cols_array();
+    let want = truth::face_projection(cases::CAMERA_PLANES.0, cases::CAMERA_PLANES.1).to_cols_array();
     let bad = want.iter().zip(got).filter(|(w, g)| (*w - *g).abs() > 1e-5 * w.abs().max(1.0)).count();
     if got.len() == 16 && bad == 0 {
         Finding::new(true, "the projection of a 90° field of view, aspect 1".into())
@@ -144,7 +144,7 @@ pub fn views(student: &Outcome) -> (Finding, Finding) {
             };
             wrong.push(format!("{name} {how}"));
         }
-        let c = v * probes::CAMERA_CENTRE.extend(1.0);
+        let c = v * cases::CAMERA_CENTRE.extend(1.0);
         if (c - Vec4::W).length() > 1e-4 {
             off_centre.push(format!("{name} puts the centre at {:?}, not at the eye", c.truncate()));
         }
@@ -163,7 +163,7 @@ pub fn orientation(student: &Outcome) -> Finding {
     let Some(img) = student.images.get("faces") else {
         return Finding::new(false, "no faces were rendered".into());
     };
-    let n = probes::ORIENTATION_SIZE;
+    let n = cases::ORIENTATION_SIZE;
     if img.dimensions() != (6 * n, n) {
         return Finding::new(false, format!("faces of {:?}, expected 6 × {n}²", img.dimensions()));
     }
@@ -257,7 +257,7 @@ fn calls(v: &[f32]) -> Vec<Call> {
 
 pub fn pass(c: &Check) -> Vec<(&'static str, Finding)> {
     let s = c.student;
-    let n = probes::PROBE_SIZE as i64;
+    let n = cases::PROBE_SIZE as i64;
     let full = calls(s.get("calls_full"));
     let partial = calls(s.get("calls_partial"));
     let both = || full.iter().chain(&partial);
@@ -309,7 +309,7 @@ pub fn pass(c: &Check) -> Vec<(&'static str, Finding)> {
         .filter(|(_, a)| *a != want_after)
         .map(|(l, a)| format!("after {l}: draw framebuffer {}, viewport {:?}", a.first().copied().unwrap_or(-1.0), a.get(1..).unwrap_or_default()))
         .collect::<Vec<_>>();
-    let restored = finding(state, format!("framebuffer 0 and the main viewport {:?} back after the pass", probes::MAIN_VIEWPORT), &format!("not restored (glBindFramebuffer(GL_FRAMEBUFFER, 0), glViewport{:?})", probes::MAIN_VIEWPORT));
+    let restored = finding(state, format!("framebuffer 0 and the main viewport {:?} back after the pass", cases::MAIN_VIEWPORT), &format!("not restored (glBindFramebuffer(GL_FRAMEBUFFER, 0), glViewport{:?})", cases::MAIN_VIEWPORT));
     let untouched = s.get("magenta_partial");
     let mut bad = vec![];
     let missing: Vec<&str> = (0..6).filter(|f| !full.iter().any(|k| k.face == *f as i64)).map(|f| crate::envmap::directions::FACES[f]).collect();
@@ -319,9 +319,9 @@ pub fn pass(c: &Check) -> Vec<(&'static str, Finding)> {
     for f in 0..6 {
         let drawn = partial.iter().any(|k| k.face == f as i64);
         let kept = untouched.get(f).copied().unwrap_or(0.0) as i64 == n * n;
-        if probes::PARTIAL[f] && !drawn {
+        if cases::PARTIAL[f] && !drawn {
             bad.push(format!("{} was not drawn", crate::envmap::directions::FACES[f]));
-        } else if !probes::PARTIAL[f] && (drawn || !kept) {
+        } else if !cases::PARTIAL[f] && (drawn || !kept) {
             bad.push(format!("{} was drawn, not asked for", crate::envmap::directions::FACES[f]));
         }
     }
@@ -338,16 +338,16 @@ pub fn pass(c: &Check) -> Vec<(&'static str, Finding)> {
 }
 
 const MV: [f32; 4] = [
-    probes::MAIN_VIEWPORT[0] as f32,
-    probes::MAIN_VIEWPORT[1] as f32,
-    probes::MAIN_VIEWPORT[2] as f32,
-    probes::MAIN_VIEWPORT[3] as f32,
+    cases::MAIN_VIEWPORT[0] as f32,
+    cases::MAIN_VIEWPORT[1] as f32,
+    cases::MAIN_VIEWPORT[2] as f32,
+    cases::MAIN_VIEWPORT[3] as f32,
 ];
 
 /// Task 4 against the four planes' test in f64; within 1e-5 of a plane either answer.
 pub fn face_sees(student: &Outcome) -> Finding {
     let got = student.get("sees");
-    let cases = probes::face_sees_cases();
+    let cases = cases::face_sees_cases();
     if got.len() != cases.len() {
         return Finding::new(false, format!("expected {} answers, got {}", cases.len(), got.len()));
     }

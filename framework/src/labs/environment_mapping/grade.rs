@@ -4,7 +4,7 @@
 //! lookup, its rule at ties) or a picture.
 
 use crate::grading::memo::Memo;
-use super::{probes, render, truth};
+use super::{cases, render, truth};
 use crate::grading::{finite_picture, image_test, compare_vectors, Finding, Outcome, SOLUTION_FLIP_MAX};
 use crate::lab::{Check, Verdict};
 use glam::{DVec2, DVec3, Vec3};
@@ -26,7 +26,7 @@ pub fn reflect(student: &Outcome) -> Finding {
     if let Some(f) = finite(got, "reflect") {
         return f;
     }
-    let cases = probes::reflect_cases();
+    let cases = cases::reflect_cases();
     let exact = |sign: f64| {
         flat(cases.iter().map(|(u, n)| {
             let (u, n) = (u.as_dvec3(), n.as_dvec3());
@@ -49,8 +49,8 @@ pub fn world_reflection(student: &Outcome) -> Finding {
     if let Some(f) = finite(got, "world_reflection") {
         return f;
     }
-    let m = probes::view_to_world().as_dmat3();
-    let cases = probes::view_cases();
+    let m = cases::view_to_world().as_dmat3();
+    let cases = cases::view_cases();
     let expect = |to_world: bool, towards_eye: bool, unit_n: bool| {
         flat(cases.iter().map(|(p, n)| {
             let u = p.as_dvec3().normalize() * if towards_eye { -1.0 } else { 1.0 };
@@ -104,7 +104,7 @@ pub fn sphere_map(student: &Outcome, key: &str, count: usize) -> Finding {
     if let Some(f) = finite(got, "the sphere map's (s, t)") {
         return f;
     }
-    let want: Vec<f32> = probes::directions()
+    let want: Vec<f32> = cases::directions()
         .iter()
         .take(count)
         .flat_map(|d| truth::sphere_map(d.as_dvec3()).unwrap_or(DVec2::NAN).as_vec2().to_array())
@@ -120,7 +120,7 @@ pub fn sphere_map(student: &Outcome, key: &str, count: usize) -> Finding {
 
 /// Task 2a where `m` is 0 (or 0 in f32): finite, and on the rim, to 1e-3.
 pub fn antipode(got: &[f32]) -> Finding {
-    let cases = probes::antipode_cases();
+    let cases = cases::antipode_cases();
     let bad: Vec<String> = cases
         .iter()
         .zip(got.chunks(2))
@@ -143,7 +143,7 @@ pub fn antipode(got: &[f32]) -> Finding {
 
 /// Task 2b: the same checks as 2a's, on the GPU.
 pub fn sphere_map_glsl(student: &Outcome) -> Finding {
-    let n = probes::directions().len();
+    let n = cases::directions().len();
     let got = student.get("st");
     let found = sphere_map(student, "st", n);
     if !found.passed {
@@ -157,7 +157,7 @@ pub fn sphere_map_glsl(student: &Outcome) -> Finding {
 /// direction within 1e-4 of the exact one (f32 square roots near the rim).
 pub fn sphere_map_inverse(student: &Outcome) -> Finding {
     let got = student.get("r");
-    let grid = probes::inverse_grid();
+    let grid = cases::inverse_grid();
     let (mut off_disc, mut wrong) = (0, 0);
     for (st, g) in grid.iter().zip(got.chunks(4)) {
         match truth::sphere_map_direction(st.as_dvec2()) {
@@ -185,7 +185,7 @@ pub fn dual_paraboloid(student: &Outcome) -> Finding {
     if let Some(f) = finite(got, "dual_paraboloid") {
         return f;
     }
-    let want: Vec<f32> = probes::directions()
+    let want: Vec<f32> = cases::directions()
         .into_iter()
         .chain([Vec3::X, Vec3::new(0.6, -0.8, 0.0)])
         .flat_map(|d| {
@@ -204,7 +204,7 @@ pub fn dual_paraboloid(student: &Outcome) -> Finding {
 /// are the same longitude) and anything at the poles, where it is undefined.
 pub fn lat_long(student: &Outcome) -> Finding {
     let got = student.get("st");
-    let cases = probes::lat_long_cases();
+    let cases = cases::lat_long_cases();
     if let Some(f) = finite(got, "lat_long") {
         return f;
     }
@@ -232,7 +232,7 @@ pub fn cube_face(student: &Outcome) -> Finding {
     if let Some(f) = finite(got, "cube_face") {
         return f;
     }
-    let cases = probes::cube_cases();
+    let cases = cases::cube_cases();
     let want: Vec<(usize, DVec2)> = cases.iter().map(|d| crate::envmap::directions::cube_face(d.as_dvec3())).collect();
     let mut wrong_face = [0usize; 6];
     let mut wrong_st = [0usize; 6];
@@ -270,7 +270,7 @@ pub fn cube_face(student: &Outcome) -> Finding {
 /// centres, the face and texel `(floor(s N), floor(t N))`; at edges and corners,
 /// the face the GPU picks.
 pub fn cube_gpu(reference: &Outcome, student: &Outcome) -> (Finding, Finding) {
-    let (centres, ties) = probes::texel_cases();
+    let (centres, ties) = cases::texel_cases();
     let (gpu, got) = (reference.get("gpu"), student.get("student"));
     let total = centres.len() + ties.len();
     if gpu.len() != total * 3 || got.len() != total * 3 {
@@ -278,7 +278,7 @@ pub fn cube_gpu(reference: &Outcome, student: &Outcome) -> (Finding, Finding) {
         return (Finding::new(false, m.clone()), Finding::new(false, m));
     }
     // The GPU is checked too: at texel centres it must agree with GL's table.
-    let n = probes::GPU_SIZE as f32;
+    let n = cases::GPU_SIZE as f32;
     let texel = |g: &[f32]| [g[0], (g[1] * n).floor().min(n - 1.0), (g[2] * n).floor().min(n - 1.0)];
     let disagree = centres
         .iter()
@@ -347,7 +347,7 @@ fn close(a: f32, b: f32) -> bool {
 pub fn upload(student: &Outcome) -> Vec<Verdict> {
     let state = student.get("state");
     let at = |name: &str| {
-        probes::UPLOAD_STATE
+        cases::UPLOAD_STATE
             .iter()
             .position(|s| *s == name)
             .and_then(|i| state.get(i).copied())
@@ -358,8 +358,8 @@ pub fn upload(student: &Outcome) -> Vec<Verdict> {
         let m = "the texture returned cannot be bound to GL_TEXTURE_CUBE_MAP: it is not a cube map texture (glBindTexture(GL_TEXTURE_CUBE_MAP, tex) first, then one glTexImage2D per face)";
         return (0..UPLOAD_TESTS.len()).map(|i| verdict(i, Finding::new(false, m.into()))).collect();
     }
-    let n = probes::UPLOAD_SIZE as usize;
-    let faces = probes::upload_faces();
+    let n = cases::UPLOAD_SIZE as usize;
+    let faces = cases::upload_faces();
     let level0 = student.get("level0");
     let holds = |i: usize| -> Option<usize> {
         let got = level0.get(i * n * n * 3..(i + 1) * n * n * 3)?;
@@ -462,7 +462,7 @@ fn exact(name: &str) -> Option<Arc<Exact>> {
     CACHE.get(name.to_string(), || {
         let scene = render::scene(name)?;
         let env = crate::envmap::Environment::named(scene.environment).ok()?;
-        Some(truth::mirror_picture(&scene.surface(), &env, &scene.camera, probes::IMAGE_SIZE, scene.exposure))
+        Some(truth::mirror_picture(&scene.surface(), &env, &scene.camera, cases::IMAGE_SIZE, scene.exposure))
     })
 }
 
@@ -475,7 +475,7 @@ pub fn truth_error(o: &Outcome, name: &str) -> Option<f64> {
     let img = o.images.get("image")?;
     let exact = exact(name)?;
     let (colour, hit) = (&exact.0, &exact.1);
-    let (w, h) = probes::IMAGE_SIZE;
+    let (w, h) = cases::IMAGE_SIZE;
     let inside = |x: i64, y: i64| x >= 0 && y >= 0 && x < w as i64 && y < h as i64 && hit[(y * w as i64 + x) as usize].is_some();
     let (mut sum, mut count) = (0.0, 0usize);
     for y in 0..h as i64 {

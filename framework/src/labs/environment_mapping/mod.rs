@@ -9,7 +9,7 @@ pub mod app;
 pub mod bench;
 pub mod env;
 pub mod render;
-answers!(grade, probes, truth);
+answers!(cases, grade, probes, truth);
 
 use crate::Context;
 use glam::{Vec2, Vec3};

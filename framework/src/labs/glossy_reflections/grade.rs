@@ -5,7 +5,7 @@
 
 use crate::grading::memo::Memo;
 use super::truth::{self, Lobe, Source};
-use super::{env, probes, render};
+use super::{env, cases, render};
 use crate::grading::{finite_picture, image_test, Finding, Outcome, SOLUTION_FLIP_MAX};
 use crate::lab::{Check, Verdict};
 use glam::{DVec2, DVec3, Vec3};
@@ -90,7 +90,7 @@ fn pdf_off(got: f64, want: f64, tol: f64) -> bool {
 /// Task 1a: the f32 nearest the exact 32-bit fraction, within half an ulp below 1 (6e-8).
 pub fn radical_inverse(student: &Outcome) -> Vec<Verdict> {
     let got = student.get("x");
-    let cases = probes::radical_cases();
+    let cases = cases::radical_cases();
     if got.len() != cases.len() {
         return wrong_count(&RADICAL_TESTS, cases.len(), got.len());
     }
@@ -123,7 +123,7 @@ const PDF_TOL: f64 = 3e-3;
 /// Task 1b against [`truth::phong`].
 pub fn phong(student: &Outcome) -> Vec<Verdict> {
     let got = student.get("l");
-    let cases = probes::phong_cases();
+    let cases = cases::phong_cases();
     if got.len() != cases.len() * 4 {
         return wrong_count(&PHONG_TESTS, cases.len() * 4, got.len());
     }
@@ -148,7 +148,7 @@ pub fn phong(student: &Outcome) -> Vec<Verdict> {
 /// f32's `v·h` decides the quotient).
 pub fn ggx(student: &Outcome) -> Vec<Verdict> {
     let got = student.get("l");
-    let cases = probes::ggx_cases();
+    let cases = cases::ggx_cases();
     if got.len() != cases.len() * 4 {
         return wrong_count(&GGX_TESTS, cases.len() * 4, got.len());
     }
@@ -185,7 +185,7 @@ pub fn ggx(student: &Outcome) -> Vec<Verdict> {
 /// Task 3a: `k / (n - 1)`, 0 for a single level, to 1e-6.
 pub fn roughness_of_level(student: &Outcome) -> Vec<Verdict> {
     let got = student.get("roughness");
-    let cases = probes::level_cases();
+    let cases = cases::level_cases();
     if got.len() != cases.len() {
         return wrong_count(&LEVEL_TESTS, cases.len(), got.len());
     }
@@ -202,15 +202,15 @@ pub fn roughness_of_level(student: &Outcome) -> Vec<Verdict> {
 }
 
 fn state_at(draw: &[f32], name: &str) -> i64 {
-    probes::DRAW_STATE.iter().position(|s| *s == name).and_then(|i| draw.get(i)).copied().unwrap_or(-1.0) as i64
+    cases::DRAW_STATE.iter().position(|s| *s == name).and_then(|i| draw.get(i)).copied().unwrap_or(-1.0) as i64
 }
 
 /// Task 3b: one draw per level of each face, with that face and level attached
 /// to the target (and its texels written there); the level's viewport; then
 /// framebuffer 0 and the main viewport.
 pub fn passes(student: &Outcome) -> Vec<Verdict> {
-    let draws: Vec<&[f32]> = student.get("draws").chunks(probes::DRAW_STATE.len()).collect();
-    let (size, levels) = (probes::PASS_SIZE, probes::PASS_LEVELS);
+    let draws: Vec<&[f32]> = student.get("draws").chunks(cases::DRAW_STATE.len()).collect();
+    let (size, levels) = (cases::PASS_SIZE, cases::PASS_LEVELS);
     let mut attached = vec![];
     let mut seen = vec![0usize; 6 * levels as usize];
     let mut viewport = vec![];
@@ -289,7 +289,7 @@ pub fn passes(student: &Outcome) -> Vec<Verdict> {
 /// Task 1d: `i/n` to 1e-6 relatively, the radical inverse to 6e-8.
 pub fn hammersley(student: &Outcome) -> Vec<Verdict> {
     let got = student.get("u");
-    let cases = probes::hammersley_cases();
+    let cases = cases::hammersley_cases();
     if got.len() != cases.len() * 4 {
         return wrong_count(&HAMMERSLEY_TESTS, cases.len() * 4, got.len());
     }
@@ -309,7 +309,7 @@ pub fn hammersley(student: &Outcome) -> Vec<Verdict> {
 /// Task 1e against [`truth::lobe_sample`], each lobe apart.
 pub fn lobe_sample(student: &Outcome) -> Vec<Verdict> {
     let got = student.get("l");
-    let cases = probes::lobe_cases();
+    let cases = cases::lobe_cases();
     if got.len() != cases.len() * 4 {
         return wrong_count(&LOBE_TESTS, cases.len() * 4, got.len());
     }
@@ -356,7 +356,7 @@ fn estimates(cases: &[(Vec3, Vec3, glam::Vec4)], got: &[f32], mirror: bool) -> T
             t.not_finite();
             continue;
         }
-        let want = truth::estimate(n.as_dvec3(), v.as_dvec3(), s.x as f64, lobe_of(s.y), s.z as u32, s.w as f64, probes::probe_radiance);
+        let want = truth::estimate(n.as_dvec3(), v.as_dvec3(), s.x as f64, lobe_of(s.y), s.z as u32, s.w as f64, cases::probe_radiance);
         t.case(truth::relative_error(d3(g), want, 0.0) <= ESTIMATE_TOL, || format!("n = {n:?}, v = {v:?}, roughness {}, {} lobe, {} samples{}: expected {:?}, got {:?}", s.x, lobe_of(s.y).name(), s.z, if s.w > 0.0 { format!(", filtered for {}²", s.w) } else { String::new() }, want.as_vec3(), &g[..3]));
     }
     t
@@ -366,7 +366,7 @@ fn estimates(cases: &[(Vec3, Vec3, glam::Vec4)], got: &[f32], mirror: bool) -> T
 /// [`Source`] of 128² faces.
 fn probe_source() -> Arc<Source> {
     static SOURCE: Memo<(), Source> = Memo::new();
-    let faces = || crate::envmap::directions::cube_faces_of(128, |d| probes::probe_radiance(d.as_dvec3(), 0.0).as_vec3());
+    let faces = || crate::envmap::directions::cube_faces_of(128, |d| cases::probe_radiance(d.as_dvec3(), 0.0).as_vec3());
     SOURCE.get((), || Some(Source::new(128, &faces()))).expect("made")
 }
 
@@ -374,7 +374,7 @@ fn probe_source() -> Arc<Source> {
 /// exactly one look-up (1e-5), and 1024 samples within 2 % of the quadrature.
 pub fn estimator(student: &Outcome) -> Vec<Verdict> {
     let (got, converged) = (student.get("c"), student.get("converged"));
-    let (cases, far) = (probes::estimator_cases(false), probes::converge_cases());
+    let (cases, far) = (cases::estimator_cases(false), cases::converge_cases());
     if got.len() != cases.len() * 4 || converged.len() != far.len() * 4 {
         return wrong_count(&ESTIMATOR_TESTS, cases.len() * 4, got.len());
     }
@@ -383,7 +383,7 @@ pub fn estimator(student: &Outcome) -> Vec<Verdict> {
         let mut t = Tally::new();
         for ((n, v, s), g) in cases.iter().zip(got.chunks(4)).filter(|(c, _)| c.2.x == 0.0) {
             let r = 2.0 * n.as_dvec3().dot(v.as_dvec3()) * n.as_dvec3() - v.as_dvec3();
-            let want = probes::probe_radiance(r, 0.0);
+            let want = cases::probe_radiance(r, 0.0);
             let _ = s;
             t.case(finite(g) && truth::relative_error(d3(g), want, 0.0) <= 1e-5, || format!("n = {n:?}, v = {v:?}: expected radiance(2 (n·v) n - v, 0) = {:?}, got {:?}", want.as_vec3(), &g[..3]));
         }
@@ -409,7 +409,7 @@ pub fn estimator(student: &Outcome) -> Vec<Verdict> {
 /// Task 4 within task 2: the same estimator with every sample at its FIS level.
 pub fn fis_estimator(student: &Outcome) -> Vec<Verdict> {
     let got = student.get("c");
-    let cases = probes::estimator_cases(true);
+    let cases = cases::estimator_cases(true);
     if got.len() != cases.len() * 4 {
         return wrong_count(&FIS_ESTIMATOR_TESTS, cases.len() * 4, got.len());
     }
@@ -421,7 +421,7 @@ pub fn fis_estimator(student: &Outcome) -> Vec<Verdict> {
 /// 0.06 (llvmpipe's trilinear weights are 8-bit: 10/256 = 0.04 at worst).
 pub fn lookup(student: &Outcome) -> Vec<Verdict> {
     let got = student.get("c");
-    let cases = probes::lookup_cases();
+    let cases = cases::lookup_cases();
     if got.len() != cases.len() * 4 {
         return wrong_count(&LOOKUP_TESTS, cases.len() * 4, got.len());
     }
@@ -434,7 +434,7 @@ pub fn lookup(student: &Outcome) -> Vec<Verdict> {
         }
         let lod = s.x as f64 * (s.y as f64 - 1.0);
         let want = 10.0 * lod + 5.0;
-        let mapped = 10.0 * (s.x as f64 * s.y as f64).min(probes::LOOKUP_LEVELS as f64 - 1.0) + 5.0;
+        let mapped = 10.0 * (s.x as f64 * s.y as f64).min(cases::LOOKUP_LEVELS as f64 - 1.0) + 5.0;
         if (g[0] as f64 - mapped).abs() <= 0.06 && (mapped - want).abs() > 0.5 {
             off_by_one += 1;
         }
@@ -450,7 +450,7 @@ pub fn lookup(student: &Outcome) -> Vec<Verdict> {
 /// Task 4 against [`truth::fis_lod`], to 1e-4 levels.
 pub fn fis_lod(student: &Outcome) -> Vec<Verdict> {
     let got = student.get("lod");
-    let cases = probes::fis_cases();
+    let cases = cases::fis_cases();
     if got.len() != cases.len() * 4 {
         return wrong_count(&FIS_TESTS, cases.len() * 4, got.len());
     }
@@ -470,7 +470,7 @@ pub fn fis_lod(student: &Outcome) -> Vec<Verdict> {
 /// angle) to 1e-5, and the roughness `ρ sqrt(|1 - 1/ior| / 2)` (ρ where reflected).
 pub fn refraction(student: &Outcome) -> Vec<Verdict> {
     let got = student.get("t");
-    let cases = probes::refraction_cases();
+    let cases = cases::refraction_cases();
     if got.len() != cases.len() * 4 {
         return wrong_count(&REFRACTION_TESTS, cases.len() * 4, got.len());
     }
@@ -557,7 +557,7 @@ pub fn pixel_error(o: &Outcome, name: &str) -> Option<(f64, usize, usize)> {
     let scene = &render::scene(name)?;
     let source = scene_source(scene)?;
     let got = o.get("pixels");
-    let pixels: Vec<(u32, u32)> = probes::truth_pixels().collect();
+    let pixels: Vec<(u32, u32)> = cases::truth_pixels().collect();
     if got.len() != pixels.len() * 3 {
         return None;
     }
@@ -565,7 +565,7 @@ pub fn pixel_error(o: &Outcome, name: &str) -> Option<(f64, usize, usize)> {
     let wanted = WANTED.get(name.to_string(), || {
         Some(truth::parallel_map(pixels.len(), |i| {
             let (x, y) = pixels[i];
-            truth::sphere_at(&scene.camera, probes::IMAGE_SIZE, x, y, 0.2).map(|(n, v)| source.integrate(n, v, scene.roughness as f64, scene.lobe) * scene.exposure as f64)
+            truth::sphere_at(&scene.camera, cases::IMAGE_SIZE, x, y, 0.2).map(|(n, v)| source.integrate(n, v, scene.roughness as f64, scene.lobe) * scene.exposure as f64)
         }))
     })?;
     let (mut sum, mut count, mut nan) = (0.0, 0, 0);

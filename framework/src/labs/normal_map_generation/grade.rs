@@ -3,7 +3,7 @@
 //! the analytic surface, the high-poly's own picture).
 
 use super::truth::{self, angles, summary};
-use super::{probes, Border, Convention, Kernel};
+use super::{cases, Border, Convention, Kernel};
 use crate::grading::{compare_vectors, Finding, Outcome};
 use glam::{Vec2, Vec3, Vec4};
 use std::path::Path;
@@ -76,14 +76,14 @@ fn length_check(got: &[f32], want: usize, what: &str) -> Option<Finding> {
 }
 
 pub fn height_at(s: &Outcome) -> Finding {
-    let f = probes::random_field(7, 5, 20);
-    let cases = probes::height_at_cases();
+    let f = cases::random_field(7, 5, 20);
+    let cases = cases::height_at_cases();
     let got = s.get("heights");
     if let Some(v) = length_check(got, cases.len() * 2, "height_at") {
         return v;
     }
     let mut wrong = [0usize; 2];
-    for (b, border) in probes::BORDERS.iter().enumerate() {
+    for (b, border) in cases::BORDERS.iter().enumerate() {
         for (i, &(x, y)) in cases.iter().enumerate() {
             let (x, y) = match border {
                 Border::Wrap => (x.rem_euclid(7), y.rem_euclid(5)),
@@ -104,12 +104,12 @@ pub fn height_at(s: &Outcome) -> Finding {
 /// the solution everywhere (the noise field, the clamped borders).
 pub fn gradient(r: &Outcome, s: &Outcome, kernel: Kernel) -> Finding {
     let got = s.get("gradients");
-    let fields = probes::gradient_fields();
+    let fields = cases::gradient_fields();
     let total: usize = fields.iter().map(|f| f.width * f.height * 2 * 2).sum();
     if let Some(v) = length_check(got, total, "gradient") {
         return v;
     }
-    let w = probes::waves();
+    let w = cases::waves();
     let (mut wave_bad, mut scale) = (0, vec![]);
     for y in 0..w.height {
         for x in 0..w.width {
@@ -159,7 +159,7 @@ fn expected_normal(g: Vec2, strength: f32, c: Convention) -> Vec3 {
 }
 
 pub fn tangent_normal(s: &Outcome) -> Finding {
-    let cases = probes::tangent_normal_cases();
+    let cases = cases::tangent_normal_cases();
     let got = s.get("normals");
     if let Some(v) = length_check(got, cases.len() * 3, "tangent_normal") {
         return v;
@@ -197,8 +197,8 @@ pub fn tangent_normal(s: &Outcome) -> Finding {
 }
 
 pub fn normal_map_waves(s: &Outcome) -> Finding {
-    let w = probes::waves();
-    let params = probes::map_params();
+    let w = cases::waves();
+    let params = cases::map_params();
     let got = s.get("normals");
     let n = w.width * w.height;
     if let Some(v) = length_check(got, params.len() * n * 3, "normal maps of the wave field") {
@@ -261,7 +261,7 @@ pub fn rasterize_uv(s: &Outcome) -> Finding {
     let Some(got) = raster_lists(s.get("texels")) else {
         return Finding::new(false, "rasterize_uv's output could not be read".into());
     };
-    let cases = probes::raster_cases();
+    let cases = cases::raster_cases();
     if got.len() != cases.len() {
         return Finding::new(false, format!(
                 "{} triangles rasterised, expected {}",
@@ -269,7 +269,7 @@ pub fn rasterize_uv(s: &Outcome) -> Finding {
                 cases.len()
             ));
     }
-    let (w, h) = probes::RASTER_SIZE;
+    let (w, h) = cases::RASTER_SIZE;
     let size = Vec2::new(w as f32, h as f32);
     let (mut missing, mut extra, mut weights, mut dup) = (0, 0, 0, 0);
     for (uv, b) in cases.iter().zip(&got) {
@@ -303,8 +303,8 @@ pub fn rasterize_uv(s: &Outcome) -> Finding {
 /// Task 2b against the rule itself ([`truth::cast`]): the same triangle, and the
 /// barycentric point within 1e-4 (the BVH's own f32 rounding is far below).
 pub fn cast(s: &Outcome) -> Finding {
-    let cases = probes::cast_cases();
-    let m = probes::ray_mesh();
+    let cases = cases::cast_cases();
+    let m = cases::ray_mesh();
     let got = s.get("hits");
     if let Some(v) = length_check(got, cases.len() * 4, "cast") {
         return v;
@@ -340,8 +340,8 @@ pub fn cast(s: &Outcome) -> Finding {
 }
 
 pub fn hit_normal(s: &Outcome) -> Finding {
-    let m = probes::ray_mesh();
-    let hits = probes::hit_normal_cases(&m);
+    let m = cases::ray_mesh();
+    let hits = cases::hit_normal_cases(&m);
     let want: Vec<f32> = hits
         .iter()
         .flat_map(|h| {
@@ -364,7 +364,7 @@ pub fn hit_normal(s: &Outcome) -> Finding {
 
 pub fn to_tangent_space(s: &Outcome) -> Finding {
     let expect = |renormalise: bool, use_m: bool| -> Vec<f32> {
-        probes::tangent_space_cases()
+        cases::tangent_space_cases()
             .iter()
             .flat_map(|&(o, n, t): &(Vec3, Vec3, Vec4)| {
                 let nn = if renormalise { n.normalize() } else { n };
@@ -398,7 +398,7 @@ pub fn to_tangent_space(s: &Outcome) -> Finding {
 /// Task 3 against the rule itself ([`truth::dilated`], in f64: the student's
 /// f32 means of up to 8 unit vectors are within 1e-5 of it).
 pub fn dilate(s: &Outcome) -> Finding {
-    let (map0, cov0, w) = probes::dilate_case();
+    let (map0, cov0, w) = cases::dilate_case();
     let (map, cov) = (s.get("map"), s.get("covered"));
     if let Some(v) = length_check(map, map0.len() * 3, "dilated map").or(length_check(
         cov,
@@ -408,7 +408,7 @@ pub fn dilate(s: &Outcome) -> Finding {
         return v;
     }
     let h = cov0.len() / w;
-    let passes = probes::DILATE_PASSES as usize;
+    let passes = cases::DILATE_PASSES as usize;
     let (mut changed, mut coverage) = (0, 0);
     for y in 0..h {
         for x in 0..w {
@@ -423,7 +423,7 @@ pub fn dilate(s: &Outcome) -> Finding {
             coverage += ((cov[i] > 0.5) != near) as usize;
         }
     }
-    let (want, _) = truth::dilated(&map0, &cov0, w, probes::DILATE_PASSES);
+    let (want, _) = truth::dilated(&map0, &cov0, w, cases::DILATE_PASSES);
     let want: Vec<f32> = want.iter().flat_map(|v| v.to_array()).collect();
     let (ok, msg) = compare_vectors(&want, map, 3, 1e-5, "dilated texels");
     let all = ok && changed == 0 && coverage == 0;

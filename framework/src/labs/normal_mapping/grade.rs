@@ -1,7 +1,7 @@
 //! The lab's tests: each compares the student's record with the solution's, and
 //! where an independent expectation exists (an invariant, an exact formula), with that too.
 
-use super::probes;
+use super::cases;
 use crate::grading::{compare_vectors, Finding, Outcome};
 use glam::{Vec2, Vec3};
 
@@ -9,7 +9,7 @@ use glam::{Vec2, Vec3};
 /// its corners, in f64 (the f32 sums of up to 150 faces of entries below 2 are
 /// within 1e-4 of it).
 pub fn per_vertex(student: &Outcome) -> Finding {
-    let (n, tris, frames) = probes::per_vertex_case();
+    let (n, tris, frames) = cases::per_vertex_case();
     let mut want = vec![[0f64; 6]; n];
     for (tri, f) in tris.iter().zip(&frames) {
         let Some((t, b)) = f else { continue };
@@ -33,7 +33,7 @@ pub fn per_vertex(student: &Outcome) -> Finding {
 /// Task 4a: the cases are built with `B = ±(N × T)`, the sign alternating, so
 /// `m` is exactly `+1` for the even cases and `-1` for the odd ones.
 pub fn handedness(student: &Outcome) -> Finding {
-    let want: Vec<f32> = (0..probes::frame_cases().len())
+    let want: Vec<f32> = (0..cases::frame_cases().len())
         .map(|i| if i % 2 == 0 { 1.0 } else { -1.0 })
         .collect();
     Finding::from(compare_vectors(
@@ -48,7 +48,7 @@ pub fn handedness(student: &Outcome) -> Finding {
 /// Task 4b: `m (N × T')` in f64, with the alternating `m` the probe passes
 /// (unit inputs: f32 rounding leaves a few 1e-7).
 pub fn bitangent(student: &Outcome) -> Finding {
-    let want: Vec<f32> = probes::frame_cases()
+    let want: Vec<f32> = cases::frame_cases()
         .iter()
         .enumerate()
         .flat_map(|(i, (t, _, n))| {
@@ -73,7 +73,7 @@ pub fn per_face(reference: &Outcome, student: &Outcome) -> Finding {
         return Finding::new(false, msg);
     }
     // Independent of the solution: T and B must solve q_i = s_i T + t_i B.
-    let bad = probes::per_face_cases()
+    let bad = cases::per_face_cases()
         .iter()
         .zip(got.chunks(7))
         .filter(|((p, uv), f)| {
@@ -96,7 +96,7 @@ pub fn per_face(reference: &Outcome, student: &Outcome) -> Finding {
 
 pub fn gram_schmidt(reference: &Outcome, student: &Outcome) -> Finding {
     let got = student.get("frames");
-    let cases = probes::gram_schmidt_cases();
+    let cases = cases::gram_schmidt_cases();
     let bad = cases
         .iter()
         .zip(got.chunks(6))
@@ -127,7 +127,7 @@ pub fn gram_schmidt(reference: &Outcome, student: &Outcome) -> Finding {
 /// `n · 127.5 + 127.5`) round the other way: there both neighbours are
 /// accepted. The inputs are unit vectors and the six axes; no other tolerance.
 pub fn encode(student: &Outcome) -> Finding {
-    let cases = probes::encode_cases();
+    let cases = cases::encode_cases();
     let got = student.get("codes");
     if got.len() != cases.len() * 3 {
         return Finding::new(false, format!("expected {} channels, got {}", cases.len() * 3, got.len()));
@@ -170,7 +170,7 @@ pub fn encode(student: &Outcome) -> Finding {
 
 pub fn decode(student: &Outcome) -> Finding {
     let got = student.get("normals");
-    let codes = probes::decode_codes();
+    let codes = cases::decode_codes();
     if got.iter().any(|v| !v.is_finite()) {
         return Finding::new(false, "decode_normal returns NaN or infinite values".into());
     }
@@ -209,9 +209,9 @@ pub fn shading_normal(student: &Outcome) -> Finding {
     if got.iter().any(|v| !v.is_finite()) {
         return Finding::new(false, "shading_normal returns NaN or infinite values".into());
     }
-    let m = probes::shading_normal_matrix();
+    let m = cases::shading_normal_matrix();
     let expect = |renormalise: bool, use_m: bool, to_view: bool| -> Vec<f32> {
-        probes::shading_cases()
+        cases::shading_cases()
             .iter()
             .flat_map(|(n, t, texel)| {
                 let (nn, tt) = if renormalise {

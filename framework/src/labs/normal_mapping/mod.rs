@@ -8,7 +8,7 @@ pub mod app;
 pub mod bench;
 pub mod maps;
 pub mod render;
-answers!(grade, probes);
+answers!(cases, grade, probes);
 
 use glam::{Vec2, Vec3};
 

@@ -4,7 +4,7 @@
 //! against the solution's and against the CPU-mirrored reference.
 
 use super::passes::{PROBE_BEHIND, PROBE_REFLECTED};
-use super::{probes, reference};
+use super::{cases, reference};
 use crate::grading::{compare_vectors, image_test, Finding, Outcome};
 use crate::lab::Verdict;
 use glam::{Mat4, Vec3, Vec4};
@@ -37,7 +37,7 @@ fn stencil_test_names(s: &str) -> [String; 3] {
         "stencil.no_leak",
         "clip.wall_not_reflected",
     ]
-    .map(|t| probes::name(&format!("{t}.{s}")))
+    .map(|t| cases::name(&format!("{t}.{s}")))
 }
 
 /// The stencil probe's tests on scene `s`: the stencil is the mirror's coverage,
@@ -52,9 +52,9 @@ pub fn stencil_tests(s: &str) -> Vec<(String, f64)> {
 /// The image probe's tests on scene `s`: the frame against the solution's, and
 /// where the mirror shows against the CPU reference.
 pub fn image_tests(s: &str) -> Vec<(String, f64)> {
-    let mut v = vec![probes::test(&format!("image.{s}"), 1.0)];
-    if probes::MIRROR_SCENES.contains(&s) {
-        v.push(probes::test(&format!("image.cpu_reference.{s}"), 1.0));
+    let mut v = vec![cases::test(&format!("image.{s}"), 1.0)];
+    if cases::MIRROR_SCENES.contains(&s) {
+        v.push(cases::test(&format!("image.cpu_reference.{s}"), 1.0));
     }
     v
 }
@@ -63,9 +63,9 @@ pub fn image_tests(s: &str) -> Vec<(String, f64)> {
 /// passes, and after them.
 pub fn state_tests() -> Vec<(String, f64)> {
     vec![
-        probes::test("state.mirror_pass", 1.0),
-        probes::test("state.reflected_pass", 2.0),
-        probes::test("state.restored", 1.0),
+        cases::test("state.mirror_pass", 1.0),
+        cases::test("state.reflected_pass", 2.0),
+        cases::test("state.restored", 1.0),
     ]
 }
 
@@ -106,7 +106,7 @@ fn reflection_problem(m: Mat4, n: Vec3, p: Vec3, tol: f32) -> Option<&'static st
 /// so any correct matrix passes there; `None` there is this lab's convention
 /// for an implementation that does not choose one, and passes too.
 pub fn by_frame(s: &Outcome) -> Finding {
-    let cases = probes::plane_cases();
+    let cases = cases::plane_cases();
     let got = s.get("by_frame");
     if got.len() != cases.len() * 17 {
         return counted(cases.len() * 17, got.len());
@@ -130,7 +130,7 @@ pub fn by_frame(s: &Outcome) -> Finding {
 
 /// Task 1b: `I - 2nnᵀ` with translation `2(p·n)n` on every plane.
 pub fn direct(s: &Outcome) -> Finding {
-    let cases = probes::plane_cases();
+    let cases = cases::plane_cases();
     let got = s.get("direct");
     if got.len() != cases.len() * 16 {
         return counted(cases.len() * 16, got.len());
@@ -168,12 +168,12 @@ fn reflection_verdict(bad: &[String], what: &str, cases: usize) -> Finding {
 }
 
 pub fn reflected_view(s: &Outcome) -> Finding {
-    let want: Vec<f32> = probes::view_cases()
+    let want: Vec<f32> = cases::view_cases()
         .iter()
         .flat_map(|(v, m)| (*v * *m).to_cols_array())
         .collect();
     let (ok, msg) = compare_vectors(&want, s.get("views"), 16, 1e-5, "view · M");
-    let swapped: Vec<f32> = probes::view_cases()
+    let swapped: Vec<f32> = cases::view_cases()
         .iter()
         .flat_map(|(v, m)| (*m * *v).to_cols_array())
         .collect();
@@ -186,7 +186,7 @@ pub fn reflected_view(s: &Outcome) -> Finding {
 }
 
 pub fn clip_plane(s: &Outcome) -> Finding {
-    let want: Vec<f32> = probes::plane_cases()
+    let want: Vec<f32> = cases::plane_cases()
         .iter()
         .flat_map(|(n, p)| n.extend(-n.dot(*p)).to_array())
         .collect();
@@ -201,7 +201,7 @@ pub fn clip_plane(s: &Outcome) -> Finding {
 }
 
 pub fn clip_distance(s: &Outcome) -> Finding {
-    let (points, planes) = probes::clip_cases();
+    let (points, planes) = cases::clip_cases();
     let want: Vec<f32> = points
         .chunks(4)
         .zip(planes.chunks(4))
@@ -320,10 +320,10 @@ pub fn stencil(scene: &str, r: &Outcome, s: &Outcome) -> Vec<Verdict> {
 pub fn images(scene: &str, r: &Outcome, s: &Outcome, out: &Path) -> Vec<Verdict> {
     let base = format!("image_{scene}");
     let mut v = vec![Verdict::of(
-        probes::name(&format!("image.{scene}")),
+        cases::name(&format!("image.{scene}")),
         image_test(&base, r, s, out, crate::grading::SOLUTION_FLIP_MAX),
     )];
-    if probes::MIRROR_SCENES.contains(&scene) {
+    if cases::MIRROR_SCENES.contains(&scene) {
         // The reference side's CPU image: made by framework code only.
         let cpu = Outcome {
             images: r
@@ -341,7 +341,7 @@ pub fn images(scene: &str, r: &Outcome, s: &Outcome, out: &Path) -> Vec<Verdict>
             (CPU_FLIP_MEAN_MAX, CPU_FLIP_P99_MAX),
         );
         v.push(Verdict::of(
-            probes::name(&format!("image.cpu_reference.{scene}")),
+            cases::name(&format!("image.cpu_reference.{scene}")),
             Finding {
                 message: format!("against the scene mirrored on the CPU: {}", found.message),
                 ..found
@@ -366,7 +366,7 @@ pub fn state(s: &Outcome) -> Vec<Verdict> {
             format!("when {call} is called, {wrong}")
         };
         Verdict::of(
-            probes::name(test),
+            cases::name(test),
             Finding::new(called && wrong.is_empty(), message),
         )
     };
@@ -387,7 +387,7 @@ pub fn state(s: &Outcome) -> Vec<Verdict> {
             "the reflected pass runs with GL_CLIP_DISTANCE0 on, GL_CW front faces, glStencilFunc(GL_EQUAL, 1, 255), glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP), colour and depth masks on",
         ),
         Verdict::of(
-            probes::name("state.restored"),
+            cases::name("state.restored"),
             Finding::new(left.is_empty(), if left.is_empty() {
                     "the sequence leaves the GL state as it found it".into()
                 } else {

@@ -4,7 +4,7 @@
 //! own error against the ray-traced truth.
 
 use crate::grading::memo::Memo;
-use super::{probes, render, truth};
+use super::{cases, render, truth};
 use crate::grading::{finite_picture, image_test, Finding, Outcome, SOLUTION_FLIP_MAX};
 use crate::lab::{Check, Verdict};
 use glam::{DVec3, Vec3};
@@ -37,19 +37,19 @@ pub const REFRACT_TESTS: [(&str, f64); 4] = [
     ("refract.unit_ratio", 1.0),
 ];
 
-/// Task 1a on [`probes::refract_cases`]: Bec's `t` in f64; Snell's law on the
+/// Task 1a on [`cases::refract_cases`]: Bec's `t` in f64; Snell's law on the
 /// angles (`sin θ₂ = i sin θ₁`, `t` in the plane of `v` and `n`, on the far
 /// side, unit); `None` exactly where the radicand is negative; and `t = -v`
 /// exactly where `i = 1`, where f32's `1 + (w - 1)(w + 1)` cancels at grazing.
 pub fn refract(student: &Outcome) -> Vec<Verdict> {
     let got = student.get("t");
-    let cases = probes::refract_cases();
+    let cases = cases::refract_cases();
     let (mut formula, mut snell, mut none_wrong, mut some_wrong, mut nan) = (0, 0, 0, 0, 0);
     let (mut unit_bad, mut unit_count) = (0, 0);
     let mut first_formula = None;
     let mut graded = 0;
     for (case, g) in cases.iter().zip(got.chunks(4)) {
-        let k2 = probes::radicand(*case);
+        let k2 = cases::radicand(*case);
         let (v, n, i) = (case.0.as_dvec3(), case.1.as_dvec3(), case.2 as f64);
         let present = g[3] == 1.0;
         if g.iter().any(|x| !x.is_finite()) {
@@ -88,7 +88,7 @@ pub fn refract(student: &Outcome) -> Vec<Verdict> {
         }
     }
     let nan_note = if nan > 0 { format!(" ({nan} results are NaN or infinite)") } else { String::new() };
-    let decided = cases.iter().filter(|c| probes::radicand(**c) >= UNDECIDED).count();
+    let decided = cases.iter().filter(|c| cases::radicand(**c) >= UNDECIDED).count();
     let hint = inverted_hint(&cases, got);
     vec![
         verdict(
@@ -149,14 +149,14 @@ fn inverted_hint(cases: &[(Vec3, Vec3, f32)], got: &[f32]) -> String {
 /// reference's record), each to twice task 1a's tolerance (GLSL's square root
 /// may be an inverse square root times `x`).
 pub fn bec_glsl(student: &Outcome) -> Vec<Verdict> {
-    let cases = probes::refract_cases();
+    let cases = cases::refract_cases();
     let (got, builtin) = (student.get("t"), student.get("builtin"));
     let bad_len = got.len() != cases.len() * 4 || builtin.len() != cases.len() * 4;
     let (mut formula, mut zero_wrong, mut against, mut nan, mut graded) = (0, 0, 0, 0, 0);
     let mut unit_bad = 0;
     if !bad_len {
         for ((case, g), b) in cases.iter().zip(got.chunks(4)).zip(builtin.chunks(4)) {
-            let k2 = probes::radicand(*case);
+            let k2 = cases::radicand(*case);
             if g.iter().any(|x| !x.is_finite()) {
                 nan += 1;
                 continue;
@@ -203,13 +203,13 @@ pub fn bec_glsl(student: &Outcome) -> Vec<Verdict> {
 /// Task 2: where there is a refracted ray, Bec's; past the critical angle the
 /// mirror direction `reflect(-v, n)`, never the zero vector.
 pub fn transmitted(student: &Outcome) -> Vec<Verdict> {
-    let cases = probes::refract_cases();
+    let cases = cases::refract_cases();
     let got = student.get("t");
     let bad_len = got.len() != cases.len() * 4;
     let (mut refracted, mut n_refracted, mut reflected, mut zero, mut n_tir) = (0, 0, 0, 0, 0);
     if !bad_len {
         for (case, g) in cases.iter().zip(got.chunks(4)) {
-            let k2 = probes::radicand(*case);
+            let k2 = cases::radicand(*case);
             let (v, n) = (case.0.as_dvec3(), case.1.as_dvec3());
             let t = d3(g);
             if k2 > UNDECIDED {
@@ -243,12 +243,12 @@ pub fn transmitted(student: &Outcome) -> Vec<Verdict> {
     ]
 }
 
-/// Task 3a (`schlick`) or 3b on [`probes::fresnel_cases`], entering (`n₁ <=
+/// Task 3a (`schlick`) or 3b on [`cases::fresnel_cases`], entering (`n₁ <=
 /// n₂`) and leaving: within 2e-6 of the f64 value entering, 2e-5 leaving (the
 /// cases keep `cos θ₂ >= 0.03`, where f32's square root adds at most 1e-6 to
 /// it and `(1 - c)⁵` five times that), 1 past the critical angle.
 pub fn fresnel(student: &Outcome, schlick: bool) -> [Finding; 2] {
-    let cases = probes::fresnel_cases();
+    let cases = cases::fresnel_cases();
     let got = student.get("f");
     let what = if schlick {
         "Schlick's F₀ + (1 - F₀)(1 - c)⁵, F₀ = ((n₁ - n₂)/(n₁ + n₂))²"
@@ -286,7 +286,7 @@ pub fn fresnel(student: &Outcome, schlick: bool) -> [Finding; 2] {
 /// clamped to [0, 1] (the cases hold cosines a little outside it, as
 /// interpolation gives), to 1e-5 of the colour's size (f32's `pow` and `mix`).
 pub fn fresnel_mix(student: &Outcome) -> Finding {
-    let cases = probes::mix_cases();
+    let cases = cases::mix_cases();
     let got = student.get("c");
     let bad = cases
         .iter()
@@ -309,7 +309,7 @@ pub fn fresnel_mix(student: &Outcome) -> Finding {
 /// `i = 1 / ior`: Bec's `t` to 2e-5 (GLSL's `normalize`); the normals facing
 /// away from the eye graded apart.
 pub fn one_interface(student: &Outcome) -> Vec<Verdict> {
-    let cases = probes::one_cases();
+    let cases = cases::one_cases();
     let got = student.get("t");
     let bad_len = got.len() != cases.len() * 4;
     let mut bad = [0usize; 2];
@@ -372,12 +372,12 @@ pub const BACK_TESTS: [(&str, f64); 4] = [
 /// its distance `-z`, `None` where the pixel's ray misses the sphere or grazes
 /// it (within 3% of the radius, where the 64×32 mesh's silhouette differs).
 fn exact_back(x: u32, y: u32) -> Option<Option<f64>> {
-    let (w, h) = probes::BACK_SIZE;
-    let inverse = probes::back_projection().inverse();
+    let (w, h) = cases::BACK_SIZE;
+    let inverse = cases::back_projection().inverse();
     let ndc = glam::Vec2::new((x as f32 + 0.5) / w as f32 * 2.0 - 1.0, (y as f32 + 0.5) / h as f32 * 2.0 - 1.0);
     let far = inverse * ndc.extend(1.0).extend(1.0);
     let d = (far.truncate() / far.w).as_dvec3().normalize();
-    let c = probes::BACK_CENTRE.as_dvec3();
+    let c = cases::BACK_CENTRE.as_dvec3();
     let closest = (c - d * d.dot(c)).length();
     if (closest - 1.0).abs() < 0.03 {
         return None;
@@ -391,9 +391,9 @@ fn exact_back(x: u32, y: u32) -> Option<Option<f64>> {
 
 pub fn back_faces(student: &Outcome) -> Vec<Verdict> {
     let (during, after) = (student.get("during"), student.get("after"));
-    let at = |v: &[f32], name: &str| probes::BACK_STATE.iter().position(|s| *s == name).and_then(|i| v.get(i).copied()).unwrap_or(-1.0);
+    let at = |v: &[f32], name: &str| cases::BACK_STATE.iter().position(|s| *s == name).and_then(|i| v.get(i).copied()).unwrap_or(-1.0);
     let fbo = student.get("target_fbo").first().copied().unwrap_or(-1.0);
-    let (w, h) = probes::BACK_SIZE;
+    let (w, h) = cases::BACK_SIZE;
     let draws = at(after, "draws");
     let never = (draws < 1.0).then(|| Finding::new(false, "draw was never called: the scaffold's draw() draws the object's faces".to_string()));
     let target = never.clone().unwrap_or_else(|| {
@@ -446,7 +446,7 @@ pub fn back_faces(student: &Outcome) -> Vec<Verdict> {
         )
     });
     let restored = {
-        let main = probes::MAIN_VIEWPORT.map(|v| v as f32);
+        let main = cases::MAIN_VIEWPORT.map(|v| v as f32);
         let vp = [at(after, "viewport_x"), at(after, "viewport_y"), at(after, "viewport_w"), at(after, "viewport_h")];
         let mut wrong = vec![];
         if at(after, "framebuffer") != 0.0 {
@@ -472,12 +472,12 @@ fn outside(buffer: &[f32], q: Vec3) -> bool {
     if q.z >= 0.0 {
         return true;
     }
-    let c = probes::march_projection() * q.extend(1.0);
+    let c = cases::march_projection() * q.extend(1.0);
     let uv = glam::Vec2::new(c.x, c.y) / c.w * 0.5 + 0.5;
     if uv.x < 0.0 || uv.y < 0.0 || uv.x > 1.0 || uv.y > 1.0 {
         return true;
     }
-    let n = probes::MARCH_BUFFER as i32;
+    let n = cases::MARCH_BUFFER as i32;
     let (x, y) = ((uv.x * n as f32) as i32, (uv.y * n as f32) as i32);
     let (x, y) = (x.clamp(0, n - 1), y.clamp(0, n - 1));
     let depth = buffer[((y * n + x) * 4 + 3) as usize];
@@ -511,9 +511,9 @@ pub fn march_cpu(buffer: &[f32], p: Vec3, t: Vec3, len: f32, steps: u32, refinem
 /// differently where a sample falls within a few 1e-7 of a texel's edge or of
 /// the stored depth: 0.5% of the cases may differ.
 pub fn march(student: &Outcome) -> Vec<Verdict> {
-    let cases = probes::march_cases();
+    let cases = cases::march_cases();
     let got = student.get("ab");
-    let buffer = probes::march_buffer();
+    let buffer = cases::march_buffer();
     let bad_len = got.len() != cases.len() * 4;
     let mut bad = [0usize; 2];
     let mut count = [0usize; 2];
@@ -554,7 +554,7 @@ pub fn march(student: &Outcome) -> Vec<Verdict> {
 /// Task 5c: `n = -normalize(nb)` turned to `v = -t`'s side, `i = ior`: Bec's
 /// `t₂` and code 1, or past the critical angle `reflect(t, n)` and code 2.
 pub fn exit_direction(student: &Outcome) -> Vec<Verdict> {
-    let cases = probes::exit_cases();
+    let cases = cases::exit_cases();
     let got = student.get("t");
     let bad_len = got.len() != cases.len() * 4;
     let (mut bad, mut count, mut flipped_bad) = ([0usize; 2], [0usize; 2], 0);
@@ -611,7 +611,7 @@ fn traces(name: &str) -> Option<Traces> {
     CACHE.get(name.to_string(), || {
         let scene = render::scene(name)?;
         let body = truth::Body::mesh(scene.shape.mesh().ok()?);
-        Some(truth::traces(&body, &scene.camera, probes::IMAGE_SIZE, scene.ior as f64, probes::exit_pixels()))
+        Some(truth::traces(&body, &scene.camera, cases::IMAGE_SIZE, scene.ior as f64, cases::exit_pixels()))
     })
 }
 
@@ -624,8 +624,8 @@ pub fn exit_error(o: &Outcome, name: &str) -> Option<(f64, usize, usize)> {
     let scene = render::scene(name)?;
     let traces = traces(name)?;
     let exits = o.get("exits");
-    let cols = probes::IMAGE_SIZE.0 / probes::EXIT_STRIDE;
-    let rows = probes::IMAGE_SIZE.1 / probes::EXIT_STRIDE;
+    let cols = cases::IMAGE_SIZE.0 / cases::EXIT_STRIDE;
+    let rows = cases::IMAGE_SIZE.1 / cases::EXIT_STRIDE;
     if exits.len() != (cols * rows * 4) as usize {
         return None;
     }

@@ -4,7 +4,7 @@
 //! texture coordinates against the ray-traced truth (no worse than the
 //! solution's), and at scale 0 exactly normal mapping's picture.
 
-use super::probes;
+use super::cases;
 use super::Variant;
 use crate::grading::{compare_vectors, Finding, Outcome, Pictures};
 use crate::lab::Verdict;
@@ -42,7 +42,7 @@ fn scale_zero_test(v: Variant) -> String {
 /// only) and the accuracy, then scale 0.
 pub fn variant_tests(v: Variant) -> Vec<(String, f64)> {
     let mut tests = vec![];
-    for s in probes::probe_scenes() {
+    for s in cases::probe_scenes() {
         if super::scene::SCENES.contains(&s) {
             tests.push((variant_test(v, s, "image"), 1.0));
         }
@@ -56,7 +56,7 @@ pub fn variant_tests(v: Variant) -> Vec<(String, f64)> {
 
 pub fn task(t: &str, reference: &Outcome, student: &Outcome) -> Finding {
     let (want, got) = (reference.get("out"), student.get("out"));
-    let (a, b) = probes::table_inputs(t);
+    let (a, b) = cases::table_inputs(t);
     let search = matches!(
         t,
         "linear_search" | "occlusion_interpolate" | "binary_refine"
@@ -132,7 +132,7 @@ fn moves_uv(v: Variant) -> bool {
 
 pub fn variant(v: Variant, reference: &Outcome, student: &Outcome, out: &Path) -> Vec<Verdict> {
     let mut verdicts = vec![];
-    for s in probes::probe_scenes() {
+    for s in cases::probe_scenes() {
         if super::scene::SCENES.contains(&s) {
             verdicts.push(Verdict::of(
                 variant_test(v, s, "image"),
