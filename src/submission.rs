@@ -210,9 +210,17 @@ pub fn build(submission: &Path, slot: &Path, target: &Path) -> Result<Built, Str
             "short",
             // Without the commands that run the solutions (see main.rs).
             "--no-default-features",
+            // A worker's messages take their file and line from the panic, not
+            // from debug information, which would only slow the build and link.
+            "--config",
+            &format!("profile.{profile}.debug=false"),
         ])
         .current_dir(slot)
         .env("CARGO_TARGET_DIR", target)
+        // A submission is built as plain cargo builds it, whatever lint driver
+        // the grader's own build runs through (CI's clippy, see .ci/run).
+        .env_remove("RUSTC_WORKSPACE_WRAPPER")
+        .env_remove("CLIPPY_ARGS")
         .output()
         .map_err(|e| format!("cannot run cargo: {e}"))?;
     if !out.status.success() {
