@@ -2,9 +2,8 @@
 //! build and link instead of one per file, and libtest shares their tests out
 //! over the cores (GL ones at one turn per core, see `common::gl`; those that
 //! build a submission in the one build slot, one at a time, see
-//! `common::slot`). The tests that set the process's environment
-//! (`gl_floor`) or seal its shaders for good (`sealed`), drive windows under
-//! Xvfb (`desktop`) or read only files (`handouts`, `totals`,
+//! `common::slot`). The test that seals the process's shaders for good
+//! (`sealed`) and those that read only files (`handouts`, `totals`,
 //! `mutation_coverage`) keep binaries of their own.
 
 #[path = "../common/mod.rs"]
@@ -12,10 +11,12 @@ mod common;
 
 mod class;
 mod cli;
+mod desktop;
 mod dynamic_reflections_expectations;
 mod dynamic_reflections_mistakes;
 mod environment_mapping_expectations;
 mod environment_mapping_mistakes;
+mod gl_floor;
 mod glossy_reflections_expectations;
 mod glossy_reflections_mistakes;
 mod gradescope;

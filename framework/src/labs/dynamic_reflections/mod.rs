@@ -89,8 +89,5 @@ crate::lab! {
     /// for the distant environment's cube map.
     pub struct DynamicReflections { environment: em::Tasks }
     info: "dynamic_reflections", "Dynamic reflections through framebuffer objects", "Réflexions dynamiques … FBO", scene::SCENES;
-    probes: probes::all;
-    render: Self::picture;
-    bench: bench::run;
-    window: app::run;
+    probes: probes::all; render: Self::picture; bench: bench::run; window: app::run;
 }

@@ -53,8 +53,5 @@ crate::lab! {
     /// `sphere_map_st`) are each side's `shaders/tasks.glsl`.
     pub struct EnvironmentMapping;
     info: "environment_mapping", "Sphere and cube environment maps", "Environment Mapping … Cube mapping en pratique", render::SCENES;
-    probes: probes::all;
-    render: Self::picture;
-    bench: bench::run;
-    window: app::run;
+    probes: probes::all; render: Self::picture; bench: bench::run; window: app::run;
 }

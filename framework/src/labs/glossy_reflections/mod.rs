@@ -71,8 +71,5 @@ crate::lab! {
     /// for the source cube map's upload.
     pub struct GlossyReflections { environment: em::Tasks }
     info: "glossy_reflections", "Glossy reflections from prefiltered environment maps", "Réflexions / réfractions glossy", render::SCENES;
-    probes: probes::all;
-    render: Self::picture;
-    bench: bench::run;
-    window: app::run;
+    probes: probes::all; render: Self::picture; bench: bench::run; window: app::run;
 }

@@ -171,8 +171,5 @@ crate::lab! {
     /// (its solution's, handed in) for the low-poly meshes.
     pub struct NormalMapGeneration { frames: nm::Tasks }
     info: "normal_map_generation", "Normal maps from a height image and from a mesh", "Calcul d'une carte de normales", render::SCENES;
-    probes: probes::all;
-    render: Self::picture;
-    bench: bench::run;
-    window: app::run;
+    probes: probes::all; render: Self::picture; bench: bench::run; window: app::run;
 }

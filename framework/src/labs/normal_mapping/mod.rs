@@ -53,8 +53,5 @@ crate::lab! {
     /// `shading_normal`) are each side's `shaders/tasks.glsl`.
     pub struct NormalMapping;
     info: "normal_mapping", "Normal mapping and tangent frames", "Normal mapping … Utilisation du repère tangent", render::SCENES;
-    probes: probes::all;
-    render: Self::picture;
-    bench: bench::run;
-    window: app::run;
+    probes: probes::all; render: Self::picture; bench: bench::run; window: app::run;
 }

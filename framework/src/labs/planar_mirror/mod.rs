@@ -70,10 +70,7 @@ crate::lab! {
     /// The lab, on both sides' tasks (task 3c is each side's `tasks.glsl`).
     pub struct PlanarMirror;
     info: "planar_mirror", "Planar mirrors: stencil buffer and clip planes", "Réflexions planaires … Plans de clipping", RENDER_SCENES;
-    probes: probes::all;
-    render: Self::picture;
-    bench: bench::run;
-    window: app::run;
+    probes: probes::all; render: Self::picture; bench: bench::run; window: app::run;
 }
 
 impl PlanarMirror<'_> {

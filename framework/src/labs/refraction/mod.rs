@@ -65,8 +65,5 @@ crate::lab! {
     /// for the environment's cube map.
     pub struct Refraction { environment: em::Tasks }
     info: "refraction", "Refraction through one and two interfaces", "Réfraction, Réfractions multiples", render::SCENES;
-    probes: probes::all;
-    render: Self::picture;
-    bench: bench::run;
-    window: app::run;
+    probes: probes::all; render: Self::picture; bench: bench::run; window: app::run;
 }

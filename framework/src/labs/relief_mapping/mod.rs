@@ -27,10 +27,7 @@ crate::lab! {
     /// scenes' tangent frames are the normal_mapping lab's solution's.
     pub struct ReliefMapping { frames: nm::Tasks }
     info: "relief_mapping", "Bump, parallax and displacement mapping", "Bump vs. Normal Map", RENDER_SCENES;
-    probes: probes::all;
-    render: Self::picture;
-    bench: bench::run;
-    window: app::run;
+    probes: probes::all; render: Self::picture; bench: bench::run; window: app::run;
 }
 
 impl ReliefMapping<'_> {

@@ -2,7 +2,7 @@
 //! platform API glutin prefers there), and grading on a hidden window's
 //! context, the path of a machine without an EGL device (macOS, Windows).
 
-mod common;
+use crate::common;
 
 use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};

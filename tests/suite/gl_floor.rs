@@ -3,7 +3,7 @@
 //! asks for more, or a 4.2+ call, then fails. Every lab is graded there,
 //! solutions and skeletons, and its pictures are compared with the 4.5 ones.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::Command;
@@ -120,10 +120,24 @@ fn gl41_pictures_match_gl45() {
 #[test]
 fn gl41_context_rejects_glsl_450() {
     use framework::glow::{self, HasContext};
-    // SAFETY: set before this binary's only in-process context is made; the
-    // other tests pass their environment to child processes explicitly.
-    for (k, v) in GL41 {
-        unsafe { std::env::set_var(k, v) };
+    // The cap is the process's environment, read when a context is made: the
+    // test runs itself again in a child process that starts with it.
+    const CHILD: &str = "LABS_TESTS_GL41_CHILD";
+    if std::env::var_os(CHILD).is_none() {
+        let name = "gl_floor::gl41_context_rejects_glsl_450";
+        let out = Command::new(std::env::current_exe().unwrap())
+            .args([name, "--exact", "--test-threads", "1"])
+            .envs(GL41)
+            .env(CHILD, "1")
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success() && text.contains("1 passed"),
+            "{text}{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        return;
     }
     let gl = framework::context::HeadlessContext::new().expect("a 4.1 context");
     assert!(gl.version.starts_with("4.1"), "{}", gl.version);
