@@ -54,11 +54,7 @@ pub fn clip_cases() -> (Vec<f32>, Vec<f32>) {
     (points, planes)
 }
 
-/// The dotted name of the lab's test `n`.
-pub fn name(n: &str) -> String {
-    n.to_string()
-}
-
+/// The lab's test `n` (named within the lab) and its points.
 pub fn test(n: &str, points: f64) -> (String, f64) {
-    (name(n), points)
+    (n.to_string(), points)
 }

@@ -37,7 +37,7 @@ fn stencil_test_names(s: &str) -> [String; 3] {
         "stencil.no_leak",
         "clip.wall_not_reflected",
     ]
-    .map(|t| cases::name(&format!("{t}.{s}")))
+    .map(|t| format!("{t}.{s}"))
 }
 
 /// The stencil probe's tests on scene `s`: the stencil is the mirror's coverage,
@@ -320,7 +320,7 @@ pub fn stencil(scene: &str, r: &Outcome, s: &Outcome) -> Vec<Verdict> {
 pub fn images(scene: &str, r: &Outcome, s: &Outcome, out: &Path) -> Vec<Verdict> {
     let base = format!("image_{scene}");
     let mut v = vec![Verdict::of(
-        cases::name(&format!("image.{scene}")),
+        format!("image.{scene}"),
         image_test(&base, r, s, out, crate::grading::SOLUTION_FLIP_MAX),
     )];
     if cases::MIRROR_SCENES.contains(&scene) {
@@ -341,7 +341,7 @@ pub fn images(scene: &str, r: &Outcome, s: &Outcome, out: &Path) -> Vec<Verdict>
             (CPU_FLIP_MEAN_MAX, CPU_FLIP_P99_MAX),
         );
         v.push(Verdict::of(
-            cases::name(&format!("image.cpu_reference.{scene}")),
+            format!("image.cpu_reference.{scene}"),
             Finding {
                 message: format!("against the scene mirrored on the CPU: {}", found.message),
                 ..found
@@ -366,7 +366,7 @@ pub fn state(s: &Outcome) -> Vec<Verdict> {
             format!("when {call} is called, {wrong}")
         };
         Verdict::of(
-            cases::name(test),
+            test,
             Finding::new(called && wrong.is_empty(), message),
         )
     };
@@ -387,7 +387,7 @@ pub fn state(s: &Outcome) -> Vec<Verdict> {
             "the reflected pass runs with GL_CLIP_DISTANCE0 on, GL_CW front faces, glStencilFunc(GL_EQUAL, 1, 255), glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP), colour and depth masks on",
         ),
         Verdict::of(
-            cases::name("state.restored"),
+            "state.restored",
             Finding::new(left.is_empty(), if left.is_empty() {
                     "the sequence leaves the GL state as it found it".into()
                 } else {
