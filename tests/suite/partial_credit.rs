@@ -153,9 +153,66 @@ fn a_task_earns_its_own_points_whatever_the_others() {
     );
 }
 
-/// For each task of `lab`, the skeleton with that task alone done and the
-/// solution with it alone undone: the tests whose outcome breaks the rule, and
-/// how many tests were graded.
+/// One submission of the rule's: the tasks left as the skeleton has them (the
+/// others are the solution's), the probes graded, and what it is called in a
+/// failure message.
+struct Made<'a> {
+    label: String,
+    undone: Vec<&'a str>,
+    probes: Vec<String>,
+}
+
+/// The submissions that check the rule for `lab`. For each task, the skeleton
+/// with that task alone done and the solution with it alone undone, each graded
+/// on the probes that declare the task: a task's own tests pass on its own, and
+/// every test that needs it fails without it. For each test that needs several
+/// tasks, the skeleton with exactly those done: it passes, so it depends on no
+/// task it does not declare (and, the solution's other tasks taking nothing
+/// away, it passes with any one of them undone; grading the whole lab without
+/// each task in turn would show nothing more, at the lab's probes times its
+/// tasks).
+fn submissions<'a>(lab: &dyn Lab, tasks: &'a [String]) -> Vec<Made<'a>> {
+    let probes = framework::lab::probes(lab);
+    let declaring = |t: &str| -> Vec<String> {
+        probes
+            .iter()
+            .filter(|p| p.tasks.contains(&t))
+            .map(|p| p.name.clone())
+            .collect()
+    };
+    let all: Vec<&str> = tasks.iter().map(String::as_str).collect();
+    let mut made = vec![];
+    for t in &all {
+        made.push(Made {
+            label: format!("with `{t}` alone done"),
+            undone: all.iter().copied().filter(|u| u != t).collect(),
+            probes: declaring(t),
+        });
+        made.push(Made {
+            label: format!("with `{t}` alone undone"),
+            undone: vec![*t],
+            probes: declaring(t),
+        });
+    }
+    for p in &probes {
+        let needed = needs(&p.tasks, tasks);
+        if needed.len() > 1 {
+            made.push(Made {
+                label: format!("with only {} done", needed.join(", ")),
+                undone: all
+                    .iter()
+                    .copied()
+                    .filter(|u| !needed.contains(u))
+                    .collect(),
+                probes: vec![p.name.clone()],
+            });
+        }
+    }
+    made
+}
+
+/// [`submissions`] graded: the tests whose outcome breaks the rule, and how many
+/// tests were graded.
 fn partial_credit_of(lab: &dyn Lab, gl: &framework::Context) -> (Vec<String>, usize) {
     let mut broken = vec![];
     let mut checked = 0;
@@ -166,42 +223,35 @@ fn partial_credit_of(lab: &dyn Lab, gl: &framework::Context) -> (Vec<String>, us
     let rust: BTreeSet<&str> = framework::lab::names(lab.rust_tasks())
         .into_iter()
         .collect();
-    for (i, t) in tasks.iter().enumerate() {
-        // The skeleton with `t` alone done, then the solution with `t` alone undone.
-        for alone in [true, false] {
-            let exercise: Vec<&str> = tasks
-                .iter()
-                .map(String::as_str)
-                .filter(|u| (u == t) != alone)
-                .collect();
-            let dir = work.join(format!("{i}_{alone}"));
-            let glsl = glsl_of(name, &exercise, &dir.join("glsl"));
-            let rust_exercise: Vec<&str> = exercise
-                .iter()
-                .copied()
-                .filter(|u| rust.contains(u))
-                .collect();
-            let keep = |p: &Probe| !alone || p.tasks.contains(&t.as_str());
-            let mut results = vec![];
-            lab.mixing(&rust_exercise, &mut |mixed| {
-                results = grade(mixed, gl, &glsl, &reference, &keep, &dir);
-            });
-            for (probe_tasks, r) in results {
-                checked += 1;
-                let done = |u: &&str| !exercise.contains(u);
-                let expected = needs(&probe_tasks, &tasks).iter().all(done);
-                if r.passed() != expected {
-                    broken.push(format!(
-                        "{name}: with `{t}` {}: {} {} ({}/{} points; it needs {}): {}",
-                        if alone { "alone done" } else { "alone undone" },
-                        r.name,
-                        if expected { "fails" } else { "passes" },
-                        r.score,
-                        r.max_score,
-                        needs(&probe_tasks, &tasks).join(", "),
-                        r.output.lines().next().unwrap_or_default()
-                    ));
-                }
+    for (i, made) in submissions(lab, &tasks).iter().enumerate() {
+        let dir = work.join(i.to_string());
+        let glsl = glsl_of(name, &made.undone, &dir.join("glsl"));
+        let rust_exercise: Vec<&str> = made
+            .undone
+            .iter()
+            .copied()
+            .filter(|u| rust.contains(u))
+            .collect();
+        let keep = |p: &Probe| made.probes.contains(&p.name);
+        let mut results = vec![];
+        lab.mixing(&rust_exercise, &mut |mixed| {
+            results = grade(mixed, gl, &glsl, &reference, &keep, &dir);
+        });
+        for (probe_tasks, r) in results {
+            checked += 1;
+            let done = |u: &&str| !made.undone.contains(u);
+            let expected = needs(&probe_tasks, &tasks).iter().all(done);
+            if r.passed() != expected {
+                broken.push(format!(
+                    "{name}: {}: {} {} ({}/{} points; it needs {}): {}",
+                    made.label,
+                    r.name,
+                    if expected { "fails" } else { "passes" },
+                    r.score,
+                    r.max_score,
+                    needs(&probe_tasks, &tasks).join(", "),
+                    r.output.lines().next().unwrap_or_default()
+                ));
             }
         }
     }
