@@ -49,7 +49,10 @@ pub fn flip_values(reference: &RgbaImage, test: &RgbaImage) -> (Vec<f32>, RgbIma
 
 /// Mean, 99th percentile and maximum of FLIP values (sorted in place).
 pub fn stats_of(values: &mut [f32], differing_pixels: usize) -> FlipStats {
-    values.sort_by(f32::total_cmp);
+    // Values equal under `total_cmp` have the same bits: the unstable sort's
+    // order is the stable one's, and it costs less (relief_mapping's catalogue:
+    // 69 to 64 CPU-s).
+    values.sort_unstable_by(f32::total_cmp);
     let n = values.len().max(1);
     let mean = values.iter().map(|&v| v as f64).sum::<f64>() / n as f64;
     // No value at all (no pixel the test looks at): nothing differs.

@@ -343,7 +343,7 @@ pub fn uv_error_where(truth: &Truth, got: &[Option<Vec2>], keep: impl Fn(usize) 
     if errors.is_empty() {
         return e;
     }
-    errors.sort_by(f64::total_cmp);
+    errors.sort_unstable_by(f64::total_cmp);
     e.mean = errors.iter().sum::<f64>() / errors.len() as f64;
     e.p95 = errors[(errors.len() * 95 / 100).min(errors.len() - 1)];
     e.max = errors[errors.len() - 1];
@@ -389,7 +389,7 @@ pub fn normal_error(truth: &Truth, got: &[Option<glam::Vec3>]) -> (f64, f64) {
     if a.is_empty() {
         return (0.0, 0.0);
     }
-    a.sort_by(f64::total_cmp);
+    a.sort_unstable_by(f64::total_cmp);
     let mean = a.iter().sum::<f64>() / a.len() as f64;
     (mean, a[(a.len() * 95 / 100).min(a.len() - 1)])
 }
