@@ -46,24 +46,49 @@ pub fn dir(lab: &str) -> PathBuf {
         .join(lab)
 }
 
-/// The floats kept at `path`, if it holds exactly `len` of them.
-pub fn read_f32s(path: &Path, len: usize) -> Option<Vec<f32>> {
+/// A number a cache file holds, as its little-endian bytes.
+pub trait Kept: Copy {
+    const BYTES: usize;
+    fn from_le(bytes: &[u8]) -> Self;
+    fn put_le(self, out: &mut Vec<u8>);
+}
+
+impl Kept for f32 {
+    const BYTES: usize = 4;
+    fn from_le(b: &[u8]) -> Self {
+        f32::from_le_bytes([b[0], b[1], b[2], b[3]])
+    }
+    fn put_le(self, out: &mut Vec<u8>) {
+        out.extend(self.to_le_bytes());
+    }
+}
+
+impl Kept for f64 {
+    const BYTES: usize = 8;
+    fn from_le(b: &[u8]) -> Self {
+        f64::from_le_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]])
+    }
+    fn put_le(self, out: &mut Vec<u8>) {
+        out.extend(self.to_le_bytes());
+    }
+}
+
+/// The numbers kept at `path`, if it holds exactly `len` of them.
+pub fn read<T: Kept>(path: &Path, len: usize) -> Option<Vec<T>> {
     let bytes = std::fs::read(path).ok()?;
-    (bytes.len() == len * 4).then(|| {
-        bytes
-            .chunks(4)
-            .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-            .collect()
-    })
+    (bytes.len() == len * T::BYTES).then(|| bytes.chunks(T::BYTES).map(T::from_le).collect())
 }
 
 /// Keeps `values` at `path`, written aside and renamed (parallel processes
 /// never read half a file); a cache that cannot be written is only slower.
-pub fn write_f32s(path: &Path, values: &[f32]) {
+pub fn write<T: Kept>(path: &Path, values: &[T]) {
     if let Some(parent) = path.parent() {
         let _ = std::fs::create_dir_all(parent);
     }
-    let bytes: Vec<u8> = values.iter().flat_map(|x| x.to_le_bytes()).collect();
+    let mut bytes = Vec::with_capacity(values.len() * T::BYTES);
+    for v in values {
+        v.put_le(&mut bytes);
+    }
     let _ = crate::assets::write_whole(path, bytes);
 }
 
@@ -75,9 +100,13 @@ mod tests {
     fn floats_come_back_as_written_and_a_short_file_is_no_answer() {
         let dir = std::env::temp_dir().join(format!("labs-cache-test-{}", std::process::id()));
         let path = dir.join("a.f32");
-        write_f32s(&path, &[1.5, -0.0, f32::MAX]);
-        assert_eq!(read_f32s(&path, 3), Some(vec![1.5, -0.0, f32::MAX]));
-        assert_eq!(read_f32s(&path, 4), None);
+        write(&path, &[1.5f32, -0.0, f32::MAX]);
+        assert_eq!(read::<f32>(&path, 3), Some(vec![1.5, -0.0, f32::MAX]));
+        assert_eq!(read::<f32>(&path, 4), None);
+        let wide = dir.join("a.f64");
+        let exact = [0.1f64, -1e-300, f64::MIN_POSITIVE];
+        write(&wide, &exact);
+        assert_eq!(read::<f64>(&wide, 3).as_deref(), Some(&exact[..]));
         let (mut a, mut b) = (Fnv::new(), Fnv::new());
         a.str("ab");
         b.str("a");

@@ -279,7 +279,7 @@ pub fn prefiltered(source: &Source, levels: u32, lobe: Lobe) -> Vec<Vec<f32>> {
     let path = cache_dir().join(format!("prefiltered-{:016x}.f32", key.0));
     let sizes: Vec<usize> = (0..levels).map(|k| ((source.size >> k).max(1)) as usize).collect();
     let lengths: Vec<usize> = sizes.iter().map(|m| 6 * m * m * 3).collect();
-    if let Some(all) = cache::read_f32s(&path, lengths.iter().sum::<usize>()) {
+    if let Some(all) = cache::read::<f32>(&path, lengths.iter().sum::<usize>()) {
         let mut at = 0;
         return lengths
             .iter()
@@ -290,7 +290,7 @@ pub fn prefiltered(source: &Source, levels: u32, lobe: Lobe) -> Vec<Vec<f32>> {
             .collect();
     }
     let out = compute_prefiltered(source, levels, lobe);
-    cache::write_f32s(&path, &out.concat());
+    cache::write(&path, &out.concat());
     out
 }
 

@@ -114,7 +114,7 @@ pub fn trace(maps: &Maps, s: &Scene, size: (u32, u32), frames: &dyn nm::Tasks) -
         Some(if s.shape.curved() {
             trace_curved_cached(maps, s, size, frames)
         } else {
-            trace_plane(maps, s, size)
+            trace_plane_cached(maps, s, size)
         })
     });
     made.expect("a truth is always made")
@@ -187,7 +187,7 @@ pub fn trace_curved(
     truth_of(maps, size, hits_of(&floats))
 }
 
-/// Floats a pixel of a curved truth: hit (1 or 0), u, v, and the normal.
+/// Numbers a pixel of a kept truth: hit (1 or 0), u, v, and the normal.
 pub const PIXEL_FLOATS: usize = 6;
 /// Bumped when the curved truth's definition changes, so that no cache outlives it.
 const CACHE_VERSION: u64 = 1;
@@ -197,26 +197,61 @@ const CACHE_VERSION: u64 = 1;
 /// a hash of the scene, the size, the mesh with its frames and the heights.
 fn trace_curved_cached(maps: &Maps, s: &Scene, size: (u32, u32), frames: &dyn nm::Tasks) -> Truth {
     let (mesh, k) = (s.shape.mesh(frames), subdivisions(s.shape));
-    let mut key = Fnv::new();
-    key.u64(CACHE_VERSION);
-    key.str(s.name);
-    key.u64(((size.0 as u64) << 32) | size.1 as u64);
+    let mut key = view_key(maps, s, size);
     key.u64(k as u64);
-    let (eye, c) = (s.camera.eye(), &s.camera);
-    key.f32s([s.scale, eye.x, eye.y, eye.z, c.fov_y]);
-    key.f32s(c.target.to_array());
-    key.f32s(maps.heights.iter().copied());
     key.f32s(mesh.positions.iter().chain(&mesh.normals).flat_map(|v| v.to_array()));
     key.f32s(mesh.uvs.iter().flat_map(|v| v.to_array()));
     key.f32s(mesh.tangents.iter().flatten().flat_map(|v| v.to_array()));
     let path = cache::dir("relief_mapping").join(format!("curved-{:016x}.f32", key.0));
     let len = (size.0 * size.1) as usize * PIXEL_FLOATS;
-    let floats = cache::read_f32s(&path, len).unwrap_or_else(|| {
+    let floats = cache::read::<f32>(&path, len).unwrap_or_else(|| {
         let floats = curved_floats(maps, s, size, &mesh, k);
-        cache::write_f32s(&path, &floats);
+        cache::write(&path, &floats);
         floats
     });
     truth_of(maps, size, hits_of(&floats))
+}
+
+/// What a truth of either shape is traced from: the scene, its camera, the
+/// size and the heights.
+fn view_key(maps: &Maps, s: &Scene, size: (u32, u32)) -> Fnv {
+    let mut key = Fnv::new();
+    key.u64(CACHE_VERSION);
+    key.str(s.name);
+    key.u64(((size.0 as u64) << 32) | size.1 as u64);
+    let (eye, c) = (s.camera.eye(), &s.camera);
+    key.f32s([s.scale, eye.x, eye.y, eye.z, c.fov_y]);
+    key.f32s(c.target.to_array());
+    key.f32s(maps.heights.iter().copied());
+    key
+}
+
+/// [`trace_plane`], from the disk cache when it was traced before (every
+/// variant's probe traces the same scenes, each in its own process), its hits
+/// kept as f64: read back, the same truth to the bit.
+fn trace_plane_cached(maps: &Maps, s: &Scene, size: (u32, u32)) -> Truth {
+    let key = view_key(maps, s, size);
+    let path = cache::dir("relief_mapping").join(format!("plane-{:016x}.f64", key.0));
+    let len = (size.0 * size.1) as usize * PIXEL_FLOATS;
+    let hits = match cache::read::<f64>(&path, len) {
+        Some(floats) => floats
+            .chunks(PIXEL_FLOATS)
+            .map(|p| (p[0] == 1.0).then(|| (DVec2::new(p[1], p[2]), DVec3::new(p[3], p[4], p[5]))))
+            .collect(),
+        None => {
+            let hits = plane_hits(maps, s, size);
+            let floats: Vec<f64> = hits
+                .iter()
+                .flat_map(|h| match h {
+                    Some((uv, n)) => [1.0, uv.x, uv.y, n.x, n.y, n.z],
+                    None => [0.0; PIXEL_FLOATS],
+                })
+                .collect();
+            cache::write(&path, &floats);
+            hits
+        }
+    };
+    plane_truth(maps, s.scale, size, &hits)
 }
 
 /// Every pixel's ray cast through the displaced `mesh`, as [`PIXEL_FLOATS`]
@@ -275,9 +310,14 @@ fn visible(mesh: &MeshData, tri: [usize; 3], vp: Mat4, eye: Vec3, scale: f32) ->
 
 /// The polygon's truth: the exact bilinear height field, shaded with its normal map.
 fn trace_plane(maps: &Maps, s: &Scene, size: (u32, u32)) -> Truth {
+    plane_truth(maps, s.scale, size, &plane_hits(maps, s, size))
+}
+
+/// Each pixel's hit on the polygon's height field: its texture coordinates and
+/// the bilinear patch's normal.
+fn plane_hits(maps: &Maps, s: &Scene, size: (u32, u32)) -> Vec<Option<(DVec2, DVec3)>> {
     let surface = maps.surface(s.scale);
-    let normals = maps.normal_map(s.scale);
-    let hits = per_pixel(s, size, |o, d| {
+    per_pixel(s, size, |o, d| {
         // The polygon first: the variants only draw where it is.
         if d.z >= 0.0 {
             return None;
@@ -290,9 +330,13 @@ fn trace_plane(maps: &Maps, s: &Scene, size: (u32, u32)) -> Truth {
         surface
             .intersect(DVec3::new(p.x, p.y, 0.0), d)
             .map(|hit| (hit.uv, hit.normal))
-    });
-    // Shaded from the normal map at the hit, as the GPU shades; `normal` is the
-    // bilinear patch's own.
+    })
+}
+
+/// The polygon's truth from its hits: shaded from the normal map at the hit, as
+/// the GPU shades; `normal` is the bilinear patch's own.
+fn plane_truth(maps: &Maps, scale: f32, size: (u32, u32), hits: &[Option<(DVec2, DVec3)>]) -> Truth {
+    let normals = maps.normal_map(scale);
     let mut t = truth_of(maps, size, hits.iter().map(|h| h.map(|h| (h.0, normal_map_at(&normals, h.0)))).collect());
     t.normal = hits.iter().map(|h| h.map(|h| h.1)).collect();
     t
