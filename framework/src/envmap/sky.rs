@@ -37,6 +37,29 @@ pub fn picture(colour: &[f32], (w, h): (u32, u32)) -> (image::RgbaImage, Vec<Vec
     (image, linear, nan_pixels)
 }
 
+/// A float target read back as [`picture`] reads it, with what the object covers.
+pub struct Frame {
+    /// sRGB, top-down, for pictures and FLIP.
+    pub image: image::RgbaImage,
+    /// Linear radiance times the exposure, GL's order (bottom row first).
+    pub linear: Vec<Vec3>,
+    /// Whether the object covers each pixel (alpha over one half; GL's order).
+    pub covered: Vec<bool>,
+    pub nan_pixels: usize,
+}
+
+/// The scene `draw` draws into a float target of `size`, read back.
+pub fn frame(gl: &Context, size: (u32, u32), draw: impl FnOnce()) -> crate::Result<Frame> {
+    let colour = crate::core::render_rgba32f(gl, size, draw)?;
+    let (image, linear, nan_pixels) = picture(&colour, size);
+    Ok(Frame {
+        image,
+        linear,
+        covered: colour.chunks(4).map(|c| c[3] > 0.5).collect(),
+        nan_pixels,
+    })
+}
+
 /// Linear radiance (exposure applied) to an 8-bit sRGB pixel: clamped, the
 /// sRGB transfer function (IEC 61966-2-1), rounded. NaN shows as magenta.
 pub fn display(c: Vec3) -> [u8; 3] {

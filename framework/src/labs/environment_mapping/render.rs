@@ -6,8 +6,8 @@ use super::{truth, Tasks};
 use crate::camera::OrbitCamera;
 use crate::core::preprocess::Todo;
 use crate::core::shader::ShaderSpec;
-use crate::core::{owned, render_rgba32f, GpuMesh, Program, Texture2d};
-use crate::envmap::sky::{picture, rotation};
+use crate::core::{owned, GpuMesh, Program, Texture2d};
+use crate::envmap::sky::rotation;
 use crate::envmap::{Environment, Mode};
 use crate::geometry::{self, MeshData};
 use crate::grading::{catch, Failure};
@@ -212,16 +212,7 @@ pub fn map_2d(
     Ok(((w, h), data))
 }
 
-/// A picture rendered in linear radiance, and what it held.
-pub struct Frame {
-    /// sRGB, top-down, for pictures and FLIP.
-    pub image: image::RgbaImage,
-    /// Linear radiance times the exposure, GL's order (bottom row first).
-    pub linear: Vec<Vec3>,
-    /// Whether the object covers each pixel (GL's order).
-    pub covered: Vec<bool>,
-    pub nan_pixels: usize,
-}
+pub use crate::envmap::sky::Frame;
 
 /// A scene uploaded and ready to draw.
 pub struct Prepared {
@@ -464,15 +455,8 @@ impl Prepared {
         camera: &OrbitCamera,
         size: (u32, u32),
     ) -> crate::Result<Frame> {
-        let px = render_rgba32f(gl, size, || {
+        crate::envmap::sky::frame(gl, size, || {
             self.draw(camera, size.0 as f32 / size.1 as f32, false)
-        })?;
-        let (image, linear, nan_pixels) = picture(&px, size);
-        Ok(Frame {
-            image,
-            linear,
-            covered: px.chunks(4).map(|c| c[3] > 0.5).collect(),
-            nan_pixels,
         })
     }
 }

@@ -7,7 +7,7 @@ use super::truth::Lobe;
 use super::{env, PrefilterTarget, Tasks};
 use crate::camera::OrbitCamera;
 use crate::core::shader::ShaderSpec;
-use crate::core::{owned, render_rgba32f, GpuMesh, Program};
+use crate::core::{owned, GpuMesh, Program};
 pub use crate::envmap::sky::Mode;
 use crate::geometry::{self, MeshData};
 use crate::grading::{catch, Failure};
@@ -180,13 +180,7 @@ impl Scene {
     }
 }
 
-/// A picture: sRGB top-down, and its linear HDR values (times the scene's
-/// exposure) in GL's order.
-pub struct Frame {
-    pub image: image::RgbaImage,
-    pub linear: Vec<Vec3>,
-    pub nan_pixels: usize,
-}
+pub use crate::envmap::sky::Frame;
 
 /// A scene uploaded, its map prefiltered, ready to draw.
 pub struct Prepared {
@@ -574,14 +568,8 @@ impl Prepared {
         camera: &OrbitCamera,
         size: (u32, u32),
     ) -> crate::Result<Frame> {
-        let colour = render_rgba32f(gl, size, || {
+        crate::envmap::sky::frame(gl, size, || {
             self.draw(camera, [0, 0, size.0 as i32, size.1 as i32])
-        })?;
-        let (image, linear, nan_pixels) = crate::envmap::sky::picture(&colour, size);
-        Ok(Frame {
-            image,
-            linear,
-            nan_pixels,
         })
     }
 }
