@@ -46,12 +46,14 @@ fn grade(submission: &Path, out: &Path) -> Value {
     grade_labs(submission, out, &["normal_mapping"])
 }
 
-/// Grades `labs` of `submission` (every lab where `labs` is empty).
+/// Grades `labs` of `submission` (every lab where `labs` is empty). The time
+/// limit is ten times what normal_mapping's slowest probe takes here (under a
+/// second), and what the endless loop of `faults` burns of a core.
 fn grade_labs(submission: &Path, out: &Path, labs: &[&str]) -> Value {
     let o = Command::new(env!("CARGO_BIN_EXE_labs"))
         .arg("grade")
         .args(labs)
-        .args(["--timeout", "20", "--jobs", "2", "--submission"])
+        .args(["--timeout", "10", "--jobs", "2", "--submission"])
         .arg(submission)
         .arg("--out")
         .arg(out)
