@@ -234,20 +234,10 @@ fn trace_plane_cached(maps: &Maps, s: &Scene, size: (u32, u32)) -> Truth {
     let path = cache::dir("relief_mapping").join(format!("plane-{:016x}.f64", key.0));
     let len = (size.0 * size.1) as usize * PIXEL_FLOATS;
     let hits = match cache::read::<f64>(&path, len) {
-        Some(floats) => floats
-            .chunks(PIXEL_FLOATS)
-            .map(|p| (p[0] == 1.0).then(|| (DVec2::new(p[1], p[2]), DVec3::new(p[3], p[4], p[5]))))
-            .collect(),
+        Some(numbers) => hits_of(&numbers),
         None => {
             let hits = plane_hits(maps, s, size);
-            let floats: Vec<f64> = hits
-                .iter()
-                .flat_map(|h| match h {
-                    Some((uv, n)) => [1.0, uv.x, uv.y, n.x, n.y, n.z],
-                    None => [0.0; PIXEL_FLOATS],
-                })
-                .collect();
-            cache::write(&path, &floats);
+            cache::write(&path, &numbers_of(&hits));
             hits
         }
     };
@@ -267,20 +257,26 @@ fn curved_floats(maps: &Maps, s: &Scene, size: (u32, u32), mesh: &MeshData, k: u
         let nt = normal_map_at(&normals, h.uv);
         Some((h.uv, (h.t * nt.x + h.b * nt.y + h.n * nt.z).normalize()))
     });
+    numbers_of(&hits).into_iter().map(|x| x as f32).collect()
+}
+
+/// Hits as [`PIXEL_FLOATS`] numbers a pixel, as a cache keeps them.
+fn numbers_of(hits: &[Option<(DVec2, DVec3)>]) -> Vec<f64> {
     hits.iter()
         .flat_map(|h| match h {
-            Some((uv, n)) => [1.0, uv.x, uv.y, n.x, n.y, n.z].map(|x| x as f32),
+            Some((uv, n)) => [1.0, uv.x, uv.y, n.x, n.y, n.z],
             None => [0.0; PIXEL_FLOATS],
         })
         .collect()
 }
 
-fn hits_of(floats: &[f32]) -> Vec<Option<(DVec2, DVec3)>> {
-    floats
+/// [`numbers_of`] read back.
+fn hits_of<T: Copy + Into<f64>>(numbers: &[T]) -> Vec<Option<(DVec2, DVec3)>> {
+    numbers
         .chunks(PIXEL_FLOATS)
         .map(|p| {
-            let f = |i: usize| p[i] as f64;
-            (p[0] == 1.0).then(|| (DVec2::new(f(1), f(2)), DVec3::new(f(3), f(4), f(5))))
+            let f = |i: usize| p[i].into();
+            (f(0) == 1.0).then(|| (DVec2::new(f(1), f(2)), DVec3::new(f(3), f(4), f(5))))
         })
         .collect()
 }
