@@ -3,7 +3,7 @@
 
 #![allow(dead_code)]
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::{Condvar, Mutex, MutexGuard};
 
 /// How many of this binary's GL tests hold a context now.
@@ -95,6 +95,20 @@ pub fn skipped(why: &str) {
 pub fn slot() -> MutexGuard<'static, ()> {
     static SLOT: Mutex<()> = Mutex::new(());
     SLOT.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// `labs grade`'s arguments for every lab of the table: the report into `out`,
+/// the results also into `json`.
+pub fn grade_every_lab<'a>(out: &'a Path, json: &'a Path) -> Vec<&'a str> {
+    let mut args = vec!["grade"];
+    args.extend(labs::LABS.iter().map(|l| l.info().name));
+    args.extend([
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    args
 }
 
 /// A fresh scratch folder under the target directory.

@@ -237,14 +237,7 @@ fn cli_grade_reference_scores_full_marks_and_is_deterministic() {
 fn cli_grade_skeleton_scores_zero_and_names_each_task() {
     let dir = common::scratch("cli_grade_skeleton");
     let json = dir.join("r.json");
-    let mut args = vec!["grade"];
-    args.extend(labs::LABS.iter().map(|l| l.info().name));
-    args.extend([
-        "--out",
-        dir.to_str().unwrap(),
-        "--json",
-        json.to_str().unwrap(),
-    ]);
+    let args = common::grade_every_lab(&dir, &json);
     let (ok, stdout, err) = labs(&args);
     assert!(ok, "{stdout}\n{err}");
     let r = results(&json);

@@ -46,14 +46,7 @@ fn gl41_grades_the_solutions_in_full_and_the_skeletons_as_on_45() {
     let r = json(&reference.join("results.json"));
     common::assert_golden("reference", &common::rows_of_json(&r));
     let skeleton = dir.join("skeleton.json");
-    let mut args = vec!["grade"];
-    args.extend(labs::LABS.iter().map(|l| l.info().name));
-    args.extend([
-        "--out",
-        dir.to_str().unwrap(),
-        "--json",
-        skeleton.to_str().unwrap(),
-    ]);
+    let args = common::grade_every_lab(&dir, &skeleton);
     let (ok, text) = labs(&args, &GL41);
     assert!(ok, "grading the skeletons on GL 4.1:\n{text}");
     common::assert_golden("skeleton", &common::rows_of_json(&json(&skeleton)));
