@@ -29,6 +29,28 @@ pub fn shader_dir() -> PathBuf {
     root().join("shaders")
 }
 
+/// A program of the scaffold's `vert` and `frag` (paths in [`shader_dir`]) with
+/// `defines`, its includes found first in `tasks` (a side's `tasks.glsl` folder),
+/// then in the shader folder; a shader that does not build is a
+/// [`Failure::Shader`](crate::grading::Failure::Shader).
+pub fn program(
+    gl: &crate::Context,
+    (vert, frag): (&str, &str),
+    defines: &[String],
+    tasks: &Path,
+) -> Result<crate::core::Program, crate::grading::Failure> {
+    let dir = shader_dir();
+    let spec = crate::core::shader::ShaderSpec {
+        stages: &[
+            (glow::VERTEX_SHADER, dir.join(vert)),
+            (glow::FRAGMENT_SHADER, dir.join(frag)),
+        ],
+        defines,
+        search: &[tasks.to_path_buf(), dir.clone()],
+    };
+    crate::core::Program::new(gl, &spec).map_err(|e| crate::grading::Failure::Shader(e.0))
+}
+
 /// A path shown to a user: relative to the workspace root where it lies below it.
 pub fn display(path: &Path) -> String {
     let root = root();

@@ -4,6 +4,8 @@
 use crate::common;
 
 use dynamic_reflections_solution::Solution;
+use framework::envmap::sky::Drawn;
+use framework::envmap::window::Code;
 use framework::glam::{DVec2, DVec3, Vec3};
 use framework::labs::dynamic_reflections::{dynamic, run, scene, truth, Tasks};
 use framework::labs::environment_mapping as em;
@@ -386,14 +388,14 @@ fn dynamic_reflections_mirror_is_environment_mapping_with_that_map() {
     d.stage
         .draw_mirror(d.target.cube, camera.view(), camera.projection(1.0));
     let ours = fb.read_rgba32f();
-    let mut prepared = em_render::Prepared::new(
-        &gl,
-        &env,
-        &framework::lab::glsl_dir(em::INFO.name, framework::lab::Side::Solution),
-        &em_render::scene("sphere_cube").unwrap(),
+    let glsl = framework::lab::glsl_dir(em::INFO.name, framework::lab::Side::Solution);
+    let code = Code::new(
+        &env as &dyn em::Tasks,
+        &glsl,
         framework::envmap::Mode::Probe,
-    )
-    .unwrap();
+    );
+    let mut prepared =
+        em_render::Prepared::new(&gl, &code, &em_render::scene("sphere_cube").unwrap()).unwrap();
     let own = prepared.swap_cube(Some(d.target.cube));
     let theirs = prepared.render(&gl, &camera, size);
     let given_back = prepared.swap_cube(own);

@@ -5,6 +5,8 @@ use crate::common;
 
 use environment_mapping_solution::Solution;
 use framework::envmap::environment::{self as env, Environment};
+use framework::envmap::sky::Drawn;
+use framework::envmap::window::Code;
 use framework::envmap::{directions, sky, Mode};
 use framework::glam::{DVec2, DVec3, Vec2, Vec3};
 use framework::labs::environment_mapping::render::{self, Prepared};
@@ -122,7 +124,8 @@ fn environment_mapping_scenes_have_no_nan_and_match_the_exact_picture() {
     let glsl = framework::lab::glsl_dir("environment_mapping", framework::lab::Side::Solution);
     for name in render::SCENES {
         let scene = render::scene(name).unwrap();
-        let prepared = Prepared::new(&gl, &Solution, &glsl, &scene, Mode::Probe).unwrap();
+        let prepared =
+            Prepared::new(&gl, &Code::new(&Solution, &glsl, Mode::Probe), &scene).unwrap();
         let frame = prepared
             .render(&gl, &scene.camera, cases::IMAGE_SIZE)
             .unwrap();

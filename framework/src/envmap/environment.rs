@@ -18,6 +18,11 @@ pub const ENVIRONMENTS: [(&str, &str); 2] = [
     ("city", "city (Poly Haven, CC0)"),
 ];
 
+/// The panel's combo box of [`ENVIRONMENTS`]; returns whether the choice changed.
+pub fn combo(ui: &mut egui::Ui, environment: &mut &'static str) -> bool {
+    crate::compare_view::combo(ui, "Environment", environment, &ENVIRONMENTS)
+}
+
 #[derive(Clone)]
 pub enum Environment {
     /// [`analytic`]: a sky, a ground, a pattern of 8 cycles around, a sun and

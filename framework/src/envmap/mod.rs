@@ -5,6 +5,7 @@
 
 pub mod environment;
 pub mod sky;
+pub mod window;
 answers!(directions);
 
 pub use environment::Environment;

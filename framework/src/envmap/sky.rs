@@ -2,7 +2,8 @@
 //! map drawn on the far plane, linear float targets read back as sRGB pictures,
 //! and where a picture goes (a probe, `labs render`, the window).
 
-use crate::core::Program;
+use crate::camera::OrbitCamera;
+use crate::core::{GpuMesh, Program};
 use crate::Context;
 use glam::{Mat3, Mat4, Vec3};
 use glow::HasContext;
@@ -14,6 +15,21 @@ pub enum Mode {
     Probe,
     Render,
     Window,
+}
+
+/// The sky's program: environment_mapping's scaffold shaders of the sky with
+/// that lab's solution's `tasks.glsl`, reading a cube map; `display`: its output
+/// in sRGB for the window, else linear.
+pub fn program(gl: &Context, display: bool) -> Result<Program, crate::grading::Failure> {
+    let mut defines = vec!["CUBE_MAP".to_string()];
+    if display {
+        defines.push("DISPLAY_OUTPUT".into());
+    }
+    let shaders = (
+        "environment_mapping/sky.vert",
+        "environment_mapping/sky.frag",
+    );
+    crate::assets::program(gl, shaders, &defines, &super::solution_glsl())
 }
 
 /// The view's rotation part, world to view; its transpose takes view to world.
@@ -58,6 +74,35 @@ pub fn frame(gl: &Context, size: (u32, u32), draw: impl FnOnce()) -> crate::Resu
         covered: colour.chunks(4).map(|c| c[3] > 0.5).collect(),
         nan_pixels,
     })
+}
+
+/// An environment lab's scene, prepared: it draws itself from a camera.
+pub trait Drawn {
+    /// Draws the scene from `camera` into `viewport` (x, y, w, h) of the bound target.
+    fn draw_view(&self, camera: &OrbitCamera, viewport: [i32; 4]);
+
+    /// The scene from `camera` into a float target of `size`, read back.
+    fn render(&self, gl: &Context, camera: &OrbitCamera, size: (u32, u32)) -> crate::Result<Frame> {
+        frame(gl, size, || {
+            self.draw_view(camera, [0, 0, size.0 as i32, size.1 as i32])
+        })
+    }
+}
+
+/// Draws `mesh` over what the target holds: depth test `GL_LESS` with depth
+/// writes, back faces culled (culling disabled again after).
+pub fn draw_object(gl: &Context, mesh: &GpuMesh) {
+    // SAFETY: plain state on the current context.
+    unsafe {
+        gl.enable(glow::DEPTH_TEST);
+        gl.depth_func(glow::LESS);
+        gl.depth_mask(true);
+        gl.enable(glow::CULL_FACE);
+        gl.cull_face(glow::BACK);
+    }
+    mesh.draw();
+    // SAFETY: as above.
+    unsafe { gl.disable(glow::CULL_FACE) };
 }
 
 /// Linear radiance (exposure applied) to an 8-bit sRGB pixel: clamped, the

@@ -3,7 +3,6 @@
 
 use super::scene::Marker;
 use super::{CubeTarget, FacePasses};
-use crate::core::shader::ShaderSpec;
 use crate::core::{owned, GpuMesh, Program};
 use crate::grading::{catch, Failure};
 use crate::labs::environment_mapping as em;
@@ -34,18 +33,9 @@ pub struct Stage {
 
 impl Stage {
     pub fn new(gl: &Context, env: &dyn em::Tasks) -> Result<Self, Failure> {
-        let dir = crate::assets::shader_dir();
-        let search = [crate::envmap::solution_glsl(), dir.clone()];
-        let program = |vert: &str, frag: &str, defines: &[String]| -> Result<Program, Failure> {
-            let spec = ShaderSpec {
-                stages: &[
-                    (glow::VERTEX_SHADER, dir.join(vert)),
-                    (glow::FRAGMENT_SHADER, dir.join(frag)),
-                ],
-                defines,
-                search: &search,
-            };
-            Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))
+        let em_glsl = crate::envmap::solution_glsl();
+        let program = |vert, frag, defines: &[String]| {
+            crate::assets::program(gl, (vert, frag), defines, &em_glsl)
         };
         let cube = ["CUBE_MAP".to_string()];
         let faces = crate::envmap::directions::cube_faces(
@@ -61,11 +51,7 @@ impl Stage {
                 "dynamic_reflections/marker.frag",
                 &[],
             )?,
-            program_sky: program(
-                "environment_mapping/sky.vert",
-                "environment_mapping/sky.frag",
-                &cube,
-            )?,
+            program_sky: crate::envmap::sky::program(gl, false)?,
             mirror: program(
                 "environment_mapping/object.vert",
                 "environment_mapping/object.frag",

@@ -7,6 +7,8 @@
 use super::env;
 use super::render::{self, Mapping, Prepared, Scene};
 use super::{truth, EnvironmentMapping, Tasks};
+use crate::envmap::sky::Drawn;
+use crate::envmap::window::Code;
 use crate::envmap::Environment;
 use crate::envmap::Mode;
 use crate::lab::{Lab, Side};
@@ -96,23 +98,24 @@ fn measure(
     }
 }
 
+/// The columns of `environment_mapping.csv`: a scene's build and frame times and
+/// its mean error against the exact reflection.
+const COLUMNS: [&str; 9] = [
+    "environment",
+    "mapping",
+    "per_vertex",
+    "sphere_slices",
+    "size",
+    "texels",
+    "build_ms",
+    "frame_ms",
+    "mean_error_levels",
+];
+
 /// `labs bench environment_mapping`, on the solution's tasks and GLSL.
 pub fn run(lab: &EnvironmentMapping, gl: &Context, out: &Path) -> Result<()> {
     let (tasks, glsl) = (lab.tasks.solution, &lab.glsl(Side::Solution));
-    let mut table = Table::new(
-        &gl.renderer,
-        &[
-            "environment",
-            "mapping",
-            "per_vertex",
-            "sphere_slices",
-            "size",
-            "texels",
-            "build_ms",
-            "frame_ms",
-            "mean_error_levels",
-        ],
-    );
+    let mut table = Table::new(&gl.renderer, &COLUMNS);
     let mut angles = Table::new(
         &gl.renderer,
         &[
@@ -150,7 +153,7 @@ pub fn run(lab: &EnvironmentMapping, gl: &Context, out: &Path) -> Result<()> {
                     ..base.clone()
                 };
                 let start = std::time::Instant::now();
-                let prepared = Prepared::new(gl, tasks, glsl, &scene, Mode::Probe)?;
+                let prepared = Prepared::new(gl, &Code::new(tasks, glsl, Mode::Probe), &scene)?;
                 let build_ms = start.elapsed().as_secs_f64() * 1e3;
                 let frame = prepared.render(gl, &scene.camera, PICTURE)?;
                 let m = measure(&frame, &exact, &hit, scene.camera.view());
@@ -324,7 +327,7 @@ fn pareto(env: &str, series: &[Series]) -> String {
 fn background_order(gl: &crate::Context, tasks: &dyn Tasks, glsl: &Path) -> Result<Table> {
     let mut scene = render::scene("sphere_cube").expect("scene exists");
     scene.camera.distance = 1.5;
-    let prepared = Prepared::new(gl, tasks, glsl, &scene, Mode::Probe)?;
+    let prepared = Prepared::new(gl, &Code::new(tasks, glsl, Mode::Probe), &scene)?;
     let size = 1024;
     let fb = crate::core::Framebuffer::new(gl, size, size, true)?;
     fb.bind();

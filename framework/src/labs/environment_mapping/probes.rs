@@ -10,6 +10,8 @@ use crate::grading::{catch, Failure, Record};
 use crate::lab::{Probe, Run, Verdict};
 use crate::Context;
 use glam::{DVec2, Vec2, Vec3};
+use crate::envmap::sky::Drawn;
+use crate::envmap::window::Code;
 use glow::HasContext;
 use super::cases::{GPU_SIZE, IMAGE_SIZE, TABLE, UPLOAD_SIZE, UPLOAD_STATE, antipode_cases, cube_cases, directions, inverse_grid, lat_long_cases, reflect_cases, texel_cases, upload_faces, view_cases, view_to_world};
 
@@ -380,7 +382,7 @@ fn scene_probe(r: &Run, tasks: &dyn super::Tasks, name: &str) -> Result<Record, 
     let scene =
         render::scene(name).ok_or_else(|| Failure::Error(format!("no scene `{name}`")))?;
     let gl = r.gl()?;
-    let prepared = Prepared::new(gl, tasks, r.glsl, &scene, Mode::Probe)?;
+    let prepared = Prepared::new(gl, &Code::new(tasks, r.glsl, Mode::Probe), &scene)?;
     let frame = prepared.render(gl, &scene.camera, IMAGE_SIZE)?;
     let mut rec = r.record();
     rec.put_image(r.dir, "image", frame.image)?;

@@ -5,9 +5,9 @@
 use super::{truth, Tasks};
 use crate::camera::OrbitCamera;
 use crate::core::preprocess::Todo;
-use crate::core::shader::ShaderSpec;
 use crate::core::{owned, GpuMesh, Program, Texture2d};
 use crate::envmap::sky::rotation;
+use crate::envmap::window::{Code, SceneWindow};
 use crate::envmap::{Environment, Mode};
 use crate::geometry::{self, MeshData};
 use crate::grading::{catch, Failure};
@@ -15,7 +15,6 @@ use crate::lab::{Lab, Rendered, Side};
 use crate::Context;
 use glam::{DVec2, Mat4, Vec3};
 use glow::HasContext;
-use std::path::Path;
 
 /// The scenes `labs render` draws; the first four are graded.
 pub const SCENES: [&str; 6] = [
@@ -126,21 +125,6 @@ pub fn scene(name: &str) -> Option<Scene> {
     })
 }
 
-impl super::EnvironmentMapping<'_> {
-    /// `labs render`'s picture of `name` with `side`'s code.
-    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
-        let s = scene(name).ok_or_else(|| crate::err!("no scene `{name}`"))?;
-        let p = Prepared::new(gl, self.tasks.of(side), &self.glsl(side), &s, Mode::Render)?;
-        let frame = p.render(gl, &s.camera, size)?;
-        let notes = p
-            .notes
-            .iter()
-            .cloned()
-            .chain(p.todos.iter().map(Todo::note));
-        crate::lab::rendered(frame.image, notes.collect(), frame.nan_pixels)
-    }
-}
-
 /// The torus of the scenes: radii, and its turn about X.
 const TORUS: (f32, f32, f32) = (0.9, 0.38, 1.0);
 
@@ -234,14 +218,23 @@ pub struct Prepared {
     pub todos: Vec<Todo>,
 }
 
+impl super::EnvironmentMapping<'_> {
+    /// `labs render`'s picture of `name` with `side`'s code: its maps and its shaders.
+    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
+        let code = Code::render(&self.tasks, side, self.glsl(side));
+        super::app::Window.picture(gl, code, scene, (name, size))
+    }
+}
+
 impl Prepared {
+    /// `scene` with `code`: a probe's fails where a task it needs is not done,
+    /// a picture's or a window's draws what it can and notes the rest.
     pub fn new(
         gl: &Context,
-        tasks: &dyn Tasks,
-        glsl: &Path,
+        code: &Code<'_, dyn Tasks + '_>,
         scene: &Scene,
-        mode: Mode,
     ) -> Result<Self, Failure> {
+        let (tasks, glsl, mode) = (code.tasks, code.glsl.as_path(), code.mode);
         let env = Environment::named(scene.environment)?;
         let mut notes = vec![];
         // A task not done yet: the probe fails with it, a picture notes it.
@@ -309,18 +302,7 @@ impl Prepared {
         if mode == Mode::Window {
             defines.push("DISPLAY_OUTPUT".into());
         }
-        let program = |vert: &str, frag: &str| -> Result<Program, Failure> {
-            let dir = crate::assets::shader_dir();
-            let spec = ShaderSpec {
-                stages: &[
-                    (glow::VERTEX_SHADER, dir.join(vert)),
-                    (glow::FRAGMENT_SHADER, dir.join(frag)),
-                ],
-                defines: &defines,
-                search: &[glsl.to_path_buf(), dir.clone()],
-            };
-            Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))
-        };
+        let program = |vert, frag| crate::assets::program(gl, (vert, frag), &defines, glsl);
         let object = program(
             "environment_mapping/object.vert",
             "environment_mapping/object.frag",
@@ -447,16 +429,10 @@ impl Prepared {
     pub fn draw_object_only(&self, camera: &OrbitCamera, aspect: f32) {
         self.draw_parts(camera, aspect, None);
     }
+}
 
-    /// The scene from `camera` into a float target of `size`, read back.
-    pub fn render(
-        &self,
-        gl: &Context,
-        camera: &OrbitCamera,
-        size: (u32, u32),
-    ) -> crate::Result<Frame> {
-        crate::envmap::sky::frame(gl, size, || {
-            self.draw(camera, size.0 as f32 / size.1 as f32, false)
-        })
+impl crate::envmap::sky::Drawn for Prepared {
+    fn draw_view(&self, camera: &OrbitCamera, [_, _, w, h]: [i32; 4]) {
+        self.draw(camera, w as f32 / h as f32, false);
     }
 }

@@ -9,6 +9,7 @@
 use super::render::{self, Filter, Mode, Prepared};
 use super::truth::{self, Lobe, Source};
 use super::{env, GlossyReflections, Tasks};
+use crate::envmap::sky::Drawn;
 use crate::lab::{Lab, Side};
 use crate::labs::environment_mapping as em;
 use crate::plot::{Plot, Series, PALETTE};

@@ -8,6 +8,7 @@ use crate::grading::table::table_probe_rgba;
 use crate::grading::{catch, Failure, Record};
 use crate::lab::{Probe, Run, Verdict};
 use glam::{Vec3, Vec4};
+use crate::envmap::sky::Drawn;
 use glow::HasContext;
 use super::cases::{IMAGE_SIZE, LOOKUP_LEVELS, PASS_LEVELS, PASS_SIZE, TABLE, converge_cases, estimator_cases, fis_cases, ggx_cases, hammersley_cases, level_cases, lobe_cases, lookup_cases, phong_cases, radical_cases, refraction_cases, truth_pixels};
 

@@ -6,9 +6,9 @@
 use super::truth::Lobe;
 use super::{env, PrefilterTarget, Tasks};
 use crate::camera::OrbitCamera;
-use crate::core::shader::ShaderSpec;
 use crate::core::{owned, GpuMesh, Program};
 pub use crate::envmap::sky::Mode;
+use crate::envmap::window::{Code, SceneWindow};
 use crate::geometry::{self, MeshData};
 use crate::grading::{catch, Failure};
 use crate::lab::{Lab, Rendered, Side};
@@ -138,17 +138,6 @@ pub fn scene(name: &str) -> Option<Scene> {
     })
 }
 
-impl super::GlossyReflections<'_> {
-    /// `labs render`'s picture of `name` with `side`'s code.
-    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
-        let scene = scene(name).ok_or_else(|| crate::err!("no scene `{name}`"))?;
-        let (tasks, glsl) = (self.tasks.of(side), self.glsl(side));
-        let p = Prepared::new(gl, tasks, self.environment, &glsl, &scene, Mode::Render)?;
-        let frame = p.render(gl, &scene.camera, size)?;
-        crate::lab::rendered(frame.image, p.notes.clone(), frame.nan_pixels)
-    }
-}
-
 impl Scene {
     /// Whether the scene builds the prefiltered map.
     pub fn prefilters(&self) -> bool {
@@ -197,26 +186,6 @@ pub struct Prepared {
     gl: Context,
     /// Why a part of the scene is missing (lenient modes), and what the input held.
     pub notes: Vec<String>,
-}
-
-/// A program of the scaffold's `vert` and `frag`, with `tasks` the `tasks.glsl` folder.
-pub fn program(
-    gl: &Context,
-    vert: &str,
-    frag: &str,
-    defines: &[String],
-    tasks: &Path,
-) -> Result<Program, Failure> {
-    let dir = crate::assets::shader_dir();
-    let spec = ShaderSpec {
-        stages: &[
-            (glow::VERTEX_SHADER, dir.join(vert)),
-            (glow::FRAGMENT_SHADER, dir.join(frag)),
-        ],
-        defines,
-        search: &[tasks.to_path_buf(), dir.clone()],
-    };
-    Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))
 }
 
 /// The prefilter's settings.
@@ -299,10 +268,12 @@ pub fn prefilter(
             .map(|k| tasks.roughness_of_level(k, levels))
             .collect::<Vec<f32>>()
     })?;
-    let program = program(
+    let program = crate::assets::program(
         gl,
-        "common/fullscreen.vert",
-        "glossy_reflections/prefilter.frag",
+        (
+            "common/fullscreen.vert",
+            "glossy_reflections/prefilter.frag",
+        ),
         &[],
         glsl,
     )?;
@@ -406,6 +377,15 @@ pub fn read_levels(gl: &Context, cube: glow::Texture, size: u32, levels: u32) ->
         .collect()
 }
 
+impl super::GlossyReflections<'_> {
+    /// `labs render`'s picture of `name` with `side`'s code, prefiltered by its
+    /// passes (the source map made by environment_mapping's solution).
+    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
+        let code = Code::render(&self.tasks, side, self.glsl(side));
+        super::app::Window(self.environment).picture(gl, code, scene, (name, size))
+    }
+}
+
 impl Prepared {
     pub fn new(
         gl: &Context,
@@ -424,21 +404,16 @@ impl Prepared {
         if mode == Mode::Window {
             defines.push("DISPLAY_OUTPUT".into());
         }
-        let em_glsl = crate::envmap::solution_glsl();
-        let sky = program(
-            gl,
-            "environment_mapping/sky.vert",
-            "environment_mapping/sky.frag",
-            &defines,
-            &em_glsl,
-        )?;
+        let sky = crate::envmap::sky::program(gl, mode == Mode::Window)?;
         let made = |method: Method| {
             let mut d = defines.clone();
             d.push(method.define().into());
-            program(
+            crate::assets::program(
                 gl,
-                "glossy_reflections/object.vert",
-                "glossy_reflections/object.frag",
+                (
+                    "glossy_reflections/object.vert",
+                    "glossy_reflections/object.frag",
+                ),
                 &d,
                 glsl,
             )
@@ -549,27 +524,14 @@ impl Prepared {
             gl.active_texture(glow::TEXTURE0);
             gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(self.source.raw));
             gl.enable(glow::TEXTURE_CUBE_MAP_SEAMLESS);
-            gl.enable(glow::DEPTH_TEST);
-            gl.depth_func(glow::LESS);
-            gl.depth_mask(true);
-            gl.enable(glow::CULL_FACE);
-            gl.cull_face(glow::BACK);
         }
-        self.mesh.draw();
-        // SAFETY: plain state on the current context.
-        unsafe { gl.disable(glow::CULL_FACE) };
+        crate::envmap::sky::draw_object(gl, &self.mesh);
         crate::envmap::sky::draw_sky(gl, &self.sky, self.vao.raw, view, projection, s.exposure);
     }
+}
 
-    /// The scene from `camera` into a float target of `size`, read back.
-    pub fn render(
-        &self,
-        gl: &Context,
-        camera: &OrbitCamera,
-        size: (u32, u32),
-    ) -> crate::Result<Frame> {
-        crate::envmap::sky::frame(gl, size, || {
-            self.draw(camera, [0, 0, size.0 as i32, size.1 as i32])
-        })
+impl crate::envmap::sky::Drawn for Prepared {
+    fn draw_view(&self, camera: &OrbitCamera, viewport: [i32; 4]) {
+        self.draw(camera, viewport);
     }
 }

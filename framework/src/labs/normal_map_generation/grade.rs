@@ -352,14 +352,13 @@ pub fn hit_normal(s: &Outcome) -> Finding {
                 .to_array()
         })
         .collect();
-    let (ok, msg) = compare_vectors(
+    compare_vectors(
         &want,
         s.get("normals"),
         3,
         1e-5,
         "normalize(w0 n_a + w1 n_b + w2 n_c)",
-    );
-    Finding::new(ok, msg)
+    ).into()
 }
 
 pub fn to_tangent_space(s: &Outcome) -> Finding {

@@ -207,14 +207,13 @@ pub fn clip_distance(s: &Outcome) -> Finding {
         .zip(planes.chunks(4))
         .map(|(p, q)| Vec4::from_slice(q).dot(Vec3::from_slice(p).extend(1.0)))
         .collect();
-    let (ok, msg) = compare_vectors(
+    compare_vectors(
         &want,
         s.get("distances"),
         1,
         1e-5,
         "mirror_clip_distance = dot(plane, vec4(p, 1))",
-    );
-    Finding::new(ok, msg)
+    ).into()
 }
 
 /// Task 4 against the counts computed here: each pixel's number of covering quads,

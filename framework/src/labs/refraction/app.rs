@@ -2,21 +2,20 @@
 //! the object, the environment, the method (one interface, two, Wyman's
 //! guess), the index, and the march's steps and bisections.
 
-use super::render::{self, Mode, Prepared, Scene, Shape, Variant};
-use super::{Refraction, Tasks};
+use super::render::{self, Prepared, Scene, Shape, Variant};
+use super::{Refraction, Tasks, INFO};
 use crate::camera::OrbitCamera;
-use crate::compare_view::{combo, exposure, prepare_sides, slot, Comparison};
+use crate::compare_view::{combo, exposure};
+use crate::envmap::environment;
+use crate::envmap::window::{scene_window, Code, Ready, SceneWindow};
 use crate::lab::Side;
 use crate::labs::environment_mapping as em;
 use crate::{Context, Result};
-use std::path::PathBuf;
 
-struct App<'a> {
-    /// The side shown and the reference: tasks and GLSL folder.
-    sides: [(&'a dyn Tasks, PathBuf); 2],
-    environment: &'a dyn em::Tasks,
-    scene: Scene,
-    prepared: [Option<Prepared<'a>>; 2],
+pub fn run(lab: &Refraction, side: Side) -> Result<()> {
+    let sides = lab.tasks.shown(side, INFO.name);
+    let window = Window(lab.environment);
+    scene_window(INFO, side, sides, window, render::scene, "sphere_two")
 }
 
 const SHAPES: [(Shape, &str); 3] = [
@@ -46,30 +45,19 @@ const STEPS: [(u32, &str); 7] = [
     (128, "128"),
 ];
 
-pub fn run(lab: &Refraction, side: Side) -> Result<()> {
-    let scene = render::scene("sphere_two").expect("scene exists");
-    crate::compare_view::run(
-        super::INFO,
-        side,
-        App {
-            sides: lab.tasks.shown(side, super::INFO.name),
-            environment: lab.environment,
-            scene,
-            prepared: [None, None],
-        },
-    )
-}
+/// Both sides' environment maps are made by environment_mapping's solution.
+pub struct Window<'a>(pub &'a dyn em::Tasks);
 
-impl Comparison for App<'_> {
-    fn controls(&mut self, ui: &mut egui::Ui) -> bool {
-        let s = &mut self.scene;
+impl<'a> SceneWindow<'a> for Window<'a> {
+    type Tasks = dyn Tasks + 'a;
+    type Scene = Scene;
+    type Prepared = Prepared<'a>;
+
+    /// The object, the environment, the method (one interface, two, Wyman's
+    /// guess), the index, and the march's steps and bisections.
+    fn controls(&self, s: &mut Scene, ui: &mut egui::Ui) -> bool {
         let mut changed = combo(ui, "Object", &mut s.shape, &SHAPES);
-        changed |= combo(
-            ui,
-            "Environment",
-            &mut s.environment,
-            &crate::envmap::environment::ENVIRONMENTS,
-        );
+        changed |= environment::combo(ui, &mut s.environment);
         changed |= combo(ui, "Method", &mut s.variant, &VARIANTS);
         changed |= combo(ui, "Index of refraction", &mut s.ior, &IORS);
         if s.variant == Variant::Two {
@@ -82,31 +70,17 @@ impl Comparison for App<'_> {
         changed
     }
 
-    fn prepare(&mut self, gl: &Context, _size: (u32, u32), notes: &mut Vec<String>) {
-        self.prepared = prepare_sides(notes, |i| {
-            let (tasks, glsl) = &self.sides[i];
-            let p = Prepared::new(
-                gl,
-                *tasks,
-                self.environment,
-                glsl,
-                &self.scene,
-                Mode::Window,
-            )?;
-            let said = p.notes.clone();
-            Ok((p, said))
-        });
+    fn prepare(&self, gl: &Context, code: Code<'a, Self::Tasks>, s: &Scene) -> Ready<Prepared<'a>> {
+        let p = Prepared::new(gl, code.tasks, self.0, &code.glsl, s, code.mode)?;
+        let said = p.notes.clone();
+        Ok((p, said))
     }
 
-    fn draw(&mut self, _: &Context, side: Side, (w, h): (i32, i32), _: &mut Vec<String>) {
-        if let Some(p) = &self.prepared[slot(side)] {
-            p.draw(&self.scene.camera, [0, 0, w, h], false);
-        }
+    fn draw(p: &Prepared<'a>, s: &Scene, (w, h): (i32, i32)) {
+        p.draw(&s.camera, [0, 0, w, h], false);
     }
 
-    fn camera(&mut self) -> Option<&mut OrbitCamera> {
-        Some(&mut self.scene.camera)
+    fn camera(s: &mut Scene) -> &mut OrbitCamera {
+        &mut s.camera
     }
-
-    crate::scene_struct_hooks!(render);
 }

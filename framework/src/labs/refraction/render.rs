@@ -4,9 +4,9 @@
 
 use super::{BackTarget, Tasks};
 use crate::camera::OrbitCamera;
-use crate::core::shader::ShaderSpec;
 use crate::core::{owned, render_rgba32f, Framebuffer, GpuMesh, Program};
 pub use crate::envmap::sky::Mode;
+use crate::envmap::window::{Code, SceneWindow};
 use crate::geometry::{self, MeshData};
 use crate::grading::{catch, Failure};
 use crate::lab::{Lab, Rendered, Side};
@@ -170,17 +170,6 @@ pub fn scene(name: &str) -> Option<Scene> {
     })
 }
 
-impl super::Refraction<'_> {
-    /// `labs render`'s picture of `name` with `side`'s code.
-    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
-        let scene = scene(name).ok_or_else(|| crate::err!("no scene `{name}`"))?;
-        let (tasks, glsl) = (self.tasks.of(side), self.glsl(side));
-        let p = Prepared::new(gl, tasks, self.environment, &glsl, &scene, Mode::Render)?;
-        let frame = p.render(gl, &scene.camera, size, false)?;
-        crate::lab::rendered(frame.image, p.notes.clone(), frame.nan_pixels)
-    }
-}
-
 /// `camera` from the same eye, turned to look straight away from its target.
 pub fn looking_away(camera: &OrbitCamera) -> OrbitCamera {
     let mut away = *camera;
@@ -230,6 +219,15 @@ pub struct Prepared<'a> {
     pub notes: Vec<String>,
 }
 
+impl super::Refraction<'_> {
+    /// `labs render`'s picture of `name` with `side`'s code (the environment's map
+    /// made by environment_mapping's solution).
+    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
+        let code = Code::render(&self.tasks, side, self.glsl(side));
+        super::app::Window(self.environment).picture(gl, code, scene, (name, size))
+    }
+}
+
 impl<'a> Prepared<'a> {
     pub fn new(
         gl: &Context,
@@ -245,36 +243,14 @@ impl<'a> Prepared<'a> {
         let cube = owned::Texture::adopt(gl, cube);
         let mut scene = scene.clone();
         let mut notes = vec![];
-        let dir = crate::assets::shader_dir();
-        // The background's `tasks.glsl` is the environment_mapping solution's.
-        let em_glsl = crate::envmap::solution_glsl();
-        let compile = |vert: &str,
-                       frag: &str,
-                       defines: &[String],
-                       tasks: &Path|
-         -> Result<Program, Failure> {
-            let spec = ShaderSpec {
-                stages: &[
-                    (glow::VERTEX_SHADER, dir.join(vert)),
-                    (glow::FRAGMENT_SHADER, dir.join(frag)),
-                ],
-                defines,
-                search: &[tasks.to_path_buf(), dir.clone()],
-            };
-            Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))
+        let program = |vert, frag, defines: &[String]| {
+            crate::assets::program(gl, (vert, frag), defines, glsl)
         };
-        let program =
-            |vert: &str, frag: &str, defines: &[String]| compile(vert, frag, defines, glsl);
         let mut defines = vec!["CUBE_MAP".to_string()];
         if mode == Mode::Window {
             defines.push("DISPLAY_OUTPUT".into());
         }
-        let sky = compile(
-            "environment_mapping/sky.vert",
-            "environment_mapping/sky.frag",
-            &defines,
-            &em_glsl,
-        )?;
+        let sky = crate::envmap::sky::program(gl, mode == Mode::Window)?;
         let back = program("refraction/object.vert", "refraction/back.frag", &[])?;
         let mesh_data = scene.shape.mesh()?;
         mesh_data.validate("refraction scene")?;
@@ -453,15 +429,8 @@ impl<'a> Prepared<'a> {
             );
             gl.active_texture(glow::TEXTURE0);
             gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(self.cube.raw));
-            gl.enable(glow::DEPTH_TEST);
-            gl.depth_func(glow::LESS);
-            gl.depth_mask(true);
-            gl.enable(glow::CULL_FACE);
-            gl.cull_face(glow::BACK);
         }
-        self.mesh.draw();
-        // SAFETY: plain state on the current context.
-        unsafe { gl.disable(glow::CULL_FACE) };
+        crate::envmap::sky::draw_object(gl, &self.mesh);
         if !exits {
             crate::envmap::sky::draw_sky(
                 gl,
