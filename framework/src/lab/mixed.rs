@@ -269,7 +269,7 @@ mod tests {
     /// defaults, and the framework names its tests after it.
     mod tenth {
         use crate::grading::Finding;
-        use crate::lab::{Declared, Lab, Probe, Side, Sides};
+        use crate::lab::{Declared, Lab, Needs, Probe, Side, Sides};
 
         crate::tasks! {
             pub trait Tasks: Sync {
@@ -286,7 +286,7 @@ mod tests {
         fn probes<'a>(lab: &'a Tenth<'a>) -> Vec<Probe<'a>> {
             vec![Probe::values(
                 "answer",
-                false,
+                Needs::Cpu,
                 &["answer"],
                 ("answer.value".into(), 1.0),
                 "answer",

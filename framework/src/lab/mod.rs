@@ -71,6 +71,12 @@ pub struct Test {
     pub points: f64,
 }
 
+/// A test of a probe's as [`Probe::new`] takes it: its name within the lab and
+/// its points.
+pub fn test(name: &str, points: f64) -> (String, f64) {
+    (name.to_string(), points)
+}
+
 /// A check's verdict on one test, bound to the test by its name.
 #[derive(Debug, Clone)]
 pub struct Verdict {
@@ -136,6 +142,14 @@ pub struct Check<'a> {
     pub out: &'a Path,
 }
 
+/// What a probe's run needs: the CPU alone, or a GL context (the grading
+/// workers that have one).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Needs {
+    Cpu,
+    Gl,
+}
+
 type RunFn<'a> = Box<dyn Fn(&Run) -> Result<Record, Failure> + Sync + 'a>;
 type CheckFn<'a> = Box<dyn Fn(&Check) -> Vec<Verdict> + Sync + 'a>;
 
@@ -162,7 +176,7 @@ pub struct Probe<'a> {
 impl<'a> Probe<'a> {
     pub fn new(
         name: impl Into<String>,
-        gl: bool,
+        needs: Needs,
         tasks: &[&'static str],
         tests: Vec<(String, f64)>,
         run: impl Fn(&Run) -> Result<Record, Failure> + Sync + 'a,
@@ -170,7 +184,7 @@ impl<'a> Probe<'a> {
     ) -> Self {
         Self {
             name: name.into(),
-            gl,
+            gl: needs == Needs::Gl,
             tasks: tasks.to_vec(),
             tests: tests
                 .into_iter()
@@ -186,14 +200,14 @@ impl<'a> Probe<'a> {
     /// A probe of one test, whose check's verdict is bound to that test.
     pub fn single(
         name: impl Into<String>,
-        gl: bool,
+        needs: Needs,
         tasks: &[&'static str],
         test: (String, f64),
         run: impl Fn(&Run) -> Result<Record, Failure> + Sync + 'a,
         check: impl Fn(&Check) -> Finding + Sync + 'a,
     ) -> Self {
         let bound = test.0.clone();
-        Self::new(name, gl, tasks, vec![test], run, move |c| {
+        Self::new(name, needs, tasks, vec![test], run, move |c| {
             vec![Verdict::of(bound.clone(), check(c))]
         })
     }
@@ -203,7 +217,7 @@ impl<'a> Probe<'a> {
     /// that code's failure (`todo!()`: not implemented).
     pub fn values(
         name: impl Into<String>,
-        gl: bool,
+        needs: Needs,
         tasks: &[&'static str],
         test: (String, f64),
         key: &'static str,
@@ -216,7 +230,39 @@ impl<'a> Probe<'a> {
             rec.put(key, v);
             Ok(rec)
         };
-        Self::single(name, gl, tasks, test, run, check)
+        Self::single(name, needs, tasks, test, run, check)
+    }
+
+    /// The probe `scene.<name>` of a named scene, on GL, running `tasks`' code:
+    /// its picture against the reference's, `scene.end_to_end.<name>` (1 point),
+    /// and a second test where one is given with its points (in most labs
+    /// `scene.truth.<name>`, the picture against the exact scene). `check` finds
+    /// both; its second finding is not used without a second test.
+    pub fn scene(
+        name: &str,
+        tasks: &[&'static str],
+        second: Option<(String, f64)>,
+        run: impl Fn(&Run) -> Result<Record, Failure> + Sync + 'a,
+        check: impl Fn(&Check) -> (Finding, Option<Finding>) + Sync + 'a,
+    ) -> Self {
+        let first = format!("scene.end_to_end.{name}");
+        let mut tests = vec![(first.clone(), 1.0)];
+        tests.extend(second.clone());
+        Self::new(
+            format!("scene.{name}"),
+            Needs::Gl,
+            tasks,
+            tests,
+            run,
+            move |c| {
+                let (image, other) = check(c);
+                let mut v = vec![Verdict::of(first.clone(), image)];
+                if let (Some((test, _)), Some(found)) = (&second, other) {
+                    v.push(Verdict::of(test.clone(), found));
+                }
+                v
+            },
+        )
     }
 
     /// This probe with `keys` checked by the grader before its check runs: the
@@ -584,7 +630,7 @@ mod tests {
         let checked = AtomicUsize::new(0);
         let probe = Probe::new(
             "p",
-            false,
+            Needs::Cpu,
             &["t"],
             vec![("lab.a".into(), 1.0), ("lab.b".into(), 2.0)],
             |_| Ok(Record::default()),

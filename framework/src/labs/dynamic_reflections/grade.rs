@@ -4,7 +4,7 @@
 
 use super::{cases, scene, truth};
 use crate::grading::{finite_picture, image_test, image_test_of, Finding, Outcome, SOLUTION_FLIP_MAX};
-use crate::lab::{Check, Verdict};
+use crate::lab::Check;
 use glam::{DVec2, Mat4, Vec4};
 
 fn finding(bad: Vec<String>, ok: impl Into<String>, what: &str) -> Finding {
@@ -375,7 +375,7 @@ pub fn face_sees(student: &Outcome) -> Finding {
 /// A scene: the last picture against the reference's; the static scene's cube
 /// map, all faces rendered each frame, the same after every frame; the moving scene's faces
 /// those whose frustum holds the orbiter before or after its move.
-pub fn scene(c: &Check, name: &str) -> Vec<Verdict> {
+pub fn scene(c: &Check, name: &str) -> (Finding, Option<Finding>) {
     let image = finite_picture(c.student, image_test(&format!("scene_{name}"), c.reference, c.student, c.out, SOLUTION_FLIP_MAX));
     let faces: Vec<[bool; 6]> = c.student.get("faces").chunks(6).map(|f| std::array::from_fn(|i| f[i] == 1.0)).collect();
     let frames = scene::frames(name).expect("graded scenes exist");
@@ -406,9 +406,5 @@ pub fn scene(c: &Check, name: &str) -> Vec<Verdict> {
     } else {
         Finding::new(false, format!("faces rendered per frame {:?}, expected {:?}: those whose frustum holds the orbiter before or after it moved", counts(&faces), counts(&want)))
     };
-    let second_name = if name == "static" { "scene.static_stable" } else { "scene.skip_moving" };
-    vec![
-        Verdict::of(format!("scene.end_to_end.{name}"), image),
-        Verdict::of(second_name, second),
-    ]
+    (image, Some(second))
 }

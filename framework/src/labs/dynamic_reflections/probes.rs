@@ -6,7 +6,7 @@ use super::stage::{self, Passes, Stage};
 use super::{dynamic, run, scene};
 use super::{grade, DynamicReflections, Tasks};
 use crate::grading::{catch, Failure, Record};
-use crate::lab::{Probe, Run, Verdict};
+use crate::lab::{Needs, Probe, Run, Verdict, test};
 use crate::Context;
 use glam::{Mat4, Vec3};
 use glow::HasContext;
@@ -23,12 +23,11 @@ fn mat(m: Mat4) -> [f32; 16] {
 pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
     let tasks = &lab.tasks;
     let env = lab.environment;
-    let test = |name: &str, points: f64| (name.to_string(), points);
     let named = |name: &'static str| name.to_string();
     let mut v = vec![
         Probe::values(
             "status",
-            false,
+            Needs::Cpu,
             &["framebuffer_error"],
             test("fbo.status_messages", 1.0),
             "messages",
@@ -40,7 +39,7 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::new(
             "create",
-            true,
+            Needs::Gl,
             &["create_cube_target"],
             ["fbo.complete", "fbo.colour_attachment", "fbo.depth_attachment"].iter().map(|n| test(n, 1.0)).collect(),
             move |r| create_probe(r, &r.code(tasks)),
@@ -48,7 +47,7 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "face_projection",
-            false,
+            Needs::Cpu,
             &["face_projection"],
             test("cameras.projection", 1.0),
             "projection",
@@ -57,7 +56,7 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::new(
             "face_view",
-            false,
+            Needs::Cpu,
             &["face_view"],
             vec![test("cameras.orientation", 2.0), test("cameras.centre", 1.0)],
             |r| {
@@ -74,7 +73,7 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::new(
             "render_faces",
-            true,
+            Needs::Gl,
             &["render_faces"],
             grade::PASS_TESTS.iter().map(|(n, p)| test(n, *p)).collect(),
             move |r| pass_probe(r, &r.code(tasks), env),
@@ -82,7 +81,7 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "face_sees",
-            false,
+            Needs::Cpu,
             &["face_sees"],
             test("skip.face_sees", 2.0),
             "sees",
@@ -97,7 +96,7 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
         &["create_cube_target", "face_view", "face_projection", "render_faces"];
     v.push(Probe::single(
         "orientation",
-        true,
+        Needs::Gl,
         frame_tasks,
         test("scene.orientation", 2.0),
         move |r| orientation_probe(r, &r.code(tasks), env),
@@ -106,11 +105,10 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
     let frame_tasks: &[&'static str] = &["create_cube_target", "face_view", "face_projection", "render_faces"];
     let moving_tasks: &[&'static str] = &["create_cube_target", "face_view", "face_projection", "render_faces", "face_sees"];
     for (name, needs, second) in [("static", frame_tasks, "scene.static_stable"), ("moving", moving_tasks, "scene.skip_moving")] {
-        v.push(Probe::new(
-            format!("scene.{name}"),
-            true,
+        v.push(Probe::scene(
+            name,
             needs,
-            vec![test(&format!("scene.end_to_end.{name}"), 1.0), test(second, 1.0)],
+            Some(test(second, 1.0)),
             move |r| scene_probe(r, &r.code(tasks), env, name),
             move |c| grade::scene(c, name),
         ));

@@ -437,22 +437,21 @@ pub fn upload(student: &Outcome) -> Vec<Verdict> {
 /// [`truth::mirror_picture`] inside the silhouette, in 8-bit levels: within 1.5
 /// times the reference's error plus a quarter level (the same mesh and map
 /// give the same error up to rounding; a wrong lookup adds tens of levels).
-pub fn scene(c: &Check, name: &str, with_truth: bool) -> Vec<Verdict> {
+pub fn scene(c: &Check, name: &str, with_truth: bool) -> (Finding, Option<Finding>) {
     let base = format!("scene_{name}");
     let image = finite_picture(c.student, image_test(&base, c.reference, c.student, c.out, SOLUTION_FLIP_MAX));
-    let mut v = vec![Verdict::of(format!("scene.end_to_end.{name}"), image)];
-    if with_truth {
-        let errors = [c.reference, c.student].map(|o| truth_error(o, name));
-        let f = match errors {
-            [Some(r), Some(s)] => {
-                let bound = 1.5 * r + 0.25;
-                Finding::new(s <= bound, format!("mean error against the exact reflection {s:.2} levels of 255 inside the silhouette (the reference's {r:.2}; at most {bound:.2})"))
-            }
-            _ => Finding::new(false, "no image was rendered".into()),
-        };
-        v.push(Verdict::of(format!("scene.truth.{name}"), f));
+    if !with_truth {
+        return (image, None);
     }
-    v
+    let errors = [c.reference, c.student].map(|o| truth_error(o, name));
+    let f = match errors {
+        [Some(r), Some(s)] => {
+            let bound = 1.5 * r + 0.25;
+            Finding::new(s <= bound, format!("mean error against the exact reflection {s:.2} levels of 255 inside the silhouette (the reference's {r:.2}; at most {bound:.2})"))
+        }
+        _ => Finding::new(false, "no image was rendered".into()),
+    };
+    (image, Some(f))
 }
 
 /// The exact picture of scene `name` at the probes' size, made once a process

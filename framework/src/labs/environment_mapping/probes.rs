@@ -7,7 +7,7 @@ use crate::envmap::Mode;
 use super::{grade, EnvironmentMapping, Tasks};
 use crate::grading::table::table_probe;
 use crate::grading::{catch, Failure, Record};
-use crate::lab::{Probe, Run, Verdict};
+use crate::lab::{Check, Needs, Probe, Run, Verdict, test};
 use crate::Context;
 use glam::{DVec2, Vec2, Vec3};
 use crate::envmap::sky::Drawn;
@@ -26,11 +26,10 @@ fn flat2(v: impl IntoIterator<Item = Vec2>) -> Vec<f32> {
 /// Every probe of the lab, in grading order.
 pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
     let tasks = &lab.tasks;
-    let test = |name: &str, points: f64| (name.to_string(), points);
     let mut v = vec![
         Probe::values(
             "reflect",
-            false,
+            Needs::Cpu,
             &["reflect"],
             test("reflect.formula", 1.0),
             "r",
@@ -42,7 +41,7 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "world_reflection",
-            true,
+            Needs::Gl,
             &["world_reflection"],
             test("reflect.world_space", 2.0),
             "r",
@@ -51,7 +50,7 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "sphere_map",
-            false,
+            Needs::Cpu,
             &["sphere_map"],
             test("sphere_map.formula", 1.0),
             "st",
@@ -63,7 +62,7 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "sphere_map_antipode",
-            false,
+            Needs::Cpu,
             &["sphere_map"],
             test("sphere_map.antipode", 1.0),
             "st",
@@ -75,7 +74,7 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "sphere_map_glsl",
-            true,
+            Needs::Gl,
             &["sphere_map_st"],
             test("sphere_map.glsl", 1.0),
             "st",
@@ -84,7 +83,7 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "sphere_map_direction",
-            false,
+            Needs::Cpu,
             &["sphere_map_direction"],
             test("sphere_map.inverse", 2.0),
             "r",
@@ -103,7 +102,7 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
         .same_length(&["r"]),
         Probe::values(
             "dual_paraboloid",
-            false,
+            Needs::Cpu,
             &["dual_paraboloid"],
             test("dual_paraboloid.formula", 1.0),
             "st",
@@ -122,7 +121,7 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "lat_long",
-            false,
+            Needs::Cpu,
             &["lat_long"],
             test("lat_long.formula", 1.0),
             "st",
@@ -135,7 +134,7 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
         .same_length(&["st"]),
         Probe::values(
             "cube_face",
-            false,
+            Needs::Cpu,
             &["cube_face"],
             test("cube.face_table", 2.0),
             "face_st",
@@ -154,7 +153,7 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
         .same_length(&["face_st"]),
         Probe::new(
             "cube_gpu",
-            true,
+            Needs::Gl,
             &["cube_face"],
             vec![test("cube.gpu_texel", 2.0), test("cube.gpu_ties", 1.0)],
             |r| {
@@ -184,7 +183,7 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::new(
             "upload",
-            true,
+            Needs::Gl,
             &["upload_cube_map"],
             grade::UPLOAD_TESTS
                 .iter()
@@ -197,19 +196,11 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
     for s in render::GRADED {
         let scene = render::scene(s).expect("graded scenes exist");
         // Per fragment, against the exact surface (per vertex is the reference's).
-        let truth_test = !scene.per_vertex;
-        let mut tests = vec![test(&format!("scene.end_to_end.{s}"), 1.0)];
-        if truth_test {
-            tests.push(test(&format!("scene.truth.{s}"), 1.0));
-        }
-        v.push(Probe::new(
-            format!("scene.{s}"),
-            true,
-            scene.mapping.tasks(),
-            tests,
-            move |r| scene_probe(r, &r.code(tasks), s),
-            move |c| grade::scene(c, s, truth_test),
-        ));
+        let with_truth = !scene.per_vertex;
+        let truth = with_truth.then(|| test(&format!("scene.truth.{s}"), 1.0));
+        let run = move |r: &Run| scene_probe(r, &r.code(tasks), s);
+        let check = move |c: &Check| grade::scene(c, s, with_truth);
+        v.push(Probe::scene(s, scene.mapping.tasks(), truth, run, check));
     }
     v
 }

@@ -586,11 +586,11 @@ pub fn pixel_error(o: &Outcome, name: &str) -> Option<(f64, usize, usize)> {
 /// pixels, within 1.1 times the reference's own error plus 0.5 % (the task
 /// fixes the samples, so the same code has the same error up to f32 rounding,
 /// about 1e-4; a wrong weight, level or lobe adds to it), no value NaN or infinite.
-pub fn scene(c: &Check, name: &str) -> (Finding, Finding) {
+pub fn scene(c: &Check, name: &str) -> (Finding, Option<Finding>) {
     let base = format!("scene_{name}");
     let image = finite_picture(c.student, image_test(&base, c.reference, c.student, c.out, SOLUTION_FLIP_MAX));
     let Some(scene) = render::scene(name) else {
-        return (image, Finding::new(false, format!("no scene `{name}`")));
+        return (image, Some(Finding::new(false, format!("no scene `{name}`"))));
     };
     let truth = if scene.prefilters() {
         match [c.reference, c.student].map(|o| level_errors(o, &scene)) {
@@ -620,5 +620,5 @@ pub fn scene(c: &Check, name: &str) -> (Finding, Finding) {
             _ => Finding::new(false, "no pixels of the expected size were recorded".into()),
         }
     };
-    (image, truth)
+    (image, Some(truth))
 }

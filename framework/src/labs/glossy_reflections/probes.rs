@@ -6,7 +6,7 @@ use super::render::{self, Mode, Prepared};
 use super::{grade, GlossyReflections, PrefilterTarget, Tasks};
 use crate::grading::table::table_probe_rgba;
 use crate::grading::{catch, Failure, Record};
-use crate::lab::{Probe, Run, Verdict};
+use crate::lab::{Needs, Probe, Run, Verdict};
 use glam::{Vec3, Vec4};
 use crate::envmap::sky::Drawn;
 use glow::HasContext;
@@ -71,7 +71,7 @@ fn estimator_tables(cases: &[(Vec3, Vec3, Vec4)]) -> [Vec<f32>; 3] {
 fn rust_probe<'a>(name: &'static str, tests: Vec<(String, f64)>, tasks: &'a crate::lab::Sides<'a, dyn Tasks + 'a>, key: &'static str, values: fn(&dyn Tasks) -> Vec<f32>, check: fn(&crate::grading::Outcome) -> Vec<Verdict>) -> Probe<'a> {
     Probe::new(
         name,
-        false,
+        Needs::Cpu,
         &[name],
         tests,
         move |r| {
@@ -125,10 +125,10 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
             grade::ggx,
         ),
         rust_probe("roughness_of_level", named(&grade::LEVEL_TESTS), tasks, "roughness", |t| level_cases().into_iter().map(|(k, n)| t.roughness_of_level(k, n)).collect(), grade::roughness_of_level),
-        Probe::new("prefilter_passes", true, &["prefilter_passes"], named(&grade::PASS_TESTS), move |r| passes_probe(r, &r.code(tasks)), |c| grade::passes(c.student)),
+        Probe::new("prefilter_passes", Needs::Gl, &["prefilter_passes"], named(&grade::PASS_TESTS), move |r| passes_probe(r, &r.code(tasks)), |c| grade::passes(c.student)),
         Probe::new(
             "hammersley",
-            true,
+            Needs::Gl,
             &["hammersley"],
             named(&grade::HAMMERSLEY_TESTS),
             |r| {
@@ -142,7 +142,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::new(
             "lobe_sample",
-            true,
+            Needs::Gl,
             &["lobe_sample"],
             named(&grade::LOBE_TESTS),
             |r| {
@@ -156,7 +156,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::new(
             "sample_lobe",
-            true,
+            Needs::Gl,
             &["sample_lobe"],
             named(&grade::ESTIMATOR_TESTS),
             |r| {
@@ -171,7 +171,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::new(
             "glossy_lookup",
-            true,
+            Needs::Gl,
             &["glossy_lookup"],
             named(&grade::LOOKUP_TESTS),
             |r| {
@@ -185,7 +185,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::new(
             "fis_lod",
-            true,
+            Needs::Gl,
             &["fis_lod"],
             named(&grade::FIS_TESTS),
             |r| {
@@ -199,7 +199,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::new(
             "fis_estimator",
-            true,
+            Needs::Gl,
             &["sample_lobe", "fis_lod"],
             named(&grade::FIS_ESTIMATOR_TESTS),
             |r| {
@@ -212,7 +212,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::new(
             "glossy_refraction",
-            true,
+            Needs::Gl,
             &["glossy_refraction"],
             named(&grade::REFRACTION_TESTS),
             |r| {
@@ -226,18 +226,11 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
         ),
     ];
     for s in render::GRADED {
-        let scene = render::scene(s).expect("graded scenes exist");
-        v.push(Probe::new(
-            format!("scene.{s}"),
-            true,
-            &scene.tasks(),
-            vec![(format!("scene.end_to_end.{s}"), 1.0), (format!("scene.truth.{s}"), 2.0)],
-            move |r| scene_probe(r, &r.code(tasks), environment, s),
-            move |c| {
-                let (image, truth) = grade::scene(c, s);
-                vec![Verdict::of(format!("scene.end_to_end.{s}"), image), Verdict::of(format!("scene.truth.{s}"), truth)]
-            },
-        ));
+        let needs = render::scene(s).expect("graded scenes exist").tasks();
+        // Against the prefiltered truth: twice the picture's points.
+        let truth = Some((format!("scene.truth.{s}"), 2.0));
+        let run = move |r: &Run| scene_probe(r, &r.code(tasks), environment, s);
+        v.push(Probe::scene(s, &needs, truth, run, move |c| grade::scene(c, s)));
     }
     v
 }

@@ -7,7 +7,7 @@ use super::{NormalMapGeneration, Tasks};
 use crate::cpu::{Bvh, Hit};
 use crate::grading::catch;
 use crate::grading::{Failure, Record};
-use crate::lab::{Probe, Run, Verdict};
+use crate::lab::{Needs, Probe, Run, Verdict, test};
 use crate::labs::normal_mapping as nm;
 use glam::Vec3;
 use super::cases::{BORDERS, DILATE_PASSES, KERNELS, RASTER_SIZE, cast_cases, dilate_case, gradient_fields, height_at_cases, hit_normal_cases, map_params, random_field, raster_cases, ray_mesh, tangent_normal_cases, tangent_space_cases, waves};
@@ -58,10 +58,9 @@ pub const BAKE_TASKS: [&str; 5] = [
 /// Every probe of the lab, in grading order.
 pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
     let (tasks, frames) = (&lab.tasks, lab.frames);
-    let test = |n: &str, points: f64| (n.to_string(), points);
     let mut v = vec![Probe::values(
         "height_at",
-        false,
+        Needs::Cpu,
         &["height_at"],
         test("height.border", 1.0),
         "heights",
@@ -78,7 +77,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
     for (kernel, name) in KERNELS.into_iter().zip(["central", "sobel"]) {
         v.push(Probe::values(
             format!("gradient.{name}"),
-            false,
+            Needs::Cpu,
             &["gradient"],
             test(&format!("height.gradient.{name}"), 2.0),
             "gradients",
@@ -103,7 +102,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
     v.extend([
         Probe::values(
             "tangent_normal",
-            false,
+            Needs::Cpu,
             &["tangent_normal"],
             test("height.tangent_normal", 1.0),
             "normals",
@@ -119,7 +118,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "normal_map.waves",
-            false,
+            Needs::Cpu,
             &HEIGHT_TASKS,
             test("height.normal_map.waves", 1.0),
             "normals",
@@ -135,7 +134,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::single(
             "normal_map.brick",
-            false,
+            Needs::Cpu,
             &HEIGHT_TASKS,
             test("height.normal_map.brick", 1.0),
             |r| {
@@ -152,7 +151,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "rasterize_uv",
-            false,
+            Needs::Cpu,
             &["rasterize_uv"],
             test("bake.rasterize_uv", 2.0),
             "texels",
@@ -175,7 +174,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "cast",
-            false,
+            Needs::Cpu,
             &["cast"],
             test("bake.cast", 2.0),
             "hits",
@@ -190,7 +189,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "hit_normal",
-            false,
+            Needs::Cpu,
             &["hit_normal"],
             test("bake.hit_normal", 1.0),
             "normals",
@@ -203,7 +202,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "to_tangent_space",
-            false,
+            Needs::Cpu,
             &["to_tangent_space"],
             test("bake.to_tangent_space", 1.0),
             "normals",
@@ -219,7 +218,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::single(
             "dilate",
-            false,
+            Needs::Cpu,
             &["dilate"],
             test("bake.dilate", 2.0),
             |r| {
@@ -237,7 +236,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
     for pair in meshes::PAIRS {
         v.push(Probe::single(
             format!("bake.{pair}"),
-            false,
+            Needs::Cpu,
             &BAKE_TASKS,
             test(&format!("bake.end_to_end.{pair}"), 2.0),
             move |r| bake_probe(r, &r.code(tasks), frames, pair),
@@ -249,7 +248,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
     let [solution_test, high_poly_test] = render_tests.clone().map(|t| t.0);
     v.push(Probe::new(
         "render.bumpy_sphere",
-        true,
+        Needs::Gl,
         &BAKE_TASKS,
         render_tests.to_vec(),
         move |r| {

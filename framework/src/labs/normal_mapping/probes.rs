@@ -4,7 +4,7 @@
 
 use super::{grade, render, NormalMapping, Tasks};
 use crate::grading::{Failure, Record};
-use crate::lab::{Probe, Run};
+use crate::lab::{Needs, Probe, Run, test};
 use crate::Context;
 use glam::Vec3;
 use std::path::Path;
@@ -34,11 +34,10 @@ pub const SCENE_TASKS: [&str; 7] = [
 /// Every probe of the lab, in grading order, each with its one test.
 pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
     let tasks = &lab.tasks;
-    let test = |name: &str, points: f64| (name.to_string(), points);
     let mut v = vec![
         Probe::values(
             "per_face",
-            false,
+            Needs::Cpu,
             &["triangle_tangent"],
             test("tangent.per_face", 2.0),
             "frames",
@@ -56,7 +55,7 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "per_vertex",
-            false,
+            Needs::Cpu,
             &["accumulate_vertex_frames"],
             test("tangent.per_vertex", 1.0),
             "sums",
@@ -69,7 +68,7 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "gram_schmidt",
-            false,
+            Needs::Cpu,
             &["gram_schmidt"],
             test("tangent.gram_schmidt", 2.0),
             "frames",
@@ -87,7 +86,7 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "handedness",
-            false,
+            Needs::Cpu,
             &["handedness"],
             test("tangent.handedness", 1.0),
             "m",
@@ -102,7 +101,7 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "bitangent",
-            false,
+            Needs::Cpu,
             &["bitangent"],
             test("tangent.bitangent", 1.0),
             "b",
@@ -116,7 +115,7 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "encode",
-            false,
+            Needs::Cpu,
             &["encode_normal"],
             test("storage.encode", 1.0),
             "codes",
@@ -131,7 +130,7 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "decode",
-            true,
+            Needs::Gl,
             &["decode_normal"],
             test("storage.decode", 1.0),
             "normals",
@@ -140,7 +139,7 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "shading_normal",
-            true,
+            Needs::Gl,
             &["shading_normal"],
             test("shading.normal", 2.0),
             "normals",
@@ -162,7 +161,7 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
             let base = probe.replace('.', "_");
             v.push(Probe::single(
                 probe,
-                true,
+                Needs::Gl,
                 needs,
                 test(&name, 1.0),
                 move |r| scene_probe(r, &r.code(tasks), s),

@@ -54,7 +54,3 @@ pub fn clip_cases() -> (Vec<f32>, Vec<f32>) {
     (points, planes)
 }
 
-/// The lab's test `n` (named within the lab) and its points.
-pub fn test(n: &str, points: f64) -> (String, f64) {
-    (n.to_string(), points)
-}

@@ -52,9 +52,9 @@ pub fn stencil_tests(s: &str) -> Vec<(String, f64)> {
 /// The image probe's tests on scene `s`: the frame against the solution's, and
 /// where the mirror shows against the CPU reference.
 pub fn image_tests(s: &str) -> Vec<(String, f64)> {
-    let mut v = vec![cases::test(&format!("image.{s}"), 1.0)];
+    let mut v = vec![crate::lab::test(&format!("image.{s}"), 1.0)];
     if cases::MIRROR_SCENES.contains(&s) {
-        v.push(cases::test(&format!("image.cpu_reference.{s}"), 1.0));
+        v.push(crate::lab::test(&format!("image.cpu_reference.{s}"), 1.0));
     }
     v
 }
@@ -63,9 +63,9 @@ pub fn image_tests(s: &str) -> Vec<(String, f64)> {
 /// passes, and after them.
 pub fn state_tests() -> Vec<(String, f64)> {
     vec![
-        cases::test("state.mirror_pass", 1.0),
-        cases::test("state.reflected_pass", 2.0),
-        cases::test("state.restored", 1.0),
+        crate::lab::test("state.mirror_pass", 1.0),
+        crate::lab::test("state.reflected_pass", 2.0),
+        crate::lab::test("state.restored", 1.0),
     ]
 }
 

@@ -5,9 +5,9 @@ use super::passes::{self, GpuScene, Mode};
 use super::{grade, reference, scene, PlanarMirror, Tasks};
 use crate::grading::catch;
 use crate::grading::{Failure, Record};
-use crate::lab::{Probe, Run, Side};
+use crate::lab::{Needs, Probe, Run, Side, test};
 use glam::Mat4;
-use super::cases::{MIRROR_SCENES, clip_cases, plane_cases, test, view_cases};
+use super::cases::{MIRROR_SCENES, clip_cases, plane_cases, view_cases};
 
 pub const IMAGE_SIZE: (u32, u32) = (256, 192);
 
@@ -31,7 +31,7 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
     let mut v = vec![
         Probe::values(
             "reflection.by_frame",
-            false,
+            Needs::Cpu,
             &["reflection_by_frame"],
             test("matrix.by_frame", 2.0),
             "by_frame",
@@ -51,7 +51,7 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "reflection.direct",
-            false,
+            Needs::Cpu,
             &["reflection_direct"],
             test("matrix.direct", 2.0),
             "direct",
@@ -66,7 +66,7 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "reflected_view",
-            false,
+            Needs::Cpu,
             &["reflected_view"],
             test("matrix.reflected_view", 1.0),
             "views",
@@ -81,7 +81,7 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "clip_plane",
-            false,
+            Needs::Cpu,
             &["clip_plane"],
             test("clip.plane", 1.0),
             "planes",
@@ -96,7 +96,7 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::values(
             "clip_distance",
-            true,
+            Needs::Gl,
             &["mirror_clip_distance"],
             test("clip.distance", 1.0),
             "distances",
@@ -116,7 +116,7 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::single(
             "playground.counter",
-            true,
+            Needs::Gl,
             &["coverage_counter"],
             test("stencil.playground.counter", 2.0),
             |r| counter(r, &r.code(tasks)),
@@ -126,7 +126,7 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
     for s in MIRROR_SCENES {
         v.push(Probe::new(
             format!("stencil.{s}"),
-            true,
+            Needs::Gl,
             &["draw_with_mirror"],
             grade::stencil_tests(s),
             move |r| stencil(r, &r.code(tasks), s),
@@ -136,7 +136,7 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
     for s in scene::SCENES {
         v.push(Probe::new(
             format!("image.{s}"),
-            true,
+            Needs::Gl,
             // Where the mirror is not seen, the scaffold skips the sequence.
             if MIRROR_SCENES.contains(&s) {
                 &FRAME_TASKS
@@ -150,7 +150,7 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
         if s == "front" {
             v.push(Probe::new(
                 "state",
-                true,
+                Needs::Gl,
                 &["draw_with_mirror"],
                 grade::state_tests(),
                 move |r| state(r, &r.code(tasks), s),

@@ -661,7 +661,7 @@ pub fn exit_error(o: &Outcome, name: &str) -> Option<(f64, usize, usize)> {
 /// reference's mean error plus 0.1° (the same mesh and buffer give the same
 /// error up to rounding; a wrong index or a skipped interface adds degrees),
 /// no pixel without a usable direction.
-pub fn scene(c: &Check, name: &str) -> (Finding, Finding) {
+pub fn scene(c: &Check, name: &str) -> (Finding, Option<Finding>) {
     let base = format!("scene_{name}");
     let image = finite_picture(c.student, image_test(&base, c.reference, c.student, c.out, SOLUTION_FLIP_MAX));
     let directions = match [c.reference, c.student].map(|o| exit_error(o, name)) {
@@ -671,5 +671,5 @@ pub fn scene(c: &Check, name: &str) -> (Finding, Finding) {
         }
         _ => Finding::new(false, "no exit directions were recorded".into()),
     };
-    (image, directions)
+    (image, Some(directions))
 }

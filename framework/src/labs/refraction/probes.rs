@@ -7,7 +7,7 @@ use super::{grade, Refraction, Tasks};
 use crate::core::{Framebuffer, GpuMesh, Program, Texture2d};
 use crate::grading::table::table_probe_rgba;
 use crate::grading::{catch, Failure, Record};
-use crate::lab::{Probe, Run, Verdict};
+use crate::lab::{Needs, Probe, Run, Verdict, test};
 use glam::{Mat4, Vec3, Vec4};
 use glow::HasContext;
 use super::cases::{BACK_CENTRE, BACK_SIZE, IMAGE_SIZE, MAIN_VIEWPORT, MARCH_BUFFER, TABLE, back_projection, exit_cases, exit_pixels, fresnel_cases, march_buffer, march_cases, march_projection, mix_cases, one_cases, refract_cases};
@@ -71,12 +71,11 @@ fn vectors(cases: &[(Vec3, Vec3, Vec3)]) -> [Vec<f32>; 3] {
 pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
     let tasks = &lab.tasks;
     let environment = lab.environment;
-    let test = |name: &str, points: f64| (name.to_string(), points);
     let named = |names: &[(&str, f64)]| names.iter().map(|(n, p)| test(n, *p)).collect::<Vec<_>>();
     let mut v = vec![
         Probe::new(
             "refract",
-            false,
+            Needs::Cpu,
             &["refract"],
             named(&grade::REFRACT_TESTS),
             |r| {
@@ -99,7 +98,7 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
         .same_length(&["t"]),
         Probe::new(
             "bec_refract",
-            true,
+            Needs::Gl,
             &["bec_refract"],
             vec![test("refract.glsl_formula", 1.0), test("refract.glsl_builtin", 1.0)],
             |r| {
@@ -114,7 +113,7 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::new(
             "transmitted",
-            true,
+            Needs::Gl,
             &["transmitted"],
             vec![test("transmitted.refraction", 1.0), test("transmitted.total_internal", 2.0)],
             |r| {
@@ -130,7 +129,7 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
         fresnel_probe(tasks, "fresnel", [test("fresnel.exact", 1.0), test("fresnel.exact_inside", 1.0)]),
         Probe::values(
             "fresnel_mix",
-            true,
+            Needs::Gl,
             &["fresnel_mix"],
             test("fresnel.mix", 1.0),
             "c",
@@ -150,7 +149,7 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
         .same_length(&["c"]),
         Probe::new(
             "one_interface",
-            true,
+            Needs::Gl,
             &["one_interface"],
             vec![test("one_interface.direction", 2.0), test("one_interface.facing", 1.0)],
             |r| {
@@ -164,7 +163,7 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::new(
             "back_faces",
-            true,
+            Needs::Gl,
             &["draw_back_faces"],
             named(&grade::BACK_TESTS),
             move |r| back_probe(r, &r.code(tasks)),
@@ -172,7 +171,7 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::new(
             "march",
-            true,
+            Needs::Gl,
             &["march"],
             vec![test("march.linear", 2.0), test("march.refined", 2.0)],
             |r| {
@@ -195,7 +194,7 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
         ),
         Probe::new(
             "exit_direction",
-            true,
+            Needs::Gl,
             &["exit_direction"],
             vec![test("exit.refraction", 2.0), test("exit.total_internal", 1.0)],
             |r| {
@@ -210,19 +209,13 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
     ];
     for s in render::GRADED {
         let scene = render::scene(s).expect("graded scenes exist");
-        v.push(Probe::new(
-            format!("scene.{s}"),
-            true,
+        let exits = Some(test(&format!("scene.truth.{s}"), 1.0));
+        v.push(Probe::scene(
+            s,
             scene.variant.tasks(),
-            vec![test(&format!("scene.end_to_end.{s}"), 1.0), test(&format!("scene.truth.{s}"), 1.0)],
+            exits,
             move |r| scene_probe(r, &r.code(tasks), environment, s),
-            move |c| {
-                let (image, directions) = grade::scene(c, s);
-                vec![
-                    Verdict::of(format!("scene.end_to_end.{s}"), image),
-                    Verdict::of(format!("scene.truth.{s}"), directions),
-                ]
-            },
+            move |c| grade::scene(c, s),
         ));
     }
     v
@@ -233,7 +226,7 @@ fn fresnel_probe<'a>(tasks: &'a crate::lab::Sides<'a, dyn Tasks + 'a>, task: &'s
     let names = tests.clone().map(|t| t.0);
     Probe::new(
         task,
-        false,
+        Needs::Cpu,
         &[task],
         tests.to_vec(),
         move |r| {

@@ -9,7 +9,7 @@ use super::scene::{self, Scene};
 use super::truth;
 use super::{grade, Settings, Variant};
 use crate::grading::{Failure, Record};
-use crate::lab::Probe;
+use crate::lab::{Needs, Probe};
 use crate::labs::normal_mapping as nm;
 use crate::Context;
 use std::path::Path;
@@ -39,7 +39,7 @@ pub fn all<'a>(lab: &'a super::ReliefMapping<'a>) -> Vec<Probe<'a>> {
         .map(|(i, &t)| {
             Probe::single(
                 format!("task.{t}"),
-                true,
+                Needs::Gl,
                 std::slice::from_ref(&TASKS[i]),
                 (format!("task.{t}"), 2.0),
                 move |r| {
@@ -54,7 +54,7 @@ pub fn all<'a>(lab: &'a super::ReliefMapping<'a>) -> Vec<Probe<'a>> {
     for g in GRADED {
         v.push(Probe::new(
             format!("variant.{}", g.name()),
-            true,
+            Needs::Gl,
             super::gpu::needs(g),
             grade::variant_tests(g),
             move |r| {
