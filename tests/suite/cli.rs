@@ -27,7 +27,7 @@ fn results(path: &Path) -> Value {
 fn cli_list_names_every_lab_of_the_table() {
     let (ok, out, _) = labs(&["list"]);
     assert!(ok);
-    assert_eq!(labs::all().count(), 8, "the course has eight labs");
+    // How many labs there are is `tests/totals.rs`' to pin, with their tests.
     for (lab, _) in labs::all() {
         assert!(
             out.contains(lab.name),

@@ -128,8 +128,18 @@ fn each_named_scene_shows_its_own_picture() {
         ("refraction", ["sphere_one", "torus_two"]),
         ("glossy_reflections", ["sphere_city", "torus_sun"]),
     ];
-    let names: Vec<&str> = labs::LABS.iter().map(|l| l.info().name).collect();
-    assert_eq!(names, cases.map(|c| c.0), "every lab, in the table's order");
+    // A lab without named scenes has no window of its own to show them in.
+    let names: Vec<&str> = labs::LABS
+        .iter()
+        .map(|l| l.info())
+        .filter(|i| !i.scenes.is_empty())
+        .map(|i| i.name)
+        .collect();
+    assert_eq!(
+        names,
+        cases.map(|c| c.0),
+        "every lab with scenes, in the table's order"
+    );
     for (lab, scenes) in cases {
         let mut views = vec![];
         for scene in scenes {
