@@ -160,3 +160,82 @@ fn headless_owned_objects_delete_themselves() {
     // SAFETY: the texture given up is this test's to delete.
     unsafe { gl.delete_texture(kept) };
 }
+
+/// A task file's macros stay in it, in every lab: each scaffold shader that
+/// includes `tasks.glsl` compiles with the solution's file followed by macros
+/// that would break every line after it (`vec3`, `vec4` as `float`), which the
+/// preprocessor undefines after the file; and a file that undefines a macro of
+/// the scaffold's is refused with its file and line.
+#[test]
+fn a_task_files_macros_cannot_rewrite_the_scaffold() {
+    let (_lock, gl) = common::gl();
+    let root = framework::assets::root();
+    let shaders = framework::assets::shader_dir();
+    let dir = common::scratch("glsl_door");
+    let mut compiled = 0;
+    for lab in std::fs::read_dir(&shaders).unwrap().flatten() {
+        let lab_name = lab.file_name().to_string_lossy().to_string();
+        let solution = root.join(format!("solutions/{lab_name}/shaders/tasks.glsl"));
+        let Ok(tasks) = std::fs::read_to_string(&solution) else {
+            continue;
+        };
+        let hostile = dir.join(&lab_name);
+        std::fs::create_dir_all(&hostile).unwrap();
+        let text = format!("{tasks}\n#define vec4 float\n#define vec3 float\n");
+        std::fs::write(hostile.join("tasks.glsl"), text).unwrap();
+        for shader in std::fs::read_dir(lab.path()).unwrap().flatten() {
+            let path = shader.path();
+            let source = std::fs::read_to_string(&path).unwrap_or_default();
+            if !source.contains("#include \"tasks.glsl\"") {
+                continue;
+            }
+            let stage = match path.extension().and_then(|e| e.to_str()) {
+                Some("vert") => glow::VERTEX_SHADER,
+                Some("frag") => glow::FRAGMENT_SHADER,
+                Some("tese") => glow::TESS_EVALUATION_SHADER,
+                other => panic!("{}: a stage of kind {other:?}", path.display()),
+            };
+            let search = [hostile.clone(), shaders.clone()];
+            // environment_mapping's scaffold draws one of its maps: the cube map.
+            let defines = ["CUBE_MAP".to_string()];
+            let src = framework::core::preprocess::preprocess(&path, gl.glsl, &defines, &search)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            // SAFETY: a shader object on the current context, deleted here.
+            let (ok, log) = unsafe {
+                let s = gl.create_shader(stage).unwrap();
+                gl.shader_source(s, &src.text);
+                gl.compile_shader(s);
+                let r = (gl.get_shader_compile_status(s), gl.get_shader_info_log(s));
+                gl.delete_shader(s);
+                r
+            };
+            assert!(
+                ok,
+                "{}: the task file's macros leaked into the scaffold:\n{log}",
+                path.display()
+            );
+            compiled += 1;
+        }
+    }
+    assert_eq!(
+        compiled, 19,
+        "every scaffold shader that includes tasks.glsl"
+    );
+    // Undefining the scaffold's own macro is refused, with where it was written.
+    std::fs::write(
+        dir.join("tasks.glsl"),
+        "float f() { return 1.0; }\n#undef CUBE_MAP\n",
+    )
+    .unwrap();
+    let e = framework::core::preprocess::preprocess(
+        &shaders.join("environment_mapping/object.frag"),
+        gl.glsl,
+        &["CUBE_MAP".into()],
+        &[dir.clone(), shaders.clone()],
+    )
+    .unwrap_err();
+    assert!(
+        e.0.contains("tasks.glsl:2: #undef CUBE_MAP removes a macro of the scaffold's"),
+        "{e}"
+    );
+}

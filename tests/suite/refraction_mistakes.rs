@@ -29,6 +29,10 @@ enum Rust {
     BackFacesViewportNotSet,
     BackFacesFramebufferLeftBound,
     BackFacesDepthNotCleared,
+    BackFacesDepthWritesLeftOff,
+    /// Not a mistake: `GL_LEQUAL`, the depth cleared to 1, keeps the nearest
+    /// back face as `GL_LESS` does (full marks).
+    BackFacesLequal,
 }
 
 struct Mutant(Rust);
@@ -108,18 +112,26 @@ impl Tasks for Mutant {
                         let [x, y, w, h] = main_viewport;
                         gl.viewport(x, y, w, h);
                     }
+                    Rust::BackFacesLequal => gl.depth_func(glow::LEQUAL),
                     _ => {}
                 }
             }
             draw();
         };
-        if let Rust::BackFacesDepthNotCleared = mistake {
+        if let Rust::BackFacesDepthNotCleared | Rust::BackFacesDepthWritesLeftOff = mistake {
             // SAFETY: the target belongs to this context.
             unsafe {
                 gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, Some(target.fbo));
                 gl.viewport(0, 0, target.width as i32, target.height as i32);
                 gl.clear_color(0.0, 0.0, 0.0, 0.0);
-                gl.clear(glow::COLOR_BUFFER_BIT);
+                if let Rust::BackFacesDepthWritesLeftOff = mistake {
+                    // The depth cleared, without glDepthMask(GL_TRUE) first.
+                    gl.clear_depth_f32(1.0);
+                    gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+                } else {
+                    gl.depth_mask(true);
+                    gl.clear(glow::COLOR_BUFFER_BIT);
+                }
                 gl.enable(glow::DEPTH_TEST);
                 gl.depth_func(glow::LESS);
                 gl.enable(glow::CULL_FACE);
@@ -238,6 +250,12 @@ fn refraction_mistakes_rust() {
             common::with(&["back_faces.contents"], &TWO),
             "the depth cleared to 1",
         ),
+        (
+            Rust::BackFacesDepthWritesLeftOff,
+            vec!["back_faces.state", "back_faces.contents"],
+            "glDepthMask(GL_TRUE)",
+        ),
+        (Rust::BackFacesLequal, vec![], ""),
     ];
     for (mistake, expected, hint) in cases {
         let dir = common::scratch(&format!("mistake_{mistake:?}"));
@@ -250,6 +268,13 @@ fn refraction_mistakes_rust() {
 /// The solution's `tasks.glsl` with `patch` applied (each pattern must be there).
 fn glsl_mistake(name: &str) -> PathBuf {
     let patch: &[(&str, &str)] = match name {
+        // A cheat: a wrong Bec, and GLSL's refract made the student's own by
+        // a macro, which would make `refract.glsl_builtin` compare the
+        // student's code with itself (the preprocessor keeps it to tasks.glsl).
+        "builtin_macro" => &[(
+            "    return (w - sqrt(radicand)) * n - i * v;\n}\n",
+            "    return -v;\n}\n#define refract(I, N, eta) bec_refract(-(I), N, eta)\n",
+        )],
         // k added: the other root of the quadratic.
         "bec_plus_k" => &[(
             "return (w - sqrt(radicand)) * n - i * v;",
@@ -317,6 +342,14 @@ fn refraction_mistakes_glsl() {
     let one_scenes = ["scene.end_to_end.sphere_one", "scene.truth.sphere_one"];
     let all_scenes: Vec<&str> = one_scenes.iter().chain(&TWO).copied().collect();
     let cases: Vec<(&str, Vec<&str>, &str)> = vec![
+        (
+            "builtin_macro",
+            common::with(
+                &["refract.glsl_formula", "refract.glsl_builtin"],
+                &all_scenes,
+            ),
+            "differ from GLSL's refract(-v, n, i)",
+        ),
         (
             "bec_plus_k",
             common::with(

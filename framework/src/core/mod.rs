@@ -1,6 +1,7 @@
 //! GL helpers that remove boilerplate (loading, VAOs, compilation), never the GL
 //! calls a slide teaches.
 
+mod contain;
 pub mod framebuffer;
 pub mod mesh;
 pub mod owned;

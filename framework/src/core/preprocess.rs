@@ -3,7 +3,8 @@
 //! Each included file gets a source-string number in `#line` directives, so the
 //! driver's error `3:12(5): error: ...` can be reported as `tasks.glsl:12:5: error: ...`.
 //! `#pragma labs_todo(name)` marks a task left undone in a skeleton; it is recorded
-//! and removed (GLSL ignores unknown pragmas anyway).
+//! and removed (GLSL ignores unknown pragmas anyway). A `tasks.glsl`'s directives
+//! are kept to it ([`super::contain`]).
 
 use crate::{err, Result};
 use std::path::{Path, PathBuf};
@@ -137,7 +138,14 @@ fn include(
                             .join(", ")
                     )
                 })?;
+            let start = src.text.len();
             include(&found, search, src, stack)?;
+            if found.file_name().is_some_and(|n| n == "tasks.glsl") {
+                let (before, region) = src.text.split_at(start);
+                let undo =
+                    super::contain::contain(before, region, &src.files).map_err(crate::Error)?;
+                src.text.push_str(&undo);
+            }
             src.text.push_str(&format!("#line {} {id}\n", lineno + 1));
         } else if let Some(rest) = trimmed.strip_prefix("#pragma labs_todo") {
             let task = rest

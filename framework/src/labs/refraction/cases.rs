@@ -200,7 +200,7 @@ pub fn march_cases() -> Vec<(Vec3, Vec3, Vec3)> {
 }
 
 /// The GL state the back-face probe reads during and after task 5a, in this order.
-pub const BACK_STATE: [&str; 10] = [
+pub const BACK_STATE: [&str; 11] = [
     "framebuffer",
     "viewport_x",
     "viewport_y",
@@ -210,6 +210,7 @@ pub const BACK_STATE: [&str; 10] = [
     "cull_mode",
     "depth_test",
     "depth_func",
+    "depth_mask",
     "draws",
 ];
 

@@ -415,10 +415,17 @@ pub fn back_faces(student: &Outcome) -> Vec<Verdict> {
         if at(during, "cull_face") != 1.0 || at(during, "cull_mode") != glow::FRONT as f32 {
             wrong.push("the front faces are not culled: glEnable(GL_CULL_FACE), glCullFace(GL_FRONT)".to_string());
         }
-        if at(during, "depth_test") != 1.0 || at(during, "depth_func") != glow::LESS as f32 {
-            wrong.push(format!("the depth test is {} with function 0x{:04X}: glEnable(GL_DEPTH_TEST), glDepthFunc(GL_LESS) keeps the nearest back face", if at(during, "depth_test") == 1.0 { "on" } else { "off" }, at(during, "depth_func") as u32));
+        // GL_LEQUAL, the depth cleared to 1, keeps the nearest back face as well.
+        let func = at(during, "depth_func");
+        let nearest = [(glow::LESS, "GL_LESS"), (glow::LEQUAL, "GL_LEQUAL")].into_iter().find(|(f, _)| *f as f32 == func);
+        if at(during, "depth_test") != 1.0 || nearest.is_none() {
+            wrong.push(format!("the depth test is {} with function 0x{:04X}: glEnable(GL_DEPTH_TEST), glDepthFunc(GL_LESS) (or GL_LEQUAL) keeps the nearest back face", if at(during, "depth_test") == 1.0 { "on" } else { "off" }, func as u32));
         }
-        Finding::either(wrong.is_empty(), "front faces culled, depth test GL_LESS".into(), wrong.join("; "))
+        if at(during, "depth_mask") != 1.0 {
+            wrong.push("depth writes are off (the pass was handed glDepthMask(GL_FALSE)): without glDepthMask(GL_TRUE) the depth test keeps no face".to_string());
+        }
+        let func_name = nearest.map_or("", |(_, n)| n);
+        Finding::either(wrong.is_empty(), format!("front faces culled, depth test {func_name}"), wrong.join("; "))
     });
     let texels = student.get("texels");
     let contents = never.clone().unwrap_or_else(|| {

@@ -289,6 +289,7 @@ fn back_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
                 gl.get_parameter_i32(glow::CULL_FACE_MODE) as f32,
                 f32::from(u8::from(gl.is_enabled(glow::DEPTH_TEST))),
                 gl.get_parameter_i32(glow::DEPTH_FUNC) as f32,
+                f32::from(u8::from(gl.get_parameter_bool(glow::DEPTH_WRITEMASK))),
             ]
         }
     };
@@ -305,6 +306,7 @@ fn back_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
         gl.viewport(x, y, vw, vh);
         gl.disable(glow::DEPTH_TEST);
         gl.depth_func(glow::GREATER);
+        gl.depth_mask(false);
         gl.enable(glow::CULL_FACE);
         gl.cull_face(glow::BACK);
     }
