@@ -25,7 +25,10 @@ enum Rust {
     ParaboloidBackNotMirrored,
     LatLongHalfTurn,
     CubeNegZSignOfSc,
+    /// Not a mistake: ties broken X before Y before Z, a face the direction
+    /// lies on, which GL leaves to the implementation (full marks).
     CubeTiesPreferX,
+    CubeTiesFallToPosX,
     CubeFacesXSwapped,
     CubeUploadedAsSrgb8,
     CubeWithoutMipmaps,
@@ -192,6 +195,21 @@ impl Tasks for Mutant {
         let (face, st) = Solution.cube_face(r);
         match self.0 {
             Rust::CubeNegZSignOfSc if face == 5 => (face, Vec2::new(1.0 - st.x, st.y)),
+            // Strict comparisons on all three axes: a tie falls through to +X.
+            Rust::CubeTiesFallToPosX => {
+                let a = r.abs();
+                let strict = (a.x > a.y && a.x > a.z)
+                    || (a.y > a.x && a.y > a.z)
+                    || (a.z > a.x && a.z > a.y);
+                if strict {
+                    (face, st)
+                } else {
+                    (
+                        0,
+                        Vec2::new((-r.z / a.x + 1.0) / 2.0, (-r.y / a.x + 1.0) / 2.0),
+                    )
+                }
+            }
             Rust::CubeTiesPreferX => {
                 let a = r.abs();
                 if a.x >= a.y && a.x >= a.z {
@@ -289,10 +307,11 @@ fn environment_mapping_mistakes_rust() {
             vec!["cube.face_table", "cube.gpu_texel"],
             "their signs), by face: -Z",
         ),
+        (Rust::CubeTiesPreferX, vec![], ""),
         (
-            Rust::CubeTiesPreferX,
+            Rust::CubeTiesFallToPosX,
             vec!["cube.gpu_ties"],
-            "edges and corners",
+            "a face they do not lie on",
         ),
         (
             Rust::CubeFacesXSwapped,

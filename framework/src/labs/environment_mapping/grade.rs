@@ -268,7 +268,7 @@ pub fn cube_face(student: &Outcome) -> Finding {
 
 /// Task 3 against the GPU's own lookup (the reference's record): at texel
 /// centres, the face and texel `(floor(s N), floor(t N))`; at edges and corners,
-/// the face the GPU picks.
+/// a face the direction lies on (GL leaves the tie to the implementation).
 pub fn cube_gpu(reference: &Outcome, student: &Outcome) -> (Finding, Finding) {
     let (centres, ties) = cases::texel_cases();
     let (gpu, got) = (reference.get("gpu"), student.get("student"));
@@ -303,19 +303,32 @@ pub fn cube_gpu(reference: &Outcome, student: &Outcome) -> (Finding, Finding) {
     } else {
         Finding::new(false, format!("{wrong} of {} texel centres read another face or texel than the GPU's texture(samplerCube, r)", centres.len()))
     };
+    // GL leaves a tie to the implementation: any face whose axis ties for the
+    // largest |component| (with that component's sign) is right. The GPU's own
+    // pick is one of them, or the probe's ties are not ties.
+    let tied = |d: &Vec3| -> Vec<f32> {
+        let m = d.abs().max_element();
+        (0..3).filter(|&k| d[k].abs() == m).map(|k| (2 * k + usize::from(d[k] < 0.0)) as f32).collect()
+    };
+    let gpu_off = ties.iter().zip(gpu.chunks(3).skip(centres.len())).filter(|(d, g)| !tied(d).contains(&g[0])).count();
+    if gpu_off > 0 {
+        let m = format!("the grader's GPU picks a face a tie does not lie on for {gpu_off} directions (a grader problem: tell your instructor)");
+        return (texels, Finding::new(false, m));
+    }
     let tie_wrong: Vec<String> = ties
         .iter()
-        .zip(gpu.chunks(3).zip(got.chunks(3)).skip(centres.len()))
-        .filter(|(_, (g, s))| g[0] != s[0])
-        .map(|(d, (g, s))| {
-            format!("{d:?}: {} where the GPU picks {}", face_name(s[0]), face_name(g[0]))
+        .zip(got.chunks(3).skip(centres.len()))
+        .filter(|(d, s)| !tied(d).contains(&s[0]))
+        .map(|(d, s)| {
+            let faces: Vec<&str> = tied(d).into_iter().map(face_name).collect();
+            format!("{d:?}: {} where it lies on {}", face_name(s[0]), faces.join(" and "))
         })
         .collect();
     let tie = if tie_wrong.is_empty() {
-        Finding::new(true, format!("all {} directions on edges and corners pick the GPU's face", ties.len()))
+        Finding::new(true, format!("all {} directions on edges and corners pick a face they lie on", ties.len()))
     } else {
         Finding::new(false, format!(
-                "{} of {} directions on the cube's edges and corners pick another face than the GPU (see the handout's rule for ties); first: {}",
+                "{} of {} directions on the cube's edges and corners pick a face they do not lie on (a tie may go to any face whose axis ties for the largest |component|, with that component's sign); first: {}",
                 tie_wrong.len(),
                 ties.len(),
                 tie_wrong[0]
