@@ -34,6 +34,11 @@ enum Mistake {
     FramebufferLeftBound,
     EveryFaceEveryTime,
     FaceSeesIgnoresRadius,
+    TargetLeftBound,
+    StatusOneMessageForAll,
+    StatusNameOnly,
+    FacesAfterTheFirstInRgba8,
+    ViewportRestoredAtOrigin,
 }
 
 struct Mutant(Mistake);
@@ -44,6 +49,14 @@ impl Tasks for Mutant {
             Mistake::StatusWithoutNames => {
                 (status != glow::FRAMEBUFFER_COMPLETE).then(|| "framebuffer incomplete".into())
             }
+            // One message that names every status, whatever the status.
+            Mistake::StatusOneMessageForAll => (status != glow::FRAMEBUFFER_COMPLETE).then(|| {
+                "incomplete: GL_FRAMEBUFFER_UNDEFINED, GL_FRAMEBUFFER_INCOMPLETE_ATTACHMENT, GL_FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT, GL_FRAMEBUFFER_INCOMPLETE_DRAW_BUFFER, GL_FRAMEBUFFER_INCOMPLETE_READ_BUFFER, GL_FRAMEBUFFER_UNSUPPORTED, GL_FRAMEBUFFER_INCOMPLETE_MULTISAMPLE or GL_FRAMEBUFFER_INCOMPLETE_LAYER_TARGETS".into()
+            }),
+            // The status's name alone, nothing of what it means.
+            Mistake::StatusNameOnly => Solution
+                .framebuffer_error(status)
+                .map(|m| m.split_whitespace().find(|w| w.starts_with("GL_")).unwrap_or(&m).trim_end_matches(':').to_string()),
             _ => Solution.framebuffer_error(status),
         }
     }
@@ -99,6 +112,24 @@ impl Tasks for Mutant {
                         None,
                     );
                     gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+                }
+                Mistake::TargetLeftBound => gl.bind_framebuffer(glow::FRAMEBUFFER, Some(t.fbo)),
+                Mistake::FacesAfterTheFirstInRgba8 => {
+                    gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(t.cube));
+                    for f in 1..6 {
+                        gl.tex_image_2d(
+                            glow::TEXTURE_CUBE_MAP_POSITIVE_X + f,
+                            0,
+                            glow::RGBA8 as i32,
+                            size as i32,
+                            size as i32,
+                            0,
+                            glow::RGBA,
+                            glow::UNSIGNED_BYTE,
+                            glow::PixelUnpackData::Slice(None),
+                        );
+                    }
+                    gl.bind_texture(glow::TEXTURE_CUBE_MAP, None);
                 }
                 Mistake::MipmappedFilterWithoutMipmaps => {
                     gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(t.cube));
@@ -172,7 +203,11 @@ impl Tasks for Mutant {
                 gl.bind_framebuffer(glow::FRAMEBUFFER, None);
             }
             let [x, y, w, h] = main_viewport;
-            gl.viewport(x, y, w, h);
+            if self.0 == Mistake::ViewportRestoredAtOrigin {
+                gl.viewport(0, 0, w, h);
+            } else {
+                gl.viewport(x, y, w, h);
+            }
         }
     }
     fn face_sees(&self, face: usize, centre: Vec3, object: Vec3, radius: f32) -> bool {
@@ -315,6 +350,31 @@ fn dynamic_reflections_mistakes() {
             Mistake::FaceSeesIgnoresRadius,
             &["skip.face_sees"],
             "said unseen",
+        ),
+        (Mistake::TargetLeftBound, &["fbo.complete"], "is left bound"),
+        (
+            Mistake::StatusOneMessageForAll,
+            &["fbo.status_messages"],
+            "names another status",
+        ),
+        (
+            Mistake::StatusNameOnly,
+            &["fbo.status_messages"],
+            "does not say what it means",
+        ),
+        (
+            Mistake::FacesAfterTheFirstInRgba8,
+            &[
+                "fbo.colour_attachment",
+                "scene.end_to_end.static",
+                "scene.end_to_end.moving",
+            ],
+            "not all in the same format",
+        ),
+        (
+            Mistake::ViewportRestoredAtOrigin,
+            &["pass.state_restored"],
+            "not restored",
         ),
     ];
     let mut wrong = vec![];

@@ -34,6 +34,7 @@ enum Rust {
     CubeWithoutMipmaps,
     CubeWrapRepeat,
     CubeNotSeamless,
+    CubeMaxLevelZero,
 }
 
 struct Mutant(Rust);
@@ -133,6 +134,8 @@ fn upload(gl: &Context, size: u32, faces: &[Vec<f32>; 6], mistake: Rust) -> glow
                 }
             }
             Rust::CubeNotSeamless => gl.disable(glow::TEXTURE_CUBE_MAP_SEAMLESS),
+            // The levels made, then only level 0 left to read.
+            Rust::CubeMaxLevelZero => gl.tex_parameter_i32(c, glow::TEXTURE_MAX_LEVEL, 0),
             _ => {}
         }
     }
@@ -308,6 +311,16 @@ fn environment_mapping_mistakes_rust() {
             "their signs), by face: -Z",
         ),
         (Rust::CubeTiesPreferX, vec![], ""),
+        (
+            Rust::CubeMaxLevelZero,
+            vec![
+                "upload.mipmaps",
+                "scene.end_to_end.sphere_cube",
+                "scene.end_to_end.torus_cube",
+                "scene.end_to_end.torus_cube_vertex",
+            ],
+            "GL_TEXTURE_MAX_LEVEL 0",
+        ),
         (
             Rust::CubeTiesFallToPosX,
             vec!["cube.gpu_ties"],

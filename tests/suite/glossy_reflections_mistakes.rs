@@ -19,6 +19,7 @@ static REFERENCE: Reference = Reference::new();
 #[derive(Clone, Copy, Debug)]
 enum Rust {
     RadicalInverseBitsInOrder,
+    RadicalInverseTruncatedTo24Bits,
     PhongNormalisedAsBlinn,
     PhongAngleFromUx,
     GgxPdfWithoutJacobian,
@@ -35,6 +36,9 @@ impl Tasks for Mutant {
     fn radical_inverse(&self, i: u32) -> f32 {
         match self.0 {
             Rust::RadicalInverseBitsInOrder => (i as f64 / 4_294_967_296.0) as f32,
+            // The 24 high bits of the mirror only, as many as an f32 holds near
+            // 1: the small values lose every bit (2^-32 becomes 0).
+            Rust::RadicalInverseTruncatedTo24Bits => (i.reverse_bits() >> 8) as f32 / 16_777_216.0,
             _ => Solution.radical_inverse(i),
         }
     }
@@ -170,6 +174,11 @@ fn glossy_reflections_mistakes_rust() {
             Rust::RadicalInverseBitsInOrder,
             vec!["lobes.radical_inverse"],
             "the bits in their own order",
+        ),
+        (
+            Rust::RadicalInverseTruncatedTo24Bits,
+            vec!["lobes.radical_inverse"],
+            "got 0.000e0",
         ),
         (
             Rust::PhongNormalisedAsBlinn,

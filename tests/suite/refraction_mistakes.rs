@@ -21,6 +21,7 @@ enum Rust {
     RefractRatioInverted,
     RefractVTowardsTheSurface,
     RefractNoUnitRatioCase,
+    RefractThresholdTooLarge,
     SchlickF0AgainstAir,
     SchlickInsideIncidentCosine,
     FresnelNoTotalReflection,
@@ -47,6 +48,17 @@ impl Tasks for Mutant {
                 let w = i * v.dot(n);
                 let radicand = 1.0 + (w - i) * (w + i);
                 (radicand >= 0.0).then(|| (w - radicand.sqrt()) * n - i * v)
+            }
+            // Total internal reflection taken from a radicand of 1e-4 down,
+            // "to be safe": the rays just inside the critical angle are lost.
+            Rust::RefractThresholdTooLarge => {
+                let w = i * v.dot(n);
+                let radicand = 1.0 + (w - i) * (w + i);
+                if radicand < 1e-4 {
+                    None
+                } else {
+                    Solution.refract(v, n, i)
+                }
             }
             _ => Solution.refract(v, n, i),
         }
@@ -209,6 +221,12 @@ fn refraction_mistakes_rust() {
             Rust::RefractNoUnitRatioCase,
             vec!["refract.unit_ratio"],
             "cancels at grazing",
+        ),
+        (
+            Rust::RefractThresholdTooLarge,
+            // At i = 1 the radicand is cos² θ: grazing rays lost too.
+            vec!["refract.total_internal", "refract.unit_ratio"],
+            "critical",
         ),
         (
             Rust::SchlickF0AgainstAir,

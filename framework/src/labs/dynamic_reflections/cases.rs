@@ -25,7 +25,8 @@ pub const STATUSES: [(u32, Option<&str>); 11] = [
 pub const PROBE_SIZE: u32 = 32;
 
 /// The main viewport the pass probe sets before task 3, smaller than a face.
-pub const MAIN_VIEWPORT: [i32; 4] = [0, 0, 20, 12];
+/// Its origin is not (0, 0), so that a restore that sets only the size shows.
+pub const MAIN_VIEWPORT: [i32; 4] = [3, 5, 20, 12];
 
 /// The faces of the pass probe's second call.
 pub const PARTIAL: [bool; 6] = [true, false, true, false, false, true];
@@ -49,8 +50,10 @@ pub fn face_sees_cases() -> Vec<(usize, Vec3, Vec3, f32)> {
 }
 
 /// The GL state the create probe reads, in this order.
-pub const CREATE_STATE: [&str; 16] = [
+pub const CREATE_STATE: [&str; 18] = [
     "complete",
+    "bound_after",
+    "formats_agree",
     "colour_type",
     "colour_is_cube",
     "colour_face",

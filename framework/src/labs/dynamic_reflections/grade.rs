@@ -19,14 +19,21 @@ fn finding(bad: Vec<String>, ok: impl Into<String>, what: &str) -> Finding {
 /// message with its GL name; for 0 and an undefined value, some message.
 pub fn status_messages(student: &Outcome) -> Finding {
     let got = cases::decode(student.get("messages"));
+    let names: Vec<&str> = cases::STATUSES.iter().filter_map(|s| s.1).collect();
+    // Each status's own name and no other's (one message naming them all names
+    // none), and words of what it means besides the name.
+    let others = |m: &str, own: Option<&str>| names.iter().filter(|n| Some(**n) != own && m.contains(**n)).count();
+    let explains = |m: &str, own: &str| m.replace(own, " ").split_whitespace().filter(|w| w.chars().any(char::is_alphabetic)).count() >= 3;
     let mut bad = vec![];
     for (i, (status, name)) in cases::STATUSES.iter().enumerate() {
         match (i, got.get(i).cloned().flatten(), name) {
             (0, Some(m), _) => bad.push(format!("GL_FRAMEBUFFER_COMPLETE is no error, yet gives \"{m}\"")),
             (0, None, _) => {}
             (_, None, _) => bad.push(format!("0x{status:04X} gives no message")),
-            (_, Some(m), Some(n)) if !m.contains(n) => bad.push(format!("the message of 0x{status:04X} does not name {n}: \"{m}\"")),
             (_, Some(m), _) if m.trim().is_empty() => bad.push(format!("0x{status:04X} gives an empty message")),
+            (_, Some(m), Some(n)) if !m.contains(n) => bad.push(format!("the message of 0x{status:04X} does not name {n}: \"{m}\"")),
+            (_, Some(m), own) if others(&m, *own) > 0 => bad.push(format!("the message of 0x{status:04X} names another status than its own: \"{m}\"")),
+            (_, Some(m), Some(n)) if !explains(&m, n) => bad.push(format!("the message of 0x{status:04X} names {n} but does not say what it means: \"{m}\"")),
             _ => {}
         }
     }
@@ -43,10 +50,10 @@ pub fn create(student: &Outcome) -> Vec<(&'static str, Finding)> {
     let s = student.get("state");
     let a = |n| at(s, n);
     let gl = |v: u32| v as i64;
-    let complete = if a("complete") == 1 {
-        Finding::new(true, "glCheckFramebufferStatus: GL_FRAMEBUFFER_COMPLETE".into())
-    } else {
-        Finding::new(false, "the framebuffer is not complete (glCheckFramebufferStatus)".into())
+    let complete = match (a("complete") == 1, a("bound_after")) {
+        (true, 0) => Finding::new(true, "glCheckFramebufferStatus: GL_FRAMEBUFFER_COMPLETE".into()),
+        (true, fbo) => Finding::new(false, format!("the framebuffer is complete but framebuffer {fbo}, not 0, is left bound: glBindFramebuffer(GL_FRAMEBUFFER, 0) once it is made")),
+        (false, _) => Finding::new(false, "the framebuffer is not complete (glCheckFramebufferStatus)".into()),
     };
     let mut bad = vec![];
     if a("colour_type") != gl(glow::TEXTURE) || a("colour_is_cube") != 1 {
@@ -61,6 +68,8 @@ pub fn create(student: &Outcome) -> Vec<(&'static str, Finding)> {
     }
     if a("faces_of_size") != 1 {
         bad.push(format!("the texture is not a cube map of six {0}×{0} faces", cases::PROBE_SIZE));
+    } else if a("formats_agree") != 1 {
+        bad.push("the six faces are not all in the same format (a glTexImage2D for each, GL_RGBA16F)".into());
     }
     let floats = [glow::RGBA16F, glow::RGB16F, glow::RGBA32F, glow::RGB32F].map(gl);
     if !floats.contains(&a("internal_format")) {

@@ -127,6 +127,8 @@ fn create_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
     // SAFETY: queries on the student's objects, on the current context; a name
     // of another kind makes GL errors, which are cleared, and wrong values, which fail.
     unsafe {
+        // What the task left bound, before the probe binds anything.
+        let bound_after = gl.get_parameter_i32(glow::DRAW_FRAMEBUFFER_BINDING);
         while gl.get_error() != glow::NO_ERROR {}
         gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, Some(t.fbo));
         let complete = gl.check_framebuffer_status(glow::DRAW_FRAMEBUFFER) == glow::FRAMEBUFFER_COMPLETE;
@@ -146,6 +148,7 @@ fn create_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
         let level = |face: u32, p| gl.get_tex_level_parameter_i32(glow::TEXTURE_CUBE_MAP_POSITIVE_X + face, 0, p);
         let faces_of_size = is_cube && (0..6).all(|f| level(f, glow::TEXTURE_WIDTH) == n && level(f, glow::TEXTURE_HEIGHT) == n);
         let internal = if is_cube { level(0, glow::TEXTURE_INTERNAL_FORMAT) } else { 0 };
+        let formats_agree = is_cube && (1..6).all(|f| level(f, glow::TEXTURE_INTERNAL_FORMAT) == internal);
         let param = |p| if is_cube { gl.get_tex_parameter_i32(glow::TEXTURE_CUBE_MAP, p) } else { 0 };
         let (min, mag) = (param(glow::TEXTURE_MIN_FILTER), param(glow::TEXTURE_MAG_FILTER));
         let wraps = [glow::TEXTURE_WRAP_S, glow::TEXTURE_WRAP_T, glow::TEXTURE_WRAP_R].map(param);
@@ -163,6 +166,8 @@ fn create_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
             "state",
             vec![
                 b(complete),
+                bound_after as f32,
+                b(formats_agree),
                 colour_type as f32,
                 b(colour_is_cube),
                 colour_face as f32,

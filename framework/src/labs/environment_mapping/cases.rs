@@ -127,7 +127,7 @@ pub fn upload_faces() -> [Vec<f32>; 6] {
 }
 
 /// The GL state the upload probe reads after task 4, in this order.
-pub const UPLOAD_STATE: [&str; 9] = [
+pub const UPLOAD_STATE: [&str; 11] = [
     "min_filter",
     "mag_filter",
     "wrap_s",
@@ -137,6 +137,8 @@ pub const UPLOAD_STATE: [&str; 9] = [
     "internal_format",
     "top_level_width",
     "bound",
+    "base_level",
+    "max_level",
 ];
 
 /// Texel centres of a 64² sphere map (none lies on the rim: odd² + odd² is

@@ -428,7 +428,12 @@ pub fn upload(student: &Outcome) -> Vec<Verdict> {
                 .is_some_and(|v| (v - avg).abs() <= 0.02 * avg.abs().max(1.0))
         })
     });
-    let mipmaps = if at("top_level_width") == 1 && box_ok {
+    // The levels a lookup may read: from 0 to at least the 1×1 level.
+    let top = cases::UPLOAD_SIZE.trailing_zeros();
+    let (base, max) = (at("base_level"), at("max_level"));
+    let mipmaps = if at("top_level_width") == 1 && box_ok && (base != 0 || max < top) {
+        Finding::new(false, format!("the levels are made, but GL_TEXTURE_BASE_LEVEL {base} and GL_TEXTURE_MAX_LEVEL {max} keep a lookup from reading levels 0 to {top}: leave them at 0 and 1000"))
+    } else if at("top_level_width") == 1 && box_ok {
         Finding::new(true, "levels 1 to 4 made (glGenerateMipmap), level 1 the average of level 0".into())
     } else {
         Finding::new(false, "the mipmap levels are missing or not the average of level 0: glGenerateMipmap(GL_TEXTURE_CUBE_MAP) after the six faces".into())

@@ -340,6 +340,8 @@ fn upload_probe(r: &Run, tasks: &dyn super::Tasks) -> Result<Record, Failure> {
                 gl.get_tex_level_parameter_i32(face0, 0, glow::TEXTURE_INTERNAL_FORMAT) as f32,
                 gl.get_tex_level_parameter_i32(face0, top, glow::TEXTURE_WIDTH) as f32,
                 1.0,
+                param(glow::TEXTURE_BASE_LEVEL),
+                param(glow::TEXTURE_MAX_LEVEL),
             ],
         );
         gl.pixel_store_i32(glow::PACK_ALIGNMENT, 4);

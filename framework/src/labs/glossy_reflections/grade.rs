@@ -87,7 +87,14 @@ fn pdf_off(got: f64, want: f64, tol: f64) -> bool {
     (got - want).abs() > tol * want.abs() + 1e-6
 }
 
-/// Task 1a: the f32 nearest the exact 32-bit fraction, within half an ulp below 1 (6e-8).
+/// One unit in the last place of an f32 of `x`'s magnitude (x > 0).
+fn ulp_f32(x: f64) -> f64 {
+    2f64.powi(x.log2().floor() as i32 - 23)
+}
+
+/// Task 1a: within one ulp of the exact 32-bit fraction, at its own magnitude
+/// (the nearest f32 or a neighbour; 0 exactly for 0): an absolute bound would
+/// let the small values of the high bits go (2^-32 for i = 2^31).
 pub fn radical_inverse(student: &Outcome) -> Vec<Verdict> {
     let got = student.get("x");
     let cases = cases::radical_cases();
@@ -105,9 +112,10 @@ pub fn radical_inverse(student: &Outcome) -> Vec<Verdict> {
         if (*g as f64 - *i as f64 / 4_294_967_296.0).abs() < 6e-8 && *i != i.reverse_bits() {
             forward += 1;
         }
-        t.case((*g as f64 - want).abs() <= 6e-8, || format!("i = {i}: expected {want:.9}, got {g:.9}"));
+        let close = if want == 0.0 { *g == 0.0 } else { (*g as f64 - want).abs() <= ulp_f32(want) };
+        t.case(close, || format!("i = {i}: expected {want:.3e}, got {g:.3e}"));
     }
-    let mut f = t.finding("the bits mirrored about the binary point, to 6e-8", "differ from i's bits mirrored about the binary point (Σ b_k 2^-(k+1))");
+    let mut f = t.finding("the bits mirrored about the binary point, to one ulp of each value", "differ from i's bits mirrored about the binary point (Σ b_k 2^-(k+1))");
     if forward > t.total / 2 {
         f.message.push_str("; they look like i / 2³², the bits in their own order: the radical inverse reverses them");
     }

@@ -46,6 +46,14 @@ pub fn refract_cases() -> Vec<(Vec3, Vec3, f32)> {
             for d in [-1e-6, 1e-6, -1e-4, 1e-4] {
                 v.push(at(&mut rng, (critical + d) as f32, i));
             }
+            // Just past the band f32 cannot decide (radicand ±1e-5), on both
+            // sides: a total-internal-reflection threshold off by little shows.
+            for k2 in [2e-5f64, 5e-5, 2e-4, 1e-3] {
+                for k2 in [k2, -k2] {
+                    let theta = ((1.0 - k2).sqrt() / i as f64).asin();
+                    v.push(at(&mut rng, theta as f32, i));
+                }
+            }
         }
     }
     v
