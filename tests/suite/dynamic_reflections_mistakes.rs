@@ -39,6 +39,7 @@ enum Mistake {
     StatusNameOnly,
     FacesAfterTheFirstInRgba8,
     ViewportRestoredAtOrigin,
+    ColourNotCleared,
 }
 
 struct Mutant(Mistake);
@@ -191,8 +192,10 @@ impl Tasks for Mutant {
                 if self.0 != Mistake::ViewportNotSet {
                     gl.viewport(0, 0, n, n);
                 }
-                if self.0 != Mistake::NotCleared {
-                    gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+                match self.0 {
+                    Mistake::NotCleared => {}
+                    Mistake::ColourNotCleared => gl.clear(glow::DEPTH_BUFFER_BIT),
+                    _ => gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT),
                 }
                 passes.surroundings(cameras.views[i], cameras.projection);
                 if self.0 == Mistake::MirrorDrawnIntoItsOwnMap {
@@ -370,6 +373,11 @@ fn dynamic_reflections_mistakes() {
                 "scene.end_to_end.moving",
             ],
             "not all in the same format",
+        ),
+        (
+            Mistake::ColourNotCleared,
+            &["pass.clear", "pass.faces"],
+            "keep what they held before",
         ),
         (
             Mistake::ViewportRestoredAtOrigin,

@@ -28,6 +28,7 @@ enum Rust {
     PassesViewportNotSet,
     PassesLevelZeroOnly,
     PassesFramebufferLeftBound,
+    PassesOwnFramebuffer,
 }
 
 struct Mutant(Rust);
@@ -112,6 +113,19 @@ impl Tasks for Mutant {
                         let [x, y, w, h] = main_viewport;
                         gl.viewport(x, y, w, h);
                     }
+                }
+            }
+            // A framebuffer of its own, the target's cube attached to it.
+            Rust::PassesOwnFramebuffer => {
+                // SAFETY: a framebuffer made and deleted here, on the current context.
+                unsafe {
+                    let own = gl.create_framebuffer().unwrap();
+                    let mine = PrefilterTarget {
+                        fbo: own,
+                        ..*target
+                    };
+                    Solution.prefilter_passes(gl, &mine, main_viewport, draw);
+                    gl.delete_framebuffer(own);
                 }
             }
             _ => Solution.prefilter_passes(gl, target, main_viewport, draw),
@@ -216,6 +230,11 @@ fn glossy_reflections_mistakes_rust() {
             Rust::PassesFramebufferLeftBound,
             vec!["prefilter.passes.restore"],
             "expected framebuffer 0",
+        ),
+        (
+            Rust::PassesOwnFramebuffer,
+            vec!["prefilter.passes.attachments"],
+            "the target's framebuffer is not bound",
         ),
         (
             Rust::PhongAngleFromUx,

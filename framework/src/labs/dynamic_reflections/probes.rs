@@ -238,7 +238,10 @@ fn calls_record(calls: &[stage::Call], views: &[Mat4; 6]) -> Vec<f32> {
 /// viewport; what the scaffold's passes saw, the faces, the state after.
 fn pass_probe(r: &Run, tasks: &dyn Tasks, env: &dyn crate::labs::environment_mapping::Tasks) -> Result<Record, Failure> {
     let gl = r.gl()?;
-    let stage = Stage::new(gl, env)?;
+    let mut stage = Stage::new(gl, env)?;
+    // Markers on the clear colour: the sky would cover every texel a face's
+    // colour clear leaves, and hide a clear of the depth alone.
+    stage.sky = false;
     let target = catch(|| tasks.create_cube_target(gl, PROBE_SIZE))?;
     let views: [Mat4; 6] = catch(|| std::array::from_fn(|f| tasks.face_view(Vec3::ZERO, f)))?;
     let projection = catch(|| tasks.face_projection(stage::FACE_PLANES.0, stage::FACE_PLANES.1))?;

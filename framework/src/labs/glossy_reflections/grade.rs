@@ -232,7 +232,9 @@ pub fn passes(student: &Outcome) -> Vec<Verdict> {
             attached.push(format!("{what}: no such face or level"));
             continue;
         }
-        if a("framebuffer") == 0 || a("framebuffer") == student.get("decoy").first().copied().unwrap_or(-1.0) as i64 {
+        // The target's own framebuffer (another one of the task's making with the
+        // cube attached would leave target.fbo unused).
+        if a("framebuffer") != student.get("target_fbo").first().copied().unwrap_or(-1.0) as i64 {
             attached.push(format!("{what}: the target's framebuffer is not bound"));
         } else if a("attached_type") != glow::TEXTURE as i64 || a("attached_cube") != 1 {
             attached.push(format!("{what}: GL_COLOR_ATTACHMENT0 is not the target's cube map"));

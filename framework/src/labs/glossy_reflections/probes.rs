@@ -292,7 +292,7 @@ fn passes_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
     let mut rec = r.record();
     rec.put("draws", states);
     rec.put("after", after);
-    rec.put("decoy", vec![decoy.0.get() as f32]);
+    rec.put("target_fbo", vec![fbo.0.get() as f32]);
     rec.put("texels", texels.concat());
     Ok(rec)
 }
