@@ -278,6 +278,11 @@ fn glsl_mistake(name: &str) -> PathBuf {
             "        return radiance(2.0 * dot(n, v) * n - v, 0.0);",
             "        return radiance(reflect(v, n), 0.0);",
         )],
+        // The look-up in the direction of the view, not of the reflection.
+        "lookup_wrong_direction" => &[(
+            "textureLod(prefiltered, r, roughness * float(levels - 1))",
+            "textureLod(prefiltered, -r, roughness * float(levels - 1))",
+        )],
         "refraction_same_roughness" => {
             &[("roughness * sqrt(abs(1.0 - 1.0 / ior) / 2.0)", "roughness")]
         }
@@ -317,6 +322,11 @@ fn glossy_reflections_mistakes_glsl() {
             "srgb_decoded_on_hdr",
             common::with(&["lookup.level"], &PICTURES),
             "linear HDR",
+        ),
+        (
+            "lookup_wrong_direction",
+            common::with(&["lookup.level"], &PICTURES),
+            "in direction r",
         ),
         // FIS's own bias under the sun exceeds a level's shift in the torus's truth (its picture shows it).
         (

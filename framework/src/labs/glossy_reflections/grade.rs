@@ -427,8 +427,10 @@ pub fn fis_estimator(student: &Outcome) -> Vec<Verdict> {
     vec![verdict(FIS_ESTIMATOR_TESTS[0].0, t.finding("each sample at radiance(l, fis_lod(pdf, count, filter_size)), to 0.2 %", "differ from the estimator with each sample read at lod = fis_lod(its pdf, count, filter_size)"))]
 }
 
-/// Task 3c: `10 · roughness · (levels - 1) + 5` of the constant-level map, to
-/// 0.06 (llvmpipe's trilinear weights are 8-bit: 10/256 = 0.04 at worst).
+/// Task 3c: `10 · roughness · (levels - 1) + 5` in red and blue, to 0.06
+/// (llvmpipe's trilinear weights are 8-bit: 10/256 = 0.04 at worst); in green,
+/// the index of the face `r` points into, where the coarser level's footprint
+/// stays a texel inside that face (seamless filtering mixes faces nearer).
 pub fn lookup(student: &Outcome) -> Vec<Verdict> {
     let got = student.get("c");
     let cases = cases::lookup_cases();
@@ -448,9 +450,14 @@ pub fn lookup(student: &Outcome) -> Vec<Verdict> {
         if (g[0] as f64 - mapped).abs() <= 0.06 && (mapped - want).abs() > 0.5 {
             off_by_one += 1;
         }
-        t.case((0..3).all(|k| (g[k] as f64 - want).abs() <= 0.06), || format!("r = {r:?}, roughness {}, {} levels: expected level {lod:.3} (value {want:.2}), got {:?}", s.x, s.y, &g[..3]));
+        let (face, st) = crate::envmap::directions::cube_face(r.as_dvec3());
+        let side = (16u32 >> (lod.ceil() as u32).min(cases::LOOKUP_LEVELS - 1)) as f64;
+        let inside = (st * side).min_element() >= 1.0 && (st * side).max_element() <= side - 1.0;
+        let face_ok = !inside || (g[1] as f64 - face as f64).abs() <= 1e-3;
+        let level_ok = [0, 2].iter().all(|&k| (g[k] as f64 - want).abs() <= 0.06);
+        t.case(level_ok && face_ok, || format!("r = {r:?}, roughness {}, {} levels: expected level {lod:.3} (value {want:.2}) of face {face}, got {:?}", s.x, s.y, &g[..3]));
     }
-    let mut f = t.finding("textureLod at roughness · (levels - 1), linear values kept", "differ from textureLod(prefiltered, r, roughness · (levels - 1)) (linear HDR, trilinear between levels)");
+    let mut f = t.finding("textureLod at roughness · (levels - 1) in direction r, linear values kept", "differ from textureLod(prefiltered, r, roughness · (levels - 1)) (in direction r, linear HDR, trilinear between levels)");
     if off_by_one > 0 && !f.passed {
         f.message.push_str(&format!("; {off_by_one} of them read level roughness · levels: the last level is levels - 1"));
     }

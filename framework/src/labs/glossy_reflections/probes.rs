@@ -41,11 +41,12 @@ fn glsl_probe(r: &Run, task: &str, which: i32, tables: [Vec<f32>; 3], count: usi
     Ok(out?.into_iter().take(count * 4).collect())
 }
 
-/// [`LOOKUP_LEVELS`] constant levels, trilinear, seamless.
+/// [`LOOKUP_LEVELS`] levels, trilinear, seamless: red and blue say the level
+/// (10 k + 5), green the face (its index), so that the direction read shows.
 fn levels_cube(gl: &crate::Context) -> Result<glow::Texture, Failure> {
-    let cube = super::render::cube_levels(gl, 16, LOOKUP_LEVELS, glow::RGBA32F, |level, side| {
+    let cube = super::render::cube_levels(gl, 16, LOOKUP_LEVELS, glow::RGBA32F, |level, face, side| {
         let value = 10.0 * level as f32 + 5.0;
-        Some((0..side * side).flat_map(|_| [value, value, value, 1.0]).collect())
+        Some((0..side * side).flat_map(|_| [value, face as f32, value, 1.0]).collect())
     })?;
     // SAFETY: the cube's parameters, on the current context.
     unsafe {
@@ -242,7 +243,7 @@ pub const MAIN_VIEWPORT: [i32; 4] = [3, 5, 40, 30];
 /// its attachment to `(face + 1, level + 1, 7)`), the state after.
 fn passes_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
     let gl = r.gl()?;
-    let cube = super::render::cube_levels(gl, PASS_SIZE, PASS_LEVELS, glow::RGBA32F, |_, side| Some(vec![0.0; (side * side * 4) as usize]))?;
+    let cube = super::render::cube_levels(gl, PASS_SIZE, PASS_LEVELS, glow::RGBA32F, |_, _, side| Some(vec![0.0; (side * side * 4) as usize]))?;
     // SAFETY: new objects and plain state on the current context.
     let (cube, fbo, decoy) = unsafe {
         gl.bind_texture(glow::TEXTURE_CUBE_MAP, None);

@@ -198,11 +198,8 @@ pub struct Filter {
     pub levels: u32,
 }
 
-/// The prefiltered map of `source` (a cube map of `filter.size`² faces with its
-/// MIP levels) by `tasks`' passes and the GLSL of `glsl`: a new RGBA16F cube
-/// map of `filter.levels` levels.
 /// A cube map of `levels` levels, level `k` of side `size >> k` (at least 1),
-/// each face of it uploaded from `texels(k, side)` (RGBA floats; `None`: left
+/// face `f` of it uploaded from `texels(k, f, side)` (RGBA floats; `None`: left
 /// undefined, for a render target) in `format`, `GL_TEXTURE_MAX_LEVEL` set; left
 /// bound to `GL_TEXTURE_CUBE_MAP` for the caller's parameters.
 pub fn cube_levels(
@@ -210,7 +207,7 @@ pub fn cube_levels(
     size: u32,
     levels: u32,
     format: u32,
-    texels: impl Fn(u32, i32) -> Option<Vec<f32>>,
+    texels: impl Fn(u32, u32, i32) -> Option<Vec<f32>>,
 ) -> Result<glow::Texture, Failure> {
     // SAFETY: a new texture on the current context; each upload is one face of
     // `side`² RGBA floats or null.
@@ -219,14 +216,14 @@ pub fn cube_levels(
         gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(cube));
         for level in 0..levels {
             let side = (size >> level).max(1) as i32;
-            let data = texels(level, side);
-            assert!(data
-                .as_ref()
-                .is_none_or(|d| d.len() == (side * side * 4) as usize));
-            let bytes = data
-                .as_ref()
-                .map(|d| std::slice::from_raw_parts(d.as_ptr().cast::<u8>(), d.len() * 4));
             for face in 0..6 {
+                let data = texels(level, face, side);
+                assert!(data
+                    .as_ref()
+                    .is_none_or(|d| d.len() == (side * side * 4) as usize));
+                let bytes = data
+                    .as_ref()
+                    .map(|d| std::slice::from_raw_parts(d.as_ptr().cast::<u8>(), d.len() * 4));
                 gl.tex_image_2d(
                     glow::TEXTURE_CUBE_MAP_POSITIVE_X + face,
                     level as i32,
@@ -249,6 +246,9 @@ pub fn cube_levels(
     }
 }
 
+/// The prefiltered map of `source` (a cube map of `filter.size`² faces with its
+/// MIP levels) by `tasks`' passes and the GLSL of `glsl`: a new RGBA16F cube
+/// map of `filter.levels` levels.
 pub fn prefilter(
     gl: &Context,
     tasks: &dyn Tasks,
@@ -277,7 +277,7 @@ pub fn prefilter(
         &[],
         glsl,
     )?;
-    let cube = cube_levels(gl, size, levels, glow::RGBA16F, |_, _| None)?;
+    let cube = cube_levels(gl, size, levels, glow::RGBA16F, |_, _, _| None)?;
     let (fbo, vao) = (owned::Framebuffer::new(gl)?, owned::VertexArray::new(gl)?);
     // The cube map is deleted here unless the passes succeed.
     let cube = owned::Texture::adopt(gl, cube);
