@@ -46,6 +46,13 @@ impl Record {
         self.values.insert(key.to_string(), v);
     }
 
+    /// This record with `v` put under `key`: a probe's record of one list,
+    /// `Ok(r.record().with("t", values))`.
+    pub fn with(mut self, key: &str, v: Vec<f32>) -> Self {
+        self.put(key, v);
+        self
+    }
+
     pub fn get(&self, key: &str) -> &[f32] {
         self.values.get(key).map(Vec::as_slice).unwrap_or(&[])
     }

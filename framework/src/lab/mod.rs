@@ -226,9 +226,7 @@ impl<'a> Probe<'a> {
     ) -> Self {
         let run = move |r: &Run| {
             let v = crate::grading::catch(|| values(r))??;
-            let mut rec = r.record();
-            rec.put(key, v);
-            Ok(rec)
+            Ok(r.record().with(key, v))
         };
         Self::single(name, needs, tasks, test, run, check)
     }

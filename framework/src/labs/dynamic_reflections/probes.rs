@@ -62,9 +62,7 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
             |r| {
                 let side = r.code(tasks);
                 let views = catch(|| (0..6).flat_map(|f| mat(side.face_view(CAMERA_CENTRE, f))).collect::<Vec<f32>>())?;
-                let mut rec = r.record();
-                rec.put("views", views);
-                Ok(rec)
+                Ok(r.record().with("views", views))
             },
             move |c| {
                 let (orientation, centre) = grade::views(c.student);

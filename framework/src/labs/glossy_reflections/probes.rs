@@ -78,9 +78,7 @@ fn rust_probe<'a>(name: &'static str, tests: Vec<(String, f64)>, tasks: &'a crat
         move |r| {
             let side = r.code(tasks);
             let got = catch(|| values(&side))?;
-            let mut rec = r.record();
-            rec.put(key, got);
-            Ok(rec)
+            Ok(r.record().with(key, got))
         },
         move |c| check(c.student),
     )
@@ -149,9 +147,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
             |r| {
                 let cases = lobe_cases();
                 let tables = [table_of(cases.iter().map(|c| c.0)), table_of(cases.iter().map(|c| v4(c.1))), table_of(cases.iter().map(|c| v4(c.2)))];
-                let mut rec = r.record();
-                rec.put("l", glsl_probe(r, "lobe_sample", 1, tables, cases.len())?);
-                Ok(rec)
+                Ok(r.record().with("l", glsl_probe(r, "lobe_sample", 1, tables, cases.len())?))
             },
             |c| grade::lobe_sample(c.student),
         ),
@@ -178,9 +174,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
             |r| {
                 let cases = lookup_cases();
                 let tables = [table_of(cases.iter().map(|c| v4(c.0))), table_of(cases.iter().map(|c| c.1.extend(0.0).extend(0.0))), vec![0.0; TABLE * 4]];
-                let mut rec = r.record();
-                rec.put("c", glsl_probe(r, "glossy_lookup", 3, tables, cases.len())?);
-                Ok(rec)
+                Ok(r.record().with("c", glsl_probe(r, "glossy_lookup", 3, tables, cases.len())?))
             },
             |c| grade::lookup(c.student),
         ),
@@ -192,9 +186,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
             |r| {
                 let cases = fis_cases();
                 let tables = [table_of(cases.iter().map(|c| v4(*c))), vec![0.0; TABLE * 4], vec![0.0; TABLE * 4]];
-                let mut rec = r.record();
-                rec.put("lod", glsl_probe(r, "fis_lod", 4, tables, cases.len())?);
-                Ok(rec)
+                Ok(r.record().with("lod", glsl_probe(r, "fis_lod", 4, tables, cases.len())?))
             },
             |c| grade::fis_lod(c.student),
         ),
@@ -205,9 +197,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
             named(&grade::FIS_ESTIMATOR_TESTS),
             |r| {
                 let cases = estimator_cases(true);
-                let mut rec = r.record();
-                rec.put("c", glsl_probe(r, "sample_lobe", 2, estimator_tables(&cases), cases.len())?);
-                Ok(rec)
+                Ok(r.record().with("c", glsl_probe(r, "sample_lobe", 2, estimator_tables(&cases), cases.len())?))
             },
             |c| grade::fis_estimator(c.student),
         ),
@@ -219,9 +209,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
             |r| {
                 let cases = refraction_cases();
                 let tables = [table_of(cases.iter().map(|c| v4(c.0))), table_of(cases.iter().map(|c| v4(c.1))), table_of(cases.iter().map(|c| c.2.extend(0.0).extend(0.0)))];
-                let mut rec = r.record();
-                rec.put("t", glsl_probe(r, "glossy_refraction", 5, tables, cases.len())?);
-                Ok(rec)
+                Ok(r.record().with("t", glsl_probe(r, "glossy_refraction", 5, tables, cases.len())?))
             },
             |c| grade::refraction(c.student),
         ),

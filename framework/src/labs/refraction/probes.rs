@@ -89,9 +89,7 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
                         })
                         .collect::<Vec<f32>>()
                 })?;
-                let mut rec = r.record();
-                rec.put("t", got);
-                Ok(rec)
+                Ok(r.record().with("t", got))
             },
             |c| grade::refract(c.student),
         )
@@ -119,9 +117,7 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
             |r| {
                 let cases = refract_cases();
                 let tables = triples(&cases);
-                let mut rec = r.record();
-                rec.put("t", glsl_probe(r, "transmitted", 2, tables, cases.len(), false)?);
-                Ok(rec)
+                Ok(r.record().with("t", glsl_probe(r, "transmitted", 2, tables, cases.len(), false)?))
             },
             |c| grade::transmitted(c.student),
         ),
@@ -155,9 +151,7 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
             |r| {
                 let cases = one_cases();
                 let tables = triples(&cases);
-                let mut rec = r.record();
-                rec.put("t", glsl_probe(r, "one_interface", 4, tables, cases.len(), false)?);
-                Ok(rec)
+                Ok(r.record().with("t", glsl_probe(r, "one_interface", 4, tables, cases.len(), false)?))
             },
             |c| grade::one_interface(c.student),
         ),
@@ -176,8 +170,7 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
             vec![test("march.linear", 2.0), test("march.refined", 2.0)],
             |r| {
                 let cases = march_cases();
-                let mut rec = r.record();
-                rec.put(
+                Ok(r.record().with(
                     "ab",
                     glsl_probe(
                         r,
@@ -187,8 +180,7 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
                     cases.len(),
                         true,
                     )?,
-                );
-                Ok(rec)
+                ))
             },
             |c| grade::march(c.student),
         ),
@@ -200,9 +192,7 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
             |r| {
                 let cases = exit_cases();
                 let tables = triples(&cases);
-                let mut rec = r.record();
-                rec.put("t", glsl_probe(r, "exit_direction", 6, tables, cases.len(), false)?);
-                Ok(rec)
+                Ok(r.record().with("t", glsl_probe(r, "exit_direction", 6, tables, cases.len(), false)?))
             },
             |c| grade::exit_direction(c.student),
         ),
@@ -240,9 +230,7 @@ fn fresnel_probe<'a>(tasks: &'a crate::lab::Sides<'a, dyn Tasks + 'a>, task: &'s
                     })
                     .collect::<Vec<f32>>()
             })?;
-            let mut rec = r.record();
-            rec.put("f", got);
-            Ok(rec)
+            Ok(r.record().with("f", got))
         },
         move |c| {
             let [entering, leaving] = grade::fresnel(c.student, task == "schlick");

@@ -43,9 +43,7 @@ pub fn all<'a>(lab: &'a super::ReliefMapping<'a>) -> Vec<Probe<'a>> {
                 std::slice::from_ref(&TASKS[i]),
                 (format!("task.{t}"), 2.0),
                 move |r| {
-                    let mut rec = r.record();
-                    rec.put("out", table(r.gl()?, r.glsl, t)?);
-                    Ok(rec)
+                    Ok(r.record().with("out", table(r.gl()?, r.glsl, t)?))
                 },
                 move |c| grade::task(t, c.reference, c.student),
             )
