@@ -96,26 +96,6 @@ pub fn named_scene<S: PartialEq + Clone>(
     })
 }
 
-/// [`Comparison::scene`] and [`Comparison::select_scene`] for a window whose
-/// settings are `self.scene`, a struct that `$module::scene(name)` makes for
-/// each of `$module::SCENES`.
-#[macro_export]
-macro_rules! scene_struct_hooks {
-    ($module:ident) => {
-        fn scene(&self) -> Option<&'static str> {
-            $crate::compare_view::named_scene(&self.scene, &$module::SCENES, $module::scene, |s| {
-                &mut s.camera
-            })
-        }
-
-        fn select_scene(&mut self, name: &str) {
-            if let Some(s) = $module::scene(name) {
-                self.scene = s;
-            }
-        }
-    };
-}
-
 /// The index of `side` in a lab's `[shown, reference]` pair.
 pub fn slot(side: Side) -> usize {
     match side {

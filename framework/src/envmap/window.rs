@@ -138,12 +138,8 @@ impl<'a, W: SceneWindow<'a>> Comparison for Window<'a, W> {
         notes.extend(W::notes(&self.scene));
         self.prepared = prepare_sides(notes, |i| {
             let (tasks, glsl) = &self.sides[i];
-            let code = Code {
-                tasks: *tasks,
-                glsl: glsl.clone(),
-                mode: Mode::Window,
-            };
-            self.window.prepare(gl, code, &self.scene)
+            self.window
+                .prepare(gl, Code::new(*tasks, glsl, Mode::Window), &self.scene)
         });
     }
 

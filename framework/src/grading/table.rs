@@ -1,7 +1,6 @@
 //! GLSL functions run as tables: one fragment per input, the inputs and the
 //! outputs in float textures, so that a GLSL task is graded like a Rust one.
 
-use crate::core::shader::ShaderSpec;
 use crate::core::{Framebuffer, Program, Texture2d};
 use crate::grading::Failure;
 use crate::Context;
@@ -48,16 +47,7 @@ pub fn table_probe_rgba(
     inputs: &[(&str, Vec<f32>)],
     setup: impl Fn(&Program),
 ) -> Result<Vec<f32>, Failure> {
-    let dir = crate::assets::shader_dir();
-    let spec = ShaderSpec {
-        stages: &[
-            (glow::VERTEX_SHADER, dir.join("common/fullscreen.vert")),
-            (glow::FRAGMENT_SHADER, dir.join(frag)),
-        ],
-        defines: &[],
-        search: &[glsl_dir.to_path_buf(), dir.clone()],
-    };
-    let prog = Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))?;
+    let prog = crate::assets::program(gl, ("common/fullscreen.vert", frag), &[], glsl_dir)?;
     let list = crate::core::preprocess::list_todos_of(&prog.todos, needs);
     if !list.is_empty() {
         return Err(Failure::NotImplemented(format!(

@@ -2,7 +2,6 @@
 //! with a side's `tasks.glsl`), which normal_map_generation draws its bakes with.
 
 use crate::camera::OrbitCamera;
-use crate::core::shader::ShaderSpec;
 use crate::core::{GpuMesh, Program, Texture2d};
 use crate::grading::Failure;
 use crate::Context;
@@ -19,20 +18,12 @@ pub const PROGRAM_DEFINES: [&[&str]; 3] = [
 /// Compiles the mesh program in variant `i` of [`PROGRAM_DEFINES`].
 /// `glsl`: the folder of the `tasks.glsl` it includes.
 pub fn mesh_program(gl: &Context, glsl: &Path, variant: usize) -> Result<Program, Failure> {
-    let dir = crate::assets::shader_dir();
     let defines: Vec<String> = PROGRAM_DEFINES[variant]
         .iter()
         .map(|s| s.to_string())
         .collect();
-    let spec = ShaderSpec {
-        stages: &[
-            (glow::VERTEX_SHADER, dir.join("normal_mapping/mesh.vert")),
-            (glow::FRAGMENT_SHADER, dir.join("normal_mapping/mesh.frag")),
-        ],
-        defines: &defines,
-        search: &[glsl.to_path_buf(), dir],
-    };
-    Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))
+    let shaders = ("normal_mapping/mesh.vert", "normal_mapping/mesh.frag");
+    crate::assets::program(gl, shaders, &defines, glsl)
 }
 
 /// One mesh with the mesh program: its uniforms, its normal map on unit 0.

@@ -6,7 +6,6 @@
 use super::scene::{self, Scene};
 use super::{Passes, Tasks};
 use crate::core::preprocess::Todo;
-use crate::core::shader::ShaderSpec;
 use crate::core::GlState;
 use crate::core::{Framebuffer, GpuMesh, Program};
 use crate::grading::Failure;
@@ -60,16 +59,8 @@ pub struct GpuScene {
 }
 
 pub fn program(gl: &Context, glsl_dir: &std::path::Path) -> Result<Program, Failure> {
-    let dir = crate::assets::shader_dir();
-    let spec = ShaderSpec {
-        stages: &[
-            (glow::VERTEX_SHADER, dir.join("planar_mirror/mesh.vert")),
-            (glow::FRAGMENT_SHADER, dir.join("planar_mirror/mesh.frag")),
-        ],
-        defines: &[],
-        search: &[glsl_dir.to_path_buf(), dir],
-    };
-    Program::new(gl, &spec).map_err(|e| Failure::Shader(e.0))
+    let shaders = ("planar_mirror/mesh.vert", "planar_mirror/mesh.frag");
+    crate::assets::program(gl, shaders, &[], glsl_dir)
 }
 
 impl GpuScene {

@@ -248,19 +248,9 @@ fn back_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
     let (w, h) = BACK_SIZE;
     let fb = Framebuffer::new(gl, w, h, true)?;
     let target = render::as_target(&fb);
-    let dir = crate::assets::shader_dir();
-    let program = Program::new(
-        gl,
-        &crate::core::shader::ShaderSpec {
-            stages: &[
-                (glow::VERTEX_SHADER, dir.join("refraction/object.vert")),
-                (glow::FRAGMENT_SHADER, dir.join("refraction/back.frag")),
-            ],
-            defines: &[],
-            search: std::slice::from_ref(&dir),
-        },
-    )
-    .map_err(|e| Failure::Shader(e.0))?;
+    // The back faces' pass of the scaffold: no task of the student's in it.
+    let shaders = ("refraction/object.vert", "refraction/back.frag");
+    let program = crate::assets::program(gl, shaders, &[], &crate::assets::shader_dir())?;
     let sphere = GpuMesh::new(gl, &crate::geometry::uv_sphere(64, 32))?;
     let state = || -> Vec<f32> {
         // SAFETY: queries on the current context.
