@@ -235,10 +235,6 @@ fn no_solution_can_be_pasted_from_its_handout() {
          "GGX's draw of the half vector (Walter et al. 2007, eq. 35): given, its derivation is not the lab's subject"),
         ("glossy_reflections", "refract(-v, n, 1.0 / ior)",
          "the refracted direction's convention, GLSL's incident -v and i = n1/n2, stated once for the lab's every task"),
-        ("relief_mapping", "w = after / (after - before)",
-         "the interpolation's form is imposed: it returns below.xy exactly at scale 0, which the grader checks and mix may not"),
-        ("relief_mapping", "m.z >= depth_at(m.xy)",
-         "the tie rule (a midpoint on the surface replaces below) is a convention the grader checks exactly"),
         ("planar_mirror", "(1.0, -1.0, 1.0)",
          "the slide's own form F⁻¹ S(1, -1, 1) F, which the task asks to build: its R is the question"),
     ];

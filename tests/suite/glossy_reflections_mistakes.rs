@@ -75,8 +75,8 @@ impl Tasks for Mutant {
         &self,
         gl: &Context,
         target: &PrefilterTarget,
-        main_viewport: [i32; 4],
         draw: &mut dyn FnMut(usize, u32),
+        main_viewport: [i32; 4],
     ) {
         let level_of = |level: u32| {
             if matches!(self.0, Rust::PassesLevelZeroOnly) {
@@ -124,11 +124,11 @@ impl Tasks for Mutant {
                         fbo: own,
                         ..*target
                     };
-                    Solution.prefilter_passes(gl, &mine, main_viewport, draw);
+                    Solution.prefilter_passes(gl, &mine, draw, main_viewport);
                     gl.delete_framebuffer(own);
                 }
             }
-            _ => Solution.prefilter_passes(gl, target, main_viewport, draw),
+            _ => Solution.prefilter_passes(gl, target, draw, main_viewport),
         }
     }
 }

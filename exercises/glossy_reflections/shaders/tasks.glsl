@@ -1,6 +1,6 @@
 // Lab glossy_reflections: the GLSL tasks. Replace each body, and delete its
 // `#pragma labs_todo` line when you are done: the grader reports a task still
-// marked as not implemented. The scaffold's glossy_reflections/lobe.glsl is
+// marked as not implemented. The provided glossy_reflections/lobe.glsl is
 // included before this file: lobe_frame(z), ggx_alpha(roughness),
 // phong_exponent(roughness), the codes PHONG and GGX, and radiance(l, lod), the
 // environment along l at level lod. See docs/labs/glossy_reflections.md.

@@ -45,8 +45,8 @@ impl Tasks for Exercise {
         &self,
         gl: &Context,
         target: &PrefilterTarget,
-        main_viewport: [i32; 4],
         draw: &mut dyn FnMut(usize, u32),
+        main_viewport: [i32; 4],
     ) {
         todo!("task 3b, prefilter_passes")
     }

@@ -22,7 +22,7 @@ impl Tasks for Exercise {
     /// Task 1b. Slide "Calcul d'une carte de normales", from an image, step 2: the
     /// gradient of the height field at a texel, in height per texel, by central
     /// differences or by the Sobel kernel (divided by 8). `at(dx, dy)` is the
-    /// height of the texel `dx` columns right and `dy` rows up (the scaffold
+    /// height of the texel `dx` columns right and `dy` rows up (the provided code
     /// reads it through your `height_at`, so the border is taken care of).
     fn gradient(&self, at: &dyn Fn(i64, i64) -> f32, kernel: Kernel) -> Vec2 {
         todo!("task 1b, gradient")

@@ -37,7 +37,7 @@ impl Tasks for Exercise {
         todo!("task 3b, clip_plane")
     }
 
-    /// Task 2. Slide "Exemple du miroir": the GL state each of the scaffold's
+    /// Task 2. Slide "Exemple du miroir": the GL state each of the provided
     /// passes needs, set before it: `passes.mirror_polygon()`,
     /// `passes.reflected_scene()`, `passes.mirror_surface()`, `passes.scene()` (see
     /// the handout for what each must achieve). GL calls are `unsafe` in glow:

@@ -1,6 +1,6 @@
 // Lab refraction: the GLSL tasks. Replace each body, and delete its
 // `#pragma labs_todo` line when you are done: the grader reports a task still
-// marked as not implemented. The scaffold's refraction/back.glsl is included
+// marked as not implemented. The provided refraction/back.glsl is included
 // before this file: back_at(q), outside(q) and back_normal(q) are yours to use.
 // See docs/labs/refraction.md for each task's conventions.
 

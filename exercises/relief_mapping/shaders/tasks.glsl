@@ -2,7 +2,7 @@
 // `#pragma labs_todo` line when you are done: the grader reports a task still
 // marked as not implemented. Read docs/labs/relief_mapping.md first.
 //
-// Given by the scaffold (relief_mapping/height.glsl): height_at(uv), depth_at(uv)
+// Given by the provided code (relief_mapping/height.glsl): height_at(uv), depth_at(uv)
 // = 1 - height_at(uv), texel_size(). `v` is the unit view vector in tangent space,
 // towards the eye (v.z = N.V > 0); `scale` is the depth of height 0 under the
 // polygon, in texture units.

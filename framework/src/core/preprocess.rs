@@ -45,6 +45,18 @@ impl std::fmt::Display for Todo {
     }
 }
 
+/// `Ok` where none of `todos` is left; else the failure of a probe that needs
+/// every one of them done: "still marked `#pragma labs_todo`: …".
+pub fn all_done(todos: &[Todo]) -> std::result::Result<(), crate::grading::Failure> {
+    if todos.is_empty() {
+        return Ok(());
+    }
+    Err(crate::grading::Failure::NotImplemented(format!(
+        "still marked `#pragma labs_todo`: {}",
+        list_todos(todos)
+    )))
+}
+
 /// The markers as one list: "`a` (file:3), `b` (file:9)".
 pub fn list_todos(todos: &[Todo]) -> String {
     list_todos_of(todos, None)

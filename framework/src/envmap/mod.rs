@@ -11,6 +11,18 @@ answers!(directions);
 pub use environment::Environment;
 pub use sky::Mode;
 
+/// The cube map of `faces` (`size` texels a side) uploaded by `upload`, the
+/// environment_mapping solution's task, as a texture that deletes itself.
+pub fn upload(
+    gl: &crate::Context,
+    upload: &dyn crate::labs::environment_mapping::Tasks,
+    size: u32,
+    faces: &[Vec<f32>; 6],
+) -> Result<crate::core::owned::Texture, crate::grading::Failure> {
+    let cube = crate::grading::catch(|| upload.upload_cube_map(gl, size, faces))?;
+    Ok(crate::core::owned::Texture::adopt(gl, cube))
+}
+
 /// The environment_mapping solution's GLSL folder: its `tasks.glsl` draws the
 /// background and the reflections of the labs built on that lab's solution.
 pub fn solution_glsl() -> std::path::PathBuf {

@@ -21,15 +21,22 @@ pub enum Mode {
 /// that lab's solution's `tasks.glsl`, reading a cube map; `display`: its output
 /// in sRGB for the window, else linear.
 pub fn program(gl: &Context, display: bool) -> Result<Program, crate::grading::Failure> {
-    let mut defines = vec!["CUBE_MAP".to_string()];
-    if display {
-        defines.push("DISPLAY_OUTPUT".into());
-    }
+    let defines = defines(display);
     let shaders = (
         "environment_mapping/sky.vert",
         "environment_mapping/sky.frag",
     );
     crate::assets::program(gl, shaders, &defines, &super::solution_glsl())
+}
+
+/// The defines of a program that reads a cube map: `CUBE_MAP`, and
+/// `DISPLAY_OUTPUT` where its output is the window's sRGB (`display`).
+pub fn defines(display: bool) -> Vec<String> {
+    let mut defines = vec!["CUBE_MAP".to_string()];
+    if display {
+        defines.push("DISPLAY_OUTPUT".into());
+    }
+    defines
 }
 
 /// The view's rotation part, world to view; its transpose takes view to world.

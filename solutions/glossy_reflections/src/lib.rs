@@ -48,8 +48,8 @@ impl Tasks for Solution {
         &self,
         gl: &Context,
         target: &PrefilterTarget,
-        main_viewport: [i32; 4],
         draw: &mut dyn FnMut(usize, u32),
+        main_viewport: [i32; 4],
     ) {
         // SAFETY: the target's objects, on the current context.
         unsafe {

@@ -5,7 +5,7 @@ use super::scene::Marker;
 use super::{CubeTarget, FacePasses};
 use crate::core::framebuffer::Attached;
 use crate::core::{owned, GpuMesh, Program};
-use crate::grading::{catch, Failure};
+use crate::grading::Failure;
 use crate::labs::environment_mapping as em;
 use crate::Context;
 use glam::{Mat3, Mat4, Vec3};
@@ -44,7 +44,7 @@ impl Stage {
             &crate::envmap::environment::Environment::Analytic,
             64,
         );
-        let environment = owned::Texture::adopt(gl, catch(|| env.upload_cube_map(gl, 64, &faces))?);
+        let environment = crate::envmap::upload(gl, env, 64, &faces)?;
         // A VAO for the attribute-less sky triangle.
         let vao = owned::VertexArray::new(gl)?;
         Ok(Self {

@@ -318,11 +318,8 @@ impl Prepared {
                 todos.push(t.clone());
             }
         }
-        if mode == Mode::Probe && !todos.is_empty() {
-            return Err(Failure::NotImplemented(format!(
-                "still marked `#pragma labs_todo`: {}",
-                crate::core::preprocess::list_todos(&todos)
-            )));
+        if mode == Mode::Probe {
+            crate::core::preprocess::all_done(&todos)?;
         }
         let (mesh, model) = scene.mesh();
         mesh.validate("environment_mapping scene")?;

@@ -60,8 +60,8 @@ pub trait Tasks: Sync {
         &self,
         gl: &Context,
         target: &PrefilterTarget,
-        main_viewport: [i32; 4],
         draw: &mut dyn FnMut(usize, u32),
+        main_viewport: [i32; 4],
     );
 }
 }

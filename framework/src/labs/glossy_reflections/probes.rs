@@ -340,7 +340,7 @@ fn passes_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
             gl.clear_color(0.0, 0.0, 0.0, 0.0);
         }
     };
-    let done = catch(|| tasks.prefilter_passes(gl, &target, MAIN_VIEWPORT, &mut draw));
+    let done = catch(|| tasks.prefilter_passes(gl, &target, &mut draw, MAIN_VIEWPORT));
     let after = target_state(gl).to_vec();
     let texels = render::read_levels(gl, cube, PASS_SIZE, PASS_LEVELS);
     // SAFETY: the probe's own objects.

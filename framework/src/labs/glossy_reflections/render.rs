@@ -334,7 +334,7 @@ pub fn prefilter(
         // SAFETY: the bound VAO and program, on the current context.
         unsafe { gl.draw_arrays(glow::TRIANGLES, 0, 3) };
     };
-    let done = catch(|| tasks.prefilter_passes(gl, &target, viewport, &mut draw));
+    let done = catch(|| tasks.prefilter_passes(gl, &target, &mut draw, viewport));
     // SAFETY: plain state on the current context; the pass's own objects go
     // with their owners.
     unsafe {
@@ -398,13 +398,9 @@ impl Prepared {
         let (tasks, glsl, mode) = (code.tasks, code.glsl.as_path(), code.mode);
         let (faces, bad) = env::faces(scene.environment, scene.source_size)?;
         let mut notes: Vec<String> = bad.note().into_iter().collect();
-        let source = catch(|| environment.upload_cube_map(gl, scene.source_size, &faces))?;
-        let source = owned::Texture::adopt(gl, source);
+        let source = crate::envmap::upload(gl, environment, scene.source_size, &faces)?;
         let mut scene = scene.clone();
-        let mut defines = vec!["CUBE_MAP".to_string()];
-        if mode == Mode::Window {
-            defines.push("DISPLAY_OUTPUT".into());
-        }
+        let defines = crate::envmap::sky::defines(mode == Mode::Window);
         let sky = crate::envmap::sky::program(gl, mode == Mode::Window)?;
         let made = |method: Method| {
             let mut d = defines.clone();
@@ -426,11 +422,8 @@ impl Prepared {
             .filter(|t| scene.tasks().contains(&t.task.as_str()))
             .cloned()
             .collect();
-        if mode == Mode::Probe && !todos.is_empty() {
-            return Err(Failure::NotImplemented(format!(
-                "still marked `#pragma labs_todo`: {}",
-                crate::core::preprocess::list_todos(&todos)
-            )));
+        if mode == Mode::Probe {
+            crate::core::preprocess::all_done(&todos)?;
         }
         notes.extend(todos.iter().map(crate::core::preprocess::Todo::note));
         let mut prefilter_seconds = 0.0;

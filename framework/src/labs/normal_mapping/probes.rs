@@ -147,13 +147,7 @@ fn scene_probe(r: &Run, rust: &dyn Tasks, name: &str) -> Result<Record, Failure>
     let scene =
         render::scene(name, None).ok_or_else(|| Failure::Error(format!("no scene `{name}`")))?;
     let (img, prepared) = render::render(r.gl()?, rust, r.glsl, &scene, IMAGE_SIZE, true)?;
-    if !prepared.todos.is_empty() {
-        let list = crate::core::preprocess::list_todos(&prepared.todos);
-        return Err(Failure::NotImplemented(format!(
-            "still marked `#pragma labs_todo`: {}",
-            list
-        )));
-    }
+    crate::core::preprocess::all_done(&prepared.todos)?;
     let mut rec = r.record();
     rec.put_image(r.dir, "image", img)?;
     rec.put("fallback_vertices", vec![prepared.fallback_vertices as f32]);

@@ -152,13 +152,8 @@ fn counter(r: &Run, side: &dyn Tasks) -> Result<Record, Failure> {
 /// task 3c, its function is the solution's).
 fn gpu_scene(r: &Run, s: &scene::Scene) -> Result<GpuScene, Failure> {
     let gpu = GpuScene::new(r.gl()?, r.glsl, s)?;
-    if gpu.todos.is_empty() {
-        return Ok(gpu);
-    }
-    Err(Failure::NotImplemented(format!(
-        "still marked `#pragma labs_todo`: {}",
-        crate::core::preprocess::list_todos(&gpu.todos)
-    )))
+    crate::core::preprocess::all_done(&gpu.todos)?;
+    Ok(gpu)
 }
 
 /// Scene `name` drawn once by `tasks` in `mode` (`stencil`: read back when the

@@ -237,17 +237,13 @@ impl<'a> Prepared<'a> {
         let (tasks, glsl, mode) = (code.tasks, code.glsl.as_path(), code.mode);
         let env = crate::envmap::environment::Environment::named(scene.environment)?;
         let faces = crate::envmap::directions::cube_faces(&env, scene.cube_size);
-        let cube = catch(|| environment.upload_cube_map(gl, scene.cube_size, &faces))?;
-        let cube = owned::Texture::adopt(gl, cube);
+        let cube = crate::envmap::upload(gl, environment, scene.cube_size, &faces)?;
         let mut scene = scene.clone();
         let mut notes = vec![];
         let program = |vert, frag, defines: &[String]| {
             crate::assets::program(gl, (vert, frag), defines, glsl)
         };
-        let mut defines = vec!["CUBE_MAP".to_string()];
-        if mode == Mode::Window {
-            defines.push("DISPLAY_OUTPUT".into());
-        }
+        let defines = crate::envmap::sky::defines(mode == Mode::Window);
         let sky = crate::envmap::sky::program(gl, mode == Mode::Window)?;
         let back = program("refraction/object.vert", "refraction/back.frag", &[])?;
         let mesh_data = scene.shape.mesh()?;
@@ -265,11 +261,8 @@ impl<'a> Prepared<'a> {
         let (mut object, mut directions) = made(scene.variant)?;
         let mut todos = object.todos.clone();
         todos.retain(|t| scene.variant.tasks().contains(&t.task.as_str()));
-        if mode == Mode::Probe && !todos.is_empty() {
-            return Err(Failure::NotImplemented(format!(
-                "still marked `#pragma labs_todo`: {}",
-                crate::core::preprocess::list_todos(&todos)
-            )));
+        if mode == Mode::Probe {
+            crate::core::preprocess::all_done(&todos)?;
         }
         notes.extend(todos.iter().map(crate::core::preprocess::Todo::note));
         let prepared_target = Framebuffer::new(gl, 4, 4, true)?;
