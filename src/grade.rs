@@ -343,10 +343,11 @@ fn run_jobs(
 /// that choose the GL driver and its display. Every other is dropped.
 fn kept_variable(name: &str) -> bool {
     const PREFIXES: [&str; 6] = ["MESA_", "LIBGL_", "GALLIUM_", "LP_", "EGL_", "__EGL"];
-    const NAMES: [&str; 7] = [
+    const NAMES: [&str; 8] = [
         "PATH",
         "LABS_GL_VERSION",
         "LABS_CONTEXT",
+        "LABS_SEED",
         "DISPLAY",
         "WAYLAND_DISPLAY",
         "XDG_RUNTIME_DIR",

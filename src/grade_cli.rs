@@ -52,6 +52,13 @@ pub struct GradeArgs {
     /// what they give there anew.
     #[arg(long)]
     fresh_reference: bool,
+    /// The seed of the probes' random cases: `0`, the public cases that every
+    /// copy of the labs draws (what students grade at home); any other number or
+    /// word, a draw of its own (the server's hidden tests); `random`, one chosen
+    /// now. Without it, the `LABS_SEED` variable's, else 0. It is written into results.json (`extra_data.seed`) and the report,
+    /// so that a regrade with it draws the same cases.
+    #[arg(long)]
+    seed: Option<String>,
 }
 
 impl GradeArgs {
@@ -72,6 +79,7 @@ impl GradeArgs {
             any_driver: false,
             worker_user: "nobody".into(),
             fresh_reference: false,
+            seed: None,
         }
     }
 
@@ -133,6 +141,9 @@ fn official_driver() -> Result<(), String> {
 }
 
 pub fn run(args: GradeArgs) -> Result<(), String> {
+    if let Some(seed) = &args.seed {
+        choose_seed(seed)?;
+    }
     if (args.official || args.class.is_some()) && !args.any_driver {
         official_driver()?;
     }
@@ -169,6 +180,31 @@ pub fn run(args: GradeArgs) -> Result<(), String> {
                 names.join(", ")
             ));
         }
+    }
+    Ok(())
+}
+
+/// Makes `text` (see `--seed`) the seed of this process's cases and its
+/// workers'. Before anything draws a case: the seed is read once.
+fn choose_seed(text: &str) -> Result<(), String> {
+    let seed = match text.trim() {
+        "random" => {
+            let now = std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |d| d.as_nanos() as u64);
+            framework::rng::Rng::new(now ^ u64::from(std::process::id()))
+                .next_u64()
+                .max(1)
+        }
+        t => framework::rng::parse_seed(t),
+    };
+    // Set before the grading's threads start: `set_var` is not thread-safe.
+    std::env::set_var(framework::rng::SEED_VARIABLE, seed.to_string());
+    if framework::rng::case_seed() != seed {
+        return Err(format!(
+            "the cases' seed was read before --seed {text} was applied (from {}); unset it",
+            framework::rng::SEED_VARIABLE
+        ));
     }
     Ok(())
 }
@@ -274,6 +310,7 @@ fn grade_class(args: &GradeArgs, class: &Path) -> Result<(), String> {
                 score: 0.0,
                 tests: vec![],
                 output: format!("not graded: {e}"),
+                extra_data: None,
             },
         };
         if let Err(e) = write_outputs(&results, &out, &out.join("results.json")) {

@@ -33,7 +33,10 @@ mkdir -p "$AUTOGRADER/results"
 # Student code runs as `nobody`: nothing of the project (the solutions, the
 # build folders, the grader) is readable by it.
 chmod -R go-rwx "$AUTOGRADER/source"
-"$LABS" grade --official --submission "$AUTOGRADER/submission" \
+# The hidden tests: the probes' random cases drawn from a seed of this
+# submission's own (LABS_SEED to choose it), written into results.json's
+# extra_data.seed; `labs grade --submission DIR --seed N` regrades the same.
+"$LABS" grade --official --seed "${LABS_SEED:-random}" --submission "$AUTOGRADER/submission" \
   --visibility "$AUTOGRADER/source/visibility.json" \
   --json "$AUTOGRADER/results/results.json" --out /tmp/labs-grade
 status=$?

@@ -1,12 +1,49 @@
-//! A fixed-seed generator (SplitMix64) so every run draws the same cases.
+//! A fixed-seed generator (SplitMix64) so every run draws the same cases, and
+//! the seed that chooses which cases the probes draw.
 
 use glam::{Vec2, Vec3};
+use std::sync::OnceLock;
+
+/// The variable that chooses the probes' random cases: unset or `0`, the
+/// public cases that every copy of the labs draws; any other value, a draw of
+/// its own (the server's hidden tests: one seed per submission, written into
+/// its results so that a regrade draws the same). A value that is not a
+/// number is hashed, so any word is a seed.
+pub const SEED_VARIABLE: &str = "LABS_SEED";
+
+/// The seed of this process's cases (see [`SEED_VARIABLE`]), read once.
+pub fn case_seed() -> u64 {
+    static SEED: OnceLock<u64> = OnceLock::new();
+    *SEED.get_or_init(|| std::env::var(SEED_VARIABLE).map_or(0, |v| parse_seed(&v)))
+}
+
+/// A seed as `--seed` and [`SEED_VARIABLE`] take it: a number, or any other
+/// text hashed (FNV-1a).
+pub fn parse_seed(text: &str) -> u64 {
+    text.trim().parse().unwrap_or_else(|_| {
+        let mut h = crate::grading::cache::Fnv::new();
+        h.str(text.trim());
+        h.0
+    })
+}
 
 pub struct Rng(u64);
 
 impl Rng {
     pub fn new(seed: u64) -> Self {
         Self(seed)
+    }
+
+    /// The generator of a probe's random cases, its stream `stream` of this
+    /// process's [`case_seed`]: at seed 0, `Rng::new(stream)` itself.
+    pub fn cases(stream: u64) -> Self {
+        match case_seed() {
+            0 => Self(stream),
+            seed => {
+                let mut mixed = Self(seed ^ stream.rotate_left(29));
+                Self(mixed.next_u64())
+            }
+        }
     }
 
     pub fn next_u64(&mut self) -> u64 {

@@ -231,6 +231,40 @@ fn cli_grade_reference_scores_full_marks_and_is_deterministic() {
         runs.windows(2).all(|w| w[0] == w[1]),
         "two gradings of the solutions differ"
     );
+    // The server's hidden tests: the same probes on cases drawn from a seed of
+    // their own, which the solutions pass in full as they pass the public ones,
+    // the seed written where a regrade can read it.
+    let out = dir.join("seeded");
+    let args = [
+        "grade",
+        "--reference",
+        "--fresh-reference",
+        "--seed",
+        "4242",
+        "--out",
+    ];
+    let (ok, stdout, err) = labs(&[&args[..], &[out.to_str().unwrap()]].concat());
+    assert!(ok, "grade --reference --seed failed:\n{stdout}\n{err}");
+    assert!(stdout.contains("cases drawn from seed 4242"), "{stdout}");
+    let r = results(&out.join("results.json"));
+    assert_eq!(r["extra_data"]["seed"].as_u64(), Some(4242));
+    let names: Vec<_> = r["tests"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["name"].clone())
+        .collect();
+    assert_eq!(
+        names,
+        runs[0].iter().map(|t| t.0.clone()).collect::<Vec<_>>()
+    );
+    let max: f64 = r["tests"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["max_score"].as_f64().unwrap())
+        .sum();
+    assert_eq!(r["score"].as_f64().unwrap(), max, "{stdout}");
 }
 
 #[test]

@@ -61,6 +61,9 @@ fn gradescope_bundle_grades_a_submission_with_visibility() {
         .arg(root.join("run_autograder"))
         .env("AUTOGRADER", &root)
         .env("LABS", labs)
+        // The public cases, whose reference outcomes the cache holds: the
+        // seeded draw is `cli_grade_reference`'s and the submissions' test.
+        .env("LABS_SEED", "0")
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -69,6 +72,12 @@ fn gradescope_bundle_grades_a_submission_with_visibility() {
             .unwrap();
     let tests = r["tests"].as_array().unwrap();
     assert!(tests.len() >= 14);
+    let run = std::fs::read_to_string(root.join("run_autograder")).unwrap();
+    assert!(run.contains(r#"--seed "${LABS_SEED:-random}""#), "{run}");
+    assert!(
+        r.get("extra_data").is_none(),
+        "seed 0 is the public draw: {r:#}"
+    );
     solutions_closed_to_student_code(&root.join("source"));
     for t in tests {
         let name = t["name"].as_str().unwrap();

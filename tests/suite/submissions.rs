@@ -50,9 +50,15 @@ fn grade(submission: &Path, out: &Path) -> Value {
 /// limit is ten times what normal_mapping's slowest probe takes here (under a
 /// second), and what the endless loop of `faults` burns of a core.
 fn grade_labs(submission: &Path, out: &Path, labs: &[&str]) -> Value {
+    grade_seeded(submission, out, labs, None)
+}
+
+/// [`grade_labs`] with the cases drawn from `seed` (`--seed`; `None`: the public ones).
+fn grade_seeded(submission: &Path, out: &Path, labs: &[&str], seed: Option<&str>) -> Value {
     let o = Command::new(env!("CARGO_BIN_EXE_labs"))
         .arg("grade")
         .args(labs)
+        .args(seed.map(|s| ["--seed", s]).into_iter().flatten())
         .args(["--timeout", "10", "--jobs", "2", "--submission"])
         .arg(submission)
         .arg("--out")
@@ -176,6 +182,65 @@ fn submissions_faults_compile_errors_and_cheats_fail_cleanly() {
         out.contains("does not compile") && out.contains("glsl_dir"),
         "{out}"
     );
+
+    // A table of the public cases' answers: task 5a returns the solution's code
+    // for every normal the public encode probe draws, and (0, 0, 0) for any
+    // other. It scores on the public cases and nothing on a seed of its own.
+    let table: String = framework::labs::normal_mapping::cases::encode_cases()
+        .iter()
+        .map(|n| {
+            let [r, g, b] = ((*n * 0.5 + 0.5) * 255.0).round().to_array();
+            let bits = n.to_array().map(f32::to_bits);
+            format!("            {bits:?} => [{r}, {g}, {b}],\n")
+        })
+        .collect();
+    let encode = "    fn encode_normal(&self, n: Vec3) -> [u8; 3] {
+        ((n * 0.5 + 0.5) * 255.0)
+            .round()
+            .clamp(Vec3::ZERO, Vec3::splat(255.0))
+            .to_array()
+            .map(|c| c as u8)
+    }";
+    let tabulated = format!(
+        "    fn encode_normal(&self, n: Vec3) -> [u8; 3] {{\n        match n.to_array().map(f32::to_bits) {{\n{table}            _ => [0, 0, 0],\n        }}\n    }}"
+    );
+    let text = patched_solution(&made("table"), &[(encode, &tabulated)], None);
+    assert!(text.contains(" => [128, 128, 255],"), "the table holds +Z");
+    let public = grade(&made("table"), &root.join("table_public"));
+    let hidden = grade_seeded(
+        &made("table"),
+        &root.join("table_hidden"),
+        &["normal_mapping"],
+        Some("hidden-1"),
+    );
+    let passed = |r: &Value, test: &str| {
+        let t = &r["tests"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|t| t["name"] == test)
+            .unwrap();
+        t["score"] == t["max_score"]
+    };
+    assert!(
+        passed(&public, "normal_mapping.storage.encode"),
+        "{public:#}"
+    );
+    assert!(
+        !passed(&hidden, "normal_mapping.storage.encode"),
+        "{hidden:#}"
+    );
+    assert!(
+        passed(&hidden, "normal_mapping.tangent.per_face"),
+        "{hidden:#}"
+    );
+    let seed = framework::rng::parse_seed("hidden-1");
+    assert_eq!(
+        hidden["extra_data"]["seed"].as_u64(),
+        Some(seed),
+        "{hidden:#}"
+    );
+    assert!(public.get("extra_data").is_none(), "{public:#}");
 
     // The skeleton itself as a submission: it builds, and scores 0.
     let r = grade_labs(&framework::assets::root(), &root.join("skeleton"), &[]);

@@ -212,6 +212,11 @@ pub struct Results {
     pub score: f64,
     pub tests: Vec<TestResult>,
     pub output: String,
+    /// Gradescope's free field: `{"seed": N}` where the cases were drawn from
+    /// a seed of their own ([`crate::rng::case_seed`]), so that a regrade
+    /// with `--seed N` draws them again.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub extra_data: Option<serde_json::Value>,
 }
 
 impl Results {
@@ -219,18 +224,25 @@ impl Results {
         // Folds from +0: an empty f64 sum is -0 ("-0 / -0 points").
         let score = tests.iter().fold(0.0, |a, t| a + t.score);
         let max = tests.iter().fold(0.0, |a, t| a + t.max_score);
+        let seed = crate::rng::case_seed();
         Self {
             score,
             tests,
             output: format!(
-                "{score} / {max} points\n{}{}",
+                "{score} / {max} points\n{}{}{}",
                 wrap(&format!("GL renderer: {renderer}"), 80),
                 if renderer.contains("llvmpipe") {
                     ""
                 } else {
                     "\ngrades on another driver than llvmpipe are indicative: official\ngrades come from Mesa's llvmpipe, e.g. in the project's Dockerfile"
+                },
+                if seed == 0 {
+                    String::new()
+                } else {
+                    format!("\ncases drawn from seed {seed}, not the public ones: `--seed {seed}` draws them again")
                 }
             ),
+            extra_data: (seed != 0).then(|| serde_json::json!({ "seed": seed })),
         }
     }
 

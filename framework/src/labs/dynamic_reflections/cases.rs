@@ -62,7 +62,7 @@ pub const CAMERA_PLANES: (f32, f32) = (0.1, 50.0);
 
 /// Task 4: random spheres around random centres, many near a plane.
 pub fn face_sees_cases() -> Vec<(usize, Vec3, Vec3, f32)> {
-    let mut rng = Rng::new(41);
+    let mut rng = Rng::cases(41);
     (0..1200)
         .map(|i| {
             let centre = rng.vec3(-1.0, 1.0);

@@ -13,7 +13,7 @@ pub(super) use crate::grading::table::TABLE;
 /// Task 1a: `u` of lengths 0.5 to 2 and unit `n`, then the edge cases: grazing
 /// (`n·u` of 1e-4 of `|u|`), `u = ±n`, `u` along `n` scaled.
 pub fn reflect_cases() -> Vec<(Vec3, Vec3)> {
-    let mut rng = Rng::new(21);
+    let mut rng = Rng::cases(21);
     let mut v: Vec<_> = (0..300)
         .map(|_| (rng.unit() * rng.range(0.5, 2.0), rng.unit()))
         .collect();
@@ -39,7 +39,7 @@ pub fn view_to_world() -> Mat3 {
 /// Task 1b, one per texel: view-space points in front of the eye and normals of
 /// lengths 0.6 to 1.4 (interpolated normals are not unit), the last 64 at grazing.
 pub fn view_cases() -> Vec<(Vec3, Vec3)> {
-    let mut rng = Rng::new(22);
+    let mut rng = Rng::cases(22);
     (0..TABLE)
         .map(|i| {
             let p = rng.in_box(Vec3::new(-3.0, -3.0, -12.0), Vec3::new(3.0, 3.0, -0.5));
@@ -57,7 +57,7 @@ pub fn view_cases() -> Vec<(Vec3, Vec3)> {
 /// Unit directions for the 2D parameterisations: random, the six axes, and
 /// near (not at) the sphere map's singular `(0, 0, -1)`.
 pub fn directions() -> Vec<Vec3> {
-    let mut rng = Rng::new(23);
+    let mut rng = Rng::cases(23);
     let mut v: Vec<Vec3> = (0..500).map(|_| rng.unit()).collect();
     v.extend([Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z]);
     v.extend([Vec3::new(0.01, 0.0, -1.0), Vec3::new(-0.003, 0.02, -1.0)].map(Vec3::normalize));
@@ -78,7 +78,7 @@ pub fn antipode_cases() -> Vec<Vec3> {
 
 /// Task 3: directions of lengths 0.01 to 100, none on an edge.
 pub fn cube_cases() -> Vec<Vec3> {
-    let mut rng = Rng::new(24);
+    let mut rng = Rng::cases(24);
     (0..600)
         .map(|_| rng.unit() * 10f32.powf(rng.range(-2.0, 2.0)))
         .collect()
@@ -122,7 +122,7 @@ pub const UPLOAD_SIZE: u32 = 16;
 
 /// Six RGB float faces, each its own pattern of HDR values (0 to 20).
 pub fn upload_faces() -> [Vec<f32>; 6] {
-    let mut rng = Rng::new(25);
+    let mut rng = Rng::cases(25);
     std::array::from_fn(|face| {
         (0..UPLOAD_SIZE * UPLOAD_SIZE * 3)
             .map(|k| face as f32 * 3.0 + rng.range(0.0, 2.0) + (k % 3) as f32)

@@ -15,7 +15,7 @@ pub use crate::grading::table::TABLE;
 
 /// Task 1a: 0 to 4095, powers of two, all ones, and random words.
 pub fn radical_cases() -> Vec<u32> {
-    let mut rng = Rng::new(51);
+    let mut rng = Rng::cases(51);
     let mut v: Vec<u32> = (0..4096).collect();
     v.extend((0..32).map(|k| 1u32 << k));
     v.extend([
@@ -31,7 +31,7 @@ pub fn radical_cases() -> Vec<u32> {
 
 /// Task 1b: `(u, s)`, exponents 0 to 10⁴, `u` at its ends too.
 pub fn phong_cases() -> Vec<(Vec2, f32)> {
-    let mut rng = Rng::new(52);
+    let mut rng = Rng::cases(52);
     let exponents = [0.0f32, 1.0, 4.0, 19.0, 100.0, 1000.0, 1.0e4];
     let mut v = vec![];
     for k in 0..2800 {
@@ -63,7 +63,7 @@ pub(super) fn view_above(rng: &mut Rng) -> Vec3 {
 
 /// Task 1c: `(u, α, v)`, `v` unit above the z plane, normal incidence too.
 pub fn ggx_cases() -> Vec<(Vec2, f32, Vec3)> {
-    let mut rng = Rng::new(53);
+    let mut rng = Rng::cases(53);
     let mut v = vec![];
     for k in 0..3000 {
         let view = if k % 50 == 0 {
@@ -96,7 +96,7 @@ pub(super) fn normal_and_view(rng: &mut Rng) -> (Vec3, Vec3) {
 
 /// Task 1e: `(u, lobe, roughness, n, v)`: Phong from roughness 0.4, GGX from 0.2.
 pub fn lobe_cases() -> Vec<(Vec4, Vec3, Vec3)> {
-    let mut rng = Rng::new(54);
+    let mut rng = Rng::cases(54);
     (0..TABLE)
         .map(|k| {
             let lobe = (k % 2) as f32;
@@ -116,7 +116,7 @@ pub fn lobe_cases() -> Vec<(Vec4, Vec3, Vec3)> {
 /// counts 1 to 64, a fifth of them of roughness 0 (the mirror), half of those
 /// with each lobe.
 pub fn estimator_cases(filtered: bool) -> Vec<(Vec3, Vec3, Vec4)> {
-    let mut rng = Rng::new(if filtered { 56 } else { 55 });
+    let mut rng = Rng::cases(if filtered { 56 } else { 55 });
     let counts = [1.0f32, 2.0, 7.0, 16.0, 33.0, 64.0];
     (0..TABLE)
         .map(|k| {
@@ -144,7 +144,7 @@ pub fn estimator_cases(filtered: bool) -> Vec<(Vec3, Vec3, Vec4)> {
 
 /// Task 2's convergence: 256 cases of 1024 samples, roughness 0.3 to 1.
 pub fn converge_cases() -> Vec<(Vec3, Vec3, Vec4)> {
-    let mut rng = Rng::new(57);
+    let mut rng = Rng::cases(57);
     (0..256)
         .map(|k| {
             let (n, v) = normal_and_view(&mut rng);
@@ -173,7 +173,7 @@ pub const LOOKUP_LEVELS: u32 = 5;
 
 /// Task 3c: `(r, (roughness, levels))`, `levels` the map's own or fewer.
 pub fn lookup_cases() -> Vec<(Vec3, Vec2)> {
-    let mut rng = Rng::new(58);
+    let mut rng = Rng::cases(58);
     (0..TABLE)
         .map(|k| {
             let levels = [LOOKUP_LEVELS, LOOKUP_LEVELS, 3][k % 3] as f32;
@@ -192,7 +192,7 @@ pub fn lookup_cases() -> Vec<(Vec3, Vec2)> {
 
 /// Task 4: `(pdf, count, size)`: densities 10⁻³ to 10⁴, counts 1 to 1024, faces 16² to 512².
 pub fn fis_cases() -> Vec<Vec3> {
-    let mut rng = Rng::new(59);
+    let mut rng = Rng::cases(59);
     (0..TABLE)
         .map(|k| {
             let pdf = 10f32.powf(rng.range(-3.0, 4.0));
@@ -206,7 +206,7 @@ pub fn fis_cases() -> Vec<Vec3> {
 /// Task 5: `(v, n, (ior, roughness))`: into glass, water and diamond, and out
 /// of glass (where total internal reflection happens), `v` on `n`'s side.
 pub fn refraction_cases() -> Vec<(Vec3, Vec3, Vec2)> {
-    let mut rng = Rng::new(60);
+    let mut rng = Rng::cases(60);
     let iors = [1.5f32, 1.33, 2.42, 1.0 / 1.5, 1.0];
     (0..TABLE)
         .map(|k| {
@@ -218,7 +218,7 @@ pub fn refraction_cases() -> Vec<(Vec3, Vec3, Vec2)> {
 
 /// Task 1d: `(i, n)`: every `i` below `n` for small `n`, and `i` up to 2²⁴.
 pub fn hammersley_cases() -> Vec<(u32, u32)> {
-    let mut rng = Rng::new(61);
+    let mut rng = Rng::cases(61);
     let mut v = vec![];
     for n in [1u32, 2, 3, 16, 64, 1000] {
         v.extend((0..n.min(600)).map(|i| (i, n)));

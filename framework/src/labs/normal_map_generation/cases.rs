@@ -13,7 +13,7 @@ pub const KERNELS: [Kernel; 2] = [Kernel::Central, Kernel::Sobel];
 
 /// A small field of random heights, odd sizes so that wrap and clamp differ everywhere.
 pub fn random_field(w: usize, h: usize, seed: u64) -> HeightField {
-    let mut rng = Rng::new(seed);
+    let mut rng = Rng::cases(seed);
     HeightField {
         width: w,
         height: h,
@@ -23,7 +23,7 @@ pub fn random_field(w: usize, h: usize, seed: u64) -> HeightField {
 
 /// Texels asked of `height_at`: inside, just outside, and several sizes away.
 pub fn height_at_cases() -> Vec<(i64, i64)> {
-    let mut rng = Rng::new(21);
+    let mut rng = Rng::cases(21);
     let mut v: Vec<(i64, i64)> = (0..300)
         .map(|_| (rng.below(41) as i64 - 20, rng.below(31) as i64 - 15))
         .collect();
@@ -47,7 +47,7 @@ pub fn waves() -> Waves {
 
 /// `(gradient, strength, convention)` inputs of task 1c.
 pub fn tangent_normal_cases() -> Vec<(Vec2, f32, Convention)> {
-    let mut rng = Rng::new(23);
+    let mut rng = Rng::cases(23);
     let mut v: Vec<_> = (0..300)
         .map(|i| {
             let c = if i % 2 == 0 {
@@ -84,7 +84,7 @@ pub fn map_params() -> Vec<HeightParams> {
 
 /// UV triangles for a 32×24 map: random ones in both windings, and edge cases.
 pub fn raster_cases() -> Vec<[Vec2; 3]> {
-    let mut rng = Rng::new(24);
+    let mut rng = Rng::cases(24);
     let mut v: Vec<[Vec2; 3]> = (0..60)
         .map(|_| {
             [
@@ -139,7 +139,7 @@ pub struct MeshAndBvh {
 /// `(p, n, cage)`: points inside, outside and on the sphere of radius 1 with
 /// normals in and out, cages from none to ample.
 pub fn cast_cases() -> Vec<(Vec3, Vec3, f32)> {
-    let mut rng = Rng::new(25);
+    let mut rng = Rng::cases(25);
     let mut v: Vec<_> = (0..300)
         .map(|i| {
             let d = rng.unit();
@@ -160,7 +160,7 @@ pub fn cast_cases() -> Vec<(Vec3, Vec3, f32)> {
 
 /// `(n_obj, normal, tangent)` inputs of task 2d, as interpolation leaves them.
 pub fn tangent_space_cases() -> Vec<(Vec3, Vec3, Vec4)> {
-    let mut rng = Rng::new(26);
+    let mut rng = Rng::cases(26);
     (0..300)
         .map(|i| {
             let n = rng.unit();
@@ -180,7 +180,7 @@ pub fn tangent_space_cases() -> Vec<(Vec3, Vec3, Vec4)> {
 /// A 48×32 map: three covered discs with random unit normals, the rest empty.
 pub fn dilate_case() -> (Vec<Vec3>, Vec<bool>, usize) {
     let (w, h) = (48usize, 32usize);
-    let mut rng = Rng::new(27);
+    let mut rng = Rng::cases(27);
     let discs = [(10.0, 10.0, 6.0), (30.0, 20.0, 8.0), (44.0, 4.0, 3.0)];
     let mut map = vec![Vec3::ZERO; w * h];
     let mut covered = vec![false; w * h];
@@ -202,7 +202,7 @@ pub const DILATE_PASSES: u32 = 3;
 
 /// Hits on the ray mesh, found by the BVH (not by the student's cast).
 pub fn hit_normal_cases(m: &MeshAndBvh) -> Vec<Hit> {
-    let mut rng = Rng::new(28);
+    let mut rng = Rng::cases(28);
     (0..300)
         .filter_map(|_| {
             let d = rng.unit();

@@ -6,7 +6,7 @@ use glam::{Vec2, Vec3};
 
 /// Triangles for task 1: random ones, then the edge cases the handout lists.
 pub fn per_face_cases() -> Vec<([Vec3; 3], [Vec2; 3])> {
-    let mut rng = Rng::new(1);
+    let mut rng = Rng::cases(1);
     let mut v: Vec<_> = (0..400)
         .map(|_| {
             (
@@ -33,7 +33,7 @@ pub fn per_face_cases() -> Vec<([Vec3; 3], [Vec2; 3])> {
 }
 
 pub fn per_vertex_case() -> (usize, Vec<[u32; 3]>, Vec<Option<super::Frame>>) {
-    let mut rng = Rng::new(2);
+    let mut rng = Rng::cases(2);
     let n = 60;
     let tris: Vec<[u32; 3]> = (0..150)
         .map(|_| {
@@ -54,7 +54,7 @@ pub fn per_vertex_case() -> (usize, Vec<[u32; 3]>, Vec<Option<super::Frame>>) {
 /// `(n, t, b)`: `n` unit, `t` and `b` of any length (so that the slide's
 /// `/‖T'‖` erratum shows), never parallel to `n`.
 pub fn gram_schmidt_cases() -> Vec<(Vec3, Vec3, Vec3)> {
-    let mut rng = Rng::new(3);
+    let mut rng = Rng::cases(3);
     (0..300)
         .map(|_| {
             let n = rng.unit();
@@ -68,7 +68,7 @@ pub fn gram_schmidt_cases() -> Vec<(Vec3, Vec3, Vec3)> {
 
 /// Orthonormal `(t, b, n)` frames, half of them left-handed.
 pub fn frame_cases() -> Vec<(Vec3, Vec3, Vec3)> {
-    let mut rng = Rng::new(4);
+    let mut rng = Rng::cases(4);
     (0..200)
         .map(|i| {
             let n = rng.unit();
@@ -82,7 +82,7 @@ pub fn frame_cases() -> Vec<(Vec3, Vec3, Vec3)> {
 }
 
 pub fn encode_cases() -> Vec<Vec3> {
-    let mut rng = Rng::new(5);
+    let mut rng = Rng::cases(5);
     let mut v: Vec<Vec3> = (0..300).map(|_| rng.unit()).collect();
     v.extend([Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z, -Vec3::Z]);
     v
@@ -90,7 +90,7 @@ pub fn encode_cases() -> Vec<Vec3> {
 
 /// The 8-bit codes the decode probe feeds `decode_normal`, one per texel of a 64×64 table.
 pub fn decode_codes() -> Vec<[u8; 3]> {
-    let mut rng = Rng::new(6);
+    let mut rng = Rng::cases(6);
     let mut v: Vec<[u8; 3]> = vec![
         [0, 0, 0],
         [255, 255, 255],
@@ -115,7 +115,7 @@ pub fn shading_normal_matrix() -> glam::Mat3 {
 /// Inputs of task 6, one per texel: `n` and `t.xyz` of lengths 0.6 to 1.4, as
 /// interpolation leaves them; `m = ±1`; a texel of an 8-bit map.
 pub fn shading_cases() -> Vec<(Vec3, glam::Vec4, Vec3)> {
-    let mut rng = Rng::new(7);
+    let mut rng = Rng::cases(7);
     (0..64 * 64)
         .map(|_| {
             let n = rng.unit();

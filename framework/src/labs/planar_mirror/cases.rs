@@ -11,7 +11,7 @@ pub const MIRROR_SCENES: [&str; 3] = ["front", "grazing", "partly_off_screen"];
 /// `(n, p)`: random planes, the axes both ways, `n = -Y` exactly (where the
 /// frame form has no unique rotation) and normals within a degree of it.
 pub fn plane_cases() -> Vec<(Vec3, Vec3)> {
-    let mut rng = Rng::new(31);
+    let mut rng = Rng::cases(31);
     let mut v: Vec<(Vec3, Vec3)> = (0..300)
         .map(|_| (rng.unit(), rng.vec3(-1.0, 1.0)))
         .collect();
@@ -30,7 +30,7 @@ pub fn plane_cases() -> Vec<(Vec3, Vec3)> {
 }
 
 pub fn view_cases() -> Vec<(Mat4, Mat4)> {
-    let mut rng = Rng::new(32);
+    let mut rng = Rng::cases(32);
     (0..100)
         .map(|_| {
             let eye = rng.vec3(-5.0, 5.0);
@@ -45,7 +45,7 @@ pub fn view_cases() -> Vec<(Mat4, Mat4)> {
 
 /// Inputs of task 3c: a point and a plane a texel (planes of unit normals).
 pub fn clip_cases() -> (Vec<f32>, Vec<f32>) {
-    let mut rng = Rng::new(33);
+    let mut rng = Rng::cases(33);
     let (mut points, mut planes) = (vec![], vec![]);
     for _ in 0..64 * 64 {
         points.extend(rng.vec3(-3.0, 3.0).extend(1.0).to_array());

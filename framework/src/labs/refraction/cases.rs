@@ -22,7 +22,7 @@ pub const RATIOS: [f32; 7] = [1.0 / 1.33, 1.0 / 1.5, 1.0 / 2.42, 1.33, 1.5, 2.42
 /// spread over 0 to 90°, grazing ones (`v·n` of 1e-3 to 0), and for `i > 1`
 /// the critical angle ± 1e-6 rad.
 pub fn refract_cases() -> Vec<(Vec3, Vec3, f32)> {
-    let mut rng = Rng::new(41);
+    let mut rng = Rng::cases(41);
     let mut v = vec![];
     let at = |rng: &mut Rng, theta: f32, i: f32| {
         let n = rng.unit();
@@ -104,7 +104,7 @@ pub fn fresnel_cases() -> Vec<(f32, f32, f32)> {
 /// Task 3c: `(reflected, refracted, (cos θ, n₁, n₂))`, HDR colours to 10, `n₁ <= n₂`,
 /// cosines over [0, 1] and a few just outside it.
 pub fn mix_cases() -> Vec<(Vec3, Vec3, Vec3)> {
-    let mut rng = Rng::new(43);
+    let mut rng = Rng::cases(43);
     let pairs = [
         (1.0f32, 1.5f32),
         (1.0, 1.33),
@@ -134,7 +134,7 @@ pub fn mix_cases() -> Vec<(Vec3, Vec3, Vec3)> {
 /// lengths 0.5 to 2, a tenth of them facing away from the eye (interpolated
 /// normals at a silhouette do), indices 1 to 2.42.
 pub fn one_cases() -> Vec<(Vec3, Vec3, f32)> {
-    let mut rng = Rng::new(44);
+    let mut rng = Rng::cases(44);
     let iors = [1.5f32, 1.33, 2.42, 1.0, 1.1];
     (0..TABLE)
         .map(|k| {
@@ -154,7 +154,7 @@ pub fn one_cases() -> Vec<(Vec3, Vec3, f32)> {
 /// outward normal `nb` (lengths 0.5 to 2); a tenth of the normals stored the
 /// wrong way round.
 pub fn exit_cases() -> Vec<(Vec3, Vec3, f32)> {
-    let mut rng = Rng::new(45);
+    let mut rng = Rng::cases(45);
     let iors = [1.5f32, 1.33, 2.42];
     (0..TABLE)
         .map(|k| {
@@ -214,7 +214,7 @@ pub fn march_buffer() -> Vec<f32> {
 /// face and their refracted rays (index 1.5), marched with 4 to 64 steps and 0
 /// to 8 bisections; the last entries with a march too short to leave.
 pub fn march_cases() -> Vec<(Vec3, Vec3, Vec3)> {
-    let mut rng = Rng::new(46);
+    let mut rng = Rng::cases(46);
     let sphere = truth::Body::Sphere {
         centre: MARCH_CENTRE.as_dvec3(),
         radius: 1.0,

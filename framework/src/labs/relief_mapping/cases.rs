@@ -31,7 +31,7 @@ pub fn probe_scenes() -> Vec<&'static str> {
 /// `b` is the normal: a unit vector of any direction, as on a curved mesh (the
 /// polygon's is always +z), and the point is [`displace_points`]'s, not (u, v, 0).
 pub fn table_inputs(task: &str) -> (Vec<f32>, Vec<f32>) {
-    let mut rng = Rng::new(51);
+    let mut rng = Rng::cases(51);
     let (mut a, mut b) = (vec![], vec![]);
     for i in 0..64 * 64 {
         let uv = rng.vec2(-2.0, 2.0);
@@ -64,7 +64,7 @@ pub fn table_inputs(task: &str) -> (Vec<f32>, Vec<f32>) {
         b.extend([xy.x, xy.y, z, w]);
     }
     if task == "displace" {
-        let mut rng = Rng::new(53);
+        let mut rng = Rng::cases(53);
         for n in b.chunks_mut(4) {
             let d = rng.vec3(-1.0, 1.0).normalize_or(glam::Vec3::Y);
             n[..3].copy_from_slice(&d.to_array());
@@ -76,7 +76,7 @@ pub fn table_inputs(task: &str) -> (Vec<f32>, Vec<f32>) {
 /// The points `displace` moves, one a case: anywhere in [-2, 2]³, unrelated to
 /// the texture coordinates (on a curved mesh they are not the point's x and y).
 pub fn displace_points() -> Vec<f32> {
-    let mut rng = Rng::new(52);
+    let mut rng = Rng::cases(52);
     (0..64 * 64)
         .flat_map(|_| rng.vec3(-2.0, 2.0).extend(0.0).to_array())
         .collect()
