@@ -609,7 +609,12 @@ pub fn write_json(results: &Results, path: &Path) -> Result<(), String> {
     for t in &mut plain.tests {
         t.pictures = None;
     }
-    let text = serde_json::to_string_pretty(&plain).map_err(|e| e.to_string())?;
+    write_value(&plain, path)
+}
+
+/// A results file, pretty-printed, its folder made.
+pub fn write_value(value: &impl serde::Serialize, path: &Path) -> Result<(), String> {
+    let text = serde_json::to_string_pretty(value).map_err(|e| e.to_string())?;
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }

@@ -59,6 +59,17 @@ pub struct GradeArgs {
     /// so that a regrade with it draws the same cases.
     #[arg(long)]
     seed: Option<String>,
+    /// The results file's format: Gradescope's, or PrairieLearn's (score in
+    /// [0, 1]; a submission that does not build is not gradable).
+    #[arg(long, value_enum, default_value_t = Format::Gradescope)]
+    format: Format,
+}
+
+/// What results.json is written for.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    Gradescope,
+    Prairielearn,
 }
 
 impl GradeArgs {
@@ -80,6 +91,7 @@ impl GradeArgs {
             worker_user: "nobody".into(),
             fresh_reference: false,
             seed: None,
+            format: Format::Gradescope,
         }
     }
 
@@ -161,7 +173,7 @@ pub fn run(args: GradeArgs) -> Result<(), String> {
         .json
         .clone()
         .unwrap_or_else(|| args.out.join("results.json"));
-    write_outputs(&results, &args.out, &json)?;
+    write_outputs(&results, &args.out, &json, args.format)?;
     // A closed pipe (`labs grade | head`) is not an error: the files are written.
     let summary = format!(
         "{}wrote {} and {}\n",
@@ -234,8 +246,14 @@ fn apply_visibility(results: &mut Results, path: &Path) -> Result<(), String> {
     Ok(())
 }
 
-fn write_outputs(results: &Results, out: &Path, json: &Path) -> Result<(), String> {
-    grade::write_json(results, json)?;
+fn write_outputs(results: &Results, out: &Path, json: &Path, format: Format) -> Result<(), String> {
+    match format {
+        Format::Gradescope => grade::write_json(results, json)?,
+        Format::Prairielearn => {
+            let value = crate::prairielearn::results_json(results);
+            grade::write_value(&value, json)?
+        }
+    }
     grade::write_report(results, out)?;
     // With each test's pictures: what the window shows when a test is clicked.
     let tests = out.join("tests.json");
@@ -270,10 +288,10 @@ fn grade_submission(args: &GradeArgs, dir: &Path, out: &Path) -> Result<Results,
                 })
                 .map(|t| TestResult::new(&t.name, t.points, false, message.clone()))
                 .collect();
-            Ok(Results::new(
-                tests,
-                "(not run: the submission does not build)",
-            ))
+            Ok(Results {
+                unbuildable: Some(message),
+                ..Results::new(tests, "(not run: the submission does not build)")
+            })
         }
     }
 }
@@ -311,9 +329,10 @@ fn grade_class(args: &GradeArgs, class: &Path) -> Result<(), String> {
                 tests: vec![],
                 output: format!("not graded: {e}"),
                 extra_data: None,
+                unbuildable: None,
             },
         };
-        if let Err(e) = write_outputs(&results, &out, &out.join("results.json")) {
+        if let Err(e) = write_outputs(&results, &out, &out.join("results.json"), args.format) {
             eprintln!("  {name}: {e}");
         }
         eprintln!("  {name}: {} / {}", results.score, results.max_score());

@@ -88,12 +88,12 @@ pub fn write_bundle(
 }
 
 #[cfg(unix)]
-fn make_executable(p: &Path) -> std::io::Result<()> {
+pub(crate) fn make_executable(p: &Path) -> std::io::Result<()> {
     use std::os::unix::fs::PermissionsExt;
     std::fs::set_permissions(p, std::fs::Permissions::from_mode(0o755))
 }
 
 #[cfg(not(unix))]
-fn make_executable(_p: &Path) -> std::io::Result<()> {
+pub(crate) fn make_executable(_p: &Path) -> std::io::Result<()> {
     Ok(())
 }

@@ -5,6 +5,7 @@ mod grade;
 mod grade_cli;
 mod gradescope;
 mod launcher;
+mod prairielearn;
 mod reference_cache;
 mod sandbox;
 mod scan;
@@ -105,6 +106,11 @@ enum Cmd {
         /// Test-name prefixes shown after the due date.
         #[arg(long)]
         after_due_date: Vec<String>,
+    },
+    /// Writes PrairieLearn's entrypoint (grade.sh) and a question's grading options (info.json).
+    Prairielearn {
+        #[arg(long)]
+        out: PathBuf,
     },
     /// Measures run time against error of the lab's techniques; writes CSV and PNG.
     Bench {
@@ -228,6 +234,7 @@ fn main() -> ExitCode {
             hidden,
             after_due_date,
         }) => gradescope::write_bundle(&out, &hidden, &after_due_date),
+        Some(Cmd::Prairielearn { out }) => prairielearn::write_bundle(&out),
         Some(Cmd::Bench { lab, out, doc }) => match (lab.as_str(), doc) {
             ("all", doc) => bench_doc::run(labs::LABS, &out, doc.as_deref()),
             (_, Some(doc)) => labs::find(&lab).and_then(|l| bench_doc::run(&[l], &out, Some(&doc))),

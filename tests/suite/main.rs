@@ -30,6 +30,7 @@ mod normal_mapping_mistakes;
 mod partial_credit;
 mod planar_mirror_expectations;
 mod planar_mirror_mistakes;
+mod prairielearn;
 mod refraction_expectations;
 mod refraction_mistakes;
 mod relief_mapping_curved;

@@ -217,6 +217,10 @@ pub struct Results {
     /// with `--seed N` draws them again.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub extra_data: Option<serde_json::Value>,
+    /// The compiler's first error where the submission did not build (every
+    /// test then fails with it): PrairieLearn's results call it not gradable.
+    #[serde(skip)]
+    pub unbuildable: Option<String>,
 }
 
 impl Results {
@@ -243,6 +247,7 @@ impl Results {
                 }
             ),
             extra_data: (seed != 0).then(|| serde_json::json!({ "seed": seed })),
+            unbuildable: None,
         }
     }
 
