@@ -34,6 +34,9 @@ pub struct Options {
     /// Run every reference worker, even where the reference cache has its
     /// outcome (what they give is kept anew).
     pub fresh_reference: bool,
+    /// Where `labs record` wrote the reference's outcomes of the public cases:
+    /// they are read from there, and no reference worker runs.
+    pub recorded: Option<PathBuf>,
 }
 
 struct Job {
@@ -52,6 +55,18 @@ struct Runner<'a> {
     memory_limit: u64,
     /// Student workers: confined, with the runtime root as their project.
     sandbox: Option<&'a Sandbox>,
+}
+
+impl<'a> Runner<'a> {
+    /// The runner of trusted code (the solutions), `exe` unconfined.
+    fn trusted(exe: &'a Path, opts: &Options) -> Self {
+        Self {
+            exe,
+            timeout: opts.timeout,
+            memory_limit: opts.memory_limit,
+            sandbox: None,
+        }
+    }
 }
 
 /// Grades and returns the results; pictures go under `out/pictures/`.
@@ -76,19 +91,16 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
     guard.extend(exe.parent().map(Path::to_path_buf));
     guard.extend(opts.guard.iter().cloned());
     let sandbox = Sandbox::new(&work, &guard, &opts.worker_user, nonce())?;
-    let jobs_for = |side: Side, base: &Path, handoff: bool| -> Result<Vec<Job>, String> {
+    let student_jobs = |base: &Path| -> Result<Vec<Job>, String> {
         let mut jobs = Vec::new();
         for &lab in &opts.labs {
             for probe in framework::lab::probes(lab) {
-                let handoff = handoff
-                    .then(|| glsl.handoff(lab, &probe, &sandbox.runtime()))
-                    .transpose()?;
                 jobs.push(Job {
                     lab,
                     dir: base.join(lab.info().name).join(&probe.name),
+                    handoff: Some(glsl.handoff(lab, &probe, &sandbox.runtime())?),
                     probe: probe.name,
-                    side,
-                    handoff,
+                    side: Side::Exercise,
                 });
             }
         }
@@ -96,28 +108,22 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
     };
     let threads = opts.jobs.max(1);
     let reference_base = work.join(format!("reference-{:016x}", nonce()));
-    let reference_jobs = jobs_for(Side::Solution, &reference_base, false)?;
-    let trusted = Runner {
-        exe: &exe,
-        timeout: opts.timeout,
-        memory_limit: opts.memory_limit,
-        sandbox: None,
+    let reference_jobs = trusted_jobs(&opts.labs, &reference_base);
+    let trusted = Runner::trusted(&exe, opts);
+    let (reference, cached) = match &opts.recorded {
+        Some(dir) => (recorded_outcomes(dir, &reference_jobs), 0),
+        None => reference_outcomes(opts, &trusted, reference_jobs, threads),
     };
-    let (reference, cached) = reference_outcomes(opts, &trusted, reference_jobs, threads);
     if reference_base.exists() {
         std::fs::remove_dir_all(&reference_base)
             .map_err(|e| format!("cannot remove {}: {e}", reference_base.display()))?;
     }
     // The solutions graded as the student side are trusted code.
     let student = if student_side == Side::Solution {
-        let jobs = jobs_for(
-            Side::Solution,
-            &work.join(format!("graded-{:016x}", nonce())),
-            false,
-        )?;
+        let jobs = trusted_jobs(&opts.labs, &work.join(format!("graded-{:016x}", nonce())));
         run_jobs(&trusted, &jobs, threads, "graded")
     } else {
-        let jobs = jobs_for(Side::Exercise, &sandbox.base, true)?;
+        let jobs = student_jobs(&sandbox.base)?;
         let student_exe = sandbox.prepare(opts.student_exe.as_deref().unwrap_or(&exe))?;
         let runner = Runner {
             exe: &student_exe,
@@ -139,6 +145,12 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
         }
     }
     let mut results = Results::new(tests, renderer.as_deref().unwrap_or("(no GL test ran)"));
+    if let Some(dir) = &opts.recorded {
+        results.output.push_str(&format!(
+            "\nthe reference's outcomes are those recorded in {} (the public cases)",
+            dir.display()
+        ));
+    }
     if cached > 0 {
         results.output.push_str(&format!(
             "\nthe reference's outcomes of {cached} probes came from earlier gradings\n(target/labs-cache/reference); --fresh-reference runs them again"
@@ -250,6 +262,91 @@ fn reference_outcomes(
     }
     let cached = out.len() - missing.len();
     (out, cached)
+}
+
+/// The jobs of the solutions' side (trusted code) of `labs`, under `base`.
+fn trusted_jobs(labs: &[&'static dyn Lab], base: &Path) -> Vec<Job> {
+    let mut jobs = Vec::new();
+    for &lab in labs {
+        for probe in framework::lab::probes(lab) {
+            jobs.push(Job {
+                lab,
+                dir: base.join(lab.info().name).join(&probe.name),
+                probe: probe.name,
+                side: Side::Solution,
+                handoff: None,
+            });
+        }
+    }
+    jobs
+}
+
+/// The reference's outcomes of `jobs` as `labs record` wrote them under `dir`.
+fn recorded_outcomes(dir: &Path, jobs: &[Job]) -> Vec<Result<Outcome, Failure>> {
+    jobs.iter()
+        .map(|j| {
+            let at = dir.join(j.lab.info().name).join(&j.probe);
+            if !at.join("record.json").is_file() {
+                return Err(Failure::Error(format!(
+                    "nothing is recorded for this probe in {}: `labs record --out {0}` records it",
+                    dir.display()
+                )));
+            }
+            Outcome::load(&at)
+        })
+        .collect()
+}
+
+/// `labs record`: the reference's outcomes of the public cases (seed 0) of
+/// `opts.labs`, run as `labs grade` runs them (its cache included), written
+/// under `into/<lab>/<probe>/` with `recorded.json` (what they were recorded
+/// on): what `labs grade --recorded` grades against. Returns the probes
+/// recorded and how many of their outcomes came from the cache.
+pub fn record(opts: &Options, into: &Path) -> Result<(usize, usize), String> {
+    let seed = framework::rng::case_seed();
+    if seed != 0 {
+        return Err(format!(
+            "only the public cases are recorded, and {} draws seed {seed}: unset it",
+            framework::rng::SEED_VARIABLE
+        ));
+    }
+    let exe = std::env::current_exe().map_err(|e| format!("cannot find the labs binary: {e}"))?;
+    let work = opts.out.join("work");
+    clear_work(&work)?;
+    let base = work.join(format!("reference-{:016x}", nonce()));
+    let jobs = trusted_jobs(&opts.labs, &base);
+    let trusted = Runner::trusted(&exe, opts);
+    let names: Vec<(&str, String)> = jobs
+        .iter()
+        .map(|j| (j.lab.info().name, j.probe.clone()))
+        .collect();
+    let (outcomes, cached) = reference_outcomes(opts, &trusted, jobs, opts.jobs.max(1));
+    let mut renderer = None;
+    for ((lab, probe), outcome) in names.iter().zip(&outcomes) {
+        let outcome = outcome.as_ref().map_err(|f| {
+            format!(
+                "{lab}.{probe}: the reference has no outcome ({}), so nothing was recorded",
+                f.message()
+            )
+        })?;
+        renderer = renderer.or(outcome.record.renderer.clone());
+        let at = into.join(lab).join(probe);
+        if at.exists() {
+            std::fs::remove_dir_all(&at).map_err(|e| format!("{}: {e}", at.display()))?;
+        }
+        outcome
+            .save(&at)
+            .map_err(|e| format!("{}: {e}", at.display()))?;
+    }
+    let _ = std::fs::remove_dir_all(&base);
+    let manifest = serde_json::json!({
+        "seed": 0,
+        "renderer": renderer,
+        "labs": opts.labs.iter().map(|l| l.info().name).collect::<Vec<_>>(),
+        "probes": names.len(),
+    });
+    write_value(&manifest, &into.join("recorded.json"))?;
+    Ok((names.len(), cached))
 }
 
 /// 64 random bits from the standard library's per-process hash keys.

@@ -59,6 +59,11 @@ pub struct GradeArgs {
     /// so that a regrade with it draws the same cases.
     #[arg(long)]
     seed: Option<String>,
+    /// Grade against the reference's outcomes that `labs record` wrote in this
+    /// folder (the public cases) rather than run the reference solutions: how a
+    /// copy of the labs without their solutions grades.
+    #[arg(long)]
+    recorded: Option<PathBuf>,
     /// The results file's format: Gradescope's, or PrairieLearn's (score in
     /// [0, 1]; a submission that does not build is not gradable).
     #[arg(long, value_enum, default_value_t = Format::Gradescope)]
@@ -91,6 +96,7 @@ impl GradeArgs {
             worker_user: "nobody".into(),
             fresh_reference: false,
             seed: None,
+            recorded: None,
             format: Format::Gradescope,
         }
     }
@@ -125,6 +131,7 @@ impl GradeArgs {
             guard,
             worker_user: self.worker_user.clone(),
             fresh_reference: self.fresh_reference,
+            recorded: self.recorded.clone(),
         })
     }
 }
@@ -155,6 +162,12 @@ fn official_driver() -> Result<(), String> {
 pub fn run(args: GradeArgs) -> Result<(), String> {
     if let Some(seed) = &args.seed {
         choose_seed(seed)?;
+    }
+    if args.recorded.is_some() && framework::rng::case_seed() != 0 {
+        return Err(
+            "--recorded grades the public cases, which are seed 0: a recording holds no other seed's outcomes"
+                .into(),
+        );
     }
     if (args.official || args.class.is_some()) && !args.any_driver {
         official_driver()?;
@@ -387,4 +400,42 @@ fn summary_csv(rows: &[(String, Results)]) -> String {
         ));
     }
     out
+}
+
+/// `labs record`: the reference's outcomes of the public cases, for `labs
+/// grade --recorded`.
+#[derive(clap::Args)]
+pub struct RecordArgs {
+    /// Labs to record (default: every implemented lab).
+    labs: Vec<String>,
+    /// The folder the outcomes are written in.
+    #[arg(long)]
+    into: PathBuf,
+    /// Folder for the workers' logs.
+    #[arg(long, default_value = "out/record")]
+    out: PathBuf,
+    /// Worker processes at once (default: the number of cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Run the reference solutions again rather than take their outcomes from
+    /// the cache of earlier gradings.
+    #[arg(long)]
+    fresh_reference: bool,
+}
+
+pub fn record(args: RecordArgs) -> Result<(), String> {
+    let grade = GradeArgs {
+        labs: args.labs,
+        out: args.out.clone(),
+        jobs: args.jobs,
+        fresh_reference: args.fresh_reference,
+        ..GradeArgs::default_tour()
+    };
+    let opts = grade.options(&args.out, None, vec![])?;
+    let (n, cached) = grade::record(&opts, &args.into)?;
+    println!(
+        "recorded the reference's outcomes of {n} probes in {} ({cached} of them from earlier gradings)",
+        args.into.display()
+    );
+    Ok(())
 }

@@ -107,6 +107,8 @@ enum Cmd {
         #[arg(long)]
         after_due_date: Vec<String>,
     },
+    /// Records the reference's outcomes of the public cases, for `labs grade --recorded`.
+    Record(grade_cli::RecordArgs),
     /// Writes PrairieLearn's entrypoint (grade.sh) and a question's grading options (info.json).
     Prairielearn {
         #[arg(long)]
@@ -234,6 +236,7 @@ fn main() -> ExitCode {
             hidden,
             after_due_date,
         }) => gradescope::write_bundle(&out, &hidden, &after_due_date),
+        Some(Cmd::Record(args)) => grade_cli::record(args),
         Some(Cmd::Prairielearn { out }) => prairielearn::write_bundle(&out),
         Some(Cmd::Bench { lab, out, doc }) => match (lab.as_str(), doc) {
             ("all", doc) => bench_doc::run(labs::LABS, &out, doc.as_deref()),

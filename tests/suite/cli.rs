@@ -196,18 +196,33 @@ fn cli_grade_reference_scores_full_marks_and_is_deterministic() {
     let mut runs = Vec::new();
     // Two runs: any difference between runs of the same build shows between
     // two of them as well as between three. The first runs the reference
-    // afresh and keeps its outcomes; the second takes them from the cache,
-    // and grades the same.
+    // afresh and keeps its outcomes; `labs record` takes them from the cache
+    // and the second grades against that recording, as a copy of the labs
+    // without their solutions does, and grades the same.
+    let recorded = dir.join("recorded");
     for i in 0..2 {
         let out = dir.join(format!("run{i}"));
         let mut args = vec!["grade", "--reference", "--out", out.to_str().unwrap()];
         if i == 0 {
             args.push("--fresh-reference");
+        } else {
+            let (ok, stdout, err) = labs(&["record", "--into", recorded.to_str().unwrap()]);
+            assert!(ok, "labs record failed:\n{stdout}\n{err}");
+            let probes: usize = labs::LABS
+                .iter()
+                .map(|l| framework::lab::probes(*l).len())
+                .sum();
+            assert!(
+                stdout.contains(&format!("{probes} probes"))
+                    && stdout.contains(&format!("({probes} of them from earlier")),
+                "every probe recorded, from the cache: {stdout}"
+            );
+            args.extend(["--recorded", recorded.to_str().unwrap()]);
         }
         let (ok, stdout, err) = labs(&args);
         assert!(ok, "grade --reference failed:\n{stdout}\n{err}");
         assert_eq!(
-            stdout.contains("came from earlier gradings"),
+            stdout.contains("those recorded in"),
             i == 1,
             "run {i}: {stdout}"
         );
@@ -229,7 +244,7 @@ fn cli_grade_reference_scores_full_marks_and_is_deterministic() {
     }
     assert!(
         runs.windows(2).all(|w| w[0] == w[1]),
-        "two gradings of the solutions differ"
+        "two gradings of the solutions differ (the second against the recording)"
     );
     // The server's hidden tests: the same probes on cases drawn from a seed of
     // their own, which the solutions pass in full as they pass the public ones,

@@ -31,6 +31,7 @@ mod partial_credit;
 mod planar_mirror_expectations;
 mod planar_mirror_mistakes;
 mod prairielearn;
+mod recorded;
 mod refraction_expectations;
 mod refraction_mistakes;
 mod relief_mapping_curved;

@@ -20,15 +20,36 @@ pub struct Record {
     pub notes: BTreeMap<String, String>,
     /// `GL_RENDERER` where the probe used GL.
     pub renderer: Option<String>,
+    /// What the trusted side alone computes from the probe's cases, in f64: the
+    /// answers a check compares with (see [`crate::lab::Ran::expects`]).
+    #[serde(
+        default,
+        skip_serializing_if = "BTreeMap::is_empty",
+        deserialize_with = "nan_from_null"
+    )]
+    pub truth: BTreeMap<String, Vec<f64>>,
 }
 
-fn nan_from_null<'de, D: serde::Deserializer<'de>>(
+/// A number JSON writes as `null` where it is NaN.
+trait Nan {
+    const NAN: Self;
+}
+
+impl Nan for f32 {
+    const NAN: f32 = f32::NAN;
+}
+
+impl Nan for f64 {
+    const NAN: f64 = f64::NAN;
+}
+
+fn nan_from_null<'de, D: serde::Deserializer<'de>, T: Nan + Deserialize<'de>>(
     d: D,
-) -> Result<BTreeMap<String, Vec<f32>>, D::Error> {
-    let raw: BTreeMap<String, Vec<Option<f32>>> = Deserialize::deserialize(d)?;
+) -> Result<BTreeMap<String, Vec<T>>, D::Error> {
+    let raw: BTreeMap<String, Vec<Option<T>>> = Deserialize::deserialize(d)?;
     Ok(raw
         .into_iter()
-        .map(|(k, v)| (k, v.into_iter().map(|x| x.unwrap_or(f32::NAN)).collect()))
+        .map(|(k, v)| (k, v.into_iter().map(|x| x.unwrap_or(T::NAN)).collect()))
         .collect())
 }
 
@@ -55,6 +76,11 @@ impl Record {
 
     pub fn get(&self, key: &str) -> &[f32] {
         self.values.get(key).map(Vec::as_slice).unwrap_or(&[])
+    }
+
+    /// The trusted side's answers under `key` (empty where there are none).
+    pub fn truth(&self, key: &str) -> &[f64] {
+        self.truth.get(key).map(Vec::as_slice).unwrap_or(&[])
     }
 
     /// Saves `img` as `dir/{key}.png` and names it in the record under `key`.
@@ -119,6 +145,59 @@ impl Outcome {
 
     pub fn get(&self, key: &str) -> &[f32] {
         self.record.get(key)
+    }
+
+    /// The trusted side's answers under `key` ([`Record::truth`]).
+    pub fn truth(&self, key: &str) -> &[f64] {
+        self.record.truth(key)
+    }
+
+    /// The first difference between this outcome and `other` (numbers by
+    /// their bits, NaN as NaN; images by their pixels), if any.
+    pub fn differs_from(&self, other: &Outcome) -> Option<String> {
+        fn same<T: Copy + PartialEq>(a: &[T], b: &[T], nan: impl Fn(T) -> bool) -> bool {
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x == y || (nan(*x) && nan(*y)))
+        }
+        let (a, b) = (&self.record, &other.record);
+        let keys = |x: &Record| {
+            (
+                x.values.keys().cloned().collect::<Vec<_>>(),
+                x.truth.keys().cloned().collect::<Vec<_>>(),
+            )
+        };
+        if keys(a) != keys(b) {
+            return Some(format!("keys {:?} against {:?}", keys(a), keys(b)));
+        }
+        for (k, v) in &a.values {
+            if !same(v, b.get(k), f32::is_nan) {
+                return Some(format!("values `{k}`"));
+            }
+        }
+        for (k, v) in &a.truth {
+            if !same(v, b.truth(k), f64::is_nan) {
+                return Some(format!("truth `{k}`"));
+            }
+        }
+        if a.notes != b.notes || a.renderer != b.renderer || a.images != b.images {
+            return Some("notes, renderer or image names".into());
+        }
+        self.images
+            .iter()
+            .find(|(k, img)| other.images.get(*k) != Some(img))
+            .map(|(k, _)| format!("image `{k}`"))
+    }
+
+    /// Writes this outcome into `dir` as a worker leaves one: `record.json`
+    /// and the images it names.
+    pub fn save(&self, dir: &Path) -> std::io::Result<()> {
+        std::fs::create_dir_all(dir)?;
+        for (key, file) in &self.record.images {
+            let img = self.images.get(key).ok_or_else(|| {
+                std::io::Error::other(format!("image `{key}` is named but not held"))
+            })?;
+            img.save(dir.join(file)).map_err(std::io::Error::other)?;
+        }
+        self.record.save(dir)
     }
 }
 

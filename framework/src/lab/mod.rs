@@ -236,6 +236,25 @@ impl Head {
 }
 
 impl<'a> Ran<'a> {
+    /// Numbers that only the trusted side computes, after the run, from the
+    /// probe's cases: the answers its check compares with (`c.reference.truth(key)`),
+    /// in f64. They are kept with the reference's outcome, so that a grading
+    /// from recorded outcomes (`labs grade --recorded`) compares with them
+    /// without the code that computes them.
+    pub fn expects(self, key: &'static str, truth: impl Fn() -> Vec<f64> + Sync + 'a) -> Self {
+        let Ran { head, run } = self;
+        Ran {
+            head,
+            run: Box::new(move |r: &Run| {
+                let mut record = run(r)?;
+                if r.side == Side::Solution {
+                    record.truth.insert(key.to_string(), truth());
+                }
+                Ok(record)
+            }),
+        }
+    }
+
     /// The check of a probe of one test: its finding is that test's verdict.
     pub fn check(self, check: impl Fn(&Check) -> Finding + Sync + 'a) -> Probe<'a> {
         assert!(
@@ -576,12 +595,33 @@ pub fn grade_in_process(
 /// is that lab's solution.
 pub struct Reference {
     outcomes: std::sync::Mutex<std::collections::BTreeMap<String, Arc<Result<Outcome, Failure>>>>,
+    /// The probes whose outcomes were recorded and read back whole.
+    recorded: std::sync::Mutex<std::collections::BTreeSet<String>>,
 }
 
 impl Reference {
     pub const fn new() -> Self {
         Self {
             outcomes: std::sync::Mutex::new(std::collections::BTreeMap::new()),
+            recorded: std::sync::Mutex::new(std::collections::BTreeSet::new()),
+        }
+    }
+
+    /// Saves `outcome` of `probe` under `dir` and reads it back, the first
+    /// time it is asked for; panics where what comes back differs (a record
+    /// that `labs record` would not keep whole, so that `labs grade --recorded`
+    /// would grade otherwise).
+    fn recorded(&self, probe: &str, outcome: &Outcome, dir: &Path) {
+        let mut kept = self.recorded.lock().unwrap_or_else(|e| e.into_inner());
+        if kept.insert(probe.to_string()) {
+            let at = dir.join(probe);
+            outcome.save(&at).expect("the outcome is saved");
+            let back = Outcome::load(&at).expect("the saved outcome is read back");
+            if let Some(difference) = outcome.differs_from(&back) {
+                panic!(
+                    "probe `{probe}`: its outcome, recorded and read back, differs: {difference}"
+                );
+            }
         }
     }
 
@@ -635,6 +675,10 @@ pub fn grade_against(
         let want = reference.of(&probe.name, || {
             run(Side::Solution, "reference", &solution_glsl)
         });
+        if let Ok(outcome) = want.as_ref() {
+            // What `labs grade --recorded` grades against must be this outcome.
+            reference.recorded(&probe.name, outcome, &work.join("recorded"));
+        }
         let got = run(Side::Exercise, "student", exercise_glsl);
         out.extend(probe.grade(want.as_ref().as_ref(), got.as_ref(), &work.join("pictures")));
     }

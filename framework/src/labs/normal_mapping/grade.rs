@@ -5,24 +5,11 @@ use super::cases;
 use crate::grading::{compare_vectors, Finding, Outcome};
 use glam::{Vec2, Vec3};
 
-/// Task 2 against the sums themselves: each face's `(T, B)` added at each of
-/// its corners, in f64 (the f32 sums of up to 150 faces of entries below 2 are
-/// within 1e-4 of it).
-pub fn per_vertex(student: &Outcome) -> Finding {
-    let (n, tris, frames) = cases::per_vertex_case();
-    let mut want = vec![[0f64; 6]; n];
-    for (tri, f) in tris.iter().zip(&frames) {
-        let Some((t, b)) = f else { continue };
-        for &v in tri {
-            let add = [t.x, t.y, t.z, b.x, b.y, b.z];
-            for (w, a) in want[v as usize].iter_mut().zip(add) {
-                *w += a as f64;
-            }
-        }
-    }
-    let want: Vec<f32> = want.iter().flatten().map(|&x| x as f32).collect();
+/// Task 2 against the sums themselves, in f64 (the f32 sums of up to 150
+/// faces of entries below 2 are within 1e-4 of it).
+pub fn per_vertex(reference: &Outcome, student: &Outcome) -> Finding {
     Finding::from(compare_vectors(
-        &want,
+        &narrow(reference.truth("sums")),
         student.get("sums"),
         6,
         1e-4,
@@ -30,14 +17,10 @@ pub fn per_vertex(student: &Outcome) -> Finding {
     ))
 }
 
-/// Task 4a: the cases are built with `B = ±(N × T)`, the sign alternating, so
-/// `m` is exactly `+1` for the even cases and `-1` for the odd ones.
-pub fn handedness(student: &Outcome) -> Finding {
-    let want: Vec<f32> = (0..cases::frame_cases().len())
-        .map(|i| if i % 2 == 0 { 1.0 } else { -1.0 })
-        .collect();
+/// Task 4a: `m` is exactly `+1` or `-1` per case.
+pub fn handedness(reference: &Outcome, student: &Outcome) -> Finding {
     Finding::from(compare_vectors(
-        &want,
+        &narrow(reference.truth("m")),
         student.get("m"),
         1,
         0.0,
@@ -45,25 +28,21 @@ pub fn handedness(student: &Outcome) -> Finding {
     ))
 }
 
-/// Task 4b: `m (N × T')` in f64, with the alternating `m` the probe passes
-/// (unit inputs: f32 rounding leaves a few 1e-7).
-pub fn bitangent(student: &Outcome) -> Finding {
-    let want: Vec<f32> = cases::frame_cases()
-        .iter()
-        .enumerate()
-        .flat_map(|(i, (t, _, n))| {
-            let m = if i % 2 == 0 { 1.0 } else { -1.0 };
-            let b = n.as_dvec3().cross(t.as_dvec3()) * m;
-            [b.x as f32, b.y as f32, b.z as f32]
-        })
-        .collect();
+/// Task 4b against `m (N × T')` in f64 (unit inputs: f32 rounding leaves a
+/// few 1e-7).
+pub fn bitangent(reference: &Outcome, student: &Outcome) -> Finding {
     Finding::from(compare_vectors(
-        &want,
+        &narrow(reference.truth("b")),
         student.get("b"),
         3,
         1e-5,
         "B' = m (N x T')",
     ))
+}
+
+/// The trusted side's answers in the records' f32.
+fn narrow(truth: &[f64]) -> Vec<f32> {
+    truth.iter().map(|&x| x as f32).collect()
 }
 
 pub fn per_face(reference: &Outcome, student: &Outcome) -> Finding {
@@ -129,20 +108,15 @@ pub fn gram_schmidt(reference: &Outcome, student: &Outcome) -> Finding {
 /// half level may the f32 arithmetic of another correct formulation (say
 /// `n · 127.5 + 127.5`) round the other way: there both neighbours are
 /// accepted. The inputs are unit vectors and the six axes; no other tolerance.
-pub fn encode(student: &Outcome) -> Finding {
-    let cases = cases::encode_cases();
+pub fn encode(reference: &Outcome, student: &Outcome) -> Finding {
+    let exact = reference.truth("levels");
     let got = student.get("codes");
-    if got.len() != cases.len() * 3 {
+    if got.len() != exact.len() {
         return Finding::new(
             false,
-            format!("expected {} channels, got {}", cases.len() * 3, got.len()),
+            format!("expected {} channels, got {}", exact.len(), got.len()),
         );
     }
-    let exact: Vec<f64> = cases
-        .iter()
-        .flat_map(|n| n.to_array())
-        .map(|c| (c as f64 + 1.0) / 2.0 * 255.0)
-        .collect();
     let ok = |x: f64, g: f32| {
         let g = g as f64;
         let tie = (x.fract() - 0.5).abs() < 1e-4;
@@ -174,23 +148,14 @@ pub fn encode(student: &Outcome) -> Finding {
     }
 }
 
-pub fn decode(student: &Outcome) -> Finding {
+pub fn decode(reference: &Outcome, student: &Outcome) -> Finding {
     let got = student.get("normals");
-    let codes = cases::decode_codes();
     if got.iter().any(|v| !v.is_finite()) {
         return Finding::new(false, "decode_normal returns NaN or infinite values".into());
     }
-    // The exact expectation, from the slide: normalize(c / 255 * 2 - 1).
-    let want: Vec<f32> = codes
-        .iter()
-        .flat_map(|c| {
-            (Vec3::from_array(c.map(f32::from)) / 255.0 * 2.0 - 1.0)
-                .normalize()
-                .to_array()
-        })
-        .collect();
+    // The exact expectation, from the slide.
     let (ok, msg) = compare_vectors(
-        &want,
+        &narrow(reference.truth("normals")),
         got,
         3,
         1e-5,
@@ -208,9 +173,26 @@ pub fn decode(student: &Outcome) -> Finding {
     Finding::new(ok, format!("{msg}{hint}"))
 }
 
-/// Task 6 against the slide's steps 3-7 computed here, and against the typical
-/// mistakes, to say which one was made.
-pub fn shading_normal(student: &Outcome) -> Finding {
+/// Task 6 with one step left out: the key its answers are kept under, and
+/// what the check says when the student's normals are those.
+pub const SLIPS: [(&str, &str); 3] = [
+    (
+        "slip.renormalise",
+        "N and T' are used as interpolated: renormalise them first (slide step 3)",
+    ),
+    (
+        "slip.handedness",
+        "B' ignores the handedness m = t.w (slide step 4: B' = m (N x T'))",
+    ),
+    (
+        "slip.to_view",
+        "the tangent-space normal is returned as it is: transform it to object, then view space (slide step 7)",
+    ),
+];
+
+/// Task 6 against the slide's steps 3-7, and against the typical mistakes
+/// ([`SLIPS`]), to say which one was made.
+pub fn shading_normal(reference: &Outcome, student: &Outcome) -> Finding {
     let got = student.get("normals");
     if got.iter().any(|v| !v.is_finite()) {
         return Finding::new(
@@ -218,25 +200,8 @@ pub fn shading_normal(student: &Outcome) -> Finding {
             "shading_normal returns NaN or infinite values".into(),
         );
     }
-    let m = cases::shading_normal_matrix();
-    let expect = |renormalise: bool, use_m: bool, to_view: bool| -> Vec<f32> {
-        cases::shading_cases()
-            .iter()
-            .flat_map(|(n, t, texel)| {
-                let (nn, tt) = if renormalise {
-                    (n.normalize(), t.truncate().normalize())
-                } else {
-                    (*n, t.truncate())
-                };
-                let b = if use_m { t.w } else { 1.0 } * nn.cross(tt);
-                let d = (*texel * 2.0 - 1.0).normalize();
-                let obj = tt * d.x + b * d.y + nn * d.z;
-                (if to_view { (m * obj).normalize() } else { d }).to_array()
-            })
-            .collect()
-    };
     let (ok, msg) = compare_vectors(
-        &expect(true, true, true),
+        &narrow(reference.truth("normals")),
         got,
         3,
         1e-4,
@@ -245,14 +210,9 @@ pub fn shading_normal(student: &Outcome) -> Finding {
     if ok {
         return Finding::new(true, msg);
     }
-    let hints = [
-        ((false, true, true), "N and T' are used as interpolated: renormalise them first (slide step 3)"),
-        ((true, false, true), "B' ignores the handedness m = t.w (slide step 4: B' = m (N x T'))"),
-        ((true, true, false), "the tangent-space normal is returned as it is: transform it to object, then view space (slide step 7)"),
-    ];
-    let hint = hints
+    let hint = SLIPS
         .iter()
-        .find(|((a, b, c), _)| compare_vectors(&expect(*a, *b, *c), got, 3, 1e-4, "").0)
+        .find(|(key, _)| compare_vectors(&narrow(reference.truth(key)), got, 3, 1e-4, "").0)
         .map(|(_, h)| format!("; it looks like {h}"));
     Finding::new(false, format!("{msg}{}", hint.unwrap_or_default()))
 }

@@ -8,7 +8,7 @@ pub mod app;
 pub mod bench;
 pub mod maps;
 pub mod render;
-answers!(cases, grade, probes);
+answers!(cases, expect, grade, probes);
 
 use glam::{Vec2, Vec3};
 

@@ -6,7 +6,7 @@ use super::cases::{
     decode_codes, encode_cases, frame_cases, gram_schmidt_cases, per_face_cases, per_vertex_case,
     shading_cases, shading_normal_matrix,
 };
-use super::{grade, render, NormalMapping, Tasks};
+use super::{expect, grade, render, NormalMapping, Tasks};
 use crate::grading::{Failure, Record};
 use crate::lab::{Probe, Run};
 use crate::Context;
@@ -57,7 +57,8 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
                 let out = r.code(tasks).accumulate_vertex_frames(n, &tris, &frames);
                 Ok(flat_frames(out))
             })
-            .check(|c| grade::per_vertex(c.student)),
+            .expects("sums", expect::sums)
+            .check(|c| grade::per_vertex(c.reference, c.student)),
         Probe::cpu("gram_schmidt", &["gram_schmidt"])
             .test("tangent.gram_schmidt", 2.0)
             .computes("frames", tasks, |side| {
@@ -78,7 +79,8 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
                     .map(|(t, b, n)| side.handedness(t, b, n))
                     .collect()
             })
-            .check(|c| grade::handedness(c.student)),
+            .expects("m", expect::handedness)
+            .check(|c| grade::handedness(c.reference, c.student)),
         Probe::cpu("bitangent", &["bitangent"])
             .test("tangent.bitangent", 1.0)
             .computes("b", tasks, |side| {
@@ -86,7 +88,8 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
                     side.bitangent(n, t, if i % 2 == 0 { 1.0 } else { -1.0 })
                 }))
             })
-            .check(|c| grade::bitangent(c.student)),
+            .expects("b", expect::bitangents)
+            .check(|c| grade::bitangent(c.reference, c.student)),
         Probe::cpu("encode", &["encode_normal"])
             .test("storage.encode", 1.0)
             .computes("codes", tasks, |side| {
@@ -95,15 +98,21 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
                     .flat_map(|n| side.encode_normal(n).map(f32::from))
                     .collect()
             })
-            .check(|c| grade::encode(c.student)),
+            .expects("levels", expect::levels)
+            .check(|c| grade::encode(c.reference, c.student)),
         Probe::gl("decode", &["decode_normal"])
             .test("storage.decode", 1.0)
             .values("normals", |r| decode_probe(r.gl()?, r.glsl))
-            .check(|c| grade::decode(c.student)),
+            .expects("normals", expect::decoded)
+            .check(|c| grade::decode(c.reference, c.student)),
         Probe::gl("shading_normal", &["shading_normal"])
             .test("shading.normal", 2.0)
             .values("normals", |r| shading_probe(r.gl()?, r.glsl))
-            .check(|c| grade::shading_normal(c.student)),
+            .expects("normals", || expect::shading(true, true, true))
+            .expects(grade::SLIPS[0].0, || expect::slip(grade::SLIPS[0].0))
+            .expects(grade::SLIPS[1].0, || expect::slip(grade::SLIPS[1].0))
+            .expects(grade::SLIPS[2].0, || expect::slip(grade::SLIPS[2].0))
+            .check(|c| grade::shading_normal(c.reference, c.student)),
     ];
     for s in render::SCENES {
         // The GLSL tasks alone, on the solution's tangents; then the whole lab.
