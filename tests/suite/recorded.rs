@@ -12,7 +12,7 @@ use framework::lab::Side;
 /// solution's record and what [`framework::lab::Ran::expects`] computes): the
 /// labs a copy without solutions can grade. The others still compute answers
 /// in their checks.
-const RECORDED: [&str; 1] = ["normal_mapping"];
+const RECORDED: [&str; 2] = ["normal_mapping", "normal_map_generation"];
 
 /// `outcome` with every number moved and every picture inverted: the
 /// recording of another answer.

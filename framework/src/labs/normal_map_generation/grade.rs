@@ -2,10 +2,10 @@
 //! wherever one exists, with an independent expectation (a formula computed here,
 //! the analytic surface, the high-poly's own picture).
 
-use super::truth::{self, angles, summary};
-use super::{cases, Border, Convention, Kernel};
+use super::truth::{angles, summary};
+use super::{cases, Kernel};
 use crate::grading::{compare_vectors, Finding, Outcome};
-use glam::{Vec2, Vec3, Vec4};
+use glam::{Vec2, Vec3};
 use std::path::Path;
 
 /// Angular error bounds of the bumpy-sphere bake against the analytic normals, in
@@ -81,26 +81,19 @@ fn length_check(got: &[f32], want: usize, what: &str) -> Option<Finding> {
     None
 }
 
-pub fn height_at(s: &Outcome) -> Finding {
-    let f = cases::random_field(7, 5, 20);
-    let cases = cases::height_at_cases();
+pub fn height_at(r: &Outcome, s: &Outcome) -> Finding {
+    let want = r.truth("heights");
     let got = s.get("heights");
-    if let Some(v) = length_check(got, cases.len() * 2, "height_at") {
+    if let Some(v) = length_check(got, want.len(), "height_at") {
         return v;
     }
+    let per_border = want.len() / cases::BORDERS.len();
     let mut wrong = [0usize; 2];
-    for (b, border) in cases::BORDERS.iter().enumerate() {
-        for (i, &(x, y)) in cases.iter().enumerate() {
-            let (x, y) = match border {
-                Border::Wrap => (x.rem_euclid(7), y.rem_euclid(5)),
-                Border::Clamp => (x.clamp(0, 6), y.clamp(0, 4)),
-            };
-            wrong[b] += (got[b * cases.len() + i] != f.get(x as usize, y as usize)) as usize;
-        }
+    for (i, (&g, &w)) in got.iter().zip(want).enumerate() {
+        wrong[i / per_border] += (g as f64 != w) as usize;
     }
     Finding::new(wrong == [0, 0], format!(
-            "of {} texels on a 7×5 field, {} wrong with Border::Wrap (x mod width), {} wrong with Border::Clamp (the nearest texel inside)",
-            cases.len(),
+            "of {per_border} texels on a 7×5 field, {} wrong with Border::Wrap (x mod width), {} wrong with Border::Clamp (the nearest texel inside)",
             wrong[0],
             wrong[1]
         ))
@@ -115,20 +108,20 @@ pub fn gradient(r: &Outcome, s: &Outcome, kernel: Kernel) -> Finding {
     if let Some(v) = length_check(got, total, "gradient") {
         return v;
     }
-    let w = cases::waves();
+    // The wave field comes first: its exact discrete gradient, texel by texel.
+    let wave = r.truth("wave");
     let (mut wave_bad, mut scale) = (0, vec![]);
-    for y in 0..w.height {
-        for x in 0..w.width {
-            let want = w.discrete_gradient(x, y, kernel).as_vec2();
-            let g = Vec2::new(got[2 * (y * w.width + x)], got[2 * (y * w.width + x) + 1]);
-            if (g - want).length() > 1e-4 {
-                wave_bad += 1;
-                if want.length() > 0.05 {
-                    scale.push(g.length() / want.length());
-                }
+    for (w, g) in wave.chunks(2).zip(got.chunks(2)) {
+        let want = Vec2::new(w[0] as f32, w[1] as f32);
+        let g = Vec2::new(g[0], g[1]);
+        if (g - want).length() > 1e-4 {
+            wave_bad += 1;
+            if want.length() > 0.05 {
+                scale.push(g.length() / want.length());
             }
         }
     }
+    let w = cases::waves();
     let (ok, msg) = compare_vectors(
         r.get("gradients"),
         got,
@@ -156,24 +149,17 @@ pub fn gradient(r: &Outcome, s: &Outcome, kernel: Kernel) -> Finding {
     Finding::new(false, format!("{name}: {wave_bad} of {} texels of the wave field ½ + ½ sin(ωx x) cos(ωy y) differ from the exact discrete gradient{hint}; {msg}", w.width * w.height))
 }
 
-fn expected_normal(g: Vec2, strength: f32, c: Convention) -> Vec3 {
-    let n = Vec3::new(-strength * g.x, -strength * g.y, 1.0).normalize();
-    match c {
-        Convention::OpenGl => n,
-        Convention::DirectX => Vec3::new(n.x, -n.y, n.z),
-    }
+/// The trusted side's answers in the records' f32.
+fn narrow(truth: &[f64]) -> Vec<f32> {
+    truth.iter().map(|&x| x as f32).collect()
 }
 
-pub fn tangent_normal(s: &Outcome) -> Finding {
-    let cases = cases::tangent_normal_cases();
+pub fn tangent_normal(r: &Outcome, s: &Outcome) -> Finding {
+    let want = narrow(r.truth("normals"));
     let got = s.get("normals");
-    if let Some(v) = length_check(got, cases.len() * 3, "tangent_normal") {
+    if let Some(v) = length_check(got, want.len(), "tangent_normal") {
         return v;
     }
-    let want: Vec<f32> = cases
-        .iter()
-        .flat_map(|&(g, st, c)| expected_normal(g, st, c).to_array())
-        .collect();
     let (ok, msg) = compare_vectors(
         &want,
         got,
@@ -184,17 +170,7 @@ pub fn tangent_normal(s: &Outcome) -> Finding {
     if ok {
         return Finding::new(true, msg);
     }
-    let flipped: Vec<f32> = cases
-        .iter()
-        .flat_map(|&(g, st, c)| {
-            let other = match c {
-                Convention::OpenGl => Convention::DirectX,
-                Convention::DirectX => Convention::OpenGl,
-            };
-            expected_normal(g, st, other).to_array()
-        })
-        .collect();
-    let hint = if compare_vectors(&flipped, got, 3, 1e-5, "").0 {
+    let hint = if compare_vectors(&narrow(r.truth("slip.swapped")), got, 3, 1e-5, "").0 {
         "; the conventions are swapped: OpenGL's +Y is up the texture (+v), DirectX's is down"
     } else {
         ""
@@ -202,30 +178,26 @@ pub fn tangent_normal(s: &Outcome) -> Finding {
     Finding::new(false, format!("{msg}{hint}"))
 }
 
-pub fn normal_map_waves(s: &Outcome) -> Finding {
-    let w = cases::waves();
+pub fn normal_map_waves(r: &Outcome, s: &Outcome) -> Finding {
+    let want = r.truth("normals");
     let params = cases::map_params();
     let got = s.get("normals");
-    let n = w.width * w.height;
-    if let Some(v) = length_check(got, params.len() * n * 3, "normal maps of the wave field") {
+    if let Some(v) = length_check(got, want.len(), "normal maps of the wave field") {
         return v;
     }
+    let per_map = want.len() / params.len();
     let mut bad = vec![];
     for (k, p) in params.iter().enumerate() {
-        let mut count = 0;
-        for y in 0..w.height {
-            for x in 0..w.width {
-                // Away from the borders, wrap and clamp agree with the exact formula.
-                let interior = x > 0 && y > 0 && x + 1 < w.width && y + 1 < w.height;
-                if p.border == Border::Clamp && !interior {
-                    continue;
-                }
-                let g = w.discrete_gradient(x, y, p.kernel).as_vec2();
-                let want = expected_normal(g, p.strength, p.convention);
-                let i = (k * n + y * w.width + x) * 3;
-                count += ((v3(&got[i..]) - want).length() > 1e-4) as usize;
-            }
-        }
+        let range = k * per_map..(k + 1) * per_map;
+        // NaN: a border texel under Border::Clamp, where the exact formula does not hold.
+        let count = want[range.clone()]
+            .chunks(3)
+            .zip(got[range].chunks(3))
+            .filter(|(w, g)| {
+                !w[0].is_nan()
+                    && (v3(g) - Vec3::from_array(narrow(w).try_into().unwrap())).length() > 1e-4
+            })
+            .count();
         if count > 0 {
             bad.push(format!(
                 "{count} texels with {:?}, {:?}, {:?}",
@@ -262,8 +234,29 @@ fn raster_lists(v: &[f32]) -> Option<Vec<Vec<(u32, u32, Vec3)>>> {
 /// centre exactly on an edge is covered (the handout's rule).
 pub const RASTER_EDGE_EPS: f64 = 1e-4;
 
-/// Task 2a against the rule itself ([`truth::raster`], exact), then the weights.
-pub fn rasterize_uv(s: &Outcome) -> Finding {
+/// Task 2a's texels per triangle as the trusted side keeps them (see
+/// `expect::raster`): each with its distance inside, in texels.
+fn raster_truth(v: &[f64]) -> Vec<std::collections::BTreeMap<(u32, u32), f64>> {
+    let mut out = vec![];
+    let mut i = 0;
+    while i < v.len() {
+        let n = v[i] as usize;
+        // A recording cut short gives the triangles it holds whole.
+        let Some(body) = v.get(i + 1..i + 1 + n * 3) else {
+            break;
+        };
+        out.push(
+            body.chunks(3)
+                .map(|c| ((c[0] as u32, c[1] as u32), c[2]))
+                .collect(),
+        );
+        i += 1 + n * 3;
+    }
+    out
+}
+
+/// Task 2a against the rule itself (exact), then the weights.
+pub fn rasterize_uv(r: &Outcome, s: &Outcome) -> Finding {
     let Some(got) = raster_lists(s.get("texels")) else {
         return Finding::new(false, "rasterize_uv's output could not be read".into());
     };
@@ -281,9 +274,7 @@ pub fn rasterize_uv(s: &Outcome) -> Finding {
     let (w, h) = cases::RASTER_SIZE;
     let size = Vec2::new(w as f32, h as f32);
     let (mut missing, mut extra, mut weights, mut dup) = (0, 0, 0, 0);
-    for (uv, b) in cases.iter().zip(&got) {
-        let truth: std::collections::BTreeMap<(u32, u32), f64> =
-            truth::raster(*uv, w, h).into_iter().collect();
+    for ((uv, b), truth) in cases.iter().zip(&got).zip(raster_truth(r.truth("texels"))) {
         let theirs: std::collections::BTreeSet<_> = b.iter().map(|t| (t.0, t.1)).collect();
         dup += b.len() - theirs.len();
         let covered = |d: f64| d == 0.0 || d > RASTER_EDGE_EPS;
@@ -309,28 +300,25 @@ pub fn rasterize_uv(s: &Outcome) -> Finding {
     Finding::new(ok, format!("over {} UV triangles on a {w}×{h} map: {missing} covered texels missing, {extra} texels outside their triangle, {dup} given twice, {weights} with weights that do not sum to 1 or do not reproduce the texel centre", cases.len()))
 }
 
-/// Task 2b against the rule itself ([`truth::cast`]): the same triangle, and the
-/// barycentric point within 1e-4 (the BVH's own f32 rounding is far below).
-pub fn cast(s: &Outcome) -> Finding {
-    let cases = cases::cast_cases();
-    let m = cases::ray_mesh();
+/// Task 2b against the rule itself: the same triangle, and the barycentric
+/// point within 1e-4 (the BVH's own f32 rounding is far below).
+pub fn cast(r: &Outcome, s: &Outcome) -> Finding {
+    let want = narrow(r.truth("hits"));
+    let rays = want.len() / 5;
     let got = s.get("hits");
-    if let Some(v) = length_check(got, cases.len() * 4, "cast") {
+    if let Some(v) = length_check(got, rays * 4, "cast") {
         return v;
     }
     let (mut lost, mut invented, mut other, mut only_back) = (0, 0, 0, 0);
-    for (g, (p, n, cage)) in got.chunks(4).zip(&cases) {
-        let want = truth::cast(&m.bvh, *p, *n, *cage);
-        match (want, g[0] > 0.5) {
-            (Some(_), false) => {
+    for (g, w) in got.chunks(4).zip(want.chunks(5)) {
+        match (w[0] > 0.5, g[0] > 0.5) {
+            (true, false) => {
                 lost += 1;
-                only_back += m.bvh.intersect(*p, *n, *cage).is_none() as usize;
+                only_back += (w[4] < 0.5) as usize;
             }
-            (None, true) => invented += 1,
-            (Some(w), true)
-                if w.triangle as f32 != g[1]
-                    || (w.u - g[2]).abs() > 1e-4
-                    || (w.v - g[3]).abs() > 1e-4 =>
+            (false, true) => invented += 1,
+            (true, true)
+                if w[1] != g[1] || (w[2] - g[2]).abs() > 1e-4 || (w[3] - g[3]).abs() > 1e-4 =>
             {
                 other += 1
             }
@@ -345,24 +333,12 @@ pub fn cast(s: &Outcome) -> Finding {
     } else {
         String::new()
     };
-    Finding::new(ok, format!("of {} rays: {lost} hits missed{hint}, {invented} hits where the cage reaches no surface, {other} on another triangle or point", cases.len()))
+    Finding::new(ok, format!("of {rays} rays: {lost} hits missed{hint}, {invented} hits where the cage reaches no surface, {other} on another triangle or point"))
 }
 
-pub fn hit_normal(s: &Outcome) -> Finding {
-    let m = cases::ray_mesh();
-    let hits = cases::hit_normal_cases(&m);
-    let want: Vec<f32> = hits
-        .iter()
-        .flat_map(|h| {
-            let [a, b, c] = m.mesh.triangle(h.triangle as usize);
-            let w = h.weights();
-            (m.mesh.normals[a] * w.x + m.mesh.normals[b] * w.y + m.mesh.normals[c] * w.z)
-                .normalize()
-                .to_array()
-        })
-        .collect();
+pub fn hit_normal(r: &Outcome, s: &Outcome) -> Finding {
     compare_vectors(
-        &want,
+        &narrow(r.truth("normals")),
         s.get("normals"),
         3,
         1e-5,
@@ -371,21 +347,10 @@ pub fn hit_normal(s: &Outcome) -> Finding {
     .into()
 }
 
-pub fn to_tangent_space(s: &Outcome) -> Finding {
-    let expect = |renormalise: bool, use_m: bool| -> Vec<f32> {
-        cases::tangent_space_cases()
-            .iter()
-            .flat_map(|&(o, n, t): &(Vec3, Vec3, Vec4)| {
-                let nn = if renormalise { n.normalize() } else { n };
-                let tt = (t.truncate() - nn * nn.dot(t.truncate())).normalize();
-                let b = if use_m { t.w } else { 1.0 } * nn.cross(tt);
-                Vec3::new(tt.dot(o), b.dot(o), nn.dot(o)).to_array()
-            })
-            .collect()
-    };
+pub fn to_tangent_space(r: &Outcome, s: &Outcome) -> Finding {
     let got = s.get("normals");
     let (ok, msg) = compare_vectors(
-        &expect(true, true),
+        &narrow(r.truth("normals")),
         got,
         3,
         1e-4,
@@ -394,9 +359,10 @@ pub fn to_tangent_space(s: &Outcome) -> Finding {
     if ok {
         return Finding::new(true, msg);
     }
-    let hint = if compare_vectors(&expect(true, false), got, 3, 1e-4, "").0 {
+    let slip = |key| compare_vectors(&narrow(r.truth(key)), got, 3, 1e-4, "").0;
+    let hint = if slip("slip.handedness") {
         "; it looks like B' ignores the handedness m = tangent.w"
-    } else if compare_vectors(&expect(false, true), got, 3, 1e-4, "").0 {
+    } else if slip("slip.renormalise") {
         "; it looks like the interpolated normal is used without renormalising it"
     } else {
         ""
@@ -404,10 +370,10 @@ pub fn to_tangent_space(s: &Outcome) -> Finding {
     Finding::new(false, format!("{msg}{hint}"))
 }
 
-/// Task 3 against the rule itself ([`truth::dilated`], in f64: the student's
-/// f32 means of up to 8 unit vectors are within 1e-5 of it).
-pub fn dilate(s: &Outcome) -> Finding {
-    let (map0, cov0, w) = cases::dilate_case();
+/// Task 3 against the rule itself (in f64: the student's f32 means of up to 8
+/// unit vectors are within 1e-5 of it).
+pub fn dilate(r: &Outcome, s: &Outcome) -> Finding {
+    let (map0, cov0, _) = cases::dilate_case();
     let (map, cov) = (s.get("map"), s.get("covered"));
     if let Some(v) = length_check(map, map0.len() * 3, "dilated map").or(length_check(
         cov,
@@ -416,25 +382,17 @@ pub fn dilate(s: &Outcome) -> Finding {
     )) {
         return v;
     }
-    let h = cov0.len() / w;
     let passes = cases::DILATE_PASSES as usize;
-    let (mut changed, mut coverage) = (0, 0);
-    for y in 0..h {
-        for x in 0..w {
-            let i = y * w + x;
-            if cov0[i] {
-                changed += (v3(&map[i * 3..]) != map0[i]) as usize;
-            }
-            // Chebyshev distance to the nearest covered texel decides what is covered.
-            let near = (y.saturating_sub(passes)..(y + passes + 1).min(h)).any(|ny| {
-                (x.saturating_sub(passes)..(x + passes + 1).min(w)).any(|nx| cov0[ny * w + nx])
-            });
-            coverage += ((cov[i] > 0.5) != near) as usize;
-        }
-    }
-    let (want, _) = truth::dilated(&map0, &cov0, w, cases::DILATE_PASSES);
-    let want: Vec<f32> = want.iter().flat_map(|v| v.to_array()).collect();
-    let (ok, msg) = compare_vectors(&want, map, 3, 1e-5, "dilated texels");
+    let near = r.truth("covered");
+    let changed = (0..cov0.len())
+        .filter(|&i| cov0[i] && v3(&map[i * 3..]) != map0[i])
+        .count();
+    let coverage = cov
+        .iter()
+        .zip(near)
+        .filter(|(c, n)| (**c > 0.5) != (**n > 0.5))
+        .count();
+    let (ok, msg) = compare_vectors(&narrow(r.truth("map")), map, 3, 1e-5, "dilated texels");
     let all = ok && changed == 0 && coverage == 0;
     Finding::new(all, format!("{changed} baked texels changed (they must not), {coverage} texels whose coverage after {passes} rounds is not 'within {passes} texels of a baked one'; {msg}"))
 }

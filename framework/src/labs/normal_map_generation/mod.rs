@@ -14,7 +14,7 @@ pub mod height;
 pub mod meshes;
 pub mod render;
 pub mod scan;
-answers!(cases, grade, probes, truth);
+answers!(cases, expect, grade, probes, truth);
 pub use probes::with_tangents;
 
 use crate::cpu::{Bvh, Hit};

@@ -7,7 +7,7 @@ use super::cases::{
     BORDERS, DILATE_PASSES, KERNELS, RASTER_SIZE,
 };
 use super::height::{self};
-use super::{bake, grade, meshes, HeightParams};
+use super::{bake, expect, grade, meshes, HeightParams};
 use super::{NormalMapGeneration, Tasks};
 use crate::cpu::{Bvh, Hit};
 use crate::grading::catch;
@@ -72,7 +72,8 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                 .map(|(x, y, b)| side.height_at(&f, x, y, b))
                 .collect())
         })
-        .check(|c| grade::height_at(c.student))];
+        .expects("heights", expect::heights)
+        .check(|c| grade::height_at(c.reference, c.student))];
     for (kernel, name) in KERNELS.into_iter().zip(["central", "sobel"]) {
         v.push(
             Probe::cpu(format!("gradient.{name}"), &["gradient"])
@@ -92,6 +93,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                     }
                     Ok(v)
                 })
+                .expects("wave", move || expect::wave_gradients(kernel))
                 .check(move |c| grade::gradient(c.reference, c.student, kernel)),
         );
     }
@@ -106,7 +108,9 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                         .map(|(g, s, c)| side.tangent_normal(g, s, c)),
                 ))
             })
-            .check(|c| grade::tangent_normal(c.student)),
+            .expects("normals", || expect::tangent_normals(false))
+            .expects("slip.swapped", || expect::tangent_normals(true))
+            .check(|c| grade::tangent_normal(c.reference, c.student)),
         Probe::cpu("normal_map.waves", &HEIGHT_TASKS)
             .test("height.normal_map.waves", 1.0)
             .values("normals", |r| {
@@ -117,7 +121,8 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                 }
                 Ok(v)
             })
-            .check(|c| grade::normal_map_waves(c.student)),
+            .expects("normals", expect::wave_normals)
+            .check(|c| grade::normal_map_waves(c.reference, c.student)),
         Probe::cpu("normal_map.brick", &HEIGHT_TASKS)
             .test("height.normal_map.brick", 1.0)
             .run(|r| {
@@ -148,7 +153,8 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                     v
                 })
             })
-            .check(|c| grade::rasterize_uv(c.student)),
+            .expects("texels", expect::raster)
+            .check(|c| grade::rasterize_uv(c.reference, c.student)),
         Probe::cpu("cast", &["cast"])
             .test("bake.cast", 2.0)
             .values("hits", |r| {
@@ -158,7 +164,8 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                     .flat_map(|(p, n, cage)| hit_record(side.cast(&m.bvh, p, n, cage)))
                     .collect())
             })
-            .check(|c| grade::cast(c.student)),
+            .expects("hits", expect::casts)
+            .check(|c| grade::cast(c.reference, c.student)),
         Probe::cpu("hit_normal", &["hit_normal"])
             .test("bake.hit_normal", 1.0)
             .values("normals", |r| {
@@ -166,7 +173,8 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                 let hits = hit_normal_cases(&m);
                 Ok(flat3(hits.iter().map(|h| side.hit_normal(&m.mesh, h))))
             })
-            .check(|c| grade::hit_normal(c.student)),
+            .expects("normals", expect::hit_normals)
+            .check(|c| grade::hit_normal(c.reference, c.student)),
         Probe::cpu("to_tangent_space", &["to_tangent_space"])
             .test("bake.to_tangent_space", 1.0)
             .values("normals", |r| {
@@ -177,7 +185,10 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                         .map(|(o, n, t)| side.to_tangent_space(o, n, t)),
                 ))
             })
-            .check(|c| grade::to_tangent_space(c.student)),
+            .expects("normals", || expect::tangent_space(true, true))
+            .expects("slip.handedness", || expect::tangent_space(true, false))
+            .expects("slip.renormalise", || expect::tangent_space(false, true))
+            .check(|c| grade::to_tangent_space(c.reference, c.student)),
         Probe::cpu("dilate", &["dilate"])
             .test("bake.dilate", 2.0)
             .run(|r| {
@@ -189,7 +200,9 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                 rec.put("covered", covered.iter().map(|&c| c as u8 as f32).collect());
                 Ok(rec)
             })
-            .check(|c| grade::dilate(c.student)),
+            .expects("map", expect::dilated_map)
+            .expects("covered", expect::dilated_coverage)
+            .check(|c| grade::dilate(c.reference, c.student)),
     ]);
     for pair in meshes::PAIRS {
         v.push(
