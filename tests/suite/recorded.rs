@@ -8,11 +8,27 @@ use crate::common;
 use framework::grading::Outcome;
 use framework::lab::Side;
 
-/// The labs whose checks take every answer from the reference's outcome (the
-/// solution's record and what [`framework::lab::Ran::expects`] computes): the
-/// labs a copy without solutions can grade. The others still compute answers
-/// in their checks.
-const RECORDED: [&str; 2] = ["normal_mapping", "normal_map_generation"];
+/// What is left to record, by test-name prefix: the tests whose checks still
+/// compute their answers themselves (a lab named whole is not run here). The
+/// others take every answer from the reference's outcome (the solution's record
+/// and what [`framework::lab::Ran::expects`] computes): a copy without solutions
+/// can grade them.
+const NOT_YET: [&str; 6] = [
+    "relief_mapping.",
+    "environment_mapping.",
+    "dynamic_reflections.",
+    "refraction.",
+    "glossy_reflections.",
+    // The expected GL state is the probe's, compared in the student's worker.
+    "planar_mirror.state.",
+];
+
+/// Tests whose checks read no answer at all, and why.
+const NO_ANSWER: [(&str, &str); 1] = [(
+    "planar_mirror.clip.wall_not_reflected.",
+    "counts the scaffold's colour for what lies behind the mirror's plane in the student's \
+     picture; the recording only says whether the reflection shows",
+)];
 
 /// `outcome` with every number moved and every picture inverted: the
 /// recording of another answer.
@@ -37,14 +53,21 @@ fn tampered(outcome: &Outcome) -> Outcome {
 #[test]
 fn recorded_checks_fail_the_solution_against_a_tampered_recording() {
     let (_turn, gl) = common::gl();
-    let mut ignored = Vec::new();
-    for name in RECORDED {
-        let lab = labs::find(name).unwrap();
+    let listed = |name: &str| {
+        NOT_YET.iter().any(|p| name.starts_with(p))
+            || NO_ANSWER.iter().any(|(p, _)| name.starts_with(p))
+    };
+    let (mut ignored, mut excused) = (Vec::new(), Vec::new());
+    for lab in labs::LABS {
+        let name = lab.info().name;
+        if NOT_YET.contains(&format!("{name}.").as_str()) {
+            continue;
+        }
         let glsl = lab.glsl(Side::Solution);
-        for probe in framework::lab::probes(lab) {
+        for probe in framework::lab::probes(*lab) {
             let dir = common::scratch(&format!("recorded/{name}/{}", probe.name));
             let outcome =
-                framework::lab::run_probe(lab, &probe, Side::Solution, &glsl, Some(&gl), &dir)
+                framework::lab::run_probe(*lab, &probe, Side::Solution, &glsl, Some(&gl), &dir)
                     .and_then(|r| Outcome::from_record(r, &dir))
                     .unwrap_or_else(|f| panic!("{name}.{}: {}", probe.name, f.message()));
             let out = dir.join("pictures");
@@ -54,9 +77,13 @@ fn recorded_checks_fail_the_solution_against_a_tampered_recording() {
                 "{name}.{}: the solution fails against its own outcome: {honest:?}",
                 probe.name
             );
-            let other = tampered(&outcome);
-            let graded = probe.grade(Ok(&other), Ok(&outcome), &out);
-            ignored.extend(graded.iter().filter(|t| t.passed()).map(|t| t.name.clone()));
+            let graded = probe.grade(Ok(&tampered(&outcome)), Ok(&outcome), &out);
+            for t in graded.iter().filter(|t| t.passed()) {
+                match listed(&t.name) {
+                    true => excused.push(t.name.clone()),
+                    false => ignored.push(t.name.clone()),
+                }
+            }
         }
     }
     assert!(
@@ -64,5 +91,18 @@ fn recorded_checks_fail_the_solution_against_a_tampered_recording() {
         "{} tests pass the solution against a recording of other answers, so their checks \
          do not read the answers from it: {ignored:?}",
         ignored.len()
+    );
+    // A prefix listed for a lab run here must still excuse a test: once its
+    // checks are recorded, it leaves the list.
+    let stale: Vec<&str> = NOT_YET
+        .iter()
+        .copied()
+        .chain(NO_ANSWER.iter().map(|(p, _)| *p))
+        .filter(|p| p.matches('.').count() > 1 || !p.ends_with('.'))
+        .filter(|p| !excused.iter().any(|t| t.starts_with(p)))
+        .collect();
+    assert!(
+        stale.is_empty(),
+        "listed but read their answers from the recording: {stale:?}"
     );
 }

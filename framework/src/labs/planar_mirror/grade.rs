@@ -3,8 +3,8 @@
 //! mirror's coverage; flat-coloured probes for what leaks where; the frames
 //! against the solution's and against the CPU-mirrored reference.
 
+use super::cases;
 use super::passes::{PROBE_BEHIND, PROBE_REFLECTED};
-use super::{cases, reference};
 use crate::grading::{compare_vectors, image_test, Finding, Outcome};
 use crate::lab::Verdict;
 use glam::{Mat4, Vec3, Vec4};
@@ -73,8 +73,9 @@ fn mat(c: &[f32]) -> Mat4 {
     Mat4::from_cols_slice(&c[..16])
 }
 
-/// How `m` fails to be the reflection about the plane `(n, p)`, if it does.
-fn reflection_problem(m: Mat4, n: Vec3, p: Vec3, tol: f32) -> Option<&'static str> {
+/// How `m` fails to be the reflection about the plane through `p` whose
+/// Householder form is `want`, if it does.
+fn reflection_problem(m: Mat4, p: Vec3, want: Mat4, tol: f32) -> Option<&'static str> {
     let close = |a: Mat4, b: Mat4| a.abs_diff_eq(b, tol);
     if !m.is_finite() {
         return Some("not finite");
@@ -95,7 +96,7 @@ fn reflection_problem(m: Mat4, n: Vec3, p: Vec3, tol: f32) -> Option<&'static st
     if !m.transform_point3(p).abs_diff_eq(p, tol * 4.0) {
         return Some("it moves the point p of the mirror");
     }
-    if !close(m, reference::householder(n, p)) {
+    if !close(m, want) {
         return Some("it differs from I - 2nnᵀ with translation 2(p·n)n");
     }
     None
@@ -105,21 +106,22 @@ fn reflection_problem(m: Mat4, n: Vec3, p: Vec3, tol: f32) -> Option<&'static st
 /// taking `n` to +Y (a half turn about any horizontal axis) gives the same M,
 /// so any correct matrix passes there; `None` there is this lab's convention
 /// for an implementation that does not choose one, and passes too.
-pub fn by_frame(s: &Outcome) -> Finding {
+pub fn by_frame(r: &Outcome, s: &Outcome) -> Finding {
     let cases = cases::plane_cases();
     let got = s.get("by_frame");
     if got.len() != cases.len() * 17 {
         return counted(cases.len() * 17, got.len());
     }
+    let want = householders(r, cases.len());
     let mut bad = vec![];
-    for (i, ((n, p), c)) in cases.iter().zip(got.chunks(17)).enumerate() {
+    for (i, (((n, p), c), w)) in cases.iter().zip(got.chunks(17)).zip(want).enumerate() {
         match (c[0] > 0.5, *n == -Vec3::Y) {
             (false, true) => {}
             (false, false) => bad.push(format!(
                 "case {i}, n = {n:.3}: None, though the rotation exists"
             )),
             (true, _) => {
-                if let Some(why) = reflection_problem(mat(&c[1..]), *n, *p, frame_tolerance(*n)) {
+                if let Some(why) = reflection_problem(mat(&c[1..]), *p, w, frame_tolerance(*n)) {
                     bad.push(format!("case {i}, n = {n:.3}: {why}"));
                 }
             }
@@ -129,7 +131,7 @@ pub fn by_frame(s: &Outcome) -> Finding {
 }
 
 /// Task 1b: `I - 2nnᵀ` with translation `2(p·n)n` on every plane.
-pub fn direct(s: &Outcome) -> Finding {
+pub fn direct(r: &Outcome, s: &Outcome) -> Finding {
     let cases = cases::plane_cases();
     let got = s.get("direct");
     if got.len() != cases.len() * 16 {
@@ -138,13 +140,31 @@ pub fn direct(s: &Outcome) -> Finding {
     let bad: Vec<String> = cases
         .iter()
         .zip(got.chunks(16))
+        .zip(householders(r, cases.len()))
         .enumerate()
-        .filter_map(|(i, ((n, p), c))| {
-            reflection_problem(mat(c), *n, *p, MATRIX_TOL)
+        .filter_map(|(i, (((n, p), c), w))| {
+            reflection_problem(mat(c), *p, w, MATRIX_TOL)
                 .map(|why| format!("case {i}, n = {n:.3}: {why}"))
         })
         .collect();
     reflection_verdict(&bad, "I - 2nnᵀ, 2(p·n)n", cases.len())
+}
+
+/// The Householder form per plane, from the trusted side's answers (NaN
+/// matrices where a recording holds fewer: they match nothing).
+fn householders(r: &Outcome, planes: usize) -> Vec<Mat4> {
+    let t = narrow(r.truth("householder"));
+    (0..planes)
+        .map(|i| {
+            t.get(i * 16..(i + 1) * 16)
+                .map_or(Mat4::NAN, Mat4::from_cols_slice)
+        })
+        .collect()
+}
+
+/// The trusted side's answers in the records' f32.
+fn narrow(truth: &[f64]) -> Vec<f32> {
+    truth.iter().map(|&x| x as f32).collect()
 }
 
 fn counted(want: usize, got: usize) -> Finding {
@@ -167,17 +187,10 @@ fn reflection_verdict(bad: &[String], what: &str, cases: usize) -> Finding {
     Finding::new(ok, msg)
 }
 
-pub fn reflected_view(s: &Outcome) -> Finding {
-    let want: Vec<f32> = cases::view_cases()
-        .iter()
-        .flat_map(|(v, m)| (*v * *m).to_cols_array())
-        .collect();
-    let (ok, msg) = compare_vectors(&want, s.get("views"), 16, 1e-5, "view · M");
-    let swapped: Vec<f32> = cases::view_cases()
-        .iter()
-        .flat_map(|(v, m)| (*m * *v).to_cols_array())
-        .collect();
-    let hint = if !ok && compare_vectors(&swapped, s.get("views"), 16, 1e-5, "").0 {
+pub fn reflected_view(r: &Outcome, s: &Outcome) -> Finding {
+    let got = s.get("views");
+    let (ok, msg) = compare_vectors(&narrow(r.truth("views")), got, 16, 1e-5, "view · M");
+    let hint = if !ok && compare_vectors(&narrow(r.truth("slip.swapped")), got, 16, 1e-5, "").0 {
         "; it is M · view: the point must be mirrored first, then seen (view · M)"
     } else {
         ""
@@ -185,11 +198,8 @@ pub fn reflected_view(s: &Outcome) -> Finding {
     Finding::new(ok, format!("{msg}{hint}"))
 }
 
-pub fn clip_plane(s: &Outcome) -> Finding {
-    let want: Vec<f32> = cases::plane_cases()
-        .iter()
-        .flat_map(|(n, p)| n.extend(-n.dot(*p)).to_array())
-        .collect();
+pub fn clip_plane(r: &Outcome, s: &Outcome) -> Finding {
+    let want = narrow(r.truth("planes"));
     let (ok, msg) = compare_vectors(&want, s.get("planes"), 4, 1e-5, "(n, -n·p)");
     let flipped: Vec<f32> = want.iter().map(|v| -v).collect();
     let hint = if !ok && compare_vectors(&flipped, s.get("planes"), 4, 1e-5, "").0 {
@@ -200,15 +210,9 @@ pub fn clip_plane(s: &Outcome) -> Finding {
     Finding::new(ok, format!("{msg}{hint}"))
 }
 
-pub fn clip_distance(s: &Outcome) -> Finding {
-    let (points, planes) = cases::clip_cases();
-    let want: Vec<f32> = points
-        .chunks(4)
-        .zip(planes.chunks(4))
-        .map(|(p, q)| Vec4::from_slice(q).dot(Vec3::from_slice(p).extend(1.0)))
-        .collect();
+pub fn clip_distance(r: &Outcome, s: &Outcome) -> Finding {
     compare_vectors(
-        &want,
+        &narrow(r.truth("distances")),
         s.get("distances"),
         1,
         1e-5,
@@ -217,13 +221,13 @@ pub fn clip_distance(s: &Outcome) -> Finding {
     .into()
 }
 
-/// Task 4 against the counts computed here: each pixel's number of covering quads,
-/// and 255 after 300 copies drawn nearer and nearer (each passes its depth test;
-/// among the 12 quads some lie behind others and fail it: both must count).
-pub fn counter(s: &Outcome) -> Finding {
-    use super::playground::{counter_quads, coverage_counts, COUNTER_SIZE};
-    let (quads, copies) = counter_quads();
-    let want = coverage_counts(&quads, COUNTER_SIZE);
+/// Task 4 against the counts computed on the CPU: each pixel's number of
+/// covering quads, and 255 after 300 copies drawn nearer and nearer (each passes
+/// its depth test; among the 12 quads some lie behind others and fail it: both
+/// must count).
+pub fn counter(r: &Outcome, s: &Outcome) -> Finding {
+    let copies = super::playground::counter_quads().1;
+    let want = r.truth("counts");
     let got = s.get("counts");
     if got.len() != want.len() {
         return Finding::new(
@@ -233,8 +237,8 @@ pub fn counter(s: &Outcome) -> Finding {
     }
     let (mut under, mut over) = (0, 0);
     for (w, g) in want.iter().zip(got) {
-        under += (*g < *w as f32) as usize;
-        over += (*g > *w as f32) as usize;
+        under += ((*g as f64) < *w) as usize;
+        over += (*g as f64 > *w) as usize;
     }
     let many = s.get("many").first().copied().unwrap_or(-1.0);
     let mut why = vec![];

@@ -10,7 +10,7 @@ pub mod passes;
 pub mod playground;
 pub mod recursive;
 pub mod scene;
-answers!(cases, grade, probes, reference);
+answers!(cases, expect, grade, probes, reference);
 
 use crate::grading;
 use crate::lab::{Lab, Rendered, Side};

@@ -3,7 +3,7 @@
 
 use super::cases::{clip_cases, plane_cases, view_cases, MIRROR_SCENES};
 use super::passes::{self, GpuScene, Mode};
-use super::{grade, reference, scene, PlanarMirror, Tasks};
+use super::{expect, grade, reference, scene, PlanarMirror, Tasks};
 use crate::grading::catch;
 use crate::grading::{Failure, Record};
 use crate::lab::{Probe, Run, Side};
@@ -42,7 +42,8 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
                     })
                     .collect()
             })
-            .check(|c| grade::by_frame(c.student)),
+            .expects("householder", expect::reflections)
+            .check(|c| grade::by_frame(c.reference, c.student)),
         Probe::cpu("reflection.direct", &["reflection_direct"])
             .test("matrix.direct", 2.0)
             .computes("direct", tasks, |code| {
@@ -51,7 +52,8 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
                     .flat_map(|(n, p)| flat16(code.reflection_direct(n, p)))
                     .collect()
             })
-            .check(|c| grade::direct(c.student)),
+            .expects("householder", expect::reflections)
+            .check(|c| grade::direct(c.reference, c.student)),
         Probe::cpu("reflected_view", &["reflected_view"])
             .test("matrix.reflected_view", 1.0)
             .computes("views", tasks, |code| {
@@ -60,7 +62,9 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
                     .flat_map(|(v, m)| flat16(code.reflected_view(v, m)))
                     .collect()
             })
-            .check(|c| grade::reflected_view(c.student)),
+            .expects("views", || expect::views(false))
+            .expects("slip.swapped", || expect::views(true))
+            .check(|c| grade::reflected_view(c.reference, c.student)),
         Probe::cpu("clip_plane", &["clip_plane"])
             .test("clip.plane", 1.0)
             .computes("planes", tasks, |code| {
@@ -69,7 +73,8 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
                     .flat_map(|(n, p)| code.clip_plane(n, p).to_array())
                     .collect()
             })
-            .check(|c| grade::clip_plane(c.student)),
+            .expects("planes", expect::planes)
+            .check(|c| grade::clip_plane(c.reference, c.student)),
         Probe::gl("clip_distance", &["mirror_clip_distance"])
             .test("clip.distance", 1.0)
             .values("distances", |r| {
@@ -84,11 +89,13 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
                 )?;
                 Ok(out.chunks(3).map(|c| c[0]).collect())
             })
-            .check(|c| grade::clip_distance(c.student)),
+            .expects("distances", expect::distances)
+            .check(|c| grade::clip_distance(c.reference, c.student)),
         Probe::gl("playground.counter", &["coverage_counter"])
             .test("stencil.playground.counter", 2.0)
             .run(|r| counter(r, &r.code(tasks)))
-            .check(|c| grade::counter(c.student)),
+            .expects("counts", expect::counts)
+            .check(|c| grade::counter(c.reference, c.student)),
     ];
     for s in MIRROR_SCENES {
         v.push(
