@@ -230,8 +230,17 @@ fn reference_outcomes(
 ) -> (Vec<Result<Outcome, Failure>>, usize) {
     let cache = (|| {
         let renderer = framework::context::HeadlessContext::new().ok()?.describe();
-        let mut kept: Vec<(String, String)> =
-            std::env::vars().filter(|(k, _)| kept_variable(k)).collect();
+        // Seed 0 however it is spelt (`LABS_SEED=0`, `--seed 0`, none): one
+        // key. The display's variables choose no GL for a headless reference
+        // that the renderer's name, which names its EGL platform, does not say.
+        let public = |(k, v): &(String, String)| {
+            (k == framework::rng::SEED_VARIABLE && framework::rng::parse_seed(v) == 0)
+                || ["DISPLAY", "WAYLAND_DISPLAY", "XDG_RUNTIME_DIR"].contains(&k.as_str())
+        };
+        let mut kept: Vec<(String, String)> = std::env::vars()
+            .filter(|(k, _)| kept_variable(k))
+            .filter(|kv| !public(kv))
+            .collect();
         kept.sort();
         ReferenceCache::open(trusted.exe, &renderer, &kept).ok()
     })();

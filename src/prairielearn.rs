@@ -112,3 +112,44 @@ pub fn write_bundle(out: &Path) -> Result<(), String> {
     );
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use framework::grading::TestResult;
+
+    #[test]
+    fn the_score_is_the_share_of_points_and_a_hidden_test_keeps_its_points_only() {
+        let mut hidden = TestResult::new("lab.b", 2.0, true, "b's message\nmore".into());
+        hidden.visibility = "hidden".into();
+        let tests = vec![
+            TestResult::new("lab.a", 1.0, false, "a is wrong".into()),
+            hidden,
+            TestResult::new("lab.c", 1.0, true, "c is right".into()),
+        ];
+        let v = results_json(&Results::new(tests, "llvmpipe"));
+        assert_eq!(v["gradable"], true);
+        assert_eq!(v["score"].as_f64(), Some(3.0 / 4.0), "{v:#}");
+        let t = v["tests"].as_array().unwrap();
+        let points: Vec<_> = t.iter().map(|t| t["points"].as_f64().unwrap()).collect();
+        assert_eq!(points, [0.0, 2.0, 1.0]);
+        assert_eq!(t[0]["message"], "a is wrong");
+        assert_eq!(
+            (&t[1]["message"], &t[1]["output"]),
+            (&json!("hidden"), &json!(""))
+        );
+        assert_eq!(t[1]["max_points"].as_f64(), Some(2.0));
+        let none = results_json(&Results::new(vec![], "llvmpipe"));
+        assert_eq!(none["score"].as_f64(), Some(0.0), "no points: 0, not NaN");
+        let broken = Results {
+            unbuildable: Some("error[E0425]: x".into()),
+            ..Results::new(vec![], "(not run)")
+        };
+        let b = results_json(&broken);
+        assert_eq!(b["gradable"], false);
+        assert!(
+            b.get("score").is_none() && b["output"] == "error[E0425]: x",
+            "{b:#}"
+        );
+    }
+}

@@ -248,17 +248,25 @@ fn cli_grade_reference_scores_full_marks_and_is_deterministic() {
     );
     // The server's hidden tests: the same probes on cases drawn from a seed of
     // their own, which the solutions pass in full as they pass the public ones,
-    // the seed written where a regrade can read it.
+    // the seed written where a regrade can read it. relief_mapping is left
+    // out: its seeded cases are two small tables, and its scenes, which draw
+    // nothing from the seed, are 29 s of the 73 s this grading takes (2 cores).
     let out = dir.join("seeded");
-    let args = [
+    let mut args = vec![
         "grade",
         "--reference",
         "--fresh-reference",
         "--seed",
         "4242",
-        "--out",
     ];
-    let (ok, stdout, err) = labs(&[&args[..], &[out.to_str().unwrap()]].concat());
+    args.extend(
+        labs::LABS
+            .iter()
+            .map(|l| l.info().name)
+            .filter(|&n| n != "relief_mapping"),
+    );
+    args.extend(["--out", out.to_str().unwrap()]);
+    let (ok, stdout, err) = labs(&args);
     assert!(ok, "grade --reference --seed failed:\n{stdout}\n{err}");
     assert!(stdout.contains("cases drawn from seed 4242"), "{stdout}");
     let r = results(&out.join("results.json"));
@@ -271,7 +279,11 @@ fn cli_grade_reference_scores_full_marks_and_is_deterministic() {
         .collect();
     assert_eq!(
         names,
-        runs[0].iter().map(|t| t.0.clone()).collect::<Vec<_>>()
+        runs[0]
+            .iter()
+            .map(|t| t.0.clone())
+            .filter(|n| !n.as_str().unwrap().starts_with("relief_mapping."))
+            .collect::<Vec<_>>()
     );
     let max: f64 = r["tests"]
         .as_array()

@@ -1,6 +1,7 @@
-//! `labs prairielearn`: the entrypoint run as PrairieLearn's grader runs it (the
-//! job folder `/grade` with `student/`, `tests/` and `results/`, the question's
-//! time-out), on the files its file editor saves.
+//! `labs prairielearn`: its results format, and the entrypoint run as
+//! PrairieLearn's grader runs it (the job folder `/grade` with `student/`,
+//! `tests/` and `results/`, the question's time-out), on the files its file
+//! editor saves.
 
 use crate::common;
 
@@ -38,7 +39,7 @@ fn run_job(script: &Path, job: &Path, lab: &str, files: &[(&str, String)], timeo
 }
 
 #[test]
-fn prairielearn_job_grades_the_editor_files_and_spares_a_build_failure() {
+fn prairielearn_results_and_a_job_that_does_not_build() {
     let _slot = common::slot();
     let root = common::scratch("prairielearn");
     let o = Command::new(env!("CARGO_BIN_EXE_labs"))
@@ -78,27 +79,21 @@ fn prairielearn_job_grades_the_editor_files_and_spares_a_build_failure() {
         .map(|t| t.points)
         .sum();
 
-    // The solution but for task 5a: the score is the points' share,
-    // every declared test reported with its points.
-    let solution = framework::assets::root().join("solutions").join(lab);
-    let lib = std::fs::read_to_string(solution.join("src/lib.rs"))
-        .unwrap()
-        .replace("pub struct Solution;", "pub struct Exercise;")
-        .replace("impl Tasks for Solution", "impl Tasks for Exercise")
-        .replace(
-            "        ((n * 0.5 + 0.5) * 255.0)\n",
-            "        todo!(\"task 5a\");\n        #[allow(unreachable_code)]\n        ((n * 0.5 + 0.5) * 255.0)\n",
-        );
-    assert!(lib.contains("todo!(\"task 5a\")"));
-    let glsl = std::fs::read_to_string(solution.join("shaders/tasks.glsl")).unwrap();
-    let r = run_job(
-        &script,
-        &root.join("partial"),
-        lab,
-        &[("lib.rs", lib), ("tasks.glsl", glsl)],
-        timeout,
-    );
+    // What the job's grading writes, on this checkout's skeleton (no build):
+    // gradable, every declared test with its points, none earned (a share of
+    // the points is `results_json`'s unit test's).
+    let json = root.join("skeleton.json");
+    let o = Command::new(env!("CARGO_BIN_EXE_labs"))
+        .args(["grade", lab, "--format", "prairielearn", "--json"])
+        .arg(&json)
+        .arg("--out")
+        .arg(root.join("skeleton"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert_eq!(r["gradable"], true, "{r:#}");
+    assert_eq!(r["score"].as_f64(), Some(0.0), "{r:#}");
     let tests = r["tests"].as_array().unwrap();
     assert_eq!(
         tests.len(),
@@ -111,14 +106,13 @@ fn prairielearn_job_grades_the_editor_files_and_spares_a_build_failure() {
     assert_eq!(got, max, "{r:#}");
     for t in tests {
         assert!(t["name"].as_str().unwrap().starts_with("normal_mapping."));
+        assert_eq!(t["points"].as_f64(), Some(0.0), "{t:#}");
         assert!(!t["message"].as_str().unwrap().is_empty(), "{t:#}");
     }
-    let points: f64 = tests.iter().map(|t| t["points"].as_f64().unwrap()).sum();
-    let score = r["score"].as_f64().unwrap();
-    assert!(score > 0.0 && score < 1.0, "{r:#}");
-    assert!((score - points / max).abs() < 1e-12, "{r:#}");
 
-    // A file that does not compile: not gradable, the error shown, no attempt lost.
+    // The job itself, on the files PrairieLearn's editor saves: one that does
+    // not compile is not gradable, shows the error and costs no attempt (the
+    // files laid out where the build reads them: the error is theirs).
     let broken = [
         (
             "lib.rs",
@@ -132,8 +126,9 @@ fn prairielearn_job_grades_the_editor_files_and_spares_a_build_failure() {
     let r = run_job(&script, &root.join("broken"), lab, &broken, timeout);
     assert_eq!(r["gradable"], false, "{r:#}");
     assert!(r.get("score").is_none(), "{r:#}");
+    let output = r["output"].as_str().unwrap();
     assert!(
-        r["output"].as_str().unwrap().contains("unfinished lab"),
+        output.contains("unfinished lab") && output.contains("exercises/normal_mapping/src/lib.rs"),
         "{r:#}"
     );
     assert!(
