@@ -90,7 +90,8 @@ pub fn height_at(r: &Outcome, s: &Outcome) -> Finding {
     let per_border = want.len() / cases::BORDERS.len();
     let mut wrong = [0usize; 2];
     for (i, (&g, &w)) in got.iter().zip(want).enumerate() {
-        wrong[i / per_border] += (g as f64 != w) as usize;
+        // A recording of another length fills the last border's count, never past it.
+        wrong[(i / per_border.max(1)).min(1)] += (g as f64 != w) as usize;
     }
     Finding::new(wrong == [0, 0], format!(
             "of {per_border} texels on a 7×5 field, {} wrong with Border::Wrap (x mod width), {} wrong with Border::Clamp (the nearest texel inside)",
