@@ -233,13 +233,13 @@ fn reference_outcomes(
         // Seed 0 however it is spelt (`LABS_SEED=0`, `--seed 0`, none): one
         // key. The display's variables choose no GL for a headless reference
         // that the renderer's name, which names its EGL platform, does not say.
-        let public = |(k, v): &(String, String)| {
+        let unkeyed = |(k, v): &(String, String)| {
             (k == framework::rng::SEED_VARIABLE && framework::rng::parse_seed(v) == 0)
                 || ["DISPLAY", "WAYLAND_DISPLAY", "XDG_RUNTIME_DIR"].contains(&k.as_str())
         };
         let mut kept: Vec<(String, String)> = std::env::vars()
             .filter(|(k, _)| kept_variable(k))
-            .filter(|kv| !public(kv))
+            .filter(|kv| !unkeyed(kv))
             .collect();
         kept.sort();
         ReferenceCache::open(trusted.exe, &renderer, &kept).ok()
@@ -297,7 +297,7 @@ fn recorded_outcomes(dir: &Path, jobs: &[Job]) -> Vec<Result<Outcome, Failure>> 
             let at = dir.join(j.lab.info().name).join(&j.probe);
             if !at.join("record.json").is_file() {
                 return Err(Failure::Error(format!(
-                    "nothing is recorded for this probe in {}: `labs record --out {0}` records it",
+                    "nothing is recorded for this probe in {}: `labs record --into {0}` records it",
                     dir.display()
                 )));
             }

@@ -105,13 +105,15 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
             .values("normals", |r| decode_probe(r.gl()?, r.glsl))
             .expects("normals", expect::decoded)
             .check(|c| grade::decode(c.reference, c.student)),
-        Probe::gl("shading_normal", &["shading_normal"])
-            .test("shading.normal", 2.0)
-            .values("normals", |r| shading_probe(r.gl()?, r.glsl))
-            .expects("normals", || expect::shading(true, true, true))
-            .expects(grade::SLIPS[0].0, || expect::slip(grade::SLIPS[0].0))
-            .expects(grade::SLIPS[1].0, || expect::slip(grade::SLIPS[1].0))
-            .expects(grade::SLIPS[2].0, || expect::slip(grade::SLIPS[2].0))
+        grade::SLIPS
+            .iter()
+            .fold(
+                Probe::gl("shading_normal", &["shading_normal"])
+                    .test("shading.normal", 2.0)
+                    .values("normals", |r| shading_probe(r.gl()?, r.glsl))
+                    .expects("normals", || expect::shading(true, true, true)),
+                |ran, &(key, _)| ran.expects(key, move || expect::slip(key)),
+            )
             .check(|c| grade::shading_normal(c.reference, c.student)),
     ];
     for s in render::SCENES {
