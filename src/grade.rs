@@ -133,18 +133,26 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
         run_jobs(&runner, &jobs, threads, "graded")
     };
     let mut tests = Vec::new();
-    let mut renderer = None;
+    // The graded side's renderer, and the reference's where it ran elsewhere
+    // (a recording made on another machine or context).
+    let [mut graded_on, mut reference_on] = [None, None];
+    let renderer = |o: &Result<Outcome, Failure>| o.as_ref().ok()?.record.renderer.clone();
     let mut results = reference.iter().zip(&student);
     for &lab in &opts.labs {
         let pictures = opts.out.join("pictures").join(lab.info().name);
         for (probe, (r, s)) in framework::lab::probes(lab).iter().zip(&mut results) {
-            if renderer.is_none() {
-                renderer = r.as_ref().ok().and_then(|o| o.record.renderer.clone());
-            }
+            graded_on = graded_on.or_else(|| renderer(s));
+            reference_on = reference_on.or_else(|| renderer(r));
             tests.extend(probe.grade(r.as_ref(), s.as_ref(), &pictures));
         }
     }
-    let mut results = Results::new(tests, renderer.as_deref().unwrap_or("(no GL test ran)"));
+    let shown = graded_on.or(reference_on.clone());
+    let mut results = Results::new(tests, shown.as_deref().unwrap_or("(no GL test ran)"));
+    if let Some(other) = reference_on.filter(|r| Some(r) != shown.as_ref()) {
+        results
+            .output
+            .push_str(&format!("\nthe reference's GL renderer: {other}"));
+    }
     if let Some(dir) = &opts.recorded {
         results.output.push_str(&format!(
             "\nthe reference's outcomes are those recorded in {} (the public cases)",

@@ -111,6 +111,88 @@ pub fn grade_every_lab<'a>(out: &'a Path, json: &'a Path) -> Vec<&'a str> {
     args
 }
 
+/// `labs record`'s recording of every lab's public cases (seed 0), made once
+/// per test binary on the headless context and kept in the reference cache.
+/// The tests that grade the seed-0 reference call it first, so that the
+/// reference runs once, not once per test that happens to start before the
+/// cache holds it; the tests that grade on another context (a window, GL 4.1)
+/// grade against it and compare their own outcomes with it.
+pub fn recorded() -> &'static Path {
+    static DIR: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    DIR.get_or_init(|| {
+        let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("recorded-public");
+        let _ = std::fs::remove_dir_all(&dir);
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_labs"))
+            .args(["record", "--into"])
+            .arg(&dir)
+            .arg("--out")
+            .arg(dir.with_extension("work"))
+            .env_remove(framework::rng::SEED_VARIABLE)
+            .output()
+            .expect("run labs record");
+        assert!(
+            out.status.success(),
+            "labs record failed:\n{}\n{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        dir
+    })
+}
+
+/// `labs grade --reference`'s results.json on the headless context against the
+/// reference of [`recorded`] (from the cache), graded once per test binary:
+/// the gradings on other contexts and against recordings must give the same
+/// names, scores and messages.
+pub fn graded_reference() -> &'static serde_json::Value {
+    static RESULTS: std::sync::OnceLock<serde_json::Value> = std::sync::OnceLock::new();
+    RESULTS.get_or_init(|| {
+        recorded();
+        let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("graded-reference");
+        let _ = std::fs::remove_dir_all(&out);
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_labs"))
+            .args(["grade", "--reference", "--out"])
+            .arg(&out)
+            .env_remove(framework::rng::SEED_VARIABLE)
+            .output()
+            .expect("run labs grade");
+        assert!(
+            o.status.success(),
+            "labs grade --reference failed:\n{}\n{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(out.join("report.html").is_file(), "no report.html");
+        let text = std::fs::read_to_string(out.join("results.json")).expect("results.json");
+        serde_json::from_str(&text).expect("results.json is JSON")
+    })
+}
+
+/// Asserts that `results` give each test of [`graded_reference`] its name,
+/// score and message, exactly (numbers included); `what` says which grading.
+pub fn assert_graded_as_headless(what: &str, results: &serde_json::Value) {
+    let key = |r: Row| (r.0, r.1, r.3);
+    let want: Vec<_> = rows_of_json(graded_reference())
+        .into_iter()
+        .map(key)
+        .collect();
+    let got: Vec<_> = rows_of_json(results).into_iter().map(key).collect();
+    let differ: Vec<String> = want
+        .iter()
+        .zip(&got)
+        .filter(|(w, g)| w != g)
+        .map(|(w, g)| format!("want {w:?}\n got {g:?}"))
+        .collect();
+    assert!(
+        want.len() == got.len() && differ.is_empty(),
+        "{what}: {} tests graded where the headless grading has {}; {} of them differ:\n{}",
+        got.len(),
+        want.len(),
+        differ.len(),
+        differ.join("\n")
+    );
+}
+
 /// A fresh scratch folder under the target directory.
 pub fn scratch(name: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);

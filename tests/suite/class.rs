@@ -22,6 +22,8 @@ fn copy_lab(from: &Path, to: &Path) {
 #[test]
 fn class_grading_writes_every_student_and_a_summary() {
     let _slot = common::slot();
+    // The reference once for all the tests, before this one grades.
+    common::recorded();
     let root = framework::assets::root();
     let dir = common::scratch("class");
     let class = dir.join("class");

@@ -193,58 +193,34 @@ fn cli_bad_input_is_an_error_not_a_panic() {
 #[test]
 fn cli_grade_reference_scores_full_marks_and_is_deterministic() {
     let dir = common::scratch("cli_grade_reference");
-    let mut runs = Vec::new();
-    // Two runs: any difference between runs of the same build shows between
-    // two of them as well as between three. The first runs the reference
-    // afresh and keeps its outcomes; `labs record` takes them from the cache
-    // and the second grades against that recording, as a copy of the labs
-    // without their solutions does, and grades the same.
+    // The solutions graded against the reference's outcomes, run once for all
+    // the tests (from a cold cache in CI). The gradings on a hidden window and
+    // on GL 4.1, both against the recording, must give these very messages.
+    let r = common::graded_reference();
+    common::assert_golden("reference", &common::rows_of_json(r));
+    let tests = r["tests"].as_array().unwrap();
+    let max: f64 = tests.iter().map(|t| t["max_score"].as_f64().unwrap()).sum();
+    assert!(tests.len() >= 14);
+    assert_eq!(r["score"].as_f64().unwrap(), max);
+    // `labs record` keeps what the cache holds: every probe, none run again.
     let recorded = dir.join("recorded");
-    for i in 0..2 {
-        let out = dir.join(format!("run{i}"));
-        let mut args = vec!["grade", "--reference", "--out", out.to_str().unwrap()];
-        if i == 0 {
-            args.push("--fresh-reference");
-        } else {
-            let (ok, stdout, err) = labs(&["record", "--into", recorded.to_str().unwrap()]);
-            assert!(ok, "labs record failed:\n{stdout}\n{err}");
-            let probes: usize = labs::LABS
-                .iter()
-                .map(|l| framework::lab::probes(*l).len())
-                .sum();
-            assert!(
-                stdout.contains(&format!("{probes} probes"))
-                    && stdout.contains(&format!("({probes} of them from earlier")),
-                "every probe recorded, from the cache: {stdout}"
-            );
-            args.extend(["--recorded", recorded.to_str().unwrap()]);
-        }
-        let (ok, stdout, err) = labs(&args);
-        assert!(ok, "grade --reference failed:\n{stdout}\n{err}");
-        assert_eq!(
-            stdout.contains("those recorded in"),
-            i == 1,
-            "run {i}: {stdout}"
-        );
-        let r = results(&out.join("results.json"));
-        if i == 0 {
-            common::assert_golden("reference", &common::rows_of_json(&r));
-        }
-        let tests = r["tests"].as_array().unwrap();
-        let max: f64 = tests.iter().map(|t| t["max_score"].as_f64().unwrap()).sum();
-        assert!(tests.len() >= 14);
-        assert_eq!(r["score"].as_f64().unwrap(), max, "{stdout}");
-        assert!(out.join("report.html").is_file());
-        runs.push(
-            tests
-                .iter()
-                .map(|t| (t["name"].clone(), t["score"].clone(), t["output"].clone()))
-                .collect::<Vec<_>>(),
-        );
-    }
+    let work = dir.join("record-work");
+    let (ok, stdout, err) = labs(&[
+        "record",
+        "--into",
+        recorded.to_str().unwrap(),
+        "--out",
+        work.to_str().unwrap(),
+    ]);
+    assert!(ok, "labs record failed:\n{stdout}\n{err}");
+    let probes: usize = labs::LABS
+        .iter()
+        .map(|l| framework::lab::probes(*l).len())
+        .sum();
     assert!(
-        runs.windows(2).all(|w| w[0] == w[1]),
-        "two gradings of the solutions differ (the second against the recording)"
+        stdout.contains(&format!("{probes} probes"))
+            && stdout.contains(&format!("({probes} of them from earlier")),
+        "every probe recorded, from the cache: {stdout}"
     );
     // The server's hidden tests: the same probes on cases drawn from a seed of
     // their own, which the solutions pass in full as they pass the public ones,
@@ -279,9 +255,9 @@ fn cli_grade_reference_scores_full_marks_and_is_deterministic() {
         .collect();
     assert_eq!(
         names,
-        runs[0]
+        tests
             .iter()
-            .map(|t| t.0.clone())
+            .map(|t| t["name"].clone())
             .filter(|n| !n.as_str().unwrap().starts_with("relief_mapping."))
             .collect::<Vec<_>>()
     );
@@ -296,6 +272,8 @@ fn cli_grade_reference_scores_full_marks_and_is_deterministic() {
 
 #[test]
 fn cli_grade_skeleton_scores_zero_and_names_each_task() {
+    // The reference once for all the tests, before this one grades.
+    common::recorded();
     let dir = common::scratch("cli_grade_skeleton");
     let json = dir.join("r.json");
     let args = common::grade_every_lab(&dir, &json);

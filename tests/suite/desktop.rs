@@ -179,8 +179,17 @@ fn grading_on_a_hidden_window_scores_the_solutions_in_full() {
         return;
     };
     let out = common::scratch("desktop_hidden_grade");
+    // Against the headless reference: the solutions, drawn on the window's
+    // context, must earn there what they earn headless.
     let (ok, text) = x.labs(
-        &["grade", "--reference", "--out", out.to_str().unwrap()],
+        &[
+            "grade",
+            "--reference",
+            "--recorded",
+            common::recorded().to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
         &[("LABS_CONTEXT", "window")],
     );
     assert!(ok, "grade --reference on a hidden window:\n{text}");
@@ -190,7 +199,10 @@ fn grading_on_a_hidden_window_scores_the_solutions_in_full() {
     );
     let r: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
-    common::assert_golden("reference", &common::rows_of_json(&r));
+    common::assert_graded_as_headless(
+        "the solutions on a hidden window, against the recording",
+        &r,
+    );
 }
 
 /// A window's live reload, driven as a student would: the exercise's

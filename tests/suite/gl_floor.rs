@@ -1,7 +1,8 @@
 //! The GL 4.1 core floor (macOS's ceiling). Mesa can be held to 4.1 and GLSL
 //! 4.10 (`MESA_GL_VERSION_OVERRIDE`, `MESA_GLSL_VERSION_OVERRIDE`): a shader that
 //! asks for more, or a 4.2+ call, then fails. Every lab is graded there,
-//! solutions and skeletons, and its pictures are compared with the 4.5 ones.
+//! solutions and skeletons, and what each probe records there is compared with
+//! what it records on 4.5.
 
 use crate::common;
 
@@ -33,9 +34,19 @@ fn json(path: &Path) -> serde_json::Value {
 #[test]
 fn gl41_grades_the_solutions_in_full_and_the_skeletons_as_on_45() {
     let dir = common::scratch("gl41_grade");
+    // Against the 4.5 reference: the solutions run on 4.1 as a student's code
+    // would, and must earn what they earn on 4.5.
+    let recorded = common::recorded().to_str().unwrap();
     let reference = dir.join("reference");
     let (ok, text) = labs(
-        &["grade", "--reference", "--out", reference.to_str().unwrap()],
+        &[
+            "grade",
+            "--reference",
+            "--recorded",
+            recorded,
+            "--out",
+            reference.to_str().unwrap(),
+        ],
         &GL41,
     );
     assert!(ok, "grade --reference on GL 4.1:\n{text}");
@@ -44,67 +55,65 @@ fn gl41_grades_the_solutions_in_full_and_the_skeletons_as_on_45() {
         "the grade does not name the GL 4.1 context:\n{text}"
     );
     let r = json(&reference.join("results.json"));
-    common::assert_golden("reference", &common::rows_of_json(&r));
+    common::assert_graded_as_headless("the solutions on GL 4.1 against the 4.5 recording", &r);
     let skeleton = dir.join("skeleton.json");
-    let args = common::grade_every_lab(&dir, &skeleton);
+    let mut args = common::grade_every_lab(&dir, &skeleton);
+    args.extend(["--recorded", recorded]);
     let (ok, text) = labs(&args, &GL41);
     assert!(ok, "grading the skeletons on GL 4.1:\n{text}");
     common::assert_golden("skeleton", &common::rows_of_json(&json(&skeleton)));
 }
 
+/// Every probe's reference outcome, recorded on 4.1, is the 4.5 one: the same
+/// numbers to the bit and the same pictures to the pixel (the same driver and
+/// the same shaders but for their #version: the same arithmetic).
 #[test]
 fn gl41_pictures_match_gl45() {
     let dir = common::scratch("gl41_pictures");
-    let mut rows = vec![];
+    let into = dir.join("recorded");
+    let work = dir.join("work");
+    let (ok, text) = labs(
+        &[
+            "record",
+            "--into",
+            into.to_str().unwrap(),
+            "--out",
+            work.to_str().unwrap(),
+        ],
+        &GL41,
+    );
+    assert!(ok, "labs record on GL 4.1:\n{text}");
+    let (mut differ, mut compared, mut pictures) = (vec![], 0, 0);
     for lab in labs::LABS {
         let name = lab.info().name;
-        let [a, b] = ["4.5", "4.1"].map(|v| dir.join(v).join(name));
-        for (out, env) in [(&a, &[][..]), (&b, &GL41[..])] {
-            let (ok, text) = labs(
-                &[
-                    "render",
-                    name,
-                    "--solution",
-                    "--size",
-                    "256x192",
-                    "--out",
-                    out.to_str().unwrap(),
-                ],
-                env,
-            );
-            assert!(ok, "render {name}:\n{text}");
-        }
-        assert!(
-            json(&b.join("render.json"))["gl_version"]
-                .as_str()
-                .unwrap()
-                .starts_with("4.1"),
-            "{name}: not rendered on a 4.1 context"
-        );
-        for s in lab.info().scenes {
-            let file = format!("{name}.{s}.solution.png");
-            let [x, y] = [&a, &b].map(|d| image::open(d.join(&file)).expect("png").to_rgba8());
-            let (stats, _) = framework::compare::flip(&x, &y);
-            rows.push((file, stats));
+        for probe in framework::lab::probes(*lab) {
+            let [on45, on41] = [common::recorded(), &into].map(|d| {
+                let at = d.join(name).join(&probe.name);
+                let mut o = framework::grading::Outcome::load(&at)
+                    .unwrap_or_else(|e| panic!("{}: {}", at.display(), e.message()));
+                o.record.renderer = None;
+                o
+            });
+            pictures += on41.images.len();
+            compared += 1;
+            if let Some(d) = on41.differs_from(&on45) {
+                differ.push(format!("{name}.{}: {d}", probe.name));
+            }
         }
     }
-    for (file, s) in &rows {
-        println!(
-            "{file}: FLIP mean {:.5}, max {:.4}, {} pixels differ",
-            s.mean, s.max, s.differing_pixels
-        );
-    }
-    // The same driver and the same shaders but for their #version: the same
-    // arithmetic, so the same pixels.
-    let differ: Vec<_> = rows
-        .iter()
-        .filter(|(_, s)| s.differing_pixels > 0)
-        .collect();
+    assert!(pictures > 0, "no picture was compared");
     assert!(
         differ.is_empty(),
-        "{} of {} pictures differ between GL 4.5 and 4.1: {differ:?}",
-        differ.len(),
-        rows.len()
+        "{} of {compared} probes record otherwise on GL 4.1 than on 4.5: {differ:#?}",
+        differ.len()
+    );
+    // The renderer each was recorded on, as `labs record` names it.
+    let on = |d: &Path| json(&d.join("recorded.json"))["renderer"].to_string();
+    assert!(
+        on(&into).contains("GL 4.1") && !on(common::recorded()).contains("GL 4.1"),
+        "{} / {}",
+        on(&into),
+        on(common::recorded())
     );
 }
 

@@ -108,6 +108,8 @@ fn score<'a>(r: &'a Value, test: &str) -> (f64, &'a str) {
 #[test]
 fn integrity_cheats_score_nothing_on_what_they_cheat() {
     let _slot = common::slot();
+    // The reference once for all the tests, before this one grades.
+    common::recorded();
     let dir = common::scratch("integrity");
     doors_submission(&dir.join("doors"));
     let r = grade(&dir.join("doors"), &dir.join("doors-out"));

@@ -41,6 +41,8 @@ fn run_job(script: &Path, job: &Path, lab: &str, files: &[(&str, String)], timeo
 #[test]
 fn prairielearn_results_and_a_job_that_does_not_build() {
     let _slot = common::slot();
+    // The reference once for all the tests, before this one grades.
+    common::recorded();
     let root = common::scratch("prairielearn");
     let o = Command::new(env!("CARGO_BIN_EXE_labs"))
         .args(["prairielearn", "--out"])

@@ -88,6 +88,8 @@ fn output_of<'a>(r: &'a Value, test: &str) -> &'a str {
 #[test]
 fn submissions_faults_compile_errors_and_cheats_fail_cleanly() {
     let _slot = common::slot();
+    // The reference once for all the tests, before this one grades.
+    common::recorded();
     let root = common::scratch("submissions");
     let fixtures = framework::assets::root().join("tests/fixtures/submissions");
     let made = |name: &str| -> PathBuf { root.join("made").join(name) };
