@@ -152,6 +152,12 @@ impl Outcome {
         self.record.truth(key)
     }
 
+    /// [`Outcome::truth`] in the records' f32, to compare with what the
+    /// student's side recorded.
+    pub fn truth_f32(&self, key: &str) -> Vec<f32> {
+        self.truth(key).iter().map(|&x| x as f32).collect()
+    }
+
     /// The first difference between this outcome and `other` (numbers by
     /// their bits, NaN as NaN; images by their pixels), if any.
     pub fn differs_from(&self, other: &Outcome) -> Option<String> {
@@ -556,6 +562,13 @@ impl Finding {
     /// `pass` where `passed`, else `fail`: the two messages of one check.
     pub fn either(passed: bool, pass: String, fail: String) -> Self {
         Self::new(passed, if passed { pass } else { fail })
+    }
+
+    /// A failed finding where the student's side gave `got` things (`what`:
+    /// values, pixels, channels) where the check expects `want`; `None` where
+    /// the counts agree and the check can go on.
+    pub fn miscounted(what: &str, want: usize, got: usize) -> Option<Self> {
+        (want != got).then(|| Self::new(false, format!("expected {want} {what}, got {got}")))
     }
 
     /// This finding with `pictures`.

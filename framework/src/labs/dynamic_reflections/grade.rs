@@ -507,11 +507,8 @@ const MV: [f32; 4] = [
 pub fn face_sees(student: &Outcome) -> Finding {
     let got = student.get("sees");
     let cases = cases::face_sees_cases();
-    if got.len() != cases.len() {
-        return Finding::new(
-            false,
-            format!("expected {} answers, got {}", cases.len(), got.len()),
-        );
+    if let Some(f) = Finding::miscounted("answers", cases.len(), got.len()) {
+        return f;
     }
     let (mut missed, mut extra) = (0, 0);
     for ((f, c, o, r), g) in cases.iter().zip(got) {

@@ -150,13 +150,8 @@ pub fn gradient(r: &Outcome, s: &Outcome, kernel: Kernel) -> Finding {
     Finding::new(false, format!("{name}: {wave_bad} of {} texels of the wave field ½ + ½ sin(ωx x) cos(ωy y) differ from the exact discrete gradient{hint}; {msg}", w.width * w.height))
 }
 
-/// The trusted side's answers in the records' f32.
-fn narrow(truth: &[f64]) -> Vec<f32> {
-    truth.iter().map(|&x| x as f32).collect()
-}
-
 pub fn tangent_normal(r: &Outcome, s: &Outcome) -> Finding {
-    let want = narrow(r.truth("normals"));
+    let want = r.truth_f32("normals");
     let got = s.get("normals");
     if let Some(v) = length_check(got, want.len(), "tangent_normal") {
         return v;
@@ -171,7 +166,7 @@ pub fn tangent_normal(r: &Outcome, s: &Outcome) -> Finding {
     if ok {
         return Finding::new(true, msg);
     }
-    let hint = if compare_vectors(&narrow(r.truth("slip.swapped")), got, 3, 1e-5, "").0 {
+    let hint = if compare_vectors(&r.truth_f32("slip.swapped"), got, 3, 1e-5, "").0 {
         "; the conventions are swapped: OpenGL's +Y is up the texture (+v), DirectX's is down"
     } else {
         ""
@@ -196,7 +191,7 @@ pub fn normal_map_waves(r: &Outcome, s: &Outcome) -> Finding {
             .zip(got[range].chunks(3))
             .filter(|(w, g)| {
                 !w[0].is_nan()
-                    && (v3(g) - Vec3::from_array(narrow(w).try_into().unwrap())).length() > 1e-4
+                    && (v3(g) - Vec3::new(w[0] as f32, w[1] as f32, w[2] as f32)).length() > 1e-4
             })
             .count();
         if count > 0 {
@@ -304,7 +299,7 @@ pub fn rasterize_uv(r: &Outcome, s: &Outcome) -> Finding {
 /// Task 2b against the rule itself: the same triangle, and the barycentric
 /// point within 1e-4 (the BVH's own f32 rounding is far below).
 pub fn cast(r: &Outcome, s: &Outcome) -> Finding {
-    let want = narrow(r.truth("hits"));
+    let want = r.truth_f32("hits");
     let rays = want.len() / 5;
     let got = s.get("hits");
     if let Some(v) = length_check(got, rays * 4, "cast") {
@@ -339,7 +334,7 @@ pub fn cast(r: &Outcome, s: &Outcome) -> Finding {
 
 pub fn hit_normal(r: &Outcome, s: &Outcome) -> Finding {
     compare_vectors(
-        &narrow(r.truth("normals")),
+        &r.truth_f32("normals"),
         s.get("normals"),
         3,
         1e-5,
@@ -351,7 +346,7 @@ pub fn hit_normal(r: &Outcome, s: &Outcome) -> Finding {
 pub fn to_tangent_space(r: &Outcome, s: &Outcome) -> Finding {
     let got = s.get("normals");
     let (ok, msg) = compare_vectors(
-        &narrow(r.truth("normals")),
+        &r.truth_f32("normals"),
         got,
         3,
         1e-4,
@@ -360,7 +355,7 @@ pub fn to_tangent_space(r: &Outcome, s: &Outcome) -> Finding {
     if ok {
         return Finding::new(true, msg);
     }
-    let slip = |key| compare_vectors(&narrow(r.truth(key)), got, 3, 1e-4, "").0;
+    let slip = |key| compare_vectors(&r.truth_f32(key), got, 3, 1e-4, "").0;
     let hint = if slip("slip.handedness") {
         "; it looks like B' ignores the handedness m = tangent.w"
     } else if slip("slip.renormalise") {
@@ -393,7 +388,7 @@ pub fn dilate(r: &Outcome, s: &Outcome) -> Finding {
         .zip(near)
         .filter(|(c, n)| (**c > 0.5) != (**n > 0.5))
         .count();
-    let (ok, msg) = compare_vectors(&narrow(r.truth("map")), map, 3, 1e-5, "dilated texels");
+    let (ok, msg) = compare_vectors(&r.truth_f32("map"), map, 3, 1e-5, "dilated texels");
     let all = ok && changed == 0 && coverage == 0;
     Finding::new(all, format!("{changed} baked texels changed (they must not), {coverage} texels whose coverage after {passes} rounds is not 'within {passes} texels of a baked one'; {msg}"))
 }

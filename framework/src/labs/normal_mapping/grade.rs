@@ -9,7 +9,7 @@ use glam::{Vec2, Vec3};
 /// faces of entries below 2 are within 1e-4 of it).
 pub fn per_vertex(reference: &Outcome, student: &Outcome) -> Finding {
     Finding::from(compare_vectors(
-        &narrow(reference.truth("sums")),
+        &reference.truth_f32("sums"),
         student.get("sums"),
         6,
         1e-4,
@@ -20,7 +20,7 @@ pub fn per_vertex(reference: &Outcome, student: &Outcome) -> Finding {
 /// Task 4a: `m` is exactly `+1` or `-1` per case.
 pub fn handedness(reference: &Outcome, student: &Outcome) -> Finding {
     Finding::from(compare_vectors(
-        &narrow(reference.truth("m")),
+        &reference.truth_f32("m"),
         student.get("m"),
         1,
         0.0,
@@ -32,17 +32,12 @@ pub fn handedness(reference: &Outcome, student: &Outcome) -> Finding {
 /// few 1e-7).
 pub fn bitangent(reference: &Outcome, student: &Outcome) -> Finding {
     Finding::from(compare_vectors(
-        &narrow(reference.truth("b")),
+        &reference.truth_f32("b"),
         student.get("b"),
         3,
         1e-5,
         "B' = m (N x T')",
     ))
-}
-
-/// The trusted side's answers in the records' f32.
-fn narrow(truth: &[f64]) -> Vec<f32> {
-    truth.iter().map(|&x| x as f32).collect()
 }
 
 pub fn per_face(reference: &Outcome, student: &Outcome) -> Finding {
@@ -111,11 +106,8 @@ pub fn gram_schmidt(reference: &Outcome, student: &Outcome) -> Finding {
 pub fn encode(reference: &Outcome, student: &Outcome) -> Finding {
     let exact = reference.truth("levels");
     let got = student.get("codes");
-    if got.len() != exact.len() {
-        return Finding::new(
-            false,
-            format!("expected {} channels, got {}", exact.len(), got.len()),
-        );
+    if let Some(f) = Finding::miscounted("channels", exact.len(), got.len()) {
+        return f;
     }
     let ok = |x: f64, g: f32| {
         let g = g as f64;
@@ -155,7 +147,7 @@ pub fn decode(reference: &Outcome, student: &Outcome) -> Finding {
     }
     // The exact expectation, from the slide.
     let (ok, msg) = compare_vectors(
-        &narrow(reference.truth("normals")),
+        &reference.truth_f32("normals"),
         got,
         3,
         1e-5,
@@ -201,7 +193,7 @@ pub fn shading_normal(reference: &Outcome, student: &Outcome) -> Finding {
         );
     }
     let (ok, msg) = compare_vectors(
-        &narrow(reference.truth("normals")),
+        &reference.truth_f32("normals"),
         got,
         3,
         1e-4,
@@ -212,7 +204,7 @@ pub fn shading_normal(reference: &Outcome, student: &Outcome) -> Finding {
     }
     let hint = SLIPS
         .iter()
-        .find(|(key, _)| compare_vectors(&narrow(reference.truth(key)), got, 3, 1e-4, "").0)
+        .find(|(key, _)| compare_vectors(&reference.truth_f32(key), got, 3, 1e-4, "").0)
         .map(|(_, h)| format!("; it looks like {h}"));
     Finding::new(false, format!("{msg}{}", hint.unwrap_or_default()))
 }

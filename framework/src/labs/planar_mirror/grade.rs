@@ -109,8 +109,8 @@ fn reflection_problem(m: Mat4, p: Vec3, want: Mat4, tol: f32) -> Option<&'static
 pub fn by_frame(r: &Outcome, s: &Outcome) -> Finding {
     let cases = cases::plane_cases();
     let got = s.get("by_frame");
-    if got.len() != cases.len() * 17 {
-        return counted(cases.len() * 17, got.len());
+    if let Some(f) = Finding::miscounted("values", cases.len() * 17, got.len()) {
+        return f;
     }
     let want = householders(r, cases.len());
     let mut bad = vec![];
@@ -134,8 +134,8 @@ pub fn by_frame(r: &Outcome, s: &Outcome) -> Finding {
 pub fn direct(r: &Outcome, s: &Outcome) -> Finding {
     let cases = cases::plane_cases();
     let got = s.get("direct");
-    if got.len() != cases.len() * 16 {
-        return counted(cases.len() * 16, got.len());
+    if let Some(f) = Finding::miscounted("values", cases.len() * 16, got.len()) {
+        return f;
     }
     let bad: Vec<String> = cases
         .iter()
@@ -153,22 +153,13 @@ pub fn direct(r: &Outcome, s: &Outcome) -> Finding {
 /// The Householder form per plane, from the trusted side's answers (NaN
 /// matrices where a recording holds fewer: they match nothing).
 fn householders(r: &Outcome, planes: usize) -> Vec<Mat4> {
-    let t = narrow(r.truth("householder"));
+    let t = r.truth_f32("householder");
     (0..planes)
         .map(|i| {
             t.get(i * 16..(i + 1) * 16)
                 .map_or(Mat4::NAN, Mat4::from_cols_slice)
         })
         .collect()
-}
-
-/// The trusted side's answers in the records' f32.
-fn narrow(truth: &[f64]) -> Vec<f32> {
-    truth.iter().map(|&x| x as f32).collect()
-}
-
-fn counted(want: usize, got: usize) -> Finding {
-    Finding::new(false, format!("expected {want} values, got {got}"))
 }
 
 fn reflection_verdict(bad: &[String], what: &str, cases: usize) -> Finding {
@@ -189,8 +180,8 @@ fn reflection_verdict(bad: &[String], what: &str, cases: usize) -> Finding {
 
 pub fn reflected_view(r: &Outcome, s: &Outcome) -> Finding {
     let got = s.get("views");
-    let (ok, msg) = compare_vectors(&narrow(r.truth("views")), got, 16, 1e-5, "view · M");
-    let hint = if !ok && compare_vectors(&narrow(r.truth("slip.swapped")), got, 16, 1e-5, "").0 {
+    let (ok, msg) = compare_vectors(&r.truth_f32("views"), got, 16, 1e-5, "view · M");
+    let hint = if !ok && compare_vectors(&r.truth_f32("slip.swapped"), got, 16, 1e-5, "").0 {
         "; it is M · view: the point must be mirrored first, then seen (view · M)"
     } else {
         ""
@@ -199,7 +190,7 @@ pub fn reflected_view(r: &Outcome, s: &Outcome) -> Finding {
 }
 
 pub fn clip_plane(r: &Outcome, s: &Outcome) -> Finding {
-    let want = narrow(r.truth("planes"));
+    let want = r.truth_f32("planes");
     let (ok, msg) = compare_vectors(&want, s.get("planes"), 4, 1e-5, "(n, -n·p)");
     let flipped: Vec<f32> = want.iter().map(|v| -v).collect();
     let hint = if !ok && compare_vectors(&flipped, s.get("planes"), 4, 1e-5, "").0 {
@@ -212,7 +203,7 @@ pub fn clip_plane(r: &Outcome, s: &Outcome) -> Finding {
 
 pub fn clip_distance(r: &Outcome, s: &Outcome) -> Finding {
     compare_vectors(
-        &narrow(r.truth("distances")),
+        &r.truth_f32("distances"),
         s.get("distances"),
         1,
         1e-5,
@@ -229,11 +220,8 @@ pub fn counter(r: &Outcome, s: &Outcome) -> Finding {
     let copies = super::playground::counter_quads().1;
     let want = r.truth("counts");
     let got = s.get("counts");
-    if got.len() != want.len() {
-        return Finding::new(
-            false,
-            format!("expected {} pixels, got {}", want.len(), got.len()),
-        );
+    if let Some(f) = Finding::miscounted("pixels", want.len(), got.len()) {
+        return f;
     }
     let (mut under, mut over) = (0, 0);
     for (w, g) in want.iter().zip(got) {

@@ -490,8 +490,9 @@ pub fn back_faces(student: &Outcome) -> Vec<Verdict> {
     });
     let texels = student.get("texels");
     let contents = never.clone().unwrap_or_else(|| {
-        if texels.len() != (w * h * 4) as usize {
-            return Finding::new(false, format!("expected {} texels, got {}", w * h * 4, texels.len() / 4));
+        // Four channels a texel.
+        if let Some(f) = Finding::miscounted("channels", (w * h * 4) as usize, texels.len()) {
+            return f;
         }
         let (mut stale, mut wrong, mut count) = (0, 0, 0);
         for y in 0..h {
