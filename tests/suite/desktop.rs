@@ -82,31 +82,42 @@ fn each_lab_window_draws_through_glx() {
     let dir = common::scratch("desktop_windows");
     for lab in labs::LABS {
         let name = lab.info().name;
-        // The solution, and the skeleton: with no task done, a lab's window
-        // still shows its scene (what the scaffold can draw without them).
-        for (side, flag) in [("solution", Some("--solution")), ("exercise", None)] {
+        // The skeleton: with no task done, a lab's window still shows its
+        // scene (what the scaffold can draw without them). The solution's
+        // windows of a lab with named scenes are those of
+        // `each_named_scene_shows_its_own_picture`.
+        let mut sides = vec![("exercise", None)];
+        if lab.info().scenes.is_empty() {
+            sides.push(("solution", Some("--solution")));
+        }
+        for (side, flag) in sides {
             let shot = dir.join(format!("{name}.{side}.png"));
             let mut args = vec!["run", name, "--screenshot", shot.to_str().unwrap()];
             args.extend(flag);
             let (ok, text) = x.labs(&args, &[]);
             assert!(ok, "labs run {name} ({side}) under Xvfb:\n{text}");
-            assert!(
-                text.contains("GLX"),
-                "{name}: the window's context is not GLX's:\n{text}"
-            );
-            let img = image::open(&shot).expect("the screenshot").to_rgb8();
-            // The view, right of the panel: a shaded scene has hundreds of
-            // colours, a black view one (the panel's text has many: left out).
-            let (w, h) = img.dimensions();
-            let view = image::imageops::crop_imm(&img, w / 2, 0, w / 2, h).to_image();
-            let colours: std::collections::HashSet<_> = view.pixels().map(|p| p.0).collect();
-            assert!(
-                colours.len() > 100,
-                "{name} ({side}): the view shows {} colours only",
-                colours.len()
-            );
+            assert_shows_a_scene(&format!("{name} ({side})"), &text, &shot);
         }
     }
+}
+
+/// The window ran on GLX and its view, right of the panel, shows a shaded
+/// scene: hundreds of colours, where a black view has one (the panel's text
+/// has many: left out).
+fn assert_shows_a_scene(what: &str, text: &str, shot: &std::path::Path) {
+    assert!(
+        text.contains("GLX"),
+        "{what}: the window's context is not GLX's:\n{text}"
+    );
+    let img = image::open(shot).expect("the screenshot").to_rgb8();
+    let (w, h) = img.dimensions();
+    let view = image::imageops::crop_imm(&img, w / 2, 0, w / 2, h).to_image();
+    let colours: std::collections::HashSet<_> = view.pixels().map(|p| p.0).collect();
+    assert!(
+        colours.len() > 100,
+        "{what}: the view shows {} colours only",
+        colours.len()
+    );
 }
 
 /// A window opened at another scene (`--resume` names it, as `labs watch`
@@ -161,6 +172,7 @@ fn each_named_scene_shows_its_own_picture() {
             ];
             let (ok, text) = x.labs(&args.iter().map(String::as_str).collect::<Vec<_>>(), &[]);
             assert!(ok, "labs run {lab} at {scene}:\n{text}");
+            assert_shows_a_scene(&format!("{lab} (solution) at {scene}"), &text, &shot);
             let r: serde_json::Value =
                 serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
             assert_eq!(r["app"]["settings"]["scene"], scene, "{lab}: {r:#}");
