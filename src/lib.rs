@@ -77,23 +77,18 @@ pub static NORMAL_MAP_GENERATION: nmg::NormalMapGeneration = nmg::NormalMapGener
 
 /// The lab named `name`, or a message that says why there is none.
 pub fn find(name: &str) -> Result<&'static dyn Lab, String> {
-    if let Some(lab) = LABS.iter().find(|l| l.info().name == name) {
-        return Ok(*lab);
-    }
-    if framework::labs::PLANNED.iter().any(|l| l.name == name) {
-        return Err(format!(
-            "lab `{name}` is not implemented yet (see `labs list`)"
-        ));
-    }
-    Err(format!(
-        "no lab `{name}`; the labs are: {}",
-        all().map(|(l, _)| l.name).collect::<Vec<_>>().join(", ")
-    ))
+    labs_cli::find_in(LABS, name)
 }
 
 /// Every lab of the course in the order of the slides, and whether it is implemented.
 pub fn all() -> impl Iterator<Item = (Info, bool)> {
-    LABS.iter()
-        .map(|l| (l.info(), true))
-        .chain(framework::labs::PLANNED.iter().map(|i| (*i, false)))
+    labs_cli::all_of(LABS)
+}
+
+/// The course as the command line takes it.
+pub fn course() -> labs_cli::Course {
+    labs_cli::Course {
+        labs: LABS,
+        normal_map_generation: &NORMAL_MAP_GENERATION,
+    }
 }

@@ -117,7 +117,7 @@ fn write_doc(doc: &Path, fresh: &[(&str, String)]) -> Result<(), String> {
         ctx.version,
         std::thread::available_parallelism().map_or(0, |n| n.get()),
     );
-    for lab in labs::LABS.iter().map(|l| l.info().name) {
+    for lab in crate::labs().iter().map(|l| l.info().name) {
         match fresh.iter().find(|(n, _)| *n == lab) {
             Some((_, s)) => text.push_str(s),
             None => match kept(lab) {

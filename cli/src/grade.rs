@@ -184,7 +184,7 @@ impl Glsl {
         let shaders = sealed::read_dirs(&[framework::assets::shader_dir()])
             .map_err(|e| format!("reading the scaffold's shaders: {e}"))?;
         let mut tasks = Vec::new();
-        for lab in labs::LABS {
+        for lab in crate::labs() {
             let name = lab.info().name;
             let solution = lab.glsl(Side::Solution).join("tasks.glsl");
             let Ok(theirs) = std::fs::read_to_string(&solution) else {

@@ -110,11 +110,11 @@ impl GradeArgs {
         guard: Vec<PathBuf>,
     ) -> Result<grade::Options, String> {
         let labs = if self.labs.is_empty() {
-            labs::LABS.to_vec()
+            crate::labs().to_vec()
         } else {
             self.labs
                 .iter()
-                .map(|l| labs::find(l))
+                .map(|l| crate::find(l))
                 .collect::<Result<_, _>>()?
         };
         Ok(grade::Options {

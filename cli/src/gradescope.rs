@@ -67,6 +67,7 @@ pub fn write_bundle(
         "Cargo.toml",
         "Cargo.lock",
         "src",
+        "cli",
         "framework",
         "exercises",
         "solutions",

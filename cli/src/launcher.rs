@@ -92,7 +92,7 @@ fn state(lab: &str) -> String {
     let root = framework::assets::root();
     let exercise = root.join("exercises").join(lab);
     let read = |p: std::path::PathBuf| std::fs::read_to_string(p).unwrap_or_default();
-    let tasks: Vec<&str> = labs::find(lab)
+    let tasks: Vec<&str> = crate::find(lab)
         .map(|l| {
             l.rust_tasks()
                 .iter()

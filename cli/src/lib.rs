@@ -1,4 +1,7 @@
-//! `labs`: the one command-line entry point of the course framework.
+//! `labs`: the one command-line entry point of the course framework. The
+//! binary (`src/main.rs`) hands in the course's table of labs; this crate
+//! names no lab's crate, so that a submission's build recompiles the student's
+//! crates and that table, not the grader.
 
 mod bench_doc;
 mod grade;
@@ -15,7 +18,8 @@ mod watch_cli;
 mod worker;
 
 use clap::{Parser, Subcommand};
-use framework::lab::{Lab, Side};
+use framework::lab::{Info, Lab, Side};
+use framework::labs::normal_map_generation::NormalMapGeneration;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -164,7 +168,68 @@ pub fn side(solution: bool) -> Side {
     }
 }
 
-fn main() -> ExitCode {
+/// The course as the `labs` binary's table hands it in (the root crate's
+/// `src/lib.rs`).
+pub struct Course {
+    pub labs: &'static [&'static dyn Lab],
+    /// Named apart for `labs normal-map` and `labs bake`, which run its tasks on
+    /// a user's own files.
+    pub normal_map_generation: &'static NormalMapGeneration<'static>,
+}
+
+static COURSE: std::sync::OnceLock<Course> = std::sync::OnceLock::new();
+
+fn course() -> &'static Course {
+    COURSE
+        .get()
+        .expect("labs_cli::main is handed the course before anything runs")
+}
+
+fn labs() -> &'static [&'static dyn Lab] {
+    course().labs
+}
+
+/// The lab of `labs` named `name`, or a message that says why there is none.
+pub fn find_in(labs: &'static [&'static dyn Lab], name: &str) -> Result<&'static dyn Lab, String> {
+    if let Some(lab) = labs.iter().find(|l| l.info().name == name) {
+        return Ok(*lab);
+    }
+    if framework::labs::PLANNED.iter().any(|l| l.name == name) {
+        return Err(format!(
+            "lab `{name}` is not implemented yet (see `labs list`)"
+        ));
+    }
+    Err(format!(
+        "no lab `{name}`; the labs are: {}",
+        all_of(labs)
+            .map(|(l, _)| l.name)
+            .collect::<Vec<_>>()
+            .join(", ")
+    ))
+}
+
+/// Every lab of the course in the order of the slides (`labs`, then the
+/// planned ones), and whether it is implemented.
+pub fn all_of(labs: &'static [&'static dyn Lab]) -> impl Iterator<Item = (Info, bool)> {
+    labs.iter()
+        .map(|l| (l.info(), true))
+        .chain(framework::labs::PLANNED.iter().map(|i| (*i, false)))
+}
+
+fn find(name: &str) -> Result<&'static dyn Lab, String> {
+    find_in(labs(), name)
+}
+
+fn all() -> impl Iterator<Item = (Info, bool)> {
+    all_of(labs())
+}
+
+/// Runs the command line on `course`.
+pub fn main(course: Course) -> ExitCode {
+    if COURSE.set(course).is_err() {
+        eprintln!("error: labs_cli::main runs once per process");
+        return ExitCode::FAILURE;
+    }
     let cli = Cli::parse();
     // A submission's build runs its student code for the grader, nothing else:
     // no command of it runs the solutions as the reference.
@@ -207,7 +272,7 @@ fn main() -> ExitCode {
             if let Some(path) = report {
                 framework::window::report_to(path);
             }
-            labs::find(&lab).and_then(|l| Ok(l.window(side(solution))?))
+            crate::find(&lab).and_then(|l| Ok(l.window(side(solution))?))
         }
         Some(Cmd::Launcher { screenshot, report }) => {
             if let Some(path) = screenshot {
@@ -216,10 +281,10 @@ fn main() -> ExitCode {
             if let Some(path) = report {
                 framework::window::report_to(path);
             }
-            launcher::launcher(labs::all().collect()).map_err(|e| e.to_string())
+            launcher::launcher(crate::all().collect()).map_err(|e| e.to_string())
         }
         Some(Cmd::Watch { lab, solution }) => {
-            labs::find(&lab).and_then(|_| Ok(watch_cli::watch(&lab, solution)?))
+            crate::find(&lab).and_then(|_| Ok(watch_cli::watch(&lab, solution)?))
         }
         Some(Cmd::Render {
             lab,
@@ -228,7 +293,7 @@ fn main() -> ExitCode {
             size,
             out,
         }) => {
-            labs::find(&lab).and_then(|l| render(l, side(solution), scene.as_deref(), size, &out))
+            crate::find(&lab).and_then(|l| render(l, side(solution), scene.as_deref(), size, &out))
         }
         Some(Cmd::Grade(args)) => grade_cli::run(args),
         Some(Cmd::Gradescope {
@@ -239,9 +304,11 @@ fn main() -> ExitCode {
         Some(Cmd::Record(args)) => grade_cli::record(args),
         Some(Cmd::Prairielearn { out }) => prairielearn::write_bundle(&out),
         Some(Cmd::Bench { lab, out, doc }) => match (lab.as_str(), doc) {
-            ("all", doc) => bench_doc::run(labs::LABS, &out, doc.as_deref()),
-            (_, Some(doc)) => labs::find(&lab).and_then(|l| bench_doc::run(&[l], &out, Some(&doc))),
-            (_, None) => labs::find(&lab).and_then(|l| bench(l, &out)),
+            ("all", doc) => bench_doc::run(crate::labs(), &out, doc.as_deref()),
+            (_, Some(doc)) => {
+                crate::find(&lab).and_then(|l| bench_doc::run(&[l], &out, Some(&doc)))
+            }
+            (_, None) => crate::find(&lab).and_then(|l| bench(l, &out)),
         },
         Some(Cmd::NormalMap(args)) => tools::normal_map(&args),
         Some(Cmd::Bake(args)) => tools::bake(&args),
@@ -252,7 +319,7 @@ fn main() -> ExitCode {
             dir,
         }) => Side::parse(&side)
             .ok_or_else(|| format!("--side must be exercise or solution, not `{side}`"))
-            .and_then(|s| labs::find(&lab).and_then(|l| worker::main(l, &probe, s, &dir))),
+            .and_then(|s| crate::find(&lab).and_then(|l| worker::main(l, &probe, s, &dir))),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -264,7 +331,7 @@ fn main() -> ExitCode {
 }
 
 fn list() {
-    for (l, implemented) in labs::all() {
+    for (l, implemented) in crate::all() {
         let state = if implemented {
             ""
         } else {
@@ -331,10 +398,10 @@ fn default_main() -> Result<(), String> {
         .iter()
         .any(|v| std::env::var_os(v).is_some_and(|x| !x.is_empty()));
     if has_display {
-        return Ok(launcher::launcher(labs::all().collect())?);
+        return Ok(launcher::launcher(crate::all().collect())?);
     }
     println!("No display (neither DISPLAY nor WAYLAND_DISPLAY is set): rendering every lab headlessly and grading the exercises into out/.");
-    for &lab in labs::LABS {
+    for &lab in crate::labs() {
         for s in Side::ALL {
             let name = lab.info().name;
             render(

@@ -24,7 +24,11 @@ impl ReferenceCache {
     /// workers' environment `kept` (the variables they inherit).
     pub fn open(exe: &Path, renderer: &str, kept: &[(String, String)]) -> std::io::Result<Self> {
         let base = framework::grading::cache::dir("reference");
-        Self::open_in(&base, exe, renderer, kept)
+        let glsl: Vec<PathBuf> = crate::labs()
+            .iter()
+            .map(|l| l.glsl(framework::lab::Side::Solution))
+            .collect();
+        Self::open_in(&base, exe, renderer, kept, &glsl)
     }
 
     fn open_in(
@@ -32,6 +36,7 @@ impl ReferenceCache {
         exe: &Path,
         renderer: &str,
         kept: &[(String, String)],
+        glsl: &[PathBuf],
     ) -> std::io::Result<Self> {
         let mut h = Fnv::new();
         bytes(&mut h, &std::fs::read(exe)?);
@@ -42,11 +47,7 @@ impl ReferenceCache {
         }
         let root = framework::assets::root();
         let mut inputs = vec![framework::assets::shader_dir(), root.join("assets")];
-        inputs.extend(
-            labs::LABS
-                .iter()
-                .map(|l| l.glsl(framework::lab::Side::Solution)),
-        );
+        inputs.extend(glsl.iter().cloned());
         for dir in inputs {
             tree(&mut h, &root, &dir)?;
         }
@@ -171,7 +172,7 @@ mod tests {
         let open = |renderer: &str, env: &[(String, String)]| {
             // Apart in time, so that each use is later than the one before.
             std::thread::sleep(std::time::Duration::from_millis(20));
-            ReferenceCache::open_in(&base.join("cache"), &exe, renderer, env).unwrap()
+            ReferenceCache::open_in(&base.join("cache"), &exe, renderer, env, &[]).unwrap()
         };
         let cache = open(gl, &[]);
         assert_eq!(

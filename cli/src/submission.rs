@@ -8,25 +8,31 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// The project's files a submission is built with: everything but `exercises/`.
-const TRUSTED: [&str; 7] = [
+const TRUSTED: [&str; 8] = [
     "assets",
     "Cargo.toml",
     "Cargo.lock",
     "src",
+    "cli",
     "framework",
     "solutions",
     "shaders",
 ];
 
-/// The workspace's own packages: the binary, the framework, and each lab's two
-/// crates (`<lab>_exercise`, `<lab>_solution`). Cargo hashes a path package by its
-/// path relative to the workspace, so the slot's copies would overwrite the
-/// project's compiled ones in the shared target folder; a profile setting of their
-/// own (a codegen-unit count that changes nothing else) gives them other hashes,
+/// The workspace's own packages: the binary, the command line, the framework,
+/// and each lab's two crates (`<lab>_exercise`, `<lab>_solution`). Cargo hashes
+/// a path package by its path relative to the workspace, so the slot's copies
+/// would overwrite the project's compiled ones in the shared target folder; a
+/// profile setting of their own (a codegen-unit count that changes nothing
+/// else) gives them other hashes,
 /// while every registry dependency keeps its hash and is shared.
 fn members() -> Vec<String> {
-    let mut v = vec!["labs".to_string(), "labs-framework".to_string()];
-    for lab in labs::LABS {
+    let mut v = vec![
+        "labs".to_string(),
+        "labs-cli".to_string(),
+        "labs-framework".to_string(),
+    ];
+    for lab in crate::labs() {
         for side in Side::ALL {
             v.push(format!("{}_{}", lab.info().name, side.name()));
         }
@@ -44,7 +50,10 @@ pub fn exercises_of(dir: &Path) -> Result<PathBuf, String> {
     if nested.is_dir() {
         return Ok(nested);
     }
-    if labs::LABS.iter().any(|l| dir.join(l.info().name).is_dir()) {
+    if crate::labs()
+        .iter()
+        .any(|l| dir.join(l.info().name).is_dir())
+    {
         return Ok(dir.to_path_buf());
     }
     Err(format!(
@@ -162,9 +171,9 @@ pub fn build(submission: &Path, slot: &Path, target: &Path) -> Result<Built, Str
     let mut kept: Vec<&str> = TRUSTED.to_vec();
     kept.extend(["exercises", "build.log"]);
     remove_others(slot, &kept).map_err(io)?;
-    let names: Vec<&str> = labs::LABS.iter().map(|l| l.info().name).collect();
+    let names: Vec<&str> = crate::labs().iter().map(|l| l.info().name).collect();
     remove_others(&slot.join("exercises"), &names).map_err(io)?;
-    for lab in labs::LABS {
+    for lab in crate::labs() {
         let name = lab.info().name;
         let theirs = exercises.join(name);
         let ours = root.join("exercises").join(name);
@@ -186,7 +195,7 @@ pub fn build(submission: &Path, slot: &Path, target: &Path) -> Result<Built, Str
             sync(&from, &dest.join(part)).map_err(io)?;
         }
     }
-    for lab in labs::LABS {
+    for lab in crate::labs() {
         let src = slot.join("exercises").join(lab.info().name).join("src");
         if let Some(fault) = crate::scan::scan_dir(&src, slot).map_err(io)? {
             return Err(format!("the submission is refused:\n{fault}"));

@@ -163,7 +163,8 @@ pub fn normal_map(a: &NormalMapArgs) -> Result<(), String> {
             Convention::OpenGl
         },
     };
-    let tasks = labs::NORMAL_MAP_GENERATION
+    let tasks = crate::course()
+        .normal_map_generation
         .tasks
         .of(crate::side(a.solution));
     let img = height::normal_map_rgba8(tasks, &loaded.field, &params, framework::work::threads())?;
@@ -193,10 +194,11 @@ pub fn bake(a: &BakeArgs) -> Result<(), String> {
         dilation: a.dilation,
         threads: framework::work::threads(),
     };
-    let tasks = labs::NORMAL_MAP_GENERATION
+    let tasks = crate::course()
+        .normal_map_generation
         .tasks
         .of(crate::side(a.solution));
-    let frames = labs::NORMAL_MAP_GENERATION.frames;
+    let frames = crate::course().normal_map_generation.frames;
     let made = low.is_none();
     let c = chain::run(tasks, frames, &high, low, &settings, true)?;
     let mut report = vec![format!(
