@@ -146,7 +146,11 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
             tests.extend(probe.grade(r.as_ref(), s.as_ref(), &pictures));
         }
     }
-    let shown = graded_on.or(reference_on.clone());
+    // Where no student probe ran far enough to name it (a skeleton), the
+    // context the workers make here (the same variables choose it).
+    let shown = graded_on
+        .or_else(|| Some(framework::context::HeadlessContext::new().ok()?.describe()))
+        .or(reference_on.clone());
     let mut results = Results::new(tests, shown.as_deref().unwrap_or("(no GL test ran)"));
     if let Some(other) = reference_on.filter(|r| Some(r) != shown.as_ref()) {
         results

@@ -1,7 +1,7 @@
 //! The GL 4.1 core floor (macOS's ceiling). Mesa can be held to 4.1 and GLSL
 //! 4.10 (`MESA_GL_VERSION_OVERRIDE`, `MESA_GLSL_VERSION_OVERRIDE`): a shader that
-//! asks for more, or a 4.2+ call, then fails. Every lab is graded there,
-//! solutions and skeletons, and what each probe records there is compared with
+//! asks for more, or a 4.2+ call, then fails. Every lab's skeleton is graded
+//! there, and what each probe of the solutions records there is compared with
 //! what it records on 4.5.
 
 use crate::common;
@@ -31,42 +31,29 @@ fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).expect("json file")).expect("valid JSON")
 }
 
+/// The skeletons, whose workers splice the student's GLSL into the scaffold
+/// and compile it on 4.1, graded there against the 4.5 recording: as on 4.5.
+/// (The solutions' grading on 4.1 is 4.5's: `gl41_pictures_match_gl45`.)
 #[test]
-fn gl41_grades_the_solutions_in_full_and_the_skeletons_as_on_45() {
+fn gl41_grades_the_skeletons_as_on_45() {
     let dir = common::scratch("gl41_grade");
-    // Against the 4.5 reference: the solutions run on 4.1 as a student's code
-    // would, and must earn what they earn on 4.5.
-    let recorded = common::recorded().to_str().unwrap();
-    let reference = dir.join("reference");
-    let (ok, text) = labs(
-        &[
-            "grade",
-            "--reference",
-            "--recorded",
-            recorded,
-            "--out",
-            reference.to_str().unwrap(),
-        ],
-        &GL41,
-    );
-    assert!(ok, "grade --reference on GL 4.1:\n{text}");
+    let skeleton = dir.join("skeleton.json");
+    let mut args = common::grade_every_lab(&dir, &skeleton);
+    args.extend(["--recorded", common::recorded().to_str().unwrap()]);
+    let (ok, text) = labs(&args, &GL41);
+    assert!(ok, "grading the skeletons on GL 4.1:\n{text}");
     assert!(
         text.contains("GL 4.1"),
         "the grade does not name the GL 4.1 context:\n{text}"
     );
-    let r = json(&reference.join("results.json"));
-    common::assert_graded_as_headless("the solutions on GL 4.1 against the 4.5 recording", &r);
-    let skeleton = dir.join("skeleton.json");
-    let mut args = common::grade_every_lab(&dir, &skeleton);
-    args.extend(["--recorded", recorded]);
-    let (ok, text) = labs(&args, &GL41);
-    assert!(ok, "grading the skeletons on GL 4.1:\n{text}");
     common::assert_golden("skeleton", &common::rows_of_json(&json(&skeleton)));
 }
 
 /// Every probe's reference outcome, recorded on 4.1, is the 4.5 one: the same
 /// numbers to the bit and the same pictures to the pixel (the same driver and
-/// the same shaders but for their #version: the same arithmetic).
+/// the same shaders but for their #version: the same arithmetic). The
+/// solutions graded on 4.1 run these very jobs, so their grading there is
+/// `common::graded_reference`'s, full marks.
 #[test]
 fn gl41_pictures_match_gl45() {
     let dir = common::scratch("gl41_pictures");
