@@ -158,6 +158,41 @@ impl Outcome {
         self.truth(key).iter().map(|&x| x as f32).collect()
     }
 
+    /// [`compare_vectors`] of `got` against the trusted side's answers under
+    /// `key`, `n` numbers a vector.
+    pub fn against_truth(
+        &self,
+        key: &str,
+        got: &[f32],
+        n: usize,
+        tol: f32,
+        what: &str,
+    ) -> (bool, String) {
+        compare_vectors(&self.truth_f32(key), got, n, tol, what)
+    }
+
+    /// [`Outcome::against_truth`] as a finding; where `got` fails, the hint
+    /// of the first slip that it matches instead (`slips`: the trusted side's
+    /// answer with one step of the task left out, under its key, and what that
+    /// step is), to say which one was made.
+    pub fn against_truth_or_slips(
+        &self,
+        (key, got): (&str, &[f32]),
+        (n, tol): (usize, f32),
+        what: &str,
+        slips: &[(&str, &str)],
+    ) -> Finding {
+        let (ok, msg) = self.against_truth(key, got, n, tol, what);
+        if ok {
+            return Finding::new(true, msg);
+        }
+        let hint = slips
+            .iter()
+            .find(|(key, _)| self.against_truth(key, got, n, tol, "").0)
+            .map(|(_, h)| format!("; it looks like {h}"));
+        Finding::new(false, format!("{msg}{}", hint.unwrap_or_default()))
+    }
+
     /// The first difference between this outcome and `other` (numbers by
     /// their bits, NaN as NaN; images by their pixels), if any.
     pub fn differs_from(&self, other: &Outcome) -> Option<String> {

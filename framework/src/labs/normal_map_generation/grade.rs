@@ -166,7 +166,7 @@ pub fn tangent_normal(r: &Outcome, s: &Outcome) -> Finding {
     if ok {
         return Finding::new(true, msg);
     }
-    let hint = if compare_vectors(&r.truth_f32("slip.swapped"), got, 3, 1e-5, "").0 {
+    let hint = if r.against_truth("slip.swapped", got, 3, 1e-5, "").0 {
         "; the conventions are swapped: OpenGL's +Y is up the texture (+v), DirectX's is down"
     } else {
         ""
@@ -333,8 +333,8 @@ pub fn cast(r: &Outcome, s: &Outcome) -> Finding {
 }
 
 pub fn hit_normal(r: &Outcome, s: &Outcome) -> Finding {
-    compare_vectors(
-        &r.truth_f32("normals"),
+    r.against_truth(
+        "normals",
         s.get("normals"),
         3,
         1e-5,
@@ -344,26 +344,15 @@ pub fn hit_normal(r: &Outcome, s: &Outcome) -> Finding {
 }
 
 pub fn to_tangent_space(r: &Outcome, s: &Outcome) -> Finding {
-    let got = s.get("normals");
-    let (ok, msg) = compare_vectors(
-        &r.truth_f32("normals"),
-        got,
-        3,
-        1e-4,
-        "(T'·n, B'·n, N·n), N renormalised, T' by Gram-Schmidt, B' = m (N × T')",
-    );
-    if ok {
-        return Finding::new(true, msg);
-    }
-    let slip = |key| compare_vectors(&r.truth_f32(key), got, 3, 1e-4, "").0;
-    let hint = if slip("slip.handedness") {
-        "; it looks like B' ignores the handedness m = tangent.w"
-    } else if slip("slip.renormalise") {
-        "; it looks like the interpolated normal is used without renormalising it"
-    } else {
-        ""
-    };
-    Finding::new(false, format!("{msg}{hint}"))
+    let what = "(T'·n, B'·n, N·n), N renormalised, T' by Gram-Schmidt, B' = m (N × T')";
+    let slips = [
+        ("slip.handedness", "B' ignores the handedness m = tangent.w"),
+        (
+            "slip.renormalise",
+            "the interpolated normal is used without renormalising it",
+        ),
+    ];
+    r.against_truth_or_slips(("normals", s.get("normals")), (3, 1e-4), what, &slips)
 }
 
 /// Task 3 against the rule itself (in f64: the student's f32 means of up to 8
@@ -388,7 +377,7 @@ pub fn dilate(r: &Outcome, s: &Outcome) -> Finding {
         .zip(near)
         .filter(|(c, n)| (**c > 0.5) != (**n > 0.5))
         .count();
-    let (ok, msg) = compare_vectors(&r.truth_f32("map"), map, 3, 1e-5, "dilated texels");
+    let (ok, msg) = r.against_truth("map", map, 3, 1e-5, "dilated texels");
     let all = ok && changed == 0 && coverage == 0;
     Finding::new(all, format!("{changed} baked texels changed (they must not), {coverage} texels whose coverage after {passes} rounds is not 'within {passes} texels of a baked one'; {msg}"))
 }

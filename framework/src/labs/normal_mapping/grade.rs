@@ -8,8 +8,8 @@ use glam::{Vec2, Vec3};
 /// Task 2 against the sums themselves, in f64 (the f32 sums of up to 150
 /// faces of entries below 2 are within 1e-4 of it).
 pub fn per_vertex(reference: &Outcome, student: &Outcome) -> Finding {
-    Finding::from(compare_vectors(
-        &reference.truth_f32("sums"),
+    Finding::from(reference.against_truth(
+        "sums",
         student.get("sums"),
         6,
         1e-4,
@@ -19,25 +19,13 @@ pub fn per_vertex(reference: &Outcome, student: &Outcome) -> Finding {
 
 /// Task 4a: `m` is exactly `+1` or `-1` per case.
 pub fn handedness(reference: &Outcome, student: &Outcome) -> Finding {
-    Finding::from(compare_vectors(
-        &reference.truth_f32("m"),
-        student.get("m"),
-        1,
-        0.0,
-        "handedness m",
-    ))
+    Finding::from(reference.against_truth("m", student.get("m"), 1, 0.0, "handedness m"))
 }
 
 /// Task 4b against `m (N × T')` in f64 (unit inputs: f32 rounding leaves a
 /// few 1e-7).
 pub fn bitangent(reference: &Outcome, student: &Outcome) -> Finding {
-    Finding::from(compare_vectors(
-        &reference.truth_f32("b"),
-        student.get("b"),
-        3,
-        1e-5,
-        "B' = m (N x T')",
-    ))
+    Finding::from(reference.against_truth("b", student.get("b"), 3, 1e-5, "B' = m (N x T')"))
 }
 
 pub fn per_face(reference: &Outcome, student: &Outcome) -> Finding {
@@ -146,8 +134,8 @@ pub fn decode(reference: &Outcome, student: &Outcome) -> Finding {
         return Finding::new(false, "decode_normal returns NaN or infinite values".into());
     }
     // The exact expectation, from the slide.
-    let (ok, msg) = compare_vectors(
-        &reference.truth_f32("normals"),
+    let (ok, msg) = reference.against_truth(
+        "normals",
         got,
         3,
         1e-5,
@@ -192,19 +180,6 @@ pub fn shading_normal(reference: &Outcome, student: &Outcome) -> Finding {
             "shading_normal returns NaN or infinite values".into(),
         );
     }
-    let (ok, msg) = compare_vectors(
-        &reference.truth_f32("normals"),
-        got,
-        3,
-        1e-4,
-        "shading_normal against normalize(M (T' B' N) decode(texel)), N and T' renormalised",
-    );
-    if ok {
-        return Finding::new(true, msg);
-    }
-    let hint = SLIPS
-        .iter()
-        .find(|(key, _)| compare_vectors(&reference.truth_f32(key), got, 3, 1e-4, "").0)
-        .map(|(_, h)| format!("; it looks like {h}"));
-    Finding::new(false, format!("{msg}{}", hint.unwrap_or_default()))
+    let what = "shading_normal against normalize(M (T' B' N) decode(texel)), N and T' renormalised";
+    reference.against_truth_or_slips(("normals", got), (3, 1e-4), what, &SLIPS)
 }

@@ -180,8 +180,8 @@ fn reflection_verdict(bad: &[String], what: &str, cases: usize) -> Finding {
 
 pub fn reflected_view(r: &Outcome, s: &Outcome) -> Finding {
     let got = s.get("views");
-    let (ok, msg) = compare_vectors(&r.truth_f32("views"), got, 16, 1e-5, "view · M");
-    let hint = if !ok && compare_vectors(&r.truth_f32("slip.swapped"), got, 16, 1e-5, "").0 {
+    let (ok, msg) = r.against_truth("views", got, 16, 1e-5, "view · M");
+    let hint = if !ok && r.against_truth("slip.swapped", got, 16, 1e-5, "").0 {
         "; it is M · view: the point must be mirrored first, then seen (view · M)"
     } else {
         ""
@@ -202,8 +202,8 @@ pub fn clip_plane(r: &Outcome, s: &Outcome) -> Finding {
 }
 
 pub fn clip_distance(r: &Outcome, s: &Outcome) -> Finding {
-    compare_vectors(
-        &r.truth_f32("distances"),
+    r.against_truth(
+        "distances",
         s.get("distances"),
         1,
         1e-5,
