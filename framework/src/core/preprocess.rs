@@ -57,6 +57,26 @@ pub fn all_done(todos: &[Todo]) -> std::result::Result<(), crate::grading::Failu
     )))
 }
 
+/// The markers left among `todos` (of a scene's programs) of the tasks the
+/// scene runs, each once. A probe needs every one of them done (the failure
+/// names them); a picture is drawn all the same and says what is left.
+pub fn left_in_scene<'t>(
+    todos: impl IntoIterator<Item = &'t Todo>,
+    tasks: &[&str],
+    probing: bool,
+) -> std::result::Result<Vec<Todo>, crate::grading::Failure> {
+    let mut left: Vec<Todo> = vec![];
+    for t in todos {
+        if tasks.contains(&t.task.as_str()) && !left.contains(t) {
+            left.push(t.clone());
+        }
+    }
+    if probing {
+        all_done(&left)?;
+    }
+    Ok(left)
+}
+
 /// The markers as one list: "`a` (file:3), `b` (file:9)".
 pub fn list_todos(todos: &[Todo]) -> String {
     list_todos_of(todos, None)

@@ -3,6 +3,8 @@
 
 pub mod cache;
 pub mod memo;
+pub mod numbers;
+pub use numbers::flat;
 pub mod table;
 
 use serde::{Deserialize, Serialize};

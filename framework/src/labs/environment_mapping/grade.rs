@@ -5,7 +5,7 @@
 
 use super::{cases, render, truth};
 use crate::grading::memo::Memo;
-use crate::grading::{compare_vectors, scene_picture, Finding, Outcome};
+use crate::grading::{compare_vectors, flat, scene_picture, Finding, Outcome};
 use crate::lab::{Check, Verdict};
 use glam::{DVec2, DVec3, Vec3};
 use std::sync::Arc;
@@ -13,10 +13,6 @@ use std::sync::Arc;
 fn finite(got: &[f32], what: &str) -> Option<Finding> {
     let bad = got.iter().filter(|v| !v.is_finite()).count();
     (bad > 0).then(|| Finding::new(false, format!("{what}: {bad} values are NaN or infinite")))
-}
-
-fn flat(v: impl IntoIterator<Item = DVec3>) -> Vec<f32> {
-    v.into_iter().flat_map(|d| d.as_vec3().to_array()).collect()
 }
 
 /// Task 1a against `u - 2n(n·u)` in f64. The inputs have `|u| <= 2`: f32's

@@ -12,19 +12,11 @@ use super::{grade, EnvironmentMapping, Tasks};
 use crate::envmap::sky::Drawn;
 use crate::envmap::window::SceneWindow;
 use crate::grading::table::{table_probe, texels3};
-use crate::grading::{catch, Failure, Record};
+use crate::grading::{catch, flat, Failure, Record};
 use crate::lab::{test, Check, Probe, Run, Verdict};
 use crate::Context;
-use glam::{DVec2, Vec2, Vec3};
+use glam::{DVec2, Vec3};
 use glow::HasContext;
-
-fn flat3(v: impl IntoIterator<Item = Vec3>) -> Vec<f32> {
-    v.into_iter().flat_map(|x| x.to_array()).collect()
-}
-
-fn flat2(v: impl IntoIterator<Item = Vec2>) -> Vec<f32> {
-    v.into_iter().flat_map(|x| x.to_array()).collect()
-}
 
 /// Every probe of the lab, in grading order.
 pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
@@ -33,7 +25,7 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
         Probe::cpu("reflect", &["reflect"])
             .test("reflect.formula", 1.0)
             .computes("r", tasks, |side| {
-                flat3(reflect_cases().into_iter().map(|(u, n)| side.reflect(u, n)))
+                flat(reflect_cases().into_iter().map(|(u, n)| side.reflect(u, n)))
             })
             .check(|c| grade::reflect(c.student)),
         Probe::gl("world_reflection", &["world_reflection"])
@@ -43,13 +35,13 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
         Probe::cpu("sphere_map", &["sphere_map"])
             .test("sphere_map.formula", 1.0)
             .computes("st", tasks, |side| {
-                flat2(directions().into_iter().map(|d| side.sphere_map(d)))
+                flat(directions().into_iter().map(|d| side.sphere_map(d)))
             })
             .check(|c| grade::sphere_map(c.student, "st", directions().len())),
         Probe::cpu("sphere_map_antipode", &["sphere_map"])
             .test("sphere_map.antipode", 1.0)
             .computes("st", tasks, |side| {
-                flat2(antipode_cases().into_iter().map(|d| side.sphere_map(d)))
+                flat(antipode_cases().into_iter().map(|d| side.sphere_map(d)))
             })
             .check(|c| grade::antipode(c.student.get("st"))),
         Probe::gl("sphere_map_glsl", &["sphere_map_st"])
@@ -85,7 +77,7 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
         Probe::cpu("lat_long", &["lat_long"])
             .test("lat_long.formula", 1.0)
             .computes("st", tasks, |side| {
-                flat2(lat_long_cases().into_iter().map(|d| side.lat_long(d)))
+                flat(lat_long_cases().into_iter().map(|d| side.lat_long(d)))
             })
             .check(|c| grade::lat_long(c.student))
             .same_length(&["st"]),

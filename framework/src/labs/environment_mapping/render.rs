@@ -311,16 +311,11 @@ impl Prepared {
             "environment_mapping/sky.vert",
             "environment_mapping/sky.frag",
         )?;
-        let needs: Vec<&str> = mapping.tasks().to_vec();
-        let mut todos: Vec<Todo> = vec![];
-        for t in object.todos.iter().chain(&sky.todos) {
-            if needs.contains(&t.task.as_str()) && !todos.contains(t) {
-                todos.push(t.clone());
-            }
-        }
-        if mode == Mode::Probe {
-            crate::core::preprocess::all_done(&todos)?;
-        }
+        let todos = crate::core::preprocess::left_in_scene(
+            object.todos.iter().chain(&sky.todos),
+            mapping.tasks(),
+            mode == Mode::Probe,
+        )?;
         let (mesh, model) = scene.mesh();
         mesh.validate("environment_mapping scene")?;
         // A VAO for the attribute-less sky triangle.

@@ -416,15 +416,11 @@ impl Prepared {
             )
         };
         let object = made(scene.method)?;
-        let todos: Vec<_> = object
-            .todos
-            .iter()
-            .filter(|t| scene.tasks().contains(&t.task.as_str()))
-            .cloned()
-            .collect();
-        if mode == Mode::Probe {
-            crate::core::preprocess::all_done(&todos)?;
-        }
+        let todos = crate::core::preprocess::left_in_scene(
+            &object.todos,
+            &scene.tasks(),
+            mode == Mode::Probe,
+        )?;
         notes.extend(todos.iter().map(crate::core::preprocess::Todo::note));
         let mut prefilter_seconds = 0.0;
         let prefiltered = if scene.prefilters() {

@@ -11,10 +11,9 @@ use super::{bake, expect, grade, meshes, HeightParams};
 use super::{NormalMapGeneration, Tasks};
 use crate::cpu::{Bvh, Hit};
 use crate::grading::catch;
-use crate::grading::{Failure, Record};
+use crate::grading::{flat, Failure, Record};
 use crate::lab::{test, Probe, Run, Verdict};
 use crate::labs::normal_mapping as nm;
-use glam::Vec3;
 
 /// The bake settings of the bake probes: small maps, so that grading stays quick.
 pub fn bake_settings(pair: &meshes::Pair) -> bake::BakeSettings {
@@ -34,10 +33,6 @@ pub fn with_tangents(
 ) -> crate::geometry::MeshData {
     low.tangents = Some(crate::tangent_space::frames::build(frames, &low).tangents);
     low
-}
-
-fn flat3(v: impl IntoIterator<Item = Vec3>) -> Vec<f32> {
-    v.into_iter().flat_map(|x| x.to_array()).collect()
 }
 
 fn hit_record(h: Option<Hit>) -> [f32; 4] {
@@ -102,7 +97,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
             .test("height.tangent_normal", 1.0)
             .values("normals", |r| {
                 let side = &r.code(tasks);
-                Ok(flat3(
+                Ok(flat(
                     tangent_normal_cases()
                         .into_iter()
                         .map(|(g, s, c)| side.tangent_normal(g, s, c)),
@@ -117,7 +112,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                 let f = waves().field();
                 let mut v = vec![];
                 for p in map_params() {
-                    v.extend(flat3(height::normal_map(&r.code(tasks), &f, &p, 2)?));
+                    v.extend(flat(height::normal_map(&r.code(tasks), &f, &p, 2)?));
                 }
                 Ok(v)
             })
@@ -132,7 +127,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                 let img = height::to_rgba8(&n, f.width, f.height);
                 let mut rec = r.record();
                 rec.put_image(r.dir, "image", image::imageops::flip_vertical(&img))?;
-                rec.put("normals", flat3(n));
+                rec.put("normals", flat(n));
                 Ok(rec)
             })
             .check(|c| grade::normal_map_brick(c.reference, c.student, c.out)),
@@ -171,7 +166,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
             .values("normals", |r| {
                 let (side, m) = (&r.code(tasks), ray_mesh());
                 let hits = hit_normal_cases(&m);
-                Ok(flat3(hits.iter().map(|h| side.hit_normal(&m.mesh, h))))
+                Ok(flat(hits.iter().map(|h| side.hit_normal(&m.mesh, h))))
             })
             .expects("normals", expect::hit_normals)
             .check(|c| grade::hit_normal(c.reference, c.student)),
@@ -179,7 +174,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
             .test("bake.to_tangent_space", 1.0)
             .values("normals", |r| {
                 let side = &r.code(tasks);
-                Ok(flat3(
+                Ok(flat(
                     tangent_space_cases()
                         .into_iter()
                         .map(|(o, n, t)| side.to_tangent_space(o, n, t)),
@@ -196,7 +191,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                 let code = r.code(tasks);
                 catch(|| code.dilate(&mut map, &mut covered, w, DILATE_PASSES))?;
                 let mut rec = r.record();
-                rec.put("map", flat3(map));
+                rec.put("map", flat(map));
                 rec.put("covered", covered.iter().map(|&c| c as u8 as f32).collect());
                 Ok(rec)
             })
@@ -268,8 +263,8 @@ fn bake_probe(
     let mut rec = r.record();
     let img = height::to_rgba8(&baked.tangent, baked.width, baked.height);
     rec.put_image(r.dir, "image", image::imageops::flip_vertical(&img))?;
-    rec.put("object", flat3(baked.object));
-    rec.put("tangent", flat3(baked.tangent));
+    rec.put("object", flat(baked.object));
+    rec.put("tangent", flat(baked.tangent));
     rec.put(
         "covered",
         baked.covered.iter().map(|&c| c as u8 as f32).collect(),

@@ -7,18 +7,13 @@ use super::cases::{
     shading_cases, shading_normal_matrix,
 };
 use super::{expect, grade, render, NormalMapping, Tasks};
-use crate::grading::{Failure, Record};
+use crate::grading::{flat, Failure, Record};
 use crate::lab::{Probe, Run};
 use crate::Context;
-use glam::Vec3;
 use std::path::Path;
 
 /// Image size of the scene probes: small enough for llvmpipe, large enough for FLIP.
 pub const IMAGE_SIZE: (u32, u32) = (256, 256);
-
-fn flat3(v: impl IntoIterator<Item = Vec3>) -> Vec<f32> {
-    v.into_iter().flat_map(|x| x.to_array()).collect()
-}
 
 /// The GLSL tasks, which a fragment test runs on the solution's tangents.
 pub const GLSL_TASKS: [&str; 2] = ["decode_normal", "shading_normal"];
@@ -55,7 +50,7 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
             .values("sums", |r| {
                 let (n, tris, frames) = per_vertex_case();
                 let out = r.code(tasks).accumulate_vertex_frames(n, &tris, &frames);
-                Ok(flat_frames(out))
+                Ok(flat(out))
             })
             .expects("sums", expect::sums)
             .check(|c| grade::per_vertex(c.reference, c.student)),
@@ -68,7 +63,7 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
                         .map(|(n, t, b)| side.gram_schmidt(n, t, b))
                         .collect::<Vec<_>>()
                 };
-                flat_frames(out)
+                flat(out)
             })
             .check(|c| grade::gram_schmidt(c.reference, c.student)),
         Probe::cpu("handedness", &["handedness"])
@@ -84,7 +79,7 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
         Probe::cpu("bitangent", &["bitangent"])
             .test("tangent.bitangent", 1.0)
             .computes("b", tasks, |side| {
-                flat3(frame_cases().into_iter().enumerate().map(|(i, (t, _, n))| {
+                flat(frame_cases().into_iter().enumerate().map(|(i, (t, _, n))| {
                     side.bitangent(n, t, if i % 2 == 0 { 1.0 } else { -1.0 })
                 }))
             })
@@ -145,12 +140,6 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
         }
     }
     v
-}
-
-fn flat_frames(v: Vec<(Vec3, Vec3)>) -> Vec<f32> {
-    v.into_iter()
-        .flat_map(|(t, b)| [t.to_array(), b.to_array()].concat())
-        .collect()
 }
 
 /// Renders scene `name` strictly with `rust`'s tasks and the running side's GLSL.

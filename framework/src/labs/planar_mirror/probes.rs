@@ -5,7 +5,7 @@ use super::cases::{clip_cases, plane_cases, view_cases, MIRROR_SCENES};
 use super::passes::{self, GpuScene, Mode};
 use super::{expect, grade, reference, scene, PlanarMirror, Tasks};
 use crate::grading::catch;
-use crate::grading::{Failure, Record};
+use crate::grading::{flat, Failure, Record};
 use crate::lab::{Probe, Run, Side};
 use glam::Mat4;
 
@@ -21,10 +21,6 @@ pub const FRAME_TASKS: [&str; 5] = [
     "draw_with_mirror",
 ];
 
-fn flat16(m: Mat4) -> [f32; 16] {
-    m.to_cols_array()
-}
-
 /// Every probe of the lab, in grading order.
 pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
     let tasks = &lab.tasks;
@@ -37,7 +33,7 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
                     .flat_map(|(n, p)| {
                         let f = code.reflection_by_frame(n, p);
                         let mut v = vec![f.is_some() as u8 as f32];
-                        v.extend(flat16(f.unwrap_or(Mat4::ZERO)));
+                        v.extend(flat([f.unwrap_or(Mat4::ZERO)]));
                         v
                     })
                     .collect()
@@ -49,7 +45,7 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
             .computes("direct", tasks, |code| {
                 plane_cases()
                     .into_iter()
-                    .flat_map(|(n, p)| flat16(code.reflection_direct(n, p)))
+                    .flat_map(|(n, p)| code.reflection_direct(n, p).to_cols_array())
                     .collect()
             })
             .expects("householder", expect::reflections)
@@ -59,7 +55,7 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
             .computes("views", tasks, |code| {
                 view_cases()
                     .into_iter()
-                    .flat_map(|(v, m)| flat16(code.reflected_view(v, m)))
+                    .flat_map(|(v, m)| code.reflected_view(v, m).to_cols_array())
                     .collect()
             })
             .expects("views", || expect::views(false))

@@ -259,11 +259,11 @@ impl<'a> Prepared<'a> {
             Ok((object, directions))
         };
         let (mut object, mut directions) = made(scene.variant)?;
-        let mut todos = object.todos.clone();
-        todos.retain(|t| scene.variant.tasks().contains(&t.task.as_str()));
-        if mode == Mode::Probe {
-            crate::core::preprocess::all_done(&todos)?;
-        }
+        let todos = crate::core::preprocess::left_in_scene(
+            &object.todos,
+            scene.variant.tasks(),
+            mode == Mode::Probe,
+        )?;
         notes.extend(todos.iter().map(crate::core::preprocess::Todo::note));
         let prepared_target = Framebuffer::new(gl, 4, 4, true)?;
         if scene.variant != Variant::One {

@@ -1,0 +1,73 @@
+//! A record's numbers from the values a probe computes: one spelling for the
+//! flattening every lab's probes need.
+
+use glam::{DVec3, Mat4, Vec2, Vec3, Vec4};
+
+/// A value as a record keeps it: its numbers in order (a vector's components,
+/// a matrix's columns one after the other, a pair's two values in turn).
+pub trait Numbers {
+    fn push_to(&self, out: &mut Vec<f32>);
+}
+
+impl Numbers for f32 {
+    fn push_to(&self, out: &mut Vec<f32>) {
+        out.push(*self);
+    }
+}
+
+/// glam's vectors and matrices, by the array of their numbers in GL's order.
+macro_rules! by_array {
+    ($($t:ty => $array:ident),* $(,)?) => {$(
+        impl Numbers for $t {
+            fn push_to(&self, out: &mut Vec<f32>) {
+                out.extend(self.$array());
+            }
+        }
+    )*};
+}
+
+by_array!(Vec2 => to_array, Vec3 => to_array, Vec4 => to_array, Mat4 => to_cols_array);
+
+/// A truth in f64 rounded to the f32 a record holds.
+impl Numbers for DVec3 {
+    fn push_to(&self, out: &mut Vec<f32>) {
+        out.extend(self.as_vec3().to_array());
+    }
+}
+
+impl<A: Numbers, B: Numbers> Numbers for (A, B) {
+    fn push_to(&self, out: &mut Vec<f32>) {
+        self.0.push_to(out);
+        self.1.push_to(out);
+    }
+}
+
+impl<T: Numbers, const N: usize> Numbers for [T; N] {
+    fn push_to(&self, out: &mut Vec<f32>) {
+        self.iter().for_each(|x| x.push_to(out));
+    }
+}
+
+/// The numbers of `values`, one after the other.
+pub fn flat<T: Numbers>(values: impl IntoIterator<Item = T>) -> Vec<f32> {
+    let mut out = vec![];
+    values.into_iter().for_each(|v| v.push_to(&mut out));
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_pair_of_vectors_gives_the_first_then_the_second() {
+        let got = flat([(Vec3::new(1.0, 2.0, 3.0), Vec2::new(4.0, 5.0))]);
+        assert_eq!(got, [1.0, 2.0, 3.0, 4.0, 5.0]);
+    }
+
+    #[test]
+    fn a_matrix_gives_its_columns() {
+        let m = Mat4::from_cols_array(&std::array::from_fn(|i| i as f32));
+        assert_eq!(flat([m]), (0..16).map(|i| i as f32).collect::<Vec<_>>());
+    }
+}
