@@ -278,8 +278,12 @@ fn environment_mapping_solution_scenes_within_absolute_bounds() {
         &render::GRADED,
         &bounds,
         |o, name, bound| {
-            let e = framework::labs::environment_mapping::grade::truth_error(o, name)
-                .expect("a picture and its exact scene");
+            let exact = o
+                .images
+                .get("exact")
+                .expect("the reference records the exact scene");
+            let e = framework::labs::environment_mapping::grade::truth_error(o, exact)
+                .expect("a picture of the exact scene's size");
             (e > bound)
                 .then(|| format!("{name}: {e:.2} levels, bound {bound}"))
                 .into_iter()

@@ -13,9 +13,8 @@ use framework::lab::Side;
 /// others take every answer from the reference's outcome (the solution's record
 /// and what [`framework::lab::Ran::expects`] computes): a copy without solutions
 /// can grade them.
-const NOT_YET: [&str; 6] = [
+const NOT_YET: [&str; 5] = [
     "relief_mapping.",
-    "environment_mapping.",
     "dynamic_reflections.",
     "refraction.",
     "glossy_reflections.",
@@ -24,11 +23,23 @@ const NOT_YET: [&str; 6] = [
 ];
 
 /// Tests whose checks read no answer at all, and why.
-const NO_ANSWER: [(&str, &str); 1] = [(
-    "planar_mirror.clip.wall_not_reflected.",
-    "counts the scaffold's colour for what lies behind the mirror's plane in the student's \
-     picture; the recording only says whether the reflection shows",
-)];
+const NO_ANSWER: [(&str, &str); 3] = [
+    (
+        "planar_mirror.clip.wall_not_reflected.",
+        "counts the scaffold's colour for what lies behind the mirror's plane in the student's \
+         picture; the recording only says whether the reflection shows",
+    ),
+    (
+        "environment_mapping.sphere_map.antipode",
+        "every point of the rim is the map of (0, 0, -1): the check asks the student's (s, t) \
+         to lie on it, a property and not one answer",
+    ),
+    (
+        "environment_mapping.upload.float_format",
+        "accepts any float internal format, the family the handout asks for, not the \
+         reference's one",
+    ),
+];
 
 /// `outcome` with every number moved and every picture inverted: the
 /// recording of another answer.

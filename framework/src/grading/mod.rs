@@ -110,6 +110,13 @@ impl Record {
     }
 }
 
+/// What a check says where the reference's outcome holds no answer under
+/// `key` (a recording made before the check read it, or a trusted side that
+/// did not compute it): a fault of the grader's, never a pass.
+pub fn no_truth(key: &str) -> String {
+    format!("the reference's outcome holds no answers under `{key}` (a grader problem: tell your instructor)")
+}
+
 /// A record with its images read into memory: what the grader keeps of a worker's
 /// output, so that nothing on disk is read again after other code has run.
 #[derive(Debug, Clone, Default)]
@@ -170,6 +177,9 @@ impl Outcome {
         tol: f32,
         what: &str,
     ) -> (bool, String) {
+        if self.truth(key).is_empty() {
+            return (false, no_truth(key));
+        }
         compare_vectors(&self.truth_f32(key), got, n, tol, what)
     }
 

@@ -1,14 +1,17 @@
 //! The lab's checks: each compares the student's record with the exact answer
-//! of [`super::truth`] (f64, from the slides and GL's specification), and with
-//! the reference's record only where the answer is the GPU's own (its cube
-//! lookup, its rule at ties) or a picture.
+//! that [`super::expect`] recorded with the reference's outcome (f64, from the
+//! slides and GL's specification), with the reference's record itself where
+//! the answer is the GPU's own (its cube lookup, its rule at ties, the state a
+//! texture keeps) or a picture. No check computes an answer of its own.
 
-use super::{cases, render, truth};
-use crate::grading::memo::Memo;
-use crate::grading::{compare_vectors, flat, scene_picture, Finding, Outcome};
+use super::cases;
+use crate::grading::{scene_picture, Finding, Outcome};
 use crate::lab::{Check, Verdict};
-use glam::{DVec2, DVec3, Vec3};
-use std::sync::Arc;
+use glam::{DVec3, Vec3};
+
+fn no_truth(key: &str) -> Finding {
+    Finding::new(false, crate::grading::no_truth(key))
+}
 
 fn finite(got: &[f32], what: &str) -> Option<Finding> {
     let bad = got.iter().filter(|v| !v.is_finite()).count();
@@ -17,20 +20,13 @@ fn finite(got: &[f32], what: &str) -> Option<Finding> {
 
 /// Task 1a against `u - 2n(n·u)` in f64. The inputs have `|u| <= 2`: f32's
 /// rounding of the three-term formula stays within 1e-6 of it; 1e-5 is allowed.
-pub fn reflect(student: &Outcome) -> Finding {
+pub fn reflect(reference: &Outcome, student: &Outcome) -> Finding {
     let got = student.get("r");
     if let Some(f) = finite(got, "reflect") {
         return f;
     }
-    let cases = cases::reflect_cases();
-    let exact = |sign: f64| {
-        flat(cases.iter().map(|(u, n)| {
-            let (u, n) = (u.as_dvec3(), n.as_dvec3());
-            u - sign * 2.0 * n * n.dot(u)
-        }))
-    };
-    let (ok, msg) = compare_vectors(&exact(1.0), got, 3, 1e-5, "r = u - 2n(n·u)");
-    if ok || !compare_vectors(&exact(-1.0), got, 3, 1e-5, "").0 {
+    let (ok, msg) = reference.against_truth("r", got, 3, 1e-5, "r = u - 2n(n·u)");
+    if ok || !reference.against_truth("plus", got, 3, 1e-5, "").0 {
         return Finding::new(ok, msg);
     }
     Finding::new(
@@ -43,31 +39,12 @@ pub fn reflect(student: &Outcome) -> Finding {
 /// (GLSL's `normalize` and `reflect` in f32 stay within a few 1e-7 of it on unit
 /// vectors; the GPU's inverse square root is allowed its 2 ulp); with the typical
 /// mistakes named.
-pub fn world_reflection(student: &Outcome) -> Finding {
+pub fn world_reflection(reference: &Outcome, student: &Outcome) -> Finding {
     let got = student.get("r");
     if let Some(f) = finite(got, "world_reflection") {
         return f;
     }
-    let m = cases::view_to_world().as_dmat3();
-    let cases = cases::view_cases();
-    let expect = |to_world: bool, towards_eye: bool, unit_n: bool| {
-        flat(cases.iter().map(|(p, n)| {
-            let u = p.as_dvec3().normalize() * if towards_eye { -1.0 } else { 1.0 };
-            let n = if unit_n {
-                n.as_dvec3().normalize()
-            } else {
-                n.as_dvec3()
-            };
-            let r = crate::envmap::directions::reflect(u, n);
-            if to_world {
-                m * r
-            } else {
-                r
-            }
-        }))
-    };
-    let want = expect(true, false, true);
-    let (ok, msg) = compare_vectors(&want, got, 3, 1e-4, "the world-space reflected vector");
+    let (ok, msg) = reference.against_truth("r", got, 3, 1e-4, "the world-space reflected vector");
     if ok {
         return Finding::new(true, msg);
     }
@@ -76,25 +53,27 @@ pub fn world_reflection(student: &Outcome) -> Finding {
         .filter(|c| (Vec3::new(c[0], c[1], c[2]).length() - 1.0).abs() > 1e-3)
         .count();
     let hints = [
-        (expect(false, false, true), "r is left in view space: take it back to world space with view_to_world, where the environment is stored"),
-        (expect(true, true, true), "u goes from the point to the eye: the slide's u goes from the eye to the point"),
-        (expect(true, false, false), "the interpolated normal is used as it is: normalise it first"),
-    ];
+        ("view_space", "r is left in view space: take it back to world space with view_to_world, where the environment is stored"),
+        ("towards_eye", "u goes from the point to the eye: the slide's u goes from the eye to the point"),
+        ("raw_normal", "the interpolated normal is used as it is: normalise it first"),
+    ]
+    .map(|(key, hint)| (reference.truth_f32(key), hint));
     let hint = hints
         .iter()
         .find(|(w, _)| {
-            let same_direction = w.chunks(3).zip(got.chunks(3)).all(|(a, b)| {
-                let (a, b) = (Vec3::from_slice(a), Vec3::from_slice(b));
-                a.normalize().dot(b.normalize_or_zero()) > 1.0 - 1e-6
-            });
-            same_direction
+            !w.is_empty()
+                && w.len() == got.len()
+                && w.chunks(3).zip(got.chunks(3)).all(|(a, b)| {
+                    let (a, b) = (Vec3::from_slice(a), Vec3::from_slice(b));
+                    a.normalize().dot(b.normalize_or_zero()) > 1.0 - 1e-6
+                })
         })
         .map(|(_, h)| format!("; it looks like {h}"))
         .unwrap_or_else(|| {
             if unit > 0 {
                 format!(
                     "; {unit} of {} results are not unit vectors: normalise u and n",
-                    cases.len()
+                    got.len() / 3
                 )
             } else {
                 String::new()
@@ -105,23 +84,14 @@ pub fn world_reflection(student: &Outcome) -> Finding {
 
 /// Task 2a on unit directions away from `(0, 0, -1)`, where `m >= 0.02`: f32's
 /// error in `rx / m` stays within 1e-6; 2e-5 is allowed.
-pub fn sphere_map(student: &Outcome, key: &str, count: usize) -> Finding {
-    let got = &student.get(key)[..(2 * count).min(student.get(key).len())];
+pub fn sphere_map(reference: &Outcome, student: &Outcome) -> Finding {
+    let count = reference.truth("st").len();
+    let got = &student.get("st")[..count.min(student.get("st").len())];
     if let Some(f) = finite(got, "the sphere map's (s, t)") {
         return f;
     }
-    let want: Vec<f32> = cases::directions()
-        .iter()
-        .take(count)
-        .flat_map(|d| {
-            truth::sphere_map(d.as_dvec3())
-                .unwrap_or(DVec2::NAN)
-                .as_vec2()
-                .to_array()
-        })
-        .collect();
-    Finding::from(compare_vectors(
-        &want,
+    Finding::from(reference.against_truth(
+        "st",
         got,
         2,
         2e-5,
@@ -159,25 +129,30 @@ pub fn antipode(got: &[f32]) -> Finding {
 }
 
 /// Task 2b: the same checks as 2a's, on the GPU.
-pub fn sphere_map_glsl(student: &Outcome) -> Finding {
-    let n = cases::directions().len();
-    let got = student.get("st");
-    let found = sphere_map(student, "st", n);
+pub fn sphere_map_glsl(reference: &Outcome, student: &Outcome) -> Finding {
+    let found = sphere_map(reference, student);
     if !found.passed {
         return found;
     }
-    let rim = antipode(got.get(2 * n..).unwrap_or_default());
+    let rim = antipode(
+        student
+            .get("st")
+            .get(reference.truth("st").len()..)
+            .unwrap_or_default(),
+    );
     Finding::either(rim.passed, found.message, rim.message)
 }
 
 /// Task 2c on the texel centres of a 64² map: off the disc `None`; on it a unit
 /// direction within 1e-4 of the exact one (f32 square roots near the rim).
-pub fn sphere_map_inverse(student: &Outcome) -> Finding {
+pub fn sphere_map_inverse(reference: &Outcome, student: &Outcome) -> Finding {
     let got = student.get("r");
-    let grid = cases::inverse_grid();
+    let want = reference.truth("r");
+    let texels = want.len() / 4;
     let (mut off_disc, mut wrong) = (0, 0);
-    for (st, g) in grid.iter().zip(got.chunks(4)) {
-        match truth::sphere_map_direction(st.as_dvec2()) {
+    for (w, g) in want.chunks(4).zip(got.chunks(4)) {
+        let on_disc = (w[0] == 1.0).then(|| DVec3::new(w[1], w[2], w[3]));
+        match on_disc {
             None if g[3] != 0.0 => off_disc += 1,
             Some(want) => {
                 let d = DVec3::new(g[0] as f64, g[1] as f64, g[2] as f64);
@@ -191,10 +166,7 @@ pub fn sphere_map_inverse(student: &Outcome) -> Finding {
     if off_disc + wrong == 0 {
         return Finding::new(
             true,
-            format!(
-                "all {} texel centres give the right direction, or none off the disc",
-                grid.len()
-            ),
+            format!("all {texels} texel centres give the right direction, or none off the disc"),
         );
     }
     Finding::new(false, format!(
@@ -203,19 +175,12 @@ pub fn sphere_map_inverse(student: &Outcome) -> Finding {
 }
 
 /// Task 2d against Heidrich & Seidel's map in f64: the map exactly, `(s, t)` to 2e-5.
-pub fn dual_paraboloid(student: &Outcome) -> Finding {
+pub fn dual_paraboloid(reference: &Outcome, student: &Outcome) -> Finding {
     let got = student.get("st");
     if let Some(f) = finite(got, "dual_paraboloid") {
         return f;
     }
-    let want: Vec<f32> = cases::directions()
-        .into_iter()
-        .chain([Vec3::X, Vec3::new(0.6, -0.8, 0.0)])
-        .flat_map(|d| {
-            let (face, st) = truth::dual_paraboloid(d.as_dvec3());
-            [face as f32, st.x as f32, st.y as f32]
-        })
-        .collect();
+    let want = reference.truth_f32("st");
     let faces = want
         .chunks(3)
         .zip(got.chunks(3))
@@ -227,8 +192,8 @@ pub fn dual_paraboloid(student: &Outcome) -> Finding {
             format!("{faces} directions are given the wrong map (0 for rz >= 0, 1 for rz < 0)"),
         );
     }
-    Finding::from(compare_vectors(
-        &want,
+    Finding::from(reference.against_truth(
+        "st",
         got,
         3,
         2e-5,
@@ -239,20 +204,24 @@ pub fn dual_paraboloid(student: &Outcome) -> Finding {
 /// Task 2e in f64, on directions of any length: `t` to 2e-5; `s` to 2e-5
 /// modulo 1 (the seam, where 0 and 1 are the same longitude) and anything at
 /// the poles, where it is undefined.
-pub fn lat_long(student: &Outcome) -> Finding {
+pub fn lat_long(reference: &Outcome, student: &Outcome) -> Finding {
     let got = student.get("st");
     let cases = cases::lat_long_cases();
     if let Some(f) = finite(got, "lat_long") {
         return f;
     }
+    let want = reference.truth("st");
+    if want.len() != 2 * cases.len() {
+        return no_truth("st");
+    }
     let wrong: Vec<bool> = cases
         .iter()
+        .zip(want.chunks(2))
         .zip(got.chunks(2))
-        .map(|(d, g)| {
-            let w = crate::envmap::directions::lat_long(d.as_dvec3());
-            let ds = (g[0] as f64 - w.x).rem_euclid(1.0);
+        .map(|((d, w), g)| {
+            let ds = (g[0] as f64 - w[0]).rem_euclid(1.0);
             let pole = d.x == 0.0 && d.z == 0.0;
-            (g[1] as f64 - w.y).abs() > 2e-5 || (!pole && ds.min(1.0 - ds) > 2e-5)
+            (g[1] as f64 - w[1]).abs() > 2e-5 || (!pole && ds.min(1.0 - ds) > 2e-5)
         })
         .collect();
     let bad = wrong.iter().filter(|w| **w).count();
@@ -277,23 +246,24 @@ pub fn lat_long(student: &Outcome) -> Finding {
 
 /// Task 3 against GL's table in f64: the face exactly, `(s, t)` to 1e-6 (one
 /// f32 division and one addition).
-pub fn cube_face(student: &Outcome) -> Finding {
+pub fn cube_face(reference: &Outcome, student: &Outcome) -> Finding {
     let got = student.get("face_st");
     if let Some(f) = finite(got, "cube_face") {
         return f;
     }
-    let cases = cases::cube_cases();
-    let want: Vec<(usize, DVec2)> = cases
-        .iter()
-        .map(|d| crate::envmap::directions::cube_face(d.as_dvec3()))
-        .collect();
+    let want = reference.truth("face_st");
+    if want.is_empty() {
+        return no_truth("face_st");
+    }
+    let cases = want.len() / 3;
     let mut wrong_face = [0usize; 6];
     let mut wrong_st = [0usize; 6];
-    for ((face, st), g) in want.iter().zip(got.chunks(3)) {
-        if g[0] != *face as f32 {
-            wrong_face[*face] += 1;
-        } else if (g[1] as f64 - st.x).abs() > 1e-6 || (g[2] as f64 - st.y).abs() > 1e-6 {
-            wrong_st[*face] += 1;
+    for (w, g) in want.chunks(3).zip(got.chunks(3)) {
+        let face = (w[0] as usize).min(5);
+        if g[0] != face as f32 {
+            wrong_face[face] += 1;
+        } else if (g[1] as f64 - w[1]).abs() > 1e-6 || (g[2] as f64 - w[2]).abs() > 1e-6 {
+            wrong_st[face] += 1;
         }
     }
     let list = |counts: [usize; 6]| {
@@ -312,10 +282,7 @@ pub fn cube_face(student: &Outcome) -> Finding {
     if nf + ns == 0 {
         return Finding::new(
             true,
-            format!(
-                "all {} directions: face and (s, t) as GL's table",
-                cases.len()
-            ),
+            format!("all {cases} directions: face and (s, t) as GL's table"),
         );
     }
     let mut parts = vec![];
@@ -330,7 +297,7 @@ pub fn cube_face(student: &Outcome) -> Finding {
     }
     Finding::new(
         false,
-        format!("{} of {} wrong: {}", nf + ns, cases.len(), parts.join("; ")),
+        format!("{} of {cases} wrong: {}", nf + ns, parts.join("; ")),
     )
 }
 
@@ -354,15 +321,13 @@ pub fn cube_gpu(reference: &Outcome, student: &Outcome) -> (Finding, Finding) {
             (g[2] * n).floor().min(n - 1.0),
         ]
     };
-    let disagree = centres
-        .iter()
+    let table = reference.truth_f32("table_texels");
+    let disagree = table
+        .chunks(3)
         .zip(gpu.chunks(3))
-        .filter(|(d, g)| {
-            let (face, st) = crate::envmap::directions::cube_face(d.as_dvec3());
-            texel(&[face as f32, st.x as f32, st.y as f32]) != [g[0], g[1], g[2]]
-        })
+        .filter(|(t, g)| t != g)
         .count();
-    if disagree > 0 {
+    if table.len() != centres.len() * 3 || disagree > 0 {
         let m = format!("the grader's GPU disagrees with GL's table at {disagree} texel centres (a grader problem: tell your instructor)");
         return (Finding::new(false, m.clone()), Finding::new(false, m));
     }
@@ -457,15 +422,19 @@ fn close(a: f32, b: f32) -> bool {
     (a - b).abs() <= 1e-3 * a.abs().max(1.0)
 }
 
-pub fn upload(student: &Outcome) -> Vec<Verdict> {
-    let state = student.get("state");
-    let at = |name: &str| {
+/// Task 4 against the state the reference's upload leaves (its record), the
+/// texels against the faces the reference's level 0 holds.
+pub fn upload(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
+    let state = |o: &Outcome, name: &str| {
         cases::UPLOAD_STATE
             .iter()
             .position(|s| *s == name)
-            .and_then(|i| state.get(i).copied())
-            .unwrap_or(0.0) as u32
+            .and_then(|i| o.get("state").get(i).copied())
+            .unwrap_or(f32::NAN)
     };
+    let at = |name: &str| state(student, name) as u32;
+    // Compared as recorded, not as GL enums, so that no rounding hides a difference.
+    let as_reference = |name: &str| state(student, name) == state(reference, name);
     let verdict = |i: usize, f: Finding| Verdict::of(UPLOAD_TESTS[i].0, f);
     if at("bound") != 1 {
         let m = "the texture returned cannot be bound to GL_TEXTURE_CUBE_MAP: it is not a cube map texture (glBindTexture(GL_TEXTURE_CUBE_MAP, tex) first, then one glTexImage2D per face)";
@@ -474,13 +443,13 @@ pub fn upload(student: &Outcome) -> Vec<Verdict> {
             .collect();
     }
     let n = cases::UPLOAD_SIZE as usize;
-    let faces = cases::upload_faces();
+    let faces = reference.get("level0");
     let level0 = student.get("level0");
     let holds = |i: usize| -> Option<usize> {
         let got = level0.get(i * n * n * 3..(i + 1) * n * n * 3)?;
         faces
-            .iter()
-            .position(|f| f.iter().zip(got).all(|(a, b)| close(*a, *b)))
+            .chunks(n * n * 3)
+            .position(|f| f.len() == got.len() && f.iter().zip(got).all(|(a, b)| close(*a, *b)))
     };
     let misplaced: Vec<String> = (0..6)
         .filter(|&i| holds(i) != Some(i))
@@ -515,14 +484,14 @@ pub fn upload(student: &Outcome) -> Vec<Verdict> {
         Finding::new(false, format!("internal format 0x{format:04X} is not a float format (GL_RGB16F): an 8-bit or sRGB format clamps the environment's radiance to [0, 1]"))
     };
     let (min, mag) = (at("min_filter"), at("mag_filter"));
-    let filtering = if min == glow::LINEAR_MIPMAP_LINEAR && mag == glow::LINEAR {
+    let filtering = if as_reference("min_filter") && as_reference("mag_filter") {
         Finding::new(true, "GL_LINEAR_MIPMAP_LINEAR and GL_LINEAR".into())
     } else {
         Finding::new(false, format!("filters 0x{min:04X} (min) and 0x{mag:04X} (mag): trilinear filtering is GL_TEXTURE_MIN_FILTER = GL_LINEAR_MIPMAP_LINEAR, GL_TEXTURE_MAG_FILTER = GL_LINEAR"))
     };
     let wraps: Vec<&str> = ["wrap_s", "wrap_t", "wrap_r"]
         .into_iter()
-        .filter(|w| at(w) != glow::CLAMP_TO_EDGE)
+        .filter(|w| !as_reference(w))
         .collect();
     let wrap = if wraps.is_empty() {
         Finding::new(true, "GL_CLAMP_TO_EDGE on S, T and R".into())
@@ -555,9 +524,10 @@ pub fn upload(student: &Outcome) -> Vec<Verdict> {
     // The levels a lookup may read: from 0 to at least the 1×1 level.
     let top = cases::UPLOAD_SIZE.trailing_zeros();
     let (base, max) = (at("base_level"), at("max_level"));
-    let mipmaps = if at("top_level_width") == 1 && box_ok && (base != 0 || max < top) {
+    let made = as_reference("top_level_width") && box_ok;
+    let mipmaps = if made && (!as_reference("base_level") || max < top) {
         Finding::new(false, format!("the levels are made, but GL_TEXTURE_BASE_LEVEL {base} and GL_TEXTURE_MAX_LEVEL {max} keep a lookup from reading levels 0 to {top}: leave them at 0 and 1000"))
-    } else if at("top_level_width") == 1 && box_ok {
+    } else if made {
         Finding::new(
             true,
             "levels 1 to 4 made (glGenerateMipmap), level 1 the average of level 0".into(),
@@ -565,7 +535,7 @@ pub fn upload(student: &Outcome) -> Vec<Verdict> {
     } else {
         Finding::new(false, "the mipmap levels are missing or not the average of level 0: glGenerateMipmap(GL_TEXTURE_CUBE_MAP) after the six faces".into())
     };
-    let seamless = if at("seamless") == 1 {
+    let seamless = if as_reference("seamless") {
         Finding::new(true, "GL_TEXTURE_CUBE_MAP_SEAMLESS enabled".into())
     } else {
         Finding::new(false, "GL_TEXTURE_CUBE_MAP_SEAMLESS is not enabled: glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS), or each face's edge shows as a seam".into())
@@ -578,16 +548,20 @@ pub fn upload(student: &Outcome) -> Vec<Verdict> {
 }
 
 /// A scene: the picture against the reference's (FLIP, as every lab's), no
-/// NaN pixel; per fragment, also against the exact picture of
-/// [`truth::mirror_picture`] inside the silhouette, in 8-bit levels: within 1.5
-/// times the reference's error plus a quarter level (the same mesh and map
-/// give the same error up to rounding; a wrong lookup adds tens of levels).
+/// NaN pixel; per fragment, also against the exact picture that
+/// [`super::expect::exact_image`] recorded with the reference, inside the
+/// silhouette, in 8-bit levels: within 1.5 times the reference's error plus a
+/// quarter level (the same mesh and map give the same error up to rounding; a
+/// wrong lookup adds tens of levels).
 pub fn scene(c: &Check, name: &str, with_truth: bool) -> (Finding, Option<Finding>) {
     let image = scene_picture(c, name);
     if !with_truth {
         return (image, None);
     }
-    let errors = [c.reference, c.student].map(|o| truth_error(o, name));
+    let Some(exact) = c.reference.images.get("exact") else {
+        return (image, Some(no_truth("exact")));
+    };
+    let errors = [c.reference, c.student].map(|o| truth_error(o, exact));
     let f = match errors {
         [Some(r), Some(s)] => {
             let bound = 1.5 * r + 0.25;
@@ -598,54 +572,23 @@ pub fn scene(c: &Check, name: &str, with_truth: bool) -> (Finding, Option<Findin
     (image, Some(f))
 }
 
-/// The exact picture of scene `name` at the probes' size, made once a process
-/// (the reference's and the student's checks share it).
-fn exact(name: &str) -> Option<Arc<Exact>> {
-    static CACHE: Memo<String, Exact> = Memo::new();
-    CACHE.get(name.to_string(), || {
-        let scene = render::scene(name)?;
-        let env = crate::envmap::Environment::named(scene.environment).ok()?;
-        Some(truth::mirror_picture(
-            &scene.surface(),
-            &env,
-            &scene.camera,
-            cases::IMAGE_SIZE,
-            scene.exposure,
-        ))
-    })
-}
-
-type Exact = (Vec<Vec3>, Vec<Option<DVec3>>);
-
 /// The mean absolute difference, in 8-bit levels, between an outcome's picture
-/// and the exact one, over pixels whose 3×3 neighbourhood the exact object
-/// covers (the tessellated silhouette differs from the exact one).
-pub fn truth_error(o: &Outcome, name: &str) -> Option<f64> {
+/// and the exact one over the pixels it covers (its opaque ones).
+pub fn truth_error(o: &Outcome, exact: &image::RgbaImage) -> Option<f64> {
     let img = o.images.get("image")?;
-    let exact = exact(name)?;
-    let (colour, hit) = (&exact.0, &exact.1);
-    let (w, h) = cases::IMAGE_SIZE;
-    let inside = |x: i64, y: i64| {
-        x >= 0
-            && y >= 0
-            && x < w as i64
-            && y < h as i64
-            && hit[(y * w as i64 + x) as usize].is_some()
-    };
+    if img.dimensions() != exact.dimensions() {
+        return None;
+    }
     let (mut sum, mut count) = (0.0, 0usize);
-    for y in 0..h as i64 {
-        for x in 0..w as i64 {
-            if !(-1..=1).all(|dy| (-1..=1).all(|dx| inside(x + dx, y + dy))) {
-                continue;
-            }
-            let want = crate::envmap::sky::display(colour[(y * w as i64 + x) as usize]);
-            let got = img.get_pixel(x as u32, (h as i64 - 1 - y) as u32).0;
-            sum += (0..3)
-                .map(|k| (want[k] as f64 - got[k] as f64).abs())
-                .sum::<f64>()
-                / 3.0;
-            count += 1;
+    for (want, got) in exact.pixels().zip(img.pixels()) {
+        if want.0[3] != 255 {
+            continue;
         }
+        sum += (0..3)
+            .map(|k| (want.0[k] as f64 - got.0[k] as f64).abs())
+            .sum::<f64>()
+            / 3.0;
+        count += 1;
     }
     (count > 0).then(|| sum / count as f64)
 }

@@ -9,7 +9,7 @@ pub mod app;
 pub mod bench;
 pub mod env;
 pub mod render;
-answers!(cases, grade, probes, truth);
+answers!(cases, expect, grade, probes, truth);
 
 use crate::Context;
 use glam::{Vec2, Vec3};

@@ -8,12 +8,12 @@ use super::cases::{
     UPLOAD_STATE,
 };
 use super::render::{self};
-use super::{grade, EnvironmentMapping, Tasks};
+use super::{expect, grade, EnvironmentMapping, Tasks};
 use crate::envmap::sky::Drawn;
 use crate::envmap::window::SceneWindow;
 use crate::grading::table::{table_probe, texels3};
 use crate::grading::{catch, flat, Failure, Record};
-use crate::lab::{test, Check, Probe, Run, Verdict};
+use crate::lab::{test, Check, Probe, Run, Side, Verdict};
 use crate::Context;
 use glam::{DVec2, Vec3};
 use glow::HasContext;
@@ -27,17 +27,28 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
             .computes("r", tasks, |side| {
                 flat(reflect_cases().into_iter().map(|(u, n)| side.reflect(u, n)))
             })
-            .check(|c| grade::reflect(c.student)),
+            .expects("r", || expect::reflect(1.0))
+            .expects("plus", || expect::reflect(-1.0))
+            .check(|c| grade::reflect(c.reference, c.student)),
         Probe::gl("world_reflection", &["world_reflection"])
             .test("reflect.world_space", 2.0)
             .values("r", |r| world_reflection_probe(r.gl()?, r.glsl))
-            .check(|c| grade::world_reflection(c.student)),
+            .expects("r", || expect::world_reflection(true, false, true))
+            .expects("view_space", || {
+                expect::world_reflection(false, false, true)
+            })
+            .expects("towards_eye", || expect::world_reflection(true, true, true))
+            .expects("raw_normal", || {
+                expect::world_reflection(true, false, false)
+            })
+            .check(|c| grade::world_reflection(c.reference, c.student)),
         Probe::cpu("sphere_map", &["sphere_map"])
             .test("sphere_map.formula", 1.0)
             .computes("st", tasks, |side| {
                 flat(directions().into_iter().map(|d| side.sphere_map(d)))
             })
-            .check(|c| grade::sphere_map(c.student, "st", directions().len())),
+            .expects("st", expect::sphere_map)
+            .check(|c| grade::sphere_map(c.reference, c.student)),
         Probe::cpu("sphere_map_antipode", &["sphere_map"])
             .test("sphere_map.antipode", 1.0)
             .computes("st", tasks, |side| {
@@ -47,7 +58,8 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
         Probe::gl("sphere_map_glsl", &["sphere_map_st"])
             .test("sphere_map.glsl", 1.0)
             .values("st", |r| sphere_map_probe(r.gl()?, r.glsl))
-            .check(|c| grade::sphere_map_glsl(c.student)),
+            .expects("st", expect::sphere_map)
+            .check(|c| grade::sphere_map_glsl(c.reference, c.student)),
         Probe::cpu("sphere_map_direction", &["sphere_map_direction"])
             .test("sphere_map.inverse", 2.0)
             .computes("r", tasks, |side| {
@@ -59,27 +71,29 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
                     })
                     .collect()
             })
-            .check(|c| grade::sphere_map_inverse(c.student))
+            .expects("r", expect::sphere_map_direction)
+            .check(|c| grade::sphere_map_inverse(c.reference, c.student))
             .same_length(&["r"]),
         Probe::cpu("dual_paraboloid", &["dual_paraboloid"])
             .test("dual_paraboloid.formula", 1.0)
             .computes("st", tasks, |side| {
-                directions()
+                expect::dual_paraboloid_cases()
                     .into_iter()
-                    .chain([Vec3::X, Vec3::new(0.6, -0.8, 0.0)])
                     .flat_map(|d| {
                         let (face, st) = side.dual_paraboloid(d);
                         [face as f32, st.x, st.y]
                     })
                     .collect()
             })
-            .check(|c| grade::dual_paraboloid(c.student)),
+            .expects("st", expect::dual_paraboloid)
+            .check(|c| grade::dual_paraboloid(c.reference, c.student)),
         Probe::cpu("lat_long", &["lat_long"])
             .test("lat_long.formula", 1.0)
             .computes("st", tasks, |side| {
                 flat(lat_long_cases().into_iter().map(|d| side.lat_long(d)))
             })
-            .check(|c| grade::lat_long(c.student))
+            .expects("st", expect::lat_long)
+            .check(|c| grade::lat_long(c.reference, c.student))
             .same_length(&["st"]),
         Probe::cpu("cube_face", &["cube_face"])
             .test("cube.face_table", 2.0)
@@ -92,7 +106,8 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
                     })
                     .collect()
             })
-            .check(|c| grade::cube_face(c.student))
+            .expects("face_st", expect::cube_face)
+            .check(|c| grade::cube_face(c.reference, c.student))
             .same_length(&["face_st"]),
         Probe::gl("cube_gpu", &["cube_face"])
             .test("cube.gpu_texel", 2.0)
@@ -114,6 +129,7 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
                 rec.put("student", student);
                 Ok(rec)
             })
+            .expects("table_texels", expect::table_texels)
             .verdicts(|c| {
                 let (texel, ties) = grade::cube_gpu(c.reference, c.student);
                 vec![
@@ -124,7 +140,7 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
         Probe::gl("upload", &["upload_cube_map"])
             .tests(grade::UPLOAD_TESTS)
             .run(move |r| upload_probe(r, &r.code(tasks)))
-            .verdicts(|c| grade::upload(c.student)),
+            .verdicts(|c| grade::upload(c.reference, c.student)),
     ];
     for s in render::GRADED {
         let scene = render::scene(s).expect("graded scenes exist");
@@ -306,7 +322,15 @@ fn upload_probe(r: &Run, tasks: &dyn super::Tasks) -> Result<Record, Failure> {
 fn scene_probe(r: &Run, tasks: &dyn super::Tasks, name: &str) -> Result<Record, Failure> {
     let (scene, prepared) = super::app::Window.probe_scene(r, tasks, render::scene, name)?;
     let frame = prepared.render(r.gl()?, &scene.camera, IMAGE_SIZE)?;
-    frame.record(r)
+    let mut rec = frame.record(r)?;
+    // The check reads the exact picture from the reference's record only (the
+    // per-vertex scenes' too, which the expectations bound).
+    if r.side == Side::Solution {
+        let exact = expect::exact_image(name)
+            .ok_or_else(|| Failure::Error(format!("no exact picture of scene `{name}`")))?;
+        rec.put_image(r.dir, "exact", exact)?;
+    }
+    Ok(rec)
 }
 
 /// `st` of a texel centre of a 64² grid, as f64 (the checks' precision).
