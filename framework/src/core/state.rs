@@ -70,6 +70,57 @@ impl GlState {
         }
     }
 
+    /// The state as a record keeps it: booleans as 0 or 1, enums and the
+    /// reference value as they are (f32 holds them exactly), the mask's 8 bits
+    /// (the stencil's, all a mask of GL's can act on).
+    pub fn to_numbers(&self) -> Vec<f32> {
+        let b = |on: bool| on as u8 as f32;
+        let mut v = vec![
+            b(self.stencil_test),
+            b(self.clip_distance0),
+            b(self.blend),
+            b(self.scissor_test),
+            b(self.depth_test),
+            self.front_face as f32,
+            b(self.depth_mask),
+        ];
+        v.extend(self.color_mask.map(b));
+        v.extend([
+            self.stencil_func as f32,
+            self.stencil_ref as f32,
+            (self.stencil_value_mask & 0xFF) as f32,
+        ]);
+        v.extend(self.stencil_ops.map(|o| o as f32));
+        v
+    }
+
+    /// [`GlState::to_numbers`] read back; `None` unless `v` is such a record
+    /// (its length, booleans 0 or 1, whole enums).
+    pub fn from_numbers(v: &[f32]) -> Option<Self> {
+        if v.len() != 17 || v.iter().any(|x| x.fract() != 0.0 || *x < 0.0) {
+            return None;
+        }
+        let b = |i: usize| match v[i] {
+            0.0 => Some(false),
+            1.0 => Some(true),
+            _ => None,
+        };
+        Some(Self {
+            stencil_test: b(0)?,
+            clip_distance0: b(1)?,
+            blend: b(2)?,
+            scissor_test: b(3)?,
+            depth_test: b(4)?,
+            front_face: v[5] as u32,
+            depth_mask: b(6)?,
+            color_mask: [b(7)?, b(8)?, b(9)?, b(10)?],
+            stencil_func: v[11] as u32,
+            stencil_ref: v[12] as i32,
+            stencil_value_mask: v[13] as u32,
+            stencil_ops: [v[14] as u32, v[15] as u32, v[16] as u32],
+        })
+    }
+
     /// Sets every field on `gl`.
     pub fn apply(&self, gl: &Context) {
         let set = |cap, on: bool| {
@@ -97,5 +148,51 @@ impl GlState {
             let [fail, zfail, zpass] = self.stencil_ops;
             gl.stencil_op(fail, zfail, zpass);
         }
+    }
+}
+
+/// The name of a GL enum that a stencil, face or comparison state holds, as the
+/// slides write it (`GL_ALWAYS`); another value in hexadecimal.
+pub fn enum_name(e: u32) -> String {
+    let known = [
+        (glow::NEVER, "GL_NEVER"),
+        (glow::LESS, "GL_LESS"),
+        (glow::EQUAL, "GL_EQUAL"),
+        (glow::LEQUAL, "GL_LEQUAL"),
+        (glow::GREATER, "GL_GREATER"),
+        (glow::NOTEQUAL, "GL_NOTEQUAL"),
+        (glow::GEQUAL, "GL_GEQUAL"),
+        (glow::ALWAYS, "GL_ALWAYS"),
+        (glow::KEEP, "GL_KEEP"),
+        (glow::ZERO, "GL_ZERO"),
+        (glow::REPLACE, "GL_REPLACE"),
+        (glow::INCR, "GL_INCR"),
+        (glow::DECR, "GL_DECR"),
+        (glow::INVERT, "GL_INVERT"),
+        (glow::INCR_WRAP, "GL_INCR_WRAP"),
+        (glow::DECR_WRAP, "GL_DECR_WRAP"),
+        (glow::CW, "GL_CW"),
+        (glow::CCW, "GL_CCW"),
+    ];
+    known
+        .iter()
+        .find(|(k, _)| *k == e)
+        .map_or_else(|| format!("0x{e:04X}"), |(_, n)| n.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_state_comes_back_from_its_numbers_and_no_other_record_does() {
+        let mut s = GlState::FRAME;
+        s.color_mask = [true, false, true, false];
+        s.stencil_ops = [glow::KEEP, glow::ZERO, glow::REPLACE];
+        assert_eq!(GlState::from_numbers(&s.to_numbers()), Some(s));
+        let mut moved = s.to_numbers();
+        moved[0] = 0.37;
+        assert_eq!(GlState::from_numbers(&moved), None);
+        assert_eq!(GlState::from_numbers(&moved[1..]), None);
     }
 }

@@ -103,80 +103,10 @@ pub struct ScenePasses<'a> {
     /// The framebuffer whose stencil is read when the reflected pass starts.
     capture: Option<&'a Framebuffer>,
     pub stencil_at_reflection: Option<image::GrayImage>,
-    /// What was wrong with the GL state when the mirror's polygon was drawn.
-    pub mirror_state: Vec<String>,
-    /// What was wrong with the GL state when the reflected pass began, in words.
-    pub reflected_state: Vec<String>,
-}
-
-/// How the stencil state `s` differs from the slide's `glStencilFunc(func, 1,
-/// 255)` and `glStencilOp(ops)` with the test enabled, in words.
-fn stencil_differs(s: &GlState, func: (u32, &str), ops: ([u32; 3], &str)) -> Vec<String> {
-    let mut v = vec![];
-    if !s.stencil_test {
-        v.push("GL_STENCIL_TEST is not enabled".into());
-    }
-    // GL keeps the mask to the stencil's 8 bits: 0xFF and ~0 are the same mask.
-    if s.stencil_func != func.0 || s.stencil_ref != 1 || s.stencil_value_mask & 0xFF != 0xFF {
-        v.push(format!(
-            "the stencil test is not glStencilFunc({}, 1, 255)",
-            func.1
-        ));
-    }
-    if s.stencil_ops != ops.0 {
-        v.push(format!(
-            "the stencil operations are not glStencilOp({})",
-            ops.1
-        ));
-    }
-    v
-}
-
-/// The state the mirror's polygon needs, checked when it is drawn: the slide's
-/// stencil function and operations, and neither colour nor depth written.
-fn mirror_state(gl: &Context) -> Vec<String> {
-    let s = GlState::read(gl);
-    let mut v = stencil_differs(
-        &s,
-        (glow::ALWAYS, "GL_ALWAYS"),
-        (
-            [glow::KEEP, glow::KEEP, glow::REPLACE],
-            "GL_KEEP, GL_KEEP, GL_REPLACE",
-        ),
-    );
-    if s.color_mask.contains(&true) {
-        v.push("colour is written (glColorMask is not all GL_FALSE)".into());
-    }
-    if s.depth_mask {
-        v.push("depth is written (glDepthMask is not GL_FALSE)".into());
-    }
-    v
-}
-
-/// The state the reflected pass needs, checked when it begins: the rendering alone
-/// cannot show all of it (llvmpipe applies a written `gl_ClipDistance` even with
-/// `GL_CLIP_DISTANCE0` disabled, against the specification).
-fn reflected_state(gl: &Context) -> Vec<String> {
-    let s = GlState::read(gl);
-    let mut v = vec![];
-    if !s.clip_distance0 {
-        v.push("GL_CLIP_DISTANCE0 is not enabled".to_string());
-    }
-    if s.front_face != glow::CW {
-        v.push("the front faces are not GL_CW (M reverses the winding)".into());
-    }
-    v.extend(stencil_differs(
-        &s,
-        (glow::EQUAL, "GL_EQUAL"),
-        ([glow::KEEP; 3], "GL_KEEP, GL_KEEP, GL_KEEP"),
-    ));
-    if s.color_mask.contains(&false) {
-        v.push("a colour channel is not written (glColorMask is not all GL_TRUE)".into());
-    }
-    if !s.depth_mask {
-        v.push("depth is not written (glDepthMask is not GL_TRUE)".into());
-    }
-    v
+    /// The GL state when the mirror's polygon was first drawn.
+    pub mirror_state: Option<GlState>,
+    /// The GL state when the reflected pass first began.
+    pub reflected_state: Option<GlState>,
 }
 
 impl ScenePasses<'_> {
@@ -216,7 +146,7 @@ fn flat(c: [u8; 3]) -> Vec3 {
 impl Passes for ScenePasses<'_> {
     fn mirror_polygon(&mut self) {
         if self.counts.mirror_polygon == 0 {
-            self.mirror_state = mirror_state(self.gl);
+            self.mirror_state = Some(GlState::read(self.gl));
         }
         self.set_common(self.view, NO_CLIP);
         self.object(&self.gpu.mirror, Vec3::ONE, Some((Vec3::ONE, 1.0)));
@@ -225,7 +155,7 @@ impl Passes for ScenePasses<'_> {
 
     fn reflected_scene(&mut self) {
         if self.counts.reflected == 0 {
-            self.reflected_state = reflected_state(self.gl);
+            self.reflected_state = Some(GlState::read(self.gl));
         }
         if let Some(fb) = self.capture {
             self.stencil_at_reflection = Some(fb.read_stencil());
@@ -282,12 +212,12 @@ pub struct Frame {
     pub image: image::RgbaImage,
     pub counts: DrawCounts,
     pub stencil_at_reflection: Option<image::GrayImage>,
-    /// GL state the sequence left changed, in words.
-    pub state_left: Vec<String>,
-    /// GL state wrong when the mirror's polygon was drawn, in words.
-    pub mirror_state: Vec<String>,
-    /// GL state missing when the reflected pass began, in words.
-    pub reflected_state: Vec<String>,
+    /// The GL state the sequence left.
+    pub state_left: GlState,
+    /// The GL state when the mirror's polygon was first drawn.
+    pub mirror_state: Option<GlState>,
+    /// The GL state when the reflected pass first began.
+    pub reflected_state: Option<GlState>,
     /// The scissor rectangle of the reflected pass, or `None` when it was skipped.
     pub rect: Option<(i32, i32, i32, i32)>,
 }
@@ -316,7 +246,7 @@ pub fn frame(
             ..Options::default()
         },
     )?;
-    let state_left = state_left(gl);
+    let state_left = GlState::read(gl);
     restore(gl);
     let image = fb.read_rgba8();
     // SAFETY: unbinding on the current context.
@@ -336,8 +266,8 @@ pub fn frame(
 pub struct Drawn {
     pub counts: DrawCounts,
     pub stencil_at_reflection: Option<image::GrayImage>,
-    pub mirror_state: Vec<String>,
-    pub reflected_state: Vec<String>,
+    pub mirror_state: Option<GlState>,
+    pub reflected_state: Option<GlState>,
     pub rect: Option<(i32, i32, i32, i32)>,
 }
 
@@ -398,8 +328,8 @@ pub fn draw(
         counts: DrawCounts::default(),
         capture,
         stencil_at_reflection: None,
-        mirror_state: vec![],
-        reflected_state: vec![],
+        mirror_state: None,
+        reflected_state: None,
     };
     match rect {
         Some(_) if mirror => crate::grading::catch(|| tasks.draw_with_mirror(gl, &mut passes))?,
@@ -413,34 +343,6 @@ pub fn draw(
         reflected_state: passes.reflected_state,
         rect,
     })
-}
-
-/// What the sequence should have turned back off or back on: the state every
-/// frame starts from ([`GlState::FRAME`]), as the slide's sequence leaves it.
-fn state_left(gl: &Context) -> Vec<String> {
-    let (now, want) = (GlState::read(gl), GlState::FRAME);
-    let mut v = vec![];
-    for (on, should, name) in [
-        (now.stencil_test, want.stencil_test, "GL_STENCIL_TEST"),
-        (now.clip_distance0, want.clip_distance0, "GL_CLIP_DISTANCE0"),
-        (now.blend, want.blend, "GL_BLEND"),
-        (now.depth_test, want.depth_test, "GL_DEPTH_TEST"),
-    ] {
-        if on != should {
-            let left = if should { "disabled" } else { "enabled" };
-            v.push(format!("{name} is left {left}"));
-        }
-    }
-    if now.front_face != want.front_face {
-        v.push("glFrontFace is left GL_CW (the reflected pass only needs it)".into());
-    }
-    if !now.depth_mask {
-        v.push("glDepthMask is left GL_FALSE".into());
-    }
-    if now.color_mask.contains(&false) {
-        v.push("glColorMask is left with a channel off".into());
-    }
-    v
 }
 
 /// Puts back the state every frame starts from.

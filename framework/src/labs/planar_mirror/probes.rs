@@ -4,6 +4,7 @@
 use super::cases::{clip_cases, plane_cases, view_cases, MIRROR_SCENES};
 use super::passes::{self, GpuScene, Mode};
 use super::{expect, grade, reference, scene, PlanarMirror, Tasks};
+use crate::core::GlState;
 use crate::grading::catch;
 use crate::grading::{flat, Failure, Record};
 use crate::lab::{Probe, Run, Side};
@@ -119,7 +120,7 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
                 Probe::gl("state", &["draw_with_mirror"])
                     .tests(grade::state_tests())
                     .run(move |r| state(r, &r.code(tasks), s))
-                    .verdicts(|c| grade::state(c.student)),
+                    .verdicts(|c| grade::state(c.reference, c.student)),
             );
         }
     }
@@ -160,7 +161,7 @@ fn gpu_scene(r: &Run, s: &scene::Scene) -> Result<GpuScene, Failure> {
 }
 
 /// Scene `name` drawn once by `tasks` in `mode` (`stencil`: read back when the
-/// reflected pass begins), and the record begun with the state the sequence left.
+/// reflected pass begins), and the record begun.
 fn scene_frame(
     r: &Run,
     tasks: &dyn Tasks,
@@ -169,11 +170,9 @@ fn scene_frame(
     stencil: bool,
 ) -> Result<(scene::Scene, passes::Frame, Record), Failure> {
     let s = scene::scene(name).ok_or_else(|| Failure::Error(format!("no scene `{name}`")))?;
-    let mut rec = r.record();
+    let rec = r.record();
     let gpu = gpu_scene(r, &s)?;
     let f = passes::frame(r.gl()?, tasks, &gpu, &s, IMAGE_SIZE, mode, stencil)?;
-    rec.notes
-        .insert("state_left".into(), f.state_left.join("; "));
     Ok((s, f, rec))
 }
 
@@ -218,10 +217,12 @@ fn image(r: &Run, tasks: &dyn Tasks, name: &str) -> Result<Record, Failure> {
 /// and after the sequence, and the draws made, on the solution's matrices.
 fn state(r: &Run, tasks: &dyn Tasks, name: &str) -> Result<Record, Failure> {
     let (_, f, mut rec) = scene_frame(r, tasks, name, Mode::Normal, false)?;
-    rec.notes
-        .insert("mirror_state".into(), f.mirror_state.join("; "));
-    rec.notes
-        .insert("reflected_state".into(), f.reflected_state.join("; "));
+    // Both sides' states, whole: the check compares the student's with the
+    // reference's (an empty record where the pass was never drawn).
+    let numbers = |s: Option<GlState>| s.map(|s| s.to_numbers()).unwrap_or_default();
+    rec.put("mirror_state", numbers(f.mirror_state));
+    rec.put("reflected_state", numbers(f.reflected_state));
+    rec.put("state_left", f.state_left.to_numbers());
     let c = f.counts;
     rec.put(
         "draws",
