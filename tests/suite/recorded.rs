@@ -13,17 +13,14 @@ use framework::lab::Side;
 /// others take every answer from the reference's outcome (the solution's record
 /// and what [`framework::lab::Ran::expects`] computes): a copy without solutions
 /// can grade them.
-const NOT_YET: [&str; 5] = [
+const NOT_YET: [&str; 3] = [
     "relief_mapping.",
     "dynamic_reflections.",
-    "refraction.",
     "glossy_reflections.",
-    // The expected GL state is the probe's, compared in the student's worker.
-    "planar_mirror.state.",
 ];
 
 /// Tests whose checks read no answer at all, and why.
-const NO_ANSWER: [(&str, &str); 3] = [
+const NO_ANSWER: [(&str, &str); 4] = [
     (
         "planar_mirror.clip.wall_not_reflected.",
         "counts the scaffold's colour for what lies behind the mirror's plane in the student's \
@@ -38,6 +35,11 @@ const NO_ANSWER: [(&str, &str); 3] = [
         "environment_mapping.upload.float_format",
         "accepts any float internal format, the family the handout asks for, not the \
          reference's one",
+    ),
+    (
+        "refraction.refract.snell",
+        "Snell's law on the student's own t and the case's inputs: a property every correct \
+         answer has, not one answer",
     ),
 ];
 

@@ -408,8 +408,9 @@ fn refraction_solution_scenes_within_absolute_bounds() {
         ("bunny_two", 5.2),
     ];
     common::assert_scenes_within("refraction", &render::GRADED, &bounds, |o, name, bound| {
-        let (e, count, unusable) = framework::labs::refraction::grade::exit_error(o, name)
-            .expect("exit directions recorded");
+        let traces = o.truth("traces");
+        let (e, count, unusable) = framework::labs::refraction::grade::exit_error(o, traces, name)
+            .expect("exit directions and their ray-traced paths recorded");
         (e > bound || unusable > 0 || count < 1000)
             .then(|| {
                 format!("{name}: {e:.3}° over {count} pixels ({unusable} unusable), bound {bound}°")

@@ -1,14 +1,13 @@
 //! The lab's checks: each compares the student's record with the exact answer
-//! of [`super::truth`] (f64, from the slide, Bec 1997 and Fresnel's equations),
-//! and with the reference's record only for pictures and for the reference's
-//! own error against the ray-traced truth.
+//! that [`super::expect`] recorded with the reference's outcome (f64, from the
+//! slide, Bec 1997 and Fresnel's equations, the ray-traced scenes), and with the
+//! reference's record itself for the GL state of a pass and for pictures. No
+//! check computes an answer of its own.
 
-use super::{cases, render, truth};
-use crate::grading::memo::Memo;
+use super::{cases, render};
 use crate::grading::{scene_picture, state_of, Finding, Mean, Outcome};
 use crate::lab::{Check, Verdict};
 use glam::{DVec3, Vec3};
-use std::sync::Arc;
 
 fn verdict(name: &str, f: Finding) -> Verdict {
     Verdict::of(name, f)
@@ -16,6 +15,37 @@ fn verdict(name: &str, f: Finding) -> Verdict {
 
 fn d3(c: &[f32]) -> DVec3 {
     DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64)
+}
+
+/// The vector of a recorded `[x, y, z, present]`, if present.
+fn present(w: &[f64]) -> Option<DVec3> {
+    (w.len() == 4 && w[3] == 1.0).then(|| DVec3::new(w[0], w[1], w[2]))
+}
+
+/// Every test of a probe failed for want of the reference's answers under `key`.
+fn no_truth(tests: &[&str], key: &str) -> Vec<Verdict> {
+    tests
+        .iter()
+        .map(|t| verdict(t, Finding::new(false, crate::grading::no_truth(key))))
+        .collect()
+}
+
+/// The answers recorded for [`cases::refract_cases`]: each case's radicand and
+/// Bec's `t` ([`super::expect::bec`]).
+struct Exact<'o> {
+    k2: &'o [f64],
+    t: &'o [f64],
+}
+
+impl<'o> Exact<'o> {
+    fn of(reference: &'o Outcome, cases: usize) -> Option<Self> {
+        let (k2, t) = (reference.truth("k2"), reference.truth("t"));
+        (k2.len() == cases && t.len() == 4 * cases).then_some(Self { k2, t })
+    }
+
+    fn t(&self, k: usize) -> Option<DVec3> {
+        present(&self.t[4 * k..4 * k + 4])
+    }
 }
 
 /// Where `|1 + (w - i)(w + i)|` is below this, f32 cannot tell refraction from
@@ -41,15 +71,19 @@ pub const REFRACT_TESTS: [(&str, f64); 4] = [
 /// angles (`sin θ₂ = i sin θ₁`, `t` in the plane of `v` and `n`, on the far
 /// side, unit); `None` exactly where the radicand is negative; and `t = -v`
 /// exactly where `i = 1`, where f32's `1 + (w - 1)(w + 1)` cancels at grazing.
-pub fn refract(student: &Outcome) -> Vec<Verdict> {
+pub fn refract(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     let got = student.get("t");
     let cases = cases::refract_cases();
+    let Some(exact) = Exact::of(reference, cases.len()) else {
+        return no_truth(&REFRACT_TESTS.map(|t| t.0), "t");
+    };
     let (mut formula, mut snell, mut none_wrong, mut some_wrong, mut nan) = (0, 0, 0, 0, 0);
     let (mut unit_bad, mut unit_count) = (0, 0);
+    let same_medium = reference.truth("same_medium");
     let mut first_formula = None;
     let mut graded = 0;
-    for (case, g) in cases.iter().zip(got.chunks(4)) {
-        let k2 = cases::radicand(*case);
+    for (k, (case, g)) in cases.iter().zip(got.chunks(4)).enumerate() {
+        let (k2, bec) = (exact.k2[k], exact.t(k));
         let (v, n, i) = (case.0.as_dvec3(), case.1.as_dvec3(), case.2 as f64);
         let present = g[3] == 1.0;
         if g.iter().any(|x| !x.is_finite()) {
@@ -57,8 +91,9 @@ pub fn refract(student: &Outcome) -> Vec<Verdict> {
             continue;
         }
         if case.2 == 1.0 {
+            let want = same_medium.get(3 * unit_count..3 * unit_count + 3);
             unit_count += 1;
-            if !present || (d3(g) + v).length() > 1e-7 {
+            if !present || want.is_none_or(|w| (d3(g) - DVec3::from_slice(w)).length() > 1e-7) {
                 unit_bad += 1;
             }
         }
@@ -75,7 +110,10 @@ pub fn refract(student: &Outcome) -> Vec<Verdict> {
             continue;
         }
         let t = d3(g);
-        let want = truth::bec(v, n, i).expect("a positive radicand");
+        let Some(want) = bec else {
+            formula += 1;
+            continue;
+        };
         let tol = bec_tolerance(k2);
         if (t - want).length() > tol {
             formula += 1;
@@ -103,11 +141,8 @@ pub fn refract(student: &Outcome) -> Vec<Verdict> {
     } else {
         String::new()
     };
-    let decided = cases
-        .iter()
-        .filter(|c| cases::radicand(**c) >= UNDECIDED)
-        .count();
-    let hint = inverted_hint(&cases, got);
+    let decided = exact.k2.iter().filter(|k2| **k2 >= UNDECIDED).count();
+    let hint = inverted_hint(reference, &cases, got);
     vec![
         verdict(
             REFRACT_TESTS[0].0,
@@ -145,11 +180,12 @@ pub fn refract(student: &Outcome) -> Vec<Verdict> {
 }
 
 /// "; it looks like i is n₂/n₁" where the student's results match Bec's with `1/i`.
-fn inverted_hint(cases: &[(Vec3, Vec3, f32)], got: &[f32]) -> String {
+fn inverted_hint(reference: &Outcome, cases: &[(Vec3, Vec3, f32)], got: &[f32]) -> String {
     let mut matched = 0;
     let mut decided = 0;
-    for (c, g) in cases.iter().zip(got.chunks(4)) {
-        let Some(want) = truth::bec(c.0.as_dvec3(), c.1.as_dvec3(), 1.0 / c.2 as f64) else {
+    let inverted = reference.truth("inverted");
+    for (w, g) in inverted.chunks(4).zip(got.chunks(4)) {
+        let Some(want) = present(w) else {
             continue;
         };
         decided += 1;
@@ -168,21 +204,34 @@ fn inverted_hint(cases: &[(Vec3, Vec3, f32)], got: &[f32]) -> String {
 /// angle), and against GLSL's own `refract(-v, n, i)` on the same GPU (the
 /// reference's record), each to twice task 1a's tolerance (GLSL's square root
 /// may be an inverse square root times `x`).
-pub fn bec_glsl(student: &Outcome) -> Vec<Verdict> {
+pub fn bec_glsl(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     let cases = cases::refract_cases();
+    let Some(exact) = Exact::of(reference, cases.len()) else {
+        return no_truth(&["refract.glsl_formula", "refract.glsl_builtin"], "t");
+    };
     let (got, builtin) = (student.get("t"), student.get("builtin"));
     let bad_len = got.len() != cases.len() * 4 || builtin.len() != cases.len() * 4;
     let (mut formula, mut zero_wrong, mut against, mut nan, mut graded) = (0, 0, 0, 0, 0);
-    let mut unit_bad = 0;
+    let (mut unit_bad, mut unit_count) = (0, 0);
+    let same_medium = reference.truth("same_medium");
     if !bad_len {
-        for ((case, g), b) in cases.iter().zip(got.chunks(4)).zip(builtin.chunks(4)) {
-            let k2 = cases::radicand(*case);
+        for (k, ((case, g), b)) in cases
+            .iter()
+            .zip(got.chunks(4))
+            .zip(builtin.chunks(4))
+            .enumerate()
+        {
+            let (k2, bec) = (exact.k2[k], exact.t(k));
             if g.iter().any(|x| !x.is_finite()) {
                 nan += 1;
                 continue;
             }
-            if case.2 == 1.0 && (d3(g) + case.0.as_dvec3()).length() > 1e-6 {
-                unit_bad += 1;
+            if case.2 == 1.0 {
+                let want = same_medium.get(3 * unit_count..3 * unit_count + 3);
+                unit_count += 1;
+                if want.is_none_or(|w| (d3(g) - DVec3::from_slice(w)).length() > 1e-6) {
+                    unit_bad += 1;
+                }
             }
             if k2.abs() < UNDECIDED {
                 continue;
@@ -190,7 +239,7 @@ pub fn bec_glsl(student: &Outcome) -> Vec<Verdict> {
             graded += 1;
             let tol = 2.0 * bec_tolerance(k2);
             let (t, b) = (d3(g), d3(b));
-            match truth::bec(case.0.as_dvec3(), case.1.as_dvec3(), case.2 as f64) {
+            match bec {
                 None => zero_wrong += usize::from(t != DVec3::ZERO),
                 Some(want) => formula += usize::from((t - want).length() > tol),
             }
@@ -234,26 +283,33 @@ pub fn bec_glsl(student: &Outcome) -> Vec<Verdict> {
 
 /// Task 2: where there is a refracted ray, Bec's; past the critical angle the
 /// mirror direction `reflect(-v, n)`, never the zero vector.
-pub fn transmitted(student: &Outcome) -> Vec<Verdict> {
+pub fn transmitted(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     let cases = cases::refract_cases();
+    let tests = ["transmitted.refraction", "transmitted.total_internal"];
+    let Some(exact) = Exact::of(reference, cases.len()) else {
+        return no_truth(&tests, "t");
+    };
+    let mirror = reference.truth("mirror");
+    if mirror.len() != 3 * cases.len() {
+        return no_truth(&tests, "mirror");
+    }
     let got = student.get("t");
     let bad_len = got.len() != cases.len() * 4;
     let (mut refracted, mut n_refracted, mut reflected, mut zero, mut n_tir) = (0, 0, 0, 0, 0);
     if !bad_len {
-        for (case, g) in cases.iter().zip(got.chunks(4)) {
-            let k2 = cases::radicand(*case);
-            let (v, n) = (case.0.as_dvec3(), case.1.as_dvec3());
+        for (k, g) in got.chunks(4).enumerate() {
+            let k2 = exact.k2[k];
             let t = d3(g);
             if k2 > UNDECIDED {
                 n_refracted += 1;
-                let want = truth::bec(v, n, case.2 as f64).expect("a positive radicand");
-                refracted +=
-                    usize::from(!t.is_finite() || (t - want).length() > 2.0 * bec_tolerance(k2));
+                refracted += usize::from(exact.t(k).is_none_or(|want| {
+                    !t.is_finite() || (t - want).length() > 2.0 * bec_tolerance(k2)
+                }));
             } else if k2 < -UNDECIDED {
                 n_tir += 1;
                 zero += usize::from(t == DVec3::ZERO);
-                reflected +=
-                    usize::from(!t.is_finite() || (t - truth::reflect(-v, n)).length() > 1e-5);
+                let want = DVec3::from_slice(&mirror[3 * k..3 * k + 3]);
+                reflected += usize::from(!t.is_finite() || (t - want).length() > 1e-5);
             }
         }
     }
@@ -281,8 +337,12 @@ pub fn transmitted(student: &Outcome) -> Vec<Verdict> {
 /// n₂`) and leaving: within 2e-6 of the f64 value entering, 2e-5 leaving (the
 /// cases keep `cos θ₂ >= 0.03`, where f32's square root adds at most 1e-6 to
 /// it and `(1 - c)⁵` five times that), 1 past the critical angle.
-pub fn fresnel(student: &Outcome, schlick: bool) -> [Finding; 2] {
+pub fn fresnel(reference: &Outcome, student: &Outcome, schlick: bool) -> [Finding; 2] {
     let cases = cases::fresnel_cases();
+    let (exact, past) = (reference.truth("f"), reference.truth("past_critical"));
+    if exact.len() != cases.len() || past.len() != cases.len() {
+        return std::array::from_fn(|_| Finding::new(false, crate::grading::no_truth("f")));
+    }
     let got = student.get("f");
     let what = if schlick {
         "Schlick's F₀ + (1 - F₀)(1 - c)⁵, F₀ = ((n₁ - n₂)/(n₁ + n₂))²"
@@ -293,19 +353,14 @@ pub fn fresnel(student: &Outcome, schlick: bool) -> [Finding; 2] {
     let mut count = [0usize; 2];
     let mut tir_bad = 0;
     let mut first: [Option<String>; 2] = [None, None];
-    for ((c, n1, n2), g) in cases.iter().zip(got) {
+    for (((c, n1, n2), g), (want, past)) in cases.iter().zip(got).zip(exact.iter().zip(past)) {
         let leaving = usize::from(n1 > n2);
-        let (c64, a, b) = (*c as f64, *n1 as f64, *n2 as f64);
-        let want = if schlick {
-            truth::schlick(c64, a, b)
-        } else {
-            truth::fresnel(c64, a, b)
-        };
+        let want = *want;
         let tol = if leaving == 1 { 2e-5 } else { 2e-6 };
         count[leaving] += 1;
         if !g.is_finite() || (*g as f64 - want).abs() > tol {
             bad[leaving] += 1;
-            tir_bad += usize::from(truth::cos_transmitted(c64, a, b).is_none());
+            tir_bad += usize::from(*past == 1.0);
             first[leaving].get_or_insert(format!(
                 "cos θ = {c}, n₁ = {n1}, n₂ = {n2}: expected {want:.6}, got {g}"
             ));
@@ -338,15 +393,18 @@ pub fn fresnel(student: &Outcome, schlick: bool) -> [Finding; 2] {
 /// Task 3c: `mix(refracted, reflected, F)`, `F` Schlick's with the cosine
 /// clamped to [0, 1] (the cases hold cosines a little outside it, as
 /// interpolation gives), to 1e-5 of the colour's size (f32's `pow` and `mix`).
-pub fn fresnel_mix(student: &Outcome) -> Finding {
+pub fn fresnel_mix(reference: &Outcome, student: &Outcome) -> Finding {
     let cases = cases::mix_cases();
+    let exact = reference.truth("c");
+    if exact.len() != 3 * cases.len() {
+        return Finding::new(false, crate::grading::no_truth("c"));
+    }
     let got = student.get("c");
-    let bad = cases
-        .iter()
+    let bad = exact
+        .chunks(3)
         .zip(got.chunks(4))
-        .filter(|((reflected, refracted, p), g)| {
-            let f = truth::schlick((p.x as f64).clamp(0.0, 1.0), p.y as f64, p.z as f64);
-            let want = refracted.as_dvec3() * (1.0 - f) + reflected.as_dvec3() * f;
+        .filter(|(want, g)| {
+            let want = DVec3::from_slice(want);
             let g = d3(g);
             !g.is_finite() || (g - want).length() > 1e-5 * want.length().max(1.0)
         })
@@ -361,28 +419,38 @@ pub fn fresnel_mix(student: &Outcome) -> Finding {
 /// Task 4: `v = -normalize(p)`, `n` normalised and turned to `v`'s side,
 /// `i = 1 / ior`: Bec's `t` to 2e-5 (GLSL's `normalize`); the normals facing
 /// away from the eye graded apart.
-pub fn one_interface(student: &Outcome) -> Vec<Verdict> {
+pub fn one_interface(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     let cases = cases::one_cases();
+    let answers = ["t"]
+        .iter()
+        .chain(&super::expect::ONE_SLIPS)
+        .map(|k| reference.truth(k));
+    let answers: Vec<&[f64]> = answers.collect();
+    if let Some(k) = answers.iter().position(|a| a.len() != 4 * cases.len()) {
+        let key = ["t"]
+            .iter()
+            .chain(&super::expect::ONE_SLIPS)
+            .nth(k)
+            .copied()
+            .unwrap_or("t");
+        return no_truth(&["one_interface.direction", "one_interface.facing"], key);
+    }
+    let at = |a: usize, k: usize| present(&answers[a][4 * k..4 * k + 4]);
     let got = student.get("t");
     let bad_len = got.len() != cases.len() * 4;
     let mut bad = [0usize; 2];
     let mut count = [0usize; 2];
     let mut like = [0usize; 2];
     if !bad_len {
-        for (k, ((p, n, ior), g)) in cases.iter().zip(got.chunks(4)).enumerate() {
+        for (k, g) in got.chunks(4).enumerate() {
             let facing_away = usize::from(k % 10 == 0);
-            let v = -p.as_dvec3().normalize();
-            let raw = n.as_dvec3().normalize();
-            let n = if raw.dot(v) < 0.0 { -raw } else { raw };
-            let i = 1.0 / *ior as f64;
-            let want = truth::bec(v, n, i).expect("entering a denser medium always refracts");
             count[facing_away] += 1;
             let t = d3(g);
-            if !t.is_finite() || (t - want).length() > 2e-5 {
+            if at(0, k).is_none_or(|want| !t.is_finite() || (t - want).length() > 2e-5) {
                 bad[facing_away] += 1;
                 let near = |w: Option<DVec3>| w.is_some_and(|w| (t - w).length() < 1e-3);
-                like[0] += usize::from(near(truth::bec(v, n, *ior as f64)));
-                like[1] += usize::from(near(truth::bec(-v, n, i)) || near(truth::bec(-v, -n, i)));
+                like[0] += usize::from(near(at(1, k)));
+                like[1] += usize::from(near(at(2, k)) || near(at(3, k)));
             }
         }
     }
@@ -421,33 +489,16 @@ pub const BACK_TESTS: [(&str, f64); 4] = [
     ("back_faces.restored", 1.0),
 ];
 
-/// The exact back face of the probe's sphere at pixel `(x, y)` of the target:
-/// its distance `-z`, `None` where the pixel's ray misses the sphere or grazes
-/// it (within 3% of the radius, where the 64×32 mesh's silhouette differs).
-fn exact_back(x: u32, y: u32) -> Option<Option<f64>> {
-    let (w, h) = cases::BACK_SIZE;
-    let inverse = cases::back_projection().inverse();
-    let ndc = glam::Vec2::new(
-        (x as f32 + 0.5) / w as f32 * 2.0 - 1.0,
-        (y as f32 + 0.5) / h as f32 * 2.0 - 1.0,
-    );
-    let far = inverse * ndc.extend(1.0).extend(1.0);
-    let d = (far.truncate() / far.w).as_dvec3().normalize();
-    let c = cases::BACK_CENTRE.as_dvec3();
-    let closest = (c - d * d.dot(c)).length();
-    if (closest - 1.0).abs() < 0.03 {
-        return None;
-    }
-    if closest > 1.0 {
-        return Some(None);
-    }
-    let s = d.dot(c) + (1.0 - closest * closest).sqrt();
-    Some(Some(-(d * s).z))
-}
-
-pub fn back_faces(student: &Outcome) -> Vec<Verdict> {
+/// Task 5a: the state of the pass and the one it leaves against the
+/// reference's (its record), the target's texels against the exact back face
+/// ([`super::expect::back_faces`]).
+pub fn back_faces(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     let (during, after) = (student.get("during"), student.get("after"));
     let at = |v: &[f32], name: &str| state_of(&cases::BACK_STATE, v, name) as f32;
+    let (ref_during, ref_after) = (reference.get("during"), reference.get("after"));
+    let same = |v: &[f32], w: &[f32], name: &str| at(v, name) == at(w, name);
+    let viewport =
+        |v: &[f32]| ["viewport_x", "viewport_y", "viewport_w", "viewport_h"].map(|k| at(v, k));
     let fbo = student.get("target_fbo").first().copied().unwrap_or(-1.0);
     let (w, h) = cases::BACK_SIZE;
     let draws = at(after, "draws");
@@ -463,49 +514,52 @@ pub fn back_faces(student: &Outcome) -> Vec<Verdict> {
         if at(during, "framebuffer") != fbo {
             wrong.push(format!("the draw framebuffer is {} where the target's is {fbo}: glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.fbo)", at(during, "framebuffer")));
         }
-        if vp != [0.0, 0.0, w as f32, h as f32] {
+        if vp != viewport(ref_during) {
             wrong.push(format!("the viewport is {vp:?} where the target is {w}×{h}: glViewport(0, 0, target.width, target.height)"));
         }
-        if draws != 1.0 {
+        if draws != at(ref_after, "draws") {
             wrong.push(format!("draw() is called {draws} times: the pass draws the object once"));
         }
         Finding::either(wrong.is_empty(), format!("drawn into the target's framebuffer, viewport 0, 0, {w}, {h}"), wrong.join("; "))
     });
     let state = never.clone().unwrap_or_else(|| {
         let mut wrong = vec![];
-        if at(during, "cull_face") != 1.0 || at(during, "cull_mode") != glow::FRONT as f32 {
+        if !same(during, ref_during, "cull_face") || !same(during, ref_during, "cull_mode") {
             wrong.push("the front faces are not culled: glEnable(GL_CULL_FACE), glCullFace(GL_FRONT)".to_string());
         }
         // GL_LEQUAL, the depth cleared to 1, keeps the nearest back face as well.
         let func = at(during, "depth_func");
         let nearest = [(glow::LESS, "GL_LESS"), (glow::LEQUAL, "GL_LEQUAL")].into_iter().find(|(f, _)| *f as f32 == func);
-        if at(during, "depth_test") != 1.0 || nearest.is_none() {
+        if !same(during, ref_during, "depth_test") || nearest.is_none() {
             wrong.push(format!("the depth test is {} with function 0x{:04X}: glEnable(GL_DEPTH_TEST), glDepthFunc(GL_LESS) (or GL_LEQUAL) keeps the nearest back face", if at(during, "depth_test") == 1.0 { "on" } else { "off" }, func as u32));
         }
-        if at(during, "depth_mask") != 1.0 {
+        if !same(during, ref_during, "depth_mask") {
             wrong.push("depth writes are off (the pass was handed glDepthMask(GL_FALSE)): without glDepthMask(GL_TRUE) the depth test keeps no face".to_string());
         }
         let func_name = nearest.map_or("", |(_, n)| n);
         Finding::either(wrong.is_empty(), format!("front faces culled, depth test {func_name}"), wrong.join("; "))
     });
     let texels = student.get("texels");
+    let back = reference.truth("back");
     let contents = never.clone().unwrap_or_else(|| {
         // Four channels a texel.
         if let Some(f) = Finding::miscounted("channels", (w * h * 4) as usize, texels.len()) {
             return f;
         }
+        if back.len() != (w * h * 2) as usize {
+            return Finding::new(false, crate::grading::no_truth("back"));
+        }
         let (mut stale, mut wrong, mut count) = (0, 0, 0);
-        for y in 0..h {
-            for x in 0..w {
-                let t = &texels[((y * w + x) * 4) as usize..][..4];
-                match exact_back(x, y) {
-                    None => {}
-                    Some(None) => stale += usize::from(t.iter().any(|v| *v != 0.0)),
-                    Some(Some(depth)) => {
-                        count += 1;
-                        wrong += usize::from((t[3] as f64 - depth).abs() > 0.02);
-                    }
+        for (t, b) in texels.chunks(4).zip(back.chunks(2)) {
+            match b[0] {
+                1.0 => stale += usize::from(t.iter().any(|v| *v != 0.0)),
+                2.0 => {
+                    count += 1;
+                    wrong += usize::from((t[3] as f64 - b[1]).abs() > 0.02);
                 }
+                // Grazing: the mesh's silhouette and the sphere's differ there.
+                0.0 => {}
+                _ => return Finding::new(false, crate::grading::no_truth("back")),
             }
         }
         Finding::either(
@@ -515,15 +569,9 @@ pub fn back_faces(student: &Outcome) -> Vec<Verdict> {
         )
     });
     let restored = {
-        let main = cases::MAIN_VIEWPORT.map(|v| v as f32);
-        let vp = [
-            at(after, "viewport_x"),
-            at(after, "viewport_y"),
-            at(after, "viewport_w"),
-            at(after, "viewport_h"),
-        ];
+        let (main, vp) = (viewport(ref_after), viewport(after));
         let mut wrong = vec![];
-        if at(after, "framebuffer") != 0.0 {
+        if !same(after, ref_after, "framebuffer") {
             wrong.push("the target's framebuffer is left bound (glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0))".to_string());
         }
         if vp != main {
@@ -531,7 +579,7 @@ pub fn back_faces(student: &Outcome) -> Vec<Verdict> {
                 "the viewport is left at {vp:?}, not the main one {main:?}"
             ));
         }
-        if at(after, "cull_face") != 0.0 || at(after, "cull_mode") != glow::BACK as f32 {
+        if !same(after, ref_after, "cull_face") || !same(after, ref_after, "cull_mode") {
             wrong.push(
                 "culling is not given back (glCullFace(GL_BACK), glDisable(GL_CULL_FACE))"
                     .to_string(),
@@ -546,69 +594,26 @@ pub fn back_faces(student: &Outcome) -> Vec<Verdict> {
         .collect()
 }
 
-/// The march probe's `outside(q)` on the CPU, as `refraction/back.glsl` has it.
-fn outside(buffer: &[f32], q: Vec3) -> bool {
-    if q.z >= 0.0 {
-        return true;
-    }
-    let c = cases::march_projection() * q.extend(1.0);
-    let uv = glam::Vec2::new(c.x, c.y) / c.w * 0.5 + 0.5;
-    if uv.x < 0.0 || uv.y < 0.0 || uv.x > 1.0 || uv.y > 1.0 {
-        return true;
-    }
-    let n = cases::MARCH_BUFFER as i32;
-    let (x, y) = ((uv.x * n as f32) as i32, (uv.y * n as f32) as i32);
-    let (x, y) = (x.clamp(0, n - 1), y.clamp(0, n - 1));
-    let depth = buffer[((y * n + x) * 4 + 3) as usize];
-    depth == 0.0 || -q.z >= depth
-}
-
-/// The march of the handout on the CPU: `(a, b)` or `None`.
-pub fn march_cpu(
-    buffer: &[f32],
-    p: Vec3,
-    t: Vec3,
-    len: f32,
-    steps: u32,
-    refinements: u32,
-) -> Option<(f32, f32)> {
-    let step = len / steps as f32;
-    let mut a = 0.0;
-    for k in 1..=steps {
-        let mut b = k as f32 * step;
-        if outside(buffer, p + t * b) {
-            for _ in 0..refinements {
-                let m = 0.5 * (a + b);
-                if outside(buffer, p + t * m) {
-                    b = m;
-                } else {
-                    a = m;
-                }
-            }
-            return Some((a, b));
-        }
-        a = b;
-    }
-    None
-}
-
 /// Task 5b against the march on the CPU over the same buffer: the same exit
 /// or none, `a` and `b` to 1e-4. The GPU's projection and the CPU's round
 /// differently where a sample falls within a few 1e-7 of a texel's edge or of
 /// the stored depth: 0.5% of the cases may differ.
-pub fn march(student: &Outcome) -> Vec<Verdict> {
+pub fn march(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     let cases = cases::march_cases();
+    let exact = reference.truth("ab");
+    if exact.len() != 2 * cases.len() {
+        return no_truth(&["march.linear", "march.refined"], "ab");
+    }
     let got = student.get("ab");
-    let buffer = cases::march_buffer();
     let bad_len = got.len() != cases.len() * 4;
     let mut bad = [0usize; 2];
     let mut count = [0usize; 2];
     let mut missed_last = 0;
     if !bad_len {
-        for ((p, t, plan), g) in cases.iter().zip(got.chunks(4)) {
+        for (((_, _, plan), g), w) in cases.iter().zip(got.chunks(4)).zip(exact.chunks(2)) {
             let refined = usize::from(plan.z > 0.0);
             count[refined] += 1;
-            let want = march_cpu(&buffer, *p, *t, plan.x, plan.y as u32, plan.z as u32);
+            let want = (w[0] != -1.0 || w[1] != -1.0).then_some((w[0] as f32, w[1] as f32));
             let ok = match want {
                 None => g[0] == -1.0 && g[1] == -1.0,
                 Some((a, b)) => (g[0] - a).abs() <= 1e-4 && (g[1] - b).abs() <= 1e-4,
@@ -648,26 +653,26 @@ pub fn march(student: &Outcome) -> Vec<Verdict> {
 
 /// Task 5c: `n = -normalize(nb)` turned to `v = -t`'s side, `i = ior`: Bec's
 /// `t₂` and code 1, or past the critical angle `reflect(t, n)` and code 2.
-pub fn exit_direction(student: &Outcome) -> Vec<Verdict> {
+pub fn exit_direction(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     let cases = cases::exit_cases();
+    let exact = reference.truth("exits");
+    if exact.len() != 5 * cases.len() {
+        return no_truth(&["exit.refraction", "exit.total_internal"], "exits");
+    }
     let got = student.get("t");
     let bad_len = got.len() != cases.len() * 4;
     let (mut bad, mut count, mut flipped_bad) = ([0usize; 2], [0usize; 2], 0);
     if !bad_len {
-        for (k, ((t, nb, ior), g)) in cases.iter().zip(got.chunks(4)).enumerate() {
-            let (t, ior) = (t.as_dvec3(), *ior as f64);
-            let mut n = -nb.as_dvec3().normalize();
-            if n.dot(-t) < 0.0 {
-                n = -n;
-            }
-            let w = ior * (-t).dot(n);
-            let k2 = 1.0 + (w - ior) * (w + ior);
+        for (k, (g, e)) in got.chunks(4).zip(exact.chunks(5)).enumerate() {
+            let k2 = e[0];
             if k2.abs() < UNDECIDED {
                 continue;
             }
-            let (want, code, kind) = match truth::bec(-t, n, ior) {
-                Some(t2) => (t2, 1.0, 0),
-                None => (truth::reflect(t, n), 2.0, 1),
+            let (want, code) = (DVec3::new(e[2], e[3], e[4]), e[1] as f32);
+            let kind = match code {
+                1.0 => 0,
+                2.0 => 1,
+                _ => return no_truth(&["exit.refraction", "exit.total_internal"], "exits"),
             };
             count[kind] += 1;
             let tol = if kind == 0 {
@@ -706,47 +711,40 @@ pub fn exit_direction(student: &Outcome) -> Vec<Verdict> {
     ]
 }
 
-type Traces = Arc<Vec<Option<truth::Trace>>>;
-
-/// The truth's paths at the scene probes' recorded pixels, once a process.
-fn traces(name: &str) -> Option<Traces> {
-    static CACHE: Memo<String, Vec<Option<truth::Trace>>> = Memo::new();
-    CACHE.get(name.to_string(), || {
-        let scene = render::scene(name)?;
-        let body = truth::Body::mesh(scene.shape.mesh().ok()?);
-        Some(truth::traces(
-            &body,
-            &scene.camera,
-            cases::IMAGE_SIZE,
-            scene.ior as f64,
-            cases::exit_pixels(),
-        ))
-    })
-}
-
 /// The exit directions' error against the truth, in degrees: the mean over
 /// the recorded pixels inside the object (their four neighbours too) whose
-/// path the method can follow ([`truth::Class::Clean`]; for one interface,
-/// against the first refraction), the count of such pixels, and the interior
-/// pixels of any class with no usable direction (zero, NaN or not covered).
-pub fn exit_error(o: &Outcome, name: &str) -> Option<(f64, usize, usize)> {
+/// path the method can follow (clean; for one interface, against the first
+/// refraction), the count of such pixels, and the interior pixels of any class
+/// with no usable direction (zero, NaN or not covered). `traces`: the paths
+/// [`super::expect::traces`] recorded with the reference.
+pub fn exit_error(o: &Outcome, traces: &[f64], name: &str) -> Option<(f64, usize, usize)> {
     let scene = render::scene(name)?;
-    let traces = traces(name)?;
     let exits = o.get("exits");
     let cols = cases::IMAGE_SIZE.0 / cases::EXIT_STRIDE;
     let rows = cases::IMAGE_SIZE.1 / cases::EXIT_STRIDE;
-    if exits.len() != (cols * rows * 4) as usize {
+    let pixels = (cols * rows) as usize;
+    if exits.len() != pixels * 4 || traces.len() != pixels * 7 {
         return None;
     }
+    // A pixel's path: whether it is clean, its first and its exit direction.
     let at = |x: i64, y: i64| {
         (x >= 0 && y >= 0 && x < cols as i64 && y < rows as i64)
-            .then(|| traces[(y * cols as i64 + x) as usize])
-            .flatten()
+            .then(|| &traces[(y * cols as i64 + x) as usize * 7..][..7])
+            .filter(|t| t[0] != -1.0)
+            .map(|t| {
+                (
+                    t[0] == 1.0,
+                    DVec3::from_slice(&t[1..4]),
+                    DVec3::from_slice(&t[4..7]),
+                )
+            })
     };
     let mut mean = Mean::default();
     for y in 0..rows as i64 {
         for x in 0..cols as i64 {
-            let Some(t) = at(x, y) else { continue };
+            let Some((clean, first, exit)) = at(x, y) else {
+                continue;
+            };
             if [(1, 0), (-1, 0), (0, 1), (0, -1)]
                 .iter()
                 .any(|(dx, dy)| at(x + dx, y + dy).is_none())
@@ -761,10 +759,10 @@ pub fn exit_error(o: &Outcome, name: &str) -> Option<(f64, usize, usize)> {
                 continue;
             }
             let one = scene.variant == render::Variant::One;
-            if !one && t.class != truth::Class::Clean {
+            if !one && !clean {
                 continue;
             }
-            let want = if one { t.first } else { t.exit };
+            let want = if one { first } else { exit };
             mean.add(d.normalize().dot(want).clamp(-1.0, 1.0).acos().to_degrees());
         }
     }
@@ -778,7 +776,14 @@ pub fn exit_error(o: &Outcome, name: &str) -> Option<(f64, usize, usize)> {
 /// no pixel without a usable direction.
 pub fn scene(c: &Check, name: &str) -> (Finding, Option<Finding>) {
     let image = scene_picture(c, name);
-    let directions = match [c.reference, c.student].map(|o| exit_error(o, name)) {
+    let traces = c.reference.truth("traces");
+    if traces.is_empty() {
+        return (
+            image,
+            Some(Finding::new(false, crate::grading::no_truth("traces"))),
+        );
+    }
+    let directions = match [c.reference, c.student].map(|o| exit_error(o, traces, name)) {
         [Some((r, _, _)), Some((s, count, unusable))] => {
             let bound = 1.5 * r + 0.1;
             Finding::new(s <= bound && unusable == 0, format!("mean exit direction error against the ray-traced truth {s:.3}° over {count} pixels (the reference's {r:.3}°; at most {bound:.3}°); {unusable} pixels without a usable direction (zero or NaN)"))

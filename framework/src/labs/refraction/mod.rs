@@ -9,7 +9,7 @@
 pub mod app;
 pub mod bench;
 pub mod render;
-answers!(cases, grade, probes, truth);
+answers!(cases, expect, grade, probes, truth);
 
 use crate::labs::environment_mapping as em;
 use crate::Context;

@@ -9,14 +9,14 @@ use super::cases::{
     MAIN_VIEWPORT, MARCH_BUFFER,
 };
 use super::render::{self};
-use super::{grade, Refraction, Tasks};
+use super::{expect, grade, Refraction, Tasks};
 use crate::core::framebuffer::{bind_window, target_state};
 use crate::core::{Framebuffer, GpuMesh, Texture2d};
 use crate::envmap::sky::at_pixels;
 use crate::envmap::window::SceneWindow;
 use crate::grading::table::{task_probe, texels3, Tested, Texels};
 use crate::grading::{catch, Failure, Record};
-use crate::lab::{test, Probe, Run, Verdict};
+use crate::lab::{test, Probe, Run, Side, Verdict};
 use glam::{Mat4, Vec3, Vec4};
 use glow::HasContext;
 
@@ -78,7 +78,11 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
                 })?;
                 Ok(r.record().with("t", got))
             })
-            .verdicts(|c| grade::refract(c.student))
+            .expects("k2", expect::radicands)
+            .expects("t", || expect::bec(false))
+            .expects("inverted", || expect::bec(true))
+            .expects("same_medium", expect::same_medium)
+            .verdicts(|c| grade::refract(c.reference, c.student))
             .same_length(&["t"]),
         Probe::gl("bec_refract", &["bec_refract"])
             .test("refract.glsl_formula", 1.0)
@@ -97,7 +101,10 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
                 );
                 Ok(rec)
             })
-            .verdicts(|c| grade::bec_glsl(c.student)),
+            .expects("k2", expect::radicands)
+            .expects("t", || expect::bec(false))
+            .expects("same_medium", expect::same_medium)
+            .verdicts(|c| grade::bec_glsl(c.reference, c.student)),
         Probe::gl("transmitted", &["transmitted"])
             .test("transmitted.refraction", 1.0)
             .test("transmitted.total_internal", 2.0)
@@ -109,7 +116,10 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
                     glsl_probe(r, "transmitted", 2, tables, cases.len(), false)?,
                 ))
             })
-            .verdicts(|c| grade::transmitted(c.student)),
+            .expects("k2", expect::radicands)
+            .expects("t", || expect::bec(false))
+            .expects("mirror", expect::mirror)
+            .verdicts(|c| grade::transmitted(c.reference, c.student)),
         fresnel_probe(
             tasks,
             "schlick",
@@ -132,7 +142,8 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
                 let cases = mix_cases();
                 glsl_probe(r, "fresnel_mix", 3, vectors(&cases), cases.len(), false)
             })
-            .check(|c| grade::fresnel_mix(c.student))
+            .expects("c", expect::mix)
+            .check(|c| grade::fresnel_mix(c.reference, c.student))
             .same_length(&["c"]),
         Probe::gl("one_interface", &["one_interface"])
             .test("one_interface.direction", 2.0)
@@ -145,11 +156,18 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
                     glsl_probe(r, "one_interface", 4, tables, cases.len(), false)?,
                 ))
             })
-            .verdicts(|c| grade::one_interface(c.student)),
+            .expects("t", || expect::one_interface(None))
+            .expects("ior", || expect::one_interface(Some("ior")))
+            .expects("towards", || expect::one_interface(Some("towards")))
+            .expects("towards_flipped", || {
+                expect::one_interface(Some("towards_flipped"))
+            })
+            .verdicts(|c| grade::one_interface(c.reference, c.student)),
         Probe::gl("back_faces", &["draw_back_faces"])
             .tests(grade::BACK_TESTS)
             .run(move |r| back_probe(r, &r.code(tasks)))
-            .verdicts(|c| grade::back_faces(c.student)),
+            .expects("back", expect::back_faces)
+            .verdicts(|c| grade::back_faces(c.reference, c.student)),
         Probe::gl("march", &["march"])
             .test("march.linear", 2.0)
             .test("march.refined", 2.0)
@@ -160,7 +178,8 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
                     glsl_probe(r, "march", 5, vectors(&cases), cases.len(), true)?,
                 ))
             })
-            .verdicts(|c| grade::march(c.student)),
+            .expects("ab", expect::march)
+            .verdicts(|c| grade::march(c.reference, c.student)),
         Probe::gl("exit_direction", &["exit_direction"])
             .test("exit.refraction", 2.0)
             .test("exit.total_internal", 1.0)
@@ -172,7 +191,8 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
                     glsl_probe(r, "exit_direction", 6, tables, cases.len(), false)?,
                 ))
             })
-            .verdicts(|c| grade::exit_direction(c.student)),
+            .expects("exits", expect::exits)
+            .verdicts(|c| grade::exit_direction(c.reference, c.student)),
     ];
     for s in render::GRADED {
         let scene = render::scene(s).expect("graded scenes exist");
@@ -210,8 +230,10 @@ fn fresnel_probe<'a>(
             })?;
             Ok(r.record().with("f", got))
         })
+        .expects("f", move || expect::fresnel(task == "schlick"))
+        .expects("past_critical", expect::past_critical)
         .verdicts(move |c| {
-            let [entering, leaving] = grade::fresnel(c.student, task == "schlick");
+            let [entering, leaving] = grade::fresnel(c.reference, c.student, task == "schlick");
             vec![
                 Verdict::of(&names[0], entering),
                 Verdict::of(&names[1], leaving),
@@ -306,7 +328,13 @@ fn scene_probe(r: &Run, window: Window, tasks: &dyn Tasks, name: &str) -> Result
     let (scene, prepared) = window.probe_scene(r, tasks, render::scene, name)?;
     let gl = r.gl()?;
     let frame = prepared.render(gl, &scene.camera, IMAGE_SIZE, true)?;
-    let rec = frame.picture.record(r)?;
+    let mut rec = frame.picture.record(r)?;
+    // The check reads the ray-traced paths from the reference's record only.
+    if r.side == Side::Solution {
+        let traces = expect::traces(name)
+            .ok_or_else(|| Failure::Error(format!("no ray-traced paths of scene `{name}`")))?;
+        rec.truth.insert("traces".into(), traces);
+    }
     let exits = at_pixels(exit_pixels(), IMAGE_SIZE.0, |i| frame.exits[i].to_array());
     Ok(rec.with("exits", exits))
 }
