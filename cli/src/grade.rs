@@ -784,6 +784,8 @@ pub fn write_report(results: &Results, out: &Path) -> Result<PathBuf, String> {
     }
     html.push_str("</table>");
     let path = out.join("report.html");
+    // A grading without pictures has made no folder yet (Gradescope's `--out`).
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     std::fs::write(&path, html).map_err(|e| format!("{}: {e}", path.display()))?;
     Ok(path)
 }

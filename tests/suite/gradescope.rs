@@ -67,6 +67,11 @@ fn gradescope_bundle_grades_a_submission_with_visibility() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // The script's status is its last command's: the grader's own errors
+    // (a report it could not write, say) show only on its output.
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    let failed = |l: &str| l.starts_with("error: ") || l.starts_with("Error: ");
+    assert!(!stderr.lines().any(failed), "the grader failed:\n{stderr}");
     let r: Value =
         serde_json::from_str(&std::fs::read_to_string(root.join("results/results.json")).unwrap())
             .unwrap();
