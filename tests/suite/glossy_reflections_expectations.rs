@@ -278,7 +278,8 @@ fn glossy_reflections_solution_scenes_within_absolute_bounds() {
             );
             let mut over = vec![];
             if let Some(bound) = levels {
-                let (errors, nan) = grade::level_errors(o, &scene).expect("the levels recorded");
+                let (errors, nan) = grade::level_errors(o, o.truth("scene"), &scene)
+                    .expect("the levels and their quadrature recorded");
                 for (k, e) in errors.iter().enumerate() {
                     if *e > bound || nan > 0 {
                         over.push(format!(
@@ -290,7 +291,8 @@ fn glossy_reflections_solution_scenes_within_absolute_bounds() {
                 }
             }
             if let Some(bound) = pixels {
-                let (e, count, nan) = grade::pixel_error(o, name).expect("the pixels recorded");
+                let (e, count, nan) = grade::pixel_error(o, o.truth("scene"))
+                    .expect("the pixels and their quadrature recorded");
                 if e > bound || nan > 0 || count < 400 {
                     over.push(format!(
                         "{name}: {:.2} % over {count} pixels, bound {:.0} %",

@@ -13,14 +13,10 @@ use framework::lab::Side;
 /// others take every answer from the reference's outcome (the solution's record
 /// and what [`framework::lab::Ran::expects`] computes): a copy without solutions
 /// can grade them.
-const NOT_YET: [&str; 3] = [
-    "relief_mapping.",
-    "dynamic_reflections.",
-    "glossy_reflections.",
-];
+const NOT_YET: [&str; 1] = ["relief_mapping."];
 
 /// Tests whose checks read no answer at all, and why.
-const NO_ANSWER: [(&str, &str); 4] = [
+const NO_ANSWER: [(&str, &str); 5] = [
     (
         "planar_mirror.clip.wall_not_reflected.",
         "counts the scaffold's colour for what lies behind the mirror's plane in the student's \
@@ -35,6 +31,11 @@ const NO_ANSWER: [(&str, &str); 4] = [
         "environment_mapping.upload.float_format",
         "accepts any float internal format, the family the handout asks for, not the \
          reference's one",
+    ),
+    (
+        "dynamic_reflections.fbo.status_messages",
+        "a message that names its status and says what it means, in any words: a property \
+         of the student's text, not one answer",
     ),
     (
         "refraction.refract.snell",

@@ -1,13 +1,14 @@
-//! The lab's checks: against the exact answers of [`super::truth`] (GL's face
-//! table, the frustum test in f64), against the GL state the scaffold read, and
-//! against the reference's record only for pictures.
+//! The lab's checks: against the exact answers that [`super::expect`] recorded
+//! with the reference's outcome (GL's face table, the frustum test in f64), and
+//! against the reference's record itself for the GL state the scaffold read and
+//! for pictures. No check computes an answer of its own.
 
-use super::{cases, scene, truth};
+use super::{cases, scene};
 use crate::grading::{
     finite_picture, image_test, image_test_of, Finding, Outcome, SOLUTION_FLIP_MAX,
 };
 use crate::lab::Check;
-use glam::{DVec2, Mat4, Vec4};
+use glam::{DVec2, Mat4};
 
 fn finding(bad: Vec<String>, ok: impl Into<String>, what: &str) -> Finding {
     if bad.is_empty() {
@@ -73,39 +74,50 @@ fn at(state: &[f32], name: &str) -> i64 {
     crate::grading::state_of(&cases::CREATE_STATE, state, name)
 }
 
-/// Task 1b, from the state GL reports of the target.
-pub fn create(student: &Outcome) -> Vec<(&'static str, Finding)> {
-    let s = student.get("state");
+/// A piece of the state as recorded, not rounded to a GL enum.
+fn raw(state: &[f32], name: &str) -> f32 {
+    cases::CREATE_STATE
+        .iter()
+        .position(|n| *n == name)
+        .and_then(|i| state.get(i).copied())
+        .unwrap_or(f32::NAN)
+}
+
+/// Task 1b, from the state GL reports of the target, against the reference's.
+pub fn create(reference: &Outcome, student: &Outcome) -> Vec<(&'static str, Finding)> {
+    let (s, r) = (student.get("state"), reference.get("state"));
     let a = |n| at(s, n);
     let gl = |v: u32| v as i64;
-    let complete = match (a("complete") == 1, a("bound_after")) {
-        (true, 0) => Finding::new(true, "glCheckFramebufferStatus: GL_FRAMEBUFFER_COMPLETE".into()),
-        (true, fbo) => Finding::new(false, format!("the framebuffer is complete but framebuffer {fbo}, not 0, is left bound: glBindFramebuffer(GL_FRAMEBUFFER, 0) once it is made")),
+    // Each piece as the reference's target has it.
+    let same = |names: &[&str]| names.iter().all(|n| raw(s, n) == raw(r, n));
+    let complete = match (same(&["complete"]), a("bound_after")) {
+        (true, _) if !same(&["bound_after"]) => Finding::new(false, format!("the framebuffer is complete but framebuffer {}, not 0, is left bound: glBindFramebuffer(GL_FRAMEBUFFER, 0) once it is made", a("bound_after"))),
+        (true, _) => Finding::new(true, "glCheckFramebufferStatus: GL_FRAMEBUFFER_COMPLETE".into()),
         (false, _) => Finding::new(false, "the framebuffer is not complete (glCheckFramebufferStatus)".into()),
     };
     let mut bad = vec![];
-    if a("colour_type") != gl(glow::TEXTURE) || a("colour_is_cube") != 1 {
+    if !same(&["colour_type", "colour_is_cube"]) {
         bad.push(
             "GL_COLOR_ATTACHMENT0 is not the returned cube texture (glFramebufferTexture2D)"
                 .to_string(),
         );
     } else {
-        if a("colour_face") != gl(glow::TEXTURE_CUBE_MAP_POSITIVE_X) {
+        if !same(&["colour_face"]) {
             bad.push(format!(
                 "the face attached is 0x{:04X}, not GL_TEXTURE_CUBE_MAP_POSITIVE_X",
                 a("colour_face")
             ));
         }
-        if a("colour_level") != 0 {
+        if !same(&["colour_level"]) {
             bad.push(format!("level {} is attached, not 0", a("colour_level")));
         }
     }
-    if a("faces_of_size") != 1 {
+    if !same(&["faces_of_size"]) {
         bad.push(format!(
             "the texture is not a cube map of six {0}×{0} faces",
             cases::PROBE_SIZE
         ));
-    } else if a("formats_agree") != 1 {
+    } else if !same(&["formats_agree"]) {
         bad.push(
             "the six faces are not all in the same format (a glTexImage2D for each, GL_RGBA16F)"
                 .into(),
@@ -118,13 +130,10 @@ pub fn create(student: &Outcome) -> Vec<(&'static str, Finding)> {
             a("internal_format")
         ));
     }
-    if a("min_filter") != gl(glow::LINEAR) || a("mag_filter") != gl(glow::LINEAR) {
+    if !same(&["min_filter", "mag_filter"]) {
         bad.push("filters are not GL_LINEAR (a mipmapped filter without mipmaps leaves the cube incomplete: black)".into());
     }
-    if ["wrap_s", "wrap_t", "wrap_r"]
-        .iter()
-        .any(|w| a(w) != gl(glow::CLAMP_TO_EDGE))
-    {
+    if !same(&["wrap_s", "wrap_t", "wrap_r"]) {
         bad.push("S, T and R are not all GL_CLAMP_TO_EDGE".into());
     }
     let colour = finding(
@@ -133,10 +142,10 @@ pub fn create(student: &Outcome) -> Vec<(&'static str, Finding)> {
         "the colour attachment",
     );
     let mut bad = vec![];
-    if a("depth_type") != gl(glow::RENDERBUFFER) || a("depth_is_renderbuffer") != 1 {
+    if !same(&["depth_type", "depth_is_renderbuffer"]) {
         bad.push("no depth render buffer on GL_DEPTH_ATTACHMENT (glFramebufferRenderbuffer): without it nothing is depth-tested in the faces".to_string());
     } else {
-        if a("depth_size_ok") != 1 {
+        if !same(&["depth_size_ok"]) {
             bad.push(format!(
                 "the render buffer is not {0}×{0}",
                 cases::PROBE_SIZE
@@ -159,15 +168,17 @@ pub fn create(student: &Outcome) -> Vec<(&'static str, Finding)> {
 }
 
 /// Task 2b against `perspective(90°, 1, near, far)`, each entry to 1e-5 of its size.
-pub fn projection(student: &Outcome) -> Finding {
+pub fn projection(reference: &Outcome, student: &Outcome) -> Finding {
     let got = student.get("projection");
-    let want =
-        truth::face_projection(cases::CAMERA_PLANES.0, cases::CAMERA_PLANES.1).to_cols_array();
+    let want = reference.truth_f32("projection");
     let bad = want
         .iter()
         .zip(got)
         .filter(|(w, g)| (*w - *g).abs() > 1e-5 * w.abs().max(1.0))
         .count();
+    if want.len() != 16 {
+        return Finding::new(false, crate::grading::no_truth("projection"));
+    }
     if got.len() == 16 && bad == 0 {
         Finding::new(
             true,
@@ -182,13 +193,20 @@ pub fn projection(student: &Outcome) -> Finding {
 /// their place in NDC, `2 (s, t) - 1` (checked through the exact projection, on
 /// directions, so that the centre does not enter); and the view puts the centre
 /// at the eye.
-pub fn views(student: &Outcome) -> (Finding, Finding) {
+pub fn views(reference: &Outcome, student: &Outcome) -> (Finding, Finding) {
     let got = student.get("views");
     if got.len() != 96 {
         let m = format!("expected 6 matrices, got {} values", got.len());
         return (Finding::new(false, m.clone()), Finding::new(false, m));
     }
-    let p = truth::face_projection(1.0, 10.0);
+    let grid = super::expect::view_grid();
+    let exact = reference.truth_f32("directions");
+    if exact.len() != 16 + 6 * grid.len() * 3 {
+        let m = crate::grading::no_truth("directions");
+        return (Finding::new(false, m.clone()), Finding::new(false, m));
+    }
+    let p = Mat4::from_cols_slice(&exact[..16]);
+    let mut directions = exact[16..].chunks(3).map(glam::Vec3::from_slice);
     let mut wrong = vec![];
     let mut off_centre = vec![];
     for f in 0..6 {
@@ -196,16 +214,11 @@ pub fn views(student: &Outcome) -> (Finding, Finding) {
         // Each direction's NDC, and where each way of getting the face wrong
         // would put it: the one that fits all 25 names the mistake.
         let mut landed = vec![];
-        for j in 0..5 {
-            for i in 0..5 {
-                let st = DVec2::new(0.1 + 0.2 * i as f64, 0.1 + 0.2 * j as f64);
-                let d = crate::envmap::directions::cube_direction(f, st)
-                    .normalize()
-                    .as_vec3();
-                let clip = p * (v * d.extend(0.0));
-                let ndc = (clip.w > 0.0).then(|| glam::Vec2::new(clip.x, clip.y) / clip.w);
-                landed.push((ndc, (st * 2.0 - 1.0).as_vec2()));
-            }
+        for st in &grid {
+            let d = directions.next().unwrap_or_default();
+            let clip = p * (v * d.extend(0.0));
+            let ndc = (clip.w > 0.0).then(|| glam::Vec2::new(clip.x, clip.y) / clip.w);
+            landed.push((ndc, (*st * 2.0 - 1.0).as_vec2()));
         }
         let fits = |h: &dyn Fn(glam::Vec2) -> glam::Vec2| {
             landed
@@ -229,8 +242,13 @@ pub fn views(student: &Outcome) -> (Finding, Finding) {
             };
             wrong.push(format!("{name} {how}"));
         }
+        // Where the reference's view of the face puts the centre: the eye.
+        let eye = reference
+            .get("views")
+            .get(f * 16..(f + 1) * 16)
+            .map(|m| Mat4::from_cols_slice(m) * cases::CAMERA_CENTRE.extend(1.0));
         let c = v * cases::CAMERA_CENTRE.extend(1.0);
-        if (c - Vec4::W).length() > 1e-4 {
+        if eye.is_none_or(|eye| (c - eye).length() > 1e-4) {
             off_centre.push(format!(
                 "{name} puts the centre at {:?}, not at the eye",
                 c.truncate()
@@ -247,7 +265,11 @@ pub fn views(student: &Outcome) -> (Finding, Finding) {
 /// texels of its axis's marker (by hue) must be at the face's centre, and the
 /// centroid of the white satellite where GL's face table puts its direction,
 /// each within 1.5 texels; no other axis's marker may show there.
-pub fn orientation(student: &Outcome) -> Finding {
+pub fn orientation(reference: &Outcome, student: &Outcome) -> Finding {
+    let satellites = reference.truth("satellites");
+    if satellites.len() != 18 {
+        return Finding::new(false, crate::grading::no_truth("satellites"));
+    }
     let Some(img) = student.images.get("faces") else {
         return Finding::new(false, "no faces were rendered".into());
     };
@@ -272,7 +294,6 @@ pub fn orientation(student: &Outcome) -> Finding {
     let mut bad = vec![];
     for f in 0..6 {
         let main = markers[2 * f];
-        let satellite = markers[2 * f + 1];
         let mut sums = [(glam::Vec2::ZERO, 0usize); 2];
         let mut strangers = 0;
         for j in 0..n {
@@ -295,7 +316,8 @@ pub fn orientation(student: &Outcome) -> Finding {
             }
         }
         let want_main = glam::Vec2::splat(n as f32 / 2.0);
-        let (sf, st) = crate::envmap::directions::cube_face(satellite.centre.as_dvec3());
+        let sat = &satellites[3 * f..3 * f + 3];
+        let (sf, st) = (sat[0] as usize, DVec2::new(sat[1], sat[2]));
         let want_sat = st.as_vec2() * n as f32;
         let name = crate::envmap::directions::FACES[f];
         let centroid = |(sum, k): (glam::Vec2, usize)| (k > 0).then(|| sum / k as f32);
@@ -346,14 +368,19 @@ fn calls(v: &[f32]) -> Vec<Call> {
         .collect()
 }
 
+/// Task 3, each piece against what the reference's pass did on the same
+/// target from the same state (its record): the viewport of its draws, the
+/// faces it drew, the texels it left, the state it gave back.
 pub fn pass(c: &Check) -> Vec<(&'static str, Finding)> {
-    let s = c.student;
+    let (s, r) = (c.student, c.reference);
     let n = cases::PROBE_SIZE as i64;
     let full = calls(s.get("calls_full"));
     let partial = calls(s.get("calls_partial"));
+    let (ref_full, ref_partial) = (calls(r.get("calls_full")), calls(r.get("calls_partial")));
+    let viewport_of = ref_full.first().map(|k| k.viewport);
     let both = || full.iter().chain(&partial);
     let viewports: Vec<String> = both()
-        .filter(|k| k.viewport != [0, 0, n, n])
+        .filter(|k| Some(k.viewport) != viewport_of)
         .map(|k| format!("{:?}", k.viewport))
         .collect();
     let viewport = if both().count() == 0 {
@@ -365,11 +392,14 @@ pub fn pass(c: &Check) -> Vec<(&'static str, Finding)> {
         finding(viewports, format!("every face drawn with the viewport (0, 0, {n}, {n})"), &format!("a face drawn with another viewport than the FBO's (0, 0, {n}, {n}) (the slide's \"Important\": glViewport before drawing into the FBO)"))
     };
     let mut bad = vec![];
-    for (label, list) in [
-        ("all faces", &full),
-        ("the faces of a partial update", &partial),
+    for (label, list, theirs) in [
+        ("all faces", &full, &ref_full),
+        ("the faces of a partial update", &partial, &ref_partial),
     ] {
-        if let Some(k) = list.iter().find(|k| !k.bound || k.face < 0) {
+        // What the reference's draws had: the target bound, each face's camera.
+        let want = |of: fn(&Call) -> bool| !theirs.is_empty() && theirs.iter().all(of);
+        let (bound, matches) = (want(|k| k.bound), want(|k| k.camera_matches));
+        if let Some(k) = list.iter().find(|k| k.bound != bound || k.face < 0) {
             bad.push(format!(
                 "{label}: a face drawn with {} bound",
                 if k.bound {
@@ -391,7 +421,7 @@ pub fn pass(c: &Check) -> Vec<(&'static str, Finding)> {
         }
         let mismatched: Vec<&str> = list
             .iter()
-            .filter(|k| !k.camera_matches)
+            .filter(|k| k.camera_matches != matches)
             .map(|k| crate::envmap::directions::FACES[k.face as usize])
             .collect();
         if !mismatched.is_empty() {
@@ -405,7 +435,7 @@ pub fn pass(c: &Check) -> Vec<(&'static str, Finding)> {
     );
     let magenta = s.get("magenta_full");
     let stale: usize = magenta.iter().map(|m| *m as usize).sum();
-    let clear = if magenta.len() == 6 && stale == 0 {
+    let clear = if magenta.len() == 6 && magenta == r.get("magenta_full") {
         Finding::new(true, "every texel of every face drawn anew".into())
     } else {
         Finding::new(false, format!("{stale} texels of the faces keep what they held before (glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT) after attaching each face)"))
@@ -418,12 +448,14 @@ pub fn pass(c: &Check) -> Vec<(&'static str, Finding)> {
         c.out,
         SOLUTION_FLIP_MAX,
     );
-    let mirror_calls = s
-        .get("mirror_calls_full")
-        .iter()
-        .chain(s.get("mirror_calls_partial"))
-        .sum::<f32>();
-    let self_reflection = if mirror_calls == 0.0 {
+    let mirror_calls_of = |o: &Outcome| {
+        o.get("mirror_calls_full")
+            .iter()
+            .chain(o.get("mirror_calls_partial"))
+            .sum::<f32>()
+    };
+    let mirror_calls = mirror_calls_of(s);
+    let self_reflection = if mirror_calls == mirror_calls_of(r) {
         Finding::new(
             true,
             "the reflecting object is not drawn into its own cube map".into(),
@@ -431,14 +463,17 @@ pub fn pass(c: &Check) -> Vec<(&'static str, Finding)> {
     } else {
         Finding::new(false, format!("the reflecting object was drawn into its own cube map ({mirror_calls} times): from its centre, its inside hides everything else"))
     };
-    let want_after = [0.0, MV[0], MV[1], MV[2], MV[3]];
     let state = [
-        ("all faces", s.get("after_full")),
-        ("a partial update", s.get("after_partial")),
+        ("all faces", s.get("after_full"), r.get("after_full")),
+        (
+            "a partial update",
+            s.get("after_partial"),
+            r.get("after_partial"),
+        ),
     ]
     .iter()
-    .filter(|(_, a)| *a != want_after)
-    .map(|(l, a)| {
+    .filter(|(_, a, want)| a != want)
+    .map(|(l, a, _)| {
         format!(
             "after {l}: draw framebuffer {}, viewport {:?}",
             a.first().copied().unwrap_or(-1.0),
@@ -471,13 +506,14 @@ pub fn pass(c: &Check) -> Vec<(&'static str, Finding)> {
     }
     for f in 0..6 {
         let drawn = partial.iter().any(|k| k.face == f as i64);
+        let asked = ref_partial.iter().any(|k| k.face == f as i64);
         let kept = untouched.get(f).copied().unwrap_or(0.0) as i64 == n * n;
-        if cases::PARTIAL[f] && !drawn {
+        if asked && !drawn {
             bad.push(format!(
                 "{} was not drawn",
                 crate::envmap::directions::FACES[f]
             ));
-        } else if !cases::PARTIAL[f] && (drawn || !kept) {
+        } else if !asked && (drawn || !kept) {
             bad.push(format!(
                 "{} was drawn, not asked for",
                 crate::envmap::directions::FACES[f]
@@ -496,30 +532,23 @@ pub fn pass(c: &Check) -> Vec<(&'static str, Finding)> {
     ]
 }
 
-const MV: [f32; 4] = [
-    cases::MAIN_VIEWPORT[0] as f32,
-    cases::MAIN_VIEWPORT[1] as f32,
-    cases::MAIN_VIEWPORT[2] as f32,
-    cases::MAIN_VIEWPORT[3] as f32,
-];
-
 /// Task 4 against the four planes' test in f64; within 1e-5 of a plane either answer.
-pub fn face_sees(student: &Outcome) -> Finding {
+pub fn face_sees(reference: &Outcome, student: &Outcome) -> Finding {
     let got = student.get("sees");
     let cases = cases::face_sees_cases();
     if let Some(f) = Finding::miscounted("answers", cases.len(), got.len()) {
         return f;
     }
+    let exact = reference.truth("sees");
+    if exact.len() != 2 * cases.len() || exact.iter().any(|x| *x != 0.0 && *x != 1.0) {
+        return Finding::new(false, crate::grading::no_truth("sees"));
+    }
     let (mut missed, mut extra) = (0, 0);
-    for ((f, c, o, r), g) in cases.iter().zip(got) {
-        let m = truth::margins(*f, c.as_dvec3(), o.as_dvec3(), *r as f64);
-        if m.iter().any(|x| x.abs() < 1e-5) {
+    for (w, g) in exact.chunks(2).zip(got) {
+        if w[0] == 1.0 {
             continue;
         }
-        match (
-            truth::face_sees(*f, c.as_dvec3(), o.as_dvec3(), *r as f64),
-            *g == 1.0,
-        ) {
+        match (w[1] == 1.0, *g == 1.0) {
             (true, false) => missed += 1,
             (false, true) => extra += 1,
             _ => {}
@@ -554,20 +583,16 @@ pub fn scene(c: &Check, name: &str) -> (Finding, Option<Finding>) {
         .chunks(6)
         .map(|f| std::array::from_fn(|i| f[i] == 1.0))
         .collect();
-    let frames = scene::frames(name).expect("graded scenes exist");
-    let want: Vec<[bool; 6]> = (0..frames.times.len())
-        .map(|k| {
-            if k == 0 || !frames.skip {
-                return [true; 6];
-            }
-            std::array::from_fn(|f| match (frames.times[k - 1], frames.times[k]) {
-                (Some(a), Some(b)) if a != b => [a, b].iter().any(|t| {
-                    let orbiter = frames.centre + scene::orbiter(*t);
-                    truth::face_sees(f, frames.centre.as_dvec3(), orbiter.as_dvec3(), 0.3)
-                }),
-                _ => false,
-            })
-        })
+    let exact = c.reference.truth("faces");
+    if exact.is_empty() || !exact.len().is_multiple_of(6) {
+        return (
+            image,
+            Some(Finding::new(false, crate::grading::no_truth("faces"))),
+        );
+    }
+    let want: Vec<[bool; 6]> = exact
+        .chunks(6)
+        .map(|f| std::array::from_fn(|i| f[i] == 1.0))
         .collect();
     let counts = |v: &[[bool; 6]]| {
         v.iter()

@@ -12,7 +12,7 @@ pub mod dynamic;
 pub mod run;
 pub mod scene;
 pub mod stage;
-answers!(cases, grade, probes, truth);
+answers!(cases, expect, grade, probes, truth);
 
 use crate::labs::environment_mapping as em;
 use crate::Context;

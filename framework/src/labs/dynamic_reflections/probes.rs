@@ -8,10 +8,10 @@ use super::cases::{
 };
 use super::stage::{self, Passes, Stage};
 use super::{dynamic, run, scene};
-use super::{grade, DynamicReflections, Tasks};
+use super::{expect, grade, DynamicReflections, Tasks};
 use crate::core::framebuffer::{bind_window, target_state, Attached};
 use crate::grading::{catch, Failure, Record};
-use crate::lab::{test, Probe, Run, Verdict};
+use crate::lab::{test, Probe, Run, Side, Verdict};
 use crate::Context;
 use glam::{Mat4, Vec3};
 use glow::HasContext;
@@ -41,7 +41,7 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
             .test("fbo.depth_attachment", 1.0)
             .run(move |r| create_probe(r, &r.code(tasks)))
             .verdicts(move |c| {
-                grade::create(c.student)
+                grade::create(c.reference, c.student)
                     .into_iter()
                     .map(|(n, f)| Verdict::of(named(n), f))
                     .collect()
@@ -54,7 +54,8 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
                     .face_projection(CAMERA_PLANES.0, CAMERA_PLANES.1))
                 .to_vec())
             })
-            .check(|c| grade::projection(c.student)),
+            .expects("projection", expect::projection)
+            .check(|c| grade::projection(c.reference, c.student)),
         Probe::cpu("face_view", &["face_view"])
             .test("cameras.orientation", 2.0)
             .test("cameras.centre", 1.0)
@@ -67,8 +68,9 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
                 })?;
                 Ok(r.record().with("views", views))
             })
+            .expects("directions", expect::view_directions)
             .verdicts(move |c| {
-                let (orientation, centre) = grade::views(c.student);
+                let (orientation, centre) = grade::views(c.reference, c.student);
                 vec![
                     Verdict::of(named("cameras.orientation"), orientation),
                     Verdict::of(named("cameras.centre"), centre),
@@ -91,7 +93,8 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
                     .map(|(f, c, o, rad)| f32::from(u8::from(side.face_sees(f, c, o, rad))))
                     .collect()
             })
-            .check(|c| grade::face_sees(c.student)),
+            .expects("sees", expect::face_sees)
+            .check(|c| grade::face_sees(c.reference, c.student)),
     ];
     let frame_tasks: &[&'static str] = &[
         "create_cube_target",
@@ -103,7 +106,8 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
         Probe::gl("orientation", frame_tasks)
             .test("scene.orientation", 2.0)
             .run(move |r| orientation_probe(r, &r.code(tasks), env))
-            .check(|c| grade::orientation(c.student)),
+            .expects("satellites", expect::satellites)
+            .check(|c| grade::orientation(c.reference, c.student)),
     );
     let frame_tasks: &[&'static str] = &[
         "create_cube_target",
@@ -377,6 +381,12 @@ fn scene_probe(
     if let (Some(a), Some(b)) = (run.faces_first, run.faces_last) {
         rec.put_image(r.dir, "faces_first", a)?;
         rec.put_image(r.dir, "faces_last", b)?;
+    }
+    // The check reads the faces to render from the reference's record only.
+    if r.side == Side::Solution {
+        let faces = expect::scene_faces(name)
+            .ok_or_else(|| Failure::Error(format!("no scene `{name}`")))?;
+        rec.truth.insert("faces".into(), faces);
     }
     Ok(rec)
 }

@@ -1,15 +1,15 @@
 //! The lab's checks: each compares the student's record with the exact answer
-//! of [`super::truth`] (f64: the lobes, the estimator on the same samples, the
-//! quadrature over every source texel), and with the reference's record only
-//! for pictures and for the reference's own error against the quadrature.
+//! that [`super::expect`] recorded with the reference's outcome (f64: the
+//! lobes, the estimator on the same samples, the quadrature over every source
+//! texel), and with the reference's record itself for the passes' GL state
+//! and for pictures. No check computes an answer of its own.
 
-use super::truth::{self, Lobe, Source};
-use super::{cases, env, render};
-use crate::grading::memo::Memo;
+use super::expect::lobe_of;
+use super::truth::{self, Lobe};
+use super::{cases, render};
 use crate::grading::{scene_picture, Finding, Mean, Outcome};
 use crate::lab::{Check, Verdict};
-use glam::{DVec2, DVec3, Vec3};
-use std::sync::Arc;
+use glam::{DVec3, Vec3};
 
 pub const RADICAL_TESTS: [(&str, f64); 1] = [("lobes.radical_inverse", 2.0)];
 pub const PHONG_TESTS: [(&str, f64); 2] =
@@ -99,6 +99,24 @@ impl Tally {
     }
 }
 
+/// The reference's answers under `key`, `n` numbers a case, if it holds them
+/// for every case; else every test of the probe fails as the grader's fault.
+fn answers<'o>(
+    reference: &'o Outcome,
+    key: &str,
+    (cases, n): (usize, usize),
+    tests: &[(&str, f64)],
+) -> Result<&'o [f64], Vec<Verdict>> {
+    let a = reference.truth(key);
+    if a.len() == cases * n {
+        return Ok(a);
+    }
+    Err(tests
+        .iter()
+        .map(|(t, _)| verdict(t, Finding::new(false, crate::grading::no_truth(key))))
+        .collect())
+}
+
 fn wrong_count(tests: &[(&str, f64)], want: usize, got: usize) -> Vec<Verdict> {
     let m = format!("expected {want} values, got {got}");
     tests
@@ -128,20 +146,24 @@ fn ulp_f32(x: f64) -> f64 {
 /// Task 1a: within one ulp of the exact 32-bit fraction, at its own magnitude
 /// (the nearest f32 or a neighbour; 0 exactly for 0): an absolute bound would
 /// let the small values of the high bits go (2^-32 for i = 2^31).
-pub fn radical_inverse(student: &Outcome) -> Vec<Verdict> {
+pub fn radical_inverse(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     let got = student.get("x");
     let cases = cases::radical_cases();
     if got.len() != cases.len() {
         return wrong_count(&RADICAL_TESTS, cases.len(), got.len());
     }
+    let exact = match answers(reference, "x", (cases.len(), 1), &RADICAL_TESTS) {
+        Ok(a) => a,
+        Err(v) => return v,
+    };
     let mut t = Tally::new();
     let mut forward = 0;
-    for (i, g) in cases.iter().zip(got) {
+    for ((i, g), want) in cases.iter().zip(got).zip(exact) {
         if !g.is_finite() {
             t.not_finite();
             continue;
         }
-        let want = truth::radical_inverse(*i);
+        let want = *want;
         if (*g as f64 - *i as f64 / 4_294_967_296.0).abs() < 6e-8 && *i != i.reverse_bits() {
             forward += 1;
         }
@@ -171,20 +193,24 @@ const DIRECTION_TOL: f64 = 1e-4;
 const PDF_TOL: f64 = 3e-3;
 
 /// Task 1b against [`truth::phong`].
-pub fn phong(student: &Outcome) -> Vec<Verdict> {
+pub fn phong(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     let got = student.get("l");
     let cases = cases::phong_cases();
     if got.len() != cases.len() * 4 {
         return wrong_count(&PHONG_TESTS, cases.len() * 4, got.len());
     }
+    let exact = match answers(reference, "l", (cases.len(), 4), &PHONG_TESTS) {
+        Ok(a) => a,
+        Err(v) => return v,
+    };
     let (mut dir, mut pdf) = (Tally::new(), Tally::new());
-    for ((u, s), g) in cases.iter().zip(got.chunks(4)) {
+    for (((u, s), g), w) in cases.iter().zip(got.chunks(4)).zip(exact.chunks(4)) {
         if !finite(g) {
             dir.not_finite();
             pdf.not_finite();
             continue;
         }
-        let (l, p) = truth::phong(u.as_dvec2(), *s as f64);
+        let (l, p) = (DVec3::from_slice(w), w[3]);
         dir.case((d3(g) - l).length() <= DIRECTION_TOL, || {
             format!(
                 "u = {u:?}, s = {s}: expected {:?}, got {:?}",
@@ -204,21 +230,25 @@ pub fn phong(student: &Outcome) -> Vec<Verdict> {
 
 /// Task 1c against [`truth::ggx`]; densities only where `|v·h| > 1e-3` (below,
 /// f32's `v·h` decides the quotient).
-pub fn ggx(student: &Outcome) -> Vec<Verdict> {
+pub fn ggx(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     let got = student.get("l");
     let cases = cases::ggx_cases();
     if got.len() != cases.len() * 4 {
         return wrong_count(&GGX_TESTS, cases.len() * 4, got.len());
     }
+    let exact = match answers(reference, "l", (cases.len(), 6), &GGX_TESTS) {
+        Ok(a) => a,
+        Err(v) => return v,
+    };
     let (mut dir, mut pdf) = (Tally::new(), Tally::new());
     let mut no_jacobian = 0;
-    for ((u, a, v), g) in cases.iter().zip(got.chunks(4)) {
+    for (((u, a, v), g), w) in cases.iter().zip(got.chunks(4)).zip(exact.chunks(6)) {
         if !finite(g) {
             dir.not_finite();
             pdf.not_finite();
             continue;
         }
-        let (l, p) = truth::ggx(u.as_dvec2(), *a as f64, v.as_dvec3());
+        let (l, p) = (DVec3::from_slice(w), w[3]);
         dir.case((d3(g) - l).length() <= DIRECTION_TOL, || {
             format!(
                 "u = {u:?}, α = {a}, v = {v:?}: expected {:?}, got {:?}",
@@ -226,10 +256,8 @@ pub fn ggx(student: &Outcome) -> Vec<Verdict> {
                 &g[..3]
             )
         });
-        let h = (v.as_dvec3() + l).normalize_or_zero();
-        let vh = v.as_dvec3().dot(h);
+        let (vh, d) = (w[4], w[5]);
         if vh.abs() > 1e-3 {
-            let d = truth::ggx_d(h.z, *a as f64) * h.z;
             if !pdf_off(g[3] as f64, d, PDF_TOL) {
                 no_jacobian += 1;
             }
@@ -255,23 +283,23 @@ pub fn ggx(student: &Outcome) -> Vec<Verdict> {
 }
 
 /// Task 3a: `k / (n - 1)`, 0 for a single level, to 1e-6.
-pub fn roughness_of_level(student: &Outcome) -> Vec<Verdict> {
+pub fn roughness_of_level(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     let got = student.get("roughness");
     let cases = cases::level_cases();
     if got.len() != cases.len() {
         return wrong_count(&LEVEL_TESTS, cases.len(), got.len());
     }
+    let exact = match answers(reference, "roughness", (cases.len(), 1), &LEVEL_TESTS) {
+        Ok(a) => a,
+        Err(v) => return v,
+    };
     let mut t = Tally::new();
-    for ((k, n), g) in cases.iter().zip(got) {
+    for (((k, n), g), want) in cases.iter().zip(got).zip(exact) {
         if !g.is_finite() {
             t.not_finite();
             continue;
         }
-        let want = if *n > 1 {
-            *k as f64 / (*n - 1) as f64
-        } else {
-            0.0
-        };
+        let want = *want;
         t.case((*g as f64 - want).abs() <= 1e-6, || {
             format!("level {k} of {n}: expected {want:.6}, got {g}")
         });
@@ -291,12 +319,25 @@ fn state_at(draw: &[f32], name: &str) -> i64 {
 
 /// Task 3b: one draw per level of each face, with that face and level attached
 /// to the target (and its texels written there); the level's viewport; then
-/// framebuffer 0 and the main viewport.
-pub fn passes(student: &Outcome) -> Vec<Verdict> {
+/// framebuffer 0 and the main viewport: each draw's state against the
+/// reference's draw of the same face and level, the texels and the state left
+/// against the reference's.
+pub fn passes(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     let draws: Vec<&[f32]> = student
         .get("draws")
         .chunks(cases::DRAW_STATE.len())
         .collect();
+    let theirs: Vec<&[f32]> = reference
+        .get("draws")
+        .chunks(cases::DRAW_STATE.len())
+        .collect();
+    let args = |d: &[f32]| (state_at(d, "face_arg"), state_at(d, "level_arg"));
+    let same = |d: &[f32], names: &[&str]| {
+        theirs
+            .iter()
+            .find(|r| args(r) == args(d))
+            .is_some_and(|r| names.iter().all(|n| state_at(d, n) == state_at(r, n)))
+    };
     let (size, levels) = (cases::PASS_SIZE, cases::PASS_LEVELS);
     let mut attached = vec![];
     let mut seen = vec![0usize; 6 * levels as usize];
@@ -315,13 +356,11 @@ pub fn passes(student: &Outcome) -> Vec<Verdict> {
         // cube attached would leave target.fbo unused).
         if a("framebuffer") != student.get("target_fbo").first().copied().unwrap_or(-1.0) as i64 {
             attached.push(format!("{what}: the target's framebuffer is not bound"));
-        } else if a("attached_type") != glow::TEXTURE as i64 || a("attached_cube") != 1 {
+        } else if !same(d, &["attached_type", "attached_cube"]) {
             attached.push(format!(
                 "{what}: GL_COLOR_ATTACHMENT0 is not the target's cube map"
             ));
-        } else if a("attached_face") != glow::TEXTURE_CUBE_MAP_POSITIVE_X as i64 + face
-            || a("attached_level") != level
-        {
+        } else if !same(d, &["attached_face", "attached_level"]) {
             attached.push(format!(
                 "{what}: attached face 0x{:04X} level {}, not GL_TEXTURE_CUBE_MAP_POSITIVE_X + {face} level {level} (glFramebufferTexture2D's last argument)",
                 a("attached_face"),
@@ -335,7 +374,7 @@ pub fn passes(student: &Outcome) -> Vec<Verdict> {
             a("viewport_w"),
             a("viewport_h"),
         ];
-        if vp != [0, 0, m, m] {
+        if !same(d, &["viewport_x", "viewport_y", "viewport_w", "viewport_h"]) {
             viewport.push(format!("{what}: viewport {vp:?}, not [0, 0, {m}, {m}]"));
         }
     }
@@ -348,25 +387,23 @@ pub fn passes(student: &Outcome) -> Vec<Verdict> {
             ));
         }
     }
-    // Each draw cleared its attachment to (face + 1, level + 1, 7): every texel of it.
-    let texels = student.get("texels");
-    let mut at = 0;
-    let mut unwritten = 0;
-    for level in 0..levels {
-        let m = (size >> level).max(1) as usize;
-        for face in 0..6 {
-            let want = [face as f32 + 1.0, level as f32 + 1.0, 7.0];
-            let n = m * m;
-            let part = texels.get(at * 3..(at + n) * 3).unwrap_or(&[]);
-            unwritten += part.chunks(3).filter(|c| *c != want).count() + (n - part.len() / 3);
-            at += n;
-        }
-    }
+    // Each draw cleared its attachment to (face + 1, level + 1, 7): every
+    // texel of it, as the reference's map holds them.
+    let (texels, want) = (student.get("texels"), reference.get("texels"));
+    let at: usize = (0..levels)
+        .map(|k| 6 * ((size >> k).max(1) as usize).pow(2))
+        .sum();
+    let unwritten = want
+        .chunks(3)
+        .zip(texels.chunks(3).map(Some).chain(std::iter::repeat(None)))
+        .filter(|(w, t)| t.is_none_or(|t| t != *w))
+        .count()
+        + usize::from(want.len() != at * 3) * at;
     if unwritten > 0 {
         attached.push(format!("{unwritten} of {at} texels of the map's levels are not their own face's and level's draw"));
     }
     let after = student.get("after");
-    let want_after = [0.0, 3.0, 5.0, 40.0, 30.0];
+    let want_after = reference.get("after");
     let restore = if after == want_after {
         Finding::new(
             true,
@@ -398,19 +435,23 @@ pub fn passes(student: &Outcome) -> Vec<Verdict> {
 }
 
 /// Task 1d: `i/n` to 1e-6 relatively, the radical inverse to 6e-8.
-pub fn hammersley(student: &Outcome) -> Vec<Verdict> {
+pub fn hammersley(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     let got = student.get("u");
     let cases = cases::hammersley_cases();
     if got.len() != cases.len() * 4 {
         return wrong_count(&HAMMERSLEY_TESTS, cases.len() * 4, got.len());
     }
+    let exact = match answers(reference, "u", (cases.len(), 2), &HAMMERSLEY_TESTS) {
+        Ok(a) => a,
+        Err(v) => return v,
+    };
     let mut t = Tally::new();
-    for ((i, n), g) in cases.iter().zip(got.chunks(4)) {
+    for (((i, n), g), w) in cases.iter().zip(got.chunks(4)).zip(exact.chunks(2)) {
         if !finite(g) {
             t.not_finite();
             continue;
         }
-        let want = truth::hammersley(*i, *n);
+        let want = glam::DVec2::new(w[0], w[1]);
         let ok = (g[0] as f64 - want.x).abs() <= 1e-6 * want.x + 1e-7
             && (g[1] as f64 - want.y).abs() <= 6e-8;
         t.case(ok, || {
@@ -430,30 +471,26 @@ pub fn hammersley(student: &Outcome) -> Vec<Verdict> {
 }
 
 /// Task 1e against [`truth::lobe_sample`], each lobe apart.
-pub fn lobe_sample(student: &Outcome) -> Vec<Verdict> {
+pub fn lobe_sample(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     let got = student.get("l");
     let cases = cases::lobe_cases();
     if got.len() != cases.len() * 4 {
         return wrong_count(&LOBE_TESTS, cases.len() * 4, got.len());
     }
+    let exact = match answers(reference, "l", (cases.len(), 5), &LOBE_TESTS) {
+        Ok(a) => a,
+        Err(v) => return v,
+    };
     let mut tallies = [Tally::new(), Tally::new()];
-    for ((s, n, v), g) in cases.iter().zip(got.chunks(4)) {
-        let lobe = if s.z == 0.0 { Lobe::Phong } else { Lobe::Ggx };
+    for (((s, n, v), g), w) in cases.iter().zip(got.chunks(4)).zip(exact.chunks(5)) {
+        let lobe = lobe_of(s.z);
         let t = &mut tallies[lobe.code() as usize];
         if !finite(g) {
             t.not_finite();
             continue;
         }
-        let (l, p) = truth::lobe_sample(
-            DVec2::new(s.x as f64, s.y as f64),
-            lobe,
-            s.w as f64,
-            n.as_dvec3(),
-            v.as_dvec3(),
-        );
-        let h = (v.as_dvec3() + l).normalize_or_zero();
-        let pdf_ok = lobe == Lobe::Ggx && v.as_dvec3().dot(h).abs() <= 1e-3
-            || !pdf_off(g[3] as f64, p, PDF_TOL);
+        let (l, p, vh) = (DVec3::from_slice(w), w[3], w[4]);
+        let pdf_ok = lobe == Lobe::Ggx && vh.abs() <= 1e-3 || !pdf_off(g[3] as f64, p, PDF_TOL);
         t.case((d3(g) - l).length() <= 2.0 * DIRECTION_TOL && pdf_ok, || format!("u = ({}, {}), roughness {}, n = {n:?}, v = {v:?}: expected {:?} of density {p:.5}, got {g:?}", s.x, s.y, s.w, l.as_vec3()));
     }
     let [phong, ggx] = tallies;
@@ -467,18 +504,17 @@ pub fn lobe_sample(student: &Outcome) -> Vec<Verdict> {
 /// with f32 directions, against f64: 2e-3 relative covers both.
 const ESTIMATE_TOL: f64 = 2e-3;
 
-fn lobe_of(code: f32) -> Lobe {
-    if code == 0.0 {
-        Lobe::Phong
-    } else {
-        Lobe::Ggx
-    }
-}
-
-/// Cases of `(n, v, settings)` against [`truth::estimate`] with the probe's radiance.
-fn estimates(cases: &[(Vec3, Vec3, glam::Vec4)], got: &[f32], mirror: bool) -> Tally {
+/// Cases of `(n, v, settings)` against the estimates recorded with the
+/// probe's radiance ([`super::expect::estimates`]), those of a lobe or the
+/// mirror's (`mirror`).
+fn estimates(
+    cases: &[(Vec3, Vec3, glam::Vec4)],
+    got: &[f32],
+    exact: &[f64],
+    mirror: bool,
+) -> Tally {
     let mut t = Tally::new();
-    for ((n, v, s), g) in cases.iter().zip(got.chunks(4)) {
+    for (((n, v, s), g), w) in cases.iter().zip(got.chunks(4)).zip(exact.chunks(3)) {
         if (s.x == 0.0) != mirror {
             continue;
         }
@@ -486,65 +522,49 @@ fn estimates(cases: &[(Vec3, Vec3, glam::Vec4)], got: &[f32], mirror: bool) -> T
             t.not_finite();
             continue;
         }
-        let want = truth::estimate(
-            n.as_dvec3(),
-            v.as_dvec3(),
-            s.x as f64,
-            lobe_of(s.y),
-            s.z as u32,
-            s.w as f64,
-            cases::probe_radiance,
-        );
+        let want = DVec3::from_slice(w);
         t.case(truth::relative_error(d3(g), want, 0.0) <= ESTIMATE_TOL, || format!("n = {n:?}, v = {v:?}, roughness {}, {} lobe, {} samples{}: expected {:?}, got {:?}", s.x, lobe_of(s.y).name(), s.z, if s.w > 0.0 { format!(", filtered for {}²", s.w) } else { String::new() }, want.as_vec3(), &g[..3]));
     }
     t
 }
 
-/// The probe's radiance over the whole sphere, for the convergence test:
-/// [`Source`] of 128² faces.
-fn probe_source() -> Arc<Source> {
-    static SOURCE: Memo<(), Source> = Memo::new();
-    let faces = || {
-        crate::envmap::directions::cube_faces_of(128, |d| {
-            cases::probe_radiance(d.as_dvec3(), 0.0).as_vec3()
-        })
-    };
-    SOURCE
-        .get((), || Some(Source::new(128, &faces())))
-        .expect("made")
-}
-
 /// Task 2: the estimator on the same samples as the CPU's (2e-3), the mirror
 /// exactly one look-up (1e-5), and 1024 samples within 2 % of the quadrature.
-pub fn estimator(student: &Outcome) -> Vec<Verdict> {
+pub fn estimator(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     let (got, converged) = (student.get("c"), student.get("converged"));
     let (cases, far) = (cases::estimator_cases(false), cases::converge_cases());
     if got.len() != cases.len() * 4 || converged.len() != far.len() * 4 {
         return wrong_count(&ESTIMATOR_TESTS, cases.len() * 4, got.len());
     }
-    let lobe = estimates(&cases, got, false);
+    let (exact, integrals) = match (
+        answers(reference, "c", (cases.len(), 3), &ESTIMATOR_TESTS),
+        answers(reference, "converged", (far.len(), 3), &ESTIMATOR_TESTS),
+    ) {
+        (Ok(a), Ok(b)) => (a, b),
+        (Err(v), _) | (_, Err(v)) => return v,
+    };
+    let lobe = estimates(&cases, got, exact, false);
     let mirror = {
         let mut t = Tally::new();
-        for ((n, v, s), g) in cases
+        for ((n, v, _), g, w) in cases
             .iter()
             .zip(got.chunks(4))
-            .filter(|(c, _)| c.2.x == 0.0)
+            .zip(exact.chunks(3))
+            .map(|((c, g), w)| (c, g, w))
+            .filter(|(c, _, _)| c.2.x == 0.0)
         {
-            let r = 2.0 * n.as_dvec3().dot(v.as_dvec3()) * n.as_dvec3() - v.as_dvec3();
-            let want = cases::probe_radiance(r, 0.0);
-            let _ = s;
+            let want = DVec3::from_slice(w);
             t.case(finite(g) && truth::relative_error(d3(g), want, 0.0) <= 1e-5, || format!("n = {n:?}, v = {v:?}: expected radiance(2 (n·v) n - v, 0) = {:?}, got {:?}", want.as_vec3(), &g[..3]));
         }
         t
     };
-    let source = probe_source();
     let mut conv = Tally::new();
-    for ((n, v, s), g) in far.iter().zip(converged.chunks(4)) {
+    for (((n, v, s), g), w) in far.iter().zip(converged.chunks(4)).zip(integrals.chunks(3)) {
         if !finite(g) {
             conv.not_finite();
             continue;
         }
-        let want = source.integrate(n.as_dvec3(), v.as_dvec3(), s.x as f64, lobe_of(s.y));
+        let want = DVec3::from_slice(w);
         conv.case(truth::relative_error(d3(g), want, 0.0) <= 0.02, || format!("n = {n:?}, v = {v:?}, roughness {}, {} lobe: the integral is {:?}, 1024 samples give {:?}", s.x, lobe_of(s.y).name(), want.as_vec3(), &g[..3]));
     }
     vec![
@@ -555,13 +575,17 @@ pub fn estimator(student: &Outcome) -> Vec<Verdict> {
 }
 
 /// Task 4 within task 2: the same estimator with every sample at its FIS level.
-pub fn fis_estimator(student: &Outcome) -> Vec<Verdict> {
+pub fn fis_estimator(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     let got = student.get("c");
     let cases = cases::estimator_cases(true);
     if got.len() != cases.len() * 4 {
         return wrong_count(&FIS_ESTIMATOR_TESTS, cases.len() * 4, got.len());
     }
-    let t = estimates(&cases, got, false);
+    let exact = match answers(reference, "c", (cases.len(), 3), &FIS_ESTIMATOR_TESTS) {
+        Ok(a) => a,
+        Err(v) => return v,
+    };
+    let t = estimates(&cases, got, exact, false);
     vec![verdict(FIS_ESTIMATOR_TESTS[0].0, t.finding("each sample at radiance(l, fis_lod(pdf, count, filter_size)), to 0.2 %", "differ from the estimator with each sample read at lod = fis_lod(its pdf, count, filter_size)"))]
 }
 
@@ -569,29 +593,29 @@ pub fn fis_estimator(student: &Outcome) -> Vec<Verdict> {
 /// (llvmpipe's trilinear weights are 8-bit: 10/256 = 0.04 at worst); in green,
 /// the index of the face `r` points into, where the coarser level's footprint
 /// stays a texel inside that face (seamless filtering mixes faces nearer).
-pub fn lookup(student: &Outcome) -> Vec<Verdict> {
+pub fn lookup(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     let got = student.get("c");
     let cases = cases::lookup_cases();
     if got.len() != cases.len() * 4 {
         return wrong_count(&LOOKUP_TESTS, cases.len() * 4, got.len());
     }
+    let exact = match answers(reference, "c", (cases.len(), 4), &LOOKUP_TESTS) {
+        Ok(a) => a,
+        Err(v) => return v,
+    };
     let mut t = Tally::new();
     let mut off_by_one = 0;
-    for ((r, s), g) in cases.iter().zip(got.chunks(4)) {
+    for (((r, s), g), w) in cases.iter().zip(got.chunks(4)).zip(exact.chunks(4)) {
         if !finite(g) {
             t.not_finite();
             continue;
         }
-        let lod = s.x as f64 * (s.y as f64 - 1.0);
-        let want = 10.0 * lod + 5.0;
-        let mapped = 10.0 * (s.x as f64 * s.y as f64).min(cases::LOOKUP_LEVELS as f64 - 1.0) + 5.0;
+        let (want, face, inside, mapped) = (w[0], w[1], w[2] == 1.0, w[3]);
+        let lod = (want - 5.0) / 10.0;
         if (g[0] as f64 - mapped).abs() <= 0.06 && (mapped - want).abs() > 0.5 {
             off_by_one += 1;
         }
-        let (face, st) = crate::envmap::directions::cube_face(r.as_dvec3());
-        let side = (16u32 >> (lod.ceil() as u32).min(cases::LOOKUP_LEVELS - 1)) as f64;
-        let inside = (st * side).min_element() >= 1.0 && (st * side).max_element() <= side - 1.0;
-        let face_ok = !inside || (g[1] as f64 - face as f64).abs() <= 1e-3;
+        let face_ok = !inside || (g[1] as f64 - face).abs() <= 1e-3;
         let level_ok = [0, 2].iter().all(|&k| (g[k] as f64 - want).abs() <= 0.06);
         t.case(level_ok && face_ok, || format!("r = {r:?}, roughness {}, {} levels: expected level {lod:.3} (value {want:.2}) of face {face}, got {:?}", s.x, s.y, &g[..3]));
     }
@@ -605,19 +629,23 @@ pub fn lookup(student: &Outcome) -> Vec<Verdict> {
 }
 
 /// Task 4 against [`truth::fis_lod`], to 1e-4 levels.
-pub fn fis_lod(student: &Outcome) -> Vec<Verdict> {
+pub fn fis_lod(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     let got = student.get("lod");
     let cases = cases::fis_cases();
     if got.len() != cases.len() * 4 {
         return wrong_count(&FIS_TESTS, cases.len() * 4, got.len());
     }
+    let exact = match answers(reference, "lod", (cases.len(), 1), &FIS_TESTS) {
+        Ok(a) => a,
+        Err(v) => return v,
+    };
     let mut t = Tally::new();
-    for (c, g) in cases.iter().zip(got.chunks(4)) {
+    for ((c, g), want) in cases.iter().zip(got.chunks(4)).zip(exact) {
         if !g[0].is_finite() {
             t.not_finite();
             continue;
         }
-        let want = truth::fis_lod(c.x as f64, c.y as u32, c.z as f64);
+        let want = *want;
         t.case((g[0] as f64 - want).abs() <= 1e-4 * want.max(1.0), || {
             format!(
                 "pdf {}, {} samples, {}² faces: expected {want:.5}, got {}",
@@ -630,34 +658,27 @@ pub fn fis_lod(student: &Outcome) -> Vec<Verdict> {
 
 /// Task 5: GLSL's `refract(-v, n, 1/ior)` (or the reflection past the critical
 /// angle) to 1e-5, and the roughness `ρ sqrt(|1 - 1/ior| / 2)` (ρ where reflected).
-pub fn refraction(student: &Outcome) -> Vec<Verdict> {
+pub fn refraction(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     let got = student.get("t");
     let cases = cases::refraction_cases();
     if got.len() != cases.len() * 4 {
         return wrong_count(&REFRACTION_TESTS, cases.len() * 4, got.len());
     }
+    let exact = match answers(reference, "t", (cases.len(), 5), &REFRACTION_TESTS) {
+        Ok(a) => a,
+        Err(v) => return v,
+    };
     let (mut dir, mut rough) = (Tally::new(), Tally::new());
-    for ((v, n, s), g) in cases.iter().zip(got.chunks(4)) {
+    for (((v, n, s), g), w) in cases.iter().zip(got.chunks(4)).zip(exact.chunks(5)) {
         if !finite(g) {
             dir.not_finite();
             rough.not_finite();
             continue;
         }
-        let (vd, nd, eta) = (v.as_dvec3(), n.as_dvec3(), 1.0 / s.x as f64);
-        let c = vd.dot(nd);
-        let k = 1.0 - eta * eta * (1.0 - c * c);
-        if k.abs() < 1e-5 {
+        if w[4].abs() < 1e-5 {
             continue;
         }
-        let roughness = s.y as f64;
-        let (t, r) = if k < 0.0 {
-            (2.0 * c * nd - vd, roughness)
-        } else {
-            (
-                -eta * vd + (eta * c - k.sqrt()) * nd,
-                roughness * ((1.0 - eta).abs() / 2.0).sqrt(),
-            )
-        };
+        let (t, r) = (DVec3::from_slice(w), w[3]);
         dir.case((d3(g) - t).length() <= 1e-5, || {
             format!(
                 "v = {v:?}, n = {n:?}, ior {}: expected {:?}, got {:?}",
@@ -679,86 +700,62 @@ pub fn refraction(student: &Outcome) -> Vec<Verdict> {
     ]
 }
 
-/// The source of a scene, as the truth reads it.
-pub fn scene_source(scene: &render::Scene) -> Option<Arc<Source>> {
-    static SOURCES: Memo<(&'static str, u32), Source> = Memo::new();
-    SOURCES.get((scene.environment, scene.source_size), || {
-        let (faces, _) = env::faces(scene.environment, scene.source_size).ok()?;
-        Some(Source::new(scene.source_size, &faces))
-    })
-}
-
-/// The prefiltered truth of a scene, once per process (and once on disk).
-pub fn scene_truth(scene: &render::Scene) -> Option<Arc<Vec<Vec<f32>>>> {
-    static TRUTHS: Memo<(&'static str, u32, u32, Lobe), Vec<Vec<f32>>> = Memo::new();
-    let key = (
-        scene.environment,
-        scene.source_size,
-        scene.levels,
-        scene.lobe,
-    );
-    let source = scene_source(scene)?;
-    TRUTHS.get(key, || {
-        Some(truth::prefiltered(&source, scene.levels, scene.lobe))
-    })
-}
-
 /// Per level, the mean relative error of a record's prefiltered map against
-/// the quadrature (the floor: a thousandth of the source's mean), and its
-/// count of values that are not finite.
-pub fn level_errors(o: &Outcome, scene: &render::Scene) -> Option<(Vec<f64>, usize)> {
-    let truth = scene_truth(scene)?;
-    let source = scene_source(scene)?;
-    let floor = source.mean_radiance() * 1e-3;
+/// the quadrature that [`super::expect::prefiltered`] recorded (`truth`: the
+/// levels, then the floor, a thousandth of the source's mean), and its count of
+/// values that are not finite.
+pub fn level_errors(
+    o: &Outcome,
+    truth: &[f64],
+    scene: &render::Scene,
+) -> Option<(Vec<f64>, usize)> {
+    let lengths = super::expect::level_lengths(scene);
+    let total: usize = lengths.iter().sum();
     let got = o.get("levels");
-    if got.len() != truth.iter().map(Vec::len).sum::<usize>() {
+    if got.len() != total || truth.len() != total + 1 {
         return None;
     }
-    let mut at = 0;
-    let mut nan = 0;
-    let errors = truth
+    let floor = truth[total];
+    let (mut at, mut nan) = (0, 0);
+    let errors = lengths
         .iter()
-        .map(|level| {
-            let part = &got[at..at + level.len()];
-            at += level.len();
+        .map(|&n| {
+            let (part, level) = (&got[at..at + n], &truth[at..at + n]);
+            at += n;
             let mut sum = 0.0;
             for (g, w) in part.chunks(3).zip(level.chunks(3)) {
                 if !finite(g) {
                     nan += 1;
                     continue;
                 }
-                sum += truth::relative_error(d3(g), d3(w), floor);
+                sum += truth::relative_error(d3(g), DVec3::from_slice(w), floor);
             }
-            sum / (level.len() / 3) as f64
+            sum / (n / 3) as f64
         })
         .collect();
     Some((errors, nan))
 }
 
-/// The sampled scene's pixels against the quadrature of the true, view-dependent
-/// lobe (times the exposure): the mean relative error and the pixels counted.
-pub fn pixel_error(o: &Outcome, name: &str) -> Option<(f64, usize, usize)> {
-    let scene = &render::scene(name)?;
-    let source = scene_source(scene)?;
+/// The sampled scene's pixels against the quadrature of the true,
+/// view-dependent lobe (times the exposure) that [`super::expect::pixels`]
+/// recorded (`truth`): the mean relative error and the pixels counted.
+pub fn pixel_error(o: &Outcome, truth: &[f64]) -> Option<(f64, usize, usize)> {
     let got = o.get("pixels");
-    let pixels: Vec<(u32, u32)> = cases::truth_pixels().collect();
-    if got.len() != pixels.len() * 3 {
+    let pixels = cases::truth_pixels().count();
+    if got.len() != pixels * 3 || truth.len() != pixels * 4 {
         return None;
     }
-    static WANTED: Memo<String, Vec<Option<DVec3>>> = Memo::new();
-    let wanted = WANTED.get(name.to_string(), || {
-        Some(truth::parallel_map(pixels.len(), |i| {
-            let (x, y) = pixels[i];
-            truth::sphere_at(&scene.camera, cases::IMAGE_SIZE, x, y, 0.2).map(|(n, v)| {
-                source.integrate(n, v, scene.roughness as f64, scene.lobe) * scene.exposure as f64
-            })
-        }))
-    })?;
     let mut mean = Mean::default();
-    for (g, w) in got.chunks(3).zip(wanted.iter()) {
-        let Some(w) = w else { continue };
+    for (g, w) in got.chunks(3).zip(truth.chunks(4)) {
+        if w[0] != 1.0 {
+            continue;
+        }
         if finite(g) {
-            mean.add(truth::relative_error(d3(g), *w, 1e-3));
+            mean.add(truth::relative_error(
+                d3(g),
+                DVec3::from_slice(&w[1..]),
+                1e-3,
+            ));
         } else {
             mean.unusable();
         }
@@ -779,8 +776,15 @@ pub fn scene(c: &Check, name: &str) -> (Finding, Option<Finding>) {
             Some(Finding::new(false, format!("no scene `{name}`"))),
         );
     };
+    let exact = c.reference.truth("scene");
+    if exact.is_empty() {
+        return (
+            image,
+            Some(Finding::new(false, crate::grading::no_truth("scene"))),
+        );
+    }
     let truth = if scene.prefilters() {
-        match [c.reference, c.student].map(|o| level_errors(o, &scene)) {
+        match [c.reference, c.student].map(|o| level_errors(o, exact, &scene)) {
             [Some((r, _)), Some((s, nan))] => {
                 let over: Vec<String> = r
                     .iter()
@@ -813,7 +817,7 @@ pub fn scene(c: &Check, name: &str) -> (Finding, Option<Finding>) {
             ),
         }
     } else {
-        match [c.reference, c.student].map(|o| pixel_error(o, name)) {
+        match [c.reference, c.student].map(|o| pixel_error(o, exact)) {
             [Some((r, _, _)), Some((s, count, nan))] => {
                 let bound = 1.1 * r + 0.005;
                 Finding::new(s <= bound && nan == 0, format!("mean relative error against the quadrature of the view-dependent lobe {:.2} % over {count} pixels (the reference's {:.2} %, at most {:.2} %); {nan} pixels NaN or infinite", s * 100.0, r * 100.0, bound * 100.0))

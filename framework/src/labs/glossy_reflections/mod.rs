@@ -13,7 +13,7 @@ pub mod app;
 pub mod bench;
 pub mod env;
 pub mod render;
-answers!(cases, grade, probes, truth);
+answers!(cases, expect, grade, probes, truth);
 
 use crate::labs::environment_mapping as em;
 use crate::Context;

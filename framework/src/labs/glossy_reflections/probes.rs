@@ -9,14 +9,14 @@ use super::cases::{
     IMAGE_SIZE, LOOKUP_LEVELS, PASS_LEVELS, PASS_SIZE, TABLE,
 };
 use super::render::{self};
-use super::{grade, GlossyReflections, PrefilterTarget, Tasks};
+use super::{expect, grade, GlossyReflections, PrefilterTarget, Tasks};
 use crate::core::framebuffer::{target_state, Attached};
 use crate::envmap::sky::at_pixels;
 use crate::envmap::sky::Drawn;
 use crate::envmap::window::SceneWindow;
 use crate::grading::table::{task_probe, texels, Tested, Texels};
 use crate::grading::{catch, Failure, Record};
-use crate::lab::{Probe, Run, Verdict};
+use crate::lab::{Probe, Run, Side, Verdict};
 use glam::{Vec3, Vec4};
 use glow::HasContext;
 
@@ -86,14 +86,21 @@ fn estimator_tables(cases: &[(Vec3, Vec3, Vec4)]) -> [Vec<f32>; 3] {
     ]
 }
 
-/// A Rust probe of one record `key`, from each case's `f32`s.
+/// The check of a probe, the reference's outcome first.
+type CheckFn = fn(&crate::grading::Outcome, &crate::grading::Outcome) -> Vec<Verdict>;
+
+/// A record's key and its values from one side's tasks.
+type Values = (&'static str, fn(&dyn Tasks) -> Vec<f32>);
+
+/// A Rust probe of one record `key`, from each case's `f32`s, checked against
+/// the answers `expect` records under the same key.
 fn rust_probe<'a>(
     name: &'static str,
     tests: &[(&str, f64)],
     tasks: &'a crate::lab::Sides<'a, dyn Tasks + 'a>,
-    key: &'static str,
-    values: fn(&dyn Tasks) -> Vec<f32>,
-    check: fn(&crate::grading::Outcome) -> Vec<Verdict>,
+    (key, values): Values,
+    expect: fn() -> Vec<f64>,
+    check: CheckFn,
 ) -> Probe<'a> {
     Probe::cpu(name, &[name])
         .tests(tests)
@@ -102,7 +109,8 @@ fn rust_probe<'a>(
             let got = catch(|| values(&side))?;
             Ok(r.record().with(key, got))
         })
-        .verdicts(move |c| check(c.student))
+        .expects(key, expect)
+        .verdicts(move |c| check(c.reference, c.student))
 }
 
 /// Every probe of the lab, in grading order.
@@ -114,21 +122,20 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
             "radical_inverse",
             &grade::RADICAL_TESTS,
             tasks,
-            "x",
-            |t| {
+            ("x", |t| {
                 radical_cases()
                     .into_iter()
                     .map(|i| t.radical_inverse(i))
                     .collect()
-            },
+            }),
+            expect::radical_inverse,
             grade::radical_inverse,
         ),
         rust_probe(
             "phong_lobe",
             &grade::PHONG_TESTS,
             tasks,
-            "l",
-            |t| {
+            ("l", |t| {
                 phong_cases()
                     .into_iter()
                     .flat_map(|(u, s)| {
@@ -136,15 +143,15 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
                         [l.x, l.y, l.z, pdf]
                     })
                     .collect()
-            },
+            }),
+            expect::phong,
             grade::phong,
         ),
         rust_probe(
             "ggx_lobe",
             &grade::GGX_TESTS,
             tasks,
-            "l",
-            |t| {
+            ("l", |t| {
                 ggx_cases()
                     .into_iter()
                     .flat_map(|(u, a, view)| {
@@ -152,26 +159,27 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
                         [l.x, l.y, l.z, pdf]
                     })
                     .collect()
-            },
+            }),
+            expect::ggx,
             grade::ggx,
         ),
         rust_probe(
             "roughness_of_level",
             &grade::LEVEL_TESTS,
             tasks,
-            "roughness",
-            |t| {
+            ("roughness", |t| {
                 level_cases()
                     .into_iter()
                     .map(|(k, n)| t.roughness_of_level(k, n))
                     .collect()
-            },
+            }),
+            expect::roughness_of_level,
             grade::roughness_of_level,
         ),
         Probe::gl("prefilter_passes", &["prefilter_passes"])
             .tests(grade::PASS_TESTS)
             .run(move |r| passes_probe(r, &r.code(tasks)))
-            .verdicts(|c| grade::passes(c.student)),
+            .verdicts(|c| grade::passes(c.reference, c.student)),
         Probe::gl("hammersley", &["hammersley"])
             .tests(grade::HAMMERSLEY_TESTS)
             .run(|r| {
@@ -194,7 +202,8 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
                 );
                 Ok(rec)
             })
-            .verdicts(|c| grade::hammersley(c.student)),
+            .expects("u", expect::hammersley)
+            .verdicts(|c| grade::hammersley(c.reference, c.student)),
         Probe::gl("lobe_sample", &["lobe_sample"])
             .tests(grade::LOBE_TESTS)
             .run(|r| {
@@ -207,7 +216,8 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
                 Ok(r.record()
                     .with("l", glsl_probe(r, "lobe_sample", 1, tables, cases.len())?))
             })
-            .verdicts(|c| grade::lobe_sample(c.student)),
+            .expects("l", expect::lobe_sample)
+            .verdicts(|c| grade::lobe_sample(c.reference, c.student)),
         Probe::gl("sample_lobe", &["sample_lobe"])
             .tests(grade::ESTIMATOR_TESTS)
             .run(|r| {
@@ -224,7 +234,9 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
                 );
                 Ok(rec)
             })
-            .verdicts(|c| grade::estimator(c.student)),
+            .expects("c", || expect::estimates(false))
+            .expects("converged", expect::converged)
+            .verdicts(|c| grade::estimator(c.reference, c.student)),
         Probe::gl("glossy_lookup", &["glossy_lookup"])
             .tests(grade::LOOKUP_TESTS)
             .run(|r| {
@@ -237,7 +249,8 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
                 Ok(r.record()
                     .with("c", glsl_probe(r, "glossy_lookup", 3, tables, cases.len())?))
             })
-            .verdicts(|c| grade::lookup(c.student)),
+            .expects("c", expect::lookup)
+            .verdicts(|c| grade::lookup(c.reference, c.student)),
         Probe::gl("fis_lod", &["fis_lod"])
             .tests(grade::FIS_TESTS)
             .run(|r| {
@@ -250,7 +263,8 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
                 Ok(r.record()
                     .with("lod", glsl_probe(r, "fis_lod", 4, tables, cases.len())?))
             })
-            .verdicts(|c| grade::fis_lod(c.student)),
+            .expects("lod", expect::fis_lod)
+            .verdicts(|c| grade::fis_lod(c.reference, c.student)),
         Probe::gl("fis_estimator", &["sample_lobe", "fis_lod"])
             .tests(grade::FIS_ESTIMATOR_TESTS)
             .run(|r| {
@@ -260,7 +274,8 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
                     glsl_probe(r, "sample_lobe", 2, estimator_tables(&cases), cases.len())?,
                 ))
             })
-            .verdicts(|c| grade::fis_estimator(c.student)),
+            .expects("c", || expect::estimates(true))
+            .verdicts(|c| grade::fis_estimator(c.reference, c.student)),
         Probe::gl("glossy_refraction", &["glossy_refraction"])
             .tests(grade::REFRACTION_TESTS)
             .run(|r| {
@@ -275,7 +290,8 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
                     glsl_probe(r, "glossy_refraction", 5, tables, cases.len())?,
                 ))
             })
-            .verdicts(|c| grade::refraction(c.student)),
+            .expects("t", expect::refraction)
+            .verdicts(|c| grade::refraction(c.reference, c.student)),
     ];
     for s in render::GRADED {
         let needs = render::scene(s).expect("graded scenes exist").tasks();
@@ -372,6 +388,12 @@ fn scene_probe(r: &Run, window: Window, tasks: &dyn Tasks, name: &str) -> Result
             "levels",
             render::read_levels(gl, cube.raw, scene.source_size, scene.levels).concat(),
         );
+    }
+    // The check reads the quadrature from the reference's record only.
+    if r.side == Side::Solution {
+        let exact = expect::scene(name)
+            .ok_or_else(|| Failure::Error(format!("no quadrature of scene `{name}`")))?;
+        rec.truth.insert("scene".into(), exact);
     }
     let linear = |i: usize| frame.linear[i].to_array();
     Ok(rec.with("pixels", at_pixels(truth_pixels(), IMAGE_SIZE.0, linear)))
