@@ -1,19 +1,13 @@
 //! Grading from recordings (`labs record`, `labs grade --recorded`), as a copy
-//! of the labs without their solutions grades: each check of a lab whose
-//! answers are recorded reads them from the reference's outcome, never from
-//! code of its own, so that the copy can leave that code out.
+//! of the labs without their solutions grades: every check reads its answers
+//! from the reference's outcome (the solution's record and what
+//! [`framework::lab::Ran::expects`] computes), never from code of its own, so
+//! that the copy can leave that code out.
 
 use crate::common;
 
 use framework::grading::Outcome;
 use framework::lab::Side;
-
-/// What is left to record, by test-name prefix: the tests whose checks still
-/// compute their answers themselves (a lab named whole is not run here). The
-/// others take every answer from the reference's outcome (the solution's record
-/// and what [`framework::lab::Ran::expects`] computes): a copy without solutions
-/// can grade them.
-const NOT_YET: [&str; 1] = ["relief_mapping."];
 
 /// Tests whose checks read no answer at all, and why.
 const NO_ANSWER: [(&str, &str); 5] = [
@@ -67,16 +61,10 @@ fn tampered(outcome: &Outcome) -> Outcome {
 #[test]
 fn recorded_checks_fail_the_solution_against_a_tampered_recording() {
     let (_turn, gl) = common::gl();
-    let listed = |name: &str| {
-        NOT_YET.iter().any(|p| name.starts_with(p))
-            || NO_ANSWER.iter().any(|(p, _)| name.starts_with(p))
-    };
+    let listed = |name: &str| NO_ANSWER.iter().any(|(p, _)| name.starts_with(p));
     let (mut ignored, mut excused) = (Vec::new(), Vec::new());
     for lab in labs::LABS {
         let name = lab.info().name;
-        if NOT_YET.contains(&format!("{name}.").as_str()) {
-            continue;
-        }
         let glsl = lab.glsl(Side::Solution);
         for probe in framework::lab::probes(*lab) {
             let dir = common::scratch(&format!("recorded/{name}/{}", probe.name));
@@ -106,13 +94,11 @@ fn recorded_checks_fail_the_solution_against_a_tampered_recording() {
          do not read the answers from it: {ignored:?}",
         ignored.len()
     );
-    // A prefix listed for a lab run here must still excuse a test: once its
-    // checks are recorded, it leaves the list.
-    let stale: Vec<&str> = NOT_YET
+    // A listed prefix must still excuse a test: once its check reads an
+    // answer, it leaves the list.
+    let stale: Vec<&str> = NO_ANSWER
         .iter()
-        .copied()
-        .chain(NO_ANSWER.iter().map(|(p, _)| *p))
-        .filter(|p| p.matches('.').count() > 1 || !p.ends_with('.'))
+        .map(|(p, _)| *p)
         .filter(|p| !excused.iter().any(|t| t.starts_with(p)))
         .collect();
     assert!(

@@ -55,6 +55,26 @@ pub fn flat<T: Numbers>(values: impl IntoIterator<Item = T>) -> Vec<f32> {
     out
 }
 
+/// `values` (a multiple of `width` of them) as a picture whose each pixel holds
+/// one f32's four bytes: how a record keeps a large table of floats exactly
+/// (a PNG loses nothing), NaN and all.
+pub fn floats_image(values: &[f32], width: u32) -> image::RgbaImage {
+    let height = (values.len() as u32).div_ceil(width.max(1));
+    let mut bytes: Vec<u8> = values
+        .iter()
+        .flat_map(|v| v.to_bits().to_le_bytes())
+        .collect();
+    bytes.resize((width * height * 4) as usize, 0);
+    image::RgbaImage::from_raw(width, height, bytes).expect("sized")
+}
+
+/// The floats of a [`floats_image`], pixel after pixel.
+pub fn image_floats(img: &image::RgbaImage) -> Vec<f32> {
+    img.pixels()
+        .map(|p| f32::from_bits(u32::from_le_bytes(p.0)))
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -63,6 +83,14 @@ mod tests {
     fn a_pair_of_vectors_gives_the_first_then_the_second() {
         let got = flat([(Vec3::new(1.0, 2.0, 3.0), Vec2::new(4.0, 5.0))]);
         assert_eq!(got, [1.0, 2.0, 3.0, 4.0, 5.0]);
+    }
+
+    #[test]
+    fn floats_come_back_from_their_picture_to_the_bit() {
+        let v = [1.5, -0.0, f32::NAN, f32::MIN_POSITIVE, 1e30, -7.25];
+        let back = image_floats(&floats_image(&v, 4));
+        assert_eq!(back.len(), 8);
+        assert!(v.iter().zip(&back).all(|(a, b)| a.to_bits() == b.to_bits()));
     }
 
     #[test]

@@ -104,10 +104,12 @@ pub fn task(t: &str, reference: &Outcome, student: &Outcome) -> Finding {
             msg = format!("{moved} cases with scale 0 return other texture coordinates than the ones given (they must be returned exactly); {msg}");
         }
         if t == "layer_count" {
+            let layers = reference.truth("layers");
             let bad = (0..64 * 64)
                 .filter(|&i| {
-                    let (lo, hi, nv) = (a[i * 4], a[i * 4 + 1], b[i * 4 + 3].clamp(0.0, 1.0));
-                    let want = (hi + (lo - hi) * nv + 0.5).floor();
+                    let Some(want) = layers.get(i).map(|w| *w as f32) else {
+                        return true;
+                    };
                     (got[i * 3] - want).abs() > 0.0 && (got[i * 3] - want).abs() != 1.0
                         || got[i * 3].is_nan()
                 })
@@ -150,17 +152,52 @@ pub fn variant(v: Variant, reference: &Outcome, student: &Outcome, out: &Path) -
             continue;
         }
         let test = variant_test(v, s, "accuracy");
-        let pictures = error_pictures(&test, s, reference, student, out);
-        let found = accuracy(
-            s,
-            reference.get(&format!("{s}.error")),
-            student.get(&format!("{s}.error")),
-        );
-        verdicts.push(Verdict::of(test, found.with(pictures)));
+        let truth = reference
+            .images
+            .get(&format!("{s}.truth_uv"))
+            .map(super::probes::image_uv);
+        let uv = |o: &Outcome| {
+            o.images
+                .get(&format!("{s}.uv"))
+                .map(super::probes::image_uv)
+        };
+        let found = match (truth, uv(reference), uv(student)) {
+            (Some(t), Some(r), Some(g)) if t.len() == r.len() && t.len() == g.len() => {
+                let t: Vec<_> = t.iter().map(|p| p.map(|p| p.as_dvec2())).collect();
+                let error = |uv: &[Option<glam::Vec2>]| {
+                    let e = super::truth::uv_error_of(&t, uv, |_| true);
+                    [e.mean, e.p95, e.max]
+                        .map(|x| x as f32)
+                        .into_iter()
+                        .chain([e.compared, e.coverage_mismatch, e.not_finite].map(|n| n as f32))
+                        .collect::<Vec<f32>>()
+                };
+                let pictures = error_pictures(&test, [(&t, &r), (&t, &g)], out);
+                accuracy(s, &error(&r), &error(&g)).with(pictures)
+            }
+            (None, _, _) => Finding::new(false, crate::grading::no_truth(&format!("{s}.truth_uv"))),
+            _ => accuracy(s, &[], &[]),
+        };
+        verdicts.push(Verdict::of(test, found));
     }
+    let zero = |o: &Outcome, key: &str| o.images.get(key).cloned();
+    let differ = match (
+        zero(reference, "normal_mapping"),
+        zero(student, "scale_zero"),
+    ) {
+        (Some(want), Some(got)) if want.dimensions() == got.dimensions() => {
+            let n = want
+                .pixels()
+                .zip(got.pixels())
+                .filter(|(a, b)| a != b)
+                .count();
+            vec![n as f32, crate::compare::max_abs_diff(&want, &got) as f32]
+        }
+        _ => vec![],
+    };
     verdicts.push(Verdict::of(
         scale_zero_test(v),
-        scale_zero(v.name(), student.get("scale_zero")),
+        scale_zero(v.name(), &differ),
     ));
     verdicts
 }
@@ -184,21 +221,27 @@ fn scale_zero(v: &str, z: &[f32]) -> Finding {
     }
 }
 
-/// The reference's and the student's maps of the texture-coordinate error (black
-/// exact, white 2 texels or more), saved for the report as `base.{reference,student}.png`.
+/// Texture coordinates a pixel, `None` where nothing is drawn.
+type Uv = [Option<glam::Vec2>];
+
+/// The reference's and the student's maps of the texture-coordinate error
+/// against the truth (black exact, white 2 texels or more), saved for the
+/// report as `base.{reference,student}.png`.
 fn error_pictures(
     base: &str,
-    scene: &str,
-    reference: &Outcome,
-    student: &Outcome,
+    [reference, student]: [(&[Option<glam::DVec2>], &Uv); 2],
     out: &Path,
 ) -> Option<Pictures> {
-    let key = format!("{scene}.uv_error");
     let _ = std::fs::create_dir_all(out);
-    let [reference, student] = [("reference", reference), ("student", student)].map(|(side, o)| {
-        let p = out.join(format!("{base}.{side}.png"));
-        o.images.get(&key)?.save(&p).ok().map(|_| p)
-    });
+    let size = super::probes::IMAGE_SIZE;
+    let [reference, student] =
+        [("reference", reference), ("student", student)].map(|(side, (t, uv))| {
+            let p = out.join(format!("{base}.{side}.png"));
+            super::truth::uv_error_picture(size, t, uv)
+                .save(&p)
+                .ok()
+                .map(|_| p)
+        });
     Some(Pictures {
         reference,
         student,

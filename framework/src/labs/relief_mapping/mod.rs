@@ -9,7 +9,7 @@ pub mod bench;
 pub mod gpu;
 pub mod maps;
 pub mod scene;
-answers!(cases, displaced, grade, probes, truth);
+answers!(cases, displaced, expect, grade, probes, truth);
 
 use crate::lab::{Lab, Rendered, Side};
 use crate::labs::normal_mapping as nm;

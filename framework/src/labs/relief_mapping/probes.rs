@@ -10,7 +10,7 @@ use super::scene::{self, Scene};
 use super::truth;
 use super::{grade, Settings, Variant};
 use crate::grading::{Failure, Record};
-use crate::lab::Probe;
+use crate::lab::{Probe, Run, Side};
 use crate::labs::normal_mapping as nm;
 use crate::Context;
 use std::path::Path;
@@ -37,10 +37,14 @@ pub fn all<'a>(lab: &'a super::ReliefMapping<'a>) -> Vec<Probe<'a>> {
         .iter()
         .enumerate()
         .map(|(i, &t)| {
-            Probe::gl(format!("task.{t}"), std::slice::from_ref(&TASKS[i]))
+            let ran = Probe::gl(format!("task.{t}"), std::slice::from_ref(&TASKS[i]))
                 .test(&format!("task.{t}"), 2.0)
-                .run(move |r| Ok(r.record().with("out", table(r.gl()?, r.glsl, t)?)))
-                .check(move |c| grade::task(t, c.reference, c.student))
+                .run(move |r| Ok(r.record().with("out", table(r.gl()?, r.glsl, t)?)));
+            let ran = match t {
+                "layer_count" => ran.expects("layers", super::expect::layers),
+                _ => ran,
+            };
+            ran.check(move |c| grade::task(t, c.reference, c.student))
         })
         .collect();
     for g in GRADED {
@@ -49,7 +53,7 @@ pub fn all<'a>(lab: &'a super::ReliefMapping<'a>) -> Vec<Probe<'a>> {
                 .tests(grade::variant_tests(g))
                 .run(move |r| {
                     let mut rec = r.record();
-                    variant(r.gl()?, r.glsl, frames, g, r.dir, &mut rec)?;
+                    variant(r, frames, g, &mut rec)?;
                     Ok(rec)
                 })
                 .verdicts(move |c| grade::variant(g, c.reference, c.student, c.out)),
@@ -69,14 +73,8 @@ pub fn settings(s: &Scene) -> Settings {
 /// Renders `variant` at scale 0, counting the pixels that differ from normal
 /// mapping, then on every probe scene: the picture and its error against the
 /// ray-traced truth.
-fn variant(
-    gl: &Context,
-    glsl: &Path,
-    frames: &dyn nm::Tasks,
-    v: Variant,
-    dir: &Path,
-    r: &mut Record,
-) -> Result<(), Failure> {
+fn variant(run: &Run, frames: &dyn nm::Tasks, v: Variant, r: &mut Record) -> Result<(), Failure> {
+    let (gl, glsl, dir, side) = (run.gl()?, run.glsl, run.dir, run.side);
     let scene =
         |name: &str| scene::scene(name).ok_or_else(|| Failure::Error(format!("no scene {name}")));
     // Scale 0 on the bricks first: nothing may move, the picture is normal mapping's.
@@ -93,21 +91,13 @@ fn variant(
             v.name()
         )));
     }
-    let want = lab.render(Variant::NormalMap, &s, &flat, IMAGE_SIZE)?;
     let got = lab.render(v, &s, &flat, IMAGE_SIZE)?;
-    let differ = want
-        .pixels()
-        .zip(got.pixels())
-        .filter(|(a, b)| a != b)
-        .count();
-    r.put(
-        "scale_zero",
-        vec![
-            differ as f32,
-            crate::compare::max_abs_diff(&want, &got) as f32,
-        ],
-    );
     r.put_image(dir, "scale_zero", got)?;
+    // The check compares with normal mapping's picture from the reference's record.
+    if side == Side::Solution {
+        let want = lab.render(Variant::NormalMap, &s, &flat, IMAGE_SIZE)?;
+        r.put_image(dir, "normal_mapping", want)?;
+    }
     for name in probe_scenes() {
         let s = scene(name)?;
         let maps = Maps::new(s.map);
@@ -116,26 +106,44 @@ fn variant(
         let img = lab.render(v, &s, &settings, IMAGE_SIZE)?;
         r.put_image(dir, name, img)?;
         let uv = lab.render_uv(v, &s, &settings, IMAGE_SIZE)?;
-        let t = truth::trace(&maps, &s, IMAGE_SIZE, frames);
-        let e = truth::uv_error(&t, &uv);
         r.put_image(
             dir,
-            &format!("{name}.uv_error"),
-            truth::uv_error_image(&t, &uv),
+            &format!("{name}.uv"),
+            uv_image(uv.iter().map(|p| p.map(|p| p.as_dvec2()))),
         )?;
-        r.put(
-            &format!("{name}.error"),
-            vec![
-                e.mean as f32,
-                e.p95 as f32,
-                e.max as f32,
-                e.compared as f32,
-                e.coverage_mismatch as f32,
-                e.not_finite as f32,
-            ],
-        );
+        // The check reads the ray-traced surface from the reference's record only.
+        if side == Side::Solution {
+            let t = truth::trace(&maps, &s, IMAGE_SIZE, frames);
+            r.put_image(
+                dir,
+                &format!("{name}.truth_uv"),
+                uv_image(t.uv.iter().copied()),
+            )?;
+        }
     }
     Ok(())
+}
+
+/// What a pixel where nothing is drawn holds: a signalling NaN, which no
+/// arithmetic makes (a student's NaN coordinates are quiet ones, and kept).
+const NO_PIXEL: u32 = 0x7f80_0001;
+
+/// Texture coordinates a pixel, `None` where nothing is drawn, as a picture
+/// of their exact floats (`u` then `v` a pixel).
+fn uv_image(uv: impl Iterator<Item = Option<glam::DVec2>>) -> image::RgbaImage {
+    let none = f32::from_bits(NO_PIXEL);
+    let floats: Vec<f32> = uv
+        .flat_map(|p| p.map_or([none; 2], |p| p.as_vec2().to_array()))
+        .collect();
+    crate::grading::numbers::floats_image(&floats, 2 * IMAGE_SIZE.0)
+}
+
+/// [`uv_image`] read back.
+pub fn image_uv(img: &image::RgbaImage) -> Vec<Option<glam::Vec2>> {
+    crate::grading::numbers::image_floats(img)
+        .chunks(2)
+        .map(|c| (c[0].to_bits() != NO_PIXEL).then(|| glam::Vec2::new(c[0], c[1])))
+        .collect()
 }
 
 fn table(gl: &Context, glsl: &Path, task: &str) -> Result<Vec<f32>, Failure> {

@@ -387,9 +387,19 @@ pub fn uv_error_where(
     got: &[Option<Vec2>],
     keep: impl Fn(usize) -> bool,
 ) -> UvError {
+    uv_error_of(&truth.uv, got, keep)
+}
+
+/// [`uv_error_where`] against the truth's texture coordinates alone (as a
+/// recording keeps them).
+pub fn uv_error_of(
+    truth: &[Option<DVec2>],
+    got: &[Option<Vec2>],
+    keep: impl Fn(usize) -> bool,
+) -> UvError {
     let mut errors = Vec::with_capacity(got.len());
     let mut e = UvError::default();
-    for (i, (t, g)) in truth.uv.iter().zip(got).enumerate() {
+    for (i, (t, g)) in truth.iter().zip(got).enumerate() {
         if !keep(i) {
             continue;
         }
@@ -463,9 +473,17 @@ pub const ERROR_IMAGE_MAX: f64 = 2.0;
 /// coordinates are NaN, cyan where only one of the two drew, the background
 /// where neither did.
 pub fn uv_error_image(truth: &Truth, got: &[Option<glam::Vec2>]) -> image::RgbaImage {
-    let (w, h) = truth.size;
+    uv_error_picture(truth.size, &truth.uv, got)
+}
+
+/// [`uv_error_image`] against the truth's texture coordinates alone.
+pub fn uv_error_picture(
+    (w, h): (u32, u32),
+    truth: &[Option<DVec2>],
+    got: &[Option<glam::Vec2>],
+) -> image::RgbaImage {
     let mut img = image::RgbaImage::from_pixel(w, h, image::Rgba(scene::BACKGROUND));
-    for (i, (t, g)) in truth.uv.iter().zip(got).enumerate() {
+    for (i, (t, g)) in truth.iter().zip(got).enumerate() {
         let c = match (t, g) {
             (None, None) => continue,
             (Some(_), Some(g)) if !g.is_finite() => [255, 0, 255],
