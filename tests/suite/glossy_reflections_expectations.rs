@@ -305,3 +305,56 @@ fn glossy_reflections_solution_scenes_within_absolute_bounds() {
         },
     );
 }
+
+/// Lobe samples near their axis (`u.x` from 0 to 1e-4, every α of the cases,
+/// exponents up to 10⁴), where f32's `sqrt(1 - c²)` loses the angle: the
+/// solution's directions stay within `direction_tol` of the f64 lobes, and
+/// some of them are farther than the plain 1e-4 (so the bound is needed, as a
+/// hidden draw found: seed 779's GGX case at `u.x = 3.9e-6`, `α = 0.09`, off
+/// by 2.7e-4). A wrong formula stays caught: its errors are tenths there.
+#[test]
+fn glossy_reflections_lobe_directions_near_the_axis_within_f32s_bound() {
+    use framework::labs::glossy_reflections::grade::direction_tol;
+    use framework::labs::glossy_reflections::{cases::ALPHAS, Tasks};
+    let solution = glossy_reflections_solution::Solution;
+    let near = [0.0, 1e-9, 1e-8, 3e-8, 1e-7, 4e-7, 1e-6, 3.9e-6, 1e-5, 1e-4];
+    let views = [Vec3::Z, Vec3::new(-0.0469, -0.8655, 0.4988).normalize()];
+    let (mut over_bound, mut over_plain, mut cases) = (vec![], 0, 0);
+    let mut check = |what: String, got: Vec3, want: DVec3, tol: f64| {
+        cases += 1;
+        let e = (got.as_dvec3() - want).length();
+        over_plain += usize::from(e > 1e-4);
+        if e > tol {
+            over_bound.push(format!("{what}: off by {e:.2e}, bound {tol:.2e}"));
+        }
+    };
+    for &ux in &near {
+        for uy in [0.0f32, 0.3465, 0.8] {
+            let u = framework::glam::Vec2::new(ux, uy);
+            for &a in &ALPHAS {
+                for v in views {
+                    let (got, _) = solution.ggx_lobe(u, a, v);
+                    let (want, _) = truth::ggx(u.as_dvec2(), a as f64, v.as_dvec3());
+                    let h = (v.as_dvec3() + want).normalize();
+                    let tol = direction_tol(h.cross(DVec3::Z).length(), 4.0);
+                    check(format!("GGX u = {u:?}, α = {a}, v = {v:?}"), got, want, tol);
+                }
+            }
+            for s in [100.0f32, 1000.0, 1.0e4] {
+                let (got, _) = solution.phong_lobe(u, s);
+                let (want, _) = truth::phong(u.as_dvec2(), s as f64);
+                let tol = direction_tol(want.cross(DVec3::Z).length(), 1.0);
+                check(format!("Phong u = {u:?}, s = {s}"), got, want, tol);
+            }
+        }
+    }
+    assert!(
+        over_bound.is_empty(),
+        "{} of {cases} samples near the axis beyond f32's bound: {over_bound:?}",
+        over_bound.len()
+    );
+    assert!(
+        over_plain > 0,
+        "no sample of {cases} near the axis is farther than 1e-4: the sweep misses the regime"
+    );
+}

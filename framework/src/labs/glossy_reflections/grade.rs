@@ -192,6 +192,24 @@ pub fn radical_inverse(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
 const DIRECTION_TOL: f64 = 1e-4;
 const PDF_TOL: f64 = 3e-3;
 
+/// The tolerance on a sampled direction whose angle to its lobe's axis has
+/// sine `sin_theta`, moved `gain` times as far by the step after (1 for Phong's
+/// `l` itself, up to 4 for GGX's `l = 2 (v·h) h - v` from `h`): f32's
+/// `sqrt(1 - c²)` carries the few ulps `δ` of `c²` (8 × 2⁻²⁴, its own rounding
+/// and `c`'s from `u.x`) as `δ / (2 sin θ)`, and as `√δ` at most where
+/// `sin θ < √δ`. Near the axis (`u.x` within 1e-6 of 0 at a small `α` or a
+/// large exponent), this is f32's own limit, up to 2.8e-3 for GGX; elsewhere it
+/// adds under 1e-5 to [`DIRECTION_TOL`].
+pub fn direction_tol(sin_theta: f64, gain: f64) -> f64 {
+    let delta = 8.0 * 2f64.powi(-24);
+    DIRECTION_TOL + gain * (delta / (2.0 * sin_theta)).min(delta.sqrt())
+}
+
+/// The sine of the angle between unit vectors `a` and `b`.
+fn sin_between(a: DVec3, b: DVec3) -> f64 {
+    a.cross(b).length()
+}
+
 /// Task 1b against [`truth::phong`].
 pub fn phong(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     let got = student.get("l");
@@ -211,7 +229,8 @@ pub fn phong(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
             continue;
         }
         let (l, p) = (DVec3::from_slice(w), w[3]);
-        dir.case((d3(g) - l).length() <= DIRECTION_TOL, || {
+        let tol = direction_tol(sin_between(l, DVec3::Z), 1.0);
+        dir.case((d3(g) - l).length() <= tol, || {
             format!(
                 "u = {u:?}, s = {s}: expected {:?}, got {:?}",
                 l.as_vec3(),
@@ -249,7 +268,9 @@ pub fn ggx(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
             continue;
         }
         let (l, p) = (DVec3::from_slice(w), w[3]);
-        dir.case((d3(g) - l).length() <= DIRECTION_TOL, || {
+        let h = (v.as_dvec3() + l).normalize_or_zero();
+        let tol = direction_tol(sin_between(h, DVec3::Z), 4.0);
+        dir.case((d3(g) - l).length() <= tol, || {
             format!(
                 "u = {u:?}, α = {a}, v = {v:?}: expected {:?}, got {:?}",
                 l.as_vec3(),
@@ -491,7 +512,15 @@ pub fn lobe_sample(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
         }
         let (l, p, vh) = (DVec3::from_slice(w), w[3], w[4]);
         let pdf_ok = lobe == Lobe::Ggx && vh.abs() <= 1e-3 || !pdf_off(g[3] as f64, p, PDF_TOL);
-        t.case((d3(g) - l).length() <= 2.0 * DIRECTION_TOL && pdf_ok, || format!("u = ({}, {}), roughness {}, n = {n:?}, v = {v:?}: expected {:?} of density {p:.5}, got {g:?}", s.x, s.y, s.w, l.as_vec3()));
+        // About r = 2 (n·v) n - v for Phong, h about n for GGX.
+        let (nd, vd) = (n.as_dvec3(), v.as_dvec3());
+        let sin_theta = match lobe {
+            Lobe::Phong => sin_between(l, (2.0 * nd.dot(vd) * nd - vd).normalize()),
+            Lobe::Ggx => sin_between((vd + l).normalize_or_zero(), nd),
+        };
+        let tol =
+            DIRECTION_TOL + direction_tol(sin_theta, if lobe == Lobe::Ggx { 4.0 } else { 1.0 });
+        t.case((d3(g) - l).length() <= tol && pdf_ok, || format!("u = ({}, {}), roughness {}, n = {n:?}, v = {v:?}: expected {:?} of density {p:.5}, got {g:?}", s.x, s.y, s.w, l.as_vec3()));
     }
     let [phong, ggx] = tallies;
     vec![
