@@ -7,7 +7,6 @@
 use crate::common;
 
 use framework::grading::Outcome;
-use framework::lab::Side;
 
 /// Tests whose checks read no answer at all, and why.
 const NO_ANSWER: [(&str, &str); 5] = [
@@ -60,18 +59,17 @@ fn tampered(outcome: &Outcome) -> Outcome {
 
 #[test]
 fn recorded_checks_fail_the_solution_against_a_tampered_recording() {
-    let (_turn, gl) = common::gl();
     let listed = |name: &str| NO_ANSWER.iter().any(|(p, _)| name.starts_with(p));
     let (mut ignored, mut excused) = (Vec::new(), Vec::new());
     for lab in labs::LABS {
         let name = lab.info().name;
-        let glsl = lab.glsl(Side::Solution);
         for probe in framework::lab::probes(*lab) {
             let dir = common::scratch(&format!("recorded/{name}/{}", probe.name));
+            // The suite's recording of the public cases: the solution's outcome as
+            // `labs grade --recorded` reads it back.
+            let at = common::recorded().join(name).join(&probe.name);
             let outcome =
-                framework::lab::run_probe(*lab, &probe, Side::Solution, &glsl, Some(&gl), &dir)
-                    .and_then(|r| Outcome::from_record(r, &dir))
-                    .unwrap_or_else(|f| panic!("{name}.{}: {}", probe.name, f.message()));
+                Outcome::load(&at).unwrap_or_else(|f| panic!("{}: {}", at.display(), f.message()));
             let out = dir.join("pictures");
             let honest = probe.grade(Ok(&outcome), Ok(&outcome), &out);
             assert!(
