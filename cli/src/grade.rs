@@ -110,16 +110,20 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
     let reference_base = work.join(format!("reference-{:016x}", nonce()));
     let reference_jobs = trusted_jobs(&opts.labs, &reference_base);
     let trusted = Runner::trusted(&exe, opts);
-    let (reference, cached) = match &opts.recorded {
-        Some(dir) => (recorded_outcomes(dir, &reference_jobs), 0),
+    let (reference, [cached, unseeded]) = match &opts.recorded {
+        Some(dir) => (recorded_outcomes(dir, &reference_jobs), [0, 0]),
         None => reference_outcomes(opts, &trusted, reference_jobs, threads),
     };
     if reference_base.exists() {
         std::fs::remove_dir_all(&reference_base)
             .map_err(|e| format!("cannot remove {}: {e}", reference_base.display()))?;
     }
-    // The solutions graded as the student side are trusted code.
-    let student = if student_side == Side::Solution {
+    // The solutions graded as the student side are trusted code, and the very
+    // workers the reference ran: graded on its outcomes. Against a recording
+    // (made elsewhere, or before a change) they run here.
+    let student = if student_side == Side::Solution && opts.recorded.is_none() {
+        reference.clone()
+    } else if student_side == Side::Solution {
         let jobs = trusted_jobs(&opts.labs, &work.join(format!("graded-{:016x}", nonce())));
         run_jobs(&trusted, &jobs, threads, "graded")
     } else {
@@ -166,6 +170,11 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
     if cached > 0 {
         results.output.push_str(&format!(
             "\nthe reference's outcomes of {cached} probes came from earlier gradings\n(target/labs-cache/reference); --fresh-reference runs them again"
+        ));
+    }
+    if unseeded > 0 {
+        results.output.push_str(&format!(
+            "\n{unseeded} of them draw no case from the seed: the public cases' outcomes"
         ));
     }
     if student_side == Side::Exercise {
@@ -234,13 +243,20 @@ impl Glsl {
 }
 
 /// The reference's outcomes: those the cache keeps, the others run (and kept).
+/// At a seed of its own, a probe whose public outcome drew no case from the
+/// seed ([`Record::seeded`]) is taken from the public cases' key: the same
+/// outcome, and the server's hidden gradings run only the probes that draw.
+/// With how many came from the cache, and how many of those from the public key.
+///
+/// [`Record::seeded`]: framework::grading::Record::seeded
 fn reference_outcomes(
     opts: &Options,
     trusted: &Runner,
     jobs: Vec<Job>,
     threads: usize,
-) -> (Vec<Result<Outcome, Failure>>, usize) {
-    let cache = (|| {
+) -> (Vec<Result<Outcome, Failure>>, [usize; 2]) {
+    // The caches of this seed's key and, at another seed, the public cases'.
+    let [cache, public] = (|| {
         let renderer = framework::context::HeadlessContext::new().ok()?.describe();
         // Seed 0 however it is spelt (`LABS_SEED=0`, `--seed 0`, none): one
         // key. The display's variables choose no GL for a headless reference
@@ -254,14 +270,32 @@ fn reference_outcomes(
             .filter(|kv| !unkeyed(kv))
             .collect();
         kept.sort();
-        ReferenceCache::open(trusted.exe, &renderer, &kept).ok()
-    })();
+        let seeded = kept.iter().any(|(k, _)| k == framework::rng::SEED_VARIABLE);
+        let this = ReferenceCache::open(trusted.exe, &renderer, &kept).ok();
+        kept.retain(|(k, _)| k != framework::rng::SEED_VARIABLE);
+        let public = seeded
+            .then(|| ReferenceCache::open(trusted.exe, &renderer, &kept).ok())
+            .flatten();
+        Some([this, public])
+    })()
+    .unwrap_or_default();
     // Fresh: every reference worker runs, and what it gives is kept anew.
+    let mut unseeded = 0;
     let kept: Vec<Option<Outcome>> = jobs
         .iter()
         .map(|j| {
-            let cache = cache.as_ref().filter(|_| !opts.fresh_reference)?;
-            cache.get(j.lab.info().name, &j.probe)
+            if opts.fresh_reference {
+                return None;
+            }
+            let (lab, probe) = (j.lab.info().name, &j.probe);
+            cache.as_ref()?.get(lab, probe).or_else(|| {
+                let o = public
+                    .as_ref()?
+                    .get(lab, probe)
+                    .filter(|o| !o.record.seeded)?;
+                unseeded += 1;
+                Some(o)
+            })
         })
         .collect();
     let (missing, order): (Vec<Job>, Vec<usize>) = jobs
@@ -282,7 +316,7 @@ fn reference_outcomes(
         out[i] = result;
     }
     let cached = out.len() - missing.len();
-    (out, cached)
+    (out, [cached, unseeded])
 }
 
 /// The jobs of the solutions' side (trusted code) of `labs`, under `base`.
@@ -341,7 +375,7 @@ pub fn record(opts: &Options, into: &Path) -> Result<(usize, usize), String> {
         .iter()
         .map(|j| (j.lab.info().name, j.probe.clone()))
         .collect();
-    let (outcomes, cached) = reference_outcomes(opts, &trusted, jobs, opts.jobs.max(1));
+    let (outcomes, [cached, _]) = reference_outcomes(opts, &trusted, jobs, opts.jobs.max(1));
     let mut renderer = None;
     for ((lab, probe), outcome) in names.iter().zip(&outcomes) {
         let outcome = outcome.as_ref().map_err(|f| {

@@ -9,7 +9,9 @@ use std::time::{Duration, Instant};
 pub struct GradeArgs {
     /// Labs to grade (default: every implemented lab).
     labs: Vec<String>,
-    /// Grade the reference solutions themselves; they must score 100%.
+    /// Grade the reference solutions themselves; they must score 100%. Their
+    /// outcomes are the reference's, run once (or taken from the cache); with
+    /// --recorded, they run here and are graded against the recording.
     #[arg(long, conflicts_with_all = ["submission", "class"])]
     reference: bool,
     /// A student's copy of the project (or of its `exercises/`), built in a scratch copy.

@@ -36,9 +36,12 @@ pub fn main(lab: &dyn Lab, probe: &str, side: Side, dir: &Path) -> Result<(), St
     };
     let gl = ctx.as_deref();
     match framework::lab::run_mixed(p, side, &glsl, gl, dir) {
-        Ok(record) => record
-            .save(dir)
-            .map_err(|e| format!("cannot write the record: {e}")),
+        Ok(mut record) => {
+            record.seeded = framework::rng::drew_cases();
+            record
+                .save(dir)
+                .map_err(|e| format!("cannot write the record: {e}"))
+        }
         Err(f) => write_failure(dir, &f),
     }
 }

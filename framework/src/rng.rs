@@ -2,6 +2,7 @@
 //! the seed that chooses which cases the probes draw.
 
 use glam::{Vec2, Vec3};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::OnceLock;
 
 /// The variable that chooses the probes' random cases: unset or `0`, the
@@ -27,6 +28,15 @@ pub fn parse_seed(text: &str) -> u64 {
     })
 }
 
+/// Set by [`Rng::cases`]: whether this process drew a case from the seed.
+static DREW: AtomicBool = AtomicBool::new(false);
+
+/// Whether this process has drawn any case from the seed: a grading worker
+/// that has not (it runs one probe) gives the same outcome at every seed.
+pub fn drew_cases() -> bool {
+    DREW.load(Ordering::Relaxed)
+}
+
 pub struct Rng(u64);
 
 impl Rng {
@@ -37,6 +47,7 @@ impl Rng {
     /// The generator of a probe's random cases, its stream `stream` of this
     /// process's [`case_seed`]: at seed 0, `Rng::new(stream)` itself.
     pub fn cases(stream: u64) -> Self {
+        DREW.store(true, Ordering::Relaxed);
         match case_seed() {
             0 => Self(stream),
             seed => {

@@ -389,31 +389,19 @@ pub fn assert_deterministic(
     runs.into_iter().next().unwrap_or_default()
 }
 
-/// The solution's outcome of `lab`'s probe `probe`, run in this process on
-/// `gl`: what the grader's checks read as the reference's record.
-pub fn solution_outcome(
-    lab: &str,
-    probe: &str,
-    gl: &framework::Context,
-) -> framework::grading::Outcome {
-    let lab = labs::find(lab).expect("the lab exists");
-    let probes = framework::lab::probes(lab);
-    let p = probes
-        .iter()
-        .find(|p| p.name == probe)
-        .unwrap_or_else(|| panic!("no probe `{probe}`"));
-    let dir = scratch(&format!("solution_outcome/{}/{probe}", lab.info().name));
-    let glsl = framework::lab::glsl_dir(lab.info().name, framework::lab::Side::Solution);
-    framework::lab::run_probe(
-        lab,
-        p,
-        framework::lab::Side::Solution,
-        &glsl,
-        Some(gl),
-        &dir,
-    )
-    .and_then(|r| framework::grading::Outcome::from_record(r, &dir))
-    .unwrap_or_else(|f| panic!("the solution's {probe}: {}", f.message()))
+/// The solution's outcome of `lab`'s probe `probe` as the suite's recording
+/// ([`recorded`]) holds it: what the grader's checks read as the reference's.
+pub fn solution_outcome(lab: &str, probe: &str) -> framework::grading::Outcome {
+    let at = recorded().join(lab).join(probe);
+    framework::grading::Outcome::load(&at)
+        .unwrap_or_else(|f| panic!("the solution's {lab}.{probe}: {}", f.message()))
+}
+
+/// The solution's outcomes of `lab` as the suite's recording holds them: a
+/// mistake catalogue's reference, with no run of the solution.
+#[allow(dead_code)]
+pub fn recorded_reference(lab: &str) -> framework::lab::Reference {
+    framework::lab::Reference::read_from(recorded().join(lab))
 }
 
 /// Each of `lab`'s graded scenes, in order, checked against its bound on the
@@ -427,12 +415,11 @@ pub fn assert_scenes_within<B: Copy>(
 ) {
     let named: Vec<&str> = bounds.iter().map(|b| b.0).collect();
     assert_eq!(named, graded, "{lab}: a bound per graded scene");
-    let (_lock, gl) = gl();
     let excess: Vec<String> = bounds
         .iter()
         .flat_map(|&(name, bound)| {
             over(
-                &solution_outcome(lab, &format!("scene.{name}"), &gl),
+                &solution_outcome(lab, &format!("scene.{name}")),
                 name,
                 bound,
             )

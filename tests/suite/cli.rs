@@ -224,27 +224,43 @@ fn cli_grade_reference_scores_full_marks_and_is_deterministic() {
     );
     // The server's hidden tests: the same probes on cases drawn from a seed of
     // their own, which the solutions pass in full as they pass the public ones,
-    // the seed written where a regrade can read it. relief_mapping is left
-    // out: its seeded cases are two small tables, and its scenes, which draw
-    // nothing from the seed, are 29 s of the 73 s this grading takes (2 cores).
+    // the seed written where a regrade can read it. A probe that drew no case
+    // from the seed is the public one's outcome (kept above), never run again.
     let out = dir.join("seeded");
-    let mut args = vec![
+    let (ok, stdout, err) = labs(&[
         "grade",
         "--reference",
-        "--fresh-reference",
         "--seed",
         "4242",
-    ];
-    args.extend(
-        labs::LABS
-            .iter()
-            .map(|l| l.info().name)
-            .filter(|&n| n != "relief_mapping"),
-    );
-    args.extend(["--out", out.to_str().unwrap()]);
-    let (ok, stdout, err) = labs(&args);
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert!(ok, "grade --reference --seed failed:\n{stdout}\n{err}");
     assert!(stdout.contains("cases drawn from seed 4242"), "{stdout}");
+    let unseeded: Vec<String> = labs::LABS
+        .iter()
+        .flat_map(|l| {
+            let name = l.info().name;
+            framework::lab::probes(*l).into_iter().filter_map(move |p| {
+                let at = common::recorded().join(name).join(&p.name);
+                let record = framework::grading::Record::load(&at).expect("recorded");
+                (!record.seeded).then(|| format!("{name}.{}", p.name))
+            })
+        })
+        .collect();
+    assert!(
+        (1..probes).contains(&unseeded.len()),
+        "{} of {probes} probes draw no case from the seed: {unseeded:?}",
+        unseeded.len()
+    );
+    assert!(
+        stdout.contains(&format!(
+            "{} of them draw no case from the seed",
+            unseeded.len()
+        )),
+        "the {} probes that draw no case come from the public ones: {stdout}",
+        unseeded.len()
+    );
     let r = results(&out.join("results.json"));
     assert_eq!(r["extra_data"]["seed"].as_u64(), Some(4242));
     let names: Vec<_> = r["tests"]
@@ -255,11 +271,7 @@ fn cli_grade_reference_scores_full_marks_and_is_deterministic() {
         .collect();
     assert_eq!(
         names,
-        tests
-            .iter()
-            .map(|t| t["name"].clone())
-            .filter(|n| !n.as_str().unwrap().starts_with("relief_mapping."))
-            .collect::<Vec<_>>()
+        tests.iter().map(|t| t["name"].clone()).collect::<Vec<_>>()
     );
     let max: f64 = r["tests"]
         .as_array()

@@ -2,6 +2,7 @@
 //! loses points in the tests it concerns and nowhere else.
 
 use crate::common;
+use std::sync::LazyLock;
 
 use dynamic_reflections_solution::Solution;
 use framework::glam::{Mat4, Vec3};
@@ -13,8 +14,10 @@ use framework::labs::dynamic_reflections::{
 };
 use framework::Context;
 
-/// The solution's outcomes, run once for every mistake of the catalogue.
-static REFERENCE: Reference = Reference::new();
+/// The solution's outcomes as the suite recorded them, read once for every
+/// mistake of the catalogue.
+static REFERENCE: LazyLock<Reference> =
+    LazyLock::new(|| common::recorded_reference("dynamic_reflections"));
 
 /// The solution with one task replaced by a typical wrong version.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -297,9 +297,8 @@ fn environment_mapping_solution_scenes_within_absolute_bounds() {
 /// incidence (`n·u = 0`) and with normals 0.6 to 1.4 long.
 #[test]
 fn environment_mapping_glsl_tasks_never_nan() {
-    let (_lock, gl) = common::gl();
     for (probe, key) in [("sphere_map_glsl", "st"), ("world_reflection", "r")] {
-        let o = common::solution_outcome("environment_mapping", probe, &gl);
+        let o = common::solution_outcome("environment_mapping", probe);
         let values = o.get(key);
         assert!(!values.is_empty(), "{probe}: no values recorded");
         let bad = values.iter().filter(|v| !v.is_finite()).count();

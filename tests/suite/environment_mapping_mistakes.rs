@@ -2,6 +2,7 @@
 //! loses points in the tests it concerns and nowhere else.
 
 use crate::common;
+use std::sync::LazyLock;
 
 use environment_mapping_solution::Solution;
 use framework::glam::{Vec2, Vec3};
@@ -12,8 +13,10 @@ use framework::labs::environment_mapping::{EnvironmentMapping, Tasks};
 use framework::Context;
 use std::path::PathBuf;
 
-/// The solution's outcomes, run once for every mistake of the catalogue.
-static REFERENCE: Reference = Reference::new();
+/// The solution's outcomes as the suite recorded them, read once for every
+/// mistake of the catalogue.
+static REFERENCE: LazyLock<Reference> =
+    LazyLock::new(|| common::recorded_reference("environment_mapping"));
 
 /// The solution with one Rust task replaced by a typical wrong version.
 #[derive(Clone, Copy, Debug)]

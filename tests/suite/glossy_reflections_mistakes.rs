@@ -2,6 +2,7 @@
 //! loses points in the tests it concerns and nowhere else.
 
 use crate::common;
+use std::sync::LazyLock;
 
 use framework::glam::{Vec2, Vec3};
 use framework::glow::{self, HasContext};
@@ -12,8 +13,10 @@ use framework::Context;
 use glossy_reflections_solution::Solution;
 use std::path::PathBuf;
 
-/// The solution's outcomes, run once for every mistake of the catalogue.
-static REFERENCE: Reference = Reference::new();
+/// The solution's outcomes as the suite recorded them, read once for every
+/// mistake of the catalogue.
+static REFERENCE: LazyLock<Reference> =
+    LazyLock::new(|| common::recorded_reference("glossy_reflections"));
 
 /// The solution with one Rust task replaced by a typical wrong version.
 #[derive(Clone, Copy, Debug)]

@@ -3,6 +3,7 @@
 //! given task 1d (the trait's default loop) equals the solution's fast one.
 
 use crate::common;
+use std::sync::LazyLock;
 
 use framework::cpu::{Bvh, Hit};
 use framework::geometry::MeshData;
@@ -14,8 +15,10 @@ use framework::labs::normal_map_generation::{
 use normal_map_generation_solution::Solution;
 use std::collections::BTreeSet;
 
-/// The solution's outcomes, run once for every mistake of the catalogue.
-static REFERENCE: Reference = Reference::new();
+/// The solution's outcomes as the suite recorded them, read once for every
+/// mistake of the catalogue.
+static REFERENCE: LazyLock<Reference> =
+    LazyLock::new(|| common::recorded_reference("normal_map_generation"));
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Mistake {

@@ -47,18 +47,12 @@ fn grade(
     out
 }
 
-/// The reference outcome of every probe, run once.
-fn reference(lab: &dyn Lab, gl: &framework::Context, work: &Path) -> Vec<Result<Outcome, String>> {
-    let glsl = glsl_dir(lab.info().name, Side::Solution);
+/// The reference outcome of every probe, as the suite recorded it.
+fn reference(lab: &dyn Lab) -> Vec<Result<Outcome, String>> {
+    let dir = common::recorded().join(lab.info().name);
     framework::lab::probes(lab)
         .iter()
-        .map(|p| {
-            let dir = work.join("reference").join(&p.name);
-            let _ = std::fs::create_dir_all(&dir);
-            run_probe(lab, p, Side::Solution, &glsl, Some(gl), &dir)
-                .and_then(|r| Outcome::from_record(r, &dir))
-                .map_err(|f| f.message())
-        })
+        .map(|p| Outcome::load(&dir.join(&p.name)).map_err(|f| f.message()))
         .collect()
 }
 
@@ -219,7 +213,7 @@ fn partial_credit_of(lab: &dyn Lab, gl: &framework::Context) -> (Vec<String>, us
     let name = lab.info().name;
     let tasks = lab.tasks();
     let work = common::scratch(&format!("partial_credit_{name}"));
-    let reference = reference(lab, gl, &work);
+    let reference = reference(lab);
     let rust: BTreeSet<&str> = framework::lab::names(lab.rust_tasks())
         .into_iter()
         .collect();

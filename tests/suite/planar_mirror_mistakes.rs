@@ -2,6 +2,7 @@
 //! the solution, fails the tests it concerns and no other.
 
 use crate::common;
+use std::sync::LazyLock;
 
 use framework::glam::{Mat4, Vec3, Vec4};
 use framework::glow::{self, HasContext};
@@ -13,8 +14,10 @@ use planar_mirror_solution::Solution;
 use std::collections::BTreeSet;
 use std::path::PathBuf;
 
-/// The solution's outcomes, run once for every mistake of the catalogue.
-static REFERENCE: Reference = Reference::new();
+/// The solution's outcomes as the suite recorded them, read once for every
+/// mistake of the catalogue.
+static REFERENCE: LazyLock<Reference> =
+    LazyLock::new(|| common::recorded_reference("planar_mirror"));
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Mistake {

@@ -9,9 +9,12 @@ use framework::lab::{glsl_dir, grade_against, Reference, Side, Sides};
 use framework::labs::relief_mapping::ReliefMapping;
 use relief_mapping_solution::Solution;
 use std::path::Path;
+use std::sync::LazyLock;
 
-/// The solution's outcomes, run once for every mistake of the catalogue.
-static REFERENCE: Reference = Reference::new();
+/// The solution's outcomes as the suite recorded them, read once for every
+/// mistake of the catalogue.
+static REFERENCE: LazyLock<Reference> =
+    LazyLock::new(|| common::recorded_reference("relief_mapping"));
 
 /// The tests of `probes` for the GLSL of `dir`, scratch files in `dir/work`.
 fn grade(gl: &framework::Context, probes: &[String], dir: &Path) -> Vec<TestResult> {
@@ -64,20 +67,15 @@ const CURVED_DISPLACEMENT: &[&str] = &[
 ];
 
 const MISTAKES: [Mistake; 20] = [
-    // The control: the solution itself passes every test of every variant.
+    // The control: the solution itself passes every task's test. Its variants
+    // are not run again here: the solution passes them in the grading of the
+    // solutions (tests/suite/cli.rs), and each variant is run below by a
+    // mistake whose other tests must all pass.
     Mistake {
         name: "none",
         from: "return b.xy;",
         to: "return b.xy;",
-        variants: &[
-            "bump",
-            "parallax",
-            "parallax_limited",
-            "steep",
-            "occlusion",
-            "relief",
-            "displacement",
-        ],
+        variants: &[],
         fail: &[],
         hint: "",
     },
@@ -391,6 +389,16 @@ fn relief_mapping_mistakes_glsl() {
         .iter()
         .map(|t| format!("task.{t}"))
         .collect();
+    // Every variant is run by a mistake whose other tests must pass (the
+    // control runs none).
+    let lab = labs::find("relief_mapping").expect("the lab");
+    let unrun: Vec<String> = framework::lab::probes(lab)
+        .iter()
+        .filter_map(|p| p.name.strip_prefix("variant."))
+        .filter(|v| !MISTAKES.iter().any(|m| m.variants.contains(v)))
+        .map(str::to_string)
+        .collect();
+    assert!(unrun.is_empty(), "variants no mistake runs: {unrun:?}");
     let mut wrong = vec![];
     for m in MISTAKES {
         assert!(

@@ -30,6 +30,11 @@ pub struct Record {
         deserialize_with = "nan_from_null"
     )]
     pub truth: BTreeMap<String, Vec<f64>>,
+    /// Whether the worker drew any of the probe's cases from the seed
+    /// ([`crate::rng::drew_cases`]): an outcome that drew none is the same at
+    /// every seed, so a grading at another seed reuses the public one's.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub seeded: bool,
 }
 
 /// A number JSON writes as `null` where it is NaN.

@@ -590,13 +590,16 @@ pub fn grade_in_process(
 }
 
 /// The reference's outcomes of one lab's probes, each run once in this process
-/// and kept: for a mistake catalogue, which grades many exercises of a lab
-/// against the same solution. Hold one per lab, for labs whose solution side
-/// is that lab's solution.
+/// (or read from a recording) and kept: for a mistake catalogue, which grades
+/// many exercises of a lab against the same solution. Hold one per lab, for
+/// labs whose solution side is that lab's solution.
 pub struct Reference {
     outcomes: std::sync::Mutex<std::collections::BTreeMap<String, Arc<Result<Outcome, Failure>>>>,
     /// The probes whose outcomes were recorded and read back whole.
     recorded: std::sync::Mutex<std::collections::BTreeSet<String>>,
+    /// The lab's folder of a `labs record`, whose outcomes are read in place
+    /// of running the solution.
+    from: Option<PathBuf>,
 }
 
 impl Reference {
@@ -604,6 +607,18 @@ impl Reference {
         Self {
             outcomes: std::sync::Mutex::new(std::collections::BTreeMap::new()),
             recorded: std::sync::Mutex::new(std::collections::BTreeSet::new()),
+            from: None,
+        }
+    }
+
+    /// The outcomes that `labs record` wrote for one lab under `dir`
+    /// (`<recording>/<lab>`), each read the first time it is asked for: the
+    /// solution's outcomes as `labs grade --recorded` grades against them,
+    /// with no run of the solution.
+    pub fn read_from(dir: PathBuf) -> Self {
+        Self {
+            from: Some(dir),
+            ..Self::new()
         }
     }
 
@@ -672,10 +687,11 @@ pub fn grade_against(
             run_probe(lab, probe, side, glsl, Some(gl), &dir)
                 .and_then(|r| Outcome::from_record(r, &dir))
         };
-        let want = reference.of(&probe.name, || {
-            run(Side::Solution, "reference", &solution_glsl)
+        let want = reference.of(&probe.name, || match &reference.from {
+            Some(dir) => Outcome::load(&dir.join(&probe.name)),
+            None => run(Side::Solution, "reference", &solution_glsl),
         });
-        if let Ok(outcome) = want.as_ref() {
+        if let (Ok(outcome), None) = (want.as_ref(), &reference.from) {
             // What `labs grade --recorded` grades against must be this outcome.
             reference.recorded(&probe.name, outcome, &work.join("recorded"));
         }
