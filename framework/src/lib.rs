@@ -11,6 +11,8 @@
 /// the tests' inputs): public with the feature `answers`, which only the
 /// project's tests enable, and private to this crate otherwise, so that an
 /// exercise crate built for grading cannot call them.
+// Only the labs' modules use it, which the unit-test build leaves out.
+#[cfg_attr(test, allow(unused_macros))]
 macro_rules! answers {
     ($($m:ident),* $(,)?) => {$(
         #[cfg(feature = "answers")]
@@ -28,16 +30,23 @@ pub mod compare_view;
 pub mod context;
 pub mod core;
 pub mod cpu;
+// The labs' modules and the two layers only they use are left out of the
+// framework's own unit-test build, which compiled the whole crate a second
+// time (84 s of CI's 2-core build, three quarters of it theirs): their unit
+// tests are the suite's (tests/suite/framework_labs.rs).
+#[cfg(not(test))]
 pub mod envmap;
 pub mod geometry;
 pub mod grade_view;
 pub mod grading;
 pub mod lab;
+#[cfg(not(test))]
 pub mod labs;
 pub mod plot;
 pub mod progress;
 pub mod rng;
 pub mod table;
+#[cfg(not(test))]
 pub mod tangent_space;
 pub mod timing;
 pub mod watch;

@@ -16,6 +16,7 @@ mod dynamic_reflections_expectations;
 mod dynamic_reflections_mistakes;
 mod environment_mapping_expectations;
 mod environment_mapping_mistakes;
+mod framework_labs;
 mod gl_floor;
 mod glossy_reflections_expectations;
 mod glossy_reflections_mistakes;

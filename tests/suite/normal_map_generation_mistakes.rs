@@ -121,12 +121,33 @@ impl Tasks for Mutant {
     }
 }
 
-/// Every test of the lab for `exercise` (the lab has no GLSL task).
+impl Mistake {
+    /// The task the mistake is made in (`None`: the control, every task).
+    fn task(self) -> Option<&'static str> {
+        Some(match self {
+            Mistake::None => return None,
+            Mistake::ClampWraps => "height_at",
+            Mistake::SobelNotDividedBy8 | Mistake::CentralNotHalved => "gradient",
+            Mistake::DirectXNotFlipped => "tangent_normal",
+            Mistake::CastForwardOnly => "cast",
+            Mistake::FaceNormalNotInterpolated => "hit_normal",
+            Mistake::TangentIgnoresHandedness => "to_tangent_space",
+            Mistake::DilateReadsThisRound => "dilate",
+            Mistake::RasterStrictEdges => "rasterize_uv",
+        })
+    }
+}
+
+/// The tests of the lab for mistake `m` (the lab has no GLSL task): those of
+/// every probe that runs the mistake's task. A probe that does not declare it
+/// runs the solution's (partial_credit.rs checks that no test depends on a
+/// task its probe does not declare), so it cannot see the mistake.
 fn grade(
     gl: &framework::Context,
-    exercise: &dyn Tasks,
+    m: Mistake,
     work: &std::path::Path,
 ) -> Vec<framework::grading::TestResult> {
+    let exercise = &Mutant(m);
     let lab = NormalMapGeneration {
         tasks: Sides {
             exercise,
@@ -134,16 +155,33 @@ fn grade(
         },
         frames: &normal_mapping_solution::Solution,
     };
+    let runs: Vec<String> = framework::lab::probes(&lab)
+        .into_iter()
+        .filter(|p| match m.task() {
+            Some(t) => p.tasks.contains(&t),
+            None => true,
+        })
+        .map(|p| p.name)
+        .collect();
     let glsl = lab.glsl(Side::Exercise);
-    grade_against(&REFERENCE, &lab, gl, |_| true, &glsl, work)
+    grade_against(
+        &REFERENCE,
+        &lab,
+        gl,
+        |p| runs.iter().any(|r| r == p),
+        &glsl,
+        work,
+    )
 }
 
 fn failed_tests(m: Mistake) -> BTreeSet<String> {
     let (_guard, ctx) = common::gl();
     let work = common::scratch(&format!("nmg_mistake_{m:?}"));
-    let results = grade(&ctx, &Mutant(m), &work);
+    let results = grade(&ctx, m, &work);
     common::keep(&format!("normal_map_generation_mistakes.{m:?}"), &results);
-    assert_eq!(results.len(), 15, "every test graded");
+    if m == Mistake::None {
+        assert_eq!(results.len(), 15, "every test graded");
+    }
     results
         .iter()
         .filter(|t| !t.passed())
@@ -241,7 +279,7 @@ fn nmg_mistakes_each_fail_exactly_their_tests() {
 fn nmg_sobel_hint_names_the_factor() {
     let (_guard, ctx) = common::gl();
     let work = common::scratch("nmg_sobel_hint");
-    let r = grade(&ctx, &Mutant(Mistake::SobelNotDividedBy8), &work);
+    let r = grade(&ctx, Mistake::SobelNotDividedBy8, &work);
     let t = r
         .iter()
         .find(|t| t.name.ends_with("gradient.sobel"))
@@ -251,11 +289,12 @@ fn nmg_sobel_hint_names_the_factor() {
         "{}",
         t.output
     );
-    let t = r
-        .iter()
-        .find(|t| t.name.ends_with("tangent_normal"))
-        .unwrap();
-    assert!(t.passed());
+    assert!(
+        r.iter()
+            .filter(|t| t.name.ends_with("tangent_normal"))
+            .all(|t| t.passed()),
+        "{r:?}"
+    );
 }
 
 /// The given loop (the trait's `normal_rows`) and the solution's row-optimised

@@ -116,26 +116,3 @@ pub fn mikktspace(mesh: &MeshData) -> Vec<Option<Vec4>> {
     let _ = bevy_mikktspace::generate_tangents(&mut geo);
     geo.out
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn any_tangent_is_unit_and_orthogonal_everywhere() {
-        let mut worst = 0f32;
-        for i in 0..2000 {
-            let z = -1.0 + 2.0 * (i as f32 + 0.5) / 2000.0;
-            let phi = i as f32 * 2.399_963;
-            let r = (1.0 - z * z).sqrt();
-            let n = Vec3::new(r * phi.cos(), r * phi.sin(), z).normalize();
-            let t = any_tangent(n);
-            worst = worst.max((t.length() - 1.0).abs()).max(t.dot(n).abs());
-        }
-        for n in [Vec3::Z, -Vec3::Z, Vec3::X, -Vec3::Y] {
-            let t = any_tangent(n);
-            worst = worst.max((t.length() - 1.0).abs()).max(t.dot(n).abs());
-        }
-        assert!(worst < 1e-5, "worst deviation {worst}");
-    }
-}

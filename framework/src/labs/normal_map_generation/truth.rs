@@ -166,33 +166,3 @@ pub fn raster(uv: [glam::Vec2; 3], width: u32, height: u32) -> Vec<((u32, u32), 
     }
     out
 }
-
-#[cfg(test)]
-mod tests {
-    use glam::Vec2;
-
-    #[test]
-    fn raster_covers_centres_on_edges_in_either_winding_and_nothing_without_area() {
-        // Legs through texel centres of an 8×8 map: x = 1.5 and y = 1.5 texels.
-        let (a, b, c) = (
-            Vec2::new(1.5 / 8.0, 1.5 / 8.0),
-            Vec2::new(5.5 / 8.0, 1.5 / 8.0),
-            Vec2::new(1.5 / 8.0, 5.5 / 8.0),
-        );
-        let covered = |uv| {
-            let mut v: Vec<(u32, u32)> = super::raster(uv, 8, 8)
-                .into_iter()
-                .filter(|(_, d)| *d >= 0.0)
-                .map(|(t, _)| t)
-                .collect();
-            v.sort();
-            v
-        };
-        let one = covered([a, b, c]);
-        // The centres (x + ½, y + ½) with x, y >= 1 and x + y <= 6: 15 texels.
-        assert_eq!(one.len(), 15, "{one:?}");
-        assert!(one.contains(&(1, 1)) && one.contains(&(5, 1)) && one.contains(&(1, 5)));
-        assert_eq!(covered([a, c, b]), one);
-        assert!(super::raster([a, b, (a + b) * 0.5], 8, 8).is_empty());
-    }
-}

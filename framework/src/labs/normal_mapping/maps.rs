@@ -86,29 +86,3 @@ pub fn sphere_object_space_map_f32(width: u32, height: u32) -> Vec<f32> {
     }
     out
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn bricks_have_grooves_and_flat_tops() {
-        assert_eq!(
-            brick_height(Vec2::new(0.0, 0.0)),
-            0.0,
-            "a joint corner is mortar"
-        );
-        assert_eq!(
-            brick_height(Vec2::new(0.125, 0.0625)),
-            1.0,
-            "a brick's centre is its top"
-        );
-        let n = normals_from_height(256, 3.0, brick_height);
-        let tilted = n.iter().filter(|v| v.z < 0.99).count();
-        assert!(
-            tilted > 256 && tilted < 256 * 256 / 2,
-            "{tilted} tilted texels"
-        );
-        assert!(n.iter().all(|v| (v.length() - 1.0).abs() < 1e-5));
-    }
-}

@@ -417,7 +417,7 @@ pub fn curvature_cost(all: &[(&str, Vec<Point>)]) -> Vec<String> {
 
 /// The wall time `curve` needs for mean error `e`, interpolated log-log between
 /// its points (errors fall as layers grow); `None` outside its range.
-fn time_at_error(points: &[Point], curve: &str, e: f64) -> Option<f64> {
+pub fn time_at_error(points: &[Point], curve: &str, e: f64) -> Option<f64> {
     let c: Vec<&Point> = points.iter().filter(|p| p.series == curve).collect();
     c.windows(2).find_map(|w| {
         let (a, b) = (w[0], w[1]);
@@ -520,66 +520,4 @@ pub fn summary(points: &[Point]) -> Vec<String> {
         ));
     }
     out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn point(series: &'static str, variant: Variant, n: f32, ms: f64, error: f64) -> Point {
-        Point {
-            series,
-            variant,
-            settings: Settings {
-                min_layers: n / 4.0,
-                max_layers: n,
-                baseline: series.ends_with("no_early_exit"),
-                ..Settings::default()
-            },
-            wall_ms: ms,
-            query_ms: 0.0,
-            uv: truth::UvError {
-                mean: error,
-                ..Default::default()
-            },
-            silhouette: truth::UvError::default(),
-            normal_deg: (0.0, 0.0),
-            flip_mean: 0.0,
-        }
-    }
-
-    #[test]
-    fn the_summary_interpolates_at_equal_error_and_names_the_front() {
-        let o = Variant::Occlusion;
-        let points = vec![
-            point("occlusion", o, 8.0, 6.0, 0.3),
-            point("occlusion", o, 16.0, 8.0, 0.1),
-            point("occlusion_fixed_layers", o, 8.0, 8.0, 0.4),
-            point("occlusion_fixed_layers", o, 16.0, 16.0, 0.04),
-            point("occlusion_no_early_exit", o, 8.0, 9.0, 0.3),
-            point("relief", Variant::Relief, 8.0, 12.0, 0.2),
-        ];
-        // The fixed curve's time at 0.1 texel, interpolated log-log between its points.
-        let t = time_at_error(&points, "occlusion_fixed_layers", 0.1).unwrap();
-        let want = (8f64.ln()
-            + (0.1f64.ln() - 0.4f64.ln()) / (0.04f64.ln() - 0.4f64.ln()) * 2f64.ln())
-        .exp();
-        assert!((t - want).abs() < 1e-9, "{t} against {want}");
-        assert!(time_at_error(&points, "occlusion_fixed_layers", 0.5).is_none());
-        let lines = summary(&points).join("\n");
-        assert!(lines.contains("occlusion 8 (6.00 ms"), "{lines}");
-        assert!(
-            !lines.contains("relief 8 (12"),
-            "relief is dominated: {lines}"
-        );
-        assert!(
-            lines
-                .contains("early exit, 8 layers: 6.00 ms against 9.00 ms without (33 % less time)"),
-            "{lines}"
-        );
-        assert!(
-            lines.contains("relief mapping under half a texel (mean): 8 layers"),
-            "{lines}"
-        );
-    }
 }

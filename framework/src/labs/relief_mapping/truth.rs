@@ -503,37 +503,3 @@ pub fn uv_error_picture(
     }
     img
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use glam::Vec2;
-
-    #[test]
-    fn the_error_map_colours_exact_far_nan_and_missing_pixels_apart() {
-        let at = DVec2::new(0.25, 0.5);
-        let truth = Truth {
-            size: (5, 1),
-            uv: vec![Some(at), Some(at), Some(at), Some(at), None],
-            normal: vec![None; 5],
-            image: image::RgbaImage::new(5, 1),
-        };
-        let texel = 1.0 / TILE as f32;
-        let a = at.as_vec2();
-        let got = [
-            Some(a),
-            Some(a + Vec2::new(texel, 0.0)),
-            Some(Vec2::NAN),
-            None,
-            None,
-        ];
-        let img = uv_error_image(&truth, &got);
-        let px = |x| img.get_pixel(x, 0).0;
-        assert_eq!(px(0), [0, 0, 0, 255], "exact: black");
-        // 1 texel of 2: half way, the end of the red ramp and half the yellow one.
-        assert_eq!(px(1), [255, 128, 0, 255], "one texel");
-        assert_eq!(px(2), [255, 0, 255, 255], "NaN: magenta");
-        assert_eq!(px(3), [0, 255, 255, 255], "drawn by one side only: cyan");
-        assert_eq!(px(4), scene::BACKGROUND, "drawn by neither");
-    }
-}
