@@ -233,6 +233,21 @@ impl Head {
     ) -> Ran<'a> {
         self.values(key, move |r| Ok(values(&r.code(tasks))))
     }
+
+    /// [`Head::computes`] case by case: `cases` draws the probe's inputs (in
+    /// the worker, from its seed), `each` runs the code on one of them, and
+    /// the record holds every case's numbers one after the other.
+    pub fn computes_each<'a, T: ?Sized + Sync + 'a, C, N: crate::grading::numbers::Numbers>(
+        self,
+        key: &'static str,
+        tasks: &'a Sides<'a, T>,
+        cases: impl Fn() -> Vec<C> + Sync + 'a,
+        each: impl Fn(&Mixed<'_, T>, C) -> N + Sync + 'a,
+    ) -> Ran<'a> {
+        self.computes(key, tasks, move |code| {
+            crate::grading::numbers::flat(cases().into_iter().map(|c| each(code, c)))
+        })
+    }
 }
 
 impl<'a> Ran<'a> {

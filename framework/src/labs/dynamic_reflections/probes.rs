@@ -87,11 +87,8 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
             }),
         Probe::cpu("face_sees", &["face_sees"])
             .test("skip.face_sees", 2.0)
-            .computes("sees", tasks, |side| {
-                face_sees_cases()
-                    .into_iter()
-                    .map(|(f, c, o, rad)| f32::from(u8::from(side.face_sees(f, c, o, rad))))
-                    .collect()
+            .computes_each("sees", tasks, face_sees_cases, |side, (f, c, o, rad)| {
+                f32::from(u8::from(side.face_sees(f, c, o, rad)))
             })
             .expects("sees", expect::face_sees)
             .check(|c| grade::face_sees(c.reference, c.student)),

@@ -12,7 +12,7 @@ use super::{expect, grade, EnvironmentMapping, Tasks};
 use crate::envmap::sky::Drawn;
 use crate::envmap::window::SceneWindow;
 use crate::grading::table::{table_probe, texels3};
-use crate::grading::{catch, flat, Failure, Record};
+use crate::grading::{catch, Failure, Record};
 use crate::lab::{test, Check, Probe, Run, Side, Verdict};
 use crate::Context;
 use glam::{DVec2, Vec3};
@@ -24,9 +24,7 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
     let mut v = vec![
         Probe::cpu("reflect", &["reflect"])
             .test("reflect.formula", 1.0)
-            .computes("r", tasks, |side| {
-                flat(reflect_cases().into_iter().map(|(u, n)| side.reflect(u, n)))
-            })
+            .computes_each("r", tasks, reflect_cases, |side, (u, n)| side.reflect(u, n))
             .expects("r", || expect::reflect(1.0))
             .expects("plus", || expect::reflect(-1.0))
             .check(|c| grade::reflect(c.reference, c.student)),
@@ -44,16 +42,12 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
             .check(|c| grade::world_reflection(c.reference, c.student)),
         Probe::cpu("sphere_map", &["sphere_map"])
             .test("sphere_map.formula", 1.0)
-            .computes("st", tasks, |side| {
-                flat(directions().into_iter().map(|d| side.sphere_map(d)))
-            })
+            .computes_each("st", tasks, directions, |side, d| side.sphere_map(d))
             .expects("st", expect::sphere_map)
             .check(|c| grade::sphere_map(c.reference, c.student)),
         Probe::cpu("sphere_map_antipode", &["sphere_map"])
             .test("sphere_map.antipode", 1.0)
-            .computes("st", tasks, |side| {
-                flat(antipode_cases().into_iter().map(|d| side.sphere_map(d)))
-            })
+            .computes_each("st", tasks, antipode_cases, |side, d| side.sphere_map(d))
             .check(|c| grade::antipode(c.student.get("st"))),
         Probe::gl("sphere_map_glsl", &["sphere_map_st"])
             .test("sphere_map.glsl", 1.0)
@@ -62,49 +56,34 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
             .check(|c| grade::sphere_map_glsl(c.reference, c.student)),
         Probe::cpu("sphere_map_direction", &["sphere_map_direction"])
             .test("sphere_map.inverse", 2.0)
-            .computes("r", tasks, |side| {
-                inverse_grid()
-                    .into_iter()
-                    .flat_map(|st| match side.sphere_map_direction(st) {
-                        Some(d) => [d.x, d.y, d.z, 1.0],
-                        None => [0.0; 4],
-                    })
-                    .collect()
+            .computes_each("r", tasks, inverse_grid, |side, st| {
+                match side.sphere_map_direction(st) {
+                    Some(d) => [d.x, d.y, d.z, 1.0],
+                    None => [0.0; 4],
+                }
             })
             .expects("r", expect::sphere_map_direction)
             .check(|c| grade::sphere_map_inverse(c.reference, c.student))
             .same_length(&["r"]),
         Probe::cpu("dual_paraboloid", &["dual_paraboloid"])
             .test("dual_paraboloid.formula", 1.0)
-            .computes("st", tasks, |side| {
-                expect::dual_paraboloid_cases()
-                    .into_iter()
-                    .flat_map(|d| {
-                        let (face, st) = side.dual_paraboloid(d);
-                        [face as f32, st.x, st.y]
-                    })
-                    .collect()
+            .computes_each("st", tasks, expect::dual_paraboloid_cases, |side, d| {
+                let (face, st) = side.dual_paraboloid(d);
+                [face as f32, st.x, st.y]
             })
             .expects("st", expect::dual_paraboloid)
             .check(|c| grade::dual_paraboloid(c.reference, c.student)),
         Probe::cpu("lat_long", &["lat_long"])
             .test("lat_long.formula", 1.0)
-            .computes("st", tasks, |side| {
-                flat(lat_long_cases().into_iter().map(|d| side.lat_long(d)))
-            })
+            .computes_each("st", tasks, lat_long_cases, |side, d| side.lat_long(d))
             .expects("st", expect::lat_long)
             .check(|c| grade::lat_long(c.reference, c.student))
             .same_length(&["st"]),
         Probe::cpu("cube_face", &["cube_face"])
             .test("cube.face_table", 2.0)
-            .computes("face_st", tasks, |side| {
-                cube_cases()
-                    .into_iter()
-                    .flat_map(|d| {
-                        let (face, st) = side.cube_face(d);
-                        [face as f32, st.x, st.y]
-                    })
-                    .collect()
+            .computes_each("face_st", tasks, cube_cases, |side, d| {
+                let (face, st) = side.cube_face(d);
+                [face as f32, st.x, st.y]
             })
             .expects("face_st", expect::cube_face)
             .check(|c| grade::cube_face(c.reference, c.student))

@@ -95,13 +95,8 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
     v.extend([
         Probe::cpu("tangent_normal", &["tangent_normal"])
             .test("height.tangent_normal", 1.0)
-            .values("normals", |r| {
-                let side = &r.code(tasks);
-                Ok(flat(
-                    tangent_normal_cases()
-                        .into_iter()
-                        .map(|(g, s, c)| side.tangent_normal(g, s, c)),
-                ))
+            .computes_each("normals", tasks, tangent_normal_cases, |side, (g, s, c)| {
+                side.tangent_normal(g, s, c)
             })
             .expects("normals", || expect::tangent_normals(false))
             .expects("slip.swapped", || expect::tangent_normals(true))
@@ -172,13 +167,8 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
             .check(|c| grade::hit_normal(c.reference, c.student)),
         Probe::cpu("to_tangent_space", &["to_tangent_space"])
             .test("bake.to_tangent_space", 1.0)
-            .values("normals", |r| {
-                let side = &r.code(tasks);
-                Ok(flat(
-                    tangent_space_cases()
-                        .into_iter()
-                        .map(|(o, n, t)| side.to_tangent_space(o, n, t)),
-                ))
+            .computes_each("normals", tasks, tangent_space_cases, |side, (o, n, t)| {
+                side.to_tangent_space(o, n, t)
             })
             .expects("normals", || expect::tangent_space(true, true))
             .expects("slip.handedness", || expect::tangent_space(true, false))

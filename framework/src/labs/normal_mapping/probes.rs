@@ -35,14 +35,11 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
     let mut v = vec![
         Probe::cpu("per_face", &["triangle_tangent"])
             .test("tangent.per_face", 2.0)
-            .computes("frames", tasks, |side| {
-                per_face_cases()
-                    .into_iter()
-                    .flat_map(|(p, uv)| match side.triangle_tangent(p, uv) {
-                        Some((t, b)) => [t.x, t.y, t.z, b.x, b.y, b.z, 1.0],
-                        None => [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-                    })
-                    .collect()
+            .computes_each("frames", tasks, per_face_cases, |side, (p, uv)| match side
+                .triangle_tangent(p, uv)
+            {
+                Some((t, b)) => [t.x, t.y, t.z, b.x, b.y, b.z, 1.0],
+                None => [0.0; 7],
             })
             .check(|c| grade::per_face(c.reference, c.student)),
         Probe::cpu("per_vertex", &["accumulate_vertex_frames"])
@@ -56,23 +53,14 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
             .check(|c| grade::per_vertex(c.reference, c.student)),
         Probe::cpu("gram_schmidt", &["gram_schmidt"])
             .test("tangent.gram_schmidt", 2.0)
-            .computes("frames", tasks, |side| {
-                let out = {
-                    gram_schmidt_cases()
-                        .into_iter()
-                        .map(|(n, t, b)| side.gram_schmidt(n, t, b))
-                        .collect::<Vec<_>>()
-                };
-                flat(out)
+            .computes_each("frames", tasks, gram_schmidt_cases, |side, (n, t, b)| {
+                side.gram_schmidt(n, t, b)
             })
             .check(|c| grade::gram_schmidt(c.reference, c.student)),
         Probe::cpu("handedness", &["handedness"])
             .test("tangent.handedness", 1.0)
-            .computes("m", tasks, |side| {
-                frame_cases()
-                    .into_iter()
-                    .map(|(t, b, n)| side.handedness(t, b, n))
-                    .collect()
+            .computes_each("m", tasks, frame_cases, |side, (t, b, n)| {
+                side.handedness(t, b, n)
             })
             .expects("m", expect::handedness)
             .check(|c| grade::handedness(c.reference, c.student)),
@@ -87,11 +75,8 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
             .check(|c| grade::bitangent(c.reference, c.student)),
         Probe::cpu("encode", &["encode_normal"])
             .test("storage.encode", 1.0)
-            .computes("codes", tasks, |side| {
-                encode_cases()
-                    .into_iter()
-                    .flat_map(|n| side.encode_normal(n).map(f32::from))
-                    .collect()
+            .computes_each("codes", tasks, encode_cases, |side, n| {
+                side.encode_normal(n).map(f32::from)
             })
             .expects("levels", expect::levels)
             .check(|c| grade::encode(c.reference, c.student)),

@@ -6,7 +6,7 @@ use super::passes::{self, GpuScene, Mode};
 use super::{expect, grade, reference, scene, PlanarMirror, Tasks};
 use crate::core::GlState;
 use crate::grading::catch;
-use crate::grading::{flat, Failure, Record};
+use crate::grading::{Failure, Record};
 use crate::lab::{Probe, Run, Side};
 use glam::Mat4;
 
@@ -28,47 +28,31 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
     let mut v = vec![
         Probe::cpu("reflection.by_frame", &["reflection_by_frame"])
             .test("matrix.by_frame", 2.0)
-            .computes("by_frame", tasks, |code| {
-                plane_cases()
-                    .into_iter()
-                    .flat_map(|(n, p)| {
-                        let f = code.reflection_by_frame(n, p);
-                        let mut v = vec![f.is_some() as u8 as f32];
-                        v.extend(flat([f.unwrap_or(Mat4::ZERO)]));
-                        v
-                    })
-                    .collect()
+            .computes_each("by_frame", tasks, plane_cases, |code, (n, p)| {
+                let f = code.reflection_by_frame(n, p);
+                (f.is_some() as u8 as f32, f.unwrap_or(Mat4::ZERO))
             })
             .expects("householder", expect::reflections)
             .check(|c| grade::by_frame(c.reference, c.student)),
         Probe::cpu("reflection.direct", &["reflection_direct"])
             .test("matrix.direct", 2.0)
-            .computes("direct", tasks, |code| {
-                plane_cases()
-                    .into_iter()
-                    .flat_map(|(n, p)| code.reflection_direct(n, p).to_cols_array())
-                    .collect()
+            .computes_each("direct", tasks, plane_cases, |code, (n, p)| {
+                code.reflection_direct(n, p)
             })
             .expects("householder", expect::reflections)
             .check(|c| grade::direct(c.reference, c.student)),
         Probe::cpu("reflected_view", &["reflected_view"])
             .test("matrix.reflected_view", 1.0)
-            .computes("views", tasks, |code| {
-                view_cases()
-                    .into_iter()
-                    .flat_map(|(v, m)| code.reflected_view(v, m).to_cols_array())
-                    .collect()
+            .computes_each("views", tasks, view_cases, |code, (v, m)| {
+                code.reflected_view(v, m)
             })
             .expects("views", || expect::views(false))
             .expects("slip.swapped", || expect::views(true))
             .check(|c| grade::reflected_view(c.reference, c.student)),
         Probe::cpu("clip_plane", &["clip_plane"])
             .test("clip.plane", 1.0)
-            .computes("planes", tasks, |code| {
-                plane_cases()
-                    .into_iter()
-                    .flat_map(|(n, p)| code.clip_plane(n, p).to_array())
-                    .collect()
+            .computes_each("planes", tasks, plane_cases, |code, (n, p)| {
+                code.clip_plane(n, p)
             })
             .expects("planes", expect::planes)
             .check(|c| grade::clip_plane(c.reference, c.student)),
