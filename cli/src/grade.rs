@@ -91,20 +91,25 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
     guard.extend(exe.parent().map(Path::to_path_buf));
     guard.extend(opts.guard.iter().cloned());
     let sandbox = Sandbox::new(&work, &guard, &opts.worker_user, nonce())?;
-    let student_jobs = |base: &Path| -> Result<Vec<Job>, String> {
+    let student_jobs = |base: &Path, reference: &[Result<Outcome, Failure>]| {
         let mut jobs = Vec::new();
+        let mut reference = reference.iter();
         for &lab in &opts.labs {
             for probe in framework::lab::probes(lab) {
+                let inputs = match reference.next() {
+                    Some(Ok(r)) => r.record.inputs.clone(),
+                    _ => Default::default(),
+                };
                 jobs.push(Job {
                     lab,
                     dir: base.join(lab.info().name).join(&probe.name),
-                    handoff: Some(glsl.handoff(lab, &probe, &sandbox.runtime())?),
+                    handoff: Some(glsl.handoff(lab, &probe, &sandbox.runtime(), inputs)?),
                     probe: probe.name,
                     side: Side::Exercise,
                 });
             }
         }
-        Ok(jobs)
+        Ok::<_, String>(jobs)
     };
     let threads = opts.jobs.max(1);
     let reference_base = work.join(format!("reference-{:016x}", nonce()));
@@ -127,7 +132,7 @@ pub fn grade(opts: &Options) -> Result<Results, String> {
         let jobs = trusted_jobs(&opts.labs, &work.join(format!("graded-{:016x}", nonce())));
         run_jobs(&trusted, &jobs, threads, "graded")
     } else {
-        let jobs = student_jobs(&sandbox.base)?;
+        let jobs = student_jobs(&sandbox.base, &reference)?;
         let student_exe = sandbox.prepare(opts.student_exe.as_deref().unwrap_or(&exe))?;
         let runner = Runner {
             exe: &student_exe,
@@ -211,8 +216,15 @@ impl Glsl {
     }
 
     /// What a student worker of `probe` is handed, under the runtime root `rt`:
-    /// the scaffold's shaders and its `tasks.glsl` mixed for the probe.
-    fn handoff(&self, lab: &dyn Lab, probe: &Probe, rt: &Path) -> Result<Vec<u8>, String> {
+    /// the scaffold's shaders, its `tasks.glsl` mixed for the probe, and the
+    /// `inputs` the reference made for it.
+    fn handoff(
+        &self,
+        lab: &dyn Lab,
+        probe: &Probe,
+        rt: &Path,
+        inputs: framework::grading::inputs::Inputs,
+    ) -> Result<Vec<u8>, String> {
         let root = framework::assets::root();
         let mut files: sealed::Files = self
             .shaders
@@ -238,7 +250,12 @@ impl Glsl {
             );
             files.insert(glsl.join("tasks.glsl"), text);
         }
-        serde_json::to_vec(&Handoff { glsl, files }).map_err(|e| e.to_string())
+        serde_json::to_vec(&Handoff {
+            glsl,
+            files,
+            inputs,
+        })
+        .map_err(|e| e.to_string())
     }
 }
 

@@ -38,6 +38,9 @@ pub fn main(lab: &dyn Lab, probe: &str, side: Side, dir: &Path) -> Result<(), St
     match framework::lab::run_mixed(p, side, &glsl, gl, dir) {
         Ok(mut record) => {
             record.seeded = framework::rng::drew_cases();
+            if side == Side::Solution {
+                record.inputs = framework::grading::inputs::made();
+            }
             record
                 .save(dir)
                 .map_err(|e| format!("cannot write the record: {e}"))
@@ -51,6 +54,7 @@ fn receive() -> Result<PathBuf, String> {
     let handoff: Handoff = serde_json::from_reader(std::io::stdin().lock())
         .map_err(|e| format!("the grader's GLSL on standard input: {e}"))?;
     sealed::seal(handoff.files)?;
+    framework::grading::inputs::provide(&handoff.inputs);
     Ok(handoff.glsl)
 }
 

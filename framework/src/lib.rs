@@ -23,6 +23,58 @@ macro_rules! answers {
     )*};
 }
 
+/// Modules of the trusted side alone (see the feature `truth`), public to the
+/// project's tests as [`answers!`]'s are.
+#[cfg_attr(test, allow(unused_macros))]
+macro_rules! trusted {
+    ($($m:ident),* $(,)?) => {$(
+        #[cfg(all(feature = "truth", feature = "answers"))]
+        pub mod $m;
+        #[cfg(all(feature = "truth", not(feature = "answers")))]
+        #[allow(dead_code, unused_imports)]
+        pub(crate) mod $m;
+    )*};
+}
+
+/// A function of the trusted side (`f`, of no argument: what `Ran::expects`
+/// takes), in a build without it one that is never called: a student's worker
+/// computes no answer.
+#[cfg(feature = "truth")]
+#[cfg_attr(test, allow(unused_macros))]
+macro_rules! truth {
+    ($f:expr) => {
+        $f
+    };
+}
+#[cfg(not(feature = "truth"))]
+#[cfg_attr(test, allow(unused_macros))]
+macro_rules! truth {
+    ($f:expr) => {
+        || $crate::lab::untrusted()
+    };
+}
+
+/// A probe's inputs that take a task's answer to make (see
+/// [`grading::inputs`]): `make` on the trusted side, recorded by `labs record`;
+/// read back from the recording in a build without it.
+#[cfg(feature = "truth")]
+#[cfg_attr(test, allow(unused_macros))]
+macro_rules! given {
+    ($key:expr, $make:expr) => {
+        $crate::grading::inputs::recorded($key, $make)
+    };
+}
+#[cfg(not(feature = "truth"))]
+#[cfg_attr(test, allow(unused_macros))]
+macro_rules! given {
+    ($key:expr, $make:expr) => {
+        match $crate::grading::inputs::read($key) {
+            Ok(v) => v,
+            Err(e) => panic!("{e}"),
+        }
+    };
+}
+
 pub mod assets;
 pub mod camera;
 pub mod compare;

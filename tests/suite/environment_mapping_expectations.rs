@@ -10,7 +10,7 @@ use framework::envmap::window::Code;
 use framework::envmap::{directions, sky, Mode};
 use framework::glam::{DVec2, DVec3, Vec2, Vec3};
 use framework::labs::environment_mapping::render::{self, Prepared};
-use framework::labs::environment_mapping::{cases, truth, Tasks};
+use framework::labs::environment_mapping::{cases, inverse, truth, Tasks};
 use framework::rng::Rng;
 
 fn unit_directions(n: usize, seed: u64) -> Vec<DVec3> {
@@ -31,8 +31,9 @@ fn environment_mapping_truth_round_trips() {
         }
         let (face, st) = truth::dual_paraboloid(r);
         worst[2] = worst[2]
-            .max((truth::dual_paraboloid_direction(face, st).expect("on the disc") - r).length());
-        worst[3] = worst[3].max((truth::lat_long_direction(directions::lat_long(r)) - r).length());
+            .max((inverse::dual_paraboloid_direction(face, st).expect("on the disc") - r).length());
+        worst[3] =
+            worst[3].max((inverse::lat_long_direction(directions::lat_long(r)) - r).length());
     }
     // The sphere map loses digits near (0, 0, -1), where m -> 0: 1e-7 there.
     let bound = [1e-12, 1e-7, 1e-12, 1e-12];

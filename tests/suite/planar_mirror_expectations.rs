@@ -239,7 +239,7 @@ fn pm_reflection_forms_agree_on_random_planes() {
         };
         let p = rng.vec3(-1.0, 1.0);
         let d = Solution.reflection_direct(n, p);
-        let truth = reference::householder(n, p);
+        let truth = scene::householder(n, p);
         let err = |m: framework::glam::Mat4| {
             (m - truth)
                 .to_cols_array()
@@ -261,7 +261,7 @@ fn pm_reflection_forms_agree_on_random_planes() {
     let at = Solution
         .reflection_by_frame(-Vec3::Y, p)
         .expect("a matrix at n = -Y");
-    assert!(at.abs_diff_eq(reference::householder(-Vec3::Y, p), grade::MATRIX_TOL));
+    assert!(at.abs_diff_eq(scene::householder(-Vec3::Y, p), grade::MATRIX_TOL));
 }
 
 /// Two facing mirrors: with N bounces the stencil holds each pixel's depth of

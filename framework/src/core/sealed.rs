@@ -60,9 +60,14 @@ pub(crate) fn is_file(path: &Path) -> bool {
 }
 
 /// What the grader writes to a student worker's standard input: the folder its
-/// probe reads `tasks.glsl` from, and every shader file it may read.
+/// probe reads `tasks.glsl` from, every shader file it may read, and the
+/// inputs the reference made for it.
 #[derive(Debug, serde::Serialize, serde::Deserialize)]
 pub struct Handoff {
     pub glsl: PathBuf,
     pub files: Files,
+    /// The inputs of the probe that the reference made with an answer
+    /// ([`crate::grading::inputs`]).
+    #[serde(default)]
+    pub inputs: crate::grading::inputs::Inputs,
 }

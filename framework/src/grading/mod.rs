@@ -2,6 +2,7 @@
 //! failures a probe can end in, and test results in Gradescope's shape.
 
 pub mod cache;
+pub mod inputs;
 pub mod memo;
 pub mod numbers;
 pub use numbers::flat;
@@ -35,6 +36,10 @@ pub struct Record {
     /// every seed, so a grading at another seed reuses the public one's.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub seeded: bool,
+    /// The inputs the trusted side made with a task's answer ([`given!`]),
+    /// which a build without it is given from this record.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub inputs: inputs::Inputs,
 }
 
 /// A number JSON writes as `null` where it is NaN.

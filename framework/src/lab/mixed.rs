@@ -187,6 +187,8 @@ macro_rules! lab {
             }
             )?
             $(
+            // The benchmarks measure against the trusted side's truths.
+            #[cfg(feature = "truth")]
             fn bench(&self, gl: &$crate::Context, out: &std::path::Path) -> $crate::Result<()> {
                 $bench(self, gl, out)
             }

@@ -46,6 +46,14 @@ impl Side {
 
 /// The folder of a side's `tasks.glsl`: derived by the runner, never asked of
 /// student code (which could point it at the solution's).
+/// What stands for an answer in a build without the trusted side (see
+/// `truth!`): only the reference computes answers, and a student's build runs
+/// no reference.
+#[cfg(not(feature = "truth"))]
+pub fn untrusted<T>() -> T {
+    unreachable!("a build without the trusted side computed an answer")
+}
+
 pub fn glsl_dir(lab: &str, side: Side) -> PathBuf {
     crate::assets::root()
         .join(side.folder())
@@ -420,6 +428,9 @@ impl<'a> Probe<'a> {
                 return each(&|t| TestResult::new(&t.name, t.points, false, message.clone()));
             }
         }
+        // A check that draws the probe's inputs again reads those the reference
+        // made with an answer, where this build cannot make them.
+        crate::grading::inputs::provide(&reference.record.inputs);
         let verdicts = (self.check)(&Check {
             reference,
             student,

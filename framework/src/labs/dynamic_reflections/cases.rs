@@ -2,7 +2,7 @@
 //! which the runs (probes.rs) and the checks (`grade.rs`) both read.
 
 use crate::rng::Rng;
-use glam::Vec3;
+use glam::{DVec2, Vec3};
 
 /// The statuses task 1a is asked about, with the name its message must hold
 /// (`None`: any message; the first is the one that is no error).
@@ -132,3 +132,11 @@ pub fn decode(v: &[f32]) -> Vec<Option<String>> {
 
 /// The face side of the orientation probe.
 pub const ORIENTATION_SIZE: u32 = 64;
+
+/// The texel centres of a face that task 2a's check sends through a view:
+/// a 5×5 grid of `(s, t)`.
+pub fn view_grid() -> Vec<DVec2> {
+    (0..5)
+        .flat_map(|j| (0..5).map(move |i| DVec2::new(0.1 + 0.2 * i as f64, 0.1 + 0.2 * j as f64)))
+        .collect()
+}

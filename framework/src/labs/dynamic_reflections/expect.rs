@@ -3,27 +3,18 @@
 //! students' edition leaves out, its public cases' answers recorded instead.
 
 use super::{cases, scene, truth};
-use glam::DVec2;
 
 /// Task 2b: `perspective(90°, 1, near, far)` at the probe's planes.
 pub fn projection() -> Vec<f64> {
     projection_of(cases::CAMERA_PLANES.0, cases::CAMERA_PLANES.1)
 }
 
-/// The texel centres of a face that task 2a's check sends through a view:
-/// a 5×5 grid of `(s, t)`.
-pub fn view_grid() -> Vec<DVec2> {
-    (0..5)
-        .flat_map(|j| (0..5).map(move |i| DVec2::new(0.1 + 0.2 * i as f64, 0.1 + 0.2 * j as f64)))
-        .collect()
-}
-
 /// Task 2a: the exact projection of near 1, far 10, then per face the unit
-/// direction of each of [`view_grid`]'s texels (GL's face table read backwards).
+/// direction of each of [`super::cases::view_grid`]'s texels (GL's face table read backwards).
 pub fn view_directions() -> Vec<f64> {
     let mut v = projection_of(1.0, 10.0);
     for f in 0..6 {
-        for st in view_grid() {
+        for st in super::cases::view_grid() {
             let d = crate::envmap::directions::cube_direction(f, st).normalize();
             v.extend(d.to_array());
         }

@@ -199,7 +199,7 @@ pub fn views(reference: &Outcome, student: &Outcome) -> (Finding, Finding) {
         let m = format!("expected 6 matrices, got {} values", got.len());
         return (Finding::new(false, m.clone()), Finding::new(false, m));
     }
-    let grid = super::expect::view_grid();
+    let grid = super::cases::view_grid();
     let exact = reference.truth_f32("directions");
     if exact.len() != 16 + 6 * grid.len() * 3 {
         let m = crate::grading::no_truth("directions");

@@ -6,9 +6,11 @@ use super::cases::{
     encode, face_sees_cases, CAMERA_CENTRE, CAMERA_PLANES, MAIN_VIEWPORT, ORIENTATION_SIZE,
     PARTIAL, PROBE_SIZE, STATUSES,
 };
+#[cfg(feature = "truth")]
+use super::expect;
 use super::stage::{self, Passes, Stage};
 use super::{dynamic, run, scene};
-use super::{expect, grade, DynamicReflections, Tasks};
+use super::{grade, DynamicReflections, Tasks};
 use crate::core::framebuffer::{bind_window, target_state, Attached};
 use crate::grading::{catch, Failure, Record};
 use crate::lab::{test, Probe, Run, Side, Verdict};
@@ -54,7 +56,7 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
                     .face_projection(CAMERA_PLANES.0, CAMERA_PLANES.1))
                 .to_vec())
             })
-            .expects("projection", expect::projection)
+            .expects("projection", truth!(expect::projection))
             .check(|c| grade::projection(c.reference, c.student)),
         Probe::cpu("face_view", &["face_view"])
             .test("cameras.orientation", 2.0)
@@ -68,7 +70,7 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
                 })?;
                 Ok(r.record().with("views", views))
             })
-            .expects("directions", expect::view_directions)
+            .expects("directions", truth!(expect::view_directions))
             .verdicts(move |c| {
                 let (orientation, centre) = grade::views(c.reference, c.student);
                 vec![
@@ -90,7 +92,7 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
             .computes_each("sees", tasks, face_sees_cases, |side, (f, c, o, rad)| {
                 f32::from(u8::from(side.face_sees(f, c, o, rad)))
             })
-            .expects("sees", expect::face_sees)
+            .expects("sees", truth!(expect::face_sees))
             .check(|c| grade::face_sees(c.reference, c.student)),
     ];
     let frame_tasks: &[&'static str] = &[
@@ -103,7 +105,7 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
         Probe::gl("orientation", frame_tasks)
             .test("scene.orientation", 2.0)
             .run(move |r| orientation_probe(r, &r.code(tasks), env))
-            .expects("satellites", expect::satellites)
+            .expects("satellites", truth!(expect::satellites))
             .check(|c| grade::orientation(c.reference, c.student)),
     );
     let frame_tasks: &[&'static str] = &[
@@ -380,6 +382,7 @@ fn scene_probe(
         rec.put_image(r.dir, "faces_last", b)?;
     }
     // The check reads the faces to render from the reference's record only.
+    #[cfg(feature = "truth")]
     if r.side == Side::Solution {
         let faces = expect::scene_faces(name)
             .ok_or_else(|| Failure::Error(format!("no scene `{name}`")))?;

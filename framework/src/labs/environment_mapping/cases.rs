@@ -64,6 +64,14 @@ pub fn directions() -> Vec<Vec3> {
     v
 }
 
+/// The directions task 2d's probe maps: the cases, then one on each side of `rz = 0`.
+pub fn dual_paraboloid_cases() -> Vec<Vec3> {
+    directions()
+        .into_iter()
+        .chain([Vec3::X, Vec3::new(0.6, -0.8, 0.0)])
+        .collect()
+}
+
 /// Where the sphere map's `m` is 0 or underflows in f32: every point of the rim
 /// is right there.
 pub fn antipode_cases() -> Vec<Vec3> {

@@ -67,17 +67,9 @@ pub fn sphere_map_direction() -> Vec<f64> {
         .collect()
 }
 
-/// The directions task 2d's probe maps: the cases, then one on each side of `rz = 0`.
-pub fn dual_paraboloid_cases() -> Vec<Vec3> {
-    cases::directions()
-        .into_iter()
-        .chain([Vec3::X, Vec3::new(0.6, -0.8, 0.0)])
-        .collect()
-}
-
 /// Task 2d: Heidrich & Seidel's `(map, s, t)` in f64.
 pub fn dual_paraboloid() -> Vec<f64> {
-    dual_paraboloid_cases()
+    cases::dual_paraboloid_cases()
         .iter()
         .flat_map(|d| {
             let (face, st) = truth::dual_paraboloid(d.as_dvec3());

@@ -6,10 +6,13 @@
 //! grading) is the scaffold below.
 
 pub mod app;
+#[cfg(feature = "truth")]
 pub mod bench;
 pub mod env;
+pub mod inverse;
 pub mod render;
-answers!(cases, expect, grade, probes, truth);
+answers!(cases, grade, probes);
+trusted!(expect, truth);
 
 use crate::Context;
 use glam::{Vec2, Vec3};

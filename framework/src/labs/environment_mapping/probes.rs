@@ -3,12 +3,14 @@
 //! compares the records.
 
 use super::cases::{
-    antipode_cases, cube_cases, directions, inverse_grid, lat_long_cases, reflect_cases,
-    texel_cases, upload_faces, view_cases, view_to_world, GPU_SIZE, IMAGE_SIZE, UPLOAD_SIZE,
-    UPLOAD_STATE,
+    antipode_cases, cube_cases, directions, dual_paraboloid_cases, inverse_grid, lat_long_cases,
+    reflect_cases, texel_cases, upload_faces, view_cases, view_to_world, GPU_SIZE, IMAGE_SIZE,
+    UPLOAD_SIZE, UPLOAD_STATE,
 };
+#[cfg(feature = "truth")]
+use super::expect;
 use super::render::{self};
-use super::{expect, grade, EnvironmentMapping, Tasks};
+use super::{grade, EnvironmentMapping, Tasks};
 use crate::envmap::sky::Drawn;
 use crate::envmap::window::SceneWindow;
 use crate::grading::table::{table_probe, texels3};
@@ -25,25 +27,30 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
         Probe::cpu("reflect", &["reflect"])
             .test("reflect.formula", 1.0)
             .computes_each("r", tasks, reflect_cases, |side, (u, n)| side.reflect(u, n))
-            .expects("r", || expect::reflect(1.0))
-            .expects("plus", || expect::reflect(-1.0))
+            .expects("r", truth!(|| expect::reflect(1.0)))
+            .expects("plus", truth!(|| expect::reflect(-1.0)))
             .check(|c| grade::reflect(c.reference, c.student)),
         Probe::gl("world_reflection", &["world_reflection"])
             .test("reflect.world_space", 2.0)
             .values("r", |r| world_reflection_probe(r.gl()?, r.glsl))
-            .expects("r", || expect::world_reflection(true, false, true))
-            .expects("view_space", || {
-                expect::world_reflection(false, false, true)
-            })
-            .expects("towards_eye", || expect::world_reflection(true, true, true))
-            .expects("raw_normal", || {
-                expect::world_reflection(true, false, false)
-            })
+            .expects("r", truth!(|| expect::world_reflection(true, false, true)))
+            .expects(
+                "view_space",
+                truth!(|| { expect::world_reflection(false, false, true) }),
+            )
+            .expects(
+                "towards_eye",
+                truth!(|| expect::world_reflection(true, true, true)),
+            )
+            .expects(
+                "raw_normal",
+                truth!(|| { expect::world_reflection(true, false, false) }),
+            )
             .check(|c| grade::world_reflection(c.reference, c.student)),
         Probe::cpu("sphere_map", &["sphere_map"])
             .test("sphere_map.formula", 1.0)
             .computes_each("st", tasks, directions, |side, d| side.sphere_map(d))
-            .expects("st", expect::sphere_map)
+            .expects("st", truth!(expect::sphere_map))
             .check(|c| grade::sphere_map(c.reference, c.student)),
         Probe::cpu("sphere_map_antipode", &["sphere_map"])
             .test("sphere_map.antipode", 1.0)
@@ -52,7 +59,7 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
         Probe::gl("sphere_map_glsl", &["sphere_map_st"])
             .test("sphere_map.glsl", 1.0)
             .values("st", |r| sphere_map_probe(r.gl()?, r.glsl))
-            .expects("st", expect::sphere_map)
+            .expects("st", truth!(expect::sphere_map))
             .check(|c| grade::sphere_map_glsl(c.reference, c.student)),
         Probe::cpu("sphere_map_direction", &["sphere_map_direction"])
             .test("sphere_map.inverse", 2.0)
@@ -62,21 +69,21 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
                     None => [0.0; 4],
                 }
             })
-            .expects("r", expect::sphere_map_direction)
+            .expects("r", truth!(expect::sphere_map_direction))
             .check(|c| grade::sphere_map_inverse(c.reference, c.student))
             .same_length(&["r"]),
         Probe::cpu("dual_paraboloid", &["dual_paraboloid"])
             .test("dual_paraboloid.formula", 1.0)
-            .computes_each("st", tasks, expect::dual_paraboloid_cases, |side, d| {
+            .computes_each("st", tasks, dual_paraboloid_cases, |side, d| {
                 let (face, st) = side.dual_paraboloid(d);
                 [face as f32, st.x, st.y]
             })
-            .expects("st", expect::dual_paraboloid)
+            .expects("st", truth!(expect::dual_paraboloid))
             .check(|c| grade::dual_paraboloid(c.reference, c.student)),
         Probe::cpu("lat_long", &["lat_long"])
             .test("lat_long.formula", 1.0)
             .computes_each("st", tasks, lat_long_cases, |side, d| side.lat_long(d))
-            .expects("st", expect::lat_long)
+            .expects("st", truth!(expect::lat_long))
             .check(|c| grade::lat_long(c.reference, c.student))
             .same_length(&["st"]),
         Probe::cpu("cube_face", &["cube_face"])
@@ -85,7 +92,7 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
                 let (face, st) = side.cube_face(d);
                 [face as f32, st.x, st.y]
             })
-            .expects("face_st", expect::cube_face)
+            .expects("face_st", truth!(expect::cube_face))
             .check(|c| grade::cube_face(c.reference, c.student))
             .same_length(&["face_st"]),
         Probe::gl("cube_gpu", &["cube_face"])
@@ -108,7 +115,7 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
                 rec.put("student", student);
                 Ok(rec)
             })
-            .expects("table_texels", expect::table_texels)
+            .expects("table_texels", truth!(expect::table_texels))
             .verdicts(|c| {
                 let (texel, ties) = grade::cube_gpu(c.reference, c.student);
                 vec![
@@ -301,9 +308,12 @@ fn upload_probe(r: &Run, tasks: &dyn super::Tasks) -> Result<Record, Failure> {
 fn scene_probe(r: &Run, tasks: &dyn super::Tasks, name: &str) -> Result<Record, Failure> {
     let (scene, prepared) = super::app::Window.probe_scene(r, tasks, render::scene, name)?;
     let frame = prepared.render(r.gl()?, &scene.camera, IMAGE_SIZE)?;
+    // Written to on the trusted side alone.
+    #[cfg_attr(not(feature = "truth"), allow(unused_mut))]
     let mut rec = frame.record(r)?;
     // The check reads the exact picture from the reference's record only (the
     // per-vertex scenes' too, which the expectations bound).
+    #[cfg(feature = "truth")]
     if r.side == Side::Solution {
         let exact = expect::exact_image(name)
             .ok_or_else(|| Failure::Error(format!("no exact picture of scene `{name}`")))?;

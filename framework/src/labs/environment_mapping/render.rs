@@ -2,7 +2,7 @@
 //! parameterisations, looked up per fragment or per vertex, and the background
 //! drawn last, on the far plane, where no object covers it.
 
-use super::{truth, Tasks};
+use super::Tasks;
 use crate::camera::OrbitCamera;
 use crate::core::preprocess::Todo;
 use crate::core::{owned, GpuMesh, Program, Texture2d};
@@ -130,10 +130,12 @@ const TORUS: (f32, f32, f32) = (0.9, 0.38, 1.0);
 
 impl Scene {
     /// The exact surface the mesh approximates, for the truth.
-    pub fn surface(&self) -> truth::Surface {
+    #[cfg(feature = "truth")]
+    pub fn surface(&self) -> super::truth::Surface {
+        use super::truth::Surface;
         match self.shape {
-            Shape::Sphere => truth::Surface::Sphere,
-            Shape::Torus => truth::Surface::Torus {
+            Shape::Sphere => Surface::Sphere,
+            Shape::Torus => Surface::Torus {
                 major: TORUS.0 as f64,
                 minor: TORUS.1 as f64,
                 rotation: glam::DMat3::from_rotation_x(TORUS.2 as f64),
@@ -182,9 +184,9 @@ pub fn map_2d(
                 Mapping::DualParaboloid => {
                     let face = (i >= size) as usize;
                     let local = DVec2::new(st.x * 2.0 - face as f64, st.y);
-                    truth::dual_paraboloid_direction(face, local).map(|d| d.as_vec3())
+                    super::inverse::dual_paraboloid_direction(face, local).map(|d| d.as_vec3())
                 }
-                Mapping::LatLong => Some(truth::lat_long_direction(st).as_vec3()),
+                Mapping::LatLong => Some(super::inverse::lat_long_direction(st).as_vec3()),
                 Mapping::Cube => None,
             };
             let c = d

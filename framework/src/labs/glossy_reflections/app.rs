@@ -3,8 +3,8 @@
 //! the roughness and the exposure change the picture without prefiltering again
 //! (the map holds every roughness).
 
+use super::given::Lobe;
 use super::render::{self, Method, Mode, Prepared, Scene, Shape};
-use super::truth::Lobe;
 use super::{GlossyReflections, Tasks, INFO};
 use crate::camera::OrbitCamera;
 use crate::compare_view::{combo, exposure, number_combo};

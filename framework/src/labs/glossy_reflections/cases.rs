@@ -86,7 +86,7 @@ pub fn level_cases() -> Vec<(u32, u32)> {
 /// A unit normal and a unit view on its side (`n·v` from 0.02 to 1).
 pub(super) fn normal_and_view(rng: &mut Rng) -> (Vec3, Vec3) {
     let n = rng.unit();
-    let (x, y) = super::truth::frame(n.as_dvec3());
+    let (x, y) = super::given::frame(n.as_dvec3());
     let local = view_above(rng);
     let v = (x * local.x as f64 + y * local.y as f64 + n.as_dvec3() * local.z as f64)
         .normalize()
@@ -253,4 +253,20 @@ pub const DRAW_STATE: [&str; 11] = [
 /// The pixels the sampled scene's truth is checked at, GL's order.
 pub fn truth_pixels() -> impl Iterator<Item = (u32, u32)> {
     crate::compare::grid(IMAGE_SIZE, PIXEL_STRIDE)
+}
+
+/// The lobe a case's code names: 0 Phong, else GGX.
+pub fn lobe_of(code: f32) -> super::given::Lobe {
+    if code == 0.0 {
+        super::given::Lobe::Phong
+    } else {
+        super::given::Lobe::Ggx
+    }
+}
+
+/// The number of values in each level of a scene's prefiltered map.
+pub fn level_lengths(scene: &super::render::Scene) -> Vec<usize> {
+    (0..scene.levels)
+        .map(|k| 6 * 3 * ((scene.source_size >> k).max(1) as usize).pow(2))
+        .collect()
 }

@@ -2,20 +2,11 @@
 //! on the trusted side alone ([`crate::lab::Ran::expects`]): the code a
 //! students' edition leaves out, its public cases' answers recorded instead.
 
-use super::truth::{self, Lobe, Source};
+use super::truth::{self, Source};
 use super::{cases, env, render};
 use crate::grading::memo::Memo;
 use glam::DVec2;
 use std::sync::Arc;
-
-/// The lobe a case's code names: 0 Phong, else GGX.
-pub fn lobe_of(code: f32) -> Lobe {
-    if code == 0.0 {
-        Lobe::Phong
-    } else {
-        Lobe::Ggx
-    }
-}
 
 /// Task 1a: each case's bits mirrored about the binary point, in f64.
 pub fn radical_inverse() -> Vec<f64> {
@@ -77,7 +68,7 @@ pub fn lobe_sample() -> Vec<f64> {
     cases::lobe_cases()
         .iter()
         .flat_map(|(s, n, v)| {
-            let lobe = lobe_of(s.z);
+            let lobe = cases::lobe_of(s.z);
             let (l, p) = truth::lobe_sample(
                 DVec2::new(s.x as f64, s.y as f64),
                 lobe,
@@ -106,7 +97,7 @@ pub fn estimates(filtered: bool) -> Vec<f64> {
                     n,
                     v,
                     s.x as f64,
-                    lobe_of(s.y),
+                    cases::lobe_of(s.y),
                     s.z as u32,
                     s.w as f64,
                     cases::probe_radiance,
@@ -128,7 +119,7 @@ pub fn converged() -> Vec<f64> {
         .iter()
         .flat_map(|(n, v, s)| {
             source
-                .integrate(n.as_dvec3(), v.as_dvec3(), s.x as f64, lobe_of(s.y))
+                .integrate(n.as_dvec3(), v.as_dvec3(), s.x as f64, cases::lobe_of(s.y))
                 .to_array()
         })
         .collect()
@@ -208,13 +199,6 @@ pub fn prefiltered(scene: &render::Scene) -> Option<Vec<f64>> {
     let mut v: Vec<f64> = levels.iter().flatten().map(|x| *x as f64).collect();
     v.push(source.mean_radiance() * 1e-3);
     Some(v)
-}
-
-/// The number of values in each level of a scene's prefiltered map.
-pub fn level_lengths(scene: &render::Scene) -> Vec<usize> {
-    (0..scene.levels)
-        .map(|k| 6 * 3 * ((scene.source_size >> k).max(1) as usize).pow(2))
-        .collect()
 }
 
 /// A sampling scene's pixels: the quadrature of the true, view-dependent lobe

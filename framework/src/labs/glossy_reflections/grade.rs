@@ -4,8 +4,8 @@
 //! texel), and with the reference's record itself for the passes' GL state
 //! and for pictures. No check computes an answer of its own.
 
-use super::expect::lobe_of;
-use super::truth::{self, Lobe};
+use super::cases::lobe_of;
+use super::given::{self, Lobe};
 use super::{cases, render};
 use crate::grading::{scene_picture, Finding, Mean, Outcome};
 use crate::lab::{Check, Verdict};
@@ -552,7 +552,7 @@ fn estimates(
             continue;
         }
         let want = DVec3::from_slice(w);
-        t.case(truth::relative_error(d3(g), want, 0.0) <= ESTIMATE_TOL, || format!("n = {n:?}, v = {v:?}, roughness {}, {} lobe, {} samples{}: expected {:?}, got {:?}", s.x, lobe_of(s.y).name(), s.z, if s.w > 0.0 { format!(", filtered for {}²", s.w) } else { String::new() }, want.as_vec3(), &g[..3]));
+        t.case(given::relative_error(d3(g), want, 0.0) <= ESTIMATE_TOL, || format!("n = {n:?}, v = {v:?}, roughness {}, {} lobe, {} samples{}: expected {:?}, got {:?}", s.x, lobe_of(s.y).name(), s.z, if s.w > 0.0 { format!(", filtered for {}²", s.w) } else { String::new() }, want.as_vec3(), &g[..3]));
     }
     t
 }
@@ -583,7 +583,7 @@ pub fn estimator(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
             .filter(|(c, _, _)| c.2.x == 0.0)
         {
             let want = DVec3::from_slice(w);
-            t.case(finite(g) && truth::relative_error(d3(g), want, 0.0) <= 1e-5, || format!("n = {n:?}, v = {v:?}: expected radiance(2 (n·v) n - v, 0) = {:?}, got {:?}", want.as_vec3(), &g[..3]));
+            t.case(finite(g) && given::relative_error(d3(g), want, 0.0) <= 1e-5, || format!("n = {n:?}, v = {v:?}: expected radiance(2 (n·v) n - v, 0) = {:?}, got {:?}", want.as_vec3(), &g[..3]));
         }
         t
     };
@@ -594,7 +594,7 @@ pub fn estimator(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
             continue;
         }
         let want = DVec3::from_slice(w);
-        conv.case(truth::relative_error(d3(g), want, 0.0) <= 0.02, || format!("n = {n:?}, v = {v:?}, roughness {}, {} lobe: the integral is {:?}, 1024 samples give {:?}", s.x, lobe_of(s.y).name(), want.as_vec3(), &g[..3]));
+        conv.case(given::relative_error(d3(g), want, 0.0) <= 0.02, || format!("n = {n:?}, v = {v:?}, roughness {}, {} lobe: the integral is {:?}, 1024 samples give {:?}", s.x, lobe_of(s.y).name(), want.as_vec3(), &g[..3]));
     }
     vec![
         verdict(ESTIMATOR_TESTS[0].0, lobe.finding("Σ radiance(l) (n·l) / Σ (n·l) over the Hammersley samples with n·l > 0, to 0.2 %", "differ from Σ radiance(l, 0) (n·l) / Σ (n·l) over the count Hammersley samples of the lobe, those with n·l <= 0 left out")),
@@ -738,7 +738,7 @@ pub fn level_errors(
     truth: &[f64],
     scene: &render::Scene,
 ) -> Option<(Vec<f64>, usize)> {
-    let lengths = super::expect::level_lengths(scene);
+    let lengths = cases::level_lengths(scene);
     let total: usize = lengths.iter().sum();
     let got = o.get("levels");
     if got.len() != total || truth.len() != total + 1 {
@@ -757,7 +757,7 @@ pub fn level_errors(
                     nan += 1;
                     continue;
                 }
-                sum += truth::relative_error(d3(g), DVec3::from_slice(w), floor);
+                sum += given::relative_error(d3(g), DVec3::from_slice(w), floor);
             }
             sum / (n / 3) as f64
         })
@@ -780,7 +780,7 @@ pub fn pixel_error(o: &Outcome, truth: &[f64]) -> Option<(f64, usize, usize)> {
             continue;
         }
         if finite(g) {
-            mean.add(truth::relative_error(
+            mean.add(given::relative_error(
                 d3(g),
                 DVec3::from_slice(&w[1..]),
                 1e-3,

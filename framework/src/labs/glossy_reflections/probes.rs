@@ -8,8 +8,10 @@ use super::cases::{
     lobe_cases, lookup_cases, phong_cases, radical_cases, refraction_cases, truth_pixels,
     IMAGE_SIZE, LOOKUP_LEVELS, PASS_LEVELS, PASS_SIZE, TABLE,
 };
+#[cfg(feature = "truth")]
+use super::expect;
 use super::render::{self};
-use super::{expect, grade, GlossyReflections, PrefilterTarget, Tasks};
+use super::{grade, GlossyReflections, PrefilterTarget, Tasks};
 use crate::core::framebuffer::{target_state, Attached};
 use crate::envmap::sky::at_pixels;
 use crate::envmap::sky::Drawn;
@@ -128,7 +130,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
                     .map(|i| t.radical_inverse(i))
                     .collect()
             }),
-            expect::radical_inverse,
+            truth!(expect::radical_inverse),
             grade::radical_inverse,
         ),
         rust_probe(
@@ -144,7 +146,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
                     })
                     .collect()
             }),
-            expect::phong,
+            truth!(expect::phong),
             grade::phong,
         ),
         rust_probe(
@@ -160,7 +162,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
                     })
                     .collect()
             }),
-            expect::ggx,
+            truth!(expect::ggx),
             grade::ggx,
         ),
         rust_probe(
@@ -173,7 +175,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
                     .map(|(k, n)| t.roughness_of_level(k, n))
                     .collect()
             }),
-            expect::roughness_of_level,
+            truth!(expect::roughness_of_level),
             grade::roughness_of_level,
         ),
         Probe::gl("prefilter_passes", &["prefilter_passes"])
@@ -202,7 +204,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
                 );
                 Ok(rec)
             })
-            .expects("u", expect::hammersley)
+            .expects("u", truth!(expect::hammersley))
             .verdicts(|c| grade::hammersley(c.reference, c.student)),
         Probe::gl("lobe_sample", &["lobe_sample"])
             .tests(grade::LOBE_TESTS)
@@ -216,7 +218,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
                 Ok(r.record()
                     .with("l", glsl_probe(r, "lobe_sample", 1, tables, cases.len())?))
             })
-            .expects("l", expect::lobe_sample)
+            .expects("l", truth!(expect::lobe_sample))
             .verdicts(|c| grade::lobe_sample(c.reference, c.student)),
         Probe::gl("sample_lobe", &["sample_lobe"])
             .tests(grade::ESTIMATOR_TESTS)
@@ -234,8 +236,8 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
                 );
                 Ok(rec)
             })
-            .expects("c", || expect::estimates(false))
-            .expects("converged", expect::converged)
+            .expects("c", truth!(|| expect::estimates(false)))
+            .expects("converged", truth!(expect::converged))
             .verdicts(|c| grade::estimator(c.reference, c.student)),
         Probe::gl("glossy_lookup", &["glossy_lookup"])
             .tests(grade::LOOKUP_TESTS)
@@ -249,7 +251,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
                 Ok(r.record()
                     .with("c", glsl_probe(r, "glossy_lookup", 3, tables, cases.len())?))
             })
-            .expects("c", expect::lookup)
+            .expects("c", truth!(expect::lookup))
             .verdicts(|c| grade::lookup(c.reference, c.student)),
         Probe::gl("fis_lod", &["fis_lod"])
             .tests(grade::FIS_TESTS)
@@ -263,7 +265,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
                 Ok(r.record()
                     .with("lod", glsl_probe(r, "fis_lod", 4, tables, cases.len())?))
             })
-            .expects("lod", expect::fis_lod)
+            .expects("lod", truth!(expect::fis_lod))
             .verdicts(|c| grade::fis_lod(c.reference, c.student)),
         Probe::gl("fis_estimator", &["sample_lobe", "fis_lod"])
             .tests(grade::FIS_ESTIMATOR_TESTS)
@@ -274,7 +276,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
                     glsl_probe(r, "sample_lobe", 2, estimator_tables(&cases), cases.len())?,
                 ))
             })
-            .expects("c", || expect::estimates(true))
+            .expects("c", truth!(|| expect::estimates(true)))
             .verdicts(|c| grade::fis_estimator(c.reference, c.student)),
         Probe::gl("glossy_refraction", &["glossy_refraction"])
             .tests(grade::REFRACTION_TESTS)
@@ -290,7 +292,7 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
                     glsl_probe(r, "glossy_refraction", 5, tables, cases.len())?,
                 ))
             })
-            .expects("t", expect::refraction)
+            .expects("t", truth!(expect::refraction))
             .verdicts(|c| grade::refraction(c.reference, c.student)),
     ];
     for s in render::GRADED {
@@ -390,6 +392,7 @@ fn scene_probe(r: &Run, window: Window, tasks: &dyn Tasks, name: &str) -> Result
         );
     }
     // The check reads the quadrature from the reference's record only.
+    #[cfg(feature = "truth")]
     if r.side == Side::Solution {
         let exact = expect::scene(name)
             .ok_or_else(|| Failure::Error(format!("no quadrature of scene `{name}`")))?;

@@ -3,7 +3,7 @@
 //! frame), by sampling its lobe per pixel, or through a glossy refraction; the
 //! background last.
 
-use super::truth::Lobe;
+use super::given::Lobe;
 use super::{env, PrefilterTarget, Tasks};
 use crate::camera::OrbitCamera;
 use crate::core::{owned, GpuMesh, Program};

@@ -9,46 +9,7 @@ use glam::{DVec2, DVec3};
 use std::f64::consts::PI;
 use std::path::PathBuf;
 
-/// A lobe: Phong's `cos^s` about the reflected direction, or GGX's microfacet
-/// distribution about the normal.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Lobe {
-    Phong,
-    Ggx,
-}
-
-impl Lobe {
-    pub const ALL: [Lobe; 2] = [Lobe::Phong, Lobe::Ggx];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Lobe::Phong => "Phong",
-            Lobe::Ggx => "GGX",
-        }
-    }
-
-    /// The shaders' `lobe` argument.
-    pub fn code(self) -> i32 {
-        match self {
-            Lobe::Phong => 0,
-            Lobe::Ggx => 1,
-        }
-    }
-}
-
-/// GGX's `α` of a roughness: `α = ρ²` (Burley 2012's remapping, which makes
-/// the roughness perceptually linear).
-pub fn alpha(roughness: f64) -> f64 {
-    roughness * roughness
-}
-
-/// The Phong exponent of a roughness: Walter et al. 2007's Blinn-Phong
-/// exponent `2/α² - 2` of the half vector, over 4 for the reflected vector (the
-/// half angle is half the reflected one: `cos^s(θ/2) ≈ cos^(s/4) θ` near 0).
-pub fn exponent(roughness: f64) -> f64 {
-    let a = alpha(roughness).max(1e-4);
-    ((2.0 / (a * a) - 2.0) / 4.0).max(0.0)
-}
+pub use super::given::{alpha, exponent, frame, relative_error, Lobe};
 
 /// Radical inverse in base 2 of `i`, exactly (a 32-bit fraction).
 pub fn radical_inverse(i: u32) -> f64 {
@@ -58,18 +19,6 @@ pub fn radical_inverse(i: u32) -> f64 {
 /// The `k`-th of `n` Hammersley points: `(k/n, radical_inverse(k))`.
 pub fn hammersley(k: u32, n: u32) -> DVec2 {
     DVec2::new(k as f64 / n as f64, radical_inverse(k))
-}
-
-/// An orthonormal frame `(x, y)` about unit `z`, right-handed (Duff et al.
-/// 2017, "Building an Orthonormal Basis, Revisited"); the shaders' `lobe_frame`.
-pub fn frame(z: DVec3) -> (DVec3, DVec3) {
-    let s = if z.z >= 0.0 { 1.0 } else { -1.0 };
-    let a = -1.0 / (s + z.z);
-    let b = z.x * z.y * a;
-    (
-        DVec3::new(1.0 + s * z.x * z.x * a, s * b, -s * z.x),
-        DVec3::new(b, s + z.y * z.y * a, -z.y),
-    )
 }
 
 fn spherical(cos_theta: f64, phi: f64) -> DVec3 {
@@ -370,16 +319,6 @@ pub fn parallel_map<T: Send + Default + Clone>(
         }
     });
     out
-}
-
-/// Relative error of `got` against `want` (RGB), in luminance-weighted
-/// terms: `|got - want|` over `want`'s mean plus `floor`.
-pub fn relative_error(got: DVec3, want: DVec3, floor: f64) -> f64 {
-    let diff = (got - want).abs().dot(DVec3::ONE);
-    if diff == 0.0 {
-        return 0.0;
-    }
-    diff / (want.abs().dot(DVec3::ONE) + 3.0 * floor).max(1e-30)
 }
 
 /// The unit sphere's normal and view at pixel `(x, y)` (GL's order) of a

@@ -2,7 +2,6 @@
 //! wherever one exists, with an independent expectation (a formula computed here,
 //! the analytic surface, the high-poly's own picture).
 
-use super::truth::{angles, summary};
 use super::{cases, Kernel};
 use crate::grading::{compare_vectors, Finding, Outcome};
 use glam::{Vec2, Vec3};
@@ -453,4 +452,39 @@ pub fn covered_flip(
         .map(|(v, _)| *v)
         .collect();
     (masked.len(), crate::compare::stats_of(&mut masked, 0), heat)
+}
+
+/// Angles in degrees between unit vectors `a[i]` and `b[i]`, where `keep[i]`.
+pub fn angles(a: &[f32], b: &[f32], keep: &[bool]) -> Vec<f64> {
+    a.chunks(3)
+        .zip(b.chunks(3))
+        .zip(keep)
+        .filter(|(_, &k)| k)
+        .map(|((x, y), _)| {
+            let (x, y) = (v3(x).as_dvec3(), v3(y).as_dvec3());
+            let c = x
+                .normalize_or_zero()
+                .dot(y.normalize_or_zero())
+                .clamp(-1.0, 1.0);
+            if x.length() == 0.0 || !c.is_finite() {
+                180.0
+            } else {
+                c.acos().to_degrees()
+            }
+        })
+        .collect()
+}
+
+/// Mean, 99th percentile and maximum.
+pub fn summary(mut v: Vec<f64>) -> (f64, f64, f64) {
+    if v.is_empty() {
+        return (0.0, 0.0, 0.0);
+    }
+    v.sort_by(f64::total_cmp);
+    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    (
+        mean,
+        v[((v.len() - 1) as f64 * 0.99).round() as usize],
+        v[v.len() - 1],
+    )
 }

@@ -7,14 +7,17 @@
 
 pub mod app;
 pub mod bake;
+#[cfg(feature = "truth")]
 pub mod bench;
+#[cfg(feature = "truth")]
 mod bench_chain;
 pub mod chain;
 pub mod height;
 pub mod meshes;
 pub mod render;
 pub mod scan;
-answers!(cases, expect, grade, probes, truth);
+answers!(cases, grade, probes);
+trusted!(expect, truth);
 pub use probes::with_tangents;
 
 use crate::cpu::{Bvh, Hit};

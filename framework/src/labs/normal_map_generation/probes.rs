@@ -6,8 +6,10 @@ use super::cases::{
     random_field, raster_cases, ray_mesh, tangent_normal_cases, tangent_space_cases, waves,
     BORDERS, DILATE_PASSES, KERNELS, RASTER_SIZE,
 };
+#[cfg(feature = "truth")]
+use super::expect;
 use super::height::{self};
-use super::{bake, expect, grade, meshes, HeightParams};
+use super::{bake, grade, meshes, HeightParams};
 use super::{NormalMapGeneration, Tasks};
 use crate::cpu::{Bvh, Hit};
 use crate::grading::catch;
@@ -67,7 +69,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                 .map(|(x, y, b)| side.height_at(&f, x, y, b))
                 .collect())
         })
-        .expects("heights", expect::heights)
+        .expects("heights", truth!(expect::heights))
         .check(|c| grade::height_at(c.reference, c.student))];
     for (kernel, name) in KERNELS.into_iter().zip(["central", "sobel"]) {
         v.push(
@@ -88,7 +90,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                     }
                     Ok(v)
                 })
-                .expects("wave", move || expect::wave_gradients(kernel))
+                .expects("wave", truth!(move || expect::wave_gradients(kernel)))
                 .check(move |c| grade::gradient(c.reference, c.student, kernel)),
         );
     }
@@ -98,8 +100,8 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
             .computes_each("normals", tasks, tangent_normal_cases, |side, (g, s, c)| {
                 side.tangent_normal(g, s, c)
             })
-            .expects("normals", || expect::tangent_normals(false))
-            .expects("slip.swapped", || expect::tangent_normals(true))
+            .expects("normals", truth!(|| expect::tangent_normals(false)))
+            .expects("slip.swapped", truth!(|| expect::tangent_normals(true)))
             .check(|c| grade::tangent_normal(c.reference, c.student)),
         Probe::cpu("normal_map.waves", &HEIGHT_TASKS)
             .test("height.normal_map.waves", 1.0)
@@ -111,7 +113,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                 }
                 Ok(v)
             })
-            .expects("normals", expect::wave_normals)
+            .expects("normals", truth!(expect::wave_normals))
             .check(|c| grade::normal_map_waves(c.reference, c.student)),
         Probe::cpu("normal_map.brick", &HEIGHT_TASKS)
             .test("height.normal_map.brick", 1.0)
@@ -143,7 +145,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                     v
                 })
             })
-            .expects("texels", expect::raster)
+            .expects("texels", truth!(expect::raster))
             .check(|c| grade::rasterize_uv(c.reference, c.student)),
         Probe::cpu("cast", &["cast"])
             .test("bake.cast", 2.0)
@@ -154,7 +156,7 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                     .flat_map(|(p, n, cage)| hit_record(side.cast(&m.bvh, p, n, cage)))
                     .collect())
             })
-            .expects("hits", expect::casts)
+            .expects("hits", truth!(expect::casts))
             .check(|c| grade::cast(c.reference, c.student)),
         Probe::cpu("hit_normal", &["hit_normal"])
             .test("bake.hit_normal", 1.0)
@@ -163,16 +165,22 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                 let hits = hit_normal_cases(&m);
                 Ok(flat(hits.iter().map(|h| side.hit_normal(&m.mesh, h))))
             })
-            .expects("normals", expect::hit_normals)
+            .expects("normals", truth!(expect::hit_normals))
             .check(|c| grade::hit_normal(c.reference, c.student)),
         Probe::cpu("to_tangent_space", &["to_tangent_space"])
             .test("bake.to_tangent_space", 1.0)
             .computes_each("normals", tasks, tangent_space_cases, |side, (o, n, t)| {
                 side.to_tangent_space(o, n, t)
             })
-            .expects("normals", || expect::tangent_space(true, true))
-            .expects("slip.handedness", || expect::tangent_space(true, false))
-            .expects("slip.renormalise", || expect::tangent_space(false, true))
+            .expects("normals", truth!(|| expect::tangent_space(true, true)))
+            .expects(
+                "slip.handedness",
+                truth!(|| expect::tangent_space(true, false)),
+            )
+            .expects(
+                "slip.renormalise",
+                truth!(|| expect::tangent_space(false, true)),
+            )
             .check(|c| grade::to_tangent_space(c.reference, c.student)),
         Probe::cpu("dilate", &["dilate"])
             .test("bake.dilate", 2.0)
@@ -185,8 +193,8 @@ pub fn all<'a>(lab: &'a NormalMapGeneration<'a>) -> Vec<Probe<'a>> {
                 rec.put("covered", covered.iter().map(|&c| c as u8 as f32).collect());
                 Ok(rec)
             })
-            .expects("map", expect::dilated_map)
-            .expects("covered", expect::dilated_coverage)
+            .expects("map", truth!(expect::dilated_map))
+            .expects("covered", truth!(expect::dilated_coverage))
             .check(|c| grade::dilate(c.reference, c.student)),
     ]);
     for pair in meshes::PAIRS {
@@ -259,7 +267,9 @@ fn bake_probe(
         "covered",
         baked.covered.iter().map(|&c| c as u8 as f32).collect(),
     );
-    if pair == "bumpy_sphere" {
+    // The check reads the analytic normals from the reference's record only.
+    #[cfg(feature = "truth")]
+    if pair == "bumpy_sphere" && r.side == crate::lab::Side::Solution {
         let cage = meshes::pair(pair)?.cage;
         rec.put("truth", super::truth::truth(&baked.rays, cage as f64));
     }

@@ -5,10 +5,12 @@
 //! grading) is the scaffold below.
 
 pub mod app;
+#[cfg(feature = "truth")]
 pub mod bench;
 pub mod maps;
 pub mod render;
-answers!(cases, expect, grade, probes);
+answers!(cases, grade, probes);
+trusted!(expect);
 
 use glam::{Vec2, Vec3};
 

@@ -6,7 +6,9 @@ use super::cases::{
     decode_codes, encode_cases, frame_cases, gram_schmidt_cases, per_face_cases, per_vertex_case,
     shading_cases, shading_normal_matrix,
 };
-use super::{expect, grade, render, NormalMapping, Tasks};
+#[cfg(feature = "truth")]
+use super::expect;
+use super::{grade, render, NormalMapping, Tasks};
 use crate::grading::{flat, Failure, Record};
 use crate::lab::{Probe, Run};
 use crate::Context;
@@ -49,7 +51,7 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
                 let out = r.code(tasks).accumulate_vertex_frames(n, &tris, &frames);
                 Ok(flat(out))
             })
-            .expects("sums", expect::sums)
+            .expects("sums", truth!(expect::sums))
             .check(|c| grade::per_vertex(c.reference, c.student)),
         Probe::cpu("gram_schmidt", &["gram_schmidt"])
             .test("tangent.gram_schmidt", 2.0)
@@ -62,7 +64,7 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
             .computes_each("m", tasks, frame_cases, |side, (t, b, n)| {
                 side.handedness(t, b, n)
             })
-            .expects("m", expect::handedness)
+            .expects("m", truth!(expect::handedness))
             .check(|c| grade::handedness(c.reference, c.student)),
         Probe::cpu("bitangent", &["bitangent"])
             .test("tangent.bitangent", 1.0)
@@ -71,19 +73,19 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
                     side.bitangent(n, t, if i % 2 == 0 { 1.0 } else { -1.0 })
                 }))
             })
-            .expects("b", expect::bitangents)
+            .expects("b", truth!(expect::bitangents))
             .check(|c| grade::bitangent(c.reference, c.student)),
         Probe::cpu("encode", &["encode_normal"])
             .test("storage.encode", 1.0)
             .computes_each("codes", tasks, encode_cases, |side, n| {
                 side.encode_normal(n).map(f32::from)
             })
-            .expects("levels", expect::levels)
+            .expects("levels", truth!(expect::levels))
             .check(|c| grade::encode(c.reference, c.student)),
         Probe::gl("decode", &["decode_normal"])
             .test("storage.decode", 1.0)
             .values("normals", |r| decode_probe(r.gl()?, r.glsl))
-            .expects("normals", expect::decoded)
+            .expects("normals", truth!(expect::decoded))
             .check(|c| grade::decode(c.reference, c.student)),
         grade::SLIPS
             .iter()
@@ -91,8 +93,8 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
                 Probe::gl("shading_normal", &["shading_normal"])
                     .test("shading.normal", 2.0)
                     .values("normals", |r| shading_probe(r.gl()?, r.glsl))
-                    .expects("normals", || expect::shading(true, true, true)),
-                |ran, &(key, _)| ran.expects(key, move || expect::slip(key)),
+                    .expects("normals", truth!(|| expect::shading(true, true, true))),
+                |ran, &(key, _)| ran.expects(key, truth!(move || expect::slip(key))),
             )
             .check(|c| grade::shading_normal(c.reference, c.student)),
     ];

@@ -1,7 +1,6 @@
 //! The probes' inputs: the cases, sizes and states every probe of the lab runs on,
 //! which the runs (probes.rs) and the checks (`grade.rs`) both read.
 
-use super::reference;
 use crate::rng::Rng;
 use glam::{Mat4, Vec3};
 
@@ -37,7 +36,7 @@ pub fn view_cases() -> Vec<(Mat4, Mat4)> {
             let view = Mat4::look_at_rh(eye, rng.vec3(-1.0, 1.0), Vec3::Y);
             (
                 view,
-                reference::householder(rng.unit(), rng.vec3(-1.0, 1.0)),
+                super::scene::householder(rng.unit(), rng.vec3(-1.0, 1.0)),
             )
         })
         .collect()

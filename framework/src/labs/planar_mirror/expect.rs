@@ -2,7 +2,7 @@
 //! on the trusted side alone ([`crate::lab::Ran::expects`]): the code a
 //! students' edition leaves out, its public cases' answers recorded instead.
 
-use super::{cases, reference};
+use super::cases;
 use glam::{Vec3, Vec4};
 
 fn wide(v: impl IntoIterator<Item = f32>) -> Vec<f64> {
@@ -15,7 +15,7 @@ pub fn reflections() -> Vec<f64> {
     wide(
         cases::plane_cases()
             .iter()
-            .flat_map(|(n, p)| reference::householder(*n, *p).to_cols_array()),
+            .flat_map(|(n, p)| super::scene::householder(*n, *p).to_cols_array()),
     )
 }
 

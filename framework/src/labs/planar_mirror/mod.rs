@@ -5,12 +5,15 @@
 //! slide "Exemple du miroir" between the scaffold's [`Passes`].
 
 pub mod app;
+#[cfg(feature = "truth")]
 pub mod bench;
 pub mod passes;
+pub mod plain;
 pub mod playground;
 pub mod recursive;
 pub mod scene;
-answers!(cases, expect, grade, probes, reference);
+answers!(cases, grade, probes);
+trusted!(expect, reference);
 
 use crate::grading;
 use crate::lab::{Lab, Rendered, Side};
@@ -136,10 +139,7 @@ pub fn render(
         Ok(f) => Ok((f.image, notes)),
         Err(f) => {
             notes.push(format!("drawn without the mirror: {}", f.message()));
-            Ok((
-                reference::without_mirror(gl, solution_glsl, &s, size)?,
-                notes,
-            ))
+            Ok((plain::without_mirror(gl, solution_glsl, &s, size)?, notes))
         }
     }
 }

@@ -2,8 +2,12 @@
 //! compares the records.
 
 use super::cases::{clip_cases, plane_cases, view_cases, MIRROR_SCENES};
+#[cfg(feature = "truth")]
+use super::expect;
 use super::passes::{self, GpuScene, Mode};
-use super::{expect, grade, reference, scene, PlanarMirror, Tasks};
+#[cfg(feature = "truth")]
+use super::reference;
+use super::{grade, scene, PlanarMirror, Tasks};
 use crate::core::GlState;
 use crate::grading::catch;
 use crate::grading::{Failure, Record};
@@ -32,29 +36,29 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
                 let f = code.reflection_by_frame(n, p);
                 (f.is_some() as u8 as f32, f.unwrap_or(Mat4::ZERO))
             })
-            .expects("householder", expect::reflections)
+            .expects("householder", truth!(expect::reflections))
             .check(|c| grade::by_frame(c.reference, c.student)),
         Probe::cpu("reflection.direct", &["reflection_direct"])
             .test("matrix.direct", 2.0)
             .computes_each("direct", tasks, plane_cases, |code, (n, p)| {
                 code.reflection_direct(n, p)
             })
-            .expects("householder", expect::reflections)
+            .expects("householder", truth!(expect::reflections))
             .check(|c| grade::direct(c.reference, c.student)),
         Probe::cpu("reflected_view", &["reflected_view"])
             .test("matrix.reflected_view", 1.0)
             .computes_each("views", tasks, view_cases, |code, (v, m)| {
                 code.reflected_view(v, m)
             })
-            .expects("views", || expect::views(false))
-            .expects("slip.swapped", || expect::views(true))
+            .expects("views", truth!(|| expect::views(false)))
+            .expects("slip.swapped", truth!(|| expect::views(true)))
             .check(|c| grade::reflected_view(c.reference, c.student)),
         Probe::cpu("clip_plane", &["clip_plane"])
             .test("clip.plane", 1.0)
             .computes_each("planes", tasks, plane_cases, |code, (n, p)| {
                 code.clip_plane(n, p)
             })
-            .expects("planes", expect::planes)
+            .expects("planes", truth!(expect::planes))
             .check(|c| grade::clip_plane(c.reference, c.student)),
         Probe::gl("clip_distance", &["mirror_clip_distance"])
             .test("clip.distance", 1.0)
@@ -70,12 +74,12 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
                 )?;
                 Ok(out.chunks(3).map(|c| c[0]).collect())
             })
-            .expects("distances", expect::distances)
+            .expects("distances", truth!(expect::distances))
             .check(|c| grade::clip_distance(c.reference, c.student)),
         Probe::gl("playground.counter", &["coverage_counter"])
             .test("stencil.playground.counter", 2.0)
             .run(|r| counter(r, &r.code(tasks)))
-            .expects("counts", expect::counts)
+            .expects("counts", truth!(expect::counts))
             .check(|c| grade::counter(c.reference, c.student)),
     ];
     for s in MIRROR_SCENES {
@@ -162,8 +166,9 @@ fn scene_frame(
 
 /// The stencil as the reflected pass finds it, a flat-coloured probe frame, and
 /// the mirror's coverage drawn by the framework alone.
+// `s` is the trusted side's to read.
+#[cfg_attr(not(feature = "truth"), allow(unused_variables))]
 fn stencil(r: &Run, tasks: &dyn Tasks, name: &str) -> Result<Record, Failure> {
-    let gl = r.gl()?;
     let (s, f, mut rec) = scene_frame(r, tasks, name, Mode::Probe, true)?;
     let stencil = f
         .stencil_at_reflection
@@ -171,8 +176,9 @@ fn stencil(r: &Run, tasks: &dyn Tasks, name: &str) -> Result<Record, Failure> {
     rec.put_image(r.dir, "stencil", stencil)?;
     rec.put_image(r.dir, "probe", f.image)?;
     // The check reads the coverage from the reference's record only.
+    #[cfg(feature = "truth")]
     if r.side == Side::Solution {
-        let mask = reference::coverage(gl, r.glsl, &s, IMAGE_SIZE)?;
+        let mask = reference::coverage(r.gl()?, r.glsl, &s, IMAGE_SIZE)?;
         let cover = image::GrayImage::from_raw(
             IMAGE_SIZE.0,
             IMAGE_SIZE.1,
@@ -185,13 +191,15 @@ fn stencil(r: &Run, tasks: &dyn Tasks, name: &str) -> Result<Record, Failure> {
 }
 
 /// The frame, the CPU reference's, and the draws made.
+// `s` is the trusted side's to read.
+#[cfg_attr(not(feature = "truth"), allow(unused_variables))]
 fn image(r: &Run, tasks: &dyn Tasks, name: &str) -> Result<Record, Failure> {
-    let gl = r.gl()?;
     let (s, f, mut rec) = scene_frame(r, tasks, name, Mode::Normal, false)?;
     rec.put_image(r.dir, "image", f.image)?;
     // The check reads the CPU image from the reference's record only.
+    #[cfg(feature = "truth")]
     if r.side == Side::Solution {
-        let (cpu, _) = reference::frame(gl, r.glsl, &s, IMAGE_SIZE)?;
+        let (cpu, _) = reference::frame(r.gl()?, r.glsl, &s, IMAGE_SIZE)?;
         rec.put_image(r.dir, "cpu", cpu)?;
     }
     Ok(rec)

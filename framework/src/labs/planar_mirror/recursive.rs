@@ -7,7 +7,7 @@
 //! recursion; the mirrors' tint is blended once a level, so that deeper images
 //! are dimmer.
 
-use super::reference::householder;
+use super::scene::householder;
 use super::scene::{self, Mirror, Object};
 use crate::camera::OrbitCamera;
 use crate::core::{Framebuffer, GpuMesh};

@@ -5,8 +5,22 @@
 
 use crate::camera::OrbitCamera;
 use crate::geometry::{self, MeshData};
-use glam::{Mat4, Vec2, Vec3, Vec4};
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use std::f32::consts::{FRAC_PI_2, PI};
+
+/// The reflection about the plane through `p` with unit normal `n`, by the
+/// direct form (Householder): the framework's own, for the cases' reflections,
+/// the facing mirrors and the reference. It is task 1b's formula: a students'
+/// edition still holds it (see `tests/suite/edition.rs`).
+pub fn householder(n: Vec3, p: Vec3) -> Mat4 {
+    let l = Mat3::IDENTITY - 2.0 * Mat3::from_cols(n * n.x, n * n.y, n * n.z);
+    Mat4::from_cols(
+        l.x_axis.extend(0.0),
+        l.y_axis.extend(0.0),
+        l.z_axis.extend(0.0),
+        (2.0 * p.dot(n) * n).extend(1.0),
+    )
+}
 
 pub const SCENES: [&str; 5] = [
     "front",

@@ -1,6 +1,7 @@
 //! The probes' inputs: the cases, sizes and states every probe of the lab runs on,
 //! which the runs (probes.rs) and the checks (`grade.rs`) both read.
 
+#[cfg(feature = "truth")]
 use super::truth;
 use crate::rng::Rng;
 use glam::{DVec3, Mat4, Vec3, Vec4};
@@ -191,6 +192,11 @@ pub(super) fn pixel_ray(x: f32, y: f32) -> DVec3 {
 
 /// The buffer's texels: the far hit's outward normal and distance `-z`, zero where the ray misses.
 pub fn march_buffer() -> Vec<f32> {
+    given!("refraction/march_buffer", traced_march_buffer())
+}
+
+#[cfg(feature = "truth")]
+fn traced_march_buffer() -> Vec<f32> {
     let sphere = truth::Body::Sphere {
         centre: MARCH_CENTRE.as_dvec3(),
         radius: 1.0,
@@ -213,7 +219,13 @@ pub fn march_buffer() -> Vec<f32> {
 /// Task 5b: `(p, t, (len, steps, refinements))`: points of the sphere's front
 /// face and their refracted rays (index 1.5), marched with 4 to 64 steps and 0
 /// to 8 bisections; the last entries with a march too short to leave.
+/// Their refracted rays take task 4's answer: recorded for the students' edition.
 pub fn march_cases() -> Vec<(Vec3, Vec3, Vec3)> {
+    given!("refraction/march_cases", refracted_march_cases())
+}
+
+#[cfg(feature = "truth")]
+fn refracted_march_cases() -> Vec<(Vec3, Vec3, Vec3)> {
     let mut rng = Rng::cases(46);
     let sphere = truth::Body::Sphere {
         centre: MARCH_CENTRE.as_dvec3(),
@@ -289,3 +301,6 @@ pub fn back_projection() -> Mat4 {
 pub fn exit_pixels() -> impl Iterator<Item = (u32, u32)> {
     crate::compare::grid(IMAGE_SIZE, EXIT_STRIDE)
 }
+
+/// The slips of task 4 the check names.
+pub const ONE_SLIPS: [&str; 3] = ["ior", "towards", "towards_flipped"];

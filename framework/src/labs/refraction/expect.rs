@@ -119,9 +119,6 @@ pub fn one_interface(slip: Option<&str>) -> Vec<f64> {
         .collect()
 }
 
-/// The slips of task 4 the check names.
-pub const ONE_SLIPS: [&str; 3] = ["ior", "towards", "towards_flipped"];
-
 /// The exact back face of the probe's sphere at each texel of the target
 /// (rows bottom up): `[2, -z]` where the texel's ray meets it, `[1, 0]` where
 /// it misses, `[0, 0]` where it grazes it (within 3% of the radius, where the

@@ -423,13 +423,13 @@ pub fn one_interface(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     let cases = cases::one_cases();
     let answers = ["t"]
         .iter()
-        .chain(&super::expect::ONE_SLIPS)
+        .chain(&cases::ONE_SLIPS)
         .map(|k| reference.truth(k));
     let answers: Vec<&[f64]> = answers.collect();
     if let Some(k) = answers.iter().position(|a| a.len() != 4 * cases.len()) {
         let key = ["t"]
             .iter()
-            .chain(&super::expect::ONE_SLIPS)
+            .chain(&cases::ONE_SLIPS)
             .nth(k)
             .copied()
             .unwrap_or("t");

@@ -7,9 +7,11 @@
 //! everything else is the scaffold below.
 
 pub mod app;
+#[cfg(feature = "truth")]
 pub mod bench;
 pub mod render;
-answers!(cases, expect, grade, probes, truth);
+answers!(cases, grade, probes);
+trusted!(expect, truth);
 
 use crate::labs::environment_mapping as em;
 use crate::Context;

@@ -8,8 +8,10 @@ use super::cases::{
     march_projection, mix_cases, one_cases, refract_cases, BACK_CENTRE, BACK_SIZE, IMAGE_SIZE,
     MAIN_VIEWPORT, MARCH_BUFFER,
 };
+#[cfg(feature = "truth")]
+use super::expect;
 use super::render::{self};
-use super::{expect, grade, Refraction, Tasks};
+use super::{grade, Refraction, Tasks};
 use crate::core::framebuffer::{bind_window, target_state};
 use crate::core::{Framebuffer, GpuMesh, Texture2d};
 use crate::envmap::sky::at_pixels;
@@ -78,10 +80,10 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
                 })?;
                 Ok(r.record().with("t", got))
             })
-            .expects("k2", expect::radicands)
-            .expects("t", || expect::bec(false))
-            .expects("inverted", || expect::bec(true))
-            .expects("same_medium", expect::same_medium)
+            .expects("k2", truth!(expect::radicands))
+            .expects("t", truth!(|| expect::bec(false)))
+            .expects("inverted", truth!(|| expect::bec(true)))
+            .expects("same_medium", truth!(expect::same_medium))
             .verdicts(|c| grade::refract(c.reference, c.student))
             .same_length(&["t"]),
         Probe::gl("bec_refract", &["bec_refract"])
@@ -101,9 +103,9 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
                 );
                 Ok(rec)
             })
-            .expects("k2", expect::radicands)
-            .expects("t", || expect::bec(false))
-            .expects("same_medium", expect::same_medium)
+            .expects("k2", truth!(expect::radicands))
+            .expects("t", truth!(|| expect::bec(false)))
+            .expects("same_medium", truth!(expect::same_medium))
             .verdicts(|c| grade::bec_glsl(c.reference, c.student)),
         Probe::gl("transmitted", &["transmitted"])
             .test("transmitted.refraction", 1.0)
@@ -116,9 +118,9 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
                     glsl_probe(r, "transmitted", 2, tables, cases.len(), false)?,
                 ))
             })
-            .expects("k2", expect::radicands)
-            .expects("t", || expect::bec(false))
-            .expects("mirror", expect::mirror)
+            .expects("k2", truth!(expect::radicands))
+            .expects("t", truth!(|| expect::bec(false)))
+            .expects("mirror", truth!(expect::mirror))
             .verdicts(|c| grade::transmitted(c.reference, c.student)),
         fresnel_probe(
             tasks,
@@ -142,7 +144,7 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
                 let cases = mix_cases();
                 glsl_probe(r, "fresnel_mix", 3, vectors(&cases), cases.len(), false)
             })
-            .expects("c", expect::mix)
+            .expects("c", truth!(expect::mix))
             .check(|c| grade::fresnel_mix(c.reference, c.student))
             .same_length(&["c"]),
         Probe::gl("one_interface", &["one_interface"])
@@ -156,17 +158,18 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
                     glsl_probe(r, "one_interface", 4, tables, cases.len(), false)?,
                 ))
             })
-            .expects("t", || expect::one_interface(None))
-            .expects("ior", || expect::one_interface(Some("ior")))
-            .expects("towards", || expect::one_interface(Some("towards")))
-            .expects("towards_flipped", || {
-                expect::one_interface(Some("towards_flipped"))
-            })
+            .expects("t", truth!(|| expect::one_interface(None)))
+            .expects("ior", truth!(|| expect::one_interface(Some("ior"))))
+            .expects("towards", truth!(|| expect::one_interface(Some("towards"))))
+            .expects(
+                "towards_flipped",
+                truth!(|| { expect::one_interface(Some("towards_flipped")) }),
+            )
             .verdicts(|c| grade::one_interface(c.reference, c.student)),
         Probe::gl("back_faces", &["draw_back_faces"])
             .tests(grade::BACK_TESTS)
             .run(move |r| back_probe(r, &r.code(tasks)))
-            .expects("back", expect::back_faces)
+            .expects("back", truth!(expect::back_faces))
             .verdicts(|c| grade::back_faces(c.reference, c.student)),
         Probe::gl("march", &["march"])
             .test("march.linear", 2.0)
@@ -178,7 +181,7 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
                     glsl_probe(r, "march", 5, vectors(&cases), cases.len(), true)?,
                 ))
             })
-            .expects("ab", expect::march)
+            .expects("ab", truth!(expect::march))
             .verdicts(|c| grade::march(c.reference, c.student)),
         Probe::gl("exit_direction", &["exit_direction"])
             .test("exit.refraction", 2.0)
@@ -191,7 +194,7 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
                     glsl_probe(r, "exit_direction", 6, tables, cases.len(), false)?,
                 ))
             })
-            .expects("exits", expect::exits)
+            .expects("exits", truth!(expect::exits))
             .verdicts(|c| grade::exit_direction(c.reference, c.student)),
     ];
     for s in render::GRADED {
@@ -230,8 +233,8 @@ fn fresnel_probe<'a>(
             })?;
             Ok(r.record().with("f", got))
         })
-        .expects("f", move || expect::fresnel(task == "schlick"))
-        .expects("past_critical", expect::past_critical)
+        .expects("f", truth!(move || expect::fresnel(task == "schlick")))
+        .expects("past_critical", truth!(expect::past_critical))
         .verdicts(move |c| {
             let [entering, leaving] = grade::fresnel(c.reference, c.student, task == "schlick");
             vec![
@@ -328,8 +331,11 @@ fn scene_probe(r: &Run, window: Window, tasks: &dyn Tasks, name: &str) -> Result
     let (scene, prepared) = window.probe_scene(r, tasks, render::scene, name)?;
     let gl = r.gl()?;
     let frame = prepared.render(gl, &scene.camera, IMAGE_SIZE, true)?;
+    // Written to on the trusted side alone.
+    #[cfg_attr(not(feature = "truth"), allow(unused_mut))]
     let mut rec = frame.picture.record(r)?;
     // The check reads the ray-traced paths from the reference's record only.
+    #[cfg(feature = "truth")]
     if r.side == Side::Solution {
         let traces = expect::traces(name)
             .ok_or_else(|| Failure::Error(format!("no ray-traced paths of scene `{name}`")))?;

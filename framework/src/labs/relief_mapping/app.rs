@@ -30,7 +30,7 @@ struct App<'a> {
     made_for: Option<(&'static str, f32)>,
     show_truth: bool,
     /// What the truth was traced for (scene, view, scale, size), the trace and its picture.
-    truth: Option<(String, super::truth::Truth, Texture2d)>,
+    truth: Option<(String, Vec<Option<glam::DVec2>>, Texture2d)>,
     /// What the exercise's error was measured for, and the error.
     error: Option<(String, String)>,
     image: Option<(crate::core::Program, glow::VertexArray)>,
@@ -99,10 +99,14 @@ impl App<'_> {
                 scale: settings.scale,
                 ..scene
             };
-            let t = super::truth::trace_once(&Maps::new(scene.map), &traced, size, self.frames);
-            let flipped = image::imageops::flip_vertical(&t.image);
+            let (uv, image) =
+                match traced_surface(&Maps::new(scene.map), &traced, size, self.frames) {
+                    Ok(t) => t,
+                    Err(e) => return notes.push(e),
+                };
+            let flipped = image::imageops::flip_vertical(&image);
             match Texture2d::from_rgba8(gl, &flipped, ColorSpace::Linear) {
-                Ok(tex) => self.truth = Some((key, t, tex)),
+                Ok(tex) => self.truth = Some((key, uv, tex)),
                 Err(e) => notes.push(e.0),
             }
         }
@@ -113,7 +117,7 @@ impl App<'_> {
         if self.error.as_ref().is_none_or(|e| e.0 != key) {
             let text = match labs[0].render_uv(self.drawn[0], &scene, &settings, size) {
                 Ok(uv) => {
-                    let e = super::truth::uv_error(t, &uv);
+                    let e = super::uv_error::uv_error_of(t, &uv, |_| true);
                     format!(
                         "exercise ({}) against the exact surface: mean {:.3}, 95th percentile {:.3} texels, {} pixels NaN",
                         self.drawn[0].name(),
@@ -233,5 +237,25 @@ impl Comparison for App<'_> {
         self.show_truth
             .then(|| self.error.as_ref().map(|e| e.1.clone()))
             .flatten()
+    }
+}
+
+/// The ray-traced surface of the view (each pixel's texture coordinates and
+/// the picture shaded from them), on the trusted side alone.
+fn traced_surface(
+    maps: &Maps,
+    scene: &Scene,
+    size: (u32, u32),
+    frames: &dyn crate::labs::normal_mapping::Tasks,
+) -> std::result::Result<(Vec<Option<glam::DVec2>>, image::RgbaImage), String> {
+    #[cfg(feature = "truth")]
+    {
+        let t = super::truth::trace_once(maps, scene, size, frames);
+        Ok((t.uv, t.image))
+    }
+    #[cfg(not(feature = "truth"))]
+    {
+        let _ = (maps, scene, size, frames);
+        Err(super::NO_TRUTH.into())
     }
 }

@@ -165,7 +165,7 @@ pub fn variant(v: Variant, reference: &Outcome, student: &Outcome, out: &Path) -
             (Some(t), Some(r), Some(g)) if t.len() == r.len() && t.len() == g.len() => {
                 let t: Vec<_> = t.iter().map(|p| p.map(|p| p.as_dvec2())).collect();
                 let error = |uv: &[Option<glam::Vec2>]| {
-                    let e = super::truth::uv_error_of(&t, uv, |_| true);
+                    let e = super::uv_error::uv_error_of(&t, uv, |_| true);
                     [e.mean, e.p95, e.max]
                         .map(|x| x as f32)
                         .into_iter()
@@ -237,7 +237,7 @@ fn error_pictures(
     let [reference, student] =
         [("reference", reference), ("student", student)].map(|(side, (t, uv))| {
             let p = out.join(format!("{base}.{side}.png"));
-            super::truth::uv_error_picture(size, t, uv)
+            super::uv_error::uv_error_picture(size, t, uv)
                 .save(&p)
                 .ok()
                 .map(|_| p)

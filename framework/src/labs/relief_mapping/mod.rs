@@ -5,11 +5,14 @@
 //! The student's part is GLSL only (`tasks.glsl`); [`Tasks`] says where it is.
 
 pub mod app;
+#[cfg(feature = "truth")]
 pub mod bench;
 pub mod gpu;
 pub mod maps;
 pub mod scene;
-answers!(cases, displaced, expect, grade, probes, truth);
+pub mod uv_error;
+answers!(cases, displaced, grade, probes);
+trusted!(expect, truth);
 
 use crate::lab::{Lab, Rendered, Side};
 use crate::labs::normal_mapping as nm;
@@ -175,6 +178,30 @@ const CURVED_PANELS: [Variant; 5] = [
     Variant::Displacement,
 ];
 
+/// Why a build without the trusted side shows no ray-traced surface.
+pub const NO_TRUTH: &str =
+    "the ray-traced surface is the trusted side's: a students' edition does not hold it";
+
+/// The ray-traced picture of `s` and each pixel's texture coordinates, on the
+/// trusted side alone.
+fn traced(
+    maps: &maps::Maps,
+    s: &scene::Scene,
+    size: (u32, u32),
+    frames: &dyn nm::Tasks,
+) -> crate::Result<(image::RgbaImage, Vec<Option<glam::DVec2>>)> {
+    #[cfg(feature = "truth")]
+    {
+        let t = truth::trace(maps, s, size, frames);
+        Ok((t.image.clone(), t.uv.clone()))
+    }
+    #[cfg(not(feature = "truth"))]
+    {
+        let _ = (maps, s, size, frames);
+        Err(crate::err!("{NO_TRUTH}"))
+    }
+}
+
 /// `labs render relief_mapping`: one of [`RENDER_SCENES`] with the GLSL of
 /// `glsl`, leniently: a variant whose tasks are not done yet is drawn as normal
 /// mapping, with a note.
@@ -221,7 +248,7 @@ pub fn render(
                      variants: &[Variant],
                      notes: &mut Vec<String>|
      -> crate::Result<image::RgbaImage> {
-        let t = truth::trace(&maps, &s, size, frames);
+        let (_, truth_uv) = traced(&maps, &s, size, frames)?;
         let mut panels = vec![];
         for &v in variants {
             let missing = lab.missing(v)?;
@@ -230,18 +257,18 @@ pub fn render(
                 continue;
             }
             let uv = lab.render_uv(v, &s, &settings, size)?;
-            panels.push((v.name(), truth::uv_error_image(&t, &uv)));
+            panels.push((v.name(), uv_error::uv_error_picture(size, &truth_uv, &uv)));
         }
         notes.push(format!(
             "texture-coordinate error against the ray-traced surface: black 0, red, yellow, white {} texels or more; cyan where only one of the two is drawn",
-            truth::ERROR_IMAGE_MAX
+            uv_error::ERROR_IMAGE_MAX
         ));
         montage(&panels, size)
     };
     let img = match name {
         "ground_truth" => {
             notes.push("the exact ray-traced height field (CPU)".into());
-            truth::trace(&maps, &s, size, frames).image.clone()
+            traced(&maps, &s, size, frames)?.0
         }
         "diffuse" => diffuse(&mut lab)?,
         "comparison" => {
@@ -271,10 +298,7 @@ pub fn render(
             notes.push(format!(
                 "the displaced {on} ray-traced (CPU), then each technique on its mesh"
             ));
-            let mut panels = vec![(
-                "ground truth",
-                truth::trace(&maps, &s, size, frames).image.clone(),
-            )];
+            let mut panels = vec![("ground truth", traced(&maps, &s, size, frames)?.0)];
             for v in CURVED_PANELS {
                 panels.push((v.name(), draw(&mut lab, v, &mut notes)?));
             }

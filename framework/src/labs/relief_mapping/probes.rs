@@ -7,6 +7,7 @@ use super::cases::{displace_points, probe_scenes, table_inputs, TASKS};
 use super::gpu::GpuLab;
 use super::maps::{MapKind, Maps};
 use super::scene::{self, Scene};
+#[cfg(feature = "truth")]
 use super::truth;
 use super::{grade, Settings, Variant};
 use crate::grading::{Failure, Record};
@@ -41,7 +42,7 @@ pub fn all<'a>(lab: &'a super::ReliefMapping<'a>) -> Vec<Probe<'a>> {
                 .test(&format!("task.{t}"), 2.0)
                 .run(move |r| Ok(r.record().with("out", table(r.gl()?, r.glsl, t)?)));
             let ran = match t {
-                "layer_count" => ran.expects("layers", super::expect::layers),
+                "layer_count" => ran.expects("layers", truth!(super::expect::layers)),
                 _ => ran,
             };
             ran.check(move |c| grade::task(t, c.reference, c.student))
@@ -112,6 +113,7 @@ fn variant(run: &Run, frames: &dyn nm::Tasks, v: Variant, r: &mut Record) -> Res
             uv_image(uv.iter().map(|p| p.map(|p| p.as_dvec2()))),
         )?;
         // The check reads the ray-traced surface from the reference's record only.
+        #[cfg(feature = "truth")]
         if side == Side::Solution {
             let t = truth::trace(&maps, &s, IMAGE_SIZE, frames);
             r.put_image(
