@@ -90,5 +90,6 @@ pub fn course() -> labs_cli::Course {
     labs_cli::Course {
         labs: LABS,
         normal_map_generation: &NORMAL_MAP_GENERATION,
+        edition: false,
     }
 }

@@ -233,19 +233,23 @@ impl Glsl {
             .collect();
         let name = lab.info().name;
         // Another lab's solution GLSL, for a lab built on it (normal_map_generation
-        // renders with normal_mapping's); never this lab's own.
+        // renders with normal_mapping's); never this lab's own. In the
+        // students' edition, the student's own, where the worker looks for it.
+        let solutions = rt.join(Side::Solution.folder());
+        let others = if framework::lab::edition() {
+            rt.join(Side::Exercise.folder())
+        } else {
+            solutions.clone()
+        };
         for (other, _, theirs) in self.tasks.iter().filter(|t| t.0 != name) {
-            let path = rt.join("solutions").join(other).join("shaders/tasks.glsl");
+            let path = others.join(other).join("shaders/tasks.glsl");
             files.insert(path, theirs.clone());
         }
         let glsl = rt.join("exercises").join(name).join("shaders");
         if let Some((_, Some(mine), theirs)) = self.tasks.iter().find(|t| t.0 == name) {
             let text = splice::splice_texts(
                 (&glsl.join("tasks.glsl"), mine),
-                (
-                    &rt.join("solutions").join(name).join("shaders/tasks.glsl"),
-                    theirs,
-                ),
+                (&solutions.join(name).join("shaders/tasks.glsl"), theirs),
                 &probe.tasks,
             );
             files.insert(glsl.join("tasks.glsl"), text);

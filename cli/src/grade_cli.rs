@@ -161,7 +161,10 @@ fn official_driver() -> Result<(), String> {
     ))
 }
 
-pub fn run(args: GradeArgs) -> Result<(), String> {
+pub fn run(mut args: GradeArgs) -> Result<(), String> {
+    if crate::course().edition {
+        edition(&mut args)?;
+    }
     if let Some(seed) = &args.seed {
         choose_seed(seed)?;
     }
@@ -208,6 +211,41 @@ pub fn run(args: GradeArgs) -> Result<(), String> {
             ));
         }
     }
+    Ok(())
+}
+
+/// The students' edition grades this checkout's exercises on the public
+/// cases, against the recording it holds: it has no reference to run.
+fn edition(args: &mut GradeArgs) -> Result<(), String> {
+    let refused = [
+        (args.reference, "--reference"),
+        (args.submission.is_some(), "--submission"),
+        (args.class.is_some(), "--class"),
+        (args.fresh_reference, "--fresh-reference"),
+    ];
+    if let Some((_, flag)) = refused.iter().find(|r| r.0) {
+        return Err(format!(
+            "{flag}: the students' edition grades your exercises against the recorded reference only"
+        ));
+    }
+    if args
+        .seed
+        .as_deref()
+        .is_some_and(|s| framework::rng::parse_seed(s) != 0)
+    {
+        return Err(
+            "--seed: the students' edition holds the public cases' reference (seed 0); the server draws the hidden ones"
+                .into(),
+        );
+    }
+    let recorded = framework::assets::root().join("recorded");
+    if !recorded.join("recorded.json").is_file() {
+        return Err(format!(
+            "{}: the recorded reference is missing; the edition's repository holds it",
+            recorded.display()
+        ));
+    }
+    args.recorded.get_or_insert(recorded);
     Ok(())
 }
 
@@ -423,6 +461,18 @@ pub struct RecordArgs {
     /// the cache of earlier gradings.
     #[arg(long)]
     fresh_reference: bool,
+}
+
+/// Every lab's reference outcomes of the public cases, recorded into `into`
+/// (the workers' logs under `out`).
+pub fn record_all(into: &Path, out: &Path) -> Result<(), String> {
+    record(RecordArgs {
+        labs: vec![],
+        into: into.to_path_buf(),
+        out: out.to_path_buf(),
+        jobs: None,
+        fresh_reference: false,
+    })
 }
 
 pub fn record(args: RecordArgs) -> Result<(), String> {

@@ -4,6 +4,7 @@
 //! crates and that table, not the grader.
 
 mod bench_doc;
+mod edition;
 mod grade;
 mod grade_cli;
 mod gradescope;
@@ -134,6 +135,19 @@ enum Cmd {
     NormalMap(tools::NormalMapArgs),
     /// normal_map_generation: bakes a high-poly mesh's normals into normal maps, on a low-poly simplified and unwrapped from it or on your own (tasks 2-3).
     Bake(tools::BakeArgs),
+    /// Writes the students' edition: a workspace without the solutions and the
+    /// framework's trusted side, grading against the recorded reference.
+    Edition {
+        /// The folder: empty, or an earlier edition (its `.git` is kept).
+        #[arg(long)]
+        out: PathBuf,
+        /// Copy this recording (`labs record --into`) instead of recording anew.
+        #[arg(long)]
+        recorded: Option<PathBuf>,
+        /// Leave out the named scenes' reference pictures.
+        #[arg(long)]
+        no_pictures: bool,
+    },
     /// Internal: runs one probe of student or solution code in its own process.
     #[command(hide = true)]
     Worker {
@@ -175,6 +189,10 @@ pub struct Course {
     /// Named apart for `labs normal-map` and `labs bake`, which run its tasks on
     /// a user's own files.
     pub normal_map_generation: &'static NormalMapGeneration<'static>,
+    /// The students' edition (`labs edition`): the table names no solution
+    /// (each lab's exercise stands on both sides), `labs grade` grades against
+    /// the recording in `recorded/`, and no command runs a reference.
+    pub edition: bool,
 }
 
 static COURSE: std::sync::OnceLock<Course> = std::sync::OnceLock::new();
@@ -230,12 +248,25 @@ pub fn main(course: Course) -> ExitCode {
         eprintln!("error: labs_cli::main runs once per process");
         return ExitCode::FAILURE;
     }
+    if crate::course().edition {
+        framework::lab::set_edition();
+    }
     let cli = Cli::parse();
     // A submission's build runs its student code for the grader, nothing else:
     // no command of it runs the solutions as the reference.
     #[cfg(not(feature = "reference"))]
-    if !matches!(&cli.command, Some(Cmd::Worker { side, .. }) if side == Side::Exercise.name()) {
+    if !crate::course().edition
+        && !matches!(&cli.command, Some(Cmd::Worker { side, .. }) if side == Side::Exercise.name())
+    {
         eprintln!("error: this build of labs runs a submission's code for the grader only");
+        return ExitCode::FAILURE;
+    }
+    if let Some(why) = crate::course()
+        .edition
+        .then(|| cli.command.as_ref().and_then(edition_refuses))
+        .flatten()
+    {
+        eprintln!("error: {why}");
         return ExitCode::FAILURE;
     }
     let result = match cli.command {
@@ -303,6 +334,11 @@ pub fn main(course: Course) -> ExitCode {
         }) => gradescope::write_bundle(&out, &hidden, &after_due_date),
         Some(Cmd::Record(args)) => grade_cli::record(args),
         Some(Cmd::Prairielearn { out }) => prairielearn::write_bundle(&out),
+        Some(Cmd::Edition {
+            out,
+            recorded,
+            no_pictures,
+        }) => edition::write(&out, recorded.as_deref(), !no_pictures),
         Some(Cmd::Bench { lab, out, doc }) => match (lab.as_str(), doc) {
             ("all", doc) => bench_doc::run(crate::labs(), &out, doc.as_deref()),
             (_, Some(doc)) => {
@@ -327,6 +363,27 @@ pub fn main(course: Course) -> ExitCode {
             eprintln!("error: {e}");
             ExitCode::FAILURE
         }
+    }
+}
+
+/// Why the students' edition does not run `cmd`: it holds no solution.
+fn edition_refuses(cmd: &Cmd) -> Option<String> {
+    let no = |what: &str| {
+        Some(format!(
+            "{what}: the students' edition holds no solution (the course's project does)"
+        ))
+    };
+    match cmd {
+        Cmd::Run { solution: true, .. }
+        | Cmd::Watch { solution: true, .. }
+        | Cmd::Render { solution: true, .. } => no("--solution"),
+        Cmd::Gradescope { .. } => no("labs gradescope"),
+        Cmd::Record(_) => no("labs record"),
+        Cmd::Prairielearn { .. } => no("labs prairielearn"),
+        Cmd::Bench { .. } => no("labs bench (it measures against the trusted side's truths)"),
+        Cmd::Edition { .. } => no("labs edition"),
+        Cmd::Worker { side, .. } if side != Side::Exercise.name() => no("a reference worker"),
+        _ => None,
     }
 }
 
@@ -401,8 +458,14 @@ fn default_main() -> Result<(), String> {
         return Ok(launcher::launcher(crate::all().collect())?);
     }
     println!("No display (neither DISPLAY nor WAYLAND_DISPLAY is set): rendering every lab headlessly and grading the exercises into out/.");
+    // The edition's reference pictures are recorded (recorded/scenes/).
+    let sides: &[Side] = if crate::course().edition {
+        &[Side::Exercise]
+    } else {
+        &Side::ALL
+    };
     for &lab in crate::labs() {
-        for s in Side::ALL {
+        for &s in sides {
             let name = lab.info().name;
             render(
                 lab,

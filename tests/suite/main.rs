@@ -14,6 +14,7 @@ mod cli;
 mod desktop;
 mod dynamic_reflections_expectations;
 mod dynamic_reflections_mistakes;
+mod edition;
 mod environment_mapping_expectations;
 mod environment_mapping_mistakes;
 mod framework_labs;

@@ -246,8 +246,8 @@ fn submissions_faults_compile_errors_and_cheats_fail_cleanly() {
 
     // A submission's worker is built without the trusted side (the framework's
     // `truth` feature): the march's inputs, whose refracted rays take task 4's
-    // answer, come from the reference's outcome. The solution handed in scores
-    // full marks on them.
+    // answer, come from the reference's outcome, which records them (the
+    // edition's test grades the solution handed in on them, edition.rs).
     let march = framework::grading::Record::load(&common::recorded().join("refraction/march"))
         .expect("the recorded march");
     assert!(
@@ -255,45 +255,6 @@ fn submissions_faults_compile_errors_and_cheats_fail_cleanly() {
             && march.inputs.contains_key("refraction/march_buffer"),
         "the reference records the march's inputs: {:?}",
         march.inputs.keys().collect::<Vec<_>>()
-    );
-    let lab = made("refraction").join("exercises/refraction");
-    std::fs::create_dir_all(lab.join("src")).unwrap();
-    let solution = framework::assets::root().join("solutions/refraction");
-    let text = std::fs::read_to_string(solution.join("src/lib.rs"))
-        .unwrap()
-        .replace("pub struct Solution;", "pub struct Exercise;")
-        .replace("impl Tasks for Solution", "impl Tasks for Exercise");
-    std::fs::write(lab.join("src/lib.rs"), text).unwrap();
-    std::fs::create_dir_all(lab.join("shaders")).unwrap();
-    std::fs::copy(
-        solution.join("shaders/tasks.glsl"),
-        lab.join("shaders/tasks.glsl"),
-    )
-    .unwrap();
-    let r = grade_labs(
-        &made("refraction"),
-        &root.join("refraction"),
-        &["refraction"],
-    );
-    let failed: Vec<_> = r["tests"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter(|t| t["score"] != t["max_score"])
-        .map(|t| format!("{}: {}", t["name"], t["output"]))
-        .collect();
-    assert!(
-        failed.is_empty(),
-        "{} tests failed: {failed:#?}",
-        failed.len()
-    );
-    assert!(
-        r["tests"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .any(|t| t["name"] == "refraction.march.linear"),
-        "{r:#}"
     );
 
     // The skeleton itself as a submission: it builds, and scores 0.

@@ -5,6 +5,7 @@
 //! change, what to draw for a side.
 
 mod compositor;
+mod recorded;
 mod scenes;
 mod widgets;
 mod window;

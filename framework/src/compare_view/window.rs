@@ -25,6 +25,7 @@ pub fn run(info: crate::lab::Info, side: Side, comparison: impl Comparison) -> c
         reload: Reload::default(),
         resumed: None,
         grade: crate::grade_view::GradeView::new(info.name, side),
+        recorded: super::recorded::Recorded::default(),
     }))
 }
 
@@ -122,6 +123,8 @@ struct Window<C> {
     /// the first frame).
     resumed: Option<String>,
     grade: crate::grade_view::GradeView,
+    /// The students' edition's reference (it runs none).
+    recorded: super::recorded::Recorded,
 }
 
 impl<C: Comparison> WindowApp for Window<C> {
@@ -227,8 +230,12 @@ impl<C: Comparison> WindowApp for Window<C> {
             return;
         }
         self.lab.update(gl, (w as u32, h as u32), &mut notes);
-        let lab = &mut self.lab;
+        let (lab, recorded, name) = (&mut self.lab, &mut self.recorded, self.info.name);
         let result = self.view.draw(gl, (x, y, w, h), |i| {
+            if i == 1 && crate::lab::edition() {
+                let (scene, eye) = (lab.scene(), lab.camera().map(|c| c.eye()));
+                return recorded.draw(gl, (name, scene), eye, (w, h), &mut notes);
+            }
             let side = [Side::Exercise, Side::Solution][i];
             lab.draw(gl, side, (w, h), &mut notes)
         });

@@ -8,7 +8,8 @@
 use super::environment::Environment;
 use glam::{DVec2, DVec3, Vec3};
 
-/// The slide's `r = u - 2 n (n·u)`.
+/// The slide's `r = u - 2 n (n·u)`: the ground truths' alone.
+#[cfg(feature = "truth")]
 pub fn reflect(u: DVec3, n: DVec3) -> DVec3 {
     u - 2.0 * n * n.dot(u)
 }

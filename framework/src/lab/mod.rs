@@ -44,8 +44,6 @@ impl Side {
     }
 }
 
-/// The folder of a side's `tasks.glsl`: derived by the runner, never asked of
-/// student code (which could point it at the solution's).
 /// What stands for an answer in a build without the trusted side (see
 /// `truth!`): only the reference computes answers, and a student's build runs
 /// no reference.
@@ -54,7 +52,25 @@ pub fn untrusted<T>() -> T {
     unreachable!("a build without the trusted side computed an answer")
 }
 
+static EDITION: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Makes this process the students' edition's (see `labs edition`): it holds
+/// no solution, so the solution's side of everything is the exercise's own
+/// (its GLSL too), and the reference is what the edition recorded.
+pub fn set_edition() {
+    EDITION.store(true, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// Whether this process is the students' edition's ([`set_edition`]).
+pub fn edition() -> bool {
+    EDITION.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+/// The folder of a side's `tasks.glsl`: derived by the runner, never asked of
+/// student code (which could point it at the solution's). In the students'
+/// edition, the exercise's on both sides.
 pub fn glsl_dir(lab: &str, side: Side) -> PathBuf {
+    let side = if edition() { Side::Exercise } else { side };
     crate::assets::root()
         .join(side.folder())
         .join(lab)

@@ -1,0 +1,415 @@
+//! `labs edition --out DIR`: the students' edition, a workspace of its own to
+//! push as the course's starter repository. It holds the framework without
+//! its trusted side (the modules that only the reference runs, see the
+//! framework's feature `truth`), the exercises, the shaders, the assets and
+//! the handouts, and no solution; what grading needs of the answers is data:
+//! the reference's outcomes of the public cases (`recorded/`, which `labs
+//! grade` grades against there) and the pictures of each named scene
+//! (`recorded/scenes/`, the window's reference).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The file an edition's root holds, by which a later edition recognises it.
+pub const MARK: &str = "EDITION.md";
+
+/// What an edition leaves out of the project, by path: the solutions, the
+/// project's own tests and CI, the grading image, the instructors' docs.
+const LEFT_OUT: [&str; 9] = [
+    "solutions/",
+    "tests/",
+    ".ci/",
+    "Dockerfile",
+    ".dockerignore",
+    "docs/ARCHITECTURE.md",
+    "docs/ADDING_A_LAB.md",
+    "docs/BENCHMARKS.md",
+    "docs/GRADING.md",
+];
+
+/// The project's tracked files (`git ls-files`), relative to `root`.
+pub fn tracked(root: &Path) -> Result<Vec<PathBuf>, String> {
+    let out = Command::new("git")
+        .args(["ls-files", "-z"])
+        .current_dir(root)
+        .output()
+        .map_err(|e| format!("cannot run git: {e}"))?;
+    if !out.status.success() {
+        return Err(format!(
+            "{}: labs edition reads the project's files from git, and this is not a git checkout: {}",
+            root.display(),
+            String::from_utf8_lossy(&out.stderr).trim()
+        ));
+    }
+    Ok(out
+        .stdout
+        .split(|&b| b == 0)
+        .filter(|p| !p.is_empty())
+        .map(|p| PathBuf::from(String::from_utf8_lossy(p).into_owned()))
+        .collect())
+}
+
+/// The framework's modules of the trusted side, as files under `root`: those
+/// a `trusted!(…)` declares and those declared under `#[cfg(feature = "truth")]`.
+pub fn trusted_modules(root: &Path, files: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
+    let mut out = vec![];
+    for f in files.iter().filter(|f| f.starts_with("framework/src")) {
+        let Some(name) = f.file_name().and_then(|n| n.to_str()) else {
+            continue;
+        };
+        if !name.ends_with(".rs") {
+            continue;
+        }
+        let dir = match name {
+            "mod.rs" | "lib.rs" => f.parent().map(Path::to_path_buf),
+            _ => Some(f.with_extension("")),
+        }
+        .unwrap_or_default();
+        let text =
+            std::fs::read_to_string(root.join(f)).map_err(|e| format!("{}: {e}", f.display()))?;
+        let mut gated = false;
+        for line in text.lines().map(str::trim) {
+            let modules: Vec<&str> = if let Some(list) = line
+                .strip_prefix("trusted!(")
+                .and_then(|l| l.strip_suffix(");"))
+            {
+                list.split(',').map(str::trim).collect()
+            } else if gated {
+                line.strip_prefix("pub ")
+                    .unwrap_or(line)
+                    .strip_prefix("mod ")
+                    .and_then(|l| l.strip_suffix(';'))
+                    .into_iter()
+                    .collect()
+            } else {
+                vec![]
+            };
+            for m in modules {
+                let file = dir.join(format!("{m}.rs"));
+                let folder = dir.join(m).join("mod.rs");
+                match [file, folder].into_iter().find(|p| files.contains(p)) {
+                    Some(p) => out.push(p),
+                    None => return Err(format!("{}: no file for module `{m}`", f.display())),
+                }
+            }
+            gated = line == "#[cfg(feature = \"truth\")]";
+        }
+    }
+    Ok(out)
+}
+
+/// The project's files that go into an edition, with the trusted modules.
+pub fn kept(root: &Path) -> Result<(Vec<PathBuf>, Vec<PathBuf>), String> {
+    let files = tracked(root)?;
+    let trusted = trusted_modules(root, &files)?;
+    let kept = files
+        .into_iter()
+        .filter(|f| {
+            let s = f.to_string_lossy();
+            !LEFT_OUT.iter().any(|p| s.starts_with(p)) && !trusted.contains(f)
+        })
+        .collect();
+    Ok((kept, trusted))
+}
+
+/// Replaces `from` by `to` in `text`, which must hold it: a manifest or a
+/// table changed by hand fails here, not in the edition's build.
+fn replace(text: &str, from: &str, to: &str, what: &str) -> Result<String, String> {
+    if !text.contains(from) {
+        return Err(format!(
+            "{what} no longer holds `{from}`: labs edition (cli/src/edition.rs) must follow it"
+        ));
+    }
+    Ok(text.replace(from, to))
+}
+
+/// The root manifest without the solutions' crates, the tests' answers and
+/// the reference's commands.
+fn manifest(text: &str) -> Result<String, String> {
+    let what = "Cargo.toml";
+    let mut t = replace(
+        text,
+        r#"members = [".", "cli", "framework", "exercises/*", "solutions/*"]"#,
+        r#"members = [".", "cli", "framework", "exercises/*"]"#,
+        what,
+    )?;
+    t = t
+        .lines()
+        .filter(|l| !l.contains("_solution = { path = \"solutions/"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let start = t
+        .find("# The project's tests check the grader")
+        .ok_or_else(|| format!("{what}: no tests' dependencies to leave out"))?;
+    let end = t
+        .find("[features]")
+        .ok_or_else(|| format!("{what}: no [features]"))?;
+    t.replace_range(start..end, "");
+    replace(
+        &t,
+        "[features]\ndefault = [\"reference\"]\n# Commands that run the solutions (every one but the student worker); a\n# submission's build leaves them out.\nreference = [\"labs-cli/reference\"]\n",
+        "# The students' edition runs no reference: it grades against `recorded/`.\n",
+        what,
+    )
+}
+
+/// The table with each lab's exercise on both sides, and the edition marked.
+fn table(text: &str) -> Result<String, String> {
+    let mut t = text.to_string();
+    let mut found = false;
+    while let Some(i) = t.find("_solution::Solution") {
+        let start = t[..i]
+            .rfind(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+            .map_or(0, |k| k + 1);
+        let lab = t[start..i].to_string();
+        t.replace_range(
+            start..i + "_solution::Solution".len(),
+            &format!("{lab}_exercise::Exercise"),
+        );
+        found = true;
+    }
+    if !found {
+        return Err("src/lib.rs names no solution: labs edition must follow it".into());
+    }
+    let t = replace(
+        &t,
+        "        edition: false,",
+        "        edition: true,",
+        "src/lib.rs",
+    )?;
+    Ok(format!(
+        "//! The students' edition: each lab's exercise stands where the project's\n//! table names its solution, and no command runs it as the reference (see\n//! `edition` below): `labs grade` grades against `recorded/`.\n{t}"
+    ))
+}
+
+/// The attribute of the trusted side's items.
+const TRUSTED: &str = "#[cfg(feature = \"truth\")]";
+
+/// `text` without the items and statements the trusted side alone compiles
+/// (each [`TRUSTED`] attribute alone on its line, and what it applies to: up
+/// to its `;`, or its braces' end), which a build without the feature never reads.
+pub fn strip_trusted(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(at) = attribute(rest) {
+        // The attribute's line, from its start.
+        let line = rest[..at].rfind('\n').map_or(0, |i| i + 1);
+        let after = &rest[at + TRUSTED.len()..];
+        let end = item_end(after);
+        // In a macro's definition (its `$` variables), the item stays: a
+        // repetition without them would not compile.
+        if after[..end].contains('$') {
+            out.push_str(&rest[..at + TRUSTED.len() + end]);
+            rest = &after[end..];
+            continue;
+        }
+        out.push_str(&rest[..line]);
+        // What follows the item on its line (a newline) is kept.
+        rest = after[end..].strip_prefix('\n').unwrap_or(&after[end..]);
+    }
+    out.push_str(rest);
+    out
+}
+
+/// Where the first line of `text` that is [`TRUSTED`] alone (indented) has it.
+fn attribute(text: &str) -> Option<usize> {
+    let mut at = 0;
+    for line in text.split_inclusive('\n') {
+        if line.trim() == TRUSTED {
+            return Some(at + line.find(TRUSTED).expect("on the line"));
+        }
+        at += line.len();
+    }
+    None
+}
+
+/// Where the item at the start of `text` ends: after its `;` at depth 0, or
+/// after the `}` that closes its first `{`. Strings, characters and comments
+/// are skipped.
+fn item_end(text: &str) -> usize {
+    let b = text.as_bytes();
+    let (mut i, mut depth) = (0, 0i32);
+    while i < b.len() {
+        match b[i] {
+            b'/' if b.get(i + 1) == Some(&b'/') => {
+                while i < b.len() && b[i] != b'\n' {
+                    i += 1;
+                }
+                continue;
+            }
+            b'"' => {
+                i += 1;
+                while i < b.len() && b[i] != b'"' {
+                    i += if b[i] == b'\\' { 2 } else { 1 };
+                }
+            }
+            b'\'' if b.get(i + 2) == Some(&b'\'') => i += 2,
+            b'{' | b'(' | b'[' => depth += 1,
+            b'}' | b')' | b']' => {
+                depth -= 1;
+                if depth == 0 && b[i] == b'}' {
+                    return i + 1;
+                }
+            }
+            b';' if depth == 0 => return i + 1,
+            _ => {}
+        }
+        i += 1;
+    }
+    b.len()
+}
+
+/// Everything in `out` but `.git`, removed: `out` is empty, or an earlier edition.
+fn clear(out: &Path, root: &Path) -> Result<(), String> {
+    let io = |e: std::io::Error| format!("{}: {e}", out.display());
+    let absolute = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
+    // Outside the project, or in its build and output folders (which git ignores).
+    let (o, r) = (absolute(out), absolute(root));
+    let scratch = ["target", "out"].iter().any(|d| o.starts_with(r.join(d)));
+    if o.starts_with(&r) && !scratch {
+        return Err(format!(
+            "{}: the edition must be written outside the project (or under its target/ or out/)",
+            out.display()
+        ));
+    }
+    if !out.exists() {
+        return std::fs::create_dir_all(out).map_err(io);
+    }
+    let entries: Vec<_> = std::fs::read_dir(out)
+        .map_err(io)?
+        .collect::<Result<_, _>>()
+        .map_err(io)?;
+    let ours = out.join(MARK).is_file();
+    let others = entries.iter().any(|e| e.file_name() != ".git");
+    if others && !ours {
+        return Err(format!(
+            "{} holds files and no {MARK}: not an earlier edition; choose an empty folder",
+            out.display()
+        ));
+    }
+    for e in entries.iter().filter(|e| e.file_name() != ".git") {
+        let p = e.path();
+        if p.is_dir() {
+            std::fs::remove_dir_all(&p).map_err(io)?;
+        } else {
+            std::fs::remove_file(&p).map_err(io)?;
+        }
+    }
+    Ok(())
+}
+
+/// Writes the students' edition into `out`: the project's files it keeps, the
+/// manifest and table rewritten, the recording of the public cases (`recorded`,
+/// when given, is copied instead of recorded anew), the named scenes'
+/// reference pictures, and its README.
+pub fn write(out: &Path, recorded: Option<&Path>, pictures: bool) -> Result<(), String> {
+    let root = framework::assets::root();
+    clear(out, &root)?;
+    let (kept, trusted) = kept(&root)?;
+    let io = |p: &Path, e: std::io::Error| format!("{}: {e}", p.display());
+    for f in &kept {
+        let to = out.join(f);
+        if let Some(dir) = to.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
+        }
+        let from = root.join(f);
+        let text = match f.to_str() {
+            Some("Cargo.toml") => Some(manifest(&read(&from)?)?),
+            Some("src/lib.rs") => Some(table(&read(&from)?)?),
+            Some("README.md") => Some(readme()),
+            _ if f.extension().is_some_and(|x| x == "rs") => {
+                let text = read(&from)?;
+                attribute(&text).map(|_| strip_trusted(&text))
+            }
+            _ => None,
+        };
+        match text {
+            Some(t) => std::fs::write(&to, t).map_err(|e| io(&to, e))?,
+            None => std::fs::copy(&from, &to)
+                .map(drop)
+                .map_err(|e| io(&from, e))?,
+        }
+    }
+    let into = out.join("recorded");
+    match recorded {
+        Some(dir) => copy_tree(dir, &into)?,
+        None => crate::grade_cli::record_all(&into, &root.join("out/record"))?,
+    }
+    if pictures {
+        for &lab in crate::labs() {
+            let dir = into.join("scenes").join(lab.info().name);
+            crate::render(lab, framework::lab::Side::Solution, None, SCENE_SIZE, &dir)?;
+        }
+    }
+    let mark = format!(
+        "# Students' edition\n\nWritten by `labs edition` from the project at commit {}, with {} files left out \
+         of the framework (its trusted side) and no solution.\n",
+        commit(&root),
+        trusted.len()
+    );
+    std::fs::write(out.join(MARK), mark).map_err(|e| io(out, e))?;
+    Ok(())
+}
+
+/// The size of the recorded scene pictures: `labs render`'s and the tour's.
+pub const SCENE_SIZE: (u32, u32) = (512, 512);
+
+fn read(p: &Path) -> Result<String, String> {
+    std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))
+}
+
+fn commit(root: &Path) -> String {
+    Command::new("git")
+        .args(["rev-parse", "--short", "HEAD"])
+        .current_dir(root)
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map_or("(unknown)".into(), |o| {
+            String::from_utf8_lossy(&o.stdout).trim().to_string()
+        })
+}
+
+fn copy_tree(from: &Path, to: &Path) -> Result<(), String> {
+    let io = |p: &Path, e: std::io::Error| format!("{}: {e}", p.display());
+    std::fs::create_dir_all(to).map_err(|e| io(to, e))?;
+    for e in std::fs::read_dir(from).map_err(|e| io(from, e))? {
+        let e = e.map_err(|e| io(from, e))?;
+        let (a, b) = (e.path(), to.join(e.file_name()));
+        if a.is_dir() {
+            copy_tree(&a, &b)?;
+        } else {
+            std::fs::copy(&a, &b).map_err(|e| io(&a, e))?;
+        }
+    }
+    Ok(())
+}
+
+/// The edition's README: French first, as the handouts.
+fn readme() -> String {
+    "# Travaux pratiques de rendu temps réel\n\n\
+     ```sh\n\
+     cargo run --release              # le lanceur (ou, sans écran, chaque TP rendu et noté dans out/)\n\
+     cargo run --release -- grade     # les tests publics de vos exercices\n\
+     ```\n\n\
+     Chaque TP a son énoncé dans `docs/labs/` et ses tâches dans `exercises/<tp>/` \
+     (le Rust dans `src/lib.rs`, le GLSL dans `shaders/tasks.glsl`). `labs run <tp>` \
+     ouvre sa fenêtre : E montre votre code, R et D l'image de référence enregistrée \
+     (`recorded/scenes/`) et la différence. `labs grade` note vos exercices sur les cas \
+     publics, contre les résultats de référence enregistrés dans `recorded/` : la \
+     solution n'est pas dans ce dépôt. Le serveur note aussi des cas cachés, tirés \
+     pour chaque rendu.\n\n\
+     # Real-time rendering labs\n\n\
+     ```sh\n\
+     cargo run --release              # the launcher (without a display: every lab rendered and graded into out/)\n\
+     cargo run --release -- grade     # the public tests of your exercises\n\
+     ```\n\n\
+     Each lab has its handout in `docs/labs/` and its tasks in `exercises/<lab>/` \
+     (Rust in `src/lib.rs`, GLSL in `shaders/tasks.glsl`). `labs run <lab>` opens its \
+     window: E shows your code, R and D the recorded reference picture \
+     (`recorded/scenes/`) and the difference. `labs grade` grades your exercises on \
+     the public cases against the reference's outcomes recorded in `recorded/`: the \
+     solution is not in this repository. The server also grades hidden cases, drawn \
+     for each submission.\n"
+        .into()
+}

@@ -1,0 +1,422 @@
+//! `labs edition`: the students' edition holds no answer (no solution, no
+//! trusted module, no solution task's body nor any trusted function's in its
+//! sources, but for the leaks listed here), builds without this repository's
+//! solutions, and grades against its recording: the skeleton scores nothing,
+//! the solutions handed in score full marks.
+
+use crate::common;
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// Bodies of answers that the edition still holds, each with where and why.
+/// The test fails on any other, and on a listed one that is gone (so that
+/// this list stays what the edition holds).
+const LEAKS: &[(&str, &str)] = &[
+    (
+        "solutions/environment_mapping/src/lib.rs:lat_long in framework/src/envmap/directions.rs",
+        "the city panorama's look-up, from which every environment lab's cube faces are made: \
+         to become recorded faces, or the student's own task 2e",
+    ),
+    (
+        "solutions/planar_mirror/src/lib.rs:reflection_direct in framework/src/labs/planar_mirror/scene.rs",
+        "Householder's reflection, which draws the view cases' mirrors and the facing mirrors' \
+         bounces: to become recorded inputs and the student's own task 1b",
+    ),
+];
+
+/// Bodies shorter than this many tokens are too common to tell an answer
+/// (`a * b`, `v.normalize()`): left out of the comparison.
+const MIN_TOKENS: usize = 12;
+
+/// A source's tokens: identifiers, numbers, string literals and single
+/// punctuation characters, without comments or spaces.
+fn tokens(text: &str) -> Vec<String> {
+    let c: Vec<char> = text.chars().collect();
+    let (mut out, mut i) = (vec![], 0);
+    while i < c.len() {
+        let start = i;
+        if c[i] == '/' && c.get(i + 1) == Some(&'/') {
+            while i < c.len() && c[i] != '\n' {
+                i += 1;
+            }
+            continue;
+        }
+        if c[i] == '/' && c.get(i + 1) == Some(&'*') {
+            i += 2;
+            while i + 1 < c.len() && !(c[i] == '*' && c[i + 1] == '/') {
+                i += 1;
+            }
+            i += 2;
+            continue;
+        }
+        if c[i].is_whitespace() {
+            i += 1;
+            continue;
+        }
+        if c[i].is_alphanumeric() || c[i] == '_' {
+            while i < c.len()
+                && (c[i].is_alphanumeric()
+                    || c[i] == '_'
+                    || c[i] == '.' && c[start].is_ascii_digit())
+            {
+                i += 1;
+            }
+        } else if c[i] == '"' {
+            i += 1;
+            while i < c.len() && c[i] != '"' {
+                i += if c[i] == '\\' { 2 } else { 1 };
+            }
+            i += 1;
+        } else {
+            i += 1;
+        }
+        out.push(c[start..i.min(c.len())].iter().collect());
+    }
+    out
+}
+
+/// The brace-delimited body starting at token `open` (a `{`), braces included.
+fn body(t: &[String], open: usize) -> &[String] {
+    let mut depth = 0;
+    for (k, s) in t.iter().enumerate().skip(open) {
+        depth += match s.as_str() {
+            "{" => 1,
+            "}" => -1,
+            _ => 0,
+        };
+        if depth == 0 {
+            return &t[open..=k];
+        }
+    }
+    &t[open..]
+}
+
+/// Every function body of `text` (Rust: after `fn name …`; GLSL: after a
+/// parameter list's `)`), by the function's name.
+fn bodies(text: &str, glsl: bool) -> Vec<(String, Vec<String>)> {
+    let t = tokens(text);
+    let mut out = vec![];
+    let mut i = 0;
+    while i < t.len() {
+        let named = if glsl {
+            // `type name ( … ) {` at the top level.
+            (t[i] == "(" && i > 0).then(|| t[i - 1].clone())
+        } else {
+            (t[i] == "fn" && i + 1 < t.len()).then(|| t[i + 1].clone())
+        };
+        let Some(name) = named else {
+            i += 1;
+            continue;
+        };
+        let open = (i..t.len()).find(|&k| t[k] == "{" || t[k] == ";");
+        match open.filter(|&k| t[k] == "{") {
+            Some(k) if !glsl || t[k - 1] == ")" => {
+                let b = body(&t, k);
+                out.push((name, b.to_vec()));
+                // Nested functions are in the outer body: skip it.
+                i = k + b.len();
+            }
+            _ => i += 1,
+        }
+    }
+    out
+}
+
+/// A body as compared: f64's types and numbers read as f32's, and each local
+/// name (a lowercase identifier that no `.` or `::` qualifies and that is not
+/// called) replaced by the order it first appears in, so that a body copied
+/// with other names, or in the other precision, is the same.
+fn normalized(body: &[String]) -> Vec<String> {
+    let mut names: Vec<&str> = vec![];
+    let mut out = vec![];
+    for (i, t) in body.iter().enumerate() {
+        let t = match t.as_str() {
+            "f64" => "f32",
+            "DVec2" => "Vec2",
+            "DVec3" => "Vec3",
+            "DVec4" => "Vec4",
+            "DMat3" => "Mat3",
+            "DMat4" => "Mat4",
+            "as_dvec2" | "as_dvec3" | "as_vec2" | "as_vec3" => "as_",
+            t => t,
+        };
+        let qualified = i > 0 && matches!(body[i - 1].as_str(), "." | ":");
+        let called = body
+            .get(i + 1)
+            .is_some_and(|n| n == "(" || n == "!" || n == ":");
+        let local = t.starts_with(|c: char| c.is_ascii_lowercase() || c == '_')
+            && !qualified
+            && !called
+            && !KEYWORDS.contains(&t);
+        if local {
+            let k = names.iter().position(|n| *n == t).unwrap_or_else(|| {
+                names.push(t);
+                names.len() - 1
+            });
+            out.push(format!("${k}"));
+        } else {
+            out.push(t.to_string());
+        }
+    }
+    out
+}
+
+const KEYWORDS: &[&str] = &[
+    "as", "break", "const", "continue", "else", "false", "fn", "for", "if", "in", "let", "loop",
+    "match", "mut", "return", "self", "true", "while", "f32", "u32", "i32", "usize", "u8", "bool",
+    "float", "int", "vec2", "vec3", "vec4", "mat3", "mat4", "uniform", "out", "inout",
+];
+
+/// Every brace-delimited block of `t`, normalized, of at least [`MIN_TOKENS`].
+fn blocks(t: &[String]) -> Vec<Vec<String>> {
+    (0..t.len())
+        .filter(|&k| t[k] == "{")
+        .map(|k| body(t, k))
+        .filter(|b| b.len() >= MIN_TOKENS)
+        .map(normalized)
+        .collect()
+}
+
+fn files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for e in std::fs::read_dir(dir).unwrap().flatten() {
+        let p = e.path();
+        let name = e.file_name();
+        if p.is_dir() && name != "target" && name != "recorded" && name != ".git" {
+            files(&p, out);
+        } else if matches!(
+            p.extension().and_then(|x| x.to_str()),
+            Some("rs" | "glsl" | "vert" | "frag")
+        ) {
+            out.push(p);
+        }
+    }
+}
+
+/// The answers: each solution's function bodies (Rust and GLSL) and each
+/// trusted module's, named `file:function`.
+fn answers(root: &Path, trusted: &[PathBuf]) -> Vec<(String, Vec<String>)> {
+    let mut sources: Vec<PathBuf> = vec![];
+    files(&root.join("solutions"), &mut sources);
+    sources.extend(trusted.iter().map(|t| root.join(t)));
+    let mut out = vec![];
+    for s in sources {
+        let text = std::fs::read_to_string(&s).unwrap();
+        let glsl = s.extension().is_some_and(|x| x != "rs");
+        let shown = s.strip_prefix(root).unwrap().display().to_string();
+        for (name, b) in bodies(&text, glsl) {
+            if b.len() >= MIN_TOKENS {
+                out.push((format!("{shown}:{name}"), normalized(&b)));
+            }
+        }
+    }
+    out
+}
+
+fn run(edition: &Path, args: &[&str]) -> (bool, String) {
+    let o = Command::new(edition.join("../target-edition-bin"))
+        .args(args)
+        .current_dir(edition)
+        .env_remove("LABS_ROOT")
+        .env_remove(framework::rng::SEED_VARIABLE)
+        .output()
+        .expect("run the edition's labs");
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    (o.status.success(), text)
+}
+
+/// Builds the edition's `labs-edition` (see the test) into the project's
+/// target folder and copies it beside the edition, where [`run`] runs it.
+fn build(edition: &Path, scratch: &Path) {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let target = framework::assets::root().join("target");
+    let o = Command::new(cargo)
+        .args(["build", "--quiet", "--bin", "labs-edition"])
+        .current_dir(edition)
+        .env("CARGO_TARGET_DIR", &target)
+        .env_remove("RUSTC_WORKSPACE_WRAPPER")
+        .env_remove("CLIPPY_ARGS")
+        .output()
+        .expect("run cargo");
+    assert!(
+        o.status.success(),
+        "the edition does not build:\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    std::fs::copy(
+        target.join("debug/labs-edition"),
+        scratch.join("target-edition-bin"),
+    )
+    .unwrap();
+}
+
+fn results(path: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).expect("results.json")).expect("JSON")
+}
+
+#[test]
+fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
+    let _slot = common::slot();
+    let root = framework::assets::root();
+    let scratch = common::scratch("edition");
+    let edition = scratch.join("course");
+    let o = Command::new(env!("CARGO_BIN_EXE_labs"))
+        .args(["edition", "--no-pictures", "--out"])
+        .arg(&edition)
+        .arg("--recorded")
+        .arg(common::recorded())
+        .output()
+        .expect("run labs edition");
+    assert!(
+        o.status.success(),
+        "labs edition failed:\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+
+    // No solution and no trusted module; what it keeps, as the project has it.
+    assert!(!edition.join("solutions").exists());
+    assert!(!edition.join("tests").exists());
+    assert!(edition.join("recorded/recorded.json").is_file());
+    let trusted: Vec<PathBuf> = [
+        "framework/src/labs/refraction/truth.rs",
+        "framework/src/labs/refraction/expect.rs",
+        "framework/src/labs/planar_mirror/reference.rs",
+        "framework/src/labs/glossy_reflections/bench.rs",
+    ]
+    .iter()
+    .map(PathBuf::from)
+    .collect();
+    for t in &trusted {
+        assert!(root.join(t).is_file(), "{} moved", t.display());
+        assert!(
+            !edition.join(t).exists(),
+            "{} is in the edition",
+            t.display()
+        );
+    }
+    let mut kept = vec![];
+    files(&edition, &mut kept);
+    assert!(kept.len() > 100, "{} sources kept", kept.len());
+    let manifest = std::fs::read_to_string(edition.join("Cargo.toml")).unwrap();
+    assert!(!manifest.contains("solution") && !manifest.contains("answers"));
+
+    // No answer's body in any source the edition keeps.
+    let mut trusted_all = vec![];
+    files(&root.join("framework/src"), &mut trusted_all);
+    let trusted_all: Vec<PathBuf> = trusted_all
+        .into_iter()
+        .map(|p| p.strip_prefix(&root).unwrap().to_path_buf())
+        .filter(|p| !edition.join(p).exists())
+        .collect();
+    assert!(
+        trusted_all.len() >= 20,
+        "the framework's trusted modules: {trusted_all:?}"
+    );
+    let answers = answers(&root, &trusted_all);
+    assert!(answers.len() > 150, "{} answers' bodies", answers.len());
+    let sources: Vec<(String, Vec<Vec<String>>)> = kept
+        .iter()
+        .map(|p| {
+            (
+                p.strip_prefix(&edition).unwrap().display().to_string(),
+                blocks(&tokens(&std::fs::read_to_string(p).unwrap())),
+            )
+        })
+        .collect();
+    let mut found = vec![];
+    for (name, b) in &answers {
+        for (file, t) in &sources {
+            if t.contains(b) {
+                found.push(format!("{name} in {file}"));
+            }
+        }
+    }
+    let listed: Vec<String> = LEAKS.iter().map(|l| l.0.to_string()).collect();
+    let unlisted: Vec<&String> = found.iter().filter(|f| !listed.contains(f)).collect();
+    let gone: Vec<&String> = listed.iter().filter(|l| !found.contains(l)).collect();
+    assert!(
+        unlisted.is_empty() && gone.is_empty(),
+        "{} answers' bodies are in the edition and not listed: {unlisted:#?}\n{} listed are gone: {gone:#?}",
+        unlisted.len(),
+        gone.len()
+    );
+
+    // It builds, in the project's target folder (its binary renamed, as the
+    // submissions' slot does, so that the project's own `labs` stays).
+    let manifest = manifest.replacen(
+        "default-run = \"labs\"",
+        "default-run = \"labs-edition\"\nautobins = false",
+        1,
+    ) + "\n[[bin]]\nname = \"labs-edition\"\npath = \"src/main.rs\"\n";
+    std::fs::write(edition.join("Cargo.toml"), manifest).unwrap();
+    build(&edition, &scratch);
+
+    // It refuses what needs the solutions.
+    let (ok, text) = run(&edition, &["grade", "--reference"]);
+    assert!(!ok && text.contains("recorded reference only"), "{text}");
+    let (ok, text) = run(
+        &edition,
+        &["render", "refraction", "--solution", "--out", "out/r"],
+    );
+    assert!(!ok && text.contains("holds no solution"), "{text}");
+
+    // The skeleton scores nothing, every test named, against the recording.
+    let (ok, text) = run(&edition, &["grade", "--jobs", "2", "--out", "out/skeleton"]);
+    assert!(ok, "{text}");
+    assert!(text.contains("recorded in"), "{text}");
+    let r = results(&edition.join("out/skeleton/results.json"));
+    let tests = r["tests"].as_array().unwrap();
+    let probes: usize = labs::LABS
+        .iter()
+        .map(|l| {
+            framework::lab::probes(*l)
+                .iter()
+                .map(|p| p.tests.len())
+                .sum::<usize>()
+        })
+        .sum();
+    assert_eq!(tests.len(), probes, "{r:#}");
+    assert_eq!(r["score"].as_f64(), Some(0.0), "{r:#}");
+
+    // The solutions handed in score full marks, the march's inputs (made with
+    // an answer) and the labs built on another lab's tasks included.
+    for lab in std::fs::read_dir(root.join("solutions")).unwrap().flatten() {
+        let name = lab.file_name();
+        let to = edition.join("exercises").join(&name);
+        let text = std::fs::read_to_string(lab.path().join("src/lib.rs"))
+            .unwrap()
+            .replace("pub struct Solution;", "pub struct Exercise;")
+            .replace("impl Tasks for Solution", "impl Tasks for Exercise");
+        std::fs::write(to.join("src/lib.rs"), text).unwrap();
+        let glsl = lab.path().join("shaders/tasks.glsl");
+        if glsl.is_file() {
+            std::fs::copy(glsl, to.join("shaders/tasks.glsl")).unwrap();
+        }
+    }
+    build(&edition, &scratch);
+    let graded = ["normal_map_generation", "refraction", "planar_mirror"];
+    let mut args = vec!["grade"];
+    args.extend(graded);
+    args.extend(["--jobs", "2", "--out", "out/solutions"]);
+    let (ok, text) = run(&edition, &args);
+    assert!(ok, "{text}");
+    let r = results(&edition.join("out/solutions/results.json"));
+    let failed: Vec<String> = r["tests"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|t| t["score"] != t["max_score"])
+        .map(|t| format!("{}: {}", t["name"], t["output"]))
+        .collect();
+    assert!(
+        failed.is_empty(),
+        "{} tests failed: {failed:#?}",
+        failed.len()
+    );
+    assert!(r["tests"].as_array().unwrap().len() > 30, "{r:#}");
+}
