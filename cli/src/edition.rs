@@ -112,6 +112,71 @@ pub fn kept(root: &Path) -> Result<(Vec<PathBuf>, Vec<PathBuf>), String> {
     Ok((kept, trusted))
 }
 
+/// The files under `root/dir`, relative to `root` (build outputs left out):
+/// where there is no git, as in a grading bundle.
+fn walk(root: &Path, dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
+    for e in std::fs::read_dir(root.join(dir))? {
+        let e = e?;
+        let rel = dir.join(e.file_name());
+        if e.file_type()?.is_dir() {
+            if e.file_name() != "target" {
+                walk(root, &rel, out)?;
+            }
+        } else {
+            out.push(rel);
+        }
+    }
+    Ok(())
+}
+
+/// Writes the framework as an edition holds it (no trusted module, no
+/// trusted item) into `to`, a file only where its bytes differ, and removes
+/// what it lacks: a submission's build folder, whose build then compiles what
+/// the students' edition compiles.
+pub fn sync_framework(root: &Path, to: &Path) -> Result<(), String> {
+    let io = |p: &Path, e: std::io::Error| format!("{}: {e}", p.display());
+    let mut files = vec![];
+    walk(root, Path::new("framework"), &mut files).map_err(|e| io(root, e))?;
+    let trusted = trusted_modules(root, &files)?;
+    let mut kept = std::collections::BTreeSet::new();
+    for f in files.iter().filter(|f| !trusted.contains(f)) {
+        let from = root.join(f);
+        let bytes = std::fs::read(&from).map_err(|e| io(&from, e))?;
+        let bytes = match std::str::from_utf8(&bytes) {
+            Ok(text) if f.extension().is_some_and(|x| x == "rs") && attribute(text).is_some() => {
+                strip_trusted(text).into_bytes()
+            }
+            _ => bytes,
+        };
+        let dest = to.join(f.strip_prefix("framework").expect("under framework/"));
+        if std::fs::read(&dest).ok().as_deref() != Some(bytes.as_slice()) {
+            if let Some(p) = dest.parent() {
+                std::fs::create_dir_all(p).map_err(|e| io(p, e))?;
+            }
+            std::fs::write(&dest, bytes).map_err(|e| io(&dest, e))?;
+        }
+        kept.insert(dest);
+    }
+    remove_unlisted(to, &kept).map_err(|e| io(to, e))
+}
+
+/// Removes the files under `dir` that `kept` does not list, and the folders
+/// left empty.
+fn remove_unlisted(dir: &Path, kept: &std::collections::BTreeSet<PathBuf>) -> std::io::Result<()> {
+    for e in std::fs::read_dir(dir)? {
+        let p = e?.path();
+        if p.is_dir() {
+            remove_unlisted(&p, kept)?;
+            if std::fs::read_dir(&p)?.next().is_none() {
+                std::fs::remove_dir(&p)?;
+            }
+        } else if !kept.contains(&p) {
+            std::fs::remove_file(&p)?;
+        }
+    }
+    Ok(())
+}
+
 /// Replaces `from` by `to` in `text`, which must hold it: a manifest or a
 /// table changed by hand fails here, not in the edition's build.
 fn replace(text: &str, from: &str, to: &str, what: &str) -> Result<String, String> {

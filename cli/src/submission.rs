@@ -137,7 +137,14 @@ pub fn build(submission: &Path, slot: &Path, target: &Path) -> Result<Built, Str
     let exercises = exercises_of(submission)?;
     let io = |e: std::io::Error| format!("preparing the build folder {}: {e}", slot.display());
     for item in TRUSTED {
-        sync(&root.join(item), &slot.join(item)).map_err(io)?;
+        if item == "framework" {
+            // The framework as the students' edition has it: without its trusted
+            // side, which a submission's build does not compile (the same files,
+            // so that the edition's own build reuses the framework built here).
+            crate::edition::sync_framework(&root, &slot.join(item))?;
+        } else {
+            sync(&root.join(item), &slot.join(item)).map_err(io)?;
+        }
     }
     // The slot's binary gets another name: it shares the project's target folder
     // (and so every compiled dependency) without replacing the project's own `labs`.

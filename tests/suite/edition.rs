@@ -215,7 +215,7 @@ fn answers(root: &Path, trusted: &[PathBuf]) -> Vec<(String, Vec<String>)> {
 }
 
 fn run(edition: &Path, args: &[&str]) -> (bool, String) {
-    let o = Command::new(edition.join("../target-edition-bin"))
+    let o = Command::new(edition.join("labs-edition"))
         .args(args)
         .current_dir(edition)
         .env_remove("LABS_ROOT")
@@ -230,29 +230,85 @@ fn run(edition: &Path, args: &[&str]) -> (bool, String) {
     (o.status.success(), text)
 }
 
-/// Builds the edition's `labs-edition` (see the test) into the project's
-/// target folder and copies it beside the edition, where [`run`] runs it.
-fn build(edition: &Path, scratch: &Path) {
+/// Copies `from` into `to` where the bytes differ (unchanged files keep their
+/// times, so that cargo rebuilds nothing for them); leaves `to`'s other files.
+fn sync(from: &Path, to: &Path) {
+    if from.is_dir() {
+        for e in std::fs::read_dir(from).unwrap().flatten() {
+            if e.file_name() != ".git" && e.file_name() != "target" && e.file_name() != "out" {
+                sync(&e.path(), &to.join(e.file_name()));
+            }
+        }
+        return;
+    }
+    let new = std::fs::read(from).unwrap();
+    if std::fs::read(to).ok().as_deref() != Some(new.as_slice()) {
+        std::fs::create_dir_all(to.parent().unwrap()).unwrap();
+        std::fs::write(to, new).unwrap();
+    }
+}
+
+/// Builds the edition as `labs-edition` in the submissions' build folder,
+/// where a submission's build left the framework an edition holds (the same
+/// files, the same profile: see `cli/src/submission.rs`), so that only the
+/// edition's own crates compile; returns the folder it runs in.
+fn build(edition: &Path) -> PathBuf {
+    let root = framework::assets::root();
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target"));
+    let slot = target.join("grading-slot");
+    sync(edition, &slot);
+    // The slot's settings for the workspace's own packages, and the binary renamed.
+    let mut members = vec![
+        "labs".to_string(),
+        "labs-cli".into(),
+        "labs-framework".into(),
+    ];
+    members.extend(
+        labs::LABS
+            .iter()
+            .map(|l| format!("{}_exercise", l.info().name)),
+    );
+    let manifest = std::fs::read_to_string(edition.join("Cargo.toml"))
+        .unwrap()
+        .replacen(
+            "default-run = \"labs\"",
+            "default-run = \"labs-edition\"\nautobins = false",
+            1,
+        )
+        + "\n[[bin]]\nname = \"labs-edition\"\npath = \"src/main.rs\"\n"
+        + &members
+            .iter()
+            .flat_map(|m| {
+                ["dev", "release"]
+                    .map(|p| format!("\n[profile.{p}.package.{m}]\ncodegen-units = 255\n"))
+            })
+            .collect::<String>();
+    std::fs::write(slot.join("Cargo.toml"), manifest).unwrap();
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let target = framework::assets::root().join("target");
     let o = Command::new(cargo)
-        .args(["build", "--quiet", "--bin", "labs-edition"])
-        .current_dir(edition)
+        .args([
+            "build",
+            "--quiet",
+            "--bin",
+            "labs-edition",
+            "--config",
+            "profile.dev.debug=false",
+        ])
+        .current_dir(&slot)
         .env("CARGO_TARGET_DIR", &target)
         .env_remove("RUSTC_WORKSPACE_WRAPPER")
         .env_remove("CLIPPY_ARGS")
         .output()
         .expect("run cargo");
-    assert!(
-        o.status.success(),
-        "the edition does not build:\n{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    std::fs::copy(
-        target.join("debug/labs-edition"),
-        scratch.join("target-edition-bin"),
-    )
-    .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "the edition does not build:\n{stderr}");
+    // A student builds it too: no warning (cargo repeats those of crates
+    // built before).
+    assert!(!stderr.contains("warning"), "the edition's build warns:\n{stderr}");
+    std::fs::copy(target.join("debug/labs-edition"), slot.join("labs-edition")).unwrap();
+    slot
 }
 
 fn results(path: &Path) -> Value {
@@ -346,30 +402,23 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
         gone.len()
     );
 
-    // It builds, in the project's target folder (its binary renamed, as the
-    // submissions' slot does, so that the project's own `labs` stays).
-    let manifest = manifest.replacen(
-        "default-run = \"labs\"",
-        "default-run = \"labs-edition\"\nautobins = false",
-        1,
-    ) + "\n[[bin]]\nname = \"labs-edition\"\npath = \"src/main.rs\"\n";
-    std::fs::write(edition.join("Cargo.toml"), manifest).unwrap();
-    build(&edition, &scratch);
+    // It builds without the solutions.
+    let slot = build(&edition);
 
     // It refuses what needs the solutions.
-    let (ok, text) = run(&edition, &["grade", "--reference"]);
+    let (ok, text) = run(&slot, &["grade", "--reference"]);
     assert!(!ok && text.contains("recorded reference only"), "{text}");
     let (ok, text) = run(
-        &edition,
+        &slot,
         &["render", "refraction", "--solution", "--out", "out/r"],
     );
     assert!(!ok && text.contains("holds no solution"), "{text}");
 
     // The skeleton scores nothing, every test named, against the recording.
-    let (ok, text) = run(&edition, &["grade", "--jobs", "2", "--out", "out/skeleton"]);
+    let (ok, text) = run(&slot, &["grade", "--jobs", "2", "--out", "out/skeleton"]);
     assert!(ok, "{text}");
     assert!(text.contains("recorded in"), "{text}");
-    let r = results(&edition.join("out/skeleton/results.json"));
+    let r = results(&slot.join("out/skeleton/results.json"));
     let tests = r["tests"].as_array().unwrap();
     let probes: usize = labs::LABS
         .iter()
@@ -398,14 +447,14 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
             std::fs::copy(glsl, to.join("shaders/tasks.glsl")).unwrap();
         }
     }
-    build(&edition, &scratch);
+    build(&edition);
     let graded = ["normal_map_generation", "refraction", "planar_mirror"];
     let mut args = vec!["grade"];
     args.extend(graded);
     args.extend(["--jobs", "2", "--out", "out/solutions"]);
-    let (ok, text) = run(&edition, &args);
+    let (ok, text) = run(&slot, &args);
     assert!(ok, "{text}");
-    let r = results(&edition.join("out/solutions/results.json"));
+    let r = results(&slot.join("out/solutions/results.json"));
     let failed: Vec<String> = r["tests"]
         .as_array()
         .unwrap()
