@@ -61,6 +61,11 @@ pub struct GradeArgs {
     /// so that a regrade with it draws the same cases.
     #[arg(long)]
     seed: Option<String>,
+    /// With --class: each student's cases drawn from a seed of their own, made
+    /// from --seed's (or `class`) and the student's folder name, and written
+    /// into their results.json: no two students share a table of answers.
+    #[arg(long, requires = "class")]
+    seed_per_student: bool,
     /// Grade against the reference's outcomes that `labs record` wrote in this
     /// folder (the public cases) rather than run the reference solutions: how a
     /// copy of the labs without their solutions grades.
@@ -98,6 +103,7 @@ impl GradeArgs {
             worker_user: "nobody".into(),
             fresh_reference: false,
             seed: None,
+            seed_per_student: false,
             recorded: None,
             format: Format::Gradescope,
         }
@@ -375,7 +381,12 @@ fn grade_class(args: &GradeArgs, class: &Path) -> Result<(), String> {
             start.elapsed().as_secs_f64()
         );
         let out = args.out.join(&name);
-        let results = match grade_submission(args, dir, &out) {
+        let graded = if args.seed_per_student {
+            grade_apart(args, dir, &out, &student_seed(args, &name))
+        } else {
+            grade_submission(args, dir, &out)
+        };
+        let results = match graded {
             Ok(r) => r,
             Err(e) => Results {
                 score: 0.0,
@@ -401,6 +412,56 @@ fn grade_class(args: &GradeArgs, class: &Path) -> Result<(), String> {
         path.display()
     );
     Ok(())
+}
+
+/// A student's own seed (`--seed-per-student`): `BASE/NAME`, hashed.
+fn student_seed(args: &GradeArgs, name: &str) -> String {
+    let base = args.seed.as_deref().unwrap_or("class");
+    framework::rng::parse_seed(&format!("{base}/{name}")).to_string()
+}
+
+/// Grades one submission in a process of its own, its cases drawn from
+/// `seed` (a process draws from one seed only), with the class's options.
+fn grade_apart(args: &GradeArgs, dir: &Path, out: &Path, seed: &str) -> Result<Results, String> {
+    let exe = std::env::current_exe().map_err(|e| format!("cannot find the labs binary: {e}"))?;
+    let mut cmd = std::process::Command::new(exe);
+    cmd.arg("grade")
+        .args(&args.labs)
+        .arg("--submission")
+        .arg(dir)
+        .arg("--out")
+        .arg(out)
+        .args(["--seed", seed])
+        .args(["--timeout", &args.timeout.to_string()])
+        .args(["--memory-gib", &args.memory_gib.to_string()])
+        .args(["--worker-user", &args.worker_user]);
+    if let Some(j) = args.jobs {
+        cmd.args(["--jobs", &j.to_string()]);
+    }
+    if let Some(v) = &args.visibility {
+        cmd.arg("--visibility").arg(v);
+    }
+    if args.format == Format::Prairielearn {
+        cmd.args(["--format", "prairielearn"]);
+    }
+    // The class's driver was checked once; a student's process need not again.
+    cmd.arg("--any-driver");
+    if args.fresh_reference {
+        cmd.arg("--fresh-reference");
+    }
+    cmd.env_remove(framework::rng::SEED_VARIABLE);
+    let o = cmd
+        .output()
+        .map_err(|e| format!("cannot run labs grade: {e}"))?;
+    let tests = out.join("tests.json");
+    match std::fs::read_to_string(&tests) {
+        Ok(text) => serde_json::from_str(&text).map_err(|e| format!("{}: {e}", tests.display())),
+        Err(_) => Err(format!(
+            "the grading of {} stopped: {}",
+            dir.display(),
+            String::from_utf8_lossy(&o.stderr).trim()
+        )),
+    }
 }
 
 /// One row per student, one column per test (the union of all tests, in order).

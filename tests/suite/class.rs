@@ -188,3 +188,56 @@ fn report_renders_with_its_pictures(report: &Path, dir: &Path) {
         shot.display()
     );
 }
+
+#[test]
+fn class_seeds_per_student_draw_each_their_own_cases() {
+    let _slot = common::slot();
+    common::recorded();
+    let root = framework::assets::root();
+    let dir = common::scratch("class_seeds");
+    let class = dir.join("class");
+    // Two students hand in the same correct normal_mapping.
+    for who in ["eve", "frank"] {
+        copy_lab(&root.join("solutions/normal_mapping"), &class.join(who));
+        let lib = class.join(who).join("exercises/normal_mapping/src/lib.rs");
+        let text = std::fs::read_to_string(&lib)
+            .unwrap()
+            .replace("pub struct Solution;", "pub struct Exercise;")
+            .replace("impl Tasks for Solution", "impl Tasks for Exercise");
+        std::fs::write(&lib, text).unwrap();
+    }
+    let out = dir.join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_labs"))
+        .args(["grade", "normal_mapping", "--jobs", "2", "--seed", "term-1"])
+        .args(["--seed-per-student", "--class"])
+        .arg(&class)
+        .arg("--out")
+        .arg(&out)
+        .env_remove(framework::rng::SEED_VARIABLE)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    let mut seeds = vec![];
+    for who in ["eve", "frank"] {
+        let text = std::fs::read_to_string(out.join(who).join("results.json")).unwrap();
+        let r: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let want = framework::rng::parse_seed(&format!("term-1/{who}"));
+        assert_eq!(r["extra_data"]["seed"].as_u64(), Some(want), "{who}: {r:#}");
+        let max: f64 = r["tests"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|t| t["max_score"].as_f64().unwrap())
+            .sum();
+        assert_eq!(
+            r["score"].as_f64(),
+            Some(max),
+            "{who} on their own cases: {r:#}"
+        );
+        seeds.push(want);
+    }
+    assert_ne!(seeds[0], seeds[1]);
+    let csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 3, "{csv}");
+}

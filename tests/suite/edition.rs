@@ -306,7 +306,10 @@ fn build(edition: &Path) -> PathBuf {
     assert!(o.status.success(), "the edition does not build:\n{stderr}");
     // A student builds it too: no warning (cargo repeats those of crates
     // built before).
-    assert!(!stderr.contains("warning"), "the edition's build warns:\n{stderr}");
+    assert!(
+        !stderr.contains("warning"),
+        "the edition's build warns:\n{stderr}"
+    );
     std::fs::copy(target.join("debug/labs-edition"), slot.join("labs-edition")).unwrap();
     slot
 }
