@@ -193,6 +193,35 @@ pub fn assert_graded_as_headless(what: &str, results: &serde_json::Value) {
     );
 }
 
+/// Lab `lab`'s solution handed in as a student's exercise under `exercises`
+/// (`exercises/<lab>/src/lib.rs`, renamed as the exercise, and its
+/// `tasks.glsl` where the lab has GLSL tasks).
+pub fn hand_in_solution(lab: &str, exercises: &Path) {
+    let from = framework::assets::root().join("solutions").join(lab);
+    let to = exercises.join(lab);
+    std::fs::create_dir_all(to.join("src")).expect("the lab's folder");
+    let text = std::fs::read_to_string(from.join("src/lib.rs"))
+        .expect("the solution")
+        .replace("pub struct Solution;", "pub struct Exercise;")
+        .replace("impl Tasks for Solution", "impl Tasks for Exercise");
+    std::fs::write(to.join("src/lib.rs"), text).expect("written");
+    let glsl = from.join("shaders/tasks.glsl");
+    if glsl.is_file() {
+        std::fs::create_dir_all(to.join("shaders")).expect("the shaders' folder");
+        std::fs::copy(glsl, to.join("shaders/tasks.glsl")).expect("copied");
+    }
+}
+
+/// The points a `results.json` offers: its tests' maximum scores summed.
+pub fn max_score(r: &serde_json::Value) -> f64 {
+    r["tests"]
+        .as_array()
+        .expect("tests")
+        .iter()
+        .map(|t| t["max_score"].as_f64().expect("a maximum score"))
+        .sum()
+}
+
 /// A fresh scratch folder under the target directory.
 pub fn scratch(name: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);

@@ -33,20 +33,8 @@ fn class_grading_writes_every_student_and_a_summary() {
         &class.join("bob"),
     );
     // Carol hands in the solutions of both labs, renamed as exercises.
-    copy_lab(&root.join("solutions/normal_mapping"), &class.join("carol"));
-    let nmg = class.join("carol/exercises/normal_map_generation/src/lib.rs");
-    std::fs::create_dir_all(nmg.parent().unwrap()).unwrap();
-    std::fs::copy(
-        root.join("solutions/normal_map_generation/src/lib.rs"),
-        &nmg,
-    )
-    .unwrap();
-    for lib in [class.join("carol/exercises/normal_mapping/src/lib.rs"), nmg] {
-        let text = std::fs::read_to_string(&lib)
-            .unwrap()
-            .replace("pub struct Solution;", "pub struct Exercise;")
-            .replace("impl Tasks for Solution", "impl Tasks for Exercise");
-        std::fs::write(&lib, text).unwrap();
+    for lab in ["normal_mapping", "normal_map_generation"] {
+        common::hand_in_solution(lab, &class.join("carol/exercises"));
     }
     std::fs::create_dir_all(class.join("dave")).unwrap(); // an empty folder: not a submission
     saboteur(&root, &class.join("aaron"));
@@ -193,18 +181,11 @@ fn report_renders_with_its_pictures(report: &Path, dir: &Path) {
 fn class_seeds_per_student_draw_each_their_own_cases() {
     let _slot = common::slot();
     common::recorded();
-    let root = framework::assets::root();
     let dir = common::scratch("class_seeds");
     let class = dir.join("class");
     // Two students hand in the same correct normal_mapping.
     for who in ["eve", "frank"] {
-        copy_lab(&root.join("solutions/normal_mapping"), &class.join(who));
-        let lib = class.join(who).join("exercises/normal_mapping/src/lib.rs");
-        let text = std::fs::read_to_string(&lib)
-            .unwrap()
-            .replace("pub struct Solution;", "pub struct Exercise;")
-            .replace("impl Tasks for Solution", "impl Tasks for Exercise");
-        std::fs::write(&lib, text).unwrap();
+        common::hand_in_solution("normal_mapping", &class.join(who).join("exercises"));
     }
     let out = dir.join("out");
     let o = Command::new(env!("CARGO_BIN_EXE_labs"))
@@ -224,17 +205,8 @@ fn class_seeds_per_student_draw_each_their_own_cases() {
         let r: serde_json::Value = serde_json::from_str(&text).unwrap();
         let want = framework::rng::parse_seed(&format!("term-1/{who}"));
         assert_eq!(r["extra_data"]["seed"].as_u64(), Some(want), "{who}: {r:#}");
-        let max: f64 = r["tests"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|t| t["max_score"].as_f64().unwrap())
-            .sum();
-        assert_eq!(
-            r["score"].as_f64(),
-            Some(max),
-            "{who} on their own cases: {r:#}"
-        );
+        let max = common::max_score(&r);
+        assert_eq!(r["score"].as_f64(), Some(max), "{who} on their own cases");
         seeds.push(want);
     }
     assert_ne!(seeds[0], seeds[1]);

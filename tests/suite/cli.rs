@@ -199,9 +199,8 @@ fn cli_grade_reference_scores_full_marks_and_is_deterministic() {
     let r = common::graded_reference();
     common::assert_golden("reference", &common::rows_of_json(r));
     let tests = r["tests"].as_array().unwrap();
-    let max: f64 = tests.iter().map(|t| t["max_score"].as_f64().unwrap()).sum();
     assert!(tests.len() >= 14);
-    assert_eq!(r["score"].as_f64().unwrap(), max);
+    assert_eq!(r["score"].as_f64().unwrap(), common::max_score(r));
     // `labs record` keeps what the cache holds: every probe, none run again.
     let recorded = dir.join("recorded");
     let work = dir.join("record-work");
@@ -273,13 +272,11 @@ fn cli_grade_reference_scores_full_marks_and_is_deterministic() {
         names,
         tests.iter().map(|t| t["name"].clone()).collect::<Vec<_>>()
     );
-    let max: f64 = r["tests"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|t| t["max_score"].as_f64().unwrap())
-        .sum();
-    assert_eq!(r["score"].as_f64().unwrap(), max, "{stdout}");
+    assert_eq!(
+        r["score"].as_f64().unwrap(),
+        common::max_score(&r),
+        "{stdout}"
+    );
 }
 
 #[test]

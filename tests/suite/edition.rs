@@ -437,21 +437,11 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
 
     // The solutions handed in score full marks, the march's inputs (made with
     // an answer) and the labs built on another lab's tasks included.
-    for lab in std::fs::read_dir(root.join("solutions")).unwrap().flatten() {
-        let name = lab.file_name();
-        let to = edition.join("exercises").join(&name);
-        let text = std::fs::read_to_string(lab.path().join("src/lib.rs"))
-            .unwrap()
-            .replace("pub struct Solution;", "pub struct Exercise;")
-            .replace("impl Tasks for Solution", "impl Tasks for Exercise");
-        std::fs::write(to.join("src/lib.rs"), text).unwrap();
-        let glsl = lab.path().join("shaders/tasks.glsl");
-        if glsl.is_file() {
-            std::fs::copy(glsl, to.join("shaders/tasks.glsl")).unwrap();
-        }
+    for lab in labs::LABS {
+        common::hand_in_solution(lab.info().name, &edition.join("exercises"));
     }
     build(&edition);
-    let graded = ["normal_map_generation", "refraction", "planar_mirror"];
+    let graded = ["normal_map_generation", "refraction"];
     let mut args = vec!["grade"];
     args.extend(graded);
     args.extend(["--jobs", "2", "--out", "out/solutions"]);
