@@ -137,44 +137,23 @@ pub fn sync_framework(root: &Path, to: &Path) -> Result<(), String> {
     let io = |p: &Path, e: std::io::Error| format!("{}: {e}", p.display());
     let mut files = vec![];
     walk(root, Path::new("framework"), &mut files).map_err(|e| io(root, e))?;
-    let trusted = trusted_modules(root, &files)?;
-    let mut kept = std::collections::BTreeSet::new();
-    for f in files.iter().filter(|f| !trusted.contains(f)) {
-        let from = root.join(f);
-        let bytes = std::fs::read(&from).map_err(|e| io(&from, e))?;
-        let bytes = match std::str::from_utf8(&bytes) {
-            Ok(text) if f.extension().is_some_and(|x| x == "rs") && attribute(text).is_some() => {
+    let trusted: Vec<PathBuf> = trusted_modules(root, &files)?
+        .into_iter()
+        .map(|f| root.join(f))
+        .collect();
+    let bytes = |p: &Path| -> std::io::Result<Option<Vec<u8>>> {
+        if trusted.iter().any(|t| t == p) {
+            return Ok(None);
+        }
+        let bytes = std::fs::read(p)?;
+        Ok(Some(match std::str::from_utf8(&bytes) {
+            Ok(text) if p.extension().is_some_and(|x| x == "rs") && attribute(text).is_some() => {
                 strip_trusted(text).into_bytes()
             }
             _ => bytes,
-        };
-        let dest = to.join(f.strip_prefix("framework").expect("under framework/"));
-        if std::fs::read(&dest).ok().as_deref() != Some(bytes.as_slice()) {
-            if let Some(p) = dest.parent() {
-                std::fs::create_dir_all(p).map_err(|e| io(p, e))?;
-            }
-            std::fs::write(&dest, bytes).map_err(|e| io(&dest, e))?;
-        }
-        kept.insert(dest);
-    }
-    remove_unlisted(to, &kept).map_err(|e| io(to, e))
-}
-
-/// Removes the files under `dir` that `kept` does not list, and the folders
-/// left empty.
-fn remove_unlisted(dir: &Path, kept: &std::collections::BTreeSet<PathBuf>) -> std::io::Result<()> {
-    for e in std::fs::read_dir(dir)? {
-        let p = e?.path();
-        if p.is_dir() {
-            remove_unlisted(&p, kept)?;
-            if std::fs::read_dir(&p)?.next().is_none() {
-                std::fs::remove_dir(&p)?;
-            }
-        } else if !kept.contains(&p) {
-            std::fs::remove_file(&p)?;
-        }
-    }
-    Ok(())
+        }))
+    };
+    crate::submission::sync_with(&root.join("framework"), to, &bytes).map_err(|e| io(to, e))
 }
 
 /// Replaces `from` by `to` in `text`, which must hold it: a manifest or a
@@ -397,7 +376,7 @@ pub fn write(out: &Path, recorded: Option<&Path>, pictures: bool) -> Result<(), 
     }
     let into = out.join("recorded");
     match recorded {
-        Some(dir) => copy_tree(dir, &into)?,
+        Some(dir) => crate::submission::sync(dir, &into).map_err(|e| io(dir, e))?,
         None => crate::grade_cli::record_all(&into, &root.join("out/record"))?,
     }
     if pictures {
@@ -433,21 +412,6 @@ fn commit(root: &Path) -> String {
         .map_or("(unknown)".into(), |o| {
             String::from_utf8_lossy(&o.stdout).trim().to_string()
         })
-}
-
-fn copy_tree(from: &Path, to: &Path) -> Result<(), String> {
-    let io = |p: &Path, e: std::io::Error| format!("{}: {e}", p.display());
-    std::fs::create_dir_all(to).map_err(|e| io(to, e))?;
-    for e in std::fs::read_dir(from).map_err(|e| io(from, e))? {
-        let e = e.map_err(|e| io(from, e))?;
-        let (a, b) = (e.path(), to.join(e.file_name()));
-        if a.is_dir() {
-            copy_tree(&a, &b)?;
-        } else {
-            std::fs::copy(&a, &b).map_err(|e| io(&a, e))?;
-        }
-    }
-    Ok(())
 }
 
 /// The edition's README: French first, as the handouts.

@@ -144,16 +144,6 @@ impl GradeArgs {
     }
 }
 
-/// The build slot submissions are built in, and the target folder: the project's
-/// own, so that the dependencies compiled for it serve every submission.
-fn build_dirs() -> (PathBuf, PathBuf) {
-    let root = framework::assets::root();
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join("target"));
-    (target.join("grading-slot"), target)
-}
-
 /// Official grades come from llvmpipe: the grading context must be Mesa's
 /// software rasteriser (the workers open theirs the same way).
 fn official_driver() -> Result<(), String> {
@@ -325,7 +315,7 @@ fn write_outputs(results: &Results, out: &Path, json: &Path, format: Format) -> 
 /// on every test, each saying why; that is a result, not an error.
 fn grade_submission(args: &GradeArgs, dir: &Path, out: &Path) -> Result<Results, String> {
     submission::exercises_of(dir)?;
-    let (slot, target) = build_dirs();
+    let (slot, target) = submission::build_dirs();
     // The build folders (the trusted binary, the solutions compiled), the
     // reports of earlier students, and the submissions themselves.
     let mut guard = vec![dir.to_path_buf(), target.clone(), args.out.clone()];

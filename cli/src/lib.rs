@@ -13,7 +13,7 @@ mod prairielearn;
 mod reference_cache;
 mod sandbox;
 mod scan;
-mod submission;
+pub mod submission;
 mod tools;
 mod watch_cli;
 mod worker;
@@ -431,7 +431,7 @@ fn render(
     let mut entries = Vec::new();
     for s in scenes {
         let (img, notes) = lab.render(&ctx, side, s, size)?;
-        let file = format!("{name}.{s}.{}.png", side.name());
+        let file = framework::lab::picture_file(name, s, side);
         img.save(out.join(&file))
             .map_err(|e| format!("{}: {e}", out.join(&file).display()))?;
         for n in &notes {

@@ -5,7 +5,7 @@
 
 use framework::lab::Side;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Output};
 
 /// The project's files a submission is built with: everything but `exercises/`.
 const TRUSTED: [&str; 8] = [
@@ -65,13 +65,27 @@ pub fn exercises_of(dir: &Path) -> Result<PathBuf, String> {
 /// Copies `from` to `to` only where the bytes differ, and removes what `from` lacks,
 /// so that unchanged files keep their times and cargo does not rebuild them.
 pub fn sync(from: &Path, to: &Path) -> std::io::Result<()> {
+    sync_with(from, to, &|p| std::fs::read(p).map(Some))
+}
+
+/// [`sync`] of what `bytes` gives for each file of `from`: its bytes to
+/// write, or `None` for a file to leave out (and remove from `to`).
+pub fn sync_with(
+    from: &Path,
+    to: &Path,
+    bytes: &dyn Fn(&Path) -> std::io::Result<Option<Vec<u8>>>,
+) -> std::io::Result<()> {
     if from.is_file() {
-        let new = std::fs::read(from)?;
-        if std::fs::read(to).ok().as_deref() != Some(new.as_slice()) {
-            if let Some(p) = to.parent() {
-                std::fs::create_dir_all(p)?;
+        match bytes(from)? {
+            Some(new) if std::fs::read(to).ok().as_deref() != Some(new.as_slice()) => {
+                if let Some(p) = to.parent() {
+                    std::fs::create_dir_all(p)?;
+                }
+                std::fs::write(to, new)?;
             }
-            std::fs::write(to, new)?;
+            Some(_) => {}
+            None if to.is_file() => std::fs::remove_file(to)?,
+            None => {}
         }
         return Ok(());
     }
@@ -88,7 +102,7 @@ pub fn sync(from: &Path, to: &Path) -> std::io::Result<()> {
         if kind.is_symlink() {
             continue;
         }
-        sync(&entry.path(), &to.join(&name))?;
+        sync_with(&entry.path(), &to.join(&name), bytes)?;
         names.insert(name);
     }
     for entry in std::fs::read_dir(to)? {
@@ -146,21 +160,8 @@ pub fn build(submission: &Path, slot: &Path, target: &Path) -> Result<Built, Str
             sync(&root.join(item), &slot.join(item)).map_err(io)?;
         }
     }
-    // The slot's binary gets another name: it shares the project's target folder
-    // (and so every compiled dependency) without replacing the project's own `labs`.
     let manifest = std::fs::read_to_string(root.join("Cargo.toml")).map_err(io)?;
-    let manifest = manifest.replacen(
-        "default-run = \"labs\"",
-        "default-run = \"labs-submission\"\nautobins = false",
-        1,
-    ) + "\n[[bin]]\nname = \"labs-submission\"\npath = \"src/main.rs\"\n"
-        + &members()
-            .iter()
-            .flat_map(|m| {
-                ["dev", "release"]
-                    .map(|p| format!("\n[profile.{p}.package.{m}]\ncodegen-units = 255\n"))
-            })
-            .collect::<String>();
+    let manifest = slot_manifest(&manifest, BIN, &members());
     if std::fs::read_to_string(slot.join("Cargo.toml"))
         .ok()
         .as_deref()
@@ -208,6 +209,44 @@ pub fn build(submission: &Path, slot: &Path, target: &Path) -> Result<Built, Str
             return Err(format!("the submission is refused:\n{fault}"));
         }
     }
+    let (out, exe) =
+        cargo_build(slot, target, BIN).map_err(|e| format!("cannot run cargo: {e}"))?;
+    if !out.status.success() {
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let _ = std::fs::write(slot.join("build.log"), stderr.as_bytes());
+        return Err(format!(
+            "the submission does not compile:\n{}",
+            first_error(&stderr, slot)
+        ));
+    }
+    Ok(Built { exe })
+}
+
+/// The name of a submission's binary.
+const BIN: &str = "labs-submission";
+
+/// The build folder's workspace manifest from a workspace root's `manifest`:
+/// its binary named `bin`, so that it shares the project's target folder (and
+/// so every compiled dependency) without replacing the project's own `labs`,
+/// and the workspace's own packages `members` given hashes of their own.
+pub fn slot_manifest(manifest: &str, bin: &str, members: &[String]) -> String {
+    manifest.replacen(
+        "default-run = \"labs\"",
+        &format!("default-run = \"{bin}\"\nautobins = false"),
+        1,
+    ) + &format!("\n[[bin]]\nname = \"{bin}\"\npath = \"src/main.rs\"\n")
+        + &members
+            .iter()
+            .flat_map(|m| {
+                ["dev", "release"]
+                    .map(|p| format!("\n[profile.{p}.package.{m}]\ncodegen-units = 255\n"))
+            })
+            .collect::<String>()
+}
+
+/// Builds `bin` of the build folder `dir` into `target` as a submission is
+/// built; returns cargo's output and the binary's path.
+pub fn cargo_build(dir: &Path, target: &Path, bin: &str) -> std::io::Result<(Output, PathBuf)> {
     let profile = if cfg!(debug_assertions) {
         "dev"
     } else {
@@ -219,7 +258,7 @@ pub fn build(submission: &Path, slot: &Path, target: &Path) -> Result<Built, Str
             "build",
             "--quiet",
             "--bin",
-            "labs-submission",
+            bin,
             "--profile",
             profile,
             "--message-format",
@@ -231,26 +270,25 @@ pub fn build(submission: &Path, slot: &Path, target: &Path) -> Result<Built, Str
             "--config",
             &format!("profile.{profile}.debug=false"),
         ])
-        .current_dir(slot)
+        .current_dir(dir)
         .env("CARGO_TARGET_DIR", target)
         // A submission is built as plain cargo builds it, whatever lint driver
         // the grader's own build runs through (CI's clippy, see .ci/run).
         .env_remove("RUSTC_WORKSPACE_WRAPPER")
         .env_remove("CLIPPY_ARGS")
-        .output()
-        .map_err(|e| format!("cannot run cargo: {e}"))?;
-    if !out.status.success() {
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        let _ = std::fs::write(slot.join("build.log"), stderr.as_bytes());
-        return Err(format!(
-            "the submission does not compile:\n{}",
-            first_error(&stderr, slot)
-        ));
-    }
-    let dir = if profile == "dev" { "debug" } else { "release" };
-    Ok(Built {
-        exe: target.join(dir).join("labs-submission"),
-    })
+        .output()?;
+    let folder = if profile == "dev" { "debug" } else { "release" };
+    Ok((out, target.join(folder).join(bin)))
+}
+
+/// The build folder submissions are built in, and the target folder: the
+/// project's own, so that the dependencies compiled for it serve every submission.
+pub fn build_dirs() -> (PathBuf, PathBuf) {
+    let root = framework::assets::root();
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target"));
+    (target.join("grading-slot"), target)
 }
 
 /// The first `error` line of cargo's short messages and the one after it, with the

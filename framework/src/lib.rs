@@ -50,7 +50,7 @@ macro_rules! truth {
 #[cfg_attr(test, allow(unused_macros))]
 macro_rules! truth {
     ($f:expr) => {
-        || $crate::lab::untrusted()
+        || unreachable!("a build without the trusted side computed an answer")
     };
 }
 

@@ -230,36 +230,19 @@ fn run(edition: &Path, args: &[&str]) -> (bool, String) {
     (o.status.success(), text)
 }
 
-/// Copies `from` into `to` where the bytes differ (unchanged files keep their
-/// times, so that cargo rebuilds nothing for them); leaves `to`'s other files.
-fn sync(from: &Path, to: &Path) {
-    if from.is_dir() {
-        for e in std::fs::read_dir(from).unwrap().flatten() {
-            if e.file_name() != ".git" && e.file_name() != "target" && e.file_name() != "out" {
-                sync(&e.path(), &to.join(e.file_name()));
-            }
-        }
-        return;
-    }
-    let new = std::fs::read(from).unwrap();
-    if std::fs::read(to).ok().as_deref() != Some(new.as_slice()) {
-        std::fs::create_dir_all(to.parent().unwrap()).unwrap();
-        std::fs::write(to, new).unwrap();
-    }
-}
-
 /// Builds the edition as `labs-edition` in the submissions' build folder,
 /// where a submission's build left the framework an edition holds (the same
-/// files, the same profile: see `cli/src/submission.rs`), so that only the
-/// edition's own crates compile; returns the folder it runs in.
+/// files, built the same way), so that only the edition's own crates compile;
+/// returns the folder it runs in.
 fn build(edition: &Path) -> PathBuf {
-    let root = framework::assets::root();
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join("target"));
-    let slot = target.join("grading-slot");
-    sync(edition, &slot);
-    // The slot's settings for the workspace's own packages, and the binary renamed.
+    use labs_cli::submission::{build_dirs, cargo_build, slot_manifest, sync};
+    let (slot, target) = build_dirs();
+    // The edition's files over the folder's (what it lacks, the solutions, stays).
+    for e in std::fs::read_dir(edition).unwrap().flatten() {
+        if e.file_name() != "out" {
+            sync(&e.path(), &slot.join(e.file_name())).unwrap();
+        }
+    }
     let mut members = vec![
         "labs".to_string(),
         "labs-cli".into(),
@@ -270,38 +253,10 @@ fn build(edition: &Path) -> PathBuf {
             .iter()
             .map(|l| format!("{}_exercise", l.info().name)),
     );
-    let manifest = std::fs::read_to_string(edition.join("Cargo.toml"))
-        .unwrap()
-        .replacen(
-            "default-run = \"labs\"",
-            "default-run = \"labs-edition\"\nautobins = false",
-            1,
-        )
-        + "\n[[bin]]\nname = \"labs-edition\"\npath = \"src/main.rs\"\n"
-        + &members
-            .iter()
-            .flat_map(|m| {
-                ["dev", "release"]
-                    .map(|p| format!("\n[profile.{p}.package.{m}]\ncodegen-units = 255\n"))
-            })
-            .collect::<String>();
+    let manifest = std::fs::read_to_string(edition.join("Cargo.toml")).unwrap();
+    let manifest = slot_manifest(&manifest, "labs-edition", &members);
     std::fs::write(slot.join("Cargo.toml"), manifest).unwrap();
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let o = Command::new(cargo)
-        .args([
-            "build",
-            "--quiet",
-            "--bin",
-            "labs-edition",
-            "--config",
-            "profile.dev.debug=false",
-        ])
-        .current_dir(&slot)
-        .env("CARGO_TARGET_DIR", &target)
-        .env_remove("RUSTC_WORKSPACE_WRAPPER")
-        .env_remove("CLIPPY_ARGS")
-        .output()
-        .expect("run cargo");
+    let (o, exe) = cargo_build(&slot, &target, "labs-edition").expect("run cargo");
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "the edition does not build:\n{stderr}");
     // A student builds it too: no warning (cargo repeats those of crates
@@ -310,7 +265,7 @@ fn build(edition: &Path) -> PathBuf {
         !stderr.contains("warning"),
         "the edition's build warns:\n{stderr}"
     );
-    std::fs::copy(target.join("debug/labs-edition"), slot.join("labs-edition")).unwrap();
+    std::fs::copy(exe, slot.join("labs-edition")).unwrap();
     slot
 }
 

@@ -21,7 +21,11 @@ pub fn file(lab: &str, scene: &str) -> std::path::PathBuf {
     crate::assets::root()
         .join("recorded/scenes")
         .join(lab)
-        .join(format!("{lab}.{scene}.solution.png"))
+        .join(crate::lab::picture_file(
+            lab,
+            scene,
+            crate::lab::Side::Solution,
+        ))
 }
 
 impl Recorded {
@@ -61,7 +65,7 @@ impl Recorded {
             None => notes.push(format!(
                 "no recorded reference of scene `{scene}` (recorded/scenes/{lab}/)"
             )),
-            Some(_) if at.is_some() && eye.is_some() && at.zip(eye).is_some_and(|(a, e)| a.distance(e) > 1e-4) => {
+            Some(_) if at.zip(eye).is_some_and(|(a, e)| a.distance(e) > 1e-4) => {
                 notes.push(format!(
                     "the reference is recorded at scene `{scene}`'s own camera, and the view has moved: choose the scene again to see it"
                 ));

@@ -44,14 +44,6 @@ impl Side {
     }
 }
 
-/// What stands for an answer in a build without the trusted side (see
-/// `truth!`): only the reference computes answers, and a student's build runs
-/// no reference.
-#[cfg(not(feature = "truth"))]
-pub fn untrusted<T>() -> T {
-    unreachable!("a build without the trusted side computed an answer")
-}
-
 static EDITION: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
 /// Makes this process the students' edition's (see `labs edition`): it holds
@@ -64,6 +56,12 @@ pub fn set_edition() {
 /// Whether this process is the students' edition's ([`set_edition`]).
 pub fn edition() -> bool {
     EDITION.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+/// The file name `labs render` gives scene `scene` of lab `lab` drawn by `side`
+/// (and `labs edition` the recorded reference's).
+pub fn picture_file(lab: &str, scene: &str, side: Side) -> String {
+    format!("{lab}.{scene}.{}.png", side.name())
 }
 
 /// The folder of a side's `tasks.glsl`: derived by the runner, never asked of
