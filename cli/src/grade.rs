@@ -577,7 +577,8 @@ fn run_one(runner: &Runner, job: &Job) -> String {
             .env("RUST_BACKTRACE", "0")
             .env("LABS_ROOT", sandbox.runtime())
             .env("HOME", &job.dir)
-            .env("TMPDIR", &job.dir);
+            .env("TMPDIR", &job.dir)
+            .env("MESA_SHADER_CACHE_DIR", sandbox.shader_cache());
         sandbox.confine(&mut cmd);
     }
     limit(&mut cmd, runner.memory_limit);

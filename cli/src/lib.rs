@@ -388,16 +388,23 @@ fn edition_refuses(cmd: &Cmd) -> Option<String> {
 }
 
 fn list() {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
     for (l, implemented) in crate::all() {
         let state = if implemented {
             ""
         } else {
             "  (not implemented yet)"
         };
-        println!(
+        // A closed pipe (`labs list | head -1`) ends the listing, not in a panic.
+        let line = writeln!(
+            out,
             "{:<24} {}{state}\n{:<24} slides: {}",
             l.name, l.title, "", l.slides
         );
+        if line.is_err() {
+            return;
+        }
     }
 }
 

@@ -54,10 +54,21 @@ impl Sandbox {
         self.base.join("runtime")
     }
 
+    /// Mesa's shader cache (`MESA_SHADER_CACHE_DIR`) of this grading's
+    /// student workers. Each worker runs one probe with a home folder of its
+    /// own, so without it each compiled every shader of its lab again
+    /// (llvmpipe's compiles are half a grading's CPU time). It is this
+    /// submission's alone: a cache shared with the reference or with the next
+    /// student could be written to change what they draw.
+    pub fn shader_cache(&self) -> PathBuf {
+        self.base.join("shader-cache")
+    }
+
     /// Makes the runtime root: the assets, and the student binary where it must be copied out of reach.
     pub fn prepare(&self, exe: &Path) -> Result<PathBuf, String> {
         let rt = self.runtime();
         let io = |e: std::io::Error| format!("preparing {}: {e}", rt.display());
+        self.hand_over(&self.shader_cache()).map_err(io)?;
         crate::submission::sync(
             &framework::assets::root().join("assets"),
             &rt.join("assets"),

@@ -188,6 +188,30 @@ fn cli_bad_input_is_an_error_not_a_panic() {
         assert!(!err.contains("panicked"), "{args:?} panicked:\n{err}");
         assert!(err.contains("error"), "{args:?}: {err}");
     }
+    // `labs list | head -1`: the reader gone before the list is written.
+    #[cfg(unix)]
+    {
+        use std::os::fd::FromRawFd;
+        let mut fds = [0; 2];
+        // SAFETY: pipe fills the two descriptors; the read end is closed at
+        // once and the write end owned by the File.
+        let closed = unsafe {
+            assert_eq!(libc::pipe(fds.as_mut_ptr()), 0);
+            libc::close(fds[0]);
+            std::fs::File::from_raw_fd(fds[1])
+        };
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_labs"))
+            .arg("list")
+            .stdout(closed)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            o.status.success() && !err.contains("panicked"),
+            "labs list into a closed pipe: {}\n{err}",
+            o.status
+        );
+    }
 }
 
 #[test]

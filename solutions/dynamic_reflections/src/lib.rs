@@ -81,13 +81,10 @@ impl Tasks for Solution {
             // than the faces; a mipmapped filter without them leaves the cube incomplete.
             gl.tex_parameter_i32(c, glow::TEXTURE_MIN_FILTER, glow::LINEAR as i32);
             gl.tex_parameter_i32(c, glow::TEXTURE_MAG_FILTER, glow::LINEAR as i32);
-            for w in [
-                glow::TEXTURE_WRAP_S,
-                glow::TEXTURE_WRAP_T,
-                glow::TEXTURE_WRAP_R,
-            ] {
-                gl.tex_parameter_i32(c, w, glow::CLAMP_TO_EDGE as i32);
-            }
+            let clamp = glow::CLAMP_TO_EDGE as i32;
+            gl.tex_parameter_i32(c, glow::TEXTURE_WRAP_S, clamp);
+            gl.tex_parameter_i32(c, glow::TEXTURE_WRAP_T, clamp);
+            gl.tex_parameter_i32(c, glow::TEXTURE_WRAP_R, clamp);
             gl.framebuffer_texture_2d(
                 glow::DRAW_FRAMEBUFFER,
                 glow::COLOR_ATTACHMENT0,
