@@ -98,33 +98,3 @@ pub fn grid((w, h): (u32, u32), stride: u32) -> impl Iterator<Item = (u32, u32)>
         .step_by(s)
         .flat_map(move |y| (0..w).step_by(s).map(move |x| (x, y)))
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn identical_images_have_zero_flip_and_a_changed_one_does_not() {
-        let a = RgbaImage::from_fn(32, 32, |x, y| {
-            image::Rgba([(x * 8) as u8, (y * 8) as u8, 128, 255])
-        });
-        let (s, _) = flip(&a, &a);
-        assert_eq!((s.mean, s.max, s.differing_pixels), (0.0, 0.0, 0));
-        assert!(psnr(&a, &a).is_infinite());
-        let mut b = a.clone();
-        for x in 0..32 {
-            b.put_pixel(x, 5, image::Rgba([255, 0, 0, 255]));
-        }
-        let (s, heat) = flip(&a, &b);
-        assert_eq!(s.differing_pixels, 32);
-        assert!(s.mean > 0.0 && s.max > 0.3, "{s:?}");
-        assert_eq!(heat.dimensions(), (32, 32));
-        assert_eq!(max_abs_diff(&a, &b), 255, "red 0 at x = 0 became 255");
-    }
-
-    #[test]
-    fn the_grid_takes_every_stride_th_pixel_row_by_row() {
-        let g: Vec<(u32, u32)> = grid((5, 3), 2).collect();
-        assert_eq!(g, [(0, 0), (2, 0), (4, 0), (0, 2), (2, 2), (4, 2)]);
-    }
-}

@@ -12,7 +12,6 @@
 /// project's tests enable, and private to this crate otherwise, so that an
 /// exercise crate built for grading cannot call them.
 // Only the labs' modules use it, which the unit-test build leaves out.
-#[cfg_attr(test, allow(unused_macros))]
 macro_rules! answers {
     ($($m:ident),* $(,)?) => {$(
         #[cfg(feature = "answers")]
@@ -25,7 +24,6 @@ macro_rules! answers {
 
 /// Modules of the trusted side alone (see the feature `truth`), public to the
 /// project's tests as [`answers!`]'s are.
-#[cfg_attr(test, allow(unused_macros))]
 macro_rules! trusted {
     ($($m:ident),* $(,)?) => {$(
         #[cfg(all(feature = "truth", feature = "answers"))]
@@ -40,14 +38,12 @@ macro_rules! trusted {
 /// takes), in a build without it one that is never called: a student's worker
 /// computes no answer.
 #[cfg(feature = "truth")]
-#[cfg_attr(test, allow(unused_macros))]
 macro_rules! truth {
     ($f:expr) => {
         $f
     };
 }
 #[cfg(not(feature = "truth"))]
-#[cfg_attr(test, allow(unused_macros))]
 macro_rules! truth {
     ($f:expr) => {
         || unreachable!("a build without the trusted side computed an answer")
@@ -58,14 +54,12 @@ macro_rules! truth {
 /// [`grading::inputs`]): `make` on the trusted side, recorded by `labs record`;
 /// read back from the recording in a build without it.
 #[cfg(feature = "truth")]
-#[cfg_attr(test, allow(unused_macros))]
 macro_rules! given {
     ($key:expr, $make:expr) => {
         $crate::grading::inputs::recorded($key, $make)
     };
 }
 #[cfg(not(feature = "truth"))]
-#[cfg_attr(test, allow(unused_macros))]
 macro_rules! given {
     ($key:expr, $make:expr) => {
         match $crate::grading::inputs::read($key) {
@@ -82,23 +76,16 @@ pub mod compare_view;
 pub mod context;
 pub mod core;
 pub mod cpu;
-// The labs' modules and the two layers only they use are left out of the
-// framework's own unit-test build, which compiled the whole crate a second
-// time (84 s of CI's 2-core build, three quarters of it theirs): their unit
-// tests are the suite's (tests/suite/framework_labs.rs).
-#[cfg(not(test))]
 pub mod envmap;
 pub mod geometry;
 pub mod grade_view;
 pub mod grading;
 pub mod lab;
-#[cfg(not(test))]
 pub mod labs;
 pub mod plot;
 pub mod progress;
 pub mod rng;
 pub mod table;
-#[cfg(not(test))]
 pub mod tangent_space;
 pub mod timing;
 pub mod watch;

@@ -105,31 +105,3 @@ fn stamp(dirs: &[PathBuf], extensions: &[&str]) -> Stamp {
         newest,
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_save_an_addition_and_a_removal_are_seen_once() {
-        let dir = std::env::temp_dir().join(format!("labs-watch-{}", std::process::id()));
-        std::fs::create_dir_all(dir.join("inc")).unwrap();
-        std::fs::write(dir.join("inc/tasks.glsl"), "float f();\n").unwrap();
-        let mut w = Watch::new(vec![dir.clone()], &["glsl", "frag"]);
-        let wait = |w: &mut Watch| {
-            std::thread::sleep(INTERVAL + Duration::from_millis(20));
-            w.changed()
-        };
-        assert!(wait(&mut w).is_none(), "nothing changed");
-        std::fs::write(dir.join("inc/tasks.glsl"), "float f(); // saved\n").unwrap();
-        assert!(wait(&mut w).is_some(), "a save");
-        assert!(wait(&mut w).is_none(), "the same save twice");
-        std::fs::write(dir.join("notes.txt"), "not a shader").unwrap();
-        assert!(wait(&mut w).is_none(), "another kind of file");
-        std::fs::write(dir.join("inc/more.frag"), "void main(){}\n").unwrap();
-        assert!(wait(&mut w).is_some(), "a new shader");
-        std::fs::remove_file(dir.join("inc/more.frag")).unwrap();
-        assert!(wait(&mut w).is_some(), "a removed shader");
-        std::fs::remove_dir_all(&dir).unwrap();
-    }
-}

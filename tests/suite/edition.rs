@@ -389,6 +389,34 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
         .sum();
     assert_eq!(tests.len(), probes, "{r:#}");
     assert_eq!(r["score"].as_f64(), Some(0.0), "{r:#}");
+    // relief_mapping draws its meshes with normal_mapping's tangent frames,
+    // the student's own here: their `todo!()` fails the probes that draw
+    // them, named, and ends no worker.
+    let relief: Vec<&serde_json::Value> = tests
+        .iter()
+        .filter(|t| {
+            t["name"]
+                .as_str()
+                .unwrap_or("")
+                .starts_with("relief_mapping.")
+        })
+        .collect();
+    let output = |t: &serde_json::Value| t["output"].as_str().unwrap_or("").to_string();
+    let crashed: Vec<String> = relief
+        .iter()
+        .filter(|t| output(t).contains("did not finish") || output(t).contains("panicked"))
+        .map(|t| format!("{}: {}", t["name"], output(t)))
+        .collect();
+    let named = relief
+        .iter()
+        .filter(|t| output(t).contains("builds on normal_mapping's tasks"))
+        .count();
+    assert!(
+        crashed.is_empty() && named > 0,
+        "{} relief_mapping tests name normal_mapping's unfinished task; {} lost their worker: {crashed:#?}",
+        named,
+        crashed.len()
+    );
 
     // The solutions handed in score full marks, the march's inputs (made with
     // an answer) and the labs built on another lab's tasks included.

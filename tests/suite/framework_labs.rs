@@ -1,6 +1,7 @@
 //! The unit tests of the framework's lab modules (`labs`, `envmap`,
-//! `tangent_space`), which its own unit-test build leaves out (see lib.rs):
-//! here they compile once, against the library the suite links anyway.
+//! `tangent_space`); the other modules' are in `framework_units.rs`. The
+//! framework has no test target of its own (see its Cargo.toml): here they
+//! compile once, against the library the suite links anyway.
 
 /// From `labs/normal_mapping/maps.rs`.
 mod normal_mapping_maps {

@@ -18,6 +18,7 @@ mod edition;
 mod environment_mapping_expectations;
 mod environment_mapping_mistakes;
 mod framework_labs;
+mod framework_units;
 mod gl_floor;
 mod glossy_reflections_expectations;
 mod glossy_reflections_mistakes;

@@ -257,7 +257,13 @@ fn submissions_faults_compile_errors_and_cheats_fail_cleanly() {
         march.inputs.keys().collect::<Vec<_>>()
     );
 
-    // The skeleton itself as a submission: it builds, and scores 0.
-    let r = grade_labs(&framework::assets::root(), &root.join("skeleton"), &[]);
+    // The skeleton itself as a submission: it builds, and scores 0 (on a lab
+    // of Rust tasks and one of GLSL tasks: the edition's test grades every
+    // lab's skeleton in the sandbox).
+    let r = grade_labs(
+        &framework::assets::root(),
+        &root.join("skeleton"),
+        &["planar_mirror", "refraction"],
+    );
     assert_eq!(r["score"].as_f64(), Some(0.0));
 }

@@ -13,16 +13,18 @@ use std::path::PathBuf;
 /// One preprocessor directive: its name (`define`), its first word (the
 /// macro's name, up to a `(`), and where it is (source-string number, line).
 #[derive(Debug, PartialEq)]
-struct Directive {
-    name: String,
-    word: String,
-    at: (usize, usize),
+#[doc(hidden)]
+pub struct Directive {
+    pub name: String,
+    pub word: String,
+    pub at: (usize, usize),
 }
 
 /// The directives of `text` as the preprocessor sees them: lines ending in a
 /// backslash joined first, then comments removed; `#line a b` sets where the
 /// next line is (the preprocessor's own markers say which file a line is of).
-fn directives(text: &str) -> Vec<Directive> {
+#[doc(hidden)]
+pub fn directives(text: &str) -> Vec<Directive> {
     // Logical lines, each with how many physical lines it spans.
     let mut logical: Vec<(String, usize)> = vec![];
     let mut open: Option<(String, usize)> = None;
@@ -179,80 +181,4 @@ pub fn contain(before: &str, region: &str, files: &[PathBuf]) -> Result<String, 
         ));
     }
     Ok(ever.iter().map(|m| format!("#undef {m}\n")).collect())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn contained(before: &str, region: &str) -> Result<String, String> {
-        contain(
-            before,
-            region,
-            &[PathBuf::from("a.frag"), PathBuf::from("tasks.glsl")],
-        )
-    }
-
-    #[test]
-    fn a_task_files_macros_are_undefined_after_it() {
-        let region = "#line 1 1\n#define refract(I, N, eta) bec(I)\n  #  define  K 2\nfloat f() { return K; }\n";
-        assert_eq!(
-            contained("#define A 1\n", region).unwrap(),
-            "#undef K\n#undef refract\n"
-        );
-        // Its own macro undefined and defined again, still undefined after.
-        assert_eq!(
-            contained("", "#define X\n#undef X\n#define X 2\n").unwrap(),
-            "#undef X\n"
-        );
-        assert_eq!(contained("", "float f() { return 1.0; }\n").unwrap(), "");
-    }
-
-    #[test]
-    fn a_task_file_may_not_touch_the_scaffolds_macros_or_conditionals() {
-        let before = "#version 450 core\n#define CUBE_MAP\n#line 1 0\n#ifdef CUBE_MAP\n";
-        let e = contained(before, "#line 1 1\nfloat f();\n#undef CUBE_MAP\n").unwrap_err();
-        assert!(
-            e.starts_with("tasks.glsl:2: #undef CUBE_MAP removes a macro"),
-            "{e}"
-        );
-        let e = contained(before, "#line 1 1\n#define CUBE_MAP\n").unwrap_err();
-        assert!(
-            e.contains("tasks.glsl:1: #define CUBE_MAP redefines"),
-            "{e}"
-        );
-        let e = contained(before, "#line 1 1\n\n\n#endif\n").unwrap_err();
-        assert!(
-            e.starts_with("tasks.glsl:3: #endif of a conditional"),
-            "{e}"
-        );
-        let e = contained(before, "#line 1 1\n#else\n").unwrap_err();
-        assert!(
-            e.contains("#else of a conditional the file did not open"),
-            "{e}"
-        );
-        let e = contained(before, "#line 1 1\n#if 0\n").unwrap_err();
-        assert!(e.contains("1 conditional(s)"), "{e}");
-        // Its own conditionals, balanced, are its own.
-        assert!(contained(before, "#ifdef CUBE_MAP\n#else\n#endif\n").is_ok());
-    }
-
-    #[test]
-    fn directives_are_read_as_the_preprocessor_reads_them() {
-        // Hidden in comments: no directives. Spelt over a continuation or after
-        // a closed comment: directives.
-        let text = "// #undef A\n/* #undef B\n */ #undef C\n#unde\\\nf D\n/* x */ # undef E\n";
-        let words: Vec<(String, String, usize)> = directives(text)
-            .into_iter()
-            .map(|d| (d.name, d.word, d.at.1))
-            .collect();
-        assert_eq!(
-            words,
-            [
-                ("undef".into(), "C".into(), 3),
-                ("undef".into(), "D".into(), 4),
-                ("undef".into(), "E".into(), 6),
-            ]
-        );
-    }
 }

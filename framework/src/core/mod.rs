@@ -1,7 +1,9 @@
 //! GL helpers that remove boilerplate (loading, VAOs, compilation), never the GL
 //! calls a slide teaches.
 
-mod contain;
+// Public for its unit tests (tests/suite/framework_units.rs).
+#[doc(hidden)]
+pub mod contain;
 pub mod framebuffer;
 pub mod mesh;
 pub mod owned;

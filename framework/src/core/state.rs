@@ -179,20 +179,3 @@ pub fn enum_name(e: u32) -> String {
         .find(|(k, _)| *k == e)
         .map_or_else(|| format!("0x{e:04X}"), |(_, n)| n.to_string())
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_state_comes_back_from_its_numbers_and_no_other_record_does() {
-        let mut s = GlState::FRAME;
-        s.color_mask = [true, false, true, false];
-        s.stencil_ops = [glow::KEEP, glow::ZERO, glow::REPLACE];
-        assert_eq!(GlState::from_numbers(&s.to_numbers()), Some(s));
-        let mut moved = s.to_numbers();
-        moved[0] = 0.37;
-        assert_eq!(GlState::from_numbers(&moved), None);
-        assert_eq!(GlState::from_numbers(&moved[1..]), None);
-    }
-}

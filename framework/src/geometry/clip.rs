@@ -53,37 +53,3 @@ pub fn clip_by_plane(mesh: &MeshData, plane: Vec4) -> MeshData {
     out.indices = tris;
     out
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_cut_keeps_the_area_on_its_side() {
-        let area = |m: &MeshData| {
-            m.indices
-                .iter()
-                .map(|t| {
-                    let [a, b, c] = t.map(|i| m.positions[i as usize]);
-                    (b - a).cross(c - a).length() * 0.5
-                })
-                .sum::<f32>()
-        };
-        // The 2×2 plane y = 0 cut at z = 0.3: keeps z >= 0.3, 2 × 0.7 of it.
-        let plane = crate::geometry::plane(2.0, 1.0);
-        let cut = clip_by_plane(&plane, Vec4::new(0.0, 0.0, 1.0, -0.3));
-        assert!((area(&cut) - 1.4).abs() < 1e-5, "{}", area(&cut));
-        assert!(cut.positions.iter().all(|p| p.z >= 0.3 - 1e-6));
-        assert!(cut.validate("cut").is_ok());
-        // All on one side: all kept, or nothing.
-        assert_eq!(
-            clip_by_plane(&plane, Vec4::new(0.0, 1.0, 0.0, 1.0))
-                .indices
-                .len(),
-            2
-        );
-        assert!(clip_by_plane(&plane, Vec4::new(0.0, 1.0, 0.0, -1.0))
-            .indices
-            .is_empty());
-    }
-}

@@ -91,19 +91,3 @@ pub fn smooth_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
     }
     n.into_iter().map(|v| v.normalize_or_zero()).collect()
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn missing_uvs_are_named() {
-        let path = std::env::temp_dir().join(format!("labs-nouv-{}.obj", std::process::id()));
-        std::fs::write(&path, "o tri\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
-        let e = load_obj(&path, true).unwrap_err();
-        assert!(e.0.contains("`tri` has no texture coordinates"), "{e}");
-        let m = load_obj(&path, false).unwrap();
-        assert_eq!(m.indices.len(), 1);
-        assert!((m.normals[0] - Vec3::Z).length() < 1e-6);
-    }
-}

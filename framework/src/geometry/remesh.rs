@@ -219,33 +219,3 @@ pub fn loop_subdivide(positions: &[Vec3], indices: &[u32]) -> (Vec<Vec3>, Vec<u3
     }
     (out, tris)
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The regular tetrahedron's Loop limit stays inside it and keeps its centre;
-    /// one step quadruples the faces and adds one vertex an edge.
-    #[test]
-    fn loop_subdivision_counts_and_symmetry() {
-        let p = [
-            Vec3::new(1.0, 1.0, 1.0),
-            Vec3::new(1.0, -1.0, -1.0),
-            Vec3::new(-1.0, 1.0, -1.0),
-            Vec3::new(-1.0, -1.0, 1.0),
-        ];
-        let t = [0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2];
-        let (q, u) = loop_subdivide(&p, &t);
-        assert_eq!((q.len(), u.len()), (4 + 6, 16 * 3));
-        let centre = q.iter().sum::<Vec3>() / q.len() as f32;
-        assert!(centre.length() < 1e-6, "{centre}");
-        // Old vertices: valence 3, β = 3/16: (1 - 9/16) v + 3/16 (sum of 3 others = -v).
-        assert!(
-            (q[0] - p[0] * (7.0 / 16.0 - 3.0 / 16.0)).length() < 1e-6,
-            "{}",
-            q[0]
-        );
-        // Edge points: 3/8 (a + b) + 1/8 (c + d) = 1/4 (a + b) since a + b + c + d = 0.
-        assert!(q[4..].iter().all(|e| (e.length() - 0.5).abs() < 1e-6));
-    }
-}

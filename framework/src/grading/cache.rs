@@ -91,30 +91,3 @@ pub fn write<T: Kept>(path: &Path, values: &[T]) {
     }
     let _ = crate::assets::write_whole(path, bytes);
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn floats_come_back_as_written_and_a_short_file_is_no_answer() {
-        let dir = std::env::temp_dir().join(format!("labs-cache-test-{}", std::process::id()));
-        let path = dir.join("a.f32");
-        write(&path, &[1.5f32, -0.0, f32::MAX]);
-        assert_eq!(read::<f32>(&path, 3), Some(vec![1.5, -0.0, f32::MAX]));
-        assert_eq!(read::<f32>(&path, 4), None);
-        let wide = dir.join("a.f64");
-        let exact = [0.1f64, -1e-300, f64::MIN_POSITIVE];
-        write(&wide, &exact);
-        assert_eq!(read::<f64>(&wide, 3).as_deref(), Some(&exact[..]));
-        let (mut a, mut b) = (Fnv::new(), Fnv::new());
-        a.str("ab");
-        b.str("a");
-        b.str("b");
-        assert_ne!(
-            a.0, b.0,
-            "the length is hashed: \"ab\" is not \"a\" + \"b\""
-        );
-        let _ = std::fs::remove_dir_all(dir);
-    }
-}

@@ -30,23 +30,3 @@ impl<K: PartialEq, V> Default for Memo<K, V> {
         Self::new()
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::Memo;
-
-    #[test]
-    fn a_value_is_made_once_per_key_and_a_failure_is_not_kept() {
-        static MEMO: Memo<&str, usize> = Memo::new();
-        let made = std::cell::Cell::new(0);
-        let make = |v: Option<usize>| {
-            made.set(made.get() + 1);
-            v
-        };
-        assert_eq!(MEMO.get("a", || make(Some(1))).as_deref(), Some(&1));
-        assert_eq!(MEMO.get("a", || make(Some(2))).as_deref(), Some(&1));
-        assert_eq!(MEMO.get("b", || make(None)), None);
-        assert_eq!(MEMO.get("b", || make(Some(3))).as_deref(), Some(&3));
-        assert_eq!(made.get(), 3);
-    }
-}

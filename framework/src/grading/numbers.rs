@@ -74,28 +74,3 @@ pub fn image_floats(img: &image::RgbaImage) -> Vec<f32> {
         .map(|p| f32::from_bits(u32::from_le_bytes(p.0)))
         .collect()
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_pair_of_vectors_gives_the_first_then_the_second() {
-        let got = flat([(Vec3::new(1.0, 2.0, 3.0), Vec2::new(4.0, 5.0))]);
-        assert_eq!(got, [1.0, 2.0, 3.0, 4.0, 5.0]);
-    }
-
-    #[test]
-    fn floats_come_back_from_their_picture_to_the_bit() {
-        let v = [1.5, -0.0, f32::NAN, f32::MIN_POSITIVE, 1e30, -7.25];
-        let back = image_floats(&floats_image(&v, 4));
-        assert_eq!(back.len(), 8);
-        assert!(v.iter().zip(&back).all(|(a, b)| a.to_bits() == b.to_bits()));
-    }
-
-    #[test]
-    fn a_matrix_gives_its_columns() {
-        let m = Mat4::from_cols_array(&std::array::from_fn(|i| i as f32));
-        assert_eq!(flat([m]), (0..16).map(|i| i as f32).collect::<Vec<_>>());
-    }
-}

@@ -192,7 +192,8 @@ fn workflow(lab: &str, lang: Lang, glsl: bool, rust: bool) -> String {
 
 /// `names` as Markdown code, the tests under a prefix of components written
 /// once as `prefix.*` where every test of the lab under it is in `names`.
-fn compress(names: &[String], all: &[String]) -> String {
+#[doc(hidden)]
+pub fn compress(names: &[String], all: &[String]) -> String {
     let under = |p: &str, n: &str| n.starts_with(p) && n[p.len()..].starts_with('.');
     let whole = |p: &str| {
         let of: Vec<&String> = all.iter().filter(|a| under(p, a)).collect();
@@ -210,20 +211,4 @@ fn compress(names: &[String], all: &[String]) -> String {
         }
     }
     out.join(", ")
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn components_whose_tests_are_all_there_are_written_once() {
-        let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
-        let all = s(&["image.a", "image.b", "state.x", "state.y", "clip.z"]);
-        assert_eq!(
-            super::compress(&s(&["state.x", "state.y", "image.a"]), &all),
-            "`state.*`, `image.a`"
-        );
-        assert_eq!(super::compress(&s(&["clip.z"]), &all), "`clip.z`");
-        let deep = s(&["a.b.x", "a.b.y", "a.c"]);
-        assert_eq!(super::compress(&s(&["a.b.y", "a.b.x"]), &deep), "`a.b.*`");
-    }
 }

@@ -425,7 +425,12 @@ impl<'a> Probe<'a> {
         let student = match student {
             Ok(s) => s,
             Err(f) => {
+                let lab = self.prefix.trim_end_matches('.');
                 let message = match f {
+                    Failure::NotImplemented(m) if sibling(lab, m).is_some() => format!(
+                        "this lab builds on {}'s tasks, and one of them is not done yet: {m}",
+                        sibling(lab, m).unwrap_or_default()
+                    ),
                     // An end-to-end test says what it needs, then what is missing.
                     Failure::NotImplemented(_) if self.tasks.len() > 1 => {
                         format!("this test needs {}; {}", quoted(&self.tasks), f.message())
@@ -477,6 +482,18 @@ impl<'a> Probe<'a> {
 pub fn probes<'a>(lab: &'a dyn Lab) -> Vec<Probe<'a>> {
     let name = lab.info().name;
     lab.probes().into_iter().map(|p| p.in_lab(name)).collect()
+}
+
+/// The other lab whose exercise a `todo!()` stood in (its location, as
+/// [`crate::grading::catch`] writes it, in `exercises/<lab>/`), where not `lab`.
+#[doc(hidden)]
+pub fn sibling<'m>(lab: &str, message: &'m str) -> Option<&'m str> {
+    let (_, at) = message.rsplit_once("(at ")?;
+    let other = at
+        .split(['/', '\\'])
+        .skip_while(|p| *p != "exercises")
+        .nth(1)?;
+    (other != lab).then_some(other)
 }
 
 /// "`a`, `b` and `c`".
@@ -593,13 +610,19 @@ pub fn run_mixed(
     gl: Option<&Context>,
     dir: &Path,
 ) -> Result<Record, Failure> {
-    probe.run(&Run {
-        side,
-        own: &probe.tasks,
-        glsl,
-        gl: gl.filter(|_| probe.gl),
-        dir,
+    // A panic the probe's own `catch`es did not meet (a sibling lab's task
+    // that the scaffold calls, a `todo!()` there) is the probe's failure, not
+    // the end of its worker.
+    crate::grading::catch(|| {
+        probe.run(&Run {
+            side,
+            own: &probe.tasks,
+            glsl,
+            gl: gl.filter(|_| probe.gl),
+            dir,
+        })
     })
+    .and_then(|record| record)
 }
 
 /// The GLSL folder a probe of the exercise runs: `exercise`'s `tasks.glsl` with
@@ -761,54 +784,5 @@ impl<'a, T: ?Sized> Sides<'a, T> {
     /// and the solution (the reference), of lab `lab`.
     pub fn shown(&self, side: Side, lab: &str) -> [(&'a T, PathBuf); 2] {
         [side, Side::Solution].map(|s| (self.of(s), glsl_dir(lab, s)))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use std::sync::atomic::{AtomicUsize, Ordering};
-
-    fn outcome(values: Vec<f32>) -> Outcome {
-        let mut record = Record::default();
-        record.put("v", values);
-        Outcome {
-            record,
-            images: Default::default(),
-        }
-    }
-
-    #[test]
-    fn a_record_of_another_length_fails_every_test_before_the_check_runs() {
-        let checked = AtomicUsize::new(0);
-        let probe = Probe::cpu("p", &["t"])
-            .test("lab.a", 1.0)
-            .test("lab.b", 2.0)
-            .run(|_| Ok(Record::default()))
-            .verdicts(|c| {
-                checked.fetch_add(1, Ordering::Relaxed);
-                let ok = c.student.get("v") == c.reference.get("v");
-                ["lab.a", "lab.b"]
-                    .map(|t| Verdict::of(t, Finding::new(ok, "checked".into())))
-                    .to_vec()
-            })
-            .same_length(&["v"]);
-        let out = std::env::temp_dir();
-        let reference = outcome(vec![1.0, 2.0, 3.0]);
-        let short = probe.grade(Ok(&reference), Ok(&outcome(vec![1.0, 2.0])), &out);
-        assert_eq!(checked.load(Ordering::Relaxed), 0, "the check ran");
-        assert_eq!(short.len(), 2);
-        for t in &short {
-            assert!(
-                !t.passed() && t.output == "expected 3 values, got 2",
-                "{t:?}"
-            );
-        }
-        let same = probe.grade(Ok(&reference), Ok(&outcome(vec![1.0, 2.0, 3.0])), &out);
-        assert_eq!(checked.load(Ordering::Relaxed), 1);
-        assert!(
-            same.iter().all(|t| t.passed() && t.output == "checked"),
-            "{same:?}"
-        );
     }
 }
