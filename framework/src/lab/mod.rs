@@ -427,14 +427,16 @@ impl<'a> Probe<'a> {
             Err(f) => {
                 let lab = self.prefix.trim_end_matches('.');
                 let message = match f {
-                    Failure::NotImplemented(m) if sibling(lab, m).is_some() => format!(
-                        "this lab builds on {}'s tasks, and one of them is not done yet: {m}",
-                        sibling(lab, m).unwrap_or_default()
-                    ),
-                    // An end-to-end test says what it needs, then what is missing.
-                    Failure::NotImplemented(_) if self.tasks.len() > 1 => {
-                        format!("this test needs {}; {}", quoted(&self.tasks), f.message())
-                    }
+                    Failure::NotImplemented(m) => match sibling(lab, m) {
+                        Some(other) => format!(
+                            "this lab builds on {other}'s tasks, and one of them is not done yet: {m}"
+                        ),
+                        // An end-to-end test says what it needs, then what is missing.
+                        None if self.tasks.len() > 1 => {
+                            format!("this test needs {}; {}", quoted(&self.tasks), f.message())
+                        }
+                        None => f.message(),
+                    },
                     _ => f.message(),
                 };
                 return each(&|t| TestResult::new(&t.name, t.points, false, message.clone()));
