@@ -102,16 +102,18 @@ macro_rules! __task_name {
 ///     pub struct Refraction { environment: em::Tasks }
 ///     info: "refraction", "Refraction …", "Réfraction …", render::SCENES;
 ///     probes: probes::all;        // fn(&Refraction) -> Vec<Probe>
-///     render: Self::picture;      // Lab::render's arguments after &self
-///     bench: bench::run;
-///     window: app::run;
+///     bench: bench::run;          // Lab::bench's arguments after &self
+///     scenes: |lab: &Self| app::Window(lab.environment), render::scene, "sphere_two";
 /// }
 /// ```
 ///
 /// The `info:` line is the `INFO` constant (name, title, slides, scenes).
 /// Each hook line names the function that provides that method of
 /// [`Lab`](crate::lab::Lab), called with the lab and the method's arguments; a
-/// hook left out keeps the trait's default, written there. What follows from
+/// hook left out keeps the trait's default, written there. A lab whose content
+/// is scenes drawn by a [`SceneWindow`](crate::envmap::window::SceneWindow)
+/// names it instead of `render:` and `window:` (`scenes:` the window made from
+/// the lab, the named scenes, the window's first): both are then written from it. What follows from
 /// the declaration alone is its [`Declared`](crate::lab::Declared) half: `info`,
 /// `rust_tasks` (the `RUST_TASKS` of [`crate::tasks!`]) and `mixing` (the lab on
 /// a [`Mixed`](crate::lab::Mixed) exercise side).
@@ -125,12 +127,33 @@ macro_rules! lab {
     ($(#[$m:meta])* pub struct $lab:ident; $($info:tt)*) => {
         $crate::lab! { $(#[$m])* pub struct $lab {} $($info)* }
     };
+    ($(#[$m:meta])* pub struct $lab:ident $fields:tt
+     info: $name:literal, $title:literal, $slides:literal, $scenes:expr;
+     probes: $probes:path;
+     $(bench: $bench:path;)?
+     scenes: $sw:expr, $named:path, $first:expr;) => {
+        $crate::lab! {
+            $(#[$m])* pub struct $lab $fields
+            info: $name, $title, $slides, $scenes;
+            probes: $probes;
+            render: |lab: &Self, gl: &$crate::Context, side, scene: &str, size| {
+                use $crate::envmap::window::{Code, SceneWindow};
+                let code = Code::render(&lab.tasks, side, lab.glsl(side));
+                ($sw)(lab).picture(gl, code, $named, (scene, size))
+            };
+            $(bench: $bench;)?
+            window: |lab: &Self, side| {
+                let sides = lab.tasks.shown(side, INFO.name);
+                $crate::envmap::window::scene_window(INFO, side, sides, ($sw)(lab), $named, $first)
+            };
+        }
+    };
     ($(#[$m:meta])* pub struct $lab:ident { $($(#[$fm:meta])* $field:ident: $tr:path),* $(,)? }
      info: $name:literal, $title:literal, $slides:literal, $scenes:expr;
      probes: $probes:path;
-     $(render: $render:path;)?
+     $(render: $render:expr;)?
      $(bench: $bench:path;)?
-     $(window: $window:path;)?) => {
+     $(window: $window:expr;)?) => {
         /// The lab as `labs list` shows it: its name, title, slides and scenes.
         pub const INFO: $crate::lab::Info = $crate::lab::Info {
             name: $name,
@@ -183,7 +206,7 @@ macro_rules! lab {
                 scene: &str,
                 size: (u32, u32),
             ) -> $crate::lab::Rendered {
-                $render(self, gl, side, scene, size)
+                ($render)(self, gl, side, scene, size)
             }
             )?
             $(
@@ -195,7 +218,7 @@ macro_rules! lab {
             )?
             $(
             fn window(&self, side: $crate::lab::Side) -> $crate::Result<()> {
-                $window(self, side)
+                ($window)(self, side)
             }
             )?
         }

@@ -7,14 +7,12 @@
 //! The student implements [`Tasks`]; everything else is the scaffold below.
 
 pub mod app;
-#[cfg(feature = "truth")]
-pub mod bench;
 pub mod dynamic;
 pub mod run;
 pub mod scene;
 pub mod stage;
 answers!(cases, grade, probes);
-trusted!(expect, truth);
+trusted!(bench, expect, truth);
 
 use crate::labs::environment_mapping as em;
 use crate::Context;

@@ -2,21 +2,14 @@
 //! picks the object, the environment, how it is stored, at which size, and
 //! whether the reflected vector is found per vertex or per fragment.
 
-use super::render::{self, Mapping, Prepared, Scene, Shape};
-use super::{EnvironmentMapping, Tasks, INFO};
+use super::render::{Mapping, Prepared, Scene, Shape};
+use super::Tasks;
 use crate::camera::OrbitCamera;
 use crate::compare_view::{combo, exposure, number_combo};
 use crate::core::preprocess::Todo;
 use crate::envmap::environment;
-use crate::envmap::window::{scene_window, Code, Ready, SceneWindow};
-use crate::lab::Side;
-use crate::{Context, Result};
-
-pub fn run(lab: &EnvironmentMapping, side: Side) -> Result<()> {
-    let sides = lab.tasks.shown(side, INFO.name);
-    let window = Window;
-    scene_window(INFO, side, sides, window, render::scene, render::SCENES[0])
-}
+use crate::envmap::window::{Code, Ready, SceneWindow};
+use crate::Context;
 
 const MAPPINGS: [(Mapping, &str); 4] = [
     (Mapping::Cube, "cube map"),

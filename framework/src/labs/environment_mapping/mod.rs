@@ -6,13 +6,11 @@
 //! grading) is the scaffold below.
 
 pub mod app;
-#[cfg(feature = "truth")]
-pub mod bench;
 pub mod env;
 pub mod inverse;
 pub mod render;
 answers!(cases, grade, probes);
-trusted!(expect, truth);
+trusted!(bench, expect, truth);
 
 use crate::Context;
 use glam::{Vec2, Vec3};
@@ -58,5 +56,6 @@ crate::lab! {
     /// `sphere_map_st`) are each side's `shaders/tasks.glsl`.
     pub struct EnvironmentMapping;
     info: "environment_mapping", "Sphere and cube environment maps", "Environment Mapping … Cube mapping en pratique", render::SCENES;
-    probes: probes::all; render: Self::picture; bench: bench::run; window: app::run;
+    probes: probes::all; bench: bench::run;
+    scenes: |_| app::Window, render::scene, render::SCENES[0];
 }

@@ -7,11 +7,10 @@ use crate::camera::OrbitCamera;
 use crate::core::preprocess::Todo;
 use crate::core::{owned, GpuMesh, Program, Texture2d};
 use crate::envmap::sky::rotation;
-use crate::envmap::window::{Code, SceneWindow};
+use crate::envmap::window::Code;
 use crate::envmap::{Environment, Mode};
 use crate::geometry::{self, MeshData};
 use crate::grading::{catch, Failure};
-use crate::lab::{Lab, Rendered, Side};
 use crate::Context;
 use glam::{DVec2, Mat4, Vec3};
 use glow::HasContext;
@@ -218,14 +217,6 @@ pub struct Prepared {
     pub notes: Vec<String>,
     /// GLSL tasks still marked `#pragma labs_todo` among those the scene runs.
     pub todos: Vec<Todo>,
-}
-
-impl super::EnvironmentMapping<'_> {
-    /// `labs render`'s picture of `name` with `side`'s code: its maps and its shaders.
-    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
-        let code = Code::render(&self.tasks, side, self.glsl(side));
-        super::app::Window.picture(gl, code, scene, (name, size))
-    }
 }
 
 impl Prepared {

@@ -4,20 +4,13 @@
 //! (the map holds every roughness).
 
 use super::given::Lobe;
-use super::render::{self, Method, Mode, Prepared, Scene, Shape};
-use super::{GlossyReflections, Tasks, INFO};
+use super::render::{Method, Mode, Prepared, Scene, Shape};
+use super::Tasks;
 use crate::camera::OrbitCamera;
 use crate::compare_view::{combo, exposure, number_combo};
-use crate::envmap::window::{scene_window, Code, Ready, SceneWindow};
-use crate::lab::Side;
+use crate::envmap::window::{Code, Ready, SceneWindow};
 use crate::labs::environment_mapping as em;
-use crate::{Context, Result};
-
-pub fn run(lab: &GlossyReflections, side: Side) -> Result<()> {
-    let sides = lab.tasks.shown(side, INFO.name);
-    let window = Window(lab.environment);
-    scene_window(INFO, side, sides, window, render::scene, "sphere_city")
-}
+use crate::Context;
 
 const SHAPES: [(Shape, &str); 2] = [(Shape::Sphere, "sphere"), (Shape::Torus, "torus")];
 const METHODS: [(Method, &str); 3] = [

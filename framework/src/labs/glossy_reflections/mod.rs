@@ -10,13 +10,11 @@
 //! everything else is the scaffold below.
 
 pub mod app;
-#[cfg(feature = "truth")]
-pub mod bench;
 pub mod env;
 pub mod given;
 pub mod render;
 answers!(cases, grade, probes);
-trusted!(expect, truth);
+trusted!(bench, expect, truth);
 
 use crate::labs::environment_mapping as em;
 use crate::Context;
@@ -74,5 +72,6 @@ crate::lab! {
     /// for the source cube map's upload.
     pub struct GlossyReflections { environment: em::Tasks }
     info: "glossy_reflections", "Glossy reflections from prefiltered environment maps", "Réflexions / réfractions glossy", render::SCENES;
-    probes: probes::all; render: Self::picture; bench: bench::run; window: app::run;
+    probes: probes::all; bench: bench::run;
+    scenes: |lab: &Self| app::Window(lab.environment), render::scene, "sphere_city";
 }

@@ -8,10 +8,9 @@ use super::{env, PrefilterTarget, Tasks};
 use crate::camera::OrbitCamera;
 use crate::core::{owned, GpuMesh, Program};
 pub use crate::envmap::sky::Mode;
-use crate::envmap::window::{Code, SceneWindow};
+use crate::envmap::window::Code;
 use crate::geometry::{self, MeshData};
 use crate::grading::{catch, Failure};
-use crate::lab::{Lab, Rendered, Side};
 use crate::labs::environment_mapping as em;
 use crate::Context;
 use glam::{Mat3, Mat4, Vec3};
@@ -375,15 +374,6 @@ pub fn read_levels(gl: &Context, cube: glow::Texture, size: u32, levels: u32) ->
             all
         })
         .collect()
-}
-
-impl super::GlossyReflections<'_> {
-    /// `labs render`'s picture of `name` with `side`'s code, prefiltered by its
-    /// passes (the source map made by environment_mapping's solution).
-    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
-        let code = Code::render(&self.tasks, side, self.glsl(side));
-        super::app::Window(self.environment).picture(gl, code, scene, (name, size))
-    }
 }
 
 impl Prepared {

@@ -8,8 +8,6 @@
 pub mod app;
 pub mod bake;
 #[cfg(feature = "truth")]
-pub mod bench;
-#[cfg(feature = "truth")]
 mod bench_chain;
 pub mod chain;
 pub mod height;
@@ -17,7 +15,7 @@ pub mod meshes;
 pub mod render;
 pub mod scan;
 answers!(cases, grade, probes);
-trusted!(expect, truth);
+trusted!(bench, expect, truth);
 pub use probes::with_tangents;
 
 use crate::cpu::{Bvh, Hit};

@@ -5,12 +5,10 @@
 //! grading) is the scaffold below.
 
 pub mod app;
-#[cfg(feature = "truth")]
-pub mod bench;
 pub mod maps;
 pub mod render;
 answers!(cases, grade, probes);
-trusted!(expect);
+trusted!(bench, expect);
 
 use glam::{Vec2, Vec3};
 

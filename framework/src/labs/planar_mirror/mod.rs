@@ -5,15 +5,13 @@
 //! slide "Exemple du miroir" between the scaffold's [`Passes`].
 
 pub mod app;
-#[cfg(feature = "truth")]
-pub mod bench;
 pub mod passes;
 pub mod plain;
 pub mod playground;
 pub mod recursive;
 pub mod scene;
 answers!(cases, grade, probes);
-trusted!(expect, reference);
+trusted!(bench, expect, reference);
 
 use crate::grading;
 use crate::lab::{Lab, Rendered, Side};

@@ -2,21 +2,14 @@
 //! the object, the environment, the method (one interface, two, Wyman's
 //! guess), the index, and the march's steps and bisections.
 
-use super::render::{self, Prepared, Scene, Shape, Variant};
-use super::{Refraction, Tasks, INFO};
+use super::render::{Prepared, Scene, Shape, Variant};
+use super::Tasks;
 use crate::camera::OrbitCamera;
 use crate::compare_view::{combo, exposure};
 use crate::envmap::environment;
-use crate::envmap::window::{scene_window, Code, Ready, SceneWindow};
-use crate::lab::Side;
+use crate::envmap::window::{Code, Ready, SceneWindow};
 use crate::labs::environment_mapping as em;
-use crate::{Context, Result};
-
-pub fn run(lab: &Refraction, side: Side) -> Result<()> {
-    let sides = lab.tasks.shown(side, INFO.name);
-    let window = Window(lab.environment);
-    scene_window(INFO, side, sides, window, render::scene, "sphere_two")
-}
+use crate::Context;
 
 const SHAPES: [(Shape, &str); 3] = [
     (Shape::Sphere, "sphere"),

@@ -7,11 +7,9 @@
 //! everything else is the scaffold below.
 
 pub mod app;
-#[cfg(feature = "truth")]
-pub mod bench;
 pub mod render;
 answers!(cases, grade, probes);
-trusted!(expect, truth);
+trusted!(bench, expect, truth);
 
 use crate::labs::environment_mapping as em;
 use crate::Context;
@@ -65,5 +63,6 @@ crate::lab! {
     /// for the environment's cube map.
     pub struct Refraction { environment: em::Tasks }
     info: "refraction", "Refraction through one and two interfaces", "Réfraction, Réfractions multiples", render::SCENES;
-    probes: probes::all; render: Self::picture; bench: bench::run; window: app::run;
+    probes: probes::all; bench: bench::run;
+    scenes: |lab: &Self| app::Window(lab.environment), render::scene, "sphere_two";
 }

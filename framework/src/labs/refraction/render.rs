@@ -6,10 +6,9 @@ use super::{BackTarget, Tasks};
 use crate::camera::OrbitCamera;
 use crate::core::{owned, render_rgba32f, Framebuffer, GpuMesh, Program};
 pub use crate::envmap::sky::Mode;
-use crate::envmap::window::{Code, SceneWindow};
+use crate::envmap::window::Code;
 use crate::geometry::{self, MeshData};
 use crate::grading::{catch, Failure};
-use crate::lab::{Lab, Rendered, Side};
 use crate::labs::environment_mapping as em;
 use crate::Context;
 use glam::{Mat3, Mat4, Vec3, Vec4};
@@ -214,15 +213,6 @@ pub struct Prepared<'a> {
     gl: Context,
     /// Why a part of the scene is missing (lenient modes).
     pub notes: Vec<String>,
-}
-
-impl super::Refraction<'_> {
-    /// `labs render`'s picture of `name` with `side`'s code (the environment's map
-    /// made by environment_mapping's solution).
-    pub fn picture(&self, gl: &Context, side: Side, name: &str, size: (u32, u32)) -> Rendered {
-        let code = Code::render(&self.tasks, side, self.glsl(side));
-        super::app::Window(self.environment).picture(gl, code, scene, (name, size))
-    }
 }
 
 impl<'a> Prepared<'a> {

@@ -5,14 +5,12 @@
 //! The student's part is GLSL only (`tasks.glsl`); [`Tasks`] says where it is.
 
 pub mod app;
-#[cfg(feature = "truth")]
-pub mod bench;
 pub mod gpu;
 pub mod maps;
 pub mod scene;
 pub mod uv_error;
 answers!(cases, displaced, grade, probes);
-trusted!(expect, truth);
+trusted!(bench, expect, truth);
 
 use crate::lab::{Lab, Rendered, Side};
 use crate::labs::normal_mapping as nm;
