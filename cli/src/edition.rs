@@ -379,6 +379,7 @@ pub fn write(out: &Path, recorded: Option<&Path>, pictures: bool) -> Result<(), 
         Some(dir) => crate::submission::sync(dir, &into).map_err(|e| io(dir, e))?,
         None => crate::grade_cli::record_all(&into, &root.join("out/record"))?,
     }
+    digest_state(&into)?;
     if pictures {
         for &lab in crate::labs() {
             let dir = into.join("scenes").join(lab.info().name);
@@ -392,6 +393,27 @@ pub fn write(out: &Path, recorded: Option<&Path>, pictures: bool) -> Result<(), 
         trusted.len()
     );
     std::fs::write(out.join(MARK), mark).map_err(|e| io(out, e))?;
+    Ok(())
+}
+
+/// The recording under `into` with the reference of each probe graded by digest
+/// replaced by its digests ([`framework::grading::digests`]): the GL state a task must leave
+/// is not read off the edition.
+fn digest_state(into: &Path) -> Result<(), String> {
+    for &lab in crate::labs() {
+        for probe in framework::lab::probes(lab) {
+            let dir = into.join(lab.info().name).join(&probe.name);
+            let Ok(outcome) = framework::grading::Outcome::load(&dir) else {
+                continue;
+            };
+            if let Some(digested) = probe.digested(&outcome) {
+                let io = |e: std::io::Error| format!("{}: {e}", dir.display());
+                std::fs::remove_dir_all(&dir).map_err(io)?;
+                std::fs::create_dir_all(&dir).map_err(io)?;
+                digested.record.save(&dir).map_err(io)?;
+            }
+        }
+    }
     Ok(())
 }
 

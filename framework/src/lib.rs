@@ -36,15 +36,25 @@ macro_rules! trusted {
 
 /// A function of the trusted side (`f`, of no argument: what `Ran::expects`
 /// takes), in a build without it one that is never called: a student's worker
-/// computes no answer.
+/// computes no answer. `truth!(check f)` is the full check of a probe graded by
+/// digest ([`lab::Probe::by_digest`]), whose messages state the answer; a build
+/// without the trusted side grades that probe from its digests alone, and its
+/// check there judges nothing.
 #[cfg(feature = "truth")]
 macro_rules! truth {
+    (check $f:expr) => {
+        $f
+    };
     ($f:expr) => {
         $f
     };
 }
 #[cfg(not(feature = "truth"))]
 macro_rules! truth {
+    (check $f:expr) => {
+        // No verdict: "the grader gave this test no verdict".
+        |_: &$crate::lab::Check| -> Vec<$crate::lab::Verdict> { vec![] }
+    };
     ($f:expr) => {
         || unreachable!("a build without the trusted side computed an answer")
     };

@@ -296,6 +296,35 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
     assert!(!edition.join("solutions").exists());
     assert!(!edition.join("tests").exists());
     assert!(edition.join("recorded/recorded.json").is_file());
+    // A probe graded by digest has digests for its reference, not values.
+    let mut digested = vec![];
+    for lab in labs::LABS {
+        for probe in framework::lab::probes(*lab) {
+            if probe.digested(&Default::default()).is_none() {
+                continue;
+            }
+            let at = edition
+                .join("recorded")
+                .join(lab.info().name)
+                .join(&probe.name);
+            let record = framework::grading::Record::load(&at).expect("a digested record");
+            let mut names: Vec<String> = probe.tests.iter().map(|t| t.name.clone()).collect();
+            names.sort();
+            let digests: Vec<String> = record
+                .digests
+                .keys()
+                .map(|t| format!("{}.{t}", lab.info().name))
+                .collect();
+            assert!(
+                record.values.is_empty() && record.images.is_empty() && record.truth.is_empty(),
+                "{}: values left beside the digests",
+                at.display()
+            );
+            assert_eq!(digests, names, "{}: digests for each test", at.display());
+            digested.push(probe.name.clone());
+        }
+    }
+    assert!(digested.len() >= 2, "probes graded by digest: {digested:?}");
     let trusted: Vec<PathBuf> = [
         "framework/src/labs/refraction/truth.rs",
         "framework/src/labs/refraction/expect.rs",
@@ -419,12 +448,13 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
     );
 
     // The solutions handed in score full marks, the march's inputs (made with
-    // an answer) and the labs built on another lab's tasks included.
+    // an answer), the labs built on another lab's tasks and the GL state
+    // graded by digest included.
     for lab in labs::LABS {
         common::hand_in_solution(lab.info().name, &edition.join("exercises"));
     }
     build(&edition);
-    let graded = ["normal_map_generation", "refraction"];
+    let graded = ["normal_map_generation", "planar_mirror", "refraction"];
     let mut args = vec!["grade"];
     args.extend(graded);
     args.extend(["--jobs", "2", "--out", "out/solutions"]);

@@ -6,6 +6,7 @@ pub mod inputs;
 pub mod memo;
 pub mod numbers;
 pub use numbers::flat;
+pub mod digests;
 pub mod table;
 
 use serde::{Deserialize, Serialize};
@@ -40,6 +41,11 @@ pub struct Record {
     /// which a build without it is given from this record.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub inputs: inputs::Inputs,
+    /// In the students' edition's recording, the reference of a probe graded by digest: the
+    /// digests of the points each test reads, in place of its values
+    /// ([`digests`]).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub digests: digests::Digests,
 }
 
 /// A number JSON writes as `null` where it is NaN.

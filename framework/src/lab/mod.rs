@@ -9,6 +9,7 @@ pub mod splice;
 
 pub use mixed::{names, Mixed};
 
+use crate::grading::digests::{self, Points};
 use crate::grading::{Failure, Finding, Outcome, Pictures, Record, TestResult};
 use crate::Context;
 use std::path::{Path, PathBuf};
@@ -166,6 +167,7 @@ pub struct Check<'a> {
 
 type RunFn<'a> = Box<dyn Fn(&Run) -> Result<Record, Failure> + Sync + 'a>;
 type CheckFn<'a> = Box<dyn Fn(&Check) -> Vec<Verdict> + Sync + 'a>;
+type PointsFn<'a> = Box<dyn Fn(&Outcome) -> Vec<(&'static str, Points)> + Sync + 'a>;
 
 /// One probe, declared once: its name, whether it needs GL, the tasks whose code
 /// it runs (one for a task's own tests, several for an end-to-end test), the
@@ -185,6 +187,8 @@ pub struct Probe<'a> {
     prefix: String,
     run: RunFn<'a>,
     check: CheckFn<'a>,
+    /// The points each test reads, where the probe is graded by digest ([`Probe::by_digest`]).
+    points: Option<PointsFn<'a>>,
 }
 
 /// A probe being declared: its name, where it runs, its tasks and its tests,
@@ -322,6 +326,7 @@ impl<'a> Ran<'a> {
             prefix: String::new(),
             run: self.run,
             check: Box::new(check),
+            points: None,
         }
     }
 }
@@ -384,6 +389,37 @@ impl<'a> Probe<'a> {
         self
     }
 
+    /// This probe graded by digest ([`crate::grading::digests`]): `points` gives, for each
+    /// test (named within the lab), the points of one side's outcome that the
+    /// test compares with the reference's, folded where the task allows several
+    /// answers. Its check must pass exactly where every point equals the
+    /// reference's; the students' edition records their digests alone.
+    pub fn by_digest(
+        mut self,
+        points: impl Fn(&Outcome) -> Vec<(&'static str, Points)> + Sync + 'a,
+    ) -> Self {
+        self.points = Some(Box::new(points));
+        self
+    }
+
+    /// `reference` as the students' edition records it, where this probe is
+    /// graded by digest: the digests of its points, and neither its values nor its
+    /// pictures.
+    pub fn digested(&self, reference: &Outcome) -> Option<Outcome> {
+        let points = self.points.as_ref()?;
+        let mut record = Record {
+            digests: digests::of(owned(points(reference))),
+            renderer: reference.record.renderer.clone(),
+            inputs: reference.record.inputs.clone(),
+            ..Record::default()
+        };
+        record.seeded = reference.record.seeded;
+        Some(Outcome {
+            record,
+            images: Default::default(),
+        })
+    }
+
     pub fn run(&self, r: &Run) -> Result<Record, Failure> {
         (self.run)(r)
     }
@@ -442,6 +478,9 @@ impl<'a> Probe<'a> {
                 return each(&|t| TestResult::new(&t.name, t.points, false, message.clone()));
             }
         };
+        if !reference.record.digests.is_empty() {
+            return self.grade_by_digest(&reference.record.digests, student);
+        }
         for key in &self.lengths {
             let (want, got) = (reference.get(key).len(), student.get(key).len());
             if want != got {
@@ -457,6 +496,25 @@ impl<'a> Probe<'a> {
             student,
             out,
         });
+        self.results(verdicts)
+    }
+
+    /// The path by digest of [`Probe::grade`]: `student`'s points against the
+    /// recording's digests.
+    fn grade_by_digest(&self, digests: &digests::Digests, student: &Outcome) -> Vec<TestResult> {
+        let verdicts = match &self.points {
+            Some(points) => digests::findings(digests, owned(points(student)))
+                .into_iter()
+                .map(|(test, found)| Verdict::of(test, found))
+                .collect(),
+            None => vec![],
+        };
+        self.results(verdicts)
+    }
+
+    /// Each test with the verdict that names it.
+    fn results(&self, verdicts: Vec<Verdict>) -> Vec<TestResult> {
+        let each = |f: &dyn Fn(&Test) -> TestResult| self.tests.iter().map(f).collect();
         debug_assert!(
             verdicts
                 .iter()
@@ -761,9 +819,45 @@ pub fn grade_against(
             reference.recorded(&probe.name, outcome, &work.join("recorded"));
         }
         let got = run(Side::Exercise, "student", exercise_glsl);
-        out.extend(probe.grade(want.as_ref().as_ref(), got.as_ref(), &work.join("pictures")));
+        let graded = probe.grade(want.as_ref().as_ref(), got.as_ref(), &work.join("pictures"));
+        if let Some(digested) = want.as_ref().as_ref().ok().and_then(|w| probe.digested(w)) {
+            digests_agree(
+                &graded,
+                &probe.grade(Ok(&digested), got.as_ref(), &work.join("digested")),
+            );
+        }
+        out.extend(graded);
     }
     out
+}
+
+/// Panics where the grading by digest of a probe ([`Probe::by_digest`], the
+/// students' edition's) passes another test than its full check does.
+fn digests_agree(full: &[TestResult], digested: &[TestResult]) {
+    let differ: Vec<String> = full
+        .iter()
+        .zip(digested)
+        .filter(|(f, s)| f.passed() != s.passed())
+        .map(|(f, s)| {
+            format!(
+                "{}: full check {:?}, by digest {:?}",
+                f.name, f.output, s.output
+            )
+        })
+        .collect();
+    assert!(
+        differ.is_empty(),
+        "{} tests graded otherwise by digest than by their check: {differ:?}",
+        differ.len()
+    );
+}
+
+/// A probe's points with their tests' names owned.
+fn owned(points: Vec<(&'static str, Points)>) -> Vec<(String, Points)> {
+    points
+        .into_iter()
+        .map(|(t, p)| (t.to_string(), p))
+        .collect()
 }
 
 /// Both sides' implementations of a lab's tasks: the exercise crate's and the

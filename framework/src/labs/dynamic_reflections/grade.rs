@@ -4,13 +4,14 @@
 //! for pictures. No check computes an answer of its own.
 
 use super::{cases, scene};
+use crate::grading::digests::Points;
 use crate::grading::{
     finite_picture, image_test, image_test_of, Finding, Outcome, SOLUTION_FLIP_MAX,
 };
 use crate::lab::Check;
 use glam::{DVec2, Mat4};
 
-fn finding(bad: Vec<String>, ok: impl Into<String>, what: &str) -> Finding {
+pub(super) fn finding(bad: Vec<String>, ok: impl Into<String>, what: &str) -> Finding {
     if bad.is_empty() {
         Finding::new(true, ok.into())
     } else {
@@ -70,12 +71,8 @@ pub fn status_messages(student: &Outcome) -> Finding {
     )
 }
 
-fn at(state: &[f32], name: &str) -> i64 {
-    crate::grading::state_of(&cases::CREATE_STATE, state, name)
-}
-
 /// A piece of the state as recorded, not rounded to a GL enum.
-fn raw(state: &[f32], name: &str) -> f32 {
+pub(super) fn raw(state: &[f32], name: &str) -> f32 {
     cases::CREATE_STATE
         .iter()
         .position(|n| *n == name)
@@ -83,85 +80,46 @@ fn raw(state: &[f32], name: &str) -> f32 {
         .unwrap_or(f32::NAN)
 }
 
-/// Task 1b, from the state GL reports of the target, against the reference's.
-pub fn create(reference: &Outcome, student: &Outcome) -> Vec<(&'static str, Finding)> {
-    let (s, r) = (student.get("state"), reference.get("state"));
-    let a = |n| at(s, n);
-    let gl = |v: u32| v as i64;
-    // Each piece as the reference's target has it.
-    let same = |names: &[&str]| names.iter().all(|n| raw(s, n) == raw(r, n));
-    let complete = match (same(&["complete"]), a("bound_after")) {
-        (true, _) if !same(&["bound_after"]) => Finding::new(false, format!("the framebuffer is complete but framebuffer {}, not 0, is left bound: glBindFramebuffer(GL_FRAMEBUFFER, 0) once it is made", a("bound_after"))),
-        (true, _) => Finding::new(true, "glCheckFramebufferStatus: GL_FRAMEBUFFER_COMPLETE".into()),
-        (false, _) => Finding::new(false, "the framebuffer is not complete (glCheckFramebufferStatus)".into()),
+/// Task 1b's points, for its digests ([`crate::grading::digests`]): each piece
+/// of the target's state that the full check (the trusted side's
+/// `target_check`) compares with the reference's, the internal format as
+/// whether it is a float format (any of them is right) and the depth bits as
+/// whether there are some.
+pub fn create_points(o: &Outcome) -> Vec<(&'static str, Points)> {
+    let s = o.get("state");
+    let raw_points = |names: &[&str]| -> Points {
+        names
+            .iter()
+            .map(|n| (format!("the target's {}", n.replace('_', " ")), raw(s, n)))
+            .collect()
     };
-    let mut bad = vec![];
-    if !same(&["colour_type", "colour_is_cube"]) {
-        bad.push(
-            "GL_COLOR_ATTACHMENT0 is not the returned cube texture (glFramebufferTexture2D)"
-                .to_string(),
-        );
-    } else {
-        if !same(&["colour_face"]) {
-            bad.push(format!(
-                "the face attached is 0x{:04X}, not GL_TEXTURE_CUBE_MAP_POSITIVE_X",
-                a("colour_face")
-            ));
-        }
-        if !same(&["colour_level"]) {
-            bad.push(format!("level {} is attached, not 0", a("colour_level")));
-        }
-    }
-    if !same(&["faces_of_size"]) {
-        bad.push(format!(
-            "the texture is not a cube map of six {0}×{0} faces",
-            cases::PROBE_SIZE
-        ));
-    } else if !same(&["formats_agree"]) {
-        bad.push(
-            "the six faces are not all in the same format (a glTexImage2D for each, GL_RGBA16F)"
-                .into(),
-        );
-    }
-    let floats = [glow::RGBA16F, glow::RGB16F, glow::RGBA32F, glow::RGB32F].map(gl);
-    if !floats.contains(&a("internal_format")) {
-        bad.push(format!(
-            "internal format 0x{:04X} is not a float format (GL_RGBA16F)",
-            a("internal_format")
-        ));
-    }
-    if !same(&["min_filter", "mag_filter"]) {
-        bad.push("filters are not GL_LINEAR (a mipmapped filter without mipmaps leaves the cube incomplete: black)".into());
-    }
-    if !same(&["wrap_s", "wrap_t", "wrap_r"]) {
-        bad.push("S, T and R are not all GL_CLAMP_TO_EDGE".into());
-    }
-    let colour = finding(
-        bad,
-        "the cube's face +X, level 0, RGBA16F, linear, clamped, on GL_COLOR_ATTACHMENT0",
-        "the colour attachment",
-    );
-    let mut bad = vec![];
-    if !same(&["depth_type", "depth_is_renderbuffer"]) {
-        bad.push("no depth render buffer on GL_DEPTH_ATTACHMENT (glFramebufferRenderbuffer): without it nothing is depth-tested in the faces".to_string());
-    } else {
-        if !same(&["depth_size_ok"]) {
-            bad.push(format!(
-                "the render buffer is not {0}×{0}",
-                cases::PROBE_SIZE
-            ));
-        }
-        if a("depth_bits") <= 0 {
-            bad.push("the render buffer has no depth bits (GL_DEPTH_COMPONENT24)".into());
-        }
-    }
-    let depth = finding(
-        bad,
-        "a depth render buffer of the faces' size on GL_DEPTH_ATTACHMENT",
-        "the depth attachment",
-    );
+    let b = |v: bool| f32::from(u8::from(v));
+    let floats = [glow::RGBA16F, glow::RGB16F, glow::RGBA32F, glow::RGB32F];
+    let format = raw(s, "internal_format");
+    let mut colour = raw_points(&[
+        "colour_type",
+        "colour_is_cube",
+        "colour_face",
+        "colour_level",
+        "faces_of_size",
+        "formats_agree",
+        "min_filter",
+        "mag_filter",
+        "wrap_s",
+        "wrap_t",
+        "wrap_r",
+    ]);
+    colour.push((
+        "whether the target's internal format is a float format".into(),
+        b(floats.iter().any(|f| *f as f32 == format)),
+    ));
+    let mut depth = raw_points(&["depth_type", "depth_is_renderbuffer", "depth_size_ok"]);
+    depth.push((
+        "whether the target's render buffer has depth bits".into(),
+        b(raw(s, "depth_bits") as i64 > 0),
+    ));
     vec![
-        ("fbo.complete", complete),
+        ("fbo.complete", raw_points(&["complete", "bound_after"])),
         ("fbo.colour_attachment", colour),
         ("fbo.depth_attachment", depth),
     ]

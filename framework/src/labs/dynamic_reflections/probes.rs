@@ -42,12 +42,13 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
             .test("fbo.colour_attachment", 1.0)
             .test("fbo.depth_attachment", 1.0)
             .run(move |r| create_probe(r, &r.code(tasks)))
-            .verdicts(move |c| {
-                grade::create(c.reference, c.student)
+            .verdicts(truth!(check move |c: &crate::lab::Check| {
+                super::target_check::create(c.reference, c.student)
                     .into_iter()
                     .map(|(n, f)| Verdict::of(named(n), f))
                     .collect()
-            }),
+            }))
+            .by_digest(grade::create_points),
         Probe::cpu("face_projection", &["face_projection"])
             .test("cameras.projection", 1.0)
             .values("projection", |r| {

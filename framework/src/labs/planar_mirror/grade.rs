@@ -5,8 +5,8 @@
 
 use super::cases;
 use super::passes::{PROBE_BEHIND, PROBE_REFLECTED};
-use crate::core::state::enum_name;
 use crate::core::GlState;
+use crate::grading::digests::Points;
 use crate::grading::{compare_vectors, image_test, Finding, Outcome};
 use crate::lab::Verdict;
 use glam::{Mat4, Vec3, Vec4};
@@ -348,178 +348,115 @@ pub fn images(scene: &str, r: &Outcome, s: &Outcome, out: &Path) -> Vec<Verdict>
     v
 }
 
-/// How the stencil state `s` differs from the reference's `want` (the slide's
-/// `glStencilFunc(func, 1, 255)` and `glStencilOp(ops)`, the test enabled), in words.
-fn stencil_differs(s: &GlState, want: &GlState) -> Vec<String> {
-    let mut v = vec![];
-    if s.stencil_test != want.stencil_test {
-        v.push("GL_STENCIL_TEST is not enabled".into());
-    }
-    // GL keeps the mask to the stencil's 8 bits: 0xFF and ~0 are the same mask.
-    if s.stencil_func != want.stencil_func
-        || s.stencil_ref != want.stencil_ref
-        || s.stencil_value_mask & 0xFF != want.stencil_value_mask & 0xFF
-    {
-        v.push(format!(
-            "the stencil test is not glStencilFunc({}, {}, {})",
-            enum_name(want.stencil_func),
-            want.stencil_ref,
-            want.stencil_value_mask & 0xFF
-        ));
-    }
-    if s.stencil_ops != want.stencil_ops {
-        let ops: Vec<String> = want.stencil_ops.iter().map(|o| enum_name(*o)).collect();
-        v.push(format!(
-            "the stencil operations are not glStencilOp({})",
-            ops.join(", ")
-        ));
-    }
-    v
-}
-
-/// The masks of `s` against the reference's, in words.
-fn masks_differ(s: &GlState, want: &GlState) -> Vec<String> {
-    let mut v = vec![];
-    if s.color_mask != want.color_mask {
-        v.push(match want.color_mask {
-            [false, false, false, false] => {
-                "colour is written (glColorMask is not all GL_FALSE)".into()
-            }
-            [true, true, true, true] => {
-                "a colour channel is not written (glColorMask is not all GL_TRUE)".into()
-            }
-            m => format!("glColorMask is not {m:?}"),
-        });
-    }
-    if s.depth_mask != want.depth_mask {
-        v.push(match want.depth_mask {
-            false => "depth is written (glDepthMask is not GL_FALSE)".into(),
-            true => "depth is not written (glDepthMask is not GL_TRUE)".into(),
-        });
-    }
-    v
-}
-
-/// The state the mirror's polygon needs: the slide's stencil function and
-/// operations, neither colour nor depth written.
-fn mirror_differs(s: &GlState, want: &GlState) -> Vec<String> {
-    [stencil_differs(s, want), masks_differ(s, want)].concat()
-}
-
-/// The state the reflected pass needs: the rendering alone cannot show all of it
-/// (llvmpipe applies a written `gl_ClipDistance` even with `GL_CLIP_DISTANCE0`
-/// disabled, against the specification).
-fn reflected_differs(s: &GlState, want: &GlState) -> Vec<String> {
-    let mut v = vec![];
-    if s.clip_distance0 != want.clip_distance0 {
-        v.push("GL_CLIP_DISTANCE0 is not enabled".to_string());
-    }
-    if s.front_face != want.front_face {
-        v.push(format!(
-            "the front faces are not {} (M reverses the winding)",
-            enum_name(want.front_face)
-        ));
-    }
-    [v, stencil_differs(s, want), masks_differ(s, want)].concat()
-}
-
-/// What the sequence should have turned back off or back on: the state the
-/// reference's sequence leaves, the one every frame starts from.
-fn left_differs(now: &GlState, want: &GlState) -> Vec<String> {
-    let mut v = vec![];
-    for (on, should, name) in [
-        (now.stencil_test, want.stencil_test, "GL_STENCIL_TEST"),
-        (now.clip_distance0, want.clip_distance0, "GL_CLIP_DISTANCE0"),
-        (now.blend, want.blend, "GL_BLEND"),
-        (now.depth_test, want.depth_test, "GL_DEPTH_TEST"),
-    ] {
-        if on != should {
-            let left = if should { "disabled" } else { "enabled" };
-            v.push(format!("{name} is left {left}"));
+/// The state probe's points, for its digests ([`crate::grading::digests`]): for
+/// each pass, whether its call was made and the state its check compares
+/// (the stencil's mask to its 8 bits, as GL keeps it), NaN where no state was
+/// read. The full check (the trusted side's `state_check`) passes a test
+/// exactly where all its points are the reference's.
+pub fn state_points(o: &Outcome) -> Vec<(&'static str, Points)> {
+    let drawn = |i: usize| o.get("draws").get(i).is_some_and(|d| *d > 0.0);
+    let pass = |key: &str, call: &str, draw: Option<usize>, fields: &[&str]| {
+        let state = GlState::from_numbers(o.get(key));
+        let mut points: Points = draw
+            .map(|i| {
+                (
+                    format!("whether {call} is called"),
+                    f32::from(u8::from(drawn(i))),
+                )
+            })
+            .into_iter()
+            .collect();
+        for field in fields {
+            let value = state.map_or(f32::NAN, |s| state_field(&s, field));
+            points.push((format!("{field} {}", at(call, draw)), value));
         }
-    }
-    if now.front_face != want.front_face {
-        v.push(format!(
-            "glFrontFace is left {} (the reflected pass only needs it)",
-            enum_name(now.front_face)
-        ));
-    }
-    if now.depth_mask != want.depth_mask {
-        let left = if now.depth_mask {
-            "GL_TRUE"
-        } else {
-            "GL_FALSE"
-        };
-        v.push(format!("glDepthMask is left {left}"));
-    }
-    if now.color_mask != want.color_mask {
-        v.push("glColorMask is left with a channel off".into());
-    }
-    v
-}
-
-type Differs = fn(&GlState, &GlState) -> Vec<String>;
-
-/// The sequence's GL state: when the mirror's polygon is drawn, during the
-/// reflected pass, and after it, each against the reference's at the same
-/// moment (its record).
-pub fn state(r: &Outcome, s: &Outcome) -> Vec<Verdict> {
-    let states = |key: &str| {
-        (
-            GlState::from_numbers(r.get(key)),
-            GlState::from_numbers(s.get(key)),
-        )
+        points
     };
-    let drawn = |i: usize| s.get("draws").get(i).copied().unwrap_or(0.0) > 0.0;
-    // One pass's state: its call made, and nothing wrong when it was.
-    let pass =
-        |test: &str, (key, draw): (&str, usize), call: &str, differs: Differs, right: &str| {
-            let (found, message) = match (states(key), drawn(draw)) {
-                ((None, _), _) => (false, crate::grading::no_truth(key)),
-                (_, false) | ((_, None), _) => (false, format!("{call} was never called")),
-                ((Some(want), Some(got)), true) => {
-                    let wrong = differs(&got, &want);
-                    match wrong.is_empty() {
-                        true => (true, right.to_string()),
-                        false => (
-                            false,
-                            format!("when {call} is called, {}", wrong.join("; ")),
-                        ),
-                    }
-                }
-            };
-            Verdict::of(test, Finding::new(found, message))
-        };
-    let restored = match states("state_left") {
-        (Some(want), Some(now)) => {
-            let left = left_differs(&now, &want);
-            Finding::new(
-                left.is_empty(),
-                if left.is_empty() {
-                    "the sequence leaves the GL state as it found it".into()
-                } else {
-                    format!("after your sequence: {}", left.join("; "))
-                },
-            )
-        }
-        (None, _) => Finding::new(false, crate::grading::no_truth("state_left")),
-        (_, None) => Finding::new(false, "no state was read after your sequence".into()),
-    };
-    vec![
-        pass(
-            "state.mirror_pass",
-            ("mirror_state", 0),
-            "passes.mirror_polygon()",
-            mirror_differs,
-            "the mirror's polygon is drawn into the stencil only: glStencilFunc(GL_ALWAYS, 1, 255), glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE), colour and depth masks off",
-        ),
-        pass(
-            "state.reflected_pass",
-            ("reflected_state", 1),
-            "passes.reflected_scene()",
-            reflected_differs,
-            "the reflected pass runs with GL_CLIP_DISTANCE0 on, GL_CW front faces, glStencilFunc(GL_EQUAL, 1, 255), glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP), colour and depth masks on",
-        ),
-        Verdict::of("state.restored", restored),
+    let stencil = [
+        "GL_STENCIL_TEST",
+        "the stencil function",
+        "the stencil reference",
+        "the stencil mask",
+        "the stencil operation sfail",
+        "the stencil operation dpfail",
+        "the stencil operation dppass",
+    ];
+    let masks = [
+        "the red mask",
+        "the green mask",
+        "the blue mask",
+        "the alpha mask",
+        "the depth mask",
+    ];
+    let reflected: Vec<&str> = ["GL_CLIP_DISTANCE0", "the front faces"]
+        .into_iter()
+        .chain(stencil)
+        .chain(masks)
+        .collect();
+    let left: Vec<&str> = [
+        "GL_STENCIL_TEST",
+        "GL_CLIP_DISTANCE0",
+        "GL_BLEND",
+        "GL_DEPTH_TEST",
+        "the front faces",
     ]
+    .into_iter()
+    .chain(masks)
+    .collect();
+    vec![
+        (
+            "state.mirror_pass",
+            pass(
+                "mirror_state",
+                "passes.mirror_polygon()",
+                Some(0),
+                &[&stencil[..], &masks[..]].concat(),
+            ),
+        ),
+        (
+            "state.reflected_pass",
+            pass(
+                "reflected_state",
+                "passes.reflected_scene()",
+                Some(1),
+                &reflected,
+            ),
+        ),
+        (
+            "state.restored",
+            pass("state_left", "the sequence", None, &left),
+        ),
+    ]
+}
+
+/// When a point of [`state_points`] is read.
+fn at(call: &str, draw: Option<usize>) -> String {
+    match draw {
+        Some(_) => format!("when {call} is called"),
+        None => format!("after {call}"),
+    }
+}
+
+/// The field of `s` that [`state_points`] names `field`.
+fn state_field(s: &GlState, field: &str) -> f32 {
+    let b = |v: bool| f32::from(u8::from(v));
+    match field {
+        "GL_STENCIL_TEST" => b(s.stencil_test),
+        "GL_CLIP_DISTANCE0" => b(s.clip_distance0),
+        "GL_BLEND" => b(s.blend),
+        "GL_DEPTH_TEST" => b(s.depth_test),
+        "the front faces" => s.front_face as f32,
+        "the stencil function" => s.stencil_func as f32,
+        "the stencil reference" => s.stencil_ref as f32,
+        "the stencil mask" => (s.stencil_value_mask & 0xFF) as f32,
+        "the stencil operation sfail" => s.stencil_ops[0] as f32,
+        "the stencil operation dpfail" => s.stencil_ops[1] as f32,
+        "the stencil operation dppass" => s.stencil_ops[2] as f32,
+        "the red mask" => b(s.color_mask[0]),
+        "the green mask" => b(s.color_mask[1]),
+        "the blue mask" => b(s.color_mask[2]),
+        "the alpha mask" => b(s.color_mask[3]),
+        "the depth mask" => b(s.depth_mask),
+        _ => unreachable!("state_points names no field `{field}`"),
+    }
 }

@@ -11,7 +11,7 @@ pub mod playground;
 pub mod recursive;
 pub mod scene;
 answers!(cases, grade, probes);
-trusted!(bench, expect, reference);
+trusted!(bench, expect, reference, state_check);
 
 use crate::grading;
 use crate::lab::{Lab, Rendered, Side};

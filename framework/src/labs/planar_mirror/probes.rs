@@ -108,7 +108,10 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
                 Probe::gl("state", &["draw_with_mirror"])
                     .tests(grade::state_tests())
                     .run(move |r| state(r, &r.code(tasks), s))
-                    .verdicts(|c| grade::state(c.reference, c.student)),
+                    .verdicts(truth!(check |c: &crate::lab::Check| {
+                        super::state_check::state(c.reference, c.student)
+                    }))
+                    .by_digest(grade::state_points),
             );
         }
     }
