@@ -296,35 +296,34 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
     assert!(!edition.join("solutions").exists());
     assert!(!edition.join("tests").exists());
     assert!(edition.join("recorded/recorded.json").is_file());
-    // A probe graded by digest has digests for its reference, not values.
+    // A probe graded by digest has digests in its reference's record in place
+    // of the values they are read from.
     let mut digested = vec![];
     for lab in labs::LABS {
+        let name = lab.info().name;
         for probe in framework::lab::probes(*lab) {
-            if probe.digested(&Default::default()).is_none() {
+            let full =
+                framework::grading::Outcome::load(&common::recorded().join(name).join(&probe.name));
+            let Some(want) = full.as_ref().ok().and_then(|o| probe.digested(o)) else {
                 continue;
-            }
-            let at = edition
-                .join("recorded")
-                .join(lab.info().name)
-                .join(&probe.name);
+            };
+            let at = edition.join("recorded").join(name).join(&probe.name);
             let record = framework::grading::Record::load(&at).expect("a digested record");
-            let mut names: Vec<String> = probe.tests.iter().map(|t| t.name.clone()).collect();
-            names.sort();
-            let digests: Vec<String> = record
-                .digests
-                .keys()
-                .map(|t| format!("{}.{t}", lab.info().name))
-                .collect();
+            let json = |r: &framework::grading::Record| serde_json::to_string(r).unwrap();
+            assert_eq!(json(&record), json(&want.record), "{}", at.display());
+            let full = &full.as_ref().unwrap().record;
             assert!(
-                record.values.is_empty() && record.images.is_empty() && record.truth.is_empty(),
-                "{}: values left beside the digests",
-                at.display()
+                !record.digests.is_empty() && record.values.len() < full.values.len(),
+                "{}: {} digested tests, {} of {} values kept",
+                at.display(),
+                record.digests.len(),
+                record.values.len(),
+                full.values.len()
             );
-            assert_eq!(digests, names, "{}: digests for each test", at.display());
             digested.push(probe.name.clone());
         }
     }
-    assert!(digested.len() >= 2, "probes graded by digest: {digested:?}");
+    assert!(digested.len() >= 3, "probes graded by digest: {digested:?}");
     let trusted: Vec<PathBuf> = [
         "framework/src/labs/refraction/truth.rs",
         "framework/src/labs/refraction/expect.rs",

@@ -667,7 +667,7 @@ mod grading_digests {
         assert_eq!(fnv1a(*b"foobar"), 0x8594_4171_f739_67e8);
     }
 
-    fn points(values: &[f32]) -> Vec<(String, Points)> {
+    fn pieces(values: &[f32]) -> Vec<(String, Pieces)> {
         let whats = ["the stencil function", "the depth mask", "the front faces"];
         let p = whats
             .iter()
@@ -678,26 +678,26 @@ mod grading_digests {
     }
 
     #[test]
-    fn a_test_by_digest_passes_on_the_same_points_and_names_each_other_one() {
-        let digests = of(points(&[519.0, 0.0, 2304.0]));
+    fn a_test_by_digest_passes_on_the_same_pieces_and_names_each_other_one() {
+        let digests = of(pieces(&[519.0, 0.0, 2304.0]));
         let text = serde_json::to_string(&digests).unwrap();
         assert!(!text.contains("519") && !text.contains("2304"), "{text}");
-        let same = findings(&digests, points(&[519.0, 0.0, 2304.0]));
+        let same = findings(&digests, pieces(&[519.0, 0.0, 2304.0]));
         assert!(same[0].1.passed, "{:?}", same[0].1.message);
-        let other = findings(&digests, points(&[514.0, 0.0, f32::NAN]));
+        let other = findings(&digests, pieces(&[514.0, 0.0, f32::NAN]));
         let m = &other[0].1.message;
         assert!(!other[0].1.passed);
-        assert!(m.starts_with("2 of 3 points"), "{m}");
+        assert!(m.starts_with("2 of 3 pieces"), "{m}");
         assert!(
             m.contains("the stencil function") && m.contains("the front faces"),
             "{m}"
         );
         assert!(!m.contains("the depth mask") && !m.contains("519"), "{m}");
-        // The same value at another point has another digest.
+        // The same value in another piece has another digest.
         assert_ne!(digest("t", "a", 1.0), digest("t", "b", 1.0));
         assert_ne!(digest("t", "a", 1.0), digest("u", "a", 1.0));
-        let short = findings(&digests, points(&[519.0, 0.0]));
-        assert!(!short[0].1.passed && short[0].1.message.contains("digests of 3 points"));
+        let short = findings(&digests, pieces(&[519.0, 0.0]));
+        assert!(!short[0].1.passed && short[0].1.message.contains("digests of 3 pieces"));
     }
 }
 

@@ -1,17 +1,17 @@
-//! Tests graded by digest: tests whose answer is a piece of GL state (the calls a
-//! stencil or framebuffer task must make), graded in the students' edition
+//! Tests graded by digest: tests whose answer is GL state (what the calls of a
+//! stencil or framebuffer task leave), graded in the students' edition
 //! without the answer in its recording.
 //!
-//! A probe graded by digest names, for each of its tests, the points of one side's
-//! outcome that the test compares with the reference's (its [`Points`]: what
+//! A probe graded by digest names, for each of its tests, the pieces of one side's
+//! outcome that the test compares with the reference's (its [`Pieces`]: what
 //! each is, and its value, already folded where the task allows several
 //! answers, as `0xFF` and `~0` for an 8-bit stencil mask). The test passes
-//! exactly when every point equals the reference's: the probe's full check,
+//! exactly when every piece equals the reference's: the probe's full check,
 //! which says in words what is wrong, agrees with that on the solution and on
 //! every catalogued mistake ([`crate::lab::grade_against`] asserts it). The
-//! edition's recording keeps a digest of each of the reference's points, not
+//! edition's recording keeps a digest of each of the reference's pieces, not
 //! its value, so the expected state is not read off the recording; a wrong
-//! point is named ("the stencil function when the mirror's polygon is drawn")
+//! piece is named ("the stencil function when the mirror's polygon is drawn")
 //! without its value, which only the course's grader's message gives.
 //!
 //! A digest hides a value from reading, not from search: the values are GL
@@ -22,16 +22,16 @@
 use crate::grading::Finding;
 use std::collections::BTreeMap;
 
-/// One test's points: what each is, in words, and its value on one side.
-pub type Points = Vec<(String, f32)>;
+/// One test's pieces: what each is, in words, and its value on one side.
+pub type Pieces = Vec<(String, f32)>;
 
 /// A recording's tests graded by digest: for each test (named within its lab), what
-/// each point is and its digest.
+/// each piece is and its digest.
 pub type Digests = BTreeMap<String, Vec<(String, String)>>;
 
-/// The digest of point `what` of `test`, of value `value`: FNV-1a (64 bits)
-/// over the test, the point and the value's bits, so that the same value at
-/// two points has two digests. A stable function of its input on every
+/// The digest of piece `what` of `test`, of value `value`: FNV-1a (64 bits)
+/// over the test, the piece and the value's bits, so that the same value at
+/// two pieces has two digests. A stable function of its input on every
 /// platform and Rust release, as a recording read elsewhere needs.
 pub fn digest(test: &str, what: &str, value: f32) -> String {
     // Every NaN is one value: a state that was not read.
@@ -59,11 +59,11 @@ pub fn fnv1a(bytes: impl IntoIterator<Item = u8>) -> u64 {
 }
 
 /// The digests of the reference's `tests`.
-pub fn of(tests: Vec<(String, Points)>) -> Digests {
+pub fn of(tests: Vec<(String, Pieces)>) -> Digests {
     tests
         .into_iter()
-        .map(|(test, points)| {
-            let digests = points
+        .map(|(test, pieces)| {
+            let digests = pieces
                 .iter()
                 .map(|(what, v)| (what.clone(), digest(&test, what, *v)))
                 .collect();
@@ -73,27 +73,27 @@ pub fn of(tests: Vec<(String, Points)>) -> Digests {
 }
 
 /// Each test of `student` against the reference's `digests`: passed where every
-/// point has the reference's digest; otherwise the points that differ, named.
-pub fn findings(digests: &Digests, student: Vec<(String, Points)>) -> Vec<(String, Finding)> {
+/// piece has the reference's digest; otherwise the pieces that differ, named.
+pub fn findings(digests: &Digests, student: Vec<(String, Pieces)>) -> Vec<(String, Finding)> {
     student
         .into_iter()
-        .map(|(test, points)| {
+        .map(|(test, pieces)| {
             let found = match digests.get(&test) {
                 None => Finding::new(
                     false,
                     format!("the recording has no digests for {test}: record it again"),
                 ),
-                Some(want) if want.len() != points.len() => Finding::new(
+                Some(want) if want.len() != pieces.len() => Finding::new(
                     false,
                     format!(
-                        "the recording holds digests of {} points of {test} and the check reads {}: \
+                        "the recording holds digests of {} pieces of {test} and the check reads {}: \
                          record it again with this version",
                         want.len(),
-                        points.len()
+                        pieces.len()
                     ),
                 ),
                 Some(want) => {
-                    let differ: Vec<&str> = points
+                    let differ: Vec<&str> = pieces
                         .iter()
                         .zip(want)
                         .filter(|((what, v), (_, d))| digest(&test, what, *v) != *d)
@@ -103,17 +103,17 @@ pub fn findings(digests: &Digests, student: Vec<(String, Points)>) -> Vec<(Strin
                         true => Finding::new(
                             true,
                             format!(
-                                "all {} points of the GL state this test reads are the reference's",
-                                points.len()
+                                "all {} pieces of the GL state this test reads are the reference's",
+                                pieces.len()
                             ),
                         ),
                         false => Finding::new(
                             false,
                             format!(
-                                "{} of {} points of the GL state differ from the reference's \
+                                "{} of {} pieces of the GL state differ from the reference's \
                                  (the course's grader says how): {}",
                                 differ.len(),
-                                points.len(),
+                                pieces.len(),
                                 differ.join("; ")
                             ),
                         ),

@@ -9,7 +9,7 @@ pub mod splice;
 
 pub use mixed::{names, Mixed};
 
-use crate::grading::digests::{self, Points};
+use crate::grading::digests::{self, Pieces};
 use crate::grading::{Failure, Finding, Outcome, Pictures, Record, TestResult};
 use crate::Context;
 use std::path::{Path, PathBuf};
@@ -167,7 +167,7 @@ pub struct Check<'a> {
 
 type RunFn<'a> = Box<dyn Fn(&Run) -> Result<Record, Failure> + Sync + 'a>;
 type CheckFn<'a> = Box<dyn Fn(&Check) -> Vec<Verdict> + Sync + 'a>;
-type PointsFn<'a> = Box<dyn Fn(&Outcome) -> Vec<(&'static str, Points)> + Sync + 'a>;
+type PiecesFn<'a> = Box<dyn Fn(&Outcome) -> Vec<(&'static str, Pieces)> + Sync + 'a>;
 
 /// One probe, declared once: its name, whether it needs GL, the tasks whose code
 /// it runs (one for a task's own tests, several for an end-to-end test), the
@@ -187,8 +187,9 @@ pub struct Probe<'a> {
     prefix: String,
     run: RunFn<'a>,
     check: CheckFn<'a>,
-    /// The points each test reads, where the probe is graded by digest ([`Probe::by_digest`]).
-    points: Option<PointsFn<'a>>,
+    /// The record's keys and the pieces of them each test reads, where the
+    /// probe is graded by digest ([`Probe::by_digest`]).
+    digested: Option<(Vec<&'static str>, PiecesFn<'a>)>,
 }
 
 /// A probe being declared: its name, where it runs, its tasks and its tests,
@@ -326,7 +327,7 @@ impl<'a> Ran<'a> {
             prefix: String::new(),
             run: self.run,
             check: Box::new(check),
-            points: None,
+            digested: None,
         }
     }
 }
@@ -389,35 +390,32 @@ impl<'a> Probe<'a> {
         self
     }
 
-    /// This probe graded by digest ([`crate::grading::digests`]): `points` gives, for each
-    /// test (named within the lab), the points of one side's outcome that the
-    /// test compares with the reference's, folded where the task allows several
-    /// answers. Its check must pass exactly where every point equals the
-    /// reference's; the students' edition records their digests alone.
+    /// This probe graded by digest ([`crate::grading::digests`]): `pieces`
+    /// gives, for each test it grades so (named within the lab), the pieces of
+    /// one side's outcome that the test compares with the reference's, folded
+    /// where the task allows several answers; `keys` are the record's values
+    /// they are read from. The check must pass those tests exactly where every
+    /// piece equals the reference's; the students' edition records their
+    /// digests in place of `keys`, and grades the probe's other tests by its
+    /// check.
     pub fn by_digest(
         mut self,
-        points: impl Fn(&Outcome) -> Vec<(&'static str, Points)> + Sync + 'a,
+        keys: &[&'static str],
+        pieces: impl Fn(&Outcome) -> Vec<(&'static str, Pieces)> + Sync + 'a,
     ) -> Self {
-        self.points = Some(Box::new(points));
+        self.digested = Some((keys.to_vec(), Box::new(pieces)));
         self
     }
 
     /// `reference` as the students' edition records it, where this probe is
-    /// graded by digest: the digests of its points, and neither its values nor its
-    /// pictures.
+    /// graded by digest: the digests of its pieces in place of the values they
+    /// are read from.
     pub fn digested(&self, reference: &Outcome) -> Option<Outcome> {
-        let points = self.points.as_ref()?;
-        let mut record = Record {
-            digests: digests::of(owned(points(reference))),
-            renderer: reference.record.renderer.clone(),
-            inputs: reference.record.inputs.clone(),
-            ..Record::default()
-        };
-        record.seeded = reference.record.seeded;
-        Some(Outcome {
-            record,
-            images: Default::default(),
-        })
+        let (keys, pieces) = self.digested.as_ref()?;
+        let mut o = reference.clone();
+        o.record.digests = digests::of(owned(pieces(reference)));
+        o.record.values.retain(|k, _| !keys.contains(&k.as_str()));
+        Some(o)
     }
 
     pub fn run(&self, r: &Run) -> Result<Record, Failure> {
@@ -478,10 +476,14 @@ impl<'a> Probe<'a> {
                 return each(&|t| TestResult::new(&t.name, t.points, false, message.clone()));
             }
         };
-        if !reference.record.digests.is_empty() {
-            return self.grade_by_digest(&reference.record.digests, student);
-        }
-        for key in &self.lengths {
+        let digested = |key: &str| {
+            !reference.record.digests.is_empty()
+                && self
+                    .digested
+                    .as_ref()
+                    .is_some_and(|(keys, _)| keys.contains(&key))
+        };
+        for key in self.lengths.iter().filter(|k| !digested(k)) {
             let (want, got) = (reference.get(key).len(), student.get(key).len());
             if want != got {
                 let message = format!("expected {want} values, got {got}");
@@ -491,24 +493,17 @@ impl<'a> Probe<'a> {
         // A check that draws the probe's inputs again reads those the reference
         // made with an answer, where this build cannot make them.
         crate::grading::inputs::provide(&reference.record.inputs);
-        let verdicts = (self.check)(&Check {
+        let mut verdicts = (self.check)(&Check {
             reference,
             student,
             out,
         });
-        self.results(verdicts)
-    }
-
-    /// The path by digest of [`Probe::grade`]: `student`'s points against the
-    /// recording's digests.
-    fn grade_by_digest(&self, digests: &digests::Digests, student: &Outcome) -> Vec<TestResult> {
-        let verdicts = match &self.points {
-            Some(points) => digests::findings(digests, owned(points(student)))
-                .into_iter()
-                .map(|(test, found)| Verdict::of(test, found))
-                .collect(),
-            None => vec![],
-        };
+        if let (false, Some((_, pieces))) = (reference.record.digests.is_empty(), &self.digested) {
+            // The tests graded by digest take their verdict from the digests.
+            let found = digests::findings(&reference.record.digests, owned(pieces(student)));
+            verdicts.retain(|v| !found.iter().any(|(t, _)| *t == v.test));
+            verdicts.extend(found.into_iter().map(|(t, f)| Verdict::of(t, f)));
+        }
         self.results(verdicts)
     }
 
@@ -852,9 +847,9 @@ fn digests_agree(full: &[TestResult], digested: &[TestResult]) {
     );
 }
 
-/// A probe's points with their tests' names owned.
-fn owned(points: Vec<(&'static str, Points)>) -> Vec<(String, Points)> {
-    points
+/// A probe's pieces with their tests' names owned.
+fn owned(pieces: Vec<(&'static str, Pieces)>) -> Vec<(String, Pieces)> {
+    pieces
         .into_iter()
         .map(|(t, p)| (t.to_string(), p))
         .collect()

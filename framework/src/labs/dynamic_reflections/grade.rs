@@ -4,7 +4,7 @@
 //! for pictures. No check computes an answer of its own.
 
 use super::{cases, scene};
-use crate::grading::digests::Points;
+use crate::grading::digests::Pieces;
 use crate::grading::{
     finite_picture, image_test, image_test_of, Finding, Outcome, SOLUTION_FLIP_MAX,
 };
@@ -80,14 +80,14 @@ pub(super) fn raw(state: &[f32], name: &str) -> f32 {
         .unwrap_or(f32::NAN)
 }
 
-/// Task 1b's points, for its digests ([`crate::grading::digests`]): each piece
+/// Task 1b's pieces, for its digests ([`crate::grading::digests`]): each piece
 /// of the target's state that the full check (the trusted side's
 /// `target_check`) compares with the reference's, the internal format as
 /// whether it is a float format (any of them is right) and the depth bits as
 /// whether there are some.
-pub fn create_points(o: &Outcome) -> Vec<(&'static str, Points)> {
+pub fn create_pieces(o: &Outcome) -> Vec<(&'static str, Pieces)> {
     let s = o.get("state");
-    let raw_points = |names: &[&str]| -> Points {
+    let raw_pieces = |names: &[&str]| -> Pieces {
         names
             .iter()
             .map(|n| (format!("the target's {}", n.replace('_', " ")), raw(s, n)))
@@ -96,7 +96,7 @@ pub fn create_points(o: &Outcome) -> Vec<(&'static str, Points)> {
     let b = |v: bool| f32::from(u8::from(v));
     let floats = [glow::RGBA16F, glow::RGB16F, glow::RGBA32F, glow::RGB32F];
     let format = raw(s, "internal_format");
-    let mut colour = raw_points(&[
+    let mut colour = raw_pieces(&[
         "colour_type",
         "colour_is_cube",
         "colour_face",
@@ -113,13 +113,13 @@ pub fn create_points(o: &Outcome) -> Vec<(&'static str, Points)> {
         "whether the target's internal format is a float format".into(),
         b(floats.iter().any(|f| *f as f32 == format)),
     ));
-    let mut depth = raw_points(&["depth_type", "depth_is_renderbuffer", "depth_size_ok"]);
+    let mut depth = raw_pieces(&["depth_type", "depth_is_renderbuffer", "depth_size_ok"]);
     depth.push((
         "whether the target's render buffer has depth bits".into(),
         b(raw(s, "depth_bits") as i64 > 0),
     ));
     vec![
-        ("fbo.complete", raw_points(&["complete", "bound_after"])),
+        ("fbo.complete", raw_pieces(&["complete", "bound_after"])),
         ("fbo.colour_attachment", colour),
         ("fbo.depth_attachment", depth),
     ]

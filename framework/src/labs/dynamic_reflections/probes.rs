@@ -48,7 +48,7 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
                     .map(|(n, f)| Verdict::of(named(n), f))
                     .collect()
             }))
-            .by_digest(grade::create_points),
+            .by_digest(&["state"], grade::create_pieces),
         Probe::cpu("face_projection", &["face_projection"])
             .test("cameras.projection", 1.0)
             .values("projection", |r| {

@@ -1,6 +1,6 @@
 //! Task 1b's full check: the target's state against the reference's, in
 //! words that state the answer. The trusted side's: the students' edition
-//! grades the probe by digest ([`super::grade::create_points`]).
+//! grades the probe by digest ([`super::grade::create_pieces`]).
 
 use super::cases;
 use super::grade::{finding, raw};

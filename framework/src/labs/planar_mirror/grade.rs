@@ -6,7 +6,7 @@
 use super::cases;
 use super::passes::{PROBE_BEHIND, PROBE_REFLECTED};
 use crate::core::GlState;
-use crate::grading::digests::Points;
+use crate::grading::digests::Pieces;
 use crate::grading::{compare_vectors, image_test, Finding, Outcome};
 use crate::lab::Verdict;
 use glam::{Mat4, Vec3, Vec4};
@@ -348,16 +348,16 @@ pub fn images(scene: &str, r: &Outcome, s: &Outcome, out: &Path) -> Vec<Verdict>
     v
 }
 
-/// The state probe's points, for its digests ([`crate::grading::digests`]): for
+/// The state probe's pieces, for its digests ([`crate::grading::digests`]): for
 /// each pass, whether its call was made and the state its check compares
 /// (the stencil's mask to its 8 bits, as GL keeps it), NaN where no state was
 /// read. The full check (the trusted side's `state_check`) passes a test
-/// exactly where all its points are the reference's.
-pub fn state_points(o: &Outcome) -> Vec<(&'static str, Points)> {
+/// exactly where all its pieces are the reference's.
+pub fn state_pieces(o: &Outcome) -> Vec<(&'static str, Pieces)> {
     let drawn = |i: usize| o.get("draws").get(i).is_some_and(|d| *d > 0.0);
     let pass = |key: &str, call: &str, draw: Option<usize>, fields: &[&str]| {
         let state = GlState::from_numbers(o.get(key));
-        let mut points: Points = draw
+        let mut pieces: Pieces = draw
             .map(|i| {
                 (
                     format!("whether {call} is called"),
@@ -368,9 +368,9 @@ pub fn state_points(o: &Outcome) -> Vec<(&'static str, Points)> {
             .collect();
         for field in fields {
             let value = state.map_or(f32::NAN, |s| state_field(&s, field));
-            points.push((format!("{field} {}", at(call, draw)), value));
+            pieces.push((format!("{field} {}", at(call, draw)), value));
         }
-        points
+        pieces
     };
     let stencil = [
         "GL_STENCIL_TEST",
@@ -429,7 +429,7 @@ pub fn state_points(o: &Outcome) -> Vec<(&'static str, Points)> {
     ]
 }
 
-/// When a point of [`state_points`] is read.
+/// When a piece of [`state_pieces`] is read.
 fn at(call: &str, draw: Option<usize>) -> String {
     match draw {
         Some(_) => format!("when {call} is called"),
@@ -437,7 +437,7 @@ fn at(call: &str, draw: Option<usize>) -> String {
     }
 }
 
-/// The field of `s` that [`state_points`] names `field`.
+/// The field of `s` that [`state_pieces`] names `field`.
 fn state_field(s: &GlState, field: &str) -> f32 {
     let b = |v: bool| f32::from(u8::from(v));
     match field {
@@ -457,6 +457,6 @@ fn state_field(s: &GlState, field: &str) -> f32 {
         "the blue mask" => b(s.color_mask[2]),
         "the alpha mask" => b(s.color_mask[3]),
         "the depth mask" => b(s.depth_mask),
-        _ => unreachable!("state_points names no field `{field}`"),
+        _ => unreachable!("state_pieces names no field `{field}`"),
     }
 }

@@ -111,7 +111,10 @@ pub fn all<'a>(lab: &'a PlanarMirror<'a>) -> Vec<Probe<'a>> {
                     .verdicts(truth!(check |c: &crate::lab::Check| {
                         super::state_check::state(c.reference, c.student)
                     }))
-                    .by_digest(grade::state_points),
+                    .by_digest(
+                        &["draws", "mirror_state", "reflected_state", "state_left"],
+                        grade::state_pieces,
+                    ),
             );
         }
     }

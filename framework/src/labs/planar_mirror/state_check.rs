@@ -1,7 +1,7 @@
 //! The state probe's full check (task 3's sequence): how each pass's GL state
 //! differs from the reference's, in words that state the answer. The trusted
 //! side's: the students' edition grades the probe by digest
-//! ([`super::grade::state_points`]).
+//! ([`super::grade::state_pieces`]).
 
 use crate::core::state::enum_name;
 use crate::core::GlState;

@@ -5,6 +5,7 @@
 //! check computes an answer of its own.
 
 use super::{cases, render};
+use crate::grading::digests::Pieces;
 use crate::grading::{scene_picture, state_of, Finding, Mean, Outcome};
 use crate::lab::{Check, Verdict};
 use glam::{DVec3, Vec3};
@@ -489,56 +490,22 @@ pub const BACK_TESTS: [(&str, f64); 4] = [
     ("back_faces.restored", 1.0),
 ];
 
-/// Task 5a: the state of the pass and the one it leaves against the
-/// reference's (its record), the target's texels against the exact back face
-/// ([`super::expect::back_faces`]).
-pub fn back_faces(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
-    let (during, after) = (student.get("during"), student.get("after"));
-    let at = |v: &[f32], name: &str| state_of(&cases::BACK_STATE, v, name) as f32;
-    let (ref_during, ref_after) = (reference.get("during"), reference.get("after"));
-    let same = |v: &[f32], w: &[f32], name: &str| at(v, name) == at(w, name);
-    let viewport =
-        |v: &[f32]| ["viewport_x", "viewport_y", "viewport_w", "viewport_h"].map(|k| at(v, k));
-    let fbo = student.get("target_fbo").first().copied().unwrap_or(-1.0);
-    let (w, h) = cases::BACK_SIZE;
-    let draws = at(after, "draws");
-    let never = (draws < 1.0).then(|| {
+/// Whether the scaffold's `draw()` was called in task 5a: no test of the
+/// pass has anything to read otherwise.
+fn back_never(student: &Outcome) -> Option<Finding> {
+    let draws = state_of(&cases::BACK_STATE, student.get("after"), "draws");
+    (draws < 1).then(|| {
         Finding::new(
             false,
             "draw was never called: the scaffold's draw() draws the object's faces".to_string(),
         )
-    });
-    let target = never.clone().unwrap_or_else(|| {
-        let vp = [at(during, "viewport_x"), at(during, "viewport_y"), at(during, "viewport_w"), at(during, "viewport_h")];
-        let mut wrong = vec![];
-        if at(during, "framebuffer") != fbo {
-            wrong.push(format!("the draw framebuffer is {} where the target's is {fbo}: glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.fbo)", at(during, "framebuffer")));
-        }
-        if vp != viewport(ref_during) {
-            wrong.push(format!("the viewport is {vp:?} where the target is {w}×{h}: glViewport(0, 0, target.width, target.height)"));
-        }
-        if draws != at(ref_after, "draws") {
-            wrong.push(format!("draw() is called {draws} times: the pass draws the object once"));
-        }
-        Finding::either(wrong.is_empty(), format!("drawn into the target's framebuffer, viewport 0, 0, {w}, {h}"), wrong.join("; "))
-    });
-    let state = never.clone().unwrap_or_else(|| {
-        let mut wrong = vec![];
-        if !same(during, ref_during, "cull_face") || !same(during, ref_during, "cull_mode") {
-            wrong.push("the front faces are not culled: glEnable(GL_CULL_FACE), glCullFace(GL_FRONT)".to_string());
-        }
-        // GL_LEQUAL, the depth cleared to 1, keeps the nearest back face as well.
-        let func = at(during, "depth_func");
-        let nearest = [(glow::LESS, "GL_LESS"), (glow::LEQUAL, "GL_LEQUAL")].into_iter().find(|(f, _)| *f as f32 == func);
-        if !same(during, ref_during, "depth_test") || nearest.is_none() {
-            wrong.push(format!("the depth test is {} with function 0x{:04X}: glEnable(GL_DEPTH_TEST), glDepthFunc(GL_LESS) (or GL_LEQUAL) keeps the nearest back face", if at(during, "depth_test") == 1.0 { "on" } else { "off" }, func as u32));
-        }
-        if !same(during, ref_during, "depth_mask") {
-            wrong.push("depth writes are off (the pass was handed glDepthMask(GL_FALSE)): without glDepthMask(GL_TRUE) the depth test keeps no face".to_string());
-        }
-        let func_name = nearest.map_or("", |(_, n)| n);
-        Finding::either(wrong.is_empty(), format!("front faces culled, depth test {func_name}"), wrong.join("; "))
-    });
+    })
+}
+
+/// Task 5a's texels against the exact back face ([`super::expect::back_faces`]).
+pub fn back_contents(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
+    let (w, h) = cases::BACK_SIZE;
+    let never = back_never(student);
     let texels = student.get("texels");
     let back = reference.truth("back");
     let contents = never.clone().unwrap_or_else(|| {
@@ -568,30 +535,69 @@ pub fn back_faces(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
             format!("{wrong} of {count} texels the sphere covers do not hold its far side's distance -z to 0.02 (front faces culled, the depth cleared to 1, GL_LESS); {stale} texels it does not cover are not cleared to 0 (glClearColor(0, 0, 0, 0), glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT))"),
         )
     });
-    let restored = {
-        let (main, vp) = (viewport(ref_after), viewport(after));
-        let mut wrong = vec![];
-        if !same(after, ref_after, "framebuffer") {
-            wrong.push("the target's framebuffer is left bound (glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0))".to_string());
-        }
-        if vp != main {
-            wrong.push(format!(
-                "the viewport is left at {vp:?}, not the main one {main:?}"
-            ));
-        }
-        if !same(after, ref_after, "cull_face") || !same(after, ref_after, "cull_mode") {
-            wrong.push(
-                "culling is not given back (glCullFace(GL_BACK), glDisable(GL_CULL_FACE))"
-                    .to_string(),
-            );
-        }
-        Finding::either(wrong.is_empty(), "framebuffer 0, the main viewport, glCullFace(GL_BACK) and culling disabled after the pass".into(), wrong.join("; "))
+    vec![verdict(BACK_TESTS[2].0, contents)]
+}
+
+/// Task 5a's pieces of state, for its digests ([`crate::grading::digests`]):
+/// during the pass, whether it draws into the target's framebuffer with the
+/// target's viewport, once, with the culling, the depth test and writes the
+/// full check (the trusted side's `back_check`) compares with the
+/// reference's, the depth function as whether it keeps the nearest face;
+/// after it, the framebuffer, viewport and culling given back.
+pub fn back_pieces(o: &Outcome) -> Vec<(&'static str, Pieces)> {
+    let at = |key: &str, name: &str| state_of(&cases::BACK_STATE, o.get(key), name) as f32;
+    let b = |v: bool| f32::from(u8::from(v));
+    let fbo = o.get("target_fbo").first().copied().unwrap_or(-1.0);
+    let draws = at("after", "draws");
+    let drawn = ("whether draw() is called".to_string(), b(draws >= 1.0));
+    let during = |names: &[&str]| -> Pieces {
+        names
+            .iter()
+            .map(|n| {
+                (
+                    format!("{} during the pass", n.replace('_', " ")),
+                    at("during", n),
+                )
+            })
+            .collect()
     };
-    [target, state, contents, restored]
-        .into_iter()
-        .zip(BACK_TESTS)
-        .map(|(f, (name, _))| verdict(name, f))
-        .collect()
+    let viewport = ["viewport_x", "viewport_y", "viewport_w", "viewport_h"];
+    let mut target = vec![
+        drawn.clone(),
+        (
+            "whether the pass draws into the target's framebuffer".to_string(),
+            b(at("during", "framebuffer") == fbo),
+        ),
+        ("how many times draw() is called".to_string(), draws),
+    ];
+    target.extend(during(&viewport));
+    let func = at("during", "depth_func");
+    let mut state = vec![drawn];
+    state.extend(during(&[
+        "cull_face",
+        "cull_mode",
+        "depth_test",
+        "depth_mask",
+    ]));
+    state.push((
+        "whether the depth function keeps the nearest face".to_string(),
+        b([glow::LESS, glow::LEQUAL].iter().any(|f| *f as f32 == func)),
+    ));
+    let restored = ["framebuffer", "cull_face", "cull_mode"]
+        .iter()
+        .chain(&viewport)
+        .map(|n| {
+            (
+                format!("{} after the pass", n.replace('_', " ")),
+                at("after", n),
+            )
+        })
+        .collect();
+    vec![
+        (BACK_TESTS[0].0, target),
+        (BACK_TESTS[1].0, state),
+        (BACK_TESTS[3].0, restored),
+    ]
 }
 
 /// Task 5b against the march on the CPU over the same buffer: the same exit

@@ -9,7 +9,7 @@
 pub mod app;
 pub mod render;
 answers!(cases, grade, probes);
-trusted!(bench, expect, truth);
+trusted!(back_check, bench, expect, truth);
 
 use crate::labs::environment_mapping as em;
 use crate::Context;

@@ -170,7 +170,13 @@ pub fn all<'a>(lab: &'a Refraction<'a>) -> Vec<Probe<'a>> {
             .tests(grade::BACK_TESTS)
             .run(move |r| back_probe(r, &r.code(tasks)))
             .expects("back", truth!(expect::back_faces))
-            .verdicts(|c| grade::back_faces(c.reference, c.student)),
+            .verdicts(|c| {
+                let state = truth!(check | c: &crate::lab::Check | {
+                    super::back_check::back_state(c.reference, c.student)
+                });
+                [grade::back_contents(c.reference, c.student), state(c)].concat()
+            })
+            .by_digest(&["during", "after"], grade::back_pieces),
         Probe::gl("march", &["march"])
             .test("march.linear", 2.0)
             .test("march.refined", 2.0)
