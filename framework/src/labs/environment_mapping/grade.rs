@@ -5,6 +5,7 @@
 //! texture keeps) or a picture. No check computes an answer of its own.
 
 use super::cases;
+use crate::grading::digests::Pieces;
 use crate::grading::{scene_picture, Finding, Outcome};
 use crate::lab::{Check, Verdict};
 use glam::{DVec3, Vec3};
@@ -422,25 +423,55 @@ fn close(a: f32, b: f32) -> bool {
     (a - b).abs() <= 1e-3 * a.abs().max(1.0)
 }
 
-/// Task 4 against the state the reference's upload leaves (its record), the
-/// texels against the faces the reference's level 0 holds.
-pub fn upload(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
-    let state = |o: &Outcome, name: &str| {
-        cases::UPLOAD_STATE
-            .iter()
-            .position(|s| *s == name)
-            .and_then(|i| o.get("state").get(i).copied())
-            .unwrap_or(f32::NAN)
-    };
-    let at = |name: &str| state(student, name) as u32;
-    // Compared as recorded, not as GL enums, so that no rounding hides a difference.
-    let as_reference = |name: &str| state(student, name) == state(reference, name);
-    let verdict = |i: usize, f: Finding| Verdict::of(UPLOAD_TESTS[i].0, f);
-    if at("bound") != 1 {
-        let m = "the texture returned cannot be bound to GL_TEXTURE_CUBE_MAP: it is not a cube map texture (glBindTexture(GL_TEXTURE_CUBE_MAP, tex) first, then one glTexImage2D per face)";
-        return (0..UPLOAD_TESTS.len())
-            .map(|i| verdict(i, Finding::new(false, m.into())))
-            .collect();
+/// Task 4's state as the probe recorded it, `name` of [`cases::UPLOAD_STATE`]
+/// (NaN where it was not read).
+pub(super) fn upload_state(o: &Outcome, name: &str) -> f32 {
+    cases::UPLOAD_STATE
+        .iter()
+        .position(|s| *s == name)
+        .and_then(|i| o.get("state").get(i).copied())
+        .unwrap_or(f32::NAN)
+}
+
+/// Whether task 4's texture could be bound as a cube map: no test has
+/// anything to read otherwise.
+pub(super) fn upload_bound(student: &Outcome) -> Result<(), Finding> {
+    match upload_state(student, "bound") as u32 {
+        1 => Ok(()),
+        _ => Err(Finding::new(false, "the texture returned cannot be bound to GL_TEXTURE_CUBE_MAP: it is not a cube map texture (glBindTexture(GL_TEXTURE_CUBE_MAP, tex) first, then one glTexImage2D per face)".into())),
+    }
+}
+
+/// Whether level 1 of the student's upload is the 2×2 box average of its
+/// level 0 (what `glGenerateMipmap` makes), to 2 %.
+pub(super) fn upload_box_average(student: &Outcome) -> bool {
+    let n = cases::UPLOAD_SIZE as usize;
+    let level0 = student.get("level0");
+    let level1 = student.get("level1");
+    let h = n / 2;
+    let box_ok = level0.len() == 6 * n * n * 3
+        && (0..6).all(|f| {
+            (0..h * h * 3).all(|k| {
+                let (c, x, y) = (k % 3, (k / 3) % h, k / 3 / h);
+                let src = &level0[f * n * n * 3..];
+                let avg: f32 = [(0, 0), (1, 0), (0, 1), (1, 1)]
+                    .iter()
+                    .map(|(dx, dy)| src[((2 * y + dy) * n + 2 * x + dx) * 3 + c])
+                    .sum::<f32>()
+                    / 4.0;
+                level1
+                    .get(f * h * h * 3 + k)
+                    .is_some_and(|v| (v - avg).abs() <= 0.02 * avg.abs().max(1.0))
+            })
+        });
+    box_ok
+}
+
+/// Task 4's faces: the texels of each face against the faces the reference's
+/// level 0 holds.
+pub fn upload_faces(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
+    if let Err(f) = upload_bound(student) {
+        return vec![Verdict::of(UPLOAD_TESTS[0].0, f)];
     }
     let n = cases::UPLOAD_SIZE as usize;
     let faces = reference.get("level0");
@@ -473,78 +504,65 @@ pub fn upload(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     } else {
         Finding::new(false, format!("{} of 6 faces are not where they belong (GL_TEXTURE_CUBE_MAP_POSITIVE_X + i takes face i, in the order +X, -X, +Y, -Y, +Z, -Z, with its float values): {}", misplaced.len(), misplaced.join(", ")))
     };
-    let format = at("internal_format");
-    let floats = [glow::RGB16F, glow::RGBA16F, glow::RGB32F, glow::RGBA32F];
-    let float_format = if floats.contains(&format) {
-        Finding::new(
-            true,
-            format!("internal format 0x{format:04X}, a float format: the HDR values are kept"),
-        )
-    } else {
-        Finding::new(false, format!("internal format 0x{format:04X} is not a float format (GL_RGB16F): an 8-bit or sRGB format clamps the environment's radiance to [0, 1]"))
+    vec![Verdict::of(UPLOAD_TESTS[0].0, order)]
+}
+
+/// Task 4's pieces of state, for its digests ([`crate::grading::digests`]):
+/// for each test of the texture's parameters, whether it is a cube map and
+/// the parameters the full check (the trusted side's `upload_check`)
+/// compares with the reference's, the internal format as whether it is a
+/// float format, the levels as whether level 1 is level 0's average and the
+/// top one reaches the 1×1 level.
+pub fn upload_pieces(o: &Outcome) -> Vec<(&'static str, Pieces)> {
+    let b = |v: bool| f32::from(u8::from(v));
+    let with_bound = |more: Vec<(String, f32)>| -> Pieces {
+        let bound = upload_state(o, "bound") as u32 == 1;
+        std::iter::once(("whether the texture is a cube map".to_string(), b(bound)))
+            .chain(more)
+            .collect()
     };
-    let (min, mag) = (at("min_filter"), at("mag_filter"));
-    let filtering = if as_reference("min_filter") && as_reference("mag_filter") {
-        Finding::new(true, "GL_LINEAR_MIPMAP_LINEAR and GL_LINEAR".into())
-    } else {
-        Finding::new(false, format!("filters 0x{min:04X} (min) and 0x{mag:04X} (mag): trilinear filtering is GL_TEXTURE_MIN_FILTER = GL_LINEAR_MIPMAP_LINEAR, GL_TEXTURE_MAG_FILTER = GL_LINEAR"))
-    };
-    let wraps: Vec<&str> = ["wrap_s", "wrap_t", "wrap_r"]
-        .into_iter()
-        .filter(|w| !as_reference(w))
-        .collect();
-    let wrap = if wraps.is_empty() {
-        Finding::new(true, "GL_CLAMP_TO_EDGE on S, T and R".into())
-    } else {
-        Finding::new(
-            false,
-            format!(
-                "{} not GL_CLAMP_TO_EDGE: a face's filter must not wrap to its opposite edge",
-                wraps.join(", ")
-            ),
-        )
-    };
-    let level1 = student.get("level1");
-    let h = n / 2;
-    let box_ok = level0.len() == 6 * n * n * 3
-        && (0..6).all(|f| {
-            (0..h * h * 3).all(|k| {
-                let (c, x, y) = (k % 3, (k / 3) % h, k / 3 / h);
-                let src = &level0[f * n * n * 3..];
-                let avg: f32 = [(0, 0), (1, 0), (0, 1), (1, 1)]
-                    .iter()
-                    .map(|(dx, dy)| src[((2 * y + dy) * n + 2 * x + dx) * 3 + c])
-                    .sum::<f32>()
-                    / 4.0;
-                level1
-                    .get(f * h * h * 3 + k)
-                    .is_some_and(|v| (v - avg).abs() <= 0.02 * avg.abs().max(1.0))
+    let raw = |names: &[&str]| -> Vec<(String, f32)> {
+        names
+            .iter()
+            .map(|n| {
+                (
+                    format!("the texture's {}", n.replace('_', " ")),
+                    upload_state(o, n),
+                )
             })
-        });
-    // The levels a lookup may read: from 0 to at least the 1×1 level.
+            .collect()
+    };
+    let floats = [glow::RGB16F, glow::RGBA16F, glow::RGB32F, glow::RGBA32F];
+    let format = upload_state(o, "internal_format") as u32;
     let top = cases::UPLOAD_SIZE.trailing_zeros();
-    let (base, max) = (at("base_level"), at("max_level"));
-    let made = as_reference("top_level_width") && box_ok;
-    let mipmaps = if made && (!as_reference("base_level") || max < top) {
-        Finding::new(false, format!("the levels are made, but GL_TEXTURE_BASE_LEVEL {base} and GL_TEXTURE_MAX_LEVEL {max} keep a lookup from reading levels 0 to {top}: leave them at 0 and 1000"))
-    } else if made {
-        Finding::new(
-            true,
-            "levels 1 to 4 made (glGenerateMipmap), level 1 the average of level 0".into(),
-        )
-    } else {
-        Finding::new(false, "the mipmap levels are missing or not the average of level 0: glGenerateMipmap(GL_TEXTURE_CUBE_MAP) after the six faces".into())
-    };
-    let seamless = if as_reference("seamless") {
-        Finding::new(true, "GL_TEXTURE_CUBE_MAP_SEAMLESS enabled".into())
-    } else {
-        Finding::new(false, "GL_TEXTURE_CUBE_MAP_SEAMLESS is not enabled: glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS), or each face's edge shows as a seam".into())
-    };
-    [order, float_format, filtering, wrap, mipmaps, seamless]
-        .into_iter()
-        .enumerate()
-        .map(|(i, f)| verdict(i, f))
-        .collect()
+    let mut levels = raw(&["top_level_width", "base_level"]);
+    levels.push((
+        "whether level 1 is the average of level 0".into(),
+        b(upload_box_average(o)),
+    ));
+    levels.push((
+        "whether the top level reaches the 1×1 level".into(),
+        b(upload_state(o, "max_level") as u32 >= top),
+    ));
+    vec![
+        (
+            UPLOAD_TESTS[1].0,
+            with_bound(vec![(
+                "whether the internal format is a float format".into(),
+                b(floats.contains(&format)),
+            )]),
+        ),
+        (
+            UPLOAD_TESTS[2].0,
+            with_bound(raw(&["min_filter", "mag_filter"])),
+        ),
+        (
+            UPLOAD_TESTS[3].0,
+            with_bound(raw(&["wrap_s", "wrap_t", "wrap_r"])),
+        ),
+        (UPLOAD_TESTS[4].0, with_bound(levels)),
+        (UPLOAD_TESTS[5].0, with_bound(raw(&["seamless"]))),
+    ]
 }
 
 /// A scene: the picture against the reference's (FLIP, as every lab's), no

@@ -10,7 +10,7 @@ pub mod env;
 pub mod inverse;
 pub mod render;
 answers!(cases, grade, probes);
-trusted!(bench, expect, truth);
+trusted!(bench, expect, truth, upload_check);
 
 use crate::Context;
 use glam::{Vec2, Vec3};

@@ -126,7 +126,13 @@ pub fn all<'a>(lab: &'a EnvironmentMapping<'a>) -> Vec<Probe<'a>> {
         Probe::gl("upload", &["upload_cube_map"])
             .tests(grade::UPLOAD_TESTS)
             .run(move |r| upload_probe(r, &r.code(tasks)))
-            .verdicts(|c| grade::upload(c.reference, c.student)),
+            .verdicts(|c| {
+                let state = truth!(check | c: &crate::lab::Check | {
+                    super::upload_check::upload(c.reference, c.student)
+                });
+                [grade::upload_faces(c.reference, c.student), state(c)].concat()
+            })
+            .by_digest(&["state"], grade::upload_pieces),
     ];
     for s in render::GRADED {
         let scene = render::scene(s).expect("graded scenes exist");
