@@ -21,6 +21,9 @@ pub struct Options {
     pub timeout: Duration,
     /// Address-space limit of a worker, in bytes.
     pub memory_limit: u64,
+    /// Limit of a worker's writable memory (`RLIMIT_DATA`: its heap and private
+    /// writable mappings), in bytes.
+    pub data_limit: u64,
     /// The binary whose workers run the graded side (a submission's build);
     /// `None`: this binary.
     pub student_exe: Option<PathBuf>,
@@ -53,6 +56,7 @@ struct Runner<'a> {
     exe: &'a Path,
     timeout: Duration,
     memory_limit: u64,
+    data_limit: u64,
     /// Student workers: confined, with the runtime root as their project.
     sandbox: Option<&'a Sandbox>,
 }
@@ -64,6 +68,7 @@ impl<'a> Runner<'a> {
             exe,
             timeout: opts.timeout,
             memory_limit: opts.memory_limit,
+            data_limit: opts.data_limit,
             sandbox: None,
         }
     }
@@ -581,7 +586,7 @@ fn run_one(runner: &Runner, job: &Job) -> String {
             .env("MESA_SHADER_CACHE_DIR", sandbox.shader_cache());
         sandbox.confine(&mut cmd);
     }
-    limit(&mut cmd, runner.memory_limit);
+    limit(&mut cmd, runner.memory_limit, runner.data_limit);
     let mut child = match cmd.spawn() {
         Ok(c) => c,
         Err(e) => return format!("cannot start the worker: {e}"),
@@ -623,11 +628,14 @@ fn end_group(pid: u32) {
 #[cfg(not(unix))]
 fn end_group(_pid: u32) {}
 
-/// An address-space limit on the worker, so that a runaway allocation fails there
-/// (as an abort the grader reports) instead of taking the machine's memory; and
-/// a process group of its own, which [`end_group`] ends.
+/// An address-space limit and a writable-memory limit on the worker, so that a
+/// runaway allocation fails there (as an abort the grader reports) instead of
+/// taking the machine's or the container's memory; and a process group of its
+/// own, which [`end_group`] ends. The address space must stay large, for
+/// llvmpipe reserves much of it that it never writes; `RLIMIT_DATA` counts only
+/// what can be written, and so can be held under a container's memory.
 #[cfg(unix)]
-fn limit(cmd: &mut Command, bytes: u64) {
+fn limit(cmd: &mut Command, bytes: u64, data: u64) {
     use std::os::unix::process::CommandExt;
     // SAFETY: setpgid and setrlimit are async-signal-safe and touch only the child.
     unsafe {
@@ -635,12 +643,14 @@ fn limit(cmd: &mut Command, bytes: u64) {
             if libc::setpgid(0, 0) != 0 {
                 return Err(std::io::Error::last_os_error());
             }
-            let limit = libc::rlimit {
-                rlim_cur: bytes as libc::rlim_t,
-                rlim_max: bytes as libc::rlim_t,
-            };
-            if libc::setrlimit(libc::RLIMIT_AS, &limit) != 0 {
-                return Err(std::io::Error::last_os_error());
+            for (resource, bytes) in [(libc::RLIMIT_AS, bytes), (libc::RLIMIT_DATA, data)] {
+                let limit = libc::rlimit {
+                    rlim_cur: bytes as libc::rlim_t,
+                    rlim_max: bytes as libc::rlim_t,
+                };
+                if libc::setrlimit(resource, &limit) != 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
             }
             Ok(())
         });
@@ -648,7 +658,7 @@ fn limit(cmd: &mut Command, bytes: u64) {
 }
 
 #[cfg(not(unix))]
-fn limit(_cmd: &mut Command, _bytes: u64) {}
+fn limit(_cmd: &mut Command, _bytes: u64, _data: u64) {}
 
 fn describe(status: std::process::ExitStatus) -> String {
     #[cfg(unix)]

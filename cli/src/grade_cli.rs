@@ -39,6 +39,11 @@ pub struct GradeArgs {
     /// GiB of address space one probe of student code may use.
     #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u64).range(1..))]
     memory_gib: u64,
+    /// MiB of writable memory one probe of a worker may use (its heap and
+    /// private writable mappings, `RLIMIT_DATA`): under a container's memory,
+    /// so that a runaway probe fails alone.
+    #[arg(long, default_value_t = 2048, value_parser = clap::value_parser!(u64).range(64..))]
+    data_mib: u64,
     /// Official grades: refuse any GL driver but Mesa's llvmpipe, whose behaviour
     /// the expected results rely on (implied by --class; the Gradescope bundle passes it).
     #[arg(long)]
@@ -98,6 +103,7 @@ impl GradeArgs {
             jobs: None,
             timeout: 60,
             memory_gib: 8,
+            data_mib: 2048,
             official: false,
             any_driver: false,
             worker_user: "nobody".into(),
@@ -134,6 +140,7 @@ impl GradeArgs {
             out: out.to_path_buf(),
             timeout: Duration::from_secs(self.timeout),
             memory_limit: self.memory_gib << 30,
+            data_limit: self.data_mib << 20,
             student_exe: None,
             exercises: exercises.unwrap_or_else(|| framework::assets::root().join("exercises")),
             guard,
@@ -424,6 +431,7 @@ fn grade_apart(args: &GradeArgs, dir: &Path, out: &Path, seed: &str) -> Result<R
         .args(["--seed", seed])
         .args(["--timeout", &args.timeout.to_string()])
         .args(["--memory-gib", &args.memory_gib.to_string()])
+        .args(["--data-mib", &args.data_mib.to_string()])
         .args(["--worker-user", &args.worker_user]);
     if let Some(j) = args.jobs {
         cmd.args(["--jobs", &j.to_string()]);

@@ -36,8 +36,10 @@ chmod -R go-rwx "$AUTOGRADER/source"
 # The hidden tests: the probes' random cases drawn from a seed of this
 # submission's own (LABS_SEED to choose it), written into results.json's
 # extra_data.seed; `labs grade --submission DIR --seed N` regrades the same.
+# One worker at a time under half a CPU; each may write 384 MiB (the largest
+# probe takes under 256), so that a runaway probe fails alone, not the container.
 "$LABS" grade --official --seed "${LABS_SEED:-random}" --submission "$AUTOGRADER/submission" \
-  --visibility "$AUTOGRADER/source/visibility.json" \
+  --data-mib 384 --visibility "$AUTOGRADER/source/visibility.json" \
   --json "$AUTOGRADER/results/results.json" --out /tmp/labs-grade
 status=$?
 if [ ! -s "$AUTOGRADER/results/results.json" ]; then

@@ -1,5 +1,5 @@
 //! `labs grade --submission`: student code that panics, aborts, overflows its
-//! stack, loops forever (in Rust and in GLSL), allocates 100 GiB, returns NaN, does
+//! stack, loops forever (in Rust and in GLSL), allocates 4 GiB, returns NaN, does
 //! not compile (Rust or GLSL), or cheats. Each becomes failed tests with a message;
 //! the run completes. One test function: the submissions share one build folder.
 //! The faults and the cheater are fixture files; the others are the solution with a
