@@ -668,7 +668,7 @@ fn describe(status: std::process::ExitStatus) -> String {
             let what = match sig {
                 6 => "SIGABRT: an abort, or a stack overflow",
                 9 => "SIGKILL: killed, out of memory?",
-                11 => "SIGSEGV: a memory fault, or a stack overflow",
+                11 => "SIGSEGV: a memory fault, a stack overflow, or memory past the workers' limit (--data-mib)",
                 _ => "a signal",
             };
             return format!("the worker died of signal {sig} ({what})");
