@@ -406,10 +406,9 @@ fn digest_state(into: &Path) -> Result<(), String> {
             let Ok(outcome) = framework::grading::Outcome::load(&dir) else {
                 continue;
             };
+            // Only the record changes: the pictures it names stay beside it.
             if let Some(digested) = probe.digested(&outcome) {
                 let io = |e: std::io::Error| format!("{}: {e}", dir.display());
-                std::fs::remove_dir_all(&dir).map_err(io)?;
-                std::fs::create_dir_all(&dir).map_err(io)?;
                 digested.record.save(&dir).map_err(io)?;
             }
         }

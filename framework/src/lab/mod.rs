@@ -476,13 +476,9 @@ impl<'a> Probe<'a> {
                 return each(&|t| TestResult::new(&t.name, t.points, false, message.clone()));
             }
         };
-        let digested = |key: &str| {
-            !reference.record.digests.is_empty()
-                && self
-                    .digested
-                    .as_ref()
-                    .is_some_and(|(keys, _)| keys.contains(&key))
-        };
+        // A reference graded by digest has no values under the digested keys.
+        let by_digest = (self.digested.as_ref()).filter(|_| !reference.record.digests.is_empty());
+        let digested = |key: &str| by_digest.is_some_and(|(keys, _)| keys.contains(&key));
         for key in self.lengths.iter().filter(|k| !digested(k)) {
             let (want, got) = (reference.get(key).len(), student.get(key).len());
             if want != got {
@@ -498,7 +494,7 @@ impl<'a> Probe<'a> {
             student,
             out,
         });
-        if let (false, Some((_, pieces))) = (reference.record.digests.is_empty(), &self.digested) {
+        if let Some((_, pieces)) = by_digest {
             // The tests graded by digest take their verdict from the digests.
             let found = digests::findings(&reference.record.digests, owned(pieces(student)));
             verdicts.retain(|v| !found.iter().any(|(t, _)| *t == v.test));

@@ -4,6 +4,7 @@
 //! for pictures. No check computes an answer of its own.
 
 use super::{cases, scene};
+use crate::core::state::FLOAT_FORMATS;
 use crate::grading::digests::Pieces;
 use crate::grading::{
     finite_picture, image_test, image_test_of, Finding, Outcome, SOLUTION_FLIP_MAX,
@@ -94,7 +95,6 @@ pub fn create_pieces(o: &Outcome) -> Vec<(&'static str, Pieces)> {
             .collect()
     };
     let b = |v: bool| f32::from(u8::from(v));
-    let floats = [glow::RGBA16F, glow::RGB16F, glow::RGBA32F, glow::RGB32F];
     let format = raw(s, "internal_format");
     let mut colour = raw_pieces(&[
         "colour_type",
@@ -111,7 +111,7 @@ pub fn create_pieces(o: &Outcome) -> Vec<(&'static str, Pieces)> {
     ]);
     colour.push((
         "whether the target's internal format is a float format".into(),
-        b(floats.iter().any(|f| *f as f32 == format)),
+        b(FLOAT_FORMATS.iter().any(|f| *f as f32 == format)),
     ));
     let mut depth = raw_pieces(&["depth_type", "depth_is_renderbuffer", "depth_size_ok"]);
     depth.push((

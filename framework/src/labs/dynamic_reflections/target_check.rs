@@ -4,6 +4,7 @@
 
 use super::cases;
 use super::grade::{finding, raw};
+use crate::core::state::FLOAT_FORMATS;
 use crate::grading::{Finding, Outcome};
 
 fn at(state: &[f32], name: &str) -> i64 {
@@ -50,7 +51,7 @@ pub fn create(reference: &Outcome, student: &Outcome) -> Vec<(&'static str, Find
                 .into(),
         );
     }
-    let floats = [glow::RGBA16F, glow::RGB16F, glow::RGBA32F, glow::RGB32F].map(gl);
+    let floats = FLOAT_FORMATS.map(gl);
     if !floats.contains(&a("internal_format")) {
         bad.push(format!(
             "internal format 0x{:04X} is not a float format (GL_RGBA16F)",

@@ -5,6 +5,7 @@
 //! texture keeps) or a picture. No check computes an answer of its own.
 
 use super::cases;
+use crate::core::state::FLOAT_FORMATS;
 use crate::grading::digests::Pieces;
 use crate::grading::{scene_picture, Finding, Outcome};
 use crate::lab::{Check, Verdict};
@@ -449,7 +450,7 @@ pub(super) fn upload_box_average(student: &Outcome) -> bool {
     let level0 = student.get("level0");
     let level1 = student.get("level1");
     let h = n / 2;
-    let box_ok = level0.len() == 6 * n * n * 3
+    level0.len() == 6 * n * n * 3
         && (0..6).all(|f| {
             (0..h * h * 3).all(|k| {
                 let (c, x, y) = (k % 3, (k / 3) % h, k / 3 / h);
@@ -463,8 +464,7 @@ pub(super) fn upload_box_average(student: &Outcome) -> bool {
                     .get(f * h * h * 3 + k)
                     .is_some_and(|v| (v - avg).abs() <= 0.02 * avg.abs().max(1.0))
             })
-        });
-    box_ok
+        })
 }
 
 /// Task 4's faces: the texels of each face against the faces the reference's
@@ -532,7 +532,6 @@ pub fn upload_pieces(o: &Outcome) -> Vec<(&'static str, Pieces)> {
             })
             .collect()
     };
-    let floats = [glow::RGB16F, glow::RGBA16F, glow::RGB32F, glow::RGBA32F];
     let format = upload_state(o, "internal_format") as u32;
     let top = cases::UPLOAD_SIZE.trailing_zeros();
     let mut levels = raw(&["top_level_width", "base_level"]);
@@ -549,7 +548,7 @@ pub fn upload_pieces(o: &Outcome) -> Vec<(&'static str, Pieces)> {
             UPLOAD_TESTS[1].0,
             with_bound(vec![(
                 "whether the internal format is a float format".into(),
-                b(floats.contains(&format)),
+                b(FLOAT_FORMATS.contains(&format)),
             )]),
         ),
         (

@@ -4,6 +4,7 @@
 
 use super::cases;
 use super::grade::{upload_bound, upload_box_average, upload_state, UPLOAD_TESTS};
+use crate::core::state::FLOAT_FORMATS;
 use crate::grading::{Finding, Outcome};
 use crate::lab::Verdict;
 
@@ -19,8 +20,7 @@ pub fn upload(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
             .collect();
     }
     let format = at("internal_format");
-    let floats = [glow::RGB16F, glow::RGBA16F, glow::RGB32F, glow::RGBA32F];
-    let float_format = if floats.contains(&format) {
+    let float_format = if FLOAT_FORMATS.contains(&format) {
         Finding::new(
             true,
             format!("internal format 0x{format:04X}, a float format: the HDR values are kept"),
