@@ -222,9 +222,17 @@ pub fn max_score(r: &serde_json::Value) -> f64 {
         .sum()
 }
 
-/// A fresh scratch folder under the target directory.
+/// A fresh scratch folder `name` under the target directory, in a folder of
+/// the calling test's own (its dotted name): tests running side by side that
+/// named one folder alike emptied each other's mid-run, a failure that showed
+/// only under load.
 pub fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let test = std::thread::current()
+        .name()
+        .map_or_else(|| "main".to_string(), |t| t.replace("::", "."));
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join(test)
+        .join(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("scratch folder");
     dir
@@ -410,10 +418,24 @@ pub fn assert_deterministic(
                 .collect()
         })
         .collect();
-    let differing = runs.iter().filter(|r| *r != &runs[0]).count();
-    assert_eq!(
-        differing, 0,
-        "{label}: {differing} of {times} gradings differ from the first"
+    let differing: Vec<String> = runs
+        .iter()
+        .enumerate()
+        .skip(1)
+        .flat_map(|(i, run)| {
+            let first = &runs[0];
+            let rows = first.len().max(run.len());
+            (0..rows).filter_map(move |k| match (first.get(k), run.get(k)) {
+                (a, b) if a == b => None,
+                (a, b) => Some(format!("grading {i}, row {k}: {a:?} then {b:?}")),
+            })
+        })
+        .collect();
+    assert!(
+        differing.is_empty(),
+        "{label}: {} rows of {times} gradings differ from the first's:\n{}",
+        differing.len(),
+        differing.join("\n")
     );
     runs.into_iter().next().unwrap_or_default()
 }
