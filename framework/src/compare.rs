@@ -32,12 +32,37 @@ pub fn flip(reference: &RgbaImage, test: &RgbaImage) -> (FlipStats, RgbImage) {
 
 /// FLIP per pixel (row-major, top-down) and its heat map; [`stats_of`] sums it up,
 /// over every pixel or over those a test cares about.
+///
+/// Pictures equal in RGB are FLIP 0 at every pixel (each of its differences is
+/// of a value with itself) and get their zeros without the filters: most
+/// comparisons of a grading are of a correct picture with its reference, and
+/// FLIP was a tenth of the tests' CPU time (perf).
 pub fn flip_values(reference: &RgbaImage, test: &RgbaImage) -> (Vec<f32>, RgbImage) {
     assert_eq!(
         reference.dimensions(),
         test.dimensions(),
         "FLIP needs images of one size"
     );
+    let same = reference
+        .pixels()
+        .zip(test.pixels())
+        .all(|(p, q)| p.0[..3] == q.0[..3]);
+    if !same {
+        return flip_values_computed(reference, test);
+    }
+    let (w, h) = reference.dimensions();
+    let zero = *flip_values_computed(&RgbaImage::new(1, 1), &RgbaImage::new(1, 1))
+        .1
+        .get_pixel(0, 0);
+    (
+        vec![0.0; (w * h) as usize],
+        RgbImage::from_pixel(w, h, zero),
+    )
+}
+
+/// [`flip_values`] computed by FLIP whatever the pictures.
+#[doc(hidden)]
+pub fn flip_values_computed(reference: &RgbaImage, test: &RgbaImage) -> (Vec<f32>, RgbImage) {
     let (w, h) = reference.dimensions();
     let a = nv_flip::FlipImageRgb8::with_data(w, h, &rgb(reference));
     let b = nv_flip::FlipImageRgb8::with_data(w, h, &rgb(test));

@@ -41,6 +41,40 @@ mod compare {
     }
 
     #[test]
+    fn equal_pictures_skip_flip_for_what_flip_gives_them() {
+        // Alpha differs and FLIP reads RGB only: still the shortcut's case.
+        let a = RgbaImage::from_fn(48, 40, |x, y| {
+            image::Rgba([(x * 5) as u8, (y * 6) as u8, ((x ^ y) * 3) as u8, 255])
+        });
+        let mut b = a.clone();
+        b.put_pixel(
+            3,
+            4,
+            image::Rgba([
+                a.get_pixel(3, 4)[0],
+                a.get_pixel(3, 4)[1],
+                a.get_pixel(3, 4)[2],
+                0,
+            ]),
+        );
+        let (fast, fast_heat) = flip_values(&a, &b);
+        let (full, full_heat) = flip_values_computed(&a, &b);
+        assert_eq!(fast.len(), full.len());
+        let off = fast
+            .iter()
+            .zip(&full)
+            .filter(|(x, y)| x.to_bits() != y.to_bits())
+            .count();
+        assert_eq!(
+            off,
+            0,
+            "{off} of {} FLIP values differ from FLIP's own",
+            full.len()
+        );
+        assert_eq!(fast_heat, full_heat, "the heat maps differ");
+    }
+
+    #[test]
     fn the_grid_takes_every_stride_th_pixel_row_by_row() {
         let g: Vec<(u32, u32)> = grid((5, 3), 2).collect();
         assert_eq!(g, [(0, 0), (2, 0), (4, 0), (0, 2), (2, 2), (4, 2)]);
@@ -665,6 +699,18 @@ mod grading_digests {
         assert_eq!(fnv1a(*b""), 0xcbf2_9ce4_8422_2325);
         assert_eq!(fnv1a(*b"a"), 0xaf63_dc4c_8601_ec8c);
         assert_eq!(fnv1a(*b"foobar"), 0x8594_4171_f739_67e8);
+    }
+
+    #[test]
+    fn the_cache_keys_hash_is_fnv1a_over_little_endian_bytes() {
+        // The seeds and cache keys of `grading::cache::Fnv` fold a number's
+        // bytes lowest first: the seeded cases depend on it.
+        let words = [0u64, 1, 0x0123_4567_89ab_cdef, u64::MAX];
+        let mut h = framework::grading::cache::Fnv::new();
+        for w in words {
+            h.u64(w);
+        }
+        assert_eq!(h.0, fnv1a(words.iter().flat_map(|w| w.to_le_bytes())));
     }
 
     fn pieces(values: &[f32]) -> Vec<(String, Pieces)> {

@@ -87,6 +87,15 @@ impl Bvh {
             .map(|t| t.map(|i| mesh.positions[i as usize]))
             .collect();
         let centroids: Vec<Vec3> = corners.iter().map(|c| (c[0] + c[1] + c[2]) / 3.0).collect();
+        // Each triangle's box, grown once: the bins grow by boxes, three times
+        // fewer steps than by corners, to the same bounds (min and max are exact).
+        let boxes: Vec<Aabb> = corners
+            .iter()
+            .map(|c| Aabb {
+                min: c[0].min(c[1]).min(c[2]),
+                max: c[0].max(c[1]).max(c[2]),
+            })
+            .collect();
         let mut bvh = Bvh {
             nodes: Vec::with_capacity(2 * corners.len().max(1)),
             order: (0..corners.len() as u32).collect(),
@@ -99,28 +108,26 @@ impl Bvh {
                 first: 0,
                 count: bvh.order.len() as u32,
             });
-            bvh.split(0, &centroids);
+            bvh.split(0, &centroids, &boxes);
         }
         bvh
     }
 
-    fn split(&mut self, node: usize, centroids: &[Vec3]) {
+    fn split(&mut self, node: usize, centroids: &[Vec3], boxes: &[Aabb]) {
         let Node { first, count, .. } = self.nodes[node];
         let range = first as usize..(first + count) as usize;
         let mut bounds = Aabb::EMPTY;
         let mut cbounds = Aabb::EMPTY;
         for &t in &self.order[range.clone()] {
-            for p in self.corners[t as usize] {
-                bounds.grow(p);
-            }
+            bounds.merge(&boxes[t as usize]);
             cbounds.grow(centroids[t as usize]);
         }
         self.nodes[node].bounds = bounds;
         if range.len() <= LEAF_MAX {
             return;
         }
-        let Some((axis, plane)) = self.best_split(&self.order[range.clone()], centroids, &cbounds)
-        else {
+        let tris = &self.order[range.clone()];
+        let Some((axis, plane)) = best_split(tris, centroids, boxes, &bounds, &cbounds) else {
             return;
         };
         let slice = &mut self.order[range.clone()];
@@ -147,58 +154,8 @@ impl Bvh {
         });
         self.nodes[node].first = child as u32;
         self.nodes[node].count = 0;
-        self.split(child, centroids);
-        self.split(child + 1, centroids);
-    }
-
-    /// The SAH-cheapest of the bin boundaries on the three axes, if cheaper than a leaf.
-    fn best_split(&self, tris: &[u32], centroids: &[Vec3], cb: &Aabb) -> Option<(usize, f32)> {
-        let mut best: Option<(f32, usize, f32)> = None;
-        let bounds = cb.min.to_array().into_iter().zip(cb.max.to_array());
-        for (axis, (lo, hi)) in bounds.enumerate() {
-            if hi - lo <= f32::EPSILON * hi.abs().max(lo.abs()) {
-                continue;
-            }
-            let scale = BINS as f32 / (hi - lo);
-            let mut bins = [(Aabb::EMPTY, 0usize); BINS];
-            for &t in tris {
-                let b = (((centroids[t as usize][axis] - lo) * scale) as usize).min(BINS - 1);
-                bins[b].1 += 1;
-                for p in self.corners[t as usize] {
-                    bins[b].0.grow(p);
-                }
-            }
-            // Sweep from the right for the right-hand sides, then from the left.
-            let mut right = [(0f32, 0usize); BINS];
-            let (mut acc, mut n) = (Aabb::EMPTY, 0);
-            for b in (1..BINS).rev() {
-                acc.merge(&bins[b].0);
-                n += bins[b].1;
-                right[b] = (acc.area(), n);
-            }
-            let (mut acc, mut n) = (Aabb::EMPTY, 0);
-            for b in 0..BINS - 1 {
-                acc.merge(&bins[b].0);
-                n += bins[b].1;
-                let (ra, rn) = right[b + 1];
-                if n == 0 || rn == 0 {
-                    continue;
-                }
-                let cost = acc.area() * n as f32 + ra * rn as f32;
-                if best.is_none_or(|(c, _, _)| cost < c) {
-                    best = Some((cost, axis, lo + (b + 1) as f32 / scale));
-                }
-            }
-        }
-        let mut all = Aabb::EMPTY;
-        for &t in tris {
-            for p in self.corners[t as usize] {
-                all.grow(p);
-            }
-        }
-        let leaf = all.area() * tris.len() as f32;
-        best.filter(|(c, _, _)| *c < leaf || tris.len() > 4 * LEAF_MAX)
-            .map(|(_, a, p)| (a, p))
+        self.split(child, centroids, boxes);
+        self.split(child + 1, centroids, boxes);
     }
 
     /// The closest hit of the ray `origin + t dir` with `t` in `[0, t_max]`.
@@ -289,6 +246,56 @@ impl Bvh {
             go(&self.nodes, 0)
         }
     }
+}
+
+/// The SAH-cheapest of the bin boundaries on the three axes of the triangles
+/// `tris` (their boxes `bounds`, their centroids `cb`), if cheaper than a leaf.
+fn best_split(
+    tris: &[u32],
+    centroids: &[Vec3],
+    boxes: &[Aabb],
+    bounds: &Aabb,
+    cb: &Aabb,
+) -> Option<(usize, f32)> {
+    let mut best: Option<(f32, usize, f32)> = None;
+    let axes = cb.min.to_array().into_iter().zip(cb.max.to_array());
+    for (axis, (lo, hi)) in axes.enumerate() {
+        if hi - lo <= f32::EPSILON * hi.abs().max(lo.abs()) {
+            continue;
+        }
+        let scale = BINS as f32 / (hi - lo);
+        let mut bins = [(Aabb::EMPTY, 0usize); BINS];
+        for &t in tris {
+            let b = ((centroids[t as usize][axis] - lo) * scale) as usize;
+            let bin = &mut bins[if b < BINS { b } else { BINS - 1 }];
+            bin.1 += 1;
+            bin.0.merge(&boxes[t as usize]);
+        }
+        // Sweep from the right for the right-hand sides, then from the left.
+        let mut right = [(0f32, 0usize); BINS];
+        let (mut acc, mut n) = (Aabb::EMPTY, 0);
+        for b in (1..BINS).rev() {
+            acc.merge(&bins[b].0);
+            n += bins[b].1;
+            right[b] = (acc.area(), n);
+        }
+        let (mut acc, mut n) = (Aabb::EMPTY, 0);
+        for b in 0..BINS - 1 {
+            acc.merge(&bins[b].0);
+            n += bins[b].1;
+            let (ra, rn) = right[b + 1];
+            if n == 0 || rn == 0 {
+                continue;
+            }
+            let cost = acc.area() * n as f32 + ra * rn as f32;
+            if best.is_none_or(|(c, _, _)| cost < c) {
+                best = Some((cost, axis, lo + (b + 1) as f32 / scale));
+            }
+        }
+    }
+    let leaf = bounds.area() * tris.len() as f32;
+    best.filter(|(c, _, _)| *c < leaf || tris.len() > 4 * LEAF_MAX)
+        .map(|(_, a, p)| (a, p))
 }
 
 /// Möller-Trumbore: `(t, u, v)` with `t >= 0`, or `None` (parallel, outside, behind).

@@ -12,10 +12,18 @@ impl Fnv {
         Self(0xcbf2_9ce4_8422_2325)
     }
 
+    /// The eight bytes of `x`, lowest first. A `while` over shifts, not a
+    /// `for` over `to_le_bytes()`: the tests' dev profile calls the array
+    /// iterator's `next` out of line, and hashing the 78 MB trusted binary
+    /// for each `labs grade`'s reference cache key was 4 % of the suite's CPU
+    /// time (perf).
     pub fn u64(&mut self, x: u64) {
-        for b in x.to_le_bytes() {
-            self.0 = (self.0 ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+        let (mut h, mut i) = (self.0, 0);
+        while i < 64 {
+            h = (h ^ ((x >> i) & 0xff)).wrapping_mul(0x0100_0000_01b3);
+            i += 8;
         }
+        self.0 = h;
     }
 
     pub fn f32s(&mut self, xs: impl IntoIterator<Item = f32>) {
