@@ -228,7 +228,10 @@ const BIN: &str = "labs-submission";
 /// The build folder's workspace manifest from a workspace root's `manifest`:
 /// its binary named `bin`, so that it shares the project's target folder (and
 /// so every compiled dependency) without replacing the project's own `labs`,
-/// and the workspace's own packages `members` given hashes of their own.
+/// and the workspace's own packages `members` given hashes of their own: a
+/// codegen-units setting the project's build never has, one fewer than the
+/// profiles' non-incremental 16 (255 cost the framework's build 16 % more
+/// CPU time: 115.6 CPU-s against 99.3).
 pub fn slot_manifest(manifest: &str, bin: &str, members: &[String]) -> String {
     manifest.replacen(
         "default-run = \"labs\"",
@@ -239,7 +242,7 @@ pub fn slot_manifest(manifest: &str, bin: &str, members: &[String]) -> String {
             .iter()
             .flat_map(|m| {
                 ["dev", "release"]
-                    .map(|p| format!("\n[profile.{p}.package.{m}]\ncodegen-units = 255\n"))
+                    .map(|p| format!("\n[profile.{p}.package.{m}]\ncodegen-units = 15\n"))
             })
             .collect::<String>()
 }

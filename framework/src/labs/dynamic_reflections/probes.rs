@@ -109,12 +109,6 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
             .expects("satellites", truth!(expect::satellites))
             .check(|c| grade::orientation(c.reference, c.student)),
     );
-    let frame_tasks: &[&'static str] = &[
-        "create_cube_target",
-        "face_view",
-        "face_projection",
-        "render_faces",
-    ];
     let moving_tasks: &[&'static str] = &[
         "create_cube_target",
         "face_view",
