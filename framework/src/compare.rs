@@ -50,10 +50,13 @@ pub fn flip_values(reference: &RgbaImage, test: &RgbaImage) -> (Vec<f32>, RgbIma
     if !same {
         return flip_values_computed(reference, test);
     }
+    // The heat map's colour of 0, as FLIP's own colour map gives it.
+    static ZERO: std::sync::OnceLock<image::Rgb<u8>> = std::sync::OnceLock::new();
+    let zero = *ZERO.get_or_init(|| {
+        let black = RgbaImage::new(1, 1);
+        *flip_values_computed(&black, &black).1.get_pixel(0, 0)
+    });
     let (w, h) = reference.dimensions();
-    let zero = *flip_values_computed(&RgbaImage::new(1, 1), &RgbaImage::new(1, 1))
-        .1
-        .get_pixel(0, 0);
     (
         vec![0.0; (w * h) as usize],
         RgbImage::from_pixel(w, h, zero),

@@ -47,16 +47,7 @@ mod compare {
             image::Rgba([(x * 5) as u8, (y * 6) as u8, ((x ^ y) * 3) as u8, 255])
         });
         let mut b = a.clone();
-        b.put_pixel(
-            3,
-            4,
-            image::Rgba([
-                a.get_pixel(3, 4)[0],
-                a.get_pixel(3, 4)[1],
-                a.get_pixel(3, 4)[2],
-                0,
-            ]),
-        );
+        b.get_pixel_mut(3, 4)[3] = 0;
         let (fast, fast_heat) = flip_values(&a, &b);
         let (full, full_heat) = flip_values_computed(&a, &b);
         assert_eq!(fast.len(), full.len());

@@ -151,13 +151,13 @@ impl GlState {
     }
 }
 
-/// The name of a GL enum that a stencil, face or comparison state holds, as the
-/// slides write it (`GL_ALWAYS`); another value in hexadecimal.
 /// The float internal formats a float colour texture may take: any of them is
 /// right where a task asks for one (its handout names `GL_RGBA16F` or
 /// `GL_RGB16F`).
 pub const FLOAT_FORMATS: [u32; 4] = [glow::RGBA16F, glow::RGB16F, glow::RGBA32F, glow::RGB32F];
 
+/// The name of a GL enum that a stencil, face or comparison state holds, as the
+/// slides write it (`GL_ALWAYS`); another value in hexadecimal.
 pub fn enum_name(e: u32) -> String {
     let known = [
         (glow::NEVER, "GL_NEVER"),

@@ -25,6 +25,20 @@ use std::collections::BTreeMap;
 /// One test's pieces: what each is, in words, and its value on one side.
 pub type Pieces = Vec<(String, f32)>;
 
+/// A piece's value for a yes-or-no question about the state: 1 or 0.
+pub fn flag(yes: bool) -> f32 {
+    f32::from(u8::from(yes))
+}
+
+/// The pieces `names`, each described by `what` (given the name with its
+/// underscores read as spaces) and of value `value(name)`.
+pub fn named(names: &[&str], what: impl Fn(&str) -> String, value: impl Fn(&str) -> f32) -> Pieces {
+    names
+        .iter()
+        .map(|n| (what(&n.replace('_', " ")), value(n)))
+        .collect()
+}
+
 /// A recording's tests graded by digest: for each test (named within its lab), what
 /// each piece is and its digest.
 pub type Digests = BTreeMap<String, Vec<(String, String)>>;

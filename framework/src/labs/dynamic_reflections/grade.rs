@@ -5,7 +5,7 @@
 
 use super::{cases, scene};
 use crate::core::state::FLOAT_FORMATS;
-use crate::grading::digests::Pieces;
+use crate::grading::digests::{self, Pieces};
 use crate::grading::{
     finite_picture, image_test, image_test_of, Finding, Outcome, SOLUTION_FLIP_MAX,
 };
@@ -88,13 +88,9 @@ pub(super) fn raw(state: &[f32], name: &str) -> f32 {
 /// whether there are some.
 pub fn create_pieces(o: &Outcome) -> Vec<(&'static str, Pieces)> {
     let s = o.get("state");
-    let raw_pieces = |names: &[&str]| -> Pieces {
-        names
-            .iter()
-            .map(|n| (format!("the target's {}", n.replace('_', " ")), raw(s, n)))
-            .collect()
-    };
-    let b = |v: bool| f32::from(u8::from(v));
+    let raw_pieces =
+        |names: &[&str]| digests::named(names, |n| format!("the target's {n}"), |n| raw(s, n));
+    let b = digests::flag;
     let format = raw(s, "internal_format");
     let mut colour = raw_pieces(&[
         "colour_type",

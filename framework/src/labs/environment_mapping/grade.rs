@@ -6,7 +6,7 @@
 
 use super::cases;
 use crate::core::state::FLOAT_FORMATS;
-use crate::grading::digests::Pieces;
+use crate::grading::digests::{self, Pieces};
 use crate::grading::{scene_picture, Finding, Outcome};
 use crate::lab::{Check, Verdict};
 use glam::{DVec3, Vec3};
@@ -514,23 +514,19 @@ pub fn upload_faces(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
 /// float format, the levels as whether level 1 is level 0's average and the
 /// top one reaches the 1×1 level.
 pub fn upload_pieces(o: &Outcome) -> Vec<(&'static str, Pieces)> {
-    let b = |v: bool| f32::from(u8::from(v));
+    let b = digests::flag;
     let with_bound = |more: Vec<(String, f32)>| -> Pieces {
         let bound = upload_state(o, "bound") as u32 == 1;
         std::iter::once(("whether the texture is a cube map".to_string(), b(bound)))
             .chain(more)
             .collect()
     };
-    let raw = |names: &[&str]| -> Vec<(String, f32)> {
-        names
-            .iter()
-            .map(|n| {
-                (
-                    format!("the texture's {}", n.replace('_', " ")),
-                    upload_state(o, n),
-                )
-            })
-            .collect()
+    let raw = |names: &[&str]| {
+        digests::named(
+            names,
+            |n| format!("the texture's {n}"),
+            |n| upload_state(o, n),
+        )
     };
     let format = upload_state(o, "internal_format") as u32;
     let top = cases::UPLOAD_SIZE.trailing_zeros();

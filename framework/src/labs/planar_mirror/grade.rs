@@ -6,7 +6,7 @@
 use super::cases;
 use super::passes::{PROBE_BEHIND, PROBE_REFLECTED};
 use crate::core::GlState;
-use crate::grading::digests::Pieces;
+use crate::grading::digests::{self, Pieces};
 use crate::grading::{compare_vectors, image_test, Finding, Outcome};
 use crate::lab::Verdict;
 use glam::{Mat4, Vec3, Vec4};
@@ -358,12 +358,7 @@ pub fn state_pieces(o: &Outcome) -> Vec<(&'static str, Pieces)> {
     let pass = |key: &str, call: &str, draw: Option<usize>, fields: &[&str]| {
         let state = GlState::from_numbers(o.get(key));
         let mut pieces: Pieces = draw
-            .map(|i| {
-                (
-                    format!("whether {call} is called"),
-                    f32::from(u8::from(drawn(i))),
-                )
-            })
+            .map(|i| (format!("whether {call} is called"), digests::flag(drawn(i))))
             .into_iter()
             .collect();
         for field in fields {
@@ -439,7 +434,7 @@ fn at(call: &str, draw: Option<usize>) -> String {
 
 /// The field of `s` that [`state_pieces`] names `field`.
 fn state_field(s: &GlState, field: &str) -> f32 {
-    let b = |v: bool| f32::from(u8::from(v));
+    let b = digests::flag;
     match field {
         "GL_STENCIL_TEST" => b(s.stencil_test),
         "GL_CLIP_DISTANCE0" => b(s.clip_distance0),

@@ -5,7 +5,7 @@
 //! check computes an answer of its own.
 
 use super::{cases, render};
-use crate::grading::digests::Pieces;
+use crate::grading::digests::{self, Pieces};
 use crate::grading::{scene_picture, state_of, Finding, Mean, Outcome};
 use crate::lab::{Check, Verdict};
 use glam::{DVec3, Vec3};
@@ -546,20 +546,16 @@ pub fn back_contents(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
 /// after it, the framebuffer, viewport and culling given back.
 pub fn back_pieces(o: &Outcome) -> Vec<(&'static str, Pieces)> {
     let at = |key: &str, name: &str| state_of(&cases::BACK_STATE, o.get(key), name) as f32;
-    let b = |v: bool| f32::from(u8::from(v));
+    let b = digests::flag;
     let fbo = o.get("target_fbo").first().copied().unwrap_or(-1.0);
     let draws = at("after", "draws");
     let drawn = ("whether draw() is called".to_string(), b(draws >= 1.0));
-    let during = |names: &[&str]| -> Pieces {
-        names
-            .iter()
-            .map(|n| {
-                (
-                    format!("{} during the pass", n.replace('_', " ")),
-                    at("during", n),
-                )
-            })
-            .collect()
+    let during = |names: &[&str]| {
+        digests::named(
+            names,
+            |n| format!("{n} during the pass"),
+            |n| at("during", n),
+        )
     };
     let viewport = ["viewport_x", "viewport_y", "viewport_w", "viewport_h"];
     let mut target = vec![
@@ -583,16 +579,15 @@ pub fn back_pieces(o: &Outcome) -> Vec<(&'static str, Pieces)> {
         "whether the depth function keeps the nearest face".to_string(),
         b([glow::LESS, glow::LEQUAL].iter().any(|f| *f as f32 == func)),
     ));
-    let restored = ["framebuffer", "cull_face", "cull_mode"]
-        .iter()
-        .chain(&viewport)
-        .map(|n| {
-            (
-                format!("{} after the pass", n.replace('_', " ")),
-                at("after", n),
-            )
-        })
+    let after: Vec<&str> = ["framebuffer", "cull_face", "cull_mode"]
+        .into_iter()
+        .chain(viewport)
         .collect();
+    let restored = digests::named(
+        &after,
+        |n| format!("{n} after the pass"),
+        |n| at("after", n),
+    );
     vec![
         (BACK_TESTS[0].0, target),
         (BACK_TESTS[1].0, state),
