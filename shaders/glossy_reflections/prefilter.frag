@@ -3,6 +3,7 @@
 // prefilter's assumption: the lobe's shape does not depend on the viewpoint).
 #include "glossy_reflections/lobe.glsl"
 #include "tasks.glsl"
+#include "glossy_reflections/faces.glsl"
 uniform samplerCube u_source;
 uniform int u_face;
 uniform float u_size;
@@ -14,17 +15,6 @@ out vec4 out_color;
 
 vec3 radiance(vec3 l, float lod) {
     return textureLod(u_source, l, lod).rgb;
-}
-
-// The direction through (s, t) of a face: GL's table read backwards.
-vec3 cube_direction(int face, vec2 st) {
-    vec2 c = 2.0 * st - 1.0;
-    if (face == 0) return vec3(1.0, -c.y, -c.x);
-    if (face == 1) return vec3(-1.0, -c.y, c.x);
-    if (face == 2) return vec3(c.x, 1.0, c.y);
-    if (face == 3) return vec3(c.x, -1.0, -c.y);
-    if (face == 4) return vec3(c.x, -c.y, 1.0);
-    return vec3(-c.x, -c.y, -1.0);
 }
 
 void main() {

@@ -126,10 +126,13 @@ fn radical_inverse_and_fis_closed_forms() {
     assert_eq!(truth::radical_inverse(2), 0.25);
     assert_eq!(truth::radical_inverse(3), 0.75);
     assert_eq!(truth::hammersley(3, 4), DVec2::new(0.75, 0.75));
-    // A sample owning exactly one mean texel: ½ log₂ 1 + 1 = level 1.
+    // A sample owning sixteen mean texels: ½ log₂ 16 - 1 = level 1; one
+    // texel: ½ log₂ 1 - 1, below 0, so level 0.
     let size = 64.0;
-    let pdf = 1.0 / (16.0 * truth::texel_solid_angle(size));
+    let omega_p = truth::texel_solid_angle(size);
+    let pdf = 1.0 / (16.0 * 16.0 * omega_p);
     assert!((truth::fis_lod(pdf, 16, size) - 1.0).abs() < 1e-12);
+    assert_eq!(truth::fis_lod(1.0 / (16.0 * omega_p), 16, size), 0.0);
 }
 
 #[test]

@@ -337,16 +337,25 @@ fn glossy_reflections_mistakes_glsl() {
             common::with(&["lookup.level"], &PICTURES),
             "in direction r",
         ),
-        // FIS's own bias under the sun exceeds a level's shift in the torus's truth (its picture shows it).
+        // Levels a whole face too blurry: the torus's truth and its picture show it.
         (
             "fis_texel_of_one_face",
-            vec!["fis.lod", "fis.estimator", "scene.end_to_end.torus_sun"],
+            vec![
+                "fis.lod",
+                "fis.estimator",
+                "scene.truth.torus_sun",
+                "scene.end_to_end.torus_sun",
+            ],
             "Ω_p = 4π/(6 size²)",
         ),
-        // The density only sets FIS's levels: the torus's picture shows it.
+        // The density only sets FIS's levels: the torus's truth and picture show it.
         (
             "ggx_pdf_without_jacobian",
-            vec!["sampling.lobe_ggx", "scene.end_to_end.torus_sun"],
+            vec![
+                "sampling.lobe_ggx",
+                "scene.truth.torus_sun",
+                "scene.end_to_end.torus_sun",
+            ],
             "D(h) (n·h) / (4 |v·h|)",
         ),
         // Inverted, the critical angle moves: which cases are reflected, and at which roughness, too.

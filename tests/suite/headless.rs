@@ -218,7 +218,7 @@ fn a_task_files_macros_cannot_rewrite_the_scaffold() {
         }
     }
     assert_eq!(
-        compiled, 19,
+        compiled, 20,
         "every scaffold shader that includes tasks.glsl"
     );
     // Undefining the scaffold's own macro is refused, with where it was written.

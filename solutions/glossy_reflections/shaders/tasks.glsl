@@ -30,11 +30,12 @@ vec4 lobe_sample(vec2 u, int lobe, float roughness, vec3 n, vec3 v) {
 }
 
 // Task 4. Filtered importance sampling (Colbert & Krivanek 2007): the source
-// level whose texel solid angle matches the sample's, with a bias of 1.
+// level whose texel solid angle matches the sample's, with the bias of -1
+// that the benchmark measures (GL's filtered reads are wider than a texel).
 float fis_lod(float pdf, int count, float size) {
     float omega_s = 1.0 / (float(count) * pdf);
     float omega_p = 4.0 * 3.14159265 / (6.0 * size * size);
-    return max(0.5 * log2(omega_s / omega_p) + 1.0, 0.0);
+    return max(0.5 * log2(omega_s / omega_p) - 1.0, 0.0);
 }
 
 // Task 2. The lobe's samples, each weighted by n·l; none below the surface.

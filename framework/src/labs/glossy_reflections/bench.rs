@@ -8,7 +8,7 @@
 
 use super::render::{self, Filter, Mode, Prepared};
 use super::truth::{self, Lobe, Source};
-use super::{env, GlossyReflections, Tasks};
+use super::{env, fis_study, GlossyReflections, Tasks};
 use crate::envmap::sky::Drawn;
 use crate::envmap::window::Code;
 use crate::lab::{Lab, Side};
@@ -67,6 +67,11 @@ pub fn run(lab: &GlossyReflections, gl: &Context, out: &Path) -> Result<()> {
     let progress = crate::progress::Progress::new("glossy_reflections bench", runs);
     let mut summary = vec![];
     let (mut series, mut time_series) = (vec![], vec![]);
+    let mut study = Table::new(
+        &gl.renderer,
+        &["environment", "method", "samples", "mean_error"],
+    );
+    let mut study_series = vec![];
     for (e, name) in env::NAMES.iter().enumerate() {
         let (faces, _) = env::faces(name, SIZE)?;
         let source = Source::new(SIZE, &faces);
@@ -164,10 +169,32 @@ pub fn run(lab: &GlossyReflections, gl: &Context, out: &Path) -> Result<()> {
                 line: true,
             });
         }
+        let found = fis_study::run(
+            gl,
+            (tasks, glsl),
+            name,
+            &source,
+            cube,
+            &want,
+            floor,
+            &mut study,
+        )?;
+        study_series.extend(study_curves(name, e, &found));
+        summary.extend(found.lines);
         // SAFETY: the benchmark's own texture.
         unsafe { gl.delete_texture(cube) };
     }
     progress.finish();
+    study.write_csv(&out.join("fis_study.csv"))?;
+    Plot {
+        title: "glossy_reflections: FIS's error against samples, the lab's and the study's best (GGX, levels 1-5)".into(),
+        x_label: "samples per texel".into(),
+        y_label: "mean relative error against the quadrature".into(),
+        log_x: true,
+        log_y: true,
+        series: study_series,
+    }
+    .write(&out.join("fis_study.png"), (900, 600))?;
     table.write_csv(&out.join("prefilter.csv"))?;
     println!(
         "{}",
@@ -465,4 +492,29 @@ fn timed_prefilter(
         }
     }
     Ok((median(times), map.expect("three runs")))
+}
+
+/// The study's curves of `name` (environment `e`): plain IS, the paper's FIS,
+/// the lab's, and the variant with the least error at 32 samples.
+fn study_curves(name: &str, e: usize, found: &fis_study::Study) -> Vec<Series> {
+    let best = fis_study::best_at_32(&found.rows);
+    let (paper, lab) = (
+        fis_study::Variant::PAPER.name(),
+        fis_study::Variant::LAB.name(),
+    );
+    ["plain IS", paper.as_str(), lab.as_str(), best.as_str()]
+        .iter()
+        .enumerate()
+        .map(|(k, label)| Series {
+            name: format!("{name}, {label}"),
+            color: PALETTE[(4 * e + k) % PALETTE.len()],
+            points: found
+                .rows
+                .iter()
+                .filter(|r| r.0 == *label)
+                .map(|r| (r.1 as f64, r.2))
+                .collect(),
+            line: true,
+        })
+        .collect()
 }

@@ -682,7 +682,7 @@ pub fn fis_lod(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
             )
         });
     }
-    vec![verdict(FIS_TESTS[0].0, t.finding("max(½ log₂(Ω_s/Ω_p) + 1, 0), Ω_s = 1/(count·pdf), Ω_p = 4π/(6 size²)", "differ from max(½ log₂(Ω_s/Ω_p) + 1, 0) with Ω_s = 1/(count · pdf) and Ω_p = 4π/(6 size²), a texel's mean solid angle"))]
+    vec![verdict(FIS_TESTS[0].0, t.finding("max(½ log₂(Ω_s/Ω_p) - 1, 0), Ω_s = 1/(count·pdf), Ω_p = 4π/(6 size²)", "differ from max(½ log₂(Ω_s/Ω_p) - 1, 0) with Ω_s = 1/(count · pdf) and Ω_p = 4π/(6 size²), a texel's mean solid angle"))]
 }
 
 /// Task 5: GLSL's `refract(-v, n, 1/ior)` (or the reflection past the critical

@@ -60,17 +60,11 @@ fn levels_cube(gl: &crate::Context) -> Result<glow::Texture, Failure> {
                     .collect(),
             )
         })?;
-    // SAFETY: the cube's parameters, on the current context.
+    super::render::trilinear(gl);
+    // SAFETY: plain state on the current context.
     unsafe {
-        let c = glow::TEXTURE_CUBE_MAP;
-        gl.tex_parameter_i32(
-            c,
-            glow::TEXTURE_MIN_FILTER,
-            glow::LINEAR_MIPMAP_LINEAR as i32,
-        );
-        gl.tex_parameter_i32(c, glow::TEXTURE_MAG_FILTER, glow::LINEAR as i32);
         gl.enable(glow::TEXTURE_CUBE_MAP_SEAMLESS);
-        gl.bind_texture(c, None);
+        gl.bind_texture(glow::TEXTURE_CUBE_MAP, None);
         Ok(cube)
     }
 }

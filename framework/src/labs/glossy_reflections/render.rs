@@ -255,6 +255,20 @@ pub fn prefilter(
     source: glow::Texture,
     filter: Filter,
 ) -> Result<glow::Texture, Failure> {
+    let frag = "glossy_reflections/prefilter.frag";
+    prefilter_by(gl, tasks, glsl, source, filter, (frag, &|_| {}))
+}
+
+/// [`prefilter`] by the fragment shader `frag` with its own uniforms set by
+/// `uniforms` (the benchmark's study of FIS's error, `fis_study`).
+pub fn prefilter_by(
+    gl: &Context,
+    tasks: &dyn Tasks,
+    glsl: &Path,
+    source: glow::Texture,
+    filter: Filter,
+    (frag, uniforms): (&str, &dyn Fn(&Program)),
+) -> Result<glow::Texture, Failure> {
     let Filter {
         lobe,
         samples,
@@ -267,37 +281,16 @@ pub fn prefilter(
             .map(|k| tasks.roughness_of_level(k, levels))
             .collect::<Vec<f32>>()
     })?;
-    let program = crate::assets::program(
-        gl,
-        (
-            "common/fullscreen.vert",
-            "glossy_reflections/prefilter.frag",
-        ),
-        &[],
-        glsl,
-    )?;
+    let program = crate::assets::program(gl, ("common/fullscreen.vert", frag), &[], glsl)?;
     let cube = cube_levels(gl, size, levels, glow::RGBA16F, |_, _, _| None)?;
     let (fbo, vao) = (owned::Framebuffer::new(gl)?, owned::VertexArray::new(gl)?);
     // The cube map is deleted here unless the passes succeed.
     let cube = owned::Texture::adopt(gl, cube);
+    trilinear(gl);
     // SAFETY: the cube's parameters on the current context.
     unsafe {
-        let c = glow::TEXTURE_CUBE_MAP;
-        gl.tex_parameter_i32(
-            c,
-            glow::TEXTURE_MIN_FILTER,
-            glow::LINEAR_MIPMAP_LINEAR as i32,
-        );
-        gl.tex_parameter_i32(c, glow::TEXTURE_MAG_FILTER, glow::LINEAR as i32);
-        gl.tex_parameter_i32(c, glow::TEXTURE_BASE_LEVEL, 0);
-        for wrap in [
-            glow::TEXTURE_WRAP_S,
-            glow::TEXTURE_WRAP_T,
-            glow::TEXTURE_WRAP_R,
-        ] {
-            gl.tex_parameter_i32(c, wrap, glow::CLAMP_TO_EDGE as i32);
-        }
-        gl.bind_texture(c, None);
+        gl.tex_parameter_i32(glow::TEXTURE_CUBE_MAP, glow::TEXTURE_BASE_LEVEL, 0);
+        gl.bind_texture(glow::TEXTURE_CUBE_MAP, None);
     }
     let target = PrefilterTarget {
         fbo: fbo.raw,
@@ -322,6 +315,7 @@ pub fn prefilter(
     program.set_i32("u_lobe", lobe.code());
     program.set_i32("u_count", samples as i32);
     program.set_f32("u_filter_size", if filtered { size as f32 } else { 0.0 });
+    uniforms(&program);
     let mut draw = |face: usize, level: u32| {
         if face >= 6 || level >= levels {
             return;
@@ -343,6 +337,28 @@ pub fn prefilter(
     }
     done?;
     Ok(cube.into_raw())
+}
+
+/// The bound cube map read trilinearly (between two levels), clamped at its
+/// faces' edges (seamless filtering reads across them where it is on).
+pub fn trilinear(gl: &Context) {
+    // SAFETY: the bound cube map's parameters, on the current context.
+    unsafe {
+        let c = glow::TEXTURE_CUBE_MAP;
+        gl.tex_parameter_i32(
+            c,
+            glow::TEXTURE_MIN_FILTER,
+            glow::LINEAR_MIPMAP_LINEAR as i32,
+        );
+        gl.tex_parameter_i32(c, glow::TEXTURE_MAG_FILTER, glow::LINEAR as i32);
+        for wrap in [
+            glow::TEXTURE_WRAP_S,
+            glow::TEXTURE_WRAP_T,
+            glow::TEXTURE_WRAP_R,
+        ] {
+            gl.tex_parameter_i32(c, wrap, glow::CLAMP_TO_EDGE as i32);
+        }
+    }
 }
 
 /// Every level of a cube map, RGB, GL's face order: level `k` holds six

@@ -106,12 +106,18 @@ pub fn texel_solid_angle(size: f64) -> f64 {
     4.0 * PI / (6.0 * size * size)
 }
 
+/// The bias added to FIS's level: the one that `labs bench glossy_reflections`'s
+/// study measures least error with on GL's box-filtered pyramid, on both
+/// environments at 32 samples (bias -1: 4.4 % on the city, 32 % under the sun;
+/// the paper's +1: 28 % and 86 %, worse than plain sampling's 7.4 % on the city).
+pub const FIS_BIAS: f64 = -1.0;
+
 /// Task 4's answer: the source level of a sample of density `pdf` among
-/// `count` (Colbert & Křivánek 2007, eq. 13 with its bias of 1):
-/// `max(½ log₂(Ω_s / Ω_p) + 1, 0)`, `Ω_s = 1/(count · pdf)`.
+/// `count` (Colbert & Křivánek 2007, eq. 13, with [`FIS_BIAS`] for its bias):
+/// `max(½ log₂(Ω_s / Ω_p) - 1, 0)`, `Ω_s = 1/(count · pdf)`.
 pub fn fis_lod(pdf: f64, count: u32, size: f64) -> f64 {
     let omega_s = 1.0 / (count as f64 * pdf);
-    (0.5 * (omega_s / texel_solid_angle(size)).log2() + 1.0).max(0.0)
+    (0.5 * (omega_s / texel_solid_angle(size)).log2() + FIS_BIAS).max(0.0)
 }
 
 /// Task 2's estimator, as the GPU computes it (`filter_size` 0: every sample
