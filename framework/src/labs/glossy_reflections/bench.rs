@@ -187,7 +187,7 @@ pub fn run(lab: &GlossyReflections, gl: &Context, out: &Path) -> Result<()> {
     progress.finish();
     study.write_csv(&out.join("fis_study.csv"))?;
     Plot {
-        title: "glossy_reflections: FIS's error against samples, the lab's and the study's best (GGX, levels 1-5)".into(),
+        title: "glossy_reflections: FIS's error against samples: the paper's, the lab's and the study's best (GGX, levels 1-5)".into(),
         x_label: "samples per texel".into(),
         y_label: "mean relative error against the quadrature".into(),
         log_x: true,

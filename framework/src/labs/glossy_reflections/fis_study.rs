@@ -235,7 +235,7 @@ pub struct Study {
     pub lines: Vec<String>,
 }
 
-/// The study on environment `name`: `faces` its source (`size`²), `cube` the
+/// The study on environment `name`: `source` its level-0 texels, `cube` the
 /// environment_mapping solution's upload of them (GL's pyramid), `want` the
 /// quadrature's levels, `floor` the relative errors' floor.
 #[allow(clippy::too_many_arguments)]
@@ -336,17 +336,10 @@ fn summary(name: &str, rows: &[(String, u32, f64)]) -> Vec<String> {
     let pct = |e: f64| format!("{:.2} %", e * 100.0);
     let goal = at(rows, "plain IS", 1024);
     let (paper, lab) = (Variant::PAPER.name(), Variant::LAB.name());
-    let best = |filter: &dyn Fn(&str) -> bool| {
-        rows.iter()
-            .filter(|r| r.1 == 32 && filter(&r.0))
-            .min_by(|a, b| a.2.total_cmp(&b.2))
-            .map(|r| (r.0.clone(), r.2))
-            .unwrap_or_default()
-    };
-    let gpu = |l: &str| is_gpu_fis(l);
-    let bias_only = best(&|l| gpu(l) && l.contains("box pyramid, mean"));
-    let pyramid = best(&|l| gpu(l) && l.contains(", mean"));
-    let all_gpu = best(&gpu);
+    let best = |filter: &dyn Fn(&str) -> bool| least_at_32(rows, filter);
+    let bias_only = best(&|l| is_gpu_fis(l) && l.contains("box pyramid, mean"));
+    let pyramid = best(&|l| is_gpu_fis(l) && l.contains(", mean"));
+    let all_gpu = best(&is_gpu_fis);
     let cone = best(&|l| l.ends_with("(CPU)"));
     let mut lines = vec![format!(
         "{name}, FIS's error at 32 samples, each change added to the last (mean over levels 1-5; the goal, plain IS at 1024 samples: {}): plain IS {}; the paper's FIS (bias +1, GL's box pyramid, mean Ω_p) {}; the best bias ({}) {}; and the best pyramid ({}) {}; and the best Ω_p ({}) {}; the filter FIS assumes, exact cones on the CPU ({}) {}",
@@ -381,11 +374,17 @@ fn is_gpu_fis(label: &str) -> bool {
     label.starts_with("FIS") && !label.ends_with("(CPU)")
 }
 
+/// The row among those `filter` keeps with the least error at 32 samples:
+/// its label and error.
+fn least_at_32(rows: &[(String, u32, f64)], filter: &dyn Fn(&str) -> bool) -> (String, f64) {
+    rows.iter()
+        .filter(|r| r.1 == 32 && filter(&r.0))
+        .min_by(|a, b| a.2.total_cmp(&b.2))
+        .map(|r| (r.0.clone(), r.2))
+        .unwrap_or_default()
+}
+
 /// The GPU variant with the least error at 32 samples.
 pub fn best_at_32(rows: &[(String, u32, f64)]) -> String {
-    rows.iter()
-        .filter(|r| r.1 == 32 && is_gpu_fis(&r.0))
-        .min_by(|a, b| a.2.total_cmp(&b.2))
-        .map(|r| r.0.clone())
-        .unwrap_or_default()
+    least_at_32(rows, &is_gpu_fis).0
 }
