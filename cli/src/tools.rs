@@ -167,8 +167,13 @@ pub fn normal_map(a: &NormalMapArgs) -> Result<(), String> {
         .normal_map_generation
         .tasks
         .of(crate::side(a.solution));
-    let img = height::normal_map_rgba8(tasks, &loaded.field, &params, framework::work::threads())?;
-    save(&img, &a.out)
+    let made = height::tool_rgba8(tasks, &loaded.field, &params, framework::work::threads())?;
+    if let Some((x, y)) = made.differed_at {
+        eprintln!(
+            "note: at texel ({x}, {y}) your tasks give other bytes than the handout's formulas, so the map was made by your own loop (task 1d), more slowly"
+        );
+    }
+    save(&made.image, &a.out)
 }
 
 pub fn bake(a: &BakeArgs) -> Result<(), String> {

@@ -1223,3 +1223,34 @@ mod watch {
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
+
+mod nmg_height {
+    use framework::labs::normal_map_generation::height::channel;
+
+    /// The vectorisable channel (max, min, truncation through i32) gives the
+    /// clamped saturating cast's byte for every 4099th f32 bit pattern: NaNs,
+    /// infinities, subnormals and both signs among them.
+    #[test]
+    fn channel_is_the_clamped_cast_for_every_sampled_float() {
+        let mut checked = 0u32;
+        let mut bits = 0u32;
+        let specials = [
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            -1.0,
+            1.0,
+            0.0,
+            -0.0,
+        ];
+        for v in specials.into_iter().chain(std::iter::from_fn(|| {
+            bits = bits.checked_add(4099)?;
+            Some(f32::from_bits(bits))
+        })) {
+            let want = (v * 127.5 + 128.0).clamp(0.0, 255.0) as u8;
+            assert_eq!(channel(v), want, "{v:e} ({:#010x})", v.to_bits());
+            checked += 1;
+        }
+        assert_eq!(checked, 7 + u32::MAX / 4099);
+    }
+}

@@ -324,3 +324,74 @@ fn nmg_fast_normal_rows_equal_the_given_loop() {
     }
     assert_eq!(cases, 8);
 }
+
+/// A field of `w`×`h` cut from `f` (its corner), every size the fused path
+/// treats apart: one texel, fewer than three columns, a row, a tail after
+/// whole vector blocks.
+fn cut(f: &HeightField, w: usize, h: usize) -> HeightField {
+    HeightField {
+        width: w,
+        height: h,
+        data: (0..w * h).map(|i| f.get(i % w, i / w)).collect(),
+    }
+}
+
+/// `labs normal-map`'s fused path gives the given loop's bytes (task 1d as
+/// the trait writes it, on the solution's tasks 1a-1c) to the bit, and keeps
+/// the fused map; a side whose tasks give another byte at a checked texel
+/// gets its own loop's map, and that texel named.
+#[test]
+fn nmg_fused_map_is_the_tasks_own_to_the_bit() {
+    use framework::labs::normal_map_generation::fused;
+    let brick = height::load(&framework::assets::asset("textures/brick.png"))
+        .unwrap()
+        .field;
+    let (mut cases, mut texels) = (0, 0);
+    for (w, h) in [
+        (1, 1),
+        (2, 3),
+        (3, 2),
+        (1, 7),
+        (19, 1),
+        (37, 23),
+        (512, 512),
+    ] {
+        let f = cut(&brick, w, h);
+        for kernel in [Kernel::Central, Kernel::Sobel] {
+            for border in [Border::Wrap, Border::Clamp] {
+                for convention in [Convention::OpenGl, Convention::DirectX] {
+                    for strength in [0.0, 5.0, 300.0] {
+                        let p = HeightParams {
+                            kernel,
+                            border,
+                            strength,
+                            convention,
+                        };
+                        let given = Mutant(Mistake::None);
+                        let own = height::normal_map_rgba8(&given, &f, &p, 2).unwrap();
+                        let fused = fused::fused_rgba8(&f, &p, 2);
+                        let differ = own.pixels().zip(fused.pixels()).filter(|(a, b)| a != b);
+                        assert_eq!(differ.count(), 0, "{w}×{h}, {p:?}");
+                        let made = fused::normal_map_rgba8(&given, &f, &p, 2).unwrap();
+                        assert_eq!(made.differed_at, None, "{w}×{h}, {p:?}");
+                        assert!(made.image == fused);
+                        cases += 1;
+                        texels += w * h;
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(
+        (cases, texels),
+        (7 * 24, 24 * (1 + 6 + 6 + 7 + 19 + 851 + 262144))
+    );
+    // Sobel not divided by 8 differs at the first texel checked: the side's
+    // own (wrong) map, not the handout's.
+    let p = HeightParams::default();
+    let wrong = Mutant(Mistake::SobelNotDividedBy8);
+    let made = fused::normal_map_rgba8(&wrong, &brick, &p, 2).unwrap();
+    assert_eq!(made.differed_at, Some((0, 0)));
+    assert!(made.image == height::normal_map_rgba8(&wrong, &brick, &p, 2).unwrap());
+    assert!(made.image != fused::fused_rgba8(&brick, &p, 2));
+}

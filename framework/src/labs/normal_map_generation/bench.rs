@@ -6,7 +6,8 @@
 //! (`bench_chain`).
 
 use super::{
-    bake, height, meshes, probes, truth, HeightField, HeightParams, NormalMapGeneration, Tasks,
+    bake, fused, height, meshes, probes, truth, HeightField, HeightParams, Kernel,
+    NormalMapGeneration, Tasks,
 };
 use crate::cpu::Bvh;
 use crate::labs::normal_mapping as nm;
@@ -78,12 +79,14 @@ fn stream_rgba8(h: &HeightField, threads: usize) -> Vec<u8> {
 }
 
 /// What the height benchmark times, by name.
-const METHODS: [&str; 5] = [
+const METHODS: [&str; 7] = [
     "solution",
     "read_write_only",
     "solution_rgba8",
     "read_write_only_rgba8",
     "given_loop",
+    "fused_rgba8",
+    "fused_rgba8_central",
 ];
 
 /// The memory traffic of a method: a 4-byte height in, a 12-byte normal or a
@@ -128,6 +131,18 @@ fn height_rows(tasks: &dyn Tasks, threads: &[usize]) -> Result<Vec<HeightRow>> {
             time("read_write_only_rgba8", &mut || {
                 std::hint::black_box(stream_rgba8(&f, t));
             });
+            // `labs normal-map`'s path, its check against the side's tasks included.
+            for (method, kernel) in [
+                ("fused_rgba8", Kernel::Sobel),
+                ("fused_rgba8_central", Kernel::Central),
+            ] {
+                let p = HeightParams { kernel, ..p };
+                time(method, &mut || {
+                    let made = fused::normal_map_rgba8(tasks, &f, &p, t);
+                    assert!(made.as_ref().is_ok_and(|m| m.differed_at.is_none()));
+                    std::hint::black_box(made.ok());
+                });
+            }
             given_loop(tasks, |given| {
                 time("given_loop", &mut || {
                     std::hint::black_box(height::normal_map(given, &f, &p, t).ok());
@@ -303,10 +318,20 @@ pub fn run(lab: &NormalMapGeneration, gl: &Context, out: &Path) -> Result<()> {
 
     println!("normal_map_generation benchmark (CPU only; {all} thread(s) available)");
     println!("height to normals (Sobel, brick.png tiled), megapixels per second:");
-    println!("(f32: float normals, 16 bytes a texel moved; rgba8: the 8-bit map, 8 bytes; r+w: the same bytes read and written with nothing computed)");
+    println!("(f32: float normals, 16 bytes a texel moved; rgba8: the 8-bit map, 8 bytes; r+w: the same bytes read and written with nothing computed; fused: labs normal-map's path, Sobel and central, its check included; ×: rgba8 r+w over fused Sobel)");
     println!(
-        "{:>6} {:>7} {:>8} {:>8} {:>8} {:>8} {:>10} {:>9}",
-        "size", "threads", "f32", "f32 r+w", "rgba8", "rgba8 r+w", "given f32", "rgba8 ms"
+        "{:>6} {:>7} {:>8} {:>8} {:>8} {:>8} {:>10} {:>9} {:>8} {:>9} {:>5}",
+        "size",
+        "threads",
+        "f32",
+        "f32 r+w",
+        "rgba8",
+        "rgba8 r+w",
+        "given f32",
+        "rgba8 ms",
+        "fused",
+        "fused c",
+        "×"
     );
     for size in [512, 1024, 2048, 4096] {
         for &t in &threads {
@@ -317,13 +342,16 @@ pub fn run(lab: &NormalMapGeneration, gl: &Context, out: &Path) -> Result<()> {
             };
             let mps = |s: f64| (size * size) as f64 / s / 1e6;
             println!(
-                "{size:>6} {t:>7} {:>8.1} {:>8.1} {:>8.1} {:>9.1} {:>10.1} {:>9.1}",
+                "{size:>6} {t:>7} {:>8.1} {:>8.1} {:>8.1} {:>9.1} {:>10.1} {:>9.1} {:>8.1} {:>9.1} {:>5.2}",
                 mps(get("solution")),
                 mps(get("read_write_only")),
                 mps(get("solution_rgba8")),
                 mps(get("read_write_only_rgba8")),
                 mps(get("given_loop")),
-                get("solution_rgba8") * 1e3
+                get("solution_rgba8") * 1e3,
+                mps(get("fused_rgba8")),
+                mps(get("fused_rgba8_central")),
+                get("fused_rgba8") / get("read_write_only_rgba8"),
             );
         }
     }

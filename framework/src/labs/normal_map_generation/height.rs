@@ -138,13 +138,51 @@ pub fn normal_map_rgba8(
     Ok(image::RgbaImage::from_raw(w as u32, h.height as u32, bytes).expect("sized above"))
 }
 
+/// A map made for `labs normal-map`, and how.
+pub struct Made {
+    pub image: image::RgbaImage,
+    /// The texel where the trusted side's fused path differed from the side's
+    /// tasks, whose own loop then made the map; `None` where the fused path
+    /// made it, or where there is none (a build without the trusted side).
+    pub differed_at: Option<(usize, usize)>,
+}
+
+/// `labs normal-map`'s map of `h` by `tasks`: on the trusted side, its fused
+/// path where that gives every checked texel `tasks`' own bytes (`fused.rs`);
+/// else, and in a build without that side, `tasks`' own loop.
+pub fn tool_rgba8(
+    tasks: &dyn Tasks,
+    h: &HeightField,
+    p: &HeightParams,
+    threads: usize,
+) -> Result<Made, Failure> {
+    #[cfg(feature = "truth")]
+    return super::fused::normal_map_rgba8(tasks, h, p, threads);
+    #[cfg(not(feature = "truth"))]
+    Ok(Made {
+        image: normal_map_rgba8(tasks, h, p, threads)?,
+        differed_at: None,
+    })
+}
+
 /// A unit normal as RGBA8: `[-1,1] -> [0,1] -> 0..=255`, rounded (slide "Stockage").
-/// `floor(c + ½)` is `round(c)` for `c >= 0` and, unlike `f32::round` without
-/// SSE4.1, compiles to no call: the encoding was a third of the map's time.
 pub fn encode(n: Vec3) -> [u8; 4] {
-    // (v + 1) / 2 · 255 + ½, clamped to the byte's range before the cast.
-    let q = |v: f32| (v * 127.5 + 128.0).clamp(0.0, 255.0) as u8;
-    [q(n.x), q(n.y), q(n.z), 255]
+    [channel(n.x), channel(n.y), channel(n.z), 255]
+}
+
+/// One channel of [`encode`]: `(v + 1) / 2 · 255 + ½`, kept within the byte's
+/// range, truncated. `floor(c + ½)` is `round(c)` for `c >= 0` and, unlike
+/// `f32::round` without SSE4.1, compiles to no call (the encoding was a third
+/// of the map's time); `max`, `min` and a plain truncation have vector
+/// instructions where `clamp`'s NaN rule and `as u8`'s saturation have none
+/// (the same byte: NaN gives 0 either way).
+#[inline(always)]
+pub fn channel(v: f32) -> u8 {
+    // Not `clamp`, which keeps NaN: the unchecked truncation must never see one.
+    #[allow(clippy::manual_clamp)]
+    let c = (v * 127.5 + 128.0).max(0.0).min(255.0);
+    // SAFETY: `c` is within [0, 255] (`max` takes NaN to 0): an i32, truncated.
+    unsafe { c.to_int_unchecked::<i32>() as u8 }
 }
 
 /// Unit normals to RGBA8, `[-1,1] -> [0,1] -> 0..=255` rounded (slide "Stockage"),

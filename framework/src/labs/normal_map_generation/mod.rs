@@ -15,7 +15,7 @@ pub mod meshes;
 pub mod render;
 pub mod scan;
 answers!(cases, grade, probes);
-trusted!(bench, expect, truth);
+trusted!(bench, expect, fused, truth);
 pub use probes::with_tangents;
 
 use crate::cpu::{Bvh, Hit};
