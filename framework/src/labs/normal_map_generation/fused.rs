@@ -1,4 +1,4 @@
-//! The scaffold's fast path of `labs normal-map`: the handout's formulas (the
+//! The trusted side's fast path of `labs normal-map`: the handout's formulas (the
 //! gradient by Sobel or central differences, the border rule, the normal of
 //! `z = s·h`, the 8-bit encoding of slide "Stockage") fused into one pass over
 //! the rows, the texels written as they are computed, so that a map costs
@@ -8,7 +8,7 @@
 //! makes the map with them where one texel differs. The trusted side's alone:
 //! its formulas are tasks 1a to 1c's answers.
 
-use super::height::{self, channel, encode};
+use super::height::{self, encode};
 use super::{Border, HeightField, HeightParams, Kernel, Tasks};
 use crate::grading::{catch, Failure};
 use glam::Vec3;
@@ -48,8 +48,7 @@ fn gradient<const SOBEL: bool>(d: &[f32], m: &[f32], u: &[f32], k: usize) -> (f3
 /// The RGBA8 texel, as a little-endian word, of gradient `(gx, gy)`.
 #[inline(always)]
 fn texel(gx: f32, gy: f32, s: f32, flip: f32) -> u32 {
-    let n = normal(gx, gy, s, flip);
-    u32::from_le_bytes([channel(n.x), channel(n.y), channel(n.z), 255])
+    u32::from_le_bytes(encode(normal(gx, gy, s, flip)))
 }
 
 /// A thread's rows of gradients and texels (see [`interior`]).

@@ -166,6 +166,7 @@ pub fn tool_rgba8(
 }
 
 /// A unit normal as RGBA8: `[-1,1] -> [0,1] -> 0..=255`, rounded (slide "Stockage").
+#[inline]
 pub fn encode(n: Vec3) -> [u8; 4] {
     [channel(n.x), channel(n.y), channel(n.z), 255]
 }
