@@ -18,16 +18,6 @@ use crate::labs::environment_mapping as em;
 use crate::Context;
 use glam::{Mat4, Vec3};
 
-/// The render target of task 1b: the framebuffer object, its cube colour
-/// texture and its depth render buffer, of `size`² a face.
-#[derive(Debug, Clone, Copy)]
-pub struct CubeTarget {
-    pub fbo: glow::Framebuffer,
-    pub cube: glow::Texture,
-    pub depth: glow::Renderbuffer,
-    pub size: u32,
-}
-
 /// Task 2's cameras of the six faces, handed to task 3.
 #[derive(Debug, Clone, Copy)]
 pub struct Cameras {
@@ -82,6 +72,16 @@ pub trait Tasks: Sync {
     /// sphere at `object` of radius `radius` (the handout's frustum test).
     fn face_sees(&self, face: usize, centre: Vec3, object: Vec3, radius: f32) -> bool;
 }
+}
+
+/// The render target of task 1b: the framebuffer object, its cube colour
+/// texture and its depth render buffer, of `size`² a face.
+#[derive(Debug, Clone, Copy)]
+pub struct CubeTarget {
+    pub fbo: glow::Framebuffer,
+    pub cube: glow::Texture,
+    pub depth: glow::Renderbuffer,
+    pub size: u32,
 }
 
 crate::lab! {

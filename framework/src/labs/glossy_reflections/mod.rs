@@ -20,16 +20,6 @@ use crate::labs::environment_mapping as em;
 use crate::Context;
 use glam::{Vec2, Vec3};
 
-/// The prefiltered cube map of task 3b: a framebuffer object, and a cube map
-/// texture of `levels` MIP levels, level `k` of `(size >> k)`² texels a face.
-#[derive(Debug, Clone, Copy)]
-pub struct PrefilterTarget {
-    pub fbo: glow::Framebuffer,
-    pub cube: glow::Texture,
-    pub size: u32,
-    pub levels: u32,
-}
-
 crate::tasks! {
 /// The student's tasks, numbered as in `docs/labs/glossy_reflections.md`.
 pub trait Tasks: Sync {
@@ -65,6 +55,17 @@ pub trait Tasks: Sync {
         main_viewport: [i32; 4],
     );
 }
+}
+
+/// The prefiltered cube map of task 3b: a framebuffer object, and a cube map
+/// texture of `levels` MIP levels.
+#[derive(Debug, Clone, Copy)]
+pub struct PrefilterTarget {
+    pub fbo: glow::Framebuffer,
+    pub cube: glow::Texture,
+    /// Level 0's side in texels: level `k` holds `(size >> k)`² texels a face.
+    pub size: u32,
+    pub levels: u32,
 }
 
 crate::lab! {

@@ -342,22 +342,16 @@ pub fn prefilter_by(
 /// The bound cube map read trilinearly (between two levels), clamped at its
 /// faces' edges (seamless filtering reads across them where it is on).
 pub fn trilinear(gl: &Context) {
-    // SAFETY: the bound cube map's parameters, on the current context.
-    unsafe {
-        let c = glow::TEXTURE_CUBE_MAP;
-        gl.tex_parameter_i32(
-            c,
-            glow::TEXTURE_MIN_FILTER,
-            glow::LINEAR_MIPMAP_LINEAR as i32,
-        );
-        gl.tex_parameter_i32(c, glow::TEXTURE_MAG_FILTER, glow::LINEAR as i32);
-        for wrap in [
-            glow::TEXTURE_WRAP_S,
-            glow::TEXTURE_WRAP_T,
-            glow::TEXTURE_WRAP_R,
-        ] {
-            gl.tex_parameter_i32(c, wrap, glow::CLAMP_TO_EDGE as i32);
-        }
+    let parameters = [
+        (glow::TEXTURE_MIN_FILTER, glow::LINEAR_MIPMAP_LINEAR),
+        (glow::TEXTURE_MAG_FILTER, glow::LINEAR),
+        (glow::TEXTURE_WRAP_S, glow::CLAMP_TO_EDGE),
+        (glow::TEXTURE_WRAP_T, glow::CLAMP_TO_EDGE),
+        (glow::TEXTURE_WRAP_R, glow::CLAMP_TO_EDGE),
+    ];
+    for (name, value) in parameters {
+        // SAFETY: the bound cube map's parameters, on the current context.
+        unsafe { gl.tex_parameter_i32(glow::TEXTURE_CUBE_MAP, name, value as i32) };
     }
 }
 
@@ -393,8 +387,9 @@ pub fn read_levels(gl: &Context, cube: glow::Texture, size: u32, levels: u32) ->
 }
 
 impl Prepared {
-    /// `scene` prepared with one side's `code`, its cube map uploaded by
-    /// environment_mapping's `environment` (the solution's).
+    /// `scene` with one side's `code`: the source cube map uploaded by the
+    /// environment_mapping solution (`environment`), then prefiltered by the
+    /// side's tasks 3a and 3b where the scene's method reads a prefiltered map.
     pub fn new(
         gl: &Context,
         code: &Code<'_, dyn Tasks + '_>,

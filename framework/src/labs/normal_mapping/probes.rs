@@ -17,20 +17,6 @@ use std::path::Path;
 /// Image size of the scene probes: small enough for llvmpipe, large enough for FLIP.
 pub const IMAGE_SIZE: (u32, u32) = (256, 256);
 
-/// The GLSL tasks, which a fragment test runs on the solution's tangents.
-pub const GLSL_TASKS: [&str; 2] = ["decode_normal", "shading_normal"];
-
-/// What a scene runs: the tangent frames, the brick map's encoding, the shading.
-pub const SCENE_TASKS: [&str; 7] = [
-    "triangle_tangent",
-    "accumulate_vertex_frames",
-    "gram_schmidt",
-    "handedness",
-    "encode_normal",
-    "decode_normal",
-    "shading_normal",
-];
-
 /// Every probe of the lab, in grading order, each with its one test.
 pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
     let tasks = &lab.tasks;
@@ -128,6 +114,20 @@ pub fn all<'a>(lab: &'a NormalMapping<'a>) -> Vec<Probe<'a>> {
     }
     v
 }
+
+/// The GLSL tasks, which a fragment test runs on the solution's tangents.
+const GLSL_TASKS: [&str; 2] = ["decode_normal", "shading_normal"];
+
+/// What a scene runs: the tangent frames, the brick map's encoding, the shading.
+const SCENE_TASKS: [&str; 7] = [
+    "triangle_tangent",
+    "accumulate_vertex_frames",
+    "gram_schmidt",
+    "handedness",
+    "encode_normal",
+    "decode_normal",
+    "shading_normal",
+];
 
 /// Renders scene `name` strictly with `rust`'s tasks and the running side's GLSL.
 fn scene_probe(r: &Run, rust: &dyn Tasks, name: &str) -> Result<Record, Failure> {

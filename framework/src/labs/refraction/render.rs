@@ -216,8 +216,10 @@ pub struct Prepared<'a> {
 }
 
 impl<'a> Prepared<'a> {
-    /// `scene` prepared with one side's `code`, its cube map uploaded by
-    /// environment_mapping's `environment` (the solution's).
+    /// `scene` with one side's `code`, the environment's cube map uploaded by
+    /// the environment_mapping solution (`environment`); a scene of two
+    /// interfaces falls back to one where the side's task 5a fails (lenient
+    /// modes only).
     pub fn new(
         gl: &Context,
         code: &Code<'a, dyn Tasks + 'a>,
