@@ -1,10 +1,12 @@
 // The glass object's front faces: the exit direction by the variant the
 // scene's #define names, the environment along it and along the reflected
 // vector, mixed by Fresnel (task 3c). DIRECTION_OUTPUT writes the world-space
-// exit direction and the method's code instead, for the grader.
+// exit direction and the method's code instead, for the grader; PLACEHOLDER
+// draws common/placeholder.glsl's object while task 4 is not done.
 #include "refraction/back.glsl"
 #include "tasks.glsl"
 #include "environment_mapping/maps.glsl"
+#include "common/placeholder.glsl"
 in vec3 v_position;
 in vec3 v_normal;
 uniform mat3 u_view_to_world;
@@ -51,6 +53,8 @@ void main() {
     vec3 exit_world = u_view_to_world * e.xyz;
 #ifdef DIRECTION_OUTPUT
     out_color = vec4(exit_world, e.w);
+#elif defined(PLACEHOLDER)
+    out_color = shade_output(placeholder(v_position, v_normal, u_exposure), 1.0);
 #else
     vec3 v = -normalize(v_position);
     vec3 n = normalize(v_normal);

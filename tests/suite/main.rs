@@ -40,4 +40,5 @@ mod refraction_mistakes;
 mod relief_mapping_curved;
 mod relief_mapping_expectations;
 mod relief_mapping_mistakes;
+mod scaffold;
 mod submissions;

@@ -109,6 +109,9 @@ impl Stage {
     /// The mirror sphere with the cube map `cube` (culling off: drawn into its
     /// own cube map, its inside would cover every face).
     pub fn draw_mirror(&self, cube: glow::Texture, view: Mat4, projection: Mat4) {
+        if crate::envmap::sky::hides_objects() {
+            return;
+        }
         let p = &self.mirror;
         p.bind();
         p.set_f32("u_exposure", 1.0);

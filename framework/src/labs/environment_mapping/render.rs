@@ -370,6 +370,9 @@ impl Prepared {
         let gl = &self.gl;
         let (view, projection) = (camera.view(), camera.projection(aspect));
         let draw_object = || {
+            if crate::envmap::sky::hides_objects() {
+                return;
+            }
             self.bind_environment(&self.object, view);
             self.object.set_mat4("u_model_view", view * self.model);
             self.object.set_mat4("u_projection", projection);

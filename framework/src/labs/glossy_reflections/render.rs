@@ -386,6 +386,10 @@ pub fn read_levels(gl: &Context, cube: glow::Texture, size: u32, levels: u32) ->
         .collect()
 }
 
+/// The note of a picture whose object is drawn as the placeholder.
+pub const PLACEHOLDER_NOTE: &str =
+    "the object is drawn grey and striped until task 5 (`glossy_refraction`) is done";
+
 impl Prepared {
     /// `scene` with one side's `code`: the source cube map uploaded by the
     /// environment_mapping solution (`environment`), then prefiltered by the
@@ -403,9 +407,12 @@ impl Prepared {
         let mut scene = scene.clone();
         let defines = crate::envmap::sky::defines(mode == Mode::Window);
         let sky = crate::envmap::sky::program(gl, mode == Mode::Window)?;
-        let made = |method: Method| {
+        let made = |method: Method, placeholder: bool| {
             let mut d = defines.clone();
             d.push(method.define().into());
+            if placeholder {
+                d.push("PLACEHOLDER".into());
+            }
             crate::assets::program(
                 gl,
                 (
@@ -416,13 +423,21 @@ impl Prepared {
                 glsl,
             )
         };
-        let object = made(scene.method)?;
+        let mut object = made(scene.method, false)?;
         let todos = crate::core::preprocess::left_in_scene(
             &object.todos,
             &scene.tasks(),
             mode == Mode::Probe,
         )?;
         notes.extend(todos.iter().map(crate::core::preprocess::Todo::note));
+        // Task 5's placeholder refracts straight through, rough or not: the
+        // sphere would show the background behind it, so a grey stand-in shows
+        // where it is.
+        if scene.method == Method::Refracted && todos.iter().any(|t| t.task == "glossy_refraction")
+        {
+            notes.push(PLACEHOLDER_NOTE.into());
+            object = made(scene.method, true)?;
+        }
         let mut prefilter_seconds = 0.0;
         let prefiltered = if scene.prefilters() {
             let started = std::time::Instant::now();

@@ -197,6 +197,10 @@ pub struct Frame {
     pub exits: Vec<Vec4>,
 }
 
+/// The note of a picture whose object is drawn as the placeholder.
+pub const PLACEHOLDER_NOTE: &str =
+    "the object is drawn grey and striped until task 4 (`one_interface`) is done";
+
 /// A scene uploaded and ready to draw.
 pub struct Prepared<'a> {
     tasks: &'a dyn Tasks,
@@ -242,21 +246,32 @@ impl<'a> Prepared<'a> {
         mesh_data.validate("refraction scene")?;
         let mesh = GpuMesh::new(gl, &mesh_data)?;
         let vao = owned::VertexArray::new(gl)?;
-        let made = |variant: Variant| -> Result<(Program, Program), Failure> {
+        let made = |variant: Variant, placeholder: bool| -> Result<(Program, Program), Failure> {
             let mut d = defines.clone();
             d.push(variant.define().into());
-            let object = program("refraction/object.vert", "refraction/object.frag", &d)?;
+            let mut shown = d.clone();
+            if placeholder {
+                shown.push("PLACEHOLDER".into());
+            }
+            let object = program("refraction/object.vert", "refraction/object.frag", &shown)?;
             d.push("DIRECTION_OUTPUT".into());
             let directions = program("refraction/object.vert", "refraction/object.frag", &d)?;
             Ok((object, directions))
         };
-        let (mut object, mut directions) = made(scene.variant)?;
+        let (mut object, mut directions) = made(scene.variant, false)?;
         let todos = crate::core::preprocess::left_in_scene(
             &object.todos,
             scene.variant.tasks(),
             mode == Mode::Probe,
         )?;
         notes.extend(todos.iter().map(crate::core::preprocess::Todo::note));
+        // Task 4's placeholder bends nothing: the object would show exactly the
+        // background behind it, so a grey stand-in shows where it is.
+        let placeholder = todos.iter().any(|t| t.task == "one_interface");
+        if placeholder {
+            notes.push(PLACEHOLDER_NOTE.into());
+            (object, directions) = made(scene.variant, true)?;
+        }
         let prepared_target = Framebuffer::new(gl, 4, 4, true)?;
         if scene.variant != Variant::One {
             // The back pass's task tried once: not done yet, a picture falls back to one interface.
@@ -272,7 +287,7 @@ impl<'a> Prepared<'a> {
                     f.message()
                 ));
                 scene.variant = Variant::One;
-                (object, directions) = made(Variant::One)?;
+                (object, directions) = made(Variant::One, placeholder)?;
             }
         }
         drop(prepared_target);
