@@ -97,6 +97,7 @@ pub mod progress;
 pub mod rng;
 pub mod table;
 pub mod tangent_space;
+pub mod text;
 pub mod timing;
 pub mod watch;
 pub mod window;

@@ -459,12 +459,14 @@ fn workspace(name: &str) -> (std::path::PathBuf, &'static std::path::Path) {
     (root, real)
 }
 
-/// The launcher's state of a lab, from its files: one Rust task's `todo!()`
-/// gone, one GLSL task's marker gone, and the last grade's points in
-/// `out/grade/results.json`; a lab never graded says so.
+/// The launcher's cards, from the files: one Rust task's `todo!()` gone, one
+/// GLSL task's marker gone, the last grade's points in `out/grade/results.json`
+/// and the two files saved since; a lab never graded says to read the handout.
+/// Each card's picture rendered once with the solution, then kept; French by
+/// default, English where `LABS_LANG` asks.
 #[test]
-fn the_launcher_shows_each_labs_state() {
-    let Some(x) = Xvfb::start("the_launcher_shows_each_labs_state") else {
+fn the_launcher_shows_each_labs_card() {
+    let Some(x) = Xvfb::start("the_launcher_shows_each_labs_card") else {
         return;
     };
     let (root, real) = workspace("desktop_launcher");
@@ -476,26 +478,16 @@ fn the_launcher_shows_each_labs_state() {
     for dir in ["src", "shaders"] {
         std::fs::create_dir_all(to.join(dir)).unwrap();
     }
-    let lib = std::fs::read_to_string(from.join("src/lib.rs")).unwrap();
-    let glsl = std::fs::read_to_string(from.join("shaders/tasks.glsl")).unwrap();
-    // The module's doc names `todo!()` once: not a task.
-    let (rust_tasks, marked) = (
-        lib.matches("todo!(\"").count(),
-        glsl.matches("#pragma labs_todo").count(),
-    );
-    assert!(rust_tasks > 1 && marked > 1, "the skeleton has its tasks");
-    std::fs::write(
-        to.join("src/lib.rs"),
-        lib.replacen("todo!(\"", "unimplemented!(\"", 1),
-    )
-    .unwrap();
-    let pragma = glsl.find("#pragma labs_todo").unwrap();
-    let end = pragma + glsl[pragma..].find('\n').unwrap();
-    std::fs::write(
-        to.join("shaders/tasks.glsl"),
-        format!("{}{}", &glsl[..pragma], &glsl[end..]),
-    )
-    .unwrap();
+    // The other labs' skeletons as they are, where the handout's numbers are read.
+    for other in std::fs::read_dir(real.join("exercises")).unwrap().flatten() {
+        if other.file_name() != lab {
+            std::os::unix::fs::symlink(
+                other.path(),
+                root.join("exercises").join(other.file_name()),
+            )
+            .unwrap();
+        }
+    }
     let cwd = root.join("cwd");
     std::fs::create_dir_all(cwd.join("out/grade")).unwrap();
     let results = serde_json::json!({"score": 3.0, "output": "", "tests": [
@@ -504,43 +496,123 @@ fn the_launcher_shows_each_labs_state() {
         {"name": "planar_mirror.other", "score": 5.0, "max_score": 5.0},
     ]});
     std::fs::write(cwd.join("out/grade/results.json"), results.to_string()).unwrap();
-    let report = root.join("launcher.json");
-    let out = x
-        .command(&root)
-        .args(["launcher", "--screenshot"])
-        .arg(root.join("launcher.png"))
-        .arg("--report")
-        .arg(&report)
-        .current_dir(&cwd)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    // Saved after the grade: the card counts them.
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    let lib = std::fs::read_to_string(from.join("src/lib.rs")).unwrap();
+    let glsl = std::fs::read_to_string(from.join("shaders/tasks.glsl")).unwrap();
+    // The module's doc names `todo!()` once, the GLSL file's header the
+    // marker: neither is a task.
+    let marker = "\n#pragma labs_todo(";
+    let (rust_tasks, marked) = (
+        lib.matches("todo!(\"").count(),
+        glsl.matches(marker).count(),
     );
-    let r: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
-    let state = |name: &str| {
-        r["app"]["labs"]
+    assert!(rust_tasks > 1 && marked > 1, "the skeleton has its tasks");
+    std::fs::write(
+        to.join("src/lib.rs"),
+        lib.replacen("todo!(\"", "unimplemented!(\"", 1),
+    )
+    .unwrap();
+    let pragma = glsl.find(marker).unwrap() + 1;
+    let end = pragma + glsl[pragma..].find('\n').unwrap();
+    std::fs::write(
+        to.join("shaders/tasks.glsl"),
+        format!("{}{}", &glsl[..pragma], &glsl[end..]),
+    )
+    .unwrap();
+    let open = |lang: &str| {
+        let report = root.join(format!("launcher_{lang}.json"));
+        let out = x
+            .command(&root)
+            .args(["launcher", "--screenshot"])
+            .arg(root.join(format!("launcher_{lang}.png")))
+            .arg("--report")
+            .arg(&report)
+            .env("LABS_LANG", lang)
+            .current_dir(&cwd)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let r: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+        r["app"].clone()
+    };
+    let card = |app: &serde_json::Value, name: &str| {
+        app["labs"]
             .as_array()
             .unwrap()
             .iter()
             .find(|l| l["name"] == name)
-            .map(|l| l["state"].as_str().unwrap().to_string())
-            .unwrap()
+            .cloned()
+            .unwrap_or_else(|| panic!("no card of {name}: {app:#}"))
     };
-    assert_eq!(
-        state(lab),
-        format!(
-            "Rust tasks done: 1 of {rust_tasks}; GLSL tasks still marked: {}; last grade 3 / 10 points",
-            marked - 1
-        )
-    );
+    let fr = open("fr");
+    assert_eq!(fr["lang"], "fr");
+    let nm = card(&fr, lab);
+    assert_eq!(nm["rust"], serde_json::json!([1, rust_tasks]), "{nm:#}");
+    assert_eq!(nm["glsl"], serde_json::json!([1, marked]), "{nm:#}");
+    assert_eq!(nm["grade"], serde_json::json!([3.0, 10.0]), "{nm:#}");
+    assert_eq!(nm["changed"], 2, "{nm:#}");
+    let next: Vec<&str> = nm["next"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    // The first task not done, by the handout's numbers: task 1 is done.
     assert!(
-        state("refraction").ends_with("not graded yet (labs grade)"),
-        "{r:#}"
+        next[0].starts_with("La tâche ")
+            && next[0].ends_with("est la suivante.")
+            && !next[0].contains("tâche 1 "),
+        "{next:?}"
     );
+    assert_eq!(
+        next[1], "Notez à nouveau : 2 fichiers ont changé depuis la dernière note.",
+        "{next:?}"
+    );
+    let refraction = card(&fr, "refraction");
+    assert_eq!(refraction["grade"], serde_json::Value::Null);
+    assert_eq!(
+        refraction["next"][0],
+        "Lisez l'énoncé, puis commencez par la tâche 1a (refract)."
+    );
+    let labs = fr["labs"].as_array().unwrap();
+    assert_eq!(labs.len(), 8, "{fr:#}");
+    let unpictured: Vec<&serde_json::Value> =
+        labs.iter().filter(|l| l["picture"] != "kept").collect();
+    assert!(
+        unpictured.is_empty(),
+        "cards without their picture: {unpictured:#?}"
+    );
+    for l in labs {
+        let name = l["name"].as_str().unwrap();
+        let file = std::fs::read_dir(cwd.join("out/launcher"))
+            .unwrap()
+            .flatten()
+            .any(|e| {
+                e.file_name()
+                    .to_string_lossy()
+                    .starts_with(&format!("{name}."))
+            });
+        assert!(file, "{name}: no picture kept under out/launcher/");
+    }
+    // English, the pictures kept from the first time.
+    let en = open("en");
+    assert_eq!(en["lang"], "en");
+    let nm = card(&en, lab);
+    assert_eq!(
+        nm["next"][1], "Grade again: 2 files changed since the last grade.",
+        "{nm:#}"
+    );
+    assert!(en["labs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|l| l["picture"] == "kept"));
 }
 
 /// Grading from the window (`--grade` does what its key G does): the grade runs

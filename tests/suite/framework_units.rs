@@ -1193,6 +1193,44 @@ mod table {
     }
 }
 
+/// From `src/text.rs`.
+mod text {
+    use framework::text::{Lang, Msg};
+
+    #[test]
+    fn text_locales_choose_english_only_where_they_name_it() {
+        for (locale, lang) in [
+            ("en_GB.UTF-8", Lang::En),
+            ("en", Lang::En),
+            ("EN_us", Lang::En),
+            ("fr_FR.UTF-8", Lang::Fr),
+            ("de_DE.UTF-8", Lang::Fr),
+            ("C", Lang::Fr),
+            ("", Lang::Fr),
+        ] {
+            assert_eq!(Lang::of_locale(locale), lang, "{locale:?}");
+        }
+    }
+
+    #[test]
+    fn text_messages_differ_by_language_and_carry_their_numbers() {
+        let m = Msg::GradeAgain { changed: 3 };
+        let (fr, en) = (m.in_lang(Lang::Fr), m.in_lang(Lang::En));
+        assert_ne!(fr, en);
+        assert!(fr.contains('3') && en.contains('3'), "{fr} / {en}");
+        let one = Msg::GradeAgain { changed: 1 }.in_lang(Lang::Fr);
+        assert!(one.contains("un fichier a changé"), "{one}");
+        let task = Msg::NextTask {
+            number: "2b",
+            task: "march",
+        };
+        for lang in Lang::ALL {
+            let t = task.in_lang(lang);
+            assert!(t.contains("2b") && t.contains("march"), "{t}");
+        }
+    }
+}
+
 /// From `src/watch.rs`.
 mod watch {
     #[allow(unused_imports)]

@@ -5,7 +5,7 @@
 //! change, what to draw for a side.
 
 mod compositor;
-mod recorded;
+pub mod recorded;
 mod scenes;
 mod widgets;
 mod window;

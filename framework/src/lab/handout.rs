@@ -42,15 +42,9 @@ pub fn number(lab: &str, task: &str) -> Option<String> {
 
 /// A handout's language: French at `docs/labs/<lab>.md` (the course's), English
 /// beside it at `docs/labs/en/<lab>.md`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Lang {
-    Fr,
-    En,
-}
+pub use crate::text::Lang;
 
 impl Lang {
-    pub const ALL: [Lang; 2] = [Lang::Fr, Lang::En];
-
     /// The handout's path below the workspace root.
     pub fn path(self, lab: &str) -> String {
         match self {

@@ -1,0 +1,164 @@
+//! The words the windows show, in the course's language (French) by default
+//! and in English where the system's locale or `LABS_LANG` asks for it: one
+//! catalogue, each message in both languages side by side, so that no window
+//! writes its own `if french`.
+
+/// A language of the course: French (the course's, the default) or English.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Lang {
+    Fr,
+    En,
+}
+
+impl Lang {
+    pub const ALL: [Lang; 2] = [Lang::Fr, Lang::En];
+
+    /// The language of the windows: `LABS_LANG` (`fr` or `en`) where it is
+    /// set, else the locale's (`LC_ALL`, `LC_MESSAGES`, `LANG`, the first
+    /// set): English where it names English, French otherwise.
+    pub fn ui() -> Lang {
+        let var = |name| std::env::var(name).ok().filter(|v| !v.is_empty());
+        if let Some(chosen) = var("LABS_LANG") {
+            return Self::of_locale(&chosen);
+        }
+        ["LC_ALL", "LC_MESSAGES", "LANG"]
+            .into_iter()
+            .find_map(var)
+            .map_or(Lang::Fr, |l| Self::of_locale(&l))
+    }
+
+    /// `en`, `en_GB.UTF-8`, `English`: English; anything else French.
+    pub fn of_locale(locale: &str) -> Lang {
+        if locale.to_ascii_lowercase().starts_with("en") {
+            Lang::En
+        } else {
+            Lang::Fr
+        }
+    }
+
+    /// Its code, as `LABS_LANG` takes it.
+    pub fn code(self) -> &'static str {
+        match self {
+            Lang::Fr => "fr",
+            Lang::En => "en",
+        }
+    }
+}
+
+/// One message of the windows, with what it says.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Msg<'a> {
+    LauncherTitle,
+    LauncherIntro,
+    Gl(&'a str),
+    Language,
+    Open,
+    Solution,
+    Handout,
+    Grade,
+    Grading,
+    PicturePending,
+    NoPicture,
+    RustTasks { done: usize, total: usize },
+    GlslTasks { done: usize, total: usize },
+    Points { score: f64, max: f64 },
+    NotGraded,
+    ReadTheHandout { number: &'a str, task: &'a str },
+    NextTask { number: &'a str, task: &'a str },
+    GradeAgain { changed: usize },
+    AllDoneGrade,
+    AllDoneGraded,
+    Opened(&'a str),
+    CannotStart(&'a str),
+    GradeFinished(&'a str),
+}
+
+impl Msg<'_> {
+    /// What it says in the windows' language ([`Lang::ui`]).
+    pub fn text(&self) -> String {
+        self.in_lang(Lang::ui())
+    }
+
+    pub fn in_lang(&self, lang: Lang) -> String {
+        let [fr, en] = self.both();
+        match lang {
+            Lang::Fr => fr,
+            Lang::En => en,
+        }
+    }
+
+    /// French, then English.
+    fn both(&self) -> [String; 2] {
+        let s = |fr: &str, en: &str| [fr.to_string(), en.to_string()];
+        match self {
+            Msg::LauncherTitle => s(
+                "Travaux pratiques de rendu temps réel",
+                "Real-time rendering labs",
+            ),
+            Msg::LauncherIntro => s(
+                "Un TP par thème du cours, dans l'ordre des transparents : lisez \
+                 l'énoncé, ouvrez la fenêtre, faites les tâches, notez.",
+                "One lab a topic of the course, in the slides' order: read the \
+                 handout, open the window, do the tasks, grade.",
+            ),
+            Msg::Gl(gl) => [format!("GL : {gl}"), format!("GL: {gl}")],
+            Msg::Language => s("Langue", "Language"),
+            Msg::Open => s("Ouvrir", "Open"),
+            Msg::Solution => s("Solution", "Solution"),
+            Msg::Handout => s("Énoncé", "Handout"),
+            Msg::Grade => s("Noter", "Grade"),
+            Msg::Grading => s("notation en cours…", "grading…"),
+            Msg::PicturePending => s(
+                "image de référence en préparation…",
+                "reference picture on its way…",
+            ),
+            Msg::NoPicture => s("pas d'image de référence", "no reference picture"),
+            Msg::RustTasks { done, total } => [
+                format!("tâches Rust : {done} / {total}"),
+                format!("Rust tasks: {done} / {total}"),
+            ],
+            Msg::GlslTasks { done, total } => [
+                format!("tâches GLSL : {done} / {total}"),
+                format!("GLSL tasks: {done} / {total}"),
+            ],
+            Msg::Points { score, max } => [
+                format!("dernière note : {score} / {max} points"),
+                format!("last grade: {score} / {max} points"),
+            ],
+            Msg::NotGraded => s("pas encore noté", "not graded yet"),
+            Msg::ReadTheHandout { number, task } => [
+                format!("Lisez l'énoncé, puis commencez par la tâche {number} ({task})."),
+                format!("Read the handout, then start with task {number} ({task})."),
+            ],
+            Msg::NextTask { number, task } => [
+                format!("La tâche {number} ({task}) est la suivante."),
+                format!("Task {number} ({task}) is next."),
+            ],
+            Msg::GradeAgain { changed: 1 } => s(
+                "Notez à nouveau : un fichier a changé depuis la dernière note.",
+                "Grade again: one file changed since the last grade.",
+            ),
+            Msg::GradeAgain { changed } => [
+                format!("Notez à nouveau : {changed} fichiers ont changé depuis la dernière note."),
+                format!("Grade again: {changed} files changed since the last grade."),
+            ],
+            Msg::AllDoneGrade => s(
+                "Toutes les tâches sont faites : notez le TP.",
+                "Every task is done: grade the lab.",
+            ),
+            Msg::AllDoneGraded => s(
+                "Toutes les tâches sont faites et notées.",
+                "Every task is done and graded.",
+            ),
+            Msg::Opened(what) => [format!("ouvert : {what}"), format!("opened: {what}")],
+            Msg::CannotStart(why) => [
+                format!("impossible de lancer : {why}"),
+                format!("cannot start: {why}"),
+            ],
+            Msg::GradeFinished(lab) => [
+                format!("{lab} : notation terminée"),
+                format!("{lab}: graded"),
+            ],
+        }
+    }
+}
