@@ -149,10 +149,11 @@ fn cli_render_planar_mirror_scenes_and_the_skeleton() {
     assert_drawn(&dir);
     let meta = results(&dir.join("render.json"));
     assert_eq!(meta["scenes"].as_array().unwrap().len(), 7);
-    // The skeleton draws the scene without its mirror, and says why.
+    // The skeleton draws the mirror's placeholder, and says why.
     let (ok, err) = render("planar_mirror", &dir, false, "front");
     assert!(
-        ok && err.contains("drawn without the mirror: not implemented"),
+        ok && err
+            .contains("the mirror drawn grey and striped, without its passes: not implemented"),
         "{err}"
     );
 }

@@ -1,18 +1,44 @@
-//! What the scaffold shows of a skeleton: every scene of the environment labs
-//! draws its object where the solution's is, never the background alone (a
-//! refraction that bends nothing would leave a student a scene they could not
-//! tell from a broken window).
+//! What the scaffold shows of a skeleton: every named scene of every lab draws
+//! its object where the solution's is, never the background alone (a
+//! refraction that bends nothing, a mirror whose passes are not written, would
+//! leave a student a scene they could not tell from a broken window).
 
 use crate::common;
-use framework::envmap::sky;
+use framework::lab::background::background_only;
 use framework::lab::Side;
 
-/// The environment labs, whose objects `sky::background_only` hides.
-const LABS: [&str; 4] = [
-    "environment_mapping",
-    "dynamic_reflections",
-    "refraction",
-    "glossy_reflections",
+/// The scenes that show no object over a background, and why the test passes
+/// over them: it checks that these, and only these, are the same with the
+/// objects left out.
+const NO_OBJECT: [(&str, &str); 10] = [
+    (
+        "normal_map_generation.brick_normals",
+        "a normal map, computed on the CPU",
+    ),
+    (
+        "normal_map_generation.bumpy_sphere_map",
+        "a baked normal map",
+    ),
+    ("normal_map_generation.bunny_map", "a baked normal map"),
+    ("normal_map_generation.scan_map", "a baked normal map"),
+    (
+        "normal_map_generation.scan_misses",
+        "the bake's misses, a map",
+    ),
+    (
+        "relief_mapping.ground_truth",
+        "the CPU's ray tracing, the same on both sides",
+    ),
+    ("planar_mirror.off_screen", "the mirror is out of view"),
+    ("planar_mirror.behind", "the mirror is behind the camera"),
+    (
+        "planar_mirror.facing_mirrors",
+        "the framework's recursion, the same on both sides",
+    ),
+    (
+        "planar_mirror.facing_mirrors_stencil",
+        "the recursion's stencil, the same on both sides",
+    ),
 ];
 
 /// Side of the pictures: enough pixels to count, few enough for llvmpipe.
@@ -33,8 +59,9 @@ fn scaffold_skeleton_scenes_show_their_objects() {
     let (_lock, gl) = common::gl();
     let mut failures = vec![];
     let mut scenes = 0;
-    for name in LABS {
-        let lab = labs::find(name).expect("a lab of the table");
+    let mut data = vec![];
+    for lab in labs::LABS {
+        let name = lab.info().name;
         for scene in lab.info().scenes {
             scenes += 1;
             let picture = |side| {
@@ -43,8 +70,15 @@ fn scaffold_skeleton_scenes_show_their_objects() {
                     .0
             };
             let solution = picture(Side::Solution);
-            let background = sky::background_only(|| picture(Side::Solution));
+            let background = background_only(|| picture(Side::Solution));
             let skeleton = picture(Side::Exercise);
+            let sizes = [&solution, &background, &skeleton].map(|p| p.dimensions());
+            if sizes.iter().any(|d| *d != sizes[0]) {
+                failures.push(format!(
+                    "{name}.{scene}: the pictures' sizes differ, {sizes:?}"
+                ));
+                continue;
+            }
             // Where the solution's object is: where it changes the picture.
             let object: Vec<(u32, u32)> = solution
                 .enumerate_pixels()
@@ -55,8 +89,10 @@ fn scaffold_skeleton_scenes_show_their_objects() {
                 .iter()
                 .filter(|&&(x, y)| differs(skeleton.get_pixel(x, y), background.get_pixel(x, y)))
                 .count();
-            // The object covers a tenth of the picture at least in every scene.
-            if object.len() < (SIZE.0 * SIZE.1 / 10) as usize {
+            if object.is_empty() {
+                data.push(format!("{name}.{scene}"));
+            } else if object.len() < (SIZE.0 * SIZE.1 / 20) as usize {
+                // Every object covers a twentieth of its picture at least.
                 failures.push(format!(
                     "{name}.{scene}: the solution's object changes only {} of {} pixels",
                     object.len(),
@@ -71,6 +107,13 @@ fn scaffold_skeleton_scenes_show_their_objects() {
                 ));
             }
         }
+    }
+    let listed: Vec<String> = NO_OBJECT.iter().map(|(s, _)| s.to_string()).collect();
+    if data != listed {
+        failures.push(format!(
+            "the scenes the same without their objects are {data:?}, not those listed \
+             here, {listed:?}"
+        ));
     }
     assert!(
         failures.is_empty(),

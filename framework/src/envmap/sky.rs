@@ -127,35 +127,10 @@ pub trait Drawn {
     }
 }
 
-thread_local! {
-    static BACKGROUND_ONLY: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
-}
-
-/// `draw` with [`draw_object`] drawing nothing on this thread: the scene's
-/// background alone, which the test of the skeletons' pictures compares them
-/// with where the solution's object is.
-pub fn background_only<T>(draw: impl FnOnce() -> T) -> T {
-    struct Reset;
-    impl Drop for Reset {
-        fn drop(&mut self) {
-            BACKGROUND_ONLY.set(false);
-        }
-    }
-    let _reset = Reset;
-    BACKGROUND_ONLY.set(true);
-    draw()
-}
-
-/// Whether this thread draws within [`background_only`]: the labs' objects
-/// are then not drawn.
-pub fn hides_objects() -> bool {
-    BACKGROUND_ONLY.get()
-}
-
 /// Draws `mesh` over what the target holds: depth test `GL_LESS` with depth
 /// writes, back faces culled (culling disabled again after).
 pub fn draw_object(gl: &Context, mesh: &GpuMesh) {
-    if hides_objects() {
+    if crate::lab::background::hides_objects() {
         return;
     }
     // SAFETY: plain state on the current context.

@@ -3,6 +3,7 @@
 //! `labs` binary's table. The CLI, the worker, the grader, the submission builder,
 //! the launcher and the tests take everything from that row.
 
+pub mod background;
 pub mod handout;
 pub mod mixed;
 pub mod splice;

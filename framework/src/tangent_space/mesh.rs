@@ -39,6 +39,9 @@ pub fn draw_mesh(
     light_view: Vec3,
     aspect: f32,
 ) {
+    if crate::lab::background::hides_objects() {
+        return;
+    }
     let view = camera.view();
     prog.bind();
     prog.set_mat4("u_model", model);

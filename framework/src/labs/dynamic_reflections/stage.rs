@@ -109,7 +109,7 @@ impl Stage {
     /// The mirror sphere with the cube map `cube` (culling off: drawn into its
     /// own cube map, its inside would cover every face).
     pub fn draw_mirror(&self, cube: glow::Texture, view: Mat4, projection: Mat4) {
-        if crate::envmap::sky::hides_objects() {
+        if crate::lab::background::hides_objects() {
             return;
         }
         let p = &self.mirror;

@@ -370,7 +370,7 @@ impl Prepared {
         let gl = &self.gl;
         let (view, projection) = (camera.view(), camera.projection(aspect));
         let draw_object = || {
-            if crate::envmap::sky::hides_objects() {
+            if crate::lab::background::hides_objects() {
                 return;
             }
             self.bind_environment(&self.object, view);

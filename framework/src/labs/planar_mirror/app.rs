@@ -271,12 +271,16 @@ impl Comparison for App<'_> {
             let size = (w as u32, h as u32);
             let drawn = passes::draw(gl, self.sides[i].0, g, &s, size, Default::default());
             if let Err(f) = drawn {
-                // A task not done yet: the scene without its mirror, as `labs render`
+                // A task not done yet: the scene with the mirror's placeholder, as `labs render`
                 // draws it (no task runs without the mirror; the solution's are handed in).
-                notes.push(format!("drawn without the mirror: {}", f.message()));
+                notes.push(format!(
+                    "the mirror drawn grey and striped, without its passes: {}",
+                    f.message()
+                ));
                 passes::restore(gl);
                 let alone = passes::Options {
                     mirror: false,
+                    placeholder: true,
                     ..Default::default()
                 };
                 if let Err(f) = passes::draw(gl, self.sides[1].0, g, &s, size, alone) {

@@ -123,6 +123,10 @@ pub fn render(
         ));
     }
     let s = scene::scene(name).ok_or_else(|| crate::err!("no scene `{name}`"))?;
+    if crate::lab::background::hides_objects() {
+        let plain = plain::without_mirror(gl, solution_glsl, &s, size, plain::Mirror::Left)?;
+        return Ok((plain, vec![]));
+    }
     let mut notes = vec![];
     let frame = |t: &dyn Tasks| -> Result<passes::Frame, grading::Failure> {
         let gpu = passes::GpuScene::new(gl, glsl, &s)?;
@@ -136,8 +140,15 @@ pub fn render(
     match frame(tasks) {
         Ok(f) => Ok((f.image, notes)),
         Err(f) => {
-            notes.push(format!("drawn without the mirror: {}", f.message()));
-            Ok((plain::without_mirror(gl, solution_glsl, &s, size)?, notes))
+            notes.push(format!(
+                "the mirror drawn grey and striped, without its passes: {}",
+                f.message()
+            ));
+            let mirror = plain::Mirror::Placeholder;
+            Ok((
+                plain::without_mirror(gl, solution_glsl, &s, size, mirror)?,
+                notes,
+            ))
         }
     }
 }

@@ -32,6 +32,8 @@ pub struct Options<'a> {
     pub skip: bool,
     /// `false`: no mirror at all, the scene alone (the benchmark's baseline).
     pub mirror: bool,
+    /// With `mirror` false: the mirror drawn as the skeleton's placeholder.
+    pub placeholder: bool,
     /// The framebuffer whose stencil is read when the reflected pass starts.
     pub capture: Option<&'a Framebuffer>,
 }
@@ -42,6 +44,7 @@ impl Default for Options<'_> {
             mode: Mode::Normal,
             skip: true,
             mirror: true,
+            placeholder: false,
             capture: None,
         }
     }
@@ -290,6 +293,7 @@ pub fn draw(
         mode,
         skip,
         mirror,
+        placeholder,
         capture,
     } = o;
     // SAFETY: plain state calls on the current context.
@@ -335,6 +339,11 @@ pub fn draw(
         Some(_) if mirror => crate::grading::catch(|| tasks.draw_with_mirror(gl, &mut passes))?,
         // Nothing of the mirror can show (or there is none): no stencil, no reflected pass.
         _ => passes.scene(),
+    }
+    if placeholder && !mirror {
+        passes.set_common(passes.view, NO_CLIP);
+        passes.gpu.program.set_i32("u_flat", 2);
+        passes.gpu.mirror.draw();
     }
     Ok(Drawn {
         counts: passes.counts,

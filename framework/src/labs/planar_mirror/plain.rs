@@ -11,6 +11,18 @@ use glam::{Vec3, Vec4};
 use glow::HasContext;
 use std::path::Path;
 
+/// What [`draw`] draws of the mirror.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum Mirror {
+    /// Nothing: the wall shows where the mirror is.
+    Left,
+    /// Flat magenta, the reference's mark of where the mirror is.
+    Marked,
+    /// common/placeholder.glsl's grey stripes: the skeleton's mirror while its
+    /// tasks are not done.
+    Placeholder,
+}
+
 /// Draws meshes with the lab's program on the solution's GLSL in `glsl` (nothing
 /// here clips).
 pub(super) fn draw(
@@ -20,7 +32,7 @@ pub(super) fn draw(
     meshes: &[(MeshData, Vec3)],
     light: Vec3,
     size: (u32, u32),
-    mirror_flat: bool,
+    mirror: Mirror,
 ) -> Result<image::RgbaImage, Failure> {
     let prog = super::passes::program(gl, glsl)?;
     render_rgba8(gl, size, || {
@@ -45,9 +57,9 @@ pub(super) fn draw(
             prog.set_vec3("u_albedo", *albedo);
             gpu.draw();
         }
-        if mirror_flat {
+        if mirror != Mirror::Left {
             let gpu = GpuMesh::new(gl, &s.mirror.mesh())?;
-            prog.set_i32("u_flat", 1);
+            prog.set_i32("u_flat", if mirror == Mirror::Marked { 1 } else { 2 });
             prog.set_vec3("u_albedo", Vec3::new(1.0, 0.0, 1.0));
             prog.set_f32("u_alpha", 1.0);
             gpu.draw();
@@ -56,17 +68,19 @@ pub(super) fn draw(
     })
 }
 
-/// The scene as if the mirror were a plain part of the wall.
-pub fn without_mirror(
+/// The scene without the mirror's passes: the mirror a plain part of the wall
+/// (`Mirror::Left`) or the skeleton's placeholder (`Mirror::Placeholder`).
+pub(super) fn without_mirror(
     gl: &Context,
     glsl: &Path,
     s: &Scene,
     size: (u32, u32),
+    mirror: Mirror,
 ) -> Result<image::RgbaImage, Failure> {
     let all: Vec<(MeshData, Vec3)> = s
         .objects
         .iter()
         .map(|o| (o.mesh.clone(), o.albedo))
         .collect();
-    draw(gl, glsl, s, &all, s.light, size, false)
+    draw(gl, glsl, s, &all, s.light, size, mirror)
 }

@@ -4,7 +4,7 @@
 //! the pixels where the mirror is the nearest surface, with the mirror's tint
 //! blended as the GL blend unit does.
 
-use super::plain::draw;
+use super::plain::{draw, Mirror};
 use super::scene::{self, householder, Scene};
 use crate::geometry::{self, MeshData};
 use crate::grading::Failure;
@@ -40,7 +40,7 @@ pub fn coverage(
     s: &Scene,
     size: (u32, u32),
 ) -> Result<Vec<bool>, Failure> {
-    let img = draw(gl, glsl, s, &[], s.light, size, true)?;
+    let img = draw(gl, glsl, s, &[], s.light, size, Mirror::Marked)?;
     Ok(img.pixels().map(|p| p.0 == [255, 0, 255, 255]).collect())
 }
 
@@ -59,7 +59,7 @@ pub fn frame(
     // The scene with the mirror drawn last in a colour of its own: its pixels are
     // the mask, and every other pixel is the scene's own (all the mask's are
     // replaced below).
-    let marked = draw(gl, glsl, s, &all, s.light, size, true)?;
+    let marked = draw(gl, glsl, s, &all, s.light, size, Mirror::Marked)?;
     let mask: Vec<bool> = marked.pixels().map(|p| p.0 == [255, 0, 255, 255]).collect();
     let m = householder(s.mirror.normal, s.mirror.center);
     let front: Vec<(MeshData, Vec3)> = s
@@ -75,7 +75,7 @@ pub fn frame(
         .collect();
     // The light mirrored too: n' · l' = n · l, the object lit as it is.
     let light = Mat3::from_mat4(m) * s.light;
-    let reflection = draw(gl, glsl, s, &front, light, size, false)?;
+    let reflection = draw(gl, glsl, s, &front, light, size, Mirror::Left)?;
     let mut out = marked;
     let tint = scene::TINT.to_array().map(|c| c * 255.0);
     let a = scene::TINT_ALPHA;

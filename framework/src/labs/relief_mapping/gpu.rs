@@ -229,6 +229,10 @@ impl GpuLab {
             gl.enable(glow::DEPTH_TEST);
             gl.disable(glow::CULL_FACE);
             let mesh = match s.shape {
+                _ if crate::lab::background::hides_objects() => {
+                    gl.disable(glow::DEPTH_TEST);
+                    return Ok(());
+                }
                 Shape::Plane => &self.polygon,
                 Shape::Sphere => &self.sphere,
                 Shape::Cylinder => &self.cylinder,

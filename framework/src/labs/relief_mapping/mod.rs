@@ -251,7 +251,11 @@ pub fn render(
         for &v in variants {
             let missing = lab.missing(v)?;
             if !missing.is_empty() {
-                notes.push(format!("{}: not implemented yet: {missing}", v.name()));
+                notes.push(format!(
+                    "{}: not implemented yet: {missing} (its panel grey and striped)",
+                    v.name()
+                ));
+                panels.push((v.name(), uv_error::placeholder_panel(size)));
                 continue;
             }
             let uv = lab.render_uv(v, &s, &settings, size)?;

@@ -94,3 +94,13 @@ pub fn uv_error_picture(
     }
     img
 }
+
+/// The panel of a search whose tasks are not done yet: the grey stripes of
+/// `shaders/common/placeholder.glsl` (its two greys, sRGB-encoded, on
+/// 6-pixel diagonal stripes), so that the montage keeps its layout.
+pub fn placeholder_panel((w, h): (u32, u32)) -> image::RgbaImage {
+    image::RgbaImage::from_fn(w, h, |x, y| {
+        let v = if ((x + y) / 6) % 2 == 0 { 89 } else { 130 };
+        image::Rgba([v, v, v, 255])
+    })
+}
