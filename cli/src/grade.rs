@@ -6,6 +6,7 @@ use crate::sandbox::Sandbox;
 use framework::core::sealed::{self, Handoff};
 use framework::grading::{Failure, Outcome, Results, TestResult};
 use framework::lab::{splice, Lab, Probe, Side};
+use framework::text::Msg;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -813,13 +814,23 @@ pub fn write_report(results: &Results, out: &Path) -> Result<PathBuf, String> {
             .replace('<', "&lt;")
             .replace('>', "&gt;")
     };
+    let title = Msg::ReportTitle.text();
+    let columns: String = Msg::ReportColumns
+        .text()
+        .split('|')
+        .map(|c| format!("<th>{}</th>", esc(c)))
+        .collect();
+    let lang = framework::text::Lang::ui().code();
     let mut html = format!(
-        "<!doctype html><meta charset=utf-8><title>Grade report</title>\
+        "<!doctype html><html lang={lang}><meta charset=utf-8><title>{title}</title>\
          <style>body{{font-family:sans-serif;margin:2em}}td,th{{padding:4px 8px;vertical-align:top;border-bottom:1px solid #ddd}}\
          .fail{{color:#b00}}.pass{{color:#070}}td.pics{{white-space:nowrap}}img{{width:160px;margin-right:4px;image-rendering:pixelated}}pre{{white-space:pre-wrap;margin:0}}</style>\
-         <h1>Grade report</h1><p><b>{} / {}</b> points. {}</p><table><tr><th>test</th><th>score</th><th>message</th><th>reference · yours · FLIP</th></tr>",
-        fmt(results.score),
-        fmt(results.max_score()),
+         <h1>{title}</h1><p><b>{}</b>. {}</p><table><tr>{columns}</tr>",
+        esc(&Msg::Total {
+            score: results.score,
+            max: results.max_score(),
+        }
+        .text()),
         esc(&results.output)
     );
     for t in &results.tests {

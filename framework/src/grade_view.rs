@@ -9,6 +9,7 @@ use crate::core::texture::ColorSpace;
 use crate::core::{Program, Texture2d};
 use crate::grading::Results;
 use crate::lab::Side;
+use crate::text::Msg;
 use crate::Context;
 use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
@@ -140,17 +141,19 @@ impl GradeView {
     /// The button (and key G), then the running grade or the last one's table.
     pub fn panel(&mut self, ui: &mut egui::Ui, gl: &Context) {
         let key = ui.input(|i| i.key_pressed(egui::Key::G));
-        if ui.button("Grade this lab (G)").clicked() || key {
+        if ui.button(Msg::GradeThisLab.text()).clicked() || key {
             self.start();
         }
         if let Some((_, since)) = &self.running {
             ui.horizontal(|ui| {
                 ui.spinner();
-                ui.label(format!(
-                    "labs grade {}: {:.0} s",
-                    self.lab,
-                    since.elapsed().as_secs_f64()
-                ));
+                ui.label(
+                    Msg::GradeRunning {
+                        lab: self.lab,
+                        seconds: since.elapsed().as_secs_f64(),
+                    }
+                    .text(),
+                );
             });
             ui.ctx()
                 .request_repaint_after(std::time::Duration::from_millis(250));
@@ -163,12 +166,14 @@ impl GradeView {
             }
             Some(Ok(r)) => r,
         };
-        ui.strong(format!(
-            "{} / {} points",
-            results.score,
-            results.max_score()
-        ));
-        if self.shown.is_some() && ui.button("back to the scene").clicked() {
+        ui.strong(
+            Msg::Total {
+                score: results.score,
+                max: results.max_score(),
+            }
+            .text(),
+        );
+        if self.shown.is_some() && ui.button(Msg::BackToScene.text()).clicked() {
             self.shown = None;
         }
         let mut clicked = None;
@@ -184,7 +189,9 @@ impl GradeView {
                     let name = format!("{} {} / {}", t.name, t.score, t.max_score);
                     if t.pictures.is_some() {
                         let selected = self.shown.as_ref().is_some_and(|(s, _)| *s == i);
-                        let text = egui::RichText::new(name + "  (pictures)").color(colour);
+                        let text =
+                            egui::RichText::new(format!("{name}  {}", Msg::WithPictures.text()))
+                                .color(colour);
                         if ui.selectable_label(selected, text).clicked() {
                             clicked = Some(i);
                         }

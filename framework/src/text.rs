@@ -71,6 +71,26 @@ pub enum Msg<'a> {
     Opened(&'a str),
     CannotStart(&'a str),
     GradeFinished(&'a str),
+    // The lab windows' panel.
+    Slides(&'a str),
+    DragHint,
+    Reloaded { count: u32, seconds: f64 },
+    EveryTaskDone,
+    ShaderError,
+    Exposure,
+    Scene,
+    View,
+    ViewExercise,
+    ViewReference,
+    ViewDifference,
+    // The grade, in the window and in the HTML report.
+    GradeThisLab,
+    GradeRunning { lab: &'a str, seconds: f64 },
+    Total { score: f64, max: f64 },
+    BackToScene,
+    WithPictures,
+    ReportTitle,
+    ReportColumns,
 }
 
 impl Msg<'_> {
@@ -155,6 +175,45 @@ impl Msg<'_> {
                 format!("impossible de lancer : {why}"),
                 format!("cannot start: {why}"),
             ],
+            Msg::Slides(slides) => [
+                format!("transparents « {slides} »"),
+                format!("slides \"{slides}\""),
+            ],
+            Msg::DragHint => s(
+                "Faites glisser pour tourner autour de la scène, molette pour zoomer.",
+                "Drag to orbit, scroll to zoom.",
+            ),
+            Msg::Reloaded { count, seconds } => [
+                format!("shaders rechargés {count} fois, la dernière {seconds:.2} s après la sauvegarde"),
+                format!("shaders reloaded {count} times, the last {seconds:.2} s after the save"),
+            ],
+            Msg::EveryTaskDone => s("Toutes les tâches sont faites.", "Every task is done."),
+            Msg::ShaderError => s(
+                "Erreur de shader : la vue garde la dernière version qui compilait, s'il y en a une.",
+                "Shader error: the view keeps the last version that compiled, if one did.",
+            ),
+            Msg::Exposure => s("exposition", "exposure"),
+            Msg::Scene => s("Scène", "Scene"),
+            Msg::View => s("Vue", "View"),
+            Msg::ViewExercise => s("votre exercice (E)", "your exercise (E)"),
+            Msg::ViewReference => s("la référence (R)", "the reference (R)"),
+            Msg::ViewDifference => s("leur différence ×8 (D)", "their difference ×8 (D)"),
+            Msg::GradeThisLab => s("Noter ce TP (G)", "Grade this lab (G)"),
+            Msg::GradeRunning { lab, seconds } => [
+                format!("labs grade {lab} : {seconds:.0} s"),
+                format!("labs grade {lab}: {seconds:.0} s"),
+            ],
+            Msg::Total { score, max } => [
+                format!("{score} / {max} points"),
+                format!("{score} / {max} points"),
+            ],
+            Msg::BackToScene => s("retour à la scène", "back to the scene"),
+            Msg::WithPictures => s("(images)", "(pictures)"),
+            Msg::ReportTitle => s("Rapport de notation", "Grade report"),
+            Msg::ReportColumns => s(
+                "test|points|message|référence · la vôtre · FLIP",
+                "test|score|message|reference · yours · FLIP",
+            ),
             Msg::GradeFinished(lab) => [
                 format!("{lab} : notation terminée"),
                 format!("{lab}: graded"),

@@ -153,7 +153,7 @@ impl Launcher {
                 ui.vertical(|ui| {
                     ui.label(egui::RichText::new(format!("{}. {}", k + 1, info.name)).strong());
                     ui.weak(match self.lang {
-                        Lang::Fr => format!("transparents « {} »", info.slides),
+                        Lang::Fr => self.say(Msg::Slides(info.slides)),
                         Lang::En => info.title.to_string(),
                     });
                     for (glsl, msg) in [(false, true), (true, false)] {

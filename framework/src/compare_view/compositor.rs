@@ -4,6 +4,7 @@
 
 use crate::core::shader::ShaderSpec;
 use crate::core::{Framebuffer, Program, Texture2d};
+use crate::text::Msg;
 use crate::Context;
 use glam::Vec2;
 use glow::HasContext;
@@ -28,10 +29,10 @@ impl CompareView {
     /// The three views as buttons, and their keys.
     pub fn panel(&mut self, ui: &mut egui::Ui) {
         let v = &mut self.view;
-        ui.label("View");
-        ui.selectable_value(v, View::Exercise, "your exercise (E)");
-        ui.selectable_value(v, View::Reference, "the reference (R)");
-        ui.selectable_value(v, View::Difference, "their difference ×8 (D)");
+        ui.label(Msg::View.text());
+        ui.selectable_value(v, View::Exercise, Msg::ViewExercise.text());
+        ui.selectable_value(v, View::Reference, Msg::ViewReference.text());
+        ui.selectable_value(v, View::Difference, Msg::ViewDifference.text());
         ui.input(|i| {
             for (key, view) in [
                 (egui::Key::E, View::Exercise),

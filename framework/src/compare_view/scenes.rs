@@ -5,6 +5,7 @@
 use super::{combo, draw_flat, slot, Comparison};
 use crate::core::{ColorSpace, Program, Texture2d};
 use crate::lab::{Lab, Side};
+use crate::text::Msg;
 use crate::Context;
 
 struct Scenes<'a, L: ?Sized> {
@@ -43,7 +44,7 @@ impl<L: Lab + ?Sized> Comparison for Scenes<'_, L> {
     fn controls(&mut self, ui: &mut egui::Ui) -> bool {
         let names: Vec<(&'static str, &'static str)> =
             self.lab.info().scenes.iter().map(|&s| (s, s)).collect();
-        combo(ui, "Scene", &mut self.scene, &names)
+        combo(ui, &Msg::Scene.text(), &mut self.scene, &names)
     }
 
     fn prepare(&mut self, gl: &Context, size: (u32, u32), notes: &mut Vec<String>) {

@@ -3,11 +3,12 @@
 
 use crate::camera::OrbitCamera;
 use crate::lab::Side;
+use crate::text::Msg;
 
 /// A window's notes, or that every task is done when there are none.
 pub fn notes_panel(ui: &mut egui::Ui, notes: &[String]) {
     if notes.is_empty() {
-        ui.label("Every task is done.");
+        ui.label(Msg::EveryTaskDone.text());
     }
     for n in notes {
         ui.colored_label(egui::Color32::from_rgb(230, 160, 60), n);
@@ -21,7 +22,7 @@ pub(super) fn errors_panel(ui: &mut egui::Ui, errors: &[String]) {
     }
     ui.colored_label(
         egui::Color32::from_rgb(240, 90, 80),
-        "Shader error: the view keeps the last version that compiled, if one did.",
+        Msg::ShaderError.text(),
     );
     for e in errors {
         ui.add(
@@ -76,7 +77,7 @@ pub fn number_combo(ui: &mut egui::Ui, label: &str, value: &mut u32, options: &[
 /// The exposure's slider, logarithmic from `min` to 4; returns whether it moved.
 pub fn exposure(ui: &mut egui::Ui, value: &mut f32, min: f32) -> bool {
     let slider = egui::Slider::new(value, min..=4.0).logarithmic(true);
-    ui.add(slider.text("exposure")).changed()
+    ui.add(slider.text(Msg::Exposure.text())).changed()
 }
 
 /// For [`Comparison::scene`] where a window's settings are a scene struct:

@@ -6,6 +6,7 @@ use super::widgets::{errors_panel, note, notes_panel};
 use super::Comparison;
 use crate::camera::OrbitCamera;
 use crate::lab::Side;
+use crate::text::Msg;
 use crate::window::WindowApp;
 use crate::Context;
 
@@ -133,8 +134,16 @@ impl<C: Comparison> WindowApp for Window<C> {
     }
 
     fn panel(&mut self, ui: &mut egui::Ui, gl: &Context) {
-        ui.heading(self.info.title);
-        ui.weak(format!("GL: {}", gl.describe()));
+        match crate::text::Lang::ui() {
+            crate::text::Lang::Fr => {
+                ui.heading(self.info.name);
+                ui.label(Msg::Slides(self.info.slides).text());
+            }
+            crate::text::Lang::En => {
+                ui.heading(self.info.title);
+            }
+        }
+        ui.weak(Msg::Gl(&gl.describe()).text());
         ui.separator();
         self.stale |= self.lab.controls(ui);
         if let Some(m) = &self.measured {
@@ -145,14 +154,17 @@ impl<C: Comparison> WindowApp for Window<C> {
         self.grade.panel(ui, gl);
         ui.separator();
         if self.lab.camera().is_some() {
-            ui.label("Drag to orbit, scroll to zoom.");
+            ui.label(Msg::DragHint.text());
         }
         ui.separator();
         if let Some(t) = self.reload.seconds {
-            ui.weak(format!(
-                "shaders reloaded {} times, the last {:.2} s after the save",
-                self.reload.count, t
-            ));
+            ui.weak(
+                Msg::Reloaded {
+                    count: self.reload.count,
+                    seconds: t,
+                }
+                .text(),
+            );
         }
         errors_panel(ui, &self.reload.errors);
         // Nothing noted but an error is no task done.

@@ -174,13 +174,18 @@ fn workflow(lab: &str, lang: Lang, glsl: bool, rust: bool) -> String {
         });
     }
     parts.push(match lang {
-        Lang::Fr => "**G** note le TP depuis la fenêtre ; un test marqué « (pictures) », cliqué, montre sous **E** / **R** / **D** votre image, la référence et la carte FLIP".to_string(),
+        Lang::Fr => "**G** note le TP depuis la fenêtre ; un test marqué « (images) », cliqué, montre sous **E** / **R** / **D** votre image, la référence et la carte FLIP".to_string(),
         Lang::En => "**G** grades the lab from the window; a test marked \"(pictures)\", clicked, shows under **E** / **R** / **D** yours, the reference and the FLIP heat map".to_string(),
     });
     said += &format!(
         " {}.",
         parts.join(if lang == Lang::Fr { " ; " } else { "; " })
     );
+    // The windows speak the course's language; the grader's messages do not yet.
+    said += match lang {
+        Lang::Fr => " La fenêtre et le lanceur parlent français (`LABS_LANG=en` pour l'anglais) ; les messages du correcteur, test par test, restent en anglais.",
+        Lang::En => " The window and the launcher speak French unless the locale or `LABS_LANG=en` asks for English; the grader's messages, test by test, are in English.",
+    };
     said
 }
 
