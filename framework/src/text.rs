@@ -45,6 +45,131 @@ impl Lang {
     }
 }
 
+/// The words of the labs' own controls (their combo boxes, sliders and check
+/// boxes, and the options they offer): each English label beside its French,
+/// the course's terms. A label missing here shows in English; the suite
+/// checks that every label written in a lab's window has its row.
+pub const GLOSSARY: &[(&str, &str)] = &[
+    ("Scene", "Scène"),
+    ("Cube map face", "Face de la carte cubique"),
+    ("markers' distance", "distance des repères"),
+    (
+        "move the orbiter (moving scene)",
+        "faire tourner le satellite (scène mobile)",
+    ),
+    (
+        "render only the faces that changed",
+        "ne rendre que les faces qui ont changé",
+    ),
+    (
+        "one face a frame (time-sliced)",
+        "une face par image (rendu étalé)",
+    ),
+    (
+        "from the mirror's size on screen",
+        "d'après la taille du miroir à l'écran",
+    ),
+    ("Object", "Objet"),
+    ("Stored as", "Stockée en"),
+    ("reflected vector per vertex", "vecteur réfléchi par sommet"),
+    ("cube map", "carte cubique"),
+    (
+        "sphere map (one hemisphere's image)",
+        "carte sphérique (image d'un hémisphère)",
+    ),
+    (
+        "dual paraboloid (two hemispheres)",
+        "double paraboloïde (deux hémisphères)",
+    ),
+    ("latitude-longitude", "latitude-longitude"),
+    ("sphere", "sphère"),
+    ("torus", "tore"),
+    ("Environment", "Environnement"),
+    ("Method", "Méthode"),
+    ("Lobe", "Lobe"),
+    ("Samples", "Échantillons"),
+    ("roughness", "rugosité"),
+    ("index of refraction", "indice de réfraction"),
+    (
+        "filtered importance sampling (task 4)",
+        "échantillonnage préférentiel filtré (tâche 4)",
+    ),
+    ("prefiltered map (task 3)", "carte préfiltrée (tâche 3)"),
+    (
+        "sampled per pixel (task 2)",
+        "échantillonné par pixel (tâche 2)",
+    ),
+    ("glossy refraction (task 5)", "réfraction glossy (tâche 5)"),
+    ("city (Poly Haven, CC0)", "ville (Poly Haven, CC0)"),
+    (
+        "small bright sun (fireflies)",
+        "petit soleil très brillant (lucioles)",
+    ),
+    ("GGX", "GGX"),
+    ("Phong (Ashikhmin & Ghosh)", "Phong (Ashikhmin & Ghosh)"),
+    ("Source", "Source"),
+    ("Show", "Afficher"),
+    ("strength (texels)", "intensité (texels)"),
+    ("cage", "cage"),
+    ("dilation rounds", "passes de dilatation"),
+    ("Material", "Matériau"),
+    (
+        "brick normal map (tangent space)",
+        "carte de normales de briques (espace tangent)",
+    ),
+    (
+        "no normal map (vertex normals)",
+        "sans carte de normales (normales aux sommets)",
+    ),
+    ("flat normal map", "carte de normales plate"),
+    (
+        "object-space map of the sphere",
+        "carte de la sphère en espace objet",
+    ),
+    ("bounces", "rebonds"),
+    ("Index of refraction", "Indice de réfraction"),
+    ("March steps", "Pas de la marche"),
+    ("bisections", "bissections"),
+    ("bunny (Stanford scan)", "lapin (scan de Stanford)"),
+    (
+        "one interface (front faces only)",
+        "une interface (faces avant seules)",
+    ),
+    (
+        "two interfaces (Oliveira & Brauwers)",
+        "deux interfaces (Oliveira & Brauwers)",
+    ),
+    (
+        "two, exit guessed (Wyman's d_V)",
+        "deux, sortie estimée (d_V de Wyman)",
+    ),
+    ("1.0 (no bend)", "1,0 (sans déviation)"),
+    ("1.33 water", "1,33 eau"),
+    ("1.5 glass", "1,5 verre"),
+    ("1.8 dense flint", "1,8 flint dense"),
+    ("2.42 diamond", "2,42 diamant"),
+    ("from its size on screen", "d'après sa taille à l'écran"),
+    ("Variant", "Variante"),
+    ("scale", "échelle"),
+    ("min layers", "couches min."),
+    ("max layers", "couches max."),
+    ("refinements", "raffinements"),
+    ("tess. level", "niveau de tessellation"),
+    ("analytic (closed form)", "analytique (forme close)"),
+];
+
+/// `english`, a label of [`GLOSSARY`], in the windows' language: itself where
+/// they speak English or where the glossary has no row for it.
+pub fn tr(english: &str) -> &str {
+    match Lang::ui() {
+        Lang::En => english,
+        Lang::Fr => GLOSSARY
+            .iter()
+            .find(|(en, _)| *en == english)
+            .map_or(english, |(_, fr)| fr),
+    }
+}
+
 /// One message of the windows, with what it says.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Msg<'a> {

@@ -1195,7 +1195,7 @@ mod table {
 
 /// From `src/text.rs`.
 mod text {
-    use framework::text::{Lang, Msg};
+    use framework::text::{Lang, Msg, GLOSSARY};
 
     #[test]
     fn text_locales_choose_english_only_where_they_name_it() {
@@ -1210,6 +1210,63 @@ mod text {
         ] {
             assert_eq!(Lang::of_locale(locale), lang, "{locale:?}");
         }
+    }
+
+    /// Every label a lab's window writes (a combo box's, the options of the
+    /// tables it offers, every `tr("…")`) has its French in the glossary.
+    #[test]
+    fn text_every_label_of_the_labs_windows_has_its_french() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mut files: Vec<std::path::PathBuf> = std::fs::read_dir(root.join("framework/src/labs"))
+            .unwrap()
+            .flatten()
+            .map(|e| e.path().join("app.rs"))
+            .filter(|p| p.is_file())
+            .collect();
+        files.push(root.join("framework/src/envmap/environment.rs"));
+        let quoted = |text: &str, after: &str| -> Vec<String> {
+            text.match_indices(after)
+                .filter_map(|(at, _)| {
+                    let rest = &text[at + after.len()..];
+                    Some(rest[..rest.find('"')?].to_string())
+                })
+                .collect()
+        };
+        let mut missing = vec![];
+        let mut labels = 0;
+        for f in &files {
+            let text = std::fs::read_to_string(f).unwrap();
+            let mut all = quoted(&text, "tr(\"");
+            all.extend(quoted(&text, "combo(ui, \""));
+            // The options of the tables a combo box offers: `(value, "name")`
+            // rows of a `const` array of pairs.
+            for table in text.split("\nconst ").skip(1) {
+                let body = &table[..table.find("];").unwrap_or(table.len())];
+                if body.contains("&str); ") {
+                    all.extend(quoted(body, ", \"").into_iter().filter(|o| {
+                        !o.chars().all(|c| c.is_ascii_digit())
+                            && o.contains(|c: char| c == ' ' || !c.is_ascii_lowercase())
+                            || ["sphere", "torus"].contains(&o.as_str())
+                    }));
+                }
+            }
+            for label in all {
+                labels += 1;
+                if !GLOSSARY.iter().any(|(en, _)| *en == label) {
+                    missing.push(format!("{}: {label:?}", f.display()));
+                }
+            }
+        }
+        assert!(
+            labels > 50,
+            "only {labels} labels found: the scan lost its patterns"
+        );
+        assert!(
+            missing.is_empty(),
+            "{} of {labels} labels have no French:\n{}",
+            missing.len(),
+            missing.join("\n")
+        );
     }
 
     #[test]

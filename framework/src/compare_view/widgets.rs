@@ -55,14 +55,14 @@ pub fn combo<T: PartialEq + Copy>(
     let shown = options
         .iter()
         .find(|o| o.0 == *value)
-        .map_or("", |o| o.1.as_ref());
-    ui.label(label);
+        .map_or("", |o| crate::text::tr(o.1.as_ref()));
+    ui.label(crate::text::tr(label));
     egui::ComboBox::from_id_salt(label)
         .width(240.0)
         .selected_text(shown)
         .show_ui(ui, |ui| {
             for (v, name) in options {
-                ui.selectable_value(value, *v, name.as_ref());
+                ui.selectable_value(value, *v, crate::text::tr(name.as_ref()));
             }
         });
     before != *value

@@ -77,14 +77,26 @@ impl<'a> Comparison for App<'a> {
         }
         changed |= combo(ui, "Cube map face", &mut self.frames.size, &SIZES);
         changed |= ui
-            .add(egui::Slider::new(&mut self.frames.distance, 1.3..=12.0).text("markers' distance"))
+            .add(
+                egui::Slider::new(&mut self.frames.distance, 1.3..=12.0)
+                    .text(crate::text::tr("markers' distance")),
+            )
             .changed();
-        ui.checkbox(&mut self.animate, "move the orbiter (moving scene)");
+        ui.checkbox(
+            &mut self.animate,
+            crate::text::tr("move the orbiter (moving scene)"),
+        );
         changed |= ui
-            .checkbox(&mut self.frames.skip, "render only the faces that changed")
+            .checkbox(
+                &mut self.frames.skip,
+                crate::text::tr("render only the faces that changed"),
+            )
             .changed();
         changed |= ui
-            .checkbox(&mut self.frames.slice, "one face a frame (time-sliced)")
+            .checkbox(
+                &mut self.frames.slice,
+                crate::text::tr("one face a frame (time-sliced)"),
+            )
             .changed();
         changed
     }

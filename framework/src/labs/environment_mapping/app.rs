@@ -36,7 +36,10 @@ impl<'a> SceneWindow<'a> for Window {
         let size_label = "Size (a face's side, a map's height)";
         changed |= number_combo(ui, size_label, &mut s.size, &sizes);
         changed |= ui
-            .checkbox(&mut s.per_vertex, "reflected vector per vertex")
+            .checkbox(
+                &mut s.per_vertex,
+                crate::text::tr("reflected vector per vertex"),
+            )
             .changed();
         changed |= exposure(ui, &mut s.exposure, 0.1);
         if s.mapping == Mapping::SphereMap {

@@ -45,12 +45,18 @@ impl<'a> SceneWindow<'a> for Window<'a> {
         let samples = [4, 16, 32, 64, 128, 256, 512, 1024];
         changed |= number_combo(ui, "Samples", &mut s.samples, &samples);
         changed |= ui
-            .checkbox(&mut s.filtered, "filtered importance sampling (task 4)")
+            .checkbox(
+                &mut s.filtered,
+                crate::text::tr("filtered importance sampling (task 4)"),
+            )
             .changed();
-        ui.add(egui::Slider::new(&mut s.roughness, 0.0..=1.0).text("roughness"));
+        ui.add(egui::Slider::new(&mut s.roughness, 0.0..=1.0).text(crate::text::tr("roughness")));
         exposure(ui, &mut s.exposure, 0.05);
         if s.method == Method::Refracted {
-            ui.add(egui::Slider::new(&mut s.ior, 1.0..=2.42).text("index of refraction"));
+            ui.add(
+                egui::Slider::new(&mut s.ior, 1.0..=2.42)
+                    .text(crate::text::tr("index of refraction")),
+            );
         }
         changed
     }

@@ -244,7 +244,7 @@ impl Comparison for App<'_> {
             dirty |= ui
                 .add(
                     egui::Slider::new(&mut self.params.strength, 0.0..=32.0)
-                        .text("strength (texels)"),
+                        .text(crate::text::tr("strength (texels)")),
                 )
                 .drag_stopped();
         } else {
@@ -261,10 +261,13 @@ impl Comparison for App<'_> {
                 ],
             );
             dirty |= ui
-                .add(egui::Slider::new(&mut self.cage, 0.0..=0.5).text("cage"))
+                .add(egui::Slider::new(&mut self.cage, 0.0..=0.5).text(crate::text::tr("cage")))
                 .drag_stopped();
             dirty |= ui
-                .add(egui::Slider::new(&mut self.dilation, 0..=64).text("dilation rounds"))
+                .add(
+                    egui::Slider::new(&mut self.dilation, 0..=64)
+                        .text(crate::text::tr("dilation rounds")),
+                )
                 .drag_stopped();
         }
         dirty

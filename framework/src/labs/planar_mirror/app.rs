@@ -188,7 +188,7 @@ impl Comparison for App<'_> {
     fn controls(&mut self, ui: &mut egui::Ui) -> bool {
         let before = (self.scene, self.show);
         let mut dirty = false;
-        ui.label("Show");
+        ui.label(crate::text::tr("Show"));
         ui.selectable_value(&mut self.show, Show::Scene, "the scene");
         ui.selectable_value(
             &mut self.show,
@@ -199,7 +199,7 @@ impl Comparison for App<'_> {
         ui.selectable_value(&mut self.show, Show::Recursive, "two facing mirrors");
         if self.show == Show::Recursive {
             dirty |= ui
-                .add(egui::Slider::new(&mut self.bounces, 0..=12).text("bounces"))
+                .add(egui::Slider::new(&mut self.bounces, 0..=12).text(crate::text::tr("bounces")))
                 .changed();
             dirty |= ui
                 .checkbox(
@@ -209,7 +209,7 @@ impl Comparison for App<'_> {
                 .changed();
         }
         if matches!(self.show, Show::Scene | Show::Stencil) {
-            ui.label("Scene");
+            ui.label(crate::text::tr("Scene"));
             egui::ComboBox::from_id_salt("scene")
                 .selected_text(scene::SCENES[self.scene])
                 .show_ui(ui, |ui| {

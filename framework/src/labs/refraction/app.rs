@@ -56,7 +56,10 @@ impl<'a> SceneWindow<'a> for Window<'a> {
         if s.variant == Variant::Two {
             changed |= combo(ui, "March steps", &mut s.steps, &STEPS);
             changed |= ui
-                .add(egui::Slider::new(&mut s.refinements, 0..=10).text("bisections"))
+                .add(
+                    egui::Slider::new(&mut s.refinements, 0..=10)
+                        .text(crate::text::tr("bisections")),
+                )
                 .changed();
         }
         changed |= exposure(ui, &mut s.exposure, 0.1);

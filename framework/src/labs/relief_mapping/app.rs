@@ -151,16 +151,27 @@ impl Comparison for App<'_> {
             }
         }
         let s = &mut self.settings;
-        ui.add(egui::Slider::new(&mut s.scale, 0.0..=0.15).text("scale"));
+        ui.add(egui::Slider::new(&mut s.scale, 0.0..=0.15).text(crate::text::tr("scale")));
         if self.variant.searches() {
-            ui.add(egui::Slider::new(&mut s.min_layers, 1.0..=128.0).text("min layers"));
-            ui.add(egui::Slider::new(&mut s.max_layers, 1.0..=128.0).text("max layers"));
+            ui.add(
+                egui::Slider::new(&mut s.min_layers, 1.0..=128.0)
+                    .text(crate::text::tr("min layers")),
+            );
+            ui.add(
+                egui::Slider::new(&mut s.max_layers, 1.0..=128.0)
+                    .text(crate::text::tr("max layers")),
+            );
         }
         if self.variant == Variant::Relief {
-            ui.add(egui::Slider::new(&mut s.refinements, 0..=10).text("refinements"));
+            ui.add(
+                egui::Slider::new(&mut s.refinements, 0..=10).text(crate::text::tr("refinements")),
+            );
         }
         if self.variant == Variant::Displacement {
-            ui.add(egui::Slider::new(&mut s.tess_level, 1.0..=64.0).text("tess. level"));
+            ui.add(
+                egui::Slider::new(&mut s.tess_level, 1.0..=64.0)
+                    .text(crate::text::tr("tess. level")),
+            );
         }
         ui.checkbox(
             &mut self.show_truth,
