@@ -67,7 +67,8 @@ enum Cmd {
         show_test: Option<String>,
     },
     /// The launcher window (what `labs` with no command opens where there is a
-    /// display): each lab's handout, state and windows.
+    /// display): the course as cards, each lab's picture, tasks done, last
+    /// grade and next step, with its window, handout and grade a click away.
     Launcher {
         /// Save the window to this PNG after a few frames, and close it.
         #[arg(long)]
