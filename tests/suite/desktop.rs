@@ -99,6 +99,31 @@ fn each_lab_window_draws_through_glx() {
             assert_shows_a_scene(&format!("{name} ({side})"), &text, &shot);
         }
     }
+    // The skeleton's refracting sphere, at the view's centre, is the striped
+    // grey placeholder (shaders/common/placeholder.glsl), not the sky behind it.
+    assert_placeholder_at_the_centre(&dir.join("refraction.exercise.png"));
+}
+
+/// The middle of the view (right of the panel) shows grey stripes: every
+/// pixel grey within a few levels, of two greys at least 16 levels apart.
+fn assert_placeholder_at_the_centre(shot: &std::path::Path) {
+    let img = image::open(shot).expect("the screenshot").to_rgb8();
+    let (w, h) = img.dimensions();
+    // The panel is some 260 pixels wide; the sphere fills the view's middle.
+    let (cx, cy) = ((w + 260) / 2, h / 2);
+    let middle = image::imageops::crop_imm(&img, cx - 20, cy - 20, 40, 40).to_image();
+    let coloured = middle
+        .pixels()
+        .filter(|p| p.0.iter().max().unwrap() - p.0.iter().min().unwrap() > 6)
+        .count();
+    let greys: Vec<u8> = middle.pixels().map(|p| p.0[1]).collect();
+    let (lo, hi) = (greys.iter().min().unwrap(), greys.iter().max().unwrap());
+    assert!(
+        coloured == 0 && hi - lo >= 16,
+        "{}: the view's middle is not the striped grey placeholder: {coloured} of 1600 \
+         pixels coloured, greys from {lo} to {hi}",
+        shot.display()
+    );
 }
 
 /// The window ran on GLX and its view, right of the panel, shows a shaded
