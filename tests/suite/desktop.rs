@@ -8,14 +8,14 @@ use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};
 
 /// An X server of its own, on the display number it picked.
-struct Xvfb {
+pub(crate) struct Xvfb {
     child: Child,
-    display: String,
+    pub(crate) display: String,
 }
 
 impl Xvfb {
     /// An X server, or `None` (with the skip said) on a machine without Xvfb.
-    fn start(check: &str) -> Option<Self> {
+    pub(crate) fn start(check: &str) -> Option<Self> {
         let xvfb = common::program(&["Xvfb"], "xvfb", &format!("desktop.{check}"))?;
         let mut child = Command::new(xvfb)
             // -noreset: the server would reset whenever its last client (a

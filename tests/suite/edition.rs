@@ -446,6 +446,8 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
         crashed.len()
     );
 
+    window_shows_the_recorded_reference(&slot);
+
     // The solutions handed in score full marks, the march's inputs (made with
     // an answer), the labs built on another lab's tasks and the GL state
     // graded by digest included.
@@ -473,4 +475,68 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
         failed.len()
     );
     assert!(r["tests"].as_array().unwrap().len() > 30, "{r:#}");
+}
+
+/// The edition's window runs no reference: under R it shows the picture
+/// recorded of the named scene at the scene's own camera and says so, and
+/// where the camera has moved (`--resume` moves it before the first frame)
+/// it says that the reference is recorded elsewhere.
+fn window_shows_the_recorded_reference(slot: &Path) {
+    let Some(x) = crate::desktop::Xvfb::start("edition.window_shows_the_recorded_reference") else {
+        return;
+    };
+    let (lab, scene) = ("refraction", "sphere_two");
+    // Recorded as `labs edition` records it, smaller.
+    let o = Command::new(env!("CARGO_BIN_EXE_labs"))
+        .args([
+            "render",
+            lab,
+            "--solution",
+            "--scene",
+            scene,
+            "--size",
+            "128x128",
+            "--out",
+        ])
+        .arg(slot.join("recorded/scenes").join(lab))
+        .output()
+        .expect("run labs render");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let camera = |yaw: f32| {
+        serde_json::json!({
+            "target": [0.0, 0.0, 0.0], "distance": 3.4, "yaw": yaw, "pitch": 0.3, "fov_y": 0.8
+        })
+    };
+    for (moved, said) in [
+        (None, "the reference as recorded for the students' edition"),
+        (Some(camera(1.5)), "the view has moved"),
+    ] {
+        let resume = slot.join("resume.json");
+        let mut saved = serde_json::json!({ "scene": scene, "view": "reference" });
+        if let Some(c) = &moved {
+            saved["camera"] = c.clone();
+        }
+        std::fs::write(&resume, saved.to_string()).unwrap();
+        let report = slot.join("window.json");
+        let o = Command::new(slot.join("labs-edition"))
+            .args(["run", lab, "--resume"])
+            .arg(&resume)
+            .arg("--report")
+            .arg(&report)
+            .arg("--screenshot")
+            .arg(slot.join("window.png"))
+            .current_dir(slot)
+            .env("DISPLAY", &x.display)
+            .env_remove("WAYLAND_DISPLAY")
+            .env_remove("LABS_ROOT")
+            .output()
+            .expect("run the edition's window");
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let r = results(&report);
+        let notes = r["app"]["notes"].to_string();
+        assert!(
+            notes.contains(said),
+            "camera {moved:?}: the window's notes do not say {said:?}: {notes}"
+        );
+    }
 }

@@ -10,9 +10,8 @@ use glam::Vec3;
 /// The recorded picture of the scene shown, loaded when the scene changes.
 #[derive(Default)]
 pub struct Recorded {
-    /// The scene, the camera's eye when the picture was loaded (the scene's
-    /// own), and the picture (`None`: none was recorded).
-    shown: Option<(String, Option<Vec3>, Option<Texture2d>)>,
+    /// The scene and its picture (`None`: none was recorded).
+    shown: Option<(String, Option<Texture2d>)>,
     image: Option<(Program, glow::VertexArray)>,
 }
 
@@ -30,12 +29,13 @@ pub fn file(lab: &str, scene: &str) -> std::path::PathBuf {
 
 impl Recorded {
     /// Draws the recorded reference of `scene` of `lab` into the bound target
-    /// of `size`, the camera's eye at `eye`; notes what it is.
+    /// of `size`, `own` the eye of the scene's own camera (where it was
+    /// recorded) and `eye` the camera's now; notes what it is.
     pub fn draw(
         &mut self,
         gl: &Context,
         (lab, scene): (&str, Option<&str>),
-        eye: Option<Vec3>,
+        (own, eye): (Option<Vec3>, Option<Vec3>),
         size: (i32, i32),
         notes: &mut Vec<String>,
     ) {
@@ -58,14 +58,14 @@ impl Recorded {
                 }
                 Err(_) => None,
             };
-            self.shown = Some((scene.to_string(), eye, tex));
+            self.shown = Some((scene.to_string(), tex));
         }
-        let (_, at, tex) = self.shown.as_ref().expect("loaded");
+        let (_, tex) = self.shown.as_ref().expect("loaded");
         match tex {
             None => notes.push(format!(
                 "no recorded reference of scene `{scene}` (recorded/scenes/{lab}/)"
             )),
-            Some(_) if at.zip(eye).is_some_and(|(a, e)| a.distance(e) > 1e-4) => {
+            Some(_) if own.zip(eye).is_some_and(|(a, e)| a.distance(e) > 1e-4) => {
                 notes.push(format!(
                     "the reference is recorded at scene `{scene}`'s own camera, and the view has moved: choose the scene again to see it"
                 ));

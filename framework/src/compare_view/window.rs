@@ -27,6 +27,7 @@ pub fn run(info: crate::lab::Info, side: Side, comparison: impl Comparison) -> c
         resumed: None,
         grade: crate::grade_view::GradeView::new(info.name, side),
         recorded: super::recorded::Recorded::default(),
+        own_eye: None,
     }))
 }
 
@@ -50,6 +51,12 @@ impl<C: Comparison> Window<C> {
         serde_json::json!({ "scene": self.lab.scene(), "camera": camera, "view": view })
     }
 
+    /// The named scene and the camera's eye now.
+    fn scene_eye(&mut self) -> Option<(&'static str, glam::Vec3)> {
+        let scene = self.lab.scene()?;
+        Some((scene, self.lab.camera()?.eye()))
+    }
+
     /// At the first frame, the settings saved in `file`, if any; then, each
     /// frame they changed, saved there (a lost or unreadable file starts afresh).
     fn resume(&mut self, file: &std::path::Path) {
@@ -61,6 +68,7 @@ impl<C: Comparison> Window<C> {
             if let Some(name) = saved["scene"].as_str() {
                 self.lab.select_scene(name);
                 self.stale = true;
+                self.own_eye = self.scene_eye();
             }
             let f = |v: &serde_json::Value| v.as_f64().map(|x| x as f32);
             let c = &saved["camera"];
@@ -126,6 +134,10 @@ struct Window<C> {
     grade: crate::grade_view::GradeView,
     /// The students' edition's reference (it runs none).
     recorded: super::recorded::Recorded,
+    /// The named scene shown and its own camera's eye, taken when the scene
+    /// was chosen (by the panel, or by `--resume` before it moves the camera):
+    /// where the edition's reference was recorded.
+    own_eye: Option<(&'static str, glam::Vec3)>,
 }
 
 impl<C: Comparison> WindowApp for Window<C> {
@@ -242,11 +254,15 @@ impl<C: Comparison> WindowApp for Window<C> {
             return;
         }
         self.lab.update(gl, (w as u32, h as u32), &mut notes);
+        if self.lab.scene() != self.own_eye.map(|o| o.0) {
+            self.own_eye = self.scene_eye();
+        }
+        let own = self.own_eye.map(|o| o.1);
         let (lab, recorded, name) = (&mut self.lab, &mut self.recorded, self.info.name);
         let result = self.view.draw(gl, (x, y, w, h), |i| {
             if i == 1 && crate::lab::edition() {
                 let (scene, eye) = (lab.scene(), lab.camera().map(|c| c.eye()));
-                return recorded.draw(gl, (name, scene), eye, (w, h), &mut notes);
+                return recorded.draw(gl, (name, scene), (own, eye), (w, h), &mut notes);
             }
             let side = [Side::Exercise, Side::Solution][i];
             lab.draw(gl, side, (w, h), &mut notes)
