@@ -486,22 +486,17 @@ fn window_shows_the_recorded_reference(slot: &Path) {
         return;
     };
     let (lab, scene) = ("refraction", "sphere_two");
-    // Recorded as `labs edition` records it, smaller.
-    let o = Command::new(env!("CARGO_BIN_EXE_labs"))
-        .args([
-            "render",
-            lab,
-            "--solution",
-            "--scene",
-            scene,
-            "--size",
-            "128x128",
-            "--out",
-        ])
-        .arg(slot.join("recorded/scenes").join(lab))
-        .output()
-        .expect("run labs render");
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // Recorded as `labs edition` records them, smaller: the window's scene,
+    // and the lab's first, its card's in the launcher.
+    for scene in [scene, "sphere_one"] {
+        let o = Command::new(env!("CARGO_BIN_EXE_labs"))
+            .args(["render", lab, "--solution", "--scene", scene])
+            .args(["--size", "128x128", "--out"])
+            .arg(slot.join("recorded/scenes").join(lab))
+            .output()
+            .expect("run labs render");
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
     let camera = |yaw: f32| {
         serde_json::json!({
             "target": [0.0, 0.0, 0.0], "distance": 3.4, "yaw": yaw, "pitch": 0.3, "fov_y": 0.8
@@ -517,26 +512,62 @@ fn window_shows_the_recorded_reference(slot: &Path) {
             saved["camera"] = c.clone();
         }
         std::fs::write(&resume, saved.to_string()).unwrap();
-        let report = slot.join("window.json");
-        let o = Command::new(slot.join("labs-edition"))
-            .args(["run", lab, "--resume"])
-            .arg(&resume)
-            .arg("--report")
-            .arg(&report)
-            .arg("--screenshot")
-            .arg(slot.join("window.png"))
-            .current_dir(slot)
-            .env("DISPLAY", &x.display)
-            .env_remove("WAYLAND_DISPLAY")
-            .env_remove("LABS_ROOT")
-            .output()
-            .expect("run the edition's window");
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let r = results(&report);
-        let notes = r["app"]["notes"].to_string();
+        let resume = resume.to_str().unwrap();
+        let notes = on_screen(slot, &x, &["run", lab, "--resume", resume])["notes"].to_string();
         assert!(
             notes.contains(said),
             "camera {moved:?}: the window's notes do not say {said:?}: {notes}"
         );
     }
+    // The edition's first screen: its launcher shows the recorded picture and
+    // renders none, and offers no solution (this folder, where submissions are
+    // built, holds the solutions' crates: the edition must not use them).
+    let cards = on_screen(slot, &x, &["launcher"])["labs"].clone();
+    let card = |name: &str| {
+        cards
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["name"] == name)
+            .cloned()
+            .unwrap_or_else(|| panic!("no card of {name}: {cards:#}"))
+    };
+    assert_eq!(card(lab)["picture"], "recorded", "{cards:#}");
+    assert_eq!(card("normal_mapping")["picture"], "none", "{cards:#}");
+    assert!(
+        cards
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|c| c["solution"] == false),
+        "the edition's launcher offers a solution: {cards:#}"
+    );
+    assert!(
+        !slot.join("out/launcher").exists(),
+        "the edition's launcher rendered pictures"
+    );
+}
+
+/// The edition's window `args` (`run LAB …` or `launcher`) on `x`'s display,
+/// saved as `<args[0]>.png` after a few frames: its app's last report.
+fn on_screen(slot: &Path, x: &crate::desktop::Xvfb, args: &[&str]) -> Value {
+    let report = slot.join(format!("{}.json", args[0]));
+    let o = Command::new(slot.join("labs-edition"))
+        .args(args)
+        .arg("--report")
+        .arg(&report)
+        .arg("--screenshot")
+        .arg(slot.join(format!("{}.png", args[0])))
+        .current_dir(slot)
+        .env("DISPLAY", &x.display)
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("LABS_ROOT")
+        .output()
+        .expect("run the edition's window");
+    assert!(
+        o.status.success(),
+        "labs {args:?} in the edition:\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    results(&report)["app"].clone()
 }

@@ -27,6 +27,16 @@ fn results() -> PathBuf {
     PathBuf::from("out/grade/results.json")
 }
 
+/// Whether `lab`'s solution is here to open (never in the students' edition,
+/// whatever folder it runs in).
+fn has_solution(lab: &str) -> bool {
+    !framework::lab::edition()
+        && framework::assets::root()
+            .join("solutions")
+            .join(lab)
+            .is_dir()
+}
+
 /// A lab's card: the lab, its standing and its picture once loaded.
 struct Card {
     lab: &'static dyn Lab,
@@ -145,9 +155,13 @@ impl Launcher {
                         };
                         let (rect, _) =
                             ui.allocate_exact_size(egui::vec2(side, side), egui::Sense::hover());
-                        ui.painter()
-                            .rect_filled(rect, 4.0, egui::Color32::from_gray(40));
-                        ui.put(rect.shrink(8.0), egui::Label::new(self.say(said)).wrap());
+                        let painter = ui.painter();
+                        painter.rect_filled(rect, 4.0, egui::Color32::from_gray(40));
+                        let grey = egui::Color32::from_gray(150);
+                        let font = egui::FontId::proportional(13.0);
+                        let text = painter.layout(self.say(said), font, grey, side - 16.0);
+                        let at = rect.center() - text.size() / 2.0;
+                        painter.galley(at, text, grey);
                     }
                 }
                 ui.vertical(|ui| {
@@ -183,10 +197,7 @@ impl Launcher {
                         if ui.button(self.say(Msg::Open)).clicked() {
                             action = Some(Action::Open(false));
                         }
-                        let root = framework::assets::root();
-                        if root.join("solutions").join(info.name).is_dir()
-                            && ui.button(self.say(Msg::Solution)).clicked()
-                        {
+                        if has_solution(info.name) && ui.button(self.say(Msg::Solution)).clicked() {
                             action = Some(Action::Open(true));
                         }
                         if ui.button(self.say(Msg::Handout)).clicked() {
@@ -364,6 +375,7 @@ impl WindowApp for Launcher {
                     "changed": s.changed,
                     "next": s.next().iter().map(|m| m.in_lang(self.lang)).collect::<Vec<_>>(),
                     "picture": c.source.name(),
+                    "solution": has_solution(c.lab.info().name),
                 })
             })
             .collect();

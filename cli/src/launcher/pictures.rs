@@ -58,13 +58,16 @@ pub struct Renders {
 
 impl Renders {
     /// The renders of the labs in `wanted` (lab, scene) that have no picture
-    /// yet and a solution here to render it with.
+    /// yet and a solution here to render it with (none in the students'
+    /// edition, which renders no reference).
     pub fn of_missing(wanted: &[(&str, &str)]) -> Renders {
         let root = framework::assets::root();
         let queue = wanted
             .iter()
             .filter(|(lab, scene)| {
-                find(lab, scene).is_none() && root.join("solutions").join(lab).is_dir()
+                !framework::lab::edition()
+                    && find(lab, scene).is_none()
+                    && root.join("solutions").join(lab).is_dir()
             })
             .map(|(l, s)| (l.to_string(), s.to_string()))
             .collect();
