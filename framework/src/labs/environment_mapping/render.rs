@@ -309,6 +309,27 @@ impl Prepared {
             mapping.tasks(),
             mode == Mode::Probe,
         )?;
+        // A reflection still marked gives a constant colour: the object drawn
+        // as the scaffold's placeholder says plainly that it is not done.
+        let mut object = object;
+        if !todos.is_empty() {
+            let names: Vec<String> = todos.iter().map(|t| format!("`{}`", t.task)).collect();
+            notes.push(format!(
+                "the object is drawn grey and striped until {} done",
+                names.join(" and ") + if names.len() > 1 { " are" } else { " is" }
+            ));
+            let mut d = defines.clone();
+            d.push("PLACEHOLDER".into());
+            object = crate::assets::program(
+                gl,
+                (
+                    "environment_mapping/object.vert",
+                    "environment_mapping/object.frag",
+                ),
+                &d,
+                glsl,
+            )?;
+        }
         let (mesh, model) = scene.mesh();
         mesh.validate("environment_mapping scene")?;
         // A VAO for the attribute-less sky triangle.
