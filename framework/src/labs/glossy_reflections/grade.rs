@@ -7,6 +7,7 @@
 use super::cases::lobe_of;
 use super::given::{self, Lobe};
 use super::{cases, render};
+use crate::grading::digests;
 use crate::grading::{scene_picture, Finding, Mean, Outcome};
 use crate::lab::{Check, Verdict};
 use glam::{DVec3, Vec3};
@@ -34,7 +35,7 @@ pub const FIS_ESTIMATOR_TESTS: [(&str, f64); 1] = [("fis.estimator", 1.0)];
 pub const REFRACTION_TESTS: [(&str, f64); 2] =
     [("refraction.direction", 1.0), ("refraction.roughness", 1.0)];
 
-fn verdict(name: &str, f: Finding) -> Verdict {
+pub(super) fn verdict(name: &str, f: Finding) -> Verdict {
     Verdict::of(name, f)
 }
 
@@ -334,124 +335,120 @@ pub fn roughness_of_level(reference: &Outcome, student: &Outcome) -> Vec<Verdict
     )]
 }
 
-fn state_at(draw: &[f32], name: &str) -> i64 {
+pub(super) fn state_at(draw: &[f32], name: &str) -> i64 {
     crate::grading::state_of(&cases::DRAW_STATE, draw, name)
 }
 
-/// Task 3b: one draw per level of each face, with that face and level attached
-/// to the target (and its texels written there); the level's viewport; then
-/// framebuffer 0 and the main viewport: each draw's state against the
-/// reference's draw of the same face and level, the texels and the state left
-/// against the reference's.
-pub fn passes(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
-    let draws: Vec<&[f32]> = student
-        .get("draws")
-        .chunks(cases::DRAW_STATE.len())
-        .collect();
-    let theirs: Vec<&[f32]> = reference
-        .get("draws")
-        .chunks(cases::DRAW_STATE.len())
-        .collect();
-    let args = |d: &[f32]| (state_at(d, "face_arg"), state_at(d, "level_arg"));
-    let same = |d: &[f32], names: &[&str]| {
-        theirs
-            .iter()
-            .find(|r| args(r) == args(d))
-            .is_some_and(|r| names.iter().all(|n| state_at(d, n) == state_at(r, n)))
-    };
+/// Task 3b's pieces, for its digests ([`crate::grading::digests`]), keyed by
+/// face and level since the draws may come in any order: for the attachments,
+/// the draws of no face or level, then for each face and level its number of
+/// draws and the state they share (the target's framebuffer or not, the
+/// attachment's type, whether it is the target's cube, its face and level;
+/// `-1` where it has no draw, `-2` where its draws differ), and whether every
+/// texel holds its own draw's clear; for the viewport, whether every draw of
+/// each face and level has its level's viewport (a face and level not drawn
+/// has none wrong: the attachments' count tells it apart); the state after.
+pub fn passes_pieces(o: &Outcome) -> Vec<(&'static str, digests::Pieces)> {
+    let b = digests::flag;
     let (size, levels) = (cases::PASS_SIZE, cases::PASS_LEVELS);
-    let mut attached = vec![];
-    let mut seen = vec![0usize; 6 * levels as usize];
+    let fbo = o.get("target_fbo").first().copied().unwrap_or(-1.0) as i64;
+    let draws: Vec<&[f32]> = o.get("draws").chunks(cases::DRAW_STATE.len()).collect();
+    let slot_of = |d: &[f32]| {
+        let (face, level) = (state_at(d, "face_arg"), state_at(d, "level_arg"));
+        ((0..6).contains(&face) && (0..levels as i64).contains(&level))
+            .then_some((level * 6 + face) as usize)
+    };
+    let invalid = draws.iter().filter(|d| slot_of(d).is_none()).count();
+    let mut attachments = vec![(
+        "draws of no face or level of the map".to_string(),
+        invalid as f32,
+    )];
     let mut viewport = vec![];
-    for d in &draws {
-        let a = |n| state_at(d, n);
-        let (face, level) = (a("face_arg"), a("level_arg"));
-        let what = format!("draw({face}, {level})");
-        if (0..6).contains(&face) && (0..levels as i64).contains(&level) {
-            seen[(level * 6 + face) as usize] += 1;
-        } else {
-            attached.push(format!("{what}: no such face or level"));
-            continue;
-        }
-        // The target's own framebuffer (another one of the task's making with the
-        // cube attached would leave target.fbo unused).
-        if a("framebuffer") != student.get("target_fbo").first().copied().unwrap_or(-1.0) as i64 {
-            attached.push(format!("{what}: the target's framebuffer is not bound"));
-        } else if !same(d, &["attached_type", "attached_cube"]) {
-            attached.push(format!(
-                "{what}: GL_COLOR_ATTACHMENT0 is not the target's cube map"
-            ));
-        } else if !same(d, &["attached_face", "attached_level"]) {
-            attached.push(format!(
-                "{what}: attached face 0x{:04X} level {}, not GL_TEXTURE_CUBE_MAP_POSITIVE_X + {face} level {level} (glFramebufferTexture2D's last argument)",
-                a("attached_face"),
-                a("attached_level")
-            ));
+    for slot in 0..6 * levels as usize {
+        let (face, level) = (slot % 6, slot / 6);
+        let of: Vec<&&[f32]> = draws.iter().filter(|d| slot_of(d) == Some(slot)).collect();
+        let state = |d: &[f32]| {
+            [
+                b(state_at(d, "framebuffer") == fbo),
+                state_at(d, "attached_type") as f32,
+                state_at(d, "attached_cube") as f32,
+                state_at(d, "attached_face") as f32,
+                state_at(d, "attached_level") as f32,
+            ]
+        };
+        let shared = match of.split_first() {
+            None => [-1.0; 5],
+            Some((first, rest)) if rest.iter().all(|d| state(d) == state(first)) => state(first),
+            Some(_) => [-2.0; 5],
+        };
+        let at = format!("face {face} level {level}");
+        attachments.push((format!("how many draws of {at}"), of.len() as f32));
+        for (what, v) in [
+            "framebuffer",
+            "attachment type",
+            "cube",
+            "attached face",
+            "attached level",
+        ]
+        .iter()
+        .zip(shared)
+        {
+            attachments.push((format!("the {what} of the draws of {at}"), v));
         }
         let m = (size >> level).max(1) as i64;
-        let vp = [
-            a("viewport_x"),
-            a("viewport_y"),
-            a("viewport_w"),
-            a("viewport_h"),
-        ];
-        if !same(d, &["viewport_x", "viewport_y", "viewport_w", "viewport_h"]) {
-            viewport.push(format!("{what}: viewport {vp:?}, not [0, 0, {m}, {m}]"));
+        let right = |d: &&&[f32]| {
+            ["viewport_x", "viewport_y", "viewport_w", "viewport_h"]
+                .iter()
+                .map(|n| state_at(d, n))
+                .eq([0, 0, m, m])
+        };
+        viewport.push((
+            format!("the viewport of the draws of {at}"),
+            b(of.iter().all(right)),
+        ));
+    }
+    // Each draw clears its attachment to (face + 1, level + 1, 7).
+    let texels = o.get("texels");
+    let mut want = vec![];
+    for level in 0..levels {
+        let m = (size >> level).max(1) as usize;
+        for face in 0..6 {
+            for _ in 0..m * m {
+                want.extend([face as f32 + 1.0, level as f32 + 1.0, 7.0]);
+            }
         }
     }
-    for (i, n) in seen.iter().enumerate() {
-        if *n != 1 {
-            attached.push(format!(
-                "face {} level {} drawn {n} times, not once",
-                i % 6,
-                i / 6
-            ));
-        }
-    }
-    // Each draw cleared its attachment to (face + 1, level + 1, 7): every
-    // texel of it, as the reference's map holds them.
-    let (texels, want) = (student.get("texels"), reference.get("texels"));
-    let at: usize = (0..levels)
-        .map(|k| 6 * ((size >> k).max(1) as usize).pow(2))
-        .sum();
-    let unwritten = want
-        .chunks(3)
-        .zip(texels.chunks(3).map(Some).chain(std::iter::repeat(None)))
-        .filter(|(w, t)| t.is_none_or(|t| t != *w))
-        .count()
-        + usize::from(want.len() != at * 3) * at;
-    if unwritten > 0 {
-        attached.push(format!("{unwritten} of {at} texels of the map's levels are not their own face's and level's draw"));
-    }
-    let after = student.get("after");
-    let want_after = reference.get("after");
-    let restore = if after == want_after {
-        Finding::new(
-            true,
-            "framebuffer 0 and the main viewport [3, 5, 40, 30] back".to_string(),
-        )
-    } else {
-        Finding::new(false, format!("after the passes: framebuffer {} and viewport {:?}; expected framebuffer 0 and the main viewport [3, 5, 40, 30]", after.first().copied().unwrap_or(-1.0), after.get(1..).unwrap_or(&[])))
-    };
-    let total = 6 * levels as usize;
-    let list = |bad: Vec<String>, ok: String| -> Finding {
-        if bad.is_empty() {
-            Finding::new(true, ok)
-        } else {
-            let n = bad.len();
-            Finding::new(
-                false,
-                format!(
-                    "{n} problems: {}",
-                    bad.into_iter().take(4).collect::<Vec<_>>().join("; ")
-                ),
-            )
-        }
-    };
+    attachments.push((
+        "whether every texel of the levels holds its own draw's clear".to_string(),
+        b(texels == want.as_slice()),
+    ));
+    let after = digests::named(
+        &[
+            "framebuffer",
+            "viewport_x",
+            "viewport_y",
+            "viewport_w",
+            "viewport_h",
+        ],
+        |n| format!("the {n} after the passes"),
+        |n| {
+            let k = [
+                "framebuffer",
+                "viewport_x",
+                "viewport_y",
+                "viewport_w",
+                "viewport_h",
+            ]
+            .iter()
+            .position(|x| *x == n)
+            .unwrap_or(0);
+            o.get("after").get(k).copied().unwrap_or(f32::NAN)
+        },
+    );
     vec![
-        verdict(PASS_TESTS[0].0, list(attached, format!("{total} draws, each with its face and level attached to the target, every texel written"))),
-        verdict(PASS_TESTS[1].0, list(viewport, format!("{} draws, each with the viewport of its level's size", draws.len()))),
-        verdict(PASS_TESTS[2].0, restore),
+        (PASS_TESTS[0].0, attachments),
+        (PASS_TESTS[1].0, viewport),
+        (PASS_TESTS[2].0, after),
     ]
 }
 

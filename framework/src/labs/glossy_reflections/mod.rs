@@ -14,7 +14,7 @@ pub mod env;
 pub mod given;
 pub mod render;
 answers!(cases, grade, probes);
-trusted!(bench, expect, fis_study, truth);
+trusted!(bench, expect, fis_study, passes_check, truth);
 
 use crate::labs::environment_mapping as em;
 use crate::Context;

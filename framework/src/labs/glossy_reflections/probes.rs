@@ -175,7 +175,10 @@ pub fn all<'a>(lab: &'a GlossyReflections<'a>) -> Vec<Probe<'a>> {
         Probe::gl("prefilter_passes", &["prefilter_passes"])
             .tests(grade::PASS_TESTS)
             .run(move |r| passes_probe(r, &r.code(tasks)))
-            .verdicts(|c| grade::passes(c.reference, c.student)),
+            .verdicts(truth!(check |c: &crate::lab::Check| {
+                super::passes_check::passes(c.reference, c.student)
+            }))
+            .by_digest(&["draws", "after", "texels"], grade::passes_pieces),
         Probe::gl("hammersley", &["hammersley"])
             .tests(grade::HAMMERSLEY_TESTS)
             .run(|r| {
