@@ -260,7 +260,7 @@ impl Launcher {
         self.read_at = std::time::Instant::now();
         let mut changed = false;
         for card in &mut self.cards {
-            let now = Standing::of(card.lab, &results());
+            let now = card.standing.again(card.lab.info().name, &results());
             if now != card.standing {
                 card.standing = now;
                 changed = true;

@@ -30,13 +30,6 @@ impl Standing {
     /// last grade in `results` (`labs grade`'s `results.json`).
     pub fn of(lab: &dyn Lab, results: &Path) -> Standing {
         let name = lab.info().name;
-        let exercise = framework::assets::root().join("exercises").join(name);
-        let read = |p: &Path| std::fs::read_to_string(p).unwrap_or_default();
-        let lib = read(&exercise.join("src/lib.rs"));
-        let shaders: String = files(&exercise.join("shaders"))
-            .iter()
-            .map(|p| read(p))
-            .collect();
         let rust: Vec<&'static str> = lab.rust_tasks().iter().map(|(n, _)| *n).collect();
         // Every task a probe runs that is no method of the trait is a GLSL
         // function, marked or not: the skeleton's markers go as tasks are done.
@@ -53,21 +46,47 @@ impl Standing {
         let mut tasks: Vec<Task> = rust
             .iter()
             .filter(|t| !given(t))
-            .map(|&t| (t, false, !calls_todo(&lib, t)))
-            // No shaders at all: none of the GLSL tasks is done.
-            .chain(
-                glsl.iter()
-                    .map(|&t| (t, true, !shaders.is_empty() && !marked(&shaders, t))),
-            )
-            .map(|(name_, glsl, done)| Task {
-                name: name_,
-                number: handout::number(name, name_).unwrap_or_else(|| "?".into()),
+            .map(|&t| (t, false))
+            .chain(glsl.iter().map(|&t| (t, true)))
+            .map(|(task, glsl)| Task {
+                name: task,
+                number: handout::number(name, task).unwrap_or_else(|| "?".into()),
                 glsl,
-                done,
+                done: false,
             })
             .collect();
         tasks.sort_by_key(|t| order(&t.number));
-        let (grade, graded_at) = last_grade(name, results);
+        Standing {
+            tasks,
+            grade: None,
+            changed: 0,
+        }
+        .again(name, results)
+    }
+
+    /// The same tasks of `lab` (their names and numbers, read once), read
+    /// again: which are done, the last grade and what changed since.
+    pub fn again(&self, lab: &str, results: &Path) -> Standing {
+        let exercise = framework::assets::root().join("exercises").join(lab);
+        let read = |p: &Path| std::fs::read_to_string(p).unwrap_or_default();
+        let lib = read(&exercise.join("src/lib.rs"));
+        let shaders: String = files(&exercise.join("shaders"))
+            .iter()
+            .map(|p| read(p))
+            .collect();
+        let tasks = self
+            .tasks
+            .iter()
+            .map(|t| Task {
+                // No shaders at all: none of the GLSL tasks is done.
+                done: match t.glsl {
+                    false => !calls_todo(&lib, t.name),
+                    true => !shaders.is_empty() && !marked(&shaders, t.name),
+                },
+                ..t.clone()
+            })
+            .collect();
+        let (grade, graded_at) = last_grade(lab, results);
         let changed = graded_at.map_or(0, |at| {
             files(&exercise)
                 .iter()

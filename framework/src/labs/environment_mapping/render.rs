@@ -295,14 +295,21 @@ impl Prepared {
         if mode == Mode::Window {
             defines.push("DISPLAY_OUTPUT".into());
         }
-        let program = |vert, frag| crate::assets::program(gl, (vert, frag), &defines, glsl);
-        let object = program(
-            "environment_mapping/object.vert",
-            "environment_mapping/object.frag",
-        )?;
+        let program = |vert, frag, defines: &[String]| {
+            crate::assets::program(gl, (vert, frag), defines, glsl)
+        };
+        let object_program = |defines: &[String]| {
+            program(
+                "environment_mapping/object.vert",
+                "environment_mapping/object.frag",
+                defines,
+            )
+        };
+        let object = object_program(&defines)?;
         let sky = program(
             "environment_mapping/sky.vert",
             "environment_mapping/sky.frag",
+            &defines,
         )?;
         let todos = crate::core::preprocess::left_in_scene(
             object.todos.iter().chain(&sky.todos),
@@ -320,15 +327,7 @@ impl Prepared {
             ));
             let mut d = defines.clone();
             d.push("PLACEHOLDER".into());
-            object = crate::assets::program(
-                gl,
-                (
-                    "environment_mapping/object.vert",
-                    "environment_mapping/object.frag",
-                ),
-                &d,
-                glsl,
-            )?;
+            object = object_program(&d)?;
         }
         let (mesh, model) = scene.mesh();
         mesh.validate("environment_mapping scene")?;

@@ -422,29 +422,21 @@ pub fn passes_pieces(o: &Outcome) -> Vec<(&'static str, digests::Pieces)> {
         "whether every texel of the levels holds its own draw's clear".to_string(),
         b(texels == want.as_slice()),
     ));
-    let after = digests::named(
-        &[
-            "framebuffer",
-            "viewport_x",
-            "viewport_y",
-            "viewport_w",
-            "viewport_h",
-        ],
-        |n| format!("the {n} after the passes"),
-        |n| {
-            let k = [
-                "framebuffer",
-                "viewport_x",
-                "viewport_y",
-                "viewport_w",
-                "viewport_h",
-            ]
-            .iter()
-            .position(|x| *x == n)
-            .unwrap_or(0);
-            o.get("after").get(k).copied().unwrap_or(f32::NAN)
-        },
-    );
+    // `target_state`'s order: the framebuffer bound, then the viewport.
+    let after = [
+        "framebuffer",
+        "viewport_x",
+        "viewport_y",
+        "viewport_w",
+        "viewport_h",
+    ]
+    .iter()
+    .enumerate()
+    .map(|(k, n)| {
+        let v = o.get("after").get(k).copied().unwrap_or(f32::NAN);
+        (format!("the {n} after the passes"), v)
+    })
+    .collect();
     vec![
         (PASS_TESTS[0].0, attachments),
         (PASS_TESTS[1].0, viewport),

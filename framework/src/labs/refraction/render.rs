@@ -246,19 +246,18 @@ impl<'a> Prepared<'a> {
         mesh_data.validate("refraction scene")?;
         let mesh = GpuMesh::new(gl, &mesh_data)?;
         let vao = owned::VertexArray::new(gl)?;
-        let made = |variant: Variant, placeholder: bool| -> Result<(Program, Program), Failure> {
+        // The object's program for `variant`, with one more define: the
+        // placeholder's, or the exit directions' for the grader.
+        let compiled = |variant: Variant, extra: Option<&str>| -> Result<Program, Failure> {
             let mut d = defines.clone();
             d.push(variant.define().into());
-            let mut shown = d.clone();
-            if placeholder {
-                shown.push("PLACEHOLDER".into());
-            }
-            let object = program("refraction/object.vert", "refraction/object.frag", &shown)?;
-            d.push("DIRECTION_OUTPUT".into());
-            let directions = program("refraction/object.vert", "refraction/object.frag", &d)?;
-            Ok((object, directions))
+            d.extend(extra.map(String::from));
+            program("refraction/object.vert", "refraction/object.frag", &d)
         };
-        let (mut object, mut directions) = made(scene.variant, false)?;
+        let shown =
+            |variant, placeholder: bool| compiled(variant, placeholder.then_some("PLACEHOLDER"));
+        let exits = |variant| compiled(variant, Some("DIRECTION_OUTPUT"));
+        let (mut object, mut directions) = (shown(scene.variant, false)?, exits(scene.variant)?);
         let todos = crate::core::preprocess::left_in_scene(
             &object.todos,
             scene.variant.tasks(),
@@ -270,7 +269,7 @@ impl<'a> Prepared<'a> {
         let placeholder = todos.iter().any(|t| t.task == "one_interface");
         if placeholder {
             notes.push(PLACEHOLDER_NOTE.into());
-            (object, directions) = made(scene.variant, true)?;
+            object = shown(scene.variant, true)?;
         }
         let prepared_target = Framebuffer::new(gl, 4, 4, true)?;
         if scene.variant != Variant::One {
@@ -287,7 +286,7 @@ impl<'a> Prepared<'a> {
                     f.message()
                 ));
                 scene.variant = Variant::One;
-                (object, directions) = made(Variant::One, placeholder)?;
+                (object, directions) = (shown(Variant::One, placeholder)?, exits(Variant::One)?);
             }
         }
         drop(prepared_target);
