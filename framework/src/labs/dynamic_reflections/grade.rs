@@ -5,6 +5,7 @@
 
 use super::{cases, scene};
 use crate::core::state::FLOAT_FORMATS;
+use crate::envmap::directions::FACES;
 use crate::grading::digests::{self, Pieces};
 use crate::grading::{
     finite_picture, image_test, image_test_of, Finding, Outcome, SOLUTION_FLIP_MAX,
@@ -303,14 +304,30 @@ pub const PASS_TESTS: [(&str, f64); 7] = [
     ("pass.face_mask", 1.0),
 ];
 
-struct Call {
-    viewport: [i64; 4],
-    bound: bool,
-    face: i64,
-    camera_matches: bool,
+/// Task 3's tests on the pass's state, in order, each with its finding or
+/// pieces: all but the faces' picture.
+pub(super) fn state_tests<T>(of: [T; 6]) -> Vec<(&'static str, T)> {
+    [
+        "pass.viewport",
+        "pass.attachment",
+        "pass.clear",
+        "pass.no_self_reflection",
+        "pass.state_restored",
+        "pass.face_mask",
+    ]
+    .into_iter()
+    .zip(of)
+    .collect()
 }
 
-fn calls(v: &[f32]) -> Vec<Call> {
+pub(super) struct Call {
+    pub viewport: [i64; 4],
+    pub bound: bool,
+    pub face: i64,
+    pub camera_matches: bool,
+}
+
+pub(super) fn calls(v: &[f32]) -> Vec<Call> {
     v.chunks(7)
         .filter(|c| c.len() == 7)
         .map(|c| Call {
@@ -322,168 +339,127 @@ fn calls(v: &[f32]) -> Vec<Call> {
         .collect()
 }
 
-/// Task 3, each piece against what the reference's pass did on the same
-/// target from the same state (its record): the viewport of its draws, the
-/// faces it drew, the texels it left, the state it gave back.
-pub fn pass(c: &Check) -> Vec<(&'static str, Finding)> {
-    let (s, r) = (c.student, c.reference);
-    let n = cases::PROBE_SIZE as i64;
-    let full = calls(s.get("calls_full"));
-    let partial = calls(s.get("calls_partial"));
-    let (ref_full, ref_partial) = (calls(r.get("calls_full")), calls(r.get("calls_partial")));
-    let viewport_of = ref_full.first().map(|k| k.viewport);
-    let both = || full.iter().chain(&partial);
-    let viewports: Vec<String> = both()
-        .filter(|k| Some(k.viewport) != viewport_of)
-        .map(|k| format!("{:?}", k.viewport))
-        .collect();
-    let viewport = if both().count() == 0 {
-        Finding::new(
-            false,
-            "the scene was never drawn (passes.surroundings was not called)".into(),
-        )
-    } else {
-        finding(viewports, format!("every face drawn with the viewport (0, 0, {n}, {n})"), &format!("a face drawn with another viewport than the FBO's (0, 0, {n}, {n}) (the slide's \"Important\": glViewport before drawing into the FBO)"))
-    };
-    let mut bad = vec![];
-    for (label, list, theirs) in [
-        ("all faces", &full, &ref_full),
-        ("the faces of a partial update", &partial, &ref_partial),
-    ] {
-        // What the reference's draws had: the target bound, each face's camera.
-        let want = |of: fn(&Call) -> bool| !theirs.is_empty() && theirs.iter().all(of);
-        let (bound, matches) = (want(|k| k.bound), want(|k| k.camera_matches));
-        if let Some(k) = list.iter().find(|k| k.bound != bound || k.face < 0) {
-            bad.push(format!(
-                "{label}: a face drawn with {} bound",
-                if k.bound {
-                    "none of the cube's faces attached"
-                } else {
-                    "another framebuffer than the target's"
-                }
-            ));
-            continue;
-        }
-        let faces: Vec<i64> = list.iter().map(|k| k.face).collect();
-        let mut unique = faces.clone();
-        unique.sort();
-        unique.dedup();
-        if unique.len() != faces.len() {
-            bad.push(format!(
-                "{label}: faces attached {faces:?}, one of them twice"
-            ));
-        }
-        let mismatched: Vec<&str> = list
-            .iter()
-            .filter(|k| k.camera_matches != matches)
-            .map(|k| crate::envmap::directions::FACES[k.face as usize])
-            .collect();
-        if !mismatched.is_empty() {
-            bad.push(format!("{label}: faces {} drawn with another face's camera (GL_TEXTURE_CUBE_MAP_POSITIVE_X + i takes views[i])", mismatched.join(", ")));
-        }
-    }
-    let attachment = finding(
-        bad,
-        "each face drawn once, into its own attachment, with its own camera",
-        "attachments",
-    );
-    let magenta = s.get("magenta_full");
-    let stale: usize = magenta.iter().map(|m| *m as usize).sum();
-    let clear = if magenta.len() == 6 && magenta == r.get("magenta_full") {
-        Finding::new(true, "every texel of every face drawn anew".into())
-    } else {
-        Finding::new(false, format!("{stale} texels of the faces keep what they held before (glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT) after attaching each face)"))
-    };
-    let faces = image_test_of(
+/// Task 3's faces after the pass on all six, against the reference's picture.
+pub fn pass_faces(c: &Check) -> Finding {
+    image_test_of(
         "faces",
         "pass_faces",
         c.reference,
-        s,
+        c.student,
         c.out,
         SOLUTION_FLIP_MAX,
-    );
-    let mirror_calls_of = |o: &Outcome| {
-        o.get("mirror_calls_full")
-            .iter()
-            .chain(o.get("mirror_calls_partial"))
-            .sum::<f32>()
-    };
-    let mirror_calls = mirror_calls_of(s);
-    let self_reflection = if mirror_calls == mirror_calls_of(r) {
-        Finding::new(
-            true,
-            "the reflecting object is not drawn into its own cube map".into(),
-        )
-    } else {
-        Finding::new(false, format!("the reflecting object was drawn into its own cube map ({mirror_calls} times): from its centre, its inside hides everything else"))
-    };
-    let state = [
-        ("all faces", s.get("after_full"), r.get("after_full")),
+    )
+}
+
+/// Task 3's pieces, for its digests ([`crate::grading::digests`]): what the
+/// full check (the trusted side's `pass_check`) compares with the
+/// reference's pass, read from one side's record. The viewport as whether
+/// every draw has the target's (the slide's rule); each update's draws as
+/// whether they all had the target bound with a face attached, a face twice,
+/// their own face's camera; the faces' texels left as they were; the state
+/// after each update; which faces each update drew, as [`cases::PARTIAL`]
+/// asks.
+pub fn pass_pieces(o: &Outcome) -> Vec<(&'static str, Pieces)> {
+    let b = digests::flag;
+    let n = cases::PROBE_SIZE as i64;
+    let updates = [("full", "all faces"), ("partial", "a partial update")];
+    let of = |key: &str| calls(o.get(&format!("calls_{key}")));
+    let (full, partial) = (of("full"), of("partial"));
+    let both = || full.iter().chain(&partial);
+    let viewport = vec![
         (
-            "a partial update",
-            s.get("after_partial"),
-            r.get("after_partial"),
+            "whether the scene is drawn".to_string(),
+            b(both().count() > 0),
         ),
-    ]
-    .iter()
-    .filter(|(_, a, want)| a != want)
-    .map(|(l, a, _)| {
-        format!(
-            "after {l}: draw framebuffer {}, viewport {:?}",
-            a.first().copied().unwrap_or(-1.0),
-            a.get(1..).unwrap_or_default()
-        )
-    })
-    .collect::<Vec<_>>();
-    let restored = finding(
-        state,
-        format!(
-            "framebuffer 0 and the main viewport {:?} back after the pass",
-            cases::MAIN_VIEWPORT
+        (
+            "whether every face is drawn with the target's viewport".to_string(),
+            b(both().all(|k| k.viewport == [0, 0, n, n])),
         ),
-        &format!(
-            "not restored (glBindFramebuffer(GL_FRAMEBUFFER, 0), glViewport{:?})",
-            cases::MAIN_VIEWPORT
-        ),
-    );
-    let untouched = s.get("magenta_partial");
-    let mut bad = vec![];
-    let missing: Vec<&str> = (0..6)
-        .filter(|f| !full.iter().any(|k| k.face == *f as i64))
-        .map(|f| crate::envmap::directions::FACES[f])
-        .collect();
-    if !missing.is_empty() {
-        bad.push(format!(
-            "asked for all six faces, {} not drawn",
-            missing.join(", ")
+    ];
+    let mut attachment = vec![];
+    for ((_, label), list) in updates.iter().zip([&full, &partial]) {
+        let mut faces: Vec<i64> = list.iter().map(|k| k.face).collect();
+        faces.sort_unstable();
+        faces.dedup();
+        attachment.extend([
+            (
+                format!("in {label}, whether every draw has the target bound with a face attached"),
+                b(list.iter().all(|k| k.bound && k.face >= 0)),
+            ),
+            (
+                format!("in {label}, whether a face is attached twice"),
+                b(faces.len() != list.len()),
+            ),
+            (
+                format!("in {label}, whether every face is drawn with its own camera"),
+                b(list.iter().all(|k| k.camera_matches)),
+            ),
+        ]);
+    }
+    let at = |v: &[f32], i: usize| v.get(i).copied().unwrap_or(f32::NAN);
+    let magenta = o.get("magenta_full");
+    let mut clear = vec![(
+        "how many faces are read after the pass".to_string(),
+        magenta.len() as f32,
+    )];
+    for (f, name) in FACES.iter().enumerate() {
+        clear.push((
+            format!("how many texels of face {name} keep what they held"),
+            at(magenta, f),
         ));
     }
-    for f in 0..6 {
-        let drawn = partial.iter().any(|k| k.face == f as i64);
-        let asked = ref_partial.iter().any(|k| k.face == f as i64);
-        let kept = untouched.get(f).copied().unwrap_or(0.0) as i64 == n * n;
-        if asked && !drawn {
-            bad.push(format!(
-                "{} was not drawn",
-                crate::envmap::directions::FACES[f]
-            ));
-        } else if !asked && (drawn || !kept) {
-            bad.push(format!(
-                "{} was drawn, not asked for",
-                crate::envmap::directions::FACES[f]
+    let mirror: f32 = ["mirror_calls_full", "mirror_calls_partial"]
+        .iter()
+        .flat_map(|k| o.get(k))
+        .sum();
+    let self_reflection = vec![(
+        "how many times the reflecting object is drawn into its own cube map".to_string(),
+        mirror,
+    )];
+    let mut restored = vec![];
+    for (key, label) in updates {
+        let after = o.get(&format!("after_{key}"));
+        restored.push((
+            format!("how many values of the state are read after {label}"),
+            after.len() as f32,
+        ));
+        for (i, name) in crate::labs::dynamic_reflections::probes::AFTER_STATE
+            .iter()
+            .enumerate()
+        {
+            restored.push((
+                format!("the {} after {label}", name.replace('_', " ")),
+                at(after, i),
             ));
         }
     }
-    let mask = finding(bad, "only the faces asked for drawn", "a partial update");
-    vec![
-        ("pass.viewport", viewport),
-        ("pass.attachment", attachment),
-        ("pass.clear", clear),
-        ("pass.faces", faces),
-        ("pass.no_self_reflection", self_reflection),
-        ("pass.state_restored", restored),
-        ("pass.face_mask", mask),
-    ]
+    let kept = o.get("magenta_partial");
+    let mut mask = vec![];
+    for (f, name) in FACES.iter().enumerate() {
+        let drawn = |list: &[Call]| b(list.iter().any(|k| k.face == f as i64));
+        mask.push((
+            format!("whether face {name} is drawn when all six are asked for"),
+            drawn(&full),
+        ));
+        if cases::PARTIAL[f] {
+            mask.push((
+                format!("whether face {name} is drawn when a partial update asks for it"),
+                drawn(&partial),
+            ));
+        } else {
+            mask.push((
+                format!(
+                    "whether face {name} is drawn by a partial update that does not ask for it"
+                ),
+                drawn(&partial),
+            ));
+            mask.push((
+                format!("whether face {name} keeps its texels in a partial update that does not ask for it"),
+                b(at(kept, f) as i64 == n * n),
+            ));
+        }
+    }
+    state_tests([viewport, attachment, clear, self_reflection, restored, mask])
 }
 
 /// Task 4 against the four planes' test in f64; within 1e-5 of a plane either answer.

@@ -12,7 +12,7 @@ pub mod run;
 pub mod scene;
 pub mod stage;
 answers!(cases, grade, probes);
-trusted!(bench, expect, target_check, truth);
+trusted!(bench, expect, pass_check, target_check, truth);
 
 use crate::labs::environment_mapping as em;
 use crate::Context;

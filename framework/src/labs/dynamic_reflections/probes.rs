@@ -18,6 +18,19 @@ use crate::Context;
 use glam::{Mat4, Vec3};
 use glow::HasContext;
 
+/// The record's values of task 3's probe that its digests stand for in the
+/// students' edition.
+const PASS_KEYS: [&str; 8] = [
+    "calls_full",
+    "calls_partial",
+    "after_full",
+    "after_partial",
+    "magenta_full",
+    "magenta_partial",
+    "mirror_calls_full",
+    "mirror_calls_partial",
+];
+
 /// The state read after the pass: draw framebuffer binding, viewport.
 pub const AFTER_STATE: [&str; 5] = ["draw_framebuffer", "x", "y", "w", "h"];
 
@@ -83,11 +96,16 @@ pub fn all<'a>(lab: &'a DynamicReflections<'a>) -> Vec<Probe<'a>> {
             .tests(grade::PASS_TESTS)
             .run(move |r| pass_probe(r, &r.code(tasks), env))
             .verdicts(move |c| {
-                grade::pass(c)
-                    .into_iter()
-                    .map(|(n, f)| Verdict::of(named(n), f))
-                    .collect()
-            }),
+                let state = truth!(check move |c: &crate::lab::Check| {
+                    super::pass_check::pass(c)
+                        .into_iter()
+                        .map(|(n, f)| Verdict::of(named(n), f))
+                        .collect()
+                });
+                let faces = Verdict::of(named("pass.faces"), grade::pass_faces(c));
+                [vec![faces], state(c)].concat()
+            })
+            .by_digest(&PASS_KEYS, grade::pass_pieces),
         Probe::cpu("face_sees", &["face_sees"])
             .test("skip.face_sees", 2.0)
             .computes_each("sees", tasks, face_sees_cases, |side, (f, c, o, rad)| {
