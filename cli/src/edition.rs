@@ -379,7 +379,7 @@ pub fn write(out: &Path, recorded: Option<&Path>, pictures: bool) -> Result<(), 
         Some(dir) => crate::submission::sync(dir, &into).map_err(|e| io(dir, e))?,
         None => crate::grade_cli::record_all(&into, &root.join("out/record"))?,
     }
-    digest_state(&into)?;
+    seal_recording(&into)?;
     if pictures {
         for &lab in crate::labs() {
             let dir = into.join("scenes").join(lab.info().name);
@@ -396,10 +396,12 @@ pub fn write(out: &Path, recorded: Option<&Path>, pictures: bool) -> Result<(), 
     Ok(())
 }
 
-/// The recording under `into` with the reference of each probe graded by digest
-/// replaced by its digests ([`framework::grading::digests`]): the GL state a task must leave
-/// is not read off the edition.
-fn digest_state(into: &Path) -> Result<(), String> {
+/// The recording under `into` made the edition's: the reference of each probe
+/// graded by digest replaced by its digests ([`framework::grading::digests`]), so
+/// that the GL state a task must leave is not read off the edition, and every
+/// record marked portable ([`framework::grading::Record::portable`]), since
+/// students grade against it on their own CPUs.
+fn seal_recording(into: &Path) -> Result<(), String> {
     for &lab in crate::labs() {
         for probe in framework::lab::probes(lab) {
             let dir = into.join(lab.info().name).join(&probe.name);
@@ -407,10 +409,10 @@ fn digest_state(into: &Path) -> Result<(), String> {
                 continue;
             };
             // Only the record changes: the pictures it names stay beside it.
-            if let Some(digested) = probe.digested(&outcome) {
-                let io = |e: std::io::Error| format!("{}: {e}", dir.display());
-                digested.record.save(&dir).map_err(io)?;
-            }
+            let mut record = probe.digested(&outcome).unwrap_or(outcome).record;
+            record.portable = true;
+            let io = |e: std::io::Error| format!("{}: {e}", dir.display());
+            record.save(&dir).map_err(io)?;
         }
     }
     Ok(())

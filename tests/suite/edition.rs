@@ -304,11 +304,14 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
         for probe in framework::lab::probes(*lab) {
             let full =
                 framework::grading::Outcome::load(&common::recorded().join(name).join(&probe.name));
-            let Some(want) = full.as_ref().ok().and_then(|o| probe.digested(o)) else {
+            let at = edition.join("recorded").join(name).join(&probe.name);
+            let record = framework::grading::Record::load(&at).expect("a recorded probe");
+            // Graded on the students' own CPUs.
+            assert!(record.portable, "{}: not marked portable", at.display());
+            let Some(mut want) = full.as_ref().ok().and_then(|o| probe.digested(o)) else {
                 continue;
             };
-            let at = edition.join("recorded").join(name).join(&probe.name);
-            let record = framework::grading::Record::load(&at).expect("a digested record");
+            want.record.portable = true;
             let json = |r: &framework::grading::Record| serde_json::to_string(r).unwrap();
             assert_eq!(json(&record), json(&want.record), "{}", at.display());
             let full = &full.as_ref().unwrap().record;

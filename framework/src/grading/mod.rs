@@ -46,6 +46,11 @@ pub struct Record {
     /// ([`digests`]).
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub digests: digests::Digests,
+    /// Recorded to grade on other machines (the students' edition's recording):
+    /// its pictures are compared with the slack of another CPU's llvmpipe,
+    /// [`CROSS_CPU_LEVELS`].
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub portable: bool,
 }
 
 /// A number JSON writes as `null` where it is NaN.
@@ -558,15 +563,75 @@ pub fn image_test_of(
             ),
         );
     }
-    let (stats, heat) = crate::compare::flip(want, got);
-    let pictures = save_pictures(base, want, got, &heat, out);
-    let passed = stats.mean <= mean_max && stats.p99 <= p99_max;
     let total = want.width() * want.height();
+    let flipped = |got: &image::RgbaImage| {
+        let (stats, heat) = crate::compare::flip(want, got);
+        let passed = stats.mean <= mean_max && stats.p99 <= p99_max;
+        (stats, heat, passed)
+    };
+    let (mut stats, mut heat, mut passed) = flipped(got);
+    let mut note = String::new();
+    if !passed && reference.record.portable {
+        let (eased, eased_pixels) = within_levels(want, got, CROSS_CPU_LEVELS);
+        let most = (f64::from(total) * CROSS_CPU_PIXELS) as u32;
+        if eased_pixels <= most {
+            (stats, heat, passed) = flipped(&eased);
+            note = format!(
+                " (against the recording: {eased_pixels} pixels within {CROSS_CPU_LEVELS} levels \
+                 of the reference's count as equal, as llvmpipe may round on another CPU)"
+            );
+        } else {
+            note = format!(
+                " ({eased_pixels} pixels within {CROSS_CPU_LEVELS} levels of the reference's: more \
+                 than the {most} that llvmpipe on another CPU may round otherwise)"
+            );
+        }
+    }
+    let pictures = save_pictures(base, want, got, &heat, out);
     let msg = format!(
-        "FLIP mean {:.4} (max {mean_max}), 99th percentile {:.3} (max {p99_max}); {} of {total} pixels differ",
+        "FLIP mean {:.4} (max {mean_max}), 99th percentile {:.3} (max {p99_max}); {} of {total} pixels differ{note}",
         stats.mean, stats.p99, stats.differing_pixels
     );
     Finding::new(passed, msg).with(Some(pictures))
+}
+
+/// Where the reference was recorded on another machine ([`Record::portable`]),
+/// how many 8-bit levels a channel may differ by, at how many of the pixels
+/// at most. llvmpipe rasterises in fixed point, the same on every CPU, but
+/// compiles its shaders for the CPU it runs on: FMA contraction, vector width
+/// and its reciprocal square root's refinement move a computed value by some
+/// ulps, which moves a channel by one level where the value lies that close
+/// to a level's edge (about 1 in 2,000 channels for 1e-6 relative), by a few
+/// where a power or a normalisation amplifies it. FLIP scores one level on
+/// every pixel at 0.006 to 0.015 (the suite's
+/// `recorded.recorded_checks_pass_the_solution_against_another_cpus_recording`
+/// measures it), above [`SOLUTION_FLIP_MAX`]'s mean, so a picture that fails
+/// FLIP against a portable reference is compared again with those channels
+/// set equal, where they are at most [`CROSS_CPU_PIXELS`] of the picture. A
+/// mistake that moves a whole surface by a level or two (the catalogues have
+/// such: 8 % to 94 % of the pixels) is no rounding, and fails as on the server,
+/// whose reference runs on the student's own machine and allows none.
+pub const CROSS_CPU_LEVELS: u8 = 3;
+
+/// The share of a picture's pixels at which [`CROSS_CPU_LEVELS`] applies.
+pub const CROSS_CPU_PIXELS: f64 = 0.05;
+
+/// `got` with each pixel whose channels are all within `levels` of `want`'s set
+/// to `want`'s, and how many such pixels differed.
+pub fn within_levels(
+    want: &image::RgbaImage,
+    got: &image::RgbaImage,
+    levels: u8,
+) -> (image::RgbaImage, u32) {
+    let mut out = got.clone();
+    let mut eased = 0;
+    for (o, w) in out.pixels_mut().zip(want.pixels()) {
+        if *o != *w && o.0.iter().zip(w.0).all(|(c, w)| c.abs_diff(w) <= levels) {
+            *o = *w;
+            eased += 1;
+        }
+    }
+    (out, eased)
 }
 
 /// Saves a test's reference, student and heat-map pictures for the report.

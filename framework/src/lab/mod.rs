@@ -812,34 +812,43 @@ pub fn grade_against(
         }
         let got = run(Side::Exercise, "student", exercise_glsl);
         let graded = probe.grade(want.as_ref().as_ref(), got.as_ref(), &work.join("pictures"));
-        if let Some(digested) = want.as_ref().as_ref().ok().and_then(|w| probe.digested(w)) {
-            digests_agree(
-                &graded,
-                &probe.grade(Ok(&digested), got.as_ref(), &work.join("digested")),
-            );
+        let want = want.as_ref().as_ref().ok();
+        if let Some(digested) = want.and_then(|w| probe.digested(w)) {
+            let by_digest = probe.grade(Ok(&digested), got.as_ref(), &work.join("digested"));
+            agree("by their check", "by digest", &graded, &by_digest);
+        }
+        // The edition's slack on pictures ([`crate::grading::CROSS_CPU_LEVELS`])
+        // only passes more: graded again where a picture test failed.
+        if let Some(w) = want.filter(|_| graded.iter().any(|t| !t.passed() && t.pictures.is_some()))
+        {
+            let mut portable = w.clone();
+            portable.record.portable = true;
+            let slack = probe.grade(Ok(&portable), got.as_ref(), &work.join("portable"));
+            agree("here", "against a portable recording", &graded, &slack);
         }
         out.extend(graded);
     }
     out
 }
 
-/// Panics where the grading by digest of a probe ([`Probe::by_digest`], the
-/// students' edition's) passes another test than its full check does.
-fn digests_agree(full: &[TestResult], digested: &[TestResult]) {
-    let differ: Vec<String> = full
+/// Panics where the students' edition's grading of a probe (by digest,
+/// [`Probe::by_digest`], or with another CPU's slack on pictures) passes
+/// another test than the full grader does.
+fn agree(full: &str, edition: &str, graded: &[TestResult], theirs: &[TestResult]) {
+    let differ: Vec<String> = graded
         .iter()
-        .zip(digested)
+        .zip(theirs)
         .filter(|(f, s)| f.passed() != s.passed())
         .map(|(f, s)| {
             format!(
-                "{}: full check {:?}, by digest {:?}",
+                "{}: {full} {:?}, {edition} {:?}",
                 f.name, f.output, s.output
             )
         })
         .collect();
     assert!(
         differ.is_empty(),
-        "{} tests graded otherwise by digest than by their check: {differ:?}",
+        "{} tests graded otherwise {edition} than {full}: {differ:?}",
         differ.len()
     );
 }

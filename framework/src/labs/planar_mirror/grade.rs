@@ -328,7 +328,10 @@ pub fn images(scene: &str, r: &Outcome, s: &Outcome, out: &Path) -> Vec<Verdict>
                 .get("cpu")
                 .map(|i| [("image".to_string(), i.clone())].into())
                 .unwrap_or_default(),
-            ..Default::default()
+            record: crate::grading::Record {
+                portable: r.record.portable,
+                ..Default::default()
+            },
         };
         let found = image_test(
             &format!("{base}_cpu"),

@@ -181,10 +181,7 @@ pub fn variant(v: Variant, reference: &Outcome, student: &Outcome, out: &Path) -
         verdicts.push(Verdict::of(test, found));
     }
     let zero = |o: &Outcome, key: &str| o.images.get(key).cloned();
-    let differ = match (
-        zero(reference, "normal_mapping"),
-        zero(student, "scale_zero"),
-    ) {
+    let differ = match (zero(student, "normal_mapping"), zero(student, "scale_zero")) {
         (Some(want), Some(got)) if want.dimensions() == got.dimensions() => {
             let n = want
                 .pixels()

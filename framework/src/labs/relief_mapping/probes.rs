@@ -75,7 +75,7 @@ pub fn settings(s: &Scene) -> Settings {
 /// mapping, then on every probe scene: the picture and its error against the
 /// ray-traced truth.
 fn variant(run: &Run, frames: &dyn nm::Tasks, v: Variant, r: &mut Record) -> Result<(), Failure> {
-    let (gl, glsl, dir, side) = (run.gl()?, run.glsl, run.dir, run.side);
+    let (gl, glsl, dir) = (run.gl()?, run.glsl, run.dir);
     let scene =
         |name: &str| scene::scene(name).ok_or_else(|| Failure::Error(format!("no scene {name}")));
     // Scale 0 on the bricks first: nothing may move, the picture is normal mapping's.
@@ -94,11 +94,11 @@ fn variant(run: &Run, frames: &dyn nm::Tasks, v: Variant, r: &mut Record) -> Res
     }
     let got = lab.render(v, &s, &flat, IMAGE_SIZE)?;
     r.put_image(dir, "scale_zero", got)?;
-    // The check compares with normal mapping's picture from the reference's record.
-    if side == Side::Solution {
-        let want = lab.render(Variant::NormalMap, &s, &flat, IMAGE_SIZE)?;
-        r.put_image(dir, "normal_mapping", want)?;
-    }
+    // The check compares with normal mapping's picture on the same side, drawn
+    // by the scaffold alone: a property that holds on every machine, where the
+    // reference's picture may come from another CPU's recording.
+    let want = lab.render(Variant::NormalMap, &s, &flat, IMAGE_SIZE)?;
+    r.put_image(dir, "normal_mapping", want)?;
     for name in probe_scenes() {
         let s = scene(name)?;
         let maps = Maps::new(s.map);
@@ -114,7 +114,7 @@ fn variant(run: &Run, frames: &dyn nm::Tasks, v: Variant, r: &mut Record) -> Res
         )?;
         // The check reads the ray-traced surface from the reference's record only.
         #[cfg(feature = "truth")]
-        if side == Side::Solution {
+        if run.side == Side::Solution {
             let t = truth::trace(&maps, &s, IMAGE_SIZE, frames);
             r.put_image(
                 dir,
