@@ -412,7 +412,7 @@ fn seal_recording(into: &Path) -> Result<(), String> {
             let mut record = probe.digested(&outcome).unwrap_or(outcome).record;
             record.portable = true;
             let io = |e: std::io::Error| format!("{}: {e}", dir.display());
-            record.save(&dir).map_err(io)?;
+            record.save_packed(&dir).map_err(io)?;
         }
     }
     Ok(())

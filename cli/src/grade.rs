@@ -368,7 +368,7 @@ fn recorded_outcomes(dir: &Path, jobs: &[Job]) -> Vec<Result<Outcome, Failure>> 
     jobs.iter()
         .map(|j| {
             let at = dir.join(j.lab.info().name).join(&j.probe);
-            if !at.join("record.json").is_file() {
+            if !framework::grading::Record::is_in(&at) {
                 return Err(Failure::Error(format!(
                     "nothing is recorded for this probe in {}: `labs record --into {0}` records it",
                     dir.display()
@@ -417,7 +417,7 @@ pub fn record(opts: &Options, into: &Path) -> Result<(usize, usize), String> {
             std::fs::remove_dir_all(&at).map_err(|e| format!("{}: {e}", at.display()))?;
         }
         outcome
-            .save(&at)
+            .save_packed(&at)
             .map_err(|e| format!("{}: {e}", at.display()))?;
     }
     let _ = std::fs::remove_dir_all(&base);

@@ -125,11 +125,48 @@ impl Record {
         std::fs::write(dir.join("record.json"), serde_json::to_string(self)?)
     }
 
+    /// Saves this record as a recording keeps it: `record.json.gz`, in place of
+    /// any `record.json` (the numbers' text shrinks some fivefold).
+    pub fn save_packed(&self, dir: &Path) -> std::io::Result<()> {
+        use std::io::Write;
+        let file = std::fs::File::create(dir.join(PACKED))?;
+        let mut gz = flate2::write::GzEncoder::new(
+            std::io::BufWriter::new(file),
+            flate2::Compression::default(),
+        );
+        gz.write_all(serde_json::to_string(self)?.as_bytes())?;
+        gz.finish()?.flush()?;
+        match std::fs::remove_file(dir.join("record.json")) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(e),
+            _ => Ok(()),
+        }
+    }
+
+    /// Reads `record.json`, or where there is none a recording's
+    /// `record.json.gz`.
     pub fn load(dir: &Path) -> std::io::Result<Self> {
-        let text = std::fs::read_to_string(dir.join("record.json"))?;
+        let text = match std::fs::read_to_string(dir.join("record.json")) {
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                use std::io::Read;
+                let file = std::fs::File::open(dir.join(PACKED))?;
+                let mut text = String::new();
+                flate2::read::GzDecoder::new(std::io::BufReader::new(file))
+                    .read_to_string(&mut text)?;
+                text
+            }
+            other => other?,
+        };
         serde_json::from_str(&text).map_err(std::io::Error::other)
     }
+
+    /// Whether `dir` holds a record, plain or packed.
+    pub fn is_in(dir: &Path) -> bool {
+        dir.join("record.json").is_file() || dir.join(PACKED).is_file()
+    }
 }
+
+/// A packed record's file ([`Record::save_packed`]).
+const PACKED: &str = "record.json.gz";
 
 /// What a check says where the reference's outcome holds no answer under
 /// `key` (a recording made before the check read it, or a trusted side that
@@ -264,6 +301,18 @@ impl Outcome {
     /// Writes this outcome into `dir` as a worker leaves one: `record.json`
     /// and the images it names.
     pub fn save(&self, dir: &Path) -> std::io::Result<()> {
+        self.save_images(dir)?;
+        self.record.save(dir)
+    }
+
+    /// Writes this outcome into `dir` as a recording keeps it: the images and
+    /// the record packed ([`Record::save_packed`]).
+    pub fn save_packed(&self, dir: &Path) -> std::io::Result<()> {
+        self.save_images(dir)?;
+        self.record.save_packed(dir)
+    }
+
+    fn save_images(&self, dir: &Path) -> std::io::Result<()> {
         std::fs::create_dir_all(dir)?;
         for (key, file) in &self.record.images {
             let img = self.images.get(key).ok_or_else(|| {
@@ -271,7 +320,7 @@ impl Outcome {
             })?;
             img.save(dir.join(file)).map_err(std::io::Error::other)?;
         }
-        self.record.save(dir)
+        Ok(())
     }
 }
 

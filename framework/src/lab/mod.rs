@@ -745,7 +745,7 @@ impl Reference {
         let mut kept = self.recorded.lock().unwrap_or_else(|e| e.into_inner());
         if kept.insert(probe.to_string()) {
             let at = dir.join(probe);
-            outcome.save(&at).expect("the outcome is saved");
+            outcome.save_packed(&at).expect("the outcome is saved");
             let back = Outcome::load(&at).expect("the saved outcome is read back");
             if let Some(difference) = outcome.differs_from(&back) {
                 panic!(
