@@ -451,17 +451,14 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
 
     window_shows_the_recorded_reference(&slot);
 
-    // The solutions handed in score full marks, the march's inputs (made with
-    // an answer), the labs built on another lab's tasks and the GL state
-    // graded by digest included.
+    // The solutions handed in score full marks in every lab, the march's inputs
+    // (made with an answer), the labs built on another lab's tasks and the GL
+    // state graded by digest included.
     for lab in labs::LABS {
         common::hand_in_solution(lab.info().name, &edition.join("exercises"));
     }
     build(&edition);
-    let graded = ["normal_map_generation", "planar_mirror", "refraction"];
-    let mut args = vec!["grade"];
-    args.extend(graded);
-    args.extend(["--jobs", "2", "--out", "out/solutions"]);
+    let args = ["grade", "--jobs", "2", "--out", "out/solutions"];
     let (ok, text) = run(&slot, &args);
     assert!(ok, "{text}");
     let r = results(&slot.join("out/solutions/results.json"));
@@ -477,7 +474,13 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
         "{} tests failed: {failed:#?}",
         failed.len()
     );
-    assert!(r["tests"].as_array().unwrap().len() > 30, "{r:#}");
+    // Every public test of every lab.
+    let public: usize = labs::LABS
+        .iter()
+        .flat_map(|l| framework::lab::probes(*l))
+        .map(|p| p.tests.len())
+        .sum();
+    assert_eq!(r["tests"].as_array().unwrap().len(), public, "{r:#}");
 }
 
 /// The edition's window runs no reference: under R it shows the picture
