@@ -331,7 +331,10 @@ fn clear(out: &Path, root: &Path) -> Result<(), String> {
             out.display()
         ));
     }
-    for e in entries.iter().filter(|e| e.file_name() != ".git") {
+    // An earlier edition's exercises are the students' work in their clones:
+    // a later edition leaves them as they are, so that a pull merges.
+    let kept = |e: &&std::fs::DirEntry| e.file_name() != ".git" && e.file_name() != "exercises";
+    for e in entries.iter().filter(kept) {
         let p = e.path();
         if p.is_dir() {
             std::fs::remove_dir_all(&p).map_err(io)?;
@@ -351,8 +354,29 @@ pub fn write(out: &Path, recorded: Option<&Path>, pictures: bool) -> Result<(), 
     clear(out, &root)?;
     let (kept, trusted) = kept(&root)?;
     let io = |p: &Path, e: std::io::Error| format!("{}: {e}", p.display());
+    // The labs whose exercises an earlier edition handed out.
+    let handed_out = |f: &Path| {
+        let mut parts = f.components();
+        parts.next().is_some_and(|c| c.as_os_str() == "exercises")
+            && parts
+                .next()
+                .is_some_and(|lab| out.join("exercises").join(lab).exists())
+    };
+    let earlier: std::collections::BTreeSet<PathBuf> = kept
+        .iter()
+        .filter(|f| handed_out(f))
+        .filter_map(|f| f.components().nth(1).map(|c| PathBuf::from(c.as_os_str())))
+        .collect();
+    let mut changed = 0;
     for f in &kept {
         let to = out.join(f);
+        if f.components()
+            .nth(1)
+            .is_some_and(|lab| earlier.contains(Path::new(lab.as_os_str())))
+        {
+            changed += usize::from(std::fs::read(&to).ok() != std::fs::read(root.join(f)).ok());
+            continue;
+        }
         if let Some(dir) = to.parent() {
             std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
         }
@@ -393,7 +417,66 @@ pub fn write(out: &Path, recorded: Option<&Path>, pictures: bool) -> Result<(), 
         trusted.len()
     );
     std::fs::write(out.join(MARK), mark).map_err(|e| io(out, e))?;
+    if !earlier.is_empty() {
+        println!(
+            "kept the exercises of {} labs as the earlier edition handed them out \
+             ({changed} of their files differ from this project's skeleton)",
+            earlier.len()
+        );
+    }
+    match commit_edition(out, &commit(&root))? {
+        Some(head) => println!("{}: committed the edition as {head}", out.display()),
+        None => println!(
+            "{}: the edition is as the last commit had it",
+            out.display()
+        ),
+    }
     Ok(())
+}
+
+/// Commits the edition written in `out` on top of the earlier ones (a git
+/// repository made the first time): what the course pushes, and what students
+/// pull. Returns the new commit, `None` where nothing changed.
+fn commit_edition(out: &Path, from: &str) -> Result<Option<String>, String> {
+    let git = |args: &[&str]| {
+        Command::new("git")
+            .args(args)
+            .current_dir(out)
+            .output()
+            .map_err(|e| format!("git (to commit the edition in {}): {e}", out.display()))
+    };
+    let ok = |o: std::process::Output, what: &str| {
+        if o.status.success() {
+            Ok(String::from_utf8_lossy(&o.stdout).trim().to_string())
+        } else {
+            Err(format!(
+                "git {what} in {}: {}",
+                out.display(),
+                String::from_utf8_lossy(&o.stderr).trim()
+            ))
+        }
+    };
+    if !out.join(".git").exists() {
+        ok(git(&["init", "-q", "-b", "main"])?, "init")?;
+    }
+    ok(git(&["add", "-A"])?, "add")?;
+    if ok(git(&["status", "--porcelain"])?, "status")?.is_empty() {
+        return Ok(None);
+    }
+    // Someone's name where the machine has none (a CI runner, a fresh account).
+    let mut args = vec![];
+    if !git(&["config", "user.email"])?.status.success() {
+        args.extend([
+            "-c",
+            "user.name=labs edition",
+            "-c",
+            "user.email=labs-edition@localhost",
+        ]);
+    }
+    let message = format!("Students' edition from the project at {from}");
+    args.extend(["commit", "-q", "-m", &message]);
+    ok(git(&args)?, "commit")?;
+    ok(git(&["rev-parse", "--short", "HEAD"])?, "rev-parse").map(Some)
 }
 
 /// The recording under `into` made the edition's: the reference of each probe

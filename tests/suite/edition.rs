@@ -239,7 +239,7 @@ fn build(edition: &Path) -> PathBuf {
     let (slot, target) = build_dirs();
     // The edition's files over the folder's (what it lacks, the solutions, stays).
     for e in std::fs::read_dir(edition).unwrap().flatten() {
-        if e.file_name() != "out" {
+        if e.file_name() != "out" && e.file_name() != ".git" {
             sync(&e.path(), &slot.join(e.file_name())).unwrap();
         }
     }
@@ -279,18 +279,7 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
     let root = framework::assets::root();
     let scratch = common::scratch("edition");
     let edition = scratch.join("course");
-    let o = Command::new(env!("CARGO_BIN_EXE_labs"))
-        .args(["edition", "--no-pictures", "--out"])
-        .arg(&edition)
-        .arg("--recorded")
-        .arg(common::recorded())
-        .output()
-        .expect("run labs edition");
-    assert!(
-        o.status.success(),
-        "labs edition failed:\n{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    write_edition(&edition);
 
     // No solution and no trusted module; what it keeps, as the project has it.
     assert!(!edition.join("solutions").exists());
@@ -576,4 +565,98 @@ fn on_screen(slot: &Path, x: &crate::desktop::Xvfb, args: &[&str]) -> Value {
         String::from_utf8_lossy(&o.stderr)
     );
     results(&report)["app"].clone()
+}
+
+/// `labs edition --no-pictures` into `out` from the suite's recording; what it says.
+fn write_edition(out: &Path) -> String {
+    let mut labs = Command::new(env!("CARGO_BIN_EXE_labs"));
+    labs.args(["edition", "--no-pictures", "--out"])
+        .arg(out)
+        .arg("--recorded")
+        .arg(common::recorded());
+    output_of(labs, "labs edition")
+}
+
+/// `git args` in `dir`, with a name of its own to commit under; its output.
+fn git(dir: &Path, args: &[&str]) -> String {
+    let mut git = Command::new("git");
+    git.args([
+        "-c",
+        "user.name=student",
+        "-c",
+        "user.email=student@localhost",
+    ])
+    .args(args)
+    .current_dir(dir);
+    output_of(git, &format!("git {args:?} in {}", dir.display()))
+}
+
+/// What `command` writes, where it succeeds.
+fn output_of(mut command: Command, what: &str) -> String {
+    let o = command.output().unwrap_or_else(|e| panic!("{what}: {e}"));
+    let text = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(
+        o.status.success(),
+        "{what} failed:\n{text}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    text
+}
+
+/// A later edition written into the same repository commits on top of the
+/// earlier one and leaves `exercises/` as it was, so that a student's pull of
+/// a framework fix merges with their own commits.
+#[test]
+fn edition_update_commits_on_top_and_keeps_the_students_work() {
+    let scratch = common::scratch("update");
+    let (course, student) = (scratch.join("course"), scratch.join("student"));
+    let edition = || write_edition(&course);
+    let commits = || {
+        git(&course, &["rev-list", "--count", "HEAD"])
+            .trim()
+            .to_string()
+    };
+    let said = edition();
+    assert!(said.contains("committed the edition"), "{said}");
+    assert_eq!(commits(), "1");
+    // The term's first edition, as it was before a fix of the framework, and the
+    // skeleton as it was handed out then.
+    let (lib, exercise) = (
+        Path::new("framework/src/lib.rs"),
+        Path::new("exercises/normal_mapping/src/lib.rs"),
+    );
+    let append = |dir: &Path, file: &Path, line: &str| {
+        let mut text = std::fs::read_to_string(dir.join(file)).unwrap();
+        text.push_str(line);
+        std::fs::write(dir.join(file), text).unwrap();
+    };
+    append(&course, lib, "// before the fix\n");
+    append(&course, exercise, "// as first handed out\n");
+    git(&course, &["commit", "-qam", "the term's first edition"]);
+    git(&scratch, &["clone", "-q", "course", "student"]);
+    append(&student, exercise, "// the student's work\n");
+    git(&student, &["commit", "-qam", "task 1"]);
+
+    let said = edition();
+    assert!(said.contains("kept the exercises of 8 labs"), "{said}");
+    assert_eq!(commits(), "3", "{said}");
+    let read = |dir: &Path, file: &Path| std::fs::read_to_string(dir.join(file)).unwrap();
+    let root = framework::assets::root();
+    assert_eq!(
+        read(&course, lib),
+        read(&root, lib),
+        "the framework is fixed"
+    );
+    assert!(read(&course, exercise).ends_with("// as first handed out\n"));
+    // Nothing changed since: no commit.
+    assert!(edition().contains("as the last commit had it"));
+    assert_eq!(commits(), "3");
+
+    git(&student, &["pull", "-q", "--no-rebase", "--no-edit"]);
+    assert_eq!(read(&student, lib), read(&root, lib), "the fix is pulled");
+    let work = read(&student, exercise);
+    assert!(
+        work.ends_with("// as first handed out\n// the student's work\n"),
+        "{work}"
+    );
 }
