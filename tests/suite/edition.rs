@@ -605,7 +605,8 @@ fn output_of(mut command: Command, what: &str) -> String {
 
 /// A later edition written into the same repository commits on top of the
 /// earlier one and leaves `exercises/` as it was, so that a student's pull of
-/// a framework fix merges with their own commits.
+/// a framework fix merges with their own commits; the student's clone is a
+/// submission as a copy of this project is.
 #[test]
 fn edition_update_commits_on_top_and_keeps_the_students_work() {
     let scratch = common::scratch("update");
@@ -659,4 +660,19 @@ fn edition_update_commits_on_top_and_keeps_the_students_work() {
         work.ends_with("// as first handed out\n// the student's work\n"),
         "{work}"
     );
+
+    // The student's clone is handed in as it is: the server's grader takes its
+    // exercises, full marks for a lab done.
+    let _slot = common::slot();
+    common::hand_in_solution("normal_mapping", &student.join("exercises"));
+    let out = scratch.join("graded");
+    let mut labs = Command::new(env!("CARGO_BIN_EXE_labs"));
+    labs.args(["grade", "normal_mapping", "--jobs", "2", "--submission"])
+        .arg(&student)
+        .arg("--out")
+        .arg(&out)
+        .env_remove(framework::rng::SEED_VARIABLE);
+    output_of(labs, "labs grade --submission (the student's clone)");
+    let r = results(&out.join("results.json"));
+    assert_eq!(r["score"].as_f64(), Some(common::max_score(&r)), "{r:#}");
 }
