@@ -398,6 +398,7 @@ pub fn write(out: &Path, recorded: Option<&Path>, pictures: bool) -> Result<(), 
                 .map_err(|e| io(&from, e))?,
         }
     }
+    settle_lockfile(out)?;
     let into = out.join("recorded");
     match recorded {
         Some(dir) => crate::submission::sync(dir, &into).map_err(|e| io(dir, e))?,
@@ -434,38 +435,70 @@ pub fn write(out: &Path, recorded: Option<&Path>, pictures: bool) -> Result<(), 
     Ok(())
 }
 
+/// The project's `Cargo.lock` made the edition's: without the solution crates and
+/// the tests' dependencies, which its manifest leaves out, and every version
+/// kept. Without it a student's first build rewrites the file, and a later
+/// edition's pull then stops on their local change.
+fn settle_lockfile(out: &Path) -> Result<(), String> {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    // Only the workspace's own packages are resolved again, from the lock.
+    let mut update = Command::new(cargo);
+    update
+        .args([
+            "update",
+            "--workspace",
+            "--offline",
+            "--quiet",
+            "--manifest-path",
+        ])
+        .arg(out.join("Cargo.toml"));
+    output(
+        update,
+        &format!(
+            "cargo update --workspace (to settle {}/Cargo.lock)",
+            out.display()
+        ),
+    )
+    .map(drop)
+}
+
+/// What `command` prints, where it succeeds; else what it says went wrong,
+/// after `what`.
+fn output(mut command: Command, what: &str) -> Result<String, String> {
+    let o = command.output().map_err(|e| format!("{what}: {e}"))?;
+    if o.status.success() {
+        Ok(String::from_utf8_lossy(&o.stdout).trim().to_string())
+    } else {
+        Err(format!(
+            "{what}: {}",
+            String::from_utf8_lossy(&o.stderr).trim()
+        ))
+    }
+}
+
 /// Commits the edition written in `out` on top of the earlier ones (a git
 /// repository made the first time): what the course pushes, and what students
 /// pull. Returns the new commit, `None` where nothing changed.
 fn commit_edition(out: &Path, from: &str) -> Result<Option<String>, String> {
-    let git = |args: &[&str]| {
-        Command::new("git")
-            .args(args)
-            .current_dir(out)
-            .output()
-            .map_err(|e| format!("git (to commit the edition in {}): {e}", out.display()))
+    let command = |args: &[&str]| {
+        let mut git = Command::new("git");
+        git.args(args).current_dir(out);
+        git
     };
-    let ok = |o: std::process::Output, what: &str| {
-        if o.status.success() {
-            Ok(String::from_utf8_lossy(&o.stdout).trim().to_string())
-        } else {
-            Err(format!(
-                "git {what} in {}: {}",
-                out.display(),
-                String::from_utf8_lossy(&o.stderr).trim()
-            ))
-        }
+    let git = |args: &[&str]| {
+        let what = format!("git {} in {}", args.join(" "), out.display());
+        output(command(args), &what)
     };
     if !out.join(".git").exists() {
-        ok(git(&["init", "-q", "-b", "main"])?, "init")?;
+        git(&["init", "-q", "-b", "main"])?;
     }
-    ok(git(&["add", "-A"])?, "add")?;
-    if ok(git(&["status", "--porcelain"])?, "status")?.is_empty() {
+    git(&["add", "-A"])?;
+    if git(&["status", "--porcelain"])?.is_empty() {
         return Ok(None);
     }
     // Someone's name where the machine has none (a CI runner, a fresh account).
     let mut args = vec![];
-    if !git(&["config", "user.email"])?.status.success() {
+    if git(&["config", "user.email"]).is_err() {
         args.extend([
             "-c",
             "user.name=labs edition",
@@ -475,8 +508,8 @@ fn commit_edition(out: &Path, from: &str) -> Result<Option<String>, String> {
     }
     let message = format!("Students' edition from the project at {from}");
     args.extend(["commit", "-q", "-m", &message]);
-    ok(git(&args)?, "commit")?;
-    ok(git(&["rev-parse", "--short", "HEAD"])?, "rev-parse").map(Some)
+    git(&args)?;
+    git(&["rev-parse", "--short", "HEAD"]).map(Some)
 }
 
 /// The recording under `into` made the edition's: the reference of each probe

@@ -280,6 +280,12 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
     let scratch = common::scratch("edition");
     let edition = scratch.join("course");
     write_edition(&edition);
+    // Its lock file is its manifest's: a student's first build leaves it as it is.
+    let mut cargo = Command::new(env!("CARGO"));
+    cargo
+        .args(["tree", "--locked", "--offline", "--quiet"])
+        .current_dir(&edition);
+    output_of(cargo, "cargo tree --locked in the edition");
 
     // No solution and no trusted module; what it keeps, as the project has it.
     assert!(!edition.join("solutions").exists());
