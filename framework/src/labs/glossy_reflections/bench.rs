@@ -91,8 +91,7 @@ pub fn run(lab: &GlossyReflections, gl: &Context, out: &Path) -> Result<()> {
         let floor = source.mean_radiance() * 1e-3;
         let cube = environment.upload_cube_map(gl, SIZE, &faces);
         // Per method: FIS or not, error against samples, error against time.
-        type Curves = Vec<(bool, Vec<(f64, f64)>, Vec<(f64, f64)>)>;
-        let mut by_method: Curves = vec![];
+        let mut by_method: Vec<Curve> = vec![];
         for (filtered, counts) in [(false, &PLAIN[..]), (true, &FILTERED[..])] {
             let (mut points, mut timed) = (vec![], vec![]);
             for &samples in counts {
@@ -153,6 +152,7 @@ pub fn run(lab: &GlossyReflections, gl: &Context, out: &Path) -> Result<()> {
             Some(n) => format!("{name}: FIS matches plain IS at 1024 samples ({:.2} % mean error over levels 1-5) with {n} samples: {:.0}x fewer", plain_1024 * 100.0, 1024.0 / n),
             None => format!("{name}: FIS never reaches plain IS's error at 1024 samples ({:.2} %) up to 1024 samples (its best {:.2} %)", plain_1024 * 100.0, by_method[1].1.iter().map(|p| p.1).fold(f64::MAX, f64::min) * 100.0),
         });
+        summary.extend(equal_error(name, &by_method[0], &by_method[1]));
         for (filtered, points, timed) in by_method {
             let label = format!("{name}, {}", if filtered { "FIS" } else { "plain IS" });
             let color = PALETTE[(2 * e + usize::from(filtered)) % PALETTE.len()];
@@ -231,6 +231,54 @@ pub fn run(lab: &GlossyReflections, gl: &Context, out: &Path) -> Result<()> {
         .map_err(|e| err!("{}: {e}", out.display()))?;
     println!("wrote {}", crate::assets::display(out));
     Ok(())
+}
+
+/// A method's curve: whether it is FIS, its error against samples and against
+/// the prefilter's milliseconds.
+type Curve = (bool, Vec<(f64, f64)>, Vec<(f64, f64)>);
+
+/// Where `curve`, points `(x, error)` in increasing `x`, first reaches `error`:
+/// `x` interpolated in log-log between the two points around it.
+fn reaching(curve: &[(f64, f64)], error: f64) -> Option<f64> {
+    if curve.first()?.1 <= error {
+        return curve.first().map(|p| p.0);
+    }
+    curve.windows(2).find_map(|w| {
+        let ((x0, e0), (x1, e1)) = (w[0], w[1]);
+        (e1 <= error && error < e0).then(|| {
+            let t = (error.ln() - e0.ln()) / (e1.ln() - e0.ln());
+            (x0.ln() + t * (x1.ln() - x0.ln())).exp()
+        })
+    })
+}
+
+/// FIS against plain IS at equal error: at plain IS's errors with 64, 256 and
+/// 1024 samples, the samples and the prefilter's time each method needs, and
+/// how many times faster FIS is (the aim: 16 at 1024 samples' error).
+fn equal_error(name: &str, plain: &Curve, fis: &Curve) -> Vec<String> {
+    let mut lines = vec![];
+    for n in [64.0, 256.0, 1024.0] {
+        let Some(&(_, error)) = plain.1.iter().find(|p| p.0 == n) else {
+            continue;
+        };
+        let t_plain = plain
+            .2
+            .iter()
+            .find(|p| p.1 == error)
+            .map_or(f64::NAN, |p| p.0);
+        let line = match (reaching(&fis.1, error), reaching(&fis.2, error)) {
+            (Some(samples), Some(ms)) => format!(
+                "FIS {samples:.0} samples, {ms:.1} ms: {:.1} times plain IS's speed",
+                t_plain / ms
+            ),
+            _ => "FIS does not reach it up to 1024 samples".into(),
+        };
+        lines.push(format!(
+            "{name}, at equal error, plain IS's with {n} samples ({:.2} %): plain IS {t_plain:.1} ms; {line}",
+            error * 100.0
+        ));
+    }
+    lines
 }
 
 /// Sampling per pixel on the sun: the sphere's error against the quadrature of

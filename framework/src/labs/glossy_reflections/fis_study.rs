@@ -351,6 +351,7 @@ fn summary(name: &str, rows: &[(String, u32, f64)]) -> Vec<String> {
         all_gpu.0, pct(all_gpu.1),
         cone.0, pct(cone.1),
     )];
+    lines.push(shares(name, rows, goal, cone.1));
     for (who, label) in [
         ("the paper's", paper),
         ("the lab's", lab),
@@ -367,6 +368,57 @@ fn summary(name: &str, rows: &[(String, u32, f64)]) -> Vec<String> {
         ));
     }
     lines
+}
+
+/// FIS's error at 32 samples by cause, whatever the order the changes are
+/// made in: each of the three changes from the paper's variant to the best
+/// one (the bias +1 to the lab's, GL's box pyramid to the solid-angle one, the
+/// mean `Ω_p` to the texel's own) gets its Shapley share of the error it
+/// removes, the mean of what it removes over the six orders (Shapley, "A
+/// value for n-person games", 1953); what is left is split into what the
+/// GPU's approximations still add over the exact cones (`cone`, the filter
+/// FIS assumes), the exact cones' own error at 32 samples over the goal's,
+/// and the goal (`goal`, plain IS at 1024 samples).
+fn shares(name: &str, rows: &[(String, u32, f64)], goal: f64, cone: f64) -> String {
+    let pct = |e: f64| format!("{:.2} %", e * 100.0);
+    // `v(set)`: the error with the changes of `set` (bits: bias, pyramid, Ω_p).
+    let v = |set: u8| {
+        let variant = Variant {
+            bias: if set & 1 != 0 {
+                Variant::LAB.bias
+            } else {
+                Variant::PAPER.bias
+            },
+            pyramid: if set & 2 != 0 {
+                Pyramid::SolidAngle
+            } else {
+                Pyramid::Box
+            },
+            per_texel: set & 4 != 0,
+        };
+        at(rows, &variant.name(), 32)
+    };
+    // The weight of a set of `k` others in a player's mean over orders: k!(2-k)!/3!.
+    let weight = |k: u32| [2.0, 1.0, 2.0][k as usize] / 6.0;
+    let share = |i: u8| {
+        (0u8..8)
+            .filter(|s| s & (1 << i) == 0)
+            .map(|s| weight(s.count_ones()) * (v(s) - v(s | 1 << i)))
+            .sum::<f64>()
+    };
+    let (paper, all) = (v(0), v(7));
+    format!(
+        "{name}, FIS's error at 32 samples by cause (Shapley shares of the three changes, the mean over their six orders): the paper's {}; the bias +1 → {:+.1} removes {}, the solid-angle pyramid {}, the per-texel Ω_p {}; left {}: the GPU's MIP levels over the exact cones {}, the exact cones' error at 32 samples over the goal {}, the goal (plain IS at 1024 samples) {}",
+        pct(paper),
+        Variant::LAB.bias,
+        pct(share(0)),
+        pct(share(1)),
+        pct(share(2)),
+        pct(all),
+        pct(all - cone),
+        pct(cone - goal),
+        pct(goal),
+    )
 }
 
 /// A row of one of the GPU's FIS variants.
