@@ -286,3 +286,33 @@ fn no_solution_can_be_pasted_from_its_handout() {
         pasted.join("\n")
     );
 }
+
+/// The launcher's second source of a task's number, the English handout's
+/// table, gives every task the number its skeleton's comment gives.
+#[test]
+fn handout_tables_number_each_task_as_its_skeleton_does() {
+    use framework::lab::handout::{number, number_in_handout};
+    let (mut tasks, mut differ) = (0, vec![]);
+    for lab in labs::LABS {
+        let name = lab.info().name;
+        for task in lab.tasks() {
+            let from_skeleton = number(name, &task);
+            if from_skeleton.is_none() {
+                continue;
+            }
+            tasks += 1;
+            let from_table = number_in_handout(name, &task);
+            if from_table != from_skeleton {
+                differ.push(format!(
+                    "{name}.{task}: {from_skeleton:?} against {from_table:?}"
+                ));
+            }
+        }
+    }
+    assert!(tasks > 60, "{tasks} tasks numbered");
+    assert!(
+        differ.is_empty(),
+        "{} of {tasks} tasks: {differ:?}",
+        differ.len()
+    );
+}

@@ -50,7 +50,9 @@ impl Standing {
             .chain(glsl.iter().map(|&t| (t, true)))
             .map(|(task, glsl)| Task {
                 name: task,
-                number: handout::number(name, task).unwrap_or_else(|| "?".into()),
+                number: handout::number(name, task)
+                    .or_else(|| handout::number_in_handout(name, task))
+                    .unwrap_or_else(|| "?".into()),
                 glsl,
                 done: false,
             })

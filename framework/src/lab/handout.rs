@@ -40,6 +40,21 @@ pub fn number(lab: &str, task: &str) -> Option<String> {
     })
 }
 
+/// The task's number as the lab's English handout's tests table gives it (its
+/// row "| 5b | `decode_normal` (GLSL) | …"): where a student's copy of the
+/// skeleton has lost the comment [`number`] reads, the handout, which no one
+/// edits but the grader's declarations, still says it.
+pub fn number_in_handout(lab: &str, task: &str) -> Option<String> {
+    let path = crate::assets::root().join(Lang::En.path(lab));
+    let text = std::fs::read_to_string(path).ok()?;
+    let table = &text[text.find(BEGIN)?..text.find(END)?];
+    table.lines().find_map(|l| {
+        let cells: Vec<&str> = l.split('|').map(str::trim).collect();
+        let named = cells.get(2)?.split('`').nth(1)? == task;
+        named.then(|| cells[1].to_string())
+    })
+}
+
 /// A handout's language: French at `docs/labs/<lab>.md` (the course's), English
 /// beside it at `docs/labs/en/<lab>.md`.
 pub use crate::text::Lang;
