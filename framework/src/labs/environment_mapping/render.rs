@@ -319,12 +319,10 @@ impl Prepared {
         // A reflection still marked gives a constant colour: the object drawn
         // as the scaffold's placeholder says plainly that it is not done.
         let mut object = object;
-        if !todos.is_empty() {
-            let names: Vec<String> = todos.iter().map(|t| format!("`{}`", t.task)).collect();
-            notes.push(format!(
-                "the object is drawn grey and striped until {} done",
-                names.join(" and ") + if names.len() > 1 { " are" } else { " is" }
-            ));
+        if let Some(note) =
+            crate::lab::background::placeholder_note(super::INFO.name, &todos, |_| true)
+        {
+            notes.push(note);
             let mut d = defines.clone();
             d.push("PLACEHOLDER".into());
             object = object_program(&d)?;

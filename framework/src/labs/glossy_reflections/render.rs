@@ -386,10 +386,6 @@ pub fn read_levels(gl: &Context, cube: glow::Texture, size: u32, levels: u32) ->
         .collect()
 }
 
-/// The note of a picture whose object is drawn as the placeholder.
-pub const PLACEHOLDER_NOTE: &str =
-    "the object is drawn grey and striped until task 5 (`glossy_refraction`) is done";
-
 impl Prepared {
     /// `scene` with one side's `code`: the source cube map uploaded by the
     /// environment_mapping solution (`environment`), then prefiltered by the
@@ -433,9 +429,11 @@ impl Prepared {
         // Task 5's placeholder refracts straight through, rough or not: the
         // sphere would show the background behind it, so a grey stand-in shows
         // where it is.
-        if scene.method == Method::Refracted && todos.iter().any(|t| t.task == "glossy_refraction")
+        let hides = |task: &str| scene.method == Method::Refracted && task == "glossy_refraction";
+        if let Some(note) =
+            crate::lab::background::placeholder_note(super::INFO.name, &todos, hides)
         {
-            notes.push(PLACEHOLDER_NOTE.into());
+            notes.push(note);
             object = made(scene.method, true)?;
         }
         let mut prefilter_seconds = 0.0;

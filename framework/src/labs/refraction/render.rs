@@ -197,10 +197,6 @@ pub struct Frame {
     pub exits: Vec<Vec4>,
 }
 
-/// The note of a picture whose object is drawn as the placeholder.
-pub const PLACEHOLDER_NOTE: &str =
-    "the object is drawn grey and striped until task 4 (`one_interface`) is done";
-
 /// A scene uploaded and ready to draw.
 pub struct Prepared<'a> {
     tasks: &'a dyn Tasks,
@@ -266,9 +262,12 @@ impl<'a> Prepared<'a> {
         notes.extend(todos.iter().map(crate::core::preprocess::Todo::note));
         // Task 4's placeholder bends nothing: the object would show exactly the
         // background behind it, so a grey stand-in shows where it is.
-        let placeholder = todos.iter().any(|t| t.task == "one_interface");
-        if placeholder {
-            notes.push(PLACEHOLDER_NOTE.into());
+        let note = crate::lab::background::placeholder_note(super::INFO.name, &todos, |task| {
+            task == "one_interface"
+        });
+        let placeholder = note.is_some();
+        if let Some(note) = note {
+            notes.push(note);
             object = shown(scene.variant, true)?;
         }
         let prepared_target = Framebuffer::new(gl, 4, 4, true)?;
