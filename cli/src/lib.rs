@@ -438,7 +438,18 @@ fn render(
     };
     let mut entries = Vec::new();
     for s in scenes {
-        let (img, notes) = lab.render(&ctx, side, s, size)?;
+        // A task of another lab that a picture builds on may panic (the
+        // student's own, in the students' edition): that scene is left out,
+        // and said so, rather than every picture after it.
+        let (img, notes) = match framework::grading::catch(|| lab.render(&ctx, side, s, size)) {
+            Ok(rendered) => rendered?,
+            Err(f) => {
+                let note = format!("not drawn: {}", f.message());
+                eprintln!("note: {s}: {note}");
+                entries.push(serde_json::json!({ "scene": s, "notes": [note] }));
+                continue;
+            }
+        };
         let file = framework::lab::picture_file(name, s, side);
         img.save(out.join(&file))
             .map_err(|e| format!("{}: {e}", out.join(&file).display()))?;
@@ -472,17 +483,25 @@ fn default_main() -> Result<(), String> {
     } else {
         &Side::ALL
     };
+    // A lab whose pictures need a task not done yet (in the students' edition,
+    // another lab's: environment_mapping's upload for the three labs built on
+    // it) is said so, and the tour goes on to the next lab and the grading.
+    let mut undrawn = vec![];
     for &lab in crate::labs() {
         for &s in sides {
             let name = lab.info().name;
-            render(
-                lab,
-                s,
-                None,
-                (512, 512),
-                &PathBuf::from("out/render").join(name).join(s.name()),
-            )?;
+            let out = PathBuf::from("out/render").join(name).join(s.name());
+            if let Err(e) = render(lab, s, None, (512, 512), &out) {
+                eprintln!("note: {name} ({}): not drawn: {e}", s.name());
+                undrawn.push(format!("{name} ({})", s.name()));
+            }
         }
+    }
+    if !undrawn.is_empty() {
+        println!(
+            "Not drawn, until the tasks their notes name are done: {}.",
+            undrawn.join(", ")
+        );
     }
     grade_cli::run(grade_cli::GradeArgs::default_tour())?;
     println!("Pictures are in out/render/, the grade report is out/grade/report.html.");

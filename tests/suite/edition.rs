@@ -214,11 +214,15 @@ fn answers(root: &Path, trusted: &[PathBuf]) -> Vec<(String, Vec<String>)> {
     out
 }
 
+/// The edition's `labs args` in `edition`, without a display: whether it
+/// succeeded, and what it wrote.
 fn run(edition: &Path, args: &[&str]) -> (bool, String) {
     let o = Command::new(edition.join("labs-edition"))
         .args(args)
         .current_dir(edition)
         .env_remove("LABS_ROOT")
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
         .env_remove(framework::rng::SEED_VARIABLE)
         .output()
         .expect("run the edition's labs");
@@ -398,6 +402,16 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
     );
     assert!(!ok && text.contains("holds no solution"), "{text}");
 
+    // The README's first command, without a display: every lab's skeleton
+    // rendered (those built on another lab's tasks not yet done said so) and
+    // graded, and no panic for a student to read.
+    let (ok, text) = run(&slot, &[]);
+    assert!(ok && !text.contains("panicked"), "{text}");
+    assert!(
+        text.contains("Not drawn, until the tasks their notes name are done: dynamic_reflections"),
+        "{text}"
+    );
+
     // The skeleton scores nothing, every test named, against the recording.
     let (ok, text) = run(&slot, &["grade", "--jobs", "2", "--out", "out/skeleton"]);
     assert!(ok, "{text}");
@@ -470,12 +484,7 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
         failed.len()
     );
     // Every public test of every lab.
-    let public: usize = labs::LABS
-        .iter()
-        .flat_map(|l| framework::lab::probes(*l))
-        .map(|p| p.tests.len())
-        .sum();
-    assert_eq!(r["tests"].as_array().unwrap().len(), public, "{r:#}");
+    assert_eq!(r["tests"].as_array().unwrap().len(), probes, "{r:#}");
 }
 
 /// The edition's window runs no reference: under R it shows the picture

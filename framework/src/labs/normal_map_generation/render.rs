@@ -161,18 +161,29 @@ pub fn scene(
             .map(|i| (i, notes))
             .map_err(crate::Error::from);
     }
-    let low = super::probes::with_tangents(p.low.clone(), frames);
+    // normal_mapping's tasks: the student's own in the students' edition, where
+    // they may not be done yet.
+    let low = crate::grading::catch(|| super::probes::with_tangents(p.low.clone(), frames));
     let settings = bake_settings(&p);
     let bvh = crate::cpu::Bvh::new(&p.high);
-    let baked = match super::bake::bake(tasks, &low, &p.high, &bvh, &settings, None) {
-        Ok(b) => {
-            notes.extend(b.warnings());
-            Some(b)
-        }
+    let baked = match &low {
         Err(f) => {
-            notes.push(format!("not baked: {}", f.message()));
+            notes.push(format!(
+                "not baked: the map's tangent space is normal_mapping's tangent frames: {}",
+                f.message()
+            ));
             None
         }
+        Ok(low) => match super::bake::bake(tasks, low, &p.high, &bvh, &settings, None) {
+            Ok(b) => {
+                notes.extend(b.warnings());
+                Some(b)
+            }
+            Err(f) => {
+                notes.push(format!("not baked: {}", f.message()));
+                None
+            }
+        },
     };
     let map = baked
         .as_ref()
@@ -189,9 +200,9 @@ pub fn scene(
         );
         return Ok((img, notes));
     }
-    let img = match &map {
-        Some(m) => render_mesh_wrapped(gl, &low, Some(m), size, !p.atlas),
-        None => render_mesh(gl, &p.low, None, size),
+    let img = match (&map, &low) {
+        (Some(m), Ok(low)) => render_mesh_wrapped(gl, low, Some(m), size, !p.atlas),
+        _ => render_mesh(gl, &p.low, None, size),
     };
     Ok((img?, notes))
 }
