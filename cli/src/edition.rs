@@ -354,26 +354,23 @@ pub fn write(out: &Path, recorded: Option<&Path>, pictures: bool) -> Result<(), 
     clear(out, &root)?;
     let (kept, trusted) = kept(&root)?;
     let io = |p: &Path, e: std::io::Error| format!("{}: {e}", p.display());
-    // The labs whose exercises an earlier edition handed out.
-    let handed_out = |f: &Path| {
+    // The lab folder under `exercises/` that a file of the project is in.
+    let lab_of = |f: &Path| {
         let mut parts = f.components();
-        parts.next().is_some_and(|c| c.as_os_str() == "exercises")
-            && parts
-                .next()
-                .is_some_and(|lab| out.join("exercises").join(lab).exists())
+        (parts.next()?.as_os_str() == "exercises")
+            .then(|| parts.next().map(|lab| PathBuf::from(lab.as_os_str())))
+            .flatten()
     };
+    // The labs whose exercises an earlier edition handed out: kept as they are.
     let earlier: std::collections::BTreeSet<PathBuf> = kept
         .iter()
-        .filter(|f| handed_out(f))
-        .filter_map(|f| f.components().nth(1).map(|c| PathBuf::from(c.as_os_str())))
+        .filter_map(|f| lab_of(f))
+        .filter(|lab| out.join("exercises").join(lab).exists())
         .collect();
     let mut changed = 0;
     for f in &kept {
         let to = out.join(f);
-        if f.components()
-            .nth(1)
-            .is_some_and(|lab| earlier.contains(Path::new(lab.as_os_str())))
-        {
+        if lab_of(f).is_some_and(|lab| earlier.contains(&lab)) {
             changed += usize::from(std::fs::read(&to).ok() != std::fs::read(root.join(f)).ok());
             continue;
         }
@@ -480,14 +477,10 @@ fn output(mut command: Command, what: &str) -> Result<String, String> {
 /// repository made the first time): what the course pushes, and what students
 /// pull. Returns the new commit, `None` where nothing changed.
 fn commit_edition(out: &Path, from: &str) -> Result<Option<String>, String> {
-    let command = |args: &[&str]| {
+    let git = |args: &[&str]| {
         let mut git = Command::new("git");
         git.args(args).current_dir(out);
-        git
-    };
-    let git = |args: &[&str]| {
-        let what = format!("git {} in {}", args.join(" "), out.display());
-        output(command(args), &what)
+        output(git, &format!("git {} in {}", args.join(" "), out.display()))
     };
     if !out.join(".git").exists() {
         git(&["init", "-q", "-b", "main"])?;

@@ -489,6 +489,17 @@ fn workspace(name: &str) -> (std::path::PathBuf, &'static std::path::Path) {
 /// and the two files saved since; a lab never graded says to read the handout.
 /// Each card's picture rendered once with the solution, then kept; French by
 /// default, English where `LABS_LANG` asks.
+/// Lab `name`'s card in a launcher's report (`app`, its `--report`'s).
+pub(crate) fn launcher_card(app: &serde_json::Value, name: &str) -> serde_json::Value {
+    app["labs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|l| l["name"] == name)
+        .cloned()
+        .unwrap_or_else(|| panic!("no card of {name}: {app:#}"))
+}
+
 #[test]
 fn the_launcher_shows_each_labs_card() {
     let Some(x) = Xvfb::start("the_launcher_shows_each_labs_card") else {
@@ -566,18 +577,9 @@ fn the_launcher_shows_each_labs_card() {
             serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
         r["app"].clone()
     };
-    let card = |app: &serde_json::Value, name: &str| {
-        app["labs"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|l| l["name"] == name)
-            .cloned()
-            .unwrap_or_else(|| panic!("no card of {name}: {app:#}"))
-    };
     let fr = open("fr");
     assert_eq!(fr["lang"], "fr");
-    let nm = card(&fr, lab);
+    let nm = launcher_card(&fr, lab);
     assert_eq!(nm["rust"], serde_json::json!([1, rust_tasks]), "{nm:#}");
     assert_eq!(nm["glsl"], serde_json::json!([1, marked]), "{nm:#}");
     assert_eq!(nm["grade"], serde_json::json!([3.0, 10.0]), "{nm:#}");
@@ -599,7 +601,7 @@ fn the_launcher_shows_each_labs_card() {
         next[1], "Notez à nouveau : 2 fichiers ont changé depuis la dernière note.",
         "{next:?}"
     );
-    let refraction = card(&fr, "refraction");
+    let refraction = launcher_card(&fr, "refraction");
     assert_eq!(refraction["grade"], serde_json::Value::Null);
     assert_eq!(
         refraction["next"][0],
@@ -628,7 +630,7 @@ fn the_launcher_shows_each_labs_card() {
     // English, the pictures kept from the first time.
     let en = open("en");
     assert_eq!(en["lang"], "en");
-    let nm = card(&en, lab);
+    let nm = launcher_card(&en, lab);
     assert_eq!(
         nm["next"][1], "Grade again: 2 files changed since the last grade.",
         "{nm:#}"

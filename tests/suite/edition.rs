@@ -532,25 +532,17 @@ fn window_shows_the_recorded_reference(slot: &Path) {
     // The edition's first screen: its launcher shows the recorded picture and
     // renders none, and offers no solution (this folder, where submissions are
     // built, holds the solutions' crates: the edition must not use them).
-    let cards = on_screen(slot, &x, &["launcher"])["labs"].clone();
-    let card = |name: &str| {
-        cards
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|c| c["name"] == name)
-            .cloned()
-            .unwrap_or_else(|| panic!("no card of {name}: {cards:#}"))
-    };
-    assert_eq!(card(lab)["picture"], "recorded", "{cards:#}");
-    assert_eq!(card("normal_mapping")["picture"], "none", "{cards:#}");
+    let app = on_screen(slot, &x, &["launcher"]);
+    let card = |name: &str| crate::desktop::launcher_card(&app, name);
+    assert_eq!(card(lab)["picture"], "recorded", "{app:#}");
+    assert_eq!(card("normal_mapping")["picture"], "none", "{app:#}");
     assert!(
-        cards
+        app["labs"]
             .as_array()
             .unwrap()
             .iter()
             .all(|c| c["solution"] == false),
-        "the edition's launcher offers a solution: {cards:#}"
+        "the edition's launcher offers a solution: {app:#}"
     );
     assert!(
         !slot.join("out/launcher").exists(),
@@ -562,7 +554,8 @@ fn window_shows_the_recorded_reference(slot: &Path) {
 /// saved as `<args[0]>.png` after a few frames: its app's last report.
 fn on_screen(slot: &Path, x: &crate::desktop::Xvfb, args: &[&str]) -> Value {
     let report = slot.join(format!("{}.json", args[0]));
-    let o = Command::new(slot.join("labs-edition"))
+    let mut window = Command::new(slot.join("labs-edition"));
+    window
         .args(args)
         .arg("--report")
         .arg(&report)
@@ -571,14 +564,8 @@ fn on_screen(slot: &Path, x: &crate::desktop::Xvfb, args: &[&str]) -> Value {
         .current_dir(slot)
         .env("DISPLAY", &x.display)
         .env_remove("WAYLAND_DISPLAY")
-        .env_remove("LABS_ROOT")
-        .output()
-        .expect("run the edition's window");
-    assert!(
-        o.status.success(),
-        "labs {args:?} in the edition:\n{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+        .env_remove("LABS_ROOT");
+    output_of(window, &format!("labs {args:?} in the edition"));
     results(&report)["app"].clone()
 }
 

@@ -258,14 +258,11 @@ fn reaching(curve: &[(f64, f64)], error: f64) -> Option<f64> {
 fn equal_error(name: &str, plain: &Curve, fis: &Curve) -> Vec<String> {
     let mut lines = vec![];
     for n in [64.0, 256.0, 1024.0] {
-        let Some(&(_, error)) = plain.1.iter().find(|p| p.0 == n) else {
+        // The same run's point on both curves: its samples, its time.
+        let Some(i) = plain.1.iter().position(|p| p.0 == n) else {
             continue;
         };
-        let t_plain = plain
-            .2
-            .iter()
-            .find(|p| p.1 == error)
-            .map_or(f64::NAN, |p| p.0);
+        let (error, t_plain) = (plain.1[i].1, plain.2[i].0);
         let line = match (reaching(&fis.1, error), reaching(&fis.2, error)) {
             (Some(samples), Some(ms)) => format!(
                 "FIS {samples:.0} samples, {ms:.1} ms: {:.1} times plain IS's speed",
