@@ -20,6 +20,17 @@ use crate::labs::environment_mapping as em;
 use crate::Context;
 use glam::{Vec2, Vec3};
 
+/// The prefiltered cube map of task 3b: a framebuffer object, and a cube map
+/// texture of `levels` MIP levels.
+#[derive(Debug, Clone, Copy)]
+pub struct PrefilterTarget {
+    pub fbo: glow::Framebuffer,
+    pub cube: glow::Texture,
+    /// Level 0's side in texels: level `k` holds `(size >> k)`² texels a face.
+    pub size: u32,
+    pub levels: u32,
+}
+
 crate::tasks! {
 /// The student's tasks, numbered as in `docs/labs/glossy_reflections.md`.
 pub trait Tasks: Sync {
@@ -55,17 +66,6 @@ pub trait Tasks: Sync {
         main_viewport: [i32; 4],
     );
 }
-}
-
-/// The prefiltered cube map of task 3b: a framebuffer object, and a cube map
-/// texture of `levels` MIP levels.
-#[derive(Debug, Clone, Copy)]
-pub struct PrefilterTarget {
-    pub fbo: glow::Framebuffer,
-    pub cube: glow::Texture,
-    /// Level 0's side in texels: level `k` holds `(size >> k)`² texels a face.
-    pub size: u32,
-    pub levels: u32,
 }
 
 crate::lab! {

@@ -15,6 +15,18 @@ use crate::labs::environment_mapping as em;
 use crate::Context;
 use glam::Vec3;
 
+/// The back faces' render target of task 5a: a framebuffer object with an
+/// RGBA32F colour attachment 0 and a depth render buffer, both `width`×`height`.
+#[derive(Debug, Clone, Copy)]
+pub struct BackTarget {
+    pub fbo: glow::Framebuffer,
+    /// The back face's view-space normal in RGB, its distance `-z` in A; all
+    /// zero where there is none.
+    pub texture: glow::Texture,
+    pub width: u32,
+    pub height: u32,
+}
+
 crate::tasks! {
 /// The student's tasks, numbered as in `docs/labs/refraction.md`.
 pub trait Tasks: Sync {
@@ -44,18 +56,6 @@ pub trait Tasks: Sync {
         draw: &mut dyn FnMut(),
     );
 }
-}
-
-/// The back faces' render target of task 5a: a framebuffer object with an
-/// RGBA32F colour attachment 0 and a depth render buffer, both `width`×`height`.
-#[derive(Debug, Clone, Copy)]
-pub struct BackTarget {
-    pub fbo: glow::Framebuffer,
-    /// The back face's view-space normal in RGB, its distance `-z` in A; all
-    /// zero where there is none.
-    pub texture: glow::Texture,
-    pub width: u32,
-    pub height: u32,
 }
 
 crate::lab! {
