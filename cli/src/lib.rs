@@ -436,17 +436,22 @@ fn render(
         }
         None => all.clone(),
     };
-    let mut entries = Vec::new();
-    for s in scenes {
-        // A task of another lab that a picture builds on may panic (the
-        // student's own, in the students' edition): that scene is left out,
-        // and said so, rather than every picture after it.
-        let (img, notes) = match framework::grading::catch(|| lab.render(&ctx, side, s, size)) {
-            Ok(rendered) => rendered?,
-            Err(f) => {
-                let note = format!("not drawn: {}", f.message());
+    let (mut entries, mut undrawn) = (Vec::new(), Vec::new());
+    for &s in &scenes {
+        // A scene that needs what this side cannot give yet (a task of another
+        // lab, the student's own in the students' edition, that panics or is
+        // not done; the trusted side's ground truth) is left out and said so,
+        // rather than every picture after it.
+        let rendered = framework::grading::catch(|| lab.render(&ctx, side, s, size))
+            .map_err(|f| f.message())
+            .and_then(|r| r.map_err(String::from));
+        let (img, notes) = match rendered {
+            Ok(rendered) => rendered,
+            Err(why) => {
+                let note = format!("not drawn: {why}");
                 eprintln!("note: {s}: {note}");
                 entries.push(serde_json::json!({ "scene": s, "notes": [note] }));
+                undrawn.push(s);
                 continue;
             }
         };
@@ -465,7 +470,16 @@ fn render(
     });
     let path = out.join("render.json");
     std::fs::write(&path, serde_json::to_string_pretty(&meta).expect("json"))
-        .map_err(|e| format!("{}: {e}", path.display()))
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    if undrawn.is_empty() {
+        return Ok(());
+    }
+    Err(format!(
+        "{} of {} scenes not drawn, each for the reason its note gives: {}",
+        undrawn.len(),
+        scenes.len(),
+        undrawn.join(", ")
+    ))
 }
 
 /// `cargo run --release`: a launcher with a display, else the headless tour.
@@ -483,23 +497,24 @@ fn default_main() -> Result<(), String> {
     } else {
         &Side::ALL
     };
-    // A lab whose pictures need a task not done yet (in the students' edition,
-    // another lab's: environment_mapping's upload for the three labs built on
-    // it) is said so, and the tour goes on to the next lab and the grading.
+    // A lab with pictures that need a task not done yet (in the students'
+    // edition, another lab's: environment_mapping's upload for the three labs
+    // built on it, normal_mapping's frames for relief_mapping's curved scenes)
+    // or the trusted side's ground truth is said so, and the tour goes on.
     let mut undrawn = vec![];
     for &lab in crate::labs() {
         for &s in sides {
             let name = lab.info().name;
             let out = PathBuf::from("out/render").join(name).join(s.name());
             if let Err(e) = render(lab, s, None, (512, 512), &out) {
-                eprintln!("note: {name} ({}): not drawn: {e}", s.name());
+                eprintln!("note: {name} ({}): {e}", s.name());
                 undrawn.push(format!("{name} ({})", s.name()));
             }
         }
     }
     if !undrawn.is_empty() {
         println!(
-            "Not drawn, until the tasks their notes name are done: {}.",
+            "Scenes not drawn, for the reasons their notes give: {}.",
             undrawn.join(", ")
         );
     }

@@ -408,7 +408,17 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
     let (ok, text) = run(&slot, &[]);
     assert!(ok && !text.contains("panicked"), "{text}");
     assert!(
-        text.contains("Not drawn, until the tasks their notes name are done: dynamic_reflections"),
+        text.contains(
+            "Scenes not drawn, for the reasons their notes give: relief_mapping (exercise), \
+             dynamic_reflections (exercise), refraction (exercise), glossy_reflections (exercise)."
+        ),
+        "{text}"
+    );
+    // relief_mapping's plane scenes are drawn before normal_mapping is done;
+    // its curved ones say what they wait for.
+    assert!(
+        text.contains("relief_mapping.comparison.exercise.png")
+            && text.contains("note: sphere: not drawn: error: the sphere and the cylinder take their tangent frames from the normal_mapping lab's tasks 1 to 4: not implemented: task 1"),
         "{text}"
     );
 
@@ -429,10 +439,13 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
         .sum();
     assert_eq!(tests.len(), probes, "{r:#}");
     assert_eq!(r["score"].as_f64(), Some(0.0), "{r:#}");
-    // relief_mapping draws its meshes with normal_mapping's tangent frames,
-    // the student's own here: their `todo!()` fails the probes that draw
-    // them, named, and ends no worker.
-    let relief: Vec<&serde_json::Value> = tests
+    // relief_mapping's curved meshes take normal_mapping's tangent frames, the
+    // student's own here: their `todo!()` ends no worker and hides none of
+    // relief_mapping's own tasks, which each test names as not done (the
+    // curved scenes alone wait for normal_mapping:
+    // `relief_mapping_curved_scenes_alone_wait_for_normal_mapping`).
+    let output = |t: &serde_json::Value| t["output"].as_str().unwrap_or("").to_string();
+    let relief: Vec<String> = tests
         .iter()
         .filter(|t| {
             t["name"]
@@ -440,22 +453,17 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
                 .unwrap_or("")
                 .starts_with("relief_mapping.")
         })
-        .collect();
-    let output = |t: &serde_json::Value| t["output"].as_str().unwrap_or("").to_string();
-    let crashed: Vec<String> = relief
-        .iter()
-        .filter(|t| output(t).contains("did not finish") || output(t).contains("panicked"))
         .map(|t| format!("{}: {}", t["name"], output(t)))
         .collect();
-    let named = relief
+    let otherwise: Vec<&String> = relief
         .iter()
-        .filter(|t| output(t).contains("builds on normal_mapping's tasks"))
-        .count();
+        .filter(|t| !t.contains("not implemented") || t.contains("normal_mapping"))
+        .collect();
     assert!(
-        crashed.is_empty() && named > 0,
-        "{} relief_mapping tests name normal_mapping's unfinished task; {} lost their worker: {crashed:#?}",
-        named,
-        crashed.len()
+        relief.len() > 50 && otherwise.is_empty(),
+        "{} of {} relief_mapping tests do not name its own task not done: {otherwise:#?}",
+        otherwise.len(),
+        relief.len()
     );
 
     window_shows_the_recorded_reference(&slot);

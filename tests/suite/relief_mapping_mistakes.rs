@@ -535,3 +535,48 @@ fn relief_mapping_every_argument_of_every_task_matters() {
         survived.join("; ")
     );
 }
+
+/// The curved scenes' tangent frames are the normal_mapping lab's tasks 1 to 4:
+/// the solution's here, the student's own in the students' edition. Where those
+/// are not done yet (the skeleton's `todo!()`), the sphere's and the cylinder's
+/// tests fail and say that they wait for normal_mapping; every other test of the
+/// variant is graded as before, and passes with the solution's GLSL.
+#[test]
+fn relief_mapping_curved_scenes_alone_wait_for_normal_mapping() {
+    let (_lock, gl) = common::gl();
+    let lab = ReliefMapping {
+        tasks: Sides {
+            exercise: &Solution,
+            solution: &Solution,
+        },
+        frames: &normal_mapping_exercise::Exercise,
+    };
+    let dir = common::scratch("relief_frames_not_done");
+    let probes = ["variant.parallax", "variant.displacement"];
+    let results = grade_against(
+        &REFERENCE,
+        &lab,
+        &gl,
+        |p| probes.contains(&p),
+        &glsl_dir("relief_mapping", Side::Solution),
+        &dir.join("work"),
+    );
+    let curved = |t: &TestResult| t.name.contains(".sphere.") || t.name.contains(".cylinder.");
+    let (waiting, others): (Vec<_>, Vec<_>) = results.iter().partition(|t| curved(t));
+    // Each variant: the two curved scenes, their picture and their accuracy.
+    assert_eq!(waiting.len(), 8, "{results:#?}");
+    assert!(others.len() > 10, "{results:#?}");
+    let wrong: Vec<String> = waiting
+        .iter()
+        .filter(|t| t.passed() || !t.output.contains("normal_mapping"))
+        .chain(others.iter().filter(|t| !t.passed()))
+        .map(|t| format!("{}: {}", t.name, t.output))
+        .collect();
+    assert!(
+        wrong.is_empty(),
+        "{} of {} tests graded otherwise:\n{}",
+        wrong.len(),
+        results.len(),
+        wrong.join("\n")
+    );
+}

@@ -31,8 +31,10 @@ pub struct GpuLab {
     /// curved mesh's triangles rather than the polygon's squares.
     programs: HashMap<(Variant, bool, bool), Program>,
     polygon: GpuMesh,
-    sphere: GpuMesh,
-    cylinder: GpuMesh,
+    /// The sphere and the cylinder, or why they are not there: their tangent
+    /// frames are the normal_mapping lab's tasks, the student's own in the
+    /// students' edition, which may not be done yet.
+    curved: Result<[GpuMesh; 2], Failure>,
     patches: (owned::VertexArray, owned::Buffer, i32),
     heights: Texture2d,
     albedo: Texture2d,
@@ -86,8 +88,17 @@ impl GpuLab {
     ) -> Result<Self, Failure> {
         let [heights, albedo, normals] = upload(gl, maps, scale)?;
         let polygon = GpuMesh::new(gl, &scene::polygon())?;
-        let sphere = GpuMesh::new(gl, &Shape::Sphere.mesh(frames))?;
-        let cylinder = GpuMesh::new(gl, &Shape::Cylinder.mesh(frames))?;
+        // The plane scenes draw whether or not the frames' tasks are done.
+        let curved = match crate::grading::catch(|| Shape::CURVED.map(|s| s.mesh(frames))) {
+            Ok([sphere, cylinder]) => {
+                Ok([GpuMesh::new(gl, &sphere)?, GpuMesh::new(gl, &cylinder)?])
+            }
+            Err(f) => Err(Failure::Error(format!(
+                "the sphere and the cylinder take their tangent frames from the normal_mapping \
+                 lab's tasks 1 to 4: {}",
+                f.message()
+            ))),
+        };
         let corners = scene::patch_corners();
         let (vao, vbo) = (owned::VertexArray::new(gl)?, owned::Buffer::new(gl)?);
         // SAFETY: the objects just created, bound on the current context.
@@ -109,13 +120,18 @@ impl GpuLab {
             glsl_dir: glsl_dir.to_path_buf(),
             programs: HashMap::new(),
             polygon,
-            sphere,
-            cylinder,
+            curved,
             patches,
             heights,
             albedo,
             normals,
         })
+    }
+
+    /// Why `shape` cannot be drawn, where it cannot: a curved one whose
+    /// tangent frames failed.
+    pub fn cannot_draw(&self, shape: Shape) -> Option<&Failure> {
+        self.curved.as_ref().err().filter(|_| shape.curved())
     }
 
     /// New maps, or the same at another height scale (the normal map depends on it).
@@ -234,8 +250,8 @@ impl GpuLab {
                     return Ok(());
                 }
                 Shape::Plane => &self.polygon,
-                Shape::Sphere => &self.sphere,
-                Shape::Cylinder => &self.cylinder,
+                Shape::Sphere => &self.curved.as_ref().map_err(Clone::clone)?[0],
+                Shape::Cylinder => &self.curved.as_ref().map_err(Clone::clone)?[1],
             };
             if variant == Variant::Displacement && s.shape.curved() {
                 gl.patch_parameter_i32(glow::PATCH_VERTICES, 3);

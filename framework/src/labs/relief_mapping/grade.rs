@@ -135,23 +135,31 @@ fn moves_uv(v: Variant) -> bool {
 pub fn variant(v: Variant, reference: &Outcome, student: &Outcome, out: &Path) -> Vec<Verdict> {
     let mut verdicts = vec![];
     for s in cases::probe_scenes() {
+        let not_drawn = student.record.notes.get(&super::probes::not_drawn(s));
+        let not_drawn = not_drawn.map(|why| Finding::new(false, why.clone()));
         if super::scene::SCENES.contains(&s) {
             verdicts.push(Verdict::of(
                 variant_test(v, s, "image"),
-                crate::grading::image_test_of(
-                    s,
-                    &format!("relief_mapping.{}.{s}", v.name()),
-                    reference,
-                    student,
-                    out,
-                    crate::grading::SOLUTION_FLIP_MAX,
-                ),
+                not_drawn.clone().unwrap_or_else(|| {
+                    crate::grading::image_test_of(
+                        s,
+                        &format!("relief_mapping.{}.{s}", v.name()),
+                        reference,
+                        student,
+                        out,
+                        crate::grading::SOLUTION_FLIP_MAX,
+                    )
+                }),
             ));
         }
         if !moves_uv(v) {
             continue;
         }
         let test = variant_test(v, s, "accuracy");
+        if let Some(f) = not_drawn {
+            verdicts.push(Verdict::of(test, f));
+            continue;
+        }
         let truth = reference
             .images
             .get(&format!("{s}.truth_uv"))

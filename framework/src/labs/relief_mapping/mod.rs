@@ -300,7 +300,13 @@ pub fn render(
             notes.push(format!(
                 "the displaced {on} ray-traced (CPU), then each technique on its mesh"
             ));
-            let mut panels = vec![("ground truth", traced(&maps, &s, size, frames)?.0)];
+            // The students' edition has no truth: the techniques are drawn beside
+            // its placeholder.
+            let truth = traced(&maps, &s, size, frames).unwrap_or_else(|e| {
+                notes.push(format!("the ground truth's panel grey and striped: {e}"));
+                (uv_error::placeholder_panel(size), vec![])
+            });
+            let mut panels = vec![("ground truth", truth.0)];
             for v in CURVED_PANELS {
                 panels.push((v.name(), draw(&mut lab, v, &mut notes)?));
             }

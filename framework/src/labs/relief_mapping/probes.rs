@@ -101,6 +101,10 @@ fn variant(run: &Run, frames: &dyn nm::Tasks, v: Variant, r: &mut Record) -> Res
     r.put_image(dir, "normal_mapping", want)?;
     for name in probe_scenes() {
         let s = scene(name)?;
+        if let Some(f) = lab.cannot_draw(s.shape) {
+            r.notes.insert(not_drawn(name), f.message());
+            continue;
+        }
         let maps = Maps::new(s.map);
         lab.set_maps(&maps, s.scale)?;
         let settings = settings(&s);
@@ -124,6 +128,12 @@ fn variant(run: &Run, frames: &dyn nm::Tasks, v: Variant, r: &mut Record) -> Res
         }
     }
     Ok(())
+}
+
+/// The note of a record that says why scene `name` was not drawn: its tests
+/// fail with it, the probe's other scenes are graded.
+pub fn not_drawn(name: &str) -> String {
+    format!("{name}.not_drawn")
 }
 
 /// What a pixel where nothing is drawn holds: a signalling NaN, which no

@@ -44,6 +44,9 @@ pub const CYLINDER_RADIUS: f32 = 1.5 / PI;
 pub const CYLINDER_LENGTH: f32 = 4.0;
 
 impl Shape {
+    /// The curved shapes, in the order [`crate::labs::relief_mapping::gpu::GpuLab`] keeps them.
+    pub const CURVED: [Shape; 2] = [Shape::Sphere, Shape::Cylinder];
+
     pub fn curved(self) -> bool {
         self != Shape::Plane
     }
