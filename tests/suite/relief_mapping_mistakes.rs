@@ -527,13 +527,7 @@ fn relief_mapping_every_argument_of_every_task_matters() {
             }
         }
     }
-    assert!(tried >= 25, "only {tried} arguments found");
-    assert!(
-        survived.is_empty(),
-        "{} of {tried} tasks pass with an argument ignored: {}",
-        survived.len(),
-        survived.join("; ")
-    );
+    crate::arguments::assert_all_failed("relief_mapping", (tried, 25), &survived);
 }
 
 /// The curved scenes' tangent frames are the normal_mapping lab's tasks 1 to 4:

@@ -20,6 +20,82 @@ impl<T: ?Sized> Mixed<'_, T> {
     }
 }
 
+/// A lab's trait implemented by `side` with argument `argument` (from 0) of
+/// task `task` fixed at [`FixedArgument::fixed`]'s value: the tests' argument
+/// mutants. A task whose tests all still pass when it ignores an argument is
+/// graded more loosely than it is specified.
+#[doc(hidden)]
+pub struct Fixed<'a, T: ?Sized> {
+    pub side: &'a T,
+    pub task: &'a str,
+    pub argument: usize,
+}
+
+impl<T: ?Sized> Fixed<'_, T> {
+    /// `value`, or the fixed one where it is argument `k` of `task`.
+    pub fn argument<A: FixedArgument>(&self, task: &str, k: usize, value: A) -> A {
+        match A::fixed() {
+            Some(fixed) if self.task == task && self.argument == k => fixed,
+            _ => value,
+        }
+    }
+}
+
+/// The value an argument mutant gives in place of a task's argument: one no
+/// case is built around (the identity where a matrix is ignored, as a student
+/// who forgot it would have it). References have none: what they lend (a GL
+/// context, a mesh, a callback) cannot be made up.
+#[doc(hidden)]
+pub trait FixedArgument: Sized {
+    const FIXABLE: bool = true;
+    fn fixed() -> Option<Self>;
+}
+
+impl<T: ?Sized> FixedArgument for &T {
+    const FIXABLE: bool = false;
+    fn fixed() -> Option<Self> {
+        None
+    }
+}
+
+impl<T: ?Sized> FixedArgument for &mut T {
+    const FIXABLE: bool = false;
+    fn fixed() -> Option<Self> {
+        None
+    }
+}
+
+/// `FixedArgument` for each type, its value an expression.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! fixed_arguments {
+    ($($t:ty => $v:expr),* $(,)?) => {
+        $(impl $crate::lab::mixed::FixedArgument for $t {
+            fn fixed() -> Option<Self> {
+                Some($v)
+            }
+        })*
+    };
+}
+
+fixed_arguments! {
+    f32 => 0.37,
+    u32 => 5,
+    i32 => 3,
+    bool => true,
+    i64 => 2,
+    usize => 3,
+    glam::Vec2 => glam::Vec2::new(0.25, 0.75),
+    glam::Vec3 => glam::Vec3::Z,
+    glam::Vec4 => glam::Vec4::new(0.0, 0.0, 1.0, 1.0),
+    glam::Mat4 => glam::Mat4::IDENTITY,
+    [glam::Vec2; 3] => [glam::Vec2::ZERO, glam::Vec2::X, glam::Vec2::Y],
+    [glam::Vec3; 3] => [glam::Vec3::ZERO, glam::Vec3::X, glam::Vec3::Y],
+    [bool; 6] => [true; 6],
+    [i32; 4] => [0, 0, 64, 64],
+    std::ops::Range<usize> => 0..1,
+}
+
 /// Declares a lab's student trait, `pub trait Tasks: Sync { … }`, and implements
 /// it for [`Mixed`]. Each method is a task, except those written
 /// `fn name(&self, …) -> R = path;`: given, with `path(self, …)` as their
@@ -56,9 +132,32 @@ macro_rules! tasks {
             )*
         }
 
+        impl $name for $crate::lab::mixed::Fixed<'_, dyn $name + '_> {
+            $(
+                #[allow(unused_assignments, unused_mut, unused_variables)]
+                fn $f(&self $(, $a: $t)*) $(-> $r)? {
+                    let mut k = 0;
+                    $(
+                        let $a = self.argument(stringify!($f), k, $a);
+                        k += 1;
+                    )*
+                    self.side.$f($($a),*)
+                }
+            )*
+        }
+
         /// The trait's methods by name, in declaration order, and whether each is
         /// given (not a task).
         pub const RUST_TASKS: &[(&str, bool)] = &[$($crate::__task_name!($f $(, $given)?)),*];
+
+        /// Each method's arguments by name, whether each can be fixed by an
+        /// argument mutant ([`crate::lab::mixed::Fixed`]).
+        #[doc(hidden)]
+        pub const RUST_ARGUMENTS: &[(&str, &[(&str, bool)])] = &[$(
+            (stringify!($f), &[$(
+                (stringify!($a), <$t as $crate::lab::mixed::FixedArgument>::FIXABLE)
+            ),*])
+        ),*];
     };
 }
 
@@ -176,6 +275,30 @@ macro_rules! lab {
 
             fn rust_tasks(&self) -> &'static [(&'static str, bool)] {
                 RUST_TASKS
+            }
+
+            fn rust_arguments(&self) -> &'static [(&'static str, &'static [(&'static str, bool)])] {
+                RUST_ARGUMENTS
+            }
+
+            fn fixing(
+                &self,
+                task: &str,
+                argument: usize,
+                then: &mut dyn FnMut(&dyn $crate::lab::Lab),
+            ) {
+                let f = $crate::lab::mixed::Fixed {
+                    side: self.tasks.solution,
+                    task,
+                    argument,
+                };
+                then(&$lab {
+                    tasks: $crate::lab::Sides {
+                        exercise: &f,
+                        solution: self.tasks.solution,
+                    },
+                    $($field: self.$field),*
+                })
             }
 
             fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn $crate::lab::Lab)) {

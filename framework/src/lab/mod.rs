@@ -582,6 +582,17 @@ pub trait Declared {
     /// code for the Rust tasks in `exercise` and the solution crate's for the
     /// others (a [`Mixed`] exercise side): for the test of partial credit.
     fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn Lab));
+
+    /// Each Rust task's arguments by name, whether each can be fixed by an
+    /// argument mutant (the trait's `RUST_ARGUMENTS`).
+    #[doc(hidden)]
+    fn rust_arguments(&self) -> &'static [(&'static str, &'static [(&'static str, bool)])];
+
+    /// Calls `then` with this lab whose exercise side is the solution with
+    /// argument `argument` of `task` fixed ([`mixed::Fixed`]): for the test
+    /// that every argument of every task is graded.
+    #[doc(hidden)]
+    fn fixing(&self, task: &str, argument: usize, then: &mut dyn FnMut(&dyn Lab));
 }
 
 /// Everything the CLI, the worker, the grader, the submission builder, the

@@ -67,6 +67,14 @@ pub enum Convention {
     DirectX,
 }
 
+// An argument mutant's settings (see `crate::lab::mixed::Fixed`): the
+// defaults, which a task that ignored its setting would hold.
+crate::fixed_arguments! {
+    Kernel => Kernel::Sobel,
+    Border => Border::Wrap,
+    Convention => Convention::OpenGl,
+}
+
 /// The settings of task 1.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HeightParams {
