@@ -76,36 +76,57 @@ fn functions(source: &str) -> Vec<Function> {
 
 /// The probes that grade task `f`, those that name fewer tasks first: the
 /// narrowest test of `f` that a mutant fails is found first.
-fn probes_of<'a>(all: &'a [Probe<'a>], f: &str) -> Vec<&'a Probe<'a>> {
+pub fn probes_of<'a>(all: &'a [Probe<'a>], f: &str) -> Vec<&'a Probe<'a>> {
     let mut of: Vec<&Probe> = all.iter().filter(|p| p.tasks.contains(&f)).collect();
     of.sort_by_key(|p| p.tasks.len());
     of
 }
 
-/// The first of `probes`, in order, whose tests fail for `lab`'s `side` with
-/// the GLSL of `glsl` against the suite's recording of the solution, with its
-/// failed tests; `None` where every test passes. Scratch files go in `dir`.
+/// The failed tests of `probe` for `lab`'s `side` with the GLSL of `glsl`,
+/// against the suite's recording of the solution. Scratch files go in `dir`.
+pub fn failed_tests(
+    gl: &framework::Context,
+    lab: &dyn Lab,
+    probe: &Probe,
+    (side, glsl): (Side, &Path),
+    dir: &Path,
+) -> Vec<TestResult> {
+    let work = dir.join("work").join(&probe.name);
+    std::fs::create_dir_all(&work).unwrap();
+    let got = run_probe(lab, probe, side, glsl, Some(gl), &work)
+        .and_then(|r| Outcome::from_record(r, &work));
+    let want = common::solution_outcome(lab.info().name, &probe.name);
+    probe
+        .grade(Ok(&want), got.as_ref(), &dir.join("pictures"))
+        .into_iter()
+        .filter(|t| !t.passed())
+        .collect()
+}
+
+/// The first of `probes`, in order, that [`failed_tests`] finds failing, with
+/// its failed tests; `None` where every test passes.
 fn first_failing(
     gl: &framework::Context,
     lab: &dyn Lab,
     probes: &[&Probe],
-    (side, glsl): (Side, &Path),
+    code: (Side, &Path),
     dir: &Path,
 ) -> Option<(String, Vec<TestResult>)> {
-    let name = lab.info().name;
     probes.iter().find_map(|p| {
-        let work = dir.join("work").join(&p.name);
-        std::fs::create_dir_all(&work).unwrap();
-        let got = run_probe(lab, p, side, glsl, Some(gl), &work)
-            .and_then(|r| Outcome::from_record(r, &work));
-        let want = common::solution_outcome(name, &p.name);
-        let failed: Vec<TestResult> = p
-            .grade(Ok(&want), got.as_ref(), &dir.join("pictures"))
-            .into_iter()
-            .filter(|t| !t.passed())
-            .collect();
+        let failed = failed_tests(gl, lab, p, code, dir);
         (!failed.is_empty()).then(|| (p.name.clone(), failed))
     })
+}
+
+/// `lab`'s solution GLSL copied into `dir`, its `tasks.glsl` replaced by `tasks`.
+pub fn glsl_in(lab: &str, tasks: &str, dir: &Path) {
+    for entry in std::fs::read_dir(glsl_dir(lab, Side::Solution)).unwrap() {
+        let entry = entry.unwrap();
+        if entry.file_type().unwrap().is_file() {
+            std::fs::copy(entry.path(), dir.join(entry.file_name())).unwrap();
+        }
+    }
+    std::fs::write(dir.join("tasks.glsl"), tasks).unwrap();
 }
 
 /// Fails where fewer than `least` of the `tried` mutants of `what` tasks were
@@ -154,13 +175,7 @@ fn glsl_every_argument_of_every_task_matters() {
                 let mutant =
                     source.replacen(&f.head, &format!("{}\n    {param} = {value};", f.head), 1);
                 let dir = common::scratch(&format!("argument_{name}_{}_{param}", f.name));
-                for entry in std::fs::read_dir(&solution).unwrap() {
-                    let entry = entry.unwrap();
-                    if entry.file_type().unwrap().is_file() {
-                        std::fs::copy(entry.path(), dir.join(entry.file_name())).unwrap();
-                    }
-                }
-                std::fs::write(dir.join("tasks.glsl"), &mutant).unwrap();
+                glsl_in(name, &mutant, &dir);
                 tried += 1;
                 let mutant = format!("{name}.{} with `{param}` fixed at {value}", f.name);
                 let failed = first_failing(&gl, lab, &graded, (Side::Solution, &dir), &dir);

@@ -9,6 +9,7 @@
 #[path = "../common/mod.rs"]
 mod common;
 
+mod alternatives;
 mod arguments;
 mod class;
 mod cli;
