@@ -27,6 +27,12 @@ enum Rust {
     EncodeTruncates,
     AccumulateNormalisesFaces,
     BitangentSignIgnored,
+    // Not mistakes: correct answers written otherwise, which must pass.
+    TangentByInverse,
+    FramesSummedBackwards,
+    BitangentByCross,
+    HandednessByDeterminant,
+    EncodeFromMinusOneToOne,
 }
 
 struct Mutant(Rust);
@@ -40,6 +46,18 @@ impl Tasks for Mutant {
                 let (st1, st2) = (uv[1] - uv[0], uv[2] - uv[0]);
                 let det = st1.x * st2.y - st2.x * st1.y;
                 r.map(|(t, b)| (t * det * det, b * det * det))
+            }
+            // (T B) = (q1 q2) (st1 st2)^-1, by glam's inverse.
+            Rust::TangentByInverse => {
+                let (q1, q2) = (p[1] - p[0], p[2] - p[0]);
+                let st = framework::glam::Mat2::from_cols(uv[1] - uv[0], uv[2] - uv[0]);
+                if st.determinant() == 0.0 {
+                    return None;
+                }
+                let inv = st.inverse();
+                let t = q1 * inv.x_axis.x + q2 * inv.x_axis.y;
+                let b = q1 * inv.y_axis.x + q2 * inv.y_axis.y;
+                (t.is_finite() && b.is_finite()).then_some((t, b))
             }
             _ => r,
         }
@@ -60,6 +78,18 @@ impl Tasks for Mutant {
                     .collect();
                 Solution.accumulate_vertex_frames(n, tris, &unit)
             }
+            // The faces summed from the last: another rounding of the same sums.
+            Rust::FramesSummedBackwards => {
+                let mut sums = vec![(Vec3::ZERO, Vec3::ZERO); n];
+                for (tri, frame) in tris.iter().zip(f).rev() {
+                    for &v in tri.iter().filter(|_| frame.is_some()) {
+                        let (t, b) = frame.unwrap();
+                        sums[v as usize].0 += t;
+                        sums[v as usize].1 += b;
+                    }
+                }
+                sums
+            }
             _ => Solution.accumulate_vertex_frames(n, tris, f),
         }
     }
@@ -71,12 +101,26 @@ impl Tasks for Mutant {
                 let b1 = b - n.dot(b) * n - t1.dot(b) * t1 / t1.length();
                 (t1.normalize(), b1.normalize())
             }
+            // B' is ±N x T' once T' is orthogonal to N: the sign B's.
+            Rust::BitangentByCross => {
+                let t1 = (t - n.dot(t) * n).normalize();
+                let c = n.cross(t1);
+                (t1, if c.dot(b) < 0.0 { -c } else { c }.normalize())
+            }
             _ => Solution.gram_schmidt(n, t, b),
         }
     }
     fn handedness(&self, t: Vec3, b: Vec3, n: Vec3) -> f32 {
         match self.0 {
             Rust::HandednessAlwaysPlus => 1.0,
+            Rust::HandednessByDeterminant => {
+                let det = framework::glam::Mat3::from_cols(t, b, n).determinant();
+                if det < 0.0 {
+                    -1.0
+                } else {
+                    1.0
+                }
+            }
             _ => Solution.handedness(t, b, n),
         }
     }
@@ -93,6 +137,11 @@ impl Tasks for Mutant {
                 .map(|c| c as u8),
             // The remap done, then `as u8`, which truncates: half the channels a level low.
             Rust::EncodeTruncates => ((n * 0.5 + 0.5) * 255.0).to_array().map(|c| c as u8),
+            Rust::EncodeFromMinusOneToOne => ((n + 1.0) * 127.5)
+                .round()
+                .clamp(Vec3::ZERO, Vec3::splat(255.0))
+                .to_array()
+                .map(|c| c as u8),
             _ => Solution.encode_normal(n),
         }
     }
@@ -153,7 +202,7 @@ fn check(label: &str, results: &[TestResult], expected: &[&str], hint: &str) {
 #[test]
 fn normal_mapping_mistakes_rust() {
     let (_lock, gl) = common::gl();
-    let cases: [(Rust, &[&str], &str); 8] = [
+    let cases: [(Rust, &[&str], &str); 13] = [
         (
             Rust::HandednessAlwaysPlus,
             &["tangent.handedness", "scene.end_to_end.mirrored_uv"],
@@ -194,6 +243,11 @@ fn normal_mapping_mistakes_rust() {
             &["tangent.bitangent"],
             "B' = m (N x T')",
         ),
+        (Rust::TangentByInverse, &[], ""),
+        (Rust::FramesSummedBackwards, &[], ""),
+        (Rust::BitangentByCross, &[], ""),
+        (Rust::HandednessByDeterminant, &[], ""),
+        (Rust::EncodeFromMinusOneToOne, &[], ""),
     ];
     for (mistake, expected, hint) in cases {
         let dir = common::scratch(&format!("mistake_{mistake:?}"));

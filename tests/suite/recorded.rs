@@ -10,7 +10,7 @@ use framework::grading::Outcome;
 
 /// Tests whose checks read no answer at all, and why: by the start of their
 /// names, or by their start and end around a `*`.
-const NO_ANSWER: [(&str, &str); 6] = [
+const NO_ANSWER: [(&str, &str); 7] = [
     (
         "planar_mirror.clip.wall_not_reflected.",
         "counts the scaffold's colour for what lies behind the mirror's plane in the student's \
@@ -35,6 +35,12 @@ const NO_ANSWER: [(&str, &str); 6] = [
         "relief_mapping.*.stress.scale_zero",
         "at scale 0 the student's picture must be the scaffold's normal mapping drawn on the \
          same machine: a property of the student's two pictures, exact on every CPU",
+    ),
+    (
+        "refraction.back_faces.state",
+        "the state task 5a's draw sees is the handout's, whichever answer: the front faces \
+         culled (by GL_FRONT or by clockwise front faces), a depth test that keeps the \
+         nearest face, depth writes on",
     ),
     (
         "refraction.refract.snell",

@@ -36,6 +36,19 @@ enum Rust {
     /// Not a mistake: `GL_LEQUAL`, the depth cleared to 1, keeps the nearest
     /// back face as `GL_LESS` does (full marks).
     BackFacesLequal,
+    // Not mistakes either: correct answers written otherwise, which must pass.
+    /// The front faces culled as clockwise ones: `glFrontFace(GL_CW)` with
+    /// `GL_BACK`, the winding put back after (the handout leaves the choice).
+    BackFacesClockwise,
+    /// The same, the winding left clockwise for the passes after.
+    BackFacesClockwiseLeft,
+    /// `GL_FRAMEBUFFER` bound (read and draw) and `glClearBuffer` for each buffer.
+    BackFacesWholeFramebuffer,
+    /// GLSL's own writing of the formula, `k = 1 - i² (1 - (v·n)²)`, with
+    /// the handout's case apart for `i = 1`.
+    RefractAsGlslWritesIt,
+    /// The fifth power by `powf`.
+    SchlickByPowf,
 }
 
 struct Mutant(Rust);
@@ -62,6 +75,14 @@ impl Tasks for Mutant {
                     Solution.refract(v, n, i)
                 }
             }
+            Rust::RefractAsGlslWritesIt => {
+                if i == 1.0 {
+                    return Some(-v);
+                }
+                let c = v.dot(n);
+                let k = 1.0 - i * i * (1.0 - c * c);
+                (k >= 0.0).then(|| (i * c - k.sqrt()) * n - i * v)
+            }
             _ => Solution.refract(v, n, i),
         }
     }
@@ -84,6 +105,19 @@ impl Tasks for Mutant {
             Rust::SchlickInsideIncidentCosine => {
                 let f0 = ((n1 - n2) / (n1 + n2)).powi(2);
                 f0 + (1.0 - f0) * (1.0 - cos_theta).powi(5)
+            }
+            Rust::SchlickByPowf => {
+                let f0 = ((n1 - n2) / (n1 + n2)).powf(2.0);
+                let s2 = (n1 / n2).powf(2.0) * (1.0 - cos_theta * cos_theta);
+                if n1 > n2 && s2 > 1.0 {
+                    return 1.0;
+                }
+                let c = if n1 <= n2 {
+                    cos_theta
+                } else {
+                    (1.0 - s2).sqrt()
+                };
+                f0 + (1.0 - f0) * (1.0 - c).powf(5.0)
             }
             _ => Solution.schlick(cos_theta, n1, n2),
         }
@@ -127,46 +161,84 @@ impl Tasks for Mutant {
                         gl.viewport(x, y, w, h);
                     }
                     Rust::BackFacesLequal => gl.depth_func(glow::LEQUAL),
+                    Rust::BackFacesClockwise | Rust::BackFacesClockwiseLeft => {
+                        gl.cull_face(glow::BACK);
+                        gl.front_face(glow::CW);
+                    }
                     _ => {}
                 }
             }
             draw();
+            if let Rust::BackFacesClockwise = mistake {
+                // SAFETY: as above.
+                unsafe { gl.front_face(glow::CCW) };
+            }
         };
-        if let Rust::BackFacesDepthNotCleared | Rust::BackFacesDepthWritesLeftOff = mistake {
-            // SAFETY: the target belongs to this context.
-            unsafe {
-                gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, Some(target.fbo));
-                gl.viewport(0, 0, target.width as i32, target.height as i32);
+        let binding = match mistake {
+            Rust::BackFacesWholeFramebuffer => glow::FRAMEBUFFER,
+            _ => glow::DRAW_FRAMEBUFFER,
+        };
+        // SAFETY (each clear): plain calls on the target bound by `back_pass`.
+        let cleared: Option<&dyn Fn()> = match mistake {
+            Rust::BackFacesWholeFramebuffer => Some(&|| unsafe {
+                gl.depth_mask(true);
+                gl.clear_buffer_f32_slice(glow::COLOR, 0, &[0.0; 4]);
+                gl.clear_buffer_f32_slice(glow::DEPTH, 0, &[1.0]);
+            }),
+            // The depth cleared, without glDepthMask(GL_TRUE) first.
+            Rust::BackFacesDepthWritesLeftOff => Some(&|| unsafe {
                 gl.clear_color(0.0, 0.0, 0.0, 0.0);
-                if let Rust::BackFacesDepthWritesLeftOff = mistake {
-                    // The depth cleared, without glDepthMask(GL_TRUE) first.
-                    gl.clear_depth_f32(1.0);
-                    gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
-                } else {
-                    gl.depth_mask(true);
-                    gl.clear(glow::COLOR_BUFFER_BIT);
-                }
-                gl.enable(glow::DEPTH_TEST);
-                gl.depth_func(glow::LESS);
-                gl.enable(glow::CULL_FACE);
-                gl.cull_face(glow::FRONT);
-            }
-            draw();
-            // SAFETY: as above.
-            unsafe {
-                gl.cull_face(glow::BACK);
-                gl.disable(glow::CULL_FACE);
-                gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, None);
-                let [x, y, w, h] = main_viewport;
-                gl.viewport(x, y, w, h);
-            }
-            return;
+                gl.clear_depth_f32(1.0);
+                gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+            }),
+            Rust::BackFacesDepthNotCleared => Some(&|| unsafe {
+                gl.clear_color(0.0, 0.0, 0.0, 0.0);
+                gl.depth_mask(true);
+                gl.clear(glow::COLOR_BUFFER_BIT);
+            }),
+            _ => None,
+        };
+        if let Some(clear) = cleared {
+            return back_pass(gl, target, main_viewport, (binding, clear), draw);
         }
         Solution.draw_back_faces(gl, target, main_viewport, &mut wrapped);
         if let Rust::BackFacesFramebufferLeftBound = mistake {
             // SAFETY: the target belongs to this context.
             unsafe { gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, Some(target.fbo)) };
         }
+    }
+}
+
+/// Task 5a as the solution does it but for the target's binding point and its
+/// clear: `clear` runs with the target bound to `binding` at its viewport.
+fn back_pass(
+    gl: &Context,
+    target: &BackTarget,
+    main_viewport: [i32; 4],
+    (binding, clear): (u32, &dyn Fn()),
+    draw: &mut dyn FnMut(),
+) {
+    // SAFETY: the target belongs to this context.
+    unsafe {
+        gl.bind_framebuffer(binding, Some(target.fbo));
+        gl.viewport(0, 0, target.width as i32, target.height as i32);
+    }
+    clear();
+    // SAFETY: plain state on the current context.
+    unsafe {
+        gl.enable(glow::DEPTH_TEST);
+        gl.depth_func(glow::LESS);
+        gl.enable(glow::CULL_FACE);
+        gl.cull_face(glow::FRONT);
+    }
+    draw();
+    // SAFETY: as above.
+    unsafe {
+        gl.cull_face(glow::BACK);
+        gl.disable(glow::CULL_FACE);
+        gl.bind_framebuffer(binding, None);
+        let [x, y, w, h] = main_viewport;
+        gl.viewport(x, y, w, h);
     }
 }
 
@@ -276,6 +348,15 @@ fn refraction_mistakes_rust() {
             "glDepthMask(GL_TRUE)",
         ),
         (Rust::BackFacesLequal, vec![], ""),
+        (Rust::BackFacesClockwise, vec![], ""),
+        (
+            Rust::BackFacesClockwiseLeft,
+            vec!["back_faces.restored"],
+            "glFrontFace(GL_CCW)",
+        ),
+        (Rust::BackFacesWholeFramebuffer, vec![], ""),
+        (Rust::RefractAsGlslWritesIt, vec![], ""),
+        (Rust::SchlickByPowf, vec![], ""),
     ];
     for (mistake, expected, hint) in cases {
         let dir = common::scratch(&format!("mistake_{mistake:?}"));

@@ -128,7 +128,8 @@ pub trait Drawn {
 }
 
 /// Draws `mesh` over what the target holds: depth test `GL_LESS` with depth
-/// writes, back faces culled (culling disabled again after).
+/// writes, back faces (counter-clockwise front faces) culled, culling disabled
+/// again after.
 pub fn draw_object(gl: &Context, mesh: &GpuMesh) {
     if crate::lab::background::hides_objects() {
         return;
@@ -139,6 +140,7 @@ pub fn draw_object(gl: &Context, mesh: &GpuMesh) {
         gl.depth_func(glow::LESS);
         gl.depth_mask(true);
         gl.enable(glow::CULL_FACE);
+        gl.front_face(glow::CCW);
         gl.cull_face(glow::BACK);
     }
     mesh.draw();

@@ -42,7 +42,7 @@ pub fn back_state(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     });
     let state = never.clone().unwrap_or_else(|| {
         let mut wrong = vec![];
-        if !same(during, ref_during, "cull_face") || !same(during, ref_during, "cull_mode") {
+        if !super::grade::culls_front(|n| at(during, n)) {
             wrong.push("the front faces are not culled: glEnable(GL_CULL_FACE), glCullFace(GL_FRONT)".to_string());
         }
         // GL_LEQUAL, the depth cleared to 1, keeps the nearest back face as well.
@@ -73,6 +73,9 @@ pub fn back_state(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
                 "culling is not given back (glCullFace(GL_BACK), glDisable(GL_CULL_FACE))"
                     .to_string(),
             );
+        }
+        if !same(after, ref_after, "front_face") {
+            wrong.push("the front faces are left clockwise (glFrontFace(GL_CCW))".to_string());
         }
         Finding::either(wrong.is_empty(), "framebuffer 0, the main viewport, glCullFace(GL_BACK) and culling disabled after the pass".into(), wrong.join("; "))
     };

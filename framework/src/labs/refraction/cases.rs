@@ -265,7 +265,7 @@ fn refracted_march_cases() -> Vec<(Vec3, Vec3, Vec3)> {
 }
 
 /// The GL state the back-face probe reads during and after task 5a, in this order.
-pub const BACK_STATE: [&str; 11] = [
+pub const BACK_STATE: [&str; 12] = [
     "framebuffer",
     "viewport_x",
     "viewport_y",
@@ -273,6 +273,7 @@ pub const BACK_STATE: [&str; 11] = [
     "viewport_h",
     "cull_face",
     "cull_mode",
+    "front_face",
     "depth_test",
     "depth_func",
     "depth_mask",

@@ -544,6 +544,18 @@ pub fn back_contents(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
 /// full check (the trusted side's `back_check`) compares with the
 /// reference's, the depth function as whether it keeps the nearest face;
 /// after it, the framebuffer, viewport and culling given back.
+/// Whether a state of task 5a's probe (read by `at`) culls the front faces as
+/// GL reckons them: `GL_FRONT` with counter-clockwise front faces, or
+/// `GL_BACK` with clockwise ones (the handout leaves the choice).
+pub fn culls_front(at: impl Fn(&str) -> f32) -> bool {
+    let (mode, front) = (at("cull_mode") as u32, at("front_face") as u32);
+    at("cull_face") == 1.0
+        && matches!(
+            (mode, front),
+            (glow::FRONT, glow::CCW) | (glow::BACK, glow::CW)
+        )
+}
+
 pub fn back_pieces(o: &Outcome) -> Vec<(&'static str, Pieces)> {
     let at = |key: &str, name: &str| state_of(&cases::BACK_STATE, o.get(key), name) as f32;
     let b = digests::flag;
@@ -568,18 +580,19 @@ pub fn back_pieces(o: &Outcome) -> Vec<(&'static str, Pieces)> {
     ];
     target.extend(during(&viewport));
     let func = at("during", "depth_func");
-    let mut state = vec![drawn];
-    state.extend(during(&[
-        "cull_face",
-        "cull_mode",
-        "depth_test",
-        "depth_mask",
-    ]));
+    let mut state = vec![
+        drawn,
+        (
+            "whether the front faces are culled".to_string(),
+            b(culls_front(|n| at("during", n))),
+        ),
+    ];
+    state.extend(during(&["depth_test", "depth_mask"]));
     state.push((
         "whether the depth function keeps the nearest face".to_string(),
         b([glow::LESS, glow::LEQUAL].iter().any(|f| *f as f32 == func)),
     ));
-    let after: Vec<&str> = ["framebuffer", "cull_face", "cull_mode"]
+    let after: Vec<&str> = ["framebuffer", "cull_face", "cull_mode", "front_face"]
         .into_iter()
         .chain(viewport)
         .collect();

@@ -47,7 +47,7 @@ pub trait Tasks: Sync {
     /// Task 5a. Slide "2 interfaces": the nearest back faces into `target`, at
     /// its size, drawn by `draw` (zero where there are none); then framebuffer 0,
     /// the viewport `main_viewport` (x, y, w, h) and back-face culling back,
-    /// culling disabled.
+    /// culling disabled (and counter-clockwise front faces, if changed).
     fn draw_back_faces(
         &self,
         gl: &Context,

@@ -270,6 +270,7 @@ fn back_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
             v.extend([
                 f32::from(u8::from(gl.is_enabled(glow::CULL_FACE))),
                 gl.get_parameter_i32(glow::CULL_FACE_MODE) as f32,
+                gl.get_parameter_i32(glow::FRONT_FACE) as f32,
                 f32::from(u8::from(gl.is_enabled(glow::DEPTH_TEST))),
                 gl.get_parameter_i32(glow::DEPTH_FUNC) as f32,
                 f32::from(u8::from(gl.get_parameter_bool(glow::DEPTH_WRITEMASK))),
@@ -291,6 +292,9 @@ fn back_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
         gl.depth_mask(false);
         gl.enable(glow::CULL_FACE);
         gl.cull_face(glow::BACK);
+        // GL's winding, which the scaffold's passes take (an earlier run may
+        // have left another).
+        gl.front_face(glow::CCW);
     }
     let mut during: Vec<f32> = vec![];
     let mut draws = 0;
@@ -325,6 +329,7 @@ fn back_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
         gl.depth_mask(true);
         gl.disable(glow::CULL_FACE);
         gl.cull_face(glow::BACK);
+        gl.front_face(glow::CCW);
         gl.depth_func(glow::LESS);
     }
     rec.put("texels", px);
