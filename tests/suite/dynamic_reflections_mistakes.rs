@@ -48,6 +48,14 @@ enum Mistake {
     FacesAfterTheFirstInRgba8,
     ViewportRestoredAtOrigin,
     ColourNotCleared,
+    // Not mistakes: correct answers written otherwise, which must pass.
+    /// The faces in `GL_RGBA32F`, the depth in `GL_DEPTH_COMPONENT32F`.
+    TargetIn32BitFloats,
+    /// The pass with `GL_FRAMEBUFFER` bound, the viewport set once before the
+    /// faces, each cleared by `glClearBuffer`.
+    FacesByClearBuffer,
+    /// The cameras by `look_to` and the projection's matrix written out.
+    CamerasByHand,
 }
 
 struct Mutant(Mistake);
@@ -141,21 +149,14 @@ impl Tasks for Mutant {
                 }
                 Mistake::TargetLeftBound => gl.bind_framebuffer(glow::FRAMEBUFFER, Some(t.fbo)),
                 Mistake::FacesAfterTheFirstInRgba8 => {
-                    gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(t.cube));
-                    for f in 1..6 {
-                        gl.tex_image_2d(
-                            glow::TEXTURE_CUBE_MAP_POSITIVE_X + f,
-                            0,
-                            glow::RGBA8 as i32,
-                            size as i32,
-                            size as i32,
-                            0,
-                            glow::RGBA,
-                            glow::UNSIGNED_BYTE,
-                            glow::PixelUnpackData::Slice(None),
-                        );
-                    }
-                    gl.bind_texture(glow::TEXTURE_CUBE_MAP, None);
+                    reallocate(gl, &t, 1..6, (glow::RGBA8, glow::UNSIGNED_BYTE))
+                }
+                Mistake::TargetIn32BitFloats => {
+                    reallocate(gl, &t, 0..6, (glow::RGBA32F, glow::FLOAT));
+                    gl.bind_renderbuffer(glow::RENDERBUFFER, Some(t.depth));
+                    let n = size as i32;
+                    gl.renderbuffer_storage(glow::RENDERBUFFER, glow::DEPTH_COMPONENT32F, n, n);
+                    gl.bind_renderbuffer(glow::RENDERBUFFER, None);
                 }
                 Mistake::MipmappedFilterWithoutMipmaps => {
                     gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(t.cube));
@@ -174,12 +175,42 @@ impl Tasks for Mutant {
         match (self.0, face) {
             (Mistake::WrongUpOnNegativeY, 3) => Mat4::look_at_rh(centre, centre - Vec3::Y, Vec3::Z),
             (Mistake::CamerasAtTheOrigin, _) => Solution.face_view(Vec3::ZERO, face),
+            (Mistake::CamerasByHand, _) => {
+                let (forward, up) = [
+                    (Vec3::X, -Vec3::Y),
+                    (-Vec3::X, -Vec3::Y),
+                    (Vec3::Y, Vec3::Z),
+                    (-Vec3::Y, -Vec3::Z),
+                    (Vec3::Z, -Vec3::Y),
+                    (-Vec3::Z, -Vec3::Y),
+                ][face];
+                Mat4::look_to_rh(centre, forward, up)
+            }
             _ => Solution.face_view(centre, face),
         }
     }
     fn face_projection(&self, near: f32, far: f32) -> Mat4 {
         match self.0 {
             Mistake::FieldOfView60 => Mat4::perspective_rh_gl(60f32.to_radians(), 1.0, near, far),
+            // cot(45°) = 1 on both axes, GL's depth range.
+            Mistake::CamerasByHand => Mat4::from_cols_array(&[
+                1.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                1.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                (far + near) / (near - far),
+                -1.0,
+                0.0,
+                0.0,
+                2.0 * far * near / (near - far),
+                0.0,
+            ]),
             _ => Solution.face_projection(near, far),
         }
     }
@@ -193,6 +224,29 @@ impl Tasks for Mutant {
         passes: &mut dyn FacePasses,
     ) {
         let n = target.size as i32;
+        if self.0 == Mistake::FacesByClearBuffer {
+            // SAFETY: the target's objects, on the current context.
+            unsafe {
+                gl.bind_framebuffer(glow::FRAMEBUFFER, Some(target.fbo));
+                gl.viewport(0, 0, n, n);
+                for i in (0..6).filter(|i| faces[*i]) {
+                    gl.framebuffer_texture_2d(
+                        glow::FRAMEBUFFER,
+                        glow::COLOR_ATTACHMENT0,
+                        glow::TEXTURE_CUBE_MAP_POSITIVE_X + i as u32,
+                        Some(target.cube),
+                        0,
+                    );
+                    gl.clear_buffer_f32_slice(glow::COLOR, 0, &[0.0, 0.0, 0.0, 1.0]);
+                    gl.clear_buffer_f32_slice(glow::DEPTH, 0, &[1.0]);
+                    passes.surroundings(cameras.views[i], cameras.projection);
+                }
+                gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+                let [x, y, w, h] = main_viewport;
+                gl.viewport(x, y, w, h);
+            }
+            return;
+        }
         let faces = if self.0 == Mistake::EveryFaceEveryTime {
             [true; 6]
         } else {
@@ -249,6 +303,35 @@ impl Tasks for Mutant {
             _ => Solution.face_sees(face, centre, object, radius),
         }
     }
+}
+
+/// The faces `faces` of `t`'s cube made again, empty, in `internal` (RGBA
+/// data of type `ty`).
+///
+/// # Safety
+/// `t` is made on the current context.
+unsafe fn reallocate(
+    gl: &Context,
+    t: &CubeTarget,
+    faces: std::ops::Range<u32>,
+    (internal, ty): (u32, u32),
+) {
+    let n = t.size as i32;
+    gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(t.cube));
+    for f in faces {
+        gl.tex_image_2d(
+            glow::TEXTURE_CUBE_MAP_POSITIVE_X + f,
+            0,
+            internal as i32,
+            n,
+            n,
+            0,
+            glow::RGBA,
+            ty,
+            glow::PixelUnpackData::Slice(None),
+        );
+    }
+    gl.bind_texture(glow::TEXTURE_CUBE_MAP, None);
 }
 
 fn grade(gl: &Context, exercise: &dyn Tasks, dir: &std::path::Path) -> Vec<TestResult> {
@@ -416,6 +499,9 @@ fn dynamic_reflections_mistakes() {
             &["pass.state_restored"],
             "not restored",
         ),
+        (Mistake::TargetIn32BitFloats, &[], ""),
+        (Mistake::FacesByClearBuffer, &[], ""),
+        (Mistake::CamerasByHand, &[], ""),
     ];
     let mut wrong = vec![];
     for (mistake, expected, hint) in cases {

@@ -40,9 +40,32 @@ enum Rust {
     CubeWrapRepeat,
     CubeNotSeamless,
     CubeMaxLevelZero,
+    /// Not a mistake either: the faces in `GL_RGB32F`, from the last, the
+    /// seamless filtering enabled first and the mipmaps made before the
+    /// filters are set (full marks).
+    CubeIn32BitFloatsOtherOrder,
 }
 
 struct Mutant(Rust);
+
+/// Face `i` of the bound cube map given `face`'s RGB floats in `internal`.
+///
+/// # Safety
+/// A cube map is bound on the current context; `face` holds `size`² texels.
+unsafe fn upload_face(gl: &Context, i: usize, size: u32, face: &[f32], internal: u32) {
+    let bytes = std::slice::from_raw_parts(face.as_ptr().cast::<u8>(), face.len() * 4);
+    gl.tex_image_2d(
+        glow::TEXTURE_CUBE_MAP_POSITIVE_X + i as u32,
+        0,
+        internal as i32,
+        size as i32,
+        size as i32,
+        0,
+        glow::RGB,
+        glow::FLOAT,
+        glow::PixelUnpackData::Slice(Some(bytes)),
+    );
+}
 
 /// The solution's upload with `faces` reordered and one piece of state changed by `after`.
 fn upload(gl: &Context, size: u32, faces: &[Vec<f32>; 6], mistake: Rust) -> glow::Texture {
@@ -93,6 +116,30 @@ fn upload(gl: &Context, size: u32, faces: &[Vec<f32>; 6], mistake: Rust) -> glow
             tex
         };
     }
+    if let Rust::CubeIn32BitFloatsOtherOrder = mistake {
+        // SAFETY: the texture is created and bound on the current context.
+        return unsafe {
+            gl.enable(glow::TEXTURE_CUBE_MAP_SEAMLESS);
+            let tex = gl.create_texture().unwrap();
+            let c = glow::TEXTURE_CUBE_MAP;
+            gl.bind_texture(c, Some(tex));
+            for i in (0..6).rev() {
+                upload_face(gl, i, size, &faces[i], glow::RGB32F);
+            }
+            gl.generate_mipmap(c);
+            for w in [
+                glow::TEXTURE_WRAP_R,
+                glow::TEXTURE_WRAP_T,
+                glow::TEXTURE_WRAP_S,
+            ] {
+                gl.tex_parameter_i32(c, w, glow::CLAMP_TO_EDGE as i32);
+            }
+            gl.tex_parameter_i32(c, glow::TEXTURE_MAG_FILTER, glow::LINEAR as i32);
+            let trilinear = glow::LINEAR_MIPMAP_LINEAR as i32;
+            gl.tex_parameter_i32(c, glow::TEXTURE_MIN_FILTER, trilinear);
+            tex
+        };
+    }
     let tex = Solution.upload_cube_map(gl, size, &faces);
     // SAFETY: state on the texture just made, still bound.
     unsafe {
@@ -104,18 +151,7 @@ fn upload(gl: &Context, size: u32, faces: &[Vec<f32>; 6], mistake: Rust) -> glow
                 let tex = gl.create_texture().unwrap();
                 gl.bind_texture(c, Some(tex));
                 for (i, f) in faces.iter().enumerate() {
-                    let bytes = std::slice::from_raw_parts(f.as_ptr().cast::<u8>(), f.len() * 4);
-                    gl.tex_image_2d(
-                        glow::TEXTURE_CUBE_MAP_POSITIVE_X + i as u32,
-                        0,
-                        glow::RGB16F as i32,
-                        size as i32,
-                        size as i32,
-                        0,
-                        glow::RGB,
-                        glow::FLOAT,
-                        glow::PixelUnpackData::Slice(Some(bytes)),
-                    );
+                    upload_face(gl, i, size, f, glow::RGB16F);
                 }
                 gl.tex_parameter_i32(c, glow::TEXTURE_MIN_FILTER, glow::LINEAR as i32);
                 gl.tex_parameter_i32(c, glow::TEXTURE_MAG_FILTER, glow::LINEAR as i32);
@@ -325,6 +361,7 @@ fn environment_mapping_mistakes_rust() {
             "their signs), by face: -Z",
         ),
         (Rust::CubeTiesPreferX, vec![], ""),
+        (Rust::CubeIn32BitFloatsOtherOrder, vec![], ""),
         (
             Rust::CubeMaxLevelZero,
             vec![

@@ -32,6 +32,14 @@ enum Rust {
     PassesLevelZeroOnly,
     PassesFramebufferLeftBound,
     PassesOwnFramebuffer,
+    // Not mistakes: correct answers written otherwise, which must pass.
+    /// The radical inverse summed bit by bit in f32, the largest digit first.
+    RadicalInverseByHalves,
+    /// GGX's angle as Walter et al. 2007 write it: `θ_h = atan(α √(u / (1 - u)))`.
+    GgxByTangent,
+    /// Each face's levels in turn (the handout leaves the order), with
+    /// `GL_FRAMEBUFFER` bound.
+    PassesFacesFirst,
 }
 
 struct Mutant(Rust);
@@ -43,6 +51,14 @@ impl Tasks for Mutant {
             // The 24 high bits of the mirror only, as many as an f32 holds near
             // 1: the small values lose every bit (2^-32 becomes 0).
             Rust::RadicalInverseTruncatedTo24Bits => (i.reverse_bits() >> 8) as f32 / 16_777_216.0,
+            Rust::RadicalInverseByHalves => {
+                let (mut r, mut f) = (0.0f32, 0.5f32);
+                for k in 0..32 {
+                    r += f * ((i >> k) & 1) as f32;
+                    f *= 0.5;
+                }
+                r
+            }
             _ => Solution.radical_inverse(i),
         }
     }
@@ -65,6 +81,17 @@ impl Tasks for Mutant {
                 (l, pdf * 4.0 * v.dot(h).abs())
             }
             Rust::GgxAlphaNotSquared => Solution.ggx_lobe(u, alpha.sqrt(), v),
+            Rust::GgxByTangent => {
+                let theta = (alpha * (u.x / (1.0 - u.x)).sqrt()).atan();
+                let (c, phi) = (theta.cos().max(0.0), 2.0 * std::f32::consts::PI * u.y);
+                let s = (1.0 - c * c).max(0.0).sqrt();
+                let h = Vec3::new(s * phi.cos(), s * phi.sin(), c);
+                let vh = v.dot(h);
+                let a2 = alpha * alpha;
+                let t = c * c * (a2 - 1.0) + 1.0;
+                let d = a2 / (std::f32::consts::PI * t * t);
+                (2.0 * vh * h - v, d * c / (4.0 * vh.abs()))
+            }
             _ => Solution.ggx_lobe(u, alpha, v),
         }
     }
@@ -116,6 +143,29 @@ impl Tasks for Mutant {
                         let [x, y, w, h] = main_viewport;
                         gl.viewport(x, y, w, h);
                     }
+                }
+            }
+            Rust::PassesFacesFirst => {
+                // SAFETY: the target's objects, on the current context.
+                unsafe {
+                    gl.bind_framebuffer(glow::FRAMEBUFFER, Some(target.fbo));
+                    for face in 0..6 {
+                        for level in 0..target.levels {
+                            gl.framebuffer_texture_2d(
+                                glow::FRAMEBUFFER,
+                                glow::COLOR_ATTACHMENT0,
+                                glow::TEXTURE_CUBE_MAP_POSITIVE_X + face as u32,
+                                Some(target.cube),
+                                level as i32,
+                            );
+                            let m = (target.size >> level).max(1) as i32;
+                            gl.viewport(0, 0, m, m);
+                            draw(face, level);
+                        }
+                    }
+                    gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+                    let [x, y, w, h] = main_viewport;
+                    gl.viewport(x, y, w, h);
                 }
             }
             // A framebuffer of its own, the target's cube attached to it.
@@ -244,6 +294,9 @@ fn glossy_reflections_mistakes_rust() {
             vec!["lobes.phong_direction", "lobes.phong_pdf"],
             "cos θ = (1 - u.x)^(1/(s+1))",
         ),
+        (Rust::RadicalInverseByHalves, vec![], ""),
+        (Rust::GgxByTangent, vec![], ""),
+        (Rust::PassesFacesFirst, vec![], ""),
     ];
     for (mistake, expected, hint) in cases {
         let dir = common::scratch(&format!("mistake_{mistake:?}"));

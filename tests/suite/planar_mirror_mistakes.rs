@@ -39,6 +39,9 @@ enum Mistake {
     /// Not a mistake: glam's `from_rotation_arc` for R, whose half turn at
     /// `n = -Y` gives the exact M there (the solution's choice differs).
     RotationArc,
+    /// Not a mistake either: the counter's `sfail`, reference and mask, which `GL_ALWAYS` never reads,
+    /// chosen otherwise.
+    CounterUnreadArguments,
 }
 
 struct Mutant(Mistake, PathBuf);
@@ -154,6 +157,10 @@ impl Tasks for Mutant {
         match self.0 {
             Mistake::CounterWraps => s.ops = (glow::KEEP, glow::INCR_WRAP, glow::INCR_WRAP),
             Mistake::CounterIgnoresDepthFail => s.ops.1 = glow::KEEP,
+            Mistake::CounterUnreadArguments => {
+                s.ops.0 = glow::INCR;
+                (s.reference, s.mask) = (7, 0);
+            }
             _ => {}
         }
         s
@@ -222,6 +229,7 @@ fn pm_mistakes_each_fail_exactly_their_tests() {
     let cases: Vec<(Mistake, Vec<String>)> = vec![
         (Mistake::None, vec![]),
         (Mistake::RotationArc, vec![]),
+        (Mistake::CounterUnreadArguments, vec![]),
         // The wall hides what leaks outside the mirror: only the stencil probes see it.
         (
             Mistake::NoStencil,
