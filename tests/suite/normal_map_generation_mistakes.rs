@@ -33,6 +33,13 @@ enum Mistake {
     DilateReadsThisRound,
     RasterStrictEdges,
     CentralNotHalved,
+    // Not mistakes: correct answers written otherwise, which must pass.
+    /// Wrapping by `%` made non-negative.
+    WrapByRemainder,
+    /// Sobel's columns summed first, each weighted 1, 2, 1.
+    SobelByColumns,
+    /// The normal divided by its length by hand.
+    NormalByInverseLength,
 }
 
 struct Mutant(Mistake);
@@ -41,6 +48,10 @@ impl Tasks for Mutant {
     fn height_at(&self, h: &HeightField, x: i64, y: i64, border: Border) -> f32 {
         match self.0 {
             Mistake::ClampWraps => Solution.height_at(h, x, y, Border::Wrap),
+            Mistake::WrapByRemainder if border == Border::Wrap => {
+                let (w, n) = (h.width as i64, h.height as i64);
+                h.get((((x % w) + w) % w) as usize, (((y % n) + n) % n) as usize)
+            }
             _ => Solution.height_at(h, x, y, border),
         }
     }
@@ -50,12 +61,22 @@ impl Tasks for Mutant {
             (Mistake::SobelNotDividedBy8, Kernel::Sobel) => g * 8.0,
             // h(x+1) - h(x-1) taken for the derivative: twice the slope.
             (Mistake::CentralNotHalved, Kernel::Central) => g * 2.0,
+            (Mistake::SobelByColumns, Kernel::Sobel) => {
+                let column = |x| at(x, -1) + 2.0 * at(x, 0) + at(x, 1);
+                let row = |y| at(-1, y) + 2.0 * at(0, y) + at(1, y);
+                Vec2::new(column(1) - column(-1), row(1) - row(-1)) / 8.0
+            }
             _ => g,
         }
     }
     fn tangent_normal(&self, g: Vec2, s: f32, c: Convention) -> Vec3 {
         match self.0 {
             Mistake::DirectXNotFlipped => Solution.tangent_normal(g, s, Convention::OpenGl),
+            Mistake::NormalByInverseLength => {
+                let y = if c == Convention::DirectX { 1.0 } else { -1.0 };
+                let n = Vec3::new(-s * g.x, y * s * g.y, 1.0);
+                n * (1.0 / n.length())
+            }
             _ => Solution.tangent_normal(g, s, c),
         }
     }
@@ -134,6 +155,9 @@ impl Mistake {
             Mistake::TangentIgnoresHandedness => "to_tangent_space",
             Mistake::DilateReadsThisRound => "dilate",
             Mistake::RasterStrictEdges => "rasterize_uv",
+            Mistake::WrapByRemainder => "height_at",
+            Mistake::SobelByColumns => "gradient",
+            Mistake::NormalByInverseLength => "tangent_normal",
         })
     }
 }
@@ -260,6 +284,11 @@ fn nmg_mistakes_each_fail_exactly_their_tests() {
             ],
         ),
     ];
+    let cases = cases.into_iter().chain([
+        (Mistake::WrapByRemainder, &[][..]),
+        (Mistake::SobelByColumns, &[]),
+        (Mistake::NormalByInverseLength, &[]),
+    ]);
     let mut wrong = vec![];
     for (m, want) in cases {
         let got = failed_tests(m);
@@ -269,7 +298,7 @@ fn nmg_mistakes_each_fail_exactly_their_tests() {
     }
     assert!(
         wrong.is_empty(),
-        "{} of 10 mistakes:\n{}",
+        "{} of 13 mistakes and correct answers:\n{}",
         wrong.len(),
         wrong.join("\n")
     );
