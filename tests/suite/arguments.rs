@@ -9,6 +9,7 @@
 
 use crate::common;
 use framework::grading::{Outcome, TestResult};
+use framework::lab::mixed::Change;
 use framework::lab::{glsl_dir, probes, run_probe, Lab, Probe, Side};
 use std::path::Path;
 
@@ -138,7 +139,7 @@ pub fn assert_all_failed(what: &str, (tried, least): (usize, usize), survived: &
     );
     assert!(
         survived.is_empty(),
-        "{} of {tried} {what} tasks pass with an argument ignored:\n{}",
+        "{} of {tried} {what} tasks pass with an argument ignored or swapped:\n{}",
         survived.len(),
         survived.join("\n")
     );
@@ -156,6 +157,17 @@ fn tally(mutant: String, failed: Option<(String, Vec<TestResult>)>, survived: &m
     }
 }
 
+/// A lab, a task and two of its parameters.
+type Pair = (&'static str, &'static str, &'static str, &'static str);
+
+/// The pairs of a task's parameters that its answer does not tell apart, and
+/// why: swapped, the task gives the same answer.
+const SYMMETRIC: [(Pair, &str); 1] = [(
+    ("refraction", "fresnel_mix", "n1", "n2"),
+    "Schlick's F0 = ((n1 - n2) / (n1 + n2))^2 is the same both ways, and the cosine is \
+     the one given, on the air's side",
+)];
+
 #[test]
 fn glsl_every_argument_of_every_task_matters() {
     let (_lock, gl) = common::gl();
@@ -170,25 +182,46 @@ fn glsl_every_argument_of_every_task_matters() {
         for f in functions(&source) {
             let graded = probes_of(&all, &f.name);
             assert!(!graded.is_empty(), "{name}: no probe grades `{}`", f.name);
+            // Each parameter fixed, then each two of one type swapped.
+            let mut mutants = vec![];
             for (ty, param) in &f.params {
                 let Some(value) = constant(ty) else { continue };
-                let mutant =
-                    source.replacen(&f.head, &format!("{}\n    {param} = {value};", f.head), 1);
-                let dir = common::scratch(&format!("argument_{name}_{}_{param}", f.name));
+                let what = format!("`{param}` fixed at {value}");
+                mutants.push((what, format!("{param} = {value};"), param.clone()));
+            }
+            for (i, (ty, a)) in f.params.iter().enumerate() {
+                for (uy, b) in &f.params[i + 1..] {
+                    let symmetric = SYMMETRIC
+                        .iter()
+                        .any(|s| s.0 == (name, f.name.as_str(), a, b));
+                    if ty == uy && constant(ty).is_some() && !symmetric {
+                        let swap = format!("{{ {ty} t_ = {a}; {a} = {b}; {b} = t_; }}");
+                        mutants.push((
+                            format!("`{a}` and `{b}` swapped"),
+                            swap,
+                            format!("{a}_{b}"),
+                        ));
+                    }
+                }
+            }
+            for (what, statement, tag) in mutants {
+                let mutant = source.replacen(&f.head, &format!("{}\n    {statement}", f.head), 1);
+                let dir = common::scratch(&format!("argument_{name}_{}_{tag}", f.name));
                 glsl_in(name, &mutant, &dir);
                 tried += 1;
-                let mutant = format!("{name}.{} with `{param}` fixed at {value}", f.name);
+                let mutant = format!("{name}.{} with {what}", f.name);
                 let failed = first_failing(&gl, lab, &graded, (Side::Solution, &dir), &dir);
                 tally(mutant, failed, &mut survived);
             }
         }
     }
-    assert_all_failed("GLSL", (tried, 60), &survived);
+    assert_all_failed("GLSL", (tried, 100), &survived);
 }
 
-/// The Rust tasks' arguments that can be fixed (values; not what a reference
-/// lends: a GL context, a mesh, a callback), each fixed in turn
-/// ([`framework::lab::mixed::FixedArgument`] gives the values).
+/// The Rust tasks' arguments passed by value (not what a reference lends: a GL
+/// context, a mesh, a callback), each fixed in turn
+/// ([`framework::lab::mixed::FixedArgument`] gives the values), then each two
+/// of one type swapped.
 #[test]
 fn rust_every_argument_of_every_task_matters() {
     let (_lock, gl) = common::gl();
@@ -197,27 +230,35 @@ fn rust_every_argument_of_every_task_matters() {
         let name = lab.info().name;
         let glsl = glsl_dir(name, Side::Solution);
         let given = |task: &str| lab.rust_tasks().iter().any(|&(t, g)| t == task && g);
-        for &(task, arguments) in lab.rust_arguments() {
+        for (task, arguments) in lab.rust_arguments() {
             if given(task) {
                 continue;
             }
-            for (k, &(argument, fixable)) in arguments.iter().enumerate() {
-                if !fixable {
-                    continue;
+            let mut changes = vec![];
+            for (k, &(argument, kind)) in arguments.iter().enumerate() {
+                if kind.is_some() {
+                    changes.push((Change::Fix(k), format!("`{argument}` fixed")));
                 }
-                let dir = common::scratch(&format!("argument_{name}_{task}_{argument}"));
+                for (j, &(other, its)) in arguments.iter().enumerate().skip(k + 1) {
+                    if kind.is_some() && kind == its {
+                        let what = format!("`{argument}` and `{other}` swapped");
+                        changes.push((Change::Swap(k, j), what));
+                    }
+                }
+            }
+            for (change, what) in changes {
+                let dir = common::scratch(&format!("argument_{name}_{task}_{change:?}"));
                 let mut failed = None;
-                lab.fixing(task, k, &mut |fixed| {
+                lab.fixing(task, change, &mut |fixed| {
                     let all = probes(fixed);
                     let graded = probes_of(&all, task);
                     assert!(!graded.is_empty(), "{name}: no probe grades `{task}`");
                     failed = first_failing(&gl, fixed, &graded, (Side::Exercise, &glsl), &dir);
                 });
                 tried += 1;
-                let mutant = format!("{name}.{task} with `{argument}` fixed");
-                tally(mutant, failed, &mut survived);
+                tally(format!("{name}.{task} with {what}"), failed, &mut survived);
             }
         }
     }
-    assert_all_failed("Rust", (tried, 60), &survived);
+    assert_all_failed("Rust", (tried, 100), &survived);
 }

@@ -20,47 +20,95 @@ impl<T: ?Sized> Mixed<'_, T> {
     }
 }
 
-/// A lab's trait implemented by `side` with argument `argument` (from 0) of
-/// task `task` fixed at [`FixedArgument::fixed`]'s value: the tests' argument
-/// mutants. A task whose tests all still pass when it ignores an argument is
-/// graded more loosely than it is specified.
+/// Each task by name with its arguments: name, and the type's name where an
+/// argument mutant can change it (values, not references).
+#[doc(hidden)]
+pub type Arguments = Vec<(&'static str, Vec<(&'static str, Option<&'static str>)>)>;
+
+/// What an argument mutant changes in one task's arguments (from 0).
+#[doc(hidden)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Change {
+    /// The argument replaced by [`FixedArgument::fixed`]'s value.
+    Fix(usize),
+    /// Two arguments of one type exchanged.
+    Swap(usize, usize),
+}
+
+/// A lab's trait implemented by `side` with `change` made to the arguments of
+/// task `task`: the tests' argument mutants. A task whose tests all still pass
+/// when it ignores an argument, or takes two for each other, is graded more
+/// loosely than it is specified.
 #[doc(hidden)]
 pub struct Fixed<'a, T: ?Sized> {
     pub side: &'a T,
     pub task: &'a str,
-    pub argument: usize,
+    pub change: Change,
 }
 
 impl<T: ?Sized> Fixed<'_, T> {
-    /// `value`, or the fixed one where it is argument `k` of `task`.
-    pub fn argument<A: FixedArgument>(&self, task: &str, k: usize, value: A) -> A {
-        match A::fixed() {
-            Some(fixed) if self.task == task && self.argument == k => fixed,
-            _ => value,
-        }
+    /// `value`, argument `k` of `task`, as the change makes it; `given` holds
+    /// every argument of the call as it came ([`FixedArgument::boxed`]).
+    pub fn argument<A: FixedArgument>(
+        &self,
+        task: &str,
+        k: usize,
+        value: A,
+        given: &[Option<Box<dyn std::any::Any>>],
+    ) -> A {
+        let changed = match self.change {
+            _ if self.task != task => None,
+            Change::Fix(i) if i == k => A::fixed(),
+            Change::Swap(i, j) if k == i || k == j => {
+                let other = given.get(if k == i { j } else { i });
+                other.and_then(Option::as_deref).and_then(A::from_any)
+            }
+            _ => None,
+        };
+        changed.unwrap_or(value)
     }
 }
 
 /// The value an argument mutant gives in place of a task's argument: one no
 /// case is built around (the identity where a matrix is ignored, as a student
 /// who forgot it would have it). References have none: what they lend (a GL
-/// context, a mesh, a callback) cannot be made up.
+/// context, a mesh, a callback) cannot be made up, nor exchanged.
 #[doc(hidden)]
 pub trait FixedArgument: Sized {
-    const FIXABLE: bool = true;
     fn fixed() -> Option<Self>;
+
+    /// A copy of this argument, for a swap.
+    fn boxed(&self) -> Option<Box<dyn std::any::Any>>;
+
+    /// The argument of this type that `other` holds, for a swap.
+    fn from_any(other: &dyn std::any::Any) -> Option<Self>;
+
+    /// The type's name: a swap exchanges two arguments of one type.
+    fn kind() -> &'static str {
+        std::any::type_name::<Self>()
+    }
 }
 
 impl<T: ?Sized> FixedArgument for &T {
-    const FIXABLE: bool = false;
     fn fixed() -> Option<Self> {
+        None
+    }
+    fn boxed(&self) -> Option<Box<dyn std::any::Any>> {
+        None
+    }
+    fn from_any(_: &dyn std::any::Any) -> Option<Self> {
         None
     }
 }
 
 impl<T: ?Sized> FixedArgument for &mut T {
-    const FIXABLE: bool = false;
     fn fixed() -> Option<Self> {
+        None
+    }
+    fn boxed(&self) -> Option<Box<dyn std::any::Any>> {
+        None
+    }
+    fn from_any(_: &dyn std::any::Any) -> Option<Self> {
         None
     }
 }
@@ -73,6 +121,12 @@ macro_rules! fixed_arguments {
         $(impl $crate::lab::mixed::FixedArgument for $t {
             fn fixed() -> Option<Self> {
                 Some($v)
+            }
+            fn boxed(&self) -> Option<Box<dyn std::any::Any>> {
+                Some(Box::new(self.clone()))
+            }
+            fn from_any(other: &dyn std::any::Any) -> Option<Self> {
+                other.downcast_ref::<Self>().cloned()
             }
         })*
     };
@@ -136,9 +190,11 @@ macro_rules! tasks {
             $(
                 #[allow(unused_assignments, unused_mut, unused_variables)]
                 fn $f(&self $(, $a: $t)*) $(-> $r)? {
+                    let given: &[Option<Box<dyn std::any::Any>>] =
+                        &[$($crate::lab::mixed::FixedArgument::boxed(&$a)),*];
                     let mut k = 0;
                     $(
-                        let $a = self.argument(stringify!($f), k, $a);
+                        let $a = self.argument(stringify!($f), k, $a, given);
                         k += 1;
                     )*
                     self.side.$f($($a),*)
@@ -150,14 +206,17 @@ macro_rules! tasks {
         /// given (not a task).
         pub const RUST_TASKS: &[(&str, bool)] = &[$($crate::__task_name!($f $(, $given)?)),*];
 
-        /// Each method's arguments by name, whether each can be fixed by an
-        /// argument mutant ([`crate::lab::mixed::Fixed`]).
+        /// Each method's arguments by name, with their types' names where an
+        /// argument mutant can change them ([`crate::lab::mixed::Fixed`]).
         #[doc(hidden)]
-        pub const RUST_ARGUMENTS: &[(&str, &[(&str, bool)])] = &[$(
-            (stringify!($f), &[$(
-                (stringify!($a), <$t as $crate::lab::mixed::FixedArgument>::FIXABLE)
-            ),*])
-        ),*];
+        pub fn rust_arguments() -> $crate::lab::mixed::Arguments {
+            vec![$(
+                (stringify!($f), vec![$(
+                    (stringify!($a), <$t as $crate::lab::mixed::FixedArgument>::fixed()
+                        .map(|_| <$t as $crate::lab::mixed::FixedArgument>::kind()))
+                ),*])
+            ),*]
+        }
     };
 }
 
@@ -277,20 +336,20 @@ macro_rules! lab {
                 RUST_TASKS
             }
 
-            fn rust_arguments(&self) -> &'static [(&'static str, &'static [(&'static str, bool)])] {
-                RUST_ARGUMENTS
+            fn rust_arguments(&self) -> $crate::lab::mixed::Arguments {
+                rust_arguments()
             }
 
             fn fixing(
                 &self,
                 task: &str,
-                argument: usize,
+                change: $crate::lab::mixed::Change,
                 then: &mut dyn FnMut(&dyn $crate::lab::Lab),
             ) {
                 let f = $crate::lab::mixed::Fixed {
                     side: self.tasks.solution,
                     task,
-                    argument,
+                    change,
                 };
                 then(&$lab {
                     tasks: $crate::lab::Sides {

@@ -583,16 +583,16 @@ pub trait Declared {
     /// others (a [`Mixed`] exercise side): for the test of partial credit.
     fn mixing(&self, exercise: &[&str], then: &mut dyn FnMut(&dyn Lab));
 
-    /// Each Rust task's arguments by name, whether each can be fixed by an
-    /// argument mutant (the trait's `RUST_ARGUMENTS`).
+    /// Each Rust task's arguments, and which an argument mutant can change
+    /// (the trait's `rust_arguments`).
     #[doc(hidden)]
-    fn rust_arguments(&self) -> &'static [(&'static str, &'static [(&'static str, bool)])];
+    fn rust_arguments(&self) -> mixed::Arguments;
 
     /// Calls `then` with this lab whose exercise side is the solution with
-    /// argument `argument` of `task` fixed ([`mixed::Fixed`]): for the test
+    /// `change` made to `task`'s arguments ([`mixed::Fixed`]): for the test
     /// that every argument of every task is graded.
     #[doc(hidden)]
-    fn fixing(&self, task: &str, argument: usize, then: &mut dyn FnMut(&dyn Lab));
+    fn fixing(&self, task: &str, change: mixed::Change, then: &mut dyn FnMut(&dyn Lab));
 }
 
 /// Everything the CLI, the worker, the grader, the submission builder, the
