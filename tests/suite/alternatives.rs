@@ -104,6 +104,48 @@ const ALTERNATIVES: &[Alternative] = &[
         from: "return textureLod(prefiltered, r, roughness * float(levels - 1)).rgb;",
         to: "return textureLod(prefiltered, r, mix(0.0, float(levels - 1), roughness)).rgb;",
     },
+    Alternative {
+        lab: "relief_mapping",
+        name: "gradient_halved_after",
+        task: "bump_normal",
+        from: "    float hu = (height_at(uv + vec2(d.x, 0.0)) - height_at(uv - vec2(d.x, 0.0))) / (2.0 * d.x);\n    float hv = (height_at(uv + vec2(0.0, d.y)) - height_at(uv - vec2(0.0, d.y))) / (2.0 * d.y);",
+        to: "    vec2 du = vec2(d.x, 0.0);\n    vec2 dv = vec2(0.0, d.y);\n    float hu = 0.5 * (height_at(uv + du) - height_at(uv - du)) / d.x;\n    float hv = 0.5 * (height_at(uv + dv) - height_at(uv - dv)) / d.y;",
+    },
+    Alternative {
+        lab: "relief_mapping",
+        name: "parallax_divided_last",
+        task: "parallax",
+        from: "return uv - v.xy / v.z * (scale * depth_at(uv));",
+        to: "return uv - (scale * depth_at(uv) / v.z) * v.xy;",
+    },
+    Alternative {
+        lab: "relief_mapping",
+        name: "layer_count_by_round",
+        task: "layer_count",
+        from: "return floor(mix(max_layers, min_layers, clamp(n_dot_v, 0.0, 1.0)) + 0.5);",
+        to: "float t = clamp(n_dot_v, 0.0, 1.0);\n    return round(max_layers + t * (min_layers - max_layers));",
+    },
+    Alternative {
+        lab: "relief_mapping",
+        name: "occlusion_by_mix",
+        task: "occlusion_interpolate",
+        from: "    return below.xy + w * (above - below.xy);",
+        to: "    return mix(below.xy, above, w);",
+    },
+    Alternative {
+        lab: "relief_mapping",
+        name: "refine_by_mix",
+        task: "binary_refine",
+        from: "        vec3 m = 0.5 * (a + b);",
+        to: "        vec3 m = mix(a, b, 0.5);",
+    },
+    Alternative {
+        lab: "relief_mapping",
+        name: "displace_by_depth",
+        task: "displace",
+        from: "    return p + n * (scale * (height_at(uv) - 1.0));",
+        to: "    return p - scale * depth_at(uv) * n;",
+    },
 ];
 
 #[test]
