@@ -512,6 +512,9 @@ fn commit_edition(out: &Path, from: &str) -> Result<Option<String>, String> {
 /// students grade against it on their own CPUs.
 fn seal_recording(into: &Path) -> Result<(), String> {
     for &lab in crate::labs() {
+        // A picture a probe before it holds byte for byte (relief_mapping's
+        // variants record the same ray-traced coordinates) is kept there only.
+        let mut held: std::collections::HashMap<Vec<u8>, (String, String)> = Default::default();
         for probe in framework::lab::probes(lab) {
             let dir = into.join(lab.info().name).join(&probe.name);
             let Ok(outcome) = framework::grading::Outcome::load(&dir) else {
@@ -521,6 +524,19 @@ fn seal_recording(into: &Path) -> Result<(), String> {
             let mut record = probe.digested(&outcome).unwrap_or(outcome).record;
             record.portable = true;
             let io = |e: std::io::Error| format!("{}: {e}", dir.display());
+            for (key, file) in &record.images {
+                let bytes = std::fs::read(dir.join(file)).map_err(io)?;
+                match held.get(&bytes) {
+                    Some((other, same)) if same == file => {
+                        record.beside.insert(key.clone(), other.clone());
+                        std::fs::remove_file(dir.join(file)).map_err(io)?;
+                    }
+                    _ => {
+                        held.entry(bytes)
+                            .or_insert((probe.name.clone(), file.clone()));
+                    }
+                }
+            }
             record.save_packed(&dir).map_err(io)?;
         }
     }

@@ -374,7 +374,7 @@ fn recorded_outcomes(dir: &Path, jobs: &[Job]) -> Vec<Result<Outcome, Failure>> 
                     dir.display()
                 )));
             }
-            Outcome::load(&at)
+            Outcome::load_recorded(&at)
         })
         .collect()
 }

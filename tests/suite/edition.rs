@@ -307,10 +307,20 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
             let record = framework::grading::Record::load(&at).expect("a recorded probe");
             // Graded on the students' own CPUs.
             assert!(record.portable, "{}: not marked portable", at.display());
+            // Every picture kept, those another probe holds read from there.
+            let back = framework::grading::Outcome::load_recorded(&at).expect("a recorded outcome");
+            if let Ok(full) = &full {
+                assert!(
+                    back.images == full.images,
+                    "{}: pictures differ",
+                    at.display()
+                );
+            }
             let Some(mut want) = full.as_ref().ok().and_then(|o| probe.digested(o)) else {
                 continue;
             };
             want.record.portable = true;
+            want.record.beside = record.beside.clone();
             let json = |r: &framework::grading::Record| serde_json::to_string(r).unwrap();
             assert_eq!(json(&record), json(&want.record), "{}", at.display());
             let full = &full.as_ref().unwrap().record;
@@ -326,6 +336,22 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
         }
     }
     assert!(digested.len() >= 3, "probes graded by digest: {digested:?}");
+    // relief_mapping's seven variants record one ray-traced truth a scene: it
+    // is kept once.
+    let relief = edition.join("recorded/relief_mapping");
+    let truths: usize = std::fs::read_dir(&relief)
+        .unwrap()
+        .flatten()
+        .flat_map(|probe| {
+            std::fs::read_dir(probe.path())
+                .into_iter()
+                .flatten()
+                .flatten()
+        })
+        .filter(|f| f.file_name().to_string_lossy().ends_with(".truth_uv.png"))
+        .count();
+    let scenes = framework::labs::relief_mapping::cases::probe_scenes().len();
+    assert_eq!(truths, scenes, "relief_mapping's truths, one a scene");
     let trusted: Vec<PathBuf> = [
         "framework/src/labs/refraction/truth.rs",
         "framework/src/labs/refraction/expect.rs",

@@ -1349,3 +1349,49 @@ mod nmg_height {
         assert_eq!(checked, 7 + u32::MAX / 4099);
     }
 }
+
+/// From `src/grading/mod.rs`: a recording's pictures kept in another probe's folder.
+mod grading_beside {
+    #[allow(unused_imports)]
+    use super::prelude::*;
+
+    #[test]
+    fn a_recording_reads_a_shared_picture_and_a_workers_record_may_not_name_one() {
+        let lab = crate::common::scratch("grading_beside");
+        let picture = RgbaImage::from_fn(4, 2, |x, y| image::Rgba([x as u8, y as u8, 7, 255]));
+        let mut first = Record::default();
+        first.images.insert("truth".into(), "truth.png".into());
+        let held = Outcome {
+            record: first,
+            images: BTreeMap::from([("truth".to_string(), picture.clone())]),
+        };
+        held.save_packed(&lab.join("a")).unwrap();
+        let mut second = Record::default();
+        second.images.insert("truth".into(), "truth.png".into());
+        second.beside.insert("truth".into(), "a".into());
+        for d in ["b", "c"] {
+            std::fs::create_dir_all(lab.join(d)).unwrap();
+        }
+        second.save_packed(&lab.join("b")).unwrap();
+
+        let back = Outcome::load_recorded(&lab.join("b")).unwrap();
+        assert_eq!(back.images["truth"], picture);
+        // A worker's record naming another folder's picture is refused.
+        let refused = Outcome::load(&lab.join("b")).unwrap_err().message();
+        assert!(refused.contains("only a recording may"), "{refused}");
+        // And a recording names a sibling probe only, never a path.
+        second.beside.insert("truth".into(), "../a".into());
+        second.save_packed(&lab.join("c")).unwrap();
+        let refused = Outcome::load_recorded(&lab.join("c"))
+            .unwrap_err()
+            .message();
+        assert!(refused.contains("not a plain file name"), "{refused}");
+        // Saved again, an outcome holds its pictures itself.
+        back.save_packed(&lab.join("d")).unwrap();
+        assert!(Record::load(&lab.join("d")).unwrap().beside.is_empty());
+        assert_eq!(
+            Outcome::load(&lab.join("d")).unwrap().images["truth"],
+            picture
+        );
+    }
+}

@@ -51,6 +51,11 @@ pub struct Record {
     /// [`CROSS_CPU_LEVELS`].
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub portable: bool,
+    /// In a recording, the pictures another probe of the same lab holds byte
+    /// for byte: image key → that probe, whose folder has the file
+    /// ([`Outcome::load_recorded`]; a worker's record may not name one).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub beside: BTreeMap<String, String>,
 }
 
 /// A number JSON writes as `null` where it is NaN.
@@ -165,6 +170,11 @@ impl Record {
     }
 }
 
+/// Whether `name` is a plain file or folder name: no separator, no leading dot.
+fn plain(name: &str) -> bool {
+    !name.contains(['/', '\\']) && !name.starts_with('.')
+}
+
 /// A packed record's file ([`Record::save_packed`]).
 const PACKED: &str = "record.json.gz";
 
@@ -186,24 +196,52 @@ pub struct Outcome {
 impl Outcome {
     /// Reads `record.json` (or `failure.json`) and the images a record names.
     pub fn load(dir: &Path) -> Result<Self, Failure> {
+        Self::from_record(Self::record_in(dir)?, dir)
+    }
+
+    /// The record in `dir`, or the failure the worker reported there.
+    fn record_in(dir: &Path) -> Result<Record, Failure> {
         if let Ok(text) = std::fs::read_to_string(dir.join("failure.json")) {
             return Err(serde_json::from_str(&text)
                 .unwrap_or_else(|e| Failure::Crashed(format!("unreadable failure report: {e}"))));
         }
-        let record = Record::load(dir).map_err(|e| Failure::Crashed(format!("no record ({e})")))?;
-        Self::from_record(record, dir)
+        Record::load(dir).map_err(|e| Failure::Crashed(format!("no record ({e})")))
     }
 
     pub fn from_record(record: Record, dir: &Path) -> Result<Self, Failure> {
+        // Only files beside the record: a worker's record cannot point elsewhere.
+        if let Some(key) = record.beside.keys().next() {
+            return Err(Failure::Error(format!(
+                "image `{key}` is named in another probe's folder: only a recording may"
+            )));
+        }
+        Self::with_images(record, |_| Some(dir.to_path_buf()))
+    }
+
+    /// The outcome a recording keeps in `dir` (`<recording>/<lab>/<probe>`):
+    /// as [`Outcome::load`], the pictures it shares with another probe of the
+    /// lab read from that probe's folder ([`Record::beside`]).
+    pub fn load_recorded(dir: &Path) -> Result<Self, Failure> {
+        let record = Self::record_in(dir)?;
+        let beside = record.beside.clone();
+        Self::with_images(record, |key| match beside.get(key) {
+            None => Some(dir.to_path_buf()),
+            Some(probe) if plain(probe) => dir.parent().map(|lab| lab.join(probe)),
+            Some(_) => None,
+        })
+    }
+
+    /// `record` with its images, each read from the folder `folder` gives.
+    fn with_images(
+        record: Record,
+        folder: impl Fn(&str) -> Option<PathBuf>,
+    ) -> Result<Self, Failure> {
         let mut images = BTreeMap::new();
         for (key, file) in &record.images {
-            // Only a plain file name beside the record: a record cannot point elsewhere.
-            if file.contains(['/', '\\']) || file.starts_with('.') {
-                return Err(Failure::Error(format!(
-                    "image `{file}` is not a plain file name"
-                )));
-            }
-            let img = image::open(dir.join(file))
+            let at = folder(key).filter(|_| plain(file)).ok_or_else(|| {
+                Failure::Error(format!("image `{file}` is not a plain file name"))
+            })?;
+            let img = image::open(at.join(file))
                 .map_err(|e| Failure::Error(format!("cannot read image {file}: {e}")))?;
             images.insert(key.clone(), img.to_rgba8());
         }
@@ -302,14 +340,22 @@ impl Outcome {
     /// and the images it names.
     pub fn save(&self, dir: &Path) -> std::io::Result<()> {
         self.save_images(dir)?;
-        self.record.save(dir)
+        self.own_record().save(dir)
     }
 
     /// Writes this outcome into `dir` as a recording keeps it: the images and
     /// the record packed ([`Record::save_packed`]).
     pub fn save_packed(&self, dir: &Path) -> std::io::Result<()> {
         self.save_images(dir)?;
-        self.record.save_packed(dir)
+        self.own_record().save_packed(dir)
+    }
+
+    /// The record as saved with every image beside it.
+    fn own_record(&self) -> Record {
+        Record {
+            beside: BTreeMap::new(),
+            ..self.record.clone()
+        }
     }
 
     fn save_images(&self, dir: &Path) -> std::io::Result<()> {

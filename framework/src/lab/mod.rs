@@ -814,7 +814,7 @@ pub fn grade_against(
                 .and_then(|r| Outcome::from_record(r, &dir))
         };
         let want = reference.of(&probe.name, || match &reference.from {
-            Some(dir) => Outcome::load(&dir.join(&probe.name)),
+            Some(dir) => Outcome::load_recorded(&dir.join(&probe.name)),
             None => run(Side::Solution, "reference", &solution_glsl),
         });
         if let (Ok(outcome), None) = (want.as_ref(), &reference.from) {
