@@ -5,9 +5,9 @@
 //! grader that compares to the bit, or that expects the reference's choice
 //! where the handout leaves one, fails here.
 
-use crate::arguments::{failed_tests, glsl_in, probes_of};
+use crate::arguments::{failed_tests, probes_of};
 use crate::common;
-use framework::lab::{glsl_dir, probes, Side};
+use framework::lab::{probes, Side};
 
 /// One answer written otherwise: `from` in the lab's solution `tasks.glsl`
 /// becomes `to`; `task` is the function it is in.
@@ -157,17 +157,8 @@ fn glsl_alternatives_pass_every_test_of_their_task() {
             .iter()
             .find(|l| l.info().name == a.lab)
             .unwrap_or_else(|| panic!("no lab {}", a.lab));
-        let solution =
-            std::fs::read_to_string(glsl_dir(a.lab, Side::Solution).join("tasks.glsl")).unwrap();
-        assert!(
-            solution.contains(a.from),
-            "{}.{}: the solution no longer holds {:?}",
-            a.lab,
-            a.name,
-            a.from
-        );
-        let dir = common::scratch(&format!("alternative_{}_{}", a.lab, a.name));
-        glsl_in(a.lab, &solution.replacen(a.from, a.to, 1), &dir);
+        let scratch = format!("alternative_{}_{}", a.lab, a.name);
+        let dir = common::patched_glsl(a.lab, &scratch, &[(a.from, a.to)]);
         let all = probes(*lab);
         let graded = probes_of(&all, a.task);
         assert!(!graded.is_empty(), "{}: no probe grades {}", a.lab, a.task);

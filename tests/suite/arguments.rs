@@ -40,7 +40,7 @@ struct Function {
 }
 
 /// The functions defined at the top level of `source`, whose head is one line
-/// that ends with `{` (the labs' style, which `rustfmt`'s GLSL peers keep).
+/// that ends with `{` (the labs' style).
 fn functions(source: &str) -> Vec<Function> {
     source
         .lines()
@@ -119,17 +119,6 @@ fn first_failing(
     })
 }
 
-/// `lab`'s solution GLSL copied into `dir`, its `tasks.glsl` replaced by `tasks`.
-pub fn glsl_in(lab: &str, tasks: &str, dir: &Path) {
-    for entry in std::fs::read_dir(glsl_dir(lab, Side::Solution)).unwrap() {
-        let entry = entry.unwrap();
-        if entry.file_type().unwrap().is_file() {
-            std::fs::copy(entry.path(), dir.join(entry.file_name())).unwrap();
-        }
-    }
-    std::fs::write(dir.join("tasks.glsl"), tasks).unwrap();
-}
-
 /// Fails where fewer than `least` of the `tried` mutants of `what` tasks were
 /// found (the parser or the table lost some) or any `survived`.
 pub fn assert_all_failed(what: &str, (tried, least): (usize, usize), survived: &[String]) {
@@ -205,9 +194,9 @@ fn glsl_every_argument_of_every_task_matters() {
                 }
             }
             for (what, statement, tag) in mutants {
-                let mutant = source.replacen(&f.head, &format!("{}\n    {statement}", f.head), 1);
-                let dir = common::scratch(&format!("argument_{name}_{}_{tag}", f.name));
-                glsl_in(name, &mutant, &dir);
+                let scratch = format!("argument_{name}_{}_{tag}", f.name);
+                let head = format!("{}\n    {statement}", f.head);
+                let dir = common::patched_glsl(name, &scratch, &[(&f.head, &head)]);
                 tried += 1;
                 let mutant = format!("{name}.{} with {what}", f.name);
                 let failed = first_failing(&gl, lab, &graded, (Side::Solution, &dir), &dir);

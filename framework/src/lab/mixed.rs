@@ -75,13 +75,20 @@ impl<T: ?Sized> Fixed<'_, T> {
 /// context, a mesh, a callback) cannot be made up, nor exchanged.
 #[doc(hidden)]
 pub trait FixedArgument: Sized {
-    fn fixed() -> Option<Self>;
+    /// By default (a reference), none.
+    fn fixed() -> Option<Self> {
+        None
+    }
 
     /// A copy of this argument, for a swap.
-    fn boxed(&self) -> Option<Box<dyn std::any::Any>>;
+    fn boxed(&self) -> Option<Box<dyn std::any::Any>> {
+        None
+    }
 
     /// The argument of this type that `other` holds, for a swap.
-    fn from_any(other: &dyn std::any::Any) -> Option<Self>;
+    fn from_any(_other: &dyn std::any::Any) -> Option<Self> {
+        None
+    }
 
     /// The type's name: a swap exchanges two arguments of one type.
     fn kind() -> &'static str {
@@ -89,29 +96,9 @@ pub trait FixedArgument: Sized {
     }
 }
 
-impl<T: ?Sized> FixedArgument for &T {
-    fn fixed() -> Option<Self> {
-        None
-    }
-    fn boxed(&self) -> Option<Box<dyn std::any::Any>> {
-        None
-    }
-    fn from_any(_: &dyn std::any::Any) -> Option<Self> {
-        None
-    }
-}
+impl<T: ?Sized> FixedArgument for &T {}
 
-impl<T: ?Sized> FixedArgument for &mut T {
-    fn fixed() -> Option<Self> {
-        None
-    }
-    fn boxed(&self) -> Option<Box<dyn std::any::Any>> {
-        None
-    }
-    fn from_any(_: &dyn std::any::Any) -> Option<Self> {
-        None
-    }
-}
+impl<T: ?Sized> FixedArgument for &mut T {}
 
 /// `FixedArgument` for each type, its value an expression.
 #[doc(hidden)]

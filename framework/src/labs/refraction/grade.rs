@@ -538,12 +538,6 @@ pub fn back_contents(reference: &Outcome, student: &Outcome) -> Vec<Verdict> {
     vec![verdict(BACK_TESTS[2].0, contents)]
 }
 
-/// Task 5a's pieces of state, for its digests ([`crate::grading::digests`]):
-/// during the pass, whether it draws into the target's framebuffer with the
-/// target's viewport, once, with the culling, the depth test and writes the
-/// full check (the trusted side's `back_check`) compares with the
-/// reference's, the depth function as whether it keeps the nearest face;
-/// after it, the framebuffer, viewport and culling given back.
 /// Whether a state of task 5a's probe (read by `at`) culls the front faces as
 /// GL reckons them: `GL_FRONT` with counter-clockwise front faces, or
 /// `GL_BACK` with clockwise ones (the handout leaves the choice).
@@ -556,6 +550,13 @@ pub fn culls_front(at: impl Fn(&str) -> f32) -> bool {
         )
 }
 
+/// Task 5a's pieces of state, for its digests ([`crate::grading::digests`]):
+/// during the pass, whether it draws into the target's framebuffer with the
+/// target's viewport, once, whether it culls the front faces
+/// ([`culls_front`]), the depth test and writes the full check (the trusted
+/// side's `back_check`) compares with the reference's, the depth function as
+/// whether it keeps the nearest face; after it, the framebuffer, viewport,
+/// culling and winding given back.
 pub fn back_pieces(o: &Outcome) -> Vec<(&'static str, Pieces)> {
     let at = |key: &str, name: &str| state_of(&cases::BACK_STATE, o.get(key), name) as f32;
     let b = digests::flag;
