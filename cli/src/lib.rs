@@ -415,6 +415,10 @@ fn bench(lab: &dyn Lab, out: &std::path::Path) -> Result<(), String> {
     Ok(lab.bench(&ctx, out)?)
 }
 
+/// Why a students' edition draws no scene of the trusted side's ground truth.
+const NO_TRUTH_SCENE: &str =
+    "drawn from the ground truth, which the students' edition does not hold";
+
 fn render(
     lab: &dyn Lab,
     side: Side,
@@ -436,8 +440,17 @@ fn render(
         }
         None => all.clone(),
     };
-    let (mut entries, mut undrawn) = (Vec::new(), Vec::new());
+    let (mut entries, mut undrawn, mut left_out) = (Vec::new(), Vec::new(), 0);
     for &s in &scenes {
+        // Asked for by name, such a scene is an error (below); in the full set,
+        // it is what this build lacks, not what the student has left to do.
+        if scene.is_none() && !framework::lab::TRUSTED && lab.info().truth_scenes.contains(&s) {
+            let note = format!("left out: {NO_TRUTH_SCENE}");
+            eprintln!("note: {s}: {note}");
+            entries.push(serde_json::json!({ "scene": s, "notes": [note] }));
+            left_out += 1;
+            continue;
+        }
         // A scene that needs what this side cannot give yet (a task of another
         // lab, the student's own in the students' edition, that panics or is
         // not done; the trusted side's ground truth) is left out and said so,
@@ -477,7 +490,7 @@ fn render(
     Err(format!(
         "{} of {} scenes not drawn, each for the reason its note gives: {}",
         undrawn.len(),
-        scenes.len(),
+        scenes.len() - left_out,
         undrawn.join(", ")
     ))
 }

@@ -448,6 +448,25 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
         "{text}"
     );
 
+    // Alone, relief_mapping says which scenes wait for normal_mapping, and
+    // leaves out without blame the four that only the ground truth draws.
+    let (ok, text) = run(&slot, &["render", "relief_mapping", "--out", "out/relief"]);
+    assert!(
+        !ok && text.contains(
+            "2 of 12 scenes not drawn, each for the reason its note gives: sphere, cylinder"
+        ),
+        "{text}"
+    );
+    let left_out = text
+        .lines()
+        .filter(|l| {
+            l.ends_with(
+                "left out: drawn from the ground truth, which the students' edition does not hold",
+            )
+        })
+        .count();
+    assert_eq!(left_out, 4, "{text}");
+
     // The skeleton scores nothing, every test named, against the recording.
     let (ok, text) = run(&slot, &["grade", "--jobs", "2", "--out", "out/skeleton"]);
     assert!(ok, "{text}");

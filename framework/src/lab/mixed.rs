@@ -252,7 +252,9 @@ macro_rules! __task_name {
 /// }
 /// ```
 ///
-/// The `info:` line is the `INFO` constant (name, title, slides, scenes).
+/// The `info:` line is the `INFO` constant (name, title, slides, scenes, and
+/// after `truth: [...]` the scenes only the trusted side draws, where a lab
+/// has any).
 /// Each hook line names the function that provides that method of
 /// [`Lab`](crate::lab::Lab), called with the lab and the method's arguments; a
 /// hook left out keeps the trait's default, written there. A lab whose content
@@ -294,7 +296,8 @@ macro_rules! lab {
         }
     };
     ($(#[$m:meta])* pub struct $lab:ident { $($(#[$fm:meta])* $field:ident: $tr:path),* $(,)? }
-     info: $name:literal, $title:literal, $slides:literal, $scenes:expr;
+     info: $name:literal, $title:literal, $slides:literal, $scenes:expr
+         $(, truth: [$($truth:literal),* $(,)?])?;
      probes: $probes:path;
      $(render: $render:expr;)?
      $(bench: $bench:path;)?
@@ -305,6 +308,7 @@ macro_rules! lab {
             title: $title,
             slides: $slides,
             scenes: &$scenes,
+            truth_scenes: &[$($($truth),*)?],
         };
 
         $(#[$m])*

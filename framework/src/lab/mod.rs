@@ -86,7 +86,15 @@ pub struct Info {
     pub slides: &'static str,
     /// The scenes `labs render` draws, in order (none for a lab not implemented yet).
     pub scenes: &'static [&'static str],
+    /// Of `scenes`, those drawn from the trusted side's ground truth alone: a
+    /// build without it (the students' edition) leaves them out of `labs
+    /// render`'s full set and says why, as it cannot draw them.
+    pub truth_scenes: &'static [&'static str],
 }
+
+/// Whether this build holds the trusted side (the course's project) or not (a
+/// students' edition, a submission's build): see the feature `truth`.
+pub const TRUSTED: bool = cfg!(feature = "truth");
 
 /// One graded test: its dotted, stable name and its points.
 #[derive(Debug, Clone, PartialEq)]

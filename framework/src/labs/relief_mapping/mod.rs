@@ -27,7 +27,8 @@ crate::lab! {
     /// The lab. Its tasks are each side's GLSL, which the runner finds; the curved
     /// scenes' tangent frames are the normal_mapping lab's solution's.
     pub struct ReliefMapping { frames: nm::Tasks }
-    info: "relief_mapping", "Bump, parallax and displacement mapping", "Bump vs. Normal Map", RENDER_SCENES;
+    info: "relief_mapping", "Bump, parallax and displacement mapping", "Bump vs. Normal Map", RENDER_SCENES,
+        truth: ["uv_error", "ground_truth", "sphere_uv_error", "cylinder_uv_error"];
     probes: probes::all; render: Self::picture; bench: bench::run; window: app::run;
 }
 
