@@ -27,6 +27,7 @@ mod glossy_reflections_mistakes;
 mod gradescope;
 mod headless;
 mod integrity;
+mod layers;
 mod normal_map_generation_chain;
 mod normal_map_generation_expectations;
 mod normal_map_generation_mistakes;

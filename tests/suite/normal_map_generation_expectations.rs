@@ -114,7 +114,7 @@ fn nmg_bake_converges_to_the_analytic_normals() {
         assert_eq!(b.overlaps, 0);
         let truth = truth::truth(&b.rays, 0.1);
         let obj: Vec<f32> = b.object.iter().flat_map(|v| v.to_array()).collect();
-        let (mean, p99, max) = truth::summary(truth::angles(&truth, &obj, &b.covered));
+        let (mean, p99, max) = grade::summary(grade::angles(&truth, &obj, &b.covered));
         eprintln!("high-poly {slices}×{stacks}: mean {mean:.4}°, p99 {p99:.4}°, max {max:.4}° over {} texels", b.texels);
         means.push(mean);
         if slices == 500 {

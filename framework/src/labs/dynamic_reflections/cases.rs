@@ -140,3 +140,6 @@ pub fn view_grid() -> Vec<DVec2> {
         .flat_map(|j| (0..5).map(move |i| DVec2::new(0.1 + 0.2 * i as f64, 0.1 + 0.2 * j as f64)))
         .collect()
 }
+
+/// The state read after the pass: draw framebuffer binding, viewport.
+pub const AFTER_STATE: [&str; 5] = ["draw_framebuffer", "x", "y", "w", "h"];

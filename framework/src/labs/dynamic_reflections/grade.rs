@@ -423,10 +423,7 @@ pub fn pass_pieces(o: &Outcome) -> Vec<(&'static str, Pieces)> {
             format!("how many values of the state are read after {label}"),
             after.len() as f32,
         ));
-        for (i, name) in crate::labs::dynamic_reflections::probes::AFTER_STATE
-            .iter()
-            .enumerate()
-        {
+        for (i, name) in super::cases::AFTER_STATE.iter().enumerate() {
             restored.push((
                 format!("the {} after {label}", name.replace('_', " ")),
                 at(after, i),

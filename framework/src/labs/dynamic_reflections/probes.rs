@@ -31,9 +31,6 @@ const PASS_KEYS: [&str; 8] = [
     "mirror_calls_partial",
 ];
 
-/// The state read after the pass: draw framebuffer binding, viewport.
-pub const AFTER_STATE: [&str; 5] = ["draw_framebuffer", "x", "y", "w", "h"];
-
 fn mat(m: Mat4) -> [f32; 16] {
     m.to_cols_array()
 }

@@ -6,7 +6,7 @@
 //! (`bench_chain`).
 
 use super::{
-    bake, fused, height, meshes, probes, truth, HeightField, HeightParams, Kernel,
+    bake, fused, grade, height, meshes, probes, truth, HeightField, HeightParams, Kernel,
     NormalMapGeneration, Tasks,
 };
 use crate::cpu::Bvh;
@@ -194,7 +194,7 @@ fn bake_row(
     progress.finish();
     let obj: Vec<f32> = b.object.iter().flat_map(|v| v.to_array()).collect();
     let (mean, p99, _) =
-        truth::summary(truth::angles(&truth::truth(&b.rays, 0.1), &obj, &b.covered));
+        grade::summary(grade::angles(&truth::truth(&b.rays, 0.1), &obj, &b.covered));
     Ok(BakeRow {
         high_triangles: high.indices.len(),
         map,

@@ -1,12 +1,10 @@
 //! The ground truth of the bake: the bumpy sphere's analytic normals (the
-//! angular error against them is the checks', [`super::grade::angles`]);
+//! angular error against them is the checks', `grade::angles`);
 //! the handout's rules for the cast and the dilation, written here from the
 //! handout, not taken from the solution crate.
 
 use super::meshes;
 use glam::{DVec3, Vec3};
-
-pub use super::grade::{angles, summary};
 
 /// The true normal of the bumpy sphere along each texel's ray, for the reference's
 /// record (`rays`: origin and unit direction per texel, `Vec3::ZERO` where uncovered).

@@ -81,3 +81,34 @@ pub fn displace_points() -> Vec<f32> {
         .flat_map(|_| rng.vec3(-2.0, 2.0).extend(0.0).to_array())
         .collect()
 }
+
+/// Image size of the scene probes: small enough for llvmpipe, large enough for FLIP.
+pub const IMAGE_SIZE: (u32, u32) = (320, 240);
+
+/// The note of a record that says why scene `name` was not drawn: its tests
+/// fail with it, the probe's other scenes are graded.
+pub fn not_drawn(name: &str) -> String {
+    format!("{name}.not_drawn")
+}
+
+/// What a pixel where nothing is drawn holds: a signalling NaN, which no
+/// arithmetic makes (a student's NaN coordinates are quiet ones, and kept).
+const NO_PIXEL: u32 = 0x7f80_0001;
+
+/// Texture coordinates a pixel, `None` where nothing is drawn, as a picture
+/// of their exact floats (`u` then `v` a pixel).
+pub fn uv_image(uv: impl Iterator<Item = Option<glam::DVec2>>) -> image::RgbaImage {
+    let none = f32::from_bits(NO_PIXEL);
+    let floats: Vec<f32> = uv
+        .flat_map(|p| p.map_or([none; 2], |p| p.as_vec2().to_array()))
+        .collect();
+    crate::grading::numbers::floats_image(&floats, 2 * IMAGE_SIZE.0)
+}
+
+/// [`uv_image`] read back.
+pub fn image_uv(img: &image::RgbaImage) -> Vec<Option<glam::Vec2>> {
+    crate::grading::numbers::image_floats(img)
+        .chunks(2)
+        .map(|c| (c[0].to_bits() != NO_PIXEL).then(|| glam::Vec2::new(c[0], c[1])))
+        .collect()
+}

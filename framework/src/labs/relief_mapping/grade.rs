@@ -135,7 +135,7 @@ fn moves_uv(v: Variant) -> bool {
 pub fn variant(v: Variant, reference: &Outcome, student: &Outcome, out: &Path) -> Vec<Verdict> {
     let mut verdicts = vec![];
     for s in cases::probe_scenes() {
-        let not_drawn = student.record.notes.get(&super::probes::not_drawn(s));
+        let not_drawn = student.record.notes.get(&super::cases::not_drawn(s));
         let not_drawn = not_drawn.map(|why| Finding::new(false, why.clone()));
         if super::scene::SCENES.contains(&s) {
             verdicts.push(Verdict::of(
@@ -163,12 +163,8 @@ pub fn variant(v: Variant, reference: &Outcome, student: &Outcome, out: &Path) -
         let truth = reference
             .images
             .get(&format!("{s}.truth_uv"))
-            .map(super::probes::image_uv);
-        let uv = |o: &Outcome| {
-            o.images
-                .get(&format!("{s}.uv"))
-                .map(super::probes::image_uv)
-        };
+            .map(super::cases::image_uv);
+        let uv = |o: &Outcome| o.images.get(&format!("{s}.uv")).map(super::cases::image_uv);
         let found = match (truth, uv(reference), uv(student)) {
             (Some(t), Some(r), Some(g)) if t.len() == r.len() && t.len() == g.len() => {
                 let t: Vec<_> = t.iter().map(|p| p.map(|p| p.as_dvec2())).collect();
@@ -238,7 +234,7 @@ fn error_pictures(
     out: &Path,
 ) -> Option<Pictures> {
     let _ = std::fs::create_dir_all(out);
-    let size = super::probes::IMAGE_SIZE;
+    let size = super::cases::IMAGE_SIZE;
     let [reference, student] =
         [("reference", reference), ("student", student)].map(|(side, (t, uv))| {
             let p = out.join(format!("{base}.{side}.png"));

@@ -3,7 +3,9 @@
 //! height scale 0. They run in the grading worker process; [`super::grade`]
 //! compares the records.
 
-use super::cases::{displace_points, probe_scenes, table_inputs, TASKS};
+use super::cases::{
+    displace_points, not_drawn, probe_scenes, table_inputs, uv_image, IMAGE_SIZE, TASKS,
+};
 use super::gpu::GpuLab;
 use super::maps::{MapKind, Maps};
 use super::scene::{self, Scene};
@@ -15,9 +17,6 @@ use crate::lab::{Probe, Run, Side};
 use crate::labs::normal_mapping as nm;
 use crate::Context;
 use std::path::Path;
-
-/// Image size of the scene probes: small enough for llvmpipe, large enough for FLIP.
-pub const IMAGE_SIZE: (u32, u32) = (320, 240);
 
 /// The variants graded on scenes: all but normal mapping, which is the scaffold's.
 pub const GRADED: [Variant; 7] = [
@@ -128,34 +127,6 @@ fn variant(run: &Run, frames: &dyn nm::Tasks, v: Variant, r: &mut Record) -> Res
         }
     }
     Ok(())
-}
-
-/// The note of a record that says why scene `name` was not drawn: its tests
-/// fail with it, the probe's other scenes are graded.
-pub fn not_drawn(name: &str) -> String {
-    format!("{name}.not_drawn")
-}
-
-/// What a pixel where nothing is drawn holds: a signalling NaN, which no
-/// arithmetic makes (a student's NaN coordinates are quiet ones, and kept).
-const NO_PIXEL: u32 = 0x7f80_0001;
-
-/// Texture coordinates a pixel, `None` where nothing is drawn, as a picture
-/// of their exact floats (`u` then `v` a pixel).
-fn uv_image(uv: impl Iterator<Item = Option<glam::DVec2>>) -> image::RgbaImage {
-    let none = f32::from_bits(NO_PIXEL);
-    let floats: Vec<f32> = uv
-        .flat_map(|p| p.map_or([none; 2], |p| p.as_vec2().to_array()))
-        .collect();
-    crate::grading::numbers::floats_image(&floats, 2 * IMAGE_SIZE.0)
-}
-
-/// [`uv_image`] read back.
-pub fn image_uv(img: &image::RgbaImage) -> Vec<Option<glam::Vec2>> {
-    crate::grading::numbers::image_floats(img)
-        .chunks(2)
-        .map(|c| (c[0].to_bits() != NO_PIXEL).then(|| glam::Vec2::new(c[0], c[1])))
-        .collect()
 }
 
 fn table(gl: &Context, glsl: &Path, task: &str) -> Result<Vec<f32>, Failure> {

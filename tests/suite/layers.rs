@@ -1,0 +1,192 @@
+//! The layers of a lab's folder, as `docs/ADDING_A_LAB.md` states them: the
+//! cases import neither the runs (`probes.rs`) nor the checks (`grade.rs`); the
+//! checks and the ground truth never import the runs, and the truth no check; a
+//! lab names another lab only by its `Tasks`, the trait that lab's solution
+//! implements and the table row hands in.
+
+use std::path::Path;
+
+/// `source` without its comments and the insides of its string and character
+/// literals, so that prose and messages do not count as code.
+fn code_of(source: &str) -> String {
+    let (b, mut out, mut i) = (source.as_bytes(), String::new(), 0);
+    while i < b.len() {
+        match b[i] {
+            b'/' if b.get(i + 1) == Some(&b'/') => {
+                while i < b.len() && b[i] != b'\n' {
+                    i += 1;
+                }
+            }
+            b'/' if b.get(i + 1) == Some(&b'*') => {
+                while i + 1 < b.len() && !(b[i] == b'*' && b[i + 1] == b'/') {
+                    i += 1;
+                }
+                i += 2;
+            }
+            b'"' => {
+                i += 1;
+                while i < b.len() && b[i] != b'"' {
+                    i += if b[i] == b'\\' { 2 } else { 1 };
+                }
+                i += 1;
+                out.push_str("\"\"");
+            }
+            // A character literal ('x', '\n'), not a lifetime ('a).
+            b'\'' if b.get(i + 2) == Some(&b'\'') || b.get(i + 1) == Some(&b'\\') => {
+                i += 1;
+                while i < b.len() && b[i] != b'\'' {
+                    i += if b[i] == b'\\' { 2 } else { 1 };
+                }
+                i += 1;
+                out.push_str("' '");
+            }
+            c => {
+                out.push(c as char);
+                i += 1;
+            }
+        }
+    }
+    out
+}
+
+/// The identifiers of `code`, in order, with `::` kept as a token of its own.
+fn tokens(code: &str) -> Vec<String> {
+    let mut out: Vec<String> = vec![];
+    let mut word = String::new();
+    let chars: Vec<char> = code.chars().collect();
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        if c.is_alphanumeric() || c == '_' {
+            word.push(c);
+        } else {
+            if !word.is_empty() {
+                out.push(std::mem::take(&mut word));
+            }
+            if c == ':' && chars.get(i + 1) == Some(&':') {
+                out.push("::".into());
+                i += 1;
+            } else if !c.is_whitespace() {
+                out.push(c.to_string());
+            }
+        }
+        i += 1;
+    }
+    if !word.is_empty() {
+        out.push(word);
+    }
+    out
+}
+
+/// What `t` says of another lab than `own`: each path into one that goes
+/// further than its `Tasks` (directly, or through a `use … as alias`).
+fn reaches_into_others(t: &[String], own: &str, labs: &[&str]) -> Vec<String> {
+    let mut found = vec![];
+    let mut aliases = vec![];
+    for i in 0..t.len() {
+        if t[i] != "labs" || t.get(i + 1).map(String::as_str) != Some("::") {
+            continue;
+        }
+        let Some(other) = t
+            .get(i + 2)
+            .filter(|o| labs.contains(&o.as_str()) && *o != own)
+        else {
+            continue;
+        };
+        match (
+            t.get(i + 3).map(String::as_str),
+            t.get(i + 4).map(String::as_str),
+        ) {
+            (Some("::"), Some("Tasks")) => {}
+            (Some("as"), Some(alias)) => aliases.push((alias.to_string(), other.clone())),
+            (Some("::"), Some(item)) => found.push(format!("labs::{other}::{item}")),
+            _ => found.push(format!("labs::{other}")),
+        }
+    }
+    for (alias, other) in &aliases {
+        for i in 0..t.len() {
+            let next = t.get(i + 2).map(String::as_str);
+            if t[i] == *alias
+                && t.get(i + 1).map(String::as_str) == Some("::")
+                && next != Some("Tasks")
+            {
+                found.push(format!("{alias}::{} ({other})", next.unwrap_or("?")));
+            }
+        }
+    }
+    found
+}
+
+#[test]
+fn layers_a_labs_modules_import_downwards_and_other_labs_by_their_tasks() {
+    let root = framework::assets::root().join("framework/src/labs");
+    let labs: Vec<&str> = labs::LABS.iter().map(|l| l.info().name).collect();
+    // Which of a lab's modules each module may not name.
+    let rules: [(&str, &[&str]); 3] = [
+        ("cases.rs", &["probes", "grade"]),
+        ("grade.rs", &["probes"]),
+        ("truth.rs", &["probes", "grade"]),
+    ];
+    let (mut files, mut wrong) = (0, vec![]);
+    for lab in &labs {
+        let dir = root.join(lab);
+        let mut sources: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+            .map(|e| e.expect("an entry").path())
+            .filter(|p| p.extension().is_some_and(|x| x == "rs"))
+            .collect();
+        sources.sort();
+        for path in sources {
+            files += 1;
+            let text = std::fs::read_to_string(&path).expect("a lab's source");
+            let t = tokens(&code_of(&text));
+            let file = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
+            let name = Path::new(lab).join(file).display().to_string();
+            if let Some((_, banned)) = rules.iter().find(|(f, _)| *f == file) {
+                for module in *banned {
+                    let uses = t.iter().filter(|w| w == module).count();
+                    if uses > 0 {
+                        wrong.push(format!("{name} names `{module}` {uses} times"));
+                    }
+                }
+            }
+            for reach in reaches_into_others(&t, lab, &labs) {
+                wrong.push(format!("{name} reaches into another lab: {reach}"));
+            }
+        }
+    }
+    assert!(files > 80, "{files} files of the labs read");
+    assert!(
+        wrong.is_empty(),
+        "{} breaches of the labs' layers in {files} files:\n{}",
+        wrong.len(),
+        wrong.join("\n")
+    );
+}
+
+#[test]
+fn layers_the_reading_finds_what_it_looks_for() {
+    let labs = ["a_lab", "b_lab"];
+    let t = tokens(&code_of(
+        "use crate::labs::b_lab as b; // labs::b_lab::secret\n\
+         fn f(x: &dyn b::Tasks) { let s = \"labs::b_lab::inner\"; b::render::draw(); }\n\
+         use crate::labs::b_lab::truth::cube; use crate::labs::b_lab::Tasks;",
+    ));
+    assert_eq!(
+        reaches_into_others(&t, "a_lab", &labs),
+        vec![
+            "labs::b_lab::truth".to_string(),
+            "b::render (b_lab)".to_string()
+        ]
+    );
+    assert!(reaches_into_others(&t, "b_lab", &labs).is_empty());
+    assert_eq!(
+        tokens(&code_of(
+            "let c = '\"'; let l: &'a str = \"probes\"; grade::x"
+        )),
+        [
+            "let", "c", "=", "'", "'", ";", "let", "l", ":", "&", "'", "a", "str", "=", "\"", "\"",
+            ";", "grade", "::", "x"
+        ]
+    );
+}
