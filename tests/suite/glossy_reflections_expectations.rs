@@ -213,7 +213,7 @@ fn stress_no_nan_anywhere() {
                 filter,
             )
             .unwrap();
-            nan += render::read_levels(&gl, cube, size, 6)
+            nan += render::read_levels(&gl, cube.raw, size, 6)
                 .iter()
                 .flatten()
                 .filter(|x| !x.is_finite())

@@ -2,7 +2,8 @@
 //! cases import neither the runs (`probes.rs`) nor the checks (`grade.rs`); the
 //! checks and the ground truth never import the runs, and the truth no check; a
 //! lab names another lab only by its `Tasks`, the trait that lab's solution
-//! implements and the table row hands in.
+//! implements and the table row hands in. And no lab deletes a GL object by
+//! hand: `framework::core::owned` holds each, to delete it once when dropped.
 
 use std::path::Path;
 
@@ -118,7 +119,7 @@ fn reaches_into_others(t: &[String], own: &str, labs: &[&str]) -> Vec<String> {
 }
 
 #[test]
-fn layers_a_labs_modules_import_downwards_and_other_labs_by_their_tasks() {
+fn layers_hold_in_every_labs_folder() {
     let root = framework::assets::root().join("framework/src/labs");
     let labs: Vec<&str> = labs::LABS.iter().map(|l| l.info().name).collect();
     // Which of a lab's modules each module may not name.
@@ -149,6 +150,10 @@ fn layers_a_labs_modules_import_downwards_and_other_labs_by_their_tasks() {
                         wrong.push(format!("{name} names `{module}` {uses} times"));
                     }
                 }
+            }
+            let deletes = t.iter().filter(|w| w.starts_with("delete_")).count();
+            if deletes > 0 {
+                wrong.push(format!("{name} deletes GL objects by hand {deletes} times"));
             }
             for reach in reaches_into_others(&t, lab, &labs) {
                 wrong.push(format!("{name} reaches into another lab: {reach}"));

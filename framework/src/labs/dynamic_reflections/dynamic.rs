@@ -50,11 +50,7 @@ impl<'a> Dynamic<'a> {
     ) -> Result<Self, Failure> {
         let stage = Stage::new(gl, env)?;
         let target = catch(|| tasks.create_cube_target(gl, size))?;
-        let owned = (
-            owned::Framebuffer::adopt(gl, target.fbo),
-            owned::Texture::adopt(gl, target.cube),
-            owned::Renderbuffer::adopt(gl, target.depth),
-        );
+        let owned = target.owned(gl);
         // SAFETY: the student's framebuffer, bound for the check, then 0 again.
         let status = unsafe {
             gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, Some(target.fbo));

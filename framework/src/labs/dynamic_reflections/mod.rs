@@ -84,6 +84,26 @@ pub struct CubeTarget {
     pub size: u32,
 }
 
+impl CubeTarget {
+    /// The target's three objects, made by the student's task on `gl`, held to
+    /// be deleted when dropped.
+    pub fn owned(
+        &self,
+        gl: &Context,
+    ) -> (
+        crate::core::owned::Framebuffer,
+        crate::core::owned::Texture,
+        crate::core::owned::Renderbuffer,
+    ) {
+        use crate::core::owned::{Framebuffer, Renderbuffer, Texture};
+        (
+            Framebuffer::adopt(gl, self.fbo),
+            Texture::adopt(gl, self.cube),
+            Renderbuffer::adopt(gl, self.depth),
+        )
+    }
+}
+
 crate::lab! {
     /// The lab, on both sides' tasks, with the environment_mapping lab's solution
     /// for the distant environment's cube map.

@@ -152,6 +152,7 @@ fn create_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
     // SAFETY: plain state on the current context.
     unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
     let t = catch(|| tasks.create_cube_target(gl, PROBE_SIZE))?;
+    let owned = t.owned(gl);
     let mut rec = r.record();
     let n = PROBE_SIZE as i32;
     // SAFETY: queries on the student's objects, on the current context; a name
@@ -234,9 +235,7 @@ fn create_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
                 depth_bits as f32,
             ],
         );
-        gl.delete_framebuffer(t.fbo);
-        gl.delete_texture(t.cube);
-        gl.delete_renderbuffer(t.depth);
+        drop(owned);
         while gl.get_error() != glow::NO_ERROR {}
     }
     Ok(rec)
@@ -314,6 +313,7 @@ fn pass_probe(
     // colour clear leaves, and hide a clear of the depth alone.
     stage.sky = false;
     let target = catch(|| tasks.create_cube_target(gl, PROBE_SIZE))?;
+    let _owned = target.owned(gl);
     let views: [Mat4; 6] = catch(|| std::array::from_fn(|f| tasks.face_view(Vec3::ZERO, f)))?;
     let projection = catch(|| tasks.face_projection(stage::FACE_PLANES.0, stage::FACE_PLANES.1))?;
     let markers = scene::markers(2.0, Some(0.5));
@@ -357,13 +357,8 @@ fn pass_probe(
             rec.put_image(r.dir, "faces", img)?;
         }
     }
-    // SAFETY: the target's objects, on the current context.
-    unsafe {
-        gl.bind_framebuffer(glow::FRAMEBUFFER, None);
-        gl.delete_framebuffer(target.fbo);
-        gl.delete_texture(target.cube);
-        gl.delete_renderbuffer(target.depth);
-    }
+    // SAFETY: plain state on the current context.
+    unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
     Ok(rec)
 }
 

@@ -187,9 +187,10 @@ fn sphere_map_probe(gl: &Context, glsl: &std::path::Path) -> Result<Vec<f32>, Fa
 /// `GPU_SIZE` whose texel `(i, j)` of face `f` holds `(f, i, j)`, nearest filtering.
 fn gpu_cube_lookup(gl: &Context, dirs: &[Vec3]) -> Result<Vec<f32>, Failure> {
     let n = GPU_SIZE;
-    // SAFETY: a texture made, filled and bound on the current context, deleted below.
-    let tex = unsafe {
-        let tex = gl.create_texture().map_err(Failure::Error)?;
+    let owned = crate::core::owned::Texture::new(gl)?;
+    let tex = owned.raw;
+    // SAFETY: the texture just made, filled and bound on the current context.
+    unsafe {
         gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(tex));
         for face in 0..6u32 {
             let data: Vec<f32> = (0..n * n)
@@ -216,8 +217,7 @@ fn gpu_cube_lookup(gl: &Context, dirs: &[Vec3]) -> Result<Vec<f32>, Failure> {
         ] {
             gl.tex_parameter_i32(glow::TEXTURE_CUBE_MAP, p, v as i32);
         }
-        tex
-    };
+    }
     let out = table_probe(
         gl,
         &crate::assets::shader_dir(),
@@ -234,8 +234,7 @@ fn gpu_cube_lookup(gl: &Context, dirs: &[Vec3]) -> Result<Vec<f32>, Failure> {
             p.set_i32("u_cube", 1);
         },
     );
-    // SAFETY: the texture belongs to this context.
-    unsafe { gl.delete_texture(tex) };
+    drop(owned);
     Ok(out?.into_iter().take(dirs.len() * 3).collect())
 }
 
@@ -251,6 +250,7 @@ fn upload_probe(r: &Run, tasks: &dyn super::Tasks) -> Result<Record, Failure> {
         while gl.get_error() != glow::NO_ERROR {}
     }
     let tex = catch(|| tasks.upload_cube_map(gl, UPLOAD_SIZE, &faces))?;
+    let owned = crate::core::owned::Texture::adopt(gl, tex);
     let mut rec = r.record();
     let cube = glow::TEXTURE_CUBE_MAP;
     // SAFETY: reads on the current context; a texture that is not a cube map
@@ -304,7 +304,7 @@ fn upload_probe(r: &Run, tasks: &dyn super::Tasks) -> Result<Record, Failure> {
             rec.put(key, all);
         }
         gl.bind_texture(cube, None);
-        gl.delete_texture(tex);
+        drop(owned);
         while gl.get_error() != glow::NO_ERROR {}
     }
     Ok(rec)

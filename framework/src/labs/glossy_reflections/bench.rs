@@ -9,6 +9,7 @@
 use super::render::{self, Filter, Mode, Prepared};
 use super::truth::{self, Lobe, Source};
 use super::{env, fis_study, GlossyReflections, Tasks};
+use crate::core::owned;
 use crate::envmap::sky::Drawn;
 use crate::envmap::window::Code;
 use crate::lab::{Lab, Side};
@@ -89,7 +90,8 @@ pub fn run(lab: &GlossyReflections, gl: &Context, out: &Path) -> Result<()> {
         }
         summary.push(format!("{name}: the quadrature truth ({SIZE}² source, {LEVELS} levels) takes {truth_s:.2} s on {} threads; from the disk cache {:.3} s", crate::work::threads(), cached_s));
         let floor = source.mean_radiance() * 1e-3;
-        let cube = environment.upload_cube_map(gl, SIZE, &faces);
+        let source_map = owned::Texture::adopt(gl, environment.upload_cube_map(gl, SIZE, &faces));
+        let cube = source_map.raw;
         // Per method: FIS or not, error against samples, error against time.
         let mut by_method: Vec<Curve> = vec![];
         for (filtered, counts) in [(false, &PLAIN[..]), (true, &FILTERED[..])] {
@@ -103,9 +105,8 @@ pub fn run(lab: &GlossyReflections, gl: &Context, out: &Path) -> Result<()> {
                     levels: LEVELS,
                 };
                 let (ms, map) = timed_prefilter(gl, tasks, glsl, cube, filter)?;
-                let levels = render::read_levels(gl, map, SIZE, LEVELS);
-                // SAFETY: the benchmark's own texture.
-                unsafe { gl.delete_texture(map) };
+                let levels = render::read_levels(gl, map.raw, SIZE, LEVELS);
+                drop(map);
                 let mut mean_over_levels = 0.0;
                 for k in 0..LEVELS as usize {
                     let (mean, p99) = errors(&levels[k], &want[k], floor);
@@ -181,8 +182,6 @@ pub fn run(lab: &GlossyReflections, gl: &Context, out: &Path) -> Result<()> {
         )?;
         study_series.extend(study_curves(name, e, &found));
         summary.extend(found.lines);
-        // SAFETY: the benchmark's own texture.
-        unsafe { gl.delete_texture(cube) };
     }
     progress.finish();
     study.write_csv(&out.join("fis_study.csv"))?;
@@ -384,7 +383,7 @@ fn prefilter_time(gl: &Context, lab: &GlossyReflections) -> Result<String> {
         &lab.glsl(Side::Solution),
     );
     let (faces, _) = env::faces("city", 128)?;
-    let cube = environment.upload_cube_map(gl, 128, &faces);
+    let source = owned::Texture::adopt(gl, environment.upload_cube_map(gl, 128, &faces));
     let mut parts = vec![];
     for (filtered, samples) in [(false, 1024), (true, 64)] {
         let filter = Filter {
@@ -394,16 +393,12 @@ fn prefilter_time(gl: &Context, lab: &GlossyReflections) -> Result<String> {
             size: 128,
             levels: 6,
         };
-        let (ms, map) = timed_prefilter(gl, tasks, glsl, cube, filter)?;
-        // SAFETY: the benchmark's own texture.
-        unsafe { gl.delete_texture(map) };
+        let (ms, _map) = timed_prefilter(gl, tasks, glsl, source.raw, filter)?;
         parts.push(format!(
             "{ms:.0} ms with {samples} samples{}",
             if filtered { " and FIS" } else { "" }
         ));
     }
-    // SAFETY: the benchmark's own texture.
-    unsafe { gl.delete_texture(cube) };
     Ok(format!(
         "prefiltering a 128² × 6-face, 6-level map: {}",
         parts.join(", ")
@@ -519,22 +514,17 @@ fn timed_prefilter(
     glsl: &Path,
     source: glow::Texture,
     filter: Filter,
-) -> Result<(f64, glow::Texture)> {
+) -> Result<(f64, owned::Texture)> {
     let mut times = vec![];
     let mut map = None;
     for _ in 0..3 {
         let t = std::time::Instant::now();
         let m = render::prefilter(gl, tasks, glsl, source, filter)
             .map_err(|f| err!("{}", f.message()))?;
-        // SAFETY: a wait on the current context, for the timing; the replaced
-        // map is the benchmark's own.
-        unsafe {
-            gl.finish();
-            times.push(t.elapsed().as_secs_f64() * 1e3);
-            if let Some(old) = map.replace(m) {
-                gl.delete_texture(old);
-            }
-        }
+        // SAFETY: a wait on the current context, for the timing.
+        unsafe { gl.finish() };
+        times.push(t.elapsed().as_secs_f64() * 1e3);
+        map = Some(m);
     }
     Ok((median(times), map.expect("three runs")))
 }

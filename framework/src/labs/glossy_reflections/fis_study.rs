@@ -13,6 +13,7 @@
 use super::render::{self, cube_levels, Filter};
 use super::truth::{self, Lobe, Source};
 use super::Tasks;
+use crate::core::owned;
 use crate::envmap::directions::cube_direction;
 use crate::grading::Failure;
 use crate::table::Table;
@@ -104,7 +105,7 @@ pub fn error(got: &[Vec<f32>], want: &[Vec<f32>], size: u32, floor: f64) -> f64 
 
 /// The source pyramid of `faces` (`size`² RGB) by [`Pyramid::SolidAngle`],
 /// every level down to 1², as a cube map with trilinear, seamless filtering.
-fn solid_angle_pyramid(gl: &Context, source: &Source) -> Result<glow::Texture> {
+fn solid_angle_pyramid(gl: &Context, source: &Source) -> Result<owned::Texture> {
     let size = source.size;
     let levels = size.ilog2() + 1;
     let m = size as usize;
@@ -160,10 +161,7 @@ fn prefiltered(
             render::prefilter_by(gl, tasks, glsl, source, filter, (frag, &uniforms))?
         }
     };
-    let out = render::read_levels(gl, map, size, levels);
-    // SAFETY: the study's own texture.
-    unsafe { gl.delete_texture(map) };
-    Ok(out)
+    Ok(render::read_levels(gl, map.raw, size, levels))
 }
 
 /// The mean radiance over the cone about `l` of solid angle `omega` (level-0
@@ -254,7 +252,7 @@ pub fn run(
     let mut rows: Vec<(String, u32, f64)> = vec![];
     let curve = |label: String, variant: Option<Variant>, rows: &mut Vec<_>| -> Result<()> {
         let tex = match variant.map(|v| v.pyramid) {
-            Some(Pyramid::SolidAngle) => solid,
+            Some(Pyramid::SolidAngle) => solid.raw,
             _ => cube,
         };
         for &n in &COUNTS {
@@ -277,8 +275,7 @@ pub fn run(
             }
         }
     }
-    // SAFETY: the study's own texture.
-    unsafe { gl.delete_texture(solid) };
+    drop(solid);
     let cone_biases = [-0.5, 0.0, 0.5];
     for bias in cone_biases {
         let label = format!("FIS, bias {bias:+.1}, exact cone of Ω_s (CPU)");

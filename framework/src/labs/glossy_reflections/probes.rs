@@ -13,6 +13,7 @@ use super::expect;
 use super::render::{self};
 use super::{grade, GlossyReflections, PrefilterTarget, Tasks};
 use crate::core::framebuffer::{target_state, Attached};
+use crate::core::owned;
 use crate::envmap::sky::at_pixels;
 use crate::envmap::sky::Drawn;
 use crate::envmap::window::SceneWindow;
@@ -32,25 +33,20 @@ fn glsl_probe(r: &Run, task: &str, which: i32, tables: [Texels; 3], count: usize
         None
     };
     let frag = "glossy_reflections/probe.frag";
-    let out = task_probe(r, frag, (task, which), tables, count, |p| {
+    task_probe(r, frag, (task, which), tables, count, |p| {
         p.set_i32("u_levels", 3);
         // SAFETY: the probe's own texture, on unit 3 after the inputs'.
         unsafe {
             gl.active_texture(glow::TEXTURE3);
-            gl.bind_texture(glow::TEXTURE_CUBE_MAP, cube);
+            gl.bind_texture(glow::TEXTURE_CUBE_MAP, cube.as_ref().map(|c| c.raw));
             gl.active_texture(glow::TEXTURE0);
         }
-    });
-    if let Some(c) = cube {
-        // SAFETY: the probe's own texture.
-        unsafe { gl.delete_texture(c) };
-    }
-    out
+    })
 }
 
 /// [`LOOKUP_LEVELS`] levels, trilinear, seamless: red and blue say the level
 /// (10 k + 5), green the face (its index), so that the direction read shows.
-fn levels_cube(gl: &crate::Context) -> Result<glow::Texture, Failure> {
+fn levels_cube(gl: &crate::Context) -> Result<owned::Texture, Failure> {
     let cube =
         super::render::cube_levels(gl, 16, LOOKUP_LEVELS, glow::RGBA32F, |level, face, side| {
             let value = 10.0 * level as f32 + 5.0;
@@ -311,19 +307,20 @@ pub const MAIN_VIEWPORT: [i32; 4] = [3, 5, 40, 30];
 /// its attachment to `(face + 1, level + 1, 7)`), the state after.
 fn passes_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
     let gl = r.gl()?;
-    let cube =
+    let owners = (
         super::render::cube_levels(gl, PASS_SIZE, PASS_LEVELS, glow::RGBA32F, |_, _, side| {
             Some(vec![0.0; (side * side * 4) as usize])
-        })?;
-    // SAFETY: new objects and plain state on the current context.
-    let (cube, fbo, decoy) = unsafe {
+        })?,
+        owned::Framebuffer::new(gl)?,
+        owned::Framebuffer::new(gl)?,
+    );
+    let (cube, fbo, decoy) = (owners.0.raw, owners.1.raw, owners.2.raw);
+    // SAFETY: plain state on the current context.
+    unsafe {
         gl.bind_texture(glow::TEXTURE_CUBE_MAP, None);
-        let fbo = gl.create_framebuffer().map_err(Failure::Error)?;
-        let decoy = gl.create_framebuffer().map_err(Failure::Error)?;
         gl.bind_framebuffer(glow::FRAMEBUFFER, Some(decoy));
         gl.viewport(1, 2, 7, 9);
-        (cube, fbo, decoy)
-    };
+    }
     let target = PrefilterTarget {
         fbo,
         cube,
@@ -358,13 +355,9 @@ fn passes_probe(r: &Run, tasks: &dyn Tasks) -> Result<Record, Failure> {
     let done = catch(|| tasks.prefilter_passes(gl, &target, &mut draw, MAIN_VIEWPORT));
     let after = target_state(gl).to_vec();
     let texels = render::read_levels(gl, cube, PASS_SIZE, PASS_LEVELS);
-    // SAFETY: the probe's own objects.
-    unsafe {
-        gl.bind_framebuffer(glow::FRAMEBUFFER, None);
-        gl.delete_framebuffer(fbo);
-        gl.delete_framebuffer(decoy);
-        gl.delete_texture(cube);
-    }
+    // SAFETY: plain state on the current context.
+    unsafe { gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
+    drop(owners);
     done?;
     let mut rec = r.record();
     rec.put("draws", states);

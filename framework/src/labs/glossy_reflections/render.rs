@@ -207,11 +207,12 @@ pub fn cube_levels(
     levels: u32,
     format: u32,
     texels: impl Fn(u32, u32, i32) -> Option<Vec<f32>>,
-) -> Result<glow::Texture, Failure> {
-    // SAFETY: a new texture on the current context; each upload is one face of
-    // `side`² RGBA floats or null.
+) -> Result<owned::Texture, Failure> {
+    let owner = owned::Texture::new(gl)?;
+    let cube = owner.raw;
+    // SAFETY: the new texture on the current context; each upload is one face
+    // of `side`² RGBA floats or null.
     unsafe {
-        let cube = gl.create_texture().map_err(Failure::Error)?;
         gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(cube));
         for level in 0..levels {
             let side = (size >> level).max(1) as i32;
@@ -241,8 +242,8 @@ pub fn cube_levels(
             glow::TEXTURE_MAX_LEVEL,
             levels as i32 - 1,
         );
-        Ok(cube)
     }
+    Ok(owner)
 }
 
 /// The prefiltered map of `source` (a cube map of `filter.size`² faces with its
@@ -254,7 +255,7 @@ pub fn prefilter(
     glsl: &Path,
     source: glow::Texture,
     filter: Filter,
-) -> Result<glow::Texture, Failure> {
+) -> Result<owned::Texture, Failure> {
     let frag = "glossy_reflections/prefilter.frag";
     prefilter_by(gl, tasks, glsl, source, filter, (frag, &|_| {}))
 }
@@ -268,7 +269,7 @@ pub fn prefilter_by(
     source: glow::Texture,
     filter: Filter,
     (frag, uniforms): (&str, &dyn Fn(&Program)),
-) -> Result<glow::Texture, Failure> {
+) -> Result<owned::Texture, Failure> {
     let Filter {
         lobe,
         samples,
@@ -284,8 +285,6 @@ pub fn prefilter_by(
     let program = crate::assets::program(gl, ("common/fullscreen.vert", frag), &[], glsl)?;
     let cube = cube_levels(gl, size, levels, glow::RGBA16F, |_, _, _| None)?;
     let (fbo, vao) = (owned::Framebuffer::new(gl)?, owned::VertexArray::new(gl)?);
-    // The cube map is deleted here unless the passes succeed.
-    let cube = owned::Texture::adopt(gl, cube);
     trilinear(gl);
     // SAFETY: the cube's parameters on the current context.
     unsafe {
@@ -335,8 +334,9 @@ pub fn prefilter_by(
         gl.bind_framebuffer(glow::FRAMEBUFFER, None);
         gl.viewport(viewport[0], viewport[1], viewport[2], viewport[3]);
     }
+    // The cube map is deleted here unless the passes succeed.
     done?;
-    Ok(cube.into_raw())
+    Ok(cube)
 }
 
 /// The bound cube map read trilinearly (between two levels), clamped at its
@@ -448,7 +448,6 @@ impl Prepared {
             };
             match prefilter(gl, tasks, glsl, source.raw, filter) {
                 Ok(cube) => {
-                    let cube = owned::Texture::adopt(gl, cube);
                     // SAFETY: a wait on the current context, for the timing.
                     unsafe { gl.finish() };
                     prefilter_seconds = started.elapsed().as_secs_f64();
