@@ -95,6 +95,14 @@ fn each_lab_window_draws_through_glx() {
             let mut args = vec!["run", name, "--screenshot", shot.to_str().unwrap()];
             args.extend(flag);
             let (ok, text) = x.labs(&args, &[]);
+            // A lab that names no scene and opens no window of its own (the
+            // framework's default window shows the named scenes) says so.
+            if lab.info().scenes.is_empty()
+                && !ok
+                && text.contains(&format!("lab `{name}` has no window"))
+            {
+                continue;
+            }
             assert!(ok, "labs run {name} ({side}) under Xvfb:\n{text}");
             assert_shows_a_scene(&format!("{name} ({side})"), &text, &shot);
         }
@@ -608,7 +616,7 @@ fn the_launcher_shows_each_labs_card() {
         "Lisez l'énoncé, puis commencez par la tâche 1a (refract)."
     );
     let labs = fr["labs"].as_array().unwrap();
-    assert_eq!(labs.len(), 8, "{fr:#}");
+    assert_eq!(labs.len(), labs::LABS.len(), "{fr:#}");
     let unpictured: Vec<&serde_json::Value> =
         labs.iter().filter(|l| l["picture"] != "kept").collect();
     assert!(

@@ -694,7 +694,8 @@ fn edition_update_commits_on_top_and_keeps_the_students_work() {
     git(&student, &["commit", "-qam", "task 1"]);
 
     let said = edition();
-    assert!(said.contains("kept the exercises of 8 labs"), "{said}");
+    let kept = format!("kept the exercises of {} labs", labs::LABS.len());
+    assert!(said.contains(&kept), "{said}");
     assert_eq!(commits(), "3", "{said}");
     let read = |dir: &Path, file: &Path| std::fs::read_to_string(dir.join(file)).unwrap();
     let root = framework::assets::root();
