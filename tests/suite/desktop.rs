@@ -617,13 +617,21 @@ fn the_launcher_shows_each_labs_card() {
     );
     let labs = fr["labs"].as_array().unwrap();
     assert_eq!(labs.len(), labs::LABS.len(), "{fr:#}");
-    let unpictured: Vec<&serde_json::Value> =
-        labs.iter().filter(|l| l["picture"] != "kept").collect();
+    // A card's picture is its lab's first scene's; a lab that names none has none.
+    let pictured = |l: &serde_json::Value| {
+        labs::LABS
+            .iter()
+            .any(|lab| lab.info().name == l["name"] && !lab.info().scenes.is_empty())
+    };
+    let unpictured: Vec<&serde_json::Value> = labs
+        .iter()
+        .filter(|l| pictured(l) && l["picture"] != "kept")
+        .collect();
     assert!(
         unpictured.is_empty(),
         "cards without their picture: {unpictured:#?}"
     );
-    for l in labs {
+    for l in labs.iter().filter(|l| pictured(l)) {
         let name = l["name"].as_str().unwrap();
         let file = std::fs::read_dir(cwd.join("out/launcher"))
             .unwrap()

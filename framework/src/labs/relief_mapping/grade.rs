@@ -143,7 +143,7 @@ pub fn variant(v: Variant, reference: &Outcome, student: &Outcome, out: &Path) -
                 not_drawn.clone().unwrap_or_else(|| {
                     crate::grading::image_test_of(
                         s,
-                        &format!("relief_mapping.{}.{s}", v.name()),
+                        &format!("{}.{}.{s}", super::INFO.name, v.name()),
                         reference,
                         student,
                         out,
