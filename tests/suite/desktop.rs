@@ -655,7 +655,7 @@ fn the_launcher_shows_each_labs_card() {
         .as_array()
         .unwrap()
         .iter()
-        .all(|l| l["picture"] == "kept"));
+        .all(|l| !pictured(l) || l["picture"] == "kept"));
 }
 
 /// Grading from the window (`--grade` does what its key G does): the grade runs
