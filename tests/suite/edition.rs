@@ -450,7 +450,15 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
 
     // Alone, relief_mapping says which scenes wait for normal_mapping, and
     // leaves out without blame the four that only the ground truth draws.
-    let (ok, text) = run(&slot, &["render", "relief_mapping", "--out", "out/relief"]);
+    let args = [
+        "render",
+        "relief_mapping",
+        "--size",
+        "64x48",
+        "--out",
+        "out/relief",
+    ];
+    let (ok, text) = run(&slot, &args);
     assert!(
         !ok && text.contains(
             "2 of 12 scenes not drawn, each for the reason its note gives: sphere, cylinder"
