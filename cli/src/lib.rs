@@ -444,7 +444,7 @@ fn render(
     for &s in &scenes {
         // Asked for by name, such a scene is an error (below); in the full set,
         // it is what this build lacks, not what the student has left to do.
-        if scene.is_none() && !framework::lab::TRUSTED && lab.info().truth_scenes.contains(&s) {
+        if scene.is_none() && crate::course().edition && lab.info().truth_scenes.contains(&s) {
             let note = format!("left out: {NO_TRUTH_SCENE}");
             eprintln!("note: {s}: {note}");
             entries.push(serde_json::json!({ "scene": s, "notes": [note] }));

@@ -482,3 +482,50 @@ pub fn assert_scenes_within<B: Copy>(
         excess.len()
     );
 }
+
+/// A source's tokens: identifiers, numbers, string literals and single
+/// punctuation characters, without comments or spaces.
+pub fn tokens(text: &str) -> Vec<String> {
+    let c: Vec<char> = text.chars().collect();
+    let (mut out, mut i) = (vec![], 0);
+    while i < c.len() {
+        let start = i;
+        if c[i] == '/' && c.get(i + 1) == Some(&'/') {
+            while i < c.len() && c[i] != '\n' {
+                i += 1;
+            }
+            continue;
+        }
+        if c[i] == '/' && c.get(i + 1) == Some(&'*') {
+            i += 2;
+            while i + 1 < c.len() && !(c[i] == '*' && c[i + 1] == '/') {
+                i += 1;
+            }
+            i += 2;
+            continue;
+        }
+        if c[i].is_whitespace() {
+            i += 1;
+            continue;
+        }
+        if c[i].is_alphanumeric() || c[i] == '_' {
+            while i < c.len()
+                && (c[i].is_alphanumeric()
+                    || c[i] == '_'
+                    || c[i] == '.' && c[start].is_ascii_digit())
+            {
+                i += 1;
+            }
+        } else if c[i] == '"' {
+            i += 1;
+            while i < c.len() && c[i] != '"' {
+                i += if c[i] == '\\' { 2 } else { 1 };
+            }
+            i += 1;
+        } else {
+            i += 1;
+        }
+        out.push(c[start..i.min(c.len())].iter().collect());
+    }
+    out
+}

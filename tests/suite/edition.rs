@@ -30,53 +30,6 @@ const LEAKS: &[(&str, &str)] = &[
 /// (`a * b`, `v.normalize()`): left out of the comparison.
 const MIN_TOKENS: usize = 12;
 
-/// A source's tokens: identifiers, numbers, string literals and single
-/// punctuation characters, without comments or spaces.
-fn tokens(text: &str) -> Vec<String> {
-    let c: Vec<char> = text.chars().collect();
-    let (mut out, mut i) = (vec![], 0);
-    while i < c.len() {
-        let start = i;
-        if c[i] == '/' && c.get(i + 1) == Some(&'/') {
-            while i < c.len() && c[i] != '\n' {
-                i += 1;
-            }
-            continue;
-        }
-        if c[i] == '/' && c.get(i + 1) == Some(&'*') {
-            i += 2;
-            while i + 1 < c.len() && !(c[i] == '*' && c[i + 1] == '/') {
-                i += 1;
-            }
-            i += 2;
-            continue;
-        }
-        if c[i].is_whitespace() {
-            i += 1;
-            continue;
-        }
-        if c[i].is_alphanumeric() || c[i] == '_' {
-            while i < c.len()
-                && (c[i].is_alphanumeric()
-                    || c[i] == '_'
-                    || c[i] == '.' && c[start].is_ascii_digit())
-            {
-                i += 1;
-            }
-        } else if c[i] == '"' {
-            i += 1;
-            while i < c.len() && c[i] != '"' {
-                i += if c[i] == '\\' { 2 } else { 1 };
-            }
-            i += 1;
-        } else {
-            i += 1;
-        }
-        out.push(c[start..i.min(c.len())].iter().collect());
-    }
-    out
-}
-
 /// The brace-delimited body starting at token `open` (a `{`), braces included.
 fn body(t: &[String], open: usize) -> &[String] {
     let mut depth = 0;
@@ -96,7 +49,7 @@ fn body(t: &[String], open: usize) -> &[String] {
 /// Every function body of `text` (Rust: after `fn name …`; GLSL: after a
 /// parameter list's `)`), by the function's name.
 fn bodies(text: &str, glsl: bool) -> Vec<(String, Vec<String>)> {
-    let t = tokens(text);
+    let t = common::tokens(text);
     let mut out = vec![];
     let mut i = 0;
     while i < t.len() {
@@ -394,7 +347,7 @@ fn edition_holds_no_answer_builds_and_grades_from_its_recording() {
         .map(|p| {
             (
                 p.strip_prefix(&edition).unwrap().display().to_string(),
-                blocks(&tokens(&std::fs::read_to_string(p).unwrap())),
+                blocks(&common::tokens(&std::fs::read_to_string(p).unwrap())),
             )
         })
         .collect();

@@ -5,76 +5,19 @@
 //! implements and the table row hands in. And no lab deletes a GL object by
 //! hand: `framework::core::owned` holds each, to delete it once when dropped.
 
+use crate::common;
 use std::path::Path;
 
-/// `source` without its comments and the insides of its string and character
-/// literals, so that prose and messages do not count as code.
-fn code_of(source: &str) -> String {
-    let (b, mut out, mut i) = (source.as_bytes(), String::new(), 0);
-    while i < b.len() {
-        match b[i] {
-            b'/' if b.get(i + 1) == Some(&b'/') => {
-                while i < b.len() && b[i] != b'\n' {
-                    i += 1;
-                }
-            }
-            b'/' if b.get(i + 1) == Some(&b'*') => {
-                while i + 1 < b.len() && !(b[i] == b'*' && b[i + 1] == b'/') {
-                    i += 1;
-                }
-                i += 2;
-            }
-            b'"' => {
-                i += 1;
-                while i < b.len() && b[i] != b'"' {
-                    i += if b[i] == b'\\' { 2 } else { 1 };
-                }
-                i += 1;
-                out.push_str("\"\"");
-            }
-            // A character literal ('x', '\n'), not a lifetime ('a).
-            b'\'' if b.get(i + 2) == Some(&b'\'') || b.get(i + 1) == Some(&b'\\') => {
-                i += 1;
-                while i < b.len() && b[i] != b'\'' {
-                    i += if b[i] == b'\\' { 2 } else { 1 };
-                }
-                i += 1;
-                out.push_str("' '");
-            }
-            c => {
-                out.push(c as char);
-                i += 1;
-            }
-        }
-    }
-    out
-}
-
-/// The identifiers of `code`, in order, with `::` kept as a token of its own.
-fn tokens(code: &str) -> Vec<String> {
+/// `source`'s tokens ([`common::tokens`]: no comments, a string literal one
+/// token, so that prose and messages do not count as code), each `::` one.
+fn code_tokens(source: &str) -> Vec<String> {
     let mut out: Vec<String> = vec![];
-    let mut word = String::new();
-    let chars: Vec<char> = code.chars().collect();
-    let mut i = 0;
-    while i < chars.len() {
-        let c = chars[i];
-        if c.is_alphanumeric() || c == '_' {
-            word.push(c);
+    for t in common::tokens(source) {
+        if t == ":" && out.last().is_some_and(|l| l == ":") {
+            *out.last_mut().expect("a token") = "::".into();
         } else {
-            if !word.is_empty() {
-                out.push(std::mem::take(&mut word));
-            }
-            if c == ':' && chars.get(i + 1) == Some(&':') {
-                out.push("::".into());
-                i += 1;
-            } else if !c.is_whitespace() {
-                out.push(c.to_string());
-            }
+            out.push(t);
         }
-        i += 1;
-    }
-    if !word.is_empty() {
-        out.push(word);
     }
     out
 }
@@ -140,7 +83,7 @@ fn layers_hold_in_every_labs_folder() {
         for path in sources {
             files += 1;
             let text = std::fs::read_to_string(&path).expect("a lab's source");
-            let t = tokens(&code_of(&text));
+            let t = code_tokens(&text);
             let file = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
             let name = Path::new(lab).join(file).display().to_string();
             if let Some((_, banned)) = rules.iter().find(|(f, _)| *f == file) {
@@ -172,11 +115,11 @@ fn layers_hold_in_every_labs_folder() {
 #[test]
 fn layers_the_reading_finds_what_it_looks_for() {
     let labs = ["a_lab", "b_lab"];
-    let t = tokens(&code_of(
+    let t = code_tokens(
         "use crate::labs::b_lab as b; // labs::b_lab::secret\n\
          fn f(x: &dyn b::Tasks) { let s = \"labs::b_lab::inner\"; b::render::draw(); }\n\
          use crate::labs::b_lab::truth::cube; use crate::labs::b_lab::Tasks;",
-    ));
+    );
     assert_eq!(
         reaches_into_others(&t, "a_lab", &labs),
         vec![
@@ -186,12 +129,21 @@ fn layers_the_reading_finds_what_it_looks_for() {
     );
     assert!(reaches_into_others(&t, "b_lab", &labs).is_empty());
     assert_eq!(
-        tokens(&code_of(
-            "let c = '\"'; let l: &'a str = \"probes\"; grade::x"
-        )),
+        code_tokens("let l: &'a str = \"probes\"; /* grade */ grade::x"),
         [
-            "let", "c", "=", "'", "'", ";", "let", "l", ":", "&", "'", "a", "str", "=", "\"", "\"",
-            ";", "grade", "::", "x"
+            "let",
+            "l",
+            ":",
+            "&",
+            "'",
+            "a",
+            "str",
+            "=",
+            "\"probes\"",
+            ";",
+            "grade",
+            "::",
+            "x"
         ]
     );
 }

@@ -92,10 +92,6 @@ pub struct Info {
     pub truth_scenes: &'static [&'static str],
 }
 
-/// Whether this build holds the trusted side (the course's project) or not (a
-/// students' edition, a submission's build): see the feature `truth`.
-pub const TRUSTED: bool = cfg!(feature = "truth");
-
 /// One graded test: its dotted, stable name and its points.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Test {

@@ -187,6 +187,7 @@ fn sphere_map_probe(gl: &Context, glsl: &std::path::Path) -> Result<Vec<f32>, Fa
 /// `GPU_SIZE` whose texel `(i, j)` of face `f` holds `(f, i, j)`, nearest filtering.
 fn gpu_cube_lookup(gl: &Context, dirs: &[Vec3]) -> Result<Vec<f32>, Failure> {
     let n = GPU_SIZE;
+    // Deleted when the lookup returns.
     let owned = crate::core::owned::Texture::new(gl)?;
     let tex = owned.raw;
     // SAFETY: the texture just made, filled and bound on the current context.
@@ -234,7 +235,6 @@ fn gpu_cube_lookup(gl: &Context, dirs: &[Vec3]) -> Result<Vec<f32>, Failure> {
             p.set_i32("u_cube", 1);
         },
     );
-    drop(owned);
     Ok(out?.into_iter().take(dirs.len() * 3).collect())
 }
 
